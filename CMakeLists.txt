@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.25)
+project(keypose VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Key frame extraction for human motion capture (BVH, ASF/AMC)")
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Tests and benchmarks default on only when keypose is the top-level project.
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" KEYPOSE_TOP_LEVEL)
+option(KEYPOSE_BUILD_TESTS "Build the tests" ${KEYPOSE_TOP_LEVEL})
+option(KEYPOSE_BUILD_BENCH "Build the benchmarks" ${KEYPOSE_TOP_LEVEL})
+option(KEYPOSE_WERROR "Treat warnings as errors" OFF)
+option(KEYPOSE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+include(GNUInstallDirs)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(keypose_warnings INTERFACE)
+target_compile_options(keypose_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wshadow
+                       $<$<BOOL:${KEYPOSE_WERROR}>:-Werror>)
+if(KEYPOSE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The core library: every stage from reading to metrics. No drawing code (see src/render).
+file(GLOB KEYPOSE_CORE_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/core/*.cpp ${PROJECT_SOURCE_DIR}/src/io/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/kinematics/*.cpp ${PROJECT_SOURCE_DIR}/src/features/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/select/*.cpp ${PROJECT_SOURCE_DIR}/src/reconstruct/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/metrics/*.cpp ${PROJECT_SOURCE_DIR}/src/batch/*.cpp)
+add_library(keypose ${KEYPOSE_CORE_SOURCES})
+add_library(keypose::keypose ALIAS keypose)
+target_include_directories(keypose PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(keypose PUBLIC cxx_std_23)
+target_link_libraries(keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:keypose_warnings>)
+set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Figures and the HTML report.
+file(GLOB KEYPOSE_RENDER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/render/*.cpp)
+if(KEYPOSE_RENDER_SOURCES)
+  add_library(keypose_render STATIC ${KEYPOSE_RENDER_SOURCES})
+  target_link_libraries(keypose_render PUBLIC keypose PRIVATE fmt::fmt nlohmann_json::nlohmann_json
+                        keypose_warnings)
+endif()
+
+# The command line, as a library so tests can run it in-process.
+file(GLOB KEYPOSE_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+add_library(keypose_cli STATIC ${KEYPOSE_CLI_SOURCES})
+target_include_directories(keypose_cli PUBLIC ${PROJECT_SOURCE_DIR}/src/cli)
+target_link_libraries(keypose_cli PUBLIC keypose PRIVATE fmt::fmt nlohmann_json::nlohmann_json
+                      CLI11::CLI11 keypose_warnings)
+if(TARGET keypose_render)
+  target_link_libraries(keypose_cli PRIVATE keypose_render)
+endif()
+find_package(Threads REQUIRED)
+target_link_libraries(keypose_cli PUBLIC Threads::Threads)
+
+add_executable(keypose_app apps/keypose/main.cpp)
+set_target_properties(keypose_app PROPERTIES OUTPUT_NAME keypose)
+target_link_libraries(keypose_app PRIVATE keypose_cli keypose_warnings)
+
+install(TARGETS keypose EXPORT keyposeTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS keypose_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/keypose DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT keyposeTargets NAMESPACE keypose:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/keyposeConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/keyposeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/keyposeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/keyposeConfig.cmake ${PROJECT_BINARY_DIR}/keyposeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
+
+if(KEYPOSE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KEYPOSE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB KEYPOSE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source ${KEYPOSE_BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE keypose benchmark::benchmark fmt::fmt keypose_warnings)
+  target_compile_definitions(${name} PRIVATE KEYPOSE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+endforeach()

@@ -1,0 +1,44 @@
+#pragma once
+// BVH (Biovision Hierarchy) reader and writer. What is accepted and rejected is written in
+// docs/formats.md; every rejection is an Error with a code and a 1-based line and column.
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "keypose/error.h"
+#include "keypose/motion.h"
+
+namespace keypose {
+
+/// Limits that keep hostile input from exhausting memory or time.
+struct BvhReadOptions {
+  std::size_t max_depth = 1024;                  ///< joints nested deeper are kLimit (real: < 64)
+  std::size_t max_file_bytes = std::size_t{4} << 30;  ///< larger files are kLimit (4 GiB)
+  /// Whole frames after the Frames: count (Boxing_Toes.bvh has one) are ignored with a warning
+  /// when true, and are a kFrameCount error when false. A partial surplus is always an error.
+  bool allow_surplus_frames = true;
+};
+
+/// Parses BVH text. file_name is only used in error messages.
+Result<Motion> parse_bvh(std::string_view text, std::string_view file_name,
+                         const BvhReadOptions& options = {});
+
+/// Reads and parses a BVH file.
+Result<Motion> read_bvh(const std::filesystem::path& path, const BvhReadOptions& options = {});
+
+/// How values are written.
+struct BvhWriteOptions {
+  int decimals = 6;  ///< digits after the decimal point for every channel value and offset (0..17)
+};
+
+/// BVH text of a motion: tab-indented, LF line endings, one frame per line. Frame time is
+/// written with the shortest text that reads back to the same double.
+std::string format_bvh(const Motion& motion, const BvhWriteOptions& options = {});
+
+/// Writes format_bvh(motion) to path atomically (temporary file + rename).
+Result<void> write_bvh(const Motion& motion, const std::filesystem::path& path,
+                       const BvhWriteOptions& options = {});
+
+}  // namespace keypose

@@ -1,0 +1,31 @@
+#pragma once
+// One entry point for every motion format keypose reads, chosen by the file's extension.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "keypose/error.h"
+#include "keypose/motion.h"
+
+namespace keypose {
+
+/// Options for formats that need more than the file itself.
+struct LoadOptions {
+  /// ASF skeleton for an .amc file; empty: the subject's ASF beside it (02_01.amc → 02.asf).
+  std::filesystem::path skeleton;
+  /// Frame rate for formats that store none (AMC); nullopt: the format's default (120 fps CMU).
+  std::optional<double> fps;
+};
+
+/// What was loaded, and from where.
+struct LoadedMotion {
+  Motion motion;
+  std::filesystem::path skeleton_file;  ///< the ASF used, for AMC input; empty otherwise
+  bool fps_defaulted = false;           ///< true when the frame rate is a default, not the file's
+};
+
+/// Reads a .bvh, or an .amc with its ASF. Other extensions are kInvalidArgument.
+Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options = {});
+
+}  // namespace keypose

@@ -1,0 +1,84 @@
+#pragma once
+// The motion model: a skeleton (joints, parent before child) and the raw channel matrix,
+// exactly as the file states it. Everything else (rotations, world positions, features) is
+// derived by later stages.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "keypose/error.h"
+
+namespace keypose {
+
+/// A 3-vector in skeleton units (for CMU files: 1/0.45 inch, see docs/conventions.md).
+struct Vec3 {
+  double x = 0.0;
+  double y = 0.0;
+  double z = 0.0;
+  friend bool operator==(const Vec3&, const Vec3&) = default;
+};
+
+/// One of the six BVH channel kinds. Rotations are in degrees.
+enum class ChannelType : std::uint8_t { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
+
+/// "Xposition" ... "Zrotation".
+const char* channel_name(ChannelType type) noexcept;
+/// Case-insensitive parse of a BVH channel name; nullopt if it is none of the six.
+std::optional<ChannelType> parse_channel_name(std::string_view name) noexcept;
+/// True for the three rotation channels.
+constexpr bool is_rotation(ChannelType t) noexcept { return t >= ChannelType::kXrotation; }
+/// Axis index 0 (x), 1 (y) or 2 (z) of a channel.
+constexpr int channel_axis(ChannelType t) noexcept { return static_cast<int>(t) % 3; }
+
+/// A joint of the hierarchy. Joints are stored parent before child (depth-first file order).
+struct Joint {
+  std::string name;
+  int parent = -1;                    ///< index into Skeleton::joints, -1 for a root
+  Vec3 offset;                        ///< OFFSET from the parent joint, skeleton units
+  std::vector<ChannelType> channels;  ///< in file order (the order also defines Euler order)
+  std::size_t first_channel = 0;      ///< column of channels[0] in the motion matrix
+  std::vector<Vec3> end_sites;        ///< OFFSETs of End Site children, if any
+};
+
+/// The hierarchy.
+struct Skeleton {
+  std::vector<Joint> joints;
+
+  /// Index of the joint with exactly this name, or nullopt.
+  [[nodiscard]] std::optional<std::size_t> find(std::string_view name) const noexcept;
+  /// Total number of channels (columns of the motion matrix).
+  [[nodiscard]] std::size_t channel_count() const noexcept;
+  /// Number of End Sites over all joints.
+  [[nodiscard]] std::size_t end_site_count() const noexcept;
+};
+
+/// Which file format a Motion came from.
+enum class SourceFormat : std::uint8_t { kBvh, kAsfAmc, kUnknown };
+const char* source_format_name(SourceFormat f) noexcept;  ///< "bvh", "asf/amc", "unknown"
+
+/// A motion: skeleton, frame time and the frames x channels matrix (row-major, degrees for
+/// rotations, skeleton units for positions), values exactly as read.
+struct Motion {
+  Skeleton skeleton;
+  double frame_time = 0.0;   ///< seconds per frame
+  std::size_t frames = 0;    ///< number of frames (rows)
+  std::vector<double> values;  ///< frames * skeleton.channel_count() values
+  SourceFormat format = SourceFormat::kUnknown;
+  /// What the reader accepted but a user should know (e.g. surplus frames it ignored), located.
+  std::vector<Error> warnings;
+
+  /// Channels per frame (matrix width).
+  [[nodiscard]] std::size_t channels() const noexcept;
+  /// Row f of the matrix. Precondition: f < frames.
+  [[nodiscard]] std::span<const double> frame(std::size_t f) const noexcept;
+  [[nodiscard]] std::span<double> frame(std::size_t f) noexcept;
+  /// Frames per second, 1 / frame_time (0 if frame_time is 0).
+  [[nodiscard]] double fps() const noexcept { return frame_time > 0 ? 1.0 / frame_time : 0.0; }
+};
+
+}  // namespace keypose

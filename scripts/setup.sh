@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every Debian package keypose needs to build, test, benchmark and fuzz. Idempotent.
+set -euo pipefail
+packages=(
+  cmake ninja-build g++ pkg-config git
+  libfmt-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libassimp-dev assimp-utils assimp-testmodels   # test-only oracle and the sample CMU 01_01.bvh
+  librsvg2-bin                                   # SVG -> PNG for `keypose render --png`
+  clang-14 libclang-rt-14-dev                     # libFuzzer + sanitizers
+  hyperfine python3
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  $SUDO apt-get update
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi

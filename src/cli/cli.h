@@ -1,0 +1,40 @@
+#pragma once
+// The keypose command line. main() calls run(); tests call it in-process with string streams.
+//
+// Each subcommand lives in its own cmd_<name>.cpp and registers itself in cli.cpp through an
+// add_<name>_command function, so commands stay independent of each other.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+
+#include "keypose/error.h"
+
+namespace keypose::cli {
+
+/// Exit codes of the CLI (docs/cli.md).
+enum ExitCode : int { kExitOk = 0, kExitUsage = 1, kExitBadInput = 2, kExitOutput = 3 };
+
+/// What a subcommand needs from its surroundings: the streams, and the action it sets up when
+/// its options are parsed (run after parsing, so that errors are reported uniformly).
+struct Context {
+  std::ostream& out;
+  std::ostream& err;
+  std::function<int()> action;
+  bool err_is_terminal = false;  ///< progress bars only on a terminal
+};
+
+/// Runs the CLI; returns the process exit code.
+int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
+
+/// Prints "keypose: error: FILE:LINE:COL: message" and returns the given exit code.
+int report(Context& ctx, const Error& error, int exit_code);
+/// Prints "keypose: error: message" and returns the given exit code.
+int report(Context& ctx, const std::string& message, int exit_code);
+
+// Subcommand registration (one per cmd_*.cpp).
+void add_info_command(CLI::App& app, Context& ctx);
+
+}  // namespace keypose::cli

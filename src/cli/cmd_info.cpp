@@ -1,0 +1,116 @@
+// keypose info FILE... [--json]: what a motion file holds.
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "keypose/load.h"
+#include "keypose/tpose.h"
+
+namespace keypose::cli {
+
+namespace {
+
+struct InfoOptions {
+  std::vector<std::string> files;
+  bool json = false;
+  std::string skeleton;
+  double fps = 0;  // 0: not given
+};
+
+// Rotation order of a joint as the axis letters in channel order ("ZYX"), empty without rotations.
+std::string rotation_order(const Joint& j) {
+  std::string order;
+  for (ChannelType c : j.channels) {
+    if (is_rotation(c)) order += static_cast<char>('X' + channel_axis(c));
+  }
+  return order;
+}
+
+nlohmann::ordered_json describe(const std::string& file, const LoadedMotion& loaded) {
+  const Motion& m = loaded.motion;
+  nlohmann::ordered_json j;
+  j["file"] = file;
+  j["format"] = source_format_name(m.format);
+  if (!loaded.skeleton_file.empty()) j["skeleton_file"] = loaded.skeleton_file.string();
+  j["frames"] = m.frames;
+  j["frame_time"] = m.frame_time;
+  j["fps"] = m.fps();
+  j["fps_defaulted"] = loaded.fps_defaulted;
+  j["duration_s"] = static_cast<double>(m.frames) * m.frame_time;
+  j["channels"] = m.channels();
+  j["joints"] = m.skeleton.joints.size();
+  j["end_sites"] = m.skeleton.end_site_count();
+  std::vector<std::string> names;
+  std::vector<std::string> orders;
+  for (const Joint& joint : m.skeleton.joints) {
+    names.push_back(joint.name);
+    const std::string o = rotation_order(joint);
+    if (!o.empty() && std::find(orders.begin(), orders.end(), o) == orders.end()) orders.push_back(o);
+  }
+  j["joint_names"] = names;
+  j["rotation_orders"] = orders;
+  const auto tpose = detect_tpose(m);
+  std::vector<std::string> warnings;
+  for (const Error& w : m.warnings) warnings.push_back(w.located_message());
+  j["warnings"] = warnings;
+  j["tpose_frame"] = tpose ? nlohmann::ordered_json(*tpose) : nlohmann::ordered_json(nullptr);
+  return j;
+}
+
+void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
+  fmt::print(out, "file:         {}\n", j["file"].get<std::string>());
+  fmt::print(out, "format:       {}\n", j["format"].get<std::string>());
+  if (j.contains("skeleton_file")) fmt::print(out, "skeleton:     {}\n", j["skeleton_file"].get<std::string>());
+  fmt::print(out, "frames:       {}\n", j["frames"].get<std::size_t>());
+  fmt::print(out, "frame time:   {} s ({:.6g} fps{})\n", j["frame_time"].get<double>(), j["fps"].get<double>(),
+             j["fps_defaulted"].get<bool>() ? ", default: the file states none" : "");
+  fmt::print(out, "duration:     {:.3f} s\n", j["duration_s"].get<double>());
+  fmt::print(out, "channels:     {}\n", j["channels"].get<std::size_t>());
+  fmt::print(out, "joints:       {} (+{} end sites)\n", j["joints"].get<std::size_t>(),
+             j["end_sites"].get<std::size_t>());
+  fmt::print(out, "rotation:     {}\n", fmt::join(j["rotation_orders"].get<std::vector<std::string>>(), ", "));
+  fmt::print(out, "tpose_frame:  {}\n", j["tpose_frame"].is_null() ? std::string("null") : j["tpose_frame"].dump());
+  for (const auto& w : j["warnings"]) fmt::print(out, "warning:      {}\n", w.get<std::string>());
+  fmt::print(out, "joint names:  {}\n", fmt::join(j["joint_names"].get<std::vector<std::string>>(), ", "));
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app, Context& ctx) {
+  auto opts = std::make_shared<InfoOptions>();
+  CLI::App* cmd = app.add_subcommand("info", "Describe motion files: joints, channels, frames, T-pose");
+  cmd->add_option("files", opts->files, "BVH or AMC files")->required();
+  cmd->add_flag("--json", opts->json, "Print JSON: an object for one file, an array for several");
+  cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+  cmd->callback([opts, &ctx] {
+    ctx.action = [opts, &ctx]() -> int {
+      LoadOptions load;
+      load.skeleton = opts->skeleton;
+      if (opts->fps > 0) load.fps = opts->fps;
+      nlohmann::ordered_json all = nlohmann::ordered_json::array();
+      for (const std::string& file : opts->files) {
+        auto loaded = load_motion(file, load);
+        if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
+        all.push_back(describe(file, *loaded));
+      }
+      if (opts->json) {
+        ctx.out << (all.size() == 1 ? all[0] : all).dump(2) << '\n';
+      } else {
+        for (std::size_t i = 0; i < all.size(); ++i) {
+          if (i > 0) ctx.out << '\n';
+          print_text(ctx.out, all[i]);
+        }
+      }
+      return kExitOk;
+    };
+  });
+}
+
+}  // namespace keypose::cli

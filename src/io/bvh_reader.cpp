@@ -1,0 +1,522 @@
+// BVH reader: one pass over the bytes with a cursor that tracks line and column, an explicit
+// stack for the hierarchy (no recursion, so a hostile nesting depth cannot overflow the stack),
+// and a tight from_chars loop for the motion section.
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "keypose/bvh.h"
+#include "keypose/io.h"
+
+namespace keypose {
+namespace {
+
+constexpr bool is_space(char c) noexcept {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+}
+constexpr bool is_brace(char c) noexcept { return c == '{' || c == '}'; }
+
+bool iequals(std::string_view a, std::string_view b) noexcept {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  }
+  return true;
+}
+
+// A token quoted for an error message: at most 40 characters, control bytes escaped, so that a
+// 100 MB line or binary garbage gives a short readable message.
+std::string quote(std::string_view token) {
+  std::string out = "\"";
+  const std::size_t n = std::min<std::size_t>(token.size(), 40);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += fmt::format("\\x{:02x}", c);
+    }
+  }
+  if (token.size() > n) out += "...";
+  out += '"';
+  return out;
+}
+
+struct Token {
+  std::string_view text;
+  std::uint32_t line = 0;
+  std::uint32_t column = 0;
+};
+
+class Cursor {
+ public:
+  Cursor(std::string_view text, std::string_view file)
+      : p_(text.data()), end_(text.data() + text.size()), line_start_(text.data()), file_(file) {}
+
+  void skip_space() noexcept {
+    while (p_ != end_) {
+      const char c = *p_;
+      if (c == '\n') {
+        ++line_;
+        line_start_ = p_ + 1;
+      } else if (!is_space(c)) {
+        return;
+      }
+      ++p_;
+    }
+  }
+
+  [[nodiscard]] bool at_end() const noexcept { return p_ == end_; }
+  [[nodiscard]] std::uint32_t line() const noexcept { return line_; }
+  [[nodiscard]] std::uint32_t column() const noexcept {
+    return static_cast<std::uint32_t>(p_ - line_start_ + 1);
+  }
+
+  // Next word: a brace alone, or a run of non-space, non-brace bytes. Empty at end of input.
+  Token word() noexcept {
+    skip_space();
+    Token t{{}, line_, column()};
+    if (p_ == end_) return t;
+    const char* start = p_;
+    if (is_brace(*p_)) {
+      ++p_;
+    } else {
+      while (p_ != end_ && !is_space(*p_) && !is_brace(*p_)) ++p_;
+    }
+    t.text = std::string_view(start, static_cast<std::size_t>(p_ - start));
+    return t;
+  }
+
+  // The rest of the current line, trimmed; a '{' at its end is left for word() to read.
+  // Used for joint names, which may contain spaces.
+  Token rest_of_line() noexcept {
+    while (p_ != end_ && (*p_ == ' ' || *p_ == '\t')) ++p_;
+    Token t{{}, line_, column()};
+    const char* start = p_;
+    while (p_ != end_ && *p_ != '\n' && *p_ != '\r') ++p_;
+    const char* stop = p_;
+    while (stop != start && (is_space(stop[-1]))) --stop;
+    if (stop != start && stop[-1] == '{') {
+      --stop;
+      p_ = stop;  // leave the brace to be read as a token
+      while (stop != start && is_space(stop[-1])) --stop;
+    }
+    t.text = std::string_view(start, static_cast<std::size_t>(stop - start));
+    return t;
+  }
+
+  // Parses one number at the cursor (after skipping space). The number must end at space, a
+  // brace or the end of input, so "0.0-7.5" is an error rather than two numbers.
+  template <typename T>
+  Result<T> number(std::string_view what) {
+    skip_space();
+    const std::uint32_t col = column();
+    if (p_ == end_) {
+      return error(ErrorCode::kSyntax, line_, col, fmt::format("expected {}, got end of file", what));
+    }
+    const char* start = p_;
+    const char* q = p_;
+    if (*q == '+' && q + 1 != end_) ++q;  // from_chars rejects a leading '+', files may have it
+    T value{};
+    const auto [ptr, ec] = std::from_chars(q, end_, value);
+    if (ec == std::errc::invalid_argument) {
+      return error(ErrorCode::kBadNumber, line_, col,
+                   fmt::format("expected {}, got {}", what, quote(token_at(start))));
+    }
+    if (ptr != end_ && !is_space(*ptr) && !is_brace(*ptr)) {
+      return error(ErrorCode::kBadNumber, line_, col,
+                   fmt::format("malformed number {}", quote(token_at(start))));
+    }
+    if (ec == std::errc::result_out_of_range) {
+      return error(ErrorCode::kBadNumber, line_, col,
+                   fmt::format("number out of range {}", quote(token_at(start))));
+    }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) {
+        return error(ErrorCode::kNonFinite, line_, col,
+                     fmt::format("{} is not finite: {}", what, quote(token_at(start))));
+      }
+    }
+    p_ = ptr;
+    return value;
+  }
+
+  [[nodiscard]] std::string_view file() const noexcept { return file_; }
+  [[nodiscard]] std::size_t bytes_left() const noexcept { return static_cast<std::size_t>(end_ - p_); }
+
+  std::unexpected<Error> error(ErrorCode code, std::uint32_t line, std::uint32_t col,
+                               std::string message) const {
+    return fail(code, std::string(file_), line, col, std::move(message));
+  }
+  std::unexpected<Error> error(ErrorCode code, const Token& at, std::string message) const {
+    return error(code, at.line, at.column, std::move(message));
+  }
+
+ private:
+  std::string_view token_at(const char* start) const noexcept {
+    const char* q = start;
+    while (q != end_ && !is_space(*q)) ++q;
+    return {start, static_cast<std::size_t>(q - start)};
+  }
+
+  const char* p_;
+  const char* end_;
+  const char* line_start_;
+  std::uint32_t line_ = 1;
+  std::string_view file_;
+};
+
+class BvhParser {
+ public:
+  BvhParser(std::string_view text, std::string_view file, const BvhReadOptions& options)
+      : cur_(text, file), options_(options) {}
+
+  Result<Motion> parse() {
+    cur_.skip_space();
+    if (cur_.at_end()) return cur_.error(ErrorCode::kEmpty, 1, 1, "empty file");
+    const Token head = cur_.word();
+    if (!iequals(head.text, "HIERARCHY")) {
+      return cur_.error(ErrorCode::kSyntax, head,
+                        fmt::format("expected HIERARCHY, got {}", quote(head.text)));
+    }
+    if (auto r = parse_hierarchy(); !r) return std::unexpected(r.error());
+    if (auto r = parse_motion(); !r) return std::unexpected(r.error());
+    motion_.format = SourceFormat::kBvh;
+    return std::move(motion_);
+  }
+
+ private:
+  enum class Body : std::uint8_t { kJoint, kEndSite };
+  struct Open {
+    Body body;
+    int joint;  // joint index (for an End Site: its parent joint)
+    bool has_offset = false;
+    bool has_channels = false;
+    Token opened;
+  };
+
+  // Reads the name of a ROOT/JOINT and the '{' that opens its body, and pushes it.
+  Result<void> open_joint(const Token& keyword, int parent) {
+    const Token name = cur_.rest_of_line();
+    if (name.text.empty()) {
+      return cur_.error(ErrorCode::kSyntax, keyword,
+                        fmt::format("{} without a name", keyword.text));
+    }
+    if (stack_.size() >= options_.max_depth) {
+      return cur_.error(ErrorCode::kLimit, keyword,
+                        fmt::format("joints nested deeper than the limit of {}", options_.max_depth));
+    }
+    Joint j;
+    j.name = std::string(name.text);
+    j.parent = parent;
+    motion_.skeleton.joints.push_back(std::move(j));
+    const int index = static_cast<int>(motion_.skeleton.joints.size() - 1);
+    if (auto r = expect_open_brace(keyword); !r) return r;
+    stack_.push_back(Open{Body::kJoint, index, false, false, keyword});
+    return {};
+  }
+
+  Result<void> expect_open_brace(const Token& after) {
+    const Token b = cur_.word();
+    if (b.text != "{") {
+      if (b.text.empty()) {
+        return cur_.error(ErrorCode::kUnbalanced, cur_.line(), cur_.column(),
+                          fmt::format("expected '{{' after {}, got end of file", after.text));
+      }
+      return cur_.error(ErrorCode::kSyntax, b,
+                        fmt::format("expected '{{' after {}, got {}", after.text, quote(b.text)));
+    }
+    return {};
+  }
+
+  Result<Vec3> read_offset() {
+    Vec3 v;
+    for (double* d : {&v.x, &v.y, &v.z}) {
+      auto n = cur_.number<double>("an OFFSET value");
+      if (!n) return std::unexpected(n.error());
+      *d = *n;
+    }
+    return v;
+  }
+
+  static bool is_keyword(std::string_view w) {
+    return iequals(w, "JOINT") || iequals(w, "End") || iequals(w, "OFFSET") ||
+           iequals(w, "CHANNELS") || iequals(w, "ROOT") || iequals(w, "MOTION") || w == "}" ||
+           w == "{";
+  }
+
+  Result<void> read_channels(const Token& keyword, Joint& joint) {
+    auto count = cur_.number<long long>("the channel count after CHANNELS");
+    if (!count) return std::unexpected(count.error());
+    if (*count < 0 || *count > 6) {
+      return cur_.error(ErrorCode::kChannelCount, keyword,
+                        fmt::format("CHANNELS count must be 0 to 6, got {}", *count));
+    }
+    joint.first_channel = channel_total_;
+    std::array<bool, 6> seen{};
+    for (long long i = 0; i < *count; ++i) {
+      const Token name = cur_.word();
+      const auto type = parse_channel_name(name.text);
+      if (!type) {
+        if (name.text.empty() || is_keyword(name.text)) {
+          return cur_.error(ErrorCode::kChannelCount, keyword,
+                            fmt::format("CHANNELS says {} but {} channel name{} follow{}", *count, i,
+                                        i == 1 ? "" : "s", i == 1 ? "s" : ""));
+        }
+        return cur_.error(ErrorCode::kUnknownChannel, name,
+                          fmt::format("unknown channel {}", quote(name.text)));
+      }
+      if (seen[static_cast<std::size_t>(*type)]) {
+        return cur_.error(ErrorCode::kSyntax, name,
+                          fmt::format("channel {} appears twice in joint \"{}\"", name.text, joint.name));
+      }
+      seen[static_cast<std::size_t>(*type)] = true;
+      joint.channels.push_back(*type);
+    }
+    channel_total_ += joint.channels.size();
+    return {};
+  }
+
+  Result<void> parse_hierarchy() {
+    // The hierarchy: one or more ROOTs, then MOTION.
+    while (true) {
+      const Token w = cur_.word();
+      if (iequals(w.text, "MOTION")) break;
+      if (w.text.empty()) {
+        return cur_.error(ErrorCode::kSyntax, cur_.line(), cur_.column(),
+                          "expected ROOT or MOTION, got end of file");
+      }
+      if (!iequals(w.text, "ROOT")) {
+        return cur_.error(ErrorCode::kSyntax, w,
+                          fmt::format("expected ROOT or MOTION, got {}", quote(w.text)));
+      }
+      if (auto r = open_joint(w, -1); !r) return r;
+      if (auto r = parse_joint_bodies(); !r) return r;
+    }
+    if (motion_.skeleton.joints.empty()) {
+      return cur_.error(ErrorCode::kSyntax, cur_.line(), cur_.column(), "HIERARCHY has no ROOT");
+    }
+    return {};
+  }
+
+  // Parses until the stack of open bodies is empty again.
+  Result<void> parse_joint_bodies() {
+    while (!stack_.empty()) {
+      const Token w = cur_.word();
+      Open& top = stack_.back();
+      if (w.text.empty()) {
+        return cur_.error(ErrorCode::kUnbalanced, top.opened,
+                          fmt::format("'{{' of {} is never closed", top.opened.text));
+      }
+      if (w.text == "}") {
+        if (!top.has_offset) {
+          const std::string& name = motion_.skeleton.joints[static_cast<std::size_t>(top.joint)].name;
+          return cur_.error(ErrorCode::kSyntax, w,
+                            top.body == Body::kEndSite
+                                ? fmt::format("End Site of \"{}\" has no OFFSET", name)
+                                : fmt::format("joint \"{}\" has no OFFSET", name));
+        }
+        stack_.pop_back();
+        continue;
+      }
+      if (iequals(w.text, "OFFSET")) {
+        if (top.has_offset) return cur_.error(ErrorCode::kSyntax, w, "second OFFSET in one body");
+        auto v = read_offset();
+        if (!v) return std::unexpected(v.error());
+        top.has_offset = true;
+        Joint& j = motion_.skeleton.joints[static_cast<std::size_t>(top.joint)];
+        if (top.body == Body::kEndSite) {
+          j.end_sites.push_back(*v);
+        } else {
+          j.offset = *v;
+        }
+        continue;
+      }
+      if (top.body == Body::kEndSite) {
+        return cur_.error(ErrorCode::kSyntax, w,
+                          fmt::format("expected OFFSET or '}}' in End Site, got {}", quote(w.text)));
+      }
+      if (iequals(w.text, "CHANNELS")) {
+        if (top.has_channels) return cur_.error(ErrorCode::kSyntax, w, "second CHANNELS in one joint");
+        top.has_channels = true;
+        const int index = top.joint;
+        if (auto r = read_channels(w, motion_.skeleton.joints[static_cast<std::size_t>(index)]); !r)
+          return r;
+        continue;
+      }
+      if (iequals(w.text, "JOINT")) {
+        if (auto r = open_joint(w, top.joint); !r) return r;
+        continue;
+      }
+      if (iequals(w.text, "End")) {
+        const Token site = cur_.word();
+        if (!iequals(site.text, "Site")) {
+          return cur_.error(ErrorCode::kSyntax, site,
+                            fmt::format("expected Site after End, got {}", quote(site.text)));
+        }
+        if (stack_.size() >= options_.max_depth) {
+          return cur_.error(ErrorCode::kLimit, w,
+                            fmt::format("joints nested deeper than the limit of {}", options_.max_depth));
+        }
+        if (auto r = expect_open_brace(site); !r) return r;
+        stack_.push_back(Open{Body::kEndSite, top.joint, false, false, w});
+        continue;
+      }
+      if (parse_channel_name(w.text)) {
+        return cur_.error(ErrorCode::kChannelCount, w,
+                          fmt::format("channel name {} beyond the CHANNELS count", quote(w.text)));
+      }
+      if (iequals(w.text, "MOTION")) {
+        return cur_.error(ErrorCode::kUnbalanced, top.opened,
+                          fmt::format("'{{' of {} is never closed before MOTION", top.opened.text));
+      }
+      return cur_.error(ErrorCode::kSyntax, w,
+                        fmt::format("expected OFFSET, CHANNELS, JOINT, End Site or '}}', got {}",
+                                    quote(w.text)));
+    }
+    return {};
+  }
+
+  // "Frames:" may be written "Frames:", "Frames :" or "Frames:344"; returns the text after the
+  // colon when it was glued to the label.
+  Result<std::string_view> expect_label(std::string_view label, std::string_view shown) {
+    const Token w = cur_.word();
+    if (w.text.size() >= label.size() && iequals(w.text.substr(0, label.size()), label)) {
+      std::string_view rest = w.text.substr(label.size());
+      if (rest.empty()) {
+        const Token colon = cur_.word();
+        if (colon.text != ":") {
+          return cur_.error(ErrorCode::kSyntax, colon,
+                            fmt::format("expected ':' after {}, got {}", shown, quote(colon.text)));
+        }
+        return std::string_view{};
+      }
+      if (rest.front() == ':') return rest.substr(1);
+    }
+    return cur_.error(ErrorCode::kSyntax, w, fmt::format("expected {}:, got {}", shown, quote(w.text)));
+  }
+
+  Result<void> parse_motion() {
+    auto glued = expect_label("Frames", "Frames");
+    if (!glued) return std::unexpected(glued.error());
+    if (!glued->empty()) {
+      return cur_.error(ErrorCode::kSyntax, cur_.line(), cur_.column(), "write a space after 'Frames:'");
+    }
+    const std::uint32_t frames_line = cur_.line();
+    cur_.skip_space();
+    const std::uint32_t frames_col = cur_.column();
+    auto frames = cur_.number<long long>("the frame count after Frames:");
+    if (!frames) return std::unexpected(frames.error());
+    if (*frames < 0) {
+      return cur_.error(ErrorCode::kFrameCount, frames_line, frames_col, "negative frame count");
+    }
+    const Token frame_word = cur_.word();
+    if (!iequals(frame_word.text, "Frame")) {
+      return cur_.error(ErrorCode::kSyntax, frame_word,
+                        fmt::format("expected Frame Time:, got {}", quote(frame_word.text)));
+    }
+    auto glued_time = expect_label("Time", "Frame Time");
+    if (!glued_time) return std::unexpected(glued_time.error());
+    if (!glued_time->empty()) {
+      return cur_.error(ErrorCode::kSyntax, cur_.line(), cur_.column(), "write a space after 'Frame Time:'");
+    }
+    cur_.skip_space();
+    const std::uint32_t ft_line = cur_.line();
+    const std::uint32_t ft_col = cur_.column();
+    auto frame_time = cur_.number<double>("the frame time");
+    if (!frame_time) return std::unexpected(frame_time.error());
+    if (*frame_time <= 0) {
+      return cur_.error(ErrorCode::kBadNumber, ft_line, ft_col, "Frame Time must be positive");
+    }
+    motion_.frame_time = *frame_time;
+
+    const std::size_t channels = channel_total_;
+    const auto n_frames = static_cast<unsigned long long>(*frames);
+    // Every value takes at least two bytes ("0 "), so a claim larger than that is rejected
+    // before anything is allocated for it.
+    const std::size_t room = cur_.bytes_left() / 2 + 1;
+    if (channels > 0 && n_frames > room / channels) {
+      return cur_.error(ErrorCode::kFrameCount, frames_line, frames_col,
+                        fmt::format("Frames: {} with {} channels needs at least {} values, but the "
+                                    "file has only {} bytes left",
+                                    n_frames, channels,
+                                    static_cast<double>(n_frames) * static_cast<double>(channels),
+                                    cur_.bytes_left()));
+    }
+    const std::size_t total = static_cast<std::size_t>(n_frames) * channels;
+    motion_.frames = static_cast<std::size_t>(n_frames);
+    motion_.values.resize(total);
+    double* out = motion_.values.data();
+    for (std::size_t i = 0; i < total; ++i) {
+      cur_.skip_space();
+      if (cur_.at_end()) {
+        return cur_.error(ErrorCode::kFrameCount, cur_.line(), cur_.column(),
+                          fmt::format("file ends after {} of {} values (Frames: {} x {} channels); "
+                                      "frame {} is incomplete",
+                                      i, total, n_frames, channels, i / channels));
+      }
+      auto v = cur_.number<double>("a channel value");
+      if (!v) return std::unexpected(v.error());
+      out[i] = *v;
+    }
+    cur_.skip_space();
+    if (!cur_.at_end()) return check_surplus(total, n_frames, channels);
+    return {};
+  }
+
+  // Data after the declared frames: whole surplus frames may be ignored (with a warning, so
+  // nothing is dropped silently); anything else is an error at the first surplus value.
+  Result<void> check_surplus(std::size_t total, unsigned long long n_frames, std::size_t channels) {
+    const std::uint32_t line = cur_.line();
+    const std::uint32_t col = cur_.column();
+    auto surplus_error = [&] {
+      return cur_.error(ErrorCode::kFrameCount, line, col,
+                        fmt::format("more data after the {} values of Frames: {} x {} channels",
+                                    total, n_frames, channels));
+    };
+    if (!options_.allow_surplus_frames || channels == 0) return surplus_error();
+    std::size_t extra = 0;
+    while (!cur_.at_end()) {
+      auto v = cur_.number<double>("a channel value");
+      if (!v) return std::unexpected(v.error());
+      ++extra;
+      cur_.skip_space();
+    }
+    if (extra % channels != 0) return surplus_error();
+    motion_.warnings.push_back(
+        Error{ErrorCode::kFrameCount, std::string(cur_.file()), line, col,
+              fmt::format("{} whole frame{} after Frames: {} ignored", extra / channels,
+                          extra / channels == 1 ? "" : "s", n_frames)});
+    return {};
+  }
+
+  Cursor cur_;
+  const BvhReadOptions& options_;
+  Motion motion_;
+  std::vector<Open> stack_;
+  std::size_t channel_total_ = 0;
+};
+
+}  // namespace
+
+Result<Motion> parse_bvh(std::string_view text, std::string_view file_name,
+                         const BvhReadOptions& options) {
+  return BvhParser(text, file_name, options).parse();
+}
+
+Result<Motion> read_bvh(const std::filesystem::path& path, const BvhReadOptions& options) {
+  auto text = read_file(path, options.max_file_bytes);
+  if (!text) return std::unexpected(text.error());
+  return parse_bvh(*text, path.string(), options);
+}
+
+}  // namespace keypose

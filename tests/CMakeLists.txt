@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Real data lives beside the checkout; KEYPOSE_DATA_DIR at run time points elsewhere.
+set(KEYPOSE_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
+
+add_library(keypose_test_support INTERFACE)
+target_include_directories(keypose_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(keypose_test_support INTERFACE
+  KEYPOSE_DEFAULT_DATA_DIR="${KEYPOSE_DEFAULT_DATA_DIR}"
+  KEYPOSE_BINARY_PATH="$<TARGET_FILE:keypose_app>"
+  KEYPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One executable per test file, so one stage's tests build and fail on their own.
+file(GLOB KEYPOSE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${KEYPOSE_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE keypose keypose_cli keypose_test_support GTest::gtest_main
+                        fmt::fmt nlohmann_json::nlohmann_json keypose_warnings)
+  if(TARGET keypose_render)
+    target_link_libraries(${name} PRIVATE keypose_render)
+  endif()
+  add_dependencies(${name} keypose_app)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()
+
+# find_package(keypose) from an installed tree works in a consumer project.
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer read 2 frames")
