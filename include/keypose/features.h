@@ -1,0 +1,64 @@
+#pragma once
+// The paper's feature vector (Li et al., Sec. 2): every channel of the motion except the root
+// translation and the channels of a few minor joints (fingers, thumbs, toes), so that a
+// 96-channel CMU frame becomes a 69-dimensional vector. Also the cosine similarity of Eq. (1).
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "keypose/error.h"
+#include "keypose/motion.h"
+
+namespace keypose {
+
+/// A named list of joints to drop, for one skeleton naming (cgspeed MotionBuilder, 3dsMax, Daz,
+/// CMU ASF / amc2bvh).
+struct ExclusionPreset {
+  std::string name;
+  std::vector<std::string> joints;
+};
+
+/// The built-in presets, in the order they are tried.
+const std::vector<ExclusionPreset>& exclusion_presets();
+
+struct FeatureOptions {
+  /// Joints to drop by name. Empty: pick the preset whose joints all exist in the skeleton.
+  std::vector<std::string> exclude_joints;
+  /// Drop the root's position channels (the paper does).
+  bool drop_root_translation = true;
+};
+
+/// Which column of the motion a feature dimension is.
+struct FeatureColumn {
+  std::size_t joint = 0;           ///< index into skeleton.joints
+  ChannelType channel = ChannelType::kXrotation;
+  std::size_t motion_column = 0;   ///< column in Motion::values
+};
+
+/// frames x dims, row-major.
+struct FeatureMatrix {
+  std::size_t rows = 0;
+  std::size_t dims = 0;
+  std::vector<double> values;
+  std::vector<FeatureColumn> columns;      ///< dims entries
+  std::vector<std::size_t> source_frames;  ///< rows entries: the file frame of each row
+  std::string preset;                      ///< preset used ("" when exclude_joints was given)
+  std::vector<std::string> excluded_joints;
+
+  [[nodiscard]] std::span<const double> row(std::size_t r) const noexcept {
+    return {values.data() + r * dims, dims};
+  }
+};
+
+/// Builds the feature matrix of the given file frames (in that order). kInvalidArgument when an
+/// excluded joint does not exist, or when no preset fits and none was given.
+Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std::size_t> frames,
+                                       const FeatureOptions& options = {});
+
+/// Cosine similarity a·b / (|a||b|) (paper Eq. 1). Defined without NaN: two zero vectors give 1
+/// (the same pose), one zero vector gives 0.
+double cosine_similarity(std::span<const double> a, std::span<const double> b) noexcept;
+
+}  // namespace keypose

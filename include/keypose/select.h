@@ -1,0 +1,67 @@
+#pragma once
+// Key frame selectors. Every selector takes the feature matrix (and, where it needs one, the
+// motion) and returns a KeySelection of row indices into the analysed frames.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "keypose/error.h"
+#include "keypose/features.h"
+#include "keypose/motion.h"
+
+namespace keypose {
+
+/// Sorted, unique row indices (into FeatureMatrix rows), always holding the first and last row.
+struct KeySelection {
+  std::vector<std::size_t> keys;
+  std::string method;                                   ///< "cosine", "uniform", ...
+  std::vector<std::pair<std::string, double>> params;   ///< e.g. {"alpha", 0.95}
+  bool last_key_added = false;  ///< true when the last row was added so interpolation reaches it
+};
+
+/// The paper's method (Sec. 2, Steps 1-5).
+struct CosineOptions {
+  double alpha = 0.95;  ///< similarity threshold, in (-1, 1); a frame with m < alpha is a new key
+};
+
+/// Paper Steps 1-5: row 0 is a key; the current key is compared with each following row and a
+/// row whose similarity drops below alpha becomes the new key. The last row is appended when it
+/// is not a key already. kInvalidArgument for alpha outside (-1, 1) or fewer than 2 rows.
+Result<KeySelection> select_cosine(const FeatureMatrix& features, const CosineOptions& options = {});
+
+/// What every selector sees: the analysed frames as a motion (T-pose already dropped, so row r of
+/// features is frame r of motion) and their features.
+struct SelectorInput {
+  const Motion& motion;
+  const FeatureMatrix& features;
+};
+
+/// What a selector is asked for. key_count set: exactly that many keys (a budget from --keys or
+/// --ratio); unset: the selector's own parameters decide (cosine: alpha).
+struct SelectionRequest {
+  std::optional<std::size_t> key_count;
+  CosineOptions cosine;
+  std::uint64_t seed = 1;  ///< for the seeded selectors (kmeans, tsne)
+};
+
+using SelectorFn = Result<KeySelection> (*)(const SelectorInput& input, const SelectionRequest& request);
+
+/// One entry of the selector table that the CLI offers as --method NAME.
+struct SelectorInfo {
+  std::string_view name;
+  std::string_view description;
+  SelectorFn select;
+};
+
+/// The selector table (constant; src/select/registry.cpp).
+std::span<const SelectorInfo> selectors() noexcept;
+/// The entry with this name, or nullptr.
+const SelectorInfo* find_selector(std::string_view name) noexcept;
+
+}  // namespace keypose
