@@ -96,20 +96,15 @@ class Cursor {
     return t;
   }
 
-  // The rest of the current line, trimmed; a '{' at its end is left for word() to read.
-  // Used for joint names, which may contain spaces.
+  // The rest of the current line up to a '{', trimmed; the '{' is left for word() to read.
+  // Used for joint names, which may contain spaces, ':' and '.' ("JOINT Left Up.Leg {").
   Token rest_of_line() noexcept {
     while (p_ != end_ && (*p_ == ' ' || *p_ == '\t')) ++p_;
     Token t{{}, line_, column()};
     const char* start = p_;
-    while (p_ != end_ && *p_ != '\n' && *p_ != '\r') ++p_;
+    while (p_ != end_ && *p_ != '\n' && *p_ != '\r' && *p_ != '{') ++p_;
     const char* stop = p_;
-    while (stop != start && (is_space(stop[-1]))) --stop;
-    if (stop != start && stop[-1] == '{') {
-      --stop;
-      p_ = stop;  // leave the brace to be read as a token
-      while (stop != start && is_space(stop[-1])) --stop;
-    }
+    while (stop != start && is_space(stop[-1])) --stop;
     t.text = std::string_view(start, static_cast<std::size_t>(stop - start));
     return t;
   }
@@ -125,7 +120,8 @@ class Cursor {
     }
     const char* start = p_;
     const char* q = p_;
-    if (*q == '+' && q + 1 != end_) ++q;  // from_chars rejects a leading '+', files may have it
+    // from_chars rejects a leading '+', files may have it; "+-1" stays an error.
+    if (*q == '+' && q + 1 != end_ && q[1] != '-' && q[1] != '+') ++q;
     T value{};
     const auto [ptr, ec] = std::from_chars(q, end_, value);
     if (ec == std::errc::invalid_argument) {
@@ -295,6 +291,9 @@ class BvhParser {
         return cur_.error(ErrorCode::kSyntax, cur_.line(), cur_.column(),
                           "expected ROOT or MOTION, got end of file");
       }
+      if (w.text == "}") {
+        return cur_.error(ErrorCode::kUnbalanced, w, "'}' without a matching '{'");
+      }
       if (!iequals(w.text, "ROOT")) {
         return cur_.error(ErrorCode::kSyntax, w,
                           fmt::format("expected ROOT or MOTION, got {}", quote(w.text)));
@@ -374,6 +373,9 @@ class BvhParser {
       if (parse_channel_name(w.text)) {
         return cur_.error(ErrorCode::kChannelCount, w,
                           fmt::format("channel name {} beyond the CHANNELS count", quote(w.text)));
+      }
+      if (w.text == "{") {
+        return cur_.error(ErrorCode::kUnbalanced, w, "'{' without a JOINT or End Site before it");
       }
       if (iequals(w.text, "MOTION")) {
         return cur_.error(ErrorCode::kUnbalanced, top.opened,

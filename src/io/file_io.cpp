@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -24,7 +25,22 @@ Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
     return fail(ErrorCode::kIo, path.string(), 0, 0,
                 fmt::format("cannot open: {}", std::strerror(errno)));
   }
+  // The size is known up front for a regular file, so the string is allocated once at its
+  // final size: peak memory of a read is the file size, not the 1.5-2x of a growing buffer.
   std::string data;
+  struct stat st {};
+  if (::fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode)) {
+    const auto size = static_cast<std::size_t>(st.st_size);
+    if (size > max_bytes) {
+      std::fclose(f);
+      return fail(ErrorCode::kLimit, path.string(), 0, 0,
+                  fmt::format("file is larger than the limit of {} bytes", max_bytes));
+    }
+    data.resize(size);
+    const std::size_t n = std::fread(data.data(), 1, size, f);
+    data.resize(n);
+  }
+  // Pipes and files that grew since fstat: read the rest in chunks.
   char buf[1 << 16];
   while (true) {
     const std::size_t n = std::fread(buf, 1, sizeof buf, f);
@@ -70,12 +86,22 @@ Result<void> write_file_atomic(const fs::path& path, std::string_view content) {
 }
 
 Result<void> refuse_overwriting_inputs(const fs::path& output, std::span<const fs::path> inputs) {
+  // Both tests: equivalent() catches hard links and symlinks to an existing output;
+  // weakly_canonical() catches "./a/../a/x" spellings and symlinked folders even when the
+  // output does not exist yet. A path that cannot be resolved is compared as written.
+  auto resolved = [](const fs::path& p) {
+    std::error_code ec;
+    fs::path r = fs::weakly_canonical(p, ec);
+    return ec ? fs::absolute(p, ec).lexically_normal() : r;
+  };
+  const fs::path out_resolved = resolved(output);
   for (const auto& input : inputs) {
     std::error_code ec;
-    const bool same = fs::exists(output, ec) && fs::equivalent(output, input, ec);
-    if (same || fs::weakly_canonical(output, ec) == fs::weakly_canonical(input, ec)) {
+    const bool same_file = fs::exists(output, ec) && fs::exists(input, ec) &&
+                           fs::equivalent(output, input, ec) && !ec;
+    if (same_file || out_resolved == resolved(input)) {
       return fail(ErrorCode::kInvalidArgument, output.string(), 0, 0,
-                  "refusing to overwrite an input file");
+                  fmt::format("refusing to overwrite the input file {}", input.string()));
     }
   }
   return {};
