@@ -2,7 +2,12 @@
 // Rotations and forward kinematics. Conventions (docs/conventions.md): right-handed, column
 // vectors, a joint's Euler channels compose in the order they are listed (intrinsic): for
 // "Zrotation Yrotation Xrotation", R = Rz * Ry * Rx. World = parent_world * T(offset) * R.
+// Angles at this API are in degrees; positions in skeleton units.
 
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -18,13 +23,79 @@ struct Quat {
   double z = 0.0;
 };
 
+/// 3x3 matrix, row-major: m[r * 3 + c]. Acts on column vectors (v' = M v). Identity by default.
+struct Mat3 {
+  std::array<double, 9> m = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  [[nodiscard]] double operator()(int r, int c) const noexcept {
+    return m[static_cast<std::size_t>(r * 3 + c)];
+  }
+  double& operator()(int r, int c) noexcept { return m[static_cast<std::size_t>(r * 3 + c)]; }
+};
+
+/// Hamilton product: (a * b) rotates by b first, then by a.
 Quat operator*(const Quat& a, const Quat& b) noexcept;
 /// Rotates v by q (q assumed unit).
 Vec3 rotate(const Quat& q, const Vec3& v) noexcept;
-/// Rotation of deg degrees about axis 0 (x), 1 (y) or 2 (z).
+/// Rotation of deg degrees about axis 0 (x), 1 (y) or 2 (z), right-handed (counter-clockwise
+/// looking down the axis towards the origin).
 Quat axis_rotation(int axis, double deg) noexcept;
 /// Rotation of a joint from its rotation channels in frame (channel order = composition order).
+/// Precondition: frame.size() >= joint.first_channel + joint.channels.size().
 Quat joint_rotation(const Joint& joint, std::span<const double> frame) noexcept;
+/// Same rotation as a matrix (cheaper than joint_rotation when the result is applied to vectors).
+Mat3 joint_rotation_matrix(const Joint& joint, std::span<const double> frame) noexcept;
+
+/// Conjugate (w, -x, -y, -z): the inverse of a unit quaternion.
+Quat conjugate(const Quat& q) noexcept;
+/// Inverse of any non-zero quaternion (conjugate / |q|^2). Precondition: q != 0.
+Quat inverse(const Quat& q) noexcept;
+/// |q|.
+double norm(const Quat& q) noexcept;
+/// q / |q|; the identity for a zero quaternion.
+Quat normalize(const Quat& q) noexcept;
+/// 4D dot product; |dot| is the cosine of half the angle between two unit rotations.
+double dot(const Quat& a, const Quat& b) noexcept;
+/// Spherical linear interpolation from a (t = 0) to b (t = 1) along the shorter arc (q and -q are
+/// the same rotation). Unit inputs; result is unit. Falls back to normalized lerp when a ~ b.
+Quat slerp(const Quat& a, const Quat& b, double t) noexcept;
+/// Angle of the rotation taking a to b, in degrees, in [0, 180]. Unit inputs.
+double angle_between_deg(const Quat& a, const Quat& b) noexcept;
+
+/// Rotation matrix of a unit quaternion.
+Mat3 to_matrix(const Quat& q) noexcept;
+/// Unit quaternion (w >= 0) of a rotation matrix. Precondition: m is orthonormal, det +1.
+Quat to_quat(const Mat3& m) noexcept;
+/// Matrix product a * b.
+Mat3 operator*(const Mat3& a, const Mat3& b) noexcept;
+/// Matrix times column vector.
+Vec3 operator*(const Mat3& a, const Vec3& v) noexcept;
+/// Transpose (the inverse of a rotation).
+Mat3 transpose(const Mat3& a) noexcept;
+/// Rotation matrix of deg degrees about axis 0 (x), 1 (y) or 2 (z).
+Mat3 axis_rotation_matrix(int axis, double deg) noexcept;
+
+/// The six Tait-Bryan orders, named by the order the channels are listed in: kZXY is
+/// "Zrotation Xrotation Yrotation", R = Rz * Rx * Ry (intrinsic).
+enum class EulerOrder : std::uint8_t { kXYZ, kXZY, kYXZ, kYZX, kZXY, kZYX };
+/// All six, for loops in tests and tools.
+inline constexpr std::array<EulerOrder, 6> kEulerOrders = {EulerOrder::kXYZ, EulerOrder::kXZY,
+                                                           EulerOrder::kYXZ, EulerOrder::kYZX,
+                                                           EulerOrder::kZXY, EulerOrder::kZYX};
+/// "XYZ" ... "ZYX".
+const char* euler_order_name(EulerOrder order) noexcept;
+/// Axis indices (0 x, 1 y, 2 z) in composition order: kZXY -> {2, 0, 1}.
+std::array<int, 3> euler_axes(EulerOrder order) noexcept;
+/// The order of a joint's rotation channels; nullopt unless it has exactly three rotation
+/// channels on three distinct axes (position channels are ignored).
+std::optional<EulerOrder> euler_order_of(const Joint& joint) noexcept;
+/// Rotation of Euler angles in degrees, angles[i] about euler_axes(order)[i]:
+/// R = R_a0(angles[0]) * R_a1(angles[1]) * R_a2(angles[2]).
+Quat euler_to_quat(EulerOrder order, const std::array<double, 3>& angles_deg) noexcept;
+Mat3 euler_to_matrix(EulerOrder order, const std::array<double, 3>& angles_deg) noexcept;
+/// Inverse of euler_to_matrix: degrees, angles[1] in [-90, 90], angles[0] and angles[2] in
+/// (-180, 180]. At gimbal lock (|angles[1]| = 90) angles[2] is set to 0.
+std::array<double, 3> matrix_to_euler(EulerOrder order, const Mat3& m) noexcept;
+std::array<double, 3> quat_to_euler(EulerOrder order, const Quat& q) noexcept;
 
 /// World positions of one frame: one per joint (skeleton order), then one per End Site (in joint
 /// order, each joint's end sites in file order). Skeleton units.
@@ -35,8 +106,33 @@ struct Pose {
 
 /// Forward kinematics of one frame of channel values (frame.size() == skeleton.channel_count()).
 /// Position channels, where a joint has them, replace its OFFSET as the translation from the
-/// parent (docs/conventions.md explains why).
+/// parent (docs/conventions.md explains why). A joint with only some position channels keeps
+/// the OFFSET component of the missing axes.
 void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame, Pose& out);
 Pose forward_kinematics(const Skeleton& skeleton, std::span<const double> frame);
+
+/// Points per frame in the flat layout: joints (skeleton order), then End Sites (as in Pose).
+std::size_t fk_point_count(const Skeleton& skeleton) noexcept;
+
+/// Allocation-free forward kinematics of one frame into caller storage.
+/// points.size() must be fk_point_count(skeleton) (joints, then end sites, skeleton units);
+/// world_rotations.size() must be skeleton.joints.size(): receives each joint's world rotation
+/// (parent_world * R), usable as scratch. Same semantics as forward_kinematics above.
+void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
+                        std::span<Vec3> points, std::span<Mat3> world_rotations) noexcept;
+
+/// World positions of every frame of a motion, flat: out[f * P + i] with P = fk_point_count
+/// (joints, then end sites). out is resized to frames * P (no other allocation once it has that
+/// capacity; one scratch allocation per call). Skeleton units.
+void world_positions(const Motion& motion, std::vector<Vec3>& out);
+std::vector<Vec3> world_positions(const Motion& motion);
+/// Frames [first, first + count) only, into out (size count * P), e.g. for a thread's chunk.
+/// scratch is resized to the joint count. Precondition: first + count <= motion.frames.
+void world_positions(const Motion& motion, std::size_t first, std::size_t count,
+                     std::span<Vec3> out, std::vector<Mat3>& scratch);
+
+/// Local joint rotations of every frame, flat: out[f * J + j] = joint_rotation(joint j, frame f),
+/// J = joint count; out is resized to frames * J. Joints without rotation channels get identity.
+void local_rotations(const Motion& motion, std::vector<Quat>& out);
 
 }  // namespace keypose

@@ -1,0 +1,305 @@
+// Rotations and forward kinematics against poses computed by hand (docs/conventions.md).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "keypose/bvh.h"
+#include "keypose/kinematics.h"
+
+namespace keypose {
+namespace {
+
+constexpr double kTol = 1e-9;
+
+void expect_vec(const Vec3& got, const Vec3& want, const std::string& what) {
+  EXPECT_NEAR(got.x, want.x, kTol) << what;
+  EXPECT_NEAR(got.y, want.y, kTol) << what;
+  EXPECT_NEAR(got.z, want.z, kTol) << what;
+}
+
+void expect_mat(const Mat3& got, const Mat3& want, double tol, const std::string& what) {
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(got.m[i], want.m[i], tol) << what << " [" << i << "]";
+}
+
+ChannelType rot(int axis) { return static_cast<ChannelType>(3 + axis); }
+
+// Rotation channels of an order, in listed order.
+std::vector<ChannelType> rot_channels(EulerOrder order) {
+  const auto a = euler_axes(order);
+  return {rot(a[0]), rot(a[1]), rot(a[2])};
+}
+
+// One root at the origin with the order's three rotation channels and an End Site at `site`.
+Skeleton one_joint(EulerOrder order, Vec3 site) {
+  Skeleton sk;
+  Joint root;
+  root.name = "root";
+  root.channels = rot_channels(order);
+  root.end_sites.push_back(site);
+  sk.joints.push_back(root);
+  return sk;
+}
+
+struct OrderCase {
+  EulerOrder order;
+  Vec3 want;
+};
+
+// Angles (90, 90, 90) in channel order rotate the End Site OFFSET (1, 2, 3). By hand, with
+// Rx90 (x,y,z) -> (x,-z,y), Ry90 -> (z,y,-x), Rz90 -> (-y,x,z), rightmost applied first:
+// XYZ: Rz (-2,1,3), Ry (3,1,2), Rx (3,-2,1), and so on for each order.
+TEST(KinematicsHand, AllOrdersNinetyDegrees) {
+  const std::array<OrderCase, 6> cases = {{{EulerOrder::kXYZ, {3, -2, 1}},
+                                           {EulerOrder::kXZY, {-2, 1, 3}},
+                                           {EulerOrder::kYXZ, {1, -3, 2}},
+                                           {EulerOrder::kYZX, {2, 1, -3}},
+                                           {EulerOrder::kZXY, {-1, 3, 2}},
+                                           {EulerOrder::kZYX, {3, 2, -1}}}};
+  const std::vector<double> frame = {90, 90, 90};
+  for (const auto& c : cases) {
+    const Skeleton sk = one_joint(c.order, {1, 2, 3});
+    const Pose pose = forward_kinematics(sk, frame);
+    ASSERT_EQ(pose.joints.size(), 1u);
+    ASSERT_EQ(pose.end_sites.size(), 1u);
+    expect_vec(pose.joints[0], {0, 0, 0}, euler_order_name(c.order));
+    expect_vec(pose.end_sites[0], c.want, euler_order_name(c.order));
+  }
+}
+
+// Angles (90, 30, 0): R_i(90) R_j(30) (1,2,3), c = cos 30 = sqrt(3)/2, s = 1/2.
+// Rx30 v = (1, 2c-3s, 2s+3c); Ry30 v = (c+3s, 2, 3c-s); Rz30 v = (c-2s, s+2c, 3), then the 90.
+TEST(KinematicsHand, AllOrdersMixedAngles) {
+  const double c = std::sqrt(3.0) / 2.0;
+  const double s = 0.5;
+  const std::array<OrderCase, 6> cases = {{{EulerOrder::kXYZ, {c + 3 * s, s - 3 * c, 2}},
+                                           {EulerOrder::kXZY, {c - 2 * s, -3, s + 2 * c}},
+                                           {EulerOrder::kYXZ, {2 * s + 3 * c, 2 * c - 3 * s, -1}},
+                                           {EulerOrder::kYZX, {3, s + 2 * c, 2 * s - c}},
+                                           {EulerOrder::kZXY, {3 * s - 2 * c, 1, 2 * s + 3 * c}},
+                                           {EulerOrder::kZYX, {-2, c + 3 * s, 3 * c - s}}}};
+  const std::vector<double> frame = {90, 30, 0};
+  for (const auto& cs : cases) {
+    const Skeleton sk = one_joint(cs.order, {1, 2, 3});
+    const Pose pose = forward_kinematics(sk, frame);
+    expect_vec(pose.end_sites[0], cs.want, euler_order_name(cs.order));
+    // The quaternion path agrees with the matrix path.
+    const Quat q = joint_rotation(sk.joints[0], frame);
+    expect_vec(rotate(q, {1, 2, 3}), cs.want, euler_order_name(cs.order));
+    expect_vec(rotate(euler_to_quat(cs.order, {90, 30, 0}), {1, 2, 3}), cs.want, "euler_to_quat");
+  }
+}
+
+// Root translated to (10, 20, 30) and turned Rz90; child at OFFSET (1,0,0) turned Rx90; its End
+// Site at (0,1,0). Child: (10,20,30) + Rz90 (1,0,0) = (10,21,30). Site: Rz90 Rx90 (0,1,0) =
+// Rz90 (0,0,1) = (0,0,1) -> (10,21,31). A second child of the root at (0,-2,0): Rz90 -> (2,0,0).
+TEST(KinematicsHand, ChainComposesParentFirst) {
+  Skeleton sk;
+  Joint root;
+  root.name = "root";
+  root.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition,
+                   ChannelType::kZrotation, ChannelType::kYrotation, ChannelType::kXrotation};
+  Joint child;
+  child.name = "child";
+  child.parent = 0;
+  child.offset = {1, 0, 0};
+  child.channels = {ChannelType::kZrotation, ChannelType::kYrotation, ChannelType::kXrotation};
+  child.first_channel = 6;
+  child.end_sites.push_back({0, 1, 0});
+  Joint leg;
+  leg.name = "leg";
+  leg.parent = 0;
+  leg.offset = {0, -2, 0};
+  leg.end_sites.push_back({0, 0, 5});  // no channels: inherits the root's rotation
+  sk.joints = {root, child, leg};
+  const std::vector<double> frame = {10, 20, 30, 90, 0, 0, 0, 0, 90};
+  const Pose pose = forward_kinematics(sk, frame);
+  ASSERT_EQ(pose.joints.size(), 3u);
+  ASSERT_EQ(pose.end_sites.size(), 2u);
+  expect_vec(pose.joints[0], {10, 20, 30}, "root");
+  expect_vec(pose.joints[1], {10, 21, 30}, "child");
+  expect_vec(pose.joints[2], {12, 20, 30}, "leg");
+  expect_vec(pose.end_sites[0], {10, 21, 31}, "child site");
+  expect_vec(pose.end_sites[1], {12, 20, 35}, "leg site");  // Rz90 (0,0,5) = (0,0,5)
+}
+
+// Position channels replace the OFFSET (docs/conventions.md); missing axes keep the OFFSET.
+TEST(KinematicsHand, PositionChannelsReplaceOffset) {
+  Skeleton sk;
+  Joint root;
+  root.name = "root";
+  root.offset = {100, 100, 100};
+  root.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
+  Joint child;
+  child.name = "child";
+  child.parent = 0;
+  child.offset = {7, 8, 9};
+  child.channels = {ChannelType::kYposition};
+  child.first_channel = 3;
+  sk.joints = {root, child};
+  const Pose pose = forward_kinematics(sk, std::vector<double>{1, 2, 3, -4});
+  expect_vec(pose.joints[0], {1, 2, 3}, "root");
+  expect_vec(pose.joints[1], {8, -2, 12}, "child: x, z from OFFSET, y from the channel");
+}
+
+// Rotation channels listed before position channels: still T(translation) * R, whatever the
+// listed order, read through the real parser (the layout of other/rotation_first_root.bvh).
+TEST(KinematicsHand, RotationChannelsBeforePositions) {
+  const char* text =
+      "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n"
+      " CHANNELS 6 Zrotation Xrotation Yrotation Xposition Yposition Zposition\n"
+      " JOINT Spine\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "  End Site\n  {\n   OFFSET 0 4 0\n  }\n }\n}\n"
+      "MOTION\nFrames: 1\nFrame Time: 0.04\n90 0 0 5 -3 1 0 90 0\n";
+  auto motion = parse_bvh(text, "inline.bvh");
+  ASSERT_TRUE(motion.has_value()) << motion.error().message;
+  const Pose pose = forward_kinematics(motion->skeleton, motion->frame(0));
+  // Hips at the position channels (5,-3,1), turned Rz90. Spine: Rz90 (0,10,0) = (-10,0,0).
+  expect_vec(pose.joints[0], {5, -3, 1}, "hips");
+  expect_vec(pose.joints[1], {-5, -3, 1}, "spine");
+  // Site: Rz90 * (Rz0 Rx90 Ry0) (0,4,0) = Rz90 (0,0,4) = (0,0,4).
+  expect_vec(pose.end_sites[0], {-5, -3, 5}, "site");
+}
+
+TEST(KinematicsHand, FlatWorldPositionsMatchPose) {
+  const char* text =
+      "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+      " JOINT B\n {\n  OFFSET 0 3 0\n  CHANNELS 3 Xrotation Zrotation Yrotation\n"
+      "  End Site\n  {\n   OFFSET 1 0 0\n  }\n }\n"
+      " JOINT C\n {\n  OFFSET 0 -2 1\n  CHANNELS 3 Yrotation Xrotation Zrotation\n"
+      "  End Site\n  {\n   OFFSET 0 0 2\n  }\n }\n}\n"
+      "MOTION\nFrames: 3\nFrame Time: 0.1\n"
+      "0 0 0 0 0 0 0 0 0 0 0 0\n"
+      "1 2 3 10 20 30 40 50 60 70 80 -90\n"
+      "-1 0.5 2 -33 12 170 5 -6 7 -120 45 9\n";
+  auto motion = parse_bvh(text, "inline.bvh");
+  ASSERT_TRUE(motion.has_value()) << motion.error().message;
+  const auto flat = world_positions(*motion);
+  const std::size_t np = fk_point_count(motion->skeleton);
+  ASSERT_EQ(np, 5u);
+  ASSERT_EQ(flat.size(), 3 * np);
+  // Rest pose: positions are the summed offsets.
+  expect_vec(flat[1], {0, 3, 0}, "B rest");
+  expect_vec(flat[3], {1, 3, 0}, "B site rest");
+  expect_vec(flat[4], {0, -2, 3}, "C site rest");
+  for (std::size_t f = 0; f < 3; ++f) {
+    const Pose pose = forward_kinematics(motion->skeleton, motion->frame(f));
+    for (std::size_t j = 0; j < 3; ++j) expect_vec(flat[f * np + j], pose.joints[j], "joint");
+    for (std::size_t e = 0; e < 2; ++e) expect_vec(flat[f * np + 3 + e], pose.end_sites[e], "site");
+    // Bone lengths are preserved by rotation.
+    const Vec3 a = flat[f * np + 0];
+    const Vec3 b = flat[f * np + 1];
+    EXPECT_NEAR(std::hypot(b.x - a.x, b.y - a.y, b.z - a.z), 3.0, kTol);
+  }
+  // A chunk of frames gives the same values.
+  std::vector<Vec3> chunk(2 * np);
+  std::vector<Mat3> scratch;
+  world_positions(*motion, 1, 2, chunk, scratch);
+  for (std::size_t i = 0; i < chunk.size(); ++i) expect_vec(chunk[i], flat[np + i], "chunk");
+  // Local rotations: joint B of frame 1 is X40 Z50 Y60.
+  std::vector<Quat> locals;
+  local_rotations(*motion, locals);
+  ASSERT_EQ(locals.size(), 9u);
+  const Quat want = euler_to_quat(EulerOrder::kXZY, {40, 50, 60});
+  EXPECT_NEAR(std::abs(dot(locals[3 + 1], want)), 1.0, kTol);
+}
+
+TEST(KinematicsQuat, InverseAndRotateMatchMatrix) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-180.0, 180.0);
+  for (int i = 0; i < 200; ++i) {
+    const Quat q = euler_to_quat(EulerOrder::kZXY, {u(rng), u(rng) / 2, u(rng)});
+    EXPECT_NEAR(norm(q), 1.0, kTol);
+    for (const Quat& id : {q * inverse(q), inverse(q) * q, q * conjugate(q)}) {
+      EXPECT_NEAR(id.w, 1.0, kTol);
+      EXPECT_NEAR(id.x, 0.0, kTol);
+      EXPECT_NEAR(id.y, 0.0, kTol);
+      EXPECT_NEAR(id.z, 0.0, kTol);
+    }
+    const Vec3 v{u(rng) / 10, u(rng) / 10, u(rng) / 10};
+    expect_vec(rotate(q, v), to_matrix(q) * v, "rotate vs matrix");
+    const Quat back = to_quat(to_matrix(q));
+    EXPECT_NEAR(std::abs(dot(back, q)), 1.0, kTol);
+    // Composition: (a * b) rotates by b first.
+    const Quat b = axis_rotation(i % 3, u(rng));
+    expect_vec(rotate(q * b, v), rotate(q, rotate(b, v)), "product order");
+    expect_mat(to_matrix(q * b), to_matrix(q) * to_matrix(b), kTol, "product matrix");
+  }
+  // Non-unit inverse.
+  const Quat n{2, 0, 0, 0};
+  EXPECT_NEAR(inverse(n).w, 0.5, kTol);
+  EXPECT_NEAR(normalize(Quat{0, 0, 0, 0}).w, 1.0, 0.0);
+}
+
+TEST(KinematicsQuat, AxisRotationIsRightHanded) {
+  expect_vec(rotate(axis_rotation(0, 90), {0, 1, 0}), {0, 0, 1}, "x: y -> z");
+  expect_vec(rotate(axis_rotation(1, 90), {0, 0, 1}), {1, 0, 0}, "y: z -> x");
+  expect_vec(rotate(axis_rotation(2, 90), {1, 0, 0}), {0, 1, 0}, "z: x -> y");
+  for (int axis = 0; axis < 3; ++axis) {
+    expect_mat(axis_rotation_matrix(axis, 37), to_matrix(axis_rotation(axis, 37)), kTol, "axis");
+  }
+}
+
+TEST(KinematicsQuat, Slerp) {
+  const Quat a{};
+  const Quat b = axis_rotation(2, 90);
+  const Quat mid = slerp(a, b, 0.5);
+  const Quat want = axis_rotation(2, 45);
+  EXPECT_NEAR(std::abs(dot(mid, want)), 1.0, kTol);
+  EXPECT_NEAR(angle_between_deg(a, slerp(a, b, 0.25)), 22.5, 1e-7);
+  // -b is the same rotation: slerp still takes the short 90-degree arc.
+  const Quat nb{-b.w, -b.x, -b.y, -b.z};
+  EXPECT_NEAR(angle_between_deg(a, slerp(a, nb, 0.5)), 45.0, 1e-7);
+  EXPECT_NEAR(std::abs(dot(slerp(a, b, 0.0), a)), 1.0, kTol);
+  EXPECT_NEAR(std::abs(dot(slerp(a, b, 1.0), b)), 1.0, kTol);
+  EXPECT_NEAR(std::abs(dot(slerp(b, b, 0.3), b)), 1.0, kTol);
+  EXPECT_NEAR(angle_between_deg(a, b), 90.0, 1e-7);
+}
+
+TEST(KinematicsEuler, RoundTripEveryOrder) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> outer(-179.0, 179.0);
+  std::uniform_real_distribution<double> middle(-89.0, 89.0);
+  for (const EulerOrder order : kEulerOrders) {
+    for (int i = 0; i < 300; ++i) {
+      const std::array<double, 3> in = {outer(rng), middle(rng), outer(rng)};
+      const Quat q = euler_to_quat(order, in);
+      const auto out = quat_to_euler(order, q);
+      for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_NEAR(out[k], in[k], 1e-7) << euler_order_name(order) << " angle " << k;
+      }
+      expect_mat(euler_to_matrix(order, in), to_matrix(q), kTol, euler_order_name(order));
+    }
+    // Gimbal lock: angles are not unique, the rotation must be.
+    for (const double mid : {90.0, -90.0}) {
+      const std::array<double, 3> in = {30.0, mid, 20.0};
+      const auto out = matrix_to_euler(order, euler_to_matrix(order, in));
+      EXPECT_NEAR(out[1], mid, 1e-6);
+      EXPECT_NEAR(out[2], 0.0, 0.0);
+      expect_mat(euler_to_matrix(order, out), euler_to_matrix(order, in), 1e-7, "gimbal");
+    }
+  }
+}
+
+TEST(KinematicsEuler, OrderOfJoint) {
+  for (const EulerOrder order : kEulerOrders) {
+    Joint j;
+    j.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
+    for (const ChannelType t : rot_channels(order)) j.channels.push_back(t);
+    ASSERT_TRUE(euler_order_of(j).has_value());
+    EXPECT_EQ(*euler_order_of(j), order);
+  }
+  Joint two;
+  two.channels = {ChannelType::kZrotation, ChannelType::kXrotation};
+  EXPECT_FALSE(euler_order_of(two).has_value());
+  Joint repeated;
+  repeated.channels = {ChannelType::kZrotation, ChannelType::kXrotation, ChannelType::kZrotation};
+  EXPECT_FALSE(euler_order_of(repeated).has_value());
+  EXPECT_STREQ(euler_order_name(EulerOrder::kZXY), "ZXY");
+}
+
+}  // namespace
+}  // namespace keypose
