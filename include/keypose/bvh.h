@@ -28,9 +28,15 @@ Result<Motion> parse_bvh(std::string_view text, std::string_view file_name,
 /// Reads and parses a BVH file.
 Result<Motion> read_bvh(const std::filesystem::path& path, const BvhReadOptions& options = {});
 
+/// BvhWriteOptions::decimals at which values are written exactly (shortest round-trip text).
+inline constexpr int kBvhExactDecimals = 17;
+
 /// How values are written.
 struct BvhWriteOptions {
-  int decimals = 6;  ///< digits after the decimal point for every channel value and offset (0..17)
+  /// Digits after the decimal point for every channel value and offset, 0..16 (clamped), so
+  /// a value reads back within 0.5 * 10^-decimals. kBvhExactDecimals (17) writes the shortest
+  /// text that reads back to the identical double (e.g. "0.0083333", "1e-05").
+  int decimals = 6;
 };
 
 /// BVH text of a motion: tab-indented, LF line endings, one frame per line. Frame time is

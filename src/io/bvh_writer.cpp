@@ -14,15 +14,29 @@ namespace {
 
 void write_indent(std::string& out, std::size_t depth) { out.append(depth, '\t'); }
 
+// One number: fixed with `decimals` digits after the point, or, at kBvhExactDecimals, the
+// shortest text that reads back to the same double (fixed 17 digits would still round values
+// below 0.1, whose significant digits start later).
+void write_number(std::string& out, double v, int decimals) {
+  if (decimals >= kBvhExactDecimals) {
+    fmt::format_to(std::back_inserter(out), "{}", v);
+  } else {
+    fmt::format_to(std::back_inserter(out), "{:.{}f}", v, decimals);
+  }
+}
+
 void write_vec(std::string& out, const Vec3& v, int decimals) {
-  fmt::format_to(std::back_inserter(out), "{:.{}f} {:.{}f} {:.{}f}", v.x, decimals, v.y, decimals,
-                 v.z, decimals);
+  write_number(out, v.x, decimals);
+  out += ' ';
+  write_number(out, v.y, decimals);
+  out += ' ';
+  write_number(out, v.z, decimals);
 }
 
 }  // namespace
 
 std::string format_bvh(const Motion& motion, const BvhWriteOptions& options) {
-  const int decimals = std::clamp(options.decimals, 0, 17);
+  const int decimals = std::clamp(options.decimals, 0, kBvhExactDecimals);
   const auto& joints = motion.skeleton.joints;
   std::string out = "HIERARCHY\n";
 
@@ -104,7 +118,7 @@ std::string format_bvh(const Motion& motion, const BvhWriteOptions& options) {
     const auto row = motion.frame(f);
     for (std::size_t c = 0; c < columns.size(); ++c) {
       if (c > 0) out += ' ';
-      fmt::format_to(std::back_inserter(out), "{:.{}f}", row[columns[c]], decimals);
+      write_number(out, row[columns[c]], decimals);
     }
     out += '\n';
   }
