@@ -25,6 +25,14 @@ foreach(source ${KEYPOSE_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 
+# assimp (Debian libassimp-dev) is a test-only oracle for forward kinematics; without it the
+# oracle test still builds and skips with a message.
+find_package(assimp CONFIG QUIET)
+if(TARGET kinematics_oracle_test AND TARGET assimp::assimp)
+  target_link_libraries(kinematics_oracle_test PRIVATE assimp::assimp)
+  target_compile_definitions(kinematics_oracle_test PRIVATE KEYPOSE_HAVE_ASSIMP=1)
+endif()
+
 # find_package(keypose) from an installed tree works in a consumer project.
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
