@@ -1,0 +1,168 @@
+// BVH read speed (issue 2 point 9): parse_bvh over every ../shared/data/cmu/*.bvh from memory,
+// next to a bare std::from_chars loop over the same bytes as the reference, in the same run.
+// Prints MB/s and frames/s of each and the ratio reader / reference (target: >= 60 %).
+//
+//   cmake --build build --target read_bench && build/bench/read_bench
+//   (KEYPOSE_DATA_DIR overrides the data folder)
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "keypose/bvh.h"
+#include "keypose/io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Corpus {
+  std::vector<std::string> names;
+  std::vector<std::string> texts;
+  std::size_t bytes = 0;
+  std::size_t frames = 0;
+};
+
+// The CMU files, read once before any timing.
+const Corpus& corpus() {
+  static const Corpus c = [] {
+    Corpus out;
+    const char* env = std::getenv("KEYPOSE_DATA_DIR");
+    const fs::path dir = fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu";
+    std::vector<fs::path> files;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.path().extension() == ".bvh") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      auto text = keypose::read_file(f);
+      if (!text) continue;
+      auto m = keypose::parse_bvh(*text, f.string());
+      if (!m) continue;
+      out.frames += m->frames;
+      out.bytes += text->size();
+      out.names.push_back(f.filename().string());
+      out.texts.push_back(std::move(*text));
+    }
+    return out;
+  }();
+  return c;
+}
+
+void set_rates(benchmark::State& state, const Corpus& c) {
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(c.bytes));
+  state.counters["frames/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * static_cast<double>(c.frames), benchmark::Counter::kIsRate);
+  state.counters["files"] = static_cast<double>(c.texts.size());
+  state.counters["MB"] = static_cast<double>(c.bytes) / 1e6;
+}
+
+// The reader: full parse of every file (hierarchy, validation, the channel matrix).
+void BM_ReadBvh(benchmark::State& state) {
+  const Corpus& c = corpus();
+  if (c.texts.empty()) {
+    state.SkipWithError("no BVH files in the data folder (set KEYPOSE_DATA_DIR)");
+    return;
+  }
+  for (auto _ : state) {
+    for (const auto& text : c.texts) {
+      auto m = keypose::parse_bvh(text, "bench.bvh");
+      benchmark::DoNotOptimize(m);
+    }
+  }
+  set_rates(state, c);
+}
+BENCHMARK(BM_ReadBvh)->Unit(benchmark::kMillisecond);
+
+// The reference: skip white space, std::from_chars every number-like token, skip other words.
+// No structure, no positions, no checks: the floor a text reader cannot go below.
+void BM_FromCharsReference(benchmark::State& state) {
+  const Corpus& c = corpus();
+  if (c.texts.empty()) {
+    state.SkipWithError("no BVH files in the data folder (set KEYPOSE_DATA_DIR)");
+    return;
+  }
+  for (auto _ : state) {
+    for (const auto& text : c.texts) {
+      const char* p = text.data();
+      const char* end = p + text.size();
+      double sum = 0;
+      std::size_t count = 0;
+      while (p != end) {
+        const char ch = *p;
+        if (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n') {
+          ++p;
+          continue;
+        }
+        if ((ch >= '0' && ch <= '9') || ch == '-' || ch == '.' || ch == '+') {
+          double v = 0;
+          const auto r = std::from_chars(ch == '+' ? p + 1 : p, end, v);
+          if (r.ec == std::errc{}) {
+            sum += v;
+            ++count;
+            p = r.ptr;
+            continue;
+          }
+        }
+        while (p != end && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n') ++p;  // a word
+      }
+      benchmark::DoNotOptimize(sum);
+      benchmark::DoNotOptimize(count);
+    }
+  }
+  set_rates(state, c);
+}
+BENCHMARK(BM_FromCharsReference)->Unit(benchmark::kMillisecond);
+
+// Console output plus, at the end, the ratio of the reader to the reference from this run.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
+      const auto it = r.counters.find("bytes_per_second");
+      if (it != r.counters.end()) rates_[r.run_name.function_name].push_back(it->second.value);
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    const auto reader = best("BM_ReadBvh");
+    const auto reference = best("BM_FromCharsReference");
+    if (reader <= 0 || reference <= 0) return;
+    fmt::print("reader {:.0f} MB/s, from_chars reference {:.0f} MB/s: reader/reference = {:.1f} % "
+               "(target >= 60 %; best repetition of each)\n",
+               reader / 1e6, reference / 1e6, 100.0 * reader / reference);
+  }
+
+ private:
+  double best(const std::string& name) const {
+    const auto it = rates_.find(name);
+    if (it == rates_.end() || it->second.empty()) return 0;
+    return *std::max_element(it->second.begin(), it->second.end());
+  }
+  std::map<std::string, std::vector<double>> rates_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  const Corpus& c = corpus();
+  fmt::print("corpus: {} CMU files, {:.1f} MB, {} frames\n", c.texts.size(), static_cast<double>(c.bytes) / 1e6,
+             c.frames);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
