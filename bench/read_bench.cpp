@@ -4,8 +4,14 @@
 //
 //   cmake --build build --target read_bench && build/bench/read_bench
 //   (KEYPOSE_DATA_DIR overrides the data folder)
+//
+// Peak memory of one read_bvh (growth of the process's peak RSS across the call, measured
+// before anything else is loaded), against the bound file size + 2 x channel matrix:
+//
+//   build/bench/read_bench --peak-memory=../shared/data/cmu/01_06.bvh
 
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -153,9 +159,44 @@ class RatioReporter : public benchmark::ConsoleReporter {
   std::map<std::string, std::vector<double>> rates_;
 };
 
+long peak_rss_kib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;  // KiB on Linux
+}
+
+int peak_memory(const std::string& path) {
+  std::error_code ec;
+  const auto file_bytes = static_cast<double>(fs::file_size(path, ec));
+  if (ec) {
+    fmt::print(stderr, "read_bench: cannot stat {}: {}\n", path, ec.message());
+    return 1;
+  }
+  const long before = peak_rss_kib();
+  auto m = keypose::read_bvh(path);
+  const long after = peak_rss_kib();
+  if (!m) {
+    fmt::print(stderr, "read_bench: {}\n", m.error().located_message());
+    return 2;
+  }
+  const double matrix = static_cast<double>(m->values.size() * sizeof(double));
+  const double peak = static_cast<double>(after - before) * 1024.0;
+  const double bound = file_bytes + 2 * matrix;
+  fmt::print("{}: file {:.2f} MB, channel matrix {} x {} = {:.2f} MB, peak RSS growth of read_bvh "
+             "{:.2f} MB, bound file + 2 x matrix = {:.2f} MB: {}\n",
+             path, file_bytes / 1e6, m->frames, m->channels(), matrix / 1e6, peak / 1e6, bound / 1e6,
+             peak <= bound ? "within" : "EXCEEDED");
+  return peak <= bound ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --peak-memory=FILE runs before the benchmark library or the corpus allocate anything.
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.starts_with("--peak-memory=")) return peak_memory(arg.substr(14));
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   const Corpus& c = corpus();
