@@ -24,7 +24,8 @@ struct ExclusionPreset {
 const std::vector<ExclusionPreset>& exclusion_presets();
 
 struct FeatureOptions {
-  /// Joints to drop by name. Empty: pick the preset whose joints all exist in the skeleton.
+  /// Joints to drop by name. Empty: the first preset whose joints all exist in the skeleton; when
+  /// none fits, no joint is dropped (preset "none").
   std::vector<std::string> exclude_joints;
   /// Drop the root's position channels (the paper does).
   bool drop_root_translation = true;
@@ -44,7 +45,7 @@ struct FeatureMatrix {
   std::vector<double> values;
   std::vector<FeatureColumn> columns;      ///< dims entries
   std::vector<std::size_t> source_frames;  ///< rows entries: the file frame of each row
-  std::string preset;                      ///< preset used ("" when exclude_joints was given)
+  std::string preset;  ///< preset used: a preset name, "none" (none fits), "" (exclude_joints given)
   std::vector<std::string> excluded_joints;
 
   [[nodiscard]] std::span<const double> row(std::size_t r) const noexcept {
@@ -52,8 +53,8 @@ struct FeatureMatrix {
   }
 };
 
-/// Builds the feature matrix of the given file frames (in that order). kInvalidArgument when an
-/// excluded joint does not exist, or when no preset fits and none was given.
+/// Builds the feature matrix of the given frames of motion (in that order; each < motion.frames).
+/// kInvalidArgument when a joint named in exclude_joints does not exist.
 Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std::size_t> frames,
                                        const FeatureOptions& options = {});
 

@@ -35,6 +35,21 @@ struct CosineOptions {
 /// is not a key already. kInvalidArgument for alpha outside (-1, 1) or fewer than 2 rows.
 Result<KeySelection> select_cosine(const FeatureMatrix& features, const CosineOptions& options = {});
 
+/// The cosine method with a key budget instead of alpha: alpha is searched by bisection on
+/// (-1, 1) for a selection of exactly key_count keys. The key count of Steps 1-5 grows with alpha
+/// only approximately (not strictly monotone), so when no alpha gives exactly key_count keys the
+/// selection with the nearest count among all alphas tried is returned (ties: the larger count).
+/// params: alpha (the one used), requested_keys. kInvalidArgument when key_count < 2, key_count >
+/// rows, or fewer than 2 rows.
+Result<KeySelection> select_cosine_count(const FeatureMatrix& features, std::size_t key_count);
+
+/// Evenly spaced keys: row round(i (rows-1) / (count-1)) for i = 0..count-1. A baseline.
+/// kInvalidArgument when count < 2, count > rows, or fewer than 2 rows.
+Result<KeySelection> select_uniform(std::size_t rows, std::size_t count);
+
+/// Default key count of the uniform selector when no budget is given: 5 % of the rows, at least 2.
+std::size_t default_uniform_count(std::size_t rows) noexcept;
+
 /// What every selector sees: the analysed frames as a motion (T-pose already dropped, so row r of
 /// features is frame r of motion) and their features.
 struct SelectorInput {

@@ -1,0 +1,134 @@
+// keypose extract FILE: the paper's key frames of one motion, its reconstruction and error.
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <fmt/ranges.h>
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "extract_common.h"
+#include "keypose/bvh.h"
+#include "keypose/io.h"
+
+namespace keypose::cli {
+
+namespace {
+
+struct ExtractCommandOptions {
+  std::string file;
+  ExtractCliOptions extract;
+  bool json = false;
+  std::string output;
+  std::string csv;
+  std::string write_keys;
+  std::string write_reconstruction;
+};
+
+std::string keys_csv(const Extraction& ex) {
+  std::string s = "key,frame,time_s\n";
+  for (std::size_t i = 0; i < ex.selection.keys.size(); ++i) {
+    const std::size_t f = ex.file_frame(ex.selection.keys[i]);
+    s += fmt::format("{},{},{}\n", i, f, static_cast<double>(f) * ex.analysed.frame_time);
+  }
+  return s;
+}
+
+// The key frames alone, as a BVH with the file's frame time (keys are not evenly spaced; the
+// BVH holds the poses, the CSV holds where they are).
+Motion key_motion(const Extraction& ex) {
+  Motion m;
+  m.skeleton = ex.analysed.skeleton;
+  m.frame_time = ex.analysed.frame_time;
+  m.format = ex.analysed.format;
+  m.frames = ex.selection.keys.size();
+  for (std::size_t k : ex.selection.keys) {
+    const auto row = ex.analysed.frame(k);
+    m.values.insert(m.values.end(), row.begin(), row.end());
+  }
+  return m;
+}
+
+void print_summary(std::ostream& out, const ExtractRun& run) {
+  const Extraction& ex = run.extraction;
+  fmt::print(out, "file:         {}\n", run.file);
+  fmt::print(out, "frames:       {} analysed of {} in the file", ex.analysed.frames, ex.frames_in_file);
+  if (!ex.skipped_frames.empty()) fmt::print(out, " (skipped: {}, T-pose)", fmt::join(ex.skipped_frames, ", "));
+  fmt::print(out, "\n");
+  fmt::print(out, "features:     {} dims of {} channels, preset {}", ex.features.dims, ex.analysed.channels(),
+             ex.features.preset.empty() ? std::string("(--exclude)") : ex.features.preset);
+  if (!ex.features.excluded_joints.empty())
+    fmt::print(out, ", excluded {}", fmt::join(ex.features.excluded_joints, ", "));
+  fmt::print(out, "\n");
+  std::vector<std::string> params;
+  for (const auto& [name, value] : ex.selection.params) params.push_back(fmt::format("{}={}", name, value));
+  fmt::print(out, "method:       {} ({})\n", ex.selection.method, fmt::join(params, ", "));
+  fmt::print(out, "key frames:   {} ({:.2f} % of the analysed frames){}\n", ex.selection.keys.size(),
+             ex.compression_ratio_pct(), ex.selection.last_key_added ? ", last frame added as a key" : "");
+  fmt::print(out, "keys:         {}\n", fmt::join(ex.file_keys(), " "));
+  fmt::print(out, "error E:      {:.6g} (all channels), {:.6g} (feature dims), {} interpolation\n", ex.paper_E,
+             ex.feature_E, ex.reconstruct.interpolation == Interpolation::kSlerp ? "slerp" : "linear");
+}
+
+int run_extract(Context& ctx, const ExtractCommandOptions& o) {
+  if (auto opts = to_extract_options(o.extract); !opts) return report(ctx, opts.error(), kExitUsage);
+  // Refuse every output that names an input before doing any work.
+  std::vector<std::filesystem::path> inputs{o.file};
+  if (!o.extract.skeleton.empty()) inputs.emplace_back(o.extract.skeleton);
+  for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction}) {
+    if (out->empty()) continue;
+    if (auto ok = refuse_overwriting_inputs(*out, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
+  }
+  auto run = load_and_extract(o.file, o.extract);
+  if (!run) return report(ctx, run.error(), kExitBadInput);
+  if (!run->loaded.skeleton_file.empty()) {
+    for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction}) {
+      if (out->empty()) continue;
+      const std::filesystem::path asf[] = {run->loaded.skeleton_file};
+      if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
+    }
+  }
+  const auto json = extraction_json(*run);
+  if (!o.output.empty()) {
+    if (auto ok = write_file_atomic(o.output, json.dump(2) + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
+  }
+  if (!o.csv.empty()) {
+    if (auto ok = write_file_atomic(o.csv, keys_csv(run->extraction)); !ok) return report(ctx, ok.error(), kExitOutput);
+  }
+  if (!o.write_keys.empty()) {
+    if (auto ok = write_bvh(key_motion(run->extraction), o.write_keys); !ok)
+      return report(ctx, ok.error(), kExitOutput);
+  }
+  if (!o.write_reconstruction.empty()) {
+    if (auto ok = write_bvh(run->extraction.reconstructed, o.write_reconstruction); !ok)
+      return report(ctx, ok.error(), kExitOutput);
+  }
+  if (o.json) {
+    ctx.out << json.dump(2) << '\n';
+  } else {
+    print_summary(ctx.out, *run);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_extract_command(CLI::App& app, Context& ctx) {
+  auto opts = std::make_shared<ExtractCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("extract", "Key frames of a motion (the paper's cosine method by default)");
+  cmd->add_option("file", opts->file, "BVH or AMC file")->required();
+  add_extract_options(*cmd, opts->extract);
+  cmd->add_flag("--json", opts->json, "Print the result as JSON (docs/cli.md)");
+  cmd->add_option("-o,--output", opts->output, "Write the JSON result to this file");
+  cmd->add_option("--csv", opts->csv, "Write the keys as CSV: key,frame,time_s (file frames)");
+  cmd->add_option("--write-keys", opts->write_keys, "Write the key frames alone as a BVH");
+  cmd->add_option("--write-reconstruction", opts->write_reconstruction,
+                  "Write the motion rebuilt from the keys (analysed frames) as a BVH");
+  cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_extract(ctx, *opts); }; });
+}
+
+}  // namespace keypose::cli

@@ -1,0 +1,137 @@
+// Shared extraction options and JSON for extract, render, report and batch.
+
+#include "extract_common.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace keypose::cli {
+
+void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
+  cmd.add_option("--alpha", opts.alpha, "Cosine similarity threshold in (-1, 1): a frame with m < alpha is a new key")
+      ->default_val(0.95);
+  cmd.add_flag("--keep-tpose", opts.keep_tpose, "Analyse the CMU T-pose frame 0 too (skipped by default)");
+  cmd.add_option("--exclude", opts.exclude,
+                 "Joints to drop from the feature vector, NAME,NAME (replaces the automatic preset)")
+      ->delimiter(',');
+  cmd.add_option("--method", opts.method, "Key selector (cosine, uniform, ...)")->default_val("cosine");
+  cmd.add_option("--keys", opts.keys, "Key budget: exactly N keys (cosine: alpha found by bisection)")
+      ->check(CLI::Range(std::size_t{2}, std::numeric_limits<std::size_t>::max()));
+  cmd.add_option("--ratio", opts.ratio, "Key budget as a percentage of the analysed frames, (0, 100]")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd.add_option("--interp", opts.interp, "Reconstruction: linear (the paper's) or slerp")
+      ->check(CLI::IsMember({"linear", "slerp"}))
+      ->default_val("linear");
+  cmd.add_flag("--unwrap", opts.unwrap, "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
+  cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
+  cmd.add_option("--skeleton", opts.skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
+  cmd.add_option("--fps", opts.fps, "Frame rate for AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+}
+
+Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
+  if (opts.keys != 0 && opts.ratio != 0) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--keys and --ratio are two budgets: give one");
+  }
+  if (!(opts.alpha > -1.0 && opts.alpha < 1.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("--alpha must be in (-1, 1), got {}", opts.alpha));
+  }
+  if (opts.ratio < 0 || opts.ratio > 100) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("--ratio must be in (0, 100], got {}", opts.ratio));
+  }
+  if (find_selector(opts.method) == nullptr) {
+    std::string names;
+    for (const SelectorInfo& s : selectors()) names += (names.empty() ? "" : ", ") + std::string(s.name);
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("unknown --method \"{}\" (known: {})", opts.method, names));
+  }
+  ExtractOptions o;
+  o.features.exclude_joints = opts.exclude;
+  o.keep_tpose = opts.keep_tpose;
+  o.method = opts.method;
+  o.selection.cosine.alpha = opts.alpha;
+  o.selection.seed = opts.seed;
+  if (opts.keys != 0) o.selection.key_count = opts.keys;
+  if (opts.ratio != 0) o.ratio_pct = opts.ratio;
+  o.reconstruct.interpolation = opts.interp == "slerp" ? Interpolation::kSlerp : Interpolation::kLinear;
+  o.reconstruct.unwrap_angles = opts.unwrap;
+  return o;
+}
+
+LoadOptions to_load_options(const ExtractCliOptions& opts) {
+  LoadOptions load;
+  load.skeleton = opts.skeleton;
+  if (opts.fps > 0) load.fps = opts.fps;
+  return load;
+}
+
+Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts) {
+  auto options = to_extract_options(opts);
+  if (!options) return std::unexpected(options.error());
+  auto loaded = load_motion(file, to_load_options(opts));
+  if (!loaded) return std::unexpected(loaded.error());
+  auto ex = extract_keys(loaded->motion, *options);
+  if (!ex) {
+    Error e = ex.error();
+    if (e.file.empty()) e.file = file;
+    return std::unexpected(std::move(e));
+  }
+  return ExtractRun{file, std::move(*loaded), std::move(*ex)};
+}
+
+nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorStats& extra) {
+  const Extraction& ex = run.extraction;
+  nlohmann::ordered_json j;
+  j["file"] = run.file;
+  j["format"] = source_format_name(run.loaded.motion.format);
+  j["frames_in_file"] = ex.frames_in_file;
+  j["frames"] = ex.analysed.frames;
+  j["skipped_frames"] = ex.skipped_frames;
+  j["first_frame"] = ex.first_frame;
+  j["frame_time"] = ex.analysed.frame_time;
+  j["channels"] = ex.analysed.channels();
+  j["feature_dims"] = ex.features.dims;
+  j["feature_preset"] = ex.features.preset;
+  j["excluded_joints"] = ex.features.excluded_joints;
+  j["method"] = ex.selection.method;
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : ex.selection.params) params[name] = value;
+  j["params"] = params;
+  j["keys"] = ex.file_keys();
+  j["key_count"] = ex.selection.keys.size();
+  j["compression_ratio_pct"] = ex.compression_ratio_pct();
+  j["last_key_added"] = ex.selection.last_key_added;
+  nlohmann::ordered_json err;
+  err["paper_E"] = ex.paper_E;
+  err["feature_E"] = ex.feature_E;
+  err["interpolation"] = ex.reconstruct.interpolation == Interpolation::kSlerp ? "slerp" : "linear";
+  err["unwrap"] = ex.reconstruct.unwrap_angles;
+  if (extra.position_mean_cm) err["position_mean_cm"] = *extra.position_mean_cm;
+  if (extra.position_rms_cm) err["position_rms_cm"] = *extra.position_rms_cm;
+  if (extra.position_max_cm) err["position_max_cm"] = *extra.position_max_cm;
+  if (extra.position_p95_cm) err["position_p95_cm"] = *extra.position_p95_cm;
+  if (extra.worst_frame) err["worst_frame"] = *extra.worst_frame;
+  if (extra.worst_joint) err["worst_joint"] = *extra.worst_joint;
+  j["error"] = err;
+  nlohmann::ordered_json t;
+  t["features"] = ex.timing.features_ms;
+  t["select"] = ex.timing.select_ms;
+  t["reconstruct"] = ex.timing.reconstruct_ms;
+  t["metrics"] = ex.timing.metrics_ms;
+  t["total"] = ex.timing.total_ms;
+  j["timing_ms"] = t;
+  return j;
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    if (comma > start) out.push_back(text.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace keypose::cli

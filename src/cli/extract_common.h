@@ -1,0 +1,76 @@
+#pragma once
+// What every command that extracts keys shares (extract, render, report, batch): the options,
+// loading + extract_keys, and the extract JSON of docs/design.md.
+
+#include <CLI/CLI.hpp>
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "keypose/error.h"
+#include "keypose/load.h"
+#include "keypose/pipeline.h"
+
+namespace keypose::cli {
+
+/// The extraction options as the command line gives them (strings and sentinels), turned into
+/// ExtractOptions by to_extract_options().
+struct ExtractCliOptions {
+  double alpha = 0.95;                 ///< --alpha, cosine threshold in (-1, 1)
+  bool keep_tpose = false;             ///< --keep-tpose
+  std::vector<std::string> exclude;    ///< --exclude NAME,NAME (replaces the preset)
+  std::string method = "cosine";       ///< --method NAME
+  std::size_t keys = 0;                ///< --keys N (0: not given)
+  double ratio = 0;                    ///< --ratio PCT (0: not given)
+  std::string interp = "linear";       ///< --interp linear|slerp
+  bool unwrap = false;                 ///< --unwrap (linear: unwrap Euler angles between keys)
+  std::uint64_t seed = 1;              ///< --seed
+  std::string skeleton;                ///< --skeleton ASF for AMC input
+  double fps = 0;                      ///< --fps for AMC input (0: format default)
+};
+
+/// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
+/// --skeleton and --fps to cmd, bound to opts (which must outlive parsing).
+void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts);
+
+/// The library options for these command-line options. kInvalidArgument (a usage error, exit 1)
+/// when --keys and --ratio are both given, alpha is outside (-1, 1), or the method is unknown.
+Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts);
+
+/// The file's load options (--skeleton, --fps).
+LoadOptions to_load_options(const ExtractCliOptions& opts);
+
+/// A loaded file and its extraction.
+struct ExtractRun {
+  std::string file;      ///< as given on the command line
+  LoadedMotion loaded;   ///< the whole file
+  Extraction extraction;
+};
+
+/// Loads file and runs extract_keys. Errors carry the file name. Call to_extract_options first to
+/// tell usage errors (exit 1) from bad input (everything this returns, exit 2).
+Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts);
+
+/// Error numbers beyond the paper's E, filled by whoever computes them (position error after
+/// forward kinematics: the "beyond" work). Unset fields are left out of the JSON.
+struct ExtraErrorStats {
+  std::optional<double> position_mean_cm;
+  std::optional<double> position_rms_cm;
+  std::optional<double> position_max_cm;
+  std::optional<double> position_p95_cm;
+  std::optional<std::size_t> worst_frame;  ///< file frame index
+  std::optional<std::string> worst_joint;
+};
+
+/// The extract JSON of docs/design.md: file, frames_in_file, frames, skipped_frames, frame_time,
+/// channels, feature_dims, feature_preset, excluded_joints, method, params, keys (file frames),
+/// key_count, compression_ratio_pct, last_key_added, error {paper_E, feature_E, + extra},
+/// timing_ms.
+nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorStats& extra = {});
+
+/// Splits "A,B,C" into its non-empty items.
+std::vector<std::string> split_list(const std::string& text);
+
+}  // namespace keypose::cli

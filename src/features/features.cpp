@@ -1,0 +1,109 @@
+// The paper's feature vector (Li et al., Sec. 2) and cosine similarity (Eq. 1).
+
+#include "keypose/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <string>
+
+namespace keypose {
+
+const std::vector<ExclusionPreset>& exclusion_presets() {
+  // The paper drops "eight minor joints" of the cgspeed MotionBuilder skeleton. The other presets
+  // name the same eight joints in the other namings of the same CMU skeleton (matched by their
+  // place in the hierarchy: the two joints below the wrist, the thumb, the toe). The Daz skeleton
+  // has no toes but ten finger joints and one eye per side: every finger joint and both eyes are
+  // dropped (22 joints, docs/algorithms.md says why).
+  static const std::vector<ExclusionPreset> kPresets = {
+      {"cgspeed-motionbuilder",
+       {"RightFingerBase", "RightHandIndex1", "RThumb", "LeftFingerBase", "LeftHandIndex1", "LThumb",
+        "RightToeBase", "LeftToeBase"}},
+      {"cgspeed-3dsmax", {"rhand", "RFingers", "RThumb", "lhand", "LFingers", "LThumb", "RightToe", "LeftToe"}},
+      {"cmu-asf", {"rhand", "rfingers", "rthumb", "lhand", "lfingers", "lthumb", "rtoes", "ltoes"}},
+      {"cgspeed-daz",
+       {"rThumb1", "rThumb2", "rIndex1", "rIndex2", "rMid1",   "rMid2",   "rRing1",  "rRing2",
+        "rPinky1", "rPinky2", "lThumb1", "lThumb2", "lIndex1", "lIndex2", "lMid1",   "lMid2",
+        "lRing1",  "lRing2",  "lPinky1", "lPinky2", "leftEye", "rightEye"}},
+  };
+  return kPresets;
+}
+
+Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std::size_t> frames,
+                                       const FeatureOptions& options) {
+  const Skeleton& skel = motion.skeleton;
+  FeatureMatrix fm;
+  std::vector<bool> drop(skel.joints.size(), false);
+  if (!options.exclude_joints.empty()) {
+    for (const std::string& name : options.exclude_joints) {
+      const auto j = skel.find(name);
+      if (!j) {
+        return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                    fmt::format("cannot exclude joint \"{}\": the skeleton has no joint of that name", name));
+      }
+      drop[*j] = true;
+    }
+    fm.excluded_joints = options.exclude_joints;
+  } else {
+    const ExclusionPreset* chosen = nullptr;
+    for (const ExclusionPreset& p : exclusion_presets()) {
+      if (std::all_of(p.joints.begin(), p.joints.end(),
+                      [&](const std::string& n) { return skel.find(n).has_value(); })) {
+        chosen = &p;
+        break;
+      }
+    }
+    if (chosen == nullptr) {
+      // Not one of the CMU namings: keep every joint (only the root translation goes) and say so
+      // (preset "none"), so that batch runs over other skeletons still work; --exclude refines it.
+      fm.preset = "none";
+    } else {
+      for (const std::string& n : chosen->joints) drop[*skel.find(n)] = true;
+      fm.preset = chosen->name;
+      fm.excluded_joints = chosen->joints;
+    }
+  }
+
+  for (std::size_t j = 0; j < skel.joints.size(); ++j) {
+    if (drop[j]) continue;
+    const Joint& joint = skel.joints[j];
+    for (std::size_t c = 0; c < joint.channels.size(); ++c) {
+      const ChannelType t = joint.channels[c];
+      // Sec. 2: the root's translation says where the body is, not what pose it has.
+      if (joint.parent < 0 && !is_rotation(t) && options.drop_root_translation) continue;
+      fm.columns.push_back({j, t, joint.first_channel + c});
+    }
+  }
+  fm.dims = fm.columns.size();
+  fm.rows = frames.size();
+  fm.source_frames.assign(frames.begin(), frames.end());
+  fm.values.resize(fm.rows * fm.dims);
+  for (std::size_t r = 0; r < fm.rows; ++r) {
+    const auto src = motion.frame(frames[r]);
+    double* dst = fm.values.data() + r * fm.dims;
+    for (std::size_t d = 0; d < fm.dims; ++d) dst[d] = src[fm.columns[d].motion_column];
+  }
+  return fm;
+}
+
+double cosine_similarity(std::span<const double> a, std::span<const double> b) noexcept {
+  // Eq. (1): m = a.b / (|a| |b|). The paper does not say what a zero vector means; a zero pose
+  // vector is a pose (every angle 0), so two of them are the same pose (1) and a zero vector
+  // against any other has no common direction (0).
+  const std::size_t n = std::min(a.size(), b.size());
+  double dot = 0;
+  double na = 0;
+  double nb = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    dot += a[i] * b[i];
+    na += a[i] * a[i];
+    nb += b[i] * b[i];
+  }
+  if (na == 0.0 && nb == 0.0) return 1.0;
+  if (na == 0.0 || nb == 0.0) return 0.0;
+  const double m = dot / (std::sqrt(na) * std::sqrt(nb));
+  // Rounding can push |m| a hair above 1; keep it in [-1, 1] so thresholds near 1 behave.
+  return std::clamp(m, -1.0, 1.0);
+}
+
+}  // namespace keypose

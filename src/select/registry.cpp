@@ -1,0 +1,38 @@
+// The selector table behind --method NAME. One row per selector; adapters turn the common
+// SelectionRequest into each selector's own options.
+
+#include <algorithm>
+
+#include "keypose/select.h"
+
+namespace keypose {
+
+namespace {
+
+Result<KeySelection> run_cosine(const SelectorInput& input, const SelectionRequest& request) {
+  if (request.key_count) return select_cosine_count(input.features, *request.key_count);
+  return select_cosine(input.features, request.cosine);
+}
+
+Result<KeySelection> run_uniform(const SelectorInput& input, const SelectionRequest& request) {
+  const std::size_t rows = input.features.rows;
+  return select_uniform(rows, request.key_count.value_or(default_uniform_count(rows)));
+}
+
+constexpr SelectorInfo kSelectors[] = {
+    {"cosine", "the paper's method: a new key when the cosine similarity to the current key drops below alpha",
+     &run_cosine},
+    {"uniform", "evenly spaced keys (default 5% of the frames)", &run_uniform},
+};
+
+}  // namespace
+
+std::span<const SelectorInfo> selectors() noexcept { return kSelectors; }
+
+const SelectorInfo* find_selector(std::string_view name) noexcept {
+  const auto it = std::find_if(std::begin(kSelectors), std::end(kSelectors),
+                               [&](const SelectorInfo& s) { return s.name == name; });
+  return it == std::end(kSelectors) ? nullptr : &*it;
+}
+
+}  // namespace keypose
