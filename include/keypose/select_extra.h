@@ -1,0 +1,79 @@
+#pragma once
+// Selectors beyond the paper (Li et al.): curve simplification, clustering, t-SNE, greedy
+// error-driven removal and the optimal key set, each for an exact key budget. They all return
+// row indices into the analysed frames, sorted, unique, holding the first and last row, like the
+// paper's selector in keypose/select.h. docs/algorithms.md says what each computes.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "keypose/error.h"
+#include "keypose/features.h"
+#include "keypose/motion.h"
+#include "keypose/select.h"
+
+namespace keypose {
+
+/// Curve simplification after Lim & Thalmann (2001): Ramer-Douglas-Peucker on the curve of
+/// feature vectors. The budget replaces RDP's tolerance: starting from the chord first-last, the
+/// segment whose farthest frame (perpendicular distance to the chord, feature units) is largest
+/// is split at that frame, until key_count keys. This equals RDP with the tolerance set just
+/// below the distance of the last split. params: keys, tolerance (distance of the last split).
+/// kInvalidArgument when key_count < 2, key_count > rows, or fewer than 2 rows.
+Result<KeySelection> select_curve(const FeatureMatrix& features, std::size_t key_count);
+
+/// The same split order on any rows x dims point sequence (row-major), e.g. a t-SNE trajectory.
+/// Returns sorted row indices with 0 and rows-1. Preconditions: 2 <= key_count <= rows,
+/// points.size() == rows * dims.
+std::vector<std::size_t> rdp_split_order(std::span<const double> points, std::size_t rows,
+                                         std::size_t dims, std::size_t key_count,
+                                         double* last_split_distance = nullptr);
+
+/// Clustering after Liu et al. (2003).
+struct KmeansOptions {
+  std::size_t key_count = 20;     ///< keys wanted (>= 2); k = key_count - 1 clusters
+  std::uint64_t seed = 1;         ///< seeds the k-means++ initialisation
+  std::size_t max_iterations = 100;  ///< Lloyd iterations at most (stops earlier when stable)
+};
+
+/// k-means (k-means++ seeding, Lloyd iterations, Euclidean distance on features) with
+/// k = key_count - 1 clusters; the key of a cluster is its first frame in time; the last frame is
+/// added so interpolation reaches the end. When the last frame is itself the first frame of a
+/// cluster, one key is missing: the frame farthest from its cluster centre is added, so the
+/// result has exactly key_count keys. params: keys, clusters, seed, iterations.
+/// Deterministic for a given seed. kInvalidArgument as for select_curve.
+Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOptions& options);
+
+/// Greedy error-driven removal: all rows start as keys; the key whose removal increases the
+/// paper's E the least (linear interpolation of every channel of motion, no unwrapping) is
+/// removed, repeatedly, until key_count keys remain. A heap holds the removal cost of every key;
+/// a removal only changes the costs of its two neighbours. O(n log n * channels).
+/// kInvalidArgument when key_count < 2, key_count > frames, or fewer than 2 frames.
+Result<KeySelection> select_greedy(const Motion& motion, std::size_t key_count);
+
+/// The key_count keys that minimise the paper's E for linear interpolation of every channel of
+/// motion (no unwrapping), by dynamic programming over segment costs, each segment cost in
+/// O(channels) from prefix sums. Exact. O(n^2 * (channels + key_count)) time, O(n * key_count)
+/// memory: 343 frames take milliseconds, 5 000 frames seconds. params: keys, E (the optimum).
+/// kInvalidArgument as for select_greedy.
+Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count);
+
+/// Sum over frames i..j of the squared distance (all channels) between the motion and the linear
+/// interpolation of frames i and j: the cost of one segment, as select_optimal uses it (exposed
+/// for tests). Preconditions: i < j < motion.frames.
+double linear_segment_cost(const Motion& motion, std::size_t i, std::size_t j);
+
+/// The key count the budgeted selectors use when the request gives none: the paper's cosine
+/// method's count at request.cosine.alpha, so that every method spends the same budget.
+Result<std::size_t> default_key_count(const SelectorInput& input, const SelectionRequest& request);
+
+/// Adapters with the SelectorFn signature for the selector table (src/select/registry.cpp).
+Result<KeySelection> run_curve_selector(const SelectorInput& input, const SelectionRequest& request);
+Result<KeySelection> run_kmeans_selector(const SelectorInput& input, const SelectionRequest& request);
+Result<KeySelection> run_greedy_selector(const SelectorInput& input, const SelectionRequest& request);
+Result<KeySelection> run_optimal_selector(const SelectorInput& input, const SelectionRequest& request);
+Result<KeySelection> run_tsne_selector(const SelectorInput& input, const SelectionRequest& request);
+
+}  // namespace keypose

@@ -1,0 +1,119 @@
+// Curve simplification after Lim & Thalmann (2001), "Key-posture extraction out of human motion
+// data by curve simplification": the motion is a curve in the space of its feature vectors and
+// Ramer-Douglas-Peucker keeps the frames that lie farthest from the chords. A key budget replaces
+// RDP's tolerance by splitting, always, the segment whose farthest frame is farthest (a
+// priority queue of segments): RDP with any tolerance keeps exactly the frames this order picks
+// before the largest remaining distance falls below the tolerance.
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <queue>
+#include <vector>
+
+#include "keypose/select_extra.h"
+
+namespace keypose {
+
+namespace {
+
+struct Segment {
+  double distance;  // squared distance of the farthest interior point to the chord
+  std::size_t first;
+  std::size_t last;
+  std::size_t farthest;
+  bool operator<(const Segment& o) const noexcept {
+    // Largest distance first; ties: the earlier segment, for determinism.
+    return distance != o.distance ? distance < o.distance : first > o.first;
+  }
+};
+
+// Farthest interior point of [i, j] from the line through points i and j (perpendicular
+// distance; the distance to point i when both ends coincide).
+Segment farthest(std::span<const double> pts, std::size_t dims, std::size_t i, std::size_t j) {
+  const double* a = &pts[i * dims];
+  const double* b = &pts[j * dims];
+  std::vector<double> u(dims);
+  double len2 = 0.0;
+  for (std::size_t d = 0; d < dims; ++d) {
+    u[d] = b[d] - a[d];
+    len2 += u[d] * u[d];
+  }
+  Segment s{-1.0, i, j, i + 1};
+  for (std::size_t t = i + 1; t < j; ++t) {
+    const double* x = &pts[t * dims];
+    double xx = 0.0;
+    double xu = 0.0;
+    for (std::size_t d = 0; d < dims; ++d) {
+      const double v = x[d] - a[d];
+      xx += v * v;
+      xu += v * u[d];
+    }
+    const double dist = len2 > 0.0 ? std::max(0.0, xx - xu * xu / len2) : xx;
+    if (dist > s.distance) {
+      s.distance = dist;
+      s.farthest = t;
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::size_t> rdp_split_order(std::span<const double> points, std::size_t rows, std::size_t dims,
+                                         std::size_t key_count, double* last_split_distance) {
+  std::vector<char> is_key(rows, 0);
+  is_key[0] = 1;
+  is_key[rows - 1] = 1;
+  std::size_t count = rows > 1 ? 2 : 1;
+  std::priority_queue<Segment> queue;
+  if (rows > 2) queue.push(farthest(points, dims, 0, rows - 1));
+  double last = 0.0;
+  while (count < key_count && !queue.empty()) {
+    const Segment s = queue.top();
+    queue.pop();
+    is_key[s.farthest] = 1;
+    ++count;
+    last = std::sqrt(std::max(0.0, s.distance));
+    if (s.farthest > s.first + 1) queue.push(farthest(points, dims, s.first, s.farthest));
+    if (s.last > s.farthest + 1) queue.push(farthest(points, dims, s.farthest, s.last));
+  }
+  if (last_split_distance != nullptr) *last_split_distance = last;
+  std::vector<std::size_t> keys;
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (is_key[r] != 0) keys.push_back(r);
+  }
+  return keys;
+}
+
+Result<KeySelection> select_curve(const FeatureMatrix& features, std::size_t key_count) {
+  if (features.rows < 2) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key frame selection needs at least 2 frames, got {}", features.rows));
+  }
+  if (key_count < 2 || key_count > features.rows) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key count must be between 2 and the {} analysed frames, got {}", features.rows,
+                            key_count));
+  }
+  KeySelection sel;
+  sel.method = "curve";
+  double tolerance = 0.0;
+  sel.keys = rdp_split_order(features.values, features.rows, features.dims, key_count, &tolerance);
+  sel.params = {{"keys", static_cast<double>(sel.keys.size())}, {"tolerance", tolerance}};
+  return sel;
+}
+
+Result<std::size_t> default_key_count(const SelectorInput& input, const SelectionRequest& request) {
+  auto cosine = select_cosine(input.features, request.cosine);
+  if (!cosine) return std::unexpected(cosine.error());
+  return cosine->keys.size();
+}
+
+Result<KeySelection> run_curve_selector(const SelectorInput& input, const SelectionRequest& request) {
+  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
+  if (!count) return std::unexpected(count.error());
+  return select_curve(input.features, *count);
+}
+
+}  // namespace keypose

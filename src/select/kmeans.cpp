@@ -1,0 +1,165 @@
+// Clustering after Liu et al. (2003), "3D motion retrieval with motion index tree": the frames
+// are clustered in pose (feature) space and each cluster is represented by its first frame.
+// keypose uses k-means with k-means++ seeding (Arthur & Vassilvitskii 2007) and a seeded
+// generator, so a seed always gives the same keys.
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "keypose/select_extra.h"
+
+namespace keypose {
+
+namespace {
+
+double squared_distance(const double* a, const double* b, std::size_t dims) noexcept {
+  double s = 0.0;
+  for (std::size_t d = 0; d < dims; ++d) {
+    const double v = a[d] - b[d];
+    s += v * v;
+  }
+  return s;
+}
+
+// Uniform in [0, 1) from the generator's bits (the same on every standard library, unlike
+// std::uniform_real_distribution).
+double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOptions& options) {
+  const std::size_t n = features.rows;
+  const std::size_t dims = features.dims;
+  if (n < 2) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key frame selection needs at least 2 frames, got {}", n));
+  }
+  if (options.key_count < 2 || options.key_count > n) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key count must be between 2 and the {} analysed frames, got {}", n,
+                            options.key_count));
+  }
+  const std::size_t k = options.key_count - 1;
+  const double* x = features.values.data();
+  std::mt19937_64 rng(options.seed);
+
+  // k-means++ seeding: the first centre uniformly, each next one with probability proportional
+  // to the squared distance to the nearest centre chosen so far.
+  std::vector<double> centres(k * dims);
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  auto set_centre = [&](std::size_t c, std::size_t row) {
+    std::copy(x + row * dims, x + (row + 1) * dims, centres.begin() + static_cast<std::ptrdiff_t>(c * dims));
+    for (std::size_t r = 0; r < n; ++r)
+      nearest[r] = std::min(nearest[r], squared_distance(x + r * dims, &centres[c * dims], dims));
+  };
+  set_centre(0, static_cast<std::size_t>(rng() % n));
+  for (std::size_t c = 1; c < k; ++c) {
+    double total = 0.0;
+    for (double d : nearest) total += d;
+    std::size_t pick = n - 1;
+    if (total > 0.0) {
+      double target = unit(rng) * total;
+      for (std::size_t r = 0; r < n; ++r) {
+        target -= nearest[r];
+        if (target < 0.0) {
+          pick = r;
+          break;
+        }
+      }
+    } else {
+      pick = static_cast<std::size_t>(rng() % n);  // every frame equals a centre already
+    }
+    set_centre(c, pick);
+  }
+
+  // Lloyd iterations. An empty cluster takes the frame farthest from its own centre, so that
+  // every cluster has a first frame.
+  std::vector<std::size_t> label(n, k);
+  std::vector<double> dist(n, 0.0);
+  std::size_t iterations = 0;
+  for (; iterations < options.max_iterations; ++iterations) {
+    bool changed = false;
+    for (std::size_t r = 0; r < n; ++r) {
+      std::size_t best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < k; ++c) {
+        const double d = squared_distance(x + r * dims, &centres[c * dims], dims);
+        if (d < best_d) {
+          best_d = d;
+          best = c;
+        }
+      }
+      if (label[r] != best) changed = true;
+      label[r] = best;
+      dist[r] = best_d;
+    }
+    std::vector<std::size_t> size(k, 0);
+    for (std::size_t r = 0; r < n; ++r) ++size[label[r]];
+    for (std::size_t c = 0; c < k; ++c) {
+      if (size[c] != 0) continue;
+      std::size_t far = 0;
+      for (std::size_t r = 1; r < n; ++r) {
+        if (size[label[r]] > 1 && (size[label[far]] <= 1 || dist[r] > dist[far])) far = r;
+      }
+      --size[label[far]];
+      label[far] = c;
+      dist[far] = 0.0;
+      size[c] = 1;
+      changed = true;
+    }
+    std::fill(centres.begin(), centres.end(), 0.0);
+    for (std::size_t r = 0; r < n; ++r) {
+      for (std::size_t d = 0; d < dims; ++d) centres[label[r] * dims + d] += x[r * dims + d];
+    }
+    for (std::size_t c = 0; c < k; ++c) {
+      for (std::size_t d = 0; d < dims; ++d) centres[c * dims + d] /= static_cast<double>(size[c]);
+    }
+    if (!changed) break;
+  }
+  for (std::size_t r = 0; r < n; ++r) dist[r] = squared_distance(x + r * dims, &centres[label[r] * dims], dims);
+
+  // The key of a cluster is its first frame in time (Liu et al.); the last frame closes the motion.
+  std::vector<char> is_key(n, 0);
+  std::vector<char> seen(k, 0);
+  for (std::size_t r = 0; r < n; ++r) {
+    if (seen[label[r]] == 0) {
+      seen[label[r]] = 1;
+      is_key[r] = 1;
+    }
+  }
+  is_key[n - 1] = 1;
+  std::size_t count = 0;
+  for (char c : is_key) count += c != 0 ? 1 : 0;
+  while (count < options.key_count) {
+    std::size_t far = n;
+    for (std::size_t r = 0; r < n; ++r) {
+      if (is_key[r] == 0 && (far == n || dist[r] > dist[far])) far = r;
+    }
+    is_key[far] = 1;
+    ++count;
+  }
+  KeySelection sel;
+  sel.method = "kmeans";
+  for (std::size_t r = 0; r < n; ++r) {
+    if (is_key[r] != 0) sel.keys.push_back(r);
+  }
+  sel.params = {{"keys", static_cast<double>(sel.keys.size())},
+                {"clusters", static_cast<double>(k)},
+                {"seed", static_cast<double>(options.seed)},
+                {"iterations", static_cast<double>(iterations)}};
+  return sel;
+}
+
+Result<KeySelection> run_kmeans_selector(const SelectorInput& input, const SelectionRequest& request) {
+  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
+  if (!count) return std::unexpected(count.error());
+  KmeansOptions options;
+  options.key_count = *count;
+  options.seed = request.seed;
+  return select_kmeans(input.features, options);
+}
+
+}  // namespace keypose

@@ -1,0 +1,107 @@
+// The optimal key set for linear interpolation: dynamic programming over segment costs.
+//
+// E (paper, Sec. 3) of a key set is (1/n) sum_i |M1(i) - M2(i)|^2; with linear interpolation
+// between neighbouring keys it splits into independent segment costs C(k_m, k_{m+1}) (see
+// segment_cost.h), so the best N keys are a shortest path with exactly N - 1 edges from frame 0
+// to frame n - 1:
+//   D[j][k] = min_{i < j} D[i][k - 1] + C(i, j),   D[0][0] = 0,   answer D[n - 1][N - 1].
+// Each C(i, j) is computed once, when column j is processed, and used for every k, so the time is
+// O(n^2 (dims + N)) and the memory O(n N). No Knuth/Monge speed-up is used: C is not known to
+// satisfy the quadrangle inequality for linear interpolation, so such a speed-up would not be
+// provably exact.
+
+#include <cstdint>
+#include <fmt/format.h>
+#include <limits>
+#include <vector>
+
+#include "keypose/select_extra.h"
+#include "segment_cost.h"
+
+namespace keypose {
+
+namespace {
+
+Result<void> check_budget(std::size_t rows, std::size_t key_count) {
+  if (rows < 2) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key frame selection needs at least 2 frames, got {}", rows));
+  }
+  if (key_count < 2 || key_count > rows) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key count must be between 2 and the {} analysed frames, got {}", rows, key_count));
+  }
+  return {};
+}
+
+}  // namespace
+
+double linear_segment_cost(const Motion& motion, std::size_t i, std::size_t j) {
+  // Direct evaluation (used by tests to check the prefix-sum formula).
+  const std::size_t c = motion.channels();
+  double cost = 0.0;
+  for (std::size_t t = i + 1; t < j; ++t) {
+    const double w = static_cast<double>(t - i) / static_cast<double>(j - i);
+    for (std::size_t d = 0; d < c; ++d) {
+      const double a = motion.values[i * c + d];
+      const double b = motion.values[j * c + d];
+      const double diff = motion.values[t * c + d] - ((1.0 - w) * a + w * b);
+      cost += diff * diff;
+    }
+  }
+  return cost;
+}
+
+Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count) {
+  const std::size_t n = motion.frames;
+  if (auto ok = check_budget(n, key_count); !ok) return std::unexpected(ok.error());
+  const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
+  const std::size_t nk = key_count;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> best(n * nk, kInf);        // best[j * nk + k]: k + 1 keys, the last at j
+  std::vector<std::uint32_t> from(n * nk, 0);   // the key before j on that path
+  best[0] = 0.0;
+  for (std::size_t j = 1; j < n; ++j) {
+    // k + 1 keys end at j: at most j + 1 of them fit in 0..j, and the N - 1 - k keys still to
+    // come need that many frames after j.
+    const std::size_t k_hi = std::min(nk - 1, j);
+    const std::size_t after = n - 1 - j;
+    const std::size_t k_lo = (nk - 1 > after) ? nk - 1 - after : 1;
+    if (k_lo > k_hi) continue;
+    double* bj = &best[j * nk];
+    std::uint32_t* fj = &from[j * nk];
+    for (std::size_t i = k_lo - 1; i < j; ++i) {
+      const double c = cost(i, j);
+      const double* bi = &best[i * nk];
+      const std::size_t kmax = std::min(k_hi, i + 1);
+      for (std::size_t k = k_lo; k <= kmax; ++k) {
+        const double cand = bi[k - 1] + c;
+        if (cand < bj[k]) {
+          bj[k] = cand;
+          fj[k] = static_cast<std::uint32_t>(i);
+        }
+      }
+    }
+  }
+  KeySelection sel;
+  sel.method = "optimal";
+  std::vector<std::size_t> keys(nk);
+  std::size_t j = n - 1;
+  for (std::size_t k = nk - 1;; --k) {
+    keys[k] = j;
+    if (k == 0) break;
+    j = from[j * nk + k];
+  }
+  sel.keys = std::move(keys);
+  sel.params = {{"keys", static_cast<double>(nk)},
+                {"E", best[(n - 1) * nk + nk - 1] / static_cast<double>(n)}};
+  return sel;
+}
+
+Result<KeySelection> run_optimal_selector(const SelectorInput& input, const SelectionRequest& request) {
+  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
+  if (!count) return std::unexpected(count.error());
+  return select_optimal(input.motion, *count);
+}
+
+}  // namespace keypose
