@@ -16,6 +16,7 @@ option(KEYPOSE_BUILD_TESTS "Build the tests" ${KEYPOSE_TOP_LEVEL})
 option(KEYPOSE_BUILD_BENCH "Build the benchmarks" ${KEYPOSE_TOP_LEVEL})
 option(KEYPOSE_WERROR "Treat warnings as errors" OFF)
 option(KEYPOSE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(KEYPOSE_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang: CXX=clang++-19)" OFF)
 
 include(GNUInstallDirs)
 find_package(fmt REQUIRED)
@@ -51,6 +52,9 @@ if(KEYPOSE_RENDER_SOURCES)
   add_library(keypose_render STATIC ${KEYPOSE_RENDER_SOURCES})
   target_link_libraries(keypose_render PUBLIC keypose PRIVATE fmt::fmt nlohmann_json::nlohmann_json
                         keypose_warnings)
+endif()
+if(TARGET keypose_render AND EXISTS ${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
+  include(${PROJECT_SOURCE_DIR}/cmake/embed.cmake)  # the report's JS and CSS, embedded
 endif()
 
 # The command line, as a library so tests can run it in-process.
@@ -88,4 +92,7 @@ if(KEYPOSE_BUILD_TESTS)
 endif()
 if(KEYPOSE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(KEYPOSE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

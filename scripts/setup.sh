@@ -8,6 +8,7 @@ packages=(
   libassimp-dev assimp-utils assimp-testmodels   # test-only oracle and the sample CMU 01_01.bvh
   librsvg2-bin                                   # SVG -> PNG for `keypose render --png`
   clang-14 libclang-rt-14-dev                     # libFuzzer + sanitizers
+  clang-19 libclang-rt-19-dev                     # fuzz/: clang 14 cannot compile libstdc++ 12 <expected>
   hyperfine python3
 )
 missing=()

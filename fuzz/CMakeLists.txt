@@ -1,0 +1,33 @@
+# libFuzzer targets: one executable per fuzz/*_fuzz.cpp, built with ASan + UBSan.
+# Configure separately with clang (libFuzzer is clang-only; clang 14 cannot compile libstdc++
+# 12's <expected>, clang 19 can):
+#   CXX=clang++-19 cmake -S . -B build-fuzz -G Ninja -DKEYPOSE_FUZZ=ON \
+#       -DKEYPOSE_BUILD_TESTS=OFF -DKEYPOSE_BUILD_BENCH=OFF
+# scripts/fuzz.sh does this, seeds a scratch corpus from ../shared/data and runs every target.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(WARNING "KEYPOSE_FUZZ needs clang (libFuzzer); configure with CXX=clang++-19. "
+                  "Fuzz targets are not built.")
+  return()
+endif()
+
+set(KEYPOSE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+
+# The readers and what they stand on (core + io), compiled again with coverage instrumentation
+# so that libFuzzer sees inside them. Only these, not the whole library, to keep the build that
+# CI does before fuzzing short.
+file(GLOB KEYPOSE_FUZZ_READER_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/core/*.cpp ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
+add_library(keypose_fuzz_readers STATIC ${KEYPOSE_FUZZ_READER_SOURCES})
+target_include_directories(keypose_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(keypose_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link ${KEYPOSE_FUZZ_SANITIZERS})
+target_link_libraries(keypose_fuzz_readers PUBLIC fmt::fmt PRIVATE keypose_warnings)
+
+file(GLOB KEYPOSE_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
+foreach(source ${KEYPOSE_FUZZ_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${KEYPOSE_FUZZ_SANITIZERS})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${name} PRIVATE keypose_fuzz_readers fmt::fmt keypose_warnings)
+endforeach()

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan) in build-fuzz and runs each for SECONDS
+# (default 60, as in CI; run longer by hand: scripts/fuzz.sh 1800). The corpus lives in a scratch
+# folder (KEYPOSE_FUZZ_DIR, default ${TMPDIR:-/tmp}/keypose-fuzz), seeded at run time from
+# ../shared/data, never in the repository. Exit status 1 if any target found a crash; the crash
+# input is left in that folder (crash-*, timeout-*, oom-*) and its name printed.
+#   usage: scripts/fuzz.sh [SECONDS] [TARGET...]     targets: bvh_fuzz asf_amc_fuzz (default all)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-60}"
+shift || true
+root="$(pwd)"
+data="${KEYPOSE_DATA_DIR:-$root/../shared/data}"
+work="${KEYPOSE_FUZZ_DIR:-${TMPDIR:-/tmp}/keypose-fuzz}"
+build="${KEYPOSE_FUZZ_BUILD:-build-fuzz}"
+
+cxx=""
+for c in clang++-19 clang++-18 clang++-17 clang++-16 clang++; do
+  if command -v "$c" >/dev/null; then cxx="$c"; break; fi
+done
+[ -n "$cxx" ] || { echo "fuzz.sh: no clang++ found (scripts/setup.sh installs clang-19)" >&2; exit 1; }
+
+targets=("$@")
+if ((${#targets[@]} == 0)); then
+  for f in fuzz/*_fuzz.cpp; do targets+=("$(basename "$f" .cpp)"); done
+fi
+
+start=$(date +%s)
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  CXX="$cxx" cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKEYPOSE_FUZZ=ON \
+    -DKEYPOSE_BUILD_TESTS=OFF -DKEYPOSE_BUILD_BENCH=OFF >/dev/null
+fi
+cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+echo "fuzz.sh: built ${targets[*]} in $(( $(date +%s) - start )) s"
+
+# Seeds: every small data file whole, and every BVH cut down to its hierarchy plus two frames
+# (a valid file of each skeleton that runs fast), and every AMC cut to its header plus two frames.
+seed_name() { local rel="${1#"$data"/}"; echo "${rel//\//_}"; }  # cmu/02_01.bvh -> cmu_02_01.bvh
+seed_bvh() {  # FILE OUTDIR
+  awk 'BEGIN{m=0} { if (m==0) { print; if ($1 ~ /^MOTION/) m=1; next }
+       if (m==1) { if ($1 ~ /^Frames/) { print "Frames: 2"; next }
+                   if ($1 ~ /^Frame/) { print; m=2; n=0; next } }
+       if (m==2 && n<2) { print; n++ } }' "$1" >"$2/$(seed_name "$1").seed"
+}
+seed_amc() {  # FILE OUTDIR: header lines, then the first two frames (a frame starts with a number)
+  awk 'BEGIN{f=0} /^[0-9]+[ \t\r]*$/ {f++} { if (f<=2) print; else exit }' "$1" >"$2/$(seed_name "$1").seed"
+}
+
+# Stacks with file:line (libFuzzer's reports go through the sanitizer symbolizer).
+for s in llvm-symbolizer-19 llvm-symbolizer-18 llvm-symbolizer-17 llvm-symbolizer-16 llvm-symbolizer; do
+  if command -v "$s" >/dev/null; then export ASAN_SYMBOLIZER_PATH="$(command -v "$s")"; break; fi
+done
+[ -n "${ASAN_SYMBOLIZER_PATH:-}" ] || [ ! -x /usr/lib/llvm-19/bin/llvm-symbolizer ] ||
+  export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-19/bin/llvm-symbolizer
+export UBSAN_OPTIONS="print_stacktrace=1:${UBSAN_OPTIONS:-}"
+
+status=0
+for t in "${targets[@]}"; do
+  corpus="$work/$t/corpus"
+  seeds="$work/$t/seeds"
+  mkdir -p "$corpus" "$seeds"
+  rm -f "$seeds"/*
+  if [ -d "$data" ]; then
+    case "$t" in
+      bvh_fuzz)
+        while IFS= read -r f; do seed_bvh "$f" "$seeds"; done < <(find "$data" -name '*.bvh' | sort)
+        while IFS= read -r f; do cp "$f" "$seeds/$(seed_name "$f")"; done < <(find "$data" -name '*.bvh' -size -64k) ;;
+      asf_amc_fuzz)
+        while IFS= read -r f; do seed_amc "$f" "$seeds"; done < <(find "$data" -name '*.amc' | sort)
+        while IFS= read -r f; do cp "$f" "$seeds/$(seed_name "$f")"; done < <(find "$data" -name '*.asf') ;;
+    esac
+  else
+    echo "fuzz.sh: $data not found, fuzzing $t without seeds" >&2
+  fi
+  dict=()
+  [ -f "fuzz/${t%_fuzz}.dict" ] && dict=("-dict=$root/fuzz/${t%_fuzz}.dict")
+  echo "fuzz.sh: running $t for $seconds s (corpus $corpus)"
+  if ! (cd "$work/$t" && "$root/$build/fuzz/$t" "$corpus" "$seeds" "${dict[@]}" \
+        -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+        -print_final_stats=1 2>"$work/$t/log.txt"); then
+    status=1
+    echo "fuzz.sh: $t FAILED; input and stack:" >&2
+    ls -1 "$work/$t"/crash-* "$work/$t"/timeout-* "$work/$t"/oom-* 2>/dev/null >&2 || true
+    grep -A40 -m1 -E "ERROR|invariant broken|runtime error|deadly signal" "$work/$t/log.txt" >&2 || tail -40 "$work/$t/log.txt" >&2
+  else
+    tail -12 "$work/$t/log.txt" | grep -E "stat::number_of_executed_units|stat::peak_rss_mb|cov:" | tail -3
+  fi
+done
+echo "fuzz.sh: total $(( $(date +%s) - start )) s"
+exit $status
