@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "keypose/select.h"
+#include "keypose/select_extra.h"
 
 namespace keypose {
 
@@ -23,6 +24,13 @@ constexpr SelectorInfo kSelectors[] = {
     {"cosine", "the paper's method: a new key when the cosine similarity to the current key drops below alpha",
      &run_cosine},
     {"uniform", "evenly spaced keys (default 5% of the frames)", &run_uniform},
+    {"curve", "curve simplification (Lim & Thalmann 2001): Ramer-Douglas-Peucker on the feature curve",
+     &run_curve_selector},
+    {"kmeans", "clustering (Liu et al. 2003): k-means++ clusters of frames, the first frame of each", &run_kmeans_selector},
+    {"tsne", "t-SNE embedding (after Zhang et al. 2015), keys at the turning points of the 2-D trajectory",
+     &run_tsne_selector},
+    {"greedy", "greedy removal: drop the key whose removal raises E least, repeat", &run_greedy_selector},
+    {"optimal", "dynamic programming: the keys that minimise E for linear interpolation", &run_optimal_selector},
 };
 
 }  // namespace

@@ -200,6 +200,7 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
     std::vector<double> drow(k);
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < n; ++j) dist[j] = j == i ? std::numeric_limits<double>::infinity() : sq_dist(x + i * dims, x + j * dims, dims);
+      order.resize(n);
       std::iota(order.begin(), order.end(), std::size_t{0});
       if (k < n - 1) {
         std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),

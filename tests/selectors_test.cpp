@@ -1,0 +1,244 @@
+// The selectors beyond the paper (curve, kmeans, greedy, optimal, tsne): budgets, invariants on
+// real data, and recovery of known keys on a synthetic motion built by interpolating key poses.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "keypose/features.h"
+#include "keypose/load.h"
+#include "keypose/select.h"
+#include "keypose/select_extra.h"
+#include "keypose/tpose.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+// A motion whose frames are linear interpolations of a few random key poses: a root with six
+// channels and three rotating joints (15 channels).
+Motion keyed_motion(const std::vector<std::size_t>& keys, std::uint64_t seed) {
+  Motion m;
+  m.frame_time = 1.0 / 120.0;
+  using C = ChannelType;
+  Joint root{"root", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}};
+  m.skeleton.joints.push_back(root);
+  for (int j = 0; j < 3; ++j) {
+    Joint child{"j" + std::to_string(j), j, {0, 10, 0}, {C::kZrotation, C::kXrotation, C::kYrotation},
+                6 + 3 * static_cast<std::size_t>(j), {}};
+    m.skeleton.joints.push_back(child);
+  }
+  const std::size_t c = m.skeleton.channel_count();
+  std::mt19937_64 rng(seed);
+  std::vector<std::vector<double>> poses;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    std::vector<double> p(c);
+    for (double& v : p) v = static_cast<double>(rng() % 12000) / 100.0 - 60.0;
+    poses.push_back(p);
+  }
+  m.frames = keys.back() + 1;
+  m.values.resize(m.frames * c);
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    for (std::size_t t = keys[k]; t <= keys[k + 1]; ++t) {
+      const double w = static_cast<double>(t - keys[k]) / static_cast<double>(keys[k + 1] - keys[k]);
+      for (std::size_t d = 0; d < c; ++d) m.values[t * c + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
+    }
+  }
+  return m;
+}
+
+// Features of a motion built here: every channel except the root position (no joints dropped).
+FeatureMatrix all_rotations(const Motion& m) {
+  FeatureMatrix f;
+  f.rows = m.frames;
+  const std::size_t c = m.channels();
+  f.dims = c - 3;
+  for (std::size_t r = 0; r < m.frames; ++r) {
+    for (std::size_t d = 3; d < c; ++d) f.values.push_back(m.values[r * c + d]);
+    f.source_frames.push_back(r);
+  }
+  return f;
+}
+
+// E of linear interpolation between the keys (the paper's E, all channels), directly.
+double linear_E(const Motion& m, const std::vector<std::size_t>& keys) {
+  double s = 0.0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) s += linear_segment_cost(m, keys[k], keys[k + 1]);
+  return s / static_cast<double>(m.frames);
+}
+
+struct Analysed {
+  Motion motion;
+  FeatureMatrix features;
+};
+
+// The analysed frames of a real file (T-pose dropped) and their paper features.
+Analysed analysed(const std::filesystem::path& path) {
+  auto loaded = load_motion(path);
+  EXPECT_TRUE(loaded.has_value()) << path;
+  Motion full = std::move(loaded->motion);
+  const std::size_t first = detect_tpose(full) ? 1 : 0;
+  Analysed a;
+  a.motion.skeleton = full.skeleton;
+  a.motion.frame_time = full.frame_time;
+  a.motion.format = full.format;
+  a.motion.frames = full.frames - first;
+  a.motion.values.assign(full.values.begin() + static_cast<std::ptrdiff_t>(first * full.channels()), full.values.end());
+  std::vector<std::size_t> rows(a.motion.frames);
+  for (std::size_t r = 0; r < rows.size(); ++r) rows[r] = r;
+  auto f = extract_features(a.motion, rows);
+  EXPECT_TRUE(f.has_value());
+  a.features = std::move(*f);
+  return a;
+}
+
+void expect_valid(const std::vector<std::size_t>& keys, std::size_t rows, std::size_t count) {
+  ASSERT_EQ(keys.size(), count);
+  EXPECT_EQ(keys.front(), 0u);
+  EXPECT_EQ(keys.back(), rows - 1);
+  for (std::size_t i = 1; i < keys.size(); ++i) EXPECT_LT(keys[i - 1], keys[i]);
+}
+
+const std::vector<std::size_t> kTrueKeys = {0, 9, 23, 41, 52, 70, 99};
+
+TEST(SegmentCost, PrefixSumsEqualDirectSum) {
+  const Motion m = keyed_motion({0, 30, 61}, 7);
+  // Perturb so costs are not zero.
+  Motion p = m;
+  for (std::size_t i = 0; i < p.values.size(); ++i) p.values[i] += std::sin(static_cast<double>(i)) * 3.0;
+  const std::vector<std::size_t> two = {0, 61};
+  auto opt = select_optimal(p, 2);
+  ASSERT_TRUE(opt.has_value());
+  const double direct = linear_segment_cost(p, 0, 61) / static_cast<double>(p.frames);
+  EXPECT_GT(direct, 1.0);
+  ASSERT_EQ(opt->params[1].first, "E");
+  EXPECT_NEAR(opt->params[1].second, direct, 1e-9 * direct);
+}
+
+TEST(Optimal, MatchesBruteForceOnSmallMotion) {
+  Motion m = keyed_motion({0, 5, 13}, 3);
+  std::mt19937_64 rng(11);
+  for (double& v : m.values) v += static_cast<double>(rng() % 1000) / 50.0;
+  const std::size_t n = m.frames;  // 14
+  for (std::size_t count = 2; count <= 5; ++count) {
+    // Every subset of interior frames of size count - 2.
+    double best = 1e300;
+    std::vector<std::size_t> pick(n - 2, 0);
+    std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(count - 2), 1);
+    std::sort(pick.begin(), pick.end());
+    do {
+      std::vector<std::size_t> keys = {0};
+      for (std::size_t i = 0; i < pick.size(); ++i)
+        if (pick[i] != 0) keys.push_back(i + 1);
+      keys.push_back(n - 1);
+      best = std::min(best, linear_E(m, keys));
+    } while (std::next_permutation(pick.begin(), pick.end()));
+    auto opt = select_optimal(m, count);
+    ASSERT_TRUE(opt.has_value());
+    expect_valid(opt->keys, n, count);
+    EXPECT_NEAR(linear_E(m, opt->keys), best, 1e-9 * (1 + best)) << count;
+  }
+}
+
+TEST(Optimal, FindsTheKnownKeysOfAnInterpolatedMotion) {
+  const Motion m = keyed_motion(kTrueKeys, 5);
+  auto opt = select_optimal(m, kTrueKeys.size());
+  ASSERT_TRUE(opt.has_value());
+  EXPECT_EQ(opt->keys, kTrueKeys);
+  EXPECT_LT(linear_E(m, opt->keys), 1e-9);
+}
+
+TEST(Greedy, FindsTheKnownKeysOfAnInterpolatedMotion) {
+  const Motion m = keyed_motion(kTrueKeys, 6);
+  auto g = select_greedy(m, kTrueKeys.size());
+  ASSERT_TRUE(g.has_value());
+  EXPECT_EQ(g->keys, kTrueKeys);
+  EXPECT_LT(linear_E(m, g->keys), 1e-9);
+}
+
+TEST(Curve, FindsTheCornersOfAPiecewiseLinearFeatureCurve) {
+  const Motion m = keyed_motion(kTrueKeys, 8);
+  auto c = select_curve(all_rotations(m), kTrueKeys.size());
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->keys, kTrueKeys);
+  EXPECT_EQ(c->method, "curve");
+}
+
+TEST(Kmeans, DistinctPosesGetOneClusterEach) {
+  // Three constant blocks of poses: 2 clusters + last frame; the first frame of each block.
+  FeatureMatrix f;
+  f.dims = 2;
+  for (std::size_t r = 0; r < 30; ++r) {
+    const double v = r < 10 ? 0.0 : (r < 20 ? 5.0 : 10.0);
+    f.values.push_back(v);
+    f.values.push_back(-v);
+  }
+  f.rows = 30;
+  auto k = select_kmeans(f, {.key_count = 4, .seed = 3, .max_iterations = 100});
+  ASSERT_TRUE(k.has_value());
+  EXPECT_EQ(k->keys, (std::vector<std::size_t>{0, 10, 20, 29}));
+}
+
+TEST(Selectors, RejectBadBudgets) {
+  const Motion m = keyed_motion({0, 5, 9}, 1);
+  const FeatureMatrix f = all_rotations(m);
+  EXPECT_FALSE(select_optimal(m, 1).has_value());
+  EXPECT_FALSE(select_optimal(m, 11).has_value());
+  EXPECT_FALSE(select_greedy(m, 1).has_value());
+  EXPECT_FALSE(select_curve(f, 11).has_value());
+  EXPECT_FALSE(select_kmeans(f, {.key_count = 0}).has_value());
+  EXPECT_EQ(select_optimal(m, 10)->keys.size(), 10u);  // every frame
+}
+
+TEST(SelectorsRealData, ExactBudgetSortedEndsPresentDeterministic) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const Analysed a = analysed(dir / "cmu/02_01.bvh");
+  ASSERT_EQ(a.motion.frames, 343u);
+  const SelectorInput input{a.motion, a.features};
+  for (const char* name : {"curve", "kmeans", "greedy", "optimal", "tsne"}) {
+    const SelectorInfo* info = find_selector(name);
+    ASSERT_NE(info, nullptr) << name;
+    for (std::size_t count : {2u, 7u, 20u}) {
+      SelectionRequest request;
+      request.key_count = count;
+      request.seed = 42;
+      auto s1 = info->select(input, request);
+      ASSERT_TRUE(s1.has_value()) << name;
+      expect_valid(s1->keys, 343, count);
+      auto s2 = info->select(input, request);
+      EXPECT_EQ(s1->keys, s2->keys) << name << " is not deterministic";
+    }
+    // Without a budget: the cosine method's count at alpha 0.95 (20 on this walk).
+    auto d = info->select(input, SelectionRequest{});
+    ASSERT_TRUE(d.has_value());
+    EXPECT_EQ(d->keys.size(), select_cosine(a.features)->keys.size()) << name;
+  }
+}
+
+TEST(SelectorsRealData, OptimalIsNeverWorseOnE) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  for (const char* file : {"cmu/02_01.bvh", "cmu/02_03.bvh", "cmu/09_01.bvh"}) {
+    const Analysed a = analysed(dir / file);
+    const SelectorInput input{a.motion, a.features};
+    for (std::size_t count : {5u, 12u, 25u}) {
+      SelectionRequest request;
+      request.key_count = count;
+      auto opt = select_optimal(a.motion, count);
+      ASSERT_TRUE(opt.has_value());
+      const double e_opt = linear_E(a.motion, opt->keys);
+      EXPECT_NEAR(e_opt, opt->params[1].second, 1e-6 * (1 + e_opt));
+      for (const SelectorInfo& info : selectors()) {
+        auto s = info.select(input, request);
+        ASSERT_TRUE(s.has_value()) << info.name;
+        if (s->keys.size() != count) continue;  // cosine may miss an exact count
+        EXPECT_LE(e_opt, linear_E(a.motion, s->keys) * (1 + 1e-9) + 1e-9) << file << " " << info.name << " " << count;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace keypose
