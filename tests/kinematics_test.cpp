@@ -1,6 +1,7 @@
 // Rotations and forward kinematics against poses computed by hand (docs/conventions.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -9,6 +10,7 @@
 
 #include "keypose/bvh.h"
 #include "keypose/kinematics.h"
+#include "test_support.h"
 
 namespace keypose {
 namespace {
@@ -205,6 +207,56 @@ TEST(KinematicsHand, FlatWorldPositionsMatchPose) {
   ASSERT_EQ(locals.size(), 9u);
   const Quat want = euler_to_quat(EulerOrder::kXZY, {40, 50, 60});
   EXPECT_NEAR(std::abs(dot(locals[3 + 1], want)), 1.0, kTol);
+}
+
+// Every real BVH file: finite positions, and every bone keeps its length in every frame
+// (|p_child - p_parent| = |translation|, End Sites |OFFSET|): a rotation error that is not a
+// rotation (a shear, a wrong sign in one matrix entry) breaks this on real motion.
+TEST(KinematicsData, EveryFileKeepsBoneLengths) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto rows = test::manifest_files(data, ".bvh");
+  ASSERT_FALSE(rows.empty());
+  std::vector<Vec3> flat;
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.file);
+    auto motion = read_bvh(data / row.file);
+    ASSERT_TRUE(motion.has_value()) << motion.error().message;
+    const Skeleton& sk = motion->skeleton;
+    world_positions(*motion, flat);
+    const std::size_t np = fk_point_count(sk);
+    ASSERT_EQ(flat.size(), motion->frames * np);
+    double worst = 0.0;
+    for (std::size_t f = 0; f < motion->frames; ++f) {
+      const auto frame = motion->frame(f);
+      const Vec3* p = flat.data() + f * np;
+      std::size_t site = sk.joints.size();
+      for (std::size_t j = 0; j < sk.joints.size(); ++j) {
+        const Joint& joint = sk.joints[j];
+        ASSERT_TRUE(std::isfinite(p[j].x) && std::isfinite(p[j].y) && std::isfinite(p[j].z));
+        if (joint.parent >= 0) {
+          // The translation this frame: OFFSET with position channels replacing components.
+          Vec3 t = joint.offset;
+          for (std::size_t k = 0; k < joint.channels.size(); ++k) {
+            const ChannelType type = joint.channels[k];
+            if (is_rotation(type)) continue;
+            const double v = frame[joint.first_channel + k];
+            (channel_axis(type) == 0 ? t.x : channel_axis(type) == 1 ? t.y : t.z) = v;
+          }
+          const Vec3& q = p[static_cast<std::size_t>(joint.parent)];
+          const double got = std::hypot(p[j].x - q.x, p[j].y - q.y, p[j].z - q.z);
+          const double want = std::hypot(t.x, t.y, t.z);
+          worst = std::max(worst, std::abs(got - want) / (1.0 + want));
+        }
+        for (const Vec3& e : joint.end_sites) {
+          const Vec3& s = p[site++];
+          const double got = std::hypot(s.x - p[j].x, s.y - p[j].y, s.z - p[j].z);
+          const double want = std::hypot(e.x, e.y, e.z);
+          worst = std::max(worst, std::abs(got - want) / (1.0 + want));
+        }
+      }
+    }
+    EXPECT_LT(worst, 1e-9);
+  }
 }
 
 TEST(KinematicsQuat, InverseAndRotateMatchMatrix) {
