@@ -40,7 +40,7 @@ std::string quote(std::string_view token) {
   const std::size_t n = std::min<std::size_t>(token.size(), 40);
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = static_cast<unsigned char>(token[i]);
-    if (c >= 0x20 && c < 0x7f) {
+    if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
       out += static_cast<char>(c);
     } else {
       out += fmt::format("\\x{:02x}", c);
@@ -448,8 +448,8 @@ class BvhParser {
     const std::size_t room = cur_.bytes_left() / 2 + 1;
     if (channels > 0 && n_frames > room / channels) {
       return cur_.error(ErrorCode::kFrameCount, frames_line, frames_col,
-                        fmt::format("Frames: {} with {} channels needs at least {} values, but the "
-                                    "file has only {} bytes left",
+                        fmt::format("Frames: {} x {} channels is {:.0f} values, more than the {} bytes "
+                                    "left can hold (a value takes at least 2 bytes)",
                                     n_frames, channels,
                                     static_cast<double>(n_frames) * static_cast<double>(channels),
                                     cur_.bytes_left()));
