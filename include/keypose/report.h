@@ -1,0 +1,65 @@
+#pragma once
+// A self-contained HTML report of an extraction: one file that opens from disk with no network
+// (CSS, JS, SVG and data inline): the summary table, the key-pose strip, the plots, and a player
+// of the motion as a stick figure (original, reconstructed, or both overlaid; play, pause, scrub;
+// a timeline with the keys as clickable markers).
+//
+// DOM hooks that tests and scripts may rely on: #player (attributes data-current-frame = the
+// file frame shown, data-current-row, data-ready="true" once the script ran), #frame-label,
+// #scrub, #play, #mode, #view, #timeline with one button.key-marker[data-frame][data-row] per
+// key, #keys .pose[data-frame] (the strip), and window.keypose = {result, data, player} where
+// result is the extraction JSON and player has seek(row), seekFrame(file_frame), play(), pause(),
+// row(), frame().
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "keypose/error.h"
+#include "keypose/render.h"
+
+namespace keypose {
+
+/// One line of the summary table.
+struct ReportSummaryRow {
+  std::string label;
+  std::string value;
+};
+
+/// A figure of the report: an SVG (from render.h) and a caption under it.
+struct ReportFigure {
+  std::string svg;
+  std::string caption;
+};
+
+/// What the player shows.
+struct PlayerContent {
+  const PoseTrack* original = nullptr;       ///< required: the analysed frames
+  const PoseTrack* reconstructed = nullptr;  ///< optional: same skeleton and frame count
+  std::vector<std::size_t> file_frames;      ///< file frame number of each track frame
+  std::vector<std::size_t> key_rows;         ///< keys as track frames (sorted)
+  double frame_time = 0.0;                   ///< seconds per frame
+  View view = View::kFront;                  ///< initial camera (kAuto is resolved from original)
+  int decimals = 2;                          ///< digits kept of each embedded coordinate (0..6)
+};
+
+/// Everything on the page.
+struct ReportContent {
+  std::string title;     ///< page title and heading (escaped)
+  std::string subtitle;  ///< one line under the heading (escaped)
+  std::vector<ReportSummaryRow> summary;
+  std::string result_json = "{}";  ///< a JSON object text, embedded as window.keypose.result
+  std::string key_strip_svg;       ///< from key_strip_svg(); shown under "Key poses"
+  std::string key_strip_caption;
+  std::vector<ReportFigure> figures;
+  PlayerContent player;
+};
+
+/// The HTML page. The SVGs are inlined (their xmlns attribute dropped: HTML knows <svg>), JSON is
+/// embedded in <script type="application/json"> with every '<' escaped. kInvalidArgument when
+/// the player has no original track, the tracks disagree in size, file_frames does not match
+/// the frame count, or a key row is out of range.
+Result<std::string> report_html(const ReportContent& content);
+
+}  // namespace keypose

@@ -1,0 +1,528 @@
+// Key-pose strip, line plots and helpers: SVG written by hand (no library), so the output is
+// small, deterministic and readable by rsvg-convert and every browser.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "keypose/render.h"
+
+namespace keypose {
+
+namespace {
+
+constexpr const char* kLeftColour = "#1f5fb4";
+constexpr const char* kRightColour = "#c62828";
+constexpr const char* kCentreColour = "#303030";
+constexpr const char* kFont = "DejaVu Sans, Arial, Helvetica, sans-serif";
+
+// Coordinates with two decimals, trailing zeros dropped: enough for pixels, compact text.
+std::string num(double v) {
+  if (!std::isfinite(v)) v = 0.0;
+  std::string s = fmt::format("{:.2f}", v);
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  if (s == "-0") s = "0";
+  return s;
+}
+
+// Tick label: as few digits as the tick step needs.
+std::string tick_label(double v, double step) {
+  if (std::abs(v) < step * 1e-6) v = 0.0;
+  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+  return fmt::format("{:.{}f}", v, std::clamp(decimals, 0, 8));
+}
+
+// "Nice" tick step (1, 2 or 5 times a power of ten) giving about `target` intervals over span.
+double nice_step(double span, int target) {
+  if (!(span > 0) || !std::isfinite(span)) return 1.0;
+  const double raw = span / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  const double nice = f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0;
+  return nice * mag;
+}
+
+const char* side_colour(BodySide side) {
+  switch (side) {
+    case BodySide::kLeft: return kLeftColour;
+    case BodySide::kRight: return kRightColour;
+    case BodySide::kCentre: break;
+  }
+  return kCentreColour;
+}
+
+std::string svg_open(double width, double height) {
+  return fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "font-family=\"{2}\">\n<rect class=\"background\" x=\"0\" y=\"0\" width=\"{0}\" height=\"{1}\" "
+      "fill=\"#ffffff\"/>\n",
+      num(width), num(height), kFont);
+}
+
+// Axes, grid and data of one plot, shared by the line plot and the method comparison.
+struct Frame {
+  double left, top, width, height;  // plot area, pixels
+  double x0, x1, y0, y1;            // data range
+  [[nodiscard]] double px(double x) const { return left + (x - x0) / (x1 - x0) * width; }
+  [[nodiscard]] double py(double y) const { return top + height - (y - y0) / (y1 - y0) * height; }
+};
+
+void widen(double& lo, double& hi) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) {
+    lo = 0.0;
+    hi = 1.0;
+  }
+  if (hi - lo < 1e-12) {
+    const double pad = std::max(std::abs(lo) * 0.05, 0.5);
+    lo -= pad;
+    hi += pad;
+  }
+}
+
+void axes(std::string& svg, const Frame& f, const std::string& x_label, const std::string& y_label,
+          const std::string& title, const PlotOptions& options) {
+  svg += fmt::format("<text class=\"plot-title\" x=\"{}\" y=\"18\" font-size=\"14\" font-weight=\"bold\">{}</text>\n",
+                     num(f.left), xml_escape(title));
+  const double xs = nice_step(f.x1 - f.x0, 8);
+  const double ys = nice_step(f.y1 - f.y0, 5);
+  svg += "<g class=\"grid\" stroke=\"#e2e2e2\" stroke-width=\"1\">\n";
+  std::string labels;
+  for (double x = std::ceil(f.x0 / xs - 1e-9) * xs; x <= f.x1 + xs * 1e-9; x += xs) {
+    const double p = f.px(x);
+    svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\"/>\n", num(p), num(f.top),
+                       num(f.top + f.height));
+    labels += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", num(p),
+                          num(f.top + f.height + 14), tick_label(x, xs));
+  }
+  for (double y = std::ceil(f.y0 / ys - 1e-9) * ys; y <= f.y1 + ys * 1e-9; y += ys) {
+    const double p = f.py(y);
+    svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\"/>\n", num(f.left), num(p),
+                       num(f.left + f.width));
+    labels += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{}</text>\n", num(f.left - 5),
+                          num(p + 4), tick_label(y, ys));
+  }
+  svg += "</g>\n<g class=\"tick-labels\" font-size=\"11\" fill=\"#444444\">\n" + labels + "</g>\n";
+  svg += fmt::format(
+      "<rect class=\"plot-area\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888888\"/>\n",
+      num(f.left), num(f.top), num(f.width), num(f.height));
+  svg += fmt::format("<text class=\"x-label\" x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">{}</text>\n",
+                     num(f.left + f.width / 2), num(options.height_px - 6), xml_escape(x_label));
+  svg += fmt::format(
+      "<text class=\"y-label\" x=\"14\" y=\"{0}\" text-anchor=\"middle\" font-size=\"12\" "
+      "transform=\"rotate(-90 14 {0})\">{1}</text>\n",
+      num(f.top + f.height / 2), xml_escape(y_label));
+}
+
+Frame plot_frame(const PlotOptions& options, double x0, double x1, double y0, double y1) {
+  widen(x0, x1);
+  widen(y0, y1);
+  const double left = 66.0;
+  const double top = 30.0;
+  return Frame{left, top, std::max(options.width_px - left - 18.0, 10.0),
+               std::max(options.height_px - top - 44.0, 10.0), x0, x1, y0, y1};
+}
+
+}  // namespace
+
+std::string xml_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+const char* view_name(View view) noexcept {
+  switch (view) {
+    case View::kFront: return "front";
+    case View::kSide: return "side";
+    case View::kAuto: break;
+  }
+  return "auto";
+}
+
+std::optional<View> parse_view(std::string_view text) noexcept {
+  if (text == "auto") return View::kAuto;
+  if (text == "front") return View::kFront;
+  if (text == "side") return View::kSide;
+  return std::nullopt;
+}
+
+View resolve_view(const PoseTrack& track, View requested) noexcept {
+  if (requested != View::kAuto) return requested;
+  if (track.points.empty()) return View::kFront;
+  double min_x = std::numeric_limits<double>::infinity();
+  double max_x = -min_x;
+  double min_z = min_x;
+  double max_z = -min_x;
+  for (const Vec3& p : track.points) {
+    min_x = std::min(min_x, p.x);
+    max_x = std::max(max_x, p.x);
+    min_z = std::min(min_z, p.z);
+    max_z = std::max(max_z, p.z);
+  }
+  return max_x - min_x >= max_z - min_z ? View::kFront : View::kSide;
+}
+
+double view_horizontal(View view, const Vec3& p) noexcept { return view == View::kSide ? -p.z : p.x; }
+
+std::vector<Bone> skeleton_bones(const Skeleton& skeleton) {
+  const auto& joints = skeleton.joints;
+  // Left/right by a name prefix whose mirrored prefix names another joint (see render.h).
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 4> kPrefixes = {
+      {{"Left", "Right"}, {"left", "right"}, {"L", "R"}, {"l", "r"}}};
+  auto side_of = [&](const std::string& name) {
+    for (const auto& [l, r] : kPrefixes) {
+      for (int mirror = 0; mirror < 2; ++mirror) {
+        const std::string_view mine = mirror == 0 ? l : r;
+        const std::string_view other = mirror == 0 ? r : l;
+        if (name.size() > mine.size() && std::string_view(name).starts_with(mine)) {
+          const std::string twin = std::string(other) + name.substr(mine.size());
+          if (skeleton.find(twin)) return mirror == 0 ? BodySide::kLeft : BodySide::kRight;
+        }
+      }
+    }
+    return BodySide::kCentre;
+  };
+  std::vector<BodySide> sides(joints.size());
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    sides[j] = side_of(joints[j].name);
+    // A joint without a side of its own (e.g. a finger whose twin is named differently) takes
+    // its parent's, so a whole limb has one colour while the spine, whose parents are all
+    // centre, stays centre.
+    if (sides[j] == BodySide::kCentre && joints[j].parent >= 0) {
+      sides[j] = sides[static_cast<std::size_t>(joints[j].parent)];
+    }
+  }
+  std::vector<Bone> bones;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (joints[j].parent >= 0) {
+      bones.push_back({static_cast<std::size_t>(joints[j].parent), j, sides[j]});
+    }
+  }
+  std::size_t site = joints.size();
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    for (std::size_t e = 0; e < joints[j].end_sites.size(); ++e) bones.push_back({j, site++, sides[j]});
+  }
+  return bones;
+}
+
+Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripPose> poses,
+                                  const KeyStripOptions& options) {
+  if (poses.empty()) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "no poses to draw");
+  if (track.points_per_frame == 0 || track.points.size() != track.frames * track.points_per_frame ||
+      track.root >= track.points_per_frame) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "empty or inconsistent pose track");
+  }
+  for (const StripPose& p : poses) {
+    if (p.row >= track.frames) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("pose row {} is outside the {} frames of the track", p.row, track.frames));
+    }
+  }
+  const View view = resolve_view(track, options.view);
+  // One scale for all poses: the vertical extent and the widest root-relative reach over the whole
+  // motion, not just the keys, so a pose's size in the strip compares with every other's.
+  double min_y = std::numeric_limits<double>::infinity();
+  double max_y = -min_y;
+  double half_w = 0.0;
+  for (std::size_t f = 0; f < track.frames; ++f) {
+    const auto pts = track.frame(f);
+    const double root_h = view_horizontal(view, pts[track.root]);
+    for (const Vec3& p : pts) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                    fmt::format("frame {} of the pose track has a non-finite position", f));
+      }
+      min_y = std::min(min_y, p.y);
+      max_y = std::max(max_y, p.y);
+      half_w = std::max(half_w, std::abs(view_horizontal(view, p) - root_h));
+    }
+  }
+  const double extent = std::max(max_y - min_y, 1e-9);
+  const double fig_h = std::max(options.figure_height_px, 10.0);
+  const double scale = fig_h / extent;  // pixels per skeleton unit
+  const double cell_w = std::max(2.0 * half_w * scale + 16.0, 92.0);
+  const double label_h = 40.0;
+  const double cell_h = 14.0 + fig_h + label_h;
+  const double margin = 16.0;
+  const double title_h = options.title.empty() ? 0.0 : 26.0;
+  const double caption_h = 34.0;
+  const std::size_t per_row = options.per_row == 0 ? poses.size() : options.per_row;
+  const std::size_t cols = std::min(per_row, poses.size());
+  const std::size_t rows = (poses.size() + per_row - 1) / per_row;
+  const double width = std::max(2 * margin + static_cast<double>(cols) * cell_w, 420.0);
+  const double height = margin + title_h + static_cast<double>(rows) * cell_h + caption_h;
+
+  std::string svg = svg_open(width, height);
+  svg += fmt::format("<g class=\"key-strip\" data-view=\"{}\" data-scale=\"{}\">\n", view_name(view),
+                     fmt::format("{:.6g}", scale));
+  if (!options.title.empty()) {
+    svg += fmt::format("<text class=\"strip-title\" x=\"{}\" y=\"{}\" font-size=\"15\" font-weight=\"bold\">{}</text>\n",
+                       num(margin), num(margin + 12), xml_escape(options.title));
+  }
+  for (std::size_t r = 0; r < rows; ++r) {
+    const double ground = margin + title_h + static_cast<double>(r) * cell_h + 14.0 + fig_h;
+    svg += fmt::format(
+        "<line class=\"ground\" x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"#9a8f7a\" stroke-width=\"2\"/>\n",
+        num(margin), num(ground), num(width - margin));
+  }
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const StripPose& pose = poses[i];
+    const std::size_t r = i / per_row;
+    const std::size_t c = i % per_row;
+    const double cx = margin + (static_cast<double>(c) + 0.5) * cell_w;
+    const double ground = margin + title_h + static_cast<double>(r) * cell_h + 14.0 + fig_h;
+    const auto pts = track.frame(pose.row);
+    const double root_h = view_horizontal(view, pts[track.root]);
+    auto sx = [&](const Vec3& p) { return cx + (view_horizontal(view, p) - root_h) * scale; };
+    auto sy = [&](const Vec3& p) { return ground - (p.y - min_y) * scale; };
+    svg += fmt::format("<g class=\"pose\" data-frame=\"{}\" data-row=\"{}\">\n", pose.file_frame, pose.row);
+    // Centre bones first, then the limbs on top, one path per side.
+    for (BodySide side : {BodySide::kCentre, BodySide::kLeft, BodySide::kRight}) {
+      std::string d;
+      for (const Bone& b : track.bones) {
+        if (b.side != side || b.from >= pts.size() || b.to >= pts.size()) continue;
+        d += fmt::format("M{} {}L{} {}", num(sx(pts[b.from])), num(sy(pts[b.from])), num(sx(pts[b.to])),
+                         num(sy(pts[b.to])));
+      }
+      if (d.empty()) continue;
+      svg += fmt::format(
+          "<path class=\"bones\" d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2.2\" "
+          "stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n",
+          d, side_colour(side));
+    }
+    svg += fmt::format("<circle class=\"root\" cx=\"{}\" cy=\"{}\" r=\"2.5\" fill=\"{}\"/>\n",
+                       num(sx(pts[track.root])), num(sy(pts[track.root])), kCentreColour);
+    svg += fmt::format(
+        "<text class=\"frame-label\" x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\" "
+        "font-weight=\"bold\">frame {}</text>\n",
+        num(cx), num(ground + 16), pose.file_frame);
+    svg += fmt::format(
+        "<text class=\"time-label\" x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"11\" "
+        "fill=\"#555555\">{:.3f} s</text>\n",
+        num(cx), num(ground + 31), pose.time_s);
+    svg += "</g>\n";
+  }
+  svg += fmt::format(
+      "<text class=\"caption\" x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"#555555\">{} view; each pose "
+      "centred on its own root's horizontal position; ground = lowest point over the motion; one "
+      "scale for all poses ({} px per unit); blue = left, red = right</text>\n",
+      num(margin), num(height - 14), view_name(view), fmt::format("{:.3g}", scale));
+  svg += "</g>\n</svg>\n";
+  return svg;
+}
+
+std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options) {
+  double x0 = std::numeric_limits<double>::infinity();
+  double x1 = -x0;
+  double y0 = x0;
+  double y1 = -x0;
+  const std::size_t n = std::min(plot.x.size(), plot.y.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(plot.x[i]) || !std::isfinite(plot.y[i])) continue;
+    x0 = std::min(x0, plot.x[i]);
+    x1 = std::max(x1, plot.x[i]);
+    y0 = std::min(y0, plot.y[i]);
+    y1 = std::max(y1, plot.y[i]);
+  }
+  if (plot.threshold && std::isfinite(*plot.threshold)) {
+    y0 = std::min(y0, *plot.threshold);
+    y1 = std::max(y1, *plot.threshold);
+  }
+  if (std::isfinite(y0) && std::isfinite(y1)) {
+    const double pad = (y1 - y0) * 0.06;
+    y0 -= pad;
+    y1 += pad;
+  }
+  const Frame f = plot_frame(options, x0, x1, y0, y1);
+  std::string svg = svg_open(options.width_px, options.height_px);
+  svg += "<g class=\"line-plot\">\n";
+  axes(svg, f, plot.x_label, plot.y_label, plot.title, options);
+  std::string marks;
+  for (double m : plot.markers_x) {
+    if (!std::isfinite(m) || m < f.x0 || m > f.x1) continue;
+    marks += fmt::format("<line class=\"key-mark\" x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\"/>\n",
+                         num(f.px(m)), num(f.top), num(f.top + f.height));
+  }
+  if (!marks.empty()) {
+    svg += "<g class=\"key-marks\" stroke=\"#f0a030\" stroke-width=\"1\" opacity=\"0.8\">\n" + marks + "</g>\n";
+  }
+  std::string d;
+  bool pen_down = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(plot.x[i]) || !std::isfinite(plot.y[i])) {
+      pen_down = false;
+      continue;
+    }
+    d += fmt::format("{}{} {}", pen_down ? "L" : "M", num(f.px(plot.x[i])), num(f.py(plot.y[i])));
+    pen_down = true;
+  }
+  if (!d.empty()) {
+    svg += fmt::format(
+        "<path class=\"series\" d=\"{}\" fill=\"none\" stroke=\"#1f5fb4\" stroke-width=\"1.5\" "
+        "stroke-linejoin=\"round\"/>\n",
+        d);
+  }
+  if (plot.threshold && std::isfinite(*plot.threshold)) {
+    const double y = f.py(*plot.threshold);
+    svg += fmt::format(
+        "<line class=\"threshold\" x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"#c62828\" "
+        "stroke-width=\"1.2\" stroke-dasharray=\"6 4\"/>\n",
+        num(f.left), num(y), num(f.left + f.width));
+    svg += fmt::format(
+        "<text class=\"threshold-label\" x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"11\" "
+        "fill=\"#c62828\">{}</text>\n",
+        num(f.left + f.width - 4), num(y - 4), xml_escape(plot.threshold_label));
+  }
+  svg += "</g>\n</svg>\n";
+  return svg;
+}
+
+std::vector<double> similarity_to_current_key(const FeatureMatrix& features,
+                                              std::span<const std::size_t> key_rows) {
+  std::vector<double> out(features.rows, 1.0);
+  std::size_t next = 0;  // index of the first key > r (keys before it are behind r)
+  std::size_t current = 0;
+  for (std::size_t r = 0; r < features.rows; ++r) {
+    // Step 4 compares row r with the key found before it; r itself becomes current afterwards.
+    while (next < key_rows.size() && key_rows[next] < r) current = key_rows[next++];
+    if (r == 0) continue;
+    out[r] = cosine_similarity(features.row(current), features.row(r));
+  }
+  return out;
+}
+
+namespace {
+
+std::vector<double> as_x(std::span<const std::size_t> file_frames) {
+  std::vector<double> x(file_frames.size());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(file_frames[i]);
+  return x;
+}
+
+std::vector<double> key_x(std::span<const std::size_t> file_frames, std::span<const std::size_t> key_rows) {
+  std::vector<double> x;
+  for (std::size_t k : key_rows) {
+    if (k < file_frames.size()) x.push_back(static_cast<double>(file_frames[k]));
+  }
+  return x;
+}
+
+}  // namespace
+
+std::string similarity_plot_svg(std::span<const double> similarity, std::span<const std::size_t> file_frames,
+                                std::span<const std::size_t> key_rows, double alpha,
+                                const PlotOptions& options) {
+  LinePlot plot;
+  plot.title = "Cosine similarity to the current key (paper Eq. 1); keys marked";
+  plot.x_label = "frame (file numbering)";
+  plot.y_label = "similarity";
+  plot.x = as_x(file_frames);
+  plot.y.assign(similarity.begin(), similarity.end());
+  plot.markers_x = key_x(file_frames, key_rows);
+  plot.threshold = alpha;
+  plot.threshold_label = fmt::format("alpha = {}", alpha);
+  return line_plot_svg(plot, options);
+}
+
+std::vector<double> per_frame_position_error(const PoseTrack& original, const PoseTrack& reconstructed) {
+  const std::size_t frames = std::min(original.frames, reconstructed.frames);
+  const std::size_t p = std::min(original.points_per_frame, reconstructed.points_per_frame);
+  std::vector<double> out(frames, 0.0);
+  if (p == 0) return out;
+  for (std::size_t f = 0; f < frames; ++f) {
+    const auto a = original.frame(f);
+    const auto b = reconstructed.frame(f);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < p; ++i) {
+      const double dx = a[i].x - b[i].x;
+      const double dy = a[i].y - b[i].y;
+      const double dz = a[i].z - b[i].z;
+      sum += std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+    out[f] = sum / static_cast<double>(p);
+  }
+  return out;
+}
+
+std::string error_plot_svg(std::span<const double> error, std::span<const std::size_t> file_frames,
+                           std::span<const std::size_t> key_rows, const std::string& y_label,
+                           const PlotOptions& options) {
+  LinePlot plot;
+  plot.title = "Reconstruction error per frame (linear interpolation between keys); keys marked";
+  plot.x_label = "frame (file numbering)";
+  plot.y_label = y_label;
+  plot.x = as_x(file_frames);
+  plot.y.assign(error.begin(), error.end());
+  plot.markers_x = key_x(file_frames, key_rows);
+  return line_plot_svg(plot, options);
+}
+
+std::string method_comparison_svg(std::span<const MethodSeries> series, const std::string& y_label,
+                                  const PlotOptions& options) {
+  static constexpr std::array<const char*, 8> kPalette = {"#1f5fb4", "#c62828", "#2e7d32", "#ef6c00",
+                                                          "#6a1b9a", "#00838f", "#5d4037", "#ad1457"};
+  double x0 = std::numeric_limits<double>::infinity();
+  double x1 = -x0;
+  double y0 = 0.0;  // errors are >= 0: the axis starts at zero so lines compare by height
+  double y1 = -x0;
+  for (const MethodSeries& s : series) {
+    for (const auto& [k, e] : s.points) {
+      if (!std::isfinite(k) || !std::isfinite(e)) continue;
+      x0 = std::min(x0, k);
+      x1 = std::max(x1, k);
+      y0 = std::min(y0, e);
+      y1 = std::max(y1, e);
+    }
+  }
+  if (std::isfinite(y1)) y1 += (y1 - y0) * 0.06;
+  const Frame f = plot_frame(options, x0, x1, y0, y1);
+  std::string svg = svg_open(options.width_px, options.height_px);
+  svg += "<g class=\"comparison-plot\">\n";
+  axes(svg, f, "number of keys", y_label, "Error against number of keys, per method", options);
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const char* colour = kPalette[i % kPalette.size()];
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& pt : series[i].points) {
+      if (std::isfinite(pt.first) && std::isfinite(pt.second)) pts.push_back(pt);
+    }
+    std::sort(pts.begin(), pts.end());
+    std::string d;
+    std::string dots;
+    for (const auto& [k, e] : pts) {
+      d += fmt::format("{}{} {}", d.empty() ? "M" : "L", num(f.px(k)), num(f.py(e)));
+      dots += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"3\"/>", num(f.px(k)), num(f.py(e)));
+    }
+    svg += fmt::format("<g class=\"method\" data-method=\"{}\" fill=\"{}\">\n", xml_escape(series[i].method),
+                       colour);
+    if (!d.empty()) {
+      svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.6\"/>\n", d, colour);
+    }
+    svg += dots + "\n";
+    const double ly = f.top + 14.0 + 16.0 * static_cast<double>(i);
+    const double lx = f.left + f.width - 150.0;
+    svg += fmt::format(
+        "<rect x=\"{}\" y=\"{}\" width=\"14\" height=\"4\"/><text class=\"legend\" x=\"{}\" y=\"{}\" "
+        "font-size=\"11\" fill=\"#222222\">{}</text>\n",
+        num(lx), num(ly - 5), num(lx + 20), num(ly), xml_escape(series[i].method));
+    svg += "</g>\n";
+  }
+  svg += "</g>\n</svg>\n";
+  return svg;
+}
+
+}  // namespace keypose

@@ -1,0 +1,407 @@
+// SVG figures: the key-pose strip (one pose group per key, labels, one scale, ground, camera),
+// the plots, PNG through rsvg-convert, and `keypose render` on real data.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "keypose/io.h"
+#include "keypose/render.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+// A stick figure of 7 points: 0 hips (root), 1 spine, 2 head (end site), 3 left knee, 4 left
+// foot, 5 right knee, 6 right foot. Scaled by `h` vertically, offset by (dx, dz).
+std::vector<Vec3> figure(double h, double dx, double dz, double arm = 1.0) {
+  return {{dx, 0.5 * h, dz},         {dx, 0.8 * h, dz},        {dx, h, dz},
+          {dx - arm, 0.25 * h, dz},  {dx - arm, 0.0, dz},      {dx + arm, 0.25 * h, dz},
+          {dx + arm, 0.0, dz}};
+}
+
+PoseTrack track_of(const std::vector<std::vector<Vec3>>& frames) {
+  PoseTrack t;
+  t.points_per_frame = frames.front().size();
+  t.frames = frames.size();
+  for (const auto& f : frames) t.points.insert(t.points.end(), f.begin(), f.end());
+  t.bones = {{0, 1, BodySide::kCentre}, {1, 2, BodySide::kCentre}, {0, 3, BodySide::kLeft},
+             {3, 4, BodySide::kLeft},   {0, 5, BodySide::kRight},  {5, 6, BodySide::kRight}};
+  t.root = 0;
+  return t;
+}
+
+std::vector<std::string> matches(const std::string& text, const std::string& pattern, int group = 1) {
+  std::vector<std::string> out;
+  const std::regex re(pattern);
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
+    out.push_back((*it)[group].str());
+  }
+  return out;
+}
+
+std::vector<double> numbers(const std::string& text) {
+  std::vector<double> out;
+  const std::regex re(R"(-?[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?|nan|inf)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
+    const std::string s = it->str();
+    out.push_back(s == "nan" || s == "inf" ? std::numeric_limits<double>::quiet_NaN() : std::stod(s));
+  }
+  return out;
+}
+
+// Tiny XML walk: every '<' opens a tag that is closed by '>' and element names balance.
+bool balanced_xml(const std::string& svg) {
+  std::vector<std::string> stack;
+  const std::regex tag(R"(<(/?)([a-zA-Z]+)[^>]*?(/?)>)");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), tag); it != std::sregex_iterator(); ++it) {
+    const bool closing = (*it)[1] == "/";
+    const bool self = (*it)[3] == "/";
+    const std::string name = (*it)[2];
+    if (closing) {
+      if (stack.empty() || stack.back() != name) return false;
+      stack.pop_back();
+    } else if (!self) {
+      stack.push_back(name);
+    }
+  }
+  return stack.empty();
+}
+
+struct ViewBox {
+  double x, y, w, h;
+};
+
+ViewBox view_box(const std::string& svg) {
+  const auto v = matches(svg, R"(viewBox="([^"]*)\")");
+  EXPECT_EQ(v.size(), 1u);
+  if (v.empty()) return {0, 0, 0, 0};
+  const auto n = numbers(v[0]);
+  EXPECT_EQ(n.size(), 4u);
+  if (n.size() != 4) return {0, 0, 0, 0};
+  return {n[0], n[1], n[2], n[3]};
+}
+
+// The pose groups of a strip, in order.
+std::vector<std::string> pose_groups(const std::string& svg) {
+  return matches(svg, R"((<g class="pose"[\s\S]*?</g>))");
+}
+
+// Vertical pixel extent (min y, max y) of the bone paths of a pose group.
+std::pair<double, double> path_y_extent(const std::string& group) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const std::string& d : matches(group, R"(<path class="bones" d="([^"]*)\")")) {
+    const auto n = numbers(d);
+    for (std::size_t i = 1; i < n.size(); i += 2) {
+      lo = std::min(lo, n[i]);
+      hi = std::max(hi, n[i]);
+    }
+  }
+  return {lo, hi};
+}
+
+TEST(SkeletonBones, BonesToChildrenAndEndSitesWithSides) {
+  Skeleton s;
+  auto add = [&](std::string name, int parent, std::size_t sites = 0) {
+    Joint j;
+    j.name = std::move(name);
+    j.parent = parent;
+    j.end_sites.resize(sites);
+    s.joints.push_back(j);
+  };
+  add("root", -1);
+  add("lowerback", 0);
+  add("head", 1, 1);
+  add("lfemur", 0);
+  add("ltibia", 3, 1);
+  add("rfemur", 0);
+  add("rtibia", 5, 1);
+  add("LeftArm", 1);
+  add("RightArm", 1);
+  add("LeftHandThumb", 7, 1);  // no twin: inherits its parent's side
+  const auto bones = skeleton_bones(s);
+  // 9 parent->child bones + 4 end sites.
+  ASSERT_EQ(bones.size(), 13u);
+  auto side_of_to = [&](std::size_t to) {
+    for (const Bone& b : bones) {
+      if (b.to == to) return b.side;
+    }
+    ADD_FAILURE() << "no bone to " << to;
+    return BodySide::kCentre;
+  };
+  EXPECT_EQ(side_of_to(1), BodySide::kCentre);  // lowerback: "rowerback" does not exist
+  EXPECT_EQ(side_of_to(3), BodySide::kLeft);
+  EXPECT_EQ(side_of_to(5), BodySide::kRight);
+  EXPECT_EQ(side_of_to(7), BodySide::kLeft);
+  EXPECT_EQ(side_of_to(8), BodySide::kRight);
+  EXPECT_EQ(side_of_to(9), BodySide::kLeft);
+  // End sites come after the 10 joints, in joint order: head, ltibia, rtibia, LeftHandThumb.
+  EXPECT_EQ(bones[9].from, 2u);
+  EXPECT_EQ(bones[9].to, 10u);
+  EXPECT_EQ(bones[10].from, 4u);
+  EXPECT_EQ(bones[10].side, BodySide::kLeft);
+  EXPECT_EQ(bones[12].from, 9u);
+  EXPECT_EQ(bones[12].to, 13u);
+}
+
+TEST(View, AutoLooksAcrossTheLargerHorizontalSpread) {
+  // Travelling along z: the side view shows the travel.
+  const PoseTrack along_z = track_of({figure(10, 0, 0, 0.5), figure(10, 0, 30, 0.5)});
+  EXPECT_EQ(resolve_view(along_z, View::kAuto), View::kSide);
+  const PoseTrack along_x = track_of({figure(10, 0, 0), figure(10, 30, 0)});
+  EXPECT_EQ(resolve_view(along_x, View::kAuto), View::kFront);
+  EXPECT_EQ(resolve_view(along_x, View::kSide), View::kSide);
+  EXPECT_EQ(parse_view("side"), View::kSide);
+  EXPECT_EQ(parse_view("front"), View::kFront);
+  EXPECT_EQ(parse_view("auto"), View::kAuto);
+  EXPECT_FALSE(parse_view("top").has_value());
+  EXPECT_DOUBLE_EQ(view_horizontal(View::kSide, {1, 2, 3}), -3.0);
+  EXPECT_DOUBLE_EQ(view_horizontal(View::kFront, {1, 2, 3}), 1.0);
+}
+
+TEST(KeyStrip, OnePoseGroupPerKeyWithLabelsInOrder) {
+  // Frame 1 stands 10 units tall, frame 2 crouches at 5, travelling in x.
+  const PoseTrack t = track_of({figure(10, 0, 0), figure(10, 5, 0), figure(5, 10, 0), figure(10, 15, 0)});
+  const std::vector<StripPose> poses = {{0, 1, 1 / 120.0}, {2, 3, 3 / 120.0}, {3, 4, 4 / 120.0}};
+  KeyStripOptions opt;
+  opt.view = View::kFront;
+  opt.figure_height_px = 100;
+  opt.title = "walk <02_01>";
+  auto svg = key_strip_svg(t, poses, opt);
+  ASSERT_TRUE(svg) << svg.error().message;
+  EXPECT_TRUE(balanced_xml(*svg));
+  EXPECT_NE(svg->find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
+  EXPECT_NE(svg->find("walk &lt;02_01&gt;"), std::string::npos);  // title escaped
+  const auto groups = pose_groups(*svg);
+  ASSERT_EQ(groups.size(), 3u);
+  EXPECT_EQ(matches(*svg, R"(<g class="pose" data-frame="([0-9]+)\")"),
+            (std::vector<std::string>{"1", "3", "4"}));
+  EXPECT_EQ(matches(*svg, R"(class="frame-label"[^>]*>frame ([0-9]+)<)"),
+            (std::vector<std::string>{"1", "3", "4"}));
+  EXPECT_EQ(matches(*svg, R"(class="time-label"[^>]*>([0-9.]+) s<)"),
+            (std::vector<std::string>{"0.008", "0.025", "0.033"}));
+  const ViewBox vb = view_box(*svg);
+  EXPECT_EQ(vb.x, 0);
+  EXPECT_EQ(vb.y, 0);
+  EXPECT_GT(vb.w, 3 * 92.0 - 1);  // three cells side by side
+  EXPECT_GT(vb.h, 100.0);
+  EXPECT_LT(vb.w, 2000.0);
+  EXPECT_LT(vb.h, 1000.0);
+  // Every coordinate finite and inside the view box.
+  for (const std::string& g : groups) {
+    for (const std::string& d : matches(g, R"(<path class="bones" d="([^"]*)\")")) {
+      const auto n = numbers(d);
+      ASSERT_FALSE(n.empty());
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(n[i]));
+        EXPECT_GE(n[i], 0.0);
+        EXPECT_LE(n[i], i % 2 == 0 ? vb.w : vb.h);
+      }
+    }
+  }
+  // One scale for all: the crouch (5 units) is half as tall as the standing pose (10 units),
+  // and the standing one is figure_height_px tall. Both feet stand on the ground line.
+  const auto [top0, bottom0] = path_y_extent(groups[0]);
+  const auto [top1, bottom1] = path_y_extent(groups[1]);
+  EXPECT_NEAR(bottom0 - top0, 100.0, 0.02);
+  EXPECT_NEAR(bottom1 - top1, 50.0, 0.02);
+  EXPECT_NEAR(bottom0, bottom1, 0.02);
+  const auto ground = matches(*svg, R"(<line class="ground" x1="[^"]*" y1="([^"]*)\")");
+  ASSERT_EQ(ground.size(), 1u);
+  EXPECT_NEAR(std::stod(ground[0]), bottom0, 0.02);
+  // Each pose is centred on its own root: the hips sit at the centre of each cell although the
+  // figure travelled 15 units.
+  const auto roots = matches(*svg, R"(<circle class="root" cx="([^"]*)\")");
+  ASSERT_EQ(roots.size(), 3u);
+  const double cell = std::stod(roots[1]) - std::stod(roots[0]);
+  EXPECT_GT(cell, 0.0);
+  EXPECT_NEAR(std::stod(roots[2]) - std::stod(roots[1]), cell, 0.02);
+  EXPECT_NE(svg->find("centred on its own root"), std::string::npos);
+}
+
+TEST(KeyStrip, SideViewDrawsDepthAndWrapsRows) {
+  // Legs spread along z only: in the front view they overlap, in the side view they do not.
+  std::vector<Vec3> f = figure(10, 0, 0, 0);
+  f[4].z = 3.0;  // left foot forward
+  f[6].z = -3.0;
+  const PoseTrack t = track_of({f, f, f});
+  KeyStripOptions opt;
+  opt.per_row = 2;
+  auto svg = key_strip_svg(t, std::vector<StripPose>{{0, 0, 0}, {1, 1, 0}, {2, 2, 0}}, opt);
+  ASSERT_TRUE(svg);
+  EXPECT_NE(svg->find("data-view=\"side\""), std::string::npos);
+  EXPECT_EQ(matches(*svg, R"((<line class="ground"))").size(), 2u);  // 3 poses, 2 per row
+  const auto groups = pose_groups(*svg);
+  ASSERT_EQ(groups.size(), 3u);
+  // Left foot (forward, +z) is drawn left of the right foot in the side view (screen x = -z).
+  const auto left = matches(groups[0], R"(stroke="#1f5fb4")");
+  EXPECT_EQ(left.size(), 1u);
+}
+
+TEST(KeyStrip, RejectsBadInput) {
+  const PoseTrack t = track_of({figure(10, 0, 0), figure(10, 1, 0)});
+  EXPECT_FALSE(key_strip_svg(t, {}));
+  EXPECT_EQ(key_strip_svg(t, std::vector<StripPose>{{2, 2, 0}}).error().code, ErrorCode::kInvalidArgument);
+  PoseTrack bad = t;
+  bad.points[3].y = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(key_strip_svg(bad, std::vector<StripPose>{{0, 0, 0}}));
+}
+
+TEST(Plots, SimilarityToCurrentKeyFollowsTheCurrentKey) {
+  FeatureMatrix fm;
+  fm.rows = 4;
+  fm.dims = 2;
+  fm.values = {1, 0, 1, 1, 0, 1, 0, 2};  // rows: (1,0) (1,1) (0,1) (0,2)
+  const std::vector<std::size_t> keys = {0, 2, 3};
+  const auto s = similarity_to_current_key(fm, keys);
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_DOUBLE_EQ(s[0], 1.0);
+  EXPECT_NEAR(s[1], std::sqrt(0.5), 1e-12);  // row 1 against key 0
+  EXPECT_NEAR(s[2], 0.0, 1e-12);             // row 2 against key 0: the drop that made it a key
+  EXPECT_NEAR(s[3], 1.0, 1e-12);             // row 3 against key 2
+}
+
+TEST(Plots, SimilarityPlotMarksKeysAndAlpha) {
+  const std::vector<double> sim = {1.0, 0.99, 0.97, 0.93, 1.0, 0.96};
+  const std::vector<std::size_t> frames = {1, 2, 3, 4, 5, 6};
+  const std::vector<std::size_t> keys = {0, 3, 5};
+  const std::string svg = similarity_plot_svg(sim, frames, keys, 0.95);
+  EXPECT_TRUE(balanced_xml(svg));
+  EXPECT_EQ(matches(svg, R"((class="key-mark"))").size(), 3u);
+  EXPECT_NE(svg.find("alpha = 0.95"), std::string::npos);
+  const auto d = matches(svg, R"(<path class="series" d="([^"]*)\")");
+  ASSERT_EQ(d.size(), 1u);
+  const auto n = numbers(d[0]);
+  ASSERT_EQ(n.size(), 12u);  // 6 points
+  // Threshold line lies between the 0.93 point and the 0.96 point in screen y (y grows down).
+  const auto thr = matches(svg, R"(<line class="threshold" x1="[^"]*" y1="([^"]*)\")");
+  ASSERT_EQ(thr.size(), 1u);
+  const double ty = std::stod(thr[0]);
+  EXPECT_LT(ty, n[7]);   // point 3 (0.93) is below the line
+  EXPECT_GT(ty, n[11]);  // point 5 (0.96) is above it
+  const ViewBox vb = view_box(svg);
+  EXPECT_EQ(vb.w, 820.0);
+  EXPECT_EQ(vb.h, 260.0);
+}
+
+TEST(Plots, ErrorPerFrameAndNonFiniteBreaksTheLine) {
+  const PoseTrack a = track_of({figure(10, 0, 0), figure(10, 0, 0)});
+  PoseTrack b = a;
+  for (std::size_t i = 7; i < 14; ++i) b.points[i].x += 2.0;  // frame 1 moved 2 units
+  const auto err = per_frame_position_error(a, b);
+  ASSERT_EQ(err.size(), 2u);
+  EXPECT_DOUBLE_EQ(err[0], 0.0);
+  EXPECT_DOUBLE_EQ(err[1], 2.0);
+  LinePlot p;
+  p.x = {0, 1, 2, 3};
+  p.y = {1, std::numeric_limits<double>::quiet_NaN(), 2, 3};
+  const std::string svg = line_plot_svg(p);
+  const auto d = matches(svg, R"(<path class="series" d="([^"]*)\")");
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(std::count(d[0].begin(), d[0].end(), 'M'), 2);  // broken at the NaN
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+  const std::string e = error_plot_svg(err, std::vector<std::size_t>{1, 2},
+                                       std::vector<std::size_t>{0, 1}, "mean joint error (units)");
+  EXPECT_NE(e.find("mean joint error (units)"), std::string::npos);
+  EXPECT_EQ(matches(e, R"((class="key-mark"))").size(), 2u);
+}
+
+TEST(Plots, MethodComparisonOneLinePerMethod) {
+  const std::vector<MethodSeries> series = {
+      {"cosine", {{20, 4.0}, {10, 9.0}, {40, 1.5}}},
+      {"uniform", {{10, 12.0}, {20, 6.0}, {40, 2.0}}},
+  };
+  const std::string svg = method_comparison_svg(series, "paper E");
+  EXPECT_TRUE(balanced_xml(svg));
+  EXPECT_EQ(matches(svg, R"(<g class="method" data-method="([a-z]+)\")"),
+            (std::vector<std::string>{"cosine", "uniform"}));
+  EXPECT_EQ(matches(svg, R"((<circle ))").size(), 6u);
+  // Points sorted by key count: x of the cosine path increases.
+  const auto d = matches(svg, R"(<g class="method"[^>]*>\s*<path d="([^"]*)\")");
+  ASSERT_EQ(d.size(), 2u);
+  const auto n = numbers(d[0]);
+  ASSERT_EQ(n.size(), 6u);
+  EXPECT_LT(n[0], n[2]);
+  EXPECT_LT(n[2], n[4]);
+  EXPECT_LT(n[1], n[3]);  // 9.0 at 10 keys is drawn higher (smaller y) than 4.0 at 20
+}
+
+TEST(Xml, Escape) { EXPECT_EQ(xml_escape("a<b>&\"'"), "a&lt;b&gt;&amp;&quot;&#39;"); }
+
+// PNG signature, IHDR width and height.
+struct PngInfo {
+  bool ok = false;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::size_t bytes = 0;
+};
+
+PngInfo png_info(const std::filesystem::path& path) {
+  PngInfo info;
+  auto data = read_file(path);
+  if (!data || data->size() < 24) return info;
+  static const unsigned char kSig[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
+  if (data->compare(0, 8, std::string(reinterpret_cast<const char*>(kSig), 8)) != 0) return info;
+  if (data->compare(12, 4, "IHDR") != 0) return info;
+  auto be32 = [&](std::size_t at) {
+    const auto* u = reinterpret_cast<const unsigned char*>(data->data() + at);
+    return (std::uint32_t{u[0]} << 24) | (std::uint32_t{u[1]} << 16) | (std::uint32_t{u[2]} << 8) | u[3];
+  };
+  info.width = be32(16);
+  info.height = be32(20);
+  info.bytes = data->size();
+  info.ok = true;
+  return info;
+}
+
+TEST(Png, StripRendersToANonBlankPngOfTheSvgSize) {
+  if (!have_rsvg_convert()) GTEST_SKIP() << "rsvg-convert not installed (Debian librsvg2-bin)";
+  const auto dir = test::scratch_dir("render_png");
+  const PoseTrack t = track_of({figure(10, 0, 0), figure(8, 1, 0), figure(6, 2, 0), figure(10, 3, 0)});
+  auto svg = key_strip_svg(t, std::vector<StripPose>{{0, 0, 0}, {1, 1, 0.1}, {2, 2, 0.2}, {3, 3, 0.3}});
+  ASSERT_TRUE(svg);
+  const ViewBox vb = view_box(*svg);
+  ASSERT_TRUE(write_file_atomic(dir / "strip.svg", *svg));
+  // The same canvas with nothing drawn on it, as the blank reference.
+  const std::string blank = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\">"
+      "<rect x=\"0\" y=\"0\" width=\"{0}\" height=\"{1}\" fill=\"#ffffff\"/></svg>\n",
+      vb.w, vb.h);
+  ASSERT_TRUE(write_file_atomic(dir / "blank.svg", blank));
+  ASSERT_TRUE(svg_to_png((dir / "strip.svg").string(), (dir / "strip.png").string()));
+  ASSERT_TRUE(svg_to_png((dir / "blank.svg").string(), (dir / "blank.png").string()));
+  const PngInfo strip = png_info(dir / "strip.png");
+  const PngInfo empty = png_info(dir / "blank.png");
+  ASSERT_TRUE(strip.ok);
+  ASSERT_TRUE(empty.ok);
+  EXPECT_EQ(strip.width, static_cast<std::uint32_t>(std::lround(vb.w)));
+  EXPECT_EQ(strip.height, static_cast<std::uint32_t>(std::lround(vb.h)));
+  // Lines and text do not compress like a blank canvas of the same size.
+  EXPECT_GT(strip.bytes, 4 * empty.bytes) << strip.bytes << " vs blank " << empty.bytes;
+  EXPECT_FALSE(std::filesystem::exists(dir / "strip.png.tmp-keypose"));
+}
+
+TEST(Png, MissingRsvgConvertIsAnIoError) {
+  const char* old = std::getenv("PATH");
+  const std::string saved = old != nullptr ? old : "";
+  ::setenv("PATH", "/nonexistent-keypose", 1);
+  EXPECT_FALSE(have_rsvg_convert());
+  auto r = svg_to_png("a.svg", "a.png");
+  ::setenv("PATH", saved.c_str(), 1);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kIo);
+  EXPECT_NE(r.error().message.find("librsvg2-bin"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace keypose
