@@ -1,0 +1,81 @@
+#pragma once
+// Error where it shows: joint positions after forward kinematics, in centimetres, and the
+// angular error of every joint; and error budgets (the fewest keys that keep the position error
+// under a bound). The paper's E (keypose/metrics.h) sums squared degrees and skeleton units over
+// channels, which an animator cannot read; this is the measure of ACL and of production tools.
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "keypose/error.h"
+#include "keypose/motion.h"
+#include "keypose/reconstruct.h"
+#include "keypose/select.h"
+
+namespace keypose {
+
+/// Centimetres per skeleton unit of the CMU files: their unit is 1/0.45 inch (ASF
+/// ":units length 0.45"), so 1 unit = 2.54 / 0.45 cm = 5.644 cm.
+inline constexpr double kCmuUnitCm = 2.54 / 0.45;
+
+struct PositionErrorOptions {
+  double unit_cm = kCmuUnitCm;  ///< centimetres per skeleton unit (> 0)
+};
+
+/// Where the largest position error happened.
+struct WorstPoint {
+  std::size_t frame = 0;   ///< frame index of the motions compared (0-based)
+  std::size_t joint = 0;   ///< index into skeleton.joints
+  std::string joint_name;
+  double cm = 0.0;
+};
+
+/// Position error over every frame and joint (joint origins; End Sites are not counted), cm, and
+/// angular error of the local joint rotations, degrees.
+struct PositionError {
+  double mean_cm = 0.0;  ///< mean over frames x joints of the distance
+  double rms_cm = 0.0;   ///< root mean square of the same distances
+  double max_cm = 0.0;
+  double p95_cm = 0.0;   ///< 95th percentile (nearest rank)
+  WorstPoint worst;
+  std::vector<double> frame_mean_cm;  ///< per frame: mean over joints
+  std::vector<double> frame_max_cm;   ///< per frame: max over joints
+  std::vector<double> joint_mean_deg; ///< per joint: mean angle between the local rotations
+  std::vector<double> joint_max_deg;  ///< per joint: max of that angle
+  double angle_mean_deg = 0.0;        ///< mean over frames x joints (joints with rotations)
+  double angle_max_deg = 0.0;
+};
+
+/// Compares two motions on the same skeleton frame by frame. kMismatch when the skeletons' channel
+/// counts or the frame counts differ; kInvalidArgument when unit_cm <= 0 or there are no frames.
+Result<PositionError> position_error(const Motion& original, const Motion& reconstructed,
+                                     const PositionErrorOptions& options = {});
+
+/// Largest joint position error in cm of reconstructed frames [first, last] against original,
+/// with early exit: returns as soon as a frame exceeds stop_above_cm (then the value returned is
+/// only known to exceed it). Preconditions as for position_error, first <= last < frames.
+double max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,
+                             std::size_t last, double unit_cm, double stop_above_cm);
+
+/// An error budget: the fewest keys whose reconstruction stays within max_cm on every frame and
+/// joint.
+struct ErrorBudget {
+  double max_cm = 1.0;                 ///< the bound, centimetres (> 0)
+  PositionErrorOptions position;
+  ReconstructOptions reconstruct;      ///< how frames between keys are rebuilt
+};
+
+/// Keys of method under an error budget. greedy: keys are removed, cheapest first by the largest
+/// position error of the segment they would leave (the segment is rebuilt with reconstruct()
+/// and posed), and a key whose removal would break the bound stays; the result meets the bound by
+/// construction. Any other method (optimal among them): the smallest key count for which the
+/// method's selection meets the bound, by bisection over the key count (the position error of a
+/// method's selection is not strictly monotone in the count, so a smaller count can exist;
+/// all frames as keys always meets it). params gain max_cm and measured max_cm.
+/// kInvalidArgument for an unknown method or max_cm <= 0.
+Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
+                                      const SelectionRequest& request, const ErrorBudget& budget);
+
+}  // namespace keypose

@@ -1,0 +1,246 @@
+// Position error after forward kinematics, in centimetres, angular error per joint, and error
+// budgets (docs/algorithms.md, "Position error" and "Error budgets").
+
+#include "keypose/position_error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <optional>
+#include <queue>
+
+#include "keypose/kinematics.h"
+#include "keypose/select_extra.h"
+
+namespace keypose {
+
+namespace {
+
+double distance(const Vec3& a, const Vec3& b) noexcept {
+  const double dx = a.x - b.x;
+  const double dy = a.y - b.y;
+  const double dz = a.z - b.z;
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+Result<void> check_pair(const Motion& a, const Motion& b) {
+  if (a.channels() != b.channels() || a.skeleton.joints.size() != b.skeleton.joints.size()) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("motions differ in skeleton: {} vs {} channels", a.channels(), b.channels()));
+  }
+  if (a.frames != b.frames) {
+    return fail(ErrorCode::kMismatch, "", 0, 0, fmt::format("motions differ in length: {} vs {} frames", a.frames, b.frames));
+  }
+  return {};
+}
+
+bool has_rotation(const Joint& j) {
+  return std::any_of(j.channels.begin(), j.channels.end(), [](ChannelType c) { return is_rotation(c); });
+}
+
+}  // namespace
+
+Result<PositionError> position_error(const Motion& original, const Motion& reconstructed,
+                                     const PositionErrorOptions& options) {
+  if (auto ok = check_pair(original, reconstructed); !ok) return std::unexpected(ok.error());
+  if (!(options.unit_cm > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
+  }
+  if (original.frames == 0) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "no frames to compare");
+  const Skeleton& sk = original.skeleton;
+  const std::size_t nj = sk.joints.size();
+  const std::size_t np = fk_point_count(sk);  // joints, then end sites: only the joints count
+  const std::size_t n = original.frames;
+  std::vector<Vec3> pa;
+  std::vector<Vec3> pb;
+  world_positions(original, pa);
+  world_positions(reconstructed, pb);
+
+  PositionError e;
+  e.frame_mean_cm.assign(n, 0.0);
+  e.frame_max_cm.assign(n, 0.0);
+  std::vector<double> all;
+  all.reserve(n * nj);
+  double sum = 0.0;
+  double sum2 = 0.0;
+  for (std::size_t f = 0; f < n; ++f) {
+    double fsum = 0.0;
+    for (std::size_t j = 0; j < nj; ++j) {
+      const double d = distance(pa[f * np + j], pb[f * np + j]) * options.unit_cm;
+      all.push_back(d);
+      fsum += d;
+      sum += d;
+      sum2 += d * d;
+      e.frame_max_cm[f] = std::max(e.frame_max_cm[f], d);
+      if (d > e.worst.cm) e.worst = {f, j, sk.joints[j].name, d};
+    }
+    e.frame_mean_cm[f] = fsum / static_cast<double>(nj);
+  }
+  const double count = static_cast<double>(all.size());
+  e.mean_cm = sum / count;
+  e.rms_cm = std::sqrt(sum2 / count);
+  e.max_cm = e.worst.cm;
+  if (e.max_cm == 0.0) e.worst = {0, 0, sk.joints.empty() ? "" : sk.joints[0].name, 0.0};
+  // Nearest-rank 95th percentile: the ceil(0.95 N)-th smallest value.
+  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * count));
+  const auto nth = all.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(rank, 1) - 1);
+  std::nth_element(all.begin(), nth, all.end());
+  e.p95_cm = *nth;
+
+  // Angular error of each joint's local rotation, via quaternions (q and -q are the same
+  // rotation, which angle_between_deg accounts for).
+  std::vector<Quat> qa;
+  std::vector<Quat> qb;
+  local_rotations(original, qa);
+  local_rotations(reconstructed, qb);
+  e.joint_mean_deg.assign(nj, 0.0);
+  e.joint_max_deg.assign(nj, 0.0);
+  double asum = 0.0;
+  std::size_t acount = 0;
+  for (std::size_t j = 0; j < nj; ++j) {
+    if (!has_rotation(sk.joints[j])) continue;
+    for (std::size_t f = 0; f < n; ++f) {
+      const double deg = angle_between_deg(qa[f * nj + j], qb[f * nj + j]);
+      e.joint_mean_deg[j] += deg;
+      e.joint_max_deg[j] = std::max(e.joint_max_deg[j], deg);
+      e.angle_max_deg = std::max(e.angle_max_deg, deg);
+      asum += deg;
+      ++acount;
+    }
+    e.joint_mean_deg[j] /= static_cast<double>(n);
+  }
+  e.angle_mean_deg = acount > 0 ? asum / static_cast<double>(acount) : 0.0;
+  return e;
+}
+
+double max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,
+                             std::size_t last, double unit_cm, double stop_above_cm) {
+  const Skeleton& sk = original.skeleton;
+  const std::size_t nj = sk.joints.size();
+  std::vector<Vec3> pa(fk_point_count(sk));
+  std::vector<Vec3> pb(pa.size());
+  std::vector<Mat3> rot(nj);
+  double worst = 0.0;
+  for (std::size_t f = first; f <= last; ++f) {
+    forward_kinematics(sk, original.frame(f), pa, rot);
+    forward_kinematics(sk, reconstructed.frame(f), pb, rot);
+    for (std::size_t j = 0; j < nj; ++j) worst = std::max(worst, distance(pa[j], pb[j]) * unit_cm);
+    if (worst > stop_above_cm) return worst;
+  }
+  return worst;
+}
+
+namespace {
+
+// Greedy removal under a position bound. Removing key k (neighbours p < k < q) rebuilds frames
+// p..q from p and q alone; its cost is the largest position error on those frames. The cheapest
+// removal is made while it stays within the bound; a removal changes only the neighbours' costs
+// (heap with version stamps, as in select_greedy).
+KeySelection greedy_max_error(const Motion& motion, const ErrorBudget& budget) {
+  const std::size_t n = motion.frames;
+  std::vector<std::size_t> prev(n);
+  std::vector<std::size_t> next(n);
+  std::vector<std::size_t> version(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    prev[k] = k == 0 ? 0 : k - 1;
+    next[k] = k + 1;
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  auto cost = [&](std::size_t k) {
+    const std::size_t p = prev[k];
+    const std::size_t q = next[k];
+    const Motion original = slice_frames(motion, p, q - p + 1);
+    const std::size_t keys[2] = {0, q - p};
+    const Motion rebuilt = reconstruct(original, keys, budget.reconstruct);
+    const double c = max_position_error_cm(original, rebuilt, 1, q - p - 1, budget.position.unit_cm, budget.max_cm);
+    return c > budget.max_cm ? inf : c;
+  };
+  struct Entry {
+    double cost;
+    std::size_t key;
+    std::size_t version;
+    bool operator>(const Entry& o) const noexcept { return cost != o.cost ? cost > o.cost : key > o.key; }
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  for (std::size_t k = 1; k + 1 < n; ++k) heap.push({cost(k), k, 0});
+  while (!heap.empty()) {
+    const Entry e = heap.top();
+    heap.pop();
+    if (e.version != version[e.key]) continue;
+    if (e.cost == inf) break;  // the cheapest removal breaks the bound: so does every other
+    const std::size_t p = prev[e.key];
+    const std::size_t q = next[e.key];
+    next[p] = q;
+    prev[q] = p;
+    version[e.key] = static_cast<std::size_t>(-1);
+    if (p != 0) heap.push({cost(p), p, ++version[p]});
+    if (q != n - 1) heap.push({cost(q), q, ++version[q]});
+  }
+  KeySelection sel;
+  sel.method = "greedy";
+  for (std::size_t k = 0; k < n; k = next[k]) sel.keys.push_back(k);
+  sel.params = {{"keys", static_cast<double>(sel.keys.size())}};
+  return sel;
+}
+
+}  // namespace
+
+Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
+                                      const SelectionRequest& request, const ErrorBudget& budget) {
+  if (!(budget.max_cm > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("--max-error must be > 0 cm, got {}", budget.max_cm));
+  }
+  if (!(budget.position.unit_cm > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", budget.position.unit_cm));
+  }
+  const Motion& motion = input.motion;
+  if (motion.frames < 2) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key frame selection needs at least 2 frames, got {}", motion.frames));
+  }
+  const SelectorInfo* info = find_selector(method);
+  if (info == nullptr) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unknown method '{}'", method));
+  }
+  auto measure = [&](const KeySelection& sel) {
+    const Motion rebuilt = reconstruct(motion, sel.keys, budget.reconstruct);
+    return max_position_error_cm(motion, rebuilt, 0, motion.frames - 1, budget.position.unit_cm,
+                                 std::numeric_limits<double>::infinity());
+  };
+  KeySelection best;
+  if (method == "greedy") {
+    best = greedy_max_error(motion, budget);
+  } else {
+    // Smallest count whose selection meets the bound, assuming the error falls with the count.
+    std::size_t lo = 2;
+    std::size_t hi = motion.frames;
+    std::optional<KeySelection> at_hi;
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      SelectionRequest r = request;
+      r.key_count = mid;
+      auto sel = info->select(input, r);
+      if (!sel) return std::unexpected(sel.error());
+      if (measure(*sel) <= budget.max_cm) {
+        hi = mid;
+        at_hi = std::move(*sel);
+      } else {
+        lo = mid + 1;
+      }
+    }
+    if (!at_hi || at_hi->keys.size() != hi) {
+      SelectionRequest r = request;
+      r.key_count = hi;
+      auto sel = info->select(input, r);
+      if (!sel) return std::unexpected(sel.error());
+      at_hi = std::move(*sel);
+    }
+    best = std::move(*at_hi);
+  }
+  best.params.push_back({"max_error_cm", budget.max_cm});
+  best.params.push_back({"measured_max_cm", measure(best)});
+  return best;
+}
+
+}  // namespace keypose

@@ -1,0 +1,157 @@
+// Position error after forward kinematics (cm), angular error, and the --max-error budget.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "keypose/load.h"
+#include "keypose/pipeline.h"
+#include "keypose/position_error.h"
+#include "keypose/reconstruct.h"
+#include "keypose/select_extra.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+using C = ChannelType;
+
+// Root (6 channels) with a chain of three joints, 10 units apart along y.
+Motion chain(std::size_t frames) {
+  Motion m;
+  m.frame_time = 1.0 / 120.0;
+  m.skeleton.joints.push_back({"root", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}});
+  for (int j = 0; j < 3; ++j) {
+    m.skeleton.joints.push_back({"j" + std::to_string(j), j, {0, 10, 0}, {C::kZrotation, C::kXrotation, C::kYrotation},
+                                 6 + 3 * static_cast<std::size_t>(j), {{0, 5, 0}}});
+  }
+  m.frames = frames;
+  m.values.assign(frames * m.skeleton.channel_count(), 0.0);
+  return m;
+}
+
+// Frames interpolated linearly between random key poses at the given frames.
+Motion keyed(const std::vector<std::size_t>& keys, std::uint64_t seed) {
+  Motion m = chain(keys.back() + 1);
+  const std::size_t c = m.channels();
+  std::mt19937_64 rng(seed);
+  std::vector<std::vector<double>> poses(keys.size(), std::vector<double>(c));
+  for (auto& p : poses)
+    for (double& v : p) v = static_cast<double>(rng() % 12000) / 100.0 - 60.0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    for (std::size_t t = keys[k]; t <= keys[k + 1]; ++t) {
+      const double w = static_cast<double>(t - keys[k]) / static_cast<double>(keys[k + 1] - keys[k]);
+      for (std::size_t d = 0; d < c; ++d) m.values[t * c + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
+    }
+  }
+  return m;
+}
+
+TEST(PositionError, IdenticalMotionsHaveNoError) {
+  const Motion m = keyed({0, 4, 9}, 2);
+  auto e = position_error(m, m);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->max_cm, 0.0);
+  EXPECT_EQ(e->mean_cm, 0.0);
+  EXPECT_NEAR(e->angle_max_deg, 0.0, 1e-4);  // acos near 1 is ill-conditioned
+  EXPECT_EQ(e->frame_mean_cm.size(), 10u);
+}
+
+TEST(PositionError, RootShiftMovesEveryJointByTheShiftInCentimetres) {
+  const Motion a = chain(5);
+  Motion b = a;
+  for (std::size_t f = 0; f < 5; ++f) b.frame(f)[0] += 1.0;  // one CMU unit along x
+  auto e = position_error(a, b);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NEAR(e->mean_cm, 2.54 / 0.45, 1e-12);
+  EXPECT_NEAR(e->max_cm, 5.644444444444, 1e-9);
+  EXPECT_NEAR(e->rms_cm, e->mean_cm, 1e-12);
+  EXPECT_NEAR(e->p95_cm, e->mean_cm, 1e-12);
+  EXPECT_NEAR(e->angle_max_deg, 0.0, 1e-9);
+  auto in_cm = position_error(a, b, {.unit_cm = 1.0});
+  EXPECT_NEAR(in_cm->max_cm, 1.0, 1e-12);
+}
+
+TEST(PositionError, RotatedJointGivesWorstFrameJointAndAngle) {
+  const Motion a = chain(6);
+  Motion b = a;
+  b.frame(3)[6 + 0] = 90.0;  // j0 Zrotation, frame 3: j1 and j2 swing about z
+  auto e = position_error(a, b, {.unit_cm = 1.0});
+  ASSERT_TRUE(e.has_value());
+  // j2 sits 20 units above j0 on the chain: rotated 90 degrees it moves 20 * sqrt(2).
+  EXPECT_NEAR(e->max_cm, 20.0 * std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(e->worst.frame, 3u);
+  EXPECT_EQ(e->worst.joint_name, "j2");
+  EXPECT_NEAR(e->joint_max_deg[1], 90.0, 1e-9);
+  EXPECT_NEAR(e->joint_mean_deg[1], 15.0, 1e-9);
+  EXPECT_NEAR(e->joint_max_deg[2], 0.0, 1e-9);
+  EXPECT_NEAR(e->frame_max_cm[3], 20.0 * std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(e->frame_max_cm[2], 0.0);
+  EXPECT_NEAR(e->frame_mean_cm[3], (10.0 * std::sqrt(2.0) + 20.0 * std::sqrt(2.0)) / 4.0, 1e-9);
+}
+
+TEST(PositionError, MismatchAndBadUnitAreErrors) {
+  EXPECT_EQ(position_error(chain(4), chain(5)).error().code, ErrorCode::kMismatch);
+  EXPECT_EQ(position_error(chain(4), chain(4), {.unit_cm = 0.0}).error().code, ErrorCode::kInvalidArgument);
+}
+
+const std::vector<std::size_t> kKeys = {0, 8, 21, 33, 50, 64};
+
+TEST(MaxError, GreedyAndOptimalFindNoMoreThanTheKnownKeys) {
+  const Motion m = keyed(kKeys, 9);
+  FeatureMatrix f;  // features are not used by greedy and optimal
+  f.rows = m.frames;
+  f.dims = 1;
+  f.values.assign(m.frames, 0.0);
+  const SelectorInput input{m, f};
+  ErrorBudget budget;
+  budget.max_cm = 0.01;
+  for (const char* method : {"greedy", "optimal"}) {
+    auto sel = select_max_error(input, method, SelectionRequest{}, budget);
+    ASSERT_TRUE(sel.has_value()) << method;
+    EXPECT_LE(sel->keys.size(), kKeys.size()) << method;
+    const Motion rebuilt = reconstruct(m, sel->keys);
+    auto e = position_error(m, rebuilt);
+    ASSERT_TRUE(e.has_value());
+    EXPECT_LT(e->max_cm, 1e-6) << method;
+  }
+  EXPECT_EQ(select_max_error(input, "greedy", SelectionRequest{}, budget)->keys, kKeys);
+  budget.max_cm = 0.0;
+  EXPECT_FALSE(select_max_error(input, "greedy", SelectionRequest{}, budget).has_value());
+  budget.max_cm = 1.0;
+  EXPECT_FALSE(select_max_error(input, "nonsense", SelectionRequest{}, budget).has_value());
+}
+
+TEST(MaxError, RealWalkStaysUnderTheBound) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  auto loaded = load_motion(dir / "cmu/02_01.bvh");
+  ASSERT_TRUE(loaded.has_value());
+  auto ex = extract_keys(loaded->motion);
+  ASSERT_TRUE(ex.has_value());
+  const SelectorInput input{ex->analysed, ex->features};
+  ErrorBudget budget;
+  budget.max_cm = 3.0;
+  std::size_t greedy_keys = 0;
+  for (const char* method : {"greedy", "optimal", "cosine"}) {
+    auto sel = select_max_error(input, method, SelectionRequest{}, budget);
+    ASSERT_TRUE(sel.has_value()) << method;
+    const Motion rebuilt = reconstruct(ex->analysed, sel->keys);
+    auto e = position_error(ex->analysed, rebuilt);
+    ASSERT_TRUE(e.has_value());
+    EXPECT_LE(e->max_cm, 3.0) << method;
+    EXPECT_LT(sel->keys.size(), ex->analysed.frames / 2) << method;
+    if (std::string(method) == "greedy") greedy_keys = sel->keys.size();
+    if (std::string(method) == "optimal") {
+      // One key fewer than the bisection's answer breaks the bound.
+      auto fewer = select_optimal(ex->analysed, sel->keys.size() - 1);
+      const Motion r2 = reconstruct(ex->analysed, fewer->keys);
+      EXPECT_GT(position_error(ex->analysed, r2)->max_cm, 3.0);
+    }
+  }
+  EXPECT_GT(greedy_keys, 2u);
+}
+
+}  // namespace
+}  // namespace keypose
