@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <string>
 
+#include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
 
 namespace keypose {
@@ -14,6 +17,39 @@ std::string lower_extension(const std::filesystem::path& p) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
+
+// AMC needs its ASF: the one given, else the subject's skeleton beside it (02_01.amc -> 02.asf).
+Result<LoadedMotion> load_amc(const std::filesystem::path& path, const LoadOptions& options) {
+  std::error_code exists_ec;
+  if (!std::filesystem::exists(path, exists_ec)) {
+    return fail(ErrorCode::kIo, path.string(), 0, 0, "cannot open: no such file");
+  }
+  std::filesystem::path asf = options.skeleton;
+  if (asf.empty()) {
+    const auto candidates = asf_candidates_for(path);
+    std::error_code ec;
+    for (const auto& c : candidates) {
+      if (std::filesystem::is_regular_file(c, ec)) {
+        asf = c;
+        break;
+      }
+    }
+    if (asf.empty()) {
+      std::string tried;
+      for (const auto& c : candidates) tried += (tried.empty() ? "" : " or ") + c.string();
+      return fail(ErrorCode::kIo, path.string(), 0, 0,
+                  "no ASF skeleton given and none found beside it (looked for " + tried +
+                      "); pass one with --skeleton");
+    }
+  }
+  if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
+    return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0, "frame rate must be positive");
+  }
+  auto m = read_asf_amc(asf, path, options.fps.value_or(kCmuAmcFps));
+  if (!m) return std::unexpected(m.error());
+  return LoadedMotion{std::move(*m), asf, !options.fps.has_value()};
+}
+
 }  // namespace
 
 Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options) {
@@ -23,9 +59,9 @@ Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOp
     if (!m) return std::unexpected(m.error());
     return LoadedMotion{std::move(*m), {}, false};
   }
-  (void)options;
+  if (ext == ".amc") return load_amc(path, options);
   return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
-              "unknown file type (expected .bvh)");
+              "unknown file type (expected .bvh or .amc)");
 }
 
 }  // namespace keypose
