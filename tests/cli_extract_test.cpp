@@ -1,0 +1,120 @@
+// keypose extract and keypose similarity, run in-process: the same numbers as the library.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "keypose/features.h"
+#include "keypose/load.h"
+#include "keypose/pipeline.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(CliExtract, JsonMatchesLibrary) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const std::string file = (dir / "cmu/02_01.bvh").string();
+  auto r = test::run_cli({"extract", file, "--json", "--alpha", "0.9"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+
+  auto loaded = load_motion(file);
+  ASSERT_TRUE(loaded);
+  ExtractOptions o;
+  o.selection.cosine.alpha = 0.9;
+  auto ex = extract_keys(loaded->motion, o);
+  ASSERT_TRUE(ex);
+
+  EXPECT_EQ(j["file"], file);
+  EXPECT_EQ(j["frames_in_file"], 344);
+  EXPECT_EQ(j["frames"], 343);
+  EXPECT_EQ(j["skipped_frames"], nlohmann::json::array({0}));
+  EXPECT_EQ(j["channels"], 96);
+  EXPECT_EQ(j["feature_dims"], 69);
+  EXPECT_EQ(j["feature_preset"], "cgspeed-motionbuilder");
+  EXPECT_EQ(j["method"], "cosine");
+  EXPECT_EQ(j["params"]["alpha"], 0.9);
+  EXPECT_EQ(j["keys"].get<std::vector<std::size_t>>(), ex->file_keys());
+  EXPECT_EQ(j["key_count"], ex->selection.keys.size());
+  EXPECT_EQ(j["last_key_added"], ex->selection.last_key_added);
+  EXPECT_DOUBLE_EQ(j["compression_ratio_pct"].get<double>(), ex->compression_ratio_pct());
+  EXPECT_DOUBLE_EQ(j["error"]["paper_E"].get<double>(), ex->paper_E);
+  EXPECT_DOUBLE_EQ(j["error"]["feature_E"].get<double>(), ex->feature_E);
+  EXPECT_TRUE(j["timing_ms"].contains("total"));
+}
+
+TEST(CliExtract, WalkSummaryAndOutputs) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const auto tmp = test::scratch_dir("cli_extract");
+  const std::string file = (dir / "cmu/02_01.bvh").string();
+  auto r = test::run_cli({"extract", file, "-o", (tmp / "r.json").string(), "--csv", (tmp / "k.csv").string(),
+                          "--write-keys", (tmp / "k.bvh").string(), "--write-reconstruction",
+                          (tmp / "rec.bvh").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("key frames:   20 (5.83 %"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(tmp / "r.json"));
+  EXPECT_EQ(j["key_count"], 20);
+  const std::string csv = slurp(tmp / "k.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "key,frame,time_s");
+  EXPECT_NE(csv.find("\n1,22,"), std::string::npos);
+  auto keys = load_motion(tmp / "k.bvh");
+  ASSERT_TRUE(keys) << keys.error().located_message();
+  EXPECT_EQ(keys->motion.frames, 20u);
+  auto rec = load_motion(tmp / "rec.bvh");
+  ASSERT_TRUE(rec);
+  EXPECT_EQ(rec->motion.frames, 343u);
+}
+
+TEST(CliExtract, Errors) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const std::string file = (dir / "cmu/02_01.bvh").string();
+  auto bad_alpha = test::run_cli({"extract", file, "--alpha", "1"});
+  EXPECT_EQ(bad_alpha.code, 1);
+  EXPECT_EQ(bad_alpha.err.rfind("keypose: error:", 0), 0u) << bad_alpha.err;
+  EXPECT_EQ(test::run_cli({"extract", file, "--method", "nope"}).code, 1);
+  EXPECT_EQ(test::run_cli({"extract", file, "--keys", "5", "--ratio", "3"}).code, 1);
+  EXPECT_EQ(test::run_cli({"extract", file, "-o", file}).code, 1);
+  EXPECT_EQ(test::run_cli({"extract", file, "--exclude", "NoSuchJoint"}).code, 2);
+  EXPECT_EQ(test::run_cli({"extract", (dir / "missing.bvh").string()}).code, 2);
+  auto keys = test::run_cli({"extract", file, "--keys", "10", "--json"});
+  ASSERT_EQ(keys.code, 0) << keys.err;
+  EXPECT_EQ(nlohmann::json::parse(keys.out)["key_count"], 10);
+}
+
+TEST(CliSimilarity, MatrixMatchesLibrary) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const std::string file = (dir / "cmu/02_04.bvh").string();
+  auto r = test::run_cli({"similarity", file, "--frames", "1,45,75,140", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"], nlohmann::json::array({1, 45, 75, 140}));
+  auto loaded = load_motion(file);
+  ASSERT_TRUE(loaded);
+  const std::vector<std::size_t> frames{1, 45, 75, 140};
+  auto fm = extract_features(loaded->motion, frames);
+  ASSERT_TRUE(fm);
+  ASSERT_EQ(j["matrix"].size(), 4u);
+  for (std::size_t a = 0; a < 4; ++a) {
+    EXPECT_DOUBLE_EQ(j["matrix"][a][a].get<double>(), 1.0);
+    for (std::size_t b = 0; b < 4; ++b) {
+      EXPECT_DOUBLE_EQ(j["matrix"][a][b].get<double>(), cosine_similarity(fm->row(a), fm->row(b)));
+      EXPECT_DOUBLE_EQ(j["matrix"][a][b].get<double>(), j["matrix"][b][a].get<double>());
+    }
+  }
+  EXPECT_EQ(test::run_cli({"similarity", file, "--frames", "1,99999"}).code, 2);
+  EXPECT_EQ(test::run_cli({"similarity", file, "--frames", "1,x"}).code, 1);
+}
+
+}  // namespace
+}  // namespace keypose
