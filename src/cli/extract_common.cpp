@@ -15,7 +15,9 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--exclude", opts.exclude,
                  "Joints to drop from the feature vector, NAME,NAME (replaces the automatic preset)")
       ->delimiter(',');
-  cmd.add_option("--method", opts.method, "Key selector (cosine, uniform, ...)")->default_val("cosine");
+  std::string methods;
+  for (const SelectorInfo& s : selectors()) methods += fmt::format("\n  {}: {}", s.name, s.description);
+  cmd.add_option("--method", opts.method, "Key selector, one of:" + methods)->default_val("cosine");
   cmd.add_option("--keys", opts.keys, "Key budget: exactly N keys (cosine: alpha found by bisection)")
       ->check(CLI::Range(std::size_t{2}, std::numeric_limits<std::size_t>::max()));
   cmd.add_option("--ratio", opts.ratio, "Key budget as a percentage of the analysed frames, (0, 100]")
