@@ -126,11 +126,11 @@ std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options = {})
 std::vector<double> similarity_to_current_key(const FeatureMatrix& features,
                                               std::span<const std::size_t> key_rows);
 
-/// Similarity over the file's frame numbers, alpha as a dashed line, keys marked.
-/// file_frames[r] is the file frame of row r (same size as similarity).
+/// Similarity over the file's frame numbers, alpha (when the method has one) as a dashed line,
+/// keys marked. file_frames[r] is the file frame of row r (same size as similarity).
 std::string similarity_plot_svg(std::span<const double> similarity,
                                 std::span<const std::size_t> file_frames,
-                                std::span<const std::size_t> key_rows, double alpha,
+                                std::span<const std::size_t> key_rows, std::optional<double> alpha,
                                 const PlotOptions& options = {});
 
 /// Mean distance between corresponding points of two tracks of the same skeleton, per frame,

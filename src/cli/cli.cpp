@@ -25,6 +25,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   add_info_command(app, ctx);
   add_extract_command(app, ctx);
   add_similarity_command(app, ctx);
+  add_render_command(app, ctx);
+  add_report_command(app, ctx);
 
   try {
     app.parse(argc, argv);

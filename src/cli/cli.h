@@ -38,5 +38,7 @@ int report(Context& ctx, const std::string& message, int exit_code);
 void add_info_command(CLI::App& app, Context& ctx);
 void add_extract_command(CLI::App& app, Context& ctx);
 void add_similarity_command(CLI::App& app, Context& ctx);
+void add_render_command(CLI::App& app, Context& ctx);
+void add_report_command(CLI::App& app, Context& ctx);
 
 }  // namespace keypose::cli

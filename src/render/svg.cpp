@@ -425,7 +425,7 @@ std::vector<double> key_x(std::span<const std::size_t> file_frames, std::span<co
 }  // namespace
 
 std::string similarity_plot_svg(std::span<const double> similarity, std::span<const std::size_t> file_frames,
-                                std::span<const std::size_t> key_rows, double alpha,
+                                std::span<const std::size_t> key_rows, std::optional<double> alpha,
                                 const PlotOptions& options) {
   LinePlot plot;
   plot.title = "Cosine similarity to the current key (paper Eq. 1); keys marked";
@@ -435,7 +435,7 @@ std::string similarity_plot_svg(std::span<const double> similarity, std::span<co
   plot.y.assign(similarity.begin(), similarity.end());
   plot.markers_x = key_x(file_frames, key_rows);
   plot.threshold = alpha;
-  plot.threshold_label = fmt::format("alpha = {}", alpha);
+  if (alpha) plot.threshold_label = fmt::format("alpha = {}", *alpha);
   return line_plot_svg(plot, options);
 }
 

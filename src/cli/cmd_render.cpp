@@ -1,0 +1,122 @@
+// keypose render FILE -o keys.svg [--png keys.png] [--view front|side|auto]: the key poses of an
+// extraction side by side as stick figures (the paper's Figures 2-6 show key poses this way).
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "extract_common.h"
+#include "keypose/io.h"
+#include "keypose/render.h"
+
+namespace keypose::cli {
+
+namespace {
+
+struct RenderCommandOptions {
+  std::string file;
+  ExtractCliOptions extract;
+  std::string output;
+  std::string png;
+  std::string view = "auto";
+  std::size_t per_row = 10;
+  double height = 160;
+};
+
+// "\rkeypose render: forward kinematics 1024/5133" on a terminal only; never into a pipe or file.
+ProgressFn terminal_progress(Context& ctx, std::string what) {
+  if (!ctx.err_is_terminal) return {};
+  return [&ctx, what = std::move(what)](std::size_t done, std::size_t total) {
+    ctx.err << fmt::format("\r{} {}/{} frames", what, done, total) << (done >= total ? "\r\033[K" : "")
+            << std::flush;
+  };
+}
+
+void stage(Context& ctx, const std::string& text) {
+  if (ctx.err_is_terminal) ctx.err << "\r\033[K" << text << std::flush;
+}
+
+void stage_done(Context& ctx) {
+  if (ctx.err_is_terminal) ctx.err << "\r\033[K" << std::flush;
+}
+
+int run_render(Context& ctx, const RenderCommandOptions& o) {
+  if (auto opts = to_extract_options(o.extract); !opts) return report(ctx, opts.error(), kExitUsage);
+  const auto view = parse_view(o.view);
+  if (!view) return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
+  std::vector<std::filesystem::path> inputs{o.file};
+  if (!o.extract.skeleton.empty()) inputs.emplace_back(o.extract.skeleton);
+  for (const std::string* out : {&o.output, &o.png}) {
+    if (out->empty()) continue;
+    if (auto ok = refuse_overwriting_inputs(*out, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
+  }
+  if (!o.png.empty() && o.png == o.output) {
+    return report(ctx, "--png and -o name the same file", kExitUsage);
+  }
+  // Before any work: a PNG that cannot be made is an output failure the user can fix first.
+  if (!o.png.empty() && !have_rsvg_convert()) {
+    return report(ctx, fmt::format("{}: rsvg-convert not found on PATH (install the Debian package librsvg2-bin)", o.png),
+                  kExitOutput);
+  }
+  stage(ctx, "keypose render: extracting keys...");
+  auto run = load_and_extract(o.file, o.extract);
+  stage_done(ctx);
+  if (!run) return report(ctx, run.error(), kExitBadInput);
+  const Extraction& ex = run->extraction;
+  const PoseTrack track = pose_track(ex.analysed, terminal_progress(ctx, "keypose render: forward kinematics"));
+  std::vector<StripPose> poses;
+  for (std::size_t k : ex.selection.keys) {
+    const std::size_t f = ex.file_frame(k);
+    poses.push_back({k, f, static_cast<double>(f) * ex.analysed.frame_time});
+  }
+  KeyStripOptions strip;
+  strip.view = *view;
+  strip.per_row = o.per_row;
+  strip.figure_height_px = o.height;
+  strip.title = fmt::format("{}: {} key poses of {} frames ({})", std::filesystem::path(o.file).filename().string(),
+                            poses.size(), ex.analysed.frames, ex.selection.method);
+  auto svg = key_strip_svg(track, poses, strip);
+  if (!svg) {
+    Error e = svg.error();
+    e.file = o.file;
+    return report(ctx, e, kExitBadInput);
+  }
+  if (auto ok = write_file_atomic(o.output, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
+  if (!o.png.empty()) {
+    stage(ctx, "keypose render: rsvg-convert...");
+    auto ok = svg_to_png(o.output, o.png);
+    stage_done(ctx);
+    if (!ok) return report(ctx, ok.error(), kExitOutput);
+  }
+  fmt::print(ctx.out, "{}: {} key poses, {} view{}\n", o.output, poses.size(),
+             view_name(resolve_view(track, *view)), o.png.empty() ? "" : fmt::format(", PNG {}", o.png));
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, Context& ctx) {
+  auto opts = std::make_shared<RenderCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Draw the key poses side by side as stick figures (SVG, PNG)");
+  cmd->add_option("file", opts->file, "BVH or AMC file")->required();
+  cmd->add_option("-o,--output", opts->output, "SVG file to write")->required();
+  cmd->add_option("--png", opts->png, "Also write a PNG (needs rsvg-convert, Debian librsvg2-bin)");
+  cmd->add_option("--view", opts->view,
+                  "Camera: front (looking along -Z), side (from +X) or auto (across the larger "
+                  "horizontal spread of the motion)")
+      ->capture_default_str();
+  cmd->add_option("--per-row", opts->per_row, "Poses per row before wrapping (0: one row)")->capture_default_str();
+  cmd->add_option("--height", opts->height, "Pixels for the motion's whole height (one scale for all poses)")
+      ->check(CLI::Range(10.0, 4000.0))
+      ->capture_default_str();
+  add_extract_options(*cmd, opts->extract);
+  cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_render(ctx, *opts); }; });
+}
+
+}  // namespace keypose::cli

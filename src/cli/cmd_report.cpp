@@ -1,0 +1,204 @@
+// keypose report FILE -o report.html: one self-contained HTML page of an extraction (summary,
+// key-pose strip, plots, and a player of the original and reconstructed motion).
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <fmt/ranges.h>
+
+#include <filesystem>
+#include <memory>
+#include <numeric>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "extract_common.h"
+#include "keypose/io.h"
+#include "keypose/render.h"
+#include "keypose/report.h"
+
+namespace keypose::cli {
+
+namespace {
+
+struct ReportCommandOptions {
+  std::string file;
+  ExtractCliOptions extract;
+  std::string output;
+  std::string view = "auto";
+  int decimals = 2;
+};
+
+ProgressFn terminal_progress(Context& ctx, std::string what) {
+  if (!ctx.err_is_terminal) return {};
+  return [&ctx, what = std::move(what)](std::size_t done, std::size_t total) {
+    ctx.err << fmt::format("\r{} {}/{} frames", what, done, total) << (done >= total ? "\r\033[K" : "")
+            << std::flush;
+  };
+}
+
+void stage(Context& ctx, const std::string& text) {
+  if (ctx.err_is_terminal) ctx.err << "\r\033[K" << text << std::flush;
+}
+
+// The paper's E term of each frame, ||M1(i) - M2(i)||^2 over all channels (its mean is paper_E).
+std::vector<double> per_frame_paper_error(const Motion& a, const Motion& b) {
+  std::vector<double> out(a.frames, 0.0);
+  for (std::size_t f = 0; f < a.frames && f < b.frames; ++f) {
+    const auto x = a.frame(f);
+    const auto y = b.frame(f);
+    double sum = 0.0;
+    for (std::size_t c = 0; c < x.size() && c < y.size(); ++c) sum += (x[c] - y[c]) * (x[c] - y[c]);
+    out[f] = sum;
+  }
+  return out;
+}
+
+std::optional<double> param(const KeySelection& s, const std::string& name) {
+  for (const auto& [n, v] : s.params) {
+    if (n == name) return v;
+  }
+  return std::nullopt;
+}
+
+int run_report(Context& ctx, const ReportCommandOptions& o) {
+  if (auto opts = to_extract_options(o.extract); !opts) return report(ctx, opts.error(), kExitUsage);
+  const auto view = parse_view(o.view);
+  if (!view) return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
+  std::vector<std::filesystem::path> inputs{o.file};
+  if (!o.extract.skeleton.empty()) inputs.emplace_back(o.extract.skeleton);
+  if (auto ok = refuse_overwriting_inputs(o.output, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
+
+  stage(ctx, "keypose report: extracting keys...");
+  auto run = load_and_extract(o.file, o.extract);
+  stage(ctx, "");
+  if (!run) return report(ctx, run.error(), kExitBadInput);
+  const Extraction& ex = run->extraction;
+  const PoseTrack original = pose_track(ex.analysed, terminal_progress(ctx, "keypose report: poses (original)"));
+  const PoseTrack rebuilt =
+      pose_track(ex.reconstructed, terminal_progress(ctx, "keypose report: poses (reconstructed)"));
+  const View resolved = resolve_view(original, *view);
+
+  std::vector<std::size_t> file_frames(ex.analysed.frames);
+  std::iota(file_frames.begin(), file_frames.end(), ex.first_frame);
+  const auto& keys = ex.selection.keys;
+  const std::string name = std::filesystem::path(o.file).filename().string();
+
+  ReportContent content;
+  content.title = fmt::format("keypose report: {}", name);
+  content.subtitle = fmt::format("{} key frames of {} analysed frames by the {} method", keys.size(),
+                                 ex.analysed.frames, ex.selection.method);
+  std::vector<std::string> params;
+  for (const auto& [n, v] : ex.selection.params) params.push_back(fmt::format("{} = {}", n, v));
+  const std::vector<double> position_err = per_frame_position_error(original, rebuilt);
+  const double mean_position_err =
+      position_err.empty() ? 0.0
+                           : std::accumulate(position_err.begin(), position_err.end(), 0.0) /
+                                 static_cast<double>(position_err.size());
+  content.summary = {
+      {"file", o.file},
+      {"frames in the file", fmt::format("{}", ex.frames_in_file)},
+      {"frames analysed", fmt::format("{} (file frames {} to {})", ex.analysed.frames, file_frames.front(),
+                                      file_frames.back())},
+      {"skipped frames", ex.skipped_frames.empty() ? std::string("none")
+                                                   : fmt::format("{} (CMU T-pose)", fmt::join(ex.skipped_frames, ", "))},
+      {"frame time", fmt::format("{:.6g} s ({:.6g} fps)", ex.analysed.frame_time, ex.analysed.fps())},
+      {"channels / feature dims", fmt::format("{} / {} (preset {})", ex.analysed.channels(), ex.features.dims,
+                                              ex.features.preset.empty() ? "--exclude" : ex.features.preset)},
+      {"method", params.empty() ? ex.selection.method
+                                : fmt::format("{} ({})", ex.selection.method, fmt::join(params, ", "))},
+      {"key frames", fmt::format("{}{}", keys.size(), ex.selection.last_key_added ? " (last frame added)" : "")},
+      {"compression ratio", fmt::format("{:.2f} % of the analysed frames", ex.compression_ratio_pct())},
+      {"paper E (all channels)", fmt::format("{:.6g}", ex.paper_E)},
+      {"E over the feature dims", fmt::format("{:.6g}", ex.feature_E)},
+      {"mean joint position error", fmt::format("{:.4g} skeleton units (joints and end sites, after forward kinematics)",
+                                                mean_position_err)},
+      {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
+  };
+  content.result_json = extraction_json(*run).dump();
+
+  std::vector<StripPose> poses;
+  for (std::size_t k : keys) {
+    poses.push_back({k, file_frames[k], static_cast<double>(file_frames[k]) * ex.analysed.frame_time});
+  }
+  KeyStripOptions strip;
+  strip.view = resolved;
+  auto svg = key_strip_svg(original, poses, strip);
+  if (!svg) {
+    Error e = svg.error();
+    e.file = o.file;
+    return report(ctx, e, kExitBadInput);
+  }
+  content.key_strip_svg = std::move(*svg);
+  content.key_strip_caption = fmt::format(
+      "The {} key poses in the file's frame numbering, {} view, one scale for all, each centred on its own "
+      "root's horizontal position (root translation removed so the poses sit side by side). Click a pose "
+      "to show it in the player.",
+      keys.size(), view_name(resolved));
+
+  const std::vector<double> similarity = similarity_to_current_key(ex.features, keys);
+  const std::optional<double> alpha = ex.selection.method == "cosine" ? param(ex.selection, "alpha") : std::nullopt;
+  content.figures.push_back(
+      {similarity_plot_svg(similarity, file_frames, keys, alpha),
+       alpha ? "Cosine similarity of each frame to the current key (paper Eq. 1 over the feature vector); a frame "
+               "becomes a key where the similarity drops below alpha (Steps 2-4), and the curve starts again at 1."
+             : "Cosine similarity of each frame to the last key before it (paper Eq. 1 over the feature vector)."});
+  const std::vector<double> paper_terms = per_frame_paper_error(ex.analysed, ex.reconstructed);
+  LinePlot paper_plot;
+  paper_plot.title = "Paper error term per frame, ||M1(i) - M2(i)||^2 over all channels; keys marked";
+  paper_plot.x_label = "frame (file numbering)";
+  paper_plot.y_label = "squared difference";
+  for (std::size_t r = 0; r < paper_terms.size(); ++r) {
+    paper_plot.x.push_back(static_cast<double>(file_frames[r]));
+    paper_plot.y.push_back(paper_terms[r]);
+  }
+  for (std::size_t k : keys) paper_plot.markers_x.push_back(static_cast<double>(file_frames[k]));
+  content.figures.push_back(
+      {line_plot_svg(paper_plot),
+       fmt::format("The paper's E is the mean of this curve: {:.6g}. Zero at the keys, where the reconstruction "
+                   "equals the original.",
+                   ex.paper_E)});
+  content.figures.push_back({error_plot_svg(position_err, file_frames, keys, "mean joint error (units)"),
+                             "Mean distance between the original and the reconstructed joints and end sites after "
+                             "forward kinematics, in skeleton units (CMU files: 1 unit = 1/0.45 inch)."});
+
+  content.player.original = &original;
+  content.player.reconstructed = &rebuilt;
+  content.player.file_frames = file_frames;
+  content.player.key_rows = keys;
+  content.player.frame_time = ex.analysed.frame_time;
+  content.player.view = resolved;
+  content.player.decimals = o.decimals;
+
+  stage(ctx, "keypose report: writing...");
+  auto html = report_html(content);
+  stage(ctx, "");
+  if (!html) {
+    Error e = html.error();
+    e.file = o.file;
+    return report(ctx, e, kExitBadInput);
+  }
+  if (auto ok = write_file_atomic(o.output, *html); !ok) return report(ctx, ok.error(), kExitOutput);
+  fmt::print(ctx.out, "{}: {} key frames of {} frames, {} bytes\n", o.output, keys.size(), ex.analysed.frames,
+             html->size());
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app, Context& ctx) {
+  auto opts = std::make_shared<ReportCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("report", "Write one self-contained HTML report: summary, key poses, plots, player");
+  cmd->add_option("file", opts->file, "BVH or AMC file")->required();
+  cmd->add_option("-o,--output", opts->output, "HTML file to write")->required();
+  cmd->add_option("--view", opts->view, "Camera of the strip and the player: front, side or auto")
+      ->capture_default_str();
+  cmd->add_option("--decimals", opts->decimals, "Digits kept of each embedded coordinate")
+      ->check(CLI::Range(0, 6))
+      ->capture_default_str();
+  add_extract_options(*cmd, opts->extract);
+  cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_report(ctx, *opts); }; });
+}
+
+}  // namespace keypose::cli
