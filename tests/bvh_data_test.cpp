@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
+
 #include "keypose/bvh.h"
 #include "keypose/tpose.h"
 #include "test_support.h"
@@ -22,7 +24,17 @@ TEST(BvhData, EveryFileMatchesTheManifest) {
     EXPECT_EQ(m->channels(), static_cast<std::size_t>(*row.channels));
     EXPECT_EQ(m->skeleton.joints.size(), static_cast<std::size_t>(*row.joints));
     EXPECT_EQ(m->values.size(), m->frames * m->channels());
-    EXPECT_DOUBLE_EQ(m->frame_time, std::stod(row.frame_time));
+    // The frame time exactly as the manifest spells it (".0083333", "0.0417083750417").
+    double manifest_time = 0;
+    const char* ft = row.frame_time.data();
+    ASSERT_EQ(std::from_chars(ft, ft + row.frame_time.size(), manifest_time).ec, std::errc{});
+    EXPECT_EQ(m->frame_time, manifest_time);
+    // Only Boxing_Toes.bvh has something to warn about (its surplus frame).
+    EXPECT_EQ(m->warnings.size(), row.file == "other/Boxing_Toes.bvh" ? 1u : 0u);
+    for (const Joint& j : m->skeleton.joints) {
+      EXPECT_FALSE(j.name.empty());
+      EXPECT_LT(j.parent, static_cast<int>(&j - m->skeleton.joints.data())) << "parent before child";
+    }
   }
 }
 
