@@ -27,6 +27,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   add_similarity_command(app, ctx);
   add_render_command(app, ctx);
   add_report_command(app, ctx);
+  add_batch_command(app, ctx);
 
   try {
     app.parse(argc, argv);

@@ -40,5 +40,6 @@ void add_extract_command(CLI::App& app, Context& ctx);
 void add_similarity_command(CLI::App& app, Context& ctx);
 void add_render_command(CLI::App& app, Context& ctx);
 void add_report_command(CLI::App& app, Context& ctx);
+void add_batch_command(CLI::App& app, Context& ctx);
 
 }  // namespace keypose::cli

@@ -1,0 +1,64 @@
+#pragma once
+// Batch runs over whole datasets: finding the motion files under the inputs, naming one result
+// per motion, splitting the list into shards for job arrays, and a thread pool that runs the
+// per-file jobs. The per-file job itself (load + extract + JSON) is the CLI's (src/cli/cmd_batch.cpp);
+// docs/batch.md says how to run it on one machine or many.
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "keypose/error.h"
+
+namespace keypose {
+
+/// One motion file of a batch.
+struct BatchInput {
+  std::filesystem::path path;  ///< the file, as found (input root joined with the relative path)
+  /// Name of its result inside the output folder, without ".json": the input root's folder name
+  /// followed by the path relative to that root ("cmu/02_01.bvh" for cmu/02_01.bvh found under
+  /// the input "../shared/data/cmu"), or the file name for a file given directly. Unique in a
+  /// batch: a clash (two roots with the same folder name) gets "-2", "-3" after the root name.
+  std::string name;
+};
+
+/// True for the extensions a batch picks up in folders: .bvh and .amc, any letter case.
+bool is_batch_motion_file(const std::filesystem::path& path);
+
+/// The motion files of a batch, sorted deterministically: inputs in the order given; inside a
+/// folder (searched recursively, symbolic links to folders not followed) by the byte order of the
+/// relative path with '/' separators. A file given directly is taken whatever its extension (a
+/// wrong one fails later, in its own job). A file reached twice (through two inputs) is kept once,
+/// at its first place. kIo when an input does not exist or a folder cannot be read.
+Result<std::vector<BatchInput>> discover_inputs(std::span<const std::filesystem::path> inputs);
+
+/// `--shard I/N`: this run takes the files at sorted positions p with p mod N == I, so the N
+/// shards I = 0..N-1 of the same inputs partition them exactly, and their sizes differ by at most
+/// one. Every shard must be given the same inputs (the same sorted list).
+struct Shard {
+  std::size_t index = 0;  ///< I, 0-based, < count
+  std::size_t count = 1;  ///< N >= 1
+};
+
+/// Parses "I/N" (decimal, 0 <= I < N, N >= 1). kInvalidArgument otherwise.
+Result<Shard> parse_shard(std::string_view text);
+
+/// The inputs of one shard, in their sorted order.
+std::vector<BatchInput> select_shard(std::span<const BatchInput> all, Shard shard);
+
+/// The number of threads a batch uses by default: the hardware's, at least 1.
+std::size_t default_jobs() noexcept;
+
+/// Runs job(i) for every i in [0, count) on `jobs` threads (1 runs them on the calling thread,
+/// in order), each index exactly once. While they run, tick(done) is called on the calling thread
+/// about every tick_ms milliseconds and once at the end with done == count (for a progress bar);
+/// tick may be empty. job must not throw (catch inside it), and must be safe to run concurrently
+/// for different indices. Returns when every job has finished.
+void run_parallel(std::size_t count, std::size_t jobs, const std::function<void(std::size_t)>& job,
+                  const std::function<void(std::size_t)>& tick = {}, unsigned tick_ms = 200);
+
+}  // namespace keypose

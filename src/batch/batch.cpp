@@ -1,0 +1,181 @@
+// Batch runs: input discovery, result names, shards, and the thread pool (include/keypose/batch.h).
+
+#include "keypose/batch.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <charconv>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <set>
+#include <system_error>
+#include <thread>
+
+namespace keypose {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// The key that tells whether two inputs reach the same file: its canonical path, or the path as
+// spelled when it cannot be resolved.
+std::string identity(const fs::path& p) {
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(p, ec);
+  return ec ? p.lexically_normal().string() : c.string();
+}
+
+// Label of an input root in the result names: a folder's own name ("cmu" for "../data/cmu/",
+// resolved, so "." gets the real name), a file's name.
+std::string root_label(const fs::path& input) {
+  std::error_code ec;
+  fs::path c = fs::weakly_canonical(input, ec);
+  if (ec) c = input.lexically_normal();
+  if (!c.has_filename()) c = c.parent_path();
+  std::string label = c.filename().string();
+  return label.empty() ? std::string("root") : label;
+}
+
+// "cmu" -> "cmu-2"; "02_01.bvh" -> "02_01-2.bvh" (the extension stays last).
+std::string numbered(const std::string& label, bool is_file, std::size_t n) {
+  const std::size_t dot = is_file ? label.rfind('.') : std::string::npos;
+  if (dot == std::string::npos || dot == 0) return fmt::format("{}-{}", label, n);
+  return fmt::format("{}-{}{}", label.substr(0, dot), n, label.substr(dot));
+}
+
+}  // namespace
+
+bool is_batch_motion_file(const fs::path& path) {
+  const std::string ext = lower(path.extension().string());
+  return ext == ".bvh" || ext == ".amc";
+}
+
+Result<std::vector<BatchInput>> discover_inputs(std::span<const fs::path> inputs) {
+  std::vector<BatchInput> out;
+  std::set<std::string> seen_files;
+  std::set<std::string> labels;
+  for (const fs::path& input : inputs) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(input, ec);
+    if (ec || !fs::exists(st)) {
+      return fail(ErrorCode::kIo, input.string(), 0, 0, "no such file or folder");
+    }
+    const bool is_dir = fs::is_directory(st);
+    // A unique label per root, so that results of two roots never share a name.
+    std::string label = root_label(input);
+    for (std::size_t n = 2; labels.contains(label); ++n) label = numbered(root_label(input), !is_dir, n);
+    labels.insert(label);
+
+    if (!is_dir) {
+      if (seen_files.insert(identity(input)).second) out.push_back({input, label});
+      continue;
+    }
+    std::vector<std::pair<std::string, fs::path>> found;  // (relative generic path, path)
+    fs::recursive_directory_iterator it(input, fs::directory_options::none, ec);
+    if (ec) return fail(ErrorCode::kIo, input.string(), 0, 0, fmt::format("cannot read folder: {}", ec.message()));
+    for (; it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (ec) break;
+      std::error_code fec;
+      if (!it->is_regular_file(fec) || !is_batch_motion_file(it->path())) continue;
+      found.emplace_back(it->path().lexically_relative(input).generic_string(), it->path());
+    }
+    if (ec) return fail(ErrorCode::kIo, input.string(), 0, 0, fmt::format("cannot read folder: {}", ec.message()));
+    std::sort(found.begin(), found.end());
+    for (auto& [rel, path] : found) {
+      if (seen_files.insert(identity(path)).second) out.push_back({path, label + "/" + rel});
+    }
+  }
+  return out;
+}
+
+Result<Shard> parse_shard(std::string_view text) {
+  const auto bad = [&] {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("--shard must be I/N with 0 <= I < N, got \"{}\"", text));
+  };
+  const std::size_t slash = text.find('/');
+  if (slash == std::string_view::npos) return bad();
+  Shard s;
+  const char* first = text.data();
+  const char* mid = text.data() + slash;
+  const char* last = text.data() + text.size();
+  auto [p1, e1] = std::from_chars(first, mid, s.index);
+  auto [p2, e2] = std::from_chars(mid + 1, last, s.count);
+  if (e1 != std::errc{} || p1 != mid || e2 != std::errc{} || p2 != last || s.count == 0 || s.index >= s.count) {
+    return bad();
+  }
+  return s;
+}
+
+std::vector<BatchInput> select_shard(std::span<const BatchInput> all, Shard shard) {
+  std::vector<BatchInput> out;
+  for (std::size_t i = shard.index; i < all.size(); i += shard.count) out.push_back(all[i]);
+  return out;
+}
+
+std::size_t default_jobs() noexcept {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : n;
+}
+
+void run_parallel(std::size_t count, std::size_t jobs, const std::function<void(std::size_t)>& job,
+                  const std::function<void(std::size_t)>& tick, unsigned tick_ms) {
+  jobs = std::clamp<std::size_t>(jobs, 1, std::max<std::size_t>(count, 1));
+  if (jobs == 1) {
+    auto last = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < count; ++i) {
+      job(i);
+      if (tick && std::chrono::steady_clock::now() - last >= std::chrono::milliseconds(tick_ms)) {
+        tick(i + 1);
+        last = std::chrono::steady_clock::now();
+      }
+    }
+    if (tick) tick(count);
+    return;
+  }
+  // Workers take the next index from a shared counter, so a long file does not hold up a queue.
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::size_t done = 0;
+  std::vector<std::thread> workers;
+  workers.reserve(jobs);
+  for (std::size_t w = 0; w < jobs; ++w) {
+    workers.emplace_back([&] {
+      for (std::size_t i = next++; i < count; i = next++) {
+        job(i);
+        {
+          std::lock_guard lock(mutex);
+          ++done;
+        }
+        changed.notify_one();
+      }
+    });
+  }
+  {
+    std::unique_lock lock(mutex);
+    while (done < count) {
+      changed.wait_for(lock, std::chrono::milliseconds(tick_ms));
+      if (tick && done < count) {
+        const std::size_t now_done = done;
+        lock.unlock();
+        tick(now_done);
+        lock.lock();
+      }
+    }
+  }
+  for (auto& t : workers) t.join();
+  if (tick) tick(count);
+}
+
+}  // namespace keypose

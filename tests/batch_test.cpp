@@ -1,0 +1,269 @@
+// keypose batch: discovery, shards, skip-existing, --force, summaries, --merge, exit codes; run
+// in-process on a scratch folder with a few small real files and one broken file.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "keypose/batch.h"
+#include "keypose/io.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The summary.csv rows (header dropped) as {result -> status}.
+std::map<std::string, std::string> statuses(const fs::path& csv) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,time_ms,error");
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() >= 3) out[cells[1]] = cells[2];
+  }
+  return out;
+}
+
+// Files whose name starts with '.' (write_file_atomic's temporaries) anywhere under dir.
+std::size_t hidden_files(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) n += e.path().filename().string().starts_with(".") ? 1 : 0;
+  return n;
+}
+
+constexpr const char* kBroken = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation\n";
+
+// in/small/{09_02.bvh, rotation_first_root.bvh}, in/broken.bvh, in/other/bvh_test2.bvh.
+struct Fixture {
+  fs::path root;
+  fs::path in;
+};
+
+std::optional<Fixture> make_fixture(const fs::path& data, const std::string& name) {
+  Fixture f;
+  f.root = test::scratch_dir(name);
+  f.in = f.root / "in";
+  fs::create_directories(f.in / "small");
+  fs::create_directories(f.in / "other");
+  fs::copy_file(data / "cmu/09_02.bvh", f.in / "small/09_02.bvh");
+  fs::copy_file(data / "other/rotation_first_root.bvh", f.in / "small/rotation_first_root.bvh");
+  fs::copy_file(data / "other/bvh_test2.bvh", f.in / "other/bvh_test2.bvh");
+  std::ofstream(f.in / "broken.bvh") << kBroken;
+  std::ofstream(f.in / "notes.txt") << "not a motion\n";  // not picked up from a folder
+  return f;
+}
+
+const std::set<std::string> kGood = {"in/small/09_02.bvh.json", "in/small/rotation_first_root.bvh.json",
+                                     "in/other/bvh_test2.bvh.json"};
+
+TEST(BatchLibrary, ParseShard) {
+  auto s = parse_shard("2/5");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->index, 2u);
+  EXPECT_EQ(s->count, 5u);
+  for (const char* bad : {"5/5", "1/0", "1", "a/2", "1/2x", "-1/2", "/2", "1/"}) {
+    SCOPED_TRACE(bad);
+    auto r = parse_shard(bad);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument);
+  }
+}
+
+TEST(BatchLibrary, DiscoverySortsNamesAndDeduplicates) {
+  KEYPOSE_REQUIRE_DATA(data);
+  auto f = make_fixture(data, "batch_discover");
+  ASSERT_TRUE(f);
+  // A second root with the same folder name gets its own label; a file reached twice is kept once.
+  fs::create_directories(f->root / "b" / "in");
+  std::ofstream(f->root / "b/in/x.BVH") << kBroken;
+  const std::vector<fs::path> inputs{f->in, f->root / "b/in", f->in / "small/09_02.bvh"};
+  auto found = discover_inputs(inputs);
+  ASSERT_TRUE(found) << found.error().located_message();
+  std::vector<std::string> names;
+  for (const auto& i : *found) names.push_back(i.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"in/broken.bvh", "in/other/bvh_test2.bvh", "in/small/09_02.bvh",
+                                             "in/small/rotation_first_root.bvh", "in-2/x.BVH"}));
+  const std::vector<fs::path> missing{f->root / "nope"};
+  auto none = discover_inputs(missing);
+  ASSERT_FALSE(none);
+  EXPECT_EQ(none.error().code, ErrorCode::kIo);
+}
+
+TEST(BatchLibrary, ShardsPartitionTheSortedList) {
+  std::vector<BatchInput> all;
+  for (int i = 0; i < 11; ++i) all.push_back({fs::path(std::to_string(i)), std::to_string(i)});
+  for (std::size_t n : {1u, 2u, 3u, 4u, 11u, 13u}) {
+    SCOPED_TRACE(n);
+    std::multiset<std::string> seen;
+    std::size_t smallest = all.size();
+    std::size_t largest = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto part = select_shard(all, Shard{i, n});
+      smallest = std::min(smallest, part.size());
+      largest = std::max(largest, part.size());
+      for (const auto& p : part) seen.insert(p.name);
+    }
+    EXPECT_EQ(seen.size(), all.size());
+    for (const auto& a : all) EXPECT_EQ(seen.count(a.name), 1u);
+    EXPECT_LE(largest - smallest, 1u);
+  }
+}
+
+TEST(BatchLibrary, RunParallelRunsEveryIndexOnce) {
+  for (std::size_t jobs : {1u, 2u, 5u}) {
+    std::vector<int> hits(37, 0);
+    std::size_t last_tick = 0;
+    run_parallel(hits.size(), jobs, [&](std::size_t i) { ++hits[i]; }, [&](std::size_t done) { last_tick = done; });
+    EXPECT_EQ(std::count(hits.begin(), hits.end(), 1), 37);
+    EXPECT_EQ(last_tick, 37u);
+  }
+}
+
+TEST(BatchCli, BadFileIsReportedTheRestGoesOnAndRerunsSkip) {
+  KEYPOSE_REQUIRE_DATA(data);
+  auto f = make_fixture(data, "batch_cli");
+  ASSERT_TRUE(f);
+  const fs::path out = f->root / "out";
+  auto r = test::run_cli({"batch", f->in.string(), "-o", out.string(), "--jobs", "2"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("keypose: error: " + (f->in / "broken.bvh").string() + ":5:"), std::string::npos) << r.err;
+  auto st = statuses(out / "summary.csv");
+  ASSERT_EQ(st.size(), 4u);
+  EXPECT_EQ(st["in/broken.bvh.json"], "error");
+  for (const auto& g : kGood) EXPECT_EQ(st[g], "ok") << g;
+  for (const auto& g : kGood) EXPECT_TRUE(fs::exists(out / g)) << g;
+  EXPECT_TRUE(fs::exists(out / "in/broken.bvh.error.json"));
+  EXPECT_FALSE(fs::exists(out / "in/broken.bvh.json"));
+  EXPECT_EQ(hidden_files(out), 0u);
+
+  // summary.json agrees, with the numbers of the result files.
+  const Json sj = Json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(sj["files"], 4);
+  EXPECT_EQ(sj["ok"], 3);
+  EXPECT_EQ(sj["failed"], 1);
+  const Json walk = Json::parse(slurp(out / "in/small/09_02.bvh.json"));
+  bool found = false;
+  for (const auto& row : sj["results"]) {
+    if (row["result"] != "in/small/09_02.bvh.json") continue;
+    found = true;
+    EXPECT_EQ(row["frames"], walk["frames"]);
+    EXPECT_EQ(row["frames"], 130);  // 131 in the file, T-pose frame 0 skipped
+    EXPECT_EQ(row["keys"], walk["key_count"]);
+    EXPECT_DOUBLE_EQ(row["paper_E"].get<double>(), walk["error"]["paper_E"].get<double>());
+  }
+  EXPECT_TRUE(found);
+
+  // Second run: everything good is skipped, the broken file fails again.
+  r = test::run_cli({"batch", f->in.string(), "-o", out.string(), "--jobs", "2"});
+  EXPECT_EQ(r.code, 2);
+  st = statuses(out / "summary.csv");
+  for (const auto& g : kGood) EXPECT_EQ(st[g], "skipped") << g;
+  EXPECT_EQ(st["in/broken.bvh.json"], "error");
+
+  // One result deleted: only that one is recomputed; the summary still lists all.
+  fs::remove(out / "in/small/rotation_first_root.bvh.json");
+  const auto walk_time = fs::last_write_time(out / "in/small/09_02.bvh.json");
+  r = test::run_cli({"batch", f->in.string(), "-o", out.string(), "--jobs", "1"});
+  EXPECT_EQ(r.code, 2);
+  st = statuses(out / "summary.csv");
+  EXPECT_EQ(st["in/small/rotation_first_root.bvh.json"], "ok");
+  EXPECT_EQ(st["in/small/09_02.bvh.json"], "skipped");
+  EXPECT_EQ(st["in/other/bvh_test2.bvh.json"], "skipped");
+  EXPECT_EQ(fs::last_write_time(out / "in/small/09_02.bvh.json"), walk_time);
+  EXPECT_TRUE(fs::exists(out / "in/small/rotation_first_root.bvh.json"));
+
+  // --force recomputes everything; once the broken file is fixed the run exits 0 and its error
+  // record is gone.
+  fs::copy_file(data / "other/full_precision_frame_time.bvh", f->in / "broken.bvh",
+                fs::copy_options::overwrite_existing);
+  r = test::run_cli({"batch", f->in.string(), "-o", out.string(), "--force"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  st = statuses(out / "summary.csv");
+  for (const auto& [name, status] : st) EXPECT_EQ(status, "ok") << name;
+  EXPECT_FALSE(fs::exists(out / "in/broken.bvh.error.json"));
+  EXPECT_EQ(hidden_files(out), 0u);
+}
+
+TEST(BatchCli, ResultIsTheExtractJson) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const fs::path root = test::scratch_dir("batch_same_json");
+  const fs::path file = data / "cmu/09_02.bvh";
+  auto b = test::run_cli({"batch", file.string(), "-o", (root / "out").string(), "--alpha", "0.9"});
+  ASSERT_EQ(b.code, 0) << b.err;
+  auto e = test::run_cli({"extract", file.string(), "--json", "--alpha", "0.9"});
+  ASSERT_EQ(e.code, 0) << e.err;
+  Json from_batch = Json::parse(slurp(root / "out/09_02.bvh.json"));
+  Json from_extract = Json::parse(e.out);
+  ASSERT_TRUE(from_batch.contains("batch_time_ms"));
+  for (Json* j : {&from_batch, &from_extract}) {
+    j->erase("batch_time_ms");
+    j->erase("timing_ms");  // wall-clock times differ from run to run
+  }
+  EXPECT_EQ(from_batch, from_extract);
+}
+
+TEST(BatchCli, ShardsCoverEveryFileOnceAndMergeIntoOneSummary) {
+  KEYPOSE_REQUIRE_DATA(data);
+  auto f = make_fixture(data, "batch_shards");
+  ASSERT_TRUE(f);
+  std::multiset<std::string> results;
+  std::vector<std::string> merge_args{"batch", "--merge"};
+  for (int i = 0; i < 3; ++i) {
+    const fs::path out = f->root / ("out" + std::to_string(i));
+    auto r = test::run_cli({"batch", f->in.string(), "-o", out.string(), "--shard", std::to_string(i) + "/3"});
+    EXPECT_TRUE(r.code == 0 || r.code == 2) << r.err;
+    EXPECT_TRUE(fs::exists(out / ("summary.shard-" + std::to_string(i) + "-of-3.csv")));
+    for (const auto& [name, status] : statuses(out / ("summary.shard-" + std::to_string(i) + "-of-3.csv")))
+      results.insert(name);
+    merge_args.push_back(out.string());
+  }
+  EXPECT_EQ(results.size(), 4u);
+  for (const auto& g : kGood) EXPECT_EQ(results.count(g), 1u) << g;
+  EXPECT_EQ(results.count("in/broken.bvh.json"), 1u);
+
+  merge_args.insert(merge_args.end(), {"-o", (f->root / "merged").string()});
+  auto m = test::run_cli(merge_args);
+  ASSERT_EQ(m.code, 0) << m.err;
+  auto st = statuses(f->root / "merged/summary.csv");
+  EXPECT_EQ(st.size(), 4u);
+  for (const auto& g : kGood) EXPECT_EQ(st[g], "ok") << g;
+  EXPECT_EQ(st["in/broken.bvh.json"], "error");
+}
+
+TEST(BatchCli, UsageErrors) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const fs::path root = test::scratch_dir("batch_usage");
+  const std::string file = (data / "other/rotation_first_root.bvh").string();
+  EXPECT_EQ(test::run_cli({"batch", file, "-o", (root / "o").string(), "--shard", "3/3"}).code, 1);
+  EXPECT_EQ(test::run_cli({"batch", file, "-o", (root / "o").string(), "--jobs", "0"}).code, 1);
+  EXPECT_EQ(test::run_cli({"batch", file}).code, 1);
+  EXPECT_EQ(test::run_cli({"batch", file, "-o", (root / "o").string(), "--alpha", "1.5"}).code, 1);
+  EXPECT_EQ(test::run_cli({"batch", (root / "missing").string(), "-o", (root / "o").string()}).code, 2);
+}
+
+}  // namespace
+}  // namespace keypose
