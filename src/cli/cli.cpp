@@ -23,6 +23,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   app.set_version_flag("--version", "keypose 0.1.0");
 
   add_info_command(app, ctx);
+  add_convert_command(app, ctx);
   add_extract_command(app, ctx);
   add_similarity_command(app, ctx);
   add_render_command(app, ctx);

@@ -1,0 +1,90 @@
+// keypose convert IN OUT.bvh: any motion keypose reads (BVH, ASF/AMC) written as BVH.
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "keypose/bvh.h"
+#include "keypose/io.h"
+#include "keypose/load.h"
+
+namespace keypose::cli {
+
+namespace {
+
+struct ConvertOptions {
+  std::string input;
+  std::string output;
+  std::string skeleton;
+  double fps = 0;  // 0: not given
+  int decimals = 6;
+};
+
+std::string lower_extension(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+int convert(Context& ctx, const ConvertOptions& o) {
+  if (lower_extension(o.output) != ".bvh") {
+    return report(ctx, Error{ErrorCode::kInvalidArgument, o.output, 0, 0, "output must be a .bvh file"}, kExitBadInput);
+  }
+  const bool amc_input = lower_extension(o.input) == ".amc";
+  if (!amc_input && (o.fps > 0 || !o.skeleton.empty())) {
+    return report(ctx,
+                  Error{ErrorCode::kInvalidArgument, o.input, 0, 0,
+                        "--fps and --skeleton are for AMC input (a BVH states its own frame time and skeleton)"},
+                  kExitBadInput);
+  }
+  LoadOptions load;
+  load.skeleton = o.skeleton;
+  if (o.fps > 0) load.fps = o.fps;
+  // Refuse before reading, so that a mistyped command never costs a long read.
+  std::vector<std::filesystem::path> inputs{o.input};
+  if (!o.skeleton.empty()) inputs.emplace_back(o.skeleton);
+  if (auto r = refuse_overwriting_inputs(o.output, inputs); !r) return report(ctx, r.error(), kExitBadInput);
+  auto loaded = load_motion(o.input, load);
+  if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
+  if (!loaded->skeleton_file.empty()) {
+    // The ASF found beside the AMC is an input too.
+    const std::vector<std::filesystem::path> asf{loaded->skeleton_file};
+    if (auto r = refuse_overwriting_inputs(o.output, asf); !r) return report(ctx, r.error(), kExitBadInput);
+  }
+  for (const Error& w : loaded->motion.warnings) ctx.err << "keypose: warning: " << w.located_message() << '\n';
+  BvhWriteOptions write;
+  write.decimals = o.decimals;
+  if (auto r = write_bvh(loaded->motion, o.output, write); !r) return report(ctx, r.error(), kExitOutput);
+  const Motion& m = loaded->motion;
+  fmt::print(ctx.out, "wrote {}: {} frames, {} joints, {} channels, {:.6g} fps{}", o.output, m.frames,
+             m.skeleton.joints.size(), m.channels(), m.fps(),
+             loaded->fps_defaulted ? " (default: the input states none; --fps sets it)" : "");
+  if (!loaded->skeleton_file.empty()) fmt::print(ctx.out, ", skeleton {}", loaded->skeleton_file.string());
+  ctx.out << '\n';
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_convert_command(CLI::App& app, Context& ctx) {
+  auto opts = std::make_shared<ConvertOptions>();
+  CLI::App* cmd = app.add_subcommand("convert", "Write a motion (BVH or ASF/AMC) as BVH");
+  cmd->add_option("input", opts->input, "BVH or AMC file")->required();
+  cmd->add_option("output", opts->output, "BVH file to write (atomically; never one of the inputs)")->required();
+  cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
+  cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+  cmd->add_option("--decimals", opts->decimals, "Digits after the decimal point in the BVH (0..17, default 6)")
+      ->check(CLI::Range(0, 17));
+  cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx]() -> int { return convert(ctx, *opts); }; });
+}
+
+}  // namespace keypose::cli
