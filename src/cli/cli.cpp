@@ -24,6 +24,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 
   add_info_command(app, ctx);
   add_convert_command(app, ctx);
+  add_compare_command(app, ctx);
   add_extract_command(app, ctx);
   add_similarity_command(app, ctx);
   add_render_command(app, ctx);

@@ -37,6 +37,7 @@ int report(Context& ctx, const std::string& message, int exit_code);
 // Subcommand registration (one per cmd_*.cpp).
 void add_info_command(CLI::App& app, Context& ctx);
 void add_convert_command(CLI::App& app, Context& ctx);
+void add_compare_command(CLI::App& app, Context& ctx);
 void add_extract_command(CLI::App& app, Context& ctx);
 void add_similarity_command(CLI::App& app, Context& ctx);
 void add_render_command(CLI::App& app, Context& ctx);

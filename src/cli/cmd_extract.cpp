@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "position_common.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 
@@ -92,7 +93,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
     }
   }
-  const auto json = extraction_json(*run);
+  const auto json = extraction_json(*run, position_stats(*run, o.extract.unit_cm));
   if (!o.output.empty()) {
     if (auto ok = write_file_atomic(o.output, json.dump(2) + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
   }

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "position_common.h"
+
 namespace keypose::cli {
 
 void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
@@ -29,9 +31,17 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
   cmd.add_option("--skeleton", opts.skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
   cmd.add_option("--fps", opts.fps, "Frame rate for AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+  cmd.add_option("--max-error", opts.max_error_cm,
+                 "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--unit-cm", opts.unit_cm, "Centimetres per skeleton unit (default: CMU, 2.54/0.45)")
+      ->check(CLI::PositiveNumber);
 }
 
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
+  if (opts.max_error_cm != 0 && (opts.keys != 0 || opts.ratio != 0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--max-error is a budget of its own: give it without --keys/--ratio");
+  }
   if (opts.keys != 0 && opts.ratio != 0) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--keys and --ratio are two budgets: give one");
   }
@@ -78,7 +88,12 @@ Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOpt
     if (e.file.empty()) e.file = file;
     return std::unexpected(std::move(e));
   }
-  return ExtractRun{file, std::move(*loaded), std::move(*ex)};
+  ExtractRun run{file, std::move(*loaded), std::move(*ex)};
+  if (opts.max_error_cm > 0) {
+    if (auto ok = apply_error_budget(run, *options, opts.max_error_cm, opts.unit_cm); !ok)
+      return std::unexpected(ok.error());
+  }
+  return run;
 }
 
 nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorStats& extra) {
@@ -114,6 +129,9 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   if (extra.position_p95_cm) err["position_p95_cm"] = *extra.position_p95_cm;
   if (extra.worst_frame) err["worst_frame"] = *extra.worst_frame;
   if (extra.worst_joint) err["worst_joint"] = *extra.worst_joint;
+  if (extra.worst_frame && extra.worst_joint && extra.position_max_cm) {
+    err["worst"] = {{"frame", *extra.worst_frame}, {"joint", *extra.worst_joint}, {"cm", *extra.position_max_cm}};
+  }
   j["error"] = err;
   nlohmann::ordered_json t;
   t["features"] = ex.timing.features_ms;

@@ -29,6 +29,8 @@ struct ExtractCliOptions {
   std::uint64_t seed = 1;              ///< --seed
   std::string skeleton;                ///< --skeleton ASF for AMC input
   double fps = 0;                      ///< --fps for AMC input (0: format default)
+  double max_error_cm = 0;             ///< --max-error CM (0: not given): fewest keys within CM
+  double unit_cm = 2.54 / 0.45;        ///< --unit-cm: centimetres per skeleton unit (CMU: 1/0.45 inch)
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
