@@ -90,7 +90,7 @@ TEST(CliInfo, MissingFileIsAnErrorLine) {
   const auto dir = test::scratch_dir("cli_info_missing");
   const std::string path = (dir / "missing.bvh").string();
   const auto r = test::run_cli({"info", path});
-  EXPECT_TRUE(r.code == 2 || r.code == 3) << r.code;  // bad input or I/O failure, not usage
+  EXPECT_EQ(r.code, 2);  // an input that cannot be read is bad input (docs/cli.md); 3 is for outputs
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err.rfind("keypose: error: " + path + ": cannot open: ", 0), 0u) << r.err;
   EXPECT_EQ(r.err.back(), '\n');
