@@ -7,6 +7,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev assimp-utils assimp-testmodels   # test-only oracle and the sample CMU 01_01.bvh
   librsvg2-bin                                   # SVG -> PNG for `keypose render --png`
+  chromium nodejs                                # browser test of `keypose report` (npm: bundled with
+                                                 # nodesource nodejs; with Debian nodejs add npm)
   clang-14 libclang-rt-14-dev                     # libFuzzer + sanitizers
   clang-19 libclang-rt-19-dev                     # fuzz/: clang 14 cannot compile libstdc++ 12 <expected>
   hyperfine python3

@@ -38,3 +38,13 @@ add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer read 2 frames")
+
+# The HTML report in a real browser (Debian chromium, playwright-core from npm): see
+# scripts/browser_test.sh. Skips (with "SKIP:") when node, npm, chromium or the data are missing.
+if(EXISTS ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh AND TARGET keypose_render)
+  add_test(NAME browser_report
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh $<TARGET_FILE:keypose_app>
+                   ${KEYPOSE_DEFAULT_DATA_DIR}/cmu/02_01.bvh ${CMAKE_CURRENT_BINARY_DIR}/browser_report)
+  set_tests_properties(browser_report PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP:"
+                       PASS_REGULAR_EXPRESSION "browser test: all checks passed")
+endif()

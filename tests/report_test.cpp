@@ -1,0 +1,232 @@
+// The HTML report: self-contained (no URL anywhere), the keys as markers and in the embedded
+// JSON, coordinates rounded as asked, bad input refused; and `keypose report` / `keypose render`
+// on real data against `keypose extract --json`.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "keypose/io.h"
+#include "keypose/render.h"
+#include "keypose/report.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+PoseTrack small_track(std::size_t frames, double shift) {
+  PoseTrack t;
+  t.points_per_frame = 3;
+  t.frames = frames;
+  for (std::size_t f = 0; f < frames; ++f) {
+    const double x = static_cast<double>(f) * 0.123456 + shift;
+    t.points.push_back({x, 10.0, 0.0});          // root
+    t.points.push_back({x - 1.0, 0.0, 0.5});     // left foot
+    t.points.push_back({x + 1.0, 0.0, -0.5});    // right foot
+  }
+  t.bones = {{0, 1, BodySide::kLeft}, {0, 2, BodySide::kRight}};
+  return t;
+}
+
+std::vector<std::string> matches(const std::string& text, const std::string& pattern) {
+  std::vector<std::string> out;
+  const std::regex re(pattern);
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
+    out.push_back((*it)[1].str());
+  }
+  return out;
+}
+
+// The text of <script type="application/json" id="ID">.
+std::string script_json(const std::string& html, const std::string& id) {
+  const std::string open = "<script type=\"application/json\" id=\"" + id + "\">";
+  const auto a = html.find(open);
+  if (a == std::string::npos) return {};
+  const auto b = html.find("</script>", a);
+  return html.substr(a + open.size(), b - a - open.size());
+}
+
+void expect_self_contained(const std::string& html) {
+  EXPECT_EQ(html.find("http:"), std::string::npos);
+  EXPECT_EQ(html.find("https:"), std::string::npos);
+  EXPECT_EQ(html.find("src="), std::string::npos);  // no script, image or frame pulled from anywhere
+  EXPECT_EQ(html.find("url("), std::string::npos);
+  EXPECT_EQ(html.find("@import"), std::string::npos);
+  EXPECT_EQ(html.find("//cdn"), std::string::npos);
+  EXPECT_EQ(matches(html, R"re(href="([^"]*)")re"), (std::vector<std::string>{"data:,"}));
+}
+
+ReportContent content_for(const PoseTrack& a, const PoseTrack& b) {
+  ReportContent c;
+  c.title = "keypose report: <test>";
+  c.subtitle = "synthetic";
+  c.summary = {{"frames", "5"}, {"note", "a < b & c"}};
+  c.result_json = R"({"keys":[3,5,7],"file":"x</script><b>.bvh"})";
+  c.player.original = &a;
+  c.player.reconstructed = &b;
+  c.player.file_frames = {3, 4, 5, 6, 7};
+  c.player.key_rows = {0, 2, 4};
+  c.player.frame_time = 0.5;
+  c.player.view = View::kFront;
+  auto strip = key_strip_svg(a, std::vector<StripPose>{{0, 3, 1.5}, {2, 5, 2.5}, {4, 7, 3.5}});
+  EXPECT_TRUE(strip);
+  if (strip) c.key_strip_svg = *strip;
+  c.figures.push_back({line_plot_svg(LinePlot{"t", "x", "y", {0, 1}, {0, 1}, {}, {}, ""}), "caption <1>"});
+  return c;
+}
+
+TEST(ReportHtml, SelfContainedWithMarkersAndData) {
+  const PoseTrack a = small_track(5, 0.0);
+  const PoseTrack b = small_track(5, 0.01);
+  auto html = report_html(content_for(a, b));
+  ASSERT_TRUE(html) << html.error().message;
+  expect_self_contained(*html);
+  EXPECT_EQ(html->rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(html->find("keypose report: &lt;test&gt;"), std::string::npos);
+  EXPECT_NE(html->find("a &lt; b &amp; c"), std::string::npos);
+  EXPECT_NE(html->find("caption &lt;1&gt;"), std::string::npos);
+  // Markers: one per key with the file frame and the row.
+  EXPECT_EQ(matches(*html, R"re(class="key-marker"[^>]*data-frame="([0-9]+)")re"),
+            (std::vector<std::string>{"3", "5", "7"}));
+  EXPECT_EQ(matches(*html, R"re(class="key-marker"[^>]*data-row="([0-9]+)")re"),
+            (std::vector<std::string>{"0", "2", "4"}));
+  EXPECT_EQ(matches(*html, R"re(<g class="pose" data-frame="([0-9]+)")re"),
+            (std::vector<std::string>{"3", "5", "7"}));
+  EXPECT_NE(html->find("id=\"player\" data-current-frame=\"3\""), std::string::npos);
+  EXPECT_NE(html->find("id=\"frame-label\""), std::string::npos);
+  EXPECT_NE(html->find("window.keypose"), std::string::npos);  // the player script is inlined
+  // The result JSON survives a "</script>" inside a string, and parses back.
+  const std::string result_text = script_json(*html, "keypose-result");
+  EXPECT_EQ(result_text.find("</"), std::string::npos);
+  const auto result = nlohmann::json::parse(result_text);
+  EXPECT_EQ(result["keys"], nlohmann::json::parse("[3,5,7]"));
+  EXPECT_EQ(result["file"], "x</script><b>.bvh");
+  // The player data: positions with 2 decimals, both motions, keys as file frames.
+  const auto data = nlohmann::json::parse(script_json(*html, "keypose-data"));
+  EXPECT_EQ(data["frames"], 5);
+  EXPECT_EQ(data["points_per_frame"], 3);
+  EXPECT_EQ(data["key_frames"], nlohmann::json::parse("[3,5,7]"));
+  EXPECT_EQ(data["file_frames"], nlohmann::json::parse("[3,4,5,6,7]"));
+  EXPECT_EQ(data["view"], "front");
+  ASSERT_EQ(data["original"].size(), 5u * 3u * 3u);
+  ASSERT_EQ(data["reconstructed"].size(), 5u * 3u * 3u);
+  EXPECT_DOUBLE_EQ(data["original"][9].get<double>(), 0.12);       // frame 1 root x = 0.123456
+  EXPECT_DOUBLE_EQ(data["reconstructed"][9].get<double>(), 0.13);  // 0.133456
+  EXPECT_DOUBLE_EQ(data["original"][4].get<double>(), 0.0);        // left foot y
+  EXPECT_EQ(data["bones"], nlohmann::json::parse("[[0,1,-1],[0,2,1]]"));
+}
+
+TEST(ReportHtml, DecimalsAndMissingReconstruction) {
+  const PoseTrack a = small_track(5, 0.0);
+  ReportContent c = content_for(a, a);
+  c.player.reconstructed = nullptr;
+  c.player.decimals = 4;
+  auto html = report_html(c);
+  ASSERT_TRUE(html);
+  const auto data = nlohmann::json::parse(script_json(*html, "keypose-data"));
+  EXPECT_TRUE(data["reconstructed"].is_null());
+  EXPECT_DOUBLE_EQ(data["original"][9].get<double>(), 0.1235);
+}
+
+TEST(ReportHtml, RejectsInconsistentInput) {
+  const PoseTrack a = small_track(5, 0.0);
+  const PoseTrack shorter = small_track(4, 0.0);
+  ReportContent c = content_for(a, shorter);
+  EXPECT_EQ(report_html(c).error().code, ErrorCode::kInvalidArgument);
+  c = content_for(a, a);
+  c.player.key_rows = {0, 5};
+  EXPECT_FALSE(report_html(c));
+  c = content_for(a, a);
+  c.player.file_frames = {0, 1};
+  EXPECT_FALSE(report_html(c));
+  c = content_for(a, a);
+  c.player.original = nullptr;
+  EXPECT_FALSE(report_html(c));
+}
+
+// `keypose report` on the paper's walk: the markers are the keys of `keypose extract --json`, the
+// curve of per-frame paper error terms averages to paper_E, and nothing points outside the file.
+TEST(ReportCli, WalkMarkersEqualExtractKeys) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto file = (data / "cmu/02_01.bvh").string();
+  const auto dir = test::scratch_dir("report_cli");
+  const auto extract = test::run_cli({"extract", file, "--json"});
+  ASSERT_EQ(extract.code, 0) << extract.err;
+  const auto expected = nlohmann::json::parse(extract.out);
+  const auto out = (dir / "walk.html").string();
+  const auto r = test::run_cli({"report", file, "-o", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // no progress output when stderr is not a terminal
+  auto html = read_file(out);
+  ASSERT_TRUE(html);
+  expect_self_contained(*html);
+  std::vector<std::string> keys;
+  for (const auto& k : expected["keys"]) keys.push_back(std::to_string(k.get<std::size_t>()));
+  EXPECT_EQ(matches(*html, R"re(class="key-marker"[^>]*data-frame="([0-9]+)")re"), keys);
+  EXPECT_EQ(matches(*html, R"re(<g class="pose" data-frame="([0-9]+)")re"), keys);
+  const auto result = nlohmann::json::parse(script_json(*html, "keypose-result"));
+  EXPECT_EQ(result["keys"], expected["keys"]);
+  EXPECT_EQ(result["key_count"], expected["key_count"]);
+  const auto pdata = nlohmann::json::parse(script_json(*html, "keypose-data"));
+  EXPECT_EQ(pdata["frames"], expected["frames"]);
+  EXPECT_EQ(pdata["file_frames"][0], 1);  // the T-pose frame 0 is skipped, numbering kept
+  EXPECT_EQ(pdata["original"].size(),
+            pdata["frames"].get<std::size_t>() * pdata["points_per_frame"].get<std::size_t>() * 3);
+  // The caption of the paper-term curve states its mean, which must be the JSON's paper_E.
+  const auto caption = matches(*html, R"(The paper&#39;s E is the mean of this curve: ([0-9.e+-]+)\.)");
+  ASSERT_EQ(caption.size(), 1u);
+  EXPECT_NEAR(std::stod(caption[0]), expected["error"]["paper_E"].get<double>(),
+              1e-5 * expected["error"]["paper_E"].get<double>());
+  // Writing over the input is refused.
+  EXPECT_EQ(test::run_cli({"report", file, "-o", file}).code, 1);
+  EXPECT_EQ(test::run_cli({"report", file, "-o", out, "--view", "top"}).code, 1);
+}
+
+TEST(RenderCli, WalkStripHasOnePosePerKeyAndAPng) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto file = (data / "cmu/02_01.bvh").string();
+  const auto dir = test::scratch_dir("render_cli");
+  const auto extract = test::run_cli({"extract", file, "--json"});
+  ASSERT_EQ(extract.code, 0) << extract.err;
+  const auto expected = nlohmann::json::parse(extract.out);
+  const auto svg_path = (dir / "keys.svg").string();
+  const auto png_path = (dir / "keys.png").string();
+  std::vector<std::string> args = {"render", file, "-o", svg_path};
+  if (have_rsvg_convert()) {
+    args.push_back("--png");
+    args.push_back(png_path);
+  }
+  const auto r = test::run_cli(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto svg = read_file(svg_path);
+  ASSERT_TRUE(svg);
+  std::vector<std::string> keys;
+  for (const auto& k : expected["keys"]) keys.push_back(std::to_string(k.get<std::size_t>()));
+  EXPECT_EQ(matches(*svg, R"re(<g class="pose" data-frame="([0-9]+)")re"), keys);
+  EXPECT_EQ(matches(*svg, R"(class="frame-label"[^>]*>frame ([0-9]+)<)"), keys);
+  // The walk travels along its length: the automatic camera looks from the side.
+  EXPECT_NE(svg->find("data-view=\"side\""), std::string::npos);
+  if (have_rsvg_convert()) {
+    auto png = read_file(png_path);
+    ASSERT_TRUE(png);
+    EXPECT_EQ(png->substr(1, 3), "PNG");
+    EXPECT_GT(png->size(), 20000u);
+  }
+  // Missing rsvg-convert: exit 3 with a clear message, before any work.
+  const char* old = std::getenv("PATH");
+  const std::string saved = old != nullptr ? old : "";
+  ::setenv("PATH", "/nonexistent-keypose", 1);
+  const auto missing = test::run_cli({"render", file, "-o", svg_path, "--png", png_path});
+  ::setenv("PATH", saved.c_str(), 1);
+  EXPECT_EQ(missing.code, 3);
+  EXPECT_NE(missing.err.find("rsvg-convert not found"), std::string::npos) << missing.err;
+  EXPECT_EQ(test::run_cli({"render", file, "-o", file}).code, 1);
+  EXPECT_EQ(test::run_cli({"render", (dir / "absent.bvh").string(), "-o", svg_path}).code, 2);
+}
+
+}  // namespace
+}  // namespace keypose
