@@ -258,6 +258,18 @@ TEST(AmcToMotion, LayoutIsRootPlusOneZyxJointPerBone) {
   expect_motion_matches_acclaim(s, *amc, *m, 1e-12);
 }
 
+TEST(AsfReader, HierarchyMayComeBeforeTheBones) {
+  const std::string text = kAsf;
+  const auto h = text.find(":hierarchy");
+  const auto b = text.find(":bonedata");
+  const std::string moved = text.substr(0, b) + text.substr(h) + text.substr(b, h - b);
+  auto s = parse_asf(moved, "moved.asf");
+  ASSERT_TRUE(s) << s.error().located_message();
+  ASSERT_EQ(s->bones.size(), 4u);
+  EXPECT_EQ(s->bones[2].name, "shin");
+  EXPECT_EQ(s->bones[2].parent, 1);
+}
+
 TEST(AmcToMotion, AxisZeroAscendingDofKeepsTheValuesExactly) {
   constexpr const char* asf = ":bonedata\nbegin\nname a\ndirection 0 1 0\nlength 1\naxis 0 0 0 XYZ\ndof rx rz\nend\n"
                               ":hierarchy\nbegin\nroot a\nend\n";

@@ -95,7 +95,8 @@ TEST(AsfBvhCross, SameFramesJointsAndChannelLayout) {
   EXPECT_EQ(p->amc.skeleton.joints.size(), p->bvh.skeleton.joints.size());
   EXPECT_EQ(p->amc.channels(), p->bvh.channels());
   EXPECT_DOUBLE_EQ(p->amc.frame_time, 1.0 / 120.0);
-  // Parents map onto parents.
+  // Same joint order as the cgspeed file (depth-first :hierarchy order), and parents map onto parents.
+  for (std::size_t j = 0; j < p->bvh_index.size(); ++j) EXPECT_EQ(p->bvh_index[j], j) << p->amc.skeleton.joints[j].name;
   for (std::size_t j = 1; j < p->amc.skeleton.joints.size(); ++j) {
     const int parent = p->amc.skeleton.joints[j].parent;
     ASSERT_GE(parent, 0);
