@@ -42,8 +42,12 @@ seed_bvh() {  # FILE OUTDIR
                    if ($1 ~ /^Frame/) { print; m=2; n=0; next } }
        if (m==2 && n<2) { print; n++ } }' "$1" >"$2/$(seed_name "$1").seed"
 }
-seed_amc() {  # FILE OUTDIR: header lines, then the first two frames (a frame starts with a number)
-  awk 'BEGIN{f=0} /^[0-9]+[ \t\r]*$/ {f++} { if (f<=2) print; else exit }' "$1" >"$2/$(seed_name "$1").seed"
+seed_amc() {  # FILE OUTDIR: header lines and the first two frames (a frame starts with a number),
+  # alone and after the subject's ASF and a NUL byte (the ASF\0AMC input of asf_amc_fuzz)
+  local head="$2/$(seed_name "$1").seed" asf
+  awk 'BEGIN{f=0} /^[0-9]+[ \t\r]*$/ {f++} { if (f<=2) print; else exit }' "$1" >"$head"
+  asf="$(dirname "$1")/$(basename "$1" | sed 's/_.*//').asf"
+  if [ -f "$asf" ]; then { cat "$asf"; printf '\0'; cat "$head"; } >"$head.pair"; fi
 }
 
 # Stacks with file:line (libFuzzer's reports go through the sanitizer symbolizer).
