@@ -186,6 +186,25 @@ TEST(ReportCli, WalkMarkersEqualExtractKeys) {
   EXPECT_EQ(test::run_cli({"report", file, "-o", out, "--view", "top"}).code, 1);
 }
 
+// --compare adds the error-against-keys plot: one line per method, one dot per key count.
+TEST(ReportCli, CompareMethodsPlotsOneLinePerMethod) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto file = (data / "cmu/02_01.bvh").string();
+  const auto dir = test::scratch_dir("report_compare");
+  const auto out = (dir / "walk.html").string();
+  const auto r = test::run_cli({"report", file, "-o", out, "--compare", "cosine,uniform", "--compare-keys", "10,20,40"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto html = read_file(out);
+  ASSERT_TRUE(html);
+  expect_self_contained(*html);
+  EXPECT_EQ(matches(*html, R"re(<g class="method" data-method="([a-z]+)")re"),
+            (std::vector<std::string>{"cosine", "uniform"}));
+  const auto groups = matches(*html, R"re((<g class="method"[\s\S]*?</g>))re");
+  ASSERT_EQ(groups.size(), 2u);
+  for (const auto& g : groups) EXPECT_EQ(matches(g, R"re((<circle ))re").size(), 3u);
+  EXPECT_EQ(test::run_cli({"report", file, "-o", out, "--compare", "nosuch"}).code, 1);
+}
+
 TEST(RenderCli, WalkStripHasOnePosePerKeyAndAPng) {
   KEYPOSE_REQUIRE_DATA(data);
   const auto file = (data / "cmu/02_01.bvh").string();

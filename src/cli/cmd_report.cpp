@@ -5,6 +5,7 @@
 #include <fmt/ostream.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <numeric>
@@ -17,6 +18,7 @@
 #include "keypose/io.h"
 #include "keypose/render.h"
 #include "keypose/report.h"
+#include "keypose/select.h"
 
 namespace keypose::cli {
 
@@ -28,6 +30,8 @@ struct ReportCommandOptions {
   std::string output;
   std::string view = "auto";
   int decimals = 2;
+  std::vector<std::string> compare;       // --compare METHOD,METHOD
+  std::vector<std::size_t> compare_keys;  // --compare-keys N,N (default: k/2, k, 2k)
 };
 
 ProgressFn terminal_progress(Context& ctx, std::string what) {
@@ -62,8 +66,40 @@ std::optional<double> param(const KeySelection& s, const std::string& name) {
   return std::nullopt;
 }
 
+// paper_E of each method at each key count, on the same file and the same extraction options.
+Result<std::vector<MethodSeries>> compare_methods(Context& ctx, const ExtractRun& run, const ExtractOptions& base,
+                                                  const std::vector<std::string>& methods,
+                                                  const std::vector<std::size_t>& counts) {
+  std::vector<MethodSeries> series;
+  for (const std::string& method : methods) {
+    MethodSeries s{method, {}};
+    for (std::size_t n : counts) {
+      stage(ctx, fmt::format("keypose report: comparing {} at {} keys...", method, n));
+      ExtractOptions opts = base;
+      opts.method = method;
+      opts.ratio_pct.reset();
+      opts.selection.key_count = n;
+      auto ex = extract_keys(run.loaded.motion, opts);
+      if (!ex) {
+        Error e = ex.error();
+        e.file = run.file;
+        e.message = fmt::format("--compare {} at {} keys: {}", method, n, e.message);
+        return std::unexpected(e);
+      }
+      s.points.emplace_back(static_cast<double>(ex->selection.keys.size()), ex->paper_E);
+    }
+    series.push_back(std::move(s));
+  }
+  stage(ctx, "");
+  return series;
+}
+
 int run_report(Context& ctx, const ReportCommandOptions& o) {
-  if (auto opts = to_extract_options(o.extract); !opts) return report(ctx, opts.error(), kExitUsage);
+  auto base_options = to_extract_options(o.extract);
+  if (!base_options) return report(ctx, base_options.error(), kExitUsage);
+  for (const std::string& m : o.compare) {
+    if (find_selector(m) == nullptr) return report(ctx, fmt::format("--compare: unknown method \"{}\"", m), kExitUsage);
+  }
   const auto view = parse_view(o.view);
   if (!view) return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
   std::vector<std::filesystem::path> inputs{o.file};
@@ -163,6 +199,23 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                              "Mean distance between the original and the reconstructed joints and end sites after "
                              "forward kinematics, in skeleton units (CMU files: 1 unit = 1/0.45 inch)."});
 
+  if (!o.compare.empty()) {
+    std::vector<std::size_t> counts = o.compare_keys;
+    if (counts.empty()) {
+      // Half, the same and twice the key count of the main extraction, within [2, frames].
+      const std::size_t k = keys.size();
+      for (std::size_t n : {k / 2, k, 2 * k}) counts.push_back(std::clamp<std::size_t>(n, 2, ex.analysed.frames));
+      counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
+    }
+    auto series = compare_methods(ctx, *run, *base_options, o.compare, counts);
+    if (!series) return report(ctx, series.error(), kExitBadInput);
+    content.figures.push_back(
+        {method_comparison_svg(*series, "paper E"),
+         fmt::format("The paper's E of each method with a key budget of {} keys (--compare, --compare-keys), same "
+                     "file and options.",
+                     fmt::join(counts, ", "))});
+  }
+
   content.player.original = &original;
   content.player.reconstructed = &rebuilt;
   content.player.file_frames = file_frames;
@@ -197,6 +250,11 @@ void add_report_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--decimals", opts->decimals, "Digits kept of each embedded coordinate")
       ->check(CLI::Range(0, 6))
       ->capture_default_str();
+  cmd->add_option("--compare", opts->compare, "Also plot paper E against key count for these methods")
+      ->delimiter(',');
+  cmd->add_option("--compare-keys", opts->compare_keys,
+                  "Key counts for --compare (default: half, the same and twice the key count)")
+      ->delimiter(',');
   add_extract_options(*cmd, opts->extract);
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_report(ctx, *opts); }; });
 }
