@@ -11,8 +11,13 @@ trap 'rm -rf "$TMP"' EXIT
 
 echo "### Every method at the paper's key count (cosine, alpha = 0.95), linear interpolation"
 echo
+# The Daz-friendly skeleton is in centimetres (hips about 85 units above the floor), the cgspeed
+# MotionBuilder one in CMU units of 1/0.45 inch (the default of --unit-cm).
 for f in cmu/02_01 cmu/02_03 cmu/02_04 cmu-variants/daz/10_01; do
-  "$KEYPOSE" compare "$DATA/$f.bvh" --json > "$TMP/c.json"
+  unit=""
+  case $f in cmu-variants/daz/*) unit="--unit-cm 1" ;; esac
+  # shellcheck disable=SC2086
+  "$KEYPOSE" compare "$DATA/$f.bvh" --json $unit > "$TMP/c.json"
   python3 - "$TMP/c.json" "$f" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))

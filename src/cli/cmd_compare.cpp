@@ -88,7 +88,9 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const std::string& m : methods) {
     const auto start = std::chrono::steady_clock::now();
-    auto ex = extract(extract_options(o, m, keys));
+    // Without --keys the cosine row is the paper's own run at alpha (its count is the budget);
+    // a bisection to the same count could land on another alpha and other keys.
+    auto ex = extract(extract_options(o, m, (m == "cosine" && o.keys == 0) ? 0 : keys));
     const auto stop = std::chrono::steady_clock::now();
     if (!ex) return report(ctx, ex.error(), kExitBadInput);
     if (j.find("frames") == j.end()) {
