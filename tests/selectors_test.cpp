@@ -13,6 +13,7 @@
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
 #include "keypose/tpose.h"
+#include "keypose/tsne.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -180,6 +181,44 @@ TEST(Kmeans, DistinctPosesGetOneClusterEach) {
   auto k = select_kmeans(f, {.key_count = 4, .seed = 3, .max_iterations = 100});
   ASSERT_TRUE(k.has_value());
   EXPECT_EQ(k->keys, (std::vector<std::size_t>{0, 10, 20, 29}));
+}
+
+// Two well separated blobs of 60 points in 5-D: in the embedding every point's nearest neighbour
+// is in its own blob, with the exact gradient and with Barnes-Hut.
+TEST(Tsne, SeparatesTwoBlobsExactAndBarnesHut) {
+  std::mt19937_64 rng(4);
+  std::vector<double> pts;
+  for (std::size_t i = 0; i < 120; ++i) {
+    for (std::size_t d = 0; d < 5; ++d) pts.push_back((i < 60 ? 0.0 : 50.0) + static_cast<double>(rng() % 1000) / 1000.0);
+  }
+  for (std::size_t exact_max : {std::size_t{1000}, std::size_t{0}}) {
+    TsneOptions o;
+    o.perplexity = 10;
+    o.iterations = 400;
+    o.exact_max_rows = exact_max;
+    auto e = tsne_embed(pts, 120, 5, o);
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->barnes_hut, exact_max == 0);
+    std::size_t same = 0;
+    for (std::size_t i = 0; i < 120; ++i) {
+      std::size_t best = i == 0 ? 1 : 0;
+      double best_d = 1e300;
+      for (std::size_t j = 0; j < 120; ++j) {
+        if (j == i) continue;
+        const double dx = e->xy[2 * i] - e->xy[2 * j];
+        const double dy = e->xy[2 * i + 1] - e->xy[2 * j + 1];
+        if (dx * dx + dy * dy < best_d) {
+          best_d = dx * dx + dy * dy;
+          best = j;
+        }
+      }
+      same += (i < 60) == (best < 60) ? 1 : 0;
+    }
+    EXPECT_GE(same, 118u) << (exact_max == 0 ? "Barnes-Hut" : "exact");
+    auto again = tsne_embed(pts, 120, 5, o);
+    EXPECT_EQ(e->xy, again->xy);  // seeded: the same layout
+  }
+  EXPECT_FALSE(tsne_embed(pts, 120, 4, {}).has_value());
 }
 
 TEST(Selectors, RejectBadBudgets) {

@@ -18,7 +18,9 @@ namespace keypose {
 struct TsneOptions {
   double perplexity = 30.0;         ///< effective neighbour count; lowered to (rows - 1) / 3 if larger
   std::size_t iterations = 1000;    ///< gradient steps
-  double learning_rate = 200.0;     ///< step size (embedding units per unit gradient)
+  /// Step size (embedding units per unit gradient); 0: max(rows / early_exaggeration / 4, 50), the
+  /// rule of scikit-learn's "auto" (a fixed 200 flings points apart on short inputs).
+  double learning_rate = 0.0;
   double early_exaggeration = 12.0; ///< P is multiplied by this during the first steps
   std::size_t exaggeration_iterations = 250;  ///< ... this many (momentum 0.5, then 0.8)
   std::size_t exact_max_rows = 1000;  ///< up to this many rows: exact O(n^2) gradient; above: Barnes-Hut

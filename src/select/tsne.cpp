@@ -9,7 +9,8 @@
 // Exact: all pairs. Barnes-Hut: P is kept on the 3 * perplexity nearest neighbours of each point
 // (attraction over those pairs) and the repulsion sum_j q_ij^2 Z (y_i - y_j) is approximated with
 // a quadtree, a cell of width w at distance d standing for all its points when w / d < theta.
-// Optimiser as in the reference implementation: momentum 0.5 then 0.8, per-coordinate gains
+// Optimiser as in the reference implementation (learning rate by scikit-learn's "auto" rule
+// unless given): momentum 0.5 then 0.8, per-coordinate gains
 // (+0.2 when the gradient changes sign, x0.8 otherwise, at least 0.01), early exaggeration.
 
 #include "keypose/tsne.h"
@@ -257,6 +258,9 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
     y[i + 1] = 1e-2 * r * std::sin(a);
   }
   std::vector<double> grad(2 * n), update(2 * n, 0.0), gains(2 * n, 1.0);
+  const double eta = options.learning_rate > 0.0
+                         ? options.learning_rate
+                         : std::max(static_cast<double>(n) / options.early_exaggeration / 4.0, 50.0);
   std::vector<double> qz;  // exact: (1 + d^2)^-1 per pair
   if (!out.barnes_hut) qz.resize(n * n);
   QuadTree tree;
@@ -312,7 +316,7 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
     for (std::size_t i = 0; i < 2 * n; ++i) {
       gains[i] = (grad[i] > 0.0) != (update[i] > 0.0) ? gains[i] + 0.2 : gains[i] * 0.8;
       gains[i] = std::max(gains[i], 0.01);
-      update[i] = momentum * update[i] - options.learning_rate * gains[i] * grad[i];
+      update[i] = momentum * update[i] - eta * gains[i] * grad[i];
       y[i] += update[i];
     }
     double mx = 0.0, my = 0.0;
