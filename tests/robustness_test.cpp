@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 #include "test_support.h"
@@ -73,16 +74,18 @@ std::size_t line_count(std::string_view text) {
   return 1 + static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
+// Empty when e is a located error inside text; else what is wrong.
+std::string check_error(const Error& e, std::string_view text) {
+  if (e.message.empty()) return "error without a message";
+  if (e.line < 1 || e.column < 1) return "error without a position: " + e.located_message();
+  if (e.line > line_count(text) + 1) return "error line beyond the text: " + e.located_message();
+  if (e.column > text.size() + 1) return "error column beyond the text: " + e.located_message();
+  return {};
+}
+
 // Empty when r is a consistent Motion or a located error inside text; else what is wrong.
 std::string check(const Result<Motion>& r, std::string_view text) {
-  if (!r) {
-    const Error& e = r.error();
-    if (e.message.empty()) return "error without a message";
-    if (e.line < 1 || e.column < 1) return "error without a position: " + e.located_message();
-    if (e.line > line_count(text) + 1) return "error line beyond the text: " + e.located_message();
-    if (e.column > text.size() + 1) return "error column beyond the text: " + e.located_message();
-    return {};
-  }
+  if (!r) return check_error(r.error(), text);
   const Motion& m = *r;
   if (m.skeleton.joints.empty()) return "motion without joints";
   std::size_t column = 0;
@@ -102,14 +105,14 @@ std::string check(const Result<Motion>& r, std::string_view text) {
 }
 
 // Runs every variant of one file through parse; returns the number of variants checked.
-template <typename Parse>
+template <typename Parse, typename Check>
 std::size_t check_variants(const std::string& name, std::string_view text, std::uint32_t seed,
-                           Parse parse, int& failures) {
+                           Parse parse, Check verdict, int& failures) {
   std::size_t checked = 0;
   const std::size_t header = header_end(text);
   auto one = [&](std::string_view variant, const std::string& what) {
     ++checked;
-    const std::string problem = check(parse(variant), variant);
+    const std::string problem = verdict(parse(variant), variant);
     if (!problem.empty() && failures++ < 20) ADD_FAILURE() << name << " " << what << ": " << problem;
   };
   for (std::size_t cut : cut_points(text.size(), header)) {
@@ -134,10 +137,61 @@ TEST(Robustness, EveryBvhFileCutShortOrWithBytesChangedGivesAMotionOrALocatedErr
     // The intact file must read: the variants are only meaningful against a good original.
     ASSERT_TRUE(parse_bvh(*text, row.file)) << row.file;
     checked += check_variants(row.file, *text, seed++,
-                              [&](std::string_view t) { return parse_bvh(t, row.file); }, failures);
+                              [&](std::string_view t) { return parse_bvh(t, row.file); },
+                              [](const Result<Motion>& r, std::string_view t) { return check(r, t); }, failures);
   }
   EXPECT_EQ(failures, 0);
   EXPECT_GE(checked, rows.size() * 60);
+}
+
+// The ASF skeletons, cut and changed, read or fail located; every AMC, cut and changed, read against
+// its intact skeleton, gives a located error or a motion that amc_to_motion maps consistently.
+TEST(Robustness, EveryAsfAndAmcFileCutShortOrWithBytesChangedGivesAValueOrALocatedError) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const auto asfs = test::manifest_files(dir, ".asf");
+  const auto amcs = test::manifest_files(dir, ".amc");
+  ASSERT_GE(asfs.size(), 2u);
+  ASSERT_GE(amcs.size(), 2u);
+  int failures = 0;
+  std::size_t checked = 0;
+  std::uint32_t seed = 100;
+  for (const auto& row : asfs) {
+    auto text = read_file(dir / row.file);
+    ASSERT_TRUE(text) << text.error().located_message();
+    ASSERT_TRUE(parse_asf(*text, row.file)) << row.file;
+    checked += check_variants(
+        row.file, *text, seed++, [&](std::string_view t) { return parse_asf(t, row.file); },
+        [](const Result<AsfSkeleton>& r, std::string_view t) {
+          if (!r) return check_error(r.error(), t);
+          for (std::size_t i = 0; i < r->bones.size(); ++i) {
+            if (r->bones[i].parent >= static_cast<int>(i) || r->bones[i].parent < -1) return std::string("bone parent not before child");
+          }
+          return std::string();
+        },
+        failures);
+  }
+  for (const auto& row : amcs) {
+    const auto candidates = asf_candidates_for(dir / row.file);
+    ASSERT_FALSE(candidates.empty());
+    auto skeleton = read_asf(candidates.front());
+    ASSERT_TRUE(skeleton) << skeleton.error().located_message();
+    auto text = read_file(dir / row.file);
+    ASSERT_TRUE(text) << text.error().located_message();
+    ASSERT_TRUE(parse_amc(*text, row.file, *skeleton)) << row.file;
+    checked += check_variants(
+        row.file, *text, seed++, [&](std::string_view t) { return parse_amc(t, row.file, *skeleton); },
+        [&](const Result<AmcMotion>& r, std::string_view t) {
+          if (!r) return check_error(r.error(), t);
+          if (r->values.size() != r->frames * r->width) return std::string("AMC values != frames x width");
+          auto m = amc_to_motion(*skeleton, *r);
+          if (!m) return std::string();  // e.g. no frames left: not a text position to check
+          if (m->frames != r->frames) return std::string("amc_to_motion changed the frame count");
+          return check(Result<Motion>(std::move(*m)), t);
+        },
+        failures);
+  }
+  EXPECT_EQ(failures, 0);
+  EXPECT_GE(checked, (asfs.size() + amcs.size()) * 40);
 }
 
 // A cut inside the motion data is always an error (a Motion with fewer values than Frames: says
