@@ -24,6 +24,7 @@
 #include "extract_common.h"
 #include "keypose/batch.h"
 #include "keypose/io.h"
+#include "position_common.h"
 
 namespace keypose::cli {
 
@@ -201,7 +202,7 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
       if (o.force) remove_quietly(out);  // a stale result of a file that now fails would mislead
       return row;
     }
-    Json j = extraction_json(*run);
+    Json j = extraction_json(*run, position_stats(*run, o.extract.unit_cm));
     j["batch_time_ms"] = ms;
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
