@@ -57,3 +57,18 @@ for label, field, fmt in [("paper E", "paper_E", "{:.1f}"), ("mean cm", "positio
         print(f"| {meth} | " + " | ".join(vals) + " |")
     print()
 PY
+
+echo "### Error budget: keys needed to keep every joint within CM (walk cmu/02_01, --max-error)"
+echo
+echo "| method | 1 cm | 2 cm | 5 cm |"
+echo "|---|---:|---:|---:|"
+for m in cosine uniform curve greedy optimal; do
+  row="| $m |"
+  for cm in 1 2 5; do
+    cell=$("$KEYPOSE" extract "$DATA/cmu/02_01.bvh" --method "$m" --max-error "$cm" --json |
+      python3 -c "import json,sys; j=json.load(sys.stdin); print(f\"{j['key_count']} ({j['error']['position_max_cm']:.2f})\")")
+    row="$row $cell |"
+  done
+  echo "$row"
+done
+echo
