@@ -59,8 +59,8 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
 double max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,
                              std::size_t last, double unit_cm, double stop_above_cm);
 
-/// An error budget: the fewest keys whose reconstruction stays within max_cm on every frame and
-/// joint.
+/// An error budget: keys whose reconstruction stays within max_cm on every frame and joint, as few
+/// as the method's search finds (see select_max_error; not proven minimal).
 struct ErrorBudget {
   double max_cm = 1.0;                 ///< the bound, centimetres (> 0)
   PositionErrorOptions position;
