@@ -140,3 +140,23 @@ TEST(Features, PresetPickedFromJointNamesOnRealData) {
 
 }  // namespace
 }  // namespace keypose
+
+namespace keypose {
+namespace {
+
+// The README's first command runs on Debian's copy of CMU 01_01 (assimp-testmodels), the 2008
+// release with LFingers/RFingers: it must get the paper's 69 dims, not the "none" preset.
+TEST(Features, Cgspeed2008NamingOfDebiansSampleGets69Dims) {
+  const std::filesystem::path sample = "/usr/share/assimp/models/BVH/01_01.bvh";
+  if (!std::filesystem::exists(sample)) GTEST_SKIP() << "assimp-testmodels not installed: " << sample;
+  auto loaded = load_motion(sample);
+  ASSERT_TRUE(loaded) << loaded.error().located_message();
+  const std::vector<std::size_t> frames{0, 1};
+  auto fm = extract_features(loaded->motion, frames);
+  ASSERT_TRUE(fm);
+  EXPECT_EQ(fm->preset, "cgspeed-motionbuilder-2008");
+  EXPECT_EQ(fm->dims, 69u);
+}
+
+}  // namespace
+}  // namespace keypose

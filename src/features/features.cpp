@@ -19,6 +19,11 @@ const std::vector<ExclusionPreset>& exclusion_presets() {
       {"cgspeed-motionbuilder",
        {"RightFingerBase", "RightHandIndex1", "RThumb", "LeftFingerBase", "LeftHandIndex1", "LThumb",
         "RightToeBase", "LeftToeBase"}},
+      // The 2008 release of the same conversion (Debian's assimp-testmodels 01_01.bvh) names the
+      // finger joint below FingerBase LFingers/RFingers instead of Left/RightHandIndex1.
+      {"cgspeed-motionbuilder-2008",
+       {"RightFingerBase", "RFingers", "RThumb", "LeftFingerBase", "LFingers", "LThumb", "RightToeBase",
+        "LeftToeBase"}},
       {"cgspeed-3dsmax", {"rhand", "RFingers", "RThumb", "lhand", "LFingers", "LThumb", "RightToe", "LeftToe"}},
       {"cmu-asf", {"rhand", "rfingers", "rthumb", "lhand", "lfingers", "lthumb", "rtoes", "ltoes"}},
       {"cgspeed-daz",
