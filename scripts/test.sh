@@ -1,8 +1,19 @@
 #!/usr/bin/env bash
-# Sets up, builds with warnings as errors, and runs the whole test suite. This is what CI runs.
+# Sets up and runs everything CI checks: the libFuzzer targets for 60 s each, the whole suite
+# under ASan + UBSan, then the whole suite in Release with warnings as errors (last, so that the
+# final lines are its ctest summary). This is what .ci/run runs.
+#   KEYPOSE_QUICK=1 skips the fuzzing and sanitizer stages (for a fast local loop).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$(date +%s)
 bash scripts/setup.sh
-cmake -S . -B build/ci -G Ninja -DCMAKE_BUILD_TYPE=Release -DKEYPOSE_WERROR=ON
-cmake --build build/ci -j "$(nproc)"
-ctest --test-dir build/ci --output-on-failure -j "$(nproc)" --timeout 600
+if [ "${KEYPOSE_QUICK:-0}" != 1 ]; then
+  bash scripts/fuzz.sh "${KEYPOSE_FUZZ_SECONDS:-60}"
+  echo "test.sh: fuzzing done after $(( $(date +%s) - start )) s"
+  bash scripts/sanitize.sh
+  echo "test.sh: sanitizer suite done after $(( $(date +%s) - start )) s"
+fi
+cmake --preset ci
+cmake --build --preset ci -j "$(nproc)"
+echo "test.sh: release build done after $(( $(date +%s) - start )) s"
+ctest --preset ci -j "$(nproc)" --timeout 600
