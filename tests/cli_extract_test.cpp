@@ -1,5 +1,6 @@
 // keypose extract and keypose similarity, run in-process: the same numbers as the library.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -64,6 +65,14 @@ TEST(CliExtract, WalkSummaryAndOutputs) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("key frames:   20 (5.83 %"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(slurp(tmp / "r.json"));
+  // The summary's centimetres are the JSON's, rounded for print.
+  EXPECT_NE(r.out.find(fmt::format("position:     mean {:.3f} cm, max {:.3f} cm (frame {}, {})",
+                                   j["error"]["position_mean_cm"].get<double>(),
+                                   j["error"]["position_max_cm"].get<double>(),
+                                   j["error"]["worst_frame"].get<std::size_t>(),
+                                   j["error"]["worst_joint"].get<std::string>())),
+            std::string::npos)
+      << r.out;
   EXPECT_EQ(j["key_count"], 20);
   const std::string csv = slurp(tmp / "k.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "key,frame,time_s");

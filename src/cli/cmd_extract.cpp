@@ -54,7 +54,7 @@ Motion key_motion(const Extraction& ex) {
   return m;
 }
 
-void print_summary(std::ostream& out, const ExtractRun& run) {
+void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorStats& position) {
   const Extraction& ex = run.extraction;
   fmt::print(out, "file:         {}\n", run.file);
   fmt::print(out, "frames:       {} analysed of {} in the file", ex.analysed.frames, ex.frames_in_file);
@@ -73,6 +73,13 @@ void print_summary(std::ostream& out, const ExtractRun& run) {
   fmt::print(out, "keys:         {}\n", fmt::join(ex.file_keys(), " "));
   fmt::print(out, "error E:      {:.6g} (all channels), {:.6g} (feature dims), {} interpolation\n", ex.paper_E,
              ex.feature_E, ex.reconstruct.interpolation == Interpolation::kSlerp ? "slerp" : "linear");
+  if (position.position_mean_cm && position.position_max_cm) {
+    fmt::print(out, "position:     mean {:.3f} cm, max {:.3f} cm", *position.position_mean_cm,
+               *position.position_max_cm);
+    if (position.worst_frame && position.worst_joint)
+      fmt::print(out, " (frame {}, {})", *position.worst_frame, *position.worst_joint);
+    fmt::print(out, " after forward kinematics\n");
+  }
 }
 
 int run_extract(Context& ctx, const ExtractCommandOptions& o) {
@@ -93,7 +100,8 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
     }
   }
-  const auto json = extraction_json(*run, position_stats(*run, o.extract.unit_cm));
+  const ExtraErrorStats position = position_stats(*run, o.extract.unit_cm);
+  const auto json = extraction_json(*run, position);
   if (!o.output.empty()) {
     if (auto ok = write_file_atomic(o.output, json.dump(2) + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
   }
@@ -111,7 +119,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   if (o.json) {
     ctx.out << json.dump(2) << '\n';
   } else {
-    print_summary(ctx.out, *run);
+    print_summary(ctx.out, *run, position);
   }
   return kExitOk;
 }
