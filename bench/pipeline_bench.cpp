@@ -22,6 +22,7 @@
 #include "keypose/pipeline.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
+#include "bench_data.h"
 
 namespace {
 
@@ -42,14 +43,7 @@ struct Corpus {
 const Corpus& corpus() {
   static const Corpus c = [] {
     Corpus k;
-    const char* env = std::getenv("KEYPOSE_DATA_DIR");
-    const fs::path dir = fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu";
-    std::vector<fs::path> files;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      if (e.path().extension() == ".bvh") files.push_back(e.path());
-    }
-    std::sort(files.begin(), files.end());
+    const std::vector<fs::path> files = bench::cmu_bvh_files();
     for (const auto& f : files) {
       auto text = read_file(f);
       auto m = text ? parse_bvh(*text, f.string()) : Result<Motion>(std::unexpected(text.error()));
@@ -75,10 +69,6 @@ const Corpus& corpus() {
       k.features.push_back(std::move(*fm));
       k.analysed.push_back(std::move(a));
       k.motions.push_back(std::move(*m));
-    }
-    if (k.texts.empty()) {
-      std::fprintf(stderr, "pipeline_bench: no .bvh files in %s\n", dir.c_str());
-      std::exit(1);
     }
     return k;
   }();

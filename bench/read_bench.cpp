@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -24,6 +25,7 @@
 
 #include "keypose/bvh.h"
 #include "keypose/io.h"
+#include "bench_data.h"
 
 namespace {
 
@@ -40,19 +42,15 @@ struct Corpus {
 const Corpus& corpus() {
   static const Corpus c = [] {
     Corpus out;
-    const char* env = std::getenv("KEYPOSE_DATA_DIR");
-    const fs::path dir = fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu";
-    std::vector<fs::path> files;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      if (e.path().extension() == ".bvh") files.push_back(e.path());
-    }
-    std::sort(files.begin(), files.end());
+    const std::vector<fs::path> files = keypose::bench::cmu_bvh_files();
     for (const auto& f : files) {
       auto text = keypose::read_file(f);
-      if (!text) continue;
-      auto m = keypose::parse_bvh(*text, f.string());
-      if (!m) continue;
+      auto m = text ? keypose::parse_bvh(*text, f.string())
+                    : keypose::Result<keypose::Motion>(std::unexpected(text.error()));
+      if (!m) {  // skipping a file would quietly change what the rates are measured on
+        std::fprintf(stderr, "read_bench: %s\n", m.error().located_message().c_str());
+        std::exit(1);
+      }
       out.frames += m->frames;
       out.bytes += text->size();
       out.names.push_back(f.filename().string());
