@@ -1,30 +1,51 @@
 #!/usr/bin/env bash
 # Real-browser test of `keypose report`: writes a report and the extract JSON of the same file,
-# opens the report in Debian's headless chromium through playwright-core (tests/browser) and checks
-# it (tests/browser/test.mjs). Needs node + npm (Debian nodejs) and chromium; the only network use
-# is `npm ci` from the npm registry when tests/browser/node_modules is missing.
+# opens the report in a headless browser and runs the checks of tests/browser/checks.mjs on it.
+#   chromium (default): Debian chromium driven by playwright-core (tests/browser/chromium.mjs)
+#   firefox:            Debian firefox-esr driven by puppeteer-core over WebDriver BiDi
+#                       (tests/browser/firefox.mjs)
+# Needs node + npm (Debian nodejs) and the browser; the only network use is `npm ci` from the npm
+# registry when tests/browser/node_modules lacks a driver (it downloads no browser).
 #
-# usage: scripts/browser_test.sh KEYPOSE_BINARY [DATA_FILE] [OUT_DIR]
+# usage: scripts/browser_test.sh [--browser chromium|firefox] KEYPOSE_BINARY [DATA_FILE] [OUT_DIR]
+# env: CHROMIUM, FIREFOX (browser binaries), KEYPOSE_DATA_DIR.
 # Exit 0 pass, 1 fail; CTest treats the line "SKIP:" (exit 0) as a skip.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
-keypose="$(realpath "${1:?usage: browser_test.sh KEYPOSE_BINARY [DATA_FILE] [OUT_DIR]}")"
+usage="usage: browser_test.sh [--browser chromium|firefox] KEYPOSE_BINARY [DATA_FILE] [OUT_DIR]"
+browser=chromium
+if [ "${1:-}" = "--browser" ]; then
+  browser="${2:?$usage}"
+  shift 2
+fi
+case "$browser" in
+  chromium) binary="${CHROMIUM:-/usr/bin/chromium}"; package="Debian chromium" ;;
+  firefox) binary="${FIREFOX:-/usr/bin/firefox-esr}"; package="Debian firefox-esr" ;;
+  *) echo "$usage" >&2; exit 1 ;;
+esac
+keypose="$(realpath "${1:?$usage}")"
 data="${2:-${KEYPOSE_DATA_DIR:-$here/../shared/data}/cmu/02_01.bvh}"
 out="${3:-$(mktemp -d "${TMPDIR:-/tmp}/keypose-browser-XXXXXX")}"
-chromium="${CHROMIUM:-/usr/bin/chromium}"
 
 for tool in node npm; do
   command -v "$tool" > /dev/null || { echo "SKIP: $tool not installed (Debian nodejs npm)"; exit 0; }
 done
-[ -x "$chromium" ] || { echo "SKIP: $chromium not installed (Debian chromium)"; exit 0; }
+[ -x "$binary" ] || { echo "SKIP: $binary not installed ($package)"; exit 0; }
 [ -f "$data" ] || { echo "SKIP: data file $data not found (set KEYPOSE_DATA_DIR)"; exit 0; }
+# Absolute paths: the drivers run from tests/browser.
+data="$(realpath "$data")"
+out="$(realpath -m "$out")"
 
 cd "$here/tests/browser"
-if [ ! -d node_modules/playwright-core ]; then
-  npm ci --no-audit --no-fund > /dev/null
+if [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/puppeteer-core ]; then
+  # puppeteer-core never downloads a browser; the variable guards against a future default.
+  PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund > /dev/null
 fi
 mkdir -p "$out"
 "$keypose" extract "$data" --json > "$out/extract.json"
 "$keypose" report "$data" -o "$out/report.html"
 echo "report: $out/report.html ($(wc -c < "$out/report.html") bytes)"
-CHROMIUM="$chromium" node test.mjs "$out/report.html" "$out/extract.json" "$out"
+case "$browser" in
+  chromium) CHROMIUM="$binary" node chromium.mjs "$out/report.html" "$out/extract.json" "$out" ;;
+  firefox) FIREFOX="$binary" node firefox.mjs "$out/report.html" "$out/extract.json" "$out" ;;
+esac

@@ -9,6 +9,7 @@ packages=(
   librsvg2-bin                                   # SVG -> PNG for `keypose render --png`
   chromium nodejs                                # browser test of `keypose report` (npm: bundled with
                                                  # nodesource nodejs; with Debian nodejs add npm)
+  firefox-esr                                    # the same browser test in Firefox (WebDriver BiDi)
   clang-14 libclang-rt-14-dev                     # libFuzzer + sanitizers
   clang-19 libclang-rt-19-dev                     # fuzz/: clang 14 cannot compile libstdc++ 12 <expected>
   hyperfine python3
