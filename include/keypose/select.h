@@ -14,6 +14,7 @@
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/motion.h"
+#include "keypose/reconstruct.h"
 
 namespace keypose {
 
@@ -63,6 +64,17 @@ struct SelectionRequest {
   std::optional<std::size_t> key_count;
   CosineOptions cosine;
   std::uint64_t seed = 1;  ///< for the seeded selectors (kmeans, tsne)
+  /// What the optimal selector minimises (the other selectors ignore it).
+  enum class Objective : unsigned char {
+    kE,         ///< the paper's E for linear interpolation of every channel (prefix sums)
+    kPosition,  ///< the joint position error after forward kinematics (position_mean_cm)
+  };
+  Objective objective = Objective::kE;
+  /// kPosition: how frames between keys are rebuilt, as reconstruct() does it; set it to the
+  /// reconstruction the result will be judged with (ExtractOptions::reconstruct).
+  ReconstructOptions reconstruct;
+  /// kPosition: centimetres per skeleton unit, only for the reported value (default: CMU).
+  double unit_cm = 2.54 / 0.45;
 };
 
 using SelectorFn = Result<KeySelection> (*)(const SelectorInput& input, const SelectionRequest& request);

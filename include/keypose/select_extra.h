@@ -60,6 +60,34 @@ Result<KeySelection> select_greedy(const Motion& motion, std::size_t key_count);
 /// kInvalidArgument as for select_greedy.
 Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count);
 
+/// How select_optimal_position works (the objective is fixed: see there).
+struct OptimalPositionOptions {
+  ReconstructOptions reconstruct;  ///< the interpolation between keys the objective uses
+  double unit_cm = 2.54 / 0.45;    ///< centimetres per skeleton unit, for params only (> 0)
+  /// Worker threads for the segment costs; 0: hardware concurrency (at most 8). The result does
+  /// not depend on it.
+  std::size_t threads = 0;
+};
+
+/// The key_count keys that minimise the joint position error after forward kinematics: the sum
+/// over every frame and joint (joint origins, as position_error counts them) of the distance
+/// between the original and the reconstructed joint, reconstruction by options.reconstruct from
+/// the two neighbouring keys, so the result minimises position_error's mean_cm for key_count
+/// keys. Exact: dynamic programming over segment costs, each segment posed frame by frame, with
+/// pruning that only drops segments no solution better than a known one can use (docs/
+/// algorithms.md, "optimal"). Worst case O(n^3 * joints) time, O(n * key_count) memory.
+/// params: keys, position_mean_cm (the optimum, cm), upper_bound_cm (the start bound),
+/// posed_frames (frames posed for segment costs). kInvalidArgument as for select_greedy or
+/// unit_cm <= 0.
+Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t key_count,
+                                             const OptimalPositionOptions& options = {});
+
+/// The objective of select_optimal_position for a key set: sum over the non-key frames and every
+/// joint of the distance between original and reconstructed joint positions, skeleton units.
+/// Preconditions: keys sorted, unique, first 0 and last motion.frames - 1.
+double position_objective(const Motion& motion, std::span<const std::size_t> keys,
+                          const ReconstructOptions& reconstruct = {});
+
 /// Sum over frames i..j of the squared distance (all channels) between the motion and the linear
 /// interpolation of frames i and j: the cost of one segment, as select_optimal uses it (exposed
 /// for tests). Preconditions: i < j < motion.frames.

@@ -36,6 +36,10 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
       ->check(CLI::PositiveNumber);
   cmd.add_option("--unit-cm", opts.unit_cm, "Centimetres per skeleton unit (default: CMU, 2.54/0.45)")
       ->check(CLI::PositiveNumber);
+  cmd.add_option("--objective", opts.objective,
+                 "What --method optimal minimises: e (the paper's E, default) or position (cm after forward "
+                 "kinematics, with the --interp reconstruction)")
+      ->check(CLI::IsMember({"e", "position"}));
 }
 
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
@@ -57,6 +61,10 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("unknown --method \"{}\" (known: {})", opts.method, names));
   }
+  if (!opts.objective.empty() && opts.method != "optimal") {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("--objective applies to --method optimal only, not --method {}", opts.method));
+  }
   ExtractOptions o;
   o.features.exclude_joints = opts.exclude;
   o.keep_tpose = opts.keep_tpose;
@@ -67,6 +75,9 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   if (opts.ratio != 0) o.ratio_pct = opts.ratio;
   o.reconstruct.interpolation = opts.interp == "slerp" ? Interpolation::kSlerp : Interpolation::kLinear;
   o.reconstruct.unwrap_angles = opts.unwrap;
+  if (opts.objective == "position") o.selection.objective = SelectionRequest::Objective::kPosition;
+  o.selection.reconstruct = o.reconstruct;  // the position objective judges the same rebuild
+  o.selection.unit_cm = opts.unit_cm;
   return o;
 }
 

@@ -31,6 +31,7 @@ struct ExtractCliOptions {
   double fps = 0;                      ///< --fps for AMC input (0: format default)
   double max_error_cm = 0;             ///< --max-error CM (0: not given): fewest keys within CM
   double unit_cm = 2.54 / 0.45;        ///< --unit-cm: centimetres per skeleton unit (CMU: 1/0.45 inch)
+  std::string objective;               ///< --objective e|position (empty: not given, e) for --method optimal
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
@@ -38,7 +39,8 @@ struct ExtractCliOptions {
 void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts);
 
 /// The library options for these command-line options. kInvalidArgument (a usage error, exit 1)
-/// when --keys and --ratio are both given, alpha is outside (-1, 1), or the method is unknown.
+/// when --keys and --ratio are both given, alpha is outside (-1, 1), the method is unknown, or
+/// --objective is given with a method other than optimal.
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts);
 
 /// The file's load options (--skeleton, --fps).

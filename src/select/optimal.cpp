@@ -101,6 +101,12 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count)
 Result<KeySelection> run_optimal_selector(const SelectorInput& input, const SelectionRequest& request) {
   auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
   if (!count) return std::unexpected(count.error());
+  if (request.objective == SelectionRequest::Objective::kPosition) {
+    OptimalPositionOptions o;
+    o.reconstruct = request.reconstruct;
+    o.unit_cm = request.unit_cm;
+    return select_optimal_position(input.motion, *count, o);
+  }
   return select_optimal(input.motion, *count);
 }
 

@@ -1,0 +1,402 @@
+// The optimal key set for the joint position error after forward kinematics (--objective
+// position): the same dynamic program as optimal.cpp, over segment costs that are posed.
+//
+// Every frame between two keys a < b is rebuilt from those two keys only (reconstruct.h), so the
+// objective sum_i sum_joints |FK(x_i) - FK(r_i)| splits into segment costs
+//   C(a, b) = sum_{a < i < b} sum_j |FK(x_i)_j - FK(interp(x_a, x_b, (i - a) / (b - a)))_j|
+// and the best N keys are the shortest path with N - 1 edges, as for E. C has no prefix-sum form
+// (FK is not linear), so each C(a, b) is summed frame by frame; the pruning below is what keeps
+// that affordable, and it is exact:
+//   - UB is the objective of a feasible N-key set (the E-optimal keys, greedy's, uniform's: the
+//     smallest), slightly enlarged against rounding.
+//   - Columns b are processed in order, so when C(a, b) is summed the prefix optimum
+//     P(a) = min_k D[a][k] is final. A solution that uses segment (a, b) costs at least
+//     P(a) + C(a, b); once a partial sum of C(a, b) exceeds UB - P(a), no solution at most UB
+//     uses the segment, and it is dropped (infinite). By induction over the keys of any solution
+//     of cost <= UB, none of its segments is dropped, so the optimum (<= UB) survives.
+//   - The frames of a segment are summed coarse to fine (offsets 8, 4, 12, 2, 6, ... of the
+//     segment), so that the large errors in its middle push a hopeless long segment over the
+//     limit after a few poses. The sum is the same set of terms in a fixed order, so a segment's
+//     cost does not depend on when or by which thread it is computed.
+// The segment costs of one column are computed in parallel over the start a (a fixed interleave
+// over the threads); the DP update is serial, so the result does not depend on the threads.
+
+#include <algorithm>
+#include <array>
+#include <barrier>
+#include <cmath>
+#include <cstdint>
+#include <fmt/format.h>
+#include <limits>
+#include <numbers>
+#include <thread>
+#include <vector>
+
+#include "keypose/kinematics.h"
+#include "keypose/select_extra.h"
+
+namespace keypose {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// The slerp arithmetic of reconstruct() (src/reconstruct/reconstruct.cpp), step for step, so that
+// the frames posed here are the frames reconstruct() returns, to the last bit where possible.
+struct Q {
+  double w = 1, x = 0, y = 0, z = 0;
+};
+
+Q mul(const Q& a, const Q& b) {
+  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+Q axis_q(int axis, double deg) {
+  const double h = 0.5 * deg * kDegToRad;
+  Q q{std::cos(h), 0, 0, 0};
+  const double s = std::sin(h);
+  if (axis == 0) q.x = s;
+  if (axis == 1) q.y = s;
+  if (axis == 2) q.z = s;
+  return q;
+}
+
+using M3 = std::array<std::array<double, 3>, 3>;
+
+M3 q_matrix(const Q& q) {
+  const double w = q.w, x = q.x, y = q.y, z = q.z;
+  return {{{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+           {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+           {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}}};
+}
+
+Q q_slerp(Q a, Q b, double t) {
+  double d = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
+  if (d < 0) {
+    b = {-b.w, -b.x, -b.y, -b.z};
+    d = -d;
+  }
+  double wa = 1 - t;
+  double wb = t;
+  if (d < 0.9995) {
+    const double th = std::acos(d);
+    const double s = std::sin(th);
+    wa = std::sin((1 - t) * th) / s;
+    wb = std::sin(t * th) / s;
+  }
+  Q r{wa * a.w + wb * b.w, wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z};
+  const double n = std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
+  return {r.w / n, r.x / n, r.y / n, r.z / n};
+}
+
+double nearest_turn(double deg, double ref) { return deg - 360.0 * std::round((deg - ref) / 360.0); }
+double wrap180(double d) { return d - 360.0 * std::round(d / 360.0); }
+
+std::array<double, 3> to_euler(const M3& r, const std::array<int, 3>& ax) {
+  const auto i = static_cast<std::size_t>(ax[0]);
+  const auto j = static_cast<std::size_t>(ax[1]);
+  const auto k = static_cast<std::size_t>(ax[2]);
+  const double e = ((ax[1] - ax[0] + 3) % 3 == 1) ? 1.0 : -1.0;
+  const double s2 = std::clamp(e * r[i][k], -1.0, 1.0);
+  const double a2 = std::asin(s2);
+  double a1 = 0;
+  double a3 = 0;
+  if (std::abs(s2) < 1.0 - 1e-12) {
+    a1 = std::atan2(-e * r[j][k], r[k][k]);
+    a3 = std::atan2(-e * r[i][j], r[i][i]);
+  } else {
+    a1 = std::atan2(e * r[k][j], r[j][j]);
+  }
+  return {a1 * kRadToDeg, a2 * kRadToDeg, a3 * kRadToDeg};
+}
+
+struct SlerpJoint {
+  std::array<std::size_t, 3> cols;
+  std::array<int, 3> axes;
+};
+
+bool euler_channels(const Joint& joint, SlerpJoint& sj) {
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < joint.channels.size(); ++c) {
+    if (!is_rotation(joint.channels[c])) continue;
+    if (n == 3) return false;
+    sj.cols[n] = joint.first_channel + c;
+    sj.axes[n] = channel_axis(joint.channels[c]);
+    ++n;
+  }
+  return n == 3 && sj.axes[0] != sj.axes[1] && sj.axes[1] != sj.axes[2] && sj.axes[0] != sj.axes[2];
+}
+
+double distance(const Vec3& a, const Vec3& b) noexcept {
+  const double dx = a.x - b.x;
+  const double dy = a.y - b.y;
+  const double dz = a.z - b.z;
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// Segment costs of one motion: the original poses once, then any (a, b) posed on demand.
+class PositionSegmentCost {
+ public:
+  PositionSegmentCost(const Motion& motion, const ReconstructOptions& options)
+      : motion_(motion), options_(options), channels_(motion.channels()),
+        joints_(motion.skeleton.joints.size()), points_(fk_point_count(motion.skeleton)),
+        is_rot_(channels_, false), slerped_(channels_, false) {
+    world_positions(motion, original_);
+    for (const Joint& j : motion.skeleton.joints) {
+      for (std::size_t c = 0; c < j.channels.size(); ++c) is_rot_[j.first_channel + c] = is_rotation(j.channels[c]);
+    }
+    if (options.interpolation == Interpolation::kSlerp) {
+      for (const Joint& j : motion.skeleton.joints) {
+        SlerpJoint sj{};
+        if (euler_channels(j, sj)) {
+          slerp_joints_.push_back(sj);
+          for (std::size_t c : sj.cols) slerped_[c] = true;
+        }
+      }
+    }
+  }
+
+  // Per-thread buffers, so that operator() allocates nothing.
+  struct Scratch {
+    std::vector<double> frame;
+    std::vector<Vec3> points;
+    std::vector<Mat3> rotations;
+    std::vector<std::pair<Q, Q>> ends;
+    std::size_t posed = 0;  // frames posed so far (statistics)
+  };
+
+  [[nodiscard]] Scratch make_scratch() const {
+    Scratch s;
+    s.frame.assign(channels_, 0.0);
+    s.points.assign(points_, Vec3{});
+    s.rotations.assign(joints_, Mat3{});
+    s.ends.assign(slerp_joints_.size(), {});
+    return s;
+  }
+
+  // C(a, b) for a < b, or kInf as soon as a partial sum exceeds limit (then the true cost
+  // exceeds it too: every term is >= 0).
+  double operator()(std::size_t a, std::size_t b, double limit, Scratch& s) const {
+    const std::size_t len = b - a;
+    if (len < 2) return 0.0;
+    const auto fa = motion_.frame(a);
+    const auto fb = motion_.frame(b);
+    for (std::size_t k = 0; k < slerp_joints_.size(); ++k) {
+      const SlerpJoint& sj = slerp_joints_[k];
+      Q qa;
+      Q qb;
+      for (std::size_t m = 0; m < 3; ++m) {
+        qa = mul(qa, axis_q(sj.axes[m], fa[sj.cols[m]]));
+        qb = mul(qb, axis_q(sj.axes[m], fb[sj.cols[m]]));
+      }
+      s.ends[k] = {qa, qb};
+    }
+    std::size_t top = 1;
+    while (top < len) top *= 2;
+    double sum = 0.0;
+    // Coarse to fine: at step h, the odd multiples of h; every offset 1..len-1 exactly once.
+    for (std::size_t h = top / 2; h >= 1; h /= 2) {
+      for (std::size_t o = h; o < len; o += 2 * h) {
+        sum += frame_cost(a, o, len, fa, fb, s);
+        if (sum > limit) return kInf;
+      }
+    }
+    return sum;
+  }
+
+  [[nodiscard]] std::size_t joints() const noexcept { return joints_; }
+
+ private:
+  double frame_cost(std::size_t a, std::size_t offset, std::size_t len, std::span<const double> fa,
+                    std::span<const double> fb, Scratch& s) const {
+    const double t = static_cast<double>(offset) / static_cast<double>(len);
+    double* dst = s.frame.data();
+    for (std::size_t c = 0; c < channels_; ++c) {
+      if (slerped_[c]) continue;
+      double d = fb[c] - fa[c];
+      if (options_.unwrap_angles && is_rot_[c]) d = wrap180(d);
+      dst[c] = fa[c] + t * d;
+    }
+    for (std::size_t k = 0; k < slerp_joints_.size(); ++k) {
+      const SlerpJoint& sj = slerp_joints_[k];
+      const auto e = to_euler(q_matrix(q_slerp(s.ends[k].first, s.ends[k].second, t)), sj.axes);
+      for (std::size_t m = 0; m < 3; ++m) {
+        const double lin = fa[sj.cols[m]] + t * (fb[sj.cols[m]] - fa[sj.cols[m]]);
+        dst[sj.cols[m]] = nearest_turn(e[m], lin);
+      }
+    }
+    forward_kinematics(motion_.skeleton, s.frame, s.points, s.rotations);
+    ++s.posed;
+    const Vec3* orig = &original_[(a + offset) * points_];
+    double cost = 0.0;
+    for (std::size_t j = 0; j < joints_; ++j) cost += distance(orig[j], s.points[j]);
+    return cost;
+  }
+
+  const Motion& motion_;
+  ReconstructOptions options_;
+  std::size_t channels_;
+  std::size_t joints_;
+  std::size_t points_;
+  std::vector<Vec3> original_;
+  std::vector<bool> is_rot_;
+  std::vector<bool> slerped_;
+  std::vector<SlerpJoint> slerp_joints_;
+};
+
+double objective_of(const PositionSegmentCost& cost, std::span<const std::size_t> keys,
+                    PositionSegmentCost::Scratch& s) {
+  // Summed along the keys in the order the DP adds them, so the DP reproduces this value.
+  double total = 0.0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) total += cost(keys[k], keys[k + 1], kInf, s);
+  return total;
+}
+
+Result<void> check_budget(std::size_t rows, std::size_t key_count) {
+  if (rows < 2) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key frame selection needs at least 2 frames, got {}", rows));
+  }
+  if (key_count < 2 || key_count > rows) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("key count must be between 2 and the {} analysed frames, got {}", rows, key_count));
+  }
+  return {};
+}
+
+}  // namespace
+
+double position_objective(const Motion& motion, std::span<const std::size_t> keys, const ReconstructOptions& reconstruct) {
+  const PositionSegmentCost cost(motion, reconstruct);
+  auto s = cost.make_scratch();
+  return objective_of(cost, keys, s);
+}
+
+Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t key_count,
+                                             const OptimalPositionOptions& options) {
+  const std::size_t n = motion.frames;
+  if (auto ok = check_budget(n, key_count); !ok) return std::unexpected(ok.error());
+  if (!(options.unit_cm > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
+  }
+  const std::size_t nk = key_count;
+  const PositionSegmentCost cost(motion, options.reconstruct);
+  auto main_scratch = cost.make_scratch();
+
+  // The start bound: the best of a few feasible key sets of exactly nk keys.
+  double ub = kInf;
+  {
+    std::vector<std::vector<std::size_t>> candidates;
+    if (auto e = select_optimal(motion, nk)) candidates.push_back(e->keys);
+    if (auto g = select_greedy(motion, nk)) candidates.push_back(g->keys);
+    if (auto u = select_uniform(n, nk)) candidates.push_back(u->keys);
+    for (const auto& keys : candidates) ub = std::min(ub, objective_of(cost, keys, main_scratch));
+  }
+  // Enlarged so that rounding can never drop a segment of a solution costing exactly ub.
+  const double limit_total = ub + 1e-9 * ub + 1e-300;
+
+  std::vector<double> best(n * nk, kInf);       // best[j * nk + k]: k + 1 keys, the last at j
+  std::vector<std::uint32_t> from(n * nk, 0);  // the key before j on that path
+  std::vector<double> prefix(n, kInf);         // min over extendable k of best[j * nk + k]
+  best[0] = 0.0;
+  prefix[0] = 0.0;
+  std::vector<double> column(n, kInf);          // C(a, b) of the current column b
+
+  std::size_t threads = options.threads != 0 ? options.threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
+  threads = std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 16, 1));  // tiny inputs: no pool
+  std::vector<PositionSegmentCost::Scratch> scratch;
+  for (std::size_t t = 0; t < threads; ++t) scratch.push_back(cost.make_scratch());
+
+  // Column bounds of the DP (as in optimal.cpp): k + 1 keys end at j.
+  auto k_range = [&](std::size_t j, std::size_t& lo, std::size_t& hi) {
+    hi = std::min(nk - 1, j);
+    const std::size_t after = n - 1 - j;
+    lo = (nk - 1 > after) ? nk - 1 - after : 1;
+  };
+
+  auto costs_of_column = [&](std::size_t b, std::size_t worker) {
+    std::size_t k_lo = 0;
+    std::size_t k_hi = 0;
+    k_range(b, k_lo, k_hi);
+    if (k_lo > k_hi) return;
+    for (std::size_t a = k_lo - 1 + worker; a < b; a += threads) {
+      const double p = prefix[a];
+      column[a] = p < limit_total ? cost(a, b, limit_total - p, scratch[worker]) : kInf;
+    }
+  };
+  auto update_column = [&](std::size_t b) {
+    std::size_t k_lo = 0;
+    std::size_t k_hi = 0;
+    k_range(b, k_lo, k_hi);
+    if (k_lo > k_hi) return;
+    double* bb = &best[b * nk];
+    std::uint32_t* fb = &from[b * nk];
+    for (std::size_t a = k_lo - 1; a < b; ++a) {
+      const double c = column[a];
+      if (c == kInf) continue;
+      const double* ba = &best[a * nk];
+      const std::size_t kmax = std::min(k_hi, a + 1);
+      for (std::size_t k = k_lo; k <= kmax; ++k) {
+        const double cand = ba[k - 1] + c;
+        if (cand < bb[k]) {
+          bb[k] = cand;
+          fb[k] = static_cast<std::uint32_t>(a);
+        }
+      }
+    }
+    // Only paths that can still take a key after b bound later segments.
+    double p = kInf;
+    for (std::size_t k = 0; k + 1 < nk; ++k) p = std::min(p, bb[k]);
+    prefix[b] = p;
+  };
+
+  if (threads == 1) {
+    for (std::size_t b = 1; b < n; ++b) {
+      costs_of_column(b, 0);
+      update_column(b);
+    }
+  } else {
+    std::barrier sync(static_cast<std::ptrdiff_t>(threads));
+    auto work = [&](std::size_t worker) {
+      for (std::size_t b = 1; b < n; ++b) {
+        costs_of_column(b, worker);
+        sync.arrive_and_wait();
+        if (worker == 0) update_column(b);
+        sync.arrive_and_wait();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+  }
+
+  const double total = best[(n - 1) * nk + nk - 1];
+  if (total == kInf) {
+    // Cannot happen: the keys that gave ub survive the pruning. Kept as a loud failure.
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "optimal position search lost every solution (internal error)");
+  }
+  KeySelection sel;
+  sel.method = "optimal";
+  std::vector<std::size_t> keys(nk);
+  std::size_t j = n - 1;
+  for (std::size_t k = nk - 1;; --k) {
+    keys[k] = j;
+    if (k == 0) break;
+    j = from[j * nk + k];
+  }
+  sel.keys = std::move(keys);
+  std::size_t posed = main_scratch.posed;
+  for (const auto& s : scratch) posed += s.posed;
+  const double per_cm = options.unit_cm / (static_cast<double>(n) * static_cast<double>(std::max<std::size_t>(cost.joints(), 1)));
+  sel.params = {{"keys", static_cast<double>(nk)},
+                {"position_mean_cm", total * per_cm},
+                {"upper_bound_cm", ub * per_cm},
+                {"posed_frames", static_cast<double>(posed)}};
+  return sel;
+}
+
+}  // namespace keypose

@@ -1,0 +1,239 @@
+// The optimal selector with the position objective (--objective position): exact against brute
+// force over every key set, recovery of known keys, never worse than any other selector on the
+// position error at the same key count, and the CLI flag.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "keypose/load.h"
+#include "keypose/pipeline.h"
+#include "keypose/position_error.h"
+#include "keypose/reconstruct.h"
+#include "keypose/select.h"
+#include "keypose/select_extra.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+// A root with six channels and `chain` rotating joints in a chain (bones 10 units).
+Motion skeleton_only(int chain) {
+  Motion m;
+  m.frame_time = 1.0 / 120.0;
+  using C = ChannelType;
+  m.skeleton.joints.push_back(
+      {"root", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}});
+  for (int j = 0; j < chain; ++j) {
+    m.skeleton.joints.push_back({"j" + std::to_string(j), j, {0, 10, 0}, {C::kZrotation, C::kXrotation, C::kYrotation},
+                                 6 + 3 * static_cast<std::size_t>(j), {}});
+  }
+  m.skeleton.joints.back().end_sites.push_back({0, 5, 0});
+  return m;
+}
+
+// A random walk in channel space with large steps, so that angles cross +-180 and linear,
+// unwrapped and slerp reconstructions all differ.
+Motion random_motion(std::size_t frames, int chain, std::uint64_t seed) {
+  Motion m = skeleton_only(chain);
+  const std::size_t c = m.skeleton.channel_count();
+  m.frames = frames;
+  m.values.assign(frames * c, 0.0);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> step(-70.0, 70.0);
+  for (std::size_t f = 1; f < frames; ++f) {
+    for (std::size_t d = 0; d < c; ++d) {
+      double v = m.values[(f - 1) * c + d] + (d < 3 ? step(rng) / 10.0 : step(rng));
+      if (d >= 3) v -= 360.0 * std::round(v / 360.0);  // stored in [-180, 180], as files do
+      m.values[f * c + d] = v;
+    }
+  }
+  return m;
+}
+
+// Frames interpolated linearly between random key poses.
+Motion keyed_motion(const std::vector<std::size_t>& keys, int chain, std::uint64_t seed) {
+  Motion m = skeleton_only(chain);
+  const std::size_t c = m.skeleton.channel_count();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> value(-60.0, 60.0);
+  std::vector<std::vector<double>> poses(keys.size(), std::vector<double>(c));
+  for (auto& p : poses)
+    for (double& v : p) v = value(rng);
+  m.frames = keys.back() + 1;
+  m.values.resize(m.frames * c);
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    for (std::size_t t = keys[k]; t <= keys[k + 1]; ++t) {
+      const double w = static_cast<double>(t - keys[k]) / static_cast<double>(keys[k + 1] - keys[k]);
+      for (std::size_t d = 0; d < c; ++d) m.values[t * c + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
+    }
+  }
+  return m;
+}
+
+double mean_cm(const Motion& m, const std::vector<std::size_t>& keys, const ReconstructOptions& r) {
+  auto e = position_error(m, reconstruct(m, keys, r));
+  EXPECT_TRUE(e.has_value());
+  return e ? e->mean_cm : -1.0;
+}
+
+double param(const KeySelection& s, const std::string& name) {
+  for (const auto& [k, v] : s.params)
+    if (k == name) return v;
+  ADD_FAILURE() << "no param " << name;
+  return -1.0;
+}
+
+const ReconstructOptions kLinear{};
+const ReconstructOptions kUnwrap{Interpolation::kLinear, true};
+const ReconstructOptions kSlerp{Interpolation::kSlerp, false};
+
+TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
+  const std::size_t n = 13;
+  const Motion m = random_motion(n, 4, 7);
+  for (const ReconstructOptions& r : {kLinear, kUnwrap, kSlerp}) {
+    for (std::size_t count = 2; count <= 6; ++count) {
+      // Every set of count - 2 interior keys, judged by the library's own position_error.
+      double best = std::numeric_limits<double>::infinity();
+      std::vector<bool> pick(n - 2, false);
+      std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(count - 2), true);
+      do {
+        std::vector<std::size_t> keys{0};
+        for (std::size_t i = 0; i < n - 2; ++i)
+          if (pick[i]) keys.push_back(i + 1);
+        keys.push_back(n - 1);
+        best = std::min(best, mean_cm(m, keys, r));
+      } while (std::prev_permutation(pick.begin(), pick.end()));
+
+      OptimalPositionOptions o;
+      o.reconstruct = r;
+      auto sel = select_optimal_position(m, count, o);
+      ASSERT_TRUE(sel.has_value());
+      ASSERT_EQ(sel->keys.size(), count);
+      EXPECT_EQ(sel->keys.front(), 0u);
+      EXPECT_EQ(sel->keys.back(), n - 1);
+      const double got = mean_cm(m, sel->keys, r);
+      EXPECT_NEAR(got, best, 1e-9 * best + 1e-12) << "count " << count << " interp " << static_cast<int>(r.interpolation)
+                                                  << " unwrap " << r.unwrap_angles;
+      EXPECT_NEAR(param(*sel, "position_mean_cm"), got, 1e-9 * got + 1e-12);
+      EXPECT_GE(param(*sel, "upper_bound_cm"), got * (1 - 1e-12));
+      // The objective function agrees with position_error (sum over frames and joints, units).
+      const double objective = position_objective(m, sel->keys, r);
+      EXPECT_NEAR(objective * kCmuUnitCm / static_cast<double>(n * m.skeleton.joints.size()), got, 1e-9 * got + 1e-12);
+    }
+  }
+  // The objectives differ on this motion, so the three runs above checked three problems.
+  EXPECT_NE(mean_cm(m, {0, 6, 12}, kLinear), mean_cm(m, {0, 6, 12}, kUnwrap));
+  EXPECT_NE(mean_cm(m, {0, 6, 12}, kLinear), mean_cm(m, {0, 6, 12}, kSlerp));
+}
+
+TEST(OptimalPosition, FindsTheKnownKeysAtZeroError) {
+  const std::vector<std::size_t> truth = {0, 3, 7, 8, 13};
+  const Motion m = keyed_motion(truth, 3, 11);
+  auto sel = select_optimal_position(m, truth.size());
+  ASSERT_TRUE(sel.has_value());
+  EXPECT_EQ(sel->keys, truth);
+  EXPECT_LT(param(*sel, "position_mean_cm"), 1e-9);
+  EXPECT_LT(mean_cm(m, sel->keys, kLinear), 1e-9);
+  // One key fewer cannot reach zero.
+  auto fewer = select_optimal_position(m, truth.size() - 1);
+  ASSERT_TRUE(fewer.has_value());
+  EXPECT_GT(mean_cm(m, fewer->keys, kLinear), 1e-3);
+}
+
+TEST(OptimalPosition, ThreadsDoNotChangeTheResult) {
+  const Motion m = random_motion(90, 4, 3);
+  OptimalPositionOptions one;
+  one.threads = 1;
+  OptimalPositionOptions three;
+  three.threads = 3;
+  auto a = select_optimal_position(m, 12, one);
+  auto b = select_optimal_position(m, 12, three);
+  ASSERT_TRUE(a.has_value());
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(a->keys, b->keys);
+  EXPECT_EQ(a->params, b->params);  // the optimum and the count of posed frames, bit for bit
+}
+
+TEST(OptimalPosition, RejectsBadBudgets) {
+  const Motion m = random_motion(10, 2, 1);
+  EXPECT_EQ(select_optimal_position(m, 1).error().code, ErrorCode::kInvalidArgument);
+  EXPECT_EQ(select_optimal_position(m, 11).error().code, ErrorCode::kInvalidArgument);
+  OptimalPositionOptions bad;
+  bad.unit_cm = 0.0;
+  EXPECT_EQ(select_optimal_position(m, 3, bad).error().code, ErrorCode::kInvalidArgument);
+  EXPECT_EQ(select_optimal_position(m, 10)->keys.size(), 10u);  // every frame: zero error
+  EXPECT_EQ(param(*select_optimal_position(m, 10), "position_mean_cm"), 0.0);
+}
+
+// On a real run: at the cosine method's key count no selector rebuilds joint positions better.
+TEST(OptimalPosition, NeverWorseThanAnySelectorOnARealRun) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  auto loaded = load_motion(dir / "cmu/09_02.bvh");
+  ASSERT_TRUE(loaded.has_value());
+  for (const ReconstructOptions& r : {kLinear, kSlerp}) {
+    ExtractOptions cosine;
+    cosine.reconstruct = r;
+    auto base = extract_keys(loaded->motion, cosine);
+    ASSERT_TRUE(base.has_value());
+    const std::size_t count = base->selection.keys.size();
+    ExtractOptions opt = cosine;
+    opt.method = "optimal";
+    opt.selection.key_count = count;
+    opt.selection.objective = SelectionRequest::Objective::kPosition;
+    opt.selection.reconstruct = r;
+    auto best = extract_keys(loaded->motion, opt);
+    ASSERT_TRUE(best.has_value());
+    ASSERT_EQ(best->selection.keys.size(), count);
+    const double best_cm = position_error(best->analysed, best->reconstructed)->mean_cm;
+    EXPECT_NEAR(param(best->selection, "position_mean_cm"), best_cm, 1e-9 * best_cm);
+    EXPECT_GT(best_cm, 0.0);
+    std::vector<std::pair<std::string, double>> others;
+    others.emplace_back("cosine", position_error(base->analysed, base->reconstructed)->mean_cm);
+    for (const char* method : {"uniform", "curve", "kmeans", "tsne", "greedy", "optimal"}) {
+      ExtractOptions o = cosine;
+      o.method = method;
+      o.selection.key_count = count;
+      auto ex = extract_keys(loaded->motion, o);
+      ASSERT_TRUE(ex.has_value()) << method;
+      ASSERT_EQ(ex->selection.keys.size(), count) << method;
+      others.emplace_back(method, position_error(ex->analysed, ex->reconstructed)->mean_cm);
+    }
+    for (const auto& [method, cm] : others) EXPECT_LE(best_cm, cm * (1 + 1e-9)) << method;
+    // The E-optimal keys are not the position-optimal ones here: the objectives differ.
+    EXPECT_LT(best_cm, others.back().second);
+  }
+}
+
+TEST(OptimalPosition, CliObjectiveFlag) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const std::string file = (dir / "cmu/09_02.bvh").string();
+  auto r = test::run_cli({"extract", file, "--method", "optimal", "--objective", "position", "--keys", "12", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["key_count"], 12);
+  ASSERT_TRUE(j["params"].contains("position_mean_cm"));
+  EXPECT_NEAR(j["params"]["position_mean_cm"].get<double>(), j["error"]["position_mean_cm"].get<double>(),
+              1e-9 * j["error"]["position_mean_cm"].get<double>());
+  // The E objective (default and explicit) reports E instead.
+  auto e = test::run_cli({"extract", file, "--method", "optimal", "--objective", "e", "--keys", "12", "--json"});
+  ASSERT_EQ(e.code, 0) << e.err;
+  const auto je = nlohmann::json::parse(e.out);
+  EXPECT_TRUE(je["params"].contains("E"));
+  EXPECT_LE(j["error"]["position_mean_cm"].get<double>(), je["error"]["position_mean_cm"].get<double>() * (1 + 1e-9));
+  EXPECT_GE(j["error"]["paper_E"].get<double>(), je["error"]["paper_E"].get<double>() * (1 - 1e-9));
+  // Another method with --objective is a usage error; so is an unknown objective.
+  auto bad = test::run_cli({"extract", file, "--method", "greedy", "--objective", "position"});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--objective applies to --method optimal only"), std::string::npos) << bad.err;
+  EXPECT_EQ(test::run_cli({"extract", file, "--method", "optimal", "--objective", "cm"}).code, 1);
+}
+
+}  // namespace
+}  // namespace keypose
