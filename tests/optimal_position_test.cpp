@@ -101,8 +101,8 @@ TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
     for (std::size_t count = 2; count <= 6; ++count) {
       // Every set of count - 2 interior keys, judged by the library's own position_error.
       double best = std::numeric_limits<double>::infinity();
-      std::vector<bool> pick(n - 2, false);
-      std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(count - 2), true);
+      std::vector<char> pick(n - 2, 0);  // 1: an interior key
+      std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(count - 2), char{1});
       do {
         std::vector<std::size_t> keys{0};
         for (std::size_t i = 0; i < n - 2; ++i)
@@ -131,6 +131,43 @@ TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
   // The objectives differ on this motion, so the three runs above checked three problems.
   EXPECT_NE(mean_cm(m, {0, 6, 12}, kLinear), mean_cm(m, {0, 6, 12}, kUnwrap));
   EXPECT_NE(mean_cm(m, {0, 6, 12}, kLinear), mean_cm(m, {0, 6, 12}, kSlerp));
+}
+
+TEST(OptimalPosition, SegmentBoundGivesTheBestKeySetWithinIt) {
+  const std::size_t n = 13;
+  const Motion m = random_motion(n, 3, 5);
+  for (std::size_t cap : {3u, 4u, 6u}) {
+    for (std::size_t count = 4; count <= 6; ++count) {
+      double best = std::numeric_limits<double>::infinity();
+      std::vector<char> pick(n - 2, 0);  // 1: an interior key
+      std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(count - 2), char{1});
+      do {
+        std::vector<std::size_t> keys{0};
+        for (std::size_t i = 0; i < n - 2; ++i)
+          if (pick[i]) keys.push_back(i + 1);
+        keys.push_back(n - 1);
+        bool within = true;
+        for (std::size_t k = 0; k + 1 < keys.size(); ++k) within = within && keys[k + 1] - keys[k] <= cap;
+        if (within) best = std::min(best, mean_cm(m, keys, kLinear));
+      } while (std::prev_permutation(pick.begin(), pick.end()));
+      OptimalPositionOptions o;
+      o.max_segment = cap;
+      auto sel = select_optimal_position(m, count, o);
+      if ((count - 1) * cap < n - 1) {
+        ASSERT_FALSE(sel.has_value()) << cap << " " << count;
+        EXPECT_EQ(sel.error().code, ErrorCode::kInvalidArgument);
+        continue;
+      }
+      ASSERT_TRUE(sel.has_value()) << cap << " " << count;
+      EXPECT_LE(param(*sel, "longest_segment"), static_cast<double>(cap));
+      EXPECT_EQ(param(*sel, "max_segment"), static_cast<double>(cap));
+      EXPECT_NEAR(mean_cm(m, sel->keys, kLinear), best, 1e-9 * best) << cap << " " << count;
+    }
+  }
+  // A bound that cannot bind changes nothing.
+  OptimalPositionOptions loose;
+  loose.max_segment = n;
+  EXPECT_EQ(select_optimal_position(m, 4, loose)->keys, select_optimal_position(m, 4)->keys);
 }
 
 TEST(OptimalPosition, FindsTheKnownKeysAtZeroError) {
@@ -233,6 +270,14 @@ TEST(OptimalPosition, CliObjectiveFlag) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("--objective applies to --method optimal only"), std::string::npos) << bad.err;
   EXPECT_EQ(test::run_cli({"extract", file, "--method", "optimal", "--objective", "cm"}).code, 1);
+  EXPECT_EQ(test::run_cli({"extract", file, "--method", "optimal", "--max-segment", "20"}).code, 1);
+  auto capped = test::run_cli(
+      {"extract", file, "--method", "optimal", "--objective", "position", "--keys", "12", "--max-segment", "15", "--json"});
+  ASSERT_EQ(capped.code, 0) << capped.err;
+  const auto jc = nlohmann::json::parse(capped.out);
+  EXPECT_EQ(jc["params"]["max_segment"], 15.0);
+  EXPECT_LE(jc["params"]["longest_segment"].get<double>(), 15.0);
+  EXPECT_GE(jc["error"]["position_mean_cm"].get<double>(), j["error"]["position_mean_cm"].get<double>() * (1 - 1e-9));
 }
 
 }  // namespace

@@ -75,6 +75,8 @@ struct SelectionRequest {
   ReconstructOptions reconstruct;
   /// kPosition: centimetres per skeleton unit, only for the reported value (default: CMU).
   double unit_cm = 2.54 / 0.45;
+  /// kPosition: longest segment between keys, frames (0: none; OptimalPositionOptions).
+  std::size_t max_segment = 0;
 };
 
 using SelectorFn = Result<KeySelection> (*)(const SelectorInput& input, const SelectionRequest& request);

@@ -67,6 +67,11 @@ struct OptimalPositionOptions {
   /// Worker threads for the segment costs; 0: hardware concurrency (at most 8). The result does
   /// not depend on it.
   std::size_t threads = 0;
+  /// Longest segment between two keys, frames (b - a); 0: no bound. A bound makes long inputs
+  /// affordable (O(n * max_segment^2 * joints) at worst) but the result is then the optimum among
+  /// key sets with no longer segment, which is the true optimum only when the bound does not
+  /// bind. kInvalidArgument when key_count keys cannot cover the frames with it.
+  std::size_t max_segment = 0;
 };
 
 /// The key_count keys that minimise the joint position error after forward kinematics: the sum
@@ -77,8 +82,8 @@ struct OptimalPositionOptions {
 /// pruning that only drops segments no solution better than a known one can use (docs/
 /// algorithms.md, "optimal"). Worst case O(n^3 * joints) time, O(n * key_count) memory.
 /// params: keys, position_mean_cm (the optimum, cm), upper_bound_cm (the start bound),
-/// posed_frames (frames posed for segment costs). kInvalidArgument as for select_greedy or
-/// unit_cm <= 0.
+/// posed_frames (frames posed for segment costs), longest_segment (frames), and max_segment when
+/// set. kInvalidArgument as for select_greedy, unit_cm <= 0, or an infeasible max_segment.
 Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t key_count,
                                              const OptimalPositionOptions& options = {});
 

@@ -40,6 +40,10 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
                  "What --method optimal minimises: e (the paper's E, default) or position (cm after forward "
                  "kinematics, with the --interp reconstruction)")
       ->check(CLI::IsMember({"e", "position"}));
+  cmd.add_option("--max-segment", opts.max_segment,
+                 "--objective position: at most N frames between two keys (faster on long files; exact only "
+                 "when the bound does not bind)")
+      ->check(CLI::PositiveNumber);
 }
 
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
@@ -65,6 +69,9 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("--objective applies to --method optimal only, not --method {}", opts.method));
   }
+  if (opts.max_segment != 0 && opts.objective != "position") {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--max-segment applies to --objective position only");
+  }
   ExtractOptions o;
   o.features.exclude_joints = opts.exclude;
   o.keep_tpose = opts.keep_tpose;
@@ -78,6 +85,7 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   if (opts.objective == "position") o.selection.objective = SelectionRequest::Objective::kPosition;
   o.selection.reconstruct = o.reconstruct;  // the position objective judges the same rebuild
   o.selection.unit_cm = opts.unit_cm;
+  o.selection.max_segment = opts.max_segment;
   return o;
 }
 

@@ -32,6 +32,7 @@ struct ExtractCliOptions {
   double max_error_cm = 0;             ///< --max-error CM (0: not given): fewest keys within CM
   double unit_cm = 2.54 / 0.45;        ///< --unit-cm: centimetres per skeleton unit (CMU: 1/0.45 inch)
   std::string objective;               ///< --objective e|position (empty: not given, e) for --method optimal
+  std::size_t max_segment = 0;         ///< --max-segment N (0: none), --objective position only
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,

@@ -105,6 +105,7 @@ Result<KeySelection> run_optimal_selector(const SelectorInput& input, const Sele
     OptimalPositionOptions o;
     o.reconstruct = request.reconstruct;
     o.unit_cm = request.unit_cm;
+    o.max_segment = request.max_segment;
     return select_optimal_position(input.motion, *count, o);
   }
   return select_optimal(input.motion, *count);

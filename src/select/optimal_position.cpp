@@ -255,6 +255,12 @@ double objective_of(const PositionSegmentCost& cost, std::span<const std::size_t
   return total;
 }
 
+std::size_t longest_segment(std::span<const std::size_t> keys) {
+  std::size_t longest = 0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) longest = std::max(longest, keys[k + 1] - keys[k]);
+  return longest;
+}
+
 Result<void> check_budget(std::size_t rows, std::size_t key_count) {
   if (rows < 2) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -283,6 +289,11 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
   }
   const std::size_t nk = key_count;
+  const std::size_t cap = options.max_segment == 0 ? n - 1 : std::min(options.max_segment, n - 1);
+  if ((nk - 1) * cap < n - 1) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{} keys cannot cover {} frames with segments of at most {} frames", nk, n, cap));
+  }
   const PositionSegmentCost cost(motion, options.reconstruct);
   auto main_scratch = cost.make_scratch();
 
@@ -293,7 +304,10 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     if (auto e = select_optimal(motion, nk)) candidates.push_back(e->keys);
     if (auto g = select_greedy(motion, nk)) candidates.push_back(g->keys);
     if (auto u = select_uniform(n, nk)) candidates.push_back(u->keys);
-    for (const auto& keys : candidates) ub = std::min(ub, objective_of(cost, keys, main_scratch));
+    // Only key sets the segment bound allows; uniform's (gaps ceil((n-1)/(nk-1)) at most) always is.
+    for (const auto& keys : candidates) {
+      if (longest_segment(keys) <= cap) ub = std::min(ub, objective_of(cost, keys, main_scratch));
+    }
   }
   // Enlarged so that rounding can never drop a segment of a solution costing exactly ub.
   const double limit_total = ub + 1e-9 * ub + 1e-300;
@@ -322,7 +336,7 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     std::size_t k_hi = 0;
     k_range(b, k_lo, k_hi);
     if (k_lo > k_hi) return;
-    for (std::size_t a = k_lo - 1 + worker; a < b; a += threads) {
+    for (std::size_t a = std::max(k_lo - 1, b - std::min(b, cap)) + worker; a < b; a += threads) {
       const double p = prefix[a];
       column[a] = p < limit_total ? cost(a, b, limit_total - p, scratch[worker]) : kInf;
     }
@@ -334,7 +348,7 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     if (k_lo > k_hi) return;
     double* bb = &best[b * nk];
     std::uint32_t* fb = &from[b * nk];
-    for (std::size_t a = k_lo - 1; a < b; ++a) {
+    for (std::size_t a = std::max(k_lo - 1, b - std::min(b, cap)); a < b; ++a) {
       const double c = column[a];
       if (c == kInf) continue;
       const double* ba = &best[a * nk];
@@ -395,7 +409,9 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   sel.params = {{"keys", static_cast<double>(nk)},
                 {"position_mean_cm", total * per_cm},
                 {"upper_bound_cm", ub * per_cm},
-                {"posed_frames", static_cast<double>(posed)}};
+                {"posed_frames", static_cast<double>(posed)},
+                {"longest_segment", static_cast<double>(longest_segment(sel.keys))}};
+  if (options.max_segment != 0) sel.params.emplace_back("max_segment", static_cast<double>(options.max_segment));
   return sel;
 }
 
