@@ -294,14 +294,58 @@ TEST(Plots, SimilarityPlotMarksKeysAndAlpha) {
   EXPECT_EQ(vb.h, 260.0);
 }
 
-TEST(Plots, ErrorPerFrameAndNonFiniteBreaksTheLine) {
-  const PoseTrack a = track_of({figure(10, 0, 0), figure(10, 0, 0)});
-  PoseTrack b = a;
-  for (std::size_t i = 7; i < 14; ++i) b.points[i].x += 2.0;  // frame 1 moved 2 units
-  const auto err = per_frame_position_error(a, b);
-  ASSERT_EQ(err.size(), 2u);
-  EXPECT_DOUBLE_EQ(err[0], 0.0);
-  EXPECT_DOUBLE_EQ(err[1], 2.0);
+// Maps the points of a line-plot path back to data values through the plot area's geometry and
+// its data-x-range / data-y-range.
+std::vector<std::pair<double, double>> path_values(const std::string& svg, const std::string& d) {
+  const auto area = matches(svg, R"re(<rect class="plot-area" x="([^"]*)" y="([^"]*)" width="([^"]*)" height="([^"]*)"[^>]*data-x-range="([^"]*)" data-y-range="([^"]*)")re", 0);
+  EXPECT_EQ(area.size(), 1u);
+  if (area.size() != 1) return {};
+  const std::regex re(R"re(<rect class="plot-area" x="([^"]*)" y="([^"]*)" width="([^"]*)" height="([^"]*)"[^>]*data-x-range="([^"]*)" data-y-range="([^"]*)")re");
+  std::smatch m;
+  std::regex_search(area[0], m, re);
+  const double left = std::stod(m[1]), top = std::stod(m[2]), w = std::stod(m[3]), h = std::stod(m[4]);
+  const auto xr = numbers(m[5]);
+  const auto yr = numbers(m[6]);
+  std::vector<std::pair<double, double>> out;
+  const auto n = numbers(d);
+  for (std::size_t i = 0; i + 1 < n.size(); i += 2) {
+    out.emplace_back(xr[0] + (n[i] - left) / w * (xr[1] - xr[0]), yr[0] + (top + h - n[i + 1]) / h * (yr[1] - yr[0]));
+  }
+  return out;
+}
+
+TEST(Plots, PositionErrorPlotDrawsMeanAndMaxInCm) {
+  const std::vector<double> mean = {0.0, 1.25, 2.5, 0.75, 0.0};
+  const std::vector<double> max = {0.0, 3.5, 6.125, 2.0, 0.0};
+  const std::vector<std::size_t> frames = {1, 2, 3, 4, 5};
+  const std::vector<std::size_t> keys = {0, 4};
+  const std::string svg = position_error_plot_svg(mean, max, frames, keys);
+  EXPECT_TRUE(balanced_xml(svg));
+  EXPECT_NE(svg.find(">position error (cm)</text>"), std::string::npos);
+  EXPECT_EQ(matches(svg, R"((class="key-mark"))").size(), 2u);
+  EXPECT_EQ(matches(svg, R"(<text class="legend-label"[^>]*>([^<]*)<)"),
+            (std::vector<std::string>{"mean over joints", "max over joints"}));
+  const auto mean_d = matches(svg, R"(<path class="series" data-series="mean over joints" d="([^"]*)\")");
+  const auto max_d = matches(svg, R"(<path class="series" data-series="max over joints" d="([^"]*)\")");
+  ASSERT_EQ(mean_d.size(), 1u);
+  ASSERT_EQ(max_d.size(), 1u);
+  // The drawn points are the values, to the pixel rounding (0.005 px) over the axis range.
+  const auto a = path_values(svg, mean_d[0]);
+  const auto b = path_values(svg, max_d[0]);
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(b.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_NEAR(a[i].first, static_cast<double>(frames[i]), 1e-3);
+    EXPECT_NEAR(a[i].second, mean[i], 1e-3);
+    EXPECT_NEAR(b[i].second, max[i], 1e-3);
+  }
+  // Errors start the axis at zero.
+  const auto yr = matches(svg, R"(data-y-range="([^"]*)\")");
+  ASSERT_EQ(yr.size(), 1u);
+  EXPECT_EQ(numbers(yr[0])[0], 0.0);
+}
+
+TEST(Plots, NonFiniteBreaksTheLine) {
   LinePlot p;
   p.x = {0, 1, 2, 3};
   p.y = {1, std::numeric_limits<double>::quiet_NaN(), 2, 3};
@@ -310,10 +354,7 @@ TEST(Plots, ErrorPerFrameAndNonFiniteBreaksTheLine) {
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(std::count(d[0].begin(), d[0].end(), 'M'), 2);  // broken at the NaN
   EXPECT_EQ(svg.find("nan"), std::string::npos);
-  const std::string e = error_plot_svg(err, std::vector<std::size_t>{1, 2},
-                                       std::vector<std::size_t>{0, 1}, "mean joint error (units)");
-  EXPECT_NE(e.find("mean joint error (units)"), std::string::npos);
-  EXPECT_EQ(matches(e, R"((class="key-mark"))").size(), 2u);
+  EXPECT_EQ(svg.find("class=\"legend\""), std::string::npos);  // no names, no legend
 }
 
 TEST(Plots, MethodComparisonOneLinePerMethod) {

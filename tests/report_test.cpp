@@ -2,8 +2,10 @@
 // JSON, coordinates rounded as asked, bad input refused; and `keypose report` / `keypose render`
 // on real data against `keypose extract --json`.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -75,7 +77,11 @@ ReportContent content_for(const PoseTrack& a, const PoseTrack& b) {
   auto strip = key_strip_svg(a, std::vector<StripPose>{{0, 3, 1.5}, {2, 5, 2.5}, {4, 7, 3.5}});
   EXPECT_TRUE(strip);
   if (strip) c.key_strip_svg = *strip;
-  c.figures.push_back({line_plot_svg(LinePlot{"t", "x", "y", {0, 1}, {0, 1}, {}, {}, ""}), "caption <1>"});
+  LinePlot plot;
+  plot.title = "t";
+  plot.x = {0, 1};
+  plot.y = {0, 1};
+  c.figures.push_back({line_plot_svg(plot), "caption <1>"});
   return c;
 }
 
@@ -148,6 +154,79 @@ TEST(ReportHtml, RejectsInconsistentInput) {
   EXPECT_FALSE(report_html(c));
 }
 
+std::vector<double> numbers_in(const std::string& text) {
+  std::vector<double> out;
+  const std::regex re(R"(-?[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
+    out.push_back(std::stod(it->str()));
+  }
+  return out;
+}
+
+// The position-error plot of a report against `keypose extract --json` of the same file and
+// options: the drawn lines, read back through the plot area's data range, are the per-frame mean
+// and max over the joints in cm, so the max-line peaks at position_max_cm and the mean-line
+// averages to position_mean_cm; the axis says cm; the summary prints the same two numbers.
+void expect_position_plot_matches(const std::string& html, const nlohmann::json& expected) {
+  const double max_cm = expected["error"]["position_max_cm"].get<double>();
+  const double mean_cm = expected["error"]["position_mean_cm"].get<double>();
+  // The <svg> around the max-line (plain search: std::regex recurses per character).
+  const auto at = html.find("data-series=\"max over joints\"");
+  ASSERT_NE(at, std::string::npos);
+  const auto open = html.rfind("<svg ", at);
+  const auto close = html.find("</svg>", at);
+  ASSERT_NE(open, std::string::npos);
+  ASSERT_NE(close, std::string::npos);
+  const std::string svg = html.substr(open, close - open);
+  std::smatch m;
+  EXPECT_NE(svg.find(">position error (cm)</text>"), std::string::npos);
+  EXPECT_EQ(matches(svg, R"re((class="key-mark"))re").size(), expected["keys"].size());
+  const std::regex area(
+      R"re(<rect class="plot-area" x="([^"]*)" y="([^"]*)" width="([^"]*)" height="([^"]*)"[^>]*data-x-range="([^"]*)" data-y-range="([^"]*)")re");
+  ASSERT_TRUE(std::regex_search(svg, m, area));
+  const double left = std::stod(m[1]), top = std::stod(m[2]), w = std::stod(m[3]), h = std::stod(m[4]);
+  const auto xr = numbers_in(m[5]);
+  const auto yr = numbers_in(m[6]);
+  ASSERT_EQ(xr.size(), 2u);
+  ASSERT_EQ(yr.size(), 2u);
+  // Half a unit of the last printed pixel digit (0.005 px) in cm, plus the 3 decimals of extract.
+  const double tol = 0.005 / h * (yr[1] - yr[0]) + 1e-6;
+  auto values = [&](const std::string& name) {
+    std::vector<std::pair<double, double>> out;
+    const auto d = matches(svg, "<path class=\"series\" data-series=\"" + name + "\" d=\"([^\"]*)\"");
+    EXPECT_EQ(d.size(), 1u) << name;
+    if (d.empty()) return out;
+    const auto n = numbers_in(d[0]);
+    for (std::size_t i = 0; i + 1 < n.size(); i += 2) {
+      out.emplace_back(xr[0] + (n[i] - left) / w * (xr[1] - xr[0]), yr[0] + (top + h - n[i + 1]) / h * (yr[1] - yr[0]));
+    }
+    return out;
+  };
+  const auto mean_line = values("mean over joints");
+  const auto max_line = values("max over joints");
+  ASSERT_EQ(mean_line.size(), expected["frames"].get<std::size_t>());
+  ASSERT_EQ(max_line.size(), mean_line.size());
+  double peak = 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < max_line.size(); ++i) {
+    peak = std::max(peak, max_line[i].second);
+    sum += mean_line[i].second;
+    EXPECT_LE(mean_line[i].second, max_line[i].second + 2 * tol);
+  }
+  EXPECT_NEAR(peak, max_cm, tol);
+  // Every frame has the same joints, so the mean of the per-frame means is the overall mean.
+  EXPECT_NEAR(sum / static_cast<double>(mean_line.size()), mean_cm, tol);
+  EXPECT_NEAR(mean_line.front().first, expected["first_frame"].get<double>(), 1e-3);
+  // The summary row and the embedded result agree with extract --json.
+  const auto row = matches(html, R"re(<tr><th>position error \(cm\)</th><td>mean ([0-9.]+) cm, max ([0-9.]+) cm)re");
+  ASSERT_EQ(row.size(), 1u);
+  EXPECT_EQ(row[0], fmt::format("{:.3f}", mean_cm));
+  EXPECT_NE(html.find(fmt::format("max {:.3f} cm", max_cm)), std::string::npos);
+  const auto result = nlohmann::json::parse(script_json(html, "keypose-result"));
+  EXPECT_DOUBLE_EQ(result["error"]["position_max_cm"].get<double>(), max_cm);
+  EXPECT_DOUBLE_EQ(result["error"]["position_mean_cm"].get<double>(), mean_cm);
+}
+
 // `keypose report` on the paper's walk: the markers are the keys of `keypose extract --json`, the
 // curve of per-frame paper error terms averages to paper_E, and nothing points outside the file.
 TEST(ReportCli, WalkMarkersEqualExtractKeys) {
@@ -181,6 +260,7 @@ TEST(ReportCli, WalkMarkersEqualExtractKeys) {
   ASSERT_EQ(caption.size(), 1u);
   EXPECT_NEAR(std::stod(caption[0]), expected["error"]["paper_E"].get<double>(),
               1e-5 * expected["error"]["paper_E"].get<double>());
+  expect_position_plot_matches(*html, expected);
   // Writing over the input is refused.
   EXPECT_EQ(test::run_cli({"report", file, "-o", file}).code, 1);
   EXPECT_EQ(test::run_cli({"report", file, "-o", out, "--view", "top"}).code, 1);

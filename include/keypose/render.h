@@ -4,8 +4,10 @@
 // similarity to the current key, of the per-frame reconstruction error, and of error against key
 // count per method. Drawing lives in the keypose_render target, never in the core library.
 //
-// Axes: BVH is Y-up. The front view looks along -Z (screen right = +X, up = +Y); the side view
-// looks along -X from +X (screen right = -Z, up = +Y). Positions are in skeleton units.
+// Axes: a PoseTrack holds *drawing coordinates*: the world positions rotated so that the
+// skeleton's up axis (UpAxis; the CMU files are +Y-up, other/bvh_test1.bvh is +Z-up) becomes +Y.
+// In drawing coordinates the front view looks along -Z (screen right = +X, up = +Y) and the side
+// view looks along -X from +X (screen right = -Z, up = +Y). Positions are in skeleton units.
 
 #include <array>
 #include <cstddef>
@@ -34,15 +36,65 @@ struct Bone {
   BodySide side = BodySide::kCentre;
 };
 
-/// World positions of the frames of a motion in the flat forward-kinematics layout: per frame,
-/// one point per joint (skeleton order), then one per End Site (joint order, file order within
-/// a joint). Skeleton units.
+/// Which world axis points up: axis 0 (x), 1 (y) or 2 (z), sign +1 or -1. Default +Y (BVH's
+/// usual convention and the CMU files').
+struct UpAxis {
+  std::uint8_t axis = 1;
+  std::int8_t sign = 1;
+  friend bool operator==(const UpAxis&, const UpAxis&) = default;
+};
+
+/// "+Y", "-Z", ...
+std::string up_axis_name(UpAxis up);
+
+/// p (world coordinates) in drawing coordinates: the proper rotation taking `up` to +Y, chosen
+/// so that +Y-up is the identity and +Z-up maps (x, y, z) to (x, z, -y) (the front view of a
+/// Z-up file then looks along +Y from -Y with +X to the right, as in Blender).
+Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept;
+
+/// The --up option: auto, y (+Y) or z (+Z).
+enum class UpRequest : std::uint8_t { kAuto, kY, kZ };
+/// "auto", "y", "z".
+const char* up_request_name(UpRequest request) noexcept;
+/// Inverse of up_request_name; nullopt for any other text.
+std::optional<UpRequest> parse_up(std::string_view text) noexcept;
+
+/// The up axis to draw with and why.
+struct UpChoice {
+  UpAxis up;
+  bool automatic = false;  ///< chosen by detect_up_axis (--up auto)
+  std::string reason;      ///< one line: the rule's evidence, e.g. "rest pose tallest along Z ..."
+  std::string warning;     ///< non-empty when the rule could not decide and fell back to +Y
+};
+
+/// The up axis of a skeleton from its rest pose (no rotation, every joint at its parent plus its
+/// OFFSET, position channels ignored), docs/conventions.md "Up
+/// axis": (1) the lateral axis is the one along which joints paired by name as left/right
+/// (Left/Right, L/R, l/r prefixes; _L/_R, _l/_r, .L/.R suffixes) lie farthest apart, summed over
+/// the pairs (none without pairs); (2) up is the remaining axis along which the rest pose is
+/// tallest, which must beat the next by kUpAxisMinRatio and be at least kUpMinShareOfWidest of
+/// the widest extent (a figure lying flat is not decided by its feet); (3) the sign points from the root to the
+/// first joint named *head* (any case), else to the farthest End Site of the body's centre line,
+/// which must be at least kUpSignMinShare of the height away. When (2) fails the choice is +Y
+/// with a warning; when (3) fails, the positive axis with a warning.
+UpChoice detect_up_axis(const Skeleton& skeleton);
+inline constexpr double kUpAxisMinRatio = 1.5;
+inline constexpr double kUpMinShareOfWidest = 0.5;
+inline constexpr double kUpSignMinShare = 0.05;
+
+/// The up axis for a request: +Y / +Z as asked, or detect_up_axis for kAuto.
+UpChoice resolve_up(const Skeleton& skeleton, UpRequest request);
+
+/// Positions of the frames of a motion in the flat forward-kinematics layout, in drawing
+/// coordinates (see the top of this file): per frame, one point per joint (skeleton order), then
+/// one per End Site (joint order, file order within a joint). Skeleton units.
 struct PoseTrack {
   std::size_t points_per_frame = 0;
   std::size_t frames = 0;
   std::vector<Vec3> points;  ///< frames * points_per_frame
   std::vector<Bone> bones;   ///< parent -> child and joint -> End Site segments
   std::size_t root = 0;      ///< point whose horizontal position centres a pose in the strip
+  UpAxis up;                 ///< the world axis drawn as +Y (recorded in the outputs)
 
   /// The points of frame f. Precondition: f < frames.
   [[nodiscard]] std::span<const Vec3> frame(std::size_t f) const noexcept {
@@ -52,15 +104,17 @@ struct PoseTrack {
 
 /// The bones of a skeleton in the PoseTrack layout. A bone's side comes from its child joint's
 /// name: a Left/left/L/l prefix whose Right/right/R/r counterpart also names a joint (and the
-/// mirror), so "lfemur" is left when "rfemur" exists but "lowerback" is centre.
+/// mirror), so "lfemur" is left when "rfemur" exists but "lowerback" is centre; else a _L/_l/.L
+/// suffix with its _R/_r/.R twin ("Hand_L", the Bandai Namco files); else the parent's side.
 std::vector<Bone> skeleton_bones(const Skeleton& skeleton);
 
 /// Called as work proceeds: (frames done, frames in total).
 using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 
-/// Forward kinematics of every frame of motion (keypose::forward_kinematics). progress, when set,
-/// is called every few hundred frames and at the end.
-PoseTrack pose_track(const Motion& motion, const ProgressFn& progress = {});
+/// Forward kinematics of every frame of motion (keypose::forward_kinematics), rotated into
+/// drawing coordinates with to_drawing(up). progress, when set, is called every few hundred
+/// frames and at the end.
+PoseTrack pose_track(const Motion& motion, const ProgressFn& progress = {}, UpAxis up = {});
 
 /// Camera of the stick figures.
 enum class View : std::uint8_t { kAuto, kFront, kSide };
@@ -104,7 +158,16 @@ struct PlotOptions {
   double height_px = 260.0;
 };
 
+/// A further line of a LinePlot, over the same x.
+struct LineSeries {
+  std::string name;    ///< legend text; also data-series="name" on its path
+  std::vector<double> y;
+  std::string colour;  ///< CSS colour; empty: the next of a fixed palette
+};
+
 /// A line plot: y over x, vertical markers (e.g. the keys), an optional horizontal threshold.
+/// The plot area rect carries data-x-range="x0 x1" and data-y-range="y0 y1" (the data range of
+/// its left/right and bottom/top edges), so a reader can map the drawn points back to values.
 struct LinePlot {
   std::string title;
   std::string x_label;
@@ -114,6 +177,9 @@ struct LinePlot {
   std::vector<double> markers_x;  ///< drawn as thin vertical lines with class "key-mark"
   std::optional<double> threshold;
   std::string threshold_label;    ///< e.g. "alpha = 0.95"
+  std::string name;               ///< legend text of y; a legend is drawn when any line is named
+  std::vector<LineSeries> more;   ///< further lines over x (non-finite values break them too)
+  bool y_from_zero = false;       ///< start the y axis at 0 (errors, so heights compare)
 };
 
 /// SVG of a line plot with axes, ticks and labels. An empty plot draws only its frame and title.
@@ -133,15 +199,13 @@ std::string similarity_plot_svg(std::span<const double> similarity,
                                 std::span<const std::size_t> key_rows, std::optional<double> alpha,
                                 const PlotOptions& options = {});
 
-/// Mean distance between corresponding points of two tracks of the same skeleton, per frame,
-/// skeleton units. Precondition: same points_per_frame and frames.
-std::vector<double> per_frame_position_error(const PoseTrack& original,
-                                             const PoseTrack& reconstructed);
-
-/// Per-frame error over the file's frame numbers with the keys marked; y_label names the unit.
-std::string error_plot_svg(std::span<const double> error, std::span<const std::size_t> file_frames,
-                           std::span<const std::size_t> key_rows, const std::string& y_label,
-                           const PlotOptions& options = {});
+/// The per-frame position error of keypose::position_error (frame_mean_cm, frame_max_cm: mean
+/// and max over the joints of each frame, centimetres) over the file's frame numbers: two lines,
+/// data-series="mean over joints" and "max over joints", with a legend, the y axis in cm from 0, the keys marked.
+/// Precondition: frame_mean_cm, frame_max_cm and file_frames have one value per analysed frame.
+std::string position_error_plot_svg(std::span<const double> frame_mean_cm, std::span<const double> frame_max_cm,
+                                    std::span<const std::size_t> file_frames,
+                                    std::span<const std::size_t> key_rows, const PlotOptions& options = {});
 
 /// One method's error at several key counts, for comparing methods.
 struct MethodSeries {

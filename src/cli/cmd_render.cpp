@@ -1,4 +1,4 @@
-// keypose render FILE -o keys.svg [--png keys.png] [--view front|side|auto]: the key poses of an
+// keypose render FILE -o keys.svg [--png keys.png] [--view front|side|auto] [--up auto|y|z]: the key poses of an
 // extraction side by side as stick figures (the paper's Figures 2-6 show key poses this way).
 
 #include <fmt/format.h>
@@ -25,6 +25,7 @@ struct RenderCommandOptions {
   std::string output;
   std::string png;
   std::string view = "auto";
+  std::string up = "auto";
   std::size_t per_row = 10;
   double height = 160;
 };
@@ -50,6 +51,8 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   if (auto opts = to_extract_options(o.extract); !opts) return report(ctx, opts.error(), kExitUsage);
   const auto view = parse_view(o.view);
   if (!view) return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
+  const auto up_request = parse_up(o.up);
+  if (!up_request) return report(ctx, fmt::format("--up must be auto, y or z, not \"{}\"", o.up), kExitUsage);
   std::vector<std::filesystem::path> inputs{o.file};
   if (!o.extract.skeleton.empty()) inputs.emplace_back(o.extract.skeleton);
   for (const std::string* out : {&o.output, &o.png}) {
@@ -69,7 +72,10 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   stage_done(ctx);
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
-  const PoseTrack track = pose_track(ex.analysed, terminal_progress(ctx, "keypose render: forward kinematics"));
+  const UpChoice up = resolve_up(ex.analysed.skeleton, *up_request);
+  if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
+  const PoseTrack track =
+      pose_track(ex.analysed, terminal_progress(ctx, "keypose render: forward kinematics"), up.up);
   std::vector<StripPose> poses;
   for (std::size_t k : ex.selection.keys) {
     const std::size_t f = ex.file_frame(k);
@@ -94,8 +100,9 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     stage_done(ctx);
     if (!ok) return report(ctx, ok.error(), kExitOutput);
   }
-  fmt::print(ctx.out, "{}: {} key poses, {} view{}\n", o.output, poses.size(),
-             view_name(resolve_view(track, *view)), o.png.empty() ? "" : fmt::format(", PNG {}", o.png));
+  fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}\n", o.output, poses.size(),
+             view_name(resolve_view(track, *view)), up_axis_name(up.up), up.automatic ? " (auto)" : "",
+             o.png.empty() ? "" : fmt::format(", PNG {}", o.png));
   return kExitOk;
 }
 
@@ -110,6 +117,10 @@ void add_render_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--view", opts->view,
                   "Camera: front (looking along -Z), side (from +X) or auto (across the larger "
                   "horizontal spread of the motion)")
+      ->capture_default_str();
+  cmd->add_option("--up", opts->up,
+                  "Up axis of the skeleton: y, z, or auto (from the rest pose, docs/conventions.md; a "
+                  "warning and +Y when it cannot decide)")
       ->capture_default_str();
   cmd->add_option("--per-row", opts->per_row, "Poses per row before wrapping (0: one row)")->capture_default_str();
   cmd->add_option("--height", opts->height, "Pixels for the motion's whole height (one scale for all poses)")

@@ -15,7 +15,9 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "position_common.h"
 #include "keypose/io.h"
+#include "keypose/position_error.h"
 #include "keypose/render.h"
 #include "keypose/report.h"
 #include "keypose/select.h"
@@ -29,6 +31,7 @@ struct ReportCommandOptions {
   ExtractCliOptions extract;
   std::string output;
   std::string view = "auto";
+  std::string up = "auto";
   int decimals = 2;
   std::vector<std::string> compare;       // --compare METHOD,METHOD
   std::vector<std::size_t> compare_keys;  // --compare-keys N,N (default: k/2, k, 2k)
@@ -102,6 +105,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   }
   const auto view = parse_view(o.view);
   if (!view) return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
+  const auto up_request = parse_up(o.up);
+  if (!up_request) return report(ctx, fmt::format("--up must be auto, y or z, not \"{}\"", o.up), kExitUsage);
   std::vector<std::filesystem::path> inputs{o.file};
   if (!o.extract.skeleton.empty()) inputs.emplace_back(o.extract.skeleton);
   if (auto ok = refuse_overwriting_inputs(o.output, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
@@ -111,9 +116,20 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
-  const PoseTrack original = pose_track(ex.analysed, terminal_progress(ctx, "keypose report: poses (original)"));
+  const UpChoice up = resolve_up(ex.analysed.skeleton, *up_request);
+  if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
+  const PoseTrack original =
+      pose_track(ex.analysed, terminal_progress(ctx, "keypose report: poses (original)"), up.up);
   const PoseTrack rebuilt =
-      pose_track(ex.reconstructed, terminal_progress(ctx, "keypose report: poses (reconstructed)"));
+      pose_track(ex.reconstructed, terminal_progress(ctx, "keypose report: poses (reconstructed)"), up.up);
+  // The numbers of `keypose extract --json` (position_stats), and the same measure per frame.
+  const ExtraErrorStats position = position_stats(*run, o.extract.unit_cm);
+  auto position_err = position_error(ex.analysed, ex.reconstructed, {.unit_cm = o.extract.unit_cm});
+  if (!position_err) {
+    Error e = position_err.error();
+    e.file = o.file;
+    return report(ctx, e, kExitBadInput);
+  }
   const View resolved = resolve_view(original, *view);
 
   std::vector<std::size_t> file_frames(ex.analysed.frames);
@@ -127,11 +143,6 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                                  ex.analysed.frames, ex.selection.method);
   std::vector<std::string> params;
   for (const auto& [n, v] : ex.selection.params) params.push_back(fmt::format("{} = {}", n, v));
-  const std::vector<double> position_err = per_frame_position_error(original, rebuilt);
-  const double mean_position_err =
-      position_err.empty() ? 0.0
-                           : std::accumulate(position_err.begin(), position_err.end(), 0.0) /
-                                 static_cast<double>(position_err.size());
   content.summary = {
       {"file", o.file},
       {"frames in the file", fmt::format("{}", ex.frames_in_file)},
@@ -148,11 +159,18 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
       {"compression ratio", fmt::format("{:.2f} % of the analysed frames", ex.compression_ratio_pct())},
       {"paper E (all channels)", fmt::format("{:.6g}", ex.paper_E)},
       {"E over the feature dims", fmt::format("{:.6g}", ex.feature_E)},
-      {"mean joint position error", fmt::format("{:.4g} skeleton units (joints and end sites, after forward kinematics)",
-                                                mean_position_err)},
+      {"position error (cm)",
+       fmt::format("mean {:.3f} cm, max {:.3f} cm{} over the joints after forward kinematics ({:.6g} cm per "
+                   "skeleton unit, --unit-cm)",
+                   position_err->mean_cm, position_err->max_cm,
+                   position.worst_frame && position.worst_joint
+                       ? fmt::format(" (frame {}, {})", *position.worst_frame, *position.worst_joint)
+                       : std::string(),
+                   o.extract.unit_cm)},
+      {"up axis", fmt::format("{} ({})", up_axis_name(up.up), up.automatic ? up.reason : "--up " + o.up)},
       {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
   };
-  content.result_json = extraction_json(*run).dump();
+  content.result_json = extraction_json(*run, position).dump();
 
   std::vector<StripPose> poses;
   for (std::size_t k : keys) {
@@ -168,10 +186,10 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   }
   content.key_strip_svg = std::move(*svg);
   content.key_strip_caption = fmt::format(
-      "The {} key poses in the file's frame numbering, {} view, one scale for all, each centred on its own "
+      "The {} key poses in the file's frame numbering, {} view, up {}, one scale for all, each centred on its own "
       "root's horizontal position (root translation removed so the poses sit side by side). Click a pose "
       "to show it in the player.",
-      keys.size(), view_name(resolved));
+      keys.size(), view_name(resolved), up_axis_name(up.up));
 
   const std::vector<double> similarity = similarity_to_current_key(ex.features, keys);
   const std::optional<double> alpha = ex.selection.method == "cosine" ? param(ex.selection, "alpha") : std::nullopt;
@@ -195,9 +213,13 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
        fmt::format("The paper's E is the mean of this curve: {:.6g}. Zero at the keys, where the reconstruction "
                    "equals the original.",
                    ex.paper_E)});
-  content.figures.push_back({error_plot_svg(position_err, file_frames, keys, "mean joint error (units)"),
-                             "Mean distance between the original and the reconstructed joints and end sites after "
-                             "forward kinematics, in skeleton units (CMU files: 1 unit = 1/0.45 inch)."});
+  content.figures.push_back(
+      {position_error_plot_svg(position_err->frame_mean_cm, position_err->frame_max_cm, file_frames, keys),
+       fmt::format("Distance between the original and the reconstructed joint positions after forward kinematics, "
+                   "per frame: mean and max over the joints, in cm ({:.6g} cm per skeleton unit, --unit-cm). Over "
+                   "all frames: mean {:.3f} cm, max {:.3f} cm, the position_mean_cm and position_max_cm of "
+                   "`keypose extract --json`.",
+                   o.extract.unit_cm, position_err->mean_cm, position_err->max_cm)});
 
   if (!o.compare.empty()) {
     std::vector<std::size_t> counts = o.compare_keys;
@@ -246,6 +268,10 @@ void add_report_command(CLI::App& app, Context& ctx) {
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
   cmd->add_option("-o,--output", opts->output, "HTML file to write")->required();
   cmd->add_option("--view", opts->view, "Camera of the strip and the player: front, side or auto")
+      ->capture_default_str();
+  cmd->add_option("--up", opts->up,
+                  "Up axis of the skeleton: y, z, or auto (from the rest pose, docs/conventions.md; a "
+                  "warning and +Y when it cannot decide)")
       ->capture_default_str();
   cmd->add_option("--decimals", opts->decimals, "Digits kept of each embedded coordinate")
       ->check(CLI::Range(0, 6))

@@ -4,12 +4,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "keypose/render.h"
+#include "sides.h"
 
 namespace keypose {
 
@@ -108,8 +111,9 @@ void axes(std::string& svg, const Frame& f, const std::string& x_label, const st
   }
   svg += "</g>\n<g class=\"tick-labels\" font-size=\"11\" fill=\"#444444\">\n" + labels + "</g>\n";
   svg += fmt::format(
-      "<rect class=\"plot-area\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888888\"/>\n",
-      num(f.left), num(f.top), num(f.width), num(f.height));
+      "<rect class=\"plot-area\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888888\" "
+      "data-x-range=\"{:.9g} {:.9g}\" data-y-range=\"{:.9g} {:.9g}\"/>\n",
+      num(f.left), num(f.top), num(f.width), num(f.height), f.x0, f.x1, f.y0, f.y1);
   svg += fmt::format("<text class=\"x-label\" x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">{}</text>\n",
                      num(f.left + f.width / 2), num(options.height_px - 6), xml_escape(x_label));
   svg += fmt::format(
@@ -181,25 +185,9 @@ double view_horizontal(View view, const Vec3& p) noexcept { return view == View:
 
 std::vector<Bone> skeleton_bones(const Skeleton& skeleton) {
   const auto& joints = skeleton.joints;
-  // Left/right by a name prefix whose mirrored prefix names another joint (see render.h).
-  static constexpr std::array<std::pair<std::string_view, std::string_view>, 4> kPrefixes = {
-      {{"Left", "Right"}, {"left", "right"}, {"L", "R"}, {"l", "r"}}};
-  auto side_of = [&](const std::string& name) {
-    for (const auto& [l, r] : kPrefixes) {
-      for (int mirror = 0; mirror < 2; ++mirror) {
-        const std::string_view mine = mirror == 0 ? l : r;
-        const std::string_view other = mirror == 0 ? r : l;
-        if (name.size() > mine.size() && std::string_view(name).starts_with(mine)) {
-          const std::string twin = std::string(other) + name.substr(mine.size());
-          if (skeleton.find(twin)) return mirror == 0 ? BodySide::kLeft : BodySide::kRight;
-        }
-      }
-    }
-    return BodySide::kCentre;
-  };
   std::vector<BodySide> sides(joints.size());
   for (std::size_t j = 0; j < joints.size(); ++j) {
-    sides[j] = side_of(joints[j].name);
+    sides[j] = detail::name_side(skeleton, joints[j].name).first;
     // A joint without a side of its own (e.g. a finger whose twin is named differently) takes
     // its parent's, so a whole limb has one colour while the spine, whose parents are all
     // centre, stays centre.
@@ -268,8 +256,8 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
   const double height = margin + title_h + static_cast<double>(rows) * cell_h + caption_h;
 
   std::string svg = svg_open(width, height);
-  svg += fmt::format("<g class=\"key-strip\" data-view=\"{}\" data-scale=\"{}\">\n", view_name(view),
-                     fmt::format("{:.6g}", scale));
+  svg += fmt::format("<g class=\"key-strip\" data-view=\"{}\" data-up=\"{}\" data-scale=\"{}\">\n", view_name(view),
+                     up_axis_name(track.up), fmt::format("{:.6g}", scale));
   if (!options.title.empty()) {
     svg += fmt::format("<text class=\"strip-title\" x=\"{}\" y=\"{}\" font-size=\"15\" font-weight=\"bold\">{}</text>\n",
                        num(margin), num(margin + 12), xml_escape(options.title));
@@ -318,26 +306,40 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
     svg += "</g>\n";
   }
   svg += fmt::format(
-      "<text class=\"caption\" x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"#555555\">{} view; each pose "
+      "<text class=\"caption\" x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"#555555\">{} view, up {}; each pose "
       "centred on its own root's horizontal position; ground = lowest point over the motion; one "
       "scale for all poses ({} px per unit); blue = left, red = right</text>\n",
-      num(margin), num(height - 14), view_name(view), fmt::format("{:.3g}", scale));
+      num(margin), num(height - 14), view_name(view), up_axis_name(track.up), fmt::format("{:.3g}", scale));
   svg += "</g>\n</svg>\n";
   return svg;
 }
 
 std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options) {
+  static constexpr std::array<const char*, 4> kSeriesPalette = {"#c62828", "#2e7d32", "#6a1b9a", "#ef6c00"};
+  struct Line {
+    std::string name;
+    std::span<const double> y;
+    std::string colour;
+  };
+  std::vector<Line> lines;
+  lines.push_back({plot.name, plot.y, "#1f5fb4"});
+  for (std::size_t i = 0; i < plot.more.size(); ++i) {
+    const LineSeries& m = plot.more[i];
+    lines.push_back({m.name, m.y, m.colour.empty() ? kSeriesPalette[i % kSeriesPalette.size()] : m.colour});
+  }
   double x0 = std::numeric_limits<double>::infinity();
   double x1 = -x0;
   double y0 = x0;
   double y1 = -x0;
-  const std::size_t n = std::min(plot.x.size(), plot.y.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(plot.x[i]) || !std::isfinite(plot.y[i])) continue;
-    x0 = std::min(x0, plot.x[i]);
-    x1 = std::max(x1, plot.x[i]);
-    y0 = std::min(y0, plot.y[i]);
-    y1 = std::max(y1, plot.y[i]);
+  for (const Line& line : lines) {
+    const std::size_t n = std::min(plot.x.size(), line.y.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(plot.x[i]) || !std::isfinite(line.y[i])) continue;
+      x0 = std::min(x0, plot.x[i]);
+      x1 = std::max(x1, plot.x[i]);
+      y0 = std::min(y0, line.y[i]);
+      y1 = std::max(y1, line.y[i]);
+    }
   }
   if (plot.threshold && std::isfinite(*plot.threshold)) {
     y0 = std::min(y0, *plot.threshold);
@@ -345,7 +347,7 @@ std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options) {
   }
   if (std::isfinite(y0) && std::isfinite(y1)) {
     const double pad = (y1 - y0) * 0.06;
-    y0 -= pad;
+    y0 = plot.y_from_zero && y0 >= 0 ? 0.0 : y0 - pad;
     y1 += pad;
   }
   const Frame f = plot_frame(options, x0, x1, y0, y1);
@@ -361,21 +363,41 @@ std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options) {
   if (!marks.empty()) {
     svg += "<g class=\"key-marks\" stroke=\"#f0a030\" stroke-width=\"1\" opacity=\"0.8\">\n" + marks + "</g>\n";
   }
-  std::string d;
-  bool pen_down = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(plot.x[i]) || !std::isfinite(plot.y[i])) {
-      pen_down = false;
-      continue;
+  bool legend = false;
+  for (const Line& line : lines) {
+    const std::size_t n = std::min(plot.x.size(), line.y.size());
+    std::string d;
+    bool pen_down = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(plot.x[i]) || !std::isfinite(line.y[i])) {
+        pen_down = false;
+        continue;
+      }
+      d += fmt::format("{}{} {}", pen_down ? "L" : "M", num(f.px(plot.x[i])), num(f.py(line.y[i])));
+      pen_down = true;
     }
-    d += fmt::format("{}{} {}", pen_down ? "L" : "M", num(f.px(plot.x[i])), num(f.py(plot.y[i])));
-    pen_down = true;
-  }
-  if (!d.empty()) {
+    legend = legend || !line.name.empty();
+    if (d.empty()) continue;
     svg += fmt::format(
-        "<path class=\"series\" d=\"{}\" fill=\"none\" stroke=\"#1f5fb4\" stroke-width=\"1.5\" "
+        "<path class=\"series\"{} d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" "
         "stroke-linejoin=\"round\"/>\n",
-        d);
+        line.name.empty() ? std::string() : fmt::format(" data-series=\"{}\"", xml_escape(line.name)), d,
+        line.colour);
+  }
+  if (legend) {
+    // Top right, inside the plot area, one swatch and name per line.
+    svg += "<g class=\"legend\" font-size=\"11\" fill=\"#222222\">\n";
+    double ly = f.top + 14.0;
+    const double lx = f.left + f.width - 150.0;
+    for (const Line& line : lines) {
+      if (line.name.empty()) continue;
+      svg += fmt::format(
+          "<rect x=\"{}\" y=\"{}\" width=\"14\" height=\"3\" fill=\"{}\"/><text class=\"legend-label\" x=\"{}\" "
+          "y=\"{}\">{}</text>\n",
+          num(lx), num(ly - 5), line.colour, num(lx + 20), num(ly), xml_escape(line.name));
+      ly += 16.0;
+    }
+    svg += "</g>\n";
   }
   if (plot.threshold && std::isfinite(*plot.threshold)) {
     const double y = f.py(*plot.threshold);
@@ -439,36 +461,19 @@ std::string similarity_plot_svg(std::span<const double> similarity, std::span<co
   return line_plot_svg(plot, options);
 }
 
-std::vector<double> per_frame_position_error(const PoseTrack& original, const PoseTrack& reconstructed) {
-  const std::size_t frames = std::min(original.frames, reconstructed.frames);
-  const std::size_t p = std::min(original.points_per_frame, reconstructed.points_per_frame);
-  std::vector<double> out(frames, 0.0);
-  if (p == 0) return out;
-  for (std::size_t f = 0; f < frames; ++f) {
-    const auto a = original.frame(f);
-    const auto b = reconstructed.frame(f);
-    double sum = 0.0;
-    for (std::size_t i = 0; i < p; ++i) {
-      const double dx = a[i].x - b[i].x;
-      const double dy = a[i].y - b[i].y;
-      const double dz = a[i].z - b[i].z;
-      sum += std::sqrt(dx * dx + dy * dy + dz * dz);
-    }
-    out[f] = sum / static_cast<double>(p);
-  }
-  return out;
-}
-
-std::string error_plot_svg(std::span<const double> error, std::span<const std::size_t> file_frames,
-                           std::span<const std::size_t> key_rows, const std::string& y_label,
-                           const PlotOptions& options) {
+std::string position_error_plot_svg(std::span<const double> frame_mean_cm, std::span<const double> frame_max_cm,
+                                    std::span<const std::size_t> file_frames,
+                                    std::span<const std::size_t> key_rows, const PlotOptions& options) {
   LinePlot plot;
-  plot.title = "Reconstruction error per frame (linear interpolation between keys); keys marked";
+  plot.title = "Joint position error per frame after forward kinematics; keys marked";
   plot.x_label = "frame (file numbering)";
-  plot.y_label = y_label;
+  plot.y_label = "position error (cm)";
   plot.x = as_x(file_frames);
-  plot.y.assign(error.begin(), error.end());
+  plot.y.assign(frame_mean_cm.begin(), frame_mean_cm.end());
+  plot.name = "mean over joints";
+  plot.more.push_back({"max over joints", std::vector<double>(frame_max_cm.begin(), frame_max_cm.end()), "#c62828"});
   plot.markers_x = key_x(file_frames, key_rows);
+  plot.y_from_zero = true;
   return line_plot_svg(plot, options);
 }
 

@@ -1,25 +1,216 @@
-// World positions of every frame, for the strip, the player and the per-frame error.
+// World positions of every frame, for the strip, the player and the per-frame error, in drawing
+// coordinates (the skeleton's up axis turned to +Y); and the rule that finds the up axis.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <vector>
 
 #include "keypose/kinematics.h"
 #include "keypose/render.h"
+#include "sides.h"
 
 namespace keypose {
 
-PoseTrack pose_track(const Motion& motion, const ProgressFn& progress) {
+namespace {
+
+double component(const Vec3& p, int axis) noexcept { return axis == 0 ? p.x : axis == 1 ? p.y : p.z; }
+
+char axis_letter(int axis) noexcept { return axis == 0 ? 'X' : axis == 1 ? 'Y' : 'Z'; }
+
+bool names_head(const std::string& name) {
+  std::string lower(name.size(), '\0');
+  std::transform(name.begin(), name.end(), lower.begin(),
+                 [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); });
+  return lower.find("head") != std::string::npos;
+}
+
+}  // namespace
+
+std::string up_axis_name(UpAxis up) {
+  return fmt::format("{}{}", up.sign < 0 ? '-' : '+', axis_letter(up.axis));
+}
+
+Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept {
+  // Each case is a rotation (determinant +1) taking the up axis to +Y, so left stays left.
+  const bool neg = up.sign < 0;
+  switch (up.axis) {
+    case 0: return neg ? Vec3{p.y, -p.x, p.z} : Vec3{-p.y, p.x, p.z};
+    case 2: return neg ? Vec3{p.x, -p.z, p.y} : Vec3{p.x, p.z, -p.y};
+    default: return neg ? Vec3{p.x, -p.y, -p.z} : p;
+  }
+}
+
+const char* up_request_name(UpRequest request) noexcept {
+  switch (request) {
+    case UpRequest::kY: return "y";
+    case UpRequest::kZ: return "z";
+    case UpRequest::kAuto: break;
+  }
+  return "auto";
+}
+
+std::optional<UpRequest> parse_up(std::string_view text) noexcept {
+  if (text == "auto") return UpRequest::kAuto;
+  if (text == "y") return UpRequest::kY;
+  if (text == "z") return UpRequest::kZ;
+  return std::nullopt;
+}
+
+UpChoice detect_up_axis(const Skeleton& skeleton) {
+  UpChoice choice;
+  choice.automatic = true;
+  if (skeleton.joints.empty()) {
+    choice.warning = "--up auto: the skeleton has no joints; drawing +Y up";
+    return choice;
+  }
+  // The rest pose: no rotation, each joint at its parent plus its OFFSET. Position channels are
+  // dropped rather than set to zero: files with six channels on every joint (the Bandai Namco
+  // ones) would otherwise put every joint at the origin.
+  Skeleton bare = skeleton;
+  for (Joint& j : bare.joints) {
+    j.channels.clear();
+    j.first_channel = 0;
+  }
+  const Pose rest = forward_kinematics(bare, std::span<const double>{});
+  std::vector<Vec3> points = rest.joints;
+  points.insert(points.end(), rest.end_sites.begin(), rest.end_sites.end());
+  std::array<double, 3> extent{};
+  for (int a = 0; a < 3; ++a) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const Vec3& p : points) {
+      lo = std::min(lo, component(p, a));
+      hi = std::max(hi, component(p, a));
+    }
+    extent[static_cast<std::size_t>(a)] = hi - lo;
+  }
+  // (1) Lateral axis: left/right twins lie apart along it (the arms of a T-pose make the rest
+  // pose as wide as it is tall, so the plain tallest extent cannot tell up from sideways).
+  std::array<double, 3> apart{};
+  std::size_t pairs = 0;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const auto [side, twin] = detail::name_side(skeleton, skeleton.joints[j].name);
+    if (side != BodySide::kLeft || !twin) continue;
+    ++pairs;
+    for (int a = 0; a < 3; ++a) {
+      apart[static_cast<std::size_t>(a)] +=
+          std::abs(component(rest.joints[j], a) - component(rest.joints[*twin], a));
+    }
+  }
+  int lateral = -1;
+  if (pairs > 0) {
+    const auto it = std::max_element(apart.begin(), apart.end());
+    if (*it > 0) lateral = static_cast<int>(it - apart.begin());
+  }
+  // (2) Up: the tallest of the other axes, clearly taller than the next.
+  int up = -1;
+  int second = -1;
+  for (int a = 0; a < 3; ++a) {
+    if (a == lateral) continue;
+    const double e = extent[static_cast<std::size_t>(a)];
+    if (up < 0 || e > extent[static_cast<std::size_t>(up)]) {
+      second = up;
+      up = a;
+    } else if (second < 0 || e > extent[static_cast<std::size_t>(second)]) {
+      second = a;
+    }
+  }
+  const double tall = extent[static_cast<std::size_t>(up)];
+  const double next = extent[static_cast<std::size_t>(second)];
+  const std::string lateral_text =
+      lateral < 0 ? std::string("no left/right joint pairs")
+                  : fmt::format("{} left/right pairs apart along {}", pairs, axis_letter(lateral));
+  const double widest = *std::max_element(extent.begin(), extent.end());
+  if (!(tall > 0) || tall < kUpAxisMinRatio * next || tall < kUpMinShareOfWidest * widest) {
+    choice.warning = fmt::format(
+        "--up auto cannot tell the up axis: the rest pose is {:.4g} units along {}, {:.4g} along {} and "
+        "{:.4g} at its widest ({}); drawing +Y up (give --up y or --up z)",
+        tall, axis_letter(up), next, axis_letter(second), widest, lateral_text);
+    choice.reason = "fallback";
+    return choice;
+  }
+  // (3) Sign: the head (or the top of the centre line) is above the root.
+  const Vec3 root = rest.joints.front();
+  std::optional<double> lift;
+  std::string by;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    if (names_head(skeleton.joints[j].name)) {
+      lift = component(rest.joints[j], up) - component(root, up);
+      by = fmt::format("joint {}", skeleton.joints[j].name);
+      break;
+    }
+  }
+  if (!lift) {
+    std::size_t site = 0;
+    double best = -1.0;
+    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+      for (std::size_t e = 0; e < skeleton.joints[j].end_sites.size(); ++e, ++site) {
+        // A centre-line End Site: neither the joint nor any ancestor is on a side.
+        bool centre = true;
+        for (int k = static_cast<int>(j); k >= 0; k = skeleton.joints[static_cast<std::size_t>(k)].parent) {
+          if (detail::name_side(skeleton, skeleton.joints[static_cast<std::size_t>(k)].name).first !=
+              BodySide::kCentre) {
+            centre = false;
+            break;
+          }
+        }
+        if (!centre) continue;
+        const double d = component(rest.end_sites[site], up) - component(root, up);
+        if (std::abs(d) > best) {
+          best = std::abs(d);
+          lift = d;
+          by = fmt::format("End Site of {}", skeleton.joints[j].name);
+        }
+      }
+    }
+  }
+  choice.up.axis = static_cast<std::uint8_t>(up);
+  if (!lift || std::abs(*lift) < kUpSignMinShare * tall) {
+    choice.warning = fmt::format(
+        "--up auto found the up axis {} but not its sign (no head joint or centre End Site clearly above or "
+        "below the root); drawing +{} up",
+        axis_letter(up), axis_letter(up));
+    choice.reason = fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units; {}), sign not decided",
+                                axis_letter(up), tall, next, lateral_text);
+    return choice;
+  }
+  choice.up.sign = *lift < 0 ? std::int8_t{-1} : std::int8_t{1};
+  choice.reason = fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units; {}), {} on the {} side of the root",
+                              axis_letter(up), tall, next, lateral_text, by, *lift < 0 ? "-" : "+");
+  return choice;
+}
+
+UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
+  UpChoice choice;
+  switch (request) {
+    case UpRequest::kY: choice.up = {1, 1}; choice.reason = "--up y"; return choice;
+    case UpRequest::kZ: choice.up = {2, 1}; choice.reason = "--up z"; return choice;
+    case UpRequest::kAuto: break;
+  }
+  return detect_up_axis(skeleton);
+}
+
+PoseTrack pose_track(const Motion& motion, const ProgressFn& progress, UpAxis up) {
   PoseTrack track;
   const Skeleton& skeleton = motion.skeleton;
   track.points_per_frame = skeleton.joints.size() + skeleton.end_site_count();
   track.frames = motion.frames;
   track.bones = skeleton_bones(skeleton);
   track.root = 0;  // joints are stored parent first: joint 0 is the (first) root
+  track.up = up;
   track.points.resize(track.frames * track.points_per_frame);
   Pose pose;
   constexpr std::size_t kProgressEvery = 256;
   for (std::size_t f = 0; f < motion.frames; ++f) {
     forward_kinematics(skeleton, motion.frame(f), pose);
     Vec3* out = track.points.data() + f * track.points_per_frame;
-    for (const Vec3& p : pose.joints) *out++ = p;
-    for (const Vec3& p : pose.end_sites) *out++ = p;
+    for (const Vec3& p : pose.joints) *out++ = to_drawing(up, p);
+    for (const Vec3& p : pose.end_sites) *out++ = to_drawing(up, p);
     if (progress && (f + 1) % kProgressEvery == 0) progress(f + 1, motion.frames);
   }
   if (progress) progress(motion.frames, motion.frames);

@@ -1,0 +1,235 @@
+// The up axis of the drawings: the rotation into drawing coordinates, the rest-pose rule of
+// detect_up_axis on hand-made skeletons (a T-pose as wide as it is tall, Z-up, upside down, flat,
+// no head), and on every file of ../shared/data: +Y for the CMU/cgspeed/Daz files, +Z for
+// other/bvh_test1.bvh, and the drawn head above the drawn feet in the first frame.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "keypose/io.h"
+#include "keypose/load.h"
+#include "keypose/render.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+double dot3(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3 cross3(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+Vec3 axis_vector(int axis, double sign) {
+  return {axis == 0 ? sign : 0.0, axis == 1 ? sign : 0.0, axis == 2 ? sign : 0.0};
+}
+
+TEST(UpAxis, ToDrawingIsARotationTakingUpToPlusY) {
+  for (std::uint8_t axis = 0; axis < 3; ++axis) {
+    for (std::int8_t sign : {std::int8_t{1}, std::int8_t{-1}}) {
+      const UpAxis up{axis, sign};
+      SCOPED_TRACE(up_axis_name(up));
+      const Vec3 u = to_drawing(up, axis_vector(axis, sign));
+      EXPECT_EQ(u, (Vec3{0, 1, 0}));
+      // A proper rotation: x' cross y' = z' (no mirror, so left limbs stay on the left).
+      const Vec3 ex = to_drawing(up, {1, 0, 0});
+      const Vec3 ey = to_drawing(up, {0, 1, 0});
+      const Vec3 ez = to_drawing(up, {0, 0, 1});
+      EXPECT_EQ(cross3(ex, ey), ez);
+      EXPECT_DOUBLE_EQ(dot3(ex, ey), 0.0);
+    }
+  }
+  EXPECT_EQ(to_drawing(UpAxis{}, {1, 2, 3}), (Vec3{1, 2, 3}));    // +Y: identity
+  EXPECT_EQ(to_drawing(UpAxis{2, 1}, {1, 2, 3}), (Vec3{1, 3, -2}));  // +Z: front view from -Y
+  EXPECT_EQ(up_axis_name(UpAxis{}), "+Y");
+  EXPECT_EQ(up_axis_name(UpAxis{2, -1}), "-Z");
+  EXPECT_EQ(parse_up("auto"), UpRequest::kAuto);
+  EXPECT_EQ(parse_up("y"), UpRequest::kY);
+  EXPECT_EQ(parse_up("z"), UpRequest::kZ);
+  EXPECT_FALSE(parse_up("x").has_value());
+  EXPECT_FALSE(parse_up("Z").has_value());
+  EXPECT_STREQ(up_request_name(UpRequest::kZ), "z");
+}
+
+// A T-pose whose arm span (18 units) beats its height (15 units, foot End Site to head End
+// Site): the plain tallest extent would call the arms' axis up. `rot` turns the Y-up figure into
+// the file's axes.
+Skeleton t_pose(Vec3 (*rot)(const Vec3&), bool with_head = true) {
+  Skeleton s;
+  auto add = [&](std::string name, int parent, Vec3 offset, bool end = false) {
+    Joint j;
+    j.name = std::move(name);
+    j.parent = parent;
+    j.offset = rot(offset);
+    if (end) j.end_sites.push_back(rot(Vec3{0, -1, 0.5}));
+    s.joints.push_back(j);
+    return static_cast<int>(s.joints.size() - 1);
+  };
+  const int hips = add("Hips", -1, {0, 0, 0});
+  const int spine = add("Spine", hips, {0, 3, 0});
+  const int neck = add("Neck", spine, {0, 1, 0});
+  if (with_head) {
+    Joint head;
+    head.name = "Head";
+    head.parent = neck;
+    head.offset = rot(Vec3{0, 1, 0});
+    head.end_sites.push_back(rot(Vec3{0, 1, 0}));
+    s.joints.push_back(head);
+  }
+  for (const char* side : {"Left", "Right"}) {
+    const double sx = side[0] == 'L' ? 1.0 : -1.0;
+    const int arm = add(std::string(side) + "Arm", neck, {sx * 1.0, 0, 0});
+    const int fore = add(std::string(side) + "ForeArm", arm, {sx * 4.0, 0, 0});
+    add(std::string(side) + "Hand", fore, {sx * 4.0, 0, 0});
+    const int leg = add(std::string(side) + "UpLeg", hips, {sx * 1.0, -0.5, 0});
+    const int shin = add(std::string(side) + "Leg", leg, {0, -4.0, 0});
+    add(std::string(side) + "Foot", shin, {0, -3.5, 0}, true);
+  }
+  return s;
+}
+
+Vec3 as_y_up(const Vec3& p) { return p; }
+Vec3 as_z_up(const Vec3& p) { return {p.x, -p.z, p.y}; }  // drawing y -> world z
+Vec3 as_minus_y(const Vec3& p) { return {p.x, -p.y, -p.z}; }
+Vec3 flat(const Vec3& p) { return {p.x, 0.0, p.z}; }
+
+TEST(DetectUp, TPoseWiderThanTallIsYUp) {
+  const Skeleton s = t_pose(as_y_up);
+  const UpChoice c = detect_up_axis(s);
+  EXPECT_TRUE(c.automatic);
+  EXPECT_EQ(c.up, (UpAxis{1, 1})) << c.reason;
+  EXPECT_TRUE(c.warning.empty()) << c.warning;
+  EXPECT_NE(c.reason.find("apart along X"), std::string::npos) << c.reason;
+  EXPECT_NE(c.reason.find("joint Head"), std::string::npos) << c.reason;
+}
+
+TEST(DetectUp, ZUpAndUpsideDown) {
+  EXPECT_EQ(detect_up_axis(t_pose(as_z_up)).up, (UpAxis{2, 1}));
+  EXPECT_EQ(detect_up_axis(t_pose(as_minus_y)).up, (UpAxis{1, -1}));
+  // Without a head: the highest End Site of the centre line is the top. Here the centre line has
+  // none (the only End Sites are the feet), so the sign is not decided: +axis and a warning.
+  const UpChoice headless = detect_up_axis(t_pose(as_z_up, false));
+  EXPECT_EQ(headless.up, (UpAxis{2, 1}));
+  EXPECT_NE(headless.warning.find("not its sign"), std::string::npos) << headless.warning;
+  // Requests bypass the rule.
+  EXPECT_EQ(resolve_up(t_pose(as_z_up), UpRequest::kY).up, (UpAxis{1, 1}));
+  EXPECT_FALSE(resolve_up(t_pose(as_z_up), UpRequest::kY).automatic);
+  EXPECT_EQ(resolve_up(t_pose(as_y_up), UpRequest::kZ).up, (UpAxis{2, 1}));
+  EXPECT_EQ(resolve_up(t_pose(as_z_up), UpRequest::kAuto).up, (UpAxis{2, 1}));
+}
+
+TEST(DetectUp, FlatRestPoseWarnsAndFallsBackToY) {
+  const UpChoice c = detect_up_axis(t_pose(flat));
+  EXPECT_EQ(c.up, (UpAxis{1, 1}));
+  EXPECT_NE(c.warning.find("cannot tell the up axis"), std::string::npos) << c.warning;
+  const UpChoice empty = detect_up_axis(Skeleton{});
+  EXPECT_EQ(empty.up, (UpAxis{1, 1}));
+  EXPECT_FALSE(empty.warning.empty());
+}
+
+TEST(DetectUp, PoseTrackIsInDrawingCoordinates) {
+  Motion m;
+  m.skeleton = t_pose(as_z_up);
+  m.frames = 1;
+  m.values.assign(m.skeleton.channel_count(), 0.0);
+  const UpChoice c = detect_up_axis(m.skeleton);
+  const PoseTrack t = pose_track(m, {}, c.up);
+  EXPECT_EQ(t.up, (UpAxis{2, 1}));
+  // Head (joint 3) 5 units above the hips, feet 8 below, after the rotation.
+  EXPECT_NEAR(t.frame(0)[3].y - t.frame(0)[0].y, 5.0, 1e-12);
+  const auto strip = key_strip_svg(t, std::vector<StripPose>{{0, 0, 0.0}});
+  ASSERT_TRUE(strip);
+  EXPECT_NE(strip->find("data-up=\"+Z\""), std::string::npos);
+  EXPECT_NE(strip->find("view, up +Z;"), std::string::npos);
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Every file of the data folder: the automatic choice, and the first frame drawn upright (head
+// above every foot joint, by at least half of the figure's drawn height).
+TEST(DetectUp, EveryDataFileStandsUpright) {
+  KEYPOSE_REQUIRE_DATA(data);
+  std::size_t checked = 0;
+  for (const auto& row : test::read_manifest(data)) {
+    if (row.file.ends_with(".asf")) continue;
+    SCOPED_TRACE(row.file);
+    auto loaded = load_motion(data / row.file);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    Motion m = std::move(loaded->motion);
+    m.frames = 1;  // the first frame is all this needs
+    m.values.resize(m.skeleton.channel_count());
+    const UpChoice c = detect_up_axis(m.skeleton);
+    EXPECT_TRUE(c.warning.empty()) << c.warning;
+    const UpAxis expected = row.file == "other/bvh_test1.bvh" ? UpAxis{2, 1} : UpAxis{1, 1};
+    EXPECT_EQ(c.up, expected) << up_axis_name(c.up) << ": " << c.reason;
+    const PoseTrack t = pose_track(m, {}, c.up);
+    const auto pts = t.frame(0);
+    std::optional<double> head;
+    double feet = -std::numeric_limits<double>::infinity();
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < m.skeleton.joints.size(); ++j) {
+      const std::string name = lower(m.skeleton.joints[j].name);
+      if (!head && name.find("head") != std::string::npos) head = pts[j].y;
+      if (name.find("foot") != std::string::npos || name.find("toe") != std::string::npos ||
+          name.find("ankle") != std::string::npos) {
+        feet = std::max(feet, pts[j].y);
+      }
+    }
+    for (const Vec3& p : pts) lowest = std::min(lowest, p.y);
+    ASSERT_TRUE(head.has_value());
+    // The two hand-written parser fixtures have no feet: their head is above the root.
+    if (!std::isfinite(feet)) feet = pts[t.root].y;
+    EXPECT_GT(*head - feet, 0.5 * (*head - lowest)) << "head " << *head << ", feet " << feet;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 42u);  // 40 BVH + 2 AMC
+}
+
+// The CLI says which up axis it drew with, and --up overrides.
+TEST(UpCli, RenderAndReportNameTheUpAxis) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto file = (data / "other/bvh_test1.bvh").string();
+  const auto dir = test::scratch_dir("render_up_cli");
+  const auto svg_path = (dir / "keys.svg").string();
+  auto r = test::run_cli({"render", file, "-o", svg_path});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("up +Z (auto)"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  auto svg = read_file(svg_path);
+  ASSERT_TRUE(svg);
+  EXPECT_NE(svg->find("data-up=\"+Z\""), std::string::npos);
+  r = test::run_cli({"render", file, "-o", svg_path, "--up", "y"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("up +Y\n"), std::string::npos) << r.out;
+  EXPECT_EQ(test::run_cli({"render", file, "-o", svg_path, "--up", "x"}).code, 1);
+  const auto html_path = (dir / "r.html").string();
+  r = test::run_cli({"report", file, "-o", html_path});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto html = read_file(html_path);
+  ASSERT_TRUE(html);
+  const std::regex row(R"(<tr><th>up axis</th><td>([^<]*)</td></tr>)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(*html, m, row));
+  EXPECT_EQ(m[1].str().rfind("+Z (rest pose tallest along Z", 0), 0u) << m[1].str();
+  EXPECT_NE(html->find("data-up=\"+Z\""), std::string::npos);
+  r = test::run_cli({"report", file, "-o", html_path, "--up", "z"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  html = read_file(html_path);
+  ASSERT_TRUE(html);
+  ASSERT_TRUE(std::regex_search(*html, m, row));
+  EXPECT_EQ(m[1].str(), "+Z (--up z)");
+  EXPECT_EQ(test::run_cli({"report", file, "-o", html_path, "--up", "sideways"}).code, 1);
+}
+
+}  // namespace
+}  // namespace keypose
