@@ -7,8 +7,9 @@
 // and the best N keys are the shortest path with N - 1 edges, as for E. C has no prefix-sum form
 // (FK is not linear), so each C(a, b) is summed frame by frame; the pruning below is what keeps
 // that affordable, and it is exact:
-//   - UB is the objective of a feasible N-key set (the E-optimal keys, greedy's, uniform's: the
-//     smallest), slightly enlarged against rounding.
+//   - UB is the objective of a feasible N-key set (the best of the E-optimal keys, greedy's and
+//     uniform's, then improved by moving single keys between their neighbours), slightly
+//     enlarged against rounding.
 //   - Columns b are processed in order, so when C(a, b) is summed the prefix optimum
 //     P(a) = min_k D[a][k] is final. A solution that uses segment (a, b) costs at least
 //     P(a) + C(a, b); once a partial sum of C(a, b) exceeds UB - P(a), no solution at most UB
@@ -261,6 +262,44 @@ std::size_t longest_segment(std::span<const std::size_t> keys) {
   return longest;
 }
 
+// Coordinate descent on the keys: each interior key moves to the frame between its neighbours
+// that minimises its two segments, pass after pass until none moves (at most 8 passes).
+void refine_keys(const PositionSegmentCost& cost, std::vector<std::size_t>& keys, std::size_t cap,
+                 PositionSegmentCost::Scratch& s) {
+  if (keys.size() < 3) return;
+  std::vector<double> seg(keys.size() - 1);
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) seg[k] = cost(keys[k], keys[k + 1], kInf, s);
+  for (int pass = 0; pass < 8; ++pass) {
+    bool moved = false;
+    for (std::size_t k = 1; k + 1 < keys.size(); ++k) {
+      const std::size_t p = keys[k - 1];
+      const std::size_t q = keys[k + 1];
+      double best = seg[k - 1] + seg[k];
+      std::size_t best_x = keys[k];
+      double best_left = seg[k - 1];
+      double best_right = seg[k];
+      for (std::size_t x = std::max(p + 1, q - std::min(q, cap)); x < q && x - p <= cap; ++x) {
+        if (x == keys[k]) continue;
+        const double left = cost(p, x, best, s);
+        if (left == kInf) continue;
+        const double right = cost(x, q, best - left, s);
+        if (right == kInf || left + right >= best) continue;
+        best = left + right;
+        best_x = x;
+        best_left = left;
+        best_right = right;
+      }
+      if (best_x != keys[k]) {
+        keys[k] = best_x;
+        seg[k - 1] = best_left;
+        seg[k] = best_right;
+        moved = true;
+      }
+    }
+    if (!moved) break;
+  }
+}
+
 Result<void> check_budget(std::size_t rows, std::size_t key_count) {
   if (rows < 2) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -305,9 +344,19 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     if (auto g = select_greedy(motion, nk)) candidates.push_back(g->keys);
     if (auto u = select_uniform(n, nk)) candidates.push_back(u->keys);
     // Only key sets the segment bound allows; uniform's (gaps ceil((n-1)/(nk-1)) at most) always is.
+    std::vector<std::size_t> start;
     for (const auto& keys : candidates) {
-      if (longest_segment(keys) <= cap) ub = std::min(ub, objective_of(cost, keys, main_scratch));
+      if (longest_segment(keys) > cap) continue;
+      const double c = objective_of(cost, keys, main_scratch);
+      if (c < ub) {
+        ub = c;
+        start = keys;
+      }
     }
+    // A tighter bound prunes more: move single keys between their neighbours while that lowers
+    // the objective (a local search; the bound only has to be feasible, not optimal).
+    refine_keys(cost, start, cap, main_scratch);
+    ub = std::min(ub, objective_of(cost, start, main_scratch));
   }
   // Enlarged so that rounding can never drop a segment of a solution costing exactly ub.
   const double limit_total = ub + 1e-9 * ub + 1e-300;
