@@ -222,6 +222,7 @@ TEST(UpCli, RenderAndReportNameTheUpAxis) {
   ASSERT_TRUE(std::regex_search(*html, m, row));
   EXPECT_EQ(m[1].str().rfind("+Z (rest pose tallest along Z", 0), 0u) << m[1].str();
   EXPECT_NE(html->find("data-up=\"+Z\""), std::string::npos);
+  EXPECT_NE(html->find("\"view\":\"front\",\"up\":\"+Z\""), std::string::npos);  // the player's data
   r = test::run_cli({"report", file, "-o", html_path, "--up", "z"});
   ASSERT_EQ(r.code, 0) << r.err;
   html = read_file(html_path);

@@ -118,6 +118,7 @@ TEST(ReportHtml, SelfContainedWithMarkersAndData) {
   EXPECT_EQ(data["key_frames"], nlohmann::json::parse("[3,5,7]"));
   EXPECT_EQ(data["file_frames"], nlohmann::json::parse("[3,4,5,6,7]"));
   EXPECT_EQ(data["view"], "front");
+  EXPECT_EQ(data["up"], "+Y");
   ASSERT_EQ(data["original"].size(), 5u * 3u * 3u);
   ASSERT_EQ(data["reconstructed"].size(), 5u * 3u * 3u);
   EXPECT_DOUBLE_EQ(data["original"][9].get<double>(), 0.12);       // frame 1 root x = 0.123456

@@ -35,7 +35,7 @@ struct ReportFigure {
 
 /// What the player shows.
 struct PlayerContent {
-  const PoseTrack* original = nullptr;       ///< required: the analysed frames
+  const PoseTrack* original = nullptr;       ///< required: the analysed frames (its up is embedded)
   const PoseTrack* reconstructed = nullptr;  ///< optional: same skeleton and frame count
   std::vector<std::size_t> file_frames;      ///< file frame number of each track frame
   std::vector<std::size_t> key_rows;         ///< keys as track frames (sorted)

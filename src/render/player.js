@@ -1,6 +1,6 @@
 // keypose report player: draws the motion as a stick figure on a canvas from world positions that
-// keypose computed (forward kinematics in C++) and embedded in the page as JSON. No network, no
-// library. Stable hooks for tests: #player[data-current-frame] (file frame number),
+// keypose computed (forward kinematics in C++) and embedded in the page as JSON, already in
+// drawing coordinates (the skeleton's up axis, data.up, turned to +Y). No network, no library. Stable hooks for tests: #player[data-current-frame] (file frame number),
 // #frame-label, .key-marker[data-frame], window.keypose = {result, data, player}.
 (function () {
   'use strict';
@@ -127,7 +127,8 @@
     ctx.font = '13px DejaVu Sans, Arial, sans-serif';
     var legend = mode === 'both' ? 'original (blue/red/black), reconstructed (green)'
                : mode === 'original' ? 'original' : 'reconstructed from the keys';
-    ctx.fillText(legend + ' \u00b7 ' + view + ' view' + (follow ? ', following the root' : ''), 10, H - 10);
+    ctx.fillText(legend + ' \u00b7 ' + view + ' view, up ' + (data.up || '+Y') + (follow ? ', following the root' : ''),
+                 10, H - 10);
     if (isKey[state.row]) {
       ctx.fillStyle = '#ef6c00';
       ctx.font = 'bold 14px DejaVu Sans, Arial, sans-serif';

@@ -77,8 +77,8 @@ Result<std::string> player_json(const PlayerContent& pc, View view) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out),
                  "{{\"frames\":{},\"points_per_frame\":{},\"root\":{},\"frame_time\":{},\"view\":\"{}\","
-                 "\"decimals\":{},\"file_frames\":[{}],\"key_rows\":[{}],\"key_frames\":[",
-                 t.frames, t.points_per_frame, t.root, pc.frame_time, view_name(view), decimals,
+                 "\"up\":\"{}\",\"decimals\":{},\"file_frames\":[{}],\"key_rows\":[{}],\"key_frames\":[",
+                 t.frames, t.points_per_frame, t.root, pc.frame_time, view_name(view), up_axis_name(t.up), decimals,
                  fmt::join(pc.file_frames, ","), fmt::join(pc.key_rows, ","));
   for (std::size_t i = 0; i < pc.key_rows.size(); ++i) {
     fmt::format_to(std::back_inserter(out), "{}{}", i ? "," : "", pc.file_frames[pc.key_rows[i]]);
