@@ -175,13 +175,14 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
         "--up auto found the up axis {} but not its sign (no head joint or centre End Site clearly above or "
         "below the root); drawing +{} up",
         axis_letter(up), axis_letter(up));
-    choice.reason = fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units; {}), sign not decided",
-                                axis_letter(up), tall, next, lateral_text);
+    choice.reason = fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units, widest {:.4g}; {}), sign not decided",
+                                axis_letter(up), tall, next, widest, lateral_text);
     return choice;
   }
   choice.up.sign = *lift < 0 ? std::int8_t{-1} : std::int8_t{1};
-  choice.reason = fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units; {}), {} on the {} side of the root",
-                              axis_letter(up), tall, next, lateral_text, by, *lift < 0 ? "-" : "+");
+  choice.reason =
+      fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units, widest {:.4g}; {}), {} on the {} side of the root",
+                  axis_letter(up), tall, next, widest, lateral_text, by, *lift < 0 ? "-" : "+");
   return choice;
 }
 
