@@ -389,6 +389,10 @@ std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options) {
     svg += "<g class=\"legend\" font-size=\"11\" fill=\"#222222\">\n";
     double ly = f.top + 14.0;
     const double lx = f.left + f.width - 150.0;
+    const auto named = std::count_if(lines.begin(), lines.end(), [](const Line& l) { return !l.name.empty(); });
+    // A light box behind the names keeps them readable where a line passes under them.
+    svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"142\" height=\"{}\" fill=\"#ffffff\" opacity=\"0.85\"/>\n",
+                       num(lx - 6), num(f.top + 3), num(16.0 * static_cast<double>(named) + 4.0));
     for (const Line& line : lines) {
       if (line.name.empty()) continue;
       svg += fmt::format(
