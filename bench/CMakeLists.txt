@@ -6,3 +6,7 @@ foreach(source ${KEYPOSE_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE keypose benchmark::benchmark fmt::fmt keypose_warnings)
   target_compile_definitions(${name} PRIVATE KEYPOSE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endforeach()
+# pipeline_bench also runs `keypose batch` in process (BM_BatchCli).
+if(TARGET pipeline_bench)
+  target_link_libraries(pipeline_bench PRIVATE keypose_cli)
+endif()

@@ -4,9 +4,11 @@
 // every program measures the same bytes in the same order.
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -28,6 +30,41 @@ inline std::vector<std::filesystem::path> cmu_bvh_files() {
   }
   std::sort(files.begin(), files.end());
   return files;
+}
+
+/// What the reference loop saw: the sum keeps the compiler from dropping the conversions.
+struct NumberScan {
+  double sum = 0.0;
+  std::size_t numbers = 0;
+};
+
+/// The reference of every speed figure: skip white space, std::from_chars every number-like
+/// token (a leading '+' skipped, as the reader accepts it), skip other words. No structure, no
+/// positions, no checks, no allocation: the floor a text reader cannot go below on this machine.
+/// read_bench and pipeline_bench both measure against this one loop.
+inline NumberScan from_chars_reference(std::string_view text) noexcept {
+  NumberScan scan;
+  const char* p = text.data();
+  const char* end = p + text.size();
+  while (p != end) {
+    const char ch = *p;
+    if (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n') {
+      ++p;
+      continue;
+    }
+    if ((ch >= '0' && ch <= '9') || ch == '-' || ch == '.' || ch == '+') {
+      double v = 0;
+      const auto r = std::from_chars(ch == '+' ? p + 1 : p, end, v);
+      if (r.ec == std::errc{}) {
+        scan.sum += v;
+        ++scan.numbers;
+        p = r.ptr;
+        continue;
+      }
+    }
+    while (p != end && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n') ++p;  // a word
+  }
+  return scan;
 }
 
 }  // namespace keypose::bench

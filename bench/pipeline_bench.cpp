@@ -3,15 +3,19 @@
 // text reader can be on this machine. Every benchmark processes all the files once per iteration
 // and reports bytes/s of BVH text, so the ratio to BM_FromCharsReference is read off directly.
 //   build-NAME/bench/pipeline_bench --benchmark_min_time=1
-// (KEYPOSE_DATA_DIR overrides the data folder.)
+// (KEYPOSE_DATA_DIR overrides the data folder.) BM_BatchCli runs `keypose batch` itself, in
+// process, over the same folder with 1 and 2 jobs (the file reads come from the page cache);
+// at the end the program prints the ratios the batch targets are stated in (issue 7).
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <sstream>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -20,9 +24,11 @@
 #include "keypose/io.h"
 #include "keypose/metrics.h"
 #include "keypose/pipeline.h"
+#include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "bench_data.h"
+#include "cli.h"
 
 namespace {
 
@@ -75,32 +81,15 @@ const Corpus& corpus() {
   return c;
 }
 
-// The reference: every whitespace-separated token of the files through std::from_chars<double>,
-// nothing else (no structure, no error positions, no allocation).
+// The reference: bench::from_chars_reference over the same bytes (bench_data.h), the loop
+// read_bench measures the reader against.
 void BM_FromCharsReference(benchmark::State& state) {
   const Corpus& c = corpus();
   for (auto _ : state) {
-    double sum = 0;
-    std::size_t numbers = 0;
     for (const std::string& t : c.texts) {
-      const char* p = t.data();
-      const char* end = p + t.size();
-      while (p != end) {
-        while (p != end && (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')) ++p;
-        if (p == end) break;
-        double v = 0;
-        const auto [q, ec] = std::from_chars(p, end, v);
-        if (ec == std::errc{} && q != p) {
-          sum += v;
-          ++numbers;
-          p = q;
-        } else {
-          while (p != end && *p != ' ' && *p != '\t' && *p != '\n' && *p != '\r') ++p;
-        }
-      }
+      const bench::NumberScan scan = bench::from_chars_reference(t);
+      benchmark::DoNotOptimize(scan);
     }
-    benchmark::DoNotOptimize(sum);
-    benchmark::DoNotOptimize(numbers);
   }
   state.SetBytesProcessed(state.iterations() * c.bytes);
 }
@@ -200,6 +189,91 @@ void BM_ExtractWhole(benchmark::State& state) {
 }
 BENCHMARK(BM_ExtractWhole)->Unit(benchmark::kMillisecond);
 
+// Position error after forward kinematics (both motions posed), as extract and batch report it
+// (angles = 0) and with the angular error per joint as well (angles = 1).
+void BM_PositionError(benchmark::State& state) {
+  const Corpus& c = corpus();
+  const PositionErrorOptions options{.unit_cm = kCmuUnitCm, .angles = state.range(0) != 0};
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < c.analysed.size(); ++i) {
+      auto e = position_error(c.analysed[i], c.reconstructed[i], options);
+      benchmark::DoNotOptimize(e);
+    }
+  }
+  state.SetBytesProcessed(state.iterations() * c.bytes);
+}
+BENCHMARK(BM_PositionError)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// `keypose batch DATA/cmu -o TMP --jobs N --force`, in process: reads, extracts, poses, writes one
+// JSON per file and the summaries. What a user runs; compared with the reference at the end.
+void BM_BatchCli(benchmark::State& state) {
+  const Corpus& c = corpus();
+  const fs::path out = fs::temp_directory_path() / "keypose_pipeline_bench";
+  const std::string dir = bench::cmu_bvh_files().front().parent_path().string();
+  const std::string jobs = std::to_string(state.range(0));
+  const std::vector<std::string> args{"keypose", "batch", dir, "-o", out.string(), "--jobs", jobs, "--force"};
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  for (auto _ : state) {
+    std::ostringstream sink_out;
+    std::ostringstream sink_err;
+    const int code = cli::run(static_cast<int>(argv.size()), argv.data(), sink_out, sink_err);
+    if (code != 0) {
+      state.SkipWithError(("keypose batch failed: " + sink_err.str()).c_str());
+      break;
+    }
+  }
+  state.SetBytesProcessed(state.iterations() * c.bytes);
+  std::error_code ec;
+  fs::remove_all(out, ec);
+}
+BENCHMARK(BM_BatchCli)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Console output, then the batch ratios of this run: one-job batch / reference (target >= 50 %)
+// and 2 jobs / 1 job (target >= 1.7 on 2 cores). Best repetition of each.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
+      const auto it = r.counters.find("bytes_per_second");
+      if (it != r.counters.end()) rates_[r.benchmark_name()].push_back(it->second.value);
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    const double reference = best("BM_FromCharsReference");
+    const double one = best("BM_BatchCli/1/real_time");
+    const double two = best("BM_BatchCli/2/real_time");
+    if (reference > 0 && one > 0) {
+      std::printf("batch 1 job %.0f MB/s, from_chars reference %.0f MB/s: batch/reference = %.1f %% (target >= 50 %%)\n",
+                  one / 1e6, reference / 1e6, 100.0 * one / reference);
+    }
+    if (one > 0 && two > 0) {
+      std::printf("batch 2 jobs / 1 job = %.2fx (target >= 1.7x on 2 cores; %u cores here)\n", two / one,
+                  std::thread::hardware_concurrency());
+    }
+  }
+
+ private:
+  double best(const std::string& name) const {
+    const auto it = rates_.find(name);
+    if (it == rates_.end() || it->second.empty()) return 0;
+    return *std::max_element(it->second.begin(), it->second.end());
+  }
+  std::map<std::string, std::vector<double>> rates_;
+};
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // The allocator policy of the keypose executable, so BM_BatchCli measures what users run.
+  keypose::cli::keep_freed_memory_for_reuse();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

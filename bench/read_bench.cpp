@@ -86,8 +86,7 @@ void BM_ReadBvh(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadBvh)->Unit(benchmark::kMillisecond);
 
-// The reference: skip white space, std::from_chars every number-like token, skip other words.
-// No structure, no positions, no checks: the floor a text reader cannot go below.
+// The reference: bench::from_chars_reference over the same bytes (bench_data.h).
 void BM_FromCharsReference(benchmark::State& state) {
   const Corpus& c = corpus();
   if (c.texts.empty()) {
@@ -96,30 +95,8 @@ void BM_FromCharsReference(benchmark::State& state) {
   }
   for (auto _ : state) {
     for (const auto& text : c.texts) {
-      const char* p = text.data();
-      const char* end = p + text.size();
-      double sum = 0;
-      std::size_t count = 0;
-      while (p != end) {
-        const char ch = *p;
-        if (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n') {
-          ++p;
-          continue;
-        }
-        if ((ch >= '0' && ch <= '9') || ch == '-' || ch == '.' || ch == '+') {
-          double v = 0;
-          const auto r = std::from_chars(ch == '+' ? p + 1 : p, end, v);
-          if (r.ec == std::errc{}) {
-            sum += v;
-            ++count;
-            p = r.ptr;
-            continue;
-          }
-        }
-        while (p != end && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n') ++p;  // a word
-      }
-      benchmark::DoNotOptimize(sum);
-      benchmark::DoNotOptimize(count);
+      const keypose::bench::NumberScan scan = keypose::bench::from_chars_reference(text);
+      benchmark::DoNotOptimize(scan);
     }
   }
   set_rates(state, c);

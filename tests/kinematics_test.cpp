@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -54,6 +56,67 @@ struct OrderCase {
 // Angles (90, 90, 90) in channel order rotate the End Site OFFSET (1, 2, 3). By hand, with
 // Rx90 (x,y,z) -> (x,-z,y), Ry90 -> (z,y,-x), Rz90 -> (-y,x,z), rightmost applied first:
 // XYZ: Rz (-2,1,3), Ry (3,1,2), Rx (3,-2,1), and so on for each order.
+// Reference: the same exact reduction deg = 90 k + r, then long double sin/cos of r. The
+// reduction itself is exact (see sincos_deg), so this checks the polynomial and the quadrants.
+long double ulp_of(long double v) {
+  const double d = static_cast<double>(std::abs(v));
+  return static_cast<long double>(std::nextafter(d, 1e300) - d);
+}
+
+TEST(KinematicsSinCos, WithinTwoUlpOfLongDouble) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> wide(-20000.0, 20000.0);
+  std::uniform_real_distribution<double> narrow(-1.0, 1.0);
+  std::vector<double> angles;
+  for (int i = 0; i < 200000; ++i) angles.push_back(wide(rng));
+  for (int i = 0; i < 20000; ++i) angles.push_back(narrow(rng) * 1e-6);
+  for (int k = -8; k <= 8; ++k) {
+    for (double r : {-45.0, -44.999999999, -30.0, -1e-9, 0.0, 1e-9, 30.0, 44.999999999, 45.0}) {
+      angles.push_back(90.0 * k + r);
+    }
+  }
+  const long double pi = 3.141592653589793238462643383279502884L;
+  double worst_ulp = 0.0;
+  for (const double deg : angles) {
+    const double k = std::nearbyint(deg / 90.0);
+    const long double r = static_cast<long double>(deg - 90.0 * k) * pi / 180.0L;
+    long double s = std::sin(r);
+    long double c = std::cos(r);
+    switch (static_cast<long long>(k) & 3) {
+      case 0: break;
+      case 1: std::swap(s, c); c = -c; break;
+      case 2: s = -s; c = -c; break;
+      default: std::swap(s, c); s = -s; break;
+    }
+    const SinCos got = sincos_deg(deg);
+    const long double es = std::abs(static_cast<long double>(got.sin) - s) / ulp_of(s);
+    const long double ec = std::abs(static_cast<long double>(got.cos) - c) / ulp_of(c);
+    worst_ulp = std::max({worst_ulp, static_cast<double>(es), static_cast<double>(ec)});
+    ASSERT_LE(es, 2.0L) << "sin of " << deg << " degrees";
+    ASSERT_LE(ec, 2.0L) << "cos of " << deg << " degrees";
+  }
+  RecordProperty("worst_ulp", std::to_string(worst_ulp));
+}
+
+TEST(KinematicsSinCos, ExactAtRightAnglesAndAgreesWithStd) {
+  for (int k = -12; k <= 12; ++k) {
+    const SinCos sc = sincos_deg(90.0 * k);
+    const int q = ((k % 4) + 4) % 4;
+    EXPECT_EQ(sc.sin, (q == 1 ? 1.0 : q == 3 ? -1.0 : 0.0)) << k;
+    EXPECT_EQ(sc.cos, (q == 0 ? 1.0 : q == 2 ? -1.0 : 0.0)) << k;
+  }
+  // Against std::sin/cos of deg * pi / 180 (whose own reduction through pi is inexact).
+  for (double deg = -720.0; deg <= 720.0; deg += 0.37) {
+    const double a = deg * std::numbers::pi / 180.0;
+    EXPECT_NEAR(sincos_deg(deg).sin, std::sin(a), 1e-14) << deg;
+    EXPECT_NEAR(sincos_deg(deg).cos, std::cos(a), 1e-14) << deg;
+  }
+  // Large and non-finite angles.
+  EXPECT_NEAR(sincos_deg(1e16 + 30.0).sin, std::sin(std::fmod(1e16 + 30.0, 360.0) * std::numbers::pi / 180.0), 1e-15);
+  EXPECT_TRUE(std::isnan(sincos_deg(std::numeric_limits<double>::infinity()).sin));
+  EXPECT_TRUE(std::isnan(sincos_deg(std::numeric_limits<double>::quiet_NaN()).cos));
+}
+
 TEST(KinematicsHand, AllOrdersNinetyDegrees) {
   const std::array<OrderCase, 6> cases = {{{EulerOrder::kXYZ, {3, -2, 1}},
                                            {EulerOrder::kXZY, {-2, 1, 3}},
@@ -207,6 +270,54 @@ TEST(KinematicsHand, FlatWorldPositionsMatchPose) {
   ASSERT_EQ(locals.size(), 9u);
   const Quat want = euler_to_quat(EulerOrder::kXZY, {40, 50, 60});
   EXPECT_NEAR(std::abs(dot(locals[3 + 1], want)), 1.0, kTol);
+}
+
+// The vectorised forward kinematics against the scalar one on every real BVH file, with every
+// lane count (1 .. kFkLanes, the tail of a motion), and lanes holding different frames.
+TEST(KinematicsData, LanesMatchScalarOnEveryFile) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto rows = test::manifest_files(data, ".bvh");
+  ASSERT_FALSE(rows.empty());
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.file);
+    auto motion = read_bvh(data / row.file);
+    ASSERT_TRUE(motion.has_value()) << motion.error().message;
+    const Skeleton& sk = motion->skeleton;
+    const std::size_t nj = sk.joints.size();
+    std::vector<Vec3> points(fk_point_count(sk));
+    std::vector<Mat3> rot(nj);
+    std::vector<double> out(nj * 3 * kFkLanes);
+    std::vector<double> scratch(nj * 9 * kFkLanes);
+    double worst = 0.0;
+    std::size_t compared = 0;
+    // Lanes take frames f, f + 7, f + 14, ... so that neighbouring lanes differ.
+    const std::size_t step = std::max<std::size_t>(1, motion->frames / 40);
+    for (std::size_t f = 0; f < motion->frames; f += step) {
+      const std::size_t lanes = 1 + (f / step) % kFkLanes;
+      std::array<const double*, kFkLanes> frames{};
+      std::array<std::size_t, kFkLanes> index{};
+      for (std::size_t l = 0; l < lanes; ++l) {
+        index[l] = (f + 7 * l) % motion->frames;
+        frames[l] = motion->frame(index[l]).data();
+      }
+      forward_kinematics_lanes(sk, std::span(frames.data(), lanes), out, scratch);
+      for (std::size_t l = 0; l < kFkLanes; ++l) {
+        // Lanes beyond the count repeat the last frame.
+        forward_kinematics(sk, motion->frame(index[std::min(l, lanes - 1)]), points, rot);
+        for (std::size_t j = 0; j < nj; ++j) {
+          const double got[3] = {out[(j * 3) * kFkLanes + l], out[(j * 3 + 1) * kFkLanes + l],
+                                 out[(j * 3 + 2) * kFkLanes + l]};
+          const double want[3] = {points[j].x, points[j].y, points[j].z};
+          for (int a = 0; a < 3; ++a) {
+            worst = std::max(worst, std::abs(got[a] - want[a]) / (1.0 + std::abs(want[a])));
+            ++compared;
+          }
+        }
+      }
+    }
+    EXPECT_GT(compared, 0u);
+    EXPECT_LT(worst, 1e-12);
+  }
 }
 
 // Every real BVH file: finite positions, and every bone keeps its length in every frame

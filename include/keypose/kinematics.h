@@ -32,6 +32,18 @@ struct Mat3 {
   double& operator()(int r, int c) noexcept { return m[static_cast<std::size_t>(r * 3 + c)]; }
 };
 
+/// Sine and cosine of an angle given in degrees.
+struct SinCos {
+  double sin = 0.0;
+  double cos = 1.0;
+};
+/// sin and cos of deg degrees, within 2 ulp of the exact values for |deg| < 1e15, and exact at
+/// multiples of 90 (sin 180 = 0, not 1.2e-16). The reduction to [-45, 45] degrees is exact
+/// (deg - 90 k is representable), then Taylor polynomials to x^17 / x^18 on [-pi/4, pi/4]: about
+/// four times faster than std::sin + std::cos, which forward kinematics calls three times per
+/// joint and frame. Non-finite deg gives NaN.
+SinCos sincos_deg(double deg) noexcept;
+
 /// Hamilton product: (a * b) rotates by b first, then by a.
 Quat operator*(const Quat& a, const Quat& b) noexcept;
 /// Rotates v by q (q assumed unit).
@@ -120,6 +132,19 @@ std::size_t fk_point_count(const Skeleton& skeleton) noexcept;
 /// (parent_world * R), usable as scratch. Same semantics as forward_kinematics above.
 void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
                         std::span<Vec3> points, std::span<Mat3> world_rotations) noexcept;
+
+/// Frames posed together by forward_kinematics_lanes: one SIMD pass of doubles.
+inline constexpr std::size_t kFkLanes = 4;
+
+/// Joint positions (End Sites left out) of up to kFkLanes frames at once, vectorised across the
+/// frames: the same numbers as forward_kinematics for each frame (to rounding: the sines come
+/// from sincos_deg in either), several times faster. frames[l] is the channel row of lane l
+/// (skeleton.channel_count() values); 1 <= frames.size() <= kFkLanes, lanes beyond it repeat the
+/// last frame. out[(j * 3 + axis) * kFkLanes + l] receives coordinate axis (0 x, 1 y, 2 z) of
+/// joint j in lane l, skeleton units; out.size() >= joints * 3 * kFkLanes. scratch receives the
+/// world rotations: scratch.size() >= joints * 9 * kFkLanes.
+void forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* const> frames,
+                              std::span<double> out, std::span<double> scratch) noexcept;
 
 /// World positions of every frame of a motion, flat: out[f * P + i] with P = fk_point_count
 /// (joints, then end sites). out is resized to frames * P (no other allocation once it has that

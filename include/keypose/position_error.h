@@ -22,6 +22,9 @@ inline constexpr double kCmuUnitCm = 2.54 / 0.45;
 
 struct PositionErrorOptions {
   double unit_cm = kCmuUnitCm;  ///< centimetres per skeleton unit (> 0)
+  /// Also measure the angular error of every joint (joint_*_deg, angle_*_deg); false leaves
+  /// those empty / 0 and halves the work when only centimetres are wanted.
+  bool angles = true;
 };
 
 /// Where the largest position error happened.

@@ -1,10 +1,28 @@
 #include "cli.h"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <unistd.h>
 
 #include <ostream>
 
 namespace keypose::cli {
+
+// A motion's buffers (file text, channel matrix, reconstruction) are 0.1-10 MB each and are freed
+// after every file. glibc serves blocks that large with fresh mmap()s and gives freed memory back
+// to the kernel, so every file of a batch paid page faults on all of them again: 30 % of a
+// one-job batch over the CMU files (docs/results.md, "Speed"). Kept in the heap, the next file
+// reuses the pages; the peak memory is still that of the largest file.
+void keep_freed_memory_for_reuse() noexcept {
+#if defined(__GLIBC__)
+  constexpr int kMmapThresholdBytes = 256 << 20;  // blocks below this come from the heap
+  constexpr int kTrimThresholdBytes = 1 << 30;    // free heap kept before it is given back
+  mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes);
+  mallopt(M_TRIM_THRESHOLD, kTrimThresholdBytes);
+#endif
+}
 
 int report(Context& ctx, const Error& error, int exit_code) {
   ctx.err << "keypose: error: " << error.located_message() << '\n';

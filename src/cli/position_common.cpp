@@ -12,7 +12,8 @@ namespace keypose::cli {
 ExtraErrorStats position_stats(const ExtractRun& run, double unit_cm) {
   ExtraErrorStats s;
   const Extraction& ex = run.extraction;
-  auto e = position_error(ex.analysed, ex.reconstructed, {.unit_cm = unit_cm});
+  // Centimetres only: the summary and the JSON of extract and batch carry no angles.
+  auto e = position_error(ex.analysed, ex.reconstructed, {.unit_cm = unit_cm, .angles = false});
   if (!e) return s;
   s.position_mean_cm = e->mean_cm;
   s.position_rms_cm = e->rms_cm;

@@ -3,7 +3,24 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <numbers>
+
+// The lane helpers (forward_kinematics_lanes) pass vectors by value between functions of this file only (all in an
+// anonymous namespace, all inlined), so GCC's note that such an ABI differs with and without AVX
+// concerns no interface anybody links against.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+// Helpers of forward_kinematics_lanes must be inlined into each of its target clones: a call
+// between the AVX2 clone and a baseline function would pass the vectors in different registers.
+#if defined(__GNUC__)
+#define KEYPOSE_INLINE [[gnu::always_inline]] inline
+#else
+#define KEYPOSE_INLINE inline
+#endif
 
 namespace keypose {
 
@@ -13,6 +30,32 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 Vec3 add(const Vec3& a, const Vec3& b) noexcept { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+
+// sin and cos of x radians for |x| <= pi/4, Taylor series: the first omitted terms, x^19/19! and
+// x^20/20!, are below 1e-19 there. T is double or a vector of doubles (forward_kinematics_lanes).
+template <typename T>
+KEYPOSE_INLINE void sincos_small(T x, T& s, T& c) noexcept {
+  const T x2 = x * x;
+  s = x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
+      x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800 + x2 * (-1.0 / 1307674368000.0 +
+      x2 * (1.0 / 355687428096000.0)))))))));
+  c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 +
+      x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0 + x2 * (1.0 / 20922789888000.0 +
+      x2 * (-1.0 / 6402373705728000.0)))))))));
+}
+
+// Nearest integer of v for |v| < 2^51, without a libm call (std::nearbyint is one on baseline
+// x86-64): adding 1.5 * 2^52 leaves no fraction bits, so the sum is rounded to an integer (ties
+// to even), and subtracting it back is exact. T is double or a vector of doubles.
+template <typename T>
+KEYPOSE_INLINE T round_to_integer(T v) noexcept {
+  constexpr double kShift = 6755399441055744.0;  // 1.5 * 2^52
+  const T shifted = v + kShift;
+  return shifted - kShift;
+}
+
+// Angles at or beyond this many degrees take the slow exact path (fmod, std::sin).
+constexpr double kLargeAngleDeg = 1e15;
 
 // Right-multiplies m by the elementary rotation about axis by an angle with sine s and cosine c:
 // m = m * R_axis. Only the two columns orthogonal to the axis change (6 multiply-adds per row
@@ -55,12 +98,33 @@ void apply_joint_rotation(Mat3& m, const Joint& joint, std::span<const double> f
   for (std::size_t k = 0; k < n; ++k) {
     const ChannelType type = joint.channels[k];
     if (!is_rotation(type)) continue;
-    const double a = frame[joint.first_channel + k] * kDegToRad;
-    post_rotate(m, channel_axis(type), std::sin(a), std::cos(a));
+    const SinCos sc = sincos_deg(frame[joint.first_channel + k]);
+    post_rotate(m, channel_axis(type), sc.sin, sc.cos);
   }
 }
 
 }  // namespace
+
+SinCos sincos_deg(double deg) noexcept {
+  // deg = 90 k + r with |r| <= 45 (a hair more when deg / 90 rounds across a half): 90 k is an
+  // integer below 2^53 and deg - 90 k is a multiple of ulp(deg) smaller than deg, so r is exact
+  // (no pi in the reduction, unlike sin(deg * pi / 180)).
+  if (!(std::abs(deg) < kLargeAngleDeg)) {
+    if (!std::isfinite(deg)) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    const double a = std::fmod(deg, 360.0) * kDegToRad;  // fmod is exact
+    return {std::sin(a), std::cos(a)};
+  }
+  const double k = round_to_integer(deg * (1.0 / 90.0));
+  const double r = deg - 90.0 * k;
+  SinCos p;
+  sincos_small(r * kDegToRad, p.sin, p.cos);
+  switch (static_cast<long long>(k) & 3) {
+    case 0: return p;
+    case 1: return {p.cos, -p.sin};
+    case 2: return {-p.sin, -p.cos};
+    default: return {-p.cos, p.sin};
+  }
+}
 
 // ---- quaternions ---------------------------------------------------------------------------
 
@@ -81,9 +145,9 @@ Vec3 rotate(const Quat& q, const Vec3& v) noexcept {
 }
 
 Quat axis_rotation(int axis, double deg) noexcept {
-  const double h = 0.5 * deg * kDegToRad;
-  const double s = std::sin(h);
-  Quat q{std::cos(h), 0.0, 0.0, 0.0};
+  const SinCos h = sincos_deg(0.5 * deg);
+  const double s = h.sin;
+  Quat q{h.cos, 0.0, 0.0, 0.0};
   switch (axis) {
     case 0: q.x = s; break;
     case 1: q.y = s; break;
@@ -213,8 +277,8 @@ Mat3 transpose(const Mat3& a) noexcept {
 
 Mat3 axis_rotation_matrix(int axis, double deg) noexcept {
   Mat3 m;
-  const double a = deg * kDegToRad;
-  post_rotate(m, axis, std::sin(a), std::cos(a));
+  const SinCos sc = sincos_deg(deg);
+  post_rotate(m, axis, sc.sin, sc.cos);
   return m;
 }
 
@@ -269,8 +333,8 @@ Mat3 euler_to_matrix(EulerOrder order, const std::array<double, 3>& angles_deg) 
   const auto axes = euler_axes(order);
   Mat3 m;
   for (std::size_t i = 0; i < 3; ++i) {
-    const double a = angles_deg[i] * kDegToRad;
-    post_rotate(m, axes[i], std::sin(a), std::cos(a));
+    const SinCos sc = sincos_deg(angles_deg[i]);
+    post_rotate(m, axes[i], sc.sin, sc.cos);
   }
   return m;
 }
@@ -359,6 +423,126 @@ Pose forward_kinematics(const Skeleton& skeleton, std::span<const double> frame)
   Pose pose;
   forward_kinematics(skeleton, frame, pose);
   return pose;
+}
+
+namespace {
+
+// kFkLanes doubles in one value (GCC/Clang vector extension: SSE2 pairs on baseline x86-64,
+// one AVX register where the compiler may use it); arithmetic is lane by lane.
+using Lanes = double __attribute__((vector_size(kFkLanes * sizeof(double))));
+using LaneInts = long long __attribute__((vector_size(kFkLanes * sizeof(long long))));
+
+KEYPOSE_INLINE Lanes load_lanes(const double* p) noexcept {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+KEYPOSE_INLINE void store_lanes(double* p, const Lanes& v) noexcept { std::memcpy(p, &v, sizeof v); }
+
+KEYPOSE_INLINE Lanes broadcast(double v) noexcept { return Lanes{} + v; }
+
+// Channel c of every lane's frame.
+KEYPOSE_INLINE Lanes gather(const std::array<const double*, kFkLanes>& rows, std::size_t c) noexcept {
+  Lanes v;
+  for (std::size_t l = 0; l < kFkLanes; ++l) v[l] = rows[l][c];
+  return v;
+}
+
+// sincos_deg lane by lane, branch-free; a lane with a huge or non-finite angle takes the scalar
+// path for all lanes (never on real data).
+KEYPOSE_INLINE void sincos_deg_lanes(Lanes deg, Lanes& s, Lanes& c) noexcept {
+  bool ordinary = true;
+  for (std::size_t l = 0; l < kFkLanes; ++l) ordinary = ordinary && std::abs(deg[l]) < kLargeAngleDeg;
+  if (!ordinary) {
+    for (std::size_t l = 0; l < kFkLanes; ++l) {
+      const SinCos sc = sincos_deg(deg[l]);
+      s[l] = sc.sin;
+      c[l] = sc.cos;
+    }
+    return;
+  }
+  const Lanes k = round_to_integer(deg * (1.0 / 90.0));
+  Lanes ps;
+  Lanes pc;
+  sincos_small((deg - 90.0 * k) * kDegToRad, ps, pc);
+  // Quadrant q = k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s) for q = 0, 1, 2, 3.
+  // Kept in doubles (q = k - 4 round((k - 1.5) / 4), never a tie) so that baseline x86-64 does
+  // it in SSE2 too: 64-bit integer conversion and comparison are later instruction sets.
+  const Lanes q = k - 4.0 * round_to_integer((k - 1.5) * 0.25);
+  const LaneInts odd = (q == 1.0) | (q == 3.0);
+  const Lanes sin_r = odd ? pc : ps;
+  const Lanes cos_r = odd ? ps : pc;
+  s = (q >= 2.0) ? -sin_r : sin_r;
+  c = ((q == 1.0) | (q == 2.0)) ? -cos_r : cos_r;
+}
+
+// post_rotate on kFkLanes matrices at once: w[r * 3 + col] holds entry (r, col) of every lane.
+KEYPOSE_INLINE void post_rotate_lanes(Lanes* w, int axis, const Lanes& s, const Lanes& c) noexcept {
+  const int p = (axis + 1) % 3;
+  const int q = (axis + 2) % 3;
+  for (int r = 0; r < 3; ++r) {
+    const Lanes a = w[r * 3 + p];
+    const Lanes b = w[r * 3 + q];
+    w[r * 3 + p] = c * a + s * b;
+    w[r * 3 + q] = c * b - s * a;
+  }
+}
+
+}  // namespace
+
+// Built twice where the compiler can (GCC on x86-64): for AVX2, which does the four lanes in one
+// instruction instead of two SSE2 halves, and for baseline x86-64; the loader picks one for the
+// CPU at hand (ifunc). Same arithmetic, same results, either way.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__gnu_linux__)
+#define KEYPOSE_LANES_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define KEYPOSE_LANES_CLONES
+#endif
+
+KEYPOSE_LANES_CLONES
+void forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* const> frames,
+                              std::span<double> out, std::span<double> scratch) noexcept {
+  const std::size_t nj = skeleton.joints.size();
+  assert(!frames.empty() && frames.size() <= kFkLanes);
+  assert(out.size() >= nj * 3 * kFkLanes && scratch.size() >= nj * 9 * kFkLanes);
+  std::array<const double*, kFkLanes> rows{};
+  for (std::size_t l = 0; l < kFkLanes; ++l) rows[l] = frames[std::min(l, frames.size() - 1)];
+  for (std::size_t j = 0; j < nj; ++j) {
+    const Joint& joint = skeleton.joints[j];
+    // Translation from the parent: OFFSET, each position channel replacing its component.
+    Lanes t[3] = {broadcast(joint.offset.x), broadcast(joint.offset.y), broadcast(joint.offset.z)};
+    for (std::size_t k = 0; k < joint.channels.size(); ++k) {
+      if (!is_rotation(joint.channels[k])) t[channel_axis(joint.channels[k])] = gather(rows, joint.first_channel + k);
+    }
+    Lanes w[9];
+    Lanes pos[3];
+    if (joint.parent < 0) {
+      for (int i = 0; i < 9; ++i) w[i] = broadcast(i % 4 == 0 ? 1.0 : 0.0);
+      for (int a = 0; a < 3; ++a) pos[a] = t[a];
+    } else {
+      // world = parent_world * T(t) * R: the joint sits at parent_pos + parent_rot * t.
+      const auto p = static_cast<std::size_t>(joint.parent);
+      const double* pw = scratch.data() + p * 9 * kFkLanes;
+      const double* pp = out.data() + p * 3 * kFkLanes;
+      for (int i = 0; i < 9; ++i) w[i] = load_lanes(pw + static_cast<std::size_t>(i) * kFkLanes);
+      for (int a = 0; a < 3; ++a) {
+        pos[a] = load_lanes(pp + static_cast<std::size_t>(a) * kFkLanes) + w[a * 3] * t[0] + w[a * 3 + 1] * t[1] +
+                 w[a * 3 + 2] * t[2];
+      }
+    }
+    for (std::size_t k = 0; k < joint.channels.size(); ++k) {
+      if (!is_rotation(joint.channels[k])) continue;
+      Lanes s;
+      Lanes c;
+      sincos_deg_lanes(gather(rows, joint.first_channel + k), s, c);
+      post_rotate_lanes(w, channel_axis(joint.channels[k]), s, c);
+    }
+    double* ow = scratch.data() + j * 9 * kFkLanes;
+    double* op = out.data() + j * 3 * kFkLanes;
+    for (int i = 0; i < 9; ++i) store_lanes(ow + static_cast<std::size_t>(i) * kFkLanes, w[i]);
+    for (int a = 0; a < 3; ++a) store_lanes(op + static_cast<std::size_t>(a) * kFkLanes, pos[a]);
+  }
 }
 
 void world_positions(const Motion& motion, std::size_t first, std::size_t count,

@@ -4,6 +4,7 @@
 #include "keypose/position_error.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -50,32 +51,52 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   if (original.frames == 0) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "no frames to compare");
   const Skeleton& sk = original.skeleton;
   const std::size_t nj = sk.joints.size();
-  const std::size_t np = fk_point_count(sk);  // joints, then end sites: only the joints count
   const std::size_t n = original.frames;
-  std::vector<Vec3> pa;
-  std::vector<Vec3> pb;
-  world_positions(original, pa);
-  world_positions(reconstructed, pb);
+  // kFkLanes frames at a time into two small buffers (forward_kinematics_lanes): the poses of
+  // a long motion (frames x joints x 24 B, twice) are never stored.
+  constexpr std::size_t L = kFkLanes;
+  std::vector<double> pa(nj * 3 * L);
+  std::vector<double> pb(nj * 3 * L);
+  std::vector<double> rot(nj * 9 * L);
 
   PositionError e;
   e.frame_mean_cm.assign(n, 0.0);
   e.frame_max_cm.assign(n, 0.0);
-  std::vector<double> all;
-  all.reserve(n * nj);
+  std::vector<double> all(n * nj);
   double sum = 0.0;
   double sum2 = 0.0;
-  for (std::size_t f = 0; f < n; ++f) {
-    double fsum = 0.0;
-    for (std::size_t j = 0; j < nj; ++j) {
-      const double d = distance(pa[f * np + j], pb[f * np + j]) * options.unit_cm;
-      all.push_back(d);
-      fsum += d;
-      sum += d;
-      sum2 += d * d;
-      e.frame_max_cm[f] = std::max(e.frame_max_cm[f], d);
-      if (d > e.worst.cm) e.worst = {f, j, sk.joints[j].name, d};
+  for (std::size_t f0 = 0; f0 < n; f0 += L) {
+    const std::size_t lanes = std::min(L, n - f0);
+    std::array<const double*, L> rows_a{};
+    std::array<const double*, L> rows_b{};
+    for (std::size_t l = 0; l < lanes; ++l) {
+      rows_a[l] = original.frame(f0 + l).data();
+      rows_b[l] = reconstructed.frame(f0 + l).data();
     }
-    e.frame_mean_cm[f] = fsum / static_cast<double>(nj);
+    forward_kinematics_lanes(sk, std::span(rows_a.data(), lanes), pa, rot);
+    forward_kinematics_lanes(sk, std::span(rows_b.data(), lanes), pb, rot);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const std::size_t f = f0 + l;
+      double fsum = 0.0;
+      double fmax = 0.0;
+      double* out = all.data() + f * nj;
+      for (std::size_t j = 0; j < nj; ++j) {
+        const double* a = pa.data() + j * 3 * L + l;
+        const double* b = pb.data() + j * 3 * L + l;
+        const double dx = a[0] - b[0];
+        const double dy = a[L] - b[L];
+        const double dz = a[2 * L] - b[2 * L];
+        const double d = std::sqrt(dx * dx + dy * dy + dz * dz) * options.unit_cm;
+        out[j] = d;
+        fsum += d;
+        sum2 += d * d;
+        fmax = std::max(fmax, d);
+        if (d > e.worst.cm) e.worst = {f, j, sk.joints[j].name, d};
+      }
+      sum += fsum;
+      e.frame_max_cm[f] = fmax;
+      e.frame_mean_cm[f] = fsum / static_cast<double>(nj);
+    }
   }
   const double count = static_cast<double>(all.size());
   e.mean_cm = sum / count;
@@ -87,29 +108,29 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   const auto nth = all.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(rank, 1) - 1);
   std::nth_element(all.begin(), nth, all.end());
   e.p95_cm = *nth;
+  if (!options.angles) return e;
 
   // Angular error of each joint's local rotation, via quaternions (q and -q are the same
   // rotation, which angle_between_deg accounts for).
-  std::vector<Quat> qa;
-  std::vector<Quat> qb;
-  local_rotations(original, qa);
-  local_rotations(reconstructed, qb);
   e.joint_mean_deg.assign(nj, 0.0);
   e.joint_max_deg.assign(nj, 0.0);
   double asum = 0.0;
   std::size_t acount = 0;
-  for (std::size_t j = 0; j < nj; ++j) {
-    if (!has_rotation(sk.joints[j])) continue;
-    for (std::size_t f = 0; f < n; ++f) {
-      const double deg = angle_between_deg(qa[f * nj + j], qb[f * nj + j]);
+  for (std::size_t f = 0; f < n; ++f) {
+    const auto fa = original.frame(f);
+    const auto fb = reconstructed.frame(f);
+    for (std::size_t j = 0; j < nj; ++j) {
+      const Joint& joint = sk.joints[j];
+      if (!has_rotation(joint)) continue;
+      const double deg = angle_between_deg(joint_rotation(joint, fa), joint_rotation(joint, fb));
       e.joint_mean_deg[j] += deg;
       e.joint_max_deg[j] = std::max(e.joint_max_deg[j], deg);
       e.angle_max_deg = std::max(e.angle_max_deg, deg);
       asum += deg;
       ++acount;
     }
-    e.joint_mean_deg[j] /= static_cast<double>(n);
   }
+  for (double& m : e.joint_mean_deg) m /= static_cast<double>(n);
   e.angle_mean_deg = acount > 0 ? asum / static_cast<double>(acount) : 0.0;
   return e;
 }
