@@ -45,6 +45,13 @@ target_include_directories(keypose PUBLIC
 target_compile_features(keypose PUBLIC cxx_std_23)
 target_link_libraries(keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:keypose_warnings>)
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Forward kinematics may fuse a * b + c into one FMA where the CPU has it (the x86-64-v3 clone of
+# forward_kinematics_lanes): fewer instructions and one rounding instead of two. ISO C++ modes
+# leave contraction off by default; baseline x86-64 has no FMA, so its code is unchanged.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/kinematics.cpp PROPERTIES
+                              COMPILE_OPTIONS -ffp-contract=fast)
+endif()
 
 # Figures and the HTML report.
 file(GLOB KEYPOSE_RENDER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/render/*.cpp)

@@ -10,10 +10,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "keypose/bvh.h"
 #include "keypose/io.h"
+#include "decimal.h"
 
 namespace keypose {
 namespace {
@@ -117,6 +119,15 @@ class Cursor {
     const std::uint32_t col = column();
     if (p_ == end_) {
       return error(ErrorCode::kSyntax, line_, col, fmt::format("expected {}, got end of file", what));
+    }
+    if constexpr (std::is_same_v<T, double>) {
+      // Nearly every number of a motion section ("-12.345678"): same bits as from_chars, faster.
+      double fast = 0.0;
+      const char* e = io::parse_short_decimal(p_, end_, fast);
+      if (e != nullptr && (e == end_ || is_space(*e) || is_brace(*e))) {
+        p_ = e;
+        return fast;
+      }
     }
     const char* start = p_;
     const char* q = p_;

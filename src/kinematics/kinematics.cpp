@@ -491,11 +491,12 @@ KEYPOSE_INLINE void post_rotate_lanes(Lanes* w, int axis, const Lanes& s, const 
 
 }  // namespace
 
-// Built twice where the compiler can (GCC on x86-64): for AVX2, which does the four lanes in one
-// instruction instead of two SSE2 halves, and for baseline x86-64; the loader picks one for the
-// CPU at hand (ifunc). Same arithmetic, same results, either way.
+// Built twice where the compiler can (GCC on x86-64): for x86-64-v3 (AVX2 + FMA: the four lanes
+// in one instruction instead of two SSE2 halves, multiply-adds fused) and for baseline x86-64;
+// the loader picks one for the CPU at hand (ifunc). Same formulas either way; fused multiply-adds
+// round once instead of twice, so the two differ in the last bits only.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__gnu_linux__)
-#define KEYPOSE_LANES_CLONES __attribute__((target_clones("avx2", "default")))
+#define KEYPOSE_LANES_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define KEYPOSE_LANES_CLONES
 #endif
