@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
+#include "keypose/position_error.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -53,6 +55,49 @@ TEST(CliExtract, JsonMatchesLibrary) {
   EXPECT_DOUBLE_EQ(j["error"]["paper_E"].get<double>(), ex->paper_E);
   EXPECT_DOUBLE_EQ(j["error"]["feature_E"].get<double>(), ex->feature_E);
   EXPECT_TRUE(j["timing_ms"].contains("total"));
+}
+
+// --angles adds the angular error of every rotating joint, equal to position_error's; without it
+// the JSON has none of those fields.
+TEST(CliExtract, AnglesPerJointMatchLibrary) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const std::string file = (dir / "cmu/02_01.bvh").string();
+  auto plain = test::run_cli({"extract", file, "--json"});
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  const auto p = nlohmann::json::parse(plain.out);
+  EXPECT_FALSE(p["error"].contains("joint_angles"));
+  EXPECT_FALSE(p["error"].contains("angle_mean_deg"));
+
+  auto r = test::run_cli({"extract", file, "--json", "--angles"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  auto loaded = load_motion(file);
+  ASSERT_TRUE(loaded);
+  auto ex = extract_keys(loaded->motion);
+  ASSERT_TRUE(ex);
+  auto e = position_error(ex->analysed, ex->reconstructed);
+  ASSERT_TRUE(e);
+  const auto& joints = j["error"]["joint_angles"];
+  ASSERT_EQ(joints.size(), 31u);  // every CMU joint has rotation channels
+  double worst = 0.0;
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    EXPECT_EQ(joints[k]["joint"], ex->analysed.skeleton.joints[k].name);
+    EXPECT_DOUBLE_EQ(joints[k]["mean_deg"].get<double>(), e->joint_mean_deg[k]);
+    EXPECT_DOUBLE_EQ(joints[k]["max_deg"].get<double>(), e->joint_max_deg[k]);
+    EXPECT_LE(joints[k]["mean_deg"].get<double>(), joints[k]["max_deg"].get<double>());
+    worst = std::max(worst, joints[k]["max_deg"].get<double>());
+  }
+  EXPECT_DOUBLE_EQ(j["error"]["angle_max_deg"].get<double>(), worst);
+  EXPECT_DOUBLE_EQ(j["error"]["angle_mean_deg"].get<double>(), e->angle_mean_deg);
+  EXPECT_GT(worst, 1.0);  // the walk's reconstruction is not exact
+  // Keys are rebuilt exactly, so the root's error at a key frame is 0 and its mean is below max.
+  EXPECT_LT(joints[0]["mean_deg"].get<double>(), joints[0]["max_deg"].get<double>());
+  // The positions are unchanged by --angles.
+  EXPECT_EQ(j["error"]["position_mean_cm"], p["error"]["position_mean_cm"]);
+
+  auto text = test::run_cli({"extract", file, "--angles"});
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("angles:       mean "), std::string::npos) << text.out;
 }
 
 TEST(CliExtract, WalkSummaryAndOutputs) {

@@ -117,6 +117,19 @@ TEST(KinematicsSinCos, ExactAtRightAnglesAndAgreesWithStd) {
   EXPECT_TRUE(std::isnan(sincos_deg(std::numeric_limits<double>::quiet_NaN()).cos));
 }
 
+// The angle between two rotations keeps its precision near 0 (2 acos|a.b| bottoms out at
+// 1.7e-6 degrees) and is right at large angles and for q vs -q.
+TEST(KinematicsQuat, AngleBetweenIsPreciseNearZero) {
+  const Quat a = euler_to_quat(EulerOrder::kZXY, {30.0, -40.0, 75.0});
+  EXPECT_EQ(angle_between_deg(a, a), 0.0);
+  for (double deg : {1e-9, 1e-6, 0.01, 1.0, 90.0, 179.0}) {
+    const Quat b = a * axis_rotation(1, deg);
+    // Rounding of the quaternion products: ~1e-15 degrees absolute.
+    EXPECT_NEAR(angle_between_deg(a, b), deg, 1e-13 + deg * 1e-7) << deg;
+    EXPECT_NEAR(angle_between_deg(a, {-b.w, -b.x, -b.y, -b.z}), deg, 1e-13 + deg * 1e-7) << deg;
+  }
+}
+
 TEST(KinematicsHand, AllOrdersNinetyDegrees) {
   const std::array<OrderCase, 6> cases = {{{EulerOrder::kXYZ, {3, -2, 1}},
                                            {EulerOrder::kXZY, {-2, 1, 3}},

@@ -4,6 +4,7 @@
 #include <fmt/ostream.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -80,6 +81,13 @@ void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorSta
       fmt::print(out, " (frame {}, {})", *position.worst_frame, *position.worst_joint);
     fmt::print(out, " after forward kinematics\n");
   }
+  if (position.angle_mean_deg && position.angle_max_deg) {
+    const auto worst = std::max_element(position.joint_angles.begin(), position.joint_angles.end(),
+                                        [](const auto& a, const auto& b) { return a.max_deg < b.max_deg; });
+    fmt::print(out, "angles:       mean {:.3f} deg, max {:.3f} deg{} (local joint rotations)\n",
+               *position.angle_mean_deg, *position.angle_max_deg,
+               worst != position.joint_angles.end() ? fmt::format(" ({})", worst->joint) : std::string());
+  }
 }
 
 int run_extract(Context& ctx, const ExtractCommandOptions& o) {
@@ -100,7 +108,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
     }
   }
-  const ExtraErrorStats position = position_stats(*run, o.extract.unit_cm);
+  const ExtraErrorStats position = position_stats(*run, o.extract.unit_cm, o.extract.angles);
   const auto json = extraction_json(*run, position);
   if (!o.output.empty()) {
     if (auto ok = write_file_atomic(o.output, json.dump(2) + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);

@@ -34,6 +34,8 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
       ->check(CLI::PositiveNumber);
+  cmd.add_flag("--angles", opts.angles,
+               "Also report the angular error of every joint's local rotation (degrees; costs a second pass)");
   cmd.add_option("--unit-cm", opts.unit_cm, "Centimetres per skeleton unit (default: CMU, 2.54/0.45)")
       ->check(CLI::PositiveNumber);
   cmd.add_option("--objective", opts.objective,
@@ -150,6 +152,15 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   if (extra.worst_joint) err["worst_joint"] = *extra.worst_joint;
   if (extra.worst_frame && extra.worst_joint && extra.position_max_cm) {
     err["worst"] = {{"frame", *extra.worst_frame}, {"joint", *extra.worst_joint}, {"cm", *extra.position_max_cm}};
+  }
+  if (extra.angle_mean_deg) err["angle_mean_deg"] = *extra.angle_mean_deg;
+  if (extra.angle_max_deg) err["angle_max_deg"] = *extra.angle_max_deg;
+  if (!extra.joint_angles.empty()) {
+    nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+    for (const auto& a : extra.joint_angles) {
+      joints.push_back({{"joint", a.joint}, {"mean_deg", a.mean_deg}, {"max_deg", a.max_deg}});
+    }
+    err["joint_angles"] = std::move(joints);
   }
   j["error"] = err;
   nlohmann::ordered_json t;

@@ -33,6 +33,7 @@ struct ExtractCliOptions {
   double unit_cm = 2.54 / 0.45;        ///< --unit-cm: centimetres per skeleton unit (CMU: 1/0.45 inch)
   std::string objective;               ///< --objective e|position (empty: not given, e) for --method optimal
   std::size_t max_segment = 0;         ///< --max-segment N (0: none), --objective position only
+  bool angles = false;                 ///< --angles: also the angular error of every joint
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
@@ -67,6 +68,16 @@ struct ExtraErrorStats {
   std::optional<double> position_p95_cm;
   std::optional<std::size_t> worst_frame;  ///< file frame index
   std::optional<std::string> worst_joint;
+  /// Angular error of the local joint rotations (--angles), degrees: over all frames and joints
+  /// with rotation channels, and per joint (skeleton order; joints without rotations left out).
+  struct JointAngle {
+    std::string joint;
+    double mean_deg = 0.0;
+    double max_deg = 0.0;
+  };
+  std::optional<double> angle_mean_deg;
+  std::optional<double> angle_max_deg;
+  std::vector<JointAngle> joint_angles;
 };
 
 /// The extract JSON of docs/design.md: file, frames_in_file, frames, skipped_frames, frame_time,

@@ -2,6 +2,7 @@
 
 #include "position_common.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "keypose/metrics.h"
@@ -9,11 +10,10 @@
 
 namespace keypose::cli {
 
-ExtraErrorStats position_stats(const ExtractRun& run, double unit_cm) {
+ExtraErrorStats position_stats(const ExtractRun& run, double unit_cm, bool angles) {
   ExtraErrorStats s;
   const Extraction& ex = run.extraction;
-  // Centimetres only: the summary and the JSON of extract and batch carry no angles.
-  auto e = position_error(ex.analysed, ex.reconstructed, {.unit_cm = unit_cm, .angles = false});
+  auto e = position_error(ex.analysed, ex.reconstructed, {.unit_cm = unit_cm, .angles = angles});
   if (!e) return s;
   s.position_mean_cm = e->mean_cm;
   s.position_rms_cm = e->rms_cm;
@@ -21,6 +21,15 @@ ExtraErrorStats position_stats(const ExtractRun& run, double unit_cm) {
   s.position_p95_cm = e->p95_cm;
   s.worst_frame = ex.file_frame(e->worst.frame);
   s.worst_joint = e->worst.joint_name;
+  if (!angles) return s;
+  s.angle_mean_deg = e->angle_mean_deg;
+  s.angle_max_deg = e->angle_max_deg;
+  const Skeleton& sk = ex.analysed.skeleton;
+  for (std::size_t j = 0; j < sk.joints.size(); ++j) {
+    const bool rotates = std::any_of(sk.joints[j].channels.begin(), sk.joints[j].channels.end(),
+                                     [](ChannelType c) { return is_rotation(c); });
+    if (rotates) s.joint_angles.push_back({sk.joints[j].name, e->joint_mean_deg[j], e->joint_max_deg[j]});
+  }
   return s;
 }
 

@@ -213,8 +213,14 @@ Quat slerp(const Quat& a, const Quat& b, double t) noexcept {
 }
 
 double angle_between_deg(const Quat& a, const Quat& b) noexcept {
-  const double d = std::min(std::abs(dot(a, b)), 1.0);
-  return 2.0 * std::acos(d) * kRadToDeg;
+  // The rotation from a to b is r = conj(a) b, of angle 2 atan2(|r.xyz|, |r.w|). Unlike
+  // 2 acos(|a . b|), this keeps its precision near 0: acos(1 - 1 ulp) is already 1.7e-6 degrees,
+  // which an identical pair would report; here it gives ~1e-15 degrees of rounding, and exactly 0
+  // for identical inputs (a channel the reconstruction left as it was).
+  if (a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z) return 0.0;
+  const Quat r = conjugate(a) * b;
+  const double v = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
+  return 2.0 * std::atan2(v, std::abs(r.w)) * kRadToDeg;
 }
 
 // ---- matrices --------------------------------------------------------------------------------
