@@ -229,7 +229,9 @@ TEST(OptimalPosition, NeverWorseThanAnySelectorOnARealRun) {
     ASSERT_TRUE(best.has_value());
     ASSERT_EQ(best->selection.keys.size(), count);
     const double best_cm = position_error(best->analysed, best->reconstructed)->mean_cm;
-    EXPECT_NEAR(param(best->selection, "position_mean_cm"), best_cm, 1e-9 * best_cm);
+    // The selector poses with forward_kinematics_lanes, position_error with its own pass: equal
+    // to rounding of the sines (seen: 5e-8 relative with slerp's angles beyond +-180).
+    EXPECT_NEAR(param(best->selection, "position_mean_cm"), best_cm, 1e-6 * best_cm);
     EXPECT_GT(best_cm, 0.0);
     std::vector<std::pair<std::string, double>> others;
     others.emplace_back("cosine", position_error(base->analysed, base->reconstructed)->mean_cm);
@@ -242,7 +244,7 @@ TEST(OptimalPosition, NeverWorseThanAnySelectorOnARealRun) {
       ASSERT_EQ(ex->selection.keys.size(), count) << method;
       others.emplace_back(method, position_error(ex->analysed, ex->reconstructed)->mean_cm);
     }
-    for (const auto& [method, cm] : others) EXPECT_LE(best_cm, cm * (1 + 1e-9)) << method;
+    for (const auto& [method, cm] : others) EXPECT_LE(best_cm, cm * (1 + 1e-6)) << method;
     // The E-optimal keys are not the position-optimal ones here: the objectives differ.
     EXPECT_LT(best_cm, others.back().second);
   }

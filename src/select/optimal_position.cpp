@@ -162,18 +162,21 @@ class PositionSegmentCost {
 
   // Per-thread buffers, so that operator() allocates nothing.
   struct Scratch {
-    std::vector<double> frame;
-    std::vector<Vec3> points;
-    std::vector<Mat3> rotations;
+    std::vector<double> frames;   // kFkLanes rows of channels
+    std::array<const double*, kFkLanes> rows{};
+    std::array<std::size_t, kFkLanes> offsets{};
+    std::vector<double> out;      // forward_kinematics_lanes output
+    std::vector<double> rotations;
     std::vector<std::pair<Q, Q>> ends;
     std::size_t posed = 0;  // frames posed so far (statistics)
   };
 
   [[nodiscard]] Scratch make_scratch() const {
     Scratch s;
-    s.frame.assign(channels_, 0.0);
-    s.points.assign(points_, Vec3{});
-    s.rotations.assign(joints_, Mat3{});
+    s.frames.assign(kFkLanes * channels_, 0.0);
+    for (std::size_t l = 0; l < kFkLanes; ++l) s.rows[l] = s.frames.data() + l * channels_;
+    s.out.assign(joints_ * 3 * kFkLanes, 0.0);
+    s.rotations.assign(joints_ * 9 * kFkLanes, 0.0);
     s.ends.assign(slerp_joints_.size(), {});
     return s;
   }
@@ -198,23 +201,32 @@ class PositionSegmentCost {
     std::size_t top = 1;
     while (top < len) top *= 2;
     double sum = 0.0;
-    // Coarse to fine: at step h, the odd multiples of h; every offset 1..len-1 exactly once.
+    std::size_t lanes = 0;
+    // Coarse to fine: at step h, the odd multiples of h; every offset 1..len-1 exactly once,
+    // posed kFkLanes at a time and added in that order.
     for (std::size_t h = top / 2; h >= 1; h /= 2) {
       for (std::size_t o = h; o < len; o += 2 * h) {
-        sum += frame_cost(a, o, len, fa, fb, s);
-        if (sum > limit) return kInf;
+        interpolate(o, len, fa, fb, s, lanes);
+        s.offsets[lanes++] = o;
+        if (lanes == kFkLanes) {
+          sum += pose_lanes(a, lanes, s, limit - sum);
+          lanes = 0;
+          if (sum > limit) return kInf;
+        }
       }
     }
-    return sum;
+    if (lanes > 0) sum += pose_lanes(a, lanes, s, limit - sum);
+    return sum > limit ? kInf : sum;
   }
 
   [[nodiscard]] std::size_t joints() const noexcept { return joints_; }
 
  private:
-  double frame_cost(std::size_t a, std::size_t offset, std::size_t len, std::span<const double> fa,
-                    std::span<const double> fb, Scratch& s) const {
+  // Writes the rebuilt frame at offset of a segment of length len into lane `lane`.
+  void interpolate(std::size_t offset, std::size_t len, std::span<const double> fa, std::span<const double> fb,
+                   Scratch& s, std::size_t lane) const {
     const double t = static_cast<double>(offset) / static_cast<double>(len);
-    double* dst = s.frame.data();
+    double* dst = s.frames.data() + lane * channels_;
     for (std::size_t c = 0; c < channels_; ++c) {
       if (slerped_[c]) continue;
       double d = fb[c] - fa[c];
@@ -229,12 +241,27 @@ class PositionSegmentCost {
         dst[sj.cols[m]] = nearest_turn(e[m], lin);
       }
     }
-    forward_kinematics(motion_.skeleton, s.frame, s.points, s.rotations);
-    ++s.posed;
-    const Vec3* orig = &original_[(a + offset) * points_];
-    double cost = 0.0;
-    for (std::size_t j = 0; j < joints_; ++j) cost += distance(orig[j], s.points[j]);
-    return cost;
+  }
+
+  // Poses the first `lanes` lanes together and returns the sum of their costs, in lane order
+  // (stopping once it exceeds limit: the caller then drops the segment).
+  double pose_lanes(std::size_t a, std::size_t lanes, Scratch& s, double limit) const {
+    forward_kinematics_lanes(motion_.skeleton, std::span<const double* const>(s.rows.data(), lanes), s.out,
+                             s.rotations);
+    s.posed += lanes;
+    double sum = 0.0;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const Vec3* orig = &original_[(a + s.offsets[l]) * points_];
+      double cost = 0.0;
+      for (std::size_t j = 0; j < joints_; ++j) {
+        const Vec3 p{s.out[(j * 3 + 0) * kFkLanes + l], s.out[(j * 3 + 1) * kFkLanes + l],
+                     s.out[(j * 3 + 2) * kFkLanes + l]};
+        cost += distance(orig[j], p);
+      }
+      sum += cost;
+      if (sum > limit) break;
+    }
+    return sum;
   }
 
   const Motion& motion_;
