@@ -30,7 +30,7 @@ constexpr SelectorInfo kSelectors[] = {
     {"tsne", "t-SNE embedding (after Zhang et al. 2015), keys at the turning points of the 2-D trajectory",
      &run_tsne_selector},
     {"greedy", "greedy removal: drop the key whose removal raises E least, repeat", &run_greedy_selector},
-    {"optimal", "dynamic programming: the keys that minimise E for linear interpolation", &run_optimal_selector},
+    {"optimal", "dynamic programming: the keys that minimise E for linear interpolation (--objective position: the cm error)", &run_optimal_selector},
 };
 
 }  // namespace
