@@ -93,7 +93,9 @@ void BM_FromCharsReference(benchmark::State& state) {
   }
   state.SetBytesProcessed(state.iterations() * c.bytes);
 }
-BENCHMARK(BM_FromCharsReference)->Unit(benchmark::kMillisecond);
+// Wall clock, like BM_BatchCli (whose work runs on worker threads), so that the ratio compares like
+// with like also when the machine is shared.
+BENCHMARK(BM_FromCharsReference)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Read(benchmark::State& state) {
   const Corpus& c = corpus();
@@ -243,7 +245,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const double reference = best("BM_FromCharsReference");
+    const double reference = best("BM_FromCharsReference/real_time");
     const double one = best("BM_BatchCli/1/real_time");
     const double two = best("BM_BatchCli/2/real_time");
     if (reference > 0 && one > 0) {

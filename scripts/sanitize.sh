@@ -9,7 +9,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${KEYPOSE_ASAN_BUILD:-build-asan}"
 start=$(date +%s)
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKEYPOSE_SANITIZE=ON \
+# -O1 -g1 (line tables, enough for the sanitizers' stack traces) instead of RelWithDebInfo's
+# -O2 -g: instrumented -O2 with full debug info made this build 15 of CI's 27 minutes; measured
+# on two files (cmd_batch.cpp, cli_extract_test.cpp) it compiles 2-3x faster this way, and the
+# tests still run optimised.
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DKEYPOSE_SANITIZE=ON \
   -DKEYPOSE_BUILD_BENCH=OFF -DKEYPOSE_BUILD_TESTS=ON >/dev/null
 cmake --build "$build" -j "$(nproc)"
 built=$(date +%s)
