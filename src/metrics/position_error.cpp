@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 #include <limits>
 #include <optional>
-#include <queue>
 
+#include "keypose/greedy_removal.h"
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
 
@@ -156,51 +156,21 @@ namespace {
 
 // Greedy removal under a position bound. Removing key k (neighbours p < k < q) rebuilds frames
 // p..q from p and q alone; its cost is the largest position error on those frames. The cheapest
-// removal is made while it stays within the bound; a removal changes only the neighbours' costs
-// (heap with version stamps, as in select_greedy).
+// removal is made while it stays within the bound (the loop is greedy_removal.h, as in
+// select_greedy).
 KeySelection greedy_max_error(const Motion& motion, const ErrorBudget& budget) {
-  const std::size_t n = motion.frames;
-  std::vector<std::size_t> prev(n);
-  std::vector<std::size_t> next(n);
-  std::vector<std::size_t> version(n, 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    prev[k] = k == 0 ? 0 : k - 1;
-    next[k] = k + 1;
-  }
   const double inf = std::numeric_limits<double>::infinity();
-  auto cost = [&](std::size_t k) {
-    const std::size_t p = prev[k];
-    const std::size_t q = next[k];
+  auto cost = [&](std::size_t p, std::size_t, std::size_t q) {
     const Motion original = slice_frames(motion, p, q - p + 1);
     const std::size_t keys[2] = {0, q - p};
     const Motion rebuilt = reconstruct(original, keys, budget.reconstruct);
     const double c = max_position_error_cm(original, rebuilt, 1, q - p - 1, budget.position.unit_cm, budget.max_cm);
     return c > budget.max_cm ? inf : c;
   };
-  struct Entry {
-    double cost;
-    std::size_t key;
-    std::size_t version;
-    bool operator>(const Entry& o) const noexcept { return cost != o.cost ? cost > o.cost : key > o.key; }
-  };
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-  for (std::size_t k = 1; k + 1 < n; ++k) heap.push({cost(k), k, 0});
-  while (!heap.empty()) {
-    const Entry e = heap.top();
-    heap.pop();
-    if (e.version != version[e.key]) continue;
-    if (e.cost == inf) break;  // the cheapest removal breaks the bound: so does every other
-    const std::size_t p = prev[e.key];
-    const std::size_t q = next[e.key];
-    next[p] = q;
-    prev[q] = p;
-    version[e.key] = static_cast<std::size_t>(-1);
-    if (p != 0) heap.push({cost(p), p, ++version[p]});
-    if (q != n - 1) heap.push({cost(q), q, ++version[q]});
-  }
   KeySelection sel;
   sel.method = "greedy";
-  for (std::size_t k = 0; k < n; k = next[k]) sel.keys.push_back(k);
+  // The cheapest removal breaks the bound: so does every other.
+  sel.keys = greedy_remove_keys(motion.frames, cost, [&](double c, std::size_t) { return c == inf; });
   sel.params = {{"keys", static_cast<double>(sel.keys.size())}};
   return sel;
 }

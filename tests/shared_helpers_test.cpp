@@ -1,0 +1,75 @@
+// Small pieces shared by several stages: greedy_remove_keys (keypose/greedy_removal.h, the loop
+// of select_greedy and of select_max_error's greedy). Hand-made inputs whose answers are worked
+// out in the comments.
+
+#include "keypose/greedy_removal.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace keypose {
+namespace {
+
+// The cost of removing k is the height of frame k above the chord of its neighbours p and q:
+// removing flat frames first keeps the peaks, like an error-driven selector.
+struct ChordCost {
+  std::vector<double> y;
+  int* calls = nullptr;
+  double operator()(std::size_t p, std::size_t k, std::size_t q) const {
+    if (calls != nullptr) ++*calls;
+    const double t = static_cast<double>(k - p) / static_cast<double>(q - p);
+    return std::abs(y[k] - (y[p] + t * (y[q] - y[p])));
+  }
+};
+
+TEST(GreedyRemoval, KeepsTheFramesOffTheChordUntilTheCount) {
+  // Peaks at 3 and 7; frames 1, 2, 4, 5, 6, 8 lie on the lines between them.
+  const ChordCost cost{{0, 1, 2, 3, 2, 1, 0, 4, 2, 0}};
+  // Frames 1, 2, 4, 8, and 5 once 4 is gone (it then lies on the chord 3..6), cost nothing and go
+  // first; 3 (3 above the chord 0..6), 6 (3.25 under the chord 3..7) and 7 (4) stay.
+  auto keys = greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 5; });
+  EXPECT_EQ(keys, (std::vector<std::size_t>{0, 3, 6, 7, 9}));
+  // One more: 3 (cost 3) goes before 6 (3.25) and 7 (4).
+  keys = greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 4; });
+  EXPECT_EQ(keys, (std::vector<std::size_t>{0, 6, 7, 9}));
+}
+
+TEST(GreedyRemoval, StopsOnTheCostAndComputesOnlyChangedCosts) {
+  int calls = 0;
+  const ChordCost cost{{0, 1, 2, 3, 2, 1, 0, 4, 2, 0}, &calls};
+  // Remove while the cheapest removal costs at most 3.1: the five zero-cost frames go, then 3
+  // (cost 3); then 6 lies 24/7 = 3.43 under the chord 0..7, over the bound: stop.
+  auto keys = greedy_remove_keys(cost.y.size(), cost, [](double c, std::size_t) { return c > 3.1; });
+  EXPECT_EQ(keys, (std::vector<std::size_t>{0, 6, 7, 9}));
+  // 8 interior costs at the start, then only the interior neighbours of each removal: 2 after
+  // removing 1, 3 after 2, 3 and 5 after 4, 3 and 6 after 5, 7 after 8, 6 after 3.
+  EXPECT_EQ(calls, 8 + 8);
+}
+
+TEST(GreedyRemoval, TiesGoToTheEarlierFrame) {
+  // Every removal costs the same: keys go from the front, so the last interior one stays.
+  auto keys = greedy_remove_keys(
+      6, [](std::size_t, std::size_t, std::size_t) { return 1.0; },
+      [](double, std::size_t left) { return left <= 3; });
+  EXPECT_EQ(keys, (std::vector<std::size_t>{0, 4, 5}));
+}
+
+TEST(GreedyRemoval, EndsAreAlwaysKept) {
+  const auto never = [](double, std::size_t) { return false; };
+  const auto zero = [](std::size_t, std::size_t, std::size_t) { return 0.0; };
+  EXPECT_EQ(greedy_remove_keys(7, zero, never), (std::vector<std::size_t>{0, 6}));
+  EXPECT_EQ(greedy_remove_keys(2, zero, never), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(greedy_remove_keys(1, zero, never), (std::vector<std::size_t>{0}));
+  EXPECT_TRUE(greedy_remove_keys(0, zero, never).empty());
+  // Stop at once: nothing removed.
+  const auto inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(greedy_remove_keys(4, [&](std::size_t, std::size_t, std::size_t) { return inf; },
+                               [&](double c, std::size_t) { return c == inf; }),
+            (std::vector<std::size_t>{0, 1, 2, 3}));
+}
+
+}  // namespace
+}  // namespace keypose
