@@ -1,8 +1,10 @@
 // Small pieces shared by several stages: greedy_remove_keys (keypose/greedy_removal.h, the loop
-// of select_greedy and of select_max_error's greedy). Hand-made inputs whose answers are worked
-// out in the comments.
+// of select_greedy and of select_max_error's greedy) and text::iequals (src/core/text.h, keywords
+// of the readers). Hand-made inputs whose answers are worked out in the comments. The private
+// headers are included by path.
 
 #include "keypose/greedy_removal.h"
+#include "../src/core/text.h"
 
 #include <gtest/gtest.h>
 
@@ -69,6 +71,19 @@ TEST(GreedyRemoval, EndsAreAlwaysKept) {
   EXPECT_EQ(greedy_remove_keys(4, [&](std::size_t, std::size_t, std::size_t) { return inf; },
                                [&](double c, std::size_t) { return c == inf; }),
             (std::vector<std::size_t>{0, 1, 2, 3}));
+}
+
+TEST(Text, IequalsIgnoresCaseOnly) {
+  EXPECT_TRUE(text::iequals("HIERARCHY", "hierarchy"));
+  EXPECT_TRUE(text::iequals("Xrotation", "XROTATION"));
+  EXPECT_TRUE(text::iequals(":FULLY-SPECIFIED", ":fully-specified"));
+  EXPECT_TRUE(text::iequals("", ""));
+  EXPECT_FALSE(text::iequals("ROOT", "ROOTS"));
+  EXPECT_FALSE(text::iequals("End", "Eno"));
+  EXPECT_FALSE(text::iequals("a", ""));
+  // Bytes beyond ASCII compare as they are.
+  EXPECT_TRUE(text::iequals("\xc3\xa9", "\xc3\xa9"));
+  EXPECT_FALSE(text::iequals("\xc3\xa9", "\xc3\x89"));
 }
 
 }  // namespace

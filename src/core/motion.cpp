@@ -4,21 +4,15 @@
 #include <cassert>
 #include <cctype>
 
+#include "text.h"
+
 namespace keypose {
 
 namespace {
 constexpr std::array<const char*, 6> kChannelNames = {"Xposition", "Yposition", "Zposition",
                                                       "Xrotation", "Yrotation", "Zrotation"};
 
-bool iequals(std::string_view a, std::string_view b) noexcept {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
+using text::iequals;
 }  // namespace
 
 const char* channel_name(ChannelType type) noexcept {

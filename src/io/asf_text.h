@@ -16,6 +16,8 @@
 
 #include "keypose/error.h"
 
+#include "../core/text.h"
+
 namespace keypose::asf_detail {
 
 /// One blank-separated word of a line; '(' and ')' are words of their own (ASF `limits`).
@@ -24,14 +26,7 @@ struct Word {
   std::uint32_t column = 0;  ///< 1-based byte column
 };
 
-inline bool iequals(std::string_view a, std::string_view b) noexcept {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
+using text::iequals;
 
 /// A word quoted for a message: at most 40 characters, control bytes escaped, so that hostile
 /// input gives a short readable message.

@@ -15,6 +15,7 @@
 
 #include "keypose/bvh.h"
 #include "keypose/io.h"
+#include "../core/text.h"
 #include "decimal.h"
 
 namespace keypose {
@@ -25,15 +26,7 @@ constexpr bool is_space(char c) noexcept {
 }
 constexpr bool is_brace(char c) noexcept { return c == '{' || c == '}'; }
 
-bool iequals(std::string_view a, std::string_view b) noexcept {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
+using text::iequals;
 
 // A token quoted for an error message: at most 40 characters, control bytes escaped, so that a
 // 100 MB line or binary garbage gives a short readable message.
