@@ -1,10 +1,12 @@
 // Small pieces shared by several stages: greedy_remove_keys (keypose/greedy_removal.h, the loop
-// of select_greedy and of select_max_error's greedy) and text::iequals (src/core/text.h, keywords
-// of the readers). Hand-made inputs whose answers are worked out in the comments. The private
-// headers are included by path.
+// of select_greedy and of select_max_error's greedy), text::iequals (src/core/text.h, keywords
+// of the readers) and detail::squared_distance (src/select/distance.h, kmeans and t-SNE).
+// Hand-made inputs whose answers are worked out in the comments. The private headers are
+// included by path.
 
 #include "keypose/greedy_removal.h"
 #include "../src/core/text.h"
+#include "../src/select/distance.h"
 
 #include <gtest/gtest.h>
 
@@ -84,6 +86,15 @@ TEST(Text, IequalsIgnoresCaseOnly) {
   // Bytes beyond ASCII compare as they are.
   EXPECT_TRUE(text::iequals("\xc3\xa9", "\xc3\xa9"));
   EXPECT_FALSE(text::iequals("\xc3\xa9", "\xc3\x89"));
+}
+
+TEST(Distance, SquaredDistanceSumsSquaredDifferences) {
+  const double a[3] = {1.0, -2.0, 0.5};
+  const double b[3] = {4.0, 2.0, 0.5};
+  EXPECT_EQ(detail::squared_distance(a, b, 3), 25.0);  // 3^2 + 4^2 + 0
+  EXPECT_EQ(detail::squared_distance(a, b, 1), 9.0);
+  EXPECT_EQ(detail::squared_distance(a, b, 0), 0.0);
+  EXPECT_EQ(detail::squared_distance(b, a, 3), 25.0);
 }
 
 }  // namespace

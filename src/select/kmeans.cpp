@@ -9,20 +9,14 @@
 #include <random>
 #include <vector>
 
+#include "distance.h"
 #include "keypose/select_extra.h"
 
 namespace keypose {
 
 namespace {
 
-double squared_distance(const double* a, const double* b, std::size_t dims) noexcept {
-  double s = 0.0;
-  for (std::size_t d = 0; d < dims; ++d) {
-    const double v = a[d] - b[d];
-    s += v * v;
-  }
-  return s;
-}
+using detail::squared_distance;
 
 // Uniform in [0, 1) from the generator's bits (the same on every standard library, unlike
 // std::uniform_real_distribution).

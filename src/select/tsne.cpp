@@ -22,20 +22,12 @@
 #include <numeric>
 #include <random>
 
+#include "distance.h"
 #include "keypose/select_extra.h"
 
 namespace keypose {
 
 namespace {
-
-double sq_dist(const double* a, const double* b, std::size_t dims) noexcept {
-  double s = 0.0;
-  for (std::size_t d = 0; d < dims; ++d) {
-    const double v = a[d] - b[d];
-    s += v * v;
-  }
-  return s;
-}
 
 // Conditional probabilities of one row from its squared distances (self excluded by the caller):
 // bisection on beta for entropy log(perplexity). Writes p (same length as dist), sums to 1.
@@ -200,7 +192,7 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
     std::vector<std::size_t> order(n);
     std::vector<double> drow(k);
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < n; ++j) dist[j] = j == i ? std::numeric_limits<double>::infinity() : sq_dist(x + i * dims, x + j * dims, dims);
+      for (std::size_t j = 0; j < n; ++j) dist[j] = j == i ? std::numeric_limits<double>::infinity() : detail::squared_distance(x + i * dims, x + j * dims, dims);
       order.resize(n);
       std::iota(order.begin(), order.end(), std::size_t{0});
       if (k < n - 1) {
