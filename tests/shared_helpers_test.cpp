@@ -1,8 +1,8 @@
 // Small pieces shared by several stages: greedy_remove_keys (keypose/greedy_removal.h, the loop
 // of select_greedy and of select_max_error's greedy), text::iequals (src/core/text.h, keywords
-// of the readers) and detail::squared_distance (src/select/distance.h, kmeans and t-SNE).
-// Hand-made inputs whose answers are worked out in the comments. The private headers are
-// included by path.
+// of the readers), detail::squared_distance (src/select/distance.h, kmeans and t-SNE) and the
+// CLI's terminal progress (src/cli/progress.h: render, report, batch). Hand-made
+// inputs whose answers are worked out in the comments. The private headers are included by path.
 
 #include "keypose/greedy_removal.h"
 #include "../src/core/text.h"
@@ -12,7 +12,10 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <vector>
+
+#include "progress.h"
 
 namespace keypose {
 namespace {
@@ -95,6 +98,45 @@ TEST(Distance, SquaredDistanceSumsSquaredDifferences) {
   EXPECT_EQ(detail::squared_distance(a, b, 1), 9.0);
   EXPECT_EQ(detail::squared_distance(a, b, 0), 0.0);
   EXPECT_EQ(detail::squared_distance(b, a, 3), 25.0);
+}
+
+TEST(Progress, NothingWhenStderrIsNotATerminal) {
+  std::ostringstream out;
+  std::ostringstream err;
+  cli::Context ctx{out, err, {}, false};
+  EXPECT_FALSE(static_cast<bool>(cli::frame_progress(ctx, "x")));
+  cli::show_stage(ctx, "keypose report: writing...");
+  cli::show_files_bar(ctx, 1, 2, 0);
+  cli::finish_files_bar(ctx);
+  EXPECT_EQ(err.str(), "");
+  EXPECT_EQ(out.str(), "");
+}
+
+TEST(Progress, LinesOnATerminal) {
+  std::ostringstream out;
+  std::ostringstream err;
+  cli::Context ctx{out, err, {}, true};
+  auto progress = cli::frame_progress(ctx, "poses");
+  ASSERT_TRUE(static_cast<bool>(progress));
+  progress(3, 10);
+  EXPECT_EQ(err.str(), "\rposes 3/10 frames");
+  progress(10, 10);  // the last call clears the line
+  EXPECT_EQ(err.str(), "\rposes 3/10 frames\rposes 10/10 frames\r\033[K");
+  err.str("");
+  cli::show_stage(ctx, "writing...");
+  cli::show_stage(ctx, "");
+  EXPECT_EQ(err.str(), "\r\033[Kwriting...\r\033[K");
+  err.str("");
+  cli::show_files_bar(ctx, 1, 3, 1);
+  cli::finish_files_bar(ctx);
+  EXPECT_EQ(err.str(), "\r[##########....................] 1/3 files, 1 failed\n");
+  EXPECT_EQ(out.str(), "");
+}
+
+TEST(Progress, FilesBarWidth) {
+  EXPECT_EQ(cli::files_bar(0, 4, 0), "\r[..............................] 0/4 files");
+  EXPECT_EQ(cli::files_bar(4, 4, 0), "\r[##############################] 4/4 files");
+  EXPECT_EQ(cli::files_bar(0, 0, 0), "\r[##############################] 0/0 files");
 }
 
 }  // namespace

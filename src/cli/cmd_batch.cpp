@@ -25,6 +25,7 @@
 #include "keypose/batch.h"
 #include "keypose/io.h"
 #include "position_common.h"
+#include "progress.h"
 
 namespace keypose::cli {
 
@@ -229,13 +230,6 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
   }
 }
 
-std::string progress_line(std::size_t done, std::size_t total, std::size_t failed) {
-  constexpr std::size_t kWidth = 30;
-  const std::size_t filled = total == 0 ? kWidth : done * kWidth / total;
-  return fmt::format("\r[{}{}] {}/{} files{}", std::string(filled, '#'), std::string(kWidth - filled, '.'), done,
-                     total, failed ? fmt::format(", {} failed", failed) : std::string());
-}
-
 int run_batch(Context& ctx, const BatchCommandOptions& o) {
   auto options = to_extract_options(o.extract);
   if (!options) return report(ctx, options.error(), kExitUsage);
@@ -259,7 +253,6 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   std::vector<Row> rows(mine.size());
   std::mutex io_mutex;  // errors and the progress bar share the error stream
   std::size_t failed = 0;
-  const bool bar = ctx.err_is_terminal;
   const std::size_t jobs = o.jobs == 0 ? default_jobs() : o.jobs;
   run_parallel(
       mine.size(), jobs,
@@ -268,16 +261,16 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
         if (rows[i].status == "error") {
           std::lock_guard lock(io_mutex);
           ++failed;
-          if (bar) ctx.err << "\r\033[K";
+          show_stage(ctx, "");  // on a terminal the error line replaces the bar (redrawn after it)
           ctx.err << "keypose: error: " << rows[i].error << '\n';
         }
       },
       [&](std::size_t done) {
-        if (!bar) return;
+        if (!ctx.err_is_terminal) return;  // no lock taken for nothing
         std::lock_guard lock(io_mutex);
-        ctx.err << progress_line(done, mine.size(), failed) << std::flush;
+        show_files_bar(ctx, done, mine.size(), failed);
       });
-  if (bar) ctx.err << '\n';
+  finish_files_bar(ctx);
 
   const std::string suffix = shard.count > 1 ? fmt::format(".shard-{}-of-{}", shard.index, shard.count) : "";
   if (auto w = write_summaries(outdir, rows, suffix); !w) return report(ctx, w.error(), kExitOutput);

@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "progress.h"
 #include "keypose/io.h"
 #include "keypose/render.h"
 
@@ -29,23 +30,6 @@ struct RenderCommandOptions {
   std::size_t per_row = 10;
   double height = 160;
 };
-
-// "\rkeypose render: forward kinematics 1024/5133" on a terminal only; never into a pipe or file.
-ProgressFn terminal_progress(Context& ctx, std::string what) {
-  if (!ctx.err_is_terminal) return {};
-  return [&ctx, what = std::move(what)](std::size_t done, std::size_t total) {
-    ctx.err << fmt::format("\r{} {}/{} frames", what, done, total) << (done >= total ? "\r\033[K" : "")
-            << std::flush;
-  };
-}
-
-void stage(Context& ctx, const std::string& text) {
-  if (ctx.err_is_terminal) ctx.err << "\r\033[K" << text << std::flush;
-}
-
-void stage_done(Context& ctx) {
-  if (ctx.err_is_terminal) ctx.err << "\r\033[K" << std::flush;
-}
 
 int run_render(Context& ctx, const RenderCommandOptions& o) {
   if (auto opts = to_extract_options(o.extract); !opts) return report(ctx, opts.error(), kExitUsage);
@@ -67,15 +51,15 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     return report(ctx, fmt::format("{}: rsvg-convert not found on PATH (install the Debian package librsvg2-bin)", o.png),
                   kExitOutput);
   }
-  stage(ctx, "keypose render: extracting keys...");
+  show_stage(ctx, "keypose render: extracting keys...");
   auto run = load_and_extract(o.file, o.extract);
-  stage_done(ctx);
+  show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
   const UpChoice up = resolve_up(ex.analysed.skeleton, *up_request);
   if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
   const PoseTrack track =
-      pose_track(ex.analysed, terminal_progress(ctx, "keypose render: forward kinematics"), up.up);
+      pose_track(ex.analysed, frame_progress(ctx, "keypose render: forward kinematics"), up.up);
   std::vector<StripPose> poses;
   for (std::size_t k : ex.selection.keys) {
     const std::size_t f = ex.file_frame(k);
@@ -95,9 +79,9 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   }
   if (auto ok = write_file_atomic(o.output, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
   if (!o.png.empty()) {
-    stage(ctx, "keypose render: rsvg-convert...");
+    show_stage(ctx, "keypose render: rsvg-convert...");
     auto ok = svg_to_png(o.output, o.png);
-    stage_done(ctx);
+    show_stage(ctx, "");
     if (!ok) return report(ctx, ok.error(), kExitOutput);
   }
   fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}\n", o.output, poses.size(),

@@ -16,6 +16,7 @@
 #include "cli.h"
 #include "extract_common.h"
 #include "position_common.h"
+#include "progress.h"
 #include "keypose/io.h"
 #include "keypose/position_error.h"
 #include "keypose/render.h"
@@ -36,18 +37,6 @@ struct ReportCommandOptions {
   std::vector<std::string> compare;       // --compare METHOD,METHOD
   std::vector<std::size_t> compare_keys;  // --compare-keys N,N (default: k/2, k, 2k)
 };
-
-ProgressFn terminal_progress(Context& ctx, std::string what) {
-  if (!ctx.err_is_terminal) return {};
-  return [&ctx, what = std::move(what)](std::size_t done, std::size_t total) {
-    ctx.err << fmt::format("\r{} {}/{} frames", what, done, total) << (done >= total ? "\r\033[K" : "")
-            << std::flush;
-  };
-}
-
-void stage(Context& ctx, const std::string& text) {
-  if (ctx.err_is_terminal) ctx.err << "\r\033[K" << text << std::flush;
-}
 
 // The paper's E term of each frame, ||M1(i) - M2(i)||^2 over all channels (its mean is paper_E).
 std::vector<double> per_frame_paper_error(const Motion& a, const Motion& b) {
@@ -77,7 +66,7 @@ Result<std::vector<MethodSeries>> compare_methods(Context& ctx, const ExtractRun
   for (const std::string& method : methods) {
     MethodSeries s{method, {}};
     for (std::size_t n : counts) {
-      stage(ctx, fmt::format("keypose report: comparing {} at {} keys...", method, n));
+      show_stage(ctx, fmt::format("keypose report: comparing {} at {} keys...", method, n));
       ExtractOptions opts = base;
       opts.method = method;
       opts.ratio_pct.reset();
@@ -93,7 +82,7 @@ Result<std::vector<MethodSeries>> compare_methods(Context& ctx, const ExtractRun
     }
     series.push_back(std::move(s));
   }
-  stage(ctx, "");
+  show_stage(ctx, "");
   return series;
 }
 
@@ -111,17 +100,17 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   if (!o.extract.skeleton.empty()) inputs.emplace_back(o.extract.skeleton);
   if (auto ok = refuse_overwriting_inputs(o.output, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
 
-  stage(ctx, "keypose report: extracting keys...");
+  show_stage(ctx, "keypose report: extracting keys...");
   auto run = load_and_extract(o.file, o.extract);
-  stage(ctx, "");
+  show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
   const UpChoice up = resolve_up(ex.analysed.skeleton, *up_request);
   if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
   const PoseTrack original =
-      pose_track(ex.analysed, terminal_progress(ctx, "keypose report: poses (original)"), up.up);
+      pose_track(ex.analysed, frame_progress(ctx, "keypose report: poses (original)"), up.up);
   const PoseTrack rebuilt =
-      pose_track(ex.reconstructed, terminal_progress(ctx, "keypose report: poses (reconstructed)"), up.up);
+      pose_track(ex.reconstructed, frame_progress(ctx, "keypose report: poses (reconstructed)"), up.up);
   // The numbers of `keypose extract --json` (position_stats), and the same measure per frame.
   const ExtraErrorStats position = position_stats(*run, o.extract.unit_cm);
   auto position_err = position_error(ex.analysed, ex.reconstructed, {.unit_cm = o.extract.unit_cm});
@@ -246,9 +235,9 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   content.player.view = resolved;
   content.player.decimals = o.decimals;
 
-  stage(ctx, "keypose report: writing...");
+  show_stage(ctx, "keypose report: writing...");
   auto html = report_html(content);
-  stage(ctx, "");
+  show_stage(ctx, "");
   if (!html) {
     Error e = html.error();
     e.file = o.file;
