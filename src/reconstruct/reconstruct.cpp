@@ -6,62 +6,28 @@
 #include <array>
 #include <cassert>
 #include <cmath>
-#include <numbers>
+#include <optional>
 #include <utility>
 #include <vector>
+
+// Quaternions, slerp and the Euler decomposition are kinematics.h's, so a rotation means the same
+// here as in forward kinematics (docs/conventions.md).
+#include "keypose/kinematics.h"
 
 namespace keypose {
 
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-
-using Mat3 = std::array<std::array<double, 3>, 3>;
-
-struct Q {
-  double w = 1, x = 0, y = 0, z = 0;
-};
-
-Q mul(const Q& a, const Q& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
-}
-
-Q axis_q(int axis, double deg) {
-  const double h = 0.5 * deg * kDegToRad;
-  Q q{std::cos(h), 0, 0, 0};
-  const double s = std::sin(h);
-  if (axis == 0) q.x = s;
-  if (axis == 1) q.y = s;
-  if (axis == 2) q.z = s;
-  return q;
-}
-
-Mat3 to_matrix(const Q& q) {
-  const double w = q.w, x = q.x, y = q.y, z = q.z;
-  return {{{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
-           {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
-           {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}}};
-}
-
-Q slerp(Q a, Q b, double t) {
-  double d = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
-  if (d < 0) {  // the shorter of the two arcs
-    b = {-b.w, -b.x, -b.y, -b.z};
-    d = -d;
-  }
-  double wa = 1 - t;
-  double wb = t;
-  if (d < 0.9995) {
-    const double th = std::acos(d);
-    const double s = std::sin(th);
-    wa = std::sin((1 - t) * th) / s;
-    wb = std::sin(t * th) / s;
-  }
-  Q r{wa * a.w + wb * b.w, wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z};
-  const double n = std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
-  return {r.w / n, r.x / n, r.y / n, r.z / n};
+// kinematics.h's slerp, except for rotations less than about 3.6 degrees apart (|dot| >= 0.9995),
+// which reconstruct has always blended linearly and renormalised (nlerp): slerp proper only from
+// 1 - 1e-12 up would move paper_E of 02_01.bvh by 3e-8 relative, so the threshold stays, and
+// with it every reconstruction and error measured so far.
+Quat interpolate_rotation(const Quat& a, const Quat& b, double t) {
+  const double d = dot(a, b);
+  if (std::abs(d) < 0.9995) return slerp(a, b, t);
+  const Quat e = d < 0.0 ? Quat{-b.w, -b.x, -b.y, -b.z} : b;  // the shorter of the two arcs
+  return normalize({(1 - t) * a.w + t * e.w, (1 - t) * a.x + t * e.x, (1 - t) * a.y + t * e.y,
+                    (1 - t) * a.z + t * e.z});
 }
 
 // Angle equal to deg modulo 360 that lies nearest to ref.
@@ -70,39 +36,17 @@ double nearest_turn(double deg, double ref) { return deg - 360.0 * std::round((d
 // Wraps a difference of angles into [-180, 180].
 double wrap180(double d) { return d - 360.0 * std::round(d / 360.0); }
 
-// The joint's three rotation channels (columns in the frame and axes) when they are three distinct
-// axes, so that an Euler decomposition exists; otherwise false.
-bool euler_channels(const Joint& joint, std::array<std::size_t, 3>& cols, std::array<int, 3>& axes) {
+// The columns of the joint's three rotation channels (in the frame, channel order) and their Euler
+// order when they are three distinct axes, so that an Euler decomposition exists; otherwise false.
+bool euler_channels(const Joint& joint, std::array<std::size_t, 3>& cols, EulerOrder& order) {
+  const std::optional<EulerOrder> o = euler_order_of(joint);
+  if (!o) return false;
   std::size_t n = 0;
   for (std::size_t c = 0; c < joint.channels.size(); ++c) {
-    if (!is_rotation(joint.channels[c])) continue;
-    if (n == 3) return false;
-    cols[n] = joint.first_channel + c;
-    axes[n] = channel_axis(joint.channels[c]);
-    ++n;
+    if (is_rotation(joint.channels[c])) cols[n++] = joint.first_channel + c;
   }
-  return n == 3 && axes[0] != axes[1] && axes[1] != axes[2] && axes[0] != axes[2];
-}
-
-// Euler angles (degrees) of R = R_i(a1) R_j(a2) R_k(a3), channel order i, j, k (distinct axes).
-std::array<double, 3> to_euler(const Mat3& r, const std::array<int, 3>& ax) {
-  const auto i = static_cast<std::size_t>(ax[0]);
-  const auto j = static_cast<std::size_t>(ax[1]);
-  const auto k = static_cast<std::size_t>(ax[2]);
-  // +1 for an even permutation of (x, y, z), -1 for an odd one.
-  const double e = ((ax[1] - ax[0] + 3) % 3 == 1) ? 1.0 : -1.0;
-  const double s2 = std::clamp(e * r[i][k], -1.0, 1.0);
-  const double a2 = std::asin(s2);
-  double a1 = 0;
-  double a3 = 0;
-  if (std::abs(s2) < 1.0 - 1e-12) {
-    a1 = std::atan2(-e * r[j][k], r[k][k]);
-    a3 = std::atan2(-e * r[i][j], r[i][i]);
-  } else {
-    // Gimbal lock: only a1 +- a3 is defined; put it all in a1.
-    a1 = std::atan2(e * r[k][j], r[j][j]);
-  }
-  return {a1 * kRadToDeg, a2 * kRadToDeg, a3 * kRadToDeg};
+  order = *o;
+  return true;
 }
 
 }  // namespace
@@ -130,15 +74,16 @@ Motion reconstruct(const Motion& motion, std::span<const std::size_t> keys, cons
   }
   // Joints that slerp handles (three distinct rotation axes); the rest is interpolated linearly.
   struct SlerpJoint {
+    const Joint* joint;
     std::array<std::size_t, 3> cols;
-    std::array<int, 3> axes;
+    EulerOrder order;
   };
   std::vector<SlerpJoint> slerp_joints;
   std::vector<bool> slerped(w, false);
   if (options.interpolation == Interpolation::kSlerp) {
     for (const Joint& j : motion.skeleton.joints) {
-      SlerpJoint sj{};
-      if (euler_channels(j, sj.cols, sj.axes)) {
+      SlerpJoint sj{&j, {}, EulerOrder::kXYZ};
+      if (euler_channels(j, sj.cols, sj.order)) {
         slerp_joints.push_back(sj);
         for (std::size_t c : sj.cols) slerped[c] = true;
       }
@@ -150,16 +95,8 @@ Motion reconstruct(const Motion& motion, std::span<const std::size_t> keys, cons
     const std::size_t b = keys[k + 1];
     const auto fa = motion.frame(a);
     const auto fb = motion.frame(b);
-    std::vector<std::pair<Q, Q>> ends;
-    for (const SlerpJoint& sj : slerp_joints) {
-      Q qa;
-      Q qb;
-      for (int n = 0; n < 3; ++n) {
-        qa = mul(qa, axis_q(sj.axes[static_cast<std::size_t>(n)], fa[sj.cols[static_cast<std::size_t>(n)]]));
-        qb = mul(qb, axis_q(sj.axes[static_cast<std::size_t>(n)], fb[sj.cols[static_cast<std::size_t>(n)]]));
-      }
-      ends.emplace_back(qa, qb);
-    }
+    std::vector<std::pair<Quat, Quat>> ends;
+    for (const SlerpJoint& sj : slerp_joints) ends.emplace_back(joint_rotation(*sj.joint, fa), joint_rotation(*sj.joint, fb));
     for (std::size_t f = a + 1; f < b; ++f) {
       const double t = static_cast<double>(f - a) / static_cast<double>(b - a);
       auto dst = out.frame(f);
@@ -171,7 +108,7 @@ Motion reconstruct(const Motion& motion, std::span<const std::size_t> keys, cons
       }
       for (std::size_t s = 0; s < slerp_joints.size(); ++s) {
         const SlerpJoint& sj = slerp_joints[s];
-        const auto e = to_euler(to_matrix(slerp(ends[s].first, ends[s].second, t)), sj.axes);
+        const auto e = quat_to_euler(sj.order, interpolate_rotation(ends[s].first, ends[s].second, t));
         for (std::size_t n = 0; n < 3; ++n) {
           // The same rotation, written with the angles nearest the linear in-between, so that the
           // curves stay continuous with the keys' own values.
