@@ -85,6 +85,11 @@ inline constexpr double kUpSignMinShare = 0.05;
 /// The up axis for a request: +Y / +Z as asked, or detect_up_axis for kAuto.
 UpChoice resolve_up(const Skeleton& skeleton, UpRequest request);
 
+/// The joint a drawing centres a pose on: the first joint with two or more children (joints or
+/// End Sites) down the chain of single-child joints from the root (a pelvis below a static
+/// "root" joint, as in the Bandai files); the root (joint 0) when that chain never branches.
+std::size_t centring_joint(const Skeleton& skeleton);
+
 /// Positions of the frames of a motion in the flat forward-kinematics layout, in drawing
 /// coordinates (see the top of this file): per frame, one point per joint (skeleton order), then
 /// one per End Site (joint order, file order within a joint). Skeleton units.
@@ -93,7 +98,8 @@ struct PoseTrack {
   std::size_t frames = 0;
   std::vector<Vec3> points;  ///< frames * points_per_frame
   std::vector<Bone> bones;   ///< parent -> child and joint -> End Site segments
-  std::size_t root = 0;      ///< point whose horizontal position centres a pose in the strip
+  std::size_t root = 0;      ///< point whose horizontal position centres a pose (centring_joint);
+                             ///< points before it (the chain above it) are not drawn
   UpAxis up;                 ///< the world axis drawn as +Y (recorded in the outputs)
 
   /// The points of frame f. Precondition: f < frames.
@@ -144,7 +150,7 @@ struct KeyStripOptions {
   std::string title;                ///< printed above the strip when not empty
 };
 
-/// SVG of the poses side by side as stick figures, each centred on its own root's horizontal
+/// SVG of the poses side by side as stick figures, each centred on its centring joint's horizontal
 /// position (the caption says so), with "frame N" and the time in seconds under each, one scale
 /// for all poses and a ground line at the lowest point over the whole track. Each pose is a
 /// <g class="pose" data-frame="N" data-row="R">. kInvalidArgument when there are no poses, a row

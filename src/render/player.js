@@ -48,7 +48,8 @@
       for (var f = 0; f < frames; ++f) {
         var base = f * P * 3;
         var rootH = horizontal(view, t[base + data.root * 3], t[base + data.root * 3 + 2]);
-        for (var i = 0; i < P; ++i) {
+        // Points before the root (the chain above the centring joint) are not drawn.
+        for (var i = data.root; i < P; ++i) {
           var o = base + i * 3;
           var h = horizontal(view, t[o], t[o + 2]);
           var y = t[o + 1];

@@ -230,11 +230,13 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
   for (std::size_t f = 0; f < track.frames; ++f) {
     const auto pts = track.frame(f);
     const double root_h = view_horizontal(view, pts[track.root]);
-    for (const Vec3& p : pts) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Vec3& p = pts[i];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
         return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                     fmt::format("frame {} of the pose track has a non-finite position", f));
       }
+      if (i < track.root) continue;  // the undrawn chain above the centring joint
       min_y = std::min(min_y, p.y);
       max_y = std::max(max_y, p.y);
       half_w = std::max(half_w, std::abs(view_horizontal(view, p) - root_h));
@@ -307,7 +309,7 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
   }
   svg += fmt::format(
       "<text class=\"caption\" x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"#555555\">{} view, up {}; each pose "
-      "centred on its own root's horizontal position; ground = lowest point over the motion; one "
+      "centred on its own centring joint's horizontal position; ground = lowest point over the motion; one "
       "scale for all poses ({} px per unit); blue = left, red = right</text>\n",
       num(margin), num(height - 14), view_name(view), up_axis_name(track.up), fmt::format("{:.3g}", scale));
   svg += "</g>\n</svg>\n";

@@ -196,13 +196,38 @@ UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
   return detect_up_axis(skeleton);
 }
 
+std::size_t centring_joint(const Skeleton& skeleton) {
+  // The first branching joint (the pelvis, where spine and legs part) when the root reaches it
+  // through a chain of single-child joints without End Sites: the Bandai files' joint_Root stays
+  // at the origin while its only child Hips carries the walk. A skeleton that never branches
+  // (a plain chain) is centred on its root.
+  const auto children_of = [&](std::size_t j) {
+    std::vector<std::size_t> out;
+    for (std::size_t k = j + 1; k < skeleton.joints.size(); ++k) {
+      if (skeleton.joints[k].parent == static_cast<int>(j)) out.push_back(k);
+    }
+    return out;
+  };
+  std::size_t j = 0;
+  while (j < skeleton.joints.size()) {
+    const std::vector<std::size_t> children = children_of(j);
+    if (children.size() + skeleton.joints[j].end_sites.size() >= 2) return j;  // branches here
+    if (children.size() != 1 || !skeleton.joints[j].end_sites.empty()) return 0;  // a plain chain
+    j = children.front();
+  }
+  return 0;
+}
+
 PoseTrack pose_track(const Motion& motion, const ProgressFn& progress, UpAxis up) {
   PoseTrack track;
   const Skeleton& skeleton = motion.skeleton;
   track.points_per_frame = skeleton.joints.size() + skeleton.end_site_count();
   track.frames = motion.frames;
   track.bones = skeleton_bones(skeleton);
-  track.root = 0;  // joints are stored parent first: joint 0 is the (first) root
+  track.root = centring_joint(skeleton);
+  // The chain above the centring joint (joints 0 .. root - 1, consecutive because each has one
+  // child) is not body: a static joint_Root at the origin would draw as a line across the strip.
+  std::erase_if(track.bones, [&](const Bone& b) { return b.from < track.root; });
   track.up = up;
   track.points.resize(track.frames * track.points_per_frame);
   Pose pose;
