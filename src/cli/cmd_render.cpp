@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "extract_common.h"
 #include "progress.h"
+#include "up_option.h"
 #include "keypose/io.h"
 #include "keypose/render.h"
 
@@ -102,10 +103,7 @@ void add_render_command(CLI::App& app, Context& ctx) {
                   "Camera: front (looking along -Z), side (from +X) or auto (across the larger "
                   "horizontal spread of the motion)")
       ->capture_default_str();
-  cmd->add_option("--up", opts->up,
-                  "Up axis of the skeleton: y, z, or auto (from the rest pose, docs/conventions.md; a "
-                  "warning and +Y when it cannot decide)")
-      ->capture_default_str();
+  add_up_option(*cmd, opts->up);
   cmd->add_option("--per-row", opts->per_row, "Poses per row before wrapping (0: one row)")->capture_default_str();
   cmd->add_option("--height", opts->height, "Pixels for the motion's whole height (one scale for all poses)")
       ->check(CLI::Range(10.0, 4000.0))

@@ -17,6 +17,7 @@
 #include "extract_common.h"
 #include "position_common.h"
 #include "progress.h"
+#include "up_option.h"
 #include "keypose/io.h"
 #include "keypose/position_error.h"
 #include "keypose/render.h"
@@ -258,10 +259,7 @@ void add_report_command(CLI::App& app, Context& ctx) {
   cmd->add_option("-o,--output", opts->output, "HTML file to write")->required();
   cmd->add_option("--view", opts->view, "Camera of the strip and the player: front, side or auto")
       ->capture_default_str();
-  cmd->add_option("--up", opts->up,
-                  "Up axis of the skeleton: y, z, or auto (from the rest pose, docs/conventions.md; a "
-                  "warning and +Y when it cannot decide)")
-      ->capture_default_str();
+  add_up_option(*cmd, opts->up);
   cmd->add_option("--decimals", opts->decimals, "Digits kept of each embedded coordinate")
       ->check(CLI::Range(0, 6))
       ->capture_default_str();
