@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -43,6 +45,32 @@ TEST(CliCompare, KeysOptionAndTextTable) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("optimal"), std::string::npos);
   EXPECT_NE(r.out.find("keys: 8"), std::string::npos);
+}
+
+// --objective position applies to the optimal row only: its mean cm is the lowest of all rows,
+// and the other selectors are unaffected.
+TEST(CliCompare, OptimalPositionObjective) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const std::string file = (dir / "cmu/02_03.bvh").string();
+  auto e = test::run_cli({"compare", file, "--keys", "8", "--methods", "uniform,greedy,optimal", "--json"});
+  auto p = test::run_cli({"compare", file, "--keys", "8", "--methods", "uniform,greedy,optimal", "--json",
+                          "--objective", "position"});
+  ASSERT_EQ(e.code, 0) << e.err;
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto je = nlohmann::json::parse(e.out);
+  const auto jp = nlohmann::json::parse(p.out);
+  ASSERT_EQ(jp["methods"].size(), 3u);
+  double best_other = 1e300;
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(jp["methods"][i]["keys"], je["methods"][i]["keys"]);  // uniform, greedy unchanged
+    best_other = std::min(best_other, jp["methods"][i]["position_mean_cm"].get<double>());
+  }
+  const auto& opt = jp["methods"][2];
+  EXPECT_EQ(opt["method"], "optimal");
+  EXPECT_TRUE(opt["params"].contains("position_mean_cm"));
+  EXPECT_LE(opt["position_mean_cm"].get<double>(), best_other * (1 + 1e-9));
+  EXPECT_LE(opt["position_mean_cm"].get<double>(), je["methods"][2]["position_mean_cm"].get<double>() * (1 + 1e-9));
+  EXPECT_EQ(test::run_cli({"compare", file, "--objective", "cm"}).code, 1);
 }
 
 TEST(CliCompare, Errors) {

@@ -31,6 +31,8 @@ struct CompareOptions {
   std::string skeleton;
   double fps = 0;
   bool json = false;
+  std::string objective;         // --objective for the optimal row (empty: e)
+  std::size_t max_segment = 0;   // --max-segment for the optimal row, --objective position only
 };
 
 ExtractCliOptions extract_options(const CompareOptions& o, const std::string& method, std::size_t keys) {
@@ -39,6 +41,10 @@ ExtractCliOptions extract_options(const CompareOptions& o, const std::string& me
   e.keep_tpose = o.keep_tpose;
   e.method = method;
   e.keys = keys;
+  if (method == "optimal") {  // the other selectors have no objective to choose
+    e.objective = o.objective;
+    e.max_segment = o.max_segment;
+  }
   e.interp = o.interp;
   e.unwrap = o.unwrap;
   e.seed = o.seed;
@@ -154,6 +160,11 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne)")->default_val(1);
   cmd->add_option("--unit-cm", opts->unit_cm, "Centimetres per skeleton unit (default: CMU, 2.54/0.45)");
   cmd->add_flag("--keep-tpose", opts->keep_tpose, "Analyse the CMU T-pose frame 0 too");
+  cmd->add_option("--objective", opts->objective,
+                  "What the optimal row minimises: e (default) or position (cm; slow on long files)")
+      ->check(CLI::IsMember({"e", "position"}));
+  cmd->add_option("--max-segment", opts->max_segment,
+                  "Optimal row with --objective position: at most N frames between two keys");
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
   cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120)")->check(CLI::PositiveNumber);
   cmd->add_flag("--json", opts->json, "Print JSON {\"file\", \"keys\", \"methods\": [...]} (docs/cli.md)");
