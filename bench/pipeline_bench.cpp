@@ -206,11 +206,15 @@ void BM_PositionError(benchmark::State& state) {
 }
 BENCHMARK(BM_PositionError)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// `keypose batch DATA/cmu -o TMP --jobs N --force`, in process: reads, extracts, poses, writes one
+// `keypose batch DATA/cmu -o /dev/shm/... --jobs N --force`, in process: reads, extracts, poses, writes one
 // JSON per file and the summaries. What a user runs; compared with the reference at the end.
 void BM_BatchCli(benchmark::State& state) {
   const Corpus& c = corpus();
-  const fs::path out = fs::temp_directory_path() / "keypose_pipeline_bench";
+  // In memory (/dev/shm) where there is one: every result is written atomically with an fsync,
+  // and what a disk makes of that is not the work measured here.
+  std::error_code shm_ec;
+  const fs::path out_root = fs::is_directory("/dev/shm", shm_ec) ? fs::path("/dev/shm") : fs::temp_directory_path();
+  const fs::path out = out_root / "keypose_pipeline_bench";
   const std::string dir = bench::cmu_bvh_files().front().parent_path().string();
   const std::string jobs = std::to_string(state.range(0));
   const std::vector<std::string> args{"keypose", "batch", dir, "-o", out.string(), "--jobs", jobs, "--force"};

@@ -2,7 +2,11 @@
 
 #if defined(__GLIBC__)
 #include <malloc.h>
+#include <sys/mman.h>
 #endif
+
+#include <cstdint>
+#include <cstdlib>
 
 #include <unistd.h>
 
@@ -21,6 +25,21 @@ void keep_freed_memory_for_reuse() noexcept {
   constexpr int kTrimThresholdBytes = 1 << 30;    // free heap kept before it is given back
   mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes);
   mallopt(M_TRIM_THRESHOLD, kTrimThresholdBytes);
+  // One arena for all threads, so that the heap prepared below serves the batch workers too
+  // (their allocations are few and large: no contention to speak of).
+  mallopt(M_ARENA_MAX, 1);
+  // First touches of fresh heap pages cost ~15 us each on a VM (page faults), a third of a short
+  // batch. Grow the heap once and ask for transparent huge pages on it (Linux "madvise" mode):
+  // then the first touch maps 2 MB at a time. The block goes back to malloc at once and, with
+  // the trim threshold above, stays in the heap for the files' buffers.
+  constexpr std::size_t kPreparedHeapBytes = std::size_t{64} << 20;
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+  if (void* block = std::malloc(kPreparedHeapBytes)) {
+    const auto begin = (reinterpret_cast<std::uintptr_t>(block) + kHugePage - 1) & ~(kHugePage - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(block) + kPreparedHeapBytes) & ~(kHugePage - 1);
+    if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    std::free(block);
+  }
 #endif
 }
 

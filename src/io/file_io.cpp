@@ -36,9 +36,8 @@ Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
       return fail(ErrorCode::kLimit, path.string(), 0, 0,
                   fmt::format("file is larger than the limit of {} bytes", max_bytes));
     }
-    data.resize(size);
-    const std::size_t n = std::fread(data.data(), 1, size, f);
-    data.resize(n);
+    // Read straight into the string's storage: resize() would first zero all of it.
+    data.resize_and_overwrite(size, [f](char* p, std::size_t n) { return std::fread(p, 1, n, f); });
   }
   // Pipes and files that grew since fstat: read the rest in chunks.
   char buf[1 << 16];
