@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -47,6 +48,35 @@ Motion keyed(const std::vector<std::size_t>& keys, std::uint64_t seed) {
     }
   }
   return m;
+}
+
+// kth_smallest is exactly the k-th value of the sorted input, for every k, on inputs that put
+// many values in one bucket (duplicates, zeros, values a hair apart) and on signed values.
+TEST(KthSmallest, EqualsSortedOrder) {
+  std::mt19937_64 rng(5);
+  std::vector<std::vector<double>> inputs;
+  std::exponential_distribution<double> cm(0.5);
+  std::vector<double> v(5000);
+  for (double& x : v) x = cm(rng);
+  inputs.push_back(v);
+  std::normal_distribution<double> signed_values(0.0, 100.0);
+  for (double& x : v) x = signed_values(rng);
+  inputs.push_back(v);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = i % 3 == 0 ? 0.0 : 1.0 + static_cast<double>(i % 7) * 1e-12;
+  inputs.push_back(v);
+  inputs.push_back({42.0});
+  inputs.push_back({-0.0, 0.0, -1e-300, 1e300, -1e300, 5e-324});
+  for (const auto& input : inputs) {
+    std::vector<double> sorted = input;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t step = std::max<std::size_t>(1, input.size() / 97);
+    for (std::size_t k = 0; k < input.size(); k += step) {
+      std::vector<double> work = input;
+      ASSERT_EQ(kth_smallest(work, k), sorted[k]) << "k " << k << " of " << input.size();
+    }
+    std::vector<double> work = input;
+    EXPECT_EQ(kth_smallest(work, input.size() - 1), sorted.back());
+  }
 }
 
 TEST(PositionError, IdenticalMotionsHaveNoError) {

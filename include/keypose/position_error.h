@@ -5,6 +5,7 @@
 // channels, which an animator cannot read; this is the measure of ACL and of production tools.
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,6 +51,12 @@ struct PositionError {
   double angle_mean_deg = 0.0;        ///< mean over frames x joints (joints with rotations)
   double angle_max_deg = 0.0;
 };
+
+/// The k-th smallest of values (k 0-based, k < values.size(), no NaN): what std::nth_element
+/// gives, in two passes instead of its ~10 ns per value. Values are bucketed by the top 16 bits
+/// of an order-preserving key of their bits; only the bucket holding rank k is then selected
+/// exactly. Reorders values.
+double kth_smallest(std::span<double> values, std::size_t k);
 
 /// Compares two motions on the same skeleton frame by frame. kMismatch when the skeletons' channel
 /// counts or the frame counts differ; kInvalidArgument when unit_cm <= 0 or there are no frames.

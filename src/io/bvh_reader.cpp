@@ -104,6 +104,18 @@ class Cursor {
     return t;
   }
 
+  // The motion section's common case, at the cursor (space already skipped): a short decimal
+  // followed by space, a brace or the end (see number()). True and past it, or false with the
+  // cursor unmoved, for number() to parse or to report.
+  bool short_decimal(double& value) noexcept {
+    double v = 0.0;
+    const char* e = io::parse_short_decimal(p_, end_, v);
+    if (e == nullptr || (e != end_ && !is_space(*e) && !is_brace(*e))) return false;
+    p_ = e;
+    value = v;
+    return true;
+  }
+
   // Parses one number at the cursor (after skipping space). The number must end at space, a
   // brace or the end of input, so "0.0-7.5" is an error rather than two numbers.
   template <typename T>
@@ -115,12 +127,7 @@ class Cursor {
     }
     if constexpr (std::is_same_v<T, double>) {
       // Nearly every number of a motion section ("-12.345678"): same bits as from_chars, faster.
-      double fast = 0.0;
-      const char* e = io::parse_short_decimal(p_, end_, fast);
-      if (e != nullptr && (e == end_ || is_space(*e) || is_brace(*e))) {
-        p_ = e;
-        return fast;
-      }
+      if (double fast = 0.0; short_decimal(fast)) return fast;
     }
     const char* start = p_;
     const char* q = p_;
@@ -470,6 +477,7 @@ class BvhParser {
                                       "frame {} is incomplete",
                                       i, total, n_frames, channels, i / channels));
       }
+      if (cur_.short_decimal(out[i])) continue;  // the common case, without a Result per value
       auto v = cur_.number<double>("a channel value");
       if (!v) return std::unexpected(v.error());
       out[i] = *v;

@@ -4,6 +4,9 @@
 #include "keypose/position_error.h"
 
 #include <algorithm>
+#include <bit>
+#include <cassert>
+#include <cstdint>
 #include <array>
 #include <cmath>
 #include <fmt/format.h>
@@ -41,6 +44,30 @@ bool has_rotation(const Joint& j) {
 }
 
 }  // namespace
+
+double kth_smallest(std::span<double> values, std::size_t k) {
+  assert(k < values.size());
+  // Order-preserving key of a double's bits: negative numbers reversed, positive ones above them.
+  const auto key = [](double v) {
+    const auto bits = std::bit_cast<std::uint64_t>(v);
+    return (bits >> 63) != 0 ? ~bits : bits | (std::uint64_t{1} << 63);
+  };
+  constexpr int kBucketBits = 16;
+  constexpr int kShift = 64 - kBucketBits;
+  std::vector<std::uint32_t> count(std::size_t{1} << kBucketBits, 0);
+  for (const double v : values) ++count[key(v) >> kShift];
+  std::size_t bucket = 0;
+  std::size_t below = 0;  // values in the buckets before `bucket`
+  while (below + count[bucket] <= k) below += count[bucket++];
+  // Gather that bucket's values at the front and select among them.
+  std::size_t n = 0;
+  for (const double v : values) {
+    if ((key(v) >> kShift) == bucket) values[n++] = v;
+  }
+  const auto nth = values.begin() + static_cast<std::ptrdiff_t>(k - below);
+  std::nth_element(values.begin(), nth, values.begin() + static_cast<std::ptrdiff_t>(n));
+  return *nth;
+}
 
 Result<PositionError> position_error(const Motion& original, const Motion& reconstructed,
                                      const PositionErrorOptions& options) {
@@ -105,9 +132,7 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   if (e.max_cm == 0.0) e.worst = {0, 0, sk.joints.empty() ? "" : sk.joints[0].name, 0.0};
   // Nearest-rank 95th percentile: the ceil(0.95 N)-th smallest value.
   const auto rank = static_cast<std::size_t>(std::ceil(0.95 * count));
-  const auto nth = all.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(rank, 1) - 1);
-  std::nth_element(all.begin(), nth, all.end());
-  e.p95_cm = *nth;
+  e.p95_cm = kth_smallest(all, std::max<std::size_t>(rank, 1) - 1);
   if (!options.angles) return e;
 
   // Angular error of each joint's local rotation, via quaternions (q and -q are the same
