@@ -1,9 +1,13 @@
 #pragma once
 // Rebuilding a motion from its key frames.
 
+#include <array>
 #include <cstddef>
 #include <span>
+#include <utility>
+#include <vector>
 
+#include "keypose/kinematics.h"
 #include "keypose/motion.h"
 
 namespace keypose {
@@ -22,6 +26,35 @@ struct ReconstructOptions {
 
 /// The frames of motion [first, first + count) as a motion of their own (same skeleton).
 Motion slice_frames(const Motion& motion, std::size_t first, std::size_t count);
+
+/// The frames between two keys, rebuilt one at a time into caller storage exactly as
+/// reconstruct() rebuilds them (reconstruct() is built on it): for callers that try many
+/// segments without building whole motions (optimal --objective position). Holds a reference to
+/// the motion, which must outlive it; one instance per thread.
+class SegmentInterpolator {
+ public:
+  SegmentInterpolator(const Motion& motion, const ReconstructOptions& options);
+  /// Starts the segment between key frames a < b (their rotations, for slerp, are computed here).
+  void set_segment(std::size_t a, std::size_t b);
+  /// Writes frame a + offset (0 < offset < b - a) of the current segment into out, which holds
+  /// motion.channels() values.
+  void frame(std::size_t offset, std::span<double> out) const;
+
+ private:
+  struct SlerpJoint {
+    const Joint* joint;
+    std::array<std::size_t, 3> cols;
+    EulerOrder order;
+  };
+  const Motion& motion_;
+  ReconstructOptions options_;
+  std::vector<bool> is_rotation_;  // per channel
+  std::vector<bool> slerped_;      // per channel: written by a slerp joint
+  std::vector<SlerpJoint> slerp_joints_;
+  std::vector<std::pair<Quat, Quat>> ends_;  // per slerp joint: rotation at a and at b
+  std::size_t a_ = 0;
+  std::size_t b_ = 0;
+};
 
 /// A motion with motion.frames frames whose key frames equal the original's and whose other frames
 /// are interpolated. keys: sorted unique frame indices of motion, first 0 and last frames-1.

@@ -64,59 +64,66 @@ Motion slice_frames(const Motion& motion, std::size_t first, std::size_t count) 
   return out;
 }
 
-Motion reconstruct(const Motion& motion, std::span<const std::size_t> keys, const ReconstructOptions& options) {
-  assert(!keys.empty() && keys.front() == 0 && keys.back() + 1 == motion.frames);
-  Motion out = motion;
-  const std::size_t w = motion.channels();
-  std::vector<bool> is_rot(w, false);
+SegmentInterpolator::SegmentInterpolator(const Motion& motion, const ReconstructOptions& options)
+    : motion_(motion), options_(options), is_rotation_(motion.channels(), false), slerped_(motion.channels(), false) {
   for (const Joint& j : motion.skeleton.joints) {
-    for (std::size_t c = 0; c < j.channels.size(); ++c) is_rot[j.first_channel + c] = is_rotation(j.channels[c]);
+    for (std::size_t c = 0; c < j.channels.size(); ++c) is_rotation_[j.first_channel + c] = is_rotation(j.channels[c]);
   }
   // Joints that slerp handles (three distinct rotation axes); the rest is interpolated linearly.
-  struct SlerpJoint {
-    const Joint* joint;
-    std::array<std::size_t, 3> cols;
-    EulerOrder order;
-  };
-  std::vector<SlerpJoint> slerp_joints;
-  std::vector<bool> slerped(w, false);
   if (options.interpolation == Interpolation::kSlerp) {
     for (const Joint& j : motion.skeleton.joints) {
       SlerpJoint sj{&j, {}, EulerOrder::kXYZ};
       if (euler_channels(j, sj.cols, sj.order)) {
-        slerp_joints.push_back(sj);
-        for (std::size_t c : sj.cols) slerped[c] = true;
+        slerp_joints_.push_back(sj);
+        for (std::size_t c : sj.cols) slerped_[c] = true;
       }
     }
   }
+  ends_.resize(slerp_joints_.size());
+}
 
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
-    const std::size_t a = keys[k];
-    const std::size_t b = keys[k + 1];
-    const auto fa = motion.frame(a);
-    const auto fb = motion.frame(b);
-    std::vector<std::pair<Quat, Quat>> ends;
-    for (const SlerpJoint& sj : slerp_joints) ends.emplace_back(joint_rotation(*sj.joint, fa), joint_rotation(*sj.joint, fb));
-    for (std::size_t f = a + 1; f < b; ++f) {
-      const double t = static_cast<double>(f - a) / static_cast<double>(b - a);
-      auto dst = out.frame(f);
-      for (std::size_t c = 0; c < w; ++c) {
-        if (slerped[c]) continue;
-        double d = fb[c] - fa[c];
-        if (options.unwrap_angles && is_rot[c]) d = wrap180(d);
-        dst[c] = fa[c] + t * d;
-      }
-      for (std::size_t s = 0; s < slerp_joints.size(); ++s) {
-        const SlerpJoint& sj = slerp_joints[s];
-        const auto e = quat_to_euler(sj.order, interpolate_rotation(ends[s].first, ends[s].second, t));
-        for (std::size_t n = 0; n < 3; ++n) {
-          // The same rotation, written with the angles nearest the linear in-between, so that the
-          // curves stay continuous with the keys' own values.
-          const double lin = fa[sj.cols[n]] + t * (fb[sj.cols[n]] - fa[sj.cols[n]]);
-          dst[sj.cols[n]] = nearest_turn(e[n], lin);
-        }
-      }
+void SegmentInterpolator::set_segment(std::size_t a, std::size_t b) {
+  assert(a < b && b < motion_.frames);
+  a_ = a;
+  b_ = b;
+  const auto fa = motion_.frame(a);
+  const auto fb = motion_.frame(b);
+  for (std::size_t s = 0; s < slerp_joints_.size(); ++s) {
+    ends_[s] = {joint_rotation(*slerp_joints_[s].joint, fa), joint_rotation(*slerp_joints_[s].joint, fb)};
+  }
+}
+
+void SegmentInterpolator::frame(std::size_t offset, std::span<double> dst) const {
+  assert(offset > 0 && a_ + offset < b_ && dst.size() == motion_.channels());
+  const auto fa = motion_.frame(a_);
+  const auto fb = motion_.frame(b_);
+  const double t = static_cast<double>(offset) / static_cast<double>(b_ - a_);
+  const std::size_t w = dst.size();
+  for (std::size_t c = 0; c < w; ++c) {
+    if (slerped_[c]) continue;
+    double d = fb[c] - fa[c];
+    if (options_.unwrap_angles && is_rotation_[c]) d = wrap180(d);
+    dst[c] = fa[c] + t * d;
+  }
+  for (std::size_t s = 0; s < slerp_joints_.size(); ++s) {
+    const SlerpJoint& sj = slerp_joints_[s];
+    const auto e = quat_to_euler(sj.order, interpolate_rotation(ends_[s].first, ends_[s].second, t));
+    for (std::size_t n = 0; n < 3; ++n) {
+      // The same rotation, written with the angles nearest the linear in-between, so that the
+      // curves stay continuous with the keys' own values.
+      const double lin = fa[sj.cols[n]] + t * (fb[sj.cols[n]] - fa[sj.cols[n]]);
+      dst[sj.cols[n]] = nearest_turn(e[n], lin);
     }
+  }
+}
+
+Motion reconstruct(const Motion& motion, std::span<const std::size_t> keys, const ReconstructOptions& options) {
+  assert(!keys.empty() && keys.front() == 0 && keys.back() + 1 == motion.frames);
+  Motion out = motion;  // key frames are the original's; the others are overwritten below
+  SegmentInterpolator segment(motion, options);
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    segment.set_segment(keys[k], keys[k + 1]);
+    for (std::size_t f = keys[k] + 1; f < keys[k + 1]; ++f) segment.frame(f - keys[k], out.frame(f));
   }
   return out;
 }

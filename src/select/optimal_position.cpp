@@ -29,8 +29,8 @@
 #include <cstdint>
 #include <fmt/format.h>
 #include <limits>
-#include <numbers>
 #include <thread>
+#include <optional>
 #include <vector>
 
 #include "keypose/kinematics.h"
@@ -41,95 +41,6 @@ namespace keypose {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-
-// The slerp arithmetic of reconstruct() (src/reconstruct/reconstruct.cpp), step for step, so that
-// the frames posed here are the frames reconstruct() returns, to the last bit where possible.
-struct Q {
-  double w = 1, x = 0, y = 0, z = 0;
-};
-
-Q mul(const Q& a, const Q& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
-}
-
-Q axis_q(int axis, double deg) {
-  const double h = 0.5 * deg * kDegToRad;
-  Q q{std::cos(h), 0, 0, 0};
-  const double s = std::sin(h);
-  if (axis == 0) q.x = s;
-  if (axis == 1) q.y = s;
-  if (axis == 2) q.z = s;
-  return q;
-}
-
-using M3 = std::array<std::array<double, 3>, 3>;
-
-M3 q_matrix(const Q& q) {
-  const double w = q.w, x = q.x, y = q.y, z = q.z;
-  return {{{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
-           {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
-           {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}}};
-}
-
-Q q_slerp(Q a, Q b, double t) {
-  double d = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
-  if (d < 0) {
-    b = {-b.w, -b.x, -b.y, -b.z};
-    d = -d;
-  }
-  double wa = 1 - t;
-  double wb = t;
-  if (d < 0.9995) {
-    const double th = std::acos(d);
-    const double s = std::sin(th);
-    wa = std::sin((1 - t) * th) / s;
-    wb = std::sin(t * th) / s;
-  }
-  Q r{wa * a.w + wb * b.w, wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z};
-  const double n = std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
-  return {r.w / n, r.x / n, r.y / n, r.z / n};
-}
-
-double nearest_turn(double deg, double ref) { return deg - 360.0 * std::round((deg - ref) / 360.0); }
-double wrap180(double d) { return d - 360.0 * std::round(d / 360.0); }
-
-std::array<double, 3> to_euler(const M3& r, const std::array<int, 3>& ax) {
-  const auto i = static_cast<std::size_t>(ax[0]);
-  const auto j = static_cast<std::size_t>(ax[1]);
-  const auto k = static_cast<std::size_t>(ax[2]);
-  const double e = ((ax[1] - ax[0] + 3) % 3 == 1) ? 1.0 : -1.0;
-  const double s2 = std::clamp(e * r[i][k], -1.0, 1.0);
-  const double a2 = std::asin(s2);
-  double a1 = 0;
-  double a3 = 0;
-  if (std::abs(s2) < 1.0 - 1e-12) {
-    a1 = std::atan2(-e * r[j][k], r[k][k]);
-    a3 = std::atan2(-e * r[i][j], r[i][i]);
-  } else {
-    a1 = std::atan2(e * r[k][j], r[j][j]);
-  }
-  return {a1 * kRadToDeg, a2 * kRadToDeg, a3 * kRadToDeg};
-}
-
-struct SlerpJoint {
-  std::array<std::size_t, 3> cols;
-  std::array<int, 3> axes;
-};
-
-bool euler_channels(const Joint& joint, SlerpJoint& sj) {
-  std::size_t n = 0;
-  for (std::size_t c = 0; c < joint.channels.size(); ++c) {
-    if (!is_rotation(joint.channels[c])) continue;
-    if (n == 3) return false;
-    sj.cols[n] = joint.first_channel + c;
-    sj.axes[n] = channel_axis(joint.channels[c]);
-    ++n;
-  }
-  return n == 3 && sj.axes[0] != sj.axes[1] && sj.axes[1] != sj.axes[2] && sj.axes[0] != sj.axes[2];
-}
 
 double distance(const Vec3& a, const Vec3& b) noexcept {
   const double dx = a.x - b.x;
@@ -143,21 +54,8 @@ class PositionSegmentCost {
  public:
   PositionSegmentCost(const Motion& motion, const ReconstructOptions& options)
       : motion_(motion), options_(options), channels_(motion.channels()),
-        joints_(motion.skeleton.joints.size()), points_(fk_point_count(motion.skeleton)),
-        is_rot_(channels_, false), slerped_(channels_, false) {
+        joints_(motion.skeleton.joints.size()), points_(fk_point_count(motion.skeleton)) {
     world_positions(motion, original_);
-    for (const Joint& j : motion.skeleton.joints) {
-      for (std::size_t c = 0; c < j.channels.size(); ++c) is_rot_[j.first_channel + c] = is_rotation(j.channels[c]);
-    }
-    if (options.interpolation == Interpolation::kSlerp) {
-      for (const Joint& j : motion.skeleton.joints) {
-        SlerpJoint sj{};
-        if (euler_channels(j, sj)) {
-          slerp_joints_.push_back(sj);
-          for (std::size_t c : sj.cols) slerped_[c] = true;
-        }
-      }
-    }
   }
 
   // Per-thread buffers, so that operator() allocates nothing.
@@ -167,7 +65,7 @@ class PositionSegmentCost {
     std::array<std::size_t, kFkLanes> offsets{};
     std::vector<double> out;      // forward_kinematics_lanes output
     std::vector<double> rotations;
-    std::vector<std::pair<Q, Q>> ends;
+    std::optional<SegmentInterpolator> segment;  // the frames reconstruct() would rebuild
     std::size_t posed = 0;  // frames posed so far (statistics)
   };
 
@@ -177,7 +75,7 @@ class PositionSegmentCost {
     for (std::size_t l = 0; l < kFkLanes; ++l) s.rows[l] = s.frames.data() + l * channels_;
     s.out.assign(joints_ * 3 * kFkLanes, 0.0);
     s.rotations.assign(joints_ * 9 * kFkLanes, 0.0);
-    s.ends.assign(slerp_joints_.size(), {});
+    s.segment.emplace(motion_, options_);
     return s;
   }
 
@@ -186,18 +84,7 @@ class PositionSegmentCost {
   double operator()(std::size_t a, std::size_t b, double limit, Scratch& s) const {
     const std::size_t len = b - a;
     if (len < 2) return 0.0;
-    const auto fa = motion_.frame(a);
-    const auto fb = motion_.frame(b);
-    for (std::size_t k = 0; k < slerp_joints_.size(); ++k) {
-      const SlerpJoint& sj = slerp_joints_[k];
-      Q qa;
-      Q qb;
-      for (std::size_t m = 0; m < 3; ++m) {
-        qa = mul(qa, axis_q(sj.axes[m], fa[sj.cols[m]]));
-        qb = mul(qb, axis_q(sj.axes[m], fb[sj.cols[m]]));
-      }
-      s.ends[k] = {qa, qb};
-    }
+    s.segment->set_segment(a, b);
     std::size_t top = 1;
     while (top < len) top *= 2;
     double sum = 0.0;
@@ -206,7 +93,7 @@ class PositionSegmentCost {
     // posed kFkLanes at a time and added in that order.
     for (std::size_t h = top / 2; h >= 1; h /= 2) {
       for (std::size_t o = h; o < len; o += 2 * h) {
-        interpolate(o, len, fa, fb, s, lanes);
+        s.segment->frame(o, std::span<double>(s.frames.data() + lanes * channels_, channels_));
         s.offsets[lanes++] = o;
         if (lanes == kFkLanes) {
           sum += pose_lanes(a, lanes, s, limit - sum);
@@ -222,27 +109,6 @@ class PositionSegmentCost {
   [[nodiscard]] std::size_t joints() const noexcept { return joints_; }
 
  private:
-  // Writes the rebuilt frame at offset of a segment of length len into lane `lane`.
-  void interpolate(std::size_t offset, std::size_t len, std::span<const double> fa, std::span<const double> fb,
-                   Scratch& s, std::size_t lane) const {
-    const double t = static_cast<double>(offset) / static_cast<double>(len);
-    double* dst = s.frames.data() + lane * channels_;
-    for (std::size_t c = 0; c < channels_; ++c) {
-      if (slerped_[c]) continue;
-      double d = fb[c] - fa[c];
-      if (options_.unwrap_angles && is_rot_[c]) d = wrap180(d);
-      dst[c] = fa[c] + t * d;
-    }
-    for (std::size_t k = 0; k < slerp_joints_.size(); ++k) {
-      const SlerpJoint& sj = slerp_joints_[k];
-      const auto e = to_euler(q_matrix(q_slerp(s.ends[k].first, s.ends[k].second, t)), sj.axes);
-      for (std::size_t m = 0; m < 3; ++m) {
-        const double lin = fa[sj.cols[m]] + t * (fb[sj.cols[m]] - fa[sj.cols[m]]);
-        dst[sj.cols[m]] = nearest_turn(e[m], lin);
-      }
-    }
-  }
-
   // Poses the first `lanes` lanes together and returns the sum of their costs, in lane order
   // (stopping once it exceeds limit: the caller then drops the segment).
   double pose_lanes(std::size_t a, std::size_t lanes, Scratch& s, double limit) const {
@@ -270,9 +136,6 @@ class PositionSegmentCost {
   std::size_t joints_;
   std::size_t points_;
   std::vector<Vec3> original_;
-  std::vector<bool> is_rot_;
-  std::vector<bool> slerped_;
-  std::vector<SlerpJoint> slerp_joints_;
 };
 
 double objective_of(const PositionSegmentCost& cost, std::span<const std::size_t> keys,
