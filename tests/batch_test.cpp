@@ -224,6 +224,17 @@ TEST(BatchCli, ResultIsTheExtractJson) {
     j->erase("timing_ms");  // wall-clock times differ from run to run
   }
   EXPECT_EQ(from_batch, from_extract);
+
+  // With --angles both carry the same angular errors per joint.
+  auto ba = test::run_cli({"batch", file.string(), "-o", (root / "angles").string(), "--angles"});
+  ASSERT_EQ(ba.code, 0) << ba.err;
+  auto ea = test::run_cli({"extract", file.string(), "--json", "--angles"});
+  ASSERT_EQ(ea.code, 0) << ea.err;
+  const Json batch_angles = Json::parse(slurp(root / "angles/09_02.bvh.json"))["error"];
+  const Json extract_angles = Json::parse(ea.out)["error"];
+  ASSERT_TRUE(batch_angles.contains("joint_angles"));
+  EXPECT_EQ(batch_angles["joint_angles"], extract_angles["joint_angles"]);
+  EXPECT_EQ(batch_angles["angle_max_deg"], extract_angles["angle_max_deg"]);
 }
 
 TEST(BatchCli, ShardsCoverEveryFileOnceAndMergeIntoOneSummary) {
