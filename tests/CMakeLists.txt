@@ -55,4 +55,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh AND TARGET keypose_rende
                    ${CMAKE_CURRENT_BINARY_DIR}/browser_report_firefox)
   set_tests_properties(browser_report_firefox PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP:"
                        PASS_REGULAR_EXPRESSION "browser test: all checks passed")
+  # Both run `npm ci` in tests/browser on a fresh checkout; npm ci empties node_modules first, so
+  # two at once break each other (seen on a fresh clone with ctest -j2): one at a time.
+  set_tests_properties(browser_report browser_report_firefox PROPERTIES RESOURCE_LOCK keypose_browser_node_modules)
 endif()
