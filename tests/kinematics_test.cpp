@@ -300,7 +300,7 @@ TEST(KinematicsData, LanesMatchScalarOnEveryFile) {
     std::vector<Vec3> points(fk_point_count(sk));
     std::vector<Mat3> rot(nj);
     std::vector<double> out(nj * 3 * kFkLanes);
-    std::vector<double> scratch(nj * 9 * kFkLanes);
+    std::vector<double> scratch(fk_lanes_scratch_size(sk));
     double worst = 0.0;
     std::size_t compared = 0;
     // Lanes take frames f, f + 7, f + 14, ... so that neighbouring lanes differ.

@@ -484,14 +484,25 @@ KEYPOSE_INLINE void sincos_deg_lanes(Lanes deg, Lanes& s, Lanes& c) noexcept {
 }
 
 // post_rotate on kFkLanes matrices at once: w[r * 3 + col] holds entry (r, col) of every lane.
-KEYPOSE_INLINE void post_rotate_lanes(Lanes* w, int axis, const Lanes& s, const Lanes& c) noexcept {
-  const int p = (axis + 1) % 3;
-  const int q = (axis + 2) % 3;
+// The axis is a template argument so that every index is a constant and w can stay in
+// registers; with a run-time axis the matrix would live on the stack.
+template <int Axis>
+KEYPOSE_INLINE void post_rotate_lanes(Lanes* w, const Lanes& s, const Lanes& c) noexcept {
+  constexpr int p = (Axis + 1) % 3;
+  constexpr int q = (Axis + 2) % 3;
   for (int r = 0; r < 3; ++r) {
     const Lanes a = w[r * 3 + p];
     const Lanes b = w[r * 3 + q];
     w[r * 3 + p] = c * a + s * b;
     w[r * 3 + q] = c * b - s * a;
+  }
+}
+
+KEYPOSE_INLINE void post_rotate_lanes(Lanes* w, int axis, const Lanes& s, const Lanes& c) noexcept {
+  switch (axis) {
+    case 0: post_rotate_lanes<0>(w, s, c); break;
+    case 1: post_rotate_lanes<1>(w, s, c); break;
+    default: post_rotate_lanes<2>(w, s, c); break;
   }
 }
 
@@ -502,19 +513,49 @@ KEYPOSE_INLINE void post_rotate_lanes(Lanes* w, int axis, const Lanes& s, const 
 // the loader picks one for the CPU at hand (ifunc). Same formulas either way; fused multiply-adds
 // round once instead of twice, so the two differ in the last bits only.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__gnu_linux__)
-#define KEYPOSE_LANES_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define KEYPOSE_LANES_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define KEYPOSE_LANES_CLONES
 #endif
 
+std::size_t fk_lanes_scratch_size(const Skeleton& skeleton) noexcept {
+  std::size_t rotation_channels = 0;
+  for (const Joint& joint : skeleton.joints) {
+    for (const ChannelType type : joint.channels) rotation_channels += is_rotation(type) ? 1 : 0;
+  }
+  return (skeleton.joints.size() * 9 + rotation_channels * 2) * kFkLanes;
+}
+
 KEYPOSE_LANES_CLONES
 void forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* const> frames,
                               std::span<double> out, std::span<double> scratch) noexcept {
+  constexpr std::size_t L = kFkLanes;
   const std::size_t nj = skeleton.joints.size();
-  assert(!frames.empty() && frames.size() <= kFkLanes);
-  assert(out.size() >= nj * 3 * kFkLanes && scratch.size() >= nj * 9 * kFkLanes);
-  std::array<const double*, kFkLanes> rows{};
-  for (std::size_t l = 0; l < kFkLanes; ++l) rows[l] = frames[std::min(l, frames.size() - 1)];
+  assert(!frames.empty() && frames.size() <= L);
+  assert(out.size() >= nj * 3 * L && scratch.size() >= fk_lanes_scratch_size(skeleton));
+  std::array<const double*, L> rows{};
+  for (std::size_t l = 0; l < L; ++l) rows[l] = frames[std::min(l, frames.size() - 1)];
+  double* const world = scratch.data();                // joint j's rotation at j * 9 * L
+  double* const sines = scratch.data() + nj * 9 * L;  // rotation channel r: sin at 2 r L, cos after
+
+  // Pass 1: the sine and cosine of every rotation channel. The polynomials of different channels
+  // are independent, so the processor overlaps them; inside the joint loop below each would wait
+  // on the rotation before it.
+  std::size_t r = 0;
+  for (const Joint& joint : skeleton.joints) {
+    for (std::size_t k = 0; k < joint.channels.size(); ++k) {
+      if (!is_rotation(joint.channels[k])) continue;
+      Lanes s;
+      Lanes c;
+      sincos_deg_lanes(gather(rows, joint.first_channel + k), s, c);
+      store_lanes(sines + r * 2 * L, s);
+      store_lanes(sines + r * 2 * L + L, c);
+      ++r;
+    }
+  }
+
+  // Pass 2: down the hierarchy, world = parent_world * T(t) * R.
+  r = 0;
   for (std::size_t j = 0; j < nj; ++j) {
     const Joint& joint = skeleton.joints[j];
     // Translation from the parent: OFFSET, each position channel replacing its component.
@@ -528,27 +569,25 @@ void forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* 
       for (int i = 0; i < 9; ++i) w[i] = broadcast(i % 4 == 0 ? 1.0 : 0.0);
       for (int a = 0; a < 3; ++a) pos[a] = t[a];
     } else {
-      // world = parent_world * T(t) * R: the joint sits at parent_pos + parent_rot * t.
+      // The joint sits at parent_pos + parent_rot * t.
       const auto p = static_cast<std::size_t>(joint.parent);
-      const double* pw = scratch.data() + p * 9 * kFkLanes;
-      const double* pp = out.data() + p * 3 * kFkLanes;
-      for (int i = 0; i < 9; ++i) w[i] = load_lanes(pw + static_cast<std::size_t>(i) * kFkLanes);
+      const double* pw = world + p * 9 * L;
+      const double* pp = out.data() + p * 3 * L;
+      for (int i = 0; i < 9; ++i) w[i] = load_lanes(pw + static_cast<std::size_t>(i) * L);
       for (int a = 0; a < 3; ++a) {
-        pos[a] = load_lanes(pp + static_cast<std::size_t>(a) * kFkLanes) + w[a * 3] * t[0] + w[a * 3 + 1] * t[1] +
+        pos[a] = load_lanes(pp + static_cast<std::size_t>(a) * L) + w[a * 3] * t[0] + w[a * 3 + 1] * t[1] +
                  w[a * 3 + 2] * t[2];
       }
     }
-    for (std::size_t k = 0; k < joint.channels.size(); ++k) {
-      if (!is_rotation(joint.channels[k])) continue;
-      Lanes s;
-      Lanes c;
-      sincos_deg_lanes(gather(rows, joint.first_channel + k), s, c);
-      post_rotate_lanes(w, channel_axis(joint.channels[k]), s, c);
+    for (const ChannelType type : joint.channels) {
+      if (!is_rotation(type)) continue;
+      post_rotate_lanes(w, channel_axis(type), load_lanes(sines + r * 2 * L), load_lanes(sines + r * 2 * L + L));
+      ++r;
     }
-    double* ow = scratch.data() + j * 9 * kFkLanes;
-    double* op = out.data() + j * 3 * kFkLanes;
-    for (int i = 0; i < 9; ++i) store_lanes(ow + static_cast<std::size_t>(i) * kFkLanes, w[i]);
-    for (int a = 0; a < 3; ++a) store_lanes(op + static_cast<std::size_t>(a) * kFkLanes, pos[a]);
+    double* ow = world + j * 9 * L;
+    double* op = out.data() + j * 3 * L;
+    for (int i = 0; i < 9; ++i) store_lanes(ow + static_cast<std::size_t>(i) * L, w[i]);
+    for (int a = 0; a < 3; ++a) store_lanes(op + static_cast<std::size_t>(a) * L, pos[a]);
   }
 }
 

@@ -84,7 +84,7 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   constexpr std::size_t L = kFkLanes;
   std::vector<double> pa(nj * 3 * L);
   std::vector<double> pb(nj * 3 * L);
-  std::vector<double> rot(nj * 9 * L);
+  std::vector<double> rot(fk_lanes_scratch_size(sk));
 
   PositionError e;
   e.frame_mean_cm.assign(n, 0.0);

@@ -74,7 +74,7 @@ class PositionSegmentCost {
     s.frames.assign(kFkLanes * channels_, 0.0);
     for (std::size_t l = 0; l < kFkLanes; ++l) s.rows[l] = s.frames.data() + l * channels_;
     s.out.assign(joints_ * 3 * kFkLanes, 0.0);
-    s.rotations.assign(joints_ * 9 * kFkLanes, 0.0);
+    s.rotations.assign(fk_lanes_scratch_size(motion_.skeleton), 0.0);
     s.segment.emplace(motion_, options_);
     return s;
   }
