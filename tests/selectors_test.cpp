@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "keypose/features.h"
@@ -18,38 +19,6 @@
 
 namespace keypose {
 namespace {
-
-// A motion whose frames are linear interpolations of a few random key poses: a root with six
-// channels and three rotating joints (15 channels).
-Motion keyed_motion(const std::vector<std::size_t>& keys, std::uint64_t seed) {
-  Motion m;
-  m.frame_time = 1.0 / 120.0;
-  using C = ChannelType;
-  Joint root{"root", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}};
-  m.skeleton.joints.push_back(root);
-  for (int j = 0; j < 3; ++j) {
-    Joint child{"j" + std::to_string(j), j, {0, 10, 0}, {C::kZrotation, C::kXrotation, C::kYrotation},
-                6 + 3 * static_cast<std::size_t>(j), {}};
-    m.skeleton.joints.push_back(child);
-  }
-  const std::size_t c = m.skeleton.channel_count();
-  std::mt19937_64 rng(seed);
-  std::vector<std::vector<double>> poses;
-  for (std::size_t k = 0; k < keys.size(); ++k) {
-    std::vector<double> p(c);
-    for (double& v : p) v = static_cast<double>(rng() % 12000) / 100.0 - 60.0;
-    poses.push_back(p);
-  }
-  m.frames = keys.back() + 1;
-  m.values.resize(m.frames * c);
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
-    for (std::size_t t = keys[k]; t <= keys[k + 1]; ++t) {
-      const double w = static_cast<double>(t - keys[k]) / static_cast<double>(keys[k + 1] - keys[k]);
-      for (std::size_t d = 0; d < c; ++d) m.values[t * c + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
-    }
-  }
-  return m;
-}
 
 // Features of a motion built here: every channel except the root position (no joints dropped).
 FeatureMatrix all_rotations(const Motion& m) {
@@ -106,7 +75,7 @@ void expect_valid(const std::vector<std::size_t>& keys, std::size_t rows, std::s
 const std::vector<std::size_t> kTrueKeys = {0, 9, 23, 41, 52, 70, 99};
 
 TEST(SegmentCost, PrefixSumsEqualDirectSum) {
-  const Motion m = keyed_motion({0, 30, 61}, 7);
+  const Motion m = test::keyed_motion({0, 30, 61}, 3, 7);
   // Perturb so costs are not zero.
   Motion p = m;
   for (std::size_t i = 0; i < p.values.size(); ++i) p.values[i] += std::sin(static_cast<double>(i)) * 3.0;
@@ -120,7 +89,7 @@ TEST(SegmentCost, PrefixSumsEqualDirectSum) {
 }
 
 TEST(Optimal, MatchesBruteForceOnSmallMotion) {
-  Motion m = keyed_motion({0, 5, 13}, 3);
+  Motion m = test::keyed_motion({0, 5, 13}, 3, 3);
   std::mt19937_64 rng(11);
   for (double& v : m.values) v += static_cast<double>(rng() % 1000) / 50.0;
   const std::size_t n = m.frames;  // 14
@@ -145,7 +114,7 @@ TEST(Optimal, MatchesBruteForceOnSmallMotion) {
 }
 
 TEST(Optimal, FindsTheKnownKeysOfAnInterpolatedMotion) {
-  const Motion m = keyed_motion(kTrueKeys, 5);
+  const Motion m = test::keyed_motion(kTrueKeys, 3, 5);
   auto opt = select_optimal(m, kTrueKeys.size());
   ASSERT_TRUE(opt.has_value());
   EXPECT_EQ(opt->keys, kTrueKeys);
@@ -153,7 +122,7 @@ TEST(Optimal, FindsTheKnownKeysOfAnInterpolatedMotion) {
 }
 
 TEST(Greedy, FindsTheKnownKeysOfAnInterpolatedMotion) {
-  const Motion m = keyed_motion(kTrueKeys, 6);
+  const Motion m = test::keyed_motion(kTrueKeys, 3, 6);
   auto g = select_greedy(m, kTrueKeys.size());
   ASSERT_TRUE(g.has_value());
   EXPECT_EQ(g->keys, kTrueKeys);
@@ -161,7 +130,7 @@ TEST(Greedy, FindsTheKnownKeysOfAnInterpolatedMotion) {
 }
 
 TEST(Curve, FindsTheCornersOfAPiecewiseLinearFeatureCurve) {
-  const Motion m = keyed_motion(kTrueKeys, 8);
+  const Motion m = test::keyed_motion(kTrueKeys, 3, 8);
   auto c = select_curve(all_rotations(m), kTrueKeys.size());
   ASSERT_TRUE(c.has_value());
   EXPECT_EQ(c->keys, kTrueKeys);
@@ -222,7 +191,7 @@ TEST(Tsne, SeparatesTwoBlobsExactAndBarnesHut) {
 }
 
 TEST(Selectors, RejectBadBudgets) {
-  const Motion m = keyed_motion({0, 5, 9}, 1);
+  const Motion m = test::keyed_motion({0, 5, 9}, 3, 1);
   const FeatureMatrix f = all_rotations(m);
   EXPECT_FALSE(select_optimal(m, 1).has_value());
   EXPECT_FALSE(select_optimal(m, 11).has_value());
@@ -230,6 +199,36 @@ TEST(Selectors, RejectBadBudgets) {
   EXPECT_FALSE(select_curve(f, 11).has_value());
   EXPECT_FALSE(select_kmeans(f, {.key_count = 0}).has_value());
   EXPECT_EQ(select_optimal(m, 10)->keys.size(), 10u);  // every frame
+}
+
+// The one argument check of every budgeted selector: both messages, and the bounds that pass.
+TEST(Selectors, KeyBudgetCheck) {
+  auto few = check_key_budget(1, 2);
+  ASSERT_FALSE(few.has_value());
+  EXPECT_EQ(few.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_EQ(few.error().message, "key frame selection needs at least 2 frames, got 1");
+  EXPECT_EQ(check_frame_count(0).error().message, "key frame selection needs at least 2 frames, got 0");
+  auto low = check_key_budget(10, 1);
+  ASSERT_FALSE(low.has_value());
+  EXPECT_EQ(low.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_EQ(low.error().message, "key count must be between 2 and the 10 analysed frames, got 1");
+  EXPECT_EQ(check_key_budget(10, 11).error().message, "key count must be between 2 and the 10 analysed frames, got 11");
+  EXPECT_TRUE(check_key_budget(2, 2).has_value());
+  EXPECT_TRUE(check_key_budget(10, 10).has_value());
+  EXPECT_TRUE(check_frame_count(2).has_value());
+  // The selectors report it as it is.
+  const Motion m = test::keyed_motion({0, 5, 9}, 3, 1);
+  const FeatureMatrix f = all_rotations(m);
+  const std::string too_many = "key count must be between 2 and the 10 analysed frames, got 11";
+  EXPECT_EQ(select_optimal(m, 11).error().message, too_many);
+  EXPECT_EQ(select_optimal_position(m, 11).error().message, too_many);
+  EXPECT_EQ(select_greedy(m, 11).error().message, too_many);
+  EXPECT_EQ(select_curve(f, 11).error().message, too_many);
+  EXPECT_EQ(select_kmeans(f, {.key_count = 11}).error().message, too_many);
+  EXPECT_EQ(select_tsne(f, 11).error().message, too_many);
+  EXPECT_EQ(select_uniform(10, 11).error().message, too_many);
+  EXPECT_EQ(select_cosine_count(f, 11).error().message, too_many);
+  EXPECT_EQ(select_uniform(1, 2).error().message, "key frame selection needs at least 2 frames, got 1");
 }
 
 TEST(SelectorsRealData, ExactBudgetSortedEndsPresentDeterministic) {

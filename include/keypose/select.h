@@ -26,6 +26,15 @@ struct KeySelection {
   bool last_key_added = false;  ///< true when the last row was added so interpolation reaches it
 };
 
+/// The argument check every selector starts with: kInvalidArgument "key frame selection needs at
+/// least 2 frames, got N" when frames < 2 (a key set must hold a first and a different last frame).
+Result<void> check_frame_count(std::size_t frames);
+
+/// The argument check of every selector with a key budget: check_frame_count(frames), then
+/// kInvalidArgument "key count must be between 2 and the N analysed frames, got K" unless
+/// 2 <= key_count <= frames.
+Result<void> check_key_budget(std::size_t frames, std::size_t key_count);
+
 /// The paper's method (Sec. 2, Steps 1-5).
 struct CosineOptions {
   double alpha = 0.95;  ///< similarity threshold, in (-1, 1); a frame with m < alpha is a new key

@@ -11,14 +11,6 @@ namespace keypose {
 
 namespace {
 
-Result<void> check_rows(const FeatureMatrix& features) {
-  if (features.rows < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", features.rows));
-  }
-  return {};
-}
-
 // Steps 1-5 without argument checks.
 KeySelection run_steps(const FeatureMatrix& features, double alpha) {
   KeySelection sel;
@@ -53,17 +45,12 @@ Result<KeySelection> select_cosine(const FeatureMatrix& features, const CosineOp
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("alpha must be in (-1, 1), got {}", options.alpha));
   }
-  if (auto ok = check_rows(features); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_frame_count(features.rows); !ok) return std::unexpected(ok.error());
   return run_steps(features, options.alpha);
 }
 
 Result<KeySelection> select_cosine_count(const FeatureMatrix& features, std::size_t key_count) {
-  if (auto ok = check_rows(features); !ok) return std::unexpected(ok.error());
-  if (key_count < 2 || key_count > features.rows) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", features.rows,
-                            key_count));
-  }
+  if (auto ok = check_key_budget(features.rows, key_count); !ok) return std::unexpected(ok.error());
   // Bisection on alpha: lo gives too few keys, hi too many (or exactly enough). The count is only
   // roughly monotone in alpha, so every tried alpha is remembered and the nearest count wins.
   double lo = -1.0;

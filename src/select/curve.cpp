@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <queue>
 #include <vector>
 
@@ -87,15 +86,7 @@ std::vector<std::size_t> rdp_split_order(std::span<const double> points, std::si
 }
 
 Result<KeySelection> select_curve(const FeatureMatrix& features, std::size_t key_count) {
-  if (features.rows < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", features.rows));
-  }
-  if (key_count < 2 || key_count > features.rows) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", features.rows,
-                            key_count));
-  }
+  if (auto ok = check_key_budget(features.rows, key_count); !ok) return std::unexpected(ok.error());
   KeySelection sel;
   sel.method = "curve";
   double tolerance = 0.0;

@@ -6,7 +6,6 @@
 // A removal changes only the costs of the two neighbours; the loop (greedy_removal.h, shared with
 // the centimetre bound of select_max_error) recomputes just those, so the run is O(n log n * dims).
 
-#include <fmt/format.h>
 #include <vector>
 
 #include "keypose/greedy_removal.h"
@@ -17,14 +16,7 @@ namespace keypose {
 
 Result<KeySelection> select_greedy(const Motion& motion, std::size_t key_count) {
   const std::size_t n = motion.frames;
-  if (n < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", n));
-  }
-  if (key_count < 2 || key_count > n) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", n, key_count));
-  }
+  if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   KeySelection sel;
   sel.method = "greedy";

@@ -4,7 +4,6 @@
 // generator, so a seed always gives the same keys.
 
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <random>
 #include <vector>
@@ -27,15 +26,7 @@ double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x
 Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOptions& options) {
   const std::size_t n = features.rows;
   const std::size_t dims = features.dims;
-  if (n < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", n));
-  }
-  if (options.key_count < 2 || options.key_count > n) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", n,
-                            options.key_count));
-  }
+  if (auto ok = check_key_budget(n, options.key_count); !ok) return std::unexpected(ok.error());
   const std::size_t k = options.key_count - 1;
   const double* x = features.values.data();
   std::mt19937_64 rng(options.seed);

@@ -11,7 +11,6 @@
 // provably exact.
 
 #include <cstdint>
-#include <fmt/format.h>
 #include <limits>
 #include <vector>
 
@@ -19,22 +18,6 @@
 #include "segment_cost.h"
 
 namespace keypose {
-
-namespace {
-
-Result<void> check_budget(std::size_t rows, std::size_t key_count) {
-  if (rows < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", rows));
-  }
-  if (key_count < 2 || key_count > rows) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", rows, key_count));
-  }
-  return {};
-}
-
-}  // namespace
 
 double linear_segment_cost(const Motion& motion, std::size_t i, std::size_t j) {
   // Direct evaluation (used by tests to check the prefix-sum formula).
@@ -54,7 +37,7 @@ double linear_segment_cost(const Motion& motion, std::size_t i, std::size_t j) {
 
 Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count) {
   const std::size_t n = motion.frames;
-  if (auto ok = check_budget(n, key_count); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   const std::size_t nk = key_count;
   constexpr double kInf = std::numeric_limits<double>::infinity();

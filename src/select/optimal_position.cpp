@@ -190,18 +190,6 @@ void refine_keys(const PositionSegmentCost& cost, std::vector<std::size_t>& keys
   }
 }
 
-Result<void> check_budget(std::size_t rows, std::size_t key_count) {
-  if (rows < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", rows));
-  }
-  if (key_count < 2 || key_count > rows) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", rows, key_count));
-  }
-  return {};
-}
-
 }  // namespace
 
 double position_objective(const Motion& motion, std::span<const std::size_t> keys, const ReconstructOptions& reconstruct) {
@@ -213,7 +201,7 @@ double position_objective(const Motion& motion, std::span<const std::size_t> key
 Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t key_count,
                                              const OptimalPositionOptions& options) {
   const std::size_t n = motion.frames;
-  if (auto ok = check_budget(n, key_count); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   if (!(options.unit_cm > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
   }

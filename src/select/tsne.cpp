@@ -327,15 +327,7 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
 }
 
 Result<KeySelection> select_tsne(const FeatureMatrix& features, std::size_t key_count, const TsneOptions& options) {
-  if (features.rows < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", features.rows));
-  }
-  if (key_count < 2 || key_count > features.rows) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", features.rows,
-                            key_count));
-  }
+  if (auto ok = check_key_budget(features.rows, key_count); !ok) return std::unexpected(ok.error());
   auto emb = tsne_embed(features.values, features.rows, features.dims, options);
   if (!emb) return std::unexpected(emb.error());
   KeySelection sel;

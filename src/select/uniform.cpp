@@ -1,7 +1,7 @@
 // Evenly spaced key frames: the simplest baseline for the paper's method.
 
+#include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "keypose/select.h"
 
@@ -13,14 +13,7 @@ std::size_t default_uniform_count(std::size_t rows) noexcept {
 }
 
 Result<KeySelection> select_uniform(std::size_t rows, std::size_t count) {
-  if (rows < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", rows));
-  }
-  if (count < 2 || count > rows) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", rows, count));
-  }
+  if (auto ok = check_key_budget(rows, count); !ok) return std::unexpected(ok.error());
   KeySelection sel;
   sel.method = "uniform";
   sel.params = {{"keys", static_cast<double>(count)}};
