@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -23,25 +24,10 @@
 namespace keypose {
 namespace {
 
-// A root with six channels and `chain` rotating joints in a chain (bones 10 units).
-Motion skeleton_only(int chain) {
-  Motion m;
-  m.frame_time = 1.0 / 120.0;
-  using C = ChannelType;
-  m.skeleton.joints.push_back(
-      {"root", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}});
-  for (int j = 0; j < chain; ++j) {
-    m.skeleton.joints.push_back({"j" + std::to_string(j), j, {0, 10, 0}, {C::kZrotation, C::kXrotation, C::kYrotation},
-                                 6 + 3 * static_cast<std::size_t>(j), {}});
-  }
-  m.skeleton.joints.back().end_sites.push_back({0, 5, 0});
-  return m;
-}
-
 // A random walk in channel space with large steps, so that angles cross +-180 and linear,
 // unwrapped and slerp reconstructions all differ.
 Motion random_motion(std::size_t frames, int chain, std::uint64_t seed) {
-  Motion m = skeleton_only(chain);
+  Motion m = test::chain_skeleton(chain);
   const std::size_t c = m.skeleton.channel_count();
   m.frames = frames;
   m.values.assign(frames * c, 0.0);
@@ -57,30 +43,31 @@ Motion random_motion(std::size_t frames, int chain, std::uint64_t seed) {
   return m;
 }
 
-// Frames interpolated linearly between random key poses.
-Motion keyed_motion(const std::vector<std::size_t>& keys, int chain, std::uint64_t seed) {
-  Motion m = skeleton_only(chain);
-  const std::size_t c = m.skeleton.channel_count();
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> value(-60.0, 60.0);
-  std::vector<std::vector<double>> poses(keys.size(), std::vector<double>(c));
-  for (auto& p : poses)
-    for (double& v : p) v = value(rng);
-  m.frames = keys.back() + 1;
-  m.values.resize(m.frames * c);
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
-    for (std::size_t t = keys[k]; t <= keys[k + 1]; ++t) {
-      const double w = static_cast<double>(t - keys[k]) / static_cast<double>(keys[k + 1] - keys[k]);
-      for (std::size_t d = 0; d < c; ++d) m.values[t * c + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
-    }
-  }
-  return m;
-}
-
 double mean_cm(const Motion& m, const std::vector<std::size_t>& keys, const ReconstructOptions& r) {
   auto e = position_error(m, reconstruct(m, keys, r));
   EXPECT_TRUE(e.has_value());
   return e ? e->mean_cm : -1.0;
+}
+
+// Brute force: the least mean_cm (reconstruction r) over every key set of `count` keys that holds
+// frames 0 and n - 1 and has no segment longer than max_segment frames (0: no bound); infinity
+// when no key set qualifies.
+double brute_force_best_cm(const Motion& m, std::size_t count, const ReconstructOptions& r, std::size_t max_segment = 0) {
+  const std::size_t n = m.frames;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<char> pick(n - 2, 0);  // 1: an interior key
+  std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(count - 2), char{1});
+  do {
+    std::vector<std::size_t> keys{0};
+    for (std::size_t i = 0; i < n - 2; ++i)
+      if (pick[i]) keys.push_back(i + 1);
+    keys.push_back(n - 1);
+    bool within = true;
+    for (std::size_t k = 0; k + 1 < keys.size(); ++k)
+      within = within && (max_segment == 0 || keys[k + 1] - keys[k] <= max_segment);
+    if (within) best = std::min(best, mean_cm(m, keys, r));
+  } while (std::prev_permutation(pick.begin(), pick.end()));
+  return best;
 }
 
 double param(const KeySelection& s, const std::string& name) {
@@ -100,16 +87,7 @@ TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
   for (const ReconstructOptions& r : {kLinear, kUnwrap, kSlerp}) {
     for (std::size_t count = 2; count <= 6; ++count) {
       // Every set of count - 2 interior keys, judged by the library's own position_error.
-      double best = std::numeric_limits<double>::infinity();
-      std::vector<char> pick(n - 2, 0);  // 1: an interior key
-      std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(count - 2), char{1});
-      do {
-        std::vector<std::size_t> keys{0};
-        for (std::size_t i = 0; i < n - 2; ++i)
-          if (pick[i]) keys.push_back(i + 1);
-        keys.push_back(n - 1);
-        best = std::min(best, mean_cm(m, keys, r));
-      } while (std::prev_permutation(pick.begin(), pick.end()));
+      const double best = brute_force_best_cm(m, count, r);
 
       OptimalPositionOptions o;
       o.reconstruct = r;
@@ -138,18 +116,7 @@ TEST(OptimalPosition, SegmentBoundGivesTheBestKeySetWithinIt) {
   const Motion m = random_motion(n, 3, 5);
   for (std::size_t cap : {3u, 4u, 6u}) {
     for (std::size_t count = 4; count <= 6; ++count) {
-      double best = std::numeric_limits<double>::infinity();
-      std::vector<char> pick(n - 2, 0);  // 1: an interior key
-      std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(count - 2), char{1});
-      do {
-        std::vector<std::size_t> keys{0};
-        for (std::size_t i = 0; i < n - 2; ++i)
-          if (pick[i]) keys.push_back(i + 1);
-        keys.push_back(n - 1);
-        bool within = true;
-        for (std::size_t k = 0; k + 1 < keys.size(); ++k) within = within && keys[k + 1] - keys[k] <= cap;
-        if (within) best = std::min(best, mean_cm(m, keys, kLinear));
-      } while (std::prev_permutation(pick.begin(), pick.end()));
+      const double best = brute_force_best_cm(m, count, kLinear, cap);
       OptimalPositionOptions o;
       o.max_segment = cap;
       auto sel = select_optimal_position(m, count, o);
@@ -172,7 +139,7 @@ TEST(OptimalPosition, SegmentBoundGivesTheBestKeySetWithinIt) {
 
 TEST(OptimalPosition, FindsTheKnownKeysAtZeroError) {
   const std::vector<std::size_t> truth = {0, 3, 7, 8, 13};
-  const Motion m = keyed_motion(truth, 3, 11);
+  const Motion m = test::keyed_motion(truth, 3, 11);
   auto sel = select_optimal_position(m, truth.size());
   ASSERT_TRUE(sel.has_value());
   EXPECT_EQ(sel->keys, truth);

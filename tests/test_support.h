@@ -1,18 +1,21 @@
 #pragma once
-// Shared helpers for the tests: where the real data is, the manifest, and running the CLI
-// in-process.
+// Shared helpers for the tests: where the real data is, the manifest, running the CLI
+// in-process, and synthetic motions.
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli.h"
+#include "keypose/motion.h"
 
 namespace keypose::test {
 
@@ -101,6 +104,46 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// A motion with no frames: a root with six channels (position, then ZXY rotation) and `chain`
+/// rotating joints (ZXY) in a chain, bones 10 units along y, the last with an end site 5 units
+/// further (frame_time 1/120 s).
+inline Motion chain_skeleton(int chain) {
+  Motion m;
+  m.frame_time = 1.0 / 120.0;
+  using C = ChannelType;
+  m.skeleton.joints.push_back(
+      {"root", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}});
+  for (int j = 0; j < chain; ++j) {
+    m.skeleton.joints.push_back({"j" + std::to_string(j), j, {0, 10, 0}, {C::kZrotation, C::kXrotation, C::kYrotation},
+                                 6 + 3 * static_cast<std::size_t>(j), {}});
+  }
+  m.skeleton.joints.back().end_sites.push_back({0, 5, 0});
+  return m;
+}
+
+/// A chain_skeleton(chain) motion of keys.back() + 1 frames whose frames are linear
+/// interpolations (every channel) between random key poses at the frames `keys` (sorted, first 0,
+/// values uniform in [-60, 60), seeded), so the keys are known and every other frame is
+/// rebuilt exactly from its two neighbouring keys.
+inline Motion keyed_motion(const std::vector<std::size_t>& keys, int chain, std::uint64_t seed) {
+  Motion m = chain_skeleton(chain);
+  const std::size_t c = m.skeleton.channel_count();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> value(-60.0, 60.0);
+  std::vector<std::vector<double>> poses(keys.size(), std::vector<double>(c));
+  for (auto& p : poses)
+    for (double& v : p) v = value(rng);
+  m.frames = keys.back() + 1;
+  m.values.resize(m.frames * c);
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    for (std::size_t t = keys[k]; t <= keys[k + 1]; ++t) {
+      const double w = static_cast<double>(t - keys[k]) / static_cast<double>(keys[k + 1] - keys[k]);
+      for (std::size_t d = 0; d < c; ++d) m.values[t * c + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
+    }
+  }
+  return m;
 }
 
 }  // namespace keypose::test
