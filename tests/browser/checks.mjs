@@ -192,6 +192,40 @@ export async function runChecks(b, { reportPath, extractPath, outDir }) {
   return failures;
 }
 
+// The part of a driver after its browser is up, the same for both: `open()` resolves to
+// { page, name, clickNth, screenshotElement, screenshotPage } (page: a playwright or puppeteer
+// page, whose goto/waitForSelector/evaluate/on(...) both libraries spell alike; the rest as in
+// runChecks' adapter). Wires the page's console errors, page errors and requests into the
+// adapter, runs the checks with the launch and check times logged (launchStart: Date.now() before
+// the launch), then always closes the browser (`close()`) and removes its profile folder
+// userDataDir, and exits with the verdict (finish).
+export async function runInBrowser({ open, close, userDataDir, launchStart }, args) {
+  let failures;
+  try {
+    const { page, ...actions } = await open();
+    const adapter = {
+      consoleErrors: [],
+      pageErrors: [],
+      requests: [],
+      goto: (url) => page.goto(url, { waitUntil: 'load' }),
+      waitFor: (selector, timeout) => page.waitForSelector(selector, { timeout }),
+      evaluate: (fn, arg) => page.evaluate(fn, arg),
+      ...actions,
+    };
+    page.on('console', (msg) => { if (msg.type() === 'error') adapter.consoleErrors.push(msg.text()); });
+    page.on('pageerror', (err) => adapter.pageErrors.push(String(err)));
+    page.on('request', (req) => adapter.requests.push(req.url()));
+    const checksStart = Date.now();
+    console.log(`launch: ${checksStart - launchStart} ms`);
+    failures = await runChecks(adapter, args);
+    console.log(`checks: ${Date.now() - checksStart} ms`);
+  } finally {
+    await close();
+    fs.rmSync(userDataDir, { recursive: true, force: true });
+  }
+  finish(failures);
+}
+
 // Prints the verdict line CTest matches and exits (0 pass, 1 fail).
 export function finish(failures) {
   if (failures.length) {

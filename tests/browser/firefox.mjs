@@ -7,7 +7,7 @@ import puppeteer from 'puppeteer-core';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { parseArgs, runChecks, finish } from './checks.mjs';
+import { parseArgs, runInBrowser } from './checks.mjs';
 
 const args = parseArgs('firefox.mjs');
 // A fresh profile each run; puppeteer-core writes its automation prefs (no updates, no
@@ -33,38 +33,26 @@ const browser = await puppeteer.launch({
     'services.settings.server': 'data:,',
   },
 });
-let failures;
-try {
-  const page = await browser.newPage();
-  const adapter = {
-    name: `${await browser.version()} (puppeteer-core, WebDriver BiDi)`,
-    consoleErrors: [],
-    pageErrors: [],
-    requests: [],
-    goto: (url) => page.goto(url, { waitUntil: 'load' }),
-    waitFor: (selector, timeout) => page.waitForSelector(selector, { timeout }),
-    evaluate: (fn, arg) => page.evaluate(fn, arg),
-    clickNth: async (selector, i) => {
-      const handles = await page.$$(selector);
-      if (i >= handles.length) throw new Error(`${selector}: no match number ${i}`);
-      await handles[i].click();
-    },
-    screenshotElement: async (selector, file) => {
-      const handle = await page.$(selector);
-      if (!handle) throw new Error(`${selector}: no match`);
-      return Buffer.from(await handle.screenshot({ path: file }));
-    },
-    screenshotPage: async (file) => Buffer.from(await page.screenshot({ path: file, fullPage: true })),
-  };
-  page.on('console', (msg) => { if (msg.type() === 'error') adapter.consoleErrors.push(msg.text()); });
-  page.on('pageerror', (err) => adapter.pageErrors.push(String(err)));
-  page.on('request', (req) => adapter.requests.push(req.url()));
-  const checksStart = Date.now();
-  console.log(`launch: ${checksStart - launchStart} ms`);
-  failures = await runChecks(adapter, args);
-  console.log(`checks: ${Date.now() - checksStart} ms`);
-} finally {
-  await browser.close();
-  fs.rmSync(userDataDir, { recursive: true, force: true });
-}
-finish(failures);
+await runInBrowser({
+  open: async () => {
+    const page = await browser.newPage();
+    return {
+      page,
+      name: `${await browser.version()} (puppeteer-core, WebDriver BiDi)`,
+      clickNth: async (selector, i) => {
+        const handles = await page.$$(selector);
+        if (i >= handles.length) throw new Error(`${selector}: no match number ${i}`);
+        await handles[i].click();
+      },
+      screenshotElement: async (selector, file) => {
+        const handle = await page.$(selector);
+        if (!handle) throw new Error(`${selector}: no match`);
+        return Buffer.from(await handle.screenshot({ path: file }));
+      },
+      screenshotPage: async (file) => Buffer.from(await page.screenshot({ path: file, fullPage: true })),
+    };
+  },
+  close: () => browser.close(),
+  userDataDir,
+  launchStart,
+}, args);
