@@ -8,6 +8,7 @@
 // '+') is not taken and the caller falls back to from_chars, which also reports its errors.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace keypose::io {
@@ -17,28 +18,28 @@ namespace keypose::io {
 inline const char* parse_short_decimal(const char* p, const char* end, double& value) noexcept {
   static constexpr std::array<double, 16> kPow10 = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                                     1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-  constexpr int kMaxDigits = 15;
+  constexpr std::ptrdiff_t kMaxDigits = 15;
+  const auto digit = [](char c) noexcept { return static_cast<unsigned>(c - '0'); };  // < 10: a digit
   const char* q = p;
   const bool negative = q != end && *q == '-';
   if (negative) ++q;
+  // Two tight loops (the digits before and after the '.') with no per-byte bookkeeping: the
+  // counts come from the pointers afterwards. A run of more than 15 digits wraps the mantissa
+  // around, harmlessly: it is refused below.
   std::uint64_t mantissa = 0;
-  int digits = 0;
-  int fraction = -1;  // digits after the '.', -1 while there is no '.'
-  for (; q != end; ++q) {
-    const char c = *q;
-    if (c >= '0' && c <= '9') {
-      if (++digits > kMaxDigits) return nullptr;
-      mantissa = mantissa * 10 + static_cast<std::uint64_t>(c - '0');
-      if (fraction >= 0) ++fraction;
-    } else if (c == '.' && fraction < 0) {
-      fraction = 0;
-    } else {
-      break;
-    }
+  const char* whole_start = q;
+  for (; q != end && digit(*q) < 10; ++q) mantissa = mantissa * 10 + digit(*q);
+  const std::ptrdiff_t whole_digits = q - whole_start;
+  std::ptrdiff_t fraction_digits = 0;
+  if (q != end && *q == '.') {
+    const char* fraction_start = ++q;
+    for (; q != end && digit(*q) < 10; ++q) mantissa = mantissa * 10 + digit(*q);
+    fraction_digits = q - fraction_start;
   }
-  if (digits == 0) return nullptr;  // "", "-", ".", "-."
+  const std::ptrdiff_t digits = whole_digits + fraction_digits;
+  if (digits == 0 || digits > kMaxDigits) return nullptr;  // "", "-", ".", "-.", too long
   if (q != end && (*q == 'e' || *q == 'E')) return nullptr;
-  const double magnitude = static_cast<double>(mantissa) / kPow10[static_cast<std::size_t>(fraction < 0 ? 0 : fraction)];
+  const double magnitude = static_cast<double>(mantissa) / kPow10[static_cast<std::size_t>(fraction_digits)];
   value = negative ? -magnitude : magnitude;
   return q;
 }
