@@ -48,8 +48,11 @@ class SegmentInterpolator {
   };
   const Motion& motion_;
   ReconstructOptions options_;
-  std::vector<bool> is_rotation_;  // per channel
-  std::vector<bool> slerped_;      // per channel: written by a slerp joint
+  // Per channel, one byte each (a std::vector<bool> bit test per value kept frame() from being
+  // vectorised): a rotation channel; written by a slerp joint.
+  std::vector<unsigned char> is_rotation_;
+  std::vector<unsigned char> slerped_;
+  bool plain_linear_ = true;  // every channel linear, none unwrapped: frame() is one plain loop
   std::vector<SlerpJoint> slerp_joints_;
   std::vector<std::pair<Quat, Quat>> ends_;  // per slerp joint: rotation at a and at b
   std::size_t a_ = 0;

@@ -65,9 +65,9 @@ Motion slice_frames(const Motion& motion, std::size_t first, std::size_t count) 
 }
 
 SegmentInterpolator::SegmentInterpolator(const Motion& motion, const ReconstructOptions& options)
-    : motion_(motion), options_(options), is_rotation_(motion.channels(), false), slerped_(motion.channels(), false) {
+    : motion_(motion), options_(options), is_rotation_(motion.channels(), 0), slerped_(motion.channels(), 0) {
   for (const Joint& j : motion.skeleton.joints) {
-    for (std::size_t c = 0; c < j.channels.size(); ++c) is_rotation_[j.first_channel + c] = is_rotation(j.channels[c]);
+    for (std::size_t c = 0; c < j.channels.size(); ++c) is_rotation_[j.first_channel + c] = is_rotation(j.channels[c]) ? 1 : 0;
   }
   // Joints that slerp handles (three distinct rotation axes); the rest is interpolated linearly.
   if (options.interpolation == Interpolation::kSlerp) {
@@ -75,11 +75,12 @@ SegmentInterpolator::SegmentInterpolator(const Motion& motion, const Reconstruct
       SlerpJoint sj{&j, {}, EulerOrder::kXYZ};
       if (euler_channels(j, sj.cols, sj.order)) {
         slerp_joints_.push_back(sj);
-        for (std::size_t c : sj.cols) slerped_[c] = true;
+        for (std::size_t c : sj.cols) slerped_[c] = 1;
       }
     }
   }
   ends_.resize(slerp_joints_.size());
+  plain_linear_ = slerp_joints_.empty() && !options.unwrap_angles;
 }
 
 void SegmentInterpolator::set_segment(std::size_t a, std::size_t b) {
@@ -99,6 +100,10 @@ void SegmentInterpolator::frame(std::size_t offset, std::span<double> dst) const
   const auto fb = motion_.frame(b_);
   const double t = static_cast<double>(offset) / static_cast<double>(b_ - a_);
   const std::size_t w = dst.size();
+  if (plain_linear_) {  // the paper's reconstruction: the same formula, without the tests
+    for (std::size_t c = 0; c < w; ++c) dst[c] = fa[c] + t * (fb[c] - fa[c]);
+    return;
+  }
   for (std::size_t c = 0; c < w; ++c) {
     if (slerped_[c]) continue;
     double d = fb[c] - fa[c];
