@@ -1,5 +1,6 @@
 // The paper's reconstruction error E (Li et al., Sec. 3).
 
+#include <array>
 #include <cassert>
 
 #include "keypose/metrics.h"
@@ -11,27 +12,42 @@ double paper_error(const Motion& original, const Motion& reconstructed) noexcept
   // averaged over the n frames. The paper does not say which channels; here: all of them.
   assert(original.frames == reconstructed.frames && original.channels() == reconstructed.channels());
   if (original.frames == 0) return 0.0;
-  double sum = 0;
-  for (std::size_t i = 0; i < original.values.size(); ++i) {
-    const double d = original.values[i] - reconstructed.values[i];
-    sum += d * d;
+  // Four partial sums: one running sum waits a whole addition per value (a third of the
+  // metrics' time); four independent ones overlap, and add up in a fixed order.
+  const double* a = original.values.data();
+  const double* b = reconstructed.values.data();
+  const std::size_t n = original.values.size();
+  std::array<double, 4> sum{};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double d = a[i + k] - b[i + k];
+      sum[k] += d * d;
+    }
   }
-  return sum / static_cast<double>(original.frames);
+  for (; i < n; ++i) {
+    const double d = a[i] - b[i];
+    sum[0] += d * d;
+  }
+  return ((sum[0] + sum[1]) + (sum[2] + sum[3])) / static_cast<double>(original.frames);
 }
 
 double feature_error(const Motion& original, const Motion& reconstructed, const FeatureMatrix& features) noexcept {
   assert(original.frames == reconstructed.frames && original.channels() == reconstructed.channels());
   if (original.frames == 0) return 0.0;
-  double sum = 0;
+  // Each frame's sum of squares in its own chain, so that frames overlap (as in paper_error).
+  std::array<double, 2> sum{};
   for (std::size_t f = 0; f < original.frames; ++f) {
     const auto a = original.frame(f);
     const auto b = reconstructed.frame(f);
+    double frame_sum = 0;
     for (const FeatureColumn& col : features.columns) {
       const double d = a[col.motion_column] - b[col.motion_column];
-      sum += d * d;
+      frame_sum += d * d;
     }
+    sum[f % 2] += frame_sum;
   }
-  return sum / static_cast<double>(original.frames);
+  return (sum[0] + sum[1]) / static_cast<double>(original.frames);
 }
 
 }  // namespace keypose
