@@ -106,6 +106,8 @@ TEST(CliExtract, MaxErrorBudget) {
     EXPECT_LE(j["error"]["position_max_cm"].get<double>(), 2.5) << method;
     EXPECT_LT(j["key_count"].get<int>(), 100) << method;
     EXPECT_EQ(j["params"]["max_error_cm"], 2.5);
+    // The budget's own measure and the reported error are one computation.
+    EXPECT_EQ(j["params"]["measured_max_cm"], j["error"]["position_max_cm"]) << method;
   }
   EXPECT_EQ(test::run_cli({"extract", file, "--max-error", "2", "--keys", "5"}).code, 1);
   EXPECT_EQ(test::run_cli({"extract", file, "--max-error", "-1"}).code, 1);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -152,6 +153,29 @@ TEST(MaxError, GreedyAndOptimalFindNoMoreThanTheKnownKeys) {
   EXPECT_FALSE(select_max_error(input, "greedy", SelectionRequest{}, budget).has_value());
   budget.max_cm = 1.0;
   EXPECT_FALSE(select_max_error(input, "nonsense", SelectionRequest{}, budget).has_value());
+}
+
+// The budget's measure is position_error's maximum over the frame range, to the bit, whatever the
+// range's length and start (it poses kFkLanes frames at a time from `first`); with an early stop
+// it returns a value above the stop as soon as one frame block exceeds it.
+TEST(MaxError, MaxOverARangeEqualsPositionErrorsFrameMaxima) {
+  const Motion m = keyed({0, 7, 13, 22}, 5);
+  const std::size_t keys[] = {0, 22};
+  const Motion rebuilt = reconstruct(m, keys);
+  auto e = position_error(m, rebuilt, {.unit_cm = 1.0});
+  ASSERT_TRUE(e.has_value());
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t first = 0; first < m.frames; ++first) {
+    for (std::size_t last = first; last < m.frames; ++last) {
+      const double expected = *std::max_element(e->frame_max_cm.begin() + static_cast<std::ptrdiff_t>(first),
+                                                e->frame_max_cm.begin() + static_cast<std::ptrdiff_t>(last) + 1);
+      ASSERT_EQ(max_position_error_cm(m, rebuilt, first, last, 1.0, inf), expected) << first << ".." << last;
+    }
+  }
+  ASSERT_GT(e->max_cm, 0.0);
+  const double stopped = max_position_error_cm(m, rebuilt, 0, m.frames - 1, 1.0, 0.5 * e->max_cm);
+  EXPECT_GT(stopped, 0.5 * e->max_cm);
+  EXPECT_LE(stopped, e->max_cm);
 }
 
 TEST(MaxError, RealWalkStaysUnderTheBound) {

@@ -21,10 +21,13 @@ namespace keypose {
 
 namespace {
 
-double distance(const Vec3& a, const Vec3& b) noexcept {
-  const double dx = a.x - b.x;
-  const double dy = a.y - b.y;
-  const double dz = a.z - b.z;
+// Distance between joint j of lane l in two forward_kinematics_lanes outputs, skeleton units.
+double lane_distance(std::span<const double> a, std::span<const double> b, std::size_t j, std::size_t l) noexcept {
+  constexpr std::size_t L = kFkLanes;
+  const std::size_t i = j * 3 * L + l;
+  const double dx = a[i] - b[i];
+  const double dy = a[i + L] - b[i + L];
+  const double dz = a[i + 2 * L] - b[i + 2 * L];
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
@@ -108,12 +111,7 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
       double fmax = 0.0;
       double* out = all.data() + f * nj;
       for (std::size_t j = 0; j < nj; ++j) {
-        const double* a = pa.data() + j * 3 * L + l;
-        const double* b = pb.data() + j * 3 * L + l;
-        const double dx = a[0] - b[0];
-        const double dy = a[L] - b[L];
-        const double dz = a[2 * L] - b[2 * L];
-        const double d = std::sqrt(dx * dx + dy * dy + dz * dz) * options.unit_cm;
+        const double d = lane_distance(pa, pb, j, l) * options.unit_cm;
         out[j] = d;
         fsum += d;
         sum2 += d * d;
@@ -162,16 +160,28 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
 
 double max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,
                              std::size_t last, double unit_cm, double stop_above_cm) {
+  // Posed kFkLanes frames at a time, as in position_error (the same distances, to the bit); the
+  // early stop is checked after each block.
   const Skeleton& sk = original.skeleton;
   const std::size_t nj = sk.joints.size();
-  std::vector<Vec3> pa(fk_point_count(sk));
-  std::vector<Vec3> pb(pa.size());
-  std::vector<Mat3> rot(nj);
+  constexpr std::size_t L = kFkLanes;
+  std::vector<double> pa(nj * 3 * L);
+  std::vector<double> pb(nj * 3 * L);
+  std::vector<double> scratch(fk_lanes_scratch_size(sk));
   double worst = 0.0;
-  for (std::size_t f = first; f <= last; ++f) {
-    forward_kinematics(sk, original.frame(f), pa, rot);
-    forward_kinematics(sk, reconstructed.frame(f), pb, rot);
-    for (std::size_t j = 0; j < nj; ++j) worst = std::max(worst, distance(pa[j], pb[j]) * unit_cm);
+  for (std::size_t f0 = first; f0 <= last; f0 += L) {
+    const std::size_t lanes = std::min(L, last - f0 + 1);
+    std::array<const double*, L> rows_a{};
+    std::array<const double*, L> rows_b{};
+    for (std::size_t l = 0; l < lanes; ++l) {
+      rows_a[l] = original.frame(f0 + l).data();
+      rows_b[l] = reconstructed.frame(f0 + l).data();
+    }
+    forward_kinematics_lanes(sk, std::span(rows_a.data(), lanes), pa, scratch);
+    forward_kinematics_lanes(sk, std::span(rows_b.data(), lanes), pb, scratch);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      for (std::size_t j = 0; j < nj; ++j) worst = std::max(worst, lane_distance(pa, pb, j, l) * unit_cm);
+    }
     if (worst > stop_above_cm) return worst;
   }
   return worst;
