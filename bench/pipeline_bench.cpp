@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <sstream>
 #include <thread>
 #include <string>
@@ -28,6 +27,7 @@
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "bench_data.h"
+#include "best_rate_reporter.h"
 #include "cli.h"
 
 namespace {
@@ -237,21 +237,17 @@ BENCHMARK(BM_BatchCli)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTi
 
 // Console output, then the batch ratios of this run: one-job batch / reference (target >= 50 %)
 // and 2 jobs / 1 job (target >= 1.7 on 2 cores). Best repetition of each.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
-      const auto it = r.counters.find("bytes_per_second");
-      if (it != r.counters.end()) rates_[r.benchmark_name()].push_back(it->second.value);
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    const double reference = best("BM_FromCharsReference/real_time");
-    const double one = best("BM_BatchCli/1/real_time");
-    const double two = best("BM_BatchCli/2/real_time");
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The allocator policy of the keypose executable, so BM_BatchCli measures what users run.
+  keypose::cli::keep_freed_memory_for_reuse();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  keypose::bench::BestRateReporter reporter([](const keypose::bench::BestRateReporter& r) {
+    const double reference = r.best("BM_FromCharsReference/real_time");
+    const double one = r.best("BM_BatchCli/1/real_time");
+    const double two = r.best("BM_BatchCli/2/real_time");
     if (reference > 0 && one > 0) {
       std::printf("batch 1 job %.0f MB/s, from_chars reference %.0f MB/s: batch/reference = %.1f %% (target >= 50 %%)\n",
                   one / 1e6, reference / 1e6, 100.0 * one / reference);
@@ -260,25 +256,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       std::printf("batch 2 jobs / 1 job = %.2fx (target >= 1.7x on 2 cores; %u cores here)\n", two / one,
                   std::thread::hardware_concurrency());
     }
-  }
-
- private:
-  double best(const std::string& name) const {
-    const auto it = rates_.find(name);
-    if (it == rates_.end() || it->second.empty()) return 0;
-    return *std::max_element(it->second.begin(), it->second.end());
-  }
-  std::map<std::string, std::vector<double>> rates_;
-};
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  // The allocator policy of the keypose executable, so BM_BatchCli measures what users run.
-  keypose::cli::keep_freed_memory_for_reuse();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  RatioReporter reporter;
+  });
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

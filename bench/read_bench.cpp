@@ -19,13 +19,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 #include "bench_data.h"
+#include "best_rate_reporter.h"
 
 namespace {
 
@@ -104,36 +104,6 @@ void BM_FromCharsReference(benchmark::State& state) {
 BENCHMARK(BM_FromCharsReference)->Unit(benchmark::kMillisecond);
 
 // Console output plus, at the end, the ratio of the reader to the reference from this run.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
-      const auto it = r.counters.find("bytes_per_second");
-      if (it != r.counters.end()) rates_[r.run_name.function_name].push_back(it->second.value);
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    const auto reader = best("BM_ReadBvh");
-    const auto reference = best("BM_FromCharsReference");
-    if (reader <= 0 || reference <= 0) return;
-    fmt::print("reader {:.0f} MB/s, from_chars reference {:.0f} MB/s: reader/reference = {:.1f} % "
-               "(target >= 60 %; best repetition of each)\n",
-               reader / 1e6, reference / 1e6, 100.0 * reader / reference);
-  }
-
- private:
-  double best(const std::string& name) const {
-    const auto it = rates_.find(name);
-    if (it == rates_.end() || it->second.empty()) return 0;
-    return *std::max_element(it->second.begin(), it->second.end());
-  }
-  std::map<std::string, std::vector<double>> rates_;
-};
-
 long peak_rss_kib() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -177,7 +147,14 @@ int main(int argc, char** argv) {
   const Corpus& c = corpus();
   fmt::print("corpus: {} CMU files, {:.1f} MB, {} frames\n", c.texts.size(), static_cast<double>(c.bytes) / 1e6,
              c.frames);
-  RatioReporter reporter;
+  keypose::bench::BestRateReporter reporter([](const keypose::bench::BestRateReporter& r) {
+    const double reader = r.best("BM_ReadBvh");
+    const double reference = r.best("BM_FromCharsReference");
+    if (reader <= 0 || reference <= 0) return;
+    fmt::print("reader {:.0f} MB/s, from_chars reference {:.0f} MB/s: reader/reference = {:.1f} % "
+               "(target >= 60 %; best repetition of each)\n",
+               reader / 1e6, reference / 1e6, 100.0 * reader / reference);
+  });
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;
