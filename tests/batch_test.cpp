@@ -113,6 +113,21 @@ TEST(BatchLibrary, DiscoverySortsNamesAndDeduplicates) {
   EXPECT_EQ(none.error().code, ErrorCode::kIo);
 }
 
+TEST(BatchLibrary, LargestFirstOrderKeepsTiesAndMissingFilesInSortedOrder) {
+  const fs::path dir = fs::temp_directory_path() / "keypose_largest_first";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto file = [&](const char* name, std::size_t bytes) {
+    std::ofstream(dir / name) << std::string(bytes, 'x');
+    return BatchInput{dir / name, name};
+  };
+  const std::vector<BatchInput> inputs{file("a", 10), file("b", 300), BatchInput{dir / "gone", "gone"},
+                                       file("c", 300), file("d", 0), file("e", 20)};
+  EXPECT_EQ(largest_first_order(inputs), (std::vector<std::size_t>{1, 3, 5, 0, 2, 4}));
+  EXPECT_TRUE(largest_first_order({}).empty());
+  fs::remove_all(dir);
+}
+
 TEST(BatchLibrary, ShardsPartitionTheSortedList) {
   std::vector<BatchInput> all;
   for (int i = 0; i < 11; ++i) all.push_back({fs::path(std::to_string(i)), std::to_string(i)});

@@ -50,6 +50,13 @@ Result<Shard> parse_shard(std::string_view text);
 /// The inputs of one shard, in their sorted order.
 std::vector<BatchInput> select_shard(std::span<const BatchInput> all, Shard shard);
 
+/// The order in which parallel workers take the inputs: largest file first (ties and files whose
+/// size cannot be read, counted as 0 bytes, keep their sorted order). With the longest jobs
+/// started first, the last to finish is a short one, so the workers end close together (a
+/// dataset's largest file takes ~15 % of the CMU batch; taken last it would run alone). The
+/// results and summaries keep the sorted order whatever the order of work.
+std::vector<std::size_t> largest_first_order(std::span<const BatchInput> inputs);
+
 /// The number of threads a batch uses by default: the hardware's, at least 1.
 std::size_t default_jobs() noexcept;
 

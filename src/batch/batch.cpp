@@ -11,6 +11,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <numeric>
 #include <set>
 #include <system_error>
 #include <thread>
@@ -121,6 +122,19 @@ std::vector<BatchInput> select_shard(std::span<const BatchInput> all, Shard shar
   std::vector<BatchInput> out;
   for (std::size_t i = shard.index; i < all.size(); i += shard.count) out.push_back(all[i]);
   return out;
+}
+
+std::vector<std::size_t> largest_first_order(std::span<const BatchInput> inputs) {
+  std::vector<std::uintmax_t> bytes(inputs.size(), 0);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    std::error_code ec;
+    const std::uintmax_t n = fs::file_size(inputs[i].path, ec);
+    bytes[i] = ec ? 0 : n;
+  }
+  std::vector<std::size_t> order(inputs.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
+  return order;
 }
 
 std::size_t default_jobs() noexcept {

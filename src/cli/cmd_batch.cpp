@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numeric>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
@@ -254,9 +255,14 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   std::mutex io_mutex;  // errors and the progress bar share the error stream
   std::size_t failed = 0;
   const std::size_t jobs = o.jobs == 0 ? default_jobs() : o.jobs;
+  // One worker goes through the files in their sorted order; several take the largest first.
+  std::vector<std::size_t> order(mine.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (jobs > 1) order = largest_first_order(mine);
   run_parallel(
       mine.size(), jobs,
-      [&](std::size_t i) {
+      [&](std::size_t k) {
+        const std::size_t i = order[k];
         rows[i] = run_one(mine[i], outdir, o);
         if (rows[i].status == "error") {
           std::lock_guard lock(io_mutex);
