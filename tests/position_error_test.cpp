@@ -20,36 +20,16 @@ namespace {
 
 using C = ChannelType;
 
-// Root (6 channels) with a chain of three joints, 10 units apart along y.
+// Root (6 channels) with a chain of three joints, 10 units apart along y, all channels 0.
 Motion chain(std::size_t frames) {
-  Motion m;
-  m.frame_time = 1.0 / 120.0;
-  m.skeleton.joints.push_back({"root", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}});
-  for (int j = 0; j < 3; ++j) {
-    m.skeleton.joints.push_back({"j" + std::to_string(j), j, {0, 10, 0}, {C::kZrotation, C::kXrotation, C::kYrotation},
-                                 6 + 3 * static_cast<std::size_t>(j), {{0, 5, 0}}});
-  }
+  Motion m = test::chain_skeleton(3);
   m.frames = frames;
   m.values.assign(frames * m.skeleton.channel_count(), 0.0);
   return m;
 }
 
 // Frames interpolated linearly between random key poses at the given frames.
-Motion keyed(const std::vector<std::size_t>& keys, std::uint64_t seed) {
-  Motion m = chain(keys.back() + 1);
-  const std::size_t c = m.channels();
-  std::mt19937_64 rng(seed);
-  std::vector<std::vector<double>> poses(keys.size(), std::vector<double>(c));
-  for (auto& p : poses)
-    for (double& v : p) v = static_cast<double>(rng() % 12000) / 100.0 - 60.0;
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
-    for (std::size_t t = keys[k]; t <= keys[k + 1]; ++t) {
-      const double w = static_cast<double>(t - keys[k]) / static_cast<double>(keys[k + 1] - keys[k]);
-      for (std::size_t d = 0; d < c; ++d) m.values[t * c + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
-    }
-  }
-  return m;
-}
+Motion keyed(const std::vector<std::size_t>& keys, std::uint64_t seed) { return test::keyed_motion(keys, 3, seed); }
 
 // kth_smallest is exactly the k-th value of the sorted input, for every k, on inputs that put
 // many values in one bucket (duplicates, zeros, values a hair apart) and on signed values.
