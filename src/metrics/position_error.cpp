@@ -31,6 +31,19 @@ double lane_distance(std::span<const double> a, std::span<const double> b, std::
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+// Frames f0 .. f0 + lanes - 1 of both motions posed (forward_kinematics_lanes) into pa and pb.
+void pose_block(const Motion& a, const Motion& b, std::size_t f0, std::size_t lanes, std::span<double> pa,
+                std::span<double> pb, std::span<double> scratch) noexcept {
+  std::array<const double*, kFkLanes> rows_a{};
+  std::array<const double*, kFkLanes> rows_b{};
+  for (std::size_t l = 0; l < lanes; ++l) {
+    rows_a[l] = a.frame(f0 + l).data();
+    rows_b[l] = b.frame(f0 + l).data();
+  }
+  forward_kinematics_lanes(a.skeleton, std::span(rows_a.data(), lanes), pa, scratch);
+  forward_kinematics_lanes(b.skeleton, std::span(rows_b.data(), lanes), pb, scratch);
+}
+
 Result<void> check_pair(const Motion& a, const Motion& b) {
   if (a.channels() != b.channels() || a.skeleton.joints.size() != b.skeleton.joints.size()) {
     return fail(ErrorCode::kMismatch, "", 0, 0,
@@ -97,14 +110,7 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   double sum2 = 0.0;
   for (std::size_t f0 = 0; f0 < n; f0 += L) {
     const std::size_t lanes = std::min(L, n - f0);
-    std::array<const double*, L> rows_a{};
-    std::array<const double*, L> rows_b{};
-    for (std::size_t l = 0; l < lanes; ++l) {
-      rows_a[l] = original.frame(f0 + l).data();
-      rows_b[l] = reconstructed.frame(f0 + l).data();
-    }
-    forward_kinematics_lanes(sk, std::span(rows_a.data(), lanes), pa, rot);
-    forward_kinematics_lanes(sk, std::span(rows_b.data(), lanes), pb, rot);
+    pose_block(original, reconstructed, f0, lanes, pa, pb, rot);
     for (std::size_t l = 0; l < lanes; ++l) {
       const std::size_t f = f0 + l;
       double fsum = 0.0;
@@ -171,14 +177,7 @@ double max_position_error_cm(const Motion& original, const Motion& reconstructed
   double worst = 0.0;
   for (std::size_t f0 = first; f0 <= last; f0 += L) {
     const std::size_t lanes = std::min(L, last - f0 + 1);
-    std::array<const double*, L> rows_a{};
-    std::array<const double*, L> rows_b{};
-    for (std::size_t l = 0; l < lanes; ++l) {
-      rows_a[l] = original.frame(f0 + l).data();
-      rows_b[l] = reconstructed.frame(f0 + l).data();
-    }
-    forward_kinematics_lanes(sk, std::span(rows_a.data(), lanes), pa, scratch);
-    forward_kinematics_lanes(sk, std::span(rows_b.data(), lanes), pb, scratch);
+    pose_block(original, reconstructed, f0, lanes, pa, pb, scratch);
     for (std::size_t l = 0; l < lanes; ++l) {
       for (std::size_t j = 0; j < nj; ++j) worst = std::max(worst, lane_distance(pa, pb, j, l) * unit_cm);
     }
