@@ -94,6 +94,41 @@ TEST(Paper, KeyBudgetAndRatio) {
   EXPECT_EQ(uni.selection.method, "uniform");
 }
 
+// extract_keys(Motion&&) takes the frames over instead of copying them: the same extraction,
+// bit for bit, with and without a T-pose to drop; the motion is left empty. Its checks leave the
+// motion untouched when they fail.
+TEST(Paper, MovedMotionGivesTheSameExtraction) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  for (const bool keep_tpose : {false, true}) {
+    auto loaded = load_motion(dir / "cmu/02_01.bvh");
+    ASSERT_TRUE(loaded);
+    ExtractOptions o;
+    o.keep_tpose = keep_tpose;
+    auto copied = extract_keys(loaded->motion, o);
+    ASSERT_TRUE(copied);
+    auto moved = extract_keys(std::move(loaded->motion), o);
+    ASSERT_TRUE(moved);
+    EXPECT_EQ(loaded->motion.frames, 0u);  // NOLINT(bugprone-use-after-move): left empty, documented
+    EXPECT_TRUE(loaded->motion.values.empty());
+    EXPECT_EQ(moved->first_frame, copied->first_frame);
+    EXPECT_EQ(moved->analysed.frames, copied->analysed.frames);
+    EXPECT_EQ(moved->analysed.values, copied->analysed.values);
+    EXPECT_EQ(moved->analysed.format, copied->analysed.format);
+    EXPECT_EQ(moved->analysed.frame_time, copied->analysed.frame_time);
+    EXPECT_EQ(moved->selection.keys, copied->selection.keys);
+    EXPECT_EQ(moved->reconstructed.values, copied->reconstructed.values);
+    EXPECT_EQ(moved->paper_E, copied->paper_E);
+    EXPECT_EQ(moved->feature_E, copied->feature_E);
+  }
+  auto loaded = load_motion(dir / "cmu/02_01.bvh");
+  ASSERT_TRUE(loaded);
+  ExtractOptions bad_method;
+  bad_method.method = "nope";
+  EXPECT_FALSE(extract_keys(std::move(loaded->motion), bad_method));
+  EXPECT_EQ(loaded->motion.frames, 344u);  // NOLINT(bugprone-use-after-move): untouched by a failed check
+  EXPECT_EQ(loaded->motion.values.size(), 344u * 96u);
+}
+
 TEST(Paper, PipelineErrors) {
   KEYPOSE_REQUIRE_DATA(dir);
   auto loaded = load_motion(dir / "cmu/02_01.bvh");

@@ -71,5 +71,10 @@ std::size_t first_analysed_frame(const Motion& motion, bool keep_tpose);
 /// frames, and whatever the stages reject (alpha outside (-1, 1), an unknown excluded joint,
 /// a key count outside [2, frames]).
 Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options = {});
+/// The same, with the motion's own frames as `analysed` (a detected T-pose row erased in place)
+/// instead of a copy: one channel matrix less per file. Once the method, the ratio and the frame
+/// count have passed their checks (which leave it untouched when they fail), the motion is left
+/// empty (Motion{}), whether or not a later stage fails.
+Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options = {});
 
 }  // namespace keypose

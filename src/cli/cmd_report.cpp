@@ -102,7 +102,7 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   if (auto ok = refuse_overwriting_inputs(o.output, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
 
   show_stage(ctx, "keypose report: extracting keys...");
-  auto run = load_and_extract(o.file, o.extract);
+  auto run = load_and_extract(o.file, o.extract, /*keep_loaded_motion=*/true);  // --compare extracts again
   show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;

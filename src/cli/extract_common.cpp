@@ -98,12 +98,12 @@ LoadOptions to_load_options(const ExtractCliOptions& opts) {
   return load;
 }
 
-Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts) {
+Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts, bool keep_loaded_motion) {
   auto options = to_extract_options(opts);
   if (!options) return std::unexpected(options.error());
   auto loaded = load_motion(file, to_load_options(opts));
   if (!loaded) return std::unexpected(loaded.error());
-  auto ex = extract_keys(loaded->motion, *options);
+  auto ex = keep_loaded_motion ? extract_keys(loaded->motion, *options) : extract_keys(std::move(loaded->motion), *options);
   if (!ex) {
     Error e = ex.error();
     if (e.file.empty()) e.file = file;
@@ -121,7 +121,7 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   const Extraction& ex = run.extraction;
   nlohmann::ordered_json j;
   j["file"] = run.file;
-  j["format"] = source_format_name(run.loaded.motion.format);
+  j["format"] = source_format_name(ex.analysed.format);
   j["frames_in_file"] = ex.frames_in_file;
   j["frames"] = ex.analysed.frames;
   j["skipped_frames"] = ex.skipped_frames;

@@ -51,13 +51,16 @@ LoadOptions to_load_options(const ExtractCliOptions& opts);
 /// A loaded file and its extraction.
 struct ExtractRun {
   std::string file;      ///< as given on the command line
-  LoadedMotion loaded;   ///< the whole file
+  LoadedMotion loaded;   ///< the whole file; loaded.motion is empty unless kept (load_and_extract)
   Extraction extraction;
 };
 
 /// Loads file and runs extract_keys. Errors carry the file name. Call to_extract_options first to
-/// tell usage errors (exit 1) from bad input (everything this returns, exit 2).
-Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts);
+/// tell usage errors (exit 1) from bad input (everything this returns, exit 2). The extraction
+/// takes the loaded frames over (no copy) unless keep_loaded_motion, for a caller that extracts
+/// from the whole motion again (report --compare).
+Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
+                                    bool keep_loaded_motion = false);
 
 /// Error numbers beyond the paper's E, filled by whoever computes them (position error after
 /// forward kinematics: the "beyond" work). Unset fields are left out of the JSON.

@@ -41,10 +41,12 @@ std::size_t first_analysed_frame(const Motion& motion, bool keep_tpose) {
   return t && *t == 0 ? 1 : 0;
 }
 
-Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options) {
-  const auto t_total = std::chrono::steady_clock::now();
-  const SelectorInfo* selector = find_selector(options.method);
-  if (selector == nullptr) {
+namespace {
+
+// What extract_keys checks before anything is copied or moved, and the frame bookkeeping: an
+// Extraction with frames_in_file, first_frame and skipped_frames set, analysed still empty.
+Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) {
+  if (find_selector(options.method) == nullptr) {
     std::string names;
     for (const SelectorInfo& s : selectors()) names += (names.empty() ? "" : ", ") + std::string(s.name);
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -54,7 +56,6 @@ Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& opti
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("ratio must be in (0, 100] percent, got {}", *options.ratio_pct));
   }
-
   Extraction ex;
   ex.frames_in_file = motion.frames;
   ex.first_frame = first_analysed_frame(motion, options.keep_tpose);
@@ -64,8 +65,14 @@ Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& opti
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("key frame extraction needs at least 2 analysed frames, got {}", n));
   }
-  ex.analysed = slice_frames(motion, ex.first_frame, n);
+  return ex;
+}
 
+// Features -> selector -> reconstruction -> error on ex.analysed.
+Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
+                              std::chrono::steady_clock::time_point t_total) {
+  const SelectorInfo* selector = find_selector(options.method);
+  const std::size_t n = ex.analysed.frames;
   auto t0 = std::chrono::steady_clock::now();
   std::vector<std::size_t> rows(n);
   std::iota(rows.begin(), rows.end(), std::size_t{0});
@@ -95,6 +102,29 @@ Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& opti
   ex.timing.metrics_ms = ms_since(t0);
   ex.timing.total_ms = ms_since(t_total);
   return ex;
+}
+
+}  // namespace
+
+Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options) {
+  const auto t_total = std::chrono::steady_clock::now();
+  auto ex = prepare(motion, options);
+  if (!ex) return ex;
+  ex->analysed = slice_frames(motion, ex->first_frame, motion.frames - ex->first_frame);
+  return run_stages(std::move(*ex), options, t_total);
+}
+
+Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options) {
+  const auto t_total = std::chrono::steady_clock::now();
+  auto ex = prepare(motion, options);
+  if (!ex) return ex;
+  // The analysed frames are the motion's own: the skipped rows erased in place, nothing copied.
+  const std::size_t skipped_values = ex->first_frame * motion.channels();
+  motion.values.erase(motion.values.begin(), motion.values.begin() + static_cast<std::ptrdiff_t>(skipped_values));
+  motion.frames -= ex->first_frame;
+  ex->analysed = std::move(motion);
+  motion = Motion{};
+  return run_stages(std::move(*ex), options, t_total);
 }
 
 }  // namespace keypose
