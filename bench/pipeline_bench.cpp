@@ -5,11 +5,13 @@
 //   build-NAME/bench/pipeline_bench --benchmark_min_time=1
 // (KEYPOSE_DATA_DIR overrides the data folder.) BM_BatchCli runs `keypose batch` itself, in
 // process, over the same folder with 1 and 2 jobs (the file reads come from the page cache);
-// at the end the program prints the ratios the batch targets are stated in (issue 7).
+// BM_BatchVsReference and BM_TwoJobsVsOne measure the two ratios the batch targets are stated in
+// (issue 7) by alternating both sides in every iteration, and the program prints them at the end.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -27,7 +29,7 @@
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "bench_data.h"
-#include "best_rate_reporter.h"
+#include "ratio_reporter.h"
 #include "cli.h"
 
 namespace {
@@ -208,35 +210,100 @@ BENCHMARK(BM_PositionError)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // `keypose batch DATA/cmu -o /dev/shm/... --jobs N --force`, in process: reads, extracts, poses, writes one
 // JSON per file and the summaries. What a user runs; compared with the reference at the end.
-void BM_BatchCli(benchmark::State& state) {
-  const Corpus& c = corpus();
-  // In memory (/dev/shm) where there is one: every result is written atomically with an fsync,
-  // and what a disk makes of that is not the work measured here.
-  std::error_code shm_ec;
-  const fs::path out_root = fs::is_directory("/dev/shm", shm_ec) ? fs::path("/dev/shm") : fs::temp_directory_path();
-  const fs::path out = out_root / "keypose_pipeline_bench";
-  const std::string dir = bench::cmu_bvh_files().front().parent_path().string();
-  const std::string jobs = std::to_string(state.range(0));
-  const std::vector<std::string> args{"keypose", "batch", dir, "-o", out.string(), "--jobs", jobs, "--force"};
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  for (auto _ : state) {
+// `keypose batch <the CMU folder> -o <scratch> --jobs N --force`, run in this process.
+class BatchRun {
+ public:
+  explicit BatchRun(long jobs) {
+    // In memory (/dev/shm) where there is one: every result is written atomically with an fsync,
+    // and what a disk makes of that is not the work measured here.
+    std::error_code ec;
+    const fs::path root = fs::is_directory("/dev/shm", ec) ? fs::path("/dev/shm") : fs::temp_directory_path();
+    out_ = root / ("keypose_pipeline_bench_" + std::to_string(jobs));
+    args_ = {"keypose", "batch", bench::cmu_bvh_files().front().parent_path().string(), "-o", out_.string(),
+             "--jobs", std::to_string(jobs), "--force"};
+    for (const auto& a : args_) argv_.push_back(a.c_str());
+  }
+  BatchRun(const BatchRun&) = delete;
+  BatchRun& operator=(const BatchRun&) = delete;
+  ~BatchRun() {
+    std::error_code ec;
+    fs::remove_all(out_, ec);
+  }
+
+  /// Runs the batch once; false (with the error in state) when it fails.
+  bool run(benchmark::State& state) const {
     std::ostringstream sink_out;
     std::ostringstream sink_err;
-    const int code = cli::run(static_cast<int>(argv.size()), argv.data(), sink_out, sink_err);
-    if (code != 0) {
-      state.SkipWithError(("keypose batch failed: " + sink_err.str()).c_str());
-      break;
-    }
+    if (cli::run(static_cast<int>(argv_.size()), argv_.data(), sink_out, sink_err) == 0) return true;
+    state.SkipWithError(("keypose batch failed: " + sink_err.str()).c_str());
+    return false;
+  }
+
+ private:
+  fs::path out_;
+  std::vector<std::string> args_;
+  std::vector<const char*> argv_;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void BM_BatchCli(benchmark::State& state) {
+  const Corpus& c = corpus();
+  const BatchRun batch(state.range(0));
+  for (auto _ : state) {
+    if (!batch.run(state)) break;
   }
   state.SetBytesProcessed(state.iterations() * c.bytes);
-  std::error_code ec;
-  fs::remove_all(out, ec);
 }
 BENCHMARK(BM_BatchCli)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Console output, then the batch ratios of this run: one-job batch / reference (target >= 50 %)
-// and 2 jobs / 1 job (target >= 1.7 on 2 cores). Best repetition of each.
+// The two ratios the batch targets are stated in, each measured by alternating its two sides
+// within every iteration: on this VM a vCPU's speed changes from minute to minute (the
+// reference loop alone runs at 300-600 MB/s) and a thread moves between the vCPUs, so two
+// benchmarks run one after the other may each have met a different machine. Counters:
+// batch_pct = 100 x reference time / one-job batch time (= the batch's throughput as a
+// percentage of the reference's), speedup = one-job time / two-job time.
+void BM_BatchVsReference(benchmark::State& state) {
+  const Corpus& c = corpus();
+  const BatchRun batch(1);
+  double reference_s = 0.0;
+  double batch_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const std::string& t : c.texts) benchmark::DoNotOptimize(bench::from_chars_reference(t));
+    reference_s += seconds_since(t0);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!batch.run(state)) break;
+    batch_s += seconds_since(t1);
+  }
+  if (batch_s > 0) state.counters["batch_pct"] = 100.0 * reference_s / batch_s;
+}
+BENCHMARK(BM_BatchVsReference)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Two jobs against one, alternating. Each is run twice in a row and the second run is timed:
+// a two-job run right after a one-job run first grows the heap for its second file in flight
+// (fresh pages, ~10 % of its time), which a batch pays once, not per run.
+void BM_TwoJobsVsOne(benchmark::State& state) {
+  const BatchRun one(1);
+  const BatchRun two(2);
+  double one_s = 0.0;
+  double two_s = 0.0;
+  for (auto _ : state) {
+    if (!one.run(state)) break;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!one.run(state)) break;
+    one_s += seconds_since(t0);
+    if (!two.run(state)) break;
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!two.run(state)) break;
+    two_s += seconds_since(t1);
+  }
+  if (two_s > 0) state.counters["speedup"] = one_s / two_s;
+}
+BENCHMARK(BM_TwoJobsVsOne)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -244,7 +311,7 @@ int main(int argc, char** argv) {
   keypose::cli::keep_freed_memory_for_reuse();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  keypose::bench::BestRateReporter reporter([](const keypose::bench::BestRateReporter& r) {
+  keypose::bench::RatioReporter reporter([](const keypose::bench::RatioReporter& r) {
     const double reference = r.best("BM_FromCharsReference/real_time");
     const double one = r.best("BM_BatchCli/1/real_time");
     const double two = r.best("BM_BatchCli/2/real_time");
@@ -256,6 +323,17 @@ int main(int argc, char** argv) {
       std::printf("batch 2 jobs / 1 job = %.2fx (target >= 1.7x on 2 cores; %u cores here)\n", two / one,
                   std::thread::hardware_concurrency());
     }
+    // Each repetition's ratio, then the lowest: the figure a target is judged by.
+    const auto print_each = [&](const char* what, const std::string& name, const char* counter, const char* unit,
+                                const char* target) {
+      const std::vector<double> v = r.values(name, counter);
+      if (v.empty()) return;
+      std::printf("%s, alternating in each iteration:", what);
+      for (double x : v) std::printf(" %.2f%s", x, unit);
+      std::printf("; lowest %.2f%s (%s)\n", *std::min_element(v.begin(), v.end()), unit, target);
+    };
+    print_each("batch 1 job / reference", "BM_BatchVsReference/real_time", "batch_pct", " %", "target >= 50 %");
+    print_each("batch 2 jobs / 1 job", "BM_TwoJobsVsOne/real_time", "speedup", "x", "target >= 1.7x");
   });
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();

@@ -25,7 +25,7 @@
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 #include "bench_data.h"
-#include "best_rate_reporter.h"
+#include "ratio_reporter.h"
 
 namespace {
 
@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
   const Corpus& c = corpus();
   fmt::print("corpus: {} CMU files, {:.1f} MB, {} frames\n", c.texts.size(), static_cast<double>(c.bytes) / 1e6,
              c.frames);
-  keypose::bench::BestRateReporter reporter([](const keypose::bench::BestRateReporter& r) {
+  keypose::bench::RatioReporter reporter([](const keypose::bench::RatioReporter& r) {
     const double reader = r.best("BM_ReadBvh");
     const double reference = r.best("BM_FromCharsReference");
     if (reader <= 0 || reference <= 0) return;
