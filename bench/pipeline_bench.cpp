@@ -16,7 +16,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
-#include <thread>
 #include <string>
 #include <vector>
 
@@ -312,17 +311,6 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   keypose::bench::RatioReporter reporter([](const keypose::bench::RatioReporter& r) {
-    const double reference = r.best("BM_FromCharsReference/real_time");
-    const double one = r.best("BM_BatchCli/1/real_time");
-    const double two = r.best("BM_BatchCli/2/real_time");
-    if (reference > 0 && one > 0) {
-      std::printf("batch 1 job %.0f MB/s, from_chars reference %.0f MB/s: batch/reference = %.1f %% (target >= 50 %%)\n",
-                  one / 1e6, reference / 1e6, 100.0 * one / reference);
-    }
-    if (one > 0 && two > 0) {
-      std::printf("batch 2 jobs / 1 job = %.2fx (target >= 1.7x on 2 cores; %u cores here)\n", two / one,
-                  std::thread::hardware_concurrency());
-    }
     // Each repetition's ratio, then the lowest: the figure a target is judged by.
     const auto print_each = [&](const char* what, const std::string& name, const char* counter, const char* unit,
                                 const char* target) {
