@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "keypose/select_extra.h"
+#include "key_path.h"
 #include "segment_cost.h"
 
 namespace keypose {
@@ -68,14 +69,7 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count)
   }
   KeySelection sel;
   sel.method = "optimal";
-  std::vector<std::size_t> keys(nk);
-  std::size_t j = n - 1;
-  for (std::size_t k = nk - 1;; --k) {
-    keys[k] = j;
-    if (k == 0) break;
-    j = from[j * nk + k];
-  }
-  sel.keys = std::move(keys);
+  sel.keys = detail::backtrack_keys(from, n, nk);
   sel.params = {{"keys", static_cast<double>(nk)},
                 {"E", best[(n - 1) * nk + nk - 1] / static_cast<double>(n)}};
   return sel;

@@ -35,6 +35,7 @@
 
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
+#include "key_path.h"
 
 namespace keypose {
 
@@ -322,14 +323,7 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   }
   KeySelection sel;
   sel.method = "optimal";
-  std::vector<std::size_t> keys(nk);
-  std::size_t j = n - 1;
-  for (std::size_t k = nk - 1;; --k) {
-    keys[k] = j;
-    if (k == 0) break;
-    j = from[j * nk + k];
-  }
-  sel.keys = std::move(keys);
+  sel.keys = detail::backtrack_keys(from, n, nk);
   std::size_t posed = main_scratch.posed;
   for (const auto& s : scratch) posed += s.posed;
   const double per_cm = options.unit_cm / (static_cast<double>(n) * static_cast<double>(std::max<std::size_t>(cost.joints(), 1)));
