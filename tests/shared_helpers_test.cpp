@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "progress.h"
@@ -89,6 +90,17 @@ TEST(Text, IequalsIgnoresCaseOnly) {
   // Bytes beyond ASCII compare as they are.
   EXPECT_TRUE(text::iequals("\xc3\xa9", "\xc3\xa9"));
   EXPECT_FALSE(text::iequals("\xc3\xa9", "\xc3\x89"));
+}
+
+// One quote() for the BVH and the ASF/AMC readers' messages: printable ASCII kept, quotes,
+// backslashes and other bytes as \xNN, cut after 40 characters.
+TEST(Text, QuoteEscapesAndCuts) {
+  EXPECT_EQ(text::quote("Hips"), "\"Hips\"");
+  EXPECT_EQ(text::quote(""), "\"\"");
+  EXPECT_EQ(text::quote(std::string_view("a\"b\\c\n\x00\xff", 8)), "\"a\\x22b\\x5cc\\x0a\\x00\\xff\"");
+  const std::string long_word(41, 'x');
+  EXPECT_EQ(text::quote(long_word), "\"" + std::string(40, 'x') + "...\"");
+  EXPECT_EQ(text::quote(std::string(40, 'y')), "\"" + std::string(40, 'y') + "\"");
 }
 
 TEST(Distance, SquaredDistanceSumsSquaredDifferences) {

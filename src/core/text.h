@@ -2,8 +2,12 @@
 // Small text helpers shared by the core and the readers (src/core and src/io; header-only, so the
 // fuzz build, which compiles those two folders alone, needs nothing more).
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cctype>
 #include <cstddef>
+#include <string>
 #include <string_view>
 
 namespace keypose::text {
@@ -17,6 +21,24 @@ inline bool iequals(std::string_view a, std::string_view b) noexcept {
     if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
   }
   return true;
+}
+
+/// A token quoted for an error message: at most 40 characters, control bytes, '"' and '\\'
+/// escaped as \xNN, so that a 100 MB line or binary garbage gives a short readable message.
+inline std::string quote(std::string_view token) {
+  std::string out = "\"";
+  const std::size_t n = std::min<std::size_t>(token.size(), 40);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      out += fmt::format("\\x{:02x}", c);
+    }
+  }
+  if (token.size() > n) out += "...";
+  out += '"';
+  return out;
 }
 
 }  // namespace keypose::text

@@ -27,24 +27,7 @@ struct Word {
 };
 
 using text::iequals;
-
-/// A word quoted for a message: at most 40 characters, control bytes escaped, so that hostile
-/// input gives a short readable message.
-inline std::string quote(std::string_view token) {
-  std::string out = "\"";
-  const std::size_t n = std::min<std::size_t>(token.size(), 40);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(token[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      out += fmt::format("\\x{:02x}", c);
-    }
-  }
-  if (token.size() > n) out += "...";
-  out += '"';
-  return out;
-}
+using text::quote;
 
 /// Walks the text line by line and splits each line into words, dropping '#' comments and the
 /// CR of CRLF endings. Nothing is copied: words point into the text.

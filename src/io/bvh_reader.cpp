@@ -27,24 +27,7 @@ constexpr bool is_space(char c) noexcept {
 constexpr bool is_brace(char c) noexcept { return c == '{' || c == '}'; }
 
 using text::iequals;
-
-// A token quoted for an error message: at most 40 characters, control bytes escaped, so that a
-// 100 MB line or binary garbage gives a short readable message.
-std::string quote(std::string_view token) {
-  std::string out = "\"";
-  const std::size_t n = std::min<std::size_t>(token.size(), 40);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(token[i]);
-    if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
-      out += static_cast<char>(c);
-    } else {
-      out += fmt::format("\\x{:02x}", c);
-    }
-  }
-  if (token.size() > n) out += "...";
-  out += '"';
-  return out;
-}
+using text::quote;
 
 struct Token {
   std::string_view text;
