@@ -46,10 +46,23 @@ TEST(UpAxis, ToDrawingIsARotationTakingUpToPlusY) {
       EXPECT_DOUBLE_EQ(dot3(ex, ey), 0.0);
     }
   }
+  // Quarter turns about the drawn +Y after the up rotation: still proper rotations, up kept.
+  for (std::uint8_t turns = 0; turns < 4; ++turns) {
+    const UpAxis up{2, 1, turns};
+    EXPECT_EQ(to_drawing(up, {0, 0, 1}), (Vec3{0, 1, 0}));
+    EXPECT_EQ(cross3(to_drawing(up, {1, 0, 0}), to_drawing(up, {0, 1, 0})), to_drawing(up, {0, 0, 1}));
+  }
+  EXPECT_EQ(to_drawing(UpAxis{1, 1, 1}, {1, 2, 3}), (Vec3{3, 2, -1}));
+  EXPECT_EQ(to_drawing(UpAxis{1, 1, 2}, {1, 2, 3}), (Vec3{-1, 2, -3}));
+  EXPECT_EQ(to_drawing(UpAxis{1, 1, 3}, {1, 2, 3}), (Vec3{-3, 2, 1}));
   EXPECT_EQ(to_drawing(UpAxis{}, {1, 2, 3}), (Vec3{1, 2, 3}));    // +Y: identity
   EXPECT_EQ(to_drawing(UpAxis{2, 1}, {1, 2, 3}), (Vec3{1, 3, -2}));  // +Z: front view from -Y
   EXPECT_EQ(up_axis_name(UpAxis{}), "+Y");
   EXPECT_EQ(up_axis_name(UpAxis{2, -1}), "-Z");
+  EXPECT_EQ(up_axis_name(UpAxis{2, 1, 2}), "+Z");  // the turns are not part of the axis' name
+  EXPECT_EQ(facing_turn_note(UpAxis{2, 1, 0}), "");
+  EXPECT_EQ(facing_turn_note(UpAxis{2, 1, 2}), ", turned 180° to face the camera");
+  EXPECT_EQ(facing_turn_note(UpAxis{1, 1, 1}), ", turned 90° to face the camera");
   EXPECT_EQ(parse_up("auto"), UpRequest::kAuto);
   EXPECT_EQ(parse_up("y"), UpRequest::kY);
   EXPECT_EQ(parse_up("z"), UpRequest::kZ);
@@ -125,6 +138,48 @@ TEST(DetectUp, ZUpAndUpsideDown) {
   EXPECT_EQ(resolve_up(t_pose(as_z_up), UpRequest::kAuto).up, (UpAxis{2, 1}));
 }
 
+// The figure faces left x up; facing_turns turns it to face the front camera (+Z drawn), so that
+// its left limbs are drawn at +X, on the viewer's right, as a person facing you holds their left.
+Vec3 facing_back(const Vec3& p) { return {-p.x, p.y, -p.z}; }   // left along -X: faces -Z
+Vec3 facing_minus_x(const Vec3& p) { return {-p.z, p.y, p.x}; }  // left along +Z: faces -X
+Vec3 facing_plus_x(const Vec3& p) { return {p.z, p.y, -p.x}; }   // left along -Z: faces +X
+
+TEST(Facing, TurnsTheRestPoseToFaceTheFrontCamera) {
+  EXPECT_EQ(facing_turns(t_pose(as_y_up), UpAxis{}), 0);
+  EXPECT_EQ(facing_turns(t_pose(as_z_up), UpAxis{2, 1}), 0);
+  EXPECT_EQ(facing_turns(t_pose(facing_back), UpAxis{}), 2);
+  EXPECT_EQ(facing_turns(t_pose(facing_minus_x), UpAxis{}), 1);
+  EXPECT_EQ(facing_turns(t_pose(facing_plus_x), UpAxis{}), 3);
+  // The turns already in `up` are ignored: the answer is the same.
+  EXPECT_EQ(facing_turns(t_pose(facing_back), UpAxis{1, 1, 3}), 2);
+  EXPECT_EQ(facing_turns(Skeleton{}, UpAxis{}), 0);
+  Skeleton chain;  // no left/right pairs: nothing to tell the front by
+  chain.joints.push_back({"a", -1, {}, {}, 0, {}});
+  chain.joints.push_back({"b", 0, {1, 0, 0}, {}, 0, {{0, 1, 0}}});
+  EXPECT_EQ(facing_turns(chain, UpAxis{}), 0);
+  // resolve_up carries the turns, also for a requested axis, and the drawn left hand ends up on
+  // +X of the drawn right hand.
+  for (auto* rot : {&as_y_up, &facing_back, &facing_minus_x, &facing_plus_x}) {
+    Motion m;
+    m.skeleton = t_pose(rot);
+    m.frames = 1;
+    m.values.assign(m.skeleton.channel_count(), 0.0);
+    for (const UpRequest request : {UpRequest::kAuto, UpRequest::kY}) {
+      const UpChoice c = resolve_up(m.skeleton, request);
+      EXPECT_EQ(c.up.turns, facing_turns(m.skeleton, c.up));
+      const PoseTrack t = pose_track(m, {}, c.up);
+      std::size_t left = 0;
+      std::size_t right = 0;
+      for (std::size_t j = 0; j < m.skeleton.joints.size(); ++j) {
+        if (m.skeleton.joints[j].name == "LeftHand") left = j;
+        if (m.skeleton.joints[j].name == "RightHand") right = j;
+      }
+      EXPECT_NEAR(t.frame(0)[left].x - t.frame(0)[right].x, 18.0, 1e-12);
+      EXPECT_NEAR(t.frame(0)[left].z - t.frame(0)[right].z, 0.0, 1e-12);
+    }
+  }
+}
+
 TEST(DetectUp, FlatRestPoseWarnsAndFallsBackToY) {
   const UpChoice c = detect_up_axis(t_pose(flat));
   EXPECT_EQ(c.up, (UpAxis{1, 1}));
@@ -172,6 +227,9 @@ TEST(DetectUp, EveryDataFileStandsUpright) {
     EXPECT_TRUE(c.warning.empty()) << c.warning;
     const UpAxis expected = row.file == "other/bvh_test1.bvh" ? UpAxis{2, 1} : UpAxis{1, 1};
     EXPECT_EQ(c.up, expected) << up_axis_name(c.up) << ": " << c.reason;
+    // Every figure already faces the front camera but bvh_test1, which the camera would see from
+    // behind: it is turned half round.
+    EXPECT_EQ(facing_turns(m.skeleton, c.up), row.file == "other/bvh_test1.bvh" ? 2 : 0);
     const PoseTrack t = pose_track(m, {}, c.up);
     const auto pts = t.frame(0);
     std::optional<double> head;
@@ -203,14 +261,15 @@ TEST(UpCli, RenderAndReportNameTheUpAxis) {
   const auto svg_path = (dir / "keys.svg").string();
   auto r = test::run_cli({"render", file, "-o", svg_path});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("up +Z (auto)"), std::string::npos) << r.out;
+  // bvh_test1 faces away from the front camera as its axes stand: turned half round.
+  EXPECT_NE(r.out.find("up +Z (auto), turned 180° to face the camera\n"), std::string::npos) << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;
   auto svg = read_file(svg_path);
   ASSERT_TRUE(svg);
   EXPECT_NE(svg->find("data-up=\"+Z\""), std::string::npos);
   r = test::run_cli({"render", file, "-o", svg_path, "--up", "y"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("up +Y\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("up +Y, turned 180° to face the camera\n"), std::string::npos) << r.out;
   EXPECT_EQ(test::run_cli({"render", file, "-o", svg_path, "--up", "x"}).code, 1);
   const auto html_path = (dir / "r.html").string();
   r = test::run_cli({"report", file, "-o", html_path});
@@ -228,7 +287,7 @@ TEST(UpCli, RenderAndReportNameTheUpAxis) {
   html = read_file(html_path);
   ASSERT_TRUE(html);
   ASSERT_TRUE(std::regex_search(*html, m, row));
-  EXPECT_EQ(m[1].str(), "+Z (--up z)");
+  EXPECT_EQ(m[1].str(), "+Z (--up z), turned 180° to face the camera");
   EXPECT_EQ(test::run_cli({"report", file, "-o", html_path, "--up", "sideways"}).code, 1);
 }
 

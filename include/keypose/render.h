@@ -5,7 +5,8 @@
 // count per method. Drawing lives in the keypose_render target, never in the core library.
 //
 // Axes: a PoseTrack holds *drawing coordinates*: the world positions rotated so that the
-// skeleton's up axis (UpAxis; the CMU files are +Y-up, other/bvh_test1.bvh is +Z-up) becomes +Y.
+// skeleton's up axis (UpAxis; the CMU files are +Y-up, other/bvh_test1.bvh is +Z-up) becomes +Y,
+// then turned about +Y by quarter turns so that the rest pose faces +Z (facing_turns).
 // In drawing coordinates the front view looks along -Z (screen right = +X, up = +Y) and the side
 // view looks along -X from +X (screen right = -Z, up = +Y). Positions are in skeleton units.
 
@@ -41,16 +42,30 @@ struct Bone {
 struct UpAxis {
   std::uint8_t axis = 1;
   std::int8_t sign = 1;
+  /// Quarter turns (0..3) about the drawn +Y after the up axis is turned to it, so that the rest
+  /// pose faces the front camera (facing_turns); 0 draws the world as the up rotation leaves it.
+  std::uint8_t turns = 0;
   friend bool operator==(const UpAxis&, const UpAxis&) = default;
 };
 
-/// "+Y", "-Z", ...
+/// "+Y", "-Z", ... (the axis only, not up.turns).
 std::string up_axis_name(UpAxis up);
+/// ", turned 180° to face the camera" (90°, 270°) for a drawing with up.turns quarter turns, ""
+/// for none: appended where a command says which up axis it drew with.
+std::string facing_turn_note(UpAxis up);
 
 /// p (world coordinates) in drawing coordinates: the proper rotation taking `up` to +Y, chosen
 /// so that +Y-up is the identity and +Z-up maps (x, y, z) to (x, z, -y) (the front view of a
-/// Z-up file then looks along +Y from -Y with +X to the right, as in Blender).
+/// Z-up file then looks along +Y from -Y with +X to the right, as in Blender); then up.turns
+/// quarter turns about +Y, each taking (x, y, z) to (z, y, -x).
 Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept;
+
+/// The quarter turns about the drawn +Y that make the rest pose face the front camera (+Z in
+/// drawing coordinates), for a skeleton drawn with `up` (its turns ignored). The figure faces
+/// left x up, where left is the summed offset of the joints paired by name as left/right (as
+/// in detect_up_axis) from their twins, in the rest pose; of the four quarter turns the one that
+/// brings that direction closest to +Z, the smallest on a tie. 0 without left/right pairs.
+std::uint8_t facing_turns(const Skeleton& skeleton, UpAxis up);
 
 /// The --up option: auto, y (+Y) or z (+Z).
 enum class UpRequest : std::uint8_t { kAuto, kY, kZ };
@@ -82,7 +97,8 @@ inline constexpr double kUpAxisMinRatio = 1.5;
 inline constexpr double kUpMinShareOfWidest = 0.5;
 inline constexpr double kUpSignMinShare = 0.05;
 
-/// The up axis for a request: +Y / +Z as asked, or detect_up_axis for kAuto.
+/// The up axis for a request: +Y / +Z as asked, or detect_up_axis for kAuto; either way with
+/// the facing_turns of the skeleton for that axis.
 UpChoice resolve_up(const Skeleton& skeleton, UpRequest request);
 
 /// The joint a drawing centres a pose on: the first joint with two or more children (joints or

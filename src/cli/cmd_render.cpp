@@ -85,9 +85,9 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     show_stage(ctx, "");
     if (!ok) return report(ctx, ok.error(), kExitOutput);
   }
-  fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}\n", o.output, poses.size(),
+  fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}{}\n", o.output, poses.size(),
              view_name(resolve_view(track, *view)), up_axis_name(up.up), up.automatic ? " (auto)" : "",
-             o.png.empty() ? "" : fmt::format(", PNG {}", o.png));
+             facing_turn_note(up.up), o.png.empty() ? "" : fmt::format(", PNG {}", o.png));
   return kExitOk;
 }
 

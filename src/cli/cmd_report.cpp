@@ -157,7 +157,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                        ? fmt::format(" (frame {}, {})", *position.worst_frame, *position.worst_joint)
                        : std::string(),
                    o.extract.unit_cm)},
-      {"up axis", fmt::format("{} ({})", up_axis_name(up.up), up.automatic ? up.reason : "--up " + o.up)},
+      {"up axis", fmt::format("{} ({}){}", up_axis_name(up.up), up.automatic ? up.reason : "--up " + o.up,
+                              facing_turn_note(up.up))},
       {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
   };
   content.result_json = extraction_json(*run, position).dump();

@@ -35,14 +35,71 @@ std::string up_axis_name(UpAxis up) {
   return fmt::format("{}{}", up.sign < 0 ? '-' : '+', axis_letter(up.axis));
 }
 
-Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept {
-  // Each case is a rotation (determinant +1) taking the up axis to +Y, so left stays left.
+namespace {
+
+// The rotation (determinant +1) taking the up axis to +Y, so left stays left.
+Vec3 up_to_y(UpAxis up, const Vec3& p) noexcept {
   const bool neg = up.sign < 0;
   switch (up.axis) {
     case 0: return neg ? Vec3{p.y, -p.x, p.z} : Vec3{-p.y, p.x, p.z};
     case 2: return neg ? Vec3{p.x, -p.z, p.y} : Vec3{p.x, p.z, -p.y};
     default: return neg ? Vec3{p.x, -p.y, -p.z} : p;
   }
+}
+
+// n quarter turns about +Y, each (x, y, z) -> (z, y, -x); exact (no trigonometry).
+Vec3 quarter_turns(std::uint8_t n, const Vec3& p) noexcept {
+  switch (n % 4) {
+    case 1: return {p.z, p.y, -p.x};
+    case 2: return {-p.x, p.y, -p.z};
+    case 3: return {-p.z, p.y, p.x};
+    default: return p;
+  }
+}
+
+// The rest pose: no rotation, each joint at its parent plus its OFFSET. Position channels are
+// dropped rather than set to zero: files with six channels on every joint (the Bandai Namco
+// ones) would otherwise put every joint at the origin.
+Pose rest_pose(const Skeleton& skeleton) {
+  Skeleton bare = skeleton;
+  for (Joint& j : bare.joints) {
+    j.channels.clear();
+    j.first_channel = 0;
+  }
+  return forward_kinematics(bare, std::span<const double>{});
+}
+
+}  // namespace
+
+Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept { return quarter_turns(up.turns, up_to_y(up, p)); }
+
+std::uint8_t facing_turns(const Skeleton& skeleton, UpAxis up) {
+  if (skeleton.joints.empty()) return 0;
+  up.turns = 0;
+  const Pose rest = rest_pose(skeleton);
+  Vec3 left{0, 0, 0};
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const auto [side, twin] = detail::name_side(skeleton, skeleton.joints[j].name);
+    if (side != BodySide::kLeft || !twin) continue;
+    const Vec3 a = to_drawing(up, rest.joints[j]);
+    const Vec3 b = to_drawing(up, rest.joints[*twin]);
+    left = {left.x + a.x - b.x, left.y + a.y - b.y, left.z + a.z - b.z};
+  }
+  // Facing = left x up, up = +Y: (-left.z, 0, left.x). After n turns its z is f.z, -f.x, -f.z,
+  // f.x for n = 0..3.
+  const double fx = -left.z;
+  const double fz = left.x;
+  const std::array<double, 4> z_after = {fz, -fx, -fz, fx};
+  std::uint8_t best = 0;
+  for (std::uint8_t n = 1; n < 4; ++n) {
+    if (z_after[n] > z_after[best]) best = n;
+  }
+  return best;
+}
+
+std::string facing_turn_note(UpAxis up) {
+  if (up.turns % 4 == 0) return "";
+  return fmt::format(", turned {}° to face the camera", 90 * (up.turns % 4));
 }
 
 const char* up_request_name(UpRequest request) noexcept {
@@ -68,15 +125,7 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
     choice.warning = "--up auto: the skeleton has no joints; drawing +Y up";
     return choice;
   }
-  // The rest pose: no rotation, each joint at its parent plus its OFFSET. Position channels are
-  // dropped rather than set to zero: files with six channels on every joint (the Bandai Namco
-  // ones) would otherwise put every joint at the origin.
-  Skeleton bare = skeleton;
-  for (Joint& j : bare.joints) {
-    j.channels.clear();
-    j.first_channel = 0;
-  }
-  const Pose rest = forward_kinematics(bare, std::span<const double>{});
+  const Pose rest = rest_pose(skeleton);
   std::vector<Vec3> points = rest.joints;
   points.insert(points.end(), rest.end_sites.begin(), rest.end_sites.end());
   std::array<double, 3> extent{};
@@ -189,11 +238,12 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
 UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
   UpChoice choice;
   switch (request) {
-    case UpRequest::kY: choice.up = {1, 1}; choice.reason = "--up y"; return choice;
-    case UpRequest::kZ: choice.up = {2, 1}; choice.reason = "--up z"; return choice;
-    case UpRequest::kAuto: break;
+    case UpRequest::kY: choice.up = {1, 1}; choice.reason = "--up y"; break;
+    case UpRequest::kZ: choice.up = {2, 1}; choice.reason = "--up z"; break;
+    case UpRequest::kAuto: choice = detect_up_axis(skeleton); break;
   }
-  return detect_up_axis(skeleton);
+  choice.up.turns = facing_turns(skeleton, choice.up);
+  return choice;
 }
 
 std::size_t centring_joint(const Skeleton& skeleton) {
