@@ -220,10 +220,7 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", budget.position.unit_cm));
   }
   const Motion& motion = input.motion;
-  if (motion.frames < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key frame selection needs at least 2 frames, got {}", motion.frames));
-  }
+  if (auto ok = check_frame_count(motion.frames); !ok) return std::unexpected(ok.error());
   const SelectorInfo* info = find_selector(method);
   if (info == nullptr) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unknown method '{}'", method));
