@@ -83,15 +83,17 @@ const Corpus& corpus() {
 }
 
 // The reference: bench::from_chars_reference over the same bytes (bench_data.h), the loop
-// read_bench measures the reader against.
+// read_bench measures the reader against; once over every text of the corpus.
+void scan_corpus(const Corpus& c) {
+  for (const std::string& t : c.texts) {
+    const bench::NumberScan scan = bench::from_chars_reference(t);
+    benchmark::DoNotOptimize(scan);
+  }
+}
+
 void BM_FromCharsReference(benchmark::State& state) {
   const Corpus& c = corpus();
-  for (auto _ : state) {
-    for (const std::string& t : c.texts) {
-      const bench::NumberScan scan = bench::from_chars_reference(t);
-      benchmark::DoNotOptimize(scan);
-    }
-  }
+  for (auto _ : state) scan_corpus(c);
   state.SetBytesProcessed(state.iterations() * c.bytes);
 }
 // Wall clock, like BM_BatchCli (whose work runs on worker threads), so that the ratio compares like
@@ -207,9 +209,8 @@ void BM_PositionError(benchmark::State& state) {
 }
 BENCHMARK(BM_PositionError)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// `keypose batch DATA/cmu -o /dev/shm/... --jobs N --force`, in process: reads, extracts, poses, writes one
-// JSON per file and the summaries. What a user runs; compared with the reference at the end.
-// `keypose batch <the CMU folder> -o <scratch> --jobs N --force`, run in this process.
+// `keypose batch <the CMU folder> -o <scratch> --jobs N --force`, run in this process: reads,
+// extracts, poses, writes one JSON per file and the summaries. What a user runs.
 class BatchRun {
  public:
   explicit BatchRun(long jobs) {
@@ -271,7 +272,7 @@ void BM_BatchVsReference(benchmark::State& state) {
   double batch_s = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (const std::string& t : c.texts) benchmark::DoNotOptimize(bench::from_chars_reference(t));
+    scan_corpus(c);
     reference_s += seconds_since(t0);
     const auto t1 = std::chrono::steady_clock::now();
     if (!batch.run(state)) break;
