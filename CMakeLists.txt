@@ -32,11 +32,37 @@ if(KEYPOSE_SANITIZE)
 endif()
 
 # The core library: every stage from reading to metrics. No drawing code (see src/render).
-file(GLOB KEYPOSE_CORE_SOURCES CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/src/core/*.cpp ${PROJECT_SOURCE_DIR}/src/io/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/kinematics/*.cpp ${PROJECT_SOURCE_DIR}/src/features/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/select/*.cpp ${PROJECT_SOURCE_DIR}/src/reconstruct/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/metrics/*.cpp ${PROJECT_SOURCE_DIR}/src/batch/*.cpp)
+# Explicit lists, one file per line, sorted: a new file is added here (no globs, so CMake knows
+# the sources without rescanning and a stray file is not compiled).
+set(KEYPOSE_CORE_SOURCES
+  src/batch/batch.cpp
+  src/core/error.cpp
+  src/core/motion.cpp
+  src/core/tpose.cpp
+  src/features/features.cpp
+  src/io/amc_reader.cpp
+  src/io/asf_motion.cpp
+  src/io/asf_reader.cpp
+  src/io/bvh_reader.cpp
+  src/io/bvh_writer.cpp
+  src/io/file_io.cpp
+  src/io/load.cpp
+  src/kinematics/kinematics.cpp
+  src/metrics/paper_error.cpp
+  src/metrics/position_error.cpp
+  src/reconstruct/reconstruct.cpp
+  src/select/cosine.cpp
+  src/select/curve.cpp
+  src/select/greedy.cpp
+  src/select/key_budget.cpp
+  src/select/kmeans.cpp
+  src/select/optimal.cpp
+  src/select/optimal_position.cpp
+  src/select/pipeline.cpp
+  src/select/registry.cpp
+  src/select/tsne.cpp
+  src/select/uniform.cpp
+)
 add_library(keypose ${KEYPOSE_CORE_SOURCES})
 add_library(keypose::keypose ALIAS keypose)
 target_include_directories(keypose PUBLIC
@@ -54,7 +80,12 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 # Figures and the HTML report.
-file(GLOB KEYPOSE_RENDER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/render/*.cpp)
+set(KEYPOSE_RENDER_SOURCES
+  src/render/png.cpp
+  src/render/report.cpp
+  src/render/svg.cpp
+  src/render/track.cpp
+)
 if(KEYPOSE_RENDER_SOURCES)
   add_library(keypose_render STATIC ${KEYPOSE_RENDER_SOURCES})
   target_link_libraries(keypose_render PUBLIC keypose PRIVATE fmt::fmt nlohmann_json::nlohmann_json
@@ -65,7 +96,21 @@ if(TARGET keypose_render AND EXISTS ${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
 endif()
 
 # The command line, as a library so tests can run it in-process.
-file(GLOB KEYPOSE_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+set(KEYPOSE_CLI_SOURCES
+  src/cli/cli.cpp
+  src/cli/cmd_batch.cpp
+  src/cli/cmd_compare.cpp
+  src/cli/cmd_convert.cpp
+  src/cli/cmd_extract.cpp
+  src/cli/cmd_info.cpp
+  src/cli/cmd_render.cpp
+  src/cli/cmd_report.cpp
+  src/cli/cmd_similarity.cpp
+  src/cli/extract_common.cpp
+  src/cli/position_common.cpp
+  src/cli/progress.cpp
+  src/cli/up_option.cpp
+)
 add_library(keypose_cli STATIC ${KEYPOSE_CLI_SOURCES})
 target_include_directories(keypose_cli PUBLIC ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(keypose_cli PUBLIC keypose PRIVATE fmt::fmt nlohmann_json::nlohmann_json

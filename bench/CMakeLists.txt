@@ -1,5 +1,9 @@
 find_package(benchmark REQUIRED)
-file(GLOB KEYPOSE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+# One file per line, sorted; a new benchmark is added here.
+set(KEYPOSE_BENCH_SOURCES
+  pipeline_bench.cpp
+  read_bench.cpp
+)
 foreach(source ${KEYPOSE_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})

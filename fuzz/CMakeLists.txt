@@ -16,14 +16,28 @@ set(KEYPOSE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=a
 # The readers and what they stand on (core + io), compiled again with coverage instrumentation
 # so that libFuzzer sees inside them. Only these, not the whole library, to keep the build that
 # CI does before fuzzing short.
-file(GLOB KEYPOSE_FUZZ_READER_SOURCES CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/src/core/*.cpp ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
+# One file per line, sorted: every .cpp of src/core and src/io.
+set(KEYPOSE_FUZZ_READER_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/core/error.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/motion.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/tpose.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/amc_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/asf_motion.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/asf_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/bvh_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/bvh_writer.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/file_io.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/load.cpp
+)
 add_library(keypose_fuzz_readers STATIC ${KEYPOSE_FUZZ_READER_SOURCES})
 target_include_directories(keypose_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(keypose_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link ${KEYPOSE_FUZZ_SANITIZERS})
 target_link_libraries(keypose_fuzz_readers PUBLIC fmt::fmt PRIVATE keypose_warnings)
 
-file(GLOB KEYPOSE_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
+set(KEYPOSE_FUZZ_SOURCES
+  asf_amc_fuzz.cpp
+  bvh_fuzz.cpp
+)
 foreach(source ${KEYPOSE_FUZZ_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})

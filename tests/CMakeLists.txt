@@ -12,7 +12,36 @@ target_compile_definitions(keypose_test_support INTERFACE
   KEYPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One executable per test file, so one stage's tests build and fail on their own.
-file(GLOB KEYPOSE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# One file per line, sorted; a new test file is added here.
+set(KEYPOSE_TEST_SOURCES
+  asf_amc_errors_test.cpp
+  asf_amc_test.cpp
+  asf_bvh_cross_test.cpp
+  batch_test.cpp
+  bvh_data_test.cpp
+  bvh_errors_test.cpp
+  bvh_quirks_test.cpp
+  bvh_writer_test.cpp
+  cli_compare_test.cpp
+  cli_convert_test.cpp
+  cli_extract_test.cpp
+  cli_info_test.cpp
+  cosine_test.cpp
+  decimal_test.cpp
+  features_test.cpp
+  kinematics_oracle_test.cpp
+  kinematics_test.cpp
+  optimal_position_test.cpp
+  paper_test.cpp
+  position_error_test.cpp
+  reconstruct_test.cpp
+  render_test.cpp
+  render_up_test.cpp
+  report_test.cpp
+  robustness_test.cpp
+  selectors_test.cpp
+  shared_helpers_test.cpp
+)
 foreach(source ${KEYPOSE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
