@@ -41,6 +41,7 @@ set(KEYPOSE_TEST_SOURCES
   robustness_test.cpp
   selectors_test.cpp
   shared_helpers_test.cpp
+  smoke_test.cpp
 )
 foreach(source ${KEYPOSE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -61,6 +62,12 @@ if(TARGET kinematics_oracle_test AND TARGET assimp::assimp)
   target_link_libraries(kinematics_oracle_test PRIVATE assimp::assimp)
   target_compile_definitions(kinematics_oracle_test PRIVATE KEYPOSE_HAVE_ASSIMP=1)
 endif()
+
+# The executable on the committed fixtures (no ../shared/data needed): exit codes and output.
+add_test(NAME smoke_cli
+         COMMAND ${CMAKE_COMMAND} -DKEYPOSE=$<TARGET_FILE:keypose_app> -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/fixtures
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/smoke_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_cli.cmake)
+set_tests_properties(smoke_cli PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "smoke CLI: all checks passed")
 
 # find_package(keypose) from an installed tree works in a consumer project.
 add_test(NAME install_consumer
