@@ -184,11 +184,11 @@ TEST(AsfErrors, CyclesAndSecondParentsInTheHierarchy) {
 TEST(AsfErrors, HugeCounts) {
   // More bones than the limit; the default limit holds against a file of 5000 bones.
   std::string many = ":bonedata\n";
-  for (int i = 0; i < 5000; ++i) many += fmt::format("begin\nname b{}\ndirection 0 1 0\nlength 1\nend\n", i);
+  for (int i = 0; i < 5000; ++i) many += fmt::format("begin\nname b{}\ndirection 0 1 0\nlength 1\naxis 0 0 0 XYZ\nend\n", i);
   AsfReadOptions small;
   small.max_bones = 1;
   expect_error(asf(kAsf, small), {ErrorCode::kLimit, 11, 3, "limit of 1"});
-  expect_error(asf(many), {ErrorCode::kLimit, 2 + 4096 * 5, 1, "limit of 4096"});
+  expect_error(asf(many), {ErrorCode::kLimit, 2 + 4096 * 6, 1, "limit of 4096"});
 }
 
 // ---- AMC ----
@@ -233,12 +233,13 @@ TEST(AmcErrors, MissingOrRepeatedBoneInAFrame) {
 }
 
 TEST(AmcErrors, HugeCounts) {
-  // A frame number beyond 64 bits, a huge first frame number (fine: nothing is allocated by it),
-  // and more frames than the limit.
+  // A frame number beyond 64 bits or beyond the signed 64 bits of a BVH frame count, a huge first
+  // frame number within them (fine: nothing is allocated by it), and more frames than the limit.
   expect_error(amc("123456789012345678901234567890\n"), {ErrorCode::kBadNumber, 1, 1, "out of range"});
-  auto big = amc(std::string("18446744073709551000\n") + kGoodFrame);
+  expect_error(amc(std::string("18446744073709551000\n") + kGoodFrame), {ErrorCode::kBadNumber, 1, 1, "out of range"});
+  auto big = amc(std::string("9223372036854775000\n") + kGoodFrame);
   ASSERT_TRUE(big) << big.error().located_message();
-  EXPECT_EQ(big->first_frame, 18446744073709551000u);
+  EXPECT_EQ(big->first_frame, 9223372036854775000u);
   AmcReadOptions o;
   o.max_frames = 2;
   const std::string f = kGoodFrame;

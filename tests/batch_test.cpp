@@ -273,7 +273,7 @@ TEST(BatchCli, ShardsCoverEveryFileOnceAndMergeIntoOneSummary) {
 
   merge_args.insert(merge_args.end(), {"-o", (f->root / "merged").string()});
   auto m = test::run_cli(merge_args);
-  ASSERT_EQ(m.code, 0) << m.err;
+  ASSERT_EQ(m.code, 2) << m.err;  // the merged results hold broken.bvh's failure
   auto st = statuses(f->root / "merged/summary.csv");
   EXPECT_EQ(st.size(), 4u);
   for (const auto& g : kGood) EXPECT_EQ(st[g], "ok") << g;

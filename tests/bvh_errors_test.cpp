@@ -327,7 +327,7 @@ TEST(BvhErrors, A100MegabyteJointNameIsRefusedQuickly) {
   text.reserve(text.size() + (100u << 20) + 1);
   text.append(100u << 20, 'n');
   text += "\n";
-  expect_error(text, {ErrorCode::kUnbalanced, 3, 1});  // no '{' after the name: end of file
+  expect_error(text, {ErrorCode::kLimit, 2, 6});  // longer than BvhReadOptions::max_name_bytes
 }
 
 TEST(BvhErrors, FileLargerThanTheLimit) {

@@ -124,15 +124,15 @@ TEST(CliConvert, RefusesToOverwriteAnInputAndBadOptions) {
     std::ofstream(dir / "in.bvh") << bvh;
   }
   const auto same = test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "in.bvh").string()});
-  EXPECT_EQ(same.code, 2);
+  EXPECT_EQ(same.code, 1);  // a usage error, as in every command (docs/cli.md)
   EXPECT_NE(same.err.find("keypose: error:"), std::string::npos);
   auto text = read_file(dir / "in.bvh");
   ASSERT_TRUE(text);
   EXPECT_EQ(*text, bvh);
   // Through another spelling of the same path.
   const auto dotted = test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "." / "in.bvh").string()});
-  EXPECT_EQ(dotted.code, 2);
-  EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.txt").string()}).code, 2);
+  EXPECT_EQ(dotted.code, 1);
+  EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.txt").string()}).code, 1);
   EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.bvh").string(), "--fps", "30"}).code, 2);
   EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.bvh").string(), "--decimals", "18"}).code, 1);
   EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string()}).code, 1);

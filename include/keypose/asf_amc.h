@@ -29,6 +29,7 @@ inline constexpr double kCmuAmcFps = 120.0;
 struct AsfReadOptions {
   std::size_t max_bones = 4096;                       ///< more bones are kLimit (CMU: 30)
   std::size_t max_file_bytes = std::size_t{64} << 20;  ///< larger ASF files are kLimit (64 MiB)
+  std::size_t max_name_bytes = 1024;  ///< longer bone names and `:name`s are kLimit (CMU: < 16)
 };
 
 /// An angle triple's composition order, as the axis letters in the file ("XYZ"): the first

@@ -35,7 +35,8 @@ struct Error {
   std::uint32_t column = 0;
   std::string message;
 
-  /// "FILE:LINE:COL: message" (or "FILE: message" without a position).
+  /// "FILE:LINE:COL: message" (or "FILE: message" without a position), on one line: control
+  /// bytes of the file name or the message (a newline, a terminal escape) are written as \xNN.
   [[nodiscard]] std::string located_message() const;
 };
 

@@ -25,7 +25,9 @@ struct LoadedMotion {
   bool fps_defaulted = false;           ///< true when the frame rate is a default, not the file's
 };
 
-/// Reads a .bvh, or an .amc with its ASF. Other extensions are kInvalidArgument.
+/// Reads a .bvh, or an .amc with its ASF. Other extensions are kInvalidArgument. The path "-"
+/// reads standard input (at most kStandardInputMaxBytes, io.h; file name "<stdin>" in messages):
+/// a BVH when it starts with HIERARCHY, else an AMC when options.skeleton names its ASF.
 Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options = {});
 
 }  // namespace keypose

@@ -7,10 +7,14 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <new>
+#include <string>
 
 #include <unistd.h>
 
 #include <ostream>
+
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -49,7 +53,7 @@ int report(Context& ctx, const Error& error, int exit_code) {
 }
 
 int report(Context& ctx, const std::string& message, int exit_code) {
-  ctx.err << "keypose: error: " << message << '\n';
+  ctx.err << "keypose: error: " << text::escape_controls(message) << '\n';
   return exit_code;
 }
 
@@ -74,13 +78,30 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (e.get_exit_code() == 0) {  // --help or --version: CLI11 prints the right page
       return app.exit(e, out, err);
     }
-    err << "keypose: error: " << e.what() << '\n';
-    err << "run 'keypose" << (app.get_subcommands().empty() ? "" : " " + app.get_subcommands().front()->get_name())
-        << " --help' for usage\n";
+    // One line, as every error (docs/cli.md): CLI11's message may hold the user's own words
+    // (an unknown option, a bad value) with newlines or escapes in them, and some of its messages
+    // span lines; both are flattened.
+    std::string flat = e.what();
+    while (!flat.empty() && (flat.back() == '\n' || flat.back() == ' ')) flat.pop_back();
+    for (std::size_t at = flat.find('\n'); at != std::string::npos; at = flat.find('\n', at + 2)) {
+      flat.replace(at, 1, "; ");
+    }
+    const std::string message = text::escape_controls(flat);
+    const std::string command =
+        app.get_subcommands().empty() ? "" : " " + app.get_subcommands().front()->get_name();
+    err << "keypose: error: " << message << " (run 'keypose" << command << " --help' for usage)\n";
     return kExitUsage;
   }
   if (!ctx.action) return kExitUsage;
-  return ctx.action();
+  try {
+    return ctx.action();
+  } catch (const std::bad_alloc&) {
+    // The readers bound what a file may declare by its size and report their own allocation
+    // failures with the file's name; this is what is left: a valid input too large for this
+    // machine's memory in a later stage. Bad input (2), not a crash.
+    err << "keypose: error: out of memory processing the input (the motion is too large for this machine)\n";
+    return kExitBadInput;
+  }
 }
 
 }  // namespace keypose::cli

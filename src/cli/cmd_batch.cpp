@@ -11,6 +11,7 @@
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <new>
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -168,6 +169,22 @@ void remove_quietly(const fs::path& p) {
   fs::remove(p, ec);
 }
 
+// Marks row as failed with error and writes the file's .error.json (what --merge counts).
+void record_error(Row& row, const Error& error, const fs::path& err_record) noexcept {
+  row.status = "error";
+  try {
+    row.error = error.located_message();
+    Json e;
+    e["file"] = row.file;
+    e["status"] = "error";
+    e["error_code"] = error_code_name(error.code);
+    e["message"] = row.error;
+    (void)write_file_atomic(err_record, e.dump(2) + "\n");
+  } catch (const std::exception&) {
+    // Out of memory even for the record: the summary row still says "error".
+  }
+}
+
 // The per-file job: skip an existing result, else load + extract + write atomically. Never
 // throws (a bad_alloc on a hostile file becomes that file's error).
 Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOptions& o) {
@@ -192,15 +209,8 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     fs::create_directories(out.parent_path(), ec);
     if (!run) {
-      row.status = "error";
-      row.error = run.error().located_message();
       row.time_ms = ms;
-      Json e;
-      e["file"] = row.file;
-      e["status"] = "error";
-      e["error_code"] = error_code_name(run.error().code);
-      e["message"] = row.error;
-      (void)write_file_atomic(err_record, e.dump(2) + "\n");
+      record_error(row, run.error(), err_record);
       if (o.force) remove_quietly(out);  // a stale result of a file that now fails would mislead
       return row;
     }
@@ -224,9 +234,12 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
     row.file = in.path.string();
     row.status = "ok";
     return row;
+  } catch (const std::bad_alloc&) {
+    // An error record as for any bad input, so that --merge counts this file as failed.
+    record_error(row, Error{ErrorCode::kLimit, row.file, 0, 0, "out of memory processing the motion"}, err_record);
+    return row;
   } catch (const std::exception& e) {
-    row.status = "error";
-    row.error = fmt::format("{}: {}", row.file, e.what());
+    record_error(row, Error{ErrorCode::kIo, row.file, 0, 0, e.what()}, err_record);
     return row;
   }
 }
@@ -344,7 +357,8 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
   if (auto w = write_summaries(o.outdir, rows, ""); !w) return report(ctx, w.error(), kExitOutput);
   fmt::print(ctx.out, "batch --merge: {} results, {} failed; summary in {}\n", rows.size() - failed, failed,
              (fs::path(o.outdir) / "summary.csv").string());
-  return kExitOk;
+  // As a batch run with failures: the summary is complete, but some motions have no result.
+  return failed > 0 ? kExitBadInput : kExitOk;
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 #include "keypose/load.h"
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -37,7 +38,7 @@ std::string lower_extension(const std::filesystem::path& p) {
 
 int convert(Context& ctx, const ConvertOptions& o) {
   if (lower_extension(o.output) != ".bvh") {
-    return report(ctx, Error{ErrorCode::kInvalidArgument, o.output, 0, 0, "output must be a .bvh file"}, kExitBadInput);
+    return report(ctx, Error{ErrorCode::kInvalidArgument, o.output, 0, 0, "output must be a .bvh file"}, kExitUsage);
   }
   const bool amc_input = lower_extension(o.input) == ".amc";
   if (!amc_input && (o.fps > 0 || !o.skeleton.empty())) {
@@ -52,23 +53,23 @@ int convert(Context& ctx, const ConvertOptions& o) {
   // Refuse before reading, so that a mistyped command never costs a long read.
   std::vector<std::filesystem::path> inputs{o.input};
   if (!o.skeleton.empty()) inputs.emplace_back(o.skeleton);
-  if (auto r = refuse_overwriting_inputs(o.output, inputs); !r) return report(ctx, r.error(), kExitBadInput);
+  if (auto r = refuse_overwriting_inputs(o.output, inputs); !r) return report(ctx, r.error(), kExitUsage);
   auto loaded = load_motion(o.input, load);
   if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
   if (!loaded->skeleton_file.empty()) {
     // The ASF found beside the AMC is an input too.
     const std::vector<std::filesystem::path> asf{loaded->skeleton_file};
-    if (auto r = refuse_overwriting_inputs(o.output, asf); !r) return report(ctx, r.error(), kExitBadInput);
+    if (auto r = refuse_overwriting_inputs(o.output, asf); !r) return report(ctx, r.error(), kExitUsage);
   }
   for (const Error& w : loaded->motion.warnings) ctx.err << "keypose: warning: " << w.located_message() << '\n';
   BvhWriteOptions write;
   write.decimals = o.decimals;
   if (auto r = write_bvh(loaded->motion, o.output, write); !r) return report(ctx, r.error(), kExitOutput);
   const Motion& m = loaded->motion;
-  fmt::print(ctx.out, "wrote {}: {} frames, {} joints, {} channels, {:.6g} fps{}", o.output, m.frames,
+  fmt::print(ctx.out, "wrote {}: {} frames, {} joints, {} channels, {:.6g} fps{}", text::escape_controls(o.output), m.frames,
              m.skeleton.joints.size(), m.channels(), m.fps(),
              loaded->fps_defaulted ? " (default: the input states none; --fps sets it)" : "");
-  if (!loaded->skeleton_file.empty()) fmt::print(ctx.out, ", skeleton {}", loaded->skeleton_file.string());
+  if (!loaded->skeleton_file.empty()) fmt::print(ctx.out, ", skeleton {}", text::escape_controls(loaded->skeleton_file.string()));
   ctx.out << '\n';
   return kExitOk;
 }

@@ -16,6 +16,7 @@
 #include "position_common.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -57,14 +58,15 @@ Motion key_motion(const Extraction& ex) {
 
 void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorStats& position) {
   const Extraction& ex = run.extraction;
-  fmt::print(out, "file:         {}\n", run.file);
+  using text::escape_controls;  // names from the file or the command line, safe for a terminal
+  fmt::print(out, "file:         {}\n", escape_controls(run.file));
   fmt::print(out, "frames:       {} analysed of {} in the file", ex.analysed.frames, ex.frames_in_file);
   if (!ex.skipped_frames.empty()) fmt::print(out, " (skipped: {}, T-pose)", fmt::join(ex.skipped_frames, ", "));
   fmt::print(out, "\n");
   fmt::print(out, "features:     {} dims of {} channels, preset {}", ex.features.dims, ex.analysed.channels(),
              ex.features.preset.empty() ? std::string("(--exclude)") : ex.features.preset);
   if (!ex.features.excluded_joints.empty())
-    fmt::print(out, ", excluded {}", fmt::join(ex.features.excluded_joints, ", "));
+    fmt::print(out, ", excluded {}", escape_controls(fmt::format("{}", fmt::join(ex.features.excluded_joints, ", "))));
   fmt::print(out, "\n");
   std::vector<std::string> params;
   for (const auto& [name, value] : ex.selection.params) params.push_back(fmt::format("{}={}", name, value));
@@ -78,7 +80,7 @@ void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorSta
     fmt::print(out, "position:     mean {:.3f} cm, max {:.3f} cm", *position.position_mean_cm,
                *position.position_max_cm);
     if (position.worst_frame && position.worst_joint)
-      fmt::print(out, " (frame {}, {})", *position.worst_frame, *position.worst_joint);
+      fmt::print(out, " (frame {}, {})", *position.worst_frame, escape_controls(*position.worst_joint));
     fmt::print(out, " after forward kinematics\n");
   }
   if (position.angle_mean_deg && position.angle_max_deg) {
@@ -86,7 +88,7 @@ void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorSta
                                         [](const auto& a, const auto& b) { return a.max_deg < b.max_deg; });
     fmt::print(out, "angles:       mean {:.3f} deg, max {:.3f} deg{} (local joint rotations)\n",
                *position.angle_mean_deg, *position.angle_max_deg,
-               worst != position.joint_angles.end() ? fmt::format(" ({})", worst->joint) : std::string());
+               worst != position.joint_angles.end() ? fmt::format(" ({})", escape_controls(worst->joint)) : std::string());
   }
 }
 

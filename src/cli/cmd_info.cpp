@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "keypose/load.h"
 #include "keypose/tpose.h"
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -63,10 +64,14 @@ nlohmann::ordered_json describe(const std::string& file, const LoadedMotion& loa
   return j;
 }
 
+// Names from the file or the command line, made safe for a terminal (text::escape_controls):
+// the JSON escapes them itself.
+std::string shown(const nlohmann::ordered_json& j) { return text::escape_controls(j.get<std::string>()); }
+
 void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
-  fmt::print(out, "file:         {}\n", j["file"].get<std::string>());
+  fmt::print(out, "file:         {}\n", shown(j["file"]));
   fmt::print(out, "format:       {}\n", j["format"].get<std::string>());
-  if (j.contains("skeleton_file")) fmt::print(out, "skeleton:     {}\n", j["skeleton_file"].get<std::string>());
+  if (j.contains("skeleton_file")) fmt::print(out, "skeleton:     {}\n", shown(j["skeleton_file"]));
   fmt::print(out, "frames:       {}\n", j["frames"].get<std::size_t>());
   fmt::print(out, "frame time:   {} s ({:.6g} fps{})\n", j["frame_time"].get<double>(), j["fps"].get<double>(),
              j["fps_defaulted"].get<bool>() ? ", default: the file states none" : "");
@@ -76,8 +81,10 @@ void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
              j["end_sites"].get<std::size_t>());
   fmt::print(out, "rotation:     {}\n", fmt::join(j["rotation_orders"].get<std::vector<std::string>>(), ", "));
   fmt::print(out, "tpose_frame:  {}\n", j["tpose_frame"].is_null() ? std::string("null") : j["tpose_frame"].dump());
-  for (const auto& w : j["warnings"]) fmt::print(out, "warning:      {}\n", w.get<std::string>());
-  fmt::print(out, "joint names:  {}\n", fmt::join(j["joint_names"].get<std::vector<std::string>>(), ", "));
+  for (const auto& w : j["warnings"]) fmt::print(out, "warning:      {}\n", shown(w));
+  std::vector<std::string> names;
+  for (const auto& name : j["joint_names"]) names.push_back(shown(name));
+  fmt::print(out, "joint names:  {}\n", fmt::join(names, ", "));
 }
 
 }  // namespace
@@ -94,12 +101,19 @@ void add_info_command(CLI::App& app, Context& ctx) {
       LoadOptions load;
       load.skeleton = opts->skeleton;
       if (opts->fps > 0) load.fps = opts->fps;
+      // Every file that reads is described; each one that does not is reported on stderr, and
+      // then the exit code is 2 (bad input).
       nlohmann::ordered_json all = nlohmann::ordered_json::array();
+      int code = kExitOk;
       for (const std::string& file : opts->files) {
         auto loaded = load_motion(file, load);
-        if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
+        if (!loaded) {
+          code = report(ctx, loaded.error(), kExitBadInput);
+          continue;
+        }
         all.push_back(describe(file, *loaded));
       }
+      if (all.empty()) return code;
       if (opts->json) {
         ctx.out << (all.size() == 1 ? all[0] : all).dump(2) << '\n';
       } else {
@@ -108,7 +122,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
           print_text(ctx.out, all[i]);
         }
       }
-      return kExitOk;
+      return code;
     };
   });
 }

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "text.h"
+
 namespace keypose {
 
 const char* error_code_name(ErrorCode code) noexcept {
@@ -23,8 +25,10 @@ const char* error_code_name(ErrorCode code) noexcept {
 }
 
 std::string Error::located_message() const {
-  if (line == 0) return file.empty() ? message : fmt::format("{}: {}", file, message);
-  return fmt::format("{}:{}:{}: {}", file, line, column, message);
+  // Escaped as a whole: a file or joint name with a newline or a terminal escape sequence in it
+  // must not split the one-line message or reach the terminal.
+  if (line == 0) return text::escape_controls(file.empty() ? message : fmt::format("{}: {}", file, message));
+  return text::escape_controls(fmt::format("{}:{}:{}: {}", file, line, column, message));
 }
 
 }  // namespace keypose

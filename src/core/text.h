@@ -41,4 +41,23 @@ inline std::string quote(std::string_view token) {
   return out;
 }
 
+/// Text made safe for a terminal and for one-line messages, kept whole: control bytes (newline,
+/// escape, DEL, ...) written as \xNN, everything else (UTF-8 included) as it is; '\\' stays,
+/// so that text already escaped by quote() is not escaped twice. File
+/// names and joint names are printed through it, so that a name can neither split a message
+/// over two lines nor send escape sequences to the terminal.
+inline std::string escape_controls(std::string_view raw) {
+  std::string out;
+  out.reserve(raw.size());
+  for (const char ch : raw) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      out += fmt::format("\\x{:02x}", c);
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 }  // namespace keypose::text

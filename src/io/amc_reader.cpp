@@ -4,8 +4,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <limits>
+#include <new>
 #include <string>
 #include <unordered_map>
 
@@ -37,7 +40,10 @@ class AmcParser {
     }
     amc_.width = col;
     amc_.angles_in_degrees = skel.angles_in_degrees;
-    for (std::size_t b = 0; b < skel.bones.size(); ++b) slot_of_.emplace(skel.bones[b].name, b + 1);
+    for (std::size_t b = 0; b < skel.bones.size(); ++b) {
+      slot_of_.emplace(skel.bones[b].name, b + 1);
+      max_name_bytes_ = std::max(max_name_bytes_, skel.bones[b].name.size());
+    }
     seen_in_frame_.assign(slots, 0);
   }
 
@@ -80,6 +86,7 @@ class AmcParser {
   // -1 if the word names no bone; 0 for the root; b + 1 for bone b.
   int slot_of(std::string_view name) const {
     if (iequals(name, "root")) return 0;
+    if (name.size() > max_name_bytes_) return -1;  // no bone has a longer name: no copy of a huge word
     auto it = slot_of_.find(std::string(name));
     return it == slot_of_.end() ? -1 : static_cast<int>(it->second);
   }
@@ -106,8 +113,10 @@ class AmcParser {
     }
     std::uint64_t number = 0;
     const auto [ptr, ec] = std::from_chars(w.text.data(), w.text.data() + w.text.size(), number);
+    // The BVH reader's bound (a frame count is a signed 64-bit number there): the same numbers
+    // are refused in both formats.
     if (ec != std::errc() || ptr != w.text.data() + w.text.size() ||
-        number == std::numeric_limits<std::uint64_t>::max()) {
+        number > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
       return error(ErrorCode::kBadNumber, w, fmt::format("frame number out of range {}", quote(w.text)));
     }
     if (in_frames_) {
@@ -177,6 +186,7 @@ class AmcParser {
   AmcReadOptions options_;
   AmcMotion amc_;
   std::unordered_map<std::string, std::size_t> slot_of_;
+  std::size_t max_name_bytes_ = 0;  // longest bone name of the skeleton
   std::vector<std::size_t> offset_;
   std::vector<std::size_t> count_;
   std::vector<std::size_t> seen_in_frame_;  // frame count (1-based) when the slot was last given
@@ -190,7 +200,12 @@ class AmcParser {
 
 Result<AmcMotion> parse_amc(std::string_view text, std::string_view file_name, const AsfSkeleton& skeleton,
                             const AmcReadOptions& options) {
-  return AmcParser(text, file_name, skeleton, options).parse();
+  try {
+    return AmcParser(text, file_name, skeleton, options).parse();
+  } catch (const std::bad_alloc&) {
+    return fail(ErrorCode::kLimit, std::string(file_name), 0, 0,
+                fmt::format("out of memory reading {} bytes of AMC", text.size()));
+  }
 }
 
 Result<AmcMotion> read_amc(const std::filesystem::path& path, const AsfSkeleton& skeleton,

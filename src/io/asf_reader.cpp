@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <numbers>
 #include <unordered_map>
 
@@ -123,6 +124,11 @@ class AsfParser {
     if (iequals(key, ":version")) {
       section_ = Section::kOther;
     } else if (iequals(key, ":name")) {
+      if (w.size() > 1 && w.back().column - w[1].column + w.back().text.size() > options_.max_name_bytes) {
+        return error(ErrorCode::kLimit, w[1],
+                     fmt::format(":name is longer than the limit of {} bytes: {}", options_.max_name_bytes,
+                                 quote(w[1].text)));
+      }
       if (w.size() > 1) {
         skel_.name = std::string(w[1].text);
         for (std::size_t i = 2; i < w.size(); ++i) {
@@ -279,7 +285,7 @@ class AsfParser {
         bone_ = AsfBone{};
         bone_.line = lines_.line();
         bone_begin_column_ = w[0].column;
-        has_direction_ = has_length_ = has_dof_ = false;
+        has_direction_ = has_length_ = has_dof_ = has_axis_ = false;
         limits_pending_ = 0;
         if (w.size() > 1) return error(ErrorCode::kSyntax, w[1], fmt::format("unexpected {} after begin", quote(w[1].text)));
         return {};
@@ -310,6 +316,11 @@ class AsfParser {
       if (w.size() != 2) return error(ErrorCode::kSyntax, w[0], "name needs exactly one word");
       if (!bone_.name.empty()) return error(ErrorCode::kSyntax, w[0], "second name in one bone");
       if (iequals(w[1].text, "root")) return error(ErrorCode::kSyntax, w[1], "a bone cannot be named root");
+      if (w[1].text.size() > options_.max_name_bytes) {
+        return error(ErrorCode::kLimit, w[1],
+                     fmt::format("bone name of {} bytes is longer than the limit of {} bytes: {}", w[1].text.size(),
+                                 options_.max_name_bytes, quote(w[1].text)));
+      }
       bone_.name = std::string(w[1].text);
       name_column_ = w[1].column;
       name_line_ = lines_.line();
@@ -341,8 +352,10 @@ class AsfParser {
       }
       auto order = parse_axis_order(w[4].text);
       if (!order) return error(ErrorCode::kSyntax, w[4], fmt::format("bad axis order {}", quote(w[4].text)));
+      if (has_axis_) return error(ErrorCode::kSyntax, w[0], "second axis in one bone");
       bone_.axis_deg = {(*v)[0], (*v)[1], (*v)[2]};
       bone_.axis_order = *order;
+      has_axis_ = true;
       return {};
     }
     if (iequals(key, "dof")) return dof_line(w);
@@ -425,6 +438,12 @@ class AsfParser {
       return error(ErrorCode::kSyntax, w[0], fmt::format("bone \"{}\" has no direction", bone_.name));
     }
     if (!has_length_) return error(ErrorCode::kSyntax, w[0], fmt::format("bone \"{}\" has no length", bone_.name));
+    // The Acclaim format gives every bone its axis; without it the dof rotations would silently be
+    // taken about the world axes, a different motion.
+    if (!has_axis_) {
+      return error(ErrorCode::kSyntax, w[0],
+                   fmt::format("bone \"{}\" has no axis (the ASF format requires one per bone)", bone_.name));
+    }
     if (auto it = names_.find(bone_.name); it != names_.end()) {
       return error(ErrorCode::kSyntax, name_line_, name_column_,
                    fmt::format("bone \"{}\" is defined twice (first on line {})", bone_.name,
@@ -492,7 +511,8 @@ class AsfParser {
     std::vector<std::vector<std::size_t>> children(n + 1);
     auto lookup = [&](const Word& w, std::uint32_t line) -> Result<int> {
       if (iequals(w.text, "root")) return kRoot;
-      auto it = names_.find(std::string(w.text));
+      // No bone has a longer name: no need to copy a huge word for the lookup.
+      auto it = w.text.size() > options_.max_name_bytes ? names_.end() : names_.find(std::string(w.text));
       if (it == names_.end()) {
         return error(ErrorCode::kSyntax, line, w.column,
                      fmt::format("unknown bone {} in :hierarchy", quote(w.text)));
@@ -606,6 +626,7 @@ class AsfParser {
   bool has_direction_ = false;
   bool has_length_ = false;
   bool has_dof_ = false;
+  bool has_axis_ = false;
   std::size_t limits_pending_ = 0;
   std::unordered_map<std::string, std::size_t> names_;
 
@@ -619,7 +640,12 @@ class AsfParser {
 }  // namespace
 
 Result<AsfSkeleton> parse_asf(std::string_view text, std::string_view file_name, const AsfReadOptions& options) {
-  return AsfParser(text, file_name, options).parse();
+  try {
+    return AsfParser(text, file_name, options).parse();
+  } catch (const std::bad_alloc&) {
+    return fail(ErrorCode::kLimit, std::string(file_name), 0, 0,
+                fmt::format("out of memory reading {} bytes of ASF", text.size()));
+  }
 }
 
 Result<AsfSkeleton> read_asf(const std::filesystem::path& path, const AsfReadOptions& options) {

@@ -99,7 +99,8 @@ inline Result<double> parse_double(const Word& w, std::string_view file, std::ui
                                    std::string_view what, bool allow_infinite = false) {
   const char* first = w.text.data();
   const char* last = first + w.text.size();
-  if (first != last && *first == '+' && first + 1 != last) ++first;  // from_chars rejects '+'
+  // from_chars rejects a leading '+', files may have it; "+-5" and "++5" stay errors, as in BVH.
+  if (first != last && *first == '+' && first + 1 != last && first[1] != '-' && first[1] != '+') ++first;
   double value = 0.0;
   const auto [ptr, ec] = std::from_chars(first, last, value);
   if (ec == std::errc::invalid_argument) {

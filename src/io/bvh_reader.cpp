@@ -4,12 +4,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <new>
 #include <type_traits>
 #include <vector>
 
@@ -142,6 +144,11 @@ class Cursor {
 
   [[nodiscard]] std::string_view file() const noexcept { return file_; }
   [[nodiscard]] std::size_t bytes_left() const noexcept { return static_cast<std::size_t>(end_ - p_); }
+  /// Lines that start after the cursor: the line ends left, plus a last line without one.
+  [[nodiscard]] std::size_t lines_left() const noexcept {
+    const auto ends = static_cast<std::size_t>(std::count(p_, end_, '\n'));
+    return ends + (p_ != end_ && end_[-1] != '\n' ? 1 : 0);
+  }
 
   std::unexpected<Error> error(ErrorCode code, std::uint32_t line, std::uint32_t col,
                                std::string message) const {
@@ -200,6 +207,11 @@ class BvhParser {
     if (name.text.empty()) {
       return cur_.error(ErrorCode::kSyntax, keyword,
                         fmt::format("{} without a name", keyword.text));
+    }
+    if (name.text.size() > options_.max_name_bytes) {
+      return cur_.error(ErrorCode::kLimit, name,
+                        fmt::format("{} name of {} bytes is longer than the limit of {} bytes: {}", keyword.text,
+                                    name.text.size(), options_.max_name_bytes, quote(name.text)));
     }
     if (stack_.size() >= options_.max_depth) {
       return cur_.error(ErrorCode::kLimit, keyword,
@@ -448,6 +460,15 @@ class BvhParser {
                                     static_cast<double>(n_frames) * static_cast<double>(channels),
                                     cur_.bytes_left()));
     }
+    // Without channels a frame holds no values, so the data cannot confirm the count; a frame is
+    // still a line of its own (an empty one), so the count is bounded by the lines that are left.
+    if (channels == 0 && n_frames > cur_.lines_left()) {
+      return cur_.error(ErrorCode::kFrameCount, frames_line, frames_col,
+                        fmt::format("Frames: {} but no joint has channels, and the {} line{} left can "
+                                    "hold at most {} empty frame{}",
+                                    n_frames, cur_.lines_left(), cur_.lines_left() == 1 ? "" : "s",
+                                    cur_.lines_left(), cur_.lines_left() == 1 ? "" : "s"));
+    }
     const std::size_t total = static_cast<std::size_t>(n_frames) * channels;
     motion_.frames = static_cast<std::size_t>(n_frames);
     motion_.values.resize(total);
@@ -507,7 +528,14 @@ class BvhParser {
 
 Result<Motion> parse_bvh(std::string_view text, std::string_view file_name,
                          const BvhReadOptions& options) {
-  return BvhParser(text, file_name, options).parse();
+  try {
+    return BvhParser(text, file_name, options).parse();
+  } catch (const std::bad_alloc&) {
+    // The checks above bound every allocation by the file's size; this is a file that fits
+    // those bounds but not the memory of this machine.
+    return fail(ErrorCode::kLimit, std::string(file_name), 0, 0,
+                fmt::format("out of memory reading {} bytes of BVH", text.size()));
+  }
 }
 
 Result<Motion> read_bvh(const std::filesystem::path& path, const BvhReadOptions& options) {

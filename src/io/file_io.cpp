@@ -1,3 +1,4 @@
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -5,7 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <new>
 #include <random>
 #include <system_error>
 
@@ -15,70 +16,203 @@ namespace keypose {
 
 namespace fs = std::filesystem;
 
-Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    return fail(ErrorCode::kIo, path.string(), 0, 0, "is a directory, not a file");
-  }
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    return fail(ErrorCode::kIo, path.string(), 0, 0,
-                fmt::format("cannot open: {}", std::strerror(errno)));
-  }
-  // The size is known up front for a regular file, so the string is allocated once at its
-  // final size: peak memory of a read is the file size, not the 1.5-2x of a growing buffer.
-  std::string data;
-  struct stat st {};
-  if (::fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode)) {
-    const auto size = static_cast<std::size_t>(st.st_size);
-    if (size > max_bytes) {
-      std::fclose(f);
-      return fail(ErrorCode::kLimit, path.string(), 0, 0,
-                  fmt::format("file is larger than the limit of {} bytes", max_bytes));
-    }
-    // Read straight into the string's storage: resize() would first zero all of it.
-    data.resize_and_overwrite(size, [f](char* p, std::size_t n) { return std::fread(p, 1, n, f); });
-  }
-  // Pipes and files that grew since fstat: read the rest in chunks.
+namespace {
+
+// What a file that is not a regular file is, for messages.
+const char* file_kind(mode_t mode) noexcept {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+std::unexpected<Error> too_large(std::string_view name, std::size_t max_bytes) {
+  return fail(ErrorCode::kLimit, std::string(name), 0, 0,
+              fmt::format("file is larger than the limit of {} bytes", max_bytes));
+}
+
+// read() that retries when a signal interrupts it; -1 on a real error.
+ssize_t read_some(int fd, char* p, std::size_t n) noexcept {
+  ssize_t got = 0;
+  do {
+    got = ::read(fd, p, n);
+  } while (got < 0 && errno == EINTR);
+  return got;
+}
+
+// Appends what is left to read from fd to data, refusing more than max_bytes in all.
+Result<void> read_rest(int fd, std::string& data, std::size_t max_bytes, std::string_view name) {
   char buf[1 << 16];
   while (true) {
-    const std::size_t n = std::fread(buf, 1, sizeof buf, f);
-    if (n == 0) break;
-    if (data.size() + n > max_bytes) {
-      std::fclose(f);
-      return fail(ErrorCode::kLimit, path.string(), 0, 0,
-                  fmt::format("file is larger than the limit of {} bytes", max_bytes));
+    const ssize_t n = read_some(fd, buf, sizeof buf);
+    if (n < 0) {
+      return fail(ErrorCode::kIo, std::string(name), 0, 0, fmt::format("read error: {}", std::strerror(errno)));
     }
-    data.append(buf, n);
+    if (n == 0) return {};
+    const auto got = static_cast<std::size_t>(n);
+    if (data.size() + got > max_bytes) return too_large(name, max_bytes);
+    data.append(buf, got);
   }
-  const bool bad = std::ferror(f) != 0;
-  std::fclose(f);
-  if (bad) return fail(ErrorCode::kIo, path.string(), 0, 0, "read error");
+}
+
+// Writes all of content to fd, retrying short writes and interruptions.
+bool write_all(int fd, std::string_view content) noexcept {
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// A device or FIFO is written in place, as a shell's '>' does: no temporary, no rename (which
+// would replace the node itself with a regular file).
+Result<void> write_in_place(const fs::path& path, std::string_view content) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot open for writing: {}", std::strerror(errno)));
+  }
+  const bool wrote = write_all(fd, content);
+  const int write_errno = errno;
+  const bool closed = ::close(fd) == 0;
+  if (!wrote || !closed) {
+    return fail(ErrorCode::kIo, path.string(), 0, 0,
+                fmt::format("write failed: {}", std::strerror(wrote ? errno : write_errno)));
+  }
+  return {};
+}
+
+// The file a write to path lands in: path itself, or, through symbolic links, the file they
+// lead to, so that a link stays a link and its target gets the content. Error when the links
+// loop.
+Result<fs::path> follow_links(const fs::path& path) {
+  fs::path target = path;
+  for (int hops = 0;; ++hops) {
+    struct stat st {};
+    if (::lstat(target.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return target;
+    if (hops == 40) return fail(ErrorCode::kIo, path.string(), 0, 0, "too many levels of symbolic links");
+    std::error_code ec;
+    const fs::path link = fs::read_symlink(target, ec);
+    if (ec) return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot read the link: {}", ec.message()));
+    target = link.is_absolute() ? link : target.parent_path() / link;
+  }
+}
+
+}  // namespace
+
+Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
+  const std::string name = path.string();
+  // Check the kind before opening: opening a FIFO for reading blocks until someone writes to it,
+  // and a device such as /dev/zero never ends.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    return fail(ErrorCode::kIo, name, 0, 0, fmt::format("cannot open: {}", std::strerror(errno)));
+  }
+  if (S_ISDIR(st.st_mode)) return fail(ErrorCode::kIo, name, 0, 0, "is a directory, not a file");
+  if (!S_ISREG(st.st_mode)) {
+    return fail(ErrorCode::kIo, name, 0, 0,
+                fmt::format("is {}, not a regular file (keypose reads files, or standard input as \"-\")",
+                            file_kind(st.st_mode)));
+  }
+  // O_NONBLOCK: should a FIFO replace the file between stat and open, the open does not block
+  // (and the check below refuses it); reads of a regular file ignore the flag.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return fail(ErrorCode::kIo, name, 0, 0, fmt::format("cannot open: {}", std::strerror(errno)));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    return fail(ErrorCode::kIo, name, 0, 0, "is not a regular file (it changed while being opened)");
+  }
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (size > max_bytes) return too_large(name, max_bytes);
+  std::string data;
+  try {
+    // The size is known up front, so the string is allocated once at its final size: peak memory
+    // of a read is the file size, not the 1.5-2x of a growing buffer. Read straight into the
+    // string's storage: resize() would first zero all of it.
+    data.resize_and_overwrite(size, [fd](char* p, std::size_t n) {
+      std::size_t done = 0;
+      while (done < n) {
+        const ssize_t got = read_some(fd, p + done, n - done);
+        if (got <= 0) break;  // an error is seen again by read_rest below; 0: the file shrank
+        done += static_cast<std::size_t>(got);
+      }
+      return done;
+    });
+    // A file that grew since fstat: read the rest in chunks.
+    if (auto r = read_rest(fd, data, max_bytes, name); !r) return std::unexpected(r.error());
+  } catch (const std::bad_alloc&) {
+    return fail(ErrorCode::kLimit, name, 0, 0, fmt::format("out of memory reading {} bytes", size));
+  }
+  return data;
+}
+
+Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_bytes) {
+  std::string data;
+  try {
+    if (auto r = read_rest(fd, data, max_bytes, name); !r) return std::unexpected(r.error());
+  } catch (const std::bad_alloc&) {
+    return fail(ErrorCode::kLimit, std::string(name), 0, 0,
+                fmt::format("out of memory after {} bytes", data.size()));
+  }
   return data;
 }
 
 Result<void> write_file_atomic(const fs::path& path, std::string_view content) {
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  struct stat st {};
+  const bool existed = ::stat(path.c_str(), &st) == 0;
+  if (existed) {
+    if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return write_in_place(path, content);
+    if (!S_ISREG(st.st_mode)) {
+      return fail(ErrorCode::kIo, path.string(), 0, 0,
+                  fmt::format("is {}; keypose writes regular files, character devices and FIFOs only",
+                              file_kind(st.st_mode)));
+    }
+  }
+  std::error_code ec;
+  // The file the content goes to: an existing file's real path (through links, also the
+  // /proc/self/fd/N links of a shell redirection), or the end of a dangling link's chain.
+  fs::path target;
+  if (existed) {
+    target = fs::canonical(path, ec);
+    if (ec) return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot resolve: {}", ec.message()));
+  } else {
+    auto followed = follow_links(path);
+    if (!followed) return std::unexpected(followed.error());
+    target = std::move(*followed);
+  }
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   // A random suffix keeps concurrent writers (batch jobs) from sharing a temporary.
   std::random_device rd;
   const fs::path tmp =
-      dir / fmt::format(".{}.tmp{:08x}", path.filename().string(), static_cast<unsigned>(rd()));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    return fail(ErrorCode::kIo, path.string(), 0, 0,
-                fmt::format("cannot create: {}", std::strerror(errno)));
+      dir / fmt::format(".{}.tmp{:08x}", target.filename().string(), static_cast<unsigned>(rd()));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot create: {}", std::strerror(errno)));
   }
-  const bool wrote = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!wrote || !flushed || !closed) {
-    std::remove(tmp.c_str());
-    return fail(ErrorCode::kIo, path.string(), 0, 0, "write failed (disk full?)");
+  // The replaced file keeps its permissions (a rename would otherwise give the new default ones).
+  if (existed) (void)::fchmod(fd, st.st_mode & 07777);
+  const bool wrote = write_all(fd, content);
+  const int write_errno = errno;
+  const bool synced = wrote && ::fsync(fd) == 0;
+  const int sync_errno = errno;
+  const bool closed = ::close(fd) == 0;
+  if (!wrote || !synced || !closed) {
+    const int e = !wrote ? write_errno : !synced ? sync_errno : errno;
+    ::unlink(tmp.c_str());
+    return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("write failed: {}", std::strerror(e)));
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
+  fs::rename(tmp, target, ec);
   if (ec) {
-    std::remove(tmp.c_str());
+    ::unlink(tmp.c_str());
     return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot rename: {}", ec.message()));
   }
   return {};

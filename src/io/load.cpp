@@ -3,10 +3,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <new>
 #include <string>
+#include <string_view>
+
+#include <unistd.h>
 
 #include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
+#include "keypose/io.h"
+#include "../core/text.h"
 
 namespace keypose {
 
@@ -50,9 +56,43 @@ Result<LoadedMotion> load_amc(const std::filesystem::path& path, const LoadOptio
   return LoadedMotion{std::move(*m), asf, !options.fps.has_value()};
 }
 
-}  // namespace
+// "-": standard input, read up to kStandardInputMaxBytes. A BVH says so in its first word; any
+// other text is read as AMC when a skeleton is given (an AMC has no header to recognise it by).
+Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
+  constexpr std::string_view kName = "<stdin>";
+  auto text = read_stream(STDIN_FILENO, kName, kStandardInputMaxBytes);
+  if (!text) return std::unexpected(text.error());
+  const std::size_t first = text->find_first_not_of(" \t\r\n\f\v");
+  const std::string_view head =
+      first == std::string::npos ? std::string_view{} : std::string_view(*text).substr(first, 9);
+  if (text::iequals(head, "HIERARCHY")) {
+    auto m = parse_bvh(*text, kName);
+    if (!m) return std::unexpected(m.error());
+    return LoadedMotion{std::move(*m), {}, false};
+  }
+  if (options.skeleton.empty()) {
+    return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0,
+                "standard input is not BVH (it does not start with HIERARCHY); AMC on standard input needs "
+                "its ASF skeleton given (--skeleton)");
+  }
+  if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
+    return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0, "frame rate must be positive");
+  }
+  auto skeleton = read_asf(options.skeleton);
+  if (!skeleton) return std::unexpected(skeleton.error());
+  auto amc = parse_amc(*text, kName, *skeleton);
+  if (!amc) return std::unexpected(amc.error());
+  auto m = amc_to_motion(*skeleton, *amc, options.fps.value_or(kCmuAmcFps));
+  if (!m) {
+    Error e = m.error();
+    e.file = std::string(kName);
+    return std::unexpected(std::move(e));
+  }
+  return LoadedMotion{std::move(*m), options.skeleton, !options.fps.has_value()};
+}
 
-Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options) {
+Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const LoadOptions& options) {
+  if (path == "-") return load_standard_input(options);
   const std::string ext = lower_extension(path);
   if (ext == ".bvh") {
     auto m = read_bvh(path);
@@ -61,7 +101,19 @@ Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOp
   }
   if (ext == ".amc") return load_amc(path, options);
   return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
-              "unknown file type (expected .bvh or .amc)");
+              "unknown file type (expected .bvh or .amc, or - for standard input)");
+}
+
+}  // namespace
+
+Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options) {
+  try {
+    return load_by_extension(path, options);
+  } catch (const std::bad_alloc&) {
+    // The readers turn their own allocation failures into errors; this catches the rest (the
+    // Motion of an ASF/AMC pair is built after both files are read).
+    return fail(ErrorCode::kLimit, path.string(), 0, 0, "out of memory loading the motion");
+  }
 }
 
 }  // namespace keypose
