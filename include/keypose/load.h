@@ -23,6 +23,8 @@ struct LoadedMotion {
   Motion motion;
   std::filesystem::path skeleton_file;  ///< the ASF used, for AMC input; empty otherwise
   bool fps_defaulted = false;           ///< true when the frame rate is a default, not the file's
+  /// The ASF's `:units length` for AMC input (1 unit = 1/length inch; keypose/units.h).
+  std::optional<double> asf_length_unit;
 };
 
 /// Reads a .bvh, or an .amc with its ASF. Other extensions are kInvalidArgument.

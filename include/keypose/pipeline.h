@@ -12,6 +12,7 @@
 #include "keypose/motion.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
+#include "keypose/tpose.h"
 
 namespace keypose {
 
@@ -41,6 +42,8 @@ struct StageTimes {
 struct Extraction {
   Motion analysed;                         ///< the analysed frames (T-pose dropped unless kept)
   std::vector<std::size_t> skipped_frames; ///< file frames not analysed (the T-pose), ascending
+  /// The file's leading synthetic frames (tpose.h), found even when keep_tpose keeps them.
+  std::vector<SyntheticFrame> leading_synthetic;
   std::size_t first_frame = 0;             ///< file frame = analysed row + first_frame
   std::size_t frames_in_file = 0;          ///< frames of the input motion
   FeatureMatrix features;                  ///< analysed.frames rows
@@ -62,8 +65,9 @@ struct Extraction {
 /// --ratio PCT as a key count: round(pct / 100 x frames), at least 2 and at most frames.
 std::size_t key_count_for_ratio(double pct, std::size_t frames) noexcept;
 
-/// The analysed frames of a motion: [first, frames) where first is 1 when detect_tpose finds a
-/// T-pose frame 0 and keep_tpose is false, else 0.
+/// The analysed frames of a motion: [first, frames) where first is the number of leading
+/// synthetic frames (detect_leading_synthetic_frames: a T-pose, all-zero frames) unless
+/// keep_tpose, else 0.
 std::size_t first_analysed_frame(const Motion& motion, bool keep_tpose);
 
 /// Runs features -> the selector named options.method -> reconstruct -> metrics on motion.

@@ -204,7 +204,7 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
       if (o.force) remove_quietly(out);  // a stale result of a file that now fails would mislead
       return row;
     }
-    Json j = extraction_json(*run, position_stats(*run, o.extract.unit_cm, o.extract.angles));
+    Json j = extraction_json(*run, position_stats(*run, run->unit.cm_per_unit, o.extract.angles));  // units
     j["batch_time_ms"] = ms;
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {

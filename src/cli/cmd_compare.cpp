@@ -25,7 +25,7 @@ struct CompareOptions {
   std::string interp = "linear";
   bool unwrap = false;
   std::uint64_t seed = 1;
-  double unit_cm = kCmuUnitCm;
+  double unit_cm = 0;  // units: 0 detects it (detect_unit)
   std::vector<std::string> methods;  // empty: all
   bool keep_tpose = false;
   std::string skeleton;
@@ -54,7 +54,7 @@ ExtractCliOptions extract_options(const CompareOptions& o, const std::string& me
 }
 
 int run_compare(Context& ctx, const CompareOptions& o) {
-  if (!(o.unit_cm > 0.0)) return report(ctx, fmt::format("--unit-cm must be > 0, got {}", o.unit_cm), kExitUsage);
+  if (o.unit_cm < 0.0) return report(ctx, fmt::format("--unit-cm must be > 0, got {}", o.unit_cm), kExitUsage);
   std::vector<std::string> methods = o.methods;
   if (methods.empty()) {
     for (const SelectorInfo& s : selectors()) methods.emplace_back(s.name);
@@ -67,9 +67,12 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   if (auto ok = to_extract_options(base); !ok) return report(ctx, ok.error(), kExitUsage);
   auto loaded = load_motion(o.file, to_load_options(base));
   if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
+  const UnitChoice unit = cli_unit(*loaded, o.unit_cm);  // units
+  if (!unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << unit.warning << '\n';
   auto extract = [&](const ExtractCliOptions& cli) -> Result<Extraction> {
     auto options = to_extract_options(cli);
     if (!options) return std::unexpected(options.error());
+    options->selection.unit_cm = unit.cm_per_unit;  // units
     auto ex = extract_keys(loaded->motion, *options);
     if (!ex) {
       Error e = ex.error();
@@ -90,7 +93,8 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   j["keys_from"] = o.keys == 0 ? fmt::format("cosine at alpha {}", o.alpha) : std::string("--keys");
   j["interpolation"] = o.interp;
   j["unwrap"] = o.unwrap;
-  j["unit_cm"] = o.unit_cm;
+  j["unit_cm"] = unit.cm_per_unit;
+  j["unit_source"] = unit_source_name(unit.source);  // units
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const std::string& m : methods) {
     const auto start = std::chrono::steady_clock::now();
@@ -103,7 +107,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
       j["frames"] = ex->analysed.frames;
       j["frames_in_file"] = ex->frames_in_file;
     }
-    auto pos = position_error(ex->analysed, ex->reconstructed, {.unit_cm = o.unit_cm});
+    auto pos = position_error(ex->analysed, ex->reconstructed, {.unit_cm = unit.cm_per_unit});
     if (!pos) return report(ctx, pos.error(), kExitBadInput);
     nlohmann::ordered_json r;
     r["method"] = m;
@@ -133,6 +137,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   }
   fmt::print(ctx.out, "file: {}  frames: {}  keys: {} ({})  interpolation: {}\n", o.file, j["frames"].get<std::size_t>(),
              keys, j["keys_from"].get<std::string>(), o.interp);
+  print_unit(ctx.out, unit);  // units
   fmt::print(ctx.out, "{:<9} {:>5} {:>8} {:>12} {:>10} {:>10} {:>10}\n", "method", "keys", "ratio%", "paper_E", "mean_cm",
              "max_cm", "time_ms");
   for (const auto& r : rows) {
@@ -158,7 +163,9 @@ void add_compare_command(CLI::App& app, Context& ctx) {
       ->default_val("linear");
   cmd->add_flag("--unwrap", opts->unwrap, "Linear: unwrap Euler angles between keys");
   cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne)")->default_val(1);
-  cmd->add_option("--unit-cm", opts->unit_cm, "Centimetres per skeleton unit (default: CMU, 2.54/0.45)");
+  cmd->add_option("--unit-cm", opts->unit_cm,
+                  "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--keep-tpose", opts->keep_tpose, "Analyse the CMU T-pose frame 0 too");
   cmd->add_option("--objective", opts->objective,
                   "What the optimal row minimises: e (default) or position (cm; slow on long files)")

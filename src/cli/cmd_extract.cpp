@@ -59,7 +59,7 @@ void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorSta
   const Extraction& ex = run.extraction;
   fmt::print(out, "file:         {}\n", run.file);
   fmt::print(out, "frames:       {} analysed of {} in the file", ex.analysed.frames, ex.frames_in_file);
-  if (!ex.skipped_frames.empty()) fmt::print(out, " (skipped: {}, T-pose)", fmt::join(ex.skipped_frames, ", "));
+  if (!ex.skipped_frames.empty()) fmt::print(out, " (skipped: {})", skipped_text(ex.leading_synthetic));
   fmt::print(out, "\n");
   fmt::print(out, "features:     {} dims of {} channels, preset {}", ex.features.dims, ex.analysed.channels(),
              ex.features.preset.empty() ? std::string("(--exclude)") : ex.features.preset);
@@ -108,7 +108,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
     }
   }
-  const ExtraErrorStats position = position_stats(*run, o.extract.unit_cm, o.extract.angles);
+  const ExtraErrorStats position = position_stats(*run, run->unit.cm_per_unit, o.extract.angles);  // units
   const auto json = extraction_json(*run, position);
   if (!o.output.empty()) {
     if (auto ok = write_file_atomic(o.output, json.dump(2) + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
@@ -129,6 +129,8 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   } else {
     print_summary(ctx.out, *run, position);
   }
+  if (!o.json) print_unit(ctx.out, run->unit);  // units
+  if (!run->unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << run->unit.warning << '\n';
   return kExitOk;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "extract_common.h"  // synthetic_frames_json
 #include "keypose/load.h"
 #include "keypose/tpose.h"
 
@@ -60,6 +61,7 @@ nlohmann::ordered_json describe(const std::string& file, const LoadedMotion& loa
   for (const Error& w : m.warnings) warnings.push_back(w.located_message());
   j["warnings"] = warnings;
   j["tpose_frame"] = tpose ? nlohmann::ordered_json(*tpose) : nlohmann::ordered_json(nullptr);
+  j["leading_synthetic_frames"] = synthetic_frames_json(detect_leading_synthetic_frames(m));
   return j;
 }
 
@@ -76,6 +78,10 @@ void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
              j["end_sites"].get<std::size_t>());
   fmt::print(out, "rotation:     {}\n", fmt::join(j["rotation_orders"].get<std::vector<std::string>>(), ", "));
   fmt::print(out, "tpose_frame:  {}\n", j["tpose_frame"].is_null() ? std::string("null") : j["tpose_frame"].dump());
+  std::vector<std::string> synthetic;
+  for (const auto& s : j["leading_synthetic_frames"])
+    synthetic.push_back(fmt::format("{} {}", s["frame"].get<std::size_t>(), s["kind"].get<std::string>()));
+  fmt::print(out, "synthetic:    {}\n", synthetic.empty() ? std::string("none") : fmt::format("{}", fmt::join(synthetic, ", ")));
   for (const auto& w : j["warnings"]) fmt::print(out, "warning:      {}\n", w.get<std::string>());
   fmt::print(out, "joint names:  {}\n", fmt::join(j["joint_names"].get<std::vector<std::string>>(), ", "));
 }

@@ -113,8 +113,10 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   const PoseTrack rebuilt =
       pose_track(ex.reconstructed, frame_progress(ctx, "keypose report: poses (reconstructed)"), up.up);
   // The numbers of `keypose extract --json` (position_stats), and the same measure per frame.
-  const ExtraErrorStats position = position_stats(*run, o.extract.unit_cm);
-  auto position_err = position_error(ex.analysed, ex.reconstructed, {.unit_cm = o.extract.unit_cm});
+  const double unit_cm = run->unit.cm_per_unit;  // units: --unit-cm, else detected
+  if (!run->unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << run->unit.warning << '\n';
+  const ExtraErrorStats position = position_stats(*run, unit_cm);
+  auto position_err = position_error(ex.analysed, ex.reconstructed, {.unit_cm = unit_cm});
   if (!position_err) {
     Error e = position_err.error();
     e.file = o.file;
@@ -139,7 +141,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
       {"frames analysed", fmt::format("{} (file frames {} to {})", ex.analysed.frames, file_frames.front(),
                                       file_frames.back())},
       {"skipped frames", ex.skipped_frames.empty() ? std::string("none")
-                                                   : fmt::format("{} (CMU T-pose)", fmt::join(ex.skipped_frames, ", "))},
+                         : ex.skipped_frames.size() == 1 ? fmt::format("{} (CMU T-pose)", fmt::join(ex.skipped_frames, ", "))
+                                                         : skipped_text(ex.leading_synthetic)},
       {"frame time", fmt::format("{:.6g} s ({:.6g} fps)", ex.analysed.frame_time, ex.analysed.fps())},
       {"channels / feature dims", fmt::format("{} / {} (preset {})", ex.analysed.channels(), ex.features.dims,
                                               ex.features.preset.empty() ? "--exclude" : ex.features.preset)},
@@ -156,7 +159,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                    position.worst_frame && position.worst_joint
                        ? fmt::format(" (frame {}, {})", *position.worst_frame, *position.worst_joint)
                        : std::string(),
-                   o.extract.unit_cm)},
+                   unit_cm)},
+      {"unit", unit_line(run->unit)},  // units
       {"up axis", fmt::format("{} ({}){}", up_axis_name(up.up), up.automatic ? up.reason : "--up " + o.up,
                               facing_turn_note(up.up))},
       {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
@@ -210,7 +214,7 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                    "per frame: mean and max over the joints, in cm ({:.6g} cm per skeleton unit, --unit-cm). Over "
                    "all frames: mean {:.3f} cm, max {:.3f} cm, the position_mean_cm and position_max_cm of "
                    "`keypose extract --json`.",
-                   o.extract.unit_cm, position_err->mean_cm, position_err->max_cm)});
+                   unit_cm, position_err->mean_cm, position_err->max_cm)});
 
   if (!o.compare.empty()) {
     std::vector<std::size_t> counts = o.compare_keys;

@@ -4,7 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fmt/ranges.h>
+#include <ostream>
 
 #include "position_common.h"
 
@@ -36,7 +39,8 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
       ->check(CLI::PositiveNumber);
   cmd.add_flag("--angles", opts.angles,
                "Also report the angular error of every joint's local rotation (degrees; costs a second pass)");
-  cmd.add_option("--unit-cm", opts.unit_cm, "Centimetres per skeleton unit (default: CMU, 2.54/0.45)")
+  cmd.add_option("--unit-cm", opts.unit_cm,
+                 "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
       ->check(CLI::PositiveNumber);
   cmd.add_option("--objective", opts.objective,
                  "What --method optimal minimises: e (the paper's E, default) or position (cm after forward "
@@ -86,7 +90,7 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.reconstruct.unwrap_angles = opts.unwrap;
   if (opts.objective == "position") o.selection.objective = SelectionRequest::Objective::kPosition;
   o.selection.reconstruct = o.reconstruct;  // the position objective judges the same rebuild
-  o.selection.unit_cm = opts.unit_cm;
+  o.selection.unit_cm = opts.unit_cm > 0 ? opts.unit_cm : kCmuUnitCm;  // units: load_and_extract sets the detected one
   o.selection.max_segment = opts.max_segment;
   return o;
 }
@@ -103,15 +107,17 @@ Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOpt
   if (!options) return std::unexpected(options.error());
   auto loaded = load_motion(file, to_load_options(opts));
   if (!loaded) return std::unexpected(loaded.error());
+  const UnitChoice unit = cli_unit(*loaded, opts.unit_cm);  // units
+  options->selection.unit_cm = unit.cm_per_unit;
   auto ex = keep_loaded_motion ? extract_keys(loaded->motion, *options) : extract_keys(std::move(loaded->motion), *options);
   if (!ex) {
     Error e = ex.error();
     if (e.file.empty()) e.file = file;
     return std::unexpected(std::move(e));
   }
-  ExtractRun run{file, std::move(*loaded), std::move(*ex)};
+  ExtractRun run{file, std::move(*loaded), std::move(*ex), unit};
   if (opts.max_error_cm > 0) {
-    if (auto ok = apply_error_budget(run, *options, opts.max_error_cm, opts.unit_cm); !ok)
+    if (auto ok = apply_error_budget(run, *options, opts.max_error_cm, run.unit.cm_per_unit); !ok)
       return std::unexpected(ok.error());
   }
   return run;
@@ -126,6 +132,7 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   j["frames"] = ex.analysed.frames;
   j["skipped_frames"] = ex.skipped_frames;
   j["first_frame"] = ex.first_frame;
+  j["leading_synthetic_frames"] = synthetic_frames_json(ex.leading_synthetic);
   j["frame_time"] = ex.analysed.frame_time;
   j["channels"] = ex.analysed.channels();
   j["feature_dims"] = ex.features.dims;
@@ -148,6 +155,10 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   if (extra.position_rms_cm) err["position_rms_cm"] = *extra.position_rms_cm;
   if (extra.position_max_cm) err["position_max_cm"] = *extra.position_max_cm;
   if (extra.position_p95_cm) err["position_p95_cm"] = *extra.position_p95_cm;
+  if (extra.position_mean_cm) {  // units: which centimetres these are
+    err["unit_cm"] = run.unit.cm_per_unit;
+    err["unit_source"] = unit_source_name(run.unit.source);
+  }
   if (extra.worst_frame) err["worst_frame"] = *extra.worst_frame;
   if (extra.worst_joint) err["worst_joint"] = *extra.worst_joint;
   if (extra.worst_frame && extra.worst_joint && extra.position_max_cm) {
@@ -171,6 +182,32 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   t["total"] = ex.timing.total_ms;
   j["timing_ms"] = t;
   return j;
+}
+
+UnitChoice cli_unit(const LoadedMotion& loaded, double unit_cm) {
+  UnitHints hints;
+  hints.asf_length_unit = loaded.asf_length_unit;
+  if (unit_cm > 0) hints.user_cm_per_unit = unit_cm;
+  return detect_unit(loaded.motion, hints);
+}
+
+void print_unit(std::ostream& out, const UnitChoice& unit) { out << "unit:         " << unit_line(unit) << '\n'; }
+
+nlohmann::ordered_json synthetic_frames_json(const std::vector<SyntheticFrame>& frames) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const SyntheticFrame& s : frames) a.push_back({{"frame", s.frame}, {"kind", synthetic_frame_kind_name(s.kind)}});
+  return a;
+}
+
+std::string skipped_text(const std::vector<SyntheticFrame>& frames) {
+  const bool tpose_only = std::all_of(frames.begin(), frames.end(),
+                                      [](const SyntheticFrame& s) { return s.kind == SyntheticFrameKind::kTpose; });
+  std::vector<std::string> items;
+  for (const SyntheticFrame& s : frames) {
+    items.push_back(tpose_only ? fmt::format("{}", s.frame)
+                               : fmt::format("{} {}", s.frame, synthetic_frame_kind_name(s.kind)));
+  }
+  return fmt::format("{}{}", fmt::join(items, ", "), tpose_only ? ", T-pose" : "");
 }
 
 std::vector<std::string> split_list(const std::string& text) {

@@ -12,6 +12,7 @@
 #include "keypose/error.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
+#include "keypose/units.h"  // units: the detected unit of ExtractRun
 
 namespace keypose::cli {
 
@@ -30,7 +31,7 @@ struct ExtractCliOptions {
   std::string skeleton;                ///< --skeleton ASF for AMC input
   double fps = 0;                      ///< --fps for AMC input (0: format default)
   double max_error_cm = 0;             ///< --max-error CM (0: not given): fewest keys within CM
-  double unit_cm = 2.54 / 0.45;        ///< --unit-cm: centimetres per skeleton unit (CMU: 1/0.45 inch)
+  double unit_cm = 0;                  ///< --unit-cm: centimetres per skeleton unit (0: detect_unit, units.h)
   std::string objective;               ///< --objective e|position (empty: not given, e) for --method optimal
   std::size_t max_segment = 0;         ///< --max-segment N (0: none), --objective position only
   bool angles = false;                 ///< --angles: also the angular error of every joint
@@ -53,6 +54,7 @@ struct ExtractRun {
   std::string file;      ///< as given on the command line
   LoadedMotion loaded;   ///< the whole file; loaded.motion is empty unless kept (load_and_extract)
   Extraction extraction;
+  UnitChoice unit;       ///< units: centimetres per skeleton unit and why (--unit-cm, else detect_unit)
 };
 
 /// Loads file and runs extract_keys. Errors carry the file name. Call to_extract_options first to
@@ -88,6 +90,16 @@ struct ExtraErrorStats {
 /// key_count, compression_ratio_pct, last_key_added, error {paper_E, feature_E, + extra},
 /// timing_ms.
 nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorStats& extra = {});
+
+/// units: the unit of a loaded file, unit_cm (--unit-cm) when > 0, else detect_unit.
+UnitChoice cli_unit(const LoadedMotion& loaded, double unit_cm);
+/// units: the "unit:" line of the text outputs (the warning, if any, goes to stderr separately).
+void print_unit(std::ostream& out, const UnitChoice& unit);
+
+/// leading_synthetic_frames of the JSON: [{"frame": F, "kind": "t-pose" | "all-zero"}, ...].
+nlohmann::ordered_json synthetic_frames_json(const std::vector<SyntheticFrame>& frames);
+/// "0, T-pose" when every skipped frame is a T-pose (the CMU files), else "0 t-pose, 1 all-zero".
+std::string skipped_text(const std::vector<SyntheticFrame>& frames);
 
 /// Splits "A,B,C" into its non-empty items.
 std::vector<std::string> split_list(const std::string& text);

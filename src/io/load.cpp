@@ -45,9 +45,18 @@ Result<LoadedMotion> load_amc(const std::filesystem::path& path, const LoadOptio
   if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
     return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0, "frame rate must be positive");
   }
-  auto m = read_asf_amc(asf, path, options.fps.value_or(kCmuAmcFps));
-  if (!m) return std::unexpected(m.error());
-  return LoadedMotion{std::move(*m), asf, !options.fps.has_value()};
+  // read_asf_amc in its steps, to keep the ASF's length unit (keypose/units.h).
+  auto skeleton = read_asf(asf);
+  if (!skeleton) return std::unexpected(skeleton.error());
+  auto amc = read_amc(path, *skeleton);
+  if (!amc) return std::unexpected(amc.error());
+  auto m = amc_to_motion(*skeleton, *amc, options.fps.value_or(kCmuAmcFps));
+  if (!m) {
+    Error e = m.error();
+    e.file = path.string();
+    return std::unexpected(std::move(e));
+  }
+  return LoadedMotion{std::move(*m), asf, !options.fps.has_value(), skeleton->length_unit};
 }
 
 }  // namespace
@@ -57,7 +66,7 @@ Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOp
   if (ext == ".bvh") {
     auto m = read_bvh(path);
     if (!m) return std::unexpected(m.error());
-    return LoadedMotion{std::move(*m), {}, false};
+    return LoadedMotion{std::move(*m), {}, false, std::nullopt};
   }
   if (ext == ".amc") return load_amc(path, options);
   return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,

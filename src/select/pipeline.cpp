@@ -37,8 +37,7 @@ std::size_t key_count_for_ratio(double pct, std::size_t frames) noexcept {
 
 std::size_t first_analysed_frame(const Motion& motion, bool keep_tpose) {
   if (keep_tpose) return 0;
-  const auto t = detect_tpose(motion);
-  return t && *t == 0 ? 1 : 0;
+  return detect_leading_synthetic_frames(motion).size();  // they are frames 0 .. n-1
 }
 
 namespace {
@@ -58,7 +57,8 @@ Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) 
   }
   Extraction ex;
   ex.frames_in_file = motion.frames;
-  ex.first_frame = first_analysed_frame(motion, options.keep_tpose);
+  ex.leading_synthetic = detect_leading_synthetic_frames(motion);  // reported even when kept
+  ex.first_frame = options.keep_tpose ? 0 : ex.leading_synthetic.size();
   for (std::size_t f = 0; f < ex.first_frame; ++f) ex.skipped_frames.push_back(f);
   const std::size_t n = motion.frames - ex.first_frame;
   if (n < 2) {

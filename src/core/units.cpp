@@ -1,0 +1,406 @@
+#include "keypose/units.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "keypose/kinematics.h"
+
+namespace keypose {
+
+namespace {
+
+// Parent of every joint of the 31-joint CMU skeleton, in the joint order the CMU ASF hierarchy
+// gives (legs, back, neck and head, arms): shared by the cgspeed MotionBuilder and 3ds Max
+// conversions, amc2bvh and our ASF reading (read from the shared data files).
+constexpr std::array<int, 31> kCmuParents = {-1, 0,  1,  2,  3,  4,  0,  6,  7,  8,  9,  0,  11, 12, 13, 14,
+                                             15, 13, 17, 18, 19, 20, 21, 20, 13, 24, 25, 26, 27, 28, 27};
+constexpr std::array<std::string_view, 31> kMotionBuilderNames = {
+    "Hips",         "LHipJoint",      "LeftUpLeg",   "LeftLeg",        "LeftFoot",       "LeftToeBase",
+    "RHipJoint",    "RightUpLeg",     "RightLeg",    "RightFoot",      "RightToeBase",   "LowerBack",
+    "Spine",        "Spine1",         "Neck",        "Neck1",          "Head",           "LeftShoulder",
+    "LeftArm",      "LeftForeArm",    "LeftHand",    "LeftFingerBase", "LeftHandIndex1", "LThumb",
+    "RightShoulder", "RightArm",      "RightForeArm", "RightHand",     "RightFingerBase", "RightHandIndex1",
+    "RThumb"};
+constexpr std::array<std::string_view, 31> kMaxNames = {
+    "Hips",       "LHipJoint",  "LeftHip",     "LeftKnee",     "LeftAnkle",  "LeftToe",    "RHipJoint",
+    "RightHip",   "RightKnee",  "RightAnkle",  "RightToe",     "lowerback",  "Chest",      "Chest2",
+    "lowerneck",  "Neck",       "Head",        "LeftCollar",   "LeftShoulder", "LeftElbow", "LeftWrist",
+    "lhand",      "LFingers",   "LThumb",      "RightCollar",  "RightShoulder", "RightElbow", "RightWrist",
+    "rhand",      "RFingers",   "RThumb"};
+// The CMU ASF bone names; joint 0 is "hip" in amc2bvh output and "root" in our ASF reading.
+constexpr std::array<std::string_view, 31> kAsfNames = {
+    "root",     "lhipjoint", "lfemur",    "ltibia",   "lfoot",    "ltoes",    "rhipjoint", "rfemur",
+    "rtibia",   "rfoot",     "rtoes",     "lowerback", "upperback", "thorax",  "lowerneck", "upperneck",
+    "head",     "lclavicle", "lhumerus",  "lradius",  "lwrist",   "lhand",    "lfingers",  "lthumb",
+    "rclavicle", "rhumerus", "rradius",   "rwrist",   "rhand",    "rfingers", "rthumb"};
+// The cgspeed Daz-friendly conversion: the CMU motion on a fixed Daz figure (43 joints).
+constexpr std::array<int, 43> kDazParents = {-1, 0,  1,  2,  3,  4,  4,  2,  7,  8,  9,  10, 11, 10, 13,
+                                             10, 15, 10, 17, 10, 19, 2,  21, 22, 23, 24, 25, 24, 27, 24,
+                                             29, 24, 31, 24, 33, 0,  35, 36, 37, 0,  39, 40, 41};
+constexpr std::array<std::string_view, 43> kDazNames = {
+    "hip",     "abdomen", "chest",   "neck",    "head",    "leftEye", "rightEye", "rCollar", "rShldr",
+    "rForeArm", "rHand",  "rThumb1", "rThumb2", "rIndex1", "rIndex2", "rMid1",    "rMid2",   "rRing1",
+    "rRing2",  "rPinky1", "rPinky2", "lCollar", "lShldr",  "lForeArm", "lHand",   "lThumb1", "lThumb2",
+    "lIndex1", "lIndex2", "lMid1",   "lMid2",   "lRing1",  "lRing2",  "lPinky1",  "lPinky2", "rButtock",
+    "rThigh",  "rShin",   "rFoot",   "lButtock", "lThigh", "lShin",   "lFoot"};
+
+bool iequal(std::string_view a, std::string_view b) noexcept {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+bool contains_head(std::string_view name) noexcept {
+  for (std::size_t i = 0; i + 4 <= name.size(); ++i) {
+    if (iequal(name.substr(i, 4), "head")) return true;
+  }
+  return false;
+}
+
+template <std::size_t N>
+bool same_topology(const Skeleton& s, const std::array<int, N>& parents) noexcept {
+  if (s.joints.size() != N) return false;
+  for (std::size_t j = 0; j < N; ++j) {
+    if (s.joints[j].parent != parents[j]) return false;
+  }
+  return true;
+}
+
+// Names equal in order; the first joint of the ASF set may also be amc2bvh's "hip".
+template <std::size_t N>
+bool same_names(const Skeleton& s, const std::array<std::string_view, N>& names, std::size_t from = 0) noexcept {
+  for (std::size_t j = from; j < N; ++j) {
+    if (!iequal(s.joints[j].name, names[j])) return false;
+  }
+  return true;
+}
+
+double axis_value(const Vec3& v, int axis) noexcept { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; }
+
+// The first joint with two or more children (joints or End Sites) down the chain of single-child
+// joints from the root: the pelvis below a static root joint (the Bandai files' joint_Root).
+std::size_t pelvis_joint(const Skeleton& s) {
+  std::vector<std::size_t> children(s.joints.size(), 0);
+  for (const Joint& j : s.joints) {
+    if (j.parent >= 0) ++children[static_cast<std::size_t>(j.parent)];
+  }
+  std::size_t j = 0;
+  while (j < s.joints.size()) {
+    if (children[j] + s.joints[j].end_sites.size() >= 2) return j;
+    if (children[j] != 1 || !s.joints[j].end_sites.empty()) return 0;
+    std::size_t next = j + 1;
+    while (next < s.joints.size() && s.joints[next].parent != static_cast<int>(j)) ++next;
+    j = next;
+  }
+  return 0;
+}
+
+// What a pose measurement needs from the skeleton, computed once.
+struct Layout {
+  std::optional<std::size_t> head;
+  std::size_t pelvis = 0;
+  std::vector<bool> in_head;     // per point (joints, then End Sites): the head or below it
+  // Per point: which child of the pelvis it hangs from (index into legs), -1 for none or the
+  // head's branch. The branches below the pelvis that do not hold the head are the legs.
+  std::vector<int> leg_of;
+  std::size_t legs = 0;
+};
+
+Layout layout_of(const Skeleton& s) {
+  Layout l;
+  for (std::size_t j = 0; j < s.joints.size(); ++j) {
+    if (contains_head(s.joints[j].name)) {
+      l.head = j;
+      break;
+    }
+  }
+  l.pelvis = pelvis_joint(s);
+  std::vector<bool> joint_in_head(s.joints.size(), false);
+  if (l.head) {
+    joint_in_head[*l.head] = true;
+    for (std::size_t j = *l.head + 1; j < s.joints.size(); ++j) {  // parents come first
+      const int p = s.joints[j].parent;
+      if (p >= 0 && joint_in_head[static_cast<std::size_t>(p)]) joint_in_head[j] = true;
+    }
+  }
+  // The pelvis's child whose branch holds the head (walk up from the head).
+  int head_branch = -1;
+  if (l.head) {
+    for (int a = static_cast<int>(*l.head); a >= 0; a = s.joints[static_cast<std::size_t>(a)].parent) {
+      if (s.joints[static_cast<std::size_t>(a)].parent == static_cast<int>(l.pelvis)) head_branch = a;
+    }
+  }
+  std::vector<int> joint_leg(s.joints.size(), -1);
+  for (std::size_t j = l.pelvis + 1; j < s.joints.size(); ++j) {
+    const int p = s.joints[j].parent;
+    if (p == static_cast<int>(l.pelvis)) {
+      if (static_cast<int>(j) != head_branch) joint_leg[j] = static_cast<int>(l.legs++);
+    } else if (p >= 0) {
+      joint_leg[j] = joint_leg[static_cast<std::size_t>(p)];
+    }
+  }
+  l.in_head = joint_in_head;
+  l.leg_of = joint_leg;
+  for (std::size_t j = 0; j < s.joints.size(); ++j) {
+    for (std::size_t e = 0; e < s.joints[j].end_sites.size(); ++e) {
+      l.in_head.push_back(joint_in_head[j]);
+      l.leg_of.push_back(joint_leg[j]);
+    }
+  }
+  return l;
+}
+
+struct PoseHeight {
+  bool standing = false;
+  double units = 0.0;
+  int axis = 1;
+  int sign = 1;
+};
+
+// Height of one pose (points: joints, then End Sites, as Pose lays them out).
+PoseHeight pose_height(const Layout& l, std::span<const Vec3> points) {
+  PoseHeight h;
+  if (points.empty()) return h;
+  if (l.head) {
+    const Vec3& head = points[*l.head];
+    const Vec3& pelvis = points[l.pelvis];
+    const std::array<double, 3> d = {head.x - pelvis.x, head.y - pelvis.y, head.z - pelvis.z};
+    const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    int axis = 0;
+    for (int a = 1; a < 3; ++a) {
+      if (std::abs(d[static_cast<std::size_t>(a)]) > std::abs(d[static_cast<std::size_t>(axis)])) axis = a;
+    }
+    const double along = std::abs(d[static_cast<std::size_t>(axis)]);
+    if (!(norm > 0) || along < 0.5 * norm) return h;  // the head is not above the pelvis along an axis
+    h.axis = axis;
+    h.sign = d[static_cast<std::size_t>(axis)] > 0 ? 1 : -1;
+  }
+  const auto up = [&](const Vec3& p) { return h.sign * axis_value(p, h.axis); };
+  double top = -std::numeric_limits<double>::infinity();
+  double bottom = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double u = up(points[i]);
+    bottom = std::min(bottom, u);
+    if (!l.head || l.in_head[i]) top = std::max(top, u);
+  }
+  if (l.head) {
+    // Feet below the pelvis by at least half the head's height above it: a figure standing, not
+    // lying with its legs along the head's direction. Every leg (branch below the pelvis without
+    // the head) must reach that low; without legs, the lowest point must.
+    const double pelvis_up = up(points[l.pelvis]);
+    const double low_enough = pelvis_up - 0.5 * (up(points[*l.head]) - pelvis_up);
+    std::vector<double> leg_low(l.legs, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (l.leg_of[i] >= 0) {
+        double& low = leg_low[static_cast<std::size_t>(l.leg_of[i])];
+        low = std::min(low, up(points[i]));
+      }
+    }
+    if (bottom > low_enough) return h;
+    for (double low : leg_low) {
+      if (low > low_enough) return h;
+    }
+  }
+  h.units = top - bottom;
+  h.standing = h.units > 0;
+  return h;
+}
+
+std::vector<Vec3> rest_points(const Skeleton& s) {
+  std::vector<Vec3> joints(s.joints.size());
+  std::vector<Vec3> ends;
+  for (std::size_t j = 0; j < s.joints.size(); ++j) {
+    const Joint& joint = s.joints[j];
+    const Vec3 base = joint.parent >= 0 ? joints[static_cast<std::size_t>(joint.parent)] : Vec3{};
+    joints[j] = {base.x + joint.offset.x, base.y + joint.offset.y, base.z + joint.offset.z};
+  }
+  for (std::size_t j = 0; j < s.joints.size(); ++j) {
+    for (const Vec3& e : s.joints[j].end_sites) ends.push_back({joints[j].x + e.x, joints[j].y + e.y, joints[j].z + e.z});
+  }
+  joints.insert(joints.end(), ends.begin(), ends.end());
+  return joints;
+}
+
+std::string axis_text(int axis, int sign) { return fmt::format("{}{}", sign > 0 ? '+' : '-', "XYZ"[axis]); }
+
+struct Candidate {
+  const char* name;
+  double cm;
+};
+constexpr std::array<Candidate, 5> kCandidates = {{{"millimetre", 0.1},
+                                                   {"centimetre", 1.0},
+                                                   {"inch", 2.54},
+                                                   {"CMU unit (1/0.45 inch)", kCmuUnitCm},
+                                                   {"metre", 100.0}}};
+
+}  // namespace
+
+const char* unit_source_name(UnitSource source) noexcept {
+  switch (source) {
+    case UnitSource::kCmuStructure: return "cmu-structure";
+    case UnitSource::kAsfUnits: return "asf-units";
+    case UnitSource::kRestHeight: return "rest-height";
+    case UnitSource::kUser: return "user";
+    case UnitSource::kDefault: return "default";
+  }
+  return "default";
+}
+
+const char* cmu_skeleton_name(CmuSkeleton kind) noexcept {
+  switch (kind) {
+    case CmuSkeleton::kMotionBuilder: return "MotionBuilder-friendly";
+    case CmuSkeleton::kMax: return "3ds Max-friendly";
+    case CmuSkeleton::kAmc: return "CMU ASF bones";
+    case CmuSkeleton::kDaz: return "Daz-friendly";
+    case CmuSkeleton::kNone: return "none";
+  }
+  return "none";
+}
+
+CmuSkeleton cmu_skeleton(const Skeleton& skeleton) noexcept {
+  if (same_topology(skeleton, kCmuParents)) {
+    if (same_names(skeleton, kMotionBuilderNames)) return CmuSkeleton::kMotionBuilder;
+    if (same_names(skeleton, kMaxNames)) return CmuSkeleton::kMax;
+    if (same_names(skeleton, kAsfNames, 1) &&
+        (iequal(skeleton.joints[0].name, "root") || iequal(skeleton.joints[0].name, "hip")))
+      return CmuSkeleton::kAmc;
+  }
+  if (same_topology(skeleton, kDazParents) && same_names(skeleton, kDazNames)) return CmuSkeleton::kDaz;
+  return CmuSkeleton::kNone;
+}
+
+FigureHeight figure_height(const Motion& motion, const UnitOptions& options) {
+  FigureHeight out;
+  const Skeleton& s = motion.skeleton;
+  if (s.joints.empty()) {
+    out.note = "no joints";
+    return out;
+  }
+  const Layout layout = layout_of(s);
+  const std::string top_text = layout.head ? fmt::format("top of {}", s.joints[*layout.head].name)
+                                           : std::string("no joint named *head*: the whole figure along +Y");
+  const std::vector<Vec3> rest = rest_points(s);
+  const PoseHeight r = pose_height(layout, rest);
+  if (r.standing) {
+    out.units = r.units;
+    out.up_axis = r.axis;
+    out.up_sign = r.sign;
+    out.note = fmt::format("rest pose, {} to the feet along {}", top_text, axis_text(r.axis, r.sign));
+    return out;
+  }
+  out.from_rest = false;
+  if (!layout.head || motion.frames == 0 || motion.values.size() != motion.frames * s.channel_count()) {
+    out.note = "the rest pose does not stand upright and there are no frames to measure";
+    return out;
+  }
+  const std::size_t count = std::max<std::size_t>(1, std::min(options.posed_frames, motion.frames));
+  std::vector<double> heights;
+  std::vector<int> axes;
+  Pose pose;
+  std::vector<Vec3> points;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t f = count == 1 ? 0 : i * (motion.frames - 1) / (count - 1);
+    forward_kinematics(s, motion.frame(f), pose);
+    points.assign(pose.joints.begin(), pose.joints.end());
+    points.insert(points.end(), pose.end_sites.begin(), pose.end_sites.end());
+    const PoseHeight h = pose_height(layout, points);
+    if (!h.standing) continue;
+    heights.push_back(h.units);
+    axes.push_back(h.sign * (h.axis + 1));
+  }
+  if (heights.empty()) {
+    out.note = fmt::format("neither the rest pose nor any of {} posed frames stands upright", count);
+    return out;
+  }
+  auto mid = heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2);
+  std::nth_element(heights.begin(), mid, heights.end());
+  out.units = *mid;
+  // The most frequent up axis of the upright frames, for the note.
+  std::array<std::size_t, 7> votes{};
+  for (int a : axes) ++votes[static_cast<std::size_t>(a + 3)];
+  const auto best = static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin()) - 3;
+  out.up_axis = std::abs(best) - 1;
+  out.up_sign = best > 0 ? 1 : -1;
+  out.frames_used = heights.size();
+  out.note = fmt::format("rest pose does not stand; median of {} of {} posed frames, {} to the feet along {}",
+                         heights.size(), count, top_text, axis_text(out.up_axis, out.up_sign));
+  return out;
+}
+
+UnitChoice detect_unit(const Motion& motion, const UnitHints& hints, const UnitOptions& options) {
+  UnitChoice u;
+  const FigureHeight height = figure_height(motion, options);
+  const auto plausible = [&](double cm_per_unit) {
+    const double cm = height.units * cm_per_unit;
+    return height.units > 0 && cm >= options.min_height_cm && cm <= options.max_height_cm;
+  };
+  const bool user_ok = hints.user_cm_per_unit && *hints.user_cm_per_unit > 0 && std::isfinite(*hints.user_cm_per_unit);
+  const CmuSkeleton cmu = cmu_skeleton(motion.skeleton);
+  const double cmu_cm = cmu == CmuSkeleton::kDaz ? 1.0 : kCmuUnitCm;
+  std::string rescaled;  // why a CMU joint set did not decide
+  if (user_ok) {
+    u.cm_per_unit = *hints.user_cm_per_unit;
+    u.source = UnitSource::kUser;
+    u.unit_name = "user";
+    u.reason = "given by the user";
+  } else if (hints.asf_length_unit && *hints.asf_length_unit > 0 && std::isfinite(*hints.asf_length_unit)) {
+    u.cm_per_unit = 2.54 / *hints.asf_length_unit;
+    u.source = UnitSource::kAsfUnits;
+    u.unit_name = fmt::format("1/{:g} inch", *hints.asf_length_unit);
+    u.reason = fmt::format("ASF :units length {:g}", *hints.asf_length_unit);
+  } else if (cmu != CmuSkeleton::kNone && plausible(cmu_cm)) {
+    u.cm_per_unit = cmu_cm;
+    u.source = UnitSource::kCmuStructure;
+    u.unit_name = cmu == CmuSkeleton::kDaz ? "centimetre" : "CMU unit (1/0.45 inch)";
+    u.reason = fmt::format("joint set of the CMU {} skeleton", cmu_skeleton_name(cmu));
+  } else if (height.units > 0) {
+    if (cmu != CmuSkeleton::kNone) {
+      rescaled = fmt::format("; joint set of the CMU {} skeleton, but {:.4g} cm tall in its unit (rescaled)",
+                             cmu_skeleton_name(cmu), height.units * cmu_cm);
+    }
+    const Candidate* best = &kCandidates[0];
+    for (const Candidate& c : kCandidates) {
+      if (std::abs(std::log(height.units * c.cm / kReferenceHeightCm)) <
+          std::abs(std::log(height.units * best->cm / kReferenceHeightCm)))
+        best = &c;
+    }
+    u.cm_per_unit = best->cm;
+    u.source = UnitSource::kRestHeight;
+    u.unit_name = best->name;
+    u.reason = fmt::format("the figure is {:.4g} units tall ({}): {:.4g} cm in {}s{}", height.units, height.note,
+                           height.units * best->cm, best->name, rescaled);
+  } else {
+    u.cm_per_unit = kCmuUnitCm;
+    u.source = UnitSource::kDefault;
+    u.unit_name = "CMU unit (1/0.45 inch)";
+    u.reason = fmt::format("no known joint set, no ASF units and no measurable height ({})", height.note);
+  }
+  if (hints.user_cm_per_unit && !user_ok) u.reason += fmt::format("; the given unit {} is not > 0, ignored", *hints.user_cm_per_unit);
+  u.rest_height_cm = height.units * u.cm_per_unit;
+  u.plausible_human = plausible(u.cm_per_unit);
+  if (!u.plausible_human) {
+    u.warning = height.units > 0
+                    ? fmt::format("the figure is {:.4g} cm tall at {:.6g} cm per unit ({}), outside the {:g} - {:g} cm "
+                                  "of a person: centimetres may be wrong",
+                                  u.rest_height_cm, u.cm_per_unit, unit_source_name(u.source), options.min_height_cm,
+                                  options.max_height_cm)
+                    : fmt::format("the figure's height cannot be measured ({}): {:.6g} cm per unit ({}) is a guess",
+                                  height.note, u.cm_per_unit, unit_source_name(u.source));
+  }
+  return u;
+}
+
+std::string unit_line(const UnitChoice& unit) {
+  return fmt::format("1 unit = {:.6g} cm (source: {}, {}; figure {:.4g} cm tall)", unit.cm_per_unit,
+                     unit_source_name(unit.source), unit.reason, unit.rest_height_cm);
+}
+
+}  // namespace keypose
