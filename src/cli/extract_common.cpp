@@ -16,7 +16,8 @@ namespace keypose::cli {
 void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--alpha", opts.alpha, "Cosine similarity threshold in (-1, 1): a frame with m < alpha is a new key")
       ->default_val(0.95);
-  cmd.add_flag("--keep-tpose", opts.keep_tpose, "Analyse the CMU T-pose frame 0 too (skipped by default)");
+  cmd.add_flag("--keep-tpose", opts.keep_tpose,
+               "Analyse the leading synthetic frames too (the CMU T-pose frame 0, all-zero bind poses; skipped by default)");
   cmd.add_option("--exclude", opts.exclude,
                  "Joints to drop from the feature vector, NAME,NAME (replaces the automatic preset)")
       ->delimiter(',');
