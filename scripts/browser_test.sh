@@ -45,7 +45,23 @@ mkdir -p "$out"
 "$keypose" extract "$data" --json > "$out/extract.json"
 "$keypose" report "$data" -o "$out/report.html"
 echo "report: $out/report.html ($(wc -c < "$out/report.html") bytes)"
+# A report with many keys (cmu/01_06.bvh beside DATA_FILE) compared with uniform keys, the keys
+# both methods give, and a narrow strip: the checks of clickable dense markers, the compared
+# method's lane and text that fits. Left out (with a line saying so) when 01_06 is absent.
+extra=()
+dense_data="$(dirname "$data")/01_06.bvh"
+if [ -f "$dense_data" ]; then
+  "$keypose" extract "$dense_data" --json > "$out/dense.json"
+  dense_keys="$(node -e 'console.log(JSON.parse(require("fs").readFileSync(process.argv[1])).key_count)' "$out/dense.json")"
+  "$keypose" extract "$dense_data" --method uniform --keys "$dense_keys" --json > "$out/dense-uniform.json"
+  "$keypose" report "$dense_data" -o "$out/dense.html" --compare uniform --compare-keys "$dense_keys"
+  "$keypose" render "$data" --view front --keys 5 --height 400 -o "$out/narrow.svg" > /dev/null
+  echo "dense report: $out/dense.html ($dense_keys keys, $(wc -c < "$out/dense.html") bytes)"
+  extra=("$out/dense.html" "$out/dense.json" "$out/dense-uniform.json" "$out/narrow.svg")
+else
+  echo "note: $dense_data not found: the dense-report checks are left out"
+fi
 case "$browser" in
-  chromium) CHROMIUM="$binary" node chromium.mjs "$out/report.html" "$out/extract.json" "$out" ;;
-  firefox) FIREFOX="$binary" node firefox.mjs "$out/report.html" "$out/extract.json" "$out" ;;
+  chromium) CHROMIUM="$binary" node chromium.mjs "$out/report.html" "$out/extract.json" "$out" "${extra[@]}" ;;
+  firefox) FIREFOX="$binary" node firefox.mjs "$out/report.html" "$out/extract.json" "$out" "${extra[@]}" ;;
 esac

@@ -404,6 +404,116 @@ TEST(Plots, MethodComparisonOneLinePerMethod) {
   EXPECT_LT(n[1], n[3]);  // 9.0 at 10 keys is drawn higher (smaller y) than 4.0 at 20
 }
 
+TEST(TextWidth, DejaVuAdvancesAndWrapping) {
+  EXPECT_DOUBLE_EQ(estimated_text_width_px("", 12), 0.0);
+  // DejaVu Sans: '0' advances 1303/2048 em, 'i' 569/2048, 'm' 1995/2048; 5 % of headroom.
+  EXPECT_NEAR(estimated_text_width_px("0", 10), 6.37 * 1.05, 1e-9);
+  EXPECT_NEAR(estimated_text_width_px("im", 20), (0.278 + 0.974) * 20 * 1.05, 1e-9);
+  EXPECT_NEAR(estimated_text_width_px("0", 10, true), 6.37 * 1.05 * 1.1, 1e-9);
+  EXPECT_NEAR(estimated_text_width_px("°", 10), 5.0 * 1.05, 1e-9);  // one code point, two bytes
+  const std::string text = "front view, up +Y; each pose centred on its own centring joint's horizontal position";
+  const auto lines = wrap_text(text, 11, 200);
+  ASSERT_GT(lines.size(), 2u);
+  std::string joined;
+  for (const auto& l : lines) {
+    EXPECT_LE(estimated_text_width_px(l, 11), 200.0) << l;
+    joined += (joined.empty() ? "" : " ") + l;
+  }
+  EXPECT_EQ(joined, text);
+  // A word longer than a line keeps a line of its own.
+  EXPECT_EQ(wrap_text("a bbbbbbbbbbbbbbbbbbbb c", 10, 30), (std::vector<std::string>{"a", "bbbbbbbbbbbbbbbbbbbb", "c"}));
+  EXPECT_EQ(wrap_text("", 10, 30), (std::vector<std::string>{""}));
+}
+
+// The text of a strip as drawn: each tspan's x, its line's font size and weight, and its text.
+struct DrawnLine {
+  std::string cls;  // the <text>'s class
+  double x = 0;
+  double y = 0;
+  double size = 0;
+  bool bold = false;
+  std::string text;
+};
+std::vector<DrawnLine> drawn_lines(const std::string& svg) {
+  std::vector<DrawnLine> out;
+  const std::regex text_re(R"re(<text class="([a-z-]+)" x="([0-9.]+)" y="([0-9.]+)"([^>]*)>([\s\S]*?)</text>)re");
+  const std::regex tspan_re(R"re(<tspan x="([0-9.]+)" dy="([0-9.]+)">([^<]*)</tspan>)re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text_re); it != std::sregex_iterator(); ++it) {
+    const std::string attrs = (*it)[4];
+    const auto size = matches(attrs, R"re(font-size="([0-9.]+)")re");
+    const bool bold = attrs.find("bold") != std::string::npos;
+    const std::string body = (*it)[5];
+    double y = std::stod((*it)[3]);
+    const double x = std::stod((*it)[2]);
+    const double font = size.empty() ? 0 : std::stod(size[0]);
+    const auto anchor_middle = attrs.find("text-anchor=\"middle\"") != std::string::npos;
+    bool any = false;
+    for (auto t = std::sregex_iterator(body.begin(), body.end(), tspan_re); t != std::sregex_iterator(); ++t) {
+      y += std::stod((*t)[2]);
+      out.push_back({(*it)[1], std::stod((*t)[1]), y, font, bold, (*t)[3]});
+      any = true;
+    }
+    if (!any) {
+      const double w = estimated_text_width_px(body, font, bold);
+      out.push_back({(*it)[1], anchor_middle ? x - w / 2 : x, y, font, bold, body});
+    }
+  }
+  return out;
+}
+
+// `render --view front --keys 5 --height 400` made a strip of five narrow poses whose title and
+// caption ran past its right edge: now every line fits inside the picture with its margin.
+TEST(KeyStrip, NarrowStripWrapsTitleAndCaptionInside) {
+  std::vector<std::vector<Vec3>> frames;
+  for (int i = 0; i < 5; ++i) frames.push_back(figure(10, i * 0.1, 0, 0.3));
+  const PoseTrack t = track_of(frames);
+  std::vector<StripPose> poses;
+  for (std::size_t i = 0; i < 5; ++i) poses.push_back({i, 1000 + i * 1111, 8.5 + static_cast<double>(i)});
+  KeyStripOptions opt;
+  opt.view = View::kFront;
+  opt.figure_height_px = 400;
+  opt.title = "02_01_with_a_long_name.bvh: 5 key poses of 343 frames (cosine)";
+  auto svg = key_strip_svg(t, poses, opt);
+  ASSERT_TRUE(svg);
+  EXPECT_TRUE(balanced_xml(*svg));
+  const ViewBox vb = view_box(*svg);
+  const auto lines = drawn_lines(*svg);
+  std::size_t caption_lines = 0;
+  std::size_t title_lines = 0;
+  for (const DrawnLine& l : lines) {
+    SCOPED_TRACE(l.text);
+    ASSERT_GT(l.size, 0);
+    EXPECT_GE(l.x, 0.0);
+    EXPECT_LE(l.x + estimated_text_width_px(l.text, l.size, l.bold), vb.w - 8.0);
+    EXPECT_GE(l.y - l.size, 0.0);
+    EXPECT_LE(l.y + 4.0, vb.h);
+  }
+  for (const auto& c : matches(*svg, R"re(<text class="caption"[^>]*>([\s\S]*?)</text>)re")) {
+    caption_lines = matches(c, "(<tspan)").size();
+  }
+  for (const auto& c : matches(*svg, R"re(<text class="strip-title"[^>]*>([\s\S]*?)</text>)re")) {
+    title_lines = matches(c, "(<tspan)").size();
+  }
+  // Five poses of ~100 px: the caption (~1300 px in one line) needs several lines, the title two.
+  EXPECT_GE(caption_lines, 3u);
+  EXPECT_GE(title_lines, 2u);
+  // The caption still reads whole, line by line.
+  std::string caption;
+  for (const DrawnLine& l : lines) {
+    if (l.cls == "caption") caption += (caption.empty() ? "" : " ") + l.text;
+  }
+  EXPECT_NE(caption.find("front view, up +Y; each pose centred"), std::string::npos) << caption;
+  EXPECT_NE(caption.find("blue = left, red = right"), std::string::npos) << caption;
+  // A title word longer than the poses' width widens the strip instead of overflowing it.
+  opt.title = std::string(120, 'W');
+  auto wide = key_strip_svg(t, poses, opt);
+  ASSERT_TRUE(wide);
+  EXPECT_GE(view_box(*wide).w, estimated_text_width_px(opt.title, 15, true) + 32.0 - 1.0);
+  for (const DrawnLine& l : drawn_lines(*wide)) {
+    EXPECT_LE(l.x + estimated_text_width_px(l.text, l.size, l.bold), view_box(*wide).w - 8.0) << l.text;
+  }
+}
+
 TEST(Xml, Escape) { EXPECT_EQ(xml_escape("a<b>&\"'"), "a&lt;b&gt;&amp;&quot;&#39;"); }
 
 // PNG signature, IHDR width and height.

@@ -10,6 +10,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <regex>
 #include <string>
@@ -178,6 +179,120 @@ TEST(Facing, TurnsTheRestPoseToFaceTheFrontCamera) {
       EXPECT_NEAR(t.frame(0)[left].z - t.frame(0)[right].z, 0.0, 1e-12);
     }
   }
+}
+
+// A T-pose whose root turns about +Y by yaw(f) degrees in frame f.
+Motion yawing(std::size_t frames, double (*yaw)(std::size_t, std::size_t)) {
+  Motion m;
+  m.skeleton = t_pose(as_y_up);
+  m.skeleton.joints[0].channels = {ChannelType::kYrotation};
+  m.frames = frames;
+  for (std::size_t f = 0; f < frames; ++f) m.values.push_back(yaw(f, frames));
+  return m;
+}
+double half_round(std::size_t, std::size_t) { return 180.0; }
+double half_round_and_sway(std::size_t f, std::size_t) { return 170.0 + 25.0 * std::sin(0.3 * static_cast<double>(f)); }
+double spinning(std::size_t f, std::size_t n) { return 360.0 * static_cast<double>(f) / static_cast<double>(n); }
+double quarter_left(std::size_t, std::size_t) { return 90.0; }
+
+// other/Boxing_Toes.bvh's rest pose faces the camera while its root is turned about 180° through
+// the whole take: the frames decide, not the rest pose.
+TEST(Facing, TheMotionsHeadingDecidesNotTheRestPose) {
+  for (auto* yaw : {&half_round, &half_round_and_sway}) {
+    const Motion m = yawing(200, yaw);
+    const Facing f = motion_facing(m, UpAxis{});
+    EXPECT_EQ(f.rest_turns, 0);
+    EXPECT_TRUE(f.from_motion);
+    EXPECT_EQ(f.turns, 2);
+    EXPECT_EQ(f.frames_counted, 200u);
+    EXPECT_GT(f.agreement, 0.9);
+    const UpChoice c = resolve_up(m, UpRequest::kAuto);
+    EXPECT_EQ(c.up, (UpAxis{1, 1, 2}));
+    EXPECT_NE(c.facing.find("heading of the hips and shoulders over 200 frames"), std::string::npos) << c.facing;
+    // Drawn with those turns, the left hand is on the viewer's right (+X) in every frame.
+    const PoseTrack t = pose_track(m, {}, c.up);
+    const std::size_t left = *m.skeleton.find("LeftHand");
+    const std::size_t right = *m.skeleton.find("RightHand");
+    for (std::size_t fr = 0; fr < t.frames; ++fr) EXPECT_GT(t.frame(fr)[left].x - t.frame(fr)[right].x, 10.0) << fr;
+  }
+  // Yaw +90° about +Y takes the facing +Z to +X: three quarter turns bring it back to +Z.
+  EXPECT_EQ(motion_facing(yawing(10, &quarter_left), UpAxis{}).turns, 3);
+  // A figure turning round once faces every way: the rest pose decides.
+  const Facing spin = motion_facing(yawing(400, &spinning), UpAxis{});
+  EXPECT_FALSE(spin.from_motion);
+  EXPECT_LT(spin.agreement, kFacingMinAgreement);
+  EXPECT_EQ(spin.turns, spin.rest_turns);
+  EXPECT_NE(resolve_up(yawing(400, &spinning), UpRequest::kY).facing.find("the rest pose (the motion faces every way"),
+            std::string::npos);
+  // At most kFacingSampleFrames frames are looked at.
+  EXPECT_EQ(motion_facing(yawing(5000, &half_round), UpAxis{}).frames_counted, kFacingSampleFrames);
+  // No left/right pairs: the rest pose (0 turns).
+  Motion chain;
+  chain.skeleton.joints.push_back({"a", -1, {}, {ChannelType::kYrotation}, 0, {}});
+  chain.skeleton.joints.push_back({"b", 0, {1, 0, 0}, {}, 1, {{0, 1, 0}}});
+  chain.frames = 1;
+  chain.values = {180.0};
+  const Facing none = motion_facing(chain, UpAxis{});
+  EXPECT_FALSE(none.from_motion);
+  EXPECT_EQ(none.frames_counted, 0u);
+  EXPECT_EQ(none.turns, 0);
+}
+
+// Every data file drawn as render and report draw it faces the front camera: over the frames,
+// the body's left (the points of the left-coloured bones, hands and feet included, unlike the
+// hips and shoulders motion_facing looks at) is drawn on the viewer's right, +X, of its right.
+TEST(Facing, EveryDataFileFacesTheFrontCamera) {
+  KEYPOSE_REQUIRE_DATA(data);
+  std::size_t checked = 0;
+  for (const auto& row : test::read_manifest(data)) {
+    if (row.file.ends_with(".asf")) continue;
+    SCOPED_TRACE(row.file);
+    auto loaded = load_motion(data / row.file);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    const Motion& m = loaded->motion;
+    const UpChoice c = resolve_up(m, UpRequest::kAuto);
+    const Facing facing = motion_facing(m, c.up);
+    const PoseTrack t = pose_track(m, {}, c.up);
+    if (std::none_of(t.bones.begin(), t.bones.end(), [](const Bone& b) { return b.side != BodySide::kCentre; })) {
+      // A parser fixture without left or right: nothing tells its front; it is not turned.
+      EXPECT_EQ(c.up.turns, 0);
+      EXPECT_EQ(c.facing, "the rest pose");
+      ++checked;
+      continue;
+    }
+    double sum = 0.0;
+    std::size_t facing_front = 0;
+    for (std::size_t f = 0; f < t.frames; ++f) {
+      const auto pts = t.frame(f);
+      double lx = 0, rx = 0;
+      std::size_t ln = 0, rn = 0;
+      for (const Bone& b : t.bones) {
+        if (b.side == BodySide::kLeft) { lx += pts[b.to].x; ++ln; }
+        if (b.side == BodySide::kRight) { rx += pts[b.to].x; ++rn; }
+      }
+      ASSERT_GT(ln, 0u);
+      ASSERT_GT(rn, 0u);
+      const double d = lx / static_cast<double>(ln) - rx / static_cast<double>(rn);
+      sum += d;
+      if (d > 0) ++facing_front;
+    }
+    EXPECT_GT(sum, 0.0) << "turns " << int{c.up.turns} << ", " << c.facing;
+    // A take that turns round (cmu/03_04.bvh: agreement 0.07) faces the camera about half the
+    // time whatever the turn; one with a heading does so in most frames.
+    if (facing.from_motion) {
+      EXPECT_GT(static_cast<double>(facing_front), 0.5 * static_cast<double>(t.frames))
+          << facing_front << " of " << t.frames << " frames; turns " << int{c.up.turns} << ", " << c.facing;
+    }
+    std::cout << row.file << ": turns " << int{c.up.turns} << ", " << c.facing << ", " << facing_front << " of "
+              << t.frames << " frames face the camera\n";
+    if (row.file == "other/Boxing_Toes.bvh") {
+      EXPECT_TRUE(facing.from_motion);
+      EXPECT_EQ(c.up.turns, 2);  // its rest pose faces the camera, its take faces away
+      EXPECT_EQ(facing_turns(m.skeleton, c.up), 0);
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 42u);  // 40 BVH + 2 AMC
 }
 
 TEST(DetectUp, FlatRestPoseWarnsAndFallsBackToY) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -137,6 +138,45 @@ TEST(ReportHtml, DecimalsAndMissingReconstruction) {
   const auto data = nlohmann::json::parse(script_json(*html, "keypose-data"));
   EXPECT_TRUE(data["reconstructed"].is_null());
   EXPECT_DOUBLE_EQ(data["original"][9].get<double>(), 0.1235);
+}
+
+// Other methods' keys: one lane each with a checkbox, markers with file frame and row, and the
+// same keys in the player data; the main lane is labelled with its method.
+TEST(ReportHtml, OtherMethodsKeysAreLanesOfTheTimeline) {
+  const PoseTrack a = small_track(5, 0.0);
+  ReportContent c = content_for(a, a);
+  c.player.method = "cosine";
+  c.player.other_keys = {{"uniform", {0, 1, 4}}, {"curve<x>", {3}}};
+  auto html = report_html(c);
+  ASSERT_TRUE(html) << html.error().message;
+  expect_self_contained(*html);
+  EXPECT_EQ(matches(*html, R"re(class="key-lane[^"]*" data-method="([^"]+)")re"),
+            (std::vector<std::string>{"cosine", "uniform", "curve&lt;x&gt;"}));
+  EXPECT_EQ(matches(*html, R"re(class="lane-toggle" type="checkbox" data-method="([^"]+)")re"),
+            (std::vector<std::string>{"uniform", "curve&lt;x&gt;"}));
+  EXPECT_EQ(matches(*html, R"re(class="compare-marker"[^>]*data-frame="([0-9]+)")re"),
+            (std::vector<std::string>{"3", "4", "7", "6"}));
+  EXPECT_EQ(matches(*html, R"re(class="compare-marker"[^>]*data-row="([0-9]+)")re"),
+            (std::vector<std::string>{"0", "1", "4", "3"}));
+  EXPECT_EQ(matches(*html, R"re(class="key-marker"[^>]*data-frame="([0-9]+)")re"),
+            (std::vector<std::string>{"3", "5", "7"}));  // the main keys only
+  EXPECT_NE(html->find("<div class=\"lane-label\">cosine (3 keys)</div>"), std::string::npos);
+  EXPECT_NE(html->find("id=\"key-popup\""), std::string::npos);
+  EXPECT_NE(html->find("<option value=\"side\">side by side</option>"), std::string::npos);
+  const auto data = nlohmann::json::parse(script_json(*html, "keypose-data"));
+  EXPECT_EQ(data["other_keys"],
+            nlohmann::json::parse(R"([{"method":"uniform","key_rows":[0,1,4]},{"method":"curve<x>","key_rows":[3]}])"));
+  // Without other methods: no lane but the main one, and no checkbox.
+  c.player.other_keys.clear();
+  html = report_html(c);
+  ASSERT_TRUE(html);
+  EXPECT_EQ(matches(*html, R"re((class="compare-marker"))re").size(), 0u);
+  EXPECT_EQ(matches(*html, R"re((class="lane-toggle"))re").size(), 0u);
+  EXPECT_EQ(nlohmann::json::parse(script_json(*html, "keypose-data"))["other_keys"], nlohmann::json::array());
+  // A lane key outside the frames is refused.
+  c.player.other_keys = {{"uniform", {0, 5}}};
+  ASSERT_FALSE(report_html(c));
+  EXPECT_NE(report_html(c).error().message.find("key row 5 of uniform"), std::string::npos);
 }
 
 TEST(ReportHtml, RejectsInconsistentInput) {
@@ -284,6 +324,96 @@ TEST(ReportCli, CompareMethodsPlotsOneLinePerMethod) {
   ASSERT_EQ(groups.size(), 2u);
   for (const auto& g : groups) EXPECT_EQ(matches(g, R"re((<circle ))re").size(), 3u);
   EXPECT_EQ(test::run_cli({"report", file, "-o", out, "--compare", "nosuch"}).code, 1);
+}
+
+// --compare without the report's own method still compares it (first), and the player shows the
+// other method's keys at the report's key count: those of `extract --method uniform --keys K`.
+TEST(ReportCli, CompareIncludesTheReportsMethodAndLanesHoldTheirKeys) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto file = (data / "cmu/02_01.bvh").string();
+  const auto dir = test::scratch_dir("report_compare_lanes");
+  const auto out = (dir / "walk.html").string();
+  const auto main_keys = nlohmann::json::parse(test::run_cli({"extract", file, "--json"}).out)["keys"];
+  const std::string k = std::to_string(main_keys.size());
+  const auto r = test::run_cli({"report", file, "-o", out, "--compare", "uniform", "--compare-keys", "10,20"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto html = read_file(out);
+  ASSERT_TRUE(html);
+  EXPECT_EQ(matches(*html, R"re(<g class="method" data-method="([a-z]+)")re"),
+            (std::vector<std::string>{"cosine", "uniform"}));
+  const auto groups = matches(*html, R"re((<g class="method"[\s\S]*?</g>))re");
+  ASSERT_EQ(groups.size(), 2u);
+  for (const auto& g : groups) EXPECT_EQ(matches(g, R"re((<circle ))re").size(), 2u);  // 10 and 20 keys only
+  const auto uniform = test::run_cli({"extract", file, "--method", "uniform", "--keys", k, "--json"});
+  ASSERT_EQ(uniform.code, 0) << uniform.err;
+  const auto uniform_json = nlohmann::json::parse(uniform.out);
+  std::vector<std::string> expected;
+  for (const auto& f : uniform_json["keys"]) expected.push_back(std::to_string(f.get<std::size_t>()));
+  ASSERT_EQ(expected.size(), main_keys.size());
+  EXPECT_EQ(matches(*html, R"re(class="compare-marker"[^>]*data-frame="([0-9]+)")re"), expected);
+  std::vector<std::string> main;
+  for (const auto& f : main_keys) main.push_back(std::to_string(f.get<std::size_t>()));
+  EXPECT_EQ(matches(*html, R"re(class="key-marker"[^>]*data-frame="([0-9]+)")re"), main);
+  EXPECT_EQ(matches(*html, R"re(class="lane-toggle" type="checkbox" data-method="([^"]+)")re"),
+            (std::vector<std::string>{"uniform"}));
+}
+
+// Output names: report writes .html or .htm (any case), nothing else, as a usage error.
+TEST(ReportCli, OutputMustBeHtml) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto file = (data / "other/bvh_test2.bvh").string();
+  const auto dir = test::scratch_dir("report_ext");
+  for (const char* name : {"r.txt", "r.svg", "r", "r.html.bak"}) {
+    SCOPED_TRACE(name);
+    const auto r = test::run_cli({"report", file, "-o", (dir / name).string()});
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("the file name must end in .html or .htm"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / name));
+  }
+  for (const char* name : {"r.html", "R.HTM"}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(test::run_cli({"report", file, "-o", (dir / name).string()}).code, 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / name));
+  }
+}
+
+// render -o x.png writes a real PNG (it used to write SVG text there with exit 0); other names
+// are usage errors, checked as report checks its -o.
+TEST(RenderCli, OutputExtensionDecidesTheFormatOrIsRefused) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto file = (data / "other/bvh_test2.bvh").string();
+  const auto dir = test::scratch_dir("render_ext");
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"-o", (dir / "k.txt").string()},
+           {"-o", (dir / "k").string()},
+           {"-o", (dir / "k.svg").string(), "--png", (dir / "k.jpg").string()},
+           {"-o", (dir / "k.png").string(), "--png", (dir / "k2.png").string()}}) {
+    std::vector<std::string> all = {"render", file};
+    all.insert(all.end(), args.begin(), args.end());
+    const auto r = test::run_cli(all);
+    EXPECT_EQ(r.code, 1) << args[1];
+    EXPECT_FALSE(r.err.empty());
+  }
+  EXPECT_NE(test::run_cli({"render", file, "-o", (dir / "k.txt").string()}).err.find(
+                "the file name must end in .svg or .png"),
+            std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  EXPECT_EQ(test::run_cli({"render", file, "-o", (dir / "K.SVG").string()}).code, 0);
+  auto svg = read_file(dir / "K.SVG");
+  ASSERT_TRUE(svg);
+  EXPECT_EQ(svg->rfind("<svg ", 0), 0u);
+  if (!have_rsvg_convert()) GTEST_SKIP() << "rsvg-convert not installed (Debian librsvg2-bin)";
+  const auto r = test::run_cli({"render", file, "-o", (dir / "k.png").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto png = read_file(dir / "k.png");
+  ASSERT_TRUE(png);
+  EXPECT_EQ(png->substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png->find("<svg"), std::string::npos);
+  // Nothing but the outputs is left behind (no temporary SVG).
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"K.SVG", "k.png"}));
 }
 
 TEST(RenderCli, WalkStripHasOnePosePerKeyAndAPng) {

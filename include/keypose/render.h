@@ -67,6 +67,31 @@ Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept;
 /// brings that direction closest to +Z, the smallest on a tie. 0 without left/right pairs.
 std::uint8_t facing_turns(const Skeleton& skeleton, UpAxis up);
 
+/// How a motion is turned to face the front camera (motion_facing).
+struct Facing {
+  std::uint8_t turns = 0;           ///< quarter turns to draw with (UpAxis::turns)
+  std::uint8_t rest_turns = 0;      ///< what the rest pose alone gives (facing_turns)
+  bool from_motion = false;         ///< true: the frames decided; false: the rest pose did
+  std::size_t frames_counted = 0;   ///< sampled frames whose limb roots lie apart horizontally
+  double agreement = 0.0;           ///< length of the mean unit heading, 0 (all ways) .. 1 (one way)
+};
+
+/// Frames of a motion looked at by motion_facing (evenly spaced, the first and the last included).
+inline constexpr std::size_t kFacingSampleFrames = 512;
+/// Below this agreement the frames face every way (a figure turning round) and the rest pose decides.
+inline constexpr double kFacingMinAgreement = 0.3;
+
+/// The quarter turns about the drawn +Y that make the figure face the front camera while it
+/// moves, not only in its rest pose (other/Boxing_Toes.bvh's rest pose faces the camera, but its
+/// root is turned about 180° through the whole take). Each sampled frame faces left x up, left
+/// being the summed offset from their right twins of the left joints that start a limb (a joint
+/// named left with at most one named-left ancestor: hips and shoulders, not hands or feet,
+/// which swing across); the unit horizontal facings of the frames are averaged and the quarter
+/// turn bringing the mean closest to +Z wins, the smallest on a tie. When the mean is shorter
+/// than kFacingMinAgreement, or no frame has such a pair, the rest pose decides (facing_turns).
+/// up.turns is ignored.
+Facing motion_facing(const Motion& motion, UpAxis up);
+
 /// The --up option: auto, y (+Y) or z (+Z).
 enum class UpRequest : std::uint8_t { kAuto, kY, kZ };
 /// "auto", "y", "z".
@@ -80,6 +105,7 @@ struct UpChoice {
   bool automatic = false;  ///< chosen by detect_up_axis (--up auto)
   std::string reason;      ///< one line: the rule's evidence, e.g. "rest pose tallest along Z ..."
   std::string warning;     ///< non-empty when the rule could not decide and fell back to +Y
+  std::string facing;      ///< what decided up.turns (resolve_up of a Motion), e.g. "the rest pose"
 };
 
 /// The up axis of a skeleton from its rest pose (no rotation, every joint at its parent plus its
@@ -100,6 +126,9 @@ inline constexpr double kUpSignMinShare = 0.05;
 /// The up axis for a request: +Y / +Z as asked, or detect_up_axis for kAuto; either way with
 /// the facing_turns of the skeleton for that axis.
 UpChoice resolve_up(const Skeleton& skeleton, UpRequest request);
+/// The same with the turns of motion_facing: what `render` and `report` draw with. choice.facing
+/// says which decided ("the motion's heading over 512 frames", "the rest pose").
+UpChoice resolve_up(const Motion& motion, UpRequest request);
 
 /// The joint a drawing centres a pose on: the first joint with two or more children (joints or
 /// End Sites) down the chain of single-child joints from the root (a pelvis below a static
@@ -151,6 +180,17 @@ View resolve_view(const PoseTrack& track, View requested) noexcept;
 /// Horizontal screen coordinate of p in a resolved view (front: x, side: -z).
 double view_horizontal(View view, const Vec3& p) noexcept;
 
+/// Estimated width in pixels of one line of text in DejaVu Sans (the first font the SVGs name,
+/// and wider than the Arial and Helvetica after it) at font_size_px, from per-character advance
+/// widths (bold: 10 % wider), rounded up by 5 %, so that a layout made with it does not clip.
+/// UTF-8 aware (one advance per code point).
+double estimated_text_width_px(std::string_view text, double font_size_px, bool bold = false);
+
+/// text broken at spaces into lines whose estimated width is at most max_width_px; a word wider
+/// than that stays whole on its own line (the caller widens the picture for it).
+std::vector<std::string> wrap_text(std::string_view text, double font_size_px, double max_width_px,
+                                   bool bold = false);
+
 /// One pose of the strip: the track frame to draw and what to write under it.
 struct StripPose {
   std::size_t row = 0;         ///< frame of the PoseTrack (analysed frame)
@@ -168,7 +208,9 @@ struct KeyStripOptions {
 
 /// SVG of the poses side by side as stick figures, each centred on its centring joint's horizontal
 /// position (the caption says so), with "frame N" and the time in seconds under each, one scale
-/// for all poses and a ground line at the lowest point over the whole track. Each pose is a
+/// for all poses and a ground line at the lowest point over the whole track. The title and the
+/// caption are wrapped to the strip's width (estimated_text_width_px), and the strip is widened
+/// for a word longer than that, so no text is clipped however narrow the strip. Each pose is a
 /// <g class="pose" data-frame="N" data-row="R">. kInvalidArgument when there are no poses, a row
 /// is outside the track, or a point is not finite.
 Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripPose> poses,

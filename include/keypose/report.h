@@ -1,15 +1,21 @@
 #pragma once
 // A self-contained HTML report of an extraction: one file that opens from disk with no network
 // (CSS, JS, SVG and data inline): the summary table, the key-pose strip, the plots, and a player
-// of the motion as a stick figure (original, reconstructed, or both overlaid; play, pause, scrub;
-// a timeline with the keys as clickable markers).
+// of the motion as a stick figure (original, reconstructed, both overlaid or side by side; play,
+// pause, scrub; a timeline with the keys as clickable markers, and other methods' keys).
 //
 // DOM hooks that tests and scripts may rely on: #player (attributes data-current-frame = the
 // file frame shown, data-current-row, data-ready="true" once the script ran), #frame-label,
-// #scrub, #play, #mode, #view, #timeline with one button.key-marker[data-frame][data-row] per
-// key, #keys .pose[data-frame] (the strip), and window.keypose = {result, data, player} where
-// result is the extraction JSON and player has seek(row), seekFrame(file_frame), play(), pause(),
-// row(), frame().
+// #scrub, #play, #mode (both, side, original, reconstructed), #view, #timeline with one
+// button.key-marker[data-frame][data-row] per key, #keys .pose[data-frame] (the strip), and
+// window.keypose = {result, data, player} where result is the extraction JSON and player has
+// seek(row), seekFrame(file_frame), play(), pause(), row(), frame().
+// Timeline lanes (.key-lane[data-method]: #timeline first, then one per other method with its
+// button.compare-marker[data-frame][data-row] and a checkbox input.lane-toggle[data-method]):
+// markers closer than a few pixels share one button.key-group[data-group] (its count as text),
+// and the marker's data-group names it (absent while the marker stands alone, where the marker
+// itself is clicked); clicking a group opens #key-popup with one button.key-choice[data-row] per
+// key of the group. The player re-lays the lanes out when the window is resized.
 
 #include <cstddef>
 #include <string>
@@ -33,6 +39,12 @@ struct ReportFigure {
   std::string caption;
 };
 
+/// Another method's keys, shown as a lane of the player's timeline that a checkbox shows or hides.
+struct PlayerKeySet {
+  std::string method;                 ///< lane label and data-method (escaped)
+  std::vector<std::size_t> key_rows;  ///< keys as track frames (sorted)
+};
+
 /// What the player shows.
 struct PlayerContent {
   const PoseTrack* original = nullptr;       ///< required: the analysed frames (its up is embedded)
@@ -42,6 +54,8 @@ struct PlayerContent {
   double frame_time = 0.0;                   ///< seconds per frame
   View view = View::kFront;                  ///< initial camera (kAuto is resolved from original)
   int decimals = 2;                          ///< digits kept of each embedded coordinate (0..6)
+  std::string method;                        ///< the keys' method, labelling the main lane
+  std::vector<PlayerKeySet> other_keys;      ///< further lanes (report --compare), in this order
 };
 
 /// Everything on the page.

@@ -1,4 +1,4 @@
-// keypose render FILE -o keys.svg [--png keys.png] [--view front|side|auto] [--up auto|y|z]: the key poses of an
+// keypose render FILE -o keys.svg|keys.png [--png keys.png] [--view front|side|auto] [--up auto|y|z]: the key poses of an
 // extraction side by side as stick figures (the paper's Figures 2-6 show key poses this way).
 
 #include <fmt/format.h>
@@ -8,10 +8,12 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cli.h"
 #include "extract_common.h"
+#include "output_extension.h"
 #include "progress.h"
 #include "up_option.h"
 #include "keypose/io.h"
@@ -47,9 +49,18 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   if (!o.png.empty() && o.png == o.output) {
     return report(ctx, "--png and -o name the same file", kExitUsage);
   }
+  // -o x.png writes a PNG (through rsvg-convert, the SVG kept only in a temporary file); -o x.svg
+  // the SVG, and --png a PNG beside it. Any other name is a usage error, never SVG text in it.
+  if (auto bad = wrong_extension("-o", o.output, {".svg", ".png"})) return report(ctx, *bad, kExitUsage);
+  const bool png_only = lower_extension_of(o.output) == ".png";
+  if (!o.png.empty()) {
+    if (auto bad = wrong_extension("--png", o.png, {".png"})) return report(ctx, *bad, kExitUsage);
+    if (png_only) return report(ctx, "--png is for an SVG -o; -o " + o.output + " already writes a PNG", kExitUsage);
+  }
+  const std::string png_path = png_only ? o.output : o.png;
   // Before any work: a PNG that cannot be made is an output failure the user can fix first.
-  if (!o.png.empty() && !have_rsvg_convert()) {
-    return report(ctx, fmt::format("{}: rsvg-convert not found on PATH (install the Debian package librsvg2-bin)", o.png),
+  if (!png_path.empty() && !have_rsvg_convert()) {
+    return report(ctx, fmt::format("{}: rsvg-convert not found on PATH (install the Debian package librsvg2-bin)", png_path),
                   kExitOutput);
   }
   show_stage(ctx, "keypose render: extracting keys...");
@@ -57,7 +68,7 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
-  const UpChoice up = resolve_up(ex.analysed.skeleton, *up_request);
+  const UpChoice up = resolve_up(ex.analysed, *up_request);
   if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
   const PoseTrack track =
       pose_track(ex.analysed, frame_progress(ctx, "keypose render: forward kinematics"), up.up);
@@ -78,11 +89,17 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     e.file = o.file;
     return report(ctx, e, kExitBadInput);
   }
-  if (auto ok = write_file_atomic(o.output, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
-  if (!o.png.empty()) {
+  // For -o x.png the SVG goes to a temporary file beside it, removed whatever happens.
+  const std::string svg_path = png_only ? o.output + ".svg.tmp-keypose" : o.output;
+  if (auto ok = write_file_atomic(svg_path, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
+  if (!png_path.empty()) {
     show_stage(ctx, "keypose render: rsvg-convert...");
-    auto ok = svg_to_png(o.output, o.png);
+    auto ok = svg_to_png(svg_path, png_path);
     show_stage(ctx, "");
+    if (png_only) {
+      std::error_code ec;
+      std::filesystem::remove(svg_path, ec);
+    }
     if (!ok) return report(ctx, ok.error(), kExitOutput);
   }
   fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}{}\n", o.output, poses.size(),
@@ -97,8 +114,10 @@ void add_render_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<RenderCommandOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Draw the key poses side by side as stick figures (SVG, PNG)");
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
-  cmd->add_option("-o,--output", opts->output, "SVG file to write")->required();
-  cmd->add_option("--png", opts->png, "Also write a PNG (needs rsvg-convert, Debian librsvg2-bin)");
+  cmd->add_option("-o,--output", opts->output,
+                  "File to write: .svg, or .png (drawn through rsvg-convert, Debian librsvg2-bin)")
+      ->required();
+  cmd->add_option("--png", opts->png, "With an .svg -o, also write this PNG (needs rsvg-convert, Debian librsvg2-bin)");
   cmd->add_option("--view", opts->view,
                   "Camera: front (looking along -Z), side (from +X) or auto (across the larger "
                   "horizontal spread of the motion)")

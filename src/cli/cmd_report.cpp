@@ -15,6 +15,7 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "output_extension.h"
 #include "position_common.h"
 #include "progress.h"
 #include "up_option.h"
@@ -59,14 +60,24 @@ std::optional<double> param(const KeySelection& s, const std::string& name) {
   return std::nullopt;
 }
 
-// paper_E of each method at each key count, on the same file and the same extraction options.
-Result<std::vector<MethodSeries>> compare_methods(Context& ctx, const ExtractRun& run, const ExtractOptions& base,
-                                                  const std::vector<std::string>& methods,
-                                                  const std::vector<std::size_t>& counts) {
-  std::vector<MethodSeries> series;
+struct Comparison {
+  std::vector<MethodSeries> series;      // paper E against key count, one per method
+  std::vector<PlayerKeySet> lane_keys;   // each method's keys at lane_count keys (the player's lanes)
+};
+
+// paper_E of each method at each key count, on the same file and the same extraction options;
+// and the keys each method picks at lane_count keys, for the player's timeline (an extra
+// extraction when lane_count is not among counts). Methods named in skip_lane get no lane.
+Result<Comparison> compare_methods(Context& ctx, const ExtractRun& run, const ExtractOptions& base,
+                                   const std::vector<std::string>& methods, const std::vector<std::size_t>& counts,
+                                   std::size_t lane_count, const std::string& skip_lane) {
+  Comparison out;
   for (const std::string& method : methods) {
     MethodSeries s{method, {}};
-    for (std::size_t n : counts) {
+    std::vector<std::size_t> runs = counts;
+    const bool lane = method != skip_lane;
+    if (lane && std::find(runs.begin(), runs.end(), lane_count) == runs.end()) runs.push_back(lane_count);
+    for (std::size_t n : runs) {
       show_stage(ctx, fmt::format("keypose report: comparing {} at {} keys...", method, n));
       ExtractOptions opts = base;
       opts.method = method;
@@ -79,12 +90,15 @@ Result<std::vector<MethodSeries>> compare_methods(Context& ctx, const ExtractRun
         e.message = fmt::format("--compare {} at {} keys: {}", method, n, e.message);
         return std::unexpected(e);
       }
-      s.points.emplace_back(static_cast<double>(ex->selection.keys.size()), ex->paper_E);
+      if (lane && n == lane_count) out.lane_keys.push_back({method, ex->selection.keys});
+      if (std::find(counts.begin(), counts.end(), n) != counts.end()) {
+        s.points.emplace_back(static_cast<double>(ex->selection.keys.size()), ex->paper_E);
+      }
     }
-    series.push_back(std::move(s));
+    out.series.push_back(std::move(s));
   }
   show_stage(ctx, "");
-  return series;
+  return out;
 }
 
 int run_report(Context& ctx, const ReportCommandOptions& o) {
@@ -100,13 +114,14 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   std::vector<std::filesystem::path> inputs{o.file};
   if (!o.extract.skeleton.empty()) inputs.emplace_back(o.extract.skeleton);
   if (auto ok = refuse_overwriting_inputs(o.output, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
+  if (auto bad = wrong_extension("-o", o.output, {".html", ".htm"})) return report(ctx, *bad, kExitUsage);
 
   show_stage(ctx, "keypose report: extracting keys...");
   auto run = load_and_extract(o.file, o.extract, /*keep_loaded_motion=*/true);  // --compare extracts again
   show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
-  const UpChoice up = resolve_up(ex.analysed.skeleton, *up_request);
+  const UpChoice up = resolve_up(ex.analysed, *up_request);
   if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
   const PoseTrack original =
       pose_track(ex.analysed, frame_progress(ctx, "keypose report: poses (original)"), up.up);
@@ -159,6 +174,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                    o.extract.unit_cm)},
       {"up axis", fmt::format("{} ({}){}", up_axis_name(up.up), up.automatic ? up.reason : "--up " + o.up,
                               facing_turn_note(up.up))},
+      {"facing", fmt::format("turned {}° about the up axis to face the front camera, by {}", 90 * up.up.turns,
+                             up.facing)},
       {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
   };
   content.result_json = extraction_json(*run, position).dump();
@@ -220,13 +237,20 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
       for (std::size_t n : {k / 2, k, 2 * k}) counts.push_back(std::clamp<std::size_t>(n, 2, ex.analysed.frames));
       counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
     }
-    auto series = compare_methods(ctx, *run, *base_options, o.compare, counts);
-    if (!series) return report(ctx, series.error(), kExitBadInput);
+    // The report's own method is always compared, first, whether or not --compare names it.
+    std::vector<std::string> methods{ex.selection.method};
+    for (const std::string& m : o.compare) {
+      if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
+    }
+    auto comparison = compare_methods(ctx, *run, *base_options, methods, counts, keys.size(), ex.selection.method);
+    if (!comparison) return report(ctx, comparison.error(), kExitBadInput);
     content.figures.push_back(
-        {method_comparison_svg(*series, "paper E"),
-         fmt::format("The paper's E of each method with a key budget of {} keys (--compare, --compare-keys), same "
-                     "file and options.",
-                     fmt::join(counts, ", "))});
+        {method_comparison_svg(comparison->series, "paper E"),
+         fmt::format("The paper's E of each method with a key budget of {} keys (--compare, --compare-keys; the "
+                     "report's method {} always included), same file and options. The player's timeline shows "
+                     "each other method's keys at {} keys.",
+                     fmt::join(counts, ", "), ex.selection.method, keys.size())});
+    content.player.other_keys = std::move(comparison->lane_keys);
   }
 
   content.player.original = &original;
@@ -236,6 +260,7 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   content.player.frame_time = ex.analysed.frame_time;
   content.player.view = resolved;
   content.player.decimals = o.decimals;
+  content.player.method = ex.selection.method;
 
   show_stage(ctx, "keypose report: writing...");
   auto html = report_html(content);
@@ -264,7 +289,9 @@ void add_report_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--decimals", opts->decimals, "Digits kept of each embedded coordinate")
       ->check(CLI::Range(0, 6))
       ->capture_default_str();
-  cmd->add_option("--compare", opts->compare, "Also plot paper E against key count for these methods")
+  cmd->add_option("--compare", opts->compare,
+                  "Also plot paper E against key count for these methods and the report's own, and show their "
+                  "keys in the player")
       ->delimiter(',');
   cmd->add_option("--compare-keys", opts->compare_keys,
                   "Key counts for --compare (default: half, the same and twice the key count)")

@@ -17,9 +17,11 @@
   var viewSelect = document.getElementById('view');
   var followBox = document.getElementById('follow');
   var speedSelect = document.getElementById('speed');
-  var timeline = document.getElementById('timeline');
   var playhead = document.getElementById('playhead');
-  var markers = Array.prototype.slice.call(document.querySelectorAll('.key-marker'));
+  var popup = document.getElementById('key-popup');
+  var lanes = Array.prototype.slice.call(document.querySelectorAll('.key-lane'));
+  var prevKeyButton = document.getElementById('prev-key');
+  var nextKeyButton = document.getElementById('next-key');
 
   var frames = data.frames;          // analysed frames
   var P = data.points_per_frame;
@@ -71,10 +73,14 @@
     return extentCache[view];
   }
 
+  // The same left/right scheme for both figures (blue = left, red = right, dark = centre): the
+  // original in thin dark lines, the reconstruction in wide light ones, so that overlaid the
+  // original reads as a line inside a halo of the reconstruction wherever they agree.
   var colours = {
     original: { '-1': '#1f5fb4', '0': '#303030', '1': '#c62828' },
-    reconstructed: { '-1': '#2e9d5a', '0': '#2e9d5a', '1': '#2e9d5a' }
+    reconstructed: { '-1': '#8fbff5', '0': '#b0b0b0', '1': '#f5a3a3' }
   };
+  var widths = { original: 2.5, reconstructed: 7 };
 
   function drawTrack(t, row, view, tf, palette, width, alpha) {
     var base = row * P * 3;
@@ -93,48 +99,199 @@
     ctx.globalAlpha = 1;
   }
 
-  function draw() {
-    var view = viewSelect.value;
-    var mode = modeSelect.value;
-    var e = extentFor(view);
-    var W = canvas.width, H = canvas.height, pad = 30;
-    var follow = followBox.checked;
+  // The canvas takes the width of the panel (its CSS width is 100 %) at the screen's pixel density,
+  // half as high as wide (within 320 .. 640 CSS pixels).
+  function fitCanvas() {
+    var cssW = Math.max(320, Math.floor(canvas.clientWidth || canvas.parentNode.clientWidth || 760));
+    var cssH = Math.round(Math.min(640, Math.max(320, cssW * 0.5)));
+    var dpr = window.devicePixelRatio || 1;
+    canvas.style.height = cssH + 'px';
+    if (canvas.width !== Math.round(cssW * dpr) || canvas.height !== Math.round(cssH * dpr)) {
+      canvas.width = Math.round(cssW * dpr);
+      canvas.height = Math.round(cssH * dpr);
+    }
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    return { W: cssW, H: cssH };
+  }
+
+  // One figure in the box [x0, x0 + W] x [0, H] (CSS pixels): its own ground line and camera.
+  function drawPanel(which, x0, W, H, view, e, follow, title) {
+    var pad = 30;
     var spanH = follow ? 2 * e.reach : e.maxH - e.minH;
     var spanY = e.maxY - e.minY;
-    var scale = Math.min((W - 2 * pad) / Math.max(spanH, 1e-9), (H - 2 * pad - 24) / Math.max(spanY, 1e-9));
+    var scale = Math.min((W - 2 * pad) / Math.max(spanH, 1e-9), (H - 2 * pad - 30) / Math.max(spanY, 1e-9));
     var ref = tracks.original;
     var base = state.row * P * 3;
     var centreH = follow ? horizontal(view, ref[base + data.root * 3], ref[base + data.root * 3 + 2])
                          : (e.minH + e.maxH) / 2;
-    var groundY = H - pad - 24;
+    var groundY = H - pad - 30;
     var tf = {
-      x: function (h) { return W / 2 + (h - centreH) * scale; },
+      x: function (h) { return x0 + W / 2 + (h - centreH) * scale; },
       y: function (y) { return groundY - (y - e.minY) * scale; }
     };
-    ctx.fillStyle = '#ffffff';
-    ctx.fillRect(0, 0, W, H);
     ctx.strokeStyle = '#9a8f7a';
     ctx.lineWidth = 2;
     ctx.beginPath();
-    ctx.moveTo(pad / 2, groundY);
-    ctx.lineTo(W - pad / 2, groundY);
+    ctx.moveTo(x0 + pad / 2, groundY);
+    ctx.lineTo(x0 + W - pad / 2, groundY);
     ctx.stroke();
-    if (mode !== 'reconstructed') drawTrack(tracks.original, state.row, view, tf, colours.original, 3, 1);
+    // Wide light reconstruction first, so the thin original stays visible on top of it.
+    if (which !== 'original' && tracks.reconstructed) {
+      drawTrack(tracks.reconstructed, state.row, view, tf, colours.reconstructed, widths.reconstructed, 1);
+    }
+    if (which !== 'reconstructed') drawTrack(tracks.original, state.row, view, tf, colours.original, widths.original, 1);
+    if (title) {
+      ctx.fillStyle = '#333333';
+      ctx.font = 'bold 13px DejaVu Sans, Arial, sans-serif';
+      ctx.fillText(title, x0 + 10, 20);
+    }
+  }
+
+  // A legend swatch: a short line in a figure's colours and width.
+  function swatch(x, y, palette, width) {
+    ['-1', '0', '1'].forEach(function (side, i) {
+      ctx.strokeStyle = palette[side];
+      ctx.lineWidth = width;
+      ctx.beginPath();
+      ctx.moveTo(x + i * 12, y);
+      ctx.lineTo(x + i * 12 + 8, y);
+      ctx.stroke();
+    });
+    return x + 40;
+  }
+
+  function draw() {
+    var view = viewSelect.value;
+    var mode = modeSelect.value;
+    var e = extentFor(view);
+    var size = fitCanvas();
+    var W = size.W, H = size.H;
+    var follow = followBox.checked;
+    ctx.fillStyle = '#ffffff';
+    ctx.fillRect(0, 0, W, H);
+    if (mode === 'side' && tracks.reconstructed) {
+      drawPanel('original', 0, W / 2, H, view, e, follow, 'original');
+      drawPanel('reconstructed', W / 2, W / 2, H, view, e, follow, 'reconstructed from the keys');
+      ctx.strokeStyle = '#dddddd';
+      ctx.lineWidth = 1;
+      ctx.beginPath();
+      ctx.moveTo(W / 2, 8);
+      ctx.lineTo(W / 2, H - 40);
+      ctx.stroke();
+    } else {
+      drawPanel(mode, 0, W, H, view, e, follow, '');
+    }
+    // Legend: which lines are which figure, and blue = left, red = right for both.
+    ctx.lineCap = 'butt';
+    ctx.font = '13px DejaVu Sans, Arial, sans-serif';
+    var x = 10, y = H - 12;
+    if (mode !== 'reconstructed') {
+      x = swatch(x, y - 4, colours.original, widths.original);
+      ctx.fillStyle = '#333333';
+      ctx.fillText('original', x, y);
+      x += ctx.measureText('original').width + 16;
+    }
     if (mode !== 'original' && tracks.reconstructed) {
-      drawTrack(tracks.reconstructed, state.row, view, tf, colours.reconstructed, mode === 'both' ? 5 : 3,
-                mode === 'both' ? 0.55 : 1);
+      x = swatch(x, y - 4, colours.reconstructed, 5);
+      ctx.fillStyle = '#333333';
+      ctx.fillText('reconstructed', x, y);
+      x += ctx.measureText('reconstructed').width + 16;
     }
     ctx.fillStyle = '#333333';
-    ctx.font = '13px DejaVu Sans, Arial, sans-serif';
-    var legend = mode === 'both' ? 'original (blue/red/black), reconstructed (green)'
-               : mode === 'original' ? 'original' : 'reconstructed from the keys';
-    ctx.fillText(legend + ' \u00b7 ' + view + ' view, up ' + (data.up || '+Y') + (follow ? ', following the root' : ''),
-                 10, H - 10);
+    ctx.fillText('blue = left, red = right \u00b7 ' + view + ' view, up ' + (data.up || '+Y') +
+                 (follow ? ', following the root' : ''), x, y);
+    ctx.lineCap = 'round';
     if (isKey[state.row]) {
       ctx.fillStyle = '#ef6c00';
       ctx.font = 'bold 14px DejaVu Sans, Arial, sans-serif';
       ctx.fillText('KEY', W - 50, 22);
     }
+  }
+
+  // Timeline lanes: a marker sits at its frame's position; markers that would overlap (closer than
+  // slot pixels) share one numbered group button that lists them in #key-popup.
+  var slot = 14;
+  function layoutLane(lane) {
+    Array.prototype.slice.call(lane.querySelectorAll('.key-group')).forEach(function (g) { g.remove(); });
+    var laneMarkers = Array.prototype.slice.call(lane.querySelectorAll('.key-marker, .compare-marker'));
+    var width = lane.clientWidth;
+    if (!(width > 0)) return;
+    var bySlot = {};
+    var pxOf = new Map();
+    laneMarkers.forEach(function (m) {
+      var row = Number(m.getAttribute('data-row'));
+      var px = frames > 1 ? row / (frames - 1) * width : 0;
+      var s = Math.min(Math.floor(px / slot), Math.max(0, Math.floor((width - 1) / slot)));
+      pxOf.set(m, px);
+      (bySlot[s] = bySlot[s] || []).push(m);
+    });
+    Object.keys(bySlot).forEach(function (s) {
+      var members = bySlot[s];
+      if (members.length === 1) {
+        // Alone in its slot: at its frame, kept inside the slot so it never covers a neighbour
+        // (the marker is 8 px wide, centred on its left).
+        var m = members[0];
+        var start = Number(s) * slot;
+        m.style.left = Math.min(start + slot - 5, Math.max(start + 5, pxOf.get(m))) + 'px';
+        m.removeAttribute('data-group');
+        m.hidden = false;
+        return;
+      }
+      var id = lane.getAttribute('data-method') + ':' + s;
+      var group = document.createElement('button');
+      group.type = 'button';
+      group.className = 'key-group';
+      group.setAttribute('data-group', id);
+      group.textContent = String(members.length);
+      var first = members[0].getAttribute('data-frame');
+      var lastFrame = members[members.length - 1].getAttribute('data-frame');
+      group.title = members.length + ' keys, frames ' + first + ' to ' + lastFrame + ': click to choose';
+      group.style.left = (Number(s) * slot + 1) + 'px';
+      group.style.width = (slot - 2) + 'px';
+      members.forEach(function (m) { m.setAttribute('data-group', id); m.hidden = true; });
+      group.addEventListener('click', function (ev) {
+        ev.stopPropagation();
+        openPopup(group, members);
+      });
+      lane.appendChild(group);
+    });
+  }
+  function layoutLanes() {
+    closePopup();
+    lanes.forEach(layoutLane);
+  }
+
+  function openPopup(group, members) {
+    popup.textContent = '';
+    members.forEach(function (m) {
+      var row = Number(m.getAttribute('data-row'));
+      var b = document.createElement('button');
+      b.type = 'button';
+      b.className = 'key-choice';
+      b.setAttribute('data-row', String(row));
+      b.setAttribute('data-frame', m.getAttribute('data-frame'));
+      b.textContent = 'frame ' + m.getAttribute('data-frame');
+      b.addEventListener('click', function (ev) {
+        ev.stopPropagation();
+        closePopup();
+        pause();
+        seek(row);
+      });
+      popup.appendChild(b);
+    });
+    popup.hidden = false;
+    var area = popup.parentNode.getBoundingClientRect();
+    var g = group.getBoundingClientRect();
+    var left = Math.max(0, Math.min(g.left - area.left - 20, area.width - popup.offsetWidth));
+    popup.style.left = left + 'px';
+    popup.style.top = (g.bottom - area.top + 4) + 'px';
+    popup.setAttribute('data-group', group.getAttribute('data-group'));
+  }
+  function closePopup() {
+    if (popup.hidden) return;
+    popup.hidden = true;
+    popup.textContent = '';
+    popup.removeAttribute('data-group');
   }
 
   function updateLabels() {
@@ -146,8 +303,14 @@
     scrub.value = String(state.row);
     var pct = frames > 1 ? (100 * state.row / (frames - 1)) : 0;
     playhead.style.left = pct + '%';
-    markers.forEach(function (m) {
-      m.classList.toggle('current', Number(m.getAttribute('data-row')) === state.row);
+    var currentGroups = {};
+    Array.prototype.slice.call(document.querySelectorAll('.key-marker, .compare-marker')).forEach(function (m) {
+      var here = Number(m.getAttribute('data-row')) === state.row;
+      m.classList.toggle('current', here);
+      if (here && m.hasAttribute('data-group')) currentGroups[m.getAttribute('data-group')] = true;
+    });
+    Array.prototype.slice.call(document.querySelectorAll('.key-group')).forEach(function (g) {
+      g.classList.toggle('current', !!currentGroups[g.getAttribute('data-group')]);
     });
   }
 
@@ -202,20 +365,51 @@
   playButton.addEventListener('click', function () { if (state.playing) pause(); else play(); });
   scrub.addEventListener('input', function () { pause(); seek(scrub.value); });
   modeSelect.addEventListener('change', draw);
+  window.addEventListener('resize', function () { layoutLanes(); draw(); });
+  document.addEventListener('click', function (ev) {
+    if (!popup.hidden && !popup.contains(ev.target)) closePopup();
+  });
+  popup.addEventListener('click', function (ev) { ev.stopPropagation(); });
+  Array.prototype.slice.call(document.querySelectorAll('.lane-toggle')).forEach(function (box) {
+    box.addEventListener('change', function () {
+      var method = box.getAttribute('data-method');
+      lanes.forEach(function (lane) {
+        if (lane.classList.contains('compare-lane') && lane.getAttribute('data-method') === method) {
+          lane.hidden = !box.checked;
+          if (box.checked) layoutLane(lane);
+        }
+      });
+      closePopup();
+    });
+  });
+  // The key before / after the current frame (the main lane's keys).
+  function stepKey(direction) {
+    var target = -1;
+    for (var i = 0; i < keyRows.length; ++i) {
+      var r = keyRows[i];
+      if (direction > 0 && r > state.row) { target = r; break; }
+      if (direction < 0 && r < state.row) target = r;
+    }
+    if (target >= 0) { pause(); seek(target); }
+  }
+  prevKeyButton.addEventListener('click', function () { stepKey(-1); });
+  nextKeyButton.addEventListener('click', function () { stepKey(1); });
   viewSelect.addEventListener('change', draw);
   followBox.addEventListener('change', draw);
-  markers.forEach(function (m) {
+  Array.prototype.slice.call(document.querySelectorAll('.key-marker, .compare-marker')).forEach(function (m) {
     m.addEventListener('click', function (ev) {
       ev.stopPropagation();
       pause();
       seek(Number(m.getAttribute('data-row')));
     });
   });
-  timeline.addEventListener('click', function (ev) {
-    var rect = timeline.getBoundingClientRect();
-    if (rect.width <= 0) return;
-    pause();
-    seek((ev.clientX - rect.left) / rect.width * (frames - 1));
+  lanes.forEach(function (lane) {
+    lane.addEventListener('click', function (ev) {
+      var rect = lane.getBoundingClientRect();
+      if (rect.width <= 0) return;
+      pause();
+      seek((ev.clientX - rect.left) / rect.width * (frames - 1));
+    });
   });
   // Clicking a pose of the key strip jumps there too.
   Array.prototype.slice.call(document.querySelectorAll('#keys .pose')).forEach(function (g) {
@@ -227,6 +421,9 @@
     if (ev.key === ' ') { ev.preventDefault(); if (state.playing) pause(); else play(); }
     else if (ev.key === 'ArrowRight') { pause(); seek(state.row + 1); }
     else if (ev.key === 'ArrowLeft') { pause(); seek(state.row - 1); }
+    else if (ev.key === 'PageDown') { ev.preventDefault(); stepKey(1); }
+    else if (ev.key === 'PageUp') { ev.preventDefault(); stepKey(-1); }
+    else if (ev.key === 'Escape') closePopup();
   });
 
   viewSelect.value = data.view;
@@ -242,6 +439,7 @@
       frame: function () { return fileFrames[state.row]; }
     }
   };
+  layoutLanes();
   seek(0);
   root.setAttribute('data-ready', 'true');
 })();

@@ -83,6 +83,17 @@ Result<std::string> player_json(const PlayerContent& pc, View view) {
   for (std::size_t i = 0; i < pc.key_rows.size(); ++i) {
     fmt::format_to(std::back_inserter(out), "{}{}", i ? "," : "", pc.file_frames[pc.key_rows[i]]);
   }
+  out.append(std::string_view("],\"other_keys\":["));
+  for (std::size_t i = 0; i < pc.other_keys.size(); ++i) {
+    // Method names are selector names (letters, digits, '_'), but escape for JSON all the same.
+    std::string escaped;
+    for (char c : pc.other_keys[i].method) {
+      if (c == '"' || c == '\\') escaped += '\\';
+      if (static_cast<unsigned char>(c) >= 0x20) escaped += c;
+    }
+    fmt::format_to(std::back_inserter(out), "{}{{\"method\":\"{}\",\"key_rows\":[{}]}}", i ? "," : "", escaped,
+                   fmt::join(pc.other_keys[i].key_rows, ","));
+  }
   out.append(std::string_view("],\"bones\":["));
   for (std::size_t i = 0; i < t.bones.size(); ++i) {
     fmt::format_to(std::back_inserter(out), "{}[{},{},{}]", i ? "," : "", t.bones[i].from, t.bones[i].to,
@@ -118,6 +129,14 @@ Result<void> validate(const PlayerContent& pc) {
   for (std::size_t k : pc.key_rows) {
     if (k >= t.frames) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("key row {} outside {} frames", k, t.frames));
+    }
+  }
+  for (const PlayerKeySet& set : pc.other_keys) {
+    for (std::size_t k : set.key_rows) {
+      if (k >= t.frames) {
+        return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                    fmt::format("key row {} of {} outside {} frames", k, set.method, t.frames));
+      }
     }
   }
   for (const PoseTrack* track : {pc.original, pc.reconstructed}) {
@@ -161,14 +180,17 @@ Result<std::string> report_html(const ReportContent& content) {
   html += "<section id=\"player-section\">\n<h2>Player</h2>\n";
   html += fmt::format("<div id=\"player\" data-current-frame=\"{}\" data-current-row=\"0\" data-playing=\"false\">\n",
                       pc.file_frames.front());
-  html += "<canvas id=\"player-canvas\" width=\"760\" height=\"440\"></canvas>\n";
-  html += "<div class=\"controls\">\n<button id=\"play\" type=\"button\">Play</button>\n";
+  html += "<canvas id=\"player-canvas\" width=\"1040\" height=\"520\"></canvas>\n";
+  html += "<div class=\"controls\">\n<button id=\"play\" type=\"button\">Play</button>\n"
+          "<button id=\"prev-key\" type=\"button\" title=\"previous key (Page Up)\">&#9664; key</button>\n"
+          "<button id=\"next-key\" type=\"button\" title=\"next key (Page Down)\">key &#9654;</button>\n";
   html += fmt::format("<input id=\"scrub\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\" step=\"1\" "
                       "aria-label=\"frame\">\n",
                       t.frames - 1);
   html += fmt::format("<span id=\"frame-label\">frame {}</span>\n", pc.file_frames.front());
   html += "</div>\n<div class=\"controls\">\n<label>show <select id=\"mode\">"
-          "<option value=\"both\">both overlaid</option><option value=\"original\">original</option>"
+          "<option value=\"both\">both overlaid</option><option value=\"side\">side by side</option>"
+          "<option value=\"original\">original</option>"
           "<option value=\"reconstructed\">reconstructed</option></select></label>\n"
           "<label>view <select id=\"view\"><option value=\"front\">front</option>"
           "<option value=\"side\">side</option></select></label>\n"
@@ -176,17 +198,45 @@ Result<std::string> report_html(const ReportContent& content) {
           "<label>speed <select id=\"speed\"><option value=\"0.25\">0.25x</option>"
           "<option value=\"0.5\">0.5x</option><option value=\"1\" selected>1x</option>"
           "<option value=\"2\">2x</option></select></label>\n</div>\n";
-  html += "<div id=\"timeline\" title=\"click to jump; markers are the keys\">\n<div id=\"playhead\"></div>\n";
+  // The timeline: one lane per method. Marker positions are percentages of the frames; the
+  // script groups markers too close to click apart (see report.h).
   const double last = t.frames > 1 ? static_cast<double>(t.frames - 1) : 1.0;
-  for (std::size_t k : pc.key_rows) {
-    html += fmt::format(
-        "<button class=\"key-marker\" type=\"button\" data-frame=\"{0}\" data-row=\"{1}\" "
-        "style=\"left:{2:.3f}%\" title=\"key: frame {0}\" aria-label=\"key frame {0}\"></button>\n",
-        pc.file_frames[k], k, 100.0 * static_cast<double>(k) / last);
+  const auto markers = [&](const char* cls, const std::vector<std::size_t>& rows, const std::string& method) {
+    std::string out;
+    for (std::size_t k : rows) {
+      out += fmt::format(
+          "<button class=\"{3}\" type=\"button\" data-frame=\"{0}\" data-row=\"{1}\" "
+          "style=\"left:{2:.3f}%\" title=\"{4} key: frame {0}\" aria-label=\"{4} key frame {0}\"></button>\n",
+          pc.file_frames[k], k, 100.0 * static_cast<double>(k) / last, cls, xml_escape(method));
+    }
+    return out;
+  };
+  const std::string main_method = pc.method.empty() ? std::string("keys") : pc.method;
+  html += "<div id=\"timeline-area\">\n";
+  html += fmt::format("<div class=\"lane-label\">{} ({} keys)</div>\n", xml_escape(main_method), pc.key_rows.size());
+  html += fmt::format("<div id=\"timeline\" class=\"key-lane\" data-method=\"{}\" "
+                      "title=\"click to jump; markers are the keys\">\n<div id=\"playhead\"></div>\n",
+                      xml_escape(main_method));
+  html += markers("key-marker", pc.key_rows, main_method);
+  html += "</div>\n";
+  for (const PlayerKeySet& set : pc.other_keys) {
+    const std::string m = xml_escape(set.method);
+    html += fmt::format("<label class=\"lane-label\"><input class=\"lane-toggle\" type=\"checkbox\" data-method=\"{0}\" "
+                        "checked> {0} ({1} keys)</label>\n",
+                        m, set.key_rows.size());
+    html += fmt::format("<div class=\"key-lane compare-lane\" data-method=\"{}\">\n", m);
+    html += markers("compare-marker", set.key_rows, set.method);
+    html += "</div>\n";
   }
-  html += "</div>\n<p class=\"note\">Space plays and pauses, the arrow keys step. Orange markers are the "
-          "keys; clicking one (or a pose of the strip) jumps to it. Frame numbers are the file's, "
-          "0-based.</p>\n</div>\n</section>\n";
+  html += "<div id=\"key-popup\" role=\"dialog\" aria-label=\"keys close together\" hidden></div>\n</div>\n";
+  html += "<p class=\"note\">Space plays and pauses, the arrow keys step, Page Up and Page Down go to the "
+          "previous and next key. Orange markers are the keys; clicking one (or a pose of the strip) jumps "
+          "to it; a numbered marker holds keys too close together to click apart and lists them. ";
+  if (!pc.other_keys.empty()) {
+    html += "Grey markers are the keys of the other methods of --compare at the same key count (the boxes "
+            "show or hide them). ";
+  }
+  html += "Frame numbers are the file's, 0-based.</p>\n</div>\n</section>\n";
 
   html += "<section id=\"keys\">\n<h2>Key poses</h2>\n";
   if (!content.key_strip_svg.empty()) {

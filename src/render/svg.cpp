@@ -22,6 +22,11 @@ constexpr const char* kLeftColour = "#1f5fb4";
 constexpr const char* kRightColour = "#c62828";
 constexpr const char* kCentreColour = "#303030";
 constexpr const char* kFont = "DejaVu Sans, Arial, Helvetica, sans-serif";
+// Font sizes of the key strip's text, pixels.
+constexpr double kTitlePx = 15.0;
+constexpr double kCaptionPx = 11.0;
+constexpr double kFrameLabelPx = 12.0;
+constexpr double kTimeLabelPx = 11.0;
 
 // Coordinates with two decimals, trailing zeros dropped: enough for pixels, compact text.
 std::string num(double v) {
@@ -131,7 +136,86 @@ Frame plot_frame(const PlotOptions& options, double x0, double x1, double y0, do
                std::max(options.height_px - top - 44.0, 10.0), x0, x1, y0, y1};
 }
 
+// Advance widths of DejaVu Sans in em (its hmtx table / 2048), for the characters the pictures
+// print; others count as a wide lowercase letter.
+double advance_em(char32_t c) {
+  if (c >= '0' && c <= '9') return 0.637;
+  if (c >= 'a' && c <= 'z') {
+    static constexpr std::array<double, 26> kLower = {0.613, 0.635, 0.550, 0.635, 0.615, 0.352, 0.635, 0.634, 0.278,
+                                                      0.278, 0.579, 0.278, 0.974, 0.634, 0.612, 0.635, 0.635, 0.411,
+                                                      0.521, 0.392, 0.634, 0.592, 0.818, 0.592, 0.592, 0.525};
+    return kLower[static_cast<std::size_t>(c - 'a')];
+  }
+  if (c >= 'A' && c <= 'Z') {
+    static constexpr std::array<double, 26> kUpper = {0.684, 0.686, 0.698, 0.770, 0.632, 0.575, 0.775, 0.752, 0.295,
+                                                      0.295, 0.656, 0.557, 0.863, 0.748, 0.787, 0.603, 0.787, 0.695,
+                                                      0.635, 0.611, 0.732, 0.684, 0.989, 0.685, 0.611, 0.685};
+    return kUpper[static_cast<std::size_t>(c - 'A')];
+  }
+  switch (c) {
+    case ' ': return 0.318;
+    case '.': case ',': return 0.318;
+    case ':': case ';': return 0.337;
+    case '(': case ')': case '[': case ']': return 0.390;
+    case '-': return 0.361;
+    case '/': case '\\': return 0.337;
+    case '\'': return 0.275;
+    case '"': return 0.460;
+    case '_': return 0.500;
+    case '=': case '+': case '<': case '>': case '~': return 0.838;
+    case '%': return 0.950;
+    case '&': return 0.780;
+    case '#': return 0.838;
+    case '*': return 0.500;
+    case '!': case '|': return 0.400;
+    case 0xB0: return 0.500;  // degree sign
+    default: return 0.700;
+  }
+}
+
 }  // namespace
+
+double estimated_text_width_px(std::string_view text, double font_size_px, bool bold) {
+  double em = 0.0;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    char32_t c = b;
+    std::size_t len = 1;
+    if (b >= 0xF0) {
+      len = 4;
+    } else if (b >= 0xE0) {
+      len = 3;
+    } else if (b >= 0xC0) {
+      len = 2;
+      if (i + 1 < text.size()) c = static_cast<char32_t>(((b & 0x1Fu) << 6) | (static_cast<unsigned char>(text[i + 1]) & 0x3Fu));
+    }
+    if (len > 1 && len != 2) c = 0xFFFF;  // outside the table: counted wide
+    em += advance_em(c);
+    i += len;
+  }
+  return em * font_size_px * (bold ? 1.10 : 1.0) * 1.05;
+}
+
+std::vector<std::string> wrap_text(std::string_view text, double font_size_px, double max_width_px, bool bold) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t space = text.find(' ', at);
+    const std::string_view word = text.substr(at, space == std::string_view::npos ? std::string_view::npos : space - at);
+    at = space == std::string_view::npos ? text.size() : space + 1;
+    if (word.empty()) continue;
+    const std::string candidate = line.empty() ? std::string(word) : line + " " + std::string(word);
+    if (line.empty() || estimated_text_width_px(candidate, font_size_px, bold) <= max_width_px) {
+      line = candidate;
+    } else {
+      lines.push_back(line);
+      line = std::string(word);
+    }
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  return lines;
+}
 
 std::string xml_escape(std::string_view text) {
   std::string out;
@@ -245,24 +329,59 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
   const double extent = std::max(max_y - min_y, 1e-9);
   const double fig_h = std::max(options.figure_height_px, 10.0);
   const double scale = fig_h / extent;  // pixels per skeleton unit
-  const double cell_w = std::max(2.0 * half_w * scale + 16.0, 92.0);
+  // A cell is as wide as the widest reach and its longest label ("frame N", "T s") need.
+  double label_w = 0.0;
+  for (const StripPose& p : poses) {
+    label_w = std::max({label_w, estimated_text_width_px(fmt::format("frame {}", p.file_frame), kFrameLabelPx, true),
+                        estimated_text_width_px(fmt::format("{:.3f} s", p.time_s), kTimeLabelPx)});
+  }
+  const double cell_w = std::max({2.0 * half_w * scale + 16.0, 92.0, label_w + 10.0});
   const double label_h = 40.0;
   const double cell_h = 14.0 + fig_h + label_h;
   const double margin = 16.0;
-  const double title_h = options.title.empty() ? 0.0 : 26.0;
-  const double caption_h = 34.0;
   const std::size_t per_row = options.per_row == 0 ? poses.size() : options.per_row;
   const std::size_t cols = std::min(per_row, poses.size());
   const std::size_t rows = (poses.size() + per_row - 1) / per_row;
-  const double width = std::max(2 * margin + static_cast<double>(cols) * cell_w, 420.0);
+  const std::string caption = fmt::format(
+      "{} view, up {}; each pose centred on its own centring joint's horizontal position; ground = lowest point "
+      "over the motion; one scale for all poses ({} px per unit); blue = left, red = right",
+      view_name(view), up_axis_name(track.up), fmt::format("{:.3g}", scale));
+  // The title and the caption wrap to the poses' width; a word longer than a line (a long file
+  // name) widens the strip instead.
+  double width = std::max(2 * margin + static_cast<double>(cols) * cell_w, 420.0);
+  std::vector<std::string> title_lines;
+  std::vector<std::string> caption_lines;
+  for (int pass = 0; pass < 2; ++pass) {
+    double widest = 0.0;
+    title_lines = options.title.empty() ? std::vector<std::string>{}
+                                        : wrap_text(options.title, kTitlePx, width - 2 * margin, true);
+    caption_lines = wrap_text(caption, kCaptionPx, width - 2 * margin);
+    for (const auto& l : title_lines) widest = std::max(widest, estimated_text_width_px(l, kTitlePx, true));
+    for (const auto& l : caption_lines) widest = std::max(widest, estimated_text_width_px(l, kCaptionPx));
+    if (widest <= width - 2 * margin) break;
+    width = std::ceil(widest + 2 * margin);  // the second pass wraps to the widened strip
+  }
+  const double title_line_h = 19.0;
+  const double caption_line_h = 14.0;
+  const double title_h = title_lines.empty() ? 0.0 : static_cast<double>(title_lines.size()) * title_line_h + 7.0;
+  const double caption_h = static_cast<double>(caption_lines.size()) * caption_line_h + 20.0;
   const double height = margin + title_h + static_cast<double>(rows) * cell_h + caption_h;
 
   std::string svg = svg_open(width, height);
   svg += fmt::format("<g class=\"key-strip\" data-view=\"{}\" data-up=\"{}\" data-scale=\"{}\">\n", view_name(view),
                      up_axis_name(track.up), fmt::format("{:.6g}", scale));
-  if (!options.title.empty()) {
-    svg += fmt::format("<text class=\"strip-title\" x=\"{}\" y=\"{}\" font-size=\"15\" font-weight=\"bold\">{}</text>\n",
-                       num(margin), num(margin + 12), xml_escape(options.title));
+  // One <text> per title or caption, one <tspan> per line, so a reader finds it whole.
+  const auto lines_text = [&](const char* cls, const std::vector<std::string>& lines, double y, double line_h,
+                              const char* attributes) {
+    std::string t = fmt::format("<text class=\"{}\" x=\"{}\" y=\"{}\" {}>", cls, num(margin), num(y), attributes);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      t += fmt::format("<tspan x=\"{}\" dy=\"{}\">{}</tspan>", num(margin), i == 0 ? "0" : num(line_h),
+                       xml_escape(lines[i]));
+    }
+    return t + "</text>\n";
+  };
+  if (!title_lines.empty()) {
+    svg += lines_text("strip-title", title_lines, margin + 12, title_line_h, "font-size=\"15\" font-weight=\"bold\"");
   }
   for (std::size_t r = 0; r < rows; ++r) {
     const double ground = margin + title_h + static_cast<double>(r) * cell_h + 14.0 + fig_h;
@@ -307,11 +426,9 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
         num(cx), num(ground + 31), pose.time_s);
     svg += "</g>\n";
   }
-  svg += fmt::format(
-      "<text class=\"caption\" x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"#555555\">{} view, up {}; each pose "
-      "centred on its own centring joint's horizontal position; ground = lowest point over the motion; one "
-      "scale for all poses ({} px per unit); blue = left, red = right</text>\n",
-      num(margin), num(height - 14), view_name(view), up_axis_name(track.up), fmt::format("{:.3g}", scale));
+  svg += lines_text("caption", caption_lines,
+                    height - 14 - static_cast<double>(caption_lines.size() - 1) * caption_line_h, caption_line_h,
+                    "font-size=\"11\" fill=\"#555555\"");
   svg += "</g>\n</svg>\n";
   return svg;
 }

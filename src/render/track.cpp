@@ -69,6 +69,18 @@ Pose rest_pose(const Skeleton& skeleton) {
   return forward_kinematics(bare, std::span<const double>{});
 }
 
+// The best of four quarter turns for a facing direction (fx, fz) in the drawn horizontal plane:
+// the one bringing it closest to +Z, the smallest on a tie. After n turns its z is f.z, -f.x,
+// -f.z, f.x for n = 0..3.
+std::uint8_t turns_towards_plus_z(double fx, double fz) {
+  const std::array<double, 4> z_after = {fz, -fx, -fz, fx};
+  std::uint8_t best = 0;
+  for (std::uint8_t n = 1; n < 4; ++n) {
+    if (z_after[n] > z_after[best]) best = n;
+  }
+  return best;
+}
+
 }  // namespace
 
 Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept { return quarter_turns(up.turns, up_to_y(up, p)); }
@@ -85,16 +97,71 @@ std::uint8_t facing_turns(const Skeleton& skeleton, UpAxis up) {
     const Vec3 b = to_drawing(up, rest.joints[*twin]);
     left = {left.x + a.x - b.x, left.y + a.y - b.y, left.z + a.z - b.z};
   }
-  // Facing = left x up, up = +Y: (-left.z, 0, left.x). After n turns its z is f.z, -f.x, -f.z,
-  // f.x for n = 0..3.
-  const double fx = -left.z;
-  const double fz = left.x;
-  const std::array<double, 4> z_after = {fz, -fx, -fz, fx};
-  std::uint8_t best = 0;
-  for (std::uint8_t n = 1; n < 4; ++n) {
-    if (z_after[n] > z_after[best]) best = n;
+  // Facing = left x up, up = +Y: (-left.z, 0, left.x).
+  return turns_towards_plus_z(-left.z, left.x);
+}
+
+namespace {
+
+// Left joints that start a limb, paired with their right twins: a joint whose name gives it a
+// side, with at most one sided ancestor before the centre line (CMU's lhipjoint and lfemur,
+// LeftShoulder and LeftArm). Hands, fingers and feet, which a boxer or a dancer swings across,
+// are left out: the hips and shoulders say where the body faces.
+std::vector<std::pair<std::size_t, std::size_t>> limb_root_pairs(const Skeleton& skeleton) {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const auto [side, twin] = detail::name_side(skeleton, skeleton.joints[j].name);
+    if (side != BodySide::kLeft || !twin) continue;
+    int sided_ancestors = 0;
+    for (int k = skeleton.joints[j].parent; k >= 0; k = skeleton.joints[static_cast<std::size_t>(k)].parent) {
+      if (detail::name_side(skeleton, skeleton.joints[static_cast<std::size_t>(k)].name).first == BodySide::kCentre) {
+        break;
+      }
+      ++sided_ancestors;
+    }
+    if (sided_ancestors <= 1) pairs.emplace_back(j, *twin);
   }
-  return best;
+  return pairs;
+}
+
+}  // namespace
+
+Facing motion_facing(const Motion& motion, UpAxis up) {
+  up.turns = 0;
+  Facing out;
+  out.rest_turns = facing_turns(motion.skeleton, up);
+  out.turns = out.rest_turns;
+  const auto pairs = limb_root_pairs(motion.skeleton);
+  if (pairs.empty() || motion.frames == 0) return out;
+  const std::size_t samples = std::min(motion.frames, kFacingSampleFrames);
+  double sum_x = 0.0;
+  double sum_z = 0.0;
+  Pose pose;
+  for (std::size_t s = 0; s < samples; ++s) {
+    // Evenly spaced over the motion, first and last frame included.
+    const std::size_t f = samples == 1 ? 0 : s * (motion.frames - 1) / (samples - 1);
+    forward_kinematics(motion.skeleton, motion.frame(f), pose);
+    double lx = 0.0;
+    double lz = 0.0;
+    for (const auto& [l, r] : pairs) {
+      const Vec3 a = to_drawing(up, pose.joints[l]);
+      const Vec3 b = to_drawing(up, pose.joints[r]);
+      lx += a.x - b.x;
+      lz += a.z - b.z;
+    }
+    const double len = std::hypot(lx, lz);
+    if (!(len > 0) || !std::isfinite(len)) continue;
+    ++out.frames_counted;
+    // Facing = left x up with up = +Y: (-left.z, 0, left.x), one unit per frame.
+    sum_x += -lz / len;
+    sum_z += lx / len;
+  }
+  if (out.frames_counted == 0) return out;
+  out.agreement = std::hypot(sum_x, sum_z) / static_cast<double>(out.frames_counted);
+  if (out.agreement < kFacingMinAgreement) return out;
+  out.from_motion = true;
+  out.turns = turns_towards_plus_z(sum_x, sum_z);
+  return out;
 }
 
 std::string facing_turn_note(UpAxis up) {
@@ -243,6 +310,20 @@ UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
     case UpRequest::kAuto: choice = detect_up_axis(skeleton); break;
   }
   choice.up.turns = facing_turns(skeleton, choice.up);
+  return choice;
+}
+
+UpChoice resolve_up(const Motion& motion, UpRequest request) {
+  UpChoice choice = resolve_up(motion.skeleton, request);
+  const Facing facing = motion_facing(motion, choice.up);
+  choice.up.turns = facing.turns;
+  choice.facing = facing.from_motion
+                      ? fmt::format("the heading of the hips and shoulders over {} frames (agreement {:.2f})",
+                                    facing.frames_counted, facing.agreement)
+                      : facing.frames_counted > 0
+                            ? fmt::format("the rest pose (the motion faces every way: agreement {:.2f})",
+                                          facing.agreement)
+                            : std::string("the rest pose");
   return choice;
 }
 

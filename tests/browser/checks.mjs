@@ -10,14 +10,19 @@ import path from 'node:path';
 import zlib from 'node:zlib';
 import { pathToFileURL } from 'node:url';
 
-// Parses `node DRIVER.mjs REPORT.html EXTRACT.json OUT_DIR`; exits 2 on a usage error.
+// Parses `node DRIVER.mjs REPORT.html EXTRACT.json OUT_DIR [DENSE.html DENSE.json OTHER.json
+// NARROW.svg]`; exits 2 on a usage error. The optional four: a report with many keys made with
+// `--compare` (cmu/01_06.bvh), the `extract --json` of its keys and of the compared method's keys
+// at the same count, and a narrow strip of `render --view front --keys 5 --height 400`.
 export function parseArgs(driverName) {
-  const [reportPath, extractPath, outDir] = process.argv.slice(2);
-  if (!reportPath || !extractPath || !outDir) {
-    console.error(`usage: node ${driverName} REPORT.html EXTRACT.json OUT_DIR`);
+  const [reportPath, extractPath, outDir, densePath, denseExtractPath, otherExtractPath, narrowSvgPath] =
+    process.argv.slice(2);
+  if (!reportPath || !extractPath || !outDir || (densePath && !narrowSvgPath)) {
+    console.error(`usage: node ${driverName} REPORT.html EXTRACT.json OUT_DIR ` +
+                  '[DENSE.html DENSE.json OTHER.json NARROW.svg]');
     process.exit(2);
   }
-  return { reportPath, extractPath, outDir };
+  return { reportPath, extractPath, outDir, densePath, denseExtractPath, otherExtractPath, narrowSvgPath };
 }
 
 // Minimal PNG decoder (8-bit RGB/RGBA, as chromium and firefox write screenshots): returns
@@ -67,6 +72,26 @@ export function decodePng(buf) {
   return { width, height, channels, pixels };
 }
 
+// Pixels of png within columns [x0, x1) and rows [y0, y1) whose colour is within `tolerance` per
+// channel of hex '#rrggbb'.
+export function countColour(png, hex, x0 = 0, x1 = png.width, y0 = 0, y1 = png.height, tolerance = 8) {
+  const r0 = parseInt(hex.slice(1, 3), 16), g0 = parseInt(hex.slice(3, 5), 16), b0 = parseInt(hex.slice(5, 7), 16);
+  let n = 0;
+  for (let y = Math.max(0, y0); y < Math.min(png.height, y1); ++y) {
+    for (let x = Math.max(0, x0); x < Math.min(png.width, x1); ++x) {
+      const o = (y * png.width + x) * png.channels;
+      if (Math.abs(png.pixels[o] - r0) <= tolerance && Math.abs(png.pixels[o + 1] - g0) <= tolerance &&
+          Math.abs(png.pixels[o + 2] - b0) <= tolerance) ++n;
+    }
+  }
+  return n;
+}
+
+// The figures' colours in player.js: the original thin and dark, the reconstruction wide and light,
+// both blue = left, red = right, grey/black = centre.
+const ORIGINAL = { left: '#1f5fb4', right: '#c62828', centre: '#303030' };
+const REBUILT = { left: '#8fbff5', right: '#f5a3a3', centre: '#b0b0b0' };
+
 // Distinct colours and the share of pixels that are not the background (white).
 export function pixelStats(png) {
   const colours = new Set();
@@ -104,7 +129,8 @@ async function eventually(predicate, timeoutMs = 3000) {
 //   evaluate(fn, arg)             runs fn(arg) in the page, resolves to its (serialisable) result
 //   clickNth(selector, i)         a real (trusted) mouse click on the i-th match
 //   screenshotElement(selector, file), screenshotPage(file)   write a PNG, resolve to its bytes
-export async function runChecks(b, { reportPath, extractPath, outDir }) {
+export async function runChecks(b, { reportPath, extractPath, outDir, densePath, denseExtractPath, otherExtractPath,
+                                      narrowSvgPath }) {
   const expected = JSON.parse(fs.readFileSync(extractPath, 'utf8'));
   const failures = [];
   const check = (ok, what) => {
@@ -173,6 +199,14 @@ export async function runChecks(b, { reportPath, extractPath, outDir }) {
         `key strip screenshot is not blank (${ss.colours} colours, ${(100 * ss.inkShare).toFixed(2)} % ink)`);
   await b.screenshotPage(path.join(outDir, 'page.png'));
 
+  await playerChecks(b, check, outDir);
+  if (densePath) {
+    await denseChecks(b, check, { densePath, denseExtractPath, otherExtractPath, outDir });
+    await narrowStripChecks(b, check, narrowSvgPath);
+    await b.goto(pathToFileURL(path.resolve(reportPath)).href);
+    await b.waitFor('#player[data-ready="true"]', 20000);
+  }
+
   const errors = [...b.consoleErrors, ...b.pageErrors];
   check(errors.length === 0, `no console error and no page error${errors.length ? ': ' + errors.join(' | ') : ''}`);
   const foreign = b.requests.filter((url) => !url.startsWith('file:') && !url.startsWith('data:'));
@@ -190,6 +224,167 @@ export async function runChecks(b, { reportPath, extractPath, outDir }) {
                                       b.pageErrors.some((m) => m.includes(probe)));
   check(seen, 'the driver sees console errors and page errors (probe logged and thrown by the page)');
   return failures;
+}
+
+// Chooses the mode of the player and redraws it (as a person picking it in the list does).
+async function setMode(b, mode) {
+  await b.evaluate((m) => {
+    const el = document.querySelector('#mode');
+    el.value = m;
+    el.dispatchEvent(new Event('change'));
+  }, mode);
+}
+
+// The player on the report already open: the canvas takes the panel's width; both figures carry
+// the left/right colours, told apart (original thin and dark, reconstruction wide and light); side
+// by side puts the original left and the reconstruction right.
+async function playerChecks(b, check, outDir) {
+  const size = await b.evaluate(() => {
+    const player = document.querySelector('#player');
+    const style = getComputedStyle(player);
+    const inner = player.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight);
+    const canvas = document.querySelector('#player-canvas').getBoundingClientRect();
+    return { inner, width: canvas.width, height: canvas.height };
+  });
+  check(size.width >= 0.98 * size.inner && size.height >= 320,
+        `player canvas uses the panel (${size.width.toFixed(0)} x ${size.height.toFixed(0)} px of ` +
+        `${size.inner.toFixed(0)} px)`);
+  // A frame between keys, where the reconstruction differs from the original.
+  await b.evaluate(() => {
+    const keys = window.keypose.data.key_rows;
+    let best = 0, gap = -1;
+    for (let i = 1; i < keys.length; ++i) if (keys[i] - keys[i - 1] > gap) { gap = keys[i] - keys[i - 1]; best = i; }
+    window.keypose.player.seek(Math.floor((keys[best - 1] + keys[best]) / 2));
+  });
+  await setMode(b, 'both');
+  const both = decodePng(await b.screenshotElement('#player-canvas', path.join(outDir, 'player-both.png')));
+  // The figures only: the panel titles (top 28 px) and the legend of swatches and text (bottom
+  // 28 px) are left out, so that the legend's swatches cannot stand in for the figures.
+  const counts = (png, x0, x1) => Object.fromEntries(
+    [...Object.entries(ORIGINAL).map(([k, v]) => [`original ${k}`, countColour(png, v, x0, x1, 28, png.height - 28)]),
+     ...Object.entries(REBUILT).map(([k, v]) => [`rebuilt ${k}`, countColour(png, v, x0, x1, 28, png.height - 28)])]);
+  const overlaid = counts(both, 0, both.width);
+  check(Object.values(overlaid).every((n) => n >= 20),
+        `overlaid: both figures in their left/right colours (${JSON.stringify(overlaid)})`);
+  await setMode(b, 'side');
+  const side = decodePng(await b.screenshotElement('#player-canvas', path.join(outDir, 'player-side.png')));
+  const half = Math.floor(side.width / 2);
+  const left = counts(side, 0, half - 2), right = counts(side, half + 2, side.width);
+  const originalOnly = (c) => ['left', 'right', 'centre'].every((k) => c[`original ${k}`] >= 20 && c[`rebuilt ${k}`] < 20);
+  const rebuiltOnly = (c) => ['left', 'right'].every((k) => c[`rebuilt ${k}`] >= 20 && c[`original ${k}`] < 20);
+  check(originalOnly(left) && rebuiltOnly(right),
+        `side by side: original on the left (${JSON.stringify(left)}), reconstruction on the right ` +
+        `(${JSON.stringify(right)})`);
+  await setMode(b, 'both');
+}
+
+// Clicks key i of a lane (selector of its markers) as a person would: the marker itself when it
+// stands alone, else its numbered group and then the key in the list that opens.
+async function clickKey(b, selector, i) {
+  const info = await b.evaluate(([s, n]) => {
+    const m = document.querySelectorAll(s)[n];
+    return { group: m.getAttribute('data-group'), row: m.getAttribute('data-row'), hidden: m.hidden };
+  }, [selector, i]);
+  if (!info.group) {
+    await b.clickNth(selector, i);
+    return 'alone';
+  }
+  await b.clickNth(`.key-group[data-group="${info.group}"]`, 0);
+  await b.clickNth(`#key-popup .key-choice[data-row="${info.row}"]`, 0);
+  return 'grouped';
+}
+
+// A report with many keys (cmu/01_06.bvh, 5133 frames) made with --compare: every marker stays
+// clickable (markers too close share a numbered group that lists them), no two buttons of a lane
+// overlap, the compared method's keys are a lane of their own that a checkbox hides and shows.
+async function denseChecks(b, check, { densePath, denseExtractPath, otherExtractPath, outDir }) {
+  const expected = JSON.parse(fs.readFileSync(denseExtractPath, 'utf8'));
+  const other = JSON.parse(fs.readFileSync(otherExtractPath, 'utf8'));
+  await b.goto(pathToFileURL(path.resolve(densePath)).href);
+  await b.waitFor('#player[data-ready="true"]', 30000);
+  const frames = (selector) =>
+    b.evaluate((s) => [...document.querySelectorAll(s)].map((e) => Number(e.dataset.frame)), selector);
+  const keys = await frames('.key-marker');
+  check(JSON.stringify(keys) === JSON.stringify(expected.keys),
+        `dense: key markers (${keys.length}) equal the keys of extract --json (${expected.keys.length})`);
+  const otherKeys = await frames('.compare-marker');
+  check(JSON.stringify(otherKeys) === JSON.stringify(other.keys),
+        `dense: the compared method's lane (${otherKeys.length}) equals its extract --json keys (${other.keys.length})`);
+  // The buttons one can see in a lane never overlap and are wide enough to hit.
+  const layout = await b.evaluate(() => [...document.querySelectorAll('.key-lane')].map((lane) => {
+    const rects = [...lane.querySelectorAll('.key-marker, .compare-marker, .key-group')]
+      .filter((e) => !e.hidden && e.offsetWidth > 0).map((e) => e.getBoundingClientRect())
+      .sort((p, q) => p.left - q.left);
+    let overlaps = 0, narrow = 0;
+    for (let i = 0; i < rects.length; ++i) {
+      if (rects[i].width < 7.5) ++narrow;
+      if (i > 0 && rects[i].left < rects[i - 1].right - 0.5) ++overlaps;
+    }
+    return { method: lane.dataset.method, buttons: rects.length, overlaps, narrow,
+             groups: lane.querySelectorAll('.key-group').length };
+  }));
+  check(layout.every((l) => l.overlaps === 0 && l.narrow === 0) && layout[0].groups > 0,
+        `dense: lane buttons neither overlap nor are too narrow, close keys grouped (${JSON.stringify(layout)})`);
+  // Clicking keys: grouped and alone, first, middle and last, and the compared lane.
+  const grouped = await b.evaluate(() => [...document.querySelectorAll('.key-marker')]
+    .map((m, i) => (m.hasAttribute('data-group') ? i : -1)).filter((i) => i >= 0));
+  const alone = await b.evaluate(() => [...document.querySelectorAll('.key-marker')]
+    .map((m, i) => (m.hasAttribute('data-group') ? -1 : i)).filter((i) => i >= 0));
+  const picks = [...new Set([0, keys.length - 1, Math.floor(keys.length / 2), grouped[0], grouped[grouped.length - 1],
+                             grouped[Math.floor(grouped.length / 2)], alone[Math.floor(alone.length / 2)]])]
+    .filter((i) => i !== undefined && i >= 0 && i < keys.length);
+  for (const i of picks) {
+    const how = await clickKey(b, '.key-marker', i);
+    const current = await b.evaluate(() => document.querySelector('#player').getAttribute('data-current-frame'));
+    const popupHidden = await b.evaluate(() => document.querySelector('#key-popup').hidden);
+    check(current === String(keys[i]) && popupHidden,
+          `dense: click on key ${i} (${how}) shows frame ${keys[i]} (player: ${current}), list closed`);
+  }
+  for (const i of [...new Set([1, Math.floor(otherKeys.length / 2), otherKeys.length - 1])]) {
+    const how = await clickKey(b, '.compare-marker', i);
+    const current = await b.evaluate(() => document.querySelector('#player').getAttribute('data-current-frame'));
+    check(current === String(otherKeys[i]), `dense: click on compared key ${i} (${how}) shows frame ${otherKeys[i]} ` +
+          `(player: ${current})`);
+  }
+  // Next / previous key buttons step through the main keys.
+  await b.evaluate(() => window.keypose.player.seek(0));
+  await b.clickNth('#next-key', 0);
+  await b.clickNth('#next-key', 0);
+  const second = await b.evaluate(() => window.keypose.player.frame());
+  await b.clickNth('#prev-key', 0);
+  const first = await b.evaluate(() => window.keypose.player.frame());
+  check(second === keys[2] && first === keys[1], `dense: next key twice shows ${second} (key 2 is ${keys[2]}), ` +
+        `previous key ${first} (key 1 is ${keys[1]})`);
+  await b.screenshotElement('#player', path.join(outDir, 'dense-player.png'));
+  // The checkbox hides the compared lane and shows it again.
+  const laneHeight = () => b.evaluate(() => document.querySelector('.compare-lane').offsetHeight);
+  const shown = await laneHeight();
+  await b.clickNth('.lane-toggle', 0);
+  const hidden = await laneHeight();
+  await b.clickNth('.lane-toggle', 0);
+  const again = await laneHeight();
+  check(shown > 0 && hidden === 0 && again === shown, `dense: the lane checkbox hides and shows the compared keys ` +
+        `(${shown} -> ${hidden} -> ${again} px)`);
+}
+
+// A narrow strip (five poses): every text, as the browser lays it out in its own font, lies inside
+// the picture.
+async function narrowStripChecks(b, check, svgPath) {
+  await b.goto(pathToFileURL(path.resolve(svgPath)).href);
+  const boxes = await b.evaluate(() => {
+    const svg = document.documentElement;
+    const vb = svg.viewBox.baseVal;
+    return { width: vb.width, height: vb.height,
+             texts: [...document.querySelectorAll('text')].map((t) => {
+               const r = t.getBBox();
+               return { cls: t.getAttribute('class'), x: r.x, y: r.y, right: r.x + r.width, bottom: r.y + r.height };
+             }) };
+  });
+  const outside = boxes.texts.filter((t) => t.x < 0 || t.y < 0 || t.right > boxes.width || t.bottom > boxes.height);
+  const widest = Math.max(...boxes.texts.map((t) => t.right));
+  check(boxes.texts.length > 10 && outside.length === 0,
+        `narrow strip (${boxes.width} x ${boxes.height}): all ${boxes.texts.length} texts inside, rightmost ends at ` +
+        `${widest.toFixed(1)}${outside.length ? '; outside: ' + JSON.stringify(outside) : ''}`);
 }
 
 // The part of a driver after its browser is up, the same for both: `open()` resolves to
