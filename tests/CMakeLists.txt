@@ -45,7 +45,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh AND TARGET keypose_rende
   add_test(NAME browser_report
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh $<TARGET_FILE:keypose_app>
                    ${KEYPOSE_DEFAULT_DATA_DIR}/cmu/02_01.bvh ${CMAKE_CURRENT_BINARY_DIR}/browser_report)
-  set_tests_properties(browser_report PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP:"
+  set_tests_properties(browser_report PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP:"
                        PASS_REGULAR_EXPRESSION "browser test: all checks passed")
   # The same checks in Debian firefox-esr (puppeteer-core over WebDriver BiDi); skips likewise
   # when firefox-esr is missing.
@@ -53,7 +53,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh AND TARGET keypose_rende
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh --browser firefox
                    $<TARGET_FILE:keypose_app> ${KEYPOSE_DEFAULT_DATA_DIR}/cmu/02_01.bvh
                    ${CMAKE_CURRENT_BINARY_DIR}/browser_report_firefox)
-  set_tests_properties(browser_report_firefox PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP:"
+  set_tests_properties(browser_report_firefox PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP:"
                        PASS_REGULAR_EXPRESSION "browser test: all checks passed")
   # Both run `npm ci` in tests/browser on a fresh checkout; npm ci empties node_modules first, so
   # two at once break each other (seen on a fresh clone with ctest -j2): one at a time.

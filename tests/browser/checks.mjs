@@ -270,7 +270,10 @@ async function playerChecks(b, check, outDir) {
   const side = decodePng(await b.screenshotElement('#player-canvas', path.join(outDir, 'player-side.png')));
   const half = Math.floor(side.width / 2);
   const left = counts(side, 0, half - 2), right = counts(side, half + 2, side.width);
-  const originalOnly = (c) => ['left', 'right', 'centre'].every((k) => c[`original ${k}`] >= 20 && c[`rebuilt ${k}`] < 20);
+  // (The centre grey of the reconstruction also appears where a dark line's antialiased edge
+  // fades into white, so only the left and right colours must be absent from the other half.)
+  const originalOnly = (c) => ['left', 'right', 'centre'].every((k) => c[`original ${k}`] >= 20) &&
+                              ['left', 'right'].every((k) => c[`rebuilt ${k}`] < 20);
   const rebuiltOnly = (c) => ['left', 'right'].every((k) => c[`rebuilt ${k}`] >= 20 && c[`original ${k}`] < 20);
   check(originalOnly(left) && rebuiltOnly(right),
         `side by side: original on the left (${JSON.stringify(left)}), reconstruction on the right ` +
