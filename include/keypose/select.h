@@ -72,7 +72,7 @@ struct SelectorInput {
 struct SelectionRequest {
   std::optional<std::size_t> key_count;
   CosineOptions cosine;
-  std::uint64_t seed = 1;  ///< for the seeded selectors (kmeans, tsne)
+  std::uint64_t seed = 1;  ///< for the seeded selectors (kmeans, tsne, afsa, qpso)
   /// What the optimal selector minimises (the other selectors ignore it).
   enum class Objective : unsigned char {
     kE,         ///< the paper's E for linear interpolation of every channel (prefix sums)
@@ -86,6 +86,10 @@ struct SelectionRequest {
   double unit_cm = 2.54 / 0.45;
   /// kPosition: longest segment between keys, frames (0: none; OptimalPositionOptions).
   std::size_t max_segment = 0;
+  // The cited methods' own controls (keypose/select_cited.h; the other selectors ignore them).
+  double saliency_threshold = 1.0;  ///< saliency: candidates need S >= threshold * mean(S)
+  std::size_t swarm_size = 0;       ///< afsa, qpso: fish / particles; 0: the method's default
+  std::size_t iterations = 0;       ///< afsa, qpso: swarm iterations; 0: the method's default
 };
 
 using SelectorFn = Result<KeySelection> (*)(const SelectorInput& input, const SelectionRequest& request);

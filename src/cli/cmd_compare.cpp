@@ -157,7 +157,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember({"linear", "slerp"}))
       ->default_val("linear");
   cmd->add_flag("--unwrap", opts->unwrap, "Linear: unwrap Euler angles between keys");
-  cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne)")->default_val(1);
+  cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne, afsa, qpso)")->default_val(1);
   cmd->add_option("--unit-cm", opts->unit_cm, "Centimetres per skeleton unit (default: CMU, 2.54/0.45)");
   cmd->add_flag("--keep-tpose", opts->keep_tpose, "Analyse the CMU T-pose frame 0 too");
   cmd->add_option("--objective", opts->objective,

@@ -46,6 +46,35 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
                  "--objective position: at most N frames between two keys (faster on long files; exact only "
                  "when the bound does not bind)")
       ->check(CLI::PositiveNumber);
+  add_cited_method_options(cmd, opts);
+}
+
+void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts) {
+  cmd.add_option("--saliency-threshold", opts.saliency_threshold,
+                 "--method saliency: a salient frame needs saliency >= T x the mean saliency (default 1)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--swarm-size", opts.swarm_size, "--method afsa|qpso: fish / particles (default 20 / 40)")
+      ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()));
+  cmd.add_option("--iterations", opts.iterations, "--method afsa|qpso: swarm iterations (default 30 / 200)")
+      ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()));
+}
+
+Result<void> apply_cited_method_options(const ExtractCliOptions& opts, SelectionRequest& request) {
+  if (opts.saliency_threshold >= 0) {
+    if (opts.method != "saliency") {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("--saliency-threshold applies to --method saliency only, not --method {}", opts.method));
+    }
+    request.saliency_threshold = opts.saliency_threshold;
+  }
+  if ((opts.swarm_size != 0 || opts.iterations != 0) && opts.method != "afsa" && opts.method != "qpso") {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("--swarm-size and --iterations apply to --method afsa or qpso only, not --method {}",
+                            opts.method));
+  }
+  request.swarm_size = opts.swarm_size;
+  request.iterations = opts.iterations;
+  return {};
 }
 
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
@@ -88,6 +117,7 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.selection.reconstruct = o.reconstruct;  // the position objective judges the same rebuild
   o.selection.unit_cm = opts.unit_cm;
   o.selection.max_segment = opts.max_segment;
+  if (auto ok = apply_cited_method_options(opts, o.selection); !ok) return std::unexpected(ok.error());
   return o;
 }
 

@@ -34,11 +34,23 @@ struct ExtractCliOptions {
   std::string objective;               ///< --objective e|position (empty: not given, e) for --method optimal
   std::size_t max_segment = 0;         ///< --max-segment N (0: none), --objective position only
   bool angles = false;                 ///< --angles: also the angular error of every joint
+  // The cited methods' controls (keypose/select_cited.h); sentinels mean "not given".
+  double saliency_threshold = -1;      ///< --saliency-threshold T (>= 0), --method saliency only
+  std::size_t swarm_size = 0;          ///< --swarm-size N, --method afsa|qpso only
+  std::size_t iterations = 0;          ///< --iterations N, --method afsa|qpso only
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
 /// --skeleton and --fps to cmd, bound to opts (which must outlive parsing).
 void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts);
+
+/// --saliency-threshold, --swarm-size and --iterations (the cited methods' controls; part of
+/// add_extract_options).
+void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts);
+
+/// Copies those three into request; kInvalidArgument when one is given for a method it does not
+/// apply to.
+Result<void> apply_cited_method_options(const ExtractCliOptions& opts, SelectionRequest& request);
 
 /// The library options for these command-line options. kInvalidArgument (a usage error, exit 1)
 /// when --keys and --ratio are both given, alpha is outside (-1, 1), the method is unknown, or

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "keypose/select.h"
+#include "keypose/select_cited.h"
 #include "keypose/select_extra.h"
 
 namespace keypose {
@@ -20,6 +21,34 @@ Result<KeySelection> run_uniform(const SelectorInput& input, const SelectionRequ
   return select_uniform(rows, request.key_count.value_or(default_uniform_count(rows)));
 }
 
+// The cited methods (keypose/select_cited.h): the request's knobs into each one's options.
+Result<KeySelection> run_saliency(const SelectorInput& input, const SelectionRequest& request) {
+  SaliencyOptions options;
+  options.threshold = request.saliency_threshold;
+  if (input.motion.fps() > 0.0) options.fps = input.motion.fps();
+  return select_saliency(input.features, request.key_count, options);
+}
+
+Result<KeySelection> run_afsa(const SelectorInput& input, const SelectionRequest& request) {
+  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
+  if (!count) return std::unexpected(count.error());
+  AfsaOptions options;
+  options.seed = request.seed;
+  if (request.swarm_size != 0) options.swarm_size = request.swarm_size;
+  if (request.iterations != 0) options.iterations = request.iterations;
+  return select_afsa(input.features, *count, options);
+}
+
+Result<KeySelection> run_qpso(const SelectorInput& input, const SelectionRequest& request) {
+  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
+  if (!count) return std::unexpected(count.error());
+  QpsoOptions options;
+  options.seed = request.seed;
+  if (request.swarm_size != 0) options.swarm_size = request.swarm_size;
+  if (request.iterations != 0) options.iterations = request.iterations;
+  return select_qpso(input.motion, *count, options);
+}
+
 constexpr SelectorInfo kSelectors[] = {
     {"cosine", "the paper's method: a new key when the cosine similarity to the current key drops below alpha",
      &run_cosine},
@@ -31,6 +60,12 @@ constexpr SelectorInfo kSelectors[] = {
      &run_tsne_selector},
     {"greedy", "greedy removal: drop the key whose removal raises E least, repeat", &run_greedy_selector},
     {"optimal", "dynamic programming: the keys that minimise E for linear interpolation (--objective position: the cm error)", &run_optimal_selector},
+    {"saliency", "multiscale motion saliency (Halit & Capin 2011): salient frames of the principal motion curves (--saliency-threshold)",
+     &run_saliency},
+    {"afsa", "artificial fish swarm + k-means (Sun et al. 2011): keys nearest the cluster centres (--swarm-size, --iterations)",
+     &run_afsa},
+    {"qpso", "quantum-behaved particle swarm over key sets (Yang et al. 2014), minimising E (--swarm-size, --iterations)",
+     &run_qpso},
 };
 
 }  // namespace
