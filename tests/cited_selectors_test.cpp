@@ -71,7 +71,7 @@ const std::vector<std::size_t> kCorners = {0, 70, 150, 220, 300, 370, 450};
 TEST(Saliency, FindsTheCornersOfAPiecewiseLinearCurveWithABudget) {
   const FeatureMatrix f = polyline(kCorners, 4, 5);
   SaliencyOptions o;
-  o.fps = 30;  // epsilon = 1 frame
+  o.fps = 120;  // epsilon = 1 frame
   auto s = select_saliency(f, kCorners.size(), o);
   ASSERT_TRUE(s.has_value()) << s.error().message;
   EXPECT_EQ(s->keys, kCorners);
@@ -83,7 +83,7 @@ TEST(Saliency, FindsTheCornersOfAPiecewiseLinearCurveWithABudget) {
 TEST(Saliency, WithoutABudgetTheThresholdDecides) {
   const FeatureMatrix f = polyline(kCorners, 4, 5);
   SaliencyOptions o;
-  o.fps = 30;
+  o.fps = 120;
   auto s = select_saliency(f, std::nullopt, o);
   ASSERT_TRUE(s.has_value());
   EXPECT_EQ(s->keys, kCorners);  // the five corners are the only groups of salient frames

@@ -21,7 +21,7 @@ namespace keypose {
 struct SaliencyOptions {
   /// Candidates are the local maxima of the saliency S with S >= threshold * mean(S) (>= 0).
   double threshold = 1.0;
-  /// Frame rate of the rows, frames per second: the base scale is epsilon = fps / 30 frames.
+  /// Frame rate of the rows, frames per second: the base scale is epsilon = fps / 120 frames.
   double fps = 120.0;
   double variance_kept = 0.90;     ///< PCA: the fewest principal curves reaching this share, in (0, 1]
   std::size_t max_curves = 8;      ///< ... and at most this many (>= 1)

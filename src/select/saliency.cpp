@@ -174,7 +174,7 @@ Result<KeySelection> select_saliency(const FeatureMatrix& features, std::optiona
                             options.threshold, options.fps, options.variance_kept, options.max_curves,
                             options.gap_scales));
   }
-  const double eps = options.fps / 30.0;
+  const double eps = options.fps / 120.0;
   const double gap = options.gap_scales * eps;
   const std::vector<double> x = unwrapped(features);
   const detail::PrincipalComponents pc =
