@@ -162,7 +162,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember({"linear", "slerp"}))
       ->default_val("linear");
   cmd->add_flag("--unwrap", opts->unwrap, "Linear: unwrap Euler angles between keys");
-  cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne)")->default_val(1);
+  cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne, afsa, qpso)")->default_val(1);
   cmd->add_option("--unit-cm", opts->unit_cm,
                   "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
       ->check(CLI::PositiveNumber);
