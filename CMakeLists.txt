@@ -43,7 +43,8 @@ target_include_directories(keypose PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(keypose PUBLIC cxx_std_23)
-target_link_libraries(keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:keypose_warnings>)
+target_link_libraries(keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                      $<BUILD_INTERFACE:keypose_warnings>)
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Forward kinematics may fuse a * b + c into one FMA where the CPU has it (the x86-64-v3 clone of
 # forward_kinematics_lanes): fewer instructions and one rounding instead of two. ISO C++ modes

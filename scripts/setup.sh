@@ -13,6 +13,7 @@ packages=(
   clang-14 libclang-rt-14-dev                     # libFuzzer + sanitizers
   clang-19 libclang-rt-19-dev                     # fuzz/: clang 14 cannot compile libstdc++ 12 <expected>
   hyperfine python3
+  blender python3-numpy                          # tests/gltf_clients_test.cpp: Blender 3.4 imports glTF and BVH
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -29,4 +30,9 @@ if ! command -v npm >/dev/null; then
   SUDO=""
   [ "$(id -u)" -eq 0 ] || SUDO=sudo
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends npm
+fi
+# The glTF clients under Node (tests/gltf: Khronos gltf-validator, three.js), pinned by its
+# package-lock.json.
+if [ ! -d "$(dirname "$0")/../tests/gltf/node_modules/three" ] || [ ! -d "$(dirname "$0")/../tests/gltf/node_modules/gltf-validator" ]; then
+  (cd "$(dirname "$0")/../tests/gltf" && npm ci --no-audit --no-fund)
 fi

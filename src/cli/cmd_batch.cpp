@@ -24,6 +24,7 @@
 #include "cli.h"
 #include "extract_common.h"
 #include "keypose/batch.h"
+#include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "position_common.h"
 #include "progress.h"
@@ -42,6 +43,7 @@ struct BatchCommandOptions {
   bool force = false;
   std::string shard;
   bool merge = false;
+  bool gltf = false;  // --gltf: NAME.glb beside each NAME.json
   ExtractCliOptions extract;
 };
 
@@ -213,6 +215,19 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
       row.output_failed = true;
       return row;
     }
+    // The glTF before the JSON: a result that is there (and so skipped next time) has its glTF.
+    if (o.gltf) {
+      GltfOptions g;
+      g.unit_cm = o.extract.unit_cm;
+      g.first_frame = run->extraction.first_frame;
+      const Extraction& ex = run->extraction;
+      if (auto w = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, outdir / (in.name + ".glb")); !w) {
+        row.status = "error";
+        row.error = w.error().located_message();
+        row.output_failed = true;
+        return row;
+      }
+    }
     if (auto w = write_file_atomic(out, j.dump(2) + "\n"); !w) {
       row.status = "error";
       row.error = w.error().located_message();
@@ -234,6 +249,8 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
 int run_batch(Context& ctx, const BatchCommandOptions& o) {
   auto options = to_extract_options(o.extract);
   if (!options) return report(ctx, options.error(), kExitUsage);
+  if (auto ok = check_gltf_request(o.gltf ? "x.glb" : "", false, o.extract.interp); !ok)
+    return report(ctx, ok.error(), kExitUsage);
   Shard shard;
   if (!o.shard.empty()) {
     auto s = parse_shard(o.shard);
@@ -360,6 +377,7 @@ void add_batch_command(CLI::App& app, Context& ctx) {
   cmd->add_flag("--force", opts->force, "Recompute results that are already in the output folder");
   cmd->add_option("--shard", opts->shard, "Take only shard I of N (I/N, 0-based): file p of the sorted list if p mod N == I");
   cmd->add_flag("--merge", opts->merge, "Merge the results in the given output folders into one summary in -o");
+  cmd->add_flag("--gltf", opts->gltf, "Also write NAME.glb, the keys as glTF 2.0 (with --interp slerp or cubic)");
   add_extract_options(*cmd, opts->extract);
   cmd->callback([opts, &ctx] {
     ctx.action = [opts, &ctx]() -> int { return opts->merge ? run_merge(ctx, *opts) : run_batch(ctx, *opts); };

@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "keypose/bvh.h"
+#include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "keypose/load.h"
 
@@ -26,7 +27,19 @@ struct ConvertOptions {
   std::string skeleton;
   double fps = 0;  // 0: not given
   int decimals = 6;
+  double unit_cm = 2.54 / 0.45;  // glTF output: centimetres per skeleton unit
 };
+
+// The whole motion as glTF: every frame a key, LINEAR samplers (docs/formats.md, "glTF output").
+Result<void> write_motion_gltf(const Motion& m, const ConvertOptions& o) {
+  std::vector<std::size_t> every(m.frames);
+  for (std::size_t f = 0; f < every.size(); ++f) every[f] = f;
+  GltfOptions g;
+  g.unit_cm = o.unit_cm;
+  ReconstructOptions slerp;
+  slerp.interpolation = Interpolation::kSlerp;
+  return write_gltf(m, every, slerp, g, o.output);
+}
 
 std::string lower_extension(const std::filesystem::path& p) {
   std::string ext = p.extension().string();
@@ -36,8 +49,10 @@ std::string lower_extension(const std::filesystem::path& p) {
 }
 
 int convert(Context& ctx, const ConvertOptions& o) {
-  if (lower_extension(o.output) != ".bvh") {
-    return report(ctx, Error{ErrorCode::kInvalidArgument, o.output, 0, 0, "output must be a .bvh file"}, kExitBadInput);
+  const bool gltf = gltf_container_for(o.output).has_value();
+  if (lower_extension(o.output) != ".bvh" && !gltf) {
+    return report(ctx, Error{ErrorCode::kInvalidArgument, o.output, 0, 0, "output must be a .bvh, .glb or .gltf file"},
+                  kExitBadInput);
   }
   const bool amc_input = lower_extension(o.input) == ".amc";
   if (!amc_input && (o.fps > 0 || !o.skeleton.empty())) {
@@ -63,7 +78,8 @@ int convert(Context& ctx, const ConvertOptions& o) {
   for (const Error& w : loaded->motion.warnings) ctx.err << "keypose: warning: " << w.located_message() << '\n';
   BvhWriteOptions write;
   write.decimals = o.decimals;
-  if (auto r = write_bvh(loaded->motion, o.output, write); !r) return report(ctx, r.error(), kExitOutput);
+  if (auto r = gltf ? write_motion_gltf(loaded->motion, o) : write_bvh(loaded->motion, o.output, write); !r)
+    return report(ctx, r.error(), r.error().code == ErrorCode::kIo ? kExitOutput : kExitBadInput);
   const Motion& m = loaded->motion;
   fmt::print(ctx.out, "wrote {}: {} frames, {} joints, {} channels, {:.6g} fps{}", o.output, m.frames,
              m.skeleton.joints.size(), m.channels(), m.fps(),
@@ -77,13 +93,15 @@ int convert(Context& ctx, const ConvertOptions& o) {
 
 void add_convert_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<ConvertOptions>();
-  CLI::App* cmd = app.add_subcommand("convert", "Write a motion (BVH or ASF/AMC) as BVH");
+  CLI::App* cmd = app.add_subcommand("convert", "Write a motion (BVH or ASF/AMC) as BVH, or as glTF 2.0 (.glb/.gltf)");
   cmd->add_option("input", opts->input, "BVH or AMC file")->required();
-  cmd->add_option("output", opts->output, "BVH file to write (atomically; never one of the inputs)")->required();
+  cmd->add_option("output", opts->output, "BVH, .glb or .gltf file to write (atomically; never one of the inputs)")->required();
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
   cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
   cmd->add_option("--decimals", opts->decimals, "Digits after the decimal point in the BVH (0..17, default 6)")
       ->check(CLI::Range(0, 17));
+  cmd->add_option("--unit-cm", opts->unit_cm, "glTF output: centimetres per skeleton unit (default: CMU, 2.54/0.45)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx]() -> int { return convert(ctx, *opts); }; });
 }
 

@@ -15,6 +15,7 @@
 #include "extract_common.h"
 #include "position_common.h"
 #include "keypose/bvh.h"
+#include "keypose/gltf.h"
 #include "keypose/io.h"
 
 namespace keypose::cli {
@@ -29,7 +30,18 @@ struct ExtractCommandOptions {
   std::string csv;
   std::string write_keys;
   std::string write_reconstruction;
+  std::string write_gltf;       // --write-gltf OUT.glb|OUT.gltf
+  bool gltf_original = false;   // --gltf-original
 };
+
+// The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output").
+Result<void> write_keys_gltf(const Extraction& ex, const ExtractCommandOptions& o) {
+  GltfOptions g;
+  g.unit_cm = o.extract.unit_cm;
+  g.first_frame = ex.first_frame;
+  g.include_original = o.gltf_original;
+  return write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, o.write_gltf);
+}
 
 std::string keys_csv(const Extraction& ex) {
   std::string s = "key,frame,time_s\n";
@@ -73,7 +85,7 @@ void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorSta
              ex.compression_ratio_pct(), ex.selection.last_key_added ? ", last frame added as a key" : "");
   fmt::print(out, "keys:         {}\n", fmt::join(ex.file_keys(), " "));
   fmt::print(out, "error E:      {:.6g} (all channels), {:.6g} (feature dims), {} interpolation\n", ex.paper_E,
-             ex.feature_E, ex.reconstruct.interpolation == Interpolation::kSlerp ? "slerp" : "linear");
+             ex.feature_E, interpolation_name(ex.reconstruct.interpolation));
   if (position.position_mean_cm && position.position_max_cm) {
     fmt::print(out, "position:     mean {:.3f} cm, max {:.3f} cm", *position.position_mean_cm,
                *position.position_max_cm);
@@ -95,14 +107,16 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   // Refuse every output that names an input before doing any work.
   std::vector<std::filesystem::path> inputs{o.file};
   if (!o.extract.skeleton.empty()) inputs.emplace_back(o.extract.skeleton);
-  for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction}) {
+  for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction, &o.write_gltf}) {
     if (out->empty()) continue;
     if (auto ok = refuse_overwriting_inputs(*out, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
   }
+  if (auto ok = check_gltf_request(o.write_gltf, o.gltf_original, o.extract.interp); !ok)
+    return report(ctx, ok.error(), kExitUsage);
   auto run = load_and_extract(o.file, o.extract);
   if (!run) return report(ctx, run.error(), kExitBadInput);
   if (!run->loaded.skeleton_file.empty()) {
-    for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction}) {
+    for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction, &o.write_gltf}) {
       if (out->empty()) continue;
       const std::filesystem::path asf[] = {run->loaded.skeleton_file};
       if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
@@ -123,6 +137,9 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   if (!o.write_reconstruction.empty()) {
     if (auto ok = write_bvh(run->extraction.reconstructed, o.write_reconstruction); !ok)
       return report(ctx, ok.error(), kExitOutput);
+  }
+  if (!o.write_gltf.empty()) {
+    if (auto ok = write_keys_gltf(run->extraction, o); !ok) return report(ctx, ok.error(), kExitOutput);
   }
   if (o.json) {
     ctx.out << json.dump(2) << '\n';
@@ -145,6 +162,9 @@ void add_extract_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--write-keys", opts->write_keys, "Write the key frames alone as a BVH");
   cmd->add_option("--write-reconstruction", opts->write_reconstruction,
                   "Write the motion rebuilt from the keys (analysed frames) as a BVH");
+  cmd->add_option("--write-gltf", opts->write_gltf,
+                  "Write the keys as glTF 2.0 (.glb or .gltf) at their times, played with --interp slerp or cubic");
+  cmd->add_flag("--gltf-original", opts->gltf_original, "--write-gltf: the original motion as a second animation");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_extract(ctx, *opts); }; });
 }
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "keypose/gltf.h"
 #include "position_common.h"
 
 namespace keypose::cli {
@@ -24,8 +25,9 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
       ->check(CLI::Range(std::size_t{2}, std::numeric_limits<std::size_t>::max()));
   cmd.add_option("--ratio", opts.ratio, "Key budget as a percentage of the analysed frames, (0, 100]")
       ->check(CLI::Range(0.0, 100.0));
-  cmd.add_option("--interp", opts.interp, "Reconstruction: linear (the paper's) or slerp")
-      ->check(CLI::IsMember({"linear", "slerp"}))
+  cmd.add_option("--interp", opts.interp,
+                 "Reconstruction: linear (the paper's), slerp, or cubic (Hermite, tangents from the motion)")
+      ->check(CLI::IsMember({"linear", "slerp", "cubic"}))
       ->default_val("linear");
   cmd.add_flag("--unwrap", opts.unwrap, "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
   cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
@@ -82,7 +84,7 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.selection.seed = opts.seed;
   if (opts.keys != 0) o.selection.key_count = opts.keys;
   if (opts.ratio != 0) o.ratio_pct = opts.ratio;
-  o.reconstruct.interpolation = opts.interp == "slerp" ? Interpolation::kSlerp : Interpolation::kLinear;
+  o.reconstruct.interpolation = parse_interpolation(opts.interp).value_or(Interpolation::kLinear);
   o.reconstruct.unwrap_angles = opts.unwrap;
   if (opts.objective == "position") o.selection.objective = SelectionRequest::Objective::kPosition;
   o.selection.reconstruct = o.reconstruct;  // the position objective judges the same rebuild
@@ -142,7 +144,7 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   nlohmann::ordered_json err;
   err["paper_E"] = ex.paper_E;
   err["feature_E"] = ex.feature_E;
-  err["interpolation"] = ex.reconstruct.interpolation == Interpolation::kSlerp ? "slerp" : "linear";
+  err["interpolation"] = interpolation_name(ex.reconstruct.interpolation);
   err["unwrap"] = ex.reconstruct.unwrap_angles;
   if (extra.position_mean_cm) err["position_mean_cm"] = *extra.position_mean_cm;
   if (extra.position_rms_cm) err["position_rms_cm"] = *extra.position_rms_cm;
@@ -171,6 +173,20 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   t["total"] = ex.timing.total_ms;
   j["timing_ms"] = t;
   return j;
+}
+
+Result<void> check_gltf_request(const std::string& output, bool original, const std::string& interp) {
+  if (output.empty()) {
+    if (original) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--gltf-original needs --write-gltf");
+    return {};
+  }
+  if (auto c = gltf_container_for(output); !c) return std::unexpected(c.error());
+  if (interp == "linear") {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "glTF has no form for --interp linear (Euler angles lerped per channel): give --interp slerp (LINEAR "
+                "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error of what plays");
+  }
+  return {};
 }
 
 std::vector<std::string> split_list(const std::string& text) {

@@ -89,6 +89,11 @@ struct ExtraErrorStats {
 /// timing_ms.
 nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorStats& extra = {});
 
+/// A usage error for a glTF request that cannot be met before any work: an extension other than
+/// .glb/.gltf, --gltf-original without an output, or --interp linear (no glTF form). Empty
+/// output and no --gltf-original: nothing asked, fine.
+Result<void> check_gltf_request(const std::string& output, bool original, const std::string& interp);
+
 /// Splits "A,B,C" into its non-empty items.
 std::vector<std::string> split_list(const std::string& text);
 

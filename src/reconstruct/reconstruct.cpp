@@ -6,6 +6,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -49,7 +50,69 @@ bool euler_channels(const Joint& joint, std::array<std::size_t, 3>& cols, EulerO
   return true;
 }
 
+// The cubic Hermite basis at s in [0, 1]: weights of p0, m0, p1, m1.
+struct Hermite {
+  double h00, h10, h01, h11;
+};
+Hermite hermite_basis(double s) {
+  const double s2 = s * s;
+  const double s3 = s2 * s;
+  return {2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2};
+}
+
+Quat aligned(const Quat& q, const Quat& ref) { return dot(q, ref) < 0.0 ? Quat{-q.w, -q.x, -q.y, -q.z} : q; }
+
+Quat scaled_difference(const Quat& a, const Quat& b, double k) {
+  return {(a.w - b.w) * k, (a.x - b.x) * k, (a.y - b.y) * k, (a.z - b.z) * k};
+}
+
 }  // namespace
+
+const char* interpolation_name(Interpolation interpolation) noexcept {
+  switch (interpolation) {
+    case Interpolation::kLinear: return "linear";
+    case Interpolation::kSlerp: return "slerp";
+    case Interpolation::kCubic: return "cubic";
+  }
+  return "linear";
+}
+
+std::optional<Interpolation> parse_interpolation(std::string_view name) noexcept {
+  for (Interpolation i : {Interpolation::kLinear, Interpolation::kSlerp, Interpolation::kCubic}) {
+    if (name == interpolation_name(i)) return i;
+  }
+  return std::nullopt;
+}
+
+Quat rotation_tangent(const Motion& motion, const Joint& joint, std::size_t f) noexcept {
+  if (motion.frames < 2) return {0, 0, 0, 0};
+  const Quat q = joint_rotation(joint, motion.frame(f));
+  if (f == 0) return scaled_difference(aligned(joint_rotation(joint, motion.frame(1)), q), q, 1.0);
+  if (f + 1 == motion.frames) return scaled_difference(q, aligned(joint_rotation(joint, motion.frame(f - 1)), q), 1.0);
+  return scaled_difference(aligned(joint_rotation(joint, motion.frame(f + 1)), q),
+                           aligned(joint_rotation(joint, motion.frame(f - 1)), q), 0.5);
+}
+
+double channel_tangent(const Motion& motion, std::size_t column, std::size_t f) noexcept {
+  if (motion.frames < 2) return 0.0;
+  const auto at = [&](std::size_t i) { return motion.frame(i)[column]; };
+  if (f == 0) return at(1) - at(0);
+  if (f + 1 == motion.frames) return at(f) - at(f - 1);
+  return 0.5 * (at(f + 1) - at(f - 1));
+}
+
+Quat hermite_rotation(const Quat& q0, const Quat& m0, const Quat& q1, const Quat& m1, double s,
+                      double frames) noexcept {
+  const double sign = dot(q0, q1) < 0.0 ? -1.0 : 1.0;
+  const Hermite h = hermite_basis(s);
+  const double k0 = h.h10 * frames;
+  const double k1 = h.h11 * frames * sign;
+  const double w1 = h.h01 * sign;
+  return normalize({h.h00 * q0.w + k0 * m0.w + w1 * q1.w + k1 * m1.w,
+                    h.h00 * q0.x + k0 * m0.x + w1 * q1.x + k1 * m1.x,
+                    h.h00 * q0.y + k0 * m0.y + w1 * q1.y + k1 * m1.y,
+                    h.h00 * q0.z + k0 * m0.z + w1 * q1.z + k1 * m1.z});
+}
 
 Motion slice_frames(const Motion& motion, std::size_t first, std::size_t count) {
   assert(first + count <= motion.frames);
@@ -70,16 +133,36 @@ SegmentInterpolator::SegmentInterpolator(const Motion& motion, const Reconstruct
     for (std::size_t c = 0; c < j.channels.size(); ++c) is_rotation_[j.first_channel + c] = is_rotation(j.channels[c]) ? 1 : 0;
   }
   // Joints that slerp handles (three distinct rotation axes); the rest is interpolated linearly.
-  if (options.interpolation == Interpolation::kSlerp) {
+  // Cubic handles single-axis joints as quaternions too (glTF plays every rotation as one), and
+  // the remaining channels (positions, two-axis joints) by Hermite on the channel values.
+  if (options.interpolation != Interpolation::kLinear) {
     for (const Joint& j : motion.skeleton.joints) {
       SlerpJoint sj{&j, {}, EulerOrder::kXYZ};
       if (euler_channels(j, sj.cols, sj.order)) {
         slerp_joints_.push_back(sj);
         for (std::size_t c : sj.cols) slerped_[c] = 1;
+        continue;
       }
+      if (options.interpolation != Interpolation::kCubic) continue;
+      std::size_t rotations = 0;
+      for (std::size_t c = 0; c < j.channels.size(); ++c) {
+        if (!is_rotation(j.channels[c])) continue;
+        ++rotations;
+        sj.cols[0] = j.first_channel + c;
+        sj.single_axis = channel_axis(j.channels[c]);
+      }
+      if (rotations != 1) continue;
+      sj.axes = 1;
+      slerp_joints_.push_back(sj);
+      slerped_[sj.cols[0]] = 1;
     }
   }
   ends_.resize(slerp_joints_.size());
+  if (options.interpolation == Interpolation::kCubic) {
+    end_tangents_.resize(slerp_joints_.size());
+    tangent_a_.assign(motion.channels(), 0.0);
+    tangent_b_.assign(motion.channels(), 0.0);
+  }
   plain_linear_ = slerp_joints_.empty() && !options.unwrap_angles;
 }
 
@@ -92,6 +175,16 @@ void SegmentInterpolator::set_segment(std::size_t a, std::size_t b) {
   for (std::size_t s = 0; s < slerp_joints_.size(); ++s) {
     ends_[s] = {joint_rotation(*slerp_joints_[s].joint, fa), joint_rotation(*slerp_joints_[s].joint, fb)};
   }
+  if (options_.interpolation != Interpolation::kCubic) return;
+  for (std::size_t s = 0; s < slerp_joints_.size(); ++s) {
+    end_tangents_[s] = {rotation_tangent(motion_, *slerp_joints_[s].joint, a),
+                        rotation_tangent(motion_, *slerp_joints_[s].joint, b)};
+  }
+  for (std::size_t c = 0; c < tangent_a_.size(); ++c) {
+    if (slerped_[c]) continue;
+    tangent_a_[c] = channel_tangent(motion_, c, a);
+    tangent_b_[c] = channel_tangent(motion_, c, b);
+  }
 }
 
 void SegmentInterpolator::frame(std::size_t offset, std::span<double> dst) const {
@@ -102,6 +195,10 @@ void SegmentInterpolator::frame(std::size_t offset, std::span<double> dst) const
   const std::size_t w = dst.size();
   if (plain_linear_) {  // the paper's reconstruction: the same formula, without the tests
     for (std::size_t c = 0; c < w; ++c) dst[c] = fa[c] + t * (fb[c] - fa[c]);
+    return;
+  }
+  if (options_.interpolation == Interpolation::kCubic) {
+    cubic_frame(t, dst);
     return;
   }
   for (std::size_t c = 0; c < w; ++c) {
@@ -116,6 +213,33 @@ void SegmentInterpolator::frame(std::size_t offset, std::span<double> dst) const
     for (std::size_t n = 0; n < 3; ++n) {
       // The same rotation, written with the angles nearest the linear in-between, so that the
       // curves stay continuous with the keys' own values.
+      const double lin = fa[sj.cols[n]] + t * (fb[sj.cols[n]] - fa[sj.cols[n]]);
+      dst[sj.cols[n]] = nearest_turn(e[n], lin);
+    }
+  }
+}
+
+void SegmentInterpolator::cubic_frame(double t, std::span<double> dst) const {
+  const auto fa = motion_.frame(a_);
+  const auto fb = motion_.frame(b_);
+  const auto span = static_cast<double>(b_ - a_);
+  const Hermite h = hermite_basis(t);
+  for (std::size_t c = 0; c < dst.size(); ++c) {
+    if (slerped_[c]) continue;
+    dst[c] = h.h00 * fa[c] + h.h10 * span * tangent_a_[c] + h.h01 * fb[c] + h.h11 * span * tangent_b_[c];
+  }
+  for (std::size_t s = 0; s < slerp_joints_.size(); ++s) {
+    const SlerpJoint& sj = slerp_joints_[s];
+    const Quat q = hermite_rotation(ends_[s].first, end_tangents_[s].first, ends_[s].second,
+                                    end_tangents_[s].second, t, span);
+    std::array<double, 3> e{};
+    if (sj.axes == 3) {
+      e = quat_to_euler(sj.order, q);
+    } else {
+      const double axis_part = sj.single_axis == 0 ? q.x : sj.single_axis == 1 ? q.y : q.z;
+      e[0] = 2.0 * std::atan2(axis_part, q.w) * (180.0 / std::numbers::pi);
+    }
+    for (std::size_t n = 0; n < static_cast<std::size_t>(sj.axes); ++n) {
       const double lin = fa[sj.cols[n]] + t * (fb[sj.cols[n]] - fa[sj.cols[n]]);
       dst[sj.cols[n]] = nearest_turn(e[n], lin);
     }

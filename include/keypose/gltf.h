@@ -1,0 +1,54 @@
+#pragma once
+// glTF 2.0 export: the skeleton as a node hierarchy with a skinned box per bone, and the key
+// frames as an animation at their original times, interpolated the way keypose rebuilds them
+// (docs/formats.md, "glTF output").
+
+#include <cstddef>
+#include <filesystem>
+#include <span>
+#include <string>
+
+#include "keypose/error.h"
+#include "keypose/motion.h"
+#include "keypose/reconstruct.h"
+
+namespace keypose {
+
+/// The two containers of glTF 2.0.
+enum class GltfContainer : unsigned char {
+  kGlb,   ///< binary .glb: JSON chunk + BIN chunk
+  kGltf,  ///< .gltf JSON with the buffer embedded as a base64 data URI
+};
+
+struct GltfOptions {
+  /// Centimetres per skeleton unit (CMU: 1/0.45 inch = 2.54/0.45). glTF is in metres.
+  double unit_cm = 2.54 / 0.45;
+  /// File frame of the motion's row 0 (1 when a T-pose frame 0 was skipped): a key at file frame
+  /// f plays at t = f x frame_time seconds, so t = 0 is the file's frame 0.
+  std::size_t first_frame = 0;
+  /// Also write the motion itself, every frame a key (LINEAR), as a second animation "original".
+  bool include_original = false;
+  /// Name of the key animation.
+  std::string animation_name = "keys";
+};
+
+/// The glTF of motion with the keys `file_keys` (file frames, sorted, unique, the first and the
+/// last analysed frame among them, as reconstruct() needs) interpolated as `reconstruct` says:
+/// slerp writes LINEAR samplers, cubic CUBICSPLINE samplers with the tangents reconstruct() uses.
+/// kInvalidArgument for --interp linear (Euler channels lerped: no glTF sampler plays that; slerp
+/// is the nearest), a unit that is not positive and finite, keys outside the motion or unsorted,
+/// a motion without frames or a frame time that is not positive.
+Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t> file_keys,
+                               const ReconstructOptions& reconstruct, const GltfOptions& options,
+                               GltfContainer container);
+
+/// The container a path names: .glb or .gltf (any case); kInvalidArgument for anything else.
+Result<GltfContainer> gltf_container_for(const std::filesystem::path& path);
+
+/// gltf_bytes in the container the extension names, written atomically (write_file_atomic: a
+/// failed write leaves no file). kIo when it cannot be written.
+Result<void> write_gltf(const Motion& motion, std::span<const std::size_t> file_keys,
+                        const ReconstructOptions& reconstruct, const GltfOptions& options,
+                        const std::filesystem::path& path);
+
+}  // namespace keypose
