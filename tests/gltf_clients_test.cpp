@@ -168,6 +168,7 @@ TEST(GltfClients, ValidatorAndThreeJsPlayWhatKeyposeRebuilds) {
   ASSERT_EQ(result["validate"].size(), written.size());
   ASSERT_EQ(result["gltf"].size(), written.size());
   double worst_exact_m = 0;
+  double worst_ratio = 0;
   for (std::size_t i = 0; i < written.size(); ++i) {
     const Written& w = written[i];
     const json& v = result["validate"][i];
@@ -176,19 +177,23 @@ TEST(GltfClients, ValidatorAndThreeJsPlayWhatKeyposeRebuilds) {
     const json& g = result["gltf"][i];
     EXPECT_EQ(g["samples"].get<std::size_t>(), w.times.size()) << w.source;
     const double worst = g["worst_m"].get<double>();
+    const double ratio = g["worst_ratio"].get<double>();
     const std::string what = w.source + " " + interpolation_name(w.interpolation) + " (worst at t = " +
                              std::to_string(g["worst_time"].get<double>()) + " s, " +
                              w.joints[g["worst_joint"].get<std::size_t>()] + ")";
     if (w.exact) {
-      // 0.01 mm: what float32 storage allows (docs/formats.md).
-      EXPECT_LT(worst, 1e-5) << what;
+      // 0.01 mm plus what float32 times and positions allow (check.mjs float32Tolerance,
+      // docs/formats.md): the playback differs from keypose by rounding only.
+      EXPECT_LT(ratio, 1.0) << what << ": " << worst * 1000 << " mm";
       worst_exact_m = std::max(worst_exact_m, worst);
+      worst_ratio = std::max(worst_ratio, ratio);
     } else {
       std::cout << "note: " << what << ", joints with one or two rotation axes, plays within " << worst * 1000
                 << " mm\n";
     }
   }
-  std::cout << "three.js vs keypose, joints with three rotation axes: worst " << worst_exact_m * 1000 << " mm\n";
+  std::cout << "three.js vs keypose, joints with three rotation axes: worst " << worst_exact_m * 1000
+            << " mm, worst / float32 tolerance " << worst_ratio << "\n";
 }
 
 TEST(GltfClients, ThreeJsBvhLoaderReadsEveryBvhKeyposeWrites) {
@@ -334,10 +339,13 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
     }
     // At the keys Blender's pose is keypose's (float32 and Blender's bone-space round trip).
     EXPECT_LT(at_keys, 1e-5) << what;
-    // Between keys Blender 3.4 interpolates quaternion components linearly (not slerp), and
-    // its importer drops CUBICSPLINE tangents (AUTO Bezier handles instead): measured, stated in
-    // docs/formats.md, bounded here so a regression shows.
-    EXPECT_LT(between, c.interpolation == Interpolation::kSlerp ? 1e-3 : 0.1) << what;
+    // Between keys Blender 3.4 blends quaternion components linearly (not slerp): measured at
+    // most 0.024 mm on these files, bounded at 0.1 mm. Its importer drops CUBICSPLINE tangents
+    // (AUTO Bezier handles instead; io_scene_gltf2 "TODO manage tangent?"), so a cubic file plays
+    // other in-betweens in Blender: printed, not bounded (docs/formats.md).
+    if (c.interpolation == Interpolation::kSlerp) {
+      EXPECT_LT(between, 1e-4) << what;
+    }
     std::cout << what << ": Blender vs keypose at keys " << at_keys * 1000 << " mm, between keys " << between * 1000
               << " mm\n";
   }

@@ -6,9 +6,10 @@
 //          "gltf": [{"file", "animation", "times": [s...], "joints": count, "expected": FILE}...],
 //          "bvh": [FILE...]}
 //   OUT:  {"validate": [{"file", "errors", "warnings", "messages": [...]}],
-//          "gltf": [{"file", "samples", "worst_m", "worst_time", "worst_joint"}] where expected is
-//                   float64 x, y, z per joint per time (metres, little-endian) and worst_m the
-//                   largest distance between it and three.js's joint world positions],
+//          "gltf": [{"file", "samples", "worst_m", "worst_ratio", "worst_time", "worst_joint"}]
+//                   where expected is float64 x, y, z per joint per time (metres,
+//                   little-endian), worst_m the largest distance between it and three.js's joint
+//                   world positions and worst_ratio the largest distance / float32_tolerance],
 //          "bvh": [{"file", "joints": [name...], "frames", "frame_time"}]}
 import fs from 'node:fs';
 import path from 'node:path';
@@ -49,6 +50,21 @@ for (const file of jobs.validate ?? []) {
   });
 }
 
+// What float32 storage allows (docs/formats.md): 0.01 mm, plus the joint's distance travelled in
+// one float32 step of the time t (key times are float32: 3.8e-6 s at t = 40 s), plus a float32
+// step of its distance from the origin (node translations are float32).
+function float32Tolerance(t, f, j, at, times) {
+  const ulp = (x) => (x > 0 ? 2 ** (Math.floor(Math.log2(x)) - 23) : 2 ** -149);
+  let speed = 0;
+  for (const g of [f - 1, f + 1]) {
+    if (g < 0 || g >= times.length) continue;
+    const d = Math.hypot(at(g, j, 0) - at(f, j, 0), at(g, j, 1) - at(f, j, 1), at(g, j, 2) - at(f, j, 2));
+    speed = Math.max(speed, d / Math.abs(times[g] - times[f]));
+  }
+  const r = Math.hypot(at(f, j, 0), at(f, j, 1), at(f, j, 2));
+  return 1e-5 + speed * ulp(t) + 2 * ulp(r);
+}
+
 function parseGltf(file) {
   return new Promise((resolve, reject) => {
     new GLTFLoader().parse(arrayBufferOf(file), path.dirname(file) + '/', resolve, reject);
@@ -81,19 +97,25 @@ for (const job of jobs.gltf ?? []) {
   const e = fs.readFileSync(job.expected);
   const expected = new Float64Array(e.buffer, e.byteOffset, e.byteLength / 8);
   if (expected.length !== job.times.length * job.joints * 3) throw new Error(`${job.expected}: wrong size`);
-  let worst = 0, worstTime = 0, worstJoint = 0, at = 0;
+  let worst = 0, worstRatio = 0, worstTime = 0, worstJoint = 0;
   const v = new THREE.Vector3();
-  for (const t of job.times) {
+  const n = job.joints;
+  const at = (f, j, a) => expected[(f * n + j) * 3 + a];
+  job.times.forEach((t, f) => {
     mixer.setTime(t);
     scene.updateMatrixWorld(true);
     nodes.forEach((o, j) => {
       o.getWorldPosition(v);
-      const d = Math.hypot(v.x - expected[at], v.y - expected[at + 1], v.z - expected[at + 2]);
-      at += 3;
+      const d = Math.hypot(v.x - at(f, j, 0), v.y - at(f, j, 1), v.z - at(f, j, 2));
+      const tol = float32Tolerance(t, f, j, at, job.times);
       if (d > worst) { worst = d; worstTime = t; worstJoint = j; }
+      worstRatio = Math.max(worstRatio, d / tol);
     });
-  }
-  out.gltf.push({ file: job.file, samples: job.times.length, worst_m: worst, worst_time: worstTime, worst_joint: worstJoint });
+  });
+  out.gltf.push({
+    file: job.file, samples: job.times.length, worst_m: worst, worst_ratio: worstRatio, worst_time: worstTime,
+    worst_joint: worstJoint,
+  });
 }
 
 for (const file of jobs.bvh ?? []) {
