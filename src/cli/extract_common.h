@@ -112,6 +112,10 @@ void print_unit(std::ostream& out, const UnitChoice& unit);
 nlohmann::ordered_json synthetic_frames_json(const std::vector<SyntheticFrame>& frames);
 /// "0, T-pose" when every skipped frame is a T-pose (the CMU files), else "0 t-pose, 1 all-zero".
 std::string skipped_text(const std::vector<SyntheticFrame>& frames);
+/// A usage error for a glTF request that cannot be met before any work: an extension other than
+/// .glb/.gltf, --gltf-original without an output, or --interp linear (no glTF form). Empty
+/// output and no --gltf-original: nothing asked, fine.
+Result<void> check_gltf_request(const std::string& output, bool original, const std::string& interp);
 
 /// Splits "A,B,C" into its non-empty items.
 std::vector<std::string> split_list(const std::string& text);
