@@ -1,0 +1,59 @@
+# The Python package `keypose` (docs/python.md): a pybind11 module _keypose next to the pure-Python
+# part (python/keypose/*.py), staged in the build folder as an importable package so the tests run
+# without installing, and installed with `cmake --install BUILD --component python`.
+
+# The module is built for one interpreter: Debian's /usr/bin/python3 unless Python3_EXECUTABLE says
+# otherwise (a pyenv or conda python3 first on PATH would not have Debian's numpy and dask).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter the Python module is built for")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 CONFIG)
+if(NOT (Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND))
+  message(STATUS "keypose: Python module not built (needs pybind11-dev, python3-dev, python3-numpy)")
+  return()
+endif()
+
+set(KEYPOSE_PY_STAGE ${CMAKE_CURRENT_BINARY_DIR}/keypose)  # importable: PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}
+
+# The extraction tail that still lives in src/cli (issue 17 moves it into the library): only
+# cli_bridge.cpp uses it. When it lands, cli_bridge.cpp calls the library and this goes away.
+add_library(keypose_py_cli_tail OBJECT ${PROJECT_SOURCE_DIR}/src/cli/extract_common.cpp
+            ${PROJECT_SOURCE_DIR}/src/cli/position_common.cpp)
+set_target_properties(keypose_py_cli_tail PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(keypose_py_cli_tail PUBLIC ${PROJECT_SOURCE_DIR}/src/cli)
+target_link_libraries(keypose_py_cli_tail PUBLIC keypose fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
+                      PRIVATE keypose_warnings)
+
+pybind11_add_module(_keypose NO_EXTRAS src/module.cpp src/cli_bridge.cpp)
+target_link_libraries(_keypose PRIVATE keypose keypose_render keypose_py_cli_tail fmt::fmt
+                      nlohmann_json::nlohmann_json keypose_warnings)
+set_target_properties(keypose_render PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the module
+set_target_properties(_keypose PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KEYPOSE_PY_STAGE})
+
+file(GLOB KEYPOSE_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/keypose/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/keypose/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/keypose/py.typed)
+add_custom_command(TARGET _keypose POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${KEYPOSE_PY_FILES} ${KEYPOSE_PY_STAGE}
+                   COMMENT "Staging the keypose Python package in ${KEYPOSE_PY_STAGE}")
+
+# Relative to --prefix: `--prefix ~/.local` lands in the user site of /usr/bin/python3.
+set(KEYPOSE_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    CACHE STRING "Where `cmake --install --component python` puts the package, relative to the prefix")
+install(TARGETS _keypose LIBRARY DESTINATION ${KEYPOSE_PYTHON_INSTALL_DIR}/keypose COMPONENT python)
+install(FILES ${KEYPOSE_PY_FILES} DESTINATION ${KEYPOSE_PYTHON_INSTALL_DIR}/keypose COMPONENT python)
+
+if(KEYPOSE_BUILD_TESTS)
+  set(KEYPOSE_PY_TEST_ENV
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "KEYPOSE_BIN=$<TARGET_FILE:keypose_app>"
+      "KEYPOSE_DEFAULT_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data" "PYTHONDONTWRITEBYTECODE=1")
+  add_test(NAME python_pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_pytest PROPERTIES ENVIRONMENT "${KEYPOSE_PY_TEST_ENV}" TIMEOUT 600)
+  add_test(NAME slurm_batch
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_cluster_test.sh $<TARGET_FILE:keypose_app>
+                   ${PROJECT_SOURCE_DIR}/scripts/slurm-batch.sh ${CMAKE_CURRENT_BINARY_DIR}/slurm-test)
+  set_tests_properties(slurm_batch PROPERTIES ENVIRONMENT "${KEYPOSE_PY_TEST_ENV}" TIMEOUT 300
+                       SKIP_REGULAR_EXPRESSION "SKIP:" RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,345 @@
+"""keypose: key frames of human motion capture (BVH, ASF/AMC) for numpy users.
+
+The method of Li et al., "Key Frames Extraction of Human Motion Capture Data Based on Cosine
+Similarity", and the other selectors of the keypose C++ library, on motions read into numpy.
+
+    >>> import keypose
+    >>> m = keypose.read("02_01.bvh")
+    >>> ex = keypose.extract(m)            # the paper's cosine method, alpha 0.95
+    >>> ex.keys, ex.E                      # file frame numbers, the paper's error E
+
+Every long call (read, extract, positions, compare, write_*) releases the GIL, so threads
+extract different files in parallel. keypose.dask.batch runs whole datasets on a Dask cluster.
+See docs/python.md.
+"""
+
+from __future__ import annotations
+
+import numbers
+import os
+from typing import Iterable, Optional, Sequence
+
+from . import _keypose
+from ._keypose import Error, Extraction, Motion, Skeleton
+
+__all__ = [
+    "Error", "Motion", "Skeleton", "Extraction", "read", "extract", "similarity", "compare",
+    "selectors", "write_bvh", "render_svg", "write_report", "discover", "CMU_UNIT_CM",
+]
+
+#: Centimetres per skeleton unit of the CMU files (1/0.45 inch).
+CMU_UNIT_CM: float = _keypose.CMU_UNIT_CM
+
+# glTF export: bound once the glTF writer (another branch) is in the library; not offered until
+# then rather than as a function that cannot work.
+
+
+# -- argument checks: TypeError / ValueError that name the argument ------------------------------
+
+def _path(name: str, value) -> str:
+    if not isinstance(value, (str, os.PathLike)):
+        raise TypeError(f"{name}: expected a path (str or os.PathLike), got {type(value).__name__}")
+    return os.fspath(value)
+
+
+def _bool(name: str, value) -> bool:
+    if not isinstance(value, bool):
+        raise TypeError(f"{name}: expected True or False, got {type(value).__name__}")
+    return value
+
+
+def _int(name: str, value, lowest: Optional[int] = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name}: expected an int, got {type(value).__name__}")
+    value = int(value)
+    if lowest is not None and value < lowest:
+        raise ValueError(f"{name}: must be at least {lowest}, got {value}")
+    return value
+
+
+def _real(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name}: expected a number, got {type(value).__name__}")
+    value = float(value)
+    if value != value or value in (float("inf"), float("-inf")):
+        raise ValueError(f"{name}: must be finite, got {value}")
+    return value
+
+
+def _choice(name: str, value, allowed: Sequence[str]) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"{name}: expected a str, got {type(value).__name__}")
+    if value not in allowed:
+        raise ValueError(f"{name}: must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+    return value
+
+
+def _names(name: str, value) -> list:
+    if value is None:
+        return []
+    if isinstance(value, str) or not all(isinstance(v, str) for v in value):
+        raise TypeError(f"{name}: expected a list of str")
+    return list(value)
+
+
+def _motion(value) -> Motion:
+    if not isinstance(value, Motion):
+        raise TypeError(f"motion: expected a keypose.Motion, got {type(value).__name__}")
+    return value
+
+
+def _extraction(value) -> Extraction:
+    if not isinstance(value, Extraction):
+        raise TypeError(f"extraction: expected a keypose.Extraction, got {type(value).__name__}")
+    return value
+
+
+def _method_names() -> list:
+    return [s["name"] for s in _keypose.selectors()]
+
+
+# -- the API -------------------------------------------------------------------------------------
+
+def read(path, *, skeleton=None, strict: bool = False, fps: Optional[float] = None) -> Motion:
+    """Reads a motion file: .bvh, or .amc with its ASF skeleton.
+
+    Args:
+        path: the file (str or os.PathLike). The extension picks the reader.
+        skeleton: ASF skeleton for an .amc file; None: the subject's ASF beside it
+            (02_01.amc -> 02.asf).
+        strict: raise keypose.Error for what the reader accepts with a warning (whole surplus
+            frames after the Frames: count); False keeps them out and lists them in
+            Motion.warnings.
+        fps: frame rate for formats that store none (AMC); None: 120 (CMU).
+
+    Returns:
+        A Motion whose .channels is a read-only numpy view of the C++ buffer.
+
+    Raises:
+        OSError (FileNotFoundError, ...): the file cannot be read.
+        keypose.Error: the file is not valid; .file, .line, .column say where, .code what.
+    """
+    path = _path("path", path)
+    skeleton = None if skeleton is None else _path("skeleton", skeleton)
+    strict = _bool("strict", strict)
+    if fps is not None:
+        fps = _real("fps", fps)
+        if fps <= 0:
+            raise ValueError(f"fps: must be positive, got {fps}")
+    return _keypose.read(path, skeleton, fps, strict)
+
+
+def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys: Optional[int] = None,
+            ratio: Optional[float] = None, max_error_cm: Optional[float] = None, interp: str = "linear",
+            objective: str = "e", seed: int = 1, keep_tpose: bool = False,
+            exclude: Optional[Iterable[str]] = None, unwrap: bool = False, unit_cm: float = CMU_UNIT_CM,
+            max_segment: Optional[int] = None, angles: bool = False) -> Extraction:
+    """Key frames of a motion, its reconstruction from them and the error (`keypose extract`).
+
+    Args:
+        motion: a keypose.Motion (keypose.read, or Motion(channels, skeleton, frame_time)).
+        method: the key selector, one of keypose.selectors() names; "cosine" is the paper's.
+        alpha: cosine similarity threshold in (-1, 1): a frame whose similarity to the current
+            key drops below alpha becomes a key (method "cosine" without a key budget).
+        keys: key budget, exactly this many keys (>= 2; cosine: alpha found by bisection).
+        ratio: key budget as a percentage of the analysed frames, in (0, 100].
+        max_error_cm: error budget: the fewest keys whose joint position error stays under this
+            many centimetres on every frame and joint. Not with keys or ratio.
+        interp: how frames between keys are rebuilt: "linear" (the paper's) or "slerp".
+        objective: what method "optimal" minimises: "e" (the paper's E) or "position" (cm after
+            forward kinematics). "position" with another method is a ValueError.
+        seed: seed of the randomised selectors (kmeans, tsne).
+        keep_tpose: analyse a CMU T-pose frame 0 too (skipped by default).
+        exclude: joint names to drop from the feature vector; None or empty: the automatic
+            preset (the paper's eight minor joints on CMU files).
+        unwrap: linear interpolation unwraps Euler angles between keys.
+        unit_cm: centimetres per skeleton unit, for every cm number (default CMU, 2.54/0.45).
+        max_segment: objective "position": at most this many frames between two keys.
+        angles: also the angular error of every joint in to_dict()["error"] (a second pass).
+
+    Returns:
+        An Extraction: .keys (FILE frame numbers, int64), .E, .position_mean_cm/_max_cm,
+        per-joint .joint_mean_cm/.joint_max_cm, .reconstruction (a Motion), .to_dict() (the
+        JSON of `keypose extract --json`).
+
+    Raises:
+        TypeError / ValueError naming the argument; keypose.Error for what the library rejects
+        (e.g. a key count above the frame count, an unknown excluded joint).
+    """
+    motion = _motion(motion)
+    methods = _method_names()
+    method = _choice("method", method, methods)
+    alpha = _real("alpha", alpha)
+    if not -1.0 < alpha < 1.0:
+        raise ValueError(f"alpha: must be in (-1, 1), got {alpha}")
+    if keys is not None:
+        keys = _int("keys", keys, 2)
+    if ratio is not None:
+        ratio = _real("ratio", ratio)
+        if not 0.0 < ratio <= 100.0:
+            raise ValueError(f"ratio: must be in (0, 100], got {ratio}")
+    if keys is not None and ratio is not None:
+        raise ValueError("keys, ratio: two key budgets, give one")
+    if max_error_cm is not None:
+        max_error_cm = _real("max_error_cm", max_error_cm)
+        if max_error_cm <= 0:
+            raise ValueError(f"max_error_cm: must be positive, got {max_error_cm}")
+        if keys is not None or ratio is not None:
+            raise ValueError("max_error_cm: an error budget of its own, give it without keys/ratio")
+    interp = _choice("interp", interp, ("linear", "slerp"))
+    objective = _choice("objective", objective, ("e", "position"))
+    if objective == "position" and method != "optimal":
+        raise ValueError(f"objective: 'position' applies to method 'optimal' only, not {method!r}")
+    seed = _int("seed", seed, 0)
+    keep_tpose = _bool("keep_tpose", keep_tpose)
+    exclude = _names("exclude", exclude)
+    unwrap = _bool("unwrap", unwrap)
+    unit_cm = _real("unit_cm", unit_cm)
+    if unit_cm <= 0:
+        raise ValueError(f"unit_cm: must be positive, got {unit_cm}")
+    if max_segment is not None:
+        max_segment = _int("max_segment", max_segment, 1)
+        if objective != "position":
+            raise ValueError("max_segment: applies to objective 'position' only")
+    angles = _bool("angles", angles)
+    return _keypose.extract(motion, method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
+                            keep_tpose, exclude, unit_cm, max_segment or 0, angles)
+
+
+def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = None):
+    """Cosine similarity matrix of the feature vectors of chosen frames (the paper's Table 1).
+
+    Args:
+        motion: a keypose.Motion.
+        frames: file frame indices (0-based).
+        exclude: joints to drop from the feature vector; None: the automatic preset.
+
+    Returns:
+        An (n x n) float64 numpy array, entry [a, b] = cos(frame a, frame b).
+    """
+    motion = _motion(motion)
+    if isinstance(frames, (str, bytes)):
+        raise TypeError("frames: expected a sequence of int")
+    frames = [_int("frames", f, 0) for f in frames]
+    if not frames:
+        raise ValueError("frames: give at least one frame index")
+    return _keypose.similarity(motion, frames, _names("exclude", exclude))
+
+
+def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Iterable[str]] = None,
+            alpha: float = 0.95, interp: str = "linear", unwrap: bool = False, seed: int = 1,
+            unit_cm: float = CMU_UNIT_CM, keep_tpose: bool = False, objective: str = "e",
+            max_segment: Optional[int] = None) -> dict:
+    """Every selector at the same key count, side by side (`keypose compare --json`).
+
+    Args:
+        motion: a keypose.Motion.
+        keys: the key count of every method (>= 2); None: the cosine method's count at alpha.
+        methods: selector names (default all of keypose.selectors()).
+        alpha: cosine threshold that sets the default key count, in (-1, 1).
+        interp: "linear" or "slerp" reconstruction.
+        unwrap: linear: unwrap Euler angles between keys.
+        seed: seed of the randomised selectors.
+        unit_cm: centimetres per skeleton unit.
+        keep_tpose: analyse a CMU T-pose frame 0 too.
+        objective: what the optimal row minimises, "e" or "position".
+        max_segment: the optimal row with objective "position": longest segment, frames.
+
+    Returns:
+        The dict of `keypose compare --json`: file, keys, keys_from, frames, methods (a row per
+        method: key_count, paper_E, position_mean_cm, ..., keys as file frames).
+    """
+    motion = _motion(motion)
+    if keys is not None:
+        keys = _int("keys", keys, 2)
+    known = _method_names()
+    methods = _names("methods", methods)
+    for m in methods:
+        _choice("methods", m, known)
+    alpha = _real("alpha", alpha)
+    if not -1.0 < alpha < 1.0:
+        raise ValueError(f"alpha: must be in (-1, 1), got {alpha}")
+    interp = _choice("interp", interp, ("linear", "slerp"))
+    objective = _choice("objective", objective, ("e", "position"))
+    unit_cm = _real("unit_cm", unit_cm)
+    if unit_cm <= 0:
+        raise ValueError(f"unit_cm: must be positive, got {unit_cm}")
+    if max_segment is not None:
+        max_segment = _int("max_segment", max_segment, 1)
+    return _keypose.compare(motion, keys, methods, alpha, interp, _bool("unwrap", unwrap), _int("seed", seed, 0),
+                            unit_cm, _bool("keep_tpose", keep_tpose), objective, max_segment or 0)
+
+
+def selectors() -> list:
+    """The key selectors: a list of {"name", "description"} dicts (what extract(method=...) takes)."""
+    return _keypose.selectors()
+
+
+def write_bvh(motion: Motion, path, *, decimals: int = 6) -> None:
+    """Writes a motion (e.g. Extraction.reconstruction) as a BVH file, atomically.
+
+    Args:
+        motion: a keypose.Motion.
+        path: the output file.
+        decimals: digits after the decimal point, 0..16; 17 writes every value exactly.
+    """
+    motion = _motion(motion)
+    decimals = _int("decimals", decimals, 0)
+    if decimals > 17:
+        raise ValueError(f"decimals: must be 0..17, got {decimals}")
+    _keypose.write_bvh(motion, _path("path", path), decimals)
+
+
+def render_svg(extraction: Extraction, path=None, *, view: str = "auto", up: str = "auto",
+               per_row: int = 10, height: float = 160.0) -> str:
+    """The key poses side by side as stick figures, an SVG (what `keypose render` draws).
+
+    Args:
+        extraction: a keypose.Extraction.
+        path: also write the SVG to this file when given.
+        view: "auto", "front" or "side".
+        up: the skeleton's up axis, "auto", "y" or "z".
+        per_row: poses per row before wrapping (0: one row).
+        height: pixels for the motion's whole vertical extent.
+
+    Returns:
+        The SVG text.
+    """
+    extraction = _extraction(extraction)
+    path = None if path is None else _path("path", path)
+    height = _real("height", height)
+    if height <= 0:
+        raise ValueError(f"height: must be positive, got {height}")
+    return _keypose.render_svg(extraction, path, _choice("view", view, ("auto", "front", "side")),
+                               _choice("up", up, ("auto", "y", "z")), _int("per_row", per_row, 0), height)
+
+
+def write_report(extraction: Extraction, path, *, up: str = "auto", title: str = "") -> None:
+    """Writes one self-contained HTML file: summary, key strip, error per frame, a player of the
+    original and the reconstruction (the page of `keypose report`, without its comparison plots).
+
+    Args:
+        extraction: a keypose.Extraction.
+        path: the .html file to write.
+        up: the skeleton's up axis, "auto", "y" or "z".
+        title: the page title (default "keypose: FILE").
+    """
+    extraction = _extraction(extraction)
+    if not isinstance(title, str):
+        raise TypeError(f"title: expected a str, got {type(title).__name__}")
+    _keypose.write_report(extraction, _path("path", path), _choice("up", up, ("auto", "y", "z")), title)
+
+
+def discover(inputs) -> list:
+    """The motion files of a batch, as `keypose batch` finds and names them.
+
+    Args:
+        inputs: files and folders (folders searched recursively for .bvh/.amc).
+
+    Returns:
+        A list of (path, name) tuples in the batch's sorted order; NAME.json is the result's
+        name in a batch output folder.
+    """
+    if isinstance(inputs, (str, os.PathLike)):
+        inputs = [inputs]
+    return _keypose.discover([_path("inputs", p) for p in inputs])

@@ -1,0 +1,80 @@
+"""Whole datasets on a Dask `distributed` cluster: the rows of `keypose batch`'s summary.
+
+    >>> from distributed import Client
+    >>> import keypose.dask
+    >>> rows = keypose.dask.batch(["../shared/data/cmu"], client=Client("tcp://scheduler:8786"))
+
+Each file is one task (read + extract on a worker, in that worker's process); the rows come back
+in the batch's sorted order, with the columns of summary.json (docs/batch.md). Nothing is
+written: the rows are returned. docs/scale.md says how to point this at a real cluster.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Iterable, Optional
+
+import keypose
+
+__all__ = ["batch", "extract_row"]
+
+
+def extract_row(path: str, name: str, extract_options: dict) -> dict:
+    """One summary row of `keypose batch` for one file: read + extract, or the file's error.
+
+    Runs on a worker; returns plain data (picklable) only.
+    """
+    start = time.perf_counter()
+    row = {"file": path, "result": name + ".json", "status": "ok", "frames": None, "keys": None,
+           "ratio_pct": None, "paper_E": None, "position_mean_cm": None, "position_max_cm": None,
+           "time_ms": None, "error": None}
+    try:
+        ex = keypose.extract(keypose.read(path), **extract_options)
+    except (keypose.Error, OSError) as e:  # a bad file is that file's row, the rest goes on
+        row.update(status="error", error=str(e), time_ms=(time.perf_counter() - start) * 1000.0)
+        return row
+    result = ex.to_dict()
+    error = result["error"]
+    row.update(frames=result["frames"], keys=result["key_count"], ratio_pct=result["compression_ratio_pct"],
+               paper_E=error["paper_E"], position_mean_cm=error.get("position_mean_cm"),
+               position_max_cm=error.get("position_max_cm"), time_ms=(time.perf_counter() - start) * 1000.0)
+    return row
+
+
+def batch(paths: Iterable[str], client=None, **extract_options) -> list:
+    """Maps keypose.extract over the motion files under paths on a distributed cluster.
+
+    Args:
+        paths: files and folders, as `keypose batch INPUTS...` takes them (keypose.discover).
+            Every worker must see the files at the same paths (a shared file system).
+        client: a distributed.Client; None: the current default client (distributed.get_client()),
+            which raises ValueError when there is none.
+        **extract_options: keyword arguments of keypose.extract (method, alpha, keys, ratio, ...),
+            checked here once before any task is sent.
+
+    Returns:
+        A list of dicts, one per file in the batch's order, with the summary.json row keys: file,
+        result, status ("ok" or "error"), frames, keys, ratio_pct, paper_E, position_mean_cm,
+        position_max_cm, time_ms, error.
+    """
+    from distributed import get_client
+
+    if client is None:
+        client = get_client()
+    if isinstance(paths, str):
+        paths = [paths]
+    inputs = keypose.discover(list(paths))
+    # Fail on a bad option here, not in every task: a two-frame motion accepts any valid option.
+    _check_options(extract_options)
+    futures = client.map(extract_row, [p for p, _ in inputs], [n for _, n in inputs],
+                         [extract_options] * len(inputs), pure=False)
+    return client.gather(futures)
+
+
+def _check_options(options: dict) -> None:
+    import inspect
+
+    known = set(inspect.signature(keypose.extract).parameters) - {"motion"}
+    unknown = sorted(set(options) - known)
+    if unknown:
+        raise TypeError(f"batch: unknown extract option(s) {', '.join(unknown)} (known: {', '.join(sorted(known))})")

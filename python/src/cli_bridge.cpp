@@ -1,0 +1,36 @@
+// Temporary: forwards to the CLI's extraction tail (keypose::cli::apply_error_budget,
+// position_stats, extraction_json) until issue 17 moves it into the library. Nothing else in the
+// Python module includes src/cli.
+
+#include "cli_bridge.h"
+
+#include <utility>
+
+#include "extract_common.h"
+#include "position_common.h"
+
+namespace keypose::python {
+
+namespace {
+// The CLI functions take a whole ExtractRun; the extraction is moved in and back out (no copy).
+cli::ExtractRun as_run(const std::string& file, Extraction& ex) {
+  return cli::ExtractRun{file, LoadedMotion{}, std::move(ex)};
+}
+}  // namespace
+
+Result<void> apply_error_budget(const std::string& file, Extraction& ex, const ExtractOptions& options,
+                                double max_cm, double unit_cm) {
+  cli::ExtractRun run = as_run(file, ex);
+  auto ok = cli::apply_error_budget(run, options, max_cm, unit_cm);
+  ex = std::move(run.extraction);
+  return ok;
+}
+
+std::string extraction_json_text(const std::string& file, Extraction& ex, double unit_cm, bool angles) {
+  cli::ExtractRun run = as_run(file, ex);
+  const std::string text = cli::extraction_json(run, cli::position_stats(run, unit_cm, angles)).dump(2);
+  ex = std::move(run.extraction);
+  return text;
+}
+
+}  // namespace keypose::python

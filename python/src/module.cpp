@@ -1,0 +1,860 @@
+// keypose._keypose: the C++ half of the Python package (python/keypose/__init__.py is the public
+// face, with the argument checks and the docstrings). Binds include/keypose/*.h; the extraction
+// tail that is still in the CLI is reached through cli_bridge.h only. Every call that reads,
+// extracts, poses or writes releases the GIL, so threads run extractions side by side.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cli_bridge.h"
+#include "keypose/batch.h"
+#include "keypose/bvh.h"
+#include "keypose/features.h"
+#include "keypose/io.h"
+#include "keypose/kinematics.h"
+#include "keypose/load.h"
+#include "keypose/pipeline.h"
+#include "keypose/position_error.h"
+#include "keypose/render.h"
+#include "keypose/report.h"
+#include "keypose/select.h"
+#include "keypose/tpose.h"
+
+namespace py = pybind11;
+namespace kp = keypose;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+// keypose.Error for a located error, OSError (FileNotFoundError, ...) for an I/O one. The type
+// is looked up in the module each time rather than kept in a static (no global state).
+[[noreturn]] void raise_error(const kp::Error& e) {
+  py::object exc;
+  if (e.code == kp::ErrorCode::kIo) {
+    std::error_code ec;
+    const std::filesystem::path p = e.file;
+    int err = EIO;
+    if (!e.file.empty() && !std::filesystem::exists(p, ec)) err = ENOENT;
+    else if (!e.file.empty() && std::filesystem::is_directory(p, ec)) err = EISDIR;
+    // OSError(errno, text, filename) becomes FileNotFoundError / IsADirectoryError by itself.
+    exc = py::module_::import("builtins").attr("OSError")(err, e.located_message(), e.file);
+  } else {
+    exc = py::module_::import("keypose._keypose").attr("Error")(e.located_message());
+  }
+  exc.attr("file") = e.file.empty() ? py::object(py::none()) : py::object(py::str(e.file));
+  exc.attr("line") = e.line == 0 ? py::object(py::none()) : py::object(py::int_(e.line));
+  exc.attr("column") = e.column == 0 ? py::object(py::none()) : py::object(py::int_(e.column));
+  exc.attr("code") = kp::error_code_name(e.code);
+  exc.attr("message") = e.message;
+  PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(exc.ptr())), exc.ptr());
+  throw py::error_already_set();
+}
+
+[[noreturn]] void raise_value(const std::string& text) { throw py::value_error(text); }
+
+// ---------------------------------------------------------------------------------------------
+// Motion and Skeleton
+
+// A motion as Python sees it: shared so that the channel array, an Extraction and the Motion
+// object can all keep the same C++ buffer alive. Never changed after construction (the channel
+// array is read-only), so threads may read it while another extracts from it.
+struct PyMotion {
+  std::shared_ptr<const kp::Motion> motion;
+  std::string path;  // the file it was read from, as given ("" when built from arrays)
+};
+
+py::list joint_names(const kp::Skeleton& s) {
+  py::list out;
+  for (const kp::Joint& j : s.joints) out.append(j.name);
+  return out;
+}
+
+py::array_t<std::int64_t> joint_parents(const kp::Skeleton& s) {
+  py::array_t<std::int64_t> out(static_cast<py::ssize_t>(s.joints.size()));
+  auto w = out.mutable_unchecked<1>();
+  for (std::size_t j = 0; j < s.joints.size(); ++j) w(static_cast<py::ssize_t>(j)) = s.joints[j].parent;
+  return out;
+}
+
+py::array_t<double> joint_offsets(const kp::Skeleton& s) {
+  py::array_t<double> out({static_cast<py::ssize_t>(s.joints.size()), py::ssize_t{3}});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t j = 0; j < s.joints.size(); ++j) {
+    const auto r = static_cast<py::ssize_t>(j);
+    w(r, 0) = s.joints[j].offset.x;
+    w(r, 1) = s.joints[j].offset.y;
+    w(r, 2) = s.joints[j].offset.z;
+  }
+  return out;
+}
+
+// One (joint name, channel name) pair per column of the channel matrix.
+py::list channel_layout(const kp::Skeleton& s) {
+  py::list out;
+  for (const kp::Joint& j : s.joints)
+    for (kp::ChannelType c : j.channels) out.append(py::make_tuple(j.name, kp::channel_name(c)));
+  return out;
+}
+
+py::list joint_channels(const kp::Skeleton& s) {
+  py::list out;
+  for (const kp::Joint& j : s.joints) {
+    py::list names;
+    for (kp::ChannelType c : j.channels) names.append(kp::channel_name(c));
+    out.append(names);
+  }
+  return out;
+}
+
+py::list end_sites(const kp::Skeleton& s) {
+  py::list out;
+  for (const kp::Joint& j : s.joints) {
+    py::list sites;
+    for (const kp::Vec3& v : j.end_sites) sites.append(py::make_tuple(v.x, v.y, v.z));
+    out.append(sites);
+  }
+  return out;
+}
+
+kp::Vec3 to_vec3(const py::handle& h, const char* what) {
+  const auto seq = py::cast<std::vector<double>>(h);
+  if (seq.size() != 3) raise_value(fmt::format("{}: expected 3 numbers, got {}", what, seq.size()));
+  for (double v : seq)
+    if (!std::isfinite(v)) raise_value(fmt::format("{}: values must be finite", what));
+  return {seq[0], seq[1], seq[2]};
+}
+
+// A skeleton from plain lists, checked as the readers check files: parents before children,
+// known channel names, finite offsets.
+kp::Skeleton make_skeleton(const std::vector<std::string>& names, const std::vector<long long>& parents,
+                           const py::sequence& offsets, const std::vector<std::vector<std::string>>& channels,
+                           const std::optional<py::sequence>& sites) {
+  const std::size_t n = names.size();
+  if (n == 0) raise_value("names: a skeleton needs at least one joint");
+  if (parents.size() != n) raise_value(fmt::format("parents: {} entries for {} joints", parents.size(), n));
+  if (py::len(offsets) != n) raise_value(fmt::format("offsets: {} entries for {} joints", py::len(offsets), n));
+  if (channels.size() != n) raise_value(fmt::format("channels: {} entries for {} joints", channels.size(), n));
+  if (sites && py::len(*sites) != n) raise_value(fmt::format("end_sites: {} entries for {} joints", py::len(*sites), n));
+  kp::Skeleton s;
+  std::size_t column = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    kp::Joint joint;
+    joint.name = names[j];
+    if (parents[j] < -1 || parents[j] >= static_cast<long long>(j))
+      raise_value(fmt::format("parents[{}] = {}: a parent must be -1 or an earlier joint", j, parents[j]));
+    joint.parent = static_cast<int>(parents[j]);
+    joint.offset = to_vec3(offsets[j], fmt::format("offsets[{}]", j).c_str());
+    for (const std::string& c : channels[j]) {
+      auto type = kp::parse_channel_name(c);
+      if (!type) raise_value(fmt::format("channels[{}]: \"{}\" is not a BVH channel (Xposition ... Zrotation)", j, c));
+      joint.channels.push_back(*type);
+    }
+    joint.first_channel = column;
+    column += joint.channels.size();
+    if (sites) {
+      for (const py::handle& v : py::cast<py::sequence>((*sites)[j]))
+        joint.end_sites.push_back(to_vec3(v, fmt::format("end_sites[{}]", j).c_str()));
+    }
+    s.joints.push_back(std::move(joint));
+  }
+  return s;
+}
+
+// The channels as a read-only (frames x channels) view of the C++ buffer; base keeps it alive.
+py::array channel_view(const kp::Motion& m, const py::object& base) {
+  const auto rows = static_cast<py::ssize_t>(m.frames);
+  const auto cols = static_cast<py::ssize_t>(m.channels());
+  const auto item = static_cast<py::ssize_t>(sizeof(double));
+  py::array_t<double> view({rows, cols}, {cols * item, item}, m.values.data(), base);
+  view.attr("setflags")(py::arg("write") = false);
+  return view;
+}
+
+// A motion from a (frames x channels) float64 array (copied) and a skeleton.
+std::shared_ptr<kp::Motion> motion_from_array(const py::array& channels, kp::Skeleton skeleton, double frame_time,
+                                              kp::SourceFormat format) {
+  if (channels.ndim() != 2)
+    raise_value(fmt::format("channels: expected a 2-D (frames x channels) array, got {} dimensions", channels.ndim()));
+  const auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(channels);
+  if (!values) throw py::type_error("channels: expected an array of numbers");
+  const std::size_t width = skeleton.channel_count();
+  if (static_cast<std::size_t>(values.shape(1)) != width)
+    raise_value(fmt::format("channels: {} columns, the skeleton has {} channels", values.shape(1), width));
+  if (!(frame_time > 0.0) || !std::isfinite(frame_time))
+    raise_value(fmt::format("frame_time: must be a positive number of seconds, got {}", frame_time));
+  auto m = std::make_shared<kp::Motion>();
+  m->skeleton = std::move(skeleton);
+  m->frame_time = frame_time;
+  m->frames = static_cast<std::size_t>(values.shape(0));
+  m->values.assign(values.data(), values.data() + values.size());
+  m->format = format;
+  for (std::size_t i = 0; i < m->values.size(); ++i) {
+    if (!std::isfinite(m->values[i]))
+      raise_value(fmt::format("channels: value at frame {}, column {} is not finite", i / std::max<std::size_t>(width, 1),
+                              i % std::max<std::size_t>(width, 1)));
+  }
+  return m;
+}
+
+kp::SourceFormat parse_format(const std::string& name) {
+  if (name == "bvh") return kp::SourceFormat::kBvh;
+  if (name == "asf/amc") return kp::SourceFormat::kAsfAmc;
+  return kp::SourceFormat::kUnknown;
+}
+
+py::tuple skeleton_state(const kp::Skeleton& s) {
+  py::list offsets;
+  py::list parents;
+  for (const kp::Joint& j : s.joints) {
+    offsets.append(py::make_tuple(j.offset.x, j.offset.y, j.offset.z));
+    parents.append(j.parent);
+  }
+  return py::make_tuple(joint_names(s), parents, offsets, joint_channels(s), end_sites(s));
+}
+
+kp::Skeleton skeleton_from_state(const py::tuple& t) {
+  if (t.size() != 5) raise_value("Skeleton state: expected 5 items");
+  return make_skeleton(py::cast<std::vector<std::string>>(t[0]), py::cast<std::vector<long long>>(t[1]),
+                       py::cast<py::sequence>(t[2]), py::cast<std::vector<std::vector<std::string>>>(t[3]),
+                       py::cast<py::sequence>(t[4]));
+}
+
+py::tuple motion_state(const PyMotion& m) {
+  const kp::Motion& mo = *m.motion;
+  py::array_t<double> values({static_cast<py::ssize_t>(mo.frames), static_cast<py::ssize_t>(mo.channels())});
+  std::copy(mo.values.begin(), mo.values.end(), values.mutable_data());
+  return py::make_tuple(skeleton_state(mo.skeleton), values, mo.frame_time, kp::source_format_name(mo.format), m.path);
+}
+
+PyMotion motion_from_state(const py::tuple& t) {
+  if (t.size() != 5) raise_value("Motion state: expected 5 items");
+  auto m = motion_from_array(py::cast<py::array>(t[1]), skeleton_from_state(py::cast<py::tuple>(t[0])),
+                             py::cast<double>(t[2]), parse_format(py::cast<std::string>(t[3])));
+  return PyMotion{std::move(m), py::cast<std::string>(t[4])};
+}
+
+// (F x J x 3) joint positions of the given frames by the library's forward kinematics.
+py::array_t<double> positions(const PyMotion& pm, const std::optional<std::vector<long long>>& frames) {
+  const kp::Motion& m = *pm.motion;
+  std::vector<std::size_t> rows;
+  if (frames) {
+    for (long long f : *frames) {
+      if (f < 0 || static_cast<std::size_t>(f) >= m.frames)
+        raise_value(fmt::format("frames: frame {} is outside 0..{}", f, m.frames == 0 ? 0 : m.frames - 1));
+      rows.push_back(static_cast<std::size_t>(f));
+    }
+  } else {
+    rows.resize(m.frames);
+    for (std::size_t f = 0; f < m.frames; ++f) rows[f] = f;
+  }
+  const std::size_t joints = m.skeleton.joints.size();
+  py::array_t<double> out(
+      {static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(joints), py::ssize_t{3}});
+  double* dst = out.mutable_data();
+  {
+    py::gil_scoped_release nogil;
+    std::vector<kp::Vec3> points(kp::fk_point_count(m.skeleton));
+    std::vector<kp::Mat3> rotations(joints);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      kp::forward_kinematics(m.skeleton, m.frame(rows[i]), points, rotations);
+      for (std::size_t j = 0; j < joints; ++j) {
+        double* p = dst + (i * joints + j) * 3;
+        p[0] = points[j].x;
+        p[1] = points[j].y;
+        p[2] = points[j].z;
+      }
+    }
+  }
+  return out;
+}
+
+PyMotion read_motion(const std::string& path, const std::optional<std::string>& skeleton,
+                     const std::optional<double>& fps, bool strict) {
+  kp::LoadOptions options;
+  if (skeleton) options.skeleton = *skeleton;
+  options.fps = fps;
+  kp::Result<kp::LoadedMotion> loaded;
+  {
+    py::gil_scoped_release nogil;
+    loaded = kp::load_motion(path, options);
+  }
+  if (!loaded) raise_error(loaded.error());
+  if (strict && !loaded->motion.warnings.empty()) raise_error(loaded->motion.warnings.front());
+  return PyMotion{std::make_shared<kp::Motion>(std::move(loaded->motion)), path};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Extraction
+
+// Per-joint and per-frame position error in cm, computed on first use (it costs two passes of
+// forward kinematics, which extract() itself does not need beyond the summary in the JSON).
+struct PositionArrays {
+  std::vector<double> joint_mean_cm, joint_max_cm, frame_mean_cm, frame_max_cm;
+};
+
+PositionArrays position_arrays(const kp::Motion& original, const kp::Motion& rebuilt, double unit_cm) {
+  const std::vector<kp::Vec3> a = kp::world_positions(original);
+  const std::vector<kp::Vec3> b = kp::world_positions(rebuilt);
+  const std::size_t points = kp::fk_point_count(original.skeleton);
+  const std::size_t joints = original.skeleton.joints.size();
+  PositionArrays out;
+  out.joint_mean_cm.assign(joints, 0.0);
+  out.joint_max_cm.assign(joints, 0.0);
+  out.frame_mean_cm.assign(original.frames, 0.0);
+  out.frame_max_cm.assign(original.frames, 0.0);
+  for (std::size_t f = 0; f < original.frames; ++f) {
+    for (std::size_t j = 0; j < joints; ++j) {
+      const kp::Vec3& p = a[f * points + j];
+      const kp::Vec3& q = b[f * points + j];
+      const double d = std::sqrt((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) + (p.z - q.z) * (p.z - q.z)) *
+                       unit_cm;
+      out.joint_mean_cm[j] += d;
+      out.joint_max_cm[j] = std::max(out.joint_max_cm[j], d);
+      out.frame_mean_cm[f] += d;
+      out.frame_max_cm[f] = std::max(out.frame_max_cm[f], d);
+    }
+    if (joints > 0) out.frame_mean_cm[f] /= static_cast<double>(joints);
+  }
+  if (original.frames > 0)
+    for (double& v : out.joint_mean_cm) v /= static_cast<double>(original.frames);
+  return out;
+}
+
+struct PyExtraction {
+  std::string json_text;                         // exactly `keypose extract --json`
+  Json json;                                     // the same, parsed
+  std::shared_ptr<const kp::Motion> analysed;    // the analysed frames
+  std::shared_ptr<const kp::Motion> rebuilt;     // their reconstruction from the keys
+  std::string path;                              // of the motion extracted from
+  std::vector<std::size_t> key_rows;             // keys as analysed rows
+  std::size_t first_frame = 0;                   // file frame = analysed row + first_frame
+  double unit_cm = kp::kCmuUnitCm;
+  std::shared_ptr<std::mutex> cache_mutex = std::make_shared<std::mutex>();
+  std::shared_ptr<std::optional<PositionArrays>> cache = std::make_shared<std::optional<PositionArrays>>();
+
+  const PositionArrays& arrays() {
+    py::gil_scoped_release nogil;  // before the lock: a thread holding it may be waiting for the GIL
+    std::lock_guard lock(*cache_mutex);
+    if (!*cache) *cache = position_arrays(*analysed, *rebuilt, unit_cm);
+    return **cache;
+  }
+};
+
+py::object json_to_python(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+template <typename T>
+py::array_t<T> to_numpy(const std::vector<T>& v) {
+  py::array_t<T> out(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+py::array_t<std::int64_t> to_numpy_index(const std::vector<std::size_t>& v) {
+  py::array_t<std::int64_t> out(static_cast<py::ssize_t>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) out.mutable_data()[i] = static_cast<std::int64_t>(v[i]);
+  return out;
+}
+
+// The arguments of keypose.extract, already checked by the Python wrapper.
+struct ExtractArgs {
+  std::string method = "cosine";
+  double alpha = 0.95;
+  std::optional<std::size_t> keys;
+  std::optional<double> ratio;
+  std::optional<double> max_error_cm;
+  std::string interp = "linear";
+  bool unwrap = false;
+  std::string objective = "e";
+  std::uint64_t seed = 1;
+  bool keep_tpose = false;
+  std::vector<std::string> exclude;
+  double unit_cm = kp::kCmuUnitCm;
+  std::size_t max_segment = 0;
+  bool angles = false;
+};
+
+// The library options, as the CLI's to_extract_options maps its flags.
+kp::ExtractOptions to_options(const ExtractArgs& a) {
+  kp::ExtractOptions o;
+  o.features.exclude_joints = a.exclude;
+  o.keep_tpose = a.keep_tpose;
+  o.method = a.method;
+  o.selection.cosine.alpha = a.alpha;
+  o.selection.seed = a.seed;
+  o.selection.key_count = a.keys;
+  o.ratio_pct = a.ratio;
+  o.reconstruct.interpolation = a.interp == "slerp" ? kp::Interpolation::kSlerp : kp::Interpolation::kLinear;
+  o.reconstruct.unwrap_angles = a.unwrap;
+  if (a.objective == "position") o.selection.objective = kp::SelectionRequest::Objective::kPosition;
+  o.selection.reconstruct = o.reconstruct;
+  o.selection.unit_cm = a.unit_cm;
+  o.selection.max_segment = a.max_segment;
+  return o;
+}
+
+PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
+  const kp::ExtractOptions options = to_options(args);
+  PyExtraction out;
+  std::optional<kp::Error> error;
+  {
+    py::gil_scoped_release nogil;
+    auto ex = kp::extract_keys(*pm.motion, options);
+    if (ex && args.max_error_cm) {
+      if (auto ok = kp::python::apply_error_budget(pm.path, *ex, options, *args.max_error_cm, args.unit_cm); !ok)
+        ex = std::unexpected(ok.error());
+    }
+    if (!ex) {
+      error = ex.error();
+      if (error->file.empty()) error->file = pm.path;
+    } else {
+      out.json_text = kp::python::extraction_json_text(pm.path, *ex, args.unit_cm, args.angles);
+      out.json = Json::parse(out.json_text);
+      out.key_rows = ex->selection.keys;
+      out.first_frame = ex->first_frame;
+      out.analysed = std::make_shared<kp::Motion>(std::move(ex->analysed));
+      out.rebuilt = std::make_shared<kp::Motion>(std::move(ex->reconstructed));
+      out.path = pm.path;
+      out.unit_cm = args.unit_cm;
+    }
+  }
+  if (error) raise_error(*error);
+  return out;
+}
+
+py::tuple extraction_state(const PyExtraction& e) {
+  return py::make_tuple(e.json_text, motion_state(PyMotion{e.analysed, e.path}), motion_state(PyMotion{e.rebuilt, e.path}),
+                        e.key_rows, e.first_frame, e.unit_cm, e.path);
+}
+
+PyExtraction extraction_from_state(const py::tuple& t) {
+  if (t.size() != 7) raise_value("Extraction state: expected 7 items");
+  PyExtraction e;
+  e.json_text = py::cast<std::string>(t[0]);
+  e.json = Json::parse(e.json_text);
+  e.analysed = motion_from_state(py::cast<py::tuple>(t[1])).motion;
+  e.rebuilt = motion_from_state(py::cast<py::tuple>(t[2])).motion;
+  e.key_rows = py::cast<std::vector<std::size_t>>(t[3]);
+  e.first_frame = py::cast<std::size_t>(t[4]);
+  e.unit_cm = py::cast<double>(t[5]);
+  e.path = py::cast<std::string>(t[6]);
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// similarity, compare
+
+py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>& frames,
+                               const std::vector<std::string>& exclude) {
+  const kp::Motion& m = *pm.motion;
+  std::vector<std::size_t> rows;
+  for (long long f : frames) {
+    if (f < 0 || static_cast<std::size_t>(f) >= m.frames)
+      raise_value(fmt::format("frames: frame {} is outside 0..{}", f, m.frames == 0 ? 0 : m.frames - 1));
+    rows.push_back(static_cast<std::size_t>(f));
+  }
+  kp::FeatureOptions fo;
+  fo.exclude_joints = exclude;
+  kp::Result<kp::FeatureMatrix> features;
+  {
+    py::gil_scoped_release nogil;
+    features = kp::extract_features(m, rows, fo);
+  }
+  if (!features) {
+    kp::Error e = features.error();
+    if (e.file.empty()) e.file = pm.path;
+    raise_error(e);
+  }
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  py::array_t<double> out({n, n});
+  auto w = out.mutable_unchecked<2>();
+  for (py::ssize_t a = 0; a < n; ++a)
+    for (py::ssize_t b = 0; b < n; ++b)
+      w(a, b) = kp::cosine_similarity(features->row(static_cast<std::size_t>(a)), features->row(static_cast<std::size_t>(b)));
+  return out;
+}
+
+// The rows of `keypose compare --json`: every method at one key count (the cosine method's at
+// alpha unless keys is given), by the library's extract_keys and position_error.
+py::object compare(const PyMotion& pm, std::optional<std::size_t> keys, const std::vector<std::string>& methods_in,
+                   const ExtractArgs& base) {
+  std::vector<std::string> methods = methods_in;
+  if (methods.empty())
+    for (const kp::SelectorInfo& s : kp::selectors()) methods.emplace_back(s.name);
+  Json j;
+  std::optional<kp::Error> error;
+  {
+    py::gil_scoped_release nogil;
+    auto run = [&](const std::string& method, std::optional<std::size_t> count) {
+      ExtractArgs a = base;
+      a.method = method;
+      a.keys = count;
+      if (method != "optimal") a.objective = "e", a.max_segment = 0;
+      return kp::extract_keys(*pm.motion, to_options(a));
+    };
+    std::size_t budget = keys.value_or(0);
+    if (!keys) {
+      auto cosine = run("cosine", std::nullopt);
+      if (!cosine) error = cosine.error();
+      else budget = cosine->selection.keys.size();
+    }
+    j["file"] = pm.path;
+    j["keys"] = budget;
+    j["keys_from"] = keys ? std::string("--keys") : fmt::format("cosine at alpha {}", base.alpha);
+    j["interpolation"] = base.interp;
+    j["unwrap"] = base.unwrap;
+    j["unit_cm"] = base.unit_cm;
+    Json rows = Json::array();
+    for (const std::string& m : methods) {
+      if (error) break;
+      const auto start = std::chrono::steady_clock::now();
+      auto ex = run(m, (m == "cosine" && !keys) ? std::nullopt : std::optional<std::size_t>(budget));
+      const auto stop = std::chrono::steady_clock::now();
+      if (!ex) {
+        error = ex.error();
+        break;
+      }
+      if (j.find("frames") == j.end()) {
+        j["frames"] = ex->analysed.frames;
+        j["frames_in_file"] = ex->frames_in_file;
+      }
+      auto pos = kp::position_error(ex->analysed, ex->reconstructed, {.unit_cm = base.unit_cm});
+      if (!pos) {
+        error = pos.error();
+        break;
+      }
+      Json r;
+      r["method"] = m;
+      r["key_count"] = ex->selection.keys.size();
+      r["compression_ratio_pct"] = ex->compression_ratio_pct();
+      r["paper_E"] = ex->paper_E;
+      r["feature_E"] = ex->feature_E;
+      r["position_mean_cm"] = pos->mean_cm;
+      r["position_rms_cm"] = pos->rms_cm;
+      r["position_max_cm"] = pos->max_cm;
+      r["position_p95_cm"] = pos->p95_cm;
+      r["worst"] = {{"frame", ex->file_frame(pos->worst.frame)}, {"joint", pos->worst.joint_name}, {"cm", pos->worst.cm}};
+      r["angle_mean_deg"] = pos->angle_mean_deg;
+      r["angle_max_deg"] = pos->angle_max_deg;
+      r["select_ms"] = ex->timing.select_ms;
+      r["time_ms"] = std::chrono::duration<double, std::milli>(stop - start).count();
+      Json params = Json::object();
+      for (const auto& [name, value] : ex->selection.params) params[name] = value;
+      r["params"] = params;
+      r["keys"] = ex->file_keys();
+      rows.push_back(std::move(r));
+    }
+    j["methods"] = std::move(rows);
+  }
+  if (error) {
+    if (error->file.empty()) error->file = pm.path;
+    raise_error(*error);
+  }
+  return json_to_python(j);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Drawings and the report
+
+kp::UpChoice up_of(const kp::Skeleton& s, const std::string& up) {
+  auto request = kp::parse_up(up);
+  if (!request) raise_value(fmt::format("up: must be \"auto\", \"y\" or \"z\", not \"{}\"", up));
+  return kp::resolve_up(s, *request);
+}
+
+kp::View view_of(const std::string& view) {
+  auto v = kp::parse_view(view);
+  if (!v) raise_value(fmt::format("view: must be \"auto\", \"front\" or \"side\", not \"{}\"", view));
+  return *v;
+}
+
+std::vector<kp::StripPose> strip_poses(const PyExtraction& e) {
+  std::vector<kp::StripPose> poses;
+  for (std::size_t k : e.key_rows) {
+    const std::size_t f = k + e.first_frame;
+    poses.push_back({k, f, static_cast<double>(f) * e.analysed->frame_time});
+  }
+  return poses;
+}
+
+std::string file_label(const PyExtraction& e) {
+  return e.path.empty() ? std::string("motion") : std::filesystem::path(e.path).filename().string();
+}
+
+// The key poses as an SVG strip (what `keypose render` draws); written to path when given.
+std::string render_svg(const PyExtraction& e, const std::optional<std::string>& path, const std::string& view,
+                       const std::string& up, std::size_t per_row, double height) {
+  const kp::View v = view_of(view);
+  const kp::UpChoice u = up_of(e.analysed->skeleton, up);
+  kp::Result<std::string> svg;
+  kp::Result<void> written;
+  {
+    py::gil_scoped_release nogil;
+    const kp::PoseTrack track = kp::pose_track(*e.analysed, {}, u.up);
+    const auto poses = strip_poses(e);
+    kp::KeyStripOptions strip;
+    strip.view = v;
+    strip.per_row = per_row;
+    strip.figure_height_px = height;
+    strip.title = fmt::format("{}: {} key poses of {} frames ({})", file_label(e), poses.size(), e.analysed->frames,
+                              e.json.value("method", std::string()));
+    svg = kp::key_strip_svg(track, poses, strip);
+    if (svg && path) written = kp::write_file_atomic(*path, *svg);
+  }
+  if (!svg) raise_error(svg.error());
+  if (!written) raise_error(written.error());
+  return *svg;
+}
+
+// A self-contained HTML report: summary, key strip, position error per frame, and the player
+// with the original and the reconstruction overlaid.
+void write_report(PyExtraction& e, const std::string& path, const std::string& up, const std::string& title) {
+  const kp::UpChoice u = up_of(e.analysed->skeleton, up);
+  const PositionArrays& arrays = e.arrays();
+  kp::Result<std::string> html;
+  kp::Result<void> written;
+  {
+    py::gil_scoped_release nogil;
+    const kp::PoseTrack original = kp::pose_track(*e.analysed, {}, u.up);
+    const kp::PoseTrack rebuilt = kp::pose_track(*e.rebuilt, {}, u.up);
+    std::vector<std::size_t> file_frames(e.analysed->frames);
+    for (std::size_t r = 0; r < file_frames.size(); ++r) file_frames[r] = r + e.first_frame;
+    kp::ReportContent c;
+    c.title = title.empty() ? fmt::format("keypose: {}", file_label(e)) : title;
+    c.subtitle = fmt::format("{} key frames of {} analysed frames, method {}", e.key_rows.size(), e.analysed->frames,
+                             e.json.value("method", std::string()));
+    const Json& err = e.json["error"];
+    c.summary = {{"file", e.path},
+                 {"frames", fmt::format("{} analysed of {} in the file", e.analysed->frames,
+                                        e.json.value("frames_in_file", std::size_t{0}))},
+                 {"method", e.json.value("method", std::string())},
+                 {"key frames", fmt::format("{} ({:.2f} %)", e.key_rows.size(), e.json.value("compression_ratio_pct", 0.0))},
+                 {"error E", fmt::format("{:.6g}", err.value("paper_E", 0.0))}};
+    if (err.contains("position_mean_cm"))
+      c.summary.push_back({"position error", fmt::format("mean {:.3f} cm, max {:.3f} cm", err.value("position_mean_cm", 0.0),
+                                                         err.value("position_max_cm", 0.0))});
+    c.result_json = e.json_text;
+    auto strip = kp::key_strip_svg(original, strip_poses(e), {});
+    if (!strip) {
+      html = std::unexpected(strip.error());
+    } else {
+      c.key_strip_svg = *strip;
+      c.key_strip_caption = "The key poses, in file frame order.";
+      c.figures.push_back({kp::position_error_plot_svg(arrays.frame_mean_cm, arrays.frame_max_cm, file_frames, e.key_rows),
+                           "Joint position error of the reconstruction per frame, centimetres."});
+      c.player.original = &original;
+      c.player.reconstructed = &rebuilt;
+      c.player.file_frames = file_frames;
+      c.player.key_rows = e.key_rows;
+      c.player.frame_time = e.analysed->frame_time;
+      html = kp::report_html(c);
+    }
+    if (html) written = kp::write_file_atomic(path, *html);
+  }
+  if (!html) raise_error(html.error());
+  if (!written) raise_error(written.error());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_keypose, m) {
+  m.doc() = "C++ core of the keypose package; use the functions of `keypose` itself.";
+
+  py::object error_type = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "keypose.Error",
+      "Bad input: a file keypose cannot read or a value it rejects. A ValueError with .file, .line and "
+      ".column (1-based; None when the error is not tied to a position), .code (a stable name such as "
+      "'bad_number') and .message (without the location).",
+      PyExc_ValueError, nullptr));
+  m.attr("Error") = error_type;
+
+  py::class_<kp::Skeleton>(m, "Skeleton",
+                           "A joint hierarchy, parents before children. Build one from lists: "
+                           "Skeleton(names, parents, offsets, channels, end_sites=None).")
+      .def(py::init([](const std::vector<std::string>& names, const std::vector<long long>& parents,
+                       const py::sequence& offsets, const std::vector<std::vector<std::string>>& channels,
+                       const std::optional<py::sequence>& sites) {
+             return make_skeleton(names, parents, offsets, channels, sites);
+           }),
+           py::arg("names"), py::arg("parents"), py::arg("offsets"), py::arg("channels"), py::arg("end_sites") = py::none())
+      .def_property_readonly("joint_names", &joint_names, "Joint names, skeleton order.")
+      .def_property_readonly("parents", &joint_parents, "Parent index of each joint (int64), -1 for a root.")
+      .def_property_readonly("offsets", &joint_offsets, "(J x 3) float64 rest offsets from the parent, skeleton units.")
+      .def_property_readonly("channels", &joint_channels, "Per joint, its channel names in file order.")
+      .def_property_readonly("channel_layout", &channel_layout, "(joint, channel) of every column of Motion.channels.")
+      .def_property_readonly("end_sites", &end_sites, "Per joint, the offsets of its End Sites.")
+      .def_property_readonly("channel_count", &kp::Skeleton::channel_count)
+      .def("__len__", [](const kp::Skeleton& s) { return s.joints.size(); })
+      .def("__repr__", [](const kp::Skeleton& s) {
+        return fmt::format("<keypose.Skeleton {} joints, {} channels>", s.joints.size(), s.channel_count());
+      })
+      .def(py::pickle([](const kp::Skeleton& s) { return skeleton_state(s); },
+                      [](const py::tuple& t) { return skeleton_from_state(t); }));
+
+  py::class_<PyMotion>(m, "Motion",
+                       "A motion: skeleton, frame time and the (frames x channels) channel matrix. "
+                       "Motion(channels, skeleton, frame_time) copies a float64 array into a new motion.")
+      .def(py::init([](const py::array& channels, const kp::Skeleton& skeleton, double frame_time) {
+             return PyMotion{motion_from_array(channels, skeleton, frame_time, kp::SourceFormat::kUnknown), ""};
+           }),
+           py::arg("channels"), py::arg("skeleton"), py::arg("frame_time"))
+      .def_property_readonly("channels", [](const py::object& self) { return channel_view(*self.cast<const PyMotion&>().motion, self); },
+                             "The (frames x channels) float64 matrix, a READ-ONLY view of the C++ buffer that this "
+                             "Motion owns (no copy; the array keeps the Motion alive). Rotations in degrees, positions "
+                             "in skeleton units. np.array(m.channels) gives a writable copy.")
+      .def_property_readonly("buffer_address", [](const PyMotion& p) { return reinterpret_cast<std::uintptr_t>(p.motion->values.data()); },
+                             "Address of the C++ channel buffer (channels.ctypes.data is the same: no copy).")
+      .def_property_readonly("skeleton", [](const PyMotion& p) { return p.motion->skeleton; }, "A copy of the skeleton.")
+      .def_property_readonly("joint_names", [](const PyMotion& p) { return joint_names(p.motion->skeleton); })
+      .def_property_readonly("parents", [](const PyMotion& p) { return joint_parents(p.motion->skeleton); })
+      .def_property_readonly("offsets", [](const PyMotion& p) { return joint_offsets(p.motion->skeleton); })
+      .def_property_readonly("channel_layout", [](const PyMotion& p) { return channel_layout(p.motion->skeleton); })
+      .def_property_readonly("frame_time", [](const PyMotion& p) { return p.motion->frame_time; }, "Seconds per frame.")
+      .def_property_readonly("fps", [](const PyMotion& p) { return p.motion->fps(); })
+      .def_property_readonly("frames", [](const PyMotion& p) { return p.motion->frames; })
+      .def_property_readonly("channel_count", [](const PyMotion& p) { return p.motion->channels(); })
+      .def_property_readonly("format", [](const PyMotion& p) { return std::string(kp::source_format_name(p.motion->format)); })
+      .def_property_readonly("path", [](const PyMotion& p) { return p.path; }, "The file read, as given ('' if built).")
+      .def_property_readonly("tpose_frame", [](const PyMotion& p) -> std::optional<std::size_t> { return kp::detect_tpose(*p.motion); },
+                             "0 when frame 0 is a CMU T-pose (extract skips it unless keep_tpose), else None.")
+      .def_property_readonly("warnings", [](const PyMotion& p) {
+        py::list out;
+        for (const kp::Error& w : p.motion->warnings) out.append(w.located_message());
+        return out;
+      }, "What the reader accepted but reported (e.g. surplus frames), as located messages.")
+      .def("positions", &positions, py::arg("frames") = py::none(),
+           "World positions of the joints (End Sites left out), a new (F x J x 3) float64 array in skeleton "
+           "units, by the library's forward kinematics; frames: file frame indices (default all).")
+      .def("__repr__", [](const PyMotion& p) {
+        return fmt::format("<keypose.Motion {} frames x {} channels, {} joints{}>", p.motion->frames, p.motion->channels(),
+                           p.motion->skeleton.joints.size(), p.path.empty() ? "" : ", " + p.path);
+      })
+      .def(py::pickle([](const PyMotion& p) { return motion_state(p); },
+                      [](const py::tuple& t) { return motion_from_state(t); }));
+
+  py::class_<PyExtraction>(m, "Extraction", "Key frames of a motion, their reconstruction and its error.")
+      .def_property_readonly("keys", [](const PyExtraction& e) { return to_numpy_index(e.json["keys"].get<std::vector<std::size_t>>()); },
+                             "Key frames as int64 FILE frame numbers (0-based; the T-pose frame 0 counts).")
+      .def_property_readonly("key_rows", [](const PyExtraction& e) { return to_numpy_index(e.key_rows); },
+                             "Key frames as rows of .analysed (file frame - first_frame).")
+      .def_property_readonly("key_count", [](const PyExtraction& e) { return e.key_rows.size(); })
+      .def_property_readonly("E", [](const PyExtraction& e) { return e.json["error"]["paper_E"].get<double>(); },
+                             "The paper's reconstruction error E over all channels.")
+      .def_property_readonly("feature_E", [](const PyExtraction& e) { return e.json["error"]["feature_E"].get<double>(); })
+      .def_property_readonly("frames", [](const PyExtraction& e) { return e.analysed->frames; }, "Analysed frames.")
+      .def_property_readonly("frames_in_file", [](const PyExtraction& e) { return e.json["frames_in_file"].get<std::size_t>(); })
+      .def_property_readonly("first_frame", [](const PyExtraction& e) { return e.first_frame; })
+      .def_property_readonly("method", [](const PyExtraction& e) { return e.json["method"].get<std::string>(); })
+      .def_property_readonly("params", [](const PyExtraction& e) { return json_to_python(e.json["params"]); })
+      .def_property_readonly("compression_ratio_pct", [](const PyExtraction& e) { return e.json["compression_ratio_pct"].get<double>(); })
+      .def_property_readonly("position_mean_cm", [](const PyExtraction& e) { return e.json["error"].value("position_mean_cm", NAN); })
+      .def_property_readonly("position_max_cm", [](const PyExtraction& e) { return e.json["error"].value("position_max_cm", NAN); })
+      .def_property_readonly("position_rms_cm", [](const PyExtraction& e) { return e.json["error"].value("position_rms_cm", NAN); })
+      .def_property_readonly("position_p95_cm", [](const PyExtraction& e) { return e.json["error"].value("position_p95_cm", NAN); })
+      .def_property_readonly("joint_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_mean_cm); },
+                             "Per joint (skeleton order): mean position error over the analysed frames, cm.")
+      .def_property_readonly("joint_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_max_cm); },
+                             "Per joint: largest position error, cm.")
+      .def_property_readonly("frame_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_mean_cm); },
+                             "Per analysed frame: mean position error over the joints, cm.")
+      .def_property_readonly("frame_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_max_cm); },
+                             "Per analysed frame: largest position error over the joints, cm.")
+      .def_property_readonly("analysed", [](const PyExtraction& e) { return PyMotion{e.analysed, e.path}; },
+                             "The analysed frames (T-pose dropped) as a Motion.")
+      .def_property_readonly("reconstruction", [](const PyExtraction& e) { return PyMotion{e.rebuilt, e.path}; },
+                             "The analysed frames rebuilt from the keys, as a Motion.")
+      .def("to_dict", [](const PyExtraction& e) { return json_to_python(e.json); },
+           "The result as `keypose extract FILE --json` prints it (same keys, same numbers).")
+      .def("to_json", [](const PyExtraction& e) { return e.json_text; }, "That JSON as text (2-space indent).")
+      .def("__repr__", [](const PyExtraction& e) {
+        return fmt::format("<keypose.Extraction {} keys of {} frames, E {:.6g}, {}>", e.key_rows.size(), e.analysed->frames,
+                           e.json["error"]["paper_E"].get<double>(), e.json["method"].get<std::string>());
+      })
+      .def(py::pickle([](const PyExtraction& e) { return extraction_state(e); },
+                      [](const py::tuple& t) { return extraction_from_state(t); }));
+
+  m.def("read", &read_motion, py::arg("path"), py::arg("skeleton"), py::arg("fps"), py::arg("strict"));
+  m.def(
+      "extract",
+      [](const PyMotion& motion, const std::string& method, double alpha, std::optional<std::size_t> keys,
+         std::optional<double> ratio, std::optional<double> max_error_cm, const std::string& interp, bool unwrap,
+         const std::string& objective, std::uint64_t seed, bool keep_tpose, const std::vector<std::string>& exclude,
+         double unit_cm, std::size_t max_segment, bool angles) {
+        return extract(motion, ExtractArgs{method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
+                                           keep_tpose, exclude, unit_cm, max_segment, angles});
+      },
+      py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),
+      py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"), py::arg("keep_tpose"),
+      py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"), py::arg("angles"));
+  m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
+  m.def(
+      "compare",
+      [](const PyMotion& motion, std::optional<std::size_t> keys, const std::vector<std::string>& methods, double alpha,
+         const std::string& interp, bool unwrap, std::uint64_t seed, double unit_cm, bool keep_tpose,
+         const std::string& objective, std::size_t max_segment) {
+        ExtractArgs base;
+        base.alpha = alpha;
+        base.interp = interp;
+        base.unwrap = unwrap;
+        base.seed = seed;
+        base.unit_cm = unit_cm;
+        base.keep_tpose = keep_tpose;
+        base.objective = objective;
+        base.max_segment = max_segment;
+        return compare(motion, keys, methods, base);
+      },
+      py::arg("motion"), py::arg("keys"), py::arg("methods"), py::arg("alpha"), py::arg("interp"), py::arg("unwrap"),
+      py::arg("seed"), py::arg("unit_cm"), py::arg("keep_tpose"), py::arg("objective"), py::arg("max_segment"));
+  m.def("selectors", [] {
+    py::list out;
+    for (const kp::SelectorInfo& s : kp::selectors())
+      out.append(py::dict(py::arg("name") = std::string(s.name), py::arg("description") = std::string(s.description)));
+    return out;
+  });
+  m.def(
+      "write_bvh",
+      [](const PyMotion& motion, const std::string& path, int decimals) {
+        kp::Result<void> ok;
+        {
+          py::gil_scoped_release nogil;
+          ok = kp::write_bvh(*motion.motion, path, {.decimals = decimals});
+        }
+        if (!ok) raise_error(ok.error());
+      },
+      py::arg("motion"), py::arg("path"), py::arg("decimals"));
+  m.def("render_svg", &render_svg, py::arg("extraction"), py::arg("path"), py::arg("view"), py::arg("up"),
+        py::arg("per_row"), py::arg("height"));
+  m.def("write_report", &write_report, py::arg("extraction"), py::arg("path"), py::arg("up"), py::arg("title"));
+  m.def("discover", [](const std::vector<std::string>& inputs) {
+    std::vector<std::filesystem::path> roots(inputs.begin(), inputs.end());
+    kp::Result<std::vector<kp::BatchInput>> found;
+    {
+      py::gil_scoped_release nogil;
+      found = kp::discover_inputs(roots);
+    }
+    if (!found) raise_error(found.error());
+    py::list out;
+    for (const kp::BatchInput& in : *found) out.append(py::make_tuple(in.path.string(), in.name));
+    return out;
+  }, py::arg("inputs"));
+  m.attr("CMU_UNIT_CM") = kp::kCmuUnitCm;
+}
