@@ -34,9 +34,10 @@ set_target_properties(_keypose PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KEYPOSE_PY_
 
 file(GLOB KEYPOSE_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/keypose/*.py
      ${CMAKE_CURRENT_SOURCE_DIR}/keypose/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/keypose/py.typed)
-add_custom_command(TARGET _keypose POST_BUILD
-                   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${KEYPOSE_PY_FILES} ${KEYPOSE_PY_STAGE}
-                   COMMENT "Staging the keypose Python package in ${KEYPOSE_PY_STAGE}")
+# Copied on every build (copy_if_different: cheap), so an edited .py is what the tests import.
+add_custom_target(keypose_python ALL
+                  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${KEYPOSE_PY_FILES} ${KEYPOSE_PY_STAGE}
+                  DEPENDS _keypose COMMENT "Staging the keypose Python package in ${KEYPOSE_PY_STAGE}")
 
 # Relative to --prefix: `--prefix ~/.local` lands in the user site of /usr/bin/python3.
 set(KEYPOSE_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"

@@ -13,6 +13,9 @@ packages=(
   clang-14 libclang-rt-14-dev                     # libFuzzer + sanitizers
   clang-19 libclang-rt-19-dev                     # fuzz/: clang 14 cannot compile libstdc++ 12 <expected>
   hyperfine python3
+  pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (python/, docs/python.md)
+  python3-distributed                            # keypose.dask and its LocalCluster test
+  slurm-wlm munge                                # the Slurm job-array test (scripts/slurm-batch.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

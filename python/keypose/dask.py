@@ -31,7 +31,9 @@ def extract_row(path: str, name: str, extract_options: dict) -> dict:
     try:
         ex = keypose.extract(keypose.read(path), **extract_options)
     except (keypose.Error, OSError) as e:  # a bad file is that file's row, the rest goes on
-        row.update(status="error", error=str(e), time_ms=(time.perf_counter() - start) * 1000.0)
+        # The CLI's FILE:LINE:COL: message (an OSError keeps it as strerror, str() adds "[Errno N]").
+        message = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+        row.update(status="error", error=message, time_ms=(time.perf_counter() - start) * 1000.0)
         return row
     result = ex.to_dict()
     error = result["error"]

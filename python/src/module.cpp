@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -766,10 +767,10 @@ PYBIND11_MODULE(_keypose, m) {
       .def_property_readonly("method", [](const PyExtraction& e) { return e.json["method"].get<std::string>(); })
       .def_property_readonly("params", [](const PyExtraction& e) { return json_to_python(e.json["params"]); })
       .def_property_readonly("compression_ratio_pct", [](const PyExtraction& e) { return e.json["compression_ratio_pct"].get<double>(); })
-      .def_property_readonly("position_mean_cm", [](const PyExtraction& e) { return e.json["error"].value("position_mean_cm", NAN); })
-      .def_property_readonly("position_max_cm", [](const PyExtraction& e) { return e.json["error"].value("position_max_cm", NAN); })
-      .def_property_readonly("position_rms_cm", [](const PyExtraction& e) { return e.json["error"].value("position_rms_cm", NAN); })
-      .def_property_readonly("position_p95_cm", [](const PyExtraction& e) { return e.json["error"].value("position_p95_cm", NAN); })
+      .def_property_readonly("position_mean_cm", [](const PyExtraction& e) { return e.json["error"].value("position_mean_cm", std::numeric_limits<double>::quiet_NaN()); })
+      .def_property_readonly("position_max_cm", [](const PyExtraction& e) { return e.json["error"].value("position_max_cm", std::numeric_limits<double>::quiet_NaN()); })
+      .def_property_readonly("position_rms_cm", [](const PyExtraction& e) { return e.json["error"].value("position_rms_cm", std::numeric_limits<double>::quiet_NaN()); })
+      .def_property_readonly("position_p95_cm", [](const PyExtraction& e) { return e.json["error"].value("position_p95_cm", std::numeric_limits<double>::quiet_NaN()); })
       .def_property_readonly("joint_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_mean_cm); },
                              "Per joint (skeleton order): mean position error over the analysed frames, cm.")
       .def_property_readonly("joint_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_max_cm); },

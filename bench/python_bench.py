@@ -1,0 +1,117 @@
+#!/usr/bin/env python3
+"""Speed of the Python package, as ratios against a baseline measured in the same run.
+
+  1. read + extract of every file of a folder from Python in one process, against
+     `keypose batch FOLDER --jobs 1 --force` (target: Python within 1.2x);
+  2. extract on those motions from two Python threads against one (target: >= 1.6x, the GIL is
+     released);
+  3. keypose.dask.batch on a LocalCluster of 2 worker processes against 1 (target: >= 1.5x;
+     cluster start-up not timed, one warm-up run first).
+
+Each timing is the median of --repeat runs, baseline and candidate alternating.
+
+  PYTHONPATH=build/release/python /usr/bin/python3 bench/python_bench.py \
+      --keypose build/release/keypose --data ../shared/data/cmu [--repeat 5] [--only 1,2,3]
+"""
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import keypose
+
+
+def median_time(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), times
+
+
+def alternate(a, b, repeat):
+    """Median seconds of a and of b, run a, b, a, b, ... so that load changes hit both."""
+    ta, tb = [], []
+    for _ in range(repeat):
+        for fn, out in ((a, ta), (b, tb)):
+            start = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - start)
+    return statistics.median(ta), statistics.median(tb)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--keypose", required=True, help="the keypose CLI binary")
+    ap.add_argument("--data", required=True, help="a folder of motion files (../shared/data/cmu)")
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--only", default="1,2,3")
+    args = ap.parse_args()
+    parts = set(args.only.split(","))
+    paths = [p for p, _ in keypose.discover([args.data])]
+    print(f"{len(paths)} files under {args.data}; {os.cpu_count()} CPUs; load average "
+          f"{' '.join(f'{v:.1f}' for v in os.getloadavg())}")
+
+    if "1" in parts:
+        with tempfile.TemporaryDirectory() as out:
+            def cli():
+                subprocess.run([args.keypose, "batch", args.data, "-o", out, "--jobs", "1", "--force"],
+                               check=True, capture_output=True)
+
+            def python():
+                for p in paths:
+                    keypose.extract(keypose.read(p)).to_dict()
+
+            t_cli, t_py = alternate(cli, python, args.repeat)
+        print(f"1. one process: keypose batch --jobs 1 {t_cli:.3f} s, Python read+extract {t_py:.3f} s: "
+              f"Python / CLI = {t_py / t_cli:.3f} (target <= 1.2)")
+
+    if "2" in parts:
+        motions = [keypose.read(p) for p in paths]
+        # Two halves of about equal work: largest first, each to the lighter thread.
+        halves, loads = ([], []), [0, 0]
+        for m in sorted(motions, key=lambda m: -m.frames):
+            i = 0 if loads[0] <= loads[1] else 1
+            halves[i].append(m)
+            loads[i] += m.frames
+
+        def run(ms):
+            for m in ms:
+                keypose.extract(m)
+
+        def one_thread():
+            run(motions)
+
+        def two_threads():
+            ts = [threading.Thread(target=run, args=(h,)) for h in halves]
+            for t in ts:
+                t.start()
+            for t in ts:
+                t.join()
+
+        t1, t2 = alternate(one_thread, two_threads, args.repeat)
+        print(f"2. threads: one {t1:.3f} s, two {t2:.3f} s: speed-up {t1 / t2:.2f}x (target >= 1.6)")
+
+    if "3" in parts:
+        import distributed
+        import keypose.dask
+
+        medians = {}
+        for workers in (1, 2):
+            with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                          dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+                keypose.dask.batch([args.data], client=client)  # warm-up: imports on the workers
+                medians[workers], _ = median_time(lambda: keypose.dask.batch([args.data], client=client), args.repeat)
+        print(f"3. dask: 1 worker {medians[1]:.3f} s, 2 workers {medians[2]:.3f} s: "
+              f"speed-up {medians[1] / medians[2]:.2f}x (target >= 1.5)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,52 @@
+"""keypose.dask.batch on a LocalCluster of 2 worker processes against `keypose batch`."""
+
+import json
+
+import pytest
+
+import keypose
+import keypose.dask
+
+distributed = pytest.importorskip("distributed")
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    c = distributed.Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+def test_dask_batch_equals_keypose_batch(client, data, cli, tmp_path):
+    folder = str(data / "cmu")
+    rows = keypose.dask.batch([folder], client=client)
+    cli("batch", folder, "-o", tmp_path, "--jobs", "2")
+    expected = json.loads((tmp_path / "summary.json").read_text())["results"]
+    assert len(rows) == len(expected) == 25
+    # Every task ran in a worker process, not here.
+    assert len(client.scheduler_info()["workers"]) == 2
+    for got, want in zip(rows, expected):
+        assert set(got) == set(want)
+        assert got["time_ms"] > 0
+        got.pop("time_ms"), want.pop("time_ms")
+        assert got == want  # same file, result name, status, frames, keys, ratio, E, cm
+    walk = next(r for r in rows if r["result"] == "cmu/02_01.bvh.json")
+    assert (walk["frames"], walk["keys"], round(walk["paper_E"], 2)) == (343, 20, 375.25)
+
+
+def test_dask_batch_options_and_errors(client, data, cli, tmp_path):
+    bad = tmp_path / "in" / "broken.bvh"
+    bad.parent.mkdir()
+    bad.write_text("HIERARCHY\nROOT Hips\n{\n")
+    rows = keypose.dask.batch([str(data / "cmu" / "02_01.bvh"), str(bad)], client=client, keys=12, interp="slerp")
+    cli("batch", data / "cmu" / "02_01.bvh", bad, "-o", tmp_path / "out", "--keys", "12", "--interp", "slerp",
+        check=False)
+    expected = json.loads((tmp_path / "out" / "summary.json").read_text())["results"]
+    for got, want in zip(rows, expected):
+        got.pop("time_ms"), want.pop("time_ms")
+    assert rows == expected
+    assert rows[0]["keys"] == 12 and rows[1]["status"] == "error" and "broken.bvh:" in rows[1]["error"]
+    with pytest.raises(TypeError, match="alhpa"):
+        keypose.dask.batch([str(bad)], client=client, alhpa=0.9)

@@ -1,0 +1,265 @@
+"""keypose from Python: the CLI's numbers, numpy shapes and views, errors, pickling."""
+
+import math
+import pickle
+import threading
+
+import numpy as np
+import pytest
+
+import keypose
+
+
+def without_timing(d):
+    d = dict(d)
+    d.pop("timing_ms")
+    return d
+
+
+@pytest.fixture(scope="module")
+def walk_path(data):
+    return str(data / "cmu" / "02_01.bvh")
+
+
+@pytest.fixture(scope="module")
+def walk(walk_path):
+    return keypose.read(walk_path)
+
+
+def test_walk_gives_the_paper_row_and_the_cli_json(walk, walk_path, cli):
+    ex = keypose.extract(walk)
+    assert ex.frames == 343 and ex.frames_in_file == 344 and ex.first_frame == 1
+    assert ex.key_count == 20
+    assert round(ex.E, 2) == 375.25
+    assert ex.keys.tolist() == [1, 22, 36, 54, 89, 101, 119, 157, 170, 186, 202, 220, 230, 244, 259, 289, 303,
+                                319, 336, 343]
+    expected = cli.json("extract", walk_path, "--json")
+    assert without_timing(ex.to_dict()) == without_timing(expected)
+    assert ex.E == expected["error"]["paper_E"]
+    assert ex.position_mean_cm == expected["error"]["position_mean_cm"]
+
+
+@pytest.mark.parametrize("options,flags", [
+    ({"keys": 12}, ["--keys", "12"]),
+    ({"ratio": 10}, ["--ratio", "10"]),
+    ({"method": "uniform", "keys": 8, "interp": "slerp"}, ["--method", "uniform", "--keys", "8", "--interp", "slerp"]),
+    ({"max_error_cm": 6.0}, ["--max-error", "6"]),
+    ({"keep_tpose": True, "alpha": 0.9, "angles": True}, ["--keep-tpose", "--alpha", "0.9", "--angles"]),
+])
+def test_options_match_the_cli(walk, walk_path, cli, options, flags):
+    ex = keypose.extract(walk, **options)
+    assert without_timing(ex.to_dict()) == without_timing(cli.json("extract", walk_path, "--json", *flags))
+
+
+def test_shapes_and_dtypes(walk):
+    assert walk.channels.shape == (344, 96) and walk.channels.dtype == np.float64
+    assert walk.frames == 344 and walk.channel_count == 96
+    joints = len(walk.joint_names)
+    assert joints == 31 and walk.joint_names[0] == "Hips"
+    assert walk.parents.dtype == np.int64 and walk.parents.shape == (joints,) and walk.parents[0] == -1
+    assert walk.offsets.shape == (joints, 3) and walk.offsets.dtype == np.float64
+    assert len(walk.channel_layout) == 96 and walk.channel_layout[0] == ("Hips", "Xposition")
+    assert walk.frame_time == 0.0083333  # as the file writes it
+    assert walk.tpose_frame == 0
+    p = walk.positions()
+    assert p.shape == (344, joints, 3) and p.dtype == np.float64
+    # The root joint sits at its position channels (they replace its OFFSET).
+    np.testing.assert_allclose(p[:, 0, :], walk.channels[:, 0:3], rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(walk.positions([5, 9]), p[[5, 9]])
+    ex = keypose.extract(walk)
+    assert ex.keys.dtype == np.int64 and ex.key_rows.tolist() == (ex.keys - 1).tolist()
+    assert ex.reconstruction.channels.shape == (343, 96)
+    assert ex.joint_mean_cm.shape == (joints,) and ex.frame_max_cm.shape == (343,)
+    # Key frames are rebuilt exactly; the per-frame and per-joint numbers agree with the JSON's.
+    assert np.all(ex.frame_max_cm[ex.key_rows] == 0)
+    assert ex.frame_max_cm.max() == pytest.approx(ex.position_max_cm, rel=1e-12)
+    assert ex.joint_max_cm.max() == pytest.approx(ex.position_max_cm, rel=1e-12)
+    assert ex.frame_mean_cm.mean() == pytest.approx(ex.position_mean_cm, rel=1e-9)
+
+
+def test_channels_are_a_read_only_view_of_the_cpp_buffer(walk):
+    a = walk.channels
+    b = walk.channels
+    assert a.ctypes.data == walk.buffer_address == b.ctypes.data  # the C++ buffer itself, twice
+    assert np.shares_memory(a, b)
+    assert a.base is walk  # the array keeps its Motion alive
+    assert not a.flags.writeable and a.flags.c_contiguous
+    with pytest.raises(ValueError):
+        a[0, 0] = 1.0
+    ex = keypose.extract(walk)
+    r = ex.reconstruction
+    assert r.channels.ctypes.data == r.buffer_address
+
+
+def tiny_skeleton():
+    return keypose.Skeleton(["root", "arm"], [-1, 0], [(0, 0, 0), (0, 1, 0)],
+                            [["Xposition", "Yposition", "Zposition", "Zrotation", "Yrotation", "Xrotation"],
+                             ["Zrotation", "Yrotation", "Xrotation"]], [[], [(0, 2, 0)]])
+
+
+def test_motion_from_arrays_and_forward_kinematics():
+    channels = np.zeros((3, 9))
+    channels[:, 0:3] = [1.0, 2.0, 3.0]
+    channels[1, 3] = 90.0  # root Zrotation 90: the arm's +Y offset turns to -X
+    channels[2, 6] = 180.0  # arm's own rotation does not move the arm joint itself
+    m = keypose.Motion(channels, tiny_skeleton(), 0.5)
+    assert m.frames == 3 and m.fps == 2.0 and m.format == "unknown"
+    channels[0, 0] = 99.0  # the Motion holds its own copy
+    assert m.channels[0, 0] == 1.0
+    p = m.positions()
+    np.testing.assert_allclose(p[0], [[1, 2, 3], [1, 3, 3]], atol=1e-12)
+    np.testing.assert_allclose(p[1], [[1, 2, 3], [0, 2, 3]], atol=1e-12)
+    np.testing.assert_allclose(p[2], [[1, 2, 3], [1, 3, 3]], atol=1e-12)
+    with pytest.raises(ValueError, match="columns"):
+        keypose.Motion(np.zeros((3, 8)), tiny_skeleton(), 0.5)
+    with pytest.raises(ValueError, match="frame_time"):
+        keypose.Motion(np.zeros((3, 9)), tiny_skeleton(), 0.0)
+    with pytest.raises(ValueError, match="parents"):
+        keypose.Skeleton(["a", "b"], [-1, 1], [(0, 0, 0)] * 2, [[], []])
+    with pytest.raises(ValueError, match="Qrotation"):
+        keypose.Skeleton(["a"], [-1], [(0, 0, 0)], [["Qrotation"]])
+    with pytest.raises(ValueError, match="frames"):
+        m.positions([3])
+
+
+DAMAGED = """HIERARCHY
+ROOT Hips
+{
+\tOFFSET 0 0 0
+\tCHANNELS 3 Xposition Yposition Zposition
+\tEnd Site
+\t{
+\t\tOFFSET 0 1 0
+\t}
+}
+MOTION
+Frames: 2
+Frame Time: 0.1
+0 0 0
+0 1x5 0
+"""
+
+
+def test_errors_carry_file_line_and_column(tmp_path, cli):
+    bad = tmp_path / "damaged.bvh"
+    bad.write_text(DAMAGED)
+    with pytest.raises(keypose.Error) as info:
+        keypose.read(bad)
+    e = info.value
+    assert isinstance(e, ValueError)
+    assert (e.file, e.line, e.column, e.code) == (str(bad), 15, 3, "bad_number")
+    # The same location and message as the CLI's error line.
+    p = cli("extract", bad, check=False)
+    assert p.returncode == 2
+    assert p.stderr.strip() == f"keypose: error: {e}"
+    with pytest.raises(FileNotFoundError) as missing:
+        keypose.read(tmp_path / "nothing.bvh")
+    assert missing.value.code == "io" and missing.value.filename == str(tmp_path / "nothing.bvh")
+
+
+def test_surplus_frames_are_a_warning_or_strict_error(tmp_path):
+    f = tmp_path / "surplus.bvh"
+    f.write_text(DAMAGED.replace("0 1x5 0\n", "0 1 0\n0 2 0\n"))
+    m = keypose.read(f)
+    assert m.frames == 2 and len(m.warnings) == 1
+    with pytest.raises(keypose.Error) as info:
+        keypose.read(f, strict=True)
+    assert info.value.line == 16
+
+
+def test_bad_arguments_name_the_argument(walk):
+    with pytest.raises(TypeError, match="^path"):
+        keypose.read(3)
+    with pytest.raises(ValueError, match="^alpha"):
+        keypose.extract(walk, alpha=1.5)
+    with pytest.raises(TypeError, match="^keys"):
+        keypose.extract(walk, keys="3")
+    with pytest.raises(ValueError, match="^keys"):
+        keypose.extract(walk, keys=1)
+    with pytest.raises(ValueError, match="^keys, ratio"):
+        keypose.extract(walk, keys=3, ratio=5)
+    with pytest.raises(ValueError, match="^method"):
+        keypose.extract(walk, method="magic")
+    with pytest.raises(ValueError, match="^objective"):
+        keypose.extract(walk, objective="position")
+    with pytest.raises(TypeError, match="^motion"):
+        keypose.extract("02_01.bvh")
+    with pytest.raises(keypose.Error, match="key count"):  # the library's own check, located
+        keypose.extract(walk, keys=1000)
+    with pytest.raises(keypose.Error, match="Nose"):
+        keypose.extract(walk, exclude=["Nose"])
+
+
+def test_results_pickle(walk):
+    m2 = pickle.loads(pickle.dumps(walk))
+    np.testing.assert_array_equal(m2.channels, walk.channels)
+    assert m2.joint_names == walk.joint_names and m2.path == walk.path and m2.format == "bvh"
+    np.testing.assert_array_equal(m2.offsets, walk.offsets)
+    assert m2.skeleton.end_sites == walk.skeleton.end_sites
+    ex = keypose.extract(walk)
+    ex2 = pickle.loads(pickle.dumps(ex))
+    assert ex2.to_dict() == ex.to_dict()
+    assert ex2.keys.tolist() == ex.keys.tolist() and ex2.E == ex.E
+    np.testing.assert_array_equal(ex2.reconstruction.channels, ex.reconstruction.channels)
+    np.testing.assert_array_equal(ex2.joint_max_cm, ex.joint_max_cm)
+    s = pickle.loads(pickle.dumps(walk.skeleton))
+    assert s.channel_layout == walk.channel_layout
+
+
+def test_write_bvh_reads_back(walk, tmp_path):
+    ex = keypose.extract(walk)
+    out = tmp_path / "rec.bvh"
+    keypose.write_bvh(ex.reconstruction, out, decimals=17)
+    back = keypose.read(out)
+    np.testing.assert_array_equal(back.channels, ex.reconstruction.channels)
+    assert back.joint_names == walk.joint_names
+
+
+def test_similarity_and_compare_match_the_cli(walk, walk_path, cli):
+    s = keypose.similarity(walk, [1, 22, 36])
+    expected = cli.json("similarity", walk_path, "--frames", "1,22,36", "--json")
+    np.testing.assert_array_equal(s, np.array(expected["matrix"]))
+    assert s.shape == (3, 3) and s[0, 0] == pytest.approx(1.0)
+    got = keypose.compare(walk, methods=["cosine", "uniform"])
+    want = cli.json("compare", walk_path, "--methods", "cosine,uniform", "--json")
+    for row in got["methods"] + want["methods"]:
+        row.pop("select_ms"), row.pop("time_ms")
+    assert got == want
+    assert [s["name"] for s in keypose.selectors()][0] == "cosine"
+
+
+def test_render_svg_is_the_cli_drawing(walk, walk_path, cli, tmp_path):
+    ex = keypose.extract(walk)
+    svg = keypose.render_svg(ex, tmp_path / "py.svg")
+    cli("render", walk_path, "-o", tmp_path / "cli.svg")
+    assert svg == (tmp_path / "cli.svg").read_text() == (tmp_path / "py.svg").read_text()
+    assert svg.count('class="pose"') == 20
+    keypose.write_report(ex, tmp_path / "r.html")
+    html = (tmp_path / "r.html").read_text()
+    assert html.startswith("<!DOCTYPE html>") and '"key_count": 20' in html
+
+
+def test_threads_extract_different_files_alike(data):
+    paths = [str(data / "cmu" / n) for n in ("02_01.bvh", "01_01.bvh", "05_02.bvh", "07_01.bvh")]
+    motions = [keypose.read(p) for p in paths]
+    alone = [without_timing(keypose.extract(m).to_dict()) for m in motions]
+    together = [None] * len(motions)
+
+    def work(i):
+        together[i] = without_timing(keypose.extract(motions[i]).to_dict())
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(len(motions))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert together == alone
+
+
+def test_help_explains_every_argument():
+    import inspect
+
+    doc = keypose.extract.__doc__
+    for name in inspect.signature(keypose.extract).parameters:
+        assert f"{name}:" in doc, name
+    assert not math.isnan(keypose.CMU_UNIT_CM)
