@@ -16,6 +16,7 @@ data="$(realpath "$data")"  # the unsharded run must name the files as the shard
 
 # A short path: the munge socket path must fit a sockaddr_un (108 bytes).
 S="$(mktemp -d /tmp/keypose-slurm.XXXXXX)"
+chmod 755 "$S"  # munged wants execute permission for all on every folder above its socket
 pids=()
 stop() {
   # slurmd, then slurmctld, then munged: by the PIDs started here, each waited for.
@@ -29,7 +30,8 @@ stop() {
 trap stop EXIT
 fail() {
   echo "FAIL: $*"
-  for f in "$S"/log/*; do echo "--- $f"; tail -n 20 "$f"; done
+  shopt -s nullglob
+  for f in "$S"/log/* "$S"/munge/munged.log "$work"/sharded/slurm/*; do echo "--- $f"; tail -n 20 "$f"; done
   exit 1
 }
 
