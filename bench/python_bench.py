@@ -100,14 +100,14 @@ def main():
 
     if "3" in parts:
         import distributed
-        import keypose.dask
+        from keypose import dask as keypose_dask
 
         medians = {}
         for workers in (1, 2):
             with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                           dashboard_address=None) as cluster, distributed.Client(cluster) as client:
-                keypose.dask.batch([args.data], client=client)  # warm-up: imports on the workers
-                medians[workers], _ = median_time(lambda: keypose.dask.batch([args.data], client=client), args.repeat)
+                keypose_dask.batch([args.data], client=client)  # warm-up: imports on the workers
+                medians[workers], _ = median_time(lambda: keypose_dask.batch([args.data], client=client), args.repeat)
         print(f"3. dask: 1 worker {medians[1]:.3f} s, 2 workers {medians[2]:.3f} s: "
               f"speed-up {medians[1] / medians[2]:.2f}x (target >= 1.5)")
     return 0
