@@ -24,7 +24,7 @@ from ._keypose import Error, Extraction, Motion, Skeleton
 
 __all__ = [
     "Error", "Motion", "Skeleton", "Extraction", "read", "extract", "similarity", "compare",
-    "selectors", "write_bvh", "render_svg", "write_report", "discover", "CMU_UNIT_CM",
+    "selectors", "write_bvh", "render_svg", "write_report", "discover", "reuse_freed_memory", "CMU_UNIT_CM",
 ]
 
 #: Centimetres per skeleton unit of the CMU files (1/0.45 inch).
@@ -343,3 +343,20 @@ def discover(inputs) -> list:
     if isinstance(inputs, (str, os.PathLike)):
         inputs = [inputs]
     return _keypose.discover([_path("inputs", p) for p in inputs])
+
+
+def reuse_freed_memory() -> bool:
+    """Keeps freed large blocks in this process's heap for reuse (glibc malloc), for loops over
+    many files.
+
+    Without it glibc maps every motion buffer (0.1-10 MB) fresh and unmaps it when freed, so
+    each file pays page faults again: about 3x the CPU time of a read + extract loop over the
+    CMU files on a VM (docs/python.md). The `keypose` CLI does this for itself. It is not done on
+    import because it changes, for the rest of the process, how every allocation (numpy's too)
+    is returned to the system: freed memory up to 1 GB stays with the process. keypose.dask.batch
+    calls it on its workers.
+
+    Returns:
+        True when set; False on a C library other than glibc.
+    """
+    return _keypose.reuse_freed_memory()

@@ -54,6 +54,8 @@ def batch(paths: Iterable[str], client=None, **extract_options) -> list:
         **extract_options: keyword arguments of keypose.extract (method, alpha, keys, ratio, ...),
             checked here once before any task is sent.
 
+    Every worker is switched to keypose.reuse_freed_memory() first (client.run).
+
     Returns:
         A list of dicts, one per file in the batch's order, with the summary.json row keys: file,
         result, status ("ok" or "error"), frames, keys, ratio_pct, paper_E, position_mean_cm,
@@ -68,6 +70,8 @@ def batch(paths: Iterable[str], client=None, **extract_options) -> list:
     inputs = keypose.discover(list(paths))
     # Fail on a bad option here, not in every task: a two-frame motion accepts any valid option.
     _check_options(extract_options)
+    # Workers are processes of their own for this work: let them keep freed motion buffers.
+    client.run(keypose.reuse_freed_memory)
     futures = client.map(extract_row, [p for p, _ in inputs], [n for _, n in inputs],
                          [extract_options] * len(inputs), pure=False)
     return client.gather(futures)

@@ -23,6 +23,9 @@
 #include <string>
 #include <utility>
 #include <vector>
+#if defined(__GLIBC__)  // defined by the C library headers above
+#include <malloc.h>
+#endif
 
 #include "cli_bridge.h"
 #include "keypose/batch.h"
@@ -675,6 +678,22 @@ void write_report(PyExtraction& e, const std::string& path, const std::string& u
   if (!written) raise_error(written.error());
 }
 
+// Opt-in, process-wide: glibc serves the 0.1-10 MB buffers of every file (file text, channel
+// matrix, reconstruction) with fresh mmap()s and unmaps them when freed, so each file pays page
+// faults on all of them again; on a VM that tripled the CPU time of a read + extract loop over the
+// CMU files (docs/python.md). With these thresholds freed blocks stay in the heap for the next
+// file, as the CLI sets them for itself (src/cli/cli.cpp). Not done on import: it changes how the
+// whole interpreter (numpy too) returns memory to the system. False when not glibc.
+bool reuse_freed_memory() {
+#if defined(__GLIBC__)
+  constexpr int kMmapThresholdBytes = 256 << 20;  // blocks below this come from the heap
+  constexpr int kTrimThresholdBytes = 1 << 30;    // free heap kept before it is given back
+  return mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes) == 1 && mallopt(M_TRIM_THRESHOLD, kTrimThresholdBytes) == 1;
+#else
+  return false;
+#endif
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_keypose, m) {
@@ -857,5 +876,6 @@ PYBIND11_MODULE(_keypose, m) {
     for (const kp::BatchInput& in : *found) out.append(py::make_tuple(in.path.string(), in.name));
     return out;
   }, py::arg("inputs"));
+  m.def("reuse_freed_memory", &reuse_freed_memory);
   m.attr("CMU_UNIT_CM") = kp::kCmuUnitCm;
 }
