@@ -102,7 +102,13 @@ def main():
                 t.join()
 
         t1, t2 = alternate(one_thread, two_threads, args.repeat)
-        print(f"2. threads: one {t1:.3f} s, two {t2:.3f} s: speed-up {t1 / t2:.2f}x (target >= 1.6)")
+        # CPU time over wall time of the two-thread run: near 2 when both threads ran at once;
+        # on a saturated machine it shows the share the process got.
+        wall, cpu = time.perf_counter(), time.process_time()
+        two_threads()
+        share = (time.process_time() - cpu) / (time.perf_counter() - wall)
+        print(f"2. threads: one {t1:.3f} s, two {t2:.3f} s: speed-up {t1 / t2:.2f}x (target >= 1.6); "
+              f"CPU/wall of two threads {share:.2f}")
 
     if "3" in parts:
         import distributed
