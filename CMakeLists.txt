@@ -39,6 +39,7 @@ set(KEYPOSE_CORE_SOURCES
   src/core/error.cpp
   src/core/motion.cpp
   src/core/tpose.cpp
+  src/core/units.cpp
   src/features/features.cpp
   src/io/amc_reader.cpp
   src/io/asf_motion.cpp
@@ -46,11 +47,13 @@ set(KEYPOSE_CORE_SOURCES
   src/io/bvh_reader.cpp
   src/io/bvh_writer.cpp
   src/io/file_io.cpp
+  src/io/gltf_writer.cpp
   src/io/load.cpp
   src/kinematics/kinematics.cpp
   src/metrics/paper_error.cpp
   src/metrics/position_error.cpp
   src/reconstruct/reconstruct.cpp
+  src/select/afsa.cpp
   src/select/cosine.cpp
   src/select/curve.cpp
   src/select/greedy.cpp
@@ -58,8 +61,11 @@ set(KEYPOSE_CORE_SOURCES
   src/select/kmeans.cpp
   src/select/optimal.cpp
   src/select/optimal_position.cpp
+  src/select/pca.cpp
   src/select/pipeline.cpp
+  src/select/qpso.cpp
   src/select/registry.cpp
+  src/select/saliency.cpp
   src/select/tsne.cpp
   src/select/uniform.cpp
 )

@@ -1,6 +1,8 @@
 find_package(benchmark REQUIRED)
 # One file per line, sorted; a new benchmark is added here.
 set(KEYPOSE_BENCH_SOURCES
+  cited_bench.cpp
+  gltf_bench.cpp
   pipeline_bench.cpp
   read_bench.cpp
 )

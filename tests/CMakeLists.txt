@@ -22,6 +22,7 @@ set(KEYPOSE_TEST_SOURCES
   bvh_errors_test.cpp
   bvh_quirks_test.cpp
   bvh_writer_test.cpp
+  cited_selectors_test.cpp
   cli_compare_test.cpp
   cli_convert_test.cpp
   cli_extract_test.cpp
@@ -29,6 +30,9 @@ set(KEYPOSE_TEST_SOURCES
   cosine_test.cpp
   decimal_test.cpp
   features_test.cpp
+  gltf_clients_test.cpp
+  gltf_test.cpp
+  io_faults_test.cpp
   kinematics_oracle_test.cpp
   kinematics_test.cpp
   optimal_position_test.cpp
@@ -42,6 +46,8 @@ set(KEYPOSE_TEST_SOURCES
   selectors_test.cpp
   shared_helpers_test.cpp
   smoke_test.cpp
+  synthetic_frames_test.cpp
+  units_test.cpp
 )
 foreach(source ${KEYPOSE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
