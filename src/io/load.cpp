@@ -77,7 +77,7 @@ Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
   if (text::iequals(head, "HIERARCHY")) {
     auto m = parse_bvh(*text, kName);
     if (!m) return std::unexpected(m.error());
-    return LoadedMotion{std::move(*m), {}, false};
+    return LoadedMotion{std::move(*m), {}, false, std::nullopt};
   }
   if (options.skeleton.empty()) {
     return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0,
@@ -97,7 +97,7 @@ Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
     e.file = std::string(kName);
     return std::unexpected(std::move(e));
   }
-  return LoadedMotion{std::move(*m), options.skeleton, !options.fps.has_value()};
+  return LoadedMotion{std::move(*m), options.skeleton, !options.fps.has_value(), skeleton->length_unit};
 }
 
 Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const LoadOptions& options) {
