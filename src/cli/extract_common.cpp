@@ -241,6 +241,8 @@ std::string skipped_text(const std::vector<SyntheticFrame>& frames) {
                                : fmt::format("{} {}", s.frame, synthetic_frame_kind_name(s.kind)));
   }
   return fmt::format("{}{}", fmt::join(items, ", "), tpose_only ? ", T-pose" : "");
+}
+
 Result<void> check_gltf_request(const std::string& output, bool original, const std::string& interp) {
   if (output.empty()) {
     if (original) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--gltf-original needs --write-gltf");
