@@ -4,7 +4,7 @@
 #   usage: scripts/fault_sweep.sh KEYPOSE [DATA_DIR] [RUNS]
 #     KEYPOSE   the executable (build/release/keypose)
 #     DATA_DIR  the real data (default ../shared/data); copies are made in a scratch folder
-#     RUNS      damaged-file runs (default 600)
+#     RUNS      damaged-file runs (default 600; 0 skips part 1)
 #
 # 1. Damaged files: RUNS runs of `info` and `extract` on copies of data files cut short or with
 #    1-4 bytes changed (seeded, so a failure names a reproducible variant). Each must exit 0 or 2
@@ -83,7 +83,7 @@ cp "$data"/cmu/*.bvh "$work/in/"
 "$kp" batch "$work/in" -o "$work/ref" -j 2 >/dev/null 2>&1 || fail "reference batch failed"
 strip() { jq -S 'del(.. | .time_ms?, .batch_time_ms?, .timing_ms?)' "$1"; }
 kills=0
-for delay in 0.02 0.05 0.1 0.2 0.3 0.5 0.7 1 1.5 2 3 4; do
+for delay in 0.02 0.05 0.1 0.15 0.2 0.3 0.4 0.5 0.6 0.7 0.85 1; do
   rm -rf "$work/out"
   "$kp" batch "$work/in" -o "$work/out" -j 2 >/dev/null 2>&1 &
   pid=$!
@@ -98,10 +98,15 @@ for delay in 0.02 0.05 0.1 0.2 0.3 0.5 0.7 1 1.5 2 3 4; do
   diff <(strip "$work/ref/summary.json" | jq 'del(.skipped, .ok, .results[].status)') \
        <(strip "$work/out/summary.json" | jq 'del(.skipped, .ok, .results[].status)') >/dev/null ||
     fail "killed at ${delay}s: the rerun's summary differs from one run's"
-  for r in "$work"/ref/*.bvh.json; do
-    cmp -s <(strip "$r") <(strip "$work/out/$(basename "$r")") || fail "killed at ${delay}s: $(basename "$r") differs"
-  done
-  echo "  killed at ${delay}s: $complete complete results, rerun equal to one run"
+  compared=0
+  while IFS= read -r -d '' r; do
+    rel="${r#"$work/ref/"}"
+    [ -f "$work/out/$rel" ] || { fail "killed at ${delay}s: no $rel after the rerun"; continue; }
+    cmp -s <(strip "$r") <(strip "$work/out/$rel") || fail "killed at ${delay}s: $rel differs"
+    compared=$((compared + 1))
+  done < <(find "$work/ref" -name '[!.]*.json' ! -name 'summary*' -print0)
+  ((compared > 0)) || fail "no results to compare in $work/ref"
+  echo "  killed at ${delay}s: $complete complete results; after the rerun $compared results equal to one run's"
 done
 echo "SIGKILL during batch: $kills kills, $((failures - before)) failures"
 

@@ -435,6 +435,13 @@ TEST(ExitCodes, InfoDescribesTheGoodFilesAndReportsTheBadOne) {
                           "--json"});
   EXPECT_EQ(j.code, 2);
   EXPECT_EQ(nlohmann::json::parse(j.out).size(), 2u);
+  // Several files given: an array, even when only one of them reads.
+  auto one = test::run_cli({"info", (dir / "a.bvh").string(), (dir / "bad.bvh").string(), "--json"});
+  EXPECT_EQ(one.code, 2);
+  const auto parsed = nlohmann::json::parse(one.out);
+  ASSERT_TRUE(parsed.is_array());
+  EXPECT_EQ(parsed.size(), 1u);
+  EXPECT_EQ(parsed[0]["frames"], 3);
 }
 
 TEST(ExitCodes, ConvertRefusingToOverwriteItsInputIsAUsageError) {

@@ -115,7 +115,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
       }
       if (all.empty()) return code;
       if (opts->json) {
-        ctx.out << (all.size() == 1 ? all[0] : all).dump(2) << '\n';
+        ctx.out << (opts->files.size() == 1 ? all[0] : all).dump(2) << '\n';
       } else {
         for (std::size_t i = 0; i < all.size(); ++i) {
           if (i > 0) ctx.out << '\n';
