@@ -241,8 +241,10 @@ TEST(InputFaults, AStreamIsReadToItsEndWithinItsLimit) {
     ::close(fds[1]);
   });
   auto limited = read_stream(fds[0], "<stdin>", 10000);
-  ::close(fds[0]);  // the writer may still be blocked on a full pipe: closing ends it (EPIPE)
+  // 16 KiB fit in a pipe's buffer (64 KiB on Linux), so the writer never blocks: join it before
+  // closing the read end, or its last write could meet a closed pipe (SIGPIPE).
   big.join();
+  ::close(fds[0]);
   ASSERT_FALSE(limited);
   EXPECT_EQ(limited.error().code, ErrorCode::kLimit);
   EXPECT_EQ(limited.error().file, "<stdin>");
