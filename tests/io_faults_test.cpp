@@ -241,8 +241,10 @@ TEST(InputFaults, AStreamIsReadToItsEndWithinItsLimit) {
     ::close(fds[1]);
   });
   auto limited = read_stream(fds[0], "<stdin>", 10000);
-  ::close(fds[0]);  // the writer may still be blocked on a full pipe: closing ends it (EPIPE)
+  // 16 KiB fit in a pipe's buffer (64 KiB on Linux), so the writer never blocks: join it before
+  // closing the read end, or its last write could meet a closed pipe (SIGPIPE).
   big.join();
+  ::close(fds[0]);
   ASSERT_FALSE(limited);
   EXPECT_EQ(limited.error().code, ErrorCode::kLimit);
   EXPECT_EQ(limited.error().file, "<stdin>");
@@ -435,6 +437,13 @@ TEST(ExitCodes, InfoDescribesTheGoodFilesAndReportsTheBadOne) {
                           "--json"});
   EXPECT_EQ(j.code, 2);
   EXPECT_EQ(nlohmann::json::parse(j.out).size(), 2u);
+  // Several files given: an array, even when only one of them reads.
+  auto one = test::run_cli({"info", (dir / "a.bvh").string(), (dir / "bad.bvh").string(), "--json"});
+  EXPECT_EQ(one.code, 2);
+  const auto parsed = nlohmann::json::parse(one.out);
+  ASSERT_TRUE(parsed.is_array());
+  EXPECT_EQ(parsed.size(), 1u);
+  EXPECT_EQ(parsed[0]["frames"], 3);
 }
 
 TEST(ExitCodes, ConvertRefusingToOverwriteItsInputIsAUsageError) {
