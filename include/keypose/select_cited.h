@@ -64,7 +64,8 @@ struct AfsaOptions {
 /// the full feature space. Each cluster's key is its frame nearest the centre (the next nearest
 /// when that one is taken); with the first and last row, sorted in time: exactly key_count keys.
 /// params: keys, clusters, seed, swarm_size, iterations, pca_dims, J_start (best k-means++
-/// start), J_swarm (after the swarm), J (after Lloyd; feature units squared, summed over frames),
+/// start) and J_swarm (best fish after the swarm), both on the PCA scores, J (after Lloyd, in the
+/// full feature space; feature units squared, summed over frames),
 /// kmeans_iterations, order_inversions (pairs of cluster keys out of time order before sorting,
 /// in the order the clusters were drawn) and order_pairs (all pairs). Deterministic for a seed.
 /// kInvalidArgument as for select_saliency.
