@@ -12,6 +12,7 @@ packages=(
   firefox-esr                                    # the same browser test in Firefox (WebDriver BiDi)
   clang-14 libclang-rt-14-dev                     # libFuzzer + sanitizers
   clang-19 libclang-rt-19-dev                     # fuzz/: clang 14 cannot compile libstdc++ 12 <expected>
+  clang-format-19 clang-tidy-19                   # scripts/format.sh, scripts/tidy.sh (pinned: versions differ)
   hyperfine python3
 )
 missing=()

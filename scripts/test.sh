@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up and runs everything CI checks: the libFuzzer targets for 60 s each, the whole suite
-# under ASan + UBSan, then the whole suite in Release with warnings as errors (last, so that the
-# final lines are its ctest summary). This is what .ci/run runs.
+# under ASan + UBSan, then clang-tidy and the whole suite in Release with warnings as errors
+# (last, so that the final lines are its ctest summary). This is what .ci/run runs.
 #   KEYPOSE_QUICK=1 skips the fuzzing and sanitizer stages (for a fast local loop).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,4 +16,7 @@ fi
 cmake --preset ci
 cmake --build --preset ci -j "$(nproc)"
 echo "test.sh: release build done after $(( $(date +%s) - start )) s"
+# clang-tidy over the project's sources (.clang-tidy), from the build's compile_commands.json.
+bash scripts/tidy.sh build/ci
+echo "test.sh: clang-tidy done after $(( $(date +%s) - start )) s"
 ctest --preset ci -j "$(nproc)" --timeout 600

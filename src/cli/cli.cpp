@@ -37,6 +37,7 @@ void keep_freed_memory_for_reuse() noexcept {
   if (void* block = std::malloc(kPreparedHeapBytes)) {
     const auto begin = (reinterpret_cast<std::uintptr_t>(block) + kHugePage - 1) & ~(kHugePage - 1);
     const auto end = (reinterpret_cast<std::uintptr_t>(block) + kPreparedHeapBytes) & ~(kHugePage - 1);
+    // NOLINTNEXTLINE(performance-no-int-to-ptr): madvise takes the page-aligned address computed above
     if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
     std::free(block);
   }
