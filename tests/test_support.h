@@ -19,11 +19,12 @@
 
 namespace keypose::test {
 
-/// ../shared/data, or $KEYPOSE_DATA_DIR when set; nullopt when the folder is absent.
+/// ../shared/data, or $KEYPOSE_DATA_DIR when set; nullopt when the folder or its manifest.tsv is
+/// absent (so an empty folder skips the data-driven tests, and the fixture-only smoke suite runs).
 inline std::optional<std::filesystem::path> data_dir() {
   const char* env = std::getenv("KEYPOSE_DATA_DIR");
   std::filesystem::path dir = env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR;
-  if (!std::filesystem::is_directory(dir)) return std::nullopt;
+  if (!std::filesystem::is_regular_file(dir / "manifest.tsv")) return std::nullopt;
   return dir;
 }
 
