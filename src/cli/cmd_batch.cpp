@@ -200,6 +200,7 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
       e["status"] = "error";
       e["error_code"] = error_code_name(run.error().code);
       e["message"] = row.error;
+      // NOLINTNEXTLINE(bugprone-unused-return-value): best effort; the error is on stderr and in the summary
       (void)write_file_atomic(err_record, e.dump(2) + "\n");
       if (o.force) remove_quietly(out);  // a stale result of a file that now fails would mislead
       return row;
