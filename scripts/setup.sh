@@ -12,6 +12,7 @@ packages=(
   firefox-esr                                    # the same browser test in Firefox (WebDriver BiDi)
   clang-14 libclang-rt-14-dev                     # libFuzzer + sanitizers
   clang-19 libclang-rt-19-dev                     # fuzz/: clang 14 cannot compile libstdc++ 12 <expected>
+  clang-format-19 clang-tidy-19                   # scripts/format.sh, scripts/tidy.sh (pinned: versions differ)
   hyperfine python3
   blender                                       # tests/gltf_clients_test.cpp: Blender 3.4 imports glTF and BVH
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (python/, docs/python.md)
