@@ -181,6 +181,7 @@ void record_error(Row& row, const Error& error, const fs::path& err_record) noex
     e["status"] = "error";
     e["error_code"] = error_code_name(error.code);
     e["message"] = row.error;
+    // NOLINTNEXTLINE(bugprone-unused-return-value): best effort; the error is on stderr and in the summary
     (void)write_file_atomic(err_record, e.dump(2) + "\n");
   } catch (const std::exception&) {
     // Out of memory even for the record: the summary row still says "error".
