@@ -8,7 +8,9 @@
   2. extract on those motions from two Python threads against one (target: >= 1.6x, the GIL is
      released);
   3. keypose.dask.batch on a LocalCluster of 2 worker processes against 1 (target: >= 1.5x;
-     cluster start-up not timed, one warm-up run first).
+     cluster start-up not timed, one warm-up run first);
+  4. (--only 4) a check that extract releases the GIL: how long a Python loop in the main thread
+     stalls while another thread extracts, against a call that holds the GIL.
 
 Each timing is the median of --repeat runs, baseline and candidate alternating.
 
@@ -122,6 +124,27 @@ def main():
                 medians[workers], _ = median_time(lambda: keypose_dask.batch([args.data], client=client), args.repeat)
         print(f"3. dask: 1 worker {medians[1]:.3f} s, 2 workers {medians[2]:.3f} s: "
               f"speed-up {medians[1] / medians[2]:.2f}x (target >= 1.5)")
+    if "4" in parts:
+        # 4. Is the GIL released? The main thread goes round a Python loop while another thread
+        # extracts; a call that held the GIL would stop the loop for its whole duration.
+        import re
+
+        big = keypose.read(max(paths, key=os.path.getsize))
+        holds_gil = re.compile(r"(a+)+$")
+        for name, work in (("3 extractions", lambda: [keypose.extract(big, method="uniform", keys=50, interp="slerp")
+                                                      for _ in range(3)]),
+                           ("a regular expression (holds the GIL)", lambda: holds_gil.match("a" * 24 + "b"))):
+            finished = threading.Event()
+            worker = threading.Thread(target=lambda: (work(), finished.set()))
+            longest, rounds, start = 0.0, 0, time.perf_counter()
+            last = start
+            worker.start()
+            while not finished.is_set():
+                now = time.perf_counter()
+                longest, last, rounds = max(longest, now - last), now, rounds + 1
+            worker.join()
+            print(f"4. GIL: during {name} ({time.perf_counter() - start:.2f} s) the main thread went round "
+                  f"{rounds} times, longest pause {longest * 1000:.0f} ms")
     return 0
 
 
