@@ -60,6 +60,17 @@ merge_opts=(--parsable "${sbatch_args[@]}" --job-name=keypose-merge --dependency
             --kill-on-invalid-dep=yes --output="$outdir/slurm/merge.out")
 ((wait_for_merge)) && merge_opts+=(--wait)
 echo "slurm-batch.sh: job array $array_id ($shards shards) submitted; merge waits for it" >&2
-# With --wait sbatch returns when the merge job ends, with its exit code (a failed shard cancels it).
-merge_id="$(sbatch "${merge_opts[@]}" --wrap="$merge_cmd")"
-echo "$array_id ${merge_id%%;*}"
+# With --wait sbatch returns when the merge job ends (a failed shard cancels it).
+merge_status=0
+merge_id="$(sbatch "${merge_opts[@]}" --wrap="$merge_cmd")" || merge_status=$?
+merge_id="${merge_id%%;*}"
+echo "$array_id $merge_id"
+if ((wait_for_merge)); then
+  # A merge cancelled before it ran leaves sbatch --wait with exit code 0: ask for its state.
+  state="$(scontrol show job "$merge_id" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | head -1)"
+  if ((merge_status != 0)) || [ "$state" != "JobState=COMPLETED" ]; then
+    echo "slurm-batch.sh: merge job $merge_id ended ${state:-in an unknown state} (exit $merge_status);" \
+         "shard logs in $outdir/slurm/" >&2
+    exit 1
+  fi
+fi

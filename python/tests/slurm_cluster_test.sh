@@ -92,6 +92,15 @@ done
 state="$(scontrol show job "$merge_id" | grep -o 'JobState=[A-Z]*' | head -1)"
 [ "$state" = "JobState=COMPLETED" ] || fail "merge job: $state"
 
+# A failing shard must not leave the merge pending forever: Slurm cancels it, --wait returns non-zero.
+if fail_ids="$(timeout 120 "$submit" -n 2 -o "$work/failing" --keypose "$bin" --wait -- "$S/no-such-folder")"; then
+  fail "slurm-batch.sh succeeded on a missing input"
+fi
+read -r fail_array fail_merge <<< "$fail_ids"
+state="$(scontrol show job "$fail_merge" | grep -o 'JobState=[A-Z]*' | head -1)"
+[ "$state" = "JobState=CANCELLED" ] || fail "merge after failed shards: $state, not CANCELLED"
+echo "failed shards ($fail_array): merge job $fail_merge cancelled"
+
 "$bin" batch "$data/cmu" -o "$work/whole" --jobs 2 > /dev/null
 python3 - "$work/sharded/summary.json" "$work/whole/summary.json" <<'PY'
 import json, sys
