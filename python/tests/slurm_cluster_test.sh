@@ -102,7 +102,7 @@ state="$(scontrol show job "$fail_merge" | grep -o 'JobState=[A-Z]*' | head -1)"
 echo "failed shards ($fail_array): merge job $fail_merge cancelled"
 
 "$bin" batch "$data/cmu" -o "$work/whole" --jobs 2 > /dev/null
-python3 - "$work/sharded/summary.json" "$work/whole/summary.json" <<'PY'
+"${KEYPOSE_PYTHON:-python3}" - "$work/sharded/summary.json" "$work/whole/summary.json" <<'PY'
 import json, sys
 merged, whole = (json.load(open(p)) for p in sys.argv[1:])
 def rows(summary):
