@@ -34,7 +34,18 @@ bool have_program(const std::string& name) {
 
 fs::path gltf_tools_dir() { return fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "gltf"; }
 
+// Under ASan/UBSan (scripts/sanitize.sh) the writer runs in gltf_test; the external clients
+// check the same bytes in the Release suite, so the sanitizer suite spends no minutes on them.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#define KEYPOSE_SKIP_UNDER_SANITIZERS() \
+  if (kSanitized) GTEST_SKIP() << "SKIP: the real clients run in the Release suite, not under sanitizers"
+
 #define KEYPOSE_REQUIRE_NODE_CLIENTS()                                                                   \
+  KEYPOSE_SKIP_UNDER_SANITIZERS();                                                                       \
   if (!have_program("node") || !fs::is_directory(gltf_tools_dir() / "node_modules" / "three") ||        \
       !fs::is_directory(gltf_tools_dir() / "node_modules" / "gltf-validator")) {                        \
     GTEST_SKIP() << "SKIP: node or tests/gltf/node_modules (three, gltf-validator) missing: run "        \
@@ -242,6 +253,7 @@ TEST(GltfClients, ThreeJsBvhLoaderReadsEveryBvhKeyposeWrites) {
 // BVH keypose writes of a few files, so the test stays within a few minutes.
 TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
   KEYPOSE_REQUIRE_DATA(data);
+  KEYPOSE_SKIP_UNDER_SANITIZERS();
   if (!have_program("blender")) GTEST_SKIP() << "SKIP: blender missing (Debian blender 3.4: scripts/setup.sh)";
   const fs::path dir = test::scratch_dir("gltf_clients_blender");
   const std::vector<std::string> sample = {"cmu/02_01.bvh", "cmu-variants/daz/13_11.bvh", "cmu-asf/02_01.amc",

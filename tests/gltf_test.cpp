@@ -258,6 +258,27 @@ TEST(Cubic, TangentsAreCentralDifferencesOneSidedAtTheEnds) {
   EXPECT_FALSE(parse_interpolation("spline").has_value());
 }
 
+TEST(Cubic, ExactSelectorsAndBudgetsTakeIt) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const std::string run = (data / "cmu/02_03.bvh").string();
+  // optimal --objective position judges segments with the cubic rebuild: its optimum is the error
+  // of the keys it returns, and no worse than uniform keys rebuilt the same way.
+  auto r = test::run_cli({"extract", run, "--method", "optimal", "--objective", "position", "--interp", "cubic",
+                          "--keys", "12", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json opt = json::parse(r.out);
+  EXPECT_EQ(opt["error"]["interpolation"], "cubic");
+  const double optimum = opt["params"]["position_mean_cm"].get<double>();
+  EXPECT_NEAR(optimum, opt["error"]["position_mean_cm"].get<double>(), 1e-9 * optimum);
+  r = test::run_cli({"extract", run, "--method", "uniform", "--interp", "cubic", "--keys", "12", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LE(optimum, json::parse(r.out)["error"]["position_mean_cm"].get<double>());
+  // --max-error with cubic keeps every joint within the budget.
+  r = test::run_cli({"extract", run, "--interp", "cubic", "--max-error", "2", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LE(json::parse(r.out)["error"]["position_max_cm"].get<double>(), 2.0);
+}
+
 // ---- command line -----------------------------------------------------------------------------
 
 TEST(GltfCli, ExtractWritesGltfAndRefusesLinearAndZeroUnit) {
