@@ -132,7 +132,7 @@ def read(path, *, skeleton=None, strict: bool = False, fps: Optional[float] = No
 def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys: Optional[int] = None,
             ratio: Optional[float] = None, max_error_cm: Optional[float] = None, interp: str = "linear",
             objective: str = "e", seed: int = 1, keep_tpose: bool = False,
-            exclude: Optional[Iterable[str]] = None, unwrap: bool = False, unit_cm: float = CMU_UNIT_CM,
+            exclude: Optional[Iterable[str]] = None, unwrap: bool = False, unit_cm: Optional[float] = None,
             max_segment: Optional[int] = None, angles: bool = False) -> Extraction:
     """Key frames of a motion, its reconstruction from them and the error (`keypose extract`).
 
@@ -153,7 +153,8 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
         exclude: joint names to drop from the feature vector; None or empty: the automatic
             preset (the paper's eight minor joints on CMU files).
         unwrap: linear interpolation unwraps Euler angles between keys.
-        unit_cm: centimetres per skeleton unit, for every cm number (default CMU, 2.54/0.45).
+        unit_cm: centimetres per skeleton unit, for every cm number (default None: detected from the
+            motion as the CLI does without --unit-cm; docs/conventions.md, "Units").
         max_segment: objective "position": at most this many frames between two keys.
         angles: also the angular error of every joint in to_dict()["error"] (a second pass).
 
@@ -194,9 +195,12 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
     keep_tpose = _bool("keep_tpose", keep_tpose)
     exclude = _names("exclude", exclude)
     unwrap = _bool("unwrap", unwrap)
-    unit_cm = _real("unit_cm", unit_cm)
-    if unit_cm <= 0:
-        raise ValueError(f"unit_cm: must be positive, got {unit_cm}")
+    if unit_cm is None:
+        unit_cm = 0.0  # detected from the motion
+    else:
+        unit_cm = _real("unit_cm", unit_cm)
+        if unit_cm <= 0:
+            raise ValueError(f"unit_cm: must be positive, got {unit_cm}")
     if max_segment is not None:
         max_segment = _int("max_segment", max_segment, 1)
         if objective != "position":

@@ -122,7 +122,7 @@ def read(path: _Path, *, skeleton: Optional[_Path] = ..., strict: bool = ..., fp
 def extract(motion: Motion, *, method: str = ..., alpha: float = ..., keys: Optional[int] = ...,
             ratio: Optional[float] = ..., max_error_cm: Optional[float] = ..., interp: str = ...,
             objective: str = ..., seed: int = ..., keep_tpose: bool = ..., exclude: Optional[Iterable[str]] = ...,
-            unwrap: bool = ..., unit_cm: float = ..., max_segment: Optional[int] = ...,
+            unwrap: bool = ..., unit_cm: Optional[float] = ..., max_segment: Optional[int] = ...,
             angles: bool = ...) -> Extraction: ...
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = ...) -> npt.NDArray[np.float64]: ...
 def compare(motion: Motion, *, keys: Optional[int] = ..., methods: Optional[Iterable[str]] = ..., alpha: float = ...,

@@ -13,8 +13,8 @@ namespace keypose::python {
 
 namespace {
 // The CLI functions take a whole ExtractRun; the extraction is moved in and back out (no copy).
-cli::ExtractRun as_run(const std::string& file, Extraction& ex) {
-  return cli::ExtractRun{file, LoadedMotion{}, std::move(ex)};
+cli::ExtractRun as_run(const std::string& file, Extraction& ex, const UnitChoice& unit = {}) {
+  return cli::ExtractRun{file, LoadedMotion{}, std::move(ex), unit};
 }
 }  // namespace
 
@@ -26,9 +26,9 @@ Result<void> apply_error_budget(const std::string& file, Extraction& ex, const E
   return ok;
 }
 
-std::string extraction_json_text(const std::string& file, Extraction& ex, double unit_cm, bool angles) {
-  cli::ExtractRun run = as_run(file, ex);
-  const std::string text = cli::extraction_json(run, cli::position_stats(run, unit_cm, angles)).dump(2);
+std::string extraction_json_text(const std::string& file, Extraction& ex, const UnitChoice& unit, bool angles) {
+  cli::ExtractRun run = as_run(file, ex, unit);
+  const std::string text = cli::extraction_json(run, cli::position_stats(run, unit.cm_per_unit, angles)).dump(2);
   ex = std::move(run.extraction);
   return text;
 }

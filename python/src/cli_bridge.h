@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "keypose/units.h"
 #include "keypose/error.h"
 #include "keypose/pipeline.h"
 
@@ -21,6 +22,6 @@ Result<void> apply_error_budget(const std::string& file, Extraction& ex, const E
 
 /// The result JSON of `keypose extract FILE --json` (2-space indent, as printed), with the
 /// position error at unit_cm centimetres per skeleton unit and, with angles, per-joint angles.
-std::string extraction_json_text(const std::string& file, Extraction& ex, double unit_cm, bool angles);
+std::string extraction_json_text(const std::string& file, Extraction& ex, const UnitChoice& unit, bool angles);
 
 }  // namespace keypose::python

@@ -28,6 +28,7 @@
 #endif
 
 #include "cli_bridge.h"
+#include "keypose/units.h"
 #include "keypose/batch.h"
 #include "keypose/bvh.h"
 #include "keypose/features.h"
@@ -85,6 +86,7 @@ namespace {
 struct PyMotion {
   std::shared_ptr<const kp::Motion> motion;
   std::string path;  // the file it was read from, as given ("" when built from arrays)
+  std::optional<double> asf_length_unit = std::nullopt;  // the ASF's :units length (AMC input), for detect_unit
 };
 
 py::list joint_names(const kp::Skeleton& s) {
@@ -304,7 +306,7 @@ PyMotion read_motion(const std::string& path, const std::optional<std::string>& 
   }
   if (!loaded) raise_error(loaded.error());
   if (strict && !loaded->motion.warnings.empty()) raise_error(loaded->motion.warnings.front());
-  return PyMotion{std::make_shared<kp::Motion>(std::move(loaded->motion)), path};
+  return PyMotion{std::make_shared<kp::Motion>(std::move(loaded->motion)), path, loaded->asf_length_unit};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -392,7 +394,7 @@ struct ExtractArgs {
   std::uint64_t seed = 1;
   bool keep_tpose = false;
   std::vector<std::string> exclude;
-  double unit_cm = kp::kCmuUnitCm;
+  double unit_cm = 0;  // 0: detected from the motion (keypose/units.h), as the CLI does without --unit-cm
   std::size_t max_segment = 0;
   bool angles = false;
 };
@@ -417,28 +419,33 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
 }
 
 PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
-  const kp::ExtractOptions options = to_options(args);
+  kp::UnitHints hints;
+  hints.asf_length_unit = pm.asf_length_unit;
+  if (args.unit_cm > 0) hints.user_cm_per_unit = args.unit_cm;
+  const kp::UnitChoice unit = kp::detect_unit(*pm.motion, hints);
+  kp::ExtractOptions options = to_options(args);
+  options.selection.unit_cm = unit.cm_per_unit;
   PyExtraction out;
   std::optional<kp::Error> error;
   {
     py::gil_scoped_release nogil;
     auto ex = kp::extract_keys(*pm.motion, options);
     if (ex && args.max_error_cm) {
-      if (auto ok = kp::python::apply_error_budget(pm.path, *ex, options, *args.max_error_cm, args.unit_cm); !ok)
+      if (auto ok = kp::python::apply_error_budget(pm.path, *ex, options, *args.max_error_cm, unit.cm_per_unit); !ok)
         ex = std::unexpected(ok.error());
     }
     if (!ex) {
       error = ex.error();
       if (error->file.empty()) error->file = pm.path;
     } else {
-      out.json_text = kp::python::extraction_json_text(pm.path, *ex, args.unit_cm, args.angles);
+      out.json_text = kp::python::extraction_json_text(pm.path, *ex, unit, args.angles);
       out.json = Json::parse(out.json_text);
       out.key_rows = ex->selection.keys;
       out.first_frame = ex->first_frame;
       out.analysed = std::make_shared<kp::Motion>(std::move(ex->analysed));
       out.rebuilt = std::make_shared<kp::Motion>(std::move(ex->reconstructed));
       out.path = pm.path;
-      out.unit_cm = args.unit_cm;
+      out.unit_cm = unit.cm_per_unit;
     }
   }
   if (error) raise_error(*error);
