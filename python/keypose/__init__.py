@@ -232,7 +232,7 @@ def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Itera
 
 def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Iterable[str]] = None,
             alpha: float = 0.95, interp: str = "linear", unwrap: bool = False, seed: int = 1,
-            unit_cm: float = CMU_UNIT_CM, keep_tpose: bool = False, objective: str = "e",
+            unit_cm: Optional[float] = None, keep_tpose: bool = False, objective: str = "e",
             max_segment: Optional[int] = None) -> dict:
     """Every selector at the same key count, side by side (`keypose compare --json`).
 
@@ -244,7 +244,7 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
         interp: "linear" or "slerp" reconstruction.
         unwrap: linear: unwrap Euler angles between keys.
         seed: seed of the randomised selectors.
-        unit_cm: centimetres per skeleton unit.
+        unit_cm: centimetres per skeleton unit (default None: detected from the motion, as the CLI does).
         keep_tpose: analyse a CMU T-pose frame 0 too.
         objective: what the optimal row minimises, "e" or "position".
         max_segment: the optimal row with objective "position": longest segment, frames.
@@ -265,9 +265,12 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
         raise ValueError(f"alpha: must be in (-1, 1), got {alpha}")
     interp = _choice("interp", interp, ("linear", "slerp"))
     objective = _choice("objective", objective, ("e", "position"))
-    unit_cm = _real("unit_cm", unit_cm)
-    if unit_cm <= 0:
-        raise ValueError(f"unit_cm: must be positive, got {unit_cm}")
+    if unit_cm is None:
+        unit_cm = 0.0  # detected from the motion
+    else:
+        unit_cm = _real("unit_cm", unit_cm)
+        if unit_cm <= 0:
+            raise ValueError(f"unit_cm: must be positive, got {unit_cm}")
     if max_segment is not None:
         max_segment = _int("max_segment", max_segment, 1)
     return _keypose.compare(motion, keys, methods, alpha, interp, _bool("unwrap", unwrap), _int("seed", seed, 0),

@@ -507,7 +507,14 @@ py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>&
 // The rows of `keypose compare --json`: every method at one key count (the cosine method's at
 // alpha unless keys is given), by the library's extract_keys and position_error.
 py::object compare(const PyMotion& pm, std::optional<std::size_t> keys, const std::vector<std::string>& methods_in,
-                   const ExtractArgs& base) {
+                   const ExtractArgs& base_in) {
+  // The unit as the CLI's compare picks it: unit_cm when given (> 0), else detected.
+  kp::UnitHints hints;
+  hints.asf_length_unit = pm.asf_length_unit;
+  if (base_in.unit_cm > 0) hints.user_cm_per_unit = base_in.unit_cm;
+  const kp::UnitChoice unit = kp::detect_unit(*pm.motion, hints);
+  ExtractArgs base = base_in;
+  base.unit_cm = unit.cm_per_unit;
   std::vector<std::string> methods = methods_in;
   if (methods.empty())
     for (const kp::SelectorInfo& s : kp::selectors()) methods.emplace_back(s.name);
@@ -534,6 +541,7 @@ py::object compare(const PyMotion& pm, std::optional<std::size_t> keys, const st
     j["interpolation"] = base.interp;
     j["unwrap"] = base.unwrap;
     j["unit_cm"] = base.unit_cm;
+    j["unit_source"] = kp::unit_source_name(unit.source);
     Json rows = Json::array();
     for (const std::string& m : methods) {
       if (error) break;

@@ -229,7 +229,7 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
     // The glTF before the JSON: a result that is there (and so skipped next time) has its glTF.
     if (o.gltf) {
       GltfOptions g;
-      g.unit_cm = o.extract.unit_cm;
+      g.unit_cm = run->unit.cm_per_unit;  // --unit-cm, else detected
       g.first_frame = run->extraction.first_frame;
       const Extraction& ex = run->extraction;
       if (auto w = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, outdir / (in.name + ".glb")); !w) {

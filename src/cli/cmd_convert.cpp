@@ -16,6 +16,7 @@
 #include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "keypose/load.h"
+#include "keypose/units.h"
 #include "../core/text.h"
 
 namespace keypose::cli {
@@ -28,15 +29,19 @@ struct ConvertOptions {
   std::string skeleton;
   double fps = 0;  // 0: not given
   int decimals = 6;
-  double unit_cm = 2.54 / 0.45;  // glTF output: centimetres per skeleton unit
+  double unit_cm = 0;  // glTF output: centimetres per skeleton unit (0: detected, keypose/units.h)
 };
 
 // The whole motion as glTF: every frame a key, LINEAR samplers (docs/formats.md, "glTF output").
-Result<void> write_motion_gltf(const Motion& m, const ConvertOptions& o) {
+Result<void> write_motion_gltf(const LoadedMotion& loaded, const ConvertOptions& o) {
+  const Motion& m = loaded.motion;
   std::vector<std::size_t> every(m.frames);
   for (std::size_t f = 0; f < every.size(); ++f) every[f] = f;
   GltfOptions g;
-  g.unit_cm = o.unit_cm;
+  UnitHints hints;
+  hints.asf_length_unit = loaded.asf_length_unit;
+  if (o.unit_cm > 0) hints.user_cm_per_unit = o.unit_cm;
+  g.unit_cm = detect_unit(m, hints).cm_per_unit;
   ReconstructOptions slerp;
   slerp.interpolation = Interpolation::kSlerp;
   return write_gltf(m, every, slerp, g, o.output);
@@ -79,7 +84,7 @@ int convert(Context& ctx, const ConvertOptions& o) {
   for (const Error& w : loaded->motion.warnings) ctx.err << "keypose: warning: " << w.located_message() << '\n';
   BvhWriteOptions write;
   write.decimals = o.decimals;
-  if (auto r = gltf ? write_motion_gltf(loaded->motion, o) : write_bvh(loaded->motion, o.output, write); !r)
+  if (auto r = gltf ? write_motion_gltf(*loaded, o) : write_bvh(loaded->motion, o.output, write); !r)
     return report(ctx, r.error(), r.error().code == ErrorCode::kIo ? kExitOutput : kExitBadInput);
   const Motion& m = loaded->motion;
   fmt::print(ctx.out, "wrote {}: {} frames, {} joints, {} channels, {:.6g} fps{}", text::escape_controls(o.output), m.frames,
@@ -101,7 +106,7 @@ void add_convert_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
   cmd->add_option("--decimals", opts->decimals, "Digits after the decimal point in the BVH (0..17, default 6)")
       ->check(CLI::Range(0, 17));
-  cmd->add_option("--unit-cm", opts->unit_cm, "glTF output: centimetres per skeleton unit (default: CMU, 2.54/0.45)")
+  cmd->add_option("--unit-cm", opts->unit_cm, "glTF output: centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
       ->check(CLI::PositiveNumber);
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx]() -> int { return convert(ctx, *opts); }; });
 }

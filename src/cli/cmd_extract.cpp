@@ -36,9 +36,9 @@ struct ExtractCommandOptions {
 };
 
 // The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output").
-Result<void> write_keys_gltf(const Extraction& ex, const ExtractCommandOptions& o) {
+Result<void> write_keys_gltf(const Extraction& ex, const ExtractCommandOptions& o, double unit_cm) {
   GltfOptions g;
-  g.unit_cm = o.extract.unit_cm;
+  g.unit_cm = unit_cm;  // the run's unit: --unit-cm, else detected (docs/conventions.md, "Units")
   g.first_frame = ex.first_frame;
   g.include_original = o.gltf_original;
   return write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, o.write_gltf);
@@ -141,7 +141,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_gltf.empty()) {
-    if (auto ok = write_keys_gltf(run->extraction, o); !ok) return report(ctx, ok.error(), kExitOutput);
+    if (auto ok = write_keys_gltf(run->extraction, o, run->unit.cm_per_unit); !ok) return report(ctx, ok.error(), kExitOutput);
   }
   if (o.json) {
     ctx.out << json.dump(2) << '\n';
