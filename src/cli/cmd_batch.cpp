@@ -183,7 +183,7 @@ void record_error(Row& row, const Error& error, const fs::path& err_record) noex
     e["message"] = row.error;
     // NOLINTNEXTLINE(bugprone-unused-return-value): best effort; the error is on stderr and in the summary
     (void)write_file_atomic(err_record, e.dump(2) + "\n");
-  } catch (const std::exception&) {
+  } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): nothing more can be done
     // Out of memory even for the record: the summary row still says "error".
   }
 }

@@ -153,8 +153,7 @@ double advance_em(char32_t c) {
     return kUpper[static_cast<std::size_t>(c - 'A')];
   }
   switch (c) {
-    case ' ': return 0.318;
-    case '.': case ',': return 0.318;
+    case ' ': case '.': case ',': return 0.318;
     case ':': case ';': return 0.337;
     case '(': case ')': case '[': case ']': return 0.390;
     case '-': return 0.361;

@@ -358,7 +358,7 @@ Result<KeySelection> select_afsa(const FeatureMatrix& features, std::size_t key_
                 {"J", j_final},
                 {"kmeans_iterations", static_cast<double>(lloyd_iterations)},
                 {"order_inversions", static_cast<double>(inversions)},
-                {"order_pairs", static_cast<double>(k * (k == 0 ? 0 : k - 1) / 2)}};
+                {"order_pairs", static_cast<double>(k * (k == 0 ? 0 : k - 1)) / 2.0}};
   return sel;
 }
 
