@@ -66,6 +66,17 @@ def _real(name: str, value) -> float:
     return value
 
 
+def _unit_cm(value) -> float:
+    """unit_cm as the module takes it: None (0.0) detects the unit from the motion, as the CLI does
+    without --unit-cm; otherwise a positive finite number."""
+    if value is None:
+        return 0.0
+    value = _real("unit_cm", value)
+    if value <= 0:
+        raise ValueError(f"unit_cm: must be positive, got {value}")
+    return value
+
+
 def _choice(name: str, value, allowed: Sequence[str]) -> str:
     if not isinstance(value, str):
         raise TypeError(f"{name}: expected a str, got {type(value).__name__}")
@@ -195,12 +206,7 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
     keep_tpose = _bool("keep_tpose", keep_tpose)
     exclude = _names("exclude", exclude)
     unwrap = _bool("unwrap", unwrap)
-    if unit_cm is None:
-        unit_cm = 0.0  # detected from the motion
-    else:
-        unit_cm = _real("unit_cm", unit_cm)
-        if unit_cm <= 0:
-            raise ValueError(f"unit_cm: must be positive, got {unit_cm}")
+    unit_cm = _unit_cm(unit_cm)
     if max_segment is not None:
         max_segment = _int("max_segment", max_segment, 1)
         if objective != "position":
@@ -265,12 +271,7 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
         raise ValueError(f"alpha: must be in (-1, 1), got {alpha}")
     interp = _choice("interp", interp, ("linear", "slerp"))
     objective = _choice("objective", objective, ("e", "position"))
-    if unit_cm is None:
-        unit_cm = 0.0  # detected from the motion
-    else:
-        unit_cm = _real("unit_cm", unit_cm)
-        if unit_cm <= 0:
-            raise ValueError(f"unit_cm: must be positive, got {unit_cm}")
+    unit_cm = _unit_cm(unit_cm)
     if max_segment is not None:
         max_segment = _int("max_segment", max_segment, 1)
     return _keypose.compare(motion, keys, methods, alpha, interp, _bool("unwrap", unwrap), _int("seed", seed, 0),
