@@ -36,6 +36,7 @@ endif()
 # the sources without rescanning and a stray file is not compiled).
 set(KEYPOSE_CORE_SOURCES
   src/batch/batch.cpp
+  src/batch/batch_summary.cpp
   src/core/error.cpp
   src/core/motion.cpp
   src/core/tpose.cpp
@@ -53,9 +54,12 @@ set(KEYPOSE_CORE_SOURCES
   src/metrics/paper_error.cpp
   src/metrics/position_error.cpp
   src/reconstruct/reconstruct.cpp
+  src/results/compare.cpp
+  src/results/result_json.cpp
   src/select/afsa.cpp
   src/select/cosine.cpp
   src/select/curve.cpp
+  src/select/error_budget.cpp
   src/select/greedy.cpp
   src/select/key_budget.cpp
   src/select/kmeans.cpp
@@ -71,8 +75,11 @@ set(KEYPOSE_CORE_SOURCES
 )
 add_library(keypose ${KEYPOSE_CORE_SOURCES})
 add_library(keypose::keypose ALIAS keypose)
+# keypose/version.h from project(VERSION): the one place the version is written.
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/keypose/version.h @ONLY)
 target_include_directories(keypose PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(keypose PUBLIC cxx_std_23)
 target_link_libraries(keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
@@ -95,8 +102,9 @@ set(KEYPOSE_RENDER_SOURCES
 )
 if(KEYPOSE_RENDER_SOURCES)
   add_library(keypose_render STATIC ${KEYPOSE_RENDER_SOURCES})
-  target_link_libraries(keypose_render PUBLIC keypose PRIVATE fmt::fmt nlohmann_json::nlohmann_json
-                        keypose_warnings)
+  add_library(keypose::keypose_render ALIAS keypose_render)
+  target_link_libraries(keypose_render PUBLIC keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                        $<BUILD_INTERFACE:keypose_warnings>)
 endif()
 if(TARGET keypose_render AND EXISTS ${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
   include(${PROJECT_SOURCE_DIR}/cmake/embed.cmake)  # the report's JS and CSS, embedded
@@ -114,7 +122,7 @@ set(KEYPOSE_CLI_SOURCES
   src/cli/cmd_report.cpp
   src/cli/cmd_similarity.cpp
   src/cli/extract_common.cpp
-  src/cli/position_common.cpp
+  src/cli/input_guard.cpp
   src/cli/progress.cpp
   src/cli/up_option.cpp
 )
@@ -132,10 +140,13 @@ add_executable(keypose_app apps/keypose/main.cpp)
 set_target_properties(keypose_app PROPERTIES OUTPUT_NAME keypose)
 target_link_libraries(keypose_app PRIVATE keypose_cli keypose_warnings)
 
-install(TARGETS keypose EXPORT keyposeTargets
+# Every library whose headers are installed is installed and exported (render.h and report.h are
+# keypose_render's).
+install(TARGETS keypose keypose_render EXPORT keyposeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS keypose_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/keypose DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/generated/keypose/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/keypose)
 install(EXPORT keyposeTargets NAMESPACE keypose:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/keyposeConfig.cmake.in

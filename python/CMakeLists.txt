@@ -17,17 +17,8 @@ endif()
 
 set(KEYPOSE_PY_STAGE ${CMAKE_CURRENT_BINARY_DIR}/keypose)  # importable: PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}
 
-# The extraction tail that still lives in src/cli (issue 17 moves it into the library): only
-# cli_bridge.cpp uses it. When it lands, cli_bridge.cpp calls the library and this goes away.
-add_library(keypose_py_cli_tail OBJECT ${PROJECT_SOURCE_DIR}/src/cli/extract_common.cpp
-            ${PROJECT_SOURCE_DIR}/src/cli/position_common.cpp)
-set_target_properties(keypose_py_cli_tail PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(keypose_py_cli_tail PUBLIC ${PROJECT_SOURCE_DIR}/src/cli)
-target_link_libraries(keypose_py_cli_tail PUBLIC keypose fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
-                      PRIVATE keypose_warnings)
-
-pybind11_add_module(_keypose NO_EXTRAS src/module.cpp src/cli_bridge.cpp)
-target_link_libraries(_keypose PRIVATE keypose keypose_render keypose_py_cli_tail fmt::fmt
+pybind11_add_module(_keypose NO_EXTRAS src/module.cpp)
+target_link_libraries(_keypose PRIVATE keypose keypose_render fmt::fmt
                       nlohmann_json::nlohmann_json keypose_warnings)
 set_target_properties(keypose_render PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the module
 set_target_properties(_keypose PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KEYPOSE_PY_STAGE})

@@ -79,7 +79,7 @@ set_tests_properties(smoke_cli PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "s
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer read 2 frames")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer read 2 frames.*example ok")
 
 # The HTML report in a real browser (Debian chromium, playwright-core from npm): see
 # scripts/browser_test.sh. Skips (with "SKIP:") when node, npm, chromium or the data are missing.

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "input_guard.h"
 #include "keypose/batch.h"
 #include "keypose/io.h"
 #include "test_support.h"
@@ -81,13 +82,13 @@ const std::set<std::string> kGood = {"in/small/09_02.bvh.json", "in/small/rotati
                                      "in/other/bvh_test2.bvh.json"};
 
 TEST(BatchLibrary, ParseShard) {
-  auto s = parse_shard("2/5");
+  auto s = cli::parse_shard("2/5");
   ASSERT_TRUE(s);
   EXPECT_EQ(s->index, 2u);
   EXPECT_EQ(s->count, 5u);
   for (const char* bad : {"5/5", "1/0", "1", "a/2", "1/2x", "-1/2", "/2", "1/"}) {
     SCOPED_TRACE(bad);
-    auto r = parse_shard(bad);
+    auto r = cli::parse_shard(bad);
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument);
   }

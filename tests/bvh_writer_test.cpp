@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "input_guard.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 #include "test_support.h"
@@ -187,28 +188,28 @@ TEST(BvhWriter, RefusesToOverwriteAnInputUnderAnySpelling) {
   std::ofstream(input) << "x";
   const std::vector<fs::path> inputs = {dir / "other.bvh", input};
   // Same path, a different spelling, a relative spelling, and a symlink to it.
-  EXPECT_FALSE(refuse_overwriting_inputs(input, inputs));
-  auto spelled = refuse_overwriting_inputs(dir / "." / "a" / ".." / "a" / "x.bvh", inputs);
+  EXPECT_FALSE(cli::refuse_overwriting_inputs(input, inputs));
+  auto spelled = cli::refuse_overwriting_inputs(dir / "." / "a" / ".." / "a" / "x.bvh", inputs);
   ASSERT_FALSE(spelled);
   EXPECT_EQ(spelled.error().code, ErrorCode::kInvalidArgument);
   fs::create_symlink(input, dir / "link.bvh");
-  auto linked = refuse_overwriting_inputs(dir / "link.bvh", inputs);
+  auto linked = cli::refuse_overwriting_inputs(dir / "link.bvh", inputs);
   ASSERT_FALSE(linked);
   EXPECT_EQ(linked.error().code, ErrorCode::kInvalidArgument);
   // A symlinked folder, and a hard link.
   fs::create_directory_symlink(dir / "a", dir / "b");
-  EXPECT_FALSE(refuse_overwriting_inputs(dir / "b" / "x.bvh", inputs));
+  EXPECT_FALSE(cli::refuse_overwriting_inputs(dir / "b" / "x.bvh", inputs));
   fs::create_hard_link(input, dir / "hard.bvh");
-  EXPECT_FALSE(refuse_overwriting_inputs(dir / "hard.bvh", inputs));
+  EXPECT_FALSE(cli::refuse_overwriting_inputs(dir / "hard.bvh", inputs));
   const fs::path cwd = fs::current_path();
   fs::current_path(dir);
-  EXPECT_FALSE(refuse_overwriting_inputs("./a/../a/x.bvh", inputs));
-  EXPECT_FALSE(refuse_overwriting_inputs("a/x.bvh", std::vector<fs::path>{"./a/../a/x.bvh"}));
+  EXPECT_FALSE(cli::refuse_overwriting_inputs("./a/../a/x.bvh", inputs));
+  EXPECT_FALSE(cli::refuse_overwriting_inputs("a/x.bvh", std::vector<fs::path>{"./a/../a/x.bvh"}));
   fs::current_path(cwd);
   // Other files, existing or not, are fine.
-  EXPECT_TRUE(refuse_overwriting_inputs(dir / "a" / "y.bvh", inputs));
-  EXPECT_TRUE(refuse_overwriting_inputs(dir / "out.bvh", inputs));
-  EXPECT_TRUE(refuse_overwriting_inputs(dir / "out.bvh", std::vector<fs::path>{}));
+  EXPECT_TRUE(cli::refuse_overwriting_inputs(dir / "a" / "y.bvh", inputs));
+  EXPECT_TRUE(cli::refuse_overwriting_inputs(dir / "out.bvh", inputs));
+  EXPECT_TRUE(cli::refuse_overwriting_inputs(dir / "out.bvh", std::vector<fs::path>{}));
 }
 
 }  // namespace

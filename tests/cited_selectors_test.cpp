@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "keypose/features.h"
+#include "keypose/selectors.h"
+#include "../src/select/segment_cost.h"
 #include "keypose/load.h"
 #include "keypose/position_error.h"
 #include "keypose/select.h"
@@ -60,7 +62,7 @@ double param(const KeySelection& s, const std::string& name) {
 
 double linear_E(const Motion& m, const std::vector<std::size_t>& keys) {
   double s = 0.0;
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) s += linear_segment_cost(m, keys[k], keys[k + 1]);
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) s += detail::linear_segment_cost(m, keys[k], keys[k + 1]);
   return s / static_cast<double>(m.frames);
 }
 

@@ -35,7 +35,7 @@ TEST(CliExtract, JsonMatchesLibrary) {
   auto loaded = load_motion(file);
   ASSERT_TRUE(loaded);
   ExtractOptions o;
-  o.selection.cosine.alpha = 0.9;
+  o.selector.cosine.alpha = 0.9;
   auto ex = extract_keys(loaded->motion, o);
   ASSERT_TRUE(ex);
 

@@ -1,4 +1,4 @@
-// `keypose info` (issue 2 point 8): the design.md JSON fields with the right values, an array
+// `keypose info` (issue 2 point 8): the JSON fields of docs/cli.md with the right values, an array
 // for several files, and the text form.
 
 #include <gtest/gtest.h>

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "keypose/select.h"
+#include "keypose/selectors.h"
 
 namespace keypose {
 namespace {
@@ -126,13 +127,16 @@ TEST(Registry, CosineAndUniformAreRegistered) {
   EXPECT_EQ(find_selector("no-such-method"), nullptr);
   const FeatureMatrix fm = turning(11, 10.0);
   Motion dummy;
-  SelectionRequest req;
-  req.cosine.alpha = 0.9;
-  auto sel = find_selector("cosine")->select(SelectorInput{dummy, fm}, req);
+  Motion dummy_frames;  // the selectors read the features; the motion only needs the frame count
+  dummy_frames.frames = fm.rows;
+  SelectorOptions opts;
+  opts.cosine.alpha = 0.9;
+  auto sel = select_keys("cosine", SelectorInput{dummy_frames, fm}, std::nullopt, opts);
   ASSERT_TRUE(sel);
   EXPECT_EQ(sel->keys, (std::vector<std::size_t>{0, 3, 6, 9, 10}));
-  req.key_count = 6;
-  auto budget = find_selector("uniform")->select(SelectorInput{dummy, fm}, req);
+  auto budget = select_keys("uniform", SelectorInput{dummy_frames, fm}, 6, opts);
+  EXPECT_FALSE(select_keys("uniform", SelectorInput{dummy, fm}, 6, opts)) << "features and motion disagree";
+  EXPECT_FALSE(select_keys("no-such-method", SelectorInput{dummy_frames, fm}, 6, opts));
   ASSERT_TRUE(budget);
   EXPECT_EQ(budget->keys, (std::vector<std::size_t>{0, 2, 4, 6, 8, 10}));
 }

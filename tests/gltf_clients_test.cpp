@@ -75,7 +75,7 @@ std::vector<std::string> data_motions(const fs::path& dir) {
 Extraction extract(const Motion& motion, Interpolation interpolation) {
   ExtractOptions o;
   o.reconstruct.interpolation = interpolation;
-  o.ratio_pct = 10.0;
+  o.budget = KeyBudget::ratio(10.0);
   auto ex = extract_keys(motion, o);
   EXPECT_TRUE(ex.has_value()) << (ex ? "" : ex.error().located_message());
   return std::move(*ex);

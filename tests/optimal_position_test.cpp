@@ -189,9 +189,8 @@ TEST(OptimalPosition, NeverWorseThanAnySelectorOnARealRun) {
     const std::size_t count = base->selection.keys.size();
     ExtractOptions opt = cosine;
     opt.method = "optimal";
-    opt.selection.key_count = count;
-    opt.selection.objective = SelectionRequest::Objective::kPosition;
-    opt.selection.reconstruct = r;
+    opt.budget = KeyBudget::keys(count);
+    opt.selector.optimal.objective = OptimalControls::Objective::kPosition;
     auto best = extract_keys(loaded->motion, opt);
     ASSERT_TRUE(best.has_value());
     ASSERT_EQ(best->selection.keys.size(), count);
@@ -205,7 +204,7 @@ TEST(OptimalPosition, NeverWorseThanAnySelectorOnARealRun) {
     for (const char* method : {"uniform", "curve", "kmeans", "tsne", "greedy", "optimal"}) {
       ExtractOptions o = cosine;
       o.method = method;
-      o.selection.key_count = count;
+      o.budget = KeyBudget::keys(count);
       auto ex = extract_keys(loaded->motion, o);
       ASSERT_TRUE(ex.has_value()) << method;
       ASSERT_EQ(ex->selection.keys.size(), count) << method;

@@ -80,7 +80,7 @@ TEST(Paper, TableTwoOtherMotions) {
 TEST(Paper, KeyBudgetAndRatio) {
   KEYPOSE_REQUIRE_DATA(dir);
   ExtractOptions o;
-  o.selection.key_count = 20;
+  o.budget = KeyBudget::keys(20);
   const Extraction ex = run(dir / "cmu/02_01.bvh", o);
   EXPECT_EQ(ex.selection.keys.size(), 20u);
   EXPECT_EQ(key_count_for_ratio(5.83, 343), 20u);
@@ -88,7 +88,7 @@ TEST(Paper, KeyBudgetAndRatio) {
   EXPECT_EQ(key_count_for_ratio(100, 343), 343u);
   ExtractOptions u;
   u.method = "uniform";
-  u.ratio_pct = 10.0;
+  u.budget = KeyBudget::ratio(10.0);
   const Extraction uni = run(dir / "cmu/02_01.bvh", u);
   EXPECT_EQ(uni.selection.keys.size(), 34u);
   EXPECT_EQ(uni.selection.method, "uniform");
@@ -137,10 +137,10 @@ TEST(Paper, PipelineErrors) {
   bad_method.method = "nope";
   EXPECT_FALSE(extract_keys(loaded->motion, bad_method));
   ExtractOptions bad_alpha;
-  bad_alpha.selection.cosine.alpha = 1.0;
+  bad_alpha.selector.cosine.alpha = 1.0;
   EXPECT_FALSE(extract_keys(loaded->motion, bad_alpha));
   ExtractOptions bad_ratio;
-  bad_ratio.ratio_pct = 0.0;
+  bad_ratio.budget = KeyBudget::ratio(0.0);
   EXPECT_FALSE(extract_keys(loaded->motion, bad_ratio));
   // A one-frame motion: nothing to select from.
   Motion one = loaded->motion;

@@ -13,6 +13,10 @@
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select_extra.h"
+#include "keypose/selectors.h"
+#include "../src/metrics/kth_smallest.h"
+#include "../src/metrics/max_position_error.h"
+#include "../src/select/error_budget.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -53,10 +57,10 @@ TEST(KthSmallest, EqualsSortedOrder) {
     const std::size_t step = std::max<std::size_t>(1, input.size() / 97);
     for (std::size_t k = 0; k < input.size(); k += step) {
       std::vector<double> work = input;
-      ASSERT_EQ(kth_smallest(work, k), sorted[k]) << "k " << k << " of " << input.size();
+      ASSERT_EQ(detail::kth_smallest(work, k), sorted[k]) << "k " << k << " of " << input.size();
     }
     std::vector<double> work = input;
-    EXPECT_EQ(kth_smallest(work, input.size() - 1), sorted.back());
+    EXPECT_EQ(detail::kth_smallest(work, input.size() - 1), sorted.back());
   }
 }
 
@@ -117,10 +121,10 @@ TEST(MaxError, GreedyAndOptimalFindNoMoreThanTheKnownKeys) {
   f.dims = 1;
   f.values.assign(m.frames, 0.0);
   const SelectorInput input{m, f};
-  ErrorBudget budget;
+  detail::ErrorBudget budget;
   budget.max_cm = 0.01;
   for (const char* method : {"greedy", "optimal"}) {
-    auto sel = select_max_error(input, method, SelectionRequest{}, budget);
+    auto sel = detail::select_max_error(input, method, SelectorOptions{}, budget);
     ASSERT_TRUE(sel.has_value()) << method;
     EXPECT_LE(sel->keys.size(), kKeys.size()) << method;
     const Motion rebuilt = reconstruct(m, sel->keys);
@@ -128,11 +132,11 @@ TEST(MaxError, GreedyAndOptimalFindNoMoreThanTheKnownKeys) {
     ASSERT_TRUE(e.has_value());
     EXPECT_LT(e->max_cm, 1e-6) << method;
   }
-  EXPECT_EQ(select_max_error(input, "greedy", SelectionRequest{}, budget)->keys, kKeys);
+  EXPECT_EQ(detail::select_max_error(input, "greedy", SelectorOptions{}, budget)->keys, kKeys);
   budget.max_cm = 0.0;
-  EXPECT_FALSE(select_max_error(input, "greedy", SelectionRequest{}, budget).has_value());
+  EXPECT_FALSE(detail::select_max_error(input, "greedy", SelectorOptions{}, budget).has_value());
   budget.max_cm = 1.0;
-  EXPECT_FALSE(select_max_error(input, "nonsense", SelectionRequest{}, budget).has_value());
+  EXPECT_FALSE(detail::select_max_error(input, "nonsense", SelectorOptions{}, budget).has_value());
 }
 
 // The budget's measure is position_error's maximum over the frame range, to the bit, whatever the
@@ -149,11 +153,11 @@ TEST(MaxError, MaxOverARangeEqualsPositionErrorsFrameMaxima) {
     for (std::size_t last = first; last < m.frames; ++last) {
       const double expected = *std::max_element(e->frame_max_cm.begin() + static_cast<std::ptrdiff_t>(first),
                                                 e->frame_max_cm.begin() + static_cast<std::ptrdiff_t>(last) + 1);
-      ASSERT_EQ(max_position_error_cm(m, rebuilt, first, last, 1.0, inf), expected) << first << ".." << last;
+      ASSERT_EQ(detail::max_position_error_cm(m, rebuilt, first, last, 1.0, inf), expected) << first << ".." << last;
     }
   }
   ASSERT_GT(e->max_cm, 0.0);
-  const double stopped = max_position_error_cm(m, rebuilt, 0, m.frames - 1, 1.0, 0.5 * e->max_cm);
+  const double stopped = detail::max_position_error_cm(m, rebuilt, 0, m.frames - 1, 1.0, 0.5 * e->max_cm);
   EXPECT_GT(stopped, 0.5 * e->max_cm);
   EXPECT_LE(stopped, e->max_cm);
 }
@@ -165,11 +169,11 @@ TEST(MaxError, RealWalkStaysUnderTheBound) {
   auto ex = extract_keys(loaded->motion);
   ASSERT_TRUE(ex.has_value());
   const SelectorInput input{ex->analysed, ex->features};
-  ErrorBudget budget;
+  detail::ErrorBudget budget;
   budget.max_cm = 3.0;
   std::size_t greedy_keys = 0;
   for (const char* method : {"greedy", "optimal", "cosine"}) {
-    auto sel = select_max_error(input, method, SelectionRequest{}, budget);
+    auto sel = detail::select_max_error(input, method, SelectorOptions{}, budget);
     ASSERT_TRUE(sel.has_value()) << method;
     const Motion rebuilt = reconstruct(ex->analysed, sel->keys);
     auto e = position_error(ex->analysed, rebuilt);

@@ -13,6 +13,8 @@
 #include "keypose/load.h"
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
+#include "keypose/selectors.h"
+#include "../src/select/segment_cost.h"
 #include "keypose/tpose.h"
 #include "keypose/tsne.h"
 #include "test_support.h"
@@ -36,7 +38,7 @@ FeatureMatrix all_rotations(const Motion& m) {
 // E of linear interpolation between the keys (the paper's E, all channels), directly.
 double linear_E(const Motion& m, const std::vector<std::size_t>& keys) {
   double s = 0.0;
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) s += linear_segment_cost(m, keys[k], keys[k + 1]);
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) s += detail::linear_segment_cost(m, keys[k], keys[k + 1]);
   return s / static_cast<double>(m.frames);
 }
 
@@ -82,7 +84,7 @@ TEST(SegmentCost, PrefixSumsEqualDirectSum) {
   const std::vector<std::size_t> two = {0, 61};
   auto opt = select_optimal(p, 2);
   ASSERT_TRUE(opt.has_value());
-  const double direct = linear_segment_cost(p, 0, 61) / static_cast<double>(p.frames);
+  const double direct = detail::linear_segment_cost(p, 0, 61) / static_cast<double>(p.frames);
   EXPECT_GT(direct, 1.0);
   ASSERT_EQ(opt->params[1].first, "E");
   EXPECT_NEAR(opt->params[1].second, direct, 1e-9 * direct);
@@ -240,17 +242,16 @@ TEST(SelectorsRealData, ExactBudgetSortedEndsPresentDeterministic) {
     const SelectorInfo* info = find_selector(name);
     ASSERT_NE(info, nullptr) << name;
     for (std::size_t count : {2u, 7u, 20u}) {
-      SelectionRequest request;
-      request.key_count = count;
-      request.seed = 42;
-      auto s1 = info->select(input, request);
+      SelectorOptions options;
+      options.seed = 42;
+      auto s1 = info->select(input, count, options);
       ASSERT_TRUE(s1.has_value()) << name;
       expect_valid(s1->keys, 343, count);
-      auto s2 = info->select(input, request);
+      auto s2 = info->select(input, count, options);
       EXPECT_EQ(s1->keys, s2->keys) << name << " is not deterministic";
     }
     // Without a budget: the cosine method's count at alpha 0.95 (20 on this walk).
-    auto d = info->select(input, SelectionRequest{});
+    auto d = info->select(input, std::nullopt, SelectorOptions{});
     ASSERT_TRUE(d.has_value());
     EXPECT_EQ(d->keys.size(), select_cosine(a.features)->keys.size()) << name;
   }
@@ -262,14 +263,12 @@ TEST(SelectorsRealData, OptimalIsNeverWorseOnE) {
     const Analysed a = analysed(dir / file);
     const SelectorInput input{a.motion, a.features};
     for (std::size_t count : {5u, 12u, 25u}) {
-      SelectionRequest request;
-      request.key_count = count;
       auto opt = select_optimal(a.motion, count);
       ASSERT_TRUE(opt.has_value());
       const double e_opt = linear_E(a.motion, opt->keys);
       EXPECT_NEAR(e_opt, opt->params[1].second, 1e-6 * (1 + e_opt));
       for (const SelectorInfo& info : selectors()) {
-        auto s = info.select(input, request);
+        auto s = info.select(input, count, SelectorOptions{});
         ASSERT_TRUE(s.has_value()) << info.name;
         if (s->keys.size() != count) continue;  // cosine may miss an exact count
         EXPECT_LE(e_opt, linear_E(a.motion, s->keys) * (1 + 1e-9) + 1e-9) << file << " " << info.name << " " << count;

@@ -1,10 +1,10 @@
-// Small pieces shared by several stages: greedy_remove_keys (keypose/greedy_removal.h, the loop
+// Small pieces shared by several stages: greedy_remove_keys (src/select/greedy_removal.h, the loop
 // of select_greedy and of select_max_error's greedy), text::iequals (src/core/text.h, keywords
 // of the readers), detail::squared_distance (src/select/distance.h, kmeans and t-SNE) and the
 // CLI's terminal progress (src/cli/progress.h: render, report, batch). Hand-made
 // inputs whose answers are worked out in the comments. The private headers are included by path.
 
-#include "keypose/greedy_removal.h"
+#include "../src/select/greedy_removal.h"
 #include "../src/core/text.h"
 #include "../src/select/distance.h"
 
@@ -38,10 +38,10 @@ TEST(GreedyRemoval, KeepsTheFramesOffTheChordUntilTheCount) {
   const ChordCost cost{{0, 1, 2, 3, 2, 1, 0, 4, 2, 0}};
   // Frames 1, 2, 4, 8, and 5 once 4 is gone (it then lies on the chord 3..6), cost nothing and go
   // first; 3 (3 above the chord 0..6), 6 (3.25 under the chord 3..7) and 7 (4) stay.
-  auto keys = greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 5; });
+  auto keys = detail::greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 5; });
   EXPECT_EQ(keys, (std::vector<std::size_t>{0, 3, 6, 7, 9}));
   // One more: 3 (cost 3) goes before 6 (3.25) and 7 (4).
-  keys = greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 4; });
+  keys = detail::greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 4; });
   EXPECT_EQ(keys, (std::vector<std::size_t>{0, 6, 7, 9}));
 }
 
@@ -50,7 +50,7 @@ TEST(GreedyRemoval, StopsOnTheCostAndComputesOnlyChangedCosts) {
   const ChordCost cost{{0, 1, 2, 3, 2, 1, 0, 4, 2, 0}, &calls};
   // Remove while the cheapest removal costs at most 3.1: the five zero-cost frames go, then 3
   // (cost 3); then 6 lies 24/7 = 3.43 under the chord 0..7, over the bound: stop.
-  auto keys = greedy_remove_keys(cost.y.size(), cost, [](double c, std::size_t) { return c > 3.1; });
+  auto keys = detail::greedy_remove_keys(cost.y.size(), cost, [](double c, std::size_t) { return c > 3.1; });
   EXPECT_EQ(keys, (std::vector<std::size_t>{0, 6, 7, 9}));
   // 8 interior costs at the start, then only the interior neighbours of each removal: 2 after
   // removing 1, 3 after 2, 3 and 5 after 4, 3 and 6 after 5, 7 after 8, 6 after 3.

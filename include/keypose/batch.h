@@ -1,18 +1,20 @@
 #pragma once
 // Batch runs over whole datasets: finding the motion files under the inputs, naming one result
 // per motion, splitting the list into shards for job arrays, and a thread pool that runs the
-// per-file jobs. The per-file job itself (load + extract + JSON) is the CLI's (src/cli/cmd_batch.cpp);
-// docs/batch.md says how to run it on one machine or many.
+// per-file jobs, and the summary rows. The per-file job (load + extract_keys + writing the result)
+// is the CLI's (src/cli/cmd_batch.cpp); docs/batch.md says how to run it on one machine or many.
 
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "keypose/error.h"
+#include "keypose/pipeline.h"
 
 namespace keypose {
 
@@ -44,9 +46,6 @@ struct Shard {
   std::size_t count = 1;  ///< N >= 1
 };
 
-/// Parses "I/N" (decimal, 0 <= I < N, N >= 1). kInvalidArgument otherwise.
-Result<Shard> parse_shard(std::string_view text);
-
 /// The inputs of one shard, in their sorted order.
 std::vector<BatchInput> select_shard(std::span<const BatchInput> all, Shard shard);
 
@@ -67,5 +66,34 @@ std::size_t default_jobs() noexcept;
 /// for different indices. Returns when every job has finished.
 void run_parallel(std::size_t count, std::size_t jobs, const std::function<void(std::size_t)>& job,
                   const std::function<void(std::size_t)>& tick = {}, unsigned tick_ms = 200);
+
+/// One line of a batch summary (summary.csv, summary.json).
+struct BatchRow {
+  std::string file;    ///< the input file as found
+  std::string result;  ///< result path relative to the output folder
+  std::string status;  ///< "ok" (computed now), "skipped" (the result was there), "error"
+  std::optional<std::size_t> frames;
+  std::optional<std::size_t> keys;
+  std::optional<double> ratio_pct;
+  std::optional<double> paper_E;
+  std::optional<double> position_mean_cm;
+  std::optional<double> position_max_cm;
+  std::optional<double> time_ms;  ///< load + extract, milliseconds
+  std::string error;              ///< the located message, for "error"
+  bool output_failed = false;     ///< the result could not be written (exit 3)
+};
+
+/// The numbers of an extraction as a summary row (status "ok").
+BatchRow batch_row(const Extraction& ex, std::string result, double time_ms);
+
+/// The numbers of a result JSON written earlier (extraction_json with batch_time_ms), for a
+/// result that is skipped or merged; nullopt when the text is not such a result.
+std::optional<BatchRow> batch_row_from_result(std::string_view json_text);
+
+/// summary.csv: file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,
+/// position_max_cm,time_ms,error (RFC 4180 quoting).
+std::string batch_summary_csv(std::span<const BatchRow> rows);
+/// summary.json: {"files", "ok", "skipped", "failed", "results": [...]}.
+std::string batch_summary_json(std::span<const BatchRow> rows);
 
 }  // namespace keypose

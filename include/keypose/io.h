@@ -38,9 +38,4 @@ Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_b
 /// kIo on failure (the temporary is removed; the old content is intact).
 Result<void> write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
-/// kInvalidArgument if output names the same file as any of inputs (also through links or
-/// different spellings), so that no command ever replaces the file it reads.
-Result<void> refuse_overwriting_inputs(const std::filesystem::path& output,
-                                       std::span<const std::filesystem::path> inputs);
-
 }  // namespace keypose

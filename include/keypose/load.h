@@ -25,6 +25,7 @@ struct LoadedMotion {
   bool fps_defaulted = false;           ///< true when the frame rate is a default, not the file's
   /// The ASF's `:units length` for AMC input (1 unit = 1/length inch; keypose/units.h).
   std::optional<double> asf_length_unit;
+  std::filesystem::path path;  ///< the file as given to load_motion ("-": standard input)
 };
 
 /// Reads a .bvh, or an .amc with its ASF. Other extensions are kInvalidArgument. The path "-"

@@ -1,6 +1,8 @@
 #pragma once
-// The whole method in one call: analysed frames (T-pose dropped) -> features -> selector ->
-// reconstruction -> error. What `keypose extract`, render, report and batch run.
+// The whole method in one call: analysed frames (leading synthetic frames dropped) -> features ->
+// selector under a key budget -> reconstruction -> error (the paper's E and the position error
+// after forward kinematics, in centimetres of the detected unit). What `keypose extract`, batch,
+// compare, render, report and the Python package run. docs/architecture.md shows the stages.
 
 #include <cstddef>
 #include <optional>
@@ -9,23 +11,54 @@
 
 #include "keypose/error.h"
 #include "keypose/features.h"
+#include "keypose/load.h"
 #include "keypose/motion.h"
+#include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
+#include "keypose/selectors.h"
 #include "keypose/tpose.h"
+#include "keypose/units.h"
 
 namespace keypose {
+
+/// How many keys a selection may have. kNone: the selector's own rule (the cosine method's
+/// alpha, SelectorFn); kCount: exactly count; kRatio: ratio_pct percent of the analysed frames
+/// (key_count_for_ratio); kMaxError: the fewest keys the method finds whose reconstruction keeps
+/// every joint of every analysed frame within max_cm centimetres after forward kinematics
+/// (docs/algorithms.md, "Error budget").
+struct KeyBudget {
+  enum class Kind : unsigned char { kNone, kCount, kRatio, kMaxError };
+  Kind kind = Kind::kNone;
+  std::size_t count = 0;   ///< kCount: keys, in [2, analysed frames]
+  double ratio_pct = 0.0;  ///< kRatio: percent, in (0, 100]
+  double max_cm = 0.0;     ///< kMaxError: centimetres, > 0
+
+  static KeyBudget none() { return {}; }
+  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0}; }
+  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0}; }
+  static KeyBudget max_error(double cm) { return {Kind::kMaxError, 0, 0.0, cm}; }
+};
+
+/// What extract_keys measures beyond the paper's E.
+struct MeasureOptions {
+  bool position = true;  ///< the position error after forward kinematics (Extraction::position)
+  bool angles = false;   ///< also the angular error of every joint's local rotation (a second pass)
+};
 
 /// Everything extract_keys needs to know. Defaults are the paper's method.
 struct ExtractOptions {
   FeatureOptions features;        ///< which joints and channels make the feature vector
-  bool keep_tpose = false;        ///< keep a detected CMU T-pose frame 0 in the analysed frames
-  std::string method = "cosine";  ///< a selector name from selectors() (select.h)
-  SelectionRequest selection;     ///< key budget (key_count), cosine alpha, seed
-  /// Percentage of the analysed frames to keep as keys (--ratio); when set it overrides
-  /// selection.key_count with key_count_for_ratio(ratio_pct, frames).
-  std::optional<double> ratio_pct;
-  ReconstructOptions reconstruct;  ///< how the frames between keys are rebuilt
+  bool keep_tpose = false;        ///< analyse the leading synthetic frames too (tpose.h)
+  std::string method = "cosine";  ///< a selector name from selectors() (selectors.h)
+  KeyBudget budget;               ///< how many keys
+  SelectorOptions selector;       ///< each selector's own controls (alpha, seed, objective, ...)
+  ReconstructOptions reconstruct; ///< how the frames between keys are rebuilt
+  /// Centimetres per skeleton unit. unit.user_cm_per_unit set: that; else detect_unit (units.h)
+  /// on the whole motion, with the ASF's `:units length` when the motion came from an ASF/AMC pair
+  /// (extract_keys on a LoadedMotion fills it in).
+  UnitHints unit;
+  MeasureOptions measure;
 };
 
 /// Time spent per stage, milliseconds (wall clock).
@@ -33,25 +66,33 @@ struct StageTimes {
   double features_ms = 0;
   double select_ms = 0;
   double reconstruct_ms = 0;
-  double metrics_ms = 0;
+  double metrics_ms = 0;   ///< the paper's E and the feature E
+  double position_ms = 0;  ///< the position (and angle) error
   double total_ms = 0;
 };
 
 /// The result of extract_keys. Rows, keys and frames of `analysed` are analysed-frame indices;
 /// the file frame of analysed row r is r + first_frame (file_frame()).
 struct Extraction {
-  Motion analysed;                         ///< the analysed frames (T-pose dropped unless kept)
-  std::vector<std::size_t> skipped_frames; ///< file frames not analysed (the T-pose), ascending
+  std::string source_file;                 ///< the file as its caller named it (empty: not from a file)
+  Motion analysed;                         ///< the analysed frames (leading synthetic frames dropped unless kept)
+  std::vector<std::size_t> skipped_frames; ///< file frames not analysed, ascending
   /// The file's leading synthetic frames (tpose.h), found even when keep_tpose keeps them.
   std::vector<SyntheticFrame> leading_synthetic;
   std::size_t first_frame = 0;             ///< file frame = analysed row + first_frame
   std::size_t frames_in_file = 0;          ///< frames of the input motion
+  UnitChoice unit;                         ///< centimetres per skeleton unit, and why (units.h)
   FeatureMatrix features;                  ///< analysed.frames rows
   KeySelection selection;                  ///< keys are analysed rows
   Motion reconstructed;                    ///< analysed.frames frames rebuilt from the keys
   ReconstructOptions reconstruct;          ///< how it was rebuilt
   double paper_E = 0;    ///< E over all channels of the analysed frames (metrics.h paper_error)
   double feature_E = 0;  ///< E over the feature dims only (metrics.h feature_error)
+  /// The position error of reconstructed against analysed in unit.cm_per_unit centimetres
+  /// (frames of it are analysed rows), with the angles when MeasureOptions::angles; unset when
+  /// MeasureOptions::position is false.
+  std::optional<PositionError> position;
+  bool angles_measured = false;            ///< position holds the angular error too
   StageTimes timing;
 
   /// keys / analysed frames x 100 (the paper's compression ratio), percent.
@@ -62,7 +103,8 @@ struct Extraction {
   [[nodiscard]] std::vector<std::size_t> file_keys() const;
 };
 
-/// --ratio PCT as a key count: round(pct / 100 x frames), at least 2 and at most frames.
+/// A percentage of the analysed frames as a key count: round(pct / 100 x frames), at least 2 and
+/// at most frames.
 std::size_t key_count_for_ratio(double pct, std::size_t frames) noexcept;
 
 /// The analysed frames of a motion: [first, frames) where first is the number of leading
@@ -70,15 +112,26 @@ std::size_t key_count_for_ratio(double pct, std::size_t frames) noexcept;
 /// keep_tpose, else 0.
 std::size_t first_analysed_frame(const Motion& motion, bool keep_tpose);
 
-/// Runs features -> the selector named options.method -> reconstruct -> metrics on motion.
-/// kInvalidArgument for an unknown method, a ratio outside (0, 100], fewer than 2 analysed
-/// frames, and whatever the stages reject (alpha outside (-1, 1), an unknown excluded joint,
-/// a key count outside [2, frames]).
+/// Runs features -> the selector named options.method under options.budget -> reconstruct ->
+/// metrics on motion: one selection per call, whatever the budget. kInvalidArgument (a message
+/// naming the option field) for an unknown method, a budget out of range (a ratio outside
+/// (0, 100], a count outside [2, analysed frames], max_cm <= 0), a user unit <= 0, fewer than 2
+/// analysed frames, and whatever the stages reject (alpha outside (-1, 1), an unknown excluded
+/// joint); kEmpty for a motion without frames or channels.
 Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options = {});
-/// The same, with the motion's own frames as `analysed` (a detected T-pose row erased in place)
-/// instead of a copy: one channel matrix less per file. Once the method, the ratio and the frame
-/// count have passed their checks (which leave it untouched when they fail), the motion is left
-/// empty (Motion{}), whether or not a later stage fails.
+/// The same, with the motion's own frames as `analysed` (the skipped rows erased in place)
+/// instead of a copy: one channel matrix less per file. Once the options and the frame count have
+/// passed their checks (which leave it untouched when they fail), the motion is left empty
+/// (Motion{}), whether or not a later stage fails.
 Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options = {});
+/// From a loaded file: the ASF's `:units length` is the unit hint (unless options.unit says
+/// otherwise), the file name is the Extraction's source_file and errors are located in it.
+Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options = {});
+/// The same, taking the loaded frames over (no copy); loaded.motion is left empty.
+Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options = {});
+
+/// Loads path (load_motion, load.h) and extracts its keys: the short way from a file to a result.
+Result<Extraction> extract_file(const std::string& path, const ExtractOptions& options = {},
+                                const LoadOptions& load = {});
 
 }  // namespace keypose

@@ -1,7 +1,7 @@
 #pragma once
 // Error where it shows: joint positions after forward kinematics, in centimetres, and the
-// angular error of every joint; and error budgets (the fewest keys that keep the position error
-// under a bound). The paper's E (keypose/metrics.h) sums squared degrees and skeleton units over
+// angular error of every joint. (Error budgets, the fewest keys that keep it under a bound, are a
+// KeyBudget of ExtractOptions, pipeline.h.) The paper's E (keypose/metrics.h) sums squared degrees and skeleton units over
 // channels, which an animator cannot read; this is the measure of ACL and of production tools.
 
 #include <cstddef>
@@ -13,7 +13,6 @@
 #include "keypose/error.h"
 #include "keypose/motion.h"
 #include "keypose/reconstruct.h"
-#include "keypose/select.h"
 
 namespace keypose {
 
@@ -46,46 +45,17 @@ struct PositionError {
   WorstPoint worst;
   std::vector<double> frame_mean_cm;  ///< per frame: mean over joints
   std::vector<double> frame_max_cm;   ///< per frame: max over joints
+  std::vector<double> joint_mean_cm;  ///< per joint (skeleton order): mean over frames
+  std::vector<double> joint_max_cm;   ///< per joint: max over frames
   std::vector<double> joint_mean_deg; ///< per joint: mean angle between the local rotations
   std::vector<double> joint_max_deg;  ///< per joint: max of that angle
   double angle_mean_deg = 0.0;        ///< mean over frames x joints (joints with rotations)
   double angle_max_deg = 0.0;
 };
 
-/// The k-th smallest of values (k 0-based, k < values.size(), no NaN): what std::nth_element
-/// gives, in two passes instead of its ~10 ns per value. Values are bucketed by the top 16 bits
-/// of an order-preserving key of their bits; only the bucket holding rank k is then selected
-/// exactly. Reorders values.
-double kth_smallest(std::span<double> values, std::size_t k);
-
 /// Compares two motions on the same skeleton frame by frame. kMismatch when the skeletons' channel
 /// counts or the frame counts differ; kInvalidArgument when unit_cm <= 0 or there are no frames.
 Result<PositionError> position_error(const Motion& original, const Motion& reconstructed,
                                      const PositionErrorOptions& options = {});
-
-/// Largest joint position error in cm of reconstructed frames [first, last] against original,
-/// with early exit: returns as soon as a frame exceeds stop_above_cm (then the value returned is
-/// only known to exceed it). Preconditions as for position_error, first <= last < frames.
-double max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,
-                             std::size_t last, double unit_cm, double stop_above_cm);
-
-/// An error budget: keys whose reconstruction stays within max_cm on every frame and joint, as few
-/// as the method's search finds (see select_max_error; not proven minimal).
-struct ErrorBudget {
-  double max_cm = 1.0;                 ///< the bound, centimetres (> 0)
-  PositionErrorOptions position;
-  ReconstructOptions reconstruct;      ///< how frames between keys are rebuilt
-};
-
-/// Keys of method under an error budget. greedy: keys are removed, cheapest first by the largest
-/// position error of the segment they would leave (the segment is rebuilt with reconstruct()
-/// and posed), and a key whose removal would break the bound stays; the result meets the bound by
-/// construction. Any other method (optimal among them): the smallest key count for which the
-/// method's selection meets the bound, by bisection over the key count (the position error of a
-/// method's selection is not strictly monotone in the count, so a smaller count can exist;
-/// all frames as keys always meets it). params gain max_cm and measured max_cm.
-/// kInvalidArgument for an unknown method or max_cm <= 0.
-Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
-                                      const SelectionRequest& request, const ErrorBudget& budget);
 
 }  // namespace keypose

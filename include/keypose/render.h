@@ -24,6 +24,7 @@
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/motion.h"
+#include "keypose/pipeline.h"
 
 namespace keypose {
 
@@ -215,6 +216,11 @@ struct KeyStripOptions {
 /// is outside the track, or a point is not finite.
 Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripPose> poses,
                                   const KeyStripOptions& options = {});
+
+/// The key-pose strip of an extraction: its keys as StripPoses (file frames and times), drawn from
+/// the analysed frames posed with the up axis found by resolve_up(kAuto) (the pictures of
+/// `keypose render`). Errors as key_strip_svg.
+Result<std::string> extraction_strip_svg(const Extraction& ex, const KeyStripOptions& options = {});
 
 /// Size of a plot.
 struct PlotOptions {

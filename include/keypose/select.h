@@ -1,20 +1,15 @@
 #pragma once
-// Key frame selectors. Every selector takes the feature matrix (and, where it needs one, the
-// motion) and returns a KeySelection of row indices into the analysed frames.
+// The paper's key frame selector (Li et al., Sec. 2) and the key selection every selector returns:
+// row indices into the analysed frames. The other selectors are in select_extra.h and
+// select_cited.h; the table of all of them, by name, in selectors.h.
 
 #include <cstddef>
-#include <cstdint>
-#include <optional>
-#include <span>
-#include <string_view>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "keypose/error.h"
 #include "keypose/features.h"
-#include "keypose/motion.h"
-#include "keypose/reconstruct.h"
 
 namespace keypose {
 
@@ -59,51 +54,5 @@ Result<KeySelection> select_uniform(std::size_t rows, std::size_t count);
 
 /// Default key count of the uniform selector when no budget is given: 5 % of the rows, at least 2.
 std::size_t default_uniform_count(std::size_t rows) noexcept;
-
-/// What every selector sees: the analysed frames as a motion (T-pose already dropped, so row r of
-/// features is frame r of motion) and their features.
-struct SelectorInput {
-  const Motion& motion;
-  const FeatureMatrix& features;
-};
-
-/// What a selector is asked for. key_count set: exactly that many keys (a budget from --keys or
-/// --ratio); unset: the selector's own parameters decide (cosine: alpha).
-struct SelectionRequest {
-  std::optional<std::size_t> key_count;
-  CosineOptions cosine;
-  std::uint64_t seed = 1;  ///< for the seeded selectors (kmeans, tsne, afsa, qpso)
-  /// What the optimal selector minimises (the other selectors ignore it).
-  enum class Objective : unsigned char {
-    kE,         ///< the paper's E for linear interpolation of every channel (prefix sums)
-    kPosition,  ///< the joint position error after forward kinematics (position_mean_cm)
-  };
-  Objective objective = Objective::kE;
-  /// kPosition: how frames between keys are rebuilt, as reconstruct() does it; set it to the
-  /// reconstruction the result will be judged with (ExtractOptions::reconstruct).
-  ReconstructOptions reconstruct;
-  /// kPosition: centimetres per skeleton unit, only for the reported value (default: CMU).
-  double unit_cm = 2.54 / 0.45;
-  /// kPosition: longest segment between keys, frames (0: none; OptimalPositionOptions).
-  std::size_t max_segment = 0;
-  // The cited methods' own controls (keypose/select_cited.h; the other selectors ignore them).
-  double saliency_threshold = 1.0;  ///< saliency: candidates need S >= threshold * mean(S)
-  std::size_t swarm_size = 0;       ///< afsa, qpso: fish / particles; 0: the method's default
-  std::size_t iterations = 0;       ///< afsa, qpso: swarm iterations; 0: the method's default
-};
-
-using SelectorFn = Result<KeySelection> (*)(const SelectorInput& input, const SelectionRequest& request);
-
-/// One entry of the selector table that the CLI offers as --method NAME.
-struct SelectorInfo {
-  std::string_view name;
-  std::string_view description;
-  SelectorFn select;
-};
-
-/// The selector table (constant; src/select/registry.cpp).
-std::span<const SelectorInfo> selectors() noexcept;
-/// The entry with this name, or nullptr.
-const SelectorInfo* find_selector(std::string_view name) noexcept;
 
 }  // namespace keypose

@@ -12,6 +12,7 @@
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/motion.h"
+#include "keypose/reconstruct.h"
 #include "keypose/select.h"
 
 namespace keypose {
@@ -92,21 +93,5 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
 /// Preconditions: keys sorted, unique, first 0 and last motion.frames - 1.
 double position_objective(const Motion& motion, std::span<const std::size_t> keys,
                           const ReconstructOptions& reconstruct = {});
-
-/// Sum over frames i..j of the squared distance (all channels) between the motion and the linear
-/// interpolation of frames i and j: the cost of one segment, as select_optimal uses it (exposed
-/// for tests). Preconditions: i < j < motion.frames.
-double linear_segment_cost(const Motion& motion, std::size_t i, std::size_t j);
-
-/// The key count the budgeted selectors use when the request gives none: the paper's cosine
-/// method's count at request.cosine.alpha, so that every method spends the same budget.
-Result<std::size_t> default_key_count(const SelectorInput& input, const SelectionRequest& request);
-
-/// Adapters with the SelectorFn signature for the selector table (src/select/registry.cpp).
-Result<KeySelection> run_curve_selector(const SelectorInput& input, const SelectionRequest& request);
-Result<KeySelection> run_kmeans_selector(const SelectorInput& input, const SelectionRequest& request);
-Result<KeySelection> run_greedy_selector(const SelectorInput& input, const SelectionRequest& request);
-Result<KeySelection> run_optimal_selector(const SelectorInput& input, const SelectionRequest& request);
-Result<KeySelection> run_tsne_selector(const SelectorInput& input, const SelectionRequest& request);
 
 }  // namespace keypose

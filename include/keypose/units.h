@@ -113,4 +113,10 @@ UnitChoice detect_unit(const Motion& motion, const UnitHints& hints = {}, const 
 /// commands print.
 std::string unit_line(const UnitChoice& unit);
 
+struct LoadedMotion;  // keypose/load.h
+
+/// The unit of a loaded file: user_cm_per_unit when given, else detect_unit with the ASF's
+/// `:units length` of an ASF/AMC pair. The one rule every command and the Python package use.
+UnitChoice resolve_unit(const LoadedMotion& loaded, std::optional<double> user_cm_per_unit = std::nullopt);
+
 }  // namespace keypose

@@ -27,7 +27,9 @@
 #include <malloc.h>
 #endif
 
-#include "cli_bridge.h"
+#include "keypose/compare.h"
+#include "keypose/result_json.h"
+#include "keypose/selectors.h"
 #include "keypose/units.h"
 #include "keypose/batch.h"
 #include "keypose/bvh.h"
@@ -312,38 +314,21 @@ PyMotion read_motion(const std::string& path, const std::optional<std::string>& 
 // ---------------------------------------------------------------------------------------------
 // Extraction
 
-// Per-joint and per-frame position error in cm, computed on first use (it costs two passes of
-// forward kinematics, which extract() itself does not need beyond the summary in the JSON).
+// Per-joint and per-frame position error in cm: the extraction's own (Extraction::position), or
+// recomputed on first use for an unpickled extraction.
 struct PositionArrays {
   std::vector<double> joint_mean_cm, joint_max_cm, frame_mean_cm, frame_max_cm;
 };
 
+PositionArrays arrays_of(const kp::PositionError& e) {
+  return {e.joint_mean_cm, e.joint_max_cm, e.frame_mean_cm, e.frame_max_cm};
+}
+
+// After unpickling: the library's position error of the two motions (the same numbers).
 PositionArrays position_arrays(const kp::Motion& original, const kp::Motion& rebuilt, double unit_cm) {
-  const std::vector<kp::Vec3> a = kp::world_positions(original);
-  const std::vector<kp::Vec3> b = kp::world_positions(rebuilt);
-  const std::size_t points = kp::fk_point_count(original.skeleton);
-  const std::size_t joints = original.skeleton.joints.size();
-  PositionArrays out;
-  out.joint_mean_cm.assign(joints, 0.0);
-  out.joint_max_cm.assign(joints, 0.0);
-  out.frame_mean_cm.assign(original.frames, 0.0);
-  out.frame_max_cm.assign(original.frames, 0.0);
-  for (std::size_t f = 0; f < original.frames; ++f) {
-    for (std::size_t j = 0; j < joints; ++j) {
-      const kp::Vec3& p = a[f * points + j];
-      const kp::Vec3& q = b[f * points + j];
-      const double d = std::sqrt((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) + (p.z - q.z) * (p.z - q.z)) *
-                       unit_cm;
-      out.joint_mean_cm[j] += d;
-      out.joint_max_cm[j] = std::max(out.joint_max_cm[j], d);
-      out.frame_mean_cm[f] += d;
-      out.frame_max_cm[f] = std::max(out.frame_max_cm[f], d);
-    }
-    if (joints > 0) out.frame_mean_cm[f] /= static_cast<double>(joints);
-  }
-  if (original.frames > 0)
-    for (double& v : out.joint_mean_cm) v /= static_cast<double>(original.frames);
-  return out;
+  auto e = kp::position_error(original, rebuilt, {.unit_cm = unit_cm, .angles = false});
+  if (!e) return {};
+  return arrays_of(*e);
 }
 
 struct PyExtraction {
@@ -395,6 +380,7 @@ struct ExtractArgs {
   bool keep_tpose = false;
   std::vector<std::string> exclude;
   double unit_cm = 0;  // 0: detected from the motion (keypose/units.h), as the CLI does without --unit-cm
+  std::optional<double> asf_length_unit;  // the motion's ASF :units length (AMC input), for detect_unit
   std::size_t max_segment = 0;
   bool angles = false;
 };
@@ -405,47 +391,43 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
   o.features.exclude_joints = a.exclude;
   o.keep_tpose = a.keep_tpose;
   o.method = a.method;
-  o.selection.cosine.alpha = a.alpha;
-  o.selection.seed = a.seed;
-  o.selection.key_count = a.keys;
-  o.ratio_pct = a.ratio;
-  o.reconstruct.interpolation = a.interp == "slerp" ? kp::Interpolation::kSlerp : kp::Interpolation::kLinear;
+  if (a.keys) o.budget = kp::KeyBudget::keys(*a.keys);
+  if (a.ratio) o.budget = kp::KeyBudget::ratio(*a.ratio);
+  if (a.max_error_cm) o.budget = kp::KeyBudget::max_error(*a.max_error_cm);
+  o.selector.cosine.alpha = a.alpha;
+  o.selector.seed = a.seed;
+  if (a.objective == "position") o.selector.optimal.objective = kp::OptimalControls::Objective::kPosition;
+  o.selector.optimal.max_segment = a.max_segment;
+  o.reconstruct.interpolation = kp::parse_interpolation(a.interp).value_or(kp::Interpolation::kLinear);
   o.reconstruct.unwrap_angles = a.unwrap;
-  if (a.objective == "position") o.selection.objective = kp::SelectionRequest::Objective::kPosition;
-  o.selection.reconstruct = o.reconstruct;
-  o.selection.unit_cm = a.unit_cm;
-  o.selection.max_segment = a.max_segment;
+  if (a.unit_cm > 0) o.unit.user_cm_per_unit = a.unit_cm;  // else detected, as the CLI without --unit-cm
+  o.unit.asf_length_unit = a.asf_length_unit;
+  o.measure.angles = a.angles;
   return o;
 }
 
 PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
-  kp::UnitHints hints;
-  hints.asf_length_unit = pm.asf_length_unit;
-  if (args.unit_cm > 0) hints.user_cm_per_unit = args.unit_cm;
-  const kp::UnitChoice unit = kp::detect_unit(*pm.motion, hints);
   kp::ExtractOptions options = to_options(args);
-  options.selection.unit_cm = unit.cm_per_unit;
+  options.unit.asf_length_unit = pm.asf_length_unit;
   PyExtraction out;
   std::optional<kp::Error> error;
   {
     py::gil_scoped_release nogil;
     auto ex = kp::extract_keys(*pm.motion, options);
-    if (ex && args.max_error_cm) {
-      if (auto ok = kp::python::apply_error_budget(pm.path, *ex, options, *args.max_error_cm, unit.cm_per_unit); !ok)
-        ex = std::unexpected(ok.error());
-    }
     if (!ex) {
       error = ex.error();
       if (error->file.empty()) error->file = pm.path;
     } else {
-      out.json_text = kp::python::extraction_json_text(pm.path, *ex, unit, args.angles);
+      ex->source_file = pm.path;
+      out.json_text = kp::extraction_json(*ex);
       out.json = Json::parse(out.json_text);
       out.key_rows = ex->selection.keys;
       out.first_frame = ex->first_frame;
+      *out.cache = arrays_of(*ex->position);
       out.analysed = std::make_shared<kp::Motion>(std::move(ex->analysed));
       out.rebuilt = std::make_shared<kp::Motion>(std::move(ex->reconstructed));
       out.path = pm.path;
-      out.unit_cm = unit.cm_per_unit;
+      out.unit_cm = ex->unit.cm_per_unit;
     }
   }
   if (error) raise_error(*error);
@@ -504,91 +486,31 @@ py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>&
   return out;
 }
 
-// The rows of `keypose compare --json`: every method at one key count (the cosine method's at
-// alpha unless keys is given), by the library's extract_keys and position_error.
-py::object compare(const PyMotion& pm, std::optional<std::size_t> keys, const std::vector<std::string>& methods_in,
-                   const ExtractArgs& base_in) {
-  // The unit as the CLI's compare picks it: unit_cm when given (> 0), else detected.
-  kp::UnitHints hints;
-  hints.asf_length_unit = pm.asf_length_unit;
-  if (base_in.unit_cm > 0) hints.user_cm_per_unit = base_in.unit_cm;
-  const kp::UnitChoice unit = kp::detect_unit(*pm.motion, hints);
-  ExtractArgs base = base_in;
-  base.unit_cm = unit.cm_per_unit;
-  std::vector<std::string> methods = methods_in;
-  if (methods.empty())
-    for (const kp::SelectorInfo& s : kp::selectors()) methods.emplace_back(s.name);
-  Json j;
+// The rows of `keypose compare --json` (the library's compare_selectors and comparison_json).
+py::object compare(const PyMotion& pm, std::optional<std::size_t> keys, const std::vector<std::string>& methods,
+                   const ExtractArgs& base) {
+  kp::CompareOptions options;
+  options.base = to_options(base);
+  options.base.unit.asf_length_unit = pm.asf_length_unit;
+  options.keys = keys;
+  options.methods = methods;
+  std::string text;
   std::optional<kp::Error> error;
   {
     py::gil_scoped_release nogil;
-    auto run = [&](const std::string& method, std::optional<std::size_t> count) {
-      ExtractArgs a = base;
-      a.method = method;
-      a.keys = count;
-      if (method != "optimal") a.objective = "e", a.max_segment = 0;
-      return kp::extract_keys(*pm.motion, to_options(a));
-    };
-    std::size_t budget = keys.value_or(0);
-    if (!keys) {
-      auto cosine = run("cosine", std::nullopt);
-      if (!cosine) error = cosine.error();
-      else budget = cosine->selection.keys.size();
+    auto c = kp::compare_selectors(*pm.motion, options);
+    if (c) {
+      c->source_file = pm.path;
+      text = kp::comparison_json(*c, {.indent = -1});
+    } else {
+      error = c.error();
     }
-    j["file"] = pm.path;
-    j["keys"] = budget;
-    j["keys_from"] = keys ? std::string("--keys") : fmt::format("cosine at alpha {}", base.alpha);
-    j["interpolation"] = base.interp;
-    j["unwrap"] = base.unwrap;
-    j["unit_cm"] = base.unit_cm;
-    j["unit_source"] = kp::unit_source_name(unit.source);
-    Json rows = Json::array();
-    for (const std::string& m : methods) {
-      if (error) break;
-      const auto start = std::chrono::steady_clock::now();
-      auto ex = run(m, (m == "cosine" && !keys) ? std::nullopt : std::optional<std::size_t>(budget));
-      const auto stop = std::chrono::steady_clock::now();
-      if (!ex) {
-        error = ex.error();
-        break;
-      }
-      if (j.find("frames") == j.end()) {
-        j["frames"] = ex->analysed.frames;
-        j["frames_in_file"] = ex->frames_in_file;
-      }
-      auto pos = kp::position_error(ex->analysed, ex->reconstructed, {.unit_cm = base.unit_cm});
-      if (!pos) {
-        error = pos.error();
-        break;
-      }
-      Json r;
-      r["method"] = m;
-      r["key_count"] = ex->selection.keys.size();
-      r["compression_ratio_pct"] = ex->compression_ratio_pct();
-      r["paper_E"] = ex->paper_E;
-      r["feature_E"] = ex->feature_E;
-      r["position_mean_cm"] = pos->mean_cm;
-      r["position_rms_cm"] = pos->rms_cm;
-      r["position_max_cm"] = pos->max_cm;
-      r["position_p95_cm"] = pos->p95_cm;
-      r["worst"] = {{"frame", ex->file_frame(pos->worst.frame)}, {"joint", pos->worst.joint_name}, {"cm", pos->worst.cm}};
-      r["angle_mean_deg"] = pos->angle_mean_deg;
-      r["angle_max_deg"] = pos->angle_max_deg;
-      r["select_ms"] = ex->timing.select_ms;
-      r["time_ms"] = std::chrono::duration<double, std::milli>(stop - start).count();
-      Json params = Json::object();
-      for (const auto& [name, value] : ex->selection.params) params[name] = value;
-      r["params"] = params;
-      r["keys"] = ex->file_keys();
-      rows.push_back(std::move(r));
-    }
-    j["methods"] = std::move(rows);
   }
   if (error) {
     if (error->file.empty()) error->file = pm.path;
     raise_error(*error);
   }
-  return json_to_python(j);
+  return py::module_::import("json").attr("loads")(text);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -99,25 +99,6 @@ Result<std::vector<BatchInput>> discover_inputs(std::span<const fs::path> inputs
   return out;
 }
 
-Result<Shard> parse_shard(std::string_view text) {
-  const auto bad = [&] {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("--shard must be I/N with 0 <= I < N, got \"{}\"", text));
-  };
-  const std::size_t slash = text.find('/');
-  if (slash == std::string_view::npos) return bad();
-  Shard s;
-  const char* first = text.data();
-  const char* mid = text.data() + slash;
-  const char* last = text.data() + text.size();
-  auto [p1, e1] = std::from_chars(first, mid, s.index);
-  auto [p2, e2] = std::from_chars(mid + 1, last, s.count);
-  if (e1 != std::errc{} || p1 != mid || e2 != std::errc{} || p2 != last || s.count == 0 || s.index >= s.count) {
-    return bad();
-  }
-  return s;
-}
-
 std::vector<BatchInput> select_shard(std::span<const BatchInput> all, Shard shard) {
   std::vector<BatchInput> out;
   for (std::size_t i = shard.index; i < all.size(); i += shard.count) out.push_back(all[i]);

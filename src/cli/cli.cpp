@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include "keypose/version.h"
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #include <sys/mman.h>
@@ -62,7 +64,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   Context ctx{out, err, {}, ::isatty(STDERR_FILENO) == 1};
   CLI::App app{"keypose: key frames of human motion capture (BVH, ASF/AMC)", "keypose"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "keypose 0.1.0");
+  app.set_version_flag("--version", std::string("keypose ") + kVersion);
 
   add_info_command(app, ctx);
   add_convert_command(app, ctx);

@@ -17,17 +17,20 @@
 #include <numeric>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 #include <ostream>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "cli.h"
+#include "input_guard.h"
 #include "extract_common.h"
 #include "keypose/batch.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
-#include "position_common.h"
+#include "keypose/result_json.h"
+#include "keypose/version.h"
 #include "progress.h"
 
 namespace keypose::cli {
@@ -48,49 +51,7 @@ struct BatchCommandOptions {
   ExtractCliOptions extract;
 };
 
-// One line of the summary.
-struct Row {
-  std::string file;    // the input file as found
-  std::string result;  // result path relative to the output folder
-  std::string status;  // ok (computed now), skipped (result was there), error
-  std::optional<std::size_t> frames;
-  std::optional<std::size_t> keys;
-  std::optional<double> ratio_pct;
-  std::optional<double> paper_E;
-  std::optional<double> position_mean_cm;
-  std::optional<double> position_max_cm;
-  std::optional<double> time_ms;
-  std::string error;
-  bool output_failed = false;  // the result could not be written (exit 3)
-};
-
 constexpr const char* kErrorSuffix = ".error.json";
-
-template <typename T>
-std::optional<T> get(const Json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return std::nullopt;
-  try {
-    return j[key].get<T>();
-  } catch (const Json::exception&) {
-    return std::nullopt;
-  }
-}
-
-// Fills the numbers of a row from a result JSON; false if it is not one.
-bool fill_from_result(Row& row, const Json& j) {
-  if (!j.is_object() || !j.contains("file") || !j.contains("key_count")) return false;
-  row.file = get<std::string>(j, "file").value_or(row.file);
-  row.frames = get<std::size_t>(j, "frames");
-  row.keys = get<std::size_t>(j, "key_count");
-  row.ratio_pct = get<double>(j, "compression_ratio_pct");
-  if (j.contains("error")) {
-    row.paper_E = get<double>(j["error"], "paper_E");
-    row.position_mean_cm = get<double>(j["error"], "position_mean_cm");
-    row.position_max_cm = get<double>(j["error"], "position_max_cm");
-  }
-  row.time_ms = get<double>(j, "batch_time_ms");
-  return true;
-}
 
 std::optional<Json> read_json(const fs::path& path) {
   auto text = read_file(path);
@@ -100,70 +61,54 @@ std::optional<Json> read_json(const fs::path& path) {
   return j;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + '"';
-}
-
 template <typename T>
-std::string csv_number(const std::optional<T>& v) {
-  return v ? fmt::format("{}", *v) : std::string();
+std::optional<T> get(const Json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_string()) return std::nullopt;
+  return j[key].get<T>();
 }
 
-std::string summary_csv(const std::vector<Row>& rows) {
-  std::string s =
-      "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,time_ms,error\n";
-  for (const Row& r : rows) {
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(r.file), csv_field(r.result), r.status,
-                     csv_number(r.frames), csv_number(r.keys), csv_number(r.ratio_pct), csv_number(r.paper_E),
-                     csv_number(r.position_mean_cm), csv_number(r.position_max_cm), csv_number(r.time_ms),
-                     csv_field(r.error));
+// What made a result (docs/batch.md, "Reruns"): the keypose version, the extraction options, the
+// load options and --gltf. Written into every result as "run"; a rerun whose record differs from
+// a result's is refused before any work unless --force.
+std::string run_record(const ExtractOptions& options, const BatchCommandOptions& o) {
+  Json r;
+  r["keypose_version"] = kVersion;
+  r["options"] = Json::parse(extract_options_json(options));
+  r["load"] = {{"skeleton", o.extract.skeleton}, {"fps", o.extract.fps > 0 ? Json(o.extract.fps) : Json(nullptr)}};
+  r["gltf"] = o.gltf;
+  return r.dump();
+}
+
+// The first difference between two run records, for the message ("options.method: \"cosine\"
+// here, \"uniform\" now").
+std::string record_difference(const Json& was, const Json& now, const std::string& at = "") {
+  if (was.is_object() && now.is_object()) {
+    for (const auto& [key, value] : now.items()) {
+      const std::string path = at.empty() ? key : at + "." + key;
+      if (!was.contains(key)) return fmt::format("{}: missing in the result", path);
+      if (auto d = record_difference(was[key], value, path); !d.empty()) return d;
+    }
+    return {};
   }
-  return s;
+  if (was == now) return {};
+  return fmt::format("{}: {} in the result, {} now", at, was.dump(), now.dump());
 }
 
-template <typename T>
-Json json_or_null(const std::optional<T>& v) {
-  return v ? Json(*v) : Json(nullptr);
-}
-
-std::string summary_json(const std::vector<Row>& rows) {
-  Json j;
-  std::map<std::string, std::size_t> counts{{"ok", 0}, {"skipped", 0}, {"error", 0}};
-  Json list = Json::array();
-  for (const Row& r : rows) {
-    ++counts[r.status];
-    Json e;
-    e["file"] = r.file;
-    e["result"] = r.result;
-    e["status"] = r.status;
-    e["frames"] = json_or_null(r.frames);
-    e["keys"] = json_or_null(r.keys);
-    e["ratio_pct"] = json_or_null(r.ratio_pct);
-    e["paper_E"] = json_or_null(r.paper_E);
-    e["position_mean_cm"] = json_or_null(r.position_mean_cm);
-    e["position_max_cm"] = json_or_null(r.position_max_cm);
-    e["time_ms"] = json_or_null(r.time_ms);
-    e["error"] = r.error.empty() ? Json(nullptr) : Json(r.error);
-    list.push_back(std::move(e));
-  }
-  j["files"] = rows.size();
-  j["ok"] = counts["ok"];
-  j["skipped"] = counts["skipped"];
-  j["failed"] = counts["error"];
-  j["results"] = std::move(list);
-  return j.dump(2) + "\n";
+// The result at path when it holds a run record other than record: the difference, else empty
+// (also when the file is missing or not a result: it is recomputed either way).
+std::string stale_result(const fs::path& path, const Json& record) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return {};
+  auto j = read_json(path);
+  if (!j || !j->is_object() || !j->contains("key_count")) return {};
+  if (!j->contains("run")) return "made by a keypose that did not record its options";
+  return record_difference((*j)["run"], record);
 }
 
 // Writes summary.csv and summary.json (with a shard's own suffix when sharded) into dir.
-Result<void> write_summaries(const fs::path& dir, const std::vector<Row>& rows, const std::string& suffix) {
-  if (auto r = write_file_atomic(dir / ("summary" + suffix + ".csv"), summary_csv(rows)); !r) return r;
-  return write_file_atomic(dir / ("summary" + suffix + ".json"), summary_json(rows));
+Result<void> write_summaries(const fs::path& dir, const std::vector<BatchRow>& rows, const std::string& suffix) {
+  if (auto r = write_file_atomic(dir / ("summary" + suffix + ".csv"), batch_summary_csv(rows)); !r) return r;
+  return write_file_atomic(dir / ("summary" + suffix + ".json"), batch_summary_json(rows));
 }
 
 void remove_quietly(const fs::path& p) {
@@ -172,7 +117,7 @@ void remove_quietly(const fs::path& p) {
 }
 
 // Marks row as failed with error and writes the file's .error.json (what --merge counts).
-void record_error(Row& row, const Error& error, const fs::path& err_record) noexcept {
+void record_error(BatchRow& row, const Error& error, const fs::path& err_record) noexcept {
   row.status = "error";
   try {
     row.error = error.located_message();
@@ -190,8 +135,9 @@ void record_error(Row& row, const Error& error, const fs::path& err_record) noex
 
 // The per-file job: skip an existing result, else load + extract + write atomically. Never
 // throws (a bad_alloc on a hostile file becomes that file's error).
-Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOptions& o) {
-  Row row;
+BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOptions& o,
+                 const std::string& record) {
+  BatchRow row;
   row.file = in.path.string();
   row.result = in.name + ".json";
   const fs::path out = outdir / row.result;
@@ -199,10 +145,13 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
   try {
     std::error_code ec;
     if (!o.force && fs::exists(out, ec)) {
-      if (auto j = read_json(out); j && fill_from_result(row, *j)) {
-        row.file = in.path.string();
-        row.status = "skipped";
-        return row;
+      if (auto text = read_file(out); text) {
+        if (auto done = batch_row_from_result(*text)) {
+          done->file = in.path.string();
+          done->result = row.result;
+          done->status = "skipped";
+          return *done;
+        }
       }
       // Not a result (cannot be half-written: writes are atomic, so someone else's file): redo it.
     }
@@ -217,8 +166,8 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
       if (o.force) remove_quietly(out);  // a stale result of a file that now fails would mislead
       return row;
     }
-    Json j = extraction_json(*run, position_stats(*run, run->unit.cm_per_unit, o.extract.angles));  // units
-    j["batch_time_ms"] = ms;
+    const Extraction& ex = run->extraction;
+    const std::string json = extraction_json(ex, {.batch_time_ms = ms, .run_record = record});
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
       row.status = "error";
@@ -229,9 +178,8 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
     // The glTF before the JSON: a result that is there (and so skipped next time) has its glTF.
     if (o.gltf) {
       GltfOptions g;
-      g.unit_cm = run->unit.cm_per_unit;  // --unit-cm, else detected
-      g.first_frame = run->extraction.first_frame;
-      const Extraction& ex = run->extraction;
+      g.unit_cm = ex.unit.cm_per_unit;  // --unit-cm, else detected
+      g.first_frame = ex.first_frame;
       if (auto w = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, outdir / (in.name + ".glb")); !w) {
         row.status = "error";
         row.error = w.error().located_message();
@@ -239,17 +187,14 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
         return row;
       }
     }
-    if (auto w = write_file_atomic(out, j.dump(2) + "\n"); !w) {
+    if (auto w = write_file_atomic(out, json + "\n"); !w) {
       row.status = "error";
       row.error = w.error().located_message();
       row.output_failed = true;
       return row;
     }
     remove_quietly(err_record);
-    fill_from_result(row, j);
-    row.file = in.path.string();
-    row.status = "ok";
-    return row;
+    return batch_row(ex, row.result, ms);
   } catch (const std::bad_alloc&) {
     // An error record as for any bad input, so that --merge counts this file as failed.
     record_error(row, Error{ErrorCode::kLimit, row.file, 0, 0, "out of memory processing the motion"}, err_record);
@@ -282,7 +227,23 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
     return report(ctx, fmt::format("{}: cannot create the output folder: {}", o.outdir, ec.message()), kExitOutput);
   }
 
-  std::vector<Row> rows(mine.size());
+  // Results of other options or another version are never mixed into this run's summary.
+  const std::string record = run_record(*options, o);
+  if (!o.force) {
+    const Json record_json = Json::parse(record);
+    for (const BatchInput& in : mine) {
+      const fs::path out = outdir / (in.name + ".json");
+      if (auto d = stale_result(out, record_json); !d.empty()) {
+        return report(ctx,
+                      fmt::format("{}: this result was made with other options or another keypose ({}); give --force "
+                                  "to recompute every result, or another output folder",
+                                  out.string(), d),
+                      kExitUsage);
+      }
+    }
+  }
+
+  std::vector<BatchRow> rows(mine.size());
   std::mutex io_mutex;  // errors and the progress bar share the error stream
   std::size_t failed = 0;
   const std::size_t jobs = o.jobs == 0 ? default_jobs() : o.jobs;
@@ -294,7 +255,7 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
       mine.size(), jobs,
       [&](std::size_t k) {
         const std::size_t i = order[k];
-        rows[i] = run_one(mine[i], outdir, o);
+        rows[i] = run_one(mine[i], outdir, o, record);
         if (rows[i].status == "error") {
           std::lock_guard lock(io_mutex);
           ++failed;
@@ -314,7 +275,7 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   std::size_t ok = 0;
   std::size_t skipped = 0;
   bool output_failed = false;
-  for (const Row& r : rows) {
+  for (const BatchRow& r : rows) {
     ok += r.status == "ok" ? 1 : 0;
     skipped += r.status == "skipped" ? 1 : 0;
     output_failed = output_failed || r.output_failed;
@@ -329,7 +290,8 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
 
 // --merge: every result and error record under the given output folders, one summary.
 int run_merge(Context& ctx, const BatchCommandOptions& o) {
-  std::map<std::string, Row> by_result;  // sorted by result name; the first folder given wins
+  std::map<std::string, BatchRow> by_result;  // sorted by result name; the first folder given wins
+  std::optional<std::pair<std::string, Json>> first_record;  // the first result's run record
   for (const std::string& dir_text : o.inputs) {
     const fs::path dir = dir_text;
     std::error_code ec;
@@ -347,24 +309,43 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
       const bool is_error = rel.ends_with(kErrorSuffix);
       const std::string result =
           is_error ? rel.substr(0, rel.size() - std::string_view(kErrorSuffix).size()) + ".json" : rel;
-      auto j = read_json(f);
-      if (!j) continue;
-      Row row;
-      row.result = result;
+      BatchRow row;
       if (is_error) {
+        auto j = read_json(f);
+        if (!j) continue;
         row.status = "error";
         row.file = get<std::string>(*j, "file").value_or("");
         row.error = get<std::string>(*j, "message").value_or("");
       } else {
-        if (!fill_from_result(row, *j)) continue;
+        auto text = read_file(f);
+        if (!text) continue;
+        auto done = batch_row_from_result(*text);
+        if (!done) continue;
+        // One summary holds results of one option set (the run record), unless --force.
+        const Json j = Json::parse(*text, nullptr, false);
+        const Json record = j.is_object() && j.contains("run") ? j["run"] : Json(nullptr);
+        if (!first_record) {
+          first_record = {f.string(), record};
+        } else if (!o.force && record != first_record->second) {
+          const std::string d = record.is_null() || first_record->second.is_null()
+                                    ? std::string("one was made by a keypose that did not record its options")
+                                    : record_difference(first_record->second, record);
+          return report(ctx,
+                        fmt::format("{} and {} were made with other options or keypose versions ({}); give --force "
+                                    "to merge them anyway",
+                                    first_record->first, f.string(), d),
+                        kExitUsage);
+        }
+        row = std::move(*done);
         row.status = "ok";
       }
+      row.result = result;
       auto [pos, inserted] = by_result.try_emplace(result, row);
       // A result beats an error record of the same name (the file was fixed and rerun).
       if (!inserted && pos->second.status == "error" && row.status == "ok") pos->second = row;
     }
   }
-  std::vector<Row> rows;
+  std::vector<BatchRow> rows;
   std::size_t failed = 0;
   for (auto& [name, row] : by_result) {
     failed += row.status == "error" ? 1 : 0;
@@ -389,7 +370,9 @@ void add_batch_command(CLI::App& app, Context& ctx) {
       ->required();
   cmd->add_option("-o,--output", opts->outdir, "Output folder (created if missing)")->required();
   cmd->add_option("-j,--jobs", opts->jobs, "Parallel jobs (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--force", opts->force, "Recompute results that are already in the output folder");
+  cmd->add_flag("--force", opts->force,
+                "Recompute results that are already in the output folder (needed when they were made with other "
+                "options or another keypose version); with --merge: merge results of different options");
   cmd->add_option("--shard", opts->shard, "Take only shard I of N (I/N, 0-based): file p of the sorted list if p mod N == I");
   cmd->add_flag("--merge", opts->merge, "Merge the results in the given output folders into one summary in -o");
   cmd->add_flag("--gltf", opts->gltf, "Also write NAME.glb, the keys as glTF 2.0 (with --interp slerp or cubic)");

@@ -3,16 +3,17 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
-#include <chrono>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "cli.h"
 #include "extract_common.h"
-#include "keypose/position_error.h"
+#include "keypose/compare.h"
+#include "keypose/result_json.h"
+#include "keypose/selectors.h"
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -35,115 +36,53 @@ struct CompareOptions {
   std::size_t max_segment = 0;   // --max-segment for the optimal row, --objective position only
 };
 
-ExtractCliOptions extract_options(const CompareOptions& o, const std::string& method, std::size_t keys) {
-  ExtractCliOptions e;
-  e.alpha = o.alpha;
-  e.keep_tpose = o.keep_tpose;
-  e.method = method;
-  e.keys = keys;
-  if (method == "optimal") {  // the other selectors have no objective to choose
-    e.objective = o.objective;
-    e.max_segment = o.max_segment;
-  }
-  e.interp = o.interp;
-  e.unwrap = o.unwrap;
-  e.seed = o.seed;
-  e.skeleton = o.skeleton;
-  e.fps = o.fps;
-  return e;
-}
-
 int run_compare(Context& ctx, const CompareOptions& o) {
   if (o.unit_cm < 0.0) return report(ctx, fmt::format("--unit-cm must be > 0, got {}", o.unit_cm), kExitUsage);
-  std::vector<std::string> methods = o.methods;
-  if (methods.empty()) {
-    for (const SelectorInfo& s : selectors()) methods.emplace_back(s.name);
-  }
-  for (const std::string& m : methods) {
+  for (const std::string& m : o.methods) {
     if (find_selector(m) == nullptr) return report(ctx, fmt::format("unknown method \"{}\"", m), kExitUsage);
   }
-  // The budget: --keys, or what the paper's method keeps at alpha.
-  const ExtractCliOptions base = extract_options(o, "cosine", 0);
-  if (auto ok = to_extract_options(base); !ok) return report(ctx, ok.error(), kExitUsage);
-  auto loaded = load_motion(o.file, to_load_options(base));
+  // The options of every row, checked as extract checks them (--objective and --max-segment are
+  // the optimal row's; they are checked on a cosine base without them, then set for every row:
+  // the other selectors do not read them).
+  ExtractCliOptions cli;
+  cli.alpha = o.alpha;
+  cli.keep_tpose = o.keep_tpose;
+  cli.interp = o.interp;
+  cli.unwrap = o.unwrap;
+  cli.seed = o.seed;
+  cli.skeleton = o.skeleton;
+  cli.fps = o.fps;
+  cli.unit_cm = o.unit_cm;
+  auto base = to_extract_options(cli);
+  if (!base) return report(ctx, base.error(), kExitUsage);
+  if (o.max_segment != 0 && o.objective != "position") {
+    return report(ctx, "--max-segment applies to --objective position only", kExitUsage);
+  }
+  if (o.objective == "position") base->selector.optimal.objective = OptimalControls::Objective::kPosition;
+  base->selector.optimal.max_segment = o.max_segment;
+  auto loaded = load_motion(o.file, to_load_options(cli));
   if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
-  const UnitChoice unit = cli_unit(*loaded, o.unit_cm);  // units
-  if (!unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << unit.warning << '\n';
-  auto extract = [&](const ExtractCliOptions& cli) -> Result<Extraction> {
-    auto options = to_extract_options(cli);
-    if (!options) return std::unexpected(options.error());
-    options->selection.unit_cm = unit.cm_per_unit;  // units
-    auto ex = extract_keys(loaded->motion, *options);
-    if (!ex) {
-      Error e = ex.error();
-      if (e.file.empty()) e.file = o.file;
-      return std::unexpected(std::move(e));
-    }
-    return ex;
-  };
-  std::size_t keys = o.keys;
-  if (keys == 0) {
-    auto cosine = extract(base);
-    if (!cosine) return report(ctx, cosine.error(), kExitBadInput);
-    keys = cosine->selection.keys.size();
-  }
-  nlohmann::ordered_json j;
-  j["file"] = o.file;
-  j["keys"] = keys;
-  j["keys_from"] = o.keys == 0 ? fmt::format("cosine at alpha {}", o.alpha) : std::string("--keys");
-  j["interpolation"] = o.interp;
-  j["unwrap"] = o.unwrap;
-  j["unit_cm"] = unit.cm_per_unit;
-  j["unit_source"] = unit_source_name(unit.source);  // units
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  for (const std::string& m : methods) {
-    const auto start = std::chrono::steady_clock::now();
-    // Without --keys the cosine row is the paper's own run at alpha (its count is the budget);
-    // a bisection to the same count could land on another alpha and other keys.
-    auto ex = extract(extract_options(o, m, (m == "cosine" && o.keys == 0) ? 0 : keys));
-    const auto stop = std::chrono::steady_clock::now();
-    if (!ex) return report(ctx, ex.error(), kExitBadInput);
-    if (j.find("frames") == j.end()) {
-      j["frames"] = ex->analysed.frames;
-      j["frames_in_file"] = ex->frames_in_file;
-    }
-    auto pos = position_error(ex->analysed, ex->reconstructed, {.unit_cm = unit.cm_per_unit});
-    if (!pos) return report(ctx, pos.error(), kExitBadInput);
-    nlohmann::ordered_json r;
-    r["method"] = m;
-    r["key_count"] = ex->selection.keys.size();
-    r["compression_ratio_pct"] = ex->compression_ratio_pct();
-    r["paper_E"] = ex->paper_E;
-    r["feature_E"] = ex->feature_E;
-    r["position_mean_cm"] = pos->mean_cm;
-    r["position_rms_cm"] = pos->rms_cm;
-    r["position_max_cm"] = pos->max_cm;
-    r["position_p95_cm"] = pos->p95_cm;
-    r["worst"] = {{"frame", ex->file_frame(pos->worst.frame)}, {"joint", pos->worst.joint_name}, {"cm", pos->worst.cm}};
-    r["angle_mean_deg"] = pos->angle_mean_deg;
-    r["angle_max_deg"] = pos->angle_max_deg;
-    r["select_ms"] = ex->timing.select_ms;
-    r["time_ms"] = std::chrono::duration<double, std::milli>(stop - start).count();
-    nlohmann::ordered_json params = nlohmann::ordered_json::object();
-    for (const auto& [name, value] : ex->selection.params) params[name] = value;
-    r["params"] = params;
-    r["keys"] = ex->file_keys();
-    rows.push_back(r);
-  }
-  j["methods"] = rows;
+  keypose::CompareOptions options;
+  options.base = *base;
+  if (o.keys != 0) options.keys = o.keys;
+  options.methods = o.methods;
+  auto c = compare_selectors(*loaded, options);
+  if (!c) return report(ctx, c.error(), kExitBadInput);
+  if (!c->unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << c->unit.warning << '\n';
   if (o.json) {
-    ctx.out << j.dump(2) << '\n';
+    ctx.out << comparison_json(*c) << '\n';
     return kExitOk;
   }
-  fmt::print(ctx.out, "file: {}  frames: {}  keys: {} ({})  interpolation: {}\n", o.file, j["frames"].get<std::size_t>(),
-             keys, j["keys_from"].get<std::string>(), o.interp);
-  print_unit(ctx.out, unit);  // units
+  using text::escape_controls;  // the file name as given, safe for a terminal
+  fmt::print(ctx.out, "file: {}  frames: {}  keys: {} ({})  interpolation: {}\n", escape_controls(o.file), c->frames,
+             c->keys, c->keys_given ? std::string("--keys") : fmt::format("cosine at alpha {}", c->alpha), o.interp);
+  print_unit(ctx.out, c->unit);  // units
   fmt::print(ctx.out, "{:<9} {:>5} {:>8} {:>12} {:>10} {:>10} {:>10}\n", "method", "keys", "ratio%", "paper_E", "mean_cm",
              "max_cm", "time_ms");
-  for (const auto& r : rows) {
-    fmt::print(ctx.out, "{:<9} {:>5} {:>8.2f} {:>12.2f} {:>10.3f} {:>10.3f} {:>10.1f}\n", r["method"].get<std::string>(),
-               r["key_count"].get<std::size_t>(), r["compression_ratio_pct"].get<double>(), r["paper_E"].get<double>(),
-               r["position_mean_cm"].get<double>(), r["position_max_cm"].get<double>(), r["time_ms"].get<double>());
+  for (const CompareRow& r : c->rows) {
+    fmt::print(ctx.out, "{:<9} {:>5} {:>8.2f} {:>12.2f} {:>10.3f} {:>10.3f} {:>10.1f}\n", r.method,
+               r.selection.keys.size(), r.compression_ratio_pct, r.paper_E, r.position.mean_cm, r.position.max_cm,
+               r.time_ms);
   }
   return kExitOk;
 }

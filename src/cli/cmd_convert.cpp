@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "input_guard.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
@@ -38,10 +39,7 @@ Result<void> write_motion_gltf(const LoadedMotion& loaded, const ConvertOptions&
   std::vector<std::size_t> every(m.frames);
   for (std::size_t f = 0; f < every.size(); ++f) every[f] = f;
   GltfOptions g;
-  UnitHints hints;
-  hints.asf_length_unit = loaded.asf_length_unit;
-  if (o.unit_cm > 0) hints.user_cm_per_unit = o.unit_cm;
-  g.unit_cm = detect_unit(m, hints).cm_per_unit;
+  g.unit_cm = resolve_unit(loaded, o.unit_cm > 0 ? std::optional<double>(o.unit_cm) : std::nullopt).cm_per_unit;
   ReconstructOptions slerp;
   slerp.interpolation = Interpolation::kSlerp;
   return write_gltf(m, every, slerp, g, o.output);

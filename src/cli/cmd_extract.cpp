@@ -7,16 +7,18 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "cli.h"
+#include "input_guard.h"
 #include "extract_common.h"
-#include "position_common.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
+#include "keypose/result_json.h"
 #include "../core/text.h"
 
 namespace keypose::cli {
@@ -36,9 +38,9 @@ struct ExtractCommandOptions {
 };
 
 // The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output").
-Result<void> write_keys_gltf(const Extraction& ex, const ExtractCommandOptions& o, double unit_cm) {
+Result<void> write_keys_gltf(const Extraction& ex, const ExtractCommandOptions& o) {
   GltfOptions g;
-  g.unit_cm = unit_cm;  // the run's unit: --unit-cm, else detected (docs/conventions.md, "Units")
+  g.unit_cm = ex.unit.cm_per_unit;  // the run's unit: --unit-cm, else detected (docs/conventions.md, "Units")
   g.first_frame = ex.first_frame;
   g.include_original = o.gltf_original;
   return write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, o.write_gltf);
@@ -68,10 +70,9 @@ Motion key_motion(const Extraction& ex) {
   return m;
 }
 
-void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorStats& position) {
-  const Extraction& ex = run.extraction;
+void print_summary(std::ostream& out, const Extraction& ex) {
   using text::escape_controls;  // names from the file or the command line, safe for a terminal
-  fmt::print(out, "file:         {}\n", escape_controls(run.file));
+  fmt::print(out, "file:         {}\n", escape_controls(ex.source_file));
   fmt::print(out, "frames:       {} analysed of {} in the file", ex.analysed.frames, ex.frames_in_file);
   if (!ex.skipped_frames.empty()) fmt::print(out, " (skipped: {})", skipped_text(ex.leading_synthetic));
   fmt::print(out, "\n");
@@ -88,19 +89,23 @@ void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorSta
   fmt::print(out, "keys:         {}\n", fmt::join(ex.file_keys(), " "));
   fmt::print(out, "error E:      {:.6g} (all channels), {:.6g} (feature dims), {} interpolation\n", ex.paper_E,
              ex.feature_E, interpolation_name(ex.reconstruct.interpolation));
-  if (position.position_mean_cm && position.position_max_cm) {
-    fmt::print(out, "position:     mean {:.3f} cm, max {:.3f} cm", *position.position_mean_cm,
-               *position.position_max_cm);
-    if (position.worst_frame && position.worst_joint)
-      fmt::print(out, " (frame {}, {})", *position.worst_frame, escape_controls(*position.worst_joint));
-    fmt::print(out, " after forward kinematics\n");
-  }
-  if (position.angle_mean_deg && position.angle_max_deg) {
-    const auto worst = std::max_element(position.joint_angles.begin(), position.joint_angles.end(),
-                                        [](const auto& a, const auto& b) { return a.max_deg < b.max_deg; });
-    fmt::print(out, "angles:       mean {:.3f} deg, max {:.3f} deg{} (local joint rotations)\n",
-               *position.angle_mean_deg, *position.angle_max_deg,
-               worst != position.joint_angles.end() ? fmt::format(" ({})", escape_controls(worst->joint)) : std::string());
+  if (ex.position) {
+    const PositionError& p = *ex.position;
+    fmt::print(out, "position:     mean {:.3f} cm, max {:.3f} cm (frame {}, {}) after forward kinematics\n", p.mean_cm,
+               p.max_cm, ex.file_frame(p.worst.frame), escape_controls(p.worst.joint_name));
+    if (ex.angles_measured) {
+      // The joint with the largest angle, among those with rotation channels (skeleton order: the
+      // first of equal ones).
+      const Skeleton& sk = ex.analysed.skeleton;
+      std::optional<std::size_t> worst;
+      for (std::size_t j = 0; j < sk.joints.size(); ++j) {
+        const bool rotates = std::any_of(sk.joints[j].channels.begin(), sk.joints[j].channels.end(),
+                                         [](ChannelType c) { return is_rotation(c); });
+        if (rotates && (!worst || p.joint_max_deg[j] > p.joint_max_deg[*worst])) worst = j;
+      }
+      fmt::print(out, "angles:       mean {:.3f} deg, max {:.3f} deg{} (local joint rotations)\n", p.angle_mean_deg,
+                 p.angle_max_deg, worst ? fmt::format(" ({})", escape_controls(sk.joints[*worst].name)) : std::string());
+    }
   }
 }
 
@@ -124,10 +129,10 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
     }
   }
-  const ExtraErrorStats position = position_stats(*run, run->unit.cm_per_unit, o.extract.angles);  // units
-  const auto json = extraction_json(*run, position);
+  const Extraction& ex = run->extraction;
+  const std::string json = extraction_json(ex);
   if (!o.output.empty()) {
-    if (auto ok = write_file_atomic(o.output, json.dump(2) + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
+    if (auto ok = write_file_atomic(o.output, json + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.csv.empty()) {
     if (auto ok = write_file_atomic(o.csv, keys_csv(run->extraction)); !ok) return report(ctx, ok.error(), kExitOutput);
@@ -141,15 +146,15 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_gltf.empty()) {
-    if (auto ok = write_keys_gltf(run->extraction, o, run->unit.cm_per_unit); !ok) return report(ctx, ok.error(), kExitOutput);
+    if (auto ok = write_keys_gltf(ex, o); !ok) return report(ctx, ok.error(), kExitOutput);
   }
   if (o.json) {
-    ctx.out << json.dump(2) << '\n';
+    ctx.out << json << '\n';
   } else {
-    print_summary(ctx.out, *run, position);
+    print_summary(ctx.out, ex);
+    print_unit(ctx.out, ex.unit);  // units
   }
-  if (!o.json) print_unit(ctx.out, run->unit);  // units
-  if (!run->unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << run->unit.warning << '\n';
+  if (!ex.unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << ex.unit.warning << '\n';
   return kExitOk;
 }
 

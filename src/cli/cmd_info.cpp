@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cli.h"
-#include "extract_common.h"  // synthetic_frames_json
+#include "keypose/result_json.h"  // synthetic_frames_json
 #include "keypose/load.h"
 #include "keypose/tpose.h"
 #include "../core/text.h"
@@ -62,7 +62,7 @@ nlohmann::ordered_json describe(const std::string& file, const LoadedMotion& loa
   for (const Error& w : m.warnings) warnings.push_back(w.located_message());
   j["warnings"] = warnings;
   j["tpose_frame"] = tpose ? nlohmann::ordered_json(*tpose) : nlohmann::ordered_json(nullptr);
-  j["leading_synthetic_frames"] = synthetic_frames_json(detect_leading_synthetic_frames(m));
+  j["leading_synthetic_frames"] = nlohmann::ordered_json::parse(synthetic_frames_json(detect_leading_synthetic_frames(m)));
   return j;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "input_guard.h"
 #include "extract_common.h"
 #include "output_extension.h"
 #include "progress.h"

@@ -14,16 +14,18 @@
 #include <vector>
 
 #include "cli.h"
+#include "input_guard.h"
 #include "extract_common.h"
 #include "output_extension.h"
-#include "position_common.h"
 #include "progress.h"
 #include "up_option.h"
 #include "keypose/io.h"
 #include "keypose/position_error.h"
+#include "keypose/result_json.h"
 #include "keypose/render.h"
 #include "keypose/report.h"
 #include "keypose/select.h"
+#include "keypose/selectors.h"
 
 namespace keypose::cli {
 
@@ -81,12 +83,11 @@ Result<Comparison> compare_methods(Context& ctx, const ExtractRun& run, const Ex
       show_stage(ctx, fmt::format("keypose report: comparing {} at {} keys...", method, n));
       ExtractOptions opts = base;
       opts.method = method;
-      opts.ratio_pct.reset();
-      opts.selection.key_count = n;
-      auto ex = extract_keys(run.loaded.motion, opts);
+      opts.budget = KeyBudget::keys(n);
+      opts.measure = {.position = false, .angles = false};  // the series plots E only
+      auto ex = extract_keys(run.loaded, opts);
       if (!ex) {
         Error e = ex.error();
-        e.file = run.file;
         e.message = fmt::format("--compare {} at {} keys: {}", method, n, e.message);
         return std::unexpected(e);
       }
@@ -127,16 +128,10 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
       pose_track(ex.analysed, frame_progress(ctx, "keypose report: poses (original)"), up.up);
   const PoseTrack rebuilt =
       pose_track(ex.reconstructed, frame_progress(ctx, "keypose report: poses (reconstructed)"), up.up);
-  // The numbers of `keypose extract --json` (position_stats), and the same measure per frame.
-  const double unit_cm = run->unit.cm_per_unit;  // units: --unit-cm, else detected
-  if (!run->unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << run->unit.warning << '\n';
-  const ExtraErrorStats position = position_stats(*run, unit_cm);
-  auto position_err = position_error(ex.analysed, ex.reconstructed, {.unit_cm = unit_cm});
-  if (!position_err) {
-    Error e = position_err.error();
-    e.file = o.file;
-    return report(ctx, e, kExitBadInput);
-  }
+  // The numbers of `keypose extract --json`, and the same measure per frame.
+  const double unit_cm = ex.unit.cm_per_unit;  // units: --unit-cm, else detected
+  if (!ex.unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << ex.unit.warning << '\n';
+  const PositionError& position_err = *ex.position;
   const View resolved = resolve_view(original, *view);
 
   std::vector<std::size_t> file_frames(ex.analysed.frames);
@@ -170,19 +165,17 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
       {"position error (cm)",
        fmt::format("mean {:.3f} cm, max {:.3f} cm{} over the joints after forward kinematics ({:.6g} cm per "
                    "skeleton unit, --unit-cm)",
-                   position_err->mean_cm, position_err->max_cm,
-                   position.worst_frame && position.worst_joint
-                       ? fmt::format(" (frame {}, {})", *position.worst_frame, *position.worst_joint)
-                       : std::string(),
+                   position_err.mean_cm, position_err.max_cm,
+                   fmt::format(" (frame {}, {})", ex.file_frame(position_err.worst.frame), position_err.worst.joint_name),
                    unit_cm)},
-      {"unit", unit_line(run->unit)},  // units
+      {"unit", unit_line(ex.unit)},  // units
       {"up axis", fmt::format("{} ({}){}", up_axis_name(up.up), up.automatic ? up.reason : "--up " + o.up,
                               facing_turn_note(up.up))},
       {"facing", fmt::format("turned {}° about the up axis to face the front camera, by {}", 90 * up.up.turns,
                              up.facing)},
       {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
   };
-  content.result_json = extraction_json(*run, position).dump();
+  content.result_json = extraction_json(ex, {.indent = -1});
 
   std::vector<StripPose> poses;
   for (std::size_t k : keys) {
@@ -226,12 +219,12 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                    "equals the original.",
                    ex.paper_E)});
   content.figures.push_back(
-      {position_error_plot_svg(position_err->frame_mean_cm, position_err->frame_max_cm, file_frames, keys),
+      {position_error_plot_svg(position_err.frame_mean_cm, position_err.frame_max_cm, file_frames, keys),
        fmt::format("Distance between the original and the reconstructed joint positions after forward kinematics, "
                    "per frame: mean and max over the joints, in cm ({:.6g} cm per skeleton unit, --unit-cm). Over "
                    "all frames: mean {:.3f} cm, max {:.3f} cm, the position_mean_cm and position_max_cm of "
                    "`keypose extract --json`.",
-                   unit_cm, position_err->mean_cm, position_err->max_cm)});
+                   unit_cm, position_err.mean_cm, position_err.max_cm)});
 
   if (!o.compare.empty()) {
     std::vector<std::size_t> counts = o.compare_keys;

@@ -1,6 +1,8 @@
 // keypose similarity FILE --frames A,B,C: the cosine similarity matrix of the paper's Table 1.
 
 #include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
 #include <fmt/ostream.h>
 
 #include <charconv>

@@ -10,7 +10,7 @@
 #include <ostream>
 
 #include "keypose/gltf.h"
-#include "position_common.h"
+#include "keypose/selectors.h"
 
 namespace keypose::cli {
 
@@ -66,24 +66,6 @@ void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts) {
       ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()));
 }
 
-Result<void> apply_cited_method_options(const ExtractCliOptions& opts, SelectionRequest& request) {
-  if (opts.saliency_threshold >= 0) {
-    if (opts.method != "saliency") {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("--saliency-threshold applies to --method saliency only, not --method {}", opts.method));
-    }
-    request.saliency_threshold = opts.saliency_threshold;
-  }
-  if ((opts.swarm_size != 0 || opts.iterations != 0) && opts.method != "afsa" && opts.method != "qpso") {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("--swarm-size and --iterations apply to --method afsa or qpso only, not --method {}",
-                            opts.method));
-  }
-  request.swarm_size = opts.swarm_size;
-  request.iterations = opts.iterations;
-  return {};
-}
-
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   if (opts.max_error_cm != 0 && (opts.keys != 0 || opts.ratio != 0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--max-error is a budget of its own: give it without --keys/--ratio");
@@ -98,10 +80,8 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("--ratio must be in (0, 100], got {}", opts.ratio));
   }
   if (find_selector(opts.method) == nullptr) {
-    std::string names;
-    for (const SelectorInfo& s : selectors()) names += (names.empty() ? "" : ", ") + std::string(s.name);
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("unknown --method \"{}\" (known: {})", opts.method, names));
+                fmt::format("unknown --method \"{}\" (known: {})", opts.method, selector_names()));
   }
   if (!opts.objective.empty() && opts.method != "optimal") {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -110,21 +90,36 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   if (opts.max_segment != 0 && opts.objective != "position") {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--max-segment applies to --objective position only");
   }
+  if (opts.saliency_threshold >= 0 && opts.method != "saliency") {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("--saliency-threshold applies to --method saliency only, not --method {}", opts.method));
+  }
+  if ((opts.swarm_size != 0 || opts.iterations != 0) && opts.method != "afsa" && opts.method != "qpso") {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("--swarm-size and --iterations apply to --method afsa or qpso only, not --method {}",
+                            opts.method));
+  }
   ExtractOptions o;
   o.features.exclude_joints = opts.exclude;
   o.keep_tpose = opts.keep_tpose;
   o.method = opts.method;
-  o.selection.cosine.alpha = opts.alpha;
-  o.selection.seed = opts.seed;
-  if (opts.keys != 0) o.selection.key_count = opts.keys;
-  if (opts.ratio != 0) o.ratio_pct = opts.ratio;
+  if (opts.keys != 0) o.budget = KeyBudget::keys(opts.keys);
+  if (opts.ratio != 0) o.budget = KeyBudget::ratio(opts.ratio);
+  if (opts.max_error_cm > 0) o.budget = KeyBudget::max_error(opts.max_error_cm);
+  SelectorOptions& s = o.selector;
+  s.cosine.alpha = opts.alpha;
+  s.seed = opts.seed;
+  if (opts.objective == "position") s.optimal.objective = OptimalControls::Objective::kPosition;
+  s.optimal.max_segment = opts.max_segment;
+  if (opts.saliency_threshold >= 0) s.saliency.threshold = opts.saliency_threshold;
+  // --swarm-size and --iterations: the controls of whichever swarm method is chosen.
+  SwarmControls& swarm = opts.method == "qpso" ? s.qpso : s.afsa;
+  if (opts.swarm_size != 0) swarm.swarm_size = opts.swarm_size;
+  if (opts.iterations != 0) swarm.iterations = opts.iterations;
   o.reconstruct.interpolation = parse_interpolation(opts.interp).value_or(Interpolation::kLinear);
   o.reconstruct.unwrap_angles = opts.unwrap;
-  if (opts.objective == "position") o.selection.objective = SelectionRequest::Objective::kPosition;
-  o.selection.reconstruct = o.reconstruct;  // the position objective judges the same rebuild
-  o.selection.unit_cm = opts.unit_cm > 0 ? opts.unit_cm : kCmuUnitCm;  // units: load_and_extract sets the detected one
-  o.selection.max_segment = opts.max_segment;
-  if (auto ok = apply_cited_method_options(opts, o.selection); !ok) return std::unexpected(ok.error());
+  if (opts.unit_cm > 0) o.unit.user_cm_per_unit = opts.unit_cm;  // else detected (units.h)
+  o.measure.angles = opts.angles;
   return o;
 }
 
@@ -140,97 +135,12 @@ Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOpt
   if (!options) return std::unexpected(options.error());
   auto loaded = load_motion(file, to_load_options(opts));
   if (!loaded) return std::unexpected(loaded.error());
-  const UnitChoice unit = cli_unit(*loaded, opts.unit_cm);  // units
-  options->selection.unit_cm = unit.cm_per_unit;
-  auto ex = keep_loaded_motion ? extract_keys(loaded->motion, *options) : extract_keys(std::move(loaded->motion), *options);
-  if (!ex) {
-    Error e = ex.error();
-    if (e.file.empty()) e.file = file;
-    return std::unexpected(std::move(e));
-  }
-  ExtractRun run{file, std::move(*loaded), std::move(*ex), unit};
-  if (opts.max_error_cm > 0) {
-    if (auto ok = apply_error_budget(run, *options, opts.max_error_cm, run.unit.cm_per_unit); !ok)
-      return std::unexpected(ok.error());
-  }
-  return run;
-}
-
-nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorStats& extra) {
-  const Extraction& ex = run.extraction;
-  nlohmann::ordered_json j;
-  j["file"] = run.file;
-  j["format"] = source_format_name(ex.analysed.format);
-  j["frames_in_file"] = ex.frames_in_file;
-  j["frames"] = ex.analysed.frames;
-  j["skipped_frames"] = ex.skipped_frames;
-  j["first_frame"] = ex.first_frame;
-  j["leading_synthetic_frames"] = synthetic_frames_json(ex.leading_synthetic);
-  j["frame_time"] = ex.analysed.frame_time;
-  j["channels"] = ex.analysed.channels();
-  j["feature_dims"] = ex.features.dims;
-  j["feature_preset"] = ex.features.preset;
-  j["excluded_joints"] = ex.features.excluded_joints;
-  j["method"] = ex.selection.method;
-  nlohmann::ordered_json params = nlohmann::ordered_json::object();
-  for (const auto& [name, value] : ex.selection.params) params[name] = value;
-  j["params"] = params;
-  j["keys"] = ex.file_keys();
-  j["key_count"] = ex.selection.keys.size();
-  j["compression_ratio_pct"] = ex.compression_ratio_pct();
-  j["last_key_added"] = ex.selection.last_key_added;
-  nlohmann::ordered_json err;
-  err["paper_E"] = ex.paper_E;
-  err["feature_E"] = ex.feature_E;
-  err["interpolation"] = interpolation_name(ex.reconstruct.interpolation);
-  err["unwrap"] = ex.reconstruct.unwrap_angles;
-  if (extra.position_mean_cm) err["position_mean_cm"] = *extra.position_mean_cm;
-  if (extra.position_rms_cm) err["position_rms_cm"] = *extra.position_rms_cm;
-  if (extra.position_max_cm) err["position_max_cm"] = *extra.position_max_cm;
-  if (extra.position_p95_cm) err["position_p95_cm"] = *extra.position_p95_cm;
-  if (extra.position_mean_cm) {  // units: which centimetres these are
-    err["unit_cm"] = run.unit.cm_per_unit;
-    err["unit_source"] = unit_source_name(run.unit.source);
-  }
-  if (extra.worst_frame) err["worst_frame"] = *extra.worst_frame;
-  if (extra.worst_joint) err["worst_joint"] = *extra.worst_joint;
-  if (extra.worst_frame && extra.worst_joint && extra.position_max_cm) {
-    err["worst"] = {{"frame", *extra.worst_frame}, {"joint", *extra.worst_joint}, {"cm", *extra.position_max_cm}};
-  }
-  if (extra.angle_mean_deg) err["angle_mean_deg"] = *extra.angle_mean_deg;
-  if (extra.angle_max_deg) err["angle_max_deg"] = *extra.angle_max_deg;
-  if (!extra.joint_angles.empty()) {
-    nlohmann::ordered_json joints = nlohmann::ordered_json::array();
-    for (const auto& a : extra.joint_angles) {
-      joints.push_back({{"joint", a.joint}, {"mean_deg", a.mean_deg}, {"max_deg", a.max_deg}});
-    }
-    err["joint_angles"] = std::move(joints);
-  }
-  j["error"] = err;
-  nlohmann::ordered_json t;
-  t["features"] = ex.timing.features_ms;
-  t["select"] = ex.timing.select_ms;
-  t["reconstruct"] = ex.timing.reconstruct_ms;
-  t["metrics"] = ex.timing.metrics_ms;
-  t["total"] = ex.timing.total_ms;
-  j["timing_ms"] = t;
-  return j;
-}
-
-UnitChoice cli_unit(const LoadedMotion& loaded, double unit_cm) {
-  UnitHints hints;
-  hints.asf_length_unit = loaded.asf_length_unit;
-  if (unit_cm > 0) hints.user_cm_per_unit = unit_cm;
-  return detect_unit(loaded.motion, hints);
+  auto ex = keep_loaded_motion ? extract_keys(*loaded, *options) : extract_keys(std::move(*loaded), *options);
+  if (!ex) return std::unexpected(ex.error());
+  return ExtractRun{std::move(*loaded), std::move(*ex)};
 }
 
 void print_unit(std::ostream& out, const UnitChoice& unit) { out << "unit:         " << unit_line(unit) << '\n'; }
-
-nlohmann::ordered_json synthetic_frames_json(const std::vector<SyntheticFrame>& frames) {
-  nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  for (const SyntheticFrame& s : frames) a.push_back({{"frame", s.frame}, {"kind", synthetic_frame_kind_name(s.kind)}});
-  return a;
-}
 
 std::string skipped_text(const std::vector<SyntheticFrame>& frames) {
   const bool tpose_only = std::all_of(frames.begin(), frames.end(),

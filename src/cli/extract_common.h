@@ -1,10 +1,10 @@
 #pragma once
-// What every command that extracts keys shares (extract, render, report, batch): the options,
-// loading + extract_keys, and the extract JSON of docs/design.md.
+// What every command that extracts keys shares (extract, render, report, batch, compare): the
+// command-line options and their ExtractOptions, and loading + extract_keys. The result JSON is
+// the library's (keypose/result_json.h).
 
 #include <CLI/CLI.hpp>
 
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,7 +12,7 @@
 #include "keypose/error.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
-#include "keypose/units.h"  // units: the detected unit of ExtractRun
+#include "keypose/units.h"
 
 namespace keypose::cli {
 
@@ -49,10 +49,6 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts);
 /// add_extract_options).
 void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts);
 
-/// Copies those three into request; kInvalidArgument when one is given for a method it does not
-/// apply to.
-Result<void> apply_cited_method_options(const ExtractCliOptions& opts, SelectionRequest& request);
-
 /// The library options for these command-line options. kInvalidArgument (a usage error, exit 1)
 /// when --keys and --ratio are both given, alpha is outside (-1, 1), the method is unknown, or
 /// --objective is given with a method other than optimal.
@@ -63,10 +59,8 @@ LoadOptions to_load_options(const ExtractCliOptions& opts);
 
 /// A loaded file and its extraction.
 struct ExtractRun {
-  std::string file;      ///< as given on the command line
   LoadedMotion loaded;   ///< the whole file; loaded.motion is empty unless kept (load_and_extract)
-  Extraction extraction;
-  UnitChoice unit;       ///< units: centimetres per skeleton unit and why (--unit-cm, else detect_unit)
+  Extraction extraction; ///< extraction.source_file is the file as given on the command line
 };
 
 /// Loads file and runs extract_keys. Errors carry the file name. Call to_extract_options first to
@@ -76,40 +70,9 @@ struct ExtractRun {
 Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
                                     bool keep_loaded_motion = false);
 
-/// Error numbers beyond the paper's E, filled by whoever computes them (position error after
-/// forward kinematics: the "beyond" work). Unset fields are left out of the JSON.
-struct ExtraErrorStats {
-  std::optional<double> position_mean_cm;
-  std::optional<double> position_rms_cm;
-  std::optional<double> position_max_cm;
-  std::optional<double> position_p95_cm;
-  std::optional<std::size_t> worst_frame;  ///< file frame index
-  std::optional<std::string> worst_joint;
-  /// Angular error of the local joint rotations (--angles), degrees: over all frames and joints
-  /// with rotation channels, and per joint (skeleton order; joints without rotations left out).
-  struct JointAngle {
-    std::string joint;
-    double mean_deg = 0.0;
-    double max_deg = 0.0;
-  };
-  std::optional<double> angle_mean_deg;
-  std::optional<double> angle_max_deg;
-  std::vector<JointAngle> joint_angles;
-};
-
-/// The extract JSON of docs/design.md: file, frames_in_file, frames, skipped_frames, frame_time,
-/// channels, feature_dims, feature_preset, excluded_joints, method, params, keys (file frames),
-/// key_count, compression_ratio_pct, last_key_added, error {paper_E, feature_E, + extra},
-/// timing_ms.
-nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorStats& extra = {});
-
-/// units: the unit of a loaded file, unit_cm (--unit-cm) when > 0, else detect_unit.
-UnitChoice cli_unit(const LoadedMotion& loaded, double unit_cm);
 /// units: the "unit:" line of the text outputs (the warning, if any, goes to stderr separately).
 void print_unit(std::ostream& out, const UnitChoice& unit);
 
-/// leading_synthetic_frames of the JSON: [{"frame": F, "kind": "t-pose" | "all-zero"}, ...].
-nlohmann::ordered_json synthetic_frames_json(const std::vector<SyntheticFrame>& frames);
 /// "0, T-pose" when every skipped frame is a T-pose (the CMU files), else "0 t-pose, 1 all-zero".
 std::string skipped_text(const std::vector<SyntheticFrame>& frames);
 /// A usage error for a glTF request that cannot be met before any work: an extension other than

@@ -1,5 +1,7 @@
 #include "keypose/units.h"
 
+#include "keypose/load.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -401,6 +403,13 @@ UnitChoice detect_unit(const Motion& motion, const UnitHints& hints, const UnitO
 std::string unit_line(const UnitChoice& unit) {
   return fmt::format("1 unit = {:.6g} cm (source: {}, {}; figure {:.4g} cm tall)", unit.cm_per_unit,
                      unit_source_name(unit.source), unit.reason, unit.rest_height_cm);
+}
+
+UnitChoice resolve_unit(const LoadedMotion& loaded, std::optional<double> user_cm_per_unit) {
+  UnitHints hints;
+  hints.asf_length_unit = loaded.asf_length_unit;
+  hints.user_cm_per_unit = user_cm_per_unit;
+  return detect_unit(loaded.motion, hints);
 }
 
 }  // namespace keypose

@@ -218,26 +218,4 @@ Result<void> write_file_atomic(const fs::path& path, std::string_view content) {
   return {};
 }
 
-Result<void> refuse_overwriting_inputs(const fs::path& output, std::span<const fs::path> inputs) {
-  // Both tests: equivalent() catches hard links and symlinks to an existing output;
-  // weakly_canonical() catches "./a/../a/x" spellings and symlinked folders even when the
-  // output does not exist yet. A path that cannot be resolved is compared as written.
-  auto resolved = [](const fs::path& p) {
-    std::error_code ec;
-    fs::path r = fs::weakly_canonical(p, ec);
-    return ec ? fs::absolute(p, ec).lexically_normal() : r;
-  };
-  const fs::path out_resolved = resolved(output);
-  for (const auto& input : inputs) {
-    std::error_code ec;
-    const bool same_file = fs::exists(output, ec) && fs::exists(input, ec) &&
-                           fs::equivalent(output, input, ec) && !ec;
-    if (same_file || out_resolved == resolved(input)) {
-      return fail(ErrorCode::kInvalidArgument, output.string(), 0, 0,
-                  fmt::format("refusing to overwrite the input file {}", input.string()));
-    }
-  }
-  return {};
-}
-
 }  // namespace keypose

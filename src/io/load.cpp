@@ -117,7 +117,9 @@ Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const 
 
 Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options) {
   try {
-    return load_by_extension(path, options);
+    auto loaded = load_by_extension(path, options);
+    if (loaded) loaded->path = path;
+    return loaded;
   } catch (const std::bad_alloc&) {
     // The readers turn their own allocation failures into errors; this catches the rest (the
     // Motion of an ASF/AMC pair is built after both files are read).

@@ -3,6 +3,9 @@
 
 #include "keypose/position_error.h"
 
+#include "kth_smallest.h"
+#include "max_position_error.h"
+
 #include <algorithm>
 #include <bit>
 #include <cassert>
@@ -13,9 +16,7 @@
 #include <limits>
 #include <optional>
 
-#include "keypose/greedy_removal.h"
 #include "keypose/kinematics.h"
-#include "keypose/select_extra.h"
 
 namespace keypose {
 
@@ -61,7 +62,7 @@ bool has_rotation(const Joint& j) {
 
 }  // namespace
 
-double kth_smallest(std::span<double> values, std::size_t k) {
+double detail::kth_smallest(std::span<double> values, std::size_t k) {
   assert(k < values.size());
   // Order-preserving key of a double's bits: negative numbers reversed, positive ones above them.
   const auto key = [](double v) {
@@ -134,9 +135,20 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   e.rms_cm = std::sqrt(sum2 / count);
   e.max_cm = e.worst.cm;
   if (e.max_cm == 0.0) e.worst = {0, 0, sk.joints.empty() ? "" : sk.joints[0].name, 0.0};
+  // Per joint, from the distances kept for the percentile (before kth_smallest reorders them).
+  e.joint_mean_cm.assign(nj, 0.0);
+  e.joint_max_cm.assign(nj, 0.0);
+  for (std::size_t f = 0; f < n; ++f) {
+    const double* row = all.data() + f * nj;
+    for (std::size_t j = 0; j < nj; ++j) {
+      e.joint_mean_cm[j] += row[j];
+      e.joint_max_cm[j] = std::max(e.joint_max_cm[j], row[j]);
+    }
+  }
+  for (double& m : e.joint_mean_cm) m /= static_cast<double>(n);
   // Nearest-rank 95th percentile: the ceil(0.95 N)-th smallest value.
   const auto rank = static_cast<std::size_t>(std::ceil(0.95 * count));
-  e.p95_cm = kth_smallest(all, std::max<std::size_t>(rank, 1) - 1);
+  e.p95_cm = detail::kth_smallest(all, std::max<std::size_t>(rank, 1) - 1);
   if (!options.angles) return e;
 
   // Angular error of each joint's local rotation, via quaternions (q and -q are the same
@@ -164,7 +176,7 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   return e;
 }
 
-double max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,
+double detail::max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,
                              std::size_t last, double unit_cm, double stop_above_cm) {
   // Posed kFkLanes frames at a time, as in position_error (the same distances, to the bit); the
   // early stop is checked after each block.
@@ -186,83 +198,5 @@ double max_position_error_cm(const Motion& original, const Motion& reconstructed
   return worst;
 }
 
-namespace {
-
-// Greedy removal under a position bound. Removing key k (neighbours p < k < q) rebuilds frames
-// p..q from p and q alone; its cost is the largest position error on those frames. The cheapest
-// removal is made while it stays within the bound (the loop is greedy_removal.h, as in
-// select_greedy).
-KeySelection greedy_max_error(const Motion& motion, const ErrorBudget& budget) {
-  const double inf = std::numeric_limits<double>::infinity();
-  auto cost = [&](std::size_t p, std::size_t, std::size_t q) {
-    const Motion original = slice_frames(motion, p, q - p + 1);
-    const std::size_t keys[2] = {0, q - p};
-    const Motion rebuilt = reconstruct(original, keys, budget.reconstruct);
-    const double c = max_position_error_cm(original, rebuilt, 1, q - p - 1, budget.position.unit_cm, budget.max_cm);
-    return c > budget.max_cm ? inf : c;
-  };
-  KeySelection sel;
-  sel.method = "greedy";
-  // The cheapest removal breaks the bound: so does every other.
-  sel.keys = greedy_remove_keys(motion.frames, cost, [&](double c, std::size_t) { return c == inf; });
-  sel.params = {{"keys", static_cast<double>(sel.keys.size())}};
-  return sel;
-}
-
-}  // namespace
-
-Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
-                                      const SelectionRequest& request, const ErrorBudget& budget) {
-  if (!(budget.max_cm > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("--max-error must be > 0 cm, got {}", budget.max_cm));
-  }
-  if (!(budget.position.unit_cm > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", budget.position.unit_cm));
-  }
-  const Motion& motion = input.motion;
-  if (auto ok = check_frame_count(motion.frames); !ok) return std::unexpected(ok.error());
-  const SelectorInfo* info = find_selector(method);
-  if (info == nullptr) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unknown method '{}'", method));
-  }
-  auto measure = [&](const KeySelection& sel) {
-    const Motion rebuilt = reconstruct(motion, sel.keys, budget.reconstruct);
-    return max_position_error_cm(motion, rebuilt, 0, motion.frames - 1, budget.position.unit_cm,
-                                 std::numeric_limits<double>::infinity());
-  };
-  KeySelection best;
-  if (method == "greedy") {
-    best = greedy_max_error(motion, budget);
-  } else {
-    // Smallest count whose selection meets the bound, assuming the error falls with the count.
-    std::size_t lo = 2;
-    std::size_t hi = motion.frames;
-    std::optional<KeySelection> at_hi;
-    while (lo < hi) {
-      const std::size_t mid = lo + (hi - lo) / 2;
-      SelectionRequest r = request;
-      r.key_count = mid;
-      auto sel = info->select(input, r);
-      if (!sel) return std::unexpected(sel.error());
-      if (measure(*sel) <= budget.max_cm) {
-        hi = mid;
-        at_hi = std::move(*sel);
-      } else {
-        lo = mid + 1;
-      }
-    }
-    if (!at_hi || at_hi->keys.size() != hi) {
-      SelectionRequest r = request;
-      r.key_count = hi;
-      auto sel = info->select(input, r);
-      if (!sel) return std::unexpected(sel.error());
-      at_hi = std::move(*sel);
-    }
-    best = std::move(*at_hi);
-  }
-  best.params.push_back({"max_error_cm", budget.max_cm});
-  best.params.push_back({"measured_max_cm", measure(best)});
-  return best;
-}
 
 }  // namespace keypose

@@ -652,4 +652,15 @@ std::string method_comparison_svg(std::span<const MethodSeries> series, const st
   return svg;
 }
 
+Result<std::string> extraction_strip_svg(const Extraction& ex, const KeyStripOptions& options) {
+  const UpChoice up = resolve_up(ex.analysed, UpRequest::kAuto);
+  const PoseTrack track = pose_track(ex.analysed, {}, up.up);
+  std::vector<StripPose> poses;
+  for (std::size_t k : ex.selection.keys) {
+    const std::size_t f = ex.file_frame(k);
+    poses.push_back({k, f, static_cast<double>(f) * ex.analysed.frame_time});
+  }
+  return key_strip_svg(track, poses, options);
+}
+
 }  // namespace keypose

@@ -95,16 +95,4 @@ Result<KeySelection> select_curve(const FeatureMatrix& features, std::size_t key
   return sel;
 }
 
-Result<std::size_t> default_key_count(const SelectorInput& input, const SelectionRequest& request) {
-  auto cosine = select_cosine(input.features, request.cosine);
-  if (!cosine) return std::unexpected(cosine.error());
-  return cosine->keys.size();
-}
-
-Result<KeySelection> run_curve_selector(const SelectorInput& input, const SelectionRequest& request) {
-  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
-  if (!count) return std::unexpected(count.error());
-  return select_curve(input.features, *count);
-}
-
 }  // namespace keypose

@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "keypose/greedy_removal.h"
+#include "greedy_removal.h"
 #include "keypose/select_extra.h"
 #include "segment_cost.h"
 
@@ -20,17 +20,11 @@ Result<KeySelection> select_greedy(const Motion& motion, std::size_t key_count) 
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   KeySelection sel;
   sel.method = "greedy";
-  sel.keys = greedy_remove_keys(
+  sel.keys = detail::greedy_remove_keys(
       n, [&](std::size_t p, std::size_t k, std::size_t q) { return cost(p, q) - cost(p, k) - cost(k, q); },
       [&](double, std::size_t keys_left) { return keys_left <= key_count; });
   sel.params = {{"keys", static_cast<double>(sel.keys.size())}};
   return sel;
-}
-
-Result<KeySelection> run_greedy_selector(const SelectorInput& input, const SelectionRequest& request) {
-  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
-  if (!count) return std::unexpected(count.error());
-  return select_greedy(input.motion, *count);
 }
 
 }  // namespace keypose

@@ -138,13 +138,4 @@ Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOp
   return sel;
 }
 
-Result<KeySelection> run_kmeans_selector(const SelectorInput& input, const SelectionRequest& request) {
-  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
-  if (!count) return std::unexpected(count.error());
-  KmeansOptions options;
-  options.key_count = *count;
-  options.seed = request.seed;
-  return select_kmeans(input.features, options);
-}
-
 }  // namespace keypose

@@ -20,7 +20,7 @@
 
 namespace keypose {
 
-double linear_segment_cost(const Motion& motion, std::size_t i, std::size_t j) {
+double detail::linear_segment_cost(const Motion& motion, std::size_t i, std::size_t j) {
   // Direct evaluation (used by tests to check the prefix-sum formula).
   const std::size_t c = motion.channels();
   double cost = 0.0;
@@ -73,19 +73,6 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count)
   sel.params = {{"keys", static_cast<double>(nk)},
                 {"E", best[(n - 1) * nk + nk - 1] / static_cast<double>(n)}};
   return sel;
-}
-
-Result<KeySelection> run_optimal_selector(const SelectorInput& input, const SelectionRequest& request) {
-  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
-  if (!count) return std::unexpected(count.error());
-  if (request.objective == SelectionRequest::Objective::kPosition) {
-    OptimalPositionOptions o;
-    o.reconstruct = request.reconstruct;
-    o.unit_cm = request.unit_cm;
-    o.max_segment = request.max_segment;
-    return select_optimal_position(input.motion, *count, o);
-  }
-  return select_optimal(input.motion, *count);
 }
 
 }  // namespace keypose

@@ -3,12 +3,18 @@
 #include "keypose/pipeline.h"
 
 #include <chrono>
+#include <filesystem>
+#include <optional>
 #include <cmath>
 #include <fmt/format.h>
 #include <numeric>
 
+#include "error_budget.h"
 #include "keypose/metrics.h"
+#include "keypose/position_error.h"
+#include "keypose/selectors.h"
 #include "keypose/tpose.h"
+#include "keypose/units.h"
 
 namespace keypose {
 
@@ -42,18 +48,47 @@ std::size_t first_analysed_frame(const Motion& motion, bool keep_tpose) {
 
 namespace {
 
-// What extract_keys checks before anything is copied or moved, and the frame bookkeeping: an
-// Extraction with frames_in_file, first_frame and skipped_frames set, analysed still empty.
-Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) {
-  if (find_selector(options.method) == nullptr) {
-    std::string names;
-    for (const SelectorInfo& s : selectors()) names += (names.empty() ? "" : ", ") + std::string(s.name);
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("unknown method \"{}\" (known: {})", options.method, names));
+// The budget as a key count for the selector (none for kNone and kMaxError).
+std::optional<std::size_t> budget_key_count(const KeyBudget& budget, std::size_t frames) {
+  switch (budget.kind) {
+    case KeyBudget::Kind::kCount: return budget.count;
+    case KeyBudget::Kind::kRatio: return key_count_for_ratio(budget.ratio_pct, frames);
+    case KeyBudget::Kind::kNone:
+    case KeyBudget::Kind::kMaxError: break;
   }
-  if (options.ratio_pct && !(*options.ratio_pct > 0.0 && *options.ratio_pct <= 100.0)) {
+  return std::nullopt;
+}
+
+Result<void> check_options(const ExtractOptions& options) {
+  if (find_selector(options.method) == nullptr) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("ratio must be in (0, 100] percent, got {}", *options.ratio_pct));
+                fmt::format("unknown method \"{}\" (known: {})", options.method, selector_names()));
+  }
+  const KeyBudget& b = options.budget;
+  if (b.kind == KeyBudget::Kind::kRatio && !(b.ratio_pct > 0.0 && b.ratio_pct <= 100.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("ratio must be in (0, 100] percent, got {}", b.ratio_pct));
+  }
+  if (b.kind == KeyBudget::Kind::kMaxError && !(b.max_cm > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("the error budget max_cm must be > 0, got {}", b.max_cm));
+  }
+  if (options.unit.user_cm_per_unit && !(*options.unit.user_cm_per_unit > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("unit.user_cm_per_unit must be > 0, got {}", *options.unit.user_cm_per_unit));
+  }
+  return {};
+}
+
+// What extract_keys checks before anything is copied or moved, and the frame bookkeeping: an
+// Extraction with frames_in_file, first_frame, skipped_frames and the unit set, analysed still
+// empty.
+Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) {
+  if (auto ok = check_options(options); !ok) return std::unexpected(ok.error());
+  if (motion.values.size() != motion.frames * motion.channels()) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("the motion holds {} values, not frames x channels = {} x {}", motion.values.size(),
+                            motion.frames, motion.channels()));
   }
   Extraction ex;
   ex.frames_in_file = motion.frames;
@@ -65,13 +100,14 @@ Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) 
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("key frame extraction needs at least 2 analysed frames, got {}", n));
   }
+  // units: on the whole motion (the rest pose, or the posed frames when it does not stand).
+  ex.unit = detect_unit(motion, options.unit);
   return ex;
 }
 
 // Features -> selector -> reconstruction -> error on ex.analysed.
 Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
                               std::chrono::steady_clock::time_point t_total) {
-  const SelectorInfo* selector = find_selector(options.method);
   const std::size_t n = ex.analysed.frames;
   auto t0 = std::chrono::steady_clock::now();
   std::vector<std::size_t> rows(n);
@@ -84,9 +120,11 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   ex.timing.features_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  SelectionRequest request = options.selection;
-  if (options.ratio_pct) request.key_count = key_count_for_ratio(*options.ratio_pct, n);
-  auto selection = selector->select(SelectorInput{ex.analysed, ex.features}, request);
+  const SelectorInput input{ex.analysed, ex.features, options.reconstruct, ex.unit.cm_per_unit};
+  auto selection = options.budget.kind == KeyBudget::Kind::kMaxError
+                       ? detail::select_max_error(input, options.method, options.selector,
+                                                  detail::ErrorBudget{options.budget.max_cm})
+                       : select_keys(options.method, input, budget_key_count(options.budget, n), options.selector);
   if (!selection) return std::unexpected(selection.error());
   ex.selection = std::move(*selection);
   ex.timing.select_ms = ms_since(t0);
@@ -100,8 +138,33 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   ex.paper_E = paper_error(ex.analysed, ex.reconstructed);
   ex.feature_E = feature_error(ex.analysed, ex.reconstructed, ex.features);
   ex.timing.metrics_ms = ms_since(t0);
+
+  if (options.measure.position) {
+    t0 = std::chrono::steady_clock::now();
+    auto position = position_error(ex.analysed, ex.reconstructed,
+                                   {.unit_cm = ex.unit.cm_per_unit, .angles = options.measure.angles});
+    if (!position) return std::unexpected(position.error());
+    ex.position = std::move(*position);
+    ex.angles_measured = options.measure.angles;
+    ex.timing.position_ms = ms_since(t0);
+  }
   ex.timing.total_ms = ms_since(t_total);
   return ex;
+}
+
+// Errors of a file's extraction name the file.
+Result<Extraction> located(Result<Extraction> ex, const std::filesystem::path& path) {
+  if (ex) {
+    ex->source_file = path.string();
+    return ex;
+  }
+  Error e = ex.error();
+  if (e.file.empty()) e.file = path.string();
+  return std::unexpected(std::move(e));
+}
+
+void hint_asf_unit(const LoadedMotion& loaded, ExtractOptions& options) {
+  if (!options.unit.asf_length_unit) options.unit.asf_length_unit = loaded.asf_length_unit;
 }
 
 }  // namespace
@@ -125,6 +188,22 @@ Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options) 
   ex->analysed = std::move(motion);
   motion = Motion{};
   return run_stages(std::move(*ex), options, t_total);
+}
+
+Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options) {
+  hint_asf_unit(loaded, options);
+  return located(extract_keys(loaded.motion, options), loaded.path);
+}
+
+Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options) {
+  hint_asf_unit(loaded, options);
+  return located(extract_keys(std::move(loaded.motion), options), loaded.path);
+}
+
+Result<Extraction> extract_file(const std::string& path, const ExtractOptions& options, const LoadOptions& load) {
+  auto loaded = load_motion(path, load);
+  if (!loaded) return std::unexpected(loaded.error());
+  return extract_keys(std::move(*loaded), options);
 }
 
 }  // namespace keypose

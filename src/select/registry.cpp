@@ -1,70 +1,159 @@
-// The selector table behind --method NAME. One row per selector; adapters turn the common
-// SelectionRequest into each selector's own options.
+// The selector table behind ExtractOptions::method and `--method NAME`: one row per selector, and
+// the adapters that turn a key budget and SelectorOptions into each selector's own options.
+
+#include <fmt/format.h>
 
 #include <algorithm>
 
 #include "keypose/select.h"
 #include "keypose/select_cited.h"
 #include "keypose/select_extra.h"
+#include "keypose/selectors.h"
+#include "keypose/tsne.h"
 
 namespace keypose {
 
 namespace {
 
-Result<KeySelection> run_cosine(const SelectorInput& input, const SelectionRequest& request) {
-  if (request.key_count) return select_cosine_count(input.features, *request.key_count);
-  return select_cosine(input.features, request.cosine);
+// The budget of a selector that needs a key count when none is given: the paper's method's count
+// at alpha, so that every method spends the same budget.
+Result<std::size_t> count_or_cosine(const SelectorInput& input, std::optional<std::size_t> key_count,
+                                    const SelectorOptions& options) {
+  if (key_count) return *key_count;
+  auto cosine = select_cosine(input.features, options.cosine);
+  if (!cosine) return std::unexpected(cosine.error());
+  return cosine->keys.size();
 }
 
-Result<KeySelection> run_uniform(const SelectorInput& input, const SelectionRequest& request) {
+Result<KeySelection> run_cosine(const SelectorInput& input, std::optional<std::size_t> key_count,
+                                const SelectorOptions& options) {
+  if (key_count) return select_cosine_count(input.features, *key_count);
+  return select_cosine(input.features, options.cosine);
+}
+
+Result<KeySelection> run_uniform(const SelectorInput& input, std::optional<std::size_t> key_count,
+                                 const SelectorOptions&) {
   const std::size_t rows = input.features.rows;
-  return select_uniform(rows, request.key_count.value_or(default_uniform_count(rows)));
+  return select_uniform(rows, key_count.value_or(default_uniform_count(rows)));
 }
 
-// The cited methods (keypose/select_cited.h): the request's knobs into each one's options.
-Result<KeySelection> run_saliency(const SelectorInput& input, const SelectionRequest& request) {
-  SaliencyOptions options;
-  options.threshold = request.saliency_threshold;
-  if (input.motion.fps() > 0.0) options.fps = input.motion.fps();
-  return select_saliency(input.features, request.key_count, options);
-}
-
-Result<KeySelection> run_afsa(const SelectorInput& input, const SelectionRequest& request) {
-  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
+Result<KeySelection> run_curve(const SelectorInput& input, std::optional<std::size_t> key_count,
+                               const SelectorOptions& options) {
+  auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
-  AfsaOptions options;
-  options.seed = request.seed;
-  if (request.swarm_size != 0) options.swarm_size = request.swarm_size;
-  if (request.iterations != 0) options.iterations = request.iterations;
-  return select_afsa(input.features, *count, options);
+  return select_curve(input.features, *count);
 }
 
-Result<KeySelection> run_qpso(const SelectorInput& input, const SelectionRequest& request) {
-  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
+Result<KeySelection> run_kmeans(const SelectorInput& input, std::optional<std::size_t> key_count,
+                                const SelectorOptions& options) {
+  auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
-  QpsoOptions options;
-  options.seed = request.seed;
-  if (request.swarm_size != 0) options.swarm_size = request.swarm_size;
-  if (request.iterations != 0) options.iterations = request.iterations;
-  return select_qpso(input.motion, *count, options);
+  KmeansOptions kmeans;
+  kmeans.key_count = *count;
+  kmeans.seed = options.seed;
+  return select_kmeans(input.features, kmeans);
+}
+
+Result<KeySelection> run_tsne(const SelectorInput& input, std::optional<std::size_t> key_count,
+                              const SelectorOptions& options) {
+  auto count = count_or_cosine(input, key_count, options);
+  if (!count) return std::unexpected(count.error());
+  TsneOptions tsne;
+  tsne.seed = options.seed;
+  return select_tsne(input.features, *count, tsne);
+}
+
+Result<KeySelection> run_greedy(const SelectorInput& input, std::optional<std::size_t> key_count,
+                                const SelectorOptions& options) {
+  auto count = count_or_cosine(input, key_count, options);
+  if (!count) return std::unexpected(count.error());
+  return select_greedy(input.motion, *count);
+}
+
+Result<KeySelection> run_optimal(const SelectorInput& input, std::optional<std::size_t> key_count,
+                                 const SelectorOptions& options) {
+  auto count = count_or_cosine(input, key_count, options);
+  if (!count) return std::unexpected(count.error());
+  if (options.optimal.objective == OptimalControls::Objective::kPosition) {
+    OptimalPositionOptions o;
+    o.reconstruct = input.reconstruct;
+    o.unit_cm = input.unit_cm;
+    o.max_segment = options.optimal.max_segment;
+    return select_optimal_position(input.motion, *count, o);
+  }
+  if (options.optimal.max_segment != 0) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "optimal.max_segment applies to the position objective only (optimal.objective = kPosition)");
+  }
+  return select_optimal(input.motion, *count);
+}
+
+Result<KeySelection> run_saliency(const SelectorInput& input, std::optional<std::size_t> key_count,
+                                  const SelectorOptions& options) {
+  SaliencyOptions saliency;
+  saliency.threshold = options.saliency.threshold;
+  if (input.motion.fps() > 0.0) saliency.fps = input.motion.fps();
+  return select_saliency(input.features, key_count, saliency);
+}
+
+// A swarm control, when given, must be at least 1 (the selectors' own checks say the same of
+// their option structs; this names the SelectorOptions field).
+Result<void> check_swarm(const SwarmControls& swarm, std::string_view method) {
+  if (swarm.swarm_size && *swarm.swarm_size == 0) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("{}.swarm_size must be >= 1, got 0", method));
+  }
+  if (swarm.iterations && *swarm.iterations == 0) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("{}.iterations must be >= 1, got 0", method));
+  }
+  return {};
+}
+
+Result<KeySelection> run_afsa(const SelectorInput& input, std::optional<std::size_t> key_count,
+                              const SelectorOptions& options) {
+  if (auto ok = check_swarm(options.afsa, "afsa"); !ok) return std::unexpected(ok.error());
+  auto count = count_or_cosine(input, key_count, options);
+  if (!count) return std::unexpected(count.error());
+  AfsaOptions afsa;
+  afsa.seed = options.seed;
+  if (options.afsa.swarm_size) afsa.swarm_size = *options.afsa.swarm_size;
+  if (options.afsa.iterations) afsa.iterations = *options.afsa.iterations;
+  return select_afsa(input.features, *count, afsa);
+}
+
+Result<KeySelection> run_qpso(const SelectorInput& input, std::optional<std::size_t> key_count,
+                              const SelectorOptions& options) {
+  if (auto ok = check_swarm(options.qpso, "qpso"); !ok) return std::unexpected(ok.error());
+  auto count = count_or_cosine(input, key_count, options);
+  if (!count) return std::unexpected(count.error());
+  QpsoOptions qpso;
+  qpso.seed = options.seed;
+  if (options.qpso.swarm_size) qpso.swarm_size = *options.qpso.swarm_size;
+  if (options.qpso.iterations) qpso.iterations = *options.qpso.iterations;
+  return select_qpso(input.motion, *count, qpso);
 }
 
 constexpr SelectorInfo kSelectors[] = {
     {"cosine", "the paper's method: a new key when the cosine similarity to the current key drops below alpha",
      &run_cosine},
     {"uniform", "evenly spaced keys (default 5% of the frames)", &run_uniform},
-    {"curve", "curve simplification (Lim & Thalmann 2001): Ramer-Douglas-Peucker on the feature curve",
-     &run_curve_selector},
-    {"kmeans", "clustering (Liu et al. 2003): k-means++ clusters of frames, the first frame of each", &run_kmeans_selector},
+    {"curve", "curve simplification (Lim & Thalmann 2001): Ramer-Douglas-Peucker on the feature curve", &run_curve},
+    {"kmeans", "clustering (Liu et al. 2003): k-means++ clusters of frames, the first frame of each", &run_kmeans},
     {"tsne", "t-SNE embedding (after Zhang et al. 2015), keys at the turning points of the 2-D trajectory",
-     &run_tsne_selector},
-    {"greedy", "greedy removal: drop the key whose removal raises E least, repeat", &run_greedy_selector},
-    {"optimal", "dynamic programming: the keys that minimise E for linear interpolation (--objective position: the cm error)", &run_optimal_selector},
-    {"saliency", "multiscale motion saliency (Halit & Capin 2011): salient frames of the principal motion curves (--saliency-threshold)",
+     &run_tsne},
+    {"greedy", "greedy removal: drop the key whose removal raises E least, repeat", &run_greedy},
+    {"optimal",
+     "dynamic programming: the keys that minimise E for linear interpolation (--objective position: the cm error)",
+     &run_optimal},
+    {"saliency",
+     "multiscale motion saliency (Halit & Capin 2011): salient frames of the principal motion curves "
+     "(--saliency-threshold)",
      &run_saliency},
-    {"afsa", "artificial fish swarm + k-means (Sun et al. 2011): keys nearest the cluster centres (--swarm-size, --iterations)",
+    {"afsa",
+     "artificial fish swarm + k-means (Sun et al. 2011): keys nearest the cluster centres (--swarm-size, "
+     "--iterations)",
      &run_afsa},
-    {"qpso", "quantum-behaved particle swarm over key sets (Yang et al. 2014), minimising E (--swarm-size, --iterations)",
+    {"qpso",
+     "quantum-behaved particle swarm over key sets (Yang et al. 2014), minimising E (--swarm-size, --iterations)",
      &run_qpso},
 };
 
@@ -76,6 +165,30 @@ const SelectorInfo* find_selector(std::string_view name) noexcept {
   const auto it = std::find_if(std::begin(kSelectors), std::end(kSelectors),
                                [&](const SelectorInfo& s) { return s.name == name; });
   return it == std::end(kSelectors) ? nullptr : &*it;
+}
+
+std::string selector_names() {
+  std::string names;
+  for (const SelectorInfo& s : kSelectors) names += (names.empty() ? "" : ", ") + std::string(s.name);
+  return names;
+}
+
+Result<KeySelection> select_keys(std::string_view method, const SelectorInput& input,
+                                 std::optional<std::size_t> key_count, const SelectorOptions& options) {
+  const SelectorInfo* info = find_selector(method);
+  if (info == nullptr) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("unknown method \"{}\" (known: {})", method, selector_names()));
+  }
+  if (!(input.unit_cm > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", input.unit_cm));
+  }
+  if (input.features.rows != input.motion.frames) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("the features have {} rows but the motion has {} frames", input.features.rows,
+                            input.motion.frames));
+  }
+  return info->select(input, key_count, options);
 }
 
 }  // namespace keypose

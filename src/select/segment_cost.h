@@ -17,6 +17,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "keypose/motion.h"
+
 namespace keypose::detail {
 
 class LinearSegmentCost {
@@ -83,5 +85,10 @@ class LinearSegmentCost {
   std::vector<double> q_;
   std::vector<double> sq_;
 };
+
+/// Sum over frames i..j of the squared distance (all channels) between the motion and the linear
+/// interpolation of frames i and j, evaluated directly: the check of LinearSegmentCost's
+/// prefix-sum formula in the tests (src/select/optimal.cpp). Preconditions: i < j < motion.frames.
+double linear_segment_cost(const Motion& motion, std::size_t i, std::size_t j);
 
 }  // namespace keypose::detail

@@ -341,12 +341,4 @@ Result<KeySelection> select_tsne(const FeatureMatrix& features, std::size_t key_
   return sel;
 }
 
-Result<KeySelection> run_tsne_selector(const SelectorInput& input, const SelectionRequest& request) {
-  auto count = request.key_count ? Result<std::size_t>(*request.key_count) : default_key_count(input, request);
-  if (!count) return std::unexpected(count.error());
-  TsneOptions options;
-  options.seed = request.seed;
-  return select_tsne(input.features, *count, options);
-}
-
 }  // namespace keypose

@@ -1,19 +1,18 @@
 #pragma once
 // Greedy key removal with a lazily updated heap: the one loop behind select_greedy (the paper's
 // E, src/select/greedy.cpp) and the position-bounded greedy of select_max_error (centimetres,
-// src/metrics/position_error.cpp).
+// src/select/error_budget.cpp).
 //
-// Header-only and free of any stage's types so that both stages include it without one
-// depending on the other: select stays below metrics, and metrics does not reach into select's
-// private headers (segment_cost.h). Only the removal cost and the stop rule differ between the
-// callers; they come in as callables.
+// Internal to src/select (greedy.cpp and error_budget.cpp). Header-only and free of any stage's
+// types: only the removal cost and the stop rule differ between the callers; they come in as
+// callables.
 
 #include <cstddef>
 #include <functional>
 #include <queue>
 #include <vector>
 
-namespace keypose {
+namespace keypose::detail {
 
 /// Starts with every frame 0..n-1 a key and removes, one at a time, the interior key whose
 /// removal is cheapest, until stop says so or only the two end frames are left.
@@ -70,4 +69,4 @@ std::vector<std::size_t> greedy_remove_keys(std::size_t n, Cost&& cost, Stop&& s
   return keys;
 }
 
-}  // namespace keypose
+}  // namespace keypose::detail

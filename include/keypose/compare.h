@@ -1,0 +1,62 @@
+#pragma once
+// Every selector on one motion at the same key budget, side by side: what `keypose compare`
+// prints and the Python package's compare() returns.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "keypose/error.h"
+#include "keypose/load.h"
+#include "keypose/motion.h"
+#include "keypose/pipeline.h"
+#include "keypose/position_error.h"
+#include "keypose/select.h"
+#include "keypose/units.h"
+
+namespace keypose {
+
+struct CompareOptions {
+  /// Features, frames, reconstruction, unit and the selectors' controls of every row. Its method
+  /// and budget are not used: every row gets `keys` keys (measure: position and angles, always).
+  ExtractOptions base;
+  /// The key count of every row; unset: the paper's method's count at base.selector.cosine.alpha
+  /// (and the cosine row is then that run itself, not a bisection to its count).
+  std::optional<std::size_t> keys;
+  std::vector<std::string> methods;  ///< the rows, in order; empty: every selector of the table
+};
+
+/// One method's row.
+struct CompareRow {
+  std::string method;
+  KeySelection selection;            ///< keys are analysed rows
+  std::vector<std::size_t> file_keys;
+  double compression_ratio_pct = 0;
+  double paper_E = 0;
+  double feature_E = 0;
+  PositionError position;            ///< with angles; frames are analysed rows
+  std::size_t worst_file_frame = 0;  ///< position.worst.frame as a file frame
+  double select_ms = 0;
+  double time_ms = 0;                ///< the whole extraction of the row
+};
+
+struct Comparison {
+  std::string source_file;
+  std::size_t keys = 0;       ///< the budget of every row
+  bool keys_given = false;    ///< CompareOptions::keys was set
+  double alpha = 0.95;        ///< the cosine threshold that set the budget when not given
+  ReconstructOptions reconstruct;
+  UnitChoice unit;
+  std::size_t frames = 0;          ///< analysed frames
+  std::size_t frames_in_file = 0;
+  std::vector<CompareRow> rows;
+};
+
+/// Runs every method of options on motion at one budget. kInvalidArgument for an unknown method
+/// and whatever extract_keys refuses (the first failing row's error).
+Result<Comparison> compare_selectors(const Motion& motion, const CompareOptions& options = {});
+/// From a loaded file: the ASF unit hint, source_file and located errors as extract_keys.
+Result<Comparison> compare_selectors(const LoadedMotion& loaded, const CompareOptions& options = {});
+
+}  // namespace keypose

@@ -1,0 +1,93 @@
+#pragma once
+// The selector table: every key frame selector by name (what `--method NAME` and
+// ExtractOptions::method name), each with its own controls. extract_keys (pipeline.h) calls
+// select_keys; a caller with features of its own can call it directly. docs/architecture.md,
+// "Adding a selector", says how a row is added.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "keypose/error.h"
+#include "keypose/features.h"
+#include "keypose/motion.h"
+#include "keypose/reconstruct.h"
+#include "keypose/select.h"
+
+namespace keypose {
+
+/// Controls of --method optimal.
+struct OptimalControls {
+  enum class Objective : unsigned char {
+    kE,         ///< the paper's E for linear interpolation of every channel (select_optimal)
+    kPosition,  ///< the joint position error after forward kinematics (select_optimal_position)
+  };
+  Objective objective = Objective::kE;
+  /// kPosition: longest segment between keys, frames; 0: no bound (OptimalPositionOptions).
+  std::size_t max_segment = 0;
+};
+
+/// Controls of --method saliency (SaliencyOptions; the frame rate comes from the motion).
+struct SaliencyControls {
+  double threshold = 1.0;  ///< candidates need S >= threshold * mean(S), >= 0
+};
+
+/// Controls of the swarm methods afsa and qpso; unset: the method's default (AfsaOptions,
+/// QpsoOptions in select_cited.h).
+struct SwarmControls {
+  std::optional<std::size_t> swarm_size;  ///< fish / particles, >= 1
+  std::optional<std::size_t> iterations;  ///< swarm iterations, >= 1
+};
+
+/// The controls of every selector, one group per selector; a selector reads its own group only.
+struct SelectorOptions {
+  CosineOptions cosine;      ///< cosine; its key count at alpha is the budget of the others when none is given
+  std::uint64_t seed = 1;    ///< the seeded selectors: kmeans, tsne, afsa, qpso
+  OptimalControls optimal;   ///< optimal
+  SaliencyControls saliency; ///< saliency
+  SwarmControls afsa;        ///< afsa
+  SwarmControls qpso;        ///< qpso
+};
+
+/// What a selector sees: the analysed frames as a motion (row r of features is frame r of motion)
+/// and how the result will be judged (the optimal position objective minimises exactly that).
+struct SelectorInput {
+  SelectorInput(const Motion& analysed, const FeatureMatrix& feature_rows, ReconstructOptions rebuild = {},
+                double cm_per_unit = 2.54 / 0.45)
+      : motion(analysed), features(feature_rows), reconstruct(rebuild), unit_cm(cm_per_unit) {}
+  const Motion& motion;
+  const FeatureMatrix& features;
+  ReconstructOptions reconstruct;  ///< how frames between keys will be rebuilt
+  double unit_cm;                  ///< centimetres per skeleton unit (reported values only; > 0)
+};
+
+/// A selector of the table. key_count set: exactly that many keys; unset: the selector's own
+/// rule (cosine: alpha; saliency: its threshold; uniform: 5 % of the frames; the others: the
+/// cosine method's count at options.cosine.alpha, so that every method spends the same budget).
+using SelectorFn = Result<KeySelection> (*)(const SelectorInput& input, std::optional<std::size_t> key_count,
+                                            const SelectorOptions& options);
+
+/// One entry of the selector table.
+struct SelectorInfo {
+  std::string_view name;
+  std::string_view description;
+  SelectorFn select;
+};
+
+/// The selector table (constant; src/select/registry.cpp), in the order `keypose compare` shows.
+std::span<const SelectorInfo> selectors() noexcept;
+/// The entry with this name, or nullptr.
+const SelectorInfo* find_selector(std::string_view name) noexcept;
+/// "cosine, uniform, ...": the names of the table, for messages.
+std::string selector_names();
+
+/// The selector named method on input. kInvalidArgument for an unknown name (the message lists
+/// the known ones), a control out of range, and whatever the selector refuses (a key count
+/// outside [2, frames], fewer than 2 frames).
+Result<KeySelection> select_keys(std::string_view method, const SelectorInput& input,
+                                 std::optional<std::size_t> key_count, const SelectorOptions& options = {});
+
+}  // namespace keypose

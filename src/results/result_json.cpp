@@ -1,0 +1,175 @@
+// The result JSON of the output contract (keypose/result_json.h).
+
+#include "keypose/result_json.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "keypose/motion.h"
+
+namespace keypose {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json synthetic_json(const std::vector<SyntheticFrame>& frames) {
+  Json a = Json::array();
+  for (const SyntheticFrame& s : frames) a.push_back({{"frame", s.frame}, {"kind", synthetic_frame_kind_name(s.kind)}});
+  return a;
+}
+
+Json params_json(const KeySelection& selection) {
+  Json params = Json::object();
+  for (const auto& [name, value] : selection.params) params[name] = value;
+  return params;
+}
+
+bool rotates(const Joint& joint) {
+  return std::any_of(joint.channels.begin(), joint.channels.end(), [](ChannelType c) { return is_rotation(c); });
+}
+
+Json error_json(const Extraction& ex) {
+  Json err;
+  err["paper_E"] = ex.paper_E;
+  err["feature_E"] = ex.feature_E;
+  err["interpolation"] = interpolation_name(ex.reconstruct.interpolation);
+  err["unwrap"] = ex.reconstruct.unwrap_angles;
+  if (!ex.position) return err;
+  const PositionError& p = *ex.position;
+  err["position_mean_cm"] = p.mean_cm;
+  err["position_rms_cm"] = p.rms_cm;
+  err["position_max_cm"] = p.max_cm;
+  err["position_p95_cm"] = p.p95_cm;
+  err["unit_cm"] = ex.unit.cm_per_unit;  // units: which centimetres these are
+  err["unit_source"] = unit_source_name(ex.unit.source);
+  err["worst_frame"] = ex.file_frame(p.worst.frame);
+  err["worst_joint"] = p.worst.joint_name;
+  err["worst"] = {{"frame", ex.file_frame(p.worst.frame)}, {"joint", p.worst.joint_name}, {"cm", p.max_cm}};
+  if (!ex.angles_measured) return err;
+  err["angle_mean_deg"] = p.angle_mean_deg;
+  err["angle_max_deg"] = p.angle_max_deg;
+  // Per joint, skeleton order; joints without rotation channels have no angle and are left out.
+  Json joints = Json::array();
+  const Skeleton& sk = ex.analysed.skeleton;
+  for (std::size_t j = 0; j < sk.joints.size() && j < p.joint_mean_deg.size(); ++j) {
+    if (!rotates(sk.joints[j])) continue;
+    joints.push_back({{"joint", sk.joints[j].name}, {"mean_deg", p.joint_mean_deg[j]}, {"max_deg", p.joint_max_deg[j]}});
+  }
+  if (!joints.empty()) err["joint_angles"] = std::move(joints);
+  return err;
+}
+
+std::string dump(const Json& j, int indent) { return j.dump(indent); }
+
+}  // namespace
+
+std::string extraction_json(const Extraction& ex, const ResultJsonOptions& options) {
+  Json j;
+  j["file"] = ex.source_file;
+  j["format"] = source_format_name(ex.analysed.format);
+  j["frames_in_file"] = ex.frames_in_file;
+  j["frames"] = ex.analysed.frames;
+  j["skipped_frames"] = ex.skipped_frames;
+  j["first_frame"] = ex.first_frame;
+  j["leading_synthetic_frames"] = synthetic_json(ex.leading_synthetic);
+  j["frame_time"] = ex.analysed.frame_time;
+  j["channels"] = ex.analysed.channels();
+  j["feature_dims"] = ex.features.dims;
+  j["feature_preset"] = ex.features.preset;
+  j["excluded_joints"] = ex.features.excluded_joints;
+  j["method"] = ex.selection.method;
+  j["params"] = params_json(ex.selection);
+  j["keys"] = ex.file_keys();
+  j["key_count"] = ex.selection.keys.size();
+  j["compression_ratio_pct"] = ex.compression_ratio_pct();
+  j["last_key_added"] = ex.selection.last_key_added;
+  j["error"] = error_json(ex);
+  Json t;
+  t["features"] = ex.timing.features_ms;
+  t["select"] = ex.timing.select_ms;
+  t["reconstruct"] = ex.timing.reconstruct_ms;
+  t["metrics"] = ex.timing.metrics_ms;
+  t["position"] = ex.timing.position_ms;
+  t["total"] = ex.timing.total_ms;
+  j["timing_ms"] = t;
+  if (options.batch_time_ms) j["batch_time_ms"] = *options.batch_time_ms;
+  if (options.run_record) j["run"] = Json::parse(*options.run_record);
+  return dump(j, options.indent);
+}
+
+std::string comparison_json(const Comparison& c, const ResultJsonOptions& options) {
+  Json j;
+  j["file"] = c.source_file;
+  j["keys"] = c.keys;
+  j["keys_from"] = c.keys_given ? std::string("--keys") : fmt::format("cosine at alpha {}", c.alpha);
+  j["interpolation"] = interpolation_name(c.reconstruct.interpolation);
+  j["unwrap"] = c.reconstruct.unwrap_angles;
+  j["unit_cm"] = c.unit.cm_per_unit;
+  j["unit_source"] = unit_source_name(c.unit.source);  // units
+  j["frames"] = c.frames;
+  j["frames_in_file"] = c.frames_in_file;
+  Json rows = Json::array();
+  for (const CompareRow& row : c.rows) {
+    const PositionError& p = row.position;
+    Json r;
+    r["method"] = row.method;
+    r["key_count"] = row.selection.keys.size();
+    r["compression_ratio_pct"] = row.compression_ratio_pct;
+    r["paper_E"] = row.paper_E;
+    r["feature_E"] = row.feature_E;
+    r["position_mean_cm"] = p.mean_cm;
+    r["position_rms_cm"] = p.rms_cm;
+    r["position_max_cm"] = p.max_cm;
+    r["position_p95_cm"] = p.p95_cm;
+    r["worst"] = {{"frame", row.worst_file_frame}, {"joint", p.worst.joint_name}, {"cm", p.worst.cm}};
+    r["angle_mean_deg"] = p.angle_mean_deg;
+    r["angle_max_deg"] = p.angle_max_deg;
+    r["select_ms"] = row.select_ms;
+    r["time_ms"] = row.time_ms;
+    r["params"] = params_json(row.selection);
+    r["keys"] = row.file_keys;
+    rows.push_back(std::move(r));
+  }
+  j["methods"] = std::move(rows);
+  return dump(j, options.indent);
+}
+
+std::string extract_options_json(const ExtractOptions& o) {
+  Json j;
+  j["method"] = o.method;
+  Json budget;
+  switch (o.budget.kind) {
+    case KeyBudget::Kind::kNone: budget["kind"] = "none"; break;
+    case KeyBudget::Kind::kCount: budget = {{"kind", "keys"}, {"keys", o.budget.count}}; break;
+    case KeyBudget::Kind::kRatio: budget = {{"kind", "ratio"}, {"ratio_pct", o.budget.ratio_pct}}; break;
+    case KeyBudget::Kind::kMaxError: budget = {{"kind", "max_error"}, {"max_cm", o.budget.max_cm}}; break;
+  }
+  j["budget"] = budget;
+  const SelectorOptions& s = o.selector;
+  auto swarm = [](const SwarmControls& c) {
+    return Json{{"swarm_size", c.swarm_size ? Json(*c.swarm_size) : Json(nullptr)},
+                {"iterations", c.iterations ? Json(*c.iterations) : Json(nullptr)}};
+  };
+  j["selector"] = {{"alpha", s.cosine.alpha},
+                   {"seed", s.seed},
+                   {"objective", s.optimal.objective == OptimalControls::Objective::kPosition ? "position" : "e"},
+                   {"max_segment", s.optimal.max_segment},
+                   {"saliency_threshold", s.saliency.threshold},
+                   {"afsa", swarm(s.afsa)},
+                   {"qpso", swarm(s.qpso)}};
+  j["features"] = {{"exclude_joints", o.features.exclude_joints},
+                   {"drop_root_translation", o.features.drop_root_translation}};
+  j["keep_tpose"] = o.keep_tpose;
+  j["reconstruct"] = {{"interpolation", interpolation_name(o.reconstruct.interpolation)},
+                      {"unwrap", o.reconstruct.unwrap_angles}};
+  j["unit_cm"] = o.unit.user_cm_per_unit ? Json(*o.unit.user_cm_per_unit) : Json(nullptr);
+  j["angles"] = o.measure.angles;
+  return j.dump();
+}
+
+std::string synthetic_frames_json(const std::vector<SyntheticFrame>& frames) { return synthetic_json(frames).dump(); }
+
+}  // namespace keypose

@@ -1,0 +1,92 @@
+// Error budgets (src/select/error_budget.h): the fewest keys within a position bound.
+
+#include "error_budget.h"
+
+#include <fmt/format.h>
+
+#include <limits>
+#include <optional>
+
+#include "../metrics/max_position_error.h"
+#include "greedy_removal.h"
+#include "keypose/reconstruct.h"
+
+namespace keypose::detail {
+
+namespace {
+
+// Greedy removal under a position bound. Removing key k (neighbours p < k < q) rebuilds frames
+// p..q from p and q alone; its cost is the largest position error on those frames. The cheapest
+// removal is made while it stays within the bound (the loop is greedy_removal.h, as in
+// select_greedy).
+KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& budget) {
+  const Motion& motion = input.motion;
+  const double inf = std::numeric_limits<double>::infinity();
+  auto cost = [&](std::size_t p, std::size_t, std::size_t q) {
+    const Motion original = slice_frames(motion, p, q - p + 1);
+    const std::size_t keys[2] = {0, q - p};
+    const Motion rebuilt = reconstruct(original, keys, input.reconstruct);
+    const double c = max_position_error_cm(original, rebuilt, 1, q - p - 1, input.unit_cm, budget.max_cm);
+    return c > budget.max_cm ? inf : c;
+  };
+  KeySelection sel;
+  sel.method = "greedy";
+  // The cheapest removal breaks the bound: so does every other.
+  sel.keys = greedy_remove_keys(motion.frames, cost, [&](double c, std::size_t) { return c == inf; });
+  sel.params = {{"keys", static_cast<double>(sel.keys.size())}};
+  return sel;
+}
+
+}  // namespace
+
+Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
+                                      const SelectorOptions& options, const ErrorBudget& budget) {
+  if (!(budget.max_cm > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("the error budget max_cm must be > 0, got {}", budget.max_cm));
+  }
+  if (!(input.unit_cm > 0.0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", input.unit_cm));
+  }
+  const Motion& motion = input.motion;
+  if (auto ok = check_frame_count(motion.frames); !ok) return std::unexpected(ok.error());
+  if (find_selector(method) == nullptr) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("unknown method \"{}\" (known: {})", method, selector_names()));
+  }
+  auto measure = [&](const KeySelection& sel) {
+    const Motion rebuilt = reconstruct(motion, sel.keys, input.reconstruct);
+    return max_position_error_cm(motion, rebuilt, 0, motion.frames - 1, input.unit_cm,
+                                 std::numeric_limits<double>::infinity());
+  };
+  KeySelection best;
+  if (method == "greedy") {
+    best = greedy_max_error(input, budget);
+  } else {
+    // Smallest count whose selection meets the bound, assuming the error falls with the count.
+    std::size_t lo = 2;
+    std::size_t hi = motion.frames;
+    std::optional<KeySelection> at_hi;
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      auto sel = select_keys(method, input, mid, options);
+      if (!sel) return std::unexpected(sel.error());
+      if (measure(*sel) <= budget.max_cm) {
+        hi = mid;
+        at_hi = std::move(*sel);
+      } else {
+        lo = mid + 1;
+      }
+    }
+    if (!at_hi || at_hi->keys.size() != hi) {
+      auto sel = select_keys(method, input, hi, options);
+      if (!sel) return std::unexpected(sel.error());
+      at_hi = std::move(*sel);
+    }
+    best = std::move(*at_hi);
+  }
+  best.params.push_back({"max_error_cm", budget.max_cm});
+  best.params.push_back({"measured_max_cm", measure(best)});
+  return best;
+}
+
+}  // namespace keypose::detail

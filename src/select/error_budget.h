@@ -1,0 +1,29 @@
+#pragma once
+// Internal to keypose: the error budget of extract_keys (KeyBudget::max_error, pipeline.h): the
+// fewest keys of a method whose reconstruction keeps every joint of every frame within a bound.
+
+#include <string_view>
+
+#include "keypose/error.h"
+#include "keypose/select.h"
+#include "keypose/selectors.h"
+
+namespace keypose::detail {
+
+/// The bound of an error budget (the unit and the reconstruction come with the SelectorInput).
+struct ErrorBudget {
+  double max_cm = 1.0;  ///< centimetres, > 0
+};
+
+/// Keys of method under an error budget. greedy: keys are removed, cheapest first by the largest
+/// position error of the segment they would leave (the segment is rebuilt as input.reconstruct
+/// says and posed), and a key whose removal would break the bound stays; the result meets the
+/// bound by construction. Any other method (optimal among them): the smallest key count for which
+/// the method's selection meets the bound, by bisection over the key count (the position error of
+/// a method's selection is not strictly monotone in the count, so a smaller count can exist; all
+/// frames as keys always meets it). params gain max_error_cm and measured_max_cm.
+/// kInvalidArgument for an unknown method or max_cm <= 0.
+Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
+                                      const SelectorOptions& options, const ErrorBudget& budget);
+
+}  // namespace keypose::detail
