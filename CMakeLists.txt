@@ -59,6 +59,7 @@ set(KEYPOSE_CORE_SOURCES
   src/select/greedy.cpp
   src/select/key_budget.cpp
   src/select/kmeans.cpp
+  src/select/lloyd.cpp
   src/select/optimal.cpp
   src/select/optimal_position.cpp
   src/select/pca.cpp

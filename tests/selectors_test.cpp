@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -150,6 +152,43 @@ TEST(Kmeans, DistinctPosesGetOneClusterEach) {
   auto k = select_kmeans(f, {.key_count = 4, .seed = 3, .max_iterations = 100});
   ASSERT_TRUE(k.has_value());
   EXPECT_EQ(k->keys, (std::vector<std::size_t>{0, 10, 20, 29}));
+}
+
+// Equal frames: k-means++ can only repeat one centre, Lloyd's empty-cluster rule hands clusters 1
+// and 2 the first two frames in every pass and never settles (max_iterations), and the first
+// frame of each cluster is a key: 0, 1, 2 and the last frame, whatever the seed.
+TEST(Kmeans, EqualFramesStillGiveEveryClusterAKey) {
+  FeatureMatrix f;
+  f.dims = 3;
+  f.rows = 10;
+  for (std::size_t r = 0; r < f.rows; ++r) f.values.insert(f.values.end(), {1.0, 2.0, 3.0});
+  for (std::uint64_t seed : {1u, 2u, 99u}) {
+    auto k = select_kmeans(f, {.key_count = 4, .seed = seed, .max_iterations = 100});
+    ASSERT_TRUE(k.has_value());
+    EXPECT_EQ(k->keys, (std::vector<std::size_t>{0, 1, 2, 9})) << "seed " << seed;
+    EXPECT_EQ(k->params.at(3).first, "iterations");
+    EXPECT_EQ(k->params.at(3).second, 100.0) << "seed " << seed;
+  }
+}
+
+// A pin of seeded k-means on a small curve (a figure of eight, 24 frames, 2-D): the keys and
+// Lloyd's iteration count of seed 7 at 5 keys, as the code gave them when kmeans and afsa came
+// to share one Lloyd loop (src/select/lloyd.cpp), before and after. A change to the seeding, the
+// iterations or the empty-cluster rule shows here.
+TEST(Kmeans, PinnedKeysOnAFigureOfEight) {
+  FeatureMatrix f;
+  f.dims = 2;
+  f.rows = 24;
+  for (std::size_t r = 0; r < f.rows; ++r) {
+    const double t = 2.0 * std::numbers::pi * static_cast<double>(r) / 24.0;
+    f.values.push_back(std::cos(t) + 0.01 * static_cast<double>(r % 5));
+    f.values.push_back(std::sin(2.0 * t));
+  }
+  auto k = select_kmeans(f, {.key_count = 5, .seed = 7, .max_iterations = 100});
+  ASSERT_TRUE(k.has_value());
+  EXPECT_EQ(k->keys, (std::vector<std::size_t>{0, 1, 6, 13, 23}));
+  EXPECT_EQ(k->params.at(3).first, "iterations");
+  EXPECT_EQ(k->params.at(3).second, 2.0);
 }
 
 // Two well separated blobs of 60 points in 5-D: in the embedding every point's nearest neighbour

@@ -1,12 +1,14 @@
 // Small pieces shared by several stages: greedy_remove_keys (keypose/greedy_removal.h, the loop
 // of select_greedy and of select_max_error's greedy), text::iequals (src/core/text.h, keywords
-// of the readers), detail::squared_distance (src/select/distance.h, kmeans and t-SNE) and the
+// of the readers), detail::squared_distance (src/select/distance.h, kmeans and t-SNE), detail::lloyd
+// (src/select/lloyd.h, the Lloyd iterations of kmeans and afsa) and the
 // CLI's terminal progress (src/cli/progress.h: render, report, batch). Hand-made
 // inputs whose answers are worked out in the comments. The private headers are included by path.
 
-#include "keypose/greedy_removal.h"
 #include "../src/core/text.h"
 #include "../src/select/distance.h"
+#include "../src/select/lloyd.h"
+#include "keypose/greedy_removal.h"
 
 #include <gtest/gtest.h>
 
@@ -110,6 +112,36 @@ TEST(Distance, SquaredDistanceSumsSquaredDifferences) {
   EXPECT_EQ(detail::squared_distance(a, b, 1), 9.0);
   EXPECT_EQ(detail::squared_distance(a, b, 0), 0.0);
   EXPECT_EQ(detail::squared_distance(b, a, 3), 25.0);
+}
+
+// Points 0, 1, 10, 11 on a line, centres 0.5 and 100. Pass 1: every point is nearest 0.5, so
+// cluster 1 is empty and takes the point farthest from its centre, 11 (10.5 away); the centres
+// move to 11/3 and 11. Pass 2: 10 is nearer 11 (1 away) than 11/3 (6.3); the centres move to
+// 0.5 and 10.5. Pass 3 changes nothing and is not counted.
+TEST(Lloyd, EmptyClusterTakesTheFarthestPointThenSettles) {
+  const std::vector<double> x{0.0, 1.0, 10.0, 11.0};
+  std::vector<double> centres{0.5, 100.0};
+  const detail::LloydClusters c = detail::lloyd(x.data(), 4, 1, 2, 100, centres);
+  EXPECT_EQ(c.label, (std::vector<std::size_t>{0, 0, 1, 1}));
+  EXPECT_EQ(c.iterations, 2u);
+  EXPECT_EQ(centres, (std::vector<double>{0.5, 10.5}));
+}
+
+// Four equal points and three equal centres: every pass puts all points in cluster 0 (ties go to
+// the lowest index), then cluster 1 takes point 0 (all distances are 0, the first point of a
+// cluster of two or more wins) and cluster 2 point 1 (point 0 is alone now). The next pass moves
+// them back, so it never settles and runs max_iterations; every cluster ends with a point.
+TEST(Lloyd, EqualPointsKeepEveryClusterFilled) {
+  const std::vector<double> x{2.0, -1.0, 2.0, -1.0, 2.0, -1.0, 2.0, -1.0};
+  std::vector<double> centres{2.0, -1.0, 2.0, -1.0, 2.0, -1.0};
+  const detail::LloydClusters c = detail::lloyd(x.data(), 4, 2, 3, 5, centres);
+  EXPECT_EQ(c.label, (std::vector<std::size_t>{1, 2, 0, 0}));
+  EXPECT_EQ(c.iterations, 5u);
+  EXPECT_EQ(centres, (std::vector<double>{2.0, -1.0, 2.0, -1.0, 2.0, -1.0}));
+  // No pass at all: the centres stay and no point has a cluster (labels are k).
+  const detail::LloydClusters none = detail::lloyd(x.data(), 4, 2, 3, 0, centres);
+  EXPECT_EQ(none.label, (std::vector<std::size_t>{3, 3, 3, 3}));
+  EXPECT_EQ(none.iterations, 0u);
 }
 
 TEST(Progress, NothingWhenStderrIsNotATerminal) {

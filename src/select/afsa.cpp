@@ -13,6 +13,7 @@
 
 #include "distance.h"
 #include "keypose/select_cited.h"
+#include "lloyd.h"
 #include "pca.h"
 #include "unit_random.h"
 
@@ -78,54 +79,6 @@ std::vector<double> kmeanspp(const std::vector<double>& x, std::size_t rows, std
     set_centre(c, pick);
   }
   return centres;
-}
-
-// Lloyd iterations from the given centres (k x dims) until no point changes cluster, at most
-// max_iterations; an empty cluster takes the point farthest from its centre in a cluster of
-// two or more (the rule of kmeans.cpp). Returns the iterations run; labels are filled.
-std::size_t lloyd(const double* x, std::size_t rows, std::size_t dims, std::vector<double>& centres, std::size_t k,
-                  std::size_t max_iterations, std::vector<std::size_t>& label) {
-  label.assign(rows, k);
-  std::vector<double> dist(rows, 0.0);
-  std::size_t iterations = 0;
-  for (; iterations < max_iterations; ++iterations) {
-    bool changed = false;
-    for (std::size_t r = 0; r < rows; ++r) {
-      std::size_t best = 0;
-      double best_d = std::numeric_limits<double>::infinity();
-      for (std::size_t c = 0; c < k; ++c) {
-        const double d = squared_distance(x + r * dims, &centres[c * dims], dims);
-        if (d < best_d) {
-          best_d = d;
-          best = c;
-        }
-      }
-      if (label[r] != best) changed = true;
-      label[r] = best;
-      dist[r] = best_d;
-    }
-    std::vector<std::size_t> size(k, 0);
-    for (std::size_t r = 0; r < rows; ++r) ++size[label[r]];
-    for (std::size_t c = 0; c < k; ++c) {
-      if (size[c] != 0) continue;
-      std::size_t far = 0;
-      for (std::size_t r = 1; r < rows; ++r) {
-        if (size[label[r]] > 1 && (size[label[far]] <= 1 || dist[r] > dist[far])) far = r;
-      }
-      --size[label[far]];
-      label[far] = c;
-      dist[far] = 0.0;
-      size[c] = 1;
-      changed = true;
-    }
-    std::fill(centres.begin(), centres.end(), 0.0);
-    for (std::size_t r = 0; r < rows; ++r)
-      for (std::size_t d = 0; d < dims; ++d) centres[label[r] * dims + d] += x[r * dims + d];
-    for (std::size_t c = 0; c < k; ++c)
-      for (std::size_t d = 0; d < dims; ++d) centres[c * dims + d] /= static_cast<double>(size[c]);
-    if (!changed) break;
-  }
-  return iterations;
 }
 
 // The fish swarm on points x (rows x dims) for k centres. A fish is k centres end to end (D = k
@@ -309,8 +262,10 @@ Result<KeySelection> select_afsa(const FeatureMatrix& features, std::size_t key_
         centres[c * dims + d] = v;
       }
     }
-    std::vector<std::size_t> label;
-    lloyd_iterations = lloyd(features.values.data(), n, dims, centres, k, o.kmeans_iterations, label);
+    const detail::LloydClusters clusters =
+        detail::lloyd(features.values.data(), n, dims, k, o.kmeans_iterations, centres);
+    const std::vector<std::size_t>& label = clusters.label;
+    lloyd_iterations = clusters.iterations;
     j_final = kmeans_objective(features.values, n, dims, centres.data(), k);
 
     // Each cluster's key: its frame nearest the centre, or the next nearest free one (the ends

@@ -10,11 +10,14 @@
 
 #include "distance.h"
 #include "keypose/select_extra.h"
+#include "lloyd.h"
 
 namespace keypose {
 
 namespace {
 
+using detail::lloyd;
+using detail::LloydClusters;
 using detail::squared_distance;
 
 // Uniform in [0, 1) from the generator's bits (the same on every standard library, unlike
@@ -60,50 +63,11 @@ Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOp
     set_centre(c, pick);
   }
 
-  // Lloyd iterations. An empty cluster takes the frame farthest from its own centre, so that
-  // every cluster has a first frame.
-  std::vector<std::size_t> label(n, k);
+  // Lloyd iterations (lloyd.h): every cluster keeps a frame, so every cluster has a first frame.
+  const LloydClusters clusters = lloyd(x, n, dims, k, options.max_iterations, centres);
+  const std::vector<std::size_t>& label = clusters.label;
+  const std::size_t iterations = clusters.iterations;
   std::vector<double> dist(n, 0.0);
-  std::size_t iterations = 0;
-  for (; iterations < options.max_iterations; ++iterations) {
-    bool changed = false;
-    for (std::size_t r = 0; r < n; ++r) {
-      std::size_t best = 0;
-      double best_d = std::numeric_limits<double>::infinity();
-      for (std::size_t c = 0; c < k; ++c) {
-        const double d = squared_distance(x + r * dims, &centres[c * dims], dims);
-        if (d < best_d) {
-          best_d = d;
-          best = c;
-        }
-      }
-      if (label[r] != best) changed = true;
-      label[r] = best;
-      dist[r] = best_d;
-    }
-    std::vector<std::size_t> size(k, 0);
-    for (std::size_t r = 0; r < n; ++r) ++size[label[r]];
-    for (std::size_t c = 0; c < k; ++c) {
-      if (size[c] != 0) continue;
-      std::size_t far = 0;
-      for (std::size_t r = 1; r < n; ++r) {
-        if (size[label[r]] > 1 && (size[label[far]] <= 1 || dist[r] > dist[far])) far = r;
-      }
-      --size[label[far]];
-      label[far] = c;
-      dist[far] = 0.0;
-      size[c] = 1;
-      changed = true;
-    }
-    std::fill(centres.begin(), centres.end(), 0.0);
-    for (std::size_t r = 0; r < n; ++r) {
-      for (std::size_t d = 0; d < dims; ++d) centres[label[r] * dims + d] += x[r * dims + d];
-    }
-    for (std::size_t c = 0; c < k; ++c) {
-      for (std::size_t d = 0; d < dims; ++d) centres[c * dims + d] /= static_cast<double>(size[c]);
-    }
-    if (!changed) break;
-  }
   for (std::size_t r = 0; r < n; ++r) dist[r] = squared_distance(x + r * dims, &centres[label[r] * dims], dims);
 
   // The key of a cluster is its first frame in time (Liu et al.); the last frame closes the motion.
