@@ -36,6 +36,11 @@ done
 data="$(realpath "$data")"
 out="$(realpath -m "$out")"
 
+# The report's glTF download is checked with the Khronos validator of tests/gltf (scripts/setup.sh
+# installs it; npm ci here too when it is missing).
+if [ ! -d "$here/tests/gltf/node_modules/gltf-validator" ]; then
+  (cd "$here/tests/gltf" && npm ci --no-audit --no-fund > /dev/null)
+fi
 cd "$here/tests/browser"
 if [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/puppeteer-core ]; then
   # puppeteer-core never downloads a browser; the variable guards against a future default.
@@ -45,6 +50,12 @@ mkdir -p "$out"
 "$keypose" extract "$data" --json > "$out/extract.json"
 "$keypose" report "$data" -o "$out/report.html"
 echo "report: $out/report.html ($(wc -c < "$out/report.html") bytes)"
+# The same keys rebuilt by cubic Hermite: the player must show that reconstruction, and the
+# report's glTF download must be the .glb extract writes for it.
+"$keypose" extract "$data" --interp cubic --json --write-gltf "$out/keys-cubic.glb" > "$out/extract-cubic.json"
+"$keypose" report "$data" --interp cubic -o "$out/report-cubic.html"
+echo "cubic report: $out/report-cubic.html ($(wc -c < "$out/report-cubic.html") bytes)"
+interp=("$out/report-cubic.html" "$out/extract-cubic.json" "$out/keys-cubic.glb")
 # A report with many keys (cmu/01_06.bvh beside DATA_FILE) compared with uniform keys, the keys
 # both methods give, and a narrow strip: the checks of clickable dense markers, the compared
 # method's lane and text that fits. Left out (with a line saying so) when 01_06 is absent.
@@ -62,6 +73,6 @@ else
   echo "note: $dense_data not found: the dense-report checks are left out"
 fi
 case "$browser" in
-  chromium) CHROMIUM="$binary" node chromium.mjs "$out/report.html" "$out/extract.json" "$out" "${extra[@]}" ;;
-  firefox) FIREFOX="$binary" node firefox.mjs "$out/report.html" "$out/extract.json" "$out" "${extra[@]}" ;;
+  chromium) CHROMIUM="$binary" node chromium.mjs "$out/report.html" "$out/extract.json" "$out" "${interp[@]}" "${extra[@]}" ;;
+  firefox) FIREFOX="$binary" node firefox.mjs "$out/report.html" "$out/extract.json" "$out" "${interp[@]}" "${extra[@]}" ;;
 esac

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -47,6 +48,15 @@ std::vector<std::string> matches(const std::string& text, const std::string& pat
 // The text of <script type="application/json" id="ID">.
 std::string script_json(const std::string& html, const std::string& id) {
   const std::string open = "<script type=\"application/json\" id=\"" + id + "\">";
+  const auto a = html.find(open);
+  if (a == std::string::npos) return {};
+  const auto b = html.find("</script>", a);
+  return html.substr(a + open.size(), b - a - open.size());
+}
+
+// The text of <script type="TYPE" id="ID"> (empty when there is none).
+std::string script_text(const std::string& html, const std::string& type, const std::string& id) {
+  const std::string open = "<script type=\"" + type + "\" id=\"" + id + "\">";
   const auto a = html.find(open);
   if (a == std::string::npos) return {};
   const auto b = html.find("</script>", a);
@@ -177,6 +187,58 @@ TEST(ReportHtml, OtherMethodsKeysAreLanesOfTheTimeline) {
   c.player.other_keys = {{"uniform", {0, 5}}};
   ASSERT_FALSE(report_html(c));
   EXPECT_NE(report_html(c).error().message.find("key row 5 of uniform"), std::string::npos);
+}
+
+// The interpolation is named on the page and in the player data; the glTF bytes are embedded as
+// base64 behind a download link without href (the script makes it a blob: URL), or the note says
+// why there is none.
+TEST(ReportHtml, InterpolationAndGltfDownload) {
+  PoseTrack a = small_track(5, 0.0);
+  a.joints = 1;
+  const PoseTrack b = small_track(5, 0.01);
+  ReportContent c = content_for(a, b);
+  c.player.interpolation = Interpolation::kCubic;
+  c.gltf.glb = std::string("glTF\x02\0\0\0\xff<\n", 11);
+  c.gltf.file_name = "walk<1>.glb";
+  c.gltf.note = "keys & samplers";
+  auto html = report_html(c);
+  ASSERT_TRUE(html) << html.error().message;
+  expect_self_contained(*html);
+  EXPECT_NE(html->find("data-playing=\"false\" data-interpolation=\"cubic\">"), std::string::npos);
+  const auto data = nlohmann::json::parse(script_json(*html, "keypose-data"));
+  EXPECT_EQ(data["interpolation"], "cubic");
+  EXPECT_EQ(data["joints"], 1);
+  EXPECT_NE(html->find(
+                "<p id=\"interp-note\" class=\"note\">The reconstructed figure is the motion keypose rebuilt "
+                "from the keys with cubic Hermite"),
+            std::string::npos);
+  EXPECT_EQ(matches(*html, R"re(<a id="gltf-download" download="([^"]*)" data-bytes="11">)re"),
+            (std::vector<std::string>{"walk&lt;1&gt;.glb"}));
+  EXPECT_NE(html->find("<span id=\"gltf-note\">keys &amp; samplers</span>"), std::string::npos);
+  EXPECT_EQ(script_text(*html, "application/octet-stream", "keypose-gltf"),
+            "\n" + base64_encode(c.gltf.glb) + "\n");
+  EXPECT_EQ(html->find("id=\"gltf-none\""), std::string::npos);
+
+  // Without bytes the note says why; with neither nothing is shown; without an interpolation the
+  // page does not name one.
+  c.gltf.glb.clear();
+  c.gltf.note = "no glTF for <linear>";
+  c.player.interpolation = Interpolation::kLinear;
+  html = report_html(c);
+  ASSERT_TRUE(html);
+  EXPECT_NE(html->find("<p id=\"gltf-none\" class=\"note\">no glTF for &lt;linear&gt;</p>"),
+            std::string::npos);
+  EXPECT_EQ(html->find("id=\"gltf-download\""), std::string::npos);
+  EXPECT_EQ(html->find("id=\"keypose-gltf\""), std::string::npos);
+  EXPECT_NE(html->find("data-interpolation=\"linear\""), std::string::npos);
+  c.gltf.note.clear();
+  c.player.interpolation.reset();
+  html = report_html(c);
+  ASSERT_TRUE(html);
+  EXPECT_EQ(html->find("id=\"gltf"), std::string::npos);
+  EXPECT_EQ(html->find("data-interpolation"), std::string::npos);
+  EXPECT_EQ(html->find("id=\"interp-note\""), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(script_json(*html, "keypose-data"))["interpolation"].is_null());
 }
 
 TEST(ReportHtml, RejectsInconsistentInput) {
@@ -356,6 +418,90 @@ TEST(ReportCli, CompareIncludesTheReportsMethodAndLanesHoldTheirKeys) {
   EXPECT_EQ(matches(*html, R"re(class="key-marker"[^>]*data-frame="([0-9]+)")re"), main);
   EXPECT_EQ(matches(*html, R"re(class="lane-toggle" type="checkbox" data-method="([^"]+)")re"),
             (std::vector<std::string>{"uniform"}));
+}
+
+// Mean over frames and joints of the distance between the player's two tracks (drawing
+// coordinates: the world turned, not scaled), in cm: the position_mean_cm of what the player shows.
+double player_mean_cm(const nlohmann::json& data, double unit_cm) {
+  const auto& a = data["original"];
+  const auto& b = data["reconstructed"];
+  const std::size_t frames = data["frames"], points = data["points_per_frame"], joints = data["joints"];
+  double sum = 0.0;
+  for (std::size_t f = 0; f < frames; ++f) {
+    for (std::size_t j = 0; j < joints; ++j) {
+      const std::size_t o = (f * points + j) * 3;
+      double d2 = 0.0;
+      for (std::size_t c = 0; c < 3; ++c) {
+        const double d = a[o + c].get<double>() - b[o + c].get<double>();
+        d2 += d * d;
+      }
+      sum += std::sqrt(d2);
+    }
+  }
+  return sum / static_cast<double>(frames * joints) * unit_cm;
+}
+
+// The player plays the reconstruction of --interp, whose errors the report gives: its rebuilt
+// track measures the position_mean_cm of `extract --interp X --json`, linear and cubic differ,
+// and the page names the interpolation. slerp and cubic embed the .glb of `extract --write-gltf`
+// (byte for byte) behind a download link; linear says why there is none.
+TEST(ReportCli, PlayerShowsTheChosenInterpolationAndOffersItsGltf) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto file = (data / "cmu/02_01.bvh").string();
+  const auto dir = test::scratch_dir("report_interp");
+  std::map<std::string, nlohmann::json> tracks;
+  std::map<std::string, double> measured;
+  for (const std::string interp : {"linear", "slerp", "cubic"}) {
+    SCOPED_TRACE(interp);
+    const auto glb = dir / ("keys." + interp + ".glb");
+    std::vector<std::string> args{"extract", file, "--interp", interp, "--json"};
+    if (interp != "linear") args.insert(args.end(), {"--write-gltf", glb.string()});
+    const auto extract = test::run_cli(args);
+    ASSERT_EQ(extract.code, 0) << extract.err;
+    const auto expected = nlohmann::json::parse(extract.out);
+    const auto out = (dir / ("walk." + interp + ".html")).string();
+    const auto r = test::run_cli({"report", file, "-o", out, "--interp", interp});
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto html = read_file(out);
+    ASSERT_TRUE(html);
+    expect_self_contained(*html);
+    EXPECT_NE(html->find("data-interpolation=\"" + interp + "\""), std::string::npos);
+    const auto pdata = nlohmann::json::parse(script_json(*html, "keypose-data"));
+    EXPECT_EQ(pdata["interpolation"], interp);
+    EXPECT_EQ(pdata["joints"], 31);
+    const double unit_cm = expected["error"]["unit_cm"].get<double>();
+    const double mean_cm = expected["error"]["position_mean_cm"].get<double>();
+    measured[interp] = player_mean_cm(pdata, unit_cm);
+    // Each coordinate is rounded to 2 decimals: a distance moves by at most 2 x sqrt(3) x 0.005.
+    EXPECT_NEAR(measured[interp], mean_cm, 2 * std::sqrt(3.0) * 0.005 * unit_cm);
+    expect_position_plot_matches(*html, expected);
+    tracks[interp] = pdata["reconstructed"];
+    const std::string embedded = script_text(*html, "application/octet-stream", "keypose-gltf");
+    if (interp == "linear") {
+      EXPECT_EQ(embedded, "");
+      EXPECT_EQ(html->find("id=\"gltf-download\""), std::string::npos);
+      EXPECT_NE(html->find("<p id=\"gltf-none\" class=\"note\">No glTF download for --interp linear"),
+                std::string::npos);
+      EXPECT_NE(html->find("--interp slerp or --interp cubic offers the keys as glTF"), std::string::npos);
+      continue;
+    }
+    auto written = read_file(glb);
+    ASSERT_TRUE(written);
+    EXPECT_EQ(written->substr(0, 4), "glTF");
+    EXPECT_EQ(embedded, "\n" + base64_encode(*written) + "\n");
+    EXPECT_EQ(matches(*html, R"re(<a id="gltf-download" download="([^"]*)")re"),
+              (std::vector<std::string>{"02_01.keys." + interp + ".glb"}));
+    EXPECT_EQ(matches(*html, R"re(<a id="gltf-download"[^>]*data-bytes="([0-9]+)")re"),
+              (std::vector<std::string>{std::to_string(written->size())}));
+    EXPECT_NE(html->find(interp == "cubic" ? "with CUBICSPLINE samplers" : "with LINEAR samplers"),
+              std::string::npos);
+  }
+  // Three different tracks were played. On the walk linear and slerp measure alike (1.16 cm each)
+  // and cubic 0.32 cm, far from them compared with the rounding.
+  EXPECT_NE(tracks["linear"], tracks["slerp"]);
+  EXPECT_NE(tracks["linear"], tracks["cubic"]);
+  EXPECT_NE(tracks["slerp"], tracks["cubic"]);
+  EXPECT_GT(std::abs(measured["linear"] - measured["cubic"]), 0.5);
 }
 
 // Output names: report writes .html or .htm (any case), nothing else, as a usage error.

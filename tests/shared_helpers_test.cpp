@@ -1,14 +1,15 @@
 // Small pieces shared by several stages: greedy_remove_keys (keypose/greedy_removal.h, the loop
 // of select_greedy and of select_max_error's greedy), text::iequals (src/core/text.h, keywords
 // of the readers), detail::squared_distance (src/select/distance.h, kmeans and t-SNE), detail::lloyd
-// (src/select/lloyd.h, the Lloyd iterations of kmeans and afsa) and the
+// (src/select/lloyd.h, the Lloyd iterations of kmeans and afsa), base64_encode (keypose/io.h) and the
 // CLI's terminal progress (src/cli/progress.h: render, report, batch). Hand-made
 // inputs whose answers are worked out in the comments. The private headers are included by path.
 
+#include "keypose/greedy_removal.h"
+#include "keypose/io.h"
 #include "../src/core/text.h"
 #include "../src/select/distance.h"
 #include "../src/select/lloyd.h"
-#include "keypose/greedy_removal.h"
 
 #include <gtest/gtest.h>
 
@@ -142,6 +143,19 @@ TEST(Lloyd, EqualPointsKeepEveryClusterFilled) {
   const detail::LloydClusters none = detail::lloyd(x.data(), 4, 2, 3, 0, centres);
   EXPECT_EQ(none.label, (std::vector<std::size_t>{3, 3, 3, 3}));
   EXPECT_EQ(none.iterations, 0u);
+}
+
+// base64_encode (keypose/io.h: a .gltf's data: URI, the report's embedded .glb): the test
+// vectors of RFC 4648, section 10, and bytes beyond ASCII.
+TEST(Base64, EncodesTheRfcVectors) {
+  EXPECT_EQ(base64_encode(""), "");
+  EXPECT_EQ(base64_encode("f"), "Zg==");
+  EXPECT_EQ(base64_encode("fo"), "Zm8=");
+  EXPECT_EQ(base64_encode("foo"), "Zm9v");
+  EXPECT_EQ(base64_encode("foob"), "Zm9vYg==");
+  EXPECT_EQ(base64_encode("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(base64_encode(std::string("\0\xff\xfe", 3)), "AP/+");
 }
 
 TEST(Progress, NothingWhenStderrIsNotATerminal) {

@@ -43,4 +43,8 @@ Result<void> write_file_atomic(const std::filesystem::path& path, std::string_vi
 Result<void> refuse_overwriting_inputs(const std::filesystem::path& output,
                                        std::span<const std::filesystem::path> inputs);
 
+/// Standard base64 with padding (RFC 4648, section 4) of bytes: the buffer of a .gltf's data:
+/// URI, and the .glb that an HTML report embeds for download.
+std::string base64_encode(std::string_view bytes);
+
 }  // namespace keypose

@@ -140,6 +140,7 @@ std::size_t centring_joint(const Skeleton& skeleton);
 /// one per End Site (joint order, file order within a joint). Skeleton units.
 struct PoseTrack {
   std::size_t points_per_frame = 0;
+  std::size_t joints = 0;  ///< points [0, joints) of a frame are joint origins, the rest End Sites
   std::size_t frames = 0;
   std::vector<Vec3> points;  ///< frames * points_per_frame
   std::vector<Bone> bones;   ///< parent -> child and joint -> End Site segments

@@ -9,7 +9,13 @@
 // #scrub, #play, #mode (both, side, original, reconstructed), #view, #timeline with one
 // button.key-marker[data-frame][data-row] per key, #keys .pose[data-frame] (the strip), and
 // window.keypose = {result, data, player} where result is the extraction JSON and player has
-// seek(row), seekFrame(file_frame), play(), pause(), row(), frame().
+// seek(row), seekFrame(file_frame), play(), pause(), row(), frame(), and pose(which): the points
+// of the current row that the figure `which` (original or reconstructed) is drawn from, as
+// [x, y, z] in drawing coordinates (data.joints of them are joint origins, then End Sites).
+// #player[data-interpolation] names the reconstruction's interpolation (linear, slerp, cubic).
+// The glTF download (ReportGltf): a#gltf-download[download][data-bytes] whose href the script
+// sets to a blob: URL of the embedded .glb (<script type="application/octet-stream"
+// id="keypose-gltf">, base64), and #gltf-note; or #gltf-none saying why there is none.
 // Timeline lanes (.key-lane[data-method]: #timeline first, then one per other method with its
 // button.compare-marker[data-frame][data-row] and a checkbox input.lane-toggle[data-method]):
 // markers closer than a few pixels share one button.key-group[data-group] (its count as text),
@@ -18,11 +24,13 @@
 // key of the group. The player re-lays the lanes out when the window is resized.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "keypose/error.h"
+#include "keypose/reconstruct.h"
 #include "keypose/render.h"
 
 namespace keypose {
@@ -56,6 +64,17 @@ struct PlayerContent {
   int decimals = 2;                          ///< digits kept of each embedded coordinate (0..6)
   std::string method;                        ///< the keys' method, labelling the main lane
   std::vector<PlayerKeySet> other_keys;      ///< further lanes (report --compare), in this order
+  /// How `reconstructed` was rebuilt from the keys (reconstruct.h). The page names it: the
+  /// reconstruction's legend and panel title, #player[data-interpolation], data.interpolation and
+  /// the note under the player. nullopt: the page does not say.
+  std::optional<Interpolation> interpolation;
+};
+
+/// The keys as glTF (gltf_bytes, .glb container), offered for download under the player.
+struct ReportGltf {
+  std::string glb;        ///< the .glb bytes, embedded as base64; empty: no download
+  std::string file_name;  ///< the name the browser saves it under, e.g. "02_01.keys.glb" (escaped)
+  std::string note;       ///< shown beside the link, or alone (why there is none) when glb is empty
 };
 
 /// Everything on the page.
@@ -68,6 +87,7 @@ struct ReportContent {
   std::string key_strip_caption;
   std::vector<ReportFigure> figures;
   PlayerContent player;
+  ReportGltf gltf;  ///< nothing shown when both glb and note are empty
 };
 
 /// The HTML page. The SVGs are inlined (their xmlns attribute dropped: HTML knows <svg>), JSON is

@@ -268,29 +268,6 @@ Json build_animation(const Motion& motion, std::span<const std::size_t> rows, st
   return {{"name", name}, {"channels", std::move(channels)}, {"samplers", std::move(samplers)}};
 }
 
-std::string base64(std::string_view data) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((data.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 3 <= data.size(); i += 3) {
-    const auto v = (static_cast<std::uint32_t>(static_cast<unsigned char>(data[i])) << 16) |
-                   (static_cast<std::uint32_t>(static_cast<unsigned char>(data[i + 1])) << 8) |
-                   static_cast<std::uint32_t>(static_cast<unsigned char>(data[i + 2]));
-    for (int s = 18; s >= 0; s -= 6) out.push_back(kAlphabet[(v >> s) & 63]);
-  }
-  const std::size_t rest = data.size() - i;
-  if (rest > 0) {
-    std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(data[i])) << 16;
-    if (rest == 2) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(data[i + 1])) << 8;
-    out.push_back(kAlphabet[(v >> 18) & 63]);
-    out.push_back(kAlphabet[(v >> 12) & 63]);
-    out.push_back(rest == 2 ? kAlphabet[(v >> 6) & 63] : '=');
-    out.push_back('=');
-  }
-  return out;
-}
-
 void append_u32(std::string& s, std::uint32_t v) {
   for (int b = 0; b < 4; ++b) s.push_back(static_cast<char>((v >> (8 * b)) & 0xFF));
 }
@@ -441,7 +418,8 @@ Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t
   doc["accessors"] = std::move(buf.accessors());
   doc["bufferViews"] = std::move(buf.views());
   Json buffer = {{"byteLength", buf.bin().size()}};
-  if (container == GltfContainer::kGltf) buffer["uri"] = "data:application/octet-stream;base64," + base64(buf.bin());
+  if (container == GltfContainer::kGltf)
+    buffer["uri"] = "data:application/octet-stream;base64," + base64_encode(buf.bin());
   doc["buffers"] = Json::array({std::move(buffer)});
   if (container == GltfContainer::kGltf) return doc.dump() + "\n";
   return glb(doc.dump(), std::move(buf.bin()));

@@ -1,7 +1,10 @@
 // keypose report player: draws the motion as a stick figure on a canvas from world positions that
 // keypose computed (forward kinematics in C++) and embedded in the page as JSON, already in
-// drawing coordinates (the skeleton's up axis, data.up, turned to +Y). No network, no library. Stable hooks for tests: #player[data-current-frame] (file frame number),
-// #frame-label, .key-marker[data-frame], window.keypose = {result, data, player}.
+// drawing coordinates (the skeleton's up axis, data.up, turned to +Y). The reconstructed figure is
+// keypose's own rebuilt motion (data.interpolation names how it was rebuilt): the player never
+// interpolates, so what it shows is what the reported errors measure. No network, no library.
+// Stable hooks for tests: #player[data-current-frame] (file frame number), #frame-label,
+// .key-marker[data-frame], a#gltf-download, window.keypose = {result, data, player}.
 (function () {
   'use strict';
   var data = JSON.parse(document.getElementById('keypose-data').textContent);
@@ -38,6 +41,8 @@
   }
 
   var state = { row: 0, playing: false, lastTime: 0, accum: 0 };
+  // The reconstruction's name in the legend and the side-by-side title, e.g. "reconstructed (cubic)".
+  var rebuiltName = 'reconstructed' + (data.interpolation ? ' (' + data.interpolation + ')' : '');
 
   function horizontal(view, x, z) { return view === 'side' ? -z : x; }
 
@@ -171,7 +176,8 @@
     ctx.fillRect(0, 0, W, H);
     if (mode === 'side' && tracks.reconstructed) {
       drawPanel('original', 0, W / 2, H, view, e, follow, 'original');
-      drawPanel('reconstructed', W / 2, W / 2, H, view, e, follow, 'reconstructed from the keys');
+      drawPanel('reconstructed', W / 2, W / 2, H, view, e, follow,
+                'reconstructed from the keys' + (data.interpolation ? ' (' + data.interpolation + ')' : ''));
       ctx.strokeStyle = '#dddddd';
       ctx.lineWidth = 1;
       ctx.beginPath();
@@ -194,8 +200,8 @@
     if (mode !== 'original' && tracks.reconstructed) {
       x = swatch(x, y - 4, colours.reconstructed, 5);
       ctx.fillStyle = '#333333';
-      ctx.fillText('reconstructed', x, y);
-      x += ctx.measureText('reconstructed').width + 16;
+      ctx.fillText(rebuiltName, x, y);
+      x += ctx.measureText(rebuiltName).width + 16;
     }
     ctx.fillStyle = '#333333';
     ctx.fillText('blue = left, red = right \u00b7 ' + view + ' view, up ' + (data.up || '+Y') +
@@ -426,6 +432,26 @@
     else if (ev.key === 'Escape') closePopup();
   });
 
+  // The glTF download: the embedded .glb (base64) becomes a blob: URL, which has no size limit
+  // such as browsers put on data: URLs and needs no request.
+  var gltfLink = document.getElementById('gltf-download');
+  var gltfData = document.getElementById('keypose-gltf');
+  if (gltfLink && gltfData) {
+    var binary = window.atob(gltfData.textContent.replace(/\s+/g, ''));
+    var bytes = new Uint8Array(binary.length);
+    for (var i = 0; i < binary.length; ++i) bytes[i] = binary.charCodeAt(i);
+    gltfLink.href = URL.createObjectURL(new Blob([bytes], { type: 'model/gltf-binary' }));
+  }
+
+  // The points the figure `which` is drawn from at the current row, [x, y, z] each.
+  function pose(which) {
+    var t = tracks[which];
+    if (!t) return null;
+    var base = state.row * P * 3, out = [];
+    for (var i = 0; i < P; ++i) out.push([t[base + i * 3], t[base + i * 3 + 1], t[base + i * 3 + 2]]);
+    return out;
+  }
+
   viewSelect.value = data.view;
   window.keypose = {
     result: result,
@@ -436,7 +462,8 @@
       play: play,
       pause: pause,
       row: function () { return state.row; },
-      frame: function () { return fileFrames[state.row]; }
+      frame: function () { return fileFrames[state.row]; },
+      pose: pose
     }
   };
   layoutLanes();

@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "keypose/io.h"
 #include "keypose/render_assets.h"
 
 namespace keypose {
@@ -40,6 +41,21 @@ std::string inline_svg(std::string svg) {
     svg.erase(at, kXmlns.size());
   }
   return svg;
+}
+
+// What each interpolation does, for the note under the player (docs/algorithms.md, step 5).
+const char* interpolation_description(Interpolation interpolation) {
+  switch (interpolation) {
+    case Interpolation::kLinear:
+      return "every channel (Euler angles and root position) linearly between the keys, the paper's "
+             "reconstruction (--interp linear)";
+    case Interpolation::kSlerp:
+      return "joint rotations by quaternion slerp and positions linearly between the keys (--interp slerp)";
+    case Interpolation::kCubic:
+      return "cubic Hermite between the keys with tangents from the motion at each key, rotations on "
+             "quaternion components then normalised (--interp cubic)";
+  }
+  return "";
 }
 
 // Appends v with `decimals` digits, trailing zeros dropped ("12.5", "-3", "0").
@@ -75,11 +91,15 @@ Result<std::string> player_json(const PlayerContent& pc, View view) {
   const PoseTrack& t = *pc.original;
   const int decimals = std::clamp(pc.decimals, 0, 6);
   fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out),
-                 "{{\"frames\":{},\"points_per_frame\":{},\"root\":{},\"frame_time\":{},\"view\":\"{}\","
-                 "\"up\":\"{}\",\"decimals\":{},\"file_frames\":[{}],\"key_rows\":[{}],\"key_frames\":[",
-                 t.frames, t.points_per_frame, t.root, pc.frame_time, view_name(view), up_axis_name(t.up), decimals,
-                 fmt::join(pc.file_frames, ","), fmt::join(pc.key_rows, ","));
+  fmt::format_to(
+      std::back_inserter(out),
+      "{{\"frames\":{},\"points_per_frame\":{},\"joints\":{},\"root\":{},\"frame_time\":{},"
+      "\"view\":\"{}\",\"up\":\"{}\",\"decimals\":{},\"interpolation\":{},\"file_frames\":[{}],"
+      "\"key_rows\":[{}],\"key_frames\":[",
+      t.frames, t.points_per_frame, t.joints, t.root, pc.frame_time, view_name(view), up_axis_name(t.up),
+      decimals,
+      pc.interpolation ? fmt::format("\"{}\"", interpolation_name(*pc.interpolation)) : std::string("null"),
+      fmt::join(pc.file_frames, ","), fmt::join(pc.key_rows, ","));
   for (std::size_t i = 0; i < pc.key_rows.size(); ++i) {
     fmt::format_to(std::back_inserter(out), "{}{}", i ? "," : "", pc.file_frames[pc.key_rows[i]]);
   }
@@ -178,8 +198,11 @@ Result<std::string> report_html(const ReportContent& content) {
   html += "</table>\n</section>\n";
 
   html += "<section id=\"player-section\">\n<h2>Player</h2>\n";
-  html += fmt::format("<div id=\"player\" data-current-frame=\"{}\" data-current-row=\"0\" data-playing=\"false\">\n",
-                      pc.file_frames.front());
+  html += fmt::format(
+      "<div id=\"player\" data-current-frame=\"{}\" data-current-row=\"0\" data-playing=\"false\"{}>\n",
+      pc.file_frames.front(),
+      pc.interpolation ? fmt::format(" data-interpolation=\"{}\"", interpolation_name(*pc.interpolation))
+                       : std::string());
   html += "<canvas id=\"player-canvas\" width=\"1040\" height=\"520\"></canvas>\n";
   html += "<div class=\"controls\">\n<button id=\"play\" type=\"button\">Play</button>\n"
           "<button id=\"prev-key\" type=\"button\" title=\"previous key (Page Up)\">&#9664; key</button>\n"
@@ -236,7 +259,26 @@ Result<std::string> report_html(const ReportContent& content) {
     html += "Grey markers are the keys of the other methods of --compare at the same key count (the boxes "
             "show or hide them). ";
   }
-  html += "Frame numbers are the file's, 0-based.</p>\n</div>\n</section>\n";
+  html += "Frame numbers are the file's, 0-based.</p>\n";
+  if (pc.interpolation && pc.reconstructed != nullptr) {
+    html += fmt::format(
+        "<p id=\"interp-note\" class=\"note\">The reconstructed figure is the motion keypose rebuilt from the "
+        "keys with {}: the reconstruction whose E and centimetres the summary and the plots give.</p>\n",
+        xml_escape(interpolation_description(*pc.interpolation)));
+  }
+  const ReportGltf& gltf = content.gltf;
+  if (!gltf.glb.empty()) {
+    const std::string name = gltf.file_name.empty() ? std::string("keys.glb") : gltf.file_name;
+    // No href here: the script points it at a blob: URL of the embedded bytes (data: URLs of a
+    // few megabytes are more than some browsers download), and the page names no URL.
+    html += fmt::format(
+        "<p id=\"gltf\" class=\"note\"><a id=\"gltf-download\" download=\"{0}\" data-bytes=\"{1}\">Download the "
+        "keys as glTF</a> ({0}, {1} bytes). <span id=\"gltf-note\">{2}</span></p>\n",
+        xml_escape(name), gltf.glb.size(), xml_escape(gltf.note));
+  } else if (!gltf.note.empty()) {
+    html += fmt::format("<p id=\"gltf-none\" class=\"note\">{}</p>\n", xml_escape(gltf.note));
+  }
+  html += "</div>\n</section>\n";
 
   html += "<section id=\"keys\">\n<h2>Key poses</h2>\n";
   if (!content.key_strip_svg.empty()) {
@@ -257,6 +299,11 @@ Result<std::string> report_html(const ReportContent& content) {
   html += "<script type=\"application/json\" id=\"keypose-result\">\n" + script_safe_json(content.result_json) +
           "\n</script>\n";
   html += "<script type=\"application/json\" id=\"keypose-data\">\n" + script_safe_json(*data) + "\n</script>\n";
+  if (!gltf.glb.empty()) {
+    // base64 holds no '<', so nothing in it can close the script; browsers do not run this type.
+    html += "<script type=\"application/octet-stream\" id=\"keypose-gltf\">\n" + base64_encode(gltf.glb) +
+            "\n</script>\n";
+  }
   html += "<script>\n";
   html += assets::kPlayerJs;
   html += "</script>\n</body>\n</html>\n";

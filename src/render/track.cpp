@@ -353,6 +353,7 @@ PoseTrack pose_track(const Motion& motion, const ProgressFn& progress, UpAxis up
   PoseTrack track;
   const Skeleton& skeleton = motion.skeleton;
   track.points_per_frame = skeleton.joints.size() + skeleton.end_site_count();
+  track.joints = skeleton.joints.size();
   track.frames = motion.frames;
   track.bones = skeleton_bones(skeleton);
   track.root = centring_joint(skeleton);

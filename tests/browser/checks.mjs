@@ -3,26 +3,32 @@
 // puppeteer-core over WebDriver BiDi). Each driver opens its browser and passes a small adapter
 // (see runChecks) so that both browsers are held to exactly the same checks: no console error, no
 // page error, no network request, key markers equal to the keys of `keypose extract --json`,
-// clicking a marker moves the player there, scrubbing and playing move it, and the screenshots
-// are not blank.
+// clicking a marker moves the player there, scrubbing and playing move it, the screenshots are
+// not blank, the player plays the reconstruction of the report's --interp, and the glTF download
+// link gives the .glb of `keypose extract --write-gltf`, which the Khronos validator accepts.
 import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
-import { pathToFileURL } from 'node:url';
+import { execFileSync } from 'node:child_process';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 
-// Parses `node DRIVER.mjs REPORT.html EXTRACT.json OUT_DIR [DENSE.html DENSE.json OTHER.json
-// NARROW.svg]`; exits 2 on a usage error. The optional four: a report with many keys made with
-// `--compare` (cmu/01_06.bvh), the `extract --json` of its keys and of the compared method's keys
-// at the same count, and a narrow strip of `render --view front --keys 5 --height 400`.
+// Parses `node DRIVER.mjs REPORT.html EXTRACT.json OUT_DIR CUBIC.html CUBIC.json CUBIC.glb
+// [DENSE.html DENSE.json OTHER.json NARROW.svg]`; exits 2 on a usage error. REPORT is made with
+// --interp linear (the default) and CUBIC with --interp cubic, each beside the `extract --json`
+// of the same options; CUBIC.glb is `extract --interp cubic --write-gltf`. The optional four: a
+// report with many keys made with `--compare` (cmu/01_06.bvh), the `extract --json` of its keys
+// and of the compared method's keys at the same count, and a narrow strip of `render --view front
+// --keys 5 --height 400`.
 export function parseArgs(driverName) {
-  const [reportPath, extractPath, outDir, densePath, denseExtractPath, otherExtractPath, narrowSvgPath] =
-    process.argv.slice(2);
-  if (!reportPath || !extractPath || !outDir || (densePath && !narrowSvgPath)) {
-    console.error(`usage: node ${driverName} REPORT.html EXTRACT.json OUT_DIR ` +
+  const [reportPath, extractPath, outDir, cubicPath, cubicExtractPath, cubicGlbPath, densePath, denseExtractPath,
+         otherExtractPath, narrowSvgPath] = process.argv.slice(2);
+  if (!reportPath || !extractPath || !outDir || !cubicGlbPath || (densePath && !narrowSvgPath)) {
+    console.error(`usage: node ${driverName} REPORT.html EXTRACT.json OUT_DIR CUBIC.html CUBIC.json CUBIC.glb ` +
                   '[DENSE.html DENSE.json OTHER.json NARROW.svg]');
     process.exit(2);
   }
-  return { reportPath, extractPath, outDir, densePath, denseExtractPath, otherExtractPath, narrowSvgPath };
+  return { reportPath, extractPath, outDir, cubicPath, cubicExtractPath, cubicGlbPath, densePath, denseExtractPath,
+           otherExtractPath, narrowSvgPath };
 }
 
 // Minimal PNG decoder (8-bit RGB/RGBA, as chromium and firefox write screenshots): returns
@@ -129,8 +135,9 @@ async function eventually(predicate, timeoutMs = 3000) {
 //   evaluate(fn, arg)             runs fn(arg) in the page, resolves to its (serialisable) result
 //   clickNth(selector, i)         a real (trusted) mouse click on the i-th match
 //   screenshotElement(selector, file), screenshotPage(file)   write a PNG, resolve to its bytes
-export async function runChecks(b, { reportPath, extractPath, outDir, densePath, denseExtractPath, otherExtractPath,
-                                      narrowSvgPath }) {
+//   download(selector, file)      optional: clicks the link and saves what the browser downloads
+export async function runChecks(b, { reportPath, extractPath, outDir, cubicPath, cubicExtractPath, cubicGlbPath,
+                                      densePath, denseExtractPath, otherExtractPath, narrowSvgPath }) {
   const expected = JSON.parse(fs.readFileSync(extractPath, 'utf8'));
   const failures = [];
   const check = (ok, what) => {
@@ -200,6 +207,7 @@ export async function runChecks(b, { reportPath, extractPath, outDir, densePath,
   await b.screenshotPage(path.join(outDir, 'page.png'));
 
   await playerChecks(b, check, outDir);
+  await interpolationChecks(b, check, { reportPath, extractPath, cubicPath, cubicExtractPath, cubicGlbPath, outDir });
   if (densePath) {
     await denseChecks(b, check, { densePath, denseExtractPath, otherExtractPath, outDir });
     await narrowStripChecks(b, check, narrowSvgPath);
@@ -209,9 +217,10 @@ export async function runChecks(b, { reportPath, extractPath, outDir, densePath,
 
   const errors = [...b.consoleErrors, ...b.pageErrors];
   check(errors.length === 0, `no console error and no page error${errors.length ? ': ' + errors.join(' | ') : ''}`);
-  const foreign = b.requests.filter((url) => !url.startsWith('file:') && !url.startsWith('data:'));
+  // blob: URLs are the page's own memory (the glTF download), not the network.
+  const foreign = b.requests.filter((url) => !/^(file|data|blob):/.test(url));
   check(foreign.length === 0, `no network request${foreign.length ? ': ' + foreign.join(' ') : ''}` +
-        ` (${b.requests.length} file:/data: request(s) seen)`);
+        ` (${b.requests.length} file:/data:/blob: request(s) seen)`);
 
   // The two checks above would pass vacuously if the driver's event wiring were broken: make the
   // page log a console error and throw an uncaught error, and require both to arrive.
@@ -279,6 +288,148 @@ async function playerChecks(b, check, outDir) {
         `side by side: original on the left (${JSON.stringify(left)}), reconstruction on the right ` +
         `(${JSON.stringify(right)})`);
   await setMode(b, 'both');
+}
+
+// What the player of the open report shows, measured over every frame: the mean and the max over
+// frames and joints (data.joints: the joint origins, as position_error counts them) of the
+// distance between the points the original and the reconstructed figures are drawn from, in cm;
+// the rebuilt pose at rows `rows`; the page's interpolation. It seeks like the scrub bar does.
+async function shownReconstruction(b, rows) {
+  return b.evaluate((wanted) => {
+    const k = window.keypose, d = k.data, unit = k.result.error.unit_cm;
+    let sum = 0, max = 0;
+    const poses = {};
+    for (let r = 0; r < d.frames; ++r) {
+      k.player.seek(r);
+      const a = k.player.pose('original'), c = k.player.pose('reconstructed');
+      for (let j = 0; j < d.joints; ++j) {
+        const dist = Math.hypot(a[j][0] - c[j][0], a[j][1] - c[j][1], a[j][2] - c[j][2]);
+        sum += dist;
+        if (dist > max) max = dist;
+      }
+      if (wanted.includes(r)) poses[r] = { original: a, reconstructed: c };
+    }
+    k.player.seek(0);
+    return { meanCm: sum / (d.frames * d.joints) * unit, maxCm: max * unit, unit, decimals: d.decimals,
+             interpolation: d.interpolation, attribute: document.querySelector('#player').dataset.interpolation,
+             poses };
+  }, rows);
+}
+
+// Largest distance between two poses ([x, y, z] per point).
+function poseDistance(p, q) {
+  let max = 0;
+  for (let i = 0; i < p.length; ++i) max = Math.max(max, Math.hypot(p[i][0] - q[i][0], p[i][1] - q[i][1], p[i][2] - q[i][2]));
+  return max;
+}
+
+// The Khronos glTF Validator (tests/gltf/check.mjs, node_modules from scripts/setup.sh) on file:
+// {errors, warnings, messages}.
+function validateGltf(file, outDir) {
+  const checker = path.join(path.dirname(fileURLToPath(import.meta.url)), '..', 'gltf', 'check.mjs');
+  const jobs = path.join(outDir, 'validate-jobs.json'), result = path.join(outDir, 'validate-result.json');
+  fs.writeFileSync(jobs, JSON.stringify({ validate: [file] }));
+  execFileSync(process.execPath, [checker, jobs, result], { stdio: ['ignore', 'ignore', 'inherit'] });
+  return JSON.parse(fs.readFileSync(result, 'utf8')).validate[0];
+}
+
+// The player plays the reconstruction of the report's --interp, the one its numbers are for: a
+// linear and a cubic report of the same keys, each measured over every frame as the player draws
+// it, give the position_mean_cm and position_max_cm of `extract --interp X --json` (within the
+// rounding of the embedded coordinates), so between keys the two players show different poses,
+// by as much as keypose's two reconstructions differ; at a key both show the original. The cubic
+// report's download link gives the .glb of `extract --interp cubic --write-gltf`, byte for byte,
+// a valid glTF 2.0; the linear report has no link and says why.
+async function interpolationChecks(b, check, { reportPath, extractPath, cubicPath, cubicExtractPath, cubicGlbPath,
+                                                outDir }) {
+  const pages = [
+    { name: 'linear', report: reportPath, expected: JSON.parse(fs.readFileSync(extractPath, 'utf8')) },
+    { name: 'cubic', report: cubicPath, expected: JSON.parse(fs.readFileSync(cubicExtractPath, 'utf8')) },
+  ];
+  // The middle of the longest gap between keys, and a key (the same keys in both: cosine keys do
+  // not depend on the interpolation).
+  const keys = pages[0].expected.keys, first = pages[0].expected.first_frame;
+  check(JSON.stringify(pages[1].expected.keys) === JSON.stringify(keys), 'linear and cubic runs have the same keys');
+  let gap = 1;
+  for (let i = 2; i < keys.length; ++i) if (keys[i] - keys[i - 1] > keys[gap] - keys[gap - 1]) gap = i;
+  const midRow = Math.floor((keys[gap - 1] + keys[gap]) / 2) - first, keyRow = keys[gap] - first;
+  const shown = {};
+  for (const p of pages) {
+    await b.goto(pathToFileURL(path.resolve(p.report)).href);
+    await b.waitFor('#player[data-ready="true"]', 20000);
+    const s = await shownReconstruction(b, [midRow, keyRow]);
+    shown[p.name] = s;
+    const e = p.expected.error;
+    // A coordinate is rounded to `decimals` digits: a distance moves by at most 2 sqrt(3) x half a digit.
+    s.tolerance = 2 * Math.sqrt(3) * 0.5 * 10 ** -s.decimals * s.unit;
+    check(e.interpolation === p.name && s.interpolation === p.name && s.attribute === p.name,
+          `${p.name} report: the player names its interpolation (data: ${s.interpolation}, ` +
+          `#player[data-interpolation]: ${s.attribute}, extract: ${e.interpolation})`);
+    check(Math.abs(s.meanCm - e.position_mean_cm) <= s.tolerance && Math.abs(s.maxCm - e.position_max_cm) <= s.tolerance,
+          `${p.name} report: the figure played measures mean ${s.meanCm.toFixed(4)} cm, max ${s.maxCm.toFixed(3)} cm ` +
+          `from the original; extract --interp ${p.name} --json: ${e.position_mean_cm.toFixed(4)}, ` +
+          `${e.position_max_cm.toFixed(3)} (tolerance ${s.tolerance.toFixed(3)} cm)`);
+    const atKey = poseDistance(s.poses[keyRow].original, s.poses[keyRow].reconstructed);
+    check(atKey <= Math.sqrt(3) * 10 ** -s.decimals, `${p.name} report: at key frame ${keys[gap]} the reconstruction ` +
+          `is the original (${atKey.toFixed(4)} units apart)`);
+    await b.evaluate((row) => window.keypose.player.seek(row), midRow);
+    await setMode(b, 'reconstructed');
+    await b.screenshotElement('#player-canvas', path.join(outDir, `player-${p.name}-between-keys.png`));
+    await setMode(b, 'both');
+    if (p.name === 'linear') {
+      const none = await b.evaluate(() => ({ link: !!document.querySelector('#gltf-download'),
+                                            note: document.querySelector('#gltf-none')?.textContent ?? '' }));
+      check(!none.link && none.note.includes('--interp linear') && none.note.includes('--interp slerp or --interp cubic'),
+            `linear report: no glTF link, and the page says why ("${none.note.slice(0, 60)}...")`);
+      continue;
+    }
+    // The download link: its blob: URL read as the browser would save it.
+    const link = await b.evaluate(async () => {
+      const a = document.querySelector('#gltf-download');
+      if (!a) return null;
+      const bytes = new Uint8Array(await (await fetch(a.href)).arrayBuffer());
+      let text = '';
+      for (let i = 0; i < bytes.length; i += 0x8000) text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+      return { href: a.href, name: a.getAttribute('download'), size: Number(a.dataset.bytes), base64: btoa(text) };
+    });
+    check(link !== null && link.href.startsWith('blob:') && link.name === `${path.parse(p.expected.file).name}.keys.cubic.glb`,
+          `cubic report: a download link (${link ? `${link.name}, ${link.href.slice(0, 12)}...` : 'none'})`);
+    if (!link) continue;
+    const glb = Buffer.from(link.base64, 'base64');
+    const written = fs.readFileSync(cubicGlbPath);
+    const downloaded = path.join(outDir, link.name);
+    fs.writeFileSync(downloaded, glb);
+    check(glb.toString('latin1', 0, 4) === 'glTF' && glb.readUInt32LE(4) === 2 && glb.readUInt32LE(8) === glb.length &&
+          glb.length === link.size, `cubic report: the link gives a glTF 2.0 binary of ${glb.length} bytes ` +
+          `(magic "${glb.toString('latin1', 0, 4)}", version ${glb.readUInt32LE(4)}, length field ${glb.readUInt32LE(8)})`);
+    check(glb.equals(written), `cubic report: the download is the .glb of extract --interp cubic --write-gltf ` +
+          `(${written.length} bytes), byte for byte`);
+    const v = validateGltf(downloaded, outDir);
+    check(v.errors === 0 && v.warnings === 0, `cubic report: the Khronos glTF Validator finds ${v.errors} errors and ` +
+          `${v.warnings} warnings in the download${v.messages.length ? ': ' + v.messages.join(' | ') : ''}`);
+    if (b.download) {
+      const saved = path.join(outDir, `clicked-${link.name}`);
+      await b.download('#gltf-download', saved);
+      const clicked = fs.readFileSync(saved);
+      check(clicked.equals(written), `cubic report: clicking the link downloads the same ${clicked.length} bytes`);
+    } else {
+      console.log('note: this driver does not save downloads; the link was read with fetch() in the page');
+    }
+  }
+  // Between keys the two players show two different poses, as far apart as keypose's
+  // reconstructions are in their errors.
+  const between = poseDistance(shown.linear.poses[midRow].reconstructed, shown.cubic.poses[midRow].reconstructed);
+  const originals = poseDistance(shown.linear.poses[midRow].original, shown.cubic.poses[midRow].original);
+  const apart = Math.abs(shown.linear.meanCm - shown.cubic.meanCm);
+  const expectedApart = Math.abs(pages[0].expected.error.position_mean_cm - pages[1].expected.error.position_mean_cm);
+  const tolerance = shown.linear.tolerance + shown.cubic.tolerance;
+  check(originals <= 1e-9 && between * shown.cubic.unit > 10 * tolerance && Math.abs(apart - expectedApart) <= tolerance &&
+        expectedApart > 2 * tolerance,
+        `between keys (frame ${midRow + first}) the linear and cubic players show poses up to ` +
+        `${(between * shown.cubic.unit).toFixed(2)} cm apart (originals ${originals} apart); their mean errors differ by ` +
+        `${apart.toFixed(3)} cm, as extract's do (${expectedApart.toFixed(3)} cm; tolerance ${tolerance.toFixed(3)} cm)`);
+  await b.goto(pathToFileURL(path.resolve(reportPath)).href);
+  await b.waitFor('#player[data-ready="true"]', 20000);
 }
 
 // Clicks key i of a lane (selector of its markers) as a person would: the marker itself when it

@@ -1,7 +1,8 @@
 // Opens a keypose HTML report in Debian's headless chromium (driven by playwright-core over the
 // DevTools protocol) and runs the shared checks of checks.mjs on it.
 //
-// usage: node chromium.mjs REPORT.html EXTRACT.json OUT_DIR   (env CHROMIUM: the binary)
+// usage: node chromium.mjs REPORT.html EXTRACT.json OUT_DIR CUBIC.html CUBIC.json CUBIC.glb [DENSE...]
+// (env CHROMIUM: the binary; see checks.mjs parseArgs)
 import { chromium } from 'playwright-core';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -30,6 +31,10 @@ await runInBrowser({
       clickNth: (selector, i) => page.locator(selector).nth(i).click(),
       screenshotElement: (selector, file) => page.locator(selector).screenshot({ path: file }),
       screenshotPage: (file) => page.screenshot({ path: file, fullPage: true }),
+      download: async (selector, file) => {
+        const [download] = await Promise.all([page.waitForEvent('download'), page.locator(selector).click()]);
+        await download.saveAs(file);
+      },
     };
   },
   close: () => context.close(),

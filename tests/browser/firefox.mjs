@@ -2,7 +2,8 @@
 // WebDriver BiDi, which stock Firefox speaks natively, so no patched browser is downloaded) and
 // runs the shared checks of checks.mjs on it.
 //
-// usage: node firefox.mjs REPORT.html EXTRACT.json OUT_DIR   (env FIREFOX: the binary)
+// usage: node firefox.mjs REPORT.html EXTRACT.json OUT_DIR CUBIC.html CUBIC.json CUBIC.glb [DENSE...]
+// (env FIREFOX: the binary; see checks.mjs parseArgs)
 import puppeteer from 'puppeteer-core';
 import fs from 'node:fs';
 import os from 'node:os';
