@@ -38,4 +38,8 @@ Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_b
 /// kIo on failure (the temporary is removed; the old content is intact).
 Result<void> write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
+/// Standard base64 with padding (RFC 4648, section 4) of bytes: the buffer of a .gltf's data:
+/// URI, and the .glb that an HTML report embeds for download.
+std::string base64_encode(std::string_view bytes);
+
 }  // namespace keypose
