@@ -56,6 +56,7 @@ set(KEYPOSE_CORE_SOURCES
   src/select/afsa.cpp
   src/select/cosine.cpp
   src/select/curve.cpp
+  src/select/exact_budget.cpp
   src/select/greedy.cpp
   src/select/key_budget.cpp
   src/select/kmeans.cpp

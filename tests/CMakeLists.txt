@@ -29,6 +29,7 @@ set(KEYPOSE_TEST_SOURCES
   cli_info_test.cpp
   cosine_test.cpp
   decimal_test.cpp
+  exact_budget_test.cpp
   features_test.cpp
   gltf_clients_test.cpp
   gltf_test.cpp

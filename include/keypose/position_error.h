@@ -70,9 +70,12 @@ double max_position_error_cm(const Motion& original, const Motion& reconstructed
                              std::size_t last, double unit_cm, double stop_above_cm);
 
 /// An error budget: keys whose reconstruction stays within max_cm on every frame and joint, as few
-/// as the method's search finds (see select_max_error; not proven minimal).
+/// as the method's search finds (see select_max_error; the fewest for method optimal).
 struct ErrorBudget {
-  double max_cm = 1.0;                 ///< the bound, centimetres (> 0)
+  double max_cm = 1.0;  ///< the bound, centimetres (> 0; optimal: >= 0, 0 none)
+  /// Method optimal only: bound on every joint's local rotation error (position_error's
+  /// angle_max_deg), degrees; 0: none.
+  double max_deg = 0.0;
   PositionErrorOptions position;
   ReconstructOptions reconstruct;      ///< how frames between keys are rebuilt
 };
@@ -80,11 +83,14 @@ struct ErrorBudget {
 /// Keys of method under an error budget. greedy: keys are removed, cheapest first by the largest
 /// position error of the segment they would leave (the segment is rebuilt with reconstruct()
 /// and posed), and a key whose removal would break the bound stays; the result meets the bound by
-/// construction. Any other method (optimal among them): the smallest key count for which the
-/// method's selection meets the bound, by bisection over the key count (the position error of a
-/// method's selection is not strictly monotone in the count, so a smaller count can exist;
-/// all frames as keys always meets it). params gain max_cm and measured max_cm.
-/// kInvalidArgument for an unknown method or max_cm <= 0.
+/// construction. optimal: the provably fewest keys that meet max_cm and/or max_deg, the least
+/// summed position error among them (a shortest path over the segments that meet the bounds;
+/// params as src/select/exact_budget.h lists them). Any other method: the smallest key count for
+/// which the method's selection meets the bound, by bisection over the key count (the position
+/// error of a method's selection is not strictly monotone in the count, so a smaller count can
+/// exist; all frames as keys always meets it). params gain max_cm and measured max_cm.
+/// kInvalidArgument for an unknown method, max_cm <= 0 (optimal: no bound at all), or max_deg
+/// with a method other than optimal.
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
                                       const SelectionRequest& request, const ErrorBudget& budget);
 

@@ -13,9 +13,11 @@
 #include <limits>
 #include <optional>
 
+#include "../select/exact_budget.h"
 #include "keypose/greedy_removal.h"
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
+#include "lane_distance.h"
 
 namespace keypose {
 
@@ -23,12 +25,7 @@ namespace {
 
 // Distance between joint j of lane l in two forward_kinematics_lanes outputs, skeleton units.
 double lane_distance(std::span<const double> a, std::span<const double> b, std::size_t j, std::size_t l) noexcept {
-  constexpr std::size_t L = kFkLanes;
-  const std::size_t i = j * 3 * L + l;
-  const double dx = a[i] - b[i];
-  const double dy = a[i + L] - b[i + L];
-  const double dz = a[i + 2 * L] - b[i + 2 * L];
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
+  return detail::lane_distance(a, l, b, l, j);
 }
 
 // Frames f0 .. f0 + lanes - 1 of both motions posed (forward_kinematics_lanes) into pa and pb.
@@ -213,6 +210,15 @@ KeySelection greedy_max_error(const Motion& motion, const ErrorBudget& budget) {
 
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
                                       const SelectionRequest& request, const ErrorBudget& budget) {
+  if (method == "optimal") {  // exact: the fewest keys (src/select/exact_budget.h)
+    return detail::select_fewest_keys_within(input.motion, {.max_cm = budget.max_cm,
+                                                            .max_deg = budget.max_deg,
+                                                            .unit_cm = budget.position.unit_cm,
+                                                            .reconstruct = budget.reconstruct});
+  }
+  if (budget.max_deg != 0.0) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "an angle budget (max_deg) needs method optimal");
+  }
   if (!(budget.max_cm > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("--max-error must be > 0 cm, got {}", budget.max_cm));
   }
