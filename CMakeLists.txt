@@ -60,6 +60,7 @@ set(KEYPOSE_CORE_SOURCES
   src/select/cosine.cpp
   src/select/curve.cpp
   src/select/error_budget.cpp
+  src/select/exact_budget.cpp
   src/select/greedy.cpp
   src/select/key_budget.cpp
   src/select/kmeans.cpp

@@ -25,19 +25,22 @@ namespace keypose {
 /// How many keys a selection may have. kNone: the selector's own rule (the cosine method's
 /// alpha, SelectorFn); kCount: exactly count; kRatio: ratio_pct percent of the analysed frames
 /// (key_count_for_ratio); kMaxError: the fewest keys the method finds whose reconstruction keeps
-/// every joint of every analysed frame within max_cm centimetres after forward kinematics
-/// (docs/algorithms.md, "Error budget").
+/// every joint of every analysed frame within max_cm centimetres after forward kinematics (and,
+/// for method optimal, every joint's rotation within max_deg degrees): provably the fewest for
+/// optimal, as few as its search finds for the others (docs/algorithms.md, "Error budget").
 struct KeyBudget {
   enum class Kind : unsigned char { kNone, kCount, kRatio, kMaxError };
   Kind kind = Kind::kNone;
   std::size_t count = 0;   ///< kCount: keys, in [2, analysed frames]
   double ratio_pct = 0.0;  ///< kRatio: percent, in (0, 100]
-  double max_cm = 0.0;     ///< kMaxError: centimetres, > 0
+  double max_cm = 0.0;     ///< kMaxError: centimetres, > 0 (0 with max_deg: no position bound)
+  /// kMaxError, method optimal only: every joint's local rotation within max_deg degrees; 0: none.
+  double max_deg = 0.0;
 
   static KeyBudget none() { return {}; }
-  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0}; }
-  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0}; }
-  static KeyBudget max_error(double cm) { return {Kind::kMaxError, 0, 0.0, cm}; }
+  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0, 0.0}; }
+  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0, 0.0}; }
+  static KeyBudget max_error(double cm, double deg = 0.0) { return {Kind::kMaxError, 0, 0.0, cm, deg}; }
 };
 
 /// What extract_keys measures beyond the paper's E.

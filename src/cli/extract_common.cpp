@@ -40,6 +40,10 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
       ->check(CLI::PositiveNumber);
+  cmd.add_option("--max-angle", opts.max_angle_deg,
+                 "Error budget with --method optimal: the fewest keys whose every joint rotation stays within DEG "
+                 "degrees (alone or with --max-error)")
+      ->check(CLI::PositiveNumber);
   cmd.add_flag("--angles", opts.angles,
                "Also report the angular error of every joint's local rotation (degrees; costs a second pass)");
   cmd.add_option("--unit-cm", opts.unit_cm,
@@ -67,8 +71,13 @@ void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts) {
 }
 
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
-  if (opts.max_error_cm != 0 && (opts.keys != 0 || opts.ratio != 0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--max-error is a budget of its own: give it without --keys/--ratio");
+  if ((opts.max_error_cm != 0 || opts.max_angle_deg != 0) && (opts.keys != 0 || opts.ratio != 0)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "--max-error and --max-angle are a budget of their own: give them without --keys/--ratio");
+  }
+  if (opts.max_angle_deg != 0 && opts.method != "optimal") {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("--max-angle needs --method optimal (the exact budget), not --method {}", opts.method));
   }
   if (opts.keys != 0 && opts.ratio != 0) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--keys and --ratio are two budgets: give one");
@@ -105,7 +114,7 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.method = opts.method;
   if (opts.keys != 0) o.budget = KeyBudget::keys(opts.keys);
   if (opts.ratio != 0) o.budget = KeyBudget::ratio(opts.ratio);
-  if (opts.max_error_cm > 0) o.budget = KeyBudget::max_error(opts.max_error_cm);
+  if (opts.max_error_cm > 0 || opts.max_angle_deg > 0) o.budget = KeyBudget::max_error(opts.max_error_cm, opts.max_angle_deg);
   SelectorOptions& s = o.selector;
   s.cosine.alpha = opts.alpha;
   s.seed = opts.seed;

@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "keypose/kinematics.h"
+#include "lane_distance.h"
 
 namespace keypose {
 
@@ -24,12 +25,7 @@ namespace {
 
 // Distance between joint j of lane l in two forward_kinematics_lanes outputs, skeleton units.
 double lane_distance(std::span<const double> a, std::span<const double> b, std::size_t j, std::size_t l) noexcept {
-  constexpr std::size_t L = kFkLanes;
-  const std::size_t i = j * 3 * L + l;
-  const double dx = a[i] - b[i];
-  const double dy = a[i + L] - b[i + L];
-  const double dz = a[i + 2 * L] - b[i + 2 * L];
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
+  return detail::lane_distance(a, l, b, l, j);
 }
 
 // Frames f0 .. f0 + lanes - 1 of both motions posed (forward_kinematics_lanes) into pa and pb.

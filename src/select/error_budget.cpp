@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "../metrics/max_position_error.h"
+#include "exact_budget.h"
 #include "greedy_removal.h"
 #include "keypose/reconstruct.h"
 
@@ -41,6 +42,16 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
 
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
                                       const SelectorOptions& options, const ErrorBudget& budget) {
+  if (method == "optimal") {  // exact: the fewest keys (src/select/exact_budget.h)
+    return select_fewest_keys_within(input.motion, {.max_cm = budget.max_cm,
+                                                    .max_deg = budget.max_deg,
+                                                    .unit_cm = input.unit_cm,
+                                                    .reconstruct = input.reconstruct});
+  }
+  if (budget.max_deg != 0.0) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("an angle budget (max_deg) needs method optimal, not {}", method));
+  }
   if (!(budget.max_cm > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("the error budget max_cm must be > 0, got {}", budget.max_cm));
   }

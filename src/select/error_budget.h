@@ -12,17 +12,21 @@ namespace keypose::detail {
 
 /// The bound of an error budget (the unit and the reconstruction come with the SelectorInput).
 struct ErrorBudget {
-  double max_cm = 1.0;  ///< centimetres, > 0
+  double max_cm = 1.0;   ///< centimetres, > 0 (optimal: >= 0, 0 none, with max_deg)
+  double max_deg = 0.0;  ///< optimal only: every joint's local rotation error, degrees; 0: none
 };
 
-/// Keys of method under an error budget. greedy: keys are removed, cheapest first by the largest
-/// position error of the segment they would leave (the segment is rebuilt as input.reconstruct
-/// says and posed), and a key whose removal would break the bound stays; the result meets the
-/// bound by construction. Any other method (optimal among them): the smallest key count for which
-/// the method's selection meets the bound, by bisection over the key count (the position error of
-/// a method's selection is not strictly monotone in the count, so a smaller count can exist; all
+/// Keys of method under an error budget. optimal: the provably fewest keys that meet max_cm and/or
+/// max_deg, the least summed position error among them (a shortest path over the segments that
+/// meet the bounds, src/select/exact_budget.h). greedy: keys are removed, cheapest first by the
+/// largest position error of the segment they would leave (the segment is rebuilt as
+/// input.reconstruct says and posed), and a key whose removal would break the bound stays; the
+/// result meets the bound by construction. Any other method: the smallest key count for which the
+/// method's selection meets the bound, by bisection over the key count (the position error of a
+/// method's selection is not strictly monotone in the count, so a smaller count can exist; all
 /// frames as keys always meets it). params gain max_error_cm and measured_max_cm.
-/// kInvalidArgument for an unknown method or max_cm <= 0.
+/// kInvalidArgument for an unknown method, max_cm <= 0 (optimal: no bound at all), or max_deg
+/// with a method other than optimal.
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
                                       const SelectorOptions& options, const ErrorBudget& budget);
 

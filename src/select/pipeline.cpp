@@ -69,9 +69,12 @@ Result<void> check_options(const ExtractOptions& options) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("ratio must be in (0, 100] percent, got {}", b.ratio_pct));
   }
-  if (b.kind == KeyBudget::Kind::kMaxError && !(b.max_cm > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("the error budget max_cm must be > 0, got {}", b.max_cm));
+  if (b.kind == KeyBudget::Kind::kMaxError) {
+    if (!(b.max_deg >= 0.0) || !(b.max_cm >= 0.0) || (b.max_cm == 0.0 && b.max_deg == 0.0)) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("the error budget needs max_cm > 0 or max_deg > 0 (neither negative), got {} cm, {} deg",
+                              b.max_cm, b.max_deg));
+    }
   }
   if (options.unit.user_cm_per_unit && !(*options.unit.user_cm_per_unit > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -123,7 +126,7 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   const SelectorInput input{ex.analysed, ex.features, options.reconstruct, ex.unit.cm_per_unit};
   auto selection = options.budget.kind == KeyBudget::Kind::kMaxError
                        ? detail::select_max_error(input, options.method, options.selector,
-                                                  detail::ErrorBudget{options.budget.max_cm})
+                                                  detail::ErrorBudget{options.budget.max_cm, options.budget.max_deg})
                        : select_keys(options.method, input, budget_key_count(options.budget, n), options.selector);
   if (!selection) return std::unexpected(selection.error());
   ex.selection = std::move(*selection);
