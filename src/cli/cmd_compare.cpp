@@ -13,6 +13,7 @@
 #include "keypose/compare.h"
 #include "keypose/result_json.h"
 #include "keypose/selectors.h"
+#include "keypose/units.h"
 #include "../core/text.h"
 
 namespace keypose::cli {
@@ -66,9 +67,12 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   options.base = *base;
   if (o.keys != 0) options.keys = o.keys;
   options.methods = o.methods;
+  // The unit's warning comes first, also when a row then fails (compare_selectors finds the same
+  // unit by the same rule: resolve_unit).
+  const UnitChoice unit = resolve_unit(*loaded, options.base.unit.user_cm_per_unit);
+  if (!unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << unit.warning << '\n';
   auto c = compare_selectors(*loaded, options);
   if (!c) return report(ctx, c.error(), kExitBadInput);
-  if (!c->unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << c->unit.warning << '\n';
   if (o.json) {
     ctx.out << comparison_json(*c) << '\n';
     return kExitOk;
