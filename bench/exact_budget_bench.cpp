@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "../src/select/error_budget.h"
 #include "../src/select/exact_budget.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
@@ -100,11 +101,11 @@ void BM_GreedyBudget(benchmark::State& state) {
   const Motion& m = analysed(kFiles[state.range(0)]);
   state.SetLabel(kFiles[state.range(0)]);
   FeatureMatrix unused;  // greedy does not read the features
-  ErrorBudget budget;
+  detail::ErrorBudget budget;
   budget.max_cm = 2.0;
   KeySelection sel;
   for (auto _ : state) {
-    auto r = select_max_error({m, unused}, "greedy", SelectionRequest{}, budget);
+    auto r = detail::select_max_error({m, unused}, "greedy", SelectorOptions{}, budget);
     if (!r) {
       state.SkipWithError(r.error().message.c_str());
       return;

@@ -16,7 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "../src/select/error_budget.h"
 #include "../src/select/exact_budget.h"
+#include "keypose/selectors.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
@@ -398,21 +400,21 @@ TEST(ExactBudget, SelectMaxErrorUsesItForOptimal) {
   f.dims = 1;
   f.values.assign(m.frames, 0.0);
   const SelectorInput input{m, f};
-  ErrorBudget budget;
+  detail::ErrorBudget budget;
   budget.max_cm = segment_quantile(m, 4, 0.5, kLinear, kCmuUnitCm).max_cm;
-  auto exact = select_max_error(input, "optimal", SelectionRequest{}, budget);
+  auto exact = detail::select_max_error(input, "optimal", SelectorOptions{}, budget);
   ASSERT_TRUE(exact.has_value());
   ExactBudgetOptions o;
   o.max_cm = budget.max_cm;
   EXPECT_EQ(exact->keys, select_fewest_keys_within(m, o)->keys);
   EXPECT_EQ(exact->method, "optimal");
   EXPECT_EQ(param(*exact, "max_error_cm"), budget.max_cm);
-  auto greedy = select_max_error(input, "greedy", SelectionRequest{}, budget);
+  auto greedy = detail::select_max_error(input, "greedy", SelectorOptions{}, budget);
   ASSERT_TRUE(greedy.has_value());
   EXPECT_LE(exact->keys.size(), greedy->keys.size());
   budget.max_deg = 5.0;
-  EXPECT_FALSE(select_max_error(input, "greedy", SelectionRequest{}, budget).has_value());
-  auto both = select_max_error(input, "optimal", SelectionRequest{}, budget);
+  EXPECT_FALSE(detail::select_max_error(input, "greedy", SelectorOptions{}, budget).has_value());
+  auto both = detail::select_max_error(input, "optimal", SelectorOptions{}, budget);
   ASSERT_TRUE(both.has_value());
   EXPECT_LE(param(*both, "measured_max_deg"), 5.0);
   EXPECT_GE(both->keys.size(), exact->keys.size());
@@ -430,10 +432,10 @@ TEST(ExactBudgetData, NeverMoreKeysThanGreedyOnEveryCmuFile) {
     auto ex = extract_keys(loaded->motion);
     ASSERT_TRUE(ex.has_value()) << row.file;
     const SelectorInput input{ex->analysed, ex->features};
-    ErrorBudget budget;
+    detail::ErrorBudget budget;
     budget.max_cm = 2.0;
-    auto exact = select_max_error(input, "optimal", SelectionRequest{}, budget);
-    auto greedy = select_max_error(input, "greedy", SelectionRequest{}, budget);
+    auto exact = detail::select_max_error(input, "optimal", SelectorOptions{}, budget);
+    auto greedy = detail::select_max_error(input, "greedy", SelectorOptions{}, budget);
     ASSERT_TRUE(exact.has_value()) << row.file;
     ASSERT_TRUE(greedy.has_value()) << row.file;
     EXPECT_LE(exact->keys.size(), greedy->keys.size()) << row.file;

@@ -1,6 +1,6 @@
 // keypose._keypose: the C++ half of the Python package (python/keypose/__init__.py is the public
-// face, with the argument checks and the docstrings). Binds include/keypose/*.h; the extraction
-// tail that is still in the CLI is reached through cli_bridge.h only. Every call that reads,
+// face, with the argument checks and the docstrings). Binds include/keypose/*.h and nothing of the
+// CLI: extraction, its JSON and compare are the library's (pipeline.h, result_json.h, compare.h). Every call that reads,
 // extracts, poses or writes releases the GIL, so threads run extractions side by side.
 
 #include <pybind11/numpy.h>

@@ -187,12 +187,11 @@ double detail::max_position_error_cm(const Motion& original, const Motion& recon
     const std::size_t lanes = std::min(L, last - f0 + 1);
     pose_block(original, reconstructed, f0, lanes, pa, pb, scratch);
     for (std::size_t l = 0; l < lanes; ++l) {
-      for (std::size_t j = 0; j < nj; ++j) worst = std::max(worst, lane_distance(pa, pb, j, l) * unit_cm);
+      for (std::size_t j = 0; j < nj; ++j) worst = std::max(worst, lane_distance(pa, l, pb, l, j) * unit_cm);
     }
     if (worst > stop_above_cm) return worst;
   }
   return worst;
 }
-
 
 }  // namespace keypose
