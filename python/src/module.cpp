@@ -501,7 +501,7 @@ py::object compare(const PyMotion& pm, std::optional<std::size_t> keys, const st
     auto c = kp::compare_selectors(*pm.motion, options);
     if (c) {
       c->source_file = pm.path;
-      text = kp::comparison_json(*c, {.indent = -1});
+      text = kp::comparison_json(*c, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt});
     } else {
       error = c.error();
     }

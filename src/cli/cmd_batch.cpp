@@ -167,7 +167,7 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       return row;
     }
     const Extraction& ex = run->extraction;
-    const std::string json = extraction_json(ex, {.batch_time_ms = ms, .run_record = record});
+    const std::string json = extraction_json(ex, {.indent = 2, .batch_time_ms = ms, .run_record = record});
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
       row.status = "error";

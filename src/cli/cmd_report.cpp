@@ -118,16 +118,16 @@ Result<ReportGltf> keys_gltf(const ExtractRun& run) {
     return out;
   }
   GltfOptions g;
-  g.unit_cm = run.unit.cm_per_unit;  // as extract --write-gltf: --unit-cm, else detected
+  g.unit_cm = ex.unit.cm_per_unit;  // as extract --write-gltf: --unit-cm, else detected
   g.first_frame = ex.first_frame;
   auto glb = gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, g, GltfContainer::kGlb);
   if (!glb) {
     Error e = glb.error();
-    if (e.file.empty()) e.file = run.file;
+    if (e.file.empty()) e.file = ex.source_file;
     return std::unexpected(std::move(e));
   }
   out.glb = std::move(*glb);
-  const std::string stem = std::filesystem::path(run.file).stem().string();
+  const std::string stem = std::filesystem::path(ex.source_file).stem().string();
   out.file_name = fmt::format("{}.keys.{}.glb", stem.empty() || stem == "-" ? "motion" : stem, interp);
   out.note = fmt::format(
       "The {} keys at their file times with {} samplers, the file keypose extract --interp {} --write-gltf writes "
@@ -210,7 +210,7 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                              up.facing)},
       {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
   };
-  content.result_json = extraction_json(ex, {.indent = -1});
+  content.result_json = extraction_json(ex, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt});
 
   std::vector<StripPose> poses;
   for (std::size_t k : keys) {

@@ -46,7 +46,8 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
     return select_fewest_keys_within(input.motion, {.max_cm = budget.max_cm,
                                                     .max_deg = budget.max_deg,
                                                     .unit_cm = input.unit_cm,
-                                                    .reconstruct = input.reconstruct});
+                                                    .reconstruct = input.reconstruct,
+                                                    .threads = 0});
   }
   if (budget.max_deg != 0.0) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
