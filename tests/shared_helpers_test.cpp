@@ -62,7 +62,7 @@ TEST(GreedyRemoval, StopsOnTheCostAndComputesOnlyChangedCosts) {
 
 TEST(GreedyRemoval, TiesGoToTheEarlierFrame) {
   // Every removal costs the same: keys go from the front, so the last interior one stays.
-  auto keys = greedy_remove_keys(
+  auto keys = detail::greedy_remove_keys(
       6, [](std::size_t, std::size_t, std::size_t) { return 1.0; },
       [](double, std::size_t left) { return left <= 3; });
   EXPECT_EQ(keys, (std::vector<std::size_t>{0, 4, 5}));
@@ -71,13 +71,13 @@ TEST(GreedyRemoval, TiesGoToTheEarlierFrame) {
 TEST(GreedyRemoval, EndsAreAlwaysKept) {
   const auto never = [](double, std::size_t) { return false; };
   const auto zero = [](std::size_t, std::size_t, std::size_t) { return 0.0; };
-  EXPECT_EQ(greedy_remove_keys(7, zero, never), (std::vector<std::size_t>{0, 6}));
-  EXPECT_EQ(greedy_remove_keys(2, zero, never), (std::vector<std::size_t>{0, 1}));
-  EXPECT_EQ(greedy_remove_keys(1, zero, never), (std::vector<std::size_t>{0}));
-  EXPECT_TRUE(greedy_remove_keys(0, zero, never).empty());
+  EXPECT_EQ(detail::greedy_remove_keys(7, zero, never), (std::vector<std::size_t>{0, 6}));
+  EXPECT_EQ(detail::greedy_remove_keys(2, zero, never), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(detail::greedy_remove_keys(1, zero, never), (std::vector<std::size_t>{0}));
+  EXPECT_TRUE(detail::greedy_remove_keys(0, zero, never).empty());
   // Stop at once: nothing removed.
   const auto inf = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(greedy_remove_keys(4, [&](std::size_t, std::size_t, std::size_t) { return inf; },
+  EXPECT_EQ(detail::greedy_remove_keys(4, [&](std::size_t, std::size_t, std::size_t) { return inf; },
                                [&](double c, std::size_t) { return c == inf; }),
             (std::vector<std::size_t>{0, 1, 2, 3}));
 }
