@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "input_guard.h"
+#include "keypose/version.h"
 #include "keypose/batch.h"
 #include "keypose/io.h"
 #include "test_support.h"
@@ -235,6 +236,13 @@ TEST(BatchCli, ResultIsTheExtractJson) {
   Json from_batch = Json::parse(slurp(root / "out/09_02.bvh.json"));
   Json from_extract = Json::parse(e.out);
   ASSERT_TRUE(from_batch.contains("batch_time_ms"));
+  // What made the result: the version and every option (docs/batch.md, "Reruns").
+  ASSERT_TRUE(from_batch.contains("run"));
+  EXPECT_EQ(from_batch["run"]["keypose_version"], kVersion);
+  EXPECT_EQ(from_batch["run"]["options"]["method"], "cosine");
+  EXPECT_EQ(from_batch["run"]["options"]["selector"]["alpha"], 0.9);
+  EXPECT_EQ(from_batch["run"]["options"]["budget"]["kind"], "none");
+  from_batch.erase("run");
   for (Json* j : {&from_batch, &from_extract}) {
     j->erase("batch_time_ms");
     j->erase("timing_ms");  // wall-clock times differ from run to run
@@ -290,6 +298,55 @@ TEST(BatchCli, UsageErrors) {
   EXPECT_EQ(test::run_cli({"batch", file}).code, 1);
   EXPECT_EQ(test::run_cli({"batch", file, "-o", (root / "o").string(), "--alpha", "1.5"}).code, 1);
   EXPECT_EQ(test::run_cli({"batch", (root / "missing").string(), "-o", (root / "o").string()}).code, 2);
+}
+
+}  // namespace
+}  // namespace keypose
+
+namespace keypose {
+namespace {
+
+// A rerun with other options never reuses the first run's results (issue 16 item 2): it is
+// refused before any work, naming the file, the field and --force; --force recomputes; merging
+// folders of different options is refused the same way.
+TEST(BatchCli, RerunWithOtherOptionsIsRefusedUnlessForced) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const fs::path root = test::scratch_dir("batch_rerun_options");
+  const std::string file = (data / "cmu/09_02.bvh").string();
+  const std::string out = (root / "out").string();
+  auto first = test::run_cli({"batch", file, "-o", out});
+  ASSERT_EQ(first.code, 0) << first.err;
+  auto same = test::run_cli({"batch", file, "-o", out});
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_NE(same.out.find("0 done, 1 skipped"), std::string::npos) << same.out;
+  auto other = test::run_cli({"batch", file, "-o", out, "--method", "uniform", "--keys", "10"});
+  EXPECT_EQ(other.code, 1);
+  EXPECT_NE(other.err.find("09_02.bvh.json: this result was made with other options"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("options.method: \"cosine\" in the result, \"uniform\" now"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
+  EXPECT_EQ(Json::parse(slurp(root / "out/09_02.bvh.json"))["method"], "cosine") << "the refused run changed nothing";
+  auto forced = test::run_cli({"batch", file, "-o", out, "--method", "uniform", "--keys", "10", "--force"});
+  ASSERT_EQ(forced.code, 0) << forced.err;
+  EXPECT_EQ(Json::parse(slurp(root / "out/09_02.bvh.json"))["key_count"], 10);
+  // A result without a run record (written before results recorded options) counts as different.
+  Json old = Json::parse(slurp(root / "out/09_02.bvh.json"));
+  old.erase("run");
+  { std::ofstream(root / "out/09_02.bvh.json") << old.dump(2); }
+  auto unrecorded = test::run_cli({"batch", file, "-o", out, "--method", "uniform", "--keys", "10"});
+  EXPECT_EQ(unrecorded.code, 1);
+  EXPECT_NE(unrecorded.err.find("did not record its options"), std::string::npos) << unrecorded.err;
+  // --merge of two folders made with different options.
+  auto a = test::run_cli({"batch", file, "-o", (root / "a").string()});
+  auto b = test::run_cli({"batch", file, "-o", (root / "b").string(), "--alpha", "0.9"});
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  auto merged = test::run_cli({"batch", "--merge", (root / "a").string(), (root / "b").string(), "-o",
+                               (root / "m").string()});
+  EXPECT_EQ(merged.code, 1);
+  EXPECT_NE(merged.err.find("options.selector.alpha: 0.95 in the result, 0.9 now"), std::string::npos) << merged.err;
+  auto merged_forced = test::run_cli({"batch", "--merge", (root / "a").string(), (root / "b").string(), "-o",
+                                      (root / "m").string(), "--force"});
+  EXPECT_EQ(merged_forced.code, 0) << merged_forced.err;
 }
 
 }  // namespace

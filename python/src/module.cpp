@@ -380,7 +380,6 @@ struct ExtractArgs {
   bool keep_tpose = false;
   std::vector<std::string> exclude;
   double unit_cm = 0;  // 0: detected from the motion (keypose/units.h), as the CLI does without --unit-cm
-  std::optional<double> asf_length_unit;  // the motion's ASF :units length (AMC input), for detect_unit
   std::size_t max_segment = 0;
   bool angles = false;
 };
@@ -401,7 +400,6 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
   o.reconstruct.interpolation = kp::parse_interpolation(a.interp).value_or(kp::Interpolation::kLinear);
   o.reconstruct.unwrap_angles = a.unwrap;
   if (a.unit_cm > 0) o.unit.user_cm_per_unit = a.unit_cm;  // else detected, as the CLI without --unit-cm
-  o.unit.asf_length_unit = a.asf_length_unit;
   o.measure.angles = a.angles;
   return o;
 }
