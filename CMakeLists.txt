@@ -137,6 +137,12 @@ if(TARGET keypose_render)
 endif()
 find_package(Threads REQUIRED)
 target_link_libraries(keypose_cli PUBLIC Threads::Threads)
+# Under the sanitizers the CLI layer compiles without optimisation: it parses options and prints,
+# the work is the library's (still -O1). Measured on cmd_extract.cpp: 65 s at -O1, 39 s at -O0
+# (CLI11 and nlohmann_json templates; the CLI was a quarter of the sanitizer build).
+if(KEYPOSE_SANITIZE)
+  target_compile_options(keypose_cli PRIVATE -O0)
+endif()
 
 add_executable(keypose_app apps/keypose/main.cpp)
 set_target_properties(keypose_app PROPERTIES OUTPUT_NAME keypose)

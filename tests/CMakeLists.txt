@@ -50,9 +50,14 @@ set(KEYPOSE_TEST_SOURCES
   synthetic_frames_test.cpp
   units_test.cpp
 )
+# The test files are harness: they compile without optimisation in every build, while the
+# library and the CLI under test compile as shipped (-O3 in Release, -O1 under the sanitizers).
+# Measured on batch_test.cpp: 40 s at -O3 against 19 s at -O0, and 76 s against 38 s under
+# ASan + UBSan; the time is code generation, so precompiling the common headers saved nothing.
 foreach(source ${KEYPOSE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE -O0)
   target_link_libraries(${name} PRIVATE keypose keypose_cli keypose_test_support GTest::gtest_main
                         fmt::fmt nlohmann_json::nlohmann_json keypose_warnings)
   if(TARGET keypose_render)
