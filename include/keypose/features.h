@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "keypose/error.h"
@@ -48,18 +49,25 @@ struct FeatureMatrix {
   std::string preset;  ///< preset used: a preset name, "none" (none fits), "" (exclude_joints given)
   std::vector<std::string> excluded_joints;
 
+  /// Row r. Unchecked primitive, as Motion::frame: r < rows and values.size() == rows x dims
+  /// (check_features) are the caller's to ensure.
   [[nodiscard]] std::span<const double> row(std::size_t r) const noexcept {
     return {values.data() + r * dims, dims};
   }
 };
 
-/// Builds the feature matrix of the given frames of motion (in that order; each < motion.frames).
-/// kInvalidArgument when a joint named in exclude_joints does not exist.
+/// Builds the feature matrix of the given frames of motion (in that order). kInvalidArgument when
+/// the motion fails check_motion, a frame is not < motion.frames, or a joint named in
+/// exclude_joints does not exist.
 Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std::size_t> frames,
                                        const FeatureOptions& options = {});
 
+/// The argument check of every public function that takes a feature matrix: kInvalidArgument,
+/// the message starting with `name`, unless values holds rows x dims numbers.
+Result<void> check_features(const FeatureMatrix& features, std::string_view name = "features");
+
 /// Cosine similarity a·b / (|a||b|) (paper Eq. 1). Defined without NaN: two zero vectors give 1
-/// (the same pose), one zero vector gives 0.
-double cosine_similarity(std::span<const double> a, std::span<const double> b) noexcept;
+/// (the same pose), one zero vector gives 0. kMismatch when a and b differ in size.
+Result<double> cosine_similarity(std::span<const double> a, std::span<const double> b);
 
 }  // namespace keypose

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "keypose/error.h"
 #include "keypose/motion.h"
 
 namespace keypose {
@@ -52,10 +53,16 @@ Vec3 rotate(const Quat& q, const Vec3& v) noexcept;
 /// looking down the axis towards the origin).
 Quat axis_rotation(int axis, double deg) noexcept;
 /// Rotation of a joint from its rotation channels in frame (channel order = composition order).
-/// Precondition: frame.size() >= joint.first_channel + joint.channels.size().
+/// Unchecked primitive (called per joint and frame in the error measures and the exact budget):
+/// frame.size() >= joint.first_channel + joint.channels.size() is the caller's to ensure; the
+/// checked counterparts are local_rotations and the overload by index below.
 Quat joint_rotation(const Joint& joint, std::span<const double> frame) noexcept;
 /// Same rotation as a matrix (cheaper than joint_rotation when the result is applied to vectors).
+/// Unchecked primitive, as joint_rotation.
 Mat3 joint_rotation_matrix(const Joint& joint, std::span<const double> frame) noexcept;
+/// joint_rotation of joint `joint` of motion.skeleton in frame `frame`, checked:
+/// kInvalidArgument when the motion fails check_motion, joint >= joints or frame >= frames.
+Result<Quat> joint_rotation(const Motion& motion, std::size_t joint, std::size_t frame);
 
 /// Conjugate (w, -x, -y, -z): the inverse of a unit quaternion.
 Quat conjugate(const Quat& q) noexcept;
@@ -116,52 +123,33 @@ struct Pose {
   std::vector<Vec3> end_sites;
 };
 
-/// Forward kinematics of one frame of channel values (frame.size() == skeleton.channel_count()).
-/// Position channels, where a joint has them, replace its OFFSET as the translation from the
-/// parent (docs/conventions.md explains why). A joint with only some position channels keeps
-/// the OFFSET component of the missing axes.
-void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame, Pose& out);
-Pose forward_kinematics(const Skeleton& skeleton, std::span<const double> frame);
+/// Forward kinematics of one frame of channel values. Position channels, where a joint has them,
+/// replace its OFFSET as the translation from the parent (docs/conventions.md explains why). A
+/// joint with only some position channels keeps the OFFSET component of the missing axes.
+/// kInvalidArgument when the skeleton fails check_skeleton or frame.size() !=
+/// skeleton.channel_count(). (The allocation-free kernels that the position error and the
+/// optimal selector pose with are private: src/kinematics/fk_kernels.h.)
+Result<void> forward_kinematics(const Skeleton& skeleton, std::span<const double> frame, Pose& out);
+Result<Pose> forward_kinematics(const Skeleton& skeleton, std::span<const double> frame);
 
 /// Points per frame in the flat layout: joints (skeleton order), then End Sites (as in Pose).
 std::size_t fk_point_count(const Skeleton& skeleton) noexcept;
 
-/// Allocation-free forward kinematics of one frame into caller storage.
-/// points.size() must be fk_point_count(skeleton) (joints, then end sites, skeleton units);
-/// world_rotations.size() must be skeleton.joints.size(): receives each joint's world rotation
-/// (parent_world * R), usable as scratch. Same semantics as forward_kinematics above.
-void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
-                        std::span<Vec3> points, std::span<Mat3> world_rotations) noexcept;
-
-/// Frames posed together by forward_kinematics_lanes: one SIMD pass of doubles.
-inline constexpr std::size_t kFkLanes = 4;
-
-/// Doubles of scratch forward_kinematics_lanes needs: (joints * 9 + rotation channels * 2) *
-/// kFkLanes (the world rotations, then a sine and a cosine per rotation channel).
-std::size_t fk_lanes_scratch_size(const Skeleton& skeleton) noexcept;
-
-/// Joint positions (End Sites left out) of up to kFkLanes frames at once, vectorised across the
-/// frames: the same numbers as forward_kinematics for each frame (to rounding: the sines come
-/// from sincos_deg in either), several times faster. frames[l] is the channel row of lane l
-/// (skeleton.channel_count() values); 1 <= frames.size() <= kFkLanes, lanes beyond it repeat the
-/// last frame. out[(j * 3 + axis) * kFkLanes + l] receives coordinate axis (0 x, 1 y, 2 z) of
-/// joint j in lane l, skeleton units; out.size() >= joints * 3 * kFkLanes. scratch receives the
-/// world rotations and the channels' sines: scratch.size() >= fk_lanes_scratch_size(skeleton).
-void forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* const> frames,
-                              std::span<double> out, std::span<double> scratch) noexcept;
-
 /// World positions of every frame of a motion, flat: out[f * P + i] with P = fk_point_count
 /// (joints, then end sites). out is resized to frames * P (no other allocation once it has that
-/// capacity; one scratch allocation per call). Skeleton units.
-void world_positions(const Motion& motion, std::vector<Vec3>& out);
-std::vector<Vec3> world_positions(const Motion& motion);
+/// capacity; one scratch allocation per call). Skeleton units. kInvalidArgument when the motion
+/// fails check_motion.
+Result<void> world_positions(const Motion& motion, std::vector<Vec3>& out);
+Result<std::vector<Vec3>> world_positions(const Motion& motion);
 /// Frames [first, first + count) only, into out (size count * P), e.g. for a thread's chunk.
-/// scratch is resized to the joint count. Precondition: first + count <= motion.frames.
-void world_positions(const Motion& motion, std::size_t first, std::size_t count,
-                     std::span<Vec3> out, std::vector<Mat3>& scratch);
+/// scratch is resized to the joint count. kInvalidArgument when the motion fails check_motion,
+/// first + count > motion.frames or out.size() != count * P.
+Result<void> world_positions(const Motion& motion, std::size_t first, std::size_t count,
+                             std::span<Vec3> out, std::vector<Mat3>& scratch);
 
 /// Local joint rotations of every frame, flat: out[f * J + j] = joint_rotation(joint j, frame f),
 /// J = joint count; out is resized to frames * J. Joints without rotation channels get identity.
-void local_rotations(const Motion& motion, std::vector<Quat>& out);
+/// kInvalidArgument when the motion fails check_motion.
+Result<void> local_rotations(const Motion& motion, std::vector<Quat>& out);
 
 }  // namespace keypose

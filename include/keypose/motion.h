@@ -74,11 +74,26 @@ struct Motion {
 
   /// Channels per frame (matrix width).
   [[nodiscard]] std::size_t channels() const noexcept;
-  /// Row f of the matrix. Precondition: f < frames.
+  /// Row f of the matrix. Unchecked primitive (every stage reads rows through it, frame by
+  /// frame): f < frames and a matrix of frames x channels values are the caller's to ensure;
+  /// frame_at is the checked counterpart.
   [[nodiscard]] std::span<const double> frame(std::size_t f) const noexcept;
   [[nodiscard]] std::span<double> frame(std::size_t f) noexcept;
+  /// Row f of the matrix, checked: kInvalidArgument unless f < frames and the motion passes
+  /// check_motion.
+  [[nodiscard]] Result<std::span<const double>> frame_at(std::size_t f) const;
   /// Frames per second, 1 / frame_time (0 if frame_time is 0).
   [[nodiscard]] double fps() const noexcept { return frame_time > 0 ? 1.0 / frame_time : 0.0; }
 };
+
+/// The argument check of every public function that takes a skeleton: kInvalidArgument, the
+/// message starting with `name`, unless every joint's parent is -1 or an earlier joint and every
+/// joint's channels [first_channel, first_channel + channels.size()) lie within the
+/// channel_count() columns of a frame.
+Result<void> check_skeleton(const Skeleton& skeleton, std::string_view name);
+
+/// The argument check of every public function that takes a motion: check_skeleton, then
+/// kInvalidArgument unless values holds frames x skeleton.channel_count() numbers. O(joints).
+Result<void> check_motion(const Motion& motion, std::string_view name);
 
 }  // namespace keypose

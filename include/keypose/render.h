@@ -259,9 +259,10 @@ std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options = {})
 /// The similarity curve of the cosine method: value r is cos(features row r, current key row)
 /// where the current key of row r is the last key before r (paper Eq. 1 and Steps 2-4), so a
 /// row that became a key shows the drop below alpha that made it one; row 0 gives 1.
-/// Precondition: key_rows sorted, key_rows[0] == 0, every key < features.rows.
-std::vector<double> similarity_to_current_key(const FeatureMatrix& features,
-                                              std::span<const std::size_t> key_rows);
+/// kInvalidArgument when the features fail check_features, or key_rows is empty, not strictly
+/// ascending, does not start at 0 or holds a row >= features.rows.
+Result<std::vector<double>> similarity_to_current_key(const FeatureMatrix& features,
+                                                      std::span<const std::size_t> key_rows);
 
 /// Similarity over the file's frame numbers, alpha (when the method has one) as a dashed line,
 /// keys marked. file_frames[r] is the file frame of row r (same size as similarity).

@@ -26,11 +26,11 @@ namespace keypose {
 Result<KeySelection> select_curve(const FeatureMatrix& features, std::size_t key_count);
 
 /// The same split order on any rows x dims point sequence (row-major), e.g. a t-SNE trajectory.
-/// Returns sorted row indices with 0 and rows-1. Preconditions: 2 <= key_count <= rows,
-/// points.size() == rows * dims.
-std::vector<std::size_t> rdp_split_order(std::span<const double> points, std::size_t rows,
-                                         std::size_t dims, std::size_t key_count,
-                                         double* last_split_distance = nullptr);
+/// Returns sorted row indices with 0 and rows-1. kInvalidArgument unless 2 <= key_count <= rows
+/// (check_key_budget) and points.size() == rows * dims.
+Result<std::vector<std::size_t>> rdp_split_order(std::span<const double> points, std::size_t rows,
+                                                 std::size_t dims, std::size_t key_count,
+                                                 double* last_split_distance = nullptr);
 
 /// Clustering after Liu et al. (2003).
 struct KmeansOptions {
@@ -90,8 +90,9 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
 
 /// The objective of select_optimal_position for a key set: sum over the non-key frames and every
 /// joint of the distance between original and reconstructed joint positions, skeleton units.
-/// Preconditions: keys sorted, unique, first 0 and last motion.frames - 1.
-double position_objective(const Motion& motion, std::span<const std::size_t> keys,
-                          const ReconstructOptions& reconstruct = {});
+/// kInvalidArgument when the motion fails check_motion or has no frames, or the keys fail
+/// check_keys (sorted, unique, first 0 and last motion.frames - 1).
+Result<double> position_objective(const Motion& motion, std::span<const std::size_t> keys,
+                                  const ReconstructOptions& reconstruct = {});
 
 }  // namespace keypose

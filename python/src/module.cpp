@@ -279,12 +279,17 @@ py::array_t<double> positions(const PyMotion& pm, const std::optional<std::vecto
   py::array_t<double> out(
       {static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(joints), py::ssize_t{3}});
   double* dst = out.mutable_data();
+  std::optional<kp::Error> error;
   {
     py::gil_scoped_release nogil;
     std::vector<kp::Vec3> points(kp::fk_point_count(m.skeleton));
-    std::vector<kp::Mat3> rotations(joints);
+    std::vector<kp::Mat3> rotations;
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      kp::forward_kinematics(m.skeleton, m.frame(rows[i]), points, rotations);
+      // The checked entry (the motion's matrix and the frame are checked once per frame).
+      if (auto posed = kp::world_positions(m, rows[i], 1, points, rotations); !posed) {
+        error = posed.error();
+        break;
+      }
       for (std::size_t j = 0; j < joints; ++j) {
         double* p = dst + (i * joints + j) * 3;
         p[0] = points[j].x;
@@ -293,6 +298,7 @@ py::array_t<double> positions(const PyMotion& pm, const std::optional<std::vecto
       }
     }
   }
+  if (error) raise_error(*error);
   return out;
 }
 
@@ -480,7 +486,8 @@ py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>&
   auto w = out.mutable_unchecked<2>();
   for (py::ssize_t a = 0; a < n; ++a)
     for (py::ssize_t b = 0; b < n; ++b)
-      w(a, b) = kp::cosine_similarity(features->row(static_cast<std::size_t>(a)), features->row(static_cast<std::size_t>(b)));
+      w(a, b) = *kp::cosine_similarity(features->row(static_cast<std::size_t>(a)),  // rows of one matrix
+                                       features->row(static_cast<std::size_t>(b)));
   return out;
 }
 

@@ -231,7 +231,13 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
       "to show it in the player.",
       keys.size(), view_name(resolved), up_axis_name(up.up));
 
-  const std::vector<double> similarity = similarity_to_current_key(ex.features, keys);
+  auto similarity_or = similarity_to_current_key(ex.features, keys);
+  if (!similarity_or) {
+    Error e = similarity_or.error();
+    e.file = o.file;
+    return report(ctx, e, kExitBadInput);
+  }
+  const std::vector<double> similarity = std::move(*similarity_or);
   const std::optional<double> alpha = ex.selection.method == "cosine" ? param(ex.selection, "alpha") : std::nullopt;
   content.figures.push_back(
       {similarity_plot_svg(similarity, file_frames, keys, alpha),

@@ -64,7 +64,7 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
   const std::size_t n = frames.size();
   std::vector<std::vector<double>> matrix(n, std::vector<double>(n));
   for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = 0; b < n; ++b) matrix[a][b] = cosine_similarity(features->row(a), features->row(b));
+    for (std::size_t b = 0; b < n; ++b) matrix[a][b] = *cosine_similarity(features->row(a), features->row(b));  // rows of one matrix
   if (o.json) {
     nlohmann::ordered_json j;
     j["file"] = o.file;

@@ -1,5 +1,7 @@
 #include "keypose/motion.h"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <cassert>
 #include <cctype>
@@ -69,6 +71,50 @@ std::span<double> Motion::frame(std::size_t f) noexcept {
   assert(f < frames);
   const std::size_t c = channels();
   return {values.data() + f * c, c};
+}
+
+Result<std::span<const double>> Motion::frame_at(std::size_t f) const {
+  if (auto ok = check_motion(*this, "motion"); !ok) return std::unexpected(ok.error());
+  if (f >= frames) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("frame {} is out of range: the motion has {} frames", f, frames));
+  }
+  return frame(f);
+}
+
+Result<void> check_skeleton(const Skeleton& skeleton, std::string_view name) {
+  const std::size_t width = skeleton.channel_count();
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const Joint& joint = skeleton.joints[j];
+    if (joint.parent < -1 || (joint.parent >= 0 && static_cast<std::size_t>(joint.parent) >= j)) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("{}: joint {} (\"{}\") has parent {}, which is not -1 or an earlier joint", name,
+                              j, joint.name, joint.parent));
+    }
+    // Written so that a huge first_channel cannot wrap around.
+    if (joint.first_channel > width || joint.channels.size() > width - joint.first_channel) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("{}: joint {} (\"{}\") has channels {}..{}, outside the {} channels of a frame",
+                              name, j, joint.name, joint.first_channel,
+                              joint.first_channel + joint.channels.size(), width));
+    }
+  }
+  return {};
+}
+
+Result<void> check_motion(const Motion& motion, std::string_view name) {
+  if (auto ok = check_skeleton(motion.skeleton, name); !ok) return ok;
+  const std::size_t width = motion.skeleton.channel_count();
+  if (width != 0 && motion.frames > motion.values.max_size() / width) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{}: frames ({}) x channels ({}) is larger than any matrix", name, motion.frames, width));
+  }
+  if (motion.values.size() != motion.frames * width) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{}: values holds {} numbers, not frames x channels = {} x {}", name,
+                            motion.values.size(), motion.frames, width));
+  }
+  return {};
 }
 
 }  // namespace keypose

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "../kinematics/fk_kernels.h"
 #include "keypose/kinematics.h"
 
 namespace keypose {
@@ -310,7 +311,7 @@ FigureHeight figure_height(const Motion& motion, const UnitOptions& options) {
   std::vector<Vec3> points;
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t f = count == 1 ? 0 : i * (motion.frames - 1) / (count - 1);
-    forward_kinematics(s, motion.frame(f), pose);
+    detail::forward_kinematics(s, motion.frame(f), pose);
     points.assign(pose.joints.begin(), pose.joints.end());
     points.insert(points.end(), pose.end_sites.begin(), pose.end_sites.end());
     const PoseHeight h = pose_height(layout, points);

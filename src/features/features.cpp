@@ -36,6 +36,13 @@ const std::vector<ExclusionPreset>& exclusion_presets() {
 
 Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std::size_t> frames,
                                        const FeatureOptions& options) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
+  for (std::size_t r = 0; r < frames.size(); ++r) {
+    if (frames[r] >= motion.frames) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("frames[{}] = {} is out of range: the motion has {} frames", r, frames[r], motion.frames));
+    }
+  }
   const Skeleton& skel = motion.skeleton;
   FeatureMatrix fm;
   std::vector<bool> drop(skel.joints.size(), false);
@@ -91,11 +98,26 @@ Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std
   return fm;
 }
 
-double cosine_similarity(std::span<const double> a, std::span<const double> b) noexcept {
+Result<void> check_features(const FeatureMatrix& features, std::string_view name) {
+  if ((features.dims != 0 && features.rows > features.values.max_size() / features.dims) ||
+      features.values.size() != features.rows * features.dims) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{}: values holds {} numbers, not rows x dims = {} x {}", name, features.values.size(),
+                            features.rows, features.dims));
+  }
+  return {};
+}
+
+Result<double> cosine_similarity(std::span<const double> a, std::span<const double> b) {
+  if (a.size() != b.size()) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("cosine similarity of vectors of different sizes: a has {} values, b {}", a.size(),
+                            b.size()));
+  }
   // Eq. (1): m = a.b / (|a| |b|). The paper does not say what a zero vector means; a zero pose
   // vector is a pose (every angle 0), so two of them are the same pose (1) and a zero vector
   // against any other has no common direction (0).
-  const std::size_t n = std::min(a.size(), b.size());
+  const std::size_t n = a.size();
   double dot = 0;
   double na = 0;
   double nb = 0;

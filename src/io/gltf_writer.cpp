@@ -18,6 +18,7 @@
 
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
+#include "../reconstruct/segment_interpolator.h"
 
 namespace keypose {
 
@@ -235,7 +236,7 @@ Json build_animation(const Motion& motion, std::span<const std::size_t> rows, st
                                  static_cast<float>(v.w * s)});
         };
         if (cubic) {
-          const Quat m = rotation_tangent(motion, joint, rows[k]);
+          const Quat m = detail::rotation_tangent(motion, joint, rows[k]);
           push(m, sign * per_second);  // in-tangent
           push(q, 1.0);
           push(m, sign * per_second);  // out-tangent: the same (the curve is C1 at the key)
@@ -254,7 +255,7 @@ Json build_animation(const Motion& motion, std::span<const std::size_t> rows, st
         if (cubic) {
           for (std::size_t c = 0; c < joint.channels.size(); ++c) {
             if (is_rotation(joint.channels[c])) continue;
-            const double d = channel_tangent(motion, joint.first_channel + c, rows[k]) * metres_per_unit * per_second;
+            const double d = detail::channel_tangent(motion, joint.first_channel + c, rows[k]) * metres_per_unit * per_second;
             (channel_axis(joint.channels[c]) == 0 ? m.x : channel_axis(joint.channels[c]) == 1 ? m.y : m.z) = d;
           }
           out.insert(out.end(), {static_cast<float>(m.x), static_cast<float>(m.y), static_cast<float>(m.z)});
@@ -306,6 +307,7 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
   if (!(options.unit_cm > 0.0) || !std::isfinite(options.unit_cm)) {
     return invalid(fmt::format("the unit must be a positive number of centimetres, got {}", options.unit_cm));
   }
+  if (auto ok = check_motion(motion, "motion"); !ok) return ok;
   if (motion.frames == 0) return invalid("the motion has no frames");
   if (!(motion.frame_time > 0.0) || !std::isfinite(motion.frame_time)) {
     return invalid(fmt::format("the frame time must be positive, got {}", motion.frame_time));

@@ -1,11 +1,15 @@
 #include "keypose/kinematics.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <numbers>
+
+#include "fk_kernels.h"
 
 // The lane helpers (forward_kinematics_lanes) pass vectors by value between functions of this file only (all in an
 // anonymous namespace, all inlined), so GCC's note that such an ABI differs with and without AVX
@@ -23,6 +27,8 @@
 #endif
 
 namespace keypose {
+
+using detail::kFkLanes;
 
 namespace {
 
@@ -376,8 +382,8 @@ std::size_t fk_point_count(const Skeleton& skeleton) noexcept {
   return skeleton.joints.size() + skeleton.end_site_count();
 }
 
-void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
-                        std::span<Vec3> points, std::span<Mat3> world_rotations) noexcept {
+void detail::forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
+                                std::span<Vec3> points, std::span<Mat3> world_rotations) noexcept {
   const std::size_t nj = skeleton.joints.size();
   assert(world_rotations.size() == nj);
   assert(points.size() == fk_point_count(skeleton));
@@ -400,7 +406,7 @@ void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
   }
 }
 
-void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame, Pose& out) {
+void detail::forward_kinematics(const Skeleton& skeleton, std::span<const double> frame, Pose& out) {
   const std::size_t nj = skeleton.joints.size();
   const std::size_t np = fk_point_count(skeleton);
   // Small skeletons (all real ones: <= 43 joints) use stack scratch; no allocation beyond out.
@@ -420,14 +426,35 @@ void forward_kinematics(const Skeleton& skeleton, std::span<const double> frame,
     rot = heap_rot;
     pts = heap_pts;
   }
-  forward_kinematics(skeleton, frame, pts, rot);
+  detail::forward_kinematics(skeleton, frame, pts, rot);
   out.joints.assign(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(nj));
   out.end_sites.assign(pts.begin() + static_cast<std::ptrdiff_t>(nj), pts.end());
 }
 
-Pose forward_kinematics(const Skeleton& skeleton, std::span<const double> frame) {
+namespace {
+
+Result<void> check_frame(const Skeleton& skeleton, std::span<const double> frame) {
+  if (auto ok = check_skeleton(skeleton, "skeleton"); !ok) return ok;
+  if (frame.size() != skeleton.channel_count()) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("frame holds {} values, not the skeleton's {} channels", frame.size(),
+                            skeleton.channel_count()));
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<void> forward_kinematics(const Skeleton& skeleton, std::span<const double> frame, Pose& out) {
+  if (auto ok = check_frame(skeleton, frame); !ok) return ok;
+  detail::forward_kinematics(skeleton, frame, out);
+  return {};
+}
+
+Result<Pose> forward_kinematics(const Skeleton& skeleton, std::span<const double> frame) {
+  if (auto ok = check_frame(skeleton, frame); !ok) return std::unexpected(ok.error());
   Pose pose;
-  forward_kinematics(skeleton, frame, pose);
+  detail::forward_kinematics(skeleton, frame, pose);
   return pose;
 }
 
@@ -518,7 +545,7 @@ KEYPOSE_INLINE void post_rotate_lanes(Lanes* w, int axis, const Lanes& s, const 
 #define KEYPOSE_LANES_CLONES
 #endif
 
-std::size_t fk_lanes_scratch_size(const Skeleton& skeleton) noexcept {
+std::size_t detail::fk_lanes_scratch_size(const Skeleton& skeleton) noexcept {
   std::size_t rotation_channels = 0;
   for (const Joint& joint : skeleton.joints) {
     for (const ChannelType type : joint.channels) rotation_channels += is_rotation(type) ? 1 : 0;
@@ -527,8 +554,8 @@ std::size_t fk_lanes_scratch_size(const Skeleton& skeleton) noexcept {
 }
 
 KEYPOSE_LANES_CLONES
-void forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* const> frames,
-                              std::span<double> out, std::span<double> scratch) noexcept {
+void detail::forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* const> frames,
+                                      std::span<double> out, std::span<double> scratch) noexcept {
   constexpr std::size_t L = kFkLanes;
   const std::size_t nj = skeleton.joints.size();
   assert(!frames.empty() && frames.size() <= L);
@@ -591,31 +618,42 @@ void forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* 
   }
 }
 
-void world_positions(const Motion& motion, std::size_t first, std::size_t count,
-                     std::span<Vec3> out, std::vector<Mat3>& scratch) {
-  assert(first + count <= motion.frames);
+Result<void> world_positions(const Motion& motion, std::size_t first, std::size_t count,
+                             std::span<Vec3> out, std::vector<Mat3>& scratch) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return ok;
+  if (first > motion.frames || count > motion.frames - first) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("frames [first, first + count) = [{}, {} + {}) lie outside the motion's {} frames",
+                            first, first, count, motion.frames));
+  }
   const Skeleton& sk = motion.skeleton;
   const std::size_t np = fk_point_count(sk);
-  assert(out.size() == count * np);
+  if (out.size() != count * np) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("out holds {} points, not count x points per frame = {} x {}", out.size(), count, np));
+  }
   scratch.resize(sk.joints.size());
   for (std::size_t f = 0; f < count; ++f) {
-    forward_kinematics(sk, motion.frame(first + f), out.subspan(f * np, np), scratch);
+    detail::forward_kinematics(sk, motion.frame(first + f), out.subspan(f * np, np), scratch);
   }
+  return {};
 }
 
-void world_positions(const Motion& motion, std::vector<Vec3>& out) {
+Result<void> world_positions(const Motion& motion, std::vector<Vec3>& out) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return ok;
   out.resize(motion.frames * fk_point_count(motion.skeleton));
   std::vector<Mat3> scratch;
-  world_positions(motion, 0, motion.frames, out, scratch);
+  return world_positions(motion, 0, motion.frames, out, scratch);
 }
 
-std::vector<Vec3> world_positions(const Motion& motion) {
+Result<std::vector<Vec3>> world_positions(const Motion& motion) {
   std::vector<Vec3> out;
-  world_positions(motion, out);
+  if (auto ok = world_positions(motion, out); !ok) return std::unexpected(ok.error());
   return out;
 }
 
-void local_rotations(const Motion& motion, std::vector<Quat>& out) {
+Result<void> local_rotations(const Motion& motion, std::vector<Quat>& out) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return ok;
   const std::size_t nj = motion.skeleton.joints.size();
   out.resize(motion.frames * nj);
   for (std::size_t f = 0; f < motion.frames; ++f) {
@@ -624,6 +662,21 @@ void local_rotations(const Motion& motion, std::vector<Quat>& out) {
       out[f * nj + j] = joint_rotation(motion.skeleton.joints[j], frame);
     }
   }
+  return {};
+}
+
+Result<Quat> joint_rotation(const Motion& motion, std::size_t joint, std::size_t frame) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
+  if (joint >= motion.skeleton.joints.size()) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("joint {} is out of range: the skeleton has {} joints", joint,
+                            motion.skeleton.joints.size()));
+  }
+  if (frame >= motion.frames) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("frame {} is out of range: the motion has {} frames", frame, motion.frames));
+  }
+  return joint_rotation(motion.skeleton.joints[joint], motion.frame(frame));
 }
 
 }  // namespace keypose

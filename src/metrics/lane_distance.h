@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <span>
 
-#include "keypose/kinematics.h"
+#include "../kinematics/fk_kernels.h"
 
 namespace keypose::detail {
 

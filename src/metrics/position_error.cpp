@@ -16,10 +16,15 @@
 #include <limits>
 #include <optional>
 
+#include "../kinematics/fk_kernels.h"
 #include "keypose/kinematics.h"
 #include "lane_distance.h"
 
 namespace keypose {
+
+using detail::fk_lanes_scratch_size;
+using detail::forward_kinematics_lanes;
+using detail::kFkLanes;
 
 namespace {
 
@@ -84,6 +89,8 @@ double detail::kth_smallest(std::span<double> values, std::size_t k) {
 
 Result<PositionError> position_error(const Motion& original, const Motion& reconstructed,
                                      const PositionErrorOptions& options) {
+  if (auto ok = check_motion(original, "original"); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_pair(original, reconstructed); !ok) return std::unexpected(ok.error());
   if (!(options.unit_cm > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", options.unit_cm));

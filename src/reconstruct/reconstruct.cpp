@@ -2,6 +2,8 @@
 
 #include "keypose/reconstruct.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -14,6 +16,7 @@
 // Quaternions, slerp and the Euler decomposition are kinematics.h's, so a rotation means the same
 // here as in forward kinematics (docs/conventions.md).
 #include "keypose/kinematics.h"
+#include "segment_interpolator.h"
 
 namespace keypose {
 
@@ -84,7 +87,7 @@ std::optional<Interpolation> parse_interpolation(std::string_view name) noexcept
   return std::nullopt;
 }
 
-Quat rotation_tangent(const Motion& motion, const Joint& joint, std::size_t f) noexcept {
+Quat detail::rotation_tangent(const Motion& motion, const Joint& joint, std::size_t f) noexcept {
   if (motion.frames < 2) return {0, 0, 0, 0};
   const Quat q = joint_rotation(joint, motion.frame(f));
   if (f == 0) return scaled_difference(aligned(joint_rotation(joint, motion.frame(1)), q), q, 1.0);
@@ -93,7 +96,7 @@ Quat rotation_tangent(const Motion& motion, const Joint& joint, std::size_t f) n
                            aligned(joint_rotation(joint, motion.frame(f - 1)), q), 0.5);
 }
 
-double channel_tangent(const Motion& motion, std::size_t column, std::size_t f) noexcept {
+double detail::channel_tangent(const Motion& motion, std::size_t column, std::size_t f) noexcept {
   if (motion.frames < 2) return 0.0;
   const auto at = [&](std::size_t i) { return motion.frame(i)[column]; };
   if (f == 0) return at(1) - at(0);
@@ -114,20 +117,86 @@ Quat hermite_rotation(const Quat& q0, const Quat& m0, const Quat& q1, const Quat
                     h.h00 * q0.z + k0 * m0.z + w1 * q1.z + k1 * m1.z});
 }
 
-Motion slice_frames(const Motion& motion, std::size_t first, std::size_t count) {
-  assert(first + count <= motion.frames);
+Result<void> check_keys(std::span<const std::size_t> keys, std::size_t frames, std::string_view name) {
+  if (keys.empty()) return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("{} is empty", name));
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (keys[k] >= frames) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("{}[{}] = {} is out of range: the motion has {} frames", name, k, keys[k], frames));
+    }
+    if (k > 0 && keys[k] == keys[k - 1]) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("{}[{}] = {} is a duplicate: keys must be unique", name, k, keys[k]));
+    }
+    if (k > 0 && keys[k] < keys[k - 1]) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("{} are not sorted: {}[{}] = {} follows {}", name, name, k, keys[k], keys[k - 1]));
+    }
+  }
+  if (keys.front() != 0) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{} must start at frame 0, not {}", name, keys.front()));
+  }
+  if (keys.back() + 1 != frames) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{} must end at the last frame {}, not {}", name, frames - 1, keys.back()));
+  }
+  return {};
+}
+
+namespace {
+
+Result<void> check_frame_of(const Motion& motion, std::size_t frame) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return ok;
+  if (frame >= motion.frames) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("frame {} is out of range: the motion has {} frames", frame, motion.frames));
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<Quat> rotation_tangent(const Motion& motion, const Joint& joint, std::size_t frame) {
+  if (auto ok = check_frame_of(motion, frame); !ok) return std::unexpected(ok.error());
+  const std::size_t width = motion.skeleton.channel_count();
+  if (joint.first_channel > width || joint.channels.size() > width - joint.first_channel) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("joint \"{}\" has channels {}..{}, outside the motion's {} channels", joint.name,
+                            joint.first_channel, joint.first_channel + joint.channels.size(), width));
+  }
+  return detail::rotation_tangent(motion, joint, frame);
+}
+
+Result<double> channel_tangent(const Motion& motion, std::size_t column, std::size_t frame) {
+  if (auto ok = check_frame_of(motion, frame); !ok) return std::unexpected(ok.error());
+  if (column >= motion.skeleton.channel_count()) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("column {} is out of range: the motion has {} channels", column,
+                            motion.skeleton.channel_count()));
+  }
+  return detail::channel_tangent(motion, column, frame);
+}
+
+Result<Motion> slice_frames(const Motion& motion, std::size_t first, std::size_t count) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
+  if (first > motion.frames || count > motion.frames - first) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("frames [first, first + count) = [{}, {} + {}) lie outside the motion's {} frames",
+                            first, first, count, motion.frames));
+  }
   Motion out;
   out.skeleton = motion.skeleton;
   out.frame_time = motion.frame_time;
   out.format = motion.format;
   out.frames = count;
-  const std::size_t w = motion.channels();
+  const std::size_t w = motion.skeleton.channel_count();
   out.values.assign(motion.values.begin() + static_cast<std::ptrdiff_t>(first * w),
                     motion.values.begin() + static_cast<std::ptrdiff_t>((first + count) * w));
   return out;
 }
 
-SegmentInterpolator::SegmentInterpolator(const Motion& motion, const ReconstructOptions& options)
+detail::SegmentInterpolator::SegmentInterpolator(const Motion& motion, const ReconstructOptions& options)
     : motion_(motion), options_(options), is_rotation_(motion.channels(), 0), slerped_(motion.channels(), 0) {
   for (const Joint& j : motion.skeleton.joints) {
     for (std::size_t c = 0; c < j.channels.size(); ++c) is_rotation_[j.first_channel + c] = is_rotation(j.channels[c]) ? 1 : 0;
@@ -166,7 +235,7 @@ SegmentInterpolator::SegmentInterpolator(const Motion& motion, const Reconstruct
   plain_linear_ = slerp_joints_.empty() && !options.unwrap_angles;
 }
 
-void SegmentInterpolator::set_segment(std::size_t a, std::size_t b) {
+void detail::SegmentInterpolator::set_segment(std::size_t a, std::size_t b) {
   assert(a < b && b < motion_.frames);
   a_ = a;
   b_ = b;
@@ -177,17 +246,17 @@ void SegmentInterpolator::set_segment(std::size_t a, std::size_t b) {
   }
   if (options_.interpolation != Interpolation::kCubic) return;
   for (std::size_t s = 0; s < slerp_joints_.size(); ++s) {
-    end_tangents_[s] = {rotation_tangent(motion_, *slerp_joints_[s].joint, a),
-                        rotation_tangent(motion_, *slerp_joints_[s].joint, b)};
+    end_tangents_[s] = {detail::rotation_tangent(motion_, *slerp_joints_[s].joint, a),
+                        detail::rotation_tangent(motion_, *slerp_joints_[s].joint, b)};
   }
   for (std::size_t c = 0; c < tangent_a_.size(); ++c) {
     if (slerped_[c]) continue;
-    tangent_a_[c] = channel_tangent(motion_, c, a);
-    tangent_b_[c] = channel_tangent(motion_, c, b);
+    tangent_a_[c] = detail::channel_tangent(motion_, c, a);
+    tangent_b_[c] = detail::channel_tangent(motion_, c, b);
   }
 }
 
-void SegmentInterpolator::frame(std::size_t offset, std::span<double> dst) const {
+void detail::SegmentInterpolator::frame(std::size_t offset, std::span<double> dst) const {
   assert(offset > 0 && a_ + offset < b_ && dst.size() == motion_.channels());
   const auto fa = motion_.frame(a_);
   const auto fb = motion_.frame(b_);
@@ -219,7 +288,7 @@ void SegmentInterpolator::frame(std::size_t offset, std::span<double> dst) const
   }
 }
 
-void SegmentInterpolator::cubic_frame(double t, std::span<double> dst) const {
+void detail::SegmentInterpolator::cubic_frame(double t, std::span<double> dst) const {
   const auto fa = motion_.frame(a_);
   const auto fb = motion_.frame(b_);
   const auto span = static_cast<double>(b_ - a_);
@@ -246,10 +315,13 @@ void SegmentInterpolator::cubic_frame(double t, std::span<double> dst) const {
   }
 }
 
-Motion reconstruct(const Motion& motion, std::span<const std::size_t> keys, const ReconstructOptions& options) {
-  assert(!keys.empty() && keys.front() == 0 && keys.back() + 1 == motion.frames);
+Result<Motion> reconstruct(const Motion& motion, std::span<const std::size_t> keys,
+                           const ReconstructOptions& options) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
+  if (motion.frames == 0) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "motion has no frames");
+  if (auto ok = check_keys(keys, motion.frames); !ok) return std::unexpected(ok.error());
   Motion out = motion;  // key frames are the original's; the others are overwritten below
-  SegmentInterpolator segment(motion, options);
+  detail::SegmentInterpolator segment(motion, options);
   for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
     segment.set_segment(keys[k], keys[k + 1]);
     for (std::size_t f = keys[k] + 1; f < keys[k + 1]; ++f) segment.frame(f - keys[k], out.frame(f));

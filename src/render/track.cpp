@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "../kinematics/fk_kernels.h"
 #include "keypose/kinematics.h"
 #include "keypose/render.h"
 #include "sides.h"
@@ -66,7 +67,9 @@ Pose rest_pose(const Skeleton& skeleton) {
     j.channels.clear();
     j.first_channel = 0;
   }
-  return forward_kinematics(bare, std::span<const double>{});
+  Pose pose;
+  detail::forward_kinematics(bare, std::span<const double>{}, pose);
+  return pose;
 }
 
 // The best of four quarter turns for a facing direction (fx, fz) in the drawn horizontal plane:
@@ -140,7 +143,7 @@ Facing motion_facing(const Motion& motion, UpAxis up) {
   for (std::size_t s = 0; s < samples; ++s) {
     // Evenly spaced over the motion, first and last frame included.
     const std::size_t f = samples == 1 ? 0 : s * (motion.frames - 1) / (samples - 1);
-    forward_kinematics(motion.skeleton, motion.frame(f), pose);
+    detail::forward_kinematics(motion.skeleton, motion.frame(f), pose);
     double lx = 0.0;
     double lz = 0.0;
     for (const auto& [l, r] : pairs) {
@@ -365,7 +368,7 @@ PoseTrack pose_track(const Motion& motion, const ProgressFn& progress, UpAxis up
   Pose pose;
   constexpr std::size_t kProgressEvery = 256;
   for (std::size_t f = 0; f < motion.frames; ++f) {
-    forward_kinematics(skeleton, motion.frame(f), pose);
+    detail::forward_kinematics(skeleton, motion.frame(f), pose);
     Vec3* out = track.points.data() + f * track.points_per_frame;
     for (const Vec3& p : pose.joints) *out++ = to_drawing(up, p);
     for (const Vec3& p : pose.end_sites) *out++ = to_drawing(up, p);

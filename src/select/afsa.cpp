@@ -208,6 +208,7 @@ class FishSwarm {
 
 Result<KeySelection> select_afsa(const FeatureMatrix& features, std::size_t key_count, const AfsaOptions& o) {
   const std::size_t n = features.rows;
+  if (auto ok = check_features(features); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   if (o.swarm_size == 0 || !(o.crowd_factor > 0.0 && o.crowd_factor <= 1.0) || !(o.visual_scale > 0.0) ||
       !(o.step_ratio > 0.0) || !(o.variance_kept > 0.0 && o.variance_kept <= 1.0)) {

@@ -23,7 +23,8 @@ KeySelection run_steps(const FeatureMatrix& features, double alpha) {
   // similarity m drops below alpha becomes a key and the new current key, and the comparison
   // goes on from the frame after it.
   for (std::size_t r = 1; r < features.rows; ++r) {
-    const double m = cosine_similarity(features.row(current), features.row(r));
+    // Two rows of one matrix have the same size: the similarity cannot fail.
+    const double m = *cosine_similarity(features.row(current), features.row(r));
     if (m < alpha) {
       sel.keys.push_back(r);
       current = r;
@@ -45,11 +46,13 @@ Result<KeySelection> select_cosine(const FeatureMatrix& features, const CosineOp
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("alpha must be in (-1, 1), got {}", options.alpha));
   }
+  if (auto ok = check_features(features); !ok) return std::unexpected(ok.error());
   if (auto ok = check_frame_count(features.rows); !ok) return std::unexpected(ok.error());
   return run_steps(features, options.alpha);
 }
 
 Result<KeySelection> select_cosine_count(const FeatureMatrix& features, std::size_t key_count) {
+  if (auto ok = check_features(features); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(features.rows, key_count); !ok) return std::unexpected(ok.error());
   // Bisection on alpha: lo gives too few keys, hi too many (or exactly enough). The count is only
   // roughly monotone in alpha, so every tried alpha is remembered and the nearest count wins.

@@ -5,7 +5,10 @@
 // priority queue of segments): RDP with any tolerance keeps exactly the frames this order picks
 // before the largest remaining distance falls below the tolerance.
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <queue>
 #include <vector>
@@ -59,8 +62,17 @@ Segment farthest(std::span<const double> pts, std::size_t dims, std::size_t i, s
 
 }  // namespace
 
-std::vector<std::size_t> rdp_split_order(std::span<const double> points, std::size_t rows, std::size_t dims,
-                                         std::size_t key_count, double* last_split_distance) {
+Result<std::vector<std::size_t>> rdp_split_order(std::span<const double> points, std::size_t rows,
+                                                 std::size_t dims, std::size_t key_count,
+                                                 double* last_split_distance) {
+  if (auto ok = check_key_budget(rows, key_count); !ok) return std::unexpected(ok.error());
+  if (dims != 0 && rows > std::numeric_limits<std::size_t>::max() / dims) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("rows x dims ({} x {}) is too large", rows, dims));
+  }
+  if (points.size() != rows * dims) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("points holds {} values, not rows x dims = {} x {}", points.size(), rows, dims));
+  }
   std::vector<char> is_key(rows, 0);
   is_key[0] = 1;
   is_key[rows - 1] = 1;
@@ -86,11 +98,14 @@ std::vector<std::size_t> rdp_split_order(std::span<const double> points, std::si
 }
 
 Result<KeySelection> select_curve(const FeatureMatrix& features, std::size_t key_count) {
+  if (auto ok = check_features(features); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(features.rows, key_count); !ok) return std::unexpected(ok.error());
   KeySelection sel;
   sel.method = "curve";
   double tolerance = 0.0;
-  sel.keys = rdp_split_order(features.values, features.rows, features.dims, key_count, &tolerance);
+  auto keys = rdp_split_order(features.values, features.rows, features.dims, key_count, &tolerance);
+  if (!keys) return std::unexpected(keys.error());
+  sel.keys = std::move(*keys);
   sel.params = {{"keys", static_cast<double>(sel.keys.size())}, {"tolerance", tolerance}};
   return sel;
 }

@@ -24,9 +24,10 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
   const Motion& motion = input.motion;
   const double inf = std::numeric_limits<double>::infinity();
   auto cost = [&](std::size_t p, std::size_t, std::size_t q) {
-    const Motion original = slice_frames(motion, p, q - p + 1);
+    // p < q < motion.frames and the motion was checked (select_max_error): neither can fail.
+    const Motion original = *slice_frames(motion, p, q - p + 1);
     const std::size_t keys[2] = {0, q - p};
-    const Motion rebuilt = reconstruct(original, keys, input.reconstruct);
+    const Motion rebuilt = *reconstruct(original, keys, input.reconstruct);
     const double c = max_position_error_cm(original, rebuilt, 1, q - p - 1, input.unit_cm, budget.max_cm);
     return c > budget.max_cm ? inf : c;
   };
@@ -60,13 +61,14 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", input.unit_cm));
   }
   const Motion& motion = input.motion;
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_frame_count(motion.frames); !ok) return std::unexpected(ok.error());
   if (find_selector(method) == nullptr) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("unknown method \"{}\" (known: {})", method, selector_names()));
   }
   auto measure = [&](const KeySelection& sel) {
-    const Motion rebuilt = reconstruct(motion, sel.keys, input.reconstruct);
+    const Motion rebuilt = *reconstruct(motion, sel.keys, input.reconstruct);  // a selector's keys: valid
     return max_position_error_cm(motion, rebuilt, 0, motion.frames - 1, input.unit_cm,
                                  std::numeric_limits<double>::infinity());
   };

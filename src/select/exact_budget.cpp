@@ -53,6 +53,8 @@
 #include <vector>
 
 #include "../metrics/lane_distance.h"
+#include "../kinematics/fk_kernels.h"
+#include "../reconstruct/segment_interpolator.h"
 #include "keypose/kinematics.h"
 
 namespace keypose::detail {
@@ -156,7 +158,7 @@ class Budget {
       hermite_tangent_.resize(n_ * hermite_cols_.size());
       for (std::size_t f = 0; f < n_; ++f) {
         for (std::size_t c = 0; c < hermite_cols_.size(); ++c)
-          hermite_tangent_[f * hermite_cols_.size() + c] = channel_tangent(m_, hermite_cols_[c], f);
+          hermite_tangent_[f * hermite_cols_.size() + c] = detail::channel_tangent(m_, hermite_cols_[c], f);
       }
       hermite_eps_ = position_eps();
     }
@@ -530,6 +532,7 @@ class Budget {
 };
 
 Result<void> check_options(const Motion& motion, const ExactBudgetOptions& o) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return ok;
   if (auto ok = check_frame_count(motion.frames); !ok) return ok;
   const auto bad = [](double v) { return !std::isfinite(v) || v < 0.0; };
   if (bad(o.max_cm)) {
@@ -661,9 +664,10 @@ Result<KeySelection> select_fewest_keys_within(const Motion& analysed, const Exa
   std::reverse(sel.keys.begin(), sel.keys.end());
 
   // The bounds as position_error measures them on the whole reconstruction.
-  const Motion rebuilt = reconstruct(analysed, sel.keys, options.reconstruct);
+  auto rebuilt = reconstruct(analysed, sel.keys, options.reconstruct);
+  if (!rebuilt) return std::unexpected(rebuilt.error());
   auto measured =
-      position_error(analysed, rebuilt, {.unit_cm = options.unit_cm, .angles = options.max_deg > 0.0});
+      position_error(analysed, *rebuilt, {.unit_cm = options.unit_cm, .angles = options.max_deg > 0.0});
   if (!measured) return std::unexpected(measured.error());
   std::size_t tested = 0;
   std::size_t posed = 0;

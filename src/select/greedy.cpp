@@ -16,6 +16,7 @@ namespace keypose {
 
 Result<KeySelection> select_greedy(const Motion& motion, std::size_t key_count) {
   const std::size_t n = motion.frames;
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   KeySelection sel;

@@ -29,6 +29,7 @@ double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x
 Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOptions& options) {
   const std::size_t n = features.rows;
   const std::size_t dims = features.dims;
+  if (auto ok = check_features(features); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, options.key_count); !ok) return std::unexpected(ok.error());
   const std::size_t k = options.key_count - 1;
   const double* x = features.values.data();

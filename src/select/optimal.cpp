@@ -38,6 +38,7 @@ double detail::linear_segment_cost(const Motion& motion, std::size_t i, std::siz
 
 Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count) {
   const std::size_t n = motion.frames;
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   const std::size_t nk = key_count;

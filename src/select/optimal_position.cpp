@@ -23,6 +23,7 @@
 // over the threads); the DP update is serial, so the result does not depend on the threads.
 
 #include <algorithm>
+#include <cassert>
 #include <array>
 #include <barrier>
 #include <cmath>
@@ -33,11 +34,18 @@
 #include <optional>
 #include <vector>
 
+#include "../kinematics/fk_kernels.h"
+#include "../reconstruct/segment_interpolator.h"
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
 #include "key_path.h"
 
 namespace keypose {
+
+using detail::fk_lanes_scratch_size;
+using detail::forward_kinematics_lanes;
+using detail::kFkLanes;
+using detail::SegmentInterpolator;
 
 namespace {
 
@@ -56,7 +64,9 @@ class PositionSegmentCost {
   PositionSegmentCost(const Motion& motion, const ReconstructOptions& options)
       : motion_(motion), options_(options), channels_(motion.channels()),
         joints_(motion.skeleton.joints.size()), points_(fk_point_count(motion.skeleton)) {
-    world_positions(motion, original_);
+    // The callers checked the motion (check_motion): this cannot fail.
+    [[maybe_unused]] const auto posed = world_positions(motion, original_);
+    assert(posed);
   }
 
   // Per-thread buffers, so that operator() allocates nothing.
@@ -193,7 +203,11 @@ void refine_keys(const PositionSegmentCost& cost, std::vector<std::size_t>& keys
 
 }  // namespace
 
-double position_objective(const Motion& motion, std::span<const std::size_t> keys, const ReconstructOptions& reconstruct) {
+Result<double> position_objective(const Motion& motion, std::span<const std::size_t> keys,
+                                  const ReconstructOptions& reconstruct) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
+  if (motion.frames == 0) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "motion has no frames");
+  if (auto ok = check_keys(keys, motion.frames); !ok) return std::unexpected(ok.error());
   const PositionSegmentCost cost(motion, reconstruct);
   auto s = cost.make_scratch();
   return objective_of(cost, keys, s);
@@ -202,6 +216,7 @@ double position_objective(const Motion& motion, std::span<const std::size_t> key
 Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t key_count,
                                              const OptimalPositionOptions& options) {
   const std::size_t n = motion.frames;
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   if (!(options.unit_cm > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", options.unit_cm));

@@ -134,12 +134,18 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
 
   t0 = std::chrono::steady_clock::now();
   ex.reconstruct = options.reconstruct;
-  ex.reconstructed = reconstruct(ex.analysed, ex.selection.keys, options.reconstruct);
+  auto reconstructed = reconstruct(ex.analysed, ex.selection.keys, options.reconstruct);
+  if (!reconstructed) return std::unexpected(reconstructed.error());
+  ex.reconstructed = std::move(*reconstructed);
   ex.timing.reconstruct_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  ex.paper_E = paper_error(ex.analysed, ex.reconstructed);
-  ex.feature_E = feature_error(ex.analysed, ex.reconstructed, ex.features);
+  auto paper_E = paper_error(ex.analysed, ex.reconstructed);
+  if (!paper_E) return std::unexpected(paper_E.error());
+  auto feature_E = feature_error(ex.analysed, ex.reconstructed, ex.features);
+  if (!feature_E) return std::unexpected(feature_E.error());
+  ex.paper_E = *paper_E;
+  ex.feature_E = *feature_E;
   ex.timing.metrics_ms = ms_since(t0);
 
   if (options.measure.position) {
@@ -176,7 +182,9 @@ Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& opti
   const auto t_total = std::chrono::steady_clock::now();
   auto ex = prepare(motion, options);
   if (!ex) return ex;
-  ex->analysed = slice_frames(motion, ex->first_frame, motion.frames - ex->first_frame);
+  auto analysed = slice_frames(motion, ex->first_frame, motion.frames - ex->first_frame);
+  if (!analysed) return std::unexpected(analysed.error());
+  ex->analysed = std::move(*analysed);
   return run_stages(std::move(*ex), options, t_total);
 }
 

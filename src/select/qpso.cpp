@@ -56,6 +56,7 @@ void decode(const std::vector<double>& z, std::size_t n, std::vector<char>& take
 
 Result<KeySelection> select_qpso(const Motion& motion, std::size_t key_count, const QpsoOptions& o) {
   const std::size_t n = motion.frames;
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   if (o.swarm_size == 0 || !(o.beta_start > 0.0) || !(o.beta_end > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,

@@ -163,6 +163,7 @@ std::size_t fill_by_insertion(const std::vector<double>& x, std::size_t n, std::
 Result<KeySelection> select_saliency(const FeatureMatrix& features, std::optional<std::size_t> key_count,
                                      const SaliencyOptions& options) {
   const std::size_t n = features.rows;
+  if (auto ok = check_features(features); !ok) return std::unexpected(ok.error());
   if (auto ok = key_count ? check_key_budget(n, *key_count) : check_frame_count(n); !ok) {
     return std::unexpected(ok.error());
   }

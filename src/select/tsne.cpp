@@ -169,8 +169,9 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
   if (n < 2) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("t-SNE needs at least 2 points, got {}", n));
   }
-  if (points.size() != n * dims) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "t-SNE: points.size() must be rows * dims");
+  if ((dims != 0 && n > std::numeric_limits<std::size_t>::max() / dims) || points.size() != n * dims) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("t-SNE: points holds {} values, not rows x dims = {} x {}", points.size(), n, dims));
   }
   if (!(options.perplexity > 0.0) || !(options.theta >= 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "t-SNE: perplexity must be > 0 and theta >= 0");
@@ -327,13 +328,16 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
 }
 
 Result<KeySelection> select_tsne(const FeatureMatrix& features, std::size_t key_count, const TsneOptions& options) {
+  if (auto ok = check_features(features); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(features.rows, key_count); !ok) return std::unexpected(ok.error());
   auto emb = tsne_embed(features.values, features.rows, features.dims, options);
   if (!emb) return std::unexpected(emb.error());
   KeySelection sel;
   sel.method = "tsne";
   double tolerance = 0.0;
-  sel.keys = rdp_split_order(emb->xy, emb->rows, 2, key_count, &tolerance);
+  auto keys = rdp_split_order(emb->xy, emb->rows, 2, key_count, &tolerance);
+  if (!keys) return std::unexpected(keys.error());
+  sel.keys = std::move(*keys);
   sel.params = {{"keys", static_cast<double>(sel.keys.size())},
                 {"perplexity", emb->perplexity},
                 {"seed", static_cast<double>(options.seed)},

@@ -1,0 +1,65 @@
+#pragma once
+// The interpolation kernels of reconstruct(), unchecked: the optimal and exact-budget selectors
+// rebuild every candidate segment frame by frame through them. The public, checked entries are
+// reconstruct, rotation_tangent and channel_tangent (keypose/reconstruct.h); a caller here has
+// checked its motion (check_motion) and keys first.
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "keypose/kinematics.h"
+#include "keypose/motion.h"
+#include "keypose/reconstruct.h"
+
+namespace keypose::detail {
+
+/// rotation_tangent without its checks. Preconditions: the motion passes check_motion, frame <
+/// motion.frames, the joint's channels are columns of the motion.
+Quat rotation_tangent(const Motion& motion, const Joint& joint, std::size_t frame) noexcept;
+/// channel_tangent without its checks. Preconditions: column < motion.channels(), frame <
+/// motion.frames.
+double channel_tangent(const Motion& motion, std::size_t column, std::size_t frame) noexcept;
+
+/// The frames between two keys, rebuilt one at a time into caller storage exactly as
+/// reconstruct() rebuilds them (reconstruct() is built on it): for callers that try many
+/// segments without building whole motions (optimal --objective position). Holds a reference to
+/// the motion, which must outlive it and pass check_motion; one instance per thread.
+class SegmentInterpolator {
+ public:
+  SegmentInterpolator(const Motion& motion, const ReconstructOptions& options);
+  /// Starts the segment between key frames a < b < motion.frames (their rotations, for slerp,
+  /// are computed here).
+  void set_segment(std::size_t a, std::size_t b);
+  /// Writes frame a + offset (0 < offset < b - a) of the current segment into out, which holds
+  /// motion.channels() values.
+  void frame(std::size_t offset, std::span<double> out) const;
+
+ private:
+  void cubic_frame(double t, std::span<double> out) const;
+  struct SlerpJoint {
+    const Joint* joint;
+    std::array<std::size_t, 3> cols;
+    EulerOrder order;
+    int axes = 3;  // 3: Euler order; 1 (cubic only): a single rotation channel about axis single_axis
+    int single_axis = 0;
+  };
+  const Motion& motion_;
+  ReconstructOptions options_;
+  // Per channel, one byte each (a std::vector<bool> bit test per value kept frame() from being
+  // vectorised): a rotation channel; written by a slerp joint.
+  std::vector<unsigned char> is_rotation_;
+  std::vector<unsigned char> slerped_;
+  bool plain_linear_ = true;  // every channel linear, none unwrapped: frame() is one plain loop
+  std::vector<SlerpJoint> slerp_joints_;
+  std::vector<std::pair<Quat, Quat>> ends_;  // per slerp joint: rotation at a and at b
+  std::vector<std::pair<Quat, Quat>> end_tangents_;  // cubic, per slerp joint: tangent at a and b
+  std::vector<double> tangent_a_;  // cubic, per channel: tangent at a and at b
+  std::vector<double> tangent_b_;
+  std::size_t a_ = 0;
+  std::size_t b_ = 0;
+};
+
+}  // namespace keypose::detail
