@@ -43,7 +43,7 @@ const Kick& kick() {
     }
     Kick out;
     const std::size_t first = first_analysed_frame(loaded->motion, false);
-    out.motion = slice_frames(loaded->motion, first, loaded->motion.frames - first);
+    out.motion = slice_frames(loaded->motion, first, loaded->motion.frames - first).value();
     std::vector<std::size_t> rows(out.motion.frames);
     for (std::size_t r = 0; r < rows.size(); ++r) rows[r] = r;
     out.features = extract_features(out.motion, rows).value();

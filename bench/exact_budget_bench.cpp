@@ -41,7 +41,7 @@ const Motion& analysed(const std::string& name) {
     std::exit(1);
   }
   const std::size_t first = first_analysed_frame(loaded->motion, false);
-  return cache.emplace(name, slice_frames(loaded->motion, first, loaded->motion.frames - first))
+  return cache.emplace(name, slice_frames(loaded->motion, first, loaded->motion.frames - first).value())
       .first->second;
 }
 

@@ -62,7 +62,7 @@ const Corpus& corpus() {
       k.texts.push_back(std::move(*text));
       k.names.push_back(f.filename().string());
       const std::size_t first = first_analysed_frame(*m, false);
-      Motion a = slice_frames(*m, first, m->frames - first);
+      Motion a = slice_frames(*m, first, m->frames - first).value();
       std::vector<std::size_t> rows(a.frames);
       for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i;
       auto fm = extract_features(a, rows);
@@ -71,7 +71,7 @@ const Corpus& corpus() {
         std::fprintf(stderr, "pipeline_bench: %s\n", sel.error().located_message().c_str());
         std::exit(1);
       }
-      k.reconstructed.push_back(reconstruct(a, sel->keys));
+      k.reconstructed.push_back(reconstruct(a, sel->keys).value());
       k.keys.push_back(sel->keys);
       k.features.push_back(std::move(*fm));
       k.analysed.push_back(std::move(a));
@@ -118,7 +118,7 @@ void BM_TposeAndSlice(benchmark::State& state) {
   for (auto _ : state) {
     for (const Motion& m : c.motions) {
       const std::size_t first = first_analysed_frame(m, false);
-      Motion a = slice_frames(m, first, m.frames - first);
+      Motion a = slice_frames(m, first, m.frames - first).value();
       benchmark::DoNotOptimize(a);
     }
   }
@@ -156,7 +156,7 @@ void BM_Reconstruct(benchmark::State& state) {
   const Corpus& c = corpus();
   for (auto _ : state) {
     for (std::size_t i = 0; i < c.analysed.size(); ++i) {
-      auto r = reconstruct(c.analysed[i], c.keys[i]);
+      auto r = reconstruct(c.analysed[i], c.keys[i]).value();
       benchmark::DoNotOptimize(r);
     }
   }
@@ -168,8 +168,8 @@ void BM_Metrics(benchmark::State& state) {
   const Corpus& c = corpus();
   for (auto _ : state) {
     for (std::size_t i = 0; i < c.analysed.size(); ++i) {
-      double e = paper_error(c.analysed[i], c.reconstructed[i]);
-      double f = feature_error(c.analysed[i], c.reconstructed[i], c.features[i]);
+      double e = paper_error(c.analysed[i], c.reconstructed[i]).value();
+      double f = feature_error(c.analysed[i], c.reconstructed[i], c.features[i]).value();
       benchmark::DoNotOptimize(e);
       benchmark::DoNotOptimize(f);
     }

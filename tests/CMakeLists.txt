@@ -14,6 +14,7 @@ target_compile_definitions(keypose_test_support INTERFACE
 # One executable per test file, so one stage's tests build and fail on their own.
 # One file per line, sorted; a new test file is added here.
 set(KEYPOSE_TEST_SOURCES
+  api_arguments_test.cpp
   asf_amc_errors_test.cpp
   asf_amc_test.cpp
   asf_bvh_cross_test.cpp

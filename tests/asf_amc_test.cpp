@@ -167,7 +167,7 @@ void expect_motion_matches_acclaim(const AsfSkeleton& s, const AmcMotion& amc, c
   ASSERT_EQ(m.skeleton.joints.size(), s.bones.size() + 1);
   double worst = 0;
   for (std::size_t f = 0; f < m.frames; ++f) {
-    const Pose pose = forward_kinematics(m.skeleton, m.frame(f));
+    const Pose pose = forward_kinematics(m.skeleton, m.frame(f)).value();
     const AcclaimPose ref = acclaim_pose(s, amc, f);
     for (std::size_t j = 0; j < ref.start.size(); ++j) worst = std::max(worst, dist(pose.joints[j], ref.start[j]));
     std::size_t site = 0;

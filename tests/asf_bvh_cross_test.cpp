@@ -145,8 +145,8 @@ double worst_difference(const Pair& p, bool with_cgspeed_offsets, bool only_unaf
   }
   double worst = 0;
   for (std::size_t f = 0; f < p.amc.frames; ++f) {
-    const Pose a = forward_kinematics(ours, p.amc.frame(f));
-    const Pose b = forward_kinematics(p.bvh.skeleton, p.bvh.frame(f + 1));
+    const Pose a = forward_kinematics(ours, p.amc.frame(f)).value();
+    const Pose b = forward_kinematics(p.bvh.skeleton, p.bvh.frame(f + 1)).value();
     std::size_t site = 0;
     for (std::size_t j = 0; j < ours.joints.size(); ++j) {
       const std::size_t k = p.bvh_index[j];

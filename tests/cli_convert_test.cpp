@@ -20,8 +20,8 @@ namespace keypose {
 namespace {
 
 double worst_position_difference(const Motion& a, const Motion& b) {
-  const std::vector<Vec3> pa = world_positions(a);
-  const std::vector<Vec3> pb = world_positions(b);
+  const std::vector<Vec3> pa = world_positions(a).value();
+  const std::vector<Vec3> pb = world_positions(b).value();
   EXPECT_EQ(pa.size(), pb.size());
   double worst = 0;
   for (std::size_t i = 0; i < std::min(pa.size(), pb.size()); ++i) {

@@ -162,7 +162,7 @@ TEST(CliSimilarity, MatrixMatchesLibrary) {
   for (std::size_t a = 0; a < 4; ++a) {
     EXPECT_DOUBLE_EQ(j["matrix"][a][a].get<double>(), 1.0);
     for (std::size_t b = 0; b < 4; ++b) {
-      EXPECT_DOUBLE_EQ(j["matrix"][a][b].get<double>(), cosine_similarity(fm->row(a), fm->row(b)));
+      EXPECT_DOUBLE_EQ(j["matrix"][a][b].get<double>(), cosine_similarity(fm->row(a), fm->row(b)).value());
       EXPECT_DOUBLE_EQ(j["matrix"][a][b].get<double>(), j["matrix"][b][a].get<double>());
     }
   }

@@ -72,7 +72,7 @@ struct Measure {
 
 Measure measure(const Motion& m, const std::vector<std::size_t>& keys, const ReconstructOptions& r,
                 double unit_cm) {
-  auto e = position_error(m, reconstruct(m, keys, r), {.unit_cm = unit_cm, .angles = true});
+  auto e = position_error(m, reconstruct(m, keys, r).value(), {.unit_cm = unit_cm, .angles = true});
   EXPECT_TRUE(e.has_value());
   if (!e) return {};
   return {e->max_cm, e->angle_max_deg, e->mean_cm};
@@ -439,7 +439,7 @@ TEST(ExactBudgetData, NeverMoreKeysThanGreedyOnEveryCmuFile) {
     ASSERT_TRUE(exact.has_value()) << row.file;
     ASSERT_TRUE(greedy.has_value()) << row.file;
     EXPECT_LE(exact->keys.size(), greedy->keys.size()) << row.file;
-    auto e = position_error(ex->analysed, reconstruct(ex->analysed, exact->keys));
+    auto e = position_error(ex->analysed, reconstruct(ex->analysed, exact->keys).value());
     ASSERT_TRUE(e.has_value());
     EXPECT_LE(e->max_cm, 2.0) << row.file;
     EXPECT_EQ(param(*exact, "measured_max_cm"), e->max_cm) << row.file;

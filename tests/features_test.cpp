@@ -97,14 +97,14 @@ TEST(Cosine, ValuesAndZeroVectors) {
   const std::vector<double> c{-3, 0, 0};
   const std::vector<double> d{2, 2, 0};
   const std::vector<double> zero{0, 0, 0};
-  EXPECT_DOUBLE_EQ(cosine_similarity(a, a), 1.0);
-  EXPECT_DOUBLE_EQ(cosine_similarity(a, b), 0.0);
-  EXPECT_DOUBLE_EQ(cosine_similarity(a, c), -1.0);
-  EXPECT_NEAR(cosine_similarity(a, d), std::sqrt(0.5), 1e-15);
-  EXPECT_EQ(cosine_similarity(zero, zero), 1.0);
-  EXPECT_EQ(cosine_similarity(zero, a), 0.0);
-  EXPECT_EQ(cosine_similarity(a, zero), 0.0);
-  EXPECT_FALSE(std::isnan(cosine_similarity(zero, zero)));
+  EXPECT_DOUBLE_EQ(cosine_similarity(a, a).value(), 1.0);
+  EXPECT_DOUBLE_EQ(cosine_similarity(a, b).value(), 0.0);
+  EXPECT_DOUBLE_EQ(cosine_similarity(a, c).value(), -1.0);
+  EXPECT_NEAR(cosine_similarity(a, d).value(), std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(cosine_similarity(zero, zero).value(), 1.0);
+  EXPECT_EQ(cosine_similarity(zero, a).value(), 0.0);
+  EXPECT_EQ(cosine_similarity(a, zero).value(), 0.0);
+  EXPECT_FALSE(std::isnan(cosine_similarity(zero, zero).value()));
 }
 
 struct PresetCase {

@@ -85,7 +85,7 @@ Extraction extract(const Motion& motion, Interpolation interpolation) {
 std::vector<std::vector<Vec3>> rebuilt_positions(const Extraction& ex) {
   std::vector<std::vector<Vec3>> out;
   for (std::size_t f = 0; f < ex.reconstructed.frames; ++f) {
-    Pose pose = forward_kinematics(ex.reconstructed.skeleton, ex.reconstructed.frame(f));
+    Pose pose = forward_kinematics(ex.reconstructed.skeleton, ex.reconstructed.frame(f)).value();
     for (Vec3& p : pose.joints) p = {p.x * kCmuUnitCm / 100, p.y * kCmuUnitCm / 100, p.z * kCmuUnitCm / 100};
     out.push_back(std::move(pose.joints));
   }

@@ -138,7 +138,7 @@ TEST(Gltf, CubicWritesCubicsplineWithTangentsPerSecond) {
   ASSERT_EQ(tr.size(), 3u * 3u * 3u);  // in-tangent, value, out-tangent per key
   const double unit_m = (2.54 / 0.45) / 100;
   // Key 1 (row 3): central difference of Xposition, per second.
-  const double expect = channel_tangent(m, 0, 3) * unit_m / m.frame_time;
+  const double expect = channel_tangent(m, 0, 3).value() * unit_m / m.frame_time;
   EXPECT_NEAR(tr[9 + 0], expect, 1e-4 * std::abs(expect));
   EXPECT_NEAR(tr[9 + 6], expect, 1e-4 * std::abs(expect));
   EXPECT_NEAR(tr[9 + 3], m.frame(3)[0] * unit_m, 1e-6);
@@ -216,13 +216,13 @@ TEST(Cubic, KeysExactAndPositionsLinearInTimeReproduced) {
     m.values[f * c + 6] = 5.0 * std::sin(0.2 * static_cast<double>(f));  // j0 Zrotation
   }
   const std::vector<std::size_t> keys{0, 7, 20};
-  const Motion r = reconstruct(m, keys, with(Interpolation::kCubic));
+  const Motion r = reconstruct(m, keys, with(Interpolation::kCubic)).value();
   for (std::size_t k : keys)
     for (std::size_t d = 0; d < c; ++d) EXPECT_EQ(r.frame(k)[d], m.frame(k)[d]);
   // Central (and one-sided) differences of a linear channel are its slope: Hermite is exact.
   for (std::size_t f = 0; f < m.frames; ++f) EXPECT_NEAR(r.frame(f)[0], m.frame(f)[0], 1e-12) << f;
   // The rotation follows the sine closer than linear interpolation does.
-  const Motion lin = reconstruct(m, keys, with(Interpolation::kSlerp));
+  const Motion lin = reconstruct(m, keys, with(Interpolation::kSlerp)).value();
   double cubic_err = 0;
   double slerp_err = 0;
   for (std::size_t f = 0; f < m.frames; ++f) {
@@ -234,22 +234,22 @@ TEST(Cubic, KeysExactAndPositionsLinearInTimeReproduced) {
 
 TEST(Cubic, ASegmentDependsOnlyOnItsTwoKeys) {
   const Motion m = small_motion();
-  const Motion a = reconstruct(m, std::vector<std::size_t>{0, 3, 6}, with(Interpolation::kCubic));
-  const Motion b = reconstruct(m, std::vector<std::size_t>{0, 3, 4, 6}, with(Interpolation::kCubic));
+  const Motion a = reconstruct(m, std::vector<std::size_t>{0, 3, 6}, with(Interpolation::kCubic)).value();
+  const Motion b = reconstruct(m, std::vector<std::size_t>{0, 3, 4, 6}, with(Interpolation::kCubic)).value();
   for (std::size_t f = 0; f <= 3; ++f)
     for (std::size_t d = 0; d < m.channels(); ++d) EXPECT_EQ(a.frame(f)[d], b.frame(f)[d]);
 }
 
 TEST(Cubic, TangentsAreCentralDifferencesOneSidedAtTheEnds) {
   const Motion m = small_motion();
-  EXPECT_DOUBLE_EQ(channel_tangent(m, 2, 0), m.frame(1)[2] - m.frame(0)[2]);
-  EXPECT_DOUBLE_EQ(channel_tangent(m, 2, 3), 0.5 * (m.frame(4)[2] - m.frame(2)[2]));
-  EXPECT_DOUBLE_EQ(channel_tangent(m, 2, 6), m.frame(6)[2] - m.frame(5)[2]);
+  EXPECT_DOUBLE_EQ(channel_tangent(m, 2, 0).value(), m.frame(1)[2] - m.frame(0)[2]);
+  EXPECT_DOUBLE_EQ(channel_tangent(m, 2, 3).value(), 0.5 * (m.frame(4)[2] - m.frame(2)[2]));
+  EXPECT_DOUBLE_EQ(channel_tangent(m, 2, 6).value(), m.frame(6)[2] - m.frame(5)[2]);
   // hermite_rotation at the ends is the key rotation.
   const Quat q0 = joint_rotation(m.skeleton.joints[1], m.frame(0));
   const Quat q1 = joint_rotation(m.skeleton.joints[1], m.frame(6));
-  const Quat m0 = rotation_tangent(m, m.skeleton.joints[1], 0);
-  const Quat m1 = rotation_tangent(m, m.skeleton.joints[1], 6);
+  const Quat m0 = rotation_tangent(m, m.skeleton.joints[1], 0).value();
+  const Quat m1 = rotation_tangent(m, m.skeleton.joints[1], 6).value();
   const Quat start = hermite_rotation(q0, m0, q1, m1, 0.0, 6.0);
   EXPECT_NEAR(angle_between_deg(start, q0), 0.0, 1e-6);
   EXPECT_NEAR(angle_between_deg(hermite_rotation(q0, m0, q1, m1, 1.0, 6.0), q1), 0.0, 1e-6);

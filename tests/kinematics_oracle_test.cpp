@@ -159,7 +159,7 @@ void compare_file(const std::filesystem::path& data, const std::string& rel) {
   ASSERT_EQ(oracle.channel_count(), sk.joints.size());
   ASSERT_EQ(oracle.key_count(), motion->frames);
 
-  const auto flat = world_positions(*motion);
+  const auto flat = world_positions(*motion).value();
   const std::size_t np = fk_point_count(sk);
   const std::size_t n = motion->frames;
   const std::vector<std::size_t> frames = {0, 1, n / 3, n / 2, (2 * n) / 3, n - 1};

@@ -1,6 +1,8 @@
 // Rotations and forward kinematics against poses computed by hand (docs/conventions.md).
 #include <gtest/gtest.h>
 
+#include "../src/kinematics/fk_kernels.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -140,7 +142,7 @@ TEST(KinematicsHand, AllOrdersNinetyDegrees) {
   const std::vector<double> frame = {90, 90, 90};
   for (const auto& c : cases) {
     const Skeleton sk = one_joint(c.order, {1, 2, 3});
-    const Pose pose = forward_kinematics(sk, frame);
+    const Pose pose = forward_kinematics(sk, frame).value();
     ASSERT_EQ(pose.joints.size(), 1u);
     ASSERT_EQ(pose.end_sites.size(), 1u);
     expect_vec(pose.joints[0], {0, 0, 0}, euler_order_name(c.order));
@@ -162,7 +164,7 @@ TEST(KinematicsHand, AllOrdersMixedAngles) {
   const std::vector<double> frame = {90, 30, 0};
   for (const auto& cs : cases) {
     const Skeleton sk = one_joint(cs.order, {1, 2, 3});
-    const Pose pose = forward_kinematics(sk, frame);
+    const Pose pose = forward_kinematics(sk, frame).value();
     expect_vec(pose.end_sites[0], cs.want, euler_order_name(cs.order));
     // The quaternion path agrees with the matrix path.
     const Quat q = joint_rotation(sk.joints[0], frame);
@@ -194,7 +196,7 @@ TEST(KinematicsHand, ChainComposesParentFirst) {
   leg.end_sites.push_back({0, 0, 5});  // no channels: inherits the root's rotation
   sk.joints = {root, child, leg};
   const std::vector<double> frame = {10, 20, 30, 90, 0, 0, 0, 0, 90};
-  const Pose pose = forward_kinematics(sk, frame);
+  const Pose pose = forward_kinematics(sk, frame).value();
   ASSERT_EQ(pose.joints.size(), 3u);
   ASSERT_EQ(pose.end_sites.size(), 2u);
   expect_vec(pose.joints[0], {10, 20, 30}, "root");
@@ -218,7 +220,7 @@ TEST(KinematicsHand, PositionChannelsReplaceOffset) {
   child.channels = {ChannelType::kYposition};
   child.first_channel = 3;
   sk.joints = {root, child};
-  const Pose pose = forward_kinematics(sk, std::vector<double>{1, 2, 3, -4});
+  const Pose pose = forward_kinematics(sk, std::vector<double>{1, 2, 3, -4}).value();
   expect_vec(pose.joints[0], {1, 2, 3}, "root");
   expect_vec(pose.joints[1], {8, -2, 12}, "child: x, z from OFFSET, y from the channel");
 }
@@ -234,7 +236,7 @@ TEST(KinematicsHand, RotationChannelsBeforePositions) {
       "MOTION\nFrames: 1\nFrame Time: 0.04\n90 0 0 5 -3 1 0 90 0\n";
   auto motion = parse_bvh(text, "inline.bvh");
   ASSERT_TRUE(motion.has_value()) << motion.error().message;
-  const Pose pose = forward_kinematics(motion->skeleton, motion->frame(0));
+  const Pose pose = forward_kinematics(motion->skeleton, motion->frame(0)).value();
   // Hips at the position channels (5,-3,1), turned Rz90. Spine: Rz90 (0,10,0) = (-10,0,0).
   expect_vec(pose.joints[0], {5, -3, 1}, "hips");
   expect_vec(pose.joints[1], {-5, -3, 1}, "spine");
@@ -255,7 +257,7 @@ TEST(KinematicsHand, FlatWorldPositionsMatchPose) {
       "-1 0.5 2 -33 12 170 5 -6 7 -120 45 9\n";
   auto motion = parse_bvh(text, "inline.bvh");
   ASSERT_TRUE(motion.has_value()) << motion.error().message;
-  const auto flat = world_positions(*motion);
+  const auto flat = world_positions(*motion).value();
   const std::size_t np = fk_point_count(motion->skeleton);
   ASSERT_EQ(np, 5u);
   ASSERT_EQ(flat.size(), 3 * np);
@@ -264,7 +266,7 @@ TEST(KinematicsHand, FlatWorldPositionsMatchPose) {
   expect_vec(flat[3], {1, 3, 0}, "B site rest");
   expect_vec(flat[4], {0, -2, 3}, "C site rest");
   for (std::size_t f = 0; f < 3; ++f) {
-    const Pose pose = forward_kinematics(motion->skeleton, motion->frame(f));
+    const Pose pose = forward_kinematics(motion->skeleton, motion->frame(f)).value();
     for (std::size_t j = 0; j < 3; ++j) expect_vec(flat[f * np + j], pose.joints[j], "joint");
     for (std::size_t e = 0; e < 2; ++e) expect_vec(flat[f * np + 3 + e], pose.end_sites[e], "site");
     // Bone lengths are preserved by rotation.
@@ -275,11 +277,11 @@ TEST(KinematicsHand, FlatWorldPositionsMatchPose) {
   // A chunk of frames gives the same values.
   std::vector<Vec3> chunk(2 * np);
   std::vector<Mat3> scratch;
-  world_positions(*motion, 1, 2, chunk, scratch);
+  world_positions(*motion, 1, 2, chunk, scratch).value();
   for (std::size_t i = 0; i < chunk.size(); ++i) expect_vec(chunk[i], flat[np + i], "chunk");
   // Local rotations: joint B of frame 1 is X40 Z50 Y60.
   std::vector<Quat> locals;
-  local_rotations(*motion, locals);
+  local_rotations(*motion, locals).value();
   ASSERT_EQ(locals.size(), 9u);
   const Quat want = euler_to_quat(EulerOrder::kXZY, {40, 50, 60});
   EXPECT_NEAR(std::abs(dot(locals[3 + 1], want)), 1.0, kTol);
@@ -299,27 +301,27 @@ TEST(KinematicsData, LanesMatchScalarOnEveryFile) {
     const std::size_t nj = sk.joints.size();
     std::vector<Vec3> points(fk_point_count(sk));
     std::vector<Mat3> rot(nj);
-    std::vector<double> out(nj * 3 * kFkLanes);
-    std::vector<double> scratch(fk_lanes_scratch_size(sk));
+    std::vector<double> out(nj * 3 * keypose::detail::kFkLanes);
+    std::vector<double> scratch(keypose::detail::fk_lanes_scratch_size(sk));
     double worst = 0.0;
     std::size_t compared = 0;
     // Lanes take frames f, f + 7, f + 14, ... so that neighbouring lanes differ.
     const std::size_t step = std::max<std::size_t>(1, motion->frames / 40);
     for (std::size_t f = 0; f < motion->frames; f += step) {
-      const std::size_t lanes = 1 + (f / step) % kFkLanes;
-      std::array<const double*, kFkLanes> frames{};
-      std::array<std::size_t, kFkLanes> index{};
+      const std::size_t lanes = 1 + (f / step) % keypose::detail::kFkLanes;
+      std::array<const double*, keypose::detail::kFkLanes> frames{};
+      std::array<std::size_t, keypose::detail::kFkLanes> index{};
       for (std::size_t l = 0; l < lanes; ++l) {
         index[l] = (f + 7 * l) % motion->frames;
         frames[l] = motion->frame(index[l]).data();
       }
-      forward_kinematics_lanes(sk, std::span(frames.data(), lanes), out, scratch);
-      for (std::size_t l = 0; l < kFkLanes; ++l) {
+      keypose::detail::forward_kinematics_lanes(sk, std::span(frames.data(), lanes), out, scratch);
+      for (std::size_t l = 0; l < keypose::detail::kFkLanes; ++l) {
         // Lanes beyond the count repeat the last frame.
-        forward_kinematics(sk, motion->frame(index[std::min(l, lanes - 1)]), points, rot);
+        keypose::detail::forward_kinematics(sk, motion->frame(index[std::min(l, lanes - 1)]), points, rot);
         for (std::size_t j = 0; j < nj; ++j) {
-          const double got[3] = {out[(j * 3) * kFkLanes + l], out[(j * 3 + 1) * kFkLanes + l],
-                                 out[(j * 3 + 2) * kFkLanes + l]};
+          const double got[3] = {out[(j * 3) * keypose::detail::kFkLanes + l], out[(j * 3 + 1) * keypose::detail::kFkLanes + l],
+                                 out[(j * 3 + 2) * keypose::detail::kFkLanes + l]};
           const double want[3] = {points[j].x, points[j].y, points[j].z};
           for (int a = 0; a < 3; ++a) {
             worst = std::max(worst, std::abs(got[a] - want[a]) / (1.0 + std::abs(want[a])));
@@ -346,7 +348,7 @@ TEST(KinematicsData, EveryFileKeepsBoneLengths) {
     auto motion = read_bvh(data / row.file);
     ASSERT_TRUE(motion.has_value()) << motion.error().message;
     const Skeleton& sk = motion->skeleton;
-    world_positions(*motion, flat);
+    world_positions(*motion, flat).value();
     const std::size_t np = fk_point_count(sk);
     ASSERT_EQ(flat.size(), motion->frames * np);
     double worst = 0.0;

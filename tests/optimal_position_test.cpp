@@ -44,7 +44,7 @@ Motion random_motion(std::size_t frames, int chain, std::uint64_t seed) {
 }
 
 double mean_cm(const Motion& m, const std::vector<std::size_t>& keys, const ReconstructOptions& r) {
-  auto e = position_error(m, reconstruct(m, keys, r));
+  auto e = position_error(m, reconstruct(m, keys, r).value());
   EXPECT_TRUE(e.has_value());
   return e ? e->mean_cm : -1.0;
 }
@@ -102,7 +102,7 @@ TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
       EXPECT_NEAR(param(*sel, "position_mean_cm"), got, 1e-9 * got + 1e-12);
       EXPECT_GE(param(*sel, "upper_bound_cm"), got * (1 - 1e-12));
       // The objective function agrees with position_error (sum over frames and joints, units).
-      const double objective = position_objective(m, sel->keys, r);
+      const double objective = position_objective(m, sel->keys, r).value();
       EXPECT_NEAR(objective * kCmuUnitCm / static_cast<double>(n * m.skeleton.joints.size()), got, 1e-9 * got + 1e-12);
     }
   }

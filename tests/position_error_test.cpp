@@ -127,7 +127,7 @@ TEST(MaxError, GreedyAndOptimalFindNoMoreThanTheKnownKeys) {
     auto sel = detail::select_max_error(input, method, SelectorOptions{}, budget);
     ASSERT_TRUE(sel.has_value()) << method;
     EXPECT_LE(sel->keys.size(), kKeys.size()) << method;
-    const Motion rebuilt = reconstruct(m, sel->keys);
+    const Motion rebuilt = reconstruct(m, sel->keys).value();
     auto e = position_error(m, rebuilt);
     ASSERT_TRUE(e.has_value());
     EXPECT_LT(e->max_cm, 1e-6) << method;
@@ -145,7 +145,7 @@ TEST(MaxError, GreedyAndOptimalFindNoMoreThanTheKnownKeys) {
 TEST(MaxError, MaxOverARangeEqualsPositionErrorsFrameMaxima) {
   const Motion m = keyed({0, 7, 13, 22}, 5);
   const std::size_t keys[] = {0, 22};
-  const Motion rebuilt = reconstruct(m, keys);
+  const Motion rebuilt = reconstruct(m, keys).value();
   auto e = position_error(m, rebuilt, {.unit_cm = 1.0});
   ASSERT_TRUE(e.has_value());
   const double inf = std::numeric_limits<double>::infinity();
@@ -175,7 +175,7 @@ TEST(MaxError, RealWalkStaysUnderTheBound) {
   for (const char* method : {"greedy", "optimal", "cosine"}) {
     auto sel = detail::select_max_error(input, method, SelectorOptions{}, budget);
     ASSERT_TRUE(sel.has_value()) << method;
-    const Motion rebuilt = reconstruct(ex->analysed, sel->keys);
+    const Motion rebuilt = reconstruct(ex->analysed, sel->keys).value();
     auto e = position_error(ex->analysed, rebuilt);
     ASSERT_TRUE(e.has_value());
     EXPECT_LE(e->max_cm, 3.0) << method;
@@ -184,7 +184,7 @@ TEST(MaxError, RealWalkStaysUnderTheBound) {
     if (std::string(method) == "optimal") {
       // One key fewer than the bisection's answer breaks the bound.
       auto fewer = select_optimal(ex->analysed, sel->keys.size() - 1);
-      const Motion r2 = reconstruct(ex->analysed, fewer->keys);
+      const Motion r2 = reconstruct(ex->analysed, fewer->keys).value();
       EXPECT_GT(position_error(ex->analysed, r2)->max_cm, 3.0);
     }
   }

@@ -290,7 +290,7 @@ TEST(Plots, SimilarityToCurrentKeyFollowsTheCurrentKey) {
   fm.dims = 2;
   fm.values = {1, 0, 1, 1, 0, 1, 0, 2};  // rows: (1,0) (1,1) (0,1) (0,2)
   const std::vector<std::size_t> keys = {0, 2, 3};
-  const auto s = similarity_to_current_key(fm, keys);
+  const auto s = similarity_to_current_key(fm, keys).value();
   ASSERT_EQ(s.size(), 4u);
   EXPECT_DOUBLE_EQ(s[0], 1.0);
   EXPECT_NEAR(s[1], std::sqrt(0.5), 1e-12);  // row 1 against key 0

@@ -164,9 +164,9 @@ TEST(SyntheticFrames, HandMadeMotion) {
 TEST(SyntheticFrames, CosineOfZeroVectors) {
   const std::vector<double> zero{0, 0, 0};
   const std::vector<double> x{1, 2, 3};
-  EXPECT_EQ(cosine_similarity(zero, zero), 1.0);
-  EXPECT_EQ(cosine_similarity(zero, x), 0.0);
-  EXPECT_EQ(cosine_similarity(x, zero), 0.0);
+  EXPECT_EQ(cosine_similarity(zero, zero).value(), 1.0);
+  EXPECT_EQ(cosine_similarity(zero, x).value(), 0.0);
+  EXPECT_EQ(cosine_similarity(x, zero).value(), 0.0);
   FeatureMatrix f;
   f.dims = 3;
   const std::vector<std::vector<double>> rows = {x, zero, zero, x, x, x};
