@@ -193,6 +193,16 @@ TEST(ApiArguments, LocalRotationsAndJointRotation) {
   EXPECT_NEAR(out[5].z, q->z, 1e-15);
 }
 
+// No indices to check, but an axis outside 0..2 must not index outside the matrix: it is z.
+TEST(ApiArguments, AxisRotationOfAnyAxis) {
+  const Mat3 z = axis_rotation_matrix(2, 30.0);
+  for (const int axis : {-7, -1, 3, 99}) {
+    const Mat3 m = axis_rotation_matrix(axis, 30.0);
+    for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(m.m[i], z.m[i]) << "axis " << axis;
+    EXPECT_EQ(axis_rotation(axis, 30.0).z, axis_rotation(2, 30.0).z) << "axis " << axis;
+  }
+}
+
 TEST(ApiArguments, PaperError) {
   const Motion a = two_joint_motion(5);
   expect_error(paper_error(a, two_joint_motion(4)), ErrorCode::kMismatch, "reconstructed", "fewer frames");

@@ -290,7 +290,9 @@ Mat3 transpose(const Mat3& a) noexcept {
 Mat3 axis_rotation_matrix(int axis, double deg) noexcept {
   Mat3 m;
   const SinCos sc = sincos_deg(deg);
-  post_rotate(m, axis, sc.sin, sc.cos);
+  // Any axis but x and y is z, as in axis_rotation: post_rotate would index outside the matrix
+  // for a negative one.
+  post_rotate(m, axis == 0 || axis == 1 ? axis : 2, sc.sin, sc.cos);
   return m;
 }
 
