@@ -73,10 +73,12 @@ Result<std::vector<std::size_t>> rdp_split_order(std::span<const double> points,
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("points holds {} values, not rows x dims = {} x {}", points.size(), rows, dims));
   }
+  // check_key_budget holds rows >= 2; said again here so the compiler's bounds analysis sees it.
+  if (rows < 2) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "rows must be at least 2");
   std::vector<char> is_key(rows, 0);
-  is_key[0] = 1;
-  is_key[rows - 1] = 1;
-  std::size_t count = rows > 1 ? 2 : 1;
+  is_key.front() = 1;
+  is_key.back() = 1;
+  std::size_t count = 2;
   std::priority_queue<Segment> queue;
   if (rows > 2) queue.push(farthest(points, dims, 0, rows - 1));
   double last = 0.0;
