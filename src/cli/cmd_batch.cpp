@@ -27,6 +27,7 @@
 #include "keypose/batch.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
+#include "output_paths.h"
 #include "position_common.h"
 #include "progress.h"
 
@@ -275,6 +276,9 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   auto all = discover_inputs(roots);
   if (!all) return report(ctx, all.error(), kExitBadInput);
   const std::vector<BatchInput> mine = select_shard(*all, shard);
+  const std::string suffix = shard.count > 1 ? fmt::format(".shard-{}-of-{}", shard.index, shard.count) : "";
+  if (auto ok = refuse_batch_output_clashes(o.outdir, suffix, mine, o.gltf); !ok)
+    return report(ctx, ok.error(), kExitUsage);
   const fs::path outdir = o.outdir;
   std::error_code ec;
   fs::create_directories(outdir, ec);
@@ -309,7 +313,6 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
       });
   finish_files_bar(ctx);
 
-  const std::string suffix = shard.count > 1 ? fmt::format(".shard-{}-of-{}", shard.index, shard.count) : "";
   if (auto w = write_summaries(outdir, rows, suffix); !w) return report(ctx, w.error(), kExitOutput);
   std::size_t ok = 0;
   std::size_t skipped = 0;
@@ -338,7 +341,8 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
     for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
          it.increment(ec)) {
       const std::string name = it->path().filename().string();
-      if (it->is_regular_file() && name.ends_with(".json") && !name.starts_with("summary") && !name.starts_with("."))
+      if (it->is_regular_file() && name.ends_with(".json") && !name.starts_with(".") &&
+          !is_batch_summary_file(it->path().lexically_relative(dir).generic_string()))
         files.push_back(it->path());
     }
     if (ec) return report(ctx, fmt::format("{}: cannot read folder: {}", dir_text, ec.message()), kExitBadInput);

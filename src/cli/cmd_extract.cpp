@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "output_paths.h"
 #include "position_common.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
@@ -113,6 +114,12 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     if (out->empty()) continue;
     if (auto ok = refuse_overwriting_inputs(*out, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
   }
+  const NamedOutput outputs[] = {{"-o", o.output},
+                                 {"--csv", o.csv},
+                                 {"--write-keys", o.write_keys},
+                                 {"--write-reconstruction", o.write_reconstruction},
+                                 {"--write-gltf", o.write_gltf}};
+  if (auto ok = refuse_repeated_outputs(outputs); !ok) return report(ctx, ok.error(), kExitUsage);
   if (auto ok = check_gltf_request(o.write_gltf, o.gltf_original, o.extract.interp); !ok)
     return report(ctx, ok.error(), kExitUsage);
   auto run = load_and_extract(o.file, o.extract);

@@ -14,6 +14,7 @@
 #include "cli.h"
 #include "extract_common.h"
 #include "output_extension.h"
+#include "output_paths.h"
 #include "progress.h"
 #include "up_option.h"
 #include "keypose/io.h"
@@ -46,9 +47,8 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     if (out->empty()) continue;
     if (auto ok = refuse_overwriting_inputs(*out, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
   }
-  if (!o.png.empty() && o.png == o.output) {
-    return report(ctx, "--png and -o name the same file", kExitUsage);
-  }
+  const NamedOutput outputs[] = {{"-o", o.output}, {"--png", o.png}};
+  if (auto ok = refuse_repeated_outputs(outputs); !ok) return report(ctx, ok.error(), kExitUsage);
   // -o x.png writes a PNG (through rsvg-convert, the SVG kept only in a temporary file); -o x.svg
   // the SVG, and --png a PNG beside it. Any other name is a usage error, never SVG text in it.
   if (auto bad = wrong_extension("-o", o.output, {".svg", ".png"})) return report(ctx, *bad, kExitUsage);
