@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
 
+#include "keypose/bvh.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
@@ -17,6 +20,8 @@
 
 namespace keypose {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -125,9 +130,68 @@ TEST(CliExtract, WalkSummaryAndOutputs) {
   auto keys = load_motion(tmp / "k.bvh");
   ASSERT_TRUE(keys) << keys.error().located_message();
   EXPECT_EQ(keys->motion.frames, 20u);
+  // The reconstruction in the file's frames: the skipped T-pose frame 0 as in the file, then the
+  // 343 rebuilt frames; frame i is file frame i, so every key frame equals the file's frame.
   auto rec = load_motion(tmp / "rec.bvh");
   ASSERT_TRUE(rec);
-  EXPECT_EQ(rec->motion.frames, 343u);
+  EXPECT_EQ(rec->motion.frames, 344u);
+  auto original = load_motion(file);
+  ASSERT_TRUE(original);
+  auto same_frame = [&](std::size_t f) {
+    const auto a = rec->motion.frame(f);
+    const auto b = original->motion.frame(f);
+    for (std::size_t c = 0; c < a.size(); ++c) {
+      if (std::abs(a[c] - b[c]) > 1e-6) return false;  // the writer keeps 6 decimals; the file has 4
+    }
+    return true;
+  };
+  EXPECT_TRUE(same_frame(0));  // the T-pose
+  for (std::size_t k : j["keys"].get<std::vector<std::size_t>>()) EXPECT_TRUE(same_frame(k)) << "key " << k;
+  EXPECT_FALSE(same_frame(2));  // between keys 1 and 22: rebuilt, not copied
+  ASSERT_EQ(j["keys"][0], 1);
+}
+
+// Two all-zero bind poses in front of the fixture motion: skipped by default and written back as
+// they are, so --write-reconstruction has the file's 11 frames and frame i is file frame i; with
+// --keep-tpose they are analysed and rebuilt like any frame. No ../shared/data needed.
+TEST(CliExtract, ReconstructionKeepsTheFileFrameNumbering) {
+  const auto tmp = test::scratch_dir("cli_extract_rec_frames");
+  const fs::path fixture = fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh";
+  auto canonical = load_motion(fixture);
+  ASSERT_TRUE(canonical);
+  Motion padded = canonical->motion;
+  const std::size_t c = padded.channels();
+  padded.values.insert(padded.values.begin(), 2 * c, 0.0);
+  padded.frames += 2;
+  ASSERT_TRUE(write_bvh(padded, tmp / "padded.bvh"));
+
+  auto r = test::run_cli({"extract", (tmp / "padded.bvh").string(), "--json", "--method", "uniform", "--keys",
+                          "2", "--write-reconstruction", (tmp / "rec.bvh").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["first_frame"], 2);
+  EXPECT_EQ(j["keys"], nlohmann::json::array({2, 10}));
+  auto rec = load_motion(tmp / "rec.bvh");
+  ASSERT_TRUE(rec) << rec.error().located_message();
+  ASSERT_EQ(rec->motion.frames, 11u);
+  for (std::size_t f = 0; f < 2; ++f)
+    for (double v : rec->motion.frame(f)) EXPECT_EQ(v, 0.0) << "frame " << f;
+  // Keys {2, 10} (file frames) rebuild the fixture's frames 0 and 8 exactly, and between them
+  // Hips' Xposition, linear in the frame (2 per frame from 0), exactly too: file frame f holds
+  // 2 (f - 2). Chest's Zrotation (a tent, channel 6) is interpolated as 0 between the keys.
+  for (std::size_t f = 2; f < 11; ++f) {
+    EXPECT_NEAR(rec->motion.frame(f)[0], 2.0 * static_cast<double>(f - 2), 1e-9) << "frame " << f;
+    EXPECT_NEAR(rec->motion.frame(f)[6], 0.0, 1e-9) << "frame " << f;
+  }
+
+  r = test::run_cli({"extract", (tmp / "padded.bvh").string(), "--json", "--keep-tpose", "--method",
+                     "uniform", "--keys", "2", "--write-reconstruction", (tmp / "kept.bvh").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["first_frame"], 0);
+  auto kept = load_motion(tmp / "kept.bvh");
+  ASSERT_TRUE(kept);
+  ASSERT_EQ(kept->motion.frames, 11u);
+  EXPECT_NE(kept->motion.frame(1)[0], 0.0);  // rebuilt between the keys 0 and 10, not the zero pose
 }
 
 TEST(CliExtract, Errors) {

@@ -234,7 +234,8 @@ TEST(GltfClients, ThreeJsBvhLoaderReadsEveryBvhKeyposeWrites) {
     ASSERT_EQ(run.code, 0) << file << run.err;
     const json j = json::parse(run.out);
     expects.push_back({base + "_keys.bvh", names, j["key_count"].get<std::size_t>(), m.frame_time});
-    expects.push_back({base + "_rec.bvh", names, j["frames"].get<std::size_t>(), m.frame_time});
+    expects.push_back(
+        {base + "_rec.bvh", names, j["frames_in_file"].get<std::size_t>(), m.frame_time});  // file frames
   }
   json jobs = {{"bvh", json::array()}};
   for (const Expect& e : expects) jobs["bvh"].push_back(e.file.string());
@@ -314,7 +315,8 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
     const json j = json::parse(run.out);
     bvh.push_back({base + "_convert.bvh", m.skeleton.joints.size(), m.frames, m.frame_time});
     bvh.push_back({base + "_keys.bvh", m.skeleton.joints.size(), j["key_count"].get<std::size_t>(), m.frame_time});
-    bvh.push_back({base + "_rec.bvh", m.skeleton.joints.size(), j["frames"].get<std::size_t>(), m.frame_time});
+    bvh.push_back(
+        {base + "_rec.bvh", m.skeleton.joints.size(), j["frames_in_file"].get<std::size_t>(), m.frame_time});
   }
   for (const BvhExpect& b : bvh) jobs["bvh"].push_back(b.file.string());
   write_json(dir / "jobs.json", jobs);

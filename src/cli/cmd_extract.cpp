@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "file_frames.h"
 #include "output_paths.h"
 #include "position_common.h"
 #include "keypose/bvh.h"
@@ -122,7 +123,8 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   if (auto ok = refuse_repeated_outputs(outputs); !ok) return report(ctx, ok.error(), kExitUsage);
   if (auto ok = check_gltf_request(o.write_gltf, o.gltf_original, o.extract.interp); !ok)
     return report(ctx, ok.error(), kExitUsage);
-  auto run = load_and_extract(o.file, o.extract);
+  // --write-reconstruction puts the skipped leading frames back in front (file_frames.h).
+  auto run = load_and_extract(o.file, o.extract, /*keep_loaded_motion=*/!o.write_reconstruction.empty());
   if (!run) return report(ctx, run.error(), kExitBadInput);
   if (!run->loaded.skeleton_file.empty()) {
     for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction, &o.write_gltf}) {
@@ -144,7 +146,9 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_reconstruction.empty()) {
-    if (auto ok = write_bvh(run->extraction.reconstructed, o.write_reconstruction); !ok)
+    auto rebuilt = reconstruction_in_file_frames(run->loaded.motion, run->extraction);
+    if (!rebuilt) return report(ctx, rebuilt.error(), kExitBadInput);
+    if (auto ok = write_bvh(*rebuilt, o.write_reconstruction); !ok)
       return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_gltf.empty()) {
@@ -171,8 +175,10 @@ void add_extract_command(CLI::App& app, Context& ctx) {
   cmd->add_option("-o,--output", opts->output, "Write the JSON result to this file");
   cmd->add_option("--csv", opts->csv, "Write the keys as CSV: key,frame,time_s (file frames)");
   cmd->add_option("--write-keys", opts->write_keys, "Write the key frames alone as a BVH");
-  cmd->add_option("--write-reconstruction", opts->write_reconstruction,
-                  "Write the motion rebuilt from the keys (analysed frames) as a BVH");
+  cmd->add_option(
+      "--write-reconstruction", opts->write_reconstruction,
+      "Write the motion rebuilt from the keys as a BVH, in the file's frames (skipped leading frames as "
+      "in the file)");
   cmd->add_option("--write-gltf", opts->write_gltf,
                   "Write the keys as glTF 2.0 (.glb or .gltf) at their times, played with --interp slerp or cubic");
   cmd->add_flag("--gltf-original", opts->gltf_original, "--write-gltf: the original motion as a second animation");
