@@ -27,6 +27,7 @@ set(KEYPOSE_TEST_SOURCES
   cli_convert_test.cpp
   cli_extract_test.cpp
   cli_info_test.cpp
+  cli_options_test.cpp
   cli_outputs_test.cpp
   cosine_test.cpp
   decimal_test.cpp

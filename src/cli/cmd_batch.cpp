@@ -27,6 +27,7 @@
 #include "keypose/batch.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
+#include "option_checks.h"
 #include "output_paths.h"
 #include "position_common.h"
 #include "progress.h"
@@ -392,7 +393,7 @@ void add_batch_command(CLI::App& app, Context& ctx) {
   cmd->add_option("inputs", opts->inputs, "Files and folders (searched recursively); with --merge: batch output folders")
       ->required();
   cmd->add_option("-o,--output", opts->outdir, "Output folder (created if missing)")->required();
-  cmd->add_option("-j,--jobs", opts->jobs, "Parallel jobs (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--jobs", opts->jobs, "Parallel jobs (default: all cores)")->check(whole_at_least(1));
   cmd->add_flag("--force", opts->force, "Recompute results that are already in the output folder");
   cmd->add_option("--shard", opts->shard, "Take only shard I of N (I/N, 0-based): file p of the sorted list if p mod N == I");
   cmd->add_flag("--merge", opts->merge, "Merge the results in the given output folders into one summary in -o");

@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "option_checks.h"
 #include "keypose/position_error.h"
 
 namespace keypose::cli {
@@ -55,6 +56,8 @@ ExtractCliOptions extract_options(const CompareOptions& o, const std::string& me
 
 int run_compare(Context& ctx, const CompareOptions& o) {
   if (o.unit_cm < 0.0) return report(ctx, fmt::format("--unit-cm must be > 0, got {}", o.unit_cm), kExitUsage);
+  if (o.max_segment != 0 && o.objective != "position")
+    return report(ctx, "--max-segment applies to --objective position only", kExitUsage);
   std::vector<std::string> methods = o.methods;
   if (methods.empty()) {
     for (const SelectorInfo& s : selectors()) methods.emplace_back(s.name);
@@ -155,7 +158,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   CLI::App* cmd = app.add_subcommand("compare", "Every key selector at the same key count: keys, ratio, E, cm, time");
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
   cmd->add_option("--keys", opts->keys, "Key count for every method (default: the cosine method's count at --alpha)")
-      ->check(CLI::Range(std::size_t{2}, std::numeric_limits<std::size_t>::max()));
+      ->check(whole_at_least(2));
   cmd->add_option("--alpha", opts->alpha, "Cosine threshold that sets the default key count")->default_val(0.95);
   cmd->add_option("--methods", opts->methods, "Only these methods, NAME,NAME (default: all)")->delimiter(',');
   cmd->add_option("--interp", opts->interp, "Reconstruction: linear (the paper's), slerp or cubic")
@@ -165,15 +168,18 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne, afsa, qpso)")->default_val(1);
   cmd->add_option("--unit-cm", opts->unit_cm,
                   "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
-      ->check(CLI::PositiveNumber);
-  cmd->add_flag("--keep-tpose", opts->keep_tpose, "Analyse the CMU T-pose frame 0 too");
+      ->check(positive_finite());
+  cmd->add_flag("--keep-tpose", opts->keep_tpose,
+                "Analyse the leading synthetic frames too (the CMU T-pose frame 0, all-zero bind poses; skipped by "
+                "default)");
   cmd->add_option("--objective", opts->objective,
                   "What the optimal row minimises: e (default) or position (cm; slow on long files)")
       ->check(CLI::IsMember({"e", "position"}));
   cmd->add_option("--max-segment", opts->max_segment,
-                  "Optimal row with --objective position: at most N frames between two keys");
+                  "Optimal row with --objective position: at most N frames between two keys")
+      ->check(whole_at_least(1));
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
   cmd->add_flag("--json", opts->json, "Print JSON {\"file\", \"keys\", \"methods\": [...]} (docs/cli.md)");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_compare(ctx, *opts); }; });
 }

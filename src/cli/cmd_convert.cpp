@@ -17,6 +17,7 @@
 #include "keypose/io.h"
 #include "keypose/load.h"
 #include "keypose/units.h"
+#include "option_checks.h"
 #include "../core/text.h"
 
 namespace keypose::cli {
@@ -103,11 +104,11 @@ void add_convert_command(CLI::App& app, Context& ctx) {
   cmd->add_option("input", opts->input, "BVH or AMC file")->required();
   cmd->add_option("output", opts->output, "BVH, .glb or .gltf file to write (atomically; never one of the inputs)")->required();
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(positive_finite());
   cmd->add_option("--decimals", opts->decimals, "Digits after the decimal point in the BVH (0..17, default 6)")
       ->check(CLI::Range(0, 17));
   cmd->add_option("--unit-cm", opts->unit_cm, "glTF output: centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite());
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx]() -> int { return convert(ctx, *opts); }; });
 }
 

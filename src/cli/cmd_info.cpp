@@ -12,6 +12,7 @@
 #include "extract_common.h"  // synthetic_frames_json
 #include "keypose/load.h"
 #include "keypose/tpose.h"
+#include "option_checks.h"
 #include "../core/text.h"
 
 namespace keypose::cli {
@@ -101,7 +102,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
   cmd->add_option("files", opts->files, "BVH or AMC files")->required();
   cmd->add_flag("--json", opts->json, "Print JSON: an object for one file, an array for several");
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
   cmd->callback([opts, &ctx] {
     ctx.action = [opts, &ctx]() -> int {
       LoadOptions load;

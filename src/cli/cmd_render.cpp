@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "option_checks.h"
 #include "output_extension.h"
 #include "output_paths.h"
 #include "progress.h"
@@ -125,7 +126,7 @@ void add_render_command(CLI::App& app, Context& ctx) {
   add_up_option(*cmd, opts->up);
   cmd->add_option("--per-row", opts->per_row, "Poses per row before wrapping (0: one row)")->capture_default_str();
   cmd->add_option("--height", opts->height, "Pixels for the motion's whole height (one scale for all poses)")
-      ->check(CLI::Range(10.0, 4000.0))
+      ->check(finite_in(10.0, 4000.0))
       ->capture_default_str();
   add_extract_options(*cmd, opts->extract);
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_render(ctx, *opts); }; });

@@ -15,6 +15,7 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "option_checks.h"
 #include "output_extension.h"
 #include "position_common.h"
 #include "progress.h"
@@ -299,7 +300,8 @@ void add_report_command(CLI::App& app, Context& ctx) {
       ->delimiter(',');
   cmd->add_option("--compare-keys", opts->compare_keys,
                   "Key counts for --compare (default: half, the same and twice the key count)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(whole_at_least(2));
   add_extract_options(*cmd, opts->extract);
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_report(ctx, *opts); }; });
 }

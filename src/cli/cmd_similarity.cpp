@@ -13,6 +13,7 @@
 #include "extract_common.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
+#include "option_checks.h"
 
 namespace keypose::cli {
 
@@ -95,7 +96,7 @@ void add_similarity_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--exclude", opts->exclude, "Joints to drop from the feature vector, NAME,NAME")->delimiter(',');
   cmd->add_flag("--json", opts->json, "Print JSON {\"frames\": [...], \"matrix\": [[...], ...]}");
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_similarity(ctx, *opts); }; });
 }
 

@@ -10,6 +10,7 @@
 #include <ostream>
 
 #include "keypose/gltf.h"
+#include "option_checks.h"
 #include "position_common.h"
 
 namespace keypose::cli {
@@ -26,9 +27,9 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   for (const SelectorInfo& s : selectors()) methods += fmt::format("\n  {}: {}", s.name, s.description);
   cmd.add_option("--method", opts.method, "Key selector, one of:" + methods)->default_val("cosine");
   cmd.add_option("--keys", opts.keys, "Key budget: exactly N keys (cosine: alpha found by bisection)")
-      ->check(CLI::Range(std::size_t{2}, std::numeric_limits<std::size_t>::max()));
+      ->check(whole_at_least(2));
   cmd.add_option("--ratio", opts.ratio, "Key budget as a percentage of the analysed frames, (0, 100]")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(percent_above_zero());
   cmd.add_option("--interp", opts.interp,
                  "Reconstruction: linear (the paper's), slerp, or cubic (Hermite, tangents from the motion)")
       ->check(CLI::IsMember({"linear", "slerp", "cubic"}))
@@ -36,15 +37,15 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_flag("--unwrap", opts.unwrap, "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
   cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
   cmd.add_option("--skeleton", opts.skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd.add_option("--fps", opts.fps, "Frame rate for AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+  cmd.add_option("--fps", opts.fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite());
   cmd.add_flag("--angles", opts.angles,
                "Also report the angular error of every joint's local rotation (degrees; costs a second pass)");
   cmd.add_option("--unit-cm", opts.unit_cm,
                  "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite());
   cmd.add_option("--objective", opts.objective,
                  "What --method optimal minimises: e (the paper's E, default) or position (cm after forward "
                  "kinematics, with the --interp reconstruction)")
@@ -52,18 +53,18 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--max-segment", opts.max_segment,
                  "--objective position: at most N frames between two keys (faster on long files; exact only "
                  "when the bound does not bind)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_at_least(1));
   add_cited_method_options(cmd, opts);
 }
 
 void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--saliency-threshold", opts.saliency_threshold,
                  "--method saliency: a salient frame needs saliency >= T x the mean saliency (default 1)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_finite());
   cmd.add_option("--swarm-size", opts.swarm_size, "--method afsa|qpso: fish / particles (default 20 / 40)")
-      ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()));
+      ->check(whole_at_least(1));
   cmd.add_option("--iterations", opts.iterations, "--method afsa|qpso: swarm iterations (default 30 / 200)")
-      ->check(CLI::Range(std::size_t{1}, std::numeric_limits<std::size_t>::max()));
+      ->check(whole_at_least(1));
 }
 
 Result<void> apply_cited_method_options(const ExtractCliOptions& opts, SelectionRequest& request) {

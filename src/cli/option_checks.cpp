@@ -1,0 +1,73 @@
+// Option value checks shared by the commands (option_checks.h).
+
+#include "option_checks.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string_view>
+#include <system_error>
+
+namespace keypose::cli {
+
+namespace {
+
+// The whole text as a number, or nullopt ("12abc", "", "1e999" out of range).
+std::optional<double> as_number(std::string_view text) {
+  double v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc{} || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+// Decimal digits only: CLI11 would read "-1" as 2^64 - 1 into an unsigned option.
+std::optional<std::uint64_t> as_whole(std::string_view text) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc{} || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+CLI::Validator number_check(std::string description, std::string wanted, std::function<bool(double)> ok) {
+  return {[wanted = std::move(wanted), ok = std::move(ok)](std::string& input) -> std::string {
+            const auto v = as_number(input);
+            if (v && std::isfinite(*v) && ok(*v)) return {};
+            return fmt::format("must be {}, got {}", wanted, input);
+          },
+          std::move(description)};
+}
+
+}  // namespace
+
+CLI::Validator whole_at_least(std::size_t min) {
+  return {[min](std::string& input) -> std::string {
+            const auto v = as_whole(input);
+            if (v && *v >= min) return {};
+            return fmt::format("must be a whole number >= {}, got {}", min, input);
+          },
+          fmt::format("INT>={}", min)};
+}
+
+CLI::Validator positive_finite() {
+  return number_check("NUM>0", "a number > 0", [](double v) { return v > 0; });
+}
+
+CLI::Validator non_negative_finite() {
+  return number_check("NUM>=0", "a number >= 0", [](double v) { return v >= 0; });
+}
+
+CLI::Validator finite_in(double min, double max) {
+  return number_check(fmt::format("NUM in [{}, {}]", min, max), fmt::format("a number in [{}, {}]", min, max),
+                      [min, max](double v) { return v >= min && v <= max; });
+}
+
+CLI::Validator percent_above_zero() {
+  return number_check("PCT in (0, 100]", "a percentage in (0, 100]",
+                      [](double v) { return v > 0 && v <= 100; });
+}
+
+}  // namespace keypose::cli

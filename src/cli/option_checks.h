@@ -1,0 +1,34 @@
+#pragma once
+// The value checks of the command-line options, one definition each, so that an option shared by
+// several commands (extract, compare, render, report, batch) has the same range, the same help
+// text and the same error everywhere.
+//
+// Several options keep a sentinel for "not given" in their variable (--ratio 0, --max-segment 0,
+// --unit-cm 0, ...). A user who types that value has not left the option out: every check below
+// refuses the sentinel, and NaN and infinities too (CLI11's Range lets NaN through, as every
+// comparison with NaN is false), so an explicit bad value is a usage error (exit 1) instead of the
+// default silently.
+
+#include <CLI/CLI.hpp>
+
+#include <cstddef>
+#include <string>
+
+namespace keypose::cli {
+
+/// A whole number >= min ("an integer >= 2"); help shows "INT>=2".
+CLI::Validator whole_at_least(std::size_t min);
+
+/// A finite number > 0; help shows "NUM>0".
+CLI::Validator positive_finite();
+
+/// A finite number >= 0; help shows "NUM>=0".
+CLI::Validator non_negative_finite();
+
+/// A finite number in the closed range [min, max]; help shows "NUM in [min, max]".
+CLI::Validator finite_in(double min, double max);
+
+/// A percentage in (0, 100] (--ratio): 0 keys is no budget; help shows "PCT in (0, 100]".
+CLI::Validator percent_above_zero();
+
+}  // namespace keypose::cli

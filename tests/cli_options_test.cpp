@@ -1,0 +1,136 @@
+// Option values (docs/cli.md, "Conventions"): an explicit "not given" value, NaN, an infinity or a
+// negative whole number is a usage error (exit 1) naming the option, in every command that has
+// the option, and the shared options show the same range in every command's --help. Runs on the
+// committed fixtures (no ../shared/data needed).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kCanonical =
+    (fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh").string();
+
+struct BadValue {
+  std::vector<std::string> args;  // after "keypose"
+  std::string message;            // the error line holds this
+};
+
+TEST(CliOptions, ExplicitBadValuesAreUsageErrors) {
+  const fs::path dir = test::scratch_dir("cli_options_bad");
+  const std::string svg = (dir / "k.svg").string();
+  const std::string html = (dir / "r.html").string();
+  const std::vector<BadValue> cases = {
+      // --ratio 0 was taken as "not given" and gave the default keys with exit 0.
+      {{"extract", kCanonical, "--ratio", "0"}, "--ratio: must be a percentage in (0, 100], got 0"},
+      {{"extract", kCanonical, "--ratio", "100.5"}, "--ratio: must be a percentage in (0, 100], got 100.5"},
+      {{"extract", kCanonical, "--ratio", "nan"}, "--ratio: must be a percentage in (0, 100], got nan"},
+      {{"extract", kCanonical, "--keys", "1"}, "--keys: must be a whole number >= 2, got 1"},
+      {{"extract", kCanonical, "--keys", "-1"}, "--keys: must be a whole number >= 2, got -1"},
+      {{"extract", kCanonical, "--max-error", "0"}, "--max-error: must be a number > 0, got 0"},
+      {{"extract", kCanonical, "--max-error", "nan"}, "--max-error: must be a number > 0, got nan"},
+      {{"extract", kCanonical, "--max-error", "inf"}, "--max-error: must be a number > 0, got inf"},
+      {{"extract", kCanonical, "--unit-cm", "0"}, "--unit-cm: must be a number > 0, got 0"},
+      {{"extract", kCanonical, "--fps", "0"}, "--fps: must be a number > 0, got 0"},
+      {{"extract", kCanonical, "--method", "optimal", "--objective", "position", "--max-segment", "0"},
+       "--max-segment: must be a whole number >= 1, got 0"},
+      {{"extract", kCanonical, "--method", "saliency", "--saliency-threshold", "nan"},
+       "--saliency-threshold: must be a number >= 0, got nan"},
+      {{"extract", kCanonical, "--method", "qpso", "--swarm-size", "0"},
+       "--swarm-size: must be a whole number >= 1, got 0"},
+      {{"extract", kCanonical, "--method", "qpso", "--iterations", "0"},
+       "--iterations: must be a whole number >= 1, got 0"},
+      // compare took --max-segment 0 (no check at all) and ignored --max-segment without the objective.
+      {{"compare", kCanonical, "--objective", "position", "--max-segment", "0"},
+       "--max-segment: must be a whole number >= 1, got 0"},
+      {{"compare", kCanonical, "--max-segment", "5"}, "--max-segment applies to --objective position only"},
+      {{"compare", kCanonical, "--keys", "-3"}, "--keys: must be a whole number >= 2, got -3"},
+      {{"compare", kCanonical, "--unit-cm", "nan"}, "--unit-cm: must be a number > 0, got nan"},
+      {{"render", kCanonical, "-o", svg, "--height", "nan"},
+       "--height: must be a number in [10, 4000], got nan"},
+      {{"render", kCanonical, "-o", svg, "--ratio", "0"}, "--ratio: must be a percentage in (0, 100], got 0"},
+      {{"report", kCanonical, "-o", html, "--compare", "uniform", "--compare-keys", "5,1"},
+       "--compare-keys: must be a whole number >= 2, got 1"},
+      {{"batch", kCanonical, "-o", (dir / "out").string(), "--jobs", "0"},
+       "--jobs: must be a whole number >= 1, got 0"},
+      {{"batch", kCanonical, "-o", (dir / "out").string(), "--ratio", "0"},
+       "--ratio: must be a percentage in (0, 100], got 0"},
+      {{"convert", kCanonical, (dir / "c.glb").string(), "--unit-cm", "-2"},
+       "--unit-cm: must be a number > 0, got -2"},
+      {{"info", kCanonical, "--fps", "inf"}, "--fps: must be a number > 0, got inf"},
+      {{"similarity", kCanonical, "--frames", "0,1", "--fps", "0"}, "--fps: must be a number > 0, got 0"},
+  };
+  for (const BadValue& c : cases) {
+    const auto r = test::run_cli(c.args);
+    std::string shown;
+    for (const std::string& a : c.args) shown += a + " ";
+    EXPECT_EQ(r.code, 1) << shown << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("keypose: error: " + c.message, 0), 0u) << shown << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << shown << "\n" << r.err;  // one line
+    EXPECT_EQ(r.out, "") << shown;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out")) << "batch refused before creating its folder";
+  EXPECT_FALSE(fs::exists(dir / "c.glb"));
+}
+
+// The values at the edges are accepted: --ratio 100, --keys 2, --max-segment 1 (the optimum
+// among key sets one frame apart: every frame a key).
+TEST(CliOptions, ValuesAtTheEdgesAreAccepted) {
+  auto r = test::run_cli({"extract", kCanonical, "--ratio", "100", "--method", "uniform", "--unit-cm", "1"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("key frames:   9 "), std::string::npos) << r.out;
+  r = test::run_cli({"extract", kCanonical, "--keys", "2", "--method", "uniform", "--unit-cm", "1"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("keys:         0 8\n"), std::string::npos) << r.out;
+  r = test::run_cli({"extract", kCanonical, "--method", "optimal", "--objective", "position", "--max-segment",
+                     "1", "--ratio", "100", "--unit-cm", "1"});
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+// The line of `--help` that describes an option.
+std::string help_line(const std::string& command, const std::string& option) {
+  const auto r = test::run_cli({command, "--help"});
+  const auto at = r.out.find("  " + option + " ");
+  if (at == std::string::npos) return "";
+  return r.out.substr(at, r.out.find('\n', at) - at);
+}
+
+// The type and range CLI11 prints after the option name, e.g. "UINT:INT>=2".
+std::string shown_range(const std::string& command, const std::string& option) {
+  const std::string line = help_line(command, option);
+  if (line.empty()) return "missing";
+  const auto start = line.find_first_not_of(' ', line.find(option) + option.size());
+  return line.substr(start, line.find(' ', start) - start);
+}
+
+TEST(CliOptions, SharedOptionsShowOneRangeInEveryCommand) {
+  // The range of --keys was shown as [2 - 18446744073709551615].
+  EXPECT_EQ(shown_range("extract", "--keys"), "UINT:INT>=2");
+  EXPECT_EQ(shown_range("extract", "--ratio"), "FLOAT:PCT");  // "FLOAT:PCT in (0, 100]"
+  EXPECT_NE(help_line("extract", "--ratio").find("FLOAT:PCT in (0, 100]"), std::string::npos);
+  for (const char* option :
+       {"--keys", "--unit-cm", "--fps", "--max-segment", "--keep-tpose", "--objective"}) {
+    EXPECT_EQ(shown_range("compare", option), shown_range("extract", option)) << option;
+  }
+  EXPECT_EQ(help_line("compare", "--keep-tpose"), help_line("extract", "--keep-tpose"));
+  for (const char* command : {"render", "report", "batch"}) {
+    for (const char* option : {"--keys", "--ratio", "--max-error", "--unit-cm", "--fps"}) {
+      EXPECT_EQ(help_line(command, option), help_line("extract", option)) << command << " " << option;
+    }
+  }
+  EXPECT_EQ(shown_range("convert", "--fps"), "FLOAT:NUM>0");
+  EXPECT_EQ(shown_range("info", "--fps"), "FLOAT:NUM>0");
+  EXPECT_EQ(shown_range("similarity", "--fps"), "FLOAT:NUM>0");
+}
+
+}  // namespace
+}  // namespace keypose
