@@ -117,6 +117,7 @@ set(KEYPOSE_CLI_SOURCES
   src/cli/file_frames.cpp
   src/cli/option_checks.cpp
   src/cli/output_paths.cpp
+  src/cli/params_json.cpp
   src/cli/position_common.cpp
   src/cli/progress.cpp
   src/cli/up_option.cpp

@@ -114,6 +114,9 @@ TEST(CliExtract, WalkSummaryAndOutputs) {
                           (tmp / "rec.bvh").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("key frames:   20 (5.83 %"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frames:       343 analysed of 344 in the file (skipped frame 0, T-pose)\n"),
+            std::string::npos)
+      << r.out;
   const auto j = nlohmann::json::parse(slurp(tmp / "r.json"));
   // The summary's centimetres are the JSON's, rounded for print.
   EXPECT_NE(r.out.find(fmt::format("position:     mean {:.3f} cm, max {:.3f} cm (frame {}, {})",
@@ -192,6 +195,44 @@ TEST(CliExtract, ReconstructionKeepsTheFileFrameNumbering) {
   ASSERT_TRUE(kept);
   ASSERT_EQ(kept->motion.frames, 11u);
   EXPECT_NE(kept->motion.frame(1)[0], 0.0);  // rebuilt between the keys 0 and 10, not the zero pose
+}
+
+// The counts among the params are JSON integers ("keys": 2, not 2.0); the others stay numbers as
+// they were (alpha 0.95). In extract, its -o file, and compare's rows.
+TEST(CliExtract, ParamsCountsAreIntegers) {
+  const auto tmp = test::scratch_dir("cli_extract_params");
+  const std::string fixture = std::string(KEYPOSE_SOURCE_DIR) + "/tests/fixtures/bvh/canonical.bvh";
+  auto r = test::run_cli({"extract", fixture, "--json", "--method", "uniform", "--keys", "3", "--unit-cm",
+                          "1", "-o", (tmp / "r.json").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"params\": {\n    \"keys\": 3\n  }"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(tmp / "r.json").find("\"keys\": 3\n"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["params"]["keys"].is_number_integer());
+
+  r = test::run_cli({"extract", fixture, "--json", "--keys", "3", "--unit-cm", "1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto params = nlohmann::json::parse(r.out)["params"];
+  EXPECT_TRUE(params["requested_keys"].is_number_integer()) << params;
+  EXPECT_EQ(params["requested_keys"], 3);
+  EXPECT_TRUE(params["alpha"].is_number_float()) << params;
+
+  r = test::run_cli({"extract", fixture, "--json", "--method", "qpso", "--keys", "3", "--iterations", "5",
+                     "--unit-cm", "1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  params = nlohmann::json::parse(r.out)["params"];
+  for (const char* count : {"keys", "seed", "swarm_size", "iterations"}) {
+    EXPECT_TRUE(params[count].is_number_integer()) << count << " " << params;
+  }
+  EXPECT_EQ(params["iterations"], 5);
+  EXPECT_TRUE(params["E"].is_number_float()) << params;
+
+  r = test::run_cli(
+      {"compare", fixture, "--json", "--keys", "3", "--methods", "uniform,optimal", "--unit-cm", "1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& row : nlohmann::json::parse(r.out)["methods"]) {
+    EXPECT_TRUE(row["params"]["keys"].is_number_integer()) << row["params"];
+    EXPECT_EQ(row["params"]["keys"], 3);
+  }
 }
 
 TEST(CliExtract, Errors) {

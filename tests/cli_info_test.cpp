@@ -69,9 +69,28 @@ TEST(CliInfo, TextOutput) {
   EXPECT_NE(r.out.find("frames:       344\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("channels:     96\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("format:       bvh\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("duration:     2.858 s (frame 0 to frame 343)\n"), std::string::npos)
+      << r.out;  // 343 x 1/120 s
+  EXPECT_NE(r.out.find("joints:       31 (and 7 end sites)\n"), std::string::npos) << r.out;
   const auto max = test::run_cli({"info", (dir / "cmu-variants/max/94_01.bvh").string()});
   ASSERT_EQ(max.code, 0) << max.err;
   EXPECT_NE(max.out.find("tpose_frame:  null\n"), std::string::npos) << max.out;
+}
+
+// The duration runs from the first frame to the last, (frames - 1) x frame time, as players show
+// it; the end sites read as a count ("and 1 end site"). The fixture: 9 frames of 0.0083333 s,
+// one End Site.
+TEST(CliInfo, DurationFromFirstToLastFrameAndEndSites) {
+  const std::string fixture = std::string(KEYPOSE_SOURCE_DIR) + "/tests/fixtures/bvh/canonical.bvh";
+  auto r = test::run_cli({"info", "--json", fixture});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("frames"), 9);
+  EXPECT_DOUBLE_EQ(j.at("duration_s").get<double>(), 8 * 0.0083333);
+  r = test::run_cli({"info", fixture});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("duration:     0.067 s (frame 0 to frame 8)\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("joints:       3 (and 1 end site)\n"), std::string::npos) << r.out;
 }
 
 TEST(CliInfo, SurplusFrameWarningIsShown) {

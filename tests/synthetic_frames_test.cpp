@@ -203,7 +203,7 @@ TEST(SyntheticFramesData, InfoAndExtractReportThem) {
   EXPECT_EQ(ej.at("first_frame"), 2);
   EXPECT_EQ(ej.at("leading_synthetic_frames"), ij.at("leading_synthetic_frames"));
   const auto text = test::run_cli({"extract", file});
-  EXPECT_NE(text.out.find("(skipped: 0 t-pose, 1 all-zero)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("(skipped frames 0 t-pose, 1 all-zero)"), std::string::npos) << text.out;
   const auto kept = test::run_cli({"extract", "--json", "--keep-tpose", file});
   ASSERT_EQ(kept.code, 0) << kept.err;
   const auto kj = nlohmann::json::parse(kept.out);

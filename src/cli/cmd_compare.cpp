@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "extract_common.h"
 #include "option_checks.h"
+#include "params_json.h"
 #include "keypose/position_error.h"
 
 namespace keypose::cli {
@@ -127,9 +128,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
     r["angle_max_deg"] = pos->angle_max_deg;
     r["select_ms"] = ex->timing.select_ms;
     r["time_ms"] = std::chrono::duration<double, std::milli>(stop - start).count();
-    nlohmann::ordered_json params = nlohmann::ordered_json::object();
-    for (const auto& [name, value] : ex->selection.params) params[name] = value;
-    r["params"] = params;
+    r["params"] = params_json(ex->selection.params);  // counts as integers
     r["keys"] = ex->file_keys();
     rows.push_back(r);
   }

@@ -75,7 +75,9 @@ void print_summary(std::ostream& out, const ExtractRun& run, const ExtraErrorSta
   using text::escape_controls;  // names from the file or the command line, safe for a terminal
   fmt::print(out, "file:         {}\n", escape_controls(run.file));
   fmt::print(out, "frames:       {} analysed of {} in the file", ex.analysed.frames, ex.frames_in_file);
-  if (!ex.skipped_frames.empty()) fmt::print(out, " (skipped: {})", skipped_text(ex.leading_synthetic));
+  if (!ex.skipped_frames.empty())  // "skipped frame 0, T-pose": a frame number, not a count
+    fmt::print(out, " (skipped frame{} {})", ex.skipped_frames.size() == 1 ? "" : "s",
+               skipped_text(ex.leading_synthetic));
   fmt::print(out, "\n");
   fmt::print(out, "features:     {} dims of {} channels, preset {}", ex.features.dims, ex.analysed.channels(),
              ex.features.preset.empty() ? std::string("(--exclude)") : ex.features.preset);

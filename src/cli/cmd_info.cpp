@@ -45,7 +45,10 @@ nlohmann::ordered_json describe(const std::string& file, const LoadedMotion& loa
   j["frame_time"] = m.frame_time;
   j["fps"] = m.fps();
   j["fps_defaulted"] = loaded.fps_defaulted;
-  j["duration_s"] = static_cast<double>(m.frames) * m.frame_time;
+  // The time from the first frame to the last, (frames - 1) x frame time: what players show
+  // (three.js, Blender), the time of the last frame in the CSV of `extract` and the end of its glTF
+  // animation. A single frame lasts 0 s.
+  j["duration_s"] = m.frames == 0 ? 0.0 : static_cast<double>(m.frames - 1) * m.frame_time;
   j["channels"] = m.channels();
   j["joints"] = m.skeleton.joints.size();
   j["end_sites"] = m.skeleton.end_site_count();
@@ -78,10 +81,13 @@ void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
   fmt::print(out, "frames:       {}\n", j["frames"].get<std::size_t>());
   fmt::print(out, "frame time:   {} s ({:.6g} fps{})\n", j["frame_time"].get<double>(), j["fps"].get<double>(),
              j["fps_defaulted"].get<bool>() ? ", default: the file states none" : "");
-  fmt::print(out, "duration:     {:.3f} s\n", j["duration_s"].get<double>());
+  const auto frames = j["frames"].get<std::size_t>();
+  fmt::print(out, "duration:     {:.3f} s{}\n", j["duration_s"].get<double>(),
+             frames == 0 ? std::string() : fmt::format(" (frame 0 to frame {})", frames - 1));
   fmt::print(out, "channels:     {}\n", j["channels"].get<std::size_t>());
-  fmt::print(out, "joints:       {} (+{} end sites)\n", j["joints"].get<std::size_t>(),
-             j["end_sites"].get<std::size_t>());
+  const auto end_sites = j["end_sites"].get<std::size_t>();
+  fmt::print(out, "joints:       {} (and {} end site{})\n", j["joints"].get<std::size_t>(), end_sites,
+             end_sites == 1 ? "" : "s");
   fmt::print(out, "rotation:     {}\n", fmt::join(j["rotation_orders"].get<std::vector<std::string>>(), ", "));
   fmt::print(out, "tpose_frame:  {}\n", j["tpose_frame"].is_null() ? std::string("null") : j["tpose_frame"].dump());
   std::vector<std::string> synthetic;

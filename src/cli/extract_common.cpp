@@ -11,6 +11,7 @@
 
 #include "keypose/gltf.h"
 #include "option_checks.h"
+#include "params_json.h"
 #include "position_common.h"
 
 namespace keypose::cli {
@@ -173,9 +174,7 @@ nlohmann::ordered_json extraction_json(const ExtractRun& run, const ExtraErrorSt
   j["feature_preset"] = ex.features.preset;
   j["excluded_joints"] = ex.features.excluded_joints;
   j["method"] = ex.selection.method;
-  nlohmann::ordered_json params = nlohmann::ordered_json::object();
-  for (const auto& [name, value] : ex.selection.params) params[name] = value;
-  j["params"] = params;
+  j["params"] = params_json(ex.selection.params);  // counts as integers
   j["keys"] = ex.file_keys();
   j["key_count"] = ex.selection.keys.size();
   j["compression_ratio_pct"] = ex.compression_ratio_pct();
