@@ -25,6 +25,7 @@ set(KEYPOSE_TEST_SOURCES
   cited_selectors_test.cpp
   cli_compare_test.cpp
   cli_convert_test.cpp
+  cli_escape_test.cpp
   cli_extract_test.cpp
   cli_info_test.cpp
   cli_options_test.cpp

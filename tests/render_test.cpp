@@ -516,6 +516,14 @@ TEST(KeyStrip, NarrowStripWrapsTitleAndCaptionInside) {
 
 TEST(Xml, Escape) { EXPECT_EQ(xml_escape("a<b>&\"'"), "a&lt;b&gt;&amp;&quot;&#39;"); }
 
+// XML 1.0 cannot hold the control bytes but tab, LF and CR (not even as &#1;): shown as \xNN.
+TEST(Xml, EscapesControlBytesAsText) {
+  EXPECT_EQ(xml_escape(std::string("a\x01"
+                                   "b\tc\nd\re\x1b[31m\x7f",
+                                   15)),
+            "a\\x01b\tc\nd\re\\x1b[31m\\x7f");
+}
+
 // PNG signature, IHDR width and height.
 struct PngInfo {
   bool ok = false;

@@ -288,7 +288,8 @@ Result<void> svg_to_png(const std::string& svg_path, const std::string& png_path
 /// True when rsvg-convert can be run.
 bool have_rsvg_convert();
 
-/// Escapes &, <, >, " and ' for XML text and attribute values.
+/// Escapes &, <, >, " and ' for XML text and attribute values; the control bytes XML 1.0 cannot hold
+/// (all below 0x20 but tab, LF and CR) and DEL become the text \xNN, as in the CLI's messages.
 std::string xml_escape(std::string_view text);
 
 }  // namespace keypose

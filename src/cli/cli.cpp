@@ -58,6 +58,11 @@ int report(Context& ctx, const std::string& message, int exit_code) {
   return exit_code;
 }
 
+void warn(Context& ctx, std::string_view file, std::string_view message) {
+  ctx.err << "keypose: warning: " << text::escape_controls(file) << ": " << text::escape_controls(message)
+          << '\n';
+}
+
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   Context ctx{out, err, {}, ::isatty(STDERR_FILENO) == 1};
   CLI::App app{"keypose: key frames of human motion capture (BVH, ASF/AMC)", "keypose"};

@@ -9,6 +9,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <string_view>
 
 #include "keypose/error.h"
 
@@ -38,6 +39,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 int report(Context& ctx, const Error& error, int exit_code);
 /// Prints "keypose: error: message" and returns the given exit code.
 int report(Context& ctx, const std::string& message, int exit_code);
+/// Prints "keypose: warning: FILE: message" on one line, control bytes escaped as in errors.
+void warn(Context& ctx, std::string_view file, std::string_view message);
 
 // Subcommand registration (one per cmd_*.cpp).
 void add_info_command(CLI::App& app, Context& ctx);

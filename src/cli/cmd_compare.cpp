@@ -15,6 +15,7 @@
 #include "option_checks.h"
 #include "params_json.h"
 #include "keypose/position_error.h"
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -72,7 +73,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   auto loaded = load_motion(o.file, to_load_options(base));
   if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
   const UnitChoice unit = cli_unit(*loaded, o.unit_cm);  // units
-  if (!unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << unit.warning << '\n';
+  if (!unit.warning.empty()) warn(ctx, o.file, unit.warning);
   auto extract = [&](const ExtractCliOptions& cli) -> Result<Extraction> {
     auto options = to_extract_options(cli);
     if (!options) return std::unexpected(options.error());
@@ -137,8 +138,9 @@ int run_compare(Context& ctx, const CompareOptions& o) {
     ctx.out << j.dump(2) << '\n';
     return kExitOk;
   }
-  fmt::print(ctx.out, "file: {}  frames: {}  keys: {} ({})  interpolation: {}\n", o.file, j["frames"].get<std::size_t>(),
-             keys, j["keys_from"].get<std::string>(), o.interp);
+  fmt::print(ctx.out, "file: {}  frames: {}  keys: {} ({})  interpolation: {}\n",
+             text::escape_controls(o.file), j["frames"].get<std::size_t>(), keys,
+             j["keys_from"].get<std::string>(), o.interp);
   print_unit(ctx.out, unit);  // units
   fmt::print(ctx.out, "{:<9} {:>5} {:>8} {:>12} {:>10} {:>10} {:>10}\n", "method", "keys", "ratio%", "paper_E", "mean_cm",
              "max_cm", "time_ms");

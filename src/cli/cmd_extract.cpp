@@ -162,7 +162,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     print_summary(ctx.out, *run, position);
   }
   if (!o.json) print_unit(ctx.out, run->unit);  // units
-  if (!run->unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << run->unit.warning << '\n';
+  if (!run->unit.warning.empty()) warn(ctx, o.file, run->unit.warning);
   return kExitOk;
 }
 

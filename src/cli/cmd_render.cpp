@@ -20,6 +20,7 @@
 #include "up_option.h"
 #include "keypose/io.h"
 #include "keypose/render.h"
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -70,7 +71,7 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
   const UpChoice up = resolve_up(ex.analysed, *up_request);
-  if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
+  if (!up.warning.empty()) warn(ctx, o.file, up.warning);
   const PoseTrack track =
       pose_track(ex.analysed, frame_progress(ctx, "keypose render: forward kinematics"), up.up);
   std::vector<StripPose> poses;
@@ -103,9 +104,10 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     }
     if (!ok) return report(ctx, ok.error(), kExitOutput);
   }
-  fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}{}\n", o.output, poses.size(),
-             view_name(resolve_view(track, *view)), up_axis_name(up.up), up.automatic ? " (auto)" : "",
-             facing_turn_note(up.up), o.png.empty() ? "" : fmt::format(", PNG {}", o.png));
+  fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}{}\n", text::escape_controls(o.output),
+             poses.size(), view_name(resolve_view(track, *view)), up_axis_name(up.up),
+             up.automatic ? " (auto)" : "", facing_turn_note(up.up),
+             o.png.empty() ? "" : fmt::format(", PNG {}", text::escape_controls(o.png)));
   return kExitOk;
 }
 

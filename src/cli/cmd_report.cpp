@@ -25,6 +25,7 @@
 #include "keypose/render.h"
 #include "keypose/report.h"
 #include "keypose/select.h"
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -123,14 +124,14 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
   const UpChoice up = resolve_up(ex.analysed, *up_request);
-  if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
+  if (!up.warning.empty()) warn(ctx, o.file, up.warning);
   const PoseTrack original =
       pose_track(ex.analysed, frame_progress(ctx, "keypose report: poses (original)"), up.up);
   const PoseTrack rebuilt =
       pose_track(ex.reconstructed, frame_progress(ctx, "keypose report: poses (reconstructed)"), up.up);
   // The numbers of `keypose extract --json` (position_stats), and the same measure per frame.
   const double unit_cm = run->unit.cm_per_unit;  // units: --unit-cm, else detected
-  if (!run->unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << run->unit.warning << '\n';
+  if (!run->unit.warning.empty()) warn(ctx, o.file, run->unit.warning);
   const ExtraErrorStats position = position_stats(*run, unit_cm);
   auto position_err = position_error(ex.analysed, ex.reconstructed, {.unit_cm = unit_cm});
   if (!position_err) {
@@ -276,8 +277,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
     return report(ctx, e, kExitBadInput);
   }
   if (auto ok = write_file_atomic(o.output, *html); !ok) return report(ctx, ok.error(), kExitOutput);
-  fmt::print(ctx.out, "{}: {} key frames of {} frames, {} bytes\n", o.output, keys.size(), ex.analysed.frames,
-             html->size());
+  fmt::print(ctx.out, "{}: {} key frames of {} frames, {} bytes\n", text::escape_controls(o.output),
+             keys.size(), ex.analysed.frames, html->size());
   return kExitOk;
 }
 

@@ -13,6 +13,7 @@
 #include "option_checks.h"
 #include "params_json.h"
 #include "position_common.h"
+#include "../core/text.h"
 
 namespace keypose::cli {
 
@@ -224,7 +225,9 @@ UnitChoice cli_unit(const LoadedMotion& loaded, double unit_cm) {
   return detect_unit(loaded.motion, hints);
 }
 
-void print_unit(std::ostream& out, const UnitChoice& unit) { out << "unit:         " << unit_line(unit) << '\n'; }
+void print_unit(std::ostream& out, const UnitChoice& unit) {
+  out << "unit:         " << text::escape_controls(unit_line(unit)) << '\n';  // joint names in the reason
+}
 
 nlohmann::ordered_json synthetic_frames_json(const std::vector<SyntheticFrame>& frames) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
