@@ -30,6 +30,7 @@ set(KEYPOSE_TEST_SOURCES
   cli_info_test.cpp
   cli_options_test.cpp
   cli_outputs_test.cpp
+  cli_progress_test.cpp
   cosine_test.cpp
   decimal_test.cpp
   features_test.cpp

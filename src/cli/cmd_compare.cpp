@@ -14,6 +14,7 @@
 #include "extract_common.h"
 #include "option_checks.h"
 #include "params_json.h"
+#include "progress.h"
 #include "keypose/position_error.h"
 #include "../core/text.h"
 
@@ -88,7 +89,9 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   };
   std::size_t keys = o.keys;
   if (keys == 0) {
+    ElapsedStage stage(ctx, "keypose compare: the cosine method's key count");  // on a terminal
     auto cosine = extract(base);
+    stage.done();
     if (!cosine) return report(ctx, cosine.error(), kExitBadInput);
     keys = cosine->selection.keys.size();
   }
@@ -105,7 +108,10 @@ int run_compare(Context& ctx, const CompareOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     // Without --keys the cosine row is the paper's own run at alpha (its count is the budget);
     // a bisection to the same count could land on another alpha and other keys.
+    ElapsedStage stage(ctx,
+                       fmt::format("keypose compare: {} ({} of {})", m, rows.size() + 1, methods.size()));
     auto ex = extract(extract_options(o, m, (m == "cosine" && o.keys == 0) ? 0 : keys));
+    stage.done();
     const auto stop = std::chrono::steady_clock::now();
     if (!ex) return report(ctx, ex.error(), kExitBadInput);
     if (j.find("frames") == j.end()) {

@@ -16,6 +16,7 @@
 #include "file_frames.h"
 #include "output_paths.h"
 #include "position_common.h"
+#include "progress.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
@@ -125,8 +126,10 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   if (auto ok = refuse_repeated_outputs(outputs); !ok) return report(ctx, ok.error(), kExitUsage);
   if (auto ok = check_gltf_request(o.write_gltf, o.gltf_original, o.extract.interp); !ok)
     return report(ctx, ok.error(), kExitUsage);
+  ElapsedStage stage(ctx, "keypose extract: selecting keys (" + o.extract.method + ")");  // on a terminal
   // --write-reconstruction puts the skipped leading frames back in front (file_frames.h).
   auto run = load_and_extract(o.file, o.extract, /*keep_loaded_motion=*/!o.write_reconstruction.empty());
+  stage.done();
   if (!run) return report(ctx, run.error(), kExitBadInput);
   if (!run->loaded.skeleton_file.empty()) {
     for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction, &o.write_gltf}) {
@@ -135,7 +138,9 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
     }
   }
+  stage.start("keypose extract: position error after forward kinematics");
   const ExtraErrorStats position = position_stats(*run, run->unit.cm_per_unit, o.extract.angles);  // units
+  stage.done();
   const auto json = extraction_json(*run, position);
   if (!o.output.empty()) {
     if (auto ok = write_file_atomic(o.output, json.dump(2) + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
