@@ -115,6 +115,7 @@ set(KEYPOSE_CLI_SOURCES
   src/cli/cmd_similarity.cpp
   src/cli/extract_common.cpp
   src/cli/file_frames.cpp
+  src/cli/interrupt.cpp
   src/cli/option_checks.cpp
   src/cli/output_paths.cpp
   src/cli/params_json.cpp

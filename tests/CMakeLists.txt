@@ -31,6 +31,7 @@ set(KEYPOSE_TEST_SOURCES
   cli_options_test.cpp
   cli_outputs_test.cpp
   cli_progress_test.cpp
+  cli_signals_test.cpp
   cosine_test.cpp
   decimal_test.cpp
   features_test.cpp

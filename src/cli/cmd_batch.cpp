@@ -31,6 +31,7 @@
 #include "output_paths.h"
 #include "position_common.h"
 #include "progress.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -175,6 +176,7 @@ void remove_quietly(const fs::path& p) {
 
 // Marks row as failed with error and writes the file's .error.json (what --merge counts).
 void record_error(Row& row, const Error& error, const fs::path& err_record) noexcept {
+  const OutputSection writing;  // Ctrl-C: the record is written whole or not at all (interrupt.h)
   row.status = "error";
   try {
     row.error = error.located_message();
@@ -221,6 +223,7 @@ Row run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOpti
     }
     Json j = extraction_json(*run, position_stats(*run, run->unit.cm_per_unit, o.extract.angles));  // units
     j["batch_time_ms"] = ms;
+    const OutputSection writing;  // Ctrl-C: this file's outputs are written whole or not at all (interrupt.h)
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
       row.status = "error";
@@ -314,6 +317,7 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
       });
   finish_files_bar(ctx);
 
+  const OutputSection writing;  // Ctrl-C before here: no summary; after: a whole one (interrupt.h)
   if (auto w = write_summaries(outdir, rows, suffix); !w) return report(ctx, w.error(), kExitOutput);
   std::size_t ok = 0;
   std::size_t skipped = 0;
@@ -377,6 +381,7 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
   }
   std::error_code ec;
   fs::create_directories(o.outdir, ec);
+  const OutputSection writing;  // Ctrl-C: the merged summary is written whole or not at all (interrupt.h)
   if (auto w = write_summaries(o.outdir, rows, ""); !w) return report(ctx, w.error(), kExitOutput);
   fmt::print(ctx.out, "batch --merge: {} results, {} failed; summary in {}\n", rows.size() - failed, failed,
              (fs::path(o.outdir) / "summary.csv").string());

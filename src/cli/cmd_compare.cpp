@@ -17,6 +17,7 @@
 #include "progress.h"
 #include "keypose/position_error.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -140,6 +141,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
     rows.push_back(r);
   }
   j["methods"] = rows;
+  const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
   if (o.json) {
     ctx.out << j.dump(2) << '\n';
     return kExitOk;

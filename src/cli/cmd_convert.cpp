@@ -19,6 +19,7 @@
 #include "keypose/units.h"
 #include "option_checks.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -83,6 +84,7 @@ int convert(Context& ctx, const ConvertOptions& o) {
     if (auto r = refuse_overwriting_inputs(o.output, asf); !r) return report(ctx, r.error(), kExitUsage);
   }
   for (const Error& w : loaded->motion.warnings) ctx.err << "keypose: warning: " << w.located_message() << '\n';
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   BvhWriteOptions write;
   write.decimals = o.decimals;
   if (auto r = gltf ? write_motion_gltf(*loaded, o) : write_bvh(loaded->motion, o.output, write); !r)

@@ -21,6 +21,7 @@
 #include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -142,6 +143,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   const ExtraErrorStats position = position_stats(*run, run->unit.cm_per_unit, o.extract.angles);  // units
   stage.done();
   const auto json = extraction_json(*run, position);
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   if (!o.output.empty()) {
     if (auto ok = write_file_atomic(o.output, json.dump(2) + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
   }

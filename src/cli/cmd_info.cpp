@@ -14,6 +14,7 @@
 #include "keypose/tpose.h"
 #include "option_checks.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -127,6 +128,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
         all.push_back(describe(file, *loaded));
       }
       if (all.empty()) return code;
+      const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
       if (opts->json) {
         ctx.out << (opts->files.size() == 1 ? all[0] : all).dump(2) << '\n';
       } else {

@@ -21,6 +21,7 @@
 #include "keypose/io.h"
 #include "keypose/render.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -93,6 +94,7 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   }
   // For -o x.png the SVG goes to a temporary file beside it, removed whatever happens.
   const std::string svg_path = png_only ? o.output + ".svg.tmp-keypose" : o.output;
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   if (auto ok = write_file_atomic(svg_path, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
   if (!png_path.empty()) {
     show_stage(ctx, "keypose render: rsvg-convert...");

@@ -26,6 +26,7 @@
 #include "keypose/report.h"
 #include "keypose/select.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -276,6 +277,7 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
     e.file = o.file;
     return report(ctx, e, kExitBadInput);
   }
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   if (auto ok = write_file_atomic(o.output, *html); !ok) return report(ctx, ok.error(), kExitOutput);
   fmt::print(ctx.out, "{}: {} key frames of {} frames, {} bytes\n", text::escape_controls(o.output),
              keys.size(), ex.analysed.frames, html->size());

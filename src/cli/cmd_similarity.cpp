@@ -14,6 +14,7 @@
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "option_checks.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -64,6 +65,7 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
   std::vector<std::vector<double>> matrix(n, std::vector<double>(n));
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) matrix[a][b] = cosine_similarity(features->row(a), features->row(b));
+  const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
   if (o.json) {
     nlohmann::ordered_json j;
     j["file"] = o.file;
