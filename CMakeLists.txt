@@ -124,7 +124,11 @@ set(KEYPOSE_CLI_SOURCES
   src/cli/cmd_report.cpp
   src/cli/cmd_similarity.cpp
   src/cli/extract_common.cpp
+  src/cli/file_frames.cpp
   src/cli/input_guard.cpp
+  src/cli/interrupt.cpp
+  src/cli/option_checks.cpp
+  src/cli/output_paths.cpp
   src/cli/progress.cpp
   src/cli/up_option.cpp
 )

@@ -25,8 +25,13 @@ set(KEYPOSE_TEST_SOURCES
   cited_selectors_test.cpp
   cli_compare_test.cpp
   cli_convert_test.cpp
+  cli_escape_test.cpp
   cli_extract_test.cpp
   cli_info_test.cpp
+  cli_options_test.cpp
+  cli_outputs_test.cpp
+  cli_progress_test.cpp
+  cli_signals_test.cpp
   cosine_test.cpp
   decimal_test.cpp
   exact_budget_test.cpp

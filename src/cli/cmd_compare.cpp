@@ -14,7 +14,10 @@
 #include "keypose/result_json.h"
 #include "keypose/selectors.h"
 #include "keypose/units.h"
+#include "option_checks.h"
+#include "progress.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -70,9 +73,16 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   // The unit's warning comes first, also when a row then fails (compare_selectors finds the same
   // unit by the same rule: resolve_unit).
   const UnitChoice unit = resolve_unit(*loaded, options.base.unit.user_cm_per_unit);
-  if (!unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << unit.warning << '\n';
+  if (!unit.warning.empty()) warn(ctx, o.file, unit.warning);
+  // On a terminal: one line for the whole comparison (the library runs the rows in one call and
+  // reports nothing in between).
+  const std::size_t rows = o.methods.empty() ? selectors().size() : o.methods.size();
+  ElapsedStage stage(ctx, fmt::format("keypose compare: {} method{}{}", rows, rows == 1 ? "" : "s",
+                                      o.keys == 0 ? ", keys from the cosine method" : ""));
   auto c = compare_selectors(*loaded, options);
+  stage.done();
   if (!c) return report(ctx, c.error(), kExitBadInput);
+  const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
   if (o.json) {
     ctx.out << comparison_json(*c) << '\n';
     return kExitOk;
@@ -98,7 +108,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   CLI::App* cmd = app.add_subcommand("compare", "Every key selector at the same key count: keys, ratio, E, cm, time");
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
   cmd->add_option("--keys", opts->keys, "Key count for every method (default: the cosine method's count at --alpha)")
-      ->check(CLI::Range(std::size_t{2}, std::numeric_limits<std::size_t>::max()));
+      ->check(whole_at_least(2));
   cmd->add_option("--alpha", opts->alpha, "Cosine threshold that sets the default key count")->default_val(0.95);
   cmd->add_option("--methods", opts->methods, "Only these methods, NAME,NAME (default: all)")->delimiter(',');
   cmd->add_option("--interp", opts->interp, "Reconstruction: linear (the paper's), slerp or cubic")
@@ -108,15 +118,18 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne, afsa, qpso)")->default_val(1);
   cmd->add_option("--unit-cm", opts->unit_cm,
                   "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
-      ->check(CLI::PositiveNumber);
-  cmd->add_flag("--keep-tpose", opts->keep_tpose, "Analyse the CMU T-pose frame 0 too");
+      ->check(positive_finite());
+  cmd->add_flag("--keep-tpose", opts->keep_tpose,
+                "Analyse the leading synthetic frames too (the CMU T-pose frame 0, all-zero bind poses; skipped by "
+                "default)");
   cmd->add_option("--objective", opts->objective,
                   "What the optimal row minimises: e (default) or position (cm; slow on long files)")
       ->check(CLI::IsMember({"e", "position"}));
   cmd->add_option("--max-segment", opts->max_segment,
-                  "Optimal row with --objective position: at most N frames between two keys");
+                  "Optimal row with --objective position: at most N frames between two keys")
+      ->check(whole_at_least(1));
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
   cmd->add_flag("--json", opts->json, "Print JSON {\"file\", \"keys\", \"methods\": [...]} (docs/cli.md)");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_compare(ctx, *opts); }; });
 }

@@ -15,11 +15,15 @@
 #include "cli.h"
 #include "input_guard.h"
 #include "extract_common.h"
+#include "file_frames.h"
+#include "output_paths.h"
+#include "progress.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "keypose/result_json.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -74,7 +78,9 @@ void print_summary(std::ostream& out, const Extraction& ex) {
   using text::escape_controls;  // names from the file or the command line, safe for a terminal
   fmt::print(out, "file:         {}\n", escape_controls(ex.source_file));
   fmt::print(out, "frames:       {} analysed of {} in the file", ex.analysed.frames, ex.frames_in_file);
-  if (!ex.skipped_frames.empty()) fmt::print(out, " (skipped: {})", skipped_text(ex.leading_synthetic));
+  if (!ex.skipped_frames.empty())  // "skipped frame 0, T-pose": a frame number, not a count
+    fmt::print(out, " (skipped frame{} {})", ex.skipped_frames.size() == 1 ? "" : "s",
+               skipped_text(ex.leading_synthetic));
   fmt::print(out, "\n");
   fmt::print(out, "features:     {} dims of {} channels, preset {}", ex.features.dims, ex.analysed.channels(),
              ex.features.preset.empty() ? std::string("(--exclude)") : ex.features.preset);
@@ -118,9 +124,19 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     if (out->empty()) continue;
     if (auto ok = refuse_overwriting_inputs(*out, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
   }
+  const NamedOutput outputs[] = {{"-o", o.output},
+                                 {"--csv", o.csv},
+                                 {"--write-keys", o.write_keys},
+                                 {"--write-reconstruction", o.write_reconstruction},
+                                 {"--write-gltf", o.write_gltf}};
+  if (auto ok = refuse_repeated_outputs(outputs); !ok) return report(ctx, ok.error(), kExitUsage);
   if (auto ok = check_gltf_request(o.write_gltf, o.gltf_original, o.extract.interp); !ok)
     return report(ctx, ok.error(), kExitUsage);
-  auto run = load_and_extract(o.file, o.extract);
+  // On a terminal: the library call runs the selection and then the position error (pipeline.h).
+  ElapsedStage stage(ctx, "keypose extract: selecting keys (" + o.extract.method + ") and measuring the error");
+  // --write-reconstruction puts the skipped leading frames back in front (file_frames.h).
+  auto run = load_and_extract(o.file, o.extract, /*keep_loaded_motion=*/!o.write_reconstruction.empty());
+  stage.done();
   if (!run) return report(ctx, run.error(), kExitBadInput);
   if (!run->loaded.skeleton_file.empty()) {
     for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction, &o.write_gltf}) {
@@ -131,6 +147,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   }
   const Extraction& ex = run->extraction;
   const std::string json = extraction_json(ex);
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   if (!o.output.empty()) {
     if (auto ok = write_file_atomic(o.output, json + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
   }
@@ -142,7 +159,9 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_reconstruction.empty()) {
-    if (auto ok = write_bvh(run->extraction.reconstructed, o.write_reconstruction); !ok)
+    auto rebuilt = reconstruction_in_file_frames(run->loaded.motion, run->extraction);
+    if (!rebuilt) return report(ctx, rebuilt.error(), kExitBadInput);
+    if (auto ok = write_bvh(*rebuilt, o.write_reconstruction); !ok)
       return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_gltf.empty()) {
@@ -154,7 +173,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     print_summary(ctx.out, ex);
     print_unit(ctx.out, ex.unit);  // units
   }
-  if (!ex.unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << ex.unit.warning << '\n';
+  if (!ex.unit.warning.empty()) warn(ctx, o.file, ex.unit.warning);
   return kExitOk;
 }
 
@@ -169,8 +188,10 @@ void add_extract_command(CLI::App& app, Context& ctx) {
   cmd->add_option("-o,--output", opts->output, "Write the JSON result to this file");
   cmd->add_option("--csv", opts->csv, "Write the keys as CSV: key,frame,time_s (file frames)");
   cmd->add_option("--write-keys", opts->write_keys, "Write the key frames alone as a BVH");
-  cmd->add_option("--write-reconstruction", opts->write_reconstruction,
-                  "Write the motion rebuilt from the keys (analysed frames) as a BVH");
+  cmd->add_option(
+      "--write-reconstruction", opts->write_reconstruction,
+      "Write the motion rebuilt from the keys as a BVH, in the file's frames (skipped leading frames as "
+      "in the file)");
   cmd->add_option("--write-gltf", opts->write_gltf,
                   "Write the keys as glTF 2.0 (.glb or .gltf) at their times, played with --interp slerp or cubic");
   cmd->add_flag("--gltf-original", opts->gltf_original, "--write-gltf: the original motion as a second animation");

@@ -14,11 +14,15 @@
 #include "cli.h"
 #include "input_guard.h"
 #include "extract_common.h"
+#include "option_checks.h"
 #include "output_extension.h"
+#include "output_paths.h"
 #include "progress.h"
 #include "up_option.h"
 #include "keypose/io.h"
 #include "keypose/render.h"
+#include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -47,9 +51,8 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     if (out->empty()) continue;
     if (auto ok = refuse_overwriting_inputs(*out, inputs); !ok) return report(ctx, ok.error(), kExitUsage);
   }
-  if (!o.png.empty() && o.png == o.output) {
-    return report(ctx, "--png and -o name the same file", kExitUsage);
-  }
+  const NamedOutput outputs[] = {{"-o", o.output}, {"--png", o.png}};
+  if (auto ok = refuse_repeated_outputs(outputs); !ok) return report(ctx, ok.error(), kExitUsage);
   // -o x.png writes a PNG (through rsvg-convert, the SVG kept only in a temporary file); -o x.svg
   // the SVG, and --png a PNG beside it. Any other name is a usage error, never SVG text in it.
   if (auto bad = wrong_extension("-o", o.output, {".svg", ".png"})) return report(ctx, *bad, kExitUsage);
@@ -70,7 +73,7 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
   const UpChoice up = resolve_up(ex.analysed, *up_request);
-  if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
+  if (!up.warning.empty()) warn(ctx, o.file, up.warning);
   const PoseTrack track =
       pose_track(ex.analysed, frame_progress(ctx, "keypose render: forward kinematics"), up.up);
   std::vector<StripPose> poses;
@@ -92,6 +95,7 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   }
   // For -o x.png the SVG goes to a temporary file beside it, removed whatever happens.
   const std::string svg_path = png_only ? o.output + ".svg.tmp-keypose" : o.output;
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   if (auto ok = write_file_atomic(svg_path, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
   if (!png_path.empty()) {
     show_stage(ctx, "keypose render: rsvg-convert...");
@@ -103,9 +107,10 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     }
     if (!ok) return report(ctx, ok.error(), kExitOutput);
   }
-  fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}{}\n", o.output, poses.size(),
-             view_name(resolve_view(track, *view)), up_axis_name(up.up), up.automatic ? " (auto)" : "",
-             facing_turn_note(up.up), o.png.empty() ? "" : fmt::format(", PNG {}", o.png));
+  fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}{}\n", text::escape_controls(o.output),
+             poses.size(), view_name(resolve_view(track, *view)), up_axis_name(up.up),
+             up.automatic ? " (auto)" : "", facing_turn_note(up.up),
+             o.png.empty() ? "" : fmt::format(", PNG {}", text::escape_controls(o.png)));
   return kExitOk;
 }
 
@@ -126,7 +131,7 @@ void add_render_command(CLI::App& app, Context& ctx) {
   add_up_option(*cmd, opts->up);
   cmd->add_option("--per-row", opts->per_row, "Poses per row before wrapping (0: one row)")->capture_default_str();
   cmd->add_option("--height", opts->height, "Pixels for the motion's whole height (one scale for all poses)")
-      ->check(CLI::Range(10.0, 4000.0))
+      ->check(finite_in(10.0, 4000.0))
       ->capture_default_str();
   add_extract_options(*cmd, opts->extract);
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_render(ctx, *opts); }; });

@@ -15,6 +15,8 @@
 #include "extract_common.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
+#include "option_checks.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -65,6 +67,7 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
   std::vector<std::vector<double>> matrix(n, std::vector<double>(n));
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) matrix[a][b] = cosine_similarity(features->row(a), features->row(b));
+  const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
   if (o.json) {
     nlohmann::ordered_json j;
     j["file"] = o.file;
@@ -97,7 +100,7 @@ void add_similarity_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--exclude", opts->exclude, "Joints to drop from the feature vector, NAME,NAME")->delimiter(',');
   cmd->add_flag("--json", opts->json, "Print JSON {\"frames\": [...], \"matrix\": [[...], ...]}");
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_similarity(ctx, *opts); }; });
 }
 

@@ -5,7 +5,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "keypose/motion.h"
 
@@ -21,9 +25,44 @@ Json synthetic_json(const std::vector<SyntheticFrame>& frames) {
   return a;
 }
 
+// The params that count something (keys, seeds, iterations, segments, ...). A selection holds
+// every param as a double (select.h); these are written as JSON integers ("keys": 20, not 20.0),
+// so that a reader that types its fields (nlohmann's get<std::size_t>, Python's int) gets one.
+bool is_count_param(std::string_view name) noexcept {
+  static constexpr std::array<std::string_view, 19> kCounts = {"keys",
+                                                               "requested_keys",
+                                                               "clusters",
+                                                               "seed",
+                                                               "swarm_size",
+                                                               "iterations",
+                                                               "pca_dims",
+                                                               "curves",
+                                                               "candidates",
+                                                               "below_threshold",
+                                                               "filled",
+                                                               "posed_frames",
+                                                               "longest_segment",
+                                                               "max_segment",
+                                                               "tested_segments",
+                                                               "screened_segments",
+                                                               "kmeans_iterations",
+                                                               "order_inversions",
+                                                               "order_pairs"};
+  return std::find(kCounts.begin(), kCounts.end(), name) != kCounts.end();
+}
+
+// params in their order: a count with a whole value up to 2^53 (exact in a double) as an
+// integer, everything else as the double it is.
 Json params_json(const KeySelection& selection) {
+  constexpr double kExactLimit = 9007199254740992.0;  // 2^53: every whole double up to it is exact
   Json params = Json::object();
-  for (const auto& [name, value] : selection.params) params[name] = value;
+  for (const auto& [name, value] : selection.params) {
+    if (is_count_param(name) && value >= 0 && value <= kExactLimit && std::floor(value) == value) {
+      params[name] = static_cast<std::uint64_t>(value);
+    } else {
+      params[name] = value;
+    }
+  }
   return params;
 }
 
