@@ -22,7 +22,8 @@ struct ResultJsonOptions {
 
 /// The JSON of `keypose extract FILE --json`: file, format, frames_in_file, frames,
 /// skipped_frames, first_frame, leading_synthetic_frames, frame_time, channels, feature_dims,
-/// feature_preset, excluded_joints, method, params, keys (file frames), key_count,
+/// feature_preset, excluded_joints, method, params (the counts among them as JSON integers:
+/// "keys": 20, not 20.0), keys (file frames), key_count,
 /// compression_ratio_pct, last_key_added, error {paper_E, feature_E, interpolation, unwrap, and
 /// when the position was measured position_*_cm, unit_cm, unit_source, worst_frame, worst_joint,
 /// worst; with angles angle_*_deg and joint_angles}, timing_ms.

@@ -31,7 +31,10 @@
 #include "keypose/io.h"
 #include "keypose/result_json.h"
 #include "keypose/version.h"
+#include "option_checks.h"
+#include "output_paths.h"
 #include "progress.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -118,6 +121,7 @@ void remove_quietly(const fs::path& p) {
 
 // Marks row as failed with error and writes the file's .error.json (what --merge counts).
 void record_error(BatchRow& row, const Error& error, const fs::path& err_record) noexcept {
+  const OutputSection writing;  // Ctrl-C: the record is written whole or not at all (interrupt.h)
   row.status = "error";
   try {
     row.error = error.located_message();
@@ -168,6 +172,7 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
     }
     const Extraction& ex = run->extraction;
     const std::string json = extraction_json(ex, {.indent = 2, .batch_time_ms = ms, .run_record = record});
+    const OutputSection writing;  // Ctrl-C: this file's outputs are written whole or not at all (interrupt.h)
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
       row.status = "error";
@@ -220,6 +225,9 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   auto all = discover_inputs(roots);
   if (!all) return report(ctx, all.error(), kExitBadInput);
   const std::vector<BatchInput> mine = select_shard(*all, shard);
+  const std::string suffix = shard.count > 1 ? fmt::format(".shard-{}-of-{}", shard.index, shard.count) : "";
+  if (auto ok = refuse_batch_output_clashes(o.outdir, suffix, mine, o.gltf); !ok)
+    return report(ctx, ok.error(), kExitUsage);
   const fs::path outdir = o.outdir;
   std::error_code ec;
   fs::create_directories(outdir, ec);
@@ -270,7 +278,7 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
       });
   finish_files_bar(ctx);
 
-  const std::string suffix = shard.count > 1 ? fmt::format(".shard-{}-of-{}", shard.index, shard.count) : "";
+  const OutputSection writing;  // Ctrl-C before here: no summary; after: a whole one (interrupt.h)
   if (auto w = write_summaries(outdir, rows, suffix); !w) return report(ctx, w.error(), kExitOutput);
   std::size_t ok = 0;
   std::size_t skipped = 0;
@@ -300,7 +308,8 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
     for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
          it.increment(ec)) {
       const std::string name = it->path().filename().string();
-      if (it->is_regular_file() && name.ends_with(".json") && !name.starts_with("summary") && !name.starts_with("."))
+      if (it->is_regular_file() && name.ends_with(".json") && !name.starts_with(".") &&
+          !is_batch_summary_file(it->path().lexically_relative(dir).generic_string()))
         files.push_back(it->path());
     }
     if (ec) return report(ctx, fmt::format("{}: cannot read folder: {}", dir_text, ec.message()), kExitBadInput);
@@ -353,6 +362,7 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
   }
   std::error_code ec;
   fs::create_directories(o.outdir, ec);
+  const OutputSection writing;  // Ctrl-C: the merged summary is written whole or not at all (interrupt.h)
   if (auto w = write_summaries(o.outdir, rows, ""); !w) return report(ctx, w.error(), kExitOutput);
   fmt::print(ctx.out, "batch --merge: {} results, {} failed; summary in {}\n", rows.size() - failed, failed,
              (fs::path(o.outdir) / "summary.csv").string());
@@ -369,7 +379,7 @@ void add_batch_command(CLI::App& app, Context& ctx) {
   cmd->add_option("inputs", opts->inputs, "Files and folders (searched recursively); with --merge: batch output folders")
       ->required();
   cmd->add_option("-o,--output", opts->outdir, "Output folder (created if missing)")->required();
-  cmd->add_option("-j,--jobs", opts->jobs, "Parallel jobs (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--jobs", opts->jobs, "Parallel jobs (default: all cores)")->check(whole_at_least(1));
   cmd->add_flag("--force", opts->force,
                 "Recompute results that are already in the output folder (needed when they were made with other "
                 "options or another keypose version); with --merge: merge results of different options");

@@ -18,7 +18,9 @@
 #include "keypose/io.h"
 #include "keypose/load.h"
 #include "keypose/units.h"
+#include "option_checks.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -80,6 +82,7 @@ int convert(Context& ctx, const ConvertOptions& o) {
     if (auto r = refuse_overwriting_inputs(o.output, asf); !r) return report(ctx, r.error(), kExitUsage);
   }
   for (const Error& w : loaded->motion.warnings) ctx.err << "keypose: warning: " << w.located_message() << '\n';
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   BvhWriteOptions write;
   write.decimals = o.decimals;
   if (auto r = gltf ? write_motion_gltf(*loaded, o) : write_bvh(loaded->motion, o.output, write); !r)
@@ -101,11 +104,11 @@ void add_convert_command(CLI::App& app, Context& ctx) {
   cmd->add_option("input", opts->input, "BVH or AMC file")->required();
   cmd->add_option("output", opts->output, "BVH, .glb or .gltf file to write (atomically; never one of the inputs)")->required();
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(positive_finite());
   cmd->add_option("--decimals", opts->decimals, "Digits after the decimal point in the BVH (0..17, default 6)")
       ->check(CLI::Range(0, 17));
   cmd->add_option("--unit-cm", opts->unit_cm, "glTF output: centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite());
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx]() -> int { return convert(ctx, *opts); }; });
 }
 

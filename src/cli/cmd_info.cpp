@@ -12,7 +12,9 @@
 #include "keypose/result_json.h"  // synthetic_frames_json
 #include "keypose/load.h"
 #include "keypose/tpose.h"
+#include "option_checks.h"
 #include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -44,7 +46,10 @@ nlohmann::ordered_json describe(const std::string& file, const LoadedMotion& loa
   j["frame_time"] = m.frame_time;
   j["fps"] = m.fps();
   j["fps_defaulted"] = loaded.fps_defaulted;
-  j["duration_s"] = static_cast<double>(m.frames) * m.frame_time;
+  // The time from the first frame to the last, (frames - 1) x frame time: what players show
+  // (three.js, Blender), the time of the last frame in the CSV of `extract` and the end of its glTF
+  // animation. A single frame lasts 0 s.
+  j["duration_s"] = m.frames == 0 ? 0.0 : static_cast<double>(m.frames - 1) * m.frame_time;
   j["channels"] = m.channels();
   j["joints"] = m.skeleton.joints.size();
   j["end_sites"] = m.skeleton.end_site_count();
@@ -77,10 +82,13 @@ void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
   fmt::print(out, "frames:       {}\n", j["frames"].get<std::size_t>());
   fmt::print(out, "frame time:   {} s ({:.6g} fps{})\n", j["frame_time"].get<double>(), j["fps"].get<double>(),
              j["fps_defaulted"].get<bool>() ? ", default: the file states none" : "");
-  fmt::print(out, "duration:     {:.3f} s\n", j["duration_s"].get<double>());
+  const auto frames = j["frames"].get<std::size_t>();
+  fmt::print(out, "duration:     {:.3f} s{}\n", j["duration_s"].get<double>(),
+             frames == 0 ? std::string() : fmt::format(" (frame 0 to frame {})", frames - 1));
   fmt::print(out, "channels:     {}\n", j["channels"].get<std::size_t>());
-  fmt::print(out, "joints:       {} (+{} end sites)\n", j["joints"].get<std::size_t>(),
-             j["end_sites"].get<std::size_t>());
+  const auto end_sites = j["end_sites"].get<std::size_t>();
+  fmt::print(out, "joints:       {} (and {} end site{})\n", j["joints"].get<std::size_t>(), end_sites,
+             end_sites == 1 ? "" : "s");
   fmt::print(out, "rotation:     {}\n", fmt::join(j["rotation_orders"].get<std::vector<std::string>>(), ", "));
   fmt::print(out, "tpose_frame:  {}\n", j["tpose_frame"].is_null() ? std::string("null") : j["tpose_frame"].dump());
   std::vector<std::string> synthetic;
@@ -101,7 +109,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
   cmd->add_option("files", opts->files, "BVH or AMC files")->required();
   cmd->add_flag("--json", opts->json, "Print JSON: an object for one file, an array for several");
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
   cmd->callback([opts, &ctx] {
     ctx.action = [opts, &ctx]() -> int {
       LoadOptions load;
@@ -120,6 +128,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
         all.push_back(describe(file, *loaded));
       }
       if (all.empty()) return code;
+      const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
       if (opts->json) {
         ctx.out << (opts->files.size() == 1 ? all[0] : all).dump(2) << '\n';
       } else {

@@ -16,6 +16,7 @@
 #include "cli.h"
 #include "input_guard.h"
 #include "extract_common.h"
+#include "option_checks.h"
 #include "output_extension.h"
 #include "progress.h"
 #include "up_option.h"
@@ -27,6 +28,8 @@
 #include "keypose/report.h"
 #include "keypose/select.h"
 #include "keypose/selectors.h"
+#include "../core/text.h"
+#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -158,14 +161,14 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
   const UpChoice up = resolve_up(ex.analysed, *up_request);
-  if (!up.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << up.warning << '\n';
+  if (!up.warning.empty()) warn(ctx, o.file, up.warning);
   const PoseTrack original =
       pose_track(ex.analysed, frame_progress(ctx, "keypose report: poses (original)"), up.up);
   const PoseTrack rebuilt =
       pose_track(ex.reconstructed, frame_progress(ctx, "keypose report: poses (reconstructed)"), up.up);
   // The numbers of `keypose extract --json`, and the same measure per frame.
   const double unit_cm = ex.unit.cm_per_unit;  // units: --unit-cm, else detected
-  if (!ex.unit.warning.empty()) ctx.err << "keypose: warning: " << o.file << ": " << ex.unit.warning << '\n';
+  if (!ex.unit.warning.empty()) warn(ctx, o.file, ex.unit.warning);
   const PositionError& position_err = *ex.position;
   const View resolved = resolve_view(original, *view);
 
@@ -312,9 +315,10 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
     e.file = o.file;
     return report(ctx, e, kExitBadInput);
   }
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   if (auto ok = write_file_atomic(o.output, *html); !ok) return report(ctx, ok.error(), kExitOutput);
-  fmt::print(ctx.out, "{}: {} key frames of {} frames, {} bytes\n", o.output, keys.size(), ex.analysed.frames,
-             html->size());
+  fmt::print(ctx.out, "{}: {} key frames of {} frames, {} bytes\n", text::escape_controls(o.output),
+             keys.size(), ex.analysed.frames, html->size());
   return kExitOk;
 }
 
@@ -337,7 +341,8 @@ void add_report_command(CLI::App& app, Context& ctx) {
       ->delimiter(',');
   cmd->add_option("--compare-keys", opts->compare_keys,
                   "Key counts for --compare (default: half, the same and twice the key count)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(whole_at_least(2));
   add_extract_options(*cmd, opts->extract);
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_report(ctx, *opts); }; });
 }
