@@ -300,8 +300,8 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
   auto invalid = [](std::string message) { return fail(ErrorCode::kInvalidArgument, "", 0, 0, std::move(message)); };
   if (reconstruct.interpolation == Interpolation::kLinear) {
     return invalid(
-        "glTF has no sampler for --interp linear (Euler angles lerped per channel): give --interp slerp (glTF LINEAR "
-        "samplers, quaternion slerp) or --interp cubic (CUBICSPLINE), so that the error keypose reports is the "
+        "glTF has no sampler for linear interpolation (ReconstructOptions::interpolation kLinear: Euler angles lerped "
+        "per channel): choose slerp (glTF LINEAR samplers, quaternion slerp) or cubic (CUBICSPLINE), so that the error keypose reports is the "
         "error of what a viewer plays");
   }
   if (!(options.unit_cm > 0.0) || !std::isfinite(options.unit_cm)) {

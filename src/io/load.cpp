@@ -45,7 +45,7 @@ Result<LoadedMotion> load_amc(const std::filesystem::path& path, const LoadOptio
       for (const auto& c : candidates) tried += (tried.empty() ? "" : " or ") + c.string();
       return fail(ErrorCode::kIo, path.string(), 0, 0,
                   "no ASF skeleton given and none found beside it (looked for " + tried +
-                      "); pass one with --skeleton");
+                      "); name it in LoadOptions::skeleton");
     }
   }
   if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
@@ -82,7 +82,7 @@ Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
   if (options.skeleton.empty()) {
     return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0,
                 "standard input is not BVH (it does not start with HIERARCHY); AMC on standard input needs "
-                "its ASF skeleton given (--skeleton)");
+                "its ASF skeleton named in LoadOptions::skeleton");
   }
   if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
     return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0, "frame rate must be positive");

@@ -48,12 +48,12 @@ const char* interpolation_description(Interpolation interpolation) {
   switch (interpolation) {
     case Interpolation::kLinear:
       return "every channel (Euler angles and root position) linearly between the keys, the paper's "
-             "reconstruction (--interp linear)";
+             "reconstruction (interpolation linear)";
     case Interpolation::kSlerp:
-      return "joint rotations by quaternion slerp and positions linearly between the keys (--interp slerp)";
+      return "joint rotations by quaternion slerp and positions linearly between the keys (interpolation slerp)";
     case Interpolation::kCubic:
       return "cubic Hermite between the keys with tangents from the motion at each key, rotations on "
-             "quaternion components then normalised (--interp cubic)";
+             "quaternion components then normalised (interpolation cubic)";
   }
   return "";
 }
@@ -256,7 +256,7 @@ Result<std::string> report_html(const ReportContent& content) {
           "previous and next key. Orange markers are the keys; clicking one (or a pose of the strip) jumps "
           "to it; a numbered marker holds keys too close together to click apart and lists them. ";
   if (!pc.other_keys.empty()) {
-    html += "Grey markers are the keys of the other methods of --compare at the same key count (the boxes "
+    html += "Grey markers are the keys of the other methods compared at the same key count (the boxes "
             "show or hide them). ";
   }
   html += "Frame numbers are the file's, 0-based.</p>\n";

@@ -192,7 +192,7 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
   UpChoice choice;
   choice.automatic = true;
   if (skeleton.joints.empty()) {
-    choice.warning = "--up auto: the skeleton has no joints; drawing +Y up";
+    choice.warning = "automatic up axis (UpRequest::kAuto): the skeleton has no joints; drawing +Y up";
     return choice;
   }
   const Pose rest = rest_pose(skeleton);
@@ -247,8 +247,8 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
   const double widest = *std::max_element(extent.begin(), extent.end());
   if (!(tall > 0) || tall < kUpAxisMinRatio * next || tall < kUpMinShareOfWidest * widest) {
     choice.warning = fmt::format(
-        "--up auto cannot tell the up axis: the rest pose is {:.4g} units along {}, {:.4g} along {} and "
-        "{:.4g} at its widest ({}); drawing +Y up (give --up y or --up z)",
+        "the automatic up axis (UpRequest::kAuto) cannot be told: the rest pose is {:.4g} units along {}, {:.4g} along {} and "
+        "{:.4g} at its widest ({}); drawing +Y up (request y or z)",
         tall, axis_letter(up), next, axis_letter(second), widest, lateral_text);
     choice.reason = "fallback";
     return choice;
@@ -291,7 +291,7 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
   choice.up.axis = static_cast<std::uint8_t>(up);
   if (!lift || std::abs(*lift) < kUpSignMinShare * tall) {
     choice.warning = fmt::format(
-        "--up auto found the up axis {} but not its sign (no head joint or centre End Site clearly above or "
+        "the automatic up axis (UpRequest::kAuto) is {} but its sign is not decided (no head joint or centre End Site clearly above or "
         "below the root); drawing +{} up",
         axis_letter(up), axis_letter(up));
     choice.reason = fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units, widest {:.4g}; {}), sign not decided",
@@ -308,8 +308,8 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
 UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
   UpChoice choice;
   switch (request) {
-    case UpRequest::kY: choice.up = {1, 1}; choice.reason = "--up y"; break;
-    case UpRequest::kZ: choice.up = {2, 1}; choice.reason = "--up z"; break;
+    case UpRequest::kY: choice.up = {1, 1}; choice.reason = "requested y"; break;
+    case UpRequest::kZ: choice.up = {2, 1}; choice.reason = "requested z"; break;
     case UpRequest::kAuto: choice = detect_up_axis(skeleton); break;
   }
   choice.up.turns = facing_turns(skeleton, choice.up);

@@ -142,18 +142,18 @@ constexpr SelectorInfo kSelectors[] = {
      &run_tsne},
     {"greedy", "greedy removal: drop the key whose removal raises E least, repeat", &run_greedy},
     {"optimal",
-     "dynamic programming: the keys that minimise E for linear interpolation (--objective position: the cm error)",
+     "dynamic programming: the keys that minimise E for linear interpolation (objective position: the cm error)",
      &run_optimal},
     {"saliency",
      "multiscale motion saliency (Halit & Capin 2011): salient frames of the principal motion curves "
-     "(--saliency-threshold)",
+     "(SaliencyControls::threshold)",
      &run_saliency},
     {"afsa",
-     "artificial fish swarm + k-means (Sun et al. 2011): keys nearest the cluster centres (--swarm-size, "
-     "--iterations)",
+     "artificial fish swarm + k-means (Sun et al. 2011): keys nearest the cluster centres (SwarmControls "
+     "swarm_size, iterations)",
      &run_afsa},
     {"qpso",
-     "quantum-behaved particle swarm over key sets (Yang et al. 2014), minimising E (--swarm-size, --iterations)",
+     "quantum-behaved particle swarm over key sets (Yang et al. 2014), minimising E (SwarmControls swarm_size, iterations)",
      &run_qpso},
 };
 
