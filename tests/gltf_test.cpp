@@ -183,7 +183,8 @@ TEST(Gltf, RefusesWhatItCannotPlayOrPlace) {
   auto linear = gltf_bytes(m, keys, with(Interpolation::kLinear), {}, GltfContainer::kGlb);
   ASSERT_FALSE(linear.has_value());
   EXPECT_EQ(linear.error().code, ErrorCode::kInvalidArgument);
-  EXPECT_NE(linear.error().message.find("--interp slerp"), std::string::npos);
+  EXPECT_NE(linear.error().message.find("choose slerp"), std::string::npos);
+  EXPECT_EQ(linear.error().message.find("--interp"), std::string::npos) << "a library message names no CLI flag";
   GltfOptions zero;
   zero.unit_cm = 0;
   EXPECT_FALSE(gltf_bytes(m, keys, with(Interpolation::kSlerp), zero, GltfContainer::kGlb).has_value());

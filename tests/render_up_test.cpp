@@ -131,7 +131,7 @@ TEST(DetectUp, ZUpAndUpsideDown) {
   // none (the only End Sites are the feet), so the sign is not decided: +axis and a warning.
   const UpChoice headless = detect_up_axis(t_pose(as_z_up, false));
   EXPECT_EQ(headless.up, (UpAxis{2, 1}));
-  EXPECT_NE(headless.warning.find("not its sign"), std::string::npos) << headless.warning;
+  EXPECT_NE(headless.warning.find("sign is not decided"), std::string::npos) << headless.warning;
   // Requests bypass the rule.
   EXPECT_EQ(resolve_up(t_pose(as_z_up), UpRequest::kY).up, (UpAxis{1, 1}));
   EXPECT_FALSE(resolve_up(t_pose(as_z_up), UpRequest::kY).automatic);
@@ -298,7 +298,7 @@ TEST(Facing, EveryDataFileFacesTheFrontCamera) {
 TEST(DetectUp, FlatRestPoseWarnsAndFallsBackToY) {
   const UpChoice c = detect_up_axis(t_pose(flat));
   EXPECT_EQ(c.up, (UpAxis{1, 1}));
-  EXPECT_NE(c.warning.find("cannot tell the up axis"), std::string::npos) << c.warning;
+  EXPECT_NE(c.warning.find("cannot be told"), std::string::npos) << c.warning;
   const UpChoice empty = detect_up_axis(Skeleton{});
   EXPECT_EQ(empty.up, (UpAxis{1, 1}));
   EXPECT_FALSE(empty.warning.empty());
