@@ -229,7 +229,10 @@ TEST(CliExtract, ParamsCountsAreIntegers) {
   r = test::run_cli(
       {"compare", fixture, "--json", "--keys", "3", "--methods", "uniform,optimal", "--unit-cm", "1"});
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const auto& row : nlohmann::json::parse(r.out)["methods"]) {
+  // Held in a variable: a range-for over a member of a temporary reads freed memory before C++23's
+  // lifetime extension (P2718, not in GCC 12).
+  const nlohmann::json compared = nlohmann::json::parse(r.out);
+  for (const auto& row : compared["methods"]) {
     EXPECT_TRUE(row["params"]["keys"].is_number_integer()) << row["params"];
     EXPECT_EQ(row["params"]["keys"], 3);
   }
