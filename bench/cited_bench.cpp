@@ -42,7 +42,7 @@ const Kick& kick() {
       std::exit(1);
     }
     Kick out;
-    const std::size_t first = first_analysed_frame(loaded->motion, false);
+    const std::size_t first = first_analysed_frame(loaded->motion, false).value();
     out.motion = slice_frames(loaded->motion, first, loaded->motion.frames - first).value();
     std::vector<std::size_t> rows(out.motion.frames);
     for (std::size_t r = 0; r < rows.size(); ++r) rows[r] = r;

@@ -40,7 +40,7 @@ const Motion& analysed(const std::string& name) {
     std::fprintf(stderr, "exact_budget_bench: cannot read %s (set KEYPOSE_DATA_DIR)\n", file.c_str());
     std::exit(1);
   }
-  const std::size_t first = first_analysed_frame(loaded->motion, false);
+  const std::size_t first = first_analysed_frame(loaded->motion, false).value();
   return cache.emplace(name, slice_frames(loaded->motion, first, loaded->motion.frames - first).value())
       .first->second;
 }

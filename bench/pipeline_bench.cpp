@@ -61,7 +61,7 @@ const Corpus& corpus() {
       k.bytes += static_cast<std::int64_t>(text->size());
       k.texts.push_back(std::move(*text));
       k.names.push_back(f.filename().string());
-      const std::size_t first = first_analysed_frame(*m, false);
+      const std::size_t first = first_analysed_frame(*m, false).value();
       Motion a = slice_frames(*m, first, m->frames - first).value();
       std::vector<std::size_t> rows(a.frames);
       for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i;
@@ -117,7 +117,7 @@ void BM_TposeAndSlice(benchmark::State& state) {
   const Corpus& c = corpus();
   for (auto _ : state) {
     for (const Motion& m : c.motions) {
-      const std::size_t first = first_analysed_frame(m, false);
+      const std::size_t first = first_analysed_frame(m, false).value();
       Motion a = slice_frames(m, first, m.frames - first).value();
       benchmark::DoNotOptimize(a);
     }

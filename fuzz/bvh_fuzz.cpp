@@ -27,8 +27,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (motion->frames <= 10000 && motion->values.size() <= 200000) {
     keypose::BvhWriteOptions write;
     write.decimals = 17;
-    const std::string again_text = keypose::format_bvh(*motion, write);
-    auto again = keypose::parse_bvh(again_text, "roundtrip.bvh", options);
+    // A motion the reader accepted passes check_motion: the writer must take it.
+    auto again_text = keypose::format_bvh(*motion, write);
+    if (!again_text) {
+      std::fprintf(stderr, "writer refused an accepted motion: %s\n",
+                   again_text.error().located_message().c_str());
+      std::abort();
+    }
+    auto again = keypose::parse_bvh(*again_text, "roundtrip.bvh", options);
     if (!again) {
       std::fprintf(stderr, "round trip rejected: %s\n", again.error().located_message().c_str());
       std::abort();

@@ -5,15 +5,19 @@
 // range), checks the code and that the message names the argument, then makes one good call and
 // checks its value. Built and run under the sanitizer build too, where a read out of bounds fails.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstddef>
+#include <filesystem>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "keypose/bvh.h"
 #include "keypose/features.h"
 #include "keypose/gltf.h"
 #include "keypose/kinematics.h"
@@ -26,7 +30,9 @@
 #include "keypose/select_cited.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
+#include "keypose/tpose.h"
 #include "keypose/tsne.h"
+#include "keypose/units.h"
 
 namespace keypose {
 namespace {
@@ -468,6 +474,151 @@ TEST(ApiArguments, GltfBytes) {
   auto glb = gltf_bytes(m, Keys{0, 4}, slerp, options, GltfContainer::kGlb);
   ASSERT_TRUE(glb.has_value());
   EXPECT_EQ(glb->substr(0, 4), "glTF");
+}
+
+// A joint whose parent is itself: the rest pose and forward kinematics would read a position
+// not yet made (or past the joints, for a parent past the last).
+Motion bad_parent(std::size_t frames) {
+  Motion m = two_joint_motion(frames);
+  m.skeleton.joints[1].parent = 5;
+  return m;
+}
+
+// The three malformed motions every function that takes a motion refuses, with what it names.
+struct BadMotion {
+  Motion motion;
+  const char* word;
+  const char* what;
+};
+std::vector<BadMotion> bad_motions(std::size_t frames) {
+  return {{short_matrix(frames), "motion: values", "short matrix"},
+          {bad_channels(frames), "channels", "channels past the frame"},
+          {bad_parent(frames), "parent", "bad parent"}};
+}
+
+TEST(ApiArguments, PoseTrack) {
+  for (const BadMotion& bad : bad_motions(3)) {
+    expect_error(pose_track(bad.motion), ErrorCode::kInvalidArgument, bad.word, bad.what);
+  }
+  auto t = pose_track(two_joint_motion(3));
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->frames, 3U);
+  EXPECT_EQ(t->points_per_frame, 3U);        // two joints and the End Site
+  EXPECT_DOUBLE_EQ(t->frame(2)[0].x, 2.0);   // root of frame 2
+  EXPECT_DOUBLE_EQ(t->frame(0)[2].y, 15.0);  // the End Site above the child
+}
+
+TEST(ApiArguments, MotionFacingAndResolveUp) {
+  for (const BadMotion& bad : bad_motions(3)) {
+    expect_error(motion_facing(bad.motion, UpAxis{}), ErrorCode::kInvalidArgument, bad.word, bad.what);
+    expect_error(resolve_up(bad.motion, UpRequest::kY), ErrorCode::kInvalidArgument, bad.word, bad.what);
+  }
+  auto f = motion_facing(two_joint_motion(3), UpAxis{});  // no left/right pairs: the rest pose
+  ASSERT_TRUE(f.has_value());
+  EXPECT_FALSE(f->from_motion);
+  EXPECT_EQ(f->turns, 0);
+  auto up = resolve_up(two_joint_motion(3), UpRequest::kZ);
+  ASSERT_TRUE(up.has_value());
+  EXPECT_EQ(up->up, (UpAxis{2, 1}));
+}
+
+TEST(ApiArguments, FigureHeight) {
+  for (const BadMotion& bad : bad_motions(3)) {
+    expect_error(figure_height(bad.motion), ErrorCode::kInvalidArgument, bad.word, bad.what);
+  }
+  auto h = figure_height(two_joint_motion(3));  // no head: the rest pose's extent along +Y
+  ASSERT_TRUE(h.has_value());
+  EXPECT_DOUBLE_EQ(h->units, 15.0);
+  EXPECT_TRUE(h->from_rest);
+}
+
+TEST(ApiArguments, DetectUnit) {
+  for (const BadMotion& bad : bad_motions(3)) {
+    expect_error(detect_unit(bad.motion), ErrorCode::kInvalidArgument, bad.word, bad.what);
+    expect_error(detect_unit(bad.motion, {.asf_length_unit = std::nullopt, .user_cm_per_unit = 2.0}),
+                 ErrorCode::kInvalidArgument, bad.word, bad.what);
+  }
+  auto u = detect_unit(two_joint_motion(3), {.asf_length_unit = std::nullopt, .user_cm_per_unit = 2.0});
+  ASSERT_TRUE(u.has_value());
+  EXPECT_EQ(u->source, UnitSource::kUser);
+  EXPECT_DOUBLE_EQ(u->rest_height_cm, 30.0);  // 15 units at 2 cm
+}
+
+TEST(ApiArguments, DetectLeadingSyntheticFrames) {
+  for (const BadMotion& bad : bad_motions(5)) {
+    expect_error(detect_leading_synthetic_frames(bad.motion), ErrorCode::kInvalidArgument, bad.word,
+                 bad.what);
+    expect_error(first_analysed_frame(bad.motion, true), ErrorCode::kInvalidArgument, bad.word, bad.what);
+  }
+  const Motion m = two_joint_motion(5);  // frame 0 is all zero (a bind pose), frame 1 moves on
+  auto s = detect_leading_synthetic_frames(m);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(*s, (std::vector<SyntheticFrame>{{0, SyntheticFrameKind::kAllZero}}));
+  auto first = first_analysed_frame(m, false);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(*first, 1U);
+}
+
+TEST(ApiArguments, DetectTpose) {
+  for (const BadMotion& bad : bad_motions(5)) {
+    expect_error(detect_tpose(bad.motion), ErrorCode::kInvalidArgument, bad.word, bad.what);
+  }
+  auto t = detect_tpose(two_joint_motion(5));  // frame 0 is all zero, not a t-pose
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(*t, std::nullopt);
+}
+
+TEST(ApiArguments, FormatAndWriteBvh) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("keypose_api_arguments_" + std::to_string(::getpid()) + ".bvh");
+  for (const BadMotion& bad : bad_motions(3)) {
+    expect_error(format_bvh(bad.motion), ErrorCode::kInvalidArgument, bad.word, bad.what);
+    expect_error(write_bvh(bad.motion, path), ErrorCode::kInvalidArgument, bad.word, bad.what);
+    EXPECT_FALSE(std::filesystem::exists(path)) << bad.what << ": written";
+  }
+  auto text = format_bvh(two_joint_motion(2), {.decimals = 1});
+  ASSERT_TRUE(text.has_value());
+  EXPECT_NE(text->find("Frames: 2\n"), std::string::npos);
+  EXPECT_NE(text->find("1.0 0.0 0.0 0.0 0.0 0.0 10.0 0.0 0.0\n"), std::string::npos);  // frame 1
+}
+
+TEST(ApiArguments, LinePlotSvg) {
+  LinePlot plot;
+  plot.x = {0.0, 1.0, 2.0};
+  plot.y = {1.0, 2.0};
+  expect_error(line_plot_svg(plot), ErrorCode::kMismatch, "plot.y holds 2", "short y");
+  plot.y.push_back(3.0);
+  plot.more.push_back({.name = "more", .y = {1.0, 2.0, 3.0, 4.0}, .colour = ""});
+  expect_error(line_plot_svg(plot), ErrorCode::kMismatch, "plot.more[0].y holds 4", "long more");
+  plot.more[0].y.pop_back();
+  auto svg = line_plot_svg(plot);
+  ASSERT_TRUE(svg.has_value());
+  EXPECT_NE(svg->find("data-series=\"more\""), std::string::npos);
+}
+
+TEST(ApiArguments, SimilarityPlotSvg) {
+  const std::vector<double> sim = {1.0, 0.9, 0.8};
+  expect_error(similarity_plot_svg(sim, Keys{0, 1}, Keys{0}, std::nullopt), ErrorCode::kMismatch,
+               "file_frames", "fewer frames");
+  expect_error(similarity_plot_svg(sim, Keys{5, 6, 7}, Keys{0, 3}, 0.95), ErrorCode::kInvalidArgument,
+               "key_rows[1] = 3", "key row out of range");
+  auto svg = similarity_plot_svg(sim, Keys{5, 6, 7}, Keys{0, 2}, 0.95);
+  ASSERT_TRUE(svg.has_value());
+  EXPECT_NE(svg->find("alpha = 0.95"), std::string::npos);
+}
+
+TEST(ApiArguments, PositionErrorPlotSvg) {
+  const std::vector<double> mean = {0.0, 1.0, 0.0};
+  const std::vector<double> max = {0.0, 2.0, 0.0};
+  expect_error(position_error_plot_svg(mean, std::vector<double>{0.0, 2.0}, Keys{5, 6, 7}, Keys{0, 2}),
+               ErrorCode::kMismatch, "frame_max_cm", "short max");
+  expect_error(position_error_plot_svg(mean, max, Keys{5, 6, 7, 8}, Keys{0, 2}), ErrorCode::kMismatch,
+               "file_frames", "long file_frames");
+  expect_error(position_error_plot_svg(mean, max, Keys{5, 6, 7}, Keys{0, 9}), ErrorCode::kInvalidArgument,
+               "key_rows[1] = 9", "key row out of range");
+  auto svg = position_error_plot_svg(mean, max, Keys{5, 6, 7}, Keys{0, 2});
+  ASSERT_TRUE(svg.has_value());
+  EXPECT_NE(svg->find("data-series=\"max over joints\""), std::string::npos);
 }
 
 }  // namespace

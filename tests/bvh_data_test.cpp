@@ -47,7 +47,7 @@ TEST(BvhData, TposeFrameIsDetectedExactlyOnTheCgspeedFiles) {
     ASSERT_TRUE(m) << m.error().located_message();
     const bool expect_tpose = row.file.starts_with("cmu/") || row.file.starts_with("cmu-variants/daz/") ||
                               row.file == "other/pirouette.bvh";
-    const auto tpose = detect_tpose(*m);
+    const auto tpose = detect_tpose(*m).value();
     if (expect_tpose) {
       ASSERT_TRUE(tpose.has_value());
       EXPECT_EQ(*tpose, 0u);

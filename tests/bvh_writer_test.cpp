@@ -67,7 +67,7 @@ TEST(BvhWriter, RoundTripOfEveryDataFileAtDecimals2And6And17) {
     ASSERT_TRUE(original) << original.error().located_message();
     for (int decimals : {2, 6, 17}) {
       SCOPED_TRACE(decimals);
-      const std::string text = format_bvh(*original, {decimals});
+      const std::string text = format_bvh(*original, {decimals}).value();
       auto back = parse_bvh(text, "written.bvh");
       ASSERT_TRUE(back) << back.error().located_message();
       EXPECT_TRUE(back->warnings.empty());
@@ -102,13 +102,13 @@ TEST(BvhWriter, ExactRoundTripOfHardValues) {
   m.frames = 2;
   m.values = {1.2345678901234567e-3, -0.0, 1.7976931348623157e308, 4.9406564584124654e-324,
               123456789.123456789, -1e-5, 2.0 / 3.0, 0.1 + 0.2};
-  const std::string text = format_bvh(m, {kBvhExactDecimals});
+  const std::string text = format_bvh(m, {kBvhExactDecimals}).value();
   auto back = parse_bvh(text, "hard.bvh");
   ASSERT_TRUE(back) << back.error().located_message() << "\n" << text;
   expect_same_motion(m, *back, kBvhExactDecimals);
   EXPECT_TRUE(std::signbit(back->values[1]));
   // Fixed decimals round: 2 decimals of 2/3 is 0.67.
-  auto two = parse_bvh(format_bvh(m, {2}), "two.bvh");
+  auto two = parse_bvh(format_bvh(m, {2}).value(), "two.bvh");
   ASSERT_TRUE(two);
   EXPECT_EQ(two->values[6], 0.67);
   expect_same_motion(m, *two, 2);
@@ -124,7 +124,7 @@ TEST(BvhWriter, LayoutIsTabsLfAndOneFramePerLine) {
   m.skeleton.joints = {root};
   m.frames = 2;
   m.values = {1, 2, 3, 4.5};
-  EXPECT_EQ(format_bvh(m, {2}),
+  EXPECT_EQ(format_bvh(m, {2}).value(),
             "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0.00 0.00 0.00\n\tCHANNELS 2 Xposition Zrotation\n"
             "\tEnd Site\n\t{\n\t\tOFFSET 0.00 1.00 0.00\n\t}\n}\nMOTION\nFrames: 2\n"
             "Frame Time: 0.0083333\n1.00 2.00\n3.00 4.50\n");

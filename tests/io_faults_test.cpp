@@ -307,7 +307,7 @@ TEST(DeclaredSizes, FramesWithoutValuesAreBoundedByTheLinesLeft) {
   ASSERT_TRUE(fine) << fine.error().located_message();
   EXPECT_EQ(fine->frames, 3u);
   EXPECT_TRUE(fine->values.empty());
-  auto again = parse_bvh(format_bvh(*fine), "again.bvh");
+  auto again = parse_bvh(format_bvh(*fine).value(), "again.bvh");
   ASSERT_TRUE(again) << again.error().located_message();
   EXPECT_EQ(again->frames, 3u);
 }

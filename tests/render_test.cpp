@@ -302,7 +302,7 @@ TEST(Plots, SimilarityPlotMarksKeysAndAlpha) {
   const std::vector<double> sim = {1.0, 0.99, 0.97, 0.93, 1.0, 0.96};
   const std::vector<std::size_t> frames = {1, 2, 3, 4, 5, 6};
   const std::vector<std::size_t> keys = {0, 3, 5};
-  const std::string svg = similarity_plot_svg(sim, frames, keys, 0.95);
+  const std::string svg = similarity_plot_svg(sim, frames, keys, 0.95).value();
   EXPECT_TRUE(balanced_xml(svg));
   EXPECT_EQ(matches(svg, R"((class="key-mark"))").size(), 3u);
   EXPECT_NE(svg.find("alpha = 0.95"), std::string::npos);
@@ -346,7 +346,7 @@ TEST(Plots, PositionErrorPlotDrawsMeanAndMaxInCm) {
   const std::vector<double> max = {0.0, 3.5, 6.125, 2.0, 0.0};
   const std::vector<std::size_t> frames = {1, 2, 3, 4, 5};
   const std::vector<std::size_t> keys = {0, 4};
-  const std::string svg = position_error_plot_svg(mean, max, frames, keys);
+  const std::string svg = position_error_plot_svg(mean, max, frames, keys).value();
   EXPECT_TRUE(balanced_xml(svg));
   EXPECT_NE(svg.find(">position error (cm)</text>"), std::string::npos);
   EXPECT_EQ(matches(svg, R"((class="key-mark"))").size(), 2u);
@@ -376,7 +376,7 @@ TEST(Plots, NonFiniteBreaksTheLine) {
   LinePlot p;
   p.x = {0, 1, 2, 3};
   p.y = {1, std::numeric_limits<double>::quiet_NaN(), 2, 3};
-  const std::string svg = line_plot_svg(p);
+  const std::string svg = line_plot_svg(p).value();
   const auto d = matches(svg, R"(<path class="series" d="([^"]*)\")");
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(std::count(d[0].begin(), d[0].end(), 'M'), 2);  // broken at the NaN

@@ -168,7 +168,7 @@ TEST(Facing, TurnsTheRestPoseToFaceTheFrontCamera) {
     for (const UpRequest request : {UpRequest::kAuto, UpRequest::kY}) {
       const UpChoice c = resolve_up(m.skeleton, request);
       EXPECT_EQ(c.up.turns, facing_turns(m.skeleton, c.up));
-      const PoseTrack t = pose_track(m, {}, c.up);
+      const PoseTrack t = pose_track(m, {}, c.up).value();
       std::size_t left = 0;
       std::size_t right = 0;
       for (std::size_t j = 0; j < m.skeleton.joints.size(); ++j) {
@@ -200,39 +200,41 @@ double quarter_left(std::size_t, std::size_t) { return 90.0; }
 TEST(Facing, TheMotionsHeadingDecidesNotTheRestPose) {
   for (auto* yaw : {&half_round, &half_round_and_sway}) {
     const Motion m = yawing(200, yaw);
-    const Facing f = motion_facing(m, UpAxis{});
+    const Facing f = motion_facing(m, UpAxis{}).value();
     EXPECT_EQ(f.rest_turns, 0);
     EXPECT_TRUE(f.from_motion);
     EXPECT_EQ(f.turns, 2);
     EXPECT_EQ(f.frames_counted, 200u);
     EXPECT_GT(f.agreement, 0.9);
-    const UpChoice c = resolve_up(m, UpRequest::kAuto);
+    const UpChoice c = resolve_up(m, UpRequest::kAuto).value();
     EXPECT_EQ(c.up, (UpAxis{1, 1, 2}));
     EXPECT_NE(c.facing.find("heading of the hips and shoulders over 200 frames"), std::string::npos) << c.facing;
     // Drawn with those turns, the left hand is on the viewer's right (+X) in every frame.
-    const PoseTrack t = pose_track(m, {}, c.up);
+    const PoseTrack t = pose_track(m, {}, c.up).value();
     const std::size_t left = *m.skeleton.find("LeftHand");
     const std::size_t right = *m.skeleton.find("RightHand");
     for (std::size_t fr = 0; fr < t.frames; ++fr) EXPECT_GT(t.frame(fr)[left].x - t.frame(fr)[right].x, 10.0) << fr;
   }
   // Yaw +90° about +Y takes the facing +Z to +X: three quarter turns bring it back to +Z.
-  EXPECT_EQ(motion_facing(yawing(10, &quarter_left), UpAxis{}).turns, 3);
+  EXPECT_EQ(motion_facing(yawing(10, &quarter_left), UpAxis{}).value().turns, 3);
   // A figure turning round once faces every way: the rest pose decides.
-  const Facing spin = motion_facing(yawing(400, &spinning), UpAxis{});
+  const Facing spin = motion_facing(yawing(400, &spinning), UpAxis{}).value();
   EXPECT_FALSE(spin.from_motion);
   EXPECT_LT(spin.agreement, kFacingMinAgreement);
   EXPECT_EQ(spin.turns, spin.rest_turns);
-  EXPECT_NE(resolve_up(yawing(400, &spinning), UpRequest::kY).facing.find("the rest pose (the motion faces every way"),
+  EXPECT_NE(resolve_up(yawing(400, &spinning), UpRequest::kY)
+                .value()
+                .facing.find("the rest pose (the motion faces every way"),
             std::string::npos);
   // At most kFacingSampleFrames frames are looked at.
-  EXPECT_EQ(motion_facing(yawing(5000, &half_round), UpAxis{}).frames_counted, kFacingSampleFrames);
+  EXPECT_EQ(motion_facing(yawing(5000, &half_round), UpAxis{}).value().frames_counted, kFacingSampleFrames);
   // No left/right pairs: the rest pose (0 turns).
   Motion chain;
   chain.skeleton.joints.push_back({"a", -1, {}, {ChannelType::kYrotation}, 0, {}});
   chain.skeleton.joints.push_back({"b", 0, {1, 0, 0}, {}, 1, {{0, 1, 0}}});
   chain.frames = 1;
   chain.values = {180.0};
-  const Facing none = motion_facing(chain, UpAxis{});
+  const Facing none = motion_facing(chain, UpAxis{}).value();
   EXPECT_FALSE(none.from_motion);
   EXPECT_EQ(none.frames_counted, 0u);
   EXPECT_EQ(none.turns, 0);
@@ -250,9 +252,9 @@ TEST(Facing, EveryDataFileFacesTheFrontCamera) {
     auto loaded = load_motion(data / row.file);
     ASSERT_TRUE(loaded) << loaded.error().message;
     const Motion& m = loaded->motion;
-    const UpChoice c = resolve_up(m, UpRequest::kAuto);
-    const Facing facing = motion_facing(m, c.up);
-    const PoseTrack t = pose_track(m, {}, c.up);
+    const UpChoice c = resolve_up(m, UpRequest::kAuto).value();
+    const Facing facing = motion_facing(m, c.up).value();
+    const PoseTrack t = pose_track(m, {}, c.up).value();
     if (std::none_of(t.bones.begin(), t.bones.end(), [](const Bone& b) { return b.side != BodySide::kCentre; })) {
       // A parser fixture without left or right: nothing tells its front; it is not turned.
       EXPECT_EQ(c.up.turns, 0);
@@ -310,7 +312,7 @@ TEST(DetectUp, PoseTrackIsInDrawingCoordinates) {
   m.frames = 1;
   m.values.assign(m.skeleton.channel_count(), 0.0);
   const UpChoice c = detect_up_axis(m.skeleton);
-  const PoseTrack t = pose_track(m, {}, c.up);
+  const PoseTrack t = pose_track(m, {}, c.up).value();
   EXPECT_EQ(t.up, (UpAxis{2, 1}));
   // Head (joint 3) 5 units above the hips, feet 8 below, after the rotation.
   EXPECT_NEAR(t.frame(0)[3].y - t.frame(0)[0].y, 5.0, 1e-12);
@@ -345,7 +347,7 @@ TEST(DetectUp, EveryDataFileStandsUpright) {
     // Every figure already faces the front camera but bvh_test1, which the camera would see from
     // behind: it is turned half round.
     EXPECT_EQ(facing_turns(m.skeleton, c.up), row.file == "other/bvh_test1.bvh" ? 2 : 0);
-    const PoseTrack t = pose_track(m, {}, c.up);
+    const PoseTrack t = pose_track(m, {}, c.up).value();
     const auto pts = t.frame(0);
     std::optional<double> head;
     double feet = -std::numeric_limits<double>::infinity();

@@ -92,7 +92,7 @@ ReportContent content_for(const PoseTrack& a, const PoseTrack& b) {
   plot.title = "t";
   plot.x = {0, 1};
   plot.y = {0, 1};
-  c.figures.push_back({line_plot_svg(plot), "caption <1>"});
+  c.figures.push_back({line_plot_svg(plot).value(), "caption <1>"});
   return c;
 }
 

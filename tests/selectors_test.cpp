@@ -54,7 +54,7 @@ Analysed analysed(const std::filesystem::path& path) {
   auto loaded = load_motion(path);
   EXPECT_TRUE(loaded.has_value()) << path;
   Motion full = std::move(loaded->motion);
-  const std::size_t first = detect_tpose(full) ? 1 : 0;
+  const std::size_t first = detect_tpose(full).value() ? 1 : 0;
   Analysed a;
   a.motion.skeleton = full.skeleton;
   a.motion.frame_time = full.frame_time;

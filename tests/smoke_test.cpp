@@ -256,7 +256,7 @@ TEST(SmokeLibrary, ExtractOnTheCanonicalMotion) {
 
 TEST(SmokeLibrary, WriteReadBackIsExact) {
   const Motion m = read_ok("bvh/canonical.bvh");
-  auto again = parse_bvh(format_bvh(m, {kBvhExactDecimals}), "again.bvh");
+  auto again = parse_bvh(format_bvh(m, {kBvhExactDecimals}).value(), "again.bvh");
   ASSERT_TRUE(again) << again.error().located_message();
   expect_canonical(*again, "format_bvh -> parse_bvh");
 }

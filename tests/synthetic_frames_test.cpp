@@ -59,17 +59,17 @@ TEST(SyntheticFramesData, OnlyTheCgspeedTposeOnEverySharedFile) {
     SCOPED_TRACE(row.file);
     auto loaded = load_motion(dir / row.file);
     ASSERT_TRUE(loaded) << loaded.error().located_message();
-    const auto found = detect_leading_synthetic_frames(loaded->motion);
+    const auto found = detect_leading_synthetic_frames(loaded->motion).value();
     if (cgspeed(row.file)) {
       EXPECT_EQ(found, (std::vector<SyntheticFrame>{{0, Kind::kTpose}}));
-      EXPECT_EQ(detect_tpose(loaded->motion), std::optional<std::size_t>(0));
-      EXPECT_EQ(first_analysed_frame(loaded->motion, false), 1u);
+      EXPECT_EQ(detect_tpose(loaded->motion).value(), std::optional<std::size_t>(0));
+      EXPECT_EQ(first_analysed_frame(loaded->motion, false).value(), 1u);
     } else {
       EXPECT_TRUE(found.empty());
-      EXPECT_FALSE(detect_tpose(loaded->motion).has_value());
-      EXPECT_EQ(first_analysed_frame(loaded->motion, false), 0u);
+      EXPECT_FALSE(detect_tpose(loaded->motion).value().has_value());
+      EXPECT_EQ(first_analysed_frame(loaded->motion, false).value(), 0u);
     }
-    EXPECT_EQ(first_analysed_frame(loaded->motion, true), 0u);
+    EXPECT_EQ(first_analysed_frame(loaded->motion, true).value(), 0u);
     ++files;
   }
   EXPECT_EQ(files, 42u);  // every .bvh and .amc of the manifest
@@ -88,19 +88,19 @@ TEST(SyntheticFramesData, PrependedFramesAreFoundOnEverySharedFile) {
     if (cgspeed(row.file)) {
       Motion tpose_then_zero = with_zero_frames(m, 1, 1);
       zero_root_position(tpose_then_zero, 0);
-      EXPECT_EQ(detect_leading_synthetic_frames(tpose_then_zero),
+      EXPECT_EQ(detect_leading_synthetic_frames(tpose_then_zero).value(),
                 (std::vector<SyntheticFrame>{{0, Kind::kTpose}, {1, Kind::kAllZero}}));
-      EXPECT_EQ(detect_tpose(tpose_then_zero), std::optional<std::size_t>(0));
+      EXPECT_EQ(detect_tpose(tpose_then_zero).value(), std::optional<std::size_t>(0));
       const Motion zero_then_tpose = with_zero_frames(m, 0, 1);
-      EXPECT_EQ(detect_leading_synthetic_frames(zero_then_tpose),
+      EXPECT_EQ(detect_leading_synthetic_frames(zero_then_tpose).value(),
                 (std::vector<SyntheticFrame>{{0, Kind::kAllZero}, {1, Kind::kTpose}}));
-      EXPECT_EQ(detect_tpose(zero_then_tpose), std::optional<std::size_t>(1));
+      EXPECT_EQ(detect_tpose(zero_then_tpose).value(), std::optional<std::size_t>(1));
     } else {
-      EXPECT_EQ(detect_leading_synthetic_frames(with_zero_frames(m, 0, 1)),
+      EXPECT_EQ(detect_leading_synthetic_frames(with_zero_frames(m, 0, 1)).value(),
                 (std::vector<SyntheticFrame>{{0, Kind::kAllZero}}));
-      EXPECT_EQ(detect_leading_synthetic_frames(with_zero_frames(m, 0, 2)),
+      EXPECT_EQ(detect_leading_synthetic_frames(with_zero_frames(m, 0, 2)).value(),
                 (std::vector<SyntheticFrame>{{0, Kind::kAllZero}, {1, Kind::kAllZero}}));
-      EXPECT_FALSE(detect_tpose(with_zero_frames(m, 0, 2)).has_value());
+      EXPECT_FALSE(detect_tpose(with_zero_frames(m, 0, 2)).value().has_value());
     }
   }
 }
@@ -141,19 +141,19 @@ TEST(SyntheticFrames, HandMadeMotion) {
   // A chain whose capture moves smoothly; frame 0 T-pose-like (root rotation 0, far from frame 1).
   Motion m = test::keyed_motion({0, 10, 20, 30}, 3, 7);
   for (double& v : m.frame(0)) v = 0.0;  // all-zero
-  EXPECT_EQ(detect_leading_synthetic_frames(m), (std::vector<SyntheticFrame>{{0, Kind::kAllZero}}));
+  EXPECT_EQ(detect_leading_synthetic_frames(m).value(), (std::vector<SyntheticFrame>{{0, Kind::kAllZero}}));
   // All frames zero: at most frames - 2 leading frames are synthetic.
   Motion zeros = m;
   std::fill(zeros.values.begin(), zeros.values.end(), 0.0);
-  EXPECT_EQ(detect_leading_synthetic_frames(zeros).size(), 16u);  // max_leading_frames
+  EXPECT_EQ(detect_leading_synthetic_frames(zeros).value().size(), 16u);  // max_leading_frames
   TposeOptions capped;
   capped.max_leading_frames = 3;
-  EXPECT_EQ(detect_leading_synthetic_frames(zeros, capped).size(), 3u);
+  EXPECT_EQ(detect_leading_synthetic_frames(zeros, capped).value().size(), 3u);
   // Fewer than 3 frames: nothing.
   Motion two = m;
   two.frames = 2;
-  two.values.resize(2 * two.channels());
-  EXPECT_TRUE(detect_leading_synthetic_frames(two).empty());
+  two.values.resize(2 * two.skeleton.channel_count());  // channels() would divide the old matrix by 2 frames
+  EXPECT_TRUE(detect_leading_synthetic_frames(two).value().empty());
   EXPECT_STREQ(synthetic_frame_kind_name(Kind::kTpose), "t-pose");
   EXPECT_STREQ(synthetic_frame_kind_name(Kind::kAllZero), "all-zero");
 }

@@ -68,12 +68,12 @@ TEST(Units, HandMadeFigureAtEveryScaleGetsItsUnitFromItsHeight) {
                            Scale{"CMU unit (1/0.45 inch)", kCmuUnitCm}, Scale{"millimetre", 0.1}}) {
       SCOPED_TRACE(std::string(s.unit) + (z_up ? " z-up" : " y-up"));
       const Motion m = person(s.cm, z_up);
-      const FigureHeight h = figure_height(m);
+      const FigureHeight h = figure_height(m).value();
       EXPECT_NEAR(h.units * s.cm, 175.0, 1e-9);
       EXPECT_TRUE(h.from_rest);
       EXPECT_EQ(h.up_axis, z_up ? 2 : 1);
       EXPECT_EQ(h.up_sign, 1);
-      const UnitChoice u = detect_unit(m);
+      const UnitChoice u = detect_unit(m).value();
       EXPECT_EQ(u.source, UnitSource::kRestHeight);
       EXPECT_DOUBLE_EQ(u.cm_per_unit, s.cm);
       EXPECT_EQ(u.unit_name, s.unit);
@@ -91,7 +91,7 @@ TEST(Units, UpsideDownFigureIsMeasuredAlongMinusY) {
     j.offset.y = -j.offset.y;
     for (Vec3& e : j.end_sites) e.y = -e.y;
   }
-  const FigureHeight h = figure_height(m);
+  const FigureHeight h = figure_height(m).value();
   EXPECT_EQ(h.up_axis, 1);
   EXPECT_EQ(h.up_sign, -1);
   EXPECT_NEAR(h.units, 175.0, 1e-9);
@@ -121,11 +121,11 @@ TEST(Units, RestPoseThatDoesNotStandIsMeasuredOnPosedFrames) {
       m.values.insert(m.values.end(), {j.offset.x, j.offset.y + (j.parent < 0 ? lift : 0), j.offset.z, 0, 0, 0});
     }
   }
-  const FigureHeight h = figure_height(m);
+  const FigureHeight h = figure_height(m).value();
   EXPECT_FALSE(h.from_rest);
   EXPECT_EQ(h.frames_used, 5u);
   EXPECT_NEAR(h.units, 175.0, 1e-9);
-  const UnitChoice u = detect_unit(m);
+  const UnitChoice u = detect_unit(m).value();
   EXPECT_EQ(u.source, UnitSource::kRestHeight);
   EXPECT_DOUBLE_EQ(u.cm_per_unit, 1.0);
   EXPECT_NE(u.reason.find("posed frames"), std::string::npos) << u.reason;
@@ -135,7 +135,7 @@ TEST(Units, ImplausibleFigureWarns) {
   // 175 cm drawn 4x too large in centimetres: 700 units, nearest "centimetre" (700 cm) or
   // "millimetre" (70 cm), both outside the band.
   const Motion m = person(0.25);
-  const UnitChoice u = detect_unit(m);
+  const UnitChoice u = detect_unit(m).value();
   EXPECT_FALSE(u.plausible_human);
   EXPECT_FALSE(u.warning.empty());
   EXPECT_NE(u.warning.find("outside the 120 - 220 cm"), std::string::npos) << u.warning;
@@ -145,14 +145,14 @@ TEST(Units, UserUnitWinsAndIsJudged) {
   const Motion m = person(1.0);
   UnitHints hints;
   hints.user_cm_per_unit = 2.54;
-  const UnitChoice u = detect_unit(m, hints);
+  const UnitChoice u = detect_unit(m, hints).value();
   EXPECT_EQ(u.source, UnitSource::kUser);
   EXPECT_DOUBLE_EQ(u.cm_per_unit, 2.54);
   EXPECT_NEAR(u.rest_height_cm, 175.0 * 2.54, 1e-9);
   EXPECT_FALSE(u.plausible_human);
   EXPECT_NE(u.warning.find("(user)"), std::string::npos) << u.warning;
   hints.user_cm_per_unit = -1.0;  // not a unit: ignored, the rule decides
-  const UnitChoice v = detect_unit(m, hints);
+  const UnitChoice v = detect_unit(m, hints).value();
   EXPECT_EQ(v.source, UnitSource::kRestHeight);
   EXPECT_NE(v.reason.find("ignored"), std::string::npos) << v.reason;
 }
@@ -161,12 +161,12 @@ TEST(Units, AsfUnitsGiveTheUnit) {
   const Motion m = person(2.54 / 0.45);
   UnitHints hints;
   hints.asf_length_unit = 0.45;
-  const UnitChoice u = detect_unit(m, hints);
+  const UnitChoice u = detect_unit(m, hints).value();
   EXPECT_EQ(u.source, UnitSource::kAsfUnits);
   EXPECT_DOUBLE_EQ(u.cm_per_unit, 2.54 / 0.45);
   EXPECT_TRUE(u.plausible_human);
   hints.asf_length_unit = 1.0;  // inches, as the ASF says, though the figure then is 79 cm tall
-  const UnitChoice v = detect_unit(m, hints);
+  const UnitChoice v = detect_unit(m, hints).value();
   EXPECT_EQ(v.source, UnitSource::kAsfUnits);
   EXPECT_DOUBLE_EQ(v.cm_per_unit, 2.54);
   EXPECT_FALSE(v.plausible_human);
@@ -174,7 +174,7 @@ TEST(Units, AsfUnitsGiveTheUnit) {
 
 TEST(Units, NothingToMeasureFallsBackToTheCmuUnitWithAWarning) {
   Motion empty;
-  const UnitChoice u = detect_unit(empty);
+  const UnitChoice u = detect_unit(empty).value();
   EXPECT_EQ(u.source, UnitSource::kDefault);
   EXPECT_DOUBLE_EQ(u.cm_per_unit, kCmuUnitCm);
   EXPECT_FALSE(u.plausible_human);
@@ -187,7 +187,7 @@ TEST(Units, NothingToMeasureFallsBackToTheCmuUnitWithAWarning) {
 }
 
 TEST(Units, UnitLineSaysUnitSourceAndReason) {
-  const UnitChoice u = detect_unit(person(2.54));
+  const UnitChoice u = detect_unit(person(2.54)).value();
   EXPECT_EQ(unit_line(u).rfind("1 unit = 2.54 cm (source: rest-height, the figure is 68.9", 0), 0u) << unit_line(u);
 }
 
@@ -227,7 +227,7 @@ TEST(UnitsData, EverySharedFileGetsItsUnit) {
     ASSERT_TRUE(loaded) << loaded.error().located_message();
     UnitHints hints;
     hints.asf_length_unit = loaded->asf_length_unit;
-    const UnitChoice u = detect_unit(loaded->motion, hints);
+    const UnitChoice u = detect_unit(loaded->motion, hints).value();
     const Expected e = expected_for(row.file);
     EXPECT_DOUBLE_EQ(u.cm_per_unit, e.cm) << u.reason;
     EXPECT_EQ(u.source, e.source) << u.reason;
@@ -272,7 +272,7 @@ TEST(UnitsData, RescaledCmuSkeletonIsMeasuredInstead) {
     j.offset = {j.offset.x * kCmuUnitCm, j.offset.y * kCmuUnitCm, j.offset.z * kCmuUnitCm};
     for (Vec3& e : j.end_sites) e = {e.x * kCmuUnitCm, e.y * kCmuUnitCm, e.z * kCmuUnitCm};
   }
-  const UnitChoice u = detect_unit(m);
+  const UnitChoice u = detect_unit(m).value();
   EXPECT_EQ(u.source, UnitSource::kRestHeight);
   EXPECT_DOUBLE_EQ(u.cm_per_unit, 1.0);
   EXPECT_NE(u.reason.find("rescaled"), std::string::npos) << u.reason;
@@ -289,7 +289,7 @@ TEST(UnitsData, HeightsOfTheSharedFiles) {
   for (const auto& [file, cm] : heights) {
     auto loaded = load_motion(dir / file);
     ASSERT_TRUE(loaded) << file;
-    EXPECT_NEAR(detect_unit(loaded->motion).rest_height_cm, cm, 0.05) << file;
+    EXPECT_NEAR(detect_unit(loaded->motion).value().rest_height_cm, cm, 0.05) << file;
   }
 }
 

@@ -41,10 +41,12 @@ struct BvhWriteOptions {
 };
 
 /// BVH text of a motion: tab-indented, LF line endings, one frame per line. Frame time is
-/// written with the shortest text that reads back to the same double.
-std::string format_bvh(const Motion& motion, const BvhWriteOptions& options = {});
+/// written with the shortest text that reads back to the same double. kInvalidArgument when the
+/// motion fails check_motion.
+Result<std::string> format_bvh(const Motion& motion, const BvhWriteOptions& options = {});
 
-/// Writes format_bvh(motion) to path atomically (temporary file + rename).
+/// Writes format_bvh(motion) to path atomically (temporary file + rename). Errors as format_bvh
+/// (nothing is written), then kIo.
 Result<void> write_bvh(const Motion& motion, const std::filesystem::path& path,
                        const BvhWriteOptions& options = {});
 

@@ -112,8 +112,8 @@ std::size_t key_count_for_ratio(double pct, std::size_t frames) noexcept;
 
 /// The analysed frames of a motion: [first, frames) where first is the number of leading
 /// synthetic frames (detect_leading_synthetic_frames: a T-pose, all-zero frames) unless
-/// keep_tpose, else 0.
-std::size_t first_analysed_frame(const Motion& motion, bool keep_tpose);
+/// keep_tpose, else 0. Errors as detect_leading_synthetic_frames (kept or not).
+Result<std::size_t> first_analysed_frame(const Motion& motion, bool keep_tpose);
 
 /// Runs features -> the selector named options.method under options.budget -> reconstruct ->
 /// metrics on motion: one selection per call, whatever the budget. kInvalidArgument (a message

@@ -90,8 +90,8 @@ inline constexpr double kFacingMinAgreement = 0.3;
 /// which swing across); the unit horizontal facings of the frames are averaged and the quarter
 /// turn bringing the mean closest to +Z wins, the smallest on a tie. When the mean is shorter
 /// than kFacingMinAgreement, or no frame has such a pair, the rest pose decides (facing_turns).
-/// up.turns is ignored.
-Facing motion_facing(const Motion& motion, UpAxis up);
+/// up.turns is ignored. kInvalidArgument when the motion fails check_motion.
+Result<Facing> motion_facing(const Motion& motion, UpAxis up);
 
 /// The --up option: auto, y (+Y) or z (+Z).
 enum class UpRequest : std::uint8_t { kAuto, kY, kZ };
@@ -128,8 +128,9 @@ inline constexpr double kUpSignMinShare = 0.05;
 /// the facing_turns of the skeleton for that axis.
 UpChoice resolve_up(const Skeleton& skeleton, UpRequest request);
 /// The same with the turns of motion_facing: what `render` and `report` draw with. choice.facing
-/// says which decided ("the motion's heading over 512 frames", "the rest pose").
-UpChoice resolve_up(const Motion& motion, UpRequest request);
+/// says which decided ("the motion's heading over 512 frames", "the rest pose"). Errors as
+/// motion_facing.
+Result<UpChoice> resolve_up(const Motion& motion, UpRequest request);
 
 /// The joint a drawing centres a pose on: the first joint with two or more children (joints or
 /// End Sites) down the chain of single-child joints from the root (a pelvis below a static
@@ -166,8 +167,8 @@ using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 
 /// Forward kinematics of every frame of motion (keypose::forward_kinematics), rotated into
 /// drawing coordinates with to_drawing(up). progress, when set, is called every few hundred
-/// frames and at the end.
-PoseTrack pose_track(const Motion& motion, const ProgressFn& progress = {}, UpAxis up = {});
+/// frames and at the end. kInvalidArgument when the motion fails check_motion.
+Result<PoseTrack> pose_track(const Motion& motion, const ProgressFn& progress = {}, UpAxis up = {});
 
 /// Camera of the stick figures.
 enum class View : std::uint8_t { kAuto, kFront, kSide };
@@ -254,7 +255,8 @@ struct LinePlot {
 };
 
 /// SVG of a line plot with axes, ticks and labels. An empty plot draws only its frame and title.
-std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options = {});
+/// kMismatch when plot.y or a plot.more[i].y does not hold one value per plot.x.
+Result<std::string> line_plot_svg(const LinePlot& plot, const PlotOptions& options = {});
 
 /// The similarity curve of the cosine method: value r is cos(features row r, current key row)
 /// where the current key of row r is the last key before r (paper Eq. 1 and Steps 2-4), so a
@@ -265,19 +267,23 @@ Result<std::vector<double>> similarity_to_current_key(const FeatureMatrix& featu
                                                       std::span<const std::size_t> key_rows);
 
 /// Similarity over the file's frame numbers, alpha (when the method has one) as a dashed line,
-/// keys marked. file_frames[r] is the file frame of row r (same size as similarity).
-std::string similarity_plot_svg(std::span<const double> similarity,
-                                std::span<const std::size_t> file_frames,
-                                std::span<const std::size_t> key_rows, std::optional<double> alpha,
-                                const PlotOptions& options = {});
+/// keys marked. file_frames[r] is the file frame of row r. kMismatch when file_frames does not
+/// hold one frame per value of similarity, kInvalidArgument when a key row is >= that size.
+Result<std::string> similarity_plot_svg(std::span<const double> similarity,
+                                        std::span<const std::size_t> file_frames,
+                                        std::span<const std::size_t> key_rows, std::optional<double> alpha,
+                                        const PlotOptions& options = {});
 
 /// The per-frame position error of keypose::position_error (frame_mean_cm, frame_max_cm: mean
 /// and max over the joints of each frame, centimetres) over the file's frame numbers: two lines,
-/// data-series="mean over joints" and "max over joints", with a legend, the y axis in cm from 0, the keys marked.
-/// Precondition: frame_mean_cm, frame_max_cm and file_frames have one value per analysed frame.
-std::string position_error_plot_svg(std::span<const double> frame_mean_cm, std::span<const double> frame_max_cm,
-                                    std::span<const std::size_t> file_frames,
-                                    std::span<const std::size_t> key_rows, const PlotOptions& options = {});
+/// data-series="mean over joints" and "max over joints", with a legend, the y axis in cm from 0, the keys
+/// marked. kMismatch unless frame_mean_cm, frame_max_cm and file_frames have one value per analysed frame,
+/// kInvalidArgument when a key row is >= that count.
+Result<std::string> position_error_plot_svg(std::span<const double> frame_mean_cm,
+                                            std::span<const double> frame_max_cm,
+                                            std::span<const std::size_t> file_frames,
+                                            std::span<const std::size_t> key_rows,
+                                            const PlotOptions& options = {});
 
 /// One method's error at several key counts, for comparing methods.
 struct MethodSeries {

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "keypose/error.h"
 #include "keypose/motion.h"
 
 namespace keypose {
@@ -41,12 +42,15 @@ struct SyntheticFrame {
 /// frame that is not all-zero (the capture candidate c) is at least min_jump_deg and more than
 /// jump_factor x the median frame-to-frame change of the 200 steps from c on. At most
 /// max_leading_frames frames, and at least two frames are left to analyse; needs 3 frames.
-std::vector<SyntheticFrame> detect_leading_synthetic_frames(const Motion& motion, const TposeOptions& options = {});
+/// kInvalidArgument when the motion fails check_motion.
+Result<std::vector<SyntheticFrame>> detect_leading_synthetic_frames(const Motion& motion,
+                                                                    const TposeOptions& options = {});
 
 /// The first t-pose frame among the leading synthetic frames, nullopt when there is none: 0 for the
 /// cgspeed CMU files, where the converter pasted a neutral pose in front of the capture (its root
 /// rotation is exactly zero and the rotation channels jump from it to frame 1 far more than between
-/// any usual pair of neighbouring frames). Needs at least 3 frames.
-std::optional<std::size_t> detect_tpose(const Motion& motion, const TposeOptions& options = {});
+/// any usual pair of neighbouring frames). Needs at least 3 frames. Errors as
+/// detect_leading_synthetic_frames.
+Result<std::optional<std::size_t>> detect_tpose(const Motion& motion, const TposeOptions& options = {});
 
 }  // namespace keypose

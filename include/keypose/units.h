@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 
+#include "keypose/error.h"
 #include "keypose/motion.h"
 #include "keypose/position_error.h"
 
@@ -85,8 +86,9 @@ struct FigureHeight {
 /// joint at its parent plus its OFFSET, no rotation, position channels ignored) when it stands,
 /// else the median over the posed frames that stand (skeletons whose OFFSETs are in the bones'
 /// local frames, as the Bandai files', have a rest pose that does not stand). Without a head
-/// joint: +Y and the whole figure's extent, rest pose only.
-FigureHeight figure_height(const Motion& motion, const UnitOptions& options = {});
+/// joint: +Y and the whole figure's extent, rest pose only. kInvalidArgument when the motion
+/// fails check_motion.
+Result<FigureHeight> figure_height(const Motion& motion, const UnitOptions& options = {});
 
 /// What the caller knows beyond the motion.
 struct UnitHints {
@@ -105,9 +107,11 @@ struct UnitChoice {
   std::string warning;       ///< non-empty exactly when !plausible_human
 };
 
-/// The unit of a motion by the rule at the top of this file. kInvalidArgument-free: a bad user
-/// unit (<= 0 or not finite) is the caller's to refuse; here it is ignored with a warning.
-UnitChoice detect_unit(const Motion& motion, const UnitHints& hints = {}, const UnitOptions& options = {});
+/// The unit of a motion by the rule at the top of this file. kInvalidArgument when the motion
+/// fails check_motion; a bad user unit (<= 0 or not finite) is the caller's to refuse: here it is
+/// ignored with a warning.
+Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints = {},
+                               const UnitOptions& options = {});
 
 /// "1 unit = 5.644 cm (source: cmu-structure, CMU unit (1/0.45 inch): ...)": the line the
 /// commands print.
@@ -117,6 +121,8 @@ struct LoadedMotion;  // keypose/load.h
 
 /// The unit of a loaded file: user_cm_per_unit when given, else detect_unit with the ASF's
 /// `:units length` of an ASF/AMC pair. The one rule every command and the Python package use.
-UnitChoice resolve_unit(const LoadedMotion& loaded, std::optional<double> user_cm_per_unit = std::nullopt);
+/// Errors as detect_unit.
+Result<UnitChoice> resolve_unit(const LoadedMotion& loaded,
+                                std::optional<double> user_cm_per_unit = std::nullopt);
 
 }  // namespace keypose

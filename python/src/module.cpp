@@ -555,15 +555,19 @@ std::string render_svg(const PyExtraction& e, const std::optional<std::string>& 
   kp::Result<void> written;
   {
     py::gil_scoped_release nogil;
-    const kp::PoseTrack track = kp::pose_track(*e.analysed, {}, u.up);
-    const auto poses = strip_poses(e);
-    kp::KeyStripOptions strip;
-    strip.view = v;
-    strip.per_row = per_row;
-    strip.figure_height_px = height;
-    strip.title = fmt::format("{}: {} key poses of {} frames ({})", file_label(e), poses.size(), e.analysed->frames,
-                              e.json.value("method", std::string()));
-    svg = kp::key_strip_svg(track, poses, strip);
+    const auto track = kp::pose_track(*e.analysed, {}, u.up);
+    if (!track) {
+      svg = std::unexpected(track.error());
+    } else {
+      const auto poses = strip_poses(e);
+      kp::KeyStripOptions strip;
+      strip.view = v;
+      strip.per_row = per_row;
+      strip.figure_height_px = height;
+      strip.title = fmt::format("{}: {} key poses of {} frames ({})", file_label(e), poses.size(),
+                                e.analysed->frames, e.json.value("method", std::string()));
+      svg = kp::key_strip_svg(*track, poses, strip);
+    }
     if (svg && path) written = kp::write_file_atomic(*path, *svg);
   }
   if (!svg) raise_error(svg.error());
@@ -580,8 +584,12 @@ void write_report(PyExtraction& e, const std::string& path, const std::string& u
   kp::Result<void> written;
   {
     py::gil_scoped_release nogil;
-    const kp::PoseTrack original = kp::pose_track(*e.analysed, {}, u.up);
-    const kp::PoseTrack rebuilt = kp::pose_track(*e.rebuilt, {}, u.up);
+    const auto original_or = kp::pose_track(*e.analysed, {}, u.up);
+    const auto rebuilt_or = kp::pose_track(*e.rebuilt, {}, u.up);
+    // A failed track is reported through html below; the report is made only from two tracks.
+    static const kp::PoseTrack kNoTrack;
+    const kp::PoseTrack& original = original_or ? *original_or : kNoTrack;
+    const kp::PoseTrack& rebuilt = rebuilt_or ? *rebuilt_or : kNoTrack;
     std::vector<std::size_t> file_frames(e.analysed->frames);
     for (std::size_t r = 0; r < file_frames.size(); ++r) file_frames[r] = r + e.first_frame;
     kp::ReportContent c;
@@ -599,14 +607,19 @@ void write_report(PyExtraction& e, const std::string& path, const std::string& u
       c.summary.push_back({"position error", fmt::format("mean {:.3f} cm, max {:.3f} cm", err.value("position_mean_cm", 0.0),
                                                          err.value("position_max_cm", 0.0))});
     c.result_json = e.json_text;
-    auto strip = kp::key_strip_svg(original, strip_poses(e), {});
-    if (!strip) {
-      html = std::unexpected(strip.error());
+    auto strip = !original_or  ? kp::Result<std::string>(std::unexpected(original_or.error()))
+                 : !rebuilt_or ? kp::Result<std::string>(std::unexpected(rebuilt_or.error()))
+                               : kp::key_strip_svg(original, strip_poses(e), {});
+    auto plot = strip ? kp::position_error_plot_svg(arrays.frame_mean_cm, arrays.frame_max_cm, file_frames,
+                                                    e.key_rows)
+                      : kp::Result<std::string>(std::unexpected(strip.error()));
+    if (!plot) {
+      html = std::unexpected(plot.error());
     } else {
       c.key_strip_svg = *strip;
       c.key_strip_caption = "The key poses, in file frame order.";
-      c.figures.push_back({kp::position_error_plot_svg(arrays.frame_mean_cm, arrays.frame_max_cm, file_frames, e.key_rows),
-                           "Joint position error of the reconstruction per frame, centimetres."});
+      c.figures.push_back(
+          {std::move(*plot), "Joint position error of the reconstruction per frame, centimetres."});
       c.player.original = &original;
       c.player.reconstructed = &rebuilt;
       c.player.file_frames = file_frames;
@@ -679,37 +692,57 @@ PYBIND11_MODULE(_keypose, m) {
              return PyMotion{motion_from_array(channels, skeleton, frame_time, kp::SourceFormat::kUnknown), ""};
            }),
            py::arg("channels"), py::arg("skeleton"), py::arg("frame_time"))
-      .def_property_readonly("channels", [](const py::object& self) { return channel_view(*self.cast<const PyMotion&>().motion, self); },
-                             "The (frames x channels) float64 matrix, a READ-ONLY view of the C++ buffer that this "
-                             "Motion owns (no copy; the array keeps the Motion alive). Rotations in degrees, positions "
-                             "in skeleton units. np.array(m.channels) gives a writable copy.")
-      .def_property_readonly("buffer_address", [](const PyMotion& p) { return reinterpret_cast<std::uintptr_t>(p.motion->values.data()); },
-                             "Address of the C++ channel buffer (channels.ctypes.data is the same: no copy).")
-      .def_property_readonly("skeleton", [](const PyMotion& p) { return p.motion->skeleton; }, "A copy of the skeleton.")
+      .def_property_readonly(
+          "channels",
+          [](const py::object& self) { return channel_view(*self.cast<const PyMotion&>().motion, self); },
+          "The (frames x channels) float64 matrix, a READ-ONLY view of the C++ buffer that this "
+          "Motion owns (no copy; the array keeps the Motion alive). Rotations in degrees, positions "
+          "in skeleton units. np.array(m.channels) gives a writable copy.")
+      .def_property_readonly(
+          "buffer_address",
+          [](const PyMotion& p) { return reinterpret_cast<std::uintptr_t>(p.motion->values.data()); },
+          "Address of the C++ channel buffer (channels.ctypes.data is the same: no copy).")
+      .def_property_readonly(
+          "skeleton", [](const PyMotion& p) { return p.motion->skeleton; }, "A copy of the skeleton.")
       .def_property_readonly("joint_names", [](const PyMotion& p) { return joint_names(p.motion->skeleton); })
       .def_property_readonly("parents", [](const PyMotion& p) { return joint_parents(p.motion->skeleton); })
       .def_property_readonly("offsets", [](const PyMotion& p) { return joint_offsets(p.motion->skeleton); })
-      .def_property_readonly("channel_layout", [](const PyMotion& p) { return channel_layout(p.motion->skeleton); })
-      .def_property_readonly("frame_time", [](const PyMotion& p) { return p.motion->frame_time; }, "Seconds per frame.")
+      .def_property_readonly("channel_layout",
+                             [](const PyMotion& p) { return channel_layout(p.motion->skeleton); })
+      .def_property_readonly(
+          "frame_time", [](const PyMotion& p) { return p.motion->frame_time; }, "Seconds per frame.")
       .def_property_readonly("fps", [](const PyMotion& p) { return p.motion->fps(); })
       .def_property_readonly("frames", [](const PyMotion& p) { return p.motion->frames; })
       .def_property_readonly("channel_count", [](const PyMotion& p) { return p.motion->channels(); })
-      .def_property_readonly("format", [](const PyMotion& p) { return std::string(kp::source_format_name(p.motion->format)); })
-      .def_property_readonly("path", [](const PyMotion& p) { return p.path; }, "The file read, as given ('' if built).")
-      .def_property_readonly("tpose_frame", [](const PyMotion& p) -> std::optional<std::size_t> { return kp::detect_tpose(*p.motion); },
-                             "0 when frame 0 is a CMU T-pose (extract skips it unless keep_tpose), else None.")
-      .def_property_readonly("warnings", [](const PyMotion& p) {
-        py::list out;
-        for (const kp::Error& w : p.motion->warnings) out.append(w.located_message());
-        return out;
-      }, "What the reader accepted but reported (e.g. surplus frames), as located messages.")
+      .def_property_readonly(
+          "format", [](const PyMotion& p) { return std::string(kp::source_format_name(p.motion->format)); })
+      .def_property_readonly(
+          "path", [](const PyMotion& p) { return p.path; }, "The file read, as given ('' if built).")
+      .def_property_readonly(
+          "tpose_frame",
+          [](const PyMotion& p) -> std::optional<std::size_t> {
+            auto tpose = kp::detect_tpose(*p.motion);
+            if (!tpose) raise_error(tpose.error());
+            return *tpose;
+          },
+          "0 when frame 0 is a CMU T-pose (extract skips it unless keep_tpose), else None.")
+      .def_property_readonly(
+          "warnings",
+          [](const PyMotion& p) {
+            py::list out;
+            for (const kp::Error& w : p.motion->warnings) out.append(w.located_message());
+            return out;
+          },
+          "What the reader accepted but reported (e.g. surplus frames), as located messages.")
       .def("positions", &positions, py::arg("frames") = py::none(),
            "World positions of the joints (End Sites left out), a new (F x J x 3) float64 array in skeleton "
            "units, by the library's forward kinematics; frames: file frame indices (default all).")
-      .def("__repr__", [](const PyMotion& p) {
-        return fmt::format("<keypose.Motion {} frames x {} channels, {} joints{}>", p.motion->frames, p.motion->channels(),
-                           p.motion->skeleton.joints.size(), p.path.empty() ? "" : ", " + p.path);
-      })
+      .def("__repr__",
+           [](const PyMotion& p) {
+             return fmt::format("<keypose.Motion {} frames x {} channels, {} joints{}>", p.motion->frames,
+                                p.motion->channels(), p.motion->skeleton.joints.size(),
+                                p.path.empty() ? "" : ", " + p.path);
+           })
       .def(py::pickle([](const PyMotion& p) { return motion_state(p); },
                       [](const py::tuple& t) { return motion_from_state(t); }));
 

@@ -60,6 +60,11 @@ int report(Context& ctx, const std::string& message, int exit_code) {
   return exit_code;
 }
 
+int report_in(Context& ctx, std::string_view file, Error error) {
+  if (error.file.empty()) error.file = std::string(file);
+  return report(ctx, error, kExitBadInput);
+}
+
 void warn(Context& ctx, std::string_view file, std::string_view message) {
   ctx.err << "keypose: warning: " << text::escape_controls(file) << ": " << text::escape_controls(message)
           << '\n';

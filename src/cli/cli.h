@@ -39,6 +39,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 int report(Context& ctx, const Error& error, int exit_code);
 /// Prints "keypose: error: message" and returns the given exit code.
 int report(Context& ctx, const std::string& message, int exit_code);
+/// A library call refused what was read from `file` (an argument check, docs/architecture.md):
+/// report with error.file set to `file` when the error names no file, exit kExitBadInput.
+int report_in(Context& ctx, std::string_view file, Error error);
 /// Prints "keypose: warning: FILE: message" on one line, control bytes escaped as in errors.
 void warn(Context& ctx, std::string_view file, std::string_view message);
 

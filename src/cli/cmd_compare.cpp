@@ -72,8 +72,9 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   options.methods = o.methods;
   // The unit's warning comes first, also when a row then fails (compare_selectors finds the same
   // unit by the same rule: resolve_unit).
-  const UnitChoice unit = resolve_unit(*loaded, options.base.unit.user_cm_per_unit);
-  if (!unit.warning.empty()) warn(ctx, o.file, unit.warning);
+  auto unit = resolve_unit(*loaded, options.base.unit.user_cm_per_unit);
+  if (!unit) return report_in(ctx, o.file, unit.error());
+  if (!unit->warning.empty()) warn(ctx, o.file, unit->warning);
   // On a terminal: one line for the whole comparison (the library runs the rows in one call and
   // reports nothing in between).
   const std::size_t rows = o.methods.empty() ? selectors().size() : o.methods.size();

@@ -41,7 +41,9 @@ Result<void> write_motion_gltf(const LoadedMotion& loaded, const ConvertOptions&
   std::vector<std::size_t> every(m.frames);
   for (std::size_t f = 0; f < every.size(); ++f) every[f] = f;
   GltfOptions g;
-  g.unit_cm = resolve_unit(loaded, o.unit_cm > 0 ? std::optional<double>(o.unit_cm) : std::nullopt).cm_per_unit;
+  auto unit = resolve_unit(loaded, o.unit_cm > 0 ? std::optional<double>(o.unit_cm) : std::nullopt);
+  if (!unit) return std::unexpected(unit.error());
+  g.unit_cm = unit->cm_per_unit;
   ReconstructOptions slerp;
   slerp.interpolation = Interpolation::kSlerp;
   return write_gltf(m, every, slerp, g, o.output);

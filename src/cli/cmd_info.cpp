@@ -4,6 +4,7 @@
 #include <fmt/ostream.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -36,7 +37,7 @@ std::string rotation_order(const Joint& j) {
   return order;
 }
 
-nlohmann::ordered_json describe(const std::string& file, const LoadedMotion& loaded) {
+Result<nlohmann::ordered_json> describe(const std::string& file, const LoadedMotion& loaded) {
   const Motion& m = loaded.motion;
   nlohmann::ordered_json j;
   j["file"] = file;
@@ -62,12 +63,25 @@ nlohmann::ordered_json describe(const std::string& file, const LoadedMotion& loa
   }
   j["joint_names"] = names;
   j["rotation_orders"] = orders;
-  const auto tpose = detect_tpose(m);
+  auto synthetic = detect_leading_synthetic_frames(m);
+  if (!synthetic) {
+    Error e = synthetic.error();
+    e.file = file;
+    return std::unexpected(e);
+  }
+  // The first t-pose among them: detect_tpose without a second pass.
+  std::optional<std::size_t> tpose;
+  for (const SyntheticFrame& s : *synthetic) {
+    if (s.kind == SyntheticFrameKind::kTpose) {
+      tpose = s.frame;
+      break;
+    }
+  }
   std::vector<std::string> warnings;
   for (const Error& w : m.warnings) warnings.push_back(w.located_message());
   j["warnings"] = warnings;
   j["tpose_frame"] = tpose ? nlohmann::ordered_json(*tpose) : nlohmann::ordered_json(nullptr);
-  j["leading_synthetic_frames"] = nlohmann::ordered_json::parse(synthetic_frames_json(detect_leading_synthetic_frames(m)));
+  j["leading_synthetic_frames"] = nlohmann::ordered_json::parse(synthetic_frames_json(*synthetic));
   return j;
 }
 
@@ -125,7 +139,12 @@ void add_info_command(CLI::App& app, Context& ctx) {
           code = report(ctx, loaded.error(), kExitBadInput);
           continue;
         }
-        all.push_back(describe(file, *loaded));
+        auto described = describe(file, *loaded);
+        if (!described) {
+          code = report(ctx, described.error(), kExitBadInput);
+          continue;
+        }
+        all.push_back(std::move(*described));
       }
       if (all.empty()) return code;
       const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)

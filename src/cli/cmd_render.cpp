@@ -72,10 +72,13 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
-  const UpChoice up = resolve_up(ex.analysed, *up_request);
+  auto up_or = resolve_up(ex.analysed, *up_request);
+  if (!up_or) return report_in(ctx, o.file, up_or.error());
+  const UpChoice& up = *up_or;
   if (!up.warning.empty()) warn(ctx, o.file, up.warning);
-  const PoseTrack track =
-      pose_track(ex.analysed, frame_progress(ctx, "keypose render: forward kinematics"), up.up);
+  auto track_or = pose_track(ex.analysed, frame_progress(ctx, "keypose render: forward kinematics"), up.up);
+  if (!track_or) return report_in(ctx, o.file, track_or.error());
+  const PoseTrack& track = *track_or;
   std::vector<StripPose> poses;
   for (std::size_t k : ex.selection.keys) {
     const std::size_t f = ex.file_frame(k);

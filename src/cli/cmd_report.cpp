@@ -160,12 +160,17 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;
-  const UpChoice up = resolve_up(ex.analysed, *up_request);
+  auto up_or = resolve_up(ex.analysed, *up_request);
+  if (!up_or) return report_in(ctx, o.file, up_or.error());
+  const UpChoice& up = *up_or;
   if (!up.warning.empty()) warn(ctx, o.file, up.warning);
-  const PoseTrack original =
-      pose_track(ex.analysed, frame_progress(ctx, "keypose report: poses (original)"), up.up);
-  const PoseTrack rebuilt =
+  auto original_or = pose_track(ex.analysed, frame_progress(ctx, "keypose report: poses (original)"), up.up);
+  if (!original_or) return report_in(ctx, o.file, original_or.error());
+  const PoseTrack& original = *original_or;
+  auto rebuilt_or =
       pose_track(ex.reconstructed, frame_progress(ctx, "keypose report: poses (reconstructed)"), up.up);
+  if (!rebuilt_or) return report_in(ctx, o.file, rebuilt_or.error());
+  const PoseTrack& rebuilt = *rebuilt_or;
   // The numbers of `keypose extract --json`, and the same measure per frame.
   const double unit_cm = ex.unit.cm_per_unit;  // units: --unit-cm, else detected
   if (!ex.unit.warning.empty()) warn(ctx, o.file, ex.unit.warning);
@@ -242,11 +247,14 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   }
   const std::vector<double> similarity = std::move(*similarity_or);
   const std::optional<double> alpha = ex.selection.method == "cosine" ? param(ex.selection, "alpha") : std::nullopt;
+  auto similarity_svg = similarity_plot_svg(similarity, file_frames, keys, alpha);
+  if (!similarity_svg) return report_in(ctx, o.file, similarity_svg.error());
   content.figures.push_back(
-      {similarity_plot_svg(similarity, file_frames, keys, alpha),
-       alpha ? "Cosine similarity of each frame to the current key (paper Eq. 1 over the feature vector); a frame "
-               "becomes a key where the similarity drops below alpha (Steps 2-4), and the curve starts again at 1."
-             : "Cosine similarity of each frame to the last key before it (paper Eq. 1 over the feature vector)."});
+      {std::move(*similarity_svg),
+       alpha
+           ? "Cosine similarity of each frame to the current key (paper Eq. 1 over the feature vector); a frame "
+             "becomes a key where the similarity drops below alpha (Steps 2-4), and the curve starts again at 1."
+           : "Cosine similarity of each frame to the last key before it (paper Eq. 1 over the feature vector)."});
   const std::vector<double> paper_terms = per_frame_paper_error(ex.analysed, ex.reconstructed);
   LinePlot paper_plot;
   paper_plot.title = "Paper error term per frame, ||M1(i) - M2(i)||^2 over all channels; keys marked";
@@ -257,18 +265,25 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
     paper_plot.y.push_back(paper_terms[r]);
   }
   for (std::size_t k : keys) paper_plot.markers_x.push_back(static_cast<double>(file_frames[k]));
+  auto paper_svg = line_plot_svg(paper_plot);
+  if (!paper_svg) return report_in(ctx, o.file, paper_svg.error());
+  auto position_svg =
+      position_error_plot_svg(position_err.frame_mean_cm, position_err.frame_max_cm, file_frames, keys);
+  if (!position_svg) return report_in(ctx, o.file, position_svg.error());
   content.figures.push_back(
-      {line_plot_svg(paper_plot),
-       fmt::format("The paper's E is the mean of this curve: {:.6g}. Zero at the keys, where the reconstruction "
-                   "equals the original.",
-                   ex.paper_E)});
+      {std::move(*paper_svg),
+       fmt::format(
+           "The paper's E is the mean of this curve: {:.6g}. Zero at the keys, where the reconstruction "
+           "equals the original.",
+           ex.paper_E)});
   content.figures.push_back(
-      {position_error_plot_svg(position_err.frame_mean_cm, position_err.frame_max_cm, file_frames, keys),
-       fmt::format("Distance between the original and the reconstructed joint positions after forward kinematics, "
-                   "per frame: mean and max over the joints, in cm ({:.6g} cm per skeleton unit, --unit-cm). Over "
-                   "all frames: mean {:.3f} cm, max {:.3f} cm, the position_mean_cm and position_max_cm of "
-                   "`keypose extract --json`.",
-                   unit_cm, position_err.mean_cm, position_err.max_cm)});
+      {std::move(*position_svg),
+       fmt::format(
+           "Distance between the original and the reconstructed joint positions after forward kinematics, "
+           "per frame: mean and max over the joints, in cm ({:.6g} cm per skeleton unit, --unit-cm). Over "
+           "all frames: mean {:.3f} cm, max {:.3f} cm, the position_mean_cm and position_max_cm of "
+           "`keypose extract --json`.",
+           unit_cm, position_err.mean_cm, position_err.max_cm)});
 
   if (!o.compare.empty()) {
     std::vector<std::size_t> counts = o.compare_keys;

@@ -51,11 +51,11 @@ const char* synthetic_frame_kind_name(SyntheticFrameKind kind) noexcept {
   return kind == SyntheticFrameKind::kAllZero ? "all-zero" : "t-pose";
 }
 
-std::vector<SyntheticFrame> detect_leading_synthetic_frames(const Motion& motion, const TposeOptions& options) {
+Result<std::vector<SyntheticFrame>> detect_leading_synthetic_frames(const Motion& motion,
+                                                                    const TposeOptions& options) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   std::vector<SyntheticFrame> out;
-  if (motion.frames < 3 || motion.skeleton.joints.empty() ||
-      motion.values.size() != motion.frames * motion.skeleton.channel_count())
-    return out;
+  if (motion.frames < 3 || motion.skeleton.joints.empty()) return out;
   std::vector<std::size_t> rotation_columns;
   for (const Joint& j : motion.skeleton.joints) {
     for (std::size_t c = 0; c < j.channels.size(); ++c) {
@@ -78,11 +78,13 @@ std::vector<SyntheticFrame> detect_leading_synthetic_frames(const Motion& motion
   return out;
 }
 
-std::optional<std::size_t> detect_tpose(const Motion& motion, const TposeOptions& options) {
-  for (const SyntheticFrame& s : detect_leading_synthetic_frames(motion, options)) {
-    if (s.kind == SyntheticFrameKind::kTpose) return s.frame;
+Result<std::optional<std::size_t>> detect_tpose(const Motion& motion, const TposeOptions& options) {
+  auto frames = detect_leading_synthetic_frames(motion, options);
+  if (!frames) return std::unexpected(frames.error());
+  for (const SyntheticFrame& s : *frames) {
+    if (s.kind == SyntheticFrameKind::kTpose) return std::optional<std::size_t>(s.frame);
   }
-  return std::nullopt;
+  return std::optional<std::size_t>();
 }
 
 }  // namespace keypose

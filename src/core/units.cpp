@@ -280,7 +280,8 @@ CmuSkeleton cmu_skeleton(const Skeleton& skeleton) noexcept {
   return CmuSkeleton::kNone;
 }
 
-FigureHeight figure_height(const Motion& motion, const UnitOptions& options) {
+Result<FigureHeight> figure_height(const Motion& motion, const UnitOptions& options) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   FigureHeight out;
   const Skeleton& s = motion.skeleton;
   if (s.joints.empty()) {
@@ -300,7 +301,7 @@ FigureHeight figure_height(const Motion& motion, const UnitOptions& options) {
     return out;
   }
   out.from_rest = false;
-  if (!layout.head || motion.frames == 0 || motion.values.size() != motion.frames * s.channel_count()) {
+  if (!layout.head || motion.frames == 0) {
     out.note = "the rest pose does not stand upright and there are no frames to measure";
     return out;
   }
@@ -338,9 +339,11 @@ FigureHeight figure_height(const Motion& motion, const UnitOptions& options) {
   return out;
 }
 
-UnitChoice detect_unit(const Motion& motion, const UnitHints& hints, const UnitOptions& options) {
+Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, const UnitOptions& options) {
+  auto height_or = figure_height(motion, options);
+  if (!height_or) return std::unexpected(height_or.error());
+  const FigureHeight& height = *height_or;
   UnitChoice u;
-  const FigureHeight height = figure_height(motion, options);
   const auto plausible = [&](double cm_per_unit) {
     const double cm = height.units * cm_per_unit;
     return height.units > 0 && cm >= options.min_height_cm && cm <= options.max_height_cm;
@@ -406,7 +409,7 @@ std::string unit_line(const UnitChoice& unit) {
                      unit_source_name(unit.source), unit.reason, unit.rest_height_cm);
 }
 
-UnitChoice resolve_unit(const LoadedMotion& loaded, std::optional<double> user_cm_per_unit) {
+Result<UnitChoice> resolve_unit(const LoadedMotion& loaded, std::optional<double> user_cm_per_unit) {
   UnitHints hints;
   hints.asf_length_unit = loaded.asf_length_unit;
   hints.user_cm_per_unit = user_cm_per_unit;

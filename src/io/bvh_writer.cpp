@@ -35,7 +35,10 @@ void write_vec(std::string& out, const Vec3& v, int decimals) {
 
 }  // namespace
 
-std::string format_bvh(const Motion& motion, const BvhWriteOptions& options) {
+Result<std::string> format_bvh(const Motion& motion, const BvhWriteOptions& options) {
+  // A parent past its child would index children[] out of range, a joint's channels past the
+  // frame would read past the row: refused before any text is made.
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   const int decimals = std::clamp(options.decimals, 0, kBvhExactDecimals);
   const auto& joints = motion.skeleton.joints;
   std::string out = "HIERARCHY\n";
@@ -127,7 +130,9 @@ std::string format_bvh(const Motion& motion, const BvhWriteOptions& options) {
 
 Result<void> write_bvh(const Motion& motion, const std::filesystem::path& path,
                        const BvhWriteOptions& options) {
-  return write_file_atomic(path, format_bvh(motion, options));
+  auto text = format_bvh(motion, options);
+  if (!text) return std::unexpected(text.error());
+  return write_file_atomic(path, *text);
 }
 
 }  // namespace keypose

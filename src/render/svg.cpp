@@ -439,7 +439,18 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
   return svg;
 }
 
-std::string line_plot_svg(const LinePlot& plot, const PlotOptions& options) {
+Result<std::string> line_plot_svg(const LinePlot& plot, const PlotOptions& options) {
+  if (plot.y.size() != plot.x.size()) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("plot.y holds {} values, plot.x {}: one y per x", plot.y.size(), plot.x.size()));
+  }
+  for (std::size_t i = 0; i < plot.more.size(); ++i) {
+    if (plot.more[i].y.size() != plot.x.size()) {
+      return fail(ErrorCode::kMismatch, "", 0, 0,
+                  fmt::format("plot.more[{}].y holds {} values, plot.x {}: one y per x", i,
+                              plot.more[i].y.size(), plot.x.size()));
+    }
+  }
   static constexpr std::array<const char*, 4> kSeriesPalette = {"#c62828", "#2e7d32", "#6a1b9a", "#ef6c00"};
   struct Line {
     std::string name;
@@ -581,34 +592,60 @@ std::vector<double> as_x(std::span<const std::size_t> file_frames) {
   return x;
 }
 
-std::vector<double> key_x(std::span<const std::size_t> file_frames, std::span<const std::size_t> key_rows) {
+// The file frames of the key rows; kInvalidArgument for a row past file_frames.
+Result<std::vector<double>> key_x(std::span<const std::size_t> file_frames,
+                                  std::span<const std::size_t> key_rows) {
   std::vector<double> x;
-  for (std::size_t k : key_rows) {
-    if (k < file_frames.size()) x.push_back(static_cast<double>(file_frames[k]));
+  x.reserve(key_rows.size());
+  for (std::size_t i = 0; i < key_rows.size(); ++i) {
+    if (key_rows[i] >= file_frames.size()) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("key_rows[{}] = {} is out of range: file_frames holds {} frames", i,
+                              key_rows[i], file_frames.size()));
+    }
+    x.push_back(static_cast<double>(file_frames[key_rows[i]]));
   }
   return x;
 }
 
 }  // namespace
 
-std::string similarity_plot_svg(std::span<const double> similarity, std::span<const std::size_t> file_frames,
-                                std::span<const std::size_t> key_rows, std::optional<double> alpha,
-                                const PlotOptions& options) {
+Result<std::string> similarity_plot_svg(std::span<const double> similarity,
+                                        std::span<const std::size_t> file_frames,
+                                        std::span<const std::size_t> key_rows, std::optional<double> alpha,
+                                        const PlotOptions& options) {
+  if (file_frames.size() != similarity.size()) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("file_frames holds {} frames, similarity {} values: one frame per value",
+                            file_frames.size(), similarity.size()));
+  }
+  auto markers = key_x(file_frames, key_rows);
+  if (!markers) return std::unexpected(markers.error());
   LinePlot plot;
   plot.title = "Cosine similarity to the current key (paper Eq. 1); keys marked";
   plot.x_label = "frame (file numbering)";
   plot.y_label = "similarity";
   plot.x = as_x(file_frames);
   plot.y.assign(similarity.begin(), similarity.end());
-  plot.markers_x = key_x(file_frames, key_rows);
+  plot.markers_x = std::move(*markers);
   plot.threshold = alpha;
   if (alpha) plot.threshold_label = fmt::format("alpha = {}", *alpha);
   return line_plot_svg(plot, options);
 }
 
-std::string position_error_plot_svg(std::span<const double> frame_mean_cm, std::span<const double> frame_max_cm,
-                                    std::span<const std::size_t> file_frames,
-                                    std::span<const std::size_t> key_rows, const PlotOptions& options) {
+Result<std::string> position_error_plot_svg(std::span<const double> frame_mean_cm,
+                                            std::span<const double> frame_max_cm,
+                                            std::span<const std::size_t> file_frames,
+                                            std::span<const std::size_t> key_rows,
+                                            const PlotOptions& options) {
+  if (frame_max_cm.size() != frame_mean_cm.size() || file_frames.size() != frame_mean_cm.size()) {
+    return fail(
+        ErrorCode::kMismatch, "", 0, 0,
+        fmt::format("frame_mean_cm, frame_max_cm and file_frames hold {}, {} and {} values: one per frame",
+                    frame_mean_cm.size(), frame_max_cm.size(), file_frames.size()));
+  }
+  auto markers = key_x(file_frames, key_rows);
+  if (!markers) return std::unexpected(markers.error());
   LinePlot plot;
   plot.title = "Joint position error per frame after forward kinematics; keys marked";
   plot.x_label = "frame (file numbering)";
@@ -617,7 +654,7 @@ std::string position_error_plot_svg(std::span<const double> frame_mean_cm, std::
   plot.y.assign(frame_mean_cm.begin(), frame_mean_cm.end());
   plot.name = "mean over joints";
   plot.more.push_back({"max over joints", std::vector<double>(frame_max_cm.begin(), frame_max_cm.end()), "#c62828"});
-  plot.markers_x = key_x(file_frames, key_rows);
+  plot.markers_x = std::move(*markers);
   plot.y_from_zero = true;
   return line_plot_svg(plot, options);
 }
@@ -676,14 +713,16 @@ std::string method_comparison_svg(std::span<const MethodSeries> series, const st
 }
 
 Result<std::string> extraction_strip_svg(const Extraction& ex, const KeyStripOptions& options) {
-  const UpChoice up = resolve_up(ex.analysed, UpRequest::kAuto);
-  const PoseTrack track = pose_track(ex.analysed, {}, up.up);
+  auto up = resolve_up(ex.analysed, UpRequest::kAuto);
+  if (!up) return std::unexpected(up.error());
+  auto track = pose_track(ex.analysed, {}, up->up);
+  if (!track) return std::unexpected(track.error());
   std::vector<StripPose> poses;
   for (std::size_t k : ex.selection.keys) {
     const std::size_t f = ex.file_frame(k);
     poses.push_back({k, f, static_cast<double>(f) * ex.analysed.frame_time});
   }
-  return key_strip_svg(track, poses, options);
+  return key_strip_svg(*track, poses, options);
 }
 
 }  // namespace keypose

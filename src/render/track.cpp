@@ -129,7 +129,8 @@ std::vector<std::pair<std::size_t, std::size_t>> limb_root_pairs(const Skeleton&
 
 }  // namespace
 
-Facing motion_facing(const Motion& motion, UpAxis up) {
+Result<Facing> motion_facing(const Motion& motion, UpAxis up) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   up.turns = 0;
   Facing out;
   out.rest_turns = facing_turns(motion.skeleton, up);
@@ -316,9 +317,13 @@ UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
   return choice;
 }
 
-UpChoice resolve_up(const Motion& motion, UpRequest request) {
+Result<UpChoice> resolve_up(const Motion& motion, UpRequest request) {
+  // Checked before the skeleton overload reads the rest pose through its parents.
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   UpChoice choice = resolve_up(motion.skeleton, request);
-  const Facing facing = motion_facing(motion, choice.up);
+  auto facing_or = motion_facing(motion, choice.up);
+  if (!facing_or) return std::unexpected(facing_or.error());
+  const Facing& facing = *facing_or;
   choice.up.turns = facing.turns;
   choice.facing = facing.from_motion
                       ? fmt::format("the heading of the hips and shoulders over {} frames (agreement {:.2f})",
@@ -352,7 +357,8 @@ std::size_t centring_joint(const Skeleton& skeleton) {
   return 0;
 }
 
-PoseTrack pose_track(const Motion& motion, const ProgressFn& progress, UpAxis up) {
+Result<PoseTrack> pose_track(const Motion& motion, const ProgressFn& progress, UpAxis up) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   PoseTrack track;
   const Skeleton& skeleton = motion.skeleton;
   track.points_per_frame = skeleton.joints.size() + skeleton.end_site_count();

@@ -41,9 +41,11 @@ std::size_t key_count_for_ratio(double pct, std::size_t frames) noexcept {
   return std::min(frames, std::max<std::size_t>(n, 2));
 }
 
-std::size_t first_analysed_frame(const Motion& motion, bool keep_tpose) {
-  if (keep_tpose) return 0;
-  return detect_leading_synthetic_frames(motion).size();  // they are frames 0 .. n-1
+Result<std::size_t> first_analysed_frame(const Motion& motion, bool keep_tpose) {
+  auto synthetic = detect_leading_synthetic_frames(motion);  // checks the motion, kept or not
+  if (!synthetic) return std::unexpected(synthetic.error());
+  if (keep_tpose) return std::size_t{0};
+  return synthetic->size();  // they are frames 0 .. n-1
 }
 
 namespace {
@@ -95,7 +97,9 @@ Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) 
   }
   Extraction ex;
   ex.frames_in_file = motion.frames;
-  ex.leading_synthetic = detect_leading_synthetic_frames(motion);  // reported even when kept
+  auto synthetic = detect_leading_synthetic_frames(motion);  // reported even when kept
+  if (!synthetic) return std::unexpected(synthetic.error());
+  ex.leading_synthetic = std::move(*synthetic);
   ex.first_frame = options.keep_tpose ? 0 : ex.leading_synthetic.size();
   for (std::size_t f = 0; f < ex.first_frame; ++f) ex.skipped_frames.push_back(f);
   const std::size_t n = motion.frames - ex.first_frame;
@@ -104,7 +108,9 @@ Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) 
                 fmt::format("key frame extraction needs at least 2 analysed frames, got {}", n));
   }
   // units: on the whole motion (the rest pose, or the posed frames when it does not stand).
-  ex.unit = detect_unit(motion, options.unit);
+  auto unit = detect_unit(motion, options.unit);
+  if (!unit) return std::unexpected(unit.error());
+  ex.unit = std::move(*unit);
   return ex;
 }
 
