@@ -587,9 +587,9 @@ void write_report(PyExtraction& e, const std::string& path, const std::string& u
     const auto original_or = kp::pose_track(*e.analysed, {}, u.up);
     const auto rebuilt_or = kp::pose_track(*e.rebuilt, {}, u.up);
     // A failed track is reported through html below; the report is made only from two tracks.
-    static const kp::PoseTrack kNoTrack;
-    const kp::PoseTrack& original = original_or ? *original_or : kNoTrack;
-    const kp::PoseTrack& rebuilt = rebuilt_or ? *rebuilt_or : kNoTrack;
+    const kp::PoseTrack no_track{};
+    const kp::PoseTrack& original = original_or ? *original_or : no_track;
+    const kp::PoseTrack& rebuilt = rebuilt_or ? *rebuilt_or : no_track;
     std::vector<std::size_t> file_frames(e.analysed->frames);
     for (std::size_t r = 0; r < file_frames.size(); ++r) file_frames[r] = r + e.first_frame;
     kp::ReportContent c;
