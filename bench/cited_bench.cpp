@@ -25,9 +25,9 @@ namespace {
 using namespace keypose;
 
 struct Kick {
-  Motion motion;          // the analysed frames (T-pose skipped when there is one)
+  Motion motion;  // the analysed frames (T-pose skipped when there is one)
   FeatureMatrix features;
-  std::size_t keys = 0;   // the cosine count at alpha 0.95
+  std::size_t keys = 0;  // the cosine count at alpha 0.95
 };
 
 const Kick& kick() {
@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
     for (const char* name : {"BM_Saliency", "BM_Afsa", "BM_Qpso"}) {
       const double s = seconds(name);
       if (s == 0.0) continue;
-      std::printf("%s: %.3f s = %.2fx optimal (target <= 2 s: %s)\n", name, s, optimal > 0 ? s / optimal : 0.0,
-                  s <= 2.0 ? "met" : "NOT met");
+      std::printf("%s: %.3f s = %.2fx optimal (target <= 2 s: %s)\n", name, s,
+                  optimal > 0 ? s / optimal : 0.0, s <= 2.0 ? "met" : "NOT met");
     }
   });
   benchmark::RunSpecifiedBenchmarks(&reporter);

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.h"
+#include "cli.h"
 #include "keypose/bvh.h"
 #include "keypose/features.h"
 #include "keypose/io.h"
@@ -27,9 +29,7 @@
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
-#include "bench_data.h"
 #include "ratio_reporter.h"
-#include "cli.h"
 
 namespace {
 
@@ -40,9 +40,9 @@ struct Corpus {
   std::vector<std::string> texts;
   std::vector<std::string> names;
   std::int64_t bytes = 0;
-  std::vector<Motion> motions;               // parsed
-  std::vector<Motion> analysed;              // T-pose dropped
-  std::vector<FeatureMatrix> features;       // of analysed
+  std::vector<Motion> motions;                 // parsed
+  std::vector<Motion> analysed;                // T-pose dropped
+  std::vector<FeatureMatrix> features;         // of analysed
   std::vector<std::vector<std::size_t>> keys;  // cosine keys, alpha 0.95
   std::vector<Motion> reconstructed;
 };
@@ -219,8 +219,14 @@ class BatchRun {
     std::error_code ec;
     const fs::path root = fs::is_directory("/dev/shm", ec) ? fs::path("/dev/shm") : fs::temp_directory_path();
     out_ = root / ("keypose_pipeline_bench_" + std::to_string(jobs));
-    args_ = {"keypose", "batch", bench::cmu_bvh_files().front().parent_path().string(), "-o", out_.string(),
-             "--jobs", std::to_string(jobs), "--force"};
+    args_ = {"keypose",
+             "batch",
+             bench::cmu_bvh_files().front().parent_path().string(),
+             "-o",
+             out_.string(),
+             "--jobs",
+             std::to_string(jobs),
+             "--force"};
     for (const auto& a : args_) argv_.push_back(a.c_str());
   }
   BatchRun(const BatchRun&) = delete;
@@ -313,15 +319,16 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   keypose::bench::RatioReporter reporter([](const keypose::bench::RatioReporter& r) {
     // Each repetition's ratio, then the lowest: the figure a target is judged by.
-    const auto print_each = [&](const char* what, const std::string& name, const char* counter, const char* unit,
-                                const char* target) {
+    const auto print_each = [&](const char* what, const std::string& name, const char* counter,
+                                const char* unit, const char* target) {
       const std::vector<double> v = r.values(name, counter);
       if (v.empty()) return;
       std::printf("%s, alternating in each iteration:", what);
       for (double x : v) std::printf(" %.2f%s", x, unit);
       std::printf("; lowest %.2f%s (%s)\n", *std::min_element(v.begin(), v.end()), unit, target);
     };
-    print_each("batch 1 job / reference", "BM_BatchVsReference/real_time", "batch_pct", " %", "target >= 50 %");
+    print_each("batch 1 job / reference", "BM_BatchVsReference/real_time", "batch_pct", " %",
+               "target >= 50 %");
     print_each("batch 2 jobs / 1 job", "BM_TwoJobsVsOne/real_time", "speedup", "x", "target >= 1.7x");
   });
   benchmark::RunSpecifiedBenchmarks(&reporter);

@@ -24,7 +24,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
       if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
-      for (const auto& [counter, value] : r.counters) counters_[r.benchmark_name()][counter].push_back(value.value);
+      for (const auto& [counter, value] : r.counters)
+        counters_[r.benchmark_name()][counter].push_back(value.value);
     }
     ConsoleReporter::ReportRuns(runs);
   }

@@ -11,8 +11,8 @@
 //   build/bench/read_bench --peak-memory=../shared/data/cmu/01_06.bvh
 
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <charconv>
@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
-#include "bench_data.h"
 #include "ratio_reporter.h"
 
 namespace {
@@ -127,10 +127,11 @@ int peak_memory(const std::string& path) {
   const double matrix = static_cast<double>(m->values.size() * sizeof(double));
   const double peak = static_cast<double>(after - before) * 1024.0;
   const double bound = file_bytes + 2 * matrix;
-  fmt::print("{}: file {:.2f} MB, channel matrix {} x {} = {:.2f} MB, peak RSS growth of read_bvh "
-             "{:.2f} MB, bound file + 2 x matrix = {:.2f} MB: {}\n",
-             path, file_bytes / 1e6, m->frames, m->channels(), matrix / 1e6, peak / 1e6, bound / 1e6,
-             peak <= bound ? "within" : "EXCEEDED");
+  fmt::print(
+      "{}: file {:.2f} MB, channel matrix {} x {} = {:.2f} MB, peak RSS growth of read_bvh "
+      "{:.2f} MB, bound file + 2 x matrix = {:.2f} MB: {}\n",
+      path, file_bytes / 1e6, m->frames, m->channels(), matrix / 1e6, peak / 1e6, bound / 1e6,
+      peak <= bound ? "within" : "EXCEEDED");
   return peak <= bound ? 0 : 1;
 }
 
@@ -145,15 +146,16 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   const Corpus& c = corpus();
-  fmt::print("corpus: {} CMU files, {:.1f} MB, {} frames\n", c.texts.size(), static_cast<double>(c.bytes) / 1e6,
-             c.frames);
+  fmt::print("corpus: {} CMU files, {:.1f} MB, {} frames\n", c.texts.size(),
+             static_cast<double>(c.bytes) / 1e6, c.frames);
   keypose::bench::RatioReporter reporter([](const keypose::bench::RatioReporter& r) {
     const double reader = r.best("BM_ReadBvh");
     const double reference = r.best("BM_FromCharsReference");
     if (reader <= 0 || reference <= 0) return;
-    fmt::print("reader {:.0f} MB/s, from_chars reference {:.0f} MB/s: reader/reference = {:.1f} % "
-               "(target >= 60 %; best repetition of each)\n",
-               reader / 1e6, reference / 1e6, 100.0 * reader / reference);
+    fmt::print(
+        "reader {:.0f} MB/s, from_chars reference {:.0f} MB/s: reader/reference = {:.1f} % "
+        "(target >= 60 %; best repetition of each)\n",
+        reader / 1e6, reference / 1e6, 100.0 * reader / reference);
   });
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();

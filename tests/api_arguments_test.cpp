@@ -146,10 +146,10 @@ TEST(ApiArguments, ForwardKinematics) {
   expect_error(forward_kinematics(m.skeleton, short_frame), ErrorCode::kInvalidArgument, "frame holds 8",
                "short frame");
   Pose pose;
-  expect_error(forward_kinematics(m.skeleton, std::vector<double>(10, 0.0), pose), ErrorCode::kInvalidArgument,
-               "frame holds 10", "long frame");
-  expect_error(forward_kinematics(bad_channels(1).skeleton, m.frame(0)), ErrorCode::kInvalidArgument, "skeleton",
-               "bad skeleton");
+  expect_error(forward_kinematics(m.skeleton, std::vector<double>(10, 0.0), pose),
+               ErrorCode::kInvalidArgument, "frame holds 10", "long frame");
+  expect_error(forward_kinematics(bad_channels(1).skeleton, m.frame(0)), ErrorCode::kInvalidArgument,
+               "skeleton", "bad skeleton");
   auto good = forward_kinematics(m.skeleton, m.frame(1));
   ASSERT_TRUE(good.has_value());
   ASSERT_EQ(good->joints.size(), 2U);
@@ -167,15 +167,17 @@ TEST(ApiArguments, WorldPositions) {
   std::vector<Vec3> out(2 * p);
   expect_error(world_positions(m, 3, 2, out, scratch), ErrorCode::kInvalidArgument, "first + count",
                "range past the end");
-  expect_error(world_positions(m, 5, 0, std::span<Vec3>{}, scratch), ErrorCode::kInvalidArgument, "first + count",
-               "first past the end");
+  expect_error(world_positions(m, 5, 0, std::span<Vec3>{}, scratch), ErrorCode::kInvalidArgument,
+               "first + count", "first past the end");
   expect_error(world_positions(m, 0, static_cast<std::size_t>(-1), out, scratch), ErrorCode::kInvalidArgument,
                "first + count", "count that wraps");
   std::vector<Vec3> small(2 * p - 1);
-  expect_error(world_positions(m, 1, 2, small, scratch), ErrorCode::kInvalidArgument, "out holds", "small out");
+  expect_error(world_positions(m, 1, 2, small, scratch), ErrorCode::kInvalidArgument, "out holds",
+               "small out");
   expect_error(world_positions(short_matrix(4)), ErrorCode::kInvalidArgument, "values", "short matrix");
   std::vector<Vec3> all;
-  expect_error(world_positions(bad_channels(4), all), ErrorCode::kInvalidArgument, "channels", "bad channels");
+  expect_error(world_positions(bad_channels(4), all), ErrorCode::kInvalidArgument, "channels",
+               "bad channels");
   ASSERT_TRUE(world_positions(m, 1, 2, out, scratch).has_value());
   EXPECT_DOUBLE_EQ(out[0].x, 1.0);  // root of frame 1
   EXPECT_DOUBLE_EQ(out[p].x, 2.0);  // root of frame 2
@@ -190,7 +192,8 @@ TEST(ApiArguments, LocalRotationsAndJointRotation) {
   expect_error(local_rotations(short_matrix(3), out), ErrorCode::kInvalidArgument, "values", "short matrix");
   expect_error(joint_rotation(m, 2, 0), ErrorCode::kInvalidArgument, "joint 2", "joint out of range");
   expect_error(joint_rotation(m, 1, 3), ErrorCode::kInvalidArgument, "frame 3", "frame out of range");
-  expect_error(joint_rotation(bad_channels(3), 1, 0), ErrorCode::kInvalidArgument, "channels", "bad channels");
+  expect_error(joint_rotation(bad_channels(3), 1, 0), ErrorCode::kInvalidArgument, "channels",
+               "bad channels");
   ASSERT_TRUE(local_rotations(m, out).has_value());
   ASSERT_EQ(out.size(), 6U);
   auto q = joint_rotation(m, 1, 2);  // 20 degrees about Z
@@ -216,9 +219,11 @@ TEST(ApiArguments, PaperError) {
   narrow.skeleton.joints[1].channels.pop_back();
   narrow.values.resize(5 * 8);
   expect_error(paper_error(a, narrow), ErrorCode::kMismatch, "channels", "fewer channels");
-  expect_error(paper_error(Motion{}, Motion{}), ErrorCode::kInvalidArgument, "original has no frames", "empty");
+  expect_error(paper_error(Motion{}, Motion{}), ErrorCode::kInvalidArgument, "original has no frames",
+               "empty");
   expect_error(paper_error(short_matrix(5), a), ErrorCode::kInvalidArgument, "original", "short original");
-  expect_error(paper_error(a, short_matrix(5)), ErrorCode::kInvalidArgument, "reconstructed", "short rebuilt");
+  expect_error(paper_error(a, short_matrix(5)), ErrorCode::kInvalidArgument, "reconstructed",
+               "short rebuilt");
   Motion b = a;
   b.values[0] += 3.0;  // frame 0, root x: E = 9 / 5
   auto e = paper_error(a, b);
@@ -229,11 +234,13 @@ TEST(ApiArguments, PaperError) {
 TEST(ApiArguments, FeatureError) {
   const Motion a = two_joint_motion(5);
   FeatureMatrix fm = features_of(a);
-  expect_error(feature_error(a, two_joint_motion(6), fm), ErrorCode::kMismatch, "reconstructed", "more frames");
+  expect_error(feature_error(a, two_joint_motion(6), fm), ErrorCode::kMismatch, "reconstructed",
+               "more frames");
   expect_error(feature_error(Motion{}, Motion{}, fm), ErrorCode::kInvalidArgument, "no frames", "empty");
   FeatureMatrix wide = fm;
   wide.columns.push_back({.joint = 1, .channel = ChannelType::kXrotation, .motion_column = 9});
-  expect_error(feature_error(a, a, wide), ErrorCode::kInvalidArgument, "motion_column", "column past the frame");
+  expect_error(feature_error(a, a, wide), ErrorCode::kInvalidArgument, "motion_column",
+               "column past the frame");
   Motion b = a;
   b.values[6] += 2.0;  // frame 0, child Z rotation (a feature); root x is not one
   b.values[9] += 5.0;  // frame 1, root x
@@ -259,8 +266,10 @@ TEST(ApiArguments, Reconstruct) {
                  ErrorCode::kInvalidArgument, bad.word, bad.what);
   }
   expect_error(reconstruct(Motion{}, Keys{0}), ErrorCode::kInvalidArgument, "no frames", "empty motion");
-  expect_error(reconstruct(short_matrix(5), Keys{0, 4}), ErrorCode::kInvalidArgument, "values", "short matrix");
-  expect_error(reconstruct(bad_channels(5), Keys{0, 4}, {.interpolation = Interpolation::kSlerp, .unwrap_angles = false}),
+  expect_error(reconstruct(short_matrix(5), Keys{0, 4}), ErrorCode::kInvalidArgument, "values",
+               "short matrix");
+  expect_error(reconstruct(bad_channels(5), Keys{0, 4},
+                           {.interpolation = Interpolation::kSlerp, .unwrap_angles = false}),
                ErrorCode::kInvalidArgument, "channels", "bad channels");
   auto r = reconstruct(m, Keys{0, 4});
   ASSERT_TRUE(r.has_value());
@@ -288,7 +297,8 @@ TEST(ApiArguments, Tangents) {
   expect_error(rotation_tangent(Motion{}, child, 0), ErrorCode::kInvalidArgument, "frame 0", "empty motion");
   Joint stranger = child;
   stranger.first_channel = 8;
-  expect_error(rotation_tangent(m, stranger, 1), ErrorCode::kInvalidArgument, "channels", "joint past the frame");
+  expect_error(rotation_tangent(m, stranger, 1), ErrorCode::kInvalidArgument, "channels",
+               "joint past the frame");
   expect_error(channel_tangent(m, 9, 1), ErrorCode::kInvalidArgument, "column 9", "column out of range");
   expect_error(channel_tangent(m, 0, 7), ErrorCode::kInvalidArgument, "frame 7", "frame out of range");
   expect_error(channel_tangent(short_matrix(5), 0, 1), ErrorCode::kInvalidArgument, "values", "short matrix");
@@ -302,9 +312,12 @@ TEST(ApiArguments, Tangents) {
 
 TEST(ApiArguments, ExtractFeatures) {
   const Motion m = two_joint_motion(4);
-  expect_error(extract_features(m, Keys{0, 4}), ErrorCode::kInvalidArgument, "frames[1] = 4", "frame past the end");
-  expect_error(extract_features(short_matrix(4), Keys{0}), ErrorCode::kInvalidArgument, "values", "short matrix");
-  expect_error(extract_features(bad_channels(4), Keys{0}), ErrorCode::kInvalidArgument, "channels", "bad channels");
+  expect_error(extract_features(m, Keys{0, 4}), ErrorCode::kInvalidArgument, "frames[1] = 4",
+               "frame past the end");
+  expect_error(extract_features(short_matrix(4), Keys{0}), ErrorCode::kInvalidArgument, "values",
+               "short matrix");
+  expect_error(extract_features(bad_channels(4), Keys{0}), ErrorCode::kInvalidArgument, "channels",
+               "bad channels");
   auto fm = extract_features(m, Keys{3, 1});
   ASSERT_TRUE(fm.has_value());
   EXPECT_EQ(fm->rows, 2U);
@@ -332,7 +345,8 @@ TEST(ApiArguments, SimilarityToCurrentKey) {
   const Motion m = two_joint_motion(5);
   const FeatureMatrix fm = features_of(m);
   expect_error(similarity_to_current_key(fm, Keys{}), ErrorCode::kInvalidArgument, "key_rows", "no keys");
-  expect_error(similarity_to_current_key(fm, Keys{1, 4}), ErrorCode::kInvalidArgument, "key_rows", "without row 0");
+  expect_error(similarity_to_current_key(fm, Keys{1, 4}), ErrorCode::kInvalidArgument, "key_rows",
+               "without row 0");
   expect_error(similarity_to_current_key(fm, Keys{0, 7}), ErrorCode::kInvalidArgument, "key_rows[1] = 7",
                "row out of range");
   expect_error(similarity_to_current_key(fm, Keys{0, 3, 3}), ErrorCode::kInvalidArgument, "sorted and unique",
@@ -356,8 +370,8 @@ TEST(ApiArguments, SelectorsOnFeatures) {
     expect_error(select_cosine_count(fm, k), ErrorCode::kInvalidArgument, "key count", "cosine count");
     expect_error(select_uniform(fm.rows, k), ErrorCode::kInvalidArgument, "key count", "uniform");
     expect_error(select_curve(fm, k), ErrorCode::kInvalidArgument, "key count", "curve");
-    expect_error(select_kmeans(fm, {.key_count = k, .seed = 1, .max_iterations = 10}), ErrorCode::kInvalidArgument,
-                 "key count", "kmeans");
+    expect_error(select_kmeans(fm, {.key_count = k, .seed = 1, .max_iterations = 10}),
+                 ErrorCode::kInvalidArgument, "key count", "kmeans");
     expect_error(select_saliency(fm, k), ErrorCode::kInvalidArgument, "key count", "saliency");
     expect_error(select_afsa(fm, k), ErrorCode::kInvalidArgument, "key count", "afsa");
     expect_error(select_tsne(fm, k), ErrorCode::kInvalidArgument, "key count", "tsne");
@@ -365,8 +379,8 @@ TEST(ApiArguments, SelectorsOnFeatures) {
   expect_error(select_cosine(bad), ErrorCode::kInvalidArgument, "features", "cosine");
   expect_error(select_cosine_count(bad, 3), ErrorCode::kInvalidArgument, "features", "cosine count");
   expect_error(select_curve(bad, 3), ErrorCode::kInvalidArgument, "features", "curve");
-  expect_error(select_kmeans(bad, {.key_count = 3, .seed = 1, .max_iterations = 10}), ErrorCode::kInvalidArgument,
-               "features", "kmeans");
+  expect_error(select_kmeans(bad, {.key_count = 3, .seed = 1, .max_iterations = 10}),
+               ErrorCode::kInvalidArgument, "features", "kmeans");
   expect_error(select_saliency(bad, 3), ErrorCode::kInvalidArgument, "features", "saliency");
   expect_error(select_afsa(bad, 3), ErrorCode::kInvalidArgument, "features", "afsa");
   expect_error(select_tsne(bad, 3), ErrorCode::kInvalidArgument, "features", "tsne");
@@ -389,7 +403,8 @@ TEST(ApiArguments, SelectorsOnMotions) {
   }
   expect_error(select_greedy(bad, 3), ErrorCode::kInvalidArgument, "motion: values", "greedy");
   expect_error(select_optimal(bad, 3), ErrorCode::kInvalidArgument, "motion: values", "optimal");
-  expect_error(select_optimal_position(bad, 3), ErrorCode::kInvalidArgument, "motion: values", "optimal position");
+  expect_error(select_optimal_position(bad, 3), ErrorCode::kInvalidArgument, "motion: values",
+               "optimal position");
   expect_error(select_qpso(bad, 3), ErrorCode::kInvalidArgument, "motion: values", "qpso");
   expect_error(select_greedy(Motion{}, 2), ErrorCode::kInvalidArgument, "at least 2 frames", "empty motion");
   auto opt = select_optimal(m, 2);  // root x and child Z are linear in f: two keys rebuild exactly
@@ -401,7 +416,8 @@ TEST(ApiArguments, SelectKeys) {
   const Motion m = two_joint_motion(6);
   const FeatureMatrix fm = features_of(m);
   const Motion shorter = two_joint_motion(5);
-  expect_error(select_keys("uniform", SelectorInput(shorter, fm), 3), ErrorCode::kMismatch, "", "rows vs frames");
+  expect_error(select_keys("uniform", SelectorInput(shorter, fm), 3), ErrorCode::kMismatch, "",
+               "rows vs frames");
   for (const SelectorInfo& s : selectors()) {
     expect_error(select_keys(s.name, SelectorInput(m, fm), 1), ErrorCode::kInvalidArgument, "key count",
                  std::string(s.name).c_str());
@@ -431,8 +447,8 @@ TEST(ApiArguments, TsneEmbed) {
   const std::vector<double> points = {0, 0, 1, 1, 2, 0, 3, 1, 4, 0, 5, 1};  // 6 rows x 2 dims
   expect_error(tsne_embed(points, 6, 3), ErrorCode::kInvalidArgument, "points holds 12", "wrong size");
   expect_error(tsne_embed(points, 1, 12), ErrorCode::kInvalidArgument, "at least 2 points", "one row");
-  expect_error(tsne_embed(points, static_cast<std::size_t>(1) << 62, 4), ErrorCode::kInvalidArgument, "points holds",
-               "rows x dims wraps");
+  expect_error(tsne_embed(points, static_cast<std::size_t>(1) << 62, 4), ErrorCode::kInvalidArgument,
+               "points holds", "rows x dims wraps");
   TsneOptions few;
   few.iterations = 20;
   auto e = tsne_embed(points, 6, 2, few);
@@ -443,14 +459,17 @@ TEST(ApiArguments, TsneEmbed) {
 TEST(ApiArguments, PositionErrorAndObjective) {
   const Motion m = two_joint_motion(5);
   expect_error(position_error(m, two_joint_motion(4)), ErrorCode::kMismatch, "length", "fewer frames");
-  expect_error(position_error(m, short_matrix(5)), ErrorCode::kInvalidArgument, "reconstructed: values", "short");
+  expect_error(position_error(m, short_matrix(5)), ErrorCode::kInvalidArgument, "reconstructed: values",
+               "short");
   expect_error(position_error(bad_channels(5), m), ErrorCode::kInvalidArgument, "original", "bad channels");
   expect_error(position_error(Motion{}, Motion{}), ErrorCode::kInvalidArgument, "no frames", "empty");
   for (const BadKeys& bad : bad_keys_of_five()) {
     expect_error(position_objective(m, bad.keys), ErrorCode::kInvalidArgument, bad.word, bad.what);
   }
-  expect_error(position_objective(Motion{}, Keys{0}), ErrorCode::kInvalidArgument, "no frames", "empty motion");
-  expect_error(position_objective(short_matrix(5), Keys{0, 4}), ErrorCode::kInvalidArgument, "values", "short");
+  expect_error(position_objective(Motion{}, Keys{0}), ErrorCode::kInvalidArgument, "no frames",
+               "empty motion");
+  expect_error(position_objective(short_matrix(5), Keys{0, 4}), ErrorCode::kInvalidArgument, "values",
+               "short");
   Motion moved = m;
   moved.values[2 * 9] += 1.0;  // frame 2, root x: both joints 1 unit off
   auto e = position_error(m, moved, {.unit_cm = 1.0, .angles = false});
@@ -465,9 +484,10 @@ TEST(ApiArguments, GltfBytes) {
   const Motion m = two_joint_motion(5);
   const ReconstructOptions slerp{.interpolation = Interpolation::kSlerp, .unwrap_angles = false};
   const GltfOptions options;
-  for (const Keys& keys : {Keys{}, Keys{0, 3, 2, 4}, Keys{0, 2, 2, 4}, Keys{0, 2, 9}, Keys{1, 4}, Keys{0, 3}}) {
-    expect_error(gltf_bytes(m, keys, slerp, options, GltfContainer::kGlb), ErrorCode::kInvalidArgument, "keys",
-                 "bad keys");
+  for (const Keys& keys :
+       {Keys{}, Keys{0, 3, 2, 4}, Keys{0, 2, 2, 4}, Keys{0, 2, 9}, Keys{1, 4}, Keys{0, 3}}) {
+    expect_error(gltf_bytes(m, keys, slerp, options, GltfContainer::kGlb), ErrorCode::kInvalidArgument,
+                 "keys", "bad keys");
   }
   expect_error(gltf_bytes(short_matrix(5), Keys{0, 4}, slerp, options, GltfContainer::kGlb),
                ErrorCode::kInvalidArgument, "values", "short matrix");

@@ -16,28 +16,28 @@ namespace {
 
 // A valid two-bone skeleton; the tests below break one thing at a time.
 constexpr const char* kAsf =
-    ":units\n"                         // 1
-    "  angle deg\n"                    // 2
-    ":bonedata\n"                      // 3
-    "  begin\n"                        // 4
-    "    name a\n"                     // 5
-    "    direction 0 1 0\n"            // 6
-    "    length 1\n"                   // 7
-    "    axis 0 0 0 XYZ\n"             // 8
-    "    dof rx ry rz\n"               // 9
-    "  end\n"                          // 10
-    "  begin\n"                        // 11
-    "    name b\n"                     // 12
-    "    direction 1 0 0\n"            // 13
-    "    length 2\n"                   // 14
-    "    axis 0 0 0 XYZ\n"             // 15
-    "    dof rz\n"                     // 16
-    "  end\n"                          // 17
-    ":hierarchy\n"                     // 18
-    "  begin\n"                        // 19
-    "    root a\n"                     // 20
-    "    a b\n"                        // 21
-    "  end\n";                         // 22
+    ":units\n"               // 1
+    "  angle deg\n"          // 2
+    ":bonedata\n"            // 3
+    "  begin\n"              // 4
+    "    name a\n"           // 5
+    "    direction 0 1 0\n"  // 6
+    "    length 1\n"         // 7
+    "    axis 0 0 0 XYZ\n"   // 8
+    "    dof rx ry rz\n"     // 9
+    "  end\n"                // 10
+    "  begin\n"              // 11
+    "    name b\n"           // 12
+    "    direction 1 0 0\n"  // 13
+    "    length 2\n"         // 14
+    "    axis 0 0 0 XYZ\n"   // 15
+    "    dof rz\n"           // 16
+    "  end\n"                // 17
+    ":hierarchy\n"           // 18
+    "  begin\n"              // 19
+    "    root a\n"           // 20
+    "    a b\n"              // 21
+    "  end\n";               // 22
 
 AsfSkeleton skeleton() {
   auto s = parse_asf(kAsf, "s.asf");
@@ -62,7 +62,8 @@ struct Expect {
 
 void expect_error(const Result<AsfSkeleton>& r, const Expect& e) {
   ASSERT_FALSE(r) << "accepted";
-  EXPECT_EQ(error_code_name(r.error().code), std::string(error_code_name(e.code))) << r.error().located_message();
+  EXPECT_EQ(error_code_name(r.error().code), std::string(error_code_name(e.code)))
+      << r.error().located_message();
   EXPECT_EQ(r.error().file, "s.asf");
   EXPECT_EQ(r.error().line, e.line) << r.error().located_message();
   EXPECT_EQ(r.error().column, e.column) << r.error().located_message();
@@ -71,14 +72,17 @@ void expect_error(const Result<AsfSkeleton>& r, const Expect& e) {
 
 void expect_error(const Result<AmcMotion>& r, const Expect& e) {
   ASSERT_FALSE(r) << "accepted";
-  EXPECT_EQ(error_code_name(r.error().code), std::string(error_code_name(e.code))) << r.error().located_message();
+  EXPECT_EQ(error_code_name(r.error().code), std::string(error_code_name(e.code)))
+      << r.error().located_message();
   EXPECT_EQ(r.error().file, "m.amc");
   EXPECT_EQ(r.error().line, e.line) << r.error().located_message();
   EXPECT_EQ(r.error().column, e.column) << r.error().located_message();
   EXPECT_NE(r.error().message.find(e.message_part), std::string::npos) << r.error().message;
 }
 
-Result<AsfSkeleton> asf(const std::string& text, const AsfReadOptions& o = {}) { return parse_asf(text, "s.asf", o); }
+Result<AsfSkeleton> asf(const std::string& text, const AsfReadOptions& o = {}) {
+  return parse_asf(text, "s.asf", o);
+}
 Result<AmcMotion> amc(const std::string& text, const AmcReadOptions& o = {}) {
   static const AsfSkeleton s = skeleton();
   return parse_amc(text, "m.amc", s, o);
@@ -99,7 +103,8 @@ TEST(AsfErrors, Empty) {
 }
 
 TEST(AsfErrors, MissingBonedata) {
-  expect_error(asf(":units\n  angle deg\n:hierarchy\n begin\n end\n"), {ErrorCode::kSyntax, 5, 5, ":bonedata"});
+  expect_error(asf(":units\n  angle deg\n:hierarchy\n begin\n end\n"),
+               {ErrorCode::kSyntax, 5, 5, ":bonedata"});
 }
 
 TEST(AsfErrors, TextBeforeAnySection) {
@@ -107,32 +112,43 @@ TEST(AsfErrors, TextBeforeAnySection) {
 }
 
 TEST(AsfErrors, BadNumberAndNonFinite) {
-  expect_error(asf(replaced(kAsf, "length 2", "length 2x")), {ErrorCode::kBadNumber, 14, 12, "malformed number"});
+  expect_error(asf(replaced(kAsf, "length 2", "length 2x")),
+               {ErrorCode::kBadNumber, 14, 12, "malformed number"});
   expect_error(asf(replaced(kAsf, "length 2", "length two")), {ErrorCode::kBadNumber, 14, 12, "expected"});
-  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 nan 0")), {ErrorCode::kNonFinite, 13, 17, "not finite"});
-  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 inf 0")), {ErrorCode::kNonFinite, 13, 17, "not finite"});
-  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 1e999 0")), {ErrorCode::kBadNumber, 13, 17, "out of range"});
-  expect_error(asf(replaced(kAsf, "    dof rz\n", "    dof rz\n    limits (nan 1)\n")), {ErrorCode::kNonFinite, 17, 13, "not finite"});
-  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 0")), {ErrorCode::kSyntax, 13, 18, "needs 3 numbers"});
+  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 nan 0")),
+               {ErrorCode::kNonFinite, 13, 17, "not finite"});
+  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 inf 0")),
+               {ErrorCode::kNonFinite, 13, 17, "not finite"});
+  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 1e999 0")),
+               {ErrorCode::kBadNumber, 13, 17, "out of range"});
+  expect_error(asf(replaced(kAsf, "    dof rz\n", "    dof rz\n    limits (nan 1)\n")),
+               {ErrorCode::kNonFinite, 17, 13, "not finite"});
+  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 0")),
+               {ErrorCode::kSyntax, 13, 18, "needs 3 numbers"});
   expect_error(asf(replaced(kAsf, "length 2", "length -2")), {ErrorCode::kBadNumber, 14, 12, "negative"});
 }
 
 TEST(AsfErrors, UnknownDof) {
-  expect_error(asf(replaced(kAsf, "dof rx ry rz", "dof rx rq rz")), {ErrorCode::kUnknownChannel, 9, 12, "unknown dof"});
-  expect_error(asf(replaced(kAsf, "dof rx ry rz", "dof rx tx")), {ErrorCode::kUnknownChannel, 9, 12, "not supported"});
+  expect_error(asf(replaced(kAsf, "dof rx ry rz", "dof rx rq rz")),
+               {ErrorCode::kUnknownChannel, 9, 12, "unknown dof"});
+  expect_error(asf(replaced(kAsf, "dof rx ry rz", "dof rx tx")),
+               {ErrorCode::kUnknownChannel, 9, 12, "not supported"});
   expect_error(asf(replaced(kAsf, "dof rx ry rz", "dof rx ry rx")), {ErrorCode::kSyntax, 9, 15, "twice"});
 }
 
 TEST(AsfErrors, UnknownRootChannelAndAxisOrder) {
   const std::string root = std::string(":root\n  order TX TY TW\n") + kAsf;
   expect_error(asf(root), {ErrorCode::kUnknownChannel, 2, 15, "TW"});
-  expect_error(asf(replaced(kAsf, "axis 0 0 0 XYZ", "axis 0 0 0 XXZ")), {ErrorCode::kSyntax, 8, 16, "axis order"});
-  expect_error(asf(replaced(kAsf, "axis 0 0 0 XYZ", "axis 0 0 0")), {ErrorCode::kSyntax, 8, 15, "axis needs"});
+  expect_error(asf(replaced(kAsf, "axis 0 0 0 XYZ", "axis 0 0 0 XXZ")),
+               {ErrorCode::kSyntax, 8, 16, "axis order"});
+  expect_error(asf(replaced(kAsf, "axis 0 0 0 XYZ", "axis 0 0 0")),
+               {ErrorCode::kSyntax, 8, 15, "axis needs"});
 }
 
 TEST(AsfErrors, UnbalancedBeginEnd) {
   // begin without end, before the next section
-  expect_error(asf(replaced(kAsf, "    dof rz\n  end\n", "    dof rz\n")), {ErrorCode::kUnbalanced, 11, 3, "no end"});
+  expect_error(asf(replaced(kAsf, "    dof rz\n  end\n", "    dof rz\n")),
+               {ErrorCode::kUnbalanced, 11, 3, "no end"});
   // begin without end at the end of the file
   expect_error(asf(":bonedata\n begin\n  name a\n"), {ErrorCode::kUnbalanced, 2, 2, "no end"});
   // end without begin
@@ -142,7 +158,8 @@ TEST(AsfErrors, UnbalancedBeginEnd) {
   expect_error(asf(replaced(kAsf, "  end\n  begin\n    name b", "  begin\n    name b")),
                {ErrorCode::kUnbalanced, 10, 3, "begin inside"});
   // hierarchy begin without end
-  expect_error(asf(replaced(kAsf, "    a b\n  end\n", "    a b\n")), {ErrorCode::kUnbalanced, 19, 3, "no end"});
+  expect_error(asf(replaced(kAsf, "    a b\n  end\n", "    a b\n")),
+               {ErrorCode::kUnbalanced, 19, 3, "no end"});
 }
 
 TEST(AsfErrors, LimitsThatDoNotMatchTheDof) {
@@ -160,13 +177,17 @@ TEST(AsfErrors, BoneFieldsMissingOrTwice) {
   expect_error(asf(replaced(kAsf, "    name b\n", "")), {ErrorCode::kSyntax, 11, 3, "without a name"});
   expect_error(asf(replaced(kAsf, "    length 2\n", "")), {ErrorCode::kSyntax, 16, 3, "no length"});
   expect_error(asf(replaced(kAsf, "    direction 1 0 0\n", "")), {ErrorCode::kSyntax, 16, 3, "no direction"});
-  expect_error(asf(replaced(kAsf, "    name b\n", "    name a\n")), {ErrorCode::kSyntax, 12, 10, "defined twice"});
-  expect_error(asf(replaced(kAsf, "    name b\n", "    name root\n")), {ErrorCode::kSyntax, 12, 10, "named root"});
+  expect_error(asf(replaced(kAsf, "    name b\n", "    name a\n")),
+               {ErrorCode::kSyntax, 12, 10, "defined twice"});
+  expect_error(asf(replaced(kAsf, "    name b\n", "    name root\n")),
+               {ErrorCode::kSyntax, 12, 10, "named root"});
 }
 
 TEST(AsfErrors, HierarchyReferencingAnUnknownBone) {
-  expect_error(asf(replaced(kAsf, "    a b\n", "    a b c\n")), {ErrorCode::kSyntax, 21, 9, "unknown bone \"c\""});
-  expect_error(asf(replaced(kAsf, "    root a\n", "    ro0t a\n")), {ErrorCode::kSyntax, 20, 5, "unknown bone"});
+  expect_error(asf(replaced(kAsf, "    a b\n", "    a b c\n")),
+               {ErrorCode::kSyntax, 21, 9, "unknown bone \"c\""});
+  expect_error(asf(replaced(kAsf, "    root a\n", "    ro0t a\n")),
+               {ErrorCode::kSyntax, 20, 5, "unknown bone"});
 }
 
 TEST(AsfErrors, CyclesAndSecondParentsInTheHierarchy) {
@@ -174,8 +195,10 @@ TEST(AsfErrors, CyclesAndSecondParentsInTheHierarchy) {
   expect_error(asf(replaced(kAsf, "    root a\n    a b\n", "    a b\n    b a\n")),
                {ErrorCode::kSyntax, 21, 7, "cycle in :hierarchy: a -> b -> a"});
   expect_error(asf(replaced(kAsf, "    a b\n", "    b b\n")), {ErrorCode::kSyntax, 21, 7, "its own parent"});
-  expect_error(asf(replaced(kAsf, "    a b\n", "    a b\n    root b\n")), {ErrorCode::kSyntax, 22, 10, "already has a parent"});
-  expect_error(asf(replaced(kAsf, "    a b\n", "    a root\n")), {ErrorCode::kSyntax, 21, 7, "root cannot be a child"});
+  expect_error(asf(replaced(kAsf, "    a b\n", "    a b\n    root b\n")),
+               {ErrorCode::kSyntax, 22, 10, "already has a parent"});
+  expect_error(asf(replaced(kAsf, "    a b\n", "    a root\n")),
+               {ErrorCode::kSyntax, 21, 7, "root cannot be a child"});
   expect_error(asf(replaced(kAsf, "    a b\n", "")), {ErrorCode::kSyntax, 11, 1, "not in :hierarchy"});
   expect_error(asf(replaced(kAsf, ":hierarchy\n  begin\n    root a\n    a b\n  end\n", "")),
                {ErrorCode::kSyntax, 17, 6, "no :hierarchy"});
@@ -184,7 +207,8 @@ TEST(AsfErrors, CyclesAndSecondParentsInTheHierarchy) {
 TEST(AsfErrors, HugeCounts) {
   // More bones than the limit; the default limit holds against a file of 5000 bones.
   std::string many = ":bonedata\n";
-  for (int i = 0; i < 5000; ++i) many += fmt::format("begin\nname b{}\ndirection 0 1 0\nlength 1\naxis 0 0 0 XYZ\nend\n", i);
+  for (int i = 0; i < 5000; ++i)
+    many += fmt::format("begin\nname b{}\ndirection 0 1 0\nlength 1\naxis 0 0 0 XYZ\nend\n", i);
   AsfReadOptions small;
   small.max_bones = 1;
   expect_error(asf(kAsf, small), {ErrorCode::kLimit, 11, 3, "limit of 1"});
@@ -200,12 +224,15 @@ TEST(AmcErrors, Empty) {
 }
 
 TEST(AmcErrors, UnknownBone) {
-  expect_error(amc("1\nroot 0 0 0 0 0 0\nlfemur 1 2 3\n"), {ErrorCode::kMismatch, 3, 1, "not in the skeleton"});
+  expect_error(amc("1\nroot 0 0 0 0 0 0\nlfemur 1 2 3\n"),
+               {ErrorCode::kMismatch, 3, 1, "not in the skeleton"});
 }
 
 TEST(AmcErrors, WrongValueCount) {
-  expect_error(amc("1\nroot 0 0 0 0 0 0\na 1 2\nb 4\n"), {ErrorCode::kChannelCount, 3, 1, "3 dof in the skeleton but 2 values"});
-  expect_error(amc("1\nroot 0 0 0 0 0 0\na 1 2 3\nb 4 5\n"), {ErrorCode::kChannelCount, 4, 5, "1 dof in the skeleton but 2"});
+  expect_error(amc("1\nroot 0 0 0 0 0 0\na 1 2\nb 4\n"),
+               {ErrorCode::kChannelCount, 3, 1, "3 dof in the skeleton but 2 values"});
+  expect_error(amc("1\nroot 0 0 0 0 0 0\na 1 2 3\nb 4 5\n"),
+               {ErrorCode::kChannelCount, 4, 5, "1 dof in the skeleton but 2"});
   expect_error(amc("1\nroot 0 0 0 0 0\n"), {ErrorCode::kChannelCount, 2, 1, "6 dof"});
 }
 
@@ -236,7 +263,8 @@ TEST(AmcErrors, HugeCounts) {
   // A frame number beyond 64 bits or beyond the signed 64 bits of a BVH frame count, a huge first
   // frame number within them (fine: nothing is allocated by it), and more frames than the limit.
   expect_error(amc("123456789012345678901234567890\n"), {ErrorCode::kBadNumber, 1, 1, "out of range"});
-  expect_error(amc(std::string("18446744073709551000\n") + kGoodFrame), {ErrorCode::kBadNumber, 1, 1, "out of range"});
+  expect_error(amc(std::string("18446744073709551000\n") + kGoodFrame),
+               {ErrorCode::kBadNumber, 1, 1, "out of range"});
   auto big = amc(std::string("9223372036854775000\n") + kGoodFrame);
   ASSERT_TRUE(big) << big.error().located_message();
   EXPECT_EQ(big->first_frame, 9223372036854775000u);
@@ -263,9 +291,11 @@ TEST(AsfAmcErrors, CliReportsFileLineAndColumn) {
   }
   const auto r = test::run_cli({"info", (dir / "s_01.amc").string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, fmt::format("keypose: error: {}:4:5: bone \"b\" has 1 dof in the skeleton but 2 values here\n",
-                               (dir / "s_01.amc").string()));
-  const auto bad_asf = test::run_cli({"info", (dir / "s_01.amc").string(), "--skeleton", (dir / "nope.asf").string()});
+  EXPECT_EQ(r.err,
+            fmt::format("keypose: error: {}:4:5: bone \"b\" has 1 dof in the skeleton but 2 values here\n",
+                        (dir / "s_01.amc").string()));
+  const auto bad_asf =
+      test::run_cli({"info", (dir / "s_01.amc").string(), "--skeleton", (dir / "nope.asf").string()});
   EXPECT_EQ(bad_asf.code, 2);
   EXPECT_NE(bad_asf.err.find("nope.asf"), std::string::npos) << bad_asf.err;
 }

@@ -149,7 +149,8 @@ AcclaimPose acclaim_pose(const AsfSkeleton& s, const AmcMotion& amc, std::size_t
   for (std::size_t b = 0; b < s.bones.size(); ++b) {
     const AsfBone& bone = s.bones[b];
     Mat3 m;
-    for (std::size_t i = 0; i < bone.dofs.size(); ++i) m = axis_rotation_matrix(bone.dofs[i], v[col + i] * k) * m;
+    for (std::size_t i = 0; i < bone.dofs.size(); ++i)
+      m = axis_rotation_matrix(bone.dofs[i], v[col + i] * k) * m;
     col += bone.dofs.size();
     const Mat3 c = compose(bone.axis_order, bone.axis_deg.data(), 3);
     const Mat3 parent_w = bone.parent < 0 ? w_root : w[static_cast<std::size_t>(bone.parent)];
@@ -169,11 +170,13 @@ void expect_motion_matches_acclaim(const AsfSkeleton& s, const AmcMotion& amc, c
   for (std::size_t f = 0; f < m.frames; ++f) {
     const Pose pose = forward_kinematics(m.skeleton, m.frame(f)).value();
     const AcclaimPose ref = acclaim_pose(s, amc, f);
-    for (std::size_t j = 0; j < ref.start.size(); ++j) worst = std::max(worst, dist(pose.joints[j], ref.start[j]));
+    for (std::size_t j = 0; j < ref.start.size(); ++j)
+      worst = std::max(worst, dist(pose.joints[j], ref.start[j]));
     std::size_t site = 0;
     for (std::size_t b = 0; b < s.bones.size(); ++b) {
       const Joint& joint = m.skeleton.joints[b + 1];
-      for (std::size_t e = 0; e < joint.end_sites.size(); ++e) worst = std::max(worst, dist(pose.end_sites[site++], ref.end[b]));
+      for (std::size_t e = 0; e < joint.end_sites.size(); ++e)
+        worst = std::max(worst, dist(pose.end_sites[site++], ref.end[b]));
     }
   }
   EXPECT_LT(worst, tol);
@@ -271,8 +274,9 @@ TEST(AsfReader, HierarchyMayComeBeforeTheBones) {
 }
 
 TEST(AmcToMotion, AxisZeroAscendingDofKeepsTheValuesExactly) {
-  constexpr const char* asf = ":bonedata\nbegin\nname a\ndirection 0 1 0\nlength 1\naxis 0 0 0 XYZ\ndof rx rz\nend\n"
-                              ":hierarchy\nbegin\nroot a\nend\n";
+  constexpr const char* asf =
+      ":bonedata\nbegin\nname a\ndirection 0 1 0\nlength 1\naxis 0 0 0 XYZ\ndof rx rz\nend\n"
+      ":hierarchy\nbegin\nroot a\nend\n";
   auto s = parse_asf(asf, "a.asf");
   ASSERT_TRUE(s) << s.error().located_message();
   auto amc = parse_amc("1\nroot 0 0 0 0 0 0\na 12.345678901234 -98.7654321\n", "a.amc", *s);
@@ -287,16 +291,18 @@ TEST(AmcToMotion, AxisZeroAscendingDofKeepsTheValuesExactly) {
 
 TEST(AmcToMotion, RadiansRootOrderAndOrientation) {
   // angle rad: axis, orientation in radians; AMC :RADIANS; the root order permuted.
-  const std::string asf = std::string(":units\n  angle rad\n  length 1\n:root\n  order RZ TX RX TY RY TZ\n  axis ZYX\n") +
-                          "  position 0 0 0\n  orientation 0.1 0.2 0.3\n:bonedata\n begin\n  name a\n  direction 1 1 0\n" +
-                          "  length 2\n  axis 0.5 0 -0.25 XYZ\n  dof rx ry rz\n  limits (-3.14 3.14) (-1 1)\n (-2 2)\n end\n" +
-                          ":hierarchy\n begin\n  root a\n end\n";
+  const std::string asf =
+      std::string(":units\n  angle rad\n  length 1\n:root\n  order RZ TX RX TY RY TZ\n  axis ZYX\n") +
+      "  position 0 0 0\n  orientation 0.1 0.2 0.3\n:bonedata\n begin\n  name a\n  direction 1 1 0\n" +
+      "  length 2\n  axis 0.5 0 -0.25 XYZ\n  dof rx ry rz\n  limits (-3.14 3.14) (-1 1)\n (-2 2)\n end\n" +
+      ":hierarchy\n begin\n  root a\n end\n";
   auto s = parse_asf(asf, "r.asf");
   ASSERT_TRUE(s) << s.error().located_message();
   EXPECT_FALSE(s->angles_in_degrees);
   EXPECT_NEAR(s->bones[0].axis_deg[0], 0.5 * 180 / std::numbers::pi, 1e-12);
   EXPECT_NEAR(s->bones[0].limits[0][1], 3.14 * 180 / std::numbers::pi, 1e-12);
-  auto amc = parse_amc(":RADIANS\n1\nroot 0.3 5 0.1 6 0.2 7\na 0.4 -0.5 0.6\n2\na 1 2 3\nroot 0 0 0 0 0 0\n", "r.amc", *s);
+  auto amc = parse_amc(":RADIANS\n1\nroot 0.3 5 0.1 6 0.2 7\na 0.4 -0.5 0.6\n2\na 1 2 3\nroot 0 0 0 0 0 0\n",
+                       "r.amc", *s);
   ASSERT_TRUE(amc) << amc.error().located_message();
   EXPECT_FALSE(amc->angles_in_degrees);
   auto m = amc_to_motion(*s, *amc);
@@ -319,9 +325,10 @@ TEST(AmcToMotion, CrlfCommentsAndFramesFromZeroAreAccepted) {
   ASSERT_TRUE(s) << s.error().located_message();
   EXPECT_EQ(s->bones.size(), 4u);
   EXPECT_EQ(s->bones[2].name, "shin");
-  auto amc = parse_amc("# header\r\n:FULLY-SPECIFIED\r\n0\r\nroot 0 0 0 0 0 0  # trailing\r\nthigh 1 2 3\r\nshin 4\r\n"
-                       "spine 5 6\r\n1\r\nroot 0 0 0 0 0 0\r\nthigh 1 2 3\r\nshin 4\r\nspine 5 6\r\n",
-                       "crlf.amc", *s);
+  auto amc = parse_amc(
+      "# header\r\n:FULLY-SPECIFIED\r\n0\r\nroot 0 0 0 0 0 0  # trailing\r\nthigh 1 2 3\r\nshin 4\r\n"
+      "spine 5 6\r\n1\r\nroot 0 0 0 0 0 0\r\nthigh 1 2 3\r\nshin 4\r\nspine 5 6\r\n",
+      "crlf.amc", *s);
   ASSERT_TRUE(amc) << amc.error().located_message();
   EXPECT_EQ(amc->frames, 2u);
   EXPECT_EQ(amc->first_frame, 0u);
@@ -329,8 +336,9 @@ TEST(AmcToMotion, CrlfCommentsAndFramesFromZeroAreAccepted) {
 
 TEST(AmcToMotion, ChannelsStayContinuousThroughHalfTurns) {
   // A bone with an axis rotation (so values are baked) spun a full turn about x over 73 frames.
-  constexpr const char* asf = ":bonedata\nbegin\nname a\ndirection 0 1 0\nlength 1\naxis 30 40 50 XYZ\ndof rx\nend\n"
-                              ":hierarchy\nbegin\nroot a\nend\n";
+  constexpr const char* asf =
+      ":bonedata\nbegin\nname a\ndirection 0 1 0\nlength 1\naxis 30 40 50 XYZ\ndof rx\nend\n"
+      ":hierarchy\nbegin\nroot a\nend\n";
   auto s = parse_asf(asf, "spin.asf");
   ASSERT_TRUE(s);
   std::string text;
@@ -341,14 +349,16 @@ TEST(AmcToMotion, ChannelsStayContinuousThroughHalfTurns) {
   ASSERT_TRUE(m);
   double max_step = 0;
   for (std::size_t f = 1; f < m->frames; ++f) {
-    for (std::size_t c = 3; c < m->channels(); ++c) max_step = std::max(max_step, std::fabs(m->frame(f)[c] - m->frame(f - 1)[c]));
+    for (std::size_t c = 3; c < m->channels(); ++c)
+      max_step = std::max(max_step, std::fabs(m->frame(f)[c] - m->frame(f - 1)[c]));
   }
   // 5 degrees a frame about an oblique axis moves Euler angles by up to ~25 degrees a frame; a wrap
   // at +-180 or a switch between the two Euler solutions would be a step of 180 or more.
   EXPECT_LT(max_step, 90.0);
   // The full turn winds some channel through a whole turn instead of wrapping it.
   double winding = 0;
-  for (std::size_t c = 6; c < 9; ++c) winding = std::max(winding, std::fabs(m->frame(72)[c] - m->frame(0)[c]));
+  for (std::size_t c = 6; c < 9; ++c)
+    winding = std::max(winding, std::fabs(m->frame(72)[c] - m->frame(0)[c]));
   EXPECT_NEAR(winding, 360.0, 1e-6);
   expect_motion_matches_acclaim(*s, *amc, *m, 1e-9);
 }
@@ -391,7 +401,7 @@ TEST(AsfAmcData, EveryPairReadsWithTheManifestFrameCount) {
     const Motion& m = loaded->motion;
     EXPECT_EQ(m.frames, static_cast<std::size_t>(*row.frames));
     EXPECT_EQ(m.skeleton.joints.size(), 31u);
-    EXPECT_EQ(m.channels(), 96u);  // the cgspeed layout: 6 + 30 bones x 3
+    EXPECT_EQ(m.channels(), 96u);                // the cgspeed layout: 6 + 30 bones x 3
     EXPECT_EQ(m.skeleton.end_site_count(), 7u);  // as in the cgspeed BVH
     EXPECT_EQ(m.format, SourceFormat::kAsfAmc);
     EXPECT_TRUE(loaded->fps_defaulted);
@@ -434,18 +444,15 @@ TEST(AsfAmcData, FpsOptionOverridesTheDefault) {
 
 TEST(AsfAmcData, MissingSkeletonNamesTheFileLookedFor) {
   const auto dir = test::scratch_dir("asf_missing");
-  {
-    std::ofstream(dir / "07_03.amc") << "1\nroot 0 0 0 0 0 0\n";
-  }
+  { std::ofstream(dir / "07_03.amc") << "1\nroot 0 0 0 0 0 0\n"; }
   auto loaded = load_motion(dir / "07_03.amc");
   ASSERT_FALSE(loaded);
   EXPECT_EQ(loaded.error().code, ErrorCode::kIo);
-  EXPECT_NE(loaded.error().message.find((dir / "07.asf").string()), std::string::npos) << loaded.error().message;
+  EXPECT_NE(loaded.error().message.find((dir / "07.asf").string()), std::string::npos)
+      << loaded.error().message;
   EXPECT_NE(loaded.error().message.find("LoadOptions::skeleton"), std::string::npos);
   // With the same-stem skeleton present it is used.
-  {
-    std::ofstream(dir / "07_03.asf") << ":bonedata\n";
-  }
+  { std::ofstream(dir / "07_03.asf") << ":bonedata\n"; }
   auto found = load_motion(dir / "07_03.amc");
   ASSERT_TRUE(found) << found.error().located_message();
   EXPECT_EQ(found->skeleton_file, dir / "07_03.asf");

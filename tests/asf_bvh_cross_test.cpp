@@ -38,25 +38,44 @@ constexpr double kOffsetTolerance = 2e-5;  // cgspeed prints offsets with 5 deci
 
 // ASF bone name -> cgspeed MotionBuilder-friendly joint name.
 const std::map<std::string, std::string>& asf_to_cgspeed() {
-  static const std::map<std::string, std::string> m = {
-      {"root", "Hips"},           {"lhipjoint", "LHipJoint"},     {"lfemur", "LeftUpLeg"},
-      {"ltibia", "LeftLeg"},      {"lfoot", "LeftFoot"},          {"ltoes", "LeftToeBase"},
-      {"rhipjoint", "RHipJoint"}, {"rfemur", "RightUpLeg"},       {"rtibia", "RightLeg"},
-      {"rfoot", "RightFoot"},     {"rtoes", "RightToeBase"},      {"lowerback", "LowerBack"},
-      {"upperback", "Spine"},     {"thorax", "Spine1"},           {"lowerneck", "Neck"},
-      {"upperneck", "Neck1"},     {"head", "Head"},               {"lclavicle", "LeftShoulder"},
-      {"lhumerus", "LeftArm"},    {"lradius", "LeftForeArm"},     {"lwrist", "LeftHand"},
-      {"lhand", "LeftFingerBase"}, {"lfingers", "LeftHandIndex1"}, {"lthumb", "LThumb"},
-      {"rclavicle", "RightShoulder"}, {"rhumerus", "RightArm"},   {"rradius", "RightForeArm"},
-      {"rwrist", "RightHand"},    {"rhand", "RightFingerBase"},   {"rfingers", "RightHandIndex1"},
-      {"rthumb", "RThumb"}};
+  static const std::map<std::string, std::string> m = {{"root", "Hips"},
+                                                       {"lhipjoint", "LHipJoint"},
+                                                       {"lfemur", "LeftUpLeg"},
+                                                       {"ltibia", "LeftLeg"},
+                                                       {"lfoot", "LeftFoot"},
+                                                       {"ltoes", "LeftToeBase"},
+                                                       {"rhipjoint", "RHipJoint"},
+                                                       {"rfemur", "RightUpLeg"},
+                                                       {"rtibia", "RightLeg"},
+                                                       {"rfoot", "RightFoot"},
+                                                       {"rtoes", "RightToeBase"},
+                                                       {"lowerback", "LowerBack"},
+                                                       {"upperback", "Spine"},
+                                                       {"thorax", "Spine1"},
+                                                       {"lowerneck", "Neck"},
+                                                       {"upperneck", "Neck1"},
+                                                       {"head", "Head"},
+                                                       {"lclavicle", "LeftShoulder"},
+                                                       {"lhumerus", "LeftArm"},
+                                                       {"lradius", "LeftForeArm"},
+                                                       {"lwrist", "LeftHand"},
+                                                       {"lhand", "LeftFingerBase"},
+                                                       {"lfingers", "LeftHandIndex1"},
+                                                       {"lthumb", "LThumb"},
+                                                       {"rclavicle", "RightShoulder"},
+                                                       {"rhumerus", "RightArm"},
+                                                       {"rradius", "RightForeArm"},
+                                                       {"rwrist", "RightHand"},
+                                                       {"rhand", "RightFingerBase"},
+                                                       {"rfingers", "RightHandIndex1"},
+                                                       {"rthumb", "RThumb"}};
   return m;
 }
 
 // Joints whose cgspeed OFFSET is 0 although the ASF parent bone has a length.
 bool offset_dropped_by_cgspeed(const std::string& asf_name) {
-  return asf_name == "lowerneck" || asf_name == "lclavicle" || asf_name == "rclavicle" || asf_name == "lhand" ||
-         asf_name == "lthumb" || asf_name == "rhand" || asf_name == "rthumb";
+  return asf_name == "lowerneck" || asf_name == "lclavicle" || asf_name == "rclavicle" ||
+         asf_name == "lhand" || asf_name == "lthumb" || asf_name == "rhand" || asf_name == "rthumb";
 }
 
 double dist(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.y - b.y, a.z - b.z); }
@@ -96,7 +115,8 @@ TEST(AsfBvhCross, SameFramesJointsAndChannelLayout) {
   EXPECT_EQ(p->amc.channels(), p->bvh.channels());
   EXPECT_DOUBLE_EQ(p->amc.frame_time, 1.0 / 120.0);
   // Same joint order as the cgspeed file (depth-first :hierarchy order), and parents map onto parents.
-  for (std::size_t j = 0; j < p->bvh_index.size(); ++j) EXPECT_EQ(p->bvh_index[j], j) << p->amc.skeleton.joints[j].name;
+  for (std::size_t j = 0; j < p->bvh_index.size(); ++j)
+    EXPECT_EQ(p->bvh_index[j], j) << p->amc.skeleton.joints[j].name;
   for (std::size_t j = 1; j < p->amc.skeleton.joints.size(); ++j) {
     const int parent = p->amc.skeleton.joints[j].parent;
     ASSERT_GE(parent, 0);
@@ -134,7 +154,8 @@ TEST(AsfBvhCross, OffsetsAreTheAsfBonesUnscaledExceptTheSevenCgspeedDrops) {
 double worst_difference(const Pair& p, bool with_cgspeed_offsets, bool only_unaffected, std::string& where) {
   Skeleton ours = p.amc.skeleton;
   if (with_cgspeed_offsets) {
-    for (std::size_t j = 0; j < ours.joints.size(); ++j) ours.joints[j].offset = p.bvh.skeleton.joints[p.bvh_index[j]].offset;
+    for (std::size_t j = 0; j < ours.joints.size(); ++j)
+      ours.joints[j].offset = p.bvh.skeleton.joints[p.bvh_index[j]].offset;
   }
   // Joints whose chain from the root passes a dropped offset.
   std::vector<bool> affected(ours.joints.size(), false);

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "input_guard.h"
-#include "keypose/version.h"
 #include "keypose/batch.h"
 #include "keypose/io.h"
+#include "keypose/version.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -39,7 +39,9 @@ std::map<std::string, std::string> statuses(const fs::path& csv) {
   std::istringstream in(slurp(csv));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,time_ms,error");
+  EXPECT_EQ(
+      line,
+      "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,time_ms,error");
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
@@ -53,7 +55,8 @@ std::map<std::string, std::string> statuses(const fs::path& csv) {
 // Files whose name starts with '.' (write_file_atomic's temporaries) anywhere under dir.
 std::size_t hidden_files(const fs::path& dir) {
   std::size_t n = 0;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) n += e.path().filename().string().starts_with(".") ? 1 : 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    n += e.path().filename().string().starts_with(".") ? 1 : 0;
   return n;
 }
 
@@ -123,8 +126,8 @@ TEST(BatchLibrary, LargestFirstOrderKeepsTiesAndMissingFilesInSortedOrder) {
     std::ofstream(dir / name) << std::string(bytes, 'x');
     return BatchInput{dir / name, name};
   };
-  const std::vector<BatchInput> inputs{file("a", 10), file("b", 300), BatchInput{dir / "gone", "gone"},
-                                       file("c", 300), file("d", 0), file("e", 20)};
+  const std::vector<BatchInput> inputs{file("a", 10),  file("b", 300), BatchInput{dir / "gone", "gone"},
+                                       file("c", 300), file("d", 0),   file("e", 20)};
   EXPECT_EQ(largest_first_order(inputs), (std::vector<std::size_t>{1, 3, 5, 0, 2, 4}));
   EXPECT_TRUE(largest_first_order({}).empty());
   fs::remove_all(dir);
@@ -154,7 +157,8 @@ TEST(BatchLibrary, RunParallelRunsEveryIndexOnce) {
   for (std::size_t jobs : {1u, 2u, 5u}) {
     std::vector<int> hits(37, 0);
     std::size_t last_tick = 0;
-    run_parallel(hits.size(), jobs, [&](std::size_t i) { ++hits[i]; }, [&](std::size_t done) { last_tick = done; });
+    run_parallel(
+        hits.size(), jobs, [&](std::size_t i) { ++hits[i]; }, [&](std::size_t done) { last_tick = done; });
     EXPECT_EQ(std::count(hits.begin(), hits.end(), 1), 37);
     EXPECT_EQ(last_tick, 37u);
   }
@@ -167,7 +171,8 @@ TEST(BatchCli, BadFileIsReportedTheRestGoesOnAndRerunsSkip) {
   const fs::path out = f->root / "out";
   auto r = test::run_cli({"batch", f->in.string(), "-o", out.string(), "--jobs", "2"});
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("keypose: error: " + (f->in / "broken.bvh").string() + ":5:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("keypose: error: " + (f->in / "broken.bvh").string() + ":5:"), std::string::npos)
+      << r.err;
   auto st = statuses(out / "summary.csv");
   ASSERT_EQ(st.size(), 4u);
   EXPECT_EQ(st["in/broken.bvh.json"], "error");
@@ -269,7 +274,8 @@ TEST(BatchCli, ShardsCoverEveryFileOnceAndMergeIntoOneSummary) {
   std::vector<std::string> merge_args{"batch", "--merge"};
   for (int i = 0; i < 3; ++i) {
     const fs::path out = f->root / ("out" + std::to_string(i));
-    auto r = test::run_cli({"batch", f->in.string(), "-o", out.string(), "--shard", std::to_string(i) + "/3"});
+    auto r =
+        test::run_cli({"batch", f->in.string(), "-o", out.string(), "--shard", std::to_string(i) + "/3"});
     EXPECT_TRUE(r.code == 0 || r.code == 2) << r.err;
     EXPECT_TRUE(fs::exists(out / ("summary.shard-" + std::to_string(i) + "-of-3.csv")));
     for (const auto& [name, status] : statuses(out / ("summary.shard-" + std::to_string(i) + "-of-3.csv")))
@@ -321,10 +327,13 @@ TEST(BatchCli, RerunWithOtherOptionsIsRefusedUnlessForced) {
   EXPECT_NE(same.out.find("0 done, 1 skipped"), std::string::npos) << same.out;
   auto other = test::run_cli({"batch", file, "-o", out, "--method", "uniform", "--keys", "10"});
   EXPECT_EQ(other.code, 1);
-  EXPECT_NE(other.err.find("09_02.bvh.json: this result was made with other options"), std::string::npos) << other.err;
-  EXPECT_NE(other.err.find("options.method: \"cosine\" in the result, \"uniform\" now"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("09_02.bvh.json: this result was made with other options"), std::string::npos)
+      << other.err;
+  EXPECT_NE(other.err.find("options.method: \"cosine\" in the result, \"uniform\" now"), std::string::npos)
+      << other.err;
   EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
-  EXPECT_EQ(Json::parse(slurp(root / "out/09_02.bvh.json"))["method"], "cosine") << "the refused run changed nothing";
+  EXPECT_EQ(Json::parse(slurp(root / "out/09_02.bvh.json"))["method"], "cosine")
+      << "the refused run changed nothing";
   auto forced = test::run_cli({"batch", file, "-o", out, "--method", "uniform", "--keys", "10", "--force"});
   ASSERT_EQ(forced.code, 0) << forced.err;
   EXPECT_EQ(Json::parse(slurp(root / "out/09_02.bvh.json"))["key_count"], 10);
@@ -340,10 +349,11 @@ TEST(BatchCli, RerunWithOtherOptionsIsRefusedUnlessForced) {
   auto b = test::run_cli({"batch", file, "-o", (root / "b").string(), "--alpha", "0.9"});
   ASSERT_EQ(a.code, 0) << a.err;
   ASSERT_EQ(b.code, 0) << b.err;
-  auto merged = test::run_cli({"batch", "--merge", (root / "a").string(), (root / "b").string(), "-o",
-                               (root / "m").string()});
+  auto merged = test::run_cli(
+      {"batch", "--merge", (root / "a").string(), (root / "b").string(), "-o", (root / "m").string()});
   EXPECT_EQ(merged.code, 1);
-  EXPECT_NE(merged.err.find("options.selector.alpha: 0.95 in the result, 0.9 now"), std::string::npos) << merged.err;
+  EXPECT_NE(merged.err.find("options.selector.alpha: 0.95 in the result, 0.9 now"), std::string::npos)
+      << merged.err;
   auto merged_forced = test::run_cli({"batch", "--merge", (root / "a").string(), (root / "b").string(), "-o",
                                       (root / "m").string(), "--force"});
   EXPECT_EQ(merged_forced.code, 0) << merged_forced.err;

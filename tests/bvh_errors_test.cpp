@@ -22,8 +22,7 @@ std::atomic<std::size_t> g_largest{0};
 void* tracked_alloc(std::size_t n) {
   if (g_track.load(std::memory_order_relaxed)) {
     std::size_t prev = g_largest.load(std::memory_order_relaxed);
-    while (n > prev && !g_largest.compare_exchange_weak(prev, n)) {
-    }
+    while (n > prev && !g_largest.compare_exchange_weak(prev, n)) {}
   }
   void* p = std::malloc(n == 0 ? 1 : n);
   if (p == nullptr) throw std::bad_alloc();
@@ -107,7 +106,7 @@ TEST(BvhErrors, MissingHierarchy) {
 
 TEST(BvhErrors, MissingMotion) {
   const std::string hierarchy_only = kGood.substr(0, kGood.find("MOTION"));
-  expect_error(hierarchy_only, {ErrorCode::kSyntax, 16, 1});  // end of file
+  expect_error(hierarchy_only, {ErrorCode::kSyntax, 16, 1});        // end of file
   expect_error(edit("MOTION\n", ""), {ErrorCode::kSyntax, 16, 1});  // "Frames:" instead of MOTION
   expect_error("HIERARCHY\nMOTION\nFrames: 0\nFrame Time: 1\n", {ErrorCode::kSyntax, 2, 7});
 }
@@ -289,7 +288,8 @@ TEST(BvhErrors, RandomGarbageNeverCrashes) {
     std::string text = kGood;
     const std::size_t at = rng() % text.size();
     const std::size_t n = 1 + rng() % 8;
-    for (std::size_t i = 0; i < n; ++i) text[std::min(text.size() - 1, at + i)] = static_cast<char>(rng() & 0xffu);
+    for (std::size_t i = 0; i < n; ++i)
+      text[std::min(text.size() - 1, at + i)] = static_cast<char>(rng() & 0xffu);
     auto m = parse_bvh(text, "random.bvh");
     if (m) continue;
     EXPECT_GE(m.error().line, 1u);

@@ -250,8 +250,8 @@ TEST(BvhQuirks, RotationChannelsBeforePositionChannels) {
       "Frame Time: 0.04\n10 20 30 1 2 3\n";
   const Motion m = parse_ok(text);
   ASSERT_EQ(m.skeleton.joints.size(), 1u);
-  EXPECT_EQ(m.skeleton.joints[0].channels,
-            (std::vector<ChannelType>{kZrotation, kXrotation, kYrotation, kXposition, kYposition, kZposition}));
+  EXPECT_EQ(m.skeleton.joints[0].channels, (std::vector<ChannelType>{kZrotation, kXrotation, kYrotation,
+                                                                     kXposition, kYposition, kZposition}));
   EXPECT_EQ(m.values, (std::vector<double>{10, 20, 30, 1, 2, 3}));
 }
 

@@ -27,7 +27,8 @@ void expect_close(double a, double b, int decimals, const char* what) {
     ASSERT_EQ(a, b) << what;
     return;
   }
-  const double tolerance = 0.5 * std::pow(10.0, -decimals) + 4 * std::numeric_limits<double>::epsilon() * std::abs(a);
+  const double tolerance =
+      0.5 * std::pow(10.0, -decimals) + 4 * std::numeric_limits<double>::epsilon() * std::abs(a);
   ASSERT_LE(std::abs(a - b), tolerance) << what << ": " << a << " vs " << b;
 }
 
@@ -100,8 +101,14 @@ TEST(BvhWriter, ExactRoundTripOfHardValues) {
   second_root.end_sites = {{1, 0, 0}};
   m.skeleton.joints = {root, child, second_root};
   m.frames = 2;
-  m.values = {1.2345678901234567e-3, -0.0, 1.7976931348623157e308, 4.9406564584124654e-324,
-              123456789.123456789, -1e-5, 2.0 / 3.0, 0.1 + 0.2};
+  m.values = {1.2345678901234567e-3,
+              -0.0,
+              1.7976931348623157e308,
+              4.9406564584124654e-324,
+              123456789.123456789,
+              -1e-5,
+              2.0 / 3.0,
+              0.1 + 0.2};
   const std::string text = format_bvh(m, {kBvhExactDecimals}).value();
   auto back = parse_bvh(text, "hard.bvh");
   ASSERT_TRUE(back) << back.error().located_message() << "\n" << text;

@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "keypose/features.h"
-#include "keypose/selectors.h"
 #include "../src/select/segment_cost.h"
+#include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/position_error.h"
 #include "keypose/select.h"
 #include "keypose/select_cited.h"
 #include "keypose/select_extra.h"
+#include "keypose/selectors.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -39,7 +39,8 @@ FeatureMatrix polyline(const std::vector<std::size_t>& corners, std::size_t dims
   for (std::size_t k = 0; k + 1 < corners.size(); ++k) {
     for (std::size_t t = corners[k]; t <= corners[k + 1]; ++t) {
       const double w = static_cast<double>(t - corners[k]) / static_cast<double>(corners[k + 1] - corners[k]);
-      for (std::size_t d = 0; d < dims; ++d) f.values[t * dims + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
+      for (std::size_t d = 0; d < dims; ++d)
+        f.values[t * dims + d] = (1 - w) * poses[k][d] + w * poses[k + 1][d];
     }
   }
   for (std::size_t r = 0; r < f.rows; ++r) f.source_frames.push_back(r);
@@ -150,7 +151,8 @@ FeatureMatrix pose_blocks(std::uint64_t seed) {
     const double block = static_cast<double>(r / 20);
     for (std::size_t d = 0; d < f.dims; ++d) {
       const double noise = static_cast<double>(rng() % 1000) / 1000.0 - 0.5;
-      f.values.push_back(40.0 * block * (d % 2 == 0 ? 1.0 : -1.0) + 25.0 * std::sin(block * static_cast<double>(d)) + noise);
+      f.values.push_back(40.0 * block * (d % 2 == 0 ? 1.0 : -1.0) +
+                         25.0 * std::sin(block * static_cast<double>(d)) + noise);
     }
   }
   return f;
@@ -206,7 +208,8 @@ TEST(Qpso, FindsTheKnownKeysOfAnInterpolatedMotion) {
   expect_valid(s->keys, m.frames, keys.size());
   // A stochastic search need not land on the exact optimum (E = 0): every key within a frame of
   // the true one, and far better than its random start and than evenly spaced keys.
-  for (std::size_t i = 0; i < keys.size(); ++i) EXPECT_LE(std::max(s->keys[i], keys[i]) - std::min(s->keys[i], keys[i]), 1u) << i;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    EXPECT_LE(std::max(s->keys[i], keys[i]) - std::min(s->keys[i], keys[i]), 1u) << i;
   const double uniform = linear_E(m, select_uniform(m.frames, keys.size())->keys);
   EXPECT_LT(param(*s, "E"), uniform / 10);
   EXPECT_LT(param(*s, "E"), param(*s, "E_start") / 10);
@@ -254,7 +257,8 @@ TEST(CitedSelectors, OnTheWalkAtTheBudgetAndInTheTable) {
     EXPECT_EQ(keys.front(), 1u);  // the T-pose frame 0 is skipped
     EXPECT_EQ(keys.back(), 343u);
     EXPECT_TRUE(std::is_sorted(keys.begin(), keys.end()));
-    auto again = test::run_cli({"extract", file, "--method", method, "--keys", "20", "--seed", "3", "--json"});
+    auto again =
+        test::run_cli({"extract", file, "--method", method, "--keys", "20", "--seed", "3", "--json"});
     EXPECT_EQ(nlohmann::json::parse(again.out)["keys"], j["keys"]) << method;
   }
   // Without a budget the swarms spend the cosine count; saliency's threshold decides its own.
@@ -266,7 +270,8 @@ TEST(CitedSelectors, OnTheWalkAtTheBudgetAndInTheTable) {
   auto hi = test::run_cli({"extract", file, "--method", "saliency", "--saliency-threshold", "3", "--json"});
   ASSERT_EQ(lo.code, 0) << lo.err;
   ASSERT_EQ(hi.code, 0) << hi.err;
-  EXPECT_GT(nlohmann::json::parse(lo.out)["key_count"].get<int>(), nlohmann::json::parse(hi.out)["key_count"].get<int>());
+  EXPECT_GT(nlohmann::json::parse(lo.out)["key_count"].get<int>(),
+            nlohmann::json::parse(hi.out)["key_count"].get<int>());
 }
 
 TEST(CitedSelectors, OptionsForTheWrongMethodAreUsageErrors) {
@@ -277,15 +282,19 @@ TEST(CitedSelectors, OptionsForTheWrongMethodAreUsageErrors) {
   EXPECT_NE(r.err.find("--saliency-threshold applies to --method saliency only"), std::string::npos) << r.err;
   r = test::run_cli({"extract", file, "--method", "saliency", "--swarm-size", "5"});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("--swarm-size and --iterations apply to --method afsa or qpso only"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--swarm-size and --iterations apply to --method afsa or qpso only"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(CitedSelectors, ErrorBudgetByBisectionOverTheKeyCount) {
   KEYPOSE_REQUIRE_DATA(dir);
   const std::string file = (dir / "cmu/02_03.bvh").string();
   for (const char* method : {"saliency", "afsa", "qpso"}) {
-    auto r = test::run_cli({"extract", file, "--method", method, "--max-error", "8", "--iterations", "20", "--json"});
-    if (std::string(method) == "saliency") r = test::run_cli({"extract", file, "--method", method, "--max-error", "8", "--json"});
+    auto r = test::run_cli(
+        {"extract", file, "--method", method, "--max-error", "8", "--iterations", "20", "--json"});
+    if (std::string(method) == "saliency")
+      r = test::run_cli({"extract", file, "--method", method, "--max-error", "8", "--json"});
     ASSERT_EQ(r.code, 0) << method << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_LE(j["params"]["measured_max_cm"].get<double>(), 8.0) << method;

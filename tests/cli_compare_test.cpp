@@ -16,7 +16,8 @@ namespace {
 TEST(CliCompare, EveryMethodAtTheCosineCountOnTheWalk) {
   KEYPOSE_REQUIRE_DATA(dir);
   const std::string file = (dir / "cmu/02_01.bvh").string();
-  auto r = test::run_cli({"compare", file, "--json", "--methods", "cosine,uniform,curve,kmeans,greedy,optimal"});
+  auto r =
+      test::run_cli({"compare", file, "--json", "--methods", "cosine,uniform,curve,kmeans,greedy,optimal"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["file"], file);
@@ -36,12 +37,14 @@ TEST(CliCompare, EveryMethodAtTheCosineCountOnTheWalk) {
     if (m["method"] == "optimal") optimal_E = m["paper_E"].get<double>();
   }
   ASSERT_GE(optimal_E, 0.0);
-  for (const auto& m : j["methods"]) EXPECT_LE(optimal_E, m["paper_E"].get<double>() * (1 + 1e-9)) << m["method"];
+  for (const auto& m : j["methods"])
+    EXPECT_LE(optimal_E, m["paper_E"].get<double>() * (1 + 1e-9)) << m["method"];
 }
 
 TEST(CliCompare, KeysOptionAndTextTable) {
   KEYPOSE_REQUIRE_DATA(dir);
-  auto r = test::run_cli({"compare", (dir / "cmu/02_03.bvh").string(), "--keys", "8", "--methods", "uniform,optimal"});
+  auto r = test::run_cli(
+      {"compare", (dir / "cmu/02_03.bvh").string(), "--keys", "8", "--methods", "uniform,optimal"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("optimal"), std::string::npos);
   EXPECT_NE(r.out.find("keys: 8"), std::string::npos);
@@ -69,7 +72,8 @@ TEST(CliCompare, OptimalPositionObjective) {
   EXPECT_EQ(opt["method"], "optimal");
   EXPECT_TRUE(opt["params"].contains("position_mean_cm"));
   EXPECT_LE(opt["position_mean_cm"].get<double>(), best_other * (1 + 1e-9));
-  EXPECT_LE(opt["position_mean_cm"].get<double>(), je["methods"][2]["position_mean_cm"].get<double>() * (1 + 1e-9));
+  EXPECT_LE(opt["position_mean_cm"].get<double>(),
+            je["methods"][2]["position_mean_cm"].get<double>() * (1 + 1e-9));
   EXPECT_EQ(test::run_cli({"compare", file, "--objective", "cm"}).code, 1);
 }
 

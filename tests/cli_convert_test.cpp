@@ -69,7 +69,8 @@ TEST(CliConvert, AmcToBvhReadsBackWithTheSamePositions) {
   EXPECT_EQ(back->channels(), 96u);
   EXPECT_EQ(back->skeleton.end_site_count(), 7u);
   EXPECT_DOUBLE_EQ(back->frame_time, 1.0 / 120.0);
-  for (std::size_t j = 0; j < 31; ++j) EXPECT_EQ(back->skeleton.joints[j].name, original->skeleton.joints[j].name);
+  for (std::size_t j = 0; j < 31; ++j)
+    EXPECT_EQ(back->skeleton.joints[j].name, original->skeleton.joints[j].name);
   // 6 decimals: each value is rounded by at most 5e-7 (units or degrees); over the ~20 units of
   // a chain and its ~15 angles that stays below 1e-5 units.
   EXPECT_LT(worst_position_difference(*original, *back), 1e-5);
@@ -89,7 +90,8 @@ TEST(CliConvert, DecimalsAndFpsOptions) {
   EXPECT_DOUBLE_EQ(back->frame_time, 1.0 / 60.0);
   auto text = read_file(out);
   ASSERT_TRUE(text);
-  EXPECT_NE(text->find("CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation"), std::string::npos);
+  EXPECT_NE(text->find("CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation"),
+            std::string::npos);
   const auto motion_at = text->find("Frame Time:");
   const std::string first_frame = text->substr(text->find('\n', motion_at) + 1, 40);
   EXPECT_EQ(first_frame.substr(0, first_frame.find(' ')).size() - first_frame.find('.'), 3u) << first_frame;
@@ -111,18 +113,18 @@ TEST(CliConvert, BvhToBvhRewrites) {
   EXPECT_EQ(a->frames, b->frames);
   ASSERT_EQ(a->values.size(), b->values.size());
   double worst = 0;
-  for (std::size_t i = 0; i < a->values.size(); ++i) worst = std::max(worst, std::fabs(a->values[i] - b->values[i]));
+  for (std::size_t i = 0; i < a->values.size(); ++i)
+    worst = std::max(worst, std::fabs(a->values[i] - b->values[i]));
   EXPECT_LT(worst, 1e-9);  // the input has 4 decimals, the output 6
   EXPECT_DOUBLE_EQ(a->frame_time, b->frame_time);
 }
 
 TEST(CliConvert, RefusesToOverwriteAnInputAndBadOptions) {
   const auto dir = test::scratch_dir("convert_refuse");
-  const std::string bvh = "HIERARCHY\nROOT r\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n"
-                          "\tEnd Site\n\t{\n\t\tOFFSET 0 1 0\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n1 2 3\n";
-  {
-    std::ofstream(dir / "in.bvh") << bvh;
-  }
+  const std::string bvh =
+      "HIERARCHY\nROOT r\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n"
+      "\tEnd Site\n\t{\n\t\tOFFSET 0 1 0\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n1 2 3\n";
+  { std::ofstream(dir / "in.bvh") << bvh; }
   const auto same = test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "in.bvh").string()});
   EXPECT_EQ(same.code, 1);  // a usage error, as in every command (docs/cli.md)
   EXPECT_NE(same.err.find("keypose: error:"), std::string::npos);
@@ -133,21 +135,24 @@ TEST(CliConvert, RefusesToOverwriteAnInputAndBadOptions) {
   const auto dotted = test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "." / "in.bvh").string()});
   EXPECT_EQ(dotted.code, 1);
   EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.txt").string()}).code, 1);
-  EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.bvh").string(), "--fps", "30"}).code, 2);
-  EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.bvh").string(), "--decimals", "18"}).code, 1);
+  EXPECT_EQ(
+      test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.bvh").string(), "--fps", "30"}).code, 2);
+  EXPECT_EQ(
+      test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "o.bvh").string(), "--decimals", "18"})
+          .code,
+      1);
   EXPECT_EQ(test::run_cli({"convert", (dir / "in.bvh").string()}).code, 1);
   // Unreadable input: 2; unwritable output: 3.
   EXPECT_EQ(test::run_cli({"convert", (dir / "missing.amc").string(), (dir / "o.bvh").string()}).code, 2);
-  const auto unwritable = test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "no/such/dir/o.bvh").string()});
+  const auto unwritable =
+      test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "no/such/dir/o.bvh").string()});
   EXPECT_EQ(unwritable.code, 3) << unwritable.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "o.bvh"));
 }
 
 TEST(CliConvert, AmcWithoutItsSkeletonIsAClearError) {
   const auto dir = test::scratch_dir("convert_noasf");
-  {
-    std::ofstream(dir / "09_01.amc") << "1\nroot 0 0 0 0 0 0\n";
-  }
+  { std::ofstream(dir / "09_01.amc") << "1\nroot 0 0 0 0 0 0\n"; }
   const auto r = test::run_cli({"convert", (dir / "09_01.amc").string(), (dir / "o.bvh").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find((dir / "09.asf").string()), std::string::npos) << r.err;
@@ -157,7 +162,8 @@ TEST(CliConvert, AmcWithoutItsSkeletonIsAClearError) {
 // channel per joint.
 TEST(CliConvert, AssimpReadsTheConvertedFile) {
   KEYPOSE_REQUIRE_DATA(dir);
-  if (!std::filesystem::exists("/usr/bin/assimp")) GTEST_SKIP() << "assimp command (Debian assimp-utils) not installed";
+  if (!std::filesystem::exists("/usr/bin/assimp"))
+    GTEST_SKIP() << "assimp command (Debian assimp-utils) not installed";
   const auto out = test::scratch_dir("convert_assimp") / "02_01.bvh";
   const auto r = test::run_cli({"convert", (dir / "cmu-asf/02_01.amc").string(), out.string()});
   ASSERT_EQ(r.code, 0) << r.err;

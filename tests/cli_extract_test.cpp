@@ -119,11 +119,10 @@ TEST(CliExtract, WalkSummaryAndOutputs) {
       << r.out;
   const auto j = nlohmann::json::parse(slurp(tmp / "r.json"));
   // The summary's centimetres are the JSON's, rounded for print.
-  EXPECT_NE(r.out.find(fmt::format("position:     mean {:.3f} cm, max {:.3f} cm (frame {}, {})",
-                                   j["error"]["position_mean_cm"].get<double>(),
-                                   j["error"]["position_max_cm"].get<double>(),
-                                   j["error"]["worst_frame"].get<std::size_t>(),
-                                   j["error"]["worst_joint"].get<std::string>())),
+  EXPECT_NE(r.out.find(fmt::format(
+                "position:     mean {:.3f} cm, max {:.3f} cm (frame {}, {})",
+                j["error"]["position_mean_cm"].get<double>(), j["error"]["position_max_cm"].get<double>(),
+                j["error"]["worst_frame"].get<std::size_t>(), j["error"]["worst_joint"].get<std::string>())),
             std::string::npos)
       << r.out;
   EXPECT_EQ(j["key_count"], 20);

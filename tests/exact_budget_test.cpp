@@ -18,12 +18,12 @@
 
 #include "../src/select/error_budget.h"
 #include "../src/select/exact_budget.h"
-#include "keypose/selectors.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
+#include "keypose/selectors.h"
 #include "test_support.h"
 
 namespace keypose {

@@ -44,12 +44,12 @@ constexpr bool kSanitized = false;
 #define KEYPOSE_SKIP_UNDER_SANITIZERS() \
   if (kSanitized) GTEST_SKIP() << "SKIP: the real clients run in the Release suite, not under sanitizers"
 
-#define KEYPOSE_REQUIRE_NODE_CLIENTS()                                                                   \
-  KEYPOSE_SKIP_UNDER_SANITIZERS();                                                                       \
-  if (!have_program("node") || !fs::is_directory(gltf_tools_dir() / "node_modules" / "three") ||        \
-      !fs::is_directory(gltf_tools_dir() / "node_modules" / "gltf-validator")) {                        \
-    GTEST_SKIP() << "SKIP: node or tests/gltf/node_modules (three, gltf-validator) missing: run "        \
-                    "scripts/setup.sh";                                                                 \
+#define KEYPOSE_REQUIRE_NODE_CLIENTS()                                                            \
+  KEYPOSE_SKIP_UNDER_SANITIZERS();                                                                \
+  if (!have_program("node") || !fs::is_directory(gltf_tools_dir() / "node_modules" / "three") ||  \
+      !fs::is_directory(gltf_tools_dir() / "node_modules" / "gltf-validator")) {                  \
+    GTEST_SKIP() << "SKIP: node or tests/gltf/node_modules (three, gltf-validator) missing: run " \
+                    "scripts/setup.sh";                                                           \
   }
 
 json read_json(const fs::path& p) {
@@ -103,8 +103,9 @@ bool all_three_axes(const Skeleton& sk) {
 
 json run_node_checks(const fs::path& dir, const json& jobs) {
   write_json(dir / "jobs.json", jobs);
-  const std::string cmd = "cd '" + gltf_tools_dir().string() + "' && node check.mjs '" + (dir / "jobs.json").string() +
-                          "' '" + (dir / "out.json").string() + "' > '" + (dir / "node.log").string() + "' 2>&1";
+  const std::string cmd = "cd '" + gltf_tools_dir().string() + "' && node check.mjs '" +
+                          (dir / "jobs.json").string() + "' '" + (dir / "out.json").string() + "' > '" +
+                          (dir / "node.log").string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   std::ifstream log(dir / "node.log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
@@ -117,8 +118,8 @@ struct Written {
   std::string source;
   fs::path glb;
   Interpolation interpolation;
-  fs::path expected;  // float64 x, y, z per joint per analysed frame, metres (rebuilt_positions)
-  std::vector<double> times;                // of the analysed frames, seconds
+  fs::path expected;          // float64 x, y, z per joint per analysed frame, metres (rebuilt_positions)
+  std::vector<double> times;  // of the analysed frames, seconds
   std::vector<std::string> joints;
   bool exact = true;  // every rotating joint has three axes (glTF plays what keypose rebuilds)
 };
@@ -172,8 +173,11 @@ TEST(GltfClients, ValidatorAndThreeJsPlayWhatKeyposeRebuilds) {
   for (std::size_t i = 0; i < written.size(); ++i) {
     const Written& w = written[i];
     jobs["validate"].push_back(w.glb.string());
-    jobs["gltf"].push_back({{"file", w.glb.string()}, {"animation", "keys"}, {"times", w.times},
-                            {"joints", w.joints.size()}, {"expected", w.expected.string()}});
+    jobs["gltf"].push_back({{"file", w.glb.string()},
+                            {"animation", "keys"},
+                            {"times", w.times},
+                            {"joints", w.joints.size()},
+                            {"expected", w.expected.string()}});
   }
   const json result = run_node_checks(dir, jobs);
   ASSERT_EQ(result["validate"].size(), written.size());
@@ -189,8 +193,8 @@ TEST(GltfClients, ValidatorAndThreeJsPlayWhatKeyposeRebuilds) {
     EXPECT_EQ(g["samples"].get<std::size_t>(), w.times.size()) << w.source;
     const double worst = g["worst_m"].get<double>();
     const double ratio = g["worst_ratio"].get<double>();
-    const std::string what = w.source + " " + interpolation_name(w.interpolation) + " (worst at t = " +
-                             std::to_string(g["worst_time"].get<double>()) + " s, " +
+    const std::string what = w.source + " " + interpolation_name(w.interpolation) +
+                             " (worst at t = " + std::to_string(g["worst_time"].get<double>()) + " s, " +
                              w.joints[g["worst_joint"].get<std::size_t>()] + ")";
     if (w.exact) {
       // 0.01 mm plus what float32 times and positions allow (check.mjs float32Tolerance,
@@ -229,8 +233,8 @@ TEST(GltfClients, ThreeJsBvhLoaderReadsEveryBvhKeyposeWrites) {
     auto run = test::run_cli({"convert", (data / file).string(), base + "_convert.bvh"});
     ASSERT_EQ(run.code, 0) << file << run.err;
     expects.push_back({base + "_convert.bvh", names, m.frames, m.frame_time});
-    run = test::run_cli({"extract", (data / file).string(), "--ratio", "10", "--json", "--write-keys", base + "_keys.bvh",
-                         "--write-reconstruction", base + "_rec.bvh"});
+    run = test::run_cli({"extract", (data / file).string(), "--ratio", "10", "--json", "--write-keys",
+                         base + "_keys.bvh", "--write-reconstruction", base + "_rec.bvh"});
     ASSERT_EQ(run.code, 0) << file << run.err;
     const json j = json::parse(run.out);
     expects.push_back({base + "_keys.bvh", names, j["key_count"].get<std::size_t>(), m.frame_time});
@@ -255,7 +259,8 @@ TEST(GltfClients, ThreeJsBvhLoaderReadsEveryBvhKeyposeWrites) {
 TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
   KEYPOSE_REQUIRE_DATA(data);
   KEYPOSE_SKIP_UNDER_SANITIZERS();
-  if (!have_program("blender")) GTEST_SKIP() << "SKIP: blender missing (Debian blender 3.4: scripts/setup.sh)";
+  if (!have_program("blender"))
+    GTEST_SKIP() << "SKIP: blender missing (Debian blender 3.4: scripts/setup.sh)";
   const fs::path dir = test::scratch_dir("gltf_clients_blender");
   const std::vector<std::string> sample = {"cmu/02_01.bvh", "cmu-variants/daz/13_11.bvh", "cmu-asf/02_01.amc",
                                            "other/bvh_test1.bvh"};
@@ -264,7 +269,7 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
     fs::path file;
     Interpolation interpolation;
     std::vector<double> key_times;
-    std::vector<std::size_t> frames;   // analysed rows sampled
+    std::vector<std::size_t> frames;  // analysed rows sampled
     std::vector<double> times;
     std::vector<std::vector<Vec3>> expected;
     std::vector<std::string> bones;
@@ -290,7 +295,8 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
       GltfOptions g;
       g.first_frame = ex.first_frame;
       ASSERT_TRUE(write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, c.file).has_value());
-      for (std::size_t k : ex.file_keys()) c.key_times.push_back(static_cast<double>(k) * ex.analysed.frame_time);
+      for (std::size_t k : ex.file_keys())
+        c.key_times.push_back(static_cast<double>(k) * ex.analysed.frame_time);
       // Every key, and the frame halfway between the first two keys and between the last two.
       const auto& keys = ex.selection.keys;
       for (std::size_t k : keys) c.frames.push_back(k);
@@ -314,14 +320,16 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
     ASSERT_EQ(run.code, 0) << run.err;
     const json j = json::parse(run.out);
     bvh.push_back({base + "_convert.bvh", m.skeleton.joints.size(), m.frames, m.frame_time});
-    bvh.push_back({base + "_keys.bvh", m.skeleton.joints.size(), j["key_count"].get<std::size_t>(), m.frame_time});
+    bvh.push_back(
+        {base + "_keys.bvh", m.skeleton.joints.size(), j["key_count"].get<std::size_t>(), m.frame_time});
     bvh.push_back(
         {base + "_rec.bvh", m.skeleton.joints.size(), j["frames_in_file"].get<std::size_t>(), m.frame_time});
   }
   for (const BvhExpect& b : bvh) jobs["bvh"].push_back(b.file.string());
   write_json(dir / "jobs.json", jobs);
-  const std::string cmd = "blender -b --factory-startup --python '" + (gltf_tools_dir() / "blender_check.py").string() +
-                          "' -- '" + (dir / "jobs.json").string() + "' '" + (dir / "out.json").string() + "' > '" +
+  const std::string cmd = "blender -b --factory-startup --python '" +
+                          (gltf_tools_dir() / "blender_check.py").string() + "' -- '" +
+                          (dir / "jobs.json").string() + "' '" + (dir / "out.json").string() + "' > '" +
                           (dir / "blender.log").string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   ASSERT_EQ(rc, 0) << "see " << (dir / "blender.log");
@@ -337,7 +345,8 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
     const double fps = r["fps"].get<double>();
     const auto frames = r["key_frames"].get<std::vector<double>>();
     ASSERT_EQ(frames.size(), c.key_times.size()) << what;
-    for (std::size_t k = 0; k < frames.size(); ++k) EXPECT_NEAR(frames[k], c.key_times[k] * fps, 1e-3) << what;
+    for (std::size_t k = 0; k < frames.size(); ++k)
+      EXPECT_NEAR(frames[k], c.key_times[k] * fps, 1e-3) << what;
     const json& pos = r["positions"];
     ASSERT_EQ(pos.size(), c.expected.size());
     double at_keys = 0;
@@ -349,7 +358,8 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
         worst = std::max(worst, std::hypot(pos[f][j][0].get<double>() - e.x, pos[f][j][1].get<double>() - e.y,
                                            pos[f][j][2].get<double>() - e.z));
       }
-      (f + 2 < c.expected.size() ? at_keys : between) = std::max(f + 2 < c.expected.size() ? at_keys : between, worst);
+      (f + 2 < c.expected.size() ? at_keys : between) =
+          std::max(f + 2 < c.expected.size() ? at_keys : between, worst);
     }
     // At the keys Blender's pose is keypose's (float32 and Blender's bone-space round trip).
     EXPECT_LT(at_keys, 1e-5) << what;
@@ -360,16 +370,16 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
     if (c.interpolation == Interpolation::kSlerp) {
       EXPECT_LT(between, 1e-4) << what;
     }
-    std::cout << what << ": Blender vs keypose at keys " << at_keys * 1000 << " mm, between keys " << between * 1000
-              << " mm\n";
+    std::cout << what << ": Blender vs keypose at keys " << at_keys * 1000 << " mm, between keys "
+              << between * 1000 << " mm\n";
   }
   ASSERT_EQ(result["bvh"].size(), bvh.size());
   for (std::size_t i = 0; i < bvh.size(); ++i) {
     const json& r = result["bvh"][i];
     EXPECT_EQ(r["bones"].size(), bvh[i].joints) << bvh[i].file;
     EXPECT_EQ(r["keyframes"].get<std::size_t>(), bvh[i].frames) << bvh[i].file;
-    EXPECT_NEAR(r["frame_end"].get<double>() - r["frame_start"].get<double>() + 1, static_cast<double>(bvh[i].frames),
-                1e-9)
+    EXPECT_NEAR(r["frame_end"].get<double>() - r["frame_start"].get<double>() + 1,
+                static_cast<double>(bvh[i].frames), 1e-9)
         << bvh[i].file;
     EXPECT_NEAR(r["frame_time"].get<double>(), bvh[i].frame_time, 1e-6) << bvh[i].file;
   }

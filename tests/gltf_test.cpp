@@ -31,7 +31,8 @@ Motion small_motion() {
   m.values.resize(m.frames * c);
   for (std::size_t f = 0; f < m.frames; ++f) {
     const double t = static_cast<double>(f);
-    for (std::size_t d = 0; d < c; ++d) m.values[f * c + d] = 3.0 * std::sin(0.3 * t + static_cast<double>(d)) + 2.0 * t;
+    for (std::size_t d = 0; d < c; ++d)
+      m.values[f * c + d] = 3.0 * std::sin(0.3 * t + static_cast<double>(d)) + 2.0 * t;
   }
   return m;
 }
@@ -42,7 +43,8 @@ ReconstructOptions with(Interpolation i) {
   return o;
 }
 
-json gltf_json(const Motion& m, const std::vector<std::size_t>& keys, Interpolation interp, GltfOptions g = {}) {
+json gltf_json(const Motion& m, const std::vector<std::size_t>& keys, Interpolation interp,
+               GltfOptions g = {}) {
   auto bytes = gltf_bytes(m, keys, with(interp), g, GltfContainer::kGltf);
   EXPECT_TRUE(bytes.has_value()) << (bytes ? "" : bytes.error().message);
   return json::parse(*bytes);
@@ -58,7 +60,8 @@ std::vector<float> floats(const json& doc, std::size_t a) {
   for (char ch : b64) {
     if (ch == '=') break;
     const char* p = std::strchr("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/", ch);
-    v = (v << 6) | static_cast<unsigned>(p - "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/");
+    v = (v << 6) |
+        static_cast<unsigned>(p - "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/");
     bits += 6;
     if (bits >= 8) {
       bits -= 8;
@@ -157,7 +160,8 @@ TEST(Gltf, OriginalMotionIsASecondAnimationWithEveryFrame) {
 
 TEST(Gltf, GlbHasHeaderJsonAndBinChunks) {
   const Motion m = small_motion();
-  auto bytes = gltf_bytes(m, std::vector<std::size_t>{0, 6}, with(Interpolation::kSlerp), {}, GltfContainer::kGlb);
+  auto bytes =
+      gltf_bytes(m, std::vector<std::size_t>{0, 6}, with(Interpolation::kSlerp), {}, GltfContainer::kGlb);
   ASSERT_TRUE(bytes.has_value());
   const std::string& b = *bytes;
   auto u32 = [&](std::size_t at) {
@@ -184,13 +188,16 @@ TEST(Gltf, RefusesWhatItCannotPlayOrPlace) {
   ASSERT_FALSE(linear.has_value());
   EXPECT_EQ(linear.error().code, ErrorCode::kInvalidArgument);
   EXPECT_NE(linear.error().message.find("choose slerp"), std::string::npos);
-  EXPECT_EQ(linear.error().message.find("--interp"), std::string::npos) << "a library message names no CLI flag";
+  EXPECT_EQ(linear.error().message.find("--interp"), std::string::npos)
+      << "a library message names no CLI flag";
   GltfOptions zero;
   zero.unit_cm = 0;
   EXPECT_FALSE(gltf_bytes(m, keys, with(Interpolation::kSlerp), zero, GltfContainer::kGlb).has_value());
   // Keys must span the motion and increase.
-  EXPECT_FALSE(gltf_bytes(m, std::vector<std::size_t>{0, 3}, with(Interpolation::kSlerp), {}, GltfContainer::kGlb));
-  EXPECT_FALSE(gltf_bytes(m, std::vector<std::size_t>{0, 3, 3, 6}, with(Interpolation::kSlerp), {}, GltfContainer::kGlb));
+  EXPECT_FALSE(
+      gltf_bytes(m, std::vector<std::size_t>{0, 3}, with(Interpolation::kSlerp), {}, GltfContainer::kGlb));
+  EXPECT_FALSE(gltf_bytes(m, std::vector<std::size_t>{0, 3, 3, 6}, with(Interpolation::kSlerp), {},
+                          GltfContainer::kGlb));
   EXPECT_FALSE(gltf_container_for("x.fbx").has_value());
   EXPECT_EQ(*gltf_container_for("X.GLB"), GltfContainer::kGlb);
 }
@@ -213,7 +220,7 @@ TEST(Cubic, KeysExactAndPositionsLinearInTimeReproduced) {
   const std::size_t c = m.skeleton.channel_count();
   m.values.assign(m.frames * c, 0.0);
   for (std::size_t f = 0; f < m.frames; ++f) {
-    m.values[f * c + 0] = 1.5 * static_cast<double>(f) - 4;  // Xposition linear in time
+    m.values[f * c + 0] = 1.5 * static_cast<double>(f) - 4;              // Xposition linear in time
     m.values[f * c + 6] = 5.0 * std::sin(0.2 * static_cast<double>(f));  // j0 Zrotation
   }
   const std::vector<std::size_t> keys{0, 7, 20};
@@ -264,8 +271,8 @@ TEST(Cubic, ExactSelectorsAndBudgetsTakeIt) {
   const std::string run = (data / "cmu/02_03.bvh").string();
   // optimal --objective position judges segments with the cubic rebuild: its optimum is the error
   // of the keys it returns, and no worse than uniform keys rebuilt the same way.
-  auto r = test::run_cli({"extract", run, "--method", "optimal", "--objective", "position", "--interp", "cubic",
-                          "--keys", "12", "--json"});
+  auto r = test::run_cli({"extract", run, "--method", "optimal", "--objective", "position", "--interp",
+                          "cubic", "--keys", "12", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json opt = json::parse(r.out);
   EXPECT_EQ(opt["error"]["interpolation"], "cubic");
@@ -286,21 +293,25 @@ TEST(GltfCli, ExtractWritesGltfAndRefusesLinearAndZeroUnit) {
   KEYPOSE_REQUIRE_DATA(data);
   const fs::path dir = test::scratch_dir("gltf_cli");
   const std::string walk = (data / "cmu/02_01.bvh").string();
-  auto r = test::run_cli({"extract", walk, "--interp", "slerp", "--write-gltf", (dir / "k.glb").string(), "--json"});
+  auto r = test::run_cli(
+      {"extract", walk, "--interp", "slerp", "--write-gltf", (dir / "k.glb").string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   auto bytes = read_file(dir / "k.glb");
   ASSERT_TRUE(bytes.has_value());
-  const std::uint32_t json_len = static_cast<unsigned char>((*bytes)[12]) | (static_cast<unsigned char>((*bytes)[13]) << 8) |
+  const std::uint32_t json_len = static_cast<unsigned char>((*bytes)[12]) |
+                                 (static_cast<unsigned char>((*bytes)[13]) << 8) |
                                  (static_cast<unsigned char>((*bytes)[14]) << 16);
   const json doc = json::parse(bytes->substr(20, json_len));
-  EXPECT_EQ(doc["accessors"][doc["animations"][0]["samplers"][0]["input"].get<std::size_t>()]["count"], j["key_count"]);
+  EXPECT_EQ(doc["accessors"][doc["animations"][0]["samplers"][0]["input"].get<std::size_t>()]["count"],
+            j["key_count"]);
   // The paper's linear has no glTF form: a usage error naming slerp, and nothing written.
   r = test::run_cli({"extract", walk, "--write-gltf", (dir / "lin.glb").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--interp slerp"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "lin.glb"));
-  r = test::run_cli({"extract", walk, "--interp", "cubic", "--unit-cm", "0", "--write-gltf", (dir / "u.glb").string()});
+  r = test::run_cli(
+      {"extract", walk, "--interp", "cubic", "--unit-cm", "0", "--write-gltf", (dir / "u.glb").string()});
   EXPECT_EQ(r.code, 1);
   r = test::run_cli({"extract", walk, "--interp", "cubic", "--write-gltf", (dir / "k.fbx").string()});
   EXPECT_EQ(r.code, 1);
@@ -309,7 +320,8 @@ TEST(GltfCli, ExtractWritesGltfAndRefusesLinearAndZeroUnit) {
   EXPECT_EQ(r.code, 3);
   EXPECT_FALSE(fs::exists(dir / "no"));
   // --gltf-original adds the second animation.
-  r = test::run_cli({"extract", walk, "--interp", "cubic", "--write-gltf", (dir / "o.gltf").string(), "--gltf-original"});
+  r = test::run_cli(
+      {"extract", walk, "--interp", "cubic", "--write-gltf", (dir / "o.gltf").string(), "--gltf-original"});
   ASSERT_EQ(r.code, 0) << r.err;
   auto text = read_file(dir / "o.gltf");
   ASSERT_TRUE(text.has_value());

@@ -59,7 +59,7 @@ std::string slurp(const fs::path& p) {
 }
 
 bool is_char_device(const char* path) {
-  struct stat st {};
+  struct stat st{};
   return ::lstat(path, &st) == 0 && S_ISCHR(st.st_mode);
 }
 
@@ -120,10 +120,10 @@ TEST(OutputFaults, AReplacedFileKeepsItsPermissions) {
 
 TEST(OutputFaults, DevNullIsWrittenInPlaceAndStaysACharacterDevice) {
   ASSERT_TRUE(is_char_device("/dev/null"));
-  struct stat before {};
+  struct stat before{};
   ASSERT_EQ(::stat("/dev/null", &before), 0);
   ASSERT_TRUE(write_file_atomic("/dev/null", "discarded"));
-  struct stat after {};
+  struct stat after{};
   ASSERT_EQ(::stat("/dev/null", &after), 0);
   EXPECT_TRUE(is_char_device("/dev/null"));
   EXPECT_EQ(after.st_rdev, before.st_rdev);
@@ -149,7 +149,7 @@ TEST(OutputFaults, AFifoIsWrittenInPlaceForItsReader) {
   reader.join();
   ASSERT_TRUE(r) << r.error().located_message();
   EXPECT_EQ(received, "through the pipe");
-  struct stat st {};
+  struct stat st{};
   ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode));
 }
@@ -252,7 +252,8 @@ TEST(InputFaults, AStreamIsReadToItsEndWithinItsLimit) {
 }
 
 // Runs the keypose executable with its standard input from a file; returns exit code and stdout.
-std::pair<int, std::string> run_with_stdin(const std::string& args, const fs::path& input, const fs::path& dir) {
+std::pair<int, std::string> run_with_stdin(const std::string& args, const fs::path& input,
+                                           const fs::path& dir) {
   const fs::path out = dir / "stdout.txt";
   const std::string command = std::string("'") + KEYPOSE_BINARY_PATH + "' " + args + " < '" + input.string() +
                               "' > '" + out.string() + "' 2> '" + (dir / "stderr.txt").string() + "'";
@@ -275,8 +276,8 @@ TEST(InputFaults, StandardInputIsReadAsBvhOrAsAmcWithItsSkeleton) {
              ":bonedata\n begin\n name a\n direction 0 1 0\n length 1\n axis 0 0 0 XYZ\n dof rx\n end\n"
              ":hierarchy\n begin\n root a\n end\n");
   write_text(dir / "m.amc", ":DEGREES\n1\nroot 0 0 0 0 0 0\na 5\n2\nroot 0 0 0 0 0 0\na 6\n");
-  auto [amc_code, amc_out] = run_with_stdin("info - --json --skeleton '" + (dir / "s.asf").string() + "'",
-                                            dir / "m.amc", dir);
+  auto [amc_code, amc_out] =
+      run_with_stdin("info - --json --skeleton '" + (dir / "s.asf").string() + "'", dir / "m.amc", dir);
   ASSERT_EQ(amc_code, 0) << slurp(dir / "stderr.txt");
   EXPECT_EQ(nlohmann::json::parse(amc_out)["frames"], 2);
   auto [bare_code, bare_out] = run_with_stdin("info -", dir / "m.amc", dir);
@@ -368,8 +369,8 @@ TEST(NameLimits, AnAsfBoneNameOrSkeletonNameLongerThanOneKibIsALocatedError) {
   EXPECT_EQ(over.error().code, ErrorCode::kLimit);
   EXPECT_EQ(over.error().line, 3u);
   EXPECT_EQ(over.error().column, 7u);
-  auto skeleton_name = parse_asf(":name " + std::string(600, 's') + " " + std::string(600, 't') + "\n" + with("a"),
-                                 "s.asf");
+  auto skeleton_name =
+      parse_asf(":name " + std::string(600, 's') + " " + std::string(600, 't') + "\n" + with("a"), "s.asf");
   ASSERT_FALSE(skeleton_name);
   EXPECT_EQ(skeleton_name.error().code, ErrorCode::kLimit);
   EXPECT_EQ(skeleton_name.error().line, 1u);
@@ -385,9 +386,11 @@ TEST(OneLineMessages, LocatedMessagesEscapeControlBytes) {
 }
 
 TEST(OneLineMessages, UsageErrorsAreOneLine) {
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"extract", "--no-such-option"}, {"extract"}, {"info", "x.bvh", "--fps", "-3"}, {"frobnicate"},
-           {"extract", "f.bvh", "--alpha", "1\n2"}}) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"extract", "--no-such-option"},
+                                                                {"extract"},
+                                                                {"info", "x.bvh", "--fps", "-3"},
+                                                                {"frobnicate"},
+                                                                {"extract", "f.bvh", "--alpha", "1\n2"}}) {
     auto r = test::run_cli(args);
     EXPECT_EQ(r.code, 1) << args[0];
     EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -411,7 +414,8 @@ TEST(OneLineMessages, FileNamesAndJointNamesAreEscapedInText) {
   EXPECT_EQ(info.out.find('\x1b'), std::string::npos);
   EXPECT_EQ(info.out.find('\x07'), std::string::npos);
   EXPECT_NE(info.out.find("joint names:  Hips, Sp\\x1b]0;owned\\x07ine\n"), std::string::npos) << info.out;
-  EXPECT_NE(info.out.find("file:         " + (dir / "two\\x0alines\\x1b[2J.bvh").string() + "\n"), std::string::npos)
+  EXPECT_NE(info.out.find("file:         " + (dir / "two\\x0alines\\x1b[2J.bvh").string() + "\n"),
+            std::string::npos)
       << info.out;
   // The JSON keeps the names exact (JSON escapes them itself).
   auto json = test::run_cli({"info", odd.string(), "--json"});
@@ -426,15 +430,16 @@ TEST(ExitCodes, InfoDescribesTheGoodFilesAndReportsTheBadOne) {
   write_text(dir / "a.bvh", small_bvh(3));
   write_text(dir / "bad.bvh", "HIERARCHY\nROOT r\n{\n");
   write_text(dir / "c.bvh", small_bvh(5));
-  auto r = test::run_cli({"info", (dir / "a.bvh").string(), (dir / "bad.bvh").string(), (dir / "c.bvh").string()});
+  auto r =
+      test::run_cli({"info", (dir / "a.bvh").string(), (dir / "bad.bvh").string(), (dir / "c.bvh").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("file:         " + (dir / "a.bvh").string()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("file:         " + (dir / "c.bvh").string()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frames:       5\n"), std::string::npos) << r.out;
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find((dir / "bad.bvh").string() + ":"), std::string::npos) << r.err;
-  auto j = test::run_cli({"info", (dir / "a.bvh").string(), (dir / "bad.bvh").string(), (dir / "c.bvh").string(),
-                          "--json"});
+  auto j = test::run_cli(
+      {"info", (dir / "a.bvh").string(), (dir / "bad.bvh").string(), (dir / "c.bvh").string(), "--json"});
   EXPECT_EQ(j.code, 2);
   EXPECT_EQ(nlohmann::json::parse(j.out).size(), 2u);
   // Several files given: an array, even when only one of them reads.
@@ -457,18 +462,18 @@ TEST(ExitCodes, ConvertRefusingToOverwriteItsInputIsAUsageError) {
 }
 
 constexpr const char* kOneBoneAsf =
-    ":bonedata\n"             // 1
-    " begin\n"                // 2
-    "  name a\n"              // 3
-    "  direction 0 1 0\n"     // 4
-    "  length 1\n"            // 5
-    "  axis 0 0 0 XYZ\n"      // 6
-    "  dof rx\n"              // 7
-    " end\n"                  // 8
-    ":hierarchy\n"            // 9
-    " begin\n"                // 10
-    "  root a\n"              // 11
-    " end\n";                 // 12
+    ":bonedata\n"          // 1
+    " begin\n"             // 2
+    "  name a\n"           // 3
+    "  direction 0 1 0\n"  // 4
+    "  length 1\n"         // 5
+    "  axis 0 0 0 XYZ\n"   // 6
+    "  dof rx\n"           // 7
+    " end\n"               // 8
+    ":hierarchy\n"         // 9
+    " begin\n"             // 10
+    "  root a\n"           // 11
+    " end\n";              // 12
 
 TEST(ReaderGaps, AnAmcFrameNumberBeyondInt64IsRefusedAsInBvh) {
   auto skel = parse_asf(kOneBoneAsf, "s.asf");

@@ -85,14 +85,13 @@ M4 local_from_keys(const aiVector3D& t, const aiQuaternion& q) {
 }
 
 struct OracleFrame {
-  std::map<std::string, Vec3> joints;               // by node name
-  std::map<std::string, std::vector<Vec3>> sites;   // end-site nodes, by parent joint name
+  std::map<std::string, Vec3> joints;              // by node name
+  std::map<std::string, std::vector<Vec3>> sites;  // end-site nodes, by parent joint name
 };
 
 class AssimpOracle {
  public:
-  explicit AssimpOracle(const std::filesystem::path& path)
-      : scene_(aiImportFile(path.string().c_str(), 0)) {
+  explicit AssimpOracle(const std::filesystem::path& path) : scene_(aiImportFile(path.string().c_str(), 0)) {
     if (scene_ == nullptr) return;
     if (scene_->mNumAnimations > 0) {
       const aiAnimation* anim = scene_->mAnimations[0];
@@ -175,14 +174,13 @@ void compare_file(const std::filesystem::path& data, const std::string& rel) {
     }
     const double tol = 1e-5 * (1.0 + extent);
     auto check = [&](const Vec3& ours, const Vec3& theirs, const std::string& what) {
-      const double e = std::max({std::abs(ours.x - theirs.x), std::abs(ours.y - theirs.y),
-                                 std::abs(ours.z - theirs.z)});
+      const double e =
+          std::max({std::abs(ours.x - theirs.x), std::abs(ours.y - theirs.y), std::abs(ours.z - theirs.z)});
       worst = std::max(worst, e);
       worst_extent = std::max(worst_extent, extent);
       ++compared;
-      EXPECT_LE(e, tol) << what << " frame " << f << ": ours (" << ours.x << ", " << ours.y
-                        << ", " << ours.z << ") assimp (" << theirs.x << ", " << theirs.y << ", "
-                        << theirs.z << ")";
+      EXPECT_LE(e, tol) << what << " frame " << f << ": ours (" << ours.x << ", " << ours.y << ", " << ours.z
+                        << ") assimp (" << theirs.x << ", " << theirs.y << ", " << theirs.z << ")";
     };
     std::size_t site = sk.joints.size();
     for (std::size_t j = 0; j < sk.joints.size(); ++j) {

@@ -86,9 +86,18 @@ TEST(KinematicsSinCos, WithinTwoUlpOfLongDouble) {
     long double c = std::cos(r);
     switch (static_cast<long long>(k) & 3) {
       case 0: break;
-      case 1: std::swap(s, c); c = -c; break;
-      case 2: s = -s; c = -c; break;
-      default: std::swap(s, c); s = -s; break;
+      case 1:
+        std::swap(s, c);
+        c = -c;
+        break;
+      case 2:
+        s = -s;
+        c = -c;
+        break;
+      default:
+        std::swap(s, c);
+        s = -s;
+        break;
     }
     const SinCos got = sincos_deg(deg);
     const long double es = std::abs(static_cast<long double>(got.sin) - s) / ulp_of(s);
@@ -114,7 +123,8 @@ TEST(KinematicsSinCos, ExactAtRightAnglesAndAgreesWithStd) {
     EXPECT_NEAR(sincos_deg(deg).cos, std::cos(a), 1e-14) << deg;
   }
   // Large and non-finite angles.
-  EXPECT_NEAR(sincos_deg(1e16 + 30.0).sin, std::sin(std::fmod(1e16 + 30.0, 360.0) * std::numbers::pi / 180.0), 1e-15);
+  EXPECT_NEAR(sincos_deg(1e16 + 30.0).sin, std::sin(std::fmod(1e16 + 30.0, 360.0) * std::numbers::pi / 180.0),
+              1e-15);
   EXPECT_TRUE(std::isnan(sincos_deg(std::numeric_limits<double>::infinity()).sin));
   EXPECT_TRUE(std::isnan(sincos_deg(std::numeric_limits<double>::quiet_NaN()).cos));
 }
@@ -320,7 +330,8 @@ TEST(KinematicsData, LanesMatchScalarOnEveryFile) {
         // Lanes beyond the count repeat the last frame.
         keypose::detail::forward_kinematics(sk, motion->frame(index[std::min(l, lanes - 1)]), points, rot);
         for (std::size_t j = 0; j < nj; ++j) {
-          const double got[3] = {out[(j * 3) * keypose::detail::kFkLanes + l], out[(j * 3 + 1) * keypose::detail::kFkLanes + l],
+          const double got[3] = {out[(j * 3) * keypose::detail::kFkLanes + l],
+                                 out[(j * 3 + 1) * keypose::detail::kFkLanes + l],
                                  out[(j * 3 + 2) * keypose::detail::kFkLanes + l]};
           const double want[3] = {points[j].x, points[j].y, points[j].z};
           for (int a = 0; a < 3; ++a) {

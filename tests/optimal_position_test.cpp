@@ -52,7 +52,8 @@ double mean_cm(const Motion& m, const std::vector<std::size_t>& keys, const Reco
 // Brute force: the least mean_cm (reconstruction r) over every key set of `count` keys that holds
 // frames 0 and n - 1 and has no segment longer than max_segment frames (0: no bound); infinity
 // when no key set qualifies.
-double brute_force_best_cm(const Motion& m, std::size_t count, const ReconstructOptions& r, std::size_t max_segment = 0) {
+double brute_force_best_cm(const Motion& m, std::size_t count, const ReconstructOptions& r,
+                           std::size_t max_segment = 0) {
   const std::size_t n = m.frames;
   double best = std::numeric_limits<double>::infinity();
   std::vector<char> pick(n - 2, 0);  // 1: an interior key
@@ -97,13 +98,15 @@ TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
       EXPECT_EQ(sel->keys.front(), 0u);
       EXPECT_EQ(sel->keys.back(), n - 1);
       const double got = mean_cm(m, sel->keys, r);
-      EXPECT_NEAR(got, best, 1e-9 * best + 1e-12) << "count " << count << " interp " << static_cast<int>(r.interpolation)
-                                                  << " unwrap " << r.unwrap_angles;
+      EXPECT_NEAR(got, best, 1e-9 * best + 1e-12)
+          << "count " << count << " interp " << static_cast<int>(r.interpolation) << " unwrap "
+          << r.unwrap_angles;
       EXPECT_NEAR(param(*sel, "position_mean_cm"), got, 1e-9 * got + 1e-12);
       EXPECT_GE(param(*sel, "upper_bound_cm"), got * (1 - 1e-12));
       // The objective function agrees with position_error (sum over frames and joints, units).
       const double objective = position_objective(m, sel->keys, r).value();
-      EXPECT_NEAR(objective * kCmuUnitCm / static_cast<double>(n * m.skeleton.joints.size()), got, 1e-9 * got + 1e-12);
+      EXPECT_NEAR(objective * kCmuUnitCm / static_cast<double>(n * m.skeleton.joints.size()), got,
+                  1e-9 * got + 1e-12);
     }
   }
   // The objectives differ on this motion, so the three runs above checked three problems.
@@ -219,7 +222,8 @@ TEST(OptimalPosition, NeverWorseThanAnySelectorOnARealRun) {
 TEST(OptimalPosition, CliObjectiveFlag) {
   KEYPOSE_REQUIRE_DATA(dir);
   const std::string file = (dir / "cmu/09_02.bvh").string();
-  auto r = test::run_cli({"extract", file, "--method", "optimal", "--objective", "position", "--keys", "12", "--json"});
+  auto r = test::run_cli(
+      {"extract", file, "--method", "optimal", "--objective", "position", "--keys", "12", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["key_count"], 12);
@@ -227,11 +231,13 @@ TEST(OptimalPosition, CliObjectiveFlag) {
   EXPECT_NEAR(j["params"]["position_mean_cm"].get<double>(), j["error"]["position_mean_cm"].get<double>(),
               1e-9 * j["error"]["position_mean_cm"].get<double>());
   // The E objective (default and explicit) reports E instead.
-  auto e = test::run_cli({"extract", file, "--method", "optimal", "--objective", "e", "--keys", "12", "--json"});
+  auto e =
+      test::run_cli({"extract", file, "--method", "optimal", "--objective", "e", "--keys", "12", "--json"});
   ASSERT_EQ(e.code, 0) << e.err;
   const auto je = nlohmann::json::parse(e.out);
   EXPECT_TRUE(je["params"].contains("E"));
-  EXPECT_LE(j["error"]["position_mean_cm"].get<double>(), je["error"]["position_mean_cm"].get<double>() * (1 + 1e-9));
+  EXPECT_LE(j["error"]["position_mean_cm"].get<double>(),
+            je["error"]["position_mean_cm"].get<double>() * (1 + 1e-9));
   EXPECT_GE(j["error"]["paper_E"].get<double>(), je["error"]["paper_E"].get<double>() * (1 - 1e-9));
   // Another method with --objective is a usage error; so is an unknown objective.
   auto bad = test::run_cli({"extract", file, "--method", "greedy", "--objective", "position"});
@@ -239,13 +245,14 @@ TEST(OptimalPosition, CliObjectiveFlag) {
   EXPECT_NE(bad.err.find("--objective applies to --method optimal only"), std::string::npos) << bad.err;
   EXPECT_EQ(test::run_cli({"extract", file, "--method", "optimal", "--objective", "cm"}).code, 1);
   EXPECT_EQ(test::run_cli({"extract", file, "--method", "optimal", "--max-segment", "20"}).code, 1);
-  auto capped = test::run_cli(
-      {"extract", file, "--method", "optimal", "--objective", "position", "--keys", "12", "--max-segment", "15", "--json"});
+  auto capped = test::run_cli({"extract", file, "--method", "optimal", "--objective", "position", "--keys",
+                               "12", "--max-segment", "15", "--json"});
   ASSERT_EQ(capped.code, 0) << capped.err;
   const auto jc = nlohmann::json::parse(capped.out);
   EXPECT_EQ(jc["params"]["max_segment"], 15.0);
   EXPECT_LE(jc["params"]["longest_segment"].get<double>(), 15.0);
-  EXPECT_GE(jc["error"]["position_mean_cm"].get<double>(), j["error"]["position_mean_cm"].get<double>() * (1 - 1e-9));
+  EXPECT_GE(jc["error"]["position_mean_cm"].get<double>(),
+            j["error"]["position_mean_cm"].get<double>() * (1 - 1e-9));
 }
 
 }  // namespace

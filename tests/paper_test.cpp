@@ -29,8 +29,8 @@ TEST(Paper, WalkGivesTableTwoRow) {
   EXPECT_EQ(ex.features.dims, 69u);
   EXPECT_EQ(ex.features.preset, "cgspeed-motionbuilder");
   // Paper: 20 key frames, 5.83 %. Steps 1-5 give 19; the last frame is the 20th.
-  EXPECT_EQ(ex.file_keys(), (std::vector<std::size_t>{1, 22, 36, 54, 89, 101, 119, 157, 170, 186, 202, 220,
-                                                      230, 244, 259, 289, 303, 319, 336, 343}));
+  EXPECT_EQ(ex.file_keys(), (std::vector<std::size_t>{1,   22,  36,  54,  89,  101, 119, 157, 170, 186,
+                                                      202, 220, 230, 244, 259, 289, 303, 319, 336, 343}));
   EXPECT_TRUE(ex.selection.last_key_added);
   EXPECT_NEAR(ex.compression_ratio_pct(), 5.8309037900874632, 1e-12);
   EXPECT_NEAR(ex.paper_E, 375.25082819755568, 1e-8);

@@ -8,15 +8,15 @@
 #include <random>
 #include <vector>
 
+#include "../src/metrics/kth_smallest.h"
+#include "../src/metrics/max_position_error.h"
+#include "../src/select/error_budget.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
-#include "../src/metrics/kth_smallest.h"
-#include "../src/metrics/max_position_error.h"
-#include "../src/select/error_budget.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -33,7 +33,9 @@ Motion chain(std::size_t frames) {
 }
 
 // Frames interpolated linearly between random key poses at the given frames.
-Motion keyed(const std::vector<std::size_t>& keys, std::uint64_t seed) { return test::keyed_motion(keys, 3, seed); }
+Motion keyed(const std::vector<std::size_t>& keys, std::uint64_t seed) {
+  return test::keyed_motion(keys, 3, seed);
+}
 
 // kth_smallest is exactly the k-th value of the sorted input, for every k, on inputs that put
 // many values in one bucket (duplicates, zeros, values a hair apart) and on signed values.
@@ -47,7 +49,8 @@ TEST(KthSmallest, EqualsSortedOrder) {
   std::normal_distribution<double> signed_values(0.0, 100.0);
   for (double& x : v) x = signed_values(rng);
   inputs.push_back(v);
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = i % 3 == 0 ? 0.0 : 1.0 + static_cast<double>(i % 7) * 1e-12;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = i % 3 == 0 ? 0.0 : 1.0 + static_cast<double>(i % 7) * 1e-12;
   inputs.push_back(v);
   inputs.push_back({42.0});
   inputs.push_back({-0.0, 0.0, -1e-300, 1e300, -1e300, 5e-324});
@@ -151,9 +154,11 @@ TEST(MaxError, MaxOverARangeEqualsPositionErrorsFrameMaxima) {
   const double inf = std::numeric_limits<double>::infinity();
   for (std::size_t first = 0; first < m.frames; ++first) {
     for (std::size_t last = first; last < m.frames; ++last) {
-      const double expected = *std::max_element(e->frame_max_cm.begin() + static_cast<std::ptrdiff_t>(first),
-                                                e->frame_max_cm.begin() + static_cast<std::ptrdiff_t>(last) + 1);
-      ASSERT_EQ(detail::max_position_error_cm(m, rebuilt, first, last, 1.0, inf), expected) << first << ".." << last;
+      const double expected =
+          *std::max_element(e->frame_max_cm.begin() + static_cast<std::ptrdiff_t>(first),
+                            e->frame_max_cm.begin() + static_cast<std::ptrdiff_t>(last) + 1);
+      ASSERT_EQ(detail::max_position_error_cm(m, rebuilt, first, last, 1.0, inf), expected)
+          << first << ".." << last;
     }
   }
   ASSERT_GT(e->max_cm, 0.0);

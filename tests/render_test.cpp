@@ -25,9 +25,8 @@ namespace {
 // A stick figure of 7 points: 0 hips (root), 1 spine, 2 head (end site), 3 left knee, 4 left
 // foot, 5 right knee, 6 right foot. Scaled by `h` vertically, offset by (dx, dz).
 std::vector<Vec3> figure(double h, double dx, double dz, double arm = 1.0) {
-  return {{dx, 0.5 * h, dz},         {dx, 0.8 * h, dz},        {dx, h, dz},
-          {dx - arm, 0.25 * h, dz},  {dx - arm, 0.0, dz},      {dx + arm, 0.25 * h, dz},
-          {dx + arm, 0.0, dz}};
+  return {{dx, 0.5 * h, dz},   {dx, 0.8 * h, dz},        {dx, h, dz},        {dx - arm, 0.25 * h, dz},
+          {dx - arm, 0.0, dz}, {dx + arm, 0.25 * h, dz}, {dx + arm, 0.0, dz}};
 }
 
 PoseTrack track_of(const std::vector<std::vector<Vec3>>& frames) {
@@ -256,7 +255,8 @@ TEST(KeyStrip, CentringJointIsThePelvis) {
   const auto joint_of = [&](const std::string& file) {
     auto loaded = load_motion(data / file);
     EXPECT_TRUE(loaded) << file;
-    return loaded ? loaded->motion.skeleton.joints[centring_joint(loaded->motion.skeleton)].name : std::string();
+    return loaded ? loaded->motion.skeleton.joints[centring_joint(loaded->motion.skeleton)].name
+                  : std::string();
   };
   EXPECT_EQ(joint_of("cmu/02_01.bvh"), "Hips");
   EXPECT_EQ(joint_of("other/dataset-1_walk_normal_001.bvh"), "Hips");  // below joint_Root
@@ -265,8 +265,8 @@ TEST(KeyStrip, CentringJointIsThePelvis) {
   // The Bandai joint_Root stays at the origin: its bone to the walking Hips is not drawn, and the
   // strip of 6 keys is as wide as a CMU one (it was 5713 px with that bone).
   const auto tmp = test::scratch_dir("render_centring");
-  auto r = test::run_cli({"render", (data / "other/dataset-1_walk_normal_001.bvh").string(), "--keys", "6", "-o",
-                          (tmp / "bandai.svg").string()});
+  auto r = test::run_cli({"render", (data / "other/dataset-1_walk_normal_001.bvh").string(), "--keys", "6",
+                          "-o", (tmp / "bandai.svg").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(tmp / "bandai.svg");
   const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -324,10 +324,14 @@ TEST(Plots, SimilarityPlotMarksKeysAndAlpha) {
 // Maps the points of a line-plot path back to data values through the plot area's geometry and
 // its data-x-range / data-y-range.
 std::vector<std::pair<double, double>> path_values(const std::string& svg, const std::string& d) {
-  const auto area = matches(svg, R"re(<rect class="plot-area" x="([^"]*)" y="([^"]*)" width="([^"]*)" height="([^"]*)"[^>]*data-x-range="([^"]*)" data-y-range="([^"]*)")re", 0);
+  const auto area = matches(
+      svg,
+      R"re(<rect class="plot-area" x="([^"]*)" y="([^"]*)" width="([^"]*)" height="([^"]*)"[^>]*data-x-range="([^"]*)" data-y-range="([^"]*)")re",
+      0);
   EXPECT_EQ(area.size(), 1u);
   if (area.size() != 1) return {};
-  const std::regex re(R"re(<rect class="plot-area" x="([^"]*)" y="([^"]*)" width="([^"]*)" height="([^"]*)"[^>]*data-x-range="([^"]*)" data-y-range="([^"]*)")re");
+  const std::regex re(
+      R"re(<rect class="plot-area" x="([^"]*)" y="([^"]*)" width="([^"]*)" height="([^"]*)"[^>]*data-x-range="([^"]*)" data-y-range="([^"]*)")re");
   std::smatch m;
   std::regex_search(area[0], m, re);
   const double left = std::stod(m[1]), top = std::stod(m[2]), w = std::stod(m[3]), h = std::stod(m[4]);
@@ -336,7 +340,8 @@ std::vector<std::pair<double, double>> path_values(const std::string& svg, const
   std::vector<std::pair<double, double>> out;
   const auto n = numbers(d);
   for (std::size_t i = 0; i + 1 < n.size(); i += 2) {
-    out.emplace_back(xr[0] + (n[i] - left) / w * (xr[1] - xr[0]), yr[0] + (top + h - n[i + 1]) / h * (yr[1] - yr[0]));
+    out.emplace_back(xr[0] + (n[i] - left) / w * (xr[1] - xr[0]),
+                     yr[0] + (top + h - n[i + 1]) / h * (yr[1] - yr[0]));
   }
   return out;
 }
@@ -411,7 +416,8 @@ TEST(TextWidth, DejaVuAdvancesAndWrapping) {
   EXPECT_NEAR(estimated_text_width_px("im", 20), (0.278 + 0.974) * 20 * 1.05, 1e-9);
   EXPECT_NEAR(estimated_text_width_px("0", 10, true), 6.37 * 1.05 * 1.1, 1e-9);
   EXPECT_NEAR(estimated_text_width_px("°", 10), 5.0 * 1.05, 1e-9);  // one code point, two bytes
-  const std::string text = "front view, up +Y; each pose centred on its own centring joint's horizontal position";
+  const std::string text =
+      "front view, up +Y; each pose centred on its own centring joint's horizontal position";
   const auto lines = wrap_text(text, 11, 200);
   ASSERT_GT(lines.size(), 2u);
   std::string joined;
@@ -421,7 +427,8 @@ TEST(TextWidth, DejaVuAdvancesAndWrapping) {
   }
   EXPECT_EQ(joined, text);
   // A word longer than a line keeps a line of its own.
-  EXPECT_EQ(wrap_text("a bbbbbbbbbbbbbbbbbbbb c", 10, 30), (std::vector<std::string>{"a", "bbbbbbbbbbbbbbbbbbbb", "c"}));
+  EXPECT_EQ(wrap_text("a bbbbbbbbbbbbbbbbbbbb c", 10, 30),
+            (std::vector<std::string>{"a", "bbbbbbbbbbbbbbbbbbbb", "c"}));
   EXPECT_EQ(wrap_text("", 10, 30), (std::vector<std::string>{""}));
 }
 
@@ -436,7 +443,8 @@ struct DrawnLine {
 };
 std::vector<DrawnLine> drawn_lines(const std::string& svg) {
   std::vector<DrawnLine> out;
-  const std::regex text_re(R"re(<text class="([a-z-]+)" x="([0-9.]+)" y="([0-9.]+)"([^>]*)>([\s\S]*?)</text>)re");
+  const std::regex text_re(
+      R"re(<text class="([a-z-]+)" x="([0-9.]+)" y="([0-9.]+)"([^>]*)>([\s\S]*?)</text>)re");
   const std::regex tspan_re(R"re(<tspan x="([0-9.]+)" dy="([0-9.]+)">([^<]*)</tspan>)re");
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text_re); it != std::sregex_iterator(); ++it) {
     const std::string attrs = (*it)[4];
@@ -448,7 +456,8 @@ std::vector<DrawnLine> drawn_lines(const std::string& svg) {
     const double font = size.empty() ? 0 : std::stod(size[0]);
     const auto anchor_middle = attrs.find("text-anchor=\"middle\"") != std::string::npos;
     bool any = false;
-    for (auto t = std::sregex_iterator(body.begin(), body.end(), tspan_re); t != std::sregex_iterator(); ++t) {
+    for (auto t = std::sregex_iterator(body.begin(), body.end(), tspan_re); t != std::sregex_iterator();
+         ++t) {
       y += std::stod((*t)[2]);
       out.push_back({(*it)[1], std::stod((*t)[1]), y, font, bold, (*t)[3]});
       any = true;

@@ -56,7 +56,7 @@ TEST(UpAxis, ToDrawingIsARotationTakingUpToPlusY) {
   EXPECT_EQ(to_drawing(UpAxis{1, 1, 1}, {1, 2, 3}), (Vec3{3, 2, -1}));
   EXPECT_EQ(to_drawing(UpAxis{1, 1, 2}, {1, 2, 3}), (Vec3{-1, 2, -3}));
   EXPECT_EQ(to_drawing(UpAxis{1, 1, 3}, {1, 2, 3}), (Vec3{-3, 2, 1}));
-  EXPECT_EQ(to_drawing(UpAxis{}, {1, 2, 3}), (Vec3{1, 2, 3}));    // +Y: identity
+  EXPECT_EQ(to_drawing(UpAxis{}, {1, 2, 3}), (Vec3{1, 2, 3}));       // +Y: identity
   EXPECT_EQ(to_drawing(UpAxis{2, 1}, {1, 2, 3}), (Vec3{1, 3, -2}));  // +Z: front view from -Y
   EXPECT_EQ(up_axis_name(UpAxis{}), "+Y");
   EXPECT_EQ(up_axis_name(UpAxis{2, -1}), "-Z");
@@ -141,7 +141,7 @@ TEST(DetectUp, ZUpAndUpsideDown) {
 
 // The figure faces left x up; facing_turns turns it to face the front camera (+Z drawn), so that
 // its left limbs are drawn at +X, on the viewer's right, as a person facing you holds their left.
-Vec3 facing_back(const Vec3& p) { return {-p.x, p.y, -p.z}; }   // left along -X: faces -Z
+Vec3 facing_back(const Vec3& p) { return {-p.x, p.y, -p.z}; }    // left along -X: faces -Z
 Vec3 facing_minus_x(const Vec3& p) { return {-p.z, p.y, p.x}; }  // left along +Z: faces -X
 Vec3 facing_plus_x(const Vec3& p) { return {p.z, p.y, -p.x}; }   // left along -Z: faces +X
 
@@ -191,8 +191,12 @@ Motion yawing(std::size_t frames, double (*yaw)(std::size_t, std::size_t)) {
   return m;
 }
 double half_round(std::size_t, std::size_t) { return 180.0; }
-double half_round_and_sway(std::size_t f, std::size_t) { return 170.0 + 25.0 * std::sin(0.3 * static_cast<double>(f)); }
-double spinning(std::size_t f, std::size_t n) { return 360.0 * static_cast<double>(f) / static_cast<double>(n); }
+double half_round_and_sway(std::size_t f, std::size_t) {
+  return 170.0 + 25.0 * std::sin(0.3 * static_cast<double>(f));
+}
+double spinning(std::size_t f, std::size_t n) {
+  return 360.0 * static_cast<double>(f) / static_cast<double>(n);
+}
 double quarter_left(std::size_t, std::size_t) { return 90.0; }
 
 // other/Boxing_Toes.bvh's rest pose faces the camera while its root is turned about 180° through
@@ -208,12 +212,14 @@ TEST(Facing, TheMotionsHeadingDecidesNotTheRestPose) {
     EXPECT_GT(f.agreement, 0.9);
     const UpChoice c = resolve_up(m, UpRequest::kAuto).value();
     EXPECT_EQ(c.up, (UpAxis{1, 1, 2}));
-    EXPECT_NE(c.facing.find("heading of the hips and shoulders over 200 frames"), std::string::npos) << c.facing;
+    EXPECT_NE(c.facing.find("heading of the hips and shoulders over 200 frames"), std::string::npos)
+        << c.facing;
     // Drawn with those turns, the left hand is on the viewer's right (+X) in every frame.
     const PoseTrack t = pose_track(m, {}, c.up).value();
     const std::size_t left = *m.skeleton.find("LeftHand");
     const std::size_t right = *m.skeleton.find("RightHand");
-    for (std::size_t fr = 0; fr < t.frames; ++fr) EXPECT_GT(t.frame(fr)[left].x - t.frame(fr)[right].x, 10.0) << fr;
+    for (std::size_t fr = 0; fr < t.frames; ++fr)
+      EXPECT_GT(t.frame(fr)[left].x - t.frame(fr)[right].x, 10.0) << fr;
   }
   // Yaw +90° about +Y takes the facing +Z to +X: three quarter turns bring it back to +Z.
   EXPECT_EQ(motion_facing(yawing(10, &quarter_left), UpAxis{}).value().turns, 3);
@@ -255,7 +261,8 @@ TEST(Facing, EveryDataFileFacesTheFrontCamera) {
     const UpChoice c = resolve_up(m, UpRequest::kAuto).value();
     const Facing facing = motion_facing(m, c.up).value();
     const PoseTrack t = pose_track(m, {}, c.up).value();
-    if (std::none_of(t.bones.begin(), t.bones.end(), [](const Bone& b) { return b.side != BodySide::kCentre; })) {
+    if (std::none_of(t.bones.begin(), t.bones.end(),
+                     [](const Bone& b) { return b.side != BodySide::kCentre; })) {
       // A parser fixture without left or right: nothing tells its front; it is not turned.
       EXPECT_EQ(c.up.turns, 0);
       EXPECT_EQ(c.facing, "the rest pose");
@@ -269,8 +276,14 @@ TEST(Facing, EveryDataFileFacesTheFrontCamera) {
       double lx = 0, rx = 0;
       std::size_t ln = 0, rn = 0;
       for (const Bone& b : t.bones) {
-        if (b.side == BodySide::kLeft) { lx += pts[b.to].x; ++ln; }
-        if (b.side == BodySide::kRight) { rx += pts[b.to].x; ++rn; }
+        if (b.side == BodySide::kLeft) {
+          lx += pts[b.to].x;
+          ++ln;
+        }
+        if (b.side == BodySide::kRight) {
+          rx += pts[b.to].x;
+          ++rn;
+        }
       }
       ASSERT_GT(ln, 0u);
       ASSERT_GT(rn, 0u);
@@ -285,8 +298,8 @@ TEST(Facing, EveryDataFileFacesTheFrontCamera) {
       EXPECT_GT(static_cast<double>(facing_front), 0.5 * static_cast<double>(t.frames))
           << facing_front << " of " << t.frames << " frames; turns " << int{c.up.turns} << ", " << c.facing;
     }
-    std::cout << row.file << ": turns " << int{c.up.turns} << ", " << c.facing << ", " << facing_front << " of "
-              << t.frames << " frames face the camera\n";
+    std::cout << row.file << ": turns " << int{c.up.turns} << ", " << c.facing << ", " << facing_front
+              << " of " << t.frames << " frames face the camera\n";
     if (row.file == "other/Boxing_Toes.bvh") {
       EXPECT_TRUE(facing.from_motion);
       EXPECT_EQ(c.up.turns, 2);  // its rest pose faces the camera, its take faces away

@@ -28,9 +28,9 @@ PoseTrack small_track(std::size_t frames, double shift) {
   t.frames = frames;
   for (std::size_t f = 0; f < frames; ++f) {
     const double x = static_cast<double>(f) * 0.123456 + shift;
-    t.points.push_back({x, 10.0, 0.0});          // root
-    t.points.push_back({x - 1.0, 0.0, 0.5});     // left foot
-    t.points.push_back({x + 1.0, 0.0, -0.5});    // right foot
+    t.points.push_back({x, 10.0, 0.0});        // root
+    t.points.push_back({x - 1.0, 0.0, 0.5});   // left foot
+    t.points.push_back({x + 1.0, 0.0, -0.5});  // right foot
   }
   t.bones = {{0, 1, BodySide::kLeft}, {0, 2, BodySide::kRight}};
   return t;
@@ -175,7 +175,8 @@ TEST(ReportHtml, OtherMethodsKeysAreLanesOfTheTimeline) {
   EXPECT_NE(html->find("<option value=\"side\">side by side</option>"), std::string::npos);
   const auto data = nlohmann::json::parse(script_json(*html, "keypose-data"));
   EXPECT_EQ(data["other_keys"],
-            nlohmann::json::parse(R"([{"method":"uniform","key_rows":[0,1,4]},{"method":"curve<x>","key_rows":[3]}])"));
+            nlohmann::json::parse(
+                R"([{"method":"uniform","key_rows":[0,1,4]},{"method":"curve<x>","key_rows":[3]}])"));
   // Without other methods: no lane but the main one, and no checkbox.
   c.player.other_keys.clear();
   html = report_html(c);
@@ -301,7 +302,8 @@ void expect_position_plot_matches(const std::string& html, const nlohmann::json&
     if (d.empty()) return out;
     const auto n = numbers_in(d[0]);
     for (std::size_t i = 0; i + 1 < n.size(); i += 2) {
-      out.emplace_back(xr[0] + (n[i] - left) / w * (xr[1] - xr[0]), yr[0] + (top + h - n[i + 1]) / h * (yr[1] - yr[0]));
+      out.emplace_back(xr[0] + (n[i] - left) / w * (xr[1] - xr[0]),
+                       yr[0] + (top + h - n[i + 1]) / h * (yr[1] - yr[0]));
     }
     return out;
   };
@@ -321,7 +323,8 @@ void expect_position_plot_matches(const std::string& html, const nlohmann::json&
   EXPECT_NEAR(sum / static_cast<double>(mean_line.size()), mean_cm, tol);
   EXPECT_NEAR(mean_line.front().first, expected["first_frame"].get<double>(), 1e-3);
   // The summary row and the embedded result agree with extract --json.
-  const auto row = matches(html, R"re(<tr><th>position error \(cm\)</th><td>mean ([0-9.]+) cm, max ([0-9.]+) cm)re");
+  const auto row =
+      matches(html, R"re(<tr><th>position error \(cm\)</th><td>mean ([0-9.]+) cm, max ([0-9.]+) cm)re");
   ASSERT_EQ(row.size(), 1u);
   EXPECT_EQ(row[0], fmt::format("{:.3f}", mean_cm));
   EXPECT_NE(html.find(fmt::format("max {:.3f} cm", max_cm)), std::string::npos);
@@ -375,7 +378,8 @@ TEST(ReportCli, CompareMethodsPlotsOneLinePerMethod) {
   const auto file = (data / "cmu/02_01.bvh").string();
   const auto dir = test::scratch_dir("report_compare");
   const auto out = (dir / "walk.html").string();
-  const auto r = test::run_cli({"report", file, "-o", out, "--compare", "cosine,uniform", "--compare-keys", "10,20,40"});
+  const auto r =
+      test::run_cli({"report", file, "-o", out, "--compare", "cosine,uniform", "--compare-keys", "10,20,40"});
   ASSERT_EQ(r.code, 0) << r.err;
   auto html = read_file(out);
   ASSERT_TRUE(html);
@@ -397,7 +401,8 @@ TEST(ReportCli, CompareIncludesTheReportsMethodAndLanesHoldTheirKeys) {
   const auto out = (dir / "walk.html").string();
   const auto main_keys = nlohmann::json::parse(test::run_cli({"extract", file, "--json"}).out)["keys"];
   const std::string k = std::to_string(main_keys.size());
-  const auto r = test::run_cli({"report", file, "-o", out, "--compare", "uniform", "--compare-keys", "10,20"});
+  const auto r =
+      test::run_cli({"report", file, "-o", out, "--compare", "uniform", "--compare-keys", "10,20"});
   ASSERT_EQ(r.code, 0) << r.err;
   auto html = read_file(out);
   ASSERT_TRUE(html);
@@ -540,8 +545,8 @@ TEST(RenderCli, OutputExtensionDecidesTheFormatOrIsRefused) {
     EXPECT_EQ(r.code, 1) << args[1];
     EXPECT_FALSE(r.err.empty());
   }
-  EXPECT_NE(test::run_cli({"render", file, "-o", (dir / "k.txt").string()}).err.find(
-                "the file name must end in .svg or .png"),
+  EXPECT_NE(test::run_cli({"render", file, "-o", (dir / "k.txt").string()})
+                .err.find("the file name must end in .svg or .png"),
             std::string::npos);
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   EXPECT_EQ(test::run_cli({"render", file, "-o", (dir / "K.SVG").string()}).code, 0);
@@ -557,7 +562,8 @@ TEST(RenderCli, OutputExtensionDecidesTheFormatOrIsRefused) {
   EXPECT_EQ(png->find("<svg"), std::string::npos);
   // Nothing but the outputs is left behind (no temporary SVG).
   std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"K.SVG", "k.png"}));
 }

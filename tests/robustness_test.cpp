@@ -106,8 +106,8 @@ std::string check(const Result<Motion>& r, std::string_view text) {
 
 // Runs every variant of one file through parse; returns the number of variants checked.
 template <typename Parse, typename Check>
-std::size_t check_variants(const std::string& name, std::string_view text, std::uint32_t seed,
-                           Parse parse, Check verdict, int& failures) {
+std::size_t check_variants(const std::string& name, std::string_view text, std::uint32_t seed, Parse parse,
+                           Check verdict, int& failures) {
   std::size_t checked = 0;
   const std::size_t header = header_end(text);
   auto one = [&](std::string_view variant, const std::string& what) {
@@ -119,7 +119,8 @@ std::size_t check_variants(const std::string& name, std::string_view text, std::
     one(text.substr(0, cut), "cut at byte " + std::to_string(cut));
   }
   for (int k = 0; k < 20; ++k) {
-    one(flipped(text, header, seed, k), "flip #" + std::to_string(k) + " (seed " + std::to_string(seed) + ")");
+    one(flipped(text, header, seed, k),
+        "flip #" + std::to_string(k) + " (seed " + std::to_string(seed) + ")");
   }
   return checked;
 }
@@ -136,9 +137,9 @@ TEST(Robustness, EveryBvhFileCutShortOrWithBytesChangedGivesAMotionOrALocatedErr
     ASSERT_TRUE(text) << text.error().located_message();
     // The intact file must read: the variants are only meaningful against a good original.
     ASSERT_TRUE(parse_bvh(*text, row.file)) << row.file;
-    checked += check_variants(row.file, *text, seed++,
-                              [&](std::string_view t) { return parse_bvh(t, row.file); },
-                              [](const Result<Motion>& r, std::string_view t) { return check(r, t); }, failures);
+    checked += check_variants(
+        row.file, *text, seed++, [&](std::string_view t) { return parse_bvh(t, row.file); },
+        [](const Result<Motion>& r, std::string_view t) { return check(r, t); }, failures);
   }
   EXPECT_EQ(failures, 0);
   EXPECT_GE(checked, rows.size() * 60);
@@ -164,7 +165,8 @@ TEST(Robustness, EveryAsfAndAmcFileCutShortOrWithBytesChangedGivesAValueOrALocat
         [](const Result<AsfSkeleton>& r, std::string_view t) {
           if (!r) return check_error(r.error(), t);
           for (std::size_t i = 0; i < r->bones.size(); ++i) {
-            if (r->bones[i].parent >= static_cast<int>(i) || r->bones[i].parent < -1) return std::string("bone parent not before child");
+            if (r->bones[i].parent >= static_cast<int>(i) || r->bones[i].parent < -1)
+              return std::string("bone parent not before child");
           }
           return std::string();
         },

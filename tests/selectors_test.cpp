@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "../src/select/segment_cost.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
-#include "../src/select/segment_cost.h"
 #include "keypose/tpose.h"
 #include "keypose/tsne.h"
 #include "test_support.h"
@@ -60,7 +60,8 @@ Analysed analysed(const std::filesystem::path& path) {
   a.motion.frame_time = full.frame_time;
   a.motion.format = full.format;
   a.motion.frames = full.frames - first;
-  a.motion.values.assign(full.values.begin() + static_cast<std::ptrdiff_t>(first * full.channels()), full.values.end());
+  a.motion.values.assign(full.values.begin() + static_cast<std::ptrdiff_t>(first * full.channels()),
+                         full.values.end());
   std::vector<std::size_t> rows(a.motion.frames);
   for (std::size_t r = 0; r < rows.size(); ++r) rows[r] = r;
   auto f = extract_features(a.motion, rows);
@@ -199,7 +200,8 @@ TEST(Tsne, SeparatesTwoBlobsExactAndBarnesHut) {
   std::mt19937_64 rng(4);
   std::vector<double> pts;
   for (std::size_t i = 0; i < 120; ++i) {
-    for (std::size_t d = 0; d < 5; ++d) pts.push_back((i < 60 ? 0.0 : 50.0) + static_cast<double>(rng() % 1000) / 1000.0);
+    for (std::size_t d = 0; d < 5; ++d)
+      pts.push_back((i < 60 ? 0.0 : 50.0) + static_cast<double>(rng() % 1000) / 1000.0);
   }
   for (std::size_t exact_max : {std::size_t{1000}, std::size_t{0}}) {
     TsneOptions o;
@@ -253,7 +255,8 @@ TEST(Selectors, KeyBudgetCheck) {
   ASSERT_FALSE(low.has_value());
   EXPECT_EQ(low.error().code, ErrorCode::kInvalidArgument);
   EXPECT_EQ(low.error().message, "key count must be between 2 and the 10 analysed frames, got 1");
-  EXPECT_EQ(check_key_budget(10, 11).error().message, "key count must be between 2 and the 10 analysed frames, got 11");
+  EXPECT_EQ(check_key_budget(10, 11).error().message,
+            "key count must be between 2 and the 10 analysed frames, got 11");
   EXPECT_TRUE(check_key_budget(2, 2).has_value());
   EXPECT_TRUE(check_key_budget(10, 10).has_value());
   EXPECT_TRUE(check_frame_count(2).has_value());
@@ -310,7 +313,8 @@ TEST(SelectorsRealData, OptimalIsNeverWorseOnE) {
         auto s = info.select(input, count, SelectorOptions{});
         ASSERT_TRUE(s.has_value()) << info.name;
         if (s->keys.size() != count) continue;  // cosine may miss an exact count
-        EXPECT_LE(e_opt, linear_E(a.motion, s->keys) * (1 + 1e-9) + 1e-9) << file << " " << info.name << " " << count;
+        EXPECT_LE(e_opt, linear_E(a.motion, s->keys) * (1 + 1e-9) + 1e-9)
+            << file << " " << info.name << " " << count;
       }
     }
   }

@@ -5,11 +5,11 @@
 // CLI's terminal progress (src/cli/progress.h: render, report, batch). Hand-made
 // inputs whose answers are worked out in the comments. The private headers are included by path.
 
-#include "../src/select/greedy_removal.h"
-#include "keypose/io.h"
 #include "../src/core/text.h"
 #include "../src/select/distance.h"
+#include "../src/select/greedy_removal.h"
 #include "../src/select/lloyd.h"
+#include "keypose/io.h"
 
 #include <gtest/gtest.h>
 
@@ -41,7 +41,8 @@ TEST(GreedyRemoval, KeepsTheFramesOffTheChordUntilTheCount) {
   const ChordCost cost{{0, 1, 2, 3, 2, 1, 0, 4, 2, 0}};
   // Frames 1, 2, 4, 8, and 5 once 4 is gone (it then lies on the chord 3..6), cost nothing and go
   // first; 3 (3 above the chord 0..6), 6 (3.25 under the chord 3..7) and 7 (4) stay.
-  auto keys = detail::greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 5; });
+  auto keys =
+      detail::greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 5; });
   EXPECT_EQ(keys, (std::vector<std::size_t>{0, 3, 6, 7, 9}));
   // One more: 3 (cost 3) goes before 6 (3.25) and 7 (4).
   keys = detail::greedy_remove_keys(cost.y.size(), cost, [](double, std::size_t left) { return left <= 4; });
@@ -77,8 +78,9 @@ TEST(GreedyRemoval, EndsAreAlwaysKept) {
   EXPECT_TRUE(detail::greedy_remove_keys(0, zero, never).empty());
   // Stop at once: nothing removed.
   const auto inf = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(detail::greedy_remove_keys(4, [&](std::size_t, std::size_t, std::size_t) { return inf; },
-                               [&](double c, std::size_t) { return c == inf; }),
+  EXPECT_EQ(detail::greedy_remove_keys(
+                4, [&](std::size_t, std::size_t, std::size_t) { return inf; },
+                [&](double c, std::size_t) { return c == inf; }),
             (std::vector<std::size_t>{0, 1, 2, 3}));
 }
 

@@ -117,7 +117,8 @@ TEST(SyntheticFramesData, ExtractionSkipsThemAllAndKeepsThemOnRequest) {
   ASSERT_TRUE(original && skipped);
   EXPECT_EQ(skipped->skipped_frames, (std::vector<std::size_t>{0, 1}));
   EXPECT_EQ(skipped->first_frame, 2u);
-  EXPECT_EQ(skipped->leading_synthetic, (std::vector<SyntheticFrame>{{0, Kind::kTpose}, {1, Kind::kAllZero}}));
+  EXPECT_EQ(skipped->leading_synthetic,
+            (std::vector<SyntheticFrame>{{0, Kind::kTpose}, {1, Kind::kAllZero}}));
   std::vector<std::size_t> shifted = original->file_keys();
   for (std::size_t& k : shifted) ++k;
   EXPECT_EQ(skipped->file_keys(), shifted);

@@ -29,12 +29,12 @@ inline std::optional<std::filesystem::path> data_dir() {
 }
 
 /// Skips the test with a clear message when the real data is not there.
-#define KEYPOSE_REQUIRE_DATA(var)                                                          \
-  const auto var##_opt = ::keypose::test::data_dir();                                      \
-  if (!var##_opt) {                                                                        \
-    GTEST_SKIP() << "real data folder not found (set KEYPOSE_DATA_DIR or check out "       \
-                    "../shared/data beside the repository)";                               \
-  }                                                                                        \
+#define KEYPOSE_REQUIRE_DATA(var)                                                    \
+  const auto var##_opt = ::keypose::test::data_dir();                                \
+  if (!var##_opt) {                                                                  \
+    GTEST_SKIP() << "real data folder not found (set KEYPOSE_DATA_DIR or check out " \
+                    "../shared/data beside the repository)";                         \
+  }                                                                                  \
   const std::filesystem::path var = *var##_opt
 
 /// One row of ../shared/data/manifest.tsv. Numeric fields are nullopt where the manifest has "".
@@ -63,8 +63,8 @@ inline std::vector<ManifestRow> read_manifest(const std::filesystem::path& dir) 
     std::string cell;
     while (std::getline(ss, cell, '\t')) cells.push_back(cell);
     if (cells.size() < 7) continue;
-    rows.push_back({cells[0], cells[1], number(cells[2]), cells[3], number(cells[4]),
-                    number(cells[5]), cells[6]});
+    rows.push_back(
+        {cells[0], cells[1], number(cells[2]), cells[3], number(cells[4]), number(cells[5]), cells[6]});
   }
   return rows;
 }
@@ -115,10 +115,19 @@ inline Motion chain_skeleton(int chain) {
   m.frame_time = 1.0 / 120.0;
   using C = ChannelType;
   m.skeleton.joints.push_back(
-      {"root", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}});
+      {"root",
+       -1,
+       {},
+       {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation},
+       0,
+       {}});
   for (int j = 0; j < chain; ++j) {
-    m.skeleton.joints.push_back({"j" + std::to_string(j), j, {0, 10, 0}, {C::kZrotation, C::kXrotation, C::kYrotation},
-                                 6 + 3 * static_cast<std::size_t>(j), {}});
+    m.skeleton.joints.push_back({"j" + std::to_string(j),
+                                 j,
+                                 {0, 10, 0},
+                                 {C::kZrotation, C::kXrotation, C::kYrotation},
+                                 6 + 3 * static_cast<std::size_t>(j),
+                                 {}});
   }
   m.skeleton.joints.back().end_sites.push_back({0, 5, 0});
   return m;

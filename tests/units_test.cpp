@@ -34,7 +34,12 @@ Motion person(double cm_per_unit, bool z_up = false) {
     return static_cast<int>(m.skeleton.joints.size() - 1);
   };
   m.skeleton.joints.push_back(
-      {"Hips", -1, {}, {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation}, 0, {}});
+      {"Hips",
+       -1,
+       {},
+       {C::kXposition, C::kYposition, C::kZposition, C::kZrotation, C::kXrotation, C::kYrotation},
+       0,
+       {}});
   for (int side : {1, -1}) {
     const std::string s = side > 0 ? "Left" : "Right";
     const int up_leg = add(s + "UpLeg", 0, v(9 * side, -5, 0));
@@ -118,7 +123,8 @@ TEST(Units, RestPoseThatDoesNotStandIsMeasuredOnPosedFrames) {
   for (std::size_t f = 0; f < m.frames; ++f) {
     for (const Joint& j : standing.skeleton.joints) {
       const double lift = static_cast<double>(f);  // the figure rises; its height does not change
-      m.values.insert(m.values.end(), {j.offset.x, j.offset.y + (j.parent < 0 ? lift : 0), j.offset.z, 0, 0, 0});
+      m.values.insert(m.values.end(),
+                      {j.offset.x, j.offset.y + (j.parent < 0 ? lift : 0), j.offset.z, 0, 0, 0});
     }
   }
   const FigureHeight h = figure_height(m).value();
@@ -188,7 +194,8 @@ TEST(Units, NothingToMeasureFallsBackToTheCmuUnitWithAWarning) {
 
 TEST(Units, UnitLineSaysUnitSourceAndReason) {
   const UnitChoice u = detect_unit(person(2.54)).value();
-  EXPECT_EQ(unit_line(u).rfind("1 unit = 2.54 cm (source: rest-height, the figure is 68.9", 0), 0u) << unit_line(u);
+  EXPECT_EQ(unit_line(u).rfind("1 unit = 2.54 cm (source: rest-height, the figure is 68.9", 0), 0u)
+      << unit_line(u);
 }
 
 // The expected unit of every shared data file: cm per unit and source.
@@ -202,7 +209,8 @@ Expected expected_for(const std::string& file) {
   const auto starts = [&](const char* p) { return file.rfind(p, 0) == 0; };
   if (starts("cmu/") || starts("cmu-variants/max/") || starts("cmu-variants/amc2bvh/"))
     return {kCmuUnitCm, UnitSource::kCmuStructure, true};
-  if (starts("cmu-variants/daz/") || file == "other/pirouette.bvh") return {1.0, UnitSource::kCmuStructure, true};
+  if (starts("cmu-variants/daz/") || file == "other/pirouette.bvh")
+    return {1.0, UnitSource::kCmuStructure, true};
   if (starts("cmu-asf/")) return {2.54 / 0.45, UnitSource::kAsfUnits, true};
   static const std::map<std::string, Expected> others = {
       {"other/Boxing_Toes.bvh", {1.0, UnitSource::kRestHeight, true}},
@@ -241,11 +249,16 @@ TEST(UnitsData, EverySharedFileGetsItsUnit) {
 TEST(UnitsData, CmuJointSetsAreRecognisedAndNothingElse) {
   KEYPOSE_REQUIRE_DATA(dir);
   const std::map<std::string, CmuSkeleton> kinds = {
-      {"cmu/02_01.bvh", CmuSkeleton::kMotionBuilder},        {"cmu/12_01.bvh", CmuSkeleton::kMotionBuilder},
-      {"cmu-variants/max/94_01.bvh", CmuSkeleton::kMax},     {"cmu-variants/amc2bvh/16_01.bvh", CmuSkeleton::kAmc},
-      {"cmu-asf/02_01.amc", CmuSkeleton::kAmc},              {"cmu-variants/daz/10_01.bvh", CmuSkeleton::kDaz},
-      {"other/pirouette.bvh", CmuSkeleton::kDaz},            {"other/bvh_test1.bvh", CmuSkeleton::kNone},
-      {"other/Boxing_Toes.bvh", CmuSkeleton::kNone},         {"other/dataset-1_walk_normal_001.bvh", CmuSkeleton::kNone},
+      {"cmu/02_01.bvh", CmuSkeleton::kMotionBuilder},
+      {"cmu/12_01.bvh", CmuSkeleton::kMotionBuilder},
+      {"cmu-variants/max/94_01.bvh", CmuSkeleton::kMax},
+      {"cmu-variants/amc2bvh/16_01.bvh", CmuSkeleton::kAmc},
+      {"cmu-asf/02_01.amc", CmuSkeleton::kAmc},
+      {"cmu-variants/daz/10_01.bvh", CmuSkeleton::kDaz},
+      {"other/pirouette.bvh", CmuSkeleton::kDaz},
+      {"other/bvh_test1.bvh", CmuSkeleton::kNone},
+      {"other/Boxing_Toes.bvh", CmuSkeleton::kNone},
+      {"other/dataset-1_walk_normal_001.bvh", CmuSkeleton::kNone},
   };
   for (const auto& [file, kind] : kinds) {
     auto loaded = load_motion(dir / file);
@@ -282,8 +295,12 @@ TEST(UnitsData, HeightsOfTheSharedFiles) {
   KEYPOSE_REQUIRE_DATA(dir);
   // cm, from the rest pose (the Bandai walk: its posed frames), to 0.1 cm.
   const std::map<std::string, double> heights = {
-      {"cmu/02_01.bvh", 142.3},      {"cmu-variants/max/94_01.bvh", 127.8}, {"cmu-variants/daz/10_01.bvh", 152.7},
-      {"other/pirouette.bvh", 152.7}, {"other/Boxing_Toes.bvh", 173.3},      {"other/bvh_test2.bvh", 182.35},
+      {"cmu/02_01.bvh", 142.3},
+      {"cmu-variants/max/94_01.bvh", 127.8},
+      {"cmu-variants/daz/10_01.bvh", 152.7},
+      {"other/pirouette.bvh", 152.7},
+      {"other/Boxing_Toes.bvh", 173.3},
+      {"other/bvh_test2.bvh", 182.35},
       {"other/bvh_test1.bvh", 162.6},
   };
   for (const auto& [file, cm] : heights) {

@@ -27,7 +27,7 @@ inline constexpr double kCmuAmcFps = 120.0;
 
 /// Limits that keep hostile input from exhausting memory or time.
 struct AsfReadOptions {
-  std::size_t max_bones = 4096;                       ///< more bones are kLimit (CMU: 30)
+  std::size_t max_bones = 4096;                        ///< more bones are kLimit (CMU: 30)
   std::size_t max_file_bytes = std::size_t{64} << 20;  ///< larger ASF files are kLimit (64 MiB)
   std::size_t max_name_bytes = 1024;  ///< longer bone names and `:name`s are kLimit (CMU: < 16)
 };
@@ -39,8 +39,8 @@ using AxisOrder = std::array<int, 3>;  ///< axis indices 0 (x), 1 (y), 2 (z)
 /// One ASF bone (a `begin ... end` block of :bonedata).
 struct AsfBone {
   std::string name;
-  int parent = -1;  ///< index into AsfSkeleton::bones; -1 means the bone hangs from the root
-  Vec3 direction;   ///< unit direction of the bone at rest, world frame (normalized on reading)
+  int parent = -1;      ///< index into AsfSkeleton::bones; -1 means the bone hangs from the root
+  Vec3 direction;       ///< unit direction of the bone at rest, world frame (normalized on reading)
   double length = 0.0;  ///< skeleton units, as written (see AsfSkeleton::length_unit)
   std::array<double, 3> axis_deg{};  ///< `axis` angles in degrees, in the order of axis_order
   AxisOrder axis_order{0, 1, 2};     ///< order of the `axis` angles ("XYZ")
@@ -55,16 +55,16 @@ struct AsfBone {
 /// An ASF skeleton. Bones are stored parent before child in depth-first :hierarchy order
 /// (children in the order the hierarchy lists them), so they map one to one onto Motion joints.
 struct AsfSkeleton {
-  std::string name;          ///< `:name`, empty if absent
-  double mass_unit = 1.0;    ///< `:units mass`
+  std::string name;        ///< `:name`, empty if absent
+  double mass_unit = 1.0;  ///< `:units mass`
   /// `:units length`: lengths and positions are in units of 1/length_unit inch (CMU: 0.45, so one
   /// unit is 2.54 / 0.45 cm = 0.0564 m). Values are kept as written, not rescaled.
   double length_unit = 1.0;
   bool angles_in_degrees = true;  ///< `:units angle deg|rad`; stored angles here are degrees
   /// `:root order`: the AMC root values in file order, 0..2 = TX TY TZ, 3..5 = RX RY RZ.
   std::vector<int> root_order{0, 1, 2, 3, 4, 5};
-  AxisOrder root_axis_order{0, 1, 2};     ///< `:root axis`, order of orientation and root rotation
-  Vec3 root_position;                     ///< `:root position`, skeleton units
+  AxisOrder root_axis_order{0, 1, 2};            ///< `:root axis`, order of orientation and root rotation
+  Vec3 root_position;                            ///< `:root position`, skeleton units
   std::array<double, 3> root_orientation_deg{};  ///< `:root orientation`, degrees
   std::vector<AsfBone> bones;
   std::vector<Error> warnings;  ///< accepted but worth knowing (unknown sections or keys), located
@@ -83,7 +83,7 @@ Result<AsfSkeleton> read_asf(const std::filesystem::path& path, const AsfReadOpt
 
 /// Limits for reading AMC.
 struct AmcReadOptions {
-  std::size_t max_frames = 10'000'000;                 ///< more frames are kLimit (23 h at 120 fps)
+  std::size_t max_frames = 10'000'000;                ///< more frames are kLimit (23 h at 120 fps)
   std::size_t max_file_bytes = std::size_t{4} << 30;  ///< larger files are kLimit (4 GiB)
 };
 
@@ -91,17 +91,17 @@ struct AmcReadOptions {
 /// values in the bone order of the skeleton it was read against (not the order of the lines).
 struct AmcMotion {
   std::size_t frames = 0;
-  std::size_t width = 0;            ///< values per frame, AsfSkeleton::amc_width()
-  std::uint64_t first_frame = 1;    ///< number of the first frame in the file (CMU: 1)
-  bool angles_in_degrees = true;    ///< `:DEGREES` / `:RADIANS`; the ASF's unit if neither
-  std::vector<double> values;       ///< frames * width, angles in the file's unit
-  std::vector<Error> warnings;      ///< accepted but worth knowing, located
+  std::size_t width = 0;          ///< values per frame, AsfSkeleton::amc_width()
+  std::uint64_t first_frame = 1;  ///< number of the first frame in the file (CMU: 1)
+  bool angles_in_degrees = true;  ///< `:DEGREES` / `:RADIANS`; the ASF's unit if neither
+  std::vector<double> values;     ///< frames * width, angles in the file's unit
+  std::vector<Error> warnings;    ///< accepted but worth knowing, located
 };
 
 /// Parses AMC text against its skeleton. Every frame must give each bone with dof exactly once,
 /// frames numbered consecutively. file_name is only used in error messages.
-Result<AmcMotion> parse_amc(std::string_view text, std::string_view file_name,
-                            const AsfSkeleton& skeleton, const AmcReadOptions& options = {});
+Result<AmcMotion> parse_amc(std::string_view text, std::string_view file_name, const AsfSkeleton& skeleton,
+                            const AmcReadOptions& options = {});
 /// Reads and parses an AMC file.
 Result<AmcMotion> read_amc(const std::filesystem::path& path, const AsfSkeleton& skeleton,
                            const AmcReadOptions& options = {});
@@ -116,8 +116,8 @@ Result<AmcMotion> read_amc(const std::filesystem::path& path, const AsfSkeleton&
 Result<Motion> amc_to_motion(const AsfSkeleton& skeleton, const AmcMotion& amc, double fps = kCmuAmcFps);
 
 /// Reads an ASF and an AMC and builds their Motion (fps as in amc_to_motion).
-Result<Motion> read_asf_amc(const std::filesystem::path& asf_path,
-                            const std::filesystem::path& amc_path, double fps = kCmuAmcFps);
+Result<Motion> read_asf_amc(const std::filesystem::path& asf_path, const std::filesystem::path& amc_path,
+                            double fps = kCmuAmcFps);
 
 /// The ASF files to try for an AMC when none is given, best first: the subject's skeleton beside
 /// it ("dir/02_01.amc" -> "dir/02.asf"), then the same stem ("dir/walk.amc" -> "dir/walk.asf").

@@ -14,9 +14,9 @@ namespace keypose {
 
 /// Limits that keep hostile input from exhausting memory or time.
 struct BvhReadOptions {
-  std::size_t max_depth = 1024;                  ///< joints nested deeper are kLimit (real: < 64)
+  std::size_t max_depth = 1024;                       ///< joints nested deeper are kLimit (real: < 64)
   std::size_t max_file_bytes = std::size_t{4} << 30;  ///< larger files are kLimit (4 GiB)
-  std::size_t max_name_bytes = 1024;  ///< longer ROOT/JOINT names are kLimit (real: < 64)
+  std::size_t max_name_bytes = 1024;                  ///< longer ROOT/JOINT names are kLimit (real: < 64)
   /// Whole frames after the Frames: count (Boxing_Toes.bvh has one) are ignored with a warning
   /// when true, and are a kFrameCount error when false. A partial surplus is always an error.
   bool allow_surplus_frames = true;

@@ -30,7 +30,7 @@ struct CompareOptions {
 /// One method's row.
 struct CompareRow {
   std::string method;
-  KeySelection selection;            ///< keys are analysed rows
+  KeySelection selection;  ///< keys are analysed rows
   std::vector<std::size_t> file_keys;
   double compression_ratio_pct = 0;
   double paper_E = 0;
@@ -38,17 +38,17 @@ struct CompareRow {
   PositionError position;            ///< with angles; frames are analysed rows
   std::size_t worst_file_frame = 0;  ///< position.worst.frame as a file frame
   double select_ms = 0;
-  double time_ms = 0;                ///< the whole extraction of the row
+  double time_ms = 0;  ///< the whole extraction of the row
 };
 
 struct Comparison {
   std::string source_file;
-  std::size_t keys = 0;       ///< the budget of every row
-  bool keys_given = false;    ///< CompareOptions::keys was set
-  double alpha = 0.95;        ///< the cosine threshold that set the budget when not given
+  std::size_t keys = 0;     ///< the budget of every row
+  bool keys_given = false;  ///< CompareOptions::keys was set
+  double alpha = 0.95;      ///< the cosine threshold that set the budget when not given
   ReconstructOptions reconstruct;
   UnitChoice unit;
-  std::size_t frames = 0;          ///< analysed frames
+  std::size_t frames = 0;  ///< analysed frames
   std::size_t frames_in_file = 0;
   std::vector<CompareRow> rows;
 };

@@ -44,10 +44,9 @@ template <typename T>
 using Result = std::expected<T, Error>;
 
 /// Builds an unexpected Error in one expression: `return fail(ErrorCode::kIo, path, 0, 0, "...")`.
-inline std::unexpected<Error> fail(ErrorCode code, std::string file, std::uint32_t line,
-                                   std::uint32_t column, std::string message) {
-  return std::unexpected<Error>(
-      Error{code, std::move(file), line, column, std::move(message)});
+inline std::unexpected<Error> fail(ErrorCode code, std::string file, std::uint32_t line, std::uint32_t column,
+                                   std::string message) {
+  return std::unexpected<Error>(Error{code, std::move(file), line, column, std::move(message)});
 }
 
 }  // namespace keypose

@@ -34,9 +34,9 @@ struct FeatureOptions {
 
 /// Which column of the motion a feature dimension is.
 struct FeatureColumn {
-  std::size_t joint = 0;           ///< index into skeleton.joints
+  std::size_t joint = 0;  ///< index into skeleton.joints
   ChannelType channel = ChannelType::kXrotation;
-  std::size_t motion_column = 0;   ///< column in Motion::values
+  std::size_t motion_column = 0;  ///< column in Motion::values
 };
 
 /// frames x dims, row-major.

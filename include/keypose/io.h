@@ -25,7 +25,8 @@ Result<std::string> read_file(const std::filesystem::path& path,
 
 /// Reads an open descriptor (a pipe, standard input) to its end. name is used in messages.
 /// kIo on a read error; kLimit once more than max_bytes arrive (reading stops there).
-Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_bytes = kStandardInputMaxBytes);
+Result<std::string> read_stream(int fd, std::string_view name,
+                                std::size_t max_bytes = kStandardInputMaxBytes);
 
 /// Writes content to path (docs/cli.md, "Conventions"):
 /// - a regular file or a new path: atomically, a temporary file beside the target written,

@@ -144,8 +144,8 @@ Result<std::vector<Vec3>> world_positions(const Motion& motion);
 /// Frames [first, first + count) only, into out (size count * P), e.g. for a thread's chunk.
 /// scratch is resized to the joint count. kInvalidArgument when the motion fails check_motion,
 /// first + count > motion.frames or out.size() != count * P.
-Result<void> world_positions(const Motion& motion, std::size_t first, std::size_t count,
-                             std::span<Vec3> out, std::vector<Mat3>& scratch);
+Result<void> world_positions(const Motion& motion, std::size_t first, std::size_t count, std::span<Vec3> out,
+                             std::vector<Mat3>& scratch);
 
 /// Local joint rotations of every frame, flat: out[f * J + j] = joint_rotation(joint j, frame f),
 /// J = joint count; out is resized to frames * J. Joints without rotation channels get identity.

@@ -24,7 +24,14 @@ struct Vec3 {
 };
 
 /// One of the six BVH channel kinds. Rotations are in degrees.
-enum class ChannelType : std::uint8_t { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
+enum class ChannelType : std::uint8_t {
+  kXposition,
+  kYposition,
+  kZposition,
+  kXrotation,
+  kYrotation,
+  kZrotation
+};
 
 /// "Xposition" ... "Zrotation".
 const char* channel_name(ChannelType type) noexcept;
@@ -65,8 +72,8 @@ const char* source_format_name(SourceFormat f) noexcept;  ///< "bvh", "asf/amc",
 /// rotations, skeleton units for positions), values exactly as read.
 struct Motion {
   Skeleton skeleton;
-  double frame_time = 0.0;   ///< seconds per frame
-  std::size_t frames = 0;    ///< number of frames (rows)
+  double frame_time = 0.0;     ///< seconds per frame
+  std::size_t frames = 0;      ///< number of frames (rows)
   std::vector<double> values;  ///< frames * skeleton.channel_count() values
   SourceFormat format = SourceFormat::kUnknown;
   /// What the reader accepted but a user should know (e.g. surplus frames it ignored), located.

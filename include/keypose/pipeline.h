@@ -51,12 +51,12 @@ struct MeasureOptions {
 
 /// Everything extract_keys needs to know. Defaults are the paper's method.
 struct ExtractOptions {
-  FeatureOptions features;        ///< which joints and channels make the feature vector
-  bool keep_tpose = false;        ///< analyse the leading synthetic frames too (tpose.h)
-  std::string method = "cosine";  ///< a selector name from selectors() (selectors.h)
-  KeyBudget budget;               ///< how many keys
-  SelectorOptions selector;       ///< each selector's own controls (alpha, seed, objective, ...)
-  ReconstructOptions reconstruct; ///< how the frames between keys are rebuilt
+  FeatureOptions features;         ///< which joints and channels make the feature vector
+  bool keep_tpose = false;         ///< analyse the leading synthetic frames too (tpose.h)
+  std::string method = "cosine";   ///< a selector name from selectors() (selectors.h)
+  KeyBudget budget;                ///< how many keys
+  SelectorOptions selector;        ///< each selector's own controls (alpha, seed, objective, ...)
+  ReconstructOptions reconstruct;  ///< how the frames between keys are rebuilt
   /// Centimetres per skeleton unit. unit.user_cm_per_unit set: that; else detect_unit (units.h)
   /// on the whole motion, with the ASF's `:units length` when the motion came from an ASF/AMC pair
   /// (extract_keys on a LoadedMotion fills it in).
@@ -77,25 +77,25 @@ struct StageTimes {
 /// The result of extract_keys. Rows, keys and frames of `analysed` are analysed-frame indices;
 /// the file frame of analysed row r is r + first_frame (file_frame()).
 struct Extraction {
-  std::string source_file;                 ///< the file as its caller named it (empty: not from a file)
-  Motion analysed;                         ///< the analysed frames (leading synthetic frames dropped unless kept)
-  std::vector<std::size_t> skipped_frames; ///< file frames not analysed, ascending
+  std::string source_file;  ///< the file as its caller named it (empty: not from a file)
+  Motion analysed;          ///< the analysed frames (leading synthetic frames dropped unless kept)
+  std::vector<std::size_t> skipped_frames;  ///< file frames not analysed, ascending
   /// The file's leading synthetic frames (tpose.h), found even when keep_tpose keeps them.
   std::vector<SyntheticFrame> leading_synthetic;
-  std::size_t first_frame = 0;             ///< file frame = analysed row + first_frame
-  std::size_t frames_in_file = 0;          ///< frames of the input motion
-  UnitChoice unit;                         ///< centimetres per skeleton unit, and why (units.h)
-  FeatureMatrix features;                  ///< analysed.frames rows
-  KeySelection selection;                  ///< keys are analysed rows
-  Motion reconstructed;                    ///< analysed.frames frames rebuilt from the keys
-  ReconstructOptions reconstruct;          ///< how it was rebuilt
-  double paper_E = 0;    ///< E over all channels of the analysed frames (metrics.h paper_error)
-  double feature_E = 0;  ///< E over the feature dims only (metrics.h feature_error)
+  std::size_t first_frame = 0;     ///< file frame = analysed row + first_frame
+  std::size_t frames_in_file = 0;  ///< frames of the input motion
+  UnitChoice unit;                 ///< centimetres per skeleton unit, and why (units.h)
+  FeatureMatrix features;          ///< analysed.frames rows
+  KeySelection selection;          ///< keys are analysed rows
+  Motion reconstructed;            ///< analysed.frames frames rebuilt from the keys
+  ReconstructOptions reconstruct;  ///< how it was rebuilt
+  double paper_E = 0;              ///< E over all channels of the analysed frames (metrics.h paper_error)
+  double feature_E = 0;            ///< E over the feature dims only (metrics.h feature_error)
   /// The position error of reconstructed against analysed in unit.cm_per_unit centimetres
   /// (frames of it are analysed rows), with the angles when MeasureOptions::angles; unset when
   /// MeasureOptions::position is false.
   std::optional<PositionError> position;
-  bool angles_measured = false;            ///< position holds the angular error too
+  bool angles_measured = false;  ///< position holds the angular error too
   StageTimes timing;
 
   /// keys / analysed frames x 100 (the paper's compression ratio), percent.

@@ -1,8 +1,9 @@
 #pragma once
 // Error where it shows: joint positions after forward kinematics, in centimetres, and the
 // angular error of every joint. (Error budgets, the fewest keys that keep it under a bound, are a
-// KeyBudget of ExtractOptions, pipeline.h.) The paper's E (keypose/metrics.h) sums squared degrees and skeleton units over
-// channels, which an animator cannot read; this is the measure of ACL and of production tools.
+// KeyBudget of ExtractOptions, pipeline.h.) The paper's E (keypose/metrics.h) sums squared degrees and
+// skeleton units over channels, which an animator cannot read; this is the measure of ACL and of production
+// tools.
 
 #include <cstddef>
 #include <span>
@@ -29,8 +30,8 @@ struct PositionErrorOptions {
 
 /// Where the largest position error happened.
 struct WorstPoint {
-  std::size_t frame = 0;   ///< frame index of the motions compared (0-based)
-  std::size_t joint = 0;   ///< index into skeleton.joints
+  std::size_t frame = 0;  ///< frame index of the motions compared (0-based)
+  std::size_t joint = 0;  ///< index into skeleton.joints
   std::string joint_name;
   double cm = 0.0;
 };
@@ -41,15 +42,15 @@ struct PositionError {
   double mean_cm = 0.0;  ///< mean over frames x joints of the distance
   double rms_cm = 0.0;   ///< root mean square of the same distances
   double max_cm = 0.0;
-  double p95_cm = 0.0;   ///< 95th percentile (nearest rank)
+  double p95_cm = 0.0;  ///< 95th percentile (nearest rank)
   WorstPoint worst;
-  std::vector<double> frame_mean_cm;  ///< per frame: mean over joints
-  std::vector<double> frame_max_cm;   ///< per frame: max over joints
-  std::vector<double> joint_mean_cm;  ///< per joint (skeleton order): mean over frames
-  std::vector<double> joint_max_cm;   ///< per joint: max over frames
-  std::vector<double> joint_mean_deg; ///< per joint: mean angle between the local rotations
-  std::vector<double> joint_max_deg;  ///< per joint: max of that angle
-  double angle_mean_deg = 0.0;        ///< mean over frames x joints (joints with rotations)
+  std::vector<double> frame_mean_cm;   ///< per frame: mean over joints
+  std::vector<double> frame_max_cm;    ///< per frame: max over joints
+  std::vector<double> joint_mean_cm;   ///< per joint (skeleton order): mean over frames
+  std::vector<double> joint_max_cm;    ///< per joint: max over frames
+  std::vector<double> joint_mean_deg;  ///< per joint: mean angle between the local rotations
+  std::vector<double> joint_max_deg;   ///< per joint: max of that angle
+  double angle_mean_deg = 0.0;         ///< mean over frames x joints (joints with rotations)
   double angle_max_deg = 0.0;
 };
 

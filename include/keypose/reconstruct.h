@@ -39,7 +39,8 @@ struct ReconstructOptions {
 /// The argument check of every function that takes key frames of a motion of `frames` frames:
 /// kInvalidArgument, the message naming `name`, unless keys is not empty, strictly ascending (no
 /// duplicate), every key < frames, the first key 0 and the last frames - 1.
-Result<void> check_keys(std::span<const std::size_t> keys, std::size_t frames, std::string_view name = "keys");
+Result<void> check_keys(std::span<const std::size_t> keys, std::size_t frames,
+                        std::string_view name = "keys");
 
 /// Cubic tangents, per frame (multiply by frames per second for per-second ones): central
 /// differences (x[f+1] - x[f-1]) / 2, one-sided at the first and last frame (x[1] - x[0],

@@ -70,11 +70,11 @@ std::uint8_t facing_turns(const Skeleton& skeleton, UpAxis up);
 
 /// How a motion is turned to face the front camera (motion_facing).
 struct Facing {
-  std::uint8_t turns = 0;           ///< quarter turns to draw with (UpAxis::turns)
-  std::uint8_t rest_turns = 0;      ///< what the rest pose alone gives (facing_turns)
-  bool from_motion = false;         ///< true: the frames decided; false: the rest pose did
-  std::size_t frames_counted = 0;   ///< sampled frames whose limb roots lie apart horizontally
-  double agreement = 0.0;           ///< length of the mean unit heading, 0 (all ways) .. 1 (one way)
+  std::uint8_t turns = 0;          ///< quarter turns to draw with (UpAxis::turns)
+  std::uint8_t rest_turns = 0;     ///< what the rest pose alone gives (facing_turns)
+  bool from_motion = false;        ///< true: the frames decided; false: the rest pose did
+  std::size_t frames_counted = 0;  ///< sampled frames whose limb roots lie apart horizontally
+  double agreement = 0.0;          ///< length of the mean unit heading, 0 (all ways) .. 1 (one way)
 };
 
 /// Frames of a motion looked at by motion_facing (evenly spaced, the first and the last included).
@@ -115,10 +115,10 @@ struct UpChoice {
 /// (Left/Right, L/R, l/r prefixes; _L/_R, _l/_r, .L/.R suffixes) lie farthest apart, summed over
 /// the pairs (none without pairs); (2) up is the remaining axis along which the rest pose is
 /// tallest, which must beat the next by kUpAxisMinRatio and be at least kUpMinShareOfWidest of
-/// the widest extent (a figure lying flat is not decided by its feet); (3) the sign points from the root to the
-/// first joint named *head* (any case), else to the farthest End Site of the body's centre line,
-/// which must be at least kUpSignMinShare of the height away. When (2) fails the choice is +Y
-/// with a warning; when (3) fails, the positive axis with a warning.
+/// the widest extent (a figure lying flat is not decided by its feet); (3) the sign points from the root to
+/// the first joint named *head* (any case), else to the farthest End Site of the body's centre line, which
+/// must be at least kUpSignMinShare of the height away. When (2) fails the choice is +Y with a warning; when
+/// (3) fails, the positive axis with a warning.
 UpChoice detect_up_axis(const Skeleton& skeleton);
 inline constexpr double kUpAxisMinRatio = 1.5;
 inline constexpr double kUpMinShareOfWidest = 0.5;
@@ -232,7 +232,7 @@ struct PlotOptions {
 
 /// A further line of a LinePlot, over the same x.
 struct LineSeries {
-  std::string name;    ///< legend text; also data-series="name" on its path
+  std::string name;  ///< legend text; also data-series="name" on its path
   std::vector<double> y;
   std::string colour;  ///< CSS colour; empty: the next of a fixed palette
 };
@@ -244,14 +244,14 @@ struct LinePlot {
   std::string title;
   std::string x_label;
   std::string y_label;
-  std::vector<double> x;          ///< same size as y; non-finite y values break the line
+  std::vector<double> x;  ///< same size as y; non-finite y values break the line
   std::vector<double> y;
   std::vector<double> markers_x;  ///< drawn as thin vertical lines with class "key-mark"
   std::optional<double> threshold;
-  std::string threshold_label;    ///< e.g. "alpha = 0.95"
-  std::string name;               ///< legend text of y; a legend is drawn when any line is named
-  std::vector<LineSeries> more;   ///< further lines over x (non-finite values break them too)
-  bool y_from_zero = false;       ///< start the y axis at 0 (errors, so heights compare)
+  std::string threshold_label;   ///< e.g. "alpha = 0.95"
+  std::string name;              ///< legend text of y; a legend is drawn when any line is named
+  std::vector<LineSeries> more;  ///< further lines over x (non-finite values break them too)
+  bool y_from_zero = false;      ///< start the y axis at 0 (errors, so heights compare)
 };
 
 /// SVG of a line plot with axes, ticks and labels. An empty plot draws only its frame and title.

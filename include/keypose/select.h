@@ -16,8 +16,8 @@ namespace keypose {
 /// Sorted, unique row indices (into FeatureMatrix rows), always holding the first and last row.
 struct KeySelection {
   std::vector<std::size_t> keys;
-  std::string method;                                   ///< "cosine", "uniform", ...
-  std::vector<std::pair<std::string, double>> params;   ///< e.g. {"alpha", 0.95}
+  std::string method;                                  ///< "cosine", "uniform", ...
+  std::vector<std::pair<std::string, double>> params;  ///< e.g. {"alpha", 0.95}
   bool last_key_added = false;  ///< true when the last row was added so interpolation reaches it
 };
 

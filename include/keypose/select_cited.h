@@ -23,8 +23,8 @@ struct SaliencyOptions {
   double threshold = 1.0;
   /// Frame rate of the rows, frames per second: the base scale is epsilon = fps / 120 frames.
   double fps = 120.0;
-  double variance_kept = 0.90;     ///< PCA: the fewest principal curves reaching this share, in (0, 1]
-  std::size_t max_curves = 8;      ///< ... and at most this many (>= 1)
+  double variance_kept = 0.90;  ///< PCA: the fewest principal curves reaching this share, in (0, 1]
+  std::size_t max_curves = 8;   ///< ... and at most this many (>= 1)
   /// Frame reduction: salient frames closer than gap_scales * epsilon frames are one group (> 0).
   double gap_scales = 4.0;
 };
@@ -45,17 +45,18 @@ Result<KeySelection> select_saliency(const FeatureMatrix& features, std::optiona
 
 /// Artificial fish swarm + k-means (src/select/afsa.cpp). Seeded.
 struct AfsaOptions {
-  std::size_t swarm_size = 20;     ///< fish (>= 1)
-  std::size_t iterations = 30;     ///< swarm iterations (each fish: swarm and follow)
-  std::size_t try_number = 3;      ///< prey: random tries within the visual range before a random step
-  double crowd_factor = 0.618;     ///< delta in (0, 1]: a fish moves to a better place only if neighbours / swarm < delta
+  std::size_t swarm_size = 20;  ///< fish (>= 1)
+  std::size_t iterations = 30;  ///< swarm iterations (each fish: swarm and follow)
+  std::size_t try_number = 3;   ///< prey: random tries within the visual range before a random step
+  double crowd_factor =
+      0.618;  ///< delta in (0, 1]: a fish moves to a better place only if neighbours / swarm < delta
   /// Visual range as a multiple of s * sqrt(K), s the RMS distance of the frames from their mean
   /// (feature units), K the clusters: the neighbour radius and the length of a prey try (> 0).
   double visual_scale = 0.02;
-  double step_ratio = 0.25;        ///< step = step_ratio * visual (> 0)
-  double variance_kept = 0.99;     ///< the swarm works on the PCA scores keeping this share, in (0, 1]
+  double step_ratio = 0.25;             ///< step = step_ratio * visual (> 0)
+  double variance_kept = 0.99;          ///< the swarm works on the PCA scores keeping this share, in (0, 1]
   std::size_t kmeans_iterations = 100;  ///< Lloyd iterations at most after the swarm
-  std::uint64_t seed = 1;          ///< seeds each fish's k-means++ start and the moves
+  std::uint64_t seed = 1;               ///< seeds each fish's k-means++ start and the moves
 };
 
 /// K = key_count - 2 clusters of the frames' features: every fish is K centres; prey, swarm and
@@ -69,15 +70,16 @@ struct AfsaOptions {
 /// kmeans_iterations, order_inversions (pairs of cluster keys out of time order before sorting,
 /// in the order the clusters were drawn) and order_pairs (all pairs). Deterministic for a seed.
 /// kInvalidArgument as for select_saliency.
-Result<KeySelection> select_afsa(const FeatureMatrix& features, std::size_t key_count, const AfsaOptions& options = {});
+Result<KeySelection> select_afsa(const FeatureMatrix& features, std::size_t key_count,
+                                 const AfsaOptions& options = {});
 
 /// Quantum-behaved particle swarm over key sets (src/select/qpso.cpp). Seeded.
 struct QpsoOptions {
-  std::size_t swarm_size = 40;     ///< particles (>= 1)
-  std::size_t iterations = 200;    ///< QPSO iterations
-  double beta_start = 1.0;         ///< contraction-expansion coefficient at the first iteration (> 0)
-  double beta_end = 0.5;           ///< ... falling linearly to this at the last (> 0)
-  std::uint64_t seed = 1;          ///< seeds the start positions and the moves
+  std::size_t swarm_size = 40;   ///< particles (>= 1)
+  std::size_t iterations = 200;  ///< QPSO iterations
+  double beta_start = 1.0;       ///< contraction-expansion coefficient at the first iteration (> 0)
+  double beta_end = 0.5;         ///< ... falling linearly to this at the last (> 0)
+  std::uint64_t seed = 1;        ///< seeds the start positions and the moves
 };
 
 /// Every particle is a key set: key_count - 2 real frame positions in [1, rows - 2], rounded,
@@ -87,6 +89,7 @@ struct QpsoOptions {
 /// x <- a +- beta |C - x| ln(1/u), a = phi P_i + (1 - phi) G. params: keys, seed, swarm_size,
 /// iterations, E_start (best random start), E (the best found). Deterministic for a seed.
 /// kInvalidArgument as for select_saliency.
-Result<KeySelection> select_qpso(const Motion& motion, std::size_t key_count, const QpsoOptions& options = {});
+Result<KeySelection> select_qpso(const Motion& motion, std::size_t key_count,
+                                 const QpsoOptions& options = {});
 
 }  // namespace keypose

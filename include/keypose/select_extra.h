@@ -34,8 +34,8 @@ Result<std::vector<std::size_t>> rdp_split_order(std::span<const double> points,
 
 /// Clustering after Liu et al. (2003).
 struct KmeansOptions {
-  std::size_t key_count = 20;     ///< keys wanted (>= 2); k = key_count - 1 clusters
-  std::uint64_t seed = 1;         ///< seeds the k-means++ initialisation
+  std::size_t key_count = 20;        ///< keys wanted (>= 2); k = key_count - 1 clusters
+  std::uint64_t seed = 1;            ///< seeds the k-means++ initialisation
   std::size_t max_iterations = 100;  ///< Lloyd iterations at most (stops earlier when stable)
 };
 

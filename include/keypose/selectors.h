@@ -44,12 +44,12 @@ struct SwarmControls {
 
 /// The controls of every selector, one group per selector; a selector reads its own group only.
 struct SelectorOptions {
-  CosineOptions cosine;      ///< cosine; its key count at alpha is the budget of the others when none is given
-  std::uint64_t seed = 1;    ///< the seeded selectors: kmeans, tsne, afsa, qpso
-  OptimalControls optimal;   ///< optimal
-  SaliencyControls saliency; ///< saliency
-  SwarmControls afsa;        ///< afsa
-  SwarmControls qpso;        ///< qpso
+  CosineOptions cosine;     ///< cosine; its key count at alpha is the budget of the others when none is given
+  std::uint64_t seed = 1;   ///< the seeded selectors: kmeans, tsne, afsa, qpso
+  OptimalControls optimal;  ///< optimal
+  SaliencyControls saliency;  ///< saliency
+  SwarmControls afsa;         ///< afsa
+  SwarmControls qpso;         ///< qpso
 };
 
 /// What a selector sees: the analysed frames as a motion (row r of features is frame r of motion)

@@ -16,7 +16,7 @@ namespace keypose {
 /// Thresholds of the T-pose test (see docs/algorithms.md, "CMU T-pose").
 struct TposeOptions {
   double root_rotation_epsilon_deg = 1e-6;  ///< frame 0 root rotations must all be within this of 0
-  double jump_factor = 8.0;  ///< frame 0→1 change must exceed this × the median frame-to-frame change
+  double jump_factor = 8.0;   ///< frame 0→1 change must exceed this × the median frame-to-frame change
   double min_jump_deg = 1.0;  ///< ... and be at least this large (RMS over rotation channels, degrees)
   std::size_t max_leading_frames = 16;  ///< at most this many leading frames are synthetic
 };

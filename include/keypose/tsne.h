@@ -16,24 +16,24 @@ namespace keypose {
 
 /// Parameters of the embedding; the defaults are the usual ones of the t-SNE papers.
 struct TsneOptions {
-  double perplexity = 30.0;         ///< effective neighbour count; lowered to (rows - 1) / 3 if larger
-  std::size_t iterations = 1000;    ///< gradient steps
+  double perplexity = 30.0;       ///< effective neighbour count; lowered to (rows - 1) / 3 if larger
+  std::size_t iterations = 1000;  ///< gradient steps
   /// Step size (embedding units per unit gradient); 0: max(rows / early_exaggeration / 4, 50), the
   /// rule of scikit-learn's "auto" (a fixed 200 flings points apart on short inputs).
   double learning_rate = 0.0;
-  double early_exaggeration = 12.0; ///< P is multiplied by this during the first steps
+  double early_exaggeration = 12.0;           ///< P is multiplied by this during the first steps
   std::size_t exaggeration_iterations = 250;  ///< ... this many (momentum 0.5, then 0.8)
   std::size_t exact_max_rows = 1000;  ///< up to this many rows: exact O(n^2) gradient; above: Barnes-Hut
-  double theta = 0.5;               ///< Barnes-Hut accuracy: a cell counts as one point when width/distance < theta
-  std::uint64_t seed = 1;           ///< seeds the random initial layout
+  double theta = 0.5;      ///< Barnes-Hut accuracy: a cell counts as one point when width/distance < theta
+  std::uint64_t seed = 1;  ///< seeds the random initial layout
 };
 
 /// A 2-D embedding: rows points, xy[2 r] and xy[2 r + 1] for row r (dimensionless).
 struct TsneEmbedding {
   std::size_t rows = 0;
   std::vector<double> xy;
-  bool barnes_hut = false;    ///< true when the Barnes-Hut approximation was used
-  double perplexity = 0.0;    ///< the perplexity used (after lowering)
+  bool barnes_hut = false;  ///< true when the Barnes-Hut approximation was used
+  double perplexity = 0.0;  ///< the perplexity used (after lowering)
 };
 
 /// Embeds rows x dims points (row-major) in 2-D. kInvalidArgument when rows < 2, points.size()

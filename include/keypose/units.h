@@ -68,12 +68,12 @@ CmuSkeleton cmu_skeleton(const Skeleton& skeleton) noexcept;
 
 /// A figure's height in skeleton units.
 struct FigureHeight {
-  double units = 0.0;   ///< 0: not measurable
-  int up_axis = 1;      ///< 0 x, 1 y, 2 z: the axis it was measured along
-  int up_sign = 1;      ///< +1 or -1
-  bool from_rest = true;     ///< measured on the rest pose; false: the median of posed frames
+  double units = 0.0;           ///< 0: not measurable
+  int up_axis = 1;              ///< 0 x, 1 y, 2 z: the axis it was measured along
+  int up_sign = 1;              ///< +1 or -1
+  bool from_rest = true;        ///< measured on the rest pose; false: the median of posed frames
   std::size_t frames_used = 0;  ///< posed frames that stood upright (from_rest false)
-  std::string note;     ///< how it was measured, one line
+  std::string note;             ///< how it was measured, one line
 };
 
 /// The height of the figure standing upright: along the up axis, from the top of the head (the
@@ -92,19 +92,19 @@ Result<FigureHeight> figure_height(const Motion& motion, const UnitOptions& opti
 
 /// What the caller knows beyond the motion.
 struct UnitHints {
-  std::optional<double> asf_length_unit;  ///< the ASF's `:units length`, for ASF/AMC input
-  std::optional<double> user_cm_per_unit; ///< a unit given by the user (wins over the rule)
+  std::optional<double> asf_length_unit;   ///< the ASF's `:units length`, for ASF/AMC input
+  std::optional<double> user_cm_per_unit;  ///< a unit given by the user (wins over the rule)
 };
 
 /// The chosen unit and why.
 struct UnitChoice {
   double cm_per_unit = kCmuUnitCm;
   UnitSource source = UnitSource::kDefault;
-  std::string unit_name;     ///< "CMU unit (1/0.45 inch)", "centimetre", "inch", ... or "user"
-  std::string reason;        ///< one line: the evidence
-  double rest_height_cm = 0; ///< the figure's height (figure_height) in cm; 0: not measurable
+  std::string unit_name;         ///< "CMU unit (1/0.45 inch)", "centimetre", "inch", ... or "user"
+  std::string reason;            ///< one line: the evidence
+  double rest_height_cm = 0;     ///< the figure's height (figure_height) in cm; 0: not measurable
   bool plausible_human = false;  ///< rest_height_cm within the options' band
-  std::string warning;       ///< non-empty exactly when !plausible_human
+  std::string warning;           ///< non-empty exactly when !plausible_human
 };
 
 /// The unit of a motion by the rule at the top of this file. kInvalidArgument when the motion

@@ -1,7 +1,7 @@
 // keypose._keypose: the C++ half of the Python package (python/keypose/__init__.py is the public
 // face, with the argument checks and the docstrings). Binds include/keypose/*.h and nothing of the
-// CLI: extraction, its JSON and compare are the library's (pipeline.h, result_json.h, compare.h). Every call that reads,
-// extracts, poses or writes releases the GIL, so threads run extractions side by side.
+// CLI: extraction, its JSON and compare are the library's (pipeline.h, result_json.h, compare.h). Every call
+// that reads, extracts, poses or writes releases the GIL, so threads run extractions side by side.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -10,8 +10,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -27,12 +27,9 @@
 #include <malloc.h>
 #endif
 
-#include "keypose/compare.h"
-#include "keypose/result_json.h"
-#include "keypose/selectors.h"
-#include "keypose/units.h"
 #include "keypose/batch.h"
 #include "keypose/bvh.h"
+#include "keypose/compare.h"
 #include "keypose/features.h"
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
@@ -41,8 +38,11 @@
 #include "keypose/position_error.h"
 #include "keypose/render.h"
 #include "keypose/report.h"
+#include "keypose/result_json.h"
 #include "keypose/select.h"
+#include "keypose/selectors.h"
 #include "keypose/tpose.h"
+#include "keypose/units.h"
 
 namespace py = pybind11;
 namespace kp = keypose;
@@ -61,8 +61,10 @@ namespace {
     std::error_code ec;
     const std::filesystem::path p = e.file;
     int err = EIO;
-    if (!e.file.empty() && !std::filesystem::exists(p, ec)) err = ENOENT;
-    else if (!e.file.empty() && std::filesystem::is_directory(p, ec)) err = EISDIR;
+    if (!e.file.empty() && !std::filesystem::exists(p, ec))
+      err = ENOENT;
+    else if (!e.file.empty() && std::filesystem::is_directory(p, ec))
+      err = EISDIR;
     // OSError(errno, text, filename) becomes FileNotFoundError / IsADirectoryError by itself.
     exc = py::module_::import("builtins").attr("OSError")(err, e.located_message(), e.file);
   } else {
@@ -88,7 +90,8 @@ namespace {
 struct PyMotion {
   std::shared_ptr<const kp::Motion> motion;
   std::string path;  // the file it was read from, as given ("" when built from arrays)
-  std::optional<double> asf_length_unit = std::nullopt;  // the ASF's :units length (AMC input), for detect_unit
+  std::optional<double> asf_length_unit =
+      std::nullopt;  // the ASF's :units length (AMC input), for detect_unit
 };
 
 py::list joint_names(const kp::Skeleton& s) {
@@ -160,9 +163,12 @@ kp::Skeleton make_skeleton(const std::vector<std::string>& names, const std::vec
   const std::size_t n = names.size();
   if (n == 0) raise_value("names: a skeleton needs at least one joint");
   if (parents.size() != n) raise_value(fmt::format("parents: {} entries for {} joints", parents.size(), n));
-  if (py::len(offsets) != n) raise_value(fmt::format("offsets: {} entries for {} joints", py::len(offsets), n));
-  if (channels.size() != n) raise_value(fmt::format("channels: {} entries for {} joints", channels.size(), n));
-  if (sites && py::len(*sites) != n) raise_value(fmt::format("end_sites: {} entries for {} joints", py::len(*sites), n));
+  if (py::len(offsets) != n)
+    raise_value(fmt::format("offsets: {} entries for {} joints", py::len(offsets), n));
+  if (channels.size() != n)
+    raise_value(fmt::format("channels: {} entries for {} joints", channels.size(), n));
+  if (sites && py::len(*sites) != n)
+    raise_value(fmt::format("end_sites: {} entries for {} joints", py::len(*sites), n));
   kp::Skeleton s;
   std::size_t column = 0;
   for (std::size_t j = 0; j < n; ++j) {
@@ -174,7 +180,8 @@ kp::Skeleton make_skeleton(const std::vector<std::string>& names, const std::vec
     joint.offset = to_vec3(offsets[j], fmt::format("offsets[{}]", j).c_str());
     for (const std::string& c : channels[j]) {
       auto type = kp::parse_channel_name(c);
-      if (!type) raise_value(fmt::format("channels[{}]: \"{}\" is not a BVH channel (Xposition ... Zrotation)", j, c));
+      if (!type)
+        raise_value(fmt::format("channels[{}]: \"{}\" is not a BVH channel (Xposition ... Zrotation)", j, c));
       joint.channels.push_back(*type);
     }
     joint.first_channel = column;
@@ -199,11 +206,12 @@ py::array channel_view(const kp::Motion& m, const py::object& base) {
 }
 
 // A motion from a (frames x channels) float64 array (copied) and a skeleton.
-std::shared_ptr<kp::Motion> motion_from_array(const py::array& channels, kp::Skeleton skeleton, double frame_time,
-                                              kp::SourceFormat format) {
+std::shared_ptr<kp::Motion> motion_from_array(const py::array& channels, kp::Skeleton skeleton,
+                                              double frame_time, kp::SourceFormat format) {
   if (channels.ndim() != 2)
-    raise_value(fmt::format("channels: expected a 2-D (frames x channels) array, got {} dimensions", channels.ndim()));
-  const auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(channels);
+    raise_value(fmt::format("channels: expected a 2-D (frames x channels) array, got {} dimensions",
+                            channels.ndim()));
+  const auto values = py::array_t < double, py::array::c_style | py::array::forcecast > ::ensure(channels);
   if (!values) throw py::type_error("channels: expected an array of numbers");
   const std::size_t width = skeleton.channel_count();
   if (static_cast<std::size_t>(values.shape(1)) != width)
@@ -218,8 +226,8 @@ std::shared_ptr<kp::Motion> motion_from_array(const py::array& channels, kp::Ske
   m->format = format;
   for (std::size_t i = 0; i < m->values.size(); ++i) {
     if (!std::isfinite(m->values[i]))
-      raise_value(fmt::format("channels: value at frame {}, column {} is not finite", i / std::max<std::size_t>(width, 1),
-                              i % std::max<std::size_t>(width, 1)));
+      raise_value(fmt::format("channels: value at frame {}, column {} is not finite",
+                              i / std::max<std::size_t>(width, 1), i % std::max<std::size_t>(width, 1)));
   }
   return m;
 }
@@ -251,7 +259,8 @@ py::tuple motion_state(const PyMotion& m) {
   const kp::Motion& mo = *m.motion;
   py::array_t<double> values({static_cast<py::ssize_t>(mo.frames), static_cast<py::ssize_t>(mo.channels())});
   std::copy(mo.values.begin(), mo.values.end(), values.mutable_data());
-  return py::make_tuple(skeleton_state(mo.skeleton), values, mo.frame_time, kp::source_format_name(mo.format), m.path);
+  return py::make_tuple(skeleton_state(mo.skeleton), values, mo.frame_time, kp::source_format_name(mo.format),
+                        m.path);
 }
 
 PyMotion motion_from_state(const py::tuple& t) {
@@ -338,13 +347,13 @@ PositionArrays position_arrays(const kp::Motion& original, const kp::Motion& reb
 }
 
 struct PyExtraction {
-  std::string json_text;                         // exactly `keypose extract --json`
-  Json json;                                     // the same, parsed
-  std::shared_ptr<const kp::Motion> analysed;    // the analysed frames
-  std::shared_ptr<const kp::Motion> rebuilt;     // their reconstruction from the keys
-  std::string path;                              // of the motion extracted from
-  std::vector<std::size_t> key_rows;             // keys as analysed rows
-  std::size_t first_frame = 0;                   // file frame = analysed row + first_frame
+  std::string json_text;                       // exactly `keypose extract --json`
+  Json json;                                   // the same, parsed
+  std::shared_ptr<const kp::Motion> analysed;  // the analysed frames
+  std::shared_ptr<const kp::Motion> rebuilt;   // their reconstruction from the keys
+  std::string path;                            // of the motion extracted from
+  std::vector<std::size_t> key_rows;           // keys as analysed rows
+  std::size_t first_frame = 0;                 // file frame = analysed row + first_frame
   double unit_cm = kp::kCmuUnitCm;
   std::shared_ptr<std::mutex> cache_mutex = std::make_shared<std::mutex>();
   std::shared_ptr<std::optional<PositionArrays>> cache = std::make_shared<std::optional<PositionArrays>>();
@@ -439,8 +448,9 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
 }
 
 py::tuple extraction_state(const PyExtraction& e) {
-  return py::make_tuple(e.json_text, motion_state(PyMotion{e.analysed, e.path}), motion_state(PyMotion{e.rebuilt, e.path}),
-                        e.key_rows, e.first_frame, e.unit_cm, e.path);
+  return py::make_tuple(e.json_text, motion_state(PyMotion{e.analysed, e.path}),
+                        motion_state(PyMotion{e.rebuilt, e.path}), e.key_rows, e.first_frame, e.unit_cm,
+                        e.path);
 }
 
 PyExtraction extraction_from_state(const py::tuple& t) {
@@ -492,8 +502,8 @@ py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>&
 }
 
 // The rows of `keypose compare --json` (the library's compare_selectors and comparison_json).
-py::object compare(const PyMotion& pm, std::optional<std::size_t> keys, const std::vector<std::string>& methods,
-                   const ExtractArgs& base) {
+py::object compare(const PyMotion& pm, std::optional<std::size_t> keys,
+                   const std::vector<std::string>& methods, const ExtractArgs& base) {
   kp::CompareOptions options;
   options.base = to_options(base);
   options.base.unit.asf_length_unit = pm.asf_length_unit;
@@ -506,7 +516,8 @@ py::object compare(const PyMotion& pm, std::optional<std::size_t> keys, const st
     auto c = kp::compare_selectors(*pm.motion, options);
     if (c) {
       c->source_file = pm.path;
-      text = kp::comparison_json(*c, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt});
+      text =
+          kp::comparison_json(*c, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt});
     } else {
       error = c.error();
     }
@@ -594,18 +605,20 @@ void write_report(PyExtraction& e, const std::string& path, const std::string& u
     for (std::size_t r = 0; r < file_frames.size(); ++r) file_frames[r] = r + e.first_frame;
     kp::ReportContent c;
     c.title = title.empty() ? fmt::format("keypose: {}", file_label(e)) : title;
-    c.subtitle = fmt::format("{} key frames of {} analysed frames, method {}", e.key_rows.size(), e.analysed->frames,
-                             e.json.value("method", std::string()));
+    c.subtitle = fmt::format("{} key frames of {} analysed frames, method {}", e.key_rows.size(),
+                             e.analysed->frames, e.json.value("method", std::string()));
     const Json& err = e.json["error"];
     c.summary = {{"file", e.path},
                  {"frames", fmt::format("{} analysed of {} in the file", e.analysed->frames,
                                         e.json.value("frames_in_file", std::size_t{0}))},
                  {"method", e.json.value("method", std::string())},
-                 {"key frames", fmt::format("{} ({:.2f} %)", e.key_rows.size(), e.json.value("compression_ratio_pct", 0.0))},
+                 {"key frames", fmt::format("{} ({:.2f} %)", e.key_rows.size(),
+                                            e.json.value("compression_ratio_pct", 0.0))},
                  {"error E", fmt::format("{:.6g}", err.value("paper_E", 0.0))}};
     if (err.contains("position_mean_cm"))
-      c.summary.push_back({"position error", fmt::format("mean {:.3f} cm, max {:.3f} cm", err.value("position_mean_cm", 0.0),
-                                                         err.value("position_max_cm", 0.0))});
+      c.summary.push_back(
+          {"position error", fmt::format("mean {:.3f} cm, max {:.3f} cm", err.value("position_mean_cm", 0.0),
+                                         err.value("position_max_cm", 0.0))});
     c.result_json = e.json_text;
     auto strip = !original_or  ? kp::Result<std::string>(std::unexpected(original_or.error()))
                  : !rebuilt_or ? kp::Result<std::string>(std::unexpected(rebuilt_or.error()))
@@ -643,7 +656,8 @@ bool reuse_freed_memory() {
 #if defined(__GLIBC__)
   constexpr int kMmapThresholdBytes = 256 << 20;  // blocks below this come from the heap
   constexpr int kTrimThresholdBytes = 1 << 30;    // free heap kept before it is given back
-  return mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes) == 1 && mallopt(M_TRIM_THRESHOLD, kTrimThresholdBytes) == 1;
+  return mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes) == 1 &&
+         mallopt(M_TRIM_THRESHOLD, kTrimThresholdBytes) == 1;
 #else
   return false;
 #endif
@@ -670,18 +684,23 @@ PYBIND11_MODULE(_keypose, m) {
                        const std::optional<py::sequence>& sites) {
              return make_skeleton(names, parents, offsets, channels, sites);
            }),
-           py::arg("names"), py::arg("parents"), py::arg("offsets"), py::arg("channels"), py::arg("end_sites") = py::none())
+           py::arg("names"), py::arg("parents"), py::arg("offsets"), py::arg("channels"),
+           py::arg("end_sites") = py::none())
       .def_property_readonly("joint_names", &joint_names, "Joint names, skeleton order.")
       .def_property_readonly("parents", &joint_parents, "Parent index of each joint (int64), -1 for a root.")
-      .def_property_readonly("offsets", &joint_offsets, "(J x 3) float64 rest offsets from the parent, skeleton units.")
+      .def_property_readonly("offsets", &joint_offsets,
+                             "(J x 3) float64 rest offsets from the parent, skeleton units.")
       .def_property_readonly("channels", &joint_channels, "Per joint, its channel names in file order.")
-      .def_property_readonly("channel_layout", &channel_layout, "(joint, channel) of every column of Motion.channels.")
+      .def_property_readonly("channel_layout", &channel_layout,
+                             "(joint, channel) of every column of Motion.channels.")
       .def_property_readonly("end_sites", &end_sites, "Per joint, the offsets of its End Sites.")
       .def_property_readonly("channel_count", &kp::Skeleton::channel_count)
       .def("__len__", [](const kp::Skeleton& s) { return s.joints.size(); })
-      .def("__repr__", [](const kp::Skeleton& s) {
-        return fmt::format("<keypose.Skeleton {} joints, {} channels>", s.joints.size(), s.channel_count());
-      })
+      .def("__repr__",
+           [](const kp::Skeleton& s) {
+             return fmt::format("<keypose.Skeleton {} joints, {} channels>", s.joints.size(),
+                                s.channel_count());
+           })
       .def(py::pickle([](const kp::Skeleton& s) { return skeleton_state(s); },
                       [](const py::tuple& t) { return skeleton_from_state(t); }));
 
@@ -689,7 +708,8 @@ PYBIND11_MODULE(_keypose, m) {
                        "A motion: skeleton, frame time and the (frames x channels) channel matrix. "
                        "Motion(channels, skeleton, frame_time) copies a float64 array into a new motion.")
       .def(py::init([](const py::array& channels, const kp::Skeleton& skeleton, double frame_time) {
-             return PyMotion{motion_from_array(channels, skeleton, frame_time, kp::SourceFormat::kUnknown), ""};
+             return PyMotion{motion_from_array(channels, skeleton, frame_time, kp::SourceFormat::kUnknown),
+                             ""};
            }),
            py::arg("channels"), py::arg("skeleton"), py::arg("frame_time"))
       .def_property_readonly(
@@ -747,43 +767,81 @@ PYBIND11_MODULE(_keypose, m) {
                       [](const py::tuple& t) { return motion_from_state(t); }));
 
   py::class_<PyExtraction>(m, "Extraction", "Key frames of a motion, their reconstruction and its error.")
-      .def_property_readonly("keys", [](const PyExtraction& e) { return to_numpy_index(e.json["keys"].get<std::vector<std::size_t>>()); },
-                             "Key frames as int64 FILE frame numbers (0-based; the T-pose frame 0 counts).")
-      .def_property_readonly("key_rows", [](const PyExtraction& e) { return to_numpy_index(e.key_rows); },
-                             "Key frames as rows of .analysed (file frame - first_frame).")
+      .def_property_readonly(
+          "keys",
+          [](const PyExtraction& e) {
+            return to_numpy_index(e.json["keys"].get<std::vector<std::size_t>>());
+          },
+          "Key frames as int64 FILE frame numbers (0-based; the T-pose frame 0 counts).")
+      .def_property_readonly(
+          "key_rows", [](const PyExtraction& e) { return to_numpy_index(e.key_rows); },
+          "Key frames as rows of .analysed (file frame - first_frame).")
       .def_property_readonly("key_count", [](const PyExtraction& e) { return e.key_rows.size(); })
-      .def_property_readonly("E", [](const PyExtraction& e) { return e.json["error"]["paper_E"].get<double>(); },
-                             "The paper's reconstruction error E over all channels.")
-      .def_property_readonly("feature_E", [](const PyExtraction& e) { return e.json["error"]["feature_E"].get<double>(); })
-      .def_property_readonly("frames", [](const PyExtraction& e) { return e.analysed->frames; }, "Analysed frames.")
-      .def_property_readonly("frames_in_file", [](const PyExtraction& e) { return e.json["frames_in_file"].get<std::size_t>(); })
+      .def_property_readonly(
+          "E", [](const PyExtraction& e) { return e.json["error"]["paper_E"].get<double>(); },
+          "The paper's reconstruction error E over all channels.")
+      .def_property_readonly("feature_E",
+                             [](const PyExtraction& e) { return e.json["error"]["feature_E"].get<double>(); })
+      .def_property_readonly(
+          "frames", [](const PyExtraction& e) { return e.analysed->frames; }, "Analysed frames.")
+      .def_property_readonly(
+          "frames_in_file", [](const PyExtraction& e) { return e.json["frames_in_file"].get<std::size_t>(); })
       .def_property_readonly("first_frame", [](const PyExtraction& e) { return e.first_frame; })
-      .def_property_readonly("method", [](const PyExtraction& e) { return e.json["method"].get<std::string>(); })
+      .def_property_readonly("method",
+                             [](const PyExtraction& e) { return e.json["method"].get<std::string>(); })
       .def_property_readonly("params", [](const PyExtraction& e) { return json_to_python(e.json["params"]); })
-      .def_property_readonly("compression_ratio_pct", [](const PyExtraction& e) { return e.json["compression_ratio_pct"].get<double>(); })
-      .def_property_readonly("position_mean_cm", [](const PyExtraction& e) { return e.json["error"].value("position_mean_cm", std::numeric_limits<double>::quiet_NaN()); })
-      .def_property_readonly("position_max_cm", [](const PyExtraction& e) { return e.json["error"].value("position_max_cm", std::numeric_limits<double>::quiet_NaN()); })
-      .def_property_readonly("position_rms_cm", [](const PyExtraction& e) { return e.json["error"].value("position_rms_cm", std::numeric_limits<double>::quiet_NaN()); })
-      .def_property_readonly("position_p95_cm", [](const PyExtraction& e) { return e.json["error"].value("position_p95_cm", std::numeric_limits<double>::quiet_NaN()); })
-      .def_property_readonly("joint_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_mean_cm); },
-                             "Per joint (skeleton order): mean position error over the analysed frames, cm.")
-      .def_property_readonly("joint_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_max_cm); },
-                             "Per joint: largest position error, cm.")
-      .def_property_readonly("frame_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_mean_cm); },
-                             "Per analysed frame: mean position error over the joints, cm.")
-      .def_property_readonly("frame_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_max_cm); },
-                             "Per analysed frame: largest position error over the joints, cm.")
-      .def_property_readonly("analysed", [](const PyExtraction& e) { return PyMotion{e.analysed, e.path}; },
-                             "The analysed frames (T-pose dropped) as a Motion.")
-      .def_property_readonly("reconstruction", [](const PyExtraction& e) { return PyMotion{e.rebuilt, e.path}; },
-                             "The analysed frames rebuilt from the keys, as a Motion.")
-      .def("to_dict", [](const PyExtraction& e) { return json_to_python(e.json); },
-           "The result as `keypose extract FILE --json` prints it (same keys, same numbers).")
-      .def("to_json", [](const PyExtraction& e) { return e.json_text; }, "That JSON as text (2-space indent).")
-      .def("__repr__", [](const PyExtraction& e) {
-        return fmt::format("<keypose.Extraction {} keys of {} frames, E {:.6g}, {}>", e.key_rows.size(), e.analysed->frames,
-                           e.json["error"]["paper_E"].get<double>(), e.json["method"].get<std::string>());
-      })
+      .def_property_readonly(
+          "compression_ratio_pct",
+          [](const PyExtraction& e) { return e.json["compression_ratio_pct"].get<double>(); })
+      .def_property_readonly("position_mean_cm",
+                             [](const PyExtraction& e) {
+                               return e.json["error"].value("position_mean_cm",
+                                                            std::numeric_limits<double>::quiet_NaN());
+                             })
+      .def_property_readonly("position_max_cm",
+                             [](const PyExtraction& e) {
+                               return e.json["error"].value("position_max_cm",
+                                                            std::numeric_limits<double>::quiet_NaN());
+                             })
+      .def_property_readonly("position_rms_cm",
+                             [](const PyExtraction& e) {
+                               return e.json["error"].value("position_rms_cm",
+                                                            std::numeric_limits<double>::quiet_NaN());
+                             })
+      .def_property_readonly("position_p95_cm",
+                             [](const PyExtraction& e) {
+                               return e.json["error"].value("position_p95_cm",
+                                                            std::numeric_limits<double>::quiet_NaN());
+                             })
+      .def_property_readonly(
+          "joint_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_mean_cm); },
+          "Per joint (skeleton order): mean position error over the analysed frames, cm.")
+      .def_property_readonly(
+          "joint_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_max_cm); },
+          "Per joint: largest position error, cm.")
+      .def_property_readonly(
+          "frame_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_mean_cm); },
+          "Per analysed frame: mean position error over the joints, cm.")
+      .def_property_readonly(
+          "frame_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_max_cm); },
+          "Per analysed frame: largest position error over the joints, cm.")
+      .def_property_readonly(
+          "analysed", [](const PyExtraction& e) { return PyMotion{e.analysed, e.path}; },
+          "The analysed frames (T-pose dropped) as a Motion.")
+      .def_property_readonly(
+          "reconstruction", [](const PyExtraction& e) { return PyMotion{e.rebuilt, e.path}; },
+          "The analysed frames rebuilt from the keys, as a Motion.")
+      .def(
+          "to_dict", [](const PyExtraction& e) { return json_to_python(e.json); },
+          "The result as `keypose extract FILE --json` prints it (same keys, same numbers).")
+      .def(
+          "to_json", [](const PyExtraction& e) { return e.json_text; }, "That JSON as text (2-space indent).")
+      .def("__repr__",
+           [](const PyExtraction& e) {
+             return fmt::format("<keypose.Extraction {} keys of {} frames, E {:.6g}, {}>", e.key_rows.size(),
+                                e.analysed->frames, e.json["error"]["paper_E"].get<double>(),
+                                e.json["method"].get<std::string>());
+           })
       .def(py::pickle([](const PyExtraction& e) { return extraction_state(e); },
                       [](const py::tuple& t) { return extraction_from_state(t); }));
 
@@ -791,21 +849,23 @@ PYBIND11_MODULE(_keypose, m) {
   m.def(
       "extract",
       [](const PyMotion& motion, const std::string& method, double alpha, std::optional<std::size_t> keys,
-         std::optional<double> ratio, std::optional<double> max_error_cm, const std::string& interp, bool unwrap,
-         const std::string& objective, std::uint64_t seed, bool keep_tpose, const std::vector<std::string>& exclude,
-         double unit_cm, std::size_t max_segment, bool angles) {
-        return extract(motion, ExtractArgs{method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
-                                           keep_tpose, exclude, unit_cm, max_segment, angles});
+         std::optional<double> ratio, std::optional<double> max_error_cm, const std::string& interp,
+         bool unwrap, const std::string& objective, std::uint64_t seed, bool keep_tpose,
+         const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles) {
+        return extract(motion,
+                       ExtractArgs{method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
+                                   keep_tpose, exclude, unit_cm, max_segment, angles});
       },
-      py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),
-      py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"), py::arg("keep_tpose"),
-      py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"), py::arg("angles"));
+      py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"),
+      py::arg("max_error_cm"), py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"),
+      py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
+      py::arg("angles"));
   m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
   m.def(
       "compare",
-      [](const PyMotion& motion, std::optional<std::size_t> keys, const std::vector<std::string>& methods, double alpha,
-         const std::string& interp, bool unwrap, std::uint64_t seed, double unit_cm, bool keep_tpose,
-         const std::string& objective, std::size_t max_segment) {
+      [](const PyMotion& motion, std::optional<std::size_t> keys, const std::vector<std::string>& methods,
+         double alpha, const std::string& interp, bool unwrap, std::uint64_t seed, double unit_cm,
+         bool keep_tpose, const std::string& objective, std::size_t max_segment) {
         ExtractArgs base;
         base.alpha = alpha;
         base.interp = interp;
@@ -817,12 +877,14 @@ PYBIND11_MODULE(_keypose, m) {
         base.max_segment = max_segment;
         return compare(motion, keys, methods, base);
       },
-      py::arg("motion"), py::arg("keys"), py::arg("methods"), py::arg("alpha"), py::arg("interp"), py::arg("unwrap"),
-      py::arg("seed"), py::arg("unit_cm"), py::arg("keep_tpose"), py::arg("objective"), py::arg("max_segment"));
+      py::arg("motion"), py::arg("keys"), py::arg("methods"), py::arg("alpha"), py::arg("interp"),
+      py::arg("unwrap"), py::arg("seed"), py::arg("unit_cm"), py::arg("keep_tpose"), py::arg("objective"),
+      py::arg("max_segment"));
   m.def("selectors", [] {
     py::list out;
     for (const kp::SelectorInfo& s : kp::selectors())
-      out.append(py::dict(py::arg("name") = std::string(s.name), py::arg("description") = std::string(s.description)));
+      out.append(py::dict(py::arg("name") = std::string(s.name),
+                          py::arg("description") = std::string(s.description)));
     return out;
   });
   m.def(
@@ -838,19 +900,23 @@ PYBIND11_MODULE(_keypose, m) {
       py::arg("motion"), py::arg("path"), py::arg("decimals"));
   m.def("render_svg", &render_svg, py::arg("extraction"), py::arg("path"), py::arg("view"), py::arg("up"),
         py::arg("per_row"), py::arg("height"));
-  m.def("write_report", &write_report, py::arg("extraction"), py::arg("path"), py::arg("up"), py::arg("title"));
-  m.def("discover", [](const std::vector<std::string>& inputs) {
-    std::vector<std::filesystem::path> roots(inputs.begin(), inputs.end());
-    kp::Result<std::vector<kp::BatchInput>> found;
-    {
-      py::gil_scoped_release nogil;
-      found = kp::discover_inputs(roots);
-    }
-    if (!found) raise_error(found.error());
-    py::list out;
-    for (const kp::BatchInput& in : *found) out.append(py::make_tuple(in.path.string(), in.name));
-    return out;
-  }, py::arg("inputs"));
+  m.def("write_report", &write_report, py::arg("extraction"), py::arg("path"), py::arg("up"),
+        py::arg("title"));
+  m.def(
+      "discover",
+      [](const std::vector<std::string>& inputs) {
+        std::vector<std::filesystem::path> roots(inputs.begin(), inputs.end());
+        kp::Result<std::vector<kp::BatchInput>> found;
+        {
+          py::gil_scoped_release nogil;
+          found = kp::discover_inputs(roots);
+        }
+        if (!found) raise_error(found.error());
+        py::list out;
+        for (const kp::BatchInput& in : *found) out.append(py::make_tuple(in.path.string(), in.name));
+        return out;
+      },
+      py::arg("inputs"));
   m.def("reuse_freed_memory", &reuse_freed_memory);
   m.attr("CMU_UNIT_CM") = kp::kCmuUnitCm;
 }

@@ -83,14 +83,16 @@ Result<std::vector<BatchInput>> discover_inputs(std::span<const fs::path> inputs
     }
     std::vector<std::pair<std::string, fs::path>> found;  // (relative generic path, path)
     fs::recursive_directory_iterator it(input, fs::directory_options::none, ec);
-    if (ec) return fail(ErrorCode::kIo, input.string(), 0, 0, fmt::format("cannot read folder: {}", ec.message()));
+    if (ec)
+      return fail(ErrorCode::kIo, input.string(), 0, 0, fmt::format("cannot read folder: {}", ec.message()));
     for (; it != fs::recursive_directory_iterator(); it.increment(ec)) {
       if (ec) break;
       std::error_code fec;
       if (!it->is_regular_file(fec) || !is_batch_motion_file(it->path())) continue;
       found.emplace_back(it->path().lexically_relative(input).generic_string(), it->path());
     }
-    if (ec) return fail(ErrorCode::kIo, input.string(), 0, 0, fmt::format("cannot read folder: {}", ec.message()));
+    if (ec)
+      return fail(ErrorCode::kIo, input.string(), 0, 0, fmt::format("cannot read folder: {}", ec.message()));
     std::sort(found.begin(), found.end());
     for (auto& [rel, path] : found) {
       if (seen_files.insert(identity(path)).second) out.push_back({path, label + "/" + rel});
@@ -114,7 +116,8 @@ std::vector<std::size_t> largest_first_order(std::span<const BatchInput> inputs)
   }
   std::vector<std::size_t> order(inputs.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
   return order;
 }
 

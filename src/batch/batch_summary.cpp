@@ -65,7 +65,8 @@ BatchRow batch_row(const Extraction& ex, std::string result, double time_ms) {
 
 std::optional<BatchRow> batch_row_from_result(std::string_view json_text) {
   const Json j = Json::parse(json_text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("file") || !j.contains("key_count")) return std::nullopt;
+  if (j.is_discarded() || !j.is_object() || !j.contains("file") || !j.contains("key_count"))
+    return std::nullopt;
   BatchRow row;
   row.file = get<std::string>(j, "file").value_or("");
   row.frames = get<std::size_t>(j, "frames");
@@ -81,7 +82,8 @@ std::optional<BatchRow> batch_row_from_result(std::string_view json_text) {
 }
 
 std::string batch_summary_csv(std::span<const BatchRow> rows) {
-  std::string s = "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,time_ms,error\n";
+  std::string s =
+      "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,time_ms,error\n";
   for (const BatchRow& r : rows) {
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(r.file), csv_field(r.result), r.status,
                      csv_number(r.frames), csv_number(r.keys), csv_number(r.ratio_pct), csv_number(r.paper_E),

@@ -11,21 +11,22 @@
 #include <exception>
 #include <filesystem>
 #include <map>
-#include <new>
 #include <memory>
 #include <mutex>
-#include <numeric>
+#include <new>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <optional>
-#include <utility>
 #include <ostream>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "cli.h"
-#include "input_guard.h"
 #include "extract_common.h"
+#include "input_guard.h"
+#include "interrupt.h"
 #include "keypose/batch.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
@@ -34,7 +35,6 @@
 #include "option_checks.h"
 #include "output_paths.h"
 #include "progress.h"
-#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -77,7 +77,8 @@ std::string run_record(const ExtractOptions& options, const BatchCommandOptions&
   Json r;
   r["keypose_version"] = kVersion;
   r["options"] = Json::parse(extract_options_json(options));
-  r["load"] = {{"skeleton", o.extract.skeleton}, {"fps", o.extract.fps > 0 ? Json(o.extract.fps) : Json(nullptr)}};
+  r["load"] = {{"skeleton", o.extract.skeleton},
+               {"fps", o.extract.fps > 0 ? Json(o.extract.fps) : Json(nullptr)}};
   r["gltf"] = o.gltf;
   return r.dump();
 }
@@ -109,7 +110,8 @@ std::string stale_result(const fs::path& path, const Json& record) {
 }
 
 // Writes summary.csv and summary.json (with a shard's own suffix when sharded) into dir.
-Result<void> write_summaries(const fs::path& dir, const std::vector<BatchRow>& rows, const std::string& suffix) {
+Result<void> write_summaries(const fs::path& dir, const std::vector<BatchRow>& rows,
+                             const std::string& suffix) {
   if (auto r = write_file_atomic(dir / ("summary" + suffix + ".csv"), batch_summary_csv(rows)); !r) return r;
   return write_file_atomic(dir / ("summary" + suffix + ".json"), batch_summary_json(rows));
 }
@@ -185,7 +187,8 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       GltfOptions g;
       g.unit_cm = ex.unit.cm_per_unit;  // --unit-cm, else detected
       g.first_frame = ex.first_frame;
-      if (auto w = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, outdir / (in.name + ".glb")); !w) {
+      if (auto w = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, outdir / (in.name + ".glb"));
+          !w) {
         row.status = "error";
         row.error = w.error().located_message();
         row.output_failed = true;
@@ -202,7 +205,8 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
     return batch_row(ex, row.result, ms);
   } catch (const std::bad_alloc&) {
     // An error record as for any bad input, so that --merge counts this file as failed.
-    record_error(row, Error{ErrorCode::kLimit, row.file, 0, 0, "out of memory processing the motion"}, err_record);
+    record_error(row, Error{ErrorCode::kLimit, row.file, 0, 0, "out of memory processing the motion"},
+                 err_record);
     return row;
   } catch (const std::exception& e) {
     record_error(row, Error{ErrorCode::kIo, row.file, 0, 0, e.what()}, err_record);
@@ -232,7 +236,8 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   std::error_code ec;
   fs::create_directories(outdir, ec);
   if (ec || !fs::is_directory(outdir)) {
-    return report(ctx, fmt::format("{}: cannot create the output folder: {}", o.outdir, ec.message()), kExitOutput);
+    return report(ctx, fmt::format("{}: cannot create the output folder: {}", o.outdir, ec.message()),
+                  kExitOutput);
   }
 
   // Results of other options or another version are never mixed into this run's summary.
@@ -242,11 +247,12 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
     for (const BatchInput& in : mine) {
       const fs::path out = outdir / (in.name + ".json");
       if (auto d = stale_result(out, record_json); !d.empty()) {
-        return report(ctx,
-                      fmt::format("{}: this result was made with other options or another keypose ({}); give --force "
-                                  "to recompute every result, or another output folder",
-                                  out.string(), d),
-                      kExitUsage);
+        return report(
+            ctx,
+            fmt::format("{}: this result was made with other options or another keypose ({}); give --force "
+                        "to recompute every result, or another output folder",
+                        out.string(), d),
+            kExitUsage);
       }
     }
   }
@@ -288,10 +294,11 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
     skipped += r.status == "skipped" ? 1 : 0;
     output_failed = output_failed || r.output_failed;
   }
-  fmt::print(ctx.out, "batch: {} file{}{}: {} done, {} skipped (result already there), {} failed; summary in {}\n",
-             mine.size(), mine.size() == 1 ? "" : "s",
-             shard.count > 1 ? fmt::format(" (shard {}/{} of {})", shard.index, shard.count, all->size()) : "",
-             ok, skipped, failed, (outdir / ("summary" + suffix + ".csv")).string());
+  fmt::print(
+      ctx.out, "batch: {} file{}{}: {} done, {} skipped (result already there), {} failed; summary in {}\n",
+      mine.size(), mine.size() == 1 ? "" : "s",
+      shard.count > 1 ? fmt::format(" (shard {}/{} of {})", shard.index, shard.count, all->size()) : "", ok,
+      skipped, failed, (outdir / ("summary" + suffix + ".csv")).string());
   if (output_failed) return kExitOutput;
   return failed > 0 ? kExitBadInput : kExitOk;
 }
@@ -303,7 +310,8 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
   for (const std::string& dir_text : o.inputs) {
     const fs::path dir = dir_text;
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) return report(ctx, fmt::format("{}: not a batch output folder", dir_text), kExitBadInput);
+    if (!fs::is_directory(dir, ec))
+      return report(ctx, fmt::format("{}: not a batch output folder", dir_text), kExitBadInput);
     std::vector<fs::path> files;
     for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
          it.increment(ec)) {
@@ -312,7 +320,8 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
           !is_batch_summary_file(it->path().lexically_relative(dir).generic_string()))
         files.push_back(it->path());
     }
-    if (ec) return report(ctx, fmt::format("{}: cannot read folder: {}", dir_text, ec.message()), kExitBadInput);
+    if (ec)
+      return report(ctx, fmt::format("{}: cannot read folder: {}", dir_text, ec.message()), kExitBadInput);
     for (const fs::path& f : files) {
       const std::string rel = f.lexically_relative(dir).generic_string();
       const bool is_error = rel.ends_with(kErrorSuffix);
@@ -339,11 +348,12 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
           const std::string d = record.is_null() || first_record->second.is_null()
                                     ? std::string("one was made by a keypose that did not record its options")
                                     : record_difference(first_record->second, record);
-          return report(ctx,
-                        fmt::format("{} and {} were made with other options or keypose versions ({}); give --force "
-                                    "to merge them anyway",
-                                    first_record->first, f.string(), d),
-                        kExitUsage);
+          return report(
+              ctx,
+              fmt::format("{} and {} were made with other options or keypose versions ({}); give --force "
+                          "to merge them anyway",
+                          first_record->first, f.string(), d),
+              kExitUsage);
         }
         row = std::move(*done);
         row.status = "ok";
@@ -376,19 +386,26 @@ void add_batch_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<BatchCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "batch", "Extract key frames of every .bvh/.amc under the inputs: one JSON per motion plus summaries");
-  cmd->add_option("inputs", opts->inputs, "Files and folders (searched recursively); with --merge: batch output folders")
+  cmd->add_option("inputs", opts->inputs,
+                  "Files and folders (searched recursively); with --merge: batch output folders")
       ->required();
   cmd->add_option("-o,--output", opts->outdir, "Output folder (created if missing)")->required();
   cmd->add_option("-j,--jobs", opts->jobs, "Parallel jobs (default: all cores)")->check(whole_at_least(1));
-  cmd->add_flag("--force", opts->force,
-                "Recompute results that are already in the output folder (needed when they were made with other "
-                "options or another keypose version); with --merge: merge results of different options");
-  cmd->add_option("--shard", opts->shard, "Take only shard I of N (I/N, 0-based): file p of the sorted list if p mod N == I");
-  cmd->add_flag("--merge", opts->merge, "Merge the results in the given output folders into one summary in -o");
-  cmd->add_flag("--gltf", opts->gltf, "Also write NAME.glb, the keys as glTF 2.0 (with --interp slerp or cubic)");
+  cmd->add_flag(
+      "--force", opts->force,
+      "Recompute results that are already in the output folder (needed when they were made with other "
+      "options or another keypose version); with --merge: merge results of different options");
+  cmd->add_option("--shard", opts->shard,
+                  "Take only shard I of N (I/N, 0-based): file p of the sorted list if p mod N == I");
+  cmd->add_flag("--merge", opts->merge,
+                "Merge the results in the given output folders into one summary in -o");
+  cmd->add_flag("--gltf", opts->gltf,
+                "Also write NAME.glb, the keys as glTF 2.0 (with --interp slerp or cubic)");
   add_extract_options(*cmd, opts->extract);
   cmd->callback([opts, &ctx] {
-    ctx.action = [opts, &ctx]() -> int { return opts->merge ? run_merge(ctx, *opts) : run_batch(ctx, *opts); };
+    ctx.action = [opts, &ctx]() -> int {
+      return opts->merge ? run_merge(ctx, *opts) : run_batch(ctx, *opts);
+    };
   });
 }
 

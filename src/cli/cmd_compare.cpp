@@ -8,16 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "../core/text.h"
 #include "cli.h"
 #include "extract_common.h"
+#include "interrupt.h"
 #include "keypose/compare.h"
 #include "keypose/result_json.h"
 #include "keypose/selectors.h"
 #include "keypose/units.h"
 #include "option_checks.h"
 #include "progress.h"
-#include "../core/text.h"
-#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -30,18 +30,19 @@ struct CompareOptions {
   std::string interp = "linear";
   bool unwrap = false;
   std::uint64_t seed = 1;
-  double unit_cm = 0;  // units: 0 detects it (detect_unit)
+  double unit_cm = 0;                // units: 0 detects it (detect_unit)
   std::vector<std::string> methods;  // empty: all
   bool keep_tpose = false;
   std::string skeleton;
   double fps = 0;
   bool json = false;
-  std::string objective;         // --objective for the optimal row (empty: e)
-  std::size_t max_segment = 0;   // --max-segment for the optimal row, --objective position only
+  std::string objective;        // --objective for the optimal row (empty: e)
+  std::size_t max_segment = 0;  // --max-segment for the optimal row, --objective position only
 };
 
 int run_compare(Context& ctx, const CompareOptions& o) {
-  if (o.unit_cm < 0.0) return report(ctx, fmt::format("--unit-cm must be > 0, got {}", o.unit_cm), kExitUsage);
+  if (o.unit_cm < 0.0)
+    return report(ctx, fmt::format("--unit-cm must be > 0, got {}", o.unit_cm), kExitUsage);
   for (const std::string& m : o.methods) {
     if (find_selector(m) == nullptr) return report(ctx, fmt::format("unknown method \"{}\"", m), kExitUsage);
   }
@@ -89,15 +90,16 @@ int run_compare(Context& ctx, const CompareOptions& o) {
     return kExitOk;
   }
   using text::escape_controls;  // the file name as given, safe for a terminal
-  fmt::print(ctx.out, "file: {}  frames: {}  keys: {} ({})  interpolation: {}\n", escape_controls(o.file), c->frames,
-             c->keys, c->keys_given ? std::string("--keys") : fmt::format("cosine at alpha {}", c->alpha), o.interp);
+  fmt::print(ctx.out, "file: {}  frames: {}  keys: {} ({})  interpolation: {}\n", escape_controls(o.file),
+             c->frames, c->keys,
+             c->keys_given ? std::string("--keys") : fmt::format("cosine at alpha {}", c->alpha), o.interp);
   print_unit(ctx.out, c->unit);  // units
-  fmt::print(ctx.out, "{:<9} {:>5} {:>8} {:>12} {:>10} {:>10} {:>10}\n", "method", "keys", "ratio%", "paper_E", "mean_cm",
-             "max_cm", "time_ms");
+  fmt::print(ctx.out, "{:<9} {:>5} {:>8} {:>12} {:>10} {:>10} {:>10}\n", "method", "keys", "ratio%",
+             "paper_E", "mean_cm", "max_cm", "time_ms");
   for (const CompareRow& r : c->rows) {
     fmt::print(ctx.out, "{:<9} {:>5} {:>8.2f} {:>12.2f} {:>10.3f} {:>10.3f} {:>10.1f}\n", r.method,
-               r.selection.keys.size(), r.compression_ratio_pct, r.paper_E, r.position.mean_cm, r.position.max_cm,
-               r.time_ms);
+               r.selection.keys.size(), r.compression_ratio_pct, r.paper_E, r.position.mean_cm,
+               r.position.max_cm, r.time_ms);
   }
   return kExitOk;
 }
@@ -106,23 +108,29 @@ int run_compare(Context& ctx, const CompareOptions& o) {
 
 void add_compare_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<CompareOptions>();
-  CLI::App* cmd = app.add_subcommand("compare", "Every key selector at the same key count: keys, ratio, E, cm, time");
+  CLI::App* cmd =
+      app.add_subcommand("compare", "Every key selector at the same key count: keys, ratio, E, cm, time");
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
-  cmd->add_option("--keys", opts->keys, "Key count for every method (default: the cosine method's count at --alpha)")
+  cmd->add_option("--keys", opts->keys,
+                  "Key count for every method (default: the cosine method's count at --alpha)")
       ->check(whole_at_least(2));
-  cmd->add_option("--alpha", opts->alpha, "Cosine threshold that sets the default key count")->default_val(0.95);
+  cmd->add_option("--alpha", opts->alpha, "Cosine threshold that sets the default key count")
+      ->default_val(0.95);
   cmd->add_option("--methods", opts->methods, "Only these methods, NAME,NAME (default: all)")->delimiter(',');
   cmd->add_option("--interp", opts->interp, "Reconstruction: linear (the paper's), slerp or cubic")
       ->check(CLI::IsMember({"linear", "slerp", "cubic"}))
       ->default_val("linear");
   cmd->add_flag("--unwrap", opts->unwrap, "Linear: unwrap Euler angles between keys");
-  cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne, afsa, qpso)")->default_val(1);
-  cmd->add_option("--unit-cm", opts->unit_cm,
-                  "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
+  cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne, afsa, qpso)")
+      ->default_val(1);
+  cmd->add_option(
+         "--unit-cm", opts->unit_cm,
+         "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
       ->check(positive_finite());
-  cmd->add_flag("--keep-tpose", opts->keep_tpose,
-                "Analyse the leading synthetic frames too (the CMU T-pose frame 0, all-zero bind poses; skipped by "
-                "default)");
+  cmd->add_flag(
+      "--keep-tpose", opts->keep_tpose,
+      "Analyse the leading synthetic frames too (the CMU T-pose frame 0, all-zero bind poses; skipped by "
+      "default)");
   cmd->add_option("--objective", opts->objective,
                   "What the optimal row minimises: e (default) or position (cm; slow on long files)")
       ->check(CLI::IsMember({"e", "position"}));
@@ -130,7 +138,8 @@ void add_compare_command(CLI::App& app, Context& ctx) {
                   "Optimal row with --objective position: at most N frames between two keys")
       ->check(whole_at_least(1));
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")
+      ->check(positive_finite());
   cmd->add_flag("--json", opts->json, "Print JSON {\"file\", \"keys\", \"methods\": [...]} (docs/cli.md)");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_compare(ctx, *opts); }; });
 }

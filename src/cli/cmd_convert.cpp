@@ -11,16 +11,16 @@
 #include <string>
 #include <vector>
 
+#include "../core/text.h"
 #include "cli.h"
 #include "input_guard.h"
+#include "interrupt.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "keypose/load.h"
 #include "keypose/units.h"
 #include "option_checks.h"
-#include "../core/text.h"
-#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -59,15 +59,17 @@ std::string lower_extension(const std::filesystem::path& p) {
 int convert(Context& ctx, const ConvertOptions& o) {
   const bool gltf = gltf_container_for(o.output).has_value();
   if (lower_extension(o.output) != ".bvh" && !gltf) {
-    return report(ctx, Error{ErrorCode::kInvalidArgument, o.output, 0, 0, "output must be a .bvh, .glb or .gltf file"},
-                  kExitUsage);
+    return report(
+        ctx, Error{ErrorCode::kInvalidArgument, o.output, 0, 0, "output must be a .bvh, .glb or .gltf file"},
+        kExitUsage);
   }
   const bool amc_input = lower_extension(o.input) == ".amc";
   if (!amc_input && (o.fps > 0 || !o.skeleton.empty())) {
-    return report(ctx,
-                  Error{ErrorCode::kInvalidArgument, o.input, 0, 0,
-                        "--fps and --skeleton are for AMC input (a BVH states its own frame time and skeleton)"},
-                  kExitBadInput);
+    return report(
+        ctx,
+        Error{ErrorCode::kInvalidArgument, o.input, 0, 0,
+              "--fps and --skeleton are for AMC input (a BVH states its own frame time and skeleton)"},
+        kExitBadInput);
   }
   LoadOptions load;
   load.skeleton = o.skeleton;
@@ -83,17 +85,19 @@ int convert(Context& ctx, const ConvertOptions& o) {
     const std::vector<std::filesystem::path> asf{loaded->skeleton_file};
     if (auto r = refuse_overwriting_inputs(o.output, asf); !r) return report(ctx, r.error(), kExitUsage);
   }
-  for (const Error& w : loaded->motion.warnings) ctx.err << "keypose: warning: " << w.located_message() << '\n';
+  for (const Error& w : loaded->motion.warnings)
+    ctx.err << "keypose: warning: " << w.located_message() << '\n';
   const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   BvhWriteOptions write;
   write.decimals = o.decimals;
   if (auto r = gltf ? write_motion_gltf(*loaded, o) : write_bvh(loaded->motion, o.output, write); !r)
     return report(ctx, r.error(), r.error().code == ErrorCode::kIo ? kExitOutput : kExitBadInput);
   const Motion& m = loaded->motion;
-  fmt::print(ctx.out, "wrote {}: {} frames, {} joints, {} channels, {:.6g} fps{}", text::escape_controls(o.output), m.frames,
-             m.skeleton.joints.size(), m.channels(), m.fps(),
+  fmt::print(ctx.out, "wrote {}: {} frames, {} joints, {} channels, {:.6g} fps{}",
+             text::escape_controls(o.output), m.frames, m.skeleton.joints.size(), m.channels(), m.fps(),
              loaded->fps_defaulted ? " (default: the input states none; --fps sets it)" : "");
-  if (!loaded->skeleton_file.empty()) fmt::print(ctx.out, ", skeleton {}", text::escape_controls(loaded->skeleton_file.string()));
+  if (!loaded->skeleton_file.empty())
+    fmt::print(ctx.out, ", skeleton {}", text::escape_controls(loaded->skeleton_file.string()));
   ctx.out << '\n';
   return kExitOk;
 }
@@ -102,14 +106,21 @@ int convert(Context& ctx, const ConvertOptions& o) {
 
 void add_convert_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<ConvertOptions>();
-  CLI::App* cmd = app.add_subcommand("convert", "Write a motion (BVH or ASF/AMC) as BVH, or as glTF 2.0 (.glb/.gltf)");
+  CLI::App* cmd =
+      app.add_subcommand("convert", "Write a motion (BVH or ASF/AMC) as BVH, or as glTF 2.0 (.glb/.gltf)");
   cmd->add_option("input", opts->input, "BVH or AMC file")->required();
-  cmd->add_option("output", opts->output, "BVH, .glb or .gltf file to write (atomically; never one of the inputs)")->required();
-  cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
+  cmd->add_option("output", opts->output,
+                  "BVH, .glb or .gltf file to write (atomically; never one of the inputs)")
+      ->required();
+  cmd->add_option("--skeleton", opts->skeleton,
+                  "ASF skeleton for AMC input (default: the subject's ASF beside it)");
   cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(positive_finite());
-  cmd->add_option("--decimals", opts->decimals, "Digits after the decimal point in the BVH (0..17, default 6)")
+  cmd->add_option("--decimals", opts->decimals,
+                  "Digits after the decimal point in the BVH (0..17, default 6)")
       ->check(CLI::Range(0, 17));
-  cmd->add_option("--unit-cm", opts->unit_cm, "glTF output: centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
+  cmd->add_option(
+         "--unit-cm", opts->unit_cm,
+         "glTF output: centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
       ->check(positive_finite());
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx]() -> int { return convert(ctx, *opts); }; });
 }

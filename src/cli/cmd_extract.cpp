@@ -12,18 +12,18 @@
 #include <string>
 #include <vector>
 
+#include "../core/text.h"
 #include "cli.h"
-#include "input_guard.h"
 #include "extract_common.h"
 #include "file_frames.h"
-#include "output_paths.h"
-#include "progress.h"
+#include "input_guard.h"
+#include "interrupt.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "keypose/result_json.h"
-#include "../core/text.h"
-#include "interrupt.h"
+#include "output_paths.h"
+#include "progress.h"
 
 namespace keypose::cli {
 
@@ -37,8 +37,8 @@ struct ExtractCommandOptions {
   std::string csv;
   std::string write_keys;
   std::string write_reconstruction;
-  std::string write_gltf;       // --write-gltf OUT.glb|OUT.gltf
-  bool gltf_original = false;   // --gltf-original
+  std::string write_gltf;      // --write-gltf OUT.glb|OUT.gltf
+  bool gltf_original = false;  // --gltf-original
 };
 
 // The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output").
@@ -85,7 +85,8 @@ void print_summary(std::ostream& out, const Extraction& ex) {
   fmt::print(out, "features:     {} dims of {} channels, preset {}", ex.features.dims, ex.analysed.channels(),
              ex.features.preset.empty() ? std::string("(--exclude)") : ex.features.preset);
   if (!ex.features.excluded_joints.empty())
-    fmt::print(out, ", excluded {}", escape_controls(fmt::format("{}", fmt::join(ex.features.excluded_joints, ", "))));
+    fmt::print(out, ", excluded {}",
+               escape_controls(fmt::format("{}", fmt::join(ex.features.excluded_joints, ", "))));
   fmt::print(out, "\n");
   std::vector<std::string> params;
   for (const auto& [name, value] : ex.selection.params) params.push_back(fmt::format("{}={}", name, value));
@@ -93,12 +94,12 @@ void print_summary(std::ostream& out, const Extraction& ex) {
   fmt::print(out, "key frames:   {} ({:.2f} % of the analysed frames){}\n", ex.selection.keys.size(),
              ex.compression_ratio_pct(), ex.selection.last_key_added ? ", last frame added as a key" : "");
   fmt::print(out, "keys:         {}\n", fmt::join(ex.file_keys(), " "));
-  fmt::print(out, "error E:      {:.6g} (all channels), {:.6g} (feature dims), {} interpolation\n", ex.paper_E,
-             ex.feature_E, interpolation_name(ex.reconstruct.interpolation));
+  fmt::print(out, "error E:      {:.6g} (all channels), {:.6g} (feature dims), {} interpolation\n",
+             ex.paper_E, ex.feature_E, interpolation_name(ex.reconstruct.interpolation));
   if (ex.position) {
     const PositionError& p = *ex.position;
-    fmt::print(out, "position:     mean {:.3f} cm, max {:.3f} cm (frame {}, {}) after forward kinematics\n", p.mean_cm,
-               p.max_cm, ex.file_frame(p.worst.frame), escape_controls(p.worst.joint_name));
+    fmt::print(out, "position:     mean {:.3f} cm, max {:.3f} cm (frame {}, {}) after forward kinematics\n",
+               p.mean_cm, p.max_cm, ex.file_frame(p.worst.frame), escape_controls(p.worst.joint_name));
     if (ex.angles_measured) {
       // The joint with the largest angle, among those with rotation channels (skeleton order: the
       // first of equal ones).
@@ -109,8 +110,9 @@ void print_summary(std::ostream& out, const Extraction& ex) {
                                          [](ChannelType c) { return is_rotation(c); });
         if (rotates && (!worst || p.joint_max_deg[j] > p.joint_max_deg[*worst])) worst = j;
       }
-      fmt::print(out, "angles:       mean {:.3f} deg, max {:.3f} deg{} (local joint rotations)\n", p.angle_mean_deg,
-                 p.angle_max_deg, worst ? fmt::format(" ({})", escape_controls(sk.joints[*worst].name)) : std::string());
+      fmt::print(out, "angles:       mean {:.3f} deg, max {:.3f} deg{} (local joint rotations)\n",
+                 p.angle_mean_deg, p.angle_max_deg,
+                 worst ? fmt::format(" ({})", escape_controls(sk.joints[*worst].name)) : std::string());
     }
   }
 }
@@ -133,13 +135,15 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   if (auto ok = check_gltf_request(o.write_gltf, o.gltf_original, o.extract.interp); !ok)
     return report(ctx, ok.error(), kExitUsage);
   // On a terminal: the library call runs the selection and then the position error (pipeline.h).
-  ElapsedStage stage(ctx, "keypose extract: selecting keys (" + o.extract.method + ") and measuring the error");
+  ElapsedStage stage(ctx,
+                     "keypose extract: selecting keys (" + o.extract.method + ") and measuring the error");
   // --write-reconstruction puts the skipped leading frames back in front (file_frames.h).
   auto run = load_and_extract(o.file, o.extract, /*keep_loaded_motion=*/!o.write_reconstruction.empty());
   stage.done();
   if (!run) return report(ctx, run.error(), kExitBadInput);
   if (!run->loaded.skeleton_file.empty()) {
-    for (const std::string* out : {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction, &o.write_gltf}) {
+    for (const std::string* out :
+         {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction, &o.write_gltf}) {
       if (out->empty()) continue;
       const std::filesystem::path asf[] = {run->loaded.skeleton_file};
       if (auto ok = refuse_overwriting_inputs(*out, asf); !ok) return report(ctx, ok.error(), kExitUsage);
@@ -152,7 +156,8 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     if (auto ok = write_file_atomic(o.output, json + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.csv.empty()) {
-    if (auto ok = write_file_atomic(o.csv, keys_csv(run->extraction)); !ok) return report(ctx, ok.error(), kExitOutput);
+    if (auto ok = write_file_atomic(o.csv, keys_csv(run->extraction)); !ok)
+      return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_keys.empty()) {
     if (auto ok = write_bvh(key_motion(run->extraction), o.write_keys); !ok)
@@ -181,7 +186,8 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
 
 void add_extract_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<ExtractCommandOptions>();
-  CLI::App* cmd = app.add_subcommand("extract", "Key frames of a motion (the paper's cosine method by default)");
+  CLI::App* cmd =
+      app.add_subcommand("extract", "Key frames of a motion (the paper's cosine method by default)");
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
   add_extract_options(*cmd, opts->extract);
   cmd->add_flag("--json", opts->json, "Print the result as JSON (docs/cli.md)");
@@ -192,9 +198,11 @@ void add_extract_command(CLI::App& app, Context& ctx) {
       "--write-reconstruction", opts->write_reconstruction,
       "Write the motion rebuilt from the keys as a BVH, in the file's frames (skipped leading frames as "
       "in the file)");
-  cmd->add_option("--write-gltf", opts->write_gltf,
-                  "Write the keys as glTF 2.0 (.glb or .gltf) at their times, played with --interp slerp or cubic");
-  cmd->add_flag("--gltf-original", opts->gltf_original, "--write-gltf: the original motion as a second animation");
+  cmd->add_option(
+      "--write-gltf", opts->write_gltf,
+      "Write the keys as glTF 2.0 (.glb or .gltf) at their times, played with --interp slerp or cubic");
+  cmd->add_flag("--gltf-original", opts->gltf_original,
+                "--write-gltf: the original motion as a second animation");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_extract(ctx, *opts); }; });
 }
 

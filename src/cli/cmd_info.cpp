@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "../core/text.h"
 #include "cli.h"
-#include "keypose/result_json.h"  // synthetic_frames_json
+#include "interrupt.h"
 #include "keypose/load.h"
+#include "keypose/result_json.h"  // synthetic_frames_json
 #include "keypose/tpose.h"
 #include "option_checks.h"
-#include "../core/text.h"
-#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -94,8 +94,8 @@ void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
   fmt::print(out, "format:       {}\n", j["format"].get<std::string>());
   if (j.contains("skeleton_file")) fmt::print(out, "skeleton:     {}\n", shown(j["skeleton_file"]));
   fmt::print(out, "frames:       {}\n", j["frames"].get<std::size_t>());
-  fmt::print(out, "frame time:   {} s ({:.6g} fps{})\n", j["frame_time"].get<double>(), j["fps"].get<double>(),
-             j["fps_defaulted"].get<bool>() ? ", default: the file states none" : "");
+  fmt::print(out, "frame time:   {} s ({:.6g} fps{})\n", j["frame_time"].get<double>(),
+             j["fps"].get<double>(), j["fps_defaulted"].get<bool>() ? ", default: the file states none" : "");
   const auto frames = j["frames"].get<std::size_t>();
   fmt::print(out, "duration:     {:.3f} s{}\n", j["duration_s"].get<double>(),
              frames == 0 ? std::string() : fmt::format(" (frame 0 to frame {})", frames - 1));
@@ -103,12 +103,15 @@ void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
   const auto end_sites = j["end_sites"].get<std::size_t>();
   fmt::print(out, "joints:       {} (and {} end site{})\n", j["joints"].get<std::size_t>(), end_sites,
              end_sites == 1 ? "" : "s");
-  fmt::print(out, "rotation:     {}\n", fmt::join(j["rotation_orders"].get<std::vector<std::string>>(), ", "));
-  fmt::print(out, "tpose_frame:  {}\n", j["tpose_frame"].is_null() ? std::string("null") : j["tpose_frame"].dump());
+  fmt::print(out, "rotation:     {}\n",
+             fmt::join(j["rotation_orders"].get<std::vector<std::string>>(), ", "));
+  fmt::print(out, "tpose_frame:  {}\n",
+             j["tpose_frame"].is_null() ? std::string("null") : j["tpose_frame"].dump());
   std::vector<std::string> synthetic;
   for (const auto& s : j["leading_synthetic_frames"])
     synthetic.push_back(fmt::format("{} {}", s["frame"].get<std::size_t>(), s["kind"].get<std::string>()));
-  fmt::print(out, "synthetic:    {}\n", synthetic.empty() ? std::string("none") : fmt::format("{}", fmt::join(synthetic, ", ")));
+  fmt::print(out, "synthetic:    {}\n",
+             synthetic.empty() ? std::string("none") : fmt::format("{}", fmt::join(synthetic, ", ")));
   for (const auto& w : j["warnings"]) fmt::print(out, "warning:      {}\n", shown(w));
   std::vector<std::string> names;
   for (const auto& name : j["joint_names"]) names.push_back(shown(name));
@@ -122,8 +125,10 @@ void add_info_command(CLI::App& app, Context& ctx) {
   CLI::App* cmd = app.add_subcommand("info", "Describe motion files: joints, channels, frames, T-pose");
   cmd->add_option("files", opts->files, "BVH or AMC files")->required();
   cmd->add_flag("--json", opts->json, "Print JSON: an object for one file, an array for several");
-  cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
+  cmd->add_option("--skeleton", opts->skeleton,
+                  "ASF skeleton for AMC input (default: the subject's ASF beside it)");
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")
+      ->check(positive_finite());
   cmd->callback([opts, &ctx] {
     ctx.action = [opts, &ctx]() -> int {
       LoadOptions load;

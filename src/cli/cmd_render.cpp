@@ -1,5 +1,5 @@
-// keypose render FILE -o keys.svg|keys.png [--png keys.png] [--view front|side|auto] [--up auto|y|z]: the key poses of an
-// extraction side by side as stick figures (the paper's Figures 2-6 show key poses this way).
+// keypose render FILE -o keys.svg|keys.png [--png keys.png] [--view front|side|auto] [--up auto|y|z]: the key
+// poses of an extraction side by side as stick figures (the paper's Figures 2-6 show key poses this way).
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -11,18 +11,18 @@
 #include <system_error>
 #include <vector>
 
+#include "../core/text.h"
 #include "cli.h"
-#include "input_guard.h"
 #include "extract_common.h"
+#include "input_guard.h"
+#include "interrupt.h"
+#include "keypose/io.h"
+#include "keypose/render.h"
 #include "option_checks.h"
 #include "output_extension.h"
 #include "output_paths.h"
 #include "progress.h"
 #include "up_option.h"
-#include "keypose/io.h"
-#include "keypose/render.h"
-#include "../core/text.h"
-#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -42,7 +42,8 @@ struct RenderCommandOptions {
 int run_render(Context& ctx, const RenderCommandOptions& o) {
   if (auto opts = to_extract_options(o.extract); !opts) return report(ctx, opts.error(), kExitUsage);
   const auto view = parse_view(o.view);
-  if (!view) return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
+  if (!view)
+    return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
   const auto up_request = parse_up(o.up);
   if (!up_request) return report(ctx, fmt::format("--up must be auto, y or z, not \"{}\"", o.up), kExitUsage);
   std::vector<std::filesystem::path> inputs{o.file};
@@ -59,13 +60,16 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   const bool png_only = lower_extension_of(o.output) == ".png";
   if (!o.png.empty()) {
     if (auto bad = wrong_extension("--png", o.png, {".png"})) return report(ctx, *bad, kExitUsage);
-    if (png_only) return report(ctx, "--png is for an SVG -o; -o " + o.output + " already writes a PNG", kExitUsage);
+    if (png_only)
+      return report(ctx, "--png is for an SVG -o; -o " + o.output + " already writes a PNG", kExitUsage);
   }
   const std::string png_path = png_only ? o.output : o.png;
   // Before any work: a PNG that cannot be made is an output failure the user can fix first.
   if (!png_path.empty() && !have_rsvg_convert()) {
-    return report(ctx, fmt::format("{}: rsvg-convert not found on PATH (install the Debian package librsvg2-bin)", png_path),
-                  kExitOutput);
+    return report(
+        ctx,
+        fmt::format("{}: rsvg-convert not found on PATH (install the Debian package librsvg2-bin)", png_path),
+        kExitOutput);
   }
   show_stage(ctx, "keypose render: extracting keys...");
   auto run = load_and_extract(o.file, o.extract);
@@ -88,8 +92,9 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   strip.view = *view;
   strip.per_row = o.per_row;
   strip.figure_height_px = o.height;
-  strip.title = fmt::format("{}: {} key poses of {} frames ({})", std::filesystem::path(o.file).filename().string(),
-                            poses.size(), ex.analysed.frames, ex.selection.method);
+  strip.title =
+      fmt::format("{}: {} key poses of {} frames ({})", std::filesystem::path(o.file).filename().string(),
+                  poses.size(), ex.analysed.frames, ex.selection.method);
   auto svg = key_strip_svg(track, poses, strip);
   if (!svg) {
     Error e = svg.error();
@@ -126,13 +131,15 @@ void add_render_command(CLI::App& app, Context& ctx) {
   cmd->add_option("-o,--output", opts->output,
                   "File to write: .svg, or .png (drawn through rsvg-convert, Debian librsvg2-bin)")
       ->required();
-  cmd->add_option("--png", opts->png, "With an .svg -o, also write this PNG (needs rsvg-convert, Debian librsvg2-bin)");
+  cmd->add_option("--png", opts->png,
+                  "With an .svg -o, also write this PNG (needs rsvg-convert, Debian librsvg2-bin)");
   cmd->add_option("--view", opts->view,
                   "Camera: front (looking along -Z), side (from +X) or auto (across the larger "
                   "horizontal spread of the motion)")
       ->capture_default_str();
   add_up_option(*cmd, opts->up);
-  cmd->add_option("--per-row", opts->per_row, "Poses per row before wrapping (0: one row)")->capture_default_str();
+  cmd->add_option("--per-row", opts->per_row, "Poses per row before wrapping (0: one row)")
+      ->capture_default_str();
   cmd->add_option("--height", opts->height, "Pixels for the motion's whole height (one scale for all poses)")
       ->check(finite_in(10.0, 4000.0))
       ->capture_default_str();

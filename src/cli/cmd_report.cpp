@@ -13,23 +13,23 @@
 #include <string>
 #include <vector>
 
+#include "../core/text.h"
 #include "cli.h"
-#include "input_guard.h"
 #include "extract_common.h"
+#include "input_guard.h"
+#include "interrupt.h"
+#include "keypose/gltf.h"
+#include "keypose/io.h"
+#include "keypose/position_error.h"
+#include "keypose/render.h"
+#include "keypose/report.h"
+#include "keypose/result_json.h"
+#include "keypose/select.h"
+#include "keypose/selectors.h"
 #include "option_checks.h"
 #include "output_extension.h"
 #include "progress.h"
 #include "up_option.h"
-#include "keypose/gltf.h"
-#include "keypose/io.h"
-#include "keypose/position_error.h"
-#include "keypose/result_json.h"
-#include "keypose/render.h"
-#include "keypose/report.h"
-#include "keypose/select.h"
-#include "keypose/selectors.h"
-#include "../core/text.h"
-#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -67,16 +67,17 @@ std::optional<double> param(const KeySelection& s, const std::string& name) {
 }
 
 struct Comparison {
-  std::vector<MethodSeries> series;      // paper E against key count, one per method
-  std::vector<PlayerKeySet> lane_keys;   // each method's keys at lane_count keys (the player's lanes)
+  std::vector<MethodSeries> series;     // paper E against key count, one per method
+  std::vector<PlayerKeySet> lane_keys;  // each method's keys at lane_count keys (the player's lanes)
 };
 
 // paper_E of each method at each key count, on the same file and the same extraction options;
 // and the keys each method picks at lane_count keys, for the player's timeline (an extra
 // extraction when lane_count is not among counts). Methods named in skip_lane get no lane.
 Result<Comparison> compare_methods(Context& ctx, const ExtractRun& run, const ExtractOptions& base,
-                                   const std::vector<std::string>& methods, const std::vector<std::size_t>& counts,
-                                   std::size_t lane_count, const std::string& skip_lane) {
+                                   const std::vector<std::string>& methods,
+                                   const std::vector<std::size_t>& counts, std::size_t lane_count,
+                                   const std::string& skip_lane) {
   Comparison out;
   for (const std::string& method : methods) {
     MethodSeries s{method, {}};
@@ -144,10 +145,12 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   auto base_options = to_extract_options(o.extract);
   if (!base_options) return report(ctx, base_options.error(), kExitUsage);
   for (const std::string& m : o.compare) {
-    if (find_selector(m) == nullptr) return report(ctx, fmt::format("--compare: unknown method \"{}\"", m), kExitUsage);
+    if (find_selector(m) == nullptr)
+      return report(ctx, fmt::format("--compare: unknown method \"{}\"", m), kExitUsage);
   }
   const auto view = parse_view(o.view);
-  if (!view) return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
+  if (!view)
+    return report(ctx, fmt::format("--view must be front, side or auto, not \"{}\"", o.view), kExitUsage);
   const auto up_request = parse_up(o.up);
   if (!up_request) return report(ctx, fmt::format("--up must be auto, y or z, not \"{}\"", o.up), kExitUsage);
   std::vector<std::filesystem::path> inputs{o.file};
@@ -191,17 +194,19 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   content.summary = {
       {"file", o.file},
       {"frames in the file", fmt::format("{}", ex.frames_in_file)},
-      {"frames analysed", fmt::format("{} (file frames {} to {})", ex.analysed.frames, file_frames.front(),
-                                      file_frames.back())},
+      {"frames analysed",
+       fmt::format("{} (file frames {} to {})", ex.analysed.frames, file_frames.front(), file_frames.back())},
       {"skipped frames", ex.skipped_frames.empty() ? std::string("none")
-                         : ex.skipped_frames.size() == 1 ? fmt::format("{} (CMU T-pose)", fmt::join(ex.skipped_frames, ", "))
-                                                         : skipped_text(ex.leading_synthetic)},
+                         : ex.skipped_frames.size() == 1
+                             ? fmt::format("{} (CMU T-pose)", fmt::join(ex.skipped_frames, ", "))
+                             : skipped_text(ex.leading_synthetic)},
       {"frame time", fmt::format("{:.6g} s ({:.6g} fps)", ex.analysed.frame_time, ex.analysed.fps())},
       {"channels / feature dims", fmt::format("{} / {} (preset {})", ex.analysed.channels(), ex.features.dims,
                                               ex.features.preset.empty() ? "--exclude" : ex.features.preset)},
       {"method", params.empty() ? ex.selection.method
                                 : fmt::format("{} ({})", ex.selection.method, fmt::join(params, ", "))},
-      {"key frames", fmt::format("{}{}", keys.size(), ex.selection.last_key_added ? " (last frame added)" : "")},
+      {"key frames",
+       fmt::format("{}{}", keys.size(), ex.selection.last_key_added ? " (last frame added)" : "")},
       {"compression ratio", fmt::format("{:.2f} % of the analysed frames", ex.compression_ratio_pct())},
       {"paper E (all channels)", fmt::format("{:.6g}", ex.paper_E)},
       {"E over the feature dims", fmt::format("{:.6g}", ex.feature_E)},
@@ -209,7 +214,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
        fmt::format("mean {:.3f} cm, max {:.3f} cm{} over the joints after forward kinematics ({:.6g} cm per "
                    "skeleton unit, --unit-cm)",
                    position_err.mean_cm, position_err.max_cm,
-                   fmt::format(" (frame {}, {})", ex.file_frame(position_err.worst.frame), position_err.worst.joint_name),
+                   fmt::format(" (frame {}, {})", ex.file_frame(position_err.worst.frame),
+                               position_err.worst.joint_name),
                    unit_cm)},
       {"unit", unit_line(ex.unit)},  // units
       {"up axis", fmt::format("{} ({}){}", up_axis_name(up.up), up.automatic ? up.reason : "--up " + o.up,
@@ -218,7 +224,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                              up.facing)},
       {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
   };
-  content.result_json = extraction_json(ex, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt});
+  content.result_json =
+      extraction_json(ex, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt});
 
   std::vector<StripPose> poses;
   for (std::size_t k : keys) {
@@ -246,7 +253,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
     return report(ctx, e, kExitBadInput);
   }
   const std::vector<double> similarity = std::move(*similarity_or);
-  const std::optional<double> alpha = ex.selection.method == "cosine" ? param(ex.selection, "alpha") : std::nullopt;
+  const std::optional<double> alpha =
+      ex.selection.method == "cosine" ? param(ex.selection, "alpha") : std::nullopt;
   auto similarity_svg = similarity_plot_svg(similarity, file_frames, keys, alpha);
   if (!similarity_svg) return report_in(ctx, o.file, similarity_svg.error());
   content.figures.push_back(
@@ -290,7 +298,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
     if (counts.empty()) {
       // Half, the same and twice the key count of the main extraction, within [2, frames].
       const std::size_t k = keys.size();
-      for (std::size_t n : {k / 2, k, 2 * k}) counts.push_back(std::clamp<std::size_t>(n, 2, ex.analysed.frames));
+      for (std::size_t n : {k / 2, k, 2 * k})
+        counts.push_back(std::clamp<std::size_t>(n, 2, ex.analysed.frames));
       counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
     }
     // The report's own method is always compared, first, whether or not --compare names it.
@@ -298,14 +307,16 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
     for (const std::string& m : o.compare) {
       if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
     }
-    auto comparison = compare_methods(ctx, *run, *base_options, methods, counts, keys.size(), ex.selection.method);
+    auto comparison =
+        compare_methods(ctx, *run, *base_options, methods, counts, keys.size(), ex.selection.method);
     if (!comparison) return report(ctx, comparison.error(), kExitBadInput);
     content.figures.push_back(
         {method_comparison_svg(comparison->series, "paper E"),
-         fmt::format("The paper's E of each method with a key budget of {} keys (--compare, --compare-keys; the "
-                     "report's method {} always included), same file and options. The player's timeline shows "
-                     "each other method's keys at {} keys.",
-                     fmt::join(counts, ", "), ex.selection.method, keys.size())});
+         fmt::format(
+             "The paper's E of each method with a key budget of {} keys (--compare, --compare-keys; the "
+             "report's method {} always included), same file and options. The player's timeline shows "
+             "each other method's keys at {} keys.",
+             fmt::join(counts, ", "), ex.selection.method, keys.size())});
     content.player.other_keys = std::move(comparison->lane_keys);
   }
 
@@ -341,7 +352,8 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
 
 void add_report_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<ReportCommandOptions>();
-  CLI::App* cmd = app.add_subcommand("report", "Write one self-contained HTML report: summary, key poses, plots, player");
+  CLI::App* cmd =
+      app.add_subcommand("report", "Write one self-contained HTML report: summary, key poses, plots, player");
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
   cmd->add_option("-o,--output", opts->output, "HTML file to write")->required();
   cmd->add_option("--view", opts->view, "Camera of the strip and the player: front, side or auto")
@@ -350,9 +362,10 @@ void add_report_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--decimals", opts->decimals, "Digits kept of each embedded coordinate")
       ->check(CLI::Range(0, 6))
       ->capture_default_str();
-  cmd->add_option("--compare", opts->compare,
-                  "Also plot paper E against key count for these methods and the report's own, and show their "
-                  "keys in the player")
+  cmd->add_option(
+         "--compare", opts->compare,
+         "Also plot paper E against key count for these methods and the report's own, and show their "
+         "keys in the player")
       ->delimiter(',');
   cmd->add_option("--compare-keys", opts->compare_keys,
                   "Key counts for --compare (default: half, the same and twice the key count)")

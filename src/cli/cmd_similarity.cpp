@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
 #include <fmt/ostream.h>
+#include <nlohmann/json.hpp>
 
 #include <charconv>
 #include <memory>
@@ -13,10 +13,10 @@
 
 #include "cli.h"
 #include "extract_common.h"
+#include "interrupt.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "option_checks.h"
-#include "interrupt.h"
 
 namespace keypose::cli {
 
@@ -37,7 +37,8 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
     std::size_t v = 0;
     const auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
     if (ec != std::errc{} || ptr != item.data() + item.size()) {
-      return report(ctx, fmt::format("--frames: \"{}\" is not a frame index (0-based, file frames)", item), kExitUsage);
+      return report(ctx, fmt::format("--frames: \"{}\" is not a frame index (0-based, file frames)", item),
+                    kExitUsage);
     }
     frames.push_back(v);
   }
@@ -50,8 +51,9 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
   const Motion& m = loaded->motion;
   for (std::size_t f : frames) {
     if (f >= m.frames) {
-      return report(ctx, Error{ErrorCode::kInvalidArgument, o.file, 0, 0,
-                               fmt::format("frame {} is beyond the last frame {}", f, m.frames - 1)},
+      return report(ctx,
+                    Error{ErrorCode::kInvalidArgument, o.file, 0, 0,
+                          fmt::format("frame {} is beyond the last frame {}", f, m.frames - 1)},
                     kExitBadInput);
     }
   }
@@ -66,7 +68,8 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
   const std::size_t n = frames.size();
   std::vector<std::vector<double>> matrix(n, std::vector<double>(n));
   for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = 0; b < n; ++b) matrix[a][b] = *cosine_similarity(features->row(a), features->row(b));  // rows of one matrix
+    for (std::size_t b = 0; b < n; ++b)
+      matrix[a][b] = *cosine_similarity(features->row(a), features->row(b));  // rows of one matrix
   const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
   if (o.json) {
     nlohmann::ordered_json j;
@@ -94,13 +97,16 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
 
 void add_similarity_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<SimilarityOptions>();
-  CLI::App* cmd = app.add_subcommand("similarity", "Cosine similarity matrix of chosen frames (paper Table 1)");
+  CLI::App* cmd =
+      app.add_subcommand("similarity", "Cosine similarity matrix of chosen frames (paper Table 1)");
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
   cmd->add_option("--frames", opts->frames, "File frame indices (0-based), A,B,C,D")->required();
-  cmd->add_option("--exclude", opts->exclude, "Joints to drop from the feature vector, NAME,NAME")->delimiter(',');
+  cmd->add_option("--exclude", opts->exclude, "Joints to drop from the feature vector, NAME,NAME")
+      ->delimiter(',');
   cmd->add_flag("--json", opts->json, "Print JSON {\"frames\": [...], \"matrix\": [[...], ...]}");
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")
+      ->check(positive_finite());
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_similarity(ctx, *opts); }; });
 }
 

@@ -4,23 +4,25 @@
 
 #include <fmt/format.h>
 
+#include <fmt/ranges.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/ranges.h>
 #include <ostream>
 
+#include "../core/text.h"
 #include "keypose/gltf.h"
 #include "keypose/selectors.h"
 #include "option_checks.h"
-#include "../core/text.h"
 
 namespace keypose::cli {
 
 void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
-  cmd.add_option("--alpha", opts.alpha, "Cosine similarity threshold in (-1, 1): a frame with m < alpha is a new key")
+  cmd.add_option("--alpha", opts.alpha,
+                 "Cosine similarity threshold in (-1, 1): a frame with m < alpha is a new key")
       ->default_val(0.95);
-  cmd.add_flag("--keep-tpose", opts.keep_tpose,
-               "Analyse the leading synthetic frames too (the CMU T-pose frame 0, all-zero bind poses; skipped by default)");
+  cmd.add_flag(
+      "--keep-tpose", opts.keep_tpose,
+      "Analyse the leading synthetic frames too (the CMU T-pose frame 0, all-zero bind poses; skipped by default)");
   cmd.add_option("--exclude", opts.exclude,
                  "Joints to drop from the feature vector, NAME,NAME (replaces the automatic preset)")
       ->delimiter(',');
@@ -35,21 +37,26 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
                  "Reconstruction: linear (the paper's), slerp, or cubic (Hermite, tangents from the motion)")
       ->check(CLI::IsMember({"linear", "slerp", "cubic"}))
       ->default_val("linear");
-  cmd.add_flag("--unwrap", opts.unwrap, "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
+  cmd.add_flag("--unwrap", opts.unwrap,
+               "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
   cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
-  cmd.add_option("--skeleton", opts.skeleton, "ASF skeleton for AMC input (default: the subject's ASF beside it)");
+  cmd.add_option("--skeleton", opts.skeleton,
+                 "ASF skeleton for AMC input (default: the subject's ASF beside it)");
   cmd.add_option("--fps", opts.fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
       ->check(positive_finite());
-  cmd.add_option("--max-angle", opts.max_angle_deg,
-                 "Error budget with --method optimal: the fewest keys whose every joint rotation stays within DEG "
-                 "degrees (alone or with --max-error)")
+  cmd.add_option(
+         "--max-angle", opts.max_angle_deg,
+         "Error budget with --method optimal: the fewest keys whose every joint rotation stays within DEG "
+         "degrees (alone or with --max-error)")
       ->check(positive_finite());
-  cmd.add_flag("--angles", opts.angles,
-               "Also report the angular error of every joint's local rotation (degrees; costs a second pass)");
-  cmd.add_option("--unit-cm", opts.unit_cm,
-                 "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
+  cmd.add_flag(
+      "--angles", opts.angles,
+      "Also report the angular error of every joint's local rotation (degrees; costs a second pass)");
+  cmd.add_option(
+         "--unit-cm", opts.unit_cm,
+         "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
       ->check(positive_finite());
   cmd.add_option("--objective", opts.objective,
                  "What --method optimal minimises: e (the paper's E, default) or position (cm after forward "
@@ -78,17 +85,20 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
                 "--max-error and --max-angle are a budget of their own: give them without --keys/--ratio");
   }
   if (opts.max_angle_deg != 0 && opts.method != "optimal") {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("--max-angle needs --method optimal (the exact budget), not --method {}", opts.method));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("--max-angle needs --method optimal (the exact budget), not --method {}", opts.method));
   }
   if (opts.keys != 0 && opts.ratio != 0) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--keys and --ratio are two budgets: give one");
   }
   if (!(opts.alpha > -1.0 && opts.alpha < 1.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("--alpha must be in (-1, 1), got {}", opts.alpha));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("--alpha must be in (-1, 1), got {}", opts.alpha));
   }
   if (opts.ratio < 0 || opts.ratio > 100) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("--ratio must be in (0, 100], got {}", opts.ratio));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("--ratio must be in (0, 100], got {}", opts.ratio));
   }
   if (find_selector(opts.method) == nullptr) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -102,13 +112,15 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--max-segment applies to --objective position only");
   }
   if (opts.saliency_threshold >= 0 && opts.method != "saliency") {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("--saliency-threshold applies to --method saliency only, not --method {}", opts.method));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("--saliency-threshold applies to --method saliency only, not --method {}", opts.method));
   }
   if ((opts.swarm_size != 0 || opts.iterations != 0) && opts.method != "afsa" && opts.method != "qpso") {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("--swarm-size and --iterations apply to --method afsa or qpso only, not --method {}",
-                            opts.method));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("--swarm-size and --iterations apply to --method afsa or qpso only, not --method {}",
+                    opts.method));
   }
   ExtractOptions o;
   o.features.exclude_joints = opts.exclude;
@@ -116,7 +128,8 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.method = opts.method;
   if (opts.keys != 0) o.budget = KeyBudget::keys(opts.keys);
   if (opts.ratio != 0) o.budget = KeyBudget::ratio(opts.ratio);
-  if (opts.max_error_cm > 0 || opts.max_angle_deg > 0) o.budget = KeyBudget::max_error(opts.max_error_cm, opts.max_angle_deg);
+  if (opts.max_error_cm > 0 || opts.max_angle_deg > 0)
+    o.budget = KeyBudget::max_error(opts.max_error_cm, opts.max_angle_deg);
   SelectorOptions& s = o.selector;
   s.cosine.alpha = opts.alpha;
   s.seed = opts.seed;
@@ -141,7 +154,8 @@ LoadOptions to_load_options(const ExtractCliOptions& opts) {
   return load;
 }
 
-Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts, bool keep_loaded_motion) {
+Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
+                                    bool keep_loaded_motion) {
   auto options = to_extract_options(opts);
   if (!options) return std::unexpected(options.error());
   auto loaded = load_motion(file, to_load_options(opts));
@@ -156,8 +170,9 @@ void print_unit(std::ostream& out, const UnitChoice& unit) {
 }
 
 std::string skipped_text(const std::vector<SyntheticFrame>& frames) {
-  const bool tpose_only = std::all_of(frames.begin(), frames.end(),
-                                      [](const SyntheticFrame& s) { return s.kind == SyntheticFrameKind::kTpose; });
+  const bool tpose_only = std::all_of(frames.begin(), frames.end(), [](const SyntheticFrame& s) {
+    return s.kind == SyntheticFrameKind::kTpose;
+  });
   std::vector<std::string> items;
   for (const SyntheticFrame& s : frames) {
     items.push_back(tpose_only ? fmt::format("{}", s.frame)
@@ -173,9 +188,10 @@ Result<void> check_gltf_request(const std::string& output, bool original, const 
   }
   if (auto c = gltf_container_for(output); !c) return std::unexpected(c.error());
   if (interp == "linear") {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                "glTF has no form for --interp linear (Euler angles lerped per channel): give --interp slerp (LINEAR "
-                "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error of what plays");
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        "glTF has no form for --interp linear (Euler angles lerped per channel): give --interp slerp (LINEAR "
+        "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error of what plays");
   }
   return {};
 }

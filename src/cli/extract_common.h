@@ -19,27 +19,27 @@ namespace keypose::cli {
 /// The extraction options as the command line gives them (strings and sentinels), turned into
 /// ExtractOptions by to_extract_options().
 struct ExtractCliOptions {
-  double alpha = 0.95;                 ///< --alpha, cosine threshold in (-1, 1)
-  bool keep_tpose = false;             ///< --keep-tpose
-  std::vector<std::string> exclude;    ///< --exclude NAME,NAME (replaces the preset)
-  std::string method = "cosine";       ///< --method NAME
-  std::size_t keys = 0;                ///< --keys N (0: not given)
-  double ratio = 0;                    ///< --ratio PCT (0: not given)
-  std::string interp = "linear";       ///< --interp linear|slerp
-  bool unwrap = false;                 ///< --unwrap (linear: unwrap Euler angles between keys)
-  std::uint64_t seed = 1;              ///< --seed
-  std::string skeleton;                ///< --skeleton ASF for AMC input
-  double fps = 0;                      ///< --fps for AMC input (0: format default)
-  double max_error_cm = 0;             ///< --max-error CM (0: not given): fewest keys within CM
-  double max_angle_deg = 0;            ///< --max-angle DEG (0: not given), --method optimal only
-  double unit_cm = 0;                  ///< --unit-cm: centimetres per skeleton unit (0: detect_unit, units.h)
-  std::string objective;               ///< --objective e|position (empty: not given, e) for --method optimal
-  std::size_t max_segment = 0;         ///< --max-segment N (0: none), --objective position only
-  bool angles = false;                 ///< --angles: also the angular error of every joint
+  double alpha = 0.95;               ///< --alpha, cosine threshold in (-1, 1)
+  bool keep_tpose = false;           ///< --keep-tpose
+  std::vector<std::string> exclude;  ///< --exclude NAME,NAME (replaces the preset)
+  std::string method = "cosine";     ///< --method NAME
+  std::size_t keys = 0;              ///< --keys N (0: not given)
+  double ratio = 0;                  ///< --ratio PCT (0: not given)
+  std::string interp = "linear";     ///< --interp linear|slerp
+  bool unwrap = false;               ///< --unwrap (linear: unwrap Euler angles between keys)
+  std::uint64_t seed = 1;            ///< --seed
+  std::string skeleton;              ///< --skeleton ASF for AMC input
+  double fps = 0;                    ///< --fps for AMC input (0: format default)
+  double max_error_cm = 0;           ///< --max-error CM (0: not given): fewest keys within CM
+  double max_angle_deg = 0;          ///< --max-angle DEG (0: not given), --method optimal only
+  double unit_cm = 0;                ///< --unit-cm: centimetres per skeleton unit (0: detect_unit, units.h)
+  std::string objective;             ///< --objective e|position (empty: not given, e) for --method optimal
+  std::size_t max_segment = 0;       ///< --max-segment N (0: none), --objective position only
+  bool angles = false;               ///< --angles: also the angular error of every joint
   // The cited methods' controls (keypose/select_cited.h); sentinels mean "not given".
-  double saliency_threshold = -1;      ///< --saliency-threshold T (>= 0), --method saliency only
-  std::size_t swarm_size = 0;          ///< --swarm-size N, --method afsa|qpso only
-  std::size_t iterations = 0;          ///< --iterations N, --method afsa|qpso only
+  double saliency_threshold = -1;  ///< --saliency-threshold T (>= 0), --method saliency only
+  std::size_t swarm_size = 0;      ///< --swarm-size N, --method afsa|qpso only
+  std::size_t iterations = 0;      ///< --iterations N, --method afsa|qpso only
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
@@ -60,8 +60,8 @@ LoadOptions to_load_options(const ExtractCliOptions& opts);
 
 /// A loaded file and its extraction.
 struct ExtractRun {
-  LoadedMotion loaded;   ///< the whole file; loaded.motion is empty unless kept (load_and_extract)
-  Extraction extraction; ///< extraction.source_file is the file as given on the command line
+  LoadedMotion loaded;    ///< the whole file; loaded.motion is empty unless kept (load_and_extract)
+  Extraction extraction;  ///< extraction.source_file is the file as given on the command line
 };
 
 /// Loads file and runs extract_keys. Errors carry the file name. Call to_extract_options first to

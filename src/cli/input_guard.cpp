@@ -23,8 +23,8 @@ Result<void> refuse_overwriting_inputs(const fs::path& output, std::span<const f
   const fs::path out_resolved = resolved(output);
   for (const auto& input : inputs) {
     std::error_code ec;
-    const bool same_file = fs::exists(output, ec) && fs::exists(input, ec) &&
-                           fs::equivalent(output, input, ec) && !ec;
+    const bool same_file =
+        fs::exists(output, ec) && fs::exists(input, ec) && fs::equivalent(output, input, ec) && !ec;
     if (same_file || out_resolved == resolved(input)) {
       return fail(ErrorCode::kInvalidArgument, output.string(), 0, 0,
                   fmt::format("refusing to overwrite the input file {}", input.string()));
@@ -46,7 +46,8 @@ Result<Shard> parse_shard(std::string_view text) {
   const char* last = text.data() + text.size();
   auto [p1, e1] = std::from_chars(first, mid, s.index);
   auto [p2, e2] = std::from_chars(mid + 1, last, s.count);
-  if (e1 != std::errc{} || p1 != mid || e2 != std::errc{} || p2 != last || s.count == 0 || s.index >= s.count) {
+  if (e1 != std::errc{} || p1 != mid || e2 != std::errc{} || p2 != last || s.count == 0 ||
+      s.index >= s.count) {
     return bad();
   }
   return s;

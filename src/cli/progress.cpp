@@ -90,8 +90,8 @@ void ElapsedStage::done() { ticker_.reset(); }
 std::string files_bar(std::size_t done, std::size_t total, std::size_t failed) {
   constexpr std::size_t kWidth = 30;
   const std::size_t filled = total == 0 ? kWidth : done * kWidth / total;
-  return fmt::format("\r[{}{}] {}/{} files{}", std::string(filled, '#'), std::string(kWidth - filled, '.'), done,
-                     total, failed ? fmt::format(", {} failed", failed) : std::string());
+  return fmt::format("\r[{}{}] {}/{} files{}", std::string(filled, '#'), std::string(kWidth - filled, '.'),
+                     done, total, failed ? fmt::format(", {} failed", failed) : std::string());
 }
 
 void show_files_bar(Context& ctx, std::size_t done, std::size_t total, std::size_t failed) {

@@ -17,9 +17,7 @@ constexpr std::array<const char*, 6> kChannelNames = {"Xposition", "Yposition", 
 using text::iequals;
 }  // namespace
 
-const char* channel_name(ChannelType type) noexcept {
-  return kChannelNames[static_cast<std::size_t>(type)];
-}
+const char* channel_name(ChannelType type) noexcept { return kChannelNames[static_cast<std::size_t>(type)]; }
 
 std::optional<ChannelType> parse_channel_name(std::string_view name) noexcept {
   for (std::size_t i = 0; i < kChannelNames.size(); ++i) {
@@ -88,8 +86,8 @@ Result<void> check_skeleton(const Skeleton& skeleton, std::string_view name) {
     const Joint& joint = skeleton.joints[j];
     if (joint.parent < -1 || (joint.parent >= 0 && static_cast<std::size_t>(joint.parent) >= j)) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("{}: joint {} (\"{}\") has parent {}, which is not -1 or an earlier joint", name,
-                              j, joint.name, joint.parent));
+                  fmt::format("{}: joint {} (\"{}\") has parent {}, which is not -1 or an earlier joint",
+                              name, j, joint.name, joint.parent));
     }
     // Written so that a huge first_channel cannot wrap around.
     if (joint.first_channel > width || joint.channels.size() > width - joint.first_channel) {
@@ -106,8 +104,9 @@ Result<void> check_motion(const Motion& motion, std::string_view name) {
   if (auto ok = check_skeleton(motion.skeleton, name); !ok) return ok;
   const std::size_t width = motion.skeleton.channel_count();
   if (width != 0 && motion.frames > motion.values.max_size() / width) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("{}: frames ({}) x channels ({}) is larger than any matrix", name, motion.frames, width));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("{}: frames ({}) x channels ({}) is larger than any matrix", name, motion.frames, width));
   }
   if (motion.values.size() != motion.frames * width) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,

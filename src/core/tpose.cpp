@@ -8,8 +8,7 @@ namespace keypose {
 
 namespace {
 // RMS difference over rotation channels between two frames, in degrees.
-double rotation_rms(const Motion& m, const std::vector<std::size_t>& columns, std::size_t a,
-                    std::size_t b) {
+double rotation_rms(const Motion& m, const std::vector<std::size_t>& columns, std::size_t a, std::size_t b) {
   const auto fa = m.frame(a);
   const auto fb = m.frame(b);
   double sum = 0;
@@ -32,7 +31,8 @@ bool is_tpose(const Motion& motion, const std::vector<std::size_t>& rotation_col
   const Joint& root = motion.skeleton.joints.front();
   const auto row = motion.frame(f);
   for (std::size_t k = 0; k < root.channels.size(); ++k) {
-    if (is_rotation(root.channels[k]) && std::abs(row[root.first_channel + k]) > options.root_rotation_epsilon_deg)
+    if (is_rotation(root.channels[k]) &&
+        std::abs(row[root.first_channel + k]) > options.root_rotation_epsilon_deg)
       return false;
   }
   const double jump = rotation_rms(motion, rotation_columns, f, c);

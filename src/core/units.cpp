@@ -26,34 +26,35 @@ namespace {
 constexpr std::array<int, 31> kCmuParents = {-1, 0,  1,  2,  3,  4,  0,  6,  7,  8,  9,  0,  11, 12, 13, 14,
                                              15, 13, 17, 18, 19, 20, 21, 20, 13, 24, 25, 26, 27, 28, 27};
 constexpr std::array<std::string_view, 31> kMotionBuilderNames = {
-    "Hips",         "LHipJoint",      "LeftUpLeg",   "LeftLeg",        "LeftFoot",       "LeftToeBase",
-    "RHipJoint",    "RightUpLeg",     "RightLeg",    "RightFoot",      "RightToeBase",   "LowerBack",
-    "Spine",        "Spine1",         "Neck",        "Neck1",          "Head",           "LeftShoulder",
-    "LeftArm",      "LeftForeArm",    "LeftHand",    "LeftFingerBase", "LeftHandIndex1", "LThumb",
-    "RightShoulder", "RightArm",      "RightForeArm", "RightHand",     "RightFingerBase", "RightHandIndex1",
+    "Hips",         "LHipJoint",      "LeftUpLeg",      "LeftLeg",         "LeftFoot",
+    "LeftToeBase",  "RHipJoint",      "RightUpLeg",     "RightLeg",        "RightFoot",
+    "RightToeBase", "LowerBack",      "Spine",          "Spine1",          "Neck",
+    "Neck1",        "Head",           "LeftShoulder",   "LeftArm",         "LeftForeArm",
+    "LeftHand",     "LeftFingerBase", "LeftHandIndex1", "LThumb",          "RightShoulder",
+    "RightArm",     "RightForeArm",   "RightHand",      "RightFingerBase", "RightHandIndex1",
     "RThumb"};
 constexpr std::array<std::string_view, 31> kMaxNames = {
-    "Hips",       "LHipJoint",  "LeftHip",     "LeftKnee",     "LeftAnkle",  "LeftToe",    "RHipJoint",
-    "RightHip",   "RightKnee",  "RightAnkle",  "RightToe",     "lowerback",  "Chest",      "Chest2",
-    "lowerneck",  "Neck",       "Head",        "LeftCollar",   "LeftShoulder", "LeftElbow", "LeftWrist",
-    "lhand",      "LFingers",   "LThumb",      "RightCollar",  "RightShoulder", "RightElbow", "RightWrist",
-    "rhand",      "RFingers",   "RThumb"};
+    "Hips",      "LHipJoint", "LeftHip",    "LeftKnee",    "LeftAnkle",     "LeftToe",    "RHipJoint",
+    "RightHip",  "RightKnee", "RightAnkle", "RightToe",    "lowerback",     "Chest",      "Chest2",
+    "lowerneck", "Neck",      "Head",       "LeftCollar",  "LeftShoulder",  "LeftElbow",  "LeftWrist",
+    "lhand",     "LFingers",  "LThumb",     "RightCollar", "RightShoulder", "RightElbow", "RightWrist",
+    "rhand",     "RFingers",  "RThumb"};
 // The CMU ASF bone names; joint 0 is "hip" in amc2bvh output and "root" in our ASF reading.
 constexpr std::array<std::string_view, 31> kAsfNames = {
-    "root",     "lhipjoint", "lfemur",    "ltibia",   "lfoot",    "ltoes",    "rhipjoint", "rfemur",
-    "rtibia",   "rfoot",     "rtoes",     "lowerback", "upperback", "thorax",  "lowerneck", "upperneck",
-    "head",     "lclavicle", "lhumerus",  "lradius",  "lwrist",   "lhand",    "lfingers",  "lthumb",
-    "rclavicle", "rhumerus", "rradius",   "rwrist",   "rhand",    "rfingers", "rthumb"};
+    "root",      "lhipjoint", "lfemur",   "ltibia",    "lfoot",     "ltoes",    "rhipjoint", "rfemur",
+    "rtibia",    "rfoot",     "rtoes",    "lowerback", "upperback", "thorax",   "lowerneck", "upperneck",
+    "head",      "lclavicle", "lhumerus", "lradius",   "lwrist",    "lhand",    "lfingers",  "lthumb",
+    "rclavicle", "rhumerus",  "rradius",  "rwrist",    "rhand",     "rfingers", "rthumb"};
 // The cgspeed Daz-friendly conversion: the CMU motion on a fixed Daz figure (43 joints).
 constexpr std::array<int, 43> kDazParents = {-1, 0,  1,  2,  3,  4,  4,  2,  7,  8,  9,  10, 11, 10, 13,
                                              10, 15, 10, 17, 10, 19, 2,  21, 22, 23, 24, 25, 24, 27, 24,
                                              29, 24, 31, 24, 33, 0,  35, 36, 37, 0,  39, 40, 41};
 constexpr std::array<std::string_view, 43> kDazNames = {
-    "hip",     "abdomen", "chest",   "neck",    "head",    "leftEye", "rightEye", "rCollar", "rShldr",
-    "rForeArm", "rHand",  "rThumb1", "rThumb2", "rIndex1", "rIndex2", "rMid1",    "rMid2",   "rRing1",
-    "rRing2",  "rPinky1", "rPinky2", "lCollar", "lShldr",  "lForeArm", "lHand",   "lThumb1", "lThumb2",
-    "lIndex1", "lIndex2", "lMid1",   "lMid2",   "lRing1",  "lRing2",  "lPinky1",  "lPinky2", "rButtock",
-    "rThigh",  "rShin",   "rFoot",   "lButtock", "lThigh", "lShin",   "lFoot"};
+    "hip",      "abdomen", "chest",   "neck",     "head",    "leftEye",  "rightEye", "rCollar", "rShldr",
+    "rForeArm", "rHand",   "rThumb1", "rThumb2",  "rIndex1", "rIndex2",  "rMid1",    "rMid2",   "rRing1",
+    "rRing2",   "rPinky1", "rPinky2", "lCollar",  "lShldr",  "lForeArm", "lHand",    "lThumb1", "lThumb2",
+    "lIndex1",  "lIndex2", "lMid1",   "lMid2",    "lRing1",  "lRing2",   "lPinky1",  "lPinky2", "rButtock",
+    "rThigh",   "rShin",   "rFoot",   "lButtock", "lThigh",  "lShin",    "lFoot"};
 
 bool iequal(std::string_view a, std::string_view b) noexcept {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
@@ -79,7 +80,8 @@ bool same_topology(const Skeleton& s, const std::array<int, N>& parents) noexcep
 
 // Names equal in order; the first joint of the ASF set may also be amc2bvh's "hip".
 template <std::size_t N>
-bool same_names(const Skeleton& s, const std::array<std::string_view, N>& names, std::size_t from = 0) noexcept {
+bool same_names(const Skeleton& s, const std::array<std::string_view, N>& names,
+                std::size_t from = 0) noexcept {
   for (std::size_t j = from; j < N; ++j) {
     if (!iequal(s.joints[j].name, names[j])) return false;
   }
@@ -110,7 +112,7 @@ std::size_t pelvis_joint(const Skeleton& s) {
 struct Layout {
   std::optional<std::size_t> head;
   std::size_t pelvis = 0;
-  std::vector<bool> in_head;     // per point (joints, then End Sites): the head or below it
+  std::vector<bool> in_head;  // per point (joints, then End Sites): the head or below it
   // Per point: which child of the pelvis it hangs from (index into legs), -1 for none or the
   // head's branch. The branches below the pelvis that do not hold the head are the legs.
   std::vector<int> leg_of;
@@ -226,7 +228,8 @@ std::vector<Vec3> rest_points(const Skeleton& s) {
     joints[j] = {base.x + joint.offset.x, base.y + joint.offset.y, base.z + joint.offset.z};
   }
   for (std::size_t j = 0; j < s.joints.size(); ++j) {
-    for (const Vec3& e : s.joints[j].end_sites) ends.push_back({joints[j].x + e.x, joints[j].y + e.y, joints[j].z + e.z});
+    for (const Vec3& e : s.joints[j].end_sites)
+      ends.push_back({joints[j].x + e.x, joints[j].y + e.y, joints[j].z + e.z});
   }
   joints.insert(joints.end(), ends.begin(), ends.end());
   return joints;
@@ -348,7 +351,8 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
     const double cm = height.units * cm_per_unit;
     return height.units > 0 && cm >= options.min_height_cm && cm <= options.max_height_cm;
   };
-  const bool user_ok = hints.user_cm_per_unit && *hints.user_cm_per_unit > 0 && std::isfinite(*hints.user_cm_per_unit);
+  const bool user_ok =
+      hints.user_cm_per_unit && *hints.user_cm_per_unit > 0 && std::isfinite(*hints.user_cm_per_unit);
   const CmuSkeleton cmu = cmu_skeleton(motion.skeleton);
   const double cmu_cm = cmu == CmuSkeleton::kDaz ? 1.0 : kCmuUnitCm;
   std::string rescaled;  // why a CMU joint set did not decide
@@ -381,25 +385,28 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
     u.cm_per_unit = best->cm;
     u.source = UnitSource::kRestHeight;
     u.unit_name = best->name;
-    u.reason = fmt::format("the figure is {:.4g} units tall ({}): {:.4g} cm in {}s{}", height.units, height.note,
-                           height.units * best->cm, best->name, rescaled);
+    u.reason = fmt::format("the figure is {:.4g} units tall ({}): {:.4g} cm in {}s{}", height.units,
+                           height.note, height.units * best->cm, best->name, rescaled);
   } else {
     u.cm_per_unit = kCmuUnitCm;
     u.source = UnitSource::kDefault;
     u.unit_name = "CMU unit (1/0.45 inch)";
     u.reason = fmt::format("no known joint set, no ASF units and no measurable height ({})", height.note);
   }
-  if (hints.user_cm_per_unit && !user_ok) u.reason += fmt::format("; the given unit {} is not > 0, ignored", *hints.user_cm_per_unit);
+  if (hints.user_cm_per_unit && !user_ok)
+    u.reason += fmt::format("; the given unit {} is not > 0, ignored", *hints.user_cm_per_unit);
   u.rest_height_cm = height.units * u.cm_per_unit;
   u.plausible_human = plausible(u.cm_per_unit);
   if (!u.plausible_human) {
-    u.warning = height.units > 0
-                    ? fmt::format("the figure is {:.4g} cm tall at {:.6g} cm per unit ({}), outside the {:g} - {:g} cm "
-                                  "of a person: centimetres may be wrong",
-                                  u.rest_height_cm, u.cm_per_unit, unit_source_name(u.source), options.min_height_cm,
-                                  options.max_height_cm)
-                    : fmt::format("the figure's height cannot be measured ({}): {:.6g} cm per unit ({}) is a guess",
-                                  height.note, u.cm_per_unit, unit_source_name(u.source));
+    u.warning =
+        height.units > 0
+            ? fmt::format(
+                  "the figure is {:.4g} cm tall at {:.6g} cm per unit ({}), outside the {:g} - {:g} cm "
+                  "of a person: centimetres may be wrong",
+                  u.rest_height_cm, u.cm_per_unit, unit_source_name(u.source), options.min_height_cm,
+                  options.max_height_cm)
+            : fmt::format("the figure's height cannot be measured ({}): {:.6g} cm per unit ({}) is a guess",
+                          height.note, u.cm_per_unit, unit_source_name(u.source));
   }
   return u;
 }

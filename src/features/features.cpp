@@ -2,9 +2,9 @@
 
 #include "keypose/features.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <string>
 
 namespace keypose {
@@ -24,12 +24,12 @@ const std::vector<ExclusionPreset>& exclusion_presets() {
       {"cgspeed-motionbuilder-2008",
        {"RightFingerBase", "RFingers", "RThumb", "LeftFingerBase", "LFingers", "LThumb", "RightToeBase",
         "LeftToeBase"}},
-      {"cgspeed-3dsmax", {"rhand", "RFingers", "RThumb", "lhand", "LFingers", "LThumb", "RightToe", "LeftToe"}},
+      {"cgspeed-3dsmax",
+       {"rhand", "RFingers", "RThumb", "lhand", "LFingers", "LThumb", "RightToe", "LeftToe"}},
       {"cmu-asf", {"rhand", "rfingers", "rthumb", "lhand", "lfingers", "lthumb", "rtoes", "ltoes"}},
-      {"cgspeed-daz",
-       {"rThumb1", "rThumb2", "rIndex1", "rIndex2", "rMid1",   "rMid2",   "rRing1",  "rRing2",
-        "rPinky1", "rPinky2", "lThumb1", "lThumb2", "lIndex1", "lIndex2", "lMid1",   "lMid2",
-        "lRing1",  "lRing2",  "lPinky1", "lPinky2", "leftEye", "rightEye"}},
+      {"cgspeed-daz", {"rThumb1", "rThumb2", "rIndex1", "rIndex2", "rMid1",   "rMid2",   "rRing1", "rRing2",
+                       "rPinky1", "rPinky2", "lThumb1", "lThumb2", "lIndex1", "lIndex2", "lMid1",  "lMid2",
+                       "lRing1",  "lRing2",  "lPinky1", "lPinky2", "leftEye", "rightEye"}},
   };
   return kPresets;
 }
@@ -40,7 +40,8 @@ Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std
   for (std::size_t r = 0; r < frames.size(); ++r) {
     if (frames[r] >= motion.frames) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("frames[{}] = {} is out of range: the motion has {} frames", r, frames[r], motion.frames));
+                  fmt::format("frames[{}] = {} is out of range: the motion has {} frames", r, frames[r],
+                              motion.frames));
     }
   }
   const Skeleton& skel = motion.skeleton;
@@ -102,8 +103,8 @@ Result<void> check_features(const FeatureMatrix& features, std::string_view name
   if ((features.dims != 0 && features.rows > features.values.max_size() / features.dims) ||
       features.values.size() != features.rows * features.dims) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("{}: values holds {} numbers, not rows x dims = {} x {}", name, features.values.size(),
-                            features.rows, features.dims));
+                fmt::format("{}: values holds {} numbers, not rows x dims = {} x {}", name,
+                            features.values.size(), features.rows, features.dims));
   }
   return {};
 }
@@ -111,8 +112,8 @@ Result<void> check_features(const FeatureMatrix& features, std::string_view name
 Result<double> cosine_similarity(std::span<const double> a, std::span<const double> b) {
   if (a.size() != b.size()) {
     return fail(ErrorCode::kMismatch, "", 0, 0,
-                fmt::format("cosine similarity of vectors of different sizes: a has {} values, b {}", a.size(),
-                            b.size()));
+                fmt::format("cosine similarity of vectors of different sizes: a has {} values, b {}",
+                            a.size(), b.size()));
   }
   // Eq. (1): m = a.b / (|a| |b|). The paper does not say what a zero vector means; a zero pose
   // vector is a pose (every angle 0), so two of them are the same pose (1) and a zero vector

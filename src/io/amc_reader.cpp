@@ -26,7 +26,8 @@ namespace {
 
 class AmcParser {
  public:
-  AmcParser(std::string_view text, std::string_view file, const AsfSkeleton& skel, const AmcReadOptions& options)
+  AmcParser(std::string_view text, std::string_view file, const AsfSkeleton& skel,
+            const AmcReadOptions& options)
       : lines_(text), file_(file), skel_(skel), options_(options) {
     // Slot 0 is the root, slot b + 1 is bone b; offset_ gives each slot's first value column.
     const std::size_t slots = skel.bones.size() + 1;
@@ -69,14 +70,16 @@ class AmcParser {
     }
     if (!any_word) return error(ErrorCode::kEmpty, 1, 1, "empty file (no AMC frames)");
     if (!in_frames_) {
-      return error(ErrorCode::kFrameCount, lines_.line(), lines_.end_column(), "no frames (no frame number line)");
+      return error(ErrorCode::kFrameCount, lines_.line(), lines_.end_column(),
+                   "no frames (no frame number line)");
     }
     if (auto r = finish_frame(); !r) return std::unexpected(r.error());
     return std::move(amc_);
   }
 
  private:
-  std::unexpected<Error> error(ErrorCode code, std::uint32_t line, std::uint32_t col, std::string message) const {
+  std::unexpected<Error> error(ErrorCode code, std::uint32_t line, std::uint32_t col,
+                               std::string message) const {
     return fail(code, std::string(file_), line, col, std::move(message));
   }
   std::unexpected<Error> error(ErrorCode code, const Word& at, std::string message) const {
@@ -130,7 +133,8 @@ class AmcParser {
       in_frames_ = true;
     }
     if (amc_.frames >= options_.max_frames) {
-      return error(ErrorCode::kLimit, w, fmt::format("more frames than the limit of {}", options_.max_frames));
+      return error(ErrorCode::kLimit, w,
+                   fmt::format("more frames than the limit of {}", options_.max_frames));
     }
     frame_number_ = number;
     frame_line_ = lines_.line();
@@ -161,7 +165,8 @@ class AmcParser {
     }
     double* out = amc_.values.data() + (amc_.frames - 1) * amc_.width + offset_[s];
     for (std::size_t i = 0; i < given; ++i) {
-      auto v = asf_detail::parse_double(w[i + 1], file_, lines_.line(), fmt::format("a value of \"{}\"", w[0].text));
+      auto v = asf_detail::parse_double(w[i + 1], file_, lines_.line(),
+                                        fmt::format("a value of \"{}\"", w[0].text));
       if (!v) return std::unexpected(v.error());
       out[i] = *v;
     }

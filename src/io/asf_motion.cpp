@@ -32,8 +32,9 @@ M3 mul(const M3& a, const M3& b) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       double s = 0;
-      for (int k = 0; k < 3; ++k) s += a[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] *
-                                       b[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)];
+      for (int k = 0; k < 3; ++k)
+        s += a[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] *
+             b[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)];
       r[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = s;
     }
   }
@@ -53,12 +54,9 @@ M3 axis_rot(int axis, double deg) {
   const double c = std::cos(deg * kDeg);
   const double s = std::sin(deg * kDeg);
   switch (axis) {
-    case 0:
-      return M3{{{1, 0, 0}, {0, c, -s}, {0, s, c}}};
-    case 1:
-      return M3{{{c, 0, s}, {0, 1, 0}, {-s, 0, c}}};
-    default:
-      return M3{{{c, -s, 0}, {s, c, 0}, {0, 0, 1}}};
+    case 0: return M3{{{1, 0, 0}, {0, c, -s}, {0, s, c}}};
+    case 1: return M3{{{c, 0, s}, {0, 1, 0}, {-s, 0, c}}};
+    default: return M3{{{c, -s, 0}, {s, c, 0}, {0, 0, 1}}};
   }
 }
 
@@ -85,9 +83,7 @@ std::array<double, 3> euler_zyx(const M3& r) {
   return {z / kDeg, y / kDeg, x / kDeg};
 }
 
-double nearest_turn(double a, double reference) {
-  return a + 360.0 * std::round((reference - a) / 360.0);
-}
+double nearest_turn(double a, double reference) { return a + 360.0 * std::round((reference - a) / 360.0); }
 
 // Of the two Z-Y-X solutions of one rotation, (z, y, x) and (z + 180, 180 - y, x + 180), each
 // moved by whole turns, the one nearest to the previous frame's angles, so that channel curves
@@ -112,10 +108,10 @@ std::array<double, 3> continuous(const std::array<double, 3>& a, const std::arra
 
 // How one joint's rotation channels are made from its AMC values.
 struct RotationPlan {
-  std::vector<int> axes;        // axis of each rotation value, in AMC order
+  std::vector<int> axes;         // axis of each rotation value, in AMC order
   std::vector<std::size_t> src;  // column of each value in the AMC row
-  M3 c = identity();            // the `axis` (or root orientation) rotation
-  bool direct = false;          // C = I and axes ascending: channels are the values themselves
+  M3 c = identity();             // the `axis` (or root orientation) rotation
+  bool direct = false;           // C = I and axes ascending: channels are the values themselves
 };
 
 bool ascending(const std::vector<int>& axes) {
@@ -125,8 +121,8 @@ bool ascending(const std::vector<int>& axes) {
   return true;
 }
 
-RotationPlan make_plan(std::vector<int> axes, std::vector<std::size_t> src, const std::array<double, 3>& axis_deg,
-                       const AxisOrder& order) {
+RotationPlan make_plan(std::vector<int> axes, std::vector<std::size_t> src,
+                       const std::array<double, 3>& axis_deg, const AxisOrder& order) {
   RotationPlan p;
   p.axes = std::move(axes);
   p.src = std::move(src);
@@ -143,7 +139,8 @@ std::vector<ChannelType> zyx_rotation() {
 
 Result<Motion> amc_to_motion(const AsfSkeleton& skel, const AmcMotion& amc, double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "frame rate must be a positive number of frames per second");
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "frame rate must be a positive number of frames per second");
   }
   if (amc.width != skel.amc_width() || amc.values.size() != amc.frames * amc.width) {
     return fail(ErrorCode::kMismatch, "", 0, 0, "AMC motion was not read against this skeleton");
@@ -175,7 +172,8 @@ Result<Motion> amc_to_motion(const AsfSkeleton& skel, const AmcMotion& amc, doub
     }
     j.channels = zyx_rotation();
     if (!has_child[i]) {
-      j.end_sites.push_back(Vec3{b.direction.x * b.length, b.direction.y * b.length, b.direction.z * b.length});
+      j.end_sites.push_back(
+          Vec3{b.direction.x * b.length, b.direction.y * b.length, b.direction.z * b.length});
     }
     m.skeleton.joints.push_back(std::move(j));
   }
@@ -203,7 +201,8 @@ Result<Motion> amc_to_motion(const AsfSkeleton& skel, const AmcMotion& amc, doub
         src.push_back(k);
       }
     }
-    plans.push_back(make_plan(std::move(axes), std::move(src), skel.root_orientation_deg, skel.root_axis_order));
+    plans.push_back(
+        make_plan(std::move(axes), std::move(src), skel.root_orientation_deg, skel.root_axis_order));
   }
   std::size_t amc_col = skel.root_order.size();
   for (const AsfBone& b : skel.bones) {
@@ -219,7 +218,8 @@ Result<Motion> amc_to_motion(const AsfSkeleton& skel, const AmcMotion& amc, doub
   for (std::size_t f = 0; f < m.frames; ++f) {
     const double* in = amc.values.data() + f * amc.width;
     double* out = m.values.data() + f * width;
-    for (std::size_t a = 0; a < 3; ++a) out[a] = root_has_translation[a] ? in[root_translation_src[a]] : root_rest[a];
+    for (std::size_t a = 0; a < 3; ++a)
+      out[a] = root_has_translation[a] ? in[root_translation_src[a]] : root_rest[a];
     for (std::size_t j = 0; j < plans.size(); ++j) {
       const RotationPlan& p = plans[j];
       double* rot = out + m.skeleton.joints[j].first_channel + (j == 0 ? 3 : 0);  // Z, Y, X
@@ -263,7 +263,8 @@ std::vector<std::filesystem::path> asf_candidates_for(const std::filesystem::pat
   const std::string stem = amc_path.stem().string();
   const std::filesystem::path dir = amc_path.parent_path();
   const auto underscore = stem.find('_');
-  if (underscore != std::string::npos && underscore > 0) out.push_back(dir / (stem.substr(0, underscore) + ".asf"));
+  if (underscore != std::string::npos && underscore > 0)
+    out.push_back(dir / (stem.substr(0, underscore) + ".asf"));
   out.push_back(dir / (stem + ".asf"));
   return out;
 }

@@ -96,8 +96,8 @@ class AsfParser {
     return error(code, lines_.line(), at.column, std::move(message));
   }
   void warn(const Word& at, std::string message) {
-    skel_.warnings.push_back(Error{ErrorCode::kSyntax, std::string(file_), lines_.line(), at.column,
-                                   std::move(message)});
+    skel_.warnings.push_back(
+        Error{ErrorCode::kSyntax, std::string(file_), lines_.line(), at.column, std::move(message)});
   }
   Result<double> number(const Word& w, std::string_view what, bool allow_infinite = false) const {
     return asf_detail::parse_double(w, file_, lines_.line(), what, allow_infinite);
@@ -106,8 +106,9 @@ class AsfParser {
   Result<std::vector<double>> numbers_after_key(const std::vector<Word>& w, std::size_t n,
                                                 std::string_view what) const {
     if (w.size() < n + 1) {
-      return error(ErrorCode::kSyntax, lines_.line(), lines_.end_column(),
-                   fmt::format("{} needs {} number{}, got {}", w[0].text, n, n == 1 ? "" : "s", w.size() - 1));
+      return error(
+          ErrorCode::kSyntax, lines_.line(), lines_.end_column(),
+          fmt::format("{} needs {} number{}, got {}", w[0].text, n, n == 1 ? "" : "s", w.size() - 1));
     }
     std::vector<double> out;
     for (std::size_t i = 1; i <= n; ++i) {
@@ -184,16 +185,11 @@ class AsfParser {
         return error(ErrorCode::kSyntax, w[0],
                      fmt::format("expected a :section keyword (ASF), got {}", quote(w[0].text)));
       case Section::kDocumentation:
-      case Section::kOther:
-        return {};
-      case Section::kUnits:
-        return units_line(w);
-      case Section::kRoot:
-        return root_line(w);
-      case Section::kBonedata:
-        return bone_line(w);
-      case Section::kHierarchy:
-        return hierarchy_line(w);
+      case Section::kOther: return {};
+      case Section::kUnits: return units_line(w);
+      case Section::kRoot: return root_line(w);
+      case Section::kBonedata: return bone_line(w);
+      case Section::kHierarchy: return hierarchy_line(w);
     }
     return {};
   }
@@ -219,7 +215,8 @@ class AsfParser {
       } else if (iequals(u, "rad") || iequals(u, "radian") || iequals(u, "radians")) {
         skel_.angles_in_degrees = false;
       } else {
-        return error(ErrorCode::kSyntax, w[1], fmt::format("angle unit must be deg or rad, got {}", quote(u)));
+        return error(ErrorCode::kSyntax, w[1],
+                     fmt::format("angle unit must be deg or rad, got {}", quote(u)));
       }
       return {};
     }
@@ -241,7 +238,8 @@ class AsfParser {
                        fmt::format("unknown root channel {} (expected TX TY TZ RX RY RZ)", quote(w[i].text)));
         }
         const auto k = static_cast<std::size_t>(it - kNames.begin());
-        if (seen[k]) return error(ErrorCode::kSyntax, w[i], fmt::format("root channel {} appears twice", w[i].text));
+        if (seen[k])
+          return error(ErrorCode::kSyntax, w[i], fmt::format("root channel {} appears twice", w[i].text));
         seen[k] = true;
         skel_.root_order.push_back(static_cast<int>(k));
       }
@@ -259,7 +257,8 @@ class AsfParser {
     if (iequals(key, "position") || iequals(key, "orientation")) {
       auto v = numbers_after_key(w, 3, fmt::format("a root {} value", key));
       if (!v) return std::unexpected(v.error());
-      if (w.size() > 4) return error(ErrorCode::kSyntax, w[4], fmt::format("unexpected {}", quote(w[4].text)));
+      if (w.size() > 4)
+        return error(ErrorCode::kSyntax, w[4], fmt::format("unexpected {}", quote(w[4].text)));
       if (iequals(key, "position")) {
         skel_.root_position = Vec3{(*v)[0], (*v)[1], (*v)[2]};
       } else {
@@ -287,7 +286,8 @@ class AsfParser {
         bone_begin_column_ = w[0].column;
         has_direction_ = has_length_ = has_dof_ = has_axis_ = false;
         limits_pending_ = 0;
-        if (w.size() > 1) return error(ErrorCode::kSyntax, w[1], fmt::format("unexpected {} after begin", quote(w[1].text)));
+        if (w.size() > 1)
+          return error(ErrorCode::kSyntax, w[1], fmt::format("unexpected {} after begin", quote(w[1].text)));
         return {};
       }
       if (iequals(key, "end")) return error(ErrorCode::kUnbalanced, w[0], "end without begin");
@@ -318,8 +318,8 @@ class AsfParser {
       if (iequals(w[1].text, "root")) return error(ErrorCode::kSyntax, w[1], "a bone cannot be named root");
       if (w[1].text.size() > options_.max_name_bytes) {
         return error(ErrorCode::kLimit, w[1],
-                     fmt::format("bone name of {} bytes is longer than the limit of {} bytes: {}", w[1].text.size(),
-                                 options_.max_name_bytes, quote(w[1].text)));
+                     fmt::format("bone name of {} bytes is longer than the limit of {} bytes: {}",
+                                 w[1].text.size(), options_.max_name_bytes, quote(w[1].text)));
       }
       bone_.name = std::string(w[1].text);
       name_column_ = w[1].column;
@@ -329,7 +329,8 @@ class AsfParser {
     if (iequals(key, "direction")) {
       auto v = numbers_after_key(w, 3, "a direction value");
       if (!v) return std::unexpected(v.error());
-      if (w.size() > 4) return error(ErrorCode::kSyntax, w[4], fmt::format("unexpected {}", quote(w[4].text)));
+      if (w.size() > 4)
+        return error(ErrorCode::kSyntax, w[4], fmt::format("unexpected {}", quote(w[4].text)));
       bone_.direction = Vec3{(*v)[0], (*v)[1], (*v)[2]};
       has_direction_ = true;
       return {};
@@ -337,7 +338,8 @@ class AsfParser {
     if (iequals(key, "length")) {
       auto v = numbers_after_key(w, 1, "the bone length");
       if (!v) return std::unexpected(v.error());
-      if (w.size() > 2) return error(ErrorCode::kSyntax, w[2], fmt::format("unexpected {}", quote(w[2].text)));
+      if (w.size() > 2)
+        return error(ErrorCode::kSyntax, w[2], fmt::format("unexpected {}", quote(w[2].text)));
       if ((*v)[0] < 0.0) return error(ErrorCode::kBadNumber, w[1], "bone length is negative");
       bone_.length = (*v)[0];
       has_length_ = true;
@@ -387,9 +389,10 @@ class AsfParser {
       if (iequals(d, "rz")) axis = 2;
       if (axis < 0) {
         if (iequals(d, "tx") || iequals(d, "ty") || iequals(d, "tz") || iequals(d, "l")) {
-          return error(ErrorCode::kUnknownChannel, w[i],
-                       fmt::format("dof {} (bone translation or stretch) is not supported; keypose reads rx, ry, rz",
-                                   d));
+          return error(
+              ErrorCode::kUnknownChannel, w[i],
+              fmt::format("dof {} (bone translation or stretch) is not supported; keypose reads rx, ry, rz",
+                          d));
         }
         return error(ErrorCode::kUnknownChannel, w[i],
                      fmt::format("unknown dof {} (expected rx, ry or rz)", quote(d)));
@@ -410,7 +413,8 @@ class AsfParser {
     while (i < w.size()) {
       if (limits_pending_ == 0) return error(ErrorCode::kSyntax, w[i], "more limits than dof");
       if (w[i].text != "(") {
-        return error(ErrorCode::kSyntax, w[i], fmt::format("expected '(' of a limit, got {}", quote(w[i].text)));
+        return error(ErrorCode::kSyntax, w[i],
+                     fmt::format("expected '(' of a limit, got {}", quote(w[i].text)));
       }
       if (i + 3 >= w.size() || w[i + 3].text != ")") {
         return error(ErrorCode::kSyntax, i + 3 < w.size() ? w[i + 3].column : lines_.end_column(),
@@ -433,11 +437,13 @@ class AsfParser {
                    fmt::format("bone \"{}\": {} dof but {} limits", bone_.name, bone_.dofs.size(),
                                bone_.limits.size()));
     }
-    if (bone_.name.empty()) return error(ErrorCode::kSyntax, bone_.line, bone_begin_column_, "bone without a name");
+    if (bone_.name.empty())
+      return error(ErrorCode::kSyntax, bone_.line, bone_begin_column_, "bone without a name");
     if (!has_direction_) {
       return error(ErrorCode::kSyntax, w[0], fmt::format("bone \"{}\" has no direction", bone_.name));
     }
-    if (!has_length_) return error(ErrorCode::kSyntax, w[0], fmt::format("bone \"{}\" has no length", bone_.name));
+    if (!has_length_)
+      return error(ErrorCode::kSyntax, w[0], fmt::format("bone \"{}\" has no length", bone_.name));
     // The Acclaim format gives every bone its axis; without it the dof rotations would silently be
     // taken about the world axes, a different motion.
     if (!has_axis_) {
@@ -464,7 +470,8 @@ class AsfParser {
   Result<void> hierarchy_line(const std::vector<Word>& w) {
     if (hierarchy_state_ == 0) {
       if (!iequals(w[0].text, "begin")) {
-        return error(ErrorCode::kSyntax, w[0], fmt::format("expected begin in :hierarchy, got {}", quote(w[0].text)));
+        return error(ErrorCode::kSyntax, w[0],
+                     fmt::format("expected begin in :hierarchy, got {}", quote(w[0].text)));
       }
       hierarchy_state_ = 1;
       hierarchy_begin_line_ = lines_.line();
@@ -472,7 +479,8 @@ class AsfParser {
       return {};
     }
     if (hierarchy_state_ == 2) {
-      return error(ErrorCode::kSyntax, w[0], fmt::format("unexpected {} after the :hierarchy end", quote(w[0].text)));
+      return error(ErrorCode::kSyntax, w[0],
+                   fmt::format("unexpected {} after the :hierarchy end", quote(w[0].text)));
     }
     if (iequals(w[0].text, "end")) {
       hierarchy_state_ = 2;
@@ -525,11 +533,13 @@ class AsfParser {
       for (std::size_t i = 1; i < h.words.size(); ++i) {
         auto c = lookup(h.words[i], h.line);
         if (!c) return std::unexpected(c.error());
-        if (*c == kRoot) return error(ErrorCode::kSyntax, h.line, h.words[i].column, "root cannot be a child");
+        if (*c == kRoot)
+          return error(ErrorCode::kSyntax, h.line, h.words[i].column, "root cannot be a child");
         const auto ci = static_cast<std::size_t>(*c);
         if (*c == *p) {
-          return error(ErrorCode::kSyntax, h.line, h.words[i].column,
-                       fmt::format("cycle in :hierarchy: bone \"{}\" is its own parent", skel_.bones[ci].name));
+          return error(
+              ErrorCode::kSyntax, h.line, h.words[i].column,
+              fmt::format("cycle in :hierarchy: bone \"{}\" is its own parent", skel_.bones[ci].name));
         }
         if (parent[ci] != kUnset) {
           return error(ErrorCode::kSyntax, h.line, h.words[i].column,
@@ -639,7 +649,8 @@ class AsfParser {
 
 }  // namespace
 
-Result<AsfSkeleton> parse_asf(std::string_view text, std::string_view file_name, const AsfReadOptions& options) {
+Result<AsfSkeleton> parse_asf(std::string_view text, std::string_view file_name,
+                              const AsfReadOptions& options) {
   try {
     return AsfParser(text, file_name, options).parse();
   } catch (const std::bad_alloc&) {

@@ -80,9 +80,8 @@ class LineSplitter {
 
  private:
   static std::uint32_t column_of(std::size_t offset) noexcept {
-    return offset >= std::numeric_limits<std::uint32_t>::max() - 1
-               ? std::numeric_limits<std::uint32_t>::max()
-               : static_cast<std::uint32_t>(offset + 1);
+    return offset >= std::numeric_limits<std::uint32_t>::max() - 1 ? std::numeric_limits<std::uint32_t>::max()
+                                                                   : static_cast<std::uint32_t>(offset + 1);
   }
 
   std::string_view text_;
@@ -124,8 +123,7 @@ inline Result<double> parse_double(const Word& w, std::string_view file, std::ui
 
 /// True when the word is a non-negative decimal integer (digits only).
 inline bool is_integer_word(std::string_view text) noexcept {
-  return !text.empty() && std::all_of(text.begin(), text.end(),
-                                      [](char c) { return c >= '0' && c <= '9'; });
+  return !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
 }  // namespace keypose::asf_detail

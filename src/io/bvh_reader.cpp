@@ -15,10 +15,10 @@
 #include <type_traits>
 #include <vector>
 
-#include "keypose/bvh.h"
-#include "keypose/io.h"
 #include "../core/text.h"
 #include "decimal.h"
+#include "keypose/bvh.h"
+#include "keypose/io.h"
 
 namespace keypose {
 namespace {
@@ -205,13 +205,13 @@ class BvhParser {
   Result<void> open_joint(const Token& keyword, int parent) {
     const Token name = cur_.rest_of_line();
     if (name.text.empty()) {
-      return cur_.error(ErrorCode::kSyntax, keyword,
-                        fmt::format("{} without a name", keyword.text));
+      return cur_.error(ErrorCode::kSyntax, keyword, fmt::format("{} without a name", keyword.text));
     }
     if (name.text.size() > options_.max_name_bytes) {
-      return cur_.error(ErrorCode::kLimit, name,
-                        fmt::format("{} name of {} bytes is longer than the limit of {} bytes: {}", keyword.text,
-                                    name.text.size(), options_.max_name_bytes, quote(name.text)));
+      return cur_.error(
+          ErrorCode::kLimit, name,
+          fmt::format("{} name of {} bytes is longer than the limit of {} bytes: {}", keyword.text,
+                      name.text.size(), options_.max_name_bytes, quote(name.text)));
     }
     if (stack_.size() >= options_.max_depth) {
       return cur_.error(ErrorCode::kLimit, keyword,
@@ -251,9 +251,8 @@ class BvhParser {
   }
 
   static bool is_keyword(std::string_view w) {
-    return iequals(w, "JOINT") || iequals(w, "End") || iequals(w, "OFFSET") ||
-           iequals(w, "CHANNELS") || iequals(w, "ROOT") || iequals(w, "MOTION") || w == "}" ||
-           w == "{";
+    return iequals(w, "JOINT") || iequals(w, "End") || iequals(w, "OFFSET") || iequals(w, "CHANNELS") ||
+           iequals(w, "ROOT") || iequals(w, "MOTION") || w == "}" || w == "{";
   }
 
   Result<void> read_channels(const Token& keyword, Joint& joint) {
@@ -326,9 +325,8 @@ class BvhParser {
         if (!top.has_offset) {
           const std::string& name = motion_.skeleton.joints[static_cast<std::size_t>(top.joint)].name;
           return cur_.error(ErrorCode::kSyntax, w,
-                            top.body == Body::kEndSite
-                                ? fmt::format("End Site of \"{}\" has no OFFSET", name)
-                                : fmt::format("joint \"{}\" has no OFFSET", name));
+                            top.body == Body::kEndSite ? fmt::format("End Site of \"{}\" has no OFFSET", name)
+                                                       : fmt::format("joint \"{}\" has no OFFSET", name));
         }
         stack_.pop_back();
         continue;
@@ -354,8 +352,7 @@ class BvhParser {
         if (top.has_channels) return cur_.error(ErrorCode::kSyntax, w, "second CHANNELS in one joint");
         top.has_channels = true;
         const int index = top.joint;
-        if (auto r = read_channels(w, motion_.skeleton.joints[static_cast<std::size_t>(index)]); !r)
-          return r;
+        if (auto r = read_channels(w, motion_.skeleton.joints[static_cast<std::size_t>(index)]); !r) return r;
         continue;
       }
       if (iequals(w.text, "JOINT")) {
@@ -387,9 +384,9 @@ class BvhParser {
         return cur_.error(ErrorCode::kUnbalanced, top.opened,
                           fmt::format("'{{' of {} is never closed before MOTION", top.opened.text));
       }
-      return cur_.error(ErrorCode::kSyntax, w,
-                        fmt::format("expected OFFSET, CHANNELS, JOINT, End Site or '}}', got {}",
-                                    quote(w.text)));
+      return cur_.error(
+          ErrorCode::kSyntax, w,
+          fmt::format("expected OFFSET, CHANNELS, JOINT, End Site or '}}', got {}", quote(w.text)));
     }
     return {};
   }
@@ -453,12 +450,12 @@ class BvhParser {
     // before anything is allocated for it.
     const std::size_t room = cur_.bytes_left() / 2 + 1;
     if (channels > 0 && n_frames > room / channels) {
-      return cur_.error(ErrorCode::kFrameCount, frames_line, frames_col,
-                        fmt::format("Frames: {} x {} channels is {:.0f} values, more than the {} bytes "
-                                    "left can hold (a value takes at least 2 bytes)",
-                                    n_frames, channels,
-                                    static_cast<double>(n_frames) * static_cast<double>(channels),
-                                    cur_.bytes_left()));
+      return cur_.error(
+          ErrorCode::kFrameCount, frames_line, frames_col,
+          fmt::format("Frames: {} x {} channels is {:.0f} values, more than the {} bytes "
+                      "left can hold (a value takes at least 2 bytes)",
+                      n_frames, channels, static_cast<double>(n_frames) * static_cast<double>(channels),
+                      cur_.bytes_left()));
     }
     // Without channels a frame holds no values, so the data cannot confirm the count; a frame is
     // still a line of its own (an empty one), so the count is bounded by the lines that are left.
@@ -498,8 +495,8 @@ class BvhParser {
     const std::uint32_t col = cur_.column();
     auto surplus_error = [&] {
       return cur_.error(ErrorCode::kFrameCount, line, col,
-                        fmt::format("more data after the {} values of Frames: {} x {} channels",
-                                    total, n_frames, channels));
+                        fmt::format("more data after the {} values of Frames: {} x {} channels", total,
+                                    n_frames, channels));
     };
     if (!options_.allow_surplus_frames || channels == 0) return surplus_error();
     std::size_t extra = 0;
@@ -526,8 +523,7 @@ class BvhParser {
 
 }  // namespace
 
-Result<Motion> parse_bvh(std::string_view text, std::string_view file_name,
-                         const BvhReadOptions& options) {
+Result<Motion> parse_bvh(std::string_view text, std::string_view file_name, const BvhReadOptions& options) {
   try {
     return BvhParser(text, file_name, options).parse();
   } catch (const std::bad_alloc&) {

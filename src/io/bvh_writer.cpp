@@ -109,8 +109,7 @@ Result<std::string> format_bvh(const Motion& motion, const BvhWriteOptions& opti
   }
 
   out += "MOTION\n";
-  fmt::format_to(std::back_inserter(out), "Frames: {}\nFrame Time: {}\n", motion.frames,
-                 motion.frame_time);
+  fmt::format_to(std::back_inserter(out), "Frames: {}\nFrame Time: {}\n", motion.frames, motion.frame_time);
   // Values are written in the channel order of the joints as listed; the reader assigns
   // columns in text order, which for a depth-first write is joint order.
   std::vector<std::size_t> columns;

@@ -49,7 +49,8 @@ Result<void> read_rest(int fd, std::string& data, std::size_t max_bytes, std::st
   while (true) {
     const ssize_t n = read_some(fd, buf, sizeof buf);
     if (n < 0) {
-      return fail(ErrorCode::kIo, std::string(name), 0, 0, fmt::format("read error: {}", std::strerror(errno)));
+      return fail(ErrorCode::kIo, std::string(name), 0, 0,
+                  fmt::format("read error: {}", std::strerror(errno)));
     }
     if (n == 0) return {};
     const auto got = static_cast<std::size_t>(n);
@@ -77,7 +78,8 @@ bool write_all(int fd, std::string_view content) noexcept {
 Result<void> write_in_place(const fs::path& path, std::string_view content) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd < 0) {
-    return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot open for writing: {}", std::strerror(errno)));
+    return fail(ErrorCode::kIo, path.string(), 0, 0,
+                fmt::format("cannot open for writing: {}", std::strerror(errno)));
   }
   const bool wrote = write_all(fd, content);
   const int write_errno = errno;
@@ -95,12 +97,13 @@ Result<void> write_in_place(const fs::path& path, std::string_view content) {
 Result<fs::path> follow_links(const fs::path& path) {
   fs::path target = path;
   for (int hops = 0;; ++hops) {
-    struct stat st {};
+    struct stat st{};
     if (::lstat(target.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return target;
     if (hops == 40) return fail(ErrorCode::kIo, path.string(), 0, 0, "too many levels of symbolic links");
     std::error_code ec;
     const fs::path link = fs::read_symlink(target, ec);
-    if (ec) return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot read the link: {}", ec.message()));
+    if (ec)
+      return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot read the link: {}", ec.message()));
     target = link.is_absolute() ? link : target.parent_path() / link;
   }
 }
@@ -111,7 +114,7 @@ Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
   const std::string name = path.string();
   // Check the kind before opening: opening a FIFO for reading blocks until someone writes to it,
   // and a device such as /dev/zero never ends.
-  struct stat st {};
+  struct stat st{};
   if (::stat(path.c_str(), &st) != 0) {
     return fail(ErrorCode::kIo, name, 0, 0, fmt::format("cannot open: {}", std::strerror(errno)));
   }
@@ -168,7 +171,7 @@ Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_b
 }
 
 Result<void> write_file_atomic(const fs::path& path, std::string_view content) {
-  struct stat st {};
+  struct stat st{};
   const bool existed = ::stat(path.c_str(), &st) == 0;
   if (existed) {
     if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return write_in_place(path, content);

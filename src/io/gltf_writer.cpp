@@ -16,9 +16,9 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "../reconstruct/segment_interpolator.h"
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
-#include "../reconstruct/segment_interpolator.h"
 
 namespace keypose {
 
@@ -45,7 +45,10 @@ class Buffer {
     if (target != 0) view["target"] = target;
     bin_.append(static_cast<const char*>(data), bytes);
     views_.push_back(std::move(view));
-    Json acc = {{"bufferView", views_.size() - 1}, {"componentType", component_type}, {"count", count}, {"type", type}};
+    Json acc = {{"bufferView", views_.size() - 1},
+                {"componentType", component_type},
+                {"count", count},
+                {"type", type}};
     if (!min.is_null()) acc["min"] = std::move(min);
     if (!max.is_null()) acc["max"] = std::move(max);
     accessors_.push_back(std::move(acc));
@@ -71,7 +74,8 @@ class Buffer {
         max.push_back(static_cast<double>(hi));
       }
     }
-    return add(v.data(), v.size() * sizeof(float), kFloat, v.size() / width, type, target, std::move(min), std::move(max));
+    return add(v.data(), v.size() * sizeof(float), kFloat, v.size() / width, type, target, std::move(min),
+               std::move(max));
   }
 
   std::string& bin() { return bin_; }
@@ -104,7 +108,9 @@ bool has_position(const Joint& j) {
 
 Vec3 sub(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 Vec3 scale(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-Vec3 cross(const Vec3& a, const Vec3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 double length(const Vec3& a) { return std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z); }
 
 // The visible figure: a box around every bone, in the rest pose (metres), each vertex bound to one
@@ -123,8 +129,8 @@ struct Figure {
     const Vec3 dir = scale(d, 1.0 / len);
     // The world axis least aligned with the bone gives a side that is never parallel to it.
     const Vec3 pick = std::abs(dir.x) <= std::abs(dir.y) && std::abs(dir.x) <= std::abs(dir.z) ? Vec3{1, 0, 0}
-                      : std::abs(dir.y) <= std::abs(dir.z)                                      ? Vec3{0, 1, 0}
-                                                                                                 : Vec3{0, 0, 1};
+                      : std::abs(dir.y) <= std::abs(dir.z)                                     ? Vec3{0, 1, 0}
+                                                           : Vec3{0, 0, 1};
     const Vec3 c0 = cross(dir, pick);
     const Vec3 u = scale(c0, 1.0 / length(c0));
     const Vec3 v = cross(dir, u);  // (u, v, dir) right-handed, so the unit cube's winding is kept
@@ -149,12 +155,13 @@ struct Figure {
           positions.push_back(static_cast<float>(a.y + lu * u.y + lv * v.y + ld * dir.y));
           positions.push_back(static_cast<float>(a.z + lu * u.z + lv * v.z + ld * dir.z));
           const Vec3 n = scale(axes[static_cast<std::size_t>(i)], s);
-          normals.insert(normals.end(), {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)});
+          normals.insert(normals.end(),
+                         {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)});
           joints.insert(joints.end(), {static_cast<std::uint16_t>(joint), 0, 0, 0});
           weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
         }
-        const std::array<std::uint32_t, 6> quad =
-            s > 0 ? std::array<std::uint32_t, 6>{0, 1, 2, 0, 2, 3} : std::array<std::uint32_t, 6>{0, 2, 1, 0, 3, 2};
+        const std::array<std::uint32_t, 6> quad = s > 0 ? std::array<std::uint32_t, 6>{0, 1, 2, 0, 2, 3}
+                                                        : std::array<std::uint32_t, 6>{0, 2, 1, 0, 3, 2};
         for (std::uint32_t q : quad) indices.push_back(base + q);
       }
     }
@@ -172,9 +179,10 @@ Figure build_figure(const Skeleton& sk, double metres_per_unit) {
   for (std::size_t j = 0; j < sk.joints.size(); ++j) {
     const Joint& joint = sk.joints[j];
     const Vec3 o = scale(joint.offset, metres_per_unit);
-    rest[j] = joint.parent < 0 ? o : Vec3{rest[static_cast<std::size_t>(joint.parent)].x + o.x,
-                                          rest[static_cast<std::size_t>(joint.parent)].y + o.y,
-                                          rest[static_cast<std::size_t>(joint.parent)].z + o.z};
+    rest[j] = joint.parent < 0 ? o
+                               : Vec3{rest[static_cast<std::size_t>(joint.parent)].x + o.x,
+                                      rest[static_cast<std::size_t>(joint.parent)].y + o.y,
+                                      rest[static_cast<std::size_t>(joint.parent)].z + o.z};
   }
   Figure fig;
   auto bone = [&](const Vec3& a, const Vec3& b, std::size_t joint) {
@@ -184,7 +192,8 @@ Figure build_figure(const Skeleton& sk, double metres_per_unit) {
   for (std::size_t j = 0; j < sk.joints.size(); ++j) {
     const Joint& joint = sk.joints[j];
     // The bone from the parent to this joint moves with the parent (its rotation turns it).
-    if (joint.parent >= 0) bone(rest[static_cast<std::size_t>(joint.parent)], rest[j], static_cast<std::size_t>(joint.parent));
+    if (joint.parent >= 0)
+      bone(rest[static_cast<std::size_t>(joint.parent)], rest[j], static_cast<std::size_t>(joint.parent));
     for (const Vec3& e : joint.end_sites) {
       const Vec3 es = scale(e, metres_per_unit);
       bone(rest[j], {rest[j].x + es.x, rest[j].y + es.y, rest[j].z + es.z}, j);
@@ -232,8 +241,8 @@ Json build_animation(const Motion& motion, std::span<const std::size_t> rows, st
         q = {sign * q.w, sign * q.x, sign * q.y, sign * q.z};
         previous = q;
         auto push = [&out](const Quat& v, double s) {
-          out.insert(out.end(), {static_cast<float>(v.x * s), static_cast<float>(v.y * s), static_cast<float>(v.z * s),
-                                 static_cast<float>(v.w * s)});
+          out.insert(out.end(), {static_cast<float>(v.x * s), static_cast<float>(v.y * s),
+                                 static_cast<float>(v.z * s), static_cast<float>(v.w * s)});
         };
         if (cubic) {
           const Quat m = detail::rotation_tangent(motion, joint, rows[k]);
@@ -255,13 +264,17 @@ Json build_animation(const Motion& motion, std::span<const std::size_t> rows, st
         if (cubic) {
           for (std::size_t c = 0; c < joint.channels.size(); ++c) {
             if (is_rotation(joint.channels[c])) continue;
-            const double d = detail::channel_tangent(motion, joint.first_channel + c, rows[k]) * metres_per_unit * per_second;
-            (channel_axis(joint.channels[c]) == 0 ? m.x : channel_axis(joint.channels[c]) == 1 ? m.y : m.z) = d;
+            const double d = detail::channel_tangent(motion, joint.first_channel + c, rows[k]) *
+                             metres_per_unit * per_second;
+            (channel_axis(joint.channels[c]) == 0   ? m.x
+             : channel_axis(joint.channels[c]) == 1 ? m.y
+                                                    : m.z) = d;
           }
           out.insert(out.end(), {static_cast<float>(m.x), static_cast<float>(m.y), static_cast<float>(m.z)});
         }
         out.insert(out.end(), {static_cast<float>(t.x), static_cast<float>(t.y), static_cast<float>(t.z)});
-        if (cubic) out.insert(out.end(), {static_cast<float>(m.x), static_cast<float>(m.y), static_cast<float>(m.z)});
+        if (cubic)
+          out.insert(out.end(), {static_cast<float>(m.x), static_cast<float>(m.y), static_cast<float>(m.z)});
       }
       add_channel(out, 3, "VEC3", j, "translation");
     }
@@ -295,9 +308,11 @@ std::string glb(std::string json, std::string bin) {
   return out;
 }
 
-Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> keys, const ReconstructOptions& reconstruct,
-                          const GltfOptions& options) {
-  auto invalid = [](std::string message) { return fail(ErrorCode::kInvalidArgument, "", 0, 0, std::move(message)); };
+Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> keys,
+                          const ReconstructOptions& reconstruct, const GltfOptions& options) {
+  auto invalid = [](std::string message) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, std::move(message));
+  };
   if (reconstruct.interpolation == Interpolation::kLinear) {
     return invalid(
         "glTF has no sampler for linear interpolation (ReconstructOptions::interpolation kLinear: Euler angles lerped "
@@ -322,7 +337,8 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
                                options.first_frame, last));
   }
   for (std::size_t i = 1; i < keys.size(); ++i) {
-    if (keys[i] <= keys[i - 1]) return invalid(fmt::format("the keys must increase: {} after {}", keys[i], keys[i - 1]));
+    if (keys[i] <= keys[i - 1])
+      return invalid(fmt::format("the keys must increase: {} after {}", keys[i], keys[i - 1]));
   }
   return {};
 }
@@ -332,7 +348,8 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
 Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t> file_keys,
                                const ReconstructOptions& reconstruct, const GltfOptions& options,
                                GltfContainer container) {
-  if (auto ok = check_inputs(motion, file_keys, reconstruct, options); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_inputs(motion, file_keys, reconstruct, options); !ok)
+    return std::unexpected(ok.error());
   const Skeleton& sk = motion.skeleton;
   const double metres_per_unit = options.unit_cm / 100.0;
   const std::size_t nj = sk.joints.size();
@@ -370,13 +387,15 @@ Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t
   std::vector<float> ibm;
   ibm.reserve(nj * 16);
   for (std::size_t j = 0; j < nj; ++j) {
-    const std::array<double, 16> m = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -rest[j].x, -rest[j].y, -rest[j].z, 1};
+    const std::array<double, 16> m = {1, 0, 0, 0, 0,          1,          0,          0,
+                                      0, 0, 1, 0, -rest[j].x, -rest[j].y, -rest[j].z, 1};
     for (double v : m) ibm.push_back(static_cast<float>(v));
   }
   const int ibm_accessor = buf.add_floats(ibm, 16, "MAT4", 0, false);
   Json joint_list = Json::array();
   for (std::size_t j = 0; j < nj; ++j) joint_list.push_back(j);
-  Json skin = {{"name", "skeleton"}, {"inverseBindMatrices", ibm_accessor}, {"joints", std::move(joint_list)}};
+  Json skin = {
+      {"name", "skeleton"}, {"inverseBindMatrices", ibm_accessor}, {"joints", std::move(joint_list)}};
   if (scene_nodes.size() == 2) skin["skeleton"] = scene_nodes[0];
 
   const Figure fig = build_figure(sk, metres_per_unit);
@@ -384,29 +403,32 @@ Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t
   Json attributes;
   attributes["POSITION"] = buf.add_floats(fig.positions, 3, "VEC3", kArrayBuffer, true);
   attributes["NORMAL"] = buf.add_floats(fig.normals, 3, "VEC3", kArrayBuffer, false);
-  attributes["JOINTS_0"] = buf.add(fig.joints.data(), fig.joints.size() * sizeof(std::uint16_t), kUnsignedShort,
-                                   vertices, "VEC4", kArrayBuffer);
+  attributes["JOINTS_0"] = buf.add(fig.joints.data(), fig.joints.size() * sizeof(std::uint16_t),
+                                   kUnsignedShort, vertices, "VEC4", kArrayBuffer);
   attributes["WEIGHTS_0"] = buf.add_floats(fig.weights, 4, "VEC4", kArrayBuffer, false);
   int indices = 0;
   if (vertices <= std::numeric_limits<std::uint16_t>::max()) {
     std::vector<std::uint16_t> small(fig.indices.begin(), fig.indices.end());
-    indices = buf.add(small.data(), small.size() * sizeof(std::uint16_t), kUnsignedShort, small.size(), "SCALAR",
-                      kElementArrayBuffer);
-  } else {
-    indices = buf.add(fig.indices.data(), fig.indices.size() * sizeof(std::uint32_t), kUnsignedInt, fig.indices.size(),
+    indices = buf.add(small.data(), small.size() * sizeof(std::uint16_t), kUnsignedShort, small.size(),
                       "SCALAR", kElementArrayBuffer);
+  } else {
+    indices = buf.add(fig.indices.data(), fig.indices.size() * sizeof(std::uint32_t), kUnsignedInt,
+                      fig.indices.size(), "SCALAR", kElementArrayBuffer);
   }
-  Json mesh = {{"name", "bones"}, {"primitives", Json::array({{{"attributes", attributes}, {"indices", indices}}})}};
+  Json mesh = {{"name", "bones"},
+               {"primitives", Json::array({{{"attributes", attributes}, {"indices", indices}}})}};
 
   std::vector<std::size_t> rows(file_keys.size());
   for (std::size_t k = 0; k < rows.size(); ++k) rows[k] = file_keys[k] - options.first_frame;
   Json animations = Json::array();
   animations.push_back(build_animation(motion, rows, options.first_frame, metres_per_unit,
-                                       reconstruct.interpolation == Interpolation::kCubic, options.animation_name, buf));
+                                       reconstruct.interpolation == Interpolation::kCubic,
+                                       options.animation_name, buf));
   if (options.include_original) {
     std::vector<std::size_t> all(motion.frames);
     for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
-    animations.push_back(build_animation(motion, all, options.first_frame, metres_per_unit, false, "original", buf));
+    animations.push_back(
+        build_animation(motion, all, options.first_frame, metres_per_unit, false, "original", buf));
   }
 
   Json doc;
@@ -429,10 +451,12 @@ Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t
 
 Result<GltfContainer> gltf_container_for(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".glb") return GltfContainer::kGlb;
   if (ext == ".gltf") return GltfContainer::kGltf;
-  return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0, "a glTF output must end in .glb (binary) or .gltf (JSON)");
+  return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
+              "a glTF output must end in .glb (binary) or .gltf (JSON)");
 }
 
 Result<void> write_gltf(const Motion& motion, std::span<const std::size_t> file_keys,

@@ -9,10 +9,10 @@
 
 #include <unistd.h>
 
+#include "../core/text.h"
 #include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
-#include "../core/text.h"
 
 namespace keypose {
 

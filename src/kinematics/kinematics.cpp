@@ -11,8 +11,8 @@
 
 #include "fk_kernels.h"
 
-// The lane helpers (forward_kinematics_lanes) pass vectors by value between functions of this file only (all in an
-// anonymous namespace, all inlined), so GCC's note that such an ABI differs with and without AVX
+// The lane helpers (forward_kinematics_lanes) pass vectors by value between functions of this file only (all
+// in an anonymous namespace, all inlined), so GCC's note that such an ABI differs with and without AVX
 // concerns no interface anybody links against.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -42,12 +42,22 @@ Vec3 add(const Vec3& a, const Vec3& b) noexcept { return {a.x + b.x, a.y + b.y, 
 template <typename T>
 KEYPOSE_INLINE void sincos_small(T x, T& s, T& c) noexcept {
   const T x2 = x * x;
-  s = x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
-      x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800 + x2 * (-1.0 / 1307674368000.0 +
-      x2 * (1.0 / 355687428096000.0)))))))));
-  c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 +
-      x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0 + x2 * (1.0 / 20922789888000.0 +
-      x2 * (-1.0 / 6402373705728000.0)))))))));
+  s = x * (1.0 + x2 * (-1.0 / 6 +
+                       x2 * (1.0 / 120 + x2 * (-1.0 / 5040 +
+                                               x2 * (1.0 / 362880 +
+                                                     x2 * (-1.0 / 39916800 +
+                                                           x2 * (1.0 / 6227020800 +
+                                                                 x2 * (-1.0 / 1307674368000.0 +
+                                                                       x2 * (1.0 / 355687428096000.0)))))))));
+  c = 1.0 +
+      x2 * (-0.5 +
+            x2 * (1.0 / 24 +
+                  x2 * (-1.0 / 720 +
+                        x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 +
+                                                  x2 * (1.0 / 479001600 +
+                                                        x2 * (-1.0 / 87178291200.0 +
+                                                              x2 * (1.0 / 20922789888000.0 +
+                                                                    x2 * (-1.0 / 6402373705728000.0)))))))));
 }
 
 // Nearest integer of v for |v| < 2^51, without a libm call (std::nearbyint is one on baseline
@@ -116,7 +126,8 @@ SinCos sincos_deg(double deg) noexcept {
   // integer below 2^53 and deg - 90 k is a multiple of ulp(deg) smaller than deg, so r is exact
   // (no pi in the reduction, unlike sin(deg * pi / 180)).
   if (!(std::abs(deg) < kLargeAngleDeg)) {
-    if (!std::isfinite(deg)) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    if (!std::isfinite(deg))
+      return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
     const double a = std::fmod(deg, 360.0) * kDegToRad;  // fmod is exact
     return {std::sin(a), std::cos(a)};
   }
@@ -135,10 +146,8 @@ SinCos sincos_deg(double deg) noexcept {
 // ---- quaternions ---------------------------------------------------------------------------
 
 Quat operator*(const Quat& a, const Quat& b) noexcept {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-          a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 Vec3 rotate(const Quat& q, const Vec3& v) noexcept {
@@ -181,9 +190,7 @@ Mat3 joint_rotation_matrix(const Joint& joint, std::span<const double> frame) no
 
 Quat conjugate(const Quat& q) noexcept { return {q.w, -q.x, -q.y, -q.z}; }
 
-double dot(const Quat& a, const Quat& b) noexcept {
-  return a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
-}
+double dot(const Quat& a, const Quat& b) noexcept { return a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z; }
 
 double norm(const Quat& q) noexcept { return std::sqrt(dot(q, q)); }
 
@@ -214,8 +221,7 @@ Quat slerp(const Quat& a, const Quat& b, double t) noexcept {
     wa = std::sin((1.0 - t) * theta) / s;
     wb = std::sin(t * theta) / s;
   }
-  return normalize({wa * a.w + wb * e.w, wa * a.x + wb * e.x, wa * a.y + wb * e.y,
-                    wa * a.z + wb * e.z});
+  return normalize({wa * a.w + wb * e.w, wa * a.x + wb * e.x, wa * a.y + wb * e.y, wa * a.z + wb * e.z});
 }
 
 double angle_between_deg(const Quat& a, const Quat& b) noexcept {
@@ -236,9 +242,8 @@ Mat3 to_matrix(const Quat& q) noexcept {
   const double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z;
   const double wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
   Mat3 m;
-  m.m = {1 - 2 * (yy + zz), 2 * (xy - wz),     2 * (xz + wy),
-         2 * (xy + wz),     1 - 2 * (xx + zz), 2 * (yz - wx),
-         2 * (xz - wy),     2 * (yz + wx),     1 - 2 * (xx + yy)};
+  m.m = {1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy), 2 * (xy + wz),    1 - 2 * (xx + zz),
+         2 * (yz - wx),     2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy)};
   return m;
 }
 
@@ -274,8 +279,7 @@ Mat3 operator*(const Mat3& a, const Mat3& b) noexcept {
 }
 
 Vec3 operator*(const Mat3& a, const Vec3& v) noexcept {
-  return {a(0, 0) * v.x + a(0, 1) * v.y + a(0, 2) * v.z,
-          a(1, 0) * v.x + a(1, 1) * v.y + a(1, 2) * v.z,
+  return {a(0, 0) * v.x + a(0, 1) * v.y + a(0, 2) * v.z, a(1, 0) * v.x + a(1, 1) * v.y + a(1, 2) * v.z,
           a(2, 0) * v.x + a(2, 1) * v.y + a(2, 2) * v.z};
 }
 
@@ -564,7 +568,7 @@ void detail::forward_kinematics_lanes(const Skeleton& skeleton, std::span<const 
   assert(out.size() >= nj * 3 * L && scratch.size() >= fk_lanes_scratch_size(skeleton));
   std::array<const double*, L> rows{};
   for (std::size_t l = 0; l < L; ++l) rows[l] = frames[std::min(l, frames.size() - 1)];
-  double* const world = scratch.data();                // joint j's rotation at j * 9 * L
+  double* const world = scratch.data();               // joint j's rotation at j * 9 * L
   double* const sines = scratch.data() + nj * 9 * L;  // rotation channel r: sin at 2 r L, cos after
 
   // Pass 1: the sine and cosine of every rotation channel. The polynomials of different channels
@@ -590,7 +594,8 @@ void detail::forward_kinematics_lanes(const Skeleton& skeleton, std::span<const 
     // Translation from the parent: OFFSET, each position channel replacing its component.
     Lanes t[3] = {broadcast(joint.offset.x), broadcast(joint.offset.y), broadcast(joint.offset.z)};
     for (std::size_t k = 0; k < joint.channels.size(); ++k) {
-      if (!is_rotation(joint.channels[k])) t[channel_axis(joint.channels[k])] = gather(rows, joint.first_channel + k);
+      if (!is_rotation(joint.channels[k]))
+        t[channel_axis(joint.channels[k])] = gather(rows, joint.first_channel + k);
     }
     Lanes w[9];
     Lanes pos[3];
@@ -610,7 +615,8 @@ void detail::forward_kinematics_lanes(const Skeleton& skeleton, std::span<const 
     }
     for (const ChannelType type : joint.channels) {
       if (!is_rotation(type)) continue;
-      post_rotate_lanes(w, channel_axis(type), load_lanes(sines + r * 2 * L), load_lanes(sines + r * 2 * L + L));
+      post_rotate_lanes(w, channel_axis(type), load_lanes(sines + r * 2 * L),
+                        load_lanes(sines + r * 2 * L + L));
       ++r;
     }
     double* ow = world + j * 9 * L;
@@ -620,19 +626,21 @@ void detail::forward_kinematics_lanes(const Skeleton& skeleton, std::span<const 
   }
 }
 
-Result<void> world_positions(const Motion& motion, std::size_t first, std::size_t count,
-                             std::span<Vec3> out, std::vector<Mat3>& scratch) {
+Result<void> world_positions(const Motion& motion, std::size_t first, std::size_t count, std::span<Vec3> out,
+                             std::vector<Mat3>& scratch) {
   if (auto ok = check_motion(motion, "motion"); !ok) return ok;
   if (first > motion.frames || count > motion.frames - first) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("frames [first, first + count) = [{}, {} + {}) lie outside the motion's {} frames",
-                            first, first, count, motion.frames));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("frames [first, first + count) = [{}, {} + {}) lie outside the motion's {} frames", first,
+                    first, count, motion.frames));
   }
   const Skeleton& sk = motion.skeleton;
   const std::size_t np = fk_point_count(sk);
   if (out.size() != count * np) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("out holds {} points, not count x points per frame = {} x {}", out.size(), count, np));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("out holds {} points, not count x points per frame = {} x {}", out.size(), count, np));
   }
   scratch.resize(sk.joints.size());
   for (std::size_t f = 0; f < count; ++f) {

@@ -54,13 +54,14 @@ Result<double> paper_error(const Motion& original, const Motion& reconstructed) 
   return ((sum[0] + sum[1]) + (sum[2] + sum[3])) / static_cast<double>(original.frames);
 }
 
-Result<double> feature_error(const Motion& original, const Motion& reconstructed, const FeatureMatrix& features) {
+Result<double> feature_error(const Motion& original, const Motion& reconstructed,
+                             const FeatureMatrix& features) {
   if (auto ok = check_pair(original, reconstructed); !ok) return std::unexpected(ok.error());
   for (std::size_t d = 0; d < features.columns.size(); ++d) {
     if (features.columns[d].motion_column >= original.channels()) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("features.columns[{}].motion_column is {}, not one of the motions' {} channels", d,
-                              features.columns[d].motion_column, original.channels()));
+                  fmt::format("features.columns[{}].motion_column is {}, not one of the motions' {} channels",
+                              d, features.columns[d].motion_column, original.channels()));
     }
   }
   // Each frame's sum of squares in its own chain, so that frames overlap (as in paper_error).

@@ -6,13 +6,13 @@
 #include "kth_smallest.h"
 #include "max_position_error.h"
 
+#include <fmt/format.h>
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
-#include <cstdint>
-#include <array>
 #include <cmath>
-#include <fmt/format.h>
+#include <cstdint>
 #include <limits>
 #include <optional>
 
@@ -29,7 +29,8 @@ using detail::kFkLanes;
 namespace {
 
 // Distance between joint j of lane l in two forward_kinematics_lanes outputs, skeleton units.
-double lane_distance(std::span<const double> a, std::span<const double> b, std::size_t j, std::size_t l) noexcept {
+double lane_distance(std::span<const double> a, std::span<const double> b, std::size_t j,
+                     std::size_t l) noexcept {
   return detail::lane_distance(a, l, b, l, j);
 }
 
@@ -52,7 +53,8 @@ Result<void> check_pair(const Motion& a, const Motion& b) {
                 fmt::format("motions differ in skeleton: {} vs {} channels", a.channels(), b.channels()));
   }
   if (a.frames != b.frames) {
-    return fail(ErrorCode::kMismatch, "", 0, 0, fmt::format("motions differ in length: {} vs {} frames", a.frames, b.frames));
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("motions differ in length: {} vs {} frames", a.frames, b.frames));
   }
   return {};
 }
@@ -93,7 +95,8 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_pair(original, reconstructed); !ok) return std::unexpected(ok.error());
   if (!(options.unit_cm > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
   }
   if (original.frames == 0) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "no frames to compare");
   const Skeleton& sk = original.skeleton;
@@ -180,7 +183,7 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
 }
 
 double detail::max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,
-                             std::size_t last, double unit_cm, double stop_above_cm) {
+                                     std::size_t last, double unit_cm, double stop_above_cm) {
   // Posed kFkLanes frames at a time, as in position_error (the same distances, to the bit); the
   // early stop is checked after each block.
   const Skeleton& sk = original.skeleton;

@@ -30,8 +30,8 @@ Quat interpolate_rotation(const Quat& a, const Quat& b, double t) {
   const double d = dot(a, b);
   if (std::abs(d) < 0.9995) return slerp(a, b, t);
   const Quat e = d < 0.0 ? Quat{-b.w, -b.x, -b.y, -b.z} : b;  // the shorter of the two arcs
-  return normalize({(1 - t) * a.w + t * e.w, (1 - t) * a.x + t * e.x, (1 - t) * a.y + t * e.y,
-                    (1 - t) * a.z + t * e.z});
+  return normalize(
+      {(1 - t) * a.w + t * e.w, (1 - t) * a.x + t * e.x, (1 - t) * a.y + t * e.y, (1 - t) * a.z + t * e.z});
 }
 
 // Angle equal to deg modulo 360 that lies nearest to ref.
@@ -91,7 +91,8 @@ Quat detail::rotation_tangent(const Motion& motion, const Joint& joint, std::siz
   if (motion.frames < 2) return {0, 0, 0, 0};
   const Quat q = joint_rotation(joint, motion.frame(f));
   if (f == 0) return scaled_difference(aligned(joint_rotation(joint, motion.frame(1)), q), q, 1.0);
-  if (f + 1 == motion.frames) return scaled_difference(q, aligned(joint_rotation(joint, motion.frame(f - 1)), q), 1.0);
+  if (f + 1 == motion.frames)
+    return scaled_difference(q, aligned(joint_rotation(joint, motion.frame(f - 1)), q), 1.0);
   return scaled_difference(aligned(joint_rotation(joint, motion.frame(f + 1)), q),
                            aligned(joint_rotation(joint, motion.frame(f - 1)), q), 0.5);
 }
@@ -111,26 +112,27 @@ Quat hermite_rotation(const Quat& q0, const Quat& m0, const Quat& q1, const Quat
   const double k0 = h.h10 * frames;
   const double k1 = h.h11 * frames * sign;
   const double w1 = h.h01 * sign;
-  return normalize({h.h00 * q0.w + k0 * m0.w + w1 * q1.w + k1 * m1.w,
-                    h.h00 * q0.x + k0 * m0.x + w1 * q1.x + k1 * m1.x,
-                    h.h00 * q0.y + k0 * m0.y + w1 * q1.y + k1 * m1.y,
-                    h.h00 * q0.z + k0 * m0.z + w1 * q1.z + k1 * m1.z});
+  return normalize(
+      {h.h00 * q0.w + k0 * m0.w + w1 * q1.w + k1 * m1.w, h.h00 * q0.x + k0 * m0.x + w1 * q1.x + k1 * m1.x,
+       h.h00 * q0.y + k0 * m0.y + w1 * q1.y + k1 * m1.y, h.h00 * q0.z + k0 * m0.z + w1 * q1.z + k1 * m1.z});
 }
 
 Result<void> check_keys(std::span<const std::size_t> keys, std::size_t frames, std::string_view name) {
   if (keys.empty()) return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("{} is empty", name));
   for (std::size_t k = 0; k < keys.size(); ++k) {
     if (keys[k] >= frames) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("{}[{}] = {} is out of range: the motion has {} frames", name, k, keys[k], frames));
+      return fail(
+          ErrorCode::kInvalidArgument, "", 0, 0,
+          fmt::format("{}[{}] = {} is out of range: the motion has {} frames", name, k, keys[k], frames));
     }
     if (k > 0 && keys[k] == keys[k - 1]) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                   fmt::format("{}[{}] = {} is a duplicate: keys must be unique", name, k, keys[k]));
     }
     if (k > 0 && keys[k] < keys[k - 1]) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("{} are not sorted: {}[{}] = {} follows {}", name, name, k, keys[k], keys[k - 1]));
+      return fail(
+          ErrorCode::kInvalidArgument, "", 0, 0,
+          fmt::format("{} are not sorted: {}[{}] = {} follows {}", name, name, k, keys[k], keys[k - 1]));
     }
   }
   if (keys.front() != 0) {
@@ -181,9 +183,10 @@ Result<double> channel_tangent(const Motion& motion, std::size_t column, std::si
 Result<Motion> slice_frames(const Motion& motion, std::size_t first, std::size_t count) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (first > motion.frames || count > motion.frames - first) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("frames [first, first + count) = [{}, {} + {}) lie outside the motion's {} frames",
-                            first, first, count, motion.frames));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("frames [first, first + count) = [{}, {} + {}) lie outside the motion's {} frames", first,
+                    first, count, motion.frames));
   }
   Motion out;
   out.skeleton = motion.skeleton;
@@ -199,7 +202,8 @@ Result<Motion> slice_frames(const Motion& motion, std::size_t first, std::size_t
 detail::SegmentInterpolator::SegmentInterpolator(const Motion& motion, const ReconstructOptions& options)
     : motion_(motion), options_(options), is_rotation_(motion.channels(), 0), slerped_(motion.channels(), 0) {
   for (const Joint& j : motion.skeleton.joints) {
-    for (std::size_t c = 0; c < j.channels.size(); ++c) is_rotation_[j.first_channel + c] = is_rotation(j.channels[c]) ? 1 : 0;
+    for (std::size_t c = 0; c < j.channels.size(); ++c)
+      is_rotation_[j.first_channel + c] = is_rotation(j.channels[c]) ? 1 : 0;
   }
   // Joints that slerp handles (three distinct rotation axes); the rest is interpolated linearly.
   // Cubic handles single-axis joints as quaternions too (glTF plays every rotation as one), and

@@ -54,9 +54,9 @@ class SegmentInterpolator {
   std::vector<unsigned char> slerped_;
   bool plain_linear_ = true;  // every channel linear, none unwrapped: frame() is one plain loop
   std::vector<SlerpJoint> slerp_joints_;
-  std::vector<std::pair<Quat, Quat>> ends_;  // per slerp joint: rotation at a and at b
+  std::vector<std::pair<Quat, Quat>> ends_;          // per slerp joint: rotation at a and at b
   std::vector<std::pair<Quat, Quat>> end_tangents_;  // cubic, per slerp joint: tangent at a and b
-  std::vector<double> tangent_a_;  // cubic, per channel: tangent at a and at b
+  std::vector<double> tangent_a_;                    // cubic, per channel: tangent at a and at b
   std::vector<double> tangent_b_;
   std::size_t a_ = 0;
   std::size_t b_ = 0;

@@ -1,8 +1,8 @@
 // SVG -> PNG through rsvg-convert (Debian librsvg2-bin): a renderer that every Debian machine can
 // install, instead of a rasteriser of our own.
 
-#include <fmt/format.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -69,8 +69,8 @@ Result<void> svg_to_png(const std::string& svg_path, const std::string& png_path
   }
   // Written beside the target and renamed, so a failed conversion never leaves half a PNG.
   const std::string tmp = png_path + ".tmp-keypose";
-  const int status = run_quiet({"rsvg-convert", "--format=png", "--background-color=white",
-                                "--output=" + tmp, svg_path});
+  const int status =
+      run_quiet({"rsvg-convert", "--format=png", "--background-color=white", "--output=" + tmp, svg_path});
   std::error_code ec;
   if (status != 0) {
     std::filesystem::remove(tmp, ec);

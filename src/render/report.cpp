@@ -111,8 +111,8 @@ Result<std::string> player_json(const PlayerContent& pc, View view) {
       if (c == '"' || c == '\\') escaped += '\\';
       if (static_cast<unsigned char>(c) >= 0x20) escaped += c;
     }
-    fmt::format_to(std::back_inserter(out), "{}{{\"method\":\"{}\",\"key_rows\":[{}]}}", i ? "," : "", escaped,
-                   fmt::join(pc.other_keys[i].key_rows, ","));
+    fmt::format_to(std::back_inserter(out), "{}{{\"method\":\"{}\",\"key_rows\":[{}]}}", i ? "," : "",
+                   escaped, fmt::join(pc.other_keys[i].key_rows, ","));
   }
   out.append(std::string_view("],\"bones\":["));
   for (std::size_t i = 0; i < t.bones.size(); ++i) {
@@ -132,15 +132,17 @@ Result<std::string> player_json(const PlayerContent& pc, View view) {
 }
 
 Result<void> validate(const PlayerContent& pc) {
-  if (pc.original == nullptr) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "the report has no motion to play");
+  if (pc.original == nullptr)
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "the report has no motion to play");
   const PoseTrack& t = *pc.original;
   if (t.frames == 0 || t.points_per_frame == 0 || t.points.size() != t.frames * t.points_per_frame) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "the original pose track is empty or inconsistent");
   }
-  if (pc.reconstructed != nullptr && (pc.reconstructed->frames != t.frames ||
-                                      pc.reconstructed->points_per_frame != t.points_per_frame ||
-                                      pc.reconstructed->points.size() != t.points.size())) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "the reconstructed track differs in size from the original");
+  if (pc.reconstructed != nullptr &&
+      (pc.reconstructed->frames != t.frames || pc.reconstructed->points_per_frame != t.points_per_frame ||
+       pc.reconstructed->points.size() != t.points.size())) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "the reconstructed track differs in size from the original");
   }
   if (pc.file_frames.size() != t.frames) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -148,7 +150,8 @@ Result<void> validate(const PlayerContent& pc) {
   }
   for (std::size_t k : pc.key_rows) {
     if (k >= t.frames) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("key row {} outside {} frames", k, t.frames));
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("key row {} outside {} frames", k, t.frames));
     }
   }
   for (const PlayerKeySet& set : pc.other_keys) {
@@ -188,8 +191,8 @@ Result<std::string> report_html(const ReportContent& content) {
   html += "<link rel=\"icon\" href=\"data:,\">\n";
   html += fmt::format("<title>{}</title>\n<style>\n{}</style>\n</head>\n<body>\n", xml_escape(content.title),
                       assets::kReportCss);
-  html += fmt::format("<header>\n<h1>{}</h1>\n<p class=\"subtitle\">{}</p>\n</header>\n", xml_escape(content.title),
-                      xml_escape(content.subtitle));
+  html += fmt::format("<header>\n<h1>{}</h1>\n<p class=\"subtitle\">{}</p>\n</header>\n",
+                      xml_escape(content.title), xml_escape(content.subtitle));
 
   html += "<section id=\"summary\">\n<h2>Summary</h2>\n<table class=\"summary\">\n";
   for (const ReportSummaryRow& row : content.summary) {
@@ -204,23 +207,26 @@ Result<std::string> report_html(const ReportContent& content) {
       pc.interpolation ? fmt::format(" data-interpolation=\"{}\"", interpolation_name(*pc.interpolation))
                        : std::string());
   html += "<canvas id=\"player-canvas\" width=\"1040\" height=\"520\"></canvas>\n";
-  html += "<div class=\"controls\">\n<button id=\"play\" type=\"button\">Play</button>\n"
-          "<button id=\"prev-key\" type=\"button\" title=\"previous key (Page Up)\">&#9664; key</button>\n"
-          "<button id=\"next-key\" type=\"button\" title=\"next key (Page Down)\">key &#9654;</button>\n";
-  html += fmt::format("<input id=\"scrub\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\" step=\"1\" "
-                      "aria-label=\"frame\">\n",
-                      t.frames - 1);
+  html +=
+      "<div class=\"controls\">\n<button id=\"play\" type=\"button\">Play</button>\n"
+      "<button id=\"prev-key\" type=\"button\" title=\"previous key (Page Up)\">&#9664; key</button>\n"
+      "<button id=\"next-key\" type=\"button\" title=\"next key (Page Down)\">key &#9654;</button>\n";
+  html += fmt::format(
+      "<input id=\"scrub\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\" step=\"1\" "
+      "aria-label=\"frame\">\n",
+      t.frames - 1);
   html += fmt::format("<span id=\"frame-label\">frame {}</span>\n", pc.file_frames.front());
-  html += "</div>\n<div class=\"controls\">\n<label>show <select id=\"mode\">"
-          "<option value=\"both\">both overlaid</option><option value=\"side\">side by side</option>"
-          "<option value=\"original\">original</option>"
-          "<option value=\"reconstructed\">reconstructed</option></select></label>\n"
-          "<label>view <select id=\"view\"><option value=\"front\">front</option>"
-          "<option value=\"side\">side</option></select></label>\n"
-          "<label><input id=\"follow\" type=\"checkbox\" checked> follow the root</label>\n"
-          "<label>speed <select id=\"speed\"><option value=\"0.25\">0.25x</option>"
-          "<option value=\"0.5\">0.5x</option><option value=\"1\" selected>1x</option>"
-          "<option value=\"2\">2x</option></select></label>\n</div>\n";
+  html +=
+      "</div>\n<div class=\"controls\">\n<label>show <select id=\"mode\">"
+      "<option value=\"both\">both overlaid</option><option value=\"side\">side by side</option>"
+      "<option value=\"original\">original</option>"
+      "<option value=\"reconstructed\">reconstructed</option></select></label>\n"
+      "<label>view <select id=\"view\"><option value=\"front\">front</option>"
+      "<option value=\"side\">side</option></select></label>\n"
+      "<label><input id=\"follow\" type=\"checkbox\" checked> follow the root</label>\n"
+      "<label>speed <select id=\"speed\"><option value=\"0.25\">0.25x</option>"
+      "<option value=\"0.5\">0.5x</option><option value=\"1\" selected>1x</option>"
+      "<option value=\"2\">2x</option></select></label>\n</div>\n";
   // The timeline: one lane per method. Marker positions are percentages of the frames; the
   // script groups markers too close to click apart (see report.h).
   const double last = t.frames > 1 ? static_cast<double>(t.frames - 1) : 1.0;
@@ -236,28 +242,33 @@ Result<std::string> report_html(const ReportContent& content) {
   };
   const std::string main_method = pc.method.empty() ? std::string("keys") : pc.method;
   html += "<div id=\"timeline-area\">\n";
-  html += fmt::format("<div class=\"lane-label\">{} ({} keys)</div>\n", xml_escape(main_method), pc.key_rows.size());
-  html += fmt::format("<div id=\"timeline\" class=\"key-lane\" data-method=\"{}\" "
-                      "title=\"click to jump; markers are the keys\">\n<div id=\"playhead\"></div>\n",
-                      xml_escape(main_method));
+  html += fmt::format("<div class=\"lane-label\">{} ({} keys)</div>\n", xml_escape(main_method),
+                      pc.key_rows.size());
+  html += fmt::format(
+      "<div id=\"timeline\" class=\"key-lane\" data-method=\"{}\" "
+      "title=\"click to jump; markers are the keys\">\n<div id=\"playhead\"></div>\n",
+      xml_escape(main_method));
   html += markers("key-marker", pc.key_rows, main_method);
   html += "</div>\n";
   for (const PlayerKeySet& set : pc.other_keys) {
     const std::string m = xml_escape(set.method);
-    html += fmt::format("<label class=\"lane-label\"><input class=\"lane-toggle\" type=\"checkbox\" data-method=\"{0}\" "
-                        "checked> {0} ({1} keys)</label>\n",
-                        m, set.key_rows.size());
+    html += fmt::format(
+        "<label class=\"lane-label\"><input class=\"lane-toggle\" type=\"checkbox\" data-method=\"{0}\" "
+        "checked> {0} ({1} keys)</label>\n",
+        m, set.key_rows.size());
     html += fmt::format("<div class=\"key-lane compare-lane\" data-method=\"{}\">\n", m);
     html += markers("compare-marker", set.key_rows, set.method);
     html += "</div>\n";
   }
   html += "<div id=\"key-popup\" role=\"dialog\" aria-label=\"keys close together\" hidden></div>\n</div>\n";
-  html += "<p class=\"note\">Space plays and pauses, the arrow keys step, Page Up and Page Down go to the "
-          "previous and next key. Orange markers are the keys; clicking one (or a pose of the strip) jumps "
-          "to it; a numbered marker holds keys too close together to click apart and lists them. ";
+  html +=
+      "<p class=\"note\">Space plays and pauses, the arrow keys step, Page Up and Page Down go to the "
+      "previous and next key. Orange markers are the keys; clicking one (or a pose of the strip) jumps "
+      "to it; a numbered marker holds keys too close together to click apart and lists them. ";
   if (!pc.other_keys.empty()) {
-    html += "Grey markers are the keys of the other methods compared at the same key count (the boxes "
-            "show or hide them). ";
+    html +=
+        "Grey markers are the keys of the other methods compared at the same key count (the boxes "
+        "show or hide them). ";
   }
   html += "Frame numbers are the file's, 0-based.</p>\n";
   if (pc.interpolation && pc.reconstructed != nullptr) {
@@ -296,9 +307,10 @@ Result<std::string> report_html(const ReportContent& content) {
     html += "</section>\n";
   }
 
-  html += "<script type=\"application/json\" id=\"keypose-result\">\n" + script_safe_json(content.result_json) +
-          "\n</script>\n";
-  html += "<script type=\"application/json\" id=\"keypose-data\">\n" + script_safe_json(*data) + "\n</script>\n";
+  html += "<script type=\"application/json\" id=\"keypose-result\">\n" +
+          script_safe_json(content.result_json) + "\n</script>\n";
+  html +=
+      "<script type=\"application/json\" id=\"keypose-data\">\n" + script_safe_json(*data) + "\n</script>\n";
   if (!gltf.glb.empty()) {
     // base64 holds no '<', so nothing in it can close the script; browsers do not run this type.
     html += "<script type=\"application/octet-stream\" id=\"keypose-gltf\">\n" + base64_encode(gltf.glb) +

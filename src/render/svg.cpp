@@ -94,8 +94,9 @@ void widen(double& lo, double& hi) {
 
 void axes(std::string& svg, const Frame& f, const std::string& x_label, const std::string& y_label,
           const std::string& title, const PlotOptions& options) {
-  svg += fmt::format("<text class=\"plot-title\" x=\"{}\" y=\"18\" font-size=\"14\" font-weight=\"bold\">{}</text>\n",
-                     num(f.left), xml_escape(title));
+  svg += fmt::format(
+      "<text class=\"plot-title\" x=\"{}\" y=\"18\" font-size=\"14\" font-weight=\"bold\">{}</text>\n",
+      num(f.left), xml_escape(title));
   const double xs = nice_step(f.x1 - f.x0, 8);
   const double ys = nice_step(f.y1 - f.y0, 5);
   svg += "<g class=\"grid\" stroke=\"#e2e2e2\" stroke-width=\"1\">\n";
@@ -119,8 +120,9 @@ void axes(std::string& svg, const Frame& f, const std::string& x_label, const st
       "<rect class=\"plot-area\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888888\" "
       "data-x-range=\"{:.9g} {:.9g}\" data-y-range=\"{:.9g} {:.9g}\"/>\n",
       num(f.left), num(f.top), num(f.width), num(f.height), f.x0, f.x1, f.y0, f.y1);
-  svg += fmt::format("<text class=\"x-label\" x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">{}</text>\n",
-                     num(f.left + f.width / 2), num(options.height_px - 6), xml_escape(x_label));
+  svg += fmt::format(
+      "<text class=\"x-label\" x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">{}</text>\n",
+      num(f.left + f.width / 2), num(options.height_px - 6), xml_escape(x_label));
   svg += fmt::format(
       "<text class=\"y-label\" x=\"14\" y=\"{0}\" text-anchor=\"middle\" font-size=\"12\" "
       "transform=\"rotate(-90 14 {0})\">{1}</text>\n",
@@ -132,8 +134,14 @@ Frame plot_frame(const PlotOptions& options, double x0, double x1, double y0, do
   widen(y0, y1);
   const double left = 66.0;
   const double top = 30.0;
-  return Frame{left, top, std::max(options.width_px - left - 18.0, 10.0),
-               std::max(options.height_px - top - 44.0, 10.0), x0, x1, y0, y1};
+  return Frame{left,
+               top,
+               std::max(options.width_px - left - 18.0, 10.0),
+               std::max(options.height_px - top - 44.0, 10.0),
+               x0,
+               x1,
+               y0,
+               y1};
 }
 
 // Advance widths of DejaVu Sans in em (its hmtx table / 2048), for the characters the pictures
@@ -141,32 +149,44 @@ Frame plot_frame(const PlotOptions& options, double x0, double x1, double y0, do
 double advance_em(char32_t c) {
   if (c >= '0' && c <= '9') return 0.637;
   if (c >= 'a' && c <= 'z') {
-    static constexpr std::array<double, 26> kLower = {0.613, 0.635, 0.550, 0.635, 0.615, 0.352, 0.635, 0.634, 0.278,
-                                                      0.278, 0.579, 0.278, 0.974, 0.634, 0.612, 0.635, 0.635, 0.411,
-                                                      0.521, 0.392, 0.634, 0.592, 0.818, 0.592, 0.592, 0.525};
+    static constexpr std::array<double, 26> kLower = {
+        0.613, 0.635, 0.550, 0.635, 0.615, 0.352, 0.635, 0.634, 0.278, 0.278, 0.579, 0.278, 0.974,
+        0.634, 0.612, 0.635, 0.635, 0.411, 0.521, 0.392, 0.634, 0.592, 0.818, 0.592, 0.592, 0.525};
     return kLower[static_cast<std::size_t>(c - 'a')];
   }
   if (c >= 'A' && c <= 'Z') {
-    static constexpr std::array<double, 26> kUpper = {0.684, 0.686, 0.698, 0.770, 0.632, 0.575, 0.775, 0.752, 0.295,
-                                                      0.295, 0.656, 0.557, 0.863, 0.748, 0.787, 0.603, 0.787, 0.695,
-                                                      0.635, 0.611, 0.732, 0.684, 0.989, 0.685, 0.611, 0.685};
+    static constexpr std::array<double, 26> kUpper = {
+        0.684, 0.686, 0.698, 0.770, 0.632, 0.575, 0.775, 0.752, 0.295, 0.295, 0.656, 0.557, 0.863,
+        0.748, 0.787, 0.603, 0.787, 0.695, 0.635, 0.611, 0.732, 0.684, 0.989, 0.685, 0.611, 0.685};
     return kUpper[static_cast<std::size_t>(c - 'A')];
   }
   switch (c) {
-    case ' ': case '.': case ',': return 0.318;
-    case ':': case ';': return 0.337;
-    case '(': case ')': case '[': case ']': return 0.390;
+    case ' ':
+    case '.':
+    case ',': return 0.318;
+    case ':':
+    case ';': return 0.337;
+    case '(':
+    case ')':
+    case '[':
+    case ']': return 0.390;
     case '-': return 0.361;
-    case '/': case '\\': return 0.337;
+    case '/':
+    case '\\': return 0.337;
     case '\'': return 0.275;
     case '"': return 0.460;
     case '_': return 0.500;
-    case '=': case '+': case '<': case '>': case '~': return 0.838;
+    case '=':
+    case '+':
+    case '<':
+    case '>':
+    case '~': return 0.838;
     case '%': return 0.950;
     case '&': return 0.780;
     case '#': return 0.838;
     case '*': return 0.500;
-    case '!': case '|': return 0.400;
+    case '!':
+    case '|': return 0.400;
     case 0xB0: return 0.500;  // degree sign
     default: return 0.700;
   }
@@ -186,7 +206,8 @@ double estimated_text_width_px(std::string_view text, double font_size_px, bool 
       len = 3;
     } else if (b >= 0xC0) {
       len = 2;
-      if (i + 1 < text.size()) c = static_cast<char32_t>(((b & 0x1Fu) << 6) | (static_cast<unsigned char>(text[i + 1]) & 0x3Fu));
+      if (i + 1 < text.size())
+        c = static_cast<char32_t>(((b & 0x1Fu) << 6) | (static_cast<unsigned char>(text[i + 1]) & 0x3Fu));
     }
     if (len > 1 && len != 2) c = 0xFFFF;  // outside the table: counted wide
     em += advance_em(c);
@@ -195,13 +216,15 @@ double estimated_text_width_px(std::string_view text, double font_size_px, bool 
   return em * font_size_px * (bold ? 1.10 : 1.0) * 1.05;
 }
 
-std::vector<std::string> wrap_text(std::string_view text, double font_size_px, double max_width_px, bool bold) {
+std::vector<std::string> wrap_text(std::string_view text, double font_size_px, double max_width_px,
+                                   bool bold) {
   std::vector<std::string> lines;
   std::string line;
   std::size_t at = 0;
   while (at < text.size()) {
     const std::size_t space = text.find(' ', at);
-    const std::string_view word = text.substr(at, space == std::string_view::npos ? std::string_view::npos : space - at);
+    const std::string_view word =
+        text.substr(at, space == std::string_view::npos ? std::string_view::npos : space - at);
     at = space == std::string_view::npos ? text.size() : space + 1;
     if (word.empty()) continue;
     const std::string candidate = line.empty() ? std::string(word) : line + " " + std::string(word);
@@ -338,7 +361,8 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
   // A cell is as wide as the widest reach and its longest label ("frame N", "T s") need.
   double label_w = 0.0;
   for (const StripPose& p : poses) {
-    label_w = std::max({label_w, estimated_text_width_px(fmt::format("frame {}", p.file_frame), kFrameLabelPx, true),
+    label_w = std::max({label_w,
+                        estimated_text_width_px(fmt::format("frame {}", p.file_frame), kFrameLabelPx, true),
                         estimated_text_width_px(fmt::format("{:.3f} s", p.time_s), kTimeLabelPx)});
   }
   const double cell_w = std::max({2.0 * half_w * scale + 16.0, 92.0, label_w + 10.0});
@@ -369,17 +393,19 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
   }
   const double title_line_h = 19.0;
   const double caption_line_h = 14.0;
-  const double title_h = title_lines.empty() ? 0.0 : static_cast<double>(title_lines.size()) * title_line_h + 7.0;
+  const double title_h =
+      title_lines.empty() ? 0.0 : static_cast<double>(title_lines.size()) * title_line_h + 7.0;
   const double caption_h = static_cast<double>(caption_lines.size()) * caption_line_h + 20.0;
   const double height = margin + title_h + static_cast<double>(rows) * cell_h + caption_h;
 
   std::string svg = svg_open(width, height);
-  svg += fmt::format("<g class=\"key-strip\" data-view=\"{}\" data-up=\"{}\" data-scale=\"{}\">\n", view_name(view),
-                     up_axis_name(track.up), fmt::format("{:.6g}", scale));
+  svg += fmt::format("<g class=\"key-strip\" data-view=\"{}\" data-up=\"{}\" data-scale=\"{}\">\n",
+                     view_name(view), up_axis_name(track.up), fmt::format("{:.6g}", scale));
   // One <text> per title or caption, one <tspan> per line, so a reader finds it whole.
   const auto lines_text = [&](const char* cls, const std::vector<std::string>& lines, double y, double line_h,
                               const char* attributes) {
-    std::string t = fmt::format("<text class=\"{}\" x=\"{}\" y=\"{}\" {}>", cls, num(margin), num(y), attributes);
+    std::string t =
+        fmt::format("<text class=\"{}\" x=\"{}\" y=\"{}\" {}>", cls, num(margin), num(y), attributes);
     for (std::size_t i = 0; i < lines.size(); ++i) {
       t += fmt::format("<tspan x=\"{}\" dy=\"{}\">{}</tspan>", num(margin), i == 0 ? "0" : num(line_h),
                        xml_escape(lines[i]));
@@ -387,7 +413,8 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
     return t + "</text>\n";
   };
   if (!title_lines.empty()) {
-    svg += lines_text("strip-title", title_lines, margin + 12, title_line_h, "font-size=\"15\" font-weight=\"bold\"");
+    svg += lines_text("strip-title", title_lines, margin + 12, title_line_h,
+                      "font-size=\"15\" font-weight=\"bold\"");
   }
   for (std::size_t r = 0; r < rows; ++r) {
     const double ground = margin + title_h + static_cast<double>(r) * cell_h + 14.0 + fig_h;
@@ -433,8 +460,8 @@ Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripP
     svg += "</g>\n";
   }
   svg += lines_text("caption", caption_lines,
-                    height - 14 - static_cast<double>(caption_lines.size() - 1) * caption_line_h, caption_line_h,
-                    "font-size=\"11\" fill=\"#555555\"");
+                    height - 14 - static_cast<double>(caption_lines.size() - 1) * caption_line_h,
+                    caption_line_h, "font-size=\"11\" fill=\"#555555\"");
   svg += "</g>\n</svg>\n";
   return svg;
 }
@@ -497,7 +524,8 @@ Result<std::string> line_plot_svg(const LinePlot& plot, const PlotOptions& optio
                          num(f.px(m)), num(f.top), num(f.top + f.height));
   }
   if (!marks.empty()) {
-    svg += "<g class=\"key-marks\" stroke=\"#f0a030\" stroke-width=\"1\" opacity=\"0.8\">\n" + marks + "</g>\n";
+    svg +=
+        "<g class=\"key-marks\" stroke=\"#f0a030\" stroke-width=\"1\" opacity=\"0.8\">\n" + marks + "</g>\n";
   }
   bool legend = false;
   for (const Line& line : lines) {
@@ -525,10 +553,12 @@ Result<std::string> line_plot_svg(const LinePlot& plot, const PlotOptions& optio
     svg += "<g class=\"legend\" font-size=\"11\" fill=\"#222222\">\n";
     double ly = f.top + 14.0;
     const double lx = f.left + f.width - 150.0;
-    const auto named = std::count_if(lines.begin(), lines.end(), [](const Line& l) { return !l.name.empty(); });
+    const auto named =
+        std::count_if(lines.begin(), lines.end(), [](const Line& l) { return !l.name.empty(); });
     // A light box behind the names keeps them readable where a line passes under them.
-    svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"142\" height=\"{}\" fill=\"#ffffff\" opacity=\"0.85\"/>\n",
-                       num(lx - 6), num(f.top + 3), num(16.0 * static_cast<double>(named) + 4.0));
+    svg += fmt::format(
+        "<rect x=\"{}\" y=\"{}\" width=\"142\" height=\"{}\" fill=\"#ffffff\" opacity=\"0.85\"/>\n",
+        num(lx - 6), num(f.top + 3), num(16.0 * static_cast<double>(named) + 4.0));
     for (const Line& line : lines) {
       if (line.name.empty()) continue;
       svg += fmt::format(
@@ -568,8 +598,8 @@ Result<std::vector<double>> similarity_to_current_key(const FeatureMatrix& featu
     }
     if (k > 0 && key_rows[k] <= key_rows[k - 1]) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("key_rows must be sorted and unique: key_rows[{}] = {} follows {}", k, key_rows[k],
-                              key_rows[k - 1]));
+                  fmt::format("key_rows must be sorted and unique: key_rows[{}] = {} follows {}", k,
+                              key_rows[k], key_rows[k - 1]));
     }
   }
   std::vector<double> out(features.rows, 1.0);
@@ -653,7 +683,8 @@ Result<std::string> position_error_plot_svg(std::span<const double> frame_mean_c
   plot.x = as_x(file_frames);
   plot.y.assign(frame_mean_cm.begin(), frame_mean_cm.end());
   plot.name = "mean over joints";
-  plot.more.push_back({"max over joints", std::vector<double>(frame_max_cm.begin(), frame_max_cm.end()), "#c62828"});
+  plot.more.push_back(
+      {"max over joints", std::vector<double>(frame_max_cm.begin(), frame_max_cm.end()), "#c62828"});
   plot.markers_x = std::move(*markers);
   plot.y_from_zero = true;
   return line_plot_svg(plot, options);

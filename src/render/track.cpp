@@ -117,7 +117,8 @@ std::vector<std::pair<std::size_t, std::size_t>> limb_root_pairs(const Skeleton&
     if (side != BodySide::kLeft || !twin) continue;
     int sided_ancestors = 0;
     for (int k = skeleton.joints[j].parent; k >= 0; k = skeleton.joints[static_cast<std::size_t>(k)].parent) {
-      if (detail::name_side(skeleton, skeleton.joints[static_cast<std::size_t>(k)].name).first == BodySide::kCentre) {
+      if (detail::name_side(skeleton, skeleton.joints[static_cast<std::size_t>(k)].name).first ==
+          BodySide::kCentre) {
         break;
       }
       ++sided_ancestors;
@@ -295,22 +296,29 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
         "the automatic up axis (UpRequest::kAuto) is {} but its sign is not decided (no head joint or centre End Site clearly above or "
         "below the root); drawing +{} up",
         axis_letter(up), axis_letter(up));
-    choice.reason = fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units, widest {:.4g}; {}), sign not decided",
-                                axis_letter(up), tall, next, widest, lateral_text);
+    choice.reason = fmt::format(
+        "rest pose tallest along {} ({:.4g} vs {:.4g} units, widest {:.4g}; {}), sign not decided",
+        axis_letter(up), tall, next, widest, lateral_text);
     return choice;
   }
   choice.up.sign = *lift < 0 ? std::int8_t{-1} : std::int8_t{1};
-  choice.reason =
-      fmt::format("rest pose tallest along {} ({:.4g} vs {:.4g} units, widest {:.4g}; {}), {} on the {} side of the root",
-                  axis_letter(up), tall, next, widest, lateral_text, by, *lift < 0 ? "-" : "+");
+  choice.reason = fmt::format(
+      "rest pose tallest along {} ({:.4g} vs {:.4g} units, widest {:.4g}; {}), {} on the {} side of the root",
+      axis_letter(up), tall, next, widest, lateral_text, by, *lift < 0 ? "-" : "+");
   return choice;
 }
 
 UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
   UpChoice choice;
   switch (request) {
-    case UpRequest::kY: choice.up = {1, 1}; choice.reason = "requested y"; break;
-    case UpRequest::kZ: choice.up = {2, 1}; choice.reason = "requested z"; break;
+    case UpRequest::kY:
+      choice.up = {1, 1};
+      choice.reason = "requested y";
+      break;
+    case UpRequest::kZ:
+      choice.up = {2, 1};
+      choice.reason = "requested z";
+      break;
     case UpRequest::kAuto: choice = detect_up_axis(skeleton); break;
   }
   choice.up.turns = facing_turns(skeleton, choice.up);
@@ -325,13 +333,13 @@ Result<UpChoice> resolve_up(const Motion& motion, UpRequest request) {
   if (!facing_or) return std::unexpected(facing_or.error());
   const Facing& facing = *facing_or;
   choice.up.turns = facing.turns;
-  choice.facing = facing.from_motion
-                      ? fmt::format("the heading of the hips and shoulders over {} frames (agreement {:.2f})",
-                                    facing.frames_counted, facing.agreement)
-                      : facing.frames_counted > 0
-                            ? fmt::format("the rest pose (the motion faces every way: agreement {:.2f})",
-                                          facing.agreement)
-                            : std::string("the rest pose");
+  choice.facing =
+      facing.from_motion
+          ? fmt::format("the heading of the hips and shoulders over {} frames (agreement {:.2f})",
+                        facing.frames_counted, facing.agreement)
+      : facing.frames_counted > 0
+          ? fmt::format("the rest pose (the motion faces every way: agreement {:.2f})", facing.agreement)
+          : std::string("the rest pose");
   return choice;
 }
 
@@ -350,7 +358,7 @@ std::size_t centring_joint(const Skeleton& skeleton) {
   std::size_t j = 0;
   while (j < skeleton.joints.size()) {
     const std::vector<std::size_t> children = children_of(j);
-    if (children.size() + skeleton.joints[j].end_sites.size() >= 2) return j;  // branches here
+    if (children.size() + skeleton.joints[j].end_sites.size() >= 2) return j;     // branches here
     if (children.size() != 1 || !skeleton.joints[j].end_sites.empty()) return 0;  // a plain chain
     j = children.front();
   }

@@ -2,8 +2,8 @@
 
 #include "keypose/compare.h"
 
-#include <chrono>
 #include <fmt/format.h>
+#include <chrono>
 
 #include "keypose/selectors.h"
 

@@ -21,7 +21,8 @@ using Json = nlohmann::ordered_json;
 
 Json synthetic_json(const std::vector<SyntheticFrame>& frames) {
   Json a = Json::array();
-  for (const SyntheticFrame& s : frames) a.push_back({{"frame", s.frame}, {"kind", synthetic_frame_kind_name(s.kind)}});
+  for (const SyntheticFrame& s : frames)
+    a.push_back({{"frame", s.frame}, {"kind", synthetic_frame_kind_name(s.kind)}});
   return a;
 }
 
@@ -67,7 +68,8 @@ Json params_json(const KeySelection& selection) {
 }
 
 bool rotates(const Joint& joint) {
-  return std::any_of(joint.channels.begin(), joint.channels.end(), [](ChannelType c) { return is_rotation(c); });
+  return std::any_of(joint.channels.begin(), joint.channels.end(),
+                     [](ChannelType c) { return is_rotation(c); });
 }
 
 Json error_json(const Extraction& ex) {
@@ -95,7 +97,8 @@ Json error_json(const Extraction& ex) {
   const Skeleton& sk = ex.analysed.skeleton;
   for (std::size_t j = 0; j < sk.joints.size() && j < p.joint_mean_deg.size(); ++j) {
     if (!rotates(sk.joints[j])) continue;
-    joints.push_back({{"joint", sk.joints[j].name}, {"mean_deg", p.joint_mean_deg[j]}, {"max_deg", p.joint_max_deg[j]}});
+    joints.push_back(
+        {{"joint", sk.joints[j].name}, {"mean_deg", p.joint_mean_deg[j]}, {"max_deg", p.joint_max_deg[j]}});
   }
   if (!joints.empty()) err["joint_angles"] = std::move(joints);
   return err;
@@ -192,13 +195,14 @@ std::string extract_options_json(const ExtractOptions& o) {
     return Json{{"swarm_size", c.swarm_size ? Json(*c.swarm_size) : Json(nullptr)},
                 {"iterations", c.iterations ? Json(*c.iterations) : Json(nullptr)}};
   };
-  j["selector"] = {{"alpha", s.cosine.alpha},
-                   {"seed", s.seed},
-                   {"objective", s.optimal.objective == OptimalControls::Objective::kPosition ? "position" : "e"},
-                   {"max_segment", s.optimal.max_segment},
-                   {"saliency_threshold", s.saliency.threshold},
-                   {"afsa", swarm(s.afsa)},
-                   {"qpso", swarm(s.qpso)}};
+  j["selector"] = {
+      {"alpha", s.cosine.alpha},
+      {"seed", s.seed},
+      {"objective", s.optimal.objective == OptimalControls::Objective::kPosition ? "position" : "e"},
+      {"max_segment", s.optimal.max_segment},
+      {"saliency_threshold", s.saliency.threshold},
+      {"afsa", swarm(s.afsa)},
+      {"qpso", swarm(s.qpso)}};
   j["features"] = {{"exclude_joints", o.features.exclude_joints},
                    {"drop_root_translation", o.features.drop_root_translation}};
   j["keep_tpose"] = o.keep_tpose;
@@ -209,6 +213,8 @@ std::string extract_options_json(const ExtractOptions& o) {
   return j.dump();
 }
 
-std::string synthetic_frames_json(const std::vector<SyntheticFrame>& frames) { return synthetic_json(frames).dump(); }
+std::string synthetic_frames_json(const std::vector<SyntheticFrame>& frames) {
+  return synthetic_json(frames).dump();
+}
 
 }  // namespace keypose

@@ -4,9 +4,9 @@
 // standard fish swarm of Li Xiaolei (prey, swarm, follow; visual range, step, crowd factor) on
 // the paper's pose features; docs/algorithms.md ("afsa") lists what is ours.
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <random>
 #include <vector>
@@ -28,8 +28,8 @@ using detail::unit_random;
 // distances of the points to their nearest centre.
 // The swarm evaluates it thousands of times, so a centre's distance stops being summed as soon
 // as it exceeds the nearest so far (the result is the same).
-double kmeans_objective(const std::vector<double>& x, std::size_t rows, std::size_t dims, const double* centres,
-                        std::size_t k) {
+double kmeans_objective(const std::vector<double>& x, std::size_t rows, std::size_t dims,
+                        const double* centres, std::size_t k) {
   double j = 0.0;
   for (std::size_t r = 0; r < rows; ++r) {
     const double* p = &x[r * dims];
@@ -85,14 +85,23 @@ std::vector<double> kmeanspp(const std::vector<double>& x, std::size_t rows, std
 // dims) and its food is Y = -J; the bulletin board keeps the best fish seen.
 class FishSwarm {
  public:
-  FishSwarm(const std::vector<double>& x, std::size_t rows, std::size_t dims, std::size_t k, const AfsaOptions& o,
-            double visual, std::mt19937_64& rng)
-      : x_(x), rows_(rows), dims_(dims), k_(k), o_(o), visual_(visual), step_(o.step_ratio * visual), rng_(rng),
+  FishSwarm(const std::vector<double>& x, std::size_t rows, std::size_t dims, std::size_t k,
+            const AfsaOptions& o, double visual, std::mt19937_64& rng)
+      : x_(x),
+        rows_(rows),
+        dims_(dims),
+        k_(k),
+        o_(o),
+        visual_(visual),
+        step_(o.step_ratio * visual),
+        rng_(rng),
         // A prey try draws every coordinate from U(-1, 1) and scales the vector by sqrt(3 / D),
         // so that its expected length is 1 and visual stays a distance in fish space.
         try_scale_(std::sqrt(3.0 / static_cast<double>(k * dims))) {}
 
-  double food(const std::vector<double>& fish) const { return -kmeans_objective(x_, rows_, dims_, fish.data(), k_); }
+  double food(const std::vector<double>& fish) const {
+    return -kmeans_objective(x_, rows_, dims_, fish.data(), k_);
+  }
 
   void run(std::vector<std::vector<double>>& fish, std::vector<double>& y) {
     board_ = fish[0];
@@ -259,7 +268,8 @@ Result<KeySelection> select_afsa(const FeatureMatrix& features, std::size_t key_
     for (std::size_t c = 0; c < k; ++c) {
       for (std::size_t d = 0; d < dims; ++d) {
         double v = pc.mean[d];
-        for (std::size_t a = 0; a < pc.components; ++a) v += swarm.board()[c * pca_dims + a] * pc.axes[a * dims + d];
+        for (std::size_t a = 0; a < pc.components; ++a)
+          v += swarm.board()[c * pca_dims + a] * pc.axes[a * dims + d];
         centres[c * dims + d] = v;
       }
     }

@@ -1,8 +1,8 @@
 // The paper's key frame selection (Li et al., Sec. 2, Steps 1-5).
 
+#include <fmt/format.h>
 #include <cmath>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <limits>
 
 #include "keypose/select.h"

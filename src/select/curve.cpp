@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <vector>
 
@@ -67,7 +67,8 @@ Result<std::vector<std::size_t>> rdp_split_order(std::span<const double> points,
                                                  double* last_split_distance) {
   if (auto ok = check_key_budget(rows, key_count); !ok) return std::unexpected(ok.error());
   if (dims != 0 && rows > std::numeric_limits<std::size_t>::max() / dims) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("rows x dims ({} x {}) is too large", rows, dims));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("rows x dims ({} x {}) is too large", rows, dims));
   }
   if (points.size() != rows * dims) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,

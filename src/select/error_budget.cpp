@@ -55,10 +55,12 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
                 fmt::format("an angle budget (max_deg) needs method optimal, not {}", method));
   }
   if (!(budget.max_cm > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("the error budget max_cm must be > 0, got {}", budget.max_cm));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("the error budget max_cm must be > 0, got {}", budget.max_cm));
   }
   if (!(input.unit_cm > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", input.unit_cm));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("unit_cm must be > 0, got {}", input.unit_cm));
   }
   const Motion& motion = input.motion;
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());

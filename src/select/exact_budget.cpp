@@ -52,8 +52,8 @@
 #include <utility>
 #include <vector>
 
-#include "../metrics/lane_distance.h"
 #include "../kinematics/fk_kernels.h"
+#include "../metrics/lane_distance.h"
 #include "../reconstruct/segment_interpolator.h"
 #include "keypose/kinematics.h"
 

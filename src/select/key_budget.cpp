@@ -18,8 +18,9 @@ Result<void> check_frame_count(std::size_t frames) {
 Result<void> check_key_budget(std::size_t frames, std::size_t key_count) {
   if (auto ok = check_frame_count(frames); !ok) return ok;
   if (key_count < 2 || key_count > frames) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("key count must be between 2 and the {} analysed frames, got {}", frames, key_count));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("key count must be between 2 and the {} analysed frames, got {}", frames, key_count));
   }
   return {};
 }

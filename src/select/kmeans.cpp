@@ -69,7 +69,8 @@ Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOp
   const std::vector<std::size_t>& label = clusters.label;
   const std::size_t iterations = clusters.iterations;
   std::vector<double> dist(n, 0.0);
-  for (std::size_t r = 0; r < n; ++r) dist[r] = squared_distance(x + r * dims, &centres[label[r] * dims], dims);
+  for (std::size_t r = 0; r < n; ++r)
+    dist[r] = squared_distance(x + r * dims, &centres[label[r] * dims], dims);
 
   // The key of a cluster is its first frame in time (Liu et al.); the last frame closes the motion.
   std::vector<char> is_key(n, 0);

@@ -14,8 +14,8 @@
 #include <limits>
 #include <vector>
 
-#include "keypose/select_extra.h"
 #include "key_path.h"
+#include "keypose/select_extra.h"
 #include "segment_cost.h"
 
 namespace keypose {
@@ -43,8 +43,8 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count)
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   const std::size_t nk = key_count;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> best(n * nk, kInf);        // best[j * nk + k]: k + 1 keys, the last at j
-  std::vector<std::uint32_t> from(n * nk, 0);   // the key before j on that path
+  std::vector<double> best(n * nk, kInf);      // best[j * nk + k]: k + 1 keys, the last at j
+  std::vector<std::uint32_t> from(n * nk, 0);  // the key before j on that path
   best[0] = 0.0;
   for (std::size_t j = 1; j < n; ++j) {
     // k + 1 keys end at j: at most j + 1 of them fit in 0..j, and the N - 1 - k keys still to

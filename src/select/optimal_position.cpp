@@ -22,23 +22,23 @@
 // The segment costs of one column are computed in parallel over the start a (a fixed interleave
 // over the threads); the DP update is serial, so the result does not depend on the threads.
 
+#include <fmt/format.h>
 #include <algorithm>
-#include <cassert>
 #include <array>
 #include <barrier>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
-#include <fmt/format.h>
 #include <limits>
-#include <thread>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "../kinematics/fk_kernels.h"
 #include "../reconstruct/segment_interpolator.h"
+#include "key_path.h"
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
-#include "key_path.h"
 
 namespace keypose {
 
@@ -62,8 +62,11 @@ double distance(const Vec3& a, const Vec3& b) noexcept {
 class PositionSegmentCost {
  public:
   PositionSegmentCost(const Motion& motion, const ReconstructOptions& options)
-      : motion_(motion), options_(options), channels_(motion.channels()),
-        joints_(motion.skeleton.joints.size()), points_(fk_point_count(motion.skeleton)) {
+      : motion_(motion),
+        options_(options),
+        channels_(motion.channels()),
+        joints_(motion.skeleton.joints.size()),
+        points_(fk_point_count(motion.skeleton)) {
     // The callers checked the motion (check_motion): this cannot fail.
     [[maybe_unused]] const auto posed = world_positions(motion, original_);
     assert(posed);
@@ -71,13 +74,13 @@ class PositionSegmentCost {
 
   // Per-thread buffers, so that operator() allocates nothing.
   struct Scratch {
-    std::vector<double> frames;   // kFkLanes rows of channels
+    std::vector<double> frames;  // kFkLanes rows of channels
     std::array<const double*, kFkLanes> rows{};
     std::array<std::size_t, kFkLanes> offsets{};
-    std::vector<double> out;      // forward_kinematics_lanes output
+    std::vector<double> out;  // forward_kinematics_lanes output
     std::vector<double> rotations;
     std::optional<SegmentInterpolator> segment;  // the frames reconstruct() would rebuild
-    std::size_t posed = 0;  // frames posed so far (statistics)
+    std::size_t posed = 0;                       // frames posed so far (statistics)
   };
 
   [[nodiscard]] Scratch make_scratch() const {
@@ -219,7 +222,8 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   if (!(options.unit_cm > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
   }
   const std::size_t nk = key_count;
   const std::size_t cap = options.max_segment == 0 ? n - 1 : std::min(options.max_segment, n - 1);
@@ -255,14 +259,15 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   // Enlarged so that rounding can never drop a segment of a solution costing exactly ub.
   const double limit_total = ub + 1e-9 * ub + 1e-300;
 
-  std::vector<double> best(n * nk, kInf);       // best[j * nk + k]: k + 1 keys, the last at j
+  std::vector<double> best(n * nk, kInf);      // best[j * nk + k]: k + 1 keys, the last at j
   std::vector<std::uint32_t> from(n * nk, 0);  // the key before j on that path
   std::vector<double> prefix(n, kInf);         // min over extendable k of best[j * nk + k]
   best[0] = 0.0;
   prefix[0] = 0.0;
-  std::vector<double> column(n, kInf);          // C(a, b) of the current column b
+  std::vector<double> column(n, kInf);  // C(a, b) of the current column b
 
-  std::size_t threads = options.threads != 0 ? options.threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
+  std::size_t threads =
+      options.threads != 0 ? options.threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
   threads = std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 16, 1));  // tiny inputs: no pool
   std::vector<PositionSegmentCost::Scratch> scratch;
   for (std::size_t t = 0; t < threads; ++t) scratch.push_back(cost.make_scratch());
@@ -334,20 +339,23 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   const double total = best[(n - 1) * nk + nk - 1];
   if (total == kInf) {
     // Cannot happen: the keys that gave ub survive the pruning. Kept as a loud failure.
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "optimal position search lost every solution (internal error)");
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "optimal position search lost every solution (internal error)");
   }
   KeySelection sel;
   sel.method = "optimal";
   sel.keys = detail::backtrack_keys(from, n, nk);
   std::size_t posed = main_scratch.posed;
   for (const auto& s : scratch) posed += s.posed;
-  const double per_cm = options.unit_cm / (static_cast<double>(n) * static_cast<double>(std::max<std::size_t>(cost.joints(), 1)));
+  const double per_cm = options.unit_cm / (static_cast<double>(n) *
+                                           static_cast<double>(std::max<std::size_t>(cost.joints(), 1)));
   sel.params = {{"keys", static_cast<double>(nk)},
                 {"position_mean_cm", total * per_cm},
                 {"upper_bound_cm", ub * per_cm},
                 {"posed_frames", static_cast<double>(posed)},
                 {"longest_segment", static_cast<double>(longest_segment(sel.keys))}};
-  if (options.max_segment != 0) sel.params.emplace_back("max_segment", static_cast<double>(options.max_segment));
+  if (options.max_segment != 0)
+    sel.params.emplace_back("max_segment", static_cast<double>(options.max_segment));
   return sel;
 }
 

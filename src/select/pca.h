@@ -12,12 +12,12 @@ namespace keypose::detail {
 struct PrincipalComponents {
   std::size_t rows = 0;
   std::size_t dims = 0;
-  std::size_t components = 0;       ///< kept components (0 only when every point is the same)
-  std::vector<double> mean;         ///< dims: the centre the scores are taken about
-  std::vector<double> axes;         ///< components x dims, unit rows, by decreasing variance
-  std::vector<double> variances;    ///< components: the eigenvalues (variance along each axis)
-  double total_variance = 0.0;      ///< sum over all dims of the column variances
-  std::vector<double> scores;       ///< rows x components: (x_r - mean) . axis_c
+  std::size_t components = 0;     ///< kept components (0 only when every point is the same)
+  std::vector<double> mean;       ///< dims: the centre the scores are taken about
+  std::vector<double> axes;       ///< components x dims, unit rows, by decreasing variance
+  std::vector<double> variances;  ///< components: the eigenvalues (variance along each axis)
+  double total_variance = 0.0;    ///< sum over all dims of the column variances
+  std::vector<double> scores;     ///< rows x components: (x_r - mean) . axis_c
 };
 
 /// PCA by a cyclic Jacobi eigen-decomposition of the dims x dims covariance (population, 1/rows).

@@ -2,12 +2,12 @@
 
 #include "keypose/pipeline.h"
 
-#include <chrono>
-#include <filesystem>
-#include <optional>
-#include <cmath>
 #include <fmt/format.h>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <numeric>
+#include <optional>
 
 #include "error_budget.h"
 #include "keypose/metrics.h"
@@ -73,9 +73,11 @@ Result<void> check_options(const ExtractOptions& options) {
   }
   if (b.kind == KeyBudget::Kind::kMaxError) {
     if (!(b.max_deg >= 0.0) || !(b.max_cm >= 0.0) || (b.max_cm == 0.0 && b.max_deg == 0.0)) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("the error budget needs max_cm > 0 or max_deg > 0 (neither negative), got {} cm, {} deg",
-                              b.max_cm, b.max_deg));
+      return fail(
+          ErrorCode::kInvalidArgument, "", 0, 0,
+          fmt::format(
+              "the error budget needs max_cm > 0 or max_deg > 0 (neither negative), got {} cm, {} deg",
+              b.max_cm, b.max_deg));
     }
   }
   if (options.unit.user_cm_per_unit && !(*options.unit.user_cm_per_unit > 0.0)) {
@@ -92,8 +94,8 @@ Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) 
   if (auto ok = check_options(options); !ok) return std::unexpected(ok.error());
   if (motion.values.size() != motion.frames * motion.channels()) {
     return fail(ErrorCode::kMismatch, "", 0, 0,
-                fmt::format("the motion holds {} values, not frames x channels = {} x {}", motion.values.size(),
-                            motion.frames, motion.channels()));
+                fmt::format("the motion holds {} values, not frames x channels = {} x {}",
+                            motion.values.size(), motion.frames, motion.channels()));
   }
   Extraction ex;
   ex.frames_in_file = motion.frames;
@@ -130,10 +132,11 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
 
   t0 = std::chrono::steady_clock::now();
   const SelectorInput input{ex.analysed, ex.features, options.reconstruct, ex.unit.cm_per_unit};
-  auto selection = options.budget.kind == KeyBudget::Kind::kMaxError
-                       ? detail::select_max_error(input, options.method, options.selector,
-                                                  detail::ErrorBudget{options.budget.max_cm, options.budget.max_deg})
-                       : select_keys(options.method, input, budget_key_count(options.budget, n), options.selector);
+  auto selection =
+      options.budget.kind == KeyBudget::Kind::kMaxError
+          ? detail::select_max_error(input, options.method, options.selector,
+                                     detail::ErrorBudget{options.budget.max_cm, options.budget.max_deg})
+          : select_keys(options.method, input, budget_key_count(options.budget, n), options.selector);
   if (!selection) return std::unexpected(selection.error());
   ex.selection = std::move(*selection);
   ex.timing.select_ms = ms_since(t0);
@@ -200,7 +203,8 @@ Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options) 
   if (!ex) return ex;
   // The analysed frames are the motion's own: the skipped rows erased in place, nothing copied.
   const std::size_t skipped_values = ex->first_frame * motion.channels();
-  motion.values.erase(motion.values.begin(), motion.values.begin() + static_cast<std::ptrdiff_t>(skipped_values));
+  motion.values.erase(motion.values.begin(),
+                      motion.values.begin() + static_cast<std::ptrdiff_t>(skipped_values));
   motion.frames -= ex->first_frame;
   ex->analysed = std::move(motion);
   motion = Motion{};
@@ -217,7 +221,8 @@ Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options) {
   return located(extract_keys(std::move(loaded.motion), options), loaded.path);
 }
 
-Result<Extraction> extract_file(const std::string& path, const ExtractOptions& options, const LoadOptions& load) {
+Result<Extraction> extract_file(const std::string& path, const ExtractOptions& options,
+                                const LoadOptions& load) {
   auto loaded = load_motion(path, load);
   if (!loaded) return std::unexpected(loaded.error());
   return extract_keys(std::move(*loaded), options);

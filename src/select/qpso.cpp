@@ -3,9 +3,9 @@
 // fitness (the reconstruction error of a key set of fixed size) follows the same group's genetic
 // algorithm (Symmetry 2014). docs/algorithms.md ("qpso") says what is ours.
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <random>
 #include <vector>
@@ -23,10 +23,12 @@ using detail::unit_random;
 // A particle's position -> its key set: every coordinate rounded to a frame in [1, n - 2], the
 // frames sorted, a frame taken twice moved to the nearest free frame (the earlier one on a tie),
 // then the first and last row added. Always exactly z.size() + 2 distinct keys.
-void decode(const std::vector<double>& z, std::size_t n, std::vector<char>& taken, std::vector<std::size_t>& keys) {
+void decode(const std::vector<double>& z, std::size_t n, std::vector<char>& taken,
+            std::vector<std::size_t>& keys) {
   keys.clear();
   keys.push_back(0);
-  for (double v : z) keys.push_back(static_cast<std::size_t>(std::llround(std::clamp(v, 1.0, static_cast<double>(n - 2)))));
+  for (double v : z)
+    keys.push_back(static_cast<std::size_t>(std::llround(std::clamp(v, 1.0, static_cast<double>(n - 2)))));
   std::sort(keys.begin() + 1, keys.end());
   std::fill(taken.begin(), taken.end(), 0);
   taken[0] = 1;
@@ -59,9 +61,10 @@ Result<KeySelection> select_qpso(const Motion& motion, std::size_t key_count, co
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
   if (o.swarm_size == 0 || !(o.beta_start > 0.0) || !(o.beta_end > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("qpso options out of range: swarm_size {} (>= 1), beta_start {} (> 0), beta_end {} (> 0)",
-                            o.swarm_size, o.beta_start, o.beta_end));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("qpso options out of range: swarm_size {} (>= 1), beta_start {} (> 0), beta_end {} (> 0)",
+                    o.swarm_size, o.beta_start, o.beta_end));
   }
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   const std::size_t dims = key_count - 2;
@@ -89,9 +92,10 @@ Result<KeySelection> select_qpso(const Motion& motion, std::size_t key_count, co
 
   std::vector<double> mean_best(dims);
   for (std::size_t it = 0; it < o.iterations && dims > 0; ++it) {
-    const double beta = o.iterations > 1 ? o.beta_start + (o.beta_end - o.beta_start) * static_cast<double>(it) /
-                                                              static_cast<double>(o.iterations - 1)
-                                         : o.beta_start;
+    const double beta = o.iterations > 1
+                            ? o.beta_start + (o.beta_end - o.beta_start) * static_cast<double>(it) /
+                                                 static_cast<double>(o.iterations - 1)
+                            : o.beta_start;
     std::fill(mean_best.begin(), mean_best.end(), 0.0);
     for (const auto& p : best)
       for (std::size_t d = 0; d < dims; ++d) mean_best[d] += p[d];

@@ -100,10 +100,12 @@ Result<KeySelection> run_saliency(const SelectorInput& input, std::optional<std:
 // their option structs; this names the SelectorOptions field).
 Result<void> check_swarm(const SwarmControls& swarm, std::string_view method) {
   if (swarm.swarm_size && *swarm.swarm_size == 0) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("{}.swarm_size must be >= 1, got 0", method));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{}.swarm_size must be >= 1, got 0", method));
   }
   if (swarm.iterations && *swarm.iterations == 0) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("{}.iterations must be >= 1, got 0", method));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{}.iterations must be >= 1, got 0", method));
   }
   return {};
 }
@@ -133,11 +135,14 @@ Result<KeySelection> run_qpso(const SelectorInput& input, std::optional<std::siz
 }
 
 constexpr SelectorInfo kSelectors[] = {
-    {"cosine", "the paper's method: a new key when the cosine similarity to the current key drops below alpha",
+    {"cosine",
+     "the paper's method: a new key when the cosine similarity to the current key drops below alpha",
      &run_cosine},
     {"uniform", "evenly spaced keys (default 5% of the frames)", &run_uniform},
-    {"curve", "curve simplification (Lim & Thalmann 2001): Ramer-Douglas-Peucker on the feature curve", &run_curve},
-    {"kmeans", "clustering (Liu et al. 2003): k-means++ clusters of frames, the first frame of each", &run_kmeans},
+    {"curve", "curve simplification (Lim & Thalmann 2001): Ramer-Douglas-Peucker on the feature curve",
+     &run_curve},
+    {"kmeans", "clustering (Liu et al. 2003): k-means++ clusters of frames, the first frame of each",
+     &run_kmeans},
     {"tsne", "t-SNE embedding (after Zhang et al. 2015), keys at the turning points of the 2-D trajectory",
      &run_tsne},
     {"greedy", "greedy removal: drop the key whose removal raises E least, repeat", &run_greedy},
@@ -181,7 +186,8 @@ Result<KeySelection> select_keys(std::string_view method, const SelectorInput& i
                 fmt::format("unknown method \"{}\" (known: {})", method, selector_names()));
   }
   if (!(input.unit_cm > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", input.unit_cm));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("unit_cm must be > 0, got {}", input.unit_cm));
   }
   if (input.features.rows != input.motion.frames) {
     return fail(ErrorCode::kMismatch, "", 0, 0,

@@ -4,9 +4,9 @@
 // frame reduction keeps one frame per group of nearby salient frames. The papers' method sections
 // could not be read; the steps here are keypose's reading (docs/algorithms.md, "saliency").
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numeric>
 #include <vector>
 
@@ -167,13 +167,15 @@ Result<KeySelection> select_saliency(const FeatureMatrix& features, std::optiona
   if (auto ok = key_count ? check_key_budget(n, *key_count) : check_frame_count(n); !ok) {
     return std::unexpected(ok.error());
   }
-  if (!(options.threshold >= 0.0) || !(options.fps > 0.0) || !(options.variance_kept > 0.0 && options.variance_kept <= 1.0) ||
-      options.max_curves == 0 || !(options.gap_scales > 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("saliency options out of range: threshold {} (>= 0), fps {} (> 0), variance_kept {} "
-                            "(0, 1], max_curves {} (>= 1), gap_scales {} (> 0)",
-                            options.threshold, options.fps, options.variance_kept, options.max_curves,
-                            options.gap_scales));
+  if (!(options.threshold >= 0.0) || !(options.fps > 0.0) ||
+      !(options.variance_kept > 0.0 && options.variance_kept <= 1.0) || options.max_curves == 0 ||
+      !(options.gap_scales > 0.0)) {
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("saliency options out of range: threshold {} (>= 0), fps {} (> 0), variance_kept {} "
+                    "(0, 1], max_curves {} (>= 1), gap_scales {} (> 0)",
+                    options.threshold, options.fps, options.variance_kept, options.max_curves,
+                    options.gap_scales));
   }
   const double eps = options.fps / 120.0;
   const double gap = options.gap_scales * eps;
@@ -217,9 +219,8 @@ Result<KeySelection> select_saliency(const FeatureMatrix& features, std::optiona
     std::stable_sort(ranked.begin(), ranked.end(), [&](std::size_t a, std::size_t b) { return s[a] > s[b]; });
     std::vector<std::size_t> taken = {0, n - 1};
     auto clear_of_taken = [&](std::size_t t) {
-      return std::all_of(taken.begin(), taken.end(), [&](std::size_t k) {
-        return static_cast<double>(t > k ? t - k : k - t) >= gap;
-      });
+      return std::all_of(taken.begin(), taken.end(),
+                         [&](std::size_t k) { return static_cast<double>(t > k ? t - k : k - t) >= gap; });
     };
     std::size_t have = 2;  // the first and last row
     for (int pass = 0; pass < 2 && have < *key_count; ++pass) {

@@ -25,8 +25,13 @@ class LinearSegmentCost {
  public:
   /// values: rows x dims, row-major.
   LinearSegmentCost(const double* values, std::size_t rows, std::size_t dims)
-      : rows_(rows), dims_(dims), x_(values, values + rows * dims), p0_((rows + 1) * dims, 0.0),
-        p1_((rows + 1) * dims, 0.0), q_(rows + 1, 0.0), sq_(rows, 0.0) {
+      : rows_(rows),
+        dims_(dims),
+        x_(values, values + rows * dims),
+        p0_((rows + 1) * dims, 0.0),
+        p1_((rows + 1) * dims, 0.0),
+        q_(rows + 1, 0.0),
+        sq_(rows, 0.0) {
     for (std::size_t d = 0; d < dims; ++d) {
       double mean = 0.0;
       for (std::size_t r = 0; r < rows; ++r) mean += x_[r * dims + d];

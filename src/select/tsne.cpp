@@ -15,9 +15,9 @@
 
 #include "keypose/tsne.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -67,11 +67,11 @@ void calibrate_row(std::span<const double> dist, double perplexity, std::span<do
 // A quadtree over the embedding, stored flat.
 struct QuadTree {
   struct Node {
-    double cx, cy, half;      // cell centre and half width
-    double mx = 0, my = 0;    // centre of mass
+    double cx, cy, half;    // cell centre and half width
+    double mx = 0, my = 0;  // centre of mass
     std::size_t count = 0;
-    std::size_t child = 0;    // index of the first of four children, 0 for a leaf
-    std::size_t point = 0;    // the point of a leaf holding one (or several coincident) points
+    std::size_t child = 0;  // index of the first of four children, 0 for a leaf
+    std::size_t point = 0;  // the point of a leaf holding one (or several coincident) points
   };
   std::vector<Node> nodes;
   const double* y = nullptr;
@@ -144,7 +144,8 @@ struct QuadTree {
   }
 
   // Adds the repulsion on point (px, py): force += sum q^2 Z (p - y_j), z += sum q Z.
-  void repulse(std::size_t node, double px, double py, double theta, double& fx, double& fy, double& z) const {
+  void repulse(std::size_t node, double px, double py, double theta, double& fx, double& fy,
+               double& z) const {
     const Node& nd = nodes[node];
     if (nd.count == 0) return;
     const double dx = px - nd.mx;
@@ -167,11 +168,13 @@ struct QuadTree {
 Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, std::size_t dims,
                                  const TsneOptions& options) {
   if (n < 2) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("t-SNE needs at least 2 points, got {}", n));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("t-SNE needs at least 2 points, got {}", n));
   }
   if ((dims != 0 && n > std::numeric_limits<std::size_t>::max() / dims) || points.size() != n * dims) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("t-SNE: points holds {} values, not rows x dims = {} x {}", points.size(), n, dims));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("t-SNE: points holds {} values, not rows x dims = {} x {}", points.size(), n, dims));
   }
   if (!(options.perplexity > 0.0) || !(options.theta >= 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "t-SNE: perplexity must be > 0 and theta >= 0");
@@ -183,9 +186,8 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
   const double* x = points.data();
 
   // Symmetric input similarities, as sparse rows (exact: every other point is a neighbour).
-  const std::size_t k = out.barnes_hut
-                            ? std::min(n - 1, static_cast<std::size_t>(3.0 * out.perplexity))
-                            : n - 1;
+  const std::size_t k =
+      out.barnes_hut ? std::min(n - 1, static_cast<std::size_t>(3.0 * out.perplexity)) : n - 1;
   std::vector<std::size_t> nbr(n * k);
   std::vector<double> cond(n * k);
   {
@@ -193,12 +195,15 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
     std::vector<std::size_t> order(n);
     std::vector<double> drow(k);
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < n; ++j) dist[j] = j == i ? std::numeric_limits<double>::infinity() : detail::squared_distance(x + i * dims, x + j * dims, dims);
+      for (std::size_t j = 0; j < n; ++j)
+        dist[j] = j == i ? std::numeric_limits<double>::infinity()
+                         : detail::squared_distance(x + i * dims, x + j * dims, dims);
       order.resize(n);
       std::iota(order.begin(), order.end(), std::size_t{0});
       if (k < n - 1) {
-        std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
-                         [&](std::size_t a, std::size_t b) { return dist[a] != dist[b] ? dist[a] < dist[b] : a < b; });
+        std::nth_element(
+            order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
+            [&](std::size_t a, std::size_t b) { return dist[a] != dist[b] ? dist[a] < dist[b] : a < b; });
         std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k));
       } else {
         order.erase(order.begin() + static_cast<std::ptrdiff_t>(i));
@@ -213,7 +218,10 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
   // P_ij = (p_{j|i} + p_{i|j}) / 2n, as a list of (i, j, p) with each unordered pair once per
   // direction it appears in; for the exact case a dense matrix is simpler and as fast.
   std::vector<double> dense;
-  struct Pair { std::size_t i, j; double p; };
+  struct Pair {
+    std::size_t i, j;
+    double p;
+  };
   std::vector<Pair> pairs;
   const double norm = 1.0 / (2.0 * static_cast<double>(n));
   if (!out.barnes_hut) {
@@ -236,7 +244,8 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
         pairs.push_back({i, nbr[i * k + m], p});
         pairs.push_back({nbr[i * k + m], i, p});
       }
-    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+    std::sort(pairs.begin(), pairs.end(),
+              [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   }
 
   // Initial layout: N(0, 1e-4) from the seed (Box-Muller, portable).
@@ -327,7 +336,8 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
   return out;
 }
 
-Result<KeySelection> select_tsne(const FeatureMatrix& features, std::size_t key_count, const TsneOptions& options) {
+Result<KeySelection> select_tsne(const FeatureMatrix& features, std::size_t key_count,
+                                 const TsneOptions& options) {
   if (auto ok = check_features(features); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(features.rows, key_count); !ok) return std::unexpected(ok.error());
   auto emb = tsne_embed(features.values, features.rows, features.dims, options);

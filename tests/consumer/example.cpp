@@ -9,9 +9,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: example FILE.bvh|FILE.amc\n");
     return 1;
   }
-  keypose::ExtractOptions options;                       // the paper's features and reconstruction
-  options.method = "greedy";                             // any name of keypose::selectors()
-  options.budget = keypose::KeyBudget::max_error(2.0);   // every joint within 2 cm on every frame
+  keypose::ExtractOptions options;                      // the paper's features and reconstruction
+  options.method = "greedy";                            // any name of keypose::selectors()
+  options.budget = keypose::KeyBudget::max_error(2.0);  // every joint within 2 cm on every frame
   auto ex = keypose::extract_file(argv[1], options);
   if (!ex) {
     std::fprintf(stderr, "%s\n", ex.error().located_message().c_str());
