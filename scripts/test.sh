@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up and runs everything CI checks: the formatting check, the libFuzzer targets for 60 s
-# each, the whole suite under ASan + UBSan, then clang-tidy and the whole suite in Release with warnings as errors
-# (last, so that the final lines are its ctest summary). This is what .ci/run runs.
+# each, the whole suite under ASan + UBSan, then clang-tidy and the whole suite in Release with
+# warnings as errors (last, so that the final lines are its ctest summary). This is what .ci/run runs.
 #   KEYPOSE_QUICK=1 skips the fuzzing and sanitizer stages (for a fast local loop).
 set -euo pipefail
 cd "$(dirname "$0")/.."
