@@ -109,8 +109,8 @@ TEST(CliProgress, ExtractShowsItsStagesOnATerminalOnly) {
   EXPECT_NE(slurp(dir / "stdout.txt").find("key frames:"), std::string::npos);
 }
 
-// compare shows one line for the whole comparison (compare_selectors runs every row in one call),
-// cleared before the table; nothing on a file.
+// compare shows its stage on one line: the key count first, then each method as its row starts
+// (CompareOptions::before_row), cleared before the table; nothing on a file.
 TEST(CliProgress, CompareShowsItsStageOnATerminalOnly) {
   const fs::path dir = test::scratch_dir("progress_compare");
   const fs::path canonical = fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh";
@@ -121,7 +121,11 @@ TEST(CliProgress, CompareShowsItsStageOnATerminalOnly) {
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << terminal;
   const auto stage = terminal.find("\r\033[Kkeypose compare: 2 methods, keys from the cosine method... ");
   ASSERT_NE(stage, std::string::npos) << terminal;
-  EXPECT_NE(terminal.find(" s\r\033[K", stage), std::string::npos) << terminal;  // cleared when done
+  const auto first = terminal.find("\r\033[Kkeypose compare: uniform (1 of 2)... ", stage);
+  ASSERT_NE(first, std::string::npos) << terminal;
+  const auto second = terminal.find("\r\033[Kkeypose compare: greedy (2 of 2)... ", first);
+  ASSERT_NE(second, std::string::npos) << terminal;
+  EXPECT_NE(terminal.find(" s\r\033[K", second), std::string::npos) << terminal;  // cleared when done
   EXPECT_NE(slurp(dir / "stdout.txt").find("uniform"), std::string::npos);
 
   const int piped = run_keypose(args, dir / "stdout.txt", -1, dir / "err.txt", nullptr);

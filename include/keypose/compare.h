@@ -3,6 +3,7 @@
 // prints and the Python package's compare() returns.
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,14 @@ struct CompareOptions {
   /// (and the cosine row is then that run itself, not a bisection to its count).
   std::optional<std::size_t> keys;
   std::vector<std::string> methods;  ///< the rows, in order; empty: every selector of the table
+  /// The unit of every row, when the caller has resolved it already (resolve_unit, e.g. to show
+  /// its warning before the rows run); unset: resolved once here from base.unit, as extract_keys
+  /// does. Either way every row measures in this one unit.
+  std::optional<UnitChoice> unit;
+  /// Called as each row starts, with its index, the number of rows and its method (a progress
+  /// display); may be empty. The key count comes first when keys is unset: a cosine run, before
+  /// row 0.
+  std::function<void(std::size_t row, std::size_t rows, const std::string& method)> before_row;
 };
 
 /// One method's row.

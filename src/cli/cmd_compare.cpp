@@ -71,16 +71,18 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   options.base = *base;
   if (o.keys != 0) options.keys = o.keys;
   options.methods = o.methods;
-  // The unit's warning comes first, also when a row then fails (compare_selectors finds the same
-  // unit by the same rule: resolve_unit).
+  // The unit's warning comes first, also when a row then fails; the rows use this unit.
   auto unit = resolve_unit(*loaded, options.base.unit.user_cm_per_unit);
   if (!unit) return report_in(ctx, o.file, unit.error());
   if (!unit->warning.empty()) warn(ctx, o.file, unit->warning);
-  // On a terminal: one line for the whole comparison (the library runs the rows in one call and
-  // reports nothing in between).
+  options.unit = *unit;
+  // On a terminal: the method being run and how many are left, with its seconds.
   const std::size_t rows = o.methods.empty() ? selectors().size() : o.methods.size();
   ElapsedStage stage(ctx, fmt::format("keypose compare: {} method{}{}", rows, rows == 1 ? "" : "s",
                                       o.keys == 0 ? ", keys from the cosine method" : ""));
+  options.before_row = [&stage](std::size_t row, std::size_t total, const std::string& method) {
+    stage.start(fmt::format("keypose compare: {} ({} of {})", method, row + 1, total));
+  };
   auto c = compare_selectors(*loaded, options);
   stage.done();
   if (!c) return report(ctx, c.error(), kExitBadInput);

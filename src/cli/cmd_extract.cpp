@@ -138,7 +138,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   ElapsedStage stage(ctx,
                      "keypose extract: selecting keys (" + o.extract.method + ") and measuring the error");
   // --write-reconstruction puts the skipped leading frames back in front (file_frames.h).
-  auto run = load_and_extract(o.file, o.extract, /*keep_loaded_motion=*/!o.write_reconstruction.empty());
+  auto run = load_and_extract(o.file, o.extract, {.loaded_motion = !o.write_reconstruction.empty()});
   stage.done();
   if (!run) return report(ctx, run.error(), kExitBadInput);
   if (!run->loaded.skeleton_file.empty()) {

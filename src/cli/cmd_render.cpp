@@ -72,7 +72,7 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
         kExitOutput);
   }
   show_stage(ctx, "keypose render: extracting keys...");
-  auto run = load_and_extract(o.file, o.extract);
+  auto run = load_and_extract(o.file, o.extract, {.position_error = false});  // the strip shows poses only
   show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;

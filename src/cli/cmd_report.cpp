@@ -159,7 +159,7 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   if (auto bad = wrong_extension("-o", o.output, {".html", ".htm"})) return report(ctx, *bad, kExitUsage);
 
   show_stage(ctx, "keypose report: extracting keys...");
-  auto run = load_and_extract(o.file, o.extract, /*keep_loaded_motion=*/true);  // --compare extracts again
+  auto run = load_and_extract(o.file, o.extract, {.loaded_motion = true});  // --compare extracts again
   show_stage(ctx, "");
   if (!run) return report(ctx, run.error(), kExitBadInput);
   const Extraction& ex = run->extraction;

@@ -154,13 +154,14 @@ LoadOptions to_load_options(const ExtractCliOptions& opts) {
   return load;
 }
 
-Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
-                                    bool keep_loaded_motion) {
+Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts, RunNeeds needs) {
   auto options = to_extract_options(opts);
   if (!options) return std::unexpected(options.error());
+  options->measure.position = needs.position_error;
   auto loaded = load_motion(file, to_load_options(opts));
   if (!loaded) return std::unexpected(loaded.error());
-  auto ex = keep_loaded_motion ? extract_keys(*loaded, *options) : extract_keys(std::move(*loaded), *options);
+  auto ex =
+      needs.loaded_motion ? extract_keys(*loaded, *options) : extract_keys(std::move(*loaded), *options);
   if (!ex) return std::unexpected(ex.error());
   return ExtractRun{std::move(*loaded), std::move(*ex)};
 }

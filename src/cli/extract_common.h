@@ -64,12 +64,21 @@ struct ExtractRun {
   Extraction extraction;  ///< extraction.source_file is the file as given on the command line
 };
 
+/// What a command needs of load_and_extract beyond the extraction's keys and E.
+struct RunNeeds {
+  /// Keep the loaded frames in ExtractRun::loaded (a caller that extracts from the whole motion
+  /// again, report --compare, or writes the file's skipped frames back, extract
+  /// --write-reconstruction); otherwise the extraction takes them over, no copy.
+  bool loaded_motion = false;
+  /// Measure the position error (Extraction::position). A command that never shows it (render)
+  /// saves the forward kinematics of both motions; a --max-error budget measures it anyway.
+  bool position_error = true;
+};
+
 /// Loads file and runs extract_keys. Errors carry the file name. Call to_extract_options first to
-/// tell usage errors (exit 1) from bad input (everything this returns, exit 2). The extraction
-/// takes the loaded frames over (no copy) unless keep_loaded_motion, for a caller that extracts
-/// from the whole motion again (report --compare).
+/// tell usage errors (exit 1) from bad input (everything this returns, exit 2).
 Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
-                                    bool keep_loaded_motion = false);
+                                    RunNeeds needs = {});
 
 /// units: the "unit:" line of the text outputs (the warning, if any, goes to stderr separately).
 void print_unit(std::ostream& out, const UnitChoice& unit);

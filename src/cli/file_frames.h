@@ -12,7 +12,7 @@ namespace keypose::cli {
 /// extract --write-reconstruction: the skipped leading frames [0, first_frame) of file, unchanged,
 /// followed by ex.reconstructed, so that frame i of the result is file frame i and the result has
 /// the file's frame count. file must be the motion ex was extracted from, with all its frames
-/// (load_and_extract with keep_loaded_motion); kInvalidArgument when it is not.
+/// (load_and_extract with RunNeeds::loaded_motion); kInvalidArgument when it is not.
 Result<Motion> reconstruction_in_file_frames(const Motion& file, const Extraction& ex);
 
 }  // namespace keypose::cli

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <chrono>
+#include <functional>
 
 #include "keypose/selectors.h"
 
@@ -25,35 +26,59 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
   ExtractOptions base = options.base;
   base.measure = {.position = true, .angles = true};
   Comparison c;
+  if (options.unit) {
+    c.unit = *options.unit;
+  } else {
+    auto unit = detect_unit(motion, base.unit);
+    if (!unit) return std::unexpected(unit.error());
+    c.unit = std::move(*unit);
+  }
+  // Every row in the unit found once (the rows' own UnitChoice would name the user as its source;
+  // the comparison keeps the real one).
+  base.unit.user_cm_per_unit = c.unit.cm_per_unit;
   c.keys_given = options.keys.has_value();
   c.alpha = base.selector.cosine.alpha;
   c.reconstruct = base.reconstruct;
-  std::optional<Extraction> cosine_at_alpha;  // the budget when none is given, and then the cosine row
+  // Without a key count, the paper's own run at alpha sets the budget, and it is the cosine row
+  // as well: a bisection to the same count could land on another alpha and other keys.
+  std::optional<Extraction> cosine_at_alpha;
+  double cosine_at_alpha_ms = 0;
   if (options.keys) {
     c.keys = *options.keys;
   } else {
+    const auto start = std::chrono::steady_clock::now();
     ExtractOptions o = base;
     o.method = "cosine";
     o.budget = KeyBudget::none();
     auto ex = extract_keys(motion, o);
     if (!ex) return std::unexpected(ex.error());
+    cosine_at_alpha_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     c.keys = ex->selection.keys.size();
     cosine_at_alpha = std::move(*ex);
   }
-  for (const std::string& m : methods) {
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    const std::string& m = methods[i];
+    if (options.before_row) options.before_row(i, methods.size(), m);
     const auto start = std::chrono::steady_clock::now();
-    ExtractOptions o = base;
-    o.method = m;
-    // Without a key count the cosine row is the paper's own run at alpha (its count is the
-    // budget); a bisection to the same count could land on another alpha and other keys.
-    o.budget = (m == "cosine" && !options.keys) ? KeyBudget::none() : KeyBudget::keys(c.keys);
-    auto ex = extract_keys(motion, o);
-    const auto stop = std::chrono::steady_clock::now();
+    double time_ms = cosine_at_alpha_ms;
+    auto ex = [&]() -> Result<Extraction> {
+      if (m == "cosine" && cosine_at_alpha) {
+        Extraction done = std::move(*cosine_at_alpha);
+        cosine_at_alpha.reset();  // a second cosine row runs again, as every other row does
+        return done;
+      }
+      ExtractOptions o = base;
+      o.method = m;
+      o.budget = (m == "cosine" && !options.keys) ? KeyBudget::none() : KeyBudget::keys(c.keys);
+      auto run = extract_keys(motion, o);
+      time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      return run;
+    }();
     if (!ex) return std::unexpected(ex.error());
     if (c.rows.empty()) {
       c.frames = ex->analysed.frames;
       c.frames_in_file = ex->frames_in_file;
-      c.unit = ex->unit;
     }
     CompareRow row;
     row.method = m;
@@ -64,11 +89,10 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
     row.position = std::move(*ex->position);
     row.worst_file_frame = ex->file_frame(row.position.worst.frame);
     row.select_ms = ex->timing.select_ms;
-    row.time_ms = std::chrono::duration<double, std::milli>(stop - start).count();
+    row.time_ms = time_ms;
     row.selection = std::move(ex->selection);
     c.rows.push_back(std::move(row));
   }
-  if (c.rows.empty() && cosine_at_alpha) c.unit = cosine_at_alpha->unit;
   return c;
 }
 
