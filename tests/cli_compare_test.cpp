@@ -22,7 +22,13 @@ TEST(CliCompare, EveryMethodAtTheCosineCountOnTheWalk) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["file"], file);
   EXPECT_EQ(j["keys"], 20);  // the paper's walk: 20 keys at alpha 0.95
+  EXPECT_EQ(j["keys_from"], "cosine at alpha 0.95");
   EXPECT_EQ(j["frames"], 343);
+  // The cosine row is the run at alpha that set the count (not a bisection to it): extract's keys.
+  auto alone = test::run_cli({"extract", file, "--json"});
+  ASSERT_EQ(alone.code, 0) << alone.err;
+  EXPECT_EQ(j["methods"][0]["method"], "cosine");
+  EXPECT_EQ(j["methods"][0]["keys"], nlohmann::json::parse(alone.out)["keys"]);
   ASSERT_EQ(j["methods"].size(), 6u);
   double optimal_E = -1;
   for (const auto& m : j["methods"]) {
@@ -48,6 +54,10 @@ TEST(CliCompare, KeysOptionAndTextTable) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("optimal"), std::string::npos);
   EXPECT_NE(r.out.find("keys: 8"), std::string::npos);
+  auto j = test::run_cli(
+      {"compare", (dir / "cmu/02_03.bvh").string(), "--keys", "8", "--methods", "uniform", "--json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  EXPECT_EQ(nlohmann::json::parse(j.out)["keys_from"], "given");  // a count given, not found
 }
 
 // --objective position applies to the optimal row only: its mean cm is the lowest of all rows,

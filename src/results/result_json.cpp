@@ -146,7 +146,7 @@ std::string comparison_json(const Comparison& c, const ResultJsonOptions& option
   Json j;
   j["file"] = c.source_file;
   j["keys"] = c.keys;
-  j["keys_from"] = c.keys_given ? std::string("--keys") : fmt::format("cosine at alpha {}", c.alpha);
+  j["keys_from"] = c.keys_given ? std::string("given") : fmt::format("cosine at alpha {}", c.alpha);
   j["interpolation"] = interpolation_name(c.reconstruct.interpolation);
   j["unwrap"] = c.reconstruct.unwrap_angles;
   j["unit_cm"] = c.unit.cm_per_unit;
