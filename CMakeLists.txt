@@ -99,6 +99,7 @@ endif()
 set(KEYPOSE_RENDER_SOURCES
   src/render/png.cpp
   src/render/report.cpp
+  src/render/report_gltf.cpp
   src/render/svg.cpp
   src/render/track.cpp
 )

@@ -485,9 +485,10 @@ TEST(ReportCli, PlayerShowsTheChosenInterpolationAndOffersItsGltf) {
     if (interp == "linear") {
       EXPECT_EQ(embedded, "");
       EXPECT_EQ(html->find("id=\"gltf-download\""), std::string::npos);
-      EXPECT_NE(html->find("<p id=\"gltf-none\" class=\"note\">No glTF download for --interp linear"),
+      EXPECT_NE(html->find("<p id=\"gltf-none\" class=\"note\">No glTF download for linear interpolation"),
                 std::string::npos);
-      EXPECT_NE(html->find("--interp slerp or --interp cubic offers the keys as glTF"), std::string::npos);
+      EXPECT_NE(html->find("made with slerp or cubic interpolation offers the keys as glTF"),
+                std::string::npos);
       continue;
     }
     auto written = read_file(glb);

@@ -25,11 +25,15 @@
 
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "keypose/error.h"
+#include "keypose/gltf.h"
+#include "keypose/pipeline.h"
 #include "keypose/reconstruct.h"
 #include "keypose/render.h"
 
@@ -76,6 +80,17 @@ struct ReportGltf {
   std::string file_name;  ///< the name the browser saves it under, e.g. "02_01.keys.glb" (escaped)
   std::string note;       ///< shown beside the link, or alone (why there is none) when glb is empty
 };
+
+/// The download for keys of `analysed` (file frames, as gltf_bytes takes them) rebuilt as
+/// `reconstruct` says: the .glb that write_gltf writes with the same options, so that the file
+/// plays what the player shows, named "STEM.keys.INTERP.glb" after source_file ("motion" for none
+/// or "-"). For linear interpolation, which has no glTF form, no bytes and a note saying why.
+/// Errors: those of gltf_bytes, named after source_file.
+Result<ReportGltf> report_gltf(const Motion& analysed, std::span<const std::size_t> file_keys,
+                               const ReconstructOptions& reconstruct, const GltfOptions& options,
+                               std::string_view source_file);
+/// The same for an extraction: its keys, reconstruction options, unit and first frame.
+Result<ReportGltf> report_gltf(const Extraction& ex);
 
 /// Everything on the page.
 struct ReportContent {

@@ -24,7 +24,7 @@ from ._keypose import Error, Extraction, Motion, Skeleton
 
 __all__ = [
     "Error", "Motion", "Skeleton", "Extraction", "read", "extract", "similarity", "compare",
-    "selectors", "write_bvh", "render_svg", "write_report", "discover", "reuse_freed_memory", "CMU_UNIT_CM",
+    "selectors", "write_bvh", "write_gltf", "render_svg", "write_report", "discover", "reuse_freed_memory", "CMU_UNIT_CM",
 ]
 
 #: Centimetres per skeleton unit of the CMU files (1/0.45 inch).
@@ -144,7 +144,9 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             ratio: Optional[float] = None, max_error_cm: Optional[float] = None, interp: str = "linear",
             objective: str = "e", seed: int = 1, keep_tpose: bool = False,
             exclude: Optional[Iterable[str]] = None, unwrap: bool = False, unit_cm: Optional[float] = None,
-            max_segment: Optional[int] = None, angles: bool = False) -> Extraction:
+            max_segment: Optional[int] = None, angles: bool = False, max_angle_deg: Optional[float] = None,
+            saliency_threshold: Optional[float] = None, swarm_size: Optional[int] = None,
+            iterations: Optional[int] = None) -> Extraction:
     """Key frames of a motion, its reconstruction from them and the error (`keypose extract`).
 
     Args:
@@ -155,11 +157,13 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
         keys: key budget, exactly this many keys (>= 2; cosine: alpha found by bisection).
         ratio: key budget as a percentage of the analysed frames, in (0, 100].
         max_error_cm: error budget: the fewest keys whose joint position error stays under this
-            many centimetres on every frame and joint. Not with keys or ratio.
-        interp: how frames between keys are rebuilt: "linear" (the paper's) or "slerp".
+            many centimetres on every frame and joint (method "optimal": provably the fewest;
+            "greedy": greedy removal). Not with keys or ratio.
+        interp: how frames between keys are rebuilt: "linear" (the paper's), "slerp" (joint
+            rotations as quaternions) or "cubic" (Hermite with the motion's tangents at the keys).
         objective: what method "optimal" minimises: "e" (the paper's E) or "position" (cm after
             forward kinematics). "position" with another method is a ValueError.
-        seed: seed of the randomised selectors (kmeans, tsne).
+        seed: seed of the randomised selectors (kmeans, tsne, afsa, qpso).
         keep_tpose: analyse a CMU T-pose frame 0 too (skipped by default).
         exclude: joint names to drop from the feature vector; None or empty: the automatic
             preset (the paper's eight minor joints on CMU files).
@@ -168,6 +172,12 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             motion as the CLI does without --unit-cm; docs/conventions.md, "Units").
         max_segment: objective "position": at most this many frames between two keys.
         angles: also the angular error of every joint in to_dict()["error"] (a second pass).
+        max_angle_deg: error budget on the worst joint angle, degrees (method "optimal" only),
+            alone or together with max_error_cm. Not with keys or ratio.
+        saliency_threshold: method "saliency": candidate frames need a saliency of at least this
+            times the mean (>= 0; default 1).
+        swarm_size: methods "afsa" and "qpso": fish / particles (>= 1; default the method's).
+        iterations: methods "afsa" and "qpso": swarm iterations (>= 1; default the method's).
 
     Returns:
         An Extraction: .keys (FILE frame numbers, int64), .E, .position_mean_cm/_max_cm,
@@ -198,7 +208,26 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             raise ValueError(f"max_error_cm: must be positive, got {max_error_cm}")
         if keys is not None or ratio is not None:
             raise ValueError("max_error_cm: an error budget of its own, give it without keys/ratio")
-    interp = _choice("interp", interp, ("linear", "slerp"))
+    if max_angle_deg is not None:
+        max_angle_deg = _real("max_angle_deg", max_angle_deg)
+        if not max_angle_deg > 0:
+            raise ValueError(f"max_angle_deg: must be positive, got {max_angle_deg}")
+        if keys is not None or ratio is not None:
+            raise ValueError("max_angle_deg: an error budget of its own, give it without keys/ratio")
+        if method != "optimal":
+            raise ValueError(f"max_angle_deg: applies to method 'optimal' only, not {method!r}")
+    if saliency_threshold is not None:
+        saliency_threshold = _real("saliency_threshold", saliency_threshold)
+        if not saliency_threshold >= 0:
+            raise ValueError(f"saliency_threshold: must be >= 0, got {saliency_threshold}")
+        if method != "saliency":
+            raise ValueError(f"saliency_threshold: applies to method 'saliency' only, not {method!r}")
+    for name, value in (("swarm_size", swarm_size), ("iterations", iterations)):
+        if value is not None and method not in ("afsa", "qpso"):
+            raise ValueError(f"{name}: applies to methods 'afsa' and 'qpso' only, not {method!r}")
+    swarm_size = None if swarm_size is None else _int("swarm_size", swarm_size, 1)
+    iterations = None if iterations is None else _int("iterations", iterations, 1)
+    interp = _choice("interp", interp, ("linear", "slerp", "cubic"))
     objective = _choice("objective", objective, ("e", "position"))
     if objective == "position" and method != "optimal":
         raise ValueError(f"objective: 'position' applies to method 'optimal' only, not {method!r}")
@@ -213,7 +242,8 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             raise ValueError("max_segment: applies to objective 'position' only")
     angles = _bool("angles", angles)
     return _keypose.extract(motion, method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
-                            keep_tpose, exclude, unit_cm, max_segment or 0, angles)
+                            keep_tpose, exclude, unit_cm, max_segment or 0, angles, max_angle_deg,
+                            saliency_threshold, swarm_size, iterations)
 
 
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = None):
@@ -269,7 +299,7 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
     alpha = _real("alpha", alpha)
     if not -1.0 < alpha < 1.0:
         raise ValueError(f"alpha: must be in (-1, 1), got {alpha}")
-    interp = _choice("interp", interp, ("linear", "slerp"))
+    interp = _choice("interp", interp, ("linear", "slerp", "cubic"))
     objective = _choice("objective", objective, ("e", "position"))
     unit_cm = _unit_cm(unit_cm)
     if max_segment is not None:
@@ -296,6 +326,29 @@ def write_bvh(motion: Motion, path, *, decimals: int = 6) -> None:
     if decimals > 17:
         raise ValueError(f"decimals: must be 0..17, got {decimals}")
     _keypose.write_bvh(motion, _path("path", path), decimals)
+
+
+def write_gltf(extraction: Extraction, path, *, include_original: bool = False) -> None:
+    """Writes the keys as glTF 2.0: the file `keypose extract --write-gltf` writes for the same run.
+
+    A skinned figure in metres (the extraction's unit), the keys at their file times, played with
+    LINEAR samplers (interp "slerp") or CUBICSPLINE samplers with keypose's tangents (interp
+    "cubic"); docs/formats.md, "glTF output".
+
+    Args:
+        extraction: a keypose.Extraction made with interp "slerp" or "cubic" (glTF has no sampler
+            for the Euler angles that "linear" interpolates: keypose.Error).
+        path: the output file, .glb (binary) or .gltf (JSON, buffer embedded); written whole or
+            not at all.
+        include_original: also the analysed motion itself, every frame a key, as a second
+            animation "original".
+
+    Raises:
+        keypose.Error for a linear extraction or another extension; OSError when it cannot be
+        written.
+    """
+    extraction = _extraction(extraction)
+    _keypose.write_gltf(extraction, _path("path", path), _bool("include_original", include_original))
 
 
 def render_svg(extraction: Extraction, path=None, *, view: str = "auto", up: str = "auto",
@@ -325,6 +378,8 @@ def render_svg(extraction: Extraction, path=None, *, view: str = "auto", up: str
 def write_report(extraction: Extraction, path, *, up: str = "auto", title: str = "") -> None:
     """Writes one self-contained HTML file: summary, key strip, error per frame, a player of the
     original and the reconstruction (the page of `keypose report`, without its comparison plots).
+    An extraction with interp "slerp" or "cubic" also offers its keys as a .glb download (the
+    bytes of write_gltf); a linear one says why there is none.
 
     Args:
         extraction: a keypose.Extraction.

@@ -31,6 +31,7 @@
 #include "keypose/bvh.h"
 #include "keypose/compare.h"
 #include "keypose/features.h"
+#include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
@@ -355,6 +356,7 @@ struct PyExtraction {
   std::vector<std::size_t> key_rows;           // keys as analysed rows
   std::size_t first_frame = 0;                 // file frame = analysed row + first_frame
   double unit_cm = kp::kCmuUnitCm;
+  kp::ReconstructOptions reconstruct;  // how rebuilt was made (the glTF export plays the same)
   std::shared_ptr<std::mutex> cache_mutex = std::make_shared<std::mutex>();
   std::shared_ptr<std::optional<PositionArrays>> cache = std::make_shared<std::optional<PositionArrays>>();
 
@@ -397,6 +399,10 @@ struct ExtractArgs {
   double unit_cm = 0;  // 0: detected from the motion (keypose/units.h), as the CLI does without --unit-cm
   std::size_t max_segment = 0;
   bool angles = false;
+  std::optional<double> max_angle_deg;       // with or without max_error_cm: KeyBudget::max_error
+  std::optional<double> saliency_threshold;  // SaliencyControls::threshold
+  std::optional<std::size_t> swarm_size;     // SwarmControls of afsa or qpso, whichever is the method
+  std::optional<std::size_t> iterations;
 };
 
 // The library options, as the CLI's to_extract_options maps its flags.
@@ -407,11 +413,16 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
   o.method = a.method;
   if (a.keys) o.budget = kp::KeyBudget::keys(*a.keys);
   if (a.ratio) o.budget = kp::KeyBudget::ratio(*a.ratio);
-  if (a.max_error_cm) o.budget = kp::KeyBudget::max_error(*a.max_error_cm);
+  if (a.max_error_cm || a.max_angle_deg)
+    o.budget = kp::KeyBudget::max_error(a.max_error_cm.value_or(0.0), a.max_angle_deg.value_or(0.0));
   o.selector.cosine.alpha = a.alpha;
   o.selector.seed = a.seed;
   if (a.objective == "position") o.selector.optimal.objective = kp::OptimalControls::Objective::kPosition;
   o.selector.optimal.max_segment = a.max_segment;
+  if (a.saliency_threshold) o.selector.saliency.threshold = *a.saliency_threshold;
+  kp::SwarmControls& swarm = a.method == "qpso" ? o.selector.qpso : o.selector.afsa;
+  if (a.swarm_size) swarm.swarm_size = *a.swarm_size;
+  if (a.iterations) swarm.iterations = *a.iterations;
   o.reconstruct.interpolation = kp::parse_interpolation(a.interp).value_or(kp::Interpolation::kLinear);
   o.reconstruct.unwrap_angles = a.unwrap;
   if (a.unit_cm > 0) o.unit.user_cm_per_unit = a.unit_cm;  // else detected, as the CLI without --unit-cm
@@ -441,6 +452,7 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
       out.rebuilt = std::make_shared<kp::Motion>(std::move(ex->reconstructed));
       out.path = pm.path;
       out.unit_cm = ex->unit.cm_per_unit;
+      out.reconstruct = ex->reconstruct;
     }
   }
   if (error) raise_error(*error);
@@ -450,11 +462,12 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
 py::tuple extraction_state(const PyExtraction& e) {
   return py::make_tuple(e.json_text, motion_state(PyMotion{e.analysed, e.path}),
                         motion_state(PyMotion{e.rebuilt, e.path}), e.key_rows, e.first_frame, e.unit_cm,
-                        e.path);
+                        e.path, std::string(kp::interpolation_name(e.reconstruct.interpolation)),
+                        e.reconstruct.unwrap_angles);
 }
 
 PyExtraction extraction_from_state(const py::tuple& t) {
-  if (t.size() != 7) raise_value("Extraction state: expected 7 items");
+  if (t.size() != 9) raise_value("Extraction state: expected 9 items");
   PyExtraction e;
   e.json_text = py::cast<std::string>(t[0]);
   e.json = Json::parse(e.json_text);
@@ -464,6 +477,10 @@ PyExtraction extraction_from_state(const py::tuple& t) {
   e.first_frame = py::cast<std::size_t>(t[4]);
   e.unit_cm = py::cast<double>(t[5]);
   e.path = py::cast<std::string>(t[6]);
+  const auto interpolation = kp::parse_interpolation(py::cast<std::string>(t[7]));
+  if (!interpolation) raise_value("Extraction state: unknown interpolation");
+  e.reconstruct.interpolation = *interpolation;
+  e.reconstruct.unwrap_angles = py::cast<bool>(t[8]);
   return e;
 }
 
@@ -586,6 +603,37 @@ std::string render_svg(const PyExtraction& e, const std::optional<std::string>& 
   return *svg;
 }
 
+// The keys as file frames, as the glTF export and its report download take them.
+std::vector<std::size_t> file_keys(const PyExtraction& e) {
+  std::vector<std::size_t> keys = e.key_rows;
+  for (std::size_t& k : keys) k += e.first_frame;
+  return keys;
+}
+
+// The options of `keypose extract --write-gltf` for the same run: its unit and first frame.
+kp::GltfOptions gltf_options(const PyExtraction& e, bool include_original) {
+  kp::GltfOptions g;
+  g.unit_cm = e.unit_cm;
+  g.first_frame = e.first_frame;
+  g.include_original = include_original;
+  return g;
+}
+
+// The keys as glTF 2.0 (.glb or .gltf by the extension), the file `keypose extract --write-gltf`
+// writes for the same run.
+void write_gltf(const PyExtraction& e, const std::string& path, bool include_original) {
+  kp::Result<void> ok;
+  {
+    py::gil_scoped_release nogil;
+    ok = kp::write_gltf(*e.analysed, file_keys(e), e.reconstruct, gltf_options(e, include_original), path);
+  }
+  if (!ok) {
+    kp::Error error = ok.error();
+    if (error.file.empty()) error.file = path;
+    raise_error(error);
+  }
+}
+
 // A self-contained HTML report: summary, key strip, position error per frame, and the player
 // with the original and the reconstruction overlaid.
 void write_report(PyExtraction& e, const std::string& path, const std::string& up, const std::string& title) {
@@ -638,7 +686,15 @@ void write_report(PyExtraction& e, const std::string& path, const std::string& u
       c.player.file_frames = file_frames;
       c.player.key_rows = e.key_rows;
       c.player.frame_time = e.analysed->frame_time;
-      html = kp::report_html(c);
+      c.player.method = e.json.value("method", std::string());
+      c.player.interpolation = e.reconstruct.interpolation;
+      auto gltf = kp::report_gltf(*e.analysed, file_keys(e), e.reconstruct, gltf_options(e, false), e.path);
+      if (gltf) {
+        c.gltf = std::move(*gltf);
+        html = kp::report_html(c);
+      } else {
+        html = std::unexpected(gltf.error());
+      }
     }
     if (html) written = kp::write_file_atomic(path, *html);
   }
@@ -851,15 +907,18 @@ PYBIND11_MODULE(_keypose, m) {
       [](const PyMotion& motion, const std::string& method, double alpha, std::optional<std::size_t> keys,
          std::optional<double> ratio, std::optional<double> max_error_cm, const std::string& interp,
          bool unwrap, const std::string& objective, std::uint64_t seed, bool keep_tpose,
-         const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles) {
-        return extract(motion,
-                       ExtractArgs{method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
-                                   keep_tpose, exclude, unit_cm, max_segment, angles});
+         const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
+         std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
+         std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations) {
+        return extract(motion, ExtractArgs{method, alpha, keys, ratio, max_error_cm, interp, unwrap,
+                                           objective, seed, keep_tpose, exclude, unit_cm, max_segment, angles,
+                                           max_angle_deg, saliency_threshold, swarm_size, iterations});
       },
       py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"),
       py::arg("max_error_cm"), py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"),
       py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
-      py::arg("angles"));
+      py::arg("angles"), py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"),
+      py::arg("iterations"));
   m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
   m.def(
       "compare",
@@ -900,6 +959,7 @@ PYBIND11_MODULE(_keypose, m) {
       py::arg("motion"), py::arg("path"), py::arg("decimals"));
   m.def("render_svg", &render_svg, py::arg("extraction"), py::arg("path"), py::arg("view"), py::arg("up"),
         py::arg("per_row"), py::arg("height"));
+  m.def("write_gltf", &write_gltf, py::arg("extraction"), py::arg("path"), py::arg("include_original"));
   m.def("write_report", &write_report, py::arg("extraction"), py::arg("path"), py::arg("up"),
         py::arg("title"));
   m.def(

@@ -45,10 +45,86 @@ def test_walk_gives_the_paper_row_and_the_cli_json(walk, walk_path, cli):
     ({"method": "uniform", "keys": 8, "interp": "slerp"}, ["--method", "uniform", "--keys", "8", "--interp", "slerp"]),
     ({"max_error_cm": 6.0}, ["--max-error", "6"]),
     ({"keep_tpose": True, "alpha": 0.9, "angles": True}, ["--keep-tpose", "--alpha", "0.9", "--angles"]),
+    ({"interp": "cubic", "keys": 15}, ["--interp", "cubic", "--keys", "15"]),
+    ({"method": "optimal", "max_angle_deg": 20.0}, ["--method", "optimal", "--max-angle", "20"]),
+    ({"method": "optimal", "max_error_cm": 5.0, "max_angle_deg": 15.0},
+     ["--method", "optimal", "--max-error", "5", "--max-angle", "15"]),
+    ({"method": "saliency", "saliency_threshold": 1.5}, ["--method", "saliency", "--saliency-threshold", "1.5"]),
+    ({"method": "afsa", "swarm_size": 6, "iterations": 4, "seed": 3},
+     ["--method", "afsa", "--swarm-size", "6", "--iterations", "4", "--seed", "3"]),
+    ({"method": "qpso", "swarm_size": 5, "iterations": 3}, ["--method", "qpso", "--swarm-size", "5", "--iterations", "3"]),
 ])
 def test_options_match_the_cli(walk, walk_path, cli, options, flags):
     ex = keypose.extract(walk, **options)
     assert without_timing(ex.to_dict()) == without_timing(cli.json("extract", walk_path, "--json", *flags))
+
+
+def test_selector_controls_change_the_keys(walk):
+    # The controls reach the selector (the CLI comparison above could pass with both ignored).
+    assert keypose.extract(walk, method="saliency", saliency_threshold=0.5).key_count != \
+        keypose.extract(walk, method="saliency", saliency_threshold=2.0).key_count
+    small = keypose.extract(walk, method="qpso", swarm_size=2, iterations=1, keys=20)
+    large = keypose.extract(walk, method="qpso", swarm_size=20, iterations=30, keys=20)
+    assert small.key_count == large.key_count == 20 and small.keys.tolist() != large.keys.tolist()
+    assert keypose.extract(walk, method="optimal", max_angle_deg=10.0).key_count > \
+        keypose.extract(walk, method="optimal", max_angle_deg=40.0).key_count
+    for kwargs, argument in [({"method": "cosine", "saliency_threshold": 1.0}, "saliency_threshold"),
+                             ({"method": "kmeans", "swarm_size": 4}, "swarm_size"),
+                             ({"method": "afsa", "iterations": 0}, "iterations"),
+                             ({"method": "greedy", "max_angle_deg": 10.0}, "max_angle_deg"),
+                             ({"method": "optimal", "max_angle_deg": 10.0, "keys": 5}, "max_angle_deg")]:
+        with pytest.raises(ValueError, match=argument):
+            keypose.extract(walk, **kwargs)
+
+
+@pytest.mark.parametrize("interp,extension", [("slerp", ".glb"), ("cubic", ".glb"), ("slerp", ".gltf")])
+def test_write_gltf_is_the_file_of_extract_write_gltf(walk, walk_path, cli, tmp_path, interp, extension):
+    ex = keypose.extract(walk, interp=interp)
+    ours = tmp_path / ("py" + extension)
+    theirs = tmp_path / ("cli" + extension)
+    keypose.write_gltf(ex, ours, include_original=True)
+    cli("extract", walk_path, "--interp", interp, "--write-gltf", theirs, "--gltf-original")
+    data = ours.read_bytes()
+    assert data == theirs.read_bytes()
+    if extension == ".glb":
+        assert data[:4] == b"glTF" and int.from_bytes(data[4:8], "little") == 2
+        assert int.from_bytes(data[8:12], "little") == len(data)
+    else:
+        import json
+        assert json.loads(data)["asset"]["version"] == "2.0"
+
+
+def test_write_gltf_refuses_linear_and_other_extensions(walk, tmp_path):
+    with pytest.raises(keypose.Error, match="linear"):
+        keypose.write_gltf(keypose.extract(walk), tmp_path / "keys.glb")
+    assert not (tmp_path / "keys.glb").exists()
+    with pytest.raises(keypose.Error, match=r"\.glb or \.gltf|\.gltf"):
+        keypose.write_gltf(keypose.extract(walk, interp="slerp"), tmp_path / "keys.fbx")
+    with pytest.raises(TypeError, match="include_original"):
+        keypose.write_gltf(keypose.extract(walk, interp="slerp"), tmp_path / "keys.glb", include_original="yes")
+
+
+def test_write_report_offers_the_gltf_download(walk, tmp_path):
+    import base64
+    import re
+    ex = keypose.extract(walk, interp="cubic")
+    keypose.write_report(ex, tmp_path / "r.html")
+    keypose.write_gltf(ex, tmp_path / "k.glb")
+    html = (tmp_path / "r.html").read_text()
+    embedded = re.search(r'<script type="application/octet-stream" id="keypose-gltf">\s*([A-Za-z0-9+/=]+)\s*</script>',
+                         html)
+    assert embedded and base64.b64decode(embedded.group(1)) == (tmp_path / "k.glb").read_bytes()
+    assert 'download="02_01.keys.cubic.glb"' in html and 'data-interpolation="cubic"' in html
+    keypose.write_report(keypose.extract(walk), tmp_path / "linear.html")
+    linear = (tmp_path / "linear.html").read_text()
+    assert 'id="gltf-download"' not in linear and "No glTF download for linear interpolation" in linear
+
+
+def test_pickled_extraction_keeps_its_interpolation(walk, tmp_path):
+    ex = pickle.loads(pickle.dumps(keypose.extract(walk, interp="slerp", keys=10)))
+    keypose.write_gltf(ex, tmp_path / "a.glb")
+    keypose.write_gltf(keypose.extract(walk, interp="slerp", keys=10), tmp_path / "b.glb")
+    assert (tmp_path / "a.glb").read_bytes() == (tmp_path / "b.glb").read_bytes()
 
 
 def test_shapes_and_dtypes(walk):

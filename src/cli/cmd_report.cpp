@@ -107,40 +107,6 @@ Result<Comparison> compare_methods(Context& ctx, const ExtractRun& run, const Ex
   return out;
 }
 
-// The player's glTF download: the .glb that `keypose extract --write-gltf` writes for the same run
-// (its unit and first frame), so the file plays what the player shows; for --interp linear, which
-// has no glTF form, the reason why there is none.
-Result<ReportGltf> keys_gltf(const ExtractRun& run) {
-  const Extraction& ex = run.extraction;
-  const char* interp = interpolation_name(ex.reconstruct.interpolation);
-  ReportGltf out;
-  if (ex.reconstruct.interpolation == Interpolation::kLinear) {
-    out.note =
-        "No glTF download for --interp linear: glTF has no sampler that interpolates Euler angles "
-        "linearly, and its LINEAR samplers (slerp) would play another motion than the one whose errors "
-        "this report gives. A report made with --interp slerp or --interp cubic offers the keys as glTF.";
-    return out;
-  }
-  GltfOptions g;
-  g.unit_cm = ex.unit.cm_per_unit;  // as extract --write-gltf: --unit-cm, else detected
-  g.first_frame = ex.first_frame;
-  auto glb = gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, g, GltfContainer::kGlb);
-  if (!glb) {
-    Error e = glb.error();
-    if (e.file.empty()) e.file = ex.source_file;
-    return std::unexpected(std::move(e));
-  }
-  out.glb = std::move(*glb);
-  const std::string stem = std::filesystem::path(ex.source_file).stem().string();
-  out.file_name = fmt::format("{}.keys.{}.glb", stem.empty() || stem == "-" ? "motion" : stem, interp);
-  out.note = fmt::format(
-      "The {} keys at their file times with {} samplers, the file keypose extract --interp {} --write-gltf writes "
-      "(docs/formats.md, glTF output): a glTF viewer plays the reconstructed figure of this player.",
-      ex.selection.keys.size(),
-      ex.reconstruct.interpolation == Interpolation::kCubic ? "CUBICSPLINE" : "LINEAR", interp);
-  return out;
-}
-
 int run_report(Context& ctx, const ReportCommandOptions& o) {
   auto base_options = to_extract_options(o.extract);
   if (!base_options) return report(ctx, base_options.error(), kExitUsage);
@@ -329,7 +295,7 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   content.player.decimals = o.decimals;
   content.player.method = ex.selection.method;
   content.player.interpolation = ex.reconstruct.interpolation;
-  auto gltf = keys_gltf(*run);
+  auto gltf = report_gltf(run->extraction);
   if (!gltf) return report(ctx, gltf.error(), kExitBadInput);
   content.gltf = std::move(*gltf);
 

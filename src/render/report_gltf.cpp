@@ -1,0 +1,50 @@
+// report_gltf (keypose/report.h): the report's glTF download, the bytes of the glTF export.
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "keypose/gltf.h"
+#include "keypose/report.h"
+
+namespace keypose {
+
+Result<ReportGltf> report_gltf(const Motion& analysed, std::span<const std::size_t> file_keys,
+                               const ReconstructOptions& reconstruct, const GltfOptions& options,
+                               std::string_view source_file) {
+  ReportGltf out;
+  if (reconstruct.interpolation == Interpolation::kLinear) {
+    // Not an error: the page says why there is no file (the paper's interpolation is linear).
+    out.note =
+        "No glTF download for linear interpolation: glTF has no sampler that interpolates Euler angles "
+        "linearly, and its LINEAR samplers (slerp) would play another motion than the one whose errors "
+        "this report gives. A report made with slerp or cubic interpolation offers the keys as glTF.";
+    return out;
+  }
+  auto glb = gltf_bytes(analysed, file_keys, reconstruct, options, GltfContainer::kGlb);
+  if (!glb) {
+    Error e = glb.error();
+    if (e.file.empty()) e.file = std::string(source_file);
+    return std::unexpected(std::move(e));
+  }
+  out.glb = std::move(*glb);
+  const char* interp = interpolation_name(reconstruct.interpolation);
+  const std::string stem = std::filesystem::path(source_file).stem().string();
+  out.file_name = fmt::format("{}.keys.{}.glb", stem.empty() || stem == "-" ? "motion" : stem, interp);
+  out.note = fmt::format(
+      "The {} keys at their file times with {} samplers ({} interpolation), the file that keypose's glTF "
+      "export writes for the same run (docs/formats.md, glTF output): a glTF viewer plays the "
+      "reconstructed figure of this player.",
+      file_keys.size(), reconstruct.interpolation == Interpolation::kCubic ? "CUBICSPLINE" : "LINEAR",
+      interp);
+  return out;
+}
+
+Result<ReportGltf> report_gltf(const Extraction& ex) {
+  GltfOptions g;
+  g.unit_cm = ex.unit.cm_per_unit;  // as the glTF export of the same run: the user's unit, else detected
+  g.first_frame = ex.first_frame;
+  return report_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, ex.source_file);
+}
+
+}  // namespace keypose
