@@ -542,6 +542,79 @@ TEST(ApiArguments, MotionFacingAndResolveUp) {
   EXPECT_EQ(up->up, (UpAxis{2, 1}));
 }
 
+// The two-joint skeleton with arms on the spine, LeftArm along -X from its twin: the figure faces
+// -Z (left x up), so it is turned half round to face the camera; the spine branches.
+Skeleton armed_skeleton() {
+  Skeleton s = two_joint_motion(1).skeleton;
+  s.joints.push_back({"LeftArm", 1, {-5.0, 0.0, 0.0}, {}, 0, {}});
+  s.joints.push_back({"RightArm", 1, {5.0, 0.0, 0.0}, {}, 0, {}});
+  return s;
+}
+
+// The malformed skeletons every function on a skeleton alone refuses, with what it names: a
+// joint its own parent (the side walk up the parents would never end), parents past the joints,
+// after the child or below -1, channels past the frame, no joints at all.
+struct BadSkeleton {
+  Skeleton skeleton;
+  const char* word;
+  const char* what;
+};
+std::vector<BadSkeleton> bad_skeletons() {
+  std::vector<BadSkeleton> out;
+  const auto with_parent = [](std::size_t joint, int parent) {
+    Skeleton s = armed_skeleton();
+    s.joints[joint].parent = parent;
+    return s;
+  };
+  out.push_back({with_parent(1, 1), "skeleton: joint 1 (\"Spine\") has parent 1", "own parent"});
+  out.push_back(
+      {with_parent(2, 9), "skeleton: joint 2 (\"LeftArm\") has parent 9", "parent past the joints"});
+  out.push_back({with_parent(0, 1), "skeleton: joint 0 (\"Hips\") has parent 1", "parent after its child"});
+  out.push_back({with_parent(3, -2), "skeleton: joint 3 (\"RightArm\") has parent -2", "parent below -1"});
+  out.push_back(
+      {bad_channels(1).skeleton, "skeleton: joint 1 (\"Spine\") has channels", "channels past the frame"});
+  out.push_back({Skeleton{}, "skeleton: has no joints", "no joints"});
+  return out;
+}
+
+TEST(ApiArguments, SkeletonAloneFunctions) {
+  for (const BadSkeleton& bad : bad_skeletons()) {
+    expect_error(detect_up_axis(bad.skeleton), ErrorCode::kInvalidArgument, bad.word, bad.what);
+    expect_error(facing_turns(bad.skeleton, UpAxis{}), ErrorCode::kInvalidArgument, bad.word, bad.what);
+    for (const UpRequest request : {UpRequest::kAuto, UpRequest::kY, UpRequest::kZ}) {
+      expect_error(resolve_up(bad.skeleton, request), ErrorCode::kInvalidArgument, bad.word, bad.what);
+    }
+    expect_error(skeleton_bones(bad.skeleton), ErrorCode::kInvalidArgument, bad.word, bad.what);
+    expect_error(centring_joint(bad.skeleton), ErrorCode::kInvalidArgument, bad.word, bad.what);
+  }
+  const Skeleton s = armed_skeleton();
+  auto up = detect_up_axis(s);  // 15 units tall along Y, the Spine's End Site on top
+  ASSERT_TRUE(up.has_value());
+  EXPECT_EQ(up->up, (UpAxis{1, 1})) << up->reason;
+  EXPECT_TRUE(up->warning.empty()) << up->warning;
+  auto turns = facing_turns(s, UpAxis{});
+  ASSERT_TRUE(turns.has_value());
+  EXPECT_EQ(*turns, 2);
+  auto z = resolve_up(s, UpRequest::kZ);
+  ASSERT_TRUE(z.has_value());
+  EXPECT_EQ(z->up, (UpAxis{2, 1, 2}));  // still faces away once Z is turned to the drawn Y
+  auto bones = skeleton_bones(s);
+  ASSERT_TRUE(bones.has_value());
+  const std::vector<Bone> expected = {{0, 1, BodySide::kCentre},
+                                      {1, 2, BodySide::kLeft},
+                                      {1, 3, BodySide::kRight},
+                                      {1, 4, BodySide::kCentre}};
+  ASSERT_EQ(bones->size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ((*bones)[i].from, expected[i].from) << i;
+    EXPECT_EQ((*bones)[i].to, expected[i].to) << i;
+    EXPECT_EQ((*bones)[i].side, expected[i].side) << i;
+  }
+  auto root = centring_joint(s);  // the spine: two arms and an End Site
+  ASSERT_TRUE(root.has_value());
+  EXPECT_EQ(*root, 1U);
+}
+
 TEST(ApiArguments, FigureHeight) {
   for (const BadMotion& bad : bad_motions(3)) {
     expect_error(figure_height(bad.motion), ErrorCode::kInvalidArgument, bad.word, bad.what);

@@ -129,7 +129,7 @@ TEST(SkeletonBones, BonesToChildrenAndEndSitesWithSides) {
   add("LeftArm", 1);
   add("RightArm", 1);
   add("LeftHandThumb", 7, 1);  // no twin: inherits its parent's side
-  const auto bones = skeleton_bones(s);
+  const auto bones = skeleton_bones(s).value();
   // 9 parent->child bones + 4 end sites.
   ASSERT_EQ(bones.size(), 13u);
   auto side_of_to = [&](std::size_t to) {
@@ -255,7 +255,7 @@ TEST(KeyStrip, CentringJointIsThePelvis) {
   const auto joint_of = [&](const std::string& file) {
     auto loaded = load_motion(data / file);
     EXPECT_TRUE(loaded) << file;
-    return loaded ? loaded->motion.skeleton.joints[centring_joint(loaded->motion.skeleton)].name
+    return loaded ? loaded->motion.skeleton.joints[centring_joint(loaded->motion.skeleton).value()].name
                   : std::string();
   };
   EXPECT_EQ(joint_of("cmu/02_01.bvh"), "Hips");

@@ -116,7 +116,7 @@ Vec3 flat(const Vec3& p) { return {p.x, 0.0, p.z}; }
 
 TEST(DetectUp, TPoseWiderThanTallIsYUp) {
   const Skeleton s = t_pose(as_y_up);
-  const UpChoice c = detect_up_axis(s);
+  const UpChoice c = detect_up_axis(s).value();
   EXPECT_TRUE(c.automatic);
   EXPECT_EQ(c.up, (UpAxis{1, 1})) << c.reason;
   EXPECT_TRUE(c.warning.empty()) << c.warning;
@@ -125,18 +125,18 @@ TEST(DetectUp, TPoseWiderThanTallIsYUp) {
 }
 
 TEST(DetectUp, ZUpAndUpsideDown) {
-  EXPECT_EQ(detect_up_axis(t_pose(as_z_up)).up, (UpAxis{2, 1}));
-  EXPECT_EQ(detect_up_axis(t_pose(as_minus_y)).up, (UpAxis{1, -1}));
+  EXPECT_EQ(detect_up_axis(t_pose(as_z_up)).value().up, (UpAxis{2, 1}));
+  EXPECT_EQ(detect_up_axis(t_pose(as_minus_y)).value().up, (UpAxis{1, -1}));
   // Without a head: the highest End Site of the centre line is the top. Here the centre line has
   // none (the only End Sites are the feet), so the sign is not decided: +axis and a warning.
-  const UpChoice headless = detect_up_axis(t_pose(as_z_up, false));
+  const UpChoice headless = detect_up_axis(t_pose(as_z_up, false)).value();
   EXPECT_EQ(headless.up, (UpAxis{2, 1}));
   EXPECT_NE(headless.warning.find("sign is not decided"), std::string::npos) << headless.warning;
   // Requests bypass the rule.
-  EXPECT_EQ(resolve_up(t_pose(as_z_up), UpRequest::kY).up, (UpAxis{1, 1}));
-  EXPECT_FALSE(resolve_up(t_pose(as_z_up), UpRequest::kY).automatic);
-  EXPECT_EQ(resolve_up(t_pose(as_y_up), UpRequest::kZ).up, (UpAxis{2, 1}));
-  EXPECT_EQ(resolve_up(t_pose(as_z_up), UpRequest::kAuto).up, (UpAxis{2, 1}));
+  EXPECT_EQ(resolve_up(t_pose(as_z_up), UpRequest::kY).value().up, (UpAxis{1, 1}));
+  EXPECT_FALSE(resolve_up(t_pose(as_z_up), UpRequest::kY).value().automatic);
+  EXPECT_EQ(resolve_up(t_pose(as_y_up), UpRequest::kZ).value().up, (UpAxis{2, 1}));
+  EXPECT_EQ(resolve_up(t_pose(as_z_up), UpRequest::kAuto).value().up, (UpAxis{2, 1}));
 }
 
 // The figure faces left x up; facing_turns turns it to face the front camera (+Z drawn), so that
@@ -146,18 +146,20 @@ Vec3 facing_minus_x(const Vec3& p) { return {-p.z, p.y, p.x}; }  // left along +
 Vec3 facing_plus_x(const Vec3& p) { return {p.z, p.y, -p.x}; }   // left along -Z: faces +X
 
 TEST(Facing, TurnsTheRestPoseToFaceTheFrontCamera) {
-  EXPECT_EQ(facing_turns(t_pose(as_y_up), UpAxis{}), 0);
-  EXPECT_EQ(facing_turns(t_pose(as_z_up), UpAxis{2, 1}), 0);
-  EXPECT_EQ(facing_turns(t_pose(facing_back), UpAxis{}), 2);
-  EXPECT_EQ(facing_turns(t_pose(facing_minus_x), UpAxis{}), 1);
-  EXPECT_EQ(facing_turns(t_pose(facing_plus_x), UpAxis{}), 3);
+  EXPECT_EQ(facing_turns(t_pose(as_y_up), UpAxis{}).value(), 0);
+  EXPECT_EQ(facing_turns(t_pose(as_z_up), UpAxis{2, 1}).value(), 0);
+  EXPECT_EQ(facing_turns(t_pose(facing_back), UpAxis{}).value(), 2);
+  EXPECT_EQ(facing_turns(t_pose(facing_minus_x), UpAxis{}).value(), 1);
+  EXPECT_EQ(facing_turns(t_pose(facing_plus_x), UpAxis{}).value(), 3);
   // The turns already in `up` are ignored: the answer is the same.
-  EXPECT_EQ(facing_turns(t_pose(facing_back), UpAxis{1, 1, 3}), 2);
-  EXPECT_EQ(facing_turns(Skeleton{}, UpAxis{}), 0);
+  EXPECT_EQ(facing_turns(t_pose(facing_back), UpAxis{1, 1, 3}).value(), 2);
+  // A motion without joints is well formed and faces as it is; a skeleton alone must have joints
+  // (ApiArguments.SkeletonAloneFunctions).
+  EXPECT_EQ(motion_facing(Motion{}, UpAxis{}).value().turns, 0);
   Skeleton chain;  // no left/right pairs: nothing to tell the front by
   chain.joints.push_back({"a", -1, {}, {}, 0, {}});
   chain.joints.push_back({"b", 0, {1, 0, 0}, {}, 0, {{0, 1, 0}}});
-  EXPECT_EQ(facing_turns(chain, UpAxis{}), 0);
+  EXPECT_EQ(facing_turns(chain, UpAxis{}).value(), 0);
   // resolve_up carries the turns, also for a requested axis, and the drawn left hand ends up on
   // +X of the drawn right hand.
   for (auto* rot : {&as_y_up, &facing_back, &facing_minus_x, &facing_plus_x}) {
@@ -166,8 +168,8 @@ TEST(Facing, TurnsTheRestPoseToFaceTheFrontCamera) {
     m.frames = 1;
     m.values.assign(m.skeleton.channel_count(), 0.0);
     for (const UpRequest request : {UpRequest::kAuto, UpRequest::kY}) {
-      const UpChoice c = resolve_up(m.skeleton, request);
-      EXPECT_EQ(c.up.turns, facing_turns(m.skeleton, c.up));
+      const UpChoice c = resolve_up(m.skeleton, request).value();
+      EXPECT_EQ(c.up.turns, facing_turns(m.skeleton, c.up).value());
       const PoseTrack t = pose_track(m, {}, c.up).value();
       std::size_t left = 0;
       std::size_t right = 0;
@@ -303,7 +305,7 @@ TEST(Facing, EveryDataFileFacesTheFrontCamera) {
     if (row.file == "other/Boxing_Toes.bvh") {
       EXPECT_TRUE(facing.from_motion);
       EXPECT_EQ(c.up.turns, 2);  // its rest pose faces the camera, its take faces away
-      EXPECT_EQ(facing_turns(m.skeleton, c.up), 0);
+      EXPECT_EQ(facing_turns(m.skeleton, c.up).value(), 0);
     }
     ++checked;
   }
@@ -311,10 +313,10 @@ TEST(Facing, EveryDataFileFacesTheFrontCamera) {
 }
 
 TEST(DetectUp, FlatRestPoseWarnsAndFallsBackToY) {
-  const UpChoice c = detect_up_axis(t_pose(flat));
+  const UpChoice c = detect_up_axis(t_pose(flat)).value();
   EXPECT_EQ(c.up, (UpAxis{1, 1}));
   EXPECT_NE(c.warning.find("cannot be told"), std::string::npos) << c.warning;
-  const UpChoice empty = detect_up_axis(Skeleton{});
+  const UpChoice empty = resolve_up(Motion{}, UpRequest::kAuto).value();
   EXPECT_EQ(empty.up, (UpAxis{1, 1}));
   EXPECT_FALSE(empty.warning.empty());
 }
@@ -324,7 +326,7 @@ TEST(DetectUp, PoseTrackIsInDrawingCoordinates) {
   m.skeleton = t_pose(as_z_up);
   m.frames = 1;
   m.values.assign(m.skeleton.channel_count(), 0.0);
-  const UpChoice c = detect_up_axis(m.skeleton);
+  const UpChoice c = detect_up_axis(m.skeleton).value();
   const PoseTrack t = pose_track(m, {}, c.up).value();
   EXPECT_EQ(t.up, (UpAxis{2, 1}));
   // Head (joint 3) 5 units above the hips, feet 8 below, after the rotation.
@@ -353,13 +355,13 @@ TEST(DetectUp, EveryDataFileStandsUpright) {
     Motion m = std::move(loaded->motion);
     m.frames = 1;  // the first frame is all this needs
     m.values.resize(m.skeleton.channel_count());
-    const UpChoice c = detect_up_axis(m.skeleton);
+    const UpChoice c = detect_up_axis(m.skeleton).value();
     EXPECT_TRUE(c.warning.empty()) << c.warning;
     const UpAxis expected = row.file == "other/bvh_test1.bvh" ? UpAxis{2, 1} : UpAxis{1, 1};
     EXPECT_EQ(c.up, expected) << up_axis_name(c.up) << ": " << c.reason;
     // Every figure already faces the front camera but bvh_test1, which the camera would see from
     // behind: it is turned half round.
-    EXPECT_EQ(facing_turns(m.skeleton, c.up), row.file == "other/bvh_test1.bvh" ? 2 : 0);
+    EXPECT_EQ(facing_turns(m.skeleton, c.up).value(), row.file == "other/bvh_test1.bvh" ? 2 : 0);
     const PoseTrack t = pose_track(m, {}, c.up).value();
     const auto pts = t.frame(0);
     std::optional<double> head;

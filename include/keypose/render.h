@@ -66,7 +66,8 @@ Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept;
 /// left x up, where left is the summed offset of the joints paired by name as left/right (as
 /// in detect_up_axis) from their twins, in the rest pose; of the four quarter turns the one that
 /// brings that direction closest to +Z, the smallest on a tie. 0 without left/right pairs.
-std::uint8_t facing_turns(const Skeleton& skeleton, UpAxis up);
+/// kInvalidArgument when the skeleton fails check_skeleton or has no joints.
+Result<std::uint8_t> facing_turns(const Skeleton& skeleton, UpAxis up);
 
 /// How a motion is turned to face the front camera (motion_facing).
 struct Facing {
@@ -118,24 +119,26 @@ struct UpChoice {
 /// the widest extent (a figure lying flat is not decided by its feet); (3) the sign points from the root to
 /// the first joint named *head* (any case), else to the farthest End Site of the body's centre line, which
 /// must be at least kUpSignMinShare of the height away. When (2) fails the choice is +Y with a warning; when
-/// (3) fails, the positive axis with a warning.
-UpChoice detect_up_axis(const Skeleton& skeleton);
+/// (3) fails, the positive axis with a warning. kInvalidArgument when the skeleton fails
+/// check_skeleton or has no joints.
+Result<UpChoice> detect_up_axis(const Skeleton& skeleton);
 inline constexpr double kUpAxisMinRatio = 1.5;
 inline constexpr double kUpMinShareOfWidest = 0.5;
 inline constexpr double kUpSignMinShare = 0.05;
 
 /// The up axis for a request: +Y / +Z as asked, or detect_up_axis for kAuto; either way with
-/// the facing_turns of the skeleton for that axis.
-UpChoice resolve_up(const Skeleton& skeleton, UpRequest request);
+/// the facing_turns of the skeleton for that axis. Errors as detect_up_axis.
+Result<UpChoice> resolve_up(const Skeleton& skeleton, UpRequest request);
 /// The same with the turns of motion_facing: what `render` and `report` draw with. choice.facing
 /// says which decided ("the motion's heading over 512 frames", "the rest pose"). Errors as
-/// motion_facing.
+/// motion_facing; a motion without joints is well formed and gets +Y with a warning.
 Result<UpChoice> resolve_up(const Motion& motion, UpRequest request);
 
 /// The joint a drawing centres a pose on: the first joint with two or more children (joints or
 /// End Sites) down the chain of single-child joints from the root (a pelvis below a static
 /// "root" joint, as in the Bandai files); the root (joint 0) when that chain never branches.
-std::size_t centring_joint(const Skeleton& skeleton);
+/// kInvalidArgument when the skeleton fails check_skeleton or has no joints.
+Result<std::size_t> centring_joint(const Skeleton& skeleton);
 
 /// Positions of the frames of a motion in the flat forward-kinematics layout, in drawing
 /// coordinates (see the top of this file): per frame, one point per joint (skeleton order), then
@@ -160,7 +163,8 @@ struct PoseTrack {
 /// name: a Left/left/L/l prefix whose Right/right/R/r counterpart also names a joint (and the
 /// mirror), so "lfemur" is left when "rfemur" exists but "lowerback" is centre; else a _L/_l/.L
 /// suffix with its _R/_r/.R twin ("Hand_L", the Bandai Namco files); else the parent's side.
-std::vector<Bone> skeleton_bones(const Skeleton& skeleton);
+/// kInvalidArgument when the skeleton fails check_skeleton or has no joints.
+Result<std::vector<Bone>> skeleton_bones(const Skeleton& skeleton);
 
 /// Called as work proceeds: (frames done, frames in total).
 using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;

@@ -535,7 +535,9 @@ py::object compare(const PyMotion& pm, std::optional<std::size_t> keys,
 kp::UpChoice up_of(const kp::Skeleton& s, const std::string& up) {
   auto request = kp::parse_up(up);
   if (!request) raise_value(fmt::format("up: must be \"auto\", \"y\" or \"z\", not \"{}\"", up));
-  return kp::resolve_up(s, *request);
+  auto choice = kp::resolve_up(s, *request);
+  if (!choice) raise_error(choice.error());
+  return *choice;
 }
 
 kp::View view_of(const std::string& view) {

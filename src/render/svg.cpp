@@ -13,6 +13,7 @@
 
 #include "keypose/render.h"
 #include "sides.h"
+#include "unchecked.h"
 
 namespace keypose {
 
@@ -296,7 +297,7 @@ View resolve_view(const PoseTrack& track, View requested) noexcept {
 
 double view_horizontal(View view, const Vec3& p) noexcept { return view == View::kSide ? -p.z : p.x; }
 
-std::vector<Bone> skeleton_bones(const Skeleton& skeleton) {
+std::vector<Bone> detail::skeleton_bones_unchecked(const Skeleton& skeleton) {
   const auto& joints = skeleton.joints;
   std::vector<BodySide> sides(joints.size());
   for (std::size_t j = 0; j < joints.size(); ++j) {
@@ -319,6 +320,11 @@ std::vector<Bone> skeleton_bones(const Skeleton& skeleton) {
     for (std::size_t e = 0; e < joints[j].end_sites.size(); ++e) bones.push_back({j, site++, sides[j]});
   }
   return bones;
+}
+
+Result<std::vector<Bone>> skeleton_bones(const Skeleton& skeleton) {
+  if (auto ok = detail::check_skeleton_alone(skeleton, "skeleton"); !ok) return std::unexpected(ok.error());
+  return detail::skeleton_bones_unchecked(skeleton);
 }
 
 Result<std::string> key_strip_svg(const PoseTrack& track, std::span<const StripPose> poses,

@@ -14,6 +14,7 @@
 #include "keypose/kinematics.h"
 #include "keypose/render.h"
 #include "sides.h"
+#include "unchecked.h"
 
 namespace keypose {
 
@@ -88,7 +89,16 @@ std::uint8_t turns_towards_plus_z(double fx, double fz) {
 
 Vec3 to_drawing(UpAxis up, const Vec3& p) noexcept { return quarter_turns(up.turns, up_to_y(up, p)); }
 
-std::uint8_t facing_turns(const Skeleton& skeleton, UpAxis up) {
+namespace detail {
+
+Result<void> check_skeleton_alone(const Skeleton& skeleton, std::string_view name) {
+  if (auto ok = check_skeleton(skeleton, name); !ok) return ok;
+  if (skeleton.joints.empty())
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("{}: has no joints", name));
+  return {};
+}
+
+std::uint8_t facing_turns_unchecked(const Skeleton& skeleton, UpAxis up) {
   if (skeleton.joints.empty()) return 0;
   up.turns = 0;
   const Pose rest = rest_pose(skeleton);
@@ -102,6 +112,13 @@ std::uint8_t facing_turns(const Skeleton& skeleton, UpAxis up) {
   }
   // Facing = left x up, up = +Y: (-left.z, 0, left.x).
   return turns_towards_plus_z(-left.z, left.x);
+}
+
+}  // namespace detail
+
+Result<std::uint8_t> facing_turns(const Skeleton& skeleton, UpAxis up) {
+  if (auto ok = detail::check_skeleton_alone(skeleton, "skeleton"); !ok) return std::unexpected(ok.error());
+  return detail::facing_turns_unchecked(skeleton, up);
 }
 
 namespace {
@@ -134,7 +151,7 @@ Result<Facing> motion_facing(const Motion& motion, UpAxis up) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   up.turns = 0;
   Facing out;
-  out.rest_turns = facing_turns(motion.skeleton, up);
+  out.rest_turns = detail::facing_turns_unchecked(motion.skeleton, up);
   out.turns = out.rest_turns;
   const auto pairs = limb_root_pairs(motion.skeleton);
   if (pairs.empty() || motion.frames == 0) return out;
@@ -190,7 +207,9 @@ std::optional<UpRequest> parse_up(std::string_view text) noexcept {
   return std::nullopt;
 }
 
-UpChoice detect_up_axis(const Skeleton& skeleton) {
+namespace detail {
+
+UpChoice detect_up_axis_unchecked(const Skeleton& skeleton) {
   UpChoice choice;
   choice.automatic = true;
   if (skeleton.joints.empty()) {
@@ -308,7 +327,7 @@ UpChoice detect_up_axis(const Skeleton& skeleton) {
   return choice;
 }
 
-UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
+UpChoice resolve_up_unchecked(const Skeleton& skeleton, UpRequest request) {
   UpChoice choice;
   switch (request) {
     case UpRequest::kY:
@@ -319,16 +338,29 @@ UpChoice resolve_up(const Skeleton& skeleton, UpRequest request) {
       choice.up = {2, 1};
       choice.reason = "requested z";
       break;
-    case UpRequest::kAuto: choice = detect_up_axis(skeleton); break;
+    case UpRequest::kAuto: choice = detect_up_axis_unchecked(skeleton); break;
   }
-  choice.up.turns = facing_turns(skeleton, choice.up);
+  choice.up.turns = facing_turns_unchecked(skeleton, choice.up);
   return choice;
 }
 
+}  // namespace detail
+
+Result<UpChoice> detect_up_axis(const Skeleton& skeleton) {
+  if (auto ok = detail::check_skeleton_alone(skeleton, "skeleton"); !ok) return std::unexpected(ok.error());
+  return detail::detect_up_axis_unchecked(skeleton);
+}
+
+Result<UpChoice> resolve_up(const Skeleton& skeleton, UpRequest request) {
+  if (auto ok = detail::check_skeleton_alone(skeleton, "skeleton"); !ok) return std::unexpected(ok.error());
+  return detail::resolve_up_unchecked(skeleton, request);
+}
+
 Result<UpChoice> resolve_up(const Motion& motion, UpRequest request) {
-  // Checked before the skeleton overload reads the rest pose through its parents.
+  // Checked before the rest pose is read through the parents; a motion without joints is well
+  // formed (check_motion) and gets the fallback +Y with a warning.
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
-  UpChoice choice = resolve_up(motion.skeleton, request);
+  UpChoice choice = detail::resolve_up_unchecked(motion.skeleton, request);
   auto facing_or = motion_facing(motion, choice.up);
   if (!facing_or) return std::unexpected(facing_or.error());
   const Facing& facing = *facing_or;
@@ -343,7 +375,7 @@ Result<UpChoice> resolve_up(const Motion& motion, UpRequest request) {
   return choice;
 }
 
-std::size_t centring_joint(const Skeleton& skeleton) {
+std::size_t detail::centring_joint_unchecked(const Skeleton& skeleton) {
   // The first branching joint (the pelvis, where spine and legs part) when the root reaches it
   // through a chain of single-child joints without End Sites: the Bandai files' joint_Root stays
   // at the origin while its only child Hips carries the walk. A skeleton that never branches
@@ -365,6 +397,11 @@ std::size_t centring_joint(const Skeleton& skeleton) {
   return 0;
 }
 
+Result<std::size_t> centring_joint(const Skeleton& skeleton) {
+  if (auto ok = detail::check_skeleton_alone(skeleton, "skeleton"); !ok) return std::unexpected(ok.error());
+  return detail::centring_joint_unchecked(skeleton);
+}
+
 Result<PoseTrack> pose_track(const Motion& motion, const ProgressFn& progress, UpAxis up) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   PoseTrack track;
@@ -372,8 +409,8 @@ Result<PoseTrack> pose_track(const Motion& motion, const ProgressFn& progress, U
   track.points_per_frame = skeleton.joints.size() + skeleton.end_site_count();
   track.joints = skeleton.joints.size();
   track.frames = motion.frames;
-  track.bones = skeleton_bones(skeleton);
-  track.root = centring_joint(skeleton);
+  track.bones = detail::skeleton_bones_unchecked(skeleton);
+  track.root = detail::centring_joint_unchecked(skeleton);
   // The chain above the centring joint (joints 0 .. root - 1, consecutive because each has one
   // child) is not body: a static joint_Root at the origin would draw as a line across the strip.
   std::erase_if(track.bones, [&](const Bone& b) { return b.from < track.root; });
