@@ -26,17 +26,10 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The summary.csv rows (header dropped) as {result -> status}.
 std::map<std::string, std::string> statuses(const fs::path& csv) {
   std::map<std::string, std::string> out;
-  std::istringstream in(slurp(csv));
+  std::istringstream in(test::slurp(csv));
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(
@@ -183,11 +176,11 @@ TEST(BatchCli, BadFileIsReportedTheRestGoesOnAndRerunsSkip) {
   EXPECT_EQ(hidden_files(out), 0u);
 
   // summary.json agrees, with the numbers of the result files.
-  const Json sj = Json::parse(slurp(out / "summary.json"));
+  const Json sj = Json::parse(test::slurp(out / "summary.json"));
   EXPECT_EQ(sj["files"], 4);
   EXPECT_EQ(sj["ok"], 3);
   EXPECT_EQ(sj["failed"], 1);
-  const Json walk = Json::parse(slurp(out / "in/small/09_02.bvh.json"));
+  const Json walk = Json::parse(test::slurp(out / "in/small/09_02.bvh.json"));
   bool found = false;
   for (const auto& row : sj["results"]) {
     if (row["result"] != "in/small/09_02.bvh.json") continue;
@@ -238,7 +231,7 @@ TEST(BatchCli, ResultIsTheExtractJson) {
   ASSERT_EQ(b.code, 0) << b.err;
   auto e = test::run_cli({"extract", file.string(), "--json", "--alpha", "0.9"});
   ASSERT_EQ(e.code, 0) << e.err;
-  Json from_batch = Json::parse(slurp(root / "out/09_02.bvh.json"));
+  Json from_batch = Json::parse(test::slurp(root / "out/09_02.bvh.json"));
   Json from_extract = Json::parse(e.out);
   ASSERT_TRUE(from_batch.contains("batch_time_ms"));
   // What made the result: the version and every option (docs/batch.md, "Reruns").
@@ -259,7 +252,7 @@ TEST(BatchCli, ResultIsTheExtractJson) {
   ASSERT_EQ(ba.code, 0) << ba.err;
   auto ea = test::run_cli({"extract", file.string(), "--json", "--angles"});
   ASSERT_EQ(ea.code, 0) << ea.err;
-  const Json batch_angles = Json::parse(slurp(root / "angles/09_02.bvh.json"))["error"];
+  const Json batch_angles = Json::parse(test::slurp(root / "angles/09_02.bvh.json"))["error"];
   const Json extract_angles = Json::parse(ea.out)["error"];
   ASSERT_TRUE(batch_angles.contains("joint_angles"));
   EXPECT_EQ(batch_angles["joint_angles"], extract_angles["joint_angles"]);
@@ -332,13 +325,13 @@ TEST(BatchCli, RerunWithOtherOptionsIsRefusedUnlessForced) {
   EXPECT_NE(other.err.find("options.method: \"cosine\" in the result, \"uniform\" now"), std::string::npos)
       << other.err;
   EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
-  EXPECT_EQ(Json::parse(slurp(root / "out/09_02.bvh.json"))["method"], "cosine")
+  EXPECT_EQ(Json::parse(test::slurp(root / "out/09_02.bvh.json"))["method"], "cosine")
       << "the refused run changed nothing";
   auto forced = test::run_cli({"batch", file, "-o", out, "--method", "uniform", "--keys", "10", "--force"});
   ASSERT_EQ(forced.code, 0) << forced.err;
-  EXPECT_EQ(Json::parse(slurp(root / "out/09_02.bvh.json"))["key_count"], 10);
+  EXPECT_EQ(Json::parse(test::slurp(root / "out/09_02.bvh.json"))["key_count"], 10);
   // A result without a run record (written before results recorded options) counts as different.
-  Json old = Json::parse(slurp(root / "out/09_02.bvh.json"));
+  Json old = Json::parse(test::slurp(root / "out/09_02.bvh.json"));
   old.erase("run");
   { std::ofstream(root / "out/09_02.bvh.json") << old.dump(2); }
   auto unrecorded = test::run_cli({"batch", file, "-o", out, "--method", "uniform", "--keys", "10"});

@@ -7,8 +7,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -18,13 +16,6 @@ namespace keypose {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // True when text holds a control byte other than newline (and, for XML, tab and CR).
 bool has_raw_control(std::string_view text, bool xml) {
@@ -75,7 +66,7 @@ TEST_F(CliEscape, RenderLineAndSvg) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(has_raw_control(r.out, false)) << r.out;
   EXPECT_NE(r.out.find("k\\x1b]0;title\\x07.svg: 3 key poses"), std::string::npos) << r.out;
-  const std::string text = slurp(svg);
+  const std::string text = test::slurp(svg);
   EXPECT_FALSE(has_raw_control(text, true)) << "the SVG must stay well-formed XML";
   EXPECT_NE(text.find(shown_), std::string::npos) << "the title names the file, escaped";
 }
@@ -88,7 +79,7 @@ TEST_F(CliEscape, ReportLineAndHtml) {
   EXPECT_FALSE(has_raw_control(r.out, false)) << r.out;
   EXPECT_EQ(r.out.rfind((dir_ / "r\\x1b[2J.html").string() + ": 3 key frames of 9 frames, ", 0), 0u) << r.out;
   EXPECT_FALSE(has_raw_control(r.err, false)) << r.err;
-  const std::string page = slurp(html);
+  const std::string page = test::slurp(html);
   EXPECT_FALSE(has_raw_control(page, true)) << "the page holds no raw control byte";
   EXPECT_NE(page.find("<title>keypose report: " + shown_ + "</title>"), std::string::npos);
 }

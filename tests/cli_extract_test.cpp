@@ -6,9 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <vector>
 
 #include "keypose/bvh.h"
@@ -22,13 +20,6 @@ namespace keypose {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(CliExtract, JsonMatchesLibrary) {
   KEYPOSE_REQUIRE_DATA(dir);
@@ -117,7 +108,7 @@ TEST(CliExtract, WalkSummaryAndOutputs) {
   EXPECT_NE(r.out.find("frames:       343 analysed of 344 in the file (skipped frame 0, T-pose)\n"),
             std::string::npos)
       << r.out;
-  const auto j = nlohmann::json::parse(slurp(tmp / "r.json"));
+  const auto j = nlohmann::json::parse(test::slurp(tmp / "r.json"));
   // The summary's centimetres are the JSON's, rounded for print.
   EXPECT_NE(r.out.find(fmt::format(
                 "position:     mean {:.3f} cm, max {:.3f} cm (frame {}, {})",
@@ -126,7 +117,7 @@ TEST(CliExtract, WalkSummaryAndOutputs) {
             std::string::npos)
       << r.out;
   EXPECT_EQ(j["key_count"], 20);
-  const std::string csv = slurp(tmp / "k.csv");
+  const std::string csv = test::slurp(tmp / "k.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "key,frame,time_s");
   EXPECT_NE(csv.find("\n1,22,"), std::string::npos);
   auto keys = load_motion(tmp / "k.bvh");
@@ -205,7 +196,7 @@ TEST(CliExtract, ParamsCountsAreIntegers) {
                           "1", "-o", (tmp / "r.json").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"params\": {\n    \"keys\": 3\n  }"), std::string::npos) << r.out;
-  EXPECT_NE(slurp(tmp / "r.json").find("\"keys\": 3\n"), std::string::npos);
+  EXPECT_NE(test::slurp(tmp / "r.json").find("\"keys\": 3\n"), std::string::npos);
   EXPECT_TRUE(nlohmann::json::parse(r.out)["params"]["keys"].is_number_integer());
 
   r = test::run_cli({"extract", fixture, "--json", "--keys", "3", "--unit-cm", "1"});

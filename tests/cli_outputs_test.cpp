@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,13 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kCanonical = fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<std::string> names_in(const fs::path& dir) {
   std::vector<std::string> names;
@@ -85,13 +77,13 @@ TEST(CliOutputs, SpellingsOfOneFileClash) {
   fs::create_hard_link(dir / "old.json", dir / "hard.json");
   r = extract({"-o", (dir / "old.json").string(), "--csv", (dir / "hard.json").string()});
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_EQ(slurp(dir / "old.json"), "old\n");  // untouched
+  EXPECT_EQ(test::slurp(dir / "old.json"), "old\n");  // untouched
   // Different files are fine, and all are written.
   r = extract({"-o", (dir / "r.json").string(), "--csv", (dir / "sub" / "r.json").string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::string csv = slurp(dir / "sub" / "r.json");
+  const std::string csv = test::slurp(dir / "sub" / "r.json");
   EXPECT_EQ(csv.substr(0, 17), "key,frame,time_s\n");
-  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "r.json"))["key_count"],
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(dir / "r.json"))["key_count"],
             std::count(csv.begin(), csv.end(), '\n') - 1);
 }
 
@@ -125,7 +117,7 @@ TEST(CliOutputs, BatchSummaryNeverReplacesAnInputOrAResult) {
   r = test::run_cli({"batch", (dir / "out" / "summary.csv").string(), "-o", (dir / "out").string()});
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("this input would be replaced by the summary"), std::string::npos) << r.err;
-  EXPECT_EQ(slurp(dir / "out" / "summary.csv"), "not a summary\n");
+  EXPECT_EQ(test::slurp(dir / "out" / "summary.csv"), "not a summary\n");
   fs::remove(dir / "out" / "summary.csv");
 
   // "x" would remove the error record "x.error.json", which is the result of "x.error".
@@ -144,7 +136,7 @@ TEST(CliOutputs, BatchSummaryNeverReplacesAnInputOrAResult) {
   r = test::run_cli({"batch", (dir / "x").string(), "-o", (dir / "out").string()});
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("refusing to overwrite the input file"), std::string::npos) << r.err;
-  EXPECT_EQ(slurp(dir / "x"), slurp(kCanonical));
+  EXPECT_EQ(test::slurp(dir / "x"), test::slurp(kCanonical));
   fs::remove(dir / "out" / "summary.json");
 
   // With a shard the summaries are summary.shard-0-of-2.*: no clash (the file then fails in its
@@ -161,7 +153,7 @@ TEST(CliOutputs, BatchSummaryNeverReplacesAnInputOrAResult) {
   ASSERT_TRUE(fs::exists(dir / "run" / "summary_walk.bvh.json"));
   r = test::run_cli({"batch", "--merge", (dir / "run").string(), "-o", (dir / "merged").string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto merged = nlohmann::json::parse(slurp(dir / "merged" / "summary.json"));
+  const auto merged = nlohmann::json::parse(test::slurp(dir / "merged" / "summary.json"));
   EXPECT_EQ(merged["files"], 1);  // the result whose name starts with "summary" is counted
   EXPECT_EQ(merged["results"][0]["result"], "summary_walk.bvh.json");
 }

@@ -12,7 +12,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -27,13 +26,6 @@ namespace keypose {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Runs the keypose executable with args, stdout to out and stderr to err_fd (a terminal) or the
 // file err; returns the wait status.
@@ -97,16 +89,16 @@ TEST(CliProgress, ExtractShowsItsStagesOnATerminalOnly) {
   EXPECT_NE(terminal.find("\r\033[K", last_stage), std::string::npos) << terminal;
   EXPECT_LT(terminal.find("\r\033[K", last_stage), terminal.find("keypose: warning: ", last_stage))
       << terminal;
-  EXPECT_NE(slurp(dir / "stdout.txt").find("key frames:"), std::string::npos);
+  EXPECT_NE(test::slurp(dir / "stdout.txt").find("key frames:"), std::string::npos);
 
   const int piped = run_keypose({"extract", canonical.string(), "--unit-cm", "1"}, dir / "stdout.txt", -1,
                                 dir / "err.txt", nullptr);
   ASSERT_TRUE(WIFEXITED(piped) && WEXITSTATUS(piped) == 0);
-  const std::string err = slurp(dir / "err.txt");  // the unit warning alone
+  const std::string err = test::slurp(dir / "err.txt");  // the unit warning alone
   EXPECT_EQ(err.find("keypose extract:"), std::string::npos) << err;
   EXPECT_EQ(err.find('\r'), std::string::npos) << err;
   EXPECT_EQ(err.rfind("keypose: warning: ", 0), 0u) << err;
-  EXPECT_NE(slurp(dir / "stdout.txt").find("key frames:"), std::string::npos);
+  EXPECT_NE(test::slurp(dir / "stdout.txt").find("key frames:"), std::string::npos);
 }
 
 // compare shows one line for the whole comparison (compare_selectors runs every row in one call),
@@ -122,11 +114,11 @@ TEST(CliProgress, CompareShowsItsStageOnATerminalOnly) {
   const auto stage = terminal.find("\r\033[Kkeypose compare: 2 methods, keys from the cosine method... ");
   ASSERT_NE(stage, std::string::npos) << terminal;
   EXPECT_NE(terminal.find(" s\r\033[K", stage), std::string::npos) << terminal;  // cleared when done
-  EXPECT_NE(slurp(dir / "stdout.txt").find("uniform"), std::string::npos);
+  EXPECT_NE(test::slurp(dir / "stdout.txt").find("uniform"), std::string::npos);
 
   const int piped = run_keypose(args, dir / "stdout.txt", -1, dir / "err.txt", nullptr);
   ASSERT_TRUE(WIFEXITED(piped) && WEXITSTATUS(piped) == 0);
-  const std::string err = slurp(dir / "err.txt");
+  const std::string err = test::slurp(dir / "err.txt");
   EXPECT_EQ(err.find("keypose compare:"), std::string::npos) << err;
   EXPECT_EQ(err.find('\r'), std::string::npos) << err;
 }

@@ -39,13 +39,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // A chain motion of `frames` frames whose channels move smoothly and differently (so that no
 // selector finds a shortcut): root position and rotations, `chain` rotating joints.
 void write_long_motion(const fs::path& path, std::size_t frames, int chain) {
@@ -107,7 +100,7 @@ std::optional<pid_t> child_of(pid_t parent) {
     for (const auto& e : fs::directory_iterator("/proc")) {
       const std::string name = e.path().filename().string();
       if (name.empty() || !std::all_of(name.begin(), name.end(), ::isdigit)) continue;
-      const std::string stat = slurp(e.path() / "stat");
+      const std::string stat = test::slurp(e.path() / "stat");
       const auto close = stat.rfind(')');  // the command name may hold spaces; the fields follow it
       if (close == std::string::npos) continue;
       std::istringstream fields(stat.substr(close + 2));
@@ -174,7 +167,7 @@ TEST_F(InterruptDeathTest, SectionHoldsTheSignalBackUntilItCloses) {
         std::_Exit(0);
       },
       ::testing::KilledBySignal(SIGINT), "");
-  EXPECT_EQ(slurp(marks), "inner written\nouter written " + std::to_string(SIGINT) + "\n");
+  EXPECT_EQ(test::slurp(marks), "inner written\nouter written " + std::to_string(SIGINT) + "\n");
 }
 
 TEST_F(InterruptDeathTest, SecondSignalInASectionEndsAtOnce) {
@@ -190,7 +183,7 @@ TEST_F(InterruptDeathTest, SecondSignalInASectionEndsAtOnce) {
         std::_Exit(0);
       },
       ::testing::KilledBySignal(SIGINT), "");
-  EXPECT_EQ(slurp(marks), "held back\n");
+  EXPECT_EQ(test::slurp(marks), "held back\n");
 }
 
 // A batch worker that starts writing after the signal came does not write; the process ends when
@@ -220,7 +213,7 @@ TEST_F(InterruptDeathTest, SectionOpenedAfterTheSignalDoesNotRun) {
         std::_Exit(0);
       },
       ::testing::KilledBySignal(SIGINT), "");
-  EXPECT_EQ(slurp(marks), "open section finished\n");
+  EXPECT_EQ(test::slurp(marks), "open section finished\n");
 }
 
 // nohup and the background jobs of a script start keypose with SIGINT ignored: it stays so.
@@ -256,9 +249,9 @@ TEST(CliSignals, CtrlCDuringExtractExits130WithNoOutput) {
   ASSERT_EQ(kill(*keypose, SIGINT), 0);
   const int status = wait_status(shell);
   ASSERT_TRUE(WIFEXITED(status)) << status;
-  EXPECT_EQ(slurp(dir / "rc.txt"), "130\n");
-  EXPECT_EQ(slurp(dir / "stdout.txt"), "");
-  EXPECT_EQ(slurp(dir / "stderr.txt"), "");
+  EXPECT_EQ(test::slurp(dir / "rc.txt"), "130\n");
+  EXPECT_EQ(test::slurp(dir / "stdout.txt"), "");
+  EXPECT_EQ(test::slurp(dir / "stderr.txt"), "");
   EXPECT_TRUE(files_under(dir / "out").empty());
 }
 
@@ -297,20 +290,20 @@ TEST(CliSignals, CtrlCDuringBatchLeavesOnlyWholeResults) {
     if (WIFSIGNALED(status)) {
       ++interrupted;
       EXPECT_EQ(WTERMSIG(status), SIGINT);
-      EXPECT_EQ(slurp(dir / "stdout.txt"), "") << "the batch line is printed only at the end";
+      EXPECT_EQ(test::slurp(dir / "stdout.txt"), "") << "the batch line is printed only at the end";
       for (const std::string& f : files) {
         EXPECT_EQ(fs::path(f).filename().string().rfind('.', 0), std::string::npos)
             << "temporary left: " << f;
         EXPECT_FALSE(f.starts_with("summary")) << "summary of an interrupted run: " << f;
         if (!f.ends_with(".json")) continue;
-        const Json j = Json::parse(slurp(out / f), nullptr, false);
+        const Json j = Json::parse(test::slurp(out / f), nullptr, false);
         ASSERT_FALSE(j.is_discarded()) << f << " is not whole";
         EXPECT_EQ(j["key_count"], 60) << f;
       }
     } else {
       // Finished before the signal (a fast machine): a normal end, with its summary.
       ASSERT_TRUE(WIFEXITED(status));
-      EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(dir / "stderr.txt");
+      EXPECT_EQ(WEXITSTATUS(status), 0) << test::slurp(dir / "stderr.txt");
       EXPECT_TRUE(fs::exists(out / "summary.csv"));
       break;
     }
@@ -321,8 +314,8 @@ TEST(CliSignals, CtrlCDuringBatchLeavesOnlyWholeResults) {
   const pid_t pid = spawn(batch, dir / "stdout.txt", dir / "stderr.txt");
   ASSERT_GT(pid, 0);
   const int status = wait_status(pid);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(dir / "stderr.txt");
-  const Json summary = Json::parse(slurp(out / "summary.json"));
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << test::slurp(dir / "stderr.txt");
+  const Json summary = Json::parse(test::slurp(out / "summary.json"));
   EXPECT_EQ(summary["files"], kFiles);
   EXPECT_EQ(summary["failed"], 0);
   EXPECT_EQ(summary["skipped"], there);

@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <thread>
 
@@ -51,13 +50,6 @@ void write_text(const fs::path& p, const std::string& text) {
   out << text;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 bool is_char_device(const char* path) {
   struct stat st{};
   return ::lstat(path, &st) == 0 && S_ISCHR(st.st_mode);
@@ -76,7 +68,7 @@ TEST(OutputFaults, ASymlinkIsWrittenThroughToItsTargetAndStaysALink) {
   ASSERT_TRUE(write_file_atomic(dir / "link.json", "new"));
   EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
   EXPECT_EQ(fs::read_symlink(dir / "link.json"), fs::path("real/target.json"));
-  EXPECT_EQ(slurp(dir / "real/target.json"), "new");
+  EXPECT_EQ(test::slurp(dir / "real/target.json"), "new");
   // No temporary left beside the link or the target.
   std::size_t entries = 0;
   std::size_t temporaries = 0;
@@ -93,7 +85,7 @@ TEST(OutputFaults, ADanglingSymlinkCreatesItsTarget) {
   fs::create_symlink(dir / "made.json", dir / "link.json");
   ASSERT_TRUE(write_file_atomic(dir / "link.json", "content"));
   EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
-  EXPECT_EQ(slurp(dir / "made.json"), "content");
+  EXPECT_EQ(test::slurp(dir / "made.json"), "content");
 }
 
 TEST(OutputFaults, ALinkLoopIsAnErrorAndNothingIsWritten) {
@@ -113,7 +105,7 @@ TEST(OutputFaults, AReplacedFileKeepsItsPermissions) {
   write_text(dir / "private.json", "old");
   fs::permissions(dir / "private.json", fs::perms::owner_read | fs::perms::owner_write);
   ASSERT_TRUE(write_file_atomic(dir / "private.json", "new"));
-  EXPECT_EQ(slurp(dir / "private.json"), "new");
+  EXPECT_EQ(test::slurp(dir / "private.json"), "new");
   EXPECT_EQ(fs::status(dir / "private.json").permissions() & fs::perms::all,
             fs::perms::owner_read | fs::perms::owner_write);
 }
@@ -144,7 +136,7 @@ TEST(OutputFaults, AFifoIsWrittenInPlaceForItsReader) {
   const fs::path fifo = dir / "out.json";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   std::string received;
-  std::thread reader([&] { received = slurp(fifo); });
+  std::thread reader([&] { received = test::slurp(fifo); });
   auto r = write_file_atomic(fifo, "through the pipe");
   reader.join();
   ASSERT_TRUE(r) << r.error().located_message();
@@ -258,14 +250,14 @@ std::pair<int, std::string> run_with_stdin(const std::string& args, const fs::pa
   const std::string command = std::string("'") + KEYPOSE_BINARY_PATH + "' " + args + " < '" + input.string() +
                               "' > '" + out.string() + "' 2> '" + (dir / "stderr.txt").string() + "'";
   const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, test::slurp(out)};
 }
 
 TEST(InputFaults, StandardInputIsReadAsBvhOrAsAmcWithItsSkeleton) {
   const auto dir = test::scratch_dir("io_in_stdin");
   write_text(dir / "walk.bvh", small_bvh(7));
   auto [code, out] = run_with_stdin("info - --json", dir / "walk.bvh", dir);
-  ASSERT_EQ(code, 0) << slurp(dir / "stderr.txt");
+  ASSERT_EQ(code, 0) << test::slurp(dir / "stderr.txt");
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["file"], "-");
   EXPECT_EQ(j["frames"], 7);
@@ -278,12 +270,12 @@ TEST(InputFaults, StandardInputIsReadAsBvhOrAsAmcWithItsSkeleton) {
   write_text(dir / "m.amc", ":DEGREES\n1\nroot 0 0 0 0 0 0\na 5\n2\nroot 0 0 0 0 0 0\na 6\n");
   auto [amc_code, amc_out] =
       run_with_stdin("info - --json --skeleton '" + (dir / "s.asf").string() + "'", dir / "m.amc", dir);
-  ASSERT_EQ(amc_code, 0) << slurp(dir / "stderr.txt");
+  ASSERT_EQ(amc_code, 0) << test::slurp(dir / "stderr.txt");
   EXPECT_EQ(nlohmann::json::parse(amc_out)["frames"], 2);
   auto [bare_code, bare_out] = run_with_stdin("info -", dir / "m.amc", dir);
   EXPECT_EQ(bare_code, 2);
   EXPECT_EQ(bare_out, "");
-  const std::string err = slurp(dir / "stderr.txt");
+  const std::string err = test::slurp(dir / "stderr.txt");
   EXPECT_EQ(lines(err), 1) << err;
   EXPECT_NE(err.find("<stdin>: standard input is not BVH"), std::string::npos) << err;
 }
@@ -329,7 +321,7 @@ TEST(DeclaredSizes, InfoAndBatchReportTheHugeDeclarationAsBadInput) {
   EXPECT_TRUE(fs::exists(dir / "out/in/good.bvh.json"));
   auto merge = test::run_cli({"batch", "--merge", (dir / "out").string(), "-o", (dir / "merged").string()});
   EXPECT_EQ(merge.code, 2) << merge.out << merge.err;  // the merged results hold a failure
-  const auto summary = nlohmann::json::parse(slurp(dir / "merged/summary.json"));
+  const auto summary = nlohmann::json::parse(test::slurp(dir / "merged/summary.json"));
   EXPECT_EQ(summary["ok"], 1);
   EXPECT_EQ(summary["failed"], 1);
   // Without the failure the merge exits 0.
@@ -458,7 +450,7 @@ TEST(ExitCodes, ConvertRefusingToOverwriteItsInputIsAUsageError) {
   auto r = test::run_cli({"convert", (dir / "in.bvh").string(), (dir / "in.bvh").string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("refusing to overwrite"), std::string::npos) << r.err;
-  EXPECT_EQ(slurp(dir / "in.bvh"), text);
+  EXPECT_EQ(test::slurp(dir / "in.bvh"), text);
 }
 
 constexpr const char* kOneBoneAsf =

@@ -18,10 +18,8 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -71,13 +69,6 @@ double expected_E(const std::vector<std::size_t>& keys) {
 
 // Head's position error at frame f for keys {0, 8} (the tent rebuilt as 0), skeleton units.
 double head_chord(std::size_t f) { return 2.0 * 12.0 * std::sin(kTent[f] / 2.0 * std::numbers::pi / 180.0); }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::size_t count_of(const std::string& text, const std::string& what) {
   std::size_t n = 0;
@@ -363,7 +354,7 @@ TEST(SmokeCli, RenderDrawsOnePosePerKey) {
   auto r = test::run_cli(
       {"render", fixture("bvh/canonical.bvh"), "-o", svg.string(), "--method", "uniform", "--keys", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::string text = slurp(svg);
+  const std::string text = test::slurp(svg);
   EXPECT_NE(text.find("<svg"), std::string::npos);
   EXPECT_EQ(count_of(text, "class=\"pose\""), 3u);
   for (const char* frame : {"data-frame=\"0\"", "data-frame=\"4\"", "data-frame=\"8\""})
@@ -378,7 +369,7 @@ TEST(SmokeCli, ReportEmbedsTheExtraction) {
   auto r = test::run_cli(
       {"report", fixture("bvh/canonical.bvh"), "-o", html.string(), "--method", "uniform", "--keys", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::string text = slurp(html);
+  const std::string text = test::slurp(html);
   EXPECT_EQ(text.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(text.find("\"keys\":[0,4,8]"), std::string::npos);
   EXPECT_EQ(count_of(text, "<script src="), 0u);  // everything inline
@@ -403,7 +394,7 @@ TEST(SmokeCli, ConvertAmcToBvhAndBack) {
   // An output that names the input is refused.
   auto self = test::run_cli({"convert", fixture("bvh/canonical.bvh"), fixture("bvh/canonical.bvh")});
   EXPECT_NE(self.code, 0);
-  EXPECT_EQ(slurp(kFixtures / "bvh/canonical.bvh").size(), 623u);
+  EXPECT_EQ(test::slurp(kFixtures / "bvh/canonical.bvh").size(), 623u);
   fs::remove_all(dir);
 }
 
@@ -412,14 +403,14 @@ TEST(SmokeCli, BatchOverTheFixtures) {
   auto r = test::run_cli({"batch", (kFixtures / "bvh").string(), fixture("asf_amc/tiny_01.amc"), "-o",
                           (dir / "out").string(), "--jobs", "2", "--method", "uniform", "--keys", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto summary = json::parse(slurp(dir / "out" / "summary.json"));
+  const auto summary = json::parse(test::slurp(dir / "out" / "summary.json"));
   EXPECT_EQ(summary["files"], 11);
   EXPECT_EQ(summary["ok"], 11);
   EXPECT_EQ(summary["failed"], 0);
-  const auto canonical = json::parse(slurp(dir / "out" / "bvh" / "canonical.bvh.json"));
+  const auto canonical = json::parse(test::slurp(dir / "out" / "bvh" / "canonical.bvh.json"));
   EXPECT_EQ(canonical["keys"], json::array({0, 4, 8}));
   EXPECT_EQ(canonical["error"]["paper_E"], 0.0);
-  const auto amc = json::parse(slurp(dir / "out" / "tiny_01.amc.json"));
+  const auto amc = json::parse(test::slurp(dir / "out" / "tiny_01.amc.json"));
   EXPECT_EQ(amc["frames"], 5);
   EXPECT_EQ(amc["keys"], json::array({0, 2, 4}));
 
@@ -427,14 +418,14 @@ TEST(SmokeCli, BatchOverTheFixtures) {
   auto bad = test::run_cli({"batch", (kFixtures / "damaged").string(), "-o", (dir / "bad").string(),
                             "--skeleton", fixture("asf_amc/tiny.asf")});
   EXPECT_EQ(bad.code, 2) << bad.err;
-  const auto failed = json::parse(slurp(dir / "bad" / "summary.json"));
+  const auto failed = json::parse(test::slurp(dir / "bad" / "summary.json"));
   EXPECT_EQ(failed["files"], 3);
   EXPECT_EQ(failed["failed"], 3);
-  EXPECT_EQ(json::parse(slurp(dir / "bad" / "damaged" / "truncated.bvh.error.json"))["error_code"],
+  EXPECT_EQ(json::parse(test::slurp(dir / "bad" / "damaged" / "truncated.bvh.error.json"))["error_code"],
             "frame_count");
-  EXPECT_EQ(json::parse(slurp(dir / "bad" / "damaged" / "bad_number.bvh.error.json"))["error_code"],
+  EXPECT_EQ(json::parse(test::slurp(dir / "bad" / "damaged" / "bad_number.bvh.error.json"))["error_code"],
             "bad_number");
-  EXPECT_EQ(json::parse(slurp(dir / "bad" / "damaged" / "unknown_bone.amc.error.json"))["error_code"],
+  EXPECT_EQ(json::parse(test::slurp(dir / "bad" / "damaged" / "unknown_bone.amc.error.json"))["error_code"],
             "mismatch");
   fs::remove_all(dir);
 }

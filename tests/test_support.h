@@ -107,6 +107,15 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   return dir;
 }
 
+/// The whole file as bytes, "" when it cannot be opened. Read through the stream buffer, not by
+/// its size, so that FIFOs (io_faults_test) and /proc files (cli_signals_test) read whole.
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 /// A motion with no frames: a root with six channels (position, then ZXY rotation) and `chain`
 /// rotating joints (ZXY) in a chain, bones 10 units along y, the last with an end site 5 units
 /// further (frame_time 1/120 s).
