@@ -30,7 +30,10 @@ bool has_raw_control(std::string_view text, bool xml) {
 class CliEscape : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::scratch_dir("cli_escape");
+    // One folder per test: ctest runs the tests of this fixture in parallel processes, and a
+    // shared folder was removed under a running test by the next one's SetUp.
+    dir_ = test::scratch_dir(std::string("cli_escape_") +
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     // "\x1b[31m" would turn a terminal red; "\x01" is not allowed in XML 1.0.
     file_ = dir_ / "walk\x1b[31m\x01.bvh";
     fs::copy_file(fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh", file_);
