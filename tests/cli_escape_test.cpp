@@ -7,8 +7,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -18,13 +16,6 @@ namespace keypose {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // True when text holds a control byte other than newline (and, for XML, tab and CR).
 bool has_raw_control(std::string_view text, bool xml) {
@@ -39,7 +30,10 @@ bool has_raw_control(std::string_view text, bool xml) {
 class CliEscape : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::scratch_dir("cli_escape");
+    // One folder per test: ctest runs the tests of this fixture in parallel processes, and a
+    // shared folder was removed under a running test by the next one's SetUp.
+    dir_ = test::scratch_dir(std::string("cli_escape_") +
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     // "\x1b[31m" would turn a terminal red; "\x01" is not allowed in XML 1.0.
     file_ = dir_ / "walk\x1b[31m\x01.bvh";
     fs::copy_file(fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh", file_);
@@ -75,7 +69,7 @@ TEST_F(CliEscape, RenderLineAndSvg) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(has_raw_control(r.out, false)) << r.out;
   EXPECT_NE(r.out.find("k\\x1b]0;title\\x07.svg: 3 key poses"), std::string::npos) << r.out;
-  const std::string text = slurp(svg);
+  const std::string text = test::slurp(svg);
   EXPECT_FALSE(has_raw_control(text, true)) << "the SVG must stay well-formed XML";
   EXPECT_NE(text.find(shown_), std::string::npos) << "the title names the file, escaped";
 }
@@ -88,7 +82,7 @@ TEST_F(CliEscape, ReportLineAndHtml) {
   EXPECT_FALSE(has_raw_control(r.out, false)) << r.out;
   EXPECT_EQ(r.out.rfind((dir_ / "r\\x1b[2J.html").string() + ": 3 key frames of 9 frames, ", 0), 0u) << r.out;
   EXPECT_FALSE(has_raw_control(r.err, false)) << r.err;
-  const std::string page = slurp(html);
+  const std::string page = test::slurp(html);
   EXPECT_FALSE(has_raw_control(page, true)) << "the page holds no raw control byte";
   EXPECT_NE(page.find("<title>keypose report: " + shown_ + "</title>"), std::string::npos);
 }
