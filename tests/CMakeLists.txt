@@ -44,6 +44,7 @@ set(KEYPOSE_TEST_SOURCES
   kinematics_test.cpp
   optimal_position_test.cpp
   paper_test.cpp
+  pinned_keys_test.cpp
   position_error_test.cpp
   reconstruct_test.cpp
   render_test.cpp

@@ -51,11 +51,16 @@ struct MeasureOptions {
 
 /// Everything extract_keys needs to know. Defaults are the paper's method.
 struct ExtractOptions {
-  FeatureOptions features;         ///< which joints and channels make the feature vector
-  bool keep_tpose = false;         ///< analyse the leading synthetic frames too (tpose.h)
-  std::string method = "cosine";   ///< a selector name from selectors() (selectors.h)
-  KeyBudget budget;                ///< how many keys
-  SelectorOptions selector;        ///< each selector's own controls (alpha, seed, objective, ...)
+  FeatureOptions features;        ///< which joints and channels make the feature vector
+  bool keep_tpose = false;        ///< analyse the leading synthetic frames too (tpose.h)
+  std::string method = "cosine";  ///< a selector name from selectors() (selectors.h)
+  KeyBudget budget;               ///< how many keys
+  SelectorOptions selector;       ///< each selector's own controls (alpha, seed, objective, ...)
+  /// File frames kept as keys (sorted or not; a frame given twice counts once), each one of the
+  /// analysed frames: kInvalidArgument otherwise, and for a selector that cannot keep them
+  /// (SelectorOptions::pinned says which can). selector.pinned must be left empty: it is filled
+  /// from these, as analysed rows.
+  std::vector<std::size_t> pinned_frames;
   ReconstructOptions reconstruct;  ///< how the frames between keys are rebuilt
   /// Centimetres per skeleton unit. unit.user_cm_per_unit set: that; else detect_unit (units.h)
   /// on the whole motion, with the ASF's `:units length` when the motion came from an ASF/AMC pair

@@ -50,16 +50,20 @@ Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOp
 /// Greedy error-driven removal: all rows start as keys; the key whose removal increases the
 /// paper's E the least (linear interpolation of every channel of motion, no unwrapping) is
 /// removed, repeatedly, until key_count keys remain. A heap holds the removal cost of every key;
-/// a removal only changes the costs of its two neighbours. O(n log n * channels).
-/// kInvalidArgument when key_count < 2, key_count > frames, or fewer than 2 frames.
-Result<KeySelection> select_greedy(const Motion& motion, std::size_t key_count);
+/// a removal only changes the costs of its two neighbours. O(n log n * channels). Pinned rows
+/// are never removed. kInvalidArgument when key_count < 2, key_count > frames, fewer than 2
+/// frames, or pins that fail check_pinned(frames, pinned, key_count) (select.h).
+Result<KeySelection> select_greedy(const Motion& motion, std::size_t key_count,
+                                   std::span<const std::size_t> pinned = {});
 
 /// The key_count keys that minimise the paper's E for linear interpolation of every channel of
 /// motion (no unwrapping), by dynamic programming over segment costs, each segment cost in
 /// O(channels) from prefix sums. Exact. O(n^2 * (channels + key_count)) time, O(n * key_count)
 /// memory: 343 frames take milliseconds, 5 000 frames seconds. params: keys, E (the optimum).
-/// kInvalidArgument as for select_greedy.
-Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count);
+/// With pinned rows: the optimum among the key sets that hold them (no segment spans a pinned
+/// row). kInvalidArgument as for select_greedy.
+Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
+                                    std::span<const std::size_t> pinned = {});
 
 /// How select_optimal_position works (the objective is fixed: see there).
 struct OptimalPositionOptions {

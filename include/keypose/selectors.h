@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "keypose/error.h"
 #include "keypose/features.h"
@@ -50,6 +51,12 @@ struct SelectorOptions {
   SaliencyControls saliency;  ///< saliency
   SwarmControls afsa;         ///< afsa
   SwarmControls qpso;         ///< qpso
+  /// Analysed rows every selection keeps as keys (sorted, unique), for the selectors where that
+  /// means something: cosine (a pinned row becomes a key and the comparison goes on from it),
+  /// greedy (never removed) and optimal with the E objective (the optimum among the key sets that
+  /// hold them). The other selectors refuse pins (kInvalidArgument). extract_keys fills it from
+  /// ExtractOptions::pinned_frames (file frames).
+  std::vector<std::size_t> pinned;
 };
 
 /// What a selector sees: the analysed frames as a motion (row r of features is frame r of motion)

@@ -168,7 +168,7 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
     fs::create_directories(out.parent_path(), ec);
     if (!run) {
       row.time_ms = ms;
-      record_error(row, run.error(), err_record);
+      record_error(row, run.error().error, err_record);
       if (o.force) remove_quietly(out);  // a stale result of a file that now fails would mislead
       return row;
     }
@@ -217,6 +217,9 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
 int run_batch(Context& ctx, const BatchCommandOptions& o) {
   auto options = to_extract_options(o.extract);
   if (!options) return report(ctx, options.error(), kExitUsage);
+  if (!o.extract.pin.empty())
+    return report(ctx, "--pin names frames of one motion; batch runs many (use extract per file)",
+                  kExitUsage);
   if (auto ok = check_gltf_request(o.gltf ? "x.glb" : "", false, o.extract.interp); !ok)
     return report(ctx, ok.error(), kExitUsage);
   Shard shard;

@@ -140,7 +140,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   // --write-reconstruction puts the skipped leading frames back in front (file_frames.h).
   auto run = load_and_extract(o.file, o.extract, {.loaded_motion = !o.write_reconstruction.empty()});
   stage.done();
-  if (!run) return report(ctx, run.error(), kExitBadInput);
+  if (!run) return report(ctx, run.error().error, run.error().exit_code);
   if (!run->loaded.skeleton_file.empty()) {
     for (const std::string* out :
          {&o.output, &o.csv, &o.write_keys, &o.write_reconstruction, &o.write_gltf}) {

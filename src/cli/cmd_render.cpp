@@ -74,7 +74,7 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   show_stage(ctx, "keypose render: extracting keys...");
   auto run = load_and_extract(o.file, o.extract, {.position_error = false});  // the strip shows poses only
   show_stage(ctx, "");
-  if (!run) return report(ctx, run.error(), kExitBadInput);
+  if (!run) return report(ctx, run.error().error, run.error().exit_code);
   const Extraction& ex = run->extraction;
   auto up_or = resolve_up(ex.analysed, *up_request);
   if (!up_or) return report_in(ctx, o.file, up_or.error());

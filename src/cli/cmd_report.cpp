@@ -127,7 +127,7 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
   show_stage(ctx, "keypose report: extracting keys...");
   auto run = load_and_extract(o.file, o.extract, {.loaded_motion = true});  // --compare extracts again
   show_stage(ctx, "");
-  if (!run) return report(ctx, run.error(), kExitBadInput);
+  if (!run) return report(ctx, run.error().error, run.error().exit_code);
   const Extraction& ex = run->extraction;
   auto up_or = resolve_up(ex.analysed, *up_request);
   if (!up_or) return report_in(ctx, o.file, up_or.error());

@@ -66,6 +66,9 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
                  "--objective position: at most N frames between two keys (faster on long files; exact only "
                  "when the bound does not bind)")
       ->check(whole_at_least(1));
+  cmd.add_option("--pin", opts.pin,
+                 "Keep these file frames as keys, F,F,... (cosine, greedy, optimal; each an analysed frame)")
+      ->delimiter(',');
   add_cited_method_options(cmd, opts);
 }
 
@@ -122,6 +125,21 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
         fmt::format("--swarm-size and --iterations apply to --method afsa or qpso only, not --method {}",
                     opts.method));
   }
+  if (!opts.pin.empty()) {
+    // The selectors that can keep given frames (SelectorOptions::pinned); the others pick keys by
+    // a rule of their own.
+    if (opts.method != "cosine" && opts.method != "greedy" && opts.method != "optimal") {
+      return fail(
+          ErrorCode::kInvalidArgument, "", 0, 0,
+          fmt::format("--pin works with --method cosine, greedy or optimal, not --method {}", opts.method));
+    }
+    if (opts.objective == "position")
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--pin does not work with --objective position");
+    if (opts.method == "optimal" && (opts.max_error_cm > 0 || opts.max_angle_deg > 0)) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  "--pin with --max-error works with --method greedy or cosine, not optimal's exact budget");
+    }
+  }
   ExtractOptions o;
   o.features.exclude_joints = opts.exclude;
   o.keep_tpose = opts.keep_tpose;
@@ -144,6 +162,7 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.reconstruct.unwrap_angles = opts.unwrap;
   if (opts.unit_cm > 0) o.unit.user_cm_per_unit = opts.unit_cm;  // else detected (units.h)
   o.measure.angles = opts.angles;
+  o.pinned_frames = opts.pin;
   return o;
 }
 
@@ -154,15 +173,32 @@ LoadOptions to_load_options(const ExtractCliOptions& opts) {
   return load;
 }
 
-Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts, RunNeeds needs) {
+std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
+                                                       RunNeeds needs) {
   auto options = to_extract_options(opts);
-  if (!options) return std::unexpected(options.error());
+  if (!options) return std::unexpected(RunFailure{options.error(), kExitUsage});
   options->measure.position = needs.position_error;
   auto loaded = load_motion(file, to_load_options(opts));
-  if (!loaded) return std::unexpected(loaded.error());
+  if (!loaded) return std::unexpected(RunFailure{loaded.error()});
+  if (!opts.pin.empty()) {
+    // A pin outside the analysed frames is the user's mistake, not the file's: a usage error.
+    auto first = first_analysed_frame(loaded->motion, opts.keep_tpose);
+    if (!first) return std::unexpected(RunFailure{first.error()});
+    for (std::size_t f : opts.pin) {
+      if (f < *first || f >= loaded->motion.frames) {
+        Error e;
+        e.code = ErrorCode::kInvalidArgument;
+        e.file = file;
+        e.message = fmt::format(
+            "--pin {}: not one of the analysed frames {}..{}{}", f, *first, loaded->motion.frames - 1,
+            *first > 0 ? " (leading synthetic frames are skipped; --keep-tpose keeps them)" : "");
+        return std::unexpected(RunFailure{std::move(e), kExitUsage});
+      }
+    }
+  }
   auto ex =
       needs.loaded_motion ? extract_keys(*loaded, *options) : extract_keys(std::move(*loaded), *options);
-  if (!ex) return std::unexpected(ex.error());
+  if (!ex) return std::unexpected(RunFailure{ex.error()});
   return ExtractRun{std::move(*loaded), std::move(*ex)};
 }
 

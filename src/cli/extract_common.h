@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <expected>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/units.h"
+
+#include "cli.h"
 
 namespace keypose::cli {
 
@@ -40,6 +43,7 @@ struct ExtractCliOptions {
   double saliency_threshold = -1;  ///< --saliency-threshold T (>= 0), --method saliency only
   std::size_t swarm_size = 0;      ///< --swarm-size N, --method afsa|qpso only
   std::size_t iterations = 0;      ///< --iterations N, --method afsa|qpso only
+  std::vector<std::size_t> pin;    ///< --pin F,F: file frames kept as keys (ExtractOptions::pinned_frames)
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
@@ -75,10 +79,16 @@ struct RunNeeds {
   bool position_error = true;
 };
 
-/// Loads file and runs extract_keys. Errors carry the file name. Call to_extract_options first to
-/// tell usage errors (exit 1) from bad input (everything this returns, exit 2).
-Result<ExtractRun> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
-                                    RunNeeds needs = {});
+/// Why load_and_extract failed, and the exit status that says so.
+struct RunFailure {
+  Error error;                    ///< carries the file name
+  int exit_code = kExitBadInput;  ///< kExitUsage for a --pin frame outside the file's analysed frames
+};
+
+/// Loads file and runs extract_keys. Call to_extract_options first to tell the other usage
+/// errors (exit 1) from bad input (exit 2).
+std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
+                                                       RunNeeds needs = {});
 
 /// units: the "unit:" line of the text outputs (the warning, if any, goes to stderr separately).
 void print_unit(std::ostream& out, const UnitChoice& unit);

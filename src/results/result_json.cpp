@@ -30,7 +30,7 @@ Json synthetic_json(const std::vector<SyntheticFrame>& frames) {
 // every param as a double (select.h); these are written as JSON integers ("keys": 20, not 20.0),
 // so that a reader that types its fields (nlohmann's get<std::size_t>, Python's int) gets one.
 bool is_count_param(std::string_view name) noexcept {
-  static constexpr std::array<std::string_view, 19> kCounts = {"keys",
+  static constexpr std::array<std::string_view, 20> kCounts = {"keys",
                                                                "requested_keys",
                                                                "clusters",
                                                                "seed",
@@ -48,7 +48,8 @@ bool is_count_param(std::string_view name) noexcept {
                                                                "screened_segments",
                                                                "kmeans_iterations",
                                                                "order_inversions",
-                                                               "order_pairs"};
+                                                               "order_pairs",
+                                                               "pinned"};
   return std::find(kCounts.begin(), kCounts.end(), name) != kCounts.end();
 }
 
@@ -210,6 +211,7 @@ std::string extract_options_json(const ExtractOptions& o) {
                       {"unwrap", o.reconstruct.unwrap_angles}};
   j["unit_cm"] = o.unit.user_cm_per_unit ? Json(*o.unit.user_cm_per_unit) : Json(nullptr);
   j["angles"] = o.measure.angles;
+  if (!o.pinned_frames.empty()) j["pinned_frames"] = o.pinned_frames;  // absent before pins existed
   return j.dump();
 }
 

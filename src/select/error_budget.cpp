@@ -4,8 +4,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <limits>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include "../metrics/max_position_error.h"
 #include "exact_budget.h"
@@ -19,11 +22,16 @@ namespace {
 // Greedy removal under a position bound. Removing key k (neighbours p < k < q) rebuilds frames
 // p..q from p and q alone; its cost is the largest position error on those frames. The cheapest
 // removal is made while it stays within the bound (the loop is greedy_removal.h, as in
-// select_greedy).
-KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& budget) {
+// select_greedy). A pinned key is never removed: its removal costs infinitely much, like one
+// that breaks the bound.
+KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& budget,
+                              std::span<const std::size_t> pinned) {
   const Motion& motion = input.motion;
   const double inf = std::numeric_limits<double>::infinity();
-  auto cost = [&](std::size_t p, std::size_t, std::size_t q) {
+  std::vector<char> is_pinned(motion.frames, 0);
+  for (std::size_t p : pinned) is_pinned[p] = 1;
+  auto cost = [&](std::size_t p, std::size_t k, std::size_t q) {
+    if (is_pinned[k]) return inf;
     // p < q < motion.frames and the motion was checked (select_max_error): neither can fail.
     const Motion original = *slice_frames(motion, p, q - p + 1);
     const std::size_t keys[2] = {0, q - p};
@@ -36,6 +44,7 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
   // The cheapest removal breaks the bound: so does every other.
   sel.keys = greedy_remove_keys(motion.frames, cost, [&](double c, std::size_t) { return c == inf; });
   sel.params = {{"keys", static_cast<double>(sel.keys.size())}};
+  if (!pinned.empty()) sel.params.push_back({"pinned", static_cast<double>(pinned.size())});
   return sel;
 }
 
@@ -44,6 +53,11 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
                                       const SelectorOptions& options, const ErrorBudget& budget) {
   if (method == "optimal") {  // exact: the fewest keys (src/select/exact_budget.h)
+    if (!options.pinned.empty()) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  "pinned frames with an error budget work with greedy and cosine; optimal's exact "
+                  "budget does not take them");
+    }
     return select_fewest_keys_within(input.motion, {.max_cm = budget.max_cm,
                                                     .max_deg = budget.max_deg,
                                                     .unit_cm = input.unit_cm,
@@ -65,6 +79,7 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
   const Motion& motion = input.motion;
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_frame_count(motion.frames); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_pinned(motion.frames, options.pinned); !ok) return std::unexpected(ok.error());
   if (find_selector(method) == nullptr) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("unknown method \"{}\" (known: {})", method, selector_names()));
@@ -76,10 +91,10 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
   };
   KeySelection best;
   if (method == "greedy") {
-    best = greedy_max_error(input, budget);
+    best = greedy_max_error(input, budget, options.pinned);
   } else {
     // Smallest count whose selection meets the bound, assuming the error falls with the count.
-    std::size_t lo = 2;
+    std::size_t lo = std::max<std::size_t>(2, pinned_key_floor(motion.frames, options.pinned));
     std::size_t hi = motion.frames;
     std::optional<KeySelection> at_hi;
     while (lo < hi) {

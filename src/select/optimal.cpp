@@ -10,6 +10,9 @@
 // satisfy the quadrangle inequality for linear interpolation, so such a speed-up would not be
 // provably exact.
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -36,10 +39,19 @@ double detail::linear_segment_cost(const Motion& motion, std::size_t i, std::siz
   return cost;
 }
 
-Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count) {
+Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
+                                    std::span<const std::size_t> pinned) {
   const std::size_t n = motion.frames;
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_pinned(n, pinned, key_count); !ok) return std::unexpected(ok.error());
+  // A segment (i, j) may not span a pinned row: i >= the last pin before j. Every path then
+  // passes through every pin, and the DP is otherwise unchanged (exact among those key sets).
+  std::vector<std::size_t> pin_before(n, 0);  // the largest pinned row < j, else 0
+  for (std::size_t j = 1, pin = 0, next = 0; j < n; ++j) {
+    while (next < pinned.size() && pinned[next] < j) pin = pinned[next++];
+    pin_before[j] = pin;
+  }
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   const std::size_t nk = key_count;
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -55,7 +67,7 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count)
     if (k_lo > k_hi) continue;
     double* bj = &best[j * nk];
     std::uint32_t* fj = &from[j * nk];
-    for (std::size_t i = k_lo - 1; i < j; ++i) {
+    for (std::size_t i = std::max(k_lo - 1, pin_before[j]); i < j; ++i) {
       const double c = cost(i, j);
       const double* bi = &best[i * nk];
       const std::size_t kmax = std::min(k_hi, i + 1);
@@ -70,9 +82,16 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count)
   }
   KeySelection sel;
   sel.method = "optimal";
+  if (!(best[(n - 1) * nk + nk - 1] < kInf)) {
+    // Only when no key set of that size holds the pins and the ends (check_pinned rules out
+    // fewer keys than pins; more are always placeable, so this does not happen).
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("no key set of {} keys holds the {} pinned frames", nk, pinned.size()));
+  }
   sel.keys = detail::backtrack_keys(from, n, nk);
   sel.params = {{"keys", static_cast<double>(nk)},
                 {"E", best[(n - 1) * nk + nk - 1] / static_cast<double>(n)}};
+  if (!pinned.empty()) sel.params.push_back({"pinned", static_cast<double>(pinned.size())});
   return sel;
 }
 

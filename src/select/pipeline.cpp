@@ -3,11 +3,14 @@
 #include "keypose/pipeline.h"
 
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
 #include <optional>
+#include <vector>
 
 #include "error_budget.h"
 #include "keypose/metrics.h"
@@ -61,6 +64,24 @@ std::optional<std::size_t> budget_key_count(const KeyBudget& budget, std::size_t
   return std::nullopt;
 }
 
+// ExtractOptions::pinned_frames (file frames) as analysed rows, sorted and unique.
+Result<std::vector<std::size_t>> pinned_rows(const std::vector<std::size_t>& frames, std::size_t first_frame,
+                                             std::size_t analysed) {
+  std::vector<std::size_t> rows;
+  rows.reserve(frames.size());
+  for (std::size_t f : frames) {
+    if (f < first_frame || f - first_frame >= analysed) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("pinned_frames: frame {} is not one of the analysed frames {}..{}", f,
+                              first_frame, first_frame + analysed - 1));
+    }
+    rows.push_back(f - first_frame);
+  }
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  return rows;
+}
+
 Result<void> check_options(const ExtractOptions& options) {
   if (find_selector(options.method) == nullptr) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -79,6 +100,10 @@ Result<void> check_options(const ExtractOptions& options) {
               "the error budget needs max_cm > 0 or max_deg > 0 (neither negative), got {} cm, {} deg",
               b.max_cm, b.max_deg));
     }
+  }
+  if (!options.selector.pinned.empty()) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "selector.pinned is filled from pinned_frames (file frames): give the frames there");
   }
   if (options.unit.user_cm_per_unit && !(*options.unit.user_cm_per_unit > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -132,11 +157,15 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
 
   t0 = std::chrono::steady_clock::now();
   const SelectorInput input{ex.analysed, ex.features, options.reconstruct, ex.unit.cm_per_unit};
+  auto pinned = pinned_rows(options.pinned_frames, ex.first_frame, n);
+  if (!pinned) return std::unexpected(pinned.error());
+  SelectorOptions selector = options.selector;
+  selector.pinned = std::move(*pinned);
   auto selection =
       options.budget.kind == KeyBudget::Kind::kMaxError
-          ? detail::select_max_error(input, options.method, options.selector,
+          ? detail::select_max_error(input, options.method, selector,
                                      detail::ErrorBudget{options.budget.max_cm, options.budget.max_deg})
-          : select_keys(options.method, input, budget_key_count(options.budget, n), options.selector);
+          : select_keys(options.method, input, budget_key_count(options.budget, n), selector);
   if (!selection) return std::unexpected(selection.error());
   ex.selection = std::move(*selection);
   ex.timing.select_ms = ms_since(t0);

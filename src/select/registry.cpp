@@ -20,25 +20,38 @@ namespace {
 Result<std::size_t> count_or_cosine(const SelectorInput& input, std::optional<std::size_t> key_count,
                                     const SelectorOptions& options) {
   if (key_count) return *key_count;
-  auto cosine = select_cosine(input.features, options.cosine);
+  auto cosine = select_cosine(input.features, options.cosine, options.pinned);
   if (!cosine) return std::unexpected(cosine.error());
   return cosine->keys.size();
 }
 
+// Pins are honoured by cosine, greedy and optimal (E); every other selector picks its keys by a
+// rule (spacing, clusters, turning points, saliency, a swarm) into which a given frame does not
+// fit without changing what the method is.
+Result<void> refuse_pins(const SelectorOptions& options, std::string_view method) {
+  if (options.pinned.empty()) return {};
+  return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+              fmt::format("method {} cannot keep pinned frames (its keys come from its own rule); pinned "
+                          "frames work with cosine, greedy and optimal",
+                          method));
+}
+
 Result<KeySelection> run_cosine(const SelectorInput& input, std::optional<std::size_t> key_count,
                                 const SelectorOptions& options) {
-  if (key_count) return select_cosine_count(input.features, *key_count);
-  return select_cosine(input.features, options.cosine);
+  if (key_count) return select_cosine_count(input.features, *key_count, options.pinned);
+  return select_cosine(input.features, options.cosine, options.pinned);
 }
 
 Result<KeySelection> run_uniform(const SelectorInput& input, std::optional<std::size_t> key_count,
-                                 const SelectorOptions&) {
+                                 const SelectorOptions& options) {
+  if (auto ok = refuse_pins(options, "uniform"); !ok) return std::unexpected(ok.error());
   const std::size_t rows = input.features.rows;
   return select_uniform(rows, key_count.value_or(default_uniform_count(rows)));
 }
 
 Result<KeySelection> run_curve(const SelectorInput& input, std::optional<std::size_t> key_count,
                                const SelectorOptions& options) {
+  if (auto ok = refuse_pins(options, "curve"); !ok) return std::unexpected(ok.error());
   auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
   return select_curve(input.features, *count);
@@ -46,6 +59,7 @@ Result<KeySelection> run_curve(const SelectorInput& input, std::optional<std::si
 
 Result<KeySelection> run_kmeans(const SelectorInput& input, std::optional<std::size_t> key_count,
                                 const SelectorOptions& options) {
+  if (auto ok = refuse_pins(options, "kmeans"); !ok) return std::unexpected(ok.error());
   auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
   KmeansOptions kmeans;
@@ -56,6 +70,7 @@ Result<KeySelection> run_kmeans(const SelectorInput& input, std::optional<std::s
 
 Result<KeySelection> run_tsne(const SelectorInput& input, std::optional<std::size_t> key_count,
                               const SelectorOptions& options) {
+  if (auto ok = refuse_pins(options, "tsne"); !ok) return std::unexpected(ok.error());
   auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
   TsneOptions tsne;
@@ -67,7 +82,7 @@ Result<KeySelection> run_greedy(const SelectorInput& input, std::optional<std::s
                                 const SelectorOptions& options) {
   auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
-  return select_greedy(input.motion, *count);
+  return select_greedy(input.motion, *count, options.pinned);
 }
 
 Result<KeySelection> run_optimal(const SelectorInput& input, std::optional<std::size_t> key_count,
@@ -75,6 +90,11 @@ Result<KeySelection> run_optimal(const SelectorInput& input, std::optional<std::
   auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
   if (options.optimal.objective == OptimalControls::Objective::kPosition) {
+    if (!options.pinned.empty()) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  "pinned frames work with optimal's E objective; the position objective "
+                  "(optimal.objective = kPosition) does not take them");
+    }
     OptimalPositionOptions o;
     o.reconstruct = input.reconstruct;
     o.unit_cm = input.unit_cm;
@@ -85,11 +105,12 @@ Result<KeySelection> run_optimal(const SelectorInput& input, std::optional<std::
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 "optimal.max_segment applies to the position objective only (optimal.objective = kPosition)");
   }
-  return select_optimal(input.motion, *count);
+  return select_optimal(input.motion, *count, options.pinned);
 }
 
 Result<KeySelection> run_saliency(const SelectorInput& input, std::optional<std::size_t> key_count,
                                   const SelectorOptions& options) {
+  if (auto ok = refuse_pins(options, "saliency"); !ok) return std::unexpected(ok.error());
   SaliencyOptions saliency;
   saliency.threshold = options.saliency.threshold;
   if (input.motion.fps() > 0.0) saliency.fps = input.motion.fps();
@@ -112,6 +133,7 @@ Result<void> check_swarm(const SwarmControls& swarm, std::string_view method) {
 
 Result<KeySelection> run_afsa(const SelectorInput& input, std::optional<std::size_t> key_count,
                               const SelectorOptions& options) {
+  if (auto ok = refuse_pins(options, "afsa"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_swarm(options.afsa, "afsa"); !ok) return std::unexpected(ok.error());
   auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
@@ -124,6 +146,7 @@ Result<KeySelection> run_afsa(const SelectorInput& input, std::optional<std::siz
 
 Result<KeySelection> run_qpso(const SelectorInput& input, std::optional<std::size_t> key_count,
                               const SelectorOptions& options) {
+  if (auto ok = refuse_pins(options, "qpso"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_swarm(options.qpso, "qpso"); !ok) return std::unexpected(ok.error());
   auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
