@@ -158,7 +158,9 @@ TEST(PinnedKeys, ExtractKeysTakesFileFramesAndRefusesWhatItCannotKeep) {
     ASSERT_TRUE(ex) << method << ": " << ex.error().message;
     const auto keys = ex->file_keys();
     EXPECT_TRUE(holds(keys, {61, 151})) << method;
-    if (std::string(method) != "cosine") EXPECT_EQ(keys.size(), 20u) << method;
+    if (std::string(method) != "cosine") {
+      EXPECT_EQ(keys.size(), 20u) << method;
+    }
   }
   // The greedy error budget keeps the pins and the bound.
   o.method = "greedy";
