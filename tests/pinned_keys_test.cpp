@@ -1,6 +1,7 @@
 // Pinned keys (SelectorOptions::pinned, ExtractOptions::pinned_frames, `--pin`): the selectors
-// that keep them (cosine, greedy, optimal's E objective, the greedy error budget), brute force
-// for the optimum among the key sets that hold them, the refusals, and the CLI.
+// that keep them (cosine, greedy, optimal's E and position objectives, the greedy and the exact
+// error budget), brute force for the optimum among the key sets that hold them, the refusals,
+// and the CLI.
 
 #include <gtest/gtest.h>
 
@@ -13,10 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "../src/select/exact_budget.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/metrics.h"
 #include "keypose/pipeline.h"
+#include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
@@ -46,6 +49,33 @@ bool holds(const std::vector<std::size_t>& keys, const std::vector<std::size_t>&
 
 double paper_E_of(const Motion& m, const std::vector<std::size_t>& keys) {
   return *paper_error(m, *reconstruct(m, keys, {}));
+}
+
+// Every key set of an n-frame motion (first and last frame always keys) that holds the pins.
+std::vector<std::vector<std::size_t>> key_sets_holding(std::size_t n,
+                                                       const std::vector<std::size_t>& pinned) {
+  std::vector<std::vector<std::size_t>> sets;
+  for (std::uint32_t mask = 0; mask < (1u << (n - 2)); ++mask) {
+    std::vector<std::size_t> keys{0};
+    for (std::size_t r = 1; r + 1 < n; ++r)
+      if (mask & (1u << (r - 1))) keys.push_back(r);
+    keys.push_back(n - 1);
+    if (holds(keys, pinned)) sets.push_back(std::move(keys));
+  }
+  return sets;
+}
+
+std::size_t longest_gap(const std::vector<std::size_t>& keys) {
+  std::size_t longest = 0;
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) longest = std::max(longest, keys[k + 1] - keys[k]);
+  return longest;
+}
+
+double param(const KeySelection& s, const std::string& name) {
+  for (const auto& [k, v] : s.params)
+    if (k == name) return v;
+  ADD_FAILURE() << "no param " << name;
+  return -1.0;
 }
 
 TEST(PinnedKeys, CheckPinned) {
@@ -91,6 +121,112 @@ TEST(PinnedKeys, OptimalIsTheBestKeySetHoldingThePins) {
       }
     }
   }
+}
+
+// The position objective: the least summed joint distance among the key sets that hold the pins
+// (and, with max_segment, have no longer segment), against every such key set.
+TEST(PinnedKeys, PositionObjectiveIsTheBestKeySetHoldingThePins) {
+  const std::size_t n = 11;
+  const ReconstructOptions slerp{Interpolation::kSlerp, false};
+  for (std::uint64_t seed : {1u, 2u}) {
+    const Motion m = random_motion(n, seed);
+    for (const ReconstructOptions& r : {ReconstructOptions{}, slerp}) {
+      for (const std::vector<std::size_t>& pinned :
+           {std::vector<std::size_t>{4}, std::vector<std::size_t>{1, 7}}) {
+        const auto sets = key_sets_holding(n, pinned);
+        for (const std::size_t max_segment : {std::size_t{0}, std::size_t{4}}) {
+          for (std::size_t count = pinned_key_floor(n, pinned); count <= 6; ++count) {
+            double brute = std::numeric_limits<double>::infinity();
+            for (const auto& keys : sets) {
+              if (keys.size() != count || (max_segment != 0 && longest_gap(keys) > max_segment)) continue;
+              brute = std::min(brute, *position_objective(m, keys, r));
+            }
+            OptimalPositionOptions o;
+            o.reconstruct = r;
+            o.max_segment = max_segment;
+            o.pinned = pinned;
+            auto sel = select_optimal_position(m, count, o);
+            const std::string where = "seed " + std::to_string(seed) + ", " + std::to_string(count) +
+                                      " keys, max_segment " + std::to_string(max_segment);
+            if (brute == std::numeric_limits<double>::infinity()) {  // no key set fits the bound
+              ASSERT_FALSE(sel) << where;
+              EXPECT_NE(sel.error().message.find("and the pinned frames as keys"), std::string::npos)
+                  << sel.error().message;
+              continue;
+            }
+            ASSERT_TRUE(sel) << where << ": " << sel.error().message;
+            EXPECT_EQ(sel->keys.size(), count) << where;
+            EXPECT_TRUE(holds(sel->keys, pinned)) << where;
+            EXPECT_NEAR(*position_objective(m, sel->keys, r), brute, 1e-9 * (1 + brute)) << where;
+            EXPECT_EQ(param(*sel, "pinned"), static_cast<double>(pinned.size()));
+          }
+        }
+      }
+    }
+  }
+}
+
+// The exact error budget: the fewest keys that hold the pins and meet the bound, the least mean
+// cm among those, against every key set holding the pins.
+TEST(PinnedKeys, ExactBudgetIsTheFewestKeysHoldingThePins) {
+  const std::size_t n = 11;
+  std::size_t more_than_free = 0;  // cases where the pins cost keys
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Motion m = random_motion(n, seed);
+    struct Measured {
+      std::vector<std::size_t> keys;
+      double max_cm;
+      double mean_cm;
+    };
+    std::vector<Measured> all;
+    for (const auto& keys : key_sets_holding(n, {})) {
+      const auto e = *position_error(m, *reconstruct(m, keys, {}), {.unit_cm = 1.0, .angles = false});
+      all.push_back({keys, e.max_cm, e.mean_cm});
+    }
+    std::vector<double> maxima;
+    for (const auto& k : all) maxima.push_back(k.max_cm);
+    std::sort(maxima.begin(), maxima.end());
+    for (const double q : {0.2, 0.5}) {
+      const double bound = maxima[static_cast<std::size_t>(q * static_cast<double>(maxima.size() - 1))];
+      const auto fewest_within = [&](const std::vector<std::size_t>& pinned, double& best_mean) {
+        std::size_t fewest = n + 1;
+        for (const auto& k : all) {
+          if (k.max_cm > bound || !holds(k.keys, pinned)) continue;
+          if (k.keys.size() < fewest || (k.keys.size() == fewest && k.mean_cm < best_mean)) {
+            fewest = k.keys.size();
+            best_mean = k.mean_cm;
+          }
+        }
+        return fewest;
+      };
+      double free_mean = std::numeric_limits<double>::infinity();
+      const std::size_t free_count = fewest_within({}, free_mean);
+      for (const std::vector<std::size_t>& pinned :
+           {std::vector<std::size_t>{5}, std::vector<std::size_t>{2, 3}, std::vector<std::size_t>{1, 6, 8}}) {
+        double best_mean = std::numeric_limits<double>::infinity();
+        const std::size_t fewest = fewest_within(pinned, best_mean);
+        detail::ExactBudgetOptions o;
+        o.max_cm = bound;
+        o.unit_cm = 1.0;
+        o.pinned = pinned;
+        auto sel = detail::select_fewest_keys_within(m, o);
+        ASSERT_TRUE(sel) << sel.error().message;
+        const std::string where = "seed " + std::to_string(seed) + " q " + std::to_string(q);
+        EXPECT_EQ(sel->keys.size(), fewest) << where;
+        EXPECT_TRUE(holds(sel->keys, pinned)) << where;
+        EXPECT_LE(param(*sel, "measured_max_cm"), bound) << where;
+        EXPECT_NEAR(param(*sel, "position_mean_cm"), best_mean, 1e-12 * best_mean) << where;
+        EXPECT_EQ(param(*sel, "pinned"), static_cast<double>(pinned.size()));
+        if (fewest > free_count) ++more_than_free;
+      }
+    }
+  }
+  EXPECT_GE(more_than_free, 6u);  // the pins were not free: the test saw them change the answer
+  // Bad pins are refused.
+  detail::ExactBudgetOptions bad;
+  bad.max_cm = 1.0;
+  bad.pinned = {5, 5};
+  EXPECT_FALSE(detail::select_fewest_keys_within(random_motion(n, 1), bad));
 }
 
 TEST(PinnedKeys, GreedyNeverRemovesAPin) {
@@ -169,8 +305,25 @@ TEST(PinnedKeys, ExtractKeysTakesFileFramesAndRefusesWhatItCannotKeep) {
   ASSERT_TRUE(budgeted) << budgeted.error().message;
   EXPECT_TRUE(holds(budgeted->file_keys(), {61, 151}));
   EXPECT_LE(budgeted->position->max_cm, 3.0 + 1e-9);
+  // The exact budget keeps the pins and the bound, with no more keys than greedy's.
+  o.method = "optimal";
+  auto exact = extract_keys(*loaded, o);
+  ASSERT_TRUE(exact) << exact.error().message;
+  EXPECT_TRUE(holds(exact->file_keys(), {61, 151}));
+  EXPECT_LE(exact->position->max_cm, 3.0 + 1e-9);
+  EXPECT_LE(exact->selection.keys.size(), budgeted->selection.keys.size());
+  // The position objective keeps them too.
+  ExtractOptions position;
+  position.method = "optimal";
+  position.selector.optimal.objective = OptimalControls::Objective::kPosition;
+  position.budget = KeyBudget::keys(10);
+  position.pinned_frames = {61};
+  auto positioned = extract_keys(*loaded, position);
+  ASSERT_TRUE(positioned) << positioned.error().message;
+  EXPECT_TRUE(holds(positioned->file_keys(), {61}));
+  EXPECT_EQ(positioned->selection.keys.size(), 10u);
   // Refusals: a frame outside the analysed ones (frame 0 is the skipped T-pose), the selectors
-  // that cannot keep pins, the position objective, the exact budget, selector.pinned set directly.
+  // that cannot keep pins, selector.pinned set directly.
   ExtractOptions bad;
   bad.pinned_frames = {0};
   auto tpose = extract_keys(*loaded, bad);
@@ -190,20 +343,6 @@ TEST(PinnedKeys, ExtractKeysTakesFileFramesAndRefusesWhatItCannotKeep) {
               std::string::npos)
         << refused.error().message;
   }
-  ExtractOptions position;
-  position.method = "optimal";
-  position.selector.optimal.objective = OptimalControls::Objective::kPosition;
-  position.budget = KeyBudget::keys(10);
-  position.pinned_frames = {61};
-  EXPECT_FALSE(extract_keys(*loaded, position));
-  ExtractOptions exact;
-  exact.method = "optimal";
-  exact.budget = KeyBudget::max_error(3.0);
-  exact.pinned_frames = {61};
-  auto exact_refused = extract_keys(*loaded, exact);
-  ASSERT_FALSE(exact_refused);
-  EXPECT_NE(exact_refused.error().message.find("optimal's exact budget does not take them"),
-            std::string::npos);
   ExtractOptions direct;
   direct.selector.pinned = {60};
   auto direct_refused = extract_keys(*loaded, direct);

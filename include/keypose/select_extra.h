@@ -77,6 +77,9 @@ struct OptimalPositionOptions {
   /// key sets with no longer segment, which is the true optimum only when the bound does not
   /// bind. kInvalidArgument when key_count keys cannot cover the frames with it.
   std::size_t max_segment = 0;
+  /// Rows kept as keys (sorted, unique, check_pinned): the optimum among the key sets that hold
+  /// them, as no segment may span a pinned row.
+  std::vector<std::size_t> pinned;
 };
 
 /// The key_count keys that minimise the joint position error after forward kinematics: the sum
@@ -88,7 +91,8 @@ struct OptimalPositionOptions {
 /// algorithms.md, "optimal"). Worst case O(n^3 * joints) time, O(n * key_count) memory.
 /// params: keys, position_mean_cm (the optimum, cm), upper_bound_cm (the start bound),
 /// posed_frames (frames posed for segment costs), longest_segment (frames), and max_segment when
-/// set. kInvalidArgument as for select_greedy, unit_cm <= 0, or an infeasible max_segment.
+/// set, pinned (the count) when given. kInvalidArgument as for select_greedy, unit_cm <= 0, pins
+/// that fail check_pinned, or a max_segment the key count cannot meet (with the pins).
 Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t key_count,
                                              const OptimalPositionOptions& options = {});
 

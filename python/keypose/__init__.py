@@ -93,6 +93,14 @@ def _names(name: str, value) -> list:
     return list(value)
 
 
+def _frames(name: str, value) -> list:
+    if value is None:
+        return []
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise TypeError(f"{name}: expected a list of int frame numbers, got {type(value).__name__}")
+    return [_int(name, v, 0) for v in value]
+
+
 def _motion(value) -> Motion:
     if not isinstance(value, Motion):
         raise TypeError(f"motion: expected a keypose.Motion, got {type(value).__name__}")
@@ -146,7 +154,7 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             exclude: Optional[Iterable[str]] = None, unwrap: bool = False, unit_cm: Optional[float] = None,
             max_segment: Optional[int] = None, angles: bool = False, max_angle_deg: Optional[float] = None,
             saliency_threshold: Optional[float] = None, swarm_size: Optional[int] = None,
-            iterations: Optional[int] = None) -> Extraction:
+            iterations: Optional[int] = None, pinned: Optional[Iterable[int]] = None) -> Extraction:
     """Key frames of a motion, its reconstruction from them and the error (`keypose extract`).
 
     Args:
@@ -178,6 +186,11 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             times the mean (>= 0; default 1).
         swarm_size: methods "afsa" and "qpso": fish / particles (>= 1; default the method's).
         iterations: methods "afsa" and "qpso": swarm iterations (>= 1; default the method's).
+        pinned: FILE frame numbers kept as keys (`--pin`), each one of the analysed frames, in any
+            order. Kept by "cosine" (a pinned frame becomes a key and the comparison goes on from
+            it), "greedy", and "optimal" (the optimum, or with an error budget the fewest keys,
+            among the key sets that hold them, both objectives); the other methods refuse them
+            (keypose.Error), as does a frame outside the analysed ones.
 
     Returns:
         An Extraction: .keys (FILE frame numbers, int64), .E, .position_mean_cm/_max_cm,
@@ -241,9 +254,10 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
         if objective != "position":
             raise ValueError("max_segment: applies to objective 'position' only")
     angles = _bool("angles", angles)
+    pinned = _frames("pinned", pinned)
     return _keypose.extract(motion, method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
                             keep_tpose, exclude, unit_cm, max_segment or 0, angles, max_angle_deg,
-                            saliency_threshold, swarm_size, iterations)
+                            saliency_threshold, swarm_size, iterations, pinned)
 
 
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = None):

@@ -124,7 +124,8 @@ def extract(motion: Motion, *, method: str = ..., alpha: float = ..., keys: Opti
             objective: str = ..., seed: int = ..., keep_tpose: bool = ..., exclude: Optional[Iterable[str]] = ...,
             unwrap: bool = ..., unit_cm: Optional[float] = ..., max_segment: Optional[int] = ...,
             angles: bool = ..., max_angle_deg: Optional[float] = ..., saliency_threshold: Optional[float] = ...,
-            swarm_size: Optional[int] = ..., iterations: Optional[int] = ...) -> Extraction: ...
+            swarm_size: Optional[int] = ..., iterations: Optional[int] = ...,
+            pinned: Optional[Iterable[int]] = ...) -> Extraction: ...
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = ...) -> npt.NDArray[np.float64]: ...
 def compare(motion: Motion, *, keys: Optional[int] = ..., methods: Optional[Iterable[str]] = ..., alpha: float = ...,
             interp: str = ..., unwrap: bool = ..., seed: int = ..., unit_cm: Optional[float] = ..., keep_tpose: bool = ...,

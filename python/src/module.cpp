@@ -403,6 +403,7 @@ struct ExtractArgs {
   std::optional<double> saliency_threshold;  // SaliencyControls::threshold
   std::optional<std::size_t> swarm_size;     // SwarmControls of afsa or qpso, whichever is the method
   std::optional<std::size_t> iterations;
+  std::vector<std::size_t> pinned;  // file frames kept as keys: ExtractOptions::pinned_frames
 };
 
 // The library options, as the CLI's to_extract_options maps its flags.
@@ -427,6 +428,7 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
   o.reconstruct.unwrap_angles = a.unwrap;
   if (a.unit_cm > 0) o.unit.user_cm_per_unit = a.unit_cm;  // else detected, as the CLI without --unit-cm
   o.measure.angles = a.angles;
+  o.pinned_frames = a.pinned;
   return o;
 }
 
@@ -911,16 +913,18 @@ PYBIND11_MODULE(_keypose, m) {
          bool unwrap, const std::string& objective, std::uint64_t seed, bool keep_tpose,
          const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
          std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
-         std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations) {
-        return extract(motion, ExtractArgs{method, alpha, keys, ratio, max_error_cm, interp, unwrap,
-                                           objective, seed, keep_tpose, exclude, unit_cm, max_segment, angles,
-                                           max_angle_deg, saliency_threshold, swarm_size, iterations});
+         std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
+         const std::vector<std::size_t>& pinned) {
+        return extract(motion,
+                       ExtractArgs{method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
+                                   keep_tpose, exclude, unit_cm, max_segment, angles, max_angle_deg,
+                                   saliency_threshold, swarm_size, iterations, pinned});
       },
       py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"),
       py::arg("max_error_cm"), py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"),
       py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
       py::arg("angles"), py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"),
-      py::arg("iterations"));
+      py::arg("iterations"), py::arg("pinned"));
   m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
   m.def(
       "compare",

@@ -53,10 +53,30 @@ def test_walk_gives_the_paper_row_and_the_cli_json(walk, walk_path, cli):
     ({"method": "afsa", "swarm_size": 6, "iterations": 4, "seed": 3},
      ["--method", "afsa", "--swarm-size", "6", "--iterations", "4", "--seed", "3"]),
     ({"method": "qpso", "swarm_size": 5, "iterations": 3}, ["--method", "qpso", "--swarm-size", "5", "--iterations", "3"]),
+    ({"pinned": [151, 61]}, ["--pin", "151,61"]),
+    ({"method": "optimal", "max_error_cm": 3.0, "pinned": [61]}, ["--method", "optimal", "--max-error", "3", "--pin", "61"]),
+    ({"method": "optimal", "objective": "position", "keys": 8, "pinned": [100]},
+     ["--method", "optimal", "--objective", "position", "--keys", "8", "--pin", "100"]),
 ])
 def test_options_match_the_cli(walk, walk_path, cli, options, flags):
     ex = keypose.extract(walk, **options)
     assert without_timing(ex.to_dict()) == without_timing(cli.json("extract", walk_path, "--json", *flags))
+
+
+def test_pinned_frames_are_keys_or_refused(walk):
+    free = keypose.extract(walk, method="greedy", keys=12)
+    assert 60 not in free.keys.tolist()
+    pinned = keypose.extract(walk, method="greedy", keys=12, pinned=(60,))
+    assert 60 in pinned.keys.tolist() and pinned.key_count == 12
+    assert pinned.to_dict()["params"]["pinned"] == 1
+    with pytest.raises(keypose.Error, match="frame 0 is not one of the analysed frames 1..343"):
+        keypose.extract(walk, pinned=[0])  # the skipped T-pose
+    with pytest.raises(keypose.Error, match="method kmeans cannot keep pinned frames"):
+        keypose.extract(walk, method="kmeans", pinned=[60])
+    with pytest.raises(TypeError, match="pinned"):
+        keypose.extract(walk, pinned="60")
+    with pytest.raises(ValueError, match="pinned: must be at least 0"):
+        keypose.extract(walk, pinned=[-1])
 
 
 def test_selector_controls_change_the_keys(walk):

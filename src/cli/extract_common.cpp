@@ -133,12 +133,6 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
           ErrorCode::kInvalidArgument, "", 0, 0,
           fmt::format("--pin works with --method cosine, greedy or optimal, not --method {}", opts.method));
     }
-    if (opts.objective == "position")
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--pin does not work with --objective position");
-    if (opts.method == "optimal" && (opts.max_error_cm > 0 || opts.max_angle_deg > 0)) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  "--pin with --max-error works with --method greedy or cosine, not optimal's exact budget");
-    }
   }
   ExtractOptions o;
   o.features.exclude_joints = opts.exclude;

@@ -53,16 +53,12 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
                                       const SelectorOptions& options, const ErrorBudget& budget) {
   if (method == "optimal") {  // exact: the fewest keys (src/select/exact_budget.h)
-    if (!options.pinned.empty()) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  "pinned frames with an error budget work with greedy and cosine; optimal's exact "
-                  "budget does not take them");
-    }
     return select_fewest_keys_within(input.motion, {.max_cm = budget.max_cm,
                                                     .max_deg = budget.max_deg,
                                                     .unit_cm = input.unit_cm,
                                                     .reconstruct = input.reconstruct,
-                                                    .threads = 0});
+                                                    .threads = 0,
+                                                    .pinned = options.pinned});
   }
   if (budget.max_deg != 0.0) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,

@@ -55,6 +55,7 @@
 #include "../kinematics/fk_kernels.h"
 #include "../metrics/lane_distance.h"
 #include "../reconstruct/segment_interpolator.h"
+#include "key_path.h"
 #include "keypose/kinematics.h"
 
 namespace keypose::detail {
@@ -121,7 +122,8 @@ class Budget {
         o_(options),
         n_(motion.frames),
         nj_(motion.skeleton.joints.size()),
-        channels_(motion.channels()) {
+        channels_(motion.channels()),
+        pin_after_(pin_after_rows(motion.frames, options.pinned)) {
     // The original poses, kFkLanes frames at a time from frame 0, as position_error poses them.
     const std::size_t block = nj_ * 3 * L;
     orig_pose_.assign(((n_ + L - 1) / L) * block, 0.0);
@@ -203,7 +205,8 @@ class Budget {
   // Phase A of a layer, for a start a: ok[b - a] for a < b < the returned end, whether (a, b)
   // can still be feasible and b was not reached in a layer before a's (reached[b] > layer). The
   // end is the b at which the cut-off interval became empty (no segment from a reaches it or
-  // beyond), or n. The ends the cut-off leaves are screened at one frame each (screen()).
+  // beyond), else one past the next pinned row (n without pins). The ends the cut-off leaves are screened at
+  // one frame each (screen()).
   std::size_t scan_cutoff(std::size_t a, std::size_t layer, const std::vector<std::size_t>& reached,
                           Scratch& s, std::vector<char>& ok) const {
     const auto xa = m_.frame(a);
@@ -213,8 +216,10 @@ class Budget {
     s.witness_joint = rotating_.empty() ? 0 : rotating_.front();
     s.pending_count = 0;
     ok.assign(1, 0);
-    std::size_t end = n_;
-    for (std::size_t b = a + 1; b < n_; ++b) {
+    // No segment from a reaches past the next pinned row (or the last frame).
+    const std::size_t last = pin_after_[a];
+    std::size_t end = last + 1;
+    for (std::size_t b = a + 1; b <= last; ++b) {
       if (b >= a + 2) {
         // Frame b - 1 is now strictly inside every segment (a, b' >= b).
         const auto xi = m_.frame(b - 1);
@@ -528,6 +533,7 @@ class Budget {
   std::vector<LinearChannel> linear_;
   std::vector<std::size_t> hermite_cols_;  // cubic: root position channels
   std::vector<double> hermite_tangent_;    // cubic: their channel_tangent, frame * cols + col
+  std::vector<std::size_t> pin_after_;     // no segment (a, b) spans a pin: b <= pin_after_[a]
   double hermite_eps_ = 0.0;
 };
 
@@ -549,7 +555,7 @@ Result<void> check_options(const Motion& motion, const ExactBudgetOptions& o) {
   if (!(o.unit_cm > 0.0) || !std::isfinite(o.unit_cm)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", o.unit_cm));
   }
-  return {};
+  return check_pinned(motion.frames, o.pinned);
 }
 
 }  // namespace
@@ -686,6 +692,7 @@ Result<KeySelection> select_fewest_keys_within(const Motion& analysed, const Exa
   sel.params.emplace_back("tested_segments", static_cast<double>(tested));
   sel.params.emplace_back("posed_frames", static_cast<double>(posed));
   sel.params.emplace_back("screened_segments", static_cast<double>(screened));
+  if (!options.pinned.empty()) sel.params.emplace_back("pinned", static_cast<double>(options.pinned.size()));
   return sel;
 }
 

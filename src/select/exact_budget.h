@@ -6,6 +6,7 @@
 // (docs/algorithms.md, "optimal --max-error").
 
 #include <cstddef>
+#include <vector>
 
 #include "keypose/error.h"
 #include "keypose/motion.h"
@@ -27,6 +28,9 @@ struct ExactBudgetOptions {
   ReconstructOptions reconstruct;  ///< how the frames between keys are rebuilt (reconstruct())
   /// Worker threads; 0: hardware concurrency, at most 8. The result does not depend on it.
   std::size_t threads = 0;
+  /// Rows kept as keys (sorted, unique, check_pinned): the fewest keys among the key sets that
+  /// hold them, as no segment may span a pinned row.
+  std::vector<std::size_t> pinned;
 };
 
 /// The provably fewest keys (rows of analysed: sorted, first 0, last frames - 1) whose
@@ -35,8 +39,9 @@ struct ExactBudgetOptions {
 /// joint position error (position_mean_cm), ties to the earlier keys. method "optimal"; params:
 /// keys, max_error_cm and/or max_angle_deg (the bounds given), measured_max_cm (and
 /// measured_max_deg with an angle bound) and position_mean_cm of the result, tested_segments and
-/// posed_frames (the work done). kInvalidArgument for fewer than 2 frames, a negative or
-/// non-finite bound, no bound at all, or unit_cm <= 0.
+/// posed_frames (the work done), pinned (the count, when given). kInvalidArgument for fewer than 2
+/// frames, a negative or non-finite bound, no bound at all, unit_cm <= 0, or pins that fail
+/// check_pinned.
 Result<KeySelection> select_fewest_keys_within(const Motion& analysed, const ExactBudgetOptions& options);
 
 }  // namespace keypose::detail

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to src/select: reading the keys back from the table of a key-count dynamic program
-// (optimal.cpp for E, optimal_position.cpp for the centimetre error).
+// (optimal.cpp for E, optimal_position.cpp for the centimetre error), and the pinned rows a
+// segment of those programs (and of the exact budget, exact_budget.cpp) may not span.
 
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +22,30 @@ inline std::vector<std::size_t> backtrack_keys(std::span<const std::uint32_t> fr
     j = from[j * key_count + k];
   }
   return keys;
+}
+
+/// For every row j of rows: the largest pinned row below j, else 0. A segment (i, j) spans no
+/// pinned row iff i >= pin_before[j]; a path of such segments from row 0 to the last row passes
+/// through every pin. pinned: sorted and unique (check_pinned).
+inline std::vector<std::size_t> pin_before_rows(std::size_t rows, std::span<const std::size_t> pinned) {
+  std::vector<std::size_t> pin_before(rows, 0);
+  for (std::size_t j = 1, pin = 0, next = 0; j < rows; ++j) {
+    while (next < pinned.size() && pinned[next] < j) pin = pinned[next++];
+    pin_before[j] = pin;
+  }
+  return pin_before;
+}
+
+/// For every row i of rows: the smallest pinned row above i, else the last row (rows - 1). A
+/// segment (i, j) spans no pinned row iff j <= pin_after[i]. pinned: sorted and unique.
+inline std::vector<std::size_t> pin_after_rows(std::size_t rows, std::span<const std::size_t> pinned) {
+  std::vector<std::size_t> pin_after(rows, rows == 0 ? 0 : rows - 1);
+  std::size_t next = pinned.size();
+  for (std::size_t i = rows; i-- > 0;) {
+    while (next > 0 && pinned[next - 1] > i) --next;
+    pin_after[i] = next < pinned.size() ? pinned[next] : rows - 1;
+  }
+  return pin_after;
 }
 
 }  // namespace keypose::detail

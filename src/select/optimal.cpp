@@ -47,11 +47,7 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
   if (auto ok = check_pinned(n, pinned, key_count); !ok) return std::unexpected(ok.error());
   // A segment (i, j) may not span a pinned row: i >= the last pin before j. Every path then
   // passes through every pin, and the DP is otherwise unchanged (exact among those key sets).
-  std::vector<std::size_t> pin_before(n, 0);  // the largest pinned row < j, else 0
-  for (std::size_t j = 1, pin = 0, next = 0; j < n; ++j) {
-    while (next < pinned.size() && pinned[next] < j) pin = pinned[next++];
-    pin_before[j] = pin;
-  }
+  const std::vector<std::size_t> pin_before = detail::pin_before_rows(n, pinned);
   const detail::LinearSegmentCost cost(motion.values.data(), n, motion.channels());
   const std::size_t nk = key_count;
   constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <thread>
 #include <vector>
 
@@ -166,16 +167,18 @@ std::size_t longest_segment(std::span<const std::size_t> keys) {
   return longest;
 }
 
-// Coordinate descent on the keys: each interior key moves to the frame between its neighbours
-// that minimises its two segments, pass after pass until none moves (at most 8 passes).
+// Coordinate descent on the keys: each interior key that is not pinned moves to the frame between
+// its neighbours that minimises its two segments, pass after pass until none moves (at most 8
+// passes). A pinned row is always one of the keys, so no move can make a segment span it.
 void refine_keys(const PositionSegmentCost& cost, std::vector<std::size_t>& keys, std::size_t cap,
-                 PositionSegmentCost::Scratch& s) {
+                 std::span<const std::size_t> pinned, PositionSegmentCost::Scratch& s) {
   if (keys.size() < 3) return;
   std::vector<double> seg(keys.size() - 1);
   for (std::size_t k = 0; k + 1 < keys.size(); ++k) seg[k] = cost(keys[k], keys[k + 1], kInf, s);
   for (int pass = 0; pass < 8; ++pass) {
     bool moved = false;
     for (std::size_t k = 1; k + 1 < keys.size(); ++k) {
+      if (std::binary_search(pinned.begin(), pinned.end(), keys[k])) continue;  // a pin stays
       const std::size_t p = keys[k - 1];
       const std::size_t q = keys[k + 1];
       double best = seg[k - 1] + seg[k];
@@ -225,12 +228,29 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("unit_cm must be > 0, got {}", options.unit_cm));
   }
+  const std::span<const std::size_t> pinned = options.pinned;
+  if (auto ok = check_pinned(n, pinned, key_count); !ok) return std::unexpected(ok.error());
   const std::size_t nk = key_count;
   const std::size_t cap = options.max_segment == 0 ? n - 1 : std::min(options.max_segment, n - 1);
-  if ((nk - 1) * cap < n - 1) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("{} keys cannot cover {} frames with segments of at most {} frames", nk, n, cap));
+  {
+    // Segments needed with at most cap frames each, every pin a key: per stretch between
+    // consecutive pins (and the ends), ceil(length / cap).
+    std::size_t segments = 0;
+    std::size_t from_row = 0;
+    auto stretch = [&](std::size_t to_row) {
+      segments += (to_row - from_row + cap - 1) / cap;
+      from_row = to_row;
+    };
+    for (const std::size_t p : pinned)
+      if (p != 0) stretch(p);
+    if (from_row != n - 1) stretch(n - 1);
+    if (segments > nk - 1) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("{} keys cannot cover {} frames with segments of at most {} frames{}", nk, n,
+                              cap, pinned.empty() ? "" : " and the pinned frames as keys"));
+    }
   }
+  const std::vector<std::size_t> pin_before = detail::pin_before_rows(n, pinned);
   const PositionSegmentCost cost(motion, options.reconstruct);
   auto main_scratch = cost.make_scratch();
 
@@ -238,10 +258,13 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   double ub = kInf;
   {
     std::vector<std::vector<std::size_t>> candidates;
-    if (auto e = select_optimal(motion, nk)) candidates.push_back(e->keys);
-    if (auto g = select_greedy(motion, nk)) candidates.push_back(g->keys);
-    if (auto u = select_uniform(n, nk)) candidates.push_back(u->keys);
-    // Only key sets the segment bound allows; uniform's (gaps ceil((n-1)/(nk-1)) at most) always is.
+    if (auto e = select_optimal(motion, nk, pinned)) candidates.push_back(e->keys);
+    if (auto g = select_greedy(motion, nk, pinned)) candidates.push_back(g->keys);
+    // Uniform keys (gaps ceil((n-1)/(nk-1)) at most) always meet the segment bound, but hold
+    // no pins; with pins a bound may leave no candidate, and then nothing is pruned.
+    if (pinned.empty()) {
+      if (auto u = select_uniform(n, nk)) candidates.push_back(u->keys);
+    }
     std::vector<std::size_t> start;
     for (const auto& keys : candidates) {
       if (longest_segment(keys) > cap) continue;
@@ -253,8 +276,10 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     }
     // A tighter bound prunes more: move single keys between their neighbours while that lowers
     // the objective (a local search; the bound only has to be feasible, not optimal).
-    refine_keys(cost, start, cap, main_scratch);
-    ub = std::min(ub, objective_of(cost, start, main_scratch));
+    if (!start.empty()) {
+      refine_keys(cost, start, cap, pinned, main_scratch);
+      ub = std::min(ub, objective_of(cost, start, main_scratch));
+    }
   }
   // Enlarged so that rounding can never drop a segment of a solution costing exactly ub.
   const double limit_total = ub + 1e-9 * ub + 1e-300;
@@ -284,7 +309,8 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     std::size_t k_hi = 0;
     k_range(b, k_lo, k_hi);
     if (k_lo > k_hi) return;
-    for (std::size_t a = std::max(k_lo - 1, b - std::min(b, cap)) + worker; a < b; a += threads) {
+    for (std::size_t a = std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]}) + worker; a < b;
+         a += threads) {
       const double p = prefix[a];
       column[a] = p < limit_total ? cost(a, b, limit_total - p, scratch[worker]) : kInf;
     }
@@ -296,7 +322,7 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     if (k_lo > k_hi) return;
     double* bb = &best[b * nk];
     std::uint32_t* fb = &from[b * nk];
-    for (std::size_t a = std::max(k_lo - 1, b - std::min(b, cap)); a < b; ++a) {
+    for (std::size_t a = std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]}); a < b; ++a) {
       const double c = column[a];
       if (c == kInf) continue;
       const double* ba = &best[a * nk];
@@ -349,13 +375,17 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   for (const auto& s : scratch) posed += s.posed;
   const double per_cm = options.unit_cm / (static_cast<double>(n) *
                                            static_cast<double>(std::max<std::size_t>(cost.joints(), 1)));
-  sel.params = {{"keys", static_cast<double>(nk)},
-                {"position_mean_cm", total * per_cm},
-                {"upper_bound_cm", ub * per_cm},
-                {"posed_frames", static_cast<double>(posed)},
-                {"longest_segment", static_cast<double>(longest_segment(sel.keys))}};
+  sel.params = {
+      {"keys", static_cast<double>(nk)},
+      {"position_mean_cm", total * per_cm},
+  };
+  // No start bound when no candidate held the pins within max_segment: nothing was pruned.
+  if (ub < kInf) sel.params.emplace_back("upper_bound_cm", ub * per_cm);
+  sel.params.emplace_back("posed_frames", static_cast<double>(posed));
+  sel.params.emplace_back("longest_segment", static_cast<double>(longest_segment(sel.keys)));
   if (options.max_segment != 0)
     sel.params.emplace_back("max_segment", static_cast<double>(options.max_segment));
+  if (!pinned.empty()) sel.params.emplace_back("pinned", static_cast<double>(pinned.size()));
   return sel;
 }
 

@@ -90,12 +90,8 @@ Result<KeySelection> run_optimal(const SelectorInput& input, std::optional<std::
   auto count = count_or_cosine(input, key_count, options);
   if (!count) return std::unexpected(count.error());
   if (options.optimal.objective == OptimalControls::Objective::kPosition) {
-    if (!options.pinned.empty()) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  "pinned frames work with optimal's E objective; the position objective "
-                  "(optimal.objective = kPosition) does not take them");
-    }
     OptimalPositionOptions o;
+    o.pinned = options.pinned;
     o.reconstruct = input.reconstruct;
     o.unit_cm = input.unit_cm;
     o.max_segment = options.optimal.max_segment;
