@@ -420,6 +420,33 @@ TEST(ExactBudget, SelectMaxErrorUsesItForOptimal) {
   EXPECT_GE(both->keys.size(), exact->keys.size());
 }
 
+// Greedy's budget keeps its bound for every interpolation, as position_error measures the
+// reconstruction from its keys. Cubic used to break it (2.07, 2.18 and 2.48 cm at 2 cm here):
+// each removal was judged on a slice of the motion, whose end tangents differ from the whole
+// motion's.
+TEST(ExactBudgetData, GreedyKeepsTheBoundForEveryInterpolation) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  for (const char* file : {"cmu/02_01.bvh", "cmu/02_03.bvh", "cmu/02_04.bvh"}) {
+    auto loaded = load_motion(dir / file);
+    ASSERT_TRUE(loaded.has_value()) << file;
+    auto ex = extract_keys(loaded->motion);
+    ASSERT_TRUE(ex.has_value()) << file;
+    for (const ReconstructOptions& r : {kLinear, kSlerp, kCubic}) {
+      const SelectorInput input{ex->analysed, ex->features, r, kCmuUnitCm};
+      for (const double cm : {1.0, 2.0, 5.0}) {
+        detail::ErrorBudget budget;
+        budget.max_cm = cm;
+        auto greedy = detail::select_max_error(input, "greedy", SelectorOptions{}, budget);
+        ASSERT_TRUE(greedy.has_value()) << file;
+        auto e = position_error(ex->analysed, reconstruct(ex->analysed, greedy->keys, r).value());
+        ASSERT_TRUE(e.has_value());
+        EXPECT_LE(e->max_cm, cm) << file << " " << name_of(r) << " " << cm << " cm";
+        EXPECT_EQ(param(*greedy, "measured_max_cm"), e->max_cm) << file;
+      }
+    }
+  }
+}
+
 // Every shared CMU BVH file: never more keys than greedy's budget selection for the same bound,
 // and the bound met as position_error measures it (linear interpolation, the CMU unit).
 TEST(ExactBudgetData, NeverMoreKeysThanGreedyOnEveryCmuFile) {

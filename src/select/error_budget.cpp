@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../metrics/max_position_error.h"
+#include "../reconstruct/segment_interpolator.h"
 #include "exact_budget.h"
 #include "greedy_removal.h"
 #include "keypose/reconstruct.h"
@@ -24,18 +25,27 @@ namespace {
 // removal is made while it stays within the bound (the loop is greedy_removal.h, as in
 // select_greedy). A pinned key is never removed: its removal costs infinitely much, like one
 // that breaks the bound.
+//
+// The frames are rebuilt by the SegmentInterpolator of the whole motion, exactly as reconstruct()
+// rebuilds them from the final keys. Rebuilding a slice p..q on its own would differ for cubic:
+// its tangents at p and q come from the neighbouring frames, which a slice cuts off (one-sided
+// differences), and the bound was then broken (2.48 cm at 2 cm, 6.16 cm at 5 cm on CMU 02_04).
 KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& budget,
                               std::span<const std::size_t> pinned) {
   const Motion& motion = input.motion;
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<char> is_pinned(motion.frames, 0);
   for (std::size_t p : pinned) is_pinned[p] = 1;
+  SegmentInterpolator segment(motion, input.reconstruct);
   auto cost = [&](std::size_t p, std::size_t k, std::size_t q) {
     if (is_pinned[k]) return inf;
-    // p < q < motion.frames and the motion was checked (select_max_error): neither can fail.
+    // p < q < motion.frames and the motion was checked (select_max_error): slicing cannot fail.
     const Motion original = *slice_frames(motion, p, q - p + 1);
-    const std::size_t keys[2] = {0, q - p};
-    const Motion rebuilt = *reconstruct(original, keys, input.reconstruct);
+    Motion rebuilt = original;
+    segment.set_segment(p, q);
+    const std::size_t channels = motion.channels();
+    for (std::size_t o = 1; o < q - p; ++o)
+      segment.frame(o, std::span<double>(rebuilt.values.data() + o * channels, channels));
     const double c = max_position_error_cm(original, rebuilt, 1, q - p - 1, input.unit_cm, budget.max_cm);
     return c > budget.max_cm ? inf : c;
   };
