@@ -6,6 +6,7 @@ set(KEYPOSE_BENCH_SOURCES
   gltf_bench.cpp
   pipeline_bench.cpp
   read_bench.cpp
+  tsne_bench.cpp
 )
 foreach(source ${KEYPOSE_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)

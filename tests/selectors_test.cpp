@@ -233,6 +233,27 @@ TEST(Tsne, SeparatesTwoBlobsExactAndBarnesHut) {
   EXPECT_FALSE(tsne_embed(pts, 120, 4, {}).has_value());
 }
 
+// Barnes-Hut shares the rows between threads: the embedding is the same, to the bit, for one
+// thread and for several (600 points; a thread takes at least 256 rows, so 3 asked for run as 2).
+TEST(Tsne, ThreadsDoNotChangeTheBarnesHutEmbedding) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  std::vector<double> pts(600 * 4);
+  for (double& v : pts) v = u(rng);
+  TsneOptions o;
+  o.iterations = 120;
+  o.exaggeration_iterations = 40;
+  o.exact_max_rows = 100;
+  o.threads = 1;
+  auto one = tsne_embed(pts, 600, 4, o);
+  o.threads = 3;
+  auto three = tsne_embed(pts, 600, 4, o);
+  ASSERT_TRUE(one.has_value());
+  ASSERT_TRUE(three.has_value());
+  EXPECT_TRUE(one->barnes_hut);
+  EXPECT_EQ(one->xy, three->xy);
+}
+
 TEST(Selectors, RejectBadBudgets) {
   const Motion m = test::keyed_motion({0, 5, 9}, 3, 1);
   const FeatureMatrix f = all_rotations(m);

@@ -26,6 +26,10 @@ struct TsneOptions {
   std::size_t exact_max_rows = 1000;  ///< up to this many rows: exact O(n^2) gradient; above: Barnes-Hut
   double theta = 0.5;      ///< Barnes-Hut accuracy: a cell counts as one point when width/distance < theta
   std::uint64_t seed = 1;  ///< seeds the random initial layout
+  /// Worker threads for the nearest neighbours and the Barnes-Hut gradient (the exact gradient
+  /// runs on one); 0: hardware concurrency, at most 8. The embedding does not depend on it: every
+  /// row's terms are summed in the same order by whichever thread computes them.
+  std::size_t threads = 0;
 };
 
 /// A 2-D embedding: rows points, xy[2 r] and xy[2 r + 1] for row r (dimensionless).

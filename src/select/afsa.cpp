@@ -48,39 +48,6 @@ double kmeans_objective(const std::vector<double>& x, std::size_t rows, std::siz
   return j;
 }
 
-// k-means++ (Arthur & Vassilvitskii 2007): the first centre a uniform frame, each next one a
-// frame drawn with probability proportional to its squared distance to the nearest centre so far.
-std::vector<double> kmeanspp(const std::vector<double>& x, std::size_t rows, std::size_t dims, std::size_t k,
-                             std::mt19937_64& rng) {
-  std::vector<double> centres(k * dims);
-  std::vector<double> nearest(rows, std::numeric_limits<double>::infinity());
-  auto set_centre = [&](std::size_t c, std::size_t row) {
-    std::copy(&x[row * dims], &x[row * dims] + dims, centres.begin() + static_cast<std::ptrdiff_t>(c * dims));
-    for (std::size_t r = 0; r < rows; ++r)
-      nearest[r] = std::min(nearest[r], squared_distance(&x[r * dims], &centres[c * dims], dims));
-  };
-  set_centre(0, static_cast<std::size_t>(rng() % rows));
-  for (std::size_t c = 1; c < k; ++c) {
-    double total = 0.0;
-    for (double d : nearest) total += d;
-    std::size_t pick = rows - 1;
-    if (total > 0.0) {
-      double target = unit_random(rng) * total;
-      for (std::size_t r = 0; r < rows; ++r) {
-        target -= nearest[r];
-        if (target < 0.0) {
-          pick = r;
-          break;
-        }
-      }
-    } else {
-      pick = static_cast<std::size_t>(rng() % rows);
-    }
-    set_centre(c, pick);
-  }
-  return centres;
-}
-
 // The fish swarm on points x (rows x dims) for k centres. A fish is k centres end to end (D = k
 // dims) and its food is Y = -J; the bulletin board keeps the best fish seen.
 class FishSwarm {
@@ -256,7 +223,7 @@ Result<KeySelection> select_afsa(const FeatureMatrix& features, std::size_t key_
     std::vector<double> y(o.swarm_size);
     FishSwarm swarm(scores, n, pca_dims, k, o, visual, rng);
     for (std::size_t i = 0; i < o.swarm_size; ++i) {
-      fish[i] = kmeanspp(scores, n, pca_dims, k, rng);
+      fish[i] = detail::kmeans_plus_plus(scores.data(), n, pca_dims, k, rng);
       y[i] = swarm.food(fish[i]);
     }
     j_start = -*std::max_element(y.begin(), y.end());

@@ -20,10 +20,6 @@ using detail::lloyd;
 using detail::LloydClusters;
 using detail::squared_distance;
 
-// Uniform in [0, 1) from the generator's bits (the same on every standard library, unlike
-// std::uniform_real_distribution).
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
 }  // namespace
 
 Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOptions& options) {
@@ -35,34 +31,8 @@ Result<KeySelection> select_kmeans(const FeatureMatrix& features, const KmeansOp
   const double* x = features.values.data();
   std::mt19937_64 rng(options.seed);
 
-  // k-means++ seeding: the first centre uniformly, each next one with probability proportional
-  // to the squared distance to the nearest centre chosen so far.
-  std::vector<double> centres(k * dims);
-  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
-  auto set_centre = [&](std::size_t c, std::size_t row) {
-    std::copy(x + row * dims, x + (row + 1) * dims, centres.begin() + static_cast<std::ptrdiff_t>(c * dims));
-    for (std::size_t r = 0; r < n; ++r)
-      nearest[r] = std::min(nearest[r], squared_distance(x + r * dims, &centres[c * dims], dims));
-  };
-  set_centre(0, static_cast<std::size_t>(rng() % n));
-  for (std::size_t c = 1; c < k; ++c) {
-    double total = 0.0;
-    for (double d : nearest) total += d;
-    std::size_t pick = n - 1;
-    if (total > 0.0) {
-      double target = unit(rng) * total;
-      for (std::size_t r = 0; r < n; ++r) {
-        target -= nearest[r];
-        if (target < 0.0) {
-          pick = r;
-          break;
-        }
-      }
-    } else {
-      pick = static_cast<std::size_t>(rng() % n);  // every frame equals a centre already
-    }
-    set_centre(c, pick);
-  }
+  // k-means++ seeding (lloyd.h).
+  std::vector<double> centres = detail::kmeans_plus_plus(x, n, dims, k, rng);
 
   // Lloyd iterations (lloyd.h): every cluster keeps a frame, so every cluster has a first frame.
   const LloydClusters clusters = lloyd(x, n, dims, k, options.max_iterations, centres);

@@ -1,4 +1,5 @@
-// Lloyd's k-means iterations (src/select/lloyd.h), for the kmeans and afsa selectors.
+// k-means++ seeding and Lloyd's k-means iterations (src/select/lloyd.h), for the kmeans and afsa
+// selectors.
 
 #include "lloyd.h"
 
@@ -7,8 +8,40 @@
 #include <utility>
 
 #include "distance.h"
+#include "unit_random.h"
 
 namespace keypose::detail {
+
+std::vector<double> kmeans_plus_plus(const double* x, std::size_t rows, std::size_t dims, std::size_t k,
+                                     std::mt19937_64& rng) {
+  std::vector<double> centres(k * dims);
+  std::vector<double> nearest(rows, std::numeric_limits<double>::infinity());
+  auto set_centre = [&](std::size_t c, std::size_t row) {
+    std::copy(x + row * dims, x + (row + 1) * dims, centres.begin() + static_cast<std::ptrdiff_t>(c * dims));
+    for (std::size_t r = 0; r < rows; ++r)
+      nearest[r] = std::min(nearest[r], squared_distance(x + r * dims, &centres[c * dims], dims));
+  };
+  set_centre(0, static_cast<std::size_t>(rng() % rows));
+  for (std::size_t c = 1; c < k; ++c) {
+    double total = 0.0;
+    for (double d : nearest) total += d;
+    std::size_t pick = rows - 1;
+    if (total > 0.0) {
+      double target = unit_random(rng) * total;
+      for (std::size_t r = 0; r < rows; ++r) {
+        target -= nearest[r];
+        if (target < 0.0) {
+          pick = r;
+          break;
+        }
+      }
+    } else {
+      pick = static_cast<std::size_t>(rng() % rows);  // every row equals a centre already
+    }
+    set_centre(c, pick);
+  }
+  return centres;
+}
 
 LloydClusters lloyd(const double* x, std::size_t rows, std::size_t dims, std::size_t k,
                     std::size_t max_iterations, std::vector<double>& centres) {

@@ -1,12 +1,21 @@
 #pragma once
-// Internal to src/select: Lloyd's k-means iterations, shared by kmeans.cpp (from its k-means++
-// centres) and afsa.cpp (from the fish swarm's best centres), so that both refine clusters by
-// one rule, empty clusters included.
+// Internal to src/select: k-means++ seeding and Lloyd's k-means iterations, shared by kmeans.cpp
+// (Lloyd from the k-means++ centres) and afsa.cpp (k-means++ fish, Lloyd from the swarm's best
+// centres), so that both seed and refine clusters by one rule, empty clusters included.
 
 #include <cstddef>
+#include <random>
 #include <vector>
 
 namespace keypose::detail {
+
+/// k-means++ (Arthur & Vassilvitskii 2007) on the points x (rows x dims, row-major): k centres
+/// (k x dims), the first a uniform row, each next one a row drawn with probability proportional to
+/// its squared distance to the nearest centre so far (a uniform row when every row equals a centre
+/// already). Draws from rng with unit_random, so a seed gives the same centres on every standard
+/// library. Needs rows >= 1 and k >= 1.
+std::vector<double> kmeans_plus_plus(const double* x, std::size_t rows, std::size_t dims, std::size_t k,
+                                     std::mt19937_64& rng);
 
 /// The clusters Lloyd's iterations end with.
 struct LloydClusters {

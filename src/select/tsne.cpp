@@ -12,15 +12,23 @@
 // Optimiser as in the reference implementation (learning rate by scikit-learn's "auto" rule
 // unless given): momentum 0.5 then 0.8, per-coordinate gains
 // (+0.2 when the gradient changes sign, x0.8 otherwise, at least 0.01), early exaggeration.
+// Barnes-Hut runs share the rows between threads (the nearest neighbours, the repulsion and the
+// attraction of each row); each row's sums keep their order, so the threads change no bit.
 
 #include "keypose/tsne.h"
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <atomic>
+#include <barrier>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "distance.h"
 #include "keypose/select_extra.h"
@@ -163,6 +171,63 @@ struct QuadTree {
   }
 };
 
+// Worker threads that share out the rows of a job in chunks; the calling thread is worker 0.
+// Each job is a function of one row (and the worker, for scratch), so any split of the rows gives
+// the same result as one thread when the rows write disjoint outputs.
+class RowPool {
+ public:
+  explicit RowPool(std::size_t threads) : sync_(static_cast<std::ptrdiff_t>(threads)) {
+    for (std::size_t t = 1; t < threads; ++t) workers_.emplace_back([this, t] { serve(t); });
+  }
+  RowPool(const RowPool&) = delete;
+  RowPool& operator=(const RowPool&) = delete;
+  ~RowPool() {
+    if (workers_.empty()) return;
+    stop_ = true;
+    sync_.arrive_and_wait();  // the workers leave serve()
+    for (auto& w : workers_) w.join();
+  }
+
+  /// job(row, worker) for every row in [0, rows), back when all are done.
+  void run(std::size_t rows, const std::function<void(std::size_t, std::size_t)>& job) {
+    if (workers_.empty()) {
+      for (std::size_t r = 0; r < rows; ++r) job(r, 0);
+      return;
+    }
+    job_ = &job;
+    rows_ = rows;
+    next_ = 0;
+    sync_.arrive_and_wait();  // start
+    work(0);
+    sync_.arrive_and_wait();  // done
+  }
+
+ private:
+  static constexpr std::size_t kChunk = 32;  // rows per grab: cheap rows, uneven costs
+
+  void serve(std::size_t worker) {
+    for (;;) {
+      sync_.arrive_and_wait();
+      if (stop_) return;
+      work(worker);
+      sync_.arrive_and_wait();
+    }
+  }
+  void work(std::size_t worker) {
+    for (std::size_t r0 = next_.fetch_add(kChunk); r0 < rows_; r0 = next_.fetch_add(kChunk)) {
+      const std::size_t r1 = std::min(r0 + kChunk, rows_);
+      for (std::size_t r = r0; r < r1; ++r) (*job_)(r, worker);
+    }
+  }
+
+  std::barrier<> sync_;
+  std::vector<std::thread> workers_;
+  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;  // set before the start barrier
+  std::size_t rows_ = 0;
+  std::atomic<std::size_t> next_{0};
+  bool stop_ = false;
+};
+
 }  // namespace
 
 Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, std::size_t dims,
@@ -175,6 +240,11 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
     return fail(
         ErrorCode::kInvalidArgument, "", 0, 0,
         fmt::format("t-SNE: points holds {} values, not rows x dims = {} x {}", points.size(), n, dims));
+  }
+  if (n > std::numeric_limits<std::uint32_t>::max()) {  // pair indices are stored in 32 bits
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("t-SNE takes at most {} points, got {}", std::numeric_limits<std::uint32_t>::max(), n));
   }
   if (!(options.perplexity > 0.0) || !(options.theta >= 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "t-SNE: perplexity must be > 0 and theta >= 0");
@@ -190,11 +260,21 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
       out.barnes_hut ? std::min(n - 1, static_cast<std::size_t>(3.0 * out.perplexity)) : n - 1;
   std::vector<std::size_t> nbr(n * k);
   std::vector<double> cond(n * k);
+  std::size_t threads =
+      options.threads != 0 ? options.threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
+  // Only Barnes-Hut runs are long enough to share; a thread has at least 256 rows.
+  threads = out.barnes_hut ? std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 256, 1)) : 1;
+  RowPool pool(threads);
   {
-    std::vector<double> dist(n);
-    std::vector<std::size_t> order(n);
-    std::vector<double> drow(k);
-    for (std::size_t i = 0; i < n; ++i) {
+    struct Scratch {
+      std::vector<double> dist;
+      std::vector<std::size_t> order;
+      std::vector<double> drow;
+    };
+    std::vector<Scratch> scratch(
+        threads, Scratch{std::vector<double>(n), std::vector<std::size_t>(n), std::vector<double>(k)});
+    pool.run(n, [&](std::size_t i, std::size_t worker) {
+      auto& [dist, order, drow] = scratch[worker];
       for (std::size_t j = 0; j < n; ++j)
         dist[j] = j == i ? std::numeric_limits<double>::infinity()
                          : detail::squared_distance(x + i * dims, x + j * dims, dims);
@@ -213,7 +293,7 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
         drow[m] = dist[order[m]];
       }
       calibrate_row(drow, out.perplexity, std::span<double>(&cond[i * k], k));
-    }
+    });
   }
   // P_ij = (p_{j|i} + p_{i|j}) / 2n, as a list of (i, j, p) with each unordered pair once per
   // direction it appears in; for the exact case a dense matrix is simpler and as fast.
@@ -247,6 +327,19 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
     std::sort(pairs.begin(), pairs.end(),
               [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   }
+  // The pairs of row i are m = row_begin[i] .. row_begin[i + 1] - 1 (sorted by i), stored as the
+  // other point pair_j[m] and pair_p[m]: 12 bytes a pair instead of 24, as the attraction pass
+  // streams them all every iteration.
+  std::vector<std::size_t> row_begin(n + 1, pairs.size());
+  for (std::size_t m = pairs.size(); m-- > 0;) row_begin[pairs[m].i] = m;
+  for (std::size_t i = n; i-- > 0;) row_begin[i] = std::min(row_begin[i], row_begin[i + 1]);
+  std::vector<std::uint32_t> pair_j(pairs.size());
+  std::vector<double> pair_p(pairs.size());
+  for (std::size_t m = 0; m < pairs.size(); ++m) {
+    pair_j[m] = static_cast<std::uint32_t>(pairs[m].j);
+    pair_p[m] = pairs[m].p;
+  }
+  pairs = {};
 
   // Initial layout: N(0, 1e-4) from the seed (Box-Muller, portable).
   std::mt19937_64 rng(options.seed);
@@ -266,6 +359,8 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
   std::vector<double> qz;  // exact: (1 + d^2)^-1 per pair
   if (!out.barnes_hut) qz.resize(n * n);
   QuadTree tree;
+  std::vector<double> rep(out.barnes_hut ? 2 * n : 0);  // Barnes-Hut: repulsion per row
+  std::vector<double> zrow(out.barnes_hut ? n : 0);     // ... and its share of Z
 
   for (std::size_t it = 0; it < options.iterations; ++it) {
     const double exaggeration = it < options.exaggeration_iterations ? options.early_exaggeration : 1.0;
@@ -297,22 +392,31 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
       }
     } else {
       tree.build(y.data(), n);
-      std::vector<double> rep(2 * n);
-      double z = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
+      // Per row, in parallel: the repulsion from the tree, then the attraction over the row's
+      // pairs, each summed in the row's own order (the same sums for any thread count). Two
+      // passes, not one: streaming the pairs between tree walks pushes the tree out of the cache.
+      pool.run(n, [&](std::size_t i, std::size_t) {
         double fx = 0.0, fy = 0.0, zi = 0.0;
         tree.repulse(0, y[2 * i], y[2 * i + 1], options.theta, fx, fy, zi);
         rep[2 * i] = fx;
         rep[2 * i + 1] = fy;
-        z += zi - 1.0;  // the point itself (q = 1, no force) is not a pair
-      }
-      for (const Pair& pr : pairs) {
-        const double dx = y[2 * pr.i] - y[2 * pr.j];
-        const double dy = y[2 * pr.i + 1] - y[2 * pr.j + 1];
-        const double q = 1.0 / (1.0 + dx * dx + dy * dy);
-        grad[2 * pr.i] += exaggeration * pr.p * q * dx;
-        grad[2 * pr.i + 1] += exaggeration * pr.p * q * dy;
-      }
+        zrow[i] = zi;
+      });
+      pool.run(n, [&](std::size_t i, std::size_t) {
+        double gx = 0.0, gy = 0.0;
+        for (std::size_t m = row_begin[i]; m < row_begin[i + 1]; ++m) {
+          const std::size_t j = pair_j[m];
+          const double dx = y[2 * i] - y[2 * j];
+          const double dy = y[2 * i + 1] - y[2 * j + 1];
+          const double q = 1.0 / (1.0 + dx * dx + dy * dy);
+          gx += exaggeration * pair_p[m] * q * dx;
+          gy += exaggeration * pair_p[m] * q * dy;
+        }
+        grad[2 * i] = gx;
+        grad[2 * i + 1] = gy;
+      });
+      double z = 0.0;
+      for (std::size_t i = 0; i < n; ++i) z += zrow[i] - 1.0;  // the point itself (q = 1) is not a pair
       for (std::size_t i = 0; i < 2 * n; ++i) grad[i] = 4.0 * (grad[i] - rep[i] / z);
     }
     for (std::size_t i = 0; i < 2 * n; ++i) {
