@@ -49,4 +49,13 @@ if(KEYPOSE_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/scripts/slurm-batch.sh ${CMAKE_CURRENT_BINARY_DIR}/slurm-test)
   set_tests_properties(slurm_batch PROPERTIES ENVIRONMENT "${KEYPOSE_PY_TEST_ENV}" TIMEOUT 300
                        SKIP_REGULAR_EXPRESSION "SKIP:" RUN_SERIAL TRUE)
+  # The reports keypose.write_report writes, opened in Debian chromium and held to the checks of
+  # the CLI's reports (scripts/browser_test.sh --python); skips like browser_report.
+  add_test(NAME browser_report_python
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh --python ${CMAKE_CURRENT_BINARY_DIR}
+                   $<TARGET_FILE:keypose_app> ${PROJECT_SOURCE_DIR}/../shared/data/cmu/02_01.bvh
+                   ${CMAKE_CURRENT_BINARY_DIR}/browser_report_python)
+  set_tests_properties(browser_report_python PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP:"
+                       PASS_REGULAR_EXPRESSION "browser test: all checks passed"
+                       RESOURCE_LOCK keypose_browser_node_modules)
 endif()

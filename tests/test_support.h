@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "cli.h"
 #include "keypose/motion.h"
 
@@ -99,11 +101,41 @@ inline CliRun run_cli(std::vector<std::string> args) {
   return r;
 }
 
-/// A fresh scratch folder under the test's temporary directory.
+/// A fresh scratch folder under the temporary directory, named after the test program's process
+/// (keypose_test_ID_NAME) so that two checkouts running the same tests at once do not share one.
+/// ID is the process id of the first test process, handed to the processes it starts through
+/// KEYPOSE_TEST_SCRATCH_ID: a "threadsafe" death test runs the test again in a new process, which
+/// must find the same folders. The process that chose the ID removes the folders it made when it
+/// exits, unless KEYPOSE_KEEP_TEST_FILES is set (to look at what a failing test wrote).
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("keypose_test_" + name);
+  struct Made {
+    std::string id;
+    bool owner = false;  // this process chose the id (and so cleans up)
+    pid_t pid = ::getpid();
+    std::vector<std::filesystem::path> dirs;
+    Made() {
+      const char* inherited = std::getenv("KEYPOSE_TEST_SCRATCH_ID");
+      if (inherited != nullptr && *inherited != '\0') {
+        id = inherited;
+      } else {
+        id = std::to_string(static_cast<long>(pid));
+        owner = ::setenv("KEYPOSE_TEST_SCRATCH_ID", id.c_str(), 1) == 0;
+      }
+    }
+    Made(const Made&) = delete;
+    Made& operator=(const Made&) = delete;
+    ~Made() {
+      // A forked child (a "fast" death test) shares this object: only the owner itself cleans.
+      if (!owner || ::getpid() != pid || std::getenv("KEYPOSE_KEEP_TEST_FILES") != nullptr) return;
+      std::error_code ec;
+      for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+    }
+  };
+  static Made made;
+  auto dir = std::filesystem::temp_directory_path() / ("keypose_test_" + made.id + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  made.dirs.push_back(dir);
   return dir;
 }
 

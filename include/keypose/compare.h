@@ -47,7 +47,7 @@ struct CompareRow {
   PositionError position;            ///< with angles; frames are analysed rows
   std::size_t worst_file_frame = 0;  ///< position.worst.frame as a file frame
   double select_ms = 0;
-  double time_ms = 0;  ///< the whole extraction of the row
+  double time_ms = 0;  ///< the whole extraction of the row (its Extraction::timing.total_ms)
 };
 
 struct Comparison {

@@ -723,6 +723,14 @@ bool reuse_freed_memory() {
 #endif
 }
 
+// A read-only Extraction property: one number of the JSON's "error" object (the four position
+// error summaries share it), NaN when that object has no such field.
+auto error_field(const char* key) {
+  return [key](const PyExtraction& e) {
+    return e.json["error"].value(key, std::numeric_limits<double>::quiet_NaN());
+  };
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_keypose, m) {
@@ -853,26 +861,10 @@ PYBIND11_MODULE(_keypose, m) {
       .def_property_readonly(
           "compression_ratio_pct",
           [](const PyExtraction& e) { return e.json["compression_ratio_pct"].get<double>(); })
-      .def_property_readonly("position_mean_cm",
-                             [](const PyExtraction& e) {
-                               return e.json["error"].value("position_mean_cm",
-                                                            std::numeric_limits<double>::quiet_NaN());
-                             })
-      .def_property_readonly("position_max_cm",
-                             [](const PyExtraction& e) {
-                               return e.json["error"].value("position_max_cm",
-                                                            std::numeric_limits<double>::quiet_NaN());
-                             })
-      .def_property_readonly("position_rms_cm",
-                             [](const PyExtraction& e) {
-                               return e.json["error"].value("position_rms_cm",
-                                                            std::numeric_limits<double>::quiet_NaN());
-                             })
-      .def_property_readonly("position_p95_cm",
-                             [](const PyExtraction& e) {
-                               return e.json["error"].value("position_p95_cm",
-                                                            std::numeric_limits<double>::quiet_NaN());
-                             })
+      .def_property_readonly("position_mean_cm", error_field("position_mean_cm"))
+      .def_property_readonly("position_max_cm", error_field("position_max_cm"))
+      .def_property_readonly("position_rms_cm", error_field("position_rms_cm"))
+      .def_property_readonly("position_p95_cm", error_field("position_p95_cm"))
       .def_property_readonly(
           "joint_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_mean_cm); },
           "Per joint (skeleton order): mean position error over the analysed frames, cm.")

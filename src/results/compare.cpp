@@ -3,7 +3,6 @@
 #include "keypose/compare.h"
 
 #include <fmt/format.h>
-#include <chrono>
 #include <functional>
 
 #include "keypose/selectors.h"
@@ -42,26 +41,20 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
   // Without a key count, the paper's own run at alpha sets the budget, and it is the cosine row
   // as well: a bisection to the same count could land on another alpha and other keys.
   std::optional<Extraction> cosine_at_alpha;
-  double cosine_at_alpha_ms = 0;
   if (options.keys) {
     c.keys = *options.keys;
   } else {
-    const auto start = std::chrono::steady_clock::now();
     ExtractOptions o = base;
     o.method = "cosine";
     o.budget = KeyBudget::none();
     auto ex = extract_keys(motion, o);
     if (!ex) return std::unexpected(ex.error());
-    cosine_at_alpha_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     c.keys = ex->selection.keys.size();
     cosine_at_alpha = std::move(*ex);
   }
   for (std::size_t i = 0; i < methods.size(); ++i) {
     const std::string& m = methods[i];
     if (options.before_row) options.before_row(i, methods.size(), m);
-    const auto start = std::chrono::steady_clock::now();
-    double time_ms = cosine_at_alpha_ms;
     auto ex = [&]() -> Result<Extraction> {
       if (m == "cosine" && cosine_at_alpha) {
         Extraction done = std::move(*cosine_at_alpha);
@@ -71,9 +64,7 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
       ExtractOptions o = base;
       o.method = m;
       o.budget = (m == "cosine" && !options.keys) ? KeyBudget::none() : KeyBudget::keys(c.keys);
-      auto run = extract_keys(motion, o);
-      time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      return run;
+      return extract_keys(motion, o);
     }();
     if (!ex) return std::unexpected(ex.error());
     if (c.rows.empty()) {
@@ -89,7 +80,7 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
     row.position = std::move(*ex->position);
     row.worst_file_frame = ex->file_frame(row.position.worst.frame);
     row.select_ms = ex->timing.select_ms;
-    row.time_ms = time_ms;
+    row.time_ms = ex->timing.total_ms;  // the whole extract_keys call, as the reused cosine run's
     row.selection = std::move(ex->selection);
     c.rows.push_back(std::move(row));
   }
