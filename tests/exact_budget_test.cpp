@@ -24,6 +24,7 @@
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "keypose/selectors.h"
+#include "selection_params.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -126,16 +127,8 @@ BruteForce brute_force(const std::vector<KeySetError>& sets, const ExactBudgetOp
   return bf;
 }
 
-double param(const KeySelection& s, const std::string& name) {
-  for (const auto& [k, v] : s.params)
-    if (k == name) return v;
-  ADD_FAILURE() << "no param " << name;
-  return -1.0;
-}
-
-bool has_param(const KeySelection& s, const std::string& name) {
-  return std::any_of(s.params.begin(), s.params.end(), [&](const auto& p) { return p.first == name; });
-}
+using test::has_param;
+using test::param;
 
 // The q-quantile (0..1) of the worst error over the frames of every segment (a, a + len) rebuilt
 // alone: a bound at which some segments of that length pass and others do not.

@@ -19,6 +19,7 @@
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
+#include "selection_params.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -71,12 +72,7 @@ double brute_force_best_cm(const Motion& m, std::size_t count, const Reconstruct
   return best;
 }
 
-double param(const KeySelection& s, const std::string& name) {
-  for (const auto& [k, v] : s.params)
-    if (k == name) return v;
-  ADD_FAILURE() << "no param " << name;
-  return -1.0;
-}
+using test::param;
 
 const ReconstructOptions kLinear{};
 const ReconstructOptions kUnwrap{Interpolation::kLinear, true};

@@ -24,6 +24,7 @@
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
+#include "selection_params.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -71,12 +72,7 @@ std::size_t longest_gap(const std::vector<std::size_t>& keys) {
   return longest;
 }
 
-double param(const KeySelection& s, const std::string& name) {
-  for (const auto& [k, v] : s.params)
-    if (k == name) return v;
-  ADD_FAILURE() << "no param " << name;
-  return -1.0;
-}
+using test::param;
 
 TEST(PinnedKeys, CheckPinned) {
   EXPECT_TRUE(check_pinned(10, std::vector<std::size_t>{2, 5}, 4));
