@@ -67,6 +67,7 @@ set(KEYPOSE_CORE_SOURCES
   src/select/lloyd.cpp
   src/select/optimal.cpp
   src/select/optimal_position.cpp
+  src/select/slack_bound.cpp
   src/select/pca.cpp
   src/select/pipeline.cpp
   src/select/qpso.cpp

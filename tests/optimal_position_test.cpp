@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "../src/reconstruct/segment_interpolator.h"
+#include "../src/select/slack_bound.h"
+#include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
@@ -108,6 +111,149 @@ TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
   // The objectives differ on this motion, so the three runs above checked three problems.
   EXPECT_NE(mean_cm(m, {0, 6, 12}, kLinear), mean_cm(m, {0, 6, 12}, kUnwrap));
   EXPECT_NE(mean_cm(m, {0, 6, 12}, kLinear), mean_cm(m, {0, 6, 12}, kSlerp));
+}
+
+// A smooth motion (a slow sine per channel, random amplitudes and phases) on a chain of 4 joints;
+// with child_positions the second joint carries position channels too (its bone then varies
+// around the OFFSET), the case where the slack bound must bound a bone by its largest values.
+Motion smooth_motion(std::size_t frames, std::uint64_t seed, bool child_positions) {
+  Motion m = test::chain_skeleton(4);
+  if (child_positions) {
+    using C = ChannelType;
+    Joint& j1 = m.skeleton.joints[2];
+    j1.channels.insert(j1.channels.begin(), {C::kXposition, C::kYposition, C::kZposition});
+    for (std::size_t j = 3; j < m.skeleton.joints.size(); ++j) m.skeleton.joints[j].first_channel += 3;
+  }
+  const std::size_t c = m.skeleton.channel_count();
+  m.frames = frames;
+  m.values.assign(frames * c, 0.0);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> amplitude(5.0, 60.0);
+  std::uniform_real_distribution<double> phase(0.0, 6.28);
+  std::vector<double> amp(c);
+  std::vector<double> ph(c);
+  for (std::size_t d = 0; d < c; ++d) {
+    amp[d] = amplitude(rng);
+    ph[d] = phase(rng);
+  }
+  const std::size_t j1_first = m.skeleton.joints[2].first_channel;
+  for (std::size_t f = 0; f < frames; ++f) {
+    for (std::size_t d = 0; d < c; ++d) {
+      double v = amp[d] * std::sin(0.15 * static_cast<double>(f) + ph[d]);
+      if (d < 3) v /= 10.0;                                                      // root position
+      if (child_positions && d >= j1_first && d < j1_first + 3) v = (d == j1_first + 1 ? 10.0 : 0.0) + v / 20.0;
+      m.values[f * c + d] = v;
+    }
+  }
+  return m;
+}
+
+// Summed distance of the joints (End Sites left out) of two frames after forward kinematics.
+double frame_cost(const Motion& m, std::span<const double> frame, std::span<const double> original) {
+  const Pose p = forward_kinematics(m.skeleton, frame).value();
+  const Pose q = forward_kinematics(m.skeleton, original).value();
+  double sum = 0.0;
+  for (std::size_t j = 0; j < p.joints.size(); ++j) {
+    const double dx = p.joints[j].x - q.joints[j].x;
+    const double dy = p.joints[j].y - q.joints[j].y;
+    const double dz = p.joints[j].z - q.joints[j].z;
+    sum += std::sqrt(dx * dx + dy * dy + dz * dz);
+  }
+  return sum;
+}
+
+// The bound itself (src/select/slack_bound.h), on every triple of frames a < r < b of smooth and
+// rough motions, with and without position channels on a child joint, linear and unwrapped: every
+// frame's cost in segment (a, b) is at least the bound from its cost in (a, r). Most bounds of
+// nearby segments are positive, so the check is not met by bounds of zero.
+TEST(OptimalPosition, SlackBoundHoldsForEveryFrame) {
+  const std::size_t n = 24;
+  std::size_t frames = 0;
+  std::size_t positive = 0;
+  // Variant 4: one bone turned by an accelerating root rotation, where the bound is nearly tight
+  // from the farther segment to the nearer (every rebuilt angle overshoots the original, the more
+  // the longer the segment, so the costs differ by about the bone length times the angle between
+  // the two rebuilt frames): a rate even 10 % too small fails there.
+  Motion turning = test::chain_skeleton(1);
+  turning.frames = n;
+  turning.values.assign(n * turning.skeleton.channel_count(), 0.0);
+  for (std::size_t f = 0; f < n; ++f) turning.values[f * turning.skeleton.channel_count() + 3] = 0.05 * double(f * f);
+  for (int variant = 0; variant < 5; ++variant) {
+    const Motion m = variant < 3   ? smooth_motion(n, 10 + variant, variant != 0)
+                     : variant == 3 ? random_motion(n, 4, 9)
+                                    : turning;
+    for (const ReconstructOptions& r : {kLinear, kUnwrap}) {
+      const detail::SlackBound slack(m, r);
+      ASSERT_TRUE(slack.applies());
+      detail::SegmentInterpolator near_segment(m, r);
+      detail::SegmentInterpolator far_segment(m, r);
+      std::vector<double> near_slopes(m.channels());
+      std::vector<double> far_slopes(m.channels());
+      std::vector<double> near_frame(m.channels());
+      std::vector<double> far_frame(m.channels());
+      for (std::size_t a = 0; a + 3 < n; ++a) {
+        for (std::size_t e = a + 2; e + 1 < n; ++e) {
+          near_segment.set_segment(a, e);
+          ASSERT_TRUE(near_segment.linear_slopes(near_slopes));
+          for (std::size_t b = e + 1; b < n; ++b) {
+            far_segment.set_segment(a, b);
+            ASSERT_TRUE(far_segment.linear_slopes(far_slopes));
+            const double rate = slack.rate(far_slopes, near_slopes);
+            EXPECT_NEAR(slack.rate(near_slopes, far_slopes), rate, 1e-12 * rate);
+            for (std::size_t o = 1; a + o < e; ++o) {
+              near_segment.frame(o, near_frame);
+              far_segment.frame(o, far_frame);
+              const double near_cost = frame_cost(m, near_frame, m.frame(a + o));
+              const double far_cost = frame_cost(m, far_frame, m.frame(a + o));
+              const double bound = slack.frame_lower_bound(near_cost, o, rate);
+              ASSERT_GE(far_cost, bound) << "variant " << variant << " a " << a << " r " << e << " b " << b
+                                         << " offset " << o;
+              // And the other way round: the rate is symmetric.
+              ASSERT_GE(near_cost, slack.frame_lower_bound(far_cost, o, rate))
+                  << "variant " << variant << " a " << a << " r " << e << " b " << b << " offset " << o;
+              ++frames;
+              if (b == e + 1 && bound > 0.0) ++positive;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(frames, 10000u);
+  EXPECT_GT(positive, 1000u);
+  // Slerp and cubic rebuild channels that are not linear in the offset.
+  EXPECT_FALSE(detail::SlackBound::applies_to(kSlerp));
+  EXPECT_FALSE(detail::SlackBound::applies_to(ReconstructOptions{Interpolation::kCubic, false}));
+}
+
+// Segments dropped without posing them (params.bounded_segments, from the frame costs of an
+// earlier segment with the same start key) leave the optimum as brute force finds it, with and
+// without position channels on a child joint, wrapped or unwrapped.
+TEST(OptimalPosition, SegmentsDroppedUnposedKeepTheOptimum) {
+  const std::size_t n = 18;
+  double bounded = 0;
+  for (const bool child_positions : {false, true}) {
+    for (const std::uint64_t seed : {1u, 2u}) {
+      const Motion m = smooth_motion(n, seed, child_positions);
+      for (const ReconstructOptions& r : {kLinear, kUnwrap}) {
+        for (std::size_t count = 3; count <= 6; ++count) {
+          const double best = brute_force_best_cm(m, count, r);
+          OptimalPositionOptions o;
+          o.reconstruct = r;
+          auto sel = select_optimal_position(m, count, o);
+          ASSERT_TRUE(sel.has_value());
+          EXPECT_NEAR(mean_cm(m, sel->keys, r), best, 1e-9 * best + 1e-12)
+              << "count " << count << " seed " << seed << " child positions " << child_positions;
+          bounded += param(*sel, "bounded_segments");
+        }
+      }
+    }
+  }
+  EXPECT_GT(bounded, 100.0);  // the bound did drop segments, so the runs above tested it
+  // Slerp rebuilds channels that are not linear in the offset: no segment is dropped that way.
+  OptimalPositionOptions slerp;
+  slerp.reconstruct = kSlerp;
+  EXPECT_FALSE(test::has_param(*select_optimal_position(smooth_motion(n, 1, false), 4, slerp), "bounded_segments"));
 }
 
 TEST(OptimalPosition, SegmentBoundGivesTheBestKeySetWithinIt) {

@@ -292,6 +292,20 @@ void detail::SegmentInterpolator::frame(std::size_t offset, std::span<double> ds
   }
 }
 
+bool detail::SegmentInterpolator::linear_slopes(std::span<double> out) const {
+  assert(out.size() == motion_.channels());
+  if (options_.interpolation != Interpolation::kLinear) return false;
+  const auto fa = motion_.frame(a_);
+  const auto fb = motion_.frame(b_);
+  const auto span = static_cast<double>(b_ - a_);
+  for (std::size_t c = 0; c < out.size(); ++c) {
+    double d = fb[c] - fa[c];
+    if (options_.unwrap_angles && is_rotation_[c]) d = wrap180(d);
+    out[c] = d / span;
+  }
+  return true;
+}
+
 void detail::SegmentInterpolator::cubic_frame(double t, std::span<double> dst) const {
   const auto fa = motion_.frame(a_);
   const auto fb = motion_.frame(b_);

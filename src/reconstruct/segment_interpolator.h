@@ -36,6 +36,11 @@ class SegmentInterpolator {
   /// Writes frame a + offset (0 < offset < b - a) of the current segment into out, which holds
   /// motion.channels() values.
   void frame(std::size_t offset, std::span<double> out) const;
+  /// When every channel of the current segment changes linearly with the offset (linear
+  /// interpolation, unwrapped or not; not slerp or cubic), writes each channel's change per frame
+  /// into out (motion.channels() values: frame(o)[c] = x_a[c] + o * out[c], to rounding) and
+  /// returns true; otherwise returns false and leaves out alone.
+  bool linear_slopes(std::span<double> out) const;
 
  private:
   void cubic_frame(double t, std::span<double> out) const;

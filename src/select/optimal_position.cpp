@@ -38,6 +38,7 @@
 #include "../kinematics/fk_kernels.h"
 #include "../reconstruct/segment_interpolator.h"
 #include "key_path.h"
+#include "slack_bound.h"
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
 
@@ -47,6 +48,7 @@ using detail::fk_lanes_scratch_size;
 using detail::forward_kinematics_lanes;
 using detail::kFkLanes;
 using detail::SegmentInterpolator;
+using detail::SlackBound;
 
 namespace {
 
@@ -81,7 +83,17 @@ class PositionSegmentCost {
     std::vector<double> out;  // forward_kinematics_lanes output
     std::vector<double> rotations;
     std::optional<SegmentInterpolator> segment;  // the frames reconstruct() would rebuild
+    std::vector<double> slopes;                  // linear_slopes of a segment
     std::size_t posed = 0;                       // frames posed so far (statistics)
+    std::size_t bounded = 0;                     // segments dropped by the slack bound unposed
+  };
+
+  // Where operator() writes the cost of each frame it poses, in posing order (at most capacity).
+  struct FrameCosts {
+    std::uint32_t* offsets = nullptr;
+    double* costs = nullptr;
+    std::size_t capacity = 0;
+    std::size_t count = 0;
   };
 
   [[nodiscard]] Scratch make_scratch() const {
@@ -91,13 +103,17 @@ class PositionSegmentCost {
     s.out.assign(joints_ * 3 * kFkLanes, 0.0);
     s.rotations.assign(fk_lanes_scratch_size(motion_.skeleton), 0.0);
     s.segment.emplace(motion_, options_);
+    s.slopes.assign(channels_, 0.0);
     return s;
   }
 
   // C(a, b) for a < b, or kInf as soon as a partial sum exceeds limit (then the true cost
   // exceeds it too: every term is >= 0).
-  double operator()(std::size_t a, std::size_t b, double limit, Scratch& s) const {
+  // With record, the cost of every frame posed is written there as well.
+  double operator()(std::size_t a, std::size_t b, double limit, Scratch& s,
+                    FrameCosts* record = nullptr) const {
     const std::size_t len = b - a;
+    if (record != nullptr) record->count = 0;
     if (len < 2) return 0.0;
     s.segment->set_segment(a, b);
     std::size_t top = 1;
@@ -111,22 +127,31 @@ class PositionSegmentCost {
         s.segment->frame(o, std::span<double>(s.frames.data() + lanes * channels_, channels_));
         s.offsets[lanes++] = o;
         if (lanes == kFkLanes) {
-          sum += pose_lanes(a, lanes, s, limit - sum);
+          sum += pose_lanes(a, lanes, s, limit - sum, record);
           lanes = 0;
           if (sum > limit) return kInf;
         }
       }
     }
-    if (lanes > 0) sum += pose_lanes(a, lanes, s, limit - sum);
+    if (lanes > 0) sum += pose_lanes(a, lanes, s, limit - sum, record);
     return sum > limit ? kInf : sum;
   }
 
   [[nodiscard]] std::size_t joints() const noexcept { return joints_; }
+  [[nodiscard]] const ReconstructOptions& reconstruct_options() const noexcept { return options_; }
+
+  // The slopes of segment (a, b) into s.slopes (only for a linear reconstruction, see
+  // SlackBound).
+  void segment_slopes(std::size_t a, std::size_t b, Scratch& s) const {
+    s.segment->set_segment(a, b);
+    [[maybe_unused]] const bool linear = s.segment->linear_slopes(s.slopes);
+    assert(linear);
+  }
 
  private:
   // Poses the first `lanes` lanes together and returns the sum of their costs, in lane order
   // (stopping once it exceeds limit: the caller then drops the segment).
-  double pose_lanes(std::size_t a, std::size_t lanes, Scratch& s, double limit) const {
+  double pose_lanes(std::size_t a, std::size_t lanes, Scratch& s, double limit, FrameCosts* record) const {
     forward_kinematics_lanes(motion_.skeleton, std::span<const double* const>(s.rows.data(), lanes), s.out,
                              s.rotations);
     s.posed += lanes;
@@ -140,6 +165,10 @@ class PositionSegmentCost {
         cost += distance(orig[j], p);
       }
       sum += cost;
+      if (record != nullptr && record->count < record->capacity) {
+        record->offsets[record->count] = static_cast<std::uint32_t>(s.offsets[l]);
+        record->costs[record->count++] = cost;
+      }
       if (sum > limit) break;
     }
     return sum;
@@ -207,6 +236,155 @@ void refine_keys(const PositionSegmentCost& cost, std::vector<std::size_t>& keys
   }
 }
 
+// The shortest path of nk - 1 segments of at most cap frames from row 0 to row n - 1, every
+// segment starting at or after pin_before of its end, dropping the segments no path costing at
+// most limit_total can use (the comment at the top of this file). total is kInf when no path
+// costs at most limit_total.
+struct PathSearch {
+  double total = kInf;
+  std::vector<std::size_t> keys;
+  std::size_t posed = 0;    // frames posed
+  std::size_t bounded = 0;  // segments dropped unposed by the slack bound
+};
+
+PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, std::size_t nk, std::size_t cap,
+                       std::span<const std::size_t> pin_before, double limit_total, std::size_t requested_threads) {
+  const std::size_t n = motion.frames;
+  std::vector<double> best(n * nk, kInf);      // best[j * nk + k]: k + 1 keys, the last at j
+  std::vector<std::uint32_t> from(n * nk, 0);  // the key before j on that path
+  std::vector<double> prefix(n, kInf);         // min over extendable k of best[j * nk + k]
+  best[0] = 0.0;
+  prefix[0] = 0.0;
+  std::vector<double> column(n, kInf);  // C(a, b) of the current column b
+
+  std::size_t threads =
+      requested_threads != 0 ? requested_threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
+  threads = std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 16, 1));  // tiny inputs: no pool
+  std::vector<PositionSegmentCost::Scratch> scratch;
+  for (std::size_t t = 0; t < threads; ++t) scratch.push_back(cost.make_scratch());
+
+  // Column bounds of the DP (as in optimal.cpp): k + 1 keys end at j.
+  auto k_range = [&](std::size_t j, std::size_t& lo, std::size_t& hi) {
+    hi = std::min(nk - 1, j);
+    const std::size_t after = n - 1 - j;
+    lo = (nk - 1 > after) ? nk - 1 - after : 1;
+  };
+
+  // Dropping segments without posing them (SlackBound): per start a, the
+  // frame costs of the last segment (a, r) posed, its slopes, and r (0: none yet). A segment is
+  // posed until its sum exceeds kRecordMargin times the room UB - P(a) it has, not just the room,
+  // so that the recorded costs still exceed the room after the slack of the next segments
+  // (a, r + 1), (a, r + 2), ... is taken off. Exact: a segment is dropped this way only when its
+  // cost exceeds the room, when the plain test would drop it too; the result is the same, only
+  // the work differs.
+  constexpr double kRecordMargin = 3.0;
+  constexpr std::size_t kRecordedFrames = 512;
+  const SlackBound slack(motion, cost.reconstruct_options());
+  const bool bound_segments = slack.applies();
+  const std::size_t channels = motion.channels();
+  const std::size_t recorded = bound_segments ? std::min(cap, kRecordedFrames) : 0;
+  std::vector<std::uint32_t> record_end(bound_segments ? n : 0, 0);
+  std::vector<std::size_t> record_count(bound_segments ? n : 0, 0);
+  std::vector<std::uint32_t> record_offsets(n * recorded);
+  std::vector<double> record_costs(n * recorded);
+  std::vector<double> record_slopes(bound_segments ? n * channels : 0);
+
+  // C(a, b) when some solution within UB may use it, else kInf.
+  auto segment_cost = [&](std::size_t a, std::size_t b, PositionSegmentCost::Scratch& s) {
+    const double p = prefix[a];
+    if (!(p < limit_total)) return kInf;
+    const double room = limit_total - p;
+    if (!bound_segments) return cost(a, b, room, s);
+    const std::span<double> slopes(&record_slopes[a * channels], channels);
+    if (record_end[a] != 0) {
+      cost.segment_slopes(a, b, s);
+      const double rate = slack.rate(s.slopes, slopes);
+      const double drop_above = room * (1.0 + 1e-9);
+      double lower = 0.0;
+      const std::size_t first = a * recorded;
+      for (std::size_t i = first; i < first + record_count[a]; ++i) {
+        lower += slack.frame_lower_bound(record_costs[i], record_offsets[i], rate);
+        if (lower > drop_above) {
+          ++s.bounded;
+          return kInf;
+        }
+      }
+    }
+    PositionSegmentCost::FrameCosts record{&record_offsets[a * recorded], &record_costs[a * recorded], recorded};
+    const double c = cost(a, b, kRecordMargin * room, s, &record);
+    record_count[a] = record.count;
+    record_end[a] = static_cast<std::uint32_t>(b);
+    cost.segment_slopes(a, b, s);
+    std::copy(s.slopes.begin(), s.slopes.end(), slopes.begin());
+    return c > room ? kInf : c;
+  };
+
+  auto costs_of_column = [&](std::size_t b, std::size_t worker) {
+    std::size_t k_lo = 0;
+    std::size_t k_hi = 0;
+    k_range(b, k_lo, k_hi);
+    if (k_lo > k_hi) return;
+    for (std::size_t a = std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]}) + worker; a < b;
+         a += threads)
+      column[a] = segment_cost(a, b, scratch[worker]);
+  };
+  auto update_column = [&](std::size_t b) {
+    std::size_t k_lo = 0;
+    std::size_t k_hi = 0;
+    k_range(b, k_lo, k_hi);
+    if (k_lo > k_hi) return;
+    double* bb = &best[b * nk];
+    std::uint32_t* fb = &from[b * nk];
+    for (std::size_t a = std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]}); a < b; ++a) {
+      const double c = column[a];
+      if (c == kInf) continue;
+      const double* ba = &best[a * nk];
+      const std::size_t kmax = std::min(k_hi, a + 1);
+      for (std::size_t k = k_lo; k <= kmax; ++k) {
+        const double cand = ba[k - 1] + c;
+        if (cand < bb[k]) {
+          bb[k] = cand;
+          fb[k] = static_cast<std::uint32_t>(a);
+        }
+      }
+    }
+    // Only paths that can still take a key after b bound later segments.
+    double p = kInf;
+    for (std::size_t k = 0; k + 1 < nk; ++k) p = std::min(p, bb[k]);
+    prefix[b] = p;
+  };
+
+  if (threads == 1) {
+    for (std::size_t b = 1; b < n; ++b) {
+      costs_of_column(b, 0);
+      update_column(b);
+    }
+  } else {
+    std::barrier sync(static_cast<std::ptrdiff_t>(threads));
+    auto work = [&](std::size_t worker) {
+      for (std::size_t b = 1; b < n; ++b) {
+        costs_of_column(b, worker);
+        sync.arrive_and_wait();
+        if (worker == 0) update_column(b);
+        sync.arrive_and_wait();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+  }
+
+  PathSearch result;
+  result.total = best[(n - 1) * nk + nk - 1];
+  if (result.total < kInf) result.keys = detail::backtrack_keys(from, n, nk);
+  for (const auto& s : scratch) {
+    result.posed += s.posed;
+    result.bounded += s.bounded;
+  }
+  return result;
+}
+
 }  // namespace
 
 Result<double> position_objective(const Motion& motion, std::span<const std::size_t> keys,
@@ -256,6 +434,8 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
 
   // The start bound: the best of a few feasible key sets of exactly nk keys.
   double ub = kInf;
+  // Enlarged so that rounding can never drop a segment of a solution costing exactly ub.
+  auto enlarged = [](double bound) { return bound + 1e-9 * bound + 1e-300; };
   {
     std::vector<std::vector<std::size_t>> candidates;
     if (auto e = select_optimal(motion, nk, pinned)) candidates.push_back(e->keys);
@@ -281,88 +461,11 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
       ub = std::min(ub, objective_of(cost, start, main_scratch));
     }
   }
-  // Enlarged so that rounding can never drop a segment of a solution costing exactly ub.
-  const double limit_total = ub + 1e-9 * ub + 1e-300;
+  const double limit_total = enlarged(ub);
 
-  std::vector<double> best(n * nk, kInf);      // best[j * nk + k]: k + 1 keys, the last at j
-  std::vector<std::uint32_t> from(n * nk, 0);  // the key before j on that path
-  std::vector<double> prefix(n, kInf);         // min over extendable k of best[j * nk + k]
-  best[0] = 0.0;
-  prefix[0] = 0.0;
-  std::vector<double> column(n, kInf);  // C(a, b) of the current column b
+  const PathSearch found = search_keys(motion, cost, nk, cap, pin_before, limit_total, options.threads);
 
-  std::size_t threads =
-      options.threads != 0 ? options.threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
-  threads = std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 16, 1));  // tiny inputs: no pool
-  std::vector<PositionSegmentCost::Scratch> scratch;
-  for (std::size_t t = 0; t < threads; ++t) scratch.push_back(cost.make_scratch());
-
-  // Column bounds of the DP (as in optimal.cpp): k + 1 keys end at j.
-  auto k_range = [&](std::size_t j, std::size_t& lo, std::size_t& hi) {
-    hi = std::min(nk - 1, j);
-    const std::size_t after = n - 1 - j;
-    lo = (nk - 1 > after) ? nk - 1 - after : 1;
-  };
-
-  auto costs_of_column = [&](std::size_t b, std::size_t worker) {
-    std::size_t k_lo = 0;
-    std::size_t k_hi = 0;
-    k_range(b, k_lo, k_hi);
-    if (k_lo > k_hi) return;
-    for (std::size_t a = std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]}) + worker; a < b;
-         a += threads) {
-      const double p = prefix[a];
-      column[a] = p < limit_total ? cost(a, b, limit_total - p, scratch[worker]) : kInf;
-    }
-  };
-  auto update_column = [&](std::size_t b) {
-    std::size_t k_lo = 0;
-    std::size_t k_hi = 0;
-    k_range(b, k_lo, k_hi);
-    if (k_lo > k_hi) return;
-    double* bb = &best[b * nk];
-    std::uint32_t* fb = &from[b * nk];
-    for (std::size_t a = std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]}); a < b; ++a) {
-      const double c = column[a];
-      if (c == kInf) continue;
-      const double* ba = &best[a * nk];
-      const std::size_t kmax = std::min(k_hi, a + 1);
-      for (std::size_t k = k_lo; k <= kmax; ++k) {
-        const double cand = ba[k - 1] + c;
-        if (cand < bb[k]) {
-          bb[k] = cand;
-          fb[k] = static_cast<std::uint32_t>(a);
-        }
-      }
-    }
-    // Only paths that can still take a key after b bound later segments.
-    double p = kInf;
-    for (std::size_t k = 0; k + 1 < nk; ++k) p = std::min(p, bb[k]);
-    prefix[b] = p;
-  };
-
-  if (threads == 1) {
-    for (std::size_t b = 1; b < n; ++b) {
-      costs_of_column(b, 0);
-      update_column(b);
-    }
-  } else {
-    std::barrier sync(static_cast<std::ptrdiff_t>(threads));
-    auto work = [&](std::size_t worker) {
-      for (std::size_t b = 1; b < n; ++b) {
-        costs_of_column(b, worker);
-        sync.arrive_and_wait();
-        if (worker == 0) update_column(b);
-        sync.arrive_and_wait();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& th : pool) th.join();
-  }
-
-  const double total = best[(n - 1) * nk + nk - 1];
+  const double total = found.total;
   if (total == kInf) {
     // Cannot happen: the keys that gave ub survive the pruning. Kept as a loud failure.
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -370,9 +473,8 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   }
   KeySelection sel;
   sel.method = "optimal";
-  sel.keys = detail::backtrack_keys(from, n, nk);
-  std::size_t posed = main_scratch.posed;
-  for (const auto& s : scratch) posed += s.posed;
+  sel.keys = found.keys;
+  const std::size_t posed = main_scratch.posed + found.posed;
   const double per_cm = options.unit_cm / (static_cast<double>(n) *
                                            static_cast<double>(std::max<std::size_t>(cost.joints(), 1)));
   sel.params = {
@@ -382,6 +484,7 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   // No start bound when no candidate held the pins within max_segment: nothing was pruned.
   if (ub < kInf) sel.params.emplace_back("upper_bound_cm", ub * per_cm);
   sel.params.emplace_back("posed_frames", static_cast<double>(posed));
+  if (SlackBound::applies_to(options.reconstruct)) sel.params.emplace_back("bounded_segments", static_cast<double>(found.bounded));
   sel.params.emplace_back("longest_segment", static_cast<double>(longest_segment(sel.keys)));
   if (options.max_segment != 0)
     sel.params.emplace_back("max_segment", static_cast<double>(options.max_segment));
