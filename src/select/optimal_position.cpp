@@ -10,17 +10,22 @@
 //   - UB is the objective of a feasible N-key set (the best of the E-optimal keys, greedy's and
 //     uniform's, then improved by moving single keys between their neighbours), slightly
 //     enlarged against rounding.
-//   - Columns b are processed in order, so when C(a, b) is summed the prefix optimum
-//     P(a) = min_k D[a][k] is final. A solution that uses segment (a, b) costs at least
-//     P(a) + C(a, b); once a partial sum of C(a, b) exceeds UB - P(a), no solution at most UB
-//     uses the segment, and it is dropped (infinite). By induction over the keys of any solution
-//     of cost <= UB, none of its segments is dropped, so the optimum (<= UB) survives.
+//   - Columns b are processed in order, so when C(a, b) is summed the best paths ending at a,
+//     D[a][k], are final. Within a column the starts a go from b - 1 down, so D[b][k] only falls.
+//     Segment (a, b) can matter only if for some k it improves D[b][k] and keeps the path within
+//     UB: C(a, b) < min(D[b][k], UB) - D[a][k - 1]. The largest of these over k is its room; once
+//     a partial sum of C(a, b) exceeds the room, the segment is dropped (infinite): it improves
+//     no path, or only paths above UB. By induction over the keys of any solution of cost <= UB,
+//     the optimum (<= UB) survives, and the tie rule keeps the same keys as a plain DP.
 //   - The frames of a segment are summed coarse to fine (offsets 8, 4, 12, 2, 6, ... of the
 //     segment), so that the large errors in its middle push a hopeless long segment over the
 //     limit after a few poses. The sum is the same set of terms in a fixed order, so a segment's
 //     cost does not depend on when or by which thread it is computed.
-// The segment costs of one column are computed in parallel over the start a (a fixed interleave
-// over the threads); the DP update is serial, so the result does not depend on the threads.
+//   - With linear interpolation most hopeless segments are dropped without posing any frame:
+//     the frame costs of the last segment posed from the same start bound its costs from below
+//     (slack_bound.h).
+// The segment costs of a block of starts are computed in parallel (a fixed interleave over the
+// threads); the DP update is serial, so the result does not depend on the threads.
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -252,9 +257,7 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
   const std::size_t n = motion.frames;
   std::vector<double> best(n * nk, kInf);      // best[j * nk + k]: k + 1 keys, the last at j
   std::vector<std::uint32_t> from(n * nk, 0);  // the key before j on that path
-  std::vector<double> prefix(n, kInf);         // min over extendable k of best[j * nk + k]
   best[0] = 0.0;
-  prefix[0] = 0.0;
   std::vector<double> column(n, kInf);  // C(a, b) of the current column b
 
   std::size_t threads =
@@ -270,13 +273,32 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
     lo = (nk - 1 > after) ? nk - 1 - after : 1;
   };
 
-  // Dropping segments without posing them (SlackBound): per start a, the
-  // frame costs of the last segment (a, r) posed, its slopes, and r (0: none yet). A segment is
-  // posed until its sum exceeds kRecordMargin times the room UB - P(a) it has, not just the room,
-  // so that the recorded costs still exceed the room after the slack of the next segments
-  // (a, r + 1), (a, r + 2), ... is taken off. Exact: a segment is dropped this way only when its
-  // cost exceeds the room, when the plain test would drop it too; the result is the same, only
-  // the work differs.
+  // The room of segment (a, b): the largest cost it may have and still matter. For k + 1 keys at
+  // b it must improve the best path found so far, best[b][k] (the starts a are processed from b
+  // down, so these only fall), and keep the path within UB (every later segment costs >= 0):
+  // C(a, b) < min(best[b][k], UB) - best[a][k - 1]. The room is the largest of these over k;
+  // best[b][k] is enlarged by 1e-9 so that a segment left out could not have won even by
+  // rounding (its sum would exceed best[b][k] in floating point too).
+  auto room_of = [&](std::size_t a, std::size_t b) {
+    std::size_t k_lo = 0;
+    std::size_t k_hi = 0;
+    k_range(b, k_lo, k_hi);
+    const double* ba = &best[a * nk];
+    const double* bb = &best[b * nk];
+    double room = -kInf;
+    for (std::size_t k = k_lo; k <= std::min(k_hi, a + 1); ++k) {
+      if (ba[k - 1] == kInf) continue;
+      room = std::max(room, std::min(bb[k] + 1e-9 * bb[k], limit_total) - ba[k - 1]);
+    }
+    return room;
+  };
+
+  // Dropping segments without posing them (SlackBound): per start a, the frame costs of the last
+  // segment (a, r) posed, its slopes, and r (0: none yet). A segment is posed until its sum
+  // exceeds kRecordMargin times its room, not just the room, so that the recorded costs still
+  // exceed the room after the slack of later ends b is taken off. Exact: a segment is dropped
+  // this way only when its cost exceeds the room, when the plain test would drop it too; the
+  // result is the same, only the work differs.
   constexpr double kRecordMargin = 3.0;
   constexpr std::size_t kRecordedFrames = 512;
   const SlackBound slack(motion, cost.reconstruct_options());
@@ -289,11 +311,10 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
   std::vector<double> record_costs(n * recorded);
   std::vector<double> record_slopes(bound_segments ? n * channels : 0);
 
-  // C(a, b) when some solution within UB may use it, else kInf.
+  // C(a, b) when it may improve a path of column b within UB, else kInf.
   auto segment_cost = [&](std::size_t a, std::size_t b, PositionSegmentCost::Scratch& s) {
-    const double p = prefix[a];
-    if (!(p < limit_total)) return kInf;
-    const double room = limit_total - p;
+    const double room = room_of(a, b);
+    if (!(room >= 0.0)) return kInf;
     if (!bound_segments) return cost(a, b, room, s);
     const std::span<double> slopes(&record_slopes[a * channels], channels);
     if (record_end[a] != 0) {
@@ -319,59 +340,63 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
     return c > room ? kInf : c;
   };
 
-  auto costs_of_column = [&](std::size_t b, std::size_t worker) {
-    std::size_t k_lo = 0;
-    std::size_t k_hi = 0;
-    k_range(b, k_lo, k_hi);
-    if (k_lo > k_hi) return;
-    for (std::size_t a = std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]}) + worker; a < b;
-         a += threads)
-      column[a] = segment_cost(a, b, scratch[worker]);
+  // Column b's starts, from b - 1 down, in blocks of kBlock: the costs of a block are computed in
+  // parallel against the column's best paths as they stood before the block, then the block
+  // updates them serially. The block size is fixed, so the work does not depend on the threads.
+  // Starts from b down with <= keep the smallest a among equal costs, as ascending starts with <.
+  constexpr std::size_t kBlock = 32;
+  auto first_start = [&](std::size_t b, std::size_t k_lo) {
+    return std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]});
   };
-  auto update_column = [&](std::size_t b) {
+  auto costs_of_block = [&](std::size_t b, std::size_t lo, std::size_t hi, std::size_t worker) {
+    for (std::size_t i = worker; i < hi - lo; i += threads) column[hi - 1 - i] = segment_cost(hi - 1 - i, b, scratch[worker]);
+  };
+  auto update_block = [&](std::size_t b, std::size_t lo, std::size_t hi) {
     std::size_t k_lo = 0;
     std::size_t k_hi = 0;
     k_range(b, k_lo, k_hi);
-    if (k_lo > k_hi) return;
     double* bb = &best[b * nk];
     std::uint32_t* fb = &from[b * nk];
-    for (std::size_t a = std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]}); a < b; ++a) {
+    for (std::size_t a = hi; a-- > lo;) {
       const double c = column[a];
       if (c == kInf) continue;
       const double* ba = &best[a * nk];
       const std::size_t kmax = std::min(k_hi, a + 1);
       for (std::size_t k = k_lo; k <= kmax; ++k) {
         const double cand = ba[k - 1] + c;
-        if (cand < bb[k]) {
+        if (cand <= bb[k]) {
           bb[k] = cand;
           fb[k] = static_cast<std::uint32_t>(a);
         }
       }
     }
-    // Only paths that can still take a key after b bound later segments.
-    double p = kInf;
-    for (std::size_t k = 0; k + 1 < nk; ++k) p = std::min(p, bb[k]);
-    prefix[b] = p;
   };
-
-  if (threads == 1) {
+  // Every worker walks the same columns and blocks; between the barriers worker w computes the
+  // starts hi - 1 - w, hi - 1 - w - threads, ... of the block.
+  auto work = [&](std::size_t worker, std::barrier<>* sync) {
     for (std::size_t b = 1; b < n; ++b) {
-      costs_of_column(b, 0);
-      update_column(b);
-    }
-  } else {
-    std::barrier sync(static_cast<std::ptrdiff_t>(threads));
-    auto work = [&](std::size_t worker) {
-      for (std::size_t b = 1; b < n; ++b) {
-        costs_of_column(b, worker);
-        sync.arrive_and_wait();
-        if (worker == 0) update_column(b);
-        sync.arrive_and_wait();
+      std::size_t k_lo = 0;
+      std::size_t k_hi = 0;
+      k_range(b, k_lo, k_hi);
+      if (k_lo > k_hi) continue;
+      const std::size_t lo = first_start(b, k_lo);
+      for (std::size_t hi = b; hi > lo;) {
+        const std::size_t block_lo = hi - lo > kBlock ? hi - kBlock : lo;
+        costs_of_block(b, block_lo, hi, worker);
+        if (sync != nullptr) sync->arrive_and_wait();
+        if (worker == 0) update_block(b, block_lo, hi);
+        if (sync != nullptr) sync->arrive_and_wait();
+        hi = block_lo;
       }
-    };
+    }
+  };
+  if (threads == 1) {
+    work(0, nullptr);
+  } else {
+    std::barrier<> sync(static_cast<std::ptrdiff_t>(threads));
     std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t, &sync);
+    work(0, &sync);
     for (auto& th : pool) th.join();
   }
 
