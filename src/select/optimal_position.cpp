@@ -30,6 +30,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <barrier>
 #include <cassert>
 #include <cmath>
@@ -344,12 +345,17 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
   // parallel against the column's best paths as they stood before the block, then the block
   // updates them serially. The block size is fixed, so the work does not depend on the threads.
   // Starts from b down with <= keep the smallest a among equal costs, as ascending starts with <.
-  constexpr std::size_t kBlock = 32;
+  constexpr std::size_t kBlock = 64;
   auto first_start = [&](std::size_t b, std::size_t k_lo) {
     return std::max({k_lo - 1, b - std::min(b, cap), pin_before[b]});
   };
+  // The workers take the starts of a block one at a time (segment costs differ by orders of
+  // magnitude); a segment's cost and work do not depend on who computes it.
+  std::atomic<std::size_t> next_start{0};
   auto costs_of_block = [&](std::size_t b, std::size_t lo, std::size_t hi, std::size_t worker) {
-    for (std::size_t i = worker; i < hi - lo; i += threads) column[hi - 1 - i] = segment_cost(hi - 1 - i, b, scratch[worker]);
+    for (std::size_t i = next_start.fetch_add(1, std::memory_order_relaxed); i < hi - lo;
+         i = next_start.fetch_add(1, std::memory_order_relaxed))
+      column[hi - 1 - i] = segment_cost(hi - 1 - i, b, scratch[worker]);
   };
   auto update_block = [&](std::size_t b, std::size_t lo, std::size_t hi) {
     std::size_t k_lo = 0;
@@ -371,8 +377,7 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
       }
     }
   };
-  // Every worker walks the same columns and blocks; between the barriers worker w computes the
-  // starts hi - 1 - w, hi - 1 - w - threads, ... of the block.
+  // Every worker walks the same columns and blocks.
   auto work = [&](std::size_t worker, std::barrier<>* sync) {
     for (std::size_t b = 1; b < n; ++b) {
       std::size_t k_lo = 0;
@@ -384,7 +389,10 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
         const std::size_t block_lo = hi - lo > kBlock ? hi - kBlock : lo;
         costs_of_block(b, block_lo, hi, worker);
         if (sync != nullptr) sync->arrive_and_wait();
-        if (worker == 0) update_block(b, block_lo, hi);
+        if (worker == 0) {
+          update_block(b, block_lo, hi);
+          next_start.store(0, std::memory_order_relaxed);  // the barrier publishes it
+        }
         if (sync != nullptr) sync->arrive_and_wait();
         hi = block_lo;
       }
