@@ -140,8 +140,9 @@ Motion smooth_motion(std::size_t frames, std::uint64_t seed, bool child_position
   for (std::size_t f = 0; f < frames; ++f) {
     for (std::size_t d = 0; d < c; ++d) {
       double v = amp[d] * std::sin(0.15 * static_cast<double>(f) + ph[d]);
-      if (d < 3) v /= 10.0;                                                      // root position
-      if (child_positions && d >= j1_first && d < j1_first + 3) v = (d == j1_first + 1 ? 10.0 : 0.0) + v / 20.0;
+      if (d < 3) v /= 10.0;  // root position
+      if (child_positions && d >= j1_first && d < j1_first + 3)
+        v = (d == j1_first + 1 ? 10.0 : 0.0) + v / 20.0;
       m.values[f * c + d] = v;
     }
   }
@@ -177,9 +178,10 @@ TEST(OptimalPosition, SlackBoundHoldsForEveryFrame) {
   Motion turning = test::chain_skeleton(1);
   turning.frames = n;
   turning.values.assign(n * turning.skeleton.channel_count(), 0.0);
-  for (std::size_t f = 0; f < n; ++f) turning.values[f * turning.skeleton.channel_count() + 3] = 0.05 * double(f * f);
+  for (std::size_t f = 0; f < n; ++f)
+    turning.values[f * turning.skeleton.channel_count() + 3] = 0.05 * double(f * f);
   for (int variant = 0; variant < 5; ++variant) {
-    const Motion m = variant < 3   ? smooth_motion(n, 10 + variant, variant != 0)
+    const Motion m = variant < 3    ? smooth_motion(n, 10 + variant, variant != 0)
                      : variant == 3 ? random_motion(n, 4, 9)
                                     : turning;
     for (const ReconstructOptions& r : {kLinear, kUnwrap}) {
@@ -206,8 +208,8 @@ TEST(OptimalPosition, SlackBoundHoldsForEveryFrame) {
               const double near_cost = frame_cost(m, near_frame, m.frame(a + o));
               const double far_cost = frame_cost(m, far_frame, m.frame(a + o));
               const double bound = slack.frame_lower_bound(near_cost, o, rate);
-              ASSERT_GE(far_cost, bound) << "variant " << variant << " a " << a << " r " << e << " b " << b
-                                         << " offset " << o;
+              ASSERT_GE(far_cost, bound)
+                  << "variant " << variant << " a " << a << " r " << e << " b " << b << " offset " << o;
               // And the other way round: the rate is symmetric.
               ASSERT_GE(near_cost, slack.frame_lower_bound(far_cost, o, rate))
                   << "variant " << variant << " a " << a << " r " << e << " b " << b << " offset " << o;
@@ -253,7 +255,8 @@ TEST(OptimalPosition, SegmentsDroppedUnposedKeepTheOptimum) {
   // Slerp rebuilds channels that are not linear in the offset: no segment is dropped that way.
   OptimalPositionOptions slerp;
   slerp.reconstruct = kSlerp;
-  EXPECT_FALSE(test::has_param(*select_optimal_position(smooth_motion(n, 1, false), 4, slerp), "bounded_segments"));
+  EXPECT_FALSE(
+      test::has_param(*select_optimal_position(smooth_motion(n, 1, false), 4, slerp), "bounded_segments"));
 }
 
 TEST(OptimalPosition, SegmentBoundGivesTheBestKeySetWithinIt) {

@@ -87,10 +87,12 @@ struct OptimalPositionOptions {
 /// between the original and the reconstructed joint, reconstruction by options.reconstruct from
 /// the two neighbouring keys, so the result minimises position_error's mean_cm for key_count
 /// keys. Exact: dynamic programming over segment costs, each segment posed frame by frame, with
-/// pruning that only drops segments no solution better than a known one can use (docs/
-/// algorithms.md, "optimal"). Worst case O(n^3 * joints) time, O(n * key_count) memory.
+/// pruning that only drops segments that improve no path or only paths worse than a known
+/// solution (docs/algorithms.md, "optimal"). Worst case O(n^3 * joints) time, O(n * key_count)
+/// memory, plus O(n * 512) for the frame costs that drop segments unposed (linear interpolation).
 /// params: keys, position_mean_cm (the optimum, cm), upper_bound_cm (the start bound),
-/// posed_frames (frames posed for segment costs), longest_segment (frames), and max_segment when
+/// posed_frames (frames posed for segment costs), bounded_segments (segments dropped without
+/// posing any frame; linear interpolation only), longest_segment (frames), and max_segment when
 /// set, pinned (the count) when given. kInvalidArgument as for select_greedy, unit_cm <= 0, pins
 /// that fail check_pinned, or a max_segment the key count cannot meet (with the pins).
 Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t key_count,

@@ -44,9 +44,9 @@
 #include "../kinematics/fk_kernels.h"
 #include "../reconstruct/segment_interpolator.h"
 #include "key_path.h"
-#include "slack_bound.h"
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
+#include "slack_bound.h"
 
 namespace keypose {
 
@@ -254,15 +254,17 @@ struct PathSearch {
 };
 
 PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, std::size_t nk, std::size_t cap,
-                       std::span<const std::size_t> pin_before, double limit_total, std::size_t requested_threads) {
+                       std::span<const std::size_t> pin_before, double limit_total,
+                       std::size_t requested_threads) {
   const std::size_t n = motion.frames;
   std::vector<double> best(n * nk, kInf);      // best[j * nk + k]: k + 1 keys, the last at j
   std::vector<std::uint32_t> from(n * nk, 0);  // the key before j on that path
   best[0] = 0.0;
   std::vector<double> column(n, kInf);  // C(a, b) of the current column b
 
-  std::size_t threads =
-      requested_threads != 0 ? requested_threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
+  std::size_t threads = requested_threads != 0
+                            ? requested_threads
+                            : std::min<std::size_t>(8, std::thread::hardware_concurrency());
   threads = std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 16, 1));  // tiny inputs: no pool
   std::vector<PositionSegmentCost::Scratch> scratch;
   for (std::size_t t = 0; t < threads; ++t) scratch.push_back(cost.make_scratch());
@@ -332,7 +334,8 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
         }
       }
     }
-    PositionSegmentCost::FrameCosts record{&record_offsets[a * recorded], &record_costs[a * recorded], recorded};
+    PositionSegmentCost::FrameCosts record{&record_offsets[a * recorded], &record_costs[a * recorded],
+                                           recorded};
     const double c = cost(a, b, kRecordMargin * room, s, &record);
     record_count[a] = record.count;
     record_end[a] = static_cast<std::uint32_t>(b);
@@ -517,7 +520,8 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   // No start bound when no candidate held the pins within max_segment: nothing was pruned.
   if (ub < kInf) sel.params.emplace_back("upper_bound_cm", ub * per_cm);
   sel.params.emplace_back("posed_frames", static_cast<double>(posed));
-  if (SlackBound::applies_to(options.reconstruct)) sel.params.emplace_back("bounded_segments", static_cast<double>(found.bounded));
+  if (SlackBound::applies_to(options.reconstruct))
+    sel.params.emplace_back("bounded_segments", static_cast<double>(found.bounded));
   sel.params.emplace_back("longest_segment", static_cast<double>(longest_segment(sel.keys)));
   if (options.max_segment != 0)
     sel.params.emplace_back("max_segment", static_cast<double>(options.max_segment));

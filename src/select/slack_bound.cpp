@@ -20,7 +20,8 @@ SlackBound::SlackBound(const Motion& motion, const ReconstructOptions& options)
     for (std::size_t k = 0; k < joint.channels.size(); ++k) {
       const std::size_t column = joint.first_channel + k;
       double most = 0.0;
-      for (std::size_t f = 0; f < motion.frames; ++f) most = std::max(most, std::abs(motion.frame(f)[column]));
+      for (std::size_t f = 0; f < motion.frames; ++f)
+        most = std::max(most, std::abs(motion.frame(f)[column]));
       largest_value = std::max(largest_value, most);
       if (is_rotation(joint.channels[k])) continue;
       translation.columns[translation.count++] = column;
@@ -66,12 +67,14 @@ SlackBound::SlackBound(const Motion& motion, const ReconstructOptions& options)
   // lose: a coordinate is at most a root position plus the skeleton's reach.
   double coordinates = 2.0 * largest_value;
   for (const double b : bone) coordinates += b;
-  frame_epsilon_ = 1e-10 * (static_cast<double>(joints) * coordinates + total_weight * (largest_value + 360.0));
+  frame_epsilon_ =
+      1e-10 * (static_cast<double>(joints) * coordinates + total_weight * (largest_value + 360.0));
 }
 
 double SlackBound::rate(std::span<const double> slopes, std::span<const double> other) const {
   double rate = 0.0;
-  for (const auto& [column, weight] : rotation_weights_) rate += weight * std::abs(slopes[column] - other[column]);
+  for (const auto& [column, weight] : rotation_weights_)
+    rate += weight * std::abs(slopes[column] - other[column]);
   for (const Translation& t : translations_) {
     double d2 = 0.0;
     for (std::size_t k = 0; k < t.count; ++k) {
