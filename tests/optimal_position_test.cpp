@@ -81,6 +81,13 @@ const ReconstructOptions kLinear{};
 const ReconstructOptions kUnwrap{Interpolation::kLinear, true};
 const ReconstructOptions kSlerp{Interpolation::kSlerp, false};
 
+// select_optimal_position of count keys with reconstruction r, the other options as default.
+Result<KeySelection> optimal_with(const Motion& m, std::size_t count, const ReconstructOptions& r) {
+  OptimalPositionOptions o;
+  o.reconstruct = r;
+  return select_optimal_position(m, count, o);
+}
+
 TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
   const std::size_t n = 13;
   const Motion m = random_motion(n, 4, 7);
@@ -88,10 +95,7 @@ TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
     for (std::size_t count = 2; count <= 6; ++count) {
       // Every set of count - 2 interior keys, judged by the library's own position_error.
       const double best = brute_force_best_cm(m, count, r);
-
-      OptimalPositionOptions o;
-      o.reconstruct = r;
-      auto sel = select_optimal_position(m, count, o);
+      auto sel = optimal_with(m, count, r);
       ASSERT_TRUE(sel.has_value());
       ASSERT_EQ(sel->keys.size(), count);
       EXPECT_EQ(sel->keys.front(), 0u);
@@ -240,9 +244,7 @@ TEST(OptimalPosition, SegmentsDroppedUnposedKeepTheOptimum) {
       for (const ReconstructOptions& r : {kLinear, kUnwrap}) {
         for (std::size_t count = 3; count <= 6; ++count) {
           const double best = brute_force_best_cm(m, count, r);
-          OptimalPositionOptions o;
-          o.reconstruct = r;
-          auto sel = select_optimal_position(m, count, o);
+          auto sel = optimal_with(m, count, r);
           ASSERT_TRUE(sel.has_value());
           EXPECT_NEAR(mean_cm(m, sel->keys, r), best, 1e-9 * best + 1e-12)
               << "count " << count << " seed " << seed << " child positions " << child_positions;
@@ -253,10 +255,7 @@ TEST(OptimalPosition, SegmentsDroppedUnposedKeepTheOptimum) {
   }
   EXPECT_GT(bounded, 100.0);  // the bound did drop segments, so the runs above tested it
   // Slerp rebuilds channels that are not linear in the offset: no segment is dropped that way.
-  OptimalPositionOptions slerp;
-  slerp.reconstruct = kSlerp;
-  EXPECT_FALSE(
-      test::has_param(*select_optimal_position(smooth_motion(n, 1, false), 4, slerp), "bounded_segments"));
+  EXPECT_FALSE(test::has_param(*optimal_with(smooth_motion(n, 1, false), 4, kSlerp), "bounded_segments"));
 }
 
 TEST(OptimalPosition, SegmentBoundGivesTheBestKeySetWithinIt) {

@@ -275,10 +275,7 @@ void detail::SegmentInterpolator::frame(std::size_t offset, std::span<double> ds
     return;
   }
   for (std::size_t c = 0; c < w; ++c) {
-    if (slerped_[c]) continue;
-    double d = fb[c] - fa[c];
-    if (options_.unwrap_angles && is_rotation_[c]) d = wrap180(d);
-    dst[c] = fa[c] + t * d;
+    if (!slerped_[c]) dst[c] = fa[c] + t * linear_change(c, fa, fb);
   }
   for (std::size_t s = 0; s < slerp_joints_.size(); ++s) {
     const SlerpJoint& sj = slerp_joints_[s];
@@ -292,17 +289,19 @@ void detail::SegmentInterpolator::frame(std::size_t offset, std::span<double> ds
   }
 }
 
+double detail::SegmentInterpolator::linear_change(std::size_t c, std::span<const double> fa,
+                                                  std::span<const double> fb) const noexcept {
+  const double d = fb[c] - fa[c];
+  return options_.unwrap_angles && is_rotation_[c] ? wrap180(d) : d;
+}
+
 bool detail::SegmentInterpolator::linear_slopes(std::span<double> out) const {
   assert(out.size() == motion_.channels());
   if (options_.interpolation != Interpolation::kLinear) return false;
   const auto fa = motion_.frame(a_);
   const auto fb = motion_.frame(b_);
   const auto span = static_cast<double>(b_ - a_);
-  for (std::size_t c = 0; c < out.size(); ++c) {
-    double d = fb[c] - fa[c];
-    if (options_.unwrap_angles && is_rotation_[c]) d = wrap180(d);
-    out[c] = d / span;
-  }
+  for (std::size_t c = 0; c < out.size(); ++c) out[c] = linear_change(c, fa, fb) / span;
   return true;
 }
 

@@ -44,6 +44,10 @@ class SegmentInterpolator {
 
  private:
   void cubic_frame(double t, std::span<double> out) const;
+  // Channel c's change from key a to key b as linear interpolation takes it (the short way round
+  // with unwrap_angles), for frame() and linear_slopes().
+  [[nodiscard]] double linear_change(std::size_t c, std::span<const double> fa,
+                                     std::span<const double> fb) const noexcept;
   struct SlerpJoint {
     const Joint* joint;
     std::array<std::size_t, 3> cols;

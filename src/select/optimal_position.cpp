@@ -24,8 +24,9 @@
 //   - With linear interpolation most hopeless segments are dropped without posing any frame:
 //     the frame costs of the last segment posed from the same start bound its costs from below
 //     (slack_bound.h).
-// The segment costs of a block of starts are computed in parallel (a fixed interleave over the
-// threads); the DP update is serial, so the result does not depend on the threads.
+// The segment costs of a block of starts are computed in parallel (the workers take one start at
+// a time; a segment's cost does not depend on who computes it); the DP update is serial, so the
+// result does not depend on the threads.
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -320,8 +321,8 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
     if (!(room >= 0.0)) return kInf;
     if (!bound_segments) return cost(a, b, room, s);
     const std::span<double> slopes(&record_slopes[a * channels], channels);
+    cost.segment_slopes(a, b, s);  // for the bound, and recorded below if (a, b) is posed
     if (record_end[a] != 0) {
-      cost.segment_slopes(a, b, s);
       const double rate = slack.rate(s.slopes, slopes);
       const double drop_above = room * (1.0 + 1e-9);
       double lower = 0.0;
@@ -339,7 +340,6 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
     const double c = cost(a, b, kRecordMargin * room, s, &record);
     record_count[a] = record.count;
     record_end[a] = static_cast<std::uint32_t>(b);
-    cost.segment_slopes(a, b, s);
     std::copy(s.slopes.begin(), s.slopes.end(), slopes.begin());
     return c > room ? kInf : c;
   };
