@@ -94,6 +94,10 @@ set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/kinematics.cpp PROPERTIES
                               COMPILE_OPTIONS -ffp-contract=fast)
+  # The optimal position search takes the square roots of its lanes' distances (lane_costs) in
+  # vector instructions; with errno semantics each would be a scalar call guard.
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/select/optimal_position.cpp PROPERTIES
+                              COMPILE_OPTIONS -fno-math-errno)
 endif()
 
 # Figures and the HTML report.

@@ -3,6 +3,7 @@ find_package(benchmark REQUIRED)
 set(KEYPOSE_BENCH_SOURCES
   cited_bench.cpp
   exact_budget_bench.cpp
+  fk_bench.cpp
   gltf_bench.cpp
   pipeline_bench.cpp
   read_bench.cpp

@@ -346,6 +346,106 @@ TEST(KinematicsData, LanesMatchScalarOnEveryFile) {
   }
 }
 
+// The eight-lane kernel against the four-lane one on every real BVH file, every lane count
+// (1 .. kFkWideLanes): each lane's numbers are the same to the bit (the same operations on its own
+// frame), so callers may pose with either and compare sums exactly.
+TEST(KinematicsData, WideLanesEqualLanesOnEveryFile) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto rows = test::manifest_files(data, ".bvh");
+  ASSERT_FALSE(rows.empty());
+  constexpr std::size_t kNarrow = keypose::detail::kFkLanes;
+  constexpr std::size_t kWide = keypose::detail::kFkWideLanes;
+  static_assert(kWide % kNarrow == 0);
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.file);
+    auto motion = read_bvh(data / row.file);
+    ASSERT_TRUE(motion.has_value()) << motion.error().message;
+    const Skeleton& sk = motion->skeleton;
+    const std::size_t nj = sk.joints.size();
+    std::vector<double> wide(nj * 3 * kWide);
+    std::vector<double> narrow(nj * 3 * kNarrow);
+    std::vector<double> wide_scratch(keypose::detail::fk_lanes_scratch_size(sk, kWide));
+    std::vector<double> narrow_scratch(keypose::detail::fk_lanes_scratch_size(sk));
+    std::size_t compared = 0;
+    std::size_t differing = 0;
+    const std::size_t step = std::max<std::size_t>(1, motion->frames / 40);
+    for (std::size_t f = 0; f < motion->frames; f += step) {
+      const std::size_t lanes = 1 + (f / step) % kWide;
+      std::array<const double*, kWide> frames{};
+      for (std::size_t l = 0; l < kWide; ++l)  // lanes beyond the count repeat the last frame
+        frames[l] = motion->frame((f + 7 * std::min(l, lanes - 1)) % motion->frames).data();
+      keypose::detail::forward_kinematics_wide_lanes(sk, std::span(frames.data(), lanes), wide, wide_scratch);
+      for (std::size_t half = 0; half < kWide / kNarrow; ++half) {
+        keypose::detail::forward_kinematics_lanes(sk, std::span(frames.data() + half * kNarrow, kNarrow),
+                                                  narrow, narrow_scratch);
+        for (std::size_t l = 0; l < kNarrow; ++l) {
+          for (std::size_t v = 0; v < nj * 3; ++v) {
+            ++compared;
+            if (wide[v * kWide + half * kNarrow + l] != narrow[v * kNarrow + l]) ++differing;
+          }
+        }
+      }
+    }
+    EXPECT_GT(compared, 0u);
+    EXPECT_EQ(differing, 0u) << "of " << compared;
+  }
+}
+
+// The eight-lane kernel on a line between two keys against the scalar pose of the frame
+// start + t * change on every real BVH file, every lane count; the kernel may fuse the
+// multiply-add, so to rounding.
+TEST(KinematicsData, WideLinearLanesMatchScalarOnEveryFile) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const auto rows = test::manifest_files(data, ".bvh");
+  ASSERT_FALSE(rows.empty());
+  constexpr std::size_t kWide = keypose::detail::kFkWideLanes;
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.file);
+    auto motion = read_bvh(data / row.file);
+    ASSERT_TRUE(motion.has_value()) << motion.error().message;
+    if (motion->frames < 2) continue;
+    const Skeleton& sk = motion->skeleton;
+    const std::size_t nj = sk.joints.size();
+    const std::size_t channels = motion->channels();
+    std::vector<double> out(nj * 3 * kWide);
+    std::vector<double> scratch(keypose::detail::fk_lanes_scratch_size(sk, kWide));
+    std::vector<Vec3> points(fk_point_count(sk));
+    std::vector<Mat3> rot(nj);
+    std::vector<double> change(channels);
+    std::vector<double> frame(channels);
+    double worst = 0.0;
+    std::size_t compared = 0;
+    const std::size_t step = std::max<std::size_t>(1, motion->frames / 20);
+    for (std::size_t a = 0; a + 1 < motion->frames; a += step) {
+      const std::size_t b = std::min(motion->frames - 1, a + 1 + (a / step) * 13);  // short and long
+      const auto fa = motion->frame(a);
+      const auto fb = motion->frame(b);
+      for (std::size_t c = 0; c < channels; ++c) change[c] = fb[c] - fa[c];
+      const std::size_t lanes = 1 + (a / step) % kWide;
+      std::array<double, kWide> t{};
+      for (std::size_t l = 0; l < lanes; ++l)
+        t[l] = static_cast<double>(l + 1) / static_cast<double>(lanes + 1);
+      keypose::detail::forward_kinematics_wide_lanes_linear(sk, fa, change, std::span(t.data(), lanes), out,
+                                                            scratch);
+      for (std::size_t l = 0; l < kWide; ++l) {
+        const double tl = t[std::min(l, lanes - 1)];  // lanes beyond the count repeat the last t
+        for (std::size_t c = 0; c < channels; ++c) frame[c] = fa[c] + tl * change[c];
+        keypose::detail::forward_kinematics(sk, frame, points, rot);
+        for (std::size_t j = 0; j < nj; ++j) {
+          const double want[3] = {points[j].x, points[j].y, points[j].z};
+          for (int axis = 0; axis < 3; ++axis) {
+            const double got = out[(j * 3 + static_cast<std::size_t>(axis)) * kWide + l];
+            worst = std::max(worst, std::abs(got - want[axis]) / (1.0 + std::abs(want[axis])));
+            ++compared;
+          }
+        }
+      }
+    }
+    EXPECT_GT(compared, 0u);
+    EXPECT_LT(worst, 1e-10);
+  }
+}
+
 // Every real BVH file: finite positions, and every bone keeps its length in every frame
 // (|p_child - p_parent| = |translation|, End Sites |OFFSET|): a rotation error that is not a
 // rotation (a shear, a wrong sign in one matrix entry) breaks this on real motion.

@@ -296,12 +296,18 @@ double detail::SegmentInterpolator::linear_change(std::size_t c, std::span<const
 }
 
 bool detail::SegmentInterpolator::linear_slopes(std::span<double> out) const {
+  if (!linear_changes(out)) return false;
+  const auto span = static_cast<double>(b_ - a_);
+  for (double& v : out) v /= span;
+  return true;
+}
+
+bool detail::SegmentInterpolator::linear_changes(std::span<double> out) const {
   assert(out.size() == motion_.channels());
   if (options_.interpolation != Interpolation::kLinear) return false;
   const auto fa = motion_.frame(a_);
   const auto fb = motion_.frame(b_);
-  const auto span = static_cast<double>(b_ - a_);
-  for (std::size_t c = 0; c < out.size(); ++c) out[c] = linear_change(c, fa, fb) / span;
+  for (std::size_t c = 0; c < out.size(); ++c) out[c] = linear_change(c, fa, fb);
   return true;
 }
 

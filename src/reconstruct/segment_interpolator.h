@@ -41,6 +41,9 @@ class SegmentInterpolator {
   /// into out (motion.channels() values: frame(o)[c] = x_a[c] + o * out[c], to rounding) and
   /// returns true; otherwise returns false and leaves out alone.
   bool linear_slopes(std::span<double> out) const;
+  /// The same as linear_slopes, but each channel's whole change from key a to key b: frame(o)[c]
+  /// = x_a[c] + t * out[c] with t = o / (b - a), frame()'s own formula.
+  bool linear_changes(std::span<double> out) const;
 
  private:
   void cubic_frame(double t, std::span<double> out) const;

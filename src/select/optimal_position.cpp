@@ -52,8 +52,9 @@
 namespace keypose {
 
 using detail::fk_lanes_scratch_size;
-using detail::forward_kinematics_lanes;
-using detail::kFkLanes;
+using detail::forward_kinematics_wide_lanes;
+using detail::forward_kinematics_wide_lanes_linear;
+using detail::kFkWideLanes;
 using detail::SegmentInterpolator;
 using detail::SlackBound;
 
@@ -61,11 +62,27 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double distance(const Vec3& a, const Vec3& b) noexcept {
-  const double dx = a.x - b.x;
-  const double dy = a.y - b.y;
-  const double dz = a.z - b.z;
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
+// The cost of each lane of forward_kinematics_wide_lanes' output: the summed distance of its
+// joints to the original frame's, joints in order. original[l] holds lane l's original joint
+// positions. Vectorised across the lanes (this file is built with -fno-math-errno so that the
+// square roots can be: their arguments are never negative); each lane runs the same operations,
+// so its cost does not depend on the other lanes.
+KEYPOSE_LANES_CLONES
+void lane_costs(std::span<const double> posed, const std::array<const Vec3*, kFkWideLanes>& original,
+                std::size_t joints, std::array<double, kFkWideLanes>& costs) noexcept {
+  constexpr std::size_t L = kFkWideLanes;
+  std::array<double, L> sum{};
+  for (std::size_t j = 0; j < joints; ++j) {
+    const double* p = posed.data() + j * 3 * L;
+    for (std::size_t l = 0; l < L; ++l) {
+      const Vec3& o = original[l][j];
+      const double dx = p[l] - o.x;
+      const double dy = p[L + l] - o.y;
+      const double dz = p[2 * L + l] - o.z;
+      sum[l] += std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+  }
+  costs = sum;
 }
 
 // Segment costs of one motion: the original poses once, then any (a, b) posed on demand.
@@ -76,7 +93,8 @@ class PositionSegmentCost {
         options_(options),
         channels_(motion.channels()),
         joints_(motion.skeleton.joints.size()),
-        points_(fk_point_count(motion.skeleton)) {
+        points_(fk_point_count(motion.skeleton)),
+        linear_(options.interpolation == Interpolation::kLinear) {
     // The callers checked the motion (check_motion): this cannot fail.
     [[maybe_unused]] const auto posed = world_positions(motion, original_);
     assert(posed);
@@ -84,9 +102,11 @@ class PositionSegmentCost {
 
   // Per-thread buffers, so that operator() allocates nothing.
   struct Scratch {
-    std::vector<double> frames;  // kFkLanes rows of channels
-    std::array<const double*, kFkLanes> rows{};
-    std::array<std::size_t, kFkLanes> offsets{};
+    std::vector<double> frames;  // kFkWideLanes rows of channels (not linear)
+    std::array<const double*, kFkWideLanes> rows{};
+    std::vector<double> changes;           // linear: each channel's change from a to b
+    std::array<double, kFkWideLanes> t{};  // linear: each lane's place in the segment
+    std::array<std::size_t, kFkWideLanes> offsets{};
     std::vector<double> out;  // forward_kinematics_lanes output
     std::vector<double> rotations;
     std::optional<SegmentInterpolator> segment;  // the frames reconstruct() would rebuild
@@ -105,11 +125,12 @@ class PositionSegmentCost {
 
   [[nodiscard]] Scratch make_scratch() const {
     Scratch s;
-    s.frames.assign(kFkLanes * channels_, 0.0);
-    for (std::size_t l = 0; l < kFkLanes; ++l) s.rows[l] = s.frames.data() + l * channels_;
-    s.out.assign(joints_ * 3 * kFkLanes, 0.0);
-    s.rotations.assign(fk_lanes_scratch_size(motion_.skeleton), 0.0);
+    s.frames.assign(kFkWideLanes * channels_, 0.0);
+    for (std::size_t l = 0; l < kFkWideLanes; ++l) s.rows[l] = s.frames.data() + l * channels_;
+    s.out.assign(joints_ * 3 * kFkWideLanes, 0.0);
+    s.rotations.assign(fk_lanes_scratch_size(motion_.skeleton, kFkWideLanes), 0.0);
     s.segment.emplace(motion_, options_);
+    s.changes.assign(channels_, 0.0);
     s.slopes.assign(channels_, 0.0);
     return s;
   }
@@ -123,17 +144,26 @@ class PositionSegmentCost {
     if (record != nullptr) record->count = 0;
     if (len < 2) return 0.0;
     s.segment->set_segment(a, b);
+    // Linear interpolation: the kernel builds each lane's channels from the change and t.
+    if (linear_) {
+      [[maybe_unused]] const bool linear = s.segment->linear_changes(s.changes);
+      assert(linear);
+    }
     std::size_t top = 1;
     while (top < len) top *= 2;
     double sum = 0.0;
     std::size_t lanes = 0;
     // Coarse to fine: at step h, the odd multiples of h; every offset 1..len-1 exactly once,
-    // posed kFkLanes at a time and added in that order.
+    // posed kFkWideLanes at a time and added in that order.
     for (std::size_t h = top / 2; h >= 1; h /= 2) {
       for (std::size_t o = h; o < len; o += 2 * h) {
-        s.segment->frame(o, std::span<double>(s.frames.data() + lanes * channels_, channels_));
+        if (linear_) {
+          s.t[lanes] = static_cast<double>(o) / static_cast<double>(len);  // frame()'s t
+        } else {
+          s.segment->frame(o, std::span<double>(s.frames.data() + lanes * channels_, channels_));
+        }
         s.offsets[lanes++] = o;
-        if (lanes == kFkLanes) {
+        if (lanes == kFkWideLanes) {
           sum += pose_lanes(a, lanes, s, limit - sum, record);
           lanes = 0;
           if (sum > limit) return kInf;
@@ -159,18 +189,23 @@ class PositionSegmentCost {
   // Poses the first `lanes` lanes together and returns the sum of their costs, in lane order
   // (stopping once it exceeds limit: the caller then drops the segment).
   double pose_lanes(std::size_t a, std::size_t lanes, Scratch& s, double limit, FrameCosts* record) const {
-    forward_kinematics_lanes(motion_.skeleton, std::span<const double* const>(s.rows.data(), lanes), s.out,
-                             s.rotations);
+    if (linear_) {
+      forward_kinematics_wide_lanes_linear(motion_.skeleton, motion_.frame(a), s.changes,
+                                           std::span<const double>(s.t.data(), lanes), s.out, s.rotations);
+    } else {
+      forward_kinematics_wide_lanes(motion_.skeleton, std::span<const double* const>(s.rows.data(), lanes),
+                                    s.out, s.rotations);
+    }
     s.posed += lanes;
+    // Lanes beyond `lanes` repeat the last frame (the kernel's rule), and are left out below.
+    std::array<const Vec3*, kFkWideLanes> original{};
+    for (std::size_t l = 0; l < kFkWideLanes; ++l)
+      original[l] = &original_[(a + s.offsets[std::min(l, lanes - 1)]) * points_];
+    std::array<double, kFkWideLanes> costs{};
+    lane_costs(s.out, original, joints_, costs);
     double sum = 0.0;
     for (std::size_t l = 0; l < lanes; ++l) {
-      const Vec3* orig = &original_[(a + s.offsets[l]) * points_];
-      double cost = 0.0;
-      for (std::size_t j = 0; j < joints_; ++j) {
-        const Vec3 p{s.out[(j * 3 + 0) * kFkLanes + l], s.out[(j * 3 + 1) * kFkLanes + l],
-                     s.out[(j * 3 + 2) * kFkLanes + l]};
-        cost += distance(orig[j], p);
-      }
+      const double cost = costs[l];
       sum += cost;
       if (record != nullptr && record->count < record->capacity) {
         record->offsets[record->count] = static_cast<std::uint32_t>(s.offsets[l]);
@@ -186,6 +221,7 @@ class PositionSegmentCost {
   std::size_t channels_;
   std::size_t joints_;
   std::size_t points_;
+  bool linear_;  // linear interpolation (unwrapped or not): frames posed from key a and the changes
   std::vector<Vec3> original_;
 };
 
