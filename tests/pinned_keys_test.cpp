@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../src/select/exact_budget.h"
+#include "../src/select/key_path.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/metrics.h"
@@ -117,6 +118,49 @@ TEST(PinnedKeys, OptimalIsTheBestKeySetHoldingThePins) {
       }
     }
   }
+}
+
+// The E-optimal path with a segment bound (the optimal position search's start keys): the least
+// E among the key sets that hold the pins and have no segment longer than the bound, or none
+// when no such key set exists; with no bound it is select_optimal's.
+TEST(PinnedKeys, BoundedEPathIsTheBestKeySetWithinTheBound) {
+  const std::size_t n = 11;
+  std::size_t infeasible = 0;
+  for (std::uint64_t seed : {4u, 5u}) {
+    const Motion m = random_motion(n, seed);
+    for (const std::vector<std::size_t>& pinned :
+         {std::vector<std::size_t>{}, std::vector<std::size_t>{1, 7}}) {
+      for (std::size_t count = std::max<std::size_t>(2, pinned_key_floor(n, pinned)); count <= 6; ++count) {
+        for (const std::size_t bound : {0u, 2u, 3u, 5u}) {
+          double brute = std::numeric_limits<double>::infinity();
+          for (const auto& keys : key_sets_holding(n, pinned)) {
+            if (keys.size() != count || (bound != 0 && longest_gap(keys) > bound)) continue;
+            brute = std::min(brute, paper_E_of(m, keys));
+          }
+          const auto path = detail::e_optimal_path(m, count, pinned, bound);
+          const std::string where = "seed " + std::to_string(seed) + ", " + std::to_string(count) +
+                                    " keys, bound " + std::to_string(bound);
+          if (brute == std::numeric_limits<double>::infinity()) {
+            EXPECT_FALSE(path.has_value()) << where;
+            ++infeasible;
+            continue;
+          }
+          ASSERT_TRUE(path.has_value()) << where;
+          EXPECT_EQ(path->keys.size(), count) << where;
+          EXPECT_TRUE(holds(path->keys, pinned)) << where;
+          if (bound != 0) {
+            EXPECT_LE(longest_gap(path->keys), bound) << where;
+          }
+          EXPECT_NEAR(paper_E_of(m, path->keys), brute, 1e-9 * (1 + brute)) << where;
+          EXPECT_NEAR(path->total / static_cast<double>(n), brute, 1e-9 * (1 + brute)) << where;
+          if (bound == 0) {
+            EXPECT_EQ(path->keys, select_optimal(m, count, pinned)->keys) << where;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(infeasible, 0u);  // the bound leaves some counts without a key set
 }
 
 // The position objective: the least summed joint distance among the key sets that hold the pins

@@ -5,8 +5,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
+
+#include "keypose/motion.h"
 
 namespace keypose::detail {
 
@@ -47,5 +50,17 @@ inline std::vector<std::size_t> pin_after_rows(std::size_t rows, std::span<const
   }
   return pin_after;
 }
+
+/// The E-optimal path of select_optimal (optimal.cpp), its keys and summed E, among the key sets
+/// whose segments span at most max_segment frames (0: no bound) and no pinned row; nullopt when
+/// no such key set exists. Preconditions: the motion passes check_motion, key_count passes
+/// check_key_budget, pinned passes check_pinned. select_optimal is this with max_segment 0; the
+/// optimal position search takes its start bound from it.
+struct EOptimalPath {
+  double total = 0.0;
+  std::vector<std::size_t> keys;
+};
+std::optional<EOptimalPath> e_optimal_path(const Motion& motion, std::size_t key_count,
+                                           std::span<const std::size_t> pinned, std::size_t max_segment);
 
 }  // namespace keypose::detail

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "key_path.h"
@@ -39,12 +40,11 @@ double detail::linear_segment_cost(const Motion& motion, std::size_t i, std::siz
   return cost;
 }
 
-Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
-                                    std::span<const std::size_t> pinned) {
+std::optional<detail::EOptimalPath> detail::e_optimal_path(const Motion& motion, std::size_t key_count,
+                                                           std::span<const std::size_t> pinned,
+                                                           std::size_t max_segment) {
   const std::size_t n = motion.frames;
-  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
-  if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
-  if (auto ok = check_pinned(n, pinned, key_count); !ok) return std::unexpected(ok.error());
+  const std::size_t cap = max_segment == 0 ? n - 1 : std::min(max_segment, n - 1);
   // A segment (i, j) may not span a pinned row: i >= the last pin before j. Every path then
   // passes through every pin, and the DP is otherwise unchanged (exact among those key sets).
   const std::vector<std::size_t> pin_before = detail::pin_before_rows(n, pinned);
@@ -63,7 +63,7 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
     if (k_lo > k_hi) continue;
     double* bj = &best[j * nk];
     std::uint32_t* fj = &from[j * nk];
-    for (std::size_t i = std::max(k_lo - 1, pin_before[j]); i < j; ++i) {
+    for (std::size_t i = std::max({k_lo - 1, pin_before[j], j - std::min(j, cap)}); i < j; ++i) {
       const double c = cost(i, j);
       const double* bi = &best[i * nk];
       const std::size_t kmax = std::min(k_hi, i + 1);
@@ -76,17 +76,28 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
       }
     }
   }
-  KeySelection sel;
-  sel.method = "optimal";
-  if (!(best[(n - 1) * nk + nk - 1] < kInf)) {
+  const double total = best[(n - 1) * nk + nk - 1];
+  if (!(total < kInf)) return std::nullopt;
+  return EOptimalPath{total, detail::backtrack_keys(from, n, nk)};
+}
+
+Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
+                                    std::span<const std::size_t> pinned) {
+  const std::size_t n = motion.frames;
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_key_budget(n, key_count); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_pinned(n, pinned, key_count); !ok) return std::unexpected(ok.error());
+  auto path = detail::e_optimal_path(motion, key_count, pinned, 0);
+  if (!path) {
     // Only when no key set of that size holds the pins and the ends (check_pinned rules out
     // fewer keys than pins; more are always placeable, so this does not happen).
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("no key set of {} keys holds the {} pinned frames", nk, pinned.size()));
+                fmt::format("no key set of {} keys holds the {} pinned frames", key_count, pinned.size()));
   }
-  sel.keys = detail::backtrack_keys(from, n, nk);
-  sel.params = {{"keys", static_cast<double>(nk)},
-                {"E", best[(n - 1) * nk + nk - 1] / static_cast<double>(n)}};
+  KeySelection sel;
+  sel.method = "optimal";
+  sel.keys = std::move(path->keys);
+  sel.params = {{"keys", static_cast<double>(key_count)}, {"E", path->total / static_cast<double>(n)}};
   if (!pinned.empty()) sel.params.push_back({"pinned", static_cast<double>(pinned.size())});
   return sel;
 }

@@ -242,14 +242,17 @@ std::size_t longest_segment(std::span<const std::size_t> keys) {
 // Coordinate descent on the keys: each interior key that is not pinned moves to the frame between
 // its neighbours that minimises its two segments, pass after pass until none moves (at most 8
 // passes). A pinned row is always one of the keys, so no move can make a segment span it.
+// With stop, it returns early once *stop is set (the caller then discards the keys).
 void refine_keys(const PositionSegmentCost& cost, std::vector<std::size_t>& keys, std::size_t cap,
-                 std::span<const std::size_t> pinned, PositionSegmentCost::Scratch& s) {
+                 std::span<const std::size_t> pinned, PositionSegmentCost::Scratch& s,
+                 const std::atomic<bool>* stop = nullptr) {
   if (keys.size() < 3) return;
   std::vector<double> seg(keys.size() - 1);
   for (std::size_t k = 0; k + 1 < keys.size(); ++k) seg[k] = cost(keys[k], keys[k + 1], kInf, s);
   for (int pass = 0; pass < 8; ++pass) {
     bool moved = false;
     for (std::size_t k = 1; k + 1 < keys.size(); ++k) {
+      if (stop != nullptr && stop->load(std::memory_order_relaxed)) return;
       if (std::binary_search(pinned.begin(), pinned.end(), keys[k])) continue;  // a pin stays
       const std::size_t p = keys[k - 1];
       const std::size_t q = keys[k + 1];
@@ -504,33 +507,66 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   const PositionSegmentCost cost(motion, options.reconstruct);
   auto main_scratch = cost.make_scratch();
 
-  // The start bound: the best of a few feasible key sets of exactly nk keys.
+  // The start bound: the best of a few feasible key sets of exactly nk keys (the E-optimal
+  // keys among segments of at most cap frames, greedy's, uniform's), improved by moving single
+  // keys between their neighbours while that lowers the objective (refine_keys: a local search;
+  // the bound only has to be feasible, not optimal, and a tighter one prunes more).
+  // On long clips the E-optimal program costs as much as the refinement, so with more than one
+  // thread it runs on a second one while the better of greedy's and uniform's keys is refined
+  // speculatively; that refinement is stopped and discarded when the E-optimal keys turn out
+  // better. Either way the bound, and the frames counted as posed, are those of refining the
+  // best of the three, for any thread count.
   double ub = kInf;
   // Enlarged so that rounding can never drop a segment of a solution costing exactly ub.
   auto enlarged = [](double bound) { return bound + 1e-9 * bound + 1e-300; };
   {
-    std::vector<std::vector<std::size_t>> candidates;
-    if (auto e = select_optimal(motion, nk, pinned)) candidates.push_back(e->keys);
-    if (auto g = select_greedy(motion, nk, pinned)) candidates.push_back(g->keys);
-    // Uniform keys (gaps ceil((n-1)/(nk-1)) at most) always meet the segment bound, but hold
-    // no pins; with pins a bound may leave no candidate, and then nothing is pruned.
-    if (pinned.empty()) {
-      if (auto u = select_uniform(n, nk)) candidates.push_back(u->keys);
-    }
-    std::vector<std::size_t> start;
-    for (const auto& keys : candidates) {
-      if (longest_segment(keys) > cap) continue;
-      const double c = objective_of(cost, keys, main_scratch);
-      if (c < ub) {
-        ub = c;
-        start = keys;
+    std::vector<std::size_t> other;  // the better of greedy's and uniform's keys within cap
+    double other_cost = kInf;
+    {
+      std::vector<std::vector<std::size_t>> candidates;
+      if (auto g = select_greedy(motion, nk, pinned)) candidates.push_back(g->keys);
+      // Uniform keys (gaps ceil((n-1)/(nk-1)) at most) always meet the segment bound, but hold
+      // no pins; with pins a bound may leave no candidate but the E-optimal one.
+      if (pinned.empty()) {
+        if (auto u = select_uniform(n, nk)) candidates.push_back(u->keys);
+      }
+      for (const auto& keys : candidates) {
+        if (longest_segment(keys) > cap) continue;
+        const double c = objective_of(cost, keys, main_scratch);
+        if (c < other_cost) {
+          other_cost = c;
+          other = keys;
+        }
       }
     }
-    // A tighter bound prunes more: move single keys between their neighbours while that lowers
-    // the objective (a local search; the bound only has to be feasible, not optimal).
-    if (!start.empty()) {
-      refine_keys(cost, start, cap, pinned, main_scratch);
-      ub = std::min(ub, objective_of(cost, start, main_scratch));
+    std::optional<detail::EOptimalPath> e_path;
+    double e_cost = kInf;
+    auto e_scratch = cost.make_scratch();
+    std::atomic<bool> e_wins{false};
+    // The E-optimal keys win ties, as the first candidate.
+    auto find_e_path = [&] {
+      e_path = detail::e_optimal_path(motion, nk, pinned, cap);
+      if (e_path) e_cost = objective_of(cost, e_path->keys, e_scratch);
+      if (e_cost <= other_cost && e_cost < kInf) e_wins.store(true, std::memory_order_relaxed);
+    };
+    std::vector<std::size_t> refined = other;
+    auto speculative = cost.make_scratch();
+    if (options.threads != 1 && !other.empty()) {
+      std::jthread e_thread(find_e_path);
+      refine_keys(cost, refined, cap, pinned, speculative, &e_wins);
+    } else {
+      find_e_path();
+      if (!e_wins.load(std::memory_order_relaxed) && !other.empty())
+        refine_keys(cost, refined, cap, pinned, speculative);
+    }
+    main_scratch.posed += e_scratch.posed;
+    if (e_wins.load(std::memory_order_relaxed)) {
+      ub = e_cost;
+      refine_keys(cost, e_path->keys, cap, pinned, main_scratch);
+      ub = std::min(ub, objective_of(cost, e_path->keys, main_scratch));
+    } else if (!other.empty()) {
+      main_scratch.posed += speculative.posed;
+      ub = std::min(other_cost, objective_of(cost, refined, main_scratch));
     }
   }
   const double limit_total = enlarged(ub);
