@@ -107,7 +107,7 @@ class PositionSegmentCost {
     std::vector<double> changes;           // linear: each channel's change from a to b
     std::array<double, kFkWideLanes> t{};  // linear: each lane's place in the segment
     std::array<std::size_t, kFkWideLanes> offsets{};
-    std::vector<double> out;  // forward_kinematics_lanes output
+    std::vector<double> out;  // the wide kernels' output
     std::vector<double> rotations;
     std::optional<SegmentInterpolator> segment;  // the frames reconstruct() would rebuild
     std::vector<double> slopes;                  // linear_slopes of a segment
