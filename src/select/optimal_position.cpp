@@ -36,6 +36,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <optional>
 #include <span>
@@ -543,10 +544,15 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     double e_cost = kInf;
     auto e_scratch = cost.make_scratch();
     std::atomic<bool> e_wins{false};
+    std::exception_ptr e_failure;  // an allocation failure on the second thread, rethrown here
     // The E-optimal keys win ties, as the first candidate.
     auto find_e_path = [&] {
-      e_path = detail::e_optimal_path(motion, nk, pinned, cap);
-      if (e_path) e_cost = objective_of(cost, e_path->keys, e_scratch);
+      try {
+        e_path = detail::e_optimal_path(motion, nk, pinned, cap);
+        if (e_path) e_cost = objective_of(cost, e_path->keys, e_scratch);
+      } catch (...) {
+        e_failure = std::current_exception();
+      }
       if (e_cost <= other_cost && e_cost < kInf) e_wins.store(true, std::memory_order_relaxed);
     };
     std::vector<std::size_t> refined = other;
@@ -559,6 +565,7 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
       if (!e_wins.load(std::memory_order_relaxed) && !other.empty())
         refine_keys(cost, refined, cap, pinned, speculative);
     }
+    if (e_failure) std::rethrow_exception(e_failure);
     main_scratch.posed += e_scratch.posed;
     if (e_wins.load(std::memory_order_relaxed)) {
       ub = e_cost;
