@@ -298,18 +298,24 @@ TEST(OptimalPosition, FindsTheKnownKeysAtZeroError) {
   EXPECT_GT(mean_cm(m, fewer->keys, kLinear), 1e-3);
 }
 
+// Both ways the start bound can go with threads: on the first motion the E-optimal keys start
+// lowest (the speculative refinement of the others is stopped), on the second greedy's or
+// uniform's do (their speculative refinement is kept).
 TEST(OptimalPosition, ThreadsDoNotChangeTheResult) {
-  const Motion m = random_motion(90, 4, 3);
-  OptimalPositionOptions one;
-  one.threads = 1;
-  OptimalPositionOptions three;
-  three.threads = 3;
-  auto a = select_optimal_position(m, 12, one);
-  auto b = select_optimal_position(m, 12, three);
-  ASSERT_TRUE(a.has_value());
-  ASSERT_TRUE(b.has_value());
-  EXPECT_EQ(a->keys, b->keys);
-  EXPECT_EQ(a->params, b->params);  // the optimum and the count of posed frames, bit for bit
+  const std::pair<Motion, std::size_t> cases[] = {{random_motion(90, 4, 3), 12},
+                                                  {random_motion(60, 3, 1), 4}};
+  for (const auto& [m, count] : cases) {
+    OptimalPositionOptions one;
+    one.threads = 1;
+    OptimalPositionOptions three;
+    three.threads = 3;
+    auto a = select_optimal_position(m, count, one);
+    auto b = select_optimal_position(m, count, three);
+    ASSERT_TRUE(a.has_value());
+    ASSERT_TRUE(b.has_value());
+    EXPECT_EQ(a->keys, b->keys);
+    EXPECT_EQ(a->params, b->params);  // the optimum and the count of posed frames, bit for bit
+  }
 }
 
 TEST(OptimalPosition, RejectsBadBudgets) {

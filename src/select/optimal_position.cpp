@@ -7,9 +7,9 @@
 // and the best N keys are the shortest path with N - 1 edges, as for E. C has no prefix-sum form
 // (FK is not linear), so each C(a, b) is summed frame by frame; the pruning below is what keeps
 // that affordable, and it is exact:
-//   - UB is the objective of a feasible N-key set (the best of the E-optimal keys, greedy's and
-//     uniform's, then improved by moving single keys between their neighbours), slightly
-//     enlarged against rounding.
+//   - UB is the objective of a feasible N-key set (the best of the E-optimal keys within the
+//     segment bound, greedy's and uniform's, then improved by moving single keys between their
+//     neighbours), slightly enlarged against rounding.
 //   - Columns b are processed in order, so when C(a, b) is summed the best paths ending at a,
 //     D[a][k], are final. Within a column the starts a go from b - 1 down, so D[b][k] only falls.
 //     Segment (a, b) can matter only if for some k it improves D[b][k] and keeps the path within
