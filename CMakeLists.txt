@@ -10,10 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-# Tests and benchmarks default on only when keypose is the top-level project.
-string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" KEYPOSE_TOP_LEVEL)
-option(KEYPOSE_BUILD_TESTS "Build the tests" ${KEYPOSE_TOP_LEVEL})
-option(KEYPOSE_BUILD_BENCH "Build the benchmarks" ${KEYPOSE_TOP_LEVEL})
+# Tests, benchmarks and install rules default on only when keypose is the top-level project, so
+# that a parent project which uses add_subdirectory(keypose) gets the libraries without keypose's
+# tests or install rules (as fmt does with FMT_MASTER_PROJECT). Each can be forced either way.
+option(KEYPOSE_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(KEYPOSE_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(KEYPOSE_INSTALL "Generate keypose's install rules and package config" ${PROJECT_IS_TOP_LEVEL})
 option(KEYPOSE_WERROR "Treat warnings as errors" OFF)
 option(KEYPOSE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(KEYPOSE_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang: CXX=clang++-19)" OFF)
@@ -22,12 +24,21 @@ include(GNUInstallDirs)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+# The library runs threads of its own (batch, t-SNE, the optimal and exact-budget searches).
+find_package(Threads REQUIRED)
 
 add_library(keypose_warnings INTERFACE)
 target_compile_options(keypose_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wshadow
                        $<$<BOOL:${KEYPOSE_WERROR}>:-Werror>)
+# KEYPOSE_SANITIZE: the code under test (the libraries, the command line) is compiled with ASan +
+# UBSan through keypose_sanitize; the test harness in tests/ gets ASan alone (keypose_test_support),
+# and every executable links both runtimes. UBSan on the harness's gtest macros made a test file
+# compile 1.5x slower (smoke_test.cpp: 14.3 s against 9.4 s of CPU at -O0 with -fsanitize=undefined,
+# 11.6 s with -fsanitize=address) and checks no keypose code.
+add_library(keypose_sanitize INTERFACE)
 if(KEYPOSE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_compile_options(keypose_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -85,8 +96,9 @@ target_include_directories(keypose PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(keypose PUBLIC cxx_std_23)
-target_link_libraries(keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-                      $<BUILD_INTERFACE:keypose_warnings>)
+target_link_libraries(keypose PUBLIC Threads::Threads
+                      PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                      $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>)
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Forward kinematics may fuse a * b + c into one FMA where the CPU has it (the x86-64-v3 clone of
 # forward_kinematics_lanes): fewer instructions and one rounding instead of two. ISO C++ modes
@@ -108,15 +120,11 @@ set(KEYPOSE_RENDER_SOURCES
   src/render/svg.cpp
   src/render/track.cpp
 )
-if(KEYPOSE_RENDER_SOURCES)
-  add_library(keypose_render STATIC ${KEYPOSE_RENDER_SOURCES})
-  add_library(keypose::keypose_render ALIAS keypose_render)
-  target_link_libraries(keypose_render PUBLIC keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-                        $<BUILD_INTERFACE:keypose_warnings>)
-endif()
-if(TARGET keypose_render AND EXISTS ${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
-  include(${PROJECT_SOURCE_DIR}/cmake/embed.cmake)  # the report's JS and CSS, embedded
-endif()
+add_library(keypose_render STATIC ${KEYPOSE_RENDER_SOURCES})
+add_library(keypose::keypose_render ALIAS keypose_render)
+target_link_libraries(keypose_render PUBLIC keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                      $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>)
+include(${PROJECT_SOURCE_DIR}/cmake/embed.cmake)  # the report's JS and CSS, embedded
 
 # The command line, as a library so tests can run it in-process.
 set(KEYPOSE_CLI_SOURCES
@@ -140,13 +148,8 @@ set(KEYPOSE_CLI_SOURCES
 )
 add_library(keypose_cli STATIC ${KEYPOSE_CLI_SOURCES})
 target_include_directories(keypose_cli PUBLIC ${PROJECT_SOURCE_DIR}/src/cli)
-target_link_libraries(keypose_cli PUBLIC keypose PRIVATE fmt::fmt nlohmann_json::nlohmann_json
-                      CLI11::CLI11 keypose_warnings)
-if(TARGET keypose_render)
-  target_link_libraries(keypose_cli PRIVATE keypose_render)
-endif()
-find_package(Threads REQUIRED)
-target_link_libraries(keypose_cli PUBLIC Threads::Threads)
+target_link_libraries(keypose_cli PUBLIC keypose PRIVATE keypose_render fmt::fmt
+                      nlohmann_json::nlohmann_json CLI11::CLI11 keypose_warnings keypose_sanitize)
 # Under the sanitizers the CLI layer compiles without optimisation: it parses options and prints,
 # the work is the library's (still -O1). Measured on cmd_extract.cpp: 65 s at -O1, 39 s at -O0
 # (CLI11 and nlohmann_json templates; the CLI was a quarter of the sanitizer build).
@@ -156,23 +159,25 @@ endif()
 
 add_executable(keypose_app apps/keypose/main.cpp)
 set_target_properties(keypose_app PROPERTIES OUTPUT_NAME keypose)
-target_link_libraries(keypose_app PRIVATE keypose_cli keypose_warnings)
+target_link_libraries(keypose_app PRIVATE keypose_cli keypose_warnings keypose_sanitize)
 
 # Every library whose headers are installed is installed and exported (render.h and report.h are
 # keypose_render's).
-install(TARGETS keypose keypose_render EXPORT keyposeTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS keypose_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/keypose DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${PROJECT_BINARY_DIR}/generated/keypose/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/keypose)
-install(EXPORT keyposeTargets NAMESPACE keypose:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
-include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/keyposeConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/keyposeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/keyposeConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/keyposeConfig.cmake ${PROJECT_BINARY_DIR}/keyposeConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
+if(KEYPOSE_INSTALL)
+  install(TARGETS keypose keypose_render EXPORT keyposeTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(TARGETS keypose_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/keypose DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES ${PROJECT_BINARY_DIR}/generated/keypose/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/keypose)
+  install(EXPORT keyposeTargets NAMESPACE keypose:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
+  include(CMakePackageConfigHelpers)
+  configure_package_config_file(cmake/keyposeConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/keyposeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/keyposeConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/keyposeConfig.cmake ${PROJECT_BINARY_DIR}/keyposeConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keypose)
+endif()
 
 if(KEYPOSE_BUILD_TESTS)
   enable_testing()
@@ -183,10 +188,11 @@ if(KEYPOSE_BUILD_BENCH)
 endif()
 # `import keypose` (docs/python.md); built when pybind11, Python 3 and numpy are found. Off under
 # the sanitizers: the interpreter that would load the module is not instrumented.
+# Off by default in a parent project, as the tests are.
 if(KEYPOSE_SANITIZE)
   option(KEYPOSE_BUILD_PYTHON "Build the Python module (python/)" OFF)
 else()
-  option(KEYPOSE_BUILD_PYTHON "Build the Python module (python/)" ON)
+  option(KEYPOSE_BUILD_PYTHON "Build the Python module (python/)" ${PROJECT_IS_TOP_LEVEL})
 endif()
 if(KEYPOSE_BUILD_PYTHON)
   add_subdirectory(python)

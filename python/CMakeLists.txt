@@ -33,8 +33,10 @@ add_custom_target(keypose_python ALL
 # Relative to --prefix: `--prefix ~/.local` lands in the user site of /usr/bin/python3.
 set(KEYPOSE_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
     CACHE STRING "Where `cmake --install --component python` puts the package, relative to the prefix")
-install(TARGETS _keypose LIBRARY DESTINATION ${KEYPOSE_PYTHON_INSTALL_DIR}/keypose COMPONENT python)
-install(FILES ${KEYPOSE_PY_FILES} DESTINATION ${KEYPOSE_PYTHON_INSTALL_DIR}/keypose COMPONENT python)
+if(KEYPOSE_INSTALL)
+  install(TARGETS _keypose LIBRARY DESTINATION ${KEYPOSE_PYTHON_INSTALL_DIR}/keypose COMPONENT python)
+  install(FILES ${KEYPOSE_PY_FILES} DESTINATION ${KEYPOSE_PYTHON_INSTALL_DIR}/keypose COMPONENT python)
+endif()
 
 if(KEYPOSE_BUILD_TESTS)
   set(KEYPOSE_PY_TEST_ENV

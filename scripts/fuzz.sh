@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets (clang, ASan + UBSan) in build-fuzz and runs each for SECONDS
 # (default 60, as in CI; run longer by hand: scripts/fuzz.sh 1800). The corpus lives in a scratch
 # folder (KEYPOSE_FUZZ_DIR, default ${TMPDIR:-/tmp}/keypose-fuzz), seeded at run time from
-# ../shared/data, never in the repository. Exit status 1 if any target found a crash; the crash
+# ../shared/data, never in the repository. Targets run side by side, one per core
+# (KEYPOSE_FUZZ_PARALLEL to change). Exit status 1 if any target found a crash; the crash
 # input is left in that folder (crash-*, timeout-*, oom-*) and its name printed.
 #   usage: scripts/fuzz.sh [SECONDS] [TARGET...]     targets: bvh_fuzz asf_amc_fuzz (default all)
 set -euo pipefail
@@ -58,10 +59,10 @@ done
   export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-19/bin/llvm-symbolizer
 export UBSAN_OPTIONS="print_stacktrace=1:${UBSAN_OPTIONS:-}"
 
-status=0
-for t in "${targets[@]}"; do
-  corpus="$work/$t/corpus"
-  seeds="$work/$t/seeds"
+# Each target is one process on one core: run as many at once as there are cores (they share
+# nothing but the machine), so CI's wall time is SECONDS per round of targets, not per target.
+run_target() {  # TARGET: seeds it, fuzzes it for $seconds; exit 1 on a finding
+  local t="$1" corpus="$work/$1/corpus" seeds="$work/$1/seeds"
   mkdir -p "$corpus" "$seeds"
   rm -f "$seeds"/*
   if [ -d "$data" ]; then
@@ -76,19 +77,34 @@ for t in "${targets[@]}"; do
   else
     echo "fuzz.sh: $data not found, fuzzing $t without seeds" >&2
   fi
-  dict=()
+  local dict=()
   [ -f "fuzz/${t%_fuzz}.dict" ] && dict=("-dict=$root/fuzz/${t%_fuzz}.dict")
   echo "fuzz.sh: running $t for $seconds s (corpus $corpus)"
   if ! (cd "$work/$t" && "$root/$build/fuzz/$t" "$corpus" "$seeds" "${dict[@]}" \
         -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
         -print_final_stats=1 2>"$work/$t/log.txt"); then
-    status=1
     echo "fuzz.sh: $t FAILED; input and stack:" >&2
     ls -1 "$work/$t"/crash-* "$work/$t"/timeout-* "$work/$t"/oom-* 2>/dev/null >&2 || true
     grep -A40 -m1 -E "ERROR|invariant broken|runtime error|deadly signal" "$work/$t/log.txt" >&2 || tail -40 "$work/$t/log.txt" >&2
-  else
-    tail -12 "$work/$t/log.txt" | grep -E "stat::number_of_executed_units|stat::peak_rss_mb|cov:" | tail -3
+    return 1
   fi
+  echo "fuzz.sh: $t done: $(tail -12 "$work/$t/log.txt" | grep -E "stat::number_of_executed_units|stat::peak_rss_mb|cov:" | tail -3 | tr '\n' ' ')"
+}
+
+status=0
+parallel=${KEYPOSE_FUZZ_PARALLEL:-$(nproc)}
+running=0
+for t in "${targets[@]}"; do
+  if ((running >= parallel)); then
+    wait -n || status=1
+    running=$((running - 1))
+  fi
+  run_target "$t" &
+  running=$((running + 1))
+done
+while ((running > 0)); do
+  wait -n || status=1
+  running=$((running - 1))
 done
 echo "fuzz.sh: total $(( $(date +%s) - start )) s"
 exit $status

@@ -10,6 +10,11 @@ target_compile_definitions(keypose_test_support INTERFACE
   KEYPOSE_DEFAULT_DATA_DIR="${KEYPOSE_DEFAULT_DATA_DIR}"
   KEYPOSE_BINARY_PATH="$<TARGET_FILE:keypose_app>"
   KEYPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Under KEYPOSE_SANITIZE the harness is compiled with ASan (so __SANITIZE_ADDRESS__ tells a test it
+# runs sanitized); UBSan is kept for the code under test (CMakeLists.txt, keypose_sanitize).
+if(KEYPOSE_SANITIZE)
+  target_compile_options(keypose_test_support INTERFACE -fsanitize=address -fno-omit-frame-pointer)
+endif()
 
 # One executable per test file, so one stage's tests build and fail on their own.
 # One file per line, sorted; a new test file is added here.
@@ -65,11 +70,8 @@ foreach(source ${KEYPOSE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_compile_options(${name} PRIVATE -O0)
-  target_link_libraries(${name} PRIVATE keypose keypose_cli keypose_test_support GTest::gtest_main
-                        fmt::fmt nlohmann_json::nlohmann_json keypose_warnings)
-  if(TARGET keypose_render)
-    target_link_libraries(${name} PRIVATE keypose_render)
-  endif()
+  target_link_libraries(${name} PRIVATE keypose keypose_render keypose_cli keypose_test_support
+                        GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json keypose_warnings)
   add_dependencies(${name} keypose_app)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
@@ -88,29 +90,38 @@ add_test(NAME smoke_cli
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/smoke_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_cli.cmake)
 set_tests_properties(smoke_cli PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "smoke CLI: all checks passed")
 
-# find_package(keypose) from an installed tree works in a consumer project.
-add_test(NAME install_consumer
-         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer read 2 frames.*example ok")
+# find_package(keypose) from an installed tree works in a consumer project (needs the install
+# rules, on by default at the top level).
+if(KEYPOSE_INSTALL)
+  add_test(NAME install_consumer
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer read 2 frames.*example ok")
+endif()
+# A parent project that uses add_subdirectory(keypose) gets the libraries, not keypose's tests,
+# benchmarks or install rules (tests/subdir_consumer/run.cmake: configure, a dry-run build of its
+# program against keypose::keypose, and an install of the parent that must install nothing).
+add_test(NAME subdirectory_consumer
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdir_consumer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/subdir_consumer/run.cmake)
+set_tests_properties(subdirectory_consumer PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "subdirectory consumer ok")
 
 # The HTML report in a real browser (Debian chromium, playwright-core from npm): see
 # scripts/browser_test.sh. Skips (with "SKIP:") when node, npm, chromium or the data are missing.
-if(EXISTS ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh AND TARGET keypose_render)
-  add_test(NAME browser_report
-           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh $<TARGET_FILE:keypose_app>
-                   ${KEYPOSE_DEFAULT_DATA_DIR}/cmu/02_01.bvh ${CMAKE_CURRENT_BINARY_DIR}/browser_report)
-  set_tests_properties(browser_report PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP:"
-                       PASS_REGULAR_EXPRESSION "browser test: all checks passed")
-  # The same checks in Debian firefox-esr (puppeteer-core over WebDriver BiDi); skips likewise
-  # when firefox-esr is missing.
-  add_test(NAME browser_report_firefox
-           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh --browser firefox
-                   $<TARGET_FILE:keypose_app> ${KEYPOSE_DEFAULT_DATA_DIR}/cmu/02_01.bvh
-                   ${CMAKE_CURRENT_BINARY_DIR}/browser_report_firefox)
-  set_tests_properties(browser_report_firefox PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP:"
-                       PASS_REGULAR_EXPRESSION "browser test: all checks passed")
-  # Both run `npm ci` in tests/browser on a fresh checkout; npm ci empties node_modules first, so
-  # two at once break each other (seen on a fresh clone with ctest -j2): one at a time.
-  set_tests_properties(browser_report browser_report_firefox PROPERTIES RESOURCE_LOCK keypose_browser_node_modules)
-endif()
+add_test(NAME browser_report
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh $<TARGET_FILE:keypose_app>
+                 ${KEYPOSE_DEFAULT_DATA_DIR}/cmu/02_01.bvh ${CMAKE_CURRENT_BINARY_DIR}/browser_report)
+set_tests_properties(browser_report PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP:"
+                     PASS_REGULAR_EXPRESSION "browser test: all checks passed")
+# The same checks in Debian firefox-esr (puppeteer-core over WebDriver BiDi); skips likewise
+# when firefox-esr is missing.
+add_test(NAME browser_report_firefox
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/browser_test.sh --browser firefox
+                 $<TARGET_FILE:keypose_app> ${KEYPOSE_DEFAULT_DATA_DIR}/cmu/02_01.bvh
+                 ${CMAKE_CURRENT_BINARY_DIR}/browser_report_firefox)
+set_tests_properties(browser_report_firefox PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP:"
+                     PASS_REGULAR_EXPRESSION "browser test: all checks passed")
+# Both run `npm ci` in tests/browser on a fresh checkout; npm ci empties node_modules first, so
+# two at once break each other (seen on a fresh clone with ctest -j2): one at a time.
+set_tests_properties(browser_report browser_report_firefox PROPERTIES RESOURCE_LOCK keypose_browser_node_modules)
