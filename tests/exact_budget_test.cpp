@@ -153,6 +153,7 @@ Measure segment_quantile(const Motion& m, std::size_t len, double q, const Recon
 const ReconstructOptions kLinear{};
 const ReconstructOptions kSlerp{Interpolation::kSlerp, false};
 const ReconstructOptions kCubic{Interpolation::kCubic, false};
+const ReconstructOptions kNlerp{Interpolation::kNlerp, false};
 
 const char* name_of(const ReconstructOptions& r) { return interpolation_name(r.interpolation); }
 
@@ -164,7 +165,7 @@ TEST(ExactBudget, MatchesBruteForceOverEveryKeySet) {
     for (const std::uint64_t seed : {3u, 11u}) {
       const std::size_t n = tame ? 12 : 10;
       const Motion m = walk_motion(n, 3, seed, tame);
-      for (const ReconstructOptions& r : {kLinear, kSlerp, kCubic}) {
+      for (const ReconstructOptions& r : {kLinear, kSlerp, kCubic, kNlerp}) {
         const std::vector<KeySetError> sets = every_key_set(m, r);
         for (const double q : {0.3, 0.7}) {
           const Measure bound = segment_quantile(m, 2, q, r, 1.0);

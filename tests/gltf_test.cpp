@@ -190,6 +190,11 @@ TEST(Gltf, RefusesWhatItCannotPlayOrPlace) {
   EXPECT_NE(linear.error().message.find("choose slerp"), std::string::npos);
   EXPECT_EQ(linear.error().message.find("--interp"), std::string::npos)
       << "a library message names no CLI flag";
+  // nlerp: glTF's LINEAR samplers slerp, which would play another motion between the keys.
+  auto nlerp = gltf_bytes(m, keys, with(Interpolation::kNlerp), {}, GltfContainer::kGlb);
+  ASSERT_FALSE(nlerp.has_value());
+  EXPECT_EQ(nlerp.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(nlerp.error().message.find("slerp rotations"), std::string::npos) << nlerp.error().message;
   GltfOptions zero;
   zero.unit_cm = 0;
   EXPECT_FALSE(gltf_bytes(m, keys, with(Interpolation::kSlerp), zero, GltfContainer::kGlb).has_value());

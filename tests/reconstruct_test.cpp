@@ -2,12 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <vector>
 
 #include "keypose/bvh.h"
 #include "keypose/features.h"
+#include "keypose/kinematics.h"
 #include "keypose/metrics.h"
 #include "keypose/reconstruct.h"
 
@@ -62,7 +65,7 @@ TEST(Reconstruct, LinearBetweenKeys) {
 TEST(Reconstruct, ExactAtKeysForEveryInterpolation) {
   const Motion m = tiny();
   const std::vector<std::size_t> keys{0, 2, 4};
-  for (Interpolation in : {Interpolation::kLinear, Interpolation::kSlerp}) {
+  for (Interpolation in : {Interpolation::kLinear, Interpolation::kSlerp, Interpolation::kNlerp}) {
     for (bool unwrap : {false, true}) {
       const Motion r = reconstruct(m, keys, {in, unwrap}).value();
       for (std::size_t k : keys) {
@@ -76,7 +79,7 @@ TEST(Reconstruct, AllFramesAsKeysGiveZeroError) {
   const Motion m = tiny();
   std::vector<std::size_t> keys(m.frames);
   std::iota(keys.begin(), keys.end(), std::size_t{0});
-  for (Interpolation in : {Interpolation::kLinear, Interpolation::kSlerp}) {
+  for (Interpolation in : {Interpolation::kLinear, Interpolation::kSlerp, Interpolation::kNlerp}) {
     const Motion r = reconstruct(m, keys, {in, false}).value();
     EXPECT_EQ(r.values, m.values);
     EXPECT_EQ(paper_error(m, r).value(), 0.0);
@@ -123,6 +126,95 @@ Frame Time: 0.1
   EXPECT_NEAR(s.frame(1)[0], 40.0, 1e-9);
   EXPECT_NEAR(s.frame(1)[1], 0.0, 1e-9);
   EXPECT_NEAR(s.frame(1)[2], 0.0, 1e-9);
+}
+
+// |dot| of two unit quaternions: 1 when they are one rotation (q and -q alike).
+double same_rotation(const Quat& a, const Quat& b) { return std::abs(dot(a, b)); }
+
+TEST(Reconstruct, NlerpBlendsQuaternionComponentsThenNormalises) {
+  // A root with positions and a ZYX rotation going 0 -> 90 degrees about Z over keys 0 and 3; a
+  // second joint about X, 0 -> 200 degrees, whose keys' quaternions lie in opposite hemispheres.
+  constexpr const char* kTurn = R"(HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation
+  JOINT Arm
+  {
+    OFFSET 1 0 0
+    CHANNELS 3 Zrotation Yrotation Xrotation
+    End Site
+    {
+      OFFSET 1 0 0
+    }
+  }
+}
+MOTION
+Frames: 4
+Frame Time: 0.1
+0 0 0 0 0 0 0 0 0
+5 5 5 5 5 5 5 5 5
+7 7 7 7 7 7 7 7 7
+3 6 9 90 0 0 0 0 200
+)";
+  auto m = parse_bvh(kTurn, "turn.bvh");
+  ASSERT_TRUE(m) << m.error().located_message();
+  const std::vector<std::size_t> keys{0, 3};
+  ASSERT_EQ(parse_interpolation("nlerp"), Interpolation::kNlerp);
+  EXPECT_STREQ(interpolation_name(Interpolation::kNlerp), "nlerp");
+  const Motion r = reconstruct(*m, keys, {Interpolation::kNlerp, false}).value();
+  // Frame 1, t = 1/3. Positions linear.
+  EXPECT_DOUBLE_EQ(r.frame(1)[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.frame(1)[1], 2.0);
+  EXPECT_DOUBLE_EQ(r.frame(1)[2], 3.0);
+  // Root: (2/3)(1, 0, 0, 0) + (1/3)(cos 45, 0, 0, sin 45), normalised: a turn about Z of
+  // 2 atan(sin 45 / (2 + cos 45)) = 29.2776 degrees (slerp would give 30).
+  EXPECT_NEAR(r.frame(1)[3], 29.277613190, 1e-8);
+  EXPECT_NEAR(r.frame(1)[4], 0.0, 1e-9);
+  EXPECT_NEAR(r.frame(1)[5], 0.0, 1e-9);
+  const Motion s = reconstruct(*m, keys, {Interpolation::kSlerp, false}).value();
+  EXPECT_NEAR(s.frame(1)[3], 30.0, 1e-9);
+  // Arm: 200 degrees about X is (cos 100, sin 100, 0, 0), on the other side of the identity, so it
+  // is taken as (-cos 100, -sin 100, 0, 0), a turn of -160 degrees: at t = 1/3,
+  // (2/3 - cos(100)/3, -sin(100)/3, 0, 0) normalised, 2 atan2(-0.328269, 0.724549) = -48.7474 degrees.
+  const double c100 = std::cos(100.0 * std::numbers::pi / 180.0);
+  const double s100 = std::sin(100.0 * std::numbers::pi / 180.0);
+  const Quat expect = normalize({2.0 / 3.0 - c100 / 3.0, -s100 / 3.0, 0.0, 0.0});
+  const Quat arm = joint_rotation(r.skeleton.joints[1], r.frame(1));
+  EXPECT_NEAR(same_rotation(arm, expect), 1.0, 1e-12);
+  EXPECT_NEAR(2.0 * std::atan2(expect.x, expect.w) * 180.0 / std::numbers::pi, -48.747400849, 1e-8);
+}
+
+TEST(Reconstruct, NlerpDoesNotDependOnTheRestOrientation) {
+  // Every rotation of the arm turned by a fixed R before and S after (a bone's rest orientation, as
+  // Blender's bones have): nlerp of the turned keys is the turned nlerp, frame by frame. Linear
+  // interpolation of the Euler angles is not, which shows the comparison can fail.
+  const Motion m = tiny();
+  const Joint& arm = m.skeleton.joints[1];
+  const EulerOrder order = euler_order_of(arm).value();
+  const Quat rest_before = normalize({0.8, 0.3, -0.4, 0.2});
+  const Quat rest_after = normalize({0.5, -0.6, 0.1, 0.6});
+  Motion turned = m;
+  for (std::size_t f = 0; f < m.frames; ++f) {
+    const Quat q = rest_before * joint_rotation(arm, m.frame(f)) * rest_after;
+    const auto e = quat_to_euler(order, q);
+    for (std::size_t n = 0; n < 3; ++n) turned.frame(f)[arm.first_channel + n] = e[n];
+  }
+  const std::vector<std::size_t> keys{0, 4};
+  double worst_nlerp = 0.0;
+  double worst_linear = 0.0;
+  for (const Interpolation in : {Interpolation::kNlerp, Interpolation::kLinear}) {
+    const Motion a = reconstruct(m, keys, {in, false}).value();
+    const Motion b = reconstruct(turned, keys, {in, false}).value();
+    for (std::size_t f = 1; f < 4; ++f) {
+      const Quat want = rest_before * joint_rotation(arm, a.frame(f)) * rest_after;
+      const double miss = 1.0 - same_rotation(want, joint_rotation(arm, b.frame(f)));
+      double& worst = in == Interpolation::kNlerp ? worst_nlerp : worst_linear;
+      worst = std::max(worst, miss);
+    }
+  }
+  EXPECT_LT(worst_nlerp, 1e-13);
+  EXPECT_GT(worst_linear, 1e-4);  // 1 - |dot| = 3.9e-4: about 3 degrees apart
 }
 
 TEST(PaperError, MeanOverFramesOfSquaredDistance) {

@@ -22,9 +22,15 @@ enum class Interpolation : unsigned char {
   /// differences, one-sided at the ends; docs/algorithms.md): rotations as glTF CUBICSPLINE plays
   /// them (Hermite on quaternion components, then normalised), other channels by Hermite.
   kCubic,
+  /// Per-joint quaternion components blended linearly between neighbouring keys (the later key's
+  /// sign chosen in the earlier one's hemisphere), then normalised; positions linear. What
+  /// Blender plays from quaternion F-curves with LINEAR keys and what game engines do at run time;
+  /// independent of the bones' rest orientation (docs/algorithms.md). Joints with one rotation
+  /// channel are blended as quaternions too; joints with two, linearly per channel.
+  kNlerp,
 };
 
-/// "linear", "slerp", "cubic".
+/// "linear", "slerp", "cubic", "nlerp".
 const char* interpolation_name(Interpolation interpolation) noexcept;
 /// The interpolation of one of those names; nullopt for any other.
 std::optional<Interpolation> parse_interpolation(std::string_view name) noexcept;

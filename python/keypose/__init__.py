@@ -168,7 +168,9 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             many centimetres on every frame and joint (method "optimal": provably the fewest;
             "greedy": greedy removal). Not with keys or ratio.
         interp: how frames between keys are rebuilt: "linear" (the paper's), "slerp" (joint
-            rotations as quaternions) or "cubic" (Hermite with the motion's tangents at the keys).
+            rotations as quaternions), "cubic" (Hermite with the motion's tangents at the keys) or
+            "nlerp" (quaternion components blended linearly and normalised, as Blender plays LINEAR
+            quaternion keys).
         objective: what method "optimal" minimises: "e" (the paper's E) or "position" (cm after
             forward kinematics). "position" with another method is a ValueError.
         seed: seed of the randomised selectors (kmeans, tsne, afsa, qpso).
@@ -240,7 +242,7 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             raise ValueError(f"{name}: applies to methods 'afsa' and 'qpso' only, not {method!r}")
     swarm_size = None if swarm_size is None else _int("swarm_size", swarm_size, 1)
     iterations = None if iterations is None else _int("iterations", iterations, 1)
-    interp = _choice("interp", interp, ("linear", "slerp", "cubic"))
+    interp = _choice("interp", interp, ("linear", "slerp", "cubic", "nlerp"))
     objective = _choice("objective", objective, ("e", "position"))
     if objective == "position" and method != "optimal":
         raise ValueError(f"objective: 'position' applies to method 'optimal' only, not {method!r}")
@@ -313,7 +315,7 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
     alpha = _real("alpha", alpha)
     if not -1.0 < alpha < 1.0:
         raise ValueError(f"alpha: must be in (-1, 1), got {alpha}")
-    interp = _choice("interp", interp, ("linear", "slerp", "cubic"))
+    interp = _choice("interp", interp, ("linear", "slerp", "cubic", "nlerp"))
     objective = _choice("objective", objective, ("e", "position"))
     unit_cm = _unit_cm(unit_cm)
     if max_segment is not None:

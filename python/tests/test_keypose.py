@@ -46,6 +46,8 @@ def test_walk_gives_the_paper_row_and_the_cli_json(walk, walk_path, cli):
     ({"max_error_cm": 6.0}, ["--max-error", "6"]),
     ({"keep_tpose": True, "alpha": 0.9, "angles": True}, ["--keep-tpose", "--alpha", "0.9", "--angles"]),
     ({"interp": "cubic", "keys": 15}, ["--interp", "cubic", "--keys", "15"]),
+    ({"method": "optimal", "max_error_cm": 2.0, "interp": "nlerp"},
+     ["--method", "optimal", "--max-error", "2", "--interp", "nlerp"]),
     ({"method": "optimal", "max_angle_deg": 20.0}, ["--method", "optimal", "--max-angle", "20"]),
     ({"method": "optimal", "max_error_cm": 5.0, "max_angle_deg": 15.0},
      ["--method", "optimal", "--max-error", "5", "--max-angle", "15"]),

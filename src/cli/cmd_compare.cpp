@@ -119,8 +119,8 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--alpha", opts->alpha, "Cosine threshold that sets the default key count")
       ->default_val(0.95);
   cmd->add_option("--methods", opts->methods, "Only these methods, NAME,NAME (default: all)")->delimiter(',');
-  cmd->add_option("--interp", opts->interp, "Reconstruction: linear (the paper's), slerp or cubic")
-      ->check(CLI::IsMember({"linear", "slerp", "cubic"}))
+  cmd->add_option("--interp", opts->interp, "Reconstruction: linear (the paper's), slerp, cubic or nlerp")
+      ->check(CLI::IsMember({"linear", "slerp", "cubic", "nlerp"}))
       ->default_val("linear");
   cmd->add_flag("--unwrap", opts->unwrap, "Linear: unwrap Euler angles between keys");
   cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne, afsa, qpso)")

@@ -33,9 +33,11 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
       ->check(whole_at_least(2));
   cmd.add_option("--ratio", opts.ratio, "Key budget as a percentage of the analysed frames, (0, 100]")
       ->check(percent_above_zero());
-  cmd.add_option("--interp", opts.interp,
-                 "Reconstruction: linear (the paper's), slerp, or cubic (Hermite, tangents from the motion)")
-      ->check(CLI::IsMember({"linear", "slerp", "cubic"}))
+  cmd.add_option(
+         "--interp", opts.interp,
+         "Reconstruction: linear (the paper's), slerp, cubic (Hermite, tangents from the motion), or nlerp "
+         "(quaternion components blended and normalised, as Blender and game engines play them)")
+      ->check(CLI::IsMember({"linear", "slerp", "cubic", "nlerp"}))
       ->default_val("linear");
   cmd.add_flag("--unwrap", opts.unwrap,
                "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
@@ -223,6 +225,13 @@ Result<void> check_gltf_request(const std::string& output, bool original, const 
         ErrorCode::kInvalidArgument, "", 0, 0,
         "glTF has no form for --interp linear (Euler angles lerped per channel): give --interp slerp (LINEAR "
         "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error of what plays");
+  }
+  if (interp == "nlerp") {
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        "glTF has no form for --interp nlerp: its LINEAR samplers play rotations by slerp (glTF 2.0, "
+        "Appendix C): give --interp slerp (LINEAR samplers) or --interp cubic (CUBICSPLINE), so that the "
+        "error reported is the error of what plays");
   }
   return {};
 }

@@ -319,6 +319,12 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
         "per channel): choose slerp (glTF LINEAR samplers, quaternion slerp) or cubic (CUBICSPLINE), so that the error keypose reports is the "
         "error of what a viewer plays");
   }
+  if (reconstruct.interpolation == Interpolation::kNlerp) {
+    return invalid(
+        "glTF has no sampler for nlerp (ReconstructOptions::interpolation kNlerp: quaternion components blended "
+        "and normalised): its LINEAR samplers slerp rotations (glTF 2.0, Appendix C); choose slerp (LINEAR) or "
+        "cubic (CUBICSPLINE), so that the error keypose reports is the error of what a viewer plays");
+  }
   if (!(options.unit_cm > 0.0) || !std::isfinite(options.unit_cm)) {
     return invalid(fmt::format("the unit must be a positive number of centimetres, got {}", options.unit_cm));
   }

@@ -34,6 +34,14 @@ Quat interpolate_rotation(const Quat& a, const Quat& b, double t) {
       {(1 - t) * a.w + t * e.w, (1 - t) * a.x + t * e.x, (1 - t) * a.y + t * e.y, (1 - t) * a.z + t * e.z});
 }
 
+// Normalised linear blend of the components (nlerp), b taken in a's hemisphere: exactly what
+// Blender evaluates from two LINEAR quaternion keys stored in one hemisphere, then normalises.
+Quat nlerp_rotation(const Quat& a, const Quat& b, double t) {
+  const Quat e = dot(a, b) < 0.0 ? Quat{-b.w, -b.x, -b.y, -b.z} : b;
+  return normalize(
+      {(1 - t) * a.w + t * e.w, (1 - t) * a.x + t * e.x, (1 - t) * a.y + t * e.y, (1 - t) * a.z + t * e.z});
+}
+
 // Angle equal to deg modulo 360 that lies nearest to ref.
 double nearest_turn(double deg, double ref) { return deg - 360.0 * std::round((deg - ref) / 360.0); }
 
@@ -76,12 +84,14 @@ const char* interpolation_name(Interpolation interpolation) noexcept {
     case Interpolation::kLinear: return "linear";
     case Interpolation::kSlerp: return "slerp";
     case Interpolation::kCubic: return "cubic";
+    case Interpolation::kNlerp: return "nlerp";
   }
   return "linear";
 }
 
 std::optional<Interpolation> parse_interpolation(std::string_view name) noexcept {
-  for (Interpolation i : {Interpolation::kLinear, Interpolation::kSlerp, Interpolation::kCubic}) {
+  for (Interpolation i :
+       {Interpolation::kLinear, Interpolation::kSlerp, Interpolation::kCubic, Interpolation::kNlerp}) {
     if (name == interpolation_name(i)) return i;
   }
   return std::nullopt;
@@ -206,8 +216,9 @@ detail::SegmentInterpolator::SegmentInterpolator(const Motion& motion, const Rec
       is_rotation_[j.first_channel + c] = is_rotation(j.channels[c]) ? 1 : 0;
   }
   // Joints that slerp handles (three distinct rotation axes); the rest is interpolated linearly.
-  // Cubic handles single-axis joints as quaternions too (glTF plays every rotation as one), and
-  // the remaining channels (positions, two-axis joints) by Hermite on the channel values.
+  // Cubic and nlerp handle single-axis joints as quaternions too (glTF and Blender play every
+  // rotation as one); cubic the remaining channels (positions, two-axis joints) by Hermite on the
+  // channel values, nlerp linearly.
   if (options.interpolation != Interpolation::kLinear) {
     for (const Joint& j : motion.skeleton.joints) {
       SlerpJoint sj{&j, {}, EulerOrder::kXYZ};
@@ -216,7 +227,8 @@ detail::SegmentInterpolator::SegmentInterpolator(const Motion& motion, const Rec
         for (std::size_t c : sj.cols) slerped_[c] = 1;
         continue;
       }
-      if (options.interpolation != Interpolation::kCubic) continue;
+      if (options.interpolation != Interpolation::kCubic && options.interpolation != Interpolation::kNlerp)
+        continue;
       std::size_t rotations = 0;
       for (std::size_t c = 0; c < j.channels.size(); ++c) {
         if (!is_rotation(j.channels[c])) continue;
@@ -277,15 +289,31 @@ void detail::SegmentInterpolator::frame(std::size_t offset, std::span<double> ds
   for (std::size_t c = 0; c < w; ++c) {
     if (!slerped_[c]) dst[c] = fa[c] + t * linear_change(c, fa, fb);
   }
+  const bool nlerp = options_.interpolation == Interpolation::kNlerp;
   for (std::size_t s = 0; s < slerp_joints_.size(); ++s) {
     const SlerpJoint& sj = slerp_joints_[s];
-    const auto e = quat_to_euler(sj.order, interpolate_rotation(ends_[s].first, ends_[s].second, t));
-    for (std::size_t n = 0; n < 3; ++n) {
-      // The same rotation, written with the angles nearest the linear in-between, so that the
-      // curves stay continuous with the keys' own values.
-      const double lin = fa[sj.cols[n]] + t * (fb[sj.cols[n]] - fa[sj.cols[n]]);
-      dst[sj.cols[n]] = nearest_turn(e[n], lin);
-    }
+    const Quat q = nlerp ? nlerp_rotation(ends_[s].first, ends_[s].second, t)
+                         : interpolate_rotation(ends_[s].first, ends_[s].second, t);
+    write_rotation(sj, q, t, dst);
+  }
+}
+
+void detail::SegmentInterpolator::write_rotation(const SlerpJoint& sj, const Quat& q, double t,
+                                                 std::span<double> dst) const {
+  const auto fa = motion_.frame(a_);
+  const auto fb = motion_.frame(b_);
+  std::array<double, 3> e{};
+  if (sj.axes == 3) {
+    e = quat_to_euler(sj.order, q);
+  } else {
+    const double axis_part = sj.single_axis == 0 ? q.x : sj.single_axis == 1 ? q.y : q.z;
+    e[0] = 2.0 * std::atan2(axis_part, q.w) * (180.0 / std::numbers::pi);
+  }
+  for (std::size_t n = 0; n < static_cast<std::size_t>(sj.axes); ++n) {
+    // The same rotation, written with the angles nearest the linear in-between, so that the
+    // curves stay continuous with the keys' own values.
+    const double lin = fa[sj.cols[n]] + t * (fb[sj.cols[n]] - fa[sj.cols[n]]);
+    dst[sj.cols[n]] = nearest_turn(e[n], lin);
   }
 }
 
@@ -324,17 +352,7 @@ void detail::SegmentInterpolator::cubic_frame(double t, std::span<double> dst) c
     const SlerpJoint& sj = slerp_joints_[s];
     const Quat q = hermite_rotation(ends_[s].first, end_tangents_[s].first, ends_[s].second,
                                     end_tangents_[s].second, t, span);
-    std::array<double, 3> e{};
-    if (sj.axes == 3) {
-      e = quat_to_euler(sj.order, q);
-    } else {
-      const double axis_part = sj.single_axis == 0 ? q.x : sj.single_axis == 1 ? q.y : q.z;
-      e[0] = 2.0 * std::atan2(axis_part, q.w) * (180.0 / std::numbers::pi);
-    }
-    for (std::size_t n = 0; n < static_cast<std::size_t>(sj.axes); ++n) {
-      const double lin = fa[sj.cols[n]] + t * (fb[sj.cols[n]] - fa[sj.cols[n]]);
-      dst[sj.cols[n]] = nearest_turn(e[n], lin);
-    }
+    write_rotation(sj, q, t, dst);
   }
 }
 

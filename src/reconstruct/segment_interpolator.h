@@ -55,9 +55,11 @@ class SegmentInterpolator {
     const Joint* joint;
     std::array<std::size_t, 3> cols;
     EulerOrder order;
-    int axes = 3;  // 3: Euler order; 1 (cubic only): a single rotation channel about axis single_axis
+    int axes = 3;  // 3: Euler order; 1 (cubic, nlerp): a single rotation channel about axis single_axis
     int single_axis = 0;
   };
+  // Writes the joint's rotation q as its channels' angles, nearest the linear in-between at t.
+  void write_rotation(const SlerpJoint& sj, const Quat& q, double t, std::span<double> out) const;
   const Motion& motion_;
   ReconstructOptions options_;
   // Per channel, one byte each (a std::vector<bool> bit test per value kept frame() from being

@@ -54,6 +54,9 @@ const char* interpolation_description(Interpolation interpolation) {
     case Interpolation::kCubic:
       return "cubic Hermite between the keys with tangents from the motion at each key, rotations on "
              "quaternion components then normalised (interpolation cubic)";
+    case Interpolation::kNlerp:
+      return "joint rotations by blending quaternion components linearly and normalising (nlerp, as Blender "
+             "and game engines play them), positions linearly between the keys (interpolation nlerp)";
   }
   return "";
 }

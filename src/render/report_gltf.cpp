@@ -21,6 +21,13 @@ Result<ReportGltf> report_gltf(const Motion& analysed, std::span<const std::size
         "this report gives. A report made with slerp or cubic interpolation offers the keys as glTF.";
     return out;
   }
+  if (reconstruct.interpolation == Interpolation::kNlerp) {
+    out.note =
+        "No glTF download for nlerp interpolation: glTF's LINEAR samplers play rotations by slerp, which "
+        "differs from nlerp between keys, so a file would play another motion than the one whose errors this "
+        "report gives. A report made with slerp or cubic interpolation offers the keys as glTF.";
+    return out;
+  }
   auto glb = gltf_bytes(analysed, file_keys, reconstruct, options, GltfContainer::kGlb);
   if (!glb) {
     Error e = glb.error();
