@@ -1,0 +1,171 @@
+"""The keypose add-on in the real Blender, headless (CTest blender_addon; docs/blender.md).
+
+blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH FBX
+
+On the BVH imported by Blender's BVH importer and on the armature Blender's FBX importer makes of
+Blender's own FBX export of it: the operator's keys equal `keypose extract` on the BVH for three
+option sets, every animated F-curve of the written action has keyframes exactly at those keys
+(file frame f is Blender frame f + the import's first frame), Blender's pose at every analysed
+frame puts every joint within 0.01 mm of keypose's nlerp reconstruction, the original action is
+unchanged and comes back with keypose.restore_action; and the errors are reports.
+"""
+
+import builtins
+import json
+import subprocess
+import sys
+
+import bpy
+import numpy as np
+
+import keypose
+from keypose_blender import action_io, pose_math
+
+KEYPOSE_BIN, BVH, FBX = sys.argv[sys.argv.index("--") + 1:][:3]
+TOLERANCE_MM = 0.01
+OPTION_SETS = [
+    ({"alpha": 0.95}, ["--alpha", "0.95"]),
+    ({"keys": 20}, ["--keys", "20"]),
+    ({"method": "optimal", "max_error_cm": 2.0}, ["--method", "optimal", "--max-error", "2", "--interp", "nlerp"]),
+]
+failures = []
+
+
+def check(condition, what):
+    print(("ok   " if condition else "FAIL ") + what)
+    if not condition:
+        failures.append(what)
+
+
+def cli_keys(flags):
+    out = subprocess.run([KEYPOSE_BIN, "extract", BVH, "--json", *flags], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)["keys"]
+
+
+def clear_scene():
+    # Not read_factory_settings: that would disable the add-on.
+    for collection in (bpy.data.objects, bpy.data.armatures, bpy.data.meshes, bpy.data.actions):
+        for item in list(collection):
+            collection.remove(item)
+
+
+def import_bvh(path):
+    # Debian's Blender 3.4 importer opens the file with mode 'rU', which Python 3.11 refuses.
+    from io_anim_bvh import import_bvh as importer
+    importer.open = lambda file, mode="r", *a, **k: builtins.open(file, mode.replace("U", ""), *a, **k)
+    bpy.ops.import_anim.bvh(filepath=path, update_scene_fps=True, update_scene_duration=True)
+    return bpy.context.view_layer.objects.active
+
+
+def import_fbx(path):
+    bpy.ops.import_scene.fbx(filepath=path)
+    arm = next(o for o in bpy.context.scene.objects if o.type == "ARMATURE")
+    bpy.context.view_layer.objects.active = arm
+    return arm
+
+
+def snapshot(action):
+    out = {}
+    for fc in action.fcurves:
+        co = np.empty(2 * len(fc.keyframe_points))
+        fc.keyframe_points.foreach_get("co", co)
+        out[(fc.data_path, fc.array_index)] = co
+    return out
+
+
+def same_snapshot(a, b):
+    return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def posed_joints(arm, sampled):
+    """Blender's joint positions (bone heads, in bone order) in world space, turned to keypose's
+    axes and in armature units (the object's rotation undone with the axes, its scale divided out)."""
+    world = arm.matrix_world
+    scale = np.array(world.to_scale())
+    heads = np.array([list(world @ arm.pose.bones[b.name].head) for b in arm.data.bones])
+    heads -= np.array(world.translation)
+    turn_back = pose_math.to_matrices(pose_math.multiply(sampled.frame, pose_math.conjugate(
+        np.array(world.to_quaternion())))[None, :])[0]
+    return (heads @ turn_back.T) / scale
+
+
+def run_option_sets(arm, label, expect_cli):
+    scene = bpy.context.scene
+    source = arm.animation_data.action
+    modes = {pb.name: pb.rotation_mode for pb in arm.pose.bones}
+    before = snapshot(source)
+    render = scene.render
+    # keypose's own numbers on the motion the operator samples (what the panel shows).
+    sampled = action_io.SampledAction(arm, source, render.fps_base / render.fps)
+    for options, flags in OPTION_SETS:
+        what = f"{label} {options}"
+        result = bpy.ops.keypose.extract_keys(**options)
+        check(result == {"FINISHED"}, f"{what}: operator finished")
+        written = arm.animation_data.action
+        check(written is not source and written["keypose_source_action"] == source.name,
+              f"{what}: a new action is assigned")
+        ex = keypose.extract(sampled.motion, interp="nlerp", **options)
+        keys = ex.keys.tolist()
+        if expect_cli:
+            cli = cli_keys(flags)
+            check(keys == cli, f"{what}: keys equal keypose extract {' '.join(flags)} ({len(cli)} keys)")
+        check(written["keypose_keys"] == len(keys) and written["keypose_E"] == ex.E, f"{what}: panel numbers")
+        frames = [float(k + sampled.first_frame) for k in keys]
+        animated = [fc for fc in written.fcurves]
+        check(len(animated) > 0 and all([kp.co[0] for kp in fc.keyframe_points] == frames for fc in animated),
+              f"{what}: every one of {len(animated)} F-curves keyed at exactly the {len(frames)} key frames")
+        check(all(kp.interpolation == "LINEAR" for fc in animated for kp in fc.keyframe_points),
+              f"{what}: LINEAR keys")
+        # Blender plays what keypose measured: every analysed frame, every joint and End Site.
+        reconstruction = ex.reconstruction.positions()
+        mm_per_unit = ex.to_dict()["error"]["unit_cm"] * 10.0
+        worst = 0.0
+        for row in range(ex.reconstruction.frames):
+            scene.frame_set(ex.first_frame + row + sampled.first_frame)
+            worst = max(worst, float(np.abs(posed_joints(arm, sampled) - reconstruction[row]).max()))
+        check(worst * mm_per_unit < TOLERANCE_MM,
+              f"{what}: Blender's pose within {worst * mm_per_unit:.2e} mm of keypose's reconstruction "
+              f"at all {ex.reconstruction.frames} frames")
+        result = bpy.ops.keypose.restore_action()
+        check(result == {"FINISHED"} and arm.animation_data.action is source
+              and {pb.name: pb.rotation_mode for pb in arm.pose.bones} == modes,
+              f"{what}: restore_action gives back the original action and rotation modes")
+        check(same_snapshot(before, snapshot(source)), f"{what}: original action unchanged")
+
+
+def expect_report(what, needle, **options):
+    try:
+        bpy.ops.keypose.extract_keys(**options)
+    except RuntimeError as e:  # an ERROR report, raised as such when the operator runs from Python
+        message = str(e)
+        check(needle in message and "Traceback" not in message, f"report {what}: {message.strip()}")
+        return
+    check(False, f"report {what}: no error reported")
+
+
+def error_reports():
+    clear_scene()
+    expect_report("nothing active", "not an armature")
+    bpy.ops.mesh.primitive_cube_add()
+    expect_report("a mesh", "not an armature")
+    bpy.ops.object.armature_add()
+    arm = bpy.context.view_layer.objects.active
+    expect_report("no action", "has no action")
+    bpy.ops.object.mode_set(mode="POSE")
+    arm.pose.bones[0].keyframe_insert("location", frame=5)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    expect_report("one frame", "one frame")
+    arm.pose.bones[0].location = (0.0, 1.0, 0.0)
+    arm.pose.bones[0].keyframe_insert("location", frame=9)
+    expect_report("a library refusal", "keypose:", keys=50)
+
+
+clear_scene()
+arm = import_bvh(BVH)
+run_option_sets(arm, "BVH", expect_cli=True)
+clear_scene()
+arm = import_fbx(FBX)
+run_option_sets(arm, "FBX", expect_cli=True)
+error_reports()
+print(f"addon test: {len(failures)} failures")
+sys.exit(1 if failures else 0)
