@@ -49,6 +49,14 @@ if(KEYPOSE_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/scripts/slurm-batch.sh ${CMAKE_CURRENT_BINARY_DIR}/slurm-test)
   set_tests_properties(slurm_batch PROPERTIES ENVIRONMENT "${KEYPOSE_PY_TEST_ENV}" TIMEOUT 300
                        SKIP_REGULAR_EXPRESSION "SKIP:" RUN_SERIAL TRUE)
+  # The Blender add-on (blender/keypose_blender) in Debian's Blender 3.4, headless, installed by
+  # scripts/install-blender-addon.sh into a temporary BLENDER_USER_SCRIPTS (docs/blender.md).
+  add_test(NAME blender_addon
+           COMMAND bash ${PROJECT_SOURCE_DIR}/blender/tests/run_addon_test.sh ${PROJECT_BINARY_DIR}
+                   $<TARGET_FILE:keypose_app> ${PROJECT_SOURCE_DIR}/../shared/data/cmu/02_01.bvh
+                   ${PROJECT_SOURCE_DIR}/../shared/fbx/02_01.fbx)
+  set_tests_properties(blender_addon PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP:"
+                       PASS_REGULAR_EXPRESSION "addon test: 0 failures")
   # The reports keypose.write_report writes, opened in Debian chromium and held to the checks of
   # the CLI's reports (scripts/browser_test.sh --python); skips like browser_report.
   add_test(NAME browser_report_python
