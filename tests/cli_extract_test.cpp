@@ -268,5 +268,22 @@ TEST(CliSimilarity, MatrixMatchesLibrary) {
   EXPECT_EQ(test::run_cli({"similarity", file, "--frames", "1,x"}).code, 1);
 }
 
+// --interp nlerp: the interpolation is named in the JSON and the text; glTF cannot hold it (its
+// LINEAR samplers slerp), so --write-gltf with it is a usage error naming what glTF plays.
+TEST(CliExtract, NlerpRunsAndHasNoGltfForm) {
+  const auto tmp = test::scratch_dir("cli_extract_nlerp");
+  const std::string fixture = std::string(KEYPOSE_SOURCE_DIR) + "/tests/fixtures/bvh/canonical.bvh";
+  auto r = test::run_cli({"extract", fixture, "--json", "--method", "uniform", "--keys", "3", "--unit-cm",
+                          "1", "--interp", "nlerp"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["error"]["interpolation"], "nlerp");
+  const auto glb = tmp / "keys.glb";
+  r = test::run_cli({"extract", fixture, "--interp", "nlerp", "--write-gltf", glb.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("glTF has no form for --interp nlerp"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--interp slerp"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(glb));
+}
+
 }  // namespace
 }  // namespace keypose

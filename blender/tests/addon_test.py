@@ -163,6 +163,10 @@ def error_reports():
     expect_report("a library refusal", "keypose:", keys=50)
 
 
+import keypose_blender  # noqa: E402
+
+for menu in ("GRAPH_MT_key", "DOPESHEET_MT_key", "VIEW3D_MT_pose"):
+    check(keypose_blender._menu in getattr(bpy.types, menu)._dyn_ui_initialize(), f"Extract Key Poses in {menu}")
 clear_scene()
 arm = import_bvh(BVH)
 run_option_sets(arm, "BVH", expect_cli=True)

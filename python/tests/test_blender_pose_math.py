@@ -1,0 +1,66 @@
+"""The Blender add-on's quaternion and Euler conversions (blender/keypose_blender/pose_math.py),
+which need no Blender: Euler channels in keypose's convention come back from their quaternions."""
+
+import importlib.util
+import itertools
+import pathlib
+
+import numpy as np
+import pytest
+
+import keypose
+
+_PATH = pathlib.Path(__file__).resolve().parents[2] / "blender" / "keypose_blender" / "pose_math.py"
+_SPEC = importlib.util.spec_from_file_location("pose_math", _PATH)
+pose_math = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(pose_math)
+
+
+def channel_quaternions(channel_axes, degrees):
+    """R = R_i(a) R_j(b) R_k(c) for channels "ijk" with values (frames, 3) in channel order."""
+    q = None
+    for axis, column in zip(channel_axes, degrees.T):
+        r = pose_math.axis_quaternions("XYZ".index(axis), np.radians(column))
+        q = r if q is None else pose_math.multiply(q, r)
+    return q
+
+
+@pytest.mark.parametrize("order", ["".join(p) for p in itertools.permutations("XYZ")])
+def test_every_order_comes_back(order):
+    rng = np.random.default_rng(7)
+    angles = np.column_stack([rng.uniform(-179, 179, 200), rng.uniform(-89, 89, 200), rng.uniform(-179, 179, 200)])
+    back = pose_math.channel_euler_degrees(order, channel_quaternions(order, angles))
+    assert np.abs(back - angles).max() < 1e-9
+
+
+def test_blender_euler_modes_apply_their_first_letter_first():
+    # Blender's mode "XYZ" turns about X first: R = Rz Ry Rx, keypose's channels "ZYX".
+    rng = np.random.default_rng(3)
+    by_axis = np.radians(rng.uniform(-80, 80, (50, 3)))
+    q = pose_math.euler_to_quaternions("XYZ", by_axis)
+    expected = channel_quaternions("ZYX", np.degrees(by_axis[:, ::-1]))
+    assert np.abs(np.abs(np.sum(q * expected, axis=1)) - 1.0).max() < 1e-12
+
+
+@pytest.fixture(scope="module")
+def walk(data):
+    return keypose.read(str(data / "cmu" / "02_01.bvh"))
+
+
+def test_the_walk_comes_back_with_the_file_values(walk):
+    # cmu/02_01.bvh keeps its angles in the decomposition's ranges, so they come back as written.
+    worst = 0.0
+    for joint, channels in zip(walk.joint_names, walk.skeleton.channels):
+        rotations = [c for c in channels if c.endswith("rotation")]
+        columns = [walk.channel_layout.index((joint, c)) for c in rotations]
+        order = "".join(c[0] for c in rotations)
+        values = walk.channels[:, columns]
+        back = pose_math.channel_euler_degrees(order, channel_quaternions(order, values))
+        worst = max(worst, float(np.abs(back - values).max()))
+    assert worst < 1e-9
+
+
+def test_same_hemisphere_flips_only_what_crosses():
+    q = np.array([[1.0, 0, 0, 0], [-0.9, -0.1, 0, 0], [0.8, 0.2, 0, 0]])
+    out = pose_math.same_hemisphere(q)
+    assert out.tolist() == [[1.0, 0, 0, 0], [0.9, 0.1, 0, 0], [0.8, 0.2, 0, 0]]
