@@ -43,6 +43,7 @@ set(KEYPOSE_TEST_SOURCES
   kinematics_oracle_test.cpp
   kinematics_test.cpp
   optimal_position_test.cpp
+  output_safety_test.cpp
   paper_test.cpp
   pinned_keys_test.cpp
   position_error_test.cpp

@@ -5,6 +5,7 @@
 // is the CLI's (src/cli/cmd_batch.cpp); docs/batch.md says how to run it on one machine or many.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -66,6 +67,26 @@ std::size_t default_jobs() noexcept;
 /// for different indices. Returns when every job has finished.
 void run_parallel(std::size_t count, std::size_t jobs, const std::function<void(std::size_t)>& job,
                   const std::function<void(std::size_t)>& tick = {}, unsigned tick_ms = 200);
+
+/// What a batch result records of the file it was made from, so that a rerun recomputes a file
+/// whose content changed since (docs/batch.md, "Reruns"): size, modification time and a hash of
+/// the bytes. Two identities differ when any of the three does (a file touched is recomputed too).
+struct InputIdentity {
+  std::uint64_t size = 0;          ///< bytes
+  std::int64_t mtime_ns = 0;       ///< modification time, nanoseconds since 1970 (st_mtim)
+  std::uint64_t content_hash = 0;  ///< content_hash of the bytes
+  bool operator==(const InputIdentity&) const = default;
+};
+
+/// A fast 64-bit hash of bytes (not cryptographic: it tells a changed file from an unchanged one,
+/// it does not resist an attacker who chooses both contents): four lanes of 8-byte words, each
+/// multiplied and rotated, then the tail byte by byte and a final mix, so that every input bit
+/// changes about half of the output bits. Stable across runs and machines (little-endian words).
+std::uint64_t content_hash(std::string_view bytes) noexcept;
+
+/// The identity of the file at path, read in chunks (memory does not grow with the file): its
+/// size and modification time from fstat, its content_hash. kIo when it cannot be read.
+Result<InputIdentity> input_identity(const std::filesystem::path& path);
 
 /// One line of a batch summary (summary.csv, summary.json).
 struct BatchRow {

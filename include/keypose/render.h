@@ -299,8 +299,12 @@ struct MethodSeries {
 std::string method_comparison_svg(std::span<const MethodSeries> series, const std::string& y_label,
                                   const PlotOptions& options = {});
 
-/// Renders an SVG file to PNG with rsvg-convert (librsvg2-bin). kIo when rsvg-convert is not on
-/// PATH (the message says which package provides it) or fails.
+/// The PNG of an SVG, drawn by rsvg-convert (librsvg2-bin), which reads and writes anonymous
+/// in-memory files (no temporary in any folder). png_name is the file named in errors. kIo when
+/// rsvg-convert is not on PATH (the message says which package provides it) or fails.
+Result<std::string> png_from_svg(std::string_view svg, const std::string& png_name);
+
+/// Renders an SVG file to a PNG file (png_from_svg, then write_file_atomic).
 Result<void> svg_to_png(const std::string& svg_path, const std::string& png_path);
 
 /// True when rsvg-convert can be run.

@@ -2,14 +2,20 @@
 
 #include "keypose/batch.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <mutex>
 #include <numeric>
 #include <set>
@@ -55,6 +61,103 @@ std::string numbered(const std::string& label, bool is_file, std::size_t n) {
 }
 
 }  // namespace
+
+namespace {
+
+// content_hash (batch.h), fed in pieces: whole 32-byte blocks go through the four lanes, what is
+// left of a piece waits in `pending` for the next one; finish() mixes in the tail and the length.
+class ContentHasher {
+ public:
+  void update(std::string_view bytes) noexcept {
+    total_ += bytes.size();
+    if (pending_size_ > 0) {
+      const std::size_t take = std::min(bytes.size(), kBlock - pending_size_);
+      std::memcpy(pending_ + pending_size_, bytes.data(), take);
+      pending_size_ += take;
+      bytes.remove_prefix(take);
+      if (pending_size_ < kBlock) return;
+      block(std::string_view(pending_, kBlock));
+      pending_size_ = 0;
+    }
+    while (bytes.size() >= kBlock) {
+      block(bytes.substr(0, kBlock));
+      bytes.remove_prefix(kBlock);
+    }
+    std::memcpy(pending_, bytes.data(), bytes.size());
+    pending_size_ = bytes.size();
+  }
+
+  std::uint64_t finish() const noexcept {
+    std::uint64_t h = total_ * kPrime1;
+    for (std::uint64_t lane : lanes_) h = std::rotl(h ^ lane, 27) * kPrime1 + kPrime2;
+    for (std::size_t i = 0; i < pending_size_; ++i) {  // the tail, FNV-1a style
+      h ^= static_cast<unsigned char>(pending_[i]);
+      h *= 0x100000001b3ULL;
+    }
+    // Avalanche: every input bit reaches every output bit.
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ULL;
+    h ^= h >> 33;
+    return h;
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 32;
+  static constexpr std::uint64_t kPrime1 = 0x9e3779b185ebca87ULL;  // odd, high entropy
+  static constexpr std::uint64_t kPrime2 = 0xc2b2ae3d27d4eb4fULL;
+
+  void block(std::string_view p) noexcept {  // exactly kBlock bytes
+    for (std::size_t lane = 0; lane < 4; ++lane) {
+      std::uint64_t word = 0;
+      for (std::size_t b = 0; b < 8; ++b)  // little-endian on every machine (compiles to one load on x86)
+        word |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[lane * 8 + b])) << (8 * b);
+      lanes_[lane] = std::rotl(lanes_[lane] + word * kPrime2, 31) * kPrime1;
+    }
+  }
+
+  std::uint64_t lanes_[4] = {kPrime1 + kPrime2, kPrime2, 0, 0 - kPrime1};
+  char pending_[kBlock] = {};
+  std::size_t pending_size_ = 0;
+  std::uint64_t total_ = 0;
+};
+
+}  // namespace
+
+std::uint64_t content_hash(std::string_view bytes) noexcept {
+  ContentHasher h;
+  h.update(bytes);
+  return h.finish();
+}
+
+Result<InputIdentity> input_identity(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0)
+    return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot open: {}", std::strerror(errno)));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st{};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
+    return fail(ErrorCode::kIo, path.string(), 0, 0, "is not a regular file");
+  InputIdentity id;
+  id.size = static_cast<std::uint64_t>(st.st_size);
+  id.mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
+  ContentHasher hasher;
+  std::vector<char> buf(std::size_t{1} << 20);
+  while (true) {
+    const ssize_t n = ::read(fd, buf.data(), buf.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0)
+      return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("read error: {}", std::strerror(errno)));
+    if (n == 0) break;
+    hasher.update(std::string_view(buf.data(), static_cast<std::size_t>(n)));
+  }
+  id.content_hash = hasher.finish();
+  return id;
+}
 
 bool is_batch_motion_file(const fs::path& path) {
   const std::string ext = lower(path.extension().string());

@@ -109,6 +109,42 @@ std::string stale_result(const fs::path& path, const Json& record) {
   return record_difference((*j)["run"], record);
 }
 
+// The identity of an input in a result's run record: "input" (the motion file) and, for an AMC,
+// "skeleton_input" (its ASF, with its path). Hashes as 16 hex digits (a JSON number would lose
+// bits beyond 2^53 in many readers).
+Json identity_json(const InputIdentity& id) {
+  return {{"size", id.size},
+          {"mtime_ns", id.mtime_ns},
+          {"content_hash", fmt::format("{:016x}", id.content_hash)}};
+}
+
+// True when the run record of a result names the identity `now` for its input, and, if it names
+// a skeleton file, that file is still what it was. A result without them (an older keypose) is
+// not known to be current.
+bool input_unchanged(const Json& result, const std::optional<InputIdentity>& now) {
+  if (!now || !result.is_object() || !result.contains("run")) return false;
+  const Json& run = result["run"];
+  if (!run.is_object() || !run.contains("input") || run["input"] != identity_json(*now)) return false;
+  if (!run.contains("skeleton_input")) return true;
+  const Json& sk = run["skeleton_input"];
+  if (!sk.is_object() || !sk.contains("file") || !sk["file"].is_string()) return false;
+  auto skeleton_now = input_identity(sk["file"].get<std::string>());
+  if (!skeleton_now) return false;
+  Json expected = identity_json(*skeleton_now);
+  expected["file"] = sk["file"];  // as written: the identity, then the file
+  return sk == expected;
+}
+
+// A run record without the fields that belong to one input: what must agree between the results
+// of one summary (--merge).
+Json options_of_record(Json record) {
+  if (record.is_object()) {
+    record.erase("input");
+    record.erase("skeleton_input");
+  }
+  return record;
+}
+
 // Writes summary.csv and summary.json (with a shard's own suffix when sharded) into dir.
 Result<void> write_summaries(const fs::path& dir, const std::vector<BatchRow>& rows,
                              const std::string& suffix) {
@@ -142,7 +178,7 @@ void record_error(BatchRow& row, const Error& error, const fs::path& err_record)
 // The per-file job: skip an existing result, else load + extract + write atomically. Never
 // throws (a bad_alloc on a hostile file becomes that file's error).
 BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOptions& o,
-                 const std::string& record) {
+                 const Json& record) {
   BatchRow row;
   row.file = in.path.string();
   row.result = in.name + ".json";
@@ -150,16 +186,24 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
   const fs::path err_record = outdir / (in.name + kErrorSuffix);
   try {
     std::error_code ec;
+    // The input as it is now (size, time, hash): a result of other bytes is recomputed.
+    std::optional<InputIdentity> identity;
+    if (auto id = input_identity(in.path)) identity = *id;
+    bool result_of_other_bytes = false;  // a result of other bytes is there
     if (!o.force && fs::exists(out, ec)) {
       if (auto text = read_file(out); text) {
-        if (auto done = batch_row_from_result(*text)) {
+        const Json existing = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
+        auto done = batch_row_from_result(*text);
+        if (done && input_unchanged(existing, identity)) {
           done->file = in.path.string();
           done->result = row.result;
           done->status = "skipped";
           return *done;
         }
+        result_of_other_bytes = done.has_value();
       }
-      // Not a result (cannot be half-written: writes are atomic, so someone else's file): redo it.
+      // Not a result (cannot be half-written: writes are atomic, so someone else's file), or the
+      // input changed since: redo it.
     }
     const auto start = std::chrono::steady_clock::now();
     auto run = load_and_extract(in.path.string(), o.extract);
@@ -169,12 +213,22 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
     if (!run) {
       row.time_ms = ms;
       record_error(row, run.error().error, err_record);
-      if (o.force) remove_quietly(out);  // a stale result of a file that now fails would mislead
+      if (o.force || result_of_other_bytes)
+        remove_quietly(out);  // a result of earlier bytes or options would mislead
       return row;
     }
     const Extraction& ex = run->extraction;
-    const std::string json = extraction_json(ex, {.indent = 2, .batch_time_ms = ms, .run_record = record});
-    const OutputSection writing;  // Ctrl-C: this file's outputs are written whole or not at all (interrupt.h)
+    Json file_record = record;
+    if (identity) file_record["input"] = identity_json(*identity);
+    if (!run->loaded.skeleton_file.empty()) {
+      if (auto sk = input_identity(run->loaded.skeleton_file)) {
+        Json j = identity_json(*sk);
+        j["file"] = run->loaded.skeleton_file.string();
+        file_record["skeleton_input"] = std::move(j);
+      }
+    }
+    const std::string json =
+        extraction_json(ex, {.indent = 2, .batch_time_ms = ms, .run_record = file_record.dump()});
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
       row.status = "error";
@@ -182,25 +236,31 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       row.output_failed = true;
       return row;
     }
-    // The glTF before the JSON: a result that is there (and so skipped next time) has its glTF.
+    auto output_failure = [&row](const Error& e) {
+      row.status = "error";
+      row.error = e.located_message();
+      row.output_failed = true;
+      return row;
+    };
+    std::optional<std::string> glb;
     if (o.gltf) {
       GltfOptions g;
       g.unit_cm = ex.unit.cm_per_unit;  // --unit-cm, else detected
       g.first_frame = ex.first_frame;
-      if (auto w = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, outdir / (in.name + ".glb"));
-          !w) {
-        row.status = "error";
-        row.error = w.error().located_message();
-        row.output_failed = true;
-        return row;
-      }
+      auto bytes = gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, g, GltfContainer::kGlb);
+      if (!bytes) return output_failure(bytes.error());
+      glb = std::move(*bytes);
     }
-    if (auto w = write_file_atomic(out, json + "\n"); !w) {
-      row.status = "error";
-      row.error = w.error().located_message();
-      row.output_failed = true;
-      return row;
+    // The glTF and the JSON together or neither (io.h, OutputTransaction): a result that is there
+    // (and so skipped next time) has its glTF.
+    const OutputSection writing;  // Ctrl-C: this file's outputs are written whole or not at all (interrupt.h)
+    OutputTransaction outputs_of_file;
+    if (glb) {
+      if (auto w = outputs_of_file.stage(outdir / (in.name + ".glb"), *glb); !w)
+        return output_failure(w.error());
     }
+    if (auto w = outputs_of_file.stage(out, json + "\n"); !w) return output_failure(w.error());
+    if (auto w = outputs_of_file.commit(); !w) return output_failure(w.error());
     remove_quietly(err_record);
     return batch_row(ex, row.result, ms);
   } catch (const std::bad_alloc&) {
@@ -243,10 +303,14 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
                   kExitOutput);
   }
 
+  // What a killed run left: keypose's own temporaries of a process that is gone (io.h). A result
+  // folder read-only or unreadable is found by the writes below.
+  (void)remove_abandoned_temporaries(outdir);  // NOLINT(bugprone-unused-return-value)
+
   // Results of other options or another version are never mixed into this run's summary.
   const std::string record = run_record(*options, o);
+  const Json record_json = Json::parse(record);
   if (!o.force) {
-    const Json record_json = Json::parse(record);
     for (const BatchInput& in : mine) {
       const fs::path out = outdir / (in.name + ".json");
       if (auto d = stale_result(out, record_json); !d.empty()) {
@@ -272,7 +336,7 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
       mine.size(), jobs,
       [&](std::size_t k) {
         const std::size_t i = order[k];
-        rows[i] = run_one(mine[i], outdir, o, record);
+        rows[i] = run_one(mine[i], outdir, o, record_json);
         if (rows[i].status == "error") {
           std::lock_guard lock(io_mutex);
           ++failed;
@@ -344,7 +408,7 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
         if (!done) continue;
         // One summary holds results of one option set (the run record), unless --force.
         const Json j = Json::parse(*text, nullptr, false);
-        const Json record = j.is_object() && j.contains("run") ? j["run"] : Json(nullptr);
+        const Json record = j.is_object() && j.contains("run") ? options_of_record(j["run"]) : Json(nullptr);
         if (!first_record) {
           first_record = {f.string(), record};
         } else if (!o.force && record != first_record->second) {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../core/text.h"
@@ -42,12 +43,20 @@ struct ExtractCommandOptions {
 };
 
 // The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output").
-Result<void> write_keys_gltf(const Extraction& ex, const ExtractCommandOptions& o) {
+Result<std::string> keys_gltf(const Extraction& ex, const ExtractCommandOptions& o) {
   GltfOptions g;
   g.unit_cm = ex.unit.cm_per_unit;  // the run's unit: --unit-cm, else detected (docs/conventions.md, "Units")
   g.first_frame = ex.first_frame;
   g.include_original = o.gltf_original;
-  return write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, o.write_gltf);
+  auto container = gltf_container_for(o.write_gltf);
+  if (!container) return std::unexpected(container.error());
+  auto bytes = gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, g, *container);
+  if (!bytes && bytes.error().file.empty()) {
+    Error e = bytes.error();
+    e.file = o.write_gltf;
+    return std::unexpected(std::move(e));
+  }
+  return bytes;
 }
 
 std::string keys_csv(const Extraction& ex) {
@@ -151,27 +160,34 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   }
   const Extraction& ex = run->extraction;
   const std::string json = extraction_json(ex);
-  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
-  if (!o.output.empty()) {
-    if (auto ok = write_file_atomic(o.output, json + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
-  }
-  if (!o.csv.empty()) {
-    if (auto ok = write_file_atomic(o.csv, keys_csv(run->extraction)); !ok)
-      return report(ctx, ok.error(), kExitOutput);
-  }
+  // Every output's content first; then each is staged beside its path and all are renamed into
+  // place together: a failure leaves none of the new files and every old one as it was (io.h).
+  std::vector<std::pair<const std::string*, std::string>> contents;
+  if (!o.output.empty()) contents.emplace_back(&o.output, json + "\n");
+  if (!o.csv.empty()) contents.emplace_back(&o.csv, keys_csv(ex));
   if (!o.write_keys.empty()) {
-    if (auto ok = write_bvh(key_motion(run->extraction), o.write_keys); !ok)
-      return report(ctx, ok.error(), kExitOutput);
+    auto text = format_bvh(key_motion(ex));
+    if (!text) return report(ctx, text.error(), kExitOutput);
+    contents.emplace_back(&o.write_keys, std::move(*text));
   }
   if (!o.write_reconstruction.empty()) {
-    auto rebuilt = reconstruction_in_file_frames(run->loaded.motion, run->extraction);
+    auto rebuilt = reconstruction_in_file_frames(run->loaded.motion, ex);
     if (!rebuilt) return report(ctx, rebuilt.error(), kExitBadInput);
-    if (auto ok = write_bvh(*rebuilt, o.write_reconstruction); !ok)
-      return report(ctx, ok.error(), kExitOutput);
+    auto text = format_bvh(*rebuilt);
+    if (!text) return report(ctx, text.error(), kExitOutput);
+    contents.emplace_back(&o.write_reconstruction, std::move(*text));
   }
   if (!o.write_gltf.empty()) {
-    if (auto ok = write_keys_gltf(ex, o); !ok) return report(ctx, ok.error(), kExitOutput);
+    auto bytes = keys_gltf(ex, o);
+    if (!bytes) return report(ctx, bytes.error(), kExitOutput);
+    contents.emplace_back(&o.write_gltf, std::move(*bytes));
   }
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
+  OutputTransaction outputs_of_extract;
+  for (const auto& [path, content] : contents) {
+    if (auto ok = outputs_of_extract.stage(*path, content); !ok) return report(ctx, ok.error(), kExitOutput);
+  }
+  if (auto ok = outputs_of_extract.commit(); !ok) return report(ctx, ok.error(), kExitOutput);
   if (o.json) {
     ctx.out << json << '\n';
   } else {

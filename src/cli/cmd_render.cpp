@@ -6,9 +6,10 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
-#include <system_error>
+#include <utility>
 #include <vector>
 
 #include "../core/text.h"
@@ -54,7 +55,7 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   }
   const NamedOutput outputs[] = {{"-o", o.output}, {"--png", o.png}};
   if (auto ok = refuse_repeated_outputs(outputs); !ok) return report(ctx, ok.error(), kExitUsage);
-  // -o x.png writes a PNG (through rsvg-convert, the SVG kept only in a temporary file); -o x.svg
+  // -o x.png writes a PNG (through rsvg-convert, the SVG kept only in memory); -o x.svg
   // the SVG, and --png a PNG beside it. Any other name is a usage error, never SVG text in it.
   if (auto bad = wrong_extension("-o", o.output, {".svg", ".png"})) return report(ctx, *bad, kExitUsage);
   const bool png_only = lower_extension_of(o.output) == ".png";
@@ -101,20 +102,25 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
     e.file = o.file;
     return report(ctx, e, kExitBadInput);
   }
-  // For -o x.png the SVG goes to a temporary file beside it, removed whatever happens.
-  const std::string svg_path = png_only ? o.output + ".svg.tmp-keypose" : o.output;
-  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
-  if (auto ok = write_file_atomic(svg_path, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
+  // Both outputs, or neither: the PNG is drawn from the SVG in memory, then each is staged beside
+  // its path and renamed into place together (io.h, OutputTransaction).
+  std::optional<std::string> png;
   if (!png_path.empty()) {
     show_stage(ctx, "keypose render: rsvg-convert...");
-    auto ok = svg_to_png(svg_path, png_path);
+    auto drawn = png_from_svg(*svg, png_path);
     show_stage(ctx, "");
-    if (png_only) {
-      std::error_code ec;
-      std::filesystem::remove(svg_path, ec);
-    }
-    if (!ok) return report(ctx, ok.error(), kExitOutput);
+    if (!drawn) return report(ctx, drawn.error(), kExitOutput);
+    png = std::move(*drawn);
   }
+  const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
+  OutputTransaction outputs_of_render;
+  if (!png_only) {
+    if (auto ok = outputs_of_render.stage(o.output, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
+  }
+  if (png) {
+    if (auto ok = outputs_of_render.stage(png_path, *png); !ok) return report(ctx, ok.error(), kExitOutput);
+  }
+  if (auto ok = outputs_of_render.commit(); !ok) return report(ctx, ok.error(), kExitOutput);
   fmt::print(ctx.out, "{}: {} key poses, {} view, up {}{}{}{}\n", text::escape_controls(o.output),
              poses.size(), view_name(resolve_view(track, *view)), up_axis_name(up.up),
              up.automatic ? " (auto)" : "", facing_turn_note(up.up),

@@ -5,27 +5,18 @@
 #include <fmt/format.h>
 
 #include <charconv>
-#include <system_error>
+
+#include "keypose/io.h"
 
 namespace keypose::cli {
 
 namespace fs = std::filesystem;
 
 Result<void> refuse_overwriting_inputs(const fs::path& output, std::span<const fs::path> inputs) {
-  // Both tests: equivalent() catches hard links and symlinks to an existing output;
-  // weakly_canonical() catches "./a/../a/x" spellings and symlinked folders even when the
-  // output does not exist yet. A path that cannot be resolved is compared as written.
-  auto resolved = [](const fs::path& p) {
-    std::error_code ec;
-    fs::path r = fs::weakly_canonical(p, ec);
-    return ec ? fs::absolute(p, ec).lexically_normal() : r;
-  };
-  const fs::path out_resolved = resolved(output);
+  // One identity for every comparison of files (io.h, same_file): the parent's real path + the
+  // name, and device + inode where both exist (hard links).
   for (const auto& input : inputs) {
-    std::error_code ec;
-    const bool same_file =
-        fs::exists(output, ec) && fs::exists(input, ec) && fs::equivalent(output, input, ec) && !ec;
-    if (same_file || out_resolved == resolved(input)) {
+    if (same_file(output, input)) {
       return fail(ErrorCode::kInvalidArgument, output.string(), 0, 0,
                   fmt::format("refusing to overwrite the input file {}", input.string()));
     }

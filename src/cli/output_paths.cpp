@@ -17,35 +17,6 @@ namespace keypose::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// The path with symbolic links, "." and ".." resolved as far as it exists (the rest is
-// normalised as written), so that two spellings of one file compare equal before it exists. A
-// dangling link is followed to where it points (weakly_canonical stops at it): an output is written
-// through it, to its target.
-fs::path resolved(const fs::path& path) {
-  std::error_code ec;
-  fs::path p = path;
-  for (int hops = 0; hops < 40 && fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
-    const fs::path target = fs::read_symlink(p, ec);
-    if (ec) break;
-    p = target.is_absolute() ? target : p.parent_path() / target;
-  }
-  fs::path r = fs::weakly_canonical(p, ec);
-  if (!ec) return r;
-  r = fs::absolute(p, ec);
-  return ec ? p.lexically_normal() : r.lexically_normal();
-}
-
-bool same_file(const fs::path& a, const fs::path& b) {
-  if (resolved(a) == resolved(b)) return true;
-  std::error_code ec;
-  // Hard links: two names, one file; only when both exist.
-  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec) && !ec;
-}
-
-}  // namespace
-
 Result<void> refuse_repeated_outputs(std::span<const NamedOutput> outputs) {
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     if (outputs[i].path.empty()) continue;
@@ -85,13 +56,13 @@ Result<void> refuse_batch_output_clashes(const fs::path& outdir, const std::stri
   // written (a link there would be written through) and resolved.
   std::error_code ec;
   const fs::path out_as_written = fs::absolute(outdir, ec).lexically_normal();
-  const fs::path out_resolved = resolved(outdir);
+  const fs::path out_resolved = output_identity(outdir);
   std::vector<fs::path> input_paths;
   for (const BatchInput& in : inputs) {
     input_paths.push_back(in.path);
     for (const fs::path& rel :
          {fs::absolute(in.path, ec).lexically_normal().lexically_relative(out_as_written),
-          resolved(in.path).lexically_relative(out_resolved)}) {
+          output_identity(in.path).lexically_relative(out_resolved)}) {
       if (rel.empty() || *rel.begin() == "..") continue;
       if (auto at = written.find(rel.generic_string()); at != written.end()) {
         return fail(ErrorCode::kInvalidArgument, in.path.string(), 0, 0,

@@ -1,13 +1,17 @@
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <climits>
+#include <csignal>
 
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <new>
+#include <optional>
 #include <random>
 #include <system_error>
 
@@ -170,11 +174,189 @@ Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_b
   return data;
 }
 
-Result<void> write_file_atomic(const fs::path& path, std::string_view content) {
+namespace {
+
+// 64 random bits from the kernel (getrandom), for names no one can guess.
+std::uint64_t random_bits() {
+  std::uint64_t v = 0;
+  if (::getrandom(&v, sizeof v, 0) == static_cast<ssize_t>(sizeof v)) return v;
+  std::random_device rd;  // getrandom unavailable (an old kernel): the library's own source
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+}
+
+// A fresh name for a temporary in dir (kTemporaryPrefix, io.h).
+fs::path temporary_name(const fs::path& dir) {
+  return dir / fmt::format("{}{}-{:08x}-{:016x}.tmp", kTemporaryPrefix, static_cast<long>(::getpid()),
+                           temporary_host_tag(), random_bits());
+}
+
+struct Temporary {
+  fs::path path;
+  int fd = -1;
+};
+
+// The one place that creates a temporary: exclusively, never through a link, readable by the owner
+// alone until its content is complete; a new random name when one is taken. errno of the failing
+// open in the message.
+Result<Temporary> create_temporary(const fs::path& dir, const fs::path& for_path) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fs::path name = temporary_name(dir);
+    const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
+    if (fd >= 0) return Temporary{std::move(name), fd};
+    if (errno != EEXIST) {
+      return fail(
+          ErrorCode::kIo, for_path.string(), 0, 0,
+          fmt::format("cannot create a temporary file in {}: {}", dir.string(), std::strerror(errno)));
+    }
+  }
+  return fail(ErrorCode::kIo, for_path.string(), 0, 0,
+              fmt::format("cannot create a temporary file in {}: 100 random names taken", dir.string()));
+}
+
+// The process's file mode creation mask, read without changing it (umask() would, for every
+// thread at once): the "Umask:" line of /proc/self/status; 022 where that is not available.
+mode_t current_umask() {
+  auto status = read_file("/proc/self/status", std::size_t{1} << 20);
+  if (status) {
+    const std::size_t at = status->find("\nUmask:");
+    if (at != std::string::npos) {
+      const std::string_view rest = std::string_view(*status).substr(at + 7);
+      unsigned mask = 0;
+      std::size_t i = 0;
+      while (i < rest.size() && (rest[i] == ' ' || rest[i] == '\t')) ++i;
+      const std::size_t first = i;
+      while (i < rest.size() && rest[i] >= '0' && rest[i] <= '7')
+        mask = mask * 8 + static_cast<unsigned>(rest[i++] - '0');
+      if (i > first) return static_cast<mode_t>(mask & 0777);
+    }
+  }
+  return 022;
+}
+
+// Parses decimal or hex digits of s (all of it, at least one); nullopt otherwise.
+std::optional<std::uint64_t> parse_digits(std::string_view s, int base, std::size_t max_digits) {
+  if (s.empty() || s.size() > max_digits) return std::nullopt;
+  std::uint64_t v = 0;
+  for (char c : s) {
+    int d = 0;
+    if (c >= '0' && c <= '9') {
+      d = c - '0';
+    } else if (base == 16 && c >= 'a' && c <= 'f') {
+      d = c - 'a' + 10;
+    } else {
+      return std::nullopt;
+    }
+    if (d >= base) return std::nullopt;
+    v = v * static_cast<std::uint64_t>(base) + static_cast<std::uint64_t>(d);
+  }
+  return v;
+}
+
+}  // namespace
+
+std::uint32_t temporary_host_tag() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  std::uint32_t h = 2166136261u;  // FNV-1a, 32 bits
+  for (const char* p = host; *p != '\0'; ++p) {
+    h ^= static_cast<unsigned char>(*p);
+    h *= 16777619u;
+  }
+  return h;
+}
+
+std::optional<TemporaryOwner> temporary_owner(std::string_view name) {
+  if (!name.starts_with(kTemporaryPrefix) || !name.ends_with(".tmp")) return std::nullopt;
+  name.remove_prefix(kTemporaryPrefix.size());
+  name.remove_suffix(4);
+  const std::size_t dash1 = name.find('-');
+  if (dash1 == std::string_view::npos) return std::nullopt;
+  const std::size_t dash2 = name.find('-', dash1 + 1);
+  if (dash2 == std::string_view::npos) return std::nullopt;
+  const auto pid = parse_digits(name.substr(0, dash1), 10, 10);
+  const std::string_view host = name.substr(dash1 + 1, dash2 - dash1 - 1);
+  const std::string_view random = name.substr(dash2 + 1);
+  const auto host_tag = host.size() == 8 ? parse_digits(host, 16, 8) : std::nullopt;
+  if (!pid || *pid == 0 || *pid > 0x7fffffff || !host_tag || random.size() != 16 ||
+      !parse_digits(random, 16, 16))
+    return std::nullopt;
+  return TemporaryOwner{static_cast<long>(*pid), static_cast<std::uint32_t>(*host_tag)};
+}
+
+Result<std::size_t> remove_abandoned_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  const std::uint32_t host = temporary_host_tag();
+  const long self = static_cast<long>(::getpid());
+  std::size_t removed = 0;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const auto owner = temporary_owner(it->path().filename().string());
+    if (!owner || owner->host != host || owner->pid == self) continue;
+    struct stat st{};
+    if (::lstat(it->path().c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;  // never a link
+    // kill(pid, 0) fails with ESRCH only when no process has that id: the writer is gone. EPERM
+    // (another user's live process) and success leave the file alone.
+    if (::kill(static_cast<pid_t>(owner->pid), 0) == 0 || errno != ESRCH) continue;
+    if (::unlink(it->path().c_str()) == 0) ++removed;
+  }
+  if (ec)
+    return fail(ErrorCode::kIo, dir.string(), 0, 0, fmt::format("cannot read folder: {}", ec.message()));
+  return removed;
+}
+
+fs::path output_identity(const fs::path& path) {
+  std::error_code ec;
+  fs::path p = fs::absolute(path, ec);
+  if (ec) p = path;
+  // Where a write lands: through links (as write_file_atomic goes), also a dangling one.
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat st{};
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) break;
+    const fs::path link = fs::read_symlink(p, ec);
+    if (ec) break;
+    p = link.is_absolute() ? link : p.parent_path() / link;
+  }
+  const fs::path name = p.filename();
+  if (name.empty() || name == "." || name == "..") {  // a folder: its own real path
+    const fs::path r = fs::weakly_canonical(p, ec);
+    return ec ? p.lexically_normal() : r;
+  }
+  char real[PATH_MAX];
+  if (::realpath(p.parent_path().c_str(), real) != nullptr) return fs::path(real) / name;
+  return p.lexically_normal();
+}
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  if (output_identity(a) == output_identity(b)) return true;
+  struct stat sa{};
+  struct stat sb{};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
+}
+
+void OutputTransaction::abandon() noexcept {
+  for (const Staged& s : staged_) {
+    if (!s.temporary.empty()) ::unlink(s.temporary.c_str());
+  }
+  staged_.clear();
+}
+
+OutputTransaction::~OutputTransaction() { abandon(); }
+
+Result<void> OutputTransaction::stage(const fs::path& path, std::string_view content) {
+  for (const Staged& s : staged_) {
+    if (same_file(s.path, path)) {
+      return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
+                  fmt::format("names the same file as the output {}", s.path.string()));
+    }
+  }
   struct stat st{};
   const bool existed = ::stat(path.c_str(), &st) == 0;
   if (existed) {
-    if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return write_in_place(path, content);
+    if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
+      staged_.push_back({path, path, {}, std::string(content)});
+      return {};
+    }
     if (!S_ISREG(st.st_mode)) {
       return fail(ErrorCode::kIo, path.string(), 0, 0,
                   fmt::format("is {}; keypose writes regular files, character devices and FIFOs only",
@@ -194,32 +376,98 @@ Result<void> write_file_atomic(const fs::path& path, std::string_view content) {
     target = std::move(*followed);
   }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  // A random suffix keeps concurrent writers (batch jobs) from sharing a temporary.
-  std::random_device rd;
-  const fs::path tmp =
-      dir / fmt::format(".{}.tmp{:08x}", target.filename().string(), static_cast<unsigned>(rd()));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) {
-    return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot create: {}", std::strerror(errno)));
-  }
-  // The replaced file keeps its permissions (a rename would otherwise give the new default ones).
-  if (existed) (void)::fchmod(fd, st.st_mode & 07777);
-  const bool wrote = write_all(fd, content);
+  auto tmp = create_temporary(dir, path);
+  if (!tmp) return std::unexpected(tmp.error());
+  // Owned from here: the destructor removes it whatever happens next.
+  staged_.push_back({path, target, tmp->path, {}});
+  // The final mode: a replaced file keeps its permissions (a rename would otherwise give the
+  // temporary's 0600), a new one gets what open(0666) would have given under the umask.
+  const mode_t mode = existed ? (st.st_mode & 07777) : (0666 & ~current_umask());
+  const bool wrote = write_all(tmp->fd, content);
   const int write_errno = errno;
-  const bool synced = wrote && ::fsync(fd) == 0;
+  const bool moded = wrote && ::fchmod(tmp->fd, mode) == 0;
+  const int mode_errno = errno;
+  const bool synced = moded && ::fsync(tmp->fd) == 0;
   const int sync_errno = errno;
-  const bool closed = ::close(fd) == 0;
-  if (!wrote || !synced || !closed) {
-    const int e = !wrote ? write_errno : !synced ? sync_errno : errno;
-    ::unlink(tmp.c_str());
+  const bool closed = ::close(tmp->fd) == 0;
+  const int close_errno = errno;
+  if (!wrote || !moded || !synced || !closed) {
+    const int e = !wrote ? write_errno : !moded ? mode_errno : !synced ? sync_errno : close_errno;
+    ::unlink(tmp->path.c_str());
+    staged_.pop_back();
     return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("write failed: {}", std::strerror(e)));
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    ::unlink(tmp.c_str());
-    return fail(ErrorCode::kIo, path.string(), 0, 0, fmt::format("cannot rename: {}", ec.message()));
-  }
   return {};
+}
+
+Result<void> OutputTransaction::commit() {
+  // Devices and FIFOs first: they cannot be undone, so they go before anything is replaced.
+  for (const Staged& s : staged_) {
+    if (!s.temporary.empty()) continue;
+    if (auto r = write_in_place(s.path, s.in_place); !r) {
+      abandon();
+      return r;
+    }
+  }
+  // A hard link to each file about to be replaced, to undo its rename should a later one fail.
+  struct Undo {
+    fs::path backup;  // empty: the target did not exist (undo removes it), or it could not be linked
+    bool existed = false;
+    bool renamed = false;
+  };
+  std::vector<Undo> undo(staged_.size());
+  auto drop_backups = [&] {
+    for (const Undo& u : undo) {
+      if (!u.backup.empty()) ::unlink(u.backup.c_str());
+    }
+  };
+  for (std::size_t i = 0; i < staged_.size(); ++i) {
+    const Staged& s = staged_[i];
+    if (s.temporary.empty()) continue;
+    struct stat st{};
+    undo[i].existed = ::lstat(s.target.c_str(), &st) == 0;
+    if (!undo[i].existed || !S_ISREG(st.st_mode)) continue;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      fs::path name = temporary_name(s.target.parent_path());
+      if (::link(s.target.c_str(), name.c_str()) == 0) {
+        undo[i].backup = std::move(name);
+        break;
+      }
+      if (errno != EEXIST) break;  // a file system without hard links: this one cannot be undone
+    }
+  }
+  for (std::size_t i = 0; i < staged_.size(); ++i) {
+    Staged& s = staged_[i];
+    if (s.temporary.empty()) continue;
+    if (::rename(s.temporary.c_str(), s.target.c_str()) != 0) {
+      const int e = errno;
+      // Back to before: the outputs renamed so far get their old file, or go.
+      for (std::size_t k = 0; k < i; ++k) {
+        const Staged& done = staged_[k];
+        if (!undo[k].renamed) continue;
+        if (!undo[k].backup.empty()) {
+          if (::rename(undo[k].backup.c_str(), done.target.c_str()) == 0) undo[k].backup.clear();
+        } else if (!undo[k].existed) {
+          ::unlink(done.target.c_str());
+        }
+      }
+      drop_backups();
+      const std::string failed = s.path.string();
+      abandon();
+      return fail(ErrorCode::kIo, failed, 0, 0, fmt::format("cannot rename: {}", std::strerror(e)));
+    }
+    s.temporary.clear();  // in place now: not the destructor's to remove
+    undo[i].renamed = true;
+  }
+  drop_backups();
+  staged_.clear();
+  return {};
+}
+
+Result<void> write_file_atomic(const fs::path& path, std::string_view content) {
+  OutputTransaction one;
+  if (auto r = one.stage(path, content); !r) return r;
+  return one.commit();
 }
 
 // Three bytes make four characters of 6 bits each; a last group of one or two bytes is padded
