@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(keypose VERSION 0.1.0 LANGUAGES CXX
-        DESCRIPTION "Key frame extraction for human motion capture (BVH, ASF/AMC)")
+        DESCRIPTION "Key frame extraction for human motion capture (BVH, ASF/AMC, FBX, glTF, Collada)")
 
 set(CMAKE_CXX_STANDARD 23)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,6 +22,9 @@ include(GNUInstallDirs)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+# FBX, glTF and Collada input (src/io/scene_reader.cpp): Debian libassimp-dev, a hard dependency
+# (scripts/setup.sh installs it).
+find_package(assimp CONFIG REQUIRED)
 
 add_library(keypose_warnings INTERFACE)
 target_compile_options(keypose_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wshadow
@@ -50,6 +53,8 @@ set(KEYPOSE_CORE_SOURCES
   src/io/file_io.cpp
   src/io/gltf_writer.cpp
   src/io/load.cpp
+  src/io/scene_guard.cpp
+  src/io/scene_reader.cpp
   src/kinematics/kinematics.cpp
   src/metrics/paper_error.cpp
   src/metrics/position_error.cpp
@@ -85,7 +90,7 @@ target_include_directories(keypose PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(keypose PUBLIC cxx_std_23)
-target_link_libraries(keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+target_link_libraries(keypose PRIVATE fmt::fmt assimp::assimp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
                       $<BUILD_INTERFACE:keypose_warnings>)
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Forward kinematics may fuse a * b + c into one FMA where the CPU has it (the x86-64-v3 clone of

@@ -51,6 +51,7 @@ set(KEYPOSE_TEST_SOURCES
   render_up_test.cpp
   report_test.cpp
   robustness_test.cpp
+  scene_reader_test.cpp
   selectors_test.cpp
   shared_helpers_test.cpp
   smoke_test.cpp

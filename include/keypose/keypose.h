@@ -13,6 +13,7 @@
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 #include "keypose/load.h"
+#include "keypose/scene.h"
 
 #include "keypose/features.h"
 #include "keypose/kinematics.h"

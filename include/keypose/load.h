@@ -7,6 +7,7 @@
 
 #include "keypose/error.h"
 #include "keypose/motion.h"
+#include "keypose/scene.h"
 
 namespace keypose {
 
@@ -16,6 +17,8 @@ struct LoadOptions {
   std::filesystem::path skeleton;
   /// Frame rate for formats that store none (AMC); nullopt: the format's default (120 fps CMU).
   std::optional<double> fps;
+  /// For scene files (FBX, glTF, Collada): the animation to read, by name or index (empty: the first).
+  std::string animation;
 };
 
 /// What was loaded, and from where.
@@ -26,9 +29,13 @@ struct LoadedMotion {
   /// The ASF's `:units length` for AMC input (1 unit = 1/length inch; keypose/units.h).
   std::optional<double> asf_length_unit;
   std::filesystem::path path;  ///< the file as given to load_motion ("-": standard input)
+  /// Scene files (FBX, glTF, Collada): what read_scene says besides the motion (scene.h); the
+  /// declared unit is a hint to detect_unit (UnitHints::file_cm_per_unit).
+  std::optional<SceneMotion> scene;
 };
 
-/// Reads a .bvh, or an .amc with its ASF. Other extensions are kInvalidArgument. The path "-"
+/// Reads a .bvh, an .amc with its ASF, or a scene file (.fbx, .gltf, .glb, .dae: read_scene,
+/// scene.h; its motion moved into LoadedMotion::motion). Other extensions are kInvalidArgument. The path "-"
 /// reads standard input (at most kStandardInputMaxBytes, io.h; file name "<stdin>" in messages):
 /// a BVH when it starts with HIERARCHY, else an AMC when options.skeleton names its ASF.
 Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options = {});

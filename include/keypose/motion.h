@@ -65,8 +65,9 @@ struct Skeleton {
 };
 
 /// Which file format a Motion came from.
-enum class SourceFormat : std::uint8_t { kBvh, kAsfAmc, kUnknown };
-const char* source_format_name(SourceFormat f) noexcept;  ///< "bvh", "asf/amc", "unknown"
+enum class SourceFormat : std::uint8_t { kBvh, kAsfAmc, kUnknown, kFbx, kGltf, kCollada };
+/// "bvh", "asf/amc", "unknown", "fbx", "gltf", "collada".
+const char* source_format_name(SourceFormat f) noexcept;
 
 /// A motion: skeleton, frame time and the frames x channels matrix (row-major, degrees for
 /// rotations, skeleton units for positions), values exactly as read.

@@ -4,7 +4,8 @@
 // (1/0.45 inch) is right for the CMU skeletons only, so every other figure needs its own unit.
 //
 // The rule, first match wins (a unit the user gives wins over all):
-//  1. ASF/AMC input: the ASF's `:units length` (1 unit = 1 / length inch);
+//  1. ASF/AMC input: the ASF's `:units length` (1 unit = 1 / length inch); a scene file: the
+//     unit it declares, when that makes the figure a plausible person;
 //  2. the joint set (names and hierarchy) of a known CMU conversion: the cgspeed MotionBuilder-
 //     and 3ds Max-friendly BVH and amc2bvh (CMU units, 2.54 / 0.45 cm) or the cgspeed
 //     Daz-friendly BVH (a fixed Daz figure in centimetres), when the figure's height in that
@@ -31,8 +32,9 @@ enum class UnitSource : std::uint8_t {
   kRestHeight,    ///< "rest-height": the figure's height (rest pose, else posed frames)
   kUser,          ///< "user": given by the caller (--unit-cm)
   kDefault,       ///< "default": nothing to go by; the CMU unit
+  kFileUnit,      ///< "file-unit": the unit a scene file declares (FBX UnitScaleFactor, glTF metres)
 };
-/// "cmu-structure", "asf-units", "rest-height", "user", "default".
+/// "cmu-structure", "asf-units", "rest-height", "user", "default", "file-unit".
 const char* unit_source_name(UnitSource source) noexcept;
 
 /// Thresholds of the unit choice.
@@ -94,6 +96,11 @@ Result<FigureHeight> figure_height(const Motion& motion, const UnitOptions& opti
 struct UnitHints {
   std::optional<double> asf_length_unit;   ///< the ASF's `:units length`, for ASF/AMC input
   std::optional<double> user_cm_per_unit;  ///< a unit given by the user (wins over the rule)
+  /// The unit a scene file declares (SceneMotion::declared_cm_per_unit) and where it comes from.
+  /// Used after the ASF's when it makes the figure a plausible person; otherwise the rule goes
+  /// on (a Blender export of a CMU BVH declares metres for CMU units) and the reason says so.
+  std::optional<double> file_cm_per_unit;
+  std::string file_unit_note;
 };
 
 /// The chosen unit and why.

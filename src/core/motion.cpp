@@ -49,6 +49,9 @@ const char* source_format_name(SourceFormat f) noexcept {
   switch (f) {
     case SourceFormat::kBvh: return "bvh";
     case SourceFormat::kAsfAmc: return "asf/amc";
+    case SourceFormat::kFbx: return "fbx";
+    case SourceFormat::kGltf: return "gltf";
+    case SourceFormat::kCollada: return "collada";
     case SourceFormat::kUnknown: break;
   }
   return "unknown";

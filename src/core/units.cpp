@@ -256,6 +256,7 @@ const char* unit_source_name(UnitSource source) noexcept {
     case UnitSource::kRestHeight: return "rest-height";
     case UnitSource::kUser: return "user";
     case UnitSource::kDefault: return "default";
+    case UnitSource::kFileUnit: return "file-unit";
   }
   return "default";
 }
@@ -356,6 +357,15 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
   const CmuSkeleton cmu = cmu_skeleton(motion.skeleton);
   const double cmu_cm = cmu == CmuSkeleton::kDaz ? 1.0 : kCmuUnitCm;
   std::string rescaled;  // why a CMU joint set did not decide
+  const bool file_ok =
+      hints.file_cm_per_unit && *hints.file_cm_per_unit > 0 && std::isfinite(*hints.file_cm_per_unit);
+  std::string declared;  // why a scene file's own unit did not decide
+  if (file_ok && !plausible(*hints.file_cm_per_unit) && height.units > 0) {
+    declared = fmt::format(
+        "; the file declares 1 unit = {:.6g} cm ({}), which makes the figure {:.4g} cm tall: "
+        "not a person's height, so not used",
+        *hints.file_cm_per_unit, hints.file_unit_note, height.units * *hints.file_cm_per_unit);
+  }
   if (user_ok) {
     u.cm_per_unit = *hints.user_cm_per_unit;
     u.source = UnitSource::kUser;
@@ -366,6 +376,11 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
     u.source = UnitSource::kAsfUnits;
     u.unit_name = fmt::format("1/{:g} inch", *hints.asf_length_unit);
     u.reason = fmt::format("ASF :units length {:g}", *hints.asf_length_unit);
+  } else if (file_ok && plausible(*hints.file_cm_per_unit)) {
+    u.cm_per_unit = *hints.file_cm_per_unit;
+    u.source = UnitSource::kFileUnit;
+    u.unit_name = "file";
+    u.reason = fmt::format("declared by the file: {}", hints.file_unit_note);
   } else if (cmu != CmuSkeleton::kNone && plausible(cmu_cm)) {
     u.cm_per_unit = cmu_cm;
     u.source = UnitSource::kCmuStructure;
@@ -393,6 +408,7 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
     u.unit_name = "CMU unit (1/0.45 inch)";
     u.reason = fmt::format("no known joint set, no ASF units and no measurable height ({})", height.note);
   }
+  if (u.source != UnitSource::kUser) u.reason += declared;
   if (hints.user_cm_per_unit && !user_ok)
     u.reason += fmt::format("; the given unit {} is not > 0, ignored", *hints.user_cm_per_unit);
   u.rest_height_cm = height.units * u.cm_per_unit;
@@ -420,6 +436,10 @@ Result<UnitChoice> resolve_unit(const LoadedMotion& loaded, std::optional<double
   UnitHints hints;
   hints.asf_length_unit = loaded.asf_length_unit;
   hints.user_cm_per_unit = user_cm_per_unit;
+  if (loaded.scene) {
+    hints.file_cm_per_unit = loaded.scene->declared_cm_per_unit;
+    hints.file_unit_note = loaded.scene->declared_unit_note;
+  }
   return detect_unit(loaded.motion, hints);
 }
 

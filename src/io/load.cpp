@@ -62,7 +62,7 @@ Result<LoadedMotion> load_amc(const std::filesystem::path& path, const LoadOptio
     e.file = path.string();
     return std::unexpected(std::move(e));
   }
-  return LoadedMotion{std::move(*m), asf, !options.fps.has_value(), skeleton->length_unit, {}};
+  return LoadedMotion{std::move(*m), asf, !options.fps.has_value(), skeleton->length_unit, {}, std::nullopt};
 }
 
 // "-": standard input, read up to kStandardInputMaxBytes. A BVH says so in its first word; any
@@ -77,7 +77,7 @@ Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
   if (text::iequals(head, "HIERARCHY")) {
     auto m = parse_bvh(*text, kName);
     if (!m) return std::unexpected(m.error());
-    return LoadedMotion{std::move(*m), {}, false, std::nullopt, {}};
+    return LoadedMotion{std::move(*m), {}, false, std::nullopt, {}, std::nullopt};
   }
   if (options.skeleton.empty()) {
     return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0,
@@ -97,7 +97,8 @@ Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
     e.file = std::string(kName);
     return std::unexpected(std::move(e));
   }
-  return LoadedMotion{std::move(*m), options.skeleton, !options.fps.has_value(), skeleton->length_unit, {}};
+  return LoadedMotion{std::move(*m), options.skeleton, !options.fps.has_value(), skeleton->length_unit, {},
+                      std::nullopt};
 }
 
 Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const LoadOptions& options) {
@@ -106,11 +107,24 @@ Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const 
   if (ext == ".bvh") {
     auto m = read_bvh(path);
     if (!m) return std::unexpected(m.error());
-    return LoadedMotion{std::move(*m), {}, false, std::nullopt, {}};
+    return LoadedMotion{std::move(*m), {}, false, std::nullopt, {}, std::nullopt};
   }
   if (ext == ".amc") return load_amc(path, options);
+  if (scene_format_of(path)) {
+    SceneReadOptions scene_options;
+    scene_options.fps = options.fps;
+    scene_options.animation = options.animation;
+    auto scene = read_scene(path, scene_options);
+    if (!scene) return std::unexpected(scene.error());
+    LoadedMotion loaded;
+    loaded.motion = std::move(scene->motion);
+    scene->motion = Motion{};
+    loaded.fps_defaulted = false;
+    loaded.scene = std::move(*scene);
+    return loaded;
+  }
   return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
-              "unknown file type (expected .bvh or .amc, or - for standard input)");
+              "unknown file type (expected .bvh, .amc, .fbx, .gltf, .glb or .dae, or - for standard input)");
 }
 
 }  // namespace

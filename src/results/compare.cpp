@@ -96,6 +96,10 @@ Result<Comparison> compare_selectors(const Motion& motion, const CompareOptions&
 Result<Comparison> compare_selectors(const LoadedMotion& loaded, const CompareOptions& options) {
   CompareOptions o = options;
   if (!o.base.unit.asf_length_unit) o.base.unit.asf_length_unit = loaded.asf_length_unit;
+  if (!o.base.unit.file_cm_per_unit && loaded.scene) {
+    o.base.unit.file_cm_per_unit = loaded.scene->declared_cm_per_unit;
+    o.base.unit.file_unit_note = loaded.scene->declared_unit_note;
+  }
   auto c = compare_impl(loaded.motion, o);
   if (!c) {
     Error e = c.error();

@@ -212,6 +212,10 @@ Result<Extraction> located(Result<Extraction> ex, const std::filesystem::path& p
 
 void hint_asf_unit(const LoadedMotion& loaded, ExtractOptions& options) {
   if (!options.unit.asf_length_unit) options.unit.asf_length_unit = loaded.asf_length_unit;
+  if (!options.unit.file_cm_per_unit && loaded.scene) {
+    options.unit.file_cm_per_unit = loaded.scene->declared_cm_per_unit;
+    options.unit.file_unit_note = loaded.scene->declared_unit_note;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,600 @@
+#include "scene_guard.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace keypose::detail {
+
+namespace {
+
+std::unexpected<Error> at_offset(ErrorCode code, std::string_view name, std::size_t offset, const std::string& what) {
+  return fail(code, std::string(name), 0, 0, fmt::format("at byte {}: {}", offset, what));
+}
+
+template <class T>
+T read_le(const char* p) noexcept {
+  T v{};
+  std::memcpy(&v, p, sizeof(T));  // x86-64 and the other targets keypose builds on are little-endian
+  return v;
+}
+
+// ---- FBX ------------------------------------------------------------------------------------
+
+struct FbxWalk {
+  std::span<const char> bytes;
+  std::string_view name;
+  const SceneReadOptions& options;
+  bool wide = false;  // version >= 7500: 64-bit record header fields
+  std::size_t records = 0;
+  std::uint64_t decoded = 0;  // bytes assimp would inflate or copy for the arrays
+
+  // The deflate format expands at most 1032:1; a larger declared size is a lie.
+  static constexpr std::uint64_t kMaxInflateRatio = 1032;
+
+  Result<void> properties(std::size_t at, std::size_t end, std::uint64_t count) {
+    for (std::uint64_t i = 0; i < count; ++i) {
+      if (at >= end) return at_offset(ErrorCode::kSyntax, name, at, "property list runs past its record");
+      const char type = bytes[at++];
+      const auto need = [&](std::size_t n) { return end - at >= n; };
+      std::size_t size = 0;
+      switch (type) {
+        case 'C': case 'B': size = 1; break;
+        case 'Y': size = 2; break;
+        case 'I': case 'F': size = 4; break;
+        case 'D': case 'L': size = 8; break;
+        case 'S': case 'R': {
+          if (!need(4)) return at_offset(ErrorCode::kSyntax, name, at, "truncated string property");
+          size = 4 + read_le<std::uint32_t>(bytes.data() + at);
+          break;
+        }
+        case 'f': case 'i': case 'd': case 'l': case 'b': case 'c': {
+          if (!need(12)) return at_offset(ErrorCode::kSyntax, name, at, "truncated array property");
+          const std::uint64_t length = read_le<std::uint32_t>(bytes.data() + at);
+          const std::uint32_t encoding = read_le<std::uint32_t>(bytes.data() + at + 4);
+          const std::uint64_t stored = read_le<std::uint32_t>(bytes.data() + at + 8);
+          const std::uint64_t element = (type == 'd' || type == 'l') ? 8 : (type == 'b' || type == 'c') ? 1 : 4;
+          const std::uint64_t unpacked = length * element;
+          if (encoding == 0 && stored != unpacked)
+            return at_offset(ErrorCode::kSyntax, name, at,
+                             fmt::format("array of {} elements stores {} bytes, not {}", length, stored, unpacked));
+          if (encoding == 1 && unpacked > stored * kMaxInflateRatio + 64)
+            return at_offset(ErrorCode::kLimit, name, at,
+                             fmt::format("compressed array of {} bytes claims {} bytes unpacked (deflate gives at most "
+                                         "{}x)",
+                                         stored, unpacked, kMaxInflateRatio));
+          if (encoding > 1)
+            return at_offset(ErrorCode::kSyntax, name, at, fmt::format("unknown array encoding {}", encoding));
+          decoded += unpacked;
+          if (decoded > 2 * static_cast<std::uint64_t>(options.max_bytes))
+            return at_offset(ErrorCode::kLimit, name, at,
+                             fmt::format("arrays unpack to more than {} bytes (twice SceneReadOptions::max_bytes)",
+                                         2 * static_cast<std::uint64_t>(options.max_bytes)));
+          size = 12 + stored;
+          break;
+        }
+        default:
+          return at_offset(ErrorCode::kSyntax, name, at - 1,
+                           fmt::format("unknown property type 0x{:02x}", static_cast<unsigned char>(type)));
+      }
+      if (!need(size)) return at_offset(ErrorCode::kSyntax, name, at, "property runs past its record");
+      at += size;
+    }
+    return {};
+  }
+
+  // The records from `at` to `end`; a nested list ends with a null record (or at `end`).
+  Result<void> records_in(std::size_t at, std::size_t end, std::size_t depth) {
+    if (depth > options.max_depth)
+      return at_offset(ErrorCode::kLimit, name, at,
+                       fmt::format("records nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+    const std::size_t header = wide ? 25 : 13;
+    while (at < end) {
+      if (end - at < header) {
+        // The top level may end in the footer; a nested list may not stop short.
+        if (depth == 0) return {};
+        return at_offset(ErrorCode::kSyntax, name, at, "truncated record header");
+      }
+      const char* p = bytes.data() + at;
+      const std::uint64_t record_end = wide ? read_le<std::uint64_t>(p) : read_le<std::uint32_t>(p);
+      const std::uint64_t props = wide ? read_le<std::uint64_t>(p + 8) : read_le<std::uint32_t>(p + 4);
+      const std::uint64_t props_len = wide ? read_le<std::uint64_t>(p + 16) : read_le<std::uint32_t>(p + 8);
+      const std::size_t name_len = static_cast<unsigned char>(p[header - 1]);
+      if (record_end == 0) return {};  // the null record that closes a list
+      if (record_end <= at || record_end > end)
+        return at_offset(ErrorCode::kSyntax, name, at,
+                         fmt::format("record ends at byte {}, outside {}..{}", record_end, at, end));
+      if (++records > options.max_nodes * 64)
+        return at_offset(ErrorCode::kLimit, name, at, "more records than 64 x SceneReadOptions::max_nodes");
+      const std::size_t body = at + header + name_len;
+      if (body > record_end || props_len > record_end - body)
+        return at_offset(ErrorCode::kSyntax, name, at, "record name or property list runs past the record");
+      if (props > props_len)
+        return at_offset(ErrorCode::kSyntax, name, at, "more properties than bytes in the property list");
+      if (auto r = properties(body, body + static_cast<std::size_t>(props_len), props); !r) return r;
+      const std::size_t nested = body + static_cast<std::size_t>(props_len);
+      if (nested < record_end) {
+        if (auto r = records_in(nested, static_cast<std::size_t>(record_end), depth + 1); !r) return r;
+      }
+      at = static_cast<std::size_t>(record_end);
+    }
+    return {};
+  }
+};
+
+Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options) {
+  std::size_t depth = 0;
+  std::uint32_t line = 1;
+  bool quoted = false;
+  bool comment = false;
+  for (const char c : bytes) {
+    if (c == '\n') {
+      ++line;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quoted) {
+      quoted = c != '"';
+      continue;
+    }
+    if (c == '"') quoted = true;
+    else if (c == ';') comment = true;
+    else if (c == '{') {
+      if (++depth > options.max_depth)
+        return fail(ErrorCode::kLimit, std::string(name), line, 0,
+                    fmt::format("braces nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+    } else if (c == '}') {
+      if (depth == 0) return fail(ErrorCode::kUnbalanced, std::string(name), line, 0, "'}' without '{'");
+      --depth;
+    } else if (c == '\0') {
+      return fail(ErrorCode::kSyntax, std::string(name), line, 0, "NUL byte in an ASCII FBX file");
+    }
+  }
+  if (depth != 0) return fail(ErrorCode::kUnbalanced, std::string(name), line, 0, "file ends inside braces");
+  return {};
+}
+
+// ---- glTF -------------------------------------------------------------------------------------
+
+// Nesting of JSON arrays and objects (assimp's JSON parser recurses on it).
+Result<void> check_json_depth(std::string_view json, std::string_view name, std::size_t max_depth) {
+  std::size_t depth = 0;
+  bool quoted = false;
+  bool escaped = false;
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (quoted) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') quoted = false;
+      continue;
+    }
+    if (c == '"') quoted = true;
+    else if (c == '[' || c == '{') {
+      if (++depth > max_depth)
+        return at_offset(ErrorCode::kLimit, name, i,
+                         fmt::format("JSON nests deeper than {} (SceneReadOptions::max_depth)", max_depth));
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return {};
+}
+
+using Json = nlohmann::json;
+
+struct GltfCheck {
+  const Json& doc;
+  std::string_view name;
+  const SceneReadOptions& options;
+
+  [[nodiscard]] std::unexpected<Error> bad(const std::string& what) const {
+    return fail(ErrorCode::kSyntax, std::string(name), 0, 0, what);
+  }
+  [[nodiscard]] std::size_t count(const char* key) const {
+    const auto it = doc.find(key);
+    return it != doc.end() && it->is_array() ? it->size() : 0;
+  }
+  // An optional index field: absent is fine; present must be an integer in [0, limit).
+  Result<void> index(const Json& obj, const char* key, std::size_t limit, const std::string& where) const {
+    const auto it = obj.find(key);
+    if (it == obj.end()) return {};
+    if (!it->is_number_integer() || it->get<long long>() < 0 || static_cast<std::size_t>(it->get<long long>()) >= limit)
+      return bad(fmt::format("{}.{} = {} is not an index below {}", where, key, it->dump(), limit));
+    return {};
+  }
+  // An optional non-negative integer field, at most `limit`.
+  Result<std::uint64_t> size(const Json& obj, const char* key, std::uint64_t fallback, std::uint64_t limit,
+                             const std::string& where) const {
+    const auto it = obj.find(key);
+    if (it == obj.end()) return fallback;
+    if (!it->is_number_integer() || it->get<long long>() < 0 || static_cast<std::uint64_t>(it->get<long long>()) > limit)
+      return bad(fmt::format("{}.{} = {} is not a size in 0..{}", where, key, it->dump(), limit));
+    return static_cast<std::uint64_t>(it->get<long long>());
+  }
+  [[nodiscard]] const Json* array(const Json& obj, const char* key) const {
+    const auto it = obj.find(key);
+    return it != obj.end() && it->is_array() ? &*it : nullptr;
+  }
+};
+
+std::uint64_t component_bytes(long long type) {
+  switch (type) {
+    case 5120: case 5121: return 1;
+    case 5122: case 5123: return 2;
+    case 5125: case 5126: return 4;
+    default: return 0;
+  }
+}
+std::uint64_t type_components(const std::string& type) {
+  if (type == "SCALAR") return 1;
+  if (type == "VEC2") return 2;
+  if (type == "VEC3") return 3;
+  if (type == "VEC4" || type == "MAT2") return 4;
+  if (type == "MAT3") return 9;
+  if (type == "MAT4") return 16;
+  return 0;
+}
+
+Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::filesystem::path& base_dir) {
+  const Json& doc = g.doc;
+  const SceneReadOptions& o = g.options;
+  const auto asset = doc.find("asset");
+  if (asset == doc.end() || !asset->is_object() || !asset->contains("version") || !(*asset)["version"].is_string())
+    return g.bad("no asset.version: not a glTF file");
+  const std::string version = (*asset)["version"].get<std::string>();
+  if (version.empty() || version[0] != '2')
+    return fail(ErrorCode::kSyntax, std::string(g.name), 0, 0,
+                fmt::format("glTF version {} (only glTF 2.0 is read)", version));
+  for (const char* key : {"nodes", "accessors", "bufferViews", "buffers", "meshes", "skins", "animations", "scenes",
+                          "materials", "textures", "images", "samplers", "cameras"}) {
+    const auto it = doc.find(key);
+    if (it != doc.end() && !it->is_array()) return g.bad(fmt::format("{} is not an array", key));
+    if (g.count(key) > o.max_nodes)
+      return fail(ErrorCode::kLimit, std::string(g.name), 0, 0,
+                  fmt::format("{} {} (more than SceneReadOptions::max_nodes = {})", g.count(key), key, o.max_nodes));
+  }
+  const std::uint64_t max_bytes = o.max_bytes;
+  // Buffers: sizes bounded; the GLB's buffer 0 within its BIN chunk; external files regular and
+  // large enough (read from the folder of the .gltf only, never from memory input).
+  std::vector<std::uint64_t> buffer_len;
+  if (const Json* buffers = g.array(doc, "buffers")) {
+    for (std::size_t i = 0; i < buffers->size(); ++i) {
+      const Json& b = (*buffers)[i];
+      const std::string where = fmt::format("buffers[{}]", i);
+      if (!b.is_object()) return g.bad(where + " is not an object");
+      auto len = g.size(b, "byteLength", 0, max_bytes, where);
+      if (!len) return std::unexpected(len.error());
+      const auto uri = b.find("uri");
+      if (uri == b.end()) {
+        if (i != 0 || bin_bytes < 0) return g.bad(where + " has no uri and is not a GLB's BIN chunk");
+        if (*len > static_cast<std::uint64_t>(bin_bytes))
+          return g.bad(fmt::format("{}.byteLength {} exceeds the BIN chunk's {} bytes", where, *len, bin_bytes));
+      } else {
+        if (!uri->is_string()) return g.bad(where + ".uri is not a string");
+        const std::string u = uri->get<std::string>();
+        if (u.starts_with("data:")) {
+          const std::size_t comma = u.find(',');
+          const std::uint64_t payload = comma == std::string::npos ? 0 : (u.size() - comma - 1) / 4 * 3;
+          if (*len > payload + 2)
+            return g.bad(fmt::format("{}.byteLength {} exceeds its data URI's {} bytes", where, *len, payload));
+        } else {
+          if (base_dir.empty())
+            return fail(ErrorCode::kIo, std::string(g.name), 0, 0,
+                        fmt::format("{} is the external file '{}', which input from memory cannot open", where, u));
+          const std::filesystem::path p = base_dir / std::filesystem::path(u);
+          std::error_code ec;
+          if (!std::filesystem::is_regular_file(p, ec))
+            return fail(ErrorCode::kIo, std::string(g.name), 0, 0,
+                        fmt::format("{}: '{}' is not a regular file", where, p.string()));
+          const auto file_len = std::filesystem::file_size(p, ec);
+          if (ec || file_len > max_bytes || file_len < *len)
+            return fail(ErrorCode::kIo, std::string(g.name), 0, 0,
+                        fmt::format("{}: '{}' holds {} bytes, not byteLength {} (at most {})", where, p.string(),
+                                    ec ? 0 : file_len, *len, max_bytes));
+        }
+      }
+      buffer_len.push_back(*len);
+    }
+  }
+  std::vector<std::uint64_t> view_len;
+  std::vector<std::uint64_t> view_stride;
+  if (const Json* views = g.array(doc, "bufferViews")) {
+    for (std::size_t i = 0; i < views->size(); ++i) {
+      const Json& v = (*views)[i];
+      const std::string where = fmt::format("bufferViews[{}]", i);
+      if (!v.is_object() || !v.contains("buffer")) return g.bad(where + " has no buffer");
+      if (auto r = g.index(v, "buffer", buffer_len.size(), where); !r) return std::unexpected(r.error());
+      const std::uint64_t blen = buffer_len[v["buffer"].get<std::size_t>()];
+      auto off = g.size(v, "byteOffset", 0, max_bytes, where);
+      if (!off) return std::unexpected(off.error());
+      auto len = g.size(v, "byteLength", 0, max_bytes, where);
+      if (!len) return std::unexpected(len.error());
+      auto stride = g.size(v, "byteStride", 0, 252, where);
+      if (!stride) return std::unexpected(stride.error());
+      if (*off + *len > blen)
+        return g.bad(fmt::format("{} spans bytes {}..{} of a buffer of {}", where, *off, *off + *len, blen));
+      view_len.push_back(*len);
+      view_stride.push_back(*stride);
+    }
+  }
+  const std::size_t accessors = g.count("accessors");
+  if (const Json* list = g.array(doc, "accessors")) {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const Json& a = (*list)[i];
+      const std::string where = fmt::format("accessors[{}]", i);
+      if (!a.is_object()) return g.bad(where + " is not an object");
+      const auto ct = a.find("componentType");
+      const auto ty = a.find("type");
+      if (ct == a.end() || !ct->is_number_integer() || component_bytes(ct->get<long long>()) == 0 || ty == a.end() ||
+          !ty->is_string() || type_components(ty->get<std::string>()) == 0)
+        return g.bad(where + " has no valid componentType and type");
+      const std::uint64_t element = component_bytes(ct->get<long long>()) * type_components(ty->get<std::string>());
+      auto n = g.size(a, "count", 0, max_bytes, where);
+      if (!n) return std::unexpected(n.error());
+      if (*n == 0) return g.bad(where + ".count is 0");
+      if (auto r = g.index(a, "bufferView", view_len.size(), where); !r) return std::unexpected(r.error());
+      auto off = g.size(a, "byteOffset", 0, max_bytes, where);
+      if (!off) return std::unexpected(off.error());
+      if (a.contains("bufferView")) {
+        const std::size_t v = a["bufferView"].get<std::size_t>();
+        const std::uint64_t stride = view_stride[v] ? view_stride[v] : element;
+        const std::uint64_t need = *off + (*n - 1) * stride + element;
+        if (need > view_len[v])
+          return g.bad(fmt::format("{} needs {} bytes of bufferViews[{}], which has {}", where, need, v, view_len[v]));
+      } else if (*n * element > max_bytes) {
+        return fail(ErrorCode::kLimit, std::string(g.name), 0, 0,
+                    fmt::format("{} has {} zero elements, more than {} bytes", where, *n, max_bytes));
+      }
+      if (const auto sp = a.find("sparse"); sp != a.end()) {
+        if (!sp->is_object()) return g.bad(where + ".sparse is not an object");
+        auto sc = g.size(*sp, "count", 0, *n, where + ".sparse");
+        if (!sc) return std::unexpected(sc.error());
+        for (const char* part : {"indices", "values"}) {
+          const auto it = sp->find(part);
+          if (it == sp->end() || !it->is_object() || !it->contains("bufferView"))
+            return g.bad(fmt::format("{}.sparse.{} has no bufferView", where, part));
+          if (auto r = g.index(*it, "bufferView", view_len.size(), where + ".sparse." + part); !r)
+            return std::unexpected(r.error());
+          const std::size_t v = (*it)["bufferView"].get<std::size_t>();
+          auto so = g.size(*it, "byteOffset", 0, max_bytes, where);
+          if (!so) return std::unexpected(so.error());
+          const std::uint64_t each = std::string_view(part) == "values" ? element : 4;
+          if (*so + *sc * each > view_len[v])
+            return g.bad(fmt::format("{}.sparse.{} runs past bufferViews[{}]", where, part, v));
+        }
+      }
+    }
+  }
+  // The node graph: indices in range, one parent per node, no cycles, bounded depth.
+  const std::size_t nodes = g.count("nodes");
+  std::vector<long long> parent(nodes, -1);
+  if (const Json* list = g.array(doc, "nodes")) {
+    for (std::size_t i = 0; i < nodes; ++i) {
+      const Json& n = (*list)[i];
+      const std::string where = fmt::format("nodes[{}]", i);
+      if (!n.is_object()) return g.bad(where + " is not an object");
+      for (const char* key : {"mesh", "skin", "camera"}) {
+        const char* table = key == std::string_view("mesh") ? "meshes" : key == std::string_view("skin") ? "skins" : "cameras";
+        if (auto r = g.index(n, key, g.count(table), where); !r) return std::unexpected(r.error());
+      }
+      const Json* children = g.array(n, "children");
+      if (n.contains("children") && !children) return g.bad(where + ".children is not an array");
+      if (!children) continue;
+      for (const Json& c : *children) {
+        if (!c.is_number_integer() || c.get<long long>() < 0 || static_cast<std::size_t>(c.get<long long>()) >= nodes)
+          return g.bad(fmt::format("{}.children holds {}, not a node index below {}", where, c.dump(), nodes));
+        const auto child = c.get<std::size_t>();
+        if (parent[child] != -1 || child == i)
+          return g.bad(fmt::format("nodes[{}] is a child of nodes[{}] and of nodes[{}]", child,
+                                   parent[child] == -1 ? i : static_cast<std::size_t>(parent[child]), i));
+        parent[child] = static_cast<long long>(i);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < nodes; ++i) {
+    std::size_t depth = 0;
+    for (long long p = parent[i]; p != -1; p = parent[static_cast<std::size_t>(p)]) {
+      if (++depth > o.max_depth)
+        return depth > nodes ? g.bad(fmt::format("nodes[{}] is its own ancestor (a cycle of children)", i))
+                             : fail(ErrorCode::kLimit, std::string(g.name), 0, 0,
+                                    fmt::format("nodes[{}] lies deeper than {} (SceneReadOptions::max_depth)", i,
+                                                o.max_depth));
+    }
+  }
+  if (const Json* list = g.array(doc, "scenes")) {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const Json* roots = (*list)[i].is_object() ? g.array((*list)[i], "nodes") : nullptr;
+      if (!roots) continue;
+      for (const Json& r : *roots)
+        if (!r.is_number_integer() || r.get<long long>() < 0 || static_cast<std::size_t>(r.get<long long>()) >= nodes)
+          return g.bad(fmt::format("scenes[{}].nodes holds {}, not a node index below {}", i, r.dump(), nodes));
+    }
+  }
+  if (auto r = g.index(doc, "scene", g.count("scenes"), "glTF"); !r) return std::unexpected(r.error());
+  if (const Json* list = g.array(doc, "skins")) {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const Json& s = (*list)[i];
+      const std::string where = fmt::format("skins[{}]", i);
+      if (!s.is_object()) return g.bad(where + " is not an object");
+      if (auto r = g.index(s, "skeleton", nodes, where); !r) return std::unexpected(r.error());
+      if (auto r = g.index(s, "inverseBindMatrices", accessors, where); !r) return std::unexpected(r.error());
+      if (const Json* joints = g.array(s, "joints"))
+        for (const Json& j : *joints)
+          if (!j.is_number_integer() || j.get<long long>() < 0 || static_cast<std::size_t>(j.get<long long>()) >= nodes)
+            return g.bad(fmt::format("{}.joints holds {}, not a node index below {}", where, j.dump(), nodes));
+    }
+  }
+  if (const Json* list = g.array(doc, "meshes")) {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const Json* prims = (*list)[i].is_object() ? g.array((*list)[i], "primitives") : nullptr;
+      if (!prims) continue;
+      for (std::size_t k = 0; k < prims->size(); ++k) {
+        const Json& p = (*prims)[k];
+        const std::string where = fmt::format("meshes[{}].primitives[{}]", i, k);
+        if (!p.is_object()) return g.bad(where + " is not an object");
+        if (auto r = g.index(p, "indices", accessors, where); !r) return std::unexpected(r.error());
+        if (auto r = g.index(p, "material", g.count("materials"), where); !r) return std::unexpected(r.error());
+        std::vector<const Json*> attribute_sets;
+        if (const auto at = p.find("attributes"); at != p.end() && at->is_object()) attribute_sets.push_back(&*at);
+        if (const Json* targets = g.array(p, "targets"))
+          for (const Json& t : *targets)
+            if (t.is_object()) attribute_sets.push_back(&t);
+        for (const Json* set : attribute_sets)
+          for (const auto& [key, value] : set->items())
+            if (!value.is_number_integer() || value.get<long long>() < 0 ||
+                static_cast<std::size_t>(value.get<long long>()) >= accessors)
+              return g.bad(fmt::format("{} attribute {} = {} is not an accessor index", where, key, value.dump()));
+      }
+    }
+  }
+  if (const Json* list = g.array(doc, "animations")) {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const Json& a = (*list)[i];
+      const std::string where = fmt::format("animations[{}]", i);
+      if (!a.is_object()) return g.bad(where + " is not an object");
+      const Json* samplers = g.array(a, "samplers");
+      const std::size_t sampler_count = samplers ? samplers->size() : 0;
+      if (samplers)
+        for (std::size_t k = 0; k < samplers->size(); ++k) {
+          const Json& s = (*samplers)[k];
+          const std::string sw = fmt::format("{}.samplers[{}]", where, k);
+          if (!s.is_object() || !s.contains("input") || !s.contains("output")) return g.bad(sw + " lacks input or output");
+          if (auto r = g.index(s, "input", accessors, sw); !r) return std::unexpected(r.error());
+          if (auto r = g.index(s, "output", accessors, sw); !r) return std::unexpected(r.error());
+        }
+      if (const Json* channels = g.array(a, "channels"))
+        for (std::size_t k = 0; k < channels->size(); ++k) {
+          const Json& c = (*channels)[k];
+          const std::string cw = fmt::format("{}.channels[{}]", where, k);
+          if (!c.is_object() || !c.contains("sampler")) return g.bad(cw + " has no sampler");
+          if (auto r = g.index(c, "sampler", sampler_count, cw); !r) return std::unexpected(r.error());
+          const auto target = c.find("target");
+          if (target == c.end() || !target->is_object()) return g.bad(cw + " has no target");
+          if (auto r = g.index(*target, "node", nodes, cw + ".target"); !r) return std::unexpected(r.error());
+        }
+    }
+  }
+  if (const Json* list = g.array(doc, "images")) {
+    for (std::size_t i = 0; i < list->size(); ++i)
+      if ((*list)[i].is_object())
+        if (auto r = g.index((*list)[i], "bufferView", view_len.size(), fmt::format("images[{}]", i)); !r)
+          return std::unexpected(r.error());
+  }
+  if (const Json* list = g.array(doc, "textures")) {
+    for (std::size_t i = 0; i < list->size(); ++i)
+      if ((*list)[i].is_object()) {
+        const std::string where = fmt::format("textures[{}]", i);
+        if (auto r = g.index((*list)[i], "source", g.count("images"), where); !r) return std::unexpected(r.error());
+        if (auto r = g.index((*list)[i], "sampler", g.count("samplers"), where); !r) return std::unexpected(r.error());
+      }
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options) {
+  static constexpr std::string_view kMagic{"Kaydara FBX Binary  \0", 21};
+  if (bytes.size() >= kMagic.size() && std::string_view(bytes.data(), kMagic.size()) == kMagic) {
+    if (bytes.size() < 27) return at_offset(ErrorCode::kSyntax, name, bytes.size(), "truncated FBX header");
+    const std::uint32_t version = read_le<std::uint32_t>(bytes.data() + 23);
+    FbxWalk walk{bytes, name, options, version >= 7500, 0, 0};
+    return walk.records_in(27, bytes.size(), 0);
+  }
+  return check_fbx_text(bytes, name, options);
+}
+
+Result<void> check_gltf_json(std::string_view json, std::string_view name, const SceneReadOptions& options,
+                             long long bin_bytes, const std::filesystem::path& base_dir) {
+  if (auto r = check_json_depth(json, name, std::min<std::size_t>(options.max_depth, 64)); !r) return r;
+  Json doc;
+  try {
+    doc = Json::parse(json);
+  } catch (const Json::parse_error& e) {
+    return at_offset(ErrorCode::kSyntax, name, e.byte, fmt::format("not JSON ({})", e.what()));
+  }
+  if (!doc.is_object()) return fail(ErrorCode::kSyntax, std::string(name), 0, 0, "the glTF JSON is not an object");
+  try {
+    return check_gltf_doc(GltfCheck{doc, name, options}, bin_bytes, base_dir);
+  } catch (const Json::exception& e) {
+    return fail(ErrorCode::kSyntax, std::string(name), 0, 0, fmt::format("malformed glTF ({})", e.what()));
+  }
+}
+
+Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options) {
+  if (bytes.size() < 20 || std::string_view(bytes.data(), 4) != "glTF")
+    return at_offset(ErrorCode::kSyntax, name, 0, "not a GLB file (no 'glTF' magic and 20-byte header)");
+  const auto version = read_le<std::uint32_t>(bytes.data() + 4);
+  const auto length = read_le<std::uint32_t>(bytes.data() + 8);
+  if (version != 2) return at_offset(ErrorCode::kSyntax, name, 4, fmt::format("GLB version {} (only 2)", version));
+  if (length != bytes.size())
+    return at_offset(ErrorCode::kSyntax, name, 8,
+                     fmt::format("GLB header says {} bytes, the file has {} (truncated or padded)", length, bytes.size()));
+  const auto json_len = read_le<std::uint32_t>(bytes.data() + 12);
+  if (std::string_view(bytes.data() + 16, 4) != std::string_view("JSON", 4))
+    return at_offset(ErrorCode::kSyntax, name, 16, "first chunk is not JSON");
+  if (json_len > bytes.size() - 20) return at_offset(ErrorCode::kSyntax, name, 12, "JSON chunk runs past the file");
+  long long bin = -1;
+  std::size_t at = 20 + static_cast<std::size_t>(json_len);
+  at = (at + 3) & ~std::size_t{3};
+  if (at + 8 <= bytes.size()) {
+    const auto bin_len = read_le<std::uint32_t>(bytes.data() + at);
+    if (std::string_view(bytes.data() + at + 4, 4) == std::string_view("BIN\0", 4)) {
+      if (bin_len > bytes.size() - at - 8)
+        return at_offset(ErrorCode::kSyntax, name, at, "BIN chunk runs past the file");
+      bin = bin_len;
+    }
+  }
+  auto r = check_gltf_json(std::string_view(bytes.data() + 20, json_len), name, options, bin, {});
+  if (!r && r.error().message.starts_with("at byte ")) {
+    // Offsets inside the JSON chunk, as offsets in the file.
+    Error e = r.error();
+    const std::size_t end = e.message.find(':');
+    const auto inner = std::stoull(e.message.substr(8, end - 8));
+    e.message = fmt::format("at byte {}{}", inner + 20, e.message.substr(end));
+    return std::unexpected(std::move(e));
+  }
+  return r;
+}
+
+Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options) {
+  std::size_t depth = 0;
+  std::uint32_t line = 1;
+  const std::string_view text(bytes.data(), bytes.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') ++line;
+    if (c == '\0') return fail(ErrorCode::kSyntax, std::string(name), line, 0, "NUL byte in an XML file");
+    if (c != '<' || i + 1 >= text.size()) continue;
+    const char next = text[i + 1];
+    if (text.substr(i, 4) == "<!--") {
+      const std::size_t end = text.find("-->", i + 4);
+      if (end == std::string_view::npos) return fail(ErrorCode::kSyntax, std::string(name), line, 0, "unterminated comment");
+      line += static_cast<std::uint32_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
+                                                    text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+      i = end + 2;
+      continue;
+    }
+    if (next == '?' || next == '!') continue;
+    if (next == '/') {
+      if (depth > 0) --depth;
+      continue;
+    }
+    const std::size_t close = text.find('>', i);
+    if (close == std::string_view::npos) return fail(ErrorCode::kSyntax, std::string(name), line, 0, "unterminated tag");
+    if (text[close - 1] == '/') continue;  // <empty/>
+    if (++depth > options.max_depth)
+      return fail(ErrorCode::kLimit, std::string(name), line, 0,
+                  fmt::format("elements nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+  }
+  return {};
+}
+
+}  // namespace keypose::detail
