@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(keypose VERSION 0.1.0 LANGUAGES CXX
-        DESCRIPTION "Key frame extraction for human motion capture (BVH, ASF/AMC)")
+        DESCRIPTION "Key frame extraction for human motion capture (BVH, ASF/AMC, FBX, glTF, Collada)")
 
 set(CMAKE_CXX_STANDARD 23)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,6 +26,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 # The library runs threads of its own (batch, t-SNE, the optimal and exact-budget searches).
 find_package(Threads REQUIRED)
+# FBX, glTF and Collada input (src/io/scene_reader.cpp): Debian libassimp-dev, a hard dependency
+# (scripts/setup.sh installs it).
+find_package(assimp CONFIG REQUIRED)
 
 add_library(keypose_warnings INTERFACE)
 target_compile_options(keypose_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wshadow
@@ -61,6 +64,8 @@ set(KEYPOSE_CORE_SOURCES
   src/io/file_io.cpp
   src/io/gltf_writer.cpp
   src/io/load.cpp
+  src/io/scene_guard.cpp
+  src/io/scene_reader.cpp
   src/kinematics/kinematics.cpp
   src/metrics/paper_error.cpp
   src/metrics/position_error.cpp
@@ -97,7 +102,7 @@ target_include_directories(keypose PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(keypose PUBLIC cxx_std_23)
 target_link_libraries(keypose PUBLIC Threads::Threads
-                      PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                      PRIVATE fmt::fmt assimp::assimp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
                       $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>)
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Forward kinematics may fuse a * b + c into one FMA where the CPU has it (the x86-64-v3 clone of
