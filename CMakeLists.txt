@@ -102,6 +102,7 @@ endif()
 
 # Figures and the HTML report.
 set(KEYPOSE_RENDER_SOURCES
+  src/render/gltf_export.cpp
   src/render/png.cpp
   src/render/report.cpp
   src/render/report_gltf.cpp

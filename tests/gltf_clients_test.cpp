@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "keypose/gltf.h"
+#include "keypose/gltf_export.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
@@ -81,15 +83,37 @@ Extraction extract(const Motion& motion, Interpolation interpolation) {
   return std::move(*ex);
 }
 
-// What keypose says plays: joint world positions of the rebuilt frames, metres.
-std::vector<std::vector<Vec3>> rebuilt_positions(const Extraction& ex) {
+// The options the CLI writes with (gltf_export: the skeleton's up axis turned to +Y), at the CMU
+// unit.
+GltfExport export_of(const Extraction& ex) {
+  auto exported =
+      gltf_export(ex.analysed, ex.file_keys(), ex.reconstruct.interpolation, kCmuUnitCm, ex.first_frame);
+  EXPECT_TRUE(exported.has_value());
+  return std::move(*exported);
+}
+
+// What keypose says plays: joint world positions of the rebuilt frames, metres, turned so that
+// the up axis that `keypose render` draws with is +Y (to_drawing without facing turns).
+std::vector<std::vector<Vec3>> rebuilt_positions(const Extraction& ex, UpAxis up) {
+  up.turns = 0;
   std::vector<std::vector<Vec3>> out;
   for (std::size_t f = 0; f < ex.reconstructed.frames; ++f) {
     Pose pose = forward_kinematics(ex.reconstructed.skeleton, ex.reconstructed.frame(f)).value();
-    for (Vec3& p : pose.joints) p = {p.x * kCmuUnitCm / 100, p.y * kCmuUnitCm / 100, p.z * kCmuUnitCm / 100};
+    for (Vec3& p : pose.joints)
+      p = to_drawing(up, {p.x * kCmuUnitCm / 100, p.y * kCmuUnitCm / 100, p.z * kCmuUnitCm / 100});
     out.push_back(std::move(pose.joints));
   }
   return out;
+}
+
+// The first joint named *head* (any case), as the up rule's sign looks for it; -1 without one.
+int head_joint(const Skeleton& sk) {
+  for (std::size_t j = 0; j < sk.joints.size(); ++j) {
+    std::string lower = sk.joints[j].name;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.find("head") != std::string::npos) return static_cast<int>(j);
+  }
+  return -1;
 }
 
 bool all_three_axes(const Skeleton& sk) {
@@ -122,6 +146,8 @@ struct Written {
   std::vector<double> times;  // of the analysed frames, seconds
   std::vector<std::string> joints;
   bool exact = true;  // every rotating joint has three axes (glTF plays what keypose rebuilds)
+  int head = -1;      // the joint named *head*
+  std::string up;     // the skeleton's up axis, turned to glTF's +Y
 };
 
 // The glTF of every shared data file with slerp (.glb) and cubic (.gltf), keys + original.
@@ -138,16 +164,15 @@ std::vector<Written> write_all(const fs::path& data, const fs::path& dir) {
       w.source = file;
       w.interpolation = interp;
       w.glb = dir / (std::to_string(n++) + (interp == Interpolation::kSlerp ? ".glb" : ".gltf"));
-      GltfOptions g;
-      g.unit_cm = kCmuUnitCm;
-      g.first_frame = ex.first_frame;
+      const GltfExport exported = export_of(ex);
+      GltfOptions g = exported.options;
       g.include_original = true;
       auto ok = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, w.glb);
       EXPECT_TRUE(ok.has_value()) << file << ": " << (ok ? "" : ok.error().located_message());
       w.expected = w.glb;
       w.expected.replace_extension(".f64");
       std::ofstream bin(w.expected, std::ios::binary);
-      for (const auto& frame : rebuilt_positions(ex)) {
+      for (const auto& frame : rebuilt_positions(ex, exported.up.up)) {
         for (const Vec3& p : frame) {
           const double xyz[3] = {p.x, p.y, p.z};
           bin.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
@@ -157,6 +182,8 @@ std::vector<Written> write_all(const fs::path& data, const fs::path& dir) {
         w.times.push_back(static_cast<double>(ex.file_frame(f)) * ex.analysed.frame_time);
       for (const Joint& j : ex.analysed.skeleton.joints) w.joints.push_back(j.name);
       w.exact = all_three_axes(ex.analysed.skeleton);
+      w.head = head_joint(ex.analysed.skeleton);
+      w.up = up_axis_name(exported.up.up);
       out.push_back(std::move(w));
     }
   }
@@ -177,6 +204,7 @@ TEST(GltfClients, ValidatorAndThreeJsPlayWhatKeyposeRebuilds) {
                             {"animation", "keys"},
                             {"times", w.times},
                             {"joints", w.joints.size()},
+                            {"head", w.head},
                             {"expected", w.expected.string()}});
   }
   const json result = run_node_checks(dir, jobs);
@@ -184,6 +212,7 @@ TEST(GltfClients, ValidatorAndThreeJsPlayWhatKeyposeRebuilds) {
   ASSERT_EQ(result["gltf"].size(), written.size());
   double worst_exact_m = 0;
   double worst_ratio = 0;
+  double head_ratio_min = 1;
   for (std::size_t i = 0; i < written.size(); ++i) {
     const Written& w = written[i];
     const json& v = result["validate"][i];
@@ -196,6 +225,16 @@ TEST(GltfClients, ValidatorAndThreeJsPlayWhatKeyposeRebuilds) {
     const std::string what = w.source + " " + interpolation_name(w.interpolation) +
                              " (worst at t = " + std::to_string(g["worst_time"].get<double>()) + " s, " +
                              w.joints[g["worst_joint"].get<std::size_t>()] + ")";
+    // The figure stands in three.js: at the first key the head is well above the lowest joint (a
+    // foot) along glTF's +Y, by most of the figure's largest extent along any axis (the root
+    // joint left out: the Bandai files' stays at the origin while the body walks away). Lying on its
+    // back (other/bvh_test1.bvh written unturned) it was 3 cm above the feet.
+    ASSERT_GE(w.head, 0) << w.source;
+    const double head_above = g["head_above_lowest_m"].get<double>();
+    const double extent = g["extent_m"].get<double>();
+    EXPECT_GT(head_above, 0.6 * extent) << w.source << " (up " << w.up << "): head " << head_above
+                                        << " m above the lowest joint, figure " << extent << " m across";
+    head_ratio_min = std::min(head_ratio_min, head_above / extent);
     if (w.exact) {
       // 0.01 mm plus what float32 times and positions allow (check.mjs float32Tolerance,
       // docs/formats.md): the playback differs from keypose by rounding only.
@@ -207,6 +246,8 @@ TEST(GltfClients, ValidatorAndThreeJsPlayWhatKeyposeRebuilds) {
                 << " mm\n";
     }
   }
+  std::cout << "three.js: head above the lowest joint at the first key, at least " << head_ratio_min
+            << " of the figure's largest extent\n";
   std::cout << "three.js vs keypose, joints with three rotation axes: worst " << worst_exact_m * 1000
             << " mm, worst / float32 tolerance " << worst_ratio << "\n";
 }
@@ -292,9 +333,9 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
       c.source = file;
       c.interpolation = interp;
       c.file = dir / (std::to_string(n++) + ".glb");
-      GltfOptions g;
-      g.first_frame = ex.first_frame;
-      ASSERT_TRUE(write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, c.file).has_value());
+      const GltfExport exported = export_of(ex);
+      ASSERT_TRUE(
+          write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, exported.options, c.file).has_value());
       for (std::size_t k : ex.file_keys())
         c.key_times.push_back(static_cast<double>(k) * ex.analysed.frame_time);
       // Every key, and the frame halfway between the first two keys and between the last two.
@@ -302,7 +343,7 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
       for (std::size_t k : keys) c.frames.push_back(k);
       c.frames.push_back((keys[0] + keys[1]) / 2);
       c.frames.push_back((keys[keys.size() - 2] + keys.back()) / 2);
-      const auto all = rebuilt_positions(ex);
+      const auto all = rebuilt_positions(ex, exported.up.up);
       for (std::size_t f : c.frames) {
         c.times.push_back(static_cast<double>(ex.file_frame(f)) * ex.analysed.frame_time);
         c.expected.push_back(all[f]);
@@ -364,9 +405,10 @@ TEST(GltfClients, Blender34ImportsArmatureKeysAndPoses) {
     // At the keys Blender's pose is keypose's (float32 and Blender's bone-space round trip).
     EXPECT_LT(at_keys, 1e-5) << what;
     // Between keys Blender 3.4 blends quaternion components linearly (not slerp): measured at
-    // most 0.024 mm on these files, bounded at 0.1 mm. Its importer drops CUBICSPLINE tangents
-    // (AUTO Bezier handles instead; io_scene_gltf2 "TODO manage tangent?"), so a cubic file plays
-    // other in-betweens in Blender: printed, not bounded (docs/formats.md).
+    // most 0.024 mm at these two frames of these files, bounded at 0.1 mm (at every frame of
+    // every shared file it is up to 46.7 mm: bench/blender_gltf_deviation.py, docs/formats.md). Its importer
+    // drops CUBICSPLINE tangents (AUTO Bezier handles instead; io_scene_gltf2 "TODO manage tangent?"), so a
+    // cubic file plays other in-betweens in Blender: printed, not bounded (docs/formats.md).
     if (c.interpolation == Interpolation::kSlerp) {
       EXPECT_LT(between, 1e-4) << what;
     }

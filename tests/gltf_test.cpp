@@ -104,6 +104,31 @@ TEST(Gltf, NodesAreTheJointsWithOffsetsInMetres) {
   EXPECT_EQ(doc["accessors"][prim["indices"].get<std::size_t>()]["count"], 108);
 }
 
+TEST(Gltf, UpRotationIsANodeAboveTheRootJoints) {
+  const Motion m = small_motion();
+  const std::vector<std::size_t> keys = {0, m.frames - 1};
+  // The identity writes the scene as before: the root joint and the figure.
+  const json plain = gltf_json(m, keys, Interpolation::kSlerp);
+  EXPECT_EQ(plain["scenes"][0]["nodes"], json::array({0, m.skeleton.joints.size()}));
+  EXPECT_EQ(plain["nodes"].size(), m.skeleton.joints.size() + 1);
+  // A Z-up skeleton turned to +Y: -90 degrees about X on node "keypose_up", the root its child;
+  // the joints' own translations and animation are those of the identity.
+  GltfOptions g;
+  const double h = std::sqrt(0.5);
+  g.up_rotation = {h, -h, 0, 0};
+  const json up = gltf_json(m, keys, Interpolation::kSlerp, g);
+  const std::size_t nj = m.skeleton.joints.size();
+  ASSERT_EQ(up["nodes"].size(), nj + 2);
+  const json& node = up["nodes"][nj + 1];
+  EXPECT_EQ(node["name"], "keypose_up");
+  EXPECT_EQ(node["rotation"], json::array({-h, 0.0, 0.0, h}));
+  EXPECT_EQ(node["children"], json::array({0}));
+  EXPECT_EQ(up["scenes"][0]["nodes"], json::array({nj + 1, nj}));
+  EXPECT_EQ(up["skins"][0]["skeleton"], 0);
+  for (std::size_t j = 0; j < nj; ++j) EXPECT_EQ(up["nodes"][j], plain["nodes"][j]) << j;
+  EXPECT_EQ(up["animations"], plain["animations"]);
+}
+
 TEST(Gltf, KeysPlayAtFileFrameTimesWithOneChannelPerAnimatedJoint) {
   const Motion m = small_motion();
   GltfOptions g;
@@ -297,6 +322,16 @@ TEST(GltfCli, ExtractWritesGltfAndRefusesLinearAndZeroUnit) {
       {"extract", walk, "--interp", "slerp", "--write-gltf", (dir / "k.glb").string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
+  // The export's record: the CMU walk is +Y up (nothing turned); Blender's slerp warning, also
+  // on standard error.
+  EXPECT_EQ(j["gltf"]["up"], "+Y");
+  EXPECT_EQ(j["gltf"]["up_rotation"], json::array({0.0, 0.0, 0.0, 1.0}));
+  ASSERT_EQ(j["gltf"]["warnings"].size(), 1u);
+  EXPECT_NE(j["gltf"]["warnings"][0].get<std::string>().find("Blender 3.4 blends quaternion components"),
+            std::string::npos);
+  EXPECT_NE(r.err.find("keypose: warning: " + (dir / "k.glb").string() + ": Blender 3.4 blends"),
+            std::string::npos)
+      << r.err;
   auto bytes = read_file(dir / "k.glb");
   ASSERT_TRUE(bytes.has_value());
   const std::uint32_t json_len = static_cast<unsigned char>((*bytes)[12]) |
@@ -323,9 +358,27 @@ TEST(GltfCli, ExtractWritesGltfAndRefusesLinearAndZeroUnit) {
   r = test::run_cli(
       {"extract", walk, "--interp", "cubic", "--write-gltf", (dir / "o.gltf").string(), "--gltf-original"});
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("drops the CUBICSPLINE tangents"), std::string::npos) << r.err;
   auto text = read_file(dir / "o.gltf");
   ASSERT_TRUE(text.has_value());
   EXPECT_EQ(json::parse(*text)["animations"].size(), 2u);
+  // A Z-up file (render: "up +Z (auto)") is turned to glTF's +Y, and the JSON says so.
+  r = test::run_cli({"extract", (data / "other/bvh_test1.bvh").string(), "--interp", "slerp", "--write-gltf",
+                     (dir / "z.gltf").string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json z = json::parse(r.out)["gltf"];
+  EXPECT_EQ(z["up"], "+Z");
+  EXPECT_EQ(z["up_source"], "auto");
+  EXPECT_NEAR(z["up_rotation"][0].get<double>(), -std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(z["up_rotation"][3].get<double>(), std::sqrt(0.5), 1e-12);
+  text = read_file(dir / "z.gltf");
+  ASSERT_TRUE(text.has_value());
+  const json zdoc = json::parse(*text);
+  EXPECT_EQ(zdoc["nodes"][zdoc["scenes"][0]["nodes"][0].get<std::size_t>()]["name"], "keypose_up");
+  // Without --write-gltf there is no record.
+  r = test::run_cli({"extract", walk, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(json::parse(r.out).contains("gltf"));
 }
 
 TEST(GltfCli, ConvertAndBatchWriteGltf) {

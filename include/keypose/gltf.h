@@ -9,6 +9,7 @@
 #include <string>
 
 #include "keypose/error.h"
+#include "keypose/kinematics.h"
 #include "keypose/motion.h"
 #include "keypose/reconstruct.h"
 
@@ -30,6 +31,11 @@ struct GltfOptions {
   bool include_original = false;
   /// Name of the key animation.
   std::string animation_name = "keys";
+  /// The rotation that turns the skeleton's up axis to glTF's +Y, written as the rotation of a node
+  /// "keypose_up" above the root joints (the joints' own rotations stay those of the file); the
+  /// identity writes no such node. gltf_export (gltf_export.h) sets it from the up axis that
+  /// `keypose render` detects.
+  Quat up_rotation{};
 };
 
 /// The glTF of motion with the keys `file_keys` (file frames, sorted, unique, the first and the

@@ -18,6 +18,9 @@ struct ResultJsonOptions {
   /// A JSON object written as "run" after everything else: what made the result (batch records
   /// the keypose version and the options, so that a rerun can tell results of other options).
   std::optional<std::string> run_record;
+  /// A JSON object written as "gltf" after error: what a glTF export of the keys did
+  /// (gltf_export_json: the up axis turned to +Y, the client warnings).
+  std::optional<std::string> gltf_record;
 };
 
 /// The JSON of `keypose extract FILE --json`: file, format, frames_in_file, frames,
@@ -26,7 +29,7 @@ struct ResultJsonOptions {
 /// "keys": 20, not 20.0), keys (file frames), key_count,
 /// compression_ratio_pct, last_key_added, error {paper_E, feature_E, interpolation, unwrap, and
 /// when the position was measured position_*_cm, unit_cm, unit_source, worst_frame, worst_joint,
-/// worst; with angles angle_*_deg and joint_angles}, timing_ms.
+/// worst; with angles angle_*_deg and joint_angles}, gltf (options.gltf_record), timing_ms.
 std::string extraction_json(const Extraction& ex, const ResultJsonOptions& options = {});
 
 /// The JSON of `keypose compare FILE --json`: file, keys, keys_from, interpolation, unwrap,

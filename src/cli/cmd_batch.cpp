@@ -29,6 +29,7 @@
 #include "interrupt.h"
 #include "keypose/batch.h"
 #include "keypose/gltf.h"
+#include "keypose/gltf_export.h"
 #include "keypose/io.h"
 #include "keypose/result_json.h"
 #include "keypose/version.h"
@@ -173,7 +174,8 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       return row;
     }
     const Extraction& ex = run->extraction;
-    const std::string json = extraction_json(ex, {.indent = 2, .batch_time_ms = ms, .run_record = record});
+    const std::string json = extraction_json(
+        ex, {.indent = 2, .batch_time_ms = ms, .run_record = record, .gltf_record = std::nullopt});
     const OutputSection writing;  // Ctrl-C: this file's outputs are written whole or not at all (interrupt.h)
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
@@ -184,11 +186,12 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
     }
     // The glTF before the JSON: a result that is there (and so skipped next time) has its glTF.
     if (o.gltf) {
-      GltfOptions g;
-      g.unit_cm = ex.unit.cm_per_unit;  // --unit-cm, else detected
-      g.first_frame = ex.first_frame;
-      if (auto w = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, outdir / (in.name + ".glb"));
-          !w) {
+      // --unit-cm, else detected; the skeleton's up axis turned to glTF's +Y (gltf_export.h).
+      auto exported = gltf_export(ex);
+      Result<void> w = exported ? write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, exported->options,
+                                             outdir / (in.name + ".glb"))
+                                : Result<void>(std::unexpected(exported.error()));
+      if (!w) {
         row.status = "error";
         row.error = w.error().located_message();
         row.output_failed = true;

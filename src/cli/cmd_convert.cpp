@@ -17,6 +17,7 @@
 #include "interrupt.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
+#include "keypose/gltf_export.h"
 #include "keypose/io.h"
 #include "keypose/load.h"
 #include "keypose/units.h"
@@ -40,13 +41,14 @@ Result<void> write_motion_gltf(const LoadedMotion& loaded, const ConvertOptions&
   const Motion& m = loaded.motion;
   std::vector<std::size_t> every(m.frames);
   for (std::size_t f = 0; f < every.size(); ++f) every[f] = f;
-  GltfOptions g;
   auto unit = resolve_unit(loaded, o.unit_cm > 0 ? std::optional<double>(o.unit_cm) : std::nullopt);
   if (!unit) return std::unexpected(unit.error());
-  g.unit_cm = unit->cm_per_unit;
+  // The skeleton's up axis turned to glTF's +Y, as extract --write-gltf does (gltf_export.h).
+  auto exported = gltf_export(m, every, Interpolation::kSlerp, unit->cm_per_unit, 0);
+  if (!exported) return std::unexpected(exported.error());
   ReconstructOptions slerp;
   slerp.interpolation = Interpolation::kSlerp;
-  return write_gltf(m, every, slerp, g, o.output);
+  return write_gltf(m, every, slerp, exported->options, o.output);
 }
 
 std::string lower_extension(const std::filesystem::path& p) {

@@ -20,6 +20,7 @@
 #include "interrupt.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
+#include "keypose/gltf_export.h"
 #include "keypose/io.h"
 #include "keypose/result_json.h"
 #include "output_paths.h"
@@ -41,11 +42,11 @@ struct ExtractCommandOptions {
   bool gltf_original = false;  // --gltf-original
 };
 
-// The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output").
-Result<void> write_keys_gltf(const Extraction& ex, const ExtractCommandOptions& o) {
-  GltfOptions g;
-  g.unit_cm = ex.unit.cm_per_unit;  // the run's unit: --unit-cm, else detected (docs/conventions.md, "Units")
-  g.first_frame = ex.first_frame;
+// The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output"), with the
+// run's unit (--unit-cm, else detected) and the skeleton's up axis turned to glTF's +Y.
+Result<void> write_keys_gltf(const Extraction& ex, const GltfExport& exported,
+                             const ExtractCommandOptions& o) {
+  GltfOptions g = exported.options;
   g.include_original = o.gltf_original;
   return write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, o.write_gltf);
 }
@@ -150,7 +151,15 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     }
   }
   const Extraction& ex = run->extraction;
-  const std::string json = extraction_json(ex);
+  std::optional<GltfExport> exported;
+  ResultJsonOptions json_options;
+  if (!o.write_gltf.empty()) {
+    auto e = gltf_export(ex);
+    if (!e) return report(ctx, e.error(), kExitBadInput);
+    exported = std::move(*e);
+    json_options.gltf_record = gltf_export_json(*exported, o.write_gltf);
+  }
+  const std::string json = extraction_json(ex, json_options);
   const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
   if (!o.output.empty()) {
     if (auto ok = write_file_atomic(o.output, json + "\n"); !ok) return report(ctx, ok.error(), kExitOutput);
@@ -170,7 +179,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_gltf.empty()) {
-    if (auto ok = write_keys_gltf(ex, o); !ok) return report(ctx, ok.error(), kExitOutput);
+    if (auto ok = write_keys_gltf(ex, *exported, o); !ok) return report(ctx, ok.error(), kExitOutput);
   }
   if (o.json) {
     ctx.out << json << '\n';
@@ -179,6 +188,9 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     print_unit(ctx.out, ex.unit);  // units
   }
   if (!ex.unit.warning.empty()) warn(ctx, o.file, ex.unit.warning);
+  if (exported) {
+    for (const std::string& w : exported->warnings) warn(ctx, o.write_gltf, w);
+  }
   return kExitOk;
 }
 

@@ -190,8 +190,9 @@ int run_report(Context& ctx, const ReportCommandOptions& o) {
                              up.facing)},
       {"keys (file frames)", fmt::format("{}", fmt::join(ex.file_keys(), " "))},
   };
-  content.result_json =
-      extraction_json(ex, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt});
+  content.result_json = extraction_json(
+      ex,
+      {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt, .gltf_record = std::nullopt});
 
   std::vector<StripPose> poses;
   for (std::size_t k : keys) {

@@ -380,6 +380,14 @@ Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t
     }
   }
   nodes.push_back({{"name", "figure"}, {"mesh", 0}, {"skin", 0}});
+  const Quat& up = options.up_rotation;
+  if (up.w != 1.0 || up.x != 0.0 || up.y != 0.0 || up.z != 0.0) {
+    // The root joints under one node that turns the skeleton's up axis to +Y. The skin's bind
+    // pose stays the file's: a rest vertex v plays at up x v, turned with its joints.
+    nodes.push_back(
+        {{"name", "keypose_up"}, {"rotation", {up.x, up.y, up.z, up.w}}, {"children", scene_nodes}});
+    scene_nodes = Json::array({nj + 1});
+  }
   scene_nodes.push_back(nj);
 
   // Inverse bind matrices: the rest pose has no rotations, so each is a translation by minus the
@@ -396,7 +404,9 @@ Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t
   for (std::size_t j = 0; j < nj; ++j) joint_list.push_back(j);
   Json skin = {
       {"name", "skeleton"}, {"inverseBindMatrices", ibm_accessor}, {"joints", std::move(joint_list)}};
-  if (scene_nodes.size() == 2) skin["skeleton"] = scene_nodes[0];
+  const auto roots =
+      std::count_if(sk.joints.begin(), sk.joints.end(), [](const Joint& j) { return j.parent < 0; });
+  if (roots == 1) skin["skeleton"] = 0;  // joint 0 is the root (check_skeleton: parents come first)
 
   const Figure fig = build_figure(sk, metres_per_unit);
   const std::size_t vertices = fig.positions.size() / 3;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "keypose/gltf.h"
+#include "keypose/gltf_export.h"
 #include "keypose/report.h"
 
 namespace keypose {
@@ -41,10 +42,10 @@ Result<ReportGltf> report_gltf(const Motion& analysed, std::span<const std::size
 }
 
 Result<ReportGltf> report_gltf(const Extraction& ex) {
-  GltfOptions g;
-  g.unit_cm = ex.unit.cm_per_unit;  // as the glTF export of the same run: the user's unit, else detected
-  g.first_frame = ex.first_frame;
-  return report_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, ex.source_file);
+  // As the glTF export of the same run: the user's unit, else detected; the up axis turned to +Y.
+  auto exported = gltf_export(ex);
+  if (!exported) return std::unexpected(exported.error());
+  return report_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, exported->options, ex.source_file);
 }
 
 }  // namespace keypose

@@ -130,6 +130,7 @@ std::string extraction_json(const Extraction& ex, const ResultJsonOptions& optio
   j["compression_ratio_pct"] = ex.compression_ratio_pct();
   j["last_key_added"] = ex.selection.last_key_added;
   j["error"] = error_json(ex);
+  if (options.gltf_record) j["gltf"] = Json::parse(*options.gltf_record);
   Json t;
   t["features"] = ex.timing.features_ms;
   t["select"] = ex.timing.select_ms;

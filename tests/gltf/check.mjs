@@ -3,13 +3,18 @@
 // positions at given times) and three.js BVHLoader (joints, frames, frame time), all under Node.
 // Usage: node check.mjs JOBS.json OUT.json
 //   JOBS: {"validate": [FILE...],
-//          "gltf": [{"file", "animation", "times": [s...], "joints": count, "expected": FILE}...],
+//          "gltf": [{"file", "animation", "times": [s...], "joints": count, "head": joint,
+//                    "expected": FILE}...],
 //          "bvh": [FILE...]}
 //   OUT:  {"validate": [{"file", "errors", "warnings", "messages": [...]}],
-//          "gltf": [{"file", "samples", "worst_m", "worst_ratio", "worst_time", "worst_joint"}]
+//          "gltf": [{"file", "samples", "worst_m", "worst_ratio", "worst_time", "worst_joint",
+//                    "head_above_lowest_m", "extent_m"}]
 //                   where expected is float64 x, y, z per joint per time (metres,
 //                   little-endian), worst_m the largest distance between it and three.js's joint
-//                   world positions and worst_ratio the largest distance / float32_tolerance],
+//                   world positions and worst_ratio the largest distance / float32_tolerance;
+//                   at the first time, head_above_lowest_m is the head joint's world Y minus
+//                   the lowest joint's and extent_m the joints' largest extent along any axis,
+//                   the root joint left out],
 //          "bvh": [{"file", "joints": [name...], "frames", "frame_time"}]}
 import fs from 'node:fs';
 import path from 'node:path';
@@ -98,12 +103,25 @@ for (const job of jobs.gltf ?? []) {
   const expected = new Float64Array(e.buffer, e.byteOffset, e.byteLength / 8);
   if (expected.length !== job.times.length * job.joints * 3) throw new Error(`${job.expected}: wrong size`);
   let worst = 0, worstRatio = 0, worstTime = 0, worstJoint = 0;
+  let headAboveLowest = NaN, extent = NaN;
   const v = new THREE.Vector3();
   const n = job.joints;
   const at = (f, j, a) => expected[(f * n + j) * 3 + a];
   job.times.forEach((t, f) => {
     mixer.setTime(t);
     scene.updateMatrixWorld(true);
+    if (f === 0 && job.head !== undefined) {
+      const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+      let headY = NaN;
+      nodes.forEach((o, j) => {
+        if (j === 0 && nodes.length > 2) return;  // a static root far from the body (the Bandai files)
+        o.getWorldPosition(v);
+        [v.x, v.y, v.z].forEach((c, a) => { lo[a] = Math.min(lo[a], c); hi[a] = Math.max(hi[a], c); });
+        if (j === job.head) headY = v.y;
+      });
+      headAboveLowest = headY - lo[1];
+      extent = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+    }
     nodes.forEach((o, j) => {
       o.getWorldPosition(v);
       const d = Math.hypot(v.x - at(f, j, 0), v.y - at(f, j, 1), v.z - at(f, j, 2));
@@ -114,7 +132,7 @@ for (const job of jobs.gltf ?? []) {
   });
   out.gltf.push({
     file: job.file, samples: job.times.length, worst_m: worst, worst_ratio: worstRatio, worst_time: worstTime,
-    worst_joint: worstJoint,
+    worst_joint: worstJoint, head_above_lowest_m: headAboveLowest, extent_m: extent,
   });
 }
 
