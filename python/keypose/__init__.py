@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numbers
 import os
+import warnings
 from typing import Iterable, Optional, Sequence
 
 from . import _keypose
@@ -29,10 +30,6 @@ __all__ = [
 
 #: Centimetres per skeleton unit of the CMU files (1/0.45 inch).
 CMU_UNIT_CM: float = _keypose.CMU_UNIT_CM
-
-# glTF export: bound once the glTF writer (another branch) is in the library; not offered until
-# then rather than as a function that cannot work.
-
 
 # -- argument checks: TypeError / ValueError that name the argument ------------------------------
 
@@ -202,6 +199,16 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
         (e.g. a key count above the frame count, an unknown excluded joint).
     """
     motion = _motion(motion)
+    return _keypose.extract(motion, *_extract_arguments(
+        method, alpha, keys, ratio, max_error_cm, interp, objective, seed, keep_tpose, exclude, unwrap, unit_cm,
+        max_segment, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned))
+
+
+def _extract_arguments(method, alpha, keys, ratio, max_error_cm, interp, objective, seed, keep_tpose, exclude,
+                       unwrap, unit_cm, max_segment, angles, max_angle_deg, saliency_threshold, swarm_size,
+                       iterations, pinned) -> tuple:
+    """extract's arguments checked (TypeError / ValueError naming the argument) and in the order the
+    module takes them after the motion."""
     methods = _method_names()
     method = _choice("method", method, methods)
     alpha = _real("alpha", alpha)
@@ -255,9 +262,26 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             raise ValueError("max_segment: applies to objective 'position' only")
     angles = _bool("angles", angles)
     pinned = _frames("pinned", pinned)
-    return _keypose.extract(motion, method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
-                            keep_tpose, exclude, unit_cm, max_segment or 0, angles, max_angle_deg,
-                            saliency_threshold, swarm_size, iterations, pinned)
+    return (method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed, keep_tpose, exclude,
+            unit_cm, max_segment or 0, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned)
+
+
+def _check_extract_options(options: dict) -> None:
+    """Every check keypose.extract makes of these keyword arguments that needs no motion: the
+    argument checks of extract itself and the library's (check_extract_options, pipeline.h).
+    keypose.dask.batch runs it once before it sends any task."""
+    import inspect
+
+    signature = inspect.signature(extract)
+    known = set(signature.parameters) - {"motion"}
+    unknown = sorted(set(options) - known)
+    if unknown:
+        raise TypeError(f"unknown extract option(s) {', '.join(unknown)} (known: {', '.join(sorted(known))})")
+    bound = signature.bind(None, **options)
+    bound.apply_defaults()
+    arguments = dict(bound.arguments)
+    arguments.pop("motion")
+    _keypose.check_extract_options(*_extract_arguments(**arguments))
 
 
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = None):
@@ -342,12 +366,14 @@ def write_bvh(motion: Motion, path, *, decimals: int = 6) -> None:
     _keypose.write_bvh(motion, _path("path", path), decimals)
 
 
-def write_gltf(extraction: Extraction, path, *, include_original: bool = False) -> None:
+def write_gltf(extraction: Extraction, path, *, include_original: bool = False) -> dict:
     """Writes the keys as glTF 2.0: the file `keypose extract --write-gltf` writes for the same run.
 
-    A skinned figure in metres (the extraction's unit), the keys at their file times, played with
-    LINEAR samplers (interp "slerp") or CUBICSPLINE samplers with keypose's tangents (interp
-    "cubic"); docs/formats.md, "glTF output".
+    A skinned figure in metres (the extraction's unit), turned so that the skeleton's up axis (the
+    one `render_svg` detects) is glTF's +Y, the keys at their file times, played with LINEAR
+    samplers (interp "slerp") or CUBICSPLINE samplers with keypose's tangents (interp "cubic");
+    docs/formats.md, "glTF output". Where a known client (Blender 3.4) does not play what keypose
+    measured, each such line is also issued as a UserWarning.
 
     Args:
         extraction: a keypose.Extraction made with interp "slerp" or "cubic" (glTF has no sampler
@@ -360,9 +386,17 @@ def write_gltf(extraction: Extraction, path, *, include_original: bool = False) 
     Raises:
         keypose.Error for a linear extraction or another extension; OSError when it cannot be
         written.
+
+    Returns:
+        What `keypose extract --json --write-gltf` records as "gltf": file, up (the skeleton's up
+        axis, e.g. "+Z"), up_source, up_reason, up_rotation ([x, y, z, w] of the node that turns
+        it to +Y) and warnings.
     """
     extraction = _extraction(extraction)
-    _keypose.write_gltf(extraction, _path("path", path), _bool("include_original", include_original))
+    record = _keypose.write_gltf(extraction, _path("path", path), _bool("include_original", include_original))
+    for line in record["warnings"]:
+        warnings.warn(line, UserWarning, stacklevel=2)
+    return record
 
 
 def render_svg(extraction: Extraction, path=None, *, view: str = "auto", up: str = "auto",

@@ -68,19 +68,16 @@ def batch(paths: Iterable[str], client=None, **extract_options) -> list:
     if isinstance(paths, str):
         paths = [paths]
     inputs = keypose.discover(list(paths))
-    # Fail on a bad option here, not in every task: a two-frame motion accepts any valid option.
-    _check_options(extract_options)
+    # Fail on a bad option here, not in every task: extract's own checks and the library's.
+    try:
+        keypose._check_extract_options(extract_options)
+    except TypeError as e:
+        raise TypeError(f"batch: {e}") from None
+    except ValueError as e:  # keypose.Error is a ValueError too
+        raise type(e)(f"batch: {e}") from None
     # Workers are processes of their own for this work: let them keep freed motion buffers.
     client.run(keypose.reuse_freed_memory)
     futures = client.map(extract_row, [p for p, _ in inputs], [n for _, n in inputs],
                          [extract_options] * len(inputs), pure=False)
     return client.gather(futures)
 
-
-def _check_options(options: dict) -> None:
-    import inspect
-
-    known = set(inspect.signature(keypose.extract).parameters) - {"motion"}
-    unknown = sorted(set(options) - known)
-    if unknown:
-        raise TypeError(f"batch: unknown extract option(s) {', '.join(unknown)} (known: {', '.join(sorted(known))})")

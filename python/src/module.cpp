@@ -32,6 +32,7 @@
 #include "keypose/compare.h"
 #include "keypose/features.h"
 #include "keypose/gltf.h"
+#include "keypose/gltf_export.h"
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
@@ -85,6 +86,14 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Motion and Skeleton
 
+// A skeleton as Python sees it: the joints, and the ASF's `:units length` when it came from an
+// ASF (the first step of the unit rule, keypose/units.h), so that a Motion built from it, or
+// unpickled, measures in the same unit as the one read.
+struct PySkeleton {
+  kp::Skeleton skeleton;
+  std::optional<double> asf_length_unit;
+};
+
 // A motion as Python sees it: shared so that the channel array, an Extraction and the Motion
 // object can all keep the same C++ buffer alive. Never changed after construction (the channel
 // array is read-only), so threads may read it while another extracts from it.
@@ -94,6 +103,80 @@ struct PyMotion {
   std::optional<double> asf_length_unit =
       std::nullopt;  // the ASF's :units length (AMC input), for detect_unit
 };
+
+// ---------------------------------------------------------------------------------------------
+// Arguments: what the stubs promise (array-likes), refused with the argument's name and the type
+// given, never with the value (a channel matrix echoed would be megabytes of text).
+
+std::string type_name(const py::handle& h) { return py::str(py::type::handle_of(h).attr("__name__")); }
+
+// obj converted by pybind11 to T, or a TypeError naming the argument and what it takes.
+template <typename T>
+T cast_arg(const py::handle& obj, const char* name, const char* expected) {
+  if (py::isinstance<py::str>(obj) && !std::is_same_v<T, std::string>)
+    throw py::type_error(fmt::format("{}: expected {}, got str", name, expected));
+  try {
+    return py::cast<T>(obj);
+  } catch (const py::cast_error&) {
+    throw py::type_error(fmt::format("{}: expected {}, got {}", name, expected, type_name(obj)));
+  }
+}
+
+// A real number (int, float, numpy scalars; not bool), or a TypeError naming the argument.
+double real_arg(const py::handle& obj, const char* name, const char* expected) {
+  const py::object real = py::module_::import("numbers").attr("Real");
+  if (py::isinstance<py::bool_>(obj) || !py::isinstance(obj, real))
+    throw py::type_error(fmt::format("{}: expected {}, got {}", name, expected, type_name(obj)));
+  return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(obj)));
+}
+
+// Frame indices from a sequence or array of ints (numpy integer arrays included), each in
+// 0..frames-1. A bool array is refused, not read as 1s and 0s; so are floats, even whole ones.
+std::vector<std::size_t> frame_indices(const py::handle& obj, std::size_t frames, const char* name) {
+  if (py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj) || !py::hasattr(obj, "__iter__"))
+    throw py::type_error(
+        fmt::format("{}: expected a sequence of int frame numbers, got {}", name, type_name(obj)));
+  const py::module_ np = py::module_::import("numpy");
+  py::object arr;
+  if (py::isinstance(obj, np.attr("ndarray"))) {
+    arr = py::reinterpret_borrow<py::object>(obj);
+  } else {
+    // Elements kept as given (dtype object), so that [1, True] is not read as [1, 1].
+    try {
+      arr = np.attr("fromiter")(obj, py::arg("dtype") = "object");
+    } catch (const py::error_already_set&) {
+      throw py::type_error(fmt::format("{}: expected a sequence of int frame numbers", name));
+    }
+  }
+  const auto ndim = py::cast<int>(arr.attr("ndim"));
+  const auto size = py::cast<std::size_t>(arr.attr("size"));
+  if (ndim != 1 && size > 0)
+    raise_value(fmt::format("{}: expected a 1-D sequence of frame numbers, got {} dimensions", name, ndim));
+  const std::string kind = py::str(arr.attr("dtype").attr("kind"));
+  std::vector<std::size_t> rows;
+  if (size == 0) return rows;
+  if (kind == "b")
+    throw py::type_error(
+        fmt::format("{}: expected int frame numbers, got bools (for a mask of frames, pass "
+                    "numpy.flatnonzero(mask))",
+                    name));
+  if (kind != "i" && kind != "u" && kind != "O")
+    throw py::type_error(fmt::format("{}: expected int frame numbers, got {} values", name,
+                                     std::string(py::str(arr.attr("dtype")))));
+  const py::object integral = py::module_::import("numbers").attr("Integral");
+  std::size_t i = 0;
+  for (const py::handle v : arr) {
+    if (py::isinstance<py::bool_>(v) || !py::isinstance(v, integral))
+      throw py::type_error(
+          fmt::format("{}[{}]: expected an int frame number, got {}", name, i, type_name(v)));
+    const auto f = py::cast<long long>(py::int_(py::reinterpret_borrow<py::object>(v)));
+    if (f < 0 || static_cast<std::size_t>(f) >= frames)
+      raise_value(fmt::format("{}: frame {} is outside 0..{}", name, f, frames == 0 ? 0 : frames - 1));
+    rows.push_back(static_cast<std::size_t>(f));
+    ++i;
+  }
+  return rows;
+}
 
 py::list joint_names(const kp::Skeleton& s) {
   py::list out;
@@ -149,7 +232,7 @@ py::list end_sites(const kp::Skeleton& s) {
 }
 
 kp::Vec3 to_vec3(const py::handle& h, const char* what) {
-  const auto seq = py::cast<std::vector<double>>(h);
+  const auto seq = cast_arg<std::vector<double>>(h, what, "3 numbers");
   if (seq.size() != 3) raise_value(fmt::format("{}: expected 3 numbers, got {}", what, seq.size()));
   for (double v : seq)
     if (!std::isfinite(v)) raise_value(fmt::format("{}: values must be finite", what));
@@ -158,9 +241,18 @@ kp::Vec3 to_vec3(const py::handle& h, const char* what) {
 
 // A skeleton from plain lists, checked as the readers check files: parents before children,
 // known channel names, finite offsets.
-kp::Skeleton make_skeleton(const std::vector<std::string>& names, const std::vector<long long>& parents,
-                           const py::sequence& offsets, const std::vector<std::vector<std::string>>& channels,
-                           const std::optional<py::sequence>& sites) {
+kp::Skeleton make_skeleton(const py::handle& names_arg, const py::handle& parents_arg,
+                           const py::handle& offsets_arg, const py::handle& channels_arg,
+                           const py::handle& sites_arg) {
+  const auto names = cast_arg<std::vector<std::string>>(names_arg, "names", "a sequence of str");
+  const auto parents = cast_arg<std::vector<long long>>(parents_arg, "parents", "a sequence of int");
+  const auto offsets = cast_arg<py::sequence>(offsets_arg, "offsets", "a (joints x 3) array-like of numbers");
+  const auto channels = cast_arg<std::vector<std::vector<std::string>>>(channels_arg, "channels",
+                                                                        "a sequence of str lists per joint");
+  const std::optional<py::sequence> sites =
+      sites_arg.is_none() ? std::nullopt
+                          : std::optional<py::sequence>(cast_arg<py::sequence>(
+                                sites_arg, "end_sites", "a sequence of offset lists per joint, or None"));
   const std::size_t n = names.size();
   if (n == 0) raise_value("names: a skeleton needs at least one joint");
   if (parents.size() != n) raise_value(fmt::format("parents: {} entries for {} joints", parents.size(), n));
@@ -188,7 +280,8 @@ kp::Skeleton make_skeleton(const std::vector<std::string>& names, const std::vec
     joint.first_channel = column;
     column += joint.channels.size();
     if (sites) {
-      for (const py::handle& v : py::cast<py::sequence>((*sites)[j]))
+      const std::string what = fmt::format("end_sites[{}]", j);
+      for (const py::handle& v : cast_arg<py::sequence>((*sites)[j], what.c_str(), "a sequence of offsets"))
         joint.end_sites.push_back(to_vec3(v, fmt::format("end_sites[{}]", j).c_str()));
     }
     s.joints.push_back(std::move(joint));
@@ -206,14 +299,27 @@ py::array channel_view(const kp::Motion& m, const py::object& base) {
   return view;
 }
 
-// A motion from a (frames x channels) float64 array (copied) and a skeleton.
-std::shared_ptr<kp::Motion> motion_from_array(const py::array& channels, kp::Skeleton skeleton,
+// A motion from a (frames x channels) array-like of numbers (copied as float64) and a skeleton.
+std::shared_ptr<kp::Motion> motion_from_array(const py::handle& channels_arg, kp::Skeleton skeleton,
                                               double frame_time, kp::SourceFormat format) {
+  constexpr const char* kExpected = "a (frames x channels) array-like of numbers";
+  if (py::isinstance<py::str>(channels_arg) || py::isinstance<py::bytes>(channels_arg))
+    throw py::type_error(fmt::format("channels: expected {}, got {}", kExpected, type_name(channels_arg)));
+  py::array channels;
+  try {
+    channels = py::module_::import("numpy").attr("asarray")(channels_arg);
+  } catch (const py::error_already_set&) {  // ragged lists: numpy's message, not the data
+    throw py::type_error(fmt::format("channels: expected {} (rows of equal length)", kExpected));
+  }
+  const std::string kind = py::str(channels.attr("dtype").attr("kind"));
+  if (kind != "f" && kind != "i" && kind != "u")
+    throw py::type_error(fmt::format("channels: expected {}, got {} values", kExpected,
+                                     std::string(py::str(channels.attr("dtype")))));
   if (channels.ndim() != 2)
     raise_value(fmt::format("channels: expected a 2-D (frames x channels) array, got {} dimensions",
                             channels.ndim()));
   const auto values = py::array_t < double, py::array::c_style | py::array::forcecast > ::ensure(channels);
-  if (!values) throw py::type_error("channels: expected an array of numbers");
+  if (!values) throw py::type_error(fmt::format("channels: expected {}", kExpected));
   const std::size_t width = skeleton.channel_count();
   if (static_cast<std::size_t>(values.shape(1)) != width)
     raise_value(fmt::format("channels: {} columns, the skeleton has {} channels", values.shape(1), width));
@@ -239,7 +345,7 @@ kp::SourceFormat parse_format(const std::string& name) {
   return kp::SourceFormat::kUnknown;
 }
 
-py::tuple skeleton_state(const kp::Skeleton& s) {
+py::tuple skeleton_lists(const kp::Skeleton& s) {
   py::list offsets;
   py::list parents;
   for (const kp::Joint& j : s.joints) {
@@ -249,38 +355,78 @@ py::tuple skeleton_state(const kp::Skeleton& s) {
   return py::make_tuple(joint_names(s), parents, offsets, joint_channels(s), end_sites(s));
 }
 
-kp::Skeleton skeleton_from_state(const py::tuple& t) {
-  if (t.size() != 5) raise_value("Skeleton state: expected 5 items");
-  return make_skeleton(py::cast<std::vector<std::string>>(t[0]), py::cast<std::vector<long long>>(t[1]),
-                       py::cast<py::sequence>(t[2]), py::cast<std::vector<std::vector<std::string>>>(t[3]),
-                       py::cast<py::sequence>(t[4]));
+// The pickled skeleton: its lists and the ASF length unit (None when not from an ASF).
+py::tuple skeleton_state(const PySkeleton& s) {
+  return py::make_tuple(skeleton_lists(s.skeleton), s.asf_length_unit);
 }
 
+std::optional<double> length_unit_arg(const py::handle& obj) {
+  if (obj.is_none()) return std::nullopt;
+  const double v = real_arg(obj, "asf_length_unit", "a number (the ASF's :units length) or None");
+  if (!(v > 0.0) || !std::isfinite(v))
+    raise_value(fmt::format("asf_length_unit: must be a positive number, got {}", v));
+  return v;
+}
+
+PySkeleton skeleton_from_state(const py::tuple& t) {
+  if (t.size() != 2) raise_value("Skeleton state: expected 2 items");
+  const auto lists = py::cast<py::tuple>(t[0]);
+  if (lists.size() != 5) raise_value("Skeleton state: expected 5 lists");
+  return PySkeleton{make_skeleton(lists[0], lists[1], lists[2], lists[3], lists[4]), length_unit_arg(t[1])};
+}
+
+// Errors as plain tuples (code, file, line, column, message) for pickling; the code as its number.
+py::list errors_state(const std::vector<kp::Error>& errors) {
+  py::list out;
+  for (const kp::Error& e : errors)
+    out.append(py::make_tuple(static_cast<int>(e.code), e.file, e.line, e.column, e.message));
+  return out;
+}
+
+std::vector<kp::Error> errors_from_state(const py::handle& state) {
+  std::vector<kp::Error> out;
+  for (const py::handle item : py::cast<py::list>(state)) {
+    const auto t = py::cast<py::tuple>(item);
+    if (t.size() != 5) raise_value("Motion state: a warning needs 5 items");
+    kp::Error e;
+    const auto code = py::cast<int>(t[0]);
+    if (code < 0 || code > static_cast<int>(kp::ErrorCode::kMismatch))
+      raise_value("Motion state: unknown warning code");
+    e.code = static_cast<kp::ErrorCode>(code);
+    e.file = py::cast<std::string>(t[1]);
+    e.line = py::cast<std::uint32_t>(t[2]);
+    e.column = py::cast<std::uint32_t>(t[3]);
+    e.message = py::cast<std::string>(t[4]);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+// Everything a Motion carries that changes a result: the skeleton with its ASF unit, the
+// channels, the frame time, the format (the JSON's "format"), the path and the reader's warnings.
 py::tuple motion_state(const PyMotion& m) {
   const kp::Motion& mo = *m.motion;
   py::array_t<double> values({static_cast<py::ssize_t>(mo.frames), static_cast<py::ssize_t>(mo.channels())});
   std::copy(mo.values.begin(), mo.values.end(), values.mutable_data());
-  return py::make_tuple(skeleton_state(mo.skeleton), values, mo.frame_time, kp::source_format_name(mo.format),
-                        m.path);
+  return py::make_tuple(skeleton_state(PySkeleton{mo.skeleton, m.asf_length_unit}), values, mo.frame_time,
+                        kp::source_format_name(mo.format), m.path, errors_state(mo.warnings));
 }
 
 PyMotion motion_from_state(const py::tuple& t) {
-  if (t.size() != 5) raise_value("Motion state: expected 5 items");
-  auto m = motion_from_array(py::cast<py::array>(t[1]), skeleton_from_state(py::cast<py::tuple>(t[0])),
-                             py::cast<double>(t[2]), parse_format(py::cast<std::string>(t[3])));
-  return PyMotion{std::move(m), py::cast<std::string>(t[4])};
+  if (t.size() != 6) raise_value("Motion state: expected 6 items");
+  PySkeleton s = skeleton_from_state(py::cast<py::tuple>(t[0]));
+  auto m = motion_from_array(t[1], std::move(s.skeleton), py::cast<double>(t[2]),
+                             parse_format(py::cast<std::string>(t[3])));
+  m->warnings = errors_from_state(t[5]);
+  return PyMotion{std::move(m), py::cast<std::string>(t[4]), s.asf_length_unit};
 }
 
 // (F x J x 3) joint positions of the given frames by the library's forward kinematics.
-py::array_t<double> positions(const PyMotion& pm, const std::optional<std::vector<long long>>& frames) {
+py::array_t<double> positions(const PyMotion& pm, const py::object& frames) {
   const kp::Motion& m = *pm.motion;
   std::vector<std::size_t> rows;
-  if (frames) {
-    for (long long f : *frames) {
-      if (f < 0 || static_cast<std::size_t>(f) >= m.frames)
-        raise_value(fmt::format("frames: frame {} is outside 0..{}", f, m.frames == 0 ? 0 : m.frames - 1));
-      rows.push_back(static_cast<std::size_t>(f));
-    }
+  if (!frames.is_none()) {
+    rows = frame_indices(frames, m.frames, "frames");
   } else {
     rows.resize(m.frames);
     for (std::size_t f = 0; f < m.frames; ++f) rows[f] = f;
@@ -356,6 +502,8 @@ struct PyExtraction {
   std::vector<std::size_t> key_rows;           // keys as analysed rows
   std::size_t first_frame = 0;                 // file frame = analysed row + first_frame
   double unit_cm = kp::kCmuUnitCm;
+  std::optional<double>
+      asf_length_unit;  // of the motion extracted from: its analysed and rebuilt Motions keep it
   kp::ReconstructOptions reconstruct;  // how rebuilt was made (the glTF export plays the same)
   std::shared_ptr<std::mutex> cache_mutex = std::make_shared<std::mutex>();
   std::shared_ptr<std::optional<PositionArrays>> cache = std::make_shared<std::optional<PositionArrays>>();
@@ -454,6 +602,7 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
       out.rebuilt = std::make_shared<kp::Motion>(std::move(ex->reconstructed));
       out.path = pm.path;
       out.unit_cm = ex->unit.cm_per_unit;
+      out.asf_length_unit = pm.asf_length_unit;
       out.reconstruct = ex->reconstruct;
     }
   }
@@ -462,10 +611,10 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
 }
 
 py::tuple extraction_state(const PyExtraction& e) {
-  return py::make_tuple(e.json_text, motion_state(PyMotion{e.analysed, e.path}),
-                        motion_state(PyMotion{e.rebuilt, e.path}), e.key_rows, e.first_frame, e.unit_cm,
-                        e.path, std::string(kp::interpolation_name(e.reconstruct.interpolation)),
-                        e.reconstruct.unwrap_angles);
+  return py::make_tuple(
+      e.json_text, motion_state(PyMotion{e.analysed, e.path, e.asf_length_unit}),
+      motion_state(PyMotion{e.rebuilt, e.path, e.asf_length_unit}), e.key_rows, e.first_frame, e.unit_cm,
+      e.path, std::string(kp::interpolation_name(e.reconstruct.interpolation)), e.reconstruct.unwrap_angles);
 }
 
 PyExtraction extraction_from_state(const py::tuple& t) {
@@ -473,7 +622,9 @@ PyExtraction extraction_from_state(const py::tuple& t) {
   PyExtraction e;
   e.json_text = py::cast<std::string>(t[0]);
   e.json = Json::parse(e.json_text);
-  e.analysed = motion_from_state(py::cast<py::tuple>(t[1])).motion;
+  const PyMotion analysed = motion_from_state(py::cast<py::tuple>(t[1]));
+  e.analysed = analysed.motion;
+  e.asf_length_unit = analysed.asf_length_unit;
   e.rebuilt = motion_from_state(py::cast<py::tuple>(t[2])).motion;
   e.key_rows = py::cast<std::vector<std::size_t>>(t[3]);
   e.first_frame = py::cast<std::size_t>(t[4]);
@@ -535,8 +686,10 @@ py::object compare(const PyMotion& pm, std::optional<std::size_t> keys,
     auto c = kp::compare_selectors(*pm.motion, options);
     if (c) {
       c->source_file = pm.path;
-      text =
-          kp::comparison_json(*c, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt});
+      text = kp::comparison_json(*c, {.indent = -1,
+                                      .batch_time_ms = std::nullopt,
+                                      .run_record = std::nullopt,
+                                      .gltf_record = std::nullopt});
     } else {
       error = c.error();
     }
@@ -614,28 +767,35 @@ std::vector<std::size_t> file_keys(const PyExtraction& e) {
   return keys;
 }
 
-// The options of `keypose extract --write-gltf` for the same run: its unit and first frame.
-kp::GltfOptions gltf_options(const PyExtraction& e, bool include_original) {
-  kp::GltfOptions g;
-  g.unit_cm = e.unit_cm;
-  g.first_frame = e.first_frame;
-  g.include_original = include_original;
-  return g;
+// The export of `keypose extract --write-gltf` for the same run: its unit and first frame, the
+// skeleton's up axis turned to glTF's +Y, the client warnings (gltf_export.h).
+kp::Result<kp::GltfExport> gltf_export(const PyExtraction& e) {
+  return kp::gltf_export(*e.analysed, file_keys(e), e.reconstruct.interpolation, e.unit_cm, e.first_frame);
 }
 
 // The keys as glTF 2.0 (.glb or .gltf by the extension), the file `keypose extract --write-gltf`
-// writes for the same run.
-void write_gltf(const PyExtraction& e, const std::string& path, bool include_original) {
+// writes for the same run; returns the record `extract --json --write-gltf` writes as "gltf".
+py::object write_gltf(const PyExtraction& e, const std::string& path, bool include_original) {
   kp::Result<void> ok;
+  std::string record;
   {
     py::gil_scoped_release nogil;
-    ok = kp::write_gltf(*e.analysed, file_keys(e), e.reconstruct, gltf_options(e, include_original), path);
+    auto exported = gltf_export(e);
+    if (exported) {
+      kp::GltfOptions g = exported->options;
+      g.include_original = include_original;
+      ok = kp::write_gltf(*e.analysed, file_keys(e), e.reconstruct, g, path);
+      record = kp::gltf_export_json(*exported, path);
+    } else {
+      ok = std::unexpected(exported.error());
+    }
   }
   if (!ok) {
     kp::Error error = ok.error();
     if (error.file.empty()) error.file = path;
     raise_error(error);
   }
+  return py::module_::import("json").attr("loads")(record);
 }
 
 // A self-contained HTML report: summary, key strip, position error per frame, and the player
@@ -692,7 +852,10 @@ void write_report(PyExtraction& e, const std::string& path, const std::string& u
       c.player.frame_time = e.analysed->frame_time;
       c.player.method = e.json.value("method", std::string());
       c.player.interpolation = e.reconstruct.interpolation;
-      auto gltf = kp::report_gltf(*e.analysed, file_keys(e), e.reconstruct, gltf_options(e, false), e.path);
+      auto exported = gltf_export(e);
+      auto gltf = exported
+                      ? kp::report_gltf(*e.analysed, file_keys(e), e.reconstruct, exported->options, e.path)
+                      : kp::Result<kp::ReportGltf>(std::unexpected(exported.error()));
       if (gltf) {
         c.gltf = std::move(*gltf);
         html = kp::report_html(c);
@@ -744,40 +907,62 @@ PYBIND11_MODULE(_keypose, m) {
       PyExc_ValueError, nullptr));
   m.attr("Error") = error_type;
 
-  py::class_<kp::Skeleton>(m, "Skeleton",
-                           "A joint hierarchy, parents before children. Build one from lists: "
-                           "Skeleton(names, parents, offsets, channels, end_sites=None).")
-      .def(py::init([](const std::vector<std::string>& names, const std::vector<long long>& parents,
-                       const py::sequence& offsets, const std::vector<std::vector<std::string>>& channels,
-                       const std::optional<py::sequence>& sites) {
-             return make_skeleton(names, parents, offsets, channels, sites);
+  py::class_<PySkeleton>(
+      m, "Skeleton",
+      "A joint hierarchy, parents before children. Build one from lists or arrays: "
+      "Skeleton(names, parents, offsets, channels, end_sites=None, *, asf_length_unit=None).")
+      .def(py::init([](const py::object& names, const py::object& parents, const py::object& offsets,
+                       const py::object& channels, const py::object& sites, const py::object& length_unit) {
+             return PySkeleton{make_skeleton(names, parents, offsets, channels, sites),
+                               length_unit_arg(length_unit)};
            }),
            py::arg("names"), py::arg("parents"), py::arg("offsets"), py::arg("channels"),
-           py::arg("end_sites") = py::none())
-      .def_property_readonly("joint_names", &joint_names, "Joint names, skeleton order.")
-      .def_property_readonly("parents", &joint_parents, "Parent index of each joint (int64), -1 for a root.")
-      .def_property_readonly("offsets", &joint_offsets,
-                             "(J x 3) float64 rest offsets from the parent, skeleton units.")
-      .def_property_readonly("channels", &joint_channels, "Per joint, its channel names in file order.")
-      .def_property_readonly("channel_layout", &channel_layout,
-                             "(joint, channel) of every column of Motion.channels.")
-      .def_property_readonly("end_sites", &end_sites, "Per joint, the offsets of its End Sites.")
-      .def_property_readonly("channel_count", &kp::Skeleton::channel_count)
-      .def("__len__", [](const kp::Skeleton& s) { return s.joints.size(); })
+           py::arg("end_sites") = py::none(), py::kw_only(), py::arg("asf_length_unit") = py::none())
+      .def_property_readonly(
+          "joint_names", [](const PySkeleton& s) { return joint_names(s.skeleton); },
+          "Joint names, skeleton order.")
+      .def_property_readonly(
+          "parents", [](const PySkeleton& s) { return joint_parents(s.skeleton); },
+          "Parent index of each joint (int64), -1 for a root.")
+      .def_property_readonly(
+          "offsets", [](const PySkeleton& s) { return joint_offsets(s.skeleton); },
+          "(J x 3) float64 rest offsets from the parent, skeleton units.")
+      .def_property_readonly(
+          "channels", [](const PySkeleton& s) { return joint_channels(s.skeleton); },
+          "Per joint, its channel names in file order.")
+      .def_property_readonly(
+          "channel_layout", [](const PySkeleton& s) { return channel_layout(s.skeleton); },
+          "(joint, channel) of every column of Motion.channels.")
+      .def_property_readonly(
+          "end_sites", [](const PySkeleton& s) { return end_sites(s.skeleton); },
+          "Per joint, the offsets of its End Sites.")
+      .def_property_readonly(
+          "asf_length_unit", [](const PySkeleton& s) { return s.asf_length_unit; },
+          "The ASF's :units length (1 unit = 1/length inch) of a skeleton read from an ASF, else None: the "
+          "first step of the unit rule (docs/conventions.md, Units), kept by Motion(...) and pickling.")
+      .def_property_readonly("channel_count", [](const PySkeleton& s) { return s.skeleton.channel_count(); })
+      .def("__len__", [](const PySkeleton& s) { return s.skeleton.joints.size(); })
       .def("__repr__",
-           [](const kp::Skeleton& s) {
-             return fmt::format("<keypose.Skeleton {} joints, {} channels>", s.joints.size(),
-                                s.channel_count());
+           [](const PySkeleton& s) {
+             return fmt::format(
+                 "<keypose.Skeleton {} joints, {} channels{}>", s.skeleton.joints.size(),
+                 s.skeleton.channel_count(),
+                 s.asf_length_unit ? fmt::format(", ASF length {:g}", *s.asf_length_unit) : "");
            })
-      .def(py::pickle([](const kp::Skeleton& s) { return skeleton_state(s); },
+      .def(py::pickle([](const PySkeleton& s) { return skeleton_state(s); },
                       [](const py::tuple& t) { return skeleton_from_state(t); }));
 
   py::class_<PyMotion>(m, "Motion",
                        "A motion: skeleton, frame time and the (frames x channels) channel matrix. "
                        "Motion(channels, skeleton, frame_time) copies a float64 array into a new motion.")
-      .def(py::init([](const py::array& channels, const kp::Skeleton& skeleton, double frame_time) {
-             return PyMotion{motion_from_array(channels, skeleton, frame_time, kp::SourceFormat::kUnknown),
-                             ""};
+      .def(py::init([](const py::object& channels, const py::object& skeleton, const py::object& frame_time) {
+             if (!py::isinstance<PySkeleton>(skeleton))
+               throw py::type_error(
+                   fmt::format("skeleton: expected a keypose.Skeleton, got {}", type_name(skeleton)));
+             const double seconds = real_arg(frame_time, "frame_time", "a number of seconds");
+             const auto& s = skeleton.cast<const PySkeleton&>();
+             return PyMotion{motion_from_array(channels, s.skeleton, seconds, kp::SourceFormat::kUnknown), "",
+                             s.asf_length_unit};
            }),
            py::arg("channels"), py::arg("skeleton"), py::arg("frame_time"))
       .def_property_readonly(
@@ -791,7 +976,8 @@ PYBIND11_MODULE(_keypose, m) {
           [](const PyMotion& p) { return reinterpret_cast<std::uintptr_t>(p.motion->values.data()); },
           "Address of the C++ channel buffer (channels.ctypes.data is the same: no copy).")
       .def_property_readonly(
-          "skeleton", [](const PyMotion& p) { return p.motion->skeleton; }, "A copy of the skeleton.")
+          "skeleton", [](const PyMotion& p) { return PySkeleton{p.motion->skeleton, p.asf_length_unit}; },
+          "A copy of the skeleton (with the ASF's length unit for a motion read from ASF/AMC).")
       .def_property_readonly("joint_names", [](const PyMotion& p) { return joint_names(p.motion->skeleton); })
       .def_property_readonly("parents", [](const PyMotion& p) { return joint_parents(p.motion->skeleton); })
       .def_property_readonly("offsets", [](const PyMotion& p) { return joint_offsets(p.motion->skeleton); })
@@ -878,10 +1064,11 @@ PYBIND11_MODULE(_keypose, m) {
           "frame_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_max_cm); },
           "Per analysed frame: largest position error over the joints, cm.")
       .def_property_readonly(
-          "analysed", [](const PyExtraction& e) { return PyMotion{e.analysed, e.path}; },
+          "analysed", [](const PyExtraction& e) { return PyMotion{e.analysed, e.path, e.asf_length_unit}; },
           "The analysed frames (T-pose dropped) as a Motion.")
       .def_property_readonly(
-          "reconstruction", [](const PyExtraction& e) { return PyMotion{e.rebuilt, e.path}; },
+          "reconstruction",
+          [](const PyExtraction& e) { return PyMotion{e.rebuilt, e.path, e.asf_length_unit}; },
           "The analysed frames rebuilt from the keys, as a Motion.")
       .def(
           "to_dict", [](const PyExtraction& e) { return json_to_python(e.json); },
@@ -917,6 +1104,25 @@ PYBIND11_MODULE(_keypose, m) {
       py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
       py::arg("angles"), py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"),
       py::arg("iterations"), py::arg("pinned"));
+  m.def(
+      "check_extract_options",
+      [](const std::string& method, double alpha, std::optional<std::size_t> keys,
+         std::optional<double> ratio, std::optional<double> max_error_cm, const std::string& interp,
+         bool unwrap, const std::string& objective, std::uint64_t seed, bool keep_tpose,
+         const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
+         std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
+         std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
+         const std::vector<std::size_t>& pinned) {
+        const kp::ExtractOptions options = to_options(ExtractArgs{
+            method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed, keep_tpose, exclude,
+            unit_cm, max_segment, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned});
+        if (auto ok = kp::check_extract_options(options); !ok) raise_error(ok.error());
+      },
+      py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),
+      py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"), py::arg("keep_tpose"),
+      py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"), py::arg("angles"),
+      py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"), py::arg("iterations"),
+      py::arg("pinned"));
   m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
   m.def(
       "compare",

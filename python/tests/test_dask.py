@@ -50,3 +50,20 @@ def test_dask_batch_options_and_errors(client, data, cli, tmp_path):
     assert rows[0]["keys"] == 12 and rows[1]["status"] == "error" and "broken.bvh:" in rows[1]["error"]
     with pytest.raises(TypeError, match="alhpa"):
         keypose.dask.batch([str(bad)], client=client, alhpa=0.9)
+
+
+def test_dask_batch_checks_options_before_sending_any_task(client, data, monkeypatch):
+    sent = []
+    monkeypatch.setattr(client, "map", lambda *a, **k: sent.append(a) or [])
+    walk = str(data / "cmu" / "02_01.bvh")
+    # extract's own argument checks and the library's (check_extract_options), here, not on the workers.
+    for options, error, pattern in [({"keys": 1}, ValueError, "^batch: keys"),
+                                    ({"alpha": 1.5}, ValueError, "^batch: alpha"),
+                                    ({"keys": "3"}, TypeError, "^batch: keys"),
+                                    ({"keys": 3, "ratio": 5}, ValueError, "^batch: keys, ratio"),
+                                    ({"method": "optimal", "max_error_cm": 1.0, "max_angle_deg": -1},
+                                     ValueError, "^batch: max_angle_deg")]:
+        with pytest.raises(error, match=pattern):
+            keypose.dask.batch([walk], client=client, **options)
+    assert sent == []
+    keypose._check_extract_options({"keys": 12, "interp": "slerp"})  # a good set passes

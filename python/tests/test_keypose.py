@@ -377,3 +377,112 @@ def test_a_folder_is_an_os_error(tmp_path):
     folder.mkdir()
     with pytest.raises(IsADirectoryError):
         keypose.read(folder)
+
+
+def asf_with_length(data, tmp_path, length):
+    """cmu-asf/02.asf with its :units length replaced (CMU's is 0.45), beside a copy of 02_01.amc."""
+    import re
+    text = (data / "cmu-asf" / "02.asf").read_text()
+    changed = re.sub(r"(\n\s*length\s+)0\.45", rf"\g<1>{length}", text, count=1)
+    assert changed != text
+    asf = tmp_path / "02.asf"
+    asf.write_text(changed)
+    return asf
+
+
+def result_without_origin(ex):
+    """The extraction's JSON without timing and without what names where the motion came from."""
+    d = without_timing(ex.to_dict())
+    d.pop("file"), d.pop("format")
+    return d
+
+
+def test_every_reader_keeps_its_results_through_pickling_and_motion(data, tmp_path):
+    # ASF/AMC with `:units length 1.0`: the unit is the ASF's (asf-units), not CMU's joint set;
+    # BVH: the unit of its joint set; and a BVH whose reader warned (surplus frames).
+    surplus = tmp_path / "surplus.bvh"
+    surplus.write_text(DAMAGED.replace("0 1x5 0\n", "0 1 0\n0 2 0\n"))
+    asf = asf_with_length(data, tmp_path, "1.0")
+    motions = {"asf/amc": keypose.read(data / "cmu-asf" / "02_01.amc", skeleton=asf),
+               "bvh": keypose.read(data / "cmu" / "02_01.bvh"),
+               "bvh with a warning": keypose.read(surplus)}
+    sources = {"asf/amc": "asf-units", "bvh": "cmu-structure"}
+    assert motions["asf/amc"].skeleton.asf_length_unit == 1.0
+    assert motions["bvh"].skeleton.asf_length_unit is None
+    for kind, m in motions.items():
+        ex = keypose.extract(m)
+        if kind in sources:
+            assert ex.to_dict()["error"]["unit_source"] == sources[kind], kind
+        pickled = pickle.loads(pickle.dumps(m))
+        assert (pickled.path, pickled.format, pickled.warnings) == (m.path, m.format, m.warnings), kind
+        assert pickled.skeleton.asf_length_unit == m.skeleton.asf_length_unit
+        assert without_timing(keypose.extract(pickled).to_dict()) == without_timing(ex.to_dict()), kind
+        rebuilt = keypose.Motion(np.array(m.channels), m.skeleton, m.frame_time)
+        assert result_without_origin(keypose.extract(rebuilt)) == result_without_origin(ex), kind
+        # An extraction's motions keep the unit too: extracting from them measures alike.
+        again = pickle.loads(pickle.dumps(ex))
+        assert again.analysed.skeleton.asf_length_unit == m.skeleton.asf_length_unit
+        assert (keypose.extract(again.analysed, keep_tpose=True).to_dict()["error"]["unit_cm"] ==
+                ex.to_dict()["error"]["unit_cm"]), kind
+    assert len(motions["bvh with a warning"].warnings) == 1
+    # The number of the issue: an ASF unit lost in pickling made the position error CMU's.
+    amc = motions["asf/amc"]
+    assert keypose.extract(pickle.loads(pickle.dumps(amc))).position_max_cm == keypose.extract(amc).position_max_cm
+    s = pickle.loads(pickle.dumps(amc.skeleton))
+    assert s.asf_length_unit == 1.0 and "ASF length 1" in repr(s)
+    with pytest.raises(ValueError, match="^asf_length_unit"):
+        keypose.Skeleton(["a"], [-1], [(0, 0, 0)], [[]], asf_length_unit=0)
+
+
+def test_motion_and_positions_take_array_likes_and_name_bad_arguments(walk):
+    skeleton = walk.skeleton
+    as_lists = walk.channels.tolist()  # a list of lists: accepted, as the stubs promise
+    m = keypose.Motion(as_lists, skeleton, walk.frame_time)
+    np.testing.assert_array_equal(m.channels, walk.channels)
+    assert keypose.Motion(np.asarray(walk.channels, dtype=np.float32), skeleton, 0.1).frames == walk.frames
+    cases = [
+        (lambda: keypose.Motion(walk.channels, skeleton, "x"), TypeError, "^frame_time"),
+        (lambda: keypose.Motion(walk.channels, skeleton, True), TypeError, "^frame_time"),
+        (lambda: keypose.Motion(walk.channels, None, walk.frame_time), TypeError, "^skeleton"),
+        (lambda: keypose.Motion(as_lists[:-1] + [as_lists[-1][:-1]], skeleton, 0.1), TypeError, "^channels"),
+        (lambda: keypose.Motion([["a"] * 96] * 2, skeleton, 0.1), TypeError, "^channels"),
+        (lambda: keypose.Motion("text", skeleton, 0.1), TypeError, "^channels"),
+        (lambda: keypose.Motion(np.zeros((2, 95)), skeleton, 0.1), ValueError, "^channels"),
+        (lambda: walk.positions(frames=5), TypeError, "^frames"),
+        (lambda: walk.positions(frames=[1.5]), TypeError, "^frames"),
+        (lambda: walk.positions(frames=[1, True]), TypeError, r"^frames\[1\]"),
+        (lambda: walk.positions(frames=np.array([True, False])), TypeError, "^frames.*bool"),
+        (lambda: walk.positions(frames=[[1, 2]]), TypeError, r"^frames\[0\]"),
+        (lambda: walk.positions(frames=np.zeros((1, 2), dtype=np.int64)), ValueError, "^frames"),
+        (lambda: walk.positions(frames=[344]), ValueError, "^frames"),
+        (lambda: keypose.Skeleton("ab", [-1], [(0, 0, 0)], [[]]), TypeError, "^names"),
+        (lambda: keypose.Skeleton(["a"], ["x"], [(0, 0, 0)], [[]]), TypeError, "^parents"),
+        (lambda: keypose.Skeleton(["a"], [-1], [(0, 0)], [[]]), ValueError, r"^offsets\[0\]"),
+        (lambda: keypose.Skeleton(["a"], [-1], [(0, 0, 0)], [[1]]), TypeError, "^channels"),
+    ]
+    for call, error, pattern in cases:
+        with pytest.raises(error, match=pattern) as info:
+            call()
+        assert len(str(info.value)) < 300, str(info.value)[:300]  # the data is never echoed
+    # Array-likes of frame numbers: numpy integer arrays and numpy integers.
+    np.testing.assert_array_equal(walk.positions(frames=np.array([3, 1])), walk.positions(frames=[3, 1]))
+    assert walk.positions(frames=[np.int64(2)]).shape == (1, 31, 3)
+    assert walk.positions(frames=np.array([], dtype=np.int64)).shape == (0, 31, 3)
+    s = keypose.Skeleton(np.array(["root"]), np.array([-1]), np.zeros((1, 3)), [["Xposition"]])
+    assert s.joint_names == ["root"]
+
+
+def test_write_gltf_turns_a_z_up_skeleton_and_says_what_a_client_plays(data, tmp_path):
+    import json
+    ex = keypose.extract(keypose.read(data / "other" / "bvh_test1.bvh"), interp="slerp")
+    with pytest.warns(UserWarning, match="Blender 3.4 blends quaternion components"):
+        record = keypose.write_gltf(ex, tmp_path / "t.gltf")
+    assert record["up"] == "+Z" and record["up_source"] == "auto"
+    np.testing.assert_allclose(record["up_rotation"], [-0.5 ** 0.5, 0, 0, 0.5 ** 0.5], atol=1e-12)
+    doc = json.loads((tmp_path / "t.gltf").read_text())
+    up = [n for n in doc["nodes"] if n["name"] == "keypose_up"]
+    assert len(up) == 1 and up[0]["rotation"] == record["up_rotation"]
+    walk = keypose.extract(keypose.read(data / "cmu" / "02_01.bvh"), interp="cubic")
+    with pytest.warns(UserWarning, match="drops the CUBICSPLINE tangents"):
+        record = keypose.write_gltf(walk, tmp_path / "w.glb")
+    assert record["up"] == "+Y" and record["up_rotation"] == [0, 0, 0, 1]

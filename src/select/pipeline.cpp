@@ -112,6 +112,12 @@ Result<void> check_options(const ExtractOptions& options) {
   return {};
 }
 
+}  // namespace
+
+Result<void> check_extract_options(const ExtractOptions& options) { return check_options(options); }
+
+namespace {
+
 // What extract_keys checks before anything is copied or moved, and the frame bookkeeping: an
 // Extraction with frames_in_file, first_frame, skipped_frames and the unit set, analysed still
 // empty.
