@@ -29,6 +29,7 @@
 #include "interrupt.h"
 #include "keypose/batch.h"
 #include "keypose/gltf.h"
+#include "keypose/gltf_export.h"
 #include "keypose/io.h"
 #include "keypose/result_json.h"
 #include "keypose/version.h"
@@ -244,10 +245,10 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
     };
     std::optional<std::string> glb;
     if (o.gltf) {
-      GltfOptions g;
-      g.unit_cm = ex.unit.cm_per_unit;  // --unit-cm, else detected
-      g.first_frame = ex.first_frame;
-      auto bytes = gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, g, GltfContainer::kGlb);
+      // --unit-cm, else detected; the skeleton's up axis turned to glTF's +Y (gltf_export.h).
+      auto exported = gltf_export(ex);
+      if (!exported) return output_failure(exported.error());
+      auto bytes = gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, exported->options, GltfContainer::kGlb);
       if (!bytes) return output_failure(bytes.error());
       glb = std::move(*bytes);
     }

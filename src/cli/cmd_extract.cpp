@@ -21,6 +21,7 @@
 #include "interrupt.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
+#include "keypose/gltf_export.h"
 #include "keypose/io.h"
 #include "keypose/result_json.h"
 #include "output_paths.h"
@@ -42,11 +43,10 @@ struct ExtractCommandOptions {
   bool gltf_original = false;  // --gltf-original
 };
 
-// The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output").
-Result<std::string> keys_gltf(const Extraction& ex, const ExtractCommandOptions& o) {
-  GltfOptions g;
-  g.unit_cm = ex.unit.cm_per_unit;  // the run's unit: --unit-cm, else detected (docs/conventions.md, "Units")
-  g.first_frame = ex.first_frame;
+// The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output"), with the
+// run's unit (--unit-cm, else detected) and the skeleton's up axis turned to glTF's +Y.
+Result<std::string> keys_gltf(const Extraction& ex, const GltfExport& exported, const ExtractCommandOptions& o) {
+  GltfOptions g = exported.options;
   g.include_original = o.gltf_original;
   auto container = gltf_container_for(o.write_gltf);
   if (!container) return std::unexpected(container.error());
@@ -159,7 +159,15 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     }
   }
   const Extraction& ex = run->extraction;
-  const std::string json = extraction_json(ex);
+  std::optional<GltfExport> exported;
+  ResultJsonOptions json_options;
+  if (!o.write_gltf.empty()) {
+    auto e = gltf_export(ex);
+    if (!e) return report(ctx, e.error(), kExitBadInput);
+    exported = std::move(*e);
+    json_options.gltf_record = gltf_export_json(*exported, o.write_gltf);
+  }
+  const std::string json = extraction_json(ex, json_options);
   // Every output's content first; then each is staged beside its path and all are renamed into
   // place together: a failure leaves none of the new files and every old one as it was (io.h).
   std::vector<std::pair<const std::string*, std::string>> contents;
@@ -178,7 +186,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     contents.emplace_back(&o.write_reconstruction, std::move(*text));
   }
   if (!o.write_gltf.empty()) {
-    auto bytes = keys_gltf(ex, o);
+    auto bytes = keys_gltf(ex, *exported, o);
     if (!bytes) return report(ctx, bytes.error(), kExitOutput);
     contents.emplace_back(&o.write_gltf, std::move(*bytes));
   }
@@ -195,6 +203,9 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
     print_unit(ctx.out, ex.unit);  // units
   }
   if (!ex.unit.warning.empty()) warn(ctx, o.file, ex.unit.warning);
+  if (exported) {
+    for (const std::string& w : exported->warnings) warn(ctx, o.write_gltf, w);
+  }
   return kExitOk;
 }
 
