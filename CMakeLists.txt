@@ -39,6 +39,7 @@ set(KEYPOSE_CORE_SOURCES
   src/batch/batch_summary.cpp
   src/core/error.cpp
   src/core/motion.cpp
+  src/core/name_text.cpp
   src/core/tpose.cpp
   src/core/units.cpp
   src/features/features.cpp

@@ -29,6 +29,8 @@ set(KEYPOSE_TEST_SOURCES
   cli_escape_test.cpp
   cli_extract_test.cpp
   cli_info_test.cpp
+  cli_messages_test.cpp
+  cli_names_test.cpp
   cli_options_test.cpp
   cli_outputs_test.cpp
   cli_progress_test.cpp

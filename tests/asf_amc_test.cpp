@@ -450,7 +450,7 @@ TEST(AsfAmcData, MissingSkeletonNamesTheFileLookedFor) {
   EXPECT_EQ(loaded.error().code, ErrorCode::kIo);
   EXPECT_NE(loaded.error().message.find((dir / "07.asf").string()), std::string::npos)
       << loaded.error().message;
-  EXPECT_NE(loaded.error().message.find("LoadOptions::skeleton"), std::string::npos);
+  EXPECT_NE(loaded.error().message.find("give its ASF file as the skeleton option"), std::string::npos);
   // With the same-stem skeleton present it is used.
   { std::ofstream(dir / "07_03.asf") << ":bonedata\n"; }
   auto found = load_motion(dir / "07_03.amc");

@@ -245,7 +245,7 @@ TEST(BvhErrors, DeepNestingIsALimitNotAStackOverflow) {
   // ROOT on line 2, then JOINT k on line 2 + 2k: with the default depth limit 1024, JOINT 1024
   // (which would be the 1025th open body) is refused.
   std::string text = "HIERARCHY\nROOT j\n{\n";
-  for (int i = 0; i < 100000; ++i) text += "JOINT j\n{\n";
+  for (int i = 0; i < 100000; ++i) text += "JOINT j" + std::to_string(i) + "\n{\n";  // names of their own
   auto m = parse_bvh(text, "deep.bvh");
   ASSERT_FALSE(m);
   EXPECT_EQ(m.error().code, ErrorCode::kLimit);

@@ -66,7 +66,8 @@ TEST(CliOutputs, SpellingsOfOneFileClash) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_EQ(r.err, "keypose: error: --write-keys " + (dir / "k.bvh").string() +
                        " and --write-reconstruction " + (dir / "sub" / ".." / "k.bvh").string() +
-                       " name the same file: give each output its own path\n");
+                       " name the same file: give each output its own path (run 'keypose extract --help' for "
+                       "usage)\n");
   EXPECT_FALSE(fs::exists(dir / "k.bvh"));
   // A link and its (not yet existing) target.
   fs::create_symlink(dir / "target.csv", dir / "link.csv");

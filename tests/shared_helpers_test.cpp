@@ -163,7 +163,7 @@ TEST(Base64, EncodesTheRfcVectors) {
 TEST(Progress, NothingWhenStderrIsNotATerminal) {
   std::ostringstream out;
   std::ostringstream err;
-  cli::Context ctx{out, err, {}, false};
+  cli::Context ctx{out, err, {}, false, {}};
   EXPECT_FALSE(static_cast<bool>(cli::frame_progress(ctx, "x")));
   cli::show_stage(ctx, "keypose report: writing...");
   cli::show_files_bar(ctx, 1, 2, 0);
@@ -175,7 +175,7 @@ TEST(Progress, NothingWhenStderrIsNotATerminal) {
 TEST(Progress, LinesOnATerminal) {
   std::ostringstream out;
   std::ostringstream err;
-  cli::Context ctx{out, err, {}, true};
+  cli::Context ctx{out, err, {}, true, {}};
   auto progress = cli::frame_progress(ctx, "poses");
   ASSERT_TRUE(static_cast<bool>(progress));
   progress(3, 10);

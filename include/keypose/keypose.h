@@ -8,6 +8,7 @@
 
 #include "keypose/error.h"
 #include "keypose/motion.h"
+#include "keypose/name_text.h"
 
 #include "keypose/asf_amc.h"
 #include "keypose/bvh.h"

@@ -308,6 +308,8 @@ bool have_rsvg_convert();
 
 /// Escapes &, <, >, " and ' for XML text and attribute values; the control bytes XML 1.0 cannot hold
 /// (all below 0x20 but tab, LF and CR) and DEL become the text \xNN, as in the CLI's messages.
+/// The bytes are first made UTF-8 text by name_text (keypose/name_text.h), so a file or joint name
+/// that is not UTF-8 still gives a well-formed SVG or page.
 std::string xml_escape(std::string_view text);
 
 }  // namespace keypose

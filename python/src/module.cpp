@@ -35,6 +35,7 @@
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
+#include "keypose/name_text.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "keypose/render.h"
@@ -95,9 +96,18 @@ struct PyMotion {
       std::nullopt;  // the ASF's :units length (AMC input), for detect_unit
 };
 
+// Joint names as str: names are bytes, a str is text; the library's one rule (kp::name_text) keeps
+// valid UTF-8 and reads other bytes as Latin-1, so a name a file holds never raises here.
 py::list joint_names(const kp::Skeleton& s) {
   py::list out;
-  for (const kp::Joint& j : s.joints) out.append(j.name);
+  for (const kp::Joint& j : s.joints) out.append(kp::name_text(j.name));
+  return out;
+}
+
+// The names' bytes as they are, for pickling: a pickled skeleton gets its names back byte for byte.
+py::list joint_name_bytes(const kp::Skeleton& s) {
+  py::list out;
+  for (const kp::Joint& j : s.joints) out.append(py::bytes(j.name));
   return out;
 }
 
@@ -124,7 +134,8 @@ py::array_t<double> joint_offsets(const kp::Skeleton& s) {
 py::list channel_layout(const kp::Skeleton& s) {
   py::list out;
   for (const kp::Joint& j : s.joints)
-    for (kp::ChannelType c : j.channels) out.append(py::make_tuple(j.name, kp::channel_name(c)));
+    for (kp::ChannelType c : j.channels)
+      out.append(py::make_tuple(kp::name_text(j.name), kp::channel_name(c)));
   return out;
 }
 
@@ -246,7 +257,7 @@ py::tuple skeleton_state(const kp::Skeleton& s) {
     offsets.append(py::make_tuple(j.offset.x, j.offset.y, j.offset.z));
     parents.append(j.parent);
   }
-  return py::make_tuple(joint_names(s), parents, offsets, joint_channels(s), end_sites(s));
+  return py::make_tuple(joint_name_bytes(s), parents, offsets, joint_channels(s), end_sites(s));
 }
 
 kp::Skeleton skeleton_from_state(const py::tuple& t) {

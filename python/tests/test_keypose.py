@@ -1,6 +1,8 @@
 """keypose from Python: the CLI's numbers, numpy shapes and views, errors, pickling."""
 
+import json
 import math
+import pathlib
 import pickle
 import threading
 
@@ -377,3 +379,21 @@ def test_a_folder_is_an_os_error(tmp_path):
     folder.mkdir()
     with pytest.raises(IsADirectoryError):
         keypose.read(folder)
+
+
+def test_names_that_are_not_utf8_read_as_latin1(tmp_path):
+    # docs/formats.md, "Names": a joint name's bytes that are not UTF-8 are read as Latin-1 text;
+    # a pickled motion keeps the bytes, which write_bvh writes back.
+    fixture = pathlib.Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "bvh" / "canonical.bvh"
+    raw = b"Chest_" + bytes(range(0x80, 0x100))
+    path = tmp_path / "names.bvh"
+    path.write_bytes(fixture.read_bytes().replace(b"JOINT Chest", b"JOINT " + raw))
+    m = keypose.read(str(path))
+    assert m.joint_names[1] == raw.decode("latin-1")
+    assert m.channel_layout[6][0] == raw.decode("latin-1")
+    ex = keypose.extract(m, method="uniform", keys=3)
+    assert json.loads(json.dumps(ex.to_dict()))["file"] == str(path)
+    back = pickle.loads(pickle.dumps(m))
+    assert back.joint_names == m.joint_names
+    keypose.write_bvh(back, tmp_path / "back.bvh")
+    assert b"JOINT " + raw + b"\n" in (tmp_path / "back.bvh").read_bytes()

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "keypose/batch.h"
+#include "keypose/name_text.h"
 
 namespace keypose {
 
@@ -24,7 +25,10 @@ std::optional<T> get(const Json& j, const char* key) {
   }
 }
 
-std::string csv_field(const std::string& s) {
+// A text field of the CSV: names and messages hold bytes of file and joint names, written as
+// UTF-8 text by the name rule (name_text), then quoted where needed.
+std::string csv_field(const std::string& bytes) {
+  const std::string s = name_text(bytes);
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
   for (char c : s) {
@@ -100,8 +104,8 @@ std::string batch_summary_json(std::span<const BatchRow> rows) {
   for (const BatchRow& r : rows) {
     ++counts[r.status];
     Json e;
-    e["file"] = r.file;
-    e["result"] = r.result;
+    e["file"] = name_text(r.file);
+    e["result"] = name_text(r.result);
     e["status"] = r.status;
     e["frames"] = json_or_null(r.frames);
     e["keys"] = json_or_null(r.keys);
@@ -110,7 +114,7 @@ std::string batch_summary_json(std::span<const BatchRow> rows) {
     e["position_mean_cm"] = json_or_null(r.position_mean_cm);
     e["position_max_cm"] = json_or_null(r.position_max_cm);
     e["time_ms"] = json_or_null(r.time_ms);
-    e["error"] = r.error.empty() ? Json(nullptr) : Json(r.error);
+    e["error"] = r.error.empty() ? Json(nullptr) : Json(name_text(r.error));
     list.push_back(std::move(e));
   }
   j["files"] = rows.size();

@@ -7,6 +7,8 @@
 #include <sys/mman.h>
 #endif
 
+#include <fmt/format.h>
+
 #include <cstdint>
 #include <cstdlib>
 #include <new>
@@ -50,14 +52,28 @@ void keep_freed_memory_for_reuse() noexcept {
 #endif
 }
 
+namespace {
+
+// The ending of every usage error: where to read how the command is used.
+std::string usage_hint(const Context& ctx, int exit_code) {
+  if (exit_code != kExitUsage) return {};
+  return fmt::format(" (run 'keypose{}{} --help' for usage)", ctx.command.empty() ? "" : " ", ctx.command);
+}
+
+}  // namespace
+
 int report(Context& ctx, const Error& error, int exit_code) {
-  ctx.err << "keypose: error: " << error.located_message() << '\n';
+  ctx.err << "keypose: error: " << error.located_message() << usage_hint(ctx, exit_code) << '\n';
   return exit_code;
 }
 
 int report(Context& ctx, const std::string& message, int exit_code) {
-  ctx.err << "keypose: error: " << text::escape_controls(message) << '\n';
+  ctx.err << "keypose: error: " << text::escape_controls(message) << usage_hint(ctx, exit_code) << '\n';
   return exit_code;
+}
+
+int write_failure_exit_code(const Error& error) {
+  return error.code == ErrorCode::kIo ? kExitOutput : kExitBadInput;
 }
 
 int report_in(Context& ctx, std::string_view file, Error error) {
@@ -71,7 +87,7 @@ void warn(Context& ctx, std::string_view file, std::string_view message) {
 }
 
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
-  Context ctx{out, err, {}, ::isatty(STDERR_FILENO) == 1};
+  Context ctx{out, err, {}, ::isatty(STDERR_FILENO) == 1, {}};
   CLI::App app{"keypose: key frames of human motion capture (BVH, ASF/AMC)", "keypose"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("keypose ") + kVersion);
@@ -106,6 +122,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     return kExitUsage;
   }
   if (!ctx.action) return kExitUsage;
+  ctx.command = app.get_subcommands().front()->get_name();  // require_subcommand(1): there is one
   try {
     return ctx.action();
   } catch (const std::bad_alloc&) {

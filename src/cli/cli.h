@@ -25,6 +25,9 @@ struct Context {
   std::ostream& err;
   std::function<int()> action;
   bool err_is_terminal = false;  ///< progress bars only on a terminal
+  /// The subcommand run ("extract"), set once the arguments are parsed: a usage error names its
+  /// help page (docs/cli.md: "(run 'keypose extract --help' for usage)").
+  std::string command;
 };
 
 /// Process policy of the keypose executable (main calls it once, before run): freed blocks of a
@@ -35,9 +38,14 @@ void keep_freed_memory_for_reuse() noexcept;
 /// Runs the CLI; returns the process exit code.
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
 
-/// Prints "keypose: error: FILE:LINE:COL: message" and returns the given exit code.
+/// Prints "keypose: error: FILE:LINE:COL: message" and returns the given exit code. A usage error
+/// (kExitUsage) ends with " (run 'keypose COMMAND --help' for usage)", as CLI11's own do.
 int report(Context& ctx, const Error& error, int exit_code);
-/// Prints "keypose: error: message" and returns the given exit code.
+/// The exit code of a writer's failure: kExitOutput (3) when the file could not be written
+/// (ErrorCode::kIo), else kExitBadInput (2): the writer refused what the input holds (more joints
+/// than a glTF skin indexes, ...), which no other output path would mend.
+int write_failure_exit_code(const Error& error);
+/// Prints "keypose: error: message" and returns the given exit code (usage errors as above).
 int report(Context& ctx, const std::string& message, int exit_code);
 /// A library call refused what was read from `file` (an argument check, docs/architecture.md):
 /// report with error.file set to `file` when the error names no file, exit kExitBadInput.

@@ -30,6 +30,7 @@
 #include "keypose/batch.h"
 #include "keypose/gltf.h"
 #include "keypose/io.h"
+#include "keypose/name_text.h"
 #include "keypose/result_json.h"
 #include "keypose/version.h"
 #include "option_checks.h"
@@ -77,7 +78,7 @@ std::string run_record(const ExtractOptions& options, const BatchCommandOptions&
   Json r;
   r["keypose_version"] = kVersion;
   r["options"] = Json::parse(extract_options_json(options));
-  r["load"] = {{"skeleton", o.extract.skeleton},
+  r["load"] = {{"skeleton", name_text(o.extract.skeleton)},
                {"fps", o.extract.fps > 0 ? Json(o.extract.fps) : Json(nullptr)}};
   r["gltf"] = o.gltf;
   return r.dump();
@@ -128,10 +129,10 @@ void record_error(BatchRow& row, const Error& error, const fs::path& err_record)
   try {
     row.error = error.located_message();
     Json e;
-    e["file"] = row.file;
+    e["file"] = name_text(row.file);
     e["status"] = "error";
     e["error_code"] = error_code_name(error.code);
-    e["message"] = row.error;
+    e["message"] = name_text(row.error);
     // NOLINTNEXTLINE(bugprone-unused-return-value): best effort; the error is on stderr and in the summary
     (void)write_file_atomic(err_record, e.dump(2) + "\n");
   } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): nothing more can be done
@@ -189,6 +190,12 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       g.first_frame = ex.first_frame;
       if (auto w = write_gltf(ex.analysed, ex.file_keys(), ex.reconstruct, g, outdir / (in.name + ".glb"));
           !w) {
+        // More joints than glTF holds is this file's bad input (an error row and record, which
+        // --merge counts), not a failed write.
+        if (write_failure_exit_code(w.error()) == kExitBadInput) {
+          record_error(row, w.error(), err_record);
+          return row;
+        }
         row.status = "error";
         row.error = w.error().located_message();
         row.output_failed = true;

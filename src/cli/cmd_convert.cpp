@@ -91,7 +91,7 @@ int convert(Context& ctx, const ConvertOptions& o) {
   BvhWriteOptions write;
   write.decimals = o.decimals;
   if (auto r = gltf ? write_motion_gltf(*loaded, o) : write_bvh(loaded->motion, o.output, write); !r)
-    return report(ctx, r.error(), r.error().code == ErrorCode::kIo ? kExitOutput : kExitBadInput);
+    return report(ctx, r.error(), write_failure_exit_code(r.error()));
   const Motion& m = loaded->motion;
   fmt::print(ctx.out, "wrote {}: {} frames, {} joints, {} channels, {:.6g} fps{}",
              text::escape_controls(o.output), m.frames, m.skeleton.joints.size(), m.channels(), m.fps(),

@@ -170,7 +170,8 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
       return report(ctx, ok.error(), kExitOutput);
   }
   if (!o.write_gltf.empty()) {
-    if (auto ok = write_keys_gltf(ex, o); !ok) return report(ctx, ok.error(), kExitOutput);
+    if (auto ok = write_keys_gltf(ex, o); !ok)
+      return report(ctx, ok.error(), write_failure_exit_code(ok.error()));
   }
   if (o.json) {
     ctx.out << json << '\n';

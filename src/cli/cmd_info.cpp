@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "interrupt.h"
 #include "keypose/load.h"
+#include "keypose/name_text.h"
 #include "keypose/result_json.h"  // synthetic_frames_json
 #include "keypose/tpose.h"
 #include "option_checks.h"
@@ -40,9 +41,10 @@ std::string rotation_order(const Joint& j) {
 Result<nlohmann::ordered_json> describe(const std::string& file, const LoadedMotion& loaded) {
   const Motion& m = loaded.motion;
   nlohmann::ordered_json j;
-  j["file"] = file;
+  // Names are bytes; the JSON (and the text printed from it) holds them as text (name_text).
+  j["file"] = name_text(file);
   j["format"] = source_format_name(m.format);
-  if (!loaded.skeleton_file.empty()) j["skeleton_file"] = loaded.skeleton_file.string();
+  if (!loaded.skeleton_file.empty()) j["skeleton_file"] = name_text(loaded.skeleton_file.string());
   j["frames"] = m.frames;
   j["frame_time"] = m.frame_time;
   j["fps"] = m.fps();
@@ -57,7 +59,7 @@ Result<nlohmann::ordered_json> describe(const std::string& file, const LoadedMot
   std::vector<std::string> names;
   std::vector<std::string> orders;
   for (const Joint& joint : m.skeleton.joints) {
-    names.push_back(joint.name);
+    names.push_back(name_text(joint.name));
     const std::string o = rotation_order(joint);
     if (!o.empty() && std::find(orders.begin(), orders.end(), o) == orders.end()) orders.push_back(o);
   }
@@ -78,7 +80,7 @@ Result<nlohmann::ordered_json> describe(const std::string& file, const LoadedMot
     }
   }
   std::vector<std::string> warnings;
-  for (const Error& w : m.warnings) warnings.push_back(w.located_message());
+  for (const Error& w : m.warnings) warnings.push_back(name_text(w.located_message()));
   j["warnings"] = warnings;
   j["tpose_frame"] = tpose ? nlohmann::ordered_json(*tpose) : nlohmann::ordered_json(nullptr);
   j["leading_synthetic_frames"] = nlohmann::ordered_json::parse(synthetic_frames_json(*synthetic));

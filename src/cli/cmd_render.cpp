@@ -104,7 +104,11 @@ int run_render(Context& ctx, const RenderCommandOptions& o) {
   // For -o x.png the SVG goes to a temporary file beside it, removed whatever happens.
   const std::string svg_path = png_only ? o.output + ".svg.tmp-keypose" : o.output;
   const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
-  if (auto ok = write_file_atomic(svg_path, *svg); !ok) return report(ctx, ok.error(), kExitOutput);
+  if (auto ok = write_file_atomic(svg_path, *svg); !ok) {
+    Error e = ok.error();
+    if (png_only) e.file = o.output;  // the user named the PNG; the temporary is keypose's own
+    return report(ctx, e, kExitOutput);
+  }
   if (!png_path.empty()) {
     show_stage(ctx, "keypose render: rsvg-convert...");
     auto ok = svg_to_png(svg_path, png_path);

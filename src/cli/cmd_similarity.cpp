@@ -16,6 +16,7 @@
 #include "interrupt.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
+#include "keypose/name_text.h"
 #include "option_checks.h"
 
 namespace keypose::cli {
@@ -73,7 +74,7 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
   const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
   if (o.json) {
     nlohmann::ordered_json j;
-    j["file"] = o.file;
+    j["file"] = name_text(o.file);  // names are bytes, JSON is text
     j["frames"] = frames;
     j["feature_dims"] = features->dims;
     j["feature_preset"] = features->preset;

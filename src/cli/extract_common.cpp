@@ -36,7 +36,7 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--interp", opts.interp,
                  "Reconstruction: linear (the paper's), slerp, or cubic (Hermite, tangents from the motion)")
       ->check(CLI::IsMember({"linear", "slerp", "cubic"}))
-      ->default_val("linear");
+      ->default_str("linear");  // shown as the default, not stored: a message can tell whether it was given
   cmd.add_flag("--unwrap", opts.unwrap,
                "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
   cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
@@ -218,11 +218,14 @@ Result<void> check_gltf_request(const std::string& output, bool original, const 
     return {};
   }
   if (auto c = gltf_container_for(output); !c) return std::unexpected(c.error());
-  if (interp == "linear") {
+  if (interp.empty() || interp == "linear") {
     return fail(
         ErrorCode::kInvalidArgument, "", 0, 0,
-        "glTF has no form for --interp linear (Euler angles lerped per channel): give --interp slerp (LINEAR "
-        "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error of what plays");
+        fmt::format("glTF has no form for {} (Euler angles lerped per channel): {} --interp slerp (LINEAR "
+                    "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error "
+                    "of what plays",
+                    interp.empty() ? "the default linear interpolation" : "--interp linear",
+                    interp.empty() ? "add" : "give"));
   }
   return {};
 }

@@ -28,7 +28,7 @@ struct ExtractCliOptions {
   std::string method = "cosine";     ///< --method NAME
   std::size_t keys = 0;              ///< --keys N (0: not given)
   double ratio = 0;                  ///< --ratio PCT (0: not given)
-  std::string interp = "linear";     ///< --interp linear|slerp
+  std::string interp;                ///< --interp linear|slerp|cubic; "" not given (linear)
   bool unwrap = false;               ///< --unwrap (linear: unwrap Euler angles between keys)
   std::uint64_t seed = 1;            ///< --seed
   std::string skeleton;              ///< --skeleton ASF for AMC input

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -239,13 +240,23 @@ std::string axis_text(int axis, int sign) { return fmt::format("{}{}", sign > 0 
 
 struct Candidate {
   const char* name;
+  const char* plural;  // "162.6 cm in inches": English plurals are not name + "s"
   double cm;
 };
-constexpr std::array<Candidate, 5> kCandidates = {{{"millimetre", 0.1},
-                                                   {"centimetre", 1.0},
-                                                   {"inch", 2.54},
-                                                   {"CMU unit (1/0.45 inch)", kCmuUnitCm},
-                                                   {"metre", 100.0}}};
+constexpr std::array<Candidate, 5> kCandidates = {
+    {{"millimetre", "millimetres", 0.1},
+     {"centimetre", "centimetres", 1.0},
+     {"inch", "inches", 2.54},
+     {"CMU unit (1/0.45 inch)", "CMU units (1/0.45 inch each)", kCmuUnitCm},
+     {"metre", "metres", 100.0}}};
+
+// "the CMU MotionBuilder-friendly skeleton"; the amc2bvh one is named after the CMU's ASF bones
+// already ("the CMU ASF bones skeleton", not "the CMU CMU ASF bones skeleton").
+std::string cmu_joint_set_text(CmuSkeleton kind) {
+  const std::string_view name = cmu_skeleton_name(kind);
+  return name.starts_with("CMU ") ? fmt::format("the {} skeleton", name)
+                                  : fmt::format("the CMU {} skeleton", name);
+}
 
 }  // namespace
 
@@ -370,11 +381,11 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
     u.cm_per_unit = cmu_cm;
     u.source = UnitSource::kCmuStructure;
     u.unit_name = cmu == CmuSkeleton::kDaz ? "centimetre" : "CMU unit (1/0.45 inch)";
-    u.reason = fmt::format("joint set of the CMU {} skeleton", cmu_skeleton_name(cmu));
+    u.reason = fmt::format("joint set of {}", cmu_joint_set_text(cmu));
   } else if (height.units > 0) {
     if (cmu != CmuSkeleton::kNone) {
-      rescaled = fmt::format("; joint set of the CMU {} skeleton, but {:.4g} cm tall in its unit (rescaled)",
-                             cmu_skeleton_name(cmu), height.units * cmu_cm);
+      rescaled = fmt::format("; joint set of {}, but {:.4g} cm tall in its unit (rescaled)",
+                             cmu_joint_set_text(cmu), height.units * cmu_cm);
     }
     const Candidate* best = &kCandidates[0];
     for (const Candidate& c : kCandidates) {
@@ -385,8 +396,8 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
     u.cm_per_unit = best->cm;
     u.source = UnitSource::kRestHeight;
     u.unit_name = best->name;
-    u.reason = fmt::format("the figure is {:.4g} units tall ({}): {:.4g} cm in {}s{}", height.units,
-                           height.note, height.units * best->cm, best->name, rescaled);
+    u.reason = fmt::format("the figure is {:.4g} units tall ({}): {:.4g} cm in {}{}", height.units,
+                           height.note, height.units * best->cm, best->plural, rescaled);
   } else {
     u.cm_per_unit = kCmuUnitCm;
     u.source = UnitSource::kDefault;
@@ -412,8 +423,12 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
 }
 
 std::string unit_line(const UnitChoice& unit) {
-  return fmt::format("1 unit = {:.6g} cm (source: {}, {}; figure {:.4g} cm tall)", unit.cm_per_unit,
-                     unit_source_name(unit.source), unit.reason, unit.rest_height_cm);
+  // A figure whose height could not be measured has rest_height_cm 0: said so, not "0 cm tall".
+  const std::string height = unit.rest_height_cm > 0
+                                 ? fmt::format("figure {:.4g} cm tall", unit.rest_height_cm)
+                                 : std::string("figure height not measured");
+  return fmt::format("1 unit = {:.6g} cm (source: {}, {}; {})", unit.cm_per_unit,
+                     unit_source_name(unit.source), unit.reason, height);
 }
 
 Result<UnitChoice> resolve_unit(const LoadedMotion& loaded, std::optional<double> user_cm_per_unit) {

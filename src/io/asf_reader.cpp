@@ -321,6 +321,11 @@ class AsfParser {
                      fmt::format("bone name of {} bytes is longer than the limit of {} bytes: {}",
                                  w[1].text.size(), options_.max_name_bytes, quote(w[1].text)));
       }
+      // A NUL cannot stand in a name: C strings, glTF nodes and most programs cut the name there.
+      if (w[1].text.find('\0') != std::string_view::npos)
+        return error(
+            ErrorCode::kSyntax, w[1],
+            fmt::format("bone name {} holds a NUL byte, which a name cannot hold", quote(w[1].text)));
       bone_.name = std::string(w[1].text);
       name_column_ = w[1].column;
       name_line_ = lines_.line();

@@ -1,6 +1,6 @@
 #pragma once
 // Private helpers shared by the ASF and AMC readers: both formats are line oriented, with '#'
-// comments, words separated by blanks, and LF or CRLF line endings.
+// comments, words separated by blanks, and LF, CRLF or CR line endings.
 
 #include <fmt/format.h>
 
@@ -29,8 +29,8 @@ struct Word {
 using text::iequals;
 using text::quote;
 
-/// Walks the text line by line and splits each line into words, dropping '#' comments and the
-/// CR of CRLF endings. Nothing is copied: words point into the text.
+/// Walks the text line by line (lines end at LF, CRLF or CR) and splits each line into words,
+/// dropping '#' comments. Nothing is copied: words point into the text.
 class LineSplitter {
  public:
   explicit LineSplitter(std::string_view text) : text_(text) {}
@@ -42,9 +42,12 @@ class LineSplitter {
     started_ = true;
     if (line_ < std::numeric_limits<std::uint32_t>::max()) ++line_;
     const std::size_t start = pos_;
-    std::size_t stop = text_.find('\n', start);
+    // A line ends at LF, CRLF or a lone CR (old Mac files): a CR-only file is many lines, not
+    // one line that its first '#' comment would swallow whole.
+    std::size_t stop = text_.find_first_of("\r\n", start);
     if (stop == std::string_view::npos) stop = text_.size();
-    pos_ = stop + 1;  // beyond the end after the last line
+    const bool crlf = stop + 1 < text_.size() && text_[stop] == '\r' && text_[stop + 1] == '\n';
+    pos_ = stop + (crlf ? 2 : 1);  // beyond the end after the last line
     words_.clear();
     std::size_t i = start;
     while (i < stop) {
@@ -69,7 +72,6 @@ class LineSplitter {
       words_.push_back(Word{text_.substr(w, i - w), column_of(w - start)});
     }
     end_column_ = column_of(stop - start);
-    if (stop > start && text_[stop - 1] == '\r') end_column_ = column_of(stop - start - 1);
     return true;
   }
 

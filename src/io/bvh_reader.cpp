@@ -12,7 +12,9 @@
 #include <cstdint>
 #include <limits>
 #include <new>
+#include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include "../core/text.h"
@@ -212,6 +214,22 @@ class BvhParser {
           ErrorCode::kLimit, name,
           fmt::format("{} name of {} bytes is longer than the limit of {} bytes: {}", keyword.text,
                       name.text.size(), options_.max_name_bytes, quote(name.text)));
+    }
+    // A NUL cannot stand in a name: C strings, glTF nodes and most programs cut the name there.
+    if (name.text.find('\0') != std::string_view::npos) {
+      return cur_.error(ErrorCode::kSyntax, name,
+                        fmt::format("{} name {} holds a NUL byte, which a name cannot hold", keyword.text,
+                                    quote(name.text)));
+    }
+    // Every output tells joints apart by name (glTF nodes, --exclude, the JSON's joint_angles;
+    // three.js renames a second node of the same name), so two joints may not share one.
+    if (auto [first, inserted] = joint_name_lines_.try_emplace(std::string(name.text), name.line);
+        !inserted) {
+      return cur_.error(
+          ErrorCode::kSyntax, name,
+          fmt::format("joint name {} is used twice (first on line {}): every joint needs a name "
+                      "of its own",
+                      quote(name.text), first->second));
     }
     if (stack_.size() >= options_.max_depth) {
       return cur_.error(ErrorCode::kLimit, keyword,
@@ -434,7 +452,15 @@ class BvhParser {
     if (!glued_time->empty()) {
       return cur_.error(ErrorCode::kSyntax, cur_.line(), cur_.column(), "write a space after 'Frame Time:'");
     }
+    // The frame time stands on the label's line: an empty "Frame Time:" would otherwise take the
+    // first channel value as the frame time and end one value short.
+    const std::uint32_t label_line = cur_.line();
+    const std::uint32_t label_end = cur_.column();
     cur_.skip_space();
+    if (cur_.line() != label_line) {
+      return cur_.error(ErrorCode::kSyntax, label_line, label_end,
+                        "the frame time is missing after 'Frame Time:' (seconds per frame, e.g. 0.0083333)");
+    }
     const std::uint32_t ft_line = cur_.line();
     const std::uint32_t ft_col = cur_.column();
     auto frame_time = cur_.number<double>("the frame time");
@@ -518,6 +544,7 @@ class BvhParser {
   const BvhReadOptions& options_;
   Motion motion_;
   std::vector<Open> stack_;
+  std::unordered_map<std::string, std::uint32_t> joint_name_lines_;  // each joint name and its line
   std::size_t channel_total_ = 0;
 };
 

@@ -19,6 +19,7 @@
 #include "../reconstruct/segment_interpolator.h"
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
+#include "keypose/name_text.h"
 
 namespace keypose {
 
@@ -329,7 +330,10 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
   }
   if (motion.skeleton.joints.empty()) return invalid("the skeleton has no joints");
   if (motion.skeleton.joints.size() > std::numeric_limits<std::uint16_t>::max()) {
-    return invalid("more joints than a glTF skin of 16-bit joint indices holds");
+    return invalid(
+        fmt::format("the skeleton has {} joints, more than the {} a glTF skin of 16-bit joint "
+                    "indices holds",
+                    motion.skeleton.joints.size(), std::numeric_limits<std::uint16_t>::max()));
   }
   const std::size_t last = options.first_frame + motion.frames - 1;
   if (keys.empty() || keys.front() != options.first_frame || keys.back() != last) {
@@ -367,7 +371,8 @@ Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t
   for (std::size_t j = 0; j < nj; ++j) {
     const Joint& joint = sk.joints[j];
     const Vec3 t = scale(joint.offset, metres_per_unit);
-    Json node = {{"name", joint.name}};
+    // glTF is UTF-8 JSON; joint names are bytes (name_text, the one rule).
+    Json node = {{"name", name_text(joint.name)}};
     if (t.x != 0.0 || t.y != 0.0 || t.z != 0.0) node["translation"] = {t.x, t.y, t.z};
     if (!children[j].empty()) node["children"] = children[j];
     nodes.push_back(std::move(node));
@@ -423,7 +428,7 @@ Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t
   Json animations = Json::array();
   animations.push_back(build_animation(motion, rows, options.first_frame, metres_per_unit,
                                        reconstruct.interpolation == Interpolation::kCubic,
-                                       options.animation_name, buf));
+                                       name_text(options.animation_name), buf));
   if (options.include_original) {
     std::vector<std::size_t> all(motion.frames);
     for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;

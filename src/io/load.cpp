@@ -45,7 +45,7 @@ Result<LoadedMotion> load_amc(const std::filesystem::path& path, const LoadOptio
       for (const auto& c : candidates) tried += (tried.empty() ? "" : " or ") + c.string();
       return fail(ErrorCode::kIo, path.string(), 0, 0,
                   "no ASF skeleton given and none found beside it (looked for " + tried +
-                      "); name it in LoadOptions::skeleton");
+                      "); give its ASF file as the skeleton option");
     }
   }
   if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
@@ -79,10 +79,17 @@ Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
     if (!m) return std::unexpected(m.error());
     return LoadedMotion{std::move(*m), {}, false, std::nullopt, {}};
   }
+  // Said in the terms of every caller: the skeleton option is --skeleton on the command line,
+  // skeleton= in Python and LoadOptions::skeleton in C++.
+  if (options.skeleton.empty() && first == std::string::npos) {
+    return fail(
+        ErrorCode::kSyntax, std::string(kName), 0, 0,
+        "standard input is empty (no BVH, and no AMC with its ASF file given as the skeleton option)");
+  }
   if (options.skeleton.empty()) {
     return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0,
                 "standard input is not BVH (it does not start with HIERARCHY); AMC on standard input needs "
-                "its ASF skeleton named in LoadOptions::skeleton");
+                "its ASF file given as the skeleton option (there is no folder to look for one in)");
   }
   if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
     return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0, "frame rate must be positive");

@@ -75,7 +75,7 @@ Result<void> svg_to_png(const std::string& svg_path, const std::string& png_path
   if (status != 0) {
     std::filesystem::remove(tmp, ec);
     return fail(ErrorCode::kIo, png_path, 0, 0,
-                fmt::format("rsvg-convert failed on {} (exit status {})", svg_path, status));
+                fmt::format("rsvg-convert could not convert the drawing (exit status {})", status));
   }
   std::filesystem::rename(tmp, png_path, ec);
   if (ec) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "keypose/name_text.h"
 #include "keypose/render.h"
 #include "sides.h"
 #include "unchecked.h"
@@ -240,7 +241,9 @@ std::vector<std::string> wrap_text(std::string_view text, double font_size_px, d
   return lines;
 }
 
-std::string xml_escape(std::string_view text) {
+std::string xml_escape(std::string_view bytes) {
+  // Names in titles and captions are bytes; SVG and HTML are UTF-8 text (name_text, the one rule).
+  const std::string text = name_text(bytes);
   std::string out;
   out.reserve(text.size());
   for (char c : text) {

@@ -12,12 +12,21 @@
 #include <string_view>
 
 #include "keypose/motion.h"
+#include "keypose/name_text.h"
 
 namespace keypose {
 
 namespace {
 
 using Json = nlohmann::ordered_json;
+
+// Names (files, joints) are bytes; JSON holds UTF-8 text: every name goes through name_text.
+std::vector<std::string> names_text(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  out.reserve(names.size());
+  for (const std::string& n : names) out.push_back(name_text(n));
+  return out;
+}
 
 Json synthetic_json(const std::vector<SyntheticFrame>& frames) {
   Json a = Json::array();
@@ -88,8 +97,9 @@ Json error_json(const Extraction& ex) {
   err["unit_cm"] = ex.unit.cm_per_unit;  // units: which centimetres these are
   err["unit_source"] = unit_source_name(ex.unit.source);
   err["worst_frame"] = ex.file_frame(p.worst.frame);
-  err["worst_joint"] = p.worst.joint_name;
-  err["worst"] = {{"frame", ex.file_frame(p.worst.frame)}, {"joint", p.worst.joint_name}, {"cm", p.max_cm}};
+  err["worst_joint"] = name_text(p.worst.joint_name);
+  err["worst"] = {
+      {"frame", ex.file_frame(p.worst.frame)}, {"joint", name_text(p.worst.joint_name)}, {"cm", p.max_cm}};
   if (!ex.angles_measured) return err;
   err["angle_mean_deg"] = p.angle_mean_deg;
   err["angle_max_deg"] = p.angle_max_deg;
@@ -98,8 +108,9 @@ Json error_json(const Extraction& ex) {
   const Skeleton& sk = ex.analysed.skeleton;
   for (std::size_t j = 0; j < sk.joints.size() && j < p.joint_mean_deg.size(); ++j) {
     if (!rotates(sk.joints[j])) continue;
-    joints.push_back(
-        {{"joint", sk.joints[j].name}, {"mean_deg", p.joint_mean_deg[j]}, {"max_deg", p.joint_max_deg[j]}});
+    joints.push_back({{"joint", name_text(sk.joints[j].name)},
+                      {"mean_deg", p.joint_mean_deg[j]},
+                      {"max_deg", p.joint_max_deg[j]}});
   }
   if (!joints.empty()) err["joint_angles"] = std::move(joints);
   return err;
@@ -111,7 +122,7 @@ std::string dump(const Json& j, int indent) { return j.dump(indent); }
 
 std::string extraction_json(const Extraction& ex, const ResultJsonOptions& options) {
   Json j;
-  j["file"] = ex.source_file;
+  j["file"] = name_text(ex.source_file);
   j["format"] = source_format_name(ex.analysed.format);
   j["frames_in_file"] = ex.frames_in_file;
   j["frames"] = ex.analysed.frames;
@@ -122,7 +133,7 @@ std::string extraction_json(const Extraction& ex, const ResultJsonOptions& optio
   j["channels"] = ex.analysed.channels();
   j["feature_dims"] = ex.features.dims;
   j["feature_preset"] = ex.features.preset;
-  j["excluded_joints"] = ex.features.excluded_joints;
+  j["excluded_joints"] = names_text(ex.features.excluded_joints);
   j["method"] = ex.selection.method;
   j["params"] = params_json(ex.selection);
   j["keys"] = ex.file_keys();
@@ -145,7 +156,7 @@ std::string extraction_json(const Extraction& ex, const ResultJsonOptions& optio
 
 std::string comparison_json(const Comparison& c, const ResultJsonOptions& options) {
   Json j;
-  j["file"] = c.source_file;
+  j["file"] = name_text(c.source_file);
   j["keys"] = c.keys;
   j["keys_from"] = c.keys_given ? std::string("given") : fmt::format("cosine at alpha {}", c.alpha);
   j["interpolation"] = interpolation_name(c.reconstruct.interpolation);
@@ -167,7 +178,8 @@ std::string comparison_json(const Comparison& c, const ResultJsonOptions& option
     r["position_rms_cm"] = p.rms_cm;
     r["position_max_cm"] = p.max_cm;
     r["position_p95_cm"] = p.p95_cm;
-    r["worst"] = {{"frame", row.worst_file_frame}, {"joint", p.worst.joint_name}, {"cm", p.worst.cm}};
+    r["worst"] = {
+        {"frame", row.worst_file_frame}, {"joint", name_text(p.worst.joint_name)}, {"cm", p.worst.cm}};
     r["angle_mean_deg"] = p.angle_mean_deg;
     r["angle_max_deg"] = p.angle_max_deg;
     r["select_ms"] = row.select_ms;
@@ -204,7 +216,7 @@ std::string extract_options_json(const ExtractOptions& o) {
       {"saliency_threshold", s.saliency.threshold},
       {"afsa", swarm(s.afsa)},
       {"qpso", swarm(s.qpso)}};
-  j["features"] = {{"exclude_joints", o.features.exclude_joints},
+  j["features"] = {{"exclude_joints", names_text(o.features.exclude_joints)},
                    {"drop_root_translation", o.features.drop_root_translation}};
   j["keep_tpose"] = o.keep_tpose;
   j["reconstruct"] = {{"interpolation", interpolation_name(o.reconstruct.interpolation)},
