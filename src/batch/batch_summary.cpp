@@ -28,7 +28,7 @@ std::optional<T> get(const Json& j, const char* key) {
 // A text field of the CSV: names and messages hold bytes of file and joint names, written as
 // UTF-8 text by the name rule (name_text), then quoted where needed.
 std::string csv_field(const std::string& bytes) {
-  const std::string s = name_text(bytes);
+  std::string s = name_text(bytes);
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
   for (char c : s) {
