@@ -31,6 +31,7 @@
 #include "keypose/gltf.h"
 #include "keypose/gltf_export.h"
 #include "keypose/io.h"
+#include "keypose/name_text.h"
 #include "keypose/result_json.h"
 #include "keypose/version.h"
 #include "option_checks.h"
@@ -78,7 +79,7 @@ std::string run_record(const ExtractOptions& options, const BatchCommandOptions&
   Json r;
   r["keypose_version"] = kVersion;
   r["options"] = Json::parse(extract_options_json(options));
-  r["load"] = {{"skeleton", o.extract.skeleton},
+  r["load"] = {{"skeleton", name_text(o.extract.skeleton)},
                {"fps", o.extract.fps > 0 ? Json(o.extract.fps) : Json(nullptr)}};
   r["gltf"] = o.gltf;
   return r.dump();
@@ -165,10 +166,10 @@ void record_error(BatchRow& row, const Error& error, const fs::path& err_record)
   try {
     row.error = error.located_message();
     Json e;
-    e["file"] = row.file;
+    e["file"] = name_text(row.file);
     e["status"] = "error";
     e["error_code"] = error_code_name(error.code);
-    e["message"] = row.error;
+    e["message"] = name_text(row.error);
     // NOLINTNEXTLINE(bugprone-unused-return-value): best effort; the error is on stderr and in the summary
     (void)write_file_atomic(err_record, e.dump(2) + "\n");
   } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): nothing more can be done
@@ -249,7 +250,15 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       auto exported = gltf_export(ex);
       if (!exported) return output_failure(exported.error());
       auto bytes = gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, exported->options, GltfContainer::kGlb);
-      if (!bytes) return output_failure(bytes.error());
+      if (!bytes) {
+        // More joints than glTF holds is this file's bad input (an error row and record, which
+        // --merge counts), not a failed write.
+        if (write_failure_exit_code(bytes.error()) == kExitBadInput) {
+          record_error(row, bytes.error(), err_record);
+          return row;
+        }
+        return output_failure(bytes.error());
+      }
       glb = std::move(*bytes);
     }
     // The glTF and the JSON together or neither (io.h, OutputTransaction): a result that is there

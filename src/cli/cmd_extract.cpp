@@ -187,7 +187,7 @@ int run_extract(Context& ctx, const ExtractCommandOptions& o) {
   }
   if (!o.write_gltf.empty()) {
     auto bytes = keys_gltf(ex, *exported, o);
-    if (!bytes) return report(ctx, bytes.error(), kExitOutput);
+    if (!bytes) return report(ctx, bytes.error(), write_failure_exit_code(bytes.error()));
     contents.emplace_back(&o.write_gltf, std::move(*bytes));
   }
   const OutputSection writing;  // Ctrl-C: these outputs are written whole or not at all (interrupt.h)
