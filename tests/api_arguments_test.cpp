@@ -626,12 +626,13 @@ TEST(ApiArguments, FigureHeight) {
 }
 
 TEST(ApiArguments, DetectUnit) {
+  UnitHints user_unit;
+  user_unit.user_cm_per_unit = 2.0;
   for (const BadMotion& bad : bad_motions(3)) {
     expect_error(detect_unit(bad.motion), ErrorCode::kInvalidArgument, bad.word, bad.what);
-    expect_error(detect_unit(bad.motion, {.asf_length_unit = std::nullopt, .user_cm_per_unit = 2.0}),
-                 ErrorCode::kInvalidArgument, bad.word, bad.what);
+    expect_error(detect_unit(bad.motion, user_unit), ErrorCode::kInvalidArgument, bad.word, bad.what);
   }
-  auto u = detect_unit(two_joint_motion(3), {.asf_length_unit = std::nullopt, .user_cm_per_unit = 2.0});
+  auto u = detect_unit(two_joint_motion(3), user_unit);
   ASSERT_TRUE(u.has_value());
   EXPECT_EQ(u->source, UnitSource::kUser);
   EXPECT_DOUBLE_EQ(u->rest_height_cm, 30.0);  // 15 units at 2 cm

@@ -43,7 +43,8 @@ std::vector<std::string> gltf_client_warnings(Interpolation interpolation, bool 
       return {"Blender 3.4's glTF importer drops the CUBICSPLINE tangents (automatic Bezier handles instead): "
               "between keys it plays another motion than the one keypose measured, off by " KEYPOSE_BLENDER_CUBIC_MM
               " mm per file on the shared data; use --interp slerp for Blender (docs/formats.md, glTF output)"};
-    case Interpolation::kLinear: return {};
+    case Interpolation::kLinear:  // no glTF form: refused before export (gltf_bytes)
+    case Interpolation::kNlerp: return {};
   }
   return {};
 }
