@@ -52,6 +52,7 @@ set(KEYPOSE_CORE_SOURCES
   src/io/load.cpp
   src/kinematics/kinematics.cpp
   src/metrics/paper_error.cpp
+  src/metrics/contacts.cpp
   src/metrics/position_error.cpp
   src/reconstruct/reconstruct.cpp
   src/results/compare.cpp

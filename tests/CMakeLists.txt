@@ -33,6 +33,7 @@ set(KEYPOSE_TEST_SOURCES
   cli_outputs_test.cpp
   cli_progress_test.cpp
   cli_signals_test.cpp
+  contacts_test.cpp
   cosine_test.cpp
   decimal_test.cpp
   exact_budget_test.cpp

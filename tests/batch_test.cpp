@@ -34,7 +34,8 @@ std::map<std::string, std::string> statuses(const fs::path& csv) {
   std::getline(in, line);
   EXPECT_EQ(
       line,
-      "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,time_ms,error");
+      "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,slide_cm_per_s,"
+      "max_contact_error_cm,time_ms,error");
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
@@ -189,6 +190,10 @@ TEST(BatchCli, BadFileIsReportedTheRestGoesOnAndRerunsSkip) {
     EXPECT_EQ(row["frames"], 130);  // 131 in the file, T-pose frame 0 skipped
     EXPECT_EQ(row["keys"], walk["key_count"]);
     EXPECT_DOUBLE_EQ(row["paper_E"].get<double>(), walk["error"]["paper_E"].get<double>());
+    EXPECT_DOUBLE_EQ(row["slide_cm_per_s"].get<double>(),
+                     walk["error"]["foot_slide"]["reconstruction_cm_per_s"].get<double>());
+    EXPECT_DOUBLE_EQ(row["max_contact_error_cm"].get<double>(),
+                     walk["error"]["foot_slide"]["max_contact_error_cm"].get<double>());
   }
   EXPECT_TRUE(found);
 

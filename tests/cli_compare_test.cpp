@@ -38,6 +38,10 @@ TEST(CliCompare, EveryMethodAtTheCosineCountOnTheWalk) {
       EXPECT_GE(m[field].get<double>(), 0.0);
     }
     EXPECT_LE(m["position_mean_cm"].get<double>(), m["position_max_cm"].get<double>());
+    // The foot slide of each row, as extract measures it for the same keys.
+    ASSERT_TRUE(m["foot_slide"].is_object()) << m["method"];
+    EXPECT_GT(m["foot_slide"]["reconstruction_cm_per_s"].get<double>(), 0.0);
+    EXPECT_LE(m["foot_slide"]["max_contact_error_cm"].get<double>(), m["position_max_cm"].get<double>());
     EXPECT_EQ(m["keys"].front(), 1);  // file frame of the first analysed frame (T-pose skipped)
     EXPECT_EQ(m["keys"].back(), 343);
     if (m["method"] == "optimal") optimal_E = m["paper_E"].get<double>();

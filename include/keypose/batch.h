@@ -78,6 +78,10 @@ struct BatchRow {
   std::optional<double> paper_E;
   std::optional<double> position_mean_cm;
   std::optional<double> position_max_cm;
+  /// error.foot_slide: the rebuilt feet's mean horizontal speed on contact frames (cm/s) and the
+  /// largest contact error (cm); unset when no feet were found.
+  std::optional<double> slide_cm_per_s;
+  std::optional<double> max_contact_error_cm;
   std::optional<double> time_ms;  ///< load + extract, milliseconds
   std::string error;              ///< the located message, for "error"
   bool output_failed = false;     ///< the result could not be written (exit 3)
@@ -91,7 +95,7 @@ BatchRow batch_row(const Extraction& ex, std::string result, double time_ms);
 std::optional<BatchRow> batch_row_from_result(std::string_view json_text);
 
 /// summary.csv: file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,
-/// position_max_cm,time_ms,error (RFC 4180 quoting).
+/// position_max_cm,slide_cm_per_s,max_contact_error_cm,time_ms,error (RFC 4180 quoting).
 std::string batch_summary_csv(std::span<const BatchRow> rows);
 /// summary.json: {"files", "ok", "skipped", "failed", "results": [...]}.
 std::string batch_summary_json(std::span<const BatchRow> rows);

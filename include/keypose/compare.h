@@ -46,6 +46,8 @@ struct CompareRow {
   double feature_E = 0;
   PositionError position;            ///< with angles; frames are analysed rows
   std::size_t worst_file_frame = 0;  ///< position.worst.frame as a file frame
+  /// The foot slide of the row's reconstruction (contacts.h); unset when no feet were found.
+  std::optional<FootSlide> foot_slide;
   double select_ms = 0;
   double time_ms = 0;  ///< the whole extraction of the row (its Extraction::timing.total_ms)
 };

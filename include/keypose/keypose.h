@@ -25,6 +25,7 @@
 #include "keypose/selectors.h"
 #include "keypose/tsne.h"
 
+#include "keypose/contacts.h"
 #include "keypose/metrics.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "keypose/contacts.h"
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
@@ -67,6 +68,8 @@ struct ExtractOptions {
   /// (extract_keys on a LoadedMotion fills it in).
   UnitHints unit;
   MeasureOptions measure;
+  /// The thresholds of the foot contacts found in the analysed frames (contacts.h).
+  ContactOptions contacts;
 };
 
 /// Time spent per stage, milliseconds (wall clock).
@@ -76,6 +79,7 @@ struct StageTimes {
   double reconstruct_ms = 0;
   double metrics_ms = 0;   ///< the paper's E and the feature E
   double position_ms = 0;  ///< the position (and angle) error
+  double contacts_ms = 0;  ///< finding the foot contacts and measuring the foot slide
   double total_ms = 0;
 };
 
@@ -101,6 +105,13 @@ struct Extraction {
   /// MeasureOptions::position is false.
   std::optional<PositionError> position;
   bool angles_measured = false;  ///< position holds the angular error too
+  /// The foot contacts of the analysed frames (rows: analysed rows); unset when no feet were
+  /// found (contacts_note says what was looked for) or the motion has no frame time.
+  std::optional<Contacts> contacts;
+  std::string contacts_note;  ///< why contacts is unset; empty when set
+  /// The foot slide of the reconstruction at those contacts; set when contacts is and
+  /// MeasureOptions::position is true.
+  std::optional<FootSlide> foot_slide;
   StageTimes timing;
 
   /// keys / analysed frames x 100 (the paper's compression ratio), percent.

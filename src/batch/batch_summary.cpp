@@ -59,6 +59,10 @@ BatchRow batch_row(const Extraction& ex, std::string result, double time_ms) {
     row.position_mean_cm = ex.position->mean_cm;
     row.position_max_cm = ex.position->max_cm;
   }
+  if (ex.foot_slide) {
+    row.slide_cm_per_s = ex.foot_slide->reconstruction_cm_per_s;
+    row.max_contact_error_cm = ex.foot_slide->max_contact_error_cm;
+  }
   row.time_ms = time_ms;
   return row;
 }
@@ -76,6 +80,11 @@ std::optional<BatchRow> batch_row_from_result(std::string_view json_text) {
     row.paper_E = get<double>(j["error"], "paper_E");
     row.position_mean_cm = get<double>(j["error"], "position_mean_cm");
     row.position_max_cm = get<double>(j["error"], "position_max_cm");
+    const Json& e = j["error"];
+    if (e.contains("foot_slide") && e["foot_slide"].is_object()) {
+      row.slide_cm_per_s = get<double>(e["foot_slide"], "reconstruction_cm_per_s");
+      row.max_contact_error_cm = get<double>(e["foot_slide"], "max_contact_error_cm");
+    }
   }
   row.time_ms = get<double>(j, "batch_time_ms");
   return row;
@@ -83,11 +92,13 @@ std::optional<BatchRow> batch_row_from_result(std::string_view json_text) {
 
 std::string batch_summary_csv(std::span<const BatchRow> rows) {
   std::string s =
-      "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,time_ms,error\n";
+      "file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,position_max_cm,slide_cm_per_s,"
+      "max_contact_error_cm,time_ms,error\n";
   for (const BatchRow& r : rows) {
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(r.file), csv_field(r.result), r.status,
-                     csv_number(r.frames), csv_number(r.keys), csv_number(r.ratio_pct), csv_number(r.paper_E),
-                     csv_number(r.position_mean_cm), csv_number(r.position_max_cm), csv_number(r.time_ms),
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(r.file), csv_field(r.result),
+                     r.status, csv_number(r.frames), csv_number(r.keys), csv_number(r.ratio_pct),
+                     csv_number(r.paper_E), csv_number(r.position_mean_cm), csv_number(r.position_max_cm),
+                     csv_number(r.slide_cm_per_s), csv_number(r.max_contact_error_cm), csv_number(r.time_ms),
                      csv_field(r.error));
   }
   return s;
@@ -109,6 +120,8 @@ std::string batch_summary_json(std::span<const BatchRow> rows) {
     e["paper_E"] = json_or_null(r.paper_E);
     e["position_mean_cm"] = json_or_null(r.position_mean_cm);
     e["position_max_cm"] = json_or_null(r.position_max_cm);
+    e["slide_cm_per_s"] = json_or_null(r.slide_cm_per_s);
+    e["max_contact_error_cm"] = json_or_null(r.max_contact_error_cm);
     e["time_ms"] = json_or_null(r.time_ms);
     e["error"] = r.error.empty() ? Json(nullptr) : Json(r.error);
     list.push_back(std::move(e));

@@ -96,12 +96,17 @@ int run_compare(Context& ctx, const CompareOptions& o) {
              c->frames, c->keys,
              c->keys_given ? std::string("--keys") : fmt::format("cosine at alpha {}", c->alpha), o.interp);
   print_unit(ctx.out, c->unit);  // units
-  fmt::print(ctx.out, "{:<9} {:>5} {:>8} {:>12} {:>10} {:>10} {:>10}\n", "method", "keys", "ratio%",
-             "paper_E", "mean_cm", "max_cm", "time_ms");
+  fmt::print(ctx.out, "{:<9} {:>5} {:>8} {:>12} {:>10} {:>10} {:>10} {:>10} {:>10}\n", "method", "keys",
+             "ratio%", "paper_E", "mean_cm", "max_cm", "slide_cms", "contact_cm", "time_ms");
   for (const CompareRow& r : c->rows) {
-    fmt::print(ctx.out, "{:<9} {:>5} {:>8.2f} {:>12.2f} {:>10.3f} {:>10.3f} {:>10.1f}\n", r.method,
-               r.selection.keys.size(), r.compression_ratio_pct, r.paper_E, r.position.mean_cm,
-               r.position.max_cm, r.time_ms);
+    // The foot slide columns read "-" on a figure without feet.
+    const auto slide = [&](auto field) {
+      return r.foot_slide ? fmt::format("{:.3f}", (*r.foot_slide).*field) : std::string("-");
+    };
+    fmt::print(ctx.out, "{:<9} {:>5} {:>8.2f} {:>12.2f} {:>10.3f} {:>10.3f} {:>10} {:>10} {:>10.1f}\n",
+               r.method, r.selection.keys.size(), r.compression_ratio_pct, r.paper_E, r.position.mean_cm,
+               r.position.max_cm, slide(&FootSlide::reconstruction_cm_per_s),
+               slide(&FootSlide::max_contact_error_cm), r.time_ms);
   }
   return kExitOk;
 }

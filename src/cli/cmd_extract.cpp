@@ -115,6 +115,31 @@ void print_summary(std::ostream& out, const Extraction& ex) {
                  worst ? fmt::format(" ({})", escape_controls(sk.joints[*worst].name)) : std::string());
     }
   }
+  if (!ex.contacts) {
+    fmt::print(out, "contacts:     none ({})\n", escape_controls(ex.contacts_note));
+    return;
+  }
+  const Contacts& c = *ex.contacts;
+  std::vector<std::string> feet;
+  for (std::size_t j : c.joints) {
+    const auto n = std::count_if(c.intervals.begin(), c.intervals.end(),
+                                 [j](const ContactInterval& i) { return i.joint == j; });
+    feet.push_back(fmt::format("{} {}", escape_controls(ex.analysed.skeleton.joints[j].name), n));
+  }
+  fmt::print(
+      out,
+      "contacts:     {} frames in {} stretches ({}; within {:g} cm of the floor, at most {:g} cm/s, {}{} up)\n",
+      c.contact_frames(), c.intervals.size(), fmt::join(feet, ", "), c.options.height_cm,
+      c.options.speed_cm_per_s, c.up_sign < 0 ? '-' : '+', "XYZ"[c.up_axis]);
+  if (ex.foot_slide) {
+    const FootSlide& f = *ex.foot_slide;
+    fmt::print(
+        out,
+        "foot slide:   {:.3f} cm/s rebuilt vs {:.3f} cm/s source on contact frames, max contact error {:.3f} cm, "
+        "skating ratio {:.3f} vs {:.3f}\n",
+        f.reconstruction_cm_per_s, f.source_cm_per_s, f.max_contact_error_cm, f.reconstruction_skating_ratio,
+        f.source_skating_ratio);
+  }
 }
 
 int run_extract(Context& ctx, const ExtractCommandOptions& o) {

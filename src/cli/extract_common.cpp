@@ -69,6 +69,12 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--pin", opts.pin,
                  "Keep these file frames as keys, F,F,... (cosine, greedy, optimal; each an analysed frame)")
       ->delimiter(',');
+  cmd.add_option("--contact-height", opts.contact_height_cm,
+                 "Foot contacts: a foot joint within CM of its lowest height in the clip (default 5)")
+      ->check(non_negative_finite());
+  cmd.add_option("--contact-speed", opts.contact_speed_cm_per_s,
+                 "Foot contacts: ... and moving at most CMS cm/s (default 20)")
+      ->check(non_negative_finite());
   add_cited_method_options(cmd, opts);
 }
 
@@ -157,6 +163,8 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   if (opts.unit_cm > 0) o.unit.user_cm_per_unit = opts.unit_cm;  // else detected (units.h)
   o.measure.angles = opts.angles;
   o.pinned_frames = opts.pin;
+  o.contacts.height_cm = opts.contact_height_cm;
+  o.contacts.speed_cm_per_s = opts.contact_speed_cm_per_s;
   return o;
 }
 

@@ -44,6 +44,9 @@ struct ExtractCliOptions {
   std::size_t swarm_size = 0;      ///< --swarm-size N, --method afsa|qpso only
   std::size_t iterations = 0;      ///< --iterations N, --method afsa|qpso only
   std::vector<std::size_t> pin;    ///< --pin F,F: file frames kept as keys (ExtractOptions::pinned_frames)
+  /// --contact-height CM, --contact-speed CMS: the foot contact thresholds (contacts.h defaults).
+  double contact_height_cm = ContactOptions{}.height_cm;
+  double contact_speed_cm_per_s = ContactOptions{}.speed_cm_per_s;
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,

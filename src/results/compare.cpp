@@ -79,6 +79,7 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
     row.feature_E = ex->feature_E;
     row.position = std::move(*ex->position);
     row.worst_file_frame = ex->file_frame(row.position.worst.frame);
+    row.foot_slide = ex->foot_slide;
     row.select_ms = ex->timing.select_ms;
     row.time_ms = ex->timing.total_ms;  // the whole extract_keys call, as the reused cosine run's
     row.selection = std::move(ex->selection);

@@ -73,6 +73,15 @@ bool rotates(const Joint& joint) {
                      [](ChannelType c) { return is_rotation(c); });
 }
 
+Json foot_slide_json(const FootSlide& s) {
+  return {{"source_cm_per_s", s.source_cm_per_s},
+          {"reconstruction_cm_per_s", s.reconstruction_cm_per_s},
+          {"max_contact_error_cm", s.max_contact_error_cm},
+          {"source_skating_ratio", s.source_skating_ratio},
+          {"reconstruction_skating_ratio", s.reconstruction_skating_ratio},
+          {"contact_frames", s.contact_frames}};
+}
+
 Json error_json(const Extraction& ex) {
   Json err;
   err["paper_E"] = ex.paper_E;
@@ -90,6 +99,7 @@ Json error_json(const Extraction& ex) {
   err["worst_frame"] = ex.file_frame(p.worst.frame);
   err["worst_joint"] = p.worst.joint_name;
   err["worst"] = {{"frame", ex.file_frame(p.worst.frame)}, {"joint", p.worst.joint_name}, {"cm", p.max_cm}};
+  err["foot_slide"] = ex.foot_slide ? foot_slide_json(*ex.foot_slide) : Json(nullptr);
   if (!ex.angles_measured) return err;
   err["angle_mean_deg"] = p.angle_mean_deg;
   err["angle_max_deg"] = p.angle_max_deg;
@@ -106,6 +116,33 @@ Json error_json(const Extraction& ex) {
 }
 
 std::string dump(const Json& j, int indent) { return j.dump(indent); }
+
+// The foot contacts as file frames; [] when no feet were found (contacts_note says why).
+Json contacts_json(const Extraction& ex) {
+  Json list = Json::array();
+  if (!ex.contacts) return list;
+  for (const ContactInterval& c : ex.contacts->intervals) {
+    list.push_back({{"joint", ex.analysed.skeleton.joints[c.joint].name},
+                    {"first", ex.file_frame(c.first)},
+                    {"last", ex.file_frame(c.last)}});
+  }
+  return list;
+}
+
+Json contact_rule_json(const Extraction& ex) {
+  if (!ex.contacts) return {{"found", false}, {"note", ex.contacts_note}};
+  const Contacts& c = *ex.contacts;
+  Json feet = Json::array();
+  for (std::size_t j : c.joints) feet.push_back(ex.analysed.skeleton.joints[j].name);
+  return {{"found", true},
+          {"feet", std::move(feet)},
+          {"legs", c.legs},
+          {"up", fmt::format("{}{}", c.up_sign < 0 ? '-' : '+', "XYZ"[c.up_axis])},
+          {"height_cm", c.options.height_cm},
+          {"speed_cm_per_s", c.options.speed_cm_per_s},
+          {"skate_speed_cm_per_s", c.options.skate_speed_cm_per_s},
+          {"contact_frames", c.contact_frames()}};
+}
 
 }  // namespace
 
@@ -130,12 +167,15 @@ std::string extraction_json(const Extraction& ex, const ResultJsonOptions& optio
   j["compression_ratio_pct"] = ex.compression_ratio_pct();
   j["last_key_added"] = ex.selection.last_key_added;
   j["error"] = error_json(ex);
+  j["contacts"] = contacts_json(ex);
+  j["contact_rule"] = contact_rule_json(ex);
   Json t;
   t["features"] = ex.timing.features_ms;
   t["select"] = ex.timing.select_ms;
   t["reconstruct"] = ex.timing.reconstruct_ms;
   t["metrics"] = ex.timing.metrics_ms;
   t["position"] = ex.timing.position_ms;
+  t["contacts"] = ex.timing.contacts_ms;
   t["total"] = ex.timing.total_ms;
   j["timing_ms"] = t;
   if (options.batch_time_ms) j["batch_time_ms"] = *options.batch_time_ms;
@@ -170,6 +210,7 @@ std::string comparison_json(const Comparison& c, const ResultJsonOptions& option
     r["worst"] = {{"frame", row.worst_file_frame}, {"joint", p.worst.joint_name}, {"cm", p.worst.cm}};
     r["angle_mean_deg"] = p.angle_mean_deg;
     r["angle_max_deg"] = p.angle_max_deg;
+    r["foot_slide"] = row.foot_slide ? foot_slide_json(*row.foot_slide) : Json(nullptr);
     r["select_ms"] = row.select_ms;
     r["time_ms"] = row.time_ms;
     r["params"] = params_json(row.selection);
@@ -211,6 +252,9 @@ std::string extract_options_json(const ExtractOptions& o) {
                       {"unwrap", o.reconstruct.unwrap_angles}};
   j["unit_cm"] = o.unit.user_cm_per_unit ? Json(*o.unit.user_cm_per_unit) : Json(nullptr);
   j["angles"] = o.measure.angles;
+  j["contacts"] = {{"height_cm", o.contacts.height_cm},
+                   {"speed_cm_per_s", o.contacts.speed_cm_per_s},
+                   {"skate_speed_cm_per_s", o.contacts.skate_speed_cm_per_s}};
   if (!o.pinned_frames.empty()) j["pinned_frames"] = o.pinned_frames;  // absent before pins existed
   return j.dump();
 }

@@ -105,6 +105,7 @@ Result<void> check_options(const ExtractOptions& options) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 "selector.pinned is filled from pinned_frames (file frames): give the frames there");
   }
+  if (auto ok = check_contact_options(options.contacts); !ok) return std::unexpected(ok.error());
   if (options.unit.user_cm_per_unit && !(*options.unit.user_cm_per_unit > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("unit.user_cm_per_unit must be > 0, got {}", *options.unit.user_cm_per_unit));
@@ -195,6 +196,21 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
     ex.angles_measured = options.measure.angles;
     ex.timing.position_ms = ms_since(t0);
   }
+  t0 = std::chrono::steady_clock::now();
+  auto contacts = detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
+  if (contacts) {
+    ex.contacts = std::move(*contacts);
+    if (options.measure.position) {
+      auto slide = foot_slide(ex.analysed, ex.reconstructed, *ex.contacts);
+      if (!slide) return std::unexpected(slide.error());
+      ex.foot_slide = *slide;
+    }
+  } else {
+    // A figure without feet (a hand-written test skeleton) still gets its keys; the outputs say why
+    // there are no contacts.
+    ex.contacts_note = contacts.error().message;
+  }
+  ex.timing.contacts_ms = ms_since(t0);
   ex.timing.total_ms = ms_since(t_total);
   return ex;
 }

@@ -1,0 +1,276 @@
+// Foot contacts in the source and the foot slide of a reconstruction (keypose/contacts.h).
+
+#include "keypose/contacts.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string_view>
+#include <vector>
+
+#include "../core/body_layout.h"
+#include "keypose/kinematics.h"
+#include "keypose/units.h"
+
+namespace keypose {
+
+namespace {
+
+// The words that name a foot joint (ASCII case ignored).
+constexpr std::array<std::string_view, 3> kFootWords = {"foot", "ankle", "toe"};
+
+bool names_foot(std::string_view name) noexcept {
+  for (std::string_view word : kFootWords) {
+    for (std::size_t i = 0; i + word.size() <= name.size(); ++i) {
+      if (detail::ascii_iequal(name.substr(i, word.size()), word)) return true;
+    }
+  }
+  return false;
+}
+
+double axis_value(const Vec3& v, int axis) noexcept { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; }
+
+// The distance between a and b perpendicular to the up axis.
+double horizontal_distance(const Vec3& a, const Vec3& b, int up_axis) noexcept {
+  const double dx = up_axis == 0 ? 0.0 : a.x - b.x;
+  const double dy = up_axis == 1 ? 0.0 : a.y - b.y;
+  const double dz = up_axis == 2 ? 0.0 : a.z - b.z;
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+double distance(const Vec3& a, const Vec3& b) noexcept {
+  const double dx = a.x - b.x;
+  const double dy = a.y - b.y;
+  const double dz = a.z - b.z;
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+std::string looked_for() {
+  return "looked for the legs (the branches of the pelvis, the first joint with two or more children down from "
+         "the root, that do not hold the joint named *head*) and in them the joints named *foot*, *ankle* or "
+         "*toe* (any case), else each leg's deepest leaf joint and its parent";
+}
+
+Result<void> check_positive_frame_time(const Motion& motion, std::string_view what) {
+  if (!(motion.frame_time > 0.0) || !std::isfinite(motion.frame_time)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{}: the foot speeds need a frame_time > 0, got {}", what, motion.frame_time));
+  }
+  return {};
+}
+
+}  // namespace
+
+std::size_t Contacts::contact_frames() const noexcept {
+  std::size_t n = 0;
+  for (const ContactInterval& c : intervals) n += c.last - c.first + 1;
+  return n;
+}
+
+Result<void> check_contact_options(const ContactOptions& options) {
+  const auto bad = [](std::string_view field, double value, std::string_view range) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("contacts.{} must be a finite number {}, got {}", field, range, value));
+  };
+  if (!(options.height_cm >= 0.0) || !std::isfinite(options.height_cm)) {
+    return bad("height_cm", options.height_cm, ">= 0 (centimetres)");
+  }
+  if (!(options.speed_cm_per_s >= 0.0) || !std::isfinite(options.speed_cm_per_s)) {
+    return bad("speed_cm_per_s", options.speed_cm_per_s, ">= 0 (cm/s)");
+  }
+  if (!(options.skate_speed_cm_per_s > 0.0) || !std::isfinite(options.skate_speed_cm_per_s)) {
+    return bad("skate_speed_cm_per_s", options.skate_speed_cm_per_s, "> 0 (cm/s)");
+  }
+  return {};
+}
+
+Result<std::vector<std::size_t>> find_foot_joints(const Skeleton& skeleton) {
+  if (auto ok = check_skeleton(skeleton, "skeleton"); !ok) return std::unexpected(ok.error());
+  if (skeleton.joints.empty()) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("no feet found: the skeleton has no joints ({})", looked_for()));
+  }
+  const detail::Layout layout = detail::layout_of(skeleton);
+  const std::size_t joints = skeleton.joints.size();
+  std::vector<bool> has_child(joints, false);
+  std::vector<std::size_t> depth(joints, 0);
+  for (std::size_t j = 0; j < joints; ++j) {
+    const int p = skeleton.joints[j].parent;
+    if (p >= 0) {
+      has_child[static_cast<std::size_t>(p)] = true;
+      depth[j] = depth[static_cast<std::size_t>(p)] + 1;
+    }
+  }
+  std::vector<std::size_t> feet;
+  for (std::size_t leg = 0; leg < layout.legs; ++leg) {
+    std::vector<std::size_t> named;
+    std::optional<std::size_t> deepest_leaf;
+    for (std::size_t j = 0; j < joints; ++j) {
+      if (layout.leg_of[j] != static_cast<int>(leg)) continue;
+      if (names_foot(skeleton.joints[j].name)) named.push_back(j);
+      if (!has_child[j] && (!deepest_leaf || depth[j] > depth[*deepest_leaf])) deepest_leaf = j;
+    }
+    if (named.empty() && deepest_leaf) {
+      const int p = skeleton.joints[*deepest_leaf].parent;
+      if (p >= 0 && layout.leg_of[static_cast<std::size_t>(p)] == static_cast<int>(leg)) {
+        named.push_back(static_cast<std::size_t>(p));
+      }
+      named.push_back(*deepest_leaf);
+    }
+    feet.insert(feet.end(), named.begin(), named.end());
+  }
+  if (feet.empty()) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("no feet found: {} legs below the pelvis {} ({})", layout.legs,
+                            skeleton.joints[layout.pelvis].name, looked_for()));
+  }
+  std::sort(feet.begin(), feet.end());
+  return feet;
+}
+
+Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const ContactOptions& options) {
+  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_contact_options(options); !ok) return std::unexpected(ok.error());
+  if (!(unit_cm > 0.0) || !std::isfinite(unit_cm)) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", unit_cm));
+  }
+  if (auto ok = check_positive_frame_time(motion, "motion"); !ok) return std::unexpected(ok.error());
+  if (motion.frames < 2) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("contacts need at least 2 frames, got {}", motion.frames));
+  }
+  auto feet = find_foot_joints(motion.skeleton);
+  if (!feet) return std::unexpected(feet.error());
+  auto height = figure_height(motion);
+  if (!height) return std::unexpected(height.error());
+  Contacts out;
+  out.joints = std::move(*feet);
+  out.legs = detail::layout_of(motion.skeleton).legs;
+  out.up_axis = height->up_axis;
+  out.up_sign = height->up_sign;
+  out.up_note = height->units > 0 ? height->note : fmt::format("+Y ({})", height->note);
+  out.frames = motion.frames;
+  out.options = options;
+  out.unit_cm = unit_cm;
+  out.any_contact.assign(motion.frames, false);
+
+  auto positions = world_positions(motion);
+  if (!positions) return std::unexpected(positions.error());
+  const std::size_t points = fk_point_count(motion.skeleton);
+  const std::size_t n = motion.frames;
+  const double fps = 1.0 / motion.frame_time;
+  std::vector<bool> stands(n);
+  for (std::size_t j : out.joints) {
+    const auto at = [&](std::size_t f) -> const Vec3& { return (*positions)[f * points + j]; };
+    const auto up = [&](std::size_t f) { return out.up_sign * axis_value(at(f), out.up_axis) * unit_cm; };
+    double floor = std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < n; ++f) floor = std::min(floor, up(f));
+    out.floor_cm.push_back(floor);
+    for (std::size_t f = 0; f < n; ++f) {
+      // Central differences inside, one-sided at the ends.
+      const std::size_t a = f == 0 ? 0 : f - 1;
+      const std::size_t b = f + 1 == n ? f : f + 1;
+      const double speed = distance(at(b), at(a)) * unit_cm * fps / static_cast<double>(b - a);
+      stands[f] = up(f) - floor <= options.height_cm && speed <= options.speed_cm_per_s;
+    }
+    for (std::size_t f = 0; f < n;) {
+      if (!stands[f]) {
+        ++f;
+        continue;
+      }
+      std::size_t last = f;
+      while (last + 1 < n && stands[last + 1]) ++last;
+      out.intervals.push_back({j, f, last});
+      for (std::size_t g = f; g <= last; ++g) out.any_contact[g] = true;
+      f = last + 1;
+    }
+  }
+  return out;
+}
+
+Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, const Contacts& contacts) {
+  if (auto ok = check_motion(source, "source"); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
+  if (source.frames != reconstructed.frames || source.channels() != reconstructed.channels() ||
+      source.skeleton.joints.size() != reconstructed.skeleton.joints.size()) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("source ({} frames x {} channels) and reconstructed ({} x {}) differ", source.frames,
+                            source.channels(), reconstructed.frames, reconstructed.channels()));
+  }
+  if (contacts.frames != source.frames) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("the contacts were found on {} frames, the motions have {}", contacts.frames,
+                            source.frames));
+  }
+  if (auto ok = check_positive_frame_time(source, "source"); !ok) return std::unexpected(ok.error());
+  if (source.frames < 2 || contacts.floor_cm.size() != contacts.joints.size()) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("contacts: {} frames and {} floors for {} foot joints (detect_contacts gives at least 2 "
+                            "frames and one floor per foot joint)",
+                            source.frames, contacts.floor_cm.size(), contacts.joints.size()));
+  }
+  for (const ContactInterval& c : contacts.intervals) {
+    if (std::find(contacts.joints.begin(), contacts.joints.end(), c.joint) == contacts.joints.end() || c.first > c.last || c.last >= source.frames) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("contacts: interval of joint {} frames {}..{} lies outside the motion", c.joint,
+                              c.first, c.last));
+    }
+  }
+  auto src = world_positions(source);
+  if (!src) return std::unexpected(src.error());
+  auto rec = world_positions(reconstructed);
+  if (!rec) return std::unexpected(rec.error());
+  const std::size_t points = fk_point_count(source.skeleton);
+  const std::size_t n = source.frames;
+  const double fps = 1.0 / source.frame_time;
+  const double unit = contacts.unit_cm;
+  const int up_axis = contacts.up_axis;
+  FootSlide out;
+  out.contact_frames = contacts.contact_frames();
+  double src_sum = 0.0;
+  double rec_sum = 0.0;
+  for (const ContactInterval& c : contacts.intervals) {
+    for (std::size_t f = c.first; f <= c.last; ++f) {
+      const std::size_t a = f + 1 == n ? f - 1 : f;  // forward differences, backward on the last frame
+      const std::size_t i = a * points + c.joint;
+      const std::size_t k = (a + 1) * points + c.joint;
+      src_sum += horizontal_distance((*src)[k], (*src)[i], up_axis);
+      rec_sum += horizontal_distance((*rec)[k], (*rec)[i], up_axis);
+      const std::size_t here = f * points + c.joint;
+      out.max_contact_error_cm = std::max(out.max_contact_error_cm, distance((*rec)[here], (*src)[here]) * unit);
+    }
+  }
+  if (out.contact_frames > 0) {
+    const double scale = unit * fps / static_cast<double>(out.contact_frames);
+    out.source_cm_per_s = src_sum * scale;
+    out.reconstruction_cm_per_s = rec_sum * scale;
+  }
+  // The foot skating ratio: steps on which some low foot moves fast.
+  const auto skating_ratio = [&](const std::vector<Vec3>& pos) {
+    std::size_t skating = 0;
+    for (std::size_t f = 0; f + 1 < n; ++f) {
+      for (std::size_t i = 0; i < contacts.joints.size(); ++i) {
+        const std::size_t j = contacts.joints[i];
+        const double floor = contacts.floor_cm[i];
+        const Vec3& p = pos[f * points + j];
+        const Vec3& q = pos[(f + 1) * points + j];
+        const double hp = contacts.up_sign * axis_value(p, up_axis) * unit - floor;
+        const double hq = contacts.up_sign * axis_value(q, up_axis) * unit - floor;
+        const double speed = horizontal_distance(q, p, up_axis) * unit * fps;
+        if (hp <= contacts.options.height_cm && hq <= contacts.options.height_cm &&
+            speed > contacts.options.skate_speed_cm_per_s) {
+          ++skating;
+          break;
+        }
+      }
+    }
+    return static_cast<double>(skating) / static_cast<double>(n - 1);
+  };
+  out.source_skating_ratio = skating_ratio(*src);
+  out.reconstruction_skating_ratio = skating_ratio(*rec);
+  return out;
+}
+
+}  // namespace keypose
