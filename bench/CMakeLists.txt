@@ -2,6 +2,7 @@ find_package(benchmark REQUIRED)
 # One file per line, sorted; a new benchmark is added here.
 set(KEYPOSE_BENCH_SOURCES
   cited_bench.cpp
+  contacts_bench.cpp
   exact_budget_bench.cpp
   fk_bench.cpp
   gltf_bench.cpp

@@ -9,11 +9,16 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <random>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "../src/metrics/contact_promise.h"
+#include "../src/select/error_budget.h"
 #include "keypose/contacts.h"
+#include "keypose/features.h"
+#include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/reconstruct.h"
@@ -82,7 +87,8 @@ Motion stepping_figure() {
       double lift = 0.0;
       if (f > swing.last) forward = 40.0;
       if (f >= swing.first && f <= swing.last) {
-        const double t = static_cast<double>(f - swing.first + 1) / static_cast<double>(swing.last - swing.first + 2);
+        const double t =
+            static_cast<double>(f - swing.first + 1) / static_cast<double>(swing.last - swing.first + 2);
         forward = 40.0 * t;
         lift = 20.0 * std::sin(std::numbers::pi * t);
       }
@@ -107,8 +113,8 @@ TEST(Contacts, SteppingFigureHasItsKnownContacts) {
   // The last standing frame before a lift and the first after a landing move fast by central
   // differences (their neighbour is in the air), so each stance ends one frame inside the swing.
   const std::vector<ContactInterval> expected = {
-      {4, 0, kLeftSwing.first - 2}, {4, kLeftSwing.last + 2, kFrames - 1},
-      {5, 0, kLeftSwing.first - 2}, {5, kLeftSwing.last + 2, kFrames - 1},
+      {4, 0, kLeftSwing.first - 2},  {4, kLeftSwing.last + 2, kFrames - 1},
+      {5, 0, kLeftSwing.first - 2},  {5, kLeftSwing.last + 2, kFrames - 1},
       {7, 0, kRightSwing.first - 2}, {7, kRightSwing.last + 2, kFrames - 1},
       {8, 0, kRightSwing.first - 2}, {8, kRightSwing.last + 2, kFrames - 1}};
   EXPECT_EQ(c->intervals, expected);
@@ -167,7 +173,8 @@ TEST(Contacts, SlideOfAnExactAndOfASlidingReconstruction) {
 
 TEST(Contacts, Refusals) {
   Motion m = stepping_figure();
-  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     auto h = detect_contacts(m, 1.0, thresholds(bad, 20.0));
     ASSERT_FALSE(h);
     EXPECT_NE(h.error().message.find("contacts.height_cm"), std::string::npos) << h.error().message;
@@ -184,7 +191,8 @@ TEST(Contacts, Refusals) {
   // A figure without legs: only the spine and head below the hips.
   Motion torso = m;
   torso.skeleton.joints.resize(3);
-  torso.skeleton.joints[0].channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
+  torso.skeleton.joints[0].channels = {ChannelType::kXposition, ChannelType::kYposition,
+                                       ChannelType::kZposition};
   torso.skeleton.joints[1].channels = {ChannelType::kZrotation};
   torso.skeleton.joints[1].first_channel = 3;
   torso.values.assign(torso.frames * torso.skeleton.channel_count(), 0.0);
@@ -231,7 +239,8 @@ TEST(ContactsData, WalksAndRunsAlternateFeet) {
   for (const auto& row : test::read_manifest(dir)) {
     if (row.category != "walk" && row.category != "run") continue;
     LoadOptions load;
-    if (row.file.ends_with(".amc")) load.skeleton = (dir / (row.file.substr(0, row.file.find('_')) + ".asf")).string();
+    if (row.file.ends_with(".amc"))
+      load.skeleton = (dir / (row.file.substr(0, row.file.find('_')) + ".asf")).string();
     auto loaded = load_motion((dir / row.file).string(), load);
     ASSERT_TRUE(loaded) << row.file << ": " << loaded.error().message;
     ExtractOptions o = uniform_keys(2);
@@ -266,7 +275,8 @@ TEST(ContactsData, WalksAndRunsAlternateFeet) {
     }
     std::sort(starts.begin(), starts.end());
     std::size_t changes = 0;
-    for (std::size_t i = 1; i < starts.size(); ++i) changes += std::get<2>(starts[i]) != std::get<2>(starts[i - 1]) ? 1 : 0;
+    for (std::size_t i = 1; i < starts.size(); ++i)
+      changes += std::get<2>(starts[i]) != std::get<2>(starts[i - 1]) ? 1 : 0;
     // Alternating: at least 3 of 4 successive stances change feet (a walker who stops, or a
     // stride whose toe-off breaks a stance in two, repeats one foot once).
     EXPECT_GE(4 * changes, 3 * (starts.size() - 1)) << row.file;
@@ -294,7 +304,8 @@ TEST(ContactsCli, JsonListsContactsInFileFramesAndTextHasALine) {
   EXPECT_GT(slide["source_cm_per_s"].get<double>(), 0.0);
   EXPECT_GT(slide["reconstruction_cm_per_s"].get<double>(), 0.0);
   EXPECT_GT(slide["max_contact_error_cm"].get<double>(), 0.0);
-  EXPECT_EQ(j["contact_rule"]["feet"], (nlohmann::json{"LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"}));
+  EXPECT_EQ(j["contact_rule"]["feet"],
+            (nlohmann::json{"LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"}));
   auto text = test::run_cli({"extract", file, "--method", "uniform", "--keys", "10"});
   ASSERT_EQ(text.code, 0);
   EXPECT_NE(text.out.find("contacts:     "), std::string::npos);
@@ -304,12 +315,144 @@ TEST(ContactsCli, JsonListsContactsInFileFramesAndTextHasALine) {
                                "--contact-height", "2", "--contact-speed", "10"});
   ASSERT_EQ(strict.code, 0) << strict.err;
   const auto s = nlohmann::json::parse(strict.out);
-  EXPECT_LT(s["contact_rule"]["contact_frames"].get<std::size_t>(), j["contact_rule"]["contact_frames"].get<std::size_t>());
+  EXPECT_LT(s["contact_rule"]["contact_frames"].get<std::size_t>(),
+            j["contact_rule"]["contact_frames"].get<std::size_t>());
   // Negative and NaN thresholds are usage errors.
   for (const char* bad : {"-1", "nan"}) {
     EXPECT_EQ(test::run_cli({"extract", file, "--contact-height", bad}).code, 1);
     EXPECT_EQ(test::run_cli({"extract", file, "--contact-speed", bad}).code, 1);
   }
+}
+
+// The contact promise against brute force: a random 12-frame motion of a 3-joint chain, joint 3
+// "standing" on frames 2..5 and 8..10. For every key set holding the ends the promise (and the
+// position bound, when given) is measured directly; the exact budget must give the fewest keys
+// that keep it, the greedy one keys that keep it.
+struct PromiseCase {
+  double max_cm;
+  double contact_cm;
+};
+
+TEST(ContactPromise, ExactBudgetMatchesBruteForce) {
+  constexpr std::size_t n = 12;
+  Motion m = test::chain_skeleton(3);
+  const std::size_t channels = m.skeleton.channel_count();
+  m.frames = n;
+  m.values.resize(n * channels);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-40.0, 40.0);
+  for (std::size_t f = 0; f < n; ++f) {
+    for (std::size_t c = 0; c < channels; ++c) m.values[f * channels + c] = angle(rng) * (c < 3 ? 0.1 : 1.0);
+  }
+  Contacts contacts;
+  contacts.frames = n;
+  contacts.joints = {3};
+  contacts.floor_cm = {0.0};
+  contacts.intervals = {{3, 2, 5}, {3, 8, 10}};
+  const double unit = 1.0;
+  std::vector<std::size_t> rows(n);
+  for (std::size_t f = 0; f < n; ++f) rows[f] = f;
+  const auto feature_rows = extract_features(m, rows);
+  ASSERT_TRUE(feature_rows) << feature_rows.error().message;
+  const FeatureMatrix& features = *feature_rows;
+  const auto src = world_positions(m);
+  ASSERT_TRUE(src);
+  const std::size_t points = fk_point_count(m.skeleton);
+  for (Interpolation interp : {Interpolation::kLinear, Interpolation::kSlerp, Interpolation::kCubic}) {
+    ReconstructOptions rebuild;
+    rebuild.interpolation = interp;
+    for (const PromiseCase pc : {PromiseCase{0.0, 3.0}, PromiseCase{0.0, 8.0}, PromiseCase{12.0, 4.0}}) {
+      const detail::ContactPromise promise = detail::make_contact_promise(m, contacts, pc.contact_cm, unit);
+      // Brute force: every key set holding 0 and n - 1.
+      std::size_t fewest = n;
+      const auto keeps = [&](const std::vector<std::size_t>& keys) {
+        const auto rebuilt = reconstruct(m, keys, rebuild);
+        const auto rec = world_positions(*rebuilt);
+        for (std::size_t f = 0; f < n; ++f) {
+          for (std::size_t j = 0; j < m.skeleton.joints.size(); ++j) {
+            const Vec3& a = (*src)[f * points + j];
+            const Vec3& b = (*rec)[f * points + j];
+            const double d =
+                std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+            const bool standing = j == 3 && ((f >= 2 && f <= 5) || (f >= 8 && f <= 10));
+            if (standing && d * unit > pc.contact_cm) return false;
+            if (pc.max_cm > 0.0 && d * unit > pc.max_cm) return false;
+          }
+        }
+        return true;
+      };
+      for (std::uint32_t mask = 0; mask < (1U << (n - 2)); ++mask) {
+        std::vector<std::size_t> keys{0};
+        for (std::size_t k = 1; k + 1 < n; ++k) {
+          if ((mask >> (k - 1)) & 1U) keys.push_back(k);
+        }
+        keys.push_back(n - 1);
+        if (keys.size() < fewest && keeps(keys)) fewest = keys.size();
+      }
+      const SelectorInput input(m, features, rebuild, unit);
+      const detail::ErrorBudget budget{.max_cm = pc.max_cm, .max_deg = 0.0, .contact = &promise};
+      auto exact = detail::select_max_error(input, "optimal", {}, budget);
+      ASSERT_TRUE(exact) << exact.error().message;
+      EXPECT_EQ(exact->keys.size(), fewest)
+          << interpolation_name(interp) << " " << pc.max_cm << " " << pc.contact_cm;
+      EXPECT_TRUE(keeps(exact->keys));
+      auto greedy = detail::select_max_error(input, "greedy", {}, budget);
+      ASSERT_TRUE(greedy) << greedy.error().message;
+      EXPECT_TRUE(keeps(greedy->keys)) << interpolation_name(interp);
+      EXPECT_GE(greedy->keys.size(), fewest);
+      // A method searched by bisection keeps it too.
+      auto uniform = detail::select_max_error(input, "uniform", {}, budget);
+      ASSERT_TRUE(uniform) << uniform.error().message;
+      EXPECT_TRUE(keeps(uniform->keys));
+    }
+  }
+}
+
+// The promise on a shared run for every interpolation, greedy and exact: the report's largest
+// contact error (the same measure) stays within it, and the exact budget needs no more keys.
+TEST(ContactPromiseData, KeptOnARunForEveryInterpolation) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  auto loaded = load_motion((dir / "cmu/09_02.bvh").string());
+  ASSERT_TRUE(loaded);
+  for (const char* interp : {"linear", "slerp", "cubic"}) {
+    std::size_t greedy_keys = 0;
+    for (const char* method : {"greedy", "optimal"}) {
+      ExtractOptions o;
+      o.method = method;
+      o.budget = KeyBudget::max_error(0.0, 0.0, 1.0);
+      o.reconstruct.interpolation = *parse_interpolation(interp);
+      auto ex = extract_keys(*loaded, o);
+      ASSERT_TRUE(ex) << ex.error().message;
+      ASSERT_TRUE(ex->foot_slide);
+      EXPECT_LE(ex->foot_slide->max_contact_error_cm, 1.0) << method << " " << interp;
+      if (std::string(method) == "greedy") greedy_keys = ex->selection.keys.size();
+      if (std::string(method) == "optimal") {
+        EXPECT_LE(ex->selection.keys.size(), greedy_keys) << interp;
+      }
+    }
+  }
+}
+
+TEST(ContactPromiseCli, AloneWithMaxErrorAndRefusals) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  const std::string file = (dir / "cmu/09_02.bvh").string();
+  auto r = test::run_cli(
+      {"extract", file, "--method", "optimal", "--max-contact-error", "0.5", "--max-error", "5", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["error"]["foot_slide"]["max_contact_error_cm"].get<double>(), 0.5);
+  EXPECT_LE(j["error"]["position_max_cm"].get<double>(), 5.0);
+  EXPECT_DOUBLE_EQ(j["params"]["max_contact_error_cm"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["params"]["measured_max_contact_cm"].get<double>(),
+                   j["error"]["foot_slide"]["max_contact_error_cm"].get<double>());
+  // Without feet: bad input naming what was looked for.
+  auto nofeet = test::run_cli({"extract", (dir / "other/full_precision_frame_time.bvh").string(), "--method",
+                               "greedy", "--max-contact-error", "1"});
+  EXPECT_EQ(nofeet.code, 2);
+  EXPECT_NE(nofeet.err.find("no feet found"), std::string::npos) << nofeet.err;
+  for (const char* bad : {"0", "-1", "nan"})
+    EXPECT_EQ(test::run_cli({"extract", file, "--max-contact-error", bad}).code, 1) << bad;
+  EXPECT_EQ(test::run_cli({"extract", file, "--max-contact-error", "1", "--keys", "5"}).code, 1);
 }
 
 }  // namespace

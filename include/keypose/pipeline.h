@@ -37,11 +37,17 @@ struct KeyBudget {
   double max_cm = 0.0;     ///< kMaxError: centimetres, > 0 (0 with max_deg: no position bound)
   /// kMaxError, method optimal only: every joint's local rotation within max_deg degrees; 0: none.
   double max_deg = 0.0;
+  /// kMaxError: the contact promise, every foot joint of the reconstruction within max_contact_cm
+  /// of the source on every frame it stands on (contacts.h, found with ExtractOptions::contacts);
+  /// 0: none. With max_cm, max_deg or alone; a figure without feet is refused.
+  double max_contact_cm = 0.0;
 
   static KeyBudget none() { return {}; }
-  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0, 0.0}; }
-  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0, 0.0}; }
-  static KeyBudget max_error(double cm, double deg = 0.0) { return {Kind::kMaxError, 0, 0.0, cm, deg}; }
+  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0, 0.0, 0.0}; }
+  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0, 0.0, 0.0}; }
+  static KeyBudget max_error(double cm, double deg = 0.0, double contact_cm = 0.0) {
+    return {Kind::kMaxError, 0, 0.0, cm, deg, contact_cm};
+  }
 };
 
 /// What extract_keys measures beyond the paper's E.

@@ -51,6 +51,10 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
          "Error budget with --method optimal: the fewest keys whose every joint rotation stays within DEG "
          "degrees (alone or with --max-error)")
       ->check(positive_finite());
+  cmd.add_option("--max-contact-error", opts.max_contact_cm,
+                 "Error budget: on every foot contact frame every standing foot joint stays within CM of the "
+                 "source (with --max-error/--max-angle or alone)")
+      ->check(positive_finite());
   cmd.add_flag(
       "--angles", opts.angles,
       "Also report the angular error of every joint's local rotation (degrees; costs a second pass)");
@@ -89,9 +93,12 @@ void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts) {
 }
 
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
-  if ((opts.max_error_cm != 0 || opts.max_angle_deg != 0) && (opts.keys != 0 || opts.ratio != 0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                "--max-error and --max-angle are a budget of their own: give them without --keys/--ratio");
+  if ((opts.max_error_cm != 0 || opts.max_angle_deg != 0 || opts.max_contact_cm != 0) &&
+      (opts.keys != 0 || opts.ratio != 0)) {
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        "--max-error, --max-angle and --max-contact-error are a budget of their own: give them without "
+        "--keys/--ratio");
   }
   if (opts.max_angle_deg != 0 && opts.method != "optimal") {
     return fail(
@@ -146,8 +153,8 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.method = opts.method;
   if (opts.keys != 0) o.budget = KeyBudget::keys(opts.keys);
   if (opts.ratio != 0) o.budget = KeyBudget::ratio(opts.ratio);
-  if (opts.max_error_cm > 0 || opts.max_angle_deg > 0)
-    o.budget = KeyBudget::max_error(opts.max_error_cm, opts.max_angle_deg);
+  if (opts.max_error_cm > 0 || opts.max_angle_deg > 0 || opts.max_contact_cm > 0)
+    o.budget = KeyBudget::max_error(opts.max_error_cm, opts.max_angle_deg, opts.max_contact_cm);
   SelectorOptions& s = o.selector;
   s.cosine.alpha = opts.alpha;
   s.seed = opts.seed;

@@ -35,6 +35,7 @@ struct ExtractCliOptions {
   double fps = 0;                    ///< --fps for AMC input (0: format default)
   double max_error_cm = 0;           ///< --max-error CM (0: not given): fewest keys within CM
   double max_angle_deg = 0;          ///< --max-angle DEG (0: not given), --method optimal only
+  double max_contact_cm = 0;         ///< --max-contact-error CM (0: not given): the contact promise
   double unit_cm = 0;                ///< --unit-cm: centimetres per skeleton unit (0: detect_unit, units.h)
   std::string objective;             ///< --objective e|position (empty: not given, e) for --method optimal
   std::size_t max_segment = 0;       ///< --max-segment N (0: none), --objective position only

@@ -17,7 +17,8 @@ namespace keypose::detail {
 inline bool ascii_iequal(std::string_view a, std::string_view b) noexcept {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
   }
   return true;
 }
@@ -29,7 +30,6 @@ inline bool contains_head(std::string_view name) noexcept {
   }
   return false;
 }
-
 
 // The first joint with two or more children (joints or End Sites) down the chain of single-child
 // joints from the root: the pelvis below a static root joint (the Bandai files' joint_Root).

@@ -90,7 +90,8 @@ Result<void> check_contact_options(const ContactOptions& options) {
 Result<std::vector<std::size_t>> find_foot_joints(const Skeleton& skeleton) {
   if (auto ok = check_skeleton(skeleton, "skeleton"); !ok) return std::unexpected(ok.error());
   if (skeleton.joints.empty()) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("no feet found: the skeleton has no joints ({})", looked_for()));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("no feet found: the skeleton has no joints ({})", looked_for()));
   }
   const detail::Layout layout = detail::layout_of(skeleton);
   const std::size_t joints = skeleton.joints.size();
@@ -195,9 +196,10 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
   if (source.frames != reconstructed.frames || source.channels() != reconstructed.channels() ||
       source.skeleton.joints.size() != reconstructed.skeleton.joints.size()) {
-    return fail(ErrorCode::kMismatch, "", 0, 0,
-                fmt::format("source ({} frames x {} channels) and reconstructed ({} x {}) differ", source.frames,
-                            source.channels(), reconstructed.frames, reconstructed.channels()));
+    return fail(
+        ErrorCode::kMismatch, "", 0, 0,
+        fmt::format("source ({} frames x {} channels) and reconstructed ({} x {}) differ", source.frames,
+                    source.channels(), reconstructed.frames, reconstructed.channels()));
   }
   if (contacts.frames != source.frames) {
     return fail(ErrorCode::kMismatch, "", 0, 0,
@@ -206,13 +208,15 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
   }
   if (auto ok = check_positive_frame_time(source, "source"); !ok) return std::unexpected(ok.error());
   if (source.frames < 2 || contacts.floor_cm.size() != contacts.joints.size()) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("contacts: {} frames and {} floors for {} foot joints (detect_contacts gives at least 2 "
-                            "frames and one floor per foot joint)",
-                            source.frames, contacts.floor_cm.size(), contacts.joints.size()));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("contacts: {} frames and {} floors for {} foot joints (detect_contacts gives at least 2 "
+                    "frames and one floor per foot joint)",
+                    source.frames, contacts.floor_cm.size(), contacts.joints.size()));
   }
   for (const ContactInterval& c : contacts.intervals) {
-    if (std::find(contacts.joints.begin(), contacts.joints.end(), c.joint) == contacts.joints.end() || c.first > c.last || c.last >= source.frames) {
+    if (std::find(contacts.joints.begin(), contacts.joints.end(), c.joint) == contacts.joints.end() ||
+        c.first > c.last || c.last >= source.frames) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                   fmt::format("contacts: interval of joint {} frames {}..{} lies outside the motion", c.joint,
                               c.first, c.last));
@@ -239,7 +243,8 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
       src_sum += horizontal_distance((*src)[k], (*src)[i], up_axis);
       rec_sum += horizontal_distance((*rec)[k], (*rec)[i], up_axis);
       const std::size_t here = f * points + c.joint;
-      out.max_contact_error_cm = std::max(out.max_contact_error_cm, distance((*rec)[here], (*src)[here]) * unit);
+      out.max_contact_error_cm =
+          std::max(out.max_contact_error_cm, distance((*rec)[here], (*src)[here]) * unit);
     }
   }
   if (out.contact_frames > 0) {

@@ -229,7 +229,10 @@ std::string extract_options_json(const ExtractOptions& o) {
     case KeyBudget::Kind::kNone: budget["kind"] = "none"; break;
     case KeyBudget::Kind::kCount: budget = {{"kind", "keys"}, {"keys", o.budget.count}}; break;
     case KeyBudget::Kind::kRatio: budget = {{"kind", "ratio"}, {"ratio_pct", o.budget.ratio_pct}}; break;
-    case KeyBudget::Kind::kMaxError: budget = {{"kind", "max_error"}, {"max_cm", o.budget.max_cm}}; break;
+    case KeyBudget::Kind::kMaxError:
+      budget = {{"kind", "max_error"}, {"max_cm", o.budget.max_cm}};
+      if (o.budget.max_contact_cm > 0) budget["max_contact_cm"] = o.budget.max_contact_cm;
+      break;
   }
   j["budget"] = budget;
   const SelectorOptions& s = o.selector;

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "../metrics/contact_promise.h"
 #include "../metrics/max_position_error.h"
 #include "../reconstruct/segment_interpolator.h"
 #include "exact_budget.h"
@@ -37,6 +38,9 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
   std::vector<char> is_pinned(motion.frames, 0);
   for (std::size_t p : pinned) is_pinned[p] = 1;
   SegmentInterpolator segment(motion, input.reconstruct);
+  const ContactPromise* contact =
+      budget.contact != nullptr && budget.contact->active() ? budget.contact : nullptr;
+  Pose pose;
   auto cost = [&](std::size_t p, std::size_t k, std::size_t q) {
     if (is_pinned[k]) return inf;
     // p < q < motion.frames and the motion was checked (select_max_error): slicing cannot fail.
@@ -46,8 +50,23 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
     const std::size_t channels = motion.channels();
     for (std::size_t o = 1; o < q - p; ++o)
       segment.frame(o, std::span<double>(rebuilt.values.data() + o * channels, channels));
-    const double c = max_position_error_cm(original, rebuilt, 1, q - p - 1, input.unit_cm, budget.max_cm);
-    return c > budget.max_cm ? inf : c;
+    // The cost is the share of its bound that the worst frame uses (the cm themselves with a
+    // position bound alone, as before the contact promise): removals are ranked by how close
+    // they come to breaking a promise.
+    double c = 0.0;
+    if (budget.max_cm > 0.0) {
+      c = max_position_error_cm(original, rebuilt, 1, q - p - 1, input.unit_cm, budget.max_cm);
+      if (c > budget.max_cm) return inf;
+      if (contact != nullptr) c /= budget.max_cm;
+    }
+    if (contact != nullptr) {
+      for (std::size_t o = 1; o < q - p; ++o) {
+        const double e = contact->frame_error_cm(motion.skeleton, p + o, rebuilt.frame(o), pose);
+        if (e > contact->max_cm) return inf;
+        c = std::max(c, e / contact->max_cm);
+      }
+    }
+    return c;
   };
   KeySelection sel;
   sel.method = "greedy";
@@ -68,15 +87,18 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
                                                     .unit_cm = input.unit_cm,
                                                     .reconstruct = input.reconstruct,
                                                     .threads = 0,
-                                                    .pinned = options.pinned});
+                                                    .pinned = options.pinned,
+                                                    .contact = budget.contact});
   }
   if (budget.max_deg != 0.0) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("an angle budget (max_deg) needs method optimal, not {}", method));
   }
-  if (!(budget.max_cm > 0.0)) {
+  const bool contact = budget.contact != nullptr && budget.contact->active();
+  if (!(budget.max_cm > 0.0) && !(contact && budget.max_cm == 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("the error budget max_cm must be > 0, got {}", budget.max_cm));
+                fmt::format("the error budget max_cm must be > 0 (or 0 with a contact promise), got {}",
+                            budget.max_cm));
   }
   if (!(input.unit_cm > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -95,6 +117,20 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
     return max_position_error_cm(motion, rebuilt, 0, motion.frames - 1, input.unit_cm,
                                  std::numeric_limits<double>::infinity());
   };
+  // The contact promise's largest error of a selection (0 without a promise).
+  Pose pose;
+  auto measure_contact = [&](const KeySelection& sel) {
+    if (!contact) return 0.0;
+    const Motion rebuilt = *reconstruct(motion, sel.keys, input.reconstruct);
+    double worst = 0.0;
+    for (std::size_t f = 0; f < motion.frames; ++f)
+      worst = std::max(worst, budget.contact->frame_error_cm(motion.skeleton, f, rebuilt.frame(f), pose));
+    return worst;
+  };
+  auto meets = [&](const KeySelection& sel) {
+    return (budget.max_cm == 0.0 || measure(sel) <= budget.max_cm) &&
+           (!contact || measure_contact(sel) <= budget.contact->max_cm);
+  };
   KeySelection best;
   if (method == "greedy") {
     best = greedy_max_error(input, budget, options.pinned);
@@ -107,7 +143,7 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
       const std::size_t mid = lo + (hi - lo) / 2;
       auto sel = select_keys(method, input, mid, options);
       if (!sel) return std::unexpected(sel.error());
-      if (measure(*sel) <= budget.max_cm) {
+      if (meets(*sel)) {
         hi = mid;
         at_hi = std::move(*sel);
       } else {
@@ -121,8 +157,12 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
     }
     best = std::move(*at_hi);
   }
-  best.params.push_back({"max_error_cm", budget.max_cm});
+  if (budget.max_cm > 0.0) best.params.push_back({"max_error_cm", budget.max_cm});
   best.params.push_back({"measured_max_cm", measure(best)});
+  if (contact) {
+    best.params.push_back({"max_contact_error_cm", budget.contact->max_cm});
+    best.params.push_back({"measured_max_contact_cm", measure_contact(best)});
+  }
   return best;
 }
 

@@ -10,10 +10,14 @@
 
 namespace keypose::detail {
 
+struct ContactPromise;  // src/metrics/contact_promise.h
+
 /// The bound of an error budget (the unit and the reconstruction come with the SelectorInput).
 struct ErrorBudget {
-  double max_cm = 1.0;   ///< centimetres, > 0 (optimal: >= 0, 0 none, with max_deg)
+  double max_cm = 1.0;   ///< centimetres, >= 0 (0: none, with max_deg or a contact promise)
   double max_deg = 0.0;  ///< optimal only: every joint's local rotation error, degrees; 0: none
+  /// The contact promise (src/metrics/contact_promise.h) on the same motion; null or inactive: none.
+  const ContactPromise* contact = nullptr;
 };
 
 /// Keys of method under an error budget. optimal: the provably fewest keys that meet max_cm and/or

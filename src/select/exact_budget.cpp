@@ -38,6 +38,8 @@
 
 #include "exact_budget.h"
 
+#include "../metrics/contact_promise.h"
+
 #include <fmt/format.h>
 #include <algorithm>
 #include <array>
@@ -183,9 +185,11 @@ class Budget {
     double partial = 0.0;          // pose_frames(): the summed error so far
     std::size_t witness = 0;       // frame that broke the bound last (0: none)
     std::size_t witness_joint = 0;
-    std::size_t tested = 0;    // segments whose frames were rebuilt
-    std::size_t posed = 0;     // frames rebuilt and checked
-    std::size_t screened = 0;  // phase A: segments screened at one frame
+    std::size_t tested = 0;           // segments whose frames were rebuilt
+    std::size_t posed = 0;            // frames rebuilt and checked
+    std::size_t screened = 0;         // phase A: segments screened at one frame
+    std::vector<double> contact_row;  // contact_within(): one rebuilt frame
+    Pose contact_pose;
   };
 
   [[nodiscard]] Scratch make_scratch() const {
@@ -199,6 +203,7 @@ class Budget {
     s.frame_cm.assign(n_, 0.0);
     s.lo.assign(linear_.size(), 0.0);
     s.hi.assign(linear_.size(), 0.0);
+    s.contact_row.assign(channels_, 0.0);
     return s;
   }
 
@@ -459,11 +464,24 @@ class Budget {
     // The cheaper test first: posing kFkLanes frames costs less than one frame's rotations.
     if (positions && !pose_frames(a, len, true, s)) return false;
     if (angles && !angle_frames(a, len, s)) return false;
+    if (!contact_within(a, len, s)) return false;
     if (!positions && !pose_frames(a, len, false, s)) return false;  // the costs only
     double sum = 0.0;
     for (std::size_t o = 1; o < len; ++o) sum += s.frame_cm[o];
     cost = sum;
     return sum < limit;
+  }
+
+  // The contact promise on the frames of the current segment (true without one).
+  bool contact_within(std::size_t a, std::size_t len, Scratch& s) const {
+    if (o_.contact == nullptr || !o_.contact->active()) return true;
+    for (std::size_t o = 1; o < len; ++o) {
+      if (o_.contact->standing[a + o].empty()) continue;
+      s.segment->frame(o, std::span<double>(s.contact_row));
+      if (o_.contact->frame_error_cm(m_.skeleton, a + o, s.contact_row, s.contact_pose) > o_.contact->max_cm)
+        return false;
+    }
+    return true;
   }
 
   // Poses the frames of the current segment and fills s.frame_cm; false at the first frame with
@@ -549,8 +567,15 @@ Result<void> check_options(const Motion& motion, const ExactBudgetOptions& o) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("max_deg must be >= 0 degrees (0: no bound), got {}", o.max_deg));
   }
-  if (o.max_cm == 0.0 && o.max_deg == 0.0) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "an error budget needs max_cm > 0 or max_deg > 0");
+  const bool contact = o.contact != nullptr && o.contact->active();
+  if (o.max_cm == 0.0 && o.max_deg == 0.0 && !contact) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "an error budget needs max_cm > 0, max_deg > 0 or a contact promise");
+  }
+  if (contact && o.contact->standing.size() != motion.frames) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("the contact promise covers {} frames, the motion has {}",
+                            o.contact->standing.size(), motion.frames));
   }
   if (!(o.unit_cm > 0.0) || !std::isfinite(o.unit_cm)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", o.unit_cm));
@@ -693,6 +718,14 @@ Result<KeySelection> select_fewest_keys_within(const Motion& analysed, const Exa
   sel.params.emplace_back("posed_frames", static_cast<double>(posed));
   sel.params.emplace_back("screened_segments", static_cast<double>(screened));
   if (!options.pinned.empty()) sel.params.emplace_back("pinned", static_cast<double>(options.pinned.size()));
+  if (options.contact != nullptr && options.contact->active()) {
+    Pose pose;
+    double worst = 0.0;
+    for (std::size_t f = 0; f < n; ++f)
+      worst = std::max(worst, options.contact->frame_error_cm(analysed.skeleton, f, rebuilt->frame(f), pose));
+    sel.params.emplace_back("max_contact_error_cm", options.contact->max_cm);
+    sel.params.emplace_back("measured_max_contact_cm", worst);
+  }
   return sel;
 }
 

@@ -16,6 +16,8 @@
 
 namespace keypose::detail {
 
+struct ContactPromise;  // src/metrics/contact_promise.h
+
 struct ExactBudgetOptions {
   /// Bound on the distance between every original and rebuilt joint origin (End Sites not
   /// counted, as position_error counts them), centimetres; 0: no position bound.
@@ -31,6 +33,10 @@ struct ExactBudgetOptions {
   /// Rows kept as keys (sorted, unique, check_pinned): the fewest keys among the key sets that
   /// hold them, as no segment may span a pinned row.
   std::vector<std::size_t> pinned;
+  /// The contact promise on the same motion (src/metrics/contact_promise.h; null or inactive:
+  /// none): a segment is feasible only if it also keeps every standing foot joint within it. It
+  /// counts as a bound: max_cm and max_deg may then both be 0.
+  const ContactPromise* contact = nullptr;
 };
 
 /// The provably fewest keys (rows of analysed: sorted, first 0, last frames - 1) whose

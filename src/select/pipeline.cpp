@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "../metrics/contact_promise.h"
 #include "error_budget.h"
 #include "keypose/metrics.h"
 #include "keypose/position_error.h"
@@ -93,12 +94,13 @@ Result<void> check_options(const ExtractOptions& options) {
                 fmt::format("ratio must be in (0, 100] percent, got {}", b.ratio_pct));
   }
   if (b.kind == KeyBudget::Kind::kMaxError) {
-    if (!(b.max_deg >= 0.0) || !(b.max_cm >= 0.0) || (b.max_cm == 0.0 && b.max_deg == 0.0)) {
-      return fail(
-          ErrorCode::kInvalidArgument, "", 0, 0,
-          fmt::format(
-              "the error budget needs max_cm > 0 or max_deg > 0 (neither negative), got {} cm, {} deg",
-              b.max_cm, b.max_deg));
+    const auto bad = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
+    if (bad(b.max_deg) || bad(b.max_cm) || bad(b.max_contact_cm) ||
+        (b.max_cm == 0.0 && b.max_deg == 0.0 && b.max_contact_cm == 0.0)) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("the error budget needs max_cm > 0, max_deg > 0 or max_contact_cm > 0 (none "
+                              "negative or non-finite), got {} cm, {} deg, {} cm at contacts",
+                              b.max_cm, b.max_deg, b.max_contact_cm));
     }
   }
   if (!options.selector.pinned.empty()) {
@@ -162,10 +164,25 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   if (!pinned) return std::unexpected(pinned.error());
   SelectorOptions selector = options.selector;
   selector.pinned = std::move(*pinned);
+  // The contact promise needs the contacts before the keys: found here, once.
+  std::optional<detail::ContactPromise> promise;
+  if (options.budget.kind == KeyBudget::Kind::kMaxError && options.budget.max_contact_cm > 0.0) {
+    auto contacts = detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
+    if (!contacts) {
+      Error e = contacts.error();
+      e.message = "the contact promise (max_contact_cm): " + e.message;
+      return std::unexpected(std::move(e));
+    }
+    promise = detail::make_contact_promise(ex.analysed, *contacts, options.budget.max_contact_cm,
+                                           ex.unit.cm_per_unit);
+    ex.contacts = std::move(*contacts);
+  }
   auto selection =
       options.budget.kind == KeyBudget::Kind::kMaxError
           ? detail::select_max_error(input, options.method, selector,
-                                     detail::ErrorBudget{options.budget.max_cm, options.budget.max_deg})
+                                     detail::ErrorBudget{.max_cm = options.budget.max_cm,
+                                                         .max_deg = options.budget.max_deg,
+                                                         .contact = promise ? &*promise : nullptr})
           : select_keys(options.method, input, budget_key_count(options.budget, n), selector);
   if (!selection) return std::unexpected(selection.error());
   ex.selection = std::move(*selection);
@@ -197,7 +214,8 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
     ex.timing.position_ms = ms_since(t0);
   }
   t0 = std::chrono::steady_clock::now();
-  auto contacts = detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
+  auto contacts = ex.contacts ? Result<Contacts>(std::move(*ex.contacts))
+                              : detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
   if (contacts) {
     ex.contacts = std::move(*contacts);
     if (options.measure.position) {
