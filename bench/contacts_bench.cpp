@@ -32,7 +32,8 @@ const Motion& analysed(const std::string& name) {
   if (it != cache.end()) return it->second;
   namespace fs = std::filesystem;
   const char* env = std::getenv("KEYPOSE_DATA_DIR");
-  const fs::path file = fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu" / name;
+  const fs::path file =
+      fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu" / name;
   auto loaded = load_motion(file);
   if (!loaded) {
     std::fprintf(stderr, "contacts_bench: cannot read %s (set KEYPOSE_DATA_DIR)\n", file.c_str());

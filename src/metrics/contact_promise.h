@@ -52,12 +52,13 @@ struct ContactPromise {
 
   /// The promise's largest error on frame f rebuilt as row (pose: scratch); 0 on a frame
   /// without contacts.
-  double frame_error_cm(const Skeleton& skeleton, std::size_t f, std::span<const double> row, Pose& pose) const {
+  double frame_error_cm(const Skeleton& skeleton, std::size_t f, std::span<const double> row,
+                        Pose& pose) const {
     if (standing[f].empty()) return 0.0;
     detail::forward_kinematics(skeleton, row, pose);
-    return contact_frame_error_cm(standing[f],
-                                  std::span<const Vec3>(source.data() + f * points_per_frame, skeleton.joints.size()),
-                                  pose.joints, unit_cm);
+    return contact_frame_error_cm(
+        standing[f], std::span<const Vec3>(source.data() + f * points_per_frame, skeleton.joints.size()),
+        pose.joints, unit_cm);
   }
 };
 
@@ -73,7 +74,8 @@ inline ContactPromise make_contact_promise(const Motion& motion, const Contacts&
   Pose pose;
   for (std::size_t f = 0; f < motion.frames; ++f) {
     detail::forward_kinematics(motion.skeleton, motion.frame(f), pose);
-    std::copy(pose.joints.begin(), pose.joints.end(), p.source.begin() + static_cast<std::ptrdiff_t>(f * p.points_per_frame));
+    std::copy(pose.joints.begin(), pose.joints.end(),
+              p.source.begin() + static_cast<std::ptrdiff_t>(f * p.points_per_frame));
   }
   return p;
 }

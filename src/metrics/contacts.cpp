@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../core/body_layout.h"
+#include "contact_promise.h"
 #include "keypose/kinematics.h"
 #include "keypose/units.h"
 
@@ -242,9 +243,12 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
       const std::size_t k = (a + 1) * points + c.joint;
       src_sum += horizontal_distance((*src)[k], (*src)[i], up_axis);
       rec_sum += horizontal_distance((*rec)[k], (*rec)[i], up_axis);
-      const std::size_t here = f * points + c.joint;
-      out.max_contact_error_cm =
-          std::max(out.max_contact_error_cm, distance((*rec)[here], (*src)[here]) * unit);
+      // The contact promise's own measure (contact_promise.h), so the report and the budgets agree.
+      const std::span<const std::size_t> joint(&c.joint, 1);
+      out.max_contact_error_cm = std::max(
+          out.max_contact_error_cm,
+          detail::contact_frame_error_cm(joint, std::span<const Vec3>(src->data() + f * points, points),
+                                         std::span<const Vec3>(rec->data() + f * points, points), unit));
     }
   }
   if (out.contact_frames > 0) {
