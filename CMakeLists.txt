@@ -69,6 +69,7 @@ set(KEYPOSE_CORE_SOURCES
   src/io/scene_reader.cpp
   src/kinematics/kinematics.cpp
   src/metrics/paper_error.cpp
+  src/metrics/contacts.cpp
   src/metrics/position_error.cpp
   src/reconstruct/reconstruct.cpp
   src/results/compare.cpp

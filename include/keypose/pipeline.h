@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "keypose/contacts.h"
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
@@ -36,11 +37,17 @@ struct KeyBudget {
   double max_cm = 0.0;     ///< kMaxError: centimetres, > 0 (0 with max_deg: no position bound)
   /// kMaxError, method optimal only: every joint's local rotation within max_deg degrees; 0: none.
   double max_deg = 0.0;
+  /// kMaxError: the contact promise, every foot joint of the reconstruction within max_contact_cm
+  /// of the source on every frame it stands on (contacts.h, found with ExtractOptions::contacts);
+  /// 0: none. With max_cm, max_deg or alone; a figure without feet is refused.
+  double max_contact_cm = 0.0;
 
   static KeyBudget none() { return {}; }
-  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0, 0.0}; }
-  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0, 0.0}; }
-  static KeyBudget max_error(double cm, double deg = 0.0) { return {Kind::kMaxError, 0, 0.0, cm, deg}; }
+  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0, 0.0, 0.0}; }
+  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0, 0.0, 0.0}; }
+  static KeyBudget max_error(double cm, double deg = 0.0, double contact_cm = 0.0) {
+    return {Kind::kMaxError, 0, 0.0, cm, deg, contact_cm};
+  }
 };
 
 /// What extract_keys measures beyond the paper's E.
@@ -67,6 +74,8 @@ struct ExtractOptions {
   /// (extract_keys on a LoadedMotion fills it in).
   UnitHints unit;
   MeasureOptions measure;
+  /// The thresholds of the foot contacts found in the analysed frames (contacts.h).
+  ContactOptions contacts;
 };
 
 /// Time spent per stage, milliseconds (wall clock).
@@ -76,6 +85,7 @@ struct StageTimes {
   double reconstruct_ms = 0;
   double metrics_ms = 0;   ///< the paper's E and the feature E
   double position_ms = 0;  ///< the position (and angle) error
+  double contacts_ms = 0;  ///< finding the foot contacts and measuring the foot slide
   double total_ms = 0;
 };
 
@@ -101,6 +111,13 @@ struct Extraction {
   /// MeasureOptions::position is false.
   std::optional<PositionError> position;
   bool angles_measured = false;  ///< position holds the angular error too
+  /// The foot contacts of the analysed frames (rows: analysed rows); unset when no feet were
+  /// found (contacts_note says what was looked for) or the motion has no frame time.
+  std::optional<Contacts> contacts;
+  std::string contacts_note;  ///< why contacts is unset; empty when set
+  /// The foot slide of the reconstruction at those contacts; set when contacts is and
+  /// MeasureOptions::position is true.
+  std::optional<FootSlide> foot_slide;
   StageTimes timing;
 
   /// keys / analysed frames x 100 (the paper's compression ratio), percent.
