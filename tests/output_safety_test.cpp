@@ -105,10 +105,11 @@ TEST(Temporaries, OnlyKeyposesExactPatternNamesAnOwner) {
   EXPECT_EQ(owner->pid, 4711);
   EXPECT_EQ(owner->host, temporary_host_tag());
   for (const char* other :
-       {"x.json.tmp-keypose", ".x.json.tmp0123abcd", ".keypose-notes.tmp", ".keypose-12-0000000g-0123456789abcdef.tmp",
-        ".keypose-12-00000000-0123456789abcde.tmp", ".keypose--00000000-0123456789abcdef.tmp",
-        ".keypose-0-00000000-0123456789abcdef.tmp", "keypose-12-00000000-0123456789abcdef.tmp",
-        ".keypose-12-00000000-0123456789abcdef.tmp.bak", ".keypose-12-00000000-0123456789ABCDEF.tmp"}) {
+       {"x.json.tmp-keypose", ".x.json.tmp0123abcd", ".keypose-notes.tmp",
+        ".keypose-12-0000000g-0123456789abcdef.tmp", ".keypose-12-00000000-0123456789abcde.tmp",
+        ".keypose--00000000-0123456789abcdef.tmp", ".keypose-0-00000000-0123456789abcdef.tmp",
+        "keypose-12-00000000-0123456789abcdef.tmp", ".keypose-12-00000000-0123456789abcdef.tmp.bak",
+        ".keypose-12-00000000-0123456789ABCDEF.tmp"}) {
     EXPECT_FALSE(temporary_owner(other)) << other;
   }
 }
@@ -155,8 +156,8 @@ TEST(Temporaries, RenderFollowsNoLinkAndRemovesNoFileBesideItsOutput) {
   EXPECT_TRUE(temporaries_under(dir).empty());
   // An SVG and its PNG, the same way.
   fs::create_symlink("victim.txt", dir / "y.png.tmp-keypose");
-  r = test::run_cli({"render", kCanonical.string(), "-o", (dir / "y.svg").string(), "--png",
-                     (dir / "y.png").string()});
+  r = test::run_cli(
+      {"render", kCanonical.string(), "-o", (dir / "y.svg").string(), "--png", (dir / "y.png").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(test::slurp(dir / "victim.txt"), "precious\n");
   EXPECT_NE(test::slurp(dir / "y.svg").find("<svg"), std::string::npos);
@@ -178,7 +179,8 @@ TEST(Temporaries, ConcurrentRendersOfOneOutputAllSucceed) {
   write_text(dir / "run.sh", script);
   ASSERT_EQ(std::system(("sh '" + (dir / "run.sh").string() + "'").c_str()), 0);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_EQ(test::slurp(dir / ("rc" + std::to_string(i))), "0\n") << test::slurp(dir / ("err" + std::to_string(i)));
+    EXPECT_EQ(test::slurp(dir / ("rc" + std::to_string(i))), "0\n")
+        << test::slurp(dir / ("err" + std::to_string(i)));
     EXPECT_EQ(test::slurp(dir / ("err" + std::to_string(i))), "");
   }
   EXPECT_EQ(test::slurp(dir / "c.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
@@ -214,7 +216,8 @@ TEST(OutputIdentity, ExtractAndRenderRefuseOneOutputInTwoSpellings) {
       {"extract", kCanonical.string(), "-o", "x.json", "--csv", "./x.json"},
       {"extract", kCanonical.string(), "-o", "x.json", "--csv", abs},
       {"extract", kCanonical.string(), "-o", "x.json", "--csv", "sub/../x.json"},
-      {"extract", kCanonical.string(), "--interp", "slerp", "--write-gltf", "k.glb", "--write-keys", "./k.glb"},
+      {"extract", kCanonical.string(), "--interp", "slerp", "--write-gltf", "k.glb", "--write-keys",
+       "./k.glb"},
       {"extract", kCanonical.string(), "--write-keys", "k.bvh", "--write-reconstruction", "sub/../k.bvh"},
       {"render", kCanonical.string(), "-o", "k.svg", "--png", "./k.svg"},
   };
@@ -229,7 +232,8 @@ TEST(OutputIdentity, ExtractAndRenderRefuseOneOutputInTwoSpellings) {
   // An input named as an output in another spelling, also through a hard link.
   fs::copy_file(kCanonical, "in.bvh");
   fs::create_hard_link("in.bvh", "sub/hard.bvh");
-  for (const std::string& out : {std::string("./in.bvh"), std::string("sub/../in.bvh"), std::string("sub/hard.bvh")}) {
+  for (const std::string& out :
+       {std::string("./in.bvh"), std::string("sub/../in.bvh"), std::string("sub/hard.bvh")}) {
     auto r = test::run_cli({"extract", "in.bvh", "--write-keys", out});
     EXPECT_EQ(r.code, 1) << out << ": " << r.err;
     EXPECT_NE(r.err.find("refusing to overwrite the input file"), std::string::npos) << r.err;
@@ -289,15 +293,15 @@ TEST(AllOrNothing, ExtractWritesAllItsOutputsOrNone) {
   write_text(dir / "old.json", "old\n");
   const std::string in = kCanonical.string();
   if (::access("/dev/full", W_OK) == 0) {
-    auto r = test::run_cli({"extract", in, "-o", (dir / "old.json").string(), "--csv", (dir / "k.csv").string(),
-                            "--write-reconstruction", "/dev/full"});
+    auto r = test::run_cli({"extract", in, "-o", (dir / "old.json").string(), "--csv",
+                            (dir / "k.csv").string(), "--write-reconstruction", "/dev/full"});
     EXPECT_EQ(r.code, 3) << r.err;
     EXPECT_NE(r.err.find("/dev/full: write failed: No space left on device"), std::string::npos) << r.err;
     EXPECT_EQ(test::slurp(dir / "old.json"), "old\n");
     EXPECT_FALSE(fs::exists(dir / "k.csv"));
   }
-  auto r = test::run_cli({"extract", in, "-o", (dir / "new.json").string(), "--write-keys",
-                          (dir / "a_folder").string()});
+  auto r = test::run_cli(
+      {"extract", in, "-o", (dir / "new.json").string(), "--write-keys", (dir / "a_folder").string()});
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_FALSE(fs::exists(dir / "new.json"));
   EXPECT_TRUE(temporaries_under(dir).empty());
@@ -312,8 +316,8 @@ TEST(AllOrNothing, RenderWritesItsSvgAndPngOrNeither) {
   if (!have_rsvg_convert()) GTEST_SKIP() << "rsvg-convert not installed (Debian librsvg2-bin)";
   const auto dir = test::scratch_dir("safety_tx_render");
   fs::create_directories(dir / "k.png");
-  auto r = test::run_cli({"render", kCanonical.string(), "-o", (dir / "k.svg").string(), "--png",
-                          (dir / "k.png").string()});
+  auto r = test::run_cli(
+      {"render", kCanonical.string(), "-o", (dir / "k.svg").string(), "--png", (dir / "k.png").string()});
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_FALSE(fs::exists(dir / "k.svg"));
   EXPECT_TRUE(temporaries_under(dir).empty());
@@ -395,11 +399,18 @@ TEST(BatchInputs, ARerunRemovesOnlyTheTemporariesOfDeadKeyposeProcesses) {
   write_text(dir / "in" / "a.bvh", small_bvh(20));
   write_text(dir / "victim.txt", "precious\n");
   const long dead = dead_pid();
-  const std::vector<fs::path> abandoned = {dir / "out" / temporary_of(dead), dir / "out" / "in" / temporary_of(dead)};
+  const std::vector<fs::path> abandoned = {dir / "out" / temporary_of(dead),
+                                           dir / "out" / "in" / temporary_of(dead)};
   for (const fs::path& p : abandoned) write_text(p, "half a result");
+  // A live process's id, on a temporary written long before that process started: the id was
+  // taken again, the writer is gone.
+  const fs::path reused = dir / "out" / "in" / temporary_of(static_cast<long>(::getppid()));
+  write_text(reused, "from 1970");
+  const struct timespec long_ago[2] = {{1, 0}, {1, 0}};
+  ASSERT_EQ(::utimensat(AT_FDCWD, reused.c_str(), long_ago, 0), 0);
   const std::vector<fs::path> kept = {
       dir / "out" / temporary_of(static_cast<long>(::getppid())),  // a live process's
-      dir / "out" / "in" / "a.bvh.json.tmp-keypose",              // the user's
+      dir / "out" / "in" / "a.bvh.json.tmp-keypose",               // the user's
       dir / "out" / ".keypose-notes.tmp",
       dir / "out" / (".keypose-" + std::to_string(dead) + "-00000000-0123.tmp"),
   };
@@ -414,6 +425,7 @@ TEST(BatchInputs, ARerunRemovesOnlyTheTemporariesOfDeadKeyposeProcesses) {
   auto r = test::run_cli({"batch", (dir / "in").string(), "-o", (dir / "out").string(), "--jobs", "1"});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const fs::path& p : abandoned) EXPECT_FALSE(fs::exists(p)) << p;
+  EXPECT_FALSE(fs::exists(reused));
   for (const fs::path& p : kept) EXPECT_EQ(test::slurp(p), "keep me") << p;
   EXPECT_EQ(test::slurp(dir / "out" / other_host), "another machine's");
   EXPECT_TRUE(fs::is_symlink(link));

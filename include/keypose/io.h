@@ -53,7 +53,8 @@ std::uint32_t temporary_host_tag();
 
 /// Removes, under dir (recursively, links not followed), the regular files whose names are
 /// keypose's temporaries (temporary_owner) made on this host by a process that is no longer
-/// running: what a killed run left. Nothing else is touched: a temporary of a live process (another
+/// running (no process has the id, or the one that has it started after the file was last
+/// written): what a killed run left. Nothing else is touched: a temporary of a live process (another
 /// run writing into the same folder), of another host (a shared folder), or any other name stays.
 /// Returns the number removed; kIo when dir cannot be read.
 Result<std::size_t> remove_abandoned_temporaries(const std::filesystem::path& dir);

@@ -299,7 +299,10 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   std::error_code ec;
   fs::create_directories(outdir, ec);
   if (ec || !fs::is_directory(outdir)) {
-    return report(ctx, fmt::format("{}: cannot create the output folder: {}", o.outdir, ec.message()),
+    // The reason of the call that failed; none failed when the path exists as something else.
+    return report(ctx,
+                  fmt::format("{}: cannot create the output folder: {}", o.outdir,
+                              ec ? ec.message() : std::string("it exists and is not a folder")),
                   kExitOutput);
   }
 

@@ -6,6 +6,7 @@
 #include <climits>
 #include <csignal>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -70,6 +71,7 @@ bool write_all(int fd, std::string_view content) noexcept {
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
     if (n < 0 && errno == EINTR) continue;
+    if (n == 0) errno = EIO;  // no progress and no error: never a stale errno in the message
     if (n <= 0) return false;
     p += n;
     left -= static_cast<std::size_t>(n);
@@ -252,6 +254,37 @@ std::optional<std::uint64_t> parse_digits(std::string_view s, int base, std::siz
   return v;
 }
 
+// True when the process with this id started more than a second after `modified` (seconds since
+// 1970): the id was taken again, so the process that wrote a file at `modified` is gone. From
+// /proc/PID/stat (start time in clock ticks after boot, field 22) and the boot time (/proc/stat,
+// btime); false when either cannot be read.
+bool started_after(long pid, std::int64_t modified) {
+  auto stat_line = read_file(fmt::format("/proc/{}/stat", pid), std::size_t{1} << 16);
+  auto system = read_file("/proc/stat", std::size_t{1} << 22);
+  if (!stat_line || !system) return false;
+  // The command name (field 2) is in parentheses and may hold spaces: count fields after the last ')'.
+  const std::size_t close = stat_line->rfind(')');
+  if (close == std::string::npos) return false;
+  std::string_view rest = std::string_view(*stat_line).substr(close + 1);
+  std::optional<std::uint64_t> start_ticks;
+  for (int field = 3; field <= 22; ++field) {
+    while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
+    const std::size_t end = std::min(rest.find(' '), rest.size());
+    if (field == 22) start_ticks = parse_digits(rest.substr(0, end), 10, 20);
+    rest.remove_prefix(end);
+  }
+  const std::size_t at = system->find("\nbtime ");
+  if (!start_ticks || at == std::string::npos) return false;
+  std::string_view btime = std::string_view(*system).substr(at + 7);
+  btime = btime.substr(0, std::min(btime.find('\n'), btime.size()));
+  const auto boot = parse_digits(btime, 10, 20);
+  const long ticks_per_second = ::sysconf(_SC_CLK_TCK);
+  if (!boot || ticks_per_second <= 0) return false;
+  const auto started =
+      static_cast<std::int64_t>(*boot + *start_ticks / static_cast<std::uint64_t>(ticks_per_second));
+  return started > modified + 1;
+}
+
 }  // namespace
 
 std::uint32_t temporary_host_tag() {
@@ -294,9 +327,11 @@ Result<std::size_t> remove_abandoned_temporaries(const fs::path& dir) {
     if (!owner || owner->host != host || owner->pid == self) continue;
     struct stat st{};
     if (::lstat(it->path().c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;  // never a link
-    // kill(pid, 0) fails with ESRCH only when no process has that id: the writer is gone. EPERM
-    // (another user's live process) and success leave the file alone.
-    if (::kill(static_cast<pid_t>(owner->pid), 0) == 0 || errno != ESRCH) continue;
+    // kill(pid, 0) fails with ESRCH only when no process has that id: the writer is gone. A live
+    // process with the id is the writer unless it started after the file was last written (the
+    // id taken again). EPERM (another user's process) counts as live.
+    const bool gone = ::kill(static_cast<pid_t>(owner->pid), 0) != 0 && errno == ESRCH;
+    if (!gone && !started_after(owner->pid, static_cast<std::int64_t>(st.st_mtim.tv_sec))) continue;
     if (::unlink(it->path().c_str()) == 0) ++removed;
   }
   if (ec)

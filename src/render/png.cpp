@@ -96,8 +96,9 @@ Result<std::string> png_from_svg(std::string_view svg, const std::string& png_na
     const ssize_t n = ::write(*in, left.data(), left.size());
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
+      const int e = n < 0 ? errno : EIO;  // no progress and no error: not a stale errno
       return fail(ErrorCode::kIo, png_name, 0, 0,
-                  fmt::format("cannot hand the SVG to rsvg-convert: {}", std::strerror(errno)));
+                  fmt::format("cannot hand the SVG to rsvg-convert: {}", std::strerror(e)));
     }
     left.remove_prefix(static_cast<std::size_t>(n));
   }
