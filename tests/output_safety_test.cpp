@@ -390,6 +390,14 @@ TEST(BatchInputs, AChangedInputIsRecomputedAnUnchangedOneSkipped) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(statuses(dir / "out/summary.json")["in/a.bvh.json"], "ok");
   EXPECT_EQ(Json::parse(test::slurp(dir / "out/in/a.bvh.json"))["frames_in_file"], 48);
+
+  // Broken now: its error record, and no result of the bytes that are gone.
+  write_text(a, "HIERARCHY\nROOT Hips\n{\n");
+  r = test::run_cli({"batch", (dir / "in").string(), "-o", out, "--jobs", "1"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(statuses(dir / "out/summary.json")["in/a.bvh.json"], "error");
+  EXPECT_FALSE(fs::exists(dir / "out/in/a.bvh.json"));
+  EXPECT_TRUE(fs::exists(dir / "out/in/a.bvh.error.json"));
 }
 
 TEST(BatchInputs, ARerunRemovesOnlyTheTemporariesOfDeadKeyposeProcesses) {
