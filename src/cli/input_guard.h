@@ -11,8 +11,9 @@
 
 namespace keypose::cli {
 
-/// kInvalidArgument if output names the same file as any of inputs (also through links or
-/// different spellings), so that no command ever replaces the file it reads.
+/// kInvalidArgument if output names the same file as any of inputs (keypose::same_file, io.h:
+/// through links, in any spelling, or a hard link), so that no command ever replaces the file it
+/// reads.
 Result<void> refuse_overwriting_inputs(const std::filesystem::path& output,
                                        std::span<const std::filesystem::path> inputs);
 

@@ -21,9 +21,10 @@ struct NamedOutput {
   std::string path;
 };
 
-/// kInvalidArgument (a usage error) when two of outputs name the same file: the same path after
-/// resolving symbolic links, "." and ".." (so "x.json", "./x.json" and "d/../x.json" clash, and
-/// so do a link and its target), or two names of one existing file (hard links). The message
+/// kInvalidArgument (a usage error) when two of outputs name the same file (keypose::same_file,
+/// io.h: links followed, the parent folder's real path + the name, so "x.json", "./x.json",
+/// "$PWD/x.json" and "d/../x.json" clash, and so do a link and its target; or two names of one
+/// existing file, hard links). The message
 /// names both options and both paths: "-o x.json and --csv ./x.json name the same file".
 Result<void> refuse_repeated_outputs(std::span<const NamedOutput> outputs);
 
