@@ -230,7 +230,7 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       }
     }
     const std::string json =
-        extraction_json(ex, {.indent = 2, .batch_time_ms = ms, .run_record = file_record.dump()});
+        extraction_json(ex, {.indent = 2, .batch_time_ms = ms, .run_record = file_record.dump(), .gltf_record = std::nullopt});
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
       row.status = "error";
