@@ -121,6 +121,7 @@ endif()
 set(KEYPOSE_RENDER_SOURCES
   src/render/png.cpp
   src/render/report.cpp
+  src/render/report_content.cpp
   src/render/report_gltf.cpp
   src/render/svg.cpp
   src/render/track.cpp

@@ -18,6 +18,10 @@ namespace keypose {
 /// differ.
 Result<double> paper_error(const Motion& original, const Motion& reconstructed);
 
+/// The term of each frame of the paper's E, |M1(i) - M2(i)|^2 over all channels: E is their mean
+/// (the report's plot of it). Errors as paper_error.
+Result<std::vector<double>> paper_error_per_frame(const Motion& original, const Motion& reconstructed);
+
 /// The same E over the feature dimensions only. Errors as paper_error, and kInvalidArgument when
 /// a feature column (features.columns[d].motion_column) is not a channel of the motions.
 Result<double> feature_error(const Motion& original, const Motion& reconstructed,

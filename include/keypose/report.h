@@ -24,6 +24,7 @@
 // key of the group. The player re-lays the lanes out when the window is resized.
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -110,5 +111,52 @@ struct ReportContent {
 /// the player has no original track, the tracks disagree in size, file_frames does not match
 /// the frame count, or a key row is out of range.
 Result<std::string> report_html(const ReportContent& content);
+
+/// Progress of extraction_report, for a display; either may be empty.
+struct ReportProgress {
+  /// The stage starting ("keypose report: writing..."); an empty text: the stage ended.
+  std::function<void(const std::string& text)> stage;
+  /// A frame counter for the labelled stage ("keypose report: poses (original)"), or an empty one.
+  std::function<ProgressFn(const std::string& label)> frames;
+};
+
+/// What `keypose report` and the Python package's write_report draw of an extraction: the same
+/// request gives the same page (timing_ms in the embedded JSON aside).
+struct ReportRequest {
+  /// Page title and heading; empty: "keypose report: NAME", NAME the file name of the
+  /// extraction's source_file ("motion" when it has none).
+  std::string title;
+  View view = View::kAuto;          ///< camera of the strip and the player (kAuto: resolve_view)
+  UpRequest up = UpRequest::kAuto;  ///< the skeleton's up axis (resolve_up of the analysed frames)
+  int decimals = 2;                 ///< digits kept of each embedded coordinate, 0..6
+  /// Also plot paper E against key count for these methods (the extraction's own always
+  /// included, first), and show each other method's keys at the extraction's key count as a lane
+  /// of the player's timeline. Empty: no comparison.
+  std::vector<std::string> compare_methods;
+  /// Key counts of the comparison, each at least 2; empty: half, the same and twice the
+  /// extraction's key count, within [2, analysed frames].
+  std::vector<std::size_t> compare_keys;
+  /// The motion the extraction ran on and its options: the comparison extracts from them again
+  /// (method and budget replaced), in the extraction's unit. Needed only with compare_methods.
+  const Motion* source = nullptr;
+  ExtractOptions options;
+  ReportProgress progress;
+};
+
+/// The page and what the caller should tell the user.
+struct ExtractionReport {
+  std::string html;
+  /// The up axis's and the unit's warnings (resolve_up, detect_unit), in that order, as lines.
+  std::vector<std::string> warnings;
+};
+
+/// The report of an extraction with position error measured: the summary (the numbers of
+/// `keypose extract --json`, the unit, the up axis), the key strip, the similarity, per-frame
+/// paper error and position error plots, the comparison, the player and the glTF download.
+/// kInvalidArgument for an extraction without position error, decimals outside 0..6, an unknown
+/// comparison method, a comparison key count below 2 or without source; otherwise the errors of
+/// the stages (a comparison run's error says its method and key count). Errors name the
+/// extraction's source_file when they name no file.
+Result<ExtractionReport> extraction_report(const Extraction& ex, const ReportRequest& request);
 
 }  // namespace keypose

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "keypose/error.h"
@@ -34,6 +35,9 @@ struct SyntheticFrame {
   SyntheticFrameKind kind = SyntheticFrameKind::kTpose;
   friend bool operator==(const SyntheticFrame&, const SyntheticFrame&) = default;
 };
+/// The frames as one line: "0, T-pose" when every one is a T-pose (the CMU files), else
+/// "0 t-pose, 1 all-zero" (what `keypose extract` and the report print of the skipped frames).
+std::string synthetic_frames_text(const std::vector<SyntheticFrame>& frames);
 
 /// The synthetic frames before the capture, frames 0, 1, ... in order (empty when frame 0 is
 /// capture). Frame i is synthetic when every frame before it is and either (all-zero) every

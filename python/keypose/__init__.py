@@ -391,22 +391,38 @@ def render_svg(extraction: Extraction, path=None, *, view: str = "auto", up: str
                                _choice("up", up, ("auto", "y", "z")), _int("per_row", per_row, 0), height)
 
 
-def write_report(extraction: Extraction, path, *, up: str = "auto", title: str = "") -> None:
-    """Writes one self-contained HTML file: summary, key strip, error per frame, a player of the
-    original and the reconstruction (the page of `keypose report`, without its comparison plots).
+def write_report(extraction: Extraction, path, *, title: str = "", view: str = "auto", up: str = "auto",
+                 decimals: int = 2, compare: Optional[Iterable[str]] = None,
+                 compare_keys: Optional[Iterable[int]] = None) -> list:
+    """Writes one self-contained HTML file, the page `keypose report` writes for the same
+    request (the same file, timing_ms aside): summary, key strip, similarity, paper error and
+    position error per frame, the comparison, a player of the original and the reconstruction.
     An extraction with interp "slerp" or "cubic" also offers its keys as a .glb download (the
     bytes of write_gltf); a linear one says why there is none.
 
     Args:
-        extraction: a keypose.Extraction.
+        extraction: a keypose.Extraction made in this process (an unpickled one raises ValueError).
         path: the .html file to write.
-        up: the skeleton's up axis, "auto", "y" or "z".
-        title: the page title (default "keypose: FILE").
+        title: the page title (default "keypose report: FILE").
+        view: camera of the strip and the player, "auto", "front" or "side" (--view).
+        up: the skeleton's up axis, "auto", "y" or "z" (--up).
+        decimals: digits kept of each embedded coordinate, 0..6 (--decimals).
+        compare: also plot paper E against key count for these methods and the extraction's own,
+            and show their keys in the player (--compare); None: no comparison.
+        compare_keys: key counts of the comparison, each >= 2 (default: half, the same and twice
+            the key count; --compare-keys).
+
+    Returns:
+        The warnings `keypose report` prints (the up axis or the unit undecided), as lines.
     """
     extraction = _extraction(extraction)
     if not isinstance(title, str):
         raise TypeError(f"title: expected a str, got {type(title).__name__}")
-    _keypose.write_report(extraction, _path("path", path), _choice("up", up, ("auto", "y", "z")), title)
+    # Types here; the values (decimals 0..6, known methods, counts >= 2) are the library's checks.
+    counts = [] if compare_keys is None else [_int("compare_keys", n, 0) for n in compare_keys]
+    return _keypose.write_report(extraction, _path("path", path), title, _choice("view", view, ("auto", "front", "side")),
+                                 _choice("up", up, ("auto", "y", "z")), _int("decimals", decimals),
+                                 _names("compare", compare), counts)
 
 
 def discover(inputs) -> list:

@@ -357,6 +357,11 @@ struct PyExtraction {
   std::size_t first_frame = 0;                 // file frame = analysed row + first_frame
   double unit_cm = kp::kCmuUnitCm;
   kp::ReconstructOptions reconstruct;  // how rebuilt was made (the glTF export plays the same)
+  // The run itself (analysed and rebuilt point into it), the motion it ran on and its options: what
+  // write_report hands to the library's extraction_report. Unset for an unpickled Extraction.
+  std::shared_ptr<const kp::Extraction> run;
+  std::shared_ptr<const kp::Motion> source;
+  kp::ExtractOptions options;
   std::shared_ptr<std::mutex> cache_mutex = std::make_shared<std::mutex>();
   std::shared_ptr<std::optional<PositionArrays>> cache = std::make_shared<std::optional<PositionArrays>>();
 
@@ -450,11 +455,15 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
       out.key_rows = ex->selection.keys;
       out.first_frame = ex->first_frame;
       *out.cache = arrays_of(*ex->position);
-      out.analysed = std::make_shared<kp::Motion>(std::move(ex->analysed));
-      out.rebuilt = std::make_shared<kp::Motion>(std::move(ex->reconstructed));
+      auto run = std::make_shared<const kp::Extraction>(std::move(*ex));
+      out.analysed = std::shared_ptr<const kp::Motion>(run, &run->analysed);
+      out.rebuilt = std::shared_ptr<const kp::Motion>(run, &run->reconstructed);
+      out.run = run;
+      out.source = pm.motion;
+      out.options = options;
       out.path = pm.path;
-      out.unit_cm = ex->unit.cm_per_unit;
-      out.reconstruct = ex->reconstruct;
+      out.unit_cm = run->unit.cm_per_unit;
+      out.reconstruct = run->reconstruct;
     }
   }
   if (error) raise_error(*error);
@@ -638,72 +647,41 @@ void write_gltf(const PyExtraction& e, const std::string& path, bool include_ori
   }
 }
 
-// A self-contained HTML report: summary, key strip, position error per frame, and the player
-// with the original and the reconstruction overlaid.
-void write_report(PyExtraction& e, const std::string& path, const std::string& up, const std::string& title) {
-  const kp::UpChoice u = up_of(e.analysed->skeleton, up);
-  const PositionArrays& arrays = e.arrays();
-  kp::Result<std::string> html;
+// The page of `keypose report` for the same request (the library's extraction_report).
+struct ReportArgs {
+  std::string title;
+  std::string view = "auto";
+  std::string up = "auto";
+  int decimals = 2;
+  std::vector<std::string> compare;
+  std::vector<std::size_t> compare_keys;
+};
+
+std::vector<std::string> write_report(const PyExtraction& e, const std::string& path,
+                                      const ReportArgs& args) {
+  if (!e.run)
+    raise_value("extraction: an unpickled Extraction has no run to report; extract again in this process");
+  kp::ReportRequest request;
+  request.title = args.title;
+  request.view = view_of(args.view);
+  const auto up = kp::parse_up(args.up);
+  if (!up) raise_value(fmt::format("up: must be \"auto\", \"y\" or \"z\", not \"{}\"", args.up));
+  request.up = *up;
+  request.decimals = args.decimals;
+  request.compare_methods = args.compare;
+  request.compare_keys = args.compare_keys;
+  request.source = e.source.get();
+  request.options = e.options;
+  kp::Result<kp::ExtractionReport> page;
   kp::Result<void> written;
   {
     py::gil_scoped_release nogil;
-    const auto original_or = kp::pose_track(*e.analysed, {}, u.up);
-    const auto rebuilt_or = kp::pose_track(*e.rebuilt, {}, u.up);
-    // A failed track is reported through html below; the report is made only from two tracks.
-    const kp::PoseTrack no_track{};
-    const kp::PoseTrack& original = original_or ? *original_or : no_track;
-    const kp::PoseTrack& rebuilt = rebuilt_or ? *rebuilt_or : no_track;
-    std::vector<std::size_t> file_frames(e.analysed->frames);
-    for (std::size_t r = 0; r < file_frames.size(); ++r) file_frames[r] = r + e.first_frame;
-    kp::ReportContent c;
-    c.title = title.empty() ? fmt::format("keypose: {}", file_label(e)) : title;
-    c.subtitle = fmt::format("{} key frames of {} analysed frames, method {}", e.key_rows.size(),
-                             e.analysed->frames, e.json.value("method", std::string()));
-    const Json& err = e.json["error"];
-    c.summary = {{"file", e.path},
-                 {"frames", fmt::format("{} analysed of {} in the file", e.analysed->frames,
-                                        e.json.value("frames_in_file", std::size_t{0}))},
-                 {"method", e.json.value("method", std::string())},
-                 {"key frames", fmt::format("{} ({:.2f} %)", e.key_rows.size(),
-                                            e.json.value("compression_ratio_pct", 0.0))},
-                 {"error E", fmt::format("{:.6g}", err.value("paper_E", 0.0))}};
-    if (err.contains("position_mean_cm"))
-      c.summary.push_back(
-          {"position error", fmt::format("mean {:.3f} cm, max {:.3f} cm", err.value("position_mean_cm", 0.0),
-                                         err.value("position_max_cm", 0.0))});
-    c.result_json = e.json_text;
-    auto strip = !original_or  ? kp::Result<std::string>(std::unexpected(original_or.error()))
-                 : !rebuilt_or ? kp::Result<std::string>(std::unexpected(rebuilt_or.error()))
-                               : kp::key_strip_svg(original, strip_poses(e), {});
-    auto plot = strip ? kp::position_error_plot_svg(arrays.frame_mean_cm, arrays.frame_max_cm, file_frames,
-                                                    e.key_rows)
-                      : kp::Result<std::string>(std::unexpected(strip.error()));
-    if (!plot) {
-      html = std::unexpected(plot.error());
-    } else {
-      c.key_strip_svg = *strip;
-      c.key_strip_caption = "The key poses, in file frame order.";
-      c.figures.push_back(
-          {std::move(*plot), "Joint position error of the reconstruction per frame, centimetres."});
-      c.player.original = &original;
-      c.player.reconstructed = &rebuilt;
-      c.player.file_frames = file_frames;
-      c.player.key_rows = e.key_rows;
-      c.player.frame_time = e.analysed->frame_time;
-      c.player.method = e.json.value("method", std::string());
-      c.player.interpolation = e.reconstruct.interpolation;
-      auto gltf = kp::report_gltf(*e.analysed, file_keys(e), e.reconstruct, gltf_options(e, false), e.path);
-      if (gltf) {
-        c.gltf = std::move(*gltf);
-        html = kp::report_html(c);
-      } else {
-        html = std::unexpected(gltf.error());
-      }
-    }
-    if (html) written = kp::write_file_atomic(path, *html);
+    page = kp::extraction_report(*e.run, request);
+    if (page) written = kp::write_file_atomic(path, page->html);
   }
-  if (!html) raise_error(html.error());
+  if (!page) raise_error(page.error());
   if (!written) raise_error(written.error());
+  return page->warnings;  // what `keypose report` prints as warnings
 }
 
 // Opt-in, process-wide: glibc serves the 0.1-10 MB buffers of every file (file text, channel
@@ -958,8 +936,15 @@ PYBIND11_MODULE(_keypose, m) {
   m.def("render_svg", &render_svg, py::arg("extraction"), py::arg("path"), py::arg("view"), py::arg("up"),
         py::arg("per_row"), py::arg("height"));
   m.def("write_gltf", &write_gltf, py::arg("extraction"), py::arg("path"), py::arg("include_original"));
-  m.def("write_report", &write_report, py::arg("extraction"), py::arg("path"), py::arg("up"),
-        py::arg("title"));
+  m.def(
+      "write_report",
+      [](const PyExtraction& e, const std::string& path, const std::string& title, const std::string& view,
+         const std::string& up, int decimals, const std::vector<std::string>& compare,
+         const std::vector<std::size_t>& compare_keys) {
+        return write_report(e, path, {title, view, up, decimals, compare, compare_keys});
+      },
+      py::arg("extraction"), py::arg("path"), py::arg("title"), py::arg("view"), py::arg("up"),
+      py::arg("decimals"), py::arg("compare"), py::arg("compare_keys"));
   m.def(
       "discover",
       [](const std::vector<std::string>& inputs) {

@@ -334,7 +334,7 @@ def test_render_svg_is_the_cli_drawing(walk, walk_path, cli, tmp_path):
     assert svg.count('class="pose"') == 20
     keypose.write_report(ex, tmp_path / "r.html")
     html = (tmp_path / "r.html").read_text()
-    assert html.startswith("<!DOCTYPE html>") and '"key_count": 20' in html
+    assert html.startswith("<!DOCTYPE html>") and '"key_count":20' in html
 
 
 def test_threads_extract_different_files_alike(data):

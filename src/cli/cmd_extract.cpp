@@ -89,7 +89,7 @@ void print_summary(std::ostream& out, const Extraction& ex) {
   fmt::print(out, "frames:       {} analysed of {} in the file", ex.analysed.frames, ex.frames_in_file);
   if (!ex.skipped_frames.empty())  // "skipped frame 0, T-pose": a frame number, not a count
     fmt::print(out, " (skipped frame{} {})", ex.skipped_frames.size() == 1 ? "" : "s",
-               skipped_text(ex.leading_synthetic));
+               synthetic_frames_text(ex.leading_synthetic));
   fmt::print(out, "\n");
   fmt::print(out, "features:     {} dims of {} channels, preset {}", ex.features.dims, ex.analysed.channels(),
              ex.features.preset.empty() ? std::string("(--exclude)") : ex.features.preset);

@@ -202,18 +202,6 @@ void print_unit(std::ostream& out, const UnitChoice& unit) {
   out << "unit:         " << text::escape_controls(unit_line(unit)) << '\n';  // joint names in the reason
 }
 
-std::string skipped_text(const std::vector<SyntheticFrame>& frames) {
-  const bool tpose_only = std::all_of(frames.begin(), frames.end(), [](const SyntheticFrame& s) {
-    return s.kind == SyntheticFrameKind::kTpose;
-  });
-  std::vector<std::string> items;
-  for (const SyntheticFrame& s : frames) {
-    items.push_back(tpose_only ? fmt::format("{}", s.frame)
-                               : fmt::format("{} {}", s.frame, synthetic_frame_kind_name(s.kind)));
-  }
-  return fmt::format("{}{}", fmt::join(items, ", "), tpose_only ? ", T-pose" : "");
-}
-
 Result<void> check_gltf_request(const std::string& output, bool original, const std::string& interp) {
   if (output.empty()) {
     if (original) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--gltf-original needs --write-gltf");

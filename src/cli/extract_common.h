@@ -93,8 +93,6 @@ std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, 
 /// units: the "unit:" line of the text outputs (the warning, if any, goes to stderr separately).
 void print_unit(std::ostream& out, const UnitChoice& unit);
 
-/// "0, T-pose" when every skipped frame is a T-pose (the CMU files), else "0 t-pose, 1 all-zero".
-std::string skipped_text(const std::vector<SyntheticFrame>& frames);
 /// A usage error for a glTF request that cannot be met before any work: an extension other than
 /// .glb/.gltf, --gltf-original without an output, or --interp linear (no glTF form). Empty
 /// output and no --gltf-original: nothing asked, fine.

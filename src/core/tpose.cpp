@@ -1,7 +1,11 @@
 #include "keypose/tpose.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace keypose {
@@ -85,6 +89,18 @@ Result<std::optional<std::size_t>> detect_tpose(const Motion& motion, const Tpos
     if (s.kind == SyntheticFrameKind::kTpose) return std::optional<std::size_t>(s.frame);
   }
   return std::optional<std::size_t>();
+}
+
+std::string synthetic_frames_text(const std::vector<SyntheticFrame>& frames) {
+  const bool tpose_only = std::all_of(frames.begin(), frames.end(), [](const SyntheticFrame& s) {
+    return s.kind == SyntheticFrameKind::kTpose;
+  });
+  std::vector<std::string> items;
+  for (const SyntheticFrame& s : frames) {
+    items.push_back(tpose_only ? fmt::format("{}", s.frame)
+                               : fmt::format("{} {}", s.frame, synthetic_frame_kind_name(s.kind)));
+  }
+  return fmt::format("{}{}", fmt::join(items, ", "), tpose_only ? ", T-pose" : "");
 }
 
 }  // namespace keypose

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <vector>
 
 #include "keypose/metrics.h"
 
@@ -52,6 +53,19 @@ Result<double> paper_error(const Motion& original, const Motion& reconstructed) 
     sum[0] += d * d;
   }
   return ((sum[0] + sum[1]) + (sum[2] + sum[3])) / static_cast<double>(original.frames);
+}
+
+Result<std::vector<double>> paper_error_per_frame(const Motion& original, const Motion& reconstructed) {
+  if (auto ok = check_pair(original, reconstructed); !ok) return std::unexpected(ok.error());
+  std::vector<double> terms(original.frames, 0.0);
+  for (std::size_t f = 0; f < original.frames; ++f) {
+    const auto a = original.frame(f);
+    const auto b = reconstructed.frame(f);
+    double sum = 0.0;
+    for (std::size_t c = 0; c < a.size(); ++c) sum += (a[c] - b[c]) * (a[c] - b[c]);
+    terms[f] = sum;
+  }
+  return terms;
 }
 
 Result<double> feature_error(const Motion& original, const Motion& reconstructed,
