@@ -224,6 +224,9 @@ TEST(PaperError, MeanOverFramesOfSquaredDistance) {
   r.frame(3)[8] -= 4.0;  // 16
   r.frame(3)[4] += 1.0;  // 1
   EXPECT_DOUBLE_EQ(paper_error(m, r).value(), (9.0 + 16.0 + 1.0) / 5.0);
+  // Its terms, frame by frame (the report's plot), average to it.
+  EXPECT_EQ(paper_error_per_frame(m, r).value(), (std::vector<double>{0.0, 9.0, 0.0, 17.0, 0.0}));
+  EXPECT_EQ(paper_error_per_frame(m, slice_frames(m, 0, 4).value()).error().code, ErrorCode::kMismatch);
   // Feature dims: root rotations and the arm, not the root position (channel 0).
   const std::vector<std::size_t> frames{0, 1, 2, 3, 4};
   auto fm = extract_features(m, frames);

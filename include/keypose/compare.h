@@ -20,8 +20,12 @@ namespace keypose {
 
 struct CompareOptions {
   /// Features, frames, reconstruction, unit and the selectors' controls of every row. Its method
-  /// and budget are not used: every row gets `keys` keys (measure: position and angles, always).
+  /// and budget are not used: every row gets `keys` keys (measure: position and angles, unless
+  /// paper_error_only).
   ExtractOptions base;
+  /// The rows' paper_E and feature_E only, no forward kinematics (CompareRow::position and
+  /// worst_file_frame left at zero): the report's E-against-keys series, which plots nothing else.
+  bool paper_error_only = false;
   /// The key count of every row; unset: the paper's method's count at base.selector.cosine.alpha
   /// (and the cosine row is then that run itself, not a bisection to its count).
   std::optional<std::size_t> keys;

@@ -47,7 +47,8 @@ Result<void> check_request(const Extraction& ex, const ReportRequest& r) {
   if (!ex.position)
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "the report needs the extraction's position error");
   if (r.decimals < 0 || r.decimals > 6)
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("decimals must be 0..6, not {}", r.decimals));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("decimals must be 0..6, not {}", r.decimals));
   for (const std::string& m : r.compare_methods) {
     if (find_selector(m) == nullptr) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -59,7 +60,8 @@ Result<void> check_request(const Extraction& ex, const ReportRequest& r) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("compare_keys: {} is below 2", n));
   }
   if (!r.compare_methods.empty() && r.source == nullptr)
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "compare_methods: the comparison needs the source motion");
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                "compare_methods: the comparison needs the source motion");
   return {};
 }
 
@@ -99,6 +101,7 @@ Result<MethodComparison> compare_methods(const Extraction& ex, const ReportReque
       options.keys = n;
       options.methods = {method};
       options.unit = ex.unit;
+      options.paper_error_only = true;  // the series plots E alone
       auto c = compare_selectors(*r.source, options);
       if (!c) {
         Error e = c.error();
@@ -160,7 +163,8 @@ std::vector<ReportSummaryRow> summary_rows(const Extraction& ex, const UpChoice&
 
 // The plots under the strip: similarity to the current key, the paper's E term per frame, and
 // the position error per frame.
-Result<std::vector<ReportFigure>> error_figures(const Extraction& ex, const std::vector<std::size_t>& file_frames) {
+Result<std::vector<ReportFigure>> error_figures(const Extraction& ex,
+                                                const std::vector<std::size_t>& file_frames) {
   const auto& keys = ex.selection.keys;
   const PositionError& position_err = *ex.position;
   std::vector<ReportFigure> figures;
@@ -218,7 +222,8 @@ Result<ExtractionReport> report_impl(const Extraction& ex, const ReportRequest& 
   if (!up.warning.empty()) out.warnings.push_back(up.warning);
   auto original = pose_track(ex.analysed, frames_of(r.progress, "keypose report: poses (original)"), up.up);
   if (!original) return std::unexpected(original.error());
-  auto rebuilt = pose_track(ex.reconstructed, frames_of(r.progress, "keypose report: poses (reconstructed)"), up.up);
+  auto rebuilt =
+      pose_track(ex.reconstructed, frames_of(r.progress, "keypose report: poses (reconstructed)"), up.up);
   if (!rebuilt) return std::unexpected(rebuilt.error());
   if (!ex.unit.warning.empty()) out.warnings.push_back(ex.unit.warning);
   const View view = resolve_view(*original, r.view);

@@ -23,7 +23,7 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
     }
   }
   ExtractOptions base = options.base;
-  base.measure = {.position = true, .angles = true};
+  base.measure = {.position = !options.paper_error_only, .angles = !options.paper_error_only};
   Comparison c;
   if (options.unit) {
     c.unit = *options.unit;
@@ -77,8 +77,10 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
     row.compression_ratio_pct = ex->compression_ratio_pct();
     row.paper_E = ex->paper_E;
     row.feature_E = ex->feature_E;
-    row.position = std::move(*ex->position);
-    row.worst_file_frame = ex->file_frame(row.position.worst.frame);
+    if (ex->position) {
+      row.position = std::move(*ex->position);
+      row.worst_file_frame = ex->file_frame(row.position.worst.frame);
+    }
     row.select_ms = ex->timing.select_ms;
     row.time_ms = ex->timing.total_ms;  // the whole extract_keys call, as the reused cosine run's
     row.selection = std::move(ex->selection);
