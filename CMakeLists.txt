@@ -124,6 +124,7 @@ set(KEYPOSE_RENDER_SOURCES
   src/render/gltf_export.cpp
   src/render/png.cpp
   src/render/report.cpp
+  src/render/report_content.cpp
   src/render/report_gltf.cpp
   src/render/svg.cpp
   src/render/track.cpp
