@@ -25,9 +25,9 @@ namespace {
 
 std::filesystem::path fbx_dir(const std::filesystem::path& data) { return data.parent_path() / "fbx"; }
 
-#define KEYPOSE_REQUIRE_FBX(var)                                                            \
-  KEYPOSE_REQUIRE_DATA(data_##var);                                                         \
-  const std::filesystem::path var = fbx_dir(data_##var);                                    \
+#define KEYPOSE_REQUIRE_FBX(var)                         \
+  KEYPOSE_REQUIRE_DATA(data_##var);                      \
+  const std::filesystem::path var = fbx_dir(data_##var); \
   if (!std::filesystem::is_regular_file(var / "02_01.fbx")) GTEST_SKIP() << "no ../shared/fbx"
 
 // The Mixamo name Blender's export gave a CMU joint (../shared/fbx/README.md).
@@ -71,7 +71,10 @@ Match compare_positions(const LoadedMotion& a, const LoadedMotion& b, bool mixam
       const double dy = p.y * ua->cm_per_unit - q.y * ub->cm_per_unit;
       const double dz = p.z * ua->cm_per_unit - q.z * ub->cm_per_unit;
       const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (d > out.max_cm) { out.worst_joint = name; out.worst_frame = f; }
+      if (d > out.max_cm) {
+        out.worst_joint = name;
+        out.worst_frame = f;
+      }
       out.max_cm = std::max(out.max_cm, d);
     }
   }
@@ -98,9 +101,10 @@ TEST(SceneBlender, SharedExportsGiveTheBvhsFramesAndPositions) {
     bool mixamo;
     double max_cm;
   };
-  for (const Case c : {Case{"02_01.fbx", "02_01.bvh", false, 0.6}, Case{"02_01.glb", "02_01.bvh", false, 0.01},
-                       Case{"02_01_mixamo_names.fbx", "02_01.bvh", true, 0.6},
-                       Case{"05_02.fbx", "05_02.bvh", false, 1.0}, Case{"05_02.glb", "05_02.bvh", false, 0.01}}) {
+  for (const Case c :
+       {Case{"02_01.fbx", "02_01.bvh", false, 0.6}, Case{"02_01.glb", "02_01.bvh", false, 0.01},
+        Case{"02_01_mixamo_names.fbx", "02_01.bvh", true, 0.6}, Case{"05_02.fbx", "05_02.bvh", false, 1.0},
+        Case{"05_02.glb", "05_02.bvh", false, 0.01}}) {
     SCOPED_TRACE(c.scene);
     const LoadedMotion bvh = must_load(cmu / c.bvh);
     const LoadedMotion scene = must_load(dir / c.scene);
@@ -142,8 +146,8 @@ TEST(SceneBlender, BlenderAtTestTimeMatchesTheBvh) {
   const std::filesystem::path bvh_path = *data_dir_opt / "cmu" / "02_01.bvh";
   const std::filesystem::path out = test::scratch_dir("scene_blender");
   const std::string command = "blender -b --python '" + std::string(KEYPOSE_SOURCE_DIR) +
-                              "/tests/blender/export_scene.py' -- '" + bvh_path.string() + "' '" + out.string() +
-                              "' >'" + (out / "blender.log").string() + "' 2>&1";
+                              "/tests/blender/export_scene.py' -- '" + bvh_path.string() + "' '" +
+                              out.string() + "' >'" + (out / "blender.log").string() + "' 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << test::slurp(out / "blender.log");
   const LoadedMotion bvh = must_load(bvh_path);
   auto bvh_keys = extract_keys(bvh, optimal_slerp());
@@ -159,7 +163,8 @@ TEST(SceneBlender, BlenderAtTestTimeMatchesTheBvh) {
     EXPECT_EQ(scene.motion.frames, bvh.motion.frames);
     const Match m = compare_positions(bvh, scene, c.mixamo);
     EXPECT_EQ(m.joints, bvh.motion.skeleton.joints.size());
-    EXPECT_LT(m.max_cm, 0.01) << "worst joint distance, cm (" << m.worst_joint << ", frame " << m.worst_frame << ")";
+    EXPECT_LT(m.max_cm, 0.01) << "worst joint distance, cm (" << m.worst_joint << ", frame " << m.worst_frame
+                              << ")";
     std::printf("%s: max %.3g cm from the BVH\n", c.file.filename().c_str(), m.max_cm);
     auto keys = extract_keys(scene, optimal_slerp());
     ASSERT_TRUE(keys) << keys.error().located_message();

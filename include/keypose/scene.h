@@ -46,9 +46,9 @@ struct SceneReadOptions {
 /// One animation of a scene.
 struct SceneAnimation {
   std::string name;
-  double duration_s = 0.0;     ///< from its first key to its last, seconds
-  std::size_t channels = 0;    ///< nodes it animates
-  std::size_t max_keys = 0;    ///< keys of its longest channel
+  double duration_s = 0.0;   ///< from its first key to its last, seconds
+  std::size_t channels = 0;  ///< nodes it animates
+  std::size_t max_keys = 0;  ///< keys of its longest channel
 };
 
 /// A motion read from a scene, and what the file said about it.
@@ -57,7 +57,7 @@ struct SceneMotion {
   SceneFormat format = SceneFormat::kFbx;
   std::vector<SceneAnimation> animations;  ///< every animation of the file, in file order
   std::size_t animation = 0;               ///< the one read (index into animations)
-  bool fps_from_file = false;              ///< the file states its frame rate (FBX); else from key times or the option
+  bool fps_from_file = false;  ///< the file states its frame rate (FBX); else from key times or the option
   /// Centimetres per skeleton unit as the file declares them (FBX UnitScaleFactor, glTF metres,
   /// times the uniform scale of the nodes above the skeleton), and how they were found.
   double declared_cm_per_unit = 1.0;

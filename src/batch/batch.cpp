@@ -1,6 +1,7 @@
 // Batch runs: input discovery, result names, shards, and the thread pool (include/keypose/batch.h).
 
 #include "keypose/batch.h"
+#include "keypose/scene.h"
 
 #include <fmt/format.h>
 
@@ -58,7 +59,7 @@ std::string numbered(const std::string& label, bool is_file, std::size_t n) {
 
 bool is_batch_motion_file(const fs::path& path) {
   const std::string ext = lower(path.extension().string());
-  return ext == ".bvh" || ext == ".amc";
+  return ext == ".bvh" || ext == ".amc" || scene_format_of(path).has_value();
 }
 
 Result<std::vector<BatchInput>> discover_inputs(std::span<const fs::path> inputs) {

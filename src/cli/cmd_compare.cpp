@@ -35,6 +35,7 @@ struct CompareOptions {
   bool keep_tpose = false;
   std::string skeleton;
   double fps = 0;
+  std::string animation;
   bool json = false;
   std::string objective;        // --objective for the optimal row (empty: e)
   std::size_t max_segment = 0;  // --max-segment for the optimal row, --objective position only
@@ -57,6 +58,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   cli.seed = o.seed;
   cli.skeleton = o.skeleton;
   cli.fps = o.fps;
+  cli.animation = o.animation;
   cli.unit_cm = o.unit_cm;
   auto base = to_extract_options(cli);
   if (!base) return report(ctx, base.error(), kExitUsage);
@@ -140,7 +142,12 @@ void add_compare_command(CLI::App& app, Context& ctx) {
                   "Optimal row with --objective position: at most N frames between two keys")
       ->check(whole_at_least(1));
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")
+  cmd->add_option(
+      "--animation", opts->animation,
+      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
+  cmd->add_option(
+         "--fps", opts->fps,
+         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
       ->check(positive_finite());
   cmd->add_flag("--json", opts->json, "Print JSON {\"file\", \"keys\", \"methods\": [...]} (docs/cli.md)");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_compare(ctx, *opts); }; });

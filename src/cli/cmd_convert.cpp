@@ -31,6 +31,7 @@ struct ConvertOptions {
   std::string output;
   std::string skeleton;
   double fps = 0;  // 0: not given
+  std::string animation;
   int decimals = 6;
   double unit_cm = 0;  // glTF output: centimetres per skeleton unit (0: detected, keypose/units.h)
 };
@@ -64,16 +65,19 @@ int convert(Context& ctx, const ConvertOptions& o) {
         kExitUsage);
   }
   const bool amc_input = lower_extension(o.input) == ".amc";
-  if (!amc_input && (o.fps > 0 || !o.skeleton.empty())) {
+  const bool scene_input = scene_format_of(o.input).has_value();
+  if ((!amc_input && !o.skeleton.empty()) || (!amc_input && !scene_input && o.fps > 0)) {
     return report(
         ctx,
-        Error{ErrorCode::kInvalidArgument, o.input, 0, 0,
-              "--fps and --skeleton are for AMC input (a BVH states its own frame time and skeleton)"},
+        Error{
+            ErrorCode::kInvalidArgument, o.input, 0, 0,
+            "--skeleton is for AMC input, --fps for AMC and FBX/glTF/Collada input (a BVH states its own frame time and skeleton)"},
         kExitBadInput);
   }
   LoadOptions load;
   load.skeleton = o.skeleton;
   if (o.fps > 0) load.fps = o.fps;
+  load.animation = o.animation;
   // Refuse before reading, so that a mistyped command never costs a long read.
   std::vector<std::filesystem::path> inputs{o.input};
   if (!o.skeleton.empty()) inputs.emplace_back(o.skeleton);
@@ -114,7 +118,13 @@ void add_convert_command(CLI::App& app, Context& ctx) {
       ->required();
   cmd->add_option("--skeleton", opts->skeleton,
                   "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(positive_finite());
+  cmd->add_option(
+         "--fps", opts->fps,
+         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
+      ->check(positive_finite());
+  cmd->add_option(
+      "--animation", opts->animation,
+      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
   cmd->add_option("--decimals", opts->decimals,
                   "Digits after the decimal point in the BVH (0..17, default 6)")
       ->check(CLI::Range(0, 17));

@@ -26,6 +26,7 @@ struct InfoOptions {
   bool json = false;
   std::string skeleton;
   double fps = 0;  // 0: not given
+  std::string animation;
 };
 
 // Rotation order of a joint as the axis letters in channel order ("ZYX"), empty without rotations.
@@ -62,6 +63,21 @@ Result<nlohmann::ordered_json> describe(const std::string& file, const LoadedMot
     if (!o.empty() && std::find(orders.begin(), orders.end(), o) == orders.end()) orders.push_back(o);
   }
   j["joint_names"] = names;
+  if (loaded.scene) {
+    const SceneMotion& s = *loaded.scene;
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < s.animations.size(); ++i)
+      list.push_back({{"index", i},
+                      {"name", s.animations[i].name},
+                      {"duration_s", s.animations[i].duration_s},
+                      {"channels", s.animations[i].channels}});
+    j["animations"] = list;
+    j["animation"] = s.animation;
+    j["fps_from_file"] = s.fps_from_file;
+    j["declared_cm_per_unit"] = s.declared_cm_per_unit;
+    j["declared_unit"] = s.declared_unit_note;
+    j["declared_up"] = s.declared_up;
+  }
   j["rotation_orders"] = orders;
   auto synthetic = detect_leading_synthetic_frames(m);
   if (!synthetic) {
@@ -93,6 +109,21 @@ void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
   fmt::print(out, "file:         {}\n", shown(j["file"]));
   fmt::print(out, "format:       {}\n", j["format"].get<std::string>());
   if (j.contains("skeleton_file")) fmt::print(out, "skeleton:     {}\n", shown(j["skeleton_file"]));
+  if (j.contains("animations")) {
+    const auto chosen = j["animation"].get<std::size_t>();
+    for (const auto& a : j["animations"]) {
+      const auto i = a["index"].get<std::size_t>();
+      fmt::print(out, "animation {}:  '{}' ({:.3f} s, {} channels){}\n", i, shown(a["name"]),
+                 a["duration_s"].get<double>(), a["channels"].get<std::size_t>(),
+                 i == chosen ? (j["animations"].size() > 1 && i == 0
+                                    ? "  <- read (the first, by default; --animation "
+                                      "NAME|INDEX picks another)"
+                                    : "  <- read")
+                             : "");
+    }
+    fmt::print(out, "declared:     1 unit = {:.6g} cm ({}), up {}\n", j["declared_cm_per_unit"].get<double>(),
+               shown(j["declared_unit"]), j["declared_up"].get<std::string>());
+  }
   fmt::print(out, "frames:       {}\n", j["frames"].get<std::size_t>());
   fmt::print(out, "frame time:   {} s ({:.6g} fps{})\n", j["frame_time"].get<double>(),
              j["fps"].get<double>(), j["fps_defaulted"].get<bool>() ? ", default: the file states none" : "");
@@ -127,13 +158,19 @@ void add_info_command(CLI::App& app, Context& ctx) {
   cmd->add_flag("--json", opts->json, "Print JSON: an object for one file, an array for several");
   cmd->add_option("--skeleton", opts->skeleton,
                   "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")
+  cmd->add_option(
+      "--animation", opts->animation,
+      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
+  cmd->add_option(
+         "--fps", opts->fps,
+         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
       ->check(positive_finite());
   cmd->callback([opts, &ctx] {
     ctx.action = [opts, &ctx]() -> int {
       LoadOptions load;
       load.skeleton = opts->skeleton;
       if (opts->fps > 0) load.fps = opts->fps;
+      load.animation = opts->animation;
       // Every file that reads is described; each one that does not is reported on stderr, and
       // then the exit code is 2 (bad input).
       nlohmann::ordered_json all = nlohmann::ordered_json::array();

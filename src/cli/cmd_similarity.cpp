@@ -29,6 +29,7 @@ struct SimilarityOptions {
   bool json = false;
   std::string skeleton;
   double fps = 0;
+  std::string animation;
 };
 
 int run_similarity(Context& ctx, const SimilarityOptions& o) {
@@ -46,6 +47,7 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
   LoadOptions load;
   load.skeleton = o.skeleton;
   if (o.fps > 0) load.fps = o.fps;
+  load.animation = o.animation;
   auto loaded = load_motion(o.file, load);
   if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
   const Motion& m = loaded->motion;
@@ -105,7 +107,12 @@ void add_similarity_command(CLI::App& app, Context& ctx) {
       ->delimiter(',');
   cmd->add_flag("--json", opts->json, "Print JSON {\"frames\": [...], \"matrix\": [[...], ...]}");
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")
+  cmd->add_option(
+      "--animation", opts->animation,
+      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
+  cmd->add_option(
+         "--fps", opts->fps,
+         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
       ->check(positive_finite());
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_similarity(ctx, *opts); }; });
 }

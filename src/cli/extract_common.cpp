@@ -42,7 +42,13 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
   cmd.add_option("--skeleton", opts.skeleton,
                  "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd.add_option("--fps", opts.fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
+  cmd.add_option(
+         "--fps", opts.fps,
+         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
+      ->check(positive_finite());
+  cmd.add_option(
+      "--animation", opts.animation,
+      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
       ->check(positive_finite());
@@ -164,6 +170,7 @@ LoadOptions to_load_options(const ExtractCliOptions& opts) {
   LoadOptions load;
   load.skeleton = opts.skeleton;
   if (opts.fps > 0) load.fps = opts.fps;
+  load.animation = opts.animation;
   return load;
 }
 

@@ -32,7 +32,8 @@ struct ExtractCliOptions {
   bool unwrap = false;               ///< --unwrap (linear: unwrap Euler angles between keys)
   std::uint64_t seed = 1;            ///< --seed
   std::string skeleton;              ///< --skeleton ASF for AMC input
-  double fps = 0;                    ///< --fps for AMC input (0: format default)
+  double fps = 0;                    ///< --fps for AMC input and scene files (0: format default)
+  std::string animation;             ///< --animation of a scene file (empty: the first)
   double max_error_cm = 0;           ///< --max-error CM (0: not given): fewest keys within CM
   double max_angle_deg = 0;          ///< --max-angle DEG (0: not given), --method optimal only
   double unit_cm = 0;                ///< --unit-cm: centimetres per skeleton unit (0: detect_unit, units.h)

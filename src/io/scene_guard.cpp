@@ -13,7 +13,8 @@ namespace keypose::detail {
 
 namespace {
 
-std::unexpected<Error> at_offset(ErrorCode code, std::string_view name, std::size_t offset, const std::string& what) {
+std::unexpected<Error> at_offset(ErrorCode code, std::string_view name, std::size_t offset,
+                                 const std::string& what) {
   return fail(code, std::string(name), 0, 0, fmt::format("at byte {}: {}", offset, what));
 }
 
@@ -44,37 +45,52 @@ struct FbxWalk {
       const auto need = [&](std::size_t n) { return end - at >= n; };
       std::size_t size = 0;
       switch (type) {
-        case 'C': case 'B': size = 1; break;
+        case 'C':
+        case 'B': size = 1; break;
         case 'Y': size = 2; break;
-        case 'I': case 'F': size = 4; break;
-        case 'D': case 'L': size = 8; break;
-        case 'S': case 'R': {
+        case 'I':
+        case 'F': size = 4; break;
+        case 'D':
+        case 'L': size = 8; break;
+        case 'S':
+        case 'R': {
           if (!need(4)) return at_offset(ErrorCode::kSyntax, name, at, "truncated string property");
           size = 4 + read_le<std::uint32_t>(bytes.data() + at);
           break;
         }
-        case 'f': case 'i': case 'd': case 'l': case 'b': case 'c': {
+        case 'f':
+        case 'i':
+        case 'd':
+        case 'l':
+        case 'b':
+        case 'c': {
           if (!need(12)) return at_offset(ErrorCode::kSyntax, name, at, "truncated array property");
           const std::uint64_t length = read_le<std::uint32_t>(bytes.data() + at);
           const std::uint32_t encoding = read_le<std::uint32_t>(bytes.data() + at + 4);
           const std::uint64_t stored = read_le<std::uint32_t>(bytes.data() + at + 8);
-          const std::uint64_t element = (type == 'd' || type == 'l') ? 8 : (type == 'b' || type == 'c') ? 1 : 4;
+          const std::uint64_t element = (type == 'd' || type == 'l')   ? 8
+                                        : (type == 'b' || type == 'c') ? 1
+                                                                       : 4;
           const std::uint64_t unpacked = length * element;
           if (encoding == 0 && stored != unpacked)
-            return at_offset(ErrorCode::kSyntax, name, at,
-                             fmt::format("array of {} elements stores {} bytes, not {}", length, stored, unpacked));
+            return at_offset(
+                ErrorCode::kSyntax, name, at,
+                fmt::format("array of {} elements stores {} bytes, not {}", length, stored, unpacked));
           if (encoding == 1 && unpacked > stored * kMaxInflateRatio + 64)
-            return at_offset(ErrorCode::kLimit, name, at,
-                             fmt::format("compressed array of {} bytes claims {} bytes unpacked (deflate gives at most "
-                                         "{}x)",
-                                         stored, unpacked, kMaxInflateRatio));
+            return at_offset(
+                ErrorCode::kLimit, name, at,
+                fmt::format("compressed array of {} bytes claims {} bytes unpacked (deflate gives at most "
+                            "{}x)",
+                            stored, unpacked, kMaxInflateRatio));
           if (encoding > 1)
-            return at_offset(ErrorCode::kSyntax, name, at, fmt::format("unknown array encoding {}", encoding));
+            return at_offset(ErrorCode::kSyntax, name, at,
+                             fmt::format("unknown array encoding {}", encoding));
           decoded += unpacked;
           if (decoded > 2 * static_cast<std::uint64_t>(options.max_bytes))
-            return at_offset(ErrorCode::kLimit, name, at,
-                             fmt::format("arrays unpack to more than {} bytes (twice SceneReadOptions::max_bytes)",
-                                         2 * static_cast<std::uint64_t>(options.max_bytes)));
+            return at_offset(
+                ErrorCode::kLimit, name, at,
+                fmt::format("arrays unpack to more than {} bytes (twice SceneReadOptions::max_bytes)",
+                            2 * static_cast<std::uint64_t>(options.max_bytes)));
           size = 12 + stored;
           break;
         }
@@ -91,8 +107,9 @@ struct FbxWalk {
   // The records from `at` to `end`; a nested list ends with a null record (or at `end`).
   Result<void> records_in(std::size_t at, std::size_t end, std::size_t depth) {
     if (depth > options.max_depth)
-      return at_offset(ErrorCode::kLimit, name, at,
-                       fmt::format("records nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+      return at_offset(
+          ErrorCode::kLimit, name, at,
+          fmt::format("records nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
     const std::size_t header = wide ? 25 : 13;
     while (at < end) {
       if (end - at < header) {
@@ -127,7 +144,8 @@ struct FbxWalk {
   }
 };
 
-Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options) {
+Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name,
+                            const SceneReadOptions& options) {
   std::size_t depth = 0;
   std::uint32_t line = 1;
   bool quoted = false;
@@ -143,12 +161,15 @@ Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name, 
       quoted = c != '"';
       continue;
     }
-    if (c == '"') quoted = true;
-    else if (c == ';') comment = true;
+    if (c == '"')
+      quoted = true;
+    else if (c == ';')
+      comment = true;
     else if (c == '{') {
       if (++depth > options.max_depth)
-        return fail(ErrorCode::kLimit, std::string(name), line, 0,
-                    fmt::format("braces nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+        return fail(
+            ErrorCode::kLimit, std::string(name), line, 0,
+            fmt::format("braces nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
     } else if (c == '}') {
       if (depth == 0) return fail(ErrorCode::kUnbalanced, std::string(name), line, 0, "'}' without '{'");
       --depth;
@@ -170,12 +191,16 @@ Result<void> check_json_depth(std::string_view json, std::string_view name, std:
   for (std::size_t i = 0; i < json.size(); ++i) {
     const char c = json[i];
     if (quoted) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') quoted = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        quoted = false;
       continue;
     }
-    if (c == '"') quoted = true;
+    if (c == '"')
+      quoted = true;
     else if (c == '[' || c == '{') {
       if (++depth > max_depth)
         return at_offset(ErrorCode::kLimit, name, i,
@@ -205,7 +230,8 @@ struct GltfCheck {
   Result<void> index(const Json& obj, const char* key, std::size_t limit, const std::string& where) const {
     const auto it = obj.find(key);
     if (it == obj.end()) return {};
-    if (!it->is_number_integer() || it->get<long long>() < 0 || static_cast<std::size_t>(it->get<long long>()) >= limit)
+    if (!it->is_number_integer() || it->get<long long>() < 0 ||
+        static_cast<std::size_t>(it->get<long long>()) >= limit)
       return bad(fmt::format("{}.{} = {} is not an index below {}", where, key, it->dump(), limit));
     return {};
   }
@@ -214,7 +240,8 @@ struct GltfCheck {
                              const std::string& where) const {
     const auto it = obj.find(key);
     if (it == obj.end()) return fallback;
-    if (!it->is_number_integer() || it->get<long long>() < 0 || static_cast<std::uint64_t>(it->get<long long>()) > limit)
+    if (!it->is_number_integer() || it->get<long long>() < 0 ||
+        static_cast<std::uint64_t>(it->get<long long>()) > limit)
       return bad(fmt::format("{}.{} = {} is not a size in 0..{}", where, key, it->dump(), limit));
     return static_cast<std::uint64_t>(it->get<long long>());
   }
@@ -226,9 +253,12 @@ struct GltfCheck {
 
 std::uint64_t component_bytes(long long type) {
   switch (type) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
-    case 5125: case 5126: return 4;
+    case 5120:
+    case 5121: return 1;
+    case 5122:
+    case 5123: return 2;
+    case 5125:
+    case 5126: return 4;
     default: return 0;
   }
 }
@@ -246,19 +276,21 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
   const Json& doc = g.doc;
   const SceneReadOptions& o = g.options;
   const auto asset = doc.find("asset");
-  if (asset == doc.end() || !asset->is_object() || !asset->contains("version") || !(*asset)["version"].is_string())
+  if (asset == doc.end() || !asset->is_object() || !asset->contains("version") ||
+      !(*asset)["version"].is_string())
     return g.bad("no asset.version: not a glTF file");
   const std::string version = (*asset)["version"].get<std::string>();
   if (version.empty() || version[0] != '2')
     return fail(ErrorCode::kSyntax, std::string(g.name), 0, 0,
                 fmt::format("glTF version {} (only glTF 2.0 is read)", version));
-  for (const char* key : {"nodes", "accessors", "bufferViews", "buffers", "meshes", "skins", "animations", "scenes",
-                          "materials", "textures", "images", "samplers", "cameras"}) {
+  for (const char* key : {"nodes", "accessors", "bufferViews", "buffers", "meshes", "skins", "animations",
+                          "scenes", "materials", "textures", "images", "samplers", "cameras"}) {
     const auto it = doc.find(key);
     if (it != doc.end() && !it->is_array()) return g.bad(fmt::format("{} is not an array", key));
     if (g.count(key) > o.max_nodes)
-      return fail(ErrorCode::kLimit, std::string(g.name), 0, 0,
-                  fmt::format("{} {} (more than SceneReadOptions::max_nodes = {})", g.count(key), key, o.max_nodes));
+      return fail(
+          ErrorCode::kLimit, std::string(g.name), 0, 0,
+          fmt::format("{} {} (more than SceneReadOptions::max_nodes = {})", g.count(key), key, o.max_nodes));
   }
   const std::uint64_t max_bytes = o.max_bytes;
   // Buffers: sizes bounded; the GLB's buffer 0 within its BIN chunk; external files regular and
@@ -275,7 +307,8 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
       if (uri == b.end()) {
         if (i != 0 || bin_bytes < 0) return g.bad(where + " has no uri and is not a GLB's BIN chunk");
         if (*len > static_cast<std::uint64_t>(bin_bytes))
-          return g.bad(fmt::format("{}.byteLength {} exceeds the BIN chunk's {} bytes", where, *len, bin_bytes));
+          return g.bad(
+              fmt::format("{}.byteLength {} exceeds the BIN chunk's {} bytes", where, *len, bin_bytes));
       } else {
         if (!uri->is_string()) return g.bad(where + ".uri is not a string");
         const std::string u = uri->get<std::string>();
@@ -283,11 +316,13 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
           const std::size_t comma = u.find(',');
           const std::uint64_t payload = comma == std::string::npos ? 0 : (u.size() - comma - 1) / 4 * 3;
           if (*len > payload + 2)
-            return g.bad(fmt::format("{}.byteLength {} exceeds its data URI's {} bytes", where, *len, payload));
+            return g.bad(
+                fmt::format("{}.byteLength {} exceeds its data URI's {} bytes", where, *len, payload));
         } else {
           if (base_dir.empty())
-            return fail(ErrorCode::kIo, std::string(g.name), 0, 0,
-                        fmt::format("{} is the external file '{}', which input from memory cannot open", where, u));
+            return fail(
+                ErrorCode::kIo, std::string(g.name), 0, 0,
+                fmt::format("{} is the external file '{}', which input from memory cannot open", where, u));
           const std::filesystem::path p = base_dir / std::filesystem::path(u);
           std::error_code ec;
           if (!std::filesystem::is_regular_file(p, ec))
@@ -296,8 +331,8 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
           const auto file_len = std::filesystem::file_size(p, ec);
           if (ec || file_len > max_bytes || file_len < *len)
             return fail(ErrorCode::kIo, std::string(g.name), 0, 0,
-                        fmt::format("{}: '{}' holds {} bytes, not byteLength {} (at most {})", where, p.string(),
-                                    ec ? 0 : file_len, *len, max_bytes));
+                        fmt::format("{}: '{}' holds {} bytes, not byteLength {} (at most {})", where,
+                                    p.string(), ec ? 0 : file_len, *len, max_bytes));
         }
       }
       buffer_len.push_back(*len);
@@ -332,10 +367,11 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
       if (!a.is_object()) return g.bad(where + " is not an object");
       const auto ct = a.find("componentType");
       const auto ty = a.find("type");
-      if (ct == a.end() || !ct->is_number_integer() || component_bytes(ct->get<long long>()) == 0 || ty == a.end() ||
-          !ty->is_string() || type_components(ty->get<std::string>()) == 0)
+      if (ct == a.end() || !ct->is_number_integer() || component_bytes(ct->get<long long>()) == 0 ||
+          ty == a.end() || !ty->is_string() || type_components(ty->get<std::string>()) == 0)
         return g.bad(where + " has no valid componentType and type");
-      const std::uint64_t element = component_bytes(ct->get<long long>()) * type_components(ty->get<std::string>());
+      const std::uint64_t element =
+          component_bytes(ct->get<long long>()) * type_components(ty->get<std::string>());
       auto n = g.size(a, "count", 0, max_bytes, where);
       if (!n) return std::unexpected(n.error());
       if (*n == 0) return g.bad(where + ".count is 0");
@@ -347,7 +383,8 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
         const std::uint64_t stride = view_stride[v] ? view_stride[v] : element;
         const std::uint64_t need = *off + (*n - 1) * stride + element;
         if (need > view_len[v])
-          return g.bad(fmt::format("{} needs {} bytes of bufferViews[{}], which has {}", where, need, v, view_len[v]));
+          return g.bad(
+              fmt::format("{} needs {} bytes of bufferViews[{}], which has {}", where, need, v, view_len[v]));
       } else if (*n * element > max_bytes) {
         return fail(ErrorCode::kLimit, std::string(g.name), 0, 0,
                     fmt::format("{} has {} zero elements, more than {} bytes", where, *n, max_bytes));
@@ -381,15 +418,19 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
       const std::string where = fmt::format("nodes[{}]", i);
       if (!n.is_object()) return g.bad(where + " is not an object");
       for (const char* key : {"mesh", "skin", "camera"}) {
-        const char* table = key == std::string_view("mesh") ? "meshes" : key == std::string_view("skin") ? "skins" : "cameras";
+        const char* table = key == std::string_view("mesh")   ? "meshes"
+                            : key == std::string_view("skin") ? "skins"
+                                                              : "cameras";
         if (auto r = g.index(n, key, g.count(table), where); !r) return std::unexpected(r.error());
       }
       const Json* children = g.array(n, "children");
       if (n.contains("children") && !children) return g.bad(where + ".children is not an array");
       if (!children) continue;
       for (const Json& c : *children) {
-        if (!c.is_number_integer() || c.get<long long>() < 0 || static_cast<std::size_t>(c.get<long long>()) >= nodes)
-          return g.bad(fmt::format("{}.children holds {}, not a node index below {}", where, c.dump(), nodes));
+        if (!c.is_number_integer() || c.get<long long>() < 0 ||
+            static_cast<std::size_t>(c.get<long long>()) >= nodes)
+          return g.bad(
+              fmt::format("{}.children holds {}, not a node index below {}", where, c.dump(), nodes));
         const auto child = c.get<std::size_t>();
         if (parent[child] != -1 || child == i)
           return g.bad(fmt::format("nodes[{}] is a child of nodes[{}] and of nodes[{}]", child,
@@ -404,8 +445,8 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
       if (++depth > o.max_depth)
         return depth > nodes ? g.bad(fmt::format("nodes[{}] is its own ancestor (a cycle of children)", i))
                              : fail(ErrorCode::kLimit, std::string(g.name), 0, 0,
-                                    fmt::format("nodes[{}] lies deeper than {} (SceneReadOptions::max_depth)", i,
-                                                o.max_depth));
+                                    fmt::format("nodes[{}] lies deeper than {} (SceneReadOptions::max_depth)",
+                                                i, o.max_depth));
     }
   }
   if (const Json* list = g.array(doc, "scenes")) {
@@ -413,8 +454,10 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
       const Json* roots = (*list)[i].is_object() ? g.array((*list)[i], "nodes") : nullptr;
       if (!roots) continue;
       for (const Json& r : *roots)
-        if (!r.is_number_integer() || r.get<long long>() < 0 || static_cast<std::size_t>(r.get<long long>()) >= nodes)
-          return g.bad(fmt::format("scenes[{}].nodes holds {}, not a node index below {}", i, r.dump(), nodes));
+        if (!r.is_number_integer() || r.get<long long>() < 0 ||
+            static_cast<std::size_t>(r.get<long long>()) >= nodes)
+          return g.bad(
+              fmt::format("scenes[{}].nodes holds {}, not a node index below {}", i, r.dump(), nodes));
     }
   }
   if (auto r = g.index(doc, "scene", g.count("scenes"), "glTF"); !r) return std::unexpected(r.error());
@@ -427,8 +470,10 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
       if (auto r = g.index(s, "inverseBindMatrices", accessors, where); !r) return std::unexpected(r.error());
       if (const Json* joints = g.array(s, "joints"))
         for (const Json& j : *joints)
-          if (!j.is_number_integer() || j.get<long long>() < 0 || static_cast<std::size_t>(j.get<long long>()) >= nodes)
-            return g.bad(fmt::format("{}.joints holds {}, not a node index below {}", where, j.dump(), nodes));
+          if (!j.is_number_integer() || j.get<long long>() < 0 ||
+              static_cast<std::size_t>(j.get<long long>()) >= nodes)
+            return g.bad(
+                fmt::format("{}.joints holds {}, not a node index below {}", where, j.dump(), nodes));
     }
   }
   if (const Json* list = g.array(doc, "meshes")) {
@@ -440,9 +485,11 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
         const std::string where = fmt::format("meshes[{}].primitives[{}]", i, k);
         if (!p.is_object()) return g.bad(where + " is not an object");
         if (auto r = g.index(p, "indices", accessors, where); !r) return std::unexpected(r.error());
-        if (auto r = g.index(p, "material", g.count("materials"), where); !r) return std::unexpected(r.error());
+        if (auto r = g.index(p, "material", g.count("materials"), where); !r)
+          return std::unexpected(r.error());
         std::vector<const Json*> attribute_sets;
-        if (const auto at = p.find("attributes"); at != p.end() && at->is_object()) attribute_sets.push_back(&*at);
+        if (const auto at = p.find("attributes"); at != p.end() && at->is_object())
+          attribute_sets.push_back(&*at);
         if (const Json* targets = g.array(p, "targets"))
           for (const Json& t : *targets)
             if (t.is_object()) attribute_sets.push_back(&t);
@@ -450,7 +497,8 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
           for (const auto& [key, value] : set->items())
             if (!value.is_number_integer() || value.get<long long>() < 0 ||
                 static_cast<std::size_t>(value.get<long long>()) >= accessors)
-              return g.bad(fmt::format("{} attribute {} = {} is not an accessor index", where, key, value.dump()));
+              return g.bad(
+                  fmt::format("{} attribute {} = {} is not an accessor index", where, key, value.dump()));
       }
     }
   }
@@ -465,7 +513,8 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
         for (std::size_t k = 0; k < samplers->size(); ++k) {
           const Json& s = (*samplers)[k];
           const std::string sw = fmt::format("{}.samplers[{}]", where, k);
-          if (!s.is_object() || !s.contains("input") || !s.contains("output")) return g.bad(sw + " lacks input or output");
+          if (!s.is_object() || !s.contains("input") || !s.contains("output"))
+            return g.bad(sw + " lacks input or output");
           if (auto r = g.index(s, "input", accessors, sw); !r) return std::unexpected(r.error());
           if (auto r = g.index(s, "output", accessors, sw); !r) return std::unexpected(r.error());
         }
@@ -491,8 +540,10 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
     for (std::size_t i = 0; i < list->size(); ++i)
       if ((*list)[i].is_object()) {
         const std::string where = fmt::format("textures[{}]", i);
-        if (auto r = g.index((*list)[i], "source", g.count("images"), where); !r) return std::unexpected(r.error());
-        if (auto r = g.index((*list)[i], "sampler", g.count("samplers"), where); !r) return std::unexpected(r.error());
+        if (auto r = g.index((*list)[i], "source", g.count("images"), where); !r)
+          return std::unexpected(r.error());
+        if (auto r = g.index((*list)[i], "sampler", g.count("samplers"), where); !r)
+          return std::unexpected(r.error());
       }
   }
   return {};
@@ -500,7 +551,8 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
 
 }  // namespace
 
-Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options) {
+Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name,
+                             const SceneReadOptions& options) {
   static constexpr std::string_view kMagic{"Kaydara FBX Binary  \0", 21};
   if (bytes.size() >= kMagic.size() && std::string_view(bytes.data(), kMagic.size()) == kMagic) {
     if (bytes.size() < 27) return at_offset(ErrorCode::kSyntax, name, bytes.size(), "truncated FBX header");
@@ -520,7 +572,8 @@ Result<void> check_gltf_json(std::string_view json, std::string_view name, const
   } catch (const Json::parse_error& e) {
     return at_offset(ErrorCode::kSyntax, name, e.byte, fmt::format("not JSON ({})", e.what()));
   }
-  if (!doc.is_object()) return fail(ErrorCode::kSyntax, std::string(name), 0, 0, "the glTF JSON is not an object");
+  if (!doc.is_object())
+    return fail(ErrorCode::kSyntax, std::string(name), 0, 0, "the glTF JSON is not an object");
   try {
     return check_gltf_doc(GltfCheck{doc, name, options}, bin_bytes, base_dir);
   } catch (const Json::exception& e) {
@@ -528,19 +581,23 @@ Result<void> check_gltf_json(std::string_view json, std::string_view name, const
   }
 }
 
-Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options) {
+Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name,
+                             const SceneReadOptions& options) {
   if (bytes.size() < 20 || std::string_view(bytes.data(), 4) != "glTF")
     return at_offset(ErrorCode::kSyntax, name, 0, "not a GLB file (no 'glTF' magic and 20-byte header)");
   const auto version = read_le<std::uint32_t>(bytes.data() + 4);
   const auto length = read_le<std::uint32_t>(bytes.data() + 8);
-  if (version != 2) return at_offset(ErrorCode::kSyntax, name, 4, fmt::format("GLB version {} (only 2)", version));
+  if (version != 2)
+    return at_offset(ErrorCode::kSyntax, name, 4, fmt::format("GLB version {} (only 2)", version));
   if (length != bytes.size())
-    return at_offset(ErrorCode::kSyntax, name, 8,
-                     fmt::format("GLB header says {} bytes, the file has {} (truncated or padded)", length, bytes.size()));
+    return at_offset(
+        ErrorCode::kSyntax, name, 8,
+        fmt::format("GLB header says {} bytes, the file has {} (truncated or padded)", length, bytes.size()));
   const auto json_len = read_le<std::uint32_t>(bytes.data() + 12);
   if (std::string_view(bytes.data() + 16, 4) != std::string_view("JSON", 4))
     return at_offset(ErrorCode::kSyntax, name, 16, "first chunk is not JSON");
-  if (json_len > bytes.size() - 20) return at_offset(ErrorCode::kSyntax, name, 12, "JSON chunk runs past the file");
+  if (json_len > bytes.size() - 20)
+    return at_offset(ErrorCode::kSyntax, name, 12, "JSON chunk runs past the file");
   long long bin = -1;
   std::size_t at = 20 + static_cast<std::size_t>(json_len);
   at = (at + 3) & ~std::size_t{3};
@@ -564,7 +621,8 @@ Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name,
   return r;
 }
 
-Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options) {
+Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
+                             const SceneReadOptions& options) {
   std::size_t depth = 0;
   std::uint32_t line = 1;
   const std::string_view text(bytes.data(), bytes.size());
@@ -576,7 +634,8 @@ Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
     const char next = text[i + 1];
     if (text.substr(i, 4) == "<!--") {
       const std::size_t end = text.find("-->", i + 4);
-      if (end == std::string_view::npos) return fail(ErrorCode::kSyntax, std::string(name), line, 0, "unterminated comment");
+      if (end == std::string_view::npos)
+        return fail(ErrorCode::kSyntax, std::string(name), line, 0, "unterminated comment");
       line += static_cast<std::uint32_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
                                                     text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
       i = end + 2;
@@ -588,11 +647,13 @@ Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
       continue;
     }
     const std::size_t close = text.find('>', i);
-    if (close == std::string_view::npos) return fail(ErrorCode::kSyntax, std::string(name), line, 0, "unterminated tag");
+    if (close == std::string_view::npos)
+      return fail(ErrorCode::kSyntax, std::string(name), line, 0, "unterminated tag");
     if (text[close - 1] == '/') continue;  // <empty/>
     if (++depth > options.max_depth)
-      return fail(ErrorCode::kLimit, std::string(name), line, 0,
-                  fmt::format("elements nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+      return fail(
+          ErrorCode::kLimit, std::string(name), line, 0,
+          fmt::format("elements nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
   }
   return {};
 }

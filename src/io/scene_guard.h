@@ -17,7 +17,8 @@ namespace keypose::detail {
 /// Binary FBX: every node record's end offset, property list and array within its parent and the
 /// file, nesting and records bounded, compressed arrays' decoded sizes bounded. ASCII FBX: brace
 /// nesting bounded.
-Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options);
+Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name,
+                             const SceneReadOptions& options);
 
 /// glTF JSON (a .gltf, or a GLB's JSON chunk): nesting, the node graph (indices in range, one
 /// parent per node, no cycles, depth bounded), buffers, buffer views and accessors within each
@@ -27,9 +28,11 @@ Result<void> check_gltf_json(std::string_view json, std::string_view name, const
                              long long bin_bytes, const std::filesystem::path& base_dir);
 
 /// GLB container: header, chunk lengths within the file, then check_gltf_json on its JSON chunk.
-Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options);
+Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name,
+                             const SceneReadOptions& options);
 
 /// Collada XML: element nesting bounded.
-Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name, const SceneReadOptions& options);
+Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
+                             const SceneReadOptions& options);
 
 }  // namespace keypose::detail

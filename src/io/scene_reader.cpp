@@ -27,11 +27,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
-#include <assimp/metadata.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <assimp/Importer.hpp>
 
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
@@ -111,7 +110,8 @@ Decomposed decompose(const Affine& a) {
     const double inv = s[static_cast<std::size_t>(c)] > 0 ? 1.0 / s[static_cast<std::size_t>(c)] : 0.0;
     for (int row = 0; row < 3; ++row) r(row, c) *= inv;
   }
-  const double det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1)) - r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0)) +
+  const double det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1)) -
+                     r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0)) +
                      r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
   if (det < 0) {
     d.mirrored = true;
@@ -183,9 +183,12 @@ Affine node_at(const Node& n, double t, ChannelState& state) {
   Decomposed rest;
   if (c->mNumPositionKeys == 0 || c->mNumRotationKeys == 0 || c->mNumScalingKeys == 0)
     rest = decompose(from_ai(n.node->mTransformation));
-  const Vec3 p = c->mNumPositionKeys ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state.position) : rest.t;
-  const Quat r = c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation) : rest.r;
-  const Vec3 s = c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling) : rest.s;
+  const Vec3 p =
+      c->mNumPositionKeys ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state.position) : rest.t;
+  const Quat r =
+      c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation) : rest.r;
+  const Vec3 s =
+      c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling) : rest.s;
   return trs(p, r, s);
 }
 
@@ -238,7 +241,8 @@ std::optional<T> meta(const aiMetadata* m, const char* key) {
 // Unwrap an Euler triple against the previous frame's: of the two ZYX solutions, each angle
 // moved by whole turns to the previous one's, the nearer.
 std::array<double, 3> unwrap(const std::array<double, 3>& e, const std::array<double, 3>& prev) {
-  std::array<std::array<double, 3>, 2> options = {e, std::array<double, 3>{e[0] + 180.0, 180.0 - e[1], e[2] + 180.0}};
+  std::array<std::array<double, 3>, 2> options = {
+      e, std::array<double, 3>{e[0] + 180.0, 180.0 - e[1], e[2] + 180.0}};
   double best_cost = INFINITY;
   std::array<double, 3> best = e;
   for (auto& c : options) {
@@ -272,7 +276,8 @@ Result<void> guard(std::span<const char> bytes, SceneFormat format, std::string_
     case SceneFormat::kFbx: return detail::check_fbx_bytes(bytes, name, options);
     case SceneFormat::kGlb: return detail::check_glb_bytes(bytes, name, options);
     case SceneFormat::kGltf:
-      return detail::check_gltf_json(std::string_view(bytes.data(), bytes.size()), name, options, -1, base_dir);
+      return detail::check_gltf_json(std::string_view(bytes.data(), bytes.size()), name, options, -1,
+                                     base_dir);
     case SceneFormat::kCollada: return detail::check_xml_bytes(bytes, name, options);
   }
   return {};
@@ -303,7 +308,8 @@ struct Converter {
       auto [n, parent] = stack.back();
       stack.pop_back();
       if (nodes.size() >= options.max_nodes)
-        return error(ErrorCode::kLimit, fmt::format("more than {} nodes (SceneReadOptions::max_nodes)", options.max_nodes));
+        return error(ErrorCode::kLimit,
+                     fmt::format("more than {} nodes (SceneReadOptions::max_nodes)", options.max_nodes));
       Node out;
       out.node = n;
       out.parent = parent;
@@ -311,7 +317,8 @@ struct Converter {
       out.helper = out.name.find("$AssimpFbx$") != std::string::npos;
       out.depth = parent < 0 ? 0 : nodes[static_cast<std::size_t>(parent)].depth + 1;
       if (out.depth > options.max_depth)
-        return error(ErrorCode::kLimit, fmt::format("nodes nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+        return error(ErrorCode::kLimit, fmt::format("nodes nest deeper than {} (SceneReadOptions::max_depth)",
+                                                    options.max_depth));
       nodes.push_back(std::move(out));
       const long self = static_cast<long>(nodes.size() - 1);
       for (unsigned i = n->mNumChildren; i-- > 0;) {
@@ -331,11 +338,13 @@ struct Converter {
       double lo = INFINITY, hi = -INFINITY;
       for (unsigned c = 0; c < an->mNumChannels; ++c) {
         const aiNodeAnim* ch = an->mChannels[c];
-        s.max_keys = std::max<std::size_t>({s.max_keys, ch->mNumPositionKeys, ch->mNumRotationKeys, ch->mNumScalingKeys});
-        for (const auto& [n, t0, t1] : {std::tuple{ch->mNumPositionKeys, ch->mNumPositionKeys ? ch->mPositionKeys[0].mTime : 0.0,
-                                                   ch->mNumPositionKeys ? ch->mPositionKeys[ch->mNumPositionKeys - 1].mTime : 0.0},
-                                        std::tuple{ch->mNumRotationKeys, ch->mNumRotationKeys ? ch->mRotationKeys[0].mTime : 0.0,
-                                                   ch->mNumRotationKeys ? ch->mRotationKeys[ch->mNumRotationKeys - 1].mTime : 0.0}}) {
+        s.max_keys = std::max<std::size_t>(
+            {s.max_keys, ch->mNumPositionKeys, ch->mNumRotationKeys, ch->mNumScalingKeys});
+        for (const auto& [n, t0, t1] :
+             {std::tuple{ch->mNumPositionKeys, ch->mNumPositionKeys ? ch->mPositionKeys[0].mTime : 0.0,
+                         ch->mNumPositionKeys ? ch->mPositionKeys[ch->mNumPositionKeys - 1].mTime : 0.0},
+              std::tuple{ch->mNumRotationKeys, ch->mNumRotationKeys ? ch->mRotationKeys[0].mTime : 0.0,
+                         ch->mNumRotationKeys ? ch->mRotationKeys[ch->mNumRotationKeys - 1].mTime : 0.0}}) {
           if (n == 0) continue;
           lo = std::min(lo, t0);
           hi = std::max(hi, t1);
@@ -377,8 +386,9 @@ struct Converter {
     out.format = format;
     out.animations = list_animations();
     if (scene.mNumAnimations == 0)
-      return error(ErrorCode::kEmpty, fmt::format("no skeletal animation: the file has {} meshes and no animation",
-                                                  scene.mNumMeshes));
+      return error(
+          ErrorCode::kEmpty,
+          fmt::format("no skeletal animation: the file has {} meshes and no animation", scene.mNumMeshes));
     auto chosen = choose(out.animations);
     if (!chosen) return std::unexpected(chosen.error());
     out.animation = *chosen;
@@ -406,13 +416,14 @@ struct Converter {
       if (!ch) continue;
       const auto it = by_name.find(ch->mNodeName.C_Str());
       if (it == by_name.end()) continue;
-      if (!keys_sane(ch->mPositionKeys, ch->mNumPositionKeys) || !keys_sane(ch->mRotationKeys, ch->mNumRotationKeys) ||
+      if (!keys_sane(ch->mPositionKeys, ch->mNumPositionKeys) ||
+          !keys_sane(ch->mRotationKeys, ch->mNumRotationKeys) ||
           !keys_sane(ch->mScalingKeys, ch->mNumScalingKeys))
-        return error(ErrorCode::kSyntax, fmt::format("{}: the keys of node '{}' are not in time order", anim_label,
-                                                     ch->mNodeName.C_Str()));
+        return error(ErrorCode::kSyntax, fmt::format("{}: the keys of node '{}' are not in time order",
+                                                     anim_label, ch->mNodeName.C_Str()));
       if (!finite_keys(ch))
-        return error(ErrorCode::kNonFinite, fmt::format("{}: node '{}' has a non-finite or zero key value", anim_label,
-                                                        ch->mNodeName.C_Str()));
+        return error(ErrorCode::kNonFinite, fmt::format("{}: node '{}' has a non-finite or zero key value",
+                                                        anim_label, ch->mNodeName.C_Str()));
       Node& n = nodes[it->second];
       n.channel = ch;
       ++animated;
@@ -465,8 +476,10 @@ struct Converter {
         continue;
       }
       long a = static_cast<long>(i), b = lca;
-      while (nodes[static_cast<std::size_t>(a)].depth > nodes[static_cast<std::size_t>(b)].depth) a = nodes[static_cast<std::size_t>(a)].parent;
-      while (nodes[static_cast<std::size_t>(b)].depth > nodes[static_cast<std::size_t>(a)].depth) b = nodes[static_cast<std::size_t>(b)].parent;
+      while (nodes[static_cast<std::size_t>(a)].depth > nodes[static_cast<std::size_t>(b)].depth)
+        a = nodes[static_cast<std::size_t>(a)].parent;
+      while (nodes[static_cast<std::size_t>(b)].depth > nodes[static_cast<std::size_t>(a)].depth)
+        b = nodes[static_cast<std::size_t>(b)].parent;
       while (a != b) {
         a = nodes[static_cast<std::size_t>(a)].parent;
         b = nodes[static_cast<std::size_t>(b)].parent;
@@ -475,7 +488,8 @@ struct Converter {
     }
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       if (!nodes[i].candidate) continue;
-      for (long p = static_cast<long>(i); p >= 0 && !nodes[static_cast<std::size_t>(p)].in_skeleton; p = nodes[static_cast<std::size_t>(p)].parent) {
+      for (long p = static_cast<long>(i); p >= 0 && !nodes[static_cast<std::size_t>(p)].in_skeleton;
+           p = nodes[static_cast<std::size_t>(p)].parent) {
         nodes[static_cast<std::size_t>(p)].in_skeleton = true;
         if (p == lca) break;
       }
@@ -484,7 +498,8 @@ struct Converter {
     // the root while they lead to the skeleton through a single child.
     std::vector<std::vector<std::size_t>> children(nodes.size());
     for (std::size_t i = 0; i < nodes.size(); ++i)
-      if (nodes[i].parent >= 0 && nodes[i].in_skeleton) children[static_cast<std::size_t>(nodes[i].parent)].push_back(i);
+      if (nodes[i].parent >= 0 && nodes[i].in_skeleton)
+        children[static_cast<std::size_t>(nodes[i].parent)].push_back(i);
     // (A still joint at the top, such as a game rig's unmoving "Root" bone, is folded with them.)
     std::size_t root = static_cast<std::size_t>(lca);
     while (children[root].size() == 1 && (nodes[root].helper || channel_constant(nodes[root].channel))) {
@@ -501,7 +516,8 @@ struct Converter {
       long jp = -1;
       if (i != root) {
         long p = nodes[i].parent;
-        while (p >= 0 && nodes[static_cast<std::size_t>(p)].helper && joint_of[static_cast<std::size_t>(p)] < 0)
+        while (p >= 0 && nodes[static_cast<std::size_t>(p)].helper &&
+               joint_of[static_cast<std::size_t>(p)] < 0)
           p = nodes[static_cast<std::size_t>(p)].parent;
         if (p < 0 || joint_of[static_cast<std::size_t>(p)] < 0) continue;  // not below the root
         jp = joint_of[static_cast<std::size_t>(p)];
@@ -516,8 +532,10 @@ struct Converter {
     std::vector<std::vector<std::size_t>> chain(joints);
     for (std::size_t j = 0; j < joints; ++j) {
       std::vector<std::size_t>& c = chain[j];
-      const long stop = joint_parent[j] < 0 ? -1 : static_cast<long>(joint_node[static_cast<std::size_t>(joint_parent[j])]);
-      for (long p = static_cast<long>(joint_node[j]); p != stop && p >= 0; p = nodes[static_cast<std::size_t>(p)].parent)
+      const long stop =
+          joint_parent[j] < 0 ? -1 : static_cast<long>(joint_node[static_cast<std::size_t>(joint_parent[j])]);
+      for (long p = static_cast<long>(joint_node[j]); p != stop && p >= 0;
+           p = nodes[static_cast<std::size_t>(p)].parent)
         c.push_back(static_cast<std::size_t>(p));
       std::reverse(c.begin(), c.end());
     }
@@ -555,7 +573,8 @@ struct Converter {
     for (std::size_t j = 0; j < joints; ++j) {
       Affine local;
       for (std::size_t n : chain[j]) local = local * from_ai(nodes[n].node->mTransformation);
-      rest_world[j] = joint_parent[j] < 0 ? local : rest_world[static_cast<std::size_t>(joint_parent[j])] * local;
+      rest_world[j] =
+          joint_parent[j] < 0 ? local : rest_world[static_cast<std::size_t>(joint_parent[j])] * local;
       const Decomposed d = decompose(rest_world[j]);
       rest_axes[j] = d.r;
       if (joint_parent[j] < 0) {
@@ -564,20 +583,27 @@ struct Converter {
         for (std::size_t n : chain[j])
           if (n != joint_node[j]) above = above * from_ai(nodes[n].node->mTransformation);
         const Decomposed a = decompose(above);
-        if (a.mirrored) return error(ErrorCode::kSyntax, "the nodes above the skeleton mirror it (negative scale): not supported");
+        if (a.mirrored)
+          return error(ErrorCode::kSyntax,
+                       "the nodes above the skeleton mirror it (negative scale): not supported");
         const double s = a.s.x;
         if (!(s > 0) || std::abs(a.s.y - s) > 1e-4 * s || std::abs(a.s.z - s) > 1e-4 * s)
-          return error(ErrorCode::kSyntax,
-                       fmt::format("the nodes above the skeleton scale it unevenly ({:.6g}, {:.6g}, {:.6g}): not supported",
-                                   a.s.x, a.s.y, a.s.z));
+          return error(
+              ErrorCode::kSyntax,
+              fmt::format(
+                  "the nodes above the skeleton scale it unevenly ({:.6g}, {:.6g}, {:.6g}): not supported",
+                  a.s.x, a.s.y, a.s.z));
         unit_scale = s;
       }
     }
 
     // Channels: ZYX rotations on every joint; positions where the translation moves.
     const std::size_t values_per_frame_max = joints * 6;
-    if (joints == 0 || static_cast<double>(frames) * static_cast<double>(values_per_frame_max) > static_cast<double>(options.max_values) * 2)
-      return error(ErrorCode::kLimit, fmt::format("{} joints x {} frames is more than SceneReadOptions::max_values", joints, frames));
+    if (joints == 0 || static_cast<double>(frames) * static_cast<double>(values_per_frame_max) >
+                           static_cast<double>(options.max_values) * 2)
+      return error(
+          ErrorCode::kLimit,
+          fmt::format("{} joints x {} frames is more than SceneReadOptions::max_values", joints, frames));
     std::vector<Vec3> translation(frames * joints);
     std::vector<Quat> rotation(frames * joints);
     std::vector<ChannelState> state(nodes.size());
@@ -591,23 +617,32 @@ struct Converter {
         for (std::size_t n : chain[j]) local = local * node_at(nodes[n], t, state[n]);
         const Decomposed d = decompose(local);
         const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
-        if (!warned_scale[j] && (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
-                                 std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected)) {
+        if (!warned_scale[j] &&
+            (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
+             std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected)) {
           warned_scale[j] = true;
           scaled_joint.push_back(j);
         }
-        const Quat parent_axes = joint_parent[j] < 0 ? Quat{} : rest_axes[static_cast<std::size_t>(joint_parent[j])];
+        const Quat parent_axes =
+            joint_parent[j] < 0 ? Quat{} : rest_axes[static_cast<std::size_t>(joint_parent[j])];
         Vec3 tr = joint_parent[j] < 0 ? scaled(d.t, 1.0 / unit_scale) : rotate(parent_axes, d.t);
         translation[f * joints + j] = tr;
         rotation[f * joints + j] = parent_axes * d.r * conjugate(rest_axes[j]);
       }
     }
     for (std::size_t j : scaled_joint)
-      motion.warnings.push_back(Error{ErrorCode::kSyntax, std::string(name), 0, 0,
-                                      fmt::format("joint '{}' is scaled (or mirrored) in {}: keypose keeps rotations "
-                                                  "and translations only, its scale is ignored",
-                                                  nodes[joint_node[j]].name, anim_label)});
+      motion.warnings.push_back(
+          Error{ErrorCode::kSyntax, std::string(name), 0, 0,
+                fmt::format("joint '{}' is scaled (or mirrored) in {}: keypose keeps rotations "
+                            "and translations only, its scale is ignored",
+                            nodes[joint_node[j]].name, anim_label)});
 
+    if (out.animations.size() > 1 && options.animation.empty())
+      motion.warnings.push_back(
+          Error{ErrorCode::kSyntax, std::string(name), 0, 0,
+                fmt::format("the file has {} animations; read {}, the first (the animation "
+                            "option picks another by name or index)",
+                            out.animations.size(), anim_label)});
     Skeleton& sk = motion.skeleton;
     std::vector<bool> moves(joints, false);
     std::unordered_map<std::string, int> seen_names;
@@ -616,21 +651,27 @@ struct Converter {
       joint.name = nodes[joint_node[j]].name;
       if (joint.name.empty()) joint.name = fmt::format("joint{}", j);
       if (int& count = seen_names[joint.name]; count++ > 0) {
-        motion.warnings.push_back(Error{ErrorCode::kSyntax, std::string(name), 0, 0,
-                                        fmt::format("two joints are named '{}'; the second is read as '{}#{}'",
-                                                    joint.name, joint.name, count)});
+        motion.warnings.push_back(
+            Error{ErrorCode::kSyntax, std::string(name), 0, 0,
+                  fmt::format("two joints are named '{}'; the second is read as '{}#{}'", joint.name,
+                              joint.name, count)});
         joint.name += fmt::format("#{}", count);
       }
       joint.parent = static_cast<int>(joint_parent[j]);
       const Vec3 first = translation[j];
-      const double tol = 1e-6 * (1.0 + length(first));
+      // Float keys jitter by about 1e-6 of their size: a translation that moves less than this is
+      // still (Blender bakes translation keys on every bone), and stays an OFFSET.
+      const double tol = 1e-5 * (1.0 + length(first));
       for (std::size_t f = 1; f < frames && !moves[j]; ++f) {
         const Vec3& v = translation[f * joints + j];
-        moves[j] = std::abs(v.x - first.x) > tol || std::abs(v.y - first.y) > tol || std::abs(v.z - first.z) > tol;
+        moves[j] =
+            std::abs(v.x - first.x) > tol || std::abs(v.y - first.y) > tol || std::abs(v.z - first.z) > tol;
       }
       joint.offset = first;
-      if (moves[j]) joint.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
-      joint.channels.insert(joint.channels.end(), {ChannelType::kZrotation, ChannelType::kYrotation, ChannelType::kXrotation});
+      if (moves[j])
+        joint.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
+      joint.channels.insert(joint.channels.end(),
+                            {ChannelType::kZrotation, ChannelType::kYrotation, ChannelType::kXrotation});
       joint.first_channel = sk.channel_count();
       // End Sites: leaf nodes under the joint that the animation does not move (Blender's _end
       // bones, Mixamo's *_End), at their rest offsets in the joint's rest axes.
@@ -693,9 +734,10 @@ struct Converter {
       unit_from = "Collada: metres after assimp's <unit> scale";
     }
     out.declared_cm_per_unit = file_cm * unit_scale;
-    out.declared_unit_note = unit_scale == 1.0 ? unit_from
-                                               : fmt::format("{} x scale {:g} of the nodes above the skeleton", unit_from,
-                                                             unit_scale);
+    out.declared_unit_note =
+        unit_scale == 1.0
+            ? unit_from
+            : fmt::format("{} x scale {:g} of the nodes above the skeleton", unit_from, unit_scale);
     out.declared_up = "+Y";
     if (format == SceneFormat::kFbx) {
       const auto axis = meta<int32_t>(md, "UpAxis");
@@ -705,7 +747,6 @@ struct Converter {
     }
     return out;
   }
-
 };
 
 Result<SceneMotion> convert_scene(const aiScene* scene, const Assimp::Importer& importer, SceneFormat format,
@@ -713,7 +754,8 @@ Result<SceneMotion> convert_scene(const aiScene* scene, const Assimp::Importer& 
   if (!scene) {
     const char* why = importer.GetErrorString();
     return fail(ErrorCode::kSyntax, std::string(name), 0, 0,
-                fmt::format("assimp cannot read it as {}: {}", scene_format_name(format), why && *why ? why : "no reason given"));
+                fmt::format("assimp cannot read it as {}: {}", scene_format_name(format),
+                            why && *why ? why : "no reason given"));
   }
   return Converter{*scene, format, name, options}.convert();
 }
@@ -733,8 +775,9 @@ Result<SceneMotion> import_guarded(const auto& run, std::string_view name) {
 Result<SceneMotion> parse_scene(std::span<const char> bytes, SceneFormat format, std::string_view name,
                                 const SceneReadOptions& options) {
   if (bytes.size() > options.max_bytes)
-    return fail(ErrorCode::kLimit, std::string(name), 0, 0,
-                fmt::format("{} bytes, more than SceneReadOptions::max_bytes = {}", bytes.size(), options.max_bytes));
+    return fail(
+        ErrorCode::kLimit, std::string(name), 0, 0,
+        fmt::format("{} bytes, more than SceneReadOptions::max_bytes = {}", bytes.size(), options.max_bytes));
   if (auto g = guard(bytes, format, name, options, {}); !g) return std::unexpected(g.error());
   return import_guarded(
       [&]() -> Result<SceneMotion> {
@@ -750,11 +793,13 @@ Result<SceneMotion> parse_scene(std::span<const char> bytes, SceneFormat format,
 Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneReadOptions& options) {
   const auto format = scene_format_of(path);
   if (!format)
-    return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0, "not a scene file (expected .fbx, .gltf, .glb or .dae)");
+    return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
+                "not a scene file (expected .fbx, .gltf, .glb or .dae)");
   auto bytes = read_file(path, options.max_bytes);
   if (!bytes) return std::unexpected(bytes.error());
   const std::string name = path.string();
-  if (*format != SceneFormat::kGltf) return parse_scene(std::span<const char>(bytes->data(), bytes->size()), *format, name, options);
+  if (*format != SceneFormat::kGltf)
+    return parse_scene(std::span<const char>(bytes->data(), bytes->size()), *format, name, options);
   // A .gltf may name its buffers as files beside it: checked there, then read by assimp from the path.
   if (auto g = guard(std::span<const char>(bytes->data(), bytes->size()), *format, name, options,
                      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
