@@ -6,10 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
@@ -231,6 +235,216 @@ TEST(SceneGltf, KeyposesOwnGltfReadsBack) {
       worst = std::max({worst, std::abs(a.x - b.x * cm), std::abs(a.y - b.y * cm), std::abs(a.z - b.z * cm)});
     }
   EXPECT_LT(worst * kCmuUnitCm, 0.001) << "cm";
+}
+
+// ---- small scenes written here -----------------------------------------------------------------
+
+std::string base64(const std::string& bytes) {
+  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const auto b = [&](std::size_t k) {
+      return k < bytes.size() ? static_cast<unsigned char>(bytes[k]) : 0u;
+    };
+    const unsigned v = (b(i) << 16) | (b(i + 1) << 8) | b(i + 2);
+    out += kDigits[(v >> 18) & 63];
+    out += kDigits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+template <class T>
+void put(std::string& s, const std::vector<T>& v) {
+  s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+// A two-joint glTF (hip at 1 m, knee 0.5 m below) with one animation per entry of `names`: three
+// keys at 0, 0.1 and 0.2 s turning the knee about X by 0, 45 and 90 degrees times (index + 1).
+std::string two_joint_gltf(const std::vector<std::string>& names) {
+  std::string bin;
+  put(bin, std::vector<float>{0.0f, 0.1f, 0.2f});
+  std::string accessors =
+      R"({"bufferView":0,"componentType":5126,"count":3,"type":"SCALAR","min":[0],"max":[0.2]})";
+  std::string views = R"({"buffer":0,"byteOffset":0,"byteLength":12})";
+  std::string animations;
+  for (std::size_t a = 0; a < names.size(); ++a) {
+    std::vector<float> q;
+    for (int k = 0; k < 3; ++k) {
+      const double half = 0.5 * (45.0 * k * static_cast<double>(a + 1)) * std::numbers::pi / 180.0;
+      q.insert(q.end(), {static_cast<float>(std::sin(half)), 0.0f, 0.0f, static_cast<float>(std::cos(half))});
+    }
+    const std::size_t offset = bin.size();
+    put(bin, q);
+    views += fmt::format(R"(,{{"buffer":0,"byteOffset":{},"byteLength":48}})", offset);
+    accessors += fmt::format(R"(,{{"bufferView":{},"componentType":5126,"count":3,"type":"VEC4"}})", a + 1);
+    animations += fmt::format(R"({}{{"name":"{}","samplers":[{{"input":0,"output":{}}}],)"
+                              R"("channels":[{{"sampler":0,"target":{{"node":1,"path":"rotation"}}}}]}})",
+                              a ? "," : "", names[a], a + 1);
+  }
+  return fmt::format(R"({{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],)"
+                     R"("nodes":[{{"name":"hip","translation":[0,1,0],"children":[1]}},)"
+                     R"({{"name":"knee","translation":[0,-0.5,0]}}],)"
+                     R"("buffers":[{{"byteLength":{},"uri":"data:application/octet-stream;base64,{}"}}],)"
+                     R"("bufferViews":[{}],"accessors":[{}],"animations":[{}]}})",
+                     bin.size(), base64(bin), views, accessors, animations);
+}
+
+Result<SceneMotion> parse_text(const std::string& text, SceneFormat format, const SceneReadOptions& o = {}) {
+  return parse_scene(std::span<const char>(text.data(), text.size()), format, "t", o);
+}
+
+TEST(SceneGltf, SeveralAnimationsTheFirstByDefaultOrByNameOrIndex) {
+  const std::string gltf = two_joint_gltf({"walk", "run"});
+  auto first = parse_text(gltf, SceneFormat::kGltf);
+  ASSERT_TRUE(first) << first.error().located_message();
+  ASSERT_EQ(first->animations.size(), 2u);
+  EXPECT_EQ(first->animations[1].name, "run");
+  EXPECT_NEAR(first->animations[0].duration_s, 0.2, 1e-6);
+  EXPECT_EQ(first->animation, 0u);
+  ASSERT_EQ(first->motion.frames, 3u);  // keys 0.1 s apart: 10 fps
+  EXPECT_NEAR(first->motion.frame_time, 0.1, 1e-6);
+  ASSERT_FALSE(first->motion.warnings.empty());
+  EXPECT_NE(first->motion.warnings[0].message.find("read animation 0 'walk', the first"), std::string::npos);
+  // The knee: ZYX channels (Z, Y, X), the X angle 0, 45, 90. The still hip above it is folded
+  // into it, as an armature node is: the knee is the root, 0.5 m up.
+  const Motion& m = first->motion;
+  ASSERT_EQ(m.skeleton.joints.size(), 1u);
+  EXPECT_EQ(m.skeleton.joints[0].name, "knee");
+  EXPECT_NEAR(m.skeleton.joints[0].offset.y, 0.5, 1e-6);
+  const std::size_t x = m.skeleton.joints[0].first_channel + 2;
+  EXPECT_EQ(m.skeleton.joints[0].channels[2], ChannelType::kXrotation);
+  EXPECT_NEAR(m.values[x], 0.0, 1e-4);
+  EXPECT_NEAR(m.values[m.channels() + x], 45.0, 1e-4);
+  EXPECT_NEAR(m.values[2 * m.channels() + x], 90.0, 1e-4);
+  SceneReadOptions by_name;
+  by_name.animation = "run";
+  auto run = parse_text(gltf, SceneFormat::kGltf, by_name);
+  ASSERT_TRUE(run);
+  EXPECT_EQ(run->animation, 1u);
+  EXPECT_NEAR(run->motion.values[2 * m.channels() + x], 180.0, 1e-3);  // unwrapped, not -180
+  SceneReadOptions by_index;
+  by_index.animation = "1";
+  ASSERT_TRUE(parse_text(gltf, SceneFormat::kGltf, by_index));
+  EXPECT_EQ(parse_text(gltf, SceneFormat::kGltf, by_index)->animation, 1u);
+  SceneReadOptions missing;
+  missing.animation = "jump";
+  auto none = parse_text(gltf, SceneFormat::kGltf, missing);
+  ASSERT_FALSE(none);
+  EXPECT_EQ(none.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(none.error().message.find("0 'walk', 1 'run'"), std::string::npos) << none.error().message;
+  // --fps chooses the grid: 0.2 s at 50 fps is 11 frames.
+  SceneReadOptions fifty;
+  fifty.fps = 50.0;
+  auto dense = parse_text(gltf, SceneFormat::kGltf, fifty);
+  ASSERT_TRUE(dense);
+  EXPECT_EQ(dense->motion.frames, 11u);
+  EXPECT_NEAR(dense->motion.values[5 * dense->motion.channels() + x], 45.0, 1e-3);  // t = 0.1 s
+}
+
+TEST(SceneGltf, InfoListsTheAnimationsAndAnimationPicksOne) {
+  const auto dir = test::scratch_dir("scene_info");
+  const auto path = dir / "two.gltf";
+  std::ofstream(path) << two_joint_gltf({"walk", "run"});
+  auto r = test::run_cli({"info", path.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("animation 0:  'walk' (0.200 s, 1 channels)  <- read (the first, by default"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("animation 1:  'run'"), std::string::npos) << r.out;
+  r = test::run_cli({"info", path.string(), "--animation", "run", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"animation\": 1"), std::string::npos) << r.out;
+  r = test::run_cli({"info", path.string(), "--animation", "7"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no animation '7'"), std::string::npos) << r.err;
+}
+
+// Damaged, truncated and hostile files: a located error and exit 2, never a crash or a hang.
+TEST(SceneErrors, DamagedAndHostileFilesGiveLocatedErrors) {
+  struct Case {
+    std::string what;
+    std::string bytes;
+    SceneFormat format;
+    ErrorCode code;
+    std::string message;
+  };
+  const std::string fbx_magic("Kaydara FBX Binary  \0\x1a\0", 23);
+  const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  // A record "A" holding one compressed double array that claims 10^8 elements from 16 bytes.
+  std::string bomb = fbx_magic + u32(7400);
+  const std::string props = std::string("d") + u32(100'000'000) + u32(1) + u32(16) + std::string(16, 'x');
+  bomb += u32(static_cast<std::uint32_t>(27 + 13 + 1 + props.size())) + u32(1) +
+          u32(static_cast<std::uint32_t>(props.size())) + std::string("\x01") + "A" + props;
+  // Records nested 300 deep (each holds the next).
+  std::string deep;
+  {
+    // Build nested records with absolute end offsets: record i starts at 27 + 14 i.
+    const int depth = 300;
+    const std::size_t total =
+        27 + static_cast<std::size_t>(depth) * 14 + static_cast<std::size_t>(depth) * 13;
+    deep = fbx_magic + u32(7400);
+    for (int i = 0; i < depth; ++i)
+      deep += u32(static_cast<std::uint32_t>(total - static_cast<std::size_t>(i) * 13)) + u32(0) + u32(0) +
+              "\x01" + "N";
+    for (int i = 0; i < depth; ++i) deep += std::string(13, '\0');
+  }
+  const std::string gltf_head = R"({"asset":{"version":"2.0"},)";
+  std::string nested_json =
+      gltf_head + R"("extras":)" + std::string(5000, '[') + std::string(5000, ']') + "}";
+  const std::string walk = two_joint_gltf({"walk"});
+  std::string glb = "glTF" + u32(2) + u32(1000) + u32(4) + "JSON" + "{}  ";
+  const std::vector<Case> cases = {
+      {"empty", "", SceneFormat::kFbx, ErrorCode::kEmpty, "empty file"},
+      {"truncated header", fbx_magic, SceneFormat::kFbx, ErrorCode::kSyntax,
+       "at byte 23: truncated FBX header"},
+      {"deflate bomb", bomb, SceneFormat::kFbx, ErrorCode::kLimit,
+       "at byte 42: compressed array of 16 bytes claims"},
+      {"deep records", deep, SceneFormat::kFbx, ErrorCode::kLimit, "records nest deeper than 256"},
+      {"ascii braces", "; FBX 7.4.0\nA: {\n", SceneFormat::kFbx, ErrorCode::kUnbalanced,
+       "file ends inside braces"},
+      {"glb length", glb, SceneFormat::kGlb, ErrorCode::kSyntax, "at byte 8: GLB header says 1000 bytes"},
+      {"json", gltf_head + "\"nodes\": [", SceneFormat::kGltf, ErrorCode::kSyntax, "not JSON"},
+      {"json depth", nested_json, SceneFormat::kGltf, ErrorCode::kLimit, "JSON nests deeper than 64"},
+      {"gltf 1", R"({"asset":{"version":"1.0"}})", SceneFormat::kGltf, ErrorCode::kSyntax, "only glTF 2.0"},
+      {"node cycle", gltf_head + R"("nodes":[{"children":[1]},{"children":[0]}]})", SceneFormat::kGltf,
+       ErrorCode::kSyntax, "is its own ancestor"},
+      {"child range", gltf_head + R"("nodes":[{"children":[7]}]})", SceneFormat::kGltf, ErrorCode::kSyntax,
+       "not a node index below 1"},
+      {"accessor past view",
+       gltf_head + R"("buffers":[{"byteLength":4,"uri":"data:,AAAA"}],)"
+                   R"("bufferViews":[{"buffer":0,"byteLength":4}],)"
+                   R"("accessors":[{"bufferView":0,"componentType":5126,"count":1000,"type":"VEC3"}]})",
+       SceneFormat::kGltf, ErrorCode::kSyntax, "accessors[0] needs 12000 bytes of bufferViews[0]"},
+      {"external buffer", gltf_head + R"("buffers":[{"byteLength":4,"uri":"/dev/zero"}]})",
+       SceneFormat::kGltf, ErrorCode::kIo, "input from memory cannot open"},
+      {"no animation", gltf_head + R"("nodes":[{"name":"a"}],"scenes":[{"nodes":[0]}],"scene":0})",
+       SceneFormat::kGltf, ErrorCode::kEmpty, "no skeletal animation"},
+      {"garbage", std::string(4096, '\x7f'), SceneFormat::kFbx, ErrorCode::kSyntax,
+       "assimp cannot read it as fbx"},
+      {"truncated glTF buffer", walk.substr(0, walk.find("base64,") + 12) + R"("}]})", SceneFormat::kGltf,
+       ErrorCode::kSyntax, "exceeds its data URI's 3 bytes"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    auto r = parse_text(c.bytes, c.format);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, c.code) << r.error().located_message();
+    EXPECT_EQ(r.error().file, "t");
+    EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
+  }
+  // From a file, through the CLI: exit 2 with the file named.
+  const auto dir = test::scratch_dir("scene_errors");
+  std::ofstream(dir / "bomb.fbx", std::ios::binary) << bomb;
+  const auto r = test::run_cli({"info", (dir / "bomb.fbx").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bomb.fbx: at byte 42"), std::string::npos) << r.err;
+  // An external buffer that is not a regular file is refused before assimp opens it.
+  std::ofstream(dir / "zero.gltf") << gltf_head + R"("buffers":[{"byteLength":4,"uri":"/dev/zero"}]})";
+  auto zero = read_scene(dir / "zero.gltf");
+  ASSERT_FALSE(zero);
+  EXPECT_NE(zero.error().message.find("is not a regular file"), std::string::npos) << zero.error().message;
 }
 
 }  // namespace
