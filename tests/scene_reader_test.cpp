@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "keypose/bvh.h"
+#include "keypose/features.h"
 #include "keypose/gltf.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
@@ -445,6 +446,110 @@ TEST(SceneErrors, DamagedAndHostileFilesGiveLocatedErrors) {
   auto zero = read_scene(dir / "zero.gltf");
   ASSERT_FALSE(zero);
   EXPECT_NE(zero.error().message.find("is not a regular file"), std::string::npos) << zero.error().message;
+}
+
+// ---- names of rigs -------------------------------------------------------------------------------
+
+// A flat rig: the first name is the root (positions and rotations), the others its children
+// (rotations), two frames of zeros.
+Motion flat_rig(const std::vector<std::string>& names) {
+  Motion m;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    Joint j;
+    j.name = names[i];
+    j.parent = i == 0 ? -1 : 0;
+    j.offset = {0, i == 0 ? 0.0 : 1.0, 0};
+    if (i == 0) j.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
+    j.channels.insert(j.channels.end(),
+                      {ChannelType::kZrotation, ChannelType::kYrotation, ChannelType::kXrotation});
+    j.first_channel = m.skeleton.channel_count();
+    m.skeleton.joints.push_back(j);
+  }
+  m.frames = 2;
+  m.frame_time = 1.0 / 30;
+  m.values.assign(2 * m.skeleton.channel_count(), 0.0);
+  return m;
+}
+
+TEST(SceneRigNames, MixamoNamedCmuWalkGetsTheCmuPreset) {
+  KEYPOSE_REQUIRE_FBX(dir);
+  const LoadedMotion walk = must_load(dir / "02_01_mixamo_names.fbx");
+  auto fm = extract_features(walk.motion, std::vector<std::size_t>{0, 1});
+  ASSERT_TRUE(fm) << fm.error().located_message();
+  EXPECT_EQ(fm->preset, "cgspeed-motionbuilder");
+  EXPECT_EQ(fm->dims, 69u);  // the paper's 69, as the BVH
+  EXPECT_NE(std::find(fm->excluded_joints.begin(), fm->excluded_joints.end(), "mixamorig:LeftToeBase"),
+            fm->excluded_joints.end());
+}
+
+TEST(SceneRigNames, MixamoAndRigifyFingersAndToesAreMinorJoints) {
+  std::vector<std::string> mixamo = {"mixamorig:Hips", "mixamorig:Spine", "mixamorig:Head",
+                                     "mixamorig:HeadTop_End"};
+  std::vector<std::string> rigify = {"spine", "spine.006", "thigh.L", "thigh.R"};
+  std::size_t mixamo_minor = 1;  // HeadTop_End
+  for (const char* side : {"Left", "Right"}) {
+    for (const char* finger : {"Thumb", "Index", "Middle", "Ring", "Pinky"})
+      for (int k = 1; k <= 4; ++k) mixamo.push_back(fmt::format("mixamorig:{}Hand{}{}", side, finger, k));
+    mixamo.push_back(fmt::format("mixamorig:{}ToeBase", side));
+    mixamo.push_back(fmt::format("mixamorig:{}Arm", side));
+    mixamo_minor += 21;
+  }
+  std::size_t rigify_minor = 0;
+  for (const char* side : {"L", "R"}) {
+    for (const char* finger : {"thumb", "f_index", "f_middle", "f_ring", "f_pinky"})
+      for (int k = 1; k <= 3; ++k) rigify.push_back(fmt::format("{}.0{}.{}", finger, k, side));
+    rigify.push_back(fmt::format("toe.{}", side));
+    rigify.push_back(fmt::format("palm.01.{}", side));
+    rigify_minor += 17;
+  }
+  struct Case {
+    std::vector<std::string> names;
+    const char* preset;
+    std::size_t minor;
+  };
+  for (const Case& c : {Case{mixamo, "mixamo", mixamo_minor}, Case{rigify, "blender-rigify", rigify_minor}}) {
+    SCOPED_TRACE(c.preset);
+    const Motion m = flat_rig(c.names);
+    auto fm = extract_features(m, std::vector<std::size_t>{0, 1});
+    ASSERT_TRUE(fm) << fm.error().located_message();
+    EXPECT_EQ(fm->preset, c.preset);
+    EXPECT_EQ(fm->excluded_joints.size(), c.minor);
+    EXPECT_EQ(fm->dims, 3 * (c.names.size() - c.minor));  // rotations of the rest (root translation dropped)
+  }
+  // Without its toes a Mixamo rig is none of the presets: every joint stays.
+  std::vector<std::string> no_toes;
+  for (const auto& n : mixamo)
+    if (n.find("ToeBase") == std::string::npos) no_toes.push_back(n);
+  auto fm = extract_features(flat_rig(no_toes), std::vector<std::size_t>{0, 1});
+  ASSERT_TRUE(fm);
+  EXPECT_EQ(fm->preset, "none");
+}
+
+// ---- Debian's assimp-testmodels -------------------------------------------------------------------
+
+// The animated test models: keypose's joints are the bones `assimp info` reports (Bones:), plus
+// animated nodes that skin nothing (animation_with_skeleton.fbx: its Armature, animated in
+// scale, and one unskinned bone, which `assimp info` counts among its 15 Animation Channels);
+// the frames cover the animation's duration at its frame rate.
+TEST(SceneAssimpModels, JointAndFrameCountsAsAssimpInfoReports) {
+  const std::filesystem::path models = "/usr/share/assimp/models";
+  if (!std::filesystem::is_directory(models)) GTEST_SKIP() << "no assimp-testmodels";
+  struct Case {
+    const char* file;
+    std::size_t joints;  // from `assimp info FILE`: Bones (or Animation Channels, see above)
+    std::size_t frames;  // duration x fps + 1, keypose info
+  };
+  for (const Case& c : {Case{"FBX/animation_with_skeleton.fbx", 15, 21}, Case{"FBX/huesitos.fbx", 9, 40},
+                        Case{"glTF2/simple_skin/simple_skin.gltf", 2, 12}}) {
+    SCOPED_TRACE(c.file);
+    auto scene = read_scene(models / c.file);
+    ASSERT_TRUE(scene) << scene.error().located_message();
+    EXPECT_EQ(scene->motion.skeleton.joints.size(), c.joints);
+    EXPECT_EQ(scene->motion.frames, c.frames);
+    EXPECT_EQ(scene->animations.size(), 1u);
+    const double duration = static_cast<double>(scene->motion.frames - 1) * scene->motion.frame_time;
+    EXPECT_NEAR(duration, scene->animations[0].duration_s, 1e-6);
+  }
 }
 
 }  // namespace

@@ -15,11 +15,17 @@
 namespace keypose {
 
 /// A named list of joints to drop, for one skeleton naming (cgspeed MotionBuilder, 3dsMax, Daz,
-/// CMU ASF / amc2bvh).
+/// CMU ASF / amc2bvh, Mixamo, Blender's Rigify). A skeleton's joint matches a preset's name with
+/// Mixamo's `mixamorig:` namespace taken off (preset_joint_name), so a CMU skeleton renamed to
+/// Mixamo's names gets its CMU preset.
 struct ExclusionPreset {
   std::string name;
-  std::vector<std::string> joints;
+  std::vector<std::string> joints;    ///< all present: the preset fits; then dropped
+  std::vector<std::string> optional;  ///< also dropped where present (end bones some exports lack)
 };
+
+/// A joint's name as the presets know it: without a leading `mixamorig:` (Mixamo's namespace).
+std::string_view preset_joint_name(std::string_view joint) noexcept;
 
 /// The built-in presets, in the order they are tried.
 const std::vector<ExclusionPreset>& exclusion_presets();

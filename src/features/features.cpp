@@ -5,9 +5,60 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 namespace keypose {
+
+namespace {
+
+std::vector<std::string> mixamo_minor(bool optional) {
+  std::vector<std::string> out;
+  for (const char* side : {"Left", "Right"}) {
+    for (const char* finger : {"Thumb", "Index", "Middle", "Ring", "Pinky"}) {
+      if (optional) {
+        out.push_back(fmt::format("{}Hand{}4", side, finger));
+      } else {
+        for (int k = 1; k <= 3; ++k) out.push_back(fmt::format("{}Hand{}{}", side, finger, k));
+      }
+    }
+    if (optional)
+      out.push_back(fmt::format("{}Toe_End", side));
+    else
+      out.push_back(fmt::format("{}ToeBase", side));
+  }
+  if (optional) out.emplace_back("HeadTop_End");
+  return out;
+}
+
+std::vector<std::string> rigify_minor(bool optional) {
+  std::vector<std::string> out;
+  for (const char* side : {"L", "R"}) {
+    if (optional) {
+      for (int k = 1; k <= 4; ++k) out.push_back(fmt::format("palm.0{}.{}", k, side));
+      out.push_back(fmt::format("heel.02.{}", side));
+      continue;
+    }
+    for (const char* finger : {"thumb", "f_index", "f_middle", "f_ring", "f_pinky"})
+      for (int k = 1; k <= 3; ++k) out.push_back(fmt::format("{}.0{}.{}", finger, k, side));
+    out.push_back(fmt::format("toe.{}", side));
+  }
+  return out;
+}
+
+// The joint whose preset name (preset_joint_name) is `name`.
+std::optional<std::size_t> find_preset_joint(const Skeleton& skel, std::string_view name) {
+  for (std::size_t j = 0; j < skel.joints.size(); ++j)
+    if (preset_joint_name(skel.joints[j].name) == name) return j;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string_view preset_joint_name(std::string_view joint) noexcept {
+  constexpr std::string_view kMixamo = "mixamorig:";
+  return joint.starts_with(kMixamo) ? joint.substr(kMixamo.size()) : joint;
+}
 
 const std::vector<ExclusionPreset>& exclusion_presets() {
   // The paper drops "eight minor joints" of the cgspeed MotionBuilder skeleton. The other presets
@@ -18,18 +69,29 @@ const std::vector<ExclusionPreset>& exclusion_presets() {
   static const std::vector<ExclusionPreset> kPresets = {
       {"cgspeed-motionbuilder",
        {"RightFingerBase", "RightHandIndex1", "RThumb", "LeftFingerBase", "LeftHandIndex1", "LThumb",
-        "RightToeBase", "LeftToeBase"}},
+        "RightToeBase", "LeftToeBase"},
+       {}},
       // The 2008 release of the same conversion (Debian's assimp-testmodels 01_01.bvh) names the
       // finger joint below FingerBase LFingers/RFingers instead of Left/RightHandIndex1.
       {"cgspeed-motionbuilder-2008",
        {"RightFingerBase", "RFingers", "RThumb", "LeftFingerBase", "LFingers", "LThumb", "RightToeBase",
-        "LeftToeBase"}},
+        "LeftToeBase"},
+       {}},
       {"cgspeed-3dsmax",
-       {"rhand", "RFingers", "RThumb", "lhand", "LFingers", "LThumb", "RightToe", "LeftToe"}},
-      {"cmu-asf", {"rhand", "rfingers", "rthumb", "lhand", "lfingers", "lthumb", "rtoes", "ltoes"}},
-      {"cgspeed-daz", {"rThumb1", "rThumb2", "rIndex1", "rIndex2", "rMid1",   "rMid2",   "rRing1", "rRing2",
-                       "rPinky1", "rPinky2", "lThumb1", "lThumb2", "lIndex1", "lIndex2", "lMid1",  "lMid2",
-                       "lRing1",  "lRing2",  "lPinky1", "lPinky2", "leftEye", "rightEye"}},
+       {"rhand", "RFingers", "RThumb", "lhand", "LFingers", "LThumb", "RightToe", "LeftToe"},
+       {}},
+      {"cmu-asf", {"rhand", "rfingers", "rthumb", "lhand", "lfingers", "lthumb", "rtoes", "ltoes"}, {}},
+      {"cgspeed-daz",
+       {"rThumb1", "rThumb2", "rIndex1", "rIndex2", "rMid1",   "rMid2",   "rRing1", "rRing2",
+        "rPinky1", "rPinky2", "lThumb1", "lThumb2", "lIndex1", "lIndex2", "lMid1",  "lMid2",
+        "lRing1",  "lRing2",  "lPinky1", "lPinky2", "leftEye", "rightEye"},
+       {}},
+      // Mixamo's rig (`mixamorig:` names, matched without the namespace): every finger joint
+      // and the toes, as the CMU presets drop fingers and toes. The fourth finger joints and the
+      // *_End bones are leaves that some exports keep as bones and others drop.
+      {"mixamo", mixamo_minor(false), mixamo_minor(true)},
+      // Blender's Rigify metarig (.L/.R names): fingers, palms and toes.
+      {"blender-rigify", rigify_minor(false), rigify_minor(true)},
   };
   return kPresets;
 }
@@ -61,7 +123,7 @@ Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std
     const ExclusionPreset* chosen = nullptr;
     for (const ExclusionPreset& p : exclusion_presets()) {
       if (std::all_of(p.joints.begin(), p.joints.end(),
-                      [&](const std::string& n) { return skel.find(n).has_value(); })) {
+                      [&](const std::string& n) { return find_preset_joint(skel, n).has_value(); })) {
         chosen = &p;
         break;
       }
@@ -71,9 +133,16 @@ Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std
       // (preset "none"), so that batch runs over other skeletons still work; --exclude refines it.
       fm.preset = "none";
     } else {
-      for (const std::string& n : chosen->joints) drop[*skel.find(n)] = true;
       fm.preset = chosen->name;
-      fm.excluded_joints = chosen->joints;
+      // The skeleton's own names (Mixamo's namespace kept), in the preset's order.
+      for (const auto* list : {&chosen->joints, &chosen->optional}) {
+        for (const std::string& n : *list) {
+          const auto j = find_preset_joint(skel, n);
+          if (!j) continue;
+          drop[*j] = true;
+          fm.excluded_joints.push_back(skel.joints[*j].name);
+        }
+      }
     }
   }
 

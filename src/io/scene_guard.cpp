@@ -168,16 +168,16 @@ Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name,
     else if (c == '{') {
       if (++depth > options.max_depth)
         return fail(
-            ErrorCode::kLimit, std::string(name), line, 0,
+            ErrorCode::kLimit, std::string(name), line, 1,
             fmt::format("braces nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
     } else if (c == '}') {
-      if (depth == 0) return fail(ErrorCode::kUnbalanced, std::string(name), line, 0, "'}' without '{'");
+      if (depth == 0) return fail(ErrorCode::kUnbalanced, std::string(name), line, 1, "'}' without '{'");
       --depth;
     } else if (c == '\0') {
-      return fail(ErrorCode::kSyntax, std::string(name), line, 0, "NUL byte in an ASCII FBX file");
+      return fail(ErrorCode::kSyntax, std::string(name), line, 1, "NUL byte in an ASCII FBX file");
     }
   }
-  if (depth != 0) return fail(ErrorCode::kUnbalanced, std::string(name), line, 0, "file ends inside braces");
+  if (depth != 0) return fail(ErrorCode::kUnbalanced, std::string(name), line, 1, "file ends inside braces");
   return {};
 }
 
@@ -629,13 +629,13 @@ Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') ++line;
-    if (c == '\0') return fail(ErrorCode::kSyntax, std::string(name), line, 0, "NUL byte in an XML file");
+    if (c == '\0') return fail(ErrorCode::kSyntax, std::string(name), line, 1, "NUL byte in an XML file");
     if (c != '<' || i + 1 >= text.size()) continue;
     const char next = text[i + 1];
     if (text.substr(i, 4) == "<!--") {
       const std::size_t end = text.find("-->", i + 4);
       if (end == std::string_view::npos)
-        return fail(ErrorCode::kSyntax, std::string(name), line, 0, "unterminated comment");
+        return fail(ErrorCode::kSyntax, std::string(name), line, 1, "unterminated comment");
       line += static_cast<std::uint32_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
                                                     text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
       i = end + 2;
@@ -648,11 +648,11 @@ Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
     }
     const std::size_t close = text.find('>', i);
     if (close == std::string_view::npos)
-      return fail(ErrorCode::kSyntax, std::string(name), line, 0, "unterminated tag");
+      return fail(ErrorCode::kSyntax, std::string(name), line, 1, "unterminated tag");
     if (text[close - 1] == '/') continue;  // <empty/>
     if (++depth > options.max_depth)
       return fail(
-          ErrorCode::kLimit, std::string(name), line, 0,
+          ErrorCode::kLimit, std::string(name), line, 1,
           fmt::format("elements nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
   }
   return {};

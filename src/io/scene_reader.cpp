@@ -168,6 +168,7 @@ struct Node {
   bool helper = false;  // assimp's FBX pivot / pre-rotation node
   bool in_skeleton = false;
   bool candidate = false;
+  bool bone = false;  // a bone of a skinned mesh
   std::size_t depth = 0;
 };
 
@@ -463,7 +464,7 @@ struct Converter {
       for (unsigned b = 0; b < mesh->mNumBones; ++b) {
         if (!mesh->mBones[b]) continue;
         const auto it = by_name.find(mesh->mBones[b]->mName.C_Str());
-        if (it != by_name.end()) nodes[it->second].candidate = true;
+        if (it != by_name.end()) nodes[it->second].candidate = nodes[it->second].bone = true;
       }
     }
 
@@ -502,7 +503,8 @@ struct Converter {
         children[static_cast<std::size_t>(nodes[i].parent)].push_back(i);
     // (A still joint at the top, such as a game rig's unmoving "Root" bone, is folded with them.)
     std::size_t root = static_cast<std::size_t>(lca);
-    while (children[root].size() == 1 && (nodes[root].helper || channel_constant(nodes[root].channel))) {
+    while (children[root].size() == 1 &&
+           (nodes[root].helper || (!nodes[root].bone && channel_constant(nodes[root].channel)))) {
       nodes[root].in_skeleton = false;
       root = children[root][0];
     }
@@ -578,20 +580,18 @@ struct Converter {
       const Decomposed d = decompose(rest_world[j]);
       rest_axes[j] = d.r;
       if (joint_parent[j] < 0) {
-        // The still nodes above the root: their scale is the skeleton's unit.
-        Affine above;
-        for (std::size_t n : chain[j])
-          if (n != joint_node[j]) above = above * from_ai(nodes[n].node->mTransformation);
-        const Decomposed a = decompose(above);
+        // The root's rest transform with the still nodes above it: its scale is the skeleton's
+        // unit (an armature's scale, a root bone's own).
+        const Decomposed a = decompose(rest_world[j]);
         if (a.mirrored)
           return error(ErrorCode::kSyntax,
-                       "the nodes above the skeleton mirror it (negative scale): not supported");
+                       "the skeleton root and the nodes above it mirror it (negative scale): not supported");
         const double s = a.s.x;
         if (!(s > 0) || std::abs(a.s.y - s) > 1e-4 * s || std::abs(a.s.z - s) > 1e-4 * s)
           return error(
               ErrorCode::kSyntax,
               fmt::format(
-                  "the nodes above the skeleton scale it unevenly ({:.6g}, {:.6g}, {:.6g}): not supported",
+                  "the skeleton root and the nodes above it scale it unevenly ({:.6g}, {:.6g}, {:.6g}): not supported",
                   a.s.x, a.s.y, a.s.z));
         unit_scale = s;
       }
@@ -713,6 +713,21 @@ struct Converter {
         row[2] = e[2];
       }
     }
+    // Degenerate transforms (a zero scale, float overflow) give no rotation to read.
+    const auto finite = [](const Vec3& v) {
+      return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
+    bool all_finite =
+        std::all_of(motion.values.begin(), motion.values.end(), [](double v) { return std::isfinite(v); });
+    for (const Joint& joint : sk.joints) {
+      all_finite = all_finite && finite(joint.offset);
+      for (const Vec3& e : joint.end_sites) all_finite = all_finite && finite(e);
+    }
+    if (!all_finite)
+      return error(
+          ErrorCode::kNonFinite,
+          fmt::format("{}: the transforms give non-finite values (a zero scale or numbers out of range)",
+                      anim_label));
     switch (format) {
       case SceneFormat::kFbx: motion.format = SourceFormat::kFbx; break;
       case SceneFormat::kGltf:
@@ -734,10 +749,10 @@ struct Converter {
       unit_from = "Collada: metres after assimp's <unit> scale";
     }
     out.declared_cm_per_unit = file_cm * unit_scale;
-    out.declared_unit_note =
-        unit_scale == 1.0
-            ? unit_from
-            : fmt::format("{} x scale {:g} of the nodes above the skeleton", unit_from, unit_scale);
+    out.declared_unit_note = unit_scale == 1.0
+                                 ? unit_from
+                                 : fmt::format("{} x scale {:g} of the skeleton root and the nodes above it",
+                                               unit_from, unit_scale);
     out.declared_up = "+Y";
     if (format == SceneFormat::kFbx) {
       const auto axis = meta<int32_t>(md, "UpAxis");
