@@ -7,6 +7,7 @@ set(KEYPOSE_BENCH_SOURCES
   gltf_bench.cpp
   pipeline_bench.cpp
   read_bench.cpp
+  scene_bench.cpp
   tsne_bench.cpp
 )
 foreach(source ${KEYPOSE_BENCH_SOURCES})
@@ -15,6 +16,11 @@ foreach(source ${KEYPOSE_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE keypose benchmark::benchmark fmt::fmt keypose_warnings)
   target_compile_definitions(${name} PRIVATE KEYPOSE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endforeach()
+# scene_bench compares read_scene with assimp's own load, and makes its FBX with Blender.
+if(TARGET scene_bench)
+  target_link_libraries(scene_bench PRIVATE assimp::assimp)
+  target_compile_definitions(scene_bench PRIVATE KEYPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 # pipeline_bench also runs `keypose batch` in process (BM_BatchCli).
 if(TARGET pipeline_bench)
   target_link_libraries(pipeline_bench PRIVATE keypose_cli)

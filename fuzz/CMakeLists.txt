@@ -16,7 +16,8 @@ set(KEYPOSE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=a
 # The readers and what they stand on (core + io), compiled again with coverage instrumentation
 # so that libFuzzer sees inside them. Only these, not the whole library, to keep the build that
 # CI does before fuzzing short.
-# One file per line, sorted: every .cpp of src/core and src/io.
+# One file per line, sorted: every .cpp of src/core and src/io, and the kinematics the scene
+# reader turns rotations with.
 set(KEYPOSE_FUZZ_READER_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/error.cpp
   ${PROJECT_SOURCE_DIR}/src/core/motion.cpp
@@ -28,15 +29,19 @@ set(KEYPOSE_FUZZ_READER_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/bvh_writer.cpp
   ${PROJECT_SOURCE_DIR}/src/io/file_io.cpp
   ${PROJECT_SOURCE_DIR}/src/io/load.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/scene_guard.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/scene_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/kinematics/kinematics.cpp
 )
 add_library(keypose_fuzz_readers STATIC ${KEYPOSE_FUZZ_READER_SOURCES})
 target_include_directories(keypose_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(keypose_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link ${KEYPOSE_FUZZ_SANITIZERS})
-target_link_libraries(keypose_fuzz_readers PUBLIC fmt::fmt PRIVATE keypose_warnings)
+target_link_libraries(keypose_fuzz_readers PUBLIC fmt::fmt assimp::assimp PRIVATE nlohmann_json::nlohmann_json keypose_warnings)
 
 set(KEYPOSE_FUZZ_SOURCES
   asf_amc_fuzz.cpp
   bvh_fuzz.cpp
+  scene_fuzz.cpp
 )
 foreach(source ${KEYPOSE_FUZZ_SOURCES})
   get_filename_component(name ${source} NAME_WE)

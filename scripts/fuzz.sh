@@ -4,7 +4,7 @@
 # folder (KEYPOSE_FUZZ_DIR, default ${TMPDIR:-/tmp}/keypose-fuzz), seeded at run time from
 # ../shared/data, never in the repository. Exit status 1 if any target found a crash; the crash
 # input is left in that folder (crash-*, timeout-*, oom-*) and its name printed.
-#   usage: scripts/fuzz.sh [SECONDS] [TARGET...]     targets: bvh_fuzz asf_amc_fuzz (default all)
+#   usage: scripts/fuzz.sh [SECONDS] [TARGET...]     targets: bvh_fuzz asf_amc_fuzz scene_fuzz (default all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -72,15 +72,24 @@ for t in "${targets[@]}"; do
       asf_amc_fuzz)
         while IFS= read -r f; do seed_amc "$f" "$seeds"; done < <(find "$data" -name '*.amc' | sort)
         while IFS= read -r f; do cp "$f" "$seeds/$(seed_name "$f")"; done < <(find "$data" -name '*.asf') ;;
+      scene_fuzz)  # the format byte (0 fbx, 1 glb, 2 gltf, 3 dae), then the file: ../shared/fbx's
+        # Blender exports and the small animated assimp test models (Debian assimp-testmodels)
+        seed_scene() { { printf "\\$(printf '%03o' "$2")"; cat "$1"; } >"$seeds/$(basename "$1").seed"; }
+        for f in "$data"/../fbx/*.fbx /usr/share/assimp/models/FBX/huesitos.fbx; do [ -f "$f" ] && seed_scene "$f" 0; done
+        for f in "$data"/../fbx/02_01.glb; do [ -f "$f" ] && seed_scene "$f" 1; done
+        for f in /usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf; do [ -f "$f" ] && seed_scene "$f" 2; done
+        for f in /usr/share/assimp/models/Collada/box_nested_animation.dae; do [ -f "$f" ] && seed_scene "$f" 3; done ;;
     esac
   else
     echo "fuzz.sh: $data not found, fuzzing $t without seeds" >&2
   fi
   dict=()
   [ -f "fuzz/${t%_fuzz}.dict" ] && dict=("-dict=$root/fuzz/${t%_fuzz}.dict")
+  max_len=65536
+  [ "$t" = scene_fuzz ] && max_len=1048576  # whole Blender exports (390 KB and more)
   echo "fuzz.sh: running $t for $seconds s (corpus $corpus)"
   if ! (cd "$work/$t" && "$root/$build/fuzz/$t" "$corpus" "$seeds" "${dict[@]}" \
-        -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+        -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
         -print_final_stats=1 2>"$work/$t/log.txt"); then
     status=1
     echo "fuzz.sh: $t FAILED; input and stack:" >&2

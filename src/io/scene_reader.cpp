@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <new>
 #include <string>
 #include <unordered_map>
@@ -178,8 +179,8 @@ struct ChannelState {
 
 // The node's transform at time t: its animation channel where it has one (a channel replaces the
 // node's own transform, as in assimp), else its transform in the file.
-Affine node_at(const Node& n, double t, ChannelState& state) {
-  if (!n.channel) return from_ai(n.node->mTransformation);
+// The channel's own translation, rotation and scale at time t (n.channel set).
+Decomposed channel_at(const Node& n, double t, ChannelState& state) {
   const aiNodeAnim* c = n.channel;
   Decomposed rest;
   if (c->mNumPositionKeys == 0 || c->mNumRotationKeys == 0 || c->mNumScalingKeys == 0)
@@ -190,7 +191,13 @@ Affine node_at(const Node& n, double t, ChannelState& state) {
       c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation) : rest.r;
   const Vec3 s =
       c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling) : rest.s;
-  return trs(p, r, s);
+  return Decomposed{p, r, s, false};
+}
+
+Affine node_at(const Node& n, double t, ChannelState& state) {
+  if (!n.channel) return from_ai(n.node->mTransformation);
+  const Decomposed d = channel_at(n, t, state);
+  return trs(d.t, d.r, d.s);
 }
 
 template <class Key>
@@ -604,8 +611,10 @@ struct Converter {
       return error(
           ErrorCode::kLimit,
           fmt::format("{} joints x {} frames is more than SceneReadOptions::max_values", joints, frames));
-    std::vector<Vec3> translation(frames * joints);
-    std::vector<Quat> rotation(frames * joints);
+    // frames x joints x 3, written before read (no zero fill: these are the largest buffers).
+    const auto translation = std::make_unique_for_overwrite<double[]>(frames * joints * 3);
+    const auto euler = std::make_unique_for_overwrite<double[]>(frames * joints * 3);
+    std::vector<std::array<double, 3>> previous(joints);
     std::vector<ChannelState> state(nodes.size());
     std::vector<std::size_t> scaled_joint;
     std::vector<bool> warned_scale(joints, false);
@@ -613,9 +622,17 @@ struct Converter {
     for (std::size_t f = 0; f < frames; ++f) {
       const double t = t_first + static_cast<double>(f) * tps / fps;
       for (std::size_t j = 0; j < joints; ++j) {
-        Affine local;
-        for (std::size_t n : chain[j]) local = local * node_at(nodes[n], t, state[n]);
-        const Decomposed d = decompose(local);
+        // A joint that is one animated node (the usual case) is its channel; a chain of helper
+        // or folded nodes is composed, then decomposed.
+        Decomposed d;
+        if (chain[j].size() == 1 && nodes[chain[j][0]].channel) {
+          d = channel_at(nodes[chain[j][0]], t, state[chain[j][0]]);
+          d.mirrored = d.s.x * d.s.y * d.s.z < 0;
+        } else {
+          Affine local;
+          for (std::size_t n : chain[j]) local = local * node_at(nodes[n], t, state[n]);
+          d = decompose(local);
+        }
         const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
         if (!warned_scale[j] &&
             (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
@@ -626,8 +643,14 @@ struct Converter {
         const Quat parent_axes =
             joint_parent[j] < 0 ? Quat{} : rest_axes[static_cast<std::size_t>(joint_parent[j])];
         Vec3 tr = joint_parent[j] < 0 ? scaled(d.t, 1.0 / unit_scale) : rotate(parent_axes, d.t);
-        translation[f * joints + j] = tr;
-        rotation[f * joints + j] = parent_axes * d.r * conjugate(rest_axes[j]);
+        double* t_out = translation.get() + (f * joints + j) * 3;
+        t_out[0] = tr.x;
+        t_out[1] = tr.y;
+        t_out[2] = tr.z;
+        auto e = quat_to_euler(EulerOrder::kZYX, parent_axes * d.r * conjugate(rest_axes[j]));
+        if (f > 0) e = unwrap(e, previous[j]);
+        previous[j] = e;
+        std::copy(e.begin(), e.end(), euler.get() + (f * joints + j) * 3);
       }
     }
     for (std::size_t j : scaled_joint)
@@ -658,12 +681,13 @@ struct Converter {
         joint.name += fmt::format("#{}", count);
       }
       joint.parent = static_cast<int>(joint_parent[j]);
-      const Vec3 first = translation[j];
+      const Vec3 first{translation[j * 3], translation[j * 3 + 1], translation[j * 3 + 2]};
       // Float keys jitter by about 1e-6 of their size: a translation that moves less than this is
       // still (Blender bakes translation keys on every bone), and stays an OFFSET.
       const double tol = 1e-5 * (1.0 + length(first));
       for (std::size_t f = 1; f < frames && !moves[j]; ++f) {
-        const Vec3& v = translation[f * joints + j];
+        const Vec3 v{translation[(f * joints + j) * 3], translation[(f * joints + j) * 3 + 1],
+                     translation[(f * joints + j) * 3 + 2]};
         moves[j] =
             std::abs(v.x - first.x) > tol || std::abs(v.y - first.y) > tol || std::abs(v.z - first.z) > tol;
       }
@@ -695,22 +719,13 @@ struct Converter {
     motion.values.assign(frames * width, 0.0);
     for (std::size_t j = 0; j < joints; ++j) {
       const Joint& joint = sk.joints[j];
-      std::array<double, 3> prev{};
       for (std::size_t f = 0; f < frames; ++f) {
         double* row = motion.values.data() + f * width + joint.first_channel;
         if (moves[j]) {
-          const Vec3& v = translation[f * joints + j];
-          row[0] = v.x;
-          row[1] = v.y;
-          row[2] = v.z;
+          std::copy_n(translation.get() + (f * joints + j) * 3, 3, row);
           row += 3;
         }
-        auto e = quat_to_euler(EulerOrder::kZYX, rotation[f * joints + j]);
-        if (f > 0) e = unwrap(e, prev);
-        prev = e;
-        row[0] = e[0];
-        row[1] = e[1];
-        row[2] = e[2];
+        std::copy_n(euler.get() + (f * joints + j) * 3, 3, row);
       }
     }
     // Degenerate transforms (a zero scale, float overflow) give no rotation to read.
