@@ -86,9 +86,17 @@ for t in "${targets[@]}"; do
   dict=()
   [ -f "fuzz/${t%_fuzz}.dict" ] && dict=("-dict=$root/fuzz/${t%_fuzz}.dict")
   max_len=65536
-  [ "$t" = scene_fuzz ] && max_len=1048576  # whole Blender exports (390 KB and more)
+  leaks=()
+  if [ "$t" = scene_fuzz ]; then
+    max_len=1048576  # whole Blender exports (390 KB and more)
+    # assimp 5.2.5's Collada importer leaks its partly built scene on damaged XML (found by this
+    # target within a minute; a leak inside the system's libassimp, not keypose's): leaks are not
+    # counted for this target, crashes, hangs and out-of-memory are.
+    leaks=(-detect_leaks=0)
+  fi
   echo "fuzz.sh: running $t for $seconds s (corpus $corpus)"
-  if ! (cd "$work/$t" && "$root/$build/fuzz/$t" "$corpus" "$seeds" "${dict[@]}" \
+  if ! (cd "$work/$t" && ASAN_OPTIONS="${leaks:+detect_leaks=0:}${ASAN_OPTIONS:-}" \
+        "$root/$build/fuzz/$t" "$corpus" "$seeds" "${dict[@]}" "${leaks[@]}" \
         -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
         -print_final_stats=1 2>"$work/$t/log.txt"); then
     status=1
