@@ -1,6 +1,7 @@
 // Batch runs: input discovery, result names, shards, and the thread pool (include/keypose/batch.h).
 
 #include "keypose/batch.h"
+#include "keypose/scene.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -161,7 +162,7 @@ Result<InputIdentity> input_identity(const fs::path& path) {
 
 bool is_batch_motion_file(const fs::path& path) {
   const std::string ext = lower(path.extension().string());
-  return ext == ".bvh" || ext == ".amc";
+  return ext == ".bvh" || ext == ".amc" || scene_format_of(path).has_value();
 }
 
 Result<std::vector<BatchInput>> discover_inputs(std::span<const fs::path> inputs) {

@@ -22,16 +22,16 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <new>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
-#include <assimp/metadata.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <assimp/Importer.hpp>
 
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
@@ -111,7 +111,8 @@ Decomposed decompose(const Affine& a) {
     const double inv = s[static_cast<std::size_t>(c)] > 0 ? 1.0 / s[static_cast<std::size_t>(c)] : 0.0;
     for (int row = 0; row < 3; ++row) r(row, c) *= inv;
   }
-  const double det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1)) - r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0)) +
+  const double det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1)) -
+                     r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0)) +
                      r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
   if (det < 0) {
     d.mirrored = true;
@@ -168,6 +169,7 @@ struct Node {
   bool helper = false;  // assimp's FBX pivot / pre-rotation node
   bool in_skeleton = false;
   bool candidate = false;
+  bool bone = false;  // a bone of a skinned mesh
   std::size_t depth = 0;
 };
 
@@ -177,16 +179,25 @@ struct ChannelState {
 
 // The node's transform at time t: its animation channel where it has one (a channel replaces the
 // node's own transform, as in assimp), else its transform in the file.
-Affine node_at(const Node& n, double t, ChannelState& state) {
-  if (!n.channel) return from_ai(n.node->mTransformation);
+// The channel's own translation, rotation and scale at time t (n.channel set).
+Decomposed channel_at(const Node& n, double t, ChannelState& state) {
   const aiNodeAnim* c = n.channel;
   Decomposed rest;
   if (c->mNumPositionKeys == 0 || c->mNumRotationKeys == 0 || c->mNumScalingKeys == 0)
     rest = decompose(from_ai(n.node->mTransformation));
-  const Vec3 p = c->mNumPositionKeys ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state.position) : rest.t;
-  const Quat r = c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation) : rest.r;
-  const Vec3 s = c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling) : rest.s;
-  return trs(p, r, s);
+  const Vec3 p =
+      c->mNumPositionKeys ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state.position) : rest.t;
+  const Quat r =
+      c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation) : rest.r;
+  const Vec3 s =
+      c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling) : rest.s;
+  return Decomposed{p, r, s, false};
+}
+
+Affine node_at(const Node& n, double t, ChannelState& state) {
+  if (!n.channel) return from_ai(n.node->mTransformation);
+  const Decomposed d = channel_at(n, t, state);
+  return trs(d.t, d.r, d.s);
 }
 
 template <class Key>
@@ -238,7 +249,8 @@ std::optional<T> meta(const aiMetadata* m, const char* key) {
 // Unwrap an Euler triple against the previous frame's: of the two ZYX solutions, each angle
 // moved by whole turns to the previous one's, the nearer.
 std::array<double, 3> unwrap(const std::array<double, 3>& e, const std::array<double, 3>& prev) {
-  std::array<std::array<double, 3>, 2> options = {e, std::array<double, 3>{e[0] + 180.0, 180.0 - e[1], e[2] + 180.0}};
+  std::array<std::array<double, 3>, 2> options = {
+      e, std::array<double, 3>{e[0] + 180.0, 180.0 - e[1], e[2] + 180.0}};
   double best_cost = INFINITY;
   std::array<double, 3> best = e;
   for (auto& c : options) {
@@ -272,7 +284,8 @@ Result<void> guard(std::span<const char> bytes, SceneFormat format, std::string_
     case SceneFormat::kFbx: return detail::check_fbx_bytes(bytes, name, options);
     case SceneFormat::kGlb: return detail::check_glb_bytes(bytes, name, options);
     case SceneFormat::kGltf:
-      return detail::check_gltf_json(std::string_view(bytes.data(), bytes.size()), name, options, -1, base_dir);
+      return detail::check_gltf_json(std::string_view(bytes.data(), bytes.size()), name, options, -1,
+                                     base_dir);
     case SceneFormat::kCollada: return detail::check_xml_bytes(bytes, name, options);
   }
   return {};
@@ -303,7 +316,8 @@ struct Converter {
       auto [n, parent] = stack.back();
       stack.pop_back();
       if (nodes.size() >= options.max_nodes)
-        return error(ErrorCode::kLimit, fmt::format("more than {} nodes (SceneReadOptions::max_nodes)", options.max_nodes));
+        return error(ErrorCode::kLimit,
+                     fmt::format("more than {} nodes (SceneReadOptions::max_nodes)", options.max_nodes));
       Node out;
       out.node = n;
       out.parent = parent;
@@ -311,7 +325,8 @@ struct Converter {
       out.helper = out.name.find("$AssimpFbx$") != std::string::npos;
       out.depth = parent < 0 ? 0 : nodes[static_cast<std::size_t>(parent)].depth + 1;
       if (out.depth > options.max_depth)
-        return error(ErrorCode::kLimit, fmt::format("nodes nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+        return error(ErrorCode::kLimit, fmt::format("nodes nest deeper than {} (SceneReadOptions::max_depth)",
+                                                    options.max_depth));
       nodes.push_back(std::move(out));
       const long self = static_cast<long>(nodes.size() - 1);
       for (unsigned i = n->mNumChildren; i-- > 0;) {
@@ -331,11 +346,13 @@ struct Converter {
       double lo = INFINITY, hi = -INFINITY;
       for (unsigned c = 0; c < an->mNumChannels; ++c) {
         const aiNodeAnim* ch = an->mChannels[c];
-        s.max_keys = std::max<std::size_t>({s.max_keys, ch->mNumPositionKeys, ch->mNumRotationKeys, ch->mNumScalingKeys});
-        for (const auto& [n, t0, t1] : {std::tuple{ch->mNumPositionKeys, ch->mNumPositionKeys ? ch->mPositionKeys[0].mTime : 0.0,
-                                                   ch->mNumPositionKeys ? ch->mPositionKeys[ch->mNumPositionKeys - 1].mTime : 0.0},
-                                        std::tuple{ch->mNumRotationKeys, ch->mNumRotationKeys ? ch->mRotationKeys[0].mTime : 0.0,
-                                                   ch->mNumRotationKeys ? ch->mRotationKeys[ch->mNumRotationKeys - 1].mTime : 0.0}}) {
+        s.max_keys = std::max<std::size_t>(
+            {s.max_keys, ch->mNumPositionKeys, ch->mNumRotationKeys, ch->mNumScalingKeys});
+        for (const auto& [n, t0, t1] :
+             {std::tuple{ch->mNumPositionKeys, ch->mNumPositionKeys ? ch->mPositionKeys[0].mTime : 0.0,
+                         ch->mNumPositionKeys ? ch->mPositionKeys[ch->mNumPositionKeys - 1].mTime : 0.0},
+              std::tuple{ch->mNumRotationKeys, ch->mNumRotationKeys ? ch->mRotationKeys[0].mTime : 0.0,
+                         ch->mNumRotationKeys ? ch->mRotationKeys[ch->mNumRotationKeys - 1].mTime : 0.0}}) {
           if (n == 0) continue;
           lo = std::min(lo, t0);
           hi = std::max(hi, t1);
@@ -377,8 +394,9 @@ struct Converter {
     out.format = format;
     out.animations = list_animations();
     if (scene.mNumAnimations == 0)
-      return error(ErrorCode::kEmpty, fmt::format("no skeletal animation: the file has {} meshes and no animation",
-                                                  scene.mNumMeshes));
+      return error(
+          ErrorCode::kEmpty,
+          fmt::format("no skeletal animation: the file has {} meshes and no animation", scene.mNumMeshes));
     auto chosen = choose(out.animations);
     if (!chosen) return std::unexpected(chosen.error());
     out.animation = *chosen;
@@ -406,13 +424,14 @@ struct Converter {
       if (!ch) continue;
       const auto it = by_name.find(ch->mNodeName.C_Str());
       if (it == by_name.end()) continue;
-      if (!keys_sane(ch->mPositionKeys, ch->mNumPositionKeys) || !keys_sane(ch->mRotationKeys, ch->mNumRotationKeys) ||
+      if (!keys_sane(ch->mPositionKeys, ch->mNumPositionKeys) ||
+          !keys_sane(ch->mRotationKeys, ch->mNumRotationKeys) ||
           !keys_sane(ch->mScalingKeys, ch->mNumScalingKeys))
-        return error(ErrorCode::kSyntax, fmt::format("{}: the keys of node '{}' are not in time order", anim_label,
-                                                     ch->mNodeName.C_Str()));
+        return error(ErrorCode::kSyntax, fmt::format("{}: the keys of node '{}' are not in time order",
+                                                     anim_label, ch->mNodeName.C_Str()));
       if (!finite_keys(ch))
-        return error(ErrorCode::kNonFinite, fmt::format("{}: node '{}' has a non-finite or zero key value", anim_label,
-                                                        ch->mNodeName.C_Str()));
+        return error(ErrorCode::kNonFinite, fmt::format("{}: node '{}' has a non-finite or zero key value",
+                                                        anim_label, ch->mNodeName.C_Str()));
       Node& n = nodes[it->second];
       n.channel = ch;
       ++animated;
@@ -452,7 +471,7 @@ struct Converter {
       for (unsigned b = 0; b < mesh->mNumBones; ++b) {
         if (!mesh->mBones[b]) continue;
         const auto it = by_name.find(mesh->mBones[b]->mName.C_Str());
-        if (it != by_name.end()) nodes[it->second].candidate = true;
+        if (it != by_name.end()) nodes[it->second].candidate = nodes[it->second].bone = true;
       }
     }
 
@@ -465,8 +484,10 @@ struct Converter {
         continue;
       }
       long a = static_cast<long>(i), b = lca;
-      while (nodes[static_cast<std::size_t>(a)].depth > nodes[static_cast<std::size_t>(b)].depth) a = nodes[static_cast<std::size_t>(a)].parent;
-      while (nodes[static_cast<std::size_t>(b)].depth > nodes[static_cast<std::size_t>(a)].depth) b = nodes[static_cast<std::size_t>(b)].parent;
+      while (nodes[static_cast<std::size_t>(a)].depth > nodes[static_cast<std::size_t>(b)].depth)
+        a = nodes[static_cast<std::size_t>(a)].parent;
+      while (nodes[static_cast<std::size_t>(b)].depth > nodes[static_cast<std::size_t>(a)].depth)
+        b = nodes[static_cast<std::size_t>(b)].parent;
       while (a != b) {
         a = nodes[static_cast<std::size_t>(a)].parent;
         b = nodes[static_cast<std::size_t>(b)].parent;
@@ -475,7 +496,8 @@ struct Converter {
     }
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       if (!nodes[i].candidate) continue;
-      for (long p = static_cast<long>(i); p >= 0 && !nodes[static_cast<std::size_t>(p)].in_skeleton; p = nodes[static_cast<std::size_t>(p)].parent) {
+      for (long p = static_cast<long>(i); p >= 0 && !nodes[static_cast<std::size_t>(p)].in_skeleton;
+           p = nodes[static_cast<std::size_t>(p)].parent) {
         nodes[static_cast<std::size_t>(p)].in_skeleton = true;
         if (p == lca) break;
       }
@@ -484,10 +506,12 @@ struct Converter {
     // the root while they lead to the skeleton through a single child.
     std::vector<std::vector<std::size_t>> children(nodes.size());
     for (std::size_t i = 0; i < nodes.size(); ++i)
-      if (nodes[i].parent >= 0 && nodes[i].in_skeleton) children[static_cast<std::size_t>(nodes[i].parent)].push_back(i);
+      if (nodes[i].parent >= 0 && nodes[i].in_skeleton)
+        children[static_cast<std::size_t>(nodes[i].parent)].push_back(i);
     // (A still joint at the top, such as a game rig's unmoving "Root" bone, is folded with them.)
     std::size_t root = static_cast<std::size_t>(lca);
-    while (children[root].size() == 1 && (nodes[root].helper || channel_constant(nodes[root].channel))) {
+    while (children[root].size() == 1 &&
+           (nodes[root].helper || (!nodes[root].bone && channel_constant(nodes[root].channel)))) {
       nodes[root].in_skeleton = false;
       root = children[root][0];
     }
@@ -501,7 +525,8 @@ struct Converter {
       long jp = -1;
       if (i != root) {
         long p = nodes[i].parent;
-        while (p >= 0 && nodes[static_cast<std::size_t>(p)].helper && joint_of[static_cast<std::size_t>(p)] < 0)
+        while (p >= 0 && nodes[static_cast<std::size_t>(p)].helper &&
+               joint_of[static_cast<std::size_t>(p)] < 0)
           p = nodes[static_cast<std::size_t>(p)].parent;
         if (p < 0 || joint_of[static_cast<std::size_t>(p)] < 0) continue;  // not below the root
         jp = joint_of[static_cast<std::size_t>(p)];
@@ -516,8 +541,10 @@ struct Converter {
     std::vector<std::vector<std::size_t>> chain(joints);
     for (std::size_t j = 0; j < joints; ++j) {
       std::vector<std::size_t>& c = chain[j];
-      const long stop = joint_parent[j] < 0 ? -1 : static_cast<long>(joint_node[static_cast<std::size_t>(joint_parent[j])]);
-      for (long p = static_cast<long>(joint_node[j]); p != stop && p >= 0; p = nodes[static_cast<std::size_t>(p)].parent)
+      const long stop =
+          joint_parent[j] < 0 ? -1 : static_cast<long>(joint_node[static_cast<std::size_t>(joint_parent[j])]);
+      for (long p = static_cast<long>(joint_node[j]); p != stop && p >= 0;
+           p = nodes[static_cast<std::size_t>(p)].parent)
         c.push_back(static_cast<std::size_t>(p));
       std::reverse(c.begin(), c.end());
     }
@@ -555,31 +582,39 @@ struct Converter {
     for (std::size_t j = 0; j < joints; ++j) {
       Affine local;
       for (std::size_t n : chain[j]) local = local * from_ai(nodes[n].node->mTransformation);
-      rest_world[j] = joint_parent[j] < 0 ? local : rest_world[static_cast<std::size_t>(joint_parent[j])] * local;
+      rest_world[j] =
+          joint_parent[j] < 0 ? local : rest_world[static_cast<std::size_t>(joint_parent[j])] * local;
       const Decomposed d = decompose(rest_world[j]);
       rest_axes[j] = d.r;
       if (joint_parent[j] < 0) {
-        // The still nodes above the root: their scale is the skeleton's unit.
-        Affine above;
-        for (std::size_t n : chain[j])
-          if (n != joint_node[j]) above = above * from_ai(nodes[n].node->mTransformation);
-        const Decomposed a = decompose(above);
-        if (a.mirrored) return error(ErrorCode::kSyntax, "the nodes above the skeleton mirror it (negative scale): not supported");
+        // The root's rest transform with the still nodes above it: its scale is the skeleton's
+        // unit (an armature's scale, a root bone's own).
+        const Decomposed a = decompose(rest_world[j]);
+        if (a.mirrored)
+          return error(ErrorCode::kSyntax,
+                       "the skeleton root and the nodes above it mirror it (negative scale): not supported");
         const double s = a.s.x;
         if (!(s > 0) || std::abs(a.s.y - s) > 1e-4 * s || std::abs(a.s.z - s) > 1e-4 * s)
-          return error(ErrorCode::kSyntax,
-                       fmt::format("the nodes above the skeleton scale it unevenly ({:.6g}, {:.6g}, {:.6g}): not supported",
-                                   a.s.x, a.s.y, a.s.z));
+          return error(
+              ErrorCode::kSyntax,
+              fmt::format(
+                  "the skeleton root and the nodes above it scale it unevenly ({:.6g}, {:.6g}, {:.6g}): not supported",
+                  a.s.x, a.s.y, a.s.z));
         unit_scale = s;
       }
     }
 
     // Channels: ZYX rotations on every joint; positions where the translation moves.
     const std::size_t values_per_frame_max = joints * 6;
-    if (joints == 0 || static_cast<double>(frames) * static_cast<double>(values_per_frame_max) > static_cast<double>(options.max_values) * 2)
-      return error(ErrorCode::kLimit, fmt::format("{} joints x {} frames is more than SceneReadOptions::max_values", joints, frames));
-    std::vector<Vec3> translation(frames * joints);
-    std::vector<Quat> rotation(frames * joints);
+    if (joints == 0 || static_cast<double>(frames) * static_cast<double>(values_per_frame_max) >
+                           static_cast<double>(options.max_values) * 2)
+      return error(
+          ErrorCode::kLimit,
+          fmt::format("{} joints x {} frames is more than SceneReadOptions::max_values", joints, frames));
+    // frames x joints x 3, written before read (no zero fill: these are the largest buffers).
+    const auto translation = std::make_unique_for_overwrite<double[]>(frames * joints * 3);
+    const auto euler = std::make_unique_for_overwrite<double[]>(frames * joints * 3);
+    std::vector<std::array<double, 3>> previous(joints);
     std::vector<ChannelState> state(nodes.size());
     std::vector<std::size_t> scaled_joint;
     std::vector<bool> warned_scale(joints, false);
@@ -587,27 +622,50 @@ struct Converter {
     for (std::size_t f = 0; f < frames; ++f) {
       const double t = t_first + static_cast<double>(f) * tps / fps;
       for (std::size_t j = 0; j < joints; ++j) {
-        Affine local;
-        for (std::size_t n : chain[j]) local = local * node_at(nodes[n], t, state[n]);
-        const Decomposed d = decompose(local);
+        // A joint that is one animated node (the usual case) is its channel; a chain of helper
+        // or folded nodes is composed, then decomposed.
+        Decomposed d;
+        if (chain[j].size() == 1 && nodes[chain[j][0]].channel) {
+          d = channel_at(nodes[chain[j][0]], t, state[chain[j][0]]);
+          d.mirrored = d.s.x * d.s.y * d.s.z < 0;
+        } else {
+          Affine local;
+          for (std::size_t n : chain[j]) local = local * node_at(nodes[n], t, state[n]);
+          d = decompose(local);
+        }
         const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
-        if (!warned_scale[j] && (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
-                                 std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected)) {
+        if (!warned_scale[j] &&
+            (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
+             std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected)) {
           warned_scale[j] = true;
           scaled_joint.push_back(j);
         }
-        const Quat parent_axes = joint_parent[j] < 0 ? Quat{} : rest_axes[static_cast<std::size_t>(joint_parent[j])];
+        const Quat parent_axes =
+            joint_parent[j] < 0 ? Quat{} : rest_axes[static_cast<std::size_t>(joint_parent[j])];
         Vec3 tr = joint_parent[j] < 0 ? scaled(d.t, 1.0 / unit_scale) : rotate(parent_axes, d.t);
-        translation[f * joints + j] = tr;
-        rotation[f * joints + j] = parent_axes * d.r * conjugate(rest_axes[j]);
+        double* t_out = translation.get() + (f * joints + j) * 3;
+        t_out[0] = tr.x;
+        t_out[1] = tr.y;
+        t_out[2] = tr.z;
+        auto e = quat_to_euler(EulerOrder::kZYX, parent_axes * d.r * conjugate(rest_axes[j]));
+        if (f > 0) e = unwrap(e, previous[j]);
+        previous[j] = e;
+        std::copy(e.begin(), e.end(), euler.get() + (f * joints + j) * 3);
       }
     }
     for (std::size_t j : scaled_joint)
-      motion.warnings.push_back(Error{ErrorCode::kSyntax, std::string(name), 0, 0,
-                                      fmt::format("joint '{}' is scaled (or mirrored) in {}: keypose keeps rotations "
-                                                  "and translations only, its scale is ignored",
-                                                  nodes[joint_node[j]].name, anim_label)});
+      motion.warnings.push_back(
+          Error{ErrorCode::kSyntax, std::string(name), 0, 0,
+                fmt::format("joint '{}' is scaled (or mirrored) in {}: keypose keeps rotations "
+                            "and translations only, its scale is ignored",
+                            nodes[joint_node[j]].name, anim_label)});
 
+    if (out.animations.size() > 1 && options.animation.empty())
+      motion.warnings.push_back(
+          Error{ErrorCode::kSyntax, std::string(name), 0, 0,
+                fmt::format("the file has {} animations; read {}, the first (the animation "
+                            "option picks another by name or index)",
+                            out.animations.size(), anim_label)});
     Skeleton& sk = motion.skeleton;
     std::vector<bool> moves(joints, false);
     std::unordered_map<std::string, int> seen_names;
@@ -616,21 +674,28 @@ struct Converter {
       joint.name = nodes[joint_node[j]].name;
       if (joint.name.empty()) joint.name = fmt::format("joint{}", j);
       if (int& count = seen_names[joint.name]; count++ > 0) {
-        motion.warnings.push_back(Error{ErrorCode::kSyntax, std::string(name), 0, 0,
-                                        fmt::format("two joints are named '{}'; the second is read as '{}#{}'",
-                                                    joint.name, joint.name, count)});
+        motion.warnings.push_back(
+            Error{ErrorCode::kSyntax, std::string(name), 0, 0,
+                  fmt::format("two joints are named '{}'; the second is read as '{}#{}'", joint.name,
+                              joint.name, count)});
         joint.name += fmt::format("#{}", count);
       }
       joint.parent = static_cast<int>(joint_parent[j]);
-      const Vec3 first = translation[j];
-      const double tol = 1e-6 * (1.0 + length(first));
+      const Vec3 first{translation[j * 3], translation[j * 3 + 1], translation[j * 3 + 2]};
+      // Float keys jitter by about 1e-6 of their size: a translation that moves less than this is
+      // still (Blender bakes translation keys on every bone), and stays an OFFSET.
+      const double tol = 1e-5 * (1.0 + length(first));
       for (std::size_t f = 1; f < frames && !moves[j]; ++f) {
-        const Vec3& v = translation[f * joints + j];
-        moves[j] = std::abs(v.x - first.x) > tol || std::abs(v.y - first.y) > tol || std::abs(v.z - first.z) > tol;
+        const Vec3 v{translation[(f * joints + j) * 3], translation[(f * joints + j) * 3 + 1],
+                     translation[(f * joints + j) * 3 + 2]};
+        moves[j] =
+            std::abs(v.x - first.x) > tol || std::abs(v.y - first.y) > tol || std::abs(v.z - first.z) > tol;
       }
       joint.offset = first;
-      if (moves[j]) joint.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
-      joint.channels.insert(joint.channels.end(), {ChannelType::kZrotation, ChannelType::kYrotation, ChannelType::kXrotation});
+      if (moves[j])
+        joint.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
+      joint.channels.insert(joint.channels.end(),
+                            {ChannelType::kZrotation, ChannelType::kYrotation, ChannelType::kXrotation});
       joint.first_channel = sk.channel_count();
       // End Sites: leaf nodes under the joint that the animation does not move (Blender's _end
       // bones, Mixamo's *_End), at their rest offsets in the joint's rest axes.
@@ -654,24 +719,30 @@ struct Converter {
     motion.values.assign(frames * width, 0.0);
     for (std::size_t j = 0; j < joints; ++j) {
       const Joint& joint = sk.joints[j];
-      std::array<double, 3> prev{};
       for (std::size_t f = 0; f < frames; ++f) {
         double* row = motion.values.data() + f * width + joint.first_channel;
         if (moves[j]) {
-          const Vec3& v = translation[f * joints + j];
-          row[0] = v.x;
-          row[1] = v.y;
-          row[2] = v.z;
+          std::copy_n(translation.get() + (f * joints + j) * 3, 3, row);
           row += 3;
         }
-        auto e = quat_to_euler(EulerOrder::kZYX, rotation[f * joints + j]);
-        if (f > 0) e = unwrap(e, prev);
-        prev = e;
-        row[0] = e[0];
-        row[1] = e[1];
-        row[2] = e[2];
+        std::copy_n(euler.get() + (f * joints + j) * 3, 3, row);
       }
     }
+    // Degenerate transforms (a zero scale, float overflow) give no rotation to read.
+    const auto finite = [](const Vec3& v) {
+      return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
+    bool all_finite =
+        std::all_of(motion.values.begin(), motion.values.end(), [](double v) { return std::isfinite(v); });
+    for (const Joint& joint : sk.joints) {
+      all_finite = all_finite && finite(joint.offset);
+      for (const Vec3& e : joint.end_sites) all_finite = all_finite && finite(e);
+    }
+    if (!all_finite)
+      return error(
+          ErrorCode::kNonFinite,
+          fmt::format("{}: the transforms give non-finite values (a zero scale or numbers out of range)",
+                      anim_label));
     switch (format) {
       case SceneFormat::kFbx: motion.format = SourceFormat::kFbx; break;
       case SceneFormat::kGltf:
@@ -693,9 +764,10 @@ struct Converter {
       unit_from = "Collada: metres after assimp's <unit> scale";
     }
     out.declared_cm_per_unit = file_cm * unit_scale;
-    out.declared_unit_note = unit_scale == 1.0 ? unit_from
-                                               : fmt::format("{} x scale {:g} of the nodes above the skeleton", unit_from,
-                                                             unit_scale);
+    out.declared_unit_note = unit_scale == 1.0
+                                 ? unit_from
+                                 : fmt::format("{} x scale {:g} of the skeleton root and the nodes above it",
+                                               unit_from, unit_scale);
     out.declared_up = "+Y";
     if (format == SceneFormat::kFbx) {
       const auto axis = meta<int32_t>(md, "UpAxis");
@@ -705,7 +777,6 @@ struct Converter {
     }
     return out;
   }
-
 };
 
 Result<SceneMotion> convert_scene(const aiScene* scene, const Assimp::Importer& importer, SceneFormat format,
@@ -713,7 +784,8 @@ Result<SceneMotion> convert_scene(const aiScene* scene, const Assimp::Importer& 
   if (!scene) {
     const char* why = importer.GetErrorString();
     return fail(ErrorCode::kSyntax, std::string(name), 0, 0,
-                fmt::format("assimp cannot read it as {}: {}", scene_format_name(format), why && *why ? why : "no reason given"));
+                fmt::format("assimp cannot read it as {}: {}", scene_format_name(format),
+                            why && *why ? why : "no reason given"));
   }
   return Converter{*scene, format, name, options}.convert();
 }
@@ -733,8 +805,9 @@ Result<SceneMotion> import_guarded(const auto& run, std::string_view name) {
 Result<SceneMotion> parse_scene(std::span<const char> bytes, SceneFormat format, std::string_view name,
                                 const SceneReadOptions& options) {
   if (bytes.size() > options.max_bytes)
-    return fail(ErrorCode::kLimit, std::string(name), 0, 0,
-                fmt::format("{} bytes, more than SceneReadOptions::max_bytes = {}", bytes.size(), options.max_bytes));
+    return fail(
+        ErrorCode::kLimit, std::string(name), 0, 0,
+        fmt::format("{} bytes, more than SceneReadOptions::max_bytes = {}", bytes.size(), options.max_bytes));
   if (auto g = guard(bytes, format, name, options, {}); !g) return std::unexpected(g.error());
   return import_guarded(
       [&]() -> Result<SceneMotion> {
@@ -750,11 +823,13 @@ Result<SceneMotion> parse_scene(std::span<const char> bytes, SceneFormat format,
 Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneReadOptions& options) {
   const auto format = scene_format_of(path);
   if (!format)
-    return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0, "not a scene file (expected .fbx, .gltf, .glb or .dae)");
+    return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
+                "not a scene file (expected .fbx, .gltf, .glb or .dae)");
   auto bytes = read_file(path, options.max_bytes);
   if (!bytes) return std::unexpected(bytes.error());
   const std::string name = path.string();
-  if (*format != SceneFormat::kGltf) return parse_scene(std::span<const char>(bytes->data(), bytes->size()), *format, name, options);
+  if (*format != SceneFormat::kGltf)
+    return parse_scene(std::span<const char>(bytes->data(), bytes->size()), *format, name, options);
   // A .gltf may name its buffers as files beside it: checked there, then read by assimp from the path.
   if (auto g = guard(std::span<const char>(bytes->data(), bytes->size()), *format, name, options,
                      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
