@@ -39,6 +39,7 @@ set(KEYPOSE_CORE_SOURCES
   src/batch/batch_summary.cpp
   src/core/error.cpp
   src/core/motion.cpp
+  src/core/thread_pool.cpp
   src/core/tpose.cpp
   src/core/units.cpp
   src/features/features.cpp

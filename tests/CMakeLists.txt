@@ -39,6 +39,7 @@ set(KEYPOSE_TEST_SOURCES
   features_test.cpp
   gltf_clients_test.cpp
   gltf_test.cpp
+  input_limits_test.cpp
   io_faults_test.cpp
   kinematics_oracle_test.cpp
   kinematics_test.cpp
@@ -55,6 +56,7 @@ set(KEYPOSE_TEST_SOURCES
   shared_helpers_test.cpp
   smoke_test.cpp
   synthetic_frames_test.cpp
+  threads_test.cpp
   units_test.cpp
 )
 # The test files are harness: they compile without optimisation in every build, while the

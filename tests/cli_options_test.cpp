@@ -40,7 +40,8 @@ TEST(CliOptions, ExplicitBadValuesAreUsageErrors) {
       {{"extract", kCanonical, "--max-error", "nan"}, "--max-error: must be a number > 0, got nan"},
       {{"extract", kCanonical, "--max-error", "inf"}, "--max-error: must be a number > 0, got inf"},
       {{"extract", kCanonical, "--unit-cm", "0"}, "--unit-cm: must be a number > 0, got 0"},
-      {{"extract", kCanonical, "--fps", "0"}, "--fps: must be a number > 0, got 0"},
+      {{"extract", kCanonical, "--fps", "0"},
+       "--fps: must be a frame rate in [1/3600, 1000000] fps (a frame time of 1e-06 s to 3600 s), got 0"},
       {{"extract", kCanonical, "--method", "optimal", "--objective", "position", "--max-segment", "0"},
        "--max-segment: must be a whole number >= 1, got 0"},
       {{"extract", kCanonical, "--method", "saliency", "--saliency-threshold", "nan"},
@@ -66,8 +67,10 @@ TEST(CliOptions, ExplicitBadValuesAreUsageErrors) {
        "--ratio: must be a percentage in (0, 100], got 0"},
       {{"convert", kCanonical, (dir / "c.glb").string(), "--unit-cm", "-2"},
        "--unit-cm: must be a number > 0, got -2"},
-      {{"info", kCanonical, "--fps", "inf"}, "--fps: must be a number > 0, got inf"},
-      {{"similarity", kCanonical, "--frames", "0,1", "--fps", "0"}, "--fps: must be a number > 0, got 0"},
+      {{"info", kCanonical, "--fps", "inf"},
+       "--fps: must be a frame rate in [1/3600, 1000000] fps (a frame time of 1e-06 s to 3600 s), got inf"},
+      {{"similarity", kCanonical, "--frames", "0,1", "--fps", "0"},
+       "--fps: must be a frame rate in [1/3600, 1000000] fps (a frame time of 1e-06 s to 3600 s), got 0"},
   };
   for (const BadValue& c : cases) {
     const auto r = test::run_cli(c.args);
@@ -127,9 +130,9 @@ TEST(CliOptions, SharedOptionsShowOneRangeInEveryCommand) {
       EXPECT_EQ(help_line(command, option), help_line("extract", option)) << command << " " << option;
     }
   }
-  EXPECT_EQ(shown_range("convert", "--fps"), "FLOAT:NUM>0");
-  EXPECT_EQ(shown_range("info", "--fps"), "FLOAT:NUM>0");
-  EXPECT_EQ(shown_range("similarity", "--fps"), "FLOAT:NUM>0");
+  EXPECT_EQ(shown_range("convert", "--fps"), "FLOAT:FPS");  // "FLOAT:FPS in [1/3600, 1000000]"
+  EXPECT_EQ(shown_range("info", "--fps"), "FLOAT:FPS");
+  EXPECT_EQ(shown_range("similarity", "--fps"), "FLOAT:FPS");
 }
 
 }  // namespace

@@ -56,14 +56,20 @@ std::vector<BatchInput> select_shard(std::span<const BatchInput> all, Shard shar
 /// results and summaries keep the sorted order whatever the order of work.
 std::vector<std::size_t> largest_first_order(std::span<const BatchInput> inputs);
 
-/// The number of threads a batch uses by default: the hardware's, at least 1.
+/// The number of threads a batch uses by default: the machine's CPUs, at least 1.
 std::size_t default_jobs() noexcept;
 
+/// The threads (ExtractOptions::threads) each of `jobs` files extracted at once may use, so that
+/// together they keep at most `threads` busy (0: the machine's CPUs): threads / jobs, at least 1
+/// (every job has its own thread).
+std::size_t threads_per_job(std::size_t threads, std::size_t jobs) noexcept;
+
 /// Runs job(i) for every i in [0, count) on `jobs` threads (1 runs them on the calling thread,
-/// in order), each index exactly once. While they run, tick(done) is called on the calling thread
-/// about every tick_ms milliseconds and once at the end with done == count (for a progress bar);
-/// tick may be empty. job must not throw (catch inside it), and must be safe to run concurrently
-/// for different indices. Returns when every job has finished.
+/// in order), each index exactly once. When fewer threads can be started (the process is out of
+/// threads or memory), the jobs run on those that did, or in order on the calling thread. While they run,
+/// tick(done) is called on the calling thread about every tick_ms milliseconds and once at the end with done
+/// == count (for a progress bar); tick may be empty. job must not throw (catch inside it), and must be safe
+/// to run concurrently for different indices. Returns when every job has finished.
 void run_parallel(std::size_t count, std::size_t jobs, const std::function<void(std::size_t)>& job,
                   const std::function<void(std::size_t)>& tick = {}, unsigned tick_ms = 200);
 

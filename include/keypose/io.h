@@ -28,6 +28,15 @@ Result<std::string> read_file(const std::filesystem::path& path,
 Result<std::string> read_stream(int fd, std::string_view name,
                                 std::size_t max_bytes = kStandardInputMaxBytes);
 
+/// read_file and read_stream for a text format (BVH, ASF, AMC): the same, except that reading
+/// stops at the first NUL byte, which no such file holds: kSyntax located at its line and column
+/// (lines counted at '\n'). /dev/zero on standard input is refused at its first byte, and a
+/// file of text padded with zeros costs the memory of its text, not of its size.
+Result<std::string> read_text_file(const std::filesystem::path& path,
+                                   std::size_t max_bytes = std::size_t{4} << 30);
+Result<std::string> read_text_stream(int fd, std::string_view name,
+                                     std::size_t max_bytes = kStandardInputMaxBytes);
+
 /// Writes content to path (docs/cli.md, "Conventions"):
 /// - a regular file or a new path: atomically, a temporary file beside the target written,
 ///   flushed and renamed over it, so a crash never leaves half a file; a file replaced keeps its

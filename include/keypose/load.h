@@ -15,6 +15,7 @@ struct LoadOptions {
   /// ASF skeleton for an .amc file; empty: the subject's ASF beside it (02_01.amc → 02.asf).
   std::filesystem::path skeleton;
   /// Frame rate for formats that store none (AMC); nullopt: the format's default (120 fps CMU).
+  /// In [1 / kMaxFrameTime, 1 / kMinFrameTime] (check_frame_rate, motion.h), else kInvalidArgument.
   std::optional<double> fps;
 };
 

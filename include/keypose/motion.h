@@ -93,6 +93,20 @@ struct Motion {
   [[nodiscard]] double fps() const noexcept { return frame_time > 0 ? 1.0 / frame_time : 0.0; }
 };
 
+/// The frame times a capture can have, seconds (docs/formats.md, "Frame time"): from 1 µs (a
+/// 1 MHz camera, beyond any motion capture system) to one hour (a time lapse). Outside them a
+/// file is wrong, not a capture: key times would round to 0 or overflow in a glTF's float32.
+inline constexpr double kMinFrameTime = 1e-6;
+inline constexpr double kMaxFrameTime = 3600.0;
+
+/// kInvalidArgument, the message starting with `name`, unless seconds lies in [kMinFrameTime,
+/// kMaxFrameTime] (NaN and infinities are refused). Every reader and every Motion made from
+/// numbers (Python's Motion(...), an AMC's frame rate) checks its frame time with it.
+Result<void> check_frame_time(double seconds, std::string_view name);
+/// The same range as a frame rate: kInvalidArgument, the message starting with `name`, unless fps
+/// lies in [1 / kMaxFrameTime, 1 / kMinFrameTime] (an AMC's frame rate, LoadOptions::fps).
+Result<void> check_frame_rate(double fps, std::string_view name);
+
 /// The argument check of every public function that takes a skeleton: kInvalidArgument, the
 /// message starting with `name`, unless every joint's parent is -1 or an earlier joint and every
 /// joint's channels [first_channel, first_channel + channels.size()) lie within the

@@ -67,6 +67,11 @@ struct ExtractOptions {
   /// (extract_keys on a LoadedMotion fills it in).
   UnitHints unit;
   MeasureOptions measure;
+  /// Threads the extraction may keep busy (the selectors that share their work: tsne, optimal
+  /// --objective position, the --max-error budget of optimal); 0: the machine's CPUs
+  /// (std::thread::hardware_concurrency). The keys, the errors and every output but the timings
+  /// are the same for any count; a thread that cannot be started is done without.
+  std::size_t threads = 0;
 };
 
 /// Time spent per stage, milliseconds (wall clock).
@@ -125,7 +130,8 @@ Result<std::size_t> first_analysed_frame(const Motion& motion, bool keep_tpose);
 /// naming the option field) for an unknown method, a budget out of range (a ratio outside
 /// (0, 100], a count outside [2, analysed frames], max_cm <= 0), a user unit <= 0, fewer than 2
 /// analysed frames, and whatever the stages reject (alpha outside (-1, 1), an unknown excluded
-/// joint); kEmpty for a motion without frames or channels.
+/// joint); kEmpty for a motion without frames or channels; kLimit when memory runs out in a stage
+/// ("out of memory extracting the keys of N frames with method M"; never an exception).
 Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options = {});
 /// The same, with the motion's own frames as `analysed` (the skipped rows erased in place)
 /// instead of a copy: one channel matrix less per file. Once the options and the frame count have

@@ -69,8 +69,8 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
 struct OptimalPositionOptions {
   ReconstructOptions reconstruct;  ///< the interpolation between keys the objective uses
   double unit_cm = 2.54 / 0.45;    ///< centimetres per skeleton unit, for params only (> 0)
-  /// Worker threads for the segment costs; 0: hardware concurrency (at most 8). The result does
-  /// not depend on it.
+  /// Worker threads for the segment costs and the start bound; 0: the machine's CPUs. The result
+  /// does not depend on it, nor on a thread that cannot be started (the others do its share).
   std::size_t threads = 0;
   /// Longest segment between two keys, frames (b - a); 0: no bound. A bound makes long inputs
   /// affordable (O(n * max_segment^2 * joints) at worst) but the result is then the optimum among

@@ -69,6 +69,10 @@ struct SelectorInput {
   const FeatureMatrix& features;
   ReconstructOptions reconstruct;  ///< how frames between keys will be rebuilt
   double unit_cm;                  ///< centimetres per skeleton unit (reported values only; > 0)
+  /// Worker threads of the selectors that share their work (tsne, optimal --objective position,
+  /// the exact error budget); 0: the machine's CPUs (ExtractOptions::threads). The keys do not
+  /// depend on it.
+  std::size_t threads = 0;
 };
 
 /// A selector of the table. key_count set: exactly that many keys; unset: the selector's own

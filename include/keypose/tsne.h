@@ -27,8 +27,9 @@ struct TsneOptions {
   double theta = 0.5;      ///< Barnes-Hut accuracy: a cell counts as one point when width/distance < theta
   std::uint64_t seed = 1;  ///< seeds the random initial layout
   /// Worker threads for the nearest neighbours and the Barnes-Hut gradient (the exact gradient
-  /// runs on one); 0: hardware concurrency, at most 8. The embedding does not depend on it: every
-  /// row's terms are summed in the same order by whichever thread computes them.
+  /// runs on one; a thread takes at least 256 rows); 0: the machine's CPUs. The embedding does not
+  /// depend on it: every row's terms are summed in the same order by whichever thread computes
+  /// them. A thread that cannot be started is done without (the others share its rows).
   std::size_t threads = 0;
 };
 

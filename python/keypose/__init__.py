@@ -154,7 +154,8 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             exclude: Optional[Iterable[str]] = None, unwrap: bool = False, unit_cm: Optional[float] = None,
             max_segment: Optional[int] = None, angles: bool = False, max_angle_deg: Optional[float] = None,
             saliency_threshold: Optional[float] = None, swarm_size: Optional[int] = None,
-            iterations: Optional[int] = None, pinned: Optional[Iterable[int]] = None) -> Extraction:
+            iterations: Optional[int] = None, pinned: Optional[Iterable[int]] = None,
+            threads: Optional[int] = None) -> Extraction:
     """Key frames of a motion, its reconstruction from them and the error (`keypose extract`).
 
     Args:
@@ -191,6 +192,9 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             it), "greedy", and "optimal" (the optimum, or with an error budget the fewest keys,
             among the key sets that hold them, both objectives); the other methods refuse them
             (keypose.Error), as does a frame outside the analysed ones.
+        threads: threads the extraction may keep busy (>= 1; methods "tsne", "optimal" with
+            objective "position" or an error budget share their work); None: the machine's CPUs.
+            The keys and errors are the same for any count.
 
     Returns:
         An Extraction: .keys (FILE frame numbers, int64), .E, .position_mean_cm/_max_cm,
@@ -255,9 +259,10 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             raise ValueError("max_segment: applies to objective 'position' only")
     angles = _bool("angles", angles)
     pinned = _frames("pinned", pinned)
+    threads = 0 if threads is None else _int("threads", threads, 1)
     return _keypose.extract(motion, method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
                             keep_tpose, exclude, unit_cm, max_segment or 0, angles, max_angle_deg,
-                            saliency_threshold, swarm_size, iterations, pinned)
+                            saliency_threshold, swarm_size, iterations, pinned, threads)
 
 
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = None):
@@ -283,7 +288,7 @@ def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Itera
 def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Iterable[str]] = None,
             alpha: float = 0.95, interp: str = "linear", unwrap: bool = False, seed: int = 1,
             unit_cm: Optional[float] = None, keep_tpose: bool = False, objective: str = "e",
-            max_segment: Optional[int] = None) -> dict:
+            max_segment: Optional[int] = None, threads: Optional[int] = None) -> dict:
     """Every selector at the same key count, side by side (`keypose compare --json`).
 
     Args:
@@ -298,6 +303,7 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
         keep_tpose: analyse a CMU T-pose frame 0 too.
         objective: what the optimal row minimises, "e" or "position".
         max_segment: the optimal row with objective "position": longest segment, frames.
+        threads: threads each row may keep busy (>= 1); None: the machine's CPUs.
 
     Returns:
         The dict of `keypose compare --json`: file, keys, keys_from, frames, methods (a row per
@@ -318,8 +324,9 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
     unit_cm = _unit_cm(unit_cm)
     if max_segment is not None:
         max_segment = _int("max_segment", max_segment, 1)
+    threads = 0 if threads is None else _int("threads", threads, 1)
     return _keypose.compare(motion, keys, methods, alpha, interp, _bool("unwrap", unwrap), _int("seed", seed, 0),
-                            unit_cm, _bool("keep_tpose", keep_tpose), objective, max_segment or 0)
+                            unit_cm, _bool("keep_tpose", keep_tpose), objective, max_segment or 0, threads)
 
 
 def selectors() -> list:

@@ -217,8 +217,8 @@ std::shared_ptr<kp::Motion> motion_from_array(const py::array& channels, kp::Ske
   const std::size_t width = skeleton.channel_count();
   if (static_cast<std::size_t>(values.shape(1)) != width)
     raise_value(fmt::format("channels: {} columns, the skeleton has {} channels", values.shape(1), width));
-  if (!(frame_time > 0.0) || !std::isfinite(frame_time))
-    raise_value(fmt::format("frame_time: must be a positive number of seconds, got {}", frame_time));
+  // The readers' range (keypose/motion.h): no capture has a frame time outside it.
+  if (auto ok = kp::check_frame_time(frame_time, "frame_time:"); !ok) raise_value(ok.error().message);
   auto m = std::make_shared<kp::Motion>();
   m->skeleton = std::move(skeleton);
   m->frame_time = frame_time;
@@ -404,6 +404,7 @@ struct ExtractArgs {
   std::optional<std::size_t> swarm_size;     // SwarmControls of afsa or qpso, whichever is the method
   std::optional<std::size_t> iterations;
   std::vector<std::size_t> pinned;  // file frames kept as keys: ExtractOptions::pinned_frames
+  std::size_t threads = 0;          // ExtractOptions::threads (0: the machine's CPUs)
 };
 
 // The library options, as the CLI's to_extract_options maps its flags.
@@ -429,6 +430,7 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
   if (a.unit_cm > 0) o.unit.user_cm_per_unit = a.unit_cm;  // else detected, as the CLI without --unit-cm
   o.measure.angles = a.angles;
   o.pinned_frames = a.pinned;
+  o.threads = a.threads;
   return o;
 }
 
@@ -906,23 +908,24 @@ PYBIND11_MODULE(_keypose, m) {
          const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
          std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
          std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
-         const std::vector<std::size_t>& pinned) {
-        return extract(motion,
-                       ExtractArgs{method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed,
-                                   keep_tpose, exclude, unit_cm, max_segment, angles, max_angle_deg,
-                                   saliency_threshold, swarm_size, iterations, pinned});
+         const std::vector<std::size_t>& pinned, std::size_t threads) {
+        return extract(motion, ExtractArgs{method,       alpha,      keys,          ratio,
+                                           max_error_cm, interp,     unwrap,        objective,
+                                           seed,         keep_tpose, exclude,       unit_cm,
+                                           max_segment,  angles,     max_angle_deg, saliency_threshold,
+                                           swarm_size,   iterations, pinned,        threads});
       },
       py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"),
       py::arg("max_error_cm"), py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"),
       py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
       py::arg("angles"), py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"),
-      py::arg("iterations"), py::arg("pinned"));
+      py::arg("iterations"), py::arg("pinned"), py::arg("threads"));
   m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
   m.def(
       "compare",
       [](const PyMotion& motion, std::optional<std::size_t> keys, const std::vector<std::string>& methods,
          double alpha, const std::string& interp, bool unwrap, std::uint64_t seed, double unit_cm,
-         bool keep_tpose, const std::string& objective, std::size_t max_segment) {
+         bool keep_tpose, const std::string& objective, std::size_t max_segment, std::size_t threads) {
         ExtractArgs base;
         base.alpha = alpha;
         base.interp = interp;
@@ -932,11 +935,12 @@ PYBIND11_MODULE(_keypose, m) {
         base.keep_tpose = keep_tpose;
         base.objective = objective;
         base.max_segment = max_segment;
+        base.threads = threads;
         return compare(motion, keys, methods, base);
       },
       py::arg("motion"), py::arg("keys"), py::arg("methods"), py::arg("alpha"), py::arg("interp"),
       py::arg("unwrap"), py::arg("seed"), py::arg("unit_cm"), py::arg("keep_tpose"), py::arg("objective"),
-      py::arg("max_segment"));
+      py::arg("max_segment"), py::arg("threads"));
   m.def("selectors", [] {
     py::list out;
     for (const kp::SelectorInfo& s : kp::selectors())

@@ -377,3 +377,24 @@ def test_a_folder_is_an_os_error(tmp_path):
     folder.mkdir()
     with pytest.raises(IsADirectoryError):
         keypose.read(folder)
+
+
+def test_threads_keyword_gives_the_same_keys(data):
+    walk = keypose.read(data / "cmu" / "09_02.bvh")
+    one = keypose.extract(walk, method="optimal", objective="position", keys=12, threads=1)
+    three = keypose.extract(walk, method="optimal", objective="position", keys=12, threads=3)
+    assert list(one.keys) == list(three.keys)
+    assert one.params == three.params and one.position_mean_cm == three.position_mean_cm
+    budget = [keypose.extract(walk, method="optimal", max_error_cm=1.0, threads=t) for t in (1, 2)]
+    assert list(budget[0].keys) == list(budget[1].keys)
+    with pytest.raises(ValueError, match="threads"):
+        keypose.extract(walk, threads=0)
+    with pytest.raises(TypeError, match="threads"):
+        keypose.compare(walk, threads=1.5)
+
+
+def test_frame_times_no_capture_can_have_are_refused():
+    for bad in (1e-300, 4e-320, 1e300, 5e-7, 3601.0):
+        with pytest.raises(ValueError, match="frame_time: .* is not a frame time a capture can have"):
+            keypose.Motion(np.zeros((3, 9)), tiny_skeleton(), bad)
+    assert keypose.Motion(np.zeros((3, 9)), tiny_skeleton(), 1e-6).frame_time == 1e-6

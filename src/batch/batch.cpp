@@ -1,4 +1,5 @@
-// Batch runs: input discovery, result names, shards, and the thread pool (include/keypose/batch.h).
+// Batch runs: input discovery, result names, shards, and running the files on the library's
+// thread pool (include/keypose/batch.h, src/core/thread_pool.h).
 
 #include "keypose/batch.h"
 
@@ -14,7 +15,8 @@
 #include <numeric>
 #include <set>
 #include <system_error>
-#include <thread>
+
+#include "../core/thread_pool.h"
 
 namespace keypose {
 
@@ -121,15 +123,16 @@ std::vector<std::size_t> largest_first_order(std::span<const BatchInput> inputs)
   return order;
 }
 
-std::size_t default_jobs() noexcept {
-  const unsigned n = std::thread::hardware_concurrency();
-  return n == 0 ? 1 : n;
+std::size_t default_jobs() noexcept { return detail::machine_threads(); }
+
+std::size_t threads_per_job(std::size_t threads, std::size_t jobs) noexcept {
+  return std::max<std::size_t>(detail::resolve_threads(threads) / std::max<std::size_t>(jobs, 1), 1);
 }
 
 void run_parallel(std::size_t count, std::size_t jobs, const std::function<void(std::size_t)>& job,
                   const std::function<void(std::size_t)>& tick, unsigned tick_ms) {
   jobs = std::clamp<std::size_t>(jobs, 1, std::max<std::size_t>(count, 1));
-  if (jobs == 1) {
+  auto in_order = [&] {
     auto last = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < count; ++i) {
       job(i);
@@ -139,28 +142,29 @@ void run_parallel(std::size_t count, std::size_t jobs, const std::function<void(
       }
     }
     if (tick) tick(count);
-    return;
-  }
+  };
+  if (jobs == 1) return in_order();
+  // The calling thread draws the progress while `jobs` workers take the files; when no worker
+  // can be started (out of threads or memory), the calling thread does the files itself.
+  detail::ThreadPool pool(jobs + 1);
+  if (pool.size() == 1) return in_order();
   // Workers take the next index from a shared counter, so a long file does not hold up a queue.
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   std::condition_variable changed;
   std::size_t done = 0;
-  std::vector<std::thread> workers;
-  workers.reserve(jobs);
-  for (std::size_t w = 0; w < jobs; ++w) {
-    workers.emplace_back([&] {
+  pool.run([&](std::size_t worker) {
+    if (worker != 0) {
       for (std::size_t i = next++; i < count; i = next++) {
         job(i);
         {
-          std::lock_guard lock(mutex);
+          const std::lock_guard lock(mutex);
           ++done;
         }
         changed.notify_one();
       }
-    });
-  }
-  {
+      return;
+    }
     std::unique_lock lock(mutex);
     while (done < count) {
       changed.wait_for(lock, std::chrono::milliseconds(tick_ms));
@@ -171,8 +175,7 @@ void run_parallel(std::size_t count, std::size_t jobs, const std::function<void(
         lock.lock();
       }
     }
-  }
-  for (auto& t : workers) t.join();
+  });
   if (tick) tick(count);
 }
 

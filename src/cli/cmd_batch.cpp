@@ -264,6 +264,11 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   std::mutex io_mutex;  // errors and the progress bar share the error stream
   std::size_t failed = 0;
   const std::size_t jobs = o.jobs == 0 ? default_jobs() : o.jobs;
+  // The jobs share --threads (default: the machine's CPUs), so that files extracted at once by
+  // threaded selectors do not keep jobs x CPUs threads busy.
+  BatchCommandOptions per_job = o;
+  per_job.extract.threads =
+      threads_per_job(o.extract.threads, std::min(jobs, std::max<std::size_t>(mine.size(), 1)));
   // One worker goes through the files in their sorted order; several take the largest first.
   std::vector<std::size_t> order(mine.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
@@ -272,7 +277,7 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
       mine.size(), jobs,
       [&](std::size_t k) {
         const std::size_t i = order[k];
-        rows[i] = run_one(mine[i], outdir, o, record);
+        rows[i] = run_one(mine[i], outdir, per_job, record);
         if (rows[i].status == "error") {
           std::lock_guard lock(io_mutex);
           ++failed;

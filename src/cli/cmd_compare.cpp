@@ -38,6 +38,7 @@ struct CompareOptions {
   bool json = false;
   std::string objective;        // --objective for the optimal row (empty: e)
   std::size_t max_segment = 0;  // --max-segment for the optimal row, --objective position only
+  std::size_t threads = 0;      // --threads (0: the machine's CPUs)
 };
 
 int run_compare(Context& ctx, const CompareOptions& o) {
@@ -58,6 +59,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   cli.skeleton = o.skeleton;
   cli.fps = o.fps;
   cli.unit_cm = o.unit_cm;
+  cli.threads = o.threads;
   auto base = to_extract_options(cli);
   if (!base) return report(ctx, base.error(), kExitUsage);
   if (o.max_segment != 0 && o.objective != "position") {
@@ -140,8 +142,8 @@ void add_compare_command(CLI::App& app, Context& ctx) {
                   "Optimal row with --objective position: at most N frames between two keys")
       ->check(whole_at_least(1));
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")
-      ->check(positive_finite());
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(frame_rate());
+  add_threads_option(*cmd, opts->threads);
   cmd->add_flag("--json", opts->json, "Print JSON {\"file\", \"keys\", \"methods\": [...]} (docs/cli.md)");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_compare(ctx, *opts); }; });
 }

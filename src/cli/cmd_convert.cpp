@@ -114,7 +114,7 @@ void add_convert_command(CLI::App& app, Context& ctx) {
       ->required();
   cmd->add_option("--skeleton", opts->skeleton,
                   "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(positive_finite());
+  cmd->add_option("--fps", opts->fps, "Frame rate of AMC input (default 120, CMU)")->check(frame_rate());
   cmd->add_option("--decimals", opts->decimals,
                   "Digits after the decimal point in the BVH (0..17, default 6)")
       ->check(CLI::Range(0, 17));

@@ -127,8 +127,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
   cmd->add_flag("--json", opts->json, "Print JSON: an object for one file, an array for several");
   cmd->add_option("--skeleton", opts->skeleton,
                   "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")
-      ->check(positive_finite());
+  cmd->add_option("--fps", opts->fps, "Frame rate for AMC input (default 120, CMU)")->check(frame_rate());
   cmd->callback([opts, &ctx] {
     ctx.action = [opts, &ctx]() -> int {
       LoadOptions load;

@@ -40,9 +40,10 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_flag("--unwrap", opts.unwrap,
                "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
   cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
+  add_threads_option(cmd, opts.threads);
   cmd.add_option("--skeleton", opts.skeleton,
                  "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd.add_option("--fps", opts.fps, "Frame rate for AMC input (default 120, CMU)")->check(positive_finite());
+  cmd.add_option("--fps", opts.fps, "Frame rate for AMC input (default 120, CMU)")->check(frame_rate());
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
       ->check(positive_finite());
@@ -157,6 +158,7 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   if (opts.unit_cm > 0) o.unit.user_cm_per_unit = opts.unit_cm;  // else detected (units.h)
   o.measure.angles = opts.angles;
   o.pinned_frames = opts.pin;
+  o.threads = opts.threads;
   return o;
 }
 

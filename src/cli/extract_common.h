@@ -44,10 +44,12 @@ struct ExtractCliOptions {
   std::size_t swarm_size = 0;      ///< --swarm-size N, --method afsa|qpso only
   std::size_t iterations = 0;      ///< --iterations N, --method afsa|qpso only
   std::vector<std::size_t> pin;    ///< --pin F,F: file frames kept as keys (ExtractOptions::pinned_frames)
+  std::size_t threads = 0;  ///< --threads N (0: not given, the machine's CPUs): ExtractOptions::threads
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
-/// --skeleton and --fps to cmd, bound to opts (which must outlive parsing).
+/// --skeleton, --fps and --threads (with the others below) to cmd, bound to opts (which must outlive
+/// parsing).
 void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts);
 
 /// --saliency-threshold, --swarm-size and --iterations (the cited methods' controls; part of

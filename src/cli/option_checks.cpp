@@ -2,6 +2,8 @@
 
 #include "option_checks.h"
 
+#include "keypose/motion.h"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -63,6 +65,23 @@ CLI::Validator non_negative_finite() {
 CLI::Validator finite_in(double min, double max) {
   return number_check(fmt::format("NUM in [{}, {}]", min, max), fmt::format("a number in [{}, {}]", min, max),
                       [min, max](double v) { return v >= min && v <= max; });
+}
+
+CLI::Validator frame_rate() {
+  // The library's range (check_frame_rate, keypose/motion.h), so that --fps is refused as a usage
+  // error before any file is read.
+  return number_check(fmt::format("FPS in [1/{:.0f}, {:.0f}]", kMaxFrameTime, 1.0 / kMinFrameTime),
+                      fmt::format("a frame rate in [1/{:.0f}, {:.0f}] fps (a frame time of {} s to {:.0f} s)",
+                                  kMaxFrameTime, 1.0 / kMinFrameTime, kMinFrameTime, kMaxFrameTime),
+                      [](double v) { return check_frame_rate(v, "").has_value(); });
+}
+
+void add_threads_option(CLI::App& cmd, std::size_t& threads) {
+  cmd.add_option(
+         "--threads", threads,
+         "Threads to keep busy (tsne, optimal --objective position, --max-error with optimal; "
+         "batch shares them among its jobs); default: the machine's CPUs. The keys do not depend on it")
+      ->check(whole_at_least(1));
 }
 
 CLI::Validator percent_above_zero() {

@@ -28,6 +28,14 @@ CLI::Validator non_negative_finite();
 /// A finite number in the closed range [min, max]; help shows "NUM in [min, max]".
 CLI::Validator finite_in(double min, double max);
 
+/// A frame rate a capture can have (check_frame_rate, keypose/motion.h: 1/3600 to 1e6 fps);
+/// help shows "FPS in [1/3600, 1000000]".
+CLI::Validator frame_rate();
+
+/// --threads N (ExtractOptions::threads), N >= 1, bound to threads (0 when not given: the
+/// machine's CPUs); the same help on every command that extracts.
+void add_threads_option(CLI::App& cmd, std::size_t& threads);
+
 /// A percentage in (0, 100] (--ratio): 0 keys is no budget; help shows "PCT in (0, 100]".
 CLI::Validator percent_above_zero();
 

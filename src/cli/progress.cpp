@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <mutex>
 #include <ostream>
+#include <system_error>
 #include <thread>
 
 namespace keypose::cli {
@@ -43,10 +44,14 @@ struct ElapsedStage::Ticker {
 
   Ticker(Context& c, std::string t) : ctx(c), text(std::move(t)) {
     draw();
-    thread = std::thread([this] {
-      std::unique_lock lock(mutex);
-      while (!wake.wait_for(lock, std::chrono::seconds(1), [this] { return stop; })) draw();
-    });
+    try {
+      thread = std::thread([this] {
+        std::unique_lock lock(mutex);
+        while (!wake.wait_for(lock, std::chrono::seconds(1), [this] { return stop; })) draw();
+      });
+    } catch (
+        const std::system_error&) {  // NOLINT(bugprone-empty-catch): out of threads: the line stays as drawn
+    }
   }
   ~Ticker() {
     {
@@ -54,7 +59,7 @@ struct ElapsedStage::Ticker {
       stop = true;
     }
     wake.notify_one();
-    thread.join();
+    if (thread.joinable()) thread.join();
     ctx.err << kClearLine << std::flush;
   }
   Ticker(const Ticker&) = delete;

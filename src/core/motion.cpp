@@ -100,6 +100,23 @@ Result<void> check_skeleton(const Skeleton& skeleton, std::string_view name) {
   return {};
 }
 
+Result<void> check_frame_time(double seconds, std::string_view name) {
+  if (seconds >= kMinFrameTime && seconds <= kMaxFrameTime) return {};
+  return fail(
+      ErrorCode::kInvalidArgument, "", 0, 0,
+      fmt::format("{} {} s is not a frame time a capture can have: keypose takes {} s (1 MHz) to {} s "
+                  "(one frame an hour)",
+                  name, seconds, kMinFrameTime, kMaxFrameTime));
+}
+
+Result<void> check_frame_rate(double fps, std::string_view name) {
+  if (fps >= 1.0 / kMaxFrameTime && fps <= 1.0 / kMinFrameTime) return {};
+  return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+              fmt::format("{} {} fps is not a frame rate a capture can have: keypose takes {:.6g} fps (one "
+                          "frame an hour) to {:.0f} fps (1 MHz)",
+                          name, fps, 1.0 / kMaxFrameTime, 1.0 / kMinFrameTime));
+}
+
 Result<void> check_motion(const Motion& motion, std::string_view name) {
   if (auto ok = check_skeleton(motion.skeleton, name); !ok) return ok;
   const std::size_t width = motion.skeleton.channel_count();

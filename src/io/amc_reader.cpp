@@ -215,7 +215,7 @@ Result<AmcMotion> parse_amc(std::string_view text, std::string_view file_name, c
 
 Result<AmcMotion> read_amc(const std::filesystem::path& path, const AsfSkeleton& skeleton,
                            const AmcReadOptions& options) {
-  auto text = read_file(path, options.max_file_bytes);
+  auto text = read_text_file(path, options.max_file_bytes);
   if (!text) return std::unexpected(text.error());
   return parse_amc(*text, path.string(), skeleton, options);
 }

@@ -11,6 +11,7 @@
 // The 3x3 rotation maths is written out here (it is small) so that reading files does not
 // depend on the kinematics stage.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -138,16 +139,14 @@ std::vector<ChannelType> zyx_rotation() {
 }  // namespace
 
 Result<Motion> amc_to_motion(const AsfSkeleton& skel, const AmcMotion& amc, double fps) {
-  if (!(fps > 0.0) || !std::isfinite(fps)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                "frame rate must be a positive number of frames per second");
-  }
+  if (auto ok = check_frame_rate(fps, "the frame rate"); !ok) return std::unexpected(ok.error());
   if (amc.width != skel.amc_width() || amc.values.size() != amc.frames * amc.width) {
     return fail(ErrorCode::kMismatch, "", 0, 0, "AMC motion was not read against this skeleton");
   }
   Motion m;
   m.format = SourceFormat::kAsfAmc;
-  m.frame_time = 1.0 / fps;
+  // Clamped: 1 / fps of a rate at the end of the range may round just outside it.
+  m.frame_time = std::clamp(1.0 / fps, kMinFrameTime, kMaxFrameTime);
   m.frames = amc.frames;
 
   // Skeleton: "root" then one joint per bone, in the (parent-before-child) bone order.

@@ -660,7 +660,7 @@ Result<AsfSkeleton> parse_asf(std::string_view text, std::string_view file_name,
 }
 
 Result<AsfSkeleton> read_asf(const std::filesystem::path& path, const AsfReadOptions& options) {
-  auto text = read_file(path, options.max_file_bytes);
+  auto text = read_text_file(path, options.max_file_bytes);
   if (!text) return std::unexpected(text.error());
   return parse_asf(*text, path.string(), options);
 }

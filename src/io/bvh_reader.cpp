@@ -172,6 +172,10 @@ class Cursor {
   std::string_view file_;
 };
 
+// Values reserved before the motion section is read: 8 MiB, more than the 5134 frames x 96
+// channels of the longest shared file (cmu/01_06.bvh).
+constexpr std::size_t kValuesReservedUpFront = std::size_t{1} << 20;
+
 class BvhParser {
  public:
   BvhParser(std::string_view text, std::string_view file, const BvhReadOptions& options)
@@ -439,8 +443,8 @@ class BvhParser {
     const std::uint32_t ft_col = cur_.column();
     auto frame_time = cur_.number<double>("the frame time");
     if (!frame_time) return std::unexpected(frame_time.error());
-    if (*frame_time <= 0) {
-      return cur_.error(ErrorCode::kBadNumber, ft_line, ft_col, "Frame Time must be positive");
+    if (auto ok = check_frame_time(*frame_time, "Frame Time"); !ok) {
+      return cur_.error(ErrorCode::kBadNumber, ft_line, ft_col, ok.error().message);
     }
     motion_.frame_time = *frame_time;
 
@@ -468,8 +472,11 @@ class BvhParser {
     }
     const std::size_t total = static_cast<std::size_t>(n_frames) * channels;
     motion_.frames = static_cast<std::size_t>(n_frames);
-    motion_.values.resize(total);
-    double* out = motion_.values.data();
+    // The matrix grows with the values read, not with the count claimed: a header that claims
+    // more frames than follow costs the memory of the values that are there (the bound above
+    // only says the bytes could hold them). Doubling keeps the growth at O(values) copies.
+    std::vector<double>& values = motion_.values;
+    values.reserve(std::min<std::size_t>(total, kValuesReservedUpFront));
     for (std::size_t i = 0; i < total; ++i) {
       cur_.skip_space();
       if (cur_.at_end()) {
@@ -478,10 +485,13 @@ class BvhParser {
                                       "frame {} is incomplete",
                                       i, total, n_frames, channels, i / channels));
       }
-      if (cur_.short_decimal(out[i])) continue;  // the common case, without a Result per value
-      auto v = cur_.number<double>("a channel value");
-      if (!v) return std::unexpected(v.error());
-      out[i] = *v;
+      double value = 0.0;
+      if (!cur_.short_decimal(value)) {  // the common case, without a Result per value
+        auto v = cur_.number<double>("a channel value");
+        if (!v) return std::unexpected(v.error());
+        value = *v;
+      }
+      values.push_back(value);
     }
     cur_.skip_space();
     if (!cur_.at_end()) return check_surplus(total, n_frames, channels);
@@ -535,7 +545,7 @@ Result<Motion> parse_bvh(std::string_view text, std::string_view file_name, cons
 }
 
 Result<Motion> read_bvh(const std::filesystem::path& path, const BvhReadOptions& options) {
-  auto text = read_file(path, options.max_file_bytes);
+  auto text = read_text_file(path, options.max_file_bytes);
   if (!text) return std::unexpected(text.error());
   return parse_bvh(*text, path.string(), options);
 }

@@ -3,10 +3,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <random>
 #include <system_error>
@@ -43,8 +45,31 @@ ssize_t read_some(int fd, char* p, std::size_t n) noexcept {
   return got;
 }
 
-// Appends what is left to read from fd to data, refusing more than max_bytes in all.
-Result<void> read_rest(int fd, std::string& data, std::size_t max_bytes, std::string_view name) {
+// The chunk a text file is read in (read_regular_file).
+constexpr std::size_t kTextChunk = std::size_t{1} << 20;
+
+// A text file holds no NUL byte: the first one in data[from, end), if any, is refused at its
+// line and column (lines counted at '\n', as the readers count them).
+Result<void> refuse_nul(std::string_view data, std::size_t from, std::string_view name) {
+  const std::size_t at = data.find('\0', from);
+  if (at == std::string_view::npos) return {};
+  const std::string_view before = data.substr(0, at);
+  const auto line = static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n')) + 1;
+  const std::size_t line_start = before.rfind('\n') == std::string_view::npos ? 0 : before.rfind('\n') + 1;
+  const auto clamp32 = [](std::size_t v) {
+    return static_cast<std::uint32_t>(std::min<std::size_t>(v, std::numeric_limits<std::uint32_t>::max()));
+  };
+  return fail(
+      ErrorCode::kSyntax, std::string(name), clamp32(line), clamp32(at - line_start + 1),
+      fmt::format("a NUL byte (byte {} of the input): a motion or skeleton file is text and holds none "
+                  "(nothing after it is read)",
+                  at + 1));
+}
+
+// Appends what is left to read from fd to data, refusing more than max_bytes in all; with text,
+// stops at the first NUL byte (refuse_nul).
+Result<void> read_rest(int fd, std::string& data, std::size_t max_bytes, std::string_view name,
+                       bool text = false) {
   char buf[1 << 16];
   while (true) {
     const ssize_t n = read_some(fd, buf, sizeof buf);
@@ -54,6 +79,10 @@ Result<void> read_rest(int fd, std::string& data, std::size_t max_bytes, std::st
     }
     if (n == 0) return {};
     const auto got = static_cast<std::size_t>(n);
+    if (text && std::memchr(buf, '\0', got) != nullptr) {
+      data.append(buf, got);
+      return refuse_nul(data, data.size() - got, name);
+    }
     if (data.size() + got > max_bytes) return too_large(name, max_bytes);
     data.append(buf, got);
   }
@@ -110,7 +139,9 @@ Result<fs::path> follow_links(const fs::path& path) {
 
 }  // namespace
 
-Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
+namespace {
+
+Result<std::string> read_regular_file(const fs::path& path, std::size_t max_bytes, bool text) {
   const std::string name = path.string();
   // Check the kind before opening: opening a FIFO for reading blocks until someone writes to it,
   // and a device such as /dev/zero never ends.
@@ -142,32 +173,61 @@ Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
     // The size is known up front, so the string is allocated once at its final size: peak memory
     // of a read is the file size, not the 1.5-2x of a growing buffer. Read straight into the
     // string's storage: resize() would first zero all of it.
-    data.resize_and_overwrite(size, [fd](char* p, std::size_t n) {
+    // Text is read in chunks of kTextChunk, each checked for a NUL byte, so that a file of text
+    // followed by zeros (or nothing but zeros) is refused at its first zero: the pages of the
+    // string after it are never touched.
+    bool nul = false;
+    data.resize_and_overwrite(size, [fd, text, &nul](char* p, std::size_t n) {
       std::size_t done = 0;
       while (done < n) {
-        const ssize_t got = read_some(fd, p + done, n - done);
+        const std::size_t want = text ? std::min(n - done, kTextChunk) : n - done;
+        const ssize_t got = read_some(fd, p + done, want);
         if (got <= 0) break;  // an error is seen again by read_rest below; 0: the file shrank
+        const bool has_nul = text && std::memchr(p + done, '\0', static_cast<std::size_t>(got)) != nullptr;
         done += static_cast<std::size_t>(got);
+        if (has_nul) {
+          nul = true;
+          break;
+        }
       }
       return done;
     });
+    if (nul) return std::unexpected(refuse_nul(data, 0, name).error());
     // A file that grew since fstat: read the rest in chunks.
-    if (auto r = read_rest(fd, data, max_bytes, name); !r) return std::unexpected(r.error());
+    if (auto r = read_rest(fd, data, max_bytes, name, text); !r) return std::unexpected(r.error());
   } catch (const std::bad_alloc&) {
     return fail(ErrorCode::kLimit, name, 0, 0, fmt::format("out of memory reading {} bytes", size));
   }
   return data;
 }
 
-Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_bytes) {
+Result<std::string> read_any_stream(int fd, std::string_view name, std::size_t max_bytes, bool text) {
   std::string data;
   try {
-    if (auto r = read_rest(fd, data, max_bytes, name); !r) return std::unexpected(r.error());
+    if (auto r = read_rest(fd, data, max_bytes, name, text); !r) return std::unexpected(r.error());
   } catch (const std::bad_alloc&) {
     return fail(ErrorCode::kLimit, std::string(name), 0, 0,
                 fmt::format("out of memory after {} bytes", data.size()));
   }
   return data;
+}
+
+}  // namespace
+
+Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
+  return read_regular_file(path, max_bytes, false);
+}
+
+Result<std::string> read_text_file(const fs::path& path, std::size_t max_bytes) {
+  return read_regular_file(path, max_bytes, true);
+}
+
+Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_bytes) {
+  return read_any_stream(fd, name, max_bytes, false);
+}
+
+Result<std::string> read_text_stream(int fd, std::string_view name, std::size_t max_bytes) {
+  return read_any_stream(fd, name, max_bytes, true);
 }
 
 Result<void> write_file_atomic(const fs::path& path, std::string_view content) {

@@ -324,9 +324,7 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
   }
   if (auto ok = check_motion(motion, "motion"); !ok) return ok;
   if (motion.frames == 0) return invalid("the motion has no frames");
-  if (!(motion.frame_time > 0.0) || !std::isfinite(motion.frame_time)) {
-    return invalid(fmt::format("the frame time must be positive, got {}", motion.frame_time));
-  }
+  if (auto ok = check_frame_time(motion.frame_time, "motion.frame_time"); !ok) return ok;
   if (motion.skeleton.joints.empty()) return invalid("the skeleton has no joints");
   if (motion.skeleton.joints.size() > std::numeric_limits<std::uint16_t>::max()) {
     return invalid("more joints than a glTF skin of 16-bit joint indices holds");
@@ -339,6 +337,25 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
   for (std::size_t i = 1; i < keys.size(); ++i) {
     if (keys[i] <= keys[i - 1])
       return invalid(fmt::format("the keys must increase: {} after {}", keys[i], keys[i - 1]));
+  }
+  // The last guard before bytes are written: a sampler's times (float32 seconds) must be finite
+  // and strictly increasing, or the validator refuses the file. Within the frame time range a
+  // long take at a high rate can still round two neighbouring frames to one float.
+  auto time_of = [&](std::size_t frame) {
+    return static_cast<float>(static_cast<double>(frame) * motion.frame_time);
+  };
+  auto check_times = [&](std::size_t a, std::size_t b) -> Result<void> {
+    if (std::isfinite(time_of(b)) && time_of(b) > time_of(a)) return {};
+    return fail(ErrorCode::kLimit, "", 0, 0,
+                fmt::format("frames {} and {} at {} s per frame have the same time in glTF's 32-bit floats "
+                            "({} s): the take is too long for its frame rate in a glTF",
+                            a, b, motion.frame_time, time_of(b)));
+  };
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (auto ok = check_times(keys[i - 1], keys[i]); !ok) return ok;
+  if (options.include_original) {
+    for (std::size_t f = keys.front() + 1; f <= keys.back(); ++f)
+      if (auto ok = check_times(f - 1, f); !ok) return ok;
   }
   return {};
 }

@@ -48,8 +48,9 @@ Result<LoadedMotion> load_amc(const std::filesystem::path& path, const LoadOptio
                       "); name it in LoadOptions::skeleton");
     }
   }
-  if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
-    return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0, "frame rate must be positive");
+  if (options.fps) {
+    if (auto ok = check_frame_rate(*options.fps, "LoadOptions::fps"); !ok)
+      return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0, ok.error().message);
   }
   // read_asf_amc in its steps, to keep the ASF's length unit (keypose/units.h).
   auto skeleton = read_asf(asf);
@@ -69,7 +70,7 @@ Result<LoadedMotion> load_amc(const std::filesystem::path& path, const LoadOptio
 // other text is read as AMC when a skeleton is given (an AMC has no header to recognise it by).
 Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
   constexpr std::string_view kName = "<stdin>";
-  auto text = read_stream(STDIN_FILENO, kName, kStandardInputMaxBytes);
+  auto text = read_text_stream(STDIN_FILENO, kName, kStandardInputMaxBytes);
   if (!text) return std::unexpected(text.error());
   const std::size_t first = text->find_first_not_of(" \t\r\n\f\v");
   const std::string_view head =
@@ -84,8 +85,9 @@ Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
                 "standard input is not BVH (it does not start with HIERARCHY); AMC on standard input needs "
                 "its ASF skeleton named in LoadOptions::skeleton");
   }
-  if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
-    return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0, "frame rate must be positive");
+  if (options.fps) {
+    if (auto ok = check_frame_rate(*options.fps, "LoadOptions::fps"); !ok)
+      return fail(ErrorCode::kInvalidArgument, std::string(kName), 0, 0, ok.error().message);
   }
   auto skeleton = read_asf(options.skeleton);
   if (!skeleton) return std::unexpected(skeleton.error());

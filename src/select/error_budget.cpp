@@ -67,7 +67,7 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
                                                     .max_deg = budget.max_deg,
                                                     .unit_cm = input.unit_cm,
                                                     .reconstruct = input.reconstruct,
-                                                    .threads = 0,
+                                                    .threads = input.threads,
                                                     .pinned = options.pinned});
   }
   if (budget.max_deg != 0.0) {

@@ -42,16 +42,15 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <barrier>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <span>
-#include <thread>
 #include <utility>
 #include <vector>
 
+#include "../core/thread_pool.h"
 #include "../kinematics/fk_kernels.h"
 #include "../metrics/lane_distance.h"
 #include "../reconstruct/segment_interpolator.h"
@@ -582,11 +581,11 @@ Result<KeySelection> select_fewest_keys_within(const Motion& analysed, const Exa
   std::size_t b_first = 1;  // phase B covers the ends b_first .. b_last - 1
   std::size_t b_last = n;
 
-  std::size_t threads =
-      options.threads != 0 ? options.threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
-  threads = std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 16, 1));  // tiny inputs: no pool
+  // Tiny inputs get no threads (16 frames a worker).
+  ThreadPool pool(
+      std::clamp<std::size_t>(resolve_threads(options.threads), 1, std::max<std::size_t>(n / 16, 1)));
   std::vector<Budget::Scratch> scratch;
-  for (std::size_t t = 0; t < threads; ++t) scratch.push_back(budget.make_scratch());
+  for (std::size_t t = 0; t < pool.size(); ++t) scratch.push_back(budget.make_scratch());
   std::atomic<std::size_t> next_start{0};
   std::atomic<std::size_t> next_end{0};
   bool done = false;
@@ -633,33 +632,20 @@ Result<KeySelection> select_fewest_keys_within(const Motion& analysed, const Exa
     next_start = 0;
   };
 
-  if (threads == 1) {
-    while (!done) {
-      phase_a(0);
-      prepare_b();
-      phase_b(0);
-      next_layer();
+  // With one worker the syncs do nothing and worker 0 runs every phase in turn.
+  pool.run([&](std::size_t worker) {
+    for (;;) {
+      phase_a(worker);
+      pool.sync();
+      if (worker == 0) prepare_b();
+      pool.sync();
+      phase_b(worker);
+      pool.sync();
+      if (worker == 0) next_layer();
+      pool.sync();
+      if (done) return;
     }
-  } else {
-    std::barrier sync(static_cast<std::ptrdiff_t>(threads));
-    auto work = [&](std::size_t worker) {
-      for (;;) {
-        phase_a(worker);
-        sync.arrive_and_wait();
-        if (worker == 0) prepare_b();
-        sync.arrive_and_wait();
-        phase_b(worker);
-        sync.arrive_and_wait();
-        if (worker == 0) next_layer();
-        sync.arrive_and_wait();
-        if (done) return;
-      }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& th : pool) th.join();
-  }
+  });
 
   KeySelection sel;
   sel.method = "optimal";

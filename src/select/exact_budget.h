@@ -26,7 +26,8 @@ struct ExactBudgetOptions {
   double max_deg = 0.0;
   double unit_cm = kCmuUnitCm;     ///< centimetres per skeleton unit (> 0)
   ReconstructOptions reconstruct;  ///< how the frames between keys are rebuilt (reconstruct())
-  /// Worker threads; 0: hardware concurrency, at most 8. The result does not depend on it.
+  /// Worker threads; 0: the machine's CPUs. The result does not depend on it, nor on a thread
+  /// that cannot be started (the others do its share).
   std::size_t threads = 0;
   /// Rows kept as keys (sorted, unique, check_pinned): the fewest keys among the key sets that
   /// hold them, as no segment may span a pinned row.

@@ -32,7 +32,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <barrier>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
@@ -40,9 +39,9 @@
 #include <limits>
 #include <optional>
 #include <span>
-#include <thread>
 #include <vector>
 
+#include "../core/thread_pool.h"
 #include "../kinematics/fk_kernels.h"
 #include "../reconstruct/segment_interpolator.h"
 #include "key_path.h"
@@ -296,19 +295,15 @@ struct PathSearch {
 
 PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, std::size_t nk, std::size_t cap,
                        std::span<const std::size_t> pin_before, double limit_total,
-                       std::size_t requested_threads) {
+                       detail::ThreadPool& pool) {
   const std::size_t n = motion.frames;
   std::vector<double> best(n * nk, kInf);      // best[j * nk + k]: k + 1 keys, the last at j
   std::vector<std::uint32_t> from(n * nk, 0);  // the key before j on that path
   best[0] = 0.0;
   std::vector<double> column(n, kInf);  // C(a, b) of the current column b
 
-  std::size_t threads = requested_threads != 0
-                            ? requested_threads
-                            : std::min<std::size_t>(8, std::thread::hardware_concurrency());
-  threads = std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 16, 1));  // tiny inputs: no pool
   std::vector<PositionSegmentCost::Scratch> scratch;
-  for (std::size_t t = 0; t < threads; ++t) scratch.push_back(cost.make_scratch());
+  for (std::size_t t = 0; t < pool.size(); ++t) scratch.push_back(cost.make_scratch());
 
   // Column bounds of the DP (as in optimal.cpp): k + 1 keys end at j.
   auto k_range = [&](std::size_t j, std::size_t& lo, std::size_t& hi) {
@@ -421,7 +416,7 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
     }
   };
   // Every worker walks the same columns and blocks.
-  auto work = [&](std::size_t worker, std::barrier<>* sync) {
+  auto work = [&](std::size_t worker) {
     for (std::size_t b = 1; b < n; ++b) {
       std::size_t k_lo = 0;
       std::size_t k_hi = 0;
@@ -431,25 +426,17 @@ PathSearch search_keys(const Motion& motion, const PositionSegmentCost& cost, st
       for (std::size_t hi = b; hi > lo;) {
         const std::size_t block_lo = hi - lo > kBlock ? hi - kBlock : lo;
         costs_of_block(b, block_lo, hi, worker);
-        if (sync != nullptr) sync->arrive_and_wait();
+        pool.sync();
         if (worker == 0) {
           update_block(b, block_lo, hi);
           next_start.store(0, std::memory_order_relaxed);  // the barrier publishes it
         }
-        if (sync != nullptr) sync->arrive_and_wait();
+        pool.sync();
         hi = block_lo;
       }
     }
   };
-  if (threads == 1) {
-    work(0, nullptr);
-  } else {
-    std::barrier<> sync(static_cast<std::ptrdiff_t>(threads));
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t, &sync);
-    work(0, &sync);
-    for (auto& th : pool) th.join();
-  }
+  pool.run(work);
 
   PathSearch result;
   result.total = best[(n - 1) * nk + nk - 1];
@@ -507,6 +494,9 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   const std::vector<std::size_t> pin_before = detail::pin_before_rows(n, pinned);
   const PositionSegmentCost cost(motion, options.reconstruct);
   auto main_scratch = cost.make_scratch();
+  // One pool for the start bound and the search; tiny inputs get none (16 frames a worker).
+  detail::ThreadPool pool(
+      std::clamp<std::size_t>(detail::resolve_threads(options.threads), 1, std::max<std::size_t>(n / 16, 1)));
 
   // The start bound: the best of a few feasible key sets of exactly nk keys (the E-optimal
   // keys among segments of at most cap frames, greedy's, uniform's), improved by moving single
@@ -557,9 +547,11 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
     };
     std::vector<std::size_t> refined = other;
     auto speculative = cost.make_scratch();
-    if (options.threads != 1 && !other.empty()) {
-      std::jthread e_thread(find_e_path);
-      refine_keys(cost, refined, cap, pinned, speculative, &e_wins);
+    if (pool.size() > 1 && !other.empty()) {
+      pool.run([&](std::size_t worker) {
+        if (worker == 0) refine_keys(cost, refined, cap, pinned, speculative, &e_wins);
+        if (worker == 1) find_e_path();
+      });
     } else {
       find_e_path();
       if (!e_wins.load(std::memory_order_relaxed) && !other.empty())
@@ -578,7 +570,7 @@ Result<KeySelection> select_optimal_position(const Motion& motion, std::size_t k
   }
   const double limit_total = enlarged(ub);
 
-  const PathSearch found = search_keys(motion, cost, nk, cap, pin_before, limit_total, options.threads);
+  const PathSearch found = search_keys(motion, cost, nk, cap, pin_before, limit_total, pool);
 
   const double total = found.total;
   if (total == kInf) {

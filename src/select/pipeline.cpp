@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <new>
 #include <numeric>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "error_budget.h"
@@ -156,7 +158,8 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   ex.timing.features_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const SelectorInput input{ex.analysed, ex.features, options.reconstruct, ex.unit.cm_per_unit};
+  SelectorInput input{ex.analysed, ex.features, options.reconstruct, ex.unit.cm_per_unit};
+  input.threads = options.threads;
   auto pinned = pinned_rows(options.pinned_frames, ex.first_frame, n);
   if (!pinned) return std::unexpected(pinned.error());
   SelectorOptions selector = options.selector;
@@ -210,6 +213,19 @@ Result<Extraction> located(Result<Extraction> ex, const std::filesystem::path& p
   return std::unexpected(std::move(e));
 }
 
+// An allocation that fails in a stage (a selector's tables, the error's forward kinematics) is
+// a located kLimit error, not an exception: the caller learns what ran out and on what.
+template <typename Run>
+Result<Extraction> within_memory(std::size_t frames, const ExtractOptions& options, Run&& run) {
+  try {
+    return std::forward<Run>(run)();
+  } catch (const std::bad_alloc&) {
+    return fail(
+        ErrorCode::kLimit, "", 0, 0,
+        fmt::format("out of memory extracting the keys of {} frames with method {}", frames, options.method));
+  }
+}
+
 void hint_asf_unit(const LoadedMotion& loaded, ExtractOptions& options) {
   if (!options.unit.asf_length_unit) options.unit.asf_length_unit = loaded.asf_length_unit;
 }
@@ -217,27 +233,31 @@ void hint_asf_unit(const LoadedMotion& loaded, ExtractOptions& options) {
 }  // namespace
 
 Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options) {
-  const auto t_total = std::chrono::steady_clock::now();
-  auto ex = prepare(motion, options);
-  if (!ex) return ex;
-  auto analysed = slice_frames(motion, ex->first_frame, motion.frames - ex->first_frame);
-  if (!analysed) return std::unexpected(analysed.error());
-  ex->analysed = std::move(*analysed);
-  return run_stages(std::move(*ex), options, t_total);
+  return within_memory(motion.frames, options, [&]() -> Result<Extraction> {
+    const auto t_total = std::chrono::steady_clock::now();
+    auto ex = prepare(motion, options);
+    if (!ex) return ex;
+    auto analysed = slice_frames(motion, ex->first_frame, motion.frames - ex->first_frame);
+    if (!analysed) return std::unexpected(analysed.error());
+    ex->analysed = std::move(*analysed);
+    return run_stages(std::move(*ex), options, t_total);
+  });
 }
 
 Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options) {
-  const auto t_total = std::chrono::steady_clock::now();
-  auto ex = prepare(motion, options);
-  if (!ex) return ex;
-  // The analysed frames are the motion's own: the skipped rows erased in place, nothing copied.
-  const std::size_t skipped_values = ex->first_frame * motion.channels();
-  motion.values.erase(motion.values.begin(),
-                      motion.values.begin() + static_cast<std::ptrdiff_t>(skipped_values));
-  motion.frames -= ex->first_frame;
-  ex->analysed = std::move(motion);
-  motion = Motion{};
-  return run_stages(std::move(*ex), options, t_total);
+  return within_memory(motion.frames, options, [&]() -> Result<Extraction> {
+    const auto t_total = std::chrono::steady_clock::now();
+    auto ex = prepare(motion, options);
+    if (!ex) return ex;
+    // The analysed frames are the motion's own: the skipped rows erased in place, nothing copied.
+    const std::size_t skipped_values = ex->first_frame * motion.channels();
+    motion.values.erase(motion.values.begin(),
+                        motion.values.begin() + static_cast<std::ptrdiff_t>(skipped_values));
+    motion.frames -= ex->first_frame;
+    ex->analysed = std::move(motion);
+    motion = Motion{};
+    return run_stages(std::move(*ex), options, t_total);
+  });
 }
 
 Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options) {

@@ -75,6 +75,7 @@ Result<KeySelection> run_tsne(const SelectorInput& input, std::optional<std::siz
   if (!count) return std::unexpected(count.error());
   TsneOptions tsne;
   tsne.seed = options.seed;
+  tsne.threads = input.threads;
   return select_tsne(input.features, *count, tsne);
 }
 
@@ -95,6 +96,7 @@ Result<KeySelection> run_optimal(const SelectorInput& input, std::optional<std::
     o.reconstruct = input.reconstruct;
     o.unit_cm = input.unit_cm;
     o.max_segment = options.optimal.max_segment;
+    o.threads = input.threads;
     return select_optimal_position(input.motion, *count, o);
   }
   if (options.optimal.max_segment != 0) {

@@ -19,17 +19,15 @@
 
 #include <fmt/format.h>
 #include <algorithm>
-#include <atomic>
-#include <barrier>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <numeric>
 #include <random>
-#include <thread>
 #include <vector>
 
+#include "../core/thread_pool.h"
 #include "distance.h"
 #include "keypose/select_extra.h"
 
@@ -171,62 +169,8 @@ struct QuadTree {
   }
 };
 
-// Worker threads that share out the rows of a job in chunks; the calling thread is worker 0.
-// Each job is a function of one row (and the worker, for scratch), so any split of the rows gives
-// the same result as one thread when the rows write disjoint outputs.
-class RowPool {
- public:
-  explicit RowPool(std::size_t threads) : sync_(static_cast<std::ptrdiff_t>(threads)) {
-    for (std::size_t t = 1; t < threads; ++t) workers_.emplace_back([this, t] { serve(t); });
-  }
-  RowPool(const RowPool&) = delete;
-  RowPool& operator=(const RowPool&) = delete;
-  ~RowPool() {
-    if (workers_.empty()) return;
-    stop_ = true;
-    sync_.arrive_and_wait();  // the workers leave serve()
-    for (auto& w : workers_) w.join();
-  }
-
-  /// job(row, worker) for every row in [0, rows), back when all are done.
-  void run(std::size_t rows, const std::function<void(std::size_t, std::size_t)>& job) {
-    if (workers_.empty()) {
-      for (std::size_t r = 0; r < rows; ++r) job(r, 0);
-      return;
-    }
-    job_ = &job;
-    rows_ = rows;
-    next_ = 0;
-    sync_.arrive_and_wait();  // start
-    work(0);
-    sync_.arrive_and_wait();  // done
-  }
-
- private:
-  static constexpr std::size_t kChunk = 32;  // rows per grab: cheap rows, uneven costs
-
-  void serve(std::size_t worker) {
-    for (;;) {
-      sync_.arrive_and_wait();
-      if (stop_) return;
-      work(worker);
-      sync_.arrive_and_wait();
-    }
-  }
-  void work(std::size_t worker) {
-    for (std::size_t r0 = next_.fetch_add(kChunk); r0 < rows_; r0 = next_.fetch_add(kChunk)) {
-      const std::size_t r1 = std::min(r0 + kChunk, rows_);
-      for (std::size_t r = r0; r < r1; ++r) (*job_)(r, worker);
-    }
-  }
-
-  std::barrier<> sync_;
-  std::vector<std::thread> workers_;
-  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;  // set before the start barrier
-  std::size_t rows_ = 0;
-  std::atomic<std::size_t> next_{0};
-  bool stop_ = false;
-};
+// Rows per grab of the pool: cheap rows, uneven costs.
+constexpr std::size_t kRowChunk = 32;
 
 }  // namespace
 
@@ -260,11 +204,10 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
       out.barnes_hut ? std::min(n - 1, static_cast<std::size_t>(3.0 * out.perplexity)) : n - 1;
   std::vector<std::size_t> nbr(n * k);
   std::vector<double> cond(n * k);
-  std::size_t threads =
-      options.threads != 0 ? options.threads : std::min<std::size_t>(8, std::thread::hardware_concurrency());
+  std::size_t threads = detail::resolve_threads(options.threads);
   // Only Barnes-Hut runs are long enough to share; a thread has at least 256 rows.
   threads = out.barnes_hut ? std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n / 256, 1)) : 1;
-  RowPool pool(threads);
+  detail::ThreadPool pool(threads);
   {
     struct Scratch {
       std::vector<double> dist;
@@ -272,8 +215,8 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
       std::vector<double> drow;
     };
     std::vector<Scratch> scratch(
-        threads, Scratch{std::vector<double>(n), std::vector<std::size_t>(n), std::vector<double>(k)});
-    pool.run(n, [&](std::size_t i, std::size_t worker) {
+        pool.size(), Scratch{std::vector<double>(n), std::vector<std::size_t>(n), std::vector<double>(k)});
+    pool.for_each(n, kRowChunk, [&](std::size_t i, std::size_t worker) {
       auto& [dist, order, drow] = scratch[worker];
       for (std::size_t j = 0; j < n; ++j)
         dist[j] = j == i ? std::numeric_limits<double>::infinity()
@@ -395,14 +338,14 @@ Result<TsneEmbedding> tsne_embed(std::span<const double> points, std::size_t n, 
       // Per row, in parallel: the repulsion from the tree, then the attraction over the row's
       // pairs, each summed in the row's own order (the same sums for any thread count). Two
       // passes, not one: streaming the pairs between tree walks pushes the tree out of the cache.
-      pool.run(n, [&](std::size_t i, std::size_t) {
+      pool.for_each(n, kRowChunk, [&](std::size_t i, std::size_t) {
         double fx = 0.0, fy = 0.0, zi = 0.0;
         tree.repulse(0, y[2 * i], y[2 * i + 1], options.theta, fx, fy, zi);
         rep[2 * i] = fx;
         rep[2 * i + 1] = fy;
         zrow[i] = zi;
       });
-      pool.run(n, [&](std::size_t i, std::size_t) {
+      pool.for_each(n, kRowChunk, [&](std::size_t i, std::size_t) {
         double gx = 0.0, gy = 0.0;
         for (std::size_t m = row_begin[i]; m < row_begin[i + 1]; ++m) {
           const std::size_t j = pair_j[m];
