@@ -172,9 +172,9 @@ class Cursor {
   std::string_view file_;
 };
 
-// Values reserved before the motion section is read: 8 MiB, more than the 5134 frames x 96
-// channels of the longest shared file (cmu/01_06.bvh).
-constexpr std::size_t kValuesReservedUpFront = std::size_t{1} << 20;
+// Values the matrix is first sized to (at most): 8 MiB, more than the 5134 frames x 96 channels
+// of the longest shared file (cmu/01_06.bvh).
+constexpr std::size_t kValuesAtOnce = std::size_t{1} << 20;
 
 class BvhParser {
  public:
@@ -474,10 +474,15 @@ class BvhParser {
     motion_.frames = static_cast<std::size_t>(n_frames);
     // The matrix grows with the values read, not with the count claimed: a header that claims
     // more frames than follow costs the memory of the values that are there (the bound above
-    // only says the bytes could hold them). Doubling keeps the growth at O(values) copies.
+    // only says the bytes could hold them). It is sized at most twice the values read (the first
+    // kValuesAtOnce at once, which every real file fits in), so the loop writes in place.
     std::vector<double>& values = motion_.values;
-    values.reserve(std::min<std::size_t>(total, kValuesReservedUpFront));
+    double* out = nullptr;
     for (std::size_t i = 0; i < total; ++i) {
+      if (i == values.size()) {
+        values.resize(std::min(total, std::max(2 * i, kValuesAtOnce)));
+        out = values.data();
+      }
       cur_.skip_space();
       if (cur_.at_end()) {
         return cur_.error(ErrorCode::kFrameCount, cur_.line(), cur_.column(),
@@ -485,13 +490,10 @@ class BvhParser {
                                       "frame {} is incomplete",
                                       i, total, n_frames, channels, i / channels));
       }
-      double value = 0.0;
-      if (!cur_.short_decimal(value)) {  // the common case, without a Result per value
-        auto v = cur_.number<double>("a channel value");
-        if (!v) return std::unexpected(v.error());
-        value = *v;
-      }
-      values.push_back(value);
+      if (cur_.short_decimal(out[i])) continue;  // the common case, without a Result per value
+      auto v = cur_.number<double>("a channel value");
+      if (!v) return std::unexpected(v.error());
+      out[i] = *v;
     }
     cur_.skip_space();
     if (!cur_.at_end()) return check_surplus(total, n_frames, channels);
