@@ -167,8 +167,8 @@ TEST(InputLimits, ANulByteInAnyMotionFileIsRefusedWhereItIs) {
 
 TEST(InputLimits, ZerosOnStandardInputAreRefusedAtTheFirstByte) {
   // 200 MB of zeros: refused after the first read, not after reading them all (or 1 GiB).
-  const std::string command = fmt::format("head -c 200000000 /dev/zero | \"{}\" info - 2>&1; echo \"exit $?\"",
-                                          KEYPOSE_BINARY_PATH);
+  const std::string command =
+      fmt::format("head -c 200000000 /dev/zero | \"{}\" info - 2>&1; echo \"exit $?\"", KEYPOSE_BINARY_PATH);
   FILE* p = ::popen(command.c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string out;
@@ -187,11 +187,12 @@ TEST(InputLimits, FrameTimesNoCaptureCanHaveAreRefusedWhereTheyAreWritten) {
     EXPECT_EQ(m.error().line, 13u) << bad;
     EXPECT_EQ(m.error().column, 13u) << bad;  // "Frame Time: " is 12 characters
   }
-  EXPECT_NE(parse_bvh(one_channel_bvh("3", "1e300"), "t.bvh")
-                .error()
-                .message.find("Frame Time 1e+300 s is not a frame time a capture can have: keypose takes 1e-06 s "
-                              "(1 MHz) to 3600 s (one frame an hour)"),
-            std::string::npos);
+  EXPECT_NE(
+      parse_bvh(one_channel_bvh("3", "1e300"), "t.bvh")
+          .error()
+          .message.find("Frame Time 1e+300 s is not a frame time a capture can have: keypose takes 1e-06 s "
+                        "(1 MHz) to 3600 s (one frame an hour)"),
+      std::string::npos);
   for (const std::string good : {"1e-6", "3600", "0.0083333"}) {
     auto m = parse_bvh(one_channel_bvh("3", good), "t.bvh");
     ASSERT_TRUE(m.has_value()) << good << ": " << m.error().located_message();

@@ -98,13 +98,13 @@ TEST(ThreadPool, AFailingJobStopsTheOthersAndIsRethrown) {
   ASSERT_EQ(pool.size(), 3u);
   std::atomic<int> finished{0};
   EXPECT_THROW(pool.run([&](std::size_t worker) {
-                 // The others would wait for worker 1 at every sync; they are stopped instead.
-                 for (int p = 0; p < 100; ++p) {
-                   if (worker == 1 && p == 3) throw std::runtime_error("worker 1 failed");
-                   pool.sync();
-                 }
-                 ++finished;
-               }),
+    // The others would wait for worker 1 at every sync; they are stopped instead.
+    for (int p = 0; p < 100; ++p) {
+      if (worker == 1 && p == 3) throw std::runtime_error("worker 1 failed");
+      pool.sync();
+    }
+    ++finished;
+  }),
                std::runtime_error);
   EXPECT_EQ(finished.load(), 0);
   // The pool serves the next job as before.
@@ -143,7 +143,7 @@ TEST(Threads, SameKeysAndErrorsForAnyThreadCount) {
     bool position;
   };
   const Case cases[] = {
-      {"cmu/09_02.bvh", "optimal", KeyBudget::keys(12), true},       // --objective position
+      {"cmu/09_02.bvh", "optimal", KeyBudget::keys(12), true},         // --objective position
       {"cmu/09_02.bvh", "optimal", KeyBudget::max_error(1.0), false},  // the exact budget
       {"cmu/05_20.bvh", "tsne", KeyBudget::keys(40), false},
   };
