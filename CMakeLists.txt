@@ -54,6 +54,7 @@ set(KEYPOSE_CORE_SOURCES
   src/core/error.cpp
   src/core/motion.cpp
   src/core/name_text.cpp
+  src/core/thread_pool.cpp
   src/core/tpose.cpp
   src/core/units.cpp
   src/features/features.cpp

@@ -39,6 +39,7 @@ struct CompareOptions {
   bool json = false;
   std::string objective;        // --objective for the optimal row (empty: e)
   std::size_t max_segment = 0;  // --max-segment for the optimal row, --objective position only
+  std::size_t threads = 0;      // --threads (0: the machine's CPUs)
 };
 
 int run_compare(Context& ctx, const CompareOptions& o) {
@@ -60,6 +61,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   cli.fps = o.fps;
   cli.animation = o.animation;
   cli.unit_cm = o.unit_cm;
+  cli.threads = o.threads;
   auto base = to_extract_options(cli);
   if (!base) return report(ctx, base.error(), kExitUsage);
   if (o.max_segment != 0 && o.objective != "position") {
@@ -153,7 +155,8 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option(
          "--fps", opts->fps,
          "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(positive_finite());
+      ->check(frame_rate());
+  add_threads_option(*cmd, opts->threads);
   cmd->add_flag("--json", opts->json, "Print JSON {\"file\", \"keys\", \"methods\": [...]} (docs/cli.md)");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_compare(ctx, *opts); }; });
 }

@@ -123,7 +123,7 @@ void add_convert_command(CLI::App& app, Context& ctx) {
   cmd->add_option(
          "--fps", opts->fps,
          "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(positive_finite());
+      ->check(frame_rate());
   cmd->add_option(
       "--animation", opts->animation,
       "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");

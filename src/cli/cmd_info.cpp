@@ -166,7 +166,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
   cmd->add_option(
          "--fps", opts->fps,
          "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(positive_finite());
+      ->check(frame_rate());
   cmd->callback([opts, &ctx] {
     ctx.action = [opts, &ctx]() -> int {
       LoadOptions load;

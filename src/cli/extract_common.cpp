@@ -42,12 +42,13 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_flag("--unwrap", opts.unwrap,
                "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
   cmd.add_option("--seed", opts.seed, "Seed of the randomised selectors")->default_val(1);
+  add_threads_option(cmd, opts.threads);
   cmd.add_option("--skeleton", opts.skeleton,
                  "ASF skeleton for AMC input (default: the subject's ASF beside it)");
   cmd.add_option(
          "--fps", opts.fps,
          "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(positive_finite());
+      ->check(frame_rate());
   cmd.add_option(
       "--animation", opts.animation,
       "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
@@ -180,6 +181,7 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.pinned_frames = opts.pin;
   o.contacts.height_cm = opts.contact_height_cm;
   o.contacts.speed_cm_per_s = opts.contact_speed_cm_per_s;
+  o.threads = opts.threads;
   return o;
 }
 

@@ -49,10 +49,12 @@ struct ExtractCliOptions {
   /// --contact-height CM, --contact-speed CMS: the foot contact thresholds (contacts.h defaults).
   double contact_height_cm = ContactOptions{}.height_cm;
   double contact_speed_cm_per_s = ContactOptions{}.speed_cm_per_s;
+  std::size_t threads = 0;  ///< --threads N (0: not given, the machine's CPUs): ExtractOptions::threads
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
-/// --skeleton and --fps to cmd, bound to opts (which must outlive parsing).
+/// --skeleton, --fps and --threads (with the others below) to cmd, bound to opts (which must outlive
+/// parsing).
 void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts);
 
 /// --saliency-threshold, --swarm-size and --iterations (the cited methods' controls; part of
