@@ -13,9 +13,9 @@
 #include <filesystem>
 #include <string>
 
-#include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <assimp/Importer.hpp>
 
 #include "keypose/scene.h"
 #include "ratio_reporter.h"
@@ -24,7 +24,8 @@ namespace {
 
 std::filesystem::path bench_fbx() {
   static const std::filesystem::path path = [] {
-    if (const char* env = std::getenv("KEYPOSE_BENCH_FBX"); env != nullptr && *env != '\0') return std::filesystem::path(env);
+    if (const char* env = std::getenv("KEYPOSE_BENCH_FBX"); env != nullptr && *env != '\0')
+      return std::filesystem::path(env);
     const std::filesystem::path dir = std::filesystem::temp_directory_path() / "keypose-scene-bench";
     std::filesystem::create_directories(dir);
     const std::filesystem::path out = dir / "exact.fbx";
@@ -32,7 +33,8 @@ std::filesystem::path bench_fbx() {
       const std::string cmd = fmt::format(
           "blender -b --python '{}/tests/blender/export_scene.py' -- '{}/cmu/01_06.bvh' '{}' >/dev/null 2>&1",
           KEYPOSE_SOURCE_DIR, KEYPOSE_DEFAULT_DATA_DIR, dir.string());
-      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "scene_bench: blender failed: %s\n", cmd.c_str());
+      if (std::system(cmd.c_str()) != 0)
+        std::fprintf(stderr, "scene_bench: blender failed: %s\n", cmd.c_str());
     }
     return out;
   }();

@@ -16,11 +16,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   static constexpr keypose::SceneFormat kFormats[] = {keypose::SceneFormat::kFbx, keypose::SceneFormat::kGlb,
-                                                     keypose::SceneFormat::kGltf, keypose::SceneFormat::kCollada};
+                                                      keypose::SceneFormat::kGltf,
+                                                      keypose::SceneFormat::kCollada};
   const keypose::SceneFormat format = kFormats[data[0] % 4];
   const std::span<const char> bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
   keypose::SceneReadOptions options;
-  options.max_frames = 100'000;   // small bounds keep each run fast; the checks are the same
+  options.max_frames = 100'000;  // small bounds keep each run fast; the checks are the same
   options.max_values = 4'000'000;
   options.max_nodes = 10'000;
   auto scene = keypose::parse_scene(bytes, format, "fuzz.scene", options);

@@ -131,7 +131,7 @@ TEST(CliProgress, CompareShowsItsStageOnATerminalOnly) {
 TEST(CliProgress, ElapsedStageDrawsOnATerminalOnly) {
   std::ostringstream out;
   std::ostringstream err;
-  cli::Context terminal{out, err, {}, true};
+  cli::Context terminal{out, err, {}, true, {}};
   {
     cli::ElapsedStage stage(terminal, "keypose test: working");
     stage.start("keypose test: next");

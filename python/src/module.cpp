@@ -1103,9 +1103,9 @@ PYBIND11_MODULE(_keypose, m) {
          std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
          const std::vector<std::size_t>& pinned, std::size_t threads) {
         const kp::ExtractOptions options = to_options(ExtractArgs{
-            method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed, keep_tpose, exclude,
-            unit_cm, max_segment, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned,
-            threads});
+            method,     alpha,      keys,    ratio,   max_error_cm, interp, unwrap,        objective,
+            seed,       keep_tpose, exclude, unit_cm, max_segment,  angles, max_angle_deg, saliency_threshold,
+            swarm_size, iterations, pinned,  threads});
         if (auto ok = kp::check_extract_options(options); !ok) raise_error(ok.error());
       },
       py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),

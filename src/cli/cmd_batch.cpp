@@ -229,8 +229,9 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
         file_record["skeleton_input"] = std::move(j);
       }
     }
-    const std::string json =
-        extraction_json(ex, {.indent = 2, .batch_time_ms = ms, .run_record = file_record.dump(), .gltf_record = std::nullopt});
+    const std::string json = extraction_json(
+        ex,
+        {.indent = 2, .batch_time_ms = ms, .run_record = file_record.dump(), .gltf_record = std::nullopt});
     const std::vector<fs::path> inputs{in.path};
     if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
       row.status = "error";
@@ -249,7 +250,8 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       // --unit-cm, else detected; the skeleton's up axis turned to glTF's +Y (gltf_export.h).
       auto exported = gltf_export(ex);
       if (!exported) return output_failure(exported.error());
-      auto bytes = gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, exported->options, GltfContainer::kGlb);
+      auto bytes =
+          gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, exported->options, GltfContainer::kGlb);
       if (!bytes) {
         // More joints than glTF holds is this file's bad input (an error row and record, which
         // --merge counts), not a failed write.

@@ -45,7 +45,8 @@ struct ExtractCommandOptions {
 
 // The keys as glTF, played as keypose rebuilt them (docs/formats.md, "glTF output"), with the
 // run's unit (--unit-cm, else detected) and the skeleton's up axis turned to glTF's +Y.
-Result<std::string> keys_gltf(const Extraction& ex, const GltfExport& exported, const ExtractCommandOptions& o) {
+Result<std::string> keys_gltf(const Extraction& ex, const GltfExport& exported,
+                              const ExtractCommandOptions& o) {
   GltfOptions g = exported.options;
   g.include_original = o.gltf_original;
   auto container = gltf_container_for(o.write_gltf);

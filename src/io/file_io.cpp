@@ -235,7 +235,6 @@ Result<std::string> read_text_stream(int fd, std::string_view name, std::size_t 
   return read_any_stream(fd, name, max_bytes, true);
 }
 
-
 namespace {
 
 // 64 random bits from the kernel (getrandom), for names no one can guess.

@@ -36,13 +36,15 @@ std::vector<std::string> gltf_client_warnings(Interpolation interpolation, bool 
   if (every_frame_a_key) return {};
   switch (interpolation) {
     case Interpolation::kSlerp:
-      return {"Blender 3.4 blends quaternion components linearly between keys instead of slerping them: its "
-              "in-betweens differ from what keypose measured, by " KEYPOSE_BLENDER_SLERP_MM
-              " mm per file on the shared data (docs/formats.md, glTF output)"};
+      return {
+          "Blender 3.4 blends quaternion components linearly between keys instead of slerping them: its "
+          "in-betweens differ from what keypose measured, by " KEYPOSE_BLENDER_SLERP_MM
+          " mm per file on the shared data (docs/formats.md, glTF output)"};
     case Interpolation::kCubic:
-      return {"Blender 3.4's glTF importer drops the CUBICSPLINE tangents (automatic Bezier handles instead): "
-              "between keys it plays another motion than the one keypose measured, off by " KEYPOSE_BLENDER_CUBIC_MM
-              " mm per file on the shared data; use --interp slerp for Blender (docs/formats.md, glTF output)"};
+      return {
+          "Blender 3.4's glTF importer drops the CUBICSPLINE tangents (automatic Bezier handles instead): "
+          "between keys it plays another motion than the one keypose measured, off by " KEYPOSE_BLENDER_CUBIC_MM
+          " mm per file on the shared data; use --interp slerp for Blender (docs/formats.md, glTF output)"};
     case Interpolation::kLinear:  // no glTF form: refused before export (gltf_bytes)
     case Interpolation::kNlerp: return {};
   }

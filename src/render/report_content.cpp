@@ -240,8 +240,9 @@ Result<ExtractionReport> report_impl(const Extraction& ex, const ReportRequest& 
   content.subtitle = fmt::format("{} key frames of {} analysed frames by the {} method", keys.size(),
                                  ex.analysed.frames, ex.selection.method);
   content.summary = summary_rows(ex, up, r.up, file_frames);
-  content.result_json =
-      extraction_json(ex, {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt, .gltf_record = std::nullopt});
+  content.result_json = extraction_json(
+      ex,
+      {.indent = -1, .batch_time_ms = std::nullopt, .run_record = std::nullopt, .gltf_record = std::nullopt});
 
   std::vector<StripPose> poses;
   for (std::size_t k : keys) {
