@@ -141,7 +141,7 @@ TEST(CliProgress, ElapsedStageDrawsOnATerminalOnly) {
   EXPECT_NE(drawn.find(" s\r\033[Kkeypose test: next... "), std::string::npos) << drawn;
   EXPECT_TRUE(drawn.ends_with(" s\r\033[K")) << drawn;
   std::ostringstream quiet_err;
-  cli::Context pipe{out, quiet_err, {}, false};
+  cli::Context pipe{out, quiet_err, {}, false, {}};
   { cli::ElapsedStage stage(pipe, "keypose test: working"); }
   EXPECT_EQ(quiet_err.str(), "");
 }

@@ -148,7 +148,7 @@ TEST(InputLimits, ANulByteInAnyMotionFileIsRefusedWhereItIs) {
   const std::size_t end3 = amc_text.find('\n', amc_text.find('\n', amc_text.find('\n') + 1) + 1);
   const fs::path amc = dir / "02_01.amc";
   write_text(amc, amc_text.substr(0, end3) + std::string(1, '\0') + amc_text.substr(end3));
-  auto motion = load_motion(amc, {.skeleton = asf, .fps = std::nullopt});
+  auto motion = load_motion(amc, {.skeleton = asf, .fps = std::nullopt, .animation = {}});
   ASSERT_FALSE(motion.has_value());
   EXPECT_EQ(motion.error().code, ErrorCode::kSyntax);
   EXPECT_EQ(motion.error().line, 3u);
@@ -205,14 +205,14 @@ TEST(InputLimits, FrameTimesNoCaptureCanHaveAreRefusedWhereTheyAreWritten) {
 
   // An AMC's frame rate: the library and --fps (a usage error before anything is read).
   KEYPOSE_REQUIRE_DATA(data);
-  auto amc = load_motion(data / "cmu-asf/02_01.amc", {.skeleton = {}, .fps = 2e6});
+  auto amc = load_motion(data / "cmu-asf/02_01.amc", {.skeleton = {}, .fps = 2e6, .animation = {}});
   ASSERT_FALSE(amc.has_value());
   EXPECT_EQ(amc.error().code, ErrorCode::kInvalidArgument);
   EXPECT_NE(amc.error().message.find("2000000 fps is not a frame rate a capture can have"), std::string::npos)
       << amc.error().message;
   const auto cli = test::run_cli({"info", (data / "cmu-asf/02_01.amc").string(), "--fps", "2e6"});
   EXPECT_EQ(cli.code, 1) << cli.err;
-  auto slow = load_motion(data / "cmu-asf/02_01.amc", {.skeleton = {}, .fps = 1.0 / 3600.0});
+  auto slow = load_motion(data / "cmu-asf/02_01.amc", {.skeleton = {}, .fps = 1.0 / 3600.0, .animation = {}});
   ASSERT_TRUE(slow.has_value()) << slow.error().located_message();
   EXPECT_LE(slow->motion.frame_time, kMaxFrameTime);
 
