@@ -141,7 +141,9 @@ TEST(CliMessages, RenderNamesTheUsersOutputNotItsTemporary) {
   const auto r =
       test::run_cli({"render", kCanonical, "-o", png.string(), "--method", "uniform", "--keys", "3"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_EQ(r.err, "keypose: error: " + png.string() + ": cannot create: No such file or directory\n");
+  // The user's PNG is named, never a temporary of keypose's (render keeps none beside its output).
+  EXPECT_EQ(r.err, "keypose: error: " + png.string() + ": cannot create a temporary file in " +
+                       png.parent_path().string() + ": No such file or directory\n");
 }
 
 TEST(CliMessages, CrOnlyAsfAndAmcAreRead) {
@@ -225,10 +227,12 @@ TEST(CliMessages, DuplicateAndNulNamesAreRefusedLocated) {
   bvh.replace(bvh.find("JOINT Head"), 10, std::string("JOINT He\0ad", 11));
   const fs::path nul = dir / "nul.bvh";
   std::ofstream(nul, std::ios::binary) << bvh;
+  // The reader stops at the NUL byte itself (no text format holds one), located at it.
   r = test::run_cli({"info", nul.string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "keypose: error: " + nul.string() +
-                       ":10:9: JOINT name \"He\\x00ad\" holds a NUL byte, which a name cannot hold\n");
+                       ":10:11: a NUL byte (byte 194 of the input): a motion or skeleton file is text and holds "
+                       "none (nothing after it is read)\n");
 
   std::string asf = test::slurp(kFixtures / "asf_amc" / "tiny.asf");
   asf.replace(asf.find("name head"), 9, std::string("name he\0ad", 10));
@@ -236,8 +240,7 @@ TEST(CliMessages, DuplicateAndNulNamesAreRefusedLocated) {
   fs::copy_file(kFixtures / "asf_amc" / "tiny_01.amc", dir / "tiny_01.amc");
   r = test::run_cli({"info", (dir / "tiny_01.amc").string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("bone name \"he\\x00ad\" holds a NUL byte, which a name cannot hold"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("tiny.asf:29:12: a NUL byte (byte 488 of the input)"), std::string::npos)
       << r.err;
 }
 

@@ -141,7 +141,7 @@ Json contacts_json(const Extraction& ex) {
 }
 
 Json contact_rule_json(const Extraction& ex) {
-  if (!ex.contacts) return {{"found", false}, {"note", ex.contacts_note}};
+  if (!ex.contacts) return {{"found", false}, {"note", name_text(ex.contacts_note)}};  // may name joints
   const Contacts& c = *ex.contacts;
   Json feet = Json::array();
   for (std::size_t j : c.joints) feet.push_back(name_text(ex.analysed.skeleton.joints[j].name));
