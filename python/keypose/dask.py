@@ -27,7 +27,7 @@ def extract_row(path: str, name: str, extract_options: dict) -> dict:
     start = time.perf_counter()
     row = {"file": path, "result": name + ".json", "status": "ok", "frames": None, "keys": None,
            "ratio_pct": None, "paper_E": None, "position_mean_cm": None, "position_max_cm": None,
-           "time_ms": None, "error": None}
+           "slide_cm_per_s": None, "max_contact_error_cm": None, "time_ms": None, "error": None}
     try:
         ex = keypose.extract(keypose.read(path), **extract_options)
     except (keypose.Error, OSError) as e:  # a bad file is that file's row, the rest goes on
@@ -40,6 +40,10 @@ def extract_row(path: str, name: str, extract_options: dict) -> dict:
     row.update(frames=result["frames"], keys=result["key_count"], ratio_pct=result["compression_ratio_pct"],
                paper_E=error["paper_E"], position_mean_cm=error.get("position_mean_cm"),
                position_max_cm=error.get("position_max_cm"), time_ms=(time.perf_counter() - start) * 1000.0)
+    slide = error.get("foot_slide")  # None when no feet were found, as in summary.json
+    if slide:
+        row.update(slide_cm_per_s=slide["reconstruction_cm_per_s"],
+                   max_contact_error_cm=slide["max_contact_error_cm"])
     return row
 
 
@@ -59,7 +63,7 @@ def batch(paths: Iterable[str], client=None, **extract_options) -> list:
     Returns:
         A list of dicts, one per file in the batch's order, with the summary.json row keys: file,
         result, status ("ok" or "error"), frames, keys, ratio_pct, paper_E, position_mean_cm,
-        position_max_cm, time_ms, error.
+        position_max_cm, slide_cm_per_s, max_contact_error_cm, time_ms, error.
     """
     from distributed import get_client
 
