@@ -230,9 +230,10 @@ TEST(CliMessages, DuplicateAndNulNamesAreRefusedLocated) {
   // The reader stops at the NUL byte itself (no text format holds one), located at it.
   r = test::run_cli({"info", nul.string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "keypose: error: " + nul.string() +
-                       ":10:11: a NUL byte (byte 194 of the input): a motion or skeleton file is text and holds "
-                       "none (nothing after it is read)\n");
+  EXPECT_EQ(r.err,
+            "keypose: error: " + nul.string() +
+                ":10:11: a NUL byte (byte 194 of the input): a motion or skeleton file is text and holds "
+                "none (nothing after it is read)\n");
 
   std::string asf = test::slurp(kFixtures / "asf_amc" / "tiny.asf");
   asf.replace(asf.find("name head"), 9, std::string("name he\0ad", 10));
@@ -240,8 +241,7 @@ TEST(CliMessages, DuplicateAndNulNamesAreRefusedLocated) {
   fs::copy_file(kFixtures / "asf_amc" / "tiny_01.amc", dir / "tiny_01.amc");
   r = test::run_cli({"info", (dir / "tiny_01.amc").string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("tiny.asf:29:12: a NUL byte (byte 488 of the input)"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("tiny.asf:29:12: a NUL byte (byte 488 of the input)"), std::string::npos) << r.err;
 }
 
 }  // namespace
