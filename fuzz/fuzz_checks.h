@@ -19,7 +19,9 @@ namespace keypose::fuzz {
 }
 
 /// An Error has a message, and a position (when it has one) inside the text: line 1..lines+1,
-/// column >= 1; "no position" is line 0 with column 0.
+/// column >= 1; "no position" is line 0 with column 0. Lines end at LF, and at a CR that no LF
+/// follows (the ASF/AMC readers take a lone CR as a line end, docs/formats.md), so the bound holds
+/// for either way of counting.
 inline void check_error(const Error& e, std::string_view text) {
   if (e.message.empty()) broken("error without a message");
   if (e.line == 0) {
@@ -28,7 +30,10 @@ inline void check_error(const Error& e, std::string_view text) {
   }
   if (e.column == 0) broken("line without a column");
   std::size_t lines = 1;
-  for (char c : text) lines += c == '\n' ? 1 : 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const bool lone_cr = text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n');
+    lines += text[i] == '\n' || lone_cr ? 1 : 0;
+  }
   if (e.line > lines + 1) broken("error line beyond the end of the text");
   if (e.column > text.size() + 1) broken("error column beyond the end of the text");
   (void)e.located_message();
