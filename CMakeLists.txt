@@ -29,6 +29,9 @@ find_package(Threads REQUIRED)
 # FBX, glTF and Collada input (src/io/scene_reader.cpp): Debian libassimp-dev, a hard dependency
 # (scripts/setup.sh installs it).
 find_package(assimp CONFIG REQUIRED)
+# zlib: the scene checks inflate FBX's compressed key arrays before assimp sees them (assimp
+# itself depends on it, so Debian's libassimp-dev brings zlib1g-dev).
+find_package(ZLIB REQUIRED)
 
 add_library(keypose_warnings INTERFACE)
 target_compile_options(keypose_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wshadow
@@ -105,7 +108,7 @@ target_include_directories(keypose PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(keypose PUBLIC cxx_std_23)
 target_link_libraries(keypose PUBLIC Threads::Threads
-                      PRIVATE fmt::fmt assimp::assimp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                      PRIVATE fmt::fmt assimp::assimp ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
                       $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>)
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Forward kinematics may fuse a * b + c into one FMA where the CPU has it (the x86-64-v3 clone of

@@ -1,18 +1,40 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (clang, ASan + UBSan) in build-fuzz and runs each for SECONDS
-# (default 60, as in CI; run longer by hand: scripts/fuzz.sh 1800). The corpus lives in a scratch
-# folder (KEYPOSE_FUZZ_DIR, default ${TMPDIR:-/tmp}/keypose-fuzz), seeded at run time from
-# ../shared/data, never in the repository. Targets run side by side, one per core
-# (KEYPOSE_FUZZ_PARALLEL to change). Exit status 1 if any target found a crash; the crash
-# input is left in that folder (crash-*, timeout-*, oom-*) and its name printed.
-#   usage: scripts/fuzz.sh [SECONDS] [TARGET...]     targets: bvh_fuzz asf_amc_fuzz scene_fuzz (default all)
+# Builds the libFuzzer targets (clang, ASan + UBSan) in build-fuzz and fuzzes them. Two modes:
+#   scripts/fuzz.sh [SECONDS] [TARGET...]   exploration: each target for SECONDS (default 60;
+#       run longer by hand: scripts/fuzz.sh 1800), random seeds, and a corpus kept between runs
+#       in a scratch folder (KEYPOSE_FUZZ_DIR, default ${TMPDIR:-/tmp}/keypose-fuzz).
+#   scripts/fuzz.sh --ci [TARGET...]        what CI runs: a fixed number of inputs per target
+#       (about a minute each on 2 quiet cores, the table below), a fixed seed, and a fresh corpus
+#       seeded from the data, so that a run's result depends on the code alone: the run checked
+#       before a commit is the run CI repeats. (Exploration with random seeds found assimp's
+#       out-of-memory defects on inputs no earlier run had reached, and failed CI by chance.)
+# Either way the corpus is seeded at run time from ../shared/data, never kept in the repository.
+# Targets run side by side, one per core (KEYPOSE_FUZZ_PARALLEL to change). Exit status 1 if any
+# target found a crash; the crash input is left in the target's folder (crash-*, timeout-*,
+# oom-*) and its name printed: replay it with build-fuzz/fuzz/TARGET FILE.
+#   targets: bvh_fuzz asf_amc_fuzz scene_fuzz (default all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds="${1:-60}"
-shift || true
+ci=0
+seconds=60
+if [ "${1:-}" = --ci ]; then
+  ci=1
+  shift
+elif [ -n "${1:-}" ] && [[ "$1" =~ ^[0-9]+$ ]]; then
+  seconds="$1"
+  shift
+fi
+# --ci: inputs per target (about 60 s each on this project's 2-core CI machine, measured with
+# two targets side by side) and the seed.
+declare -A ci_runs=([bvh_fuzz]=800000 [asf_amc_fuzz]=550000 [scene_fuzz]=25000)
+ci_seed=20261224
 root="$(pwd)"
 data="${KEYPOSE_DATA_DIR:-$root/../shared/data}"
-work="${KEYPOSE_FUZZ_DIR:-${TMPDIR:-/tmp}/keypose-fuzz}"
+if ((ci)); then
+  work="$(mktemp -d "${TMPDIR:-/tmp}/keypose-fuzz-ci.XXXXXX")"
+else
+  work="${KEYPOSE_FUZZ_DIR:-${TMPDIR:-/tmp}/keypose-fuzz}"
+fi
 build="${KEYPOSE_FUZZ_BUILD:-build-fuzz}"
 
 cxx=""
@@ -95,10 +117,16 @@ run_target() {  # TARGET: seeds it, fuzzes it for $seconds; exit 1 on a finding
     # counted for this target, crashes, hangs and out-of-memory are.
     leaks=(-detect_leaks=0)
   fi
-  echo "fuzz.sh: running $t for $seconds s (corpus $corpus)"
+  local budget=(-max_total_time="$seconds")
+  if ((ci)); then
+    budget=(-runs="${ci_runs[$t]:-100000}" -seed="$ci_seed")
+    echo "fuzz.sh: running $t on ${ci_runs[$t]:-100000} inputs, seed $ci_seed (corpus $corpus)"
+  else
+    echo "fuzz.sh: running $t for $seconds s (corpus $corpus)"
+  fi
   if ! (cd "$work/$t" && ASAN_OPTIONS="${leaks:+detect_leaks=0:}${ASAN_OPTIONS:-}" \
         "$root/$build/fuzz/$t" "$corpus" "$seeds" "${dict[@]}" "${leaks[@]}" \
-        -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
+        "${budget[@]}" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
         -print_final_stats=1 2>"$work/$t/log.txt"); then
     echo "fuzz.sh: $t FAILED; input and stack:" >&2
     ls -1 "$work/$t"/crash-* "$work/$t"/timeout-* "$work/$t"/oom-* 2>/dev/null >&2 || true
@@ -124,4 +152,6 @@ while ((running > 0)); do
   running=$((running - 1))
 done
 echo "fuzz.sh: total $(( $(date +%s) - start )) s"
+# A CI run's folder goes unless it holds a finding.
+if ((ci && status == 0)); then rm -rf "$work"; fi
 exit $status

@@ -5,7 +5,7 @@ packages=(
   cmake ninja-build g++ pkg-config git
   libfmt-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libassimp-dev assimp-utils assimp-testmodels   # FBX/glTF/Collada input (library), test oracle, test models
+  libassimp-dev zlib1g-dev assimp-utils assimp-testmodels   # FBX/glTF/Collada input (library), test oracle, test models
   librsvg2-bin                                   # SVG -> PNG for `keypose render --png`
   chromium nodejs                                # browser test of `keypose report` (npm: bundled with
                                                  # nodesource nodejs; with Debian nodejs add npm)

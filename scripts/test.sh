@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Sets up and runs everything CI checks: the formatting check, the libFuzzer targets for 60 s
-# each (side by side, one per core), the whole suite under ASan + UBSan, then clang-tidy and the
-# whole suite in Release with warnings as errors. This is what .ci/run runs. Each stage's time is
+# Sets up and runs everything CI checks: the formatting check, the libFuzzer targets on a fixed
+# number of inputs with a fixed seed (scripts/fuzz.sh --ci: about a minute each, side by side;
+# KEYPOSE_FUZZ_SECONDS=N fuzzes N seconds with random seeds instead), the whole suite under
+# ASan + UBSan, then clang-tidy and the whole suite in Release with warnings as errors. This is what .ci/run runs. Each stage's time is
 # printed as it ends, and all of them again in one line at the end, after the Release suite's
 # ctest summary.
 #   KEYPOSE_QUICK=1 skips the fuzzing and sanitizer stages (for a fast local loop).
@@ -22,7 +23,7 @@ bash scripts/setup.sh
 bash scripts/format.sh --check
 stage_done "setup and format check"
 if [ "${KEYPOSE_QUICK:-0}" != 1 ]; then
-  bash scripts/fuzz.sh "${KEYPOSE_FUZZ_SECONDS:-60}"
+  if [ -n "${KEYPOSE_FUZZ_SECONDS:-}" ]; then bash scripts/fuzz.sh "$KEYPOSE_FUZZ_SECONDS"; else bash scripts/fuzz.sh --ci; fi
   stage_done "fuzzing"
   bash scripts/sanitize.sh
   stage_done "sanitizer build and suite"

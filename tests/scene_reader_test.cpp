@@ -9,11 +9,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include "keypose/bvh.h"
 #include "keypose/features.h"
@@ -446,6 +449,127 @@ TEST(SceneErrors, DamagedAndHostileFilesGiveLocatedErrors) {
   auto zero = read_scene(dir / "zero.gltf");
   ASSERT_FALSE(zero);
   EXPECT_NE(zero.error().message.find("is not a regular file"), std::string::npos) << zero.error().message;
+}
+
+// ---- FBX rotation curves that assimp would split without end ----------------------------------
+
+// A binary FBX 7.4 record with absolute offsets: name, properties (bytes), children (built at
+// their offsets by `children`), and the null record that closes a child list.
+std::string fbx_record(std::size_t at, const std::string& name, std::uint32_t property_count,
+                       const std::string& properties,
+                       const std::vector<std::function<std::string(std::size_t)>>& children = {}) {
+  const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  std::string body;
+  const std::size_t children_at = at + 13 + name.size() + properties.size();
+  for (const auto& child : children) body += child(children_at + body.size());
+  if (!children.empty()) body += std::string(13, '\0');
+  const std::size_t end = children_at + body.size();
+  return u32(static_cast<std::uint32_t>(end)) + u32(property_count) +
+         u32(static_cast<std::uint32_t>(properties.size())) + std::string(1, static_cast<char>(name.size())) +
+         name + properties + body;
+}
+
+// An array property: type byte, length, encoding (1: zlib), stored bytes, data.
+template <class T>
+std::string fbx_array(char type, const std::vector<T>& values, bool compress) {
+  const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  std::string raw(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+  std::string stored = raw;
+  if (compress) {
+    uLongf size = compressBound(static_cast<uLong>(raw.size()));
+    stored.resize(size);
+    EXPECT_EQ(::compress(reinterpret_cast<Bytef*>(stored.data()), &size,
+                         reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size())),
+              Z_OK);
+    stored.resize(size);
+  }
+  return std::string(1, type) + u32(static_cast<std::uint32_t>(values.size())) + u32(compress ? 1 : 0) +
+         u32(static_cast<std::uint32_t>(stored.size())) + stored;
+}
+
+// A file holding Objects { AnimationCurve { KeyTime, KeyValueFloat } }: only the checks before
+// assimp see it, so it needs nothing else.
+std::string fbx_curve_file(const std::vector<std::int64_t>& times, const std::vector<float>& values,
+                           bool compress) {
+  const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string head = std::string("Kaydara FBX Binary  \0\x1a\0", 23) + u32(7400);
+  const auto key_time = [&](std::size_t at) {
+    return fbx_record(at, "KeyTime", 1, fbx_array('l', times, compress));
+  };
+  const auto key_value = [&](std::size_t at) {
+    return fbx_record(at, "KeyValueFloat", 1, fbx_array('f', values, compress));
+  };
+  const auto curve = [&](std::size_t at) {
+    return fbx_record(at, "AnimationCurve", 0, "", {key_time, key_value});
+  };
+  return head + fbx_record(head.size(), "Objects", 0, "", {curve}) + std::string(13, '\0');
+}
+
+// assimp 5.2.5 inserts a rotation key every 179 degrees between two keys that differ by 180 or
+// more (FBXConverter::GetRotationKeyframeList); CI's fuzzing found a Blender export whose one
+// key value, changed to 1e20, made it allocate 3 GB, and a jump within one tick never ends. Such
+// curves are refused before assimp reads them, compressed or not; ordinary jumps pass.
+TEST(SceneErrors, FbxRotationJumpsAssimpWouldSplitWithoutEndAreRefused) {
+  constexpr std::int64_t kFrame = 46'186'158'000 / 30;  // FBX ticks per frame at 30 fps
+  struct Case {
+    const char* what;
+    std::vector<std::int64_t> times;
+    std::vector<float> values;
+    const char* message;  // empty: passes the checks (assimp then refuses the file as incomplete)
+  };
+  const std::vector<Case> cases = {
+      {"huge value", {0, kFrame, 2 * kFrame}, {0.0f, 1e20f, 0.0f}, "assimp would insert keys without end"},
+      {"too many steps", {0, 1'000'000'000'000}, {0.0f, 2e7f}, "need more than 100000 keys"},
+      {"jump at one time", {0, 0}, {0.0f, 200.0f}, "while the key time does not increase"},
+      {"jump within a tick", {0, 1}, {0.0f, 1000.0f}, "assimp would insert keys without end"},
+      {"infinite value", {0, kFrame}, {0.0f, std::numeric_limits<float>::infinity()}, "has the value inf"},
+      {"counts differ", {0, kFrame}, {0.0f}, "2 key times but 1 key values"},
+      {"a turn and a half", {0, kFrame}, {0.0f, 540.0f}, ""},
+  };
+  SceneReadOptions options;
+  options.max_frames = 100'000;
+  for (const bool compress : {false, true}) {
+    for (const Case& c : cases) {
+      SCOPED_TRACE(std::string(c.what) + (compress ? ", compressed" : ""));
+      auto r = parse_text(fbx_curve_file(c.times, c.values, compress), SceneFormat::kFbx, options);
+      ASSERT_FALSE(r);
+      if (c.message[0] == '\0') {
+        EXPECT_EQ(r.error().message.find("animation curve"), std::string::npos) << r.error().message;
+        continue;
+      }
+      EXPECT_EQ(r.error().code, ErrorCode::kLimit) << r.error().located_message();
+      EXPECT_NE(r.error().message.find("animation curve: "), std::string::npos) << r.error().message;
+      EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
+    }
+  }
+  // ASCII FBX: the same count, located by line.
+  const std::string ascii =
+      "; FBX 7.4.0 project file\nObjects:  {\n\tAnimationCurve: 1, \"AnimCurve::\", \"\" {\n"
+      "\t\tKeyTime: *2 {\n\t\t\ta: 0,0\n\t\t}\n\t\tKeyValueFloat: *2 {\n\t\t\ta: 0,+200\n\t\t}\n\t}\n}\n";
+  auto text = parse_text(ascii, SceneFormat::kFbx, options);
+  ASSERT_FALSE(text);
+  EXPECT_EQ(text.error().code, ErrorCode::kLimit) << text.error().located_message();
+  EXPECT_EQ(text.error().line, 3u) << text.error().located_message();
+  EXPECT_NE(text.error().message.find("while the key time does not increase"), std::string::npos)
+      << text.error().message;
+  // The fuzzer's find itself: assimp-testmodels' huesitos.fbx (uncompressed arrays) with the second
+  // key value of its first animation curve set to 1e20, read from a file with the default limits.
+  const std::filesystem::path huesitos = "/usr/share/assimp/models/FBX/huesitos.fbx";
+  if (!std::filesystem::is_regular_file(huesitos)) GTEST_SKIP() << "no assimp-testmodels";
+  std::string bytes = test::slurp(huesitos);
+  const std::size_t record = bytes.find("KeyValueFloatf");
+  ASSERT_NE(record, std::string::npos);
+  const std::size_t first_value = record + 14 + 12;  // after the type byte's length, encoding, size
+  ASSERT_EQ(bytes.compare(record + 14 + 4, 4, std::string(4, '\0')), 0) << "huesitos' curve is compressed";
+  const float hostile = 1e20f;
+  bytes.replace(first_value + 4, 4, reinterpret_cast<const char*>(&hostile), 4);
+  const auto dir = test::scratch_dir("scene_rotation_jump");
+  std::ofstream(dir / "huesitos_1e20.fbx", std::ios::binary) << bytes;
+  auto scene = read_scene(dir / "huesitos_1e20.fbx");
+  ASSERT_FALSE(scene);
+  EXPECT_EQ(scene.error().code, ErrorCode::kLimit);
+  EXPECT_NE(scene.error().message.find("animation curve: keys 0 and 1 jump by 1e+20"), std::string::npos)
+      << scene.error().located_message();
 }
 
 // ---- names of rigs -------------------------------------------------------------------------------

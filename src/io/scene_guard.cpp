@@ -1,12 +1,17 @@
 #include "scene_guard.h"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <zlib.h>
 #include <nlohmann/json.hpp>
 
 namespace keypose::detail {
@@ -27,6 +32,68 @@ T read_le(const char* p) noexcept {
 
 // ---- FBX ------------------------------------------------------------------------------------
 
+// assimp 5.2.5 reads every rotation curve of an FBX file through
+// FBXConverter::GetRotationKeyframeList, which inserts a key every 179 units wherever two keys
+// differ by 180 or more: a loop whose length is the jump divided by the time between the keys
+// (floor(dt / jump * 179) ticks per step). A hostile value (1e20 degrees, or a jump at one tick)
+// makes it push keys until memory runs out, and a step of zero ticks never ends. This replays the
+// loop's arithmetic as assimp writes it (without its start/stop window, so it counts at least as
+// many keys) and counts the keys, so that no file reaches assimp whose curves need more than
+// `budget` keys in all. Every curve is checked this way: the bytes do not say which curves are
+// rotations without resolving the file's connections, and a translation curve that jumps by 180
+// units or more within one key step is as implausible.
+struct CurveKeyBudget {
+  std::uint64_t budget = 0;
+  std::uint64_t used = 0;
+
+  // The first offending key (index into the curve), or nullopt when the curve fits.
+  std::optional<std::string> spend(const std::vector<std::int64_t>& times, const std::vector<float>& values) {
+    if (times.size() != values.size())
+      return fmt::format("{} key times but {} key values", times.size(), values.size());
+    // Key times beyond +-2^62 ticks (about 3 years at FBX's 46 186 158 000 ticks per second)
+    // would overflow assimp's differences of times.
+    constexpr std::int64_t kMaxTick = std::int64_t{1} << 62;
+    for (std::size_t n = 0; n < times.size(); ++n)
+      if (times[n] > kMaxTick || times[n] < -kMaxTick)
+        return fmt::format("key {} at tick {} lies beyond +-2^62 ticks", n, times[n]);
+    used += times.size();
+    if (times.empty()) return check_total();
+    if (!std::isfinite(values[0])) return fmt::format("key 0 has the value {}", values[0]);
+    std::int64_t tp = times[0];
+    float vp = values[0];
+    for (std::size_t n = 1; n < times.size(); ++n) {
+      const std::int64_t tc = times[n];
+      const float vc = values[n];
+      if (!std::isfinite(vc)) return fmt::format("key {} has the value {}", n, vc);
+      while (std::abs(vc - vp) >= 180.0f) {
+        if (tc <= tp)
+          return fmt::format("keys {} and {} jump by {} while the key time does not increase ({} to {})",
+                             n - 1, n, std::abs(vc - vp), tp, tc);
+        const double step = std::floor(double(tc - tp) / std::abs(vc - vp) * 179.0f);
+        if (step < 1.0)
+          return fmt::format(
+              "keys {} and {} jump by {} within {} ticks (assimp would insert keys without end)", n - 1, n,
+              std::abs(vc - vp), tc - tp);
+        const std::int64_t tnew = tp + static_cast<std::int64_t>(step);
+        vp = vp + (vc - vp) * float(step / double(tc - tp));
+        tp = tnew;
+        if (++used > budget) return check_total();
+      }
+      tp = tc;
+      vp = vc;
+    }
+    return check_total();
+  }
+
+  std::optional<std::string> check_total() const {
+    if (used <= budget) return std::nullopt;
+    return fmt::format(
+        "the animation curves need more than {} keys once assimp splits their jumps of 180 or more into "
+        "steps of 179 (SceneReadOptions::max_frames)",
+        budget);
+  }
+};
+
 struct FbxWalk {
   std::span<const char> bytes;
   std::string_view name;
@@ -34,6 +101,7 @@ struct FbxWalk {
   bool wide = false;  // version >= 7500: 64-bit record header fields
   std::size_t records = 0;
   std::uint64_t decoded = 0;  // bytes assimp would inflate or copy for the arrays
+  CurveKeyBudget curve_keys{options.max_frames, 0};
 
   // The deflate format expands at most 1032:1; a larger declared size is a lie.
   static constexpr std::uint64_t kMaxInflateRatio = 1032;
@@ -104,6 +172,76 @@ struct FbxWalk {
     return {};
   }
 
+  // The first property of the child record called `child` among the (already checked) records
+  // from `at` to `end`: the offset of its type byte, or nullopt.
+  std::optional<std::size_t> child_property(std::size_t at, std::size_t end, std::string_view child) const {
+    const std::size_t header = wide ? 25 : 13;
+    while (end - at >= header) {
+      const char* p = bytes.data() + at;
+      const std::uint64_t record_end = wide ? read_le<std::uint64_t>(p) : read_le<std::uint32_t>(p);
+      const std::uint64_t props = wide ? read_le<std::uint64_t>(p + 8) : read_le<std::uint32_t>(p + 4);
+      const std::size_t name_len = static_cast<unsigned char>(p[header - 1]);
+      if (record_end == 0) return std::nullopt;
+      if (props > 0 && std::string_view(p + header, name_len) == child) return at + header + name_len;
+      at = static_cast<std::size_t>(record_end);
+    }
+    return std::nullopt;
+  }
+
+  // The elements of the array property whose type byte is at `at` (checked by properties()),
+  // inflated where it is compressed, as T; an error when it is not an array of one of `types`.
+  template <class T>
+  Result<std::vector<T>> array_values(std::size_t at, std::string_view types, std::string_view what) const {
+    const char type = bytes[at];
+    if (types.find(type) == std::string_view::npos)
+      return at_offset(ErrorCode::kSyntax, name, at,
+                       fmt::format("{} is not an array of element type '{}'", what, types));
+    const std::size_t length = read_le<std::uint32_t>(bytes.data() + at + 1);
+    const std::uint32_t encoding = read_le<std::uint32_t>(bytes.data() + at + 5);
+    const std::size_t stored = read_le<std::uint32_t>(bytes.data() + at + 9);
+    const std::size_t element = (type == 'd' || type == 'l') ? 8 : 4;
+    std::vector<char> raw(length * element);
+    if (encoding == 0) {
+      std::memcpy(raw.data(), bytes.data() + at + 13, raw.size());
+    } else {
+      uLongf out = static_cast<uLongf>(raw.size());
+      const int z =
+          uncompress(reinterpret_cast<Bytef*>(raw.data()), &out,
+                     reinterpret_cast<const Bytef*>(bytes.data() + at + 13), static_cast<uLong>(stored));
+      if (z != Z_OK || out != raw.size())
+        return at_offset(
+            ErrorCode::kSyntax, name, at,
+            fmt::format("{}: its compressed array does not inflate to {} bytes", what, raw.size()));
+    }
+    std::vector<T> values(length);
+    for (std::size_t i = 0; i < length; ++i) {
+      const char* e = raw.data() + i * element;
+      if (type == 'l')
+        values[i] = static_cast<T>(read_le<std::int64_t>(e));
+      else if (type == 'd')
+        values[i] = static_cast<T>(read_le<double>(e));
+      else
+        values[i] = static_cast<T>(read_le<float>(e));
+    }
+    return values;
+  }
+
+  // An AnimationCurve record at `at` whose children run from `nested` to `end`: its key times
+  // and values as assimp reads them (KeyTime int64, KeyValueFloat float or double), counted
+  // against the key budget.
+  Result<void> animation_curve(std::size_t at, std::size_t nested, std::size_t end) {
+    const auto times_at = child_property(nested, end, "KeyTime");
+    const auto values_at = child_property(nested, end, "KeyValueFloat");
+    if (!times_at || !values_at) return {};  // assimp refuses such a curve itself
+    auto times = array_values<std::int64_t>(*times_at, "l", "KeyTime");
+    if (!times) return std::unexpected(times.error());
+    auto values = array_values<float>(*values_at, "fd", "KeyValueFloat");
+    if (!values) return std::unexpected(values.error());
+    if (auto refused = curve_keys.spend(*times, *values))
+      return at_offset(ErrorCode::kLimit, name, at, fmt::format("animation curve: {}", *refused));
+    return {};
+  }
+
   // The records from `at` to `end`; a nested list ends with a null record (or at `end`).
   Result<void> records_in(std::size_t at, std::size_t end, std::size_t depth) {
     if (depth > options.max_depth)
@@ -137,12 +275,81 @@ struct FbxWalk {
       const std::size_t nested = body + static_cast<std::size_t>(props_len);
       if (nested < record_end) {
         if (auto r = records_in(nested, static_cast<std::size_t>(record_end), depth + 1); !r) return r;
+        if (std::string_view(bytes.data() + at + header, name_len) == "AnimationCurve") {
+          if (auto r = animation_curve(at, nested, static_cast<std::size_t>(record_end)); !r) return r;
+        }
       }
       at = static_cast<std::size_t>(record_end);
     }
     return {};
   }
 };
+
+// The numbers of an ASCII FBX array `KEY: *N { a: v, v, ... }` starting at `at`, read as assimp's
+// tokenizer reads them (a leading '+' allowed); nullopt when what follows is not such a list
+// (assimp then refuses the file itself).
+template <class T>
+std::optional<std::vector<T>> text_array(std::string_view text, std::size_t at) {
+  const auto skip = [&] {
+    while (at < text.size() && std::isspace(static_cast<unsigned char>(text[at]))) ++at;
+  };
+  skip();
+  if (at < text.size() && text[at] == '*') {
+    ++at;
+    while (at < text.size() && std::isdigit(static_cast<unsigned char>(text[at]))) ++at;
+    skip();
+  }
+  if (at >= text.size() || text[at] != '{') return std::nullopt;
+  ++at;
+  skip();
+  if (text.substr(at, 2) != "a:") return std::nullopt;
+  at += 2;
+  std::vector<T> values;
+  while (true) {
+    skip();
+    if (at < text.size() && text[at] == '+') ++at;
+    T v{};
+    const auto [end, ec] = std::from_chars(text.data() + at, text.data() + text.size(), v);
+    if (ec != std::errc()) return std::nullopt;
+    values.push_back(v);
+    at = static_cast<std::size_t>(end - text.data());
+    skip();
+    if (at < text.size() && text[at] == ',') {
+      ++at;
+      continue;
+    }
+    return values;
+  }
+}
+
+// ASCII FBX: each `AnimationCurve:`'s KeyTime and KeyValueFloat lists counted as in the binary
+// walk (CurveKeyBudget); errors give the curve's line.
+Result<void> check_fbx_text_curves(std::string_view text, std::string_view name,
+                                   const SceneReadOptions& options) {
+  CurveKeyBudget budget{options.max_frames, 0};
+  constexpr std::string_view kCurve = "AnimationCurve:";
+  for (std::size_t at = text.find(kCurve); at != std::string_view::npos;) {
+    const std::size_t next = text.find(kCurve, at + kCurve.size());
+    const std::string_view curve =
+        text.substr(at, next == std::string_view::npos ? text.size() - at : next - at);
+    const std::size_t times_at = curve.find("KeyTime:");
+    const std::size_t values_at = curve.find("KeyValueFloat:");
+    if (times_at != std::string_view::npos && values_at != std::string_view::npos) {
+      auto times = text_array<std::int64_t>(curve, times_at + 8);
+      auto values = text_array<float>(curve, values_at + 14);
+      if (times && values) {
+        if (auto refused = budget.spend(*times, *values)) {
+          const auto line = static_cast<std::uint32_t>(
+              1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+          return fail(ErrorCode::kLimit, std::string(name), line, 1,
+                      fmt::format("animation curve: {}", *refused));
+        }
+      }
+    }
+    at = next;
+  }
+  return {};
+}
 
 Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name,
                             const SceneReadOptions& options) {
@@ -178,7 +385,7 @@ Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name,
     }
   }
   if (depth != 0) return fail(ErrorCode::kUnbalanced, std::string(name), line, 1, "file ends inside braces");
-  return {};
+  return check_fbx_text_curves(std::string_view(bytes.data(), bytes.size()), name, options);
 }
 
 // ---- glTF -------------------------------------------------------------------------------------
