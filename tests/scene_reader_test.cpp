@@ -519,7 +519,7 @@ TEST(SceneErrors, FbxRotationJumpsAssimpWouldSplitWithoutEndAreRefused) {
   };
   const std::vector<Case> cases = {
       {"huge value", {0, kFrame, 2 * kFrame}, {0.0f, 1e20f, 0.0f}, "assimp would insert keys without end"},
-      {"too many steps", {0, 1'000'000'000'000}, {0.0f, 2e7f}, "need more than 100000 keys"},
+      {"too many steps", {0, 1'000'000'000'000}, {0.0f, 2e7f}, "assimp would add more than 100000 keys"},
       {"jump at one time", {0, 0}, {0.0f, 200.0f}, "while the key time does not increase"},
       {"jump within a tick", {0, 1}, {0.0f, 1000.0f}, "assimp would insert keys without end"},
       {"infinite value", {0, kFrame}, {0.0f, std::numeric_limits<float>::infinity()}, "has the value inf"},

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -44,28 +45,32 @@ T read_le(const char* p) noexcept {
 // units or more within one key step is as implausible.
 struct CurveKeyBudget {
   std::uint64_t budget = 0;
-  std::uint64_t used = 0;
+  std::uint64_t inserted = 0;  // keys assimp would add, over all curves so far
 
-  // The first offending key (index into the curve), or nullopt when the curve fits.
+  // Whether a curve with these values needs its key times looked at: a non-finite value, or two
+  // neighbours 180 or more apart. Most curves need not, so their times are never inflated.
+  static bool needs_times(const std::vector<float>& values) {
+    for (std::size_t n = 0; n < values.size(); ++n) {
+      if (!std::isfinite(values[n])) return true;
+      if (n > 0 && std::abs(values[n] - values[n - 1]) >= 180.0f) return true;
+    }
+    return false;
+  }
+
+  // The reason the curve is refused, or nullopt when its keys fit (times.size() == values.size()).
   std::optional<std::string> spend(const std::vector<std::int64_t>& times, const std::vector<float>& values) {
-    if (times.size() != values.size())
-      return fmt::format("{} key times but {} key values", times.size(), values.size());
-    // Key times beyond +-2^62 ticks (about 3 years at FBX's 46 186 158 000 ticks per second)
-    // would overflow assimp's differences of times.
-    constexpr std::int64_t kMaxTick = std::int64_t{1} << 62;
-    for (std::size_t n = 0; n < times.size(); ++n)
-      if (times[n] > kMaxTick || times[n] < -kMaxTick)
-        return fmt::format("key {} at tick {} lies beyond +-2^62 ticks", n, times[n]);
-    used += times.size();
-    if (times.empty()) return check_total();
-    if (!std::isfinite(values[0])) return fmt::format("key 0 has the value {}", values[0]);
-    std::int64_t tp = times[0];
-    float vp = values[0];
-    for (std::size_t n = 1; n < times.size(); ++n) {
+    std::int64_t tp = 0;
+    float vp = 0.0f;
+    for (std::size_t n = 0; n < times.size(); ++n) {
       const std::int64_t tc = times[n];
       const float vc = values[n];
       if (!std::isfinite(vc)) return fmt::format("key {} has the value {}", n, vc);
-      while (std::abs(vc - vp) >= 180.0f) {
+      // Key times beyond +-2^62 ticks (about 3 years at FBX's 46 186 158 000 ticks per second)
+      // would overflow assimp's differences of times.
+      constexpr std::int64_t kMaxTick = std::int64_t{1} << 62;
+      if (tc > kMaxTick || tc < -kMaxTick)
+        return fmt::format("key {} at tick {} lies beyond +-2^62 ticks", n, tc);
+      while (n > 0 && std::abs(vc - vp) >= 180.0f) {
         if (tc <= tp)
           return fmt::format("keys {} and {} jump by {} while the key time does not increase ({} to {})",
                              n - 1, n, std::abs(vc - vp), tp, tc);
@@ -77,20 +82,16 @@ struct CurveKeyBudget {
         const std::int64_t tnew = tp + static_cast<std::int64_t>(step);
         vp = vp + (vc - vp) * float(step / double(tc - tp));
         tp = tnew;
-        if (++used > budget) return check_total();
+        if (++inserted > budget)
+          return fmt::format(
+              "assimp would add more than {} keys to the animation curves, splitting their jumps of 180 or "
+              "more into steps of 179 (SceneReadOptions::max_frames)",
+              budget);
       }
       tp = tc;
       vp = vc;
     }
-    return check_total();
-  }
-
-  std::optional<std::string> check_total() const {
-    if (used <= budget) return std::nullopt;
-    return fmt::format(
-        "the animation curves need more than {} keys once assimp splits their jumps of 180 or more into "
-        "steps of 179 (SceneReadOptions::max_frames)",
-        budget);
+    return std::nullopt;
   }
 };
 
@@ -200,20 +201,25 @@ struct FbxWalk {
     const std::uint32_t encoding = read_le<std::uint32_t>(bytes.data() + at + 5);
     const std::size_t stored = read_le<std::uint32_t>(bytes.data() + at + 9);
     const std::size_t element = (type == 'd' || type == 'l') ? 8 : 4;
-    std::vector<char> raw(length * element);
-    if (encoding == 0) {
-      std::memcpy(raw.data(), bytes.data() + at + 13, raw.size());
-    } else {
-      uLongf out = static_cast<uLongf>(raw.size());
-      const int z =
-          uncompress(reinterpret_cast<Bytef*>(raw.data()), &out,
-                     reinterpret_cast<const Bytef*>(bytes.data() + at + 13), static_cast<uLong>(stored));
-      if (z != Z_OK || out != raw.size())
-        return at_offset(
-            ErrorCode::kSyntax, name, at,
-            fmt::format("{}: its compressed array does not inflate to {} bytes", what, raw.size()));
-    }
+    // Where the file's element type is T, the array inflates straight into the result.
+    const bool direct =
+        (type == 'l' && std::is_same_v<T, std::int64_t>) || (type == 'f' && std::is_same_v<T, float>);
     std::vector<T> values(length);
+    std::vector<char> raw(direct ? 0 : length * element);
+    char* target = direct ? reinterpret_cast<char*>(values.data()) : raw.data();
+    const std::size_t size = length * element;
+    if (encoding == 0) {
+      std::memcpy(target, bytes.data() + at + 13, size);
+    } else {
+      uLongf out = static_cast<uLongf>(size);
+      const int z =
+          uncompress(reinterpret_cast<Bytef*>(target), &out,
+                     reinterpret_cast<const Bytef*>(bytes.data() + at + 13), static_cast<uLong>(stored));
+      if (z != Z_OK || out != size)
+        return at_offset(ErrorCode::kSyntax, name, at,
+                         fmt::format("{}: its compressed array does not inflate to {} bytes", what, size));
+    }
+    if (direct) return values;
     for (std::size_t i = 0; i < length; ++i) {
       const char* e = raw.data() + i * element;
       if (type == 'l')
@@ -226,19 +232,27 @@ struct FbxWalk {
     return values;
   }
 
-  // An AnimationCurve record at `at` whose children run from `nested` to `end`: its key times
-  // and values as assimp reads them (KeyTime int64, KeyValueFloat float or double), counted
-  // against the key budget.
+  // An AnimationCurve record at `at` whose children run from `nested` to `end`: its key values
+  // and, where a jump needs them, its key times as assimp reads them (KeyTime int64,
+  // KeyValueFloat float or double), counted against the key budget.
   Result<void> animation_curve(std::size_t at, std::size_t nested, std::size_t end) {
     const auto times_at = child_property(nested, end, "KeyTime");
     const auto values_at = child_property(nested, end, "KeyValueFloat");
     if (!times_at || !values_at) return {};  // assimp refuses such a curve itself
-    auto times = array_values<std::int64_t>(*times_at, "l", "KeyTime");
-    if (!times) return std::unexpected(times.error());
     auto values = array_values<float>(*values_at, "fd", "KeyValueFloat");
     if (!values) return std::unexpected(values.error());
-    if (auto refused = curve_keys.spend(*times, *values))
-      return at_offset(ErrorCode::kLimit, name, at, fmt::format("animation curve: {}", *refused));
+    const auto refuse = [&](const std::string& why) {
+      return at_offset(ErrorCode::kLimit, name, at, fmt::format("animation curve: {}", why));
+    };
+    if (bytes[*times_at] != 'l')
+      return at_offset(ErrorCode::kSyntax, name, *times_at, "KeyTime is not an array of element type 'l'");
+    const std::size_t time_count = read_le<std::uint32_t>(bytes.data() + *times_at + 1);
+    if (time_count != values->size())
+      return refuse(fmt::format("{} key times but {} key values", time_count, values->size()));
+    if (!CurveKeyBudget::needs_times(*values)) return {};
+    auto times = array_values<std::int64_t>(*times_at, "l", "KeyTime");
+    if (!times) return std::unexpected(times.error());
+    if (auto refused = curve_keys.spend(*times, *values)) return refuse(*refused);
     return {};
   }
 
@@ -337,7 +351,7 @@ Result<void> check_fbx_text_curves(std::string_view text, std::string_view name,
     if (times_at != std::string_view::npos && values_at != std::string_view::npos) {
       auto times = text_array<std::int64_t>(curve, times_at + 8);
       auto values = text_array<float>(curve, values_at + 14);
-      if (times && values) {
+      if (times && values && times->size() == values->size() && CurveKeyBudget::needs_times(*values)) {
         if (auto refused = budget.spend(*times, *values)) {
           const auto line = static_cast<std::uint32_t>(
               1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
