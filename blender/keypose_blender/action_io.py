@@ -72,6 +72,17 @@ def _evaluate(curves, prop, size, default, frames):
     return out
 
 
+def _translation_moves(translation):
+    """Whether a joint's translation (frames, 3) moves, by the rule keypose's FBX/glTF reader
+    applies (docs/formats.md, "Channels"): by more than 1e-5 x (1 + its length at the first frame)
+    in some component. Blender's importers key a location on every bone, whose float32 values
+    jitter by about 1e-6 of their size; such a bone keeps its translation as an OFFSET, so the
+    Motion has the channels `keypose extract` reads from the same file."""
+    first = translation[0]
+    tolerance = 1e-5 * (1.0 + np.linalg.norm(first))
+    return bool(np.any(np.abs(translation - first) > tolerance))
+
+
 class SampledAction:
     """An action read at every whole frame: the keypose.Motion and what writing keys back needs."""
 
@@ -99,7 +110,7 @@ class SampledAction:
         curves = _curves_by_bone(action)
         self.bones = bones
         self.bone_names = [b.name for b in bones]
-        self.has_location = []
+        self.has_location = []  # per bone: whether the written action keys its location
         self.rest = []          # per bone: rest orientation as a quaternion (w, x, y, z)
         self.pose_rotation = []  # per bone: (frames, 4) pose quaternions P, normalised
         self.pose_location = []  # per bone: (frames, 3) pose locations
@@ -124,7 +135,6 @@ class SampledAction:
                     mode, _evaluate(bc, "rotation_euler", 3, tuple(pb.rotation_euler), frames))
             p = pose_math.normalise(p)
             location = _evaluate(bc, "location", 3, tuple(pb.location), frames)
-            moves = b.parent is None or "location" in bc
             rest_matrix = b.matrix_local.to_3x3()
             rest = np.array(rest_matrix.to_quaternion())
             rest_axes = np.array([list(row) for row in rest_matrix])
@@ -139,18 +149,25 @@ class SampledAction:
             angles = pose_math.channel_euler_degrees(order, joint)
             head = np.array(b.head_local)
             offset = turn @ (head - np.array(b.parent.head_local) if b.parent is not None else head)
+            own = [f"{c}rotation" for c in order]
+            block = [angles]
+            translation = offset[None, :] + location @ (turn @ rest_axes).T
+            moves = b.parent is None or _translation_moves(translation)
+            if moves:
+                own = ["Xposition", "Yposition", "Zposition"] + own
+                block = [translation] + block
+            elif "location" in bc:
+                # Keyed but still: the first frame's translation is the OFFSET (as keypose's
+                # reader makes it), and that location is what the written keys hold.
+                offset = translation[0]
+                location = np.broadcast_to(location[0], location.shape)
             names.append(b.name)
             parents.append(index[b.parent.name] if b.parent is not None else -1)
             offsets.append(offset.tolist())
-            own = [f"{c}rotation" for c in order]
-            block = [angles]
-            if moves:
-                own = ["Xposition", "Yposition", "Zposition"] + own
-                block = [offset[None, :] + location @ (turn @ rest_axes).T] + block
             channels.append(own)
             columns.append(np.concatenate(block, axis=1))
             end_sites.append([] if b.children else [(turn @ (np.array(b.tail_local) - head)).tolist()])
-            self.has_location.append(moves)
+            self.has_location.append(moves or "location" in bc)
             self.rest.append(rest)
             self.pose_rotation.append(p)
             self.pose_location.append(location)

@@ -1,10 +1,11 @@
 """The keypose add-on in the real Blender, headless (CTest blender_addon; docs/blender.md).
 
-blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH FBX
+blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH FBX...
 
-On the BVH imported by Blender's BVH importer and on the armature Blender's FBX importer makes of
-Blender's own FBX export of it: the operator's keys equal `keypose extract` on the BVH for three
-option sets, every animated F-curve of the written action has keyframes exactly at those keys
+On the BVH imported by Blender's BVH importer and on the armatures Blender's FBX importer makes of
+Blender's own FBX exports of it: the Motion the add-on samples is the one `keypose.read` reads from
+the imported file, the operator's keys equal `keypose extract` on that file for three option sets,
+every animated F-curve of the written action has keyframes exactly at those keys
 (file frame f is Blender frame f + the import's first frame), Blender's pose at every analysed
 frame puts every joint within 0.01 mm of keypose's nlerp reconstruction, the original action is
 unchanged and comes back with keypose.restore_action; and the errors are reports.
@@ -21,7 +22,7 @@ import numpy as np
 import keypose
 from keypose_blender import action_io, pose_math
 
-KEYPOSE_BIN, BVH, FBX = sys.argv[sys.argv.index("--") + 1:][:3]
+KEYPOSE_BIN, BVH, *FBXS = sys.argv[sys.argv.index("--") + 1:]
 TOLERANCE_MM = 0.01
 OPTION_SETS = [
     ({"alpha": 0.95}, ["--alpha", "0.95"]),
@@ -37,8 +38,8 @@ def check(condition, what):
         failures.append(what)
 
 
-def cli_keys(flags):
-    out = subprocess.run([KEYPOSE_BIN, "extract", BVH, "--json", *flags], check=True, capture_output=True, text=True)
+def cli_keys(path, flags):
+    out = subprocess.run([KEYPOSE_BIN, "extract", path, "--json", *flags], check=True, capture_output=True, text=True)
     return json.loads(out.stdout)["keys"]
 
 
@@ -89,7 +90,22 @@ def posed_joints(arm, sampled):
     return (heads @ turn_back.T) / scale
 
 
-def run_option_sets(arm, label, expect_cli):
+def same_motion_as_keypose_reads(sampled, path, label):
+    """The Motion the add-on samples is the one keypose reads from the imported file: the same
+    joints, channels and OFFSETs, the same values up to what the two importers round."""
+    read = keypose.read(path)
+    motion = sampled.motion
+    check(motion.joint_names == read.joint_names and motion.channel_layout == read.channel_layout,
+          f"{label}: the sampled Motion has keypose read's joints and {len(read.channel_layout)} channels")
+    if motion.channel_layout != read.channel_layout or motion.frames != read.frames:
+        return
+    offsets = float(np.abs(np.asarray(motion.offsets) - np.asarray(read.offsets)).max())
+    values = float(np.abs(np.asarray(motion.channels) - np.asarray(read.channels)).max())
+    check(offsets < 1e-4 and values < 0.01, f"{label}: OFFSETs within {offsets:.1e} units, channels within "
+          f"{values:.1e} (degrees, units) of keypose read at all {read.frames} frames")
+
+
+def run_option_sets(arm, label, path):
     scene = bpy.context.scene
     source = arm.animation_data.action
     modes = {pb.name: pb.rotation_mode for pb in arm.pose.bones}
@@ -97,6 +113,7 @@ def run_option_sets(arm, label, expect_cli):
     render = scene.render
     # keypose's own numbers on the motion the operator samples (what the panel shows).
     sampled = action_io.SampledAction(arm, source, render.fps_base / render.fps)
+    same_motion_as_keypose_reads(sampled, path, label)
     for options, flags in OPTION_SETS:
         what = f"{label} {options}"
         result = bpy.ops.keypose.extract_keys(**options)
@@ -106,12 +123,9 @@ def run_option_sets(arm, label, expect_cli):
               f"{what}: a new action is assigned")
         ex = keypose.extract(sampled.motion, interp="nlerp", **options)
         keys = ex.keys.tolist()
-        cli = cli_keys(flags)
-        if expect_cli:
-            check(keys == cli, f"{what}: keys equal keypose extract {' '.join(flags)} ({len(cli)} keys)")
-        else:  # another rest pose: other joint rotations (docs/blender.md); said, not checked
-            print(f"note {what}: {len(keys)} keys, {len(set(keys) & set(cli))} of them among the BVH's "
-                  f"{len(cli)}; first analysed frame {ex.first_frame}")
+        cli = cli_keys(path, flags)
+        check(keys == cli, f"{what}: keys equal keypose extract {path.rsplit('/', 1)[-1]} {' '.join(flags)} "
+                           f"({len(cli)} keys)")
         check(written["keypose_keys"] == len(keys) and written["keypose_E"] == ex.E, f"{what}: panel numbers")
         frames = [float(k + sampled.first_frame) for k in keys]
         animated = [fc for fc in written.fcurves]
@@ -169,10 +183,11 @@ for menu in ("GRAPH_MT_key", "DOPESHEET_MT_key", "VIEW3D_MT_pose"):
     check(keypose_blender._menu in getattr(bpy.types, menu)._dyn_ui_initialize(), f"Extract Key Poses in {menu}")
 clear_scene()
 arm = import_bvh(BVH)
-run_option_sets(arm, "BVH", expect_cli=True)
-clear_scene()
-arm = import_fbx(FBX)
-run_option_sets(arm, "FBX", expect_cli=False)
+run_option_sets(arm, "BVH", BVH)
+for fbx in FBXS:
+    clear_scene()
+    arm = import_fbx(fbx)
+    run_option_sets(arm, fbx.rsplit("/", 1)[-1], fbx)
 error_reports()
 print(f"addon test: {len(failures)} failures")
 sys.exit(1 if failures else 0)
