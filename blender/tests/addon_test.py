@@ -15,6 +15,7 @@ import builtins
 import json
 import subprocess
 import sys
+import types
 
 import bpy
 import numpy as np
@@ -150,6 +151,73 @@ def run_option_sets(arm, label, path):
         check(same_snapshot(before, snapshot(source)), f"{what}: original action unchanged")
 
 
+class PanelLayout:
+    """Records what a panel's draw puts in its layout: the operators (buttons) and the labels."""
+
+    def __init__(self):
+        self.operators, self.labels = [], []
+
+    def operator(self, idname, **_):
+        self.operators.append(idname)
+
+    def label(self, text="", **_):
+        self.labels.append(text)
+
+    def column(self, **_):
+        return self
+
+    def separator(self):
+        pass
+
+
+def drawn_panel():
+    panel = types.SimpleNamespace(layout=PanelLayout())
+    keypose_blender.KEYPOSE_PT_keys.draw(panel, bpy.context)
+    return panel.layout
+
+
+def click(operator, **options):
+    """An operator run as a click runs it: with an undo push (bpy.ops pushes none by default)."""
+    return operator("EXEC_DEFAULT", True, **options)
+
+
+def restore_and_undo(arm_name):
+    """The original action comes back with one click of the panel's Restore button, and with
+    Blender's undo. Headless, the undo stack exists only after an explicit ed.undo_push (Blender
+    skips its creation in background mode); then each click with an undo push is one step, and
+    ed.undo() reloads the state before it (global undo: objects are new Python references)."""
+    arm = bpy.data.objects[arm_name]
+    source = arm.animation_data.action
+    source_name = source.name
+    modes = {pb.name: pb.rotation_mode for pb in arm.pose.bones}
+    before = snapshot(source)
+    check(bpy.context.preferences.edit.undo_steps > 0 and bpy.context.preferences.edit.use_global_undo,
+          f"undo: {bpy.context.preferences.edit.undo_steps} undo steps, global undo")
+    bpy.ops.ed.undo_push(message="keypose test: before extracting")
+    check(click(bpy.ops.keypose.extract_keys, keys=20) == {"FINISHED"}, "undo: Extract Key Poses clicked")
+    written_name = bpy.data.objects[arm_name].animation_data.action.name
+    layout = drawn_panel()
+    check(layout.operators == ["keypose.extract_keys", "keypose.restore_action"] and "20 keys (cosine, nlerp)" in
+          layout.labels, f"panel: {layout.labels} and the buttons {layout.operators}")
+    check(click(bpy.ops.keypose.restore_action) == {"FINISHED"}, "undo: Restore Original Action clicked")
+    arm = bpy.data.objects[arm_name]
+    check(arm.animation_data.action.name == source_name and written_name in bpy.data.actions
+          and {pb.name: pb.rotation_mode for pb in arm.pose.bones} == modes
+          and same_snapshot(before, snapshot(arm.animation_data.action)),
+          f"one click of Restore: action {source_name} and the rotation modes back, unchanged; {written_name} kept")
+    check("keypose.restore_action" not in drawn_panel().operators, "panel: no Restore button on the original action")
+    check(bpy.ops.ed.undo() == {"FINISHED"}, "undo: ed.undo() of the restore")
+    check(bpy.data.objects[arm_name].animation_data.action.name == written_name, f"undo: {written_name} back")
+    check(bpy.ops.ed.undo() == {"FINISHED"}, "undo: ed.undo() of the extraction")
+    arm = bpy.data.objects[arm_name]
+    check(arm.animation_data.action.name == source_name and written_name not in bpy.data.actions
+          and {pb.name: pb.rotation_mode for pb in arm.pose.bones} == modes
+          and same_snapshot(before, snapshot(arm.animation_data.action)),
+          f"undo: action {source_name} and the rotation modes back, unchanged; {written_name} gone")
+    check(bpy.ops.ed.redo() == {"FINISHED"} and bpy.data.objects[arm_name].animation_data.action.name == written_name,
+          f"redo: {written_name} back")
+
+
 def expect_report(what, needle, **options):
     try:
         bpy.ops.keypose.extract_keys(**options)
@@ -184,6 +252,7 @@ for menu in ("GRAPH_MT_key", "DOPESHEET_MT_key", "VIEW3D_MT_pose"):
 clear_scene()
 arm = import_bvh(BVH)
 run_option_sets(arm, "BVH", BVH)
+restore_and_undo(arm.name)
 for fbx in FBXS:
     clear_scene()
     arm = import_fbx(fbx)
