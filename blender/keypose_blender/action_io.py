@@ -146,7 +146,8 @@ class SampledAction:
             fb = pose_math.multiply(self.frame, rest)
             joint = pose_math.multiply(pose_math.multiply(np.broadcast_to(fb, p.shape), p),
                                        np.broadcast_to(pose_math.conjugate(fb), p.shape))
-            angles = pose_math.channel_euler_degrees(order, joint)
+            # Normalised: Blender's matrices are float32, so fb is a unit quaternion to about 1e-7.
+            angles = keypose.euler_from_quaternions(pose_math.normalise(joint), order)
             head = np.array(b.head_local)
             offset = turn @ (head - np.array(b.parent.head_local) if b.parent is not None else head)
             own = [f"{c}rotation" for c in order]

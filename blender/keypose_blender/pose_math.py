@@ -1,10 +1,9 @@
-"""Quaternion and Euler conversions on numpy arrays (frames x 4), for sampling a Blender action.
+"""Quaternion conversions on numpy arrays (frames x 4), for sampling a Blender action.
 
 Conventions as keypose's (docs/conventions.md): quaternions (w, x, y, z), Hamilton product, column
-vectors; a joint's Euler channels compose in the order they are listed, each about the already
-rotated axes (channels "Zrotation Yrotation Xrotation" with values (a, b, c) mean Rz(a) Ry(b) Rx(c)),
-decomposed with the middle angle in [-90, 90] and the others in (-180, 180], so a BVH file whose
-angles lie in those ranges (cmu/02_01.bvh) comes back with the file's own values. No bpy here.
+vectors. Blender's rotation modes (Euler angles indexed by axis, axis-angle) become quaternions
+here; quaternions become keypose's Euler channels with the package's keypose.euler_from_quaternions,
+the library's own decomposition, not here. No bpy here.
 """
 
 import numpy as np
@@ -66,27 +65,6 @@ def to_matrices(q):
         np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
         np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1),
     ], axis=1)
-
-
-def channel_euler_degrees(channel_axes, q):
-    """The angles, in degrees and in channel order, of rotations q (frames, 4) as the channels
-    `channel_axes` (three distinct axes, e.g. "ZYX" for Zrotation Yrotation Xrotation) compose them:
-    R = R_i(a) R_j(b) R_k(c), middle angle b in [-90, 90]."""
-    i, j, k = (_AXIS[c] for c in channel_axes)
-    m = to_matrices(normalise(q))
-    cyclic = (j - i) % 3 == 1
-    s = 1.0 if cyclic else -1.0
-    sin_b = np.clip(s * m[:, i, k], -1.0, 1.0)
-    b = np.arcsin(sin_b)
-    a = np.arctan2(-s * m[:, j, k], m[:, k, k])
-    c = np.arctan2(-s * m[:, i, j], m[:, i, i])
-    # Gimbal lock (|b| = 90 degrees): a and c turn about one axis; as keypose, the third angle is 0.
-    locked = np.abs(sin_b) > 1.0 - 1e-12
-    if np.any(locked):
-        a_locked = np.arctan2(s * m[:, k, j], m[:, j, j])
-        a = np.where(locked, a_locked, a)
-        c = np.where(locked, 0.0, c)
-    return np.degrees(np.stack([a, b, c], axis=1))
 
 
 def same_hemisphere(q):

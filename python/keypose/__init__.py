@@ -25,7 +25,7 @@ from ._keypose import Error, Extraction, Motion, Skeleton
 
 __all__ = [
     "Error", "Motion", "Skeleton", "Extraction", "read", "extract", "similarity", "compare",
-    "selectors", "write_bvh", "write_gltf", "render_svg", "write_report", "discover", "reuse_freed_memory", "CMU_UNIT_CM",
+    "selectors", "euler_from_quaternions", "write_bvh", "write_gltf", "render_svg", "write_report", "discover", "reuse_freed_memory", "CMU_UNIT_CM",
 ]
 
 #: Centimetres per skeleton unit of the CMU files (1/0.45 inch).
@@ -359,6 +359,27 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
 def selectors() -> list:
     """The key selectors: a list of {"name", "description"} dicts (what extract(method=...) takes)."""
     return _keypose.selectors()
+
+
+def euler_from_quaternions(quaternions, order: str = "ZYX"):
+    """Euler angles of rotations, as keypose's readers and channels have them.
+
+    Args:
+        quaternions: an (n x 4) array-like of unit quaternions (w, x, y, z), each within 1e-6 of
+            length 1 (a ValueError names the first that is not).
+        order: the axes of the rotation channels in file order: "ZYX" (the default, the CMU
+            files' "Zrotation Yrotation Xrotation") means R = Rz(a) Ry(b) Rx(c); one of XYZ, XZY,
+            YXZ, YZX, ZXY, ZYX.
+
+    Returns:
+        An (n x 3) float64 array of degrees (a, b, c) in channel order: the middle angle b in
+        [-90, 90], a and c in (-180, 180]; at gimbal lock (|b| = 90) c is 0 (docs/conventions.md).
+        The library's own decomposition (quat_to_euler), so angles made here are the ones
+        keypose makes of the same rotations.
+    """
+    if not isinstance(order, str):
+        raise TypeError(f"order: expected a str, got {type(order).__name__}")
+    return _keypose.euler_from_quaternions(quaternions, order)  # the library's orders decide
 
 
 def write_bvh(motion: Motion, path, *, decimals: int = 6) -> None:

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -248,6 +249,55 @@ kp::Vec3 to_vec3(const py::handle& h, const char* what) {
   for (double v : seq)
     if (!std::isfinite(v)) raise_value(fmt::format("{}: values must be finite", what));
   return {seq[0], seq[1], seq[2]};
+}
+
+// Euler angles (degrees, channel order) of (n x 4) unit quaternions (w, x, y, z), by the
+// library's quat_to_euler: the one decomposition keypose reads and writes channels with.
+py::array_t<double> euler_from_quaternions(const py::handle& quaternions_arg, const std::string& order_name) {
+  constexpr const char* kExpected = "an (n x 4) array-like of unit quaternions (w, x, y, z)";
+  std::optional<kp::EulerOrder> order;
+  for (kp::EulerOrder o : kp::kEulerOrders)
+    if (order_name == kp::euler_order_name(o)) order = o;
+  if (!order)
+    raise_value(
+        fmt::format("order: \"{}\" is not an Euler order (XYZ, XZY, YXZ, YZX, ZXY, ZYX: the axes of "
+                    "the rotation channels in file order)",
+                    order_name));
+  if (py::isinstance<py::str>(quaternions_arg) || py::isinstance<py::bytes>(quaternions_arg))
+    throw py::type_error(
+        fmt::format("quaternions: expected {}, got {}", kExpected, type_name(quaternions_arg)));
+  py::array quaternions;
+  try {
+    quaternions = py::module_::import("numpy").attr("asarray")(quaternions_arg);
+  } catch (const py::error_already_set&) {  // ragged lists: numpy's message, not the data
+    throw py::type_error(fmt::format("quaternions: expected {} (rows of equal length)", kExpected));
+  }
+  const std::string kind = py::str(quaternions.attr("dtype").attr("kind"));
+  if (kind != "f" && kind != "i" && kind != "u")
+    throw py::type_error(fmt::format("quaternions: expected {}, got {} values", kExpected,
+                                     std::string(py::str(quaternions.attr("dtype")))));
+  if (quaternions.ndim() != 2 || quaternions.shape(1) != 4)
+    raise_value(fmt::format("quaternions: expected {}, got shape {}", kExpected,
+                            std::string(py::str(quaternions.attr("shape")))));
+  const auto q = py::array_t < double, py::array::c_style | py::array::forcecast > ::ensure(quaternions);
+  if (!q) throw py::type_error(fmt::format("quaternions: expected {}", kExpected));
+  const auto rows = static_cast<std::size_t>(q.shape(0));
+  py::array_t<double> out({static_cast<py::ssize_t>(rows), py::ssize_t{3}});
+  const double* in = q.data();
+  double* angles = out.mutable_data();
+  for (std::size_t r = 0; r < rows; ++r) {
+    const kp::Quat rotation{in[r * 4], in[r * 4 + 1], in[r * 4 + 2], in[r * 4 + 3]};
+    const double norm = std::sqrt(rotation.w * rotation.w + rotation.x * rotation.x +
+                                  rotation.y * rotation.y + rotation.z * rotation.z);
+    // The decomposition reads a rotation matrix; any other length would scale it.
+    if (!std::isfinite(norm)) raise_value(fmt::format("quaternions: row {} is not finite", r));
+    if (std::abs(norm - 1.0) > 1e-6)
+      raise_value(
+          fmt::format("quaternions: row {} has length {:.9g}, not a unit quaternion (within 1e-6)", r, norm));
+    const std::array<double, 3> e = kp::quat_to_euler(*order, rotation);
+    std::copy(e.begin(), e.end(), angles + r * 3);
+  }
+  return out;
 }
 
 // A skeleton from plain lists, checked as the readers check files: parents before children,
@@ -1141,6 +1191,7 @@ PYBIND11_MODULE(_keypose, m) {
                           py::arg("description") = std::string(s.description)));
     return out;
   });
+  m.def("euler_from_quaternions", &euler_from_quaternions, py::arg("quaternions"), py::arg("order"));
   m.def(
       "write_bvh",
       [](const PyMotion& motion, const std::string& path, int decimals) {

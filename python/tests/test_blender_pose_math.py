@@ -1,5 +1,6 @@
-"""The Blender add-on's quaternion and Euler conversions (blender/keypose_blender/pose_math.py),
-which need no Blender: Euler channels in keypose's convention come back from their quaternions."""
+"""The Blender add-on's quaternion conversions (blender/keypose_blender/pose_math.py), which need no
+Blender, and keypose.euler_from_quaternions, the library's decomposition the add-on reads Euler
+channels with: Euler channels in keypose's convention come back from their quaternions."""
 
 import importlib.util
 import itertools
@@ -29,8 +30,34 @@ def channel_quaternions(channel_axes, degrees):
 def test_every_order_comes_back(order):
     rng = np.random.default_rng(7)
     angles = np.column_stack([rng.uniform(-179, 179, 200), rng.uniform(-89, 89, 200), rng.uniform(-179, 179, 200)])
-    back = pose_math.channel_euler_degrees(order, channel_quaternions(order, angles))
+    back = keypose.euler_from_quaternions(channel_quaternions(order, angles), order)
     assert np.abs(back - angles).max() < 1e-9
+
+
+def test_euler_from_quaternions_is_the_librarys_decomposition():
+    # At gimbal lock the library puts the whole turn in the first angle, the third is 0
+    # (docs/conventions.md): Rz(10) Ry(90) Rx(20) = Rz(-10) Ry(90), Rz(0) Ry(-90) Rx(30) = Rz(30) Ry(-90).
+    locked = channel_quaternions("ZYX", np.array([[10.0, 90.0, 20.0], [0.0, -90.0, 30.0]]))
+    angles = keypose.euler_from_quaternions(locked)
+    assert np.abs(angles - [[-10.0, 90.0, 0.0], [30.0, -90.0, 0.0]]).max() < 1e-6
+    assert np.abs(np.abs(np.sum(channel_quaternions("ZYX", angles) * locked, axis=1)) - 1.0).max() < 1e-12
+    assert keypose.euler_from_quaternions(np.zeros((0, 4))).shape == (0, 3)
+    assert keypose.euler_from_quaternions([[1, 0, 0, 0]], "XYZ").tolist() == [[0.0, 0.0, 0.0]]
+
+
+@pytest.mark.parametrize("quaternions,order,error,message", [
+    (np.ones((2, 3)), "ZYX", ValueError, r"^quaternions: expected an \(n x 4\) array-like .* got shape \(2, 3\)$"),
+    ([[2.0, 0, 0, 0]], "ZYX", ValueError, r"^quaternions: row 0 has length 2, not a unit quaternion \(within 1e-6\)$"),
+    ([[1.0, 0, 0, 0], [1.0, 0, 0, np.nan]], "ZYX", ValueError, r"^quaternions: row 1 is not finite$"),
+    ([[1.0, 0, 0, 0], [1.0, 0]], "ZYX", TypeError, r"^quaternions: .*\(rows of equal length\)$"),
+    ([[True, False, False, False]], "ZYX", TypeError, r"^quaternions: .*, got bool values$"),
+    ("1000", "ZYX", TypeError, r"^quaternions: .*, got str$"),
+    ([[1.0, 0, 0, 0]], "XYX", ValueError, r'^order: "XYX" is not an Euler order \(XYZ, XZY, YXZ, YZX, ZXY, ZYX'),
+    ([[1.0, 0, 0, 0]], 3, TypeError, r"^order: expected a str, got int$"),
+])
+def test_euler_from_quaternions_refuses_what_it_cannot_read(quaternions, order, error, message):
+    with pytest.raises(error, match=message):
+        keypose.euler_from_quaternions(quaternions, order)
 
 
 def test_blender_euler_modes_apply_their_first_letter_first():
@@ -55,7 +82,7 @@ def test_the_walk_comes_back_with_the_file_values(walk):
         columns = [walk.channel_layout.index((joint, c)) for c in rotations]
         order = "".join(c[0] for c in rotations)
         values = walk.channels[:, columns]
-        back = pose_math.channel_euler_degrees(order, channel_quaternions(order, values))
+        back = keypose.euler_from_quaternions(channel_quaternions(order, values), order)
         worst = max(worst, float(np.abs(back - values).max()))
     assert worst < 1e-9
 
