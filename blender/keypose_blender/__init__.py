@@ -106,6 +106,12 @@ class KEYPOSE_OT_extract_keys(bpy.types.Operator):
         ("Y", "Y", "Y up, as the BVH, FBX and glTF files Blender imports: their default axis conversion undone, "
                    "so the keys equal keypose extract on the file"),
         ("Z", "Z", "Blender's world axes, Z up")], description="the axes keypose reads the armature in")
+    positions: EnumProperty(name="positions", default="moving", items=[
+        ("moving", "moving", "position channels for the root and the bones whose location moves, as keypose reads "
+                             "FBX and glTF files (Blender's FBX and glTF importers key a location on every bone)"),
+        ("keyed", "keyed", "position channels for the root and every bone whose location the action keys, as a "
+                           "BVH file's (Blender's BVH importer keys exactly those)")],
+        description="which bones' locations keypose reads as position channels")
     unit_cm: FloatProperty(name="unit_cm", default=0.0, min=0.0,
                            description="centimetres per armature unit (--unit-cm); 0: detected")
 
@@ -116,7 +122,8 @@ class KEYPOSE_OT_extract_keys(bpy.types.Operator):
         try:
             obj, source = _armature_and_action(context)
             render = context.scene.render
-            sampled = action_io.SampledAction(obj, source, render.fps_base / render.fps, self.up)
+            sampled = action_io.SampledAction(obj, source, render.fps_base / render.fps, self.up,
+                                               self.positions)
             extraction = _keypose.extract(sampled.motion, **_options(self))
             written = action_io.write_keys(obj, source, sampled, extraction.keys.tolist(), f"{source.name}.keys")
         except (action_io.ActionError, _keypose.Error, ValueError, TypeError) as e:

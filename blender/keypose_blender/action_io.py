@@ -72,12 +72,19 @@ def _evaluate(curves, prop, size, default, frames):
     return out
 
 
+# What gives a non-root bone position channels (the operator's `positions`): "moving", a location
+# that moves, as keypose's FBX/glTF reader decides (Blender's FBX and glTF importers key a location
+# on every bone); "keyed", any keyed location, as a BVH file's position channels (Blender's BVH
+# importer keys a location exactly on the joints with position channels, still or not).
+POSITIONS = ("moving", "keyed")
+
+
 def _translation_moves(translation):
     """Whether a joint's translation (frames, 3) moves, by the rule keypose's FBX/glTF reader
     applies (docs/formats.md, "Channels"): by more than 1e-5 x (1 + its length at the first frame)
-    in some component. Blender's importers key a location on every bone, whose float32 values
-    jitter by about 1e-6 of their size; such a bone keeps its translation as an OFFSET, so the
-    Motion has the channels `keypose extract` reads from the same file."""
+    in some component. The float32 values of a still bone's keys jitter by about 1e-6 of their
+    size; such a bone keeps its translation as an OFFSET, so the Motion has the channels
+    `keypose extract` reads from the same file."""
     first = translation[0]
     tolerance = 1e-5 * (1.0 + np.linalg.norm(first))
     return bool(np.any(np.abs(translation - first) > tolerance))
@@ -86,8 +93,11 @@ def _translation_moves(translation):
 class SampledAction:
     """An action read at every whole frame: the keypose.Motion and what writing keys back needs."""
 
-    def __init__(self, obj, action, frame_time, up="Y"):
+    def __init__(self, obj, action, frame_time, up="Y", positions="moving"):
         import keypose  # the package; installed beside the add-on (scripts/install-blender-addon.sh)
+
+        if positions not in POSITIONS:
+            raise ActionError(f"positions must be one of {', '.join(POSITIONS)}, got {positions!r}")
 
         bones = list(obj.data.bones)
         index = {b.name: n for n, b in enumerate(bones)}
@@ -153,11 +163,12 @@ class SampledAction:
             own = [f"{c}rotation" for c in order]
             block = [angles]
             translation = offset[None, :] + location @ (turn @ rest_axes).T
-            moves = b.parent is None or _translation_moves(translation)
+            keyed = "location" in bc
+            moves = b.parent is None or (keyed if positions == "keyed" else _translation_moves(translation))
             if moves:
                 own = ["Xposition", "Yposition", "Zposition"] + own
                 block = [translation] + block
-            elif "location" in bc:
+            elif keyed:
                 # Keyed but still: the first frame's translation is the OFFSET (as keypose's
                 # reader makes it), and that location is what the written keys hold.
                 offset = translation[0]
@@ -168,7 +179,7 @@ class SampledAction:
             channels.append(own)
             columns.append(np.concatenate(block, axis=1))
             end_sites.append([] if b.children else [(turn @ (np.array(b.tail_local) - head)).tolist()])
-            self.has_location.append(moves or "location" in bc)
+            self.has_location.append(moves or keyed)
             self.rest.append(rest)
             self.pose_rotation.append(p)
             self.pose_location.append(location)

@@ -1,6 +1,6 @@
 """The keypose add-on in the real Blender, headless (CTest blender_addon; docs/blender.md).
 
-blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH FBX...
+blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH POSITIONS_BVH FBX...
 
 On the BVH imported by Blender's BVH importer and on the armatures Blender's FBX importer makes of
 Blender's own FBX exports of it: the Motion the add-on samples is the one `keypose.read` reads from
@@ -23,7 +23,7 @@ import numpy as np
 import keypose
 from keypose_blender import action_io, pose_math
 
-KEYPOSE_BIN, BVH, *FBXS = sys.argv[sys.argv.index("--") + 1:]
+KEYPOSE_BIN, BVH, POSITIONS_BVH, *FBXS = sys.argv[sys.argv.index("--") + 1:]
 TOLERANCE_MM = 0.01
 OPTION_SETS = [
     ({"alpha": 0.95}, ["--alpha", "0.95"]),
@@ -218,6 +218,29 @@ def restore_and_undo(arm_name):
           f"redo: {written_name} back")
 
 
+def still_position_channels(path):
+    """A BVH with position channels on every joint, most of them still (Bandai Namco's walk):
+    Blender's BVH importer keys a location on each; positions="keyed" reads them all, as
+    `keypose extract` on the BVH does, the default "moving" only those that move (as keypose's
+    FBX reader would)."""
+    clear_scene()
+    arm = import_bvh(path)
+    label = path.rsplit("/", 1)[-1]
+    render = bpy.context.scene.render
+    read = keypose.read(path)
+    moving = action_io.SampledAction(arm, arm.animation_data.action, render.fps_base / render.fps)
+    check(len(moving.motion.channel_layout) < len(read.channel_layout),
+          f"{label}: positions moving, {len(moving.motion.channel_layout)} channels of the file's "
+          f"{len(read.channel_layout)}")
+    keyed = action_io.SampledAction(arm, arm.animation_data.action, render.fps_base / render.fps, positions="keyed")
+    same_motion_as_keypose_reads(keyed, path, f"{label} positions keyed")
+    result = bpy.ops.keypose.extract_keys(positions="keyed")
+    keys = [round(kp.co[0]) - keyed.first_frame for kp in arm.animation_data.action.fcurves[0].keyframe_points]
+    cli = cli_keys(path, ["--alpha", "0.95"])
+    check(result == {"FINISHED"} and keys == cli,
+          f"{label} positions keyed: keys equal keypose extract {label} --alpha 0.95 ({len(cli)} keys)")
+
+
 def expect_report(what, needle, **options):
     try:
         bpy.ops.keypose.extract_keys(**options)
@@ -253,6 +276,7 @@ clear_scene()
 arm = import_bvh(BVH)
 run_option_sets(arm, "BVH", BVH)
 restore_and_undo(arm.name)
+still_position_channels(POSITIONS_BVH)
 for fbx in FBXS:
     clear_scene()
     arm = import_fbx(fbx)
