@@ -57,6 +57,7 @@ if(KEYPOSE_BUILD_TESTS)
            COMMAND bash ${PROJECT_SOURCE_DIR}/blender/tests/run_addon_test.sh ${PROJECT_BINARY_DIR}
                    $<TARGET_FILE:keypose_app> ${PROJECT_SOURCE_DIR}/../shared/data/cmu/02_01.bvh
                    ${PROJECT_SOURCE_DIR}/../shared/data/other/dataset-1_walk_normal_001.bvh
+                   ${PROJECT_SOURCE_DIR}/../shared/fbx/02_01.glb
                    ${PROJECT_SOURCE_DIR}/../shared/fbx/02_01.fbx
                    ${PROJECT_SOURCE_DIR}/../shared/fbx/02_01_mixamo_names.fbx)
   set_tests_properties(blender_addon PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP:"

@@ -1,6 +1,6 @@
 """The keypose add-on in the real Blender, headless (CTest blender_addon; docs/blender.md).
 
-blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH POSITIONS_BVH FBX...
+blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH POSITIONS_BVH GLB FBX...
 
 On the BVH imported by Blender's BVH importer and on the armatures Blender's FBX importer makes of
 Blender's own FBX exports of it: the Motion the add-on samples is the one `keypose.read` reads from
@@ -8,7 +8,9 @@ the imported file, the operator's keys equal `keypose extract` on that file for 
 every animated F-curve of the written action has keyframes exactly at those keys
 (file frame f is Blender frame f + the import's first frame), Blender's pose at every analysed
 frame puts every joint within 0.01 mm of keypose's nlerp reconstruction, the original action is
-unchanged and comes back with keypose.restore_action; and the errors are reports.
+unchanged and comes back with keypose.restore_action; one click of Restore and Blender's undo give
+it back too; positions="keyed" on a BVH with still position channels and the keys on Blender's
+glTF import equal the CLI's on those files; and the errors are reports.
 """
 
 import builtins
@@ -23,7 +25,7 @@ import numpy as np
 import keypose
 from keypose_blender import action_io, pose_math
 
-KEYPOSE_BIN, BVH, POSITIONS_BVH, *FBXS = sys.argv[sys.argv.index("--") + 1:]
+KEYPOSE_BIN, BVH, POSITIONS_BVH, GLB, *FBXS = sys.argv[sys.argv.index("--") + 1:]
 TOLERANCE_MM = 0.01
 OPTION_SETS = [
     ({"alpha": 0.95}, ["--alpha", "0.95"]),
@@ -100,10 +102,14 @@ def same_motion_as_keypose_reads(sampled, path, label):
           f"{label}: the sampled Motion has keypose read's joints and {len(read.channel_layout)} channels")
     if motion.channel_layout != read.channel_layout or motion.frames != read.frames:
         return
-    offsets = float(np.abs(np.asarray(motion.offsets) - np.asarray(read.offsets)).max())
+    # The OFFSETs of the joints without position channels: where a joint has them, they replace
+    # its OFFSET (docs/conventions.md), and the glTF reader and importer disagree on the root's.
+    still = [j for j, channels in enumerate(read.skeleton.channels) if "Xposition" not in channels]
+    offsets = float(np.abs(np.asarray(motion.offsets)[still] - np.asarray(read.offsets)[still]).max(initial=0.0))
     values = float(np.abs(np.asarray(motion.channels) - np.asarray(read.channels)).max())
-    check(offsets < 1e-4 and values < 0.01, f"{label}: OFFSETs within {offsets:.1e} units, channels within "
-          f"{values:.1e} (degrees, units) of keypose read at all {read.frames} frames")
+    check(offsets < 1e-4 and values < 0.01,
+          f"{label}: OFFSETs of the {len(still)} joints without position channels within {offsets:.1e} units, "
+          f"channels within {values:.1e} (degrees, units) of keypose read at all {read.frames} frames")
 
 
 def run_option_sets(arm, label, path):
@@ -179,6 +185,27 @@ def drawn_panel():
 def click(operator, **options):
     """An operator run as a click runs it: with an undo push (bpy.ops pushes none by default)."""
     return operator("EXEC_DEFAULT", True, **options)
+
+
+def gltf_keys(path):
+    """Blender's glTF importer: keys equal `keypose extract` on the .glb, at alpha 0.95. The importer
+    turns the file's seconds into frames at the scene's frame rate, so the scene is set to the
+    file's first (at Blender's default 24 fps the 120 fps walk would be resampled to 70 frames)."""
+    clear_scene()
+    np.bool = bool  # Debian's Blender 3.4 glTF importer still uses it; numpy 1.24 removed it
+    bpy.context.scene.render.fps, bpy.context.scene.render.fps_base = round(keypose.read(path).fps), 1.0
+    bpy.ops.import_scene.gltf(filepath=path)
+    arm = next(o for o in bpy.context.scene.objects if o.type == "ARMATURE")
+    bpy.context.view_layer.objects.active = arm
+    label = path.rsplit("/", 1)[-1]
+    render = bpy.context.scene.render
+    sampled = action_io.SampledAction(arm, arm.animation_data.action, render.fps_base / render.fps)
+    same_motion_as_keypose_reads(sampled, path, label)
+    result = bpy.ops.keypose.extract_keys()
+    keys = [round(kp.co[0]) - sampled.first_frame for kp in arm.animation_data.action.fcurves[0].keyframe_points]
+    cli = cli_keys(path, ["--alpha", "0.95"])
+    check(result == {"FINISHED"} and keys == cli, f"{label}: keys equal keypose extract {label} --alpha 0.95 "
+                                                  f"({len(cli)} keys)")
 
 
 def restore_and_undo(arm_name):
@@ -281,6 +308,7 @@ for fbx in FBXS:
     clear_scene()
     arm = import_fbx(fbx)
     run_option_sets(arm, fbx.rsplit("/", 1)[-1], fbx)
+gltf_keys(GLB)
 error_reports()
 print(f"addon test: {len(failures)} failures")
 sys.exit(1 if failures else 0)

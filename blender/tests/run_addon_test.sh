@@ -3,7 +3,7 @@
 # BLENDER_USER_SCRIPTS (with scripts/install-blender-addon.sh, so the install is tested too), then
 # runs addon_test.py in `blender -b --addons keypose_blender`. Two Blender launches besides the
 # install's. Prints SKIP: without Blender or the shared data.
-#   run_addon_test.sh BUILD KEYPOSE_BIN BVH POSITIONS_BVH FBX...
+#   run_addon_test.sh BUILD KEYPOSE_BIN BVH POSITIONS_BVH GLB FBX...
 set -euo pipefail
 build=$1 keypose=$2 bvh=$3
 shift 3
