@@ -1,19 +1,23 @@
 """The keypose add-on in the real Blender, headless (CTest blender_addon; docs/blender.md).
 
-blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH FBX
+blender -b --addons keypose_blender --python blender/tests/addon_test.py -- KEYPOSE_BIN BVH POSITIONS_BVH GLB FBX...
 
-On the BVH imported by Blender's BVH importer and on the armature Blender's FBX importer makes of
-Blender's own FBX export of it: the operator's keys equal `keypose extract` on the BVH for three
-option sets, every animated F-curve of the written action has keyframes exactly at those keys
+On the BVH imported by Blender's BVH importer and on the armatures Blender's FBX importer makes of
+Blender's own FBX exports of it: the Motion the add-on samples is the one `keypose.read` reads from
+the imported file, the operator's keys equal `keypose extract` on that file for three option sets,
+every animated F-curve of the written action has keyframes exactly at those keys
 (file frame f is Blender frame f + the import's first frame), Blender's pose at every analysed
 frame puts every joint within 0.01 mm of keypose's nlerp reconstruction, the original action is
-unchanged and comes back with keypose.restore_action; and the errors are reports.
+unchanged and comes back with keypose.restore_action; one click of Restore and Blender's undo give
+it back too; positions="keyed" on a BVH with still position channels and the keys on Blender's
+glTF import equal the CLI's on those files; and the errors are reports.
 """
 
 import builtins
 import json
 import subprocess
 import sys
+import types
 
 import bpy
 import numpy as np
@@ -21,7 +25,7 @@ import numpy as np
 import keypose
 from keypose_blender import action_io, pose_math
 
-KEYPOSE_BIN, BVH, FBX = sys.argv[sys.argv.index("--") + 1:][:3]
+KEYPOSE_BIN, BVH, POSITIONS_BVH, GLB, *FBXS = sys.argv[sys.argv.index("--") + 1:]
 TOLERANCE_MM = 0.01
 OPTION_SETS = [
     ({"alpha": 0.95}, ["--alpha", "0.95"]),
@@ -37,8 +41,8 @@ def check(condition, what):
         failures.append(what)
 
 
-def cli_keys(flags):
-    out = subprocess.run([KEYPOSE_BIN, "extract", BVH, "--json", *flags], check=True, capture_output=True, text=True)
+def cli_keys(path, flags):
+    out = subprocess.run([KEYPOSE_BIN, "extract", path, "--json", *flags], check=True, capture_output=True, text=True)
     return json.loads(out.stdout)["keys"]
 
 
@@ -89,7 +93,26 @@ def posed_joints(arm, sampled):
     return (heads @ turn_back.T) / scale
 
 
-def run_option_sets(arm, label, expect_cli):
+def same_motion_as_keypose_reads(sampled, path, label):
+    """The Motion the add-on samples is the one keypose reads from the imported file: the same
+    joints, channels and OFFSETs, the same values up to what the two importers round."""
+    read = keypose.read(path)
+    motion = sampled.motion
+    check(motion.joint_names == read.joint_names and motion.channel_layout == read.channel_layout,
+          f"{label}: the sampled Motion has keypose read's joints and {len(read.channel_layout)} channels")
+    if motion.channel_layout != read.channel_layout or motion.frames != read.frames:
+        return
+    # The OFFSETs of the joints without position channels: where a joint has them, they replace
+    # its OFFSET (docs/conventions.md), and the glTF reader and importer disagree on the root's.
+    still = [j for j, channels in enumerate(read.skeleton.channels) if "Xposition" not in channels]
+    offsets = float(np.abs(np.asarray(motion.offsets)[still] - np.asarray(read.offsets)[still]).max(initial=0.0))
+    values = float(np.abs(np.asarray(motion.channels) - np.asarray(read.channels)).max())
+    check(offsets < 1e-4 and values < 0.01,
+          f"{label}: OFFSETs of the {len(still)} joints without position channels within {offsets:.1e} units, "
+          f"channels within {values:.1e} (degrees, units) of keypose read at all {read.frames} frames")
+
+
+def run_option_sets(arm, label, path):
     scene = bpy.context.scene
     source = arm.animation_data.action
     modes = {pb.name: pb.rotation_mode for pb in arm.pose.bones}
@@ -97,6 +120,7 @@ def run_option_sets(arm, label, expect_cli):
     render = scene.render
     # keypose's own numbers on the motion the operator samples (what the panel shows).
     sampled = action_io.SampledAction(arm, source, render.fps_base / render.fps)
+    same_motion_as_keypose_reads(sampled, path, label)
     for options, flags in OPTION_SETS:
         what = f"{label} {options}"
         result = bpy.ops.keypose.extract_keys(**options)
@@ -106,12 +130,9 @@ def run_option_sets(arm, label, expect_cli):
               f"{what}: a new action is assigned")
         ex = keypose.extract(sampled.motion, interp="nlerp", **options)
         keys = ex.keys.tolist()
-        cli = cli_keys(flags)
-        if expect_cli:
-            check(keys == cli, f"{what}: keys equal keypose extract {' '.join(flags)} ({len(cli)} keys)")
-        else:  # another rest pose: other joint rotations (docs/blender.md); said, not checked
-            print(f"note {what}: {len(keys)} keys, {len(set(keys) & set(cli))} of them among the BVH's "
-                  f"{len(cli)}; first analysed frame {ex.first_frame}")
+        cli = cli_keys(path, flags)
+        check(keys == cli, f"{what}: keys equal keypose extract {path.rsplit('/', 1)[-1]} {' '.join(flags)} "
+                           f"({len(cli)} keys)")
         check(written["keypose_keys"] == len(keys) and written["keypose_E"] == ex.E, f"{what}: panel numbers")
         frames = [float(k + sampled.first_frame) for k in keys]
         animated = [fc for fc in written.fcurves]
@@ -134,6 +155,117 @@ def run_option_sets(arm, label, expect_cli):
               and {pb.name: pb.rotation_mode for pb in arm.pose.bones} == modes,
               f"{what}: restore_action gives back the original action and rotation modes")
         check(same_snapshot(before, snapshot(source)), f"{what}: original action unchanged")
+
+
+class PanelLayout:
+    """Records what a panel's draw puts in its layout: the operators (buttons) and the labels."""
+
+    def __init__(self):
+        self.operators, self.labels = [], []
+
+    def operator(self, idname, **_):
+        self.operators.append(idname)
+
+    def label(self, text="", **_):
+        self.labels.append(text)
+
+    def column(self, **_):
+        return self
+
+    def separator(self):
+        pass
+
+
+def drawn_panel():
+    panel = types.SimpleNamespace(layout=PanelLayout())
+    keypose_blender.KEYPOSE_PT_keys.draw(panel, bpy.context)
+    return panel.layout
+
+
+def click(operator, **options):
+    """An operator run as a click runs it: with an undo push (bpy.ops pushes none by default)."""
+    return operator("EXEC_DEFAULT", True, **options)
+
+
+def gltf_keys(path):
+    """Blender's glTF importer: keys equal `keypose extract` on the .glb, at alpha 0.95. The importer
+    turns the file's seconds into frames at the scene's frame rate, so the scene is set to the
+    file's first (at Blender's default 24 fps the 120 fps walk would be resampled to 70 frames)."""
+    clear_scene()
+    np.bool = bool  # Debian's Blender 3.4 glTF importer still uses it; numpy 1.24 removed it
+    bpy.context.scene.render.fps, bpy.context.scene.render.fps_base = round(keypose.read(path).fps), 1.0
+    bpy.ops.import_scene.gltf(filepath=path)
+    arm = next(o for o in bpy.context.scene.objects if o.type == "ARMATURE")
+    bpy.context.view_layer.objects.active = arm
+    label = path.rsplit("/", 1)[-1]
+    render = bpy.context.scene.render
+    sampled = action_io.SampledAction(arm, arm.animation_data.action, render.fps_base / render.fps)
+    same_motion_as_keypose_reads(sampled, path, label)
+    result = bpy.ops.keypose.extract_keys()
+    keys = [round(kp.co[0]) - sampled.first_frame for kp in arm.animation_data.action.fcurves[0].keyframe_points]
+    cli = cli_keys(path, ["--alpha", "0.95"])
+    check(result == {"FINISHED"} and keys == cli, f"{label}: keys equal keypose extract {label} --alpha 0.95 "
+                                                  f"({len(cli)} keys)")
+
+
+def restore_and_undo(arm_name):
+    """The original action comes back with one click of the panel's Restore button, and with
+    Blender's undo. Headless, the undo stack exists only after an explicit ed.undo_push (Blender
+    skips its creation in background mode); then each click with an undo push is one step, and
+    ed.undo() reloads the state before it (global undo: objects are new Python references)."""
+    arm = bpy.data.objects[arm_name]
+    source = arm.animation_data.action
+    source_name = source.name
+    modes = {pb.name: pb.rotation_mode for pb in arm.pose.bones}
+    before = snapshot(source)
+    check(bpy.context.preferences.edit.undo_steps > 0 and bpy.context.preferences.edit.use_global_undo,
+          f"undo: {bpy.context.preferences.edit.undo_steps} undo steps, global undo")
+    bpy.ops.ed.undo_push(message="keypose test: before extracting")
+    check(click(bpy.ops.keypose.extract_keys, keys=20) == {"FINISHED"}, "undo: Extract Key Poses clicked")
+    written_name = bpy.data.objects[arm_name].animation_data.action.name
+    layout = drawn_panel()
+    check(layout.operators == ["keypose.extract_keys", "keypose.restore_action"] and "20 keys (cosine, nlerp)" in
+          layout.labels, f"panel: {layout.labels} and the buttons {layout.operators}")
+    check(click(bpy.ops.keypose.restore_action) == {"FINISHED"}, "undo: Restore Original Action clicked")
+    arm = bpy.data.objects[arm_name]
+    check(arm.animation_data.action.name == source_name and written_name in bpy.data.actions
+          and {pb.name: pb.rotation_mode for pb in arm.pose.bones} == modes
+          and same_snapshot(before, snapshot(arm.animation_data.action)),
+          f"one click of Restore: action {source_name} and the rotation modes back, unchanged; {written_name} kept")
+    check("keypose.restore_action" not in drawn_panel().operators, "panel: no Restore button on the original action")
+    check(bpy.ops.ed.undo() == {"FINISHED"}, "undo: ed.undo() of the restore")
+    check(bpy.data.objects[arm_name].animation_data.action.name == written_name, f"undo: {written_name} back")
+    check(bpy.ops.ed.undo() == {"FINISHED"}, "undo: ed.undo() of the extraction")
+    arm = bpy.data.objects[arm_name]
+    check(arm.animation_data.action.name == source_name and written_name not in bpy.data.actions
+          and {pb.name: pb.rotation_mode for pb in arm.pose.bones} == modes
+          and same_snapshot(before, snapshot(arm.animation_data.action)),
+          f"undo: action {source_name} and the rotation modes back, unchanged; {written_name} gone")
+    check(bpy.ops.ed.redo() == {"FINISHED"} and bpy.data.objects[arm_name].animation_data.action.name == written_name,
+          f"redo: {written_name} back")
+
+
+def still_position_channels(path):
+    """A BVH with position channels on every joint, most of them still (Bandai Namco's walk):
+    Blender's BVH importer keys a location on each; positions="keyed" reads them all, as
+    `keypose extract` on the BVH does, the default "moving" only those that move (as keypose's
+    FBX reader would)."""
+    clear_scene()
+    arm = import_bvh(path)
+    label = path.rsplit("/", 1)[-1]
+    render = bpy.context.scene.render
+    read = keypose.read(path)
+    moving = action_io.SampledAction(arm, arm.animation_data.action, render.fps_base / render.fps)
+    check(len(moving.motion.channel_layout) < len(read.channel_layout),
+          f"{label}: positions moving, {len(moving.motion.channel_layout)} channels of the file's "
+          f"{len(read.channel_layout)}")
+    keyed = action_io.SampledAction(arm, arm.animation_data.action, render.fps_base / render.fps, positions="keyed")
+    same_motion_as_keypose_reads(keyed, path, f"{label} positions keyed")
+    result = bpy.ops.keypose.extract_keys(positions="keyed")
+    keys = [round(kp.co[0]) - keyed.first_frame for kp in arm.animation_data.action.fcurves[0].keyframe_points]
+    cli = cli_keys(path, ["--alpha", "0.95"])
+    check(result == {"FINISHED"} and keys == cli,
+          f"{label} positions keyed: keys equal keypose extract {label} --alpha 0.95 ({len(cli)} keys)")
 
 
 def expect_report(what, needle, **options):
@@ -169,10 +301,14 @@ for menu in ("GRAPH_MT_key", "DOPESHEET_MT_key", "VIEW3D_MT_pose"):
     check(keypose_blender._menu in getattr(bpy.types, menu)._dyn_ui_initialize(), f"Extract Key Poses in {menu}")
 clear_scene()
 arm = import_bvh(BVH)
-run_option_sets(arm, "BVH", expect_cli=True)
-clear_scene()
-arm = import_fbx(FBX)
-run_option_sets(arm, "FBX", expect_cli=False)
+run_option_sets(arm, "BVH", BVH)
+restore_and_undo(arm.name)
+still_position_channels(POSITIONS_BVH)
+for fbx in FBXS:
+    clear_scene()
+    arm = import_fbx(fbx)
+    run_option_sets(arm, fbx.rsplit("/", 1)[-1], fbx)
+gltf_keys(GLB)
 error_reports()
 print(f"addon test: {len(failures)} failures")
 sys.exit(1 if failures else 0)
