@@ -135,5 +135,30 @@ TEST(CliOptions, SharedOptionsShowOneRangeInEveryCommand) {
   EXPECT_EQ(shown_range("similarity", "--fps"), "FLOAT:FPS");
 }
 
+// The lines of `--help` from --fps to the end of the --animation line ("" when either is missing
+// or --animation does not follow --fps).
+std::string scene_input_block(const std::string& command) {
+  const auto r = test::run_cli({command, "--help"});
+  const auto fps = r.out.find("  --fps ");
+  const auto animation = r.out.find("  --animation ");
+  if (fps == std::string::npos || animation == std::string::npos || animation < fps) return "";
+  return r.out.substr(fps, r.out.find('\n', animation) - fps);
+}
+
+TEST(CliOptions, SceneInputOptionsAreOneBlockInEveryCommand) {
+  // add_scene_input_options: every command that reads motion files shows --fps and --animation
+  // together, with the same help (the block was written five times and its order differed).
+  const std::string expected =
+      "  --fps FLOAT:FPS in [1/3600, 1000000]\n"
+      "                              Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF "
+      "or Collada file is sampled on (default: the file's rate, else its key spacing)\n"
+      "  --animation TEXT            FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: "
+      "the first; info lists them)";
+  for (const char* command :
+       {"extract", "render", "report", "batch", "compare", "info", "similarity", "convert"}) {
+    EXPECT_EQ(scene_input_block(command), expected) << command;
+  }
+}
+
 }  // namespace
 }  // namespace keypose

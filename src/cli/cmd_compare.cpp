@@ -149,13 +149,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
                   "Optimal row with --objective position: at most N frames between two keys")
       ->check(whole_at_least(1));
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option(
-      "--animation", opts->animation,
-      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
-  cmd->add_option(
-         "--fps", opts->fps,
-         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(frame_rate());
+  add_scene_input_options(*cmd, opts->fps, opts->animation);
   add_threads_option(*cmd, opts->threads);
   cmd->add_flag("--json", opts->json, "Print JSON {\"file\", \"keys\", \"methods\": [...]} (docs/cli.md)");
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_compare(ctx, *opts); }; });

@@ -120,13 +120,7 @@ void add_convert_command(CLI::App& app, Context& ctx) {
       ->required();
   cmd->add_option("--skeleton", opts->skeleton,
                   "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option(
-         "--fps", opts->fps,
-         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(frame_rate());
-  cmd->add_option(
-      "--animation", opts->animation,
-      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
+  add_scene_input_options(*cmd, opts->fps, opts->animation);
   cmd->add_option("--decimals", opts->decimals,
                   "Digits after the decimal point in the BVH (0..17, default 6)")
       ->check(CLI::Range(0, 17));

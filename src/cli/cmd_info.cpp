@@ -160,13 +160,7 @@ void add_info_command(CLI::App& app, Context& ctx) {
   cmd->add_flag("--json", opts->json, "Print JSON: an object for one file, an array for several");
   cmd->add_option("--skeleton", opts->skeleton,
                   "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd->add_option(
-      "--animation", opts->animation,
-      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
-  cmd->add_option(
-         "--fps", opts->fps,
-         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(frame_rate());
+  add_scene_input_options(*cmd, opts->fps, opts->animation);
   cmd->callback([opts, &ctx] {
     ctx.action = [opts, &ctx]() -> int {
       LoadOptions load;

@@ -108,13 +108,7 @@ void add_similarity_command(CLI::App& app, Context& ctx) {
       ->delimiter(',');
   cmd->add_flag("--json", opts->json, "Print JSON {\"frames\": [...], \"matrix\": [[...], ...]}");
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
-  cmd->add_option(
-      "--animation", opts->animation,
-      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
-  cmd->add_option(
-         "--fps", opts->fps,
-         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(frame_rate());
+  add_scene_input_options(*cmd, opts->fps, opts->animation);
   cmd->callback([opts, &ctx] { ctx.action = [opts, &ctx] { return run_similarity(ctx, *opts); }; });
 }
 

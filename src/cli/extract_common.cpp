@@ -45,13 +45,7 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   add_threads_option(cmd, opts.threads);
   cmd.add_option("--skeleton", opts.skeleton,
                  "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd.add_option(
-         "--fps", opts.fps,
-         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(frame_rate());
-  cmd.add_option(
-      "--animation", opts.animation,
-      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
+  add_scene_input_options(cmd, opts.fps, opts.animation);
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
       ->check(positive_finite());

@@ -84,6 +84,16 @@ void add_threads_option(CLI::App& cmd, std::size_t& threads) {
       ->check(whole_at_least(1));
 }
 
+void add_scene_input_options(CLI::App& cmd, double& fps, std::string& animation) {
+  cmd.add_option(
+         "--fps", fps,
+         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
+      ->check(frame_rate());
+  cmd.add_option(
+      "--animation", animation,
+      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
+}
+
 CLI::Validator percent_above_zero() {
   return number_check("PCT in (0, 100]", "a percentage in (0, 100]",
                       [](double v) { return v > 0 && v <= 100; });

@@ -36,6 +36,11 @@ CLI::Validator frame_rate();
 /// machine's CPUs); the same help on every command that extracts.
 void add_threads_option(CLI::App& cmd, std::size_t& threads);
 
+/// The input options of a scene file (FBX, glTF, Collada), one block with one help on every
+/// command that reads motion files: --fps (LoadOptions::fps, also AMC's rate; 0 when not given:
+/// the format's default) and --animation (LoadOptions::animation; empty when not given: the first).
+void add_scene_input_options(CLI::App& cmd, double& fps, std::string& animation);
+
 /// A percentage in (0, 100] (--ratio): 0 keys is no budget; help shows "PCT in (0, 100]".
 CLI::Validator percent_above_zero();
 
