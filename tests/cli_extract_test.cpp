@@ -280,7 +280,7 @@ TEST(CliExtract, NlerpRunsAndHasNoGltfForm) {
   const auto glb = tmp / "keys.glb";
   r = test::run_cli({"extract", fixture, "--interp", "nlerp", "--write-gltf", glb.string()});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("glTF has no form for --interp nlerp"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("glTF has no form for nlerp interpolation"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--interp slerp"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(glb));
 }

@@ -34,15 +34,17 @@ TEST(CliMessages, UsageErrorsEndWithTheHelpHint) {
   const fs::path dir = test::scratch_dir("cli_messages_usage");
   const std::string glb = (dir / "a.glb").string();
   const std::vector<UsageCase> cases = {
-      // The user never typed --interp linear: the message says what to add.
+      // The library's refusal (gltf_form_refusal) with --interp's values; the user who never typed
+      // --interp linear is told that it is the default.
       {{"extract", kCanonical, "--write-gltf", glb},
-       "glTF has no form for the default linear interpolation (Euler angles lerped per channel): add --interp "
-       "slerp (LINEAR samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error of what "
-       "plays",
+       "glTF has no form for linear interpolation (Euler angles lerped per channel: no glTF sampler plays "
+       "that): choose --interp slerp (LINEAR samplers) or --interp cubic (CUBICSPLINE samplers), so that the "
+       "error reported is the error of what plays (--interp is linear when not given)",
        "extract"},
       {{"extract", kCanonical, "--interp", "linear", "--write-gltf", glb},
-       "glTF has no form for --interp linear (Euler angles lerped per channel): give --interp slerp (LINEAR "
-       "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error of what plays",
+       "glTF has no form for linear interpolation (Euler angles lerped per channel: no glTF sampler plays "
+       "that): choose --interp slerp (LINEAR samplers) or --interp cubic (CUBICSPLINE samplers), so that the "
+       "error reported is the error of what plays",
        "extract"},
       {{"extract", kCanonical, "--gltf-original"}, "--gltf-original needs --write-gltf", "extract"},
       {{"extract", kCanonical, "--alpha", "2"}, "--alpha must be in (-1, 1), got 2", "extract"},
@@ -50,9 +52,9 @@ TEST(CliMessages, UsageErrorsEndWithTheHelpHint) {
        "--max-segment applies to --objective position only",
        "compare"},
       {{"batch", kCanonical, "-o", (dir / "b").string(), "--gltf"},
-       "glTF has no form for the default linear interpolation (Euler angles lerped per channel): add --interp "
-       "slerp (LINEAR samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error of what "
-       "plays",
+       "glTF has no form for linear interpolation (Euler angles lerped per channel: no glTF sampler plays "
+       "that): choose --interp slerp (LINEAR samplers) or --interp cubic (CUBICSPLINE samplers), so that the "
+       "error reported is the error of what plays (--interp is linear when not given)",
        "batch"},
   };
   for (const UsageCase& c : cases) {

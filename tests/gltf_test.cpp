@@ -206,20 +206,45 @@ TEST(Gltf, GlbHasHeaderJsonAndBinChunks) {
   EXPECT_GE(u32(20 + json_len), doc["buffers"][0]["byteLength"].get<std::uint32_t>());
 }
 
+// The one rule of which interpolations glTF holds (gltf_form), and the one text of the refusal that
+// gltf_bytes, the CLI and the report give (gltf_form_refusal).
+TEST(Gltf, FormOfEveryInterpolation) {
+  EXPECT_EQ(gltf_form(Interpolation::kSlerp).sampler, "LINEAR");
+  EXPECT_EQ(gltf_form(Interpolation::kCubic).sampler, "CUBICSPLINE");
+  EXPECT_EQ(gltf_form(Interpolation::kLinear).sampler, "");
+  EXPECT_EQ(gltf_form(Interpolation::kNlerp).sampler, "");
+  for (Interpolation i : kInterpolations) {
+    EXPECT_EQ(gltf_form(i).why_none.empty(), !gltf_form(i).sampler.empty()) << interpolation_name(i);
+    EXPECT_EQ(gltf_form_refusal(i).has_value(), gltf_form(i).sampler.empty()) << interpolation_name(i);
+  }
+  EXPECT_EQ(
+      gltf_form_refusal(Interpolation::kLinear),
+      "glTF has no form for linear interpolation (Euler angles lerped per channel: no glTF sampler plays "
+      "that): choose slerp (LINEAR samplers) or cubic (CUBICSPLINE samplers), so that the error reported is "
+      "the error of what plays");
+  EXPECT_EQ(
+      gltf_form_refusal(Interpolation::kNlerp, "--interp "),
+      "glTF has no form for nlerp interpolation (quaternion components blended and normalised: glTF's "
+      "LINEAR samplers play rotations by slerp, glTF 2.0 Appendix C): choose --interp slerp (LINEAR "
+      "samplers) or --interp cubic (CUBICSPLINE samplers), so that the error reported is the error of what "
+      "plays");
+}
+
 TEST(Gltf, RefusesWhatItCannotPlayOrPlace) {
   const Motion m = small_motion();
   const std::vector<std::size_t> keys{0, 3, 6};
   auto linear = gltf_bytes(m, keys, with(Interpolation::kLinear), {}, GltfContainer::kGlb);
   ASSERT_FALSE(linear.has_value());
   EXPECT_EQ(linear.error().code, ErrorCode::kInvalidArgument);
-  EXPECT_NE(linear.error().message.find("choose slerp"), std::string::npos);
+  EXPECT_EQ(linear.error().message, gltf_form_refusal(Interpolation::kLinear));
   EXPECT_EQ(linear.error().message.find("--interp"), std::string::npos)
       << "a library message names no CLI flag";
   // nlerp: glTF's LINEAR samplers slerp, which would play another motion between the keys.
   auto nlerp = gltf_bytes(m, keys, with(Interpolation::kNlerp), {}, GltfContainer::kGlb);
   ASSERT_FALSE(nlerp.has_value());
   EXPECT_EQ(nlerp.error().code, ErrorCode::kInvalidArgument);
-  EXPECT_NE(nlerp.error().message.find("slerp rotations"), std::string::npos) << nlerp.error().message;
+  EXPECT_NE(nlerp.error().message.find("LINEAR samplers play rotations by slerp"), std::string::npos)
+      << nlerp.error().message;
   GltfOptions zero;
   zero.unit_cm = 0;
   EXPECT_FALSE(gltf_bytes(m, keys, with(Interpolation::kSlerp), zero, GltfContainer::kGlb).has_value());

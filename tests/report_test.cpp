@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "keypose/gltf.h"
 #include "keypose/io.h"
 #include "keypose/render.h"
 #include "keypose/report.h"
@@ -485,9 +486,8 @@ TEST(ReportCli, PlayerShowsTheChosenInterpolationAndOffersItsGltf) {
     if (interp == "linear") {
       EXPECT_EQ(embedded, "");
       EXPECT_EQ(html->find("id=\"gltf-download\""), std::string::npos);
-      EXPECT_NE(html->find("<p id=\"gltf-none\" class=\"note\">No glTF download for linear interpolation"),
-                std::string::npos);
-      EXPECT_NE(html->find("made with slerp or cubic interpolation offers the keys as glTF"),
+      EXPECT_NE(html->find("<p id=\"gltf-none\" class=\"note\">No glTF download: " +
+                           *gltf_form_refusal(Interpolation::kLinear) + ".</p>"),
                 std::string::npos);
       continue;
     }

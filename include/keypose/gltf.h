@@ -5,8 +5,10 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "keypose/error.h"
 #include "keypose/kinematics.h"
@@ -38,11 +40,32 @@ struct GltfOptions {
   Quat up_rotation{};
 };
 
+/// Whether glTF 2.0 has a sampler that plays an interpolation as reconstruct() rebuilds it: the
+/// one rule behind gltf_bytes, the CLI's --write-gltf and batch --gltf checks, the report's
+/// download and Python's write_gltf.
+struct GltfForm {
+  std::string_view sampler;   ///< the sampler that plays it ("LINEAR", "CUBICSPLINE"); empty: none
+  std::string_view why_none;  ///< empty when there is a sampler; else why none plays it
+};
+
+/// slerp: LINEAR (glTF slerps rotations, lerps translations); cubic: CUBICSPLINE (with the tangents
+/// reconstruct() uses); linear (Euler angles lerped) and nlerp (quaternion components blended):
+/// none.
+GltfForm gltf_form(Interpolation interpolation) noexcept;
+
+/// The refusal of a glTF export with `interpolation`, nullopt when it has a form: one text for
+/// every front-end, naming the interpolations that have one, each written as `setting` followed by
+/// its name ("" names the values alone; the CLI gives "--interp "): "glTF has no form for linear
+/// interpolation (Euler angles lerped per channel: no glTF sampler plays that): choose slerp
+/// (LINEAR samplers) or cubic (CUBICSPLINE samplers), so that the error reported is the error of
+/// what plays".
+std::optional<std::string> gltf_form_refusal(Interpolation interpolation, std::string_view setting = "");
+
 /// The glTF of motion with the keys `file_keys` (file frames, sorted, unique, the first and the
 /// last analysed frame among them, as reconstruct() needs) interpolated as `reconstruct` says:
 /// slerp writes LINEAR samplers, cubic CUBICSPLINE samplers with the tangents reconstruct() uses.
-/// kInvalidArgument for --interp linear (Euler channels lerped: no glTF sampler plays that; slerp
-/// is the nearest), a unit that is not positive and finite, keys outside the motion or unsorted,
+/// kInvalidArgument for an interpolation without a glTF form (gltf_form_refusal: linear, nlerp),
+/// a unit that is not positive and finite, keys outside the motion or unsorted,
 /// a motion without frames or a frame time that is not positive.
 Result<std::string> gltf_bytes(const Motion& motion, std::span<const std::size_t> file_keys,
                                const ReconstructOptions& reconstruct, const GltfOptions& options,

@@ -30,6 +30,10 @@ enum class Interpolation : unsigned char {
   kNlerp,
 };
 
+/// Every interpolation, in the order of the enum (for lists a message or a check walks).
+inline constexpr std::array<Interpolation, 4> kInterpolations{Interpolation::kLinear, Interpolation::kSlerp,
+                                                              Interpolation::kCubic, Interpolation::kNlerp};
+
 /// "linear", "slerp", "cubic", "nlerp".
 const char* interpolation_name(Interpolation interpolation) noexcept;
 /// The interpolation of one of those names; nullopt for any other.

@@ -141,7 +141,7 @@ def test_write_report_offers_the_gltf_download(walk, tmp_path):
     assert 'download="02_01.keys.cubic.glb"' in html and 'data-interpolation="cubic"' in html
     keypose.write_report(keypose.extract(walk), tmp_path / "linear.html")
     linear = (tmp_path / "linear.html").read_text()
-    assert 'id="gltf-download"' not in linear and "No glTF download for linear interpolation" in linear
+    assert 'id="gltf-download"' not in linear and "No glTF download: glTF has no form for linear interpolation" in linear
 
 
 def test_pickled_extraction_keeps_its_interpolation(walk, tmp_path):

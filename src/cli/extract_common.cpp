@@ -226,21 +226,12 @@ Result<void> check_gltf_request(const std::string& output, bool original, const 
     return {};
   }
   if (auto c = gltf_container_for(output); !c) return std::unexpected(c.error());
-  if (interp.empty() || interp == "linear") {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        fmt::format("glTF has no form for {} (Euler angles lerped per channel): {} --interp slerp (LINEAR "
-                    "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error "
-                    "of what plays",
-                    interp.empty() ? "the default linear interpolation" : "--interp linear",
-                    interp.empty() ? "add" : "give"));
-  }
-  if (interp == "nlerp") {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        "glTF has no form for --interp nlerp: its LINEAR samplers play rotations by slerp (glTF 2.0, "
-        "Appendix C): give --interp slerp (LINEAR samplers) or --interp cubic (CUBICSPLINE), so that the "
-        "error reported is the error of what plays");
+  // The library's rule (gltf_form_refusal) with the values named as --interp takes them; the
+  // user who gave no --interp is told that linear is its default.
+  const Interpolation interpolation = parse_interpolation(interp).value_or(Interpolation::kLinear);
+  if (auto refusal = gltf_form_refusal(interpolation, "--interp ")) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                interp.empty() ? *refusal + " (--interp is linear when not given)" : *refusal);
   }
   return {};
 }

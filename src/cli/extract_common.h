@@ -101,8 +101,9 @@ std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, 
 void print_unit(std::ostream& out, const UnitChoice& unit);
 
 /// A usage error for a glTF request that cannot be met before any work: an extension other than
-/// .glb/.gltf, --gltf-original without an output, or --interp linear (no glTF form). Empty
-/// output and no --gltf-original: nothing asked, fine.
+/// .glb/.gltf, --gltf-original without an output, or an --interp without a glTF form (the
+/// library's gltf_form_refusal: linear, also when not given, and nlerp). Empty output and no
+/// --gltf-original: nothing asked, fine.
 Result<void> check_gltf_request(const std::string& output, bool original, const std::string& interp);
 
 /// Splits "A,B,C" into its non-empty items.

@@ -14,6 +14,9 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "../reconstruct/segment_interpolator.h"
@@ -314,18 +317,7 @@ Result<void> check_inputs(const Motion& motion, std::span<const std::size_t> key
   auto invalid = [](std::string message) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, std::move(message));
   };
-  if (reconstruct.interpolation == Interpolation::kLinear) {
-    return invalid(
-        "glTF has no sampler for linear interpolation (ReconstructOptions::interpolation kLinear: Euler angles lerped "
-        "per channel): choose slerp (glTF LINEAR samplers, quaternion slerp) or cubic (CUBICSPLINE), so that the error keypose reports is the "
-        "error of what a viewer plays");
-  }
-  if (reconstruct.interpolation == Interpolation::kNlerp) {
-    return invalid(
-        "glTF has no sampler for nlerp (ReconstructOptions::interpolation kNlerp: quaternion components blended "
-        "and normalised): its LINEAR samplers slerp rotations (glTF 2.0, Appendix C); choose slerp (LINEAR) or "
-        "cubic (CUBICSPLINE), so that the error keypose reports is the error of what a viewer plays");
-  }
+  if (auto refusal = gltf_form_refusal(reconstruct.interpolation)) return invalid(std::move(*refusal));
   if (!(options.unit_cm > 0.0) || !std::isfinite(options.unit_cm)) {
     return invalid(fmt::format("the unit must be a positive number of centimetres, got {}", options.unit_cm));
   }
@@ -509,6 +501,37 @@ Result<void> write_gltf(const Motion& motion, std::span<const std::size_t> file_
     return std::unexpected(std::move(e));
   }
   return write_file_atomic(path, *bytes);
+}
+
+GltfForm gltf_form(Interpolation interpolation) noexcept {
+  switch (interpolation) {
+    case Interpolation::kSlerp: return {.sampler = "LINEAR", .why_none = ""};
+    case Interpolation::kCubic: return {.sampler = "CUBICSPLINE", .why_none = ""};
+    case Interpolation::kLinear:
+      return {.sampler = "", .why_none = "Euler angles lerped per channel: no glTF sampler plays that"};
+    case Interpolation::kNlerp:
+      return {.sampler = "",
+              .why_none =
+                  "quaternion components blended and normalised: glTF's LINEAR samplers play "
+                  "rotations by slerp, glTF 2.0 Appendix C"};
+  }
+  return {.sampler = "", .why_none = "an interpolation keypose does not know"};
+}
+
+std::optional<std::string> gltf_form_refusal(Interpolation interpolation, std::string_view setting) {
+  const GltfForm form = gltf_form(interpolation);
+  if (!form.sampler.empty()) return std::nullopt;
+  std::string choices;
+  for (Interpolation other : kInterpolations) {
+    const std::string_view sampler = gltf_form(other).sampler;
+    if (sampler.empty()) continue;
+    if (!choices.empty()) choices += " or ";
+    choices += fmt::format("{}{} ({} samplers)", setting, interpolation_name(other), sampler);
+  }
+  return fmt::format(
+      "glTF has no form for {} interpolation ({}): choose {}, so that the error reported is the error of "
+      "what plays",
+      interpolation_name(interpolation), form.why_none, choices);
 }
 
 }  // namespace keypose

@@ -90,8 +90,7 @@ const char* interpolation_name(Interpolation interpolation) noexcept {
 }
 
 std::optional<Interpolation> parse_interpolation(std::string_view name) noexcept {
-  for (Interpolation i :
-       {Interpolation::kLinear, Interpolation::kSlerp, Interpolation::kCubic, Interpolation::kNlerp}) {
+  for (Interpolation i : kInterpolations) {
     if (name == interpolation_name(i)) return i;
   }
   return std::nullopt;

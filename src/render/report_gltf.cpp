@@ -14,19 +14,9 @@ Result<ReportGltf> report_gltf(const Motion& analysed, std::span<const std::size
                                const ReconstructOptions& reconstruct, const GltfOptions& options,
                                std::string_view source_file) {
   ReportGltf out;
-  if (reconstruct.interpolation == Interpolation::kLinear) {
+  if (auto refusal = gltf_form_refusal(reconstruct.interpolation)) {
     // Not an error: the page says why there is no file (the paper's interpolation is linear).
-    out.note =
-        "No glTF download for linear interpolation: glTF has no sampler that interpolates Euler angles "
-        "linearly, and its LINEAR samplers (slerp) would play another motion than the one whose errors "
-        "this report gives. A report made with slerp or cubic interpolation offers the keys as glTF.";
-    return out;
-  }
-  if (reconstruct.interpolation == Interpolation::kNlerp) {
-    out.note =
-        "No glTF download for nlerp interpolation: glTF's LINEAR samplers play rotations by slerp, which "
-        "differs from nlerp between keys, so a file would play another motion than the one whose errors this "
-        "report gives. A report made with slerp or cubic interpolation offers the keys as glTF.";
+    out.note = fmt::format("No glTF download: {}.", *refusal);
     return out;
   }
   auto glb = gltf_bytes(analysed, file_keys, reconstruct, options, GltfContainer::kGlb);
@@ -43,8 +33,7 @@ Result<ReportGltf> report_gltf(const Motion& analysed, std::span<const std::size
       "The {} keys at their file times with {} samplers ({} interpolation), the file that keypose's glTF "
       "export writes for the same run (docs/formats.md, glTF output): a glTF viewer plays the "
       "reconstructed figure of this player.",
-      file_keys.size(), reconstruct.interpolation == Interpolation::kCubic ? "CUBICSPLINE" : "LINEAR",
-      interp);
+      file_keys.size(), gltf_form(reconstruct.interpolation).sampler, interp);
   return out;
 }
 

@@ -379,7 +379,7 @@ async function interpolationChecks(b, check, { reportPath, extractPath, cubicPat
     if (p.name === 'linear') {
       const none = await b.evaluate(() => ({ link: !!document.querySelector('#gltf-download'),
                                             note: document.querySelector('#gltf-none')?.textContent ?? '' }));
-      check(!none.link && none.note.includes('linear interpolation') && none.note.includes('slerp or cubic interpolation'),
+      check(!none.link && none.note.includes('no form for linear interpolation') && none.note.includes('choose slerp'),
             `linear report: no glTF link, and the page says why ("${none.note.slice(0, 60)}...")`);
       continue;
     }
