@@ -158,6 +158,36 @@ TEST(BatchLibrary, RunParallelRunsEveryIndexOnce) {
   }
 }
 
+// batch_row_json is the entry of summary.json (what keypose.dask returns per file); an error row
+// keeps its message and time and has no numbers.
+TEST(BatchLibrary, RowJsonIsTheSummaryEntry) {
+  BatchRow ok;
+  ok.file = "in/a.bvh";
+  ok.result = "in/a.bvh.json";
+  ok.status = "ok";
+  ok.frames = 10;
+  ok.keys = 3;
+  ok.ratio_pct = 30;
+  ok.paper_E = 1.25;
+  ok.slide_cm_per_s = 0.5;
+  ok.time_ms = 2;
+  const BatchRow failed = batch_error_row("in/b.bvh", "in/b.bvh.json", "in/b.bvh:3:1: no ROOT", 4.5);
+  EXPECT_EQ(failed.status, "error");
+  EXPECT_EQ(failed.error, "in/b.bvh:3:1: no ROOT");
+  EXPECT_EQ(failed.time_ms, 4.5);
+  EXPECT_FALSE(failed.frames || failed.keys || failed.paper_E || failed.output_failed);
+  const std::vector<BatchRow> rows{ok, failed};
+  const Json summary = Json::parse(batch_summary_json(rows));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(Json::parse(batch_row_json(rows[i])), summary["results"][i]) << i;
+  }
+  EXPECT_EQ(batch_row_json(failed),
+            "{\"file\":\"in/b.bvh\",\"result\":\"in/b.bvh.json\",\"status\":\"error\",\"frames\":null,"
+            "\"keys\":null,\"ratio_pct\":null,\"paper_E\":null,\"position_mean_cm\":null,\"position_max_cm\":"
+            "null,\"slide_cm_per_s\":null,\"max_contact_error_cm\":null,\"time_ms\":4.5,\"error\":"
+            "\"in/b.bvh:3:1: no ROOT\"}");
+}
+
 TEST(BatchCli, BadFileIsReportedTheRestGoesOnAndRerunsSkip) {
   KEYPOSE_REQUIRE_DATA(data);
   auto f = make_fixture(data, "batch_cli");

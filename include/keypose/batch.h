@@ -117,6 +117,17 @@ struct BatchRow {
 /// The numbers of an extraction as a summary row (status "ok").
 BatchRow batch_row(const Extraction& ex, std::string result, double time_ms);
 
+/// The row of a file whose job failed (status "error"): its located message (Error::located_message)
+/// and the time spent, when it was measured.
+BatchRow batch_error_row(std::string file, std::string result, std::string message,
+                         std::optional<double> time_ms);
+
+/// One row as summary.json lists it under "results", on one line: {"file", "result", "status",
+/// "frames", "keys", "ratio_pct", "paper_E", "position_mean_cm", "position_max_cm",
+/// "slide_cm_per_s", "max_contact_error_cm", "time_ms", "error"} (the CSV's columns, in its
+/// order; null where the CSV field is empty). What keypose.dask returns per file.
+std::string batch_row_json(const BatchRow& row);
+
 /// The numbers of a result JSON written earlier (extraction_json with batch_time_ms), for a
 /// result that is skipped or merged; nullopt when the text is not such a result.
 std::optional<BatchRow> batch_row_from_result(std::string_view json_text);

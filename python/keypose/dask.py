@@ -15,6 +15,7 @@ import time
 from typing import Iterable, Optional
 
 import keypose
+from keypose import _keypose
 
 __all__ = ["batch", "extract_row"]
 
@@ -22,29 +23,18 @@ __all__ = ["batch", "extract_row"]
 def extract_row(path: str, name: str, extract_options: dict) -> dict:
     """One summary row of `keypose batch` for one file: read + extract, or the file's error.
 
-    Runs on a worker; returns plain data (picklable) only.
+    The row is the library's (batch_row or batch_error_row, as summary.json lists it): the CLI's
+    columns from the same code. Runs on a worker; returns plain data (picklable) only.
     """
     start = time.perf_counter()
-    row = {"file": path, "result": name + ".json", "status": "ok", "frames": None, "keys": None,
-           "ratio_pct": None, "paper_E": None, "position_mean_cm": None, "position_max_cm": None,
-           "slide_cm_per_s": None, "max_contact_error_cm": None, "time_ms": None, "error": None}
+    result = name + ".json"
     try:
         ex = keypose.extract(keypose.read(path), **extract_options)
     except (keypose.Error, OSError) as e:  # a bad file is that file's row, the rest goes on
         # The CLI's FILE:LINE:COL: message (an OSError keeps it as strerror, str() adds "[Errno N]").
         message = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-        row.update(status="error", error=message, time_ms=(time.perf_counter() - start) * 1000.0)
-        return row
-    result = ex.to_dict()
-    error = result["error"]
-    row.update(frames=result["frames"], keys=result["key_count"], ratio_pct=result["compression_ratio_pct"],
-               paper_E=error["paper_E"], position_mean_cm=error.get("position_mean_cm"),
-               position_max_cm=error.get("position_max_cm"), time_ms=(time.perf_counter() - start) * 1000.0)
-    slide = error.get("foot_slide")  # None when no feet were found, as in summary.json
-    if slide:
-        row.update(slide_cm_per_s=slide["reconstruction_cm_per_s"],
-                   max_contact_error_cm=slide["max_contact_error_cm"])
-    return row
+        return _keypose.batch_error_row(path, result, message, (time.perf_counter() - start) * 1000.0)
+    return _keypose.batch_row(ex, result, (time.perf_counter() - start) * 1000.0)
 
 
 def batch(paths: Iterable[str], client=None, **extract_options) -> list:

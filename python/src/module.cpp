@@ -1179,6 +1179,23 @@ PYBIND11_MODULE(_keypose, m) {
         return out;
       },
       py::arg("inputs"));
+  // The rows of `keypose batch`'s summary (batch.h: batch_row, batch_error_row, batch_row_json), so
+  // that keypose.dask returns the CLI's row from the same code.
+  m.def(
+      "batch_row",
+      [](const PyExtraction& e, const std::string& result, double time_ms) {
+        if (!e.run) raise_value("extraction: an unpickled Extraction holds no run to summarise");
+        return py::module_::import("json").attr("loads")(
+            kp::batch_row_json(kp::batch_row(*e.run, result, time_ms)));
+      },
+      py::arg("extraction"), py::arg("result"), py::arg("time_ms"));
+  m.def(
+      "batch_error_row",
+      [](const std::string& file, const std::string& result, const std::string& message, double time_ms) {
+        return py::module_::import("json").attr("loads")(
+            kp::batch_row_json(kp::batch_error_row(file, result, message, time_ms)));
+      },
+      py::arg("file"), py::arg("result"), py::arg("message"), py::arg("time_ms"));
   m.def("reuse_freed_memory", &reuse_freed_memory);
   m.attr("CMU_UNIT_CM") = kp::kCmuUnitCm;
 }

@@ -5,6 +5,10 @@
 
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
 
 #include "keypose/batch.h"
 #include "keypose/name_text.h"
@@ -48,6 +52,24 @@ Json json_or_null(const std::optional<T>& v) {
   return v ? Json(*v) : Json(nullptr);
 }
 
+Json row_json(const BatchRow& r) {
+  Json e;
+  e["file"] = name_text(r.file);
+  e["result"] = name_text(r.result);
+  e["status"] = r.status;
+  e["frames"] = json_or_null(r.frames);
+  e["keys"] = json_or_null(r.keys);
+  e["ratio_pct"] = json_or_null(r.ratio_pct);
+  e["paper_E"] = json_or_null(r.paper_E);
+  e["position_mean_cm"] = json_or_null(r.position_mean_cm);
+  e["position_max_cm"] = json_or_null(r.position_max_cm);
+  e["slide_cm_per_s"] = json_or_null(r.slide_cm_per_s);
+  e["max_contact_error_cm"] = json_or_null(r.max_contact_error_cm);
+  e["time_ms"] = json_or_null(r.time_ms);
+  e["error"] = r.error.empty() ? Json(nullptr) : Json(name_text(r.error));
+  return e;
+}
+
 }  // namespace
 
 BatchRow batch_row(const Extraction& ex, std::string result, double time_ms) {
@@ -70,6 +92,19 @@ BatchRow batch_row(const Extraction& ex, std::string result, double time_ms) {
   row.time_ms = time_ms;
   return row;
 }
+
+BatchRow batch_error_row(std::string file, std::string result, std::string message,
+                         std::optional<double> time_ms) {
+  BatchRow row;
+  row.file = std::move(file);
+  row.result = std::move(result);
+  row.status = "error";
+  row.error = std::move(message);
+  row.time_ms = time_ms;
+  return row;
+}
+
+std::string batch_row_json(const BatchRow& row) { return row_json(row).dump(); }
 
 std::optional<BatchRow> batch_row_from_result(std::string_view json_text) {
   const Json j = Json::parse(json_text, nullptr, /*allow_exceptions=*/false);
@@ -114,21 +149,7 @@ std::string batch_summary_json(std::span<const BatchRow> rows) {
   Json list = Json::array();
   for (const BatchRow& r : rows) {
     ++counts[r.status];
-    Json e;
-    e["file"] = name_text(r.file);
-    e["result"] = name_text(r.result);
-    e["status"] = r.status;
-    e["frames"] = json_or_null(r.frames);
-    e["keys"] = json_or_null(r.keys);
-    e["ratio_pct"] = json_or_null(r.ratio_pct);
-    e["paper_E"] = json_or_null(r.paper_E);
-    e["position_mean_cm"] = json_or_null(r.position_mean_cm);
-    e["position_max_cm"] = json_or_null(r.position_max_cm);
-    e["slide_cm_per_s"] = json_or_null(r.slide_cm_per_s);
-    e["max_contact_error_cm"] = json_or_null(r.max_contact_error_cm);
-    e["time_ms"] = json_or_null(r.time_ms);
-    e["error"] = r.error.empty() ? Json(nullptr) : Json(name_text(r.error));
-    list.push_back(std::move(e));
+    list.push_back(row_json(r));
   }
   j["files"] = rows.size();
   j["ok"] = counts["ok"];

@@ -162,9 +162,9 @@ void remove_quietly(const fs::path& p) {
 // Marks row as failed with error and writes the file's .error.json (what --merge counts).
 void record_error(BatchRow& row, const Error& error, const fs::path& err_record) noexcept {
   const OutputSection writing;  // Ctrl-C: the record is written whole or not at all (interrupt.h)
-  row.status = "error";
+  row.status = "error";         // before anything that allocates: out of memory, the row still says so
   try {
-    row.error = error.located_message();
+    row = batch_error_row(row.file, row.result, error.located_message(), row.time_ms);
     Json e;
     e["file"] = name_text(row.file);
     e["status"] = "error";
@@ -233,18 +233,13 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
         ex,
         {.indent = 2, .batch_time_ms = ms, .run_record = file_record.dump(), .gltf_record = std::nullopt});
     const std::vector<fs::path> inputs{in.path};
-    if (auto refused = refuse_overwriting_inputs(out, inputs); !refused) {
-      row.status = "error";
-      row.error = refused.error().located_message();
-      row.output_failed = true;
-      return row;
-    }
     auto output_failure = [&row](const Error& e) {
-      row.status = "error";
-      row.error = e.located_message();
+      row = batch_error_row(row.file, row.result, e.located_message(), row.time_ms);
       row.output_failed = true;
       return row;
     };
+    if (auto refused = refuse_overwriting_inputs(out, inputs); !refused)
+      return output_failure(refused.error());
     std::optional<std::string> glb;
     if (o.gltf) {
       // --unit-cm, else detected; the skeleton's up axis turned to glTF's +Y (gltf_export.h).
@@ -418,9 +413,8 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
       if (is_error) {
         auto j = read_json(f);
         if (!j) continue;
-        row.status = "error";
-        row.file = get<std::string>(*j, "file").value_or("");
-        row.error = get<std::string>(*j, "message").value_or("");
+        row = batch_error_row(get<std::string>(*j, "file").value_or(""), result,
+                              get<std::string>(*j, "message").value_or(""), std::nullopt);
       } else {
         auto text = read_file(f);
         if (!text) continue;

@@ -1,0 +1,56 @@
+"""keypose.dask.extract_row is `keypose batch`'s summary row, column for column: both come from the
+library's batch_row / batch_error_row and batch_row_json (keypose/batch.h). No cluster needed."""
+
+import csv
+import json
+import pickle
+
+import pytest
+
+import keypose
+import keypose.dask
+from keypose import _keypose
+
+
+def test_extract_row_is_the_summary_row_of_keypose_batch(data, cli, tmp_path):
+    walk = data / "cmu" / "02_01.bvh"  # feet found: the slide columns are set
+    bad = tmp_path / "in" / "broken.bvh"
+    bad.parent.mkdir()
+    bad.write_text("HIERARCHY\nROOT Hips\n{\n")
+    inputs = keypose.discover([str(walk), str(bad)])
+    rows = [keypose.dask.extract_row(path, name, {"keys": 12, "interp": "slerp"}) for path, name in inputs]
+    out = tmp_path / "out"
+    cli("batch", walk, bad, "-o", out, "--keys", "12", "--interp", "slerp", check=False)
+    listed = json.loads((out / "summary.json").read_text())["results"]
+    with open(out / "summary.csv", newline="") as f:
+        reader = csv.DictReader(f)
+        table = list(reader)
+        header = reader.fieldnames
+    assert len(rows) == len(listed) == len(table) == 2
+    for row, want, line in zip(rows, listed, table):
+        assert list(row) == list(want) == header  # the same columns in the same order
+        assert row["time_ms"] > 0 and want["time_ms"] > 0  # measured by each, not compared
+        for column in header:
+            if column == "time_ms":
+                continue
+            assert row[column] == want[column], column
+            # The CSV: empty where the JSON has null, else the same value.
+            value = row[column]
+            if value is None:
+                assert line[column] == "", column
+            elif isinstance(value, str):
+                assert line[column] == value, column
+            else:
+                assert float(line[column]) == value, column
+    ok, failed = rows
+    assert (ok["status"], ok["keys"], ok["frames"]) == ("ok", 12, 343)
+    assert ok["slide_cm_per_s"] > 0 and ok["max_contact_error_cm"] > 0
+    assert failed["status"] == "error" and "broken.bvh:" in failed["error"] and failed["frames"] is None
+
+
+def test_batch_row_needs_the_run_of_an_extraction(data):
+    ex = keypose.extract(keypose.read(str(data / "cmu" / "02_01.bvh")), keys=5)
+    row = _keypose.batch_row(ex, "walk.json", 1.5)
+    assert (row["result"], row["keys"], row["time_ms"], row["error"]) == ("walk.json", 5, 1.5, None)
+    with pytest.raises(ValueError, match="unpickled"):
+        _keypose.batch_row(pickle.loads(pickle.dumps(ex)), "walk.json", 1.5)
