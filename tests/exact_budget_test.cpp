@@ -414,6 +414,24 @@ TEST(ExactBudget, SelectMaxErrorUsesItForOptimal) {
   EXPECT_GE(both->keys.size(), exact->keys.size());
 }
 
+// The angle rule is checked with the options alone (check_extract_options, before any motion), with
+// the text select_max_error gives.
+TEST(ExactBudget, AngleBudgetNeedsOptimalBeforeAnyMotion) {
+  ExtractOptions options;
+  options.method = "greedy";
+  options.budget = KeyBudget::max_error(0.0, 5.0);
+  auto refused = check_extract_options(options);
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_EQ(refused.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_EQ(refused.error().message, "an angle budget (max_deg) needs method optimal, not greedy");
+  EXPECT_EQ(refused.error().message, detail::check_angle_budget_method(5.0, "greedy").error().message);
+  options.method = "optimal";
+  EXPECT_TRUE(check_extract_options(options).has_value());
+  options.method = "greedy";
+  options.budget = KeyBudget::max_error(2.0, 0.0);
+  EXPECT_TRUE(check_extract_options(options).has_value());
+}
+
 // Greedy's budget keeps its bound for every interpolation, as position_error measures the
 // reconstruction from its keys. Cubic used to break it (2.07, 2.18 and 2.48 cm at 2 cm here):
 // each removal was judged on a slice of the motion, whose end tangents differ from the whole

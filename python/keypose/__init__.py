@@ -223,9 +223,7 @@ def _extract_arguments(method, alpha, keys, ratio, max_error_cm, interp, objecti
     if keys is not None:
         keys = _int("keys", keys, 2)
     if ratio is not None:
-        ratio = _real("ratio", ratio)
-        if not 0.0 < ratio <= 100.0:
-            raise ValueError(f"ratio: must be in (0, 100], got {ratio}")
+        ratio = _real("ratio", ratio)  # its range is the library's (check_extract_options)
     if keys is not None and ratio is not None:
         raise ValueError("keys, ratio: two key budgets, give one")
     if max_error_cm is not None:
@@ -240,8 +238,7 @@ def _extract_arguments(method, alpha, keys, ratio, max_error_cm, interp, objecti
             raise ValueError(f"max_angle_deg: must be positive, got {max_angle_deg}")
         if keys is not None or ratio is not None:
             raise ValueError("max_angle_deg: an error budget of its own, give it without keys/ratio")
-        if method != "optimal":
-            raise ValueError(f"max_angle_deg: applies to method 'optimal' only, not {method!r}")
+        # With a method other than optimal: the library's refusal (check_extract_options).
     if saliency_threshold is not None:
         saliency_threshold = _real("saliency_threshold", saliency_threshold)
         if not saliency_threshold >= 0:

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -21,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 #if defined(__GLIBC__)  // defined by the C library headers above
@@ -571,6 +573,41 @@ struct ExtractArgs {
   std::size_t threads = 0;          // ExtractOptions::threads (0: the machine's CPUs)
 };
 
+// A library message about ExtractOptions (check_extract_options) with the fields named as extract's
+// keyword arguments, the way to_options below maps them; whole names only, other text unchanged.
+kp::Error with_keywords(kp::Error e) {
+  static constexpr std::pair<std::string_view, std::string_view> kKeywordOf[] = {
+      {"max_cm", "max_error_cm"},
+      {"max_deg", "max_angle_deg"},
+      {"unit.user_cm_per_unit", "unit_cm"},
+      {"pinned_frames", "pinned"}};
+  const std::string& text = e.message;
+  const auto name_char =
+      [&text](std::size_t at) {  // a name goes on at `at` ("a.b": on; "a." ending a sentence: not)
+        if (at >= text.size()) return false;
+        const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; };
+        return word(text[at]) || (text[at] == '.' && at + 1 < text.size() && word(text[at + 1]));
+      };
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    bool renamed = false;
+    if (i == 0 || !name_char(i - 1)) {
+      for (const auto& [field, keyword] : kKeywordOf) {
+        const std::size_t end = i + field.size();
+        if (text.compare(i, field.size(), field) == 0 && !name_char(end)) {
+          out += keyword;
+          i = end;
+          renamed = true;
+          break;
+        }
+      }
+    }
+    if (!renamed) out += text[i++];
+  }
+  e.message = std::move(out);
+  return e;
+}
+
 // The library options, as the CLI's to_extract_options maps its flags.
 kp::ExtractOptions to_options(const ExtractArgs& a) {
   kp::ExtractOptions o;
@@ -600,6 +637,8 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
 
 PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
   kp::ExtractOptions options = to_options(args);
+  // The option rules are the library's; its message names the keyword arguments.
+  if (auto ok = kp::check_extract_options(options); !ok) raise_error(with_keywords(ok.error()));
   options.unit.asf_length_unit = pm.asf_length_unit;
   PyExtraction out;
   std::optional<kp::Error> error;
@@ -1106,7 +1145,7 @@ PYBIND11_MODULE(_keypose, m) {
             method,     alpha,      keys,    ratio,   max_error_cm, interp, unwrap,        objective,
             seed,       keep_tpose, exclude, unit_cm, max_segment,  angles, max_angle_deg, saliency_threshold,
             swarm_size, iterations, pinned,  threads});
-        if (auto ok = kp::check_extract_options(options); !ok) raise_error(ok.error());
+        if (auto ok = kp::check_extract_options(options); !ok) raise_error(with_keywords(ok.error()));
       },
       py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),
       py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"), py::arg("keep_tpose"),

@@ -79,6 +79,12 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
 
 }  // namespace
 
+Result<void> check_angle_budget_method(double max_deg, std::string_view method) {
+  if (max_deg == 0.0 || method == "optimal") return {};
+  return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+              fmt::format("an angle budget (max_deg) needs method optimal, not {}", method));
+}
+
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
                                       const SelectorOptions& options, const ErrorBudget& budget) {
   if (method == "optimal") {  // exact: the fewest keys (src/select/exact_budget.h)
@@ -90,10 +96,7 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
                                                     .pinned = options.pinned,
                                                     .contact = budget.contact});
   }
-  if (budget.max_deg != 0.0) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("an angle budget (max_deg) needs method optimal, not {}", method));
-  }
+  if (auto ok = check_angle_budget_method(budget.max_deg, method); !ok) return std::unexpected(ok.error());
   const bool contact = budget.contact != nullptr && budget.contact->active();
   if (!(budget.max_cm > 0.0) && !(contact && budget.max_cm == 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,

@@ -20,6 +20,11 @@ struct ErrorBudget {
   const ContactPromise* contact = nullptr;
 };
 
+/// An angle budget (max_deg != 0) is met by optimal's exact search alone: kInvalidArgument naming
+/// max_deg for any other method. check_extract_options makes this check before any work (so that a
+/// front-end refuses it before reading a file), select_max_error again for its direct callers.
+Result<void> check_angle_budget_method(double max_deg, std::string_view method);
+
 /// Keys of method under an error budget. optimal: the provably fewest keys that meet max_cm and/or
 /// max_deg, the least summed position error among them (a shortest path over the segments that
 /// meet the bounds, src/select/exact_budget.h). greedy: keys are removed, cheapest first by the

@@ -104,6 +104,7 @@ Result<void> check_options(const ExtractOptions& options) {
                               "negative or non-finite), got {} cm, {} deg, {} cm at contacts",
                               b.max_cm, b.max_deg, b.max_contact_cm));
     }
+    if (auto ok = detail::check_angle_budget_method(b.max_deg, options.method); !ok) return ok;
   }
   if (!options.selector.pinned.empty()) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
