@@ -52,6 +52,7 @@ set(KEYPOSE_CORE_SOURCES
   src/batch/batch.cpp
   src/batch/batch_summary.cpp
   src/core/error.cpp
+  src/core/field_names.cpp
   src/core/motion.cpp
   src/core/name_text.cpp
   src/core/thread_pool.cpp

@@ -135,6 +135,24 @@ TEST(CliOptions, SharedOptionsShowOneRangeInEveryCommand) {
   EXPECT_EQ(shown_range("similarity", "--fps"), "FLOAT:FPS");
 }
 
+// The angle budget's rule is the library's (check_extract_options), its message with the flags'
+// names (rename_fields, keypose/field_names.h).
+TEST(CliOptions, AngleBudgetRuleIsTheLibrarys) {
+  const std::string svg = (test::scratch_dir("cli_options_angle") / "keys.svg").string();
+  for (const char* command : {"extract", "render"}) {
+    std::vector<std::string> args{command, kCanonical, "--method", "greedy", "--max-angle", "10"};
+    if (std::string(command) == "render") args.insert(args.end(), {"-o", svg});
+    const auto r = test::run_cli(args);
+    EXPECT_EQ(r.code, 1) << command;
+    EXPECT_EQ(r.err,
+              std::string("keypose: error: an angle budget (--max-angle) needs --method optimal, not greedy "
+                          "(run 'keypose ") +
+                  command + " --help' for usage)\n");
+  }
+  EXPECT_FALSE(std::filesystem::exists(svg));
+  EXPECT_EQ(test::run_cli({"extract", kCanonical, "--method", "optimal", "--max-angle", "30"}).code, 0);
+}
+
 // The lines of `--help` from --fps to the end of the --animation line ("" when either is missing
 // or --animation does not follow --fps).
 std::string scene_input_block(const std::string& command) {

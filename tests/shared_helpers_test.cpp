@@ -3,12 +3,14 @@
 // of the readers), detail::squared_distance (src/select/distance.h, kmeans and t-SNE), detail::lloyd
 // (src/select/lloyd.h, the Lloyd iterations of kmeans and afsa), base64_encode (keypose/io.h) and the
 // CLI's terminal progress (src/cli/progress.h: render, report, batch). Hand-made
-// inputs whose answers are worked out in the comments. The private headers are included by path.
+// inputs whose answers are worked out in the comments. rename_fields (keypose/field_names.h): the
+// library's option messages with the CLI's and Python's names. The private headers are included by path.
 
 #include "../src/core/text.h"
 #include "../src/select/distance.h"
 #include "../src/select/greedy_removal.h"
 #include "../src/select/lloyd.h"
+#include "keypose/field_names.h"
 #include "keypose/io.h"
 
 #include <gtest/gtest.h>
@@ -149,6 +151,22 @@ TEST(Lloyd, EqualPointsKeepEveryClusterFilled) {
 
 // base64_encode (keypose/io.h: a .gltf's data: URI, the report's embedded .glb): the test
 // vectors of RFC 4648, section 10, and bytes beyond ASCII.
+TEST(FieldNames, WholeNamesOnly) {
+  static constexpr FieldName kNames[] = {
+      {"max_deg", "--max-angle"}, {"method", "--method"}, {"unit.user_cm_per_unit", "--unit-cm"}};
+  EXPECT_EQ(rename_fields("an angle budget (max_deg) needs method optimal, not greedy", kNames),
+            "an angle budget (--max-angle) needs --method optimal, not greedy");
+  // Part of a longer name (budget.max_deg, max_degrees, methods) is not the field; a sentence's
+  // full stop ends a name; a dotted field is one name.
+  EXPECT_EQ(rename_fields("budget.max_deg, max_degrees and methods stay; max_deg.", kNames),
+            "budget.max_deg, max_degrees and methods stay; --max-angle.");
+  EXPECT_EQ(rename_fields("unit.user_cm_per_unit must be > 0, got -1", kNames),
+            "--unit-cm must be > 0, got -1");
+  EXPECT_EQ(rename_fields("max_deg", kNames), "--max-angle");
+  EXPECT_EQ(rename_fields("", kNames), "");
+  EXPECT_EQ(rename_fields("no field here", {}), "no field here");
+}
+
 TEST(Base64, EncodesTheRfcVectors) {
   EXPECT_EQ(base64_encode(""), "");
   EXPECT_EQ(base64_encode("f"), "Zg==");

@@ -7,6 +7,7 @@
 #include "keypose/version.h"
 
 #include "keypose/error.h"
+#include "keypose/field_names.h"
 #include "keypose/motion.h"
 #include "keypose/name_text.h"
 

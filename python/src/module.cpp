@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -22,7 +21,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <utility>
 #include <vector>
 #if defined(__GLIBC__)  // defined by the C library headers above
@@ -33,6 +31,7 @@
 #include "keypose/bvh.h"
 #include "keypose/compare.h"
 #include "keypose/features.h"
+#include "keypose/field_names.h"
 #include "keypose/gltf.h"
 #include "keypose/gltf_export.h"
 #include "keypose/io.h"
@@ -573,38 +572,14 @@ struct ExtractArgs {
   std::size_t threads = 0;          // ExtractOptions::threads (0: the machine's CPUs)
 };
 
-// A library message about ExtractOptions (check_extract_options) with the fields named as extract's
-// keyword arguments, the way to_options below maps them; whole names only, other text unchanged.
+// A library message about ExtractOptions (check_extract_options) with its fields named as extract's
+// keyword arguments, the way to_options below maps them (keypose/field_names.h).
 kp::Error with_keywords(kp::Error e) {
-  static constexpr std::pair<std::string_view, std::string_view> kKeywordOf[] = {
-      {"max_cm", "max_error_cm"},
-      {"max_deg", "max_angle_deg"},
-      {"unit.user_cm_per_unit", "unit_cm"},
-      {"pinned_frames", "pinned"}};
-  const std::string& text = e.message;
-  const auto name_char =
-      [&text](std::size_t at) {  // a name goes on at `at` ("a.b": on; "a." ending a sentence: not)
-        if (at >= text.size()) return false;
-        const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; };
-        return word(text[at]) || (text[at] == '.' && at + 1 < text.size() && word(text[at + 1]));
-      };
-  std::string out;
-  for (std::size_t i = 0; i < text.size();) {
-    bool renamed = false;
-    if (i == 0 || !name_char(i - 1)) {
-      for (const auto& [field, keyword] : kKeywordOf) {
-        const std::size_t end = i + field.size();
-        if (text.compare(i, field.size(), field) == 0 && !name_char(end)) {
-          out += keyword;
-          i = end;
-          renamed = true;
-          break;
-        }
-      }
-    }
-    if (!renamed) out += text[i++];
-  }
-  e.message = std::move(out);
+  static constexpr kp::FieldName kKeywordOf[] = {{"max_cm", "max_error_cm"},
+                                                 {"max_deg", "max_angle_deg"},
+                                                 {"unit.user_cm_per_unit", "unit_cm"},
+                                                 {"pinned_frames", "pinned"}};
+  e.message = kp::rename_fields(e.message, kKeywordOf);
   return e;
 }
 

@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <utility>
 
 #include "../core/text.h"
+#include "keypose/field_names.h"
 #include "keypose/gltf.h"
 #include "keypose/selectors.h"
 #include "option_checks.h"
@@ -103,11 +105,6 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
         "--max-error, --max-angle and --max-contact-error are a budget of their own: give them without "
         "--keys/--ratio");
   }
-  if (opts.max_angle_deg != 0 && opts.method != "optimal") {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        fmt::format("--max-angle needs --method optimal (the exact budget), not --method {}", opts.method));
-  }
   if (opts.keys != 0 && opts.ratio != 0) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--keys and --ratio are two budgets: give one");
   }
@@ -176,6 +173,17 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.contacts.height_cm = opts.contact_height_cm;
   o.contacts.speed_cm_per_s = opts.contact_speed_cm_per_s;
   o.threads = opts.threads;
+  // The library's rules of the options themselves (an angle budget needs method optimal, ...),
+  // its message with the fields named as the flags that set them.
+  static constexpr FieldName kFlagOf[] = {
+      {"max_cm", "--max-error"}, {"max_deg", "--max-angle"}, {"max_contact_cm", "--max-contact-error"},
+      {"method", "--method"},    {"ratio", "--ratio"},       {"unit.user_cm_per_unit", "--unit-cm"},
+      {"pinned_frames", "--pin"}};
+  if (auto ok = check_extract_options(o); !ok) {
+    Error e = ok.error();
+    e.message = rename_fields(e.message, kFlagOf);
+    return std::unexpected(std::move(e));
+  }
   return o;
 }
 
