@@ -32,6 +32,7 @@
 #include "keypose/bvh.h"
 #include "keypose/compare.h"
 #include "keypose/features.h"
+#include "keypose/field_names.h"
 #include "keypose/gltf.h"
 #include "keypose/gltf_export.h"
 #include "keypose/io.h"
@@ -621,6 +622,17 @@ struct ExtractArgs {
   std::size_t threads = 0;          // ExtractOptions::threads (0: the machine's CPUs)
 };
 
+// A library message about ExtractOptions (check_extract_options) with its fields named as extract's
+// keyword arguments, the way to_options below maps them (keypose/field_names.h).
+kp::Error with_keywords(kp::Error e) {
+  static constexpr kp::FieldName kKeywordOf[] = {{"max_cm", "max_error_cm"},
+                                                 {"max_deg", "max_angle_deg"},
+                                                 {"unit.user_cm_per_unit", "unit_cm"},
+                                                 {"pinned_frames", "pinned"}};
+  e.message = kp::rename_fields(e.message, kKeywordOf);
+  return e;
+}
+
 // The library options, as the CLI's to_extract_options maps its flags.
 kp::ExtractOptions to_options(const ExtractArgs& a) {
   kp::ExtractOptions o;
@@ -650,6 +662,8 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
 
 PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
   kp::ExtractOptions options = to_options(args);
+  // The option rules are the library's; its message names the keyword arguments.
+  if (auto ok = kp::check_extract_options(options); !ok) raise_error(with_keywords(ok.error()));
   options.unit.asf_length_unit = pm.asf_length_unit;
   PyExtraction out;
   std::optional<kp::Error> error;
@@ -1156,7 +1170,7 @@ PYBIND11_MODULE(_keypose, m) {
             method,     alpha,      keys,    ratio,   max_error_cm, interp, unwrap,        objective,
             seed,       keep_tpose, exclude, unit_cm, max_segment,  angles, max_angle_deg, saliency_threshold,
             swarm_size, iterations, pinned,  threads});
-        if (auto ok = kp::check_extract_options(options); !ok) raise_error(ok.error());
+        if (auto ok = kp::check_extract_options(options); !ok) raise_error(with_keywords(ok.error()));
       },
       py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),
       py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"), py::arg("keep_tpose"),
@@ -1230,6 +1244,23 @@ PYBIND11_MODULE(_keypose, m) {
         return out;
       },
       py::arg("inputs"));
+  // The rows of `keypose batch`'s summary (batch.h: batch_row, batch_error_row, batch_row_json), so
+  // that keypose.dask returns the CLI's row from the same code.
+  m.def(
+      "batch_row",
+      [](const PyExtraction& e, const std::string& result, double time_ms) {
+        if (!e.run) raise_value("extraction: an unpickled Extraction holds no run to summarise");
+        return py::module_::import("json").attr("loads")(
+            kp::batch_row_json(kp::batch_row(*e.run, result, time_ms)));
+      },
+      py::arg("extraction"), py::arg("result"), py::arg("time_ms"));
+  m.def(
+      "batch_error_row",
+      [](const std::string& file, const std::string& result, const std::string& message, double time_ms) {
+        return py::module_::import("json").attr("loads")(
+            kp::batch_row_json(kp::batch_error_row(file, result, message, time_ms)));
+      },
+      py::arg("file"), py::arg("result"), py::arg("message"), py::arg("time_ms"));
   m.def("reuse_freed_memory", &reuse_freed_memory);
   m.attr("CMU_UNIT_CM") = kp::kCmuUnitCm;
 }

@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <utility>
 
 #include "../core/text.h"
+#include "keypose/field_names.h"
 #include "keypose/gltf.h"
 #include "keypose/selectors.h"
 #include "option_checks.h"
@@ -45,13 +47,7 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   add_threads_option(cmd, opts.threads);
   cmd.add_option("--skeleton", opts.skeleton,
                  "ASF skeleton for AMC input (default: the subject's ASF beside it)");
-  cmd.add_option(
-         "--fps", opts.fps,
-         "Frame rate: of AMC input (default 120, CMU); of the frame grid an FBX, glTF or Collada file is sampled on (default: the file's rate, else its key spacing)")
-      ->check(frame_rate());
-  cmd.add_option(
-      "--animation", opts.animation,
-      "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
+  add_scene_input_options(cmd, opts.fps, opts.animation);
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
       ->check(positive_finite());
@@ -108,11 +104,6 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
         ErrorCode::kInvalidArgument, "", 0, 0,
         "--max-error, --max-angle and --max-contact-error are a budget of their own: give them without "
         "--keys/--ratio");
-  }
-  if (opts.max_angle_deg != 0 && opts.method != "optimal") {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        fmt::format("--max-angle needs --method optimal (the exact budget), not --method {}", opts.method));
   }
   if (opts.keys != 0 && opts.ratio != 0) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--keys and --ratio are two budgets: give one");
@@ -182,6 +173,17 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.contacts.height_cm = opts.contact_height_cm;
   o.contacts.speed_cm_per_s = opts.contact_speed_cm_per_s;
   o.threads = opts.threads;
+  // The library's rules of the options themselves (an angle budget needs method optimal, ...),
+  // its message with the fields named as the flags that set them.
+  static constexpr FieldName kFlagOf[] = {
+      {"max_cm", "--max-error"}, {"max_deg", "--max-angle"}, {"max_contact_cm", "--max-contact-error"},
+      {"method", "--method"},    {"ratio", "--ratio"},       {"unit.user_cm_per_unit", "--unit-cm"},
+      {"pinned_frames", "--pin"}};
+  if (auto ok = check_extract_options(o); !ok) {
+    Error e = ok.error();
+    e.message = rename_fields(e.message, kFlagOf);
+    return std::unexpected(std::move(e));
+  }
   return o;
 }
 
@@ -232,21 +234,12 @@ Result<void> check_gltf_request(const std::string& output, bool original, const 
     return {};
   }
   if (auto c = gltf_container_for(output); !c) return std::unexpected(c.error());
-  if (interp.empty() || interp == "linear") {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        fmt::format("glTF has no form for {} (Euler angles lerped per channel): {} --interp slerp (LINEAR "
-                    "samplers) or --interp cubic (CUBICSPLINE), so that the error reported is the error "
-                    "of what plays",
-                    interp.empty() ? "the default linear interpolation" : "--interp linear",
-                    interp.empty() ? "add" : "give"));
-  }
-  if (interp == "nlerp") {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        "glTF has no form for --interp nlerp: its LINEAR samplers play rotations by slerp (glTF 2.0, "
-        "Appendix C): give --interp slerp (LINEAR samplers) or --interp cubic (CUBICSPLINE), so that the "
-        "error reported is the error of what plays");
+  // The library's rule (gltf_form_refusal) with the values named as --interp takes them; the
+  // user who gave no --interp is told that linear is its default.
+  const Interpolation interpolation = parse_interpolation(interp).value_or(Interpolation::kLinear);
+  if (auto refusal = gltf_form_refusal(interpolation, "--interp ")) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                interp.empty() ? *refusal + " (--interp is linear when not given)" : *refusal);
   }
   return {};
 }
