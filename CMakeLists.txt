@@ -57,6 +57,7 @@ set(KEYPOSE_CORE_SOURCES
   src/core/thread_pool.cpp
   src/core/tpose.cpp
   src/core/units.cpp
+  src/core/workspace.cpp
   src/features/features.cpp
   src/io/amc_reader.cpp
   src/io/asf_motion.cpp

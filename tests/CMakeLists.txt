@@ -68,6 +68,7 @@ set(KEYPOSE_TEST_SOURCES
   synthetic_frames_test.cpp
   threads_test.cpp
   units_test.cpp
+  workspace_test.cpp
 )
 # The test files are harness: they compile without optimisation in every build, while the
 # library and the CLI under test compile as shipped (-O3 in Release, -O1 under the sanitizers).

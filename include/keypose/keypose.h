@@ -35,6 +35,7 @@
 #include "keypose/compare.h"
 #include "keypose/pipeline.h"
 #include "keypose/result_json.h"
+#include "keypose/workspace.h"
 
 #include "keypose/batch.h"
 #include "keypose/gltf.h"

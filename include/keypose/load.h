@@ -8,6 +8,7 @@
 #include "keypose/error.h"
 #include "keypose/motion.h"
 #include "keypose/scene.h"
+#include "keypose/workspace.h"
 
 namespace keypose {
 
@@ -40,5 +41,10 @@ struct LoadedMotion {
 /// reads standard input (at most kStandardInputMaxBytes, io.h; file name "<stdin>" in messages):
 /// a BVH when it starts with HIERARCHY, else an AMC when options.skeleton names its ASF.
 Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options = {});
+/// The same, with the buffers of reading (the file's text, a BVH's channel matrix) taken from
+/// workspace's spares (workspace.h): a loop over many files then reuses one file's memory for the
+/// next. The motion is the same to the bit; give its buffers back (Workspace::give_back) when done.
+Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options,
+                                 Workspace& workspace);
 
 }  // namespace keypose

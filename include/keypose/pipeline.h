@@ -20,6 +20,7 @@
 #include "keypose/selectors.h"
 #include "keypose/tpose.h"
 #include "keypose/units.h"
+#include "keypose/workspace.h"
 
 namespace keypose {
 
@@ -166,6 +167,15 @@ Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options =
 Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options = {});
 /// The same, taking the loaded frames over (no copy); loaded.motion is left empty.
 Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options = {});
+
+/// The four calls above with the large buffers (analysed copy, features, reconstruction, the
+/// position error's distances) taken from workspace's spares (workspace.h) instead of allocated:
+/// the same Extraction to the bit. Give it back (Workspace::give_back) when done with it, and the
+/// next file's extraction reuses its memory.
+Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options, Workspace& workspace);
+Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options, Workspace& workspace);
+Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options, Workspace& workspace);
+Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options, Workspace& workspace);
 
 /// Loads path (load_motion, load.h) and extracts its keys: the short way from a file to a result.
 Result<Extraction> extract_file(const std::string& path, const ExtractOptions& options = {},

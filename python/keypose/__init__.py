@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numbers
 import os
+import threading
 import warnings
 from typing import Iterable, Optional, Sequence
 
@@ -142,7 +143,7 @@ def read(path, *, skeleton=None, strict: bool = False, fps: Optional[float] = No
         fps = _real("fps", fps)
         if fps <= 0:
             raise ValueError(f"fps: must be positive, got {fps}")
-    return _keypose.read(path, skeleton, fps, strict)
+    return _keypose.read(path, skeleton, fps, strict, _workspace())
 
 
 def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys: Optional[int] = None,
@@ -207,7 +208,8 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
     motion = _motion(motion)
     return _keypose.extract(motion, *_extract_arguments(
         method, alpha, keys, ratio, max_error_cm, interp, objective, seed, keep_tpose, exclude, unwrap, unit_cm,
-        max_segment, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned, threads))
+        max_segment, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned, threads),
+        workspace=_workspace())
 
 
 def _extract_arguments(method, alpha, keys, ratio, max_error_cm, interp, objective, seed, keep_tpose, exclude,
@@ -480,6 +482,19 @@ def discover(inputs) -> list:
     if isinstance(inputs, (str, os.PathLike)):
         inputs = [inputs]
     return _keypose.discover([_path("inputs", p) for p in inputs])
+
+
+# Each thread's read and extract reuse that thread's buffers from one file to the next
+# (_keypose.Workspace, keypose/workspace.h): a Motion or Extraction gives its buffers back when its
+# last reference goes. Owned by the thread (threading.local), so threads never wait for each other.
+_thread_state = threading.local()
+
+
+def _workspace() -> "_keypose.Workspace":
+    workspace = getattr(_thread_state, "workspace", None)
+    if workspace is None:
+        workspace = _thread_state.workspace = _keypose.Workspace()
+    return workspace
 
 
 def reuse_freed_memory() -> bool:

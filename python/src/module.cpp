@@ -469,19 +469,38 @@ py::array_t<double> positions(const PyMotion& pm, const py::object& frames) {
   return out;
 }
 
+// The buffers of a Motion or an Extraction go back to the workspace they came from when its last
+// reference goes (in whichever thread that is: Workspace is thread-safe), for the next read or
+// extract of the thread that owns the workspace (keypose/__init__.py keeps one per thread).
+struct GiveBackTo {
+  std::shared_ptr<kp::Workspace> workspace;
+  template <typename T>
+  void operator()(T* object) const noexcept {
+    workspace->give_back(std::move(*object));
+    delete object;  // NOLINT(cppcoreguidelines-owning-memory): the shared_ptr's deleter
+  }
+};
+
+template <typename T>
+std::shared_ptr<T> shared_from(T&& object, const std::shared_ptr<kp::Workspace>& workspace) {
+  if (!workspace) return std::make_shared<T>(std::move(object));
+  return std::shared_ptr<T>(new T(std::move(object)), GiveBackTo{workspace});
+}
+
 PyMotion read_motion(const std::string& path, const std::optional<std::string>& skeleton,
-                     const std::optional<double>& fps, bool strict) {
+                     const std::optional<double>& fps, bool strict,
+                     const std::shared_ptr<kp::Workspace>& workspace) {
   kp::LoadOptions options;
   if (skeleton) options.skeleton = *skeleton;
   options.fps = fps;
   kp::Result<kp::LoadedMotion> loaded;
   {
     py::gil_scoped_release nogil;
-    loaded = kp::load_motion(path, options);
+    loaded = workspace ? kp::load_motion(path, options, *workspace) : kp::load_motion(path, options);
   }
   if (!loaded) raise_error(loaded.error());
   if (strict && !loaded->motion.warnings.empty()) raise_error(loaded->motion.warnings.front());
-  return PyMotion{std::make_shared<kp::Motion>(std::move(loaded->motion)), path, loaded->asf_length_unit};
+  return PyMotion{shared_from(std::move(loaded->motion), workspace), path, loaded->asf_length_unit};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -598,14 +617,16 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
   return o;
 }
 
-PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
+PyExtraction extract(const PyMotion& pm, const ExtractArgs& args,
+                     const std::shared_ptr<kp::Workspace>& workspace) {
   kp::ExtractOptions options = to_options(args);
   options.unit.asf_length_unit = pm.asf_length_unit;
   PyExtraction out;
   std::optional<kp::Error> error;
   {
     py::gil_scoped_release nogil;
-    auto ex = kp::extract_keys(*pm.motion, options);
+    auto ex =
+        workspace ? kp::extract_keys(*pm.motion, options, *workspace) : kp::extract_keys(*pm.motion, options);
     if (!ex) {
       error = ex.error();
       if (error->file.empty()) error->file = pm.path;
@@ -616,7 +637,7 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
       out.key_rows = ex->selection.keys;
       out.first_frame = ex->first_frame;
       *out.cache = arrays_of(*ex->position);
-      auto run = std::make_shared<const kp::Extraction>(std::move(*ex));
+      std::shared_ptr<const kp::Extraction> run = shared_from(std::move(*ex), workspace);
       out.analysed = std::shared_ptr<const kp::Motion>(run, &run->analysed);
       out.rebuilt = std::shared_ptr<const kp::Motion>(run, &run->reconstructed);
       out.run = run;
@@ -1072,7 +1093,15 @@ PYBIND11_MODULE(_keypose, m) {
       .def(py::pickle([](const PyExtraction& e) { return extraction_state(e); },
                       [](const py::tuple& t) { return extraction_from_state(t); }));
 
-  m.def("read", &read_motion, py::arg("path"), py::arg("skeleton"), py::arg("fps"), py::arg("strict"));
+  py::class_<kp::Workspace, std::shared_ptr<kp::Workspace>>(
+      m, "Workspace",
+      "Spare buffers that read and extract reuse from one file to the next (keypose/workspace.h); "
+      "keypose keeps one per thread.")
+      .def(py::init<>())
+      .def_property_readonly("spare_count", &kp::Workspace::spare_count)
+      .def_property_readonly("spare_bytes", &kp::Workspace::spare_bytes);
+  m.def("read", &read_motion, py::arg("path"), py::arg("skeleton"), py::arg("fps"), py::arg("strict"),
+        py::arg("workspace").none(true) = nullptr);
   m.def(
       "extract",
       [](const PyMotion& motion, const std::string& method, double alpha, std::optional<std::size_t> keys,
@@ -1081,18 +1110,21 @@ PYBIND11_MODULE(_keypose, m) {
          const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
          std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
          std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
-         const std::vector<std::size_t>& pinned, std::size_t threads) {
+         const std::vector<std::size_t>& pinned, std::size_t threads,
+         const std::shared_ptr<kp::Workspace>& workspace) {
         return extract(motion, ExtractArgs{method,       alpha,      keys,          ratio,
                                            max_error_cm, interp,     unwrap,        objective,
                                            seed,         keep_tpose, exclude,       unit_cm,
                                            max_segment,  angles,     max_angle_deg, saliency_threshold,
-                                           swarm_size,   iterations, pinned,        threads});
+                                           swarm_size,   iterations, pinned,        threads},
+                       workspace);
       },
       py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"),
       py::arg("max_error_cm"), py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"),
       py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
       py::arg("angles"), py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"),
-      py::arg("iterations"), py::arg("pinned"), py::arg("threads"));
+      py::arg("iterations"), py::arg("pinned"), py::arg("threads"),
+      py::arg("workspace").none(true) = nullptr);
   m.def(
       "check_extract_options",
       [](const std::string& method, double alpha, std::optional<std::size_t> keys,

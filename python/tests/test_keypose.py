@@ -376,6 +376,30 @@ def test_reuse_freed_memory_is_opt_in_and_keeps_results(walk_path):
     assert out.split() == ["True", "20", "375.25"]
 
 
+def test_read_and_extract_reuse_the_threads_buffers(walk_path):
+    # Each thread's read and extract take their buffers from that thread's workspace and get them
+    # back when the Motion and Extraction go (keypose/workspace.h): the walk read and extracted
+    # again allocates no new buffer, and its result is the same.
+    def without_timings(d):
+        if isinstance(d, dict):
+            return {k: without_timings(v) for k, v in d.items() if not k.endswith("_ms")}
+        return [without_timings(v) for v in d] if isinstance(d, list) else d
+
+    first = without_timings(keypose.extract(keypose.read(walk_path)).to_dict())
+    workspace = keypose._workspace()
+    spares = (workspace.spare_count, workspace.spare_bytes)
+    assert spares[0] >= 4 and spares[1] >= 344 * 96 * 8  # at least the walk's channels, 344 x 96
+    again = without_timings(keypose.extract(keypose.read(walk_path)).to_dict())
+    assert (workspace.spare_count, workspace.spare_bytes) == spares
+    assert again == first
+    # Held, the extraction keeps its buffers: they are not handed to the next one.
+    held = keypose.extract(keypose.read(walk_path))
+    assert workspace.spare_count < spares[0]
+    assert without_timings(keypose.extract(keypose.read(walk_path)).to_dict()) == first
+    del held
+    assert workspace.spare_count >= spares[0]
+
+
 def test_a_folder_is_an_os_error(tmp_path):
     folder = tmp_path / "folder.bvh"
     folder.mkdir()

@@ -180,7 +180,7 @@ void record_error(BatchRow& row, const Error& error, const fs::path& err_record)
 // The per-file job: skip an existing result, else load + extract + write atomically. Never
 // throws (a bad_alloc on a hostile file becomes that file's error).
 BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchCommandOptions& o,
-                 const Json& record) {
+                 const Json& record, Workspace& workspace) {
   BatchRow row;
   row.file = in.path.string();
   row.result = in.name + ".json";
@@ -208,7 +208,14 @@ BatchRow run_one(const BatchInput& in, const fs::path& outdir, const BatchComman
       // input changed since: redo it.
     }
     const auto start = std::chrono::steady_clock::now();
-    auto run = load_and_extract(in.path.string(), o.extract);
+    auto run = load_and_extract(in.path.string(), o.extract, {}, &workspace);
+    struct GiveBack {  // the run's buffers to the next file, on every return below
+      Workspace& workspace;
+      std::expected<ExtractRun, RunFailure>& result;
+      ~GiveBack() {
+        if (result) workspace.give_back(std::move(result->extraction));
+      }
+    } give_back{workspace, run};
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     fs::create_directories(out.parent_path(), ec);
@@ -352,11 +359,27 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   std::vector<std::size_t> order(mine.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   if (jobs > 1) order = largest_first_order(mine);
+  // One workspace per worker (workspace.h): each file reuses the buffers of the one before.
+  std::vector<std::unique_ptr<Workspace>> idle_workspaces;
+  idle_workspaces.reserve(jobs + 1);  // so that giving one back never allocates
+  std::mutex workspace_mutex;
+  auto lease_workspace = [&] {
+    const std::lock_guard lock(workspace_mutex);
+    if (idle_workspaces.empty()) return std::make_unique<Workspace>();
+    auto w = std::move(idle_workspaces.back());
+    idle_workspaces.pop_back();
+    return w;
+  };
   run_parallel(
       mine.size(), jobs,
       [&](std::size_t k) {
         const std::size_t i = order[k];
-        rows[i] = run_one(mine[i], outdir, per_job, record_json);
+        std::unique_ptr<Workspace> workspace = lease_workspace();
+        rows[i] = run_one(mine[i], outdir, per_job, record_json, *workspace);
+        {
+          const std::lock_guard lock(workspace_mutex);
+          idle_workspaces.push_back(std::move(workspace));
+        }
         if (rows[i].status == "error") {
           std::lock_guard lock(io_mutex);
           ++failed;

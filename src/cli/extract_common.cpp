@@ -194,11 +194,12 @@ LoadOptions to_load_options(const ExtractCliOptions& opts) {
 }
 
 std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
-                                                       RunNeeds needs) {
+                                                       RunNeeds needs, Workspace* workspace) {
   auto options = to_extract_options(opts);
   if (!options) return std::unexpected(RunFailure{options.error(), kExitUsage});
   options->measure.position = needs.position_error;
-  auto loaded = load_motion(file, to_load_options(opts));
+  auto loaded = workspace != nullptr ? load_motion(file, to_load_options(opts), *workspace)
+                                     : load_motion(file, to_load_options(opts));
   if (!loaded) return std::unexpected(RunFailure{loaded.error()});
   if (!opts.pin.empty()) {
     // A pin outside the analysed frames is the user's mistake, not the file's: a usage error.
@@ -216,8 +217,13 @@ std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, 
       }
     }
   }
-  auto ex =
-      needs.loaded_motion ? extract_keys(*loaded, *options) : extract_keys(std::move(*loaded), *options);
+  Result<Extraction> ex;
+  if (workspace == nullptr) {
+    ex = needs.loaded_motion ? extract_keys(*loaded, *options) : extract_keys(std::move(*loaded), *options);
+  } else {
+    ex = needs.loaded_motion ? extract_keys(*loaded, *options, *workspace)
+                             : extract_keys(std::move(*loaded), *options, *workspace);
+  }
   if (!ex) return std::unexpected(RunFailure{ex.error()});
   return ExtractRun{std::move(*loaded), std::move(*ex)};
 }

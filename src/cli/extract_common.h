@@ -93,9 +93,10 @@ struct RunFailure {
 };
 
 /// Loads file and runs extract_keys. Call to_extract_options first to tell the other usage
-/// errors (exit 1) from bad input (exit 2).
+/// errors (exit 1) from bad input (exit 2). workspace: where the large buffers come from (a batch
+/// worker's, which gets them back after each file); nullptr: allocated.
 std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
-                                                       RunNeeds needs = {});
+                                                       RunNeeds needs = {}, Workspace* workspace = nullptr);
 
 /// units: the "unit:" line of the text outputs (the warning, if any, goes to stderr separately).
 void print_unit(std::ostream& out, const UnitChoice& unit);

@@ -2,6 +2,8 @@
 
 #include "keypose/features.h"
 
+#include "../core/stage_storage.h"
+
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
@@ -98,6 +100,11 @@ const std::vector<ExclusionPreset>& exclusion_presets() {
 
 Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std::size_t> frames,
                                        const FeatureOptions& options) {
+  return detail::extract_features_with(motion, frames, options, nullptr);
+}
+
+Result<FeatureMatrix> detail::extract_features_with(const Motion& motion, std::span<const std::size_t> frames,
+                                                    const FeatureOptions& options, Workspace* workspace) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   for (std::size_t r = 0; r < frames.size(); ++r) {
     if (frames[r] >= motion.frames) {
@@ -159,6 +166,7 @@ Result<FeatureMatrix> extract_features(const Motion& motion, std::span<const std
   fm.dims = fm.columns.size();
   fm.rows = frames.size();
   fm.source_frames.assign(frames.begin(), frames.end());
+  if (workspace != nullptr) fm.values = workspace->take_values(fm.rows * fm.dims);
   fm.values.resize(fm.rows * fm.dims);
   for (std::size_t r = 0; r < fm.rows; ++r) {
     const auto src = motion.frame(frames[r]);

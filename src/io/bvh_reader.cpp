@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "../core/stage_storage.h"
 #include "../core/text.h"
 #include "decimal.h"
 #include "keypose/bvh.h"
@@ -180,8 +181,9 @@ constexpr std::size_t kValuesAtOnce = std::size_t{1} << 20;
 
 class BvhParser {
  public:
-  BvhParser(std::string_view text, std::string_view file, const BvhReadOptions& options)
-      : cur_(text, file), options_(options) {}
+  // workspace: where the channel matrix's storage comes from (nullptr: allocated here).
+  BvhParser(std::string_view text, std::string_view file, const BvhReadOptions& options, Workspace* workspace)
+      : cur_(text, file), options_(options), workspace_(workspace) {}
 
   Result<Motion> parse() {
     cur_.skip_space();
@@ -503,6 +505,7 @@ class BvhParser {
     // only says the bytes could hold them). It is sized at most twice the values read (the first
     // kValuesAtOnce at once, which every real file fits in), so the loop writes in place.
     std::vector<double>& values = motion_.values;
+    if (workspace_ != nullptr) values = workspace_->take_values(std::min(total, kValuesAtOnce));
     double* out = nullptr;
     for (std::size_t i = 0; i < total; ++i) {
       if (i == values.size()) {
@@ -554,6 +557,7 @@ class BvhParser {
 
   Cursor cur_;
   const BvhReadOptions& options_;
+  Workspace* workspace_ = nullptr;
   Motion motion_;
   std::vector<Open> stack_;
   std::unordered_map<std::string, std::uint32_t> joint_name_lines_;  // each joint name and its line
@@ -563,8 +567,13 @@ class BvhParser {
 }  // namespace
 
 Result<Motion> parse_bvh(std::string_view text, std::string_view file_name, const BvhReadOptions& options) {
+  return detail::parse_bvh_with(text, file_name, options, nullptr);
+}
+
+Result<Motion> detail::parse_bvh_with(std::string_view text, std::string_view file_name,
+                                      const BvhReadOptions& options, Workspace* workspace) {
   try {
-    return BvhParser(text, file_name, options).parse();
+    return BvhParser(text, file_name, options, workspace).parse();
   } catch (const std::bad_alloc&) {
     // The checks above bound every allocation by the file's size; this is a file that fits
     // those bounds but not the memory of this machine.

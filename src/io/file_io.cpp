@@ -19,6 +19,8 @@
 
 #include "keypose/io.h"
 
+#include "../core/stage_storage.h"
+
 namespace keypose {
 
 namespace fs = std::filesystem;
@@ -146,7 +148,8 @@ Result<fs::path> follow_links(const fs::path& path) {
 
 namespace {
 
-Result<std::string> read_regular_file(const fs::path& path, std::size_t max_bytes, bool text) {
+Result<std::string> read_regular_file(const fs::path& path, std::size_t max_bytes, bool text,
+                                      std::string&& storage = {}) {
   const std::string name = path.string();
   // Check the kind before opening: opening a FIFO for reading blocks until someone writes to it,
   // and a device such as /dev/zero never ends.
@@ -173,7 +176,8 @@ Result<std::string> read_regular_file(const fs::path& path, std::size_t max_byte
   }
   const auto size = static_cast<std::size_t>(st.st_size);
   if (size > max_bytes) return too_large(name, max_bytes);
-  std::string data;
+  std::string data = std::move(storage);
+  data.clear();
   try {
     // The size is known up front, so the string is allocated once at its final size: peak memory
     // of a read is the file size, not the 1.5-2x of a growing buffer. Read straight into the
@@ -225,6 +229,11 @@ Result<std::string> read_file(const fs::path& path, std::size_t max_bytes) {
 
 Result<std::string> read_text_file(const fs::path& path, std::size_t max_bytes) {
   return read_regular_file(path, max_bytes, true);
+}
+
+Result<std::string> detail::read_text_file_into(const fs::path& path, std::size_t max_bytes,
+                                                std::string&& storage) {
+  return read_regular_file(path, max_bytes, true, std::move(storage));
 }
 
 Result<std::string> read_stream(int fd, std::string_view name, std::size_t max_bytes) {

@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include "../core/stage_storage.h"
 #include "../core/text.h"
 #include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
@@ -110,11 +111,26 @@ Result<LoadedMotion> load_standard_input(const LoadOptions& options) {
                       std::nullopt};
 }
 
-Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const LoadOptions& options) {
+// A BVH file: read_bvh, with the text and the channel matrix in workspace's spares when given.
+Result<Motion> load_bvh(const std::filesystem::path& path, Workspace* workspace) {
+  if (workspace == nullptr) return read_bvh(path);
+  const BvhReadOptions options;
+  std::error_code ec;  // a file that cannot be sized is the reader's to report
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  const std::size_t room = ec || size > options.max_file_bytes ? 0 : static_cast<std::size_t>(size);
+  auto text = detail::read_text_file_into(path, options.max_file_bytes, workspace->take_text(room));
+  if (!text) return std::unexpected(text.error());
+  auto m = detail::parse_bvh_with(*text, path.string(), options, workspace);
+  workspace->give_back(std::move(*text));
+  return m;
+}
+
+Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const LoadOptions& options,
+                                       Workspace* workspace) {
   if (path == "-") return load_standard_input(options);
   const std::string ext = lower_extension(path);
   if (ext == ".bvh") {
-    auto m = read_bvh(path);
+    auto m = load_bvh(path, workspace);
     if (!m) return std::unexpected(m.error());
     return LoadedMotion{std::move(*m), {}, false, std::nullopt, {}, std::nullopt};
   }
@@ -136,11 +152,10 @@ Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const 
               "unknown file type (expected .bvh, .amc, .fbx, .gltf, .glb or .dae, or - for standard input)");
 }
 
-}  // namespace
-
-Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options) {
+Result<LoadedMotion> load_motion_with(const std::filesystem::path& path, const LoadOptions& options,
+                                      Workspace* workspace) {
   try {
-    auto loaded = load_by_extension(path, options);
+    auto loaded = load_by_extension(path, options, workspace);
     if (loaded) loaded->path = path;
     return loaded;
   } catch (const std::bad_alloc&) {
@@ -148,6 +163,17 @@ Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOp
     // Motion of an ASF/AMC pair is built after both files are read).
     return fail(ErrorCode::kLimit, path.string(), 0, 0, "out of memory loading the motion");
   }
+}
+
+}  // namespace
+
+Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options) {
+  return load_motion_with(path, options, nullptr);
+}
+
+Result<LoadedMotion> load_motion(const std::filesystem::path& path, const LoadOptions& options,
+                                 Workspace& workspace) {
+  return load_motion_with(path, options, &workspace);
 }
 
 }  // namespace keypose

@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 
+#include "../core/huge_pages.h"
 #include "fk_kernels.h"
 
 // The lane helpers (forward_kinematics_lanes) pass vectors by value between functions of this file only (all
@@ -752,6 +753,13 @@ Result<void> world_positions(const Motion& motion, std::vector<Vec3>& out) {
 
 Result<std::vector<Vec3>> world_positions(const Motion& motion) {
   std::vector<Vec3> out;
+  // Frames x points x 24 B, written once in full (4.7 MB for the 5134 frames of cmu/01_06.bvh):
+  // huge pages asked for before the first touch (huge_pages.h); the checks come first.
+  if (check_motion(motion, "motion")) {
+    const std::size_t points = motion.frames * fk_point_count(motion.skeleton);
+    out.reserve(points);
+    detail::advise_huge_pages(out.data(), points * sizeof(Vec3));
+  }
   if (auto ok = world_positions(motion, out); !ok) return std::unexpected(ok.error());
   return out;
 }

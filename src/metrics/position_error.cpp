@@ -16,6 +16,7 @@
 #include <limits>
 #include <optional>
 
+#include "../core/stage_storage.h"
 #include "../kinematics/fk_kernels.h"
 #include "keypose/kinematics.h"
 #include "lane_distance.h"
@@ -89,8 +90,11 @@ double detail::kth_smallest(std::span<double> values, std::size_t k) {
   return *nth;
 }
 
-Result<PositionError> position_error(const Motion& original, const Motion& reconstructed,
-                                     const PositionErrorOptions& options) {
+namespace {
+
+// position_error, with the distances in a spare of workspace when given.
+Result<PositionError> measure_position_error(const Motion& original, const Motion& reconstructed,
+                                             const PositionErrorOptions& options, Workspace* workspace) {
   if (auto ok = check_motion(original, "original"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_pair(original, reconstructed); !ok) return std::unexpected(ok.error());
@@ -112,7 +116,16 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   PositionError e;
   e.frame_mean_cm.assign(n, 0.0);
   e.frame_max_cm.assign(n, 0.0);
-  std::vector<double> all(n * nj);
+  std::vector<double> all;  // every entry written below
+  if (workspace != nullptr) all = workspace->take_values(n * nj);
+  all.resize(n * nj);
+  struct GiveBack {  // on every return below
+    Workspace* workspace;
+    std::vector<double>& values;
+    ~GiveBack() {
+      if (workspace != nullptr) workspace->give_back(std::move(values));
+    }
+  } give_back{workspace, all};
   double sum = 0.0;
   double sum2 = 0.0;
   for (std::size_t f0 = 0; f0 < n; f0 += L) {
@@ -180,6 +193,18 @@ Result<PositionError> position_error(const Motion& original, const Motion& recon
   for (double& m : e.joint_mean_deg) m /= static_cast<double>(n);
   e.angle_mean_deg = acount > 0 ? asum / static_cast<double>(acount) : 0.0;
   return e;
+}
+
+}  // namespace
+
+Result<PositionError> position_error(const Motion& original, const Motion& reconstructed,
+                                     const PositionErrorOptions& options) {
+  return measure_position_error(original, reconstructed, options, nullptr);
+}
+
+Result<PositionError> detail::position_error_with(const Motion& original, const Motion& reconstructed,
+                                                  const PositionErrorOptions& options, Workspace* workspace) {
+  return measure_position_error(original, reconstructed, options, workspace);
 }
 
 double detail::max_position_error_cm(const Motion& original, const Motion& reconstructed, std::size_t first,

@@ -2,6 +2,8 @@
 
 #include "keypose/reconstruct.h"
 
+#include "../core/stage_storage.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -191,6 +193,11 @@ Result<double> channel_tangent(const Motion& motion, std::size_t column, std::si
 }
 
 Result<Motion> slice_frames(const Motion& motion, std::size_t first, std::size_t count) {
+  return detail::slice_frames_with(motion, first, count, nullptr);
+}
+
+Result<Motion> detail::slice_frames_with(const Motion& motion, std::size_t first, std::size_t count,
+                                         Workspace* workspace) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (first > motion.frames || count > motion.frames - first) {
     return fail(
@@ -204,6 +211,7 @@ Result<Motion> slice_frames(const Motion& motion, std::size_t first, std::size_t
   out.format = motion.format;
   out.frames = count;
   const std::size_t w = motion.skeleton.channel_count();
+  if (workspace != nullptr) out.values = workspace->take_values(count * w);
   out.values.assign(motion.values.begin() + static_cast<std::ptrdiff_t>(first * w),
                     motion.values.begin() + static_cast<std::ptrdiff_t>((first + count) * w));
   return out;
@@ -358,10 +366,24 @@ void detail::SegmentInterpolator::cubic_frame(double t, std::span<double> dst) c
 
 Result<Motion> reconstruct(const Motion& motion, std::span<const std::size_t> keys,
                            const ReconstructOptions& options) {
+  return detail::reconstruct_with(motion, keys, options, nullptr);
+}
+
+Result<Motion> detail::reconstruct_with(const Motion& motion, std::span<const std::size_t> keys,
+                                        const ReconstructOptions& options, Workspace* workspace) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (motion.frames == 0) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "motion has no frames");
   if (auto ok = check_keys(keys, motion.frames); !ok) return std::unexpected(ok.error());
-  Motion out = motion;  // key frames are the original's; the others are overwritten below
+  // A copy of the original (key frames are the original's; the others are overwritten below),
+  // its matrix in the storage given.
+  Motion out;
+  out.skeleton = motion.skeleton;
+  out.frame_time = motion.frame_time;
+  out.frames = motion.frames;
+  out.format = motion.format;
+  out.warnings = motion.warnings;
+  if (workspace != nullptr) out.values = workspace->take_values(motion.values.size());
+  out.values.assign(motion.values.begin(), motion.values.end());
   detail::SegmentInterpolator segment(motion, options);
   for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
     segment.set_segment(keys[k], keys[k + 1]);

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "../core/stage_storage.h"
 #include "../metrics/contact_promise.h"
 #include "error_budget.h"
 #include "keypose/metrics.h"
@@ -152,14 +153,15 @@ Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) 
   return ex;
 }
 
-// Features -> selector -> reconstruction -> error on ex.analysed.
+// Features -> selector -> reconstruction -> error on ex.analysed; the large buffers from
+// workspace's spares when given.
 Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
-                              std::chrono::steady_clock::time_point t_total) {
+                              std::chrono::steady_clock::time_point t_total, Workspace* workspace) {
   const std::size_t n = ex.analysed.frames;
   auto t0 = std::chrono::steady_clock::now();
   std::vector<std::size_t> rows(n);
   std::iota(rows.begin(), rows.end(), std::size_t{0});
-  auto features = extract_features(ex.analysed, rows, options.features);
+  auto features = detail::extract_features_with(ex.analysed, rows, options.features, workspace);
   if (!features) return std::unexpected(features.error());
   ex.features = std::move(*features);
   // Feature rows name file frames, so a report can say which frame a row is.
@@ -199,7 +201,8 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
 
   t0 = std::chrono::steady_clock::now();
   ex.reconstruct = options.reconstruct;
-  auto reconstructed = reconstruct(ex.analysed, ex.selection.keys, options.reconstruct);
+  auto reconstructed =
+      detail::reconstruct_with(ex.analysed, ex.selection.keys, options.reconstruct, workspace);
   if (!reconstructed) return std::unexpected(reconstructed.error());
   ex.reconstructed = std::move(*reconstructed);
   ex.timing.reconstruct_ms = ms_since(t0);
@@ -215,8 +218,9 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
 
   if (options.measure.position) {
     t0 = std::chrono::steady_clock::now();
-    auto position = position_error(ex.analysed, ex.reconstructed,
-                                   {.unit_cm = ex.unit.cm_per_unit, .angles = options.measure.angles});
+    auto position = detail::position_error_with(
+        ex.analysed, ex.reconstructed, {.unit_cm = ex.unit.cm_per_unit, .angles = options.measure.angles},
+        workspace);
     if (!position) return std::unexpected(position.error());
     ex.position = std::move(*position);
     ex.angles_measured = options.measure.angles;
@@ -274,21 +278,20 @@ void hint_asf_unit(const LoadedMotion& loaded, ExtractOptions& options) {
   }
 }
 
-}  // namespace
-
-Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options) {
+Result<Extraction> extract_copy(const Motion& motion, const ExtractOptions& options, Workspace* workspace) {
   return within_memory(motion.frames, options, [&]() -> Result<Extraction> {
     const auto t_total = std::chrono::steady_clock::now();
     auto ex = prepare(motion, options);
     if (!ex) return ex;
-    auto analysed = slice_frames(motion, ex->first_frame, motion.frames - ex->first_frame);
+    auto analysed =
+        detail::slice_frames_with(motion, ex->first_frame, motion.frames - ex->first_frame, workspace);
     if (!analysed) return std::unexpected(analysed.error());
     ex->analysed = std::move(*analysed);
-    return run_stages(std::move(*ex), options, t_total);
+    return run_stages(std::move(*ex), options, t_total, workspace);
   });
 }
 
-Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options) {
+Result<Extraction> extract_moved(Motion&& motion, const ExtractOptions& options, Workspace* workspace) {
   return within_memory(motion.frames, options, [&]() -> Result<Extraction> {
     const auto t_total = std::chrono::steady_clock::now();
     auto ex = prepare(motion, options);
@@ -300,18 +303,46 @@ Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options) 
     motion.frames -= ex->first_frame;
     ex->analysed = std::move(motion);
     motion = Motion{};
-    return run_stages(std::move(*ex), options, t_total);
+    return run_stages(std::move(*ex), options, t_total, workspace);
   });
+}
+
+}  // namespace
+
+Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options) {
+  return extract_copy(motion, options, nullptr);
+}
+
+Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options) {
+  return extract_moved(std::move(motion), options, nullptr);
 }
 
 Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options) {
   hint_asf_unit(loaded, options);
-  return located(extract_keys(loaded.motion, options), loaded.path);
+  return located(extract_copy(loaded.motion, options, nullptr), loaded.path);
 }
 
 Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options) {
   hint_asf_unit(loaded, options);
-  return located(extract_keys(std::move(loaded.motion), options), loaded.path);
+  return located(extract_moved(std::move(loaded.motion), options, nullptr), loaded.path);
+}
+
+Result<Extraction> extract_keys(const Motion& motion, const ExtractOptions& options, Workspace& workspace) {
+  return extract_copy(motion, options, &workspace);
+}
+
+Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options, Workspace& workspace) {
+  return extract_moved(std::move(motion), options, &workspace);
+}
+
+Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options, Workspace& workspace) {
+  hint_asf_unit(loaded, options);
+  return located(extract_copy(loaded.motion, options, &workspace), loaded.path);
+}
+
+Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options, Workspace& workspace) {
+  hint_asf_unit(loaded, options);
+  return located(extract_moved(std::move(loaded.motion), options, &workspace), loaded.path);
 }
 
 Result<Extraction> extract_file(const std::string& path, const ExtractOptions& options,

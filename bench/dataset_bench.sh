@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# Parallelism where it shows (issue 29): a dataset of at least 200 motion files, the shared CMU
+# files laid out COPIES times under new names (hard links, else copies) in a temporary folder, and
+# on it, each as a whole run (a process, or a cluster from start to result):
+#   1. `keypose batch SET -o OUT --jobs 1` and `--jobs 2` (alternated, ROUNDS rounds);
+#   2. keypose.dask.batch on a LocalCluster of 1 and of 2 worker processes (one thread each),
+#      `python3 -c` started whole, cluster start-up included (its batch alone is printed too);
+#   3. the Slurm job array of scripts/slurm-batch.sh with 1 and 2 tasks (-n 1, -n 2, each with its
+#      merge job), when a Slurm cluster answers (`sinfo`; else skipped with the reason);
+#   4. peak RSS of a one-job batch over the whole set against one over the 25 files alone.
+# Times are medians [min-max] over ROUNDS; the speed-ups are the medians' ratios. Minor page
+# faults and peak RSS (/usr/bin/time) are printed beside the times: they do not depend on the
+# machine's load, the times do.
+#
+#   bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] KEYPOSE PYTHONPATH_DIR
+#   e.g. bench/dataset_bench.sh -c 8 -r 3 build/release/keypose build/release/python
+set -euo pipefail
+copies=8
+rounds=3
+data="${KEYPOSE_DATA:-$(dirname "$0")/../../shared/data}/cmu"
+python=/usr/bin/python3
+while getopts c:r:d:p: opt; do
+  case $opt in
+    c) copies=$OPTARG ;;
+    r) rounds=$OPTARG ;;
+    d) data=$OPTARG ;;
+    p) python=$OPTARG ;;
+    *) exit 1 ;;
+  esac
+done
+shift $((OPTIND - 1))
+if (($# != 2)); then
+  echo "usage: bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] KEYPOSE PYTHONPATH_DIR" >&2
+  exit 1
+fi
+[ -x /usr/bin/time ] || { echo "dataset_bench.sh: /usr/bin/time not found (apt-get install time)" >&2; exit 2; }
+[ -d "$data" ] || { echo "dataset_bench.sh: no data folder $data" >&2; exit 2; }
+kp="$(realpath "$1")"
+pypath="$(realpath "$2")"
+here="$(cd "$(dirname "$0")/.." && pwd)"
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+
+# The dataset: copy K of every file as SET/cK/cK_NAME (new names, so no result is shared).
+set_dir="$scratch/set"
+for ((k = 1; k <= copies; ++k)); do
+  mkdir -p "$set_dir/c$k"
+  for f in "$data"/*; do
+    [ -f "$f" ] || continue
+    ln "$f" "$set_dir/c$k/c${k}_$(basename "$f")" 2> /dev/null || cp "$f" "$set_dir/c$k/c${k}_$(basename "$f")"
+  done
+done
+files=$(find "$set_dir" -type f | wc -l)
+echo "dataset_bench.sh: $files files ($copies copies of $data), $rounds rounds; $(nproc) CPUs," \
+  "load average $(cut -d' ' -f1-3 /proc/loadavg)"
+((files >= 200)) || echo "dataset_bench.sh: note: fewer than 200 files (-c $copies)"
+
+# measure NAME CMD...: appends "seconds faults peak_kb" to $scratch/NAME.
+measure() {
+  local name=$1
+  shift
+  /usr/bin/time -f '%e %R %M' -o "$scratch/one" "$@" > "$scratch/stdout" 2> "$scratch/stderr" || {
+    echo "dataset_bench.sh: $name failed:" >&2
+    tail -n 20 "$scratch/stderr" >&2
+    exit 2
+  }
+  cat "$scratch/one" >> "$scratch/$name"
+}
+stat_of() {  # column COL of NAME: median [min-max]
+  sort -g <(cut -d' ' -f"$2" "$scratch/$1") | awk '{ v[NR] = $1 } END {
+    m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
+    printf "%g [%g-%g]", m, v[1], v[NR] }'
+}
+median_of() { stat_of "$1" "$2" | cut -d' ' -f1; }
+report() {  # report NAME: one line of time, faults, RSS
+  printf '%-22s wall %s s, minor faults %s, peak RSS %s KB\n' "$1" "$(stat_of "$1" 1)" "$(stat_of "$1" 2)" \
+    "$(stat_of "$1" 3)"
+}
+speedup() { awk -v a="$(median_of "$1" 1)" -v b="$(median_of "$2" 1)" 'BEGIN { printf "%.2f", a / b }'; }
+
+# 1. keypose batch, one job and two, alternated.
+for ((r = 0; r < rounds; ++r)); do
+  for jobs in 1 2; do
+    rm -rf "$scratch/out"
+    measure "batch_jobs$jobs" "$kp" batch "$set_dir" -o "$scratch/out" --jobs "$jobs"
+  done
+done
+report batch_jobs1
+report batch_jobs2
+echo "batch --jobs 2 / --jobs 1 speed-up: $(speedup batch_jobs1 batch_jobs2)x (target >= 1.7)"
+
+# 2. keypose.dask.batch, the whole python3 process (LocalCluster start included).
+dask_run='
+import sys, time
+import distributed, keypose.dask
+workers, folder = int(sys.argv[1]), sys.argv[2]
+start = time.perf_counter()
+with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                              dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+    ready = time.perf_counter()
+    rows = keypose.dask.batch([folder], client=client)
+    done = time.perf_counter()
+assert all(r["status"] == "ok" for r in rows), [r for r in rows if r["status"] != "ok"][:1]
+print(f"{len(rows)} rows; cluster up {ready - start:.2f} s, batch {done - ready:.2f} s", file=sys.stderr)
+'
+if PYTHONPATH="$pypath" "$python" -c 'import distributed' 2> /dev/null; then
+  for ((r = 0; r < rounds; ++r)); do
+    for workers in 1 2; do
+      PYTHONPATH="$pypath" measure "dask_workers$workers" "$python" -c "$dask_run" "$workers" "$set_dir"
+      echo "  dask $workers worker(s), round $((r + 1)): $(tail -n 1 "$scratch/stderr")"
+    done
+  done
+  report dask_workers1
+  report dask_workers2
+  echo "dask 2 workers / 1 speed-up (whole runs): $(speedup dask_workers1 dask_workers2)x (target >= 1.6)"
+else
+  echo "dask: skipped (python's distributed not importable with $python)"
+fi
+
+# 3. The Slurm job array (scripts/slurm-batch.sh) with 1 and 2 tasks, submitted and waited for.
+if command -v sbatch > /dev/null && sinfo -h > /dev/null 2>&1; then
+  for ((r = 0; r < rounds; ++r)); do
+    for tasks in 1 2; do
+      rm -rf "$scratch/slurm_out"
+      measure "slurm_tasks$tasks" "$here/scripts/slurm-batch.sh" -n "$tasks" -o "$scratch/slurm_out" --keypose "$kp" \
+        --wait -- "$set_dir"
+    done
+  done
+  report slurm_tasks1
+  report slurm_tasks2
+  echo "slurm 2 tasks / 1 speed-up (submission to merged summary): $(speedup slurm_tasks1 slurm_tasks2)x"
+else
+  echo "slurm: skipped (no cluster answers sinfo here; python/tests/slurm_cluster_test.sh starts one, docs/scale.md)"
+fi
+
+# 4. Peak RSS of a one-job batch: the whole set against the 25 files alone.
+for ((r = 0; r < rounds; ++r)); do
+  rm -rf "$scratch/out"
+  measure rss_set "$kp" batch "$set_dir" -o "$scratch/out" --jobs 1
+  rm -rf "$scratch/out"
+  measure rss_25 "$kp" batch "$data" -o "$scratch/out" --jobs 1
+done
+report rss_set
+report rss_25
+awk -v a="$(median_of rss_set 3)" -v b="$(median_of rss_25 3)" -v n="$files" \
+  'BEGIN { printf "peak RSS of batch --jobs 1: %d files %.1f MB, 25 files %.1f MB, difference %+.2f MB (target within 1 MB)\n", n, a * 1.024e-3, b * 1.024e-3, (a - b) * 1.024e-3 }'
+echo "dataset_bench.sh: load average at the end $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -1,0 +1,106 @@
+// Workspace: spare buffers kept from one file to the next (keypose/workspace.h).
+
+#include "keypose/workspace.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "../core/huge_pages.h"
+#include "keypose/pipeline.h"
+
+namespace keypose {
+
+Workspace::Workspace() { spares_.reserve(kMaxSpares + 1); }
+
+Workspace::~Workspace() = default;
+
+std::vector<double> Workspace::take_values(std::size_t n) {
+  std::vector<double> too_small;  // freed after the lock is released
+  const std::lock_guard lock(mutex_);
+  auto best = spares_.end();
+  auto largest = spares_.end();
+  for (auto it = spares_.begin(); it != spares_.end(); ++it) {
+    if (it->capacity() >= n && (best == spares_.end() || it->capacity() < best->capacity())) best = it;
+    if (largest == spares_.end() || it->capacity() > largest->capacity()) largest = it;
+  }
+  if (best == spares_.end()) {
+    // None is large enough: the largest goes (its memory may serve the new one), so that the
+    // spares stay as many as the buffers a file holds at once, not one more per larger file.
+    if (largest != spares_.end()) {
+      too_small = std::move(*largest);
+      spares_.erase(largest);
+    }
+    // A new buffer, huge pages asked for before its first touch (huge_pages.h): it is kept.
+    std::vector<double> fresh;
+    fresh.reserve(n);
+    detail::advise_huge_pages(fresh.data(), n * sizeof(double));
+    return fresh;
+  }
+  std::vector<double> out = std::move(*best);
+  spares_.erase(best);
+  out.clear();
+  return out;
+}
+
+void Workspace::give_back(std::vector<double>&& values) noexcept {
+  if (values.capacity() == 0) return;
+  std::vector<double> dropped;  // freed after the lock is released
+  const std::lock_guard lock(mutex_);
+  spares_.push_back(std::move(values));  // never reallocates: reserved for kMaxSpares + 1
+  values = {};
+  if (spares_.size() > kMaxSpares) {
+    const auto smallest = std::min_element(spares_.begin(), spares_.end(), [](const auto& a, const auto& b) {
+      return a.capacity() < b.capacity();
+    });
+    dropped = std::move(*smallest);
+    spares_.erase(smallest);
+  }
+}
+
+void Workspace::give_back(Motion&& motion) noexcept {
+  give_back(std::move(motion.values));
+  motion.frames = 0;
+}
+
+void Workspace::give_back(Extraction&& extraction) noexcept {
+  give_back(std::move(extraction.analysed));
+  give_back(std::move(extraction.features.values));
+  extraction.features.rows = 0;
+  give_back(std::move(extraction.reconstructed));
+}
+
+std::string Workspace::take_text(std::size_t bytes) {
+  std::string out;
+  {
+    const std::lock_guard lock(mutex_);
+    out = std::move(text_);
+    text_ = {};
+  }
+  out.clear();
+  if (out.capacity() < bytes) {
+    out = {};
+    out.reserve(bytes);
+    detail::advise_huge_pages(out.data(), bytes);
+  }
+  return out;
+}
+
+void Workspace::give_back(std::string&& text) noexcept {
+  const std::lock_guard lock(mutex_);
+  if (text.capacity() > text_.capacity()) std::swap(text_, text);
+  text = {};
+}
+
+std::size_t Workspace::spare_count() const {
+  const std::lock_guard lock(mutex_);
+  return spares_.size();
+}
+
+std::size_t Workspace::spare_bytes() const {
+  const std::lock_guard lock(mutex_);
+  std::size_t bytes = text_.capacity();
+  for (const auto& s : spares_) bytes += s.capacity() * sizeof(double);
+  return bytes;
+}
+
+}  // namespace keypose

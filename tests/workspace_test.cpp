@@ -1,0 +1,109 @@
+// Workspace (keypose/workspace.h): the buffers of reading and extracting reused from one file to
+// the next give the same motions and extractions to the bit, and a file read again after the
+// first takes no new buffer.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "keypose/load.h"
+#include "keypose/pipeline.h"
+#include "keypose/workspace.h"
+#include "test_support.h"
+
+namespace keypose {
+namespace {
+
+// Everything of an extraction that a stage with a workspace writes, compared exactly.
+void expect_same(const Extraction& a, const Extraction& b, const std::string& file) {
+  SCOPED_TRACE(file);
+  EXPECT_EQ(a.analysed.frames, b.analysed.frames);
+  EXPECT_EQ(a.analysed.values, b.analysed.values);
+  EXPECT_EQ(a.features.rows, b.features.rows);
+  EXPECT_EQ(a.features.dims, b.features.dims);
+  EXPECT_EQ(a.features.values, b.features.values);
+  EXPECT_EQ(a.selection.keys, b.selection.keys);
+  EXPECT_EQ(a.reconstructed.values, b.reconstructed.values);
+  EXPECT_EQ(a.paper_E, b.paper_E);
+  EXPECT_EQ(a.feature_E, b.feature_E);
+  ASSERT_TRUE(a.position && b.position);
+  EXPECT_EQ(a.position->mean_cm, b.position->mean_cm);
+  EXPECT_EQ(a.position->p95_cm, b.position->p95_cm);
+  EXPECT_EQ(a.position->max_cm, b.position->max_cm);
+  EXPECT_EQ(a.position->frame_mean_cm, b.position->frame_mean_cm);
+  EXPECT_EQ(a.position->joint_max_cm, b.position->joint_max_cm);
+}
+
+TEST(Workspace, SameMotionsAndExtractionsAsWithout) {
+  KEYPOSE_REQUIRE_DATA(data);
+  // A longer take first, so the shorter ones after it get spares that held other values.
+  const std::vector<std::string> files = {"cmu/02_04.bvh", "cmu/02_01.bvh", "cmu/09_02.bvh", "cmu/02_04.bvh"};
+  Workspace workspace;
+  for (const std::string& file : files) {
+    const auto path = data / file;
+    auto plain = load_motion(path);
+    auto reused = load_motion(path, {}, workspace);
+    ASSERT_TRUE(plain && reused) << file;
+    EXPECT_EQ(plain->motion.frames, reused->motion.frames);
+    EXPECT_EQ(plain->motion.values, reused->motion.values);
+    auto a = extract_keys(*plain);
+    auto b = extract_keys(*reused, {}, workspace);  // the copying path (Python's)
+    ASSERT_TRUE(a && b) << file;
+    expect_same(*a, *b, file);
+    auto c = extract_keys(std::move(*reused), {}, workspace);  // the moving path (the CLI's)
+    ASSERT_TRUE(c) << file;
+    expect_same(*a, *c, file);
+    workspace.give_back(std::move(*b));
+    workspace.give_back(std::move(*c));
+  }
+}
+
+TEST(Workspace, AFileReadAgainTakesNoNewBuffer) {
+  KEYPOSE_REQUIRE_DATA(data);
+  Workspace workspace;
+  const auto path = data / "cmu/02_01.bvh";
+  std::vector<std::size_t> counts;
+  std::vector<std::size_t> bytes;
+  for (int round = 0; round < 3; ++round) {
+    auto loaded = load_motion(path, {}, workspace);
+    ASSERT_TRUE(loaded);
+    auto ex = extract_keys(std::move(*loaded), {}, workspace);
+    ASSERT_TRUE(ex);
+    workspace.give_back(std::move(*ex));
+    counts.push_back(workspace.spare_count());
+    bytes.push_back(workspace.spare_bytes());
+  }
+  // The channel matrix (analysed), the features, the reconstruction and the distances: the same
+  // four buffers every round, so no round after the first allocated one.
+  EXPECT_EQ(counts, (std::vector<std::size_t>{4, 4, 4}));
+  EXPECT_EQ(bytes[1], bytes[0]);
+  EXPECT_EQ(bytes[2], bytes[0]);
+  EXPECT_GT(bytes[0], std::size_t{344} * 96 * sizeof(double));  // at least the walk's 344 x 96 channels
+}
+
+TEST(Workspace, TakesTheSmallestSpareThatFitsAndKeepsTheLargest) {
+  Workspace workspace;
+  for (std::size_t n = 1; n <= Workspace::kMaxSpares + 3; ++n) {
+    std::vector<double> v;
+    v.reserve(n * 100);
+    workspace.give_back(std::move(v));
+  }
+  workspace.give_back(std::vector<double>{});  // no storage: nothing kept
+  EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares);
+  // The three smallest (100, 200, 300 values) were dropped; 450 values fit the 500 first.
+  std::vector<double> taken = workspace.take_values(450);
+  EXPECT_TRUE(taken.empty());
+  EXPECT_EQ(taken.capacity(), std::size_t{500});  // reserve gave each exactly its n * 100
+  EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares - 1);
+  // Nothing holds 10^6 values: a new buffer with that room, and the largest spare (1500 values),
+  // too small, is freed.
+  std::vector<double> fresh = workspace.take_values(1'000'000);
+  EXPECT_GE(fresh.capacity(), std::size_t{1'000'000});
+  EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares - 2);
+  EXPECT_EQ(workspace.take_values(1400).capacity(), std::size_t{1400});  // now the largest spare
+}
+
+}  // namespace
+}  // namespace keypose
