@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Speed of the Python package, as ratios against a baseline measured in the same run.
 
-  1. read + extract of every file of a folder from Python in one process, against
-     `keypose batch FOLDER --jobs 1 --force` (target: Python within 1.2x), with glibc's malloc
+  1. read + extract of every file of a folder from Python in one warm process, against
+     `keypose batch FOLDER --jobs 1 --force` as a subprocess (not what a user's script costs: a
+     whole process against a whole process is bench/whole_process.sh), with glibc's malloc
      defaults and then after keypose.reuse_freed_memory() (the CLI's own setting; parts 2 and 3
      run with it);
   2. extract on those motions from two Python threads against one (target: >= 1.6x, the GIL is

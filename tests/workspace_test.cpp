@@ -97,12 +97,11 @@ TEST(Workspace, TakesTheSmallestSpareThatFitsAndKeepsTheLargest) {
   EXPECT_TRUE(taken.empty());
   EXPECT_EQ(taken.capacity(), std::size_t{500});  // reserve gave each exactly its n * 100
   EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares - 1);
-  // Nothing holds 10^6 values: a new buffer with that room, and the largest spare (1500 values),
-  // too small, is freed.
+  // Nothing holds 10^6 values: a new buffer with that room, the spares left as they are.
   std::vector<double> fresh = workspace.take_values(1'000'000);
   EXPECT_GE(fresh.capacity(), std::size_t{1'000'000});
-  EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares - 2);
-  EXPECT_EQ(workspace.take_values(1400).capacity(), std::size_t{1400});  // now the largest spare
+  EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares - 1);
+  EXPECT_EQ(workspace.take_values(1401).capacity(), std::size_t{1500});  // the largest spare
 }
 
 }  // namespace

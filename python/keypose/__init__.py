@@ -501,9 +501,10 @@ def reuse_freed_memory() -> bool:
     """Keeps freed large blocks in this process's heap for reuse (glibc malloc), for loops over
     many files.
 
-    Without it glibc maps every motion buffer (0.1-10 MB) fresh and unmaps it when freed, so
-    each file pays page faults again: about 3x the CPU time of a read + extract loop over the
-    CMU files on a VM (docs/python.md). The `keypose` CLI does this for itself. It is not done on
+    read and extract reuse their own large buffers from one file to the next (a workspace per
+    thread); what glibc still maps fresh and unmaps per file are the foot contacts' position
+    arrays, about 70 page faults per CMU file (docs/results.md, "Whole processes"), which this
+    keeps in the heap. The `keypose` CLI does this for itself. It is not done on
     import because it changes, for the rest of the process, how every allocation (numpy's too)
     is returned to the system: freed memory up to 1 GB stays with the process. keypose.dask.batch
     calls it on its workers.

@@ -878,11 +878,11 @@ std::vector<std::string> write_report(const PyExtraction& e, const std::string& 
   return page->warnings;  // what `keypose report` prints as warnings
 }
 
-// Opt-in, process-wide: glibc serves the 0.1-10 MB buffers of every file (file text, channel
-// matrix, reconstruction) with fresh mmap()s and unmaps them when freed, so each file pays page
-// faults on all of them again; on a VM that tripled the CPU time of a read + extract loop over the
-// CMU files (docs/python.md). With these thresholds freed blocks stay in the heap for the next
-// file, as the CLI sets them for itself (src/cli/cli.cpp). Not done on import: it changes how the
+// Opt-in, process-wide: read and extract reuse their buffers through the thread's workspace, but
+// glibc still serves the foot contacts' position arrays (frames x points, up to 5 MB) with fresh
+// mmap()s and unmaps them when freed, about 70 page faults per CMU file (docs/results.md, "Whole
+// processes"). With these thresholds freed blocks stay in the heap for the next file, as the CLI
+// sets them for itself (src/cli/cli.cpp). Not done on import: it changes how the
 // whole interpreter (numpy too) returns memory to the system. False when not glibc.
 bool reuse_freed_memory() {
 #if defined(__GLIBC__)

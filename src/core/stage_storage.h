@@ -27,10 +27,11 @@ Result<std::string> read_text_file_into(const std::filesystem::path& path, std::
                                         std::string&& storage);
 /// parse_bvh (bvh.h) with the channel matrix in a spare of workspace (nullptr: allocated), taken
 /// once the header has said how many values follow.
-Result<Motion> parse_bvh_with(std::string_view text, std::string_view file_name, const BvhReadOptions& options,
-                              Workspace* workspace);
+Result<Motion> parse_bvh_with(std::string_view text, std::string_view file_name,
+                              const BvhReadOptions& options, Workspace* workspace);
 /// slice_frames (reconstruct.h) with the slice's channel matrix in a spare of workspace.
-Result<Motion> slice_frames_with(const Motion& motion, std::size_t first, std::size_t count, Workspace* workspace);
+Result<Motion> slice_frames_with(const Motion& motion, std::size_t first, std::size_t count,
+                                 Workspace* workspace);
 /// extract_features (features.h) with the matrix in a spare of workspace.
 Result<FeatureMatrix> extract_features_with(const Motion& motion, std::span<const std::size_t> frames,
                                             const FeatureOptions& options, Workspace* workspace);

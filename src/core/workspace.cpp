@@ -15,31 +15,27 @@ Workspace::Workspace() { spares_.reserve(kMaxSpares + 1); }
 Workspace::~Workspace() = default;
 
 std::vector<double> Workspace::take_values(std::size_t n) {
-  std::vector<double> too_small;  // freed after the lock is released
-  const std::lock_guard lock(mutex_);
-  auto best = spares_.end();
-  auto largest = spares_.end();
-  for (auto it = spares_.begin(); it != spares_.end(); ++it) {
-    if (it->capacity() >= n && (best == spares_.end() || it->capacity() < best->capacity())) best = it;
-    if (largest == spares_.end() || it->capacity() > largest->capacity()) largest = it;
-  }
-  if (best == spares_.end()) {
-    // None is large enough: the largest goes (its memory may serve the new one), so that the
-    // spares stay as many as the buffers a file holds at once, not one more per larger file.
-    if (largest != spares_.end()) {
-      too_small = std::move(*largest);
-      spares_.erase(largest);
+  {
+    const std::lock_guard lock(mutex_);
+    auto best = spares_.end();
+    for (auto it = spares_.begin(); it != spares_.end(); ++it) {
+      if (it->capacity() >= n && (best == spares_.end() || it->capacity() < best->capacity())) best = it;
     }
-    // A new buffer, huge pages asked for before its first touch (huge_pages.h): it is kept.
-    std::vector<double> fresh;
-    fresh.reserve(n);
-    detail::advise_huge_pages(fresh.data(), n * sizeof(double));
-    return fresh;
+    if (best != spares_.end()) {
+      std::vector<double> out = std::move(*best);
+      spares_.erase(best);
+      out.clear();
+      return out;
+    }
   }
-  std::vector<double> out = std::move(*best);
-  spares_.erase(best);
-  out.clear();
-  return out;
+  // None is large enough: a new buffer, huge pages asked for before its first touch
+  // (huge_pages.h). The spares too small stay: freeing the largest of them on a miss was measured
+  // and left out (docs/results.md, "Whole processes"): 90 page faults per file instead of 70 in a
+  // loop over the CMU files, because a smaller file had taken the spare a larger one then missed.
+  std::vector<double> fresh;
+  fresh.reserve(n);
+  detail::advise_huge_pages(fresh.data(), n * sizeof(double));
+  return fresh;
 }
 
 void Workspace::give_back(std::vector<double>&& values) noexcept {
