@@ -7,7 +7,8 @@ whole process against `keypose batch --jobs 1`.
 
 --passes P goes over the files P times in the one process and prints, on stderr, the minor page
 faults of each pass (getrusage): the first pass pays for the memory's first touch, the later ones
-show what a file costs once the process has warmed up.
+show what a file costs once the process has warmed up. --reuse-freed-memory calls
+keypose.reuse_freed_memory() first (the opt-in malloc setting), for comparison.
 """
 
 import argparse
@@ -21,7 +22,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("inputs", nargs="+")
     ap.add_argument("--passes", type=int, default=1)
+    ap.add_argument("--reuse-freed-memory", action="store_true")
     args = ap.parse_args()
+    if args.reuse_freed_memory:
+        keypose.reuse_freed_memory()
     paths = [p for p, _ in keypose.discover(args.inputs)]
     for i in range(args.passes):
         before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
