@@ -520,19 +520,38 @@ py::array_t<double> positions(const PyMotion& pm, const py::object& frames) {
   return out;
 }
 
+// The buffers of a Motion or an Extraction go back to the workspace they came from when its last
+// reference goes (in whichever thread that is: Workspace is thread-safe), for the next read or
+// extract of the thread that owns the workspace (keypose/__init__.py keeps one per thread).
+struct GiveBackTo {
+  std::shared_ptr<kp::Workspace> workspace;
+  template <typename T>
+  void operator()(T* object) const noexcept {
+    workspace->give_back(std::move(*object));
+    delete object;  // NOLINT(cppcoreguidelines-owning-memory): the shared_ptr's deleter
+  }
+};
+
+template <typename T>
+std::shared_ptr<T> shared_from(T&& object, const std::shared_ptr<kp::Workspace>& workspace) {
+  if (!workspace) return std::make_shared<T>(std::move(object));
+  return std::shared_ptr<T>(new T(std::move(object)), GiveBackTo{workspace});
+}
+
 PyMotion read_motion(const std::string& path, const std::optional<std::string>& skeleton,
-                     const std::optional<double>& fps, bool strict) {
+                     const std::optional<double>& fps, bool strict,
+                     const std::shared_ptr<kp::Workspace>& workspace) {
   kp::LoadOptions options;
   if (skeleton) options.skeleton = *skeleton;
   options.fps = fps;
   kp::Result<kp::LoadedMotion> loaded;
   {
     py::gil_scoped_release nogil;
-    loaded = kp::load_motion(path, options);
+    loaded = workspace ? kp::load_motion(path, options, *workspace) : kp::load_motion(path, options);
   }
   if (!loaded) raise_error(loaded.error());
   if (strict && !loaded->motion.warnings.empty()) raise_error(loaded->motion.warnings.front());
-  return PyMotion{std::make_shared<kp::Motion>(std::move(loaded->motion)), path, loaded->asf_length_unit};
+  return PyMotion{shared_from(std::move(loaded->motion), workspace), path, loaded->asf_length_unit};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -660,7 +679,8 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
   return o;
 }
 
-PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
+PyExtraction extract(const PyMotion& pm, const ExtractArgs& args,
+                     const std::shared_ptr<kp::Workspace>& workspace) {
   kp::ExtractOptions options = to_options(args);
   // The option rules are the library's; its message names the keyword arguments.
   if (auto ok = kp::check_extract_options(options); !ok) raise_error(with_keywords(ok.error()));
@@ -669,7 +689,8 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
   std::optional<kp::Error> error;
   {
     py::gil_scoped_release nogil;
-    auto ex = kp::extract_keys(*pm.motion, options);
+    auto ex =
+        workspace ? kp::extract_keys(*pm.motion, options, *workspace) : kp::extract_keys(*pm.motion, options);
     if (!ex) {
       error = ex.error();
       if (error->file.empty()) error->file = pm.path;
@@ -680,7 +701,7 @@ PyExtraction extract(const PyMotion& pm, const ExtractArgs& args) {
       out.key_rows = ex->selection.keys;
       out.first_frame = ex->first_frame;
       *out.cache = arrays_of(*ex->position);
-      auto run = std::make_shared<const kp::Extraction>(std::move(*ex));
+      std::shared_ptr<const kp::Extraction> run = shared_from(std::move(*ex), workspace);
       out.analysed = std::shared_ptr<const kp::Motion>(run, &run->analysed);
       out.rebuilt = std::shared_ptr<const kp::Motion>(run, &run->reconstructed);
       out.run = run;
@@ -921,11 +942,11 @@ std::vector<std::string> write_report(const PyExtraction& e, const std::string& 
   return page->warnings;  // what `keypose report` prints as warnings
 }
 
-// Opt-in, process-wide: glibc serves the 0.1-10 MB buffers of every file (file text, channel
-// matrix, reconstruction) with fresh mmap()s and unmaps them when freed, so each file pays page
-// faults on all of them again; on a VM that tripled the CPU time of a read + extract loop over the
-// CMU files (docs/python.md). With these thresholds freed blocks stay in the heap for the next
-// file, as the CLI sets them for itself (src/cli/cli.cpp). Not done on import: it changes how the
+// Opt-in, process-wide: read and extract reuse their buffers through the thread's workspace, but
+// glibc still serves the foot contacts' position arrays (frames x points, up to 5 MB) with fresh
+// mmap()s and unmaps them when freed, about 70 page faults per CMU file (docs/results.md, "Whole
+// processes"). With these thresholds freed blocks stay in the heap for the next file, as the CLI
+// sets them for itself (src/cli/cli.cpp). Not done on import: it changes how the
 // whole interpreter (numpy too) returns memory to the system. False when not glibc.
 bool reuse_freed_memory() {
 #if defined(__GLIBC__)
@@ -1136,7 +1157,15 @@ PYBIND11_MODULE(_keypose, m) {
       .def(py::pickle([](const PyExtraction& e) { return extraction_state(e); },
                       [](const py::tuple& t) { return extraction_from_state(t); }));
 
-  m.def("read", &read_motion, py::arg("path"), py::arg("skeleton"), py::arg("fps"), py::arg("strict"));
+  py::class_<kp::Workspace, std::shared_ptr<kp::Workspace>>(
+      m, "Workspace",
+      "Spare buffers that read and extract reuse from one file to the next (keypose/workspace.h); "
+      "keypose keeps one per thread.")
+      .def(py::init<>())
+      .def_property_readonly("spare_count", &kp::Workspace::spare_count)
+      .def_property_readonly("spare_bytes", &kp::Workspace::spare_bytes);
+  m.def("read", &read_motion, py::arg("path"), py::arg("skeleton"), py::arg("fps"), py::arg("strict"),
+        py::arg("workspace").none(true) = nullptr);
   m.def(
       "extract",
       [](const PyMotion& motion, const std::string& method, double alpha, std::optional<std::size_t> keys,
@@ -1145,18 +1174,21 @@ PYBIND11_MODULE(_keypose, m) {
          const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
          std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
          std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
-         const std::vector<std::size_t>& pinned, std::size_t threads) {
+         const std::vector<std::size_t>& pinned, std::size_t threads,
+         const std::shared_ptr<kp::Workspace>& workspace) {
         return extract(motion, ExtractArgs{method,       alpha,      keys,          ratio,
                                            max_error_cm, interp,     unwrap,        objective,
                                            seed,         keep_tpose, exclude,       unit_cm,
                                            max_segment,  angles,     max_angle_deg, saliency_threshold,
-                                           swarm_size,   iterations, pinned,        threads});
+                                           swarm_size,   iterations, pinned,        threads},
+                       workspace);
       },
       py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"),
       py::arg("max_error_cm"), py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"),
       py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
       py::arg("angles"), py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"),
-      py::arg("iterations"), py::arg("pinned"), py::arg("threads"));
+      py::arg("iterations"), py::arg("pinned"), py::arg("threads"),
+      py::arg("workspace").none(true) = nullptr);
   m.def(
       "check_extract_options",
       [](const std::string& method, double alpha, std::optional<std::size_t> keys,
