@@ -71,6 +71,7 @@ set(KEYPOSE_CORE_SOURCES
   src/kinematics/kinematics.cpp
   src/metrics/paper_error.cpp
   src/metrics/contacts.cpp
+  src/metrics/joint_promise.cpp
   src/metrics/position_error.cpp
   src/reconstruct/reconstruct.cpp
   src/results/compare.cpp

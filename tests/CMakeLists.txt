@@ -49,6 +49,7 @@ set(KEYPOSE_TEST_SOURCES
   gltf_test.cpp
   input_limits_test.cpp
   io_faults_test.cpp
+  joint_promise_test.cpp
   kinematics_oracle_test.cpp
   kinematics_test.cpp
   optimal_position_test.cpp

@@ -359,7 +359,8 @@ TEST(ExactBudget, BadOptionsAreInvalidArguments) {
     return sel.error().message;
   };
   ExactBudgetOptions o;
-  EXPECT_EQ(error_of(o), "an error budget needs max_cm > 0, max_deg > 0 or a contact promise");
+  EXPECT_EQ(error_of(o),
+            "an error budget needs max_cm > 0, max_deg > 0, a contact promise or a promise per joint");
   o.max_cm = -1.0;
   EXPECT_EQ(error_of(o), "max_cm must be >= 0 cm (0: no bound), got -1");
   o.max_cm = std::numeric_limits<double>::quiet_NaN();

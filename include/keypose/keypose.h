@@ -28,6 +28,7 @@
 #include "keypose/tsne.h"
 
 #include "keypose/contacts.h"
+#include "keypose/joint_promise.h"
 #include "keypose/metrics.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"

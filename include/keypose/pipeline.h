@@ -7,11 +7,13 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "keypose/contacts.h"
 #include "keypose/error.h"
 #include "keypose/features.h"
+#include "keypose/joint_promise.h"
 #include "keypose/load.h"
 #include "keypose/motion.h"
 #include "keypose/position_error.h"
@@ -41,12 +43,18 @@ struct KeyBudget {
   /// of the source on every frame it stands on (contacts.h, found with ExtractOptions::contacts);
   /// 0: none. With max_cm, max_deg or alone; a figure without feet is refused.
   double max_contact_cm = 0.0;
+  /// kMaxError: the promises per joint (joint_promise.h), with any method: every joint a rule's
+  /// pattern matches within the tightest matching bound on every frame. Each rule is checked as
+  /// check_joint_promise; a pattern that matches no joint of the motion is refused. With the
+  /// bounds above or alone.
+  std::vector<JointPromise> joints;
 
   static KeyBudget none() { return {}; }
-  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0, 0.0, 0.0}; }
-  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0, 0.0, 0.0}; }
-  static KeyBudget max_error(double cm, double deg = 0.0, double contact_cm = 0.0) {
-    return {Kind::kMaxError, 0, 0.0, cm, deg, contact_cm};
+  static KeyBudget keys(std::size_t n) { return {Kind::kCount, n, 0.0, 0.0, 0.0, 0.0, {}}; }
+  static KeyBudget ratio(double pct) { return {Kind::kRatio, 0, pct, 0.0, 0.0, 0.0, {}}; }
+  static KeyBudget max_error(double cm, double deg = 0.0, double contact_cm = 0.0,
+                             std::vector<JointPromise> joints = {}) {
+    return {Kind::kMaxError, 0, 0.0, cm, deg, contact_cm, std::move(joints)};
   }
 };
 
@@ -123,6 +131,11 @@ struct Extraction {
   /// The foot slide of the reconstruction at those contacts; set when contacts is and
   /// MeasureOptions::position is true.
   std::optional<FootSlide> foot_slide;
+  /// The promises of a kMaxError budget and how the reconstruction keeps them: the contact
+  /// promise's bound (KeyBudget::max_contact_cm; 0: not given; its measure is
+  /// foot_slide->max_contact_error_cm) and every promise per joint (KeyBudget::joints, in order).
+  double contact_promise_cm = 0.0;
+  std::vector<JointPromiseKept> joint_promises;
   StageTimes timing;
 
   /// keys / analysed frames x 100 (the paper's compression ratio), percent.

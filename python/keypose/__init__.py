@@ -18,7 +18,7 @@ from __future__ import annotations
 import numbers
 import os
 import warnings
-from typing import Iterable, Optional, Sequence
+from typing import Iterable, Mapping, Optional, Sequence
 
 from . import _keypose
 from ._keypose import Error, Extraction, Motion, Skeleton
@@ -152,7 +152,9 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             max_segment: Optional[int] = None, angles: bool = False, max_angle_deg: Optional[float] = None,
             saliency_threshold: Optional[float] = None, swarm_size: Optional[int] = None,
             iterations: Optional[int] = None, pinned: Optional[Iterable[int]] = None,
-            threads: Optional[int] = None) -> Extraction:
+            threads: Optional[int] = None, max_contact_error_cm: Optional[float] = None,
+            joint_error: Optional[Mapping[str, float]] = None,
+            joint_angle: Optional[Mapping[str, float]] = None) -> Extraction:
     """Key frames of a motion, its reconstruction from them and the error (`keypose extract`).
 
     Args:
@@ -194,6 +196,14 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
         threads: threads the extraction may keep busy (>= 1; methods "tsne", "optimal" with
             objective "position" or an error budget share their work); None: the machine's CPUs.
             The keys and errors are the same for any count.
+        max_contact_error_cm: error budget (`--max-contact-error`): on every foot contact frame every
+            standing foot joint within this many cm of the source; with max_error_cm or alone.
+        joint_error: promises per joint (`--joint-error`), {PATTERN: CM}: every joint whose name
+            matches the glob PATTERN (`*`, `?`, `[...]`, case counts) within CM of the source on
+            every frame; the tightest matching rule wins. With the other bounds or alone, any method.
+        joint_angle: the same for local rotations (`--joint-angle`), {PATTERN: DEG}.
+            A bound that is not a finite number > 0 and a pattern that matches no joint are
+            refused by the library (keypose.Error, a ValueError). Not with keys or ratio.
 
     Returns:
         An Extraction: .keys (FILE frame numbers, int64), .E, .position_mean_cm/_max_cm,
@@ -207,12 +217,31 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
     motion = _motion(motion)
     return _keypose.extract(motion, *_extract_arguments(
         method, alpha, keys, ratio, max_error_cm, interp, objective, seed, keep_tpose, exclude, unwrap, unit_cm,
-        max_segment, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned, threads))
+        max_segment, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned, threads,
+        max_contact_error_cm, joint_error, joint_angle))
+
+
+def _joint_rules(name: str, value) -> list:
+    """{pattern: bound} as [(pattern, bound)] in the order given; the bounds' values are the library's
+    to check (check_joint_promise)."""
+    if value is None:
+        return []
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{name}: expected a dict {{pattern: bound}}, got {type(value).__name__}")
+    rules = []
+    for pattern, bound in value.items():
+        if not isinstance(pattern, str):
+            raise TypeError(f"{name}: patterns are str, got {type(pattern).__name__}")
+        if isinstance(bound, bool) or not isinstance(bound, numbers.Real):
+            raise TypeError(f"{name}[{pattern!r}]: expected a number, got {type(bound).__name__}")
+        rules.append((pattern, float(bound)))
+    return rules
 
 
 def _extract_arguments(method, alpha, keys, ratio, max_error_cm, interp, objective, seed, keep_tpose, exclude,
                        unwrap, unit_cm, max_segment, angles, max_angle_deg, saliency_threshold, swarm_size,
-                       iterations, pinned, threads) -> tuple:
+                       iterations, pinned, threads, max_contact_error_cm=None, joint_error=None,
+                       joint_angle=None) -> tuple:
     """extract's arguments checked (TypeError / ValueError naming the argument) and in the order the
     module takes them after the motion."""
     methods = _method_names()
@@ -269,9 +298,18 @@ def _extract_arguments(method, alpha, keys, ratio, max_error_cm, interp, objecti
     angles = _bool("angles", angles)
     pinned = _frames("pinned", pinned)
     threads = 0 if threads is None else _int("threads", threads, 1)
+    if max_contact_error_cm is not None:
+        max_contact_error_cm = _real("max_contact_error_cm", max_contact_error_cm)
+        if max_contact_error_cm <= 0:  # 0 is "no promise" to the library: given, it is a mistake
+            raise ValueError(f"max_contact_error_cm: must be positive, got {max_contact_error_cm}")
+    joint_error = _joint_rules("joint_error", joint_error)
+    joint_angle = _joint_rules("joint_angle", joint_angle)
+    if (max_contact_error_cm is not None or joint_error or joint_angle) and (keys is not None or ratio is not None):
+        raise ValueError("max_contact_error_cm, joint_error, joint_angle: an error budget of their own, give them "
+                         "without keys/ratio")
     return (method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed, keep_tpose, exclude,
             unit_cm, max_segment or 0, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned,
-            threads)
+            threads, max_contact_error_cm, joint_error, joint_angle)
 
 
 def _check_extract_options(options: dict) -> None:

@@ -1,6 +1,6 @@
 # Type stubs of the keypose package (the C++ classes come from keypose._keypose).
 from os import PathLike
-from typing import Iterable, Optional, Sequence, Union
+from typing import Iterable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -119,6 +119,10 @@ class Extraction:
     def analysed(self) -> Motion: ...
     @property
     def reconstruction(self) -> Motion: ...
+    @property
+    def contacts(self) -> list[dict]: ...
+    @property
+    def foot_slide(self) -> Optional[dict]: ...
     def to_dict(self) -> dict: ...
     def to_json(self) -> str: ...
 
@@ -129,7 +133,9 @@ def extract(motion: Motion, *, method: str = ..., alpha: float = ..., keys: Opti
             unwrap: bool = ..., unit_cm: Optional[float] = ..., max_segment: Optional[int] = ...,
             angles: bool = ..., max_angle_deg: Optional[float] = ..., saliency_threshold: Optional[float] = ...,
             swarm_size: Optional[int] = ..., iterations: Optional[int] = ...,
-            pinned: Optional[Iterable[int]] = ..., threads: Optional[int] = ...) -> Extraction: ...
+            pinned: Optional[Iterable[int]] = ..., threads: Optional[int] = ...,
+            max_contact_error_cm: Optional[float] = ..., joint_error: Optional[Mapping[str, float]] = ...,
+            joint_angle: Optional[Mapping[str, float]] = ...) -> Extraction: ...
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = ...) -> npt.NDArray[np.float64]: ...
 def compare(motion: Motion, *, keys: Optional[int] = ..., methods: Optional[Iterable[str]] = ..., alpha: float = ...,
             interp: str = ..., unwrap: bool = ..., seed: int = ..., unit_cm: Optional[float] = ..., keep_tpose: bool = ...,

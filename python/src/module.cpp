@@ -567,9 +567,15 @@ struct ExtractArgs {
   std::optional<double> saliency_threshold;  // SaliencyControls::threshold
   std::optional<std::size_t> swarm_size;     // SwarmControls of afsa or qpso, whichever is the method
   std::optional<std::size_t> iterations;
-  std::vector<std::size_t> pinned;  // file frames kept as keys: ExtractOptions::pinned_frames
-  std::size_t threads = 0;          // ExtractOptions::threads (0: the machine's CPUs)
+  std::vector<std::size_t> pinned;       // file frames kept as keys: ExtractOptions::pinned_frames
+  std::size_t threads = 0;               // ExtractOptions::threads (0: the machine's CPUs)
+  std::optional<double> max_contact_cm;  // KeyBudget::max_contact_cm (the contact promise)
+  // The promises per joint, {pattern: bound} as given: KeyBudget::joints (checked by the library).
+  std::vector<std::pair<std::string, double>> joint_error;
+  std::vector<std::pair<std::string, double>> joint_angle;
 };
+
+using JointRules = std::vector<std::pair<std::string, double>>;  // {pattern: bound} in the order given
 
 // The library options, as the CLI's to_extract_options maps its flags.
 kp::ExtractOptions to_options(const ExtractArgs& a) {
@@ -579,8 +585,12 @@ kp::ExtractOptions to_options(const ExtractArgs& a) {
   o.method = a.method;
   if (a.keys) o.budget = kp::KeyBudget::keys(*a.keys);
   if (a.ratio) o.budget = kp::KeyBudget::ratio(*a.ratio);
-  if (a.max_error_cm || a.max_angle_deg)
-    o.budget = kp::KeyBudget::max_error(a.max_error_cm.value_or(0.0), a.max_angle_deg.value_or(0.0));
+  std::vector<kp::JointPromise> rules;
+  for (const auto& [pattern, cm] : a.joint_error) rules.push_back({pattern, cm, 0.0});
+  for (const auto& [pattern, deg] : a.joint_angle) rules.push_back({pattern, 0.0, deg});
+  if (a.max_error_cm || a.max_angle_deg || a.max_contact_cm || !rules.empty())
+    o.budget = kp::KeyBudget::max_error(a.max_error_cm.value_or(0.0), a.max_angle_deg.value_or(0.0),
+                                        a.max_contact_cm.value_or(0.0), std::move(rules));
   o.selector.cosine.alpha = a.alpha;
   o.selector.seed = a.seed;
   if (a.objective == "position") o.selector.optimal.objective = kp::OptimalControls::Objective::kPosition;
@@ -1058,6 +1068,15 @@ PYBIND11_MODULE(_keypose, m) {
           "reconstruction",
           [](const PyExtraction& e) { return PyMotion{e.rebuilt, e.path, e.asf_length_unit}; },
           "The analysed frames rebuilt from the keys, as a Motion.")
+      .def_property_readonly(
+          "contacts", [](const PyExtraction& e) { return json_to_python(e.json["contacts"]); },
+          "The foot contacts of the source: a list of {'joint', 'first', 'last'} (FILE frames), as in the JSON.")
+      .def_property_readonly(
+          "foot_slide",
+          [](const PyExtraction& e) {
+            return json_to_python(e.json["error"].value("foot_slide", Json(nullptr)));
+          },
+          "The foot slide of the reconstruction (the JSON's error.foot_slide), None without contacts.")
       .def(
           "to_dict", [](const PyExtraction& e) { return json_to_python(e.json); },
           "The result as `keypose extract FILE --json` prints it (same keys, same numbers).")
@@ -1081,18 +1100,21 @@ PYBIND11_MODULE(_keypose, m) {
          const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
          std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
          std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
-         const std::vector<std::size_t>& pinned, std::size_t threads) {
-        return extract(motion, ExtractArgs{method,       alpha,      keys,          ratio,
-                                           max_error_cm, interp,     unwrap,        objective,
-                                           seed,         keep_tpose, exclude,       unit_cm,
-                                           max_segment,  angles,     max_angle_deg, saliency_threshold,
-                                           swarm_size,   iterations, pinned,        threads});
+         const std::vector<std::size_t>& pinned, std::size_t threads, std::optional<double> max_contact_cm,
+         const JointRules& joint_error, const JointRules& joint_angle) {
+        return extract(motion, ExtractArgs{method,         alpha,       keys,          ratio,
+                                           max_error_cm,   interp,      unwrap,        objective,
+                                           seed,           keep_tpose,  exclude,       unit_cm,
+                                           max_segment,    angles,      max_angle_deg, saliency_threshold,
+                                           swarm_size,     iterations,  pinned,        threads,
+                                           max_contact_cm, joint_error, joint_angle});
       },
       py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"),
       py::arg("max_error_cm"), py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"),
       py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
       py::arg("angles"), py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"),
-      py::arg("iterations"), py::arg("pinned"), py::arg("threads"));
+      py::arg("iterations"), py::arg("pinned"), py::arg("threads"), py::arg("max_contact_cm"),
+      py::arg("joint_error"), py::arg("joint_angle"));
   m.def(
       "check_extract_options",
       [](const std::string& method, double alpha, std::optional<std::size_t> keys,
@@ -1101,18 +1123,23 @@ PYBIND11_MODULE(_keypose, m) {
          const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
          std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
          std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
-         const std::vector<std::size_t>& pinned, std::size_t threads) {
-        const kp::ExtractOptions options = to_options(ExtractArgs{
-            method,     alpha,      keys,    ratio,   max_error_cm, interp, unwrap,        objective,
-            seed,       keep_tpose, exclude, unit_cm, max_segment,  angles, max_angle_deg, saliency_threshold,
-            swarm_size, iterations, pinned,  threads});
+         const std::vector<std::size_t>& pinned, std::size_t threads, std::optional<double> max_contact_cm,
+         const JointRules& joint_error, const JointRules& joint_angle) {
+        const kp::ExtractOptions options =
+            to_options(ExtractArgs{method,         alpha,       keys,          ratio,
+                                   max_error_cm,   interp,      unwrap,        objective,
+                                   seed,           keep_tpose,  exclude,       unit_cm,
+                                   max_segment,    angles,      max_angle_deg, saliency_threshold,
+                                   swarm_size,     iterations,  pinned,        threads,
+                                   max_contact_cm, joint_error, joint_angle});
         if (auto ok = kp::check_extract_options(options); !ok) raise_error(ok.error());
       },
       py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),
       py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"), py::arg("keep_tpose"),
       py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"), py::arg("angles"),
       py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"), py::arg("iterations"),
-      py::arg("pinned"), py::arg("threads"));
+      py::arg("pinned"), py::arg("threads"), py::arg("max_contact_cm"), py::arg("joint_error"),
+      py::arg("joint_angle"));
   m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
   m.def(
       "compare",

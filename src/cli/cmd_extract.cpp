@@ -125,6 +125,25 @@ void print_summary(std::ostream& out, const Extraction& ex) {
                  worst ? fmt::format(" ({})", escape_controls(sk.joints[*worst].name)) : std::string());
     }
   }
+  if (!ex.joint_promises.empty() || ex.contact_promise_cm > 0.0) {
+    // One line: each promise, its largest measured value and whether it is met.
+    std::vector<std::string> kept;
+    if (ex.contact_promise_cm > 0.0 && ex.foot_slide) {
+      const double m = ex.foot_slide->max_contact_error_cm;
+      kept.push_back(fmt::format("contacts <= {:g} cm: {:.3f} ({})", ex.contact_promise_cm, m,
+                                 m <= ex.contact_promise_cm ? "met" : "NOT met"));
+    }
+    for (const JointPromiseKept& k : ex.joint_promises) {
+      std::vector<std::string> parts;
+      if (k.rule.max_error_cm > 0.0)
+        parts.push_back(fmt::format("<= {:g} cm: {:.3f}", k.rule.max_error_cm, k.measured_max_cm));
+      if (k.rule.max_angle_deg > 0.0)
+        parts.push_back(fmt::format("<= {:g} deg: {:.3f}", k.rule.max_angle_deg, k.measured_max_deg));
+      kept.push_back(fmt::format("{} ({} joints) {} ({})", escape_controls(k.rule.pattern), k.joints.size(),
+                                 fmt::join(parts, ", "), k.met ? "met" : "NOT met"));
+    }
+    fmt::print(out, "promises:     {}\n", fmt::join(kept, "; "));
+  }
   if (!ex.contacts) {
     fmt::print(out, "contacts:     none ({})\n", escape_controls(ex.contacts_note));
     return;

@@ -6,6 +6,7 @@
 
 #include <fmt/ranges.h>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <ostream>
 
@@ -64,6 +65,16 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
                  "Error budget: on every foot contact frame every standing foot joint stays within CM of the "
                  "source (with --max-error/--max-angle or alone)")
       ->check(positive_finite());
+  cmd.add_option(
+         "--joint-error", opts.joint_error,
+         "Error budget: joints whose names match the glob PATTERN stay within CM of the source on every "
+         "frame, PATTERN=CM (repeatable; the tightest matching rule wins)")
+      ->allow_extra_args(false);  // one PATTERN=VALUE per occurrence; the file may follow
+  cmd.add_option(
+         "--joint-angle", opts.joint_angle,
+         "Error budget: joints whose names match the glob PATTERN keep their local rotation within DEG "
+         "degrees of the source on every frame, PATTERN=DEG (repeatable)")
+      ->allow_extra_args(false);  // one PATTERN=VALUE per occurrence; the file may follow
   cmd.add_flag(
       "--angles", opts.angles,
       "Also report the angular error of every joint's local rotation (degrees; costs a second pass)");
@@ -101,13 +112,60 @@ void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts) {
       ->check(whole_at_least(1));
 }
 
+namespace {
+
+// --joint-error / --joint-angle PATTERN=VALUE as a JointPromise (the value checked by the library's
+// check_joint_promise, its message located to the option). The pattern is everything before the
+// last '=', so that a pattern may hold one.
+Result<JointPromise> parse_joint_rule(std::string_view option, const std::string& text, bool angle) {
+  const std::size_t eq = text.rfind('=');
+  const std::string_view unit = angle ? "DEG" : "CM";
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{} {}: expected PATTERN={} (a glob on joint names, e.g. '*Hand*={}')", option,
+                            text, unit, angle ? "5" : "1"));
+  }
+  const std::string value = text.substr(eq + 1);
+  double bound = 0.0;
+  const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), bound);
+  if (ec != std::errc() || end != value.data() + value.size()) {
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("{} {}: {} is not a number of {}", option, text, value, angle ? "degrees" : "cm"));
+  }
+  JointPromise rule{.pattern = text.substr(0, eq),
+                    .max_error_cm = angle ? 0.0 : bound,
+                    .max_angle_deg = angle ? bound : 0.0};
+  // The library's rule decides (a rule needs a bound > 0, finite); the message names the option.
+  if (auto ok = check_joint_promise(rule); !ok) {
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("{} {}: the bound must be a finite number > 0 ({}), got {}", option, text,
+                            angle ? "degrees" : "cm", value));
+  }
+  return rule;
+}
+
+}  // namespace
+
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
-  if ((opts.max_error_cm != 0 || opts.max_angle_deg != 0 || opts.max_contact_cm != 0) &&
+  const bool joint_rules = !opts.joint_error.empty() || !opts.joint_angle.empty();
+  if ((opts.max_error_cm != 0 || opts.max_angle_deg != 0 || opts.max_contact_cm != 0 || joint_rules) &&
       (opts.keys != 0 || opts.ratio != 0)) {
     return fail(
         ErrorCode::kInvalidArgument, "", 0, 0,
-        "--max-error, --max-angle and --max-contact-error are a budget of their own: give them without "
-        "--keys/--ratio");
+        "--max-error, --max-angle, --max-contact-error, --joint-error and --joint-angle are a budget of "
+        "their own: give them without --keys/--ratio");
+  }
+  std::vector<JointPromise> rules;
+  for (const std::string& text : opts.joint_error) {
+    auto rule = parse_joint_rule("--joint-error", text, false);
+    if (!rule) return std::unexpected(rule.error());
+    rules.push_back(std::move(*rule));
+  }
+  for (const std::string& text : opts.joint_angle) {
+    auto rule = parse_joint_rule("--joint-angle", text, true);
+    if (!rule) return std::unexpected(rule.error());
+    rules.push_back(std::move(*rule));
   }
   if (opts.max_angle_deg != 0 && opts.method != "optimal") {
     return fail(
@@ -162,8 +220,9 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   o.method = opts.method;
   if (opts.keys != 0) o.budget = KeyBudget::keys(opts.keys);
   if (opts.ratio != 0) o.budget = KeyBudget::ratio(opts.ratio);
-  if (opts.max_error_cm > 0 || opts.max_angle_deg > 0 || opts.max_contact_cm > 0)
-    o.budget = KeyBudget::max_error(opts.max_error_cm, opts.max_angle_deg, opts.max_contact_cm);
+  if (opts.max_error_cm > 0 || opts.max_angle_deg > 0 || opts.max_contact_cm > 0 || joint_rules)
+    o.budget =
+        KeyBudget::max_error(opts.max_error_cm, opts.max_angle_deg, opts.max_contact_cm, std::move(rules));
   SelectorOptions& s = o.selector;
   s.cosine.alpha = opts.alpha;
   s.seed = opts.seed;

@@ -155,6 +155,40 @@ Json contact_rule_json(const Extraction& ex) {
           {"contact_frames", c.contact_frames()}};
 }
 
+// The promises of an error budget and whether the reconstruction keeps each (max measured per
+// rule); null when none was given.
+Json promises_json(const Extraction& ex) {
+  if (ex.contact_promise_cm == 0.0 && ex.joint_promises.empty()) return nullptr;
+  Json j;
+  if (ex.contact_promise_cm > 0.0 && ex.foot_slide) {
+    const double measured = ex.foot_slide->max_contact_error_cm;
+    j["contact"] = {{"max_cm", ex.contact_promise_cm},
+                    {"measured_max_cm", measured},
+                    {"met", measured <= ex.contact_promise_cm}};
+  } else {
+    j["contact"] = nullptr;
+  }
+  Json rules = Json::array();
+  const Skeleton& sk = ex.analysed.skeleton;
+  for (const JointPromiseKept& k : ex.joint_promises) {
+    Json joints = Json::array();
+    for (std::size_t jt : k.joints) joints.push_back(name_text(sk.joints[jt].name));
+    const auto bound = [](double v) { return v > 0.0 ? Json(v) : Json(nullptr); };
+    rules.push_back(
+        {{"pattern", name_text(k.rule.pattern)},
+         {"max_error_cm", bound(k.rule.max_error_cm)},
+         {"max_angle_deg", bound(k.rule.max_angle_deg)},
+         {"joints", std::move(joints)},
+         {"measured_max_cm", k.rule.max_error_cm > 0.0 ? Json(k.measured_max_cm) : Json(nullptr)},
+         {"measured_max_deg", k.rule.max_angle_deg > 0.0 ? Json(k.measured_max_deg) : Json(nullptr)},
+         {"worst",
+          {{"frame", ex.file_frame(k.worst_frame)}, {"joint", name_text(sk.joints[k.worst_joint].name)}}},
+         {"met", k.met}});
+  }
+  j["joints"] = std::move(rules);
+  return j;
+}
+
 }  // namespace
 
 std::string extraction_json(const Extraction& ex, const ResultJsonOptions& options) {
@@ -181,6 +215,7 @@ std::string extraction_json(const Extraction& ex, const ResultJsonOptions& optio
   if (options.gltf_record) j["gltf"] = Json::parse(*options.gltf_record);
   j["contacts"] = contacts_json(ex);
   j["contact_rule"] = contact_rule_json(ex);
+  j["promises"] = promises_json(ex);
   Json t;
   t["features"] = ex.timing.features_ms;
   t["select"] = ex.timing.select_ms;
@@ -245,6 +280,14 @@ std::string extract_options_json(const ExtractOptions& o) {
     case KeyBudget::Kind::kMaxError:
       budget = {{"kind", "max_error"}, {"max_cm", o.budget.max_cm}};
       if (o.budget.max_contact_cm > 0) budget["max_contact_cm"] = o.budget.max_contact_cm;
+      if (!o.budget.joints.empty()) {  // absent before the promises per joint existed
+        Json rules = Json::array();
+        for (const JointPromise& r : o.budget.joints)
+          rules.push_back({{"pattern", name_text(r.pattern)},
+                           {"max_error_cm", r.max_error_cm},
+                           {"max_angle_deg", r.max_angle_deg}});
+        budget["joints"] = std::move(rules);
+      }
       break;
   }
   j["budget"] = budget;

@@ -60,10 +60,12 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
       if (contact != nullptr) c /= budget.max_cm;
     }
     if (contact != nullptr) {
+      // Every promise beyond max_cm on every rebuilt frame: the contact promise and the promises
+      // per joint, in one check (ContactPromise::frame_verdict).
       for (std::size_t o = 1; o < q - p; ++o) {
-        const double e = contact->frame_error_cm(motion.skeleton, p + o, rebuilt.frame(o), pose);
-        if (e > contact->max_cm) return inf;
-        c = std::max(c, e / contact->max_cm);
+        const FrameVerdict v = contact->frame_verdict(motion.skeleton, p + o, rebuilt.frame(o), pose);
+        if (!v.kept) return inf;
+        c = std::max(c, v.share);
       }
     }
     return c;
@@ -96,9 +98,10 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
   }
   const bool contact = budget.contact != nullptr && budget.contact->active();
   if (!(budget.max_cm > 0.0) && !(contact && budget.max_cm == 0.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("the error budget max_cm must be > 0 (or 0 with a contact promise), got {}",
-                            budget.max_cm));
+    return fail(
+        ErrorCode::kInvalidArgument, "", 0, 0,
+        fmt::format("the error budget max_cm must be > 0 (or 0 with a contact or joint promise), got {}",
+                    budget.max_cm));
   }
   if (!(input.unit_cm > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -117,19 +120,27 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
     return max_position_error_cm(motion, rebuilt, 0, motion.frames - 1, input.unit_cm,
                                  std::numeric_limits<double>::infinity());
   };
-  // The contact promise's largest error of a selection (0 without a promise).
+  // The contact promise's largest error of a selection (0 without one), and whether a selection
+  // keeps every promise beyond max_cm.
   Pose pose;
   auto measure_contact = [&](const KeySelection& sel) {
-    if (!contact) return 0.0;
+    if (!contact || !budget.contact->has_contact()) return 0.0;
     const Motion rebuilt = *reconstruct(motion, sel.keys, input.reconstruct);
     double worst = 0.0;
     for (std::size_t f = 0; f < motion.frames; ++f)
       worst = std::max(worst, budget.contact->frame_error_cm(motion.skeleton, f, rebuilt.frame(f), pose));
     return worst;
   };
+  auto keeps_promises = [&](const KeySelection& sel) {
+    if (!contact) return true;
+    const Motion rebuilt = *reconstruct(motion, sel.keys, input.reconstruct);
+    for (std::size_t f = 0; f < motion.frames; ++f) {
+      if (!budget.contact->frame_verdict(motion.skeleton, f, rebuilt.frame(f), pose).kept) return false;
+    }
+    return true;
+  };
   auto meets = [&](const KeySelection& sel) {
-    return (budget.max_cm == 0.0 || measure(sel) <= budget.max_cm) &&
-           (!contact || measure_contact(sel) <= budget.contact->max_cm);
+    return (budget.max_cm == 0.0 || measure(sel) <= budget.max_cm) && keeps_promises(sel);
   };
   KeySelection best;
   if (method == "greedy") {
@@ -159,7 +170,7 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
   }
   if (budget.max_cm > 0.0) best.params.push_back({"max_error_cm", budget.max_cm});
   best.params.push_back({"measured_max_cm", measure(best)});
-  if (contact) {
+  if (contact && budget.contact->has_contact()) {
     best.params.push_back({"max_contact_error_cm", budget.contact->max_cm});
     best.params.push_back({"measured_max_contact_cm", measure_contact(best)});
   }

@@ -16,7 +16,8 @@ struct ContactPromise;  // src/metrics/contact_promise.h
 struct ErrorBudget {
   double max_cm = 1.0;   ///< centimetres, >= 0 (0: none, with max_deg or a contact promise)
   double max_deg = 0.0;  ///< optimal only: every joint's local rotation error, degrees; 0: none
-  /// The contact promise (src/metrics/contact_promise.h) on the same motion; null or inactive: none.
+  /// The promises beyond max_cm / max_deg on the same motion (src/metrics/contact_promise.h: the
+  /// contact promise, the promises per joint, with any method); null or inactive: none.
   const ContactPromise* contact = nullptr;
 };
 
@@ -29,6 +30,8 @@ struct ErrorBudget {
 /// method's selection meets the bound, by bisection over the key count (the position error of a
 /// method's selection is not strictly monotone in the count, so a smaller count can exist; all
 /// frames as keys always meets it). params gain max_error_cm and measured_max_cm.
+/// Every promise of budget.contact is kept the same way (greedy: a removal that breaks one stays;
+/// bisection: a count meets the budget only if its selection keeps every one).
 /// kInvalidArgument for an unknown method, max_cm <= 0 (optimal: no bound at all), or max_deg
 /// with a method other than optimal.
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,

@@ -1,6 +1,10 @@
 // The exact error budget: the fewest keys whose reconstruction keeps every joint of every frame
 // within max_cm (position after forward kinematics) and/or max_deg (angle between the local
-// rotations). docs/algorithms.md, "optimal --max-error", has the argument; in short:
+// rotations), and every promise beyond them (contact_promise.h: the contact promise, the promises
+// per joint). Each joint gets one position and one angle bound, the tightest of max_cm / max_deg
+// and its rules (infinite: none), the standing feet the contact promise's on their contact frames;
+// every test below is per joint with its own bound, so the argument is the same as for one bound.
+// docs/algorithms.md, "optimal --max-error", has the argument; in short:
 //
 // Every frame between keys a < b is rebuilt from those two keys only (reconstruct.h; cubic
 // tangents come from the original motion), so a key set meets the bounds iff each of its segments
@@ -136,26 +140,42 @@ class Budget {
       forward_kinematics_lanes(m_.skeleton, std::span(rows.data(), lanes),
                                std::span(orig_pose_).subspan((f0 / L) * block, block), scratch);
     }
+    // The bound of every joint: max_cm / max_deg for all, tightened by the promises per joint
+    // (the tightest wins); infinity where nothing binds it.
+    pos_bound_.assign(nj_, o_.max_cm > 0.0 ? o_.max_cm : kInf);
+    deg_bound_.assign(nj_, o_.max_deg > 0.0 ? o_.max_deg : kInf);
+    contact_ = o_.contact != nullptr && o_.contact->active() ? o_.contact : nullptr;
+    if (contact_ != nullptr && contact_->has_joint_rules()) {
+      for (std::size_t j = 0; j < nj_; ++j) {
+        if (contact_->joint_cm[j] > 0.0) pos_bound_[j] = std::min(pos_bound_[j], contact_->joint_cm[j]);
+        if (contact_->joint_deg[j] > 0.0) deg_bound_[j] = std::min(deg_bound_[j], contact_->joint_deg[j]);
+      }
+    }
     for (std::size_t j = 0; j < nj_; ++j) {
       const Joint& joint = m_.skeleton.joints[j];
-      if (std::any_of(joint.channels.begin(), joint.channels.end(),
-                      [](ChannelType c) { return is_rotation(c); }))
-        rotating_.push_back(j);
+      const bool rotates = std::any_of(joint.channels.begin(), joint.channels.end(),
+                                       [](ChannelType c) { return is_rotation(c); });
+      if (rotates && deg_bound_[j] < kInf) angle_joints_.push_back(j);
     }
-    if (o_.max_deg > 0.0) {
+    check_positions_ = std::any_of(pos_bound_.begin(), pos_bound_.end(), [](double b) { return b < kInf; }) ||
+                       (contact_ != nullptr && contact_->has_contact());
+    if (!angle_joints_.empty()) {
       orig_rot_.resize(n_ * nj_);
       for (std::size_t f = 0; f < n_; ++f) {
-        for (const std::size_t j : rotating_)
+        for (const std::size_t j : angle_joints_)
           orig_rot_[f * nj_ + j] = joint_rotation(m_.skeleton.joints[j], m_.frame(f));
       }
     }
     find_linear_channels();
-    if (o_.max_cm > 0.0 && o_.reconstruct.interpolation == Interpolation::kCubic) {
+    if (o_.reconstruct.interpolation == Interpolation::kCubic) {
       // Cubic rebuilds a root's position channels by Hermite: no cut-off, but a cheap test.
-      for (const Joint& joint : m_.skeleton.joints) {
-        if (joint.parent >= 0) continue;
+      for (std::size_t j = 0; j < nj_; ++j) {
+        const Joint& joint = m_.skeleton.joints[j];
+        if (joint.parent >= 0 || !(pos_bound_[j] < kInf)) continue;
         for (std::size_t k = 0; k < joint.channels.size(); ++k) {
-          if (!is_rotation(joint.channels[k])) hermite_cols_.push_back(joint.first_channel + k);
+          if (is_rotation(joint.channels[k])) continue;
+          hermite_cols_.push_back(joint.first_channel + k);
+          hermite_eps_.push_back(position_eps(j));
         }
       }
       hermite_tangent_.resize(n_ * hermite_cols_.size());
@@ -163,7 +183,6 @@ class Budget {
         for (std::size_t c = 0; c < hermite_cols_.size(); ++c)
           hermite_tangent_[f * hermite_cols_.size() + c] = detail::channel_tangent(m_, hermite_cols_[c], f);
       }
-      hermite_eps_ = position_eps();
     }
   }
 
@@ -184,11 +203,9 @@ class Budget {
     double partial = 0.0;          // pose_frames(): the summed error so far
     std::size_t witness = 0;       // frame that broke the bound last (0: none)
     std::size_t witness_joint = 0;
-    std::size_t tested = 0;           // segments whose frames were rebuilt
-    std::size_t posed = 0;            // frames rebuilt and checked
-    std::size_t screened = 0;         // phase A: segments screened at one frame
-    std::vector<double> contact_row;  // contact_within(): one rebuilt frame
-    Pose contact_pose;
+    std::size_t tested = 0;    // segments whose frames were rebuilt
+    std::size_t posed = 0;     // frames rebuilt and checked
+    std::size_t screened = 0;  // phase A: segments screened at one frame
   };
 
   [[nodiscard]] Scratch make_scratch() const {
@@ -202,7 +219,6 @@ class Budget {
     s.frame_cm.assign(n_, 0.0);
     s.lo.assign(linear_.size(), 0.0);
     s.hi.assign(linear_.size(), 0.0);
-    s.contact_row.assign(channels_, 0.0);
     return s;
   }
 
@@ -217,7 +233,7 @@ class Budget {
     std::fill(s.lo.begin(), s.lo.end(), -kInf);
     std::fill(s.hi.begin(), s.hi.end(), kInf);
     s.witness = 0;
-    s.witness_joint = rotating_.empty() ? 0 : rotating_.front();
+    s.witness_joint = angle_joints_.empty() ? 0 : angle_joints_.front();
     s.pending_count = 0;
     ok.assign(1, 0);
     // No segment from a reaches past the next pinned row (or the last frame).
@@ -266,23 +282,20 @@ class Budget {
     }
     s.screened += count;
     std::size_t witness = s.witness;
-    if (o_.max_cm > 0.0) {
+    if (check_positions_) {
       forward_kinematics_lanes(m_.skeleton, std::span<const double* const>(s.rows.data(), count), s.out,
                                s.fk);
       const std::size_t block = nj_ * 3 * L;
       for (std::size_t q = 0; q < count; ++q) {
         const std::size_t f = frame[q];
         const std::span<const double> orig(orig_pose_.data() + (f / L) * block, block);
-        for (std::size_t j = 0; j < nj_; ++j) {
-          if (lane_distance(orig, f % L, s.out, q, j) * o_.unit_cm > o_.max_cm) {
-            ok[s.pending[q] - a] = 0;
-            witness = f;
-            break;
-          }
+        if (!positions_within(f, orig, q, s)) {
+          ok[s.pending[q] - a] = 0;
+          witness = f;
         }
       }
     }
-    if (o_.max_deg > 0.0) {
+    if (!angle_joints_.empty()) {
       for (std::size_t q = 0; q < count; ++q) {
         if (ok[s.pending[q] - a] == 0) continue;
         const std::span<const double> row(s.frames.data() + q * channels_, channels_);
@@ -299,13 +312,13 @@ class Budget {
   // The angle bound on frame f rebuilt as row, the witness joint first (a joint that breaks it
   // becomes the witness joint).
   bool angles_within(std::size_t f, std::span<const double> row, Scratch& s) const {
-    if (rotating_.empty()) return true;
+    if (angle_joints_.empty()) return true;
     const auto within = [&](std::size_t j) {
       return !(angle_between_deg(orig_rot_[f * nj_ + j], joint_rotation(m_.skeleton.joints[j], row)) >
-               o_.max_deg);
+               deg_bound_[j]);
     };
     if (!within(s.witness_joint)) return false;
-    for (const std::size_t j : rotating_) {
+    for (const std::size_t j : angle_joints_) {
       if (j == s.witness_joint || within(j)) continue;
       s.witness_joint = j;
       return false;
@@ -324,7 +337,7 @@ class Budget {
                  std::span<const std::vector<char>> ok, Scratch& s, double& best, std::size_t& from) const {
     best = kInf;
     s.witness = 0;
-    s.witness_joint = rotating_.empty() ? 0 : rotating_.front();
+    s.witness_joint = angle_joints_.empty() ? 0 : angle_joints_.front();
     for (const std::size_t i : order) {
       const std::size_t a = starts[i];
       if (!(cost[a] < best)) break;
@@ -343,9 +356,29 @@ class Budget {
   }
 
  private:
-  [[nodiscard]] double position_eps() const {
-    // Per coordinate: |dx| <= distance, and distance * unit_cm > max_cm breaks the bound.
-    return o_.max_cm / o_.unit_cm * (1.0 + kMargin);
+  [[nodiscard]] double position_eps(std::size_t joint) const {
+    // Per coordinate: |dx| <= distance, and distance * unit_cm > the joint's bound breaks it.
+    return pos_bound_[joint] / o_.unit_cm * (1.0 + kMargin);
+  }
+
+  // Every joint of frame f, posed in lane `lane` of s.out, within its bound (the contact promise
+  // tightening the standing feet's): the position check of the screen and of pose_lanes.
+  bool positions_within(std::size_t f, std::span<const double> orig, std::size_t lane,
+                        const Scratch& s) const {
+    for (std::size_t j = 0; j < nj_; ++j) {
+      if (lane_distance(orig, f % L, s.out, lane, j) * o_.unit_cm > pos_bound_[j]) return false;
+    }
+    return standing_within(f, orig, lane, s);
+  }
+
+  // The contact promise on frame f: the feet standing on it within its bound.
+  bool standing_within(std::size_t f, std::span<const double> orig, std::size_t lane,
+                       const Scratch& s) const {
+    if (contact_ == nullptr || !contact_->has_contact()) return true;
+    for (const std::size_t j : contact_->standing[f]) {
+      if (lane_distance(orig, f % L, s.out, lane, j) * o_.unit_cm > contact_->max_cm) return false;
+    }
+    return true;
   }
 
   // Root position channels (position bound; linear and slerp rebuild them linearly) and middle
@@ -361,21 +394,23 @@ class Budget {
       return std::pair{lo, hi};
     };
     const bool linear_positions = o_.reconstruct.interpolation != Interpolation::kCubic;
-    if (o_.max_cm > 0.0 && linear_positions) {
-      for (const Joint& joint : m_.skeleton.joints) {
-        if (joint.parent >= 0) continue;  // a root: its position channels are its world position
+    if (linear_positions) {
+      for (std::size_t j = 0; j < nj_; ++j) {
+        const Joint& joint = m_.skeleton.joints[j];
+        // A root with a bound: its position channels are its world position.
+        if (joint.parent >= 0 || !(pos_bound_[j] < kInf)) continue;
         for (std::size_t k = 0; k < joint.channels.size(); ++k) {
           if (is_rotation(joint.channels[k])) continue;
           const std::size_t column = joint.first_channel + k;
           const auto [lo, hi] = largest(column);
           if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
           linear_.push_back(
-              {column, position_eps() + kMargin * (1.0 + std::max(std::abs(lo), std::abs(hi)))});
+              {column, position_eps(j) + kMargin * (1.0 + std::max(std::abs(lo), std::abs(hi)))});
         }
       }
     }
-    if (o_.max_deg > 0.0 && o_.reconstruct.interpolation == Interpolation::kLinear) {
-      for (const std::size_t j : rotating_) {
+    if (o_.reconstruct.interpolation == Interpolation::kLinear) {
+      for (const std::size_t j : angle_joints_) {
         const Joint& joint = m_.skeleton.joints[j];
         std::vector<std::size_t> columns;
         for (std::size_t k = 0; k < joint.channels.size(); ++k) {
@@ -394,7 +429,7 @@ class Budget {
         // middle angle is its own asin(sin) (docs/algorithms.md).
         const auto [lo, hi] = largest(column);
         if (!(lo >= -90.0 && hi <= 90.0 && hi - lo < 180.0)) continue;
-        linear_.push_back({column, o_.max_deg * (1.0 + kMargin) + kMargin * 90.0});
+        linear_.push_back({column, deg_bound_[j] * (1.0 + kMargin) + kMargin * 90.0});
       }
     }
   }
@@ -440,7 +475,7 @@ class Budget {
         const double scale =
             1.0 + std::abs(xa[col]) + std::abs(xb[col]) + std::abs(xi[col]) +
             span * (std::abs(hermite_tangent_[a * nc + c]) + std::abs(hermite_tangent_[b * nc + c]));
-        if (std::abs(xi[col] - r) > hermite_eps_ + kMargin * scale) {
+        if (std::abs(xi[col] - r) > hermite_eps_[c] + kMargin * scale) {
           s.witness = a + o;
           return false;
         }
@@ -458,29 +493,16 @@ class Budget {
     const std::size_t len = b - a;
     s.segment->set_segment(a, b);
     s.limit = limit * (1.0 + 1e-12);
-    const bool positions = o_.max_cm > 0.0;
-    const bool angles = o_.max_deg > 0.0;
-    // The cheaper test first: posing kFkLanes frames costs less than one frame's rotations.
-    if (positions && !pose_frames(a, len, true, s)) return false;
-    if (angles && !angle_frames(a, len, s)) return false;
-    if (!contact_within(a, len, s)) return false;
-    if (!positions && !pose_frames(a, len, false, s)) return false;  // the costs only
+    // Every promise on every frame: the positions (max_cm, the rules per joint, the contact
+    // promise) as the frames are posed, then the angles (max_deg, the rules per joint). The
+    // cheaper test first: posing kFkLanes frames costs less than one frame's rotations.
+    if (check_positions_ && !pose_frames(a, len, true, s)) return false;
+    if (!angle_joints_.empty() && !angle_frames(a, len, s)) return false;
+    if (!check_positions_ && !pose_frames(a, len, false, s)) return false;  // the costs only
     double sum = 0.0;
     for (std::size_t o = 1; o < len; ++o) sum += s.frame_cm[o];
     cost = sum;
     return sum < limit;
-  }
-
-  // The contact promise on the frames of the current segment (true without one).
-  bool contact_within(std::size_t a, std::size_t len, Scratch& s) const {
-    if (o_.contact == nullptr || !o_.contact->active()) return true;
-    for (std::size_t o = 1; o < len; ++o) {
-      if (o_.contact->standing[a + o].empty()) continue;
-      s.segment->frame(o, std::span<double>(s.contact_row));
-      if (o_.contact->frame_error_cm(m_.skeleton, a + o, s.contact_row, s.contact_pose) > o_.contact->max_cm)
-        return false;
-    }
-    return true;
   }
 
   // Poses the frames of the current segment and fills s.frame_cm; false at the first frame with
@@ -512,11 +534,15 @@ class Budget {
       double sum = 0.0;
       for (std::size_t j = 0; j < nj_; ++j) {
         const double d = lane_distance(orig, f % L, s.out, l, j) * o_.unit_cm;
-        if (check && d > o_.max_cm) {
+        if (check && d > pos_bound_[j]) {
           s.witness = f;
           return false;
         }
         sum += d;
+      }
+      if (check && !standing_within(f, orig, l, s)) {
+        s.witness = f;
+        return false;
       }
       s.frame_cm[s.offsets[l]] = sum;
       s.partial += sum;
@@ -544,14 +570,18 @@ class Budget {
   std::size_t n_;
   std::size_t nj_;
   std::size_t channels_;
-  std::vector<double> orig_pose_;      // forward_kinematics_lanes blocks of frames 4i .. 4i + 3
-  std::vector<std::size_t> rotating_;  // joints with a rotation channel (position_error's angles)
-  std::vector<Quat> orig_rot_;         // frame * joints + joint: joint_rotation of the original
+  std::vector<double> orig_pose_;            // forward_kinematics_lanes blocks of frames 4i .. 4i + 3
+  std::vector<double> pos_bound_;            // per joint: its position bound, cm (kInf: none)
+  std::vector<double> deg_bound_;            // per joint: its angle bound, degrees (kInf: none)
+  std::vector<std::size_t> angle_joints_;    // joints with a rotation channel and an angle bound
+  bool check_positions_ = false;             // some joint has a position bound, or the contact promise
+  const ContactPromise* contact_ = nullptr;  // the promises beyond max_cm / max_deg (active), or null
+  std::vector<Quat> orig_rot_;               // frame * joints + joint: joint_rotation of the original
   std::vector<LinearChannel> linear_;
   std::vector<std::size_t> hermite_cols_;  // cubic: root position channels
   std::vector<double> hermite_tangent_;    // cubic: their channel_tangent, frame * cols + col
+  std::vector<double> hermite_eps_;        // cubic: per column, its root's bound in units
   std::vector<std::size_t> pin_after_;     // no segment (a, b) spans a pin: b <= pin_after_[a]
-  double hermite_eps_ = 0.0;
 };
 
 Result<void> check_options(const Motion& motion, const ExactBudgetOptions& o) {
@@ -569,12 +599,19 @@ Result<void> check_options(const Motion& motion, const ExactBudgetOptions& o) {
   const bool contact = o.contact != nullptr && o.contact->active();
   if (o.max_cm == 0.0 && o.max_deg == 0.0 && !contact) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                "an error budget needs max_cm > 0, max_deg > 0 or a contact promise");
+                "an error budget needs max_cm > 0, max_deg > 0, a contact promise or a promise per joint");
   }
   if (contact && o.contact->standing.size() != motion.frames) {
     return fail(ErrorCode::kMismatch, "", 0, 0,
                 fmt::format("the contact promise covers {} frames, the motion has {}",
                             o.contact->standing.size(), motion.frames));
+  }
+  if (contact && o.contact->has_joint_rules() &&
+      (o.contact->joint_cm.size() != motion.skeleton.joints.size() ||
+       o.contact->joint_deg.size() != motion.skeleton.joints.size())) {
+    return fail(ErrorCode::kMismatch, "", 0, 0,
+                fmt::format("the promises per joint hold {} bounds, the skeleton has {} joints",
+                            o.contact->joint_cm.size(), motion.skeleton.joints.size()));
   }
   if (!(o.unit_cm > 0.0) || !std::isfinite(o.unit_cm)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", o.unit_cm));
@@ -704,7 +741,7 @@ Result<KeySelection> select_fewest_keys_within(const Motion& analysed, const Exa
   sel.params.emplace_back("posed_frames", static_cast<double>(posed));
   sel.params.emplace_back("screened_segments", static_cast<double>(screened));
   if (!options.pinned.empty()) sel.params.emplace_back("pinned", static_cast<double>(options.pinned.size()));
-  if (options.contact != nullptr && options.contact->active()) {
+  if (options.contact != nullptr && options.contact->has_contact()) {
     Pose pose;
     double worst = 0.0;
     for (std::size_t f = 0; f < n; ++f)

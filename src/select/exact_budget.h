@@ -34,9 +34,10 @@ struct ExactBudgetOptions {
   /// Rows kept as keys (sorted, unique, check_pinned): the fewest keys among the key sets that
   /// hold them, as no segment may span a pinned row.
   std::vector<std::size_t> pinned;
-  /// The contact promise on the same motion (src/metrics/contact_promise.h; null or inactive:
-  /// none): a segment is feasible only if it also keeps every standing foot joint within it. It
-  /// counts as a bound: max_cm and max_deg may then both be 0.
+  /// The promises beyond the two bounds on the same motion (src/metrics/contact_promise.h; null
+  /// or inactive: none): the contact promise and the promises per joint. A segment is feasible
+  /// only if every frame of it also keeps every standing foot joint and every joint a rule
+  /// names within its bound. It counts as a bound: max_cm and max_deg may then both be 0.
   const ContactPromise* contact = nullptr;
 };
 

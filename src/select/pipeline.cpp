@@ -98,12 +98,21 @@ Result<void> check_options(const ExtractOptions& options) {
   if (b.kind == KeyBudget::Kind::kMaxError) {
     const auto bad = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
     if (bad(b.max_deg) || bad(b.max_cm) || bad(b.max_contact_cm) ||
-        (b.max_cm == 0.0 && b.max_deg == 0.0 && b.max_contact_cm == 0.0)) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("the error budget needs max_cm > 0, max_deg > 0 or max_contact_cm > 0 (none "
-                              "negative or non-finite), got {} cm, {} deg, {} cm at contacts",
-                              b.max_cm, b.max_deg, b.max_contact_cm));
+        (b.max_cm == 0.0 && b.max_deg == 0.0 && b.max_contact_cm == 0.0 && b.joints.empty())) {
+      return fail(
+          ErrorCode::kInvalidArgument, "", 0, 0,
+          fmt::format("the error budget needs max_cm > 0, max_deg > 0, max_contact_cm > 0 or a promise "
+                      "per joint (none negative or non-finite), got {} cm, {} deg, {} cm at contacts",
+                      b.max_cm, b.max_deg, b.max_contact_cm));
     }
+  }
+  for (std::size_t i = 0; i < b.joints.size(); ++i) {
+    if (b.kind != KeyBudget::Kind::kMaxError) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  "budget.joints (promises per joint) belong to an error budget (KeyBudget::max_error), not "
+                  "to a key count or ratio");
+    }
+    if (auto ok = check_joint_promise(b.joints[i], fmt::format("budget.joints[{}]", i)); !ok) return ok;
   }
   if (!options.selector.pinned.empty()) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -173,18 +182,24 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   if (!pinned) return std::unexpected(pinned.error());
   SelectorOptions selector = options.selector;
   selector.pinned = std::move(*pinned);
-  // The contact promise needs the contacts before the keys: found here, once.
+  // The promises need the contacts and the bounds per joint before the keys: found here, once.
   std::optional<detail::ContactPromise> promise;
-  if (options.budget.kind == KeyBudget::Kind::kMaxError && options.budget.max_contact_cm > 0.0) {
-    auto contacts = detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
-    if (!contacts) {
-      Error e = contacts.error();
-      e.message = "the contact promise (max_contact_cm): " + e.message;
-      return std::unexpected(std::move(e));
+  const KeyBudget& budget = options.budget;
+  if (budget.kind == KeyBudget::Kind::kMaxError && (budget.max_contact_cm > 0.0 || !budget.joints.empty())) {
+    if (budget.max_contact_cm > 0.0) {
+      auto contacts = detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
+      if (!contacts) {
+        Error e = contacts.error();
+        e.message = "the contact promise (max_contact_cm): " + e.message;
+        return std::unexpected(std::move(e));
+      }
+      ex.contacts = std::move(*contacts);
+      ex.contact_promise_cm = budget.max_contact_cm;
     }
-    promise = detail::make_contact_promise(ex.analysed, *contacts, options.budget.max_contact_cm,
-                                           ex.unit.cm_per_unit);
-    ex.contacts = std::move(*contacts);
+    auto bounds = resolve_joint_promises(ex.analysed.skeleton, budget.joints);
+    if (!bounds) return std::unexpected(bounds.error());
+    promise = detail::make_promises(ex.analysed, ex.contacts ? &*ex.contacts : nullptr, budget.max_contact_cm,
+                                    budget.joints.empty() ? nullptr : &*bounds, ex.unit.cm_per_unit);
   }
   auto selection =
       options.budget.kind == KeyBudget::Kind::kMaxError
@@ -238,6 +253,11 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
     ex.contacts_note = contacts.error().message;
   }
   ex.timing.contacts_ms = ms_since(t0);
+  if (!budget.joints.empty()) {
+    auto kept = measure_joint_promises(ex.analysed, ex.reconstructed, budget.joints, ex.unit.cm_per_unit);
+    if (!kept) return std::unexpected(kept.error());
+    ex.joint_promises = std::move(*kept);
+  }
   ex.timing.total_ms = ms_since(t_total);
   return ex;
 }
