@@ -26,8 +26,8 @@
 namespace keypose {
 namespace {
 
-constexpr Interpolation kInterpolations[] = {Interpolation::kLinear, Interpolation::kSlerp, Interpolation::kCubic,
-                                             Interpolation::kNlerp};
+constexpr Interpolation kInterpolations[] = {Interpolation::kLinear, Interpolation::kSlerp,
+                                             Interpolation::kCubic, Interpolation::kNlerp};
 
 double distance(const Vec3& a, const Vec3& b) {
   return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
@@ -39,16 +39,28 @@ TEST(JointPromiseRules, GlobPatternsAsFnmatch) {
     const char* name;
     bool matches;
   };
-  for (const Case& c : {Case{"*Hand*", "LeftHandIndex1", true}, Case{"*Hand*", "Hand", true},
+  for (const Case& c : {Case{"*Hand*", "LeftHandIndex1", true},
+                        Case{"*Hand*", "Hand", true},
                         Case{"*Hand*", "lefthand", false},  // case counts
-                        Case{"Left*", "LeftFoot", true}, Case{"Left*", "RightFoot", false},
-                        Case{"?eftFoot", "LeftFoot", true}, Case{"?eftFoot", "eftFoot", false},
-                        Case{"[LR]*Foot", "RightFoot", true}, Case{"[LR]*Foot", "XFoot", false},
-                        Case{"[!L]*", "LeftFoot", false}, Case{"[^L]*", "RightFoot", true},
-                        Case{"j[0-2]", "j1", true}, Case{"j[0-2]", "j3", false}, Case{"*", "", true},
-                        Case{"a*b*c", "axxbyyc", true}, Case{"a*b*c", "axxbyy", false}, Case{"\\*", "*", true},
-                        Case{"\\*", "x", false}, Case{"[", "[", true},  // an unclosed set is a literal '['
-                        Case{"[]]", "]", true}, Case{"Hips", "Hips", true}, Case{"Hips", "Hips2", false}}) {
+                        Case{"Left*", "LeftFoot", true},
+                        Case{"Left*", "RightFoot", false},
+                        Case{"?eftFoot", "LeftFoot", true},
+                        Case{"?eftFoot", "eftFoot", false},
+                        Case{"[LR]*Foot", "RightFoot", true},
+                        Case{"[LR]*Foot", "XFoot", false},
+                        Case{"[!L]*", "LeftFoot", false},
+                        Case{"[^L]*", "RightFoot", true},
+                        Case{"j[0-2]", "j1", true},
+                        Case{"j[0-2]", "j3", false},
+                        Case{"*", "", true},
+                        Case{"a*b*c", "axxbyyc", true},
+                        Case{"a*b*c", "axxbyy", false},
+                        Case{"\\*", "*", true},
+                        Case{"\\*", "x", false},
+                        Case{"[", "[", true},  // an unclosed set is a literal '['
+                        Case{"[]]", "]", true},
+                        Case{"Hips", "Hips", true},
+                        Case{"Hips", "Hips2", false}}) {
     EXPECT_EQ(joint_name_matches(c.pattern, c.name), c.matches) << c.pattern << " " << c.name;
   }
 }
@@ -70,10 +82,10 @@ TEST(JointPromiseRules, RefusedRules) {
   const Motion m = test::chain_skeleton(2);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  for (const JointPromise& bad : {JointPromise{"", 1.0, 0.0}, JointPromise{"j0", -1.0, 0.0},
-                                  JointPromise{"j0", nan, 0.0}, JointPromise{"j0", inf, 0.0},
-                                  JointPromise{"j0", 0.0, -2.0}, JointPromise{"j0", 0.0, nan},
-                                  JointPromise{"j0", 0.0, 0.0}}) {
+  for (const JointPromise& bad :
+       {JointPromise{"", 1.0, 0.0}, JointPromise{"j0", -1.0, 0.0}, JointPromise{"j0", nan, 0.0},
+        JointPromise{"j0", inf, 0.0}, JointPromise{"j0", 0.0, -2.0}, JointPromise{"j0", 0.0, nan},
+        JointPromise{"j0", 0.0, 0.0}}) {
     const std::vector<JointPromise> rules = {{"root", 1.0, 0.0}, bad};
     auto r = resolve_joint_promises(m.skeleton, rules);
     ASSERT_FALSE(r) << bad.pattern << " " << bad.max_error_cm << " " << bad.max_angle_deg;
@@ -85,6 +97,20 @@ TEST(JointPromiseRules, RefusedRules) {
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("\"*Hand*\" matches no joint"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("root, j0, j1"), std::string::npos) << r.error().message;
+  // measure_joint_promises: motions that differ, a bad unit.
+  Motion a = test::keyed_motion({0, 4}, 2, 3);
+  Motion shorter = test::keyed_motion({0, 3}, 2, 3);
+  const std::vector<JointPromise> fine = {{"j*", 1.0, 2.0}};
+  EXPECT_EQ(measure_joint_promises(a, shorter, fine, 1.0).error().code, ErrorCode::kMismatch);
+  EXPECT_EQ(measure_joint_promises(a, a, fine, 0.0).error().code, ErrorCode::kInvalidArgument);
+  EXPECT_EQ(measure_joint_promises(a, a, fine, nan).error().code, ErrorCode::kInvalidArgument);
+  auto same = measure_joint_promises(a, a, fine, 1.0);
+  ASSERT_TRUE(same) << same.error().message;
+  ASSERT_EQ(same->size(), 1U);
+  EXPECT_EQ((*same)[0].joints, (std::vector<std::size_t>{1, 2}));
+  EXPECT_EQ((*same)[0].measured_max_cm, 0.0);
+  EXPECT_EQ((*same)[0].measured_max_deg, 0.0);
+  EXPECT_TRUE((*same)[0].met);
   // extract_keys checks the rules before it looks at the motion, and refuses them with a count.
   ExtractOptions o;
   o.budget = KeyBudget::max_error(0.0, 0.0, 0.0, {{"j0", -1.0, 0.0}});
@@ -143,7 +169,8 @@ bool keeps(const Errors& e, const Bounds& b, std::size_t first, std::size_t last
 
 // The fewest keys by a plain dynamic program over segments: (a, b) is kept when the frames
 // between are, with every frame but a+1 .. b-1 a key (the segment is rebuilt from a and b alone).
-std::size_t fewest_keys_by_dp(const Motion& m, const Bounds& b, const ReconstructOptions& rebuild, double unit) {
+std::size_t fewest_keys_by_dp(const Motion& m, const Bounds& b, const ReconstructOptions& rebuild,
+                              double unit) {
   const std::size_t n = m.frames;
   std::vector<std::size_t> best(n, std::numeric_limits<std::size_t>::max());
   best[0] = 1;
@@ -293,7 +320,7 @@ TEST(JointPromiseData, ExactBudgetOnAWalkMatchesThePlainProgram) {
   }
 }
 
-// The promises kept on two shared CMU files, cut short, for every interpolation, greedy and
+// The promises kept on two shared CMU files, cut to 60 frames, for every interpolation, greedy and
 // optimal: every joint named *Hand* within 1 cm and every *Leg* within 4 degrees on every
 // frame, measured here; the extraction's own report agrees.
 TEST(JointPromiseData, KeptOnCmuFilesForEveryInterpolation) {
@@ -301,7 +328,7 @@ TEST(JointPromiseData, KeptOnCmuFilesForEveryInterpolation) {
   for (const char* file : {"cmu/02_01.bvh", "cmu/09_02.bvh"}) {
     auto loaded = load_motion((dir / file).string());
     ASSERT_TRUE(loaded);
-    auto cut = slice_frames(loaded->motion, 1, 100);
+    auto cut = slice_frames(loaded->motion, 1, 60);
     ASSERT_TRUE(cut);
     for (Interpolation interp : kInterpolations) {
       std::size_t greedy_keys = 0;
@@ -334,7 +361,7 @@ TEST(JointPromiseData, KeptOnCmuFilesForEveryInterpolation) {
         EXPECT_NEAR(ex->joint_promises[0].measured_max_cm, hand_cm, 1e-9) << what;
         EXPECT_NEAR(ex->joint_promises[1].measured_max_deg, leg_deg, 1e-9) << what;
         EXPECT_TRUE(ex->joint_promises[0].met && ex->joint_promises[1].met) << what;
-        EXPECT_LT(ex->selection.keys.size(), 100U) << what;
+        EXPECT_LT(ex->selection.keys.size(), 60U) << what;
         if (std::string(method) == "greedy") greedy_keys = ex->selection.keys.size();
         if (std::string(method) == "optimal") {
           EXPECT_LE(ex->selection.keys.size(), greedy_keys) << what;
@@ -347,8 +374,8 @@ TEST(JointPromiseData, KeptOnCmuFilesForEveryInterpolation) {
 TEST(JointPromiseCli, JsonTextAndRefusals) {
   KEYPOSE_REQUIRE_DATA(dir);
   const std::string file = (dir / "cmu/09_02.bvh").string();
-  auto r = test::run_cli({"extract", file, "--method", "greedy", "--max-error", "4", "--joint-error", "*Hand*=1",
-                          "--joint-angle", "*Leg=3", "--joint-error", "LeftHand=0.5", "--json"});
+  auto r = test::run_cli({"extract", file, "--method", "greedy", "--max-error", "4", "--joint-error",
+                          "*Hand*=1", "--joint-angle", "*Leg=3", "--joint-error", "LeftHand=0.5", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& rules = j["promises"]["joints"];

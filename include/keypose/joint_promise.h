@@ -55,18 +55,19 @@ Result<JointBounds> resolve_joint_promises(const Skeleton& skeleton, std::span<c
 /// frame.
 struct JointPromiseKept {
   JointPromise rule;
-  std::vector<std::size_t> joints;   ///< the joints it matches
-  double measured_max_cm = 0.0;      ///< over those joints and all frames (0 without a cm bound)
-  double measured_max_deg = 0.0;     ///< the same for the angle (0 without an angle bound)
-  std::size_t worst_joint = 0;       ///< where the larger share of a bound was used
-  std::size_t worst_frame = 0;       ///< row of the motions
-  bool met = true;                   ///< every measured value within its bound
+  std::vector<std::size_t> joints;  ///< the joints it matches
+  double measured_max_cm = 0.0;     ///< over those joints and all frames (0 without a cm bound)
+  double measured_max_deg = 0.0;    ///< the same for the angle (0 without an angle bound)
+  std::size_t worst_joint = 0;      ///< where the larger share of a bound was used
+  std::size_t worst_frame = 0;      ///< row of the motions
+  bool met = true;                  ///< every measured value within its bound
 };
 
 /// How reconstructed keeps the rules against source (unit_cm centimetres per unit). kMismatch when
 /// the motions differ in frames or channels; kInvalidArgument as check_motion, unit_cm <= 0 and
 /// resolve_joint_promises.
-Result<std::vector<JointPromiseKept>> measure_joint_promises(const Motion& source, const Motion& reconstructed,
+Result<std::vector<JointPromiseKept>> measure_joint_promises(const Motion& source,
+                                                             const Motion& reconstructed,
                                                              std::span<const JointPromise> rules,
                                                              double unit_cm);
 

@@ -69,7 +69,8 @@ double distance(const Vec3& a, const Vec3& b) noexcept {
 }
 
 bool rotates(const Joint& joint) noexcept {
-  return std::any_of(joint.channels.begin(), joint.channels.end(), [](ChannelType c) { return is_rotation(c); });
+  return std::any_of(joint.channels.begin(), joint.channels.end(),
+                     [](ChannelType c) { return is_rotation(c); });
 }
 
 }  // namespace
@@ -110,8 +111,8 @@ Result<void> check_joint_promise(const JointPromise& rule, std::string_view fiel
   const auto bad = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
   if (bad(rule.max_error_cm)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("{} \"{}\": max_error_cm must be a finite number > 0 (centimetres), got {}", field,
-                            rule.pattern, rule.max_error_cm));
+                fmt::format("{} \"{}\": max_error_cm must be a finite number > 0 (centimetres), got {}",
+                            field, rule.pattern, rule.max_error_cm));
   }
   if (bad(rule.max_angle_deg)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
@@ -146,26 +147,29 @@ Result<JointBounds> resolve_joint_promises(const Skeleton& skeleton, std::span<c
       tighten(out.max_deg[j], rules[r].max_angle_deg);
     }
     if (matched.empty()) {
-      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                  fmt::format("{}: the pattern \"{}\" matches no joint (glob on joint names, case counts; the "
-                              "joints: {})",
-                              field, rules[r].pattern, some_joint_names(skeleton)));
+      return fail(
+          ErrorCode::kInvalidArgument, "", 0, 0,
+          fmt::format("{}: the pattern \"{}\" matches no joint (glob on joint names, case counts; the "
+                      "joints: {})",
+                      field, rules[r].pattern, some_joint_names(skeleton)));
     }
     out.matched.push_back(std::move(matched));
   }
   return out;
 }
 
-Result<std::vector<JointPromiseKept>> measure_joint_promises(const Motion& source, const Motion& reconstructed,
+Result<std::vector<JointPromiseKept>> measure_joint_promises(const Motion& source,
+                                                             const Motion& reconstructed,
                                                              std::span<const JointPromise> rules,
                                                              double unit_cm) {
   if (auto ok = check_motion(source, "source"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
   if (source.frames != reconstructed.frames || source.channels() != reconstructed.channels() ||
       source.skeleton.joints.size() != reconstructed.skeleton.joints.size()) {
-    return fail(ErrorCode::kMismatch, "", 0, 0,
-                fmt::format("source ({} frames x {} channels) and reconstructed ({} x {}) differ", source.frames,
-                            source.channels(), reconstructed.frames, reconstructed.channels()));
+    return fail(
+        ErrorCode::kMismatch, "", 0, 0,
+        fmt::format("source ({} frames x {} channels) and reconstructed ({} x {}) differ", source.frames,
+                    source.channels(), reconstructed.frames, reconstructed.channels()));
   }
   if (!(unit_cm > 0.0) || !std::isfinite(unit_cm)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", unit_cm));
@@ -193,8 +197,9 @@ Result<std::vector<JointPromiseKept>> measure_joint_promises(const Motion& sourc
           share = cm / kept.rule.max_error_cm;
         }
         if (kept.rule.max_angle_deg > 0.0 && rotates(source.skeleton.joints[j])) {
-          const double deg = angle_between_deg(joint_rotation(source.skeleton.joints[j], source.frame(f)),
-                                               joint_rotation(source.skeleton.joints[j], reconstructed.frame(f)));
+          const double deg =
+              angle_between_deg(joint_rotation(source.skeleton.joints[j], source.frame(f)),
+                                joint_rotation(source.skeleton.joints[j], reconstructed.frame(f)));
           kept.measured_max_deg = std::max(kept.measured_max_deg, deg);
           share = std::max(share, deg / kept.rule.max_angle_deg);
         }
