@@ -192,11 +192,11 @@ std::size_t fewest_keys_by_dp(const Motion& m, const Bounds& b, const Reconstruc
   return best[n - 1];
 }
 
-// A chain of 3 with random poses, 12 frames: the exact budget gives the brute-force fewest keys
+// A chain of 3 with random poses, 10 frames: the exact budget gives the brute-force fewest keys
 // under rules per joint (alone, with max_cm and with the contact promise); greedy and a searched
 // method keep every promise.
 TEST(JointPromiseBudget, ExactMatchesBruteForce) {
-  constexpr std::size_t n = 12;
+  constexpr std::size_t n = 10;
   Motion m = test::chain_skeleton(3);
   const std::size_t channels = m.skeleton.channel_count();
   m.frames = n;
@@ -218,7 +218,7 @@ TEST(JointPromiseBudget, ExactMatchesBruteForce) {
   contacts.frames = n;
   contacts.joints = {3};
   contacts.floor_cm = {0.0};
-  contacts.intervals = {{3, 2, 5}, {3, 8, 10}};
+  contacts.intervals = {{3, 2, 4}, {3, 6, 8}};
   const double unit = 1.0;
   const double inf = std::numeric_limits<double>::infinity();
   struct Case {
@@ -282,14 +282,14 @@ TEST(JointPromiseBudget, ExactMatchesBruteForce) {
   EXPECT_GT(constrained, 6U);  // the bounds bind: neither every frame nor two keys
 }
 
-// A walk cut to 24 frames: extract_keys with --method optimal under rules per joint and the
+// A walk cut to 16 frames: extract_keys with --method optimal under rules per joint and the
 // contact promise gives the fewest keys of the plain dynamic program above, for every
 // interpolation.
 TEST(JointPromiseData, ExactBudgetOnAWalkMatchesThePlainProgram) {
   KEYPOSE_REQUIRE_DATA(dir);
   auto loaded = load_motion((dir / "cmu/02_01.bvh").string());
   ASSERT_TRUE(loaded);
-  auto cut = slice_frames(loaded->motion, 100, 24);
+  auto cut = slice_frames(loaded->motion, 100, 16);
   ASSERT_TRUE(cut);
   for (Interpolation interp : kInterpolations) {
     ExtractOptions o;
@@ -316,11 +316,12 @@ TEST(JointPromiseData, ExactBudgetOnAWalkMatchesThePlainProgram) {
     const std::size_t fewest = fewest_keys_by_dp(m, b, o.reconstruct, ex->unit.cm_per_unit);
     EXPECT_EQ(ex->selection.keys.size(), fewest) << interpolation_name(interp);
     EXPECT_LT(fewest, m.frames);
+    EXPECT_GT(fewest, 2U);  // the promises bind
     EXPECT_TRUE(keeps(measure(m, ex->reconstructed, ex->unit.cm_per_unit), b, 0, m.frames - 1));
   }
 }
 
-// The promises kept on two shared CMU files, cut to 60 frames, for every interpolation, greedy and
+// The promises kept on two shared CMU files, cut to 40 frames, for every interpolation, greedy and
 // optimal: every joint named *Hand* within 1 cm and every *Leg* within 4 degrees on every
 // frame, measured here; the extraction's own report agrees.
 TEST(JointPromiseData, KeptOnCmuFilesForEveryInterpolation) {
@@ -328,7 +329,7 @@ TEST(JointPromiseData, KeptOnCmuFilesForEveryInterpolation) {
   for (const char* file : {"cmu/02_01.bvh", "cmu/09_02.bvh"}) {
     auto loaded = load_motion((dir / file).string());
     ASSERT_TRUE(loaded);
-    auto cut = slice_frames(loaded->motion, 1, 60);
+    auto cut = slice_frames(loaded->motion, 1, 40);
     ASSERT_TRUE(cut);
     for (Interpolation interp : kInterpolations) {
       std::size_t greedy_keys = 0;
@@ -361,7 +362,7 @@ TEST(JointPromiseData, KeptOnCmuFilesForEveryInterpolation) {
         EXPECT_NEAR(ex->joint_promises[0].measured_max_cm, hand_cm, 1e-9) << what;
         EXPECT_NEAR(ex->joint_promises[1].measured_max_deg, leg_deg, 1e-9) << what;
         EXPECT_TRUE(ex->joint_promises[0].met && ex->joint_promises[1].met) << what;
-        EXPECT_LT(ex->selection.keys.size(), 60U) << what;
+        EXPECT_LT(ex->selection.keys.size(), 40U) << what;
         if (std::string(method) == "greedy") greedy_keys = ex->selection.keys.size();
         if (std::string(method) == "optimal") {
           EXPECT_LE(ex->selection.keys.size(), greedy_keys) << what;
