@@ -567,9 +567,10 @@ struct ExtractArgs {
   std::optional<double> saliency_threshold;  // SaliencyControls::threshold
   std::optional<std::size_t> swarm_size;     // SwarmControls of afsa or qpso, whichever is the method
   std::optional<std::size_t> iterations;
-  std::vector<std::size_t> pinned;       // file frames kept as keys: ExtractOptions::pinned_frames
-  std::size_t threads = 0;               // ExtractOptions::threads (0: the machine's CPUs)
-  std::optional<double> max_contact_cm;  // KeyBudget::max_contact_cm (the contact promise)
+  std::vector<std::size_t> pinned;  // file frames kept as keys: ExtractOptions::pinned_frames
+  std::size_t threads = 0;          // ExtractOptions::threads (0: the machine's CPUs)
+  // KeyBudget::max_contact_cm (the contact promise)
+  std::optional<double> max_contact_cm;
   // The promises per joint, {pattern: bound} as given: KeyBudget::joints (checked by the library).
   std::vector<std::pair<std::string, double>> joint_error;
   std::vector<std::pair<std::string, double>> joint_angle;

@@ -37,14 +37,10 @@ struct ExtractCliOptions {
   double max_error_cm = 0;           ///< --max-error CM (0: not given): fewest keys within CM
   double max_angle_deg = 0;          ///< --max-angle DEG (0: not given), --method optimal only
   double max_contact_cm = 0;         ///< --max-contact-error CM (0: not given): the contact promise
-  /// --joint-error PATTERN=CM, --joint-angle PATTERN=DEG (repeatable): the promises per joint,
-  /// as given (KeyBudget::joints once parsed).
-  std::vector<std::string> joint_error;
-  std::vector<std::string> joint_angle;
-  double unit_cm = 0;           ///< --unit-cm: centimetres per skeleton unit (0: detect_unit, units.h)
-  std::string objective;        ///< --objective e|position (empty: not given, e) for --method optimal
-  std::size_t max_segment = 0;  ///< --max-segment N (0: none), --objective position only
-  bool angles = false;          ///< --angles: also the angular error of every joint
+  double unit_cm = 0;                ///< --unit-cm: centimetres per skeleton unit (0: detect_unit, units.h)
+  std::string objective;             ///< --objective e|position (empty: not given, e) for --method optimal
+  std::size_t max_segment = 0;       ///< --max-segment N (0: none), --objective position only
+  bool angles = false;               ///< --angles: also the angular error of every joint
   // The cited methods' controls (keypose/select_cited.h); sentinels mean "not given".
   double saliency_threshold = -1;  ///< --saliency-threshold T (>= 0), --method saliency only
   std::size_t swarm_size = 0;      ///< --swarm-size N, --method afsa|qpso only
@@ -54,6 +50,10 @@ struct ExtractCliOptions {
   double contact_height_cm = ContactOptions{}.height_cm;
   double contact_speed_cm_per_s = ContactOptions{}.speed_cm_per_s;
   std::size_t threads = 0;  ///< --threads N (0: not given, the machine's CPUs): ExtractOptions::threads
+  /// --joint-error PATTERN=CM, --joint-angle PATTERN=DEG (repeatable): the promises per joint,
+  /// as given (KeyBudget::joints once parsed).
+  std::vector<std::string> joint_error;
+  std::vector<std::string> joint_angle;
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
