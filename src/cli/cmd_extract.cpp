@@ -139,8 +139,9 @@ void print_summary(std::ostream& out, const Extraction& ex) {
         parts.push_back(fmt::format("<= {:g} cm: {:.3f}", k.rule.max_error_cm, k.measured_max_cm));
       if (k.rule.max_angle_deg > 0.0)
         parts.push_back(fmt::format("<= {:g} deg: {:.3f}", k.rule.max_angle_deg, k.measured_max_deg));
-      kept.push_back(fmt::format("{} ({} joints) {} ({})", escape_controls(k.rule.pattern), k.joints.size(),
-                                 fmt::join(parts, ", "), k.met ? "met" : "NOT met"));
+      kept.push_back(fmt::format("{} ({} joint{}) {} ({})", escape_controls(k.rule.pattern), k.joints.size(),
+                                 k.joints.size() == 1 ? "" : "s", fmt::join(parts, ", "),
+                                 k.met ? "met" : "NOT met"));
     }
     fmt::print(out, "promises:     {}\n", fmt::join(kept, "; "));
   }

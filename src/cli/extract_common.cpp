@@ -69,11 +69,13 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
          "--joint-error", opts.joint_error,
          "Error budget: joints whose names match the glob PATTERN stay within CM of the source on every "
          "frame, PATTERN=CM (repeatable; the tightest matching rule wins)")
+      ->type_name("PATTERN=CM")
       ->allow_extra_args(false);  // one PATTERN=VALUE per occurrence; the file may follow
   cmd.add_option(
          "--joint-angle", opts.joint_angle,
          "Error budget: joints whose names match the glob PATTERN keep their local rotation within DEG "
          "degrees of the source on every frame, PATTERN=DEG (repeatable)")
+      ->type_name("PATTERN=DEG")
       ->allow_extra_args(false);  // one PATTERN=VALUE per occurrence; the file may follow
   cmd.add_flag(
       "--angles", opts.angles,
