@@ -50,6 +50,10 @@ struct ExtractCliOptions {
   double contact_height_cm = ContactOptions{}.height_cm;
   double contact_speed_cm_per_s = ContactOptions{}.speed_cm_per_s;
   std::size_t threads = 0;  ///< --threads N (0: not given, the machine's CPUs): ExtractOptions::threads
+  /// --joint-error PATTERN=CM, --joint-angle PATTERN=DEG (repeatable): the promises per joint,
+  /// as given (KeyBudget::joints once parsed).
+  std::vector<std::string> joint_error;
+  std::vector<std::string> joint_angle;
 };
 
 /// Adds --alpha, --keep-tpose, --exclude, --method, --keys, --ratio, --interp, --unwrap, --seed,
