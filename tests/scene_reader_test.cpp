@@ -649,6 +649,26 @@ TEST(SceneRigNames, MixamoAndRigifyFingersAndToesAreMinorJoints) {
   EXPECT_EQ(fm->preset, "none");
 }
 
+// ---- The rule for a translation that moves -------------------------------------------------------
+
+// 1e-5 x (1 + |first|) in some component: |first| = 5 gives 6e-5.
+TEST(SceneChannels, TranslationMovesPastAHundredThousandthOfOnePlusItsLength) {
+  const Vec3 first{3.0, 4.0, 0.0};
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{}));
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{first}));
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{first, first, first}));
+  // float32 jitter: 5.9e-5 in one component, then in all three, is still.
+  EXPECT_FALSE(
+      translation_moves(std::vector<Vec3>{first, {3.0 + 5.9e-5, 4.0, 0.0}, {3.0, 4.0 - 5.9e-5, 0.0}}));
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{first, {3.0 - 5.9e-5, 4.0 + 5.9e-5, 5.9e-5}}));
+  // 6.1e-5 in any component, at any frame, moves.
+  EXPECT_TRUE(translation_moves(std::vector<Vec3>{first, first, {3.0, 4.0, -6.1e-5}}));
+  EXPECT_TRUE(translation_moves(std::vector<Vec3>{first, {3.0 + 6.1e-5, 4.0, 0.0}, first}));
+  // At the origin the bound is 1e-5.
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{{}, {0.0, 0.9e-5, 0.0}}));
+  EXPECT_TRUE(translation_moves(std::vector<Vec3>{{}, {0.0, 1.1e-5, 0.0}}));
+}
+
 // ---- Debian's assimp-testmodels -------------------------------------------------------------------
 
 // The animated test models: keypose's joints are the bones `assimp info` reports (Bones:), plus

@@ -73,21 +73,11 @@ def _evaluate(curves, prop, size, default, frames):
 
 
 # What gives a non-root bone position channels (the operator's `positions`): "moving", a location
-# that moves, as keypose's FBX/glTF reader decides (Blender's FBX and glTF importers key a location
-# on every bone); "keyed", any keyed location, as a BVH file's position channels (Blender's BVH
-# importer keys a location exactly on the joints with position channels, still or not).
+# that moves, by the rule of keypose's FBX/glTF reader (keypose.translation_moves; Blender's FBX
+# and glTF importers key a location on every bone); "keyed", any keyed location, as a BVH file's
+# position channels (Blender's BVH importer keys a location exactly on the joints with position
+# channels, still or not).
 POSITIONS = ("moving", "keyed")
-
-
-def _translation_moves(translation):
-    """Whether a joint's translation (frames, 3) moves, by the rule keypose's FBX/glTF reader
-    applies (docs/formats.md, "Channels"): by more than 1e-5 x (1 + its length at the first frame)
-    in some component. The float32 values of a still bone's keys jitter by about 1e-6 of their
-    size; such a bone keeps its translation as an OFFSET, so the Motion has the channels
-    `keypose extract` reads from the same file."""
-    first = translation[0]
-    tolerance = 1e-5 * (1.0 + np.linalg.norm(first))
-    return bool(np.any(np.abs(translation - first) > tolerance))
 
 
 class SampledAction:
@@ -164,7 +154,7 @@ class SampledAction:
             block = [angles]
             translation = offset[None, :] + location @ (turn @ rest_axes).T
             keyed = "location" in bc
-            moves = b.parent is None or (keyed if positions == "keyed" else _translation_moves(translation))
+            moves = b.parent is None or (keyed if positions == "keyed" else keypose.translation_moves(translation))
             if moves:
                 own = ["Xposition", "Yposition", "Zposition"] + own
                 block = [translation] + block

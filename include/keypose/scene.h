@@ -67,6 +67,17 @@ struct SceneMotion {
   std::string declared_up;
 };
 
+/// The reader's one rule for whether a joint's translation moves over a take (docs/formats.md,
+/// "Channels"): whether some frame's translation differs from the first frame's by more than
+/// 1e-5 x (1 + |first|) units in some component. Float keys jitter by about 1e-6 of their size
+/// (Blender bakes translation keys on every bone), so a translation that moves less is still, and
+/// the joint keeps it as its OFFSET without position channels. `per_frame`: the joint's translation
+/// from its parent at every frame, in time order; fewer than two frames never move. A comparison
+/// with a non-finite value is false (the reader refuses non-finite transforms on its own).
+/// The Blender add-on decides its bones' position channels with this, through Python's
+/// keypose.translation_moves.
+bool translation_moves(std::span<const Vec3> per_frame) noexcept;
+
 /// Reads a scene file (format from the extension). Located errors (file; byte offset where the
 /// format has one) for damaged, truncated or hostile input and for a file without skeletal
 /// animation; kLimit past options' bounds; kInvalidArgument for a bad option (fps <= 0, an

@@ -26,6 +26,7 @@ from ._keypose import Error, Extraction, Motion, Skeleton
 __all__ = [
     "Error", "Motion", "Skeleton", "Extraction", "read", "extract", "similarity", "compare",
     "selectors", "euler_from_quaternions", "write_bvh", "write_gltf", "render_svg", "write_report", "discover", "reuse_freed_memory", "CMU_UNIT_CM",
+    "translation_moves",
 ]
 
 #: Centimetres per skeleton unit of the CMU files (1/0.45 inch).
@@ -380,6 +381,24 @@ def euler_from_quaternions(quaternions, order: str = "ZYX"):
     if not isinstance(order, str):
         raise TypeError(f"order: expected a str, got {type(order).__name__}")
     return _keypose.euler_from_quaternions(quaternions, order)  # the library's orders decide
+
+
+def translation_moves(translation) -> bool:
+    """Whether a joint's translation moves over a take, by the rule keypose's FBX/glTF reader
+    gives joints position channels with (docs/formats.md, "Channels").
+
+    Args:
+        translation: an (n x 3) array-like, the joint's translation from its parent at every frame.
+
+    Returns:
+        True when some frame differs from the first by more than 1e-5 x (1 + the first's length)
+        in some component (float keys jitter by about 1e-6 of their size); False for fewer than
+        two frames. The library's translation_moves (keypose/scene.h), so the Blender add-on gives
+        a bone position channels exactly where keypose's reader gives its joint them.
+    """
+    if isinstance(translation, (str, bytes)):
+        raise TypeError(f"translation: expected an (n x 3) array-like, got {type(translation).__name__}")
+    return _keypose.translation_moves(translation)
 
 
 def write_bvh(motion: Motion, path, *, decimals: int = 6) -> None:

@@ -43,6 +43,7 @@
 #include "keypose/render.h"
 #include "keypose/report.h"
 #include "keypose/result_json.h"
+#include "keypose/scene.h"
 #include "keypose/select.h"
 #include "keypose/selectors.h"
 #include "keypose/tpose.h"
@@ -253,6 +254,20 @@ kp::Vec3 to_vec3(const py::handle& h, const char* what) {
 
 // Euler angles (degrees, channel order) of (n x 4) unit quaternions (w, x, y, z), by the
 // library's quat_to_euler: the one decomposition keypose reads and writes channels with.
+// Whether a joint's translation (an n x 3 array, one row per frame) moves, by the library's rule
+// (scene.h, translation_moves): the Blender add-on gives its bones position channels with it.
+bool translation_moves(const py::array_t<double, py::array::c_style | py::array::forcecast>& translation) {
+  if (translation.ndim() != 2 || translation.shape(1) != 3)
+    raise_value(
+        fmt::format("translation: expected an (n x 3) array of translations, one row per frame, got "
+                    "shape {}",
+                    std::string(py::str(translation.attr("shape")))));
+  std::vector<kp::Vec3> per_frame(static_cast<std::size_t>(translation.shape(0)));
+  const double* in = translation.data();
+  for (std::size_t f = 0; f < per_frame.size(); ++f) per_frame[f] = {in[f * 3], in[f * 3 + 1], in[f * 3 + 2]};
+  return kp::translation_moves(per_frame);
+}
+
 py::array_t<double> euler_from_quaternions(const py::handle& quaternions_arg, const std::string& order_name) {
   constexpr const char* kExpected = "an (n x 4) array-like of unit quaternions (w, x, y, z)";
   std::optional<kp::EulerOrder> order;
@@ -1192,6 +1207,7 @@ PYBIND11_MODULE(_keypose, m) {
     return out;
   });
   m.def("euler_from_quaternions", &euler_from_quaternions, py::arg("quaternions"), py::arg("order"));
+  m.def("translation_moves", &translation_moves, py::arg("translation"));
   m.def(
       "write_bvh",
       [](const PyMotion& motion, const std::string& path, int decimals) {

@@ -91,3 +91,18 @@ def test_same_hemisphere_flips_only_what_crosses():
     q = np.array([[1.0, 0, 0, 0], [-0.9, -0.1, 0, 0], [0.8, 0.2, 0, 0]])
     out = pose_math.same_hemisphere(q)
     assert out.tolist() == [[1.0, 0, 0, 0], [0.9, 0.1, 0, 0], [0.8, 0.2, 0, 0]]
+
+
+def test_translation_moves_is_the_readers_rule():
+    # 1e-5 x (1 + |first|) in some component; |first| = 5 gives 6e-5 (tests/scene_reader_test.cpp).
+    first = [3.0, 4.0, 0.0]
+    assert not keypose.translation_moves(np.array([first, first, first]))
+    assert not keypose.translation_moves([first, [3.0 + 5.9e-5, 4.0, 0.0], [3.0, 4.0 - 5.9e-5, 5.9e-5]])
+    assert keypose.translation_moves([first, first, [3.0, 4.0, -6.1e-5]])
+    assert keypose.translation_moves(np.array([[0.0, 0.0, 0.0], [0.0, 1.1e-5, 0.0]], dtype=np.float32))
+    assert not keypose.translation_moves(np.empty((0, 3)))
+    assert not keypose.translation_moves([first])
+    with pytest.raises(ValueError, match=r"\(n x 3\)"):
+        keypose.translation_moves(np.zeros((4, 2)))
+    with pytest.raises(TypeError, match="translation"):
+        keypose.translation_moves("0 0 0")

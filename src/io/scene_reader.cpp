@@ -60,6 +60,15 @@ std::optional<SceneFormat> scene_format_of(const std::filesystem::path& path) no
   return std::nullopt;
 }
 
+bool translation_moves(std::span<const Vec3> per_frame) noexcept {
+  if (per_frame.size() < 2) return false;
+  const Vec3& first = per_frame.front();
+  const double tol = 1e-5 * (1.0 + std::sqrt(first.x * first.x + first.y * first.y + first.z * first.z));
+  return std::any_of(per_frame.begin() + 1, per_frame.end(), [&](const Vec3& v) {
+    return std::abs(v.x - first.x) > tol || std::abs(v.y - first.y) > tol || std::abs(v.z - first.z) > tol;
+  });
+}
+
 namespace {
 
 // x' = m x + t; m may carry scale.
@@ -70,7 +79,6 @@ struct Affine {
 
 Vec3 add(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 Vec3 scaled(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double length(const Vec3& a) { return std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z); }
 
 Affine operator*(const Affine& a, const Affine& b) { return {a.m * b.m, add(a.m * b.t, a.t)}; }
 
@@ -668,6 +676,7 @@ struct Converter {
                             out.animations.size(), anim_label)});
     Skeleton& sk = motion.skeleton;
     std::vector<bool> moves(joints, false);
+    std::vector<Vec3> joint_translation(frames);
     std::unordered_map<std::string, int> seen_names;
     for (std::size_t j = 0; j < joints; ++j) {
       Joint joint;
@@ -682,15 +691,10 @@ struct Converter {
       }
       joint.parent = static_cast<int>(joint_parent[j]);
       const Vec3 first{translation[j * 3], translation[j * 3 + 1], translation[j * 3 + 2]};
-      // Float keys jitter by about 1e-6 of their size: a translation that moves less than this is
-      // still (Blender bakes translation keys on every bone), and stays an OFFSET.
-      const double tol = 1e-5 * (1.0 + length(first));
-      for (std::size_t f = 1; f < frames && !moves[j]; ++f) {
-        const Vec3 v{translation[(f * joints + j) * 3], translation[(f * joints + j) * 3 + 1],
-                     translation[(f * joints + j) * 3 + 2]};
-        moves[j] =
-            std::abs(v.x - first.x) > tol || std::abs(v.y - first.y) > tol || std::abs(v.z - first.z) > tol;
-      }
+      for (std::size_t f = 0; f < frames; ++f)
+        joint_translation[f] = Vec3{translation[(f * joints + j) * 3], translation[(f * joints + j) * 3 + 1],
+                                    translation[(f * joints + j) * 3 + 2]};
+      moves[j] = translation_moves(joint_translation);
       joint.offset = first;
       if (moves[j])
         joint.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
