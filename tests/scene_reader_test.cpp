@@ -649,6 +649,38 @@ TEST(SceneRigNames, MixamoAndRigifyFingersAndToesAreMinorJoints) {
   EXPECT_EQ(fm->preset, "none");
 }
 
+// read_scene hands a large FBX to assimp from its descriptor, checked in assimp's own buffer
+// (src/io/scene_reader.cpp, GuardedFbxFile): the motion is the one parse_scene makes of the same
+// bytes, to the bit, and a hostile file is refused with the same error.
+TEST(SceneBlender, FbxReadFromItsFileEqualsItsBytesParsed) {
+  KEYPOSE_REQUIRE_FBX(dir);
+  const std::string bytes = test::slurp(dir / "02_01.fbx");
+  ASSERT_GT(bytes.size(), 4096u);
+  auto from_file = read_scene(dir / "02_01.fbx");
+  auto from_bytes = parse_scene(std::span<const char>(bytes.data(), bytes.size()), SceneFormat::kFbx,
+                                (dir / "02_01.fbx").string());
+  ASSERT_TRUE(from_file && from_bytes);
+  EXPECT_EQ(from_file->motion.values, from_bytes->motion.values);
+  EXPECT_EQ(from_file->motion.skeleton.channel_count(), from_bytes->motion.skeleton.channel_count());
+  EXPECT_EQ(from_file->declared_cm_per_unit, from_bytes->declared_cm_per_unit);
+  // A key value of 1e20 in the first curve (uncompressed arrays: the value lies in the bytes).
+  std::string hostile = bytes;
+  const std::size_t record = hostile.find("KeyValueFloatf");
+  ASSERT_NE(record, std::string::npos);
+  const float huge = 1e20f;
+  if (hostile.compare(record + 14 + 4, 4, std::string(4, '\0')) != 0) GTEST_SKIP() << "compressed curve";
+  hostile.replace(record + 14 + 12 + 4, 4, reinterpret_cast<const char*>(&huge), 4);
+  const auto scratch = test::scratch_dir("scene_guarded_read");
+  std::ofstream(scratch / "hostile.fbx", std::ios::binary) << hostile;
+  auto refused_file = read_scene(scratch / "hostile.fbx");
+  auto refused_bytes = parse_scene(std::span<const char>(hostile.data(), hostile.size()), SceneFormat::kFbx,
+                                   (scratch / "hostile.fbx").string());
+  ASSERT_FALSE(refused_file);
+  ASSERT_FALSE(refused_bytes);
+  EXPECT_EQ(refused_file.error().located_message(), refused_bytes.error().located_message());
+  EXPECT_EQ(refused_file.error().code, ErrorCode::kLimit);
+}
+
 // ---- The rule for a translation that moves -------------------------------------------------------
 
 // 1e-5 x (1 + |first|) in some component: |first| = 5 gives 6e-5.

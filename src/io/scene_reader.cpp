@@ -1,7 +1,8 @@
 // FBX, glTF 2.0 and Collada skeletal animation through assimp, onto keypose's Motion.
 //
 // The steps (docs/formats.md, "FBX, glTF and Collada"):
-//  1. The bytes are bounded and checked (scene_guard.h) before assimp sees them.
+//  1. The bytes are bounded and checked (scene_guard.h) before assimp parses them (an FBX file
+//     from disk: in assimp's own buffer, as it reads the file; GuardedFbxFile).
 //  2. The skeleton: the nodes the chosen animation moves (and the bones of skinned meshes), with
 //     the nodes between them; assimp's FBX helper nodes (`$AssimpFbx$`: pivots, pre- and
 //     post-rotations) folded into the joint below them; nodes above the skeleton that do not move
@@ -18,19 +19,28 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <memory>
 #include <new>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include <assimp/config.h>
 #include <assimp/scene.h>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <assimp/IOStream.hpp>
+#include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
 
 #include "keypose/io.h"
@@ -264,7 +274,9 @@ std::array<double, 3> unwrap(const std::array<double, 3>& e, const std::array<do
   for (auto& c : options) {
     double cost = 0;
     for (std::size_t i = 0; i < 3; ++i) {
-      c[i] += 360.0 * std::round((prev[i] - c[i]) / 360.0);
+      // round(x) is x's signed zero below one half: the common case, without the library call.
+      const double turns = (prev[i] - c[i]) / 360.0;
+      c[i] += 360.0 * (std::abs(turns) < 0.5 ? std::copysign(0.0, turns) : std::round(turns));
       cost += std::abs(c[i] - prev[i]);
     }
     if (cost < best_cost) {
@@ -619,48 +631,100 @@ struct Converter {
       return error(
           ErrorCode::kLimit,
           fmt::format("{} joints x {} frames is more than SceneReadOptions::max_values", joints, frames));
-    // frames x joints x 3, written before read (no zero fill: these are the largest buffers).
-    const auto translation = std::make_unique_for_overwrite<double[]>(frames * joints * 3);
-    const auto euler = std::make_unique_for_overwrite<double[]>(frames * joints * 3);
-    std::vector<std::array<double, 3>> previous(joints);
+    // Sampled joint by joint (a joint's nodes and its unwrapping depend on no other joint). First
+    // each joint's translation at every frame, which says whether it moves (translation_moves) and
+    // so where each joint's channels lie; then every frame's channels straight into its row.
     std::vector<ChannelState> state(nodes.size());
-    std::vector<std::size_t> scaled_joint;
-    std::vector<bool> warned_scale(joints, false);
-    Motion& motion = out.motion;
-    for (std::size_t f = 0; f < frames; ++f) {
-      const double t = t_first + static_cast<double>(f) * tps / fps;
-      for (std::size_t j = 0; j < joints; ++j) {
-        // A joint that is one animated node (the usual case) is its channel; a chain of helper
-        // or folded nodes is composed, then decomposed.
-        Decomposed d;
-        if (chain[j].size() == 1 && nodes[chain[j][0]].channel) {
-          d = channel_at(nodes[chain[j][0]], t, state[chain[j][0]]);
-          d.mirrored = d.s.x * d.s.y * d.s.z < 0;
+    const auto parent_axes_of = [&](std::size_t j) {
+      return joint_parent[j] < 0 ? Quat{} : rest_axes[static_cast<std::size_t>(joint_parent[j])];
+    };
+    // The joint's transform at time t: a joint that is one animated node (the usual case) is its
+    // channel; a chain of helper or folded nodes is composed, then decomposed. `translation_only`:
+    // for a joint of one node, the rotation and scale are left unread.
+    const auto joint_at = [&](std::size_t j, double t, bool translation_only) {
+      Decomposed d;
+      const Node& only = nodes[chain[j][0]];
+      if (chain[j].size() == 1 && only.channel) {
+        if (translation_only) {
+          const aiNodeAnim* c = only.channel;
+          d.t = c->mNumPositionKeys
+                    ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state[chain[j][0]].position)
+                    : decompose(from_ai(only.node->mTransformation)).t;
         } else {
-          Affine local;
-          for (std::size_t n : chain[j]) local = local * node_at(nodes[n], t, state[n]);
-          d = decompose(local);
+          d = channel_at(only, t, state[chain[j][0]]);
+          d.mirrored = d.s.x * d.s.y * d.s.z < 0;
         }
-        const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
-        if (!warned_scale[j] &&
+      } else {
+        Affine local;
+        for (std::size_t n : chain[j]) local = local * node_at(nodes[n], t, state[n]);
+        d = decompose(local);
+      }
+      return d;
+    };
+    const auto translation_of = [&](std::size_t j, const Decomposed& d) {
+      return joint_parent[j] < 0 ? scaled(d.t, 1.0 / unit_scale) : rotate(parent_axes_of(j), d.t);
+    };
+    const auto time_of = [&](std::size_t f) { return t_first + static_cast<double>(f) * tps / fps; };
+    // A node between a joint and its parent may lead to several joints: its keys are sought from
+    // the first frame for each joint, and again for the second pass.
+    const auto restart = [&](std::size_t j) {
+      for (std::size_t n : chain[j]) state[n] = ChannelState{};
+    };
+    std::vector<Vec3> joint_translation(frames);
+    std::vector<Vec3> offsets(joints);
+    std::vector<bool> moves(joints, false);
+    for (std::size_t j = 0; j < joints; ++j) {
+      restart(j);
+      for (std::size_t f = 0; f < frames; ++f)
+        joint_translation[f] = translation_of(j, joint_at(j, time_of(f), true));
+      offsets[j] = joint_translation[0];
+      moves[j] = translation_moves(joint_translation);
+    }
+    std::vector<std::size_t> first_channel(joints);
+    std::size_t width = 0;
+    for (std::size_t j = 0; j < joints; ++j) {
+      first_channel[j] = width;
+      width += moves[j] ? 6 : 3;
+    }
+    if (static_cast<double>(frames) * static_cast<double>(width) > static_cast<double>(options.max_values))
+      return error(ErrorCode::kLimit, fmt::format("{} frames x {} channels is more than {} values "
+                                                  "(SceneReadOptions::max_values)",
+                                                  frames, width, options.max_values));
+    Motion& motion = out.motion;
+    motion.values.resize(frames * width);
+    std::vector<std::size_t> first_scaled(joints, frames);  // the first frame the joint is scaled at
+    for (std::size_t j = 0; j < joints; ++j) {
+      restart(j);
+      const Quat parent_axes = parent_axes_of(j);
+      const Quat rest_inverse = conjugate(rest_axes[j]);
+      const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
+      std::array<double, 3> previous{};
+      for (std::size_t f = 0; f < frames; ++f) {
+        const Decomposed d = joint_at(j, time_of(f), false);
+        if (first_scaled[j] == frames &&
             (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
-             std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected)) {
-          warned_scale[j] = true;
-          scaled_joint.push_back(j);
+             std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected))
+          first_scaled[j] = f;
+        double* row = motion.values.data() + f * width + first_channel[j];
+        if (moves[j]) {
+          const Vec3 tr = translation_of(j, d);
+          row[0] = tr.x;
+          row[1] = tr.y;
+          row[2] = tr.z;
+          row += 3;
         }
-        const Quat parent_axes =
-            joint_parent[j] < 0 ? Quat{} : rest_axes[static_cast<std::size_t>(joint_parent[j])];
-        Vec3 tr = joint_parent[j] < 0 ? scaled(d.t, 1.0 / unit_scale) : rotate(parent_axes, d.t);
-        double* t_out = translation.get() + (f * joints + j) * 3;
-        t_out[0] = tr.x;
-        t_out[1] = tr.y;
-        t_out[2] = tr.z;
-        auto e = quat_to_euler(EulerOrder::kZYX, parent_axes * d.r * conjugate(rest_axes[j]));
-        if (f > 0) e = unwrap(e, previous[j]);
-        previous[j] = e;
-        std::copy(e.begin(), e.end(), euler.get() + (f * joints + j) * 3);
+        auto e = quat_to_euler(EulerOrder::kZYX, parent_axes * d.r * rest_inverse);
+        if (f > 0) e = unwrap(e, previous);
+        previous = e;
+        std::copy(e.begin(), e.end(), row);
       }
     }
+    // The warnings in the order of the frames the joints are first scaled at.
+    std::vector<std::size_t> scaled_joint;
+    for (std::size_t j = 0; j < joints; ++j)
+      if (first_scaled[j] < frames) scaled_joint.push_back(j);
+    std::stable_sort(scaled_joint.begin(), scaled_joint.end(),
+                     [&](std::size_t a, std::size_t b) { return first_scaled[a] < first_scaled[b]; });
     for (std::size_t j : scaled_joint)
       motion.warnings.push_back(
           Error{ErrorCode::kSyntax, std::string(name), 0, 0,
@@ -675,8 +739,6 @@ struct Converter {
                             "option picks another by name or index)",
                             out.animations.size(), anim_label)});
     Skeleton& sk = motion.skeleton;
-    std::vector<bool> moves(joints, false);
-    std::vector<Vec3> joint_translation(frames);
     std::unordered_map<std::string, int> seen_names;
     for (std::size_t j = 0; j < joints; ++j) {
       Joint joint;
@@ -690,12 +752,7 @@ struct Converter {
         joint.name += fmt::format("#{}", count);
       }
       joint.parent = static_cast<int>(joint_parent[j]);
-      const Vec3 first{translation[j * 3], translation[j * 3 + 1], translation[j * 3 + 2]};
-      for (std::size_t f = 0; f < frames; ++f)
-        joint_translation[f] = Vec3{translation[(f * joints + j) * 3], translation[(f * joints + j) * 3 + 1],
-                                    translation[(f * joints + j) * 3 + 2]};
-      moves[j] = translation_moves(joint_translation);
-      joint.offset = first;
+      joint.offset = offsets[j];
       if (moves[j])
         joint.channels = {ChannelType::kXposition, ChannelType::kYposition, ChannelType::kZposition};
       joint.channels.insert(joint.channels.end(),
@@ -713,25 +770,8 @@ struct Converter {
       }
       sk.joints.push_back(std::move(joint));
     }
-    const std::size_t width = sk.channel_count();
-    if (static_cast<double>(frames) * static_cast<double>(width) > static_cast<double>(options.max_values))
-      return error(ErrorCode::kLimit, fmt::format("{} frames x {} channels is more than {} values "
-                                                  "(SceneReadOptions::max_values)",
-                                                  frames, width, options.max_values));
     motion.frames = frames;
     motion.frame_time = 1.0 / fps;
-    motion.values.assign(frames * width, 0.0);
-    for (std::size_t j = 0; j < joints; ++j) {
-      const Joint& joint = sk.joints[j];
-      for (std::size_t f = 0; f < frames; ++f) {
-        double* row = motion.values.data() + f * width + joint.first_channel;
-        if (moves[j]) {
-          std::copy_n(translation.get() + (f * joints + j) * 3, 3, row);
-          row += 3;
-        }
-        std::copy_n(euler.get() + (f * joints + j) * 3, 3, row);
-      }
-    }
     // Degenerate transforms (a zero scale, float overflow) give no rotation to read.
     const auto finite = [](const Vec3& v) {
       return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -804,6 +844,137 @@ Result<SceneMotion> import_guarded(const auto& run, std::string_view name) {
   }
 }
 
+// An FBX file handed to assimp straight from its descriptor, checked where assimp reads it. assimp
+// 5.2.5's FBX importer reads the whole file into a buffer of its own and parses that; this stream
+// runs the guard on that buffer as it fills it, so that the bytes checked are the bytes parsed and
+// the file is not first copied into one more buffer of its size (a tenth of the read's time on
+// the benchmark's 10 MB FBX, most of it in page faults). Reads of the first kSniffBytes (the
+// importers' looks at the header) are served as they come; any other read, a whole-file read that
+// the guard refuses, or a file that changed size is an exception, which assimp turns into a
+// failed import, and the error is kept for read_scene.
+class GuardedFbxFile {
+ public:
+  static constexpr std::size_t kSniffBytes = 4096;
+
+  GuardedFbxFile(int fd, std::size_t size, std::string path, const SceneReadOptions& options)
+      : fd_(fd), size_(size), path_(std::move(path)), options_(options) {}
+  GuardedFbxFile(const GuardedFbxFile&) = delete;
+  GuardedFbxFile& operator=(const GuardedFbxFile&) = delete;
+  ~GuardedFbxFile() { ::close(fd_); }
+
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] const std::optional<Error>& refused() const { return refused_; }
+
+  // `count` bytes at `offset` into `out`, as asked; throws what the import fails with.
+  void read(char* out, std::size_t offset, std::size_t count) {
+    if (!(offset == 0 && count == size_) && offset + count > kSniffBytes)
+      refuse(fail(ErrorCode::kIo, path_, 0, 0,
+                  fmt::format("assimp asked for {} bytes at byte {}, not the whole file", count, offset))
+                 .error());
+    std::size_t done = 0;
+    while (done < count) {
+      const ssize_t got = ::pread(fd_, out + done, count - done, static_cast<off_t>(offset + done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0)
+        refuse(fail(ErrorCode::kIo, path_, 0, 0,
+                    got < 0 ? fmt::format("cannot read: {}", std::strerror(errno))
+                            : std::string("the file became shorter while it was read"))
+                   .error());
+      done += static_cast<std::size_t>(got);
+    }
+    if (count != size_) return;
+    const std::span<const char> bytes(out, count);
+    if (auto g = guard(bytes, SceneFormat::kFbx, path_, options_, {}); !g) refuse(g.error());
+  }
+
+ private:
+  [[noreturn]] void refuse(Error e) {
+    refused_ = std::move(e);
+    throw std::runtime_error(refused_->message);
+  }
+
+  int fd_;
+  std::size_t size_;
+  std::string path_;
+  const SceneReadOptions& options_;
+  std::optional<Error> refused_;
+};
+
+class GuardedFbxStream final : public Assimp::IOStream {
+ public:
+  explicit GuardedFbxStream(GuardedFbxFile& file) : file_(file) {}
+  size_t Read(void* buffer, size_t size, size_t count) override {
+    if (size == 0 || count == 0 || position_ >= file_.size()) return 0;
+    const std::size_t n = std::min(count, (file_.size() - position_) / size);
+    file_.read(static_cast<char*>(buffer), position_, n * size);
+    position_ += n * size;
+    return n;
+  }
+  size_t Write(const void* /*buffer*/, size_t /*size*/, size_t /*count*/) override { return 0; }
+  aiReturn Seek(size_t offset, aiOrigin origin) override {
+    const std::size_t base = origin == aiOrigin_SET ? 0 : origin == aiOrigin_CUR ? position_ : file_.size();
+    if (offset > file_.size() - std::min(base, file_.size())) return aiReturn_FAILURE;
+    position_ = base + offset;
+    return aiReturn_SUCCESS;
+  }
+  [[nodiscard]] size_t Tell() const override { return position_; }
+  [[nodiscard]] size_t FileSize() const override { return file_.size(); }
+  void Flush() override {}
+
+ private:
+  GuardedFbxFile& file_;
+  std::size_t position_ = 0;
+};
+
+// Opens nothing but the one file (a texture or .fbm folder the importer looks for is not there).
+class GuardedFbxSystem final : public Assimp::IOSystem {
+ public:
+  explicit GuardedFbxSystem(GuardedFbxFile& file) : file_(file) {}
+  bool Exists(const char* path) const override { return path != nullptr && file_.path() == path; }
+  [[nodiscard]] char getOsSeparator() const override { return '/'; }
+  Assimp::IOStream* Open(const char* path, const char* mode) override {
+    if (!Exists(path) || mode == nullptr ||
+        std::string_view(mode).find_first_of("wa+") != std::string_view::npos)
+      return nullptr;
+    return new GuardedFbxStream(file_);
+  }
+  void Close(Assimp::IOStream* stream) override { delete stream; }
+
+ private:
+  GuardedFbxFile& file_;
+};
+
+// A regular FBX file larger than GuardedFbxFile::kSniffBytes within the size bound, read through
+// GuardedFbxFile; nullopt for anything else (a missing file, a directory, a FIFO, a file too large,
+// a file that fits in the header window), which takes the path through read_file: its own
+// messages, and a small file is checked whole before assimp looks at any of it.
+std::optional<Result<SceneMotion>> read_fbx_guarded(const std::filesystem::path& path,
+                                                    const SceneReadOptions& options) {
+  // O_NONBLOCK: opening a FIFO put in the file's place does not block (fstat then refuses it).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return std::nullopt;
+  struct stat st{};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) ||
+      static_cast<std::uint64_t>(st.st_size) <= GuardedFbxFile::kSniffBytes ||
+      static_cast<std::uint64_t>(st.st_size) > options.max_bytes) {
+    ::close(fd);
+    return std::nullopt;
+  }
+  const std::string name = path.string();
+  GuardedFbxFile file(fd, static_cast<std::size_t>(st.st_size), name, options);
+  return import_guarded(
+      [&]() -> Result<SceneMotion> {
+        Assimp::Importer importer;
+        configure(importer);
+        importer.SetIOHandler(new GuardedFbxSystem(file));  // the importer owns and deletes it
+        const aiScene* scene = importer.ReadFile(name, 0);
+        if (file.refused()) return std::unexpected(*file.refused());
+        return convert_scene(scene, importer, SceneFormat::kFbx, name, options);
+      },
+      name);
+}
+
 }  // namespace
 
 Result<SceneMotion> parse_scene(std::span<const char> bytes, SceneFormat format, std::string_view name,
@@ -829,6 +1000,9 @@ Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneRea
   if (!format)
     return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
                 "not a scene file (expected .fbx, .gltf, .glb or .dae)");
+  if (*format == SceneFormat::kFbx) {
+    if (auto read = read_fbx_guarded(path, options)) return std::move(*read);
+  }
   auto bytes = read_file(path, options.max_bytes);
   if (!bytes) return std::unexpected(bytes.error());
   const std::string name = path.string();
