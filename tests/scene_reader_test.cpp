@@ -715,8 +715,10 @@ TEST(SceneAssimpModels, JointAndFrameCountsAsAssimpInfoReports) {
     std::size_t joints;  // from `assimp info FILE`: Bones (or Animation Channels, see above)
     std::size_t frames;  // duration x fps + 1, keypose info
   };
+  // X/anim_test.x: its 4 Animation Channels (pCylinder1, joint1, joint2, ikHandle1, siblings) and
+  // the $dummy_root above them that assimp's .x importer adds, which they hang from (5 Nodes).
   for (const Case& c : {Case{"FBX/animation_with_skeleton.fbx", 15, 21}, Case{"FBX/huesitos.fbx", 9, 40},
-                        Case{"glTF2/simple_skin/simple_skin.gltf", 2, 12}}) {
+                        Case{"glTF2/simple_skin/simple_skin.gltf", 2, 12}, Case{"X/anim_test.x", 5, 24}}) {
     SCOPED_TRACE(c.file);
     auto scene = read_scene(models / c.file);
     ASSERT_TRUE(scene) << scene.error().located_message();
@@ -726,6 +728,43 @@ TEST(SceneAssimpModels, JointAndFrameCountsAsAssimpInfoReports) {
     const double duration = static_cast<double>(scene->motion.frames - 1) * scene->motion.frame_time;
     EXPECT_NEAR(duration, scene->animations[0].duration_s, 1e-6);
   }
+  // DirectX .x: AnimTicksPerSecond 24 gives the grid; the format states no unit (0: the rule decides).
+  auto x = read_scene(models / "X/anim_test.x");
+  ASSERT_TRUE(x) << x.error().located_message();
+  EXPECT_EQ(x->format, SceneFormat::kDirectX);
+  EXPECT_EQ(x->motion.format, SourceFormat::kDirectX);
+  EXPECT_NEAR(x->motion.frame_time, 1.0 / 24, 1e-12);
+  EXPECT_EQ(x->declared_cm_per_unit, 0.0);
+  EXPECT_EQ(x->motion.skeleton.joints[2].name, "joint1");
+}
+
+// The .x guard: text only, brace nesting bounded.
+TEST(SceneErrors, DirectXBinaryCompressedAndDeepFilesAreRefused) {
+  const std::filesystem::path models = "/usr/share/assimp/models/X";
+  if (std::filesystem::is_directory(models)) {
+    for (const char* file : {"test_cube_binary.x", "test_cube_compressed.x"}) {
+      SCOPED_TRACE(file);
+      auto r = read_scene(models / file);
+      ASSERT_FALSE(r);
+      EXPECT_EQ(r.error().code, ErrorCode::kSyntax);
+      EXPECT_NE(r.error().message.find("only text .x files"), std::string::npos) << r.error().message;
+    }
+  }
+  std::string deep = "xof 0303txt 0032\n";
+  for (int i = 0; i < 300; ++i) deep += "Frame f {\n";
+  auto r = parse_text(deep, SceneFormat::kDirectX);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kLimit);
+  EXPECT_EQ(r.error().line, 258u) << r.error().located_message();  // the 257th brace; 256 levels pass
+  // A `}` after a comment mark does not close (assimp skips it): the depth still counts.
+  std::string hidden = "xof 0303txt 0032\n";
+  for (int i = 0; i < 300; ++i) hidden += "Frame f { # }\n";
+  auto h = parse_text(hidden, SceneFormat::kDirectX);
+  ASSERT_FALSE(h);
+  EXPECT_EQ(h.error().code, ErrorCode::kLimit);
+  auto header = parse_text("xif 0303txt 0032\nFrame f {}\n", SceneFormat::kDirectX);
+  ASSERT_FALSE(header);
+  EXPECT_NE(header.error().message.find("not a DirectX .x file"), std::string::npos);
 }
 
 }  // namespace

@@ -65,8 +65,8 @@ struct Skeleton {
 };
 
 /// Which file format a Motion came from.
-enum class SourceFormat : std::uint8_t { kBvh, kAsfAmc, kUnknown, kFbx, kGltf, kCollada };
-/// "bvh", "asf/amc", "unknown", "fbx", "gltf", "collada".
+enum class SourceFormat : std::uint8_t { kBvh, kAsfAmc, kUnknown, kFbx, kGltf, kCollada, kDirectX };
+/// "bvh", "asf/amc", "unknown", "fbx", "gltf", "collada", "x".
 const char* source_format_name(SourceFormat f) noexcept;
 
 /// A motion: skeleton, frame time and the frames x channels matrix (row-major, degrees for

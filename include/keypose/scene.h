@@ -1,5 +1,6 @@
 #pragma once
-// Skeletal animation from 3D scene files: FBX (.fbx), glTF 2.0 (.gltf, .glb) and Collada (.dae),
+// Skeletal animation from 3D scene files: FBX (.fbx), glTF 2.0 (.gltf, .glb), Collada (.dae) and
+// DirectX (.x, text only),
 // read with assimp (Debian libassimp-dev 5.2.5) and turned into keypose's Motion: the skeleton
 // from the node hierarchy, the animation sampled on one frame grid, rotations as ZYX Euler
 // channels (docs/formats.md, "FBX, glTF and Collada"). Nothing after loading knows the format.
@@ -19,10 +20,10 @@
 namespace keypose {
 
 /// The scene formats, by extension (ASCII case ignored).
-enum class SceneFormat : std::uint8_t { kFbx, kGltf, kGlb, kCollada };
-/// "fbx", "gltf", "glb", "dae".
+enum class SceneFormat : std::uint8_t { kFbx, kGltf, kGlb, kCollada, kDirectX };
+/// "fbx", "gltf", "glb", "dae", "x".
 const char* scene_format_name(SceneFormat format) noexcept;
-/// The format of a path's extension (.fbx, .gltf, .glb, .dae), or nullopt.
+/// The format of a path's extension (.fbx, .gltf, .glb, .dae, .x), or nullopt.
 std::optional<SceneFormat> scene_format_of(const std::filesystem::path& path) noexcept;
 
 /// What the reader bounds before it hands a file to assimp (which is not hardened against hostile
@@ -59,7 +60,8 @@ struct SceneMotion {
   std::size_t animation = 0;               ///< the one read (index into animations)
   bool fps_from_file = false;  ///< the file states its frame rate (FBX); else from key times or the option
   /// Centimetres per skeleton unit as the file declares them (FBX UnitScaleFactor, glTF metres,
-  /// times the uniform scale of the nodes above the skeleton), and how they were found.
+  /// times the uniform scale of the nodes above the skeleton), and how they were found; 0 for a
+  /// DirectX .x file, which states no unit.
   double declared_cm_per_unit = 1.0;
   std::string declared_unit_note;
   /// The file's up axis ("+Y", "+Z", ...; FBX UpAxis, glTF +Y), recorded only: keypose keeps

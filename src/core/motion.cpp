@@ -52,6 +52,7 @@ const char* source_format_name(SourceFormat f) noexcept {
     case SourceFormat::kFbx: return "fbx";
     case SourceFormat::kGltf: return "gltf";
     case SourceFormat::kCollada: return "collada";
+    case SourceFormat::kDirectX: return "x";
     case SourceFormat::kUnknown: break;
   }
   return "unknown";

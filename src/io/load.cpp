@@ -132,8 +132,9 @@ Result<LoadedMotion> load_by_extension(const std::filesystem::path& path, const 
     loaded.scene = std::move(*scene);
     return loaded;
   }
-  return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
-              "unknown file type (expected .bvh, .amc, .fbx, .gltf, .glb or .dae, or - for standard input)");
+  return fail(
+      ErrorCode::kInvalidArgument, path.string(), 0, 0,
+      "unknown file type (expected .bvh, .amc, .fbx, .gltf, .glb, .dae or .x, or - for standard input)");
 }
 
 }  // namespace

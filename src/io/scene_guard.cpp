@@ -879,4 +879,47 @@ Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
   return {};
 }
 
+// assimp 5.2.5's .x parser recurses once per brace level (a Frame in a Frame, a data object in
+// one), so the nesting is bounded. Its tokenizer treats `//` and `#` as comments only where a
+// token starts and quotes as nothing special: here every `{` opens, and a `}` closes unless a
+// `//` or `#` comes before it on its line, so the depth counted is never below assimp's. Binary
+// and MSZIP-compressed files are refused: their tokens (and, compressed, their inflated size)
+// would need a parser of their own to bound.
+Result<void> check_x_bytes(std::span<const char> bytes, std::string_view name,
+                           const SceneReadOptions& options) {
+  const std::string_view text(bytes.data(), bytes.size());
+  if (text.size() < 16 || text.substr(0, 4) != "xof ")
+    return fail(ErrorCode::kSyntax, std::string(name), 1, 1,
+                "not a DirectX .x file (it does not start with the \"xof \" header)");
+  const std::string_view encoding = text.substr(8, 4);
+  if (encoding != "txt ")
+    return fail(
+        ErrorCode::kSyntax, std::string(name), 1, 1,
+        fmt::format("DirectX .x encoding \"{}\" is not read: only text .x files (\"txt \"); binary "
+                    "(\"bin \") and compressed ones cannot be bounded before assimp parses them",
+                    std::all_of(encoding.begin(), encoding.end(), [](char c) { return c >= ' ' && c <= '~'; })
+                        ? std::string(encoding)
+                        : std::string("(not text)")));
+  std::size_t depth = 0;
+  std::uint32_t line = 1;
+  bool comment = false;
+  for (std::size_t i = 16; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      comment = false;
+    } else if (c == '#' || (c == '/' && i + 1 < text.size() && text[i + 1] == '/')) {
+      comment = true;
+    } else if (c == '{') {
+      if (++depth > options.max_depth)
+        return fail(
+            ErrorCode::kLimit, std::string(name), line, 1,
+            fmt::format("braces nest deeper than {} (SceneReadOptions::max_depth)", options.max_depth));
+    } else if (c == '}' && !comment && depth > 0) {
+      --depth;
+    }
+  }
+  return {};
+}
+
 }  // namespace keypose::detail

@@ -35,4 +35,8 @@ Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name,
 Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
                              const SceneReadOptions& options);
 
+/// DirectX .x: the text format only (binary and compressed files refused), brace nesting bounded.
+Result<void> check_x_bytes(std::span<const char> bytes, std::string_view name,
+                           const SceneReadOptions& options);
+
 }  // namespace keypose::detail

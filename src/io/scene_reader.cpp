@@ -56,6 +56,7 @@ const char* scene_format_name(SceneFormat format) noexcept {
     case SceneFormat::kGltf: return "gltf";
     case SceneFormat::kGlb: return "glb";
     case SceneFormat::kCollada: return "dae";
+    case SceneFormat::kDirectX: return "x";
   }
   return "fbx";
 }
@@ -67,6 +68,7 @@ std::optional<SceneFormat> scene_format_of(const std::filesystem::path& path) no
   if (ext == ".gltf") return SceneFormat::kGltf;
   if (ext == ".glb") return SceneFormat::kGlb;
   if (ext == ".dae") return SceneFormat::kCollada;
+  if (ext == ".x") return SceneFormat::kDirectX;
   return std::nullopt;
 }
 
@@ -293,6 +295,7 @@ std::string assimp_hint(SceneFormat f) {
     case SceneFormat::kGltf: return "gltf";
     case SceneFormat::kGlb: return "glb";
     case SceneFormat::kCollada: return "dae";
+    case SceneFormat::kDirectX: return "x";
   }
   return "fbx";
 }
@@ -307,6 +310,7 @@ Result<void> guard(std::span<const char> bytes, SceneFormat format, std::string_
       return detail::check_gltf_json(std::string_view(bytes.data(), bytes.size()), name, options, -1,
                                      base_dir);
     case SceneFormat::kCollada: return detail::check_xml_bytes(bytes, name, options);
+    case SceneFormat::kDirectX: return detail::check_x_bytes(bytes, name, options);
   }
   return {};
 }
@@ -792,6 +796,7 @@ struct Converter {
       case SceneFormat::kGltf:
       case SceneFormat::kGlb: motion.format = SourceFormat::kGltf; break;
       case SceneFormat::kCollada: motion.format = SourceFormat::kCollada; break;
+      case SceneFormat::kDirectX: motion.format = SourceFormat::kDirectX; break;
     }
 
     // Units and axes as the file declares them.
@@ -806,6 +811,9 @@ struct Converter {
       unit_from = fmt::format("FBX UnitScaleFactor {:g} cm", file_cm);
     } else if (format == SceneFormat::kCollada) {
       unit_from = "Collada: metres after assimp's <unit> scale";
+    } else if (format == SceneFormat::kDirectX) {
+      file_cm = 0.0;  // none: the unit rule decides
+      unit_from = "DirectX .x: the format states no unit";
     }
     out.declared_cm_per_unit = file_cm * unit_scale;
     out.declared_unit_note = unit_scale == 1.0
@@ -999,7 +1007,7 @@ Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneRea
   const auto format = scene_format_of(path);
   if (!format)
     return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
-                "not a scene file (expected .fbx, .gltf, .glb or .dae)");
+                "not a scene file (expected .fbx, .gltf, .glb, .dae or .x)");
   if (*format == SceneFormat::kFbx) {
     if (auto read = read_fbx_guarded(path, options)) return std::move(*read);
   }
