@@ -172,12 +172,27 @@ Vec3 lerp_key(const aiVectorKey* keys, std::size_t n, double t, std::size_t& cur
   return {a.x + (b.x - a.x) * f, a.y + (b.y - a.y) * f, a.z + (b.z - a.z) * f};
 }
 
-Quat slerp_key(const aiQuatKey* keys, std::size_t n, double t, std::size_t& cursor) {
+// The last two rotation keys made unit, in the slots of their index's parity: a frame between
+// keys i and i + 1 finds key i in its slot when the frame before lay between i - 1 and i.
+struct UnitKeys {
+  std::array<std::size_t, 2> index{SIZE_MAX, SIZE_MAX};
+  std::array<Quat, 2> value{};
+  Quat operator()(const aiQuatKey* keys, std::size_t i) {
+    const std::size_t slot = i & 1U;
+    if (index[slot] != i) {
+      index[slot] = i;
+      value[slot] = to_keypose(keys[i].mValue);
+    }
+    return value[slot];
+  }
+};
+
+Quat slerp_key(const aiQuatKey* keys, std::size_t n, double t, std::size_t& cursor, UnitKeys& unit) {
   const std::size_t i = seek(keys, n, t, cursor);
-  const Quat a = to_keypose(keys[i].mValue);
+  const Quat a = unit(keys, i);
   const double f = fraction(keys, n, i, t);
   if (f == 0.0) return a;
-  return slerp(a, to_keypose(keys[i + 1].mValue), f);
+  return slerp(a, unit(keys, i + 1), f);
 }
 
 // One node of the hierarchy, flattened parent before child.
@@ -195,20 +210,24 @@ struct Node {
 
 struct ChannelState {
   std::size_t position = 0, rotation = 0, scaling = 0;
+  UnitKeys rotation_keys;
 };
 
 // The node's transform at time t: its animation channel where it has one (a channel replaces the
 // node's own transform, as in assimp), else its transform in the file.
-// The channel's own translation, rotation and scale at time t (n.channel set).
-Decomposed channel_at(const Node& n, double t, ChannelState& state) {
+// The channel's own translation, rotation and scale at time t (n.channel set); without
+// `with_translation` the translation is left zero (a joint whose translation is its OFFSET).
+Decomposed channel_at(const Node& n, double t, ChannelState& state, bool with_translation = true) {
   const aiNodeAnim* c = n.channel;
   Decomposed rest;
   if (c->mNumPositionKeys == 0 || c->mNumRotationKeys == 0 || c->mNumScalingKeys == 0)
     rest = decompose(from_ai(n.node->mTransformation));
-  const Vec3 p =
-      c->mNumPositionKeys ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state.position) : rest.t;
-  const Quat r =
-      c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation) : rest.r;
+  const Vec3 p = !with_translation     ? Vec3{}
+                 : c->mNumPositionKeys ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state.position)
+                                       : rest.t;
+  const Quat r = c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation,
+                                                 state.rotation_keys)
+                                     : rest.r;
   const Vec3 s =
       c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling) : rest.s;
   return Decomposed{p, r, s, false};
@@ -643,19 +662,20 @@ struct Converter {
       return joint_parent[j] < 0 ? Quat{} : rest_axes[static_cast<std::size_t>(joint_parent[j])];
     };
     // The joint's transform at time t: a joint that is one animated node (the usual case) is its
-    // channel; a chain of helper or folded nodes is composed, then decomposed. `translation_only`:
-    // for a joint of one node, the rotation and scale are left unread.
-    const auto joint_at = [&](std::size_t j, double t, bool translation_only) {
+    // channel; a chain of helper or folded nodes is composed, then decomposed. For a joint of one
+    // node, only the parts asked for are read (the others are left zero).
+    enum class Part : std::uint8_t { kTranslation, kWhole, kRotationAndScale };
+    const auto joint_at = [&](std::size_t j, double t, Part part) {
       Decomposed d;
       const Node& only = nodes[chain[j][0]];
       if (chain[j].size() == 1 && only.channel) {
-        if (translation_only) {
+        if (part == Part::kTranslation) {
           const aiNodeAnim* c = only.channel;
           d.t = c->mNumPositionKeys
                     ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state[chain[j][0]].position)
                     : decompose(from_ai(only.node->mTransformation)).t;
         } else {
-          d = channel_at(only, t, state[chain[j][0]]);
+          d = channel_at(only, t, state[chain[j][0]], part == Part::kWhole);
           d.mirrored = d.s.x * d.s.y * d.s.z < 0;
         }
       } else {
@@ -680,7 +700,7 @@ struct Converter {
     for (std::size_t j = 0; j < joints; ++j) {
       restart(j);
       for (std::size_t f = 0; f < frames; ++f)
-        joint_translation[f] = translation_of(j, joint_at(j, time_of(f), true));
+        joint_translation[f] = translation_of(j, joint_at(j, time_of(f), Part::kTranslation));
       offsets[j] = joint_translation[0];
       moves[j] = translation_moves(joint_translation);
     }
@@ -704,7 +724,7 @@ struct Converter {
       const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
       std::array<double, 3> previous{};
       for (std::size_t f = 0; f < frames; ++f) {
-        const Decomposed d = joint_at(j, time_of(f), false);
+        const Decomposed d = joint_at(j, time_of(f), moves[j] ? Part::kWhole : Part::kRotationAndScale);
         if (first_scaled[j] == frames &&
             (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
              std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected))
