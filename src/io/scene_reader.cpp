@@ -875,8 +875,8 @@ Result<SceneMotion> import_guarded(const auto& run, std::string_view name) {
 // An FBX file handed to assimp straight from its descriptor, checked where assimp reads it. assimp
 // 5.2.5's FBX importer reads the whole file into a buffer of its own and parses that; this stream
 // runs the guard on that buffer as it fills it, so that the bytes checked are the bytes parsed and
-// the file is not first copied into one more buffer of its size (a tenth of the read's time on
-// the benchmark's 10 MB FBX, most of it in page faults). Reads of the first kSniffBytes (the
+// the file is not first copied into one more buffer of its size (peak memory and page faults:
+// docs/results.md, "Reading speed"). Reads of the first kSniffBytes (the
 // importers' looks at the header) are served as they come; any other read, a whole-file read that
 // the guard refuses, or a file that changed size is an exception, which assimp turns into a
 // failed import, and the error is kept for read_scene.
