@@ -649,6 +649,58 @@ TEST(SceneRigNames, MixamoAndRigifyFingersAndToesAreMinorJoints) {
   EXPECT_EQ(fm->preset, "none");
 }
 
+// read_scene hands a large FBX to assimp from its descriptor, checked in assimp's own buffer
+// (src/io/scene_reader.cpp, GuardedFbxFile): the motion is the one parse_scene makes of the same
+// bytes, to the bit, and a hostile file is refused with the same error.
+TEST(SceneBlender, FbxReadFromItsFileEqualsItsBytesParsed) {
+  KEYPOSE_REQUIRE_FBX(dir);
+  const std::string bytes = test::slurp(dir / "02_01.fbx");
+  ASSERT_GT(bytes.size(), 4096u);
+  auto from_file = read_scene(dir / "02_01.fbx");
+  auto from_bytes = parse_scene(std::span<const char>(bytes.data(), bytes.size()), SceneFormat::kFbx,
+                                (dir / "02_01.fbx").string());
+  ASSERT_TRUE(from_file && from_bytes);
+  EXPECT_EQ(from_file->motion.values, from_bytes->motion.values);
+  EXPECT_EQ(from_file->motion.skeleton.channel_count(), from_bytes->motion.skeleton.channel_count());
+  EXPECT_EQ(from_file->declared_cm_per_unit, from_bytes->declared_cm_per_unit);
+  // A key value of 1e20 in the first curve (uncompressed arrays: the value lies in the bytes).
+  std::string hostile = bytes;
+  const std::size_t record = hostile.find("KeyValueFloatf");
+  ASSERT_NE(record, std::string::npos);
+  const float huge = 1e20f;
+  if (hostile.compare(record + 14 + 4, 4, std::string(4, '\0')) != 0) GTEST_SKIP() << "compressed curve";
+  hostile.replace(record + 14 + 12 + 4, 4, reinterpret_cast<const char*>(&huge), 4);
+  const auto scratch = test::scratch_dir("scene_guarded_read");
+  std::ofstream(scratch / "hostile.fbx", std::ios::binary) << hostile;
+  auto refused_file = read_scene(scratch / "hostile.fbx");
+  auto refused_bytes = parse_scene(std::span<const char>(hostile.data(), hostile.size()), SceneFormat::kFbx,
+                                   (scratch / "hostile.fbx").string());
+  ASSERT_FALSE(refused_file);
+  ASSERT_FALSE(refused_bytes);
+  EXPECT_EQ(refused_file.error().located_message(), refused_bytes.error().located_message());
+  EXPECT_EQ(refused_file.error().code, ErrorCode::kLimit);
+}
+
+// ---- The rule for a translation that moves -------------------------------------------------------
+
+// 1e-5 x (1 + |first|) in some component: |first| = 5 gives 6e-5.
+TEST(SceneChannels, TranslationMovesPastAHundredThousandthOfOnePlusItsLength) {
+  const Vec3 first{3.0, 4.0, 0.0};
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{}));
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{first}));
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{first, first, first}));
+  // float32 jitter: 5.9e-5 in one component, then in all three, is still.
+  EXPECT_FALSE(
+      translation_moves(std::vector<Vec3>{first, {3.0 + 5.9e-5, 4.0, 0.0}, {3.0, 4.0 - 5.9e-5, 0.0}}));
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{first, {3.0 - 5.9e-5, 4.0 + 5.9e-5, 5.9e-5}}));
+  // 6.1e-5 in any component, at any frame, moves.
+  EXPECT_TRUE(translation_moves(std::vector<Vec3>{first, first, {3.0, 4.0, -6.1e-5}}));
+  EXPECT_TRUE(translation_moves(std::vector<Vec3>{first, {3.0 + 6.1e-5, 4.0, 0.0}, first}));
+  // At the origin the bound is 1e-5.
+  EXPECT_FALSE(translation_moves(std::vector<Vec3>{{}, {0.0, 0.9e-5, 0.0}}));
+  EXPECT_TRUE(translation_moves(std::vector<Vec3>{{}, {0.0, 1.1e-5, 0.0}}));
+}
+
 // ---- Debian's assimp-testmodels -------------------------------------------------------------------
 
 // The animated test models: keypose's joints are the bones `assimp info` reports (Bones:), plus
@@ -663,8 +715,10 @@ TEST(SceneAssimpModels, JointAndFrameCountsAsAssimpInfoReports) {
     std::size_t joints;  // from `assimp info FILE`: Bones (or Animation Channels, see above)
     std::size_t frames;  // duration x fps + 1, keypose info
   };
+  // X/anim_test.x: its 4 Animation Channels (pCylinder1, joint1, joint2, ikHandle1, siblings) and
+  // the $dummy_root above them that assimp's .x importer adds, which they hang from (5 Nodes).
   for (const Case& c : {Case{"FBX/animation_with_skeleton.fbx", 15, 21}, Case{"FBX/huesitos.fbx", 9, 40},
-                        Case{"glTF2/simple_skin/simple_skin.gltf", 2, 12}}) {
+                        Case{"glTF2/simple_skin/simple_skin.gltf", 2, 12}, Case{"X/anim_test.x", 5, 24}}) {
     SCOPED_TRACE(c.file);
     auto scene = read_scene(models / c.file);
     ASSERT_TRUE(scene) << scene.error().located_message();
@@ -674,6 +728,43 @@ TEST(SceneAssimpModels, JointAndFrameCountsAsAssimpInfoReports) {
     const double duration = static_cast<double>(scene->motion.frames - 1) * scene->motion.frame_time;
     EXPECT_NEAR(duration, scene->animations[0].duration_s, 1e-6);
   }
+  // DirectX .x: AnimTicksPerSecond 24 gives the grid; the format states no unit (0: the rule decides).
+  auto x = read_scene(models / "X/anim_test.x");
+  ASSERT_TRUE(x) << x.error().located_message();
+  EXPECT_EQ(x->format, SceneFormat::kDirectX);
+  EXPECT_EQ(x->motion.format, SourceFormat::kDirectX);
+  EXPECT_NEAR(x->motion.frame_time, 1.0 / 24, 1e-12);
+  EXPECT_EQ(x->declared_cm_per_unit, 0.0);
+  EXPECT_EQ(x->motion.skeleton.joints[2].name, "joint1");
+}
+
+// The .x guard: text only, brace nesting bounded.
+TEST(SceneErrors, DirectXBinaryCompressedAndDeepFilesAreRefused) {
+  const std::filesystem::path models = "/usr/share/assimp/models/X";
+  if (std::filesystem::is_directory(models)) {
+    for (const char* file : {"test_cube_binary.x", "test_cube_compressed.x"}) {
+      SCOPED_TRACE(file);
+      auto r = read_scene(models / file);
+      ASSERT_FALSE(r);
+      EXPECT_EQ(r.error().code, ErrorCode::kSyntax);
+      EXPECT_NE(r.error().message.find("only text .x files"), std::string::npos) << r.error().message;
+    }
+  }
+  std::string deep = "xof 0303txt 0032\n";
+  for (int i = 0; i < 300; ++i) deep += "Frame f {\n";
+  auto r = parse_text(deep, SceneFormat::kDirectX);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kLimit);
+  EXPECT_EQ(r.error().line, 258u) << r.error().located_message();  // the 257th brace; 256 levels pass
+  // A `}` after a comment mark does not close (assimp skips it): the depth still counts.
+  std::string hidden = "xof 0303txt 0032\n";
+  for (int i = 0; i < 300; ++i) hidden += "Frame f { # }\n";
+  auto h = parse_text(hidden, SceneFormat::kDirectX);
+  ASSERT_FALSE(h);
+  EXPECT_EQ(h.error().code, ErrorCode::kLimit);
+  auto header = parse_text("xif 0303txt 0032\nFrame f {}\n", SceneFormat::kDirectX);
+  ASSERT_FALSE(header);
+  EXPECT_NE(header.error().message.find("not a DirectX .x file"), std::string::npos);
 }
 
 }  // namespace
