@@ -15,8 +15,11 @@ bl_info = {
     "category": "Animation",
 }
 
+import json
+import re
+
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 
 from . import action_io
 
@@ -53,6 +56,25 @@ def _armature_and_action(context):
     return obj, action
 
 
+def _joint_rules(name, text):
+    """The rules `PATTERN=VALUE, PATTERN=VALUE ...` (separated by commas or spaces) as the dict
+    {pattern: value} keypose.extract takes. Only the text is split here, as the CLI splits its
+    --joint-error / --joint-angle (the pattern is everything before the last '='); whether a value
+    is a bound and a pattern matches a joint is the library's to say."""
+    rules = {}
+    for rule in re.split(r"[,\s]+", text.strip()):
+        if not rule:
+            continue
+        pattern, eq, value = rule.rpartition("=")
+        if not eq or not pattern or not value:
+            raise ValueError(f"{name} {rule}: expected PATTERN=VALUE (a glob on joint names, e.g. '*Hand*=1')")
+        try:
+            rules[pattern] = float(value)
+        except ValueError:
+            raise ValueError(f"{name} {rule}: {value} is not a number") from None
+    return rules
+
+
 def _options(op):
     """The operator's properties as keypose.extract's arguments; 0 means not set."""
     options = {"method": op.method, "alpha": op.alpha, "interp": op.interp, "seed": op.seed,
@@ -71,7 +93,36 @@ def _options(op):
         options["unit_cm"] = op.unit_cm
     if op.max_segment:
         options["max_segment"] = op.max_segment
+    if op.max_contact_error_cm:
+        options["max_contact_error_cm"] = op.max_contact_error_cm
+    for name in ("joint_error", "joint_angle"):
+        rules = _joint_rules(name, getattr(op, name))
+        if rules:
+            options[name] = rules
     return options
+
+
+def _promise_lines(promises):
+    """The panel's lines for the promises' outcome, worded as the CLI's `promises:` line: from the
+    `promises` entry of Extraction.to_dict() (docs/cli.md), the contact promise's bound and measured
+    max, then each rule's, each met or NOT met."""
+    if not promises:
+        return []
+    lines = []
+    contact = promises.get("contact")
+    if contact:
+        lines.append(f"contacts <= {contact['max_cm']:g} cm: {contact['measured_max_cm']:.3f} "
+                     f"({'met' if contact['met'] else 'NOT met'})")
+    for rule in promises.get("joints", []):
+        parts = []
+        if rule.get("max_error_cm") is not None:
+            parts.append(f"<= {rule['max_error_cm']:g} cm: {rule['measured_max_cm']:.3f}")
+        if rule.get("max_angle_deg") is not None:
+            parts.append(f"<= {rule['max_angle_deg']:g} deg: {rule['measured_max_deg']:.3f}")
+        count = len(rule["joints"])
+        lines.append(f"{rule['pattern']} ({count} joint{'' if count == 1 else 's'}) {', '.join(parts)} "
+                     f"({'met' if rule['met'] else 'NOT met'})")
+    return lines
 
 
 class KEYPOSE_OT_extract_keys(bpy.types.Operator):
@@ -114,6 +165,16 @@ class KEYPOSE_OT_extract_keys(bpy.types.Operator):
         description="which bones' locations keypose reads as position channels")
     unit_cm: FloatProperty(name="unit_cm", default=0.0, min=0.0,
                            description="centimetres per armature unit (--unit-cm); 0: detected")
+    max_contact_error_cm: FloatProperty(name="max_contact_error_cm", default=0.0, min=0.0,
+                                        description="every standing foot joint within this many cm of the "
+                                                    "source on every contact frame (--max-contact-error); "
+                                                    "0: not set")
+    joint_error: StringProperty(name="joint_error", default="",
+                                description="promises per joint, PATTERN=CM separated by commas or spaces, "
+                                            "e.g. '*Hand*=1, *Foot*=0.5' (--joint-error); empty: none")
+    joint_angle: StringProperty(name="joint_angle", default="",
+                                description="promises per joint, PATTERN=DEG separated by commas or spaces, "
+                                            "e.g. '*Leg=3' (--joint-angle); empty: none")
 
     def execute(self, context):
         if _IMPORT_ERROR:
@@ -139,13 +200,17 @@ class KEYPOSE_OT_extract_keys(bpy.types.Operator):
         written["keypose_worst_joint"] = str(error.get("worst_joint", ""))
         written["keypose_method"] = extraction.method
         written["keypose_interp"] = self.interp
+        # JSON text: an ID property holds no None (a promise not given is null).
+        written["keypose_promises"] = json.dumps(summary.get("promises"))
         for pb in obj.pose.bones:
             pb.rotation_mode = "QUATERNION"
         obj.animation_data.action = written
+        promises = "; ".join(_promise_lines(summary.get("promises")))
+        promises = f"; promises: {promises}" if promises else ""
         self.report({"INFO"}, f"keypose: {extraction.key_count} keys of {extraction.frames} frames, E "
                               f"{extraction.E:.6g}, mean {extraction.position_mean_cm:.3f} cm, max "
                               f"{extraction.position_max_cm:.3f} cm ({written['keypose_worst_joint']}); action "
-                              f"{written.name}")
+                              f"{written.name}{promises}")
         if self.interp != "nlerp":
             self.report({"WARNING"}, f"keypose: errors measured with {self.interp}; Blender plays nlerp between "
                                      "the written keys (choose interp nlerp for the errors of what plays)")
@@ -200,6 +265,8 @@ class KEYPOSE_PT_keys(bpy.types.Panel):
         col.label(text=f"E {action['keypose_E']:.6g}")
         col.label(text=f"mean {action['keypose_mean_cm']:.3f} cm, max {action['keypose_max_cm']:.3f} cm")
         col.label(text=f"worst joint {action['keypose_worst_joint']}")
+        for line in _promise_lines(json.loads(action.get("keypose_promises", "null"))):
+            col.label(text=line)
         layout.operator(KEYPOSE_OT_restore_action.bl_idname)
 
 

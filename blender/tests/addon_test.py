@@ -245,6 +245,65 @@ def restore_and_undo(arm_name):
           f"redo: {written_name} back")
 
 
+def out_text(path, flags):
+    return subprocess.run([KEYPOSE_BIN, "extract", path, *flags], check=True, capture_output=True, text=True).stdout
+
+
+def promises(arm_name, path):
+    """The contact and per-joint promises: the operator's keys equal `keypose extract` on the BVH
+    with the same promises (the CLI's --max-contact-error / --joint-error), the panel shows each
+    promise's measured max and met, as the CLI measures it; a rule whose pattern matches no joint
+    is the library's refusal, reported, with the action untouched."""
+    arm = bpy.data.objects[arm_name]
+    source = arm.animation_data.action
+    before = snapshot(source)
+    render = bpy.context.scene.render
+    first_frame = action_io.SampledAction(arm, source, render.fps_base / render.fps).first_frame
+    check(keypose_blender._joint_rules("joint_error", " *Hand*=1, *Foot*=0.5 Head=2,") ==
+          {"*Hand*": 1.0, "*Foot*": 0.5, "Head": 2.0}, "joint rules split at commas and spaces")
+    cases = [
+        ({"method": "optimal", "max_error_cm": 2.0, "max_contact_error_cm": 0.5},
+         ["--method", "optimal", "--max-error", "2", "--max-contact-error", "0.5", "--interp", "nlerp"]),
+        ({"method": "optimal", "max_error_cm": 2.0, "joint_error": "*Hand*=1"},
+         ["--method", "optimal", "--max-error", "2", "--joint-error", "*Hand*=1", "--interp", "nlerp"]),
+    ]
+    for options, flags in cases:
+        what = f"BVH promises {options}"
+        result = bpy.ops.keypose.extract_keys(**options)
+        written = bpy.data.objects[arm_name].animation_data.action
+        keys = [round(kp.co[0]) - first_frame for kp in written.fcurves[0].keyframe_points]
+        out = subprocess.run([KEYPOSE_BIN, "extract", path, "--json", *flags], check=True, capture_output=True,
+                             text=True)
+        cli = json.loads(out.stdout)
+        check(result == {"FINISHED"} and keys == cli["keys"],
+              f"{what}: keys equal keypose extract {path.rsplit('/', 1)[-1]} {' '.join(flags)} ({len(keys)} keys)")
+        shown = json.loads(written["keypose_promises"])
+        expected = cli["promises"]
+        measured = [(shown["contact"] or {}).get("measured_max_cm")] + [r["measured_max_cm"] for r in shown["joints"]]
+        cli_line = out_text(path, flags).split("promises:", 1)[1].split("\n", 1)[0].strip()
+        cli_measured = [(expected["contact"] or {}).get("measured_max_cm")] + [
+            r["measured_max_cm"] for r in expected["joints"]]
+        check(all(a is None and b is None or abs(a - b) < 1e-3 for a, b in zip(measured, cli_measured))
+              and len(measured) == len(cli_measured)
+              and [r["joints"] for r in shown["joints"]] == [r["joints"] for r in expected["joints"]]
+              and (shown["contact"] or {}).get("met", True) and all(r["met"] for r in shown["joints"]),
+              f"{what}: promises measured {measured} cm, met, the CLI's {cli_measured} within 1e-3 cm")
+        lines = keypose_blender._promise_lines(shown)
+        labels = drawn_panel().labels
+        check(lines and all(line in labels for line in lines) and "; ".join(lines) == cli_line,
+              f"{what}: panel lines {lines}, worded and measured as the CLI's promises line")
+        check(bpy.ops.keypose.restore_action() == {"FINISHED"}, f"{what}: restored")
+    actions = set(bpy.data.actions.keys())
+    expect_report("a pattern matching no joint", 'budget.joints[0]: the pattern "nosuchjoint*" matches no joint',
+                  joint_error="nosuchjoint*=1")
+    expect_report("a rule without a value", "expected PATTERN=VALUE", joint_error="*Hand*=")
+    expect_report("a bound of 0", "needs max_error_cm > 0 or max_angle_deg > 0", joint_angle="*Hand*=0")
+    arm = bpy.data.objects[arm_name]
+    check(arm.animation_data.action is source and same_snapshot(before, snapshot(source))
+          and set(bpy.data.actions.keys()) == actions,
+          "refusals: the original action still assigned and unchanged, no other action written")
+
+
 def still_position_channels(path):
     """A BVH with position channels on every joint, most of them still (Bandai Namco's walk):
     Blender's BVH importer keys a location on each; positions="keyed" reads them all, as
@@ -302,6 +361,7 @@ for menu in ("GRAPH_MT_key", "DOPESHEET_MT_key", "VIEW3D_MT_pose"):
 clear_scene()
 arm = import_bvh(BVH)
 run_option_sets(arm, "BVH", BVH)
+promises(arm.name, BVH)
 restore_and_undo(arm.name)
 still_position_channels(POSITIONS_BVH)
 for fbx in FBXS:
