@@ -68,6 +68,8 @@ def _joint_rules(name, text):
         pattern, eq, value = rule.rpartition("=")
         if not eq or not pattern or not value:
             raise ValueError(f"{name} {rule}: expected PATTERN=VALUE (a glob on joint names, e.g. '*Hand*=1')")
+        if pattern in rules:  # a dict holds one bound per pattern: a second one would be lost
+            raise ValueError(f"{name} {rule}: the pattern {pattern} is given twice")
         try:
             rules[pattern] = float(value)
         except ValueError:

@@ -10,7 +10,9 @@ every animated F-curve of the written action has keyframes exactly at those keys
 frame puts every joint within 0.01 mm of keypose's nlerp reconstruction, the original action is
 unchanged and comes back with keypose.restore_action; one click of Restore and Blender's undo give
 it back too; positions="keyed" on a BVH with still position channels and the keys on Blender's
-glTF import equal the CLI's on those files; and the errors are reports.
+glTF import equal the CLI's on those files; with the contact and per-joint promises the keys
+equal the CLI's on the BVH and the panel shows the CLI's promises line; and the errors (a
+pattern matching no joint among them) are reports that leave the action untouched.
 """
 
 import builtins
@@ -261,6 +263,11 @@ def promises(arm_name, path):
     first_frame = action_io.SampledAction(arm, source, render.fps_base / render.fps).first_frame
     check(keypose_blender._joint_rules("joint_error", " *Hand*=1, *Foot*=0.5 Head=2,") ==
           {"*Hand*": 1.0, "*Foot*": 0.5, "Head": 2.0}, "joint rules split at commas and spaces")
+    try:
+        keypose_blender._joint_rules("joint_error", "*Hand*=1 *Hand*=2")
+        check(False, "a pattern given twice: no error")
+    except ValueError as e:
+        check("given twice" in str(e), f"a pattern given twice: {e}")
     cases = [
         ({"method": "optimal", "max_error_cm": 2.0, "max_contact_error_cm": 0.5},
          ["--method", "optimal", "--max-error", "2", "--max-contact-error", "0.5", "--interp", "nlerp"]),
