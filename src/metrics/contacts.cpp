@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -19,6 +20,70 @@
 namespace keypose {
 
 namespace {
+
+// World positions of some joints on every frame, posed on the chains from the root to them alone:
+// a joint's position depends on its ancestors only, and forward kinematics computes each joint
+// from its parent by the same arithmetic whatever else the skeleton holds, so these are
+// world_positions' values to the bit, for the cost of the legs (11 of a CMU figure's 31 joints)
+// and without the frames x every-joint array (issue 27: contact detection was 27 % of an extract,
+// issue 29: its arrays were most of a warm extraction's page faults).
+class ChainPositions {
+ public:
+  static Result<ChainPositions> pose(const Motion& motion, std::span<const std::size_t> joints) {
+    const Skeleton& sk = motion.skeleton;
+    std::vector<bool> kept(sk.joints.size(), false);
+    for (std::size_t j : joints) {
+      for (long a = static_cast<long>(j); a >= 0 && !kept[static_cast<std::size_t>(a)];
+           a = sk.joints[static_cast<std::size_t>(a)].parent)
+        kept[static_cast<std::size_t>(a)] = true;
+    }
+    ChainPositions out;
+    out.slot_.assign(sk.joints.size(), kNone);
+    Motion chain;
+    chain.frames = motion.frames;
+    chain.frame_time = motion.frame_time;
+    std::vector<std::size_t> columns;  // the chain's columns in the motion's rows
+    for (std::size_t j = 0; j < sk.joints.size(); ++j) {
+      if (!kept[j]) continue;
+      Joint joint = sk.joints[j];
+      // Parents come before their children (check_motion), so the parent's slot is known.
+      joint.parent =
+          joint.parent < 0 ? -1 : static_cast<int>(out.slot_[static_cast<std::size_t>(joint.parent)]);
+      joint.end_sites.clear();
+      joint.first_channel = columns.size();
+      for (std::size_t c = 0; c < joint.channels.size(); ++c)
+        columns.push_back(sk.joints[j].first_channel + c);
+      out.slot_[j] = chain.skeleton.joints.size();
+      chain.skeleton.joints.push_back(std::move(joint));
+    }
+    const std::size_t width = motion.channels();
+    chain.values.resize(motion.frames * columns.size());
+    for (std::size_t f = 0; f < motion.frames; ++f) {
+      const double* row = motion.values.data() + f * width;
+      double* to = chain.values.data() + f * columns.size();
+      for (std::size_t c = 0; c < columns.size(); ++c) to[c] = row[columns[c]];
+    }
+    out.points_ = fk_point_count(chain.skeleton);
+    if (auto ok = world_positions(chain, out.positions_); !ok) return std::unexpected(ok.error());
+    return out;
+  }
+
+  /// The position of the motion's joint j on frame f (j among the joints posed).
+  [[nodiscard]] const Vec3& at(std::size_t f, std::size_t j) const noexcept {
+    return positions_[f * points_ + slot_[j]];
+  }
+  /// Frame f's posed points, indexed by slot(j).
+  [[nodiscard]] std::span<const Vec3> frame(std::size_t f) const noexcept {
+    return {positions_.data() + f * points_, points_};
+  }
+  [[nodiscard]] std::size_t slot(std::size_t j) const noexcept { return slot_[j]; }
+
+ private:
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> slot_;  // the motion's joint -> its index in the chain (kNone: not posed)
+  std::size_t points_ = 0;
+  std::vector<Vec3> positions_;
+};
 
 // The words that name a foot joint (ASCII case ignored).
 constexpr std::array<std::string_view, 3> kFootWords = {"foot", "ankle", "toe"};
@@ -158,14 +223,13 @@ Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const Con
   out.unit_cm = unit_cm;
   out.any_contact.assign(motion.frames, false);
 
-  auto positions = world_positions(motion);
+  auto positions = ChainPositions::pose(motion, out.joints);
   if (!positions) return std::unexpected(positions.error());
-  const std::size_t points = fk_point_count(motion.skeleton);
   const std::size_t n = motion.frames;
   const double fps = 1.0 / motion.frame_time;
   std::vector<bool> stands(n);
   for (std::size_t j : out.joints) {
-    const auto at = [&](std::size_t f) -> const Vec3& { return (*positions)[f * points + j]; };
+    const auto at = [&](std::size_t f) -> const Vec3& { return positions->at(f, j); };
     const auto up = [&](std::size_t f) { return out.up_sign * axis_value(at(f), out.up_axis) * unit_cm; };
     double floor = std::numeric_limits<double>::infinity();
     for (std::size_t f = 0; f < n; ++f) floor = std::min(floor, up(f));
@@ -223,11 +287,16 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
                               c.first, c.last));
     }
   }
-  auto src = world_positions(source);
+  for (std::size_t j : contacts.joints) {
+    if (j >= source.skeleton.joints.size())
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  fmt::format("contacts: foot joint {} is not a joint of the {}-joint skeleton", j,
+                              source.skeleton.joints.size()));
+  }
+  auto src = ChainPositions::pose(source, contacts.joints);
   if (!src) return std::unexpected(src.error());
-  auto rec = world_positions(reconstructed);
+  auto rec = ChainPositions::pose(reconstructed, contacts.joints);
   if (!rec) return std::unexpected(rec.error());
-  const std::size_t points = fk_point_count(source.skeleton);
   const std::size_t n = source.frames;
   const double fps = 1.0 / source.frame_time;
   const double unit = contacts.unit_cm;
@@ -239,16 +308,15 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
   for (const ContactInterval& c : contacts.intervals) {
     for (std::size_t f = c.first; f <= c.last; ++f) {
       const std::size_t a = f + 1 == n ? f - 1 : f;  // forward differences, backward on the last frame
-      const std::size_t i = a * points + c.joint;
-      const std::size_t k = (a + 1) * points + c.joint;
-      src_sum += horizontal_distance((*src)[k], (*src)[i], up_axis);
-      rec_sum += horizontal_distance((*rec)[k], (*rec)[i], up_axis);
-      // The contact promise's own measure (contact_promise.h), so the report and the budgets agree.
-      const std::span<const std::size_t> joint(&c.joint, 1);
-      out.max_contact_error_cm = std::max(
-          out.max_contact_error_cm,
-          detail::contact_frame_error_cm(joint, std::span<const Vec3>(src->data() + f * points, points),
-                                         std::span<const Vec3>(rec->data() + f * points, points), unit));
+      src_sum += horizontal_distance(src->at(a + 1, c.joint), src->at(a, c.joint), up_axis);
+      rec_sum += horizontal_distance(rec->at(a + 1, c.joint), rec->at(a, c.joint), up_axis);
+      // The contact promise's own measure (contact_promise.h), so the report and the budgets agree;
+      // both motions' chains hold the same joints, so the joint's slot is the same in both.
+      const std::size_t slot = src->slot(c.joint);
+      const std::span<const std::size_t> joint(&slot, 1);
+      out.max_contact_error_cm =
+          std::max(out.max_contact_error_cm,
+                   detail::contact_frame_error_cm(joint, src->frame(f), rec->frame(f), unit));
     }
   }
   if (out.contact_frames > 0) {
@@ -257,14 +325,14 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
     out.reconstruction_cm_per_s = rec_sum * scale;
   }
   // The foot skating ratio: steps on which some low foot moves fast.
-  const auto skating_ratio = [&](const std::vector<Vec3>& pos) {
+  const auto skating_ratio = [&](const ChainPositions& pos) {
     std::size_t skating = 0;
     for (std::size_t f = 0; f + 1 < n; ++f) {
       for (std::size_t i = 0; i < contacts.joints.size(); ++i) {
         const std::size_t j = contacts.joints[i];
         const double floor = contacts.floor_cm[i];
-        const Vec3& p = pos[f * points + j];
-        const Vec3& q = pos[(f + 1) * points + j];
+        const Vec3& p = pos.at(f, j);
+        const Vec3& q = pos.at(f + 1, j);
         const double hp = contacts.up_sign * axis_value(p, up_axis) * unit - floor;
         const double hq = contacts.up_sign * axis_value(q, up_axis) * unit - floor;
         const double speed = horizontal_distance(q, p, up_axis) * unit * fps;
