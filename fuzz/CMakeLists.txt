@@ -16,12 +16,14 @@ set(KEYPOSE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=a
 # The readers and what they stand on (core + io), compiled again with coverage instrumentation
 # so that libFuzzer sees inside them. Only these, not the whole library, to keep the build that
 # CI does before fuzzing short.
-# One file per line, sorted: every .cpp of src/core and src/io, and the kinematics the scene
-# reader turns rotations with.
+# One file per line, sorted: the .cpp files of src/core and src/io that the readers link (the
+# workspace their buffers may come from included), and the kinematics the scene reader turns
+# rotations with.
 set(KEYPOSE_FUZZ_READER_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/error.cpp
   ${PROJECT_SOURCE_DIR}/src/core/motion.cpp
   ${PROJECT_SOURCE_DIR}/src/core/tpose.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/workspace.cpp
   ${PROJECT_SOURCE_DIR}/src/io/amc_reader.cpp
   ${PROJECT_SOURCE_DIR}/src/io/asf_motion.cpp
   ${PROJECT_SOURCE_DIR}/src/io/asf_reader.cpp
@@ -36,7 +38,7 @@ set(KEYPOSE_FUZZ_READER_SOURCES
 add_library(keypose_fuzz_readers STATIC ${KEYPOSE_FUZZ_READER_SOURCES})
 target_include_directories(keypose_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(keypose_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link ${KEYPOSE_FUZZ_SANITIZERS})
-target_link_libraries(keypose_fuzz_readers PUBLIC fmt::fmt assimp::assimp PRIVATE nlohmann_json::nlohmann_json keypose_warnings)
+target_link_libraries(keypose_fuzz_readers PUBLIC fmt::fmt assimp::assimp ZLIB::ZLIB PRIVATE nlohmann_json::nlohmann_json keypose_warnings)
 
 set(KEYPOSE_FUZZ_SOURCES
   asf_amc_fuzz.cpp
