@@ -41,6 +41,11 @@ target_compile_options(keypose_warnings INTERFACE -Wall -Wextra -Wpedantic -Wcon
 # and every executable links both runtimes. UBSan on the harness's gtest macros made a test file
 # compile 1.5x slower (smoke_test.cpp: 14.3 s against 9.4 s of CPU at -O0 with -fsanitize=undefined,
 # 11.6 s with -fsanitize=address) and checks no keypose code.
+# The stages' private headers, included by stage path ("core/text.h", "select/exact_budget.h"):
+# the libraries, the command line, tests, benchmarks and fuzzers that reach inside see src/; an
+# installed keypose exposes include/ alone.
+add_library(keypose_stage_headers INTERFACE)
+target_include_directories(keypose_stage_headers INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 add_library(keypose_sanitize INTERFACE)
 if(KEYPOSE_SANITIZE)
   target_compile_options(keypose_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
@@ -112,7 +117,8 @@ target_include_directories(keypose PUBLIC
 target_compile_features(keypose PUBLIC cxx_std_23)
 target_link_libraries(keypose PUBLIC Threads::Threads
                       PRIVATE fmt::fmt assimp::assimp ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-                      $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>)
+                      $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>
+                      $<BUILD_INTERFACE:keypose_stage_headers>)
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Forward kinematics may fuse a * b + c into one FMA where the CPU has it (the x86-64-v3 clone of
 # forward_kinematics_lanes): fewer instructions and one rounding instead of two. ISO C++ modes
@@ -139,7 +145,8 @@ set(KEYPOSE_RENDER_SOURCES
 add_library(keypose_render STATIC ${KEYPOSE_RENDER_SOURCES})
 add_library(keypose::keypose_render ALIAS keypose_render)
 target_link_libraries(keypose_render PUBLIC keypose PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-                      $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>)
+                      $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>
+                      $<BUILD_INTERFACE:keypose_stage_headers>)
 include(${PROJECT_SOURCE_DIR}/cmake/embed.cmake)  # the report's JS and CSS, embedded
 
 # The command line, as a library so tests can run it in-process.
@@ -165,7 +172,8 @@ set(KEYPOSE_CLI_SOURCES
 add_library(keypose_cli STATIC ${KEYPOSE_CLI_SOURCES})
 target_include_directories(keypose_cli PUBLIC ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(keypose_cli PUBLIC keypose PRIVATE keypose_render fmt::fmt
-                      nlohmann_json::nlohmann_json CLI11::CLI11 keypose_warnings keypose_sanitize)
+                      nlohmann_json::nlohmann_json CLI11::CLI11 keypose_warnings keypose_sanitize
+                      keypose_stage_headers)
 # Under the sanitizers the CLI layer compiles without optimisation: it parses options and prints,
 # the work is the library's (still -O1). Measured on cmd_extract.cpp: 65 s at -O1, 39 s at -O0
 # (CLI11 and nlohmann_json templates; the CLI was a quarter of the sanitizer build).

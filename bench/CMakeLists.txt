@@ -14,7 +14,7 @@ set(KEYPOSE_BENCH_SOURCES
 foreach(source ${KEYPOSE_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE keypose benchmark::benchmark fmt::fmt keypose_warnings)
+  target_link_libraries(${name} PRIVATE keypose keypose_stage_headers benchmark::benchmark fmt::fmt keypose_warnings)
   target_compile_definitions(${name} PRIVATE KEYPOSE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endforeach()
 # scene_bench compares read_scene with assimp's own load, and makes its FBX with Blender.

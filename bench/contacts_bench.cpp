@@ -14,12 +14,12 @@
 #include <map>
 #include <string>
 
-#include "../src/metrics/contact_promise.h"
-#include "../src/select/exact_budget.h"
 #include "keypose/contacts.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
+#include "metrics/contact_promise.h"
+#include "select/exact_budget.h"
 
 namespace {
 

@@ -14,13 +14,13 @@
 #include <map>
 #include <string>
 
-#include "../src/select/error_budget.h"
-#include "../src/select/exact_budget.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
+#include "select/error_budget.h"
+#include "select/exact_budget.h"
 
 namespace {
 

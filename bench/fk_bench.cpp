@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "../src/kinematics/fk_kernels.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
+#include "kinematics/fk_kernels.h"
 #include "ratio_reporter.h"
 
 namespace {

@@ -36,7 +36,7 @@ set(KEYPOSE_FUZZ_READER_SOURCES
   ${PROJECT_SOURCE_DIR}/src/kinematics/kinematics.cpp
 )
 add_library(keypose_fuzz_readers STATIC ${KEYPOSE_FUZZ_READER_SOURCES})
-target_include_directories(keypose_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(keypose_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(keypose_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link ${KEYPOSE_FUZZ_SANITIZERS})
 target_link_libraries(keypose_fuzz_readers PUBLIC fmt::fmt assimp::assimp ZLIB::ZLIB PRIVATE nlohmann_json::nlohmann_json keypose_warnings)
 

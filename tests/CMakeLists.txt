@@ -6,6 +6,7 @@ set(KEYPOSE_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
 
 add_library(keypose_test_support INTERFACE)
 target_include_directories(keypose_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(keypose_test_support INTERFACE keypose_stage_headers)
 target_compile_definitions(keypose_test_support INTERFACE
   KEYPOSE_DEFAULT_DATA_DIR="${KEYPOSE_DEFAULT_DATA_DIR}"
   KEYPOSE_BINARY_PATH="$<TARGET_FILE:keypose_app>"

@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "../src/select/segment_cost.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/position_error.h"
@@ -20,6 +19,7 @@
 #include "keypose/select_cited.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
+#include "select/segment_cost.h"
 #include "test_support.h"
 
 namespace keypose {

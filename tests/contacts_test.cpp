@@ -14,14 +14,14 @@
 #include <tuple>
 #include <vector>
 
-#include "../src/metrics/contact_promise.h"
-#include "../src/select/error_budget.h"
 #include "keypose/contacts.h"
 #include "keypose/features.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/reconstruct.h"
+#include "metrics/contact_promise.h"
+#include "select/error_budget.h"
 #include "test_support.h"
 
 namespace keypose {

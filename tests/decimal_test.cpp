@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "../src/io/decimal.h"
+#include "io/decimal.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 #include "test_support.h"

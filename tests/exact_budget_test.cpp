@@ -16,14 +16,14 @@
 #include <string>
 #include <vector>
 
-#include "../src/select/error_budget.h"
-#include "../src/select/exact_budget.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "keypose/selectors.h"
+#include "select/error_budget.h"
+#include "select/exact_budget.h"
 #include "selection_params.h"
 #include "test_support.h"
 

@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "../src/metrics/contact_promise.h"
-#include "../src/select/error_budget.h"
 #include "keypose/features.h"
 #include "keypose/joint_promise.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/reconstruct.h"
+#include "metrics/contact_promise.h"
+#include "select/error_budget.h"
 #include "test_support.h"
 
 namespace keypose {

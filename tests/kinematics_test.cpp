@@ -1,7 +1,7 @@
 // Rotations and forward kinematics against poses computed by hand (docs/conventions.md).
 #include <gtest/gtest.h>
 
-#include "../src/kinematics/fk_kernels.h"
+#include "kinematics/fk_kernels.h"
 
 #include <algorithm>
 #include <array>

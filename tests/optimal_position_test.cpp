@@ -13,8 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "../src/reconstruct/segment_interpolator.h"
-#include "../src/select/slack_bound.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
@@ -22,6 +20,8 @@
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
+#include "reconstruct/segment_interpolator.h"
+#include "select/slack_bound.h"
 #include "selection_params.h"
 #include "test_support.h"
 

@@ -14,8 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "../src/select/exact_budget.h"
-#include "../src/select/key_path.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/metrics.h"
@@ -25,6 +23,8 @@
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
+#include "select/exact_budget.h"
+#include "select/key_path.h"
 #include "selection_params.h"
 #include "test_support.h"
 

@@ -8,15 +8,15 @@
 #include <random>
 #include <vector>
 
-#include "../src/metrics/kth_smallest.h"
-#include "../src/metrics/max_position_error.h"
-#include "../src/select/error_budget.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
+#include "metrics/kth_smallest.h"
+#include "metrics/max_position_error.h"
+#include "select/error_budget.h"
 #include "test_support.h"
 
 namespace keypose {

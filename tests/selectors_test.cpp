@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "../src/select/segment_cost.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/select.h"
@@ -19,6 +18,7 @@
 #include "keypose/selectors.h"
 #include "keypose/tpose.h"
 #include "keypose/tsne.h"
+#include "select/segment_cost.h"
 #include "test_support.h"
 
 namespace keypose {

@@ -6,12 +6,12 @@
 // inputs whose answers are worked out in the comments. rename_fields (keypose/field_names.h): the
 // library's option messages with the CLI's and Python's names. The private headers are included by path.
 
-#include "../src/core/text.h"
-#include "../src/select/distance.h"
-#include "../src/select/greedy_removal.h"
-#include "../src/select/lloyd.h"
+#include "core/text.h"
 #include "keypose/field_names.h"
 #include "keypose/io.h"
+#include "select/distance.h"
+#include "select/greedy_removal.h"
+#include "select/lloyd.h"
 
 #include <gtest/gtest.h>
 

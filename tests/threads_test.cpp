@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "../src/core/thread_pool.h"
+#include "core/thread_pool.h"
 #include "keypose/batch.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"

@@ -23,7 +23,7 @@
 #include <set>
 #include <system_error>
 
-#include "../core/thread_pool.h"
+#include "core/thread_pool.h"
 
 namespace keypose {
 

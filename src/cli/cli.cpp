@@ -18,7 +18,7 @@
 
 #include <ostream>
 
-#include "../core/text.h"
+#include "core/text.h"
 
 namespace keypose::cli {
 

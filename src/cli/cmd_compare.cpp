@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "../core/text.h"
 #include "cli.h"
+#include "core/text.h"
 #include "extract_common.h"
 #include "interrupt.h"
 #include "keypose/compare.h"

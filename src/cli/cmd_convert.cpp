@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "../core/text.h"
 #include "cli.h"
+#include "core/text.h"
 #include "input_guard.h"
 #include "interrupt.h"
 #include "keypose/bvh.h"

@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "../core/text.h"
 #include "cli.h"
+#include "core/text.h"
 #include "extract_common.h"
 #include "file_frames.h"
 #include "input_guard.h"

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "../core/text.h"
 #include "cli.h"
+#include "core/text.h"
 #include "interrupt.h"
 #include "keypose/load.h"
 #include "keypose/name_text.h"

@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "../core/text.h"
 #include "cli.h"
+#include "core/text.h"
 #include "extract_common.h"
 #include "input_guard.h"
 #include "interrupt.h"

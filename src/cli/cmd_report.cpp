@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "../core/text.h"
 #include "cli.h"
+#include "core/text.h"
 #include "extract_common.h"
 #include "input_guard.h"
 #include "interrupt.h"

@@ -11,7 +11,7 @@
 #include <ostream>
 #include <utility>
 
-#include "../core/text.h"
+#include "core/text.h"
 #include "keypose/field_names.h"
 #include "keypose/gltf.h"
 #include "keypose/selectors.h"

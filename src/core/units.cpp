@@ -14,9 +14,9 @@
 #include <string_view>
 #include <vector>
 
-#include "../kinematics/fk_kernels.h"
 #include "body_layout.h"
 #include "keypose/kinematics.h"
+#include "kinematics/fk_kernels.h"
 
 namespace keypose {
 

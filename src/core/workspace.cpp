@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <utility>
 
-#include "../core/huge_pages.h"
+#include "core/huge_pages.h"
 #include "keypose/pipeline.h"
 
 namespace keypose {

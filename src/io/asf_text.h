@@ -16,7 +16,7 @@
 
 #include "keypose/error.h"
 
-#include "../core/text.h"
+#include "core/text.h"
 
 namespace keypose::asf_detail {
 

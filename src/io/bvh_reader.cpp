@@ -17,8 +17,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "../core/stage_storage.h"
-#include "../core/text.h"
+#include "core/stage_storage.h"
+#include "core/text.h"
 #include "decimal.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"

@@ -19,7 +19,7 @@
 
 #include "keypose/io.h"
 
-#include "../core/stage_storage.h"
+#include "core/stage_storage.h"
 
 namespace keypose {
 

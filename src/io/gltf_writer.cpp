@@ -19,10 +19,10 @@
 #include <string_view>
 #include <vector>
 
-#include "../reconstruct/segment_interpolator.h"
 #include "keypose/io.h"
 #include "keypose/kinematics.h"
 #include "keypose/name_text.h"
+#include "reconstruct/segment_interpolator.h"
 
 namespace keypose {
 

@@ -9,8 +9,8 @@
 
 #include <unistd.h>
 
-#include "../core/stage_storage.h"
-#include "../core/text.h"
+#include "core/stage_storage.h"
+#include "core/text.h"
 #include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"

@@ -9,7 +9,7 @@
 #include <limits>
 #include <numbers>
 
-#include "../core/huge_pages.h"
+#include "core/huge_pages.h"
 #include "fk_kernels.h"
 
 // The lane helpers (forward_kinematics_lanes) pass vectors by value between functions of this file only (all

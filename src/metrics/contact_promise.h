@@ -18,11 +18,11 @@
 #include <span>
 #include <vector>
 
-#include "../kinematics/fk_kernels.h"
 #include "keypose/contacts.h"
 #include "keypose/joint_promise.h"
 #include "keypose/kinematics.h"
 #include "keypose/motion.h"
+#include "kinematics/fk_kernels.h"
 
 namespace keypose::detail {
 

@@ -12,8 +12,8 @@
 #include <string_view>
 #include <vector>
 
-#include "../core/body_layout.h"
 #include "contact_promise.h"
+#include "core/body_layout.h"
 #include "keypose/kinematics.h"
 #include "keypose/units.h"
 

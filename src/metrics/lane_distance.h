@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <span>
 
-#include "../kinematics/fk_kernels.h"
+#include "kinematics/fk_kernels.h"
 
 namespace keypose::detail {
 

@@ -16,9 +16,9 @@
 #include <limits>
 #include <optional>
 
-#include "../core/stage_storage.h"
-#include "../kinematics/fk_kernels.h"
+#include "core/stage_storage.h"
 #include "keypose/kinematics.h"
+#include "kinematics/fk_kernels.h"
 #include "lane_distance.h"
 
 namespace keypose {

@@ -2,7 +2,7 @@
 
 #include "keypose/reconstruct.h"
 
-#include "../core/stage_storage.h"
+#include "core/stage_storage.h"
 
 #include <fmt/format.h>
 

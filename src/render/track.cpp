@@ -10,9 +10,9 @@
 #include <limits>
 #include <vector>
 
-#include "../kinematics/fk_kernels.h"
 #include "keypose/kinematics.h"
 #include "keypose/render.h"
+#include "kinematics/fk_kernels.h"
 #include "sides.h"
 #include "unchecked.h"
 

@@ -10,12 +10,12 @@
 #include <span>
 #include <vector>
 
-#include "../metrics/contact_promise.h"
-#include "../metrics/max_position_error.h"
-#include "../reconstruct/segment_interpolator.h"
 #include "exact_budget.h"
 #include "greedy_removal.h"
 #include "keypose/reconstruct.h"
+#include "metrics/contact_promise.h"
+#include "metrics/max_position_error.h"
+#include "reconstruct/segment_interpolator.h"
 
 namespace keypose::detail {
 

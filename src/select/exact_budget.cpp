@@ -42,7 +42,7 @@
 
 #include "exact_budget.h"
 
-#include "../metrics/contact_promise.h"
+#include "metrics/contact_promise.h"
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -56,12 +56,12 @@
 #include <utility>
 #include <vector>
 
-#include "../core/thread_pool.h"
-#include "../kinematics/fk_kernels.h"
-#include "../metrics/lane_distance.h"
-#include "../reconstruct/segment_interpolator.h"
+#include "core/thread_pool.h"
 #include "key_path.h"
 #include "keypose/kinematics.h"
+#include "kinematics/fk_kernels.h"
+#include "metrics/lane_distance.h"
+#include "reconstruct/segment_interpolator.h"
 
 namespace keypose::detail {
 

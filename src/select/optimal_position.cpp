@@ -41,12 +41,12 @@
 #include <span>
 #include <vector>
 
-#include "../core/thread_pool.h"
-#include "../kinematics/fk_kernels.h"
-#include "../reconstruct/segment_interpolator.h"
+#include "core/thread_pool.h"
 #include "key_path.h"
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
+#include "kinematics/fk_kernels.h"
+#include "reconstruct/segment_interpolator.h"
 #include "slack_bound.h"
 
 namespace keypose {

@@ -14,14 +14,14 @@
 #include <utility>
 #include <vector>
 
-#include "../core/stage_storage.h"
-#include "../metrics/contact_promise.h"
+#include "core/stage_storage.h"
 #include "error_budget.h"
 #include "keypose/metrics.h"
 #include "keypose/position_error.h"
 #include "keypose/selectors.h"
 #include "keypose/tpose.h"
 #include "keypose/units.h"
+#include "metrics/contact_promise.h"
 
 namespace keypose {
 

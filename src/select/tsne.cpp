@@ -27,7 +27,7 @@
 #include <random>
 #include <vector>
 
-#include "../core/thread_pool.h"
+#include "core/thread_pool.h"
 #include "distance.h"
 #include "keypose/select_extra.h"
 
