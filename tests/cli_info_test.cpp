@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -59,6 +60,23 @@ TEST(CliInfo, NoTposeIsNullForTheMaxFile) {
   ASSERT_TRUE(j.contains("tpose_frame"));
   EXPECT_TRUE(j.at("tpose_frame").is_null());
   EXPECT_EQ(j.at("joint_names")[0], "Hips");
+}
+
+// A DirectX .x file states no unit: the JSON says null and the text "no unit", never "1 unit = 0 cm".
+TEST(CliInfo, AFormatWithoutAUnitSaysSo) {
+  const std::string file = "/usr/share/assimp/models/X/anim_test.x";
+  if (!std::filesystem::is_regular_file(file)) GTEST_SKIP() << "assimp-testmodels not installed: " << file;
+  const auto json = test::run_cli({"info", "--json", file});
+  ASSERT_EQ(json.code, 0) << json.err;
+  const auto j = nlohmann::json::parse(json.out);
+  EXPECT_TRUE(j.at("declared_cm_per_unit").is_null());
+  EXPECT_EQ(j.at("declared_unit"), "DirectX .x: the format states no unit");
+  const auto text = test::run_cli({"info", file});
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("declared:     no unit (DirectX .x: the format states no unit), up +Y\n"),
+            std::string::npos)
+      << text.out;
+  EXPECT_EQ(text.out.find("1 unit = 0 cm"), std::string::npos) << text.out;
 }
 
 TEST(CliInfo, TextOutput) {

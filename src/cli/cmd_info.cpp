@@ -76,7 +76,9 @@ Result<nlohmann::ordered_json> describe(const std::string& file, const LoadedMot
     j["animations"] = list;
     j["animation"] = s.animation;
     j["fps_from_file"] = s.fps_from_file;
-    j["declared_cm_per_unit"] = s.declared_cm_per_unit;
+    // 0 means the format states no unit (DirectX .x): null, not a unit of 0 cm.
+    j["declared_cm_per_unit"] = s.declared_cm_per_unit > 0 ? nlohmann::ordered_json(s.declared_cm_per_unit)
+                                                           : nlohmann::ordered_json(nullptr);
     j["declared_unit"] = s.declared_unit_note;
     j["declared_up"] = s.declared_up;
   }
@@ -123,7 +125,10 @@ void print_text(std::ostream& out, const nlohmann::ordered_json& j) {
                                     : "  <- read")
                              : "");
     }
-    fmt::print(out, "declared:     1 unit = {:.6g} cm ({}), up {}\n", j["declared_cm_per_unit"].get<double>(),
+    const auto& declared = j["declared_cm_per_unit"];
+    fmt::print(out, "declared:     {} ({}), up {}\n",
+               declared.is_null() ? std::string("no unit")
+                                  : fmt::format("1 unit = {:.6g} cm", declared.get<double>()),
                shown(j["declared_unit"]), j["declared_up"].get<std::string>());
   }
   fmt::print(out, "frames:       {}\n", j["frames"].get<std::size_t>());
