@@ -17,6 +17,7 @@ bl_info = {
 
 import json
 import re
+import struct
 
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
@@ -77,26 +78,38 @@ def _joint_rules(name, text):
     return rules
 
 
+def _as_typed(value):
+    """The decimal a FloatProperty was given. Blender keeps float properties as 32-bit floats, so
+    0.3 reads back as 0.30000001192092896; handed on as it is, a 0.3 cm bound would be a looser
+    bound than the CLI's --max-error 0.3. The shortest decimal that rounds to the same float32 is
+    what was typed (or set from Python) and goes to keypose, as the CLI passes its argument."""
+    for digits in range(1, 10):  # 9 significant digits always tell float32s apart
+        shortest = float(f"{value:.{digits}g}")
+        if struct.unpack("f", struct.pack("f", shortest))[0] == value:
+            return shortest
+    return value
+
+
 def _options(op):
     """The operator's properties as keypose.extract's arguments; 0 means not set."""
-    options = {"method": op.method, "alpha": op.alpha, "interp": op.interp, "seed": op.seed,
+    options = {"method": op.method, "alpha": _as_typed(op.alpha), "interp": op.interp, "seed": op.seed,
                "keep_tpose": op.keep_tpose}
     if op.keys:
         options["keys"] = op.keys
     if op.ratio:
-        options["ratio"] = op.ratio
+        options["ratio"] = _as_typed(op.ratio)
     if op.max_error_cm:
-        options["max_error_cm"] = op.max_error_cm
+        options["max_error_cm"] = _as_typed(op.max_error_cm)
     if op.max_angle_deg:
-        options["max_angle_deg"] = op.max_angle_deg
+        options["max_angle_deg"] = _as_typed(op.max_angle_deg)
     if op.objective != "e":
         options["objective"] = op.objective
     if op.unit_cm:
-        options["unit_cm"] = op.unit_cm
+        options["unit_cm"] = _as_typed(op.unit_cm)
     if op.max_segment:
         options["max_segment"] = op.max_segment
     if op.max_contact_error_cm:
-        options["max_contact_error_cm"] = op.max_contact_error_cm
+        options["max_contact_error_cm"] = _as_typed(op.max_contact_error_cm)
     for name in ("joint_error", "joint_angle"):
         rules = _joint_rules(name, getattr(op, name))
         if rules:

@@ -251,6 +251,21 @@ def out_text(path, flags):
     return subprocess.run([KEYPOSE_BIN, "extract", path, *flags], check=True, capture_output=True, text=True).stdout
 
 
+def typed_floats():
+    """Blender keeps a FloatProperty as float32: 0.3 reads back as 0.30000001192092896. The add-on
+    hands keypose the decimal that was set (so a 0.3 cm bound is the CLI's --max-error 0.3); numpy
+    prints a float32 as that shortest decimal, the reference here."""
+    bpy.types.Scene.keypose_test_float = bpy.props.FloatProperty()
+    scene = bpy.context.scene
+    scene.keypose_test_float = 0.3
+    check(scene.keypose_test_float != 0.3, f"FloatProperty 0.3 is stored as float32 ({scene.keypose_test_float!r})")
+    for typed in (0.3, 0.95, 2.0, 1e-3, 123.456, 7.25e-6):
+        scene.keypose_test_float = typed
+        given = keypose_blender._as_typed(scene.keypose_test_float)
+        check(given == typed == float(str(np.float32(typed))), f"FloatProperty {typed!r} handed to keypose as {given!r}")
+    del bpy.types.Scene.keypose_test_float
+
+
 def promises(arm_name, path):
     """The contact and per-joint promises: the operator's keys equal `keypose extract` on the BVH
     with the same promises (the CLI's --max-contact-error / --joint-error), the panel shows each
@@ -369,6 +384,7 @@ clear_scene()
 arm = import_bvh(BVH)
 run_option_sets(arm, "BVH", BVH)
 promises(arm.name, BVH)
+typed_floats()
 restore_and_undo(arm.name)
 still_position_channels(POSITIONS_BVH)
 for fbx in FBXS:
