@@ -8,11 +8,38 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
 
+#include "keypose/load.h"
+#include "keypose/motion.h"
+#include "keypose/pipeline.h"
+#include "keypose/reconstruct.h"
+
 namespace keypose::bench {
+
+/// The analysed frames (T-pose skipped) of the file name in the data folder's cmu/, read once per
+/// program; exits naming the program when it cannot be read.
+inline const Motion& analysed_cmu(const std::string& name, const char* program) {
+  static std::map<std::string, Motion> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  namespace fs = std::filesystem;
+  const char* env = std::getenv("KEYPOSE_DATA_DIR");
+  const fs::path file =
+      fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu" / name;
+  auto loaded = load_motion(file);
+  if (!loaded) {
+    std::fprintf(stderr, "%s: cannot read %s (set KEYPOSE_DATA_DIR)\n", program, file.c_str());
+    std::exit(1);
+  }
+  const std::size_t first = first_analysed_frame(loaded->motion, false).value();
+  return cache.emplace(name, slice_frames(loaded->motion, first, loaded->motion.frames - first).value())
+      .first->second;
+}
 
 inline std::vector<std::filesystem::path> cmu_bvh_files() {
   namespace fs = std::filesystem;

@@ -8,12 +8,14 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
 
+#include "bench_data.h"
 #include "keypose/contacts.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
@@ -25,24 +27,7 @@ namespace {
 
 using namespace keypose;
 
-// The analysed frames of a CMU file (T-pose skipped), read once.
-const Motion& analysed(const std::string& name) {
-  static std::map<std::string, Motion> cache;
-  auto it = cache.find(name);
-  if (it != cache.end()) return it->second;
-  namespace fs = std::filesystem;
-  const char* env = std::getenv("KEYPOSE_DATA_DIR");
-  const fs::path file =
-      fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu" / name;
-  auto loaded = load_motion(file);
-  if (!loaded) {
-    std::fprintf(stderr, "contacts_bench: cannot read %s (set KEYPOSE_DATA_DIR)\n", file.c_str());
-    std::exit(1);
-  }
-  const std::size_t first = first_analysed_frame(loaded->motion, false).value();
-  return cache.emplace(name, slice_frames(loaded->motion, first, loaded->motion.frames - first).value())
-      .first->second;
-}
+const Motion& analysed(const std::string& name) { return bench::analysed_cmu(name, "contacts_bench"); }
 
 const char* const kFiles[] = {"02_01.bvh", "01_06.bvh"};
 
@@ -78,6 +63,43 @@ void BM_Extract(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Extract)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The shares of a whole extract_keys (the paper's method, default options) that the foot contacts
+// take, measured in the same run: per iteration one extraction, then detect_contacts alone on the
+// same frames. Counters: detect_pct, detect_contacts' time / the extraction's (both by the
+// steady clock); stage_pct, the extraction's own contacts stage (detection and foot slide,
+// Extraction::timing.contacts_ms) / its total_ms.
+void BM_ContactShare(benchmark::State& state) {
+  const Motion& m = analysed(kFiles[state.range(0)]);
+  state.SetLabel(kFiles[state.range(0)]);
+  ExtractOptions o;
+  o.keep_tpose = true;  // the frames are analysed already
+  using Clock = std::chrono::steady_clock;
+  double extract_ms = 0.0;
+  double detect_ms = 0.0;
+  double stage_ms = 0.0;
+  double total_ms = 0.0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    auto ex = extract_keys(m, o);
+    const auto t1 = Clock::now();
+    auto c = detect_contacts(m, kCmuUnitCm);
+    const auto t2 = Clock::now();
+    if (!ex || !c) {
+      state.SkipWithError(!ex ? ex.error().message.c_str() : c.error().message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(ex->selection.keys.data());
+    benchmark::DoNotOptimize(c->intervals.data());
+    extract_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    detect_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    stage_ms += ex->timing.contacts_ms;
+    total_ms += ex->timing.total_ms;
+  }
+  state.counters["detect_pct"] = 100.0 * detect_ms / extract_ms;
+  state.counters["stage_pct"] = 100.0 * stage_ms / total_ms;
+}
+BENCHMARK(BM_ContactShare)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The exact budget at 2 cm on a file, without (0) and with (1) the contact promise at 1 cm.
 void BM_ExactBudgetContact(benchmark::State& state) {

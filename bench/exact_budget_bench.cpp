@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "bench_data.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
@@ -26,24 +27,7 @@ namespace {
 
 using namespace keypose;
 
-// The analysed frames of a CMU file (T-pose skipped), read once.
-const Motion& analysed(const std::string& name) {
-  static std::map<std::string, Motion> cache;
-  auto it = cache.find(name);
-  if (it != cache.end()) return it->second;
-  namespace fs = std::filesystem;
-  const char* env = std::getenv("KEYPOSE_DATA_DIR");
-  const fs::path file =
-      fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu" / name;
-  auto loaded = load_motion(file);
-  if (!loaded) {
-    std::fprintf(stderr, "exact_budget_bench: cannot read %s (set KEYPOSE_DATA_DIR)\n", file.c_str());
-    std::exit(1);
-  }
-  const std::size_t first = first_analysed_frame(loaded->motion, false).value();
-  return cache.emplace(name, slice_frames(loaded->motion, first, loaded->motion.frames - first).value())
-      .first->second;
-}
+const Motion& analysed(const std::string& name) { return bench::analysed_cmu(name, "exact_budget_bench"); }
 
 const char* const kFiles[] = {"02_01.bvh", "01_06.bvh"};
 

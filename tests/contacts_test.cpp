@@ -14,8 +14,10 @@
 #include <tuple>
 #include <vector>
 
+#include "brute_force.h"
 #include "keypose/contacts.h"
 #include "keypose/features.h"
+#include "keypose/joint_promise.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
@@ -363,8 +365,6 @@ TEST(ContactPromise, ExactBudgetMatchesBruteForce) {
     rebuild.interpolation = interp;
     for (const PromiseCase pc : {PromiseCase{0.0, 3.0}, PromiseCase{0.0, 8.0}, PromiseCase{12.0, 4.0}}) {
       const detail::ContactPromise promise = detail::make_contact_promise(m, contacts, pc.contact_cm, unit);
-      // Brute force: every key set holding 0 and n - 1.
-      std::size_t fewest = n;
       const auto keeps = [&](const std::vector<std::size_t>& keys) {
         const auto rebuilt = reconstruct(m, keys, rebuild);
         const auto rec = world_positions(*rebuilt);
@@ -381,14 +381,7 @@ TEST(ContactPromise, ExactBudgetMatchesBruteForce) {
         }
         return true;
       };
-      for (std::uint32_t mask = 0; mask < (1U << (n - 2)); ++mask) {
-        std::vector<std::size_t> keys{0};
-        for (std::size_t k = 1; k + 1 < n; ++k) {
-          if ((mask >> (k - 1)) & 1U) keys.push_back(k);
-        }
-        keys.push_back(n - 1);
-        if (keys.size() < fewest && keeps(keys)) fewest = keys.size();
-      }
+      const std::size_t fewest = test::fewest_keys_by_brute_force(n, keeps);
       const SelectorInput input(m, features, rebuild, unit);
       const detail::ErrorBudget budget{.max_cm = pc.max_cm, .max_deg = 0.0, .contact = &promise};
       auto exact = detail::select_max_error(input, "optimal", {}, budget);
@@ -429,6 +422,57 @@ TEST(ContactPromiseData, KeptOnARunForEveryInterpolation) {
       if (std::string(method) == "optimal") {
         EXPECT_LE(ex->selection.keys.size(), greedy_keys) << interp;
       }
+    }
+  }
+}
+
+// extract_keys poses each motion once and shares the poses between the contacts, the slide and the
+// promises per joint (src/metrics/posed_joints.h): its numbers are those of the public functions
+// called on its motions, to the bit, with and without the promises.
+TEST(ContactsData, AnExtractionsContactsAndSlideEqualThePublicFunctions) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  auto loaded = load_motion((dir / "cmu/02_01.bvh").string());
+  ASSERT_TRUE(loaded);
+  const std::vector<JointPromise> feet = {{"*Foot", 3.0, 0.0}, {"*Toe*", 0.0, 20.0}};
+  struct Case {
+    const char* method;
+    KeyBudget budget;
+  };
+  KeyBudget contact_and_rules = KeyBudget::max_error(0.0, 0.0, 1.0);
+  contact_and_rules.joints = feet;
+  KeyBudget rules_alone = KeyBudget::max_error(4.0);
+  rules_alone.joints = feet;
+  for (const Case& c :
+       {Case{"cosine", KeyBudget::keys(20)}, Case{"greedy", KeyBudget::max_error(0.0, 0.0, 1.0)},
+        Case{"greedy", contact_and_rules}, Case{"greedy", rules_alone}}) {
+    ExtractOptions o;
+    o.method = c.method;
+    o.budget = c.budget;
+    auto ex = extract_keys(*loaded, o);
+    ASSERT_TRUE(ex) << ex.error().message;
+    ASSERT_TRUE(ex->contacts);
+    ASSERT_TRUE(ex->foot_slide);
+    const auto contacts = detect_contacts(ex->analysed, ex->unit.cm_per_unit, o.contacts);
+    ASSERT_TRUE(contacts);
+    EXPECT_EQ(ex->contacts->intervals, contacts->intervals) << c.method;
+    EXPECT_EQ(ex->contacts->floor_cm, contacts->floor_cm) << c.method;
+    const auto slide = foot_slide(ex->analysed, ex->reconstructed, *contacts);
+    ASSERT_TRUE(slide);
+    EXPECT_EQ(ex->foot_slide->source_cm_per_s, slide->source_cm_per_s) << c.method;
+    EXPECT_EQ(ex->foot_slide->reconstruction_cm_per_s, slide->reconstruction_cm_per_s) << c.method;
+    EXPECT_EQ(ex->foot_slide->max_contact_error_cm, slide->max_contact_error_cm) << c.method;
+    EXPECT_EQ(ex->foot_slide->source_skating_ratio, slide->source_skating_ratio) << c.method;
+    EXPECT_EQ(ex->foot_slide->reconstruction_skating_ratio, slide->reconstruction_skating_ratio) << c.method;
+    if (c.budget.joints.empty()) continue;
+    const auto kept =
+        measure_joint_promises(ex->analysed, ex->reconstructed, c.budget.joints, ex->unit.cm_per_unit);
+    ASSERT_TRUE(kept);
+    ASSERT_EQ(ex->joint_promises.size(), kept->size());
+    for (std::size_t r = 0; r < kept->size(); ++r) {
+      EXPECT_EQ(ex->joint_promises[r].measured_max_cm, (*kept)[r].measured_max_cm) << r;
+      EXPECT_EQ(ex->joint_promises[r].measured_max_deg, (*kept)[r].measured_max_deg) << r;
+      EXPECT_EQ(ex->joint_promises[r].worst_frame, (*kept)[r].worst_frame) << r;
+      EXPECT_TRUE((*kept)[r].met) << r;
     }
   }
 }

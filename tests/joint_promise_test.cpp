@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "brute_force.h"
 #include "keypose/features.h"
 #include "keypose/joint_promise.h"
 #include "keypose/kinematics.h"
@@ -249,16 +250,10 @@ TEST(JointPromiseBudget, ExactMatchesBruteForce) {
       for (const ContactInterval& i : contacts.intervals) {
         for (std::size_t f = i.first; f <= i.last; ++f) b.standing[f].push_back(i.joint);
       }
-      std::size_t fewest = n;
-      for (std::uint32_t mask = 0; mask < (1U << (n - 2)); ++mask) {
-        std::vector<std::size_t> keys{0};
-        for (std::size_t k = 1; k + 1 < n; ++k) {
-          if ((mask >> (k - 1)) & 1U) keys.push_back(k);
-        }
-        keys.push_back(n - 1);
-        if (keys.size() >= fewest) continue;
-        if (keeps(measure(m, *reconstruct(m, keys, rebuild), unit), b, 0, n - 1)) fewest = keys.size();
-      }
+      const std::size_t fewest =
+          test::fewest_keys_by_brute_force(n, [&](const std::vector<std::size_t>& keys) {
+            return keeps(measure(m, *reconstruct(m, keys, rebuild), unit), b, 0, n - 1);
+          });
       if (fewest > 2 && fewest < n) ++constrained;
       EXPECT_EQ(fewest_keys_by_dp(m, b, rebuild, unit), fewest);
       const detail::ContactPromise promise =

@@ -118,4 +118,11 @@ Result<void> check_skeleton(const Skeleton& skeleton, std::string_view name);
 /// kInvalidArgument unless values holds frames x skeleton.channel_count() numbers. O(joints).
 Result<void> check_motion(const Motion& motion, std::string_view name);
 
+/// The check of every function that reads two motions frame by frame together (a source and its
+/// reconstruction: position_error, foot_slide, measure_joint_promises), after check_motion on
+/// each: kMismatch naming both unless they have the same joints and channels, then the same
+/// frames. O(1).
+Result<void> check_same_shape(const Motion& a, std::string_view a_name, const Motion& b,
+                              std::string_view b_name);
+
 }  // namespace keypose

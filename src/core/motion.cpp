@@ -137,4 +137,20 @@ Result<void> check_motion(const Motion& motion, std::string_view name) {
   return {};
 }
 
+Result<void> check_same_shape(const Motion& a, std::string_view a_name, const Motion& b,
+                              std::string_view b_name) {
+  if (a.channels() != b.channels() || a.skeleton.joints.size() != b.skeleton.joints.size()) {
+    return fail(
+        ErrorCode::kMismatch, "", 0, 0,
+        fmt::format("{} and {} differ in skeleton: {} vs {} channels, {} vs {} joints", a_name, b_name,
+                    a.channels(), b.channels(), a.skeleton.joints.size(), b.skeleton.joints.size()));
+  }
+  if (a.frames != b.frames) {
+    return fail(
+        ErrorCode::kMismatch, "", 0, 0,
+        fmt::format("{} and {} differ in length: {} vs {} frames", a_name, b_name, a.frames, b.frames));
+  }
+  return {};
+}
+
 }  // namespace keypose

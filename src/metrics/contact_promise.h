@@ -132,8 +132,11 @@ struct ContactPromise {
 
 /// The promises on motion: the contact promise max_cm on contacts (found on this motion; null or
 /// max_cm 0: none) and the per-joint bounds (resolve_joint_promises on its skeleton; null: none).
+/// posed_source: world_positions(motion) when the caller has posed it already (the same joint
+/// positions to the bit), else empty and posed here.
 inline ContactPromise make_promises(const Motion& motion, const Contacts* contacts, double max_cm,
-                                    const JointBounds* bounds, double unit_cm) {
+                                    const JointBounds* bounds, double unit_cm,
+                                    std::vector<Vec3> posed_source = {}) {
   ContactPromise p;
   p.max_cm = contacts != nullptr ? max_cm : 0.0;
   p.unit_cm = unit_cm;
@@ -152,12 +155,16 @@ inline ContactPromise make_promises(const Motion& motion, const Contacts* contac
     }
   }
   p.points_per_frame = fk_point_count(motion.skeleton);
-  p.source.resize(motion.frames * p.points_per_frame);
-  Pose pose;
-  for (std::size_t f = 0; f < motion.frames; ++f) {
-    detail::forward_kinematics(motion.skeleton, motion.frame(f), pose);
-    std::copy(pose.joints.begin(), pose.joints.end(),
-              p.source.begin() + static_cast<std::ptrdiff_t>(f * p.points_per_frame));
+  if (!posed_source.empty()) {
+    p.source = std::move(posed_source);
+  } else {
+    p.source.resize(motion.frames * p.points_per_frame);
+    Pose pose;
+    for (std::size_t f = 0; f < motion.frames; ++f) {
+      detail::forward_kinematics(motion.skeleton, motion.frame(f), pose);
+      std::copy(pose.joints.begin(), pose.joints.end(),
+                p.source.begin() + static_cast<std::ptrdiff_t>(f * p.points_per_frame));
+    }
   }
   p.source_rotation.resize(motion.frames * p.deg_joints.size());
   for (std::size_t f = 0; f < motion.frames; ++f) {

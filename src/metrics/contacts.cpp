@@ -16,74 +16,11 @@
 #include "core/body_layout.h"
 #include "keypose/kinematics.h"
 #include "keypose/units.h"
+#include "posed_joints.h"
 
 namespace keypose {
 
 namespace {
-
-// World positions of some joints on every frame, posed on the chains from the root to them alone:
-// a joint's position depends on its ancestors only, and forward kinematics computes each joint
-// from its parent by the same arithmetic whatever else the skeleton holds, so these are
-// world_positions' values to the bit, for the cost of the legs (11 of a CMU figure's 31 joints)
-// and without the frames x every-joint array (issue 27: contact detection was 27 % of an extract,
-// issue 29: its arrays were most of a warm extraction's page faults).
-class ChainPositions {
- public:
-  static Result<ChainPositions> pose(const Motion& motion, std::span<const std::size_t> joints) {
-    const Skeleton& sk = motion.skeleton;
-    std::vector<bool> kept(sk.joints.size(), false);
-    for (std::size_t j : joints) {
-      for (long a = static_cast<long>(j); a >= 0 && !kept[static_cast<std::size_t>(a)];
-           a = sk.joints[static_cast<std::size_t>(a)].parent)
-        kept[static_cast<std::size_t>(a)] = true;
-    }
-    ChainPositions out;
-    out.slot_.assign(sk.joints.size(), kNone);
-    Motion chain;
-    chain.frames = motion.frames;
-    chain.frame_time = motion.frame_time;
-    std::vector<std::size_t> columns;  // the chain's columns in the motion's rows
-    for (std::size_t j = 0; j < sk.joints.size(); ++j) {
-      if (!kept[j]) continue;
-      Joint joint = sk.joints[j];
-      // Parents come before their children (check_motion), so the parent's slot is known.
-      joint.parent =
-          joint.parent < 0 ? -1 : static_cast<int>(out.slot_[static_cast<std::size_t>(joint.parent)]);
-      joint.end_sites.clear();
-      joint.first_channel = columns.size();
-      for (std::size_t c = 0; c < joint.channels.size(); ++c)
-        columns.push_back(sk.joints[j].first_channel + c);
-      out.slot_[j] = chain.skeleton.joints.size();
-      chain.skeleton.joints.push_back(std::move(joint));
-    }
-    const std::size_t width = motion.channels();
-    chain.values.resize(motion.frames * columns.size());
-    for (std::size_t f = 0; f < motion.frames; ++f) {
-      const double* row = motion.values.data() + f * width;
-      double* to = chain.values.data() + f * columns.size();
-      for (std::size_t c = 0; c < columns.size(); ++c) to[c] = row[columns[c]];
-    }
-    out.points_ = fk_point_count(chain.skeleton);
-    if (auto ok = world_positions(chain, out.positions_); !ok) return std::unexpected(ok.error());
-    return out;
-  }
-
-  /// The position of the motion's joint j on frame f (j among the joints posed).
-  [[nodiscard]] const Vec3& at(std::size_t f, std::size_t j) const noexcept {
-    return positions_[f * points_ + slot_[j]];
-  }
-  /// Frame f's posed points, indexed by slot(j).
-  [[nodiscard]] std::span<const Vec3> frame(std::size_t f) const noexcept {
-    return {positions_.data() + f * points_, points_};
-  }
-  [[nodiscard]] std::size_t slot(std::size_t j) const noexcept { return slot_[j]; }
-
- private:
-  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
-  std::vector<std::size_t> slot_;  // the motion's joint -> its index in the chain (kNone: not posed)
-  std::size_t points_ = 0;
-  std::vector<Vec3> positions_;
-};
 
 // The words that name a foot joint (ASCII case ignored).
 constexpr std::array<std::string_view, 3> kFootWords = {"foot", "ankle", "toe"};
@@ -129,6 +66,46 @@ Result<void> check_positive_frame_time(const Motion& motion, std::string_view wh
 }
 
 }  // namespace
+
+Result<detail::ChainPositions> detail::ChainPositions::pose(const Motion& motion,
+                                                            std::span<const std::size_t> joints) {
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  const Skeleton& sk = motion.skeleton;
+  std::vector<bool> kept(sk.joints.size(), false);
+  for (std::size_t j : joints) {
+    for (long a = static_cast<long>(j); a >= 0 && !kept[static_cast<std::size_t>(a)];
+         a = sk.joints[static_cast<std::size_t>(a)].parent)
+      kept[static_cast<std::size_t>(a)] = true;
+  }
+  ChainPositions out;
+  out.slot_.assign(sk.joints.size(), kNone);
+  Motion chain;
+  chain.frames = motion.frames;
+  chain.frame_time = motion.frame_time;
+  std::vector<std::size_t> columns;  // the chain's columns in the motion's rows
+  for (std::size_t j = 0; j < sk.joints.size(); ++j) {
+    if (!kept[j]) continue;
+    Joint joint = sk.joints[j];
+    // Parents come before their children (check_motion), so the parent's slot is known.
+    joint.parent =
+        joint.parent < 0 ? -1 : static_cast<int>(out.slot_[static_cast<std::size_t>(joint.parent)]);
+    joint.end_sites.clear();
+    joint.first_channel = columns.size();
+    for (std::size_t c = 0; c < joint.channels.size(); ++c) columns.push_back(sk.joints[j].first_channel + c);
+    out.slot_[j] = chain.skeleton.joints.size();
+    chain.skeleton.joints.push_back(std::move(joint));
+  }
+  const std::size_t width = motion.channels();
+  chain.values.resize(motion.frames * columns.size());
+  for (std::size_t f = 0; f < motion.frames; ++f) {
+    const double* row = motion.values.data() + f * width;
+    double* to = chain.values.data() + f * columns.size();
+    for (std::size_t c = 0; c < columns.size(); ++c) to[c] = row[columns[c]];
+  }
+  out.points_ = fk_point_count(chain.skeleton);
+  if (auto ok = world_positions(chain, out.positions_); !ok) return std::unexpected(ok.error());
+  return out;
+}
 
 std::size_t Contacts::contact_frames() const noexcept {
   std::size_t n = 0;
@@ -198,6 +175,12 @@ Result<std::vector<std::size_t>> find_foot_joints(const Skeleton& skeleton) {
 }
 
 Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const ContactOptions& options) {
+  return detail::detect_contacts_posed(motion, unit_cm, options, nullptr, nullptr);
+}
+
+Result<Contacts> detail::detect_contacts_posed(const Motion& motion, double unit_cm,
+                                               const ContactOptions& options, const PosedView* posed,
+                                               ChainPositions* keep) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_contact_options(options); !ok) return std::unexpected(ok.error());
   if (!(unit_cm > 0.0) || !std::isfinite(unit_cm)) {
@@ -223,13 +206,18 @@ Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const Con
   out.unit_cm = unit_cm;
   out.any_contact.assign(motion.frames, false);
 
-  auto positions = ChainPositions::pose(motion, out.joints);
-  if (!positions) return std::unexpected(positions.error());
+  ChainPositions own;
+  if (posed == nullptr) {
+    auto chains = ChainPositions::pose(motion, out.joints);
+    if (!chains) return std::unexpected(chains.error());
+    own = std::move(*chains);
+  }
+  const PosedView positions = posed != nullptr ? *posed : own.view();
   const std::size_t n = motion.frames;
   const double fps = 1.0 / motion.frame_time;
   std::vector<bool> stands(n);
   for (std::size_t j : out.joints) {
-    const auto at = [&](std::size_t f) -> const Vec3& { return positions->at(f, j); };
+    const auto at = [&](std::size_t f) -> const Vec3& { return positions.at(f, j); };
     const auto up = [&](std::size_t f) { return out.up_sign * axis_value(at(f), out.up_axis) * unit_cm; };
     double floor = std::numeric_limits<double>::infinity();
     for (std::size_t f = 0; f < n; ++f) floor = std::min(floor, up(f));
@@ -253,19 +241,21 @@ Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const Con
       f = last + 1;
     }
   }
+  if (posed == nullptr && keep != nullptr) *keep = std::move(own);
   return out;
 }
 
 Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, const Contacts& contacts) {
+  return detail::foot_slide_posed(source, reconstructed, contacts, nullptr, nullptr);
+}
+
+Result<FootSlide> detail::foot_slide_posed(const Motion& source, const Motion& reconstructed,
+                                           const Contacts& contacts, const PosedView* src_posed,
+                                           const PosedView* rec_posed) {
   if (auto ok = check_motion(source, "source"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
-  if (source.frames != reconstructed.frames || source.channels() != reconstructed.channels() ||
-      source.skeleton.joints.size() != reconstructed.skeleton.joints.size()) {
-    return fail(
-        ErrorCode::kMismatch, "", 0, 0,
-        fmt::format("source ({} frames x {} channels) and reconstructed ({} x {}) differ", source.frames,
-                    source.channels(), reconstructed.frames, reconstructed.channels()));
-  }
+  if (auto ok = check_same_shape(source, "source", reconstructed, "reconstructed"); !ok)
+    return std::unexpected(ok.error());
   if (contacts.frames != source.frames) {
     return fail(ErrorCode::kMismatch, "", 0, 0,
                 fmt::format("the contacts were found on {} frames, the motions have {}", contacts.frames,
@@ -293,9 +283,20 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
                   fmt::format("contacts: foot joint {} is not a joint of the {}-joint skeleton", j,
                               source.skeleton.joints.size()));
   }
-  auto src = ChainPositions::pose(source, contacts.joints);
+  // The motions' own chains where they were not posed already.
+  const auto posed = [&](const Motion& motion, const PosedView* given,
+                         ChainPositions& own) -> Result<PosedView> {
+    if (given != nullptr) return *given;
+    auto chains = ChainPositions::pose(motion, contacts.joints);
+    if (!chains) return std::unexpected(chains.error());
+    own = std::move(*chains);
+    return own.view();
+  };
+  ChainPositions src_own;
+  ChainPositions rec_own;
+  auto src = posed(source, src_posed, src_own);
   if (!src) return std::unexpected(src.error());
-  auto rec = ChainPositions::pose(reconstructed, contacts.joints);
+  auto rec = posed(reconstructed, rec_posed, rec_own);
   if (!rec) return std::unexpected(rec.error());
   const std::size_t n = source.frames;
   const double fps = 1.0 / source.frame_time;
@@ -310,13 +311,14 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
       const std::size_t a = f + 1 == n ? f - 1 : f;  // forward differences, backward on the last frame
       src_sum += horizontal_distance(src->at(a + 1, c.joint), src->at(a, c.joint), up_axis);
       rec_sum += horizontal_distance(rec->at(a + 1, c.joint), rec->at(a, c.joint), up_axis);
-      // The contact promise's own measure (contact_promise.h), so the report and the budgets agree;
-      // both motions' chains hold the same joints, so the joint's slot is the same in both.
-      const std::size_t slot = src->slot(c.joint);
-      const std::span<const std::size_t> joint(&slot, 1);
-      out.max_contact_error_cm =
-          std::max(out.max_contact_error_cm,
-                   detail::contact_frame_error_cm(joint, src->frame(f), rec->frame(f), unit));
+      // The contact promise's own measure (contact_promise.h), so the report and the budgets agree.
+      const Vec3& s = src->at(f, c.joint);
+      const Vec3& r = rec->at(f, c.joint);
+      const std::size_t zero = 0;
+      out.max_contact_error_cm = std::max(
+          out.max_contact_error_cm,
+          detail::contact_frame_error_cm(std::span<const std::size_t>(&zero, 1), std::span<const Vec3>(&s, 1),
+                                         std::span<const Vec3>(&r, 1), unit));
     }
   }
   if (out.contact_frames > 0) {
@@ -325,7 +327,7 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
     out.reconstruction_cm_per_s = rec_sum * scale;
   }
   // The foot skating ratio: steps on which some low foot moves fast.
-  const auto skating_ratio = [&](const ChainPositions& pos) {
+  const auto skating_ratio = [&](const detail::PosedView& pos) {
     std::size_t skating = 0;
     for (std::size_t f = 0; f + 1 < n; ++f) {
       for (std::size_t i = 0; i < contacts.joints.size(); ++i) {

@@ -9,8 +9,11 @@
 #include <optional>
 
 #include "keypose/kinematics.h"
+#include "posed_joints.h"
 
 namespace keypose {
+
+using detail::PosedView;
 
 namespace {
 
@@ -162,15 +165,16 @@ Result<std::vector<JointPromiseKept>> measure_joint_promises(const Motion& sourc
                                                              const Motion& reconstructed,
                                                              std::span<const JointPromise> rules,
                                                              double unit_cm) {
+  return detail::measure_joint_promises_posed(source, reconstructed, rules, unit_cm, nullptr, nullptr);
+}
+
+Result<std::vector<JointPromiseKept>> detail::measure_joint_promises_posed(
+    const Motion& source, const Motion& reconstructed, std::span<const JointPromise> rules, double unit_cm,
+    const PosedView* src_posed, const PosedView* rec_posed) {
   if (auto ok = check_motion(source, "source"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
-  if (source.frames != reconstructed.frames || source.channels() != reconstructed.channels() ||
-      source.skeleton.joints.size() != reconstructed.skeleton.joints.size()) {
-    return fail(
-        ErrorCode::kMismatch, "", 0, 0,
-        fmt::format("source ({} frames x {} channels) and reconstructed ({} x {}) differ", source.frames,
-                    source.channels(), reconstructed.frames, reconstructed.channels()));
-  }
+  if (auto ok = check_same_shape(source, "source", reconstructed, "reconstructed"); !ok)
+    return std::unexpected(ok.error());
   if (!(unit_cm > 0.0) || !std::isfinite(unit_cm)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("unit_cm must be > 0, got {}", unit_cm));
   }
@@ -178,11 +182,17 @@ Result<std::vector<JointPromiseKept>> measure_joint_promises(const Motion& sourc
   if (!bounds) return std::unexpected(bounds.error());
   std::vector<JointPromiseKept> out;
   if (rules.empty()) return out;
-  auto src = world_positions(source);
-  if (!src) return std::unexpected(src.error());
-  auto rec = world_positions(reconstructed);
-  if (!rec) return std::unexpected(rec.error());
-  const std::size_t points = fk_point_count(source.skeleton);
+  // Every joint of both motions, posed here where the caller has not.
+  std::vector<Vec3> src_own;
+  std::vector<Vec3> rec_own;
+  if (src_posed == nullptr) {
+    if (auto ok = world_positions(source, src_own); !ok) return std::unexpected(ok.error());
+  }
+  if (rec_posed == nullptr) {
+    if (auto ok = world_positions(reconstructed, rec_own); !ok) return std::unexpected(ok.error());
+  }
+  const PosedView src = src_posed != nullptr ? *src_posed : detail::every_joint(source, src_own);
+  const PosedView rec = rec_posed != nullptr ? *rec_posed : detail::every_joint(reconstructed, rec_own);
   for (std::size_t r = 0; r < rules.size(); ++r) {
     JointPromiseKept kept;
     kept.rule = rules[r];
@@ -192,7 +202,7 @@ Result<std::vector<JointPromiseKept>> measure_joint_promises(const Motion& sourc
       for (const std::size_t j : kept.joints) {
         double share = 0.0;
         if (kept.rule.max_error_cm > 0.0) {
-          const double cm = distance((*src)[f * points + j], (*rec)[f * points + j]) * unit_cm;
+          const double cm = distance(src.at(f, j), rec.at(f, j)) * unit_cm;
           kept.measured_max_cm = std::max(kept.measured_max_cm, cm);
           share = cm / kept.rule.max_error_cm;
         }

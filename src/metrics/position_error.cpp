@@ -48,18 +48,6 @@ void pose_block(const Motion& a, const Motion& b, std::size_t f0, std::size_t la
   forward_kinematics_lanes(b.skeleton, std::span(rows_b.data(), lanes), pb, scratch);
 }
 
-Result<void> check_pair(const Motion& a, const Motion& b) {
-  if (a.channels() != b.channels() || a.skeleton.joints.size() != b.skeleton.joints.size()) {
-    return fail(ErrorCode::kMismatch, "", 0, 0,
-                fmt::format("motions differ in skeleton: {} vs {} channels", a.channels(), b.channels()));
-  }
-  if (a.frames != b.frames) {
-    return fail(ErrorCode::kMismatch, "", 0, 0,
-                fmt::format("motions differ in length: {} vs {} frames", a.frames, b.frames));
-  }
-  return {};
-}
-
 bool has_rotation(const Joint& j) {
   return std::any_of(j.channels.begin(), j.channels.end(), [](ChannelType c) { return is_rotation(c); });
 }
@@ -97,7 +85,8 @@ Result<PositionError> measure_position_error(const Motion& original, const Motio
                                              const PositionErrorOptions& options, Workspace* workspace) {
   if (auto ok = check_motion(original, "original"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
-  if (auto ok = check_pair(original, reconstructed); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_same_shape(original, "original", reconstructed, "reconstructed"); !ok)
+    return std::unexpected(ok.error());
   if (!(options.unit_cm > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("unit_cm must be > 0, got {}", options.unit_cm));

@@ -22,6 +22,7 @@
 #include "keypose/tpose.h"
 #include "keypose/units.h"
 #include "metrics/contact_promise.h"
+#include "metrics/posed_joints.h"
 
 namespace keypose {
 
@@ -189,8 +190,14 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   std::optional<detail::ContactPromise> promise;
   const KeyBudget& budget = options.budget;
   if (budget.kind == KeyBudget::Kind::kMaxError && (budget.max_contact_cm > 0.0 || !budget.joints.empty())) {
+    // The source posed once, in full: for the budget, the contacts, the slide and the promises per
+    // joint (posed_joints.h).
+    std::vector<Vec3> source_posed;
+    if (auto ok = world_positions(ex.analysed, source_posed); !ok) return std::unexpected(ok.error());
     if (budget.max_contact_cm > 0.0) {
-      auto contacts = detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
+      const detail::PosedView source_view = detail::every_joint(ex.analysed, source_posed);
+      auto contacts = detail::detect_contacts_posed(ex.analysed, ex.unit.cm_per_unit, options.contacts,
+                                                    &source_view, nullptr);
       if (!contacts) {
         Error e = contacts.error();
         e.message = "the contact promise (max_contact_cm): " + e.message;
@@ -202,7 +209,8 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
     auto bounds = resolve_joint_promises(ex.analysed.skeleton, budget.joints);
     if (!bounds) return std::unexpected(bounds.error());
     promise = detail::make_promises(ex.analysed, ex.contacts ? &*ex.contacts : nullptr, budget.max_contact_cm,
-                                    budget.joints.empty() ? nullptr : &*bounds, ex.unit.cm_per_unit);
+                                    budget.joints.empty() ? nullptr : &*bounds, ex.unit.cm_per_unit,
+                                    std::move(source_posed));
   }
   auto selection =
       options.budget.kind == KeyBudget::Kind::kMaxError
@@ -242,13 +250,30 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
     ex.angles_measured = options.measure.angles;
     ex.timing.position_ms = ms_since(t0);
   }
+  // Each motion posed once from here on (posed_joints.h): the source in full by the promises, else
+  // its leg chains by the contacts, for the slide too; the reconstruction in full when the promises
+  // per joint need it, for the slide too, else its leg chains by the slide.
+  std::optional<detail::PosedView> source_view;
+  if (promise) source_view = detail::every_joint(ex.analysed, promise->source);
+  std::vector<Vec3> rebuilt_posed;
+  std::optional<detail::PosedView> rebuilt_view;
+  if (!budget.joints.empty()) {
+    if (auto ok = world_positions(ex.reconstructed, rebuilt_posed); !ok) return std::unexpected(ok.error());
+    rebuilt_view = detail::every_joint(ex.reconstructed, rebuilt_posed);
+  }
   t0 = std::chrono::steady_clock::now();
-  auto contacts = ex.contacts ? Result<Contacts>(std::move(*ex.contacts))
-                              : detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
+  detail::ChainPositions source_chains;
+  auto contacts = ex.contacts
+                      ? Result<Contacts>(std::move(*ex.contacts))
+                      : detail::detect_contacts_posed(ex.analysed, ex.unit.cm_per_unit, options.contacts,
+                                                      source_view ? &*source_view : nullptr, &source_chains);
   if (contacts) {
     ex.contacts = std::move(*contacts);
     if (options.measure.position) {
-      auto slide = foot_slide(ex.analysed, ex.reconstructed, *ex.contacts);
+      const detail::PosedView chains_view = source_chains.view();
+      auto slide = detail::foot_slide_posed(ex.analysed, ex.reconstructed, *ex.contacts,
+                                            source_view ? &*source_view : &chains_view,
+                                            rebuilt_view ? &*rebuilt_view : nullptr);
       if (!slide) return std::unexpected(slide.error());
       ex.foot_slide = *slide;
     }
@@ -259,7 +284,9 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   }
   ex.timing.contacts_ms = ms_since(t0);
   if (!budget.joints.empty()) {
-    auto kept = measure_joint_promises(ex.analysed, ex.reconstructed, budget.joints, ex.unit.cm_per_unit);
+    auto kept = detail::measure_joint_promises_posed(
+        ex.analysed, ex.reconstructed, budget.joints, ex.unit.cm_per_unit,
+        source_view ? &*source_view : nullptr, rebuilt_view ? &*rebuilt_view : nullptr);
     if (!kept) return std::unexpected(kept.error());
     ex.joint_promises = std::move(*kept);
   }
