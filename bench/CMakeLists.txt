@@ -6,6 +6,7 @@ set(KEYPOSE_BENCH_SOURCES
   exact_budget_bench.cpp
   fk_bench.cpp
   gltf_bench.cpp
+  measure_rebuilt.cpp
   pipeline_bench.cpp
   read_bench.cpp
   scene_bench.cpp

@@ -1,0 +1,54 @@
+"""Blender's Graph Editor Decimate on an imported BVH, exported back as BVH (bench/blender_decimate.sh).
+
+    blender -b --python bench/blender_decimate.py -- SOURCE.bvh OUT.bvh ratio FACTOR
+    blender -b --python bench/blender_decimate.py -- SOURCE.bvh OUT.bvh error MARGIN
+    blender -b --python bench/blender_decimate.py -- SOURCE.bvh OUT.bvh none 0   (the round trip alone)
+
+Imports SOURCE with Blender's BVH importer in the file's own axes (axis_forward Y, axis_up Z: no
+conversion, so the export is in the source's axes), runs bpy.ops.graph.decimate on every F-curve
+of the action (mode RATIO with factor FACTOR, the share of keys removed, or mode ERROR with
+remove_error_margin MARGIN, in the curves' own units: radians for the rotations, BVH units for the
+root position), keeps the decimated action and exports it with Blender's BVH exporter, sampled at
+every frame. Prints one JSON line: the keys kept (distinct keyed frames over all curves, and the
+mean per curve).
+"""
+
+import builtins
+import json
+import sys
+
+import bpy
+from io_anim_bvh import import_bvh as importer
+
+source, out, mode, value = sys.argv[sys.argv.index("--") + 1:][:4]
+value = float(value)
+# Blender 3.4's BVH importer opens with mode 'rU', which Python 3.11 refuses.
+importer.open = lambda file, m="r", *a, **k: builtins.open(file, m.replace("U", ""), *a, **k)
+for obj in list(bpy.data.objects):
+    bpy.data.objects.remove(obj)
+bpy.ops.import_anim.bvh(filepath=source, update_scene_fps=True, update_scene_duration=True,
+                        axis_forward="Y", axis_up="Z")
+arm = bpy.context.view_layer.objects.active
+first, last = (int(f) for f in arm.animation_data.action.frame_range)
+
+# Headless, the Graph Editor operators need an area of that type, showing unselected objects too.
+window = bpy.context.window_manager.windows[0]
+area = window.screen.areas[0]
+area.type = "GRAPH_EDITOR"
+area.spaces.active.dopesheet.show_only_selected = False
+region = next(r for r in area.regions if r.type == "WINDOW")
+with bpy.context.temp_override(window=window, screen=window.screen, area=area, region=region):
+    bpy.ops.graph.select_all(action="SELECT")
+    if mode == "ratio":
+        bpy.ops.graph.decimate(mode="RATIO", factor=value)
+    elif mode == "error":
+        bpy.ops.graph.decimate(mode="ERROR", remove_error_margin=value)
+    elif mode != "none":
+        raise SystemExit(f"blender_decimate: unknown mode {mode} (ratio, error or none)")
+curves = arm.animation_data.action.fcurves
+counts = [len(fc.keyframe_points) for fc in curves]
+keyed = {round(kp.co[0]) for fc in curves for kp in fc.keyframe_points}
+bpy.ops.export_anim.bvh(filepath=out, frame_start=first, frame_end=last, root_transform_only=True)
+print("DECIMATE " + json.dumps({"mode": mode, "value": value, "keyed_frames": len(keyed),
+                                "mean_keys_per_curve": sum(counts) / len(counts), "curves": len(counts),
+                                "frames": last - first + 1}))

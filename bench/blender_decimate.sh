@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# keypose's keys against Blender's Graph Editor Decimate (docs/results.md, "Blender's Decimate"),
+# both measured by keypose against the source: the cm errors and the foot slide at the source's
+# contacts (bench/measure_rebuilt.cpp for Blender's export, keypose extract --json for keypose).
+# Per file: keypose's cosine (alpha 0.95, N keys), greedy at N keys (linear and cubic), optimal
+# under --max-error 2 (M keys); Decimate in ratio mode at N and at M keys per F-curve (factor
+# 1 - K / frames), and in error mode at two margins (radians for the rotation curves); first the
+# import and export alone, which measures what the round trip through Blender costs by itself.
+# Blender keeps the decimated action and exports it as BVH at every frame (bench/blender_decimate.py).
+#   bash bench/blender_decimate.sh [build/ci] [../shared/data]
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+build=${1:-build/ci}
+data=${2:-../shared/data}
+files=(cmu/02_01.bvh cmu/09_01.bvh cmu/02_04.bvh)
+tmp="$(mktemp -d "${TMPDIR:-/tmp}/keypose-decimate.XXXXXX")"
+trap 'rm -rf "$tmp"' EXIT
+keypose_row() {  # label, then extract arguments
+  local label=$1
+  shift
+  "$build/keypose" extract "$@" --json | python3 -c '
+import json, sys
+j = json.load(sys.stdin)
+e = j["error"]
+s = e["foot_slide"]
+print("| {} | {} | {} | {:.3f} | {:.3f} | {:.1f} | {:.1f} | {:.3f} | {:.2f} |".format(
+    sys.argv[1], sys.argv[2], j["key_count"], e["position_mean_cm"], e["position_max_cm"],
+    s["source_cm_per_s"], s["reconstruction_cm_per_s"], s["max_contact_error_cm"],
+    s["reconstruction_skating_ratio"]))' "$(basename "$1")" "$label"
+}
+blender_row() {  # label, source, mode, value
+  local out="$tmp/decimated.bvh"
+  local keys
+  keys=$(blender -b --python "$here/blender_decimate.py" -- "$2" "$out" "$3" "$4" 2> /dev/null | sed -n 's/^DECIMATE //p')
+  "$build/bench/measure_rebuilt" "$2" "$out" | python3 -c '
+import json, sys
+k = json.loads(sys.argv[3])
+m = json.load(sys.stdin)
+print("| {} | {} | {:.1f} per curve, {} frames keyed | {:.3f} | {:.3f} | {:.1f} | {:.1f} | {:.3f} | {:.2f} |".format(
+    sys.argv[1], sys.argv[2], k["mean_keys_per_curve"], k["keyed_frames"], m["mean_cm"], m["max_cm"],
+    m["source_slide_cm_per_s"], m["rebuilt_slide_cm_per_s"], m["max_contact_error_cm"],
+    m["rebuilt_skating_ratio"]))' "$(basename "$2")" "$1" "$keys"
+}
+echo "| file | tool | keys | mean cm | max cm | source slide cm/s | rebuilt slide cm/s | max contact cm | skating ratio |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for f in "${files[@]}"; do
+  path="$data/$f"
+  frames=$(awk '/^Frames:/{print $2; exit}' "$path")
+  n=$("$build/keypose" extract "$path" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["key_count"])')
+  m=$("$build/keypose" extract "$path" --method optimal --max-error 2 --json |
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["key_count"])')
+  blender_row "Blender import and export alone" "$path" none 0
+  keypose_row "keypose cosine" "$path"
+  keypose_row "keypose greedy $n keys" "$path" --method greedy --keys "$n"
+  keypose_row "keypose greedy $n keys, cubic" "$path" --method greedy --keys "$n" --interp cubic
+  keypose_row "keypose optimal 2 cm" "$path" --method optimal --max-error 2
+  for k in "$n" "$m"; do
+    blender_row "Decimate ratio, $k keys a curve" "$path" ratio "$(python3 -c "print(1 - $k / $frames)")"
+  done
+  for margin in 0.01 0.03; do
+    blender_row "Decimate error $margin" "$path" error "$margin"
+  done
+done
