@@ -8,18 +8,23 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "bench_data.h"
 #include "keypose/contacts.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
+#include "kinematics/fk_kernels.h"
 #include "metrics/contact_promise.h"
 #include "select/exact_budget.h"
 
@@ -100,6 +105,36 @@ void BM_ContactShare(benchmark::State& state) {
   state.counters["stage_pct"] = 100.0 * stage_ms / total_ms;
 }
 BENCHMARK(BM_ContactShare)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// What posing the walk's source costs, every joint of every frame: (0) the scalar forward
+// kinematics of world_positions, which the contacts pose their leg chains with; (1) the four-lane
+// kernels the position error poses with (src/kinematics/fk_kernels.h, the CPU's clone). For the
+// choice stated in docs/results.md: reading the feet from the position error's lane blocks.
+void BM_PoseSource(benchmark::State& state) {
+  const Motion& m = analysed(kFiles[0]);
+  state.SetLabel(state.range(0) == 0 ? "scalar world_positions" : "forward_kinematics_lanes");
+  std::vector<Vec3> positions;
+  std::vector<double> lanes(m.skeleton.joints.size() * 3 * detail::kFkLanes);
+  std::vector<double> scratch(detail::fk_lanes_scratch_size(m.skeleton));
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      if (!world_positions(m, positions)) {
+        state.SkipWithError("world_positions failed");
+        return;
+      }
+      benchmark::DoNotOptimize(positions.data());
+      continue;
+    }
+    for (std::size_t f0 = 0; f0 < m.frames; f0 += detail::kFkLanes) {
+      std::array<const double*, detail::kFkLanes> rows{};
+      const std::size_t n = std::min(detail::kFkLanes, m.frames - f0);
+      for (std::size_t l = 0; l < n; ++l) rows[l] = m.frame(f0 + l).data();
+      detail::forward_kinematics_lanes(m.skeleton, std::span(rows.data(), n), lanes, scratch);
+      benchmark::DoNotOptimize(lanes.data());
+    }
+  }
+}
+BENCHMARK(BM_PoseSource)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The exact budget at 2 cm on a file, without (0) and with (1) the contact promise at 1 cm.
 void BM_ExactBudgetContact(benchmark::State& state) {
