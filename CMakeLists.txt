@@ -58,6 +58,7 @@ endif()
 # the sources without rescanning and a stray file is not compiled).
 set(KEYPOSE_CORE_SOURCES
   src/batch/batch.cpp
+  src/batch/batch_job.cpp
   src/batch/batch_summary.cpp
   src/core/error.cpp
   src/core/field_names.cpp

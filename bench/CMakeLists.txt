@@ -22,7 +22,3 @@ if(TARGET scene_bench)
   target_link_libraries(scene_bench PRIVATE assimp::assimp)
   target_compile_definitions(scene_bench PRIVATE KEYPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
-# pipeline_bench also runs `keypose batch` in process (BM_BatchCli).
-if(TARGET pipeline_bench)
-  target_link_libraries(pipeline_bench PRIVATE keypose_cli)
-endif()

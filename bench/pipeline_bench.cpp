@@ -3,8 +3,10 @@
 // text reader can be on this machine. Every benchmark processes all the files once per iteration
 // and reports bytes/s of BVH text, so the ratio to BM_FromCharsReference is read off directly.
 //   build-NAME/bench/pipeline_bench --benchmark_min_time=1
-// (KEYPOSE_DATA_DIR overrides the data folder.) BM_BatchCli runs `keypose batch` itself, in
-// process, over the same folder with 1 and 2 jobs (the file reads come from the page cache);
+// (KEYPOSE_DATA_DIR overrides the data folder.) BM_Batch runs the library's batch (what `keypose
+// batch` runs: discover_inputs, run_batch_file per file on run_parallel's workers, the summaries)
+// over the same folder with 1 and 2 jobs (the file reads come from the page cache); the whole
+// process, the keypose executable, is timed by bench/whole_process.sh;
 // BM_BatchVsReference and BM_TwoJobsVsOne measure the two ratios the batch targets are stated in
 // (issue 7) by alternating both sides in every iteration, and the program prints them at the end.
 
@@ -15,12 +17,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "bench_data.h"
-#include "cli.h"
+#include "keypose/batch.h"
 #include "keypose/bvh.h"
 #include "keypose/features.h"
 #include "keypose/io.h"
@@ -96,7 +98,7 @@ void BM_FromCharsReference(benchmark::State& state) {
   for (auto _ : state) scan_corpus(c);
   state.SetBytesProcessed(state.iterations() * c.bytes);
 }
-// Wall clock, like BM_BatchCli (whose work runs on worker threads), so that the ratio compares like
+// Wall clock, like BM_Batch (whose work runs on worker threads), so that the ratio compares like
 // with like also when the machine is shared.
 BENCHMARK(BM_FromCharsReference)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -209,25 +211,18 @@ void BM_PositionError(benchmark::State& state) {
 }
 BENCHMARK(BM_PositionError)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// `keypose batch <the CMU folder> -o <scratch> --jobs N --force`, run in this process: reads,
-// extracts, poses, writes one JSON per file and the summaries. What a user runs.
+// The library's batch of the CMU folder into a scratch folder with N jobs, every result
+// recomputed (`keypose batch <the CMU folder> -o <scratch> --jobs N --force` without the command
+// line): reads, extracts, poses, writes one JSON per file and the summaries.
 class BatchRun {
  public:
-  explicit BatchRun(long jobs) {
+  explicit BatchRun(long jobs) : jobs_(static_cast<std::size_t>(jobs)) {
     // In memory (/dev/shm) where there is one: every result is written atomically with an fsync,
     // and what a disk makes of that is not the work measured here.
     std::error_code ec;
     const fs::path root = fs::is_directory("/dev/shm", ec) ? fs::path("/dev/shm") : fs::temp_directory_path();
     out_ = root / ("keypose_pipeline_bench_" + std::to_string(jobs));
-    args_ = {"keypose",
-             "batch",
-             bench::cmu_bvh_files().front().parent_path().string(),
-             "-o",
-             out_.string(),
-             "--jobs",
-             std::to_string(jobs),
-             "--force"};
-    for (const auto& a : args_) argv_.push_back(a.c_str());
+    folder_ = bench::cmu_bvh_files().front().parent_path();
   }
   BatchRun(const BatchRun&) = delete;
   BatchRun& operator=(const BatchRun&) = delete;
@@ -238,24 +233,42 @@ class BatchRun {
 
   /// Runs the batch once; false (with the error in state) when it fails.
   bool run(benchmark::State& state) const {
-    std::ostringstream sink_out;
-    std::ostringstream sink_err;
-    if (cli::run(static_cast<int>(argv_.size()), argv_.data(), sink_out, sink_err) == 0) return true;
-    state.SkipWithError(("keypose batch failed: " + sink_err.str()).c_str());
-    return false;
+    auto inputs = discover_inputs(std::span<const fs::path>(&folder_, 1));
+    if (!inputs) {
+      state.SkipWithError(inputs.error().located_message().c_str());
+      return false;
+    }
+    std::error_code ec;
+    fs::create_directories(out_, ec);
+    BatchJobOptions job;
+    job.output_dir = out_;
+    job.recompute = true;
+    const std::vector<BatchRow> rows = run_batch_files(*inputs, job, jobs_);
+    for (const BatchRow& row : rows) {
+      if (row.status != "ok") {
+        state.SkipWithError(("batch failed: " + row.error).c_str());
+        return false;
+      }
+    }
+    if (!write_file_atomic(out_ / "summary.csv", batch_summary_csv(rows)) ||
+        !write_file_atomic(out_ / "summary.json", batch_summary_json(rows))) {
+      state.SkipWithError("batch: the summaries could not be written");
+      return false;
+    }
+    return true;
   }
 
  private:
+  std::size_t jobs_;
   fs::path out_;
-  std::vector<std::string> args_;
-  std::vector<const char*> argv_;
+  fs::path folder_;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void BM_BatchCli(benchmark::State& state) {
+void BM_Batch(benchmark::State& state) {
   const Corpus& c = corpus();
   const BatchRun batch(state.range(0));
   for (auto _ : state) {
@@ -263,7 +276,7 @@ void BM_BatchCli(benchmark::State& state) {
   }
   state.SetBytesProcessed(state.iterations() * c.bytes);
 }
-BENCHMARK(BM_BatchCli)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Batch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The two ratios the batch targets are stated in, each measured by alternating its two sides
 // within every iteration: on this VM a vCPU's speed changes from minute to minute (the
@@ -313,8 +326,8 @@ BENCHMARK(BM_TwoJobsVsOne)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
 int main(int argc, char** argv) {
-  // The allocator policy of the keypose executable, so BM_BatchCli measures what users run.
-  keypose::cli::keep_freed_memory_for_reuse();
+  // The library's batch under the default allocator, as a program that embeds it runs it (the
+  // keypose executable's own malloc tuning, src/cli/cli.cpp, is part of bench/whole_process.sh).
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   keypose::bench::RatioReporter reporter([](const keypose::bench::RatioReporter& r) {

@@ -35,7 +35,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     summary_(*this);
   }
 
-  /// Best bytes/s of the benchmark named name (benchmark_name(): "BM_BatchCli/1/real_time"),
+  /// Best bytes/s of the benchmark named name (benchmark_name(): "BM_Batch/1/real_time"),
   /// 0 when it did not run.
   [[nodiscard]] double best(const std::string& name) const {
     const std::vector<double> v = values(name, "bytes_per_second");

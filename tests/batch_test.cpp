@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -18,6 +19,7 @@
 #include "keypose/batch.h"
 #include "keypose/io.h"
 #include "keypose/version.h"
+#include "keypose/workspace.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -186,6 +188,114 @@ TEST(BatchLibrary, RowJsonIsTheSummaryEntry) {
             "\"keys\":null,\"ratio_pct\":null,\"paper_E\":null,\"position_mean_cm\":null,\"position_max_cm\":"
             "null,\"slide_cm_per_s\":null,\"max_contact_error_cm\":null,\"time_ms\":4.5,\"error\":"
             "\"in/b.bvh:3:1: no ROOT\"}");
+}
+
+// The per-file job is the library's (run_batch_file): without an output folder it writes nothing
+// and returns the row `keypose batch` lists for the same file and options (keypose.dask's row);
+// with one it writes the result and, run again, skips it.
+TEST(BatchLibrary, FileJobIsTheCliRowAndSkipsWhatIsDone) {
+  KEYPOSE_REQUIRE_DATA(data);
+  auto f = make_fixture(data, "batch_file_job");
+  ASSERT_TRUE(f);
+  const std::vector<BatchInput> inputs{{f->in / "small/09_02.bvh", "09_02.bvh"},
+                                       {f->in / "broken.bvh", "broken.bvh"}};
+  BatchJobOptions job;
+  job.extract.budget = KeyBudget::keys(12);
+  Workspace workspace;
+  std::vector<BatchRow> rows;
+  for (const BatchInput& in : inputs) rows.push_back(run_batch_file(in, job, workspace));
+  EXPECT_EQ(std::distance(fs::directory_iterator(f->root), fs::directory_iterator()), 1);  // only in/
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].status, "ok");
+  EXPECT_EQ(rows[0].keys, 12u);
+  EXPECT_EQ(rows[0].frames, 130u);
+  EXPECT_EQ(rows[1].status, "error");
+  EXPECT_NE(rows[1].error.find("broken.bvh:5:"), std::string::npos) << rows[1].error;
+
+  const fs::path out = f->root / "out";
+  auto r = test::run_cli({"batch", inputs[0].path.string(), inputs[1].path.string(), "-o", out.string(),
+                          "--keys", "12", "--jobs", "1"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  const Json listed = Json::parse(test::slurp(out / "summary.json"))["results"];
+  ASSERT_EQ(listed.size(), 2u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    Json mine = Json::parse(batch_row_json(rows[i]));
+    Json cli = listed[i];
+    EXPECT_GT(mine["time_ms"].get<double>(), 0.0);
+    mine.erase("time_ms");  // measured by each run
+    cli.erase("time_ms");
+    EXPECT_EQ(mine, cli) << i;
+  }
+
+  // With the CLI's output folder and options the job finds the CLI's result current: skipped.
+  job.output_dir = out;
+  EXPECT_TRUE(check_batch_results_current(inputs, job));
+  const BatchRow again = run_batch_file(inputs[0], job, workspace);
+  EXPECT_EQ(again.status, "skipped");
+  EXPECT_EQ(again.paper_E, rows[0].paper_E);
+  EXPECT_EQ(again.file, inputs[0].path.string());
+  EXPECT_EQ(hidden_files(out), 0u);
+}
+
+// The run record, the staleness rule and the merge (batch.h): another option set is refused by
+// name, before any work, and two runs are merged only when their records agree (or on request).
+TEST(BatchLibrary, RunRecordStalenessAndMerge) {
+  KEYPOSE_REQUIRE_DATA(data);
+  auto f = make_fixture(data, "batch_record");
+  ASSERT_TRUE(f);
+  const std::vector<BatchInput> inputs{{f->in / "small/rotation_first_root.bvh", "a.bvh"},
+                                       {f->in / "broken.bvh", "b.bvh"}};
+  BatchJobOptions job;
+  job.output_dir = f->root / "one";
+  const Json record = Json::parse(batch_run_record(job));
+  EXPECT_EQ(record["keypose_version"], kVersion);
+  EXPECT_EQ(record["options"]["method"], "cosine");
+  EXPECT_EQ(record["load"]["fps"], nullptr);
+  EXPECT_EQ(record["gltf"], false);
+  Workspace workspace;
+  for (const BatchInput& in : inputs) (void)run_batch_file(in, job, workspace);
+  const Json result = Json::parse(test::slurp(job.output_dir / "a.bvh.json"));
+  EXPECT_EQ(result["run"]["options"], record["options"]);
+  EXPECT_TRUE(result["run"].contains("input"));
+  EXPECT_TRUE(fs::exists(job.output_dir / "b.bvh.error.json"));
+
+  BatchJobOptions other = job;
+  other.extract.method = "uniform";
+  other.extract.budget = KeyBudget::keys(3);
+  auto stale = check_batch_results_current(inputs, other);
+  ASSERT_FALSE(stale);
+  EXPECT_EQ(stale.error().code, ErrorCode::kMismatch);
+  EXPECT_NE(stale.error().message.find("a.bvh.json: this result was made with other options"),
+            std::string::npos)
+      << stale.error().message;
+  EXPECT_NE(stale.error().message.find("\"cosine\" in the result, \"uniform\" now"), std::string::npos)
+      << stale.error().message;
+  other.recompute = true;
+  EXPECT_TRUE(check_batch_results_current(inputs, other));
+
+  // A second run of the same options into another folder merges; one of other options does not.
+  BatchJobOptions two = job;
+  two.output_dir = f->root / "two";
+  (void)run_batch_file({f->in / "other/bvh_test2.bvh", "c.bvh"}, two, workspace);
+  const std::vector<fs::path> folders{job.output_dir, two.output_dir};
+  auto merged = merge_batch_results(folders, false);
+  ASSERT_TRUE(merged) << merged.error().message;
+  ASSERT_EQ(merged->size(), 3u);
+  EXPECT_EQ((*merged)[0].result, "a.bvh.json");
+  EXPECT_EQ((*merged)[0].status, "ok");
+  EXPECT_EQ((*merged)[1].status, "error");
+  EXPECT_EQ((*merged)[2].result, "c.bvh.json");
+  other.output_dir = f->root / "three";
+  (void)run_batch_file({f->in / "other/bvh_test2.bvh", "d.bvh"}, other, workspace);
+  const std::vector<fs::path> mixed{job.output_dir, other.output_dir};
+  auto refused = merge_batch_results(mixed, false);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::kMismatch);
+  EXPECT_TRUE(merge_batch_results(mixed, true));
+  const std::vector<fs::path> missing{f->root / "none"};
+  auto none = merge_batch_results(missing, false);
+  ASSERT_FALSE(none);
+  EXPECT_EQ(none.error().code, ErrorCode::kIo);
 }
 
 TEST(BatchCli, BadFileIsReportedTheRestGoesOnAndRerunsSkip) {

@@ -160,14 +160,14 @@ TEST(CliOutputs, BatchSummaryNeverReplacesAnInputOrAResult) {
 }
 
 TEST(CliOutputs, SummaryFileNames) {
-  EXPECT_TRUE(cli::is_batch_summary_file("summary.csv"));
-  EXPECT_TRUE(cli::is_batch_summary_file("summary.json"));
-  EXPECT_TRUE(cli::is_batch_summary_file("summary.shard-3-of-12.json"));
-  EXPECT_TRUE(cli::is_batch_summary_file("summary.shard-0-of-2.csv"));
-  EXPECT_FALSE(cli::is_batch_summary_file("summary_walk.bvh.json"));
-  EXPECT_FALSE(cli::is_batch_summary_file("cmu/summary.json"));
-  EXPECT_FALSE(cli::is_batch_summary_file("summary.shard--of-2.json"));
-  EXPECT_FALSE(cli::is_batch_summary_file("summary.bvh.json"));
+  EXPECT_TRUE(keypose::is_batch_summary_file("summary.csv"));
+  EXPECT_TRUE(keypose::is_batch_summary_file("summary.json"));
+  EXPECT_TRUE(keypose::is_batch_summary_file("summary.shard-3-of-12.json"));
+  EXPECT_TRUE(keypose::is_batch_summary_file("summary.shard-0-of-2.csv"));
+  EXPECT_FALSE(keypose::is_batch_summary_file("summary_walk.bvh.json"));
+  EXPECT_FALSE(keypose::is_batch_summary_file("cmu/summary.json"));
+  EXPECT_FALSE(keypose::is_batch_summary_file("summary.shard--of-2.json"));
+  EXPECT_FALSE(keypose::is_batch_summary_file("summary.bvh.json"));
 }
 
 }  // namespace

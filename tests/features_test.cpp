@@ -107,6 +107,37 @@ TEST(Cosine, ValuesAndZeroVectors) {
   EXPECT_FALSE(std::isnan(cosine_similarity(zero, zero).value()));
 }
 
+// The similarity matrix of frames in the order given: the cosines of their feature rows
+// (rotations 4..12 and 16..24 of kTiny), 1 on the diagonal, symmetric; a frame past the motion is
+// refused by name.
+TEST(Features, SimilarityMatrixOfFramesInTheOrderGiven) {
+  auto m = parse_bvh(kTiny, "tiny.bvh");
+  ASSERT_TRUE(m) << m.error().located_message();
+  const std::vector<std::size_t> frames{1, 0, 1};
+  auto s = similarity_matrix(*m, frames);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->frames, frames);
+  EXPECT_EQ(s->dims, 9u);
+  EXPECT_EQ(s->preset, "none");
+  ASSERT_EQ(s->values.size(), 9u);
+  double dot = 0, n0 = 0, n1 = 0;
+  for (int i = 0; i < 9; ++i) {
+    dot += (4.0 + i) * (16.0 + i);
+    n0 += (4.0 + i) * (4.0 + i);
+    n1 += (16.0 + i) * (16.0 + i);
+  }
+  const double cos01 = dot / (std::sqrt(n0) * std::sqrt(n1));
+  EXPECT_NEAR(s->at(0, 1), cos01, 1e-15);
+  EXPECT_EQ(s->at(0, 1), s->at(1, 0));
+  EXPECT_NEAR(s->at(0, 2), 1.0, 1e-15);  // the same frame twice
+  for (std::size_t a = 0; a < 3; ++a) EXPECT_NEAR(s->at(a, a), 1.0, 1e-15) << a;
+  const std::vector<std::size_t> past{0, 2};
+  auto refused = similarity_matrix(*m, past);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_EQ(refused.error().message, "frame 2 is beyond the last frame 1");
+}
+
 struct PresetCase {
   const char* file;
   const char* preset;

@@ -1,8 +1,9 @@
 #pragma once
 // Batch runs over whole datasets: finding the motion files under the inputs, naming one result
 // per motion, splitting the list into shards for job arrays, and a thread pool that runs the
-// per-file jobs, and the summary rows. The per-file job (load + extract_keys + writing the result)
-// is the CLI's (src/cli/cmd_batch.cpp); docs/batch.md says how to run it on one machine or many.
+// per-file jobs, the per-file job itself (run_batch_file: load + extract_keys + writing the
+// result, for `keypose batch` and keypose.dask alike), its run record and staleness rule, the merge
+// of many runs, and the summary rows. docs/batch.md says how to run it on one machine or many.
 
 #include <cstddef>
 #include <cstdint>
@@ -15,7 +16,9 @@
 #include <vector>
 
 #include "keypose/error.h"
+#include "keypose/load.h"
 #include "keypose/pipeline.h"
+#include "keypose/workspace.h"
 
 namespace keypose {
 
@@ -131,6 +134,70 @@ std::string batch_row_json(const BatchRow& row);
 /// The numbers of a result JSON written earlier (extraction_json with batch_time_ms), for a
 /// result that is skipped or merged; nullopt when the text is not such a result.
 std::optional<BatchRow> batch_row_from_result(std::string_view json_text);
+
+/// How run_batch_file runs each file of a batch, and what it writes.
+struct BatchJobOptions {
+  ExtractOptions extract;  ///< every file's extraction (threads: a job's share, threads_per_job)
+  LoadOptions load;        ///< the ASF of an AMC, a frame rate (every file of the batch alike)
+  /// The output folder: NAME.json (the result: extract's JSON with "run", the run record and the
+  /// input's identity), NAME.error.json for a file that failed, NAME.glb with `glb`
+  /// (BatchInput::name). Empty: nothing is read or written and no result is skipped, the row
+  /// only (keypose.dask).
+  std::filesystem::path output_dir;
+  /// Recompute a result that is already there for the same input bytes (else it is skipped,
+  /// status "skipped"), and allow results of another run record (check_batch_results_current).
+  bool recompute = false;
+  /// The GLB written beside each result (gltf_export.h: extraction_glb); empty: none. A refusal
+  /// other than kIo (more joints than glTF indexes) is the file's error, kIo a failed write.
+  std::function<Result<std::string>(const Extraction&)> glb;
+  /// Runs the writes of one job (its result and glTF together, or its error record): the CLI
+  /// holds Ctrl-C back meanwhile, so that they are whole or not there. Empty: they just run.
+  std::function<void(const std::function<void()>& writes)> around_writes;
+};
+
+/// What made a batch's results (docs/batch.md, "Reruns"), one line of JSON: {"keypose_version",
+/// "options" (extract_options_json), "load": {"skeleton", "fps"}, "gltf"}. Every result holds it
+/// as "run", with the identity of its input ("input", "skeleton_input" for an AMC's ASF).
+std::string batch_run_record(const BatchJobOptions& options);
+
+/// The staleness rule: a result in options.output_dir for one of inputs whose run record differs
+/// from batch_run_record(options) is kMismatch, naming the result and the first difference
+/// ("options.method: \"cosine\" in the result, \"uniform\" now"), before any work; results of
+/// two runs are never mixed into one summary. Fine with options.recompute, or no output folder.
+Result<void> check_batch_results_current(std::span<const BatchInput> inputs, const BatchJobOptions& options);
+
+/// The per-file job of a batch: with an output folder, a result already there for the input's
+/// current bytes (InputIdentity) is skipped (its row, status "skipped"); else the file is loaded
+/// (with workspace's buffers, given back after) and extracted, and its result (and glTF) written
+/// atomically, or its error record. The row: batch_row (status "ok", time_ms load + extract), or
+/// batch_error_row with the located message (output_failed when a write failed). Never throws:
+/// out of memory on a hostile file is that file's error. Safe to run concurrently for different
+/// inputs with one workspace per thread.
+BatchRow run_batch_file(const BatchInput& input, const BatchJobOptions& options,
+                        Workspace& workspace) noexcept;
+
+/// A batch: run_batch_file for every input on `jobs` workers (0: default_jobs()), each with a
+/// workspace of its own, the largest files first when jobs > 1; the rows in the inputs' order.
+/// options.extract.threads is what the whole batch may keep busy (0: the machine's CPUs): each
+/// file gets threads_per_job's share. finished(row) runs on the worker after each file (under no
+/// lock: it must be safe to call concurrently), tick as run_parallel's; both may be empty.
+std::vector<BatchRow> run_batch_files(std::span<const BatchInput> inputs, BatchJobOptions options,
+                                      std::size_t jobs,
+                                      const std::function<void(const BatchRow&)>& finished = {},
+                                      const std::function<void(std::size_t)>& tick = {});
+
+/// True for the summary files of a run at the top of an output folder (summary.csv,
+/// summary.json, summary.shard-I-of-N.json and .csv), which are not results; a result whose name
+/// merely starts with "summary" (cmu/summary_walk.bvh.json) is one.
+bool is_batch_summary_file(std::string_view relative_path);
+
+/// One summary's rows from the results and error records under the output folders of many runs
+/// or shards, sorted by result name; a result beats an error record of the same name, the first
+/// folder given wins otherwise. kIo for a folder that is not one or cannot be read; kMismatch
+/// when two results hold different run records (their input identities aside), unless
+/// mixed_records.
+Result<std::vector<BatchRow>> merge_batch_results(std::span<const std::filesystem::path> folders,
+                                                  bool mixed_records);
 
 /// summary.csv: file,result,status,frames,keys,ratio_pct,paper_E,position_mean_cm,
 /// position_max_cm,slide_cm_per_s,max_contact_error_cm,time_ms,error (RFC 4180 quoting).

@@ -76,4 +76,22 @@ Result<void> check_features(const FeatureMatrix& features, std::string_view name
 /// (the same pose), one zero vector gives 0. kMismatch when a and b differ in size.
 Result<double> cosine_similarity(std::span<const double> a, std::span<const double> b);
 
+/// The cosine similarity of the feature vectors of every pair of the given frames (file frames,
+/// in the order given): the paper's Table 1, what `keypose similarity` prints and
+/// keypose.similarity returns.
+struct SimilarityMatrix {
+  std::vector<std::size_t> frames;  ///< the frames, as given
+  std::size_t dims = 0;             ///< the feature vector's dims (FeatureMatrix::dims)
+  std::string preset;               ///< the joints preset dropped (FeatureMatrix::preset)
+  std::vector<double> values;       ///< frames x frames, row-major: values[a * n + b], 1 on the diagonal
+  [[nodiscard]] double at(std::size_t a, std::size_t b) const noexcept {
+    return values[a * frames.size() + b];
+  }
+};
+
+/// The similarity matrix of frames of motion. kInvalidArgument when a frame is not < motion.frames
+/// ("frame F is beyond the last frame L") or as extract_features.
+Result<SimilarityMatrix> similarity_matrix(const Motion& motion, std::span<const std::size_t> frames,
+                                           const FeatureOptions& options = {});
+
 }  // namespace keypose

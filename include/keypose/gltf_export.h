@@ -43,6 +43,11 @@ Result<GltfExport> gltf_export(const Motion& motion, std::span<const std::size_t
 /// The export of an extraction's keys: its analysed frames, keys, interpolation, unit and first frame.
 Result<GltfExport> gltf_export(const Extraction& ex);
 
+/// The GLB of an extraction's keys as `batch --gltf` writes it beside each result
+/// (BatchJobOptions::glb): gltf_export(ex) played with its reconstruction options. Errors as
+/// gltf_export and gltf_bytes (kLimit and the like for what glTF cannot hold, kIo never).
+Result<std::string> extraction_glb(const Extraction& ex);
+
 /// The record of an export, as `extract --json --write-gltf` writes it under "gltf": {"file",
 /// "up" ("+Z"), "up_source" ("auto"), "up_reason", "up_rotation" ([x, y, z, w], the rotation of
 /// node "keypose_up"; [0, 0, 0, 1] when none was written), "warnings": [...]}, one line.

@@ -311,10 +311,11 @@ def _extract_arguments(method, alpha, keys, ratio, max_error_cm, interp, objecti
             threads, max_contact_error_cm, joint_error, joint_angle)
 
 
-def _check_extract_options(options: dict) -> None:
+def _check_extract_options(options: dict) -> "_keypose.ExtractOptions":
     """Every check keypose.extract makes of these keyword arguments that needs no motion: the
     argument checks of extract itself and the library's (check_extract_options, pipeline.h).
-    keypose.dask.batch runs it once before it sends any task."""
+    keypose.dask.batch runs it once before it sends any task. Returns the library's options (for
+    the per-file job of keypose.dask, _keypose.batch_file)."""
     import inspect
 
     signature = inspect.signature(extract)
@@ -326,7 +327,7 @@ def _check_extract_options(options: dict) -> None:
     bound.apply_defaults()
     arguments = dict(bound.arguments)
     arguments.pop("motion")
-    _keypose.check_extract_options(*_extract_arguments(**arguments))
+    return _keypose.check_extract_options(*_extract_arguments(**arguments))
 
 
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = None):

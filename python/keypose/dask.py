@@ -11,7 +11,6 @@ written: the rows are returned. docs/scale.md says how to point this at a real c
 
 from __future__ import annotations
 
-import time
 from typing import Iterable, Optional
 
 import keypose
@@ -23,18 +22,11 @@ __all__ = ["batch", "extract_row"]
 def extract_row(path: str, name: str, extract_options: dict) -> dict:
     """One summary row of `keypose batch` for one file: read + extract, or the file's error.
 
-    The row is the library's (batch_row or batch_error_row, as summary.json lists it): the CLI's
-    columns from the same code. Runs on a worker; returns plain data (picklable) only.
+    The row is the library's per-file job (run_batch_file, keypose/batch.h) with no output folder:
+    the CLI's row from the same code. Runs on a worker; returns plain data (picklable) only.
     """
-    start = time.perf_counter()
-    result = name + ".json"
-    try:
-        ex = keypose.extract(keypose.read(path), **extract_options)
-    except (keypose.Error, OSError) as e:  # a bad file is that file's row, the rest goes on
-        # The CLI's FILE:LINE:COL: message (an OSError keeps it as strerror, str() adds "[Errno N]").
-        message = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-        return _keypose.batch_error_row(path, result, message, (time.perf_counter() - start) * 1000.0)
-    return _keypose.batch_row(ex, result, (time.perf_counter() - start) * 1000.0)
+    options = keypose._check_extract_options(extract_options)
+    return _keypose.batch_file(path, name, options, keypose._workspace())
 
 
 def batch(paths: Iterable[str], client=None, **extract_options) -> list:

@@ -778,29 +778,25 @@ py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>&
   const kp::Motion& m = *pm.motion;
   std::vector<std::size_t> rows;
   for (long long f : frames) {
-    if (f < 0 || static_cast<std::size_t>(f) >= m.frames)
+    if (f < 0)
       raise_value(fmt::format("frames: frame {} is outside 0..{}", f, m.frames == 0 ? 0 : m.frames - 1));
     rows.push_back(static_cast<std::size_t>(f));
   }
   kp::FeatureOptions fo;
   fo.exclude_joints = exclude;
-  kp::Result<kp::FeatureMatrix> features;
+  kp::Result<kp::SimilarityMatrix> matrix;
   {
     py::gil_scoped_release nogil;
-    features = kp::extract_features(m, rows, fo);
+    matrix = kp::similarity_matrix(m, rows, fo);  // the matrix of `keypose similarity`
   }
-  if (!features) {
-    kp::Error e = features.error();
+  if (!matrix) {
+    kp::Error e = matrix.error();
     if (e.file.empty()) e.file = pm.path;
     raise_error(e);
   }
   const auto n = static_cast<py::ssize_t>(rows.size());
   py::array_t<double> out({n, n});
-  auto w = out.mutable_unchecked<2>();
-  for (py::ssize_t a = 0; a < n; ++a)
-    for (py::ssize_t b = 0; b < n; ++b)
-      w(a, b) = *kp::cosine_similarity(features->row(static_cast<std::size_t>(a)),  // rows of one matrix
-                                       features->row(static_cast<std::size_t>(b)));
+  std::copy(matrix->values.begin(), matrix->values.end(), out.mutable_data());
   return out;
 }
 
@@ -1244,6 +1240,7 @@ PYBIND11_MODULE(_keypose, m) {
                                    swarm_size,     iterations,  pinned,        threads,
                                    max_contact_cm, joint_error, joint_angle});
         if (auto ok = kp::check_extract_options(options); !ok) raise_error(with_keywords(ok.error()));
+        return options;  // for keypose.dask's per-file job (batch_file)
       },
       py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),
       py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"), py::arg("keep_tpose"),
@@ -1319,23 +1316,25 @@ PYBIND11_MODULE(_keypose, m) {
         return out;
       },
       py::arg("inputs"));
-  // The rows of `keypose batch`'s summary (batch.h: batch_row, batch_error_row, batch_row_json), so
-  // that keypose.dask returns the CLI's row from the same code.
+  // The per-file job of `keypose batch` (batch.h: run_batch_file, with no output folder: the row
+  // only), so that keypose.dask returns the CLI's row from the same code.
+  py::class_<kp::ExtractOptions>(m, "ExtractOptions",
+                                 "The library's options of an extraction (check_extract_options).");
   m.def(
-      "batch_row",
-      [](const PyExtraction& e, const std::string& result, double time_ms) {
-        if (!e.run) raise_value("extraction: an unpickled Extraction holds no run to summarise");
-        return py::module_::import("json").attr("loads")(
-            kp::batch_row_json(kp::batch_row(*e.run, result, time_ms)));
+      "batch_file",
+      [](const std::string& path, const std::string& name, const kp::ExtractOptions& options,
+         const std::shared_ptr<kp::Workspace>& workspace) {
+        kp::BatchJobOptions job;
+        job.extract = options;
+        kp::BatchRow row;
+        {
+          py::gil_scoped_release nogil;
+          kp::Workspace own;  // none given: this call's own
+          row = kp::run_batch_file({path, name}, job, workspace ? *workspace : own);
+        }
+        return py::module_::import("json").attr("loads")(kp::batch_row_json(row));
       },
-      py::arg("extraction"), py::arg("result"), py::arg("time_ms"));
-  m.def(
-      "batch_error_row",
-      [](const std::string& file, const std::string& result, const std::string& message, double time_ms) {
-        return py::module_::import("json").attr("loads")(
-            kp::batch_row_json(kp::batch_error_row(file, result, message, time_ms)));
-      },
-      py::arg("file"), py::arg("result"), py::arg("message"), py::arg("time_ms"));
+      py::arg("path"), py::arg("name"), py::arg("options"), py::arg("workspace").none(true) = nullptr);
   m.def("reuse_freed_memory", &reuse_freed_memory);
   m.attr("CMU_UNIT_CM") = kp::kCmuUnitCm;
 }

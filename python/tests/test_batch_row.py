@@ -1,15 +1,13 @@
 """keypose.dask.extract_row is `keypose batch`'s summary row, column for column: both come from the
-library's batch_row / batch_error_row and batch_row_json (keypose/batch.h). No cluster needed."""
+library's per-file job, run_batch_file, and batch_row_json (keypose/batch.h). No cluster needed."""
 
 import csv
 import json
-import pickle
 
 import pytest
 
 import keypose
 import keypose.dask
-from keypose import _keypose
 
 
 def test_extract_row_is_the_summary_row_of_keypose_batch(data, cli, tmp_path):
@@ -48,9 +46,11 @@ def test_extract_row_is_the_summary_row_of_keypose_batch(data, cli, tmp_path):
     assert failed["status"] == "error" and "broken.bvh:" in failed["error"] and failed["frames"] is None
 
 
-def test_batch_row_needs_the_run_of_an_extraction(data):
-    ex = keypose.extract(keypose.read(str(data / "cmu" / "02_01.bvh")), keys=5)
-    row = _keypose.batch_row(ex, "walk.json", 1.5)
-    assert (row["result"], row["keys"], row["time_ms"], row["error"]) == ("walk.json", 5, 1.5, None)
-    with pytest.raises(ValueError, match="unpickled"):
-        _keypose.batch_row(pickle.loads(pickle.dumps(ex)), "walk.json", 1.5)
+def test_extract_row_checks_options_first_and_writes_nothing(tmp_path):
+    missing = tmp_path / "missing.bvh"
+    with pytest.raises(TypeError, match="alhpa"):
+        keypose.dask.extract_row(str(missing), "missing.bvh", {"alhpa": 0.9})
+    row = keypose.dask.extract_row(str(missing), "missing.bvh", {"keys": 5})
+    assert (row["status"], row["result"], row["keys"]) == ("error", "missing.bvh.json", None)
+    assert str(missing) in row["error"]
+    assert list(tmp_path.iterdir()) == []  # the row only: no result, no error record

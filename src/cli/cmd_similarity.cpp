@@ -52,39 +52,30 @@ int run_similarity(Context& ctx, const SimilarityOptions& o) {
   auto loaded = load_motion(o.file, load);
   if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
   const Motion& m = loaded->motion;
-  for (std::size_t f : frames) {
-    if (f >= m.frames) {
-      return report(ctx,
-                    Error{ErrorCode::kInvalidArgument, o.file, 0, 0,
-                          fmt::format("frame {} is beyond the last frame {}", f, m.frames - 1)},
-                    kExitBadInput);
-    }
-  }
   FeatureOptions fo;
   fo.exclude_joints = o.exclude;
-  auto features = extract_features(m, frames, fo);
-  if (!features) {
-    Error e = features.error();
+  auto similarity = similarity_matrix(m, frames, fo);
+  if (!similarity) {
+    Error e = similarity.error();
     e.file = o.file;
     return report(ctx, e, kExitBadInput);
   }
   const std::size_t n = frames.size();
   std::vector<std::vector<double>> matrix(n, std::vector<double>(n));
   for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = 0; b < n; ++b)
-      matrix[a][b] = *cosine_similarity(features->row(a), features->row(b));  // rows of one matrix
+    for (std::size_t b = 0; b < n; ++b) matrix[a][b] = similarity->at(a, b);
   const OutputSection printing;  // Ctrl-C: what is printed is printed whole (interrupt.h)
   if (o.json) {
     nlohmann::ordered_json j;
     j["file"] = name_text(o.file);  // names are bytes, JSON is text
     j["frames"] = frames;
-    j["feature_dims"] = features->dims;
-    j["feature_preset"] = features->preset;
+    j["feature_dims"] = similarity->dims;
+    j["feature_preset"] = similarity->preset;
     j["matrix"] = matrix;
     ctx.out << j.dump(2) << '\n';
     return kExitOk;
   }
-  fmt::print(ctx.out, "cosine similarity of the feature vectors ({} dims), file frames:\n", features->dims);
+  fmt::print(ctx.out, "cosine similarity of the feature vectors ({} dims), file frames:\n", similarity->dims);
   fmt::print(ctx.out, "{:>8}", "frame");
   for (std::size_t f : frames) fmt::print(ctx.out, " {:>8}", f);
   fmt::print(ctx.out, "\n");

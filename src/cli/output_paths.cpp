@@ -78,26 +78,4 @@ Result<void> refuse_batch_output_clashes(const fs::path& outdir, const std::stri
   return {};
 }
 
-bool is_batch_summary_file(std::string_view relative_path) {
-  if (relative_path.find('/') != std::string_view::npos) return false;  // only at the top of the folder
-  std::string_view name = relative_path;
-  if (!name.starts_with("summary")) return false;
-  name.remove_prefix(std::string_view("summary").size());
-  if (name == ".json" || name == ".csv") return true;
-  // ".shard-I-of-N.json" / ".csv" with decimal I and N
-  constexpr std::string_view kShard = ".shard-";
-  if (!name.starts_with(kShard)) return false;
-  name.remove_prefix(kShard.size());
-  auto digits = [&name] {
-    std::size_t n = 0;
-    while (n < name.size() && name[n] >= '0' && name[n] <= '9') ++n;
-    name.remove_prefix(n);
-    return n > 0;
-  };
-  if (!digits() || !name.starts_with("-of-")) return false;
-  name.remove_prefix(4);
-  if (!digits()) return false;
-  return name == ".json" || name == ".csv";
-}
-
 }  // namespace keypose::cli

@@ -38,9 +38,4 @@ Result<void> refuse_repeated_outputs(std::span<const NamedOutput> outputs);
 Result<void> refuse_batch_output_clashes(const std::filesystem::path& outdir, const std::string& suffix,
                                          std::span<const BatchInput> inputs, bool gltf);
 
-/// batch --merge: true for the summary files of a run at the top of an output folder
-/// (summary.csv, summary.json, summary.shard-I-of-N.json and .csv), which are not results; a
-/// result whose name merely starts with "summary" (cmu/summary_walk.bvh.json) is one.
-bool is_batch_summary_file(std::string_view relative_path);
-
 }  // namespace keypose::cli

@@ -211,4 +211,28 @@ Result<double> cosine_similarity(std::span<const double> a, std::span<const doub
   return std::clamp(m, -1.0, 1.0);
 }
 
+Result<SimilarityMatrix> similarity_matrix(const Motion& motion, std::span<const std::size_t> frames,
+                                           const FeatureOptions& options) {
+  for (std::size_t f : frames) {
+    if (f >= motion.frames) {
+      return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                  motion.frames == 0
+                      ? fmt::format("frame {} is beyond the motion, which has no frames", f)
+                      : fmt::format("frame {} is beyond the last frame {}", f, motion.frames - 1));
+    }
+  }
+  auto features = extract_features(motion, frames, options);
+  if (!features) return std::unexpected(features.error());
+  SimilarityMatrix out;
+  out.frames.assign(frames.begin(), frames.end());
+  out.dims = features->dims;
+  out.preset = features->preset;
+  const std::size_t n = frames.size();
+  out.values.resize(n * n);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b)
+      out.values[a * n + b] = *cosine_similarity(features->row(a), features->row(b));  // rows of one matrix
+  return out;
+}
+
 }  // namespace keypose

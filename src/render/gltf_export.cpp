@@ -70,6 +70,12 @@ Result<GltfExport> gltf_export(const Extraction& ex) {
                      ex.first_frame);
 }
 
+Result<std::string> extraction_glb(const Extraction& ex) {
+  auto exported = gltf_export(ex);
+  if (!exported) return std::unexpected(exported.error());
+  return gltf_bytes(ex.analysed, ex.file_keys(), ex.reconstruct, exported->options, GltfContainer::kGlb);
+}
+
 std::string gltf_export_json(const GltfExport& exported, const std::string& file) {
   const Quat& q = exported.options.up_rotation;
   nlohmann::ordered_json j;
