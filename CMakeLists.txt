@@ -78,7 +78,9 @@ set(KEYPOSE_CORE_SOURCES
   src/io/load.cpp
   src/io/scene_guard.cpp
   src/io/scene_reader.cpp
-  src/kinematics/kinematics.cpp
+  src/kinematics/fk_lanes.cpp
+  src/kinematics/forward_kinematics.cpp
+  src/kinematics/rotation.cpp
   src/metrics/paper_error.cpp
   src/metrics/contacts.cpp
   src/metrics/joint_promise.cpp
@@ -120,11 +122,14 @@ target_link_libraries(keypose PUBLIC Threads::Threads
                       $<BUILD_INTERFACE:keypose_warnings> $<BUILD_INTERFACE:keypose_sanitize>
                       $<BUILD_INTERFACE:keypose_stage_headers>)
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# Forward kinematics may fuse a * b + c into one FMA where the CPU has it (the x86-64-v3 clone of
-# forward_kinematics_lanes): fewer instructions and one rounding instead of two. ISO C++ modes
-# leave contraction off by default; baseline x86-64 has no FMA, so its code is unchanged.
+# The forward kinematics lanes may fuse a * b + c into one FMA where the CPU has it (the
+# x86-64-v3 and -v4 clones of forward_kinematics_lanes): fewer instructions and one rounding
+# instead of two. ISO C++ modes leave contraction off by default; baseline x86-64 has no FMA, so
+# its code is unchanged. The lanes' file alone: the scalar rotations and forward kinematics
+# (rotation.cpp, forward_kinematics.cpp) are the reference math, never contracted, also where FMA
+# is always on (aarch64, -march=x86-64-v3).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/kinematics.cpp PROPERTIES
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/fk_lanes.cpp PROPERTIES
                               COMPILE_OPTIONS -ffp-contract=fast)
   # The optimal position search takes the square roots of its lanes' distances (lane_costs) in
   # vector instructions; with errno semantics each would be a scalar call guard.

@@ -33,7 +33,9 @@ set(KEYPOSE_FUZZ_READER_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/load.cpp
   ${PROJECT_SOURCE_DIR}/src/io/scene_guard.cpp
   ${PROJECT_SOURCE_DIR}/src/io/scene_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/kinematics/kinematics.cpp
+  ${PROJECT_SOURCE_DIR}/src/kinematics/fk_lanes.cpp
+  ${PROJECT_SOURCE_DIR}/src/kinematics/forward_kinematics.cpp
+  ${PROJECT_SOURCE_DIR}/src/kinematics/rotation.cpp
 )
 add_library(keypose_fuzz_readers STATIC ${KEYPOSE_FUZZ_READER_SOURCES})
 target_include_directories(keypose_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
