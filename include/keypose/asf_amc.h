@@ -57,8 +57,9 @@ struct AsfBone {
 struct AsfSkeleton {
   std::string name;        ///< `:name`, empty if absent
   double mass_unit = 1.0;  ///< `:units mass`
-  /// `:units length`: lengths and positions are in units of 1/length_unit inch (CMU: 0.45, so one
-  /// unit is 2.54 / 0.45 cm = 0.0564 m). Values are kept as written, not rescaled.
+  /// `:units length`: lengths and positions are in units of 1/length_unit inch (CMU: 0.45,
+  /// kCmuAsfLengthUnit, so one unit is kCmuUnitCm, keypose/cmu_unit.h). Values are kept as written, not
+  /// rescaled.
   double length_unit = 1.0;
   bool angles_in_degrees = true;  ///< `:units angle deg|rad`; stored angles here are degrees
   /// `:root order`: the AMC root values in file order, 0..2 = TX TY TZ, 3..5 = RX RY RZ.

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "keypose/cmu_unit.h"
 #include "keypose/error.h"
 #include "keypose/kinematics.h"
 #include "keypose/motion.h"
@@ -24,8 +25,8 @@ enum class GltfContainer : unsigned char {
 };
 
 struct GltfOptions {
-  /// Centimetres per skeleton unit (CMU: 1/0.45 inch = 2.54/0.45). glTF is in metres.
-  double unit_cm = 2.54 / 0.45;
+  /// Centimetres per skeleton unit (default the CMU unit, kCmuUnitCm). glTF is in metres.
+  double unit_cm = kCmuUnitCm;
   /// File frame of the motion's row 0 (1 when a T-pose frame 0 was skipped): a key at file frame
   /// f plays at t = f x frame_time seconds, so t = 0 is the file's frame 0.
   std::size_t first_frame = 0;

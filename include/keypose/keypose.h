@@ -6,6 +6,7 @@
 
 #include "keypose/version.h"
 
+#include "keypose/cmu_unit.h"
 #include "keypose/error.h"
 #include "keypose/field_names.h"
 #include "keypose/motion.h"

@@ -11,15 +11,12 @@
 #include <string_view>
 #include <vector>
 
+#include "keypose/cmu_unit.h"
 #include "keypose/error.h"
 #include "keypose/motion.h"
 #include "keypose/reconstruct.h"
 
 namespace keypose {
-
-/// Centimetres per skeleton unit of the CMU files: their unit is 1/0.45 inch (ASF
-/// ":units length 0.45"), so 1 unit = 2.54 / 0.45 cm = 5.644 cm.
-inline constexpr double kCmuUnitCm = 2.54 / 0.45;
 
 struct PositionErrorOptions {
   double unit_cm = kCmuUnitCm;  ///< centimetres per skeleton unit (> 0)

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "keypose/cmu_unit.h"
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/motion.h"
@@ -68,7 +69,7 @@ Result<KeySelection> select_optimal(const Motion& motion, std::size_t key_count,
 /// How select_optimal_position works (the objective is fixed: see there).
 struct OptimalPositionOptions {
   ReconstructOptions reconstruct;  ///< the interpolation between keys the objective uses
-  double unit_cm = 2.54 / 0.45;    ///< centimetres per skeleton unit, for params only (> 0)
+  double unit_cm = kCmuUnitCm;     ///< centimetres per skeleton unit, for params only (> 0)
   /// Worker threads for the segment costs and the start bound; 0: the machine's CPUs. The result
   /// does not depend on it, nor on a thread that cannot be started (the others do its share).
   std::size_t threads = 0;

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "keypose/cmu_unit.h"
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/motion.h"
@@ -63,7 +64,7 @@ struct SelectorOptions {
 /// and how the result will be judged (the optimal position objective minimises exactly that).
 struct SelectorInput {
   SelectorInput(const Motion& analysed, const FeatureMatrix& feature_rows, ReconstructOptions rebuild = {},
-                double cm_per_unit = 2.54 / 0.45)
+                double cm_per_unit = kCmuUnitCm)
       : motion(analysed), features(feature_rows), reconstruct(rebuild), unit_cm(cm_per_unit) {}
   const Motion& motion;
   const FeatureMatrix& features;

@@ -7,7 +7,7 @@
 //  1. ASF/AMC input: the ASF's `:units length` (1 unit = 1 / length inch); a scene file: the
 //     unit it declares, when that makes the figure a plausible person;
 //  2. the joint set (names and hierarchy) of a known CMU conversion: the cgspeed MotionBuilder-
-//     and 3ds Max-friendly BVH and amc2bvh (CMU units, 2.54 / 0.45 cm) or the cgspeed
+//     and 3ds Max-friendly BVH and amc2bvh (CMU units, kCmuUnitCm) or the cgspeed
 //     Daz-friendly BVH (a fixed Daz figure in centimetres), when the figure's height in that
 //     unit is a plausible person's (else the file was rescaled and rule 3 decides);
 //  3. the figure's height (figure_height): the unit that brings it closest to
@@ -19,6 +19,7 @@
 #include <optional>
 #include <string>
 
+#include "keypose/cmu_unit.h"
 #include "keypose/error.h"
 #include "keypose/motion.h"
 #include "keypose/position_error.h"
