@@ -140,12 +140,16 @@ endif()
 # Figures and the HTML report.
 set(KEYPOSE_RENDER_SOURCES
   src/render/gltf_export.cpp
+  src/render/key_strip.cpp
+  src/render/plots.cpp
   src/render/png.cpp
+  src/render/pose_track.cpp
   src/render/report.cpp
   src/render/report_content.cpp
   src/render/report_gltf.cpp
-  src/render/svg.cpp
-  src/render/track.cpp
+  src/render/similarity_curve.cpp
+  src/render/svg_text.cpp
+  src/render/up_axis.cpp
 )
 add_library(keypose_render STATIC ${KEYPOSE_RENDER_SOURCES})
 add_library(keypose::keypose_render ALIAS keypose_render)

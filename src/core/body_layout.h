@@ -1,53 +1,17 @@
 #pragma once
 // Internal to the core library: the parts of a body that the unit rule (units.cpp, the figure's
 // height) and the contact detection (src/metrics/contacts.cpp, the feet) both read off a
-// skeleton: the head, the pelvis and the legs. One rule for both.
+// skeleton: the head, the pelvis and the legs. One rule for both. Built on the skeleton geometry
+// of skeleton_geometry.h (names, the pelvis, the rest pose), which the drawings share too.
 
-#include <cctype>
 #include <cstddef>
 #include <optional>
-#include <string_view>
 #include <vector>
 
+#include "core/skeleton_geometry.h"
 #include "keypose/motion.h"
 
 namespace keypose::detail {
-
-/// Two strings equal, ASCII case ignored.
-inline bool ascii_iequal(std::string_view a, std::string_view b) noexcept {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
-
-/// True when name contains "head", ASCII case ignored.
-inline bool contains_head(std::string_view name) noexcept {
-  for (std::size_t i = 0; i + 4 <= name.size(); ++i) {
-    if (ascii_iequal(name.substr(i, 4), "head")) return true;
-  }
-  return false;
-}
-
-// The first joint with two or more children (joints or End Sites) down the chain of single-child
-// joints from the root: the pelvis below a static root joint (the Bandai files' joint_Root).
-inline std::size_t pelvis_joint(const Skeleton& s) {
-  std::vector<std::size_t> children(s.joints.size(), 0);
-  for (const Joint& j : s.joints) {
-    if (j.parent >= 0) ++children[static_cast<std::size_t>(j.parent)];
-  }
-  std::size_t j = 0;
-  while (j < s.joints.size()) {
-    if (children[j] + s.joints[j].end_sites.size() >= 2) return j;
-    if (children[j] != 1 || !s.joints[j].end_sites.empty()) return 0;
-    std::size_t next = j + 1;
-    while (next < s.joints.size() && s.joints[next].parent != static_cast<int>(j)) ++next;
-    j = next;
-  }
-  return 0;
-}
 
 // What a pose measurement needs from the skeleton, computed once.
 struct Layout {

@@ -14,7 +14,8 @@
 #include <string_view>
 #include <vector>
 
-#include "body_layout.h"
+#include "core/body_layout.h"
+#include "core/text.h"
 #include "keypose/kinematics.h"
 #include "kinematics/fk_kernels.h"
 
@@ -22,8 +23,11 @@ namespace keypose {
 
 namespace {
 
+using detail::axis_component;
 using detail::Layout;
 using detail::layout_of;
+using detail::rest_points;
+using detail::signed_axis_name;
 
 // Parent of every joint of the 31-joint CMU skeleton, in the joint order the CMU ASF hierarchy
 // gives (legs, back, neck and head, arms): shared by the cgspeed MotionBuilder and 3ds Max
@@ -61,12 +65,6 @@ constexpr std::array<std::string_view, 43> kDazNames = {
     "lIndex1",  "lIndex2", "lMid1",   "lMid2",    "lRing1",  "lRing2",   "lPinky1",  "lPinky2", "rButtock",
     "rThigh",   "rShin",   "rFoot",   "lButtock", "lThigh",  "lShin",    "lFoot"};
 
-bool iequal(std::string_view a, std::string_view b) noexcept {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
-
 template <std::size_t N>
 bool same_topology(const Skeleton& s, const std::array<int, N>& parents) noexcept {
   if (s.joints.size() != N) return false;
@@ -81,12 +79,10 @@ template <std::size_t N>
 bool same_names(const Skeleton& s, const std::array<std::string_view, N>& names,
                 std::size_t from = 0) noexcept {
   for (std::size_t j = from; j < N; ++j) {
-    if (!iequal(s.joints[j].name, names[j])) return false;
+    if (!text::iequals(s.joints[j].name, names[j])) return false;
   }
   return true;
 }
-
-double axis_value(const Vec3& v, int axis) noexcept { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; }
 
 struct PoseHeight {
   bool standing = false;
@@ -113,7 +109,7 @@ PoseHeight pose_height(const Layout& l, std::span<const Vec3> points) {
     h.axis = axis;
     h.sign = d[static_cast<std::size_t>(axis)] > 0 ? 1 : -1;
   }
-  const auto up = [&](const Vec3& p) { return h.sign * axis_value(p, h.axis); };
+  const auto up = [&](const Vec3& p) { return h.sign * axis_component(p, h.axis); };
   double top = -std::numeric_limits<double>::infinity();
   double bottom = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -144,24 +140,6 @@ PoseHeight pose_height(const Layout& l, std::span<const Vec3> points) {
   return h;
 }
 
-std::vector<Vec3> rest_points(const Skeleton& s) {
-  std::vector<Vec3> joints(s.joints.size());
-  std::vector<Vec3> ends;
-  for (std::size_t j = 0; j < s.joints.size(); ++j) {
-    const Joint& joint = s.joints[j];
-    const Vec3 base = joint.parent >= 0 ? joints[static_cast<std::size_t>(joint.parent)] : Vec3{};
-    joints[j] = {base.x + joint.offset.x, base.y + joint.offset.y, base.z + joint.offset.z};
-  }
-  for (std::size_t j = 0; j < s.joints.size(); ++j) {
-    for (const Vec3& e : s.joints[j].end_sites)
-      ends.push_back({joints[j].x + e.x, joints[j].y + e.y, joints[j].z + e.z});
-  }
-  joints.insert(joints.end(), ends.begin(), ends.end());
-  return joints;
-}
-
-std::string axis_text(int axis, int sign) { return fmt::format("{}{}", sign > 0 ? '+' : '-', "XYZ"[axis]); }
-
 struct Candidate {
   const char* name;
   const char* plural;  // "162.6 cm in inches": English plurals are not name + "s"
@@ -170,7 +148,7 @@ struct Candidate {
 constexpr std::array<Candidate, 5> kCandidates = {
     {{"millimetre", "millimetres", 0.1},
      {"centimetre", "centimetres", 1.0},
-     {"inch", "inches", 2.54},
+     {"inch", "inches", kInchCm},
      {"CMU unit (1/0.45 inch)", "CMU units (1/0.45 inch each)", kCmuUnitCm},
      {"metre", "metres", 100.0}}};
 
@@ -212,7 +190,7 @@ CmuSkeleton cmu_skeleton(const Skeleton& skeleton) noexcept {
     if (same_names(skeleton, kMotionBuilderNames)) return CmuSkeleton::kMotionBuilder;
     if (same_names(skeleton, kMaxNames)) return CmuSkeleton::kMax;
     if (same_names(skeleton, kAsfNames, 1) &&
-        (iequal(skeleton.joints[0].name, "root") || iequal(skeleton.joints[0].name, "hip")))
+        (text::iequals(skeleton.joints[0].name, "root") || text::iequals(skeleton.joints[0].name, "hip")))
       return CmuSkeleton::kAmc;
   }
   if (same_topology(skeleton, kDazParents) && same_names(skeleton, kDazNames)) return CmuSkeleton::kDaz;
@@ -236,7 +214,7 @@ Result<FigureHeight> figure_height(const Motion& motion, const UnitOptions& opti
     out.units = r.units;
     out.up_axis = r.axis;
     out.up_sign = r.sign;
-    out.note = fmt::format("rest pose, {} to the feet along {}", top_text, axis_text(r.axis, r.sign));
+    out.note = fmt::format("rest pose, {} to the feet along {}", top_text, signed_axis_name(r.axis, r.sign));
     return out;
   }
   out.from_rest = false;
@@ -274,7 +252,7 @@ Result<FigureHeight> figure_height(const Motion& motion, const UnitOptions& opti
   out.up_sign = best > 0 ? 1 : -1;
   out.frames_used = heights.size();
   out.note = fmt::format("rest pose does not stand; median of {} of {} posed frames, {} to the feet along {}",
-                         heights.size(), count, top_text, axis_text(out.up_axis, out.up_sign));
+                         heights.size(), count, top_text, signed_axis_name(out.up_axis, out.up_sign));
   return out;
 }
 
@@ -307,7 +285,7 @@ Result<UnitChoice> detect_unit(const Motion& motion, const UnitHints& hints, con
     u.unit_name = "user";
     u.reason = "given by the user";
   } else if (hints.asf_length_unit && *hints.asf_length_unit > 0 && std::isfinite(*hints.asf_length_unit)) {
-    u.cm_per_unit = 2.54 / *hints.asf_length_unit;
+    u.cm_per_unit = kInchCm / *hints.asf_length_unit;
     u.source = UnitSource::kAsfUnits;
     u.unit_name = fmt::format("1/{:g} inch", *hints.asf_length_unit);
     u.reason = fmt::format("ASF :units length {:g}", *hints.asf_length_unit);

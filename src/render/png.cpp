@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "keypose/io.h"
-#include "keypose/render.h"
+#include "keypose/png.h"
 
 extern char** environ;
 

@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "keypose/motion.h"
-#include "keypose/render.h"
+#include "keypose/pose_track.h"
 
 namespace keypose::detail {
 

@@ -1,8 +1,8 @@
 #pragma once
-// The skeleton-alone functions of render.h without their argument check, for the functions on a
-// motion that have run check_motion first (pose_track, motion_facing, resolve_up of a Motion):
-// there a skeleton without joints is a well-formed empty motion and draws as nothing, while the
-// public functions on a skeleton alone refuse it. Internal to keypose_render.
+// The skeleton-alone functions of up_axis.h and pose_track.h without their argument check, for the functions
+// on a motion that have run check_motion first (pose_track, motion_facing, resolve_up of a Motion): there a
+// skeleton without joints is a well-formed empty motion and draws as nothing, while the public functions on a
+// skeleton alone refuse it. Internal to keypose_render.
 
 #include <cstddef>
 #include <cstdint>
@@ -11,7 +11,8 @@
 
 #include "keypose/error.h"
 #include "keypose/motion.h"
-#include "keypose/render.h"
+#include "keypose/pose_track.h"
+#include "keypose/up_axis.h"
 
 namespace keypose::detail {
 

@@ -1,5 +1,6 @@
-// World positions of every frame, for the strip, the player and the per-frame error, in drawing
-// coordinates (the skeleton's up axis turned to +Y); and the rule that finds the up axis.
+// The up axis and facing of a drawing (keypose/up_axis.h): world to drawing coordinates, the rule
+// that finds a skeleton's up axis from its rest pose, and the quarter turn that makes the figure
+// face the front camera, from the rest pose or from the motion.
 
 #include <fmt/format.h>
 
@@ -10,32 +11,16 @@
 #include <limits>
 #include <vector>
 
+#include "core/skeleton_geometry.h"
 #include "keypose/kinematics.h"
-#include "keypose/render.h"
+#include "keypose/up_axis.h"
 #include "kinematics/fk_kernels.h"
 #include "sides.h"
 #include "unchecked.h"
 
 namespace keypose {
 
-namespace {
-
-double component(const Vec3& p, int axis) noexcept { return axis == 0 ? p.x : axis == 1 ? p.y : p.z; }
-
-char axis_letter(int axis) noexcept { return axis == 0 ? 'X' : axis == 1 ? 'Y' : 'Z'; }
-
-bool names_head(const std::string& name) {
-  std::string lower(name.size(), '\0');
-  std::transform(name.begin(), name.end(), lower.begin(),
-                 [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); });
-  return lower.find("head") != std::string::npos;
-}
-
-}  // namespace
-
-std::string up_axis_name(UpAxis up) {
-  return fmt::format("{}{}", up.sign < 0 ? '-' : '+', axis_letter(up.axis));
-}
+std::string up_axis_name(UpAxis up) { return detail::signed_axis_name(up.axis, up.sign); }
 
 namespace {
 
@@ -57,20 +42,6 @@ Vec3 quarter_turns(std::uint8_t n, const Vec3& p) noexcept {
     case 3: return {-p.z, p.y, p.x};
     default: return p;
   }
-}
-
-// The rest pose: no rotation, each joint at its parent plus its OFFSET. Position channels are
-// dropped rather than set to zero: files with six channels on every joint (the Bandai Namco
-// ones) would otherwise put every joint at the origin.
-Pose rest_pose(const Skeleton& skeleton) {
-  Skeleton bare = skeleton;
-  for (Joint& j : bare.joints) {
-    j.channels.clear();
-    j.first_channel = 0;
-  }
-  Pose pose;
-  detail::forward_kinematics(bare, std::span<const double>{}, pose);
-  return pose;
 }
 
 // The best of four quarter turns for a facing direction (fx, fz) in the drawn horizontal plane:
@@ -101,13 +72,13 @@ Result<void> check_skeleton_alone(const Skeleton& skeleton, std::string_view nam
 std::uint8_t facing_turns_unchecked(const Skeleton& skeleton, UpAxis up) {
   if (skeleton.joints.empty()) return 0;
   up.turns = 0;
-  const Pose rest = rest_pose(skeleton);
+  const std::vector<Vec3> rest = rest_points(skeleton);  // joints first
   Vec3 left{0, 0, 0};
   for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
     const auto [side, twin] = detail::name_side(skeleton, skeleton.joints[j].name);
     if (side != BodySide::kLeft || !twin) continue;
-    const Vec3 a = to_drawing(up, rest.joints[j]);
-    const Vec3 b = to_drawing(up, rest.joints[*twin]);
+    const Vec3 a = to_drawing(up, rest[j]);
+    const Vec3 b = to_drawing(up, rest[*twin]);
     left = {left.x + a.x - b.x, left.y + a.y - b.y, left.z + a.z - b.z};
   }
   // Facing = left x up, up = +Y: (-left.z, 0, left.x).
@@ -216,16 +187,15 @@ UpChoice detect_up_axis_unchecked(const Skeleton& skeleton) {
     choice.warning = "automatic up axis (UpRequest::kAuto): the skeleton has no joints; drawing +Y up";
     return choice;
   }
-  const Pose rest = rest_pose(skeleton);
-  std::vector<Vec3> points = rest.joints;
-  points.insert(points.end(), rest.end_sites.begin(), rest.end_sites.end());
+  // The rest pose: the joints, then the End Sites from index joints.size().
+  const std::vector<Vec3> points = rest_points(skeleton);
   std::array<double, 3> extent{};
   for (int a = 0; a < 3; ++a) {
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
     for (const Vec3& p : points) {
-      lo = std::min(lo, component(p, a));
-      hi = std::max(hi, component(p, a));
+      lo = std::min(lo, axis_component(p, a));
+      hi = std::max(hi, axis_component(p, a));
     }
     extent[static_cast<std::size_t>(a)] = hi - lo;
   }
@@ -239,7 +209,7 @@ UpChoice detect_up_axis_unchecked(const Skeleton& skeleton) {
     ++pairs;
     for (int a = 0; a < 3; ++a) {
       apart[static_cast<std::size_t>(a)] +=
-          std::abs(component(rest.joints[j], a) - component(rest.joints[*twin], a));
+          std::abs(axis_component(points[j], a) - axis_component(points[*twin], a));
     }
   }
   int lateral = -1;
@@ -275,12 +245,12 @@ UpChoice detect_up_axis_unchecked(const Skeleton& skeleton) {
     return choice;
   }
   // (3) Sign: the head (or the top of the centre line) is above the root.
-  const Vec3 root = rest.joints.front();
+  const Vec3 root = points.front();
   std::optional<double> lift;
   std::string by;
   for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
-    if (names_head(skeleton.joints[j].name)) {
-      lift = component(rest.joints[j], up) - component(root, up);
+    if (detail::contains_head(skeleton.joints[j].name)) {
+      lift = axis_component(points[j], up) - axis_component(root, up);
       by = fmt::format("joint {}", skeleton.joints[j].name);
       break;
     }
@@ -300,7 +270,7 @@ UpChoice detect_up_axis_unchecked(const Skeleton& skeleton) {
           }
         }
         if (!centre) continue;
-        const double d = component(rest.end_sites[site], up) - component(root, up);
+        const double d = axis_component(points[skeleton.joints.size() + site], up) - axis_component(root, up);
         if (std::abs(d) > best) {
           best = std::abs(d);
           lift = d;
@@ -373,60 +343,6 @@ Result<UpChoice> resolve_up(const Motion& motion, UpRequest request) {
           ? fmt::format("the rest pose (the motion faces every way: agreement {:.2f})", facing.agreement)
           : std::string("the rest pose");
   return choice;
-}
-
-std::size_t detail::centring_joint_unchecked(const Skeleton& skeleton) {
-  // The first branching joint (the pelvis, where spine and legs part) when the root reaches it
-  // through a chain of single-child joints without End Sites: the Bandai files' joint_Root stays
-  // at the origin while its only child Hips carries the walk. A skeleton that never branches
-  // (a plain chain) is centred on its root.
-  const auto children_of = [&](std::size_t j) {
-    std::vector<std::size_t> out;
-    for (std::size_t k = j + 1; k < skeleton.joints.size(); ++k) {
-      if (skeleton.joints[k].parent == static_cast<int>(j)) out.push_back(k);
-    }
-    return out;
-  };
-  std::size_t j = 0;
-  while (j < skeleton.joints.size()) {
-    const std::vector<std::size_t> children = children_of(j);
-    if (children.size() + skeleton.joints[j].end_sites.size() >= 2) return j;     // branches here
-    if (children.size() != 1 || !skeleton.joints[j].end_sites.empty()) return 0;  // a plain chain
-    j = children.front();
-  }
-  return 0;
-}
-
-Result<std::size_t> centring_joint(const Skeleton& skeleton) {
-  if (auto ok = detail::check_skeleton_alone(skeleton, "skeleton"); !ok) return std::unexpected(ok.error());
-  return detail::centring_joint_unchecked(skeleton);
-}
-
-Result<PoseTrack> pose_track(const Motion& motion, const ProgressFn& progress, UpAxis up) {
-  if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
-  PoseTrack track;
-  const Skeleton& skeleton = motion.skeleton;
-  track.points_per_frame = skeleton.joints.size() + skeleton.end_site_count();
-  track.joints = skeleton.joints.size();
-  track.frames = motion.frames;
-  track.bones = detail::skeleton_bones_unchecked(skeleton);
-  track.root = detail::centring_joint_unchecked(skeleton);
-  // The chain above the centring joint (joints 0 .. root - 1, consecutive because each has one
-  // child) is not body: a static joint_Root at the origin would draw as a line across the strip.
-  std::erase_if(track.bones, [&](const Bone& b) { return b.from < track.root; });
-  track.up = up;
-  track.points.resize(track.frames * track.points_per_frame);
-  Pose pose;
-  constexpr std::size_t kProgressEvery = 256;
-  for (std::size_t f = 0; f < motion.frames; ++f) {
-    detail::forward_kinematics(skeleton, motion.frame(f), pose);
-    Vec3* out = track.points.data() + f * track.points_per_frame;
-    for (const Vec3& p : pose.joints) *out++ = to_drawing(up, p);
-    for (const Vec3& p : pose.end_sites) *out++ = to_drawing(up, p);
-    if (progress && (f + 1) % kProgressEvery == 0) progress(f + 1, motion.frames);
-  }
-  if (progress) progress(motion.frames, motion.frames);
-  return track;
 }
 
 }  // namespace keypose
