@@ -124,13 +124,18 @@ target_link_libraries(keypose PUBLIC Threads::Threads
 set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The forward kinematics lanes may fuse a * b + c into one FMA where the CPU has it (the
 # x86-64-v3 and -v4 clones of forward_kinematics_lanes): fewer instructions and one rounding
-# instead of two. ISO C++ modes leave contraction off by default; baseline x86-64 has no FMA, so
-# its code is unchanged. The lanes' file alone: the scalar rotations and forward kinematics
-# (rotation.cpp, forward_kinematics.cpp) are the reference math, never contracted, also where FMA
-# is always on (aarch64, -march=x86-64-v3).
+# instead of two; baseline x86-64 has no FMA, so its code is unchanged. The lanes' file alone:
+# the scalar rotations and forward kinematics (rotation.cpp, forward_kinematics.cpp) are the
+# reference math and are never contracted, also where FMA is always on (aarch64,
+# -march=x86-64-v3). That takes -ffp-contract=off: GCC contracts by default in C++ (fast, also
+# with -std=c++23; GCC 12 puts one vfmadd in `a * b + c` at -march=x86-64-v3) and Clang within
+# an expression (on).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/fk_lanes.cpp PROPERTIES
                               COMPILE_OPTIONS -ffp-contract=fast)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/rotation.cpp
+                              ${PROJECT_SOURCE_DIR}/src/kinematics/forward_kinematics.cpp PROPERTIES
+                              COMPILE_OPTIONS -ffp-contract=off)
   # The optimal position search takes the square roots of its lanes' distances (lane_costs) in
   # vector instructions; with errno semantics each would be a scalar call guard.
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/select/optimal_position.cpp PROPERTIES

@@ -4,8 +4,8 @@
 // and the scalar sincos_deg body. Private to src/kinematics.
 //
 // Internal linkage on purpose (an unnamed namespace in a header): fk_lanes.cpp is compiled with
-// -ffp-contract=fast and the rest without, so each file must keep its own copy of these inline
-// functions; with external linkage the linker could keep one copy for both.
+// -ffp-contract=fast and the scalar files with -ffp-contract=off, so each file must keep its own copy of
+// these inline functions; with external linkage the linker could keep one copy for both.
 
 #include <cmath>
 #include <limits>
