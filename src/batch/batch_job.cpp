@@ -156,7 +156,8 @@ BatchRow extract_and_write(const BatchInput& in, const BatchJobOptions& options,
                            Workspace& workspace, BatchRow row) {
   const bool writes = !options.output_dir.empty();
   const fs::path out = writes ? options.output_dir / row.result : fs::path();
-  const fs::path err_record = writes ? options.output_dir / (in.name + std::string(kErrorSuffix)) : fs::path();
+  const fs::path err_record =
+      writes ? options.output_dir / (in.name + std::string(kErrorSuffix)) : fs::path();
   const auto start = std::chrono::steady_clock::now();
   auto loaded = load_motion(in.path, options.load, workspace);
   Result<Extraction> run = loaded ? extract_keys(std::move(*loaded), options.extract, workspace)
@@ -188,8 +189,10 @@ BatchRow extract_and_write(const BatchInput& in, const BatchJobOptions& options,
       file_record["skeleton_input"] = std::move(j);
     }
   }
-  const std::string json = extraction_json(
-      ex, {.indent = 2, .batch_time_ms = row.time_ms, .run_record = file_record.dump(), .gltf_record = std::nullopt});
+  const std::string json = extraction_json(ex, {.indent = 2,
+                                                .batch_time_ms = row.time_ms,
+                                                .run_record = file_record.dump(),
+                                                .gltf_record = std::nullopt});
   auto output_failure = [&row](const Error& e) {
     row = batch_error_row(row.file, row.result, e.located_message(), row.time_ms);
     row.output_failed = true;
@@ -273,8 +276,8 @@ Result<void> check_batch_results_current(std::span<const BatchInput> inputs, con
     const fs::path out = options.output_dir / (in.name + ".json");
     if (auto d = stale_result(out, record); !d.empty()) {
       return fail(ErrorCode::kMismatch, "", 0, 0,
-                  fmt::format("{}: this result was made with other options or another keypose ({})", out.string(),
-                              d));
+                  fmt::format("{}: this result was made with other options or another keypose ({})",
+                              out.string(), d));
     }
   }
   return {};
@@ -282,9 +285,8 @@ Result<void> check_batch_results_current(std::span<const BatchInput> inputs, con
 
 BatchRow run_batch_file(const BatchInput& in, const BatchJobOptions& options, Workspace& workspace) noexcept {
   BatchRow row;
-  const fs::path err_record = options.output_dir.empty()
-                                  ? fs::path()
-                                  : options.output_dir / (in.name + std::string(kErrorSuffix));
+  const fs::path err_record =
+      options.output_dir.empty() ? fs::path() : options.output_dir / (in.name + std::string(kErrorSuffix));
   try {
     row.file = in.path.string();
     row.result = in.name + ".json";
@@ -315,8 +317,8 @@ BatchRow run_batch_file(const BatchInput& in, const BatchJobOptions& options, Wo
     return extract_and_write(in, options, record, result_of_other_input, identity, workspace, row);
   } catch (const std::bad_alloc&) {
     // An error record as for any bad input, so that the merge counts this file as failed.
-    record_error(row, Error{ErrorCode::kLimit, row.file, 0, 0, "out of memory processing the motion"}, err_record,
-                 options);
+    record_error(row, Error{ErrorCode::kLimit, row.file, 0, 0, "out of memory processing the motion"},
+                 err_record, options);
     return row;
   } catch (const std::exception& e) {
     record_error(row, Error{ErrorCode::kIo, row.file, 0, 0, e.what()}, err_record, options);
@@ -380,7 +382,9 @@ Result<std::vector<BatchRow>> merge_batch_results(std::span<const std::filesyste
           !is_batch_summary_file(it->path().lexically_relative(dir).generic_string()))
         files.push_back(it->path());
     }
-    if (ec) return fail(ErrorCode::kIo, "", 0, 0, fmt::format("{}: cannot read folder: {}", dir.string(), ec.message()));
+    if (ec)
+      return fail(ErrorCode::kIo, "", 0, 0,
+                  fmt::format("{}: cannot read folder: {}", dir.string(), ec.message()));
     for (const fs::path& f : files) {
       const std::string rel = f.lexically_relative(dir).generic_string();
       const bool is_error = rel.ends_with(kErrorSuffix);

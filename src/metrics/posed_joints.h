@@ -68,8 +68,8 @@ Result<Contacts> detect_contacts_posed(const Motion& motion, double unit_cm, con
 
 /// foot_slide reading the foot joints of source and reconstructed from src and rec when given
 /// (each holding every foot joint of contacts); a null one is posed here.
-Result<FootSlide> foot_slide_posed(const Motion& source, const Motion& reconstructed, const Contacts& contacts,
-                                   const PosedView* src, const PosedView* rec);
+Result<FootSlide> foot_slide_posed(const Motion& source, const Motion& reconstructed,
+                                   const Contacts& contacts, const PosedView* src, const PosedView* rec);
 
 /// measure_joint_promises reading the positions of source and reconstructed from src and rec when
 /// given (every joint posed, world_positions' layout); a null one is posed here.
