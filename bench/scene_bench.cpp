@@ -3,20 +3,26 @@
 // The file is made at bench time: Blender 3.4 (`blender -b`, tests/blender/export_scene.py)
 // exports ../shared/data/cmu/01_06.bvh as FBX without key simplification; KEYPOSE_BENCH_FBX
 // names another file instead. BM_AssimpLoad is what `assimp info` pays to load it:
-// Assimp::Importer::ReadFile with assimp's default properties and no post-processing.
-//   build/release/bench/scene_bench --benchmark_repetitions=5
+// Assimp::Importer::ReadFile with assimp's default properties and no post-processing. The parts
+// of keypose's share: BM_FbxGuard, the checks before assimp (scene_guard.h) on the file's bytes
+// in memory; the conversion is what is left of BM_ReadScene.
+//   build/ci/bench/scene_bench --benchmark_repetitions=5
 
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include <assimp/scene.h>
 #include <fmt/format.h>
 #include <assimp/Importer.hpp>
 
+#include "io/scene_guard.h"
 #include "keypose/scene.h"
 #include "ratio_reporter.h"
 
@@ -70,8 +76,25 @@ void BM_ReadScene(benchmark::State& state) {
                           static_cast<std::int64_t>(std::filesystem::file_size(path)));
 }
 
+void BM_FbxGuard(benchmark::State& state) {
+  const std::filesystem::path path = bench_fbx();
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const keypose::SceneReadOptions options;
+  for (auto _ : state) {
+    auto checked = keypose::detail::check_fbx_bytes(bytes, path.string(), options);
+    if (!checked) {
+      state.SkipWithError(checked.error().located_message().c_str());
+      return;
+    }
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(bytes.size()));
+}
+
 BENCHMARK(BM_AssimpLoad)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadScene)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FbxGuard)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <zlib.h>
 
 #include "keypose/bvh.h"
@@ -488,10 +489,13 @@ std::string fbx_array(char type, const std::vector<T>& values, bool compress) {
 }
 
 // A file holding Objects { AnimationCurve { KeyTime, KeyValueFloat } }: only the checks before
-// assimp see it, so it needs nothing else.
+// assimp see it, so it needs nothing else. With `targets`, the curve (id 1) is connected to a
+// curve node (id 2) whose property connections to a model (id 3) name those properties.
 std::string fbx_curve_file(const std::vector<std::int64_t>& times, const std::vector<float>& values,
-                           bool compress) {
+                           bool compress, const std::vector<std::string>& targets = {}) {
   const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const auto i64 = [](std::int64_t v) { return "L" + std::string(reinterpret_cast<const char*>(&v), 8); };
+  const auto str = [&](const std::string& v) { return "S" + u32(static_cast<std::uint32_t>(v.size())) + v; };
   const std::string head = std::string("Kaydara FBX Binary  \0\x1a\0", 23) + u32(7400);
   const auto key_time = [&](std::size_t at) {
     return fbx_record(at, "KeyTime", 1, fbx_array('l', times, compress));
@@ -499,10 +503,51 @@ std::string fbx_curve_file(const std::vector<std::int64_t>& times, const std::ve
   const auto key_value = [&](std::size_t at) {
     return fbx_record(at, "KeyValueFloat", 1, fbx_array('f', values, compress));
   };
+  const bool connected = !targets.empty();
   const auto curve = [&](std::size_t at) {
-    return fbx_record(at, "AnimationCurve", 0, "", {key_time, key_value});
+    return fbx_record(at, "AnimationCurve", connected ? 3 : 0,
+                      connected ? i64(1) + str("AnimCurve::") + str("") : "", {key_time, key_value});
   };
-  return head + fbx_record(head.size(), "Objects", 0, "", {curve}) + std::string(13, '\0');
+  std::string file = head + fbx_record(head.size(), "Objects", 0, "", {curve});
+  if (connected) {
+    std::vector<std::function<std::string(std::size_t)>> links = {
+        [&](std::size_t at) { return fbx_record(at, "C", 4, str("OP") + i64(1) + i64(2) + str("d|X")); }};
+    for (const std::string& target : targets)
+      links.emplace_back([&, target](std::size_t at) {
+        return fbx_record(at, "C", 4, str("OP") + i64(2) + i64(3) + str(target));
+      });
+    file += fbx_record(file.size(), "Connections", 0, "", links);
+  }
+  return file + std::string(13, '\0');
+}
+
+// `bytes` (a binary FBX) with the second key value of one curve set to 1e20: of the curve
+// `index` of those whose KeyValueFloat holds uncompressed floats (the value lies in the bytes),
+// in file order; empty when there are fewer.
+std::string with_huge_key(std::string bytes, std::size_t index) {
+  std::size_t record = 0;
+  for (std::size_t i = 0; i <= index; ++i) {
+    do {
+      record = bytes.find("KeyValueFloatf", record == 0 && i == 0 ? 0 : record + 1);
+      if (record == std::string::npos) return {};
+    } while (bytes.compare(record + 14 + 4, 4, std::string(4, '\0')) != 0);
+  }
+  const float huge = 1e20f;
+  bytes.replace(record + 14 + 12 + 4, 4, reinterpret_cast<const char*>(&huge), 4);
+  return bytes;
+}
+
+// The first curve of a file whose hostile value (with_huge_key) the guard refuses. The curves
+// before it are translation and scale curves, which assimp reads without splitting their jumps:
+// they reach assimp and read (the guard checks only what can reach GetRotationKeyframeList).
+std::size_t first_guarded_curve(const std::string& bytes, std::string_view name) {
+  for (std::size_t i = 0;; ++i) {
+    const std::string hostile = with_huge_key(bytes, i);
+    if (hostile.empty()) return i;
+    auto r = parse_scene(std::span<const char>(hostile.data(), hostile.size()), SceneFormat::kFbx, name);
+    if (!r && r.error().code == ErrorCode::kLimit) return i;
+    EXPECT_TRUE(r) << i << ": " << r.error().located_message();
+  }
 }
 
 // assimp 5.2.5 inserts a rotation key every 179 degrees between two keys that differ by 180 or
@@ -542,6 +587,23 @@ TEST(SceneErrors, FbxRotationJumpsAssimpWouldSplitWithoutEndAreRefused) {
       EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
     }
   }
+  // Only curves that may reach GetRotationKeyframeList are counted: a curve whose node targets
+  // only translations and scales is left to assimp (which reads it without splitting its jumps);
+  // under a rotation, any other property, or no node, it is refused.
+  const std::vector<std::int64_t> tick{0, 1};
+  const std::vector<float> jump{0.0f, 1000.0f};
+  for (const auto& [targets, refused] :
+       std::vector<std::pair<std::vector<std::string>, bool>>{{{"Lcl Translation"}, false},
+                                                              {{"Lcl Scaling", "Lcl Translation"}, false},
+                                                              {{"Lcl Rotation"}, true},
+                                                              {{"Lcl Translation", "PreRotation"}, true},
+                                                              {{"RotationPivot"}, true},
+                                                              {{}, true}}) {
+    SCOPED_TRACE(fmt::format("targets {}", fmt::join(targets, ", ")));
+    auto r = parse_text(fbx_curve_file(tick, jump, true, targets), SceneFormat::kFbx, options);
+    ASSERT_FALSE(r);  // the file has no model: assimp refuses what the guard lets through
+    EXPECT_EQ(r.error().message.find("animation curve") != std::string::npos, refused) << r.error().message;
+  }
   // ASCII FBX: the same count, located by line.
   const std::string ascii =
       "; FBX 7.4.0 project file\nObjects:  {\n\tAnimationCurve: 1, \"AnimCurve::\", \"\" {\n"
@@ -556,13 +618,12 @@ TEST(SceneErrors, FbxRotationJumpsAssimpWouldSplitWithoutEndAreRefused) {
   // key value of its first animation curve set to 1e20, read from a file with the default limits.
   const std::filesystem::path huesitos = "/usr/share/assimp/models/FBX/huesitos.fbx";
   if (!std::filesystem::is_regular_file(huesitos)) GTEST_SKIP() << "no assimp-testmodels";
-  std::string bytes = test::slurp(huesitos);
-  const std::size_t record = bytes.find("KeyValueFloatf");
-  ASSERT_NE(record, std::string::npos);
-  const std::size_t first_value = record + 14 + 12;  // after the type byte's length, encoding, size
-  ASSERT_EQ(bytes.compare(record + 14 + 4, 4, std::string(4, '\0')), 0) << "huesitos' curve is compressed";
-  const float hostile = 1e20f;
-  bytes.replace(first_value + 4, 4, reinterpret_cast<const char*>(&hostile), 4);
+  // Its first three curves are the first bone's translation (Lcl Translation), which assimp does
+  // not split: the guard leaves them to assimp. The fourth is its rotation.
+  const std::string original = test::slurp(huesitos);
+  EXPECT_EQ(first_guarded_curve(original, "huesitos.fbx"), 3u);
+  const std::string bytes = with_huge_key(original, 3);
+  ASSERT_FALSE(bytes.empty());
   const auto dir = test::scratch_dir("scene_rotation_jump");
   std::ofstream(dir / "huesitos_1e20.fbx", std::ios::binary) << bytes;
   auto scene = read_scene(dir / "huesitos_1e20.fbx");
@@ -663,13 +724,12 @@ TEST(SceneBlender, FbxReadFromItsFileEqualsItsBytesParsed) {
   EXPECT_EQ(from_file->motion.values, from_bytes->motion.values);
   EXPECT_EQ(from_file->motion.skeleton.channel_count(), from_bytes->motion.skeleton.channel_count());
   EXPECT_EQ(from_file->declared_cm_per_unit, from_bytes->declared_cm_per_unit);
-  // A key value of 1e20 in the first curve (uncompressed arrays: the value lies in the bytes).
-  std::string hostile = bytes;
-  const std::size_t record = hostile.find("KeyValueFloatf");
-  ASSERT_NE(record, std::string::npos);
-  const float huge = 1e20f;
-  if (hostile.compare(record + 14 + 4, 4, std::string(4, '\0')) != 0) GTEST_SKIP() << "compressed curve";
-  hostile.replace(record + 14 + 12 + 4, 4, reinterpret_cast<const char*>(&huge), 4);
+  // A key value of 1e20 in the first rotation curve (uncompressed arrays: the value lies in the
+  // bytes; Blender writes each bone's translation curves, then its rotation's).
+  const std::size_t rotation = first_guarded_curve(bytes, "02_01.fbx");
+  EXPECT_EQ(rotation, 3u);
+  const std::string hostile = with_huge_key(bytes, rotation);
+  ASSERT_FALSE(hostile.empty());
   const auto scratch = test::scratch_dir("scene_guarded_read");
   std::ofstream(scratch / "hostile.fbx", std::ios::binary) << hostile;
   auto refused_file = read_scene(scratch / "hostile.fbx");

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include <fmt/format.h>
@@ -96,6 +97,9 @@ struct CurveKeyBudget {
 };
 
 struct FbxWalk {
+  FbxWalk(std::span<const char> file, std::string_view file_name, const SceneReadOptions& limits,
+          bool wide_fields)
+      : bytes(file), name(file_name), options(limits), wide(wide_fields) {}
   std::span<const char> bytes;
   std::string_view name;
   const SceneReadOptions& options;
@@ -189,10 +193,51 @@ struct FbxWalk {
     return std::nullopt;
   }
 
+  // A raw inflate of a zlib stream (RFC 1950: a 2-byte header, deflate data, an Adler-32 trailer)
+  // into exactly `size` bytes; false unless the stream ends there. The trailer is not checked:
+  // the bytes checked are the bytes the deflate data gives, which are the bytes assimp parses
+  // whatever it makes of the checksum, and skipping Adler-32 is a tenth of the inflate's cost.
+  // One z_stream serves every array of the file (inflateReset, not a new state per array).
+  struct Inflater {
+    z_stream stream{};
+    bool ready = false;
+    Inflater() = default;
+    Inflater(const Inflater&) = delete;
+    Inflater& operator=(const Inflater&) = delete;
+    ~Inflater() {
+      if (ready) inflateEnd(&stream);
+    }
+    bool operator()(char* target, std::size_t size, const char* source, std::size_t stored) {
+      if (stored < 2) return false;
+      const auto cmf = static_cast<unsigned char>(source[0]);
+      const auto flg = static_cast<unsigned char>(source[1]);
+      // deflate, a window of at most 32 KB, the header's check bits, no preset dictionary
+      if ((cmf & 0x0f) != 8 || (cmf >> 4) > 7 || ((cmf << 8) | flg) % 31 != 0 || (flg & 0x20) != 0)
+        return false;
+      if (!ready) {
+        if (inflateInit2(&stream, -15) != Z_OK) return false;
+        ready = true;
+      } else if (inflateReset(&stream) != Z_OK) {
+        return false;
+      }
+      // Arrays are below 4 GB: their lengths are 32-bit fields.
+      stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(source + 2));
+      stream.avail_in = static_cast<uInt>(stored - 2);
+      stream.next_out = reinterpret_cast<Bytef*>(target);
+      stream.avail_out = static_cast<uInt>(size);
+      const int z = inflate(&stream, Z_FINISH);
+      return z == Z_STREAM_END && stream.total_out == size;
+    }
+  };
+  Inflater inflater;
+  std::vector<char> raw_scratch;  // a double array's bytes before they become floats
+
   // The elements of the array property whose type byte is at `at` (checked by properties()),
-  // inflated where it is compressed, as T; an error when it is not an array of one of `types`.
+  // inflated where it is compressed, as T, into `values` (its storage reused from curve to
+  // curve); an error when it is not an array of one of `types`.
   template <class T>
-  Result<std::vector<T>> array_values(std::size_t at, std::string_view types, std::string_view what) const {
+  Result<void> array_values(std::size_t at, std::string_view types, std::string_view what,
+                            std::vector<T>& values) {
     const char type = bytes[at];
     if (types.find(type) == std::string_view::npos)
       return at_offset(ErrorCode::kSyntax, name, at,
@@ -204,24 +249,19 @@ struct FbxWalk {
     // Where the file's element type is T, the array inflates straight into the result.
     const bool direct =
         (type == 'l' && std::is_same_v<T, std::int64_t>) || (type == 'f' && std::is_same_v<T, float>);
-    std::vector<T> values(length);
-    std::vector<char> raw(direct ? 0 : length * element);
-    char* target = direct ? reinterpret_cast<char*>(values.data()) : raw.data();
+    values.resize(length);
+    if (!direct) raw_scratch.resize(length * element);
+    char* target = direct ? reinterpret_cast<char*>(values.data()) : raw_scratch.data();
     const std::size_t size = length * element;
     if (encoding == 0) {
       std::memcpy(target, bytes.data() + at + 13, size);
-    } else {
-      uLongf out = static_cast<uLongf>(size);
-      const int z =
-          uncompress(reinterpret_cast<Bytef*>(target), &out,
-                     reinterpret_cast<const Bytef*>(bytes.data() + at + 13), static_cast<uLong>(stored));
-      if (z != Z_OK || out != size)
-        return at_offset(ErrorCode::kSyntax, name, at,
-                         fmt::format("{}: its compressed array does not inflate to {} bytes", what, size));
+    } else if (!inflater(target, size, bytes.data() + at + 13, stored)) {
+      return at_offset(ErrorCode::kSyntax, name, at,
+                       fmt::format("{}: its compressed array does not inflate to {} bytes", what, size));
     }
-    if (direct) return values;
+    if (direct) return {};
     for (std::size_t i = 0; i < length; ++i) {
-      const char* e = raw.data() + i * element;
+      const char* e = raw_scratch.data() + i * element;
       if (type == 'l')
         values[i] = static_cast<T>(read_le<std::int64_t>(e));
       else if (type == 'd')
@@ -229,30 +269,135 @@ struct FbxWalk {
       else
         values[i] = static_cast<T>(read_le<float>(e));
     }
-    return values;
+    return {};
   }
 
-  // An AnimationCurve record at `at` whose children run from `nested` to `end`: its key values
-  // and, where a jump needs them, its key times as assimp reads them (KeyTime int64,
-  // KeyValueFloat float or double), counted against the key budget.
-  Result<void> animation_curve(std::size_t at, std::size_t nested, std::size_t end) {
-    const auto times_at = child_property(nested, end, "KeyTime");
-    const auto values_at = child_property(nested, end, "KeyValueFloat");
-    if (!times_at || !values_at) return {};  // assimp refuses such a curve itself
-    auto values = array_values<float>(*values_at, "fd", "KeyValueFloat");
-    if (!values) return std::unexpected(values.error());
-    const auto refuse = [&](const std::string& why) {
-      return at_offset(ErrorCode::kLimit, name, at, fmt::format("animation curve: {}", why));
+  // Which curves assimp could subdivide. assimp 5.2.5 calls GetRotationKeyframeList only on the
+  // curves of an AnimationCurveNode whose target property is a rotation (Lcl Rotation, Pre- and
+  // PostRotation, GeometricRotation); a node's target is its first connection with a property
+  // name (`C: "OP", node, model, "Lcl Translation"`). A curve is left unchecked only when the
+  // file proves it cannot reach that loop: it is connected, and every node it is connected to
+  // has property connections, all of them "Lcl Translation" or "Lcl Scaling". An unconnected
+  // curve, one under a node of any other target, or one whose id is not unique is checked.
+  struct Curve {
+    std::size_t at = 0, nested = 0, end = 0;
+    std::optional<std::int64_t> id;
+  };
+  struct Link {
+    std::int64_t source = 0, destination = 0;
+    bool property = false;       // an OP connection naming a property
+    bool safe_property = false;  // that property is Lcl Translation or Lcl Scaling
+  };
+  std::vector<Curve> curves;
+  std::vector<Link> links;
+  std::vector<float> curve_values;
+  std::vector<std::int64_t> curve_times;
+
+  // The offset just past the (already checked) property whose type byte is at `at`.
+  [[nodiscard]] std::size_t past_property(std::size_t at) const {
+    const char type = bytes[at];
+    switch (type) {
+      case 'C':
+      case 'B': return at + 2;
+      case 'Y': return at + 3;
+      case 'I':
+      case 'F': return at + 5;
+      case 'D':
+      case 'L': return at + 9;
+      case 'S':
+      case 'R': return at + 5 + read_le<std::uint32_t>(bytes.data() + at + 1);
+      default: return at + 13 + read_le<std::uint32_t>(bytes.data() + at + 9);
+    }
+  }
+  [[nodiscard]] std::string_view string_property(std::size_t at) const {
+    return {bytes.data() + at + 5, read_le<std::uint32_t>(bytes.data() + at + 1)};
+  }
+
+  // A connection record `C` whose properties (checked) start at `body`.
+  void connection(std::size_t body, std::uint64_t count) {
+    if (count < 3 || bytes[body] != 'S') return;
+    const std::string_view kind = string_property(body);
+    const std::size_t source_at = past_property(body);
+    if (bytes[source_at] != 'L') return;
+    const std::size_t destination_at = past_property(source_at);
+    if (bytes[destination_at] != 'L') return;
+    Link link;
+    link.source = read_le<std::int64_t>(bytes.data() + source_at + 1);
+    link.destination = read_le<std::int64_t>(bytes.data() + destination_at + 1);
+    if (kind == "OP" && count >= 4) {
+      const std::size_t property_at = past_property(destination_at);
+      if (bytes[property_at] == 'S') {
+        const std::string_view property = string_property(property_at);
+        link.property = !property.empty();
+        link.safe_property = property == "Lcl Translation" || property == "Lcl Scaling";
+      } else {
+        link.property = true;  // a property of a type assimp does not read: not proven safe
+      }
+    }
+    links.push_back(link);
+  }
+
+  // Every curve's counts, and the key budget on those curves that may reach GetRotationKeyframeList.
+  Result<void> check_curves() {
+    std::unordered_map<std::int64_t, std::size_t> curves_with_id;
+    for (const Curve& c : curves)
+      if (c.id) ++curves_with_id[*c.id];
+    // Per source id: its property connections, and whether each is safe.
+    struct Targets {
+      std::size_t properties = 0, safe = 0;
     };
+    std::unordered_map<std::int64_t, Targets> node_targets;
+    for (const Link& l : links)
+      if (l.property) {
+        Targets& t = node_targets[l.source];
+        ++t.properties;
+        t.safe += l.safe_property ? 1 : 0;
+      }
+    const auto safe_node = [&](std::int64_t id) {
+      const auto it = node_targets.find(id);
+      return it != node_targets.end() && it->second.properties > 0 &&
+             it->second.safe == it->second.properties;
+    };
+    std::unordered_map<std::int64_t, bool> curve_safe;  // connected, and only to safe nodes
+    for (const Link& l : links) {
+      const auto it = curves_with_id.find(l.source);
+      if (it == curves_with_id.end()) continue;
+      const auto [entry, fresh] = curve_safe.try_emplace(l.source, true);
+      entry->second = entry->second && safe_node(l.destination);
+    }
+    for (const Curve& c : curves) {
+      bool check = true;
+      if (c.id && curves_with_id[*c.id] == 1)
+        if (const auto it = curve_safe.find(*c.id); it != curve_safe.end()) check = !it->second;
+      if (auto r = animation_curve(c, check); !r) return r;
+    }
+    return {};
+  }
+
+  // An AnimationCurve: its key counts, and where `budget` and a jump need them, its key values
+  // and times as assimp reads them (KeyTime int64, KeyValueFloat float or double), counted
+  // against the key budget.
+  Result<void> animation_curve(const Curve& c, bool budget) {
+    const auto times_at = child_property(c.nested, c.end, "KeyTime");
+    const auto values_at = child_property(c.nested, c.end, "KeyValueFloat");
+    if (!times_at || !values_at) return {};  // assimp refuses such a curve itself
+    const auto refuse = [&](const std::string& why) {
+      return at_offset(ErrorCode::kLimit, name, c.at, fmt::format("animation curve: {}", why));
+    };
+    if (bytes[*values_at] != 'f' && bytes[*values_at] != 'd')
+      return at_offset(ErrorCode::kSyntax, name, *values_at,
+                       "KeyValueFloat is not an array of element type 'fd'");
     if (bytes[*times_at] != 'l')
       return at_offset(ErrorCode::kSyntax, name, *times_at, "KeyTime is not an array of element type 'l'");
     const std::size_t time_count = read_le<std::uint32_t>(bytes.data() + *times_at + 1);
-    if (time_count != values->size())
-      return refuse(fmt::format("{} key times but {} key values", time_count, values->size()));
-    if (!CurveKeyBudget::needs_times(*values)) return {};
-    auto times = array_values<std::int64_t>(*times_at, "l", "KeyTime");
-    if (!times) return std::unexpected(times.error());
-    if (auto refused = curve_keys.spend(*times, *values)) return refuse(*refused);
+    const std::size_t value_count = read_le<std::uint32_t>(bytes.data() + *values_at + 1);
+    if (time_count != value_count)
+      return refuse(fmt::format("{} key times but {} key values", time_count, value_count));
+    if (!budget) return {};
+    if (auto v = array_values<float>(*values_at, "fd", "KeyValueFloat", curve_values); !v) return v;
+    if (!CurveKeyBudget::needs_times(curve_values)) return {};
+    if (auto t = array_values<std::int64_t>(*times_at, "l", "KeyTime", curve_times); !t) return t;
+    if (auto refused = curve_keys.spend(curve_times, curve_values)) return refuse(*refused);
     return {};
   }
 
@@ -290,9 +435,12 @@ struct FbxWalk {
       if (nested < record_end) {
         if (auto r = records_in(nested, static_cast<std::size_t>(record_end), depth + 1); !r) return r;
         if (std::string_view(bytes.data() + at + header, name_len) == "AnimationCurve") {
-          if (auto r = animation_curve(at, nested, static_cast<std::size_t>(record_end)); !r) return r;
+          Curve c{at, nested, static_cast<std::size_t>(record_end), std::nullopt};
+          if (props > 0 && bytes[body] == 'L') c.id = read_le<std::int64_t>(bytes.data() + body + 1);
+          curves.push_back(c);
         }
       }
+      if (std::string_view(bytes.data() + at + header, name_len) == "C") connection(body, props);
       at = static_cast<std::size_t>(record_end);
     }
     return {};
@@ -778,8 +926,9 @@ Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name,
   if (bytes.size() >= kMagic.size() && std::string_view(bytes.data(), kMagic.size()) == kMagic) {
     if (bytes.size() < 27) return at_offset(ErrorCode::kSyntax, name, bytes.size(), "truncated FBX header");
     const std::uint32_t version = read_le<std::uint32_t>(bytes.data() + 23);
-    FbxWalk walk{bytes, name, options, version >= 7500, 0, 0};
-    return walk.records_in(27, bytes.size(), 0);
+    FbxWalk walk{bytes, name, options, version >= 7500};
+    if (auto r = walk.records_in(27, bytes.size(), 0); !r) return r;
+    return walk.check_curves();
   }
   return check_fbx_text(bytes, name, options);
 }
