@@ -205,6 +205,11 @@ struct Node {
   bool in_skeleton = false;
   bool candidate = false;
   bool bone = false;  // a bone of a skinned mesh
+  // The channel's position (scaling) keys all hold one value: every time gives that value, and
+  // it is read without seeking or interpolating (a baked export keys every bone's translation
+  // and scale at every frame, most of them constant).
+  bool position_constant = false;
+  bool scaling_constant = false;
   std::size_t depth = 0;
 };
 
@@ -223,13 +228,15 @@ Decomposed channel_at(const Node& n, double t, ChannelState& state, bool with_tr
   if (c->mNumPositionKeys == 0 || c->mNumRotationKeys == 0 || c->mNumScalingKeys == 0)
     rest = decompose(from_ai(n.node->mTransformation));
   const Vec3 p = !with_translation     ? Vec3{}
+                 : n.position_constant ? to_keypose(c->mPositionKeys[0].mValue)
                  : c->mNumPositionKeys ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state.position)
                                        : rest.t;
   const Quat r = c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation,
                                                  state.rotation_keys)
                                      : rest.r;
-  const Vec3 s =
-      c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling) : rest.s;
+  const Vec3 s = n.scaling_constant  ? to_keypose(c->mScalingKeys[0].mValue)
+                 : c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling)
+                                      : rest.s;
   return Decomposed{p, r, s, false};
 }
 
@@ -477,6 +484,8 @@ struct Converter {
                                                         anim_label, ch->mNodeName.C_Str()));
       Node& n = nodes[it->second];
       n.channel = ch;
+      n.position_constant = ch->mNumPositionKeys > 0 && keys_constant(ch->mPositionKeys, ch->mNumPositionKeys);
+      n.scaling_constant = ch->mNumScalingKeys > 0 && keys_constant(ch->mScalingKeys, ch->mNumScalingKeys);
       ++animated;
       const auto span_keys = [&](const auto* keys, unsigned count) {
         if (count == 0) return;
@@ -671,7 +680,8 @@ struct Converter {
       if (chain[j].size() == 1 && only.channel) {
         if (part == Part::kTranslation) {
           const aiNodeAnim* c = only.channel;
-          d.t = c->mNumPositionKeys
+          d.t = only.position_constant ? to_keypose(c->mPositionKeys[0].mValue)
+                : c->mNumPositionKeys
                     ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state[chain[j][0]].position)
                     : decompose(from_ai(only.node->mTransformation)).t;
         } else {
@@ -698,6 +708,12 @@ struct Converter {
     std::vector<Vec3> offsets(joints);
     std::vector<bool> moves(joints, false);
     for (std::size_t j = 0; j < joints; ++j) {
+      const Node& only = nodes[chain[j][0]];
+      if (chain[j].size() == 1 && only.channel && only.position_constant) {
+        // One translation at every frame: the joint's OFFSET, and it does not move.
+        offsets[j] = translation_of(j, joint_at(j, time_of(0), Part::kTranslation));
+        continue;
+      }
       restart(j);
       for (std::size_t f = 0; f < frames; ++f)
         joint_translation[f] = translation_of(j, joint_at(j, time_of(f), Part::kTranslation));
