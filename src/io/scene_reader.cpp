@@ -221,8 +221,10 @@ struct ChannelState {
 // The node's transform at time t: its animation channel where it has one (a channel replaces the
 // node's own transform, as in assimp), else its transform in the file.
 // The channel's own translation, rotation and scale at time t (n.channel set); without
-// `with_translation` the translation is left zero (a joint whose translation is its OFFSET).
-Decomposed channel_at(const Node& n, double t, ChannelState& state, bool with_translation = true) {
+// `with_translation` the translation is left zero (a joint whose translation is its OFFSET);
+// without `with_scale` the scale is left (1, 1, 1) (keys known to scale nothing).
+Decomposed channel_at(const Node& n, double t, ChannelState& state, bool with_translation = true,
+                      bool with_scale = true) {
   const aiNodeAnim* c = n.channel;
   Decomposed rest;
   if (c->mNumPositionKeys == 0 || c->mNumRotationKeys == 0 || c->mNumScalingKeys == 0)
@@ -234,7 +236,8 @@ Decomposed channel_at(const Node& n, double t, ChannelState& state, bool with_tr
   const Quat r = c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation,
                                                  state.rotation_keys)
                                      : rest.r;
-  const Vec3 s = n.scaling_constant  ? to_keypose(c->mScalingKeys[0].mValue)
+  const Vec3 s = !with_scale          ? Vec3{1, 1, 1}
+                 : n.scaling_constant ? to_keypose(c->mScalingKeys[0].mValue)
                  : c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling)
                                       : rest.s;
   return Decomposed{p, r, s, false};
@@ -484,7 +487,8 @@ struct Converter {
                                                         anim_label, ch->mNodeName.C_Str()));
       Node& n = nodes[it->second];
       n.channel = ch;
-      n.position_constant = ch->mNumPositionKeys > 0 && keys_constant(ch->mPositionKeys, ch->mNumPositionKeys);
+      n.position_constant =
+          ch->mNumPositionKeys > 0 && keys_constant(ch->mPositionKeys, ch->mNumPositionKeys);
       n.scaling_constant = ch->mNumScalingKeys > 0 && keys_constant(ch->mScalingKeys, ch->mNumScalingKeys);
       ++animated;
       const auto span_keys = [&](const auto* keys, unsigned count) {
@@ -674,7 +678,7 @@ struct Converter {
     // channel; a chain of helper or folded nodes is composed, then decomposed. For a joint of one
     // node, only the parts asked for are read (the others are left zero).
     enum class Part : std::uint8_t { kTranslation, kWhole, kRotationAndScale };
-    const auto joint_at = [&](std::size_t j, double t, Part part) {
+    const auto joint_at = [&](std::size_t j, double t, Part part, bool with_scale = true) {
       Decomposed d;
       const Node& only = nodes[chain[j][0]];
       if (chain[j].size() == 1 && only.channel) {
@@ -685,7 +689,7 @@ struct Converter {
                     ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state[chain[j][0]].position)
                     : decompose(from_ai(only.node->mTransformation)).t;
         } else {
-          d = channel_at(only, t, state[chain[j][0]], part == Part::kWhole);
+          d = channel_at(only, t, state[chain[j][0]], part == Part::kWhole, with_scale);
           d.mirrored = d.s.x * d.s.y * d.s.z < 0;
         }
       } else {
@@ -715,6 +719,31 @@ struct Converter {
         continue;
       }
       restart(j);
+      if (chain[j].size() == 1 && only.channel && only.channel->mNumPositionKeys > 0) {
+        // Every frame's translation is a key's, held, or a blend of two neighbouring keys: when
+        // every key lies within translation_moves' tolerance of the first frame's (by distance,
+        // which bounds each component in any axes; with a margin for rounding), no frame lies
+        // farther, and the frames need not be sampled to say that the joint does not move.
+        const Vec3 raw_first = joint_at(j, time_of(0), Part::kTranslation).t;
+        const Vec3 first = translation_of(j, Decomposed{raw_first, {}, {}, false});
+        const double scale = joint_parent[j] < 0 ? 1.0 / unit_scale : 1.0;
+        const double tol = 1e-5 *
+                           (1.0 + std::sqrt(first.x * first.x + first.y * first.y + first.z * first.z)) *
+                           (1.0 - 1e-6);
+        const aiNodeAnim* c = only.channel;
+        bool within = true;
+        for (unsigned k = 0; k < c->mNumPositionKeys && within; ++k) {
+          const Vec3 d = to_keypose(c->mPositionKeys[k].mValue);
+          const double dx = (d.x - raw_first.x) * scale, dy = (d.y - raw_first.y) * scale,
+                       dz = (d.z - raw_first.z) * scale;
+          within = dx * dx + dy * dy + dz * dz <= tol * tol;
+        }
+        if (within) {
+          offsets[j] = first;
+          continue;
+        }
+        restart(j);
+      }
       for (std::size_t f = 0; f < frames; ++f)
         joint_translation[f] = translation_of(j, joint_at(j, time_of(f), Part::kTranslation));
       offsets[j] = joint_translation[0];
@@ -738,10 +767,21 @@ struct Converter {
       const Quat parent_axes = parent_axes_of(j);
       const Quat rest_inverse = conjugate(rest_axes[j]);
       const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
+      // Scale keys that all lie within the tolerance below (with a margin for rounding) scale no
+      // frame, whatever blends them: such a joint's frames are not checked, nor its scale sampled.
+      const Node& only = nodes[chain[j][0]];
+      bool scale_plain = chain[j].size() == 1 && only.channel && only.channel->mNumScalingKeys > 0;
+      for (unsigned k = 0; scale_plain && k < only.channel->mNumScalingKeys; ++k) {
+        const Vec3 sk = to_keypose(only.channel->mScalingKeys[k].mValue);
+        const double bound = 1e-4 * expected * (1.0 - 1e-6);
+        scale_plain = std::abs(sk.x - expected) <= bound && std::abs(sk.y - expected) <= bound &&
+                      std::abs(sk.z - expected) <= bound;
+      }
       std::array<double, 3> previous{};
       for (std::size_t f = 0; f < frames; ++f) {
-        const Decomposed d = joint_at(j, time_of(f), moves[j] ? Part::kWhole : Part::kRotationAndScale);
-        if (first_scaled[j] == frames &&
+        const Decomposed d =
+            joint_at(j, time_of(f), moves[j] ? Part::kWhole : Part::kRotationAndScale, !scale_plain);
+        if (!scale_plain && first_scaled[j] == frames &&
             (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
              std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected))
           first_scaled[j] = f;
