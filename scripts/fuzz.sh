@@ -95,13 +95,23 @@ run_target() {  # TARGET: seeds it, fuzzes it for $seconds; exit 1 on a finding
       asf_amc_fuzz)
         while IFS= read -r f; do seed_amc "$f" "$seeds"; done < <(find "$data" -name '*.amc' | sort)
         while IFS= read -r f; do cp "$f" "$seeds/$(seed_name "$f")"; done < <(find "$data" -name '*.asf') ;;
-      scene_fuzz)  # the format byte (0 fbx, 1 glb, 2 gltf, 3 dae), then the file: ../shared/fbx's
-        # Blender exports and the small animated assimp test models (Debian assimp-testmodels)
+      scene_fuzz)  # the format byte (0 fbx, 1 glb, 2 gltf, 3 dae, 4 x), then the file: ../shared/fbx's
+        # Blender exports and the small animated assimp test models (Debian assimp-testmodels);
+        # X/anim_test.x (816 KB, 800 of them its skinned cylinder's mesh) without the Mesh object:
+        # its frames and the AnimationSet (16 KB), beside the small text .x models with meshes
         seed_scene() { { printf "\\$(printf '%03o' "$2")"; cat "$1"; } >"$seeds/$(basename "$1").seed"; }
         for f in "$data"/../fbx/*.fbx /usr/share/assimp/models/FBX/huesitos.fbx; do [ -f "$f" ] && seed_scene "$f" 0; done
         for f in "$data"/../fbx/02_01.glb; do [ -f "$f" ] && seed_scene "$f" 1; done
         for f in /usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf; do [ -f "$f" ] && seed_scene "$f" 2; done
-        for f in /usr/share/assimp/models/Collada/box_nested_animation.dae; do [ -f "$f" ] && seed_scene "$f" 3; done ;;
+        for f in /usr/share/assimp/models/Collada/box_nested_animation.dae; do [ -f "$f" ] && seed_scene "$f" 3; done
+        for f in /usr/share/assimp/models/X/test_cube_text.x /usr/share/assimp/models/X/kwxport_test_cubewithvcolors.x; do
+          [ -f "$f" ] && seed_scene "$f" 4
+        done
+        if [ -f /usr/share/assimp/models/X/anim_test.x ]; then
+          awk '/^    Mesh /{skip=1} !skip{print} skip && /^    }/{skip=0}' /usr/share/assimp/models/X/anim_test.x \
+            >"$work/$t/anim_test_frames.x"
+          seed_scene "$work/$t/anim_test_frames.x" 4
+        fi ;;
     esac
   else
     echo "fuzz.sh: $data not found, fuzzing $t without seeds" >&2

@@ -827,5 +827,73 @@ TEST(SceneErrors, DirectXBinaryCompressedAndDeepFilesAreRefused) {
   EXPECT_NE(header.error().message.find("not a DirectX .x file"), std::string::npos);
 }
 
+// The .x guard's counts: each count that opens a data object is read as assimp's ReadInt reads it
+// (-1 is 4294967295) and must fit in the bytes after it (two per number of each element); keys
+// are bounded by max_frames, Frame objects by max_nodes. Located by line, exit 2 from the CLI.
+TEST(SceneErrors, DirectXCountsBeyondTheFileAreRefused) {
+  const std::string head = "xof 0303txt 0032\n";
+  const std::string mesh = "Mesh m {\n3;\n0;0;0;,\n1;0;0;,\n0;1;0;;\n1;\n3;0,1,2;;\n";
+  struct Case {
+    const char* what;
+    std::string body;
+    std::uint32_t line;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {"vertices", "Frame f {\nMesh m {\n-1;\n0;0;0;;\n}\n}\n", 4, "Mesh declares 4294967295 vertices"},
+      {"faces", "Mesh m {\n3;\n0;0;0;,\n1;0;0;,\n0;1;0;;\n1000000;\n3;0,1,2;;\n}\n", 7,
+       "Mesh declares 1000000 faces, but the"},
+      {"face indices", "Mesh m {\n3;\n0;0;0;,\n1;0;0;,\n0;1;0;;\n1;\n99999;0,1,2;;\n}\n", 8,
+       "Mesh declares 99999 indices in face 0"},
+      {"normals", mesh + "MeshNormals {\n4000000000;\n0;0;1;;\n}\n}\n", 10,
+       "MeshNormals declares 4000000000 normals"},
+      {"texture coordinates", mesh + "MeshTextureCoords {\n77777;\n0;0;;\n}\n}\n", 10,
+       "MeshTextureCoords declares 77777 texture coordinates"},
+      {"vertex colours", mesh + "MeshVertexColors {\n-2;\n}\n}\n", 10,
+       "MeshVertexColors declares 4294967294"},
+      {"material indices", mesh + "MeshMaterialList {\n1;\n123456;\n0;;\n}\n}\n", 11,
+       "MeshMaterialList declares 123456 face material indices"},
+      {"skin weights", mesh + "SkinWeights {\n\"bone\";\n5000000;\n0;\n}\n}\n", 11,
+       "SkinWeights declares 5000000 weights"},
+      {"keys", "AnimationSet s {\nAnimation {\n{ f }\nAnimationKey {\n0;\n-1;\n1;4;1,0,0,0;;;\n}\n}\n}\n", 7,
+       "AnimationKey declares 4294967295 keys"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    auto r = parse_text(head + c.body, SceneFormat::kDirectX);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::kLimit) << r.error().located_message();
+    EXPECT_EQ(r.error().line, c.line) << r.error().located_message();
+    EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
+  }
+  // Counts that fit pass to assimp (which then finds no animation); one in a comment is no count.
+  auto honest = parse_text(head + "# Mesh c {\n# -1;\n" + mesh + "}\n", SceneFormat::kDirectX);
+  ASSERT_FALSE(honest);
+  EXPECT_NE(honest.error().code, ErrorCode::kLimit) << honest.error().located_message();
+  // Keys beyond max_frames, Frame objects beyond max_nodes.
+  SceneReadOptions small;
+  small.max_frames = 2;
+  small.max_nodes = 2;
+  auto keys = parse_text(head + "AnimationKey {\n0;\n3;\n1;4;1,0,0,0;;,\n2;4;1,0,0,0;;,\n3;4;1,0,0,0;;;\n}\n",
+                         SceneFormat::kDirectX, small);
+  ASSERT_FALSE(keys);
+  EXPECT_EQ(keys.error().code, ErrorCode::kLimit);
+  EXPECT_NE(keys.error().message.find("3 keys, more than 2 (SceneReadOptions::max_frames)"),
+            std::string::npos)
+      << keys.error().message;
+  auto frames = parse_text(head + "Frame a {\nFrame b {\nFrame c {\n}\n}\n}\n", SceneFormat::kDirectX, small);
+  ASSERT_FALSE(frames);
+  EXPECT_EQ(frames.error().code, ErrorCode::kLimit);
+  EXPECT_EQ(frames.error().line, 4u) << frames.error().located_message();
+  EXPECT_NE(frames.error().message.find("more than 2 Frame objects"), std::string::npos)
+      << frames.error().message;
+  // From a file through the CLI: exit 2, the file and line named.
+  const auto dir = test::scratch_dir("scene_x_counts");
+  std::ofstream(dir / "vertices.x") << head + cases[0].body;
+  const auto cli = test::run_cli({"info", (dir / "vertices.x").string()});
+  EXPECT_EQ(cli.code, 2);
+  EXPECT_NE(cli.err.find("vertices.x:4"), std::string::npos) << cli.err;
+}
+
 }  // namespace
 }  // namespace keypose

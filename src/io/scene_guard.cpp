@@ -1028,6 +1028,180 @@ Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,
   return {};
 }
 
+// ---- DirectX .x counts ----------------------------------------------------------------------
+
+// assimp 5.2.5's text .x parser trusts the counts that open its data objects: a Mesh's vertex
+// and face counts size its arrays before one vertex is read (`resize(count)`), and the loops
+// over normals, texture coordinates, vertex colours, material indices, skin weights and
+// animation keys run as many times as the count says. Its ReadInt reads digits into an unsigned
+// 32-bit number (wrapping) after an optional '-', so "-1" is 4 294 967 295. Each count is
+// replayed here as assimp reads it and bounded by the bytes after it: every element takes at
+// least two bytes per number in it (a digit and a separator), so an honest count fits, and what
+// assimp allocates stays within a small multiple of the file's size. Animation keys are also
+// bounded by SceneReadOptions::max_frames, and the Frame objects (nodes) by max_nodes.
+struct XCounts {
+  std::string_view text;
+  std::string_view name;
+  const SceneReadOptions& options;
+
+  [[nodiscard]] std::uint32_t line_of(std::size_t at) const {
+    return static_cast<std::uint32_t>(
+        1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  }
+  // Past white space, separators and comments (`//` and `#` to the end of the line).
+  std::size_t skip(std::size_t at) const {
+    while (at < text.size()) {
+      const char c = text[at];
+      if (std::isspace(static_cast<unsigned char>(c)) || c == ',' || c == ';') {
+        ++at;
+      } else if (c == '#' || (c == '/' && at + 1 < text.size() && text[at + 1] == '/')) {
+        while (at < text.size() && text[at] != '\n') ++at;
+      } else {
+        break;
+      }
+    }
+    return at;
+  }
+  // The integer at `at` as assimp's ReadInt makes it; nullopt when there is no number there
+  // (assimp then fails itself). `at` moves past it.
+  std::optional<std::uint32_t> read_int(std::size_t& at) const {
+    at = skip(at);
+    bool negative = false;
+    if (at < text.size() && text[at] == '-') {
+      negative = true;
+      ++at;
+    }
+    if (at >= text.size() || !std::isdigit(static_cast<unsigned char>(text[at]))) return std::nullopt;
+    std::uint32_t number = 0;
+    while (at < text.size() && std::isdigit(static_cast<unsigned char>(text[at])))
+      number = number * 10U + static_cast<std::uint32_t>(text[at++] - '0');
+    return negative ? std::uint32_t{0} - number : number;
+  }
+  // Past `count` numbers of any form (floats as well); false when the text runs out first.
+  bool skip_numbers(std::size_t& at, std::uint64_t count) const {
+    for (std::uint64_t i = 0; i < count; ++i) {
+      at = skip(at);
+      const std::size_t start = at;
+      while (at < text.size() && (std::isdigit(static_cast<unsigned char>(text[at])) || text[at] == '-' ||
+                                  text[at] == '+' || text[at] == '.' || text[at] == 'e' || text[at] == 'E'))
+        ++at;
+      if (at == start) return false;
+    }
+    return true;
+  }
+  // A count of `what` read at `at`, each element holding `numbers` numbers; nullopt when it is
+  // not a number (assimp refuses it), an error when the bytes after it cannot hold it.
+  Result<std::optional<std::uint32_t>> count(std::size_t& at, std::string_view object, std::string_view what,
+                                             std::uint64_t numbers) const {
+    const std::size_t start = skip(at);
+    const auto n = read_int(at);
+    if (!n) return std::optional<std::uint32_t>{};
+    const std::uint64_t room = (text.size() - at) / (2 * numbers);
+    if (*n > room)
+      return fail(ErrorCode::kLimit, std::string(name), line_of(start), 1,
+                  fmt::format("{} declares {} {}, but the {} bytes after it hold at most {}", object, *n,
+                              what, text.size() - at, room));
+    return n;
+  }
+
+  // The counts of the data object whose body starts after the '{' at `at`.
+  Result<void> object(std::string_view type, std::size_t at) const {
+    const auto bad = [](const Result<std::optional<std::uint32_t>>& r) { return !r.has_value(); };
+    if (type == "Mesh" || type == "MeshNormals") {
+      const bool mesh = type == "Mesh";
+      auto vertices = count(at, type, mesh ? "vertices" : "normals", 3);
+      if (bad(vertices)) return std::unexpected(vertices.error());
+      if (!*vertices || !skip_numbers(at, std::uint64_t{**vertices} * 3)) return {};
+      auto faces = count(at, type, "faces", 4);  // a face: its index count and at least 3 indices
+      if (bad(faces)) return std::unexpected(faces.error());
+      for (std::uint32_t f = 0; *faces && f < **faces; ++f) {
+        auto indices = count(at, type, fmt::format("indices in face {}", f), 1);
+        if (bad(indices)) return std::unexpected(indices.error());
+        if (!*indices || !skip_numbers(at, **indices)) return {};
+      }
+      return {};
+    }
+    if (type == "MeshTextureCoords") {
+      auto r = count(at, type, "texture coordinates", 2);
+      return bad(r) ? Result<void>(std::unexpected(r.error())) : Result<void>{};
+    }
+    if (type == "MeshVertexColors") {
+      auto r = count(at, type, "vertex colours", 5);
+      return bad(r) ? Result<void>(std::unexpected(r.error())) : Result<void>{};
+    }
+    if (type == "MeshMaterialList") {
+      auto materials = count(at, type, "materials", 1);
+      if (bad(materials)) return std::unexpected(materials.error());
+      if (!*materials) return {};
+      auto indices = count(at, type, "face material indices", 1);
+      return bad(indices) ? Result<void>(std::unexpected(indices.error())) : Result<void>{};
+    }
+    if (type == "SkinWeights") {
+      // The bone's name comes first, in quotes.
+      at = skip(at);
+      if (at >= text.size() || text[at] != '"') return {};
+      const std::size_t close = text.find('"', at + 1);
+      if (close == std::string_view::npos) return {};
+      at = close + 1;
+      auto r = count(at, type, "weights", 2);
+      return bad(r) ? Result<void>(std::unexpected(r.error())) : Result<void>{};
+    }
+    if (type == "AnimationKey") {
+      if (!read_int(at)) return {};  // the key type
+      const std::size_t start = skip(at);
+      auto keys = count(at, type, "keys", 5);  // time, value count, at least 3 values
+      if (bad(keys)) return std::unexpected(keys.error());
+      if (*keys && **keys > options.max_frames)
+        return fail(ErrorCode::kLimit, std::string(name), line_of(start), 1,
+                    fmt::format("AnimationKey declares {} keys, more than {} (SceneReadOptions::max_frames)",
+                                **keys, options.max_frames));
+      return {};
+    }
+    return {};
+  }
+
+  Result<void> walk() const {
+    std::size_t frames = 0;
+    for (std::size_t at = 16; at < text.size();) {
+      const char c = text[at];
+      if (c == '#' || (c == '/' && at + 1 < text.size() && text[at + 1] == '/')) {
+        while (at < text.size() && text[at] != '\n') ++at;
+        continue;
+      }
+      if (c == '"') {  // a string (a texture file, a bone's name): nothing in it is a token
+        const std::size_t close = text.find('"', at + 1);
+        at = close == std::string_view::npos ? text.size() : close + 1;
+        continue;
+      }
+      if (!(std::isalpha(static_cast<unsigned char>(c)) || c == '_')) {
+        ++at;
+        continue;
+      }
+      const std::size_t start = at;
+      while (at < text.size() && (std::isalnum(static_cast<unsigned char>(text[at])) || text[at] == '_' ||
+                                  text[at] == '-' || text[at] == '.'))
+        ++at;
+      const std::string_view type = text.substr(start, at - start);
+      // A data object: its type, an optional name, then '{'.
+      std::size_t brace = skip(at);
+      if (brace < text.size() && text[brace] != '{') {
+        std::size_t after_name = brace;
+        while (after_name < text.size() && !std::isspace(static_cast<unsigned char>(text[after_name])) &&
+               text[after_name] != '{' && text[after_name] != '}')
+          ++after_name;
+        brace = skip(after_name);
+      }
+      if (brace >= text.size() || text[brace] != '{') continue;
+      if (type == "Frame" && ++frames > options.max_nodes)
+        return fail(
+            ErrorCode::kLimit, std::string(name), line_of(start), 1,
+            fmt::format("more than {} Frame objects (SceneReadOptions::max_nodes)", options.max_nodes));
+      if (auto r = object(type, brace + 1); !r) return r;
+    }
+    return {};
+  }
+};
+
 // assimp 5.2.5's .x parser recurses once per brace level (a Frame in a Frame, a data object in
 // one), so the nesting is bounded. Its tokenizer treats `//` and `#` as comments only where a
 // token starts and quotes as nothing special: here every `{` opens, and a `}` closes unless a
@@ -1068,7 +1242,7 @@ Result<void> check_x_bytes(std::span<const char> bytes, std::string_view name,
       --depth;
     }
   }
-  return {};
+  return XCounts{text, name, options}.walk();
 }
 
 }  // namespace keypose::detail
