@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -25,6 +26,7 @@
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
+#include "keypose/reconstruct.h"
 #include "keypose/scene.h"
 #include "keypose/units.h"
 #include "test_support.h"
@@ -240,6 +242,70 @@ TEST(SceneGltf, KeyposesOwnGltfReadsBack) {
       worst = std::max({worst, std::abs(a.x - b.x * cm), std::abs(a.y - b.y * cm), std::abs(a.z - b.z * cm)});
     }
   EXPECT_LT(worst * kCmuUnitCm, 0.001) << "cm";
+}
+
+// What assimp 5.2.5 makes of CUBICSPLINE samplers (issue 28 asked to measure it): keypose's own
+// cubic glTF of the walk (CUBICSPLINE rotations and root translation, with the tangents of
+// reconstruct's cubic), read back on the source's frame grid. The motion read is the walk's keys
+// blended as slerp rebuilds them (within 0.0001 cm): the key values are read and the tangents
+// dropped; between keys it lies up to 1.98 cm from the cubic curve the file holds. The reader
+// says so in a warning; the key poses at the key times are the source's.
+TEST(SceneGltf, CubicSplineIsReadAtItsKeysAndSaidSo) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const LoadedMotion file = must_load(data / "cmu" / "02_01.bvh");
+  // The walk without its T-pose (frame 0), a key every 8 frames (0.067 s) and the last frame.
+  auto walk = slice_frames(file.motion, 1, file.motion.frames - 1);
+  ASSERT_TRUE(walk) << walk.error().located_message();
+  LoadedMotion bvh;
+  bvh.motion = std::move(*walk);
+  std::vector<std::size_t> keys;
+  for (std::size_t k = 0; k < bvh.motion.frames - 1; k += 8) keys.push_back(k);
+  keys.push_back(bvh.motion.frames - 1);
+  ReconstructOptions cubic;
+  cubic.interpolation = Interpolation::kCubic;
+  ReconstructOptions slerp;
+  slerp.interpolation = Interpolation::kSlerp;
+  auto bytes = gltf_bytes(bvh.motion, keys, cubic, GltfOptions{}, GltfContainer::kGlb);
+  ASSERT_TRUE(bytes) << bytes.error().located_message();
+  SceneReadOptions grid;
+  grid.fps = bvh.motion.fps();
+  auto back =
+      parse_scene(std::span<const char>(bytes->data(), bytes->size()), SceneFormat::kGlb, "cubic.glb", grid);
+  ASSERT_TRUE(back) << back.error().located_message();
+  ASSERT_EQ(back->motion.frames, bvh.motion.frames);
+  LoadedMotion read;
+  read.motion = back->motion;
+  read.scene = *back;
+  auto as_cubic = reconstruct(bvh.motion, keys, cubic);
+  auto as_slerp = reconstruct(bvh.motion, keys, slerp);
+  ASSERT_TRUE(as_cubic && as_slerp);
+  LoadedMotion hermite, blended;
+  hermite.motion = std::move(*as_cubic);
+  blended.motion = std::move(*as_slerp);
+  const Match to_slerp = compare_positions(blended, read);
+  const Match to_cubic = compare_positions(hermite, read);
+  EXPECT_EQ(to_slerp.joints, bvh.motion.skeleton.joints.size());
+  // Printed for docs/formats.md: the figures, and each curve's distance from the source.
+  std::printf(
+      "CUBICSPLINE read back: %.6f cm from the keys slerped, %.4f cm from the cubic curve (%s, frame %zu); "
+      "the cubic curve %.4f cm from the source, the slerped keys %.4f cm\n",
+      to_slerp.max_cm, to_cubic.max_cm, to_cubic.worst_joint.c_str(), to_cubic.worst_frame,
+      compare_positions(bvh, hermite).max_cm, compare_positions(bvh, blended).max_cm);
+  EXPECT_LT(to_slerp.max_cm, 0.001) << to_slerp.worst_joint << " frame " << to_slerp.worst_frame;
+  EXPECT_GT(to_cubic.max_cm, 1.0);  // 1.98 cm
+  const auto warned =
+      std::find_if(back->motion.warnings.begin(), back->motion.warnings.end(), [](const Error& e) {
+        return e.message.find("CUBICSPLINE samplers read without their tangents (assimp 5.2.5 drops them)") !=
+               std::string::npos;
+      });
+  EXPECT_NE(warned, back->motion.warnings.end());
+  // A LINEAR file carries no such warning.
+  auto linear = gltf_bytes(bvh.motion, keys, slerp, GltfOptions{}, GltfContainer::kGlb);
+  ASSERT_TRUE(linear);
+  auto plain = parse_scene(std::span<const char>(linear->data(), linear->size()), SceneFormat::kGlb,
+                           "slerp.glb", grid);
+  ASSERT_TRUE(plain) << plain.error().located_message();
+  for (const Error& e : plain->motion.warnings) EXPECT_EQ(e.message.find("CUBICSPLINE"), std::string::npos);
 }
 
 // ---- small scenes written here -----------------------------------------------------------------

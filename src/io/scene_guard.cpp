@@ -641,7 +641,8 @@ std::uint64_t type_components(const std::string& type) {
   return 0;
 }
 
-Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::filesystem::path& base_dir) {
+Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::filesystem::path& base_dir,
+                            GltfSamplerModes* modes) {
   const Json& doc = g.doc;
   const SceneReadOptions& o = g.options;
   const auto asset = doc.find("asset");
@@ -886,6 +887,12 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
             return g.bad(sw + " lacks input or output");
           if (auto r = g.index(s, "input", accessors, sw); !r) return std::unexpected(r.error());
           if (auto r = g.index(s, "output", accessors, sw); !r) return std::unexpected(r.error());
+          if (const auto mode = s.find("interpolation"); modes && mode != s.end() && mode->is_string()) {
+            modes->cubic.resize(list->size());
+            modes->step.resize(list->size());
+            if (*mode == "CUBICSPLINE") ++modes->cubic[i];
+            if (*mode == "STEP") ++modes->step[i];
+          }
         }
       if (const Json* channels = g.array(a, "channels"))
         for (std::size_t k = 0; k < channels->size(); ++k) {
@@ -934,7 +941,8 @@ Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name,
 }
 
 Result<void> check_gltf_json(std::string_view json, std::string_view name, const SceneReadOptions& options,
-                             long long bin_bytes, const std::filesystem::path& base_dir) {
+                             long long bin_bytes, const std::filesystem::path& base_dir,
+                             GltfSamplerModes* modes) {
   if (auto r = check_json_depth(json, name, std::min<std::size_t>(options.max_depth, 64)); !r) return r;
   Json doc;
   try {
@@ -945,14 +953,14 @@ Result<void> check_gltf_json(std::string_view json, std::string_view name, const
   if (!doc.is_object())
     return fail(ErrorCode::kSyntax, std::string(name), 0, 0, "the glTF JSON is not an object");
   try {
-    return check_gltf_doc(GltfCheck{doc, name, options}, bin_bytes, base_dir);
+    return check_gltf_doc(GltfCheck{doc, name, options}, bin_bytes, base_dir, modes);
   } catch (const Json::exception& e) {
     return fail(ErrorCode::kSyntax, std::string(name), 0, 0, fmt::format("malformed glTF ({})", e.what()));
   }
 }
 
 Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name,
-                             const SceneReadOptions& options) {
+                             const SceneReadOptions& options, GltfSamplerModes* modes) {
   if (bytes.size() < 20 || std::string_view(bytes.data(), 4) != "glTF")
     return at_offset(ErrorCode::kSyntax, name, 0, "not a GLB file (no 'glTF' magic and 20-byte header)");
   const auto version = read_le<std::uint32_t>(bytes.data() + 4);
@@ -979,7 +987,7 @@ Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name,
       bin = bin_len;
     }
   }
-  auto r = check_gltf_json(std::string_view(bytes.data() + 20, json_len), name, options, bin, {});
+  auto r = check_gltf_json(std::string_view(bytes.data() + 20, json_len), name, options, bin, {}, modes);
   if (!r && r.error().message.starts_with("at byte ")) {
     // Offsets inside the JSON chunk, as offsets in the file.
     Error e = r.error();

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "keypose/error.h"
 #include "keypose/scene.h"
@@ -20,16 +21,26 @@ namespace keypose::detail {
 Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name,
                              const SceneReadOptions& options);
 
+/// The samplers of each glTF animation (by index) that assimp 5.2.5 does not play as the file
+/// says: it reads a CUBICSPLINE sampler's key values and drops its tangents, and keeps no
+/// interpolation mode, so the reader slerps and lerps between their keys like LINEAR ones.
+struct GltfSamplerModes {
+  std::vector<std::size_t> cubic;  ///< CUBICSPLINE samplers per animation
+  std::vector<std::size_t> step;   ///< STEP samplers per animation
+};
+
 /// glTF JSON (a .gltf, or a GLB's JSON chunk): nesting, the node graph (indices in range, one
 /// parent per node, no cycles, depth bounded), buffers, buffer views and accessors within each
 /// other. bin_bytes: the GLB's BIN chunk length (-1: none). base_dir: where a .gltf's external
-/// buffers are (empty: from memory, external buffers refused).
+/// buffers are (empty: from memory, external buffers refused). modes (when given): the samplers
+/// per animation that are not LINEAR.
 Result<void> check_gltf_json(std::string_view json, std::string_view name, const SceneReadOptions& options,
-                             long long bin_bytes, const std::filesystem::path& base_dir);
+                             long long bin_bytes, const std::filesystem::path& base_dir,
+                             GltfSamplerModes* modes = nullptr);
 
 /// GLB container: header, chunk lengths within the file, then check_gltf_json on its JSON chunk.
 Result<void> check_glb_bytes(std::span<const char> bytes, std::string_view name,
-                             const SceneReadOptions& options);
+                             const SceneReadOptions& options, GltfSamplerModes* modes = nullptr);
 
 /// Collada XML: element nesting bounded.
 Result<void> check_xml_bytes(std::span<const char> bytes, std::string_view name,

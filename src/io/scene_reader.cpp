@@ -330,14 +330,15 @@ std::string assimp_hint(SceneFormat f) {
 }
 
 Result<void> guard(std::span<const char> bytes, SceneFormat format, std::string_view name,
-                   const SceneReadOptions& options, const std::filesystem::path& base_dir) {
+                   const SceneReadOptions& options, const std::filesystem::path& base_dir,
+                   detail::GltfSamplerModes* modes = nullptr) {
   if (bytes.empty()) return fail(ErrorCode::kEmpty, std::string(name), 0, 0, "empty file");
   switch (format) {
     case SceneFormat::kFbx: return detail::check_fbx_bytes(bytes, name, options);
-    case SceneFormat::kGlb: return detail::check_glb_bytes(bytes, name, options);
+    case SceneFormat::kGlb: return detail::check_glb_bytes(bytes, name, options, modes);
     case SceneFormat::kGltf:
       return detail::check_gltf_json(std::string_view(bytes.data(), bytes.size()), name, options, -1,
-                                     base_dir);
+                                     base_dir, modes);
     case SceneFormat::kCollada: return detail::check_xml_bytes(bytes, name, options);
     case SceneFormat::kDirectX: return detail::check_x_bytes(bytes, name, options);
   }
@@ -357,6 +358,7 @@ struct Converter {
   SceneFormat format;
   std::string_view name;
   const SceneReadOptions& options;
+  const detail::GltfSamplerModes& modes;  // glTF: the samplers assimp does not play as written
 
   [[nodiscard]] std::unexpected<Error> error(ErrorCode code, const std::string& what) const {
     return fail(code, std::string(name), 0, 0, what);
@@ -812,6 +814,25 @@ struct Converter {
                             "and translations only, its scale is ignored",
                             nodes[joint_node[j]].name, anim_label)});
 
+    // assimp 5.2.5 keeps no sampler mode: a CUBICSPLINE sampler's tangents are dropped (its key
+    // values read), a STEP sampler's keys are blended. Said, not read silently as another curve
+    // (docs/formats.md, "Known limits": measured by SceneGltf.CubicSplineIsReadAtItsKeysAndSaidSo).
+    const auto count_in = [&](const std::vector<std::size_t>& per_animation) {
+      return *chosen < per_animation.size() ? per_animation[*chosen] : std::size_t{0};
+    };
+    if (const std::size_t cubic = count_in(modes.cubic); cubic > 0)
+      motion.warnings.push_back(Error{
+          ErrorCode::kSyntax, std::string(name), 0, 0,
+          fmt::format("{}: {} CUBICSPLINE sampler{} read without {} tangents (assimp 5.2.5 drops them): the "
+                      "key poses at the key times are the file's, the frames between keys are slerped and "
+                      "lerped, not the file's cubic curve",
+                      anim_label, cubic, cubic == 1 ? "" : "s", cubic == 1 ? "its" : "their")});
+    if (const std::size_t step = count_in(modes.step); step > 0)
+      motion.warnings.push_back(Error{
+          ErrorCode::kSyntax, std::string(name), 0, 0,
+          fmt::format("{}: {} STEP sampler{} read as LINEAR (assimp 5.2.5 keeps no sampler mode): the key "
+                      "poses at the key times are the file's, the frames between keys are blended, not held",
+                      anim_label, step, step == 1 ? "" : "s")});
     if (out.animations.size() > 1 && options.animation.empty())
       motion.warnings.push_back(
           Error{ErrorCode::kSyntax, std::string(name), 0, 0,
@@ -908,14 +929,15 @@ struct Converter {
 };
 
 Result<SceneMotion> convert_scene(const aiScene* scene, const Assimp::Importer& importer, SceneFormat format,
-                                  std::string_view name, const SceneReadOptions& options) {
+                                  std::string_view name, const SceneReadOptions& options,
+                                  const detail::GltfSamplerModes& modes = {}) {
   if (!scene) {
     const char* why = importer.GetErrorString();
     return fail(ErrorCode::kSyntax, std::string(name), 0, 0,
                 fmt::format("assimp cannot read it as {}: {}", scene_format_name(format),
                             why && *why ? why : "no reason given"));
   }
-  return Converter{*scene, format, name, options}.convert();
+  return Converter{*scene, format, name, options, modes}.convert();
 }
 
 Result<SceneMotion> import_guarded(const auto& run, std::string_view name) {
@@ -1067,14 +1089,15 @@ Result<SceneMotion> parse_scene(std::span<const char> bytes, SceneFormat format,
     return fail(
         ErrorCode::kLimit, std::string(name), 0, 0,
         fmt::format("{} bytes, more than SceneReadOptions::max_bytes = {}", bytes.size(), options.max_bytes));
-  if (auto g = guard(bytes, format, name, options, {}); !g) return std::unexpected(g.error());
+  detail::GltfSamplerModes modes;
+  if (auto g = guard(bytes, format, name, options, {}, &modes); !g) return std::unexpected(g.error());
   return import_guarded(
       [&]() -> Result<SceneMotion> {
         Assimp::Importer importer;
         configure(importer);
         const std::string hint = assimp_hint(format);
         const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, hint.c_str());
-        return convert_scene(scene, importer, format, name, options);
+        return convert_scene(scene, importer, format, name, options, modes);
       },
       name);
 }
@@ -1093,8 +1116,9 @@ Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneRea
   if (*format != SceneFormat::kGltf)
     return parse_scene(std::span<const char>(bytes->data(), bytes->size()), *format, name, options);
   // A .gltf may name its buffers as files beside it: checked there, then read by assimp from the path.
+  detail::GltfSamplerModes modes;
   if (auto g = guard(std::span<const char>(bytes->data(), bytes->size()), *format, name, options,
-                     path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
+                     path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path(), &modes);
       !g)
     return std::unexpected(g.error());
   return import_guarded(
@@ -1102,7 +1126,7 @@ Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneRea
         Assimp::Importer importer;
         configure(importer);
         const aiScene* scene = importer.ReadFile(path.string(), 0);
-        return convert_scene(scene, importer, *format, name, options);
+        return convert_scene(scene, importer, *format, name, options, modes);
       },
       name);
 }
