@@ -1099,16 +1099,19 @@ struct XCounts {
   }
   // A count of `what` read at `at`, each element holding `numbers` numbers; nullopt when it is
   // not a number (assimp refuses it), an error when the bytes after it cannot hold it.
+  // `face`: the face whose index count it is (what = "indices"), or none.
   Result<std::optional<std::uint32_t>> count(std::size_t& at, std::string_view object, std::string_view what,
-                                             std::uint64_t numbers) const {
+                                             std::uint64_t numbers,
+                                             std::optional<std::uint32_t> face = std::nullopt) const {
     const std::size_t start = skip(at);
     const auto n = read_int(at);
     if (!n) return std::optional<std::uint32_t>{};
     const std::uint64_t room = (text.size() - at) / (2 * numbers);
     if (*n > room)
-      return fail(ErrorCode::kLimit, std::string(name), line_of(start), 1,
-                  fmt::format("{} declares {} {}, but the {} bytes after it hold at most {}", object, *n,
-                              what, text.size() - at, room));
+      return fail(
+          ErrorCode::kLimit, std::string(name), line_of(start), 1,
+          fmt::format("{} declares {} {}{}, but the {} bytes after it hold at most {}", object, *n, what,
+                      face ? fmt::format(" in face {}", *face) : std::string(), text.size() - at, room));
     return n;
   }
 
@@ -1123,7 +1126,7 @@ struct XCounts {
       auto faces = count(at, type, "faces", 4);  // a face: its index count and at least 3 indices
       if (bad(faces)) return std::unexpected(faces.error());
       for (std::uint32_t f = 0; *faces && f < **faces; ++f) {
-        auto indices = count(at, type, fmt::format("indices in face {}", f), 1);
+        auto indices = count(at, type, "indices", 1, f);
         if (bad(indices)) return std::unexpected(indices.error());
         if (!*indices || !skip_numbers(at, **indices)) return {};
       }

@@ -711,6 +711,7 @@ struct Converter {
       for (std::size_t n : chain[j]) state[n] = ChannelState{};
     };
     std::vector<Vec3> joint_translation(frames);
+    std::vector<Vec3> key_translation;
     std::vector<Vec3> offsets(joints);
     std::vector<bool> moves(joints, false);
     for (std::size_t j = 0; j < joints; ++j) {
@@ -722,26 +723,17 @@ struct Converter {
       }
       restart(j);
       if (chain[j].size() == 1 && only.channel && only.channel->mNumPositionKeys > 0) {
-        // Every frame's translation is a key's, held, or a blend of two neighbouring keys: when
-        // every key lies within translation_moves' tolerance of the first frame's (by distance,
-        // which bounds each component in any axes; with a margin for rounding), no frame lies
-        // farther, and the frames need not be sampled to say that the joint does not move.
-        const Vec3 raw_first = joint_at(j, time_of(0), Part::kTranslation).t;
-        const Vec3 first = translation_of(j, Decomposed{raw_first, {}, {}, false});
-        const double scale = joint_parent[j] < 0 ? 1.0 / unit_scale : 1.0;
-        const double tol = 1e-5 *
-                           (1.0 + std::sqrt(first.x * first.x + first.y * first.y + first.z * first.z)) *
-                           (1.0 - 1e-6);
+        // Every frame's translation is a key's, held, or a blend of two neighbouring keys (and
+        // translation_of is linear): when translation_moves finds no key away from the first
+        // frame's translation, no frame lies farther (up to rounding), and the frames need not
+        // be sampled to say that the joint does not move. Otherwise they are.
         const aiNodeAnim* c = only.channel;
-        bool within = true;
-        for (unsigned k = 0; k < c->mNumPositionKeys && within; ++k) {
-          const Vec3 d = to_keypose(c->mPositionKeys[k].mValue);
-          const double dx = (d.x - raw_first.x) * scale, dy = (d.y - raw_first.y) * scale,
-                       dz = (d.z - raw_first.z) * scale;
-          within = dx * dx + dy * dy + dz * dz <= tol * tol;
-        }
-        if (within) {
-          offsets[j] = first;
+        key_translation.assign(1, translation_of(j, joint_at(j, time_of(0), Part::kTranslation)));
+        for (unsigned k = 0; k < c->mNumPositionKeys; ++k)
+          key_translation.push_back(
+              translation_of(j, Decomposed{to_keypose(c->mPositionKeys[k].mValue), {}, {}, false}));
+        if (!translation_moves(key_translation)) {
+          offsets[j] = key_translation[0];
           continue;
         }
         restart(j);
@@ -769,24 +761,25 @@ struct Converter {
       const Quat parent_axes = parent_axes_of(j);
       const Quat rest_inverse = conjugate(rest_axes[j]);
       const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
-      // Scale keys that all lie within the tolerance below (with a margin for rounding) scale no
-      // frame, whatever blends them: such a joint's frames are not checked, nor its scale sampled.
+      // A joint's scale differs from its rest scale: by more than 1e-4 of it, or mirrored.
+      const auto scaled_off = [&](const Vec3& sc, bool mirrored) {
+        return mirrored || std::abs(sc.x - expected) > 1e-4 * expected ||
+               std::abs(sc.y - expected) > 1e-4 * expected || std::abs(sc.z - expected) > 1e-4 * expected;
+      };
+      // Scale keys none of which is scaled_off scale no frame, whatever blends them (the bounds
+      // are a box, and positive scales stay positive): such a joint's frames are not checked,
+      // nor its scale sampled.
       const Node& only = nodes[chain[j][0]];
       bool scale_plain = chain[j].size() == 1 && only.channel && only.channel->mNumScalingKeys > 0;
       for (unsigned k = 0; scale_plain && k < only.channel->mNumScalingKeys; ++k) {
         const Vec3 sk = to_keypose(only.channel->mScalingKeys[k].mValue);
-        const double bound = 1e-4 * expected * (1.0 - 1e-6);
-        scale_plain = std::abs(sk.x - expected) <= bound && std::abs(sk.y - expected) <= bound &&
-                      std::abs(sk.z - expected) <= bound;
+        scale_plain = sk.x > 0 && sk.y > 0 && sk.z > 0 && !scaled_off(sk, false);
       }
       std::array<double, 3> previous{};
       for (std::size_t f = 0; f < frames; ++f) {
         const Decomposed d =
             joint_at(j, time_of(f), moves[j] ? Part::kWhole : Part::kRotationAndScale, !scale_plain);
-        if (!scale_plain && first_scaled[j] == frames &&
-            (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
-             std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected))
-          first_scaled[j] = f;
+        if (!scale_plain && first_scaled[j] == frames && scaled_off(d.s, d.mirrored)) first_scaled[j] = f;
         double* row = motion.values.data() + f * width + first_channel[j];
         if (moves[j]) {
           const Vec3 tr = translation_of(j, d);
