@@ -699,6 +699,26 @@ TEST(SceneErrors, FbxRotationJumpsAssimpWouldSplitWithoutEndAreRefused) {
       << scene.error().located_message();
 }
 
+// CI's fuzzing found that assimp 5.2.5 frees memory twice on huesitos.fbx with one bone renamed
+// to another's name ("Bone.003" to "Bone.002"): two Model objects of one name are refused, located
+// at the second.
+TEST(SceneErrors, FbxModelsOfOneNameAreRefused) {
+  const std::filesystem::path huesitos = "/usr/share/assimp/models/FBX/huesitos.fbx";
+  if (!std::filesystem::is_regular_file(huesitos)) GTEST_SKIP() << "no assimp-testmodels";
+  std::string bytes = test::slurp(huesitos);
+  const std::size_t bone = bytes.find(std::string("Bone.003\0\x01Model", 15));
+  ASSERT_NE(bone, std::string::npos);
+  bytes[bone + 7] = '2';
+  auto r = parse_text(bytes, SceneFormat::kFbx);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kSyntax);
+  EXPECT_NE(r.error().message.find(
+                "at byte 38029: two Model objects are named 'Bone.002' (the first at byte 35481)"),
+            std::string::npos)
+      << r.error().message;
+  EXPECT_TRUE(read_scene(huesitos)) << "the file itself reads";
+}
+
 // ---- names of rigs -------------------------------------------------------------------------------
 
 // A flat rig: the first name is the root (positions and rotations), the others its children

@@ -313,6 +313,29 @@ struct FbxWalk {
     return {bytes.data() + at + 5, read_le<std::uint32_t>(bytes.data() + at + 1)};
   }
 
+  // assimp 5.2.5 frees memory twice when two Model objects share a name (CI's fuzzing: assimp-
+  // testmodels' huesitos.fbx with its bone "Bone.003" renamed "Bone.002" is a double free in
+  // aiScene's destructor), and it binds animation channels and skin bones to nodes by name, so
+  // such a file is refused. Model names are the second property, `NAME\0\x01Model`.
+  std::unordered_map<std::string_view, std::size_t> model_names;
+  Result<void> model(std::size_t at, std::size_t body, std::uint64_t count) {
+    if (count < 2) return {};
+    const std::size_t name_at = past_property(body);
+    if (bytes[name_at] != 'S') return {};
+    const std::string_view model_name = string_property(name_at);
+    const auto [seen, fresh] = model_names.try_emplace(model_name, at);
+    if (fresh) return {};
+    const std::string_view shown = model_name.substr(0, model_name.find('\0'));
+    return at_offset(
+        ErrorCode::kSyntax, name, at,
+        fmt::format("two Model objects are named '{}' (the first at byte {}): assimp 5.2.5 "
+                    "cannot read such a file safely (it frees memory twice)",
+                    std::string(shown.begin(),
+                                std::find_if(shown.begin(), shown.end(),
+                                             [](char c) { return static_cast<unsigned char>(c) < 0x20; })),
+                    seen->second));
+  }
+
   // A connection record `C` whose properties (checked) start at `body`.
   void connection(std::size_t body, std::uint64_t count) {
     if (count < 3 || bytes[body] != 'S') return;
@@ -441,6 +464,8 @@ struct FbxWalk {
         }
       }
       if (std::string_view(bytes.data() + at + header, name_len) == "C") connection(body, props);
+      if (depth == 1 && std::string_view(bytes.data() + at + header, name_len) == "Model")
+        if (auto r = model(at, body, props); !r) return r;
       at = static_cast<std::size_t>(record_end);
     }
     return {};
