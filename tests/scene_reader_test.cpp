@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <zlib.h>
 
 #include "keypose/bvh.h"
@@ -24,6 +26,7 @@
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
+#include "keypose/reconstruct.h"
 #include "keypose/scene.h"
 #include "keypose/units.h"
 #include "test_support.h"
@@ -239,6 +242,70 @@ TEST(SceneGltf, KeyposesOwnGltfReadsBack) {
       worst = std::max({worst, std::abs(a.x - b.x * cm), std::abs(a.y - b.y * cm), std::abs(a.z - b.z * cm)});
     }
   EXPECT_LT(worst * kCmuUnitCm, 0.001) << "cm";
+}
+
+// What assimp 5.2.5 makes of CUBICSPLINE samplers (issue 28 asked to measure it): keypose's own
+// cubic glTF of the walk (CUBICSPLINE rotations and root translation, with the tangents of
+// reconstruct's cubic), read back on the source's frame grid. The motion read is the walk's keys
+// blended as slerp rebuilds them (within 0.0001 cm): the key values are read and the tangents
+// dropped; between keys it lies up to 1.98 cm from the cubic curve the file holds. The reader
+// says so in a warning; the key poses at the key times are the source's.
+TEST(SceneGltf, CubicSplineIsReadAtItsKeysAndSaidSo) {
+  KEYPOSE_REQUIRE_DATA(data);
+  const LoadedMotion file = must_load(data / "cmu" / "02_01.bvh");
+  // The walk without its T-pose (frame 0), a key every 8 frames (0.067 s) and the last frame.
+  auto walk = slice_frames(file.motion, 1, file.motion.frames - 1);
+  ASSERT_TRUE(walk) << walk.error().located_message();
+  LoadedMotion bvh;
+  bvh.motion = std::move(*walk);
+  std::vector<std::size_t> keys;
+  for (std::size_t k = 0; k < bvh.motion.frames - 1; k += 8) keys.push_back(k);
+  keys.push_back(bvh.motion.frames - 1);
+  ReconstructOptions cubic;
+  cubic.interpolation = Interpolation::kCubic;
+  ReconstructOptions slerp;
+  slerp.interpolation = Interpolation::kSlerp;
+  auto bytes = gltf_bytes(bvh.motion, keys, cubic, GltfOptions{}, GltfContainer::kGlb);
+  ASSERT_TRUE(bytes) << bytes.error().located_message();
+  SceneReadOptions grid;
+  grid.fps = bvh.motion.fps();
+  auto back =
+      parse_scene(std::span<const char>(bytes->data(), bytes->size()), SceneFormat::kGlb, "cubic.glb", grid);
+  ASSERT_TRUE(back) << back.error().located_message();
+  ASSERT_EQ(back->motion.frames, bvh.motion.frames);
+  LoadedMotion read;
+  read.motion = back->motion;
+  read.scene = *back;
+  auto as_cubic = reconstruct(bvh.motion, keys, cubic);
+  auto as_slerp = reconstruct(bvh.motion, keys, slerp);
+  ASSERT_TRUE(as_cubic && as_slerp);
+  LoadedMotion hermite, blended;
+  hermite.motion = std::move(*as_cubic);
+  blended.motion = std::move(*as_slerp);
+  const Match to_slerp = compare_positions(blended, read);
+  const Match to_cubic = compare_positions(hermite, read);
+  EXPECT_EQ(to_slerp.joints, bvh.motion.skeleton.joints.size());
+  // Printed for docs/formats.md: the figures, and each curve's distance from the source.
+  std::printf(
+      "CUBICSPLINE read back: %.6f cm from the keys slerped, %.4f cm from the cubic curve (%s, frame %zu); "
+      "the cubic curve %.4f cm from the source, the slerped keys %.4f cm\n",
+      to_slerp.max_cm, to_cubic.max_cm, to_cubic.worst_joint.c_str(), to_cubic.worst_frame,
+      compare_positions(bvh, hermite).max_cm, compare_positions(bvh, blended).max_cm);
+  EXPECT_LT(to_slerp.max_cm, 0.001) << to_slerp.worst_joint << " frame " << to_slerp.worst_frame;
+  EXPECT_GT(to_cubic.max_cm, 1.0);  // 1.98 cm
+  const auto warned =
+      std::find_if(back->motion.warnings.begin(), back->motion.warnings.end(), [](const Error& e) {
+        return e.message.find("CUBICSPLINE samplers read without their tangents (assimp 5.2.5 drops them)") !=
+               std::string::npos;
+      });
+  EXPECT_NE(warned, back->motion.warnings.end());
+  // A LINEAR file carries no such warning.
+  auto linear = gltf_bytes(bvh.motion, keys, slerp, GltfOptions{}, GltfContainer::kGlb);
+  ASSERT_TRUE(linear);
+  auto plain = parse_scene(std::span<const char>(linear->data(), linear->size()), SceneFormat::kGlb,
+                           "slerp.glb", grid);
+  ASSERT_TRUE(plain) << plain.error().located_message();
+  for (const Error& e : plain->motion.warnings) EXPECT_EQ(e.message.find("CUBICSPLINE"), std::string::npos);
 }
 
 // ---- small scenes written here -----------------------------------------------------------------
@@ -488,10 +555,13 @@ std::string fbx_array(char type, const std::vector<T>& values, bool compress) {
 }
 
 // A file holding Objects { AnimationCurve { KeyTime, KeyValueFloat } }: only the checks before
-// assimp see it, so it needs nothing else.
+// assimp see it, so it needs nothing else. With `targets`, the curve (id 1) is connected to a
+// curve node (id 2) whose property connections to a model (id 3) name those properties.
 std::string fbx_curve_file(const std::vector<std::int64_t>& times, const std::vector<float>& values,
-                           bool compress) {
+                           bool compress, const std::vector<std::string>& targets = {}) {
   const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const auto i64 = [](std::int64_t v) { return "L" + std::string(reinterpret_cast<const char*>(&v), 8); };
+  const auto str = [&](const std::string& v) { return "S" + u32(static_cast<std::uint32_t>(v.size())) + v; };
   const std::string head = std::string("Kaydara FBX Binary  \0\x1a\0", 23) + u32(7400);
   const auto key_time = [&](std::size_t at) {
     return fbx_record(at, "KeyTime", 1, fbx_array('l', times, compress));
@@ -499,10 +569,51 @@ std::string fbx_curve_file(const std::vector<std::int64_t>& times, const std::ve
   const auto key_value = [&](std::size_t at) {
     return fbx_record(at, "KeyValueFloat", 1, fbx_array('f', values, compress));
   };
+  const bool connected = !targets.empty();
   const auto curve = [&](std::size_t at) {
-    return fbx_record(at, "AnimationCurve", 0, "", {key_time, key_value});
+    return fbx_record(at, "AnimationCurve", connected ? 3 : 0,
+                      connected ? i64(1) + str("AnimCurve::") + str("") : "", {key_time, key_value});
   };
-  return head + fbx_record(head.size(), "Objects", 0, "", {curve}) + std::string(13, '\0');
+  std::string file = head + fbx_record(head.size(), "Objects", 0, "", {curve});
+  if (connected) {
+    std::vector<std::function<std::string(std::size_t)>> links = {
+        [&](std::size_t at) { return fbx_record(at, "C", 4, str("OP") + i64(1) + i64(2) + str("d|X")); }};
+    for (const std::string& target : targets)
+      links.emplace_back([&, target](std::size_t at) {
+        return fbx_record(at, "C", 4, str("OP") + i64(2) + i64(3) + str(target));
+      });
+    file += fbx_record(file.size(), "Connections", 0, "", links);
+  }
+  return file + std::string(13, '\0');
+}
+
+// `bytes` (a binary FBX) with the second key value of one curve set to 1e20: of the curve
+// `index` of those whose KeyValueFloat holds uncompressed floats (the value lies in the bytes),
+// in file order; empty when there are fewer.
+std::string with_huge_key(std::string bytes, std::size_t index) {
+  std::size_t record = 0;
+  for (std::size_t i = 0; i <= index; ++i) {
+    do {
+      record = bytes.find("KeyValueFloatf", record == 0 && i == 0 ? 0 : record + 1);
+      if (record == std::string::npos) return {};
+    } while (bytes.compare(record + 14 + 4, 4, std::string(4, '\0')) != 0);
+  }
+  const float huge = 1e20f;
+  bytes.replace(record + 14 + 12 + 4, 4, reinterpret_cast<const char*>(&huge), 4);
+  return bytes;
+}
+
+// The first curve of a file whose hostile value (with_huge_key) the guard refuses. The curves
+// before it are translation and scale curves, which assimp reads without splitting their jumps:
+// they reach assimp and read (the guard checks only what can reach GetRotationKeyframeList).
+std::size_t first_guarded_curve(const std::string& bytes, std::string_view name) {
+  for (std::size_t i = 0;; ++i) {
+    const std::string hostile = with_huge_key(bytes, i);
+    if (hostile.empty()) return i;
+    auto r = parse_scene(std::span<const char>(hostile.data(), hostile.size()), SceneFormat::kFbx, name);
+    if (!r && r.error().code == ErrorCode::kLimit) return i;
+    EXPECT_TRUE(r) << i << ": " << r.error().located_message();
+  }
 }
 
 // assimp 5.2.5 inserts a rotation key every 179 degrees between two keys that differ by 180 or
@@ -542,6 +653,23 @@ TEST(SceneErrors, FbxRotationJumpsAssimpWouldSplitWithoutEndAreRefused) {
       EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
     }
   }
+  // Only curves that may reach GetRotationKeyframeList are counted: a curve whose node targets
+  // only translations and scales is left to assimp (which reads it without splitting its jumps);
+  // under a rotation, any other property, or no node, it is refused.
+  const std::vector<std::int64_t> tick{0, 1};
+  const std::vector<float> jump{0.0f, 1000.0f};
+  for (const auto& [targets, refused] :
+       std::vector<std::pair<std::vector<std::string>, bool>>{{{"Lcl Translation"}, false},
+                                                              {{"Lcl Scaling", "Lcl Translation"}, false},
+                                                              {{"Lcl Rotation"}, true},
+                                                              {{"Lcl Translation", "PreRotation"}, true},
+                                                              {{"RotationPivot"}, true},
+                                                              {{}, true}}) {
+    SCOPED_TRACE(fmt::format("targets {}", fmt::join(targets, ", ")));
+    auto r = parse_text(fbx_curve_file(tick, jump, true, targets), SceneFormat::kFbx, options);
+    ASSERT_FALSE(r);  // the file has no model: assimp refuses what the guard lets through
+    EXPECT_EQ(r.error().message.find("animation curve") != std::string::npos, refused) << r.error().message;
+  }
   // ASCII FBX: the same count, located by line.
   const std::string ascii =
       "; FBX 7.4.0 project file\nObjects:  {\n\tAnimationCurve: 1, \"AnimCurve::\", \"\" {\n"
@@ -556,13 +684,12 @@ TEST(SceneErrors, FbxRotationJumpsAssimpWouldSplitWithoutEndAreRefused) {
   // key value of its first animation curve set to 1e20, read from a file with the default limits.
   const std::filesystem::path huesitos = "/usr/share/assimp/models/FBX/huesitos.fbx";
   if (!std::filesystem::is_regular_file(huesitos)) GTEST_SKIP() << "no assimp-testmodels";
-  std::string bytes = test::slurp(huesitos);
-  const std::size_t record = bytes.find("KeyValueFloatf");
-  ASSERT_NE(record, std::string::npos);
-  const std::size_t first_value = record + 14 + 12;  // after the type byte's length, encoding, size
-  ASSERT_EQ(bytes.compare(record + 14 + 4, 4, std::string(4, '\0')), 0) << "huesitos' curve is compressed";
-  const float hostile = 1e20f;
-  bytes.replace(first_value + 4, 4, reinterpret_cast<const char*>(&hostile), 4);
+  // Its first three curves are the first bone's translation (Lcl Translation), which assimp does
+  // not split: the guard leaves them to assimp. The fourth is its rotation.
+  const std::string original = test::slurp(huesitos);
+  EXPECT_EQ(first_guarded_curve(original, "huesitos.fbx"), 3u);
+  const std::string bytes = with_huge_key(original, 3);
+  ASSERT_FALSE(bytes.empty());
   const auto dir = test::scratch_dir("scene_rotation_jump");
   std::ofstream(dir / "huesitos_1e20.fbx", std::ios::binary) << bytes;
   auto scene = read_scene(dir / "huesitos_1e20.fbx");
@@ -570,6 +697,26 @@ TEST(SceneErrors, FbxRotationJumpsAssimpWouldSplitWithoutEndAreRefused) {
   EXPECT_EQ(scene.error().code, ErrorCode::kLimit);
   EXPECT_NE(scene.error().message.find("animation curve: keys 0 and 1 jump by 1e+20"), std::string::npos)
       << scene.error().located_message();
+}
+
+// CI's fuzzing found that assimp 5.2.5 frees memory twice on huesitos.fbx with one bone renamed
+// to another's name ("Bone.003" to "Bone.002"): two Model objects of one name are refused, located
+// at the second.
+TEST(SceneErrors, FbxModelsOfOneNameAreRefused) {
+  const std::filesystem::path huesitos = "/usr/share/assimp/models/FBX/huesitos.fbx";
+  if (!std::filesystem::is_regular_file(huesitos)) GTEST_SKIP() << "no assimp-testmodels";
+  std::string bytes = test::slurp(huesitos);
+  const std::size_t bone = bytes.find(std::string("Bone.003\0\x01Model", 15));
+  ASSERT_NE(bone, std::string::npos);
+  bytes[bone + 7] = '2';
+  auto r = parse_text(bytes, SceneFormat::kFbx);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kSyntax);
+  EXPECT_NE(r.error().message.find(
+                "at byte 38029: two Model objects are named 'Bone.002' (the first at byte 35481)"),
+            std::string::npos)
+      << r.error().message;
+  EXPECT_TRUE(read_scene(huesitos)) << "the file itself reads";
 }
 
 // ---- names of rigs -------------------------------------------------------------------------------
@@ -663,13 +810,12 @@ TEST(SceneBlender, FbxReadFromItsFileEqualsItsBytesParsed) {
   EXPECT_EQ(from_file->motion.values, from_bytes->motion.values);
   EXPECT_EQ(from_file->motion.skeleton.channel_count(), from_bytes->motion.skeleton.channel_count());
   EXPECT_EQ(from_file->declared_cm_per_unit, from_bytes->declared_cm_per_unit);
-  // A key value of 1e20 in the first curve (uncompressed arrays: the value lies in the bytes).
-  std::string hostile = bytes;
-  const std::size_t record = hostile.find("KeyValueFloatf");
-  ASSERT_NE(record, std::string::npos);
-  const float huge = 1e20f;
-  if (hostile.compare(record + 14 + 4, 4, std::string(4, '\0')) != 0) GTEST_SKIP() << "compressed curve";
-  hostile.replace(record + 14 + 12 + 4, 4, reinterpret_cast<const char*>(&huge), 4);
+  // A key value of 1e20 in the first rotation curve (uncompressed arrays: the value lies in the
+  // bytes; Blender writes each bone's translation curves, then its rotation's).
+  const std::size_t rotation = first_guarded_curve(bytes, "02_01.fbx");
+  EXPECT_EQ(rotation, 3u);
+  const std::string hostile = with_huge_key(bytes, rotation);
+  ASSERT_FALSE(hostile.empty());
   const auto scratch = test::scratch_dir("scene_guarded_read");
   std::ofstream(scratch / "hostile.fbx", std::ios::binary) << hostile;
   auto refused_file = read_scene(scratch / "hostile.fbx");
@@ -765,6 +911,74 @@ TEST(SceneErrors, DirectXBinaryCompressedAndDeepFilesAreRefused) {
   auto header = parse_text("xif 0303txt 0032\nFrame f {}\n", SceneFormat::kDirectX);
   ASSERT_FALSE(header);
   EXPECT_NE(header.error().message.find("not a DirectX .x file"), std::string::npos);
+}
+
+// The .x guard's counts: each count that opens a data object is read as assimp's ReadInt reads it
+// (-1 is 4294967295) and must fit in the bytes after it (two per number of each element); keys
+// are bounded by max_frames, Frame objects by max_nodes. Located by line, exit 2 from the CLI.
+TEST(SceneErrors, DirectXCountsBeyondTheFileAreRefused) {
+  const std::string head = "xof 0303txt 0032\n";
+  const std::string mesh = "Mesh m {\n3;\n0;0;0;,\n1;0;0;,\n0;1;0;;\n1;\n3;0,1,2;;\n";
+  struct Case {
+    const char* what;
+    std::string body;
+    std::uint32_t line;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {"vertices", "Frame f {\nMesh m {\n-1;\n0;0;0;;\n}\n}\n", 4, "Mesh declares 4294967295 vertices"},
+      {"faces", "Mesh m {\n3;\n0;0;0;,\n1;0;0;,\n0;1;0;;\n1000000;\n3;0,1,2;;\n}\n", 7,
+       "Mesh declares 1000000 faces, but the"},
+      {"face indices", "Mesh m {\n3;\n0;0;0;,\n1;0;0;,\n0;1;0;;\n1;\n99999;0,1,2;;\n}\n", 8,
+       "Mesh declares 99999 indices in face 0"},
+      {"normals", mesh + "MeshNormals {\n4000000000;\n0;0;1;;\n}\n}\n", 10,
+       "MeshNormals declares 4000000000 normals"},
+      {"texture coordinates", mesh + "MeshTextureCoords {\n77777;\n0;0;;\n}\n}\n", 10,
+       "MeshTextureCoords declares 77777 texture coordinates"},
+      {"vertex colours", mesh + "MeshVertexColors {\n-2;\n}\n}\n", 10,
+       "MeshVertexColors declares 4294967294"},
+      {"material indices", mesh + "MeshMaterialList {\n1;\n123456;\n0;;\n}\n}\n", 11,
+       "MeshMaterialList declares 123456 face material indices"},
+      {"skin weights", mesh + "SkinWeights {\n\"bone\";\n5000000;\n0;\n}\n}\n", 11,
+       "SkinWeights declares 5000000 weights"},
+      {"keys", "AnimationSet s {\nAnimation {\n{ f }\nAnimationKey {\n0;\n-1;\n1;4;1,0,0,0;;;\n}\n}\n}\n", 7,
+       "AnimationKey declares 4294967295 keys"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    auto r = parse_text(head + c.body, SceneFormat::kDirectX);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::kLimit) << r.error().located_message();
+    EXPECT_EQ(r.error().line, c.line) << r.error().located_message();
+    EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
+  }
+  // Counts that fit pass to assimp (which then finds no animation); one in a comment is no count.
+  auto honest = parse_text(head + "# Mesh c {\n# -1;\n" + mesh + "}\n", SceneFormat::kDirectX);
+  ASSERT_FALSE(honest);
+  EXPECT_NE(honest.error().code, ErrorCode::kLimit) << honest.error().located_message();
+  // Keys beyond max_frames, Frame objects beyond max_nodes.
+  SceneReadOptions small;
+  small.max_frames = 2;
+  small.max_nodes = 2;
+  auto keys = parse_text(head + "AnimationKey {\n0;\n3;\n1;4;1,0,0,0;;,\n2;4;1,0,0,0;;,\n3;4;1,0,0,0;;;\n}\n",
+                         SceneFormat::kDirectX, small);
+  ASSERT_FALSE(keys);
+  EXPECT_EQ(keys.error().code, ErrorCode::kLimit);
+  EXPECT_NE(keys.error().message.find("3 keys, more than 2 (SceneReadOptions::max_frames)"),
+            std::string::npos)
+      << keys.error().message;
+  auto frames = parse_text(head + "Frame a {\nFrame b {\nFrame c {\n}\n}\n}\n", SceneFormat::kDirectX, small);
+  ASSERT_FALSE(frames);
+  EXPECT_EQ(frames.error().code, ErrorCode::kLimit);
+  EXPECT_EQ(frames.error().line, 4u) << frames.error().located_message();
+  EXPECT_NE(frames.error().message.find("more than 2 Frame objects"), std::string::npos)
+      << frames.error().message;
+  // From a file through the CLI: exit 2, the file and line named.
+  const auto dir = test::scratch_dir("scene_x_counts");
+  std::ofstream(dir / "vertices.x") << head + cases[0].body;
+  const auto cli = test::run_cli({"info", (dir / "vertices.x").string()});
+  EXPECT_EQ(cli.code, 2);
+  EXPECT_NE(cli.err.find("vertices.x:4"), std::string::npos) << cli.err;
 }
 
 }  // namespace

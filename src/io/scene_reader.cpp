@@ -205,6 +205,11 @@ struct Node {
   bool in_skeleton = false;
   bool candidate = false;
   bool bone = false;  // a bone of a skinned mesh
+  // The channel's position (scaling) keys all hold one value: every time gives that value, and
+  // it is read without seeking or interpolating (a baked export keys every bone's translation
+  // and scale at every frame, most of them constant).
+  bool position_constant = false;
+  bool scaling_constant = false;
   std::size_t depth = 0;
 };
 
@@ -216,20 +221,25 @@ struct ChannelState {
 // The node's transform at time t: its animation channel where it has one (a channel replaces the
 // node's own transform, as in assimp), else its transform in the file.
 // The channel's own translation, rotation and scale at time t (n.channel set); without
-// `with_translation` the translation is left zero (a joint whose translation is its OFFSET).
-Decomposed channel_at(const Node& n, double t, ChannelState& state, bool with_translation = true) {
+// `with_translation` the translation is left zero (a joint whose translation is its OFFSET);
+// without `with_scale` the scale is left (1, 1, 1) (keys known to scale nothing).
+Decomposed channel_at(const Node& n, double t, ChannelState& state, bool with_translation = true,
+                      bool with_scale = true) {
   const aiNodeAnim* c = n.channel;
   Decomposed rest;
   if (c->mNumPositionKeys == 0 || c->mNumRotationKeys == 0 || c->mNumScalingKeys == 0)
     rest = decompose(from_ai(n.node->mTransformation));
   const Vec3 p = !with_translation     ? Vec3{}
+                 : n.position_constant ? to_keypose(c->mPositionKeys[0].mValue)
                  : c->mNumPositionKeys ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state.position)
                                        : rest.t;
   const Quat r = c->mNumRotationKeys ? slerp_key(c->mRotationKeys, c->mNumRotationKeys, t, state.rotation,
                                                  state.rotation_keys)
                                      : rest.r;
-  const Vec3 s =
-      c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling) : rest.s;
+  const Vec3 s = !with_scale          ? Vec3{1, 1, 1}
+                 : n.scaling_constant ? to_keypose(c->mScalingKeys[0].mValue)
+                 : c->mNumScalingKeys ? lerp_key(c->mScalingKeys, c->mNumScalingKeys, t, state.scaling)
+                                      : rest.s;
   return Decomposed{p, r, s, false};
 }
 
@@ -320,14 +330,15 @@ std::string assimp_hint(SceneFormat f) {
 }
 
 Result<void> guard(std::span<const char> bytes, SceneFormat format, std::string_view name,
-                   const SceneReadOptions& options, const std::filesystem::path& base_dir) {
+                   const SceneReadOptions& options, const std::filesystem::path& base_dir,
+                   detail::GltfSamplerModes* modes = nullptr) {
   if (bytes.empty()) return fail(ErrorCode::kEmpty, std::string(name), 0, 0, "empty file");
   switch (format) {
     case SceneFormat::kFbx: return detail::check_fbx_bytes(bytes, name, options);
-    case SceneFormat::kGlb: return detail::check_glb_bytes(bytes, name, options);
+    case SceneFormat::kGlb: return detail::check_glb_bytes(bytes, name, options, modes);
     case SceneFormat::kGltf:
       return detail::check_gltf_json(std::string_view(bytes.data(), bytes.size()), name, options, -1,
-                                     base_dir);
+                                     base_dir, modes);
     case SceneFormat::kCollada: return detail::check_xml_bytes(bytes, name, options);
     case SceneFormat::kDirectX: return detail::check_x_bytes(bytes, name, options);
   }
@@ -347,6 +358,7 @@ struct Converter {
   SceneFormat format;
   std::string_view name;
   const SceneReadOptions& options;
+  const detail::GltfSamplerModes& modes;  // glTF: the samplers assimp does not play as written
 
   [[nodiscard]] std::unexpected<Error> error(ErrorCode code, const std::string& what) const {
     return fail(code, std::string(name), 0, 0, what);
@@ -477,6 +489,9 @@ struct Converter {
                                                         anim_label, ch->mNodeName.C_Str()));
       Node& n = nodes[it->second];
       n.channel = ch;
+      n.position_constant =
+          ch->mNumPositionKeys > 0 && keys_constant(ch->mPositionKeys, ch->mNumPositionKeys);
+      n.scaling_constant = ch->mNumScalingKeys > 0 && keys_constant(ch->mScalingKeys, ch->mNumScalingKeys);
       ++animated;
       const auto span_keys = [&](const auto* keys, unsigned count) {
         if (count == 0) return;
@@ -665,17 +680,18 @@ struct Converter {
     // channel; a chain of helper or folded nodes is composed, then decomposed. For a joint of one
     // node, only the parts asked for are read (the others are left zero).
     enum class Part : std::uint8_t { kTranslation, kWhole, kRotationAndScale };
-    const auto joint_at = [&](std::size_t j, double t, Part part) {
+    const auto joint_at = [&](std::size_t j, double t, Part part, bool with_scale = true) {
       Decomposed d;
       const Node& only = nodes[chain[j][0]];
       if (chain[j].size() == 1 && only.channel) {
         if (part == Part::kTranslation) {
           const aiNodeAnim* c = only.channel;
-          d.t = c->mNumPositionKeys
+          d.t = only.position_constant ? to_keypose(c->mPositionKeys[0].mValue)
+                : c->mNumPositionKeys
                     ? lerp_key(c->mPositionKeys, c->mNumPositionKeys, t, state[chain[j][0]].position)
                     : decompose(from_ai(only.node->mTransformation)).t;
         } else {
-          d = channel_at(only, t, state[chain[j][0]], part == Part::kWhole);
+          d = channel_at(only, t, state[chain[j][0]], part == Part::kWhole, with_scale);
           d.mirrored = d.s.x * d.s.y * d.s.z < 0;
         }
       } else {
@@ -695,10 +711,33 @@ struct Converter {
       for (std::size_t n : chain[j]) state[n] = ChannelState{};
     };
     std::vector<Vec3> joint_translation(frames);
+    std::vector<Vec3> key_translation;
     std::vector<Vec3> offsets(joints);
     std::vector<bool> moves(joints, false);
     for (std::size_t j = 0; j < joints; ++j) {
+      const Node& only = nodes[chain[j][0]];
+      if (chain[j].size() == 1 && only.channel && only.position_constant) {
+        // One translation at every frame: the joint's OFFSET, and it does not move.
+        offsets[j] = translation_of(j, joint_at(j, time_of(0), Part::kTranslation));
+        continue;
+      }
       restart(j);
+      if (chain[j].size() == 1 && only.channel && only.channel->mNumPositionKeys > 0) {
+        // Every frame's translation is a key's, held, or a blend of two neighbouring keys (and
+        // translation_of is linear): when translation_moves finds no key away from the first
+        // frame's translation, no frame lies farther (up to rounding), and the frames need not
+        // be sampled to say that the joint does not move. Otherwise they are.
+        const aiNodeAnim* c = only.channel;
+        key_translation.assign(1, translation_of(j, joint_at(j, time_of(0), Part::kTranslation)));
+        for (unsigned k = 0; k < c->mNumPositionKeys; ++k)
+          key_translation.push_back(
+              translation_of(j, Decomposed{to_keypose(c->mPositionKeys[k].mValue), {}, {}, false}));
+        if (!translation_moves(key_translation)) {
+          offsets[j] = key_translation[0];
+          continue;
+        }
+        restart(j);
+      }
       for (std::size_t f = 0; f < frames; ++f)
         joint_translation[f] = translation_of(j, joint_at(j, time_of(f), Part::kTranslation));
       offsets[j] = joint_translation[0];
@@ -722,13 +761,25 @@ struct Converter {
       const Quat parent_axes = parent_axes_of(j);
       const Quat rest_inverse = conjugate(rest_axes[j]);
       const double expected = joint_parent[j] < 0 ? unit_scale : 1.0;
+      // A joint's scale differs from its rest scale: by more than 1e-4 of it, or mirrored.
+      const auto scaled_off = [&](const Vec3& sc, bool mirrored) {
+        return mirrored || std::abs(sc.x - expected) > 1e-4 * expected ||
+               std::abs(sc.y - expected) > 1e-4 * expected || std::abs(sc.z - expected) > 1e-4 * expected;
+      };
+      // Scale keys none of which is scaled_off scale no frame, whatever blends them (the bounds
+      // are a box, and positive scales stay positive): such a joint's frames are not checked,
+      // nor its scale sampled.
+      const Node& only = nodes[chain[j][0]];
+      bool scale_plain = chain[j].size() == 1 && only.channel && only.channel->mNumScalingKeys > 0;
+      for (unsigned k = 0; scale_plain && k < only.channel->mNumScalingKeys; ++k) {
+        const Vec3 sk = to_keypose(only.channel->mScalingKeys[k].mValue);
+        scale_plain = sk.x > 0 && sk.y > 0 && sk.z > 0 && !scaled_off(sk, false);
+      }
       std::array<double, 3> previous{};
       for (std::size_t f = 0; f < frames; ++f) {
-        const Decomposed d = joint_at(j, time_of(f), moves[j] ? Part::kWhole : Part::kRotationAndScale);
-        if (first_scaled[j] == frames &&
-            (d.mirrored || std::abs(d.s.x - expected) > 1e-4 * expected ||
-             std::abs(d.s.y - expected) > 1e-4 * expected || std::abs(d.s.z - expected) > 1e-4 * expected))
-          first_scaled[j] = f;
+        const Decomposed d =
+            joint_at(j, time_of(f), moves[j] ? Part::kWhole : Part::kRotationAndScale, !scale_plain);
+        if (!scale_plain && first_scaled[j] == frames && scaled_off(d.s, d.mirrored)) first_scaled[j] = f;
         double* row = motion.values.data() + f * width + first_channel[j];
         if (moves[j]) {
           const Vec3 tr = translation_of(j, d);
@@ -756,6 +807,25 @@ struct Converter {
                             "and translations only, its scale is ignored",
                             nodes[joint_node[j]].name, anim_label)});
 
+    // assimp 5.2.5 keeps no sampler mode: a CUBICSPLINE sampler's tangents are dropped (its key
+    // values read), a STEP sampler's keys are blended. Said, not read silently as another curve
+    // (docs/formats.md, "Known limits": measured by SceneGltf.CubicSplineIsReadAtItsKeysAndSaidSo).
+    const auto count_in = [&](const std::vector<std::size_t>& per_animation) {
+      return *chosen < per_animation.size() ? per_animation[*chosen] : std::size_t{0};
+    };
+    if (const std::size_t cubic = count_in(modes.cubic); cubic > 0)
+      motion.warnings.push_back(Error{
+          ErrorCode::kSyntax, std::string(name), 0, 0,
+          fmt::format("{}: {} CUBICSPLINE sampler{} read without {} tangents (assimp 5.2.5 drops them): the "
+                      "key poses at the key times are the file's, the frames between keys are slerped and "
+                      "lerped, not the file's cubic curve",
+                      anim_label, cubic, cubic == 1 ? "" : "s", cubic == 1 ? "its" : "their")});
+    if (const std::size_t step = count_in(modes.step); step > 0)
+      motion.warnings.push_back(Error{
+          ErrorCode::kSyntax, std::string(name), 0, 0,
+          fmt::format("{}: {} STEP sampler{} read as LINEAR (assimp 5.2.5 keeps no sampler mode): the key "
+                      "poses at the key times are the file's, the frames between keys are blended, not held",
+                      anim_label, step, step == 1 ? "" : "s")});
     if (out.animations.size() > 1 && options.animation.empty())
       motion.warnings.push_back(
           Error{ErrorCode::kSyntax, std::string(name), 0, 0,
@@ -852,14 +922,15 @@ struct Converter {
 };
 
 Result<SceneMotion> convert_scene(const aiScene* scene, const Assimp::Importer& importer, SceneFormat format,
-                                  std::string_view name, const SceneReadOptions& options) {
+                                  std::string_view name, const SceneReadOptions& options,
+                                  const detail::GltfSamplerModes& modes = {}) {
   if (!scene) {
     const char* why = importer.GetErrorString();
     return fail(ErrorCode::kSyntax, std::string(name), 0, 0,
                 fmt::format("assimp cannot read it as {}: {}", scene_format_name(format),
                             why && *why ? why : "no reason given"));
   }
-  return Converter{*scene, format, name, options}.convert();
+  return Converter{*scene, format, name, options, modes}.convert();
 }
 
 Result<SceneMotion> import_guarded(const auto& run, std::string_view name) {
@@ -1011,14 +1082,15 @@ Result<SceneMotion> parse_scene(std::span<const char> bytes, SceneFormat format,
     return fail(
         ErrorCode::kLimit, std::string(name), 0, 0,
         fmt::format("{} bytes, more than SceneReadOptions::max_bytes = {}", bytes.size(), options.max_bytes));
-  if (auto g = guard(bytes, format, name, options, {}); !g) return std::unexpected(g.error());
+  detail::GltfSamplerModes modes;
+  if (auto g = guard(bytes, format, name, options, {}, &modes); !g) return std::unexpected(g.error());
   return import_guarded(
       [&]() -> Result<SceneMotion> {
         Assimp::Importer importer;
         configure(importer);
         const std::string hint = assimp_hint(format);
         const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, hint.c_str());
-        return convert_scene(scene, importer, format, name, options);
+        return convert_scene(scene, importer, format, name, options, modes);
       },
       name);
 }
@@ -1037,8 +1109,9 @@ Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneRea
   if (*format != SceneFormat::kGltf)
     return parse_scene(std::span<const char>(bytes->data(), bytes->size()), *format, name, options);
   // A .gltf may name its buffers as files beside it: checked there, then read by assimp from the path.
+  detail::GltfSamplerModes modes;
   if (auto g = guard(std::span<const char>(bytes->data(), bytes->size()), *format, name, options,
-                     path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
+                     path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path(), &modes);
       !g)
     return std::unexpected(g.error());
   return import_guarded(
@@ -1046,7 +1119,7 @@ Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneRea
         Assimp::Importer importer;
         configure(importer);
         const aiScene* scene = importer.ReadFile(path.string(), 0);
-        return convert_scene(scene, importer, *format, name, options);
+        return convert_scene(scene, importer, *format, name, options, modes);
       },
       name);
 }
