@@ -99,6 +99,7 @@ set(KEYPOSE_CORE_SOURCES
   src/select/optimal_position.cpp
   src/select/slack_bound.cpp
   src/select/pca.cpp
+  src/select/extract_settings.cpp
   src/select/pipeline.cpp
   src/select/qpso.cpp
   src/select/registry.cpp

@@ -45,6 +45,7 @@ set(KEYPOSE_TEST_SOURCES
   cosine_test.cpp
   decimal_test.cpp
   exact_budget_test.cpp
+  extract_settings_test.cpp
   features_test.cpp
   gltf_clients_test.cpp
   gltf_test.cpp

@@ -282,7 +282,7 @@ TEST(CitedSelectors, OptionsForTheWrongMethodAreUsageErrors) {
   EXPECT_NE(r.err.find("--saliency-threshold applies to --method saliency only"), std::string::npos) << r.err;
   r = test::run_cli({"extract", file, "--method", "saliency", "--swarm-size", "5"});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("--swarm-size and --iterations apply to --method afsa or qpso only"),
+  EXPECT_NE(r.err.find("--swarm-size applies to --method afsa or qpso only, not --method saliency"),
             std::string::npos)
       << r.err;
 }

@@ -35,6 +35,7 @@
 #include "keypose/reconstruct.h"
 
 #include "keypose/compare.h"
+#include "keypose/extract_settings.h"
 #include "keypose/pipeline.h"
 #include "keypose/result_json.h"
 #include "keypose/workspace.h"

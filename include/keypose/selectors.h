@@ -81,11 +81,24 @@ struct SelectorInput {
 using SelectorFn = Result<KeySelection> (*)(const SelectorInput& input, std::optional<std::size_t> key_count,
                                             const SelectorOptions& options);
 
+/// What a selector of the table takes beyond a key count: the columns from which the option rules
+/// of every front-end are derived (extract_options_from, extract_settings.h; check_extract_options,
+/// pipeline.h), so that no front-end lists method names.
+struct SelectorCapabilities {
+  bool pins = false;          ///< keeps SelectorOptions::pinned (ExtractOptions::pinned_frames)
+  bool angle_budget = false;  ///< meets an angle budget (KeyBudget::max_deg): the exact error budget
+  bool seeded = false;        ///< reads SelectorOptions::seed
+  /// The controls it reads, by their ExtractSettings field names ("saliency_threshold"); a control
+  /// given for a selector that does not list it is refused.
+  std::span<const std::string_view> controls = {};
+};
+
 /// One entry of the selector table.
 struct SelectorInfo {
   std::string_view name;
   std::string_view description;
   SelectorFn select;
+  SelectorCapabilities can;
 };
 
 /// The selector table (constant; src/select/registry.cpp), in the order `keypose compare` shows.
@@ -94,6 +107,13 @@ std::span<const SelectorInfo> selectors() noexcept;
 const SelectorInfo* find_selector(std::string_view name) noexcept;
 /// "cosine, uniform, ...": the names of the table, for messages.
 std::string selector_names();
+/// The names of the selectors for which has(row) holds, for messages: "cosine, greedy or optimal".
+std::string selector_names_where(bool (*has)(const SelectorInfo&));
+/// Whether the selector reads the control (an ExtractSettings field name, SelectorCapabilities).
+bool reads_control(const SelectorInfo& selector, std::string_view control) noexcept;
+/// Why method (a selector without SelectorCapabilities::pins) refuses pinned frames, naming the
+/// selectors that keep them: the one text of select_keys and check_extract_options.
+std::string pins_refusal(std::string_view method);
 
 /// The selector named method on input. kInvalidArgument for an unknown name (the message lists
 /// the known ones), a control out of range, and whatever the selector refuses (a key count

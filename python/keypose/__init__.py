@@ -149,7 +149,7 @@ def read(path, *, skeleton=None, strict: bool = False, fps: Optional[float] = No
 
 def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys: Optional[int] = None,
             ratio: Optional[float] = None, max_error_cm: Optional[float] = None, interp: str = "linear",
-            objective: str = "e", seed: int = 1, keep_tpose: bool = False,
+            objective: Optional[str] = None, seed: int = 1, keep_tpose: bool = False,
             exclude: Optional[Iterable[str]] = None, unwrap: bool = False, unit_cm: Optional[float] = None,
             max_segment: Optional[int] = None, angles: bool = False, max_angle_deg: Optional[float] = None,
             saliency_threshold: Optional[float] = None, swarm_size: Optional[int] = None,
@@ -173,8 +173,8 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
             rotations as quaternions), "cubic" (Hermite with the motion's tangents at the keys) or
             "nlerp" (quaternion components blended linearly and normalised, as Blender plays LINEAR
             quaternion keys).
-        objective: what method "optimal" minimises: "e" (the paper's E) or "position" (cm after
-            forward kinematics). "position" with another method is a ValueError.
+        objective: what method "optimal" minimises: "e" (the paper's E; None: "e") or "position" (cm
+            after forward kinematics). Given with another method it is a ValueError (`--objective`).
         seed: seed of the randomised selectors (kmeans, tsne, afsa, qpso).
         keep_tpose: analyse a CMU T-pose frame 0 too (skipped by default).
         exclude: joint names to drop from the feature vector; None or empty: the automatic
@@ -217,7 +217,7 @@ def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys
         (e.g. a key count above the frame count, an unknown excluded joint).
     """
     motion = _motion(motion)
-    return _keypose.extract(motion, *_extract_arguments(
+    return _keypose.extract(motion, _extract_arguments(
         method, alpha, keys, ratio, max_error_cm, interp, objective, seed, keep_tpose, exclude, unwrap, unit_cm,
         max_segment, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned, threads,
         max_contact_error_cm, joint_error, joint_angle), workspace=_workspace())
@@ -240,75 +240,47 @@ def _joint_rules(name: str, value) -> list:
     return rules
 
 
+def _number(name: str, value) -> Optional[float]:
+    """A number argument as a float (None: not given); its value is the library's to check."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name}: expected a number, got {type(value).__name__}")
+    return float(value)
+
+
+def _count(name: str, value) -> Optional[int]:
+    """An int argument (None: not given); its range is the library's to check."""
+    return None if value is None else _int(name, value)
+
+
+def _text(name: str, value) -> Optional[str]:
+    if value is not None and not isinstance(value, str):
+        raise TypeError(f"{name}: expected a str, got {type(value).__name__}")
+    return value
+
+
 def _extract_arguments(method, alpha, keys, ratio, max_error_cm, interp, objective, seed, keep_tpose, exclude,
                        unwrap, unit_cm, max_segment, angles, max_angle_deg, saliency_threshold, swarm_size,
                        iterations, pinned, threads, max_contact_error_cm=None, joint_error=None,
-                       joint_angle=None) -> tuple:
-    """extract's arguments checked (TypeError / ValueError naming the argument) and in the order the
-    module takes them after the motion."""
-    methods = _method_names()
-    method = _choice("method", method, methods)
-    alpha = _real("alpha", alpha)
-    if not -1.0 < alpha < 1.0:
-        raise ValueError(f"alpha: must be in (-1, 1), got {alpha}")
-    if keys is not None:
-        keys = _int("keys", keys, 2)
-    if ratio is not None:
-        ratio = _real("ratio", ratio)  # its range is the library's (check_extract_options)
-    if keys is not None and ratio is not None:
-        raise ValueError("keys, ratio: two key budgets, give one")
-    if max_error_cm is not None:
-        max_error_cm = _real("max_error_cm", max_error_cm)
-        if max_error_cm <= 0:
-            raise ValueError(f"max_error_cm: must be positive, got {max_error_cm}")
-        if keys is not None or ratio is not None:
-            raise ValueError("max_error_cm: an error budget of its own, give it without keys/ratio")
-    if max_angle_deg is not None:
-        max_angle_deg = _real("max_angle_deg", max_angle_deg)
-        if not max_angle_deg > 0:
-            raise ValueError(f"max_angle_deg: must be positive, got {max_angle_deg}")
-        if keys is not None or ratio is not None:
-            raise ValueError("max_angle_deg: an error budget of its own, give it without keys/ratio")
-        # With a method other than optimal: the library's refusal (check_extract_options).
-    if saliency_threshold is not None:
-        saliency_threshold = _real("saliency_threshold", saliency_threshold)
-        if not saliency_threshold >= 0:
-            raise ValueError(f"saliency_threshold: must be >= 0, got {saliency_threshold}")
-        if method != "saliency":
-            raise ValueError(f"saliency_threshold: applies to method 'saliency' only, not {method!r}")
-    for name, value in (("swarm_size", swarm_size), ("iterations", iterations)):
-        if value is not None and method not in ("afsa", "qpso"):
-            raise ValueError(f"{name}: applies to methods 'afsa' and 'qpso' only, not {method!r}")
-    swarm_size = None if swarm_size is None else _int("swarm_size", swarm_size, 1)
-    iterations = None if iterations is None else _int("iterations", iterations, 1)
-    interp = _choice("interp", interp, ("linear", "slerp", "cubic", "nlerp"))
-    objective = _choice("objective", objective, ("e", "position"))
-    if objective == "position" and method != "optimal":
-        raise ValueError(f"objective: 'position' applies to method 'optimal' only, not {method!r}")
-    seed = _int("seed", seed, 0)
-    keep_tpose = _bool("keep_tpose", keep_tpose)
-    exclude = _names("exclude", exclude)
-    unwrap = _bool("unwrap", unwrap)
-    unit_cm = _unit_cm(unit_cm)
-    if max_segment is not None:
-        max_segment = _int("max_segment", max_segment, 1)
-        if objective != "position":
-            raise ValueError("max_segment: applies to objective 'position' only")
-    angles = _bool("angles", angles)
-    pinned = _frames("pinned", pinned)
-    threads = 0 if threads is None else _int("threads", threads, 1)
-    if max_contact_error_cm is not None:
-        max_contact_error_cm = _real("max_contact_error_cm", max_contact_error_cm)
-        if max_contact_error_cm <= 0:  # 0 is "no promise" to the library: given, it is a mistake
-            raise ValueError(f"max_contact_error_cm: must be positive, got {max_contact_error_cm}")
-    joint_error = _joint_rules("joint_error", joint_error)
-    joint_angle = _joint_rules("joint_angle", joint_angle)
-    if (max_contact_error_cm is not None or joint_error or joint_angle) and (keys is not None or ratio is not None):
-        raise ValueError("max_contact_error_cm, joint_error, joint_angle: an error budget of their own, give them "
-                         "without keys/ratio")
-    return (method, alpha, keys, ratio, max_error_cm, interp, unwrap, objective, seed, keep_tpose, exclude,
-            unit_cm, max_segment or 0, angles, max_angle_deg, saliency_threshold, swarm_size, iterations, pinned,
-            threads, max_contact_error_cm, joint_error, joint_angle)
+                       joint_angle=None) -> dict:
+    """extract's arguments converted to their types (TypeError naming the argument), as the dict the
+    module takes: every rule of their values and of which goes with which is the library's
+    (extract_options_from, keypose/extract_settings.h), its message naming these arguments."""
+    return {
+        "method": _text("method", method), "alpha": _number("alpha", alpha), "keys": _count("keys", keys),
+        "ratio": _number("ratio", ratio), "max_error_cm": _number("max_error_cm", max_error_cm),
+        "interp": _text("interp", interp), "objective": _text("objective", objective),
+        "seed": _int("seed", seed, 0), "keep_tpose": _bool("keep_tpose", keep_tpose),
+        "exclude": _names("exclude", exclude), "unwrap": _bool("unwrap", unwrap),
+        "unit_cm": _number("unit_cm", unit_cm), "max_segment": _count("max_segment", max_segment),
+        "angles": _bool("angles", angles), "max_angle_deg": _number("max_angle_deg", max_angle_deg),
+        "saliency_threshold": _number("saliency_threshold", saliency_threshold),
+        "swarm_size": _count("swarm_size", swarm_size), "iterations": _count("iterations", iterations),
+        "pinned": _frames("pinned", pinned), "threads": _count("threads", threads),
+        "max_contact_error_cm": _number("max_contact_error_cm", max_contact_error_cm),
+        "joint_error": _joint_rules("joint_error", joint_error), "joint_angle": _joint_rules("joint_angle", joint_angle),
+    }
 
 
 def _check_extract_options(options: dict) -> None:
@@ -326,7 +298,7 @@ def _check_extract_options(options: dict) -> None:
     bound.apply_defaults()
     arguments = dict(bound.arguments)
     arguments.pop("motion")
-    _keypose.check_extract_options(*_extract_arguments(**arguments))
+    _keypose.check_extract_options(_extract_arguments(**arguments))
 
 
 def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = None):
@@ -394,7 +366,10 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
 
 
 def selectors() -> list:
-    """The key selectors: a list of {"name", "description"} dicts (what extract(method=...) takes)."""
+    """The key selectors (what extract(method=...) takes): a list of dicts with "name", "description"
+    and the capabilities from which extract's rules are derived (the library's selector table):
+    "pins" (keeps `pinned` frames), "angle_budget" (meets `max_angle_deg`), "seeded" (reads `seed`)
+    and "controls" (the keyword arguments of its own it reads, e.g. ["saliency_threshold"])."""
     return _keypose.selectors()
 
 

@@ -129,7 +129,7 @@ class Extraction:
 def read(path: _Path, *, skeleton: Optional[_Path] = ..., strict: bool = ..., fps: Optional[float] = ...) -> Motion: ...
 def extract(motion: Motion, *, method: str = ..., alpha: float = ..., keys: Optional[int] = ...,
             ratio: Optional[float] = ..., max_error_cm: Optional[float] = ..., interp: str = ...,
-            objective: str = ..., seed: int = ..., keep_tpose: bool = ..., exclude: Optional[Iterable[str]] = ...,
+            objective: Optional[str] = ..., seed: int = ..., keep_tpose: bool = ..., exclude: Optional[Iterable[str]] = ...,
             unwrap: bool = ..., unit_cm: Optional[float] = ..., max_segment: Optional[int] = ...,
             angles: bool = ..., max_angle_deg: Optional[float] = ..., saliency_threshold: Optional[float] = ...,
             swarm_size: Optional[int] = ..., iterations: Optional[int] = ...,

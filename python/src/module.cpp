@@ -31,6 +31,7 @@
 #include "keypose/batch.h"
 #include "keypose/bvh.h"
 #include "keypose/compare.h"
+#include "keypose/extract_settings.h"
 #include "keypose/features.h"
 #include "keypose/field_names.h"
 #include "keypose/gltf.h"
@@ -632,84 +633,58 @@ py::array_t<std::int64_t> to_numpy_index(const std::vector<std::size_t>& v) {
   return out;
 }
 
-// The arguments of keypose.extract, already checked by the Python wrapper.
-struct ExtractArgs {
-  std::string method = "cosine";
-  double alpha = 0.95;
-  std::optional<std::size_t> keys;
-  std::optional<double> ratio;
-  std::optional<double> max_error_cm;
-  std::string interp = "linear";
-  bool unwrap = false;
-  std::string objective = "e";
-  std::uint64_t seed = 1;
-  bool keep_tpose = false;
-  std::vector<std::string> exclude;
-  double unit_cm = 0;  // 0: detected from the motion (keypose/units.h), as the CLI does without --unit-cm
-  std::size_t max_segment = 0;
-  bool angles = false;
-  std::optional<double> max_angle_deg;       // with or without max_error_cm: KeyBudget::max_error
-  std::optional<double> saliency_threshold;  // SaliencyControls::threshold
-  std::optional<std::size_t> swarm_size;     // SwarmControls of afsa or qpso, whichever is the method
-  std::optional<std::size_t> iterations;
-  std::vector<std::size_t> pinned;  // file frames kept as keys: ExtractOptions::pinned_frames
-  std::size_t threads = 0;          // ExtractOptions::threads (0: the machine's CPUs)
-  // KeyBudget::max_contact_cm (the contact promise)
-  std::optional<double> max_contact_cm;
-  // The promises per joint, {pattern: bound} as given: KeyBudget::joints (checked by the library).
-  std::vector<std::pair<std::string, double>> joint_error;
-  std::vector<std::pair<std::string, double>> joint_angle;
-};
-
-// A library message about ExtractOptions (check_extract_options) with its fields named as extract's
-// keyword arguments, the way to_options below maps them (keypose/field_names.h).
-kp::Error with_keywords(kp::Error e) {
-  static constexpr kp::FieldName kKeywordOf[] = {{"max_cm", "max_error_cm"},
-                                                 {"max_deg", "max_angle_deg"},
-                                                 {"unit.user_cm_per_unit", "unit_cm"},
-                                                 {"pinned_frames", "pinned"}};
-  e.message = kp::rename_fields(e.message, kKeywordOf);
-  return e;
+// The one list of extract's arguments: a dict of keypose.extract's keyword arguments (converted to
+// their types by the Python wrapper, None: not given) as the library's settings. Both extract and
+// check_extract_options read it, so an argument is bound once.
+template <typename T>
+void take(const py::dict& d, const char* key, T& field) {
+  if (d.contains(key) && !d[key].is_none()) field = py::cast<T>(d[key]);
 }
 
-using JointRules = std::vector<std::pair<std::string, double>>;  // {pattern: bound} in the order given
-
-// The library options, as the CLI's to_extract_options maps its flags.
-kp::ExtractOptions to_options(const ExtractArgs& a) {
-  kp::ExtractOptions o;
-  o.features.exclude_joints = a.exclude;
-  o.keep_tpose = a.keep_tpose;
-  o.method = a.method;
-  if (a.keys) o.budget = kp::KeyBudget::keys(*a.keys);
-  if (a.ratio) o.budget = kp::KeyBudget::ratio(*a.ratio);
-  std::vector<kp::JointPromise> rules;
-  for (const auto& [pattern, cm] : a.joint_error) rules.push_back({pattern, cm, 0.0});
-  for (const auto& [pattern, deg] : a.joint_angle) rules.push_back({pattern, 0.0, deg});
-  if (a.max_error_cm || a.max_angle_deg || a.max_contact_cm || !rules.empty())
-    o.budget = kp::KeyBudget::max_error(a.max_error_cm.value_or(0.0), a.max_angle_deg.value_or(0.0),
-                                        a.max_contact_cm.value_or(0.0), std::move(rules));
-  o.selector.cosine.alpha = a.alpha;
-  o.selector.seed = a.seed;
-  if (a.objective == "position") o.selector.optimal.objective = kp::OptimalControls::Objective::kPosition;
-  o.selector.optimal.max_segment = a.max_segment;
-  if (a.saliency_threshold) o.selector.saliency.threshold = *a.saliency_threshold;
-  kp::SwarmControls& swarm = a.method == "qpso" ? o.selector.qpso : o.selector.afsa;
-  if (a.swarm_size) swarm.swarm_size = *a.swarm_size;
-  if (a.iterations) swarm.iterations = *a.iterations;
-  o.reconstruct.interpolation = kp::parse_interpolation(a.interp).value_or(kp::Interpolation::kLinear);
-  o.reconstruct.unwrap_angles = a.unwrap;
-  if (a.unit_cm > 0) o.unit.user_cm_per_unit = a.unit_cm;  // else detected, as the CLI without --unit-cm
-  o.measure.angles = a.angles;
-  o.pinned_frames = a.pinned;
-  o.threads = a.threads;
-  return o;
+kp::ExtractSettings settings_from(const py::dict& d) {
+  kp::ExtractSettings s;
+  take(d, "method", s.method);
+  take(d, "alpha", s.alpha);
+  take(d, "keys", s.keys);
+  take(d, "ratio", s.ratio);
+  take(d, "max_error_cm", s.max_error_cm);
+  take(d, "max_angle_deg", s.max_angle_deg);
+  take(d, "max_contact_error_cm", s.max_contact_error_cm);
+  take(d, "joint_error", s.joint_error);
+  take(d, "joint_angle", s.joint_angle);
+  take(d, "interp", s.interp);
+  take(d, "unwrap", s.unwrap);
+  take(d, "objective", s.objective);
+  take(d, "max_segment", s.max_segment);
+  take(d, "saliency_threshold", s.saliency_threshold);
+  take(d, "swarm_size", s.swarm_size);
+  take(d, "iterations", s.iterations);
+  take(d, "seed", s.seed);
+  take(d, "keep_tpose", s.keep_tpose);
+  take(d, "exclude", s.exclude);
+  take(d, "unit_cm", s.unit_cm);
+  take(d, "angles", s.angles);
+  take(d, "pinned", s.pinned_frames);
+  take(d, "threads", s.threads);
+  return s;
 }
 
-PyExtraction extract(const PyMotion& pm, const ExtractArgs& args,
+// The library's options for extract's arguments (extract_options_from: every rule of which goes
+// with which), its message with the settings' fields named as extract's keyword arguments.
+kp::ExtractOptions options_from(const py::dict& arguments) {
+  static constexpr kp::FieldName kKeywordOf[] = {{"pinned_frames", "pinned"}};
+  auto options = kp::extract_options_from(settings_from(arguments));
+  if (!options) {
+    kp::Error e = options.error();
+    e.message = kp::rename_fields(e.message, kKeywordOf);
+    raise_error(e);
+  }
+  return *std::move(options);
+}
+
+PyExtraction extract(const PyMotion& pm, const py::dict& arguments,
                      const std::shared_ptr<kp::Workspace>& workspace) {
-  kp::ExtractOptions options = to_options(args);
-  // The option rules are the library's; its message names the keyword arguments.
-  if (auto ok = kp::check_extract_options(options); !ok) raise_error(with_keywords(ok.error()));
+  kp::ExtractOptions options = options_from(arguments);
   options.unit.asf_length_unit = pm.asf_length_unit;
   PyExtraction out;
   std::optional<kp::Error> error;
@@ -806,9 +781,9 @@ py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>&
 
 // The rows of `keypose compare --json` (the library's compare_selectors and comparison_json).
 py::object compare(const PyMotion& pm, std::optional<std::size_t> keys,
-                   const std::vector<std::string>& methods, const ExtractArgs& base) {
+                   const std::vector<std::string>& methods, const kp::ExtractOptions& base) {
   kp::CompareOptions options;
-  options.base = to_options(base);
+  options.base = base;
   options.base.unit.asf_length_unit = pm.asf_length_unit;
   options.keys = keys;
   options.methods = methods;
@@ -1201,71 +1176,28 @@ PYBIND11_MODULE(_keypose, m) {
       .def_property_readonly("spare_bytes", &kp::Workspace::spare_bytes);
   m.def("read", &read_motion, py::arg("path"), py::arg("skeleton"), py::arg("fps"), py::arg("strict"),
         py::arg("workspace").none(true) = nullptr);
+  m.def("extract", &extract, py::arg("motion"), py::arg("arguments"),
+        py::arg("workspace").none(true) = nullptr);
   m.def(
-      "extract",
-      [](const PyMotion& motion, const std::string& method, double alpha, std::optional<std::size_t> keys,
-         std::optional<double> ratio, std::optional<double> max_error_cm, const std::string& interp,
-         bool unwrap, const std::string& objective, std::uint64_t seed, bool keep_tpose,
-         const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
-         std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
-         std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
-         const std::vector<std::size_t>& pinned, std::size_t threads, std::optional<double> max_contact_cm,
-         const JointRules& joint_error, const JointRules& joint_angle,
-         const std::shared_ptr<kp::Workspace>& workspace) {
-        return extract(motion, ExtractArgs{method,         alpha,       keys,          ratio,
-                                           max_error_cm,   interp,      unwrap,        objective,
-                                           seed,           keep_tpose,  exclude,       unit_cm,
-                                           max_segment,    angles,      max_angle_deg, saliency_threshold,
-                                           swarm_size,     iterations,  pinned,        threads,
-                                           max_contact_cm, joint_error, joint_angle},
-                       workspace);
-      },
-      py::arg("motion"), py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"),
-      py::arg("max_error_cm"), py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"),
-      py::arg("keep_tpose"), py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"),
-      py::arg("angles"), py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"),
-      py::arg("iterations"), py::arg("pinned"), py::arg("threads"), py::arg("max_contact_cm"),
-      py::arg("joint_error"), py::arg("joint_angle"), py::arg("workspace").none(true) = nullptr);
-  m.def(
-      "check_extract_options",
-      [](const std::string& method, double alpha, std::optional<std::size_t> keys,
-         std::optional<double> ratio, std::optional<double> max_error_cm, const std::string& interp,
-         bool unwrap, const std::string& objective, std::uint64_t seed, bool keep_tpose,
-         const std::vector<std::string>& exclude, double unit_cm, std::size_t max_segment, bool angles,
-         std::optional<double> max_angle_deg, std::optional<double> saliency_threshold,
-         std::optional<std::size_t> swarm_size, std::optional<std::size_t> iterations,
-         const std::vector<std::size_t>& pinned, std::size_t threads, std::optional<double> max_contact_cm,
-         const JointRules& joint_error, const JointRules& joint_angle) {
-        const kp::ExtractOptions options =
-            to_options(ExtractArgs{method,         alpha,       keys,          ratio,
-                                   max_error_cm,   interp,      unwrap,        objective,
-                                   seed,           keep_tpose,  exclude,       unit_cm,
-                                   max_segment,    angles,      max_angle_deg, saliency_threshold,
-                                   swarm_size,     iterations,  pinned,        threads,
-                                   max_contact_cm, joint_error, joint_angle});
-        if (auto ok = kp::check_extract_options(options); !ok) raise_error(with_keywords(ok.error()));
-      },
-      py::arg("method"), py::arg("alpha"), py::arg("keys"), py::arg("ratio"), py::arg("max_error_cm"),
-      py::arg("interp"), py::arg("unwrap"), py::arg("objective"), py::arg("seed"), py::arg("keep_tpose"),
-      py::arg("exclude"), py::arg("unit_cm"), py::arg("max_segment"), py::arg("angles"),
-      py::arg("max_angle_deg"), py::arg("saliency_threshold"), py::arg("swarm_size"), py::arg("iterations"),
-      py::arg("pinned"), py::arg("threads"), py::arg("max_contact_cm"), py::arg("joint_error"),
-      py::arg("joint_angle"));
+      "check_extract_options", [](const py::dict& arguments) { options_from(arguments); },
+      py::arg("arguments"));
   m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
   m.def(
       "compare",
       [](const PyMotion& motion, std::optional<std::size_t> keys, const std::vector<std::string>& methods,
          double alpha, const std::string& interp, bool unwrap, std::uint64_t seed, double unit_cm,
          bool keep_tpose, const std::string& objective, std::size_t max_segment, std::size_t threads) {
-        ExtractArgs base;
-        base.alpha = alpha;
-        base.interp = interp;
-        base.unwrap = unwrap;
-        base.seed = seed;
-        base.unit_cm = unit_cm;
+        // compare's base options: every row's (objective and max_segment reach the optimal row).
+        kp::ExtractOptions base;
+        base.selector.cosine.alpha = alpha;
+        base.reconstruct.interpolation = kp::parse_interpolation(interp).value_or(kp::Interpolation::kLinear);
+        base.reconstruct.unwrap_angles = unwrap;
+        base.selector.seed = seed;
+        if (unit_cm > 0) base.unit.user_cm_per_unit = unit_cm;  // else detected, as the CLI without --unit-cm
         base.keep_tpose = keep_tpose;
-        base.objective = objective;
-        base.max_segment = max_segment;
+        if (objective == "position")
+          base.selector.optimal.objective = kp::OptimalControls::Objective::kPosition;
+        base.selector.optimal.max_segment = max_segment;
         base.threads = threads;
         return compare(motion, keys, methods, base);
       },
@@ -1274,9 +1206,14 @@ PYBIND11_MODULE(_keypose, m) {
       py::arg("max_segment"), py::arg("threads"));
   m.def("selectors", [] {
     py::list out;
-    for (const kp::SelectorInfo& s : kp::selectors())
+    for (const kp::SelectorInfo& s : kp::selectors()) {
+      py::list controls;  // the keyword arguments of extract it reads (SelectorCapabilities)
+      for (std::string_view c : s.can.controls) controls.append(std::string(c));
       out.append(py::dict(py::arg("name") = std::string(s.name),
-                          py::arg("description") = std::string(s.description)));
+                          py::arg("description") = std::string(s.description), py::arg("pins") = s.can.pins,
+                          py::arg("angle_budget") = s.can.angle_budget, py::arg("seeded") = s.can.seeded,
+                          py::arg("controls") = controls));
+    }
     return out;
   });
   m.def("euler_from_quaternions", &euler_from_quaternions, py::arg("quaternions"), py::arg("order"));

@@ -60,7 +60,7 @@ def test_dask_batch_checks_options_before_sending_any_task(client, data, monkeyp
     for options, error, pattern in [({"keys": 1}, ValueError, "^batch: keys"),
                                     ({"alpha": 1.5}, ValueError, "^batch: alpha"),
                                     ({"keys": "3"}, TypeError, "^batch: keys"),
-                                    ({"keys": 3, "ratio": 5}, ValueError, "^batch: keys, ratio"),
+                                    ({"keys": 3, "ratio": 5}, ValueError, "^batch: keys and ratio"),
                                     ({"method": "optimal", "max_error_cm": 1.0, "max_angle_deg": -1},
                                      ValueError, "^batch: max_angle_deg")]:
         with pytest.raises(error, match=pattern):

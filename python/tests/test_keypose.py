@@ -276,9 +276,9 @@ def test_bad_arguments_name_the_argument(walk):
         keypose.extract(walk, keys="3")
     with pytest.raises(ValueError, match="^keys"):
         keypose.extract(walk, keys=1)
-    with pytest.raises(ValueError, match="^keys, ratio"):
+    with pytest.raises(ValueError, match="^keys and ratio"):
         keypose.extract(walk, keys=3, ratio=5)
-    with pytest.raises(ValueError, match="^method"):
+    with pytest.raises(ValueError, match="^unknown method \"magic\""):
         keypose.extract(walk, method="magic")
     with pytest.raises(ValueError, match="^objective"):
         keypose.extract(walk, objective="position")

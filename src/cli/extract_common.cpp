@@ -9,9 +9,11 @@
 #include <charconv>
 #include <cmath>
 #include <ostream>
+#include <tuple>
 #include <utility>
 
 #include "core/text.h"
+#include "keypose/extract_settings.h"
 #include "keypose/field_names.h"
 #include "keypose/gltf.h"
 #include "keypose/selectors.h"
@@ -146,106 +148,72 @@ Result<JointPromise> parse_joint_rule(std::string_view option, const std::string
 }  // namespace
 
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
-  const bool joint_rules = !opts.joint_error.empty() || !opts.joint_angle.empty();
-  if ((opts.max_error_cm != 0 || opts.max_angle_deg != 0 || opts.max_contact_cm != 0 || joint_rules) &&
-      (opts.keys != 0 || opts.ratio != 0)) {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        "--max-error, --max-angle, --max-contact-error, --joint-error and --joint-angle are a budget of "
-        "their own: give them without --keys/--ratio");
-  }
-  std::vector<JointPromise> rules;
-  for (const std::string& text : opts.joint_error) {
-    auto rule = parse_joint_rule("--joint-error", text, false);
-    if (!rule) return std::unexpected(rule.error());
-    rules.push_back(std::move(*rule));
-  }
-  for (const std::string& text : opts.joint_angle) {
-    auto rule = parse_joint_rule("--joint-angle", text, true);
-    if (!rule) return std::unexpected(rule.error());
-    rules.push_back(std::move(*rule));
-  }
-  if (opts.keys != 0 && opts.ratio != 0) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--keys and --ratio are two budgets: give one");
-  }
-  if (!(opts.alpha > -1.0 && opts.alpha < 1.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("--alpha must be in (-1, 1), got {}", opts.alpha));
-  }
-  if (opts.ratio < 0 || opts.ratio > 100) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("--ratio must be in (0, 100], got {}", opts.ratio));
-  }
-  if (find_selector(opts.method) == nullptr) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("unknown --method \"{}\" (known: {})", opts.method, selector_names()));
-  }
-  if (!opts.objective.empty() && opts.method != "optimal") {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("--objective applies to --method optimal only, not --method {}", opts.method));
-  }
-  if (opts.max_segment != 0 && opts.objective != "position") {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--max-segment applies to --objective position only");
-  }
-  if (opts.saliency_threshold >= 0 && opts.method != "saliency") {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        fmt::format("--saliency-threshold applies to --method saliency only, not --method {}", opts.method));
-  }
-  if ((opts.swarm_size != 0 || opts.iterations != 0) && opts.method != "afsa" && opts.method != "qpso") {
-    return fail(
-        ErrorCode::kInvalidArgument, "", 0, 0,
-        fmt::format("--swarm-size and --iterations apply to --method afsa or qpso only, not --method {}",
-                    opts.method));
-  }
-  if (!opts.pin.empty()) {
-    // The selectors that can keep given frames (SelectorOptions::pinned); the others pick keys by
-    // a rule of their own.
-    if (opts.method != "cosine" && opts.method != "greedy" && opts.method != "optimal") {
-      return fail(
-          ErrorCode::kInvalidArgument, "", 0, 0,
-          fmt::format("--pin works with --method cosine, greedy or optimal, not --method {}", opts.method));
-    }
-  }
-  ExtractOptions o;
-  o.features.exclude_joints = opts.exclude;
-  o.keep_tpose = opts.keep_tpose;
-  o.method = opts.method;
-  if (opts.keys != 0) o.budget = KeyBudget::keys(opts.keys);
-  if (opts.ratio != 0) o.budget = KeyBudget::ratio(opts.ratio);
-  if (opts.max_error_cm > 0 || opts.max_angle_deg > 0 || opts.max_contact_cm > 0 || joint_rules)
-    o.budget =
-        KeyBudget::max_error(opts.max_error_cm, opts.max_angle_deg, opts.max_contact_cm, std::move(rules));
-  SelectorOptions& s = o.selector;
-  s.cosine.alpha = opts.alpha;
+  // The flags as the library's settings (a sentinel of ExtractCliOptions: not given); every rule
+  // of which flag goes with which is the library's (extract_options_from), its message with the
+  // settings' fields named as the flags that set them.
+  ExtractSettings s;
+  s.method = opts.method;
+  s.alpha = opts.alpha;
+  if (opts.keys != 0) s.keys = static_cast<std::int64_t>(opts.keys);
+  if (opts.ratio != 0) s.ratio = opts.ratio;
+  if (opts.max_error_cm != 0) s.max_error_cm = opts.max_error_cm;
+  if (opts.max_angle_deg != 0) s.max_angle_deg = opts.max_angle_deg;
+  if (opts.max_contact_cm != 0) s.max_contact_error_cm = opts.max_contact_cm;
+  if (!opts.interp.empty()) s.interp = opts.interp;
+  s.unwrap = opts.unwrap;
+  if (!opts.objective.empty()) s.objective = opts.objective;
+  if (opts.max_segment != 0) s.max_segment = static_cast<std::int64_t>(opts.max_segment);
+  if (opts.saliency_threshold >= 0) s.saliency_threshold = opts.saliency_threshold;
+  if (opts.swarm_size != 0) s.swarm_size = static_cast<std::int64_t>(opts.swarm_size);
+  if (opts.iterations != 0) s.iterations = static_cast<std::int64_t>(opts.iterations);
   s.seed = opts.seed;
-  if (opts.objective == "position") s.optimal.objective = OptimalControls::Objective::kPosition;
-  s.optimal.max_segment = opts.max_segment;
-  if (opts.saliency_threshold >= 0) s.saliency.threshold = opts.saliency_threshold;
-  // --swarm-size and --iterations: the controls of whichever swarm method is chosen.
-  SwarmControls& swarm = opts.method == "qpso" ? s.qpso : s.afsa;
-  if (opts.swarm_size != 0) swarm.swarm_size = opts.swarm_size;
-  if (opts.iterations != 0) swarm.iterations = opts.iterations;
-  o.reconstruct.interpolation = parse_interpolation(opts.interp).value_or(Interpolation::kLinear);
-  o.reconstruct.unwrap_angles = opts.unwrap;
-  if (opts.unit_cm > 0) o.unit.user_cm_per_unit = opts.unit_cm;  // else detected (units.h)
-  o.measure.angles = opts.angles;
-  o.pinned_frames = opts.pin;
-  o.contacts.height_cm = opts.contact_height_cm;
-  o.contacts.speed_cm_per_s = opts.contact_speed_cm_per_s;
-  o.threads = opts.threads;
-  // The library's rules of the options themselves (an angle budget needs method optimal, ...),
-  // its message with the fields named as the flags that set them.
-  static constexpr FieldName kFlagOf[] = {
-      {"max_cm", "--max-error"}, {"max_deg", "--max-angle"}, {"max_contact_cm", "--max-contact-error"},
-      {"method", "--method"},    {"ratio", "--ratio"},       {"unit.user_cm_per_unit", "--unit-cm"},
-      {"pinned_frames", "--pin"}};
-  if (auto ok = check_extract_options(o); !ok) {
-    Error e = ok.error();
+  s.keep_tpose = opts.keep_tpose;
+  s.exclude = opts.exclude;
+  if (opts.unit_cm > 0) s.unit_cm = opts.unit_cm;
+  s.angles = opts.angles;
+  s.pinned_frames = opts.pin;
+  s.contact_height_cm = opts.contact_height_cm;
+  s.contact_speed_cm_per_s = opts.contact_speed_cm_per_s;
+  if (opts.threads != 0) s.threads = static_cast<std::int64_t>(opts.threads);
+  static constexpr FieldName kFlagOf[] = {{"method", "--method"},
+                                          {"alpha", "--alpha"},
+                                          {"keys", "--keys"},
+                                          {"ratio", "--ratio"},
+                                          {"max_error_cm", "--max-error"},
+                                          {"max_angle_deg", "--max-angle"},
+                                          {"max_contact_error_cm", "--max-contact-error"},
+                                          {"joint_error", "--joint-error"},
+                                          {"joint_angle", "--joint-angle"},
+                                          {"interp", "--interp"},
+                                          {"objective", "--objective"},
+                                          {"max_segment", "--max-segment"},
+                                          {"saliency_threshold", "--saliency-threshold"},
+                                          {"swarm_size", "--swarm-size"},
+                                          {"iterations", "--iterations"},
+                                          {"seed", "--seed"},
+                                          {"exclude", "--exclude"},
+                                          {"unit_cm", "--unit-cm"},
+                                          {"pinned_frames", "--pin"},
+                                          {"contact_height_cm", "--contact-height"},
+                                          {"contact_speed_cm_per_s", "--contact-speed"},
+                                          {"threads", "--threads"}};
+  const auto with_flags = [](Error e) {
     e.message = rename_fields(e.message, kFlagOf);
     return std::unexpected(std::move(e));
+  };
+  // --joint-error / --joint-angle text as {pattern, bound}; a malformed one is named as typed, before
+  // the library's rules of the combinations.
+  for (const auto& [texts, angle, rules] : {std::tuple{&opts.joint_error, false, &s.joint_error},
+                                            std::tuple{&opts.joint_angle, true, &s.joint_angle}}) {
+    for (const std::string& text : *texts) {
+      auto rule = parse_joint_rule(angle ? "--joint-angle" : "--joint-error", text, angle);
+      if (!rule) return std::unexpected(rule.error());
+      rules->emplace_back(rule->pattern, angle ? rule->max_angle_deg : rule->max_error_cm);
+    }
   }
-  return o;
+  auto options = extract_options_from(s);
+  if (!options) return with_flags(options.error());
+  return options;
 }
 
 LoadOptions to_load_options(const ExtractCliOptions& opts) {

@@ -82,9 +82,13 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
 }  // namespace
 
 Result<void> check_angle_budget_method(double max_deg, std::string_view method) {
-  if (max_deg == 0.0 || method == "optimal") return {};
-  return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-              fmt::format("an angle budget (max_deg) needs method optimal, not {}", method));
+  // The selectors that meet an angle budget are the table's (SelectorCapabilities::angle_budget).
+  const SelectorInfo* selector = find_selector(method);
+  if (max_deg == 0.0 || (selector != nullptr && selector->can.angle_budget)) return {};
+  return fail(
+      ErrorCode::kInvalidArgument, "", 0, 0,
+      fmt::format("an angle budget (max_deg) needs method {}, not {}",
+                  selector_names_where([](const SelectorInfo& s) { return s.can.angle_budget; }), method));
 }
 
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,

@@ -120,6 +120,8 @@ Result<void> check_options(const ExtractOptions& options) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 "selector.pinned is filled from pinned_frames (file frames): give the frames there");
   }
+  if (!options.pinned_frames.empty() && !find_selector(options.method)->can.pins)  // known: checked above
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, pins_refusal(options.method));
   if (auto ok = check_contact_options(options.contacts); !ok) return std::unexpected(ok.error());
   if (options.unit.user_cm_per_unit && !(*options.unit.user_cm_per_unit > 0.0)) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,

@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "keypose/select.h"
 #include "keypose/select_cited.h"
@@ -25,15 +28,13 @@ Result<std::size_t> count_or_cosine(const SelectorInput& input, std::optional<st
   return cosine->keys.size();
 }
 
-// Pins are honoured by cosine, greedy and optimal (E); every other selector picks its keys by a
-// rule (spacing, clusters, turning points, saliency, a swarm) into which a given frame does not
-// fit without changing what the method is.
+// Pins are honoured by the rows whose capabilities say so (cosine, greedy, optimal); every other
+// selector picks its keys by a rule (spacing, clusters, turning points, saliency, a swarm) into
+// which a given frame does not fit without changing what the method is. The same text as
+// check_extract_options, for the callers of select_keys.
 Result<void> refuse_pins(const SelectorOptions& options, std::string_view method) {
   if (options.pinned.empty()) return {};
-  return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-              fmt::format("method {} cannot keep pinned frames (its keys come from its own rule); pinned "
-                          "frames work with cosine, greedy and optimal",
-                          method));
+  return fail(ErrorCode::kInvalidArgument, "", 0, 0, pins_refusal(method));
 }
 
 Result<KeySelection> run_cosine(const SelectorInput& input, std::optional<std::size_t> key_count,
@@ -155,32 +156,51 @@ Result<KeySelection> run_qpso(const SelectorInput& input, std::optional<std::siz
   return select_qpso(input.motion, *count, qpso);
 }
 
+// The controls of the rows (ExtractSettings field names, extract_settings.h).
+constexpr std::string_view kOptimalControls[] = {"objective", "max_segment"};
+constexpr std::string_view kSaliencyControls[] = {"saliency_threshold"};
+constexpr std::string_view kSwarmControls[] = {"swarm_size", "iterations"};
+
 constexpr SelectorInfo kSelectors[] = {
     {"cosine",
      "the paper's method: a new key when the cosine similarity to the current key drops below alpha",
-     &run_cosine},
-    {"uniform", "evenly spaced keys (default 5% of the frames)", &run_uniform},
-    {"curve", "curve simplification (Lim & Thalmann 2001): Ramer-Douglas-Peucker on the feature curve",
-     &run_curve},
-    {"kmeans", "clustering (Liu et al. 2003): k-means++ clusters of frames, the first frame of each",
-     &run_kmeans},
-    {"tsne", "t-SNE embedding (after Zhang et al. 2015), keys at the turning points of the 2-D trajectory",
-     &run_tsne},
-    {"greedy", "greedy removal: drop the key whose removal raises E least, repeat", &run_greedy},
+     &run_cosine,
+     {.pins = true}},
+    {"uniform", "evenly spaced keys (default 5% of the frames)", &run_uniform, {}},
+    {"curve",
+     "curve simplification (Lim & Thalmann 2001): Ramer-Douglas-Peucker on the feature curve",
+     &run_curve,
+     {}},
+    {"kmeans",
+     "clustering (Liu et al. 2003): k-means++ clusters of frames, the first frame of each",
+     &run_kmeans,
+     {.seeded = true}},
+    {"tsne",
+     "t-SNE embedding (after Zhang et al. 2015), keys at the turning points of the 2-D trajectory",
+     &run_tsne,
+     {.seeded = true}},
+    {"greedy",
+     "greedy removal: drop the key whose removal raises E least, repeat",
+     &run_greedy,
+     {.pins = true}},
     {"optimal",
      "dynamic programming: the keys that minimise E for linear interpolation (objective position: the cm error)",
-     &run_optimal},
+     &run_optimal,
+     {.pins = true, .angle_budget = true, .controls = kOptimalControls}},
     {"saliency",
      "multiscale motion saliency (Halit & Capin 2011): salient frames of the principal motion curves "
      "(SaliencyControls::threshold)",
-     &run_saliency},
+     &run_saliency,
+     {.controls = kSaliencyControls}},
     {"afsa",
      "artificial fish swarm + k-means (Sun et al. 2011): keys nearest the cluster centres (SwarmControls "
      "swarm_size, iterations)",
-     &run_afsa},
+     &run_afsa,
+     {.seeded = true, .controls = kSwarmControls}},
     {"qpso",
      "quantum-behaved particle swarm over key sets (Yang et al. 2014), minimising E (SwarmControls swarm_size, iterations)",
-     &run_qpso},
+     &run_qpso,
+     {.seeded = true, .controls = kSwarmControls}},
 };
 
 }  // namespace
@@ -197,6 +217,29 @@ std::string selector_names() {
   std::string names;
   for (const SelectorInfo& s : kSelectors) names += (names.empty() ? "" : ", ") + std::string(s.name);
   return names;
+}
+
+std::string selector_names_where(bool (*has)(const SelectorInfo&)) {
+  std::vector<std::string_view> names;
+  for (const SelectorInfo& s : kSelectors)
+    if (has(s)) names.push_back(s.name);
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) out += i + 1 == names.size() ? " or " : ", ";
+    out += names[i];
+  }
+  return out;
+}
+
+bool reads_control(const SelectorInfo& selector, std::string_view control) noexcept {
+  return std::ranges::find(selector.can.controls, control) != selector.can.controls.end();
+}
+
+std::string pins_refusal(std::string_view method) {
+  return fmt::format(
+      "method {} cannot keep pinned frames (a rule of its own picks every key); pinned frames (pinned_frames) "
+      "work with method {}",
+      method, selector_names_where([](const SelectorInfo& s) { return s.can.pins; }));
 }
 
 Result<KeySelection> select_keys(std::string_view method, const SelectorInput& input,

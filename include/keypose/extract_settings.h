@@ -1,0 +1,65 @@
+#pragma once
+// What a front-end receives from its user for one extraction (the CLI's flags, Python's keyword
+// arguments), as named fields, and the one function that turns it into ExtractOptions with every
+// rule of which option goes with which: a front-end only translates names. The rules that depend
+// on the selector (which controls it reads, whether it keeps pins, which budgets it meets) are
+// derived from the selector table (SelectorCapabilities, selectors.h). The messages name the fields
+// below; a front-end shows them with its own names through rename_fields (field_names.h).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "keypose/error.h"
+#include "keypose/pipeline.h"
+
+namespace keypose {
+
+/// One extraction as a user asks for it. Unset (or empty): not given, the library's default; a
+/// field that is set has been given, so that a control given for a selector that does not read it
+/// is refused instead of ignored. Counts are signed so that a front-end passes a negative number
+/// on and the message names its field.
+struct ExtractSettings {
+  std::string method = "cosine";     ///< a selector of the table (selectors.h)
+  std::optional<double> alpha;       ///< cosine threshold in (-1, 1); default 0.95
+  std::optional<std::int64_t> keys;  ///< a key count, >= 2 (KeyBudget::keys)
+  std::optional<double> ratio;       ///< percent of the analysed frames, (0, 100] (KeyBudget::ratio)
+  /// The error budget (KeyBudget::max_error), each > 0 and finite, none with keys or ratio.
+  std::optional<double> max_error_cm;
+  std::optional<double> max_angle_deg;  ///< selectors with SelectorCapabilities::angle_budget only
+  std::optional<double> max_contact_error_cm;
+  /// The promises per joint, {pattern, bound} in the order given (KeyBudget::joints, checked by
+  /// check_joint_promise): cm for joint_error, degrees for joint_angle.
+  std::vector<std::pair<std::string, double>> joint_error;
+  std::vector<std::pair<std::string, double>> joint_angle;
+  std::optional<std::string> interp;  ///< linear, slerp, cubic or nlerp (parse_interpolation); default linear
+  bool unwrap = false;                ///< linear: unwrap Euler angles between keys
+  /// The selectors' controls: each given only for a selector that lists it in its
+  /// SelectorCapabilities::controls (by these field names).
+  std::optional<std::string> objective;        ///< optimal: e or position
+  std::optional<std::int64_t> max_segment;     ///< optimal, objective position: frames, >= 1
+  std::optional<double> saliency_threshold;    ///< saliency: >= 0
+  std::optional<std::int64_t> swarm_size;      ///< afsa, qpso: >= 1
+  std::optional<std::int64_t> iterations;      ///< afsa, qpso: >= 1
+  std::uint64_t seed = 1;                      ///< the seeded selectors (SelectorCapabilities::seeded)
+  bool keep_tpose = false;                     ///< analyse the leading synthetic frames too
+  std::vector<std::string> exclude;            ///< joints dropped from the features; empty: the preset
+  std::optional<double> unit_cm;               ///< centimetres per skeleton unit, > 0; unset: detected
+  bool angles = false;                         ///< also the angular error of every joint
+  std::vector<std::size_t> pinned_frames;      ///< file frames kept as keys (SelectorCapabilities::pins)
+  std::optional<double> contact_height_cm;     ///< foot contacts (ContactOptions), >= 0
+  std::optional<double> contact_speed_cm_per_s;
+  std::optional<std::int64_t> threads;  ///< >= 1; unset: the machine's CPUs (ExtractOptions::threads)
+};
+
+/// The options of settings, after every check that needs no motion (the fields' ranges, the
+/// budgets that exclude each other, the controls and pins the selector takes, then
+/// check_extract_options). kInvalidArgument with a message that names the fields of
+/// ExtractSettings ("keys and ratio are two budgets: give one"); what needs the frames (a key
+/// count above them, a pin outside the analysed frames, a pattern that matches no joint) is
+/// extract_keys'.
+Result<ExtractOptions> extract_options_from(const ExtractSettings& settings);
+
+}  // namespace keypose

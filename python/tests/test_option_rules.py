@@ -1,0 +1,72 @@
+"""Every capability of the selector table (pins, the angle budget, each control) is refused, or taken,
+identically by keypose.extract and by the CLI, with the same library message in each front-end's
+names: a rule that one front-end kept or lost on its own fails here. The rows come from the table
+itself (keypose.selectors()), so a new selector is covered without a line here."""
+
+import pathlib
+import re
+
+import pytest
+
+import keypose
+
+FIXTURE = pathlib.Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "bvh" / "canonical.bvh"
+
+# One value of each capability as extract's keyword arguments and as the CLI's flags.
+ASKED = {
+    "objective": ({"objective": "position"}, ["--objective", "position"]),
+    "max_segment": ({"objective": "position", "max_segment": 5}, ["--objective", "position", "--max-segment", "5"]),
+    "saliency_threshold": ({"saliency_threshold": 0.5}, ["--saliency-threshold", "0.5"]),
+    "swarm_size": ({"swarm_size": 3}, ["--swarm-size", "3"]),
+    "iterations": ({"iterations": 3}, ["--iterations", "3"]),
+    "pins": ({"pinned": [1]}, ["--pin", "1"]),
+    "angle_budget": ({"max_angle_deg": 30.0}, ["--max-angle", "30"]),
+}
+# Python's keyword names in the library's messages, as the CLI writes them (docs/cli.md).
+FLAG_OF = {"method": "--method", "objective": "--objective", "max_segment": "--max-segment",
+           "saliency_threshold": "--saliency-threshold", "swarm_size": "--swarm-size",
+           "iterations": "--iterations", "max_angle_deg": "--max-angle"}
+
+
+def as_flags(message: str) -> str:
+    # "pinned" is also a word of the text ("pinned frames"): the argument is the one in brackets.
+    message = message.replace("(pinned)", "(--pin)")
+    return re.sub(r"(?<![\w.-])(" + "|".join(FLAG_OF) + r")(?![\w])", lambda m: FLAG_OF[m.group(1)], message)
+
+
+def python_refusal(options):
+    try:
+        keypose._check_extract_options(options)
+    except keypose.Error as e:
+        return e.message
+    return None
+
+
+def cli_refusal(cli, method, flags):
+    done = cli("extract", FIXTURE, "--method", method, *flags, "--json", check=False)
+    if done.returncode != 1:  # 0, or 2 when the fixture is too small for the request: not an option rule
+        return None
+    line = done.stderr.strip()
+    assert line.startswith("keypose: error: ") and line.endswith(" (run 'keypose extract --help' for usage)"), line
+    return line[len("keypose: error: "):-len(" (run 'keypose extract --help' for usage)")]
+
+
+def expected_refused(row, capability):
+    if capability in ("pins", "angle_budget"):
+        return not row[capability]
+    return capability not in row["controls"] and not (capability == "max_segment" and "objective" in row["controls"])
+
+
+@pytest.mark.parametrize("capability", sorted(ASKED))
+def test_every_capability_is_one_rule_in_both_front_ends(cli, capability):
+    rows = keypose.selectors()
+    assert {c for row in rows for c in row["controls"]} <= set(ASKED), "a control of the table is not tested"
+    options, flags = ASKED[capability]
+    for row in rows:
+        ours = python_refusal({"method": row["name"], **options})
+        theirs = cli_refusal(cli, row["name"], flags)
+        assert (ours is not None) == expected_refused(row, capability), (row["name"], capability, ours)
+        assert (theirs is not None) == (ours is not None), (row["name"], capability, ours, theirs)
+        if ours is not None:
+            assert theirs == as_flags(ours), (row["name"], capability)
+            assert row["name"] in ours
