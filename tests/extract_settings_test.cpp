@@ -40,16 +40,17 @@ ExtractSettings with_control(std::string_view method, std::string_view control) 
 
 TEST(ExtractSettings, EveryControlGoesWithTheSelectorsThatReadIt) {
   std::set<std::string_view> controls;
-  for (const SelectorInfo& row : selectors()) controls.insert(row.can.controls.begin(), row.can.controls.end());
-  ASSERT_EQ(controls, (std::set<std::string_view>{"objective", "max_segment", "saliency_threshold", "swarm_size",
-                                                  "iterations"}))
+  for (const SelectorInfo& row : selectors())
+    controls.insert(row.can.controls.begin(), row.can.controls.end());
+  ASSERT_EQ(controls, (std::set<std::string_view>{"objective", "max_segment", "saliency_threshold",
+                                                  "swarm_size", "iterations"}))
       << "a new control needs a value in with_control";
   for (const SelectorInfo& row : selectors()) {
     for (std::string_view control : controls) {
       const std::string message = refusal(with_control(row.name, control));
       // max_segment is given with its objective, which is refused first by a selector without it.
-      const std::string_view named = control == "max_segment" && !reads_control(row, "objective") ? "objective"
-                                                                                                   : control;
+      const std::string_view named =
+          control == "max_segment" && !reads_control(row, "objective") ? "objective" : control;
       if (reads_control(row, named)) {
         EXPECT_EQ(message, "") << row.name << " " << control;
       } else {
@@ -96,7 +97,8 @@ TEST(ExtractSettings, ValuesAndBudgetsAreRefusedNamingTheirFields) {
   EXPECT_EQ(refused([](ExtractSettings& s) { s.threads = 0; }), "threads must be >= 1, got 0");
   EXPECT_EQ(refused([](ExtractSettings& s) { s.max_error_cm = 0.0; }),
             "max_error_cm must be positive and finite, got 0");
-  EXPECT_EQ(refused([](ExtractSettings& s) { s.unit_cm = -2.0; }), "unit_cm must be positive and finite, got -2");
+  EXPECT_EQ(refused([](ExtractSettings& s) { s.unit_cm = -2.0; }),
+            "unit_cm must be positive and finite, got -2");
   EXPECT_EQ(refused([](ExtractSettings& s) { s.alpha = 1.0; }), "alpha must be in (-1, 1), got 1");
   EXPECT_EQ(refused([](ExtractSettings& s) { s.interp = "spline"; }),
             "interp must be linear, slerp, cubic or nlerp, got \"spline\"");
@@ -107,19 +109,23 @@ TEST(ExtractSettings, ValuesAndBudgetsAreRefusedNamingTheirFields) {
               s.ratio = 10.0;
             }),
             "keys and ratio are two budgets: give one");
-  EXPECT_EQ(refused([](ExtractSettings& s) {
-              s.ratio = 10.0;
-              s.joint_error = {{"*Hand*", 1.0}};
-            }),
-            "max_error_cm, max_angle_deg, max_contact_error_cm, joint_error and joint_angle are a budget of their "
-            "own: give them without keys/ratio");
-  EXPECT_EQ(refused([](ExtractSettings& s) { s.ratio = 150.0; }), "ratio must be in (0, 100] percent, got 150");
+  EXPECT_EQ(
+      refused([](ExtractSettings& s) {
+        s.ratio = 10.0;
+        s.joint_error = {{"*Hand*", 1.0}};
+      }),
+      "max_error_cm, max_angle_deg, max_contact_error_cm, joint_error and joint_angle are a budget of their "
+      "own: give them without keys/ratio");
+  EXPECT_EQ(refused([](ExtractSettings& s) { s.ratio = 150.0; }),
+            "ratio must be in (0, 100] percent, got 150");
   EXPECT_EQ(refused([](ExtractSettings& s) {
               s.method = "optimal";
               s.max_segment = 4;
             }),
             "max_segment applies to objective position only");
-  EXPECT_EQ(refused([](ExtractSettings& s) { s.method = "magic"; }).rfind("unknown method \"magic\" (known: cosine", 0),
+  EXPECT_EQ(refused([](ExtractSettings& s) {
+              s.method = "magic";
+            }).rfind("unknown method \"magic\" (known: cosine", 0),
             0U);
 }
 

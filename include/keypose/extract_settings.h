@@ -38,18 +38,18 @@ struct ExtractSettings {
   bool unwrap = false;                ///< linear: unwrap Euler angles between keys
   /// The selectors' controls: each given only for a selector that lists it in its
   /// SelectorCapabilities::controls (by these field names).
-  std::optional<std::string> objective;        ///< optimal: e or position
-  std::optional<std::int64_t> max_segment;     ///< optimal, objective position: frames, >= 1
-  std::optional<double> saliency_threshold;    ///< saliency: >= 0
-  std::optional<std::int64_t> swarm_size;      ///< afsa, qpso: >= 1
-  std::optional<std::int64_t> iterations;      ///< afsa, qpso: >= 1
-  std::uint64_t seed = 1;                      ///< the seeded selectors (SelectorCapabilities::seeded)
-  bool keep_tpose = false;                     ///< analyse the leading synthetic frames too
-  std::vector<std::string> exclude;            ///< joints dropped from the features; empty: the preset
-  std::optional<double> unit_cm;               ///< centimetres per skeleton unit, > 0; unset: detected
-  bool angles = false;                         ///< also the angular error of every joint
-  std::vector<std::size_t> pinned_frames;      ///< file frames kept as keys (SelectorCapabilities::pins)
-  std::optional<double> contact_height_cm;     ///< foot contacts (ContactOptions), >= 0
+  std::optional<std::string> objective;      ///< optimal: e or position
+  std::optional<std::int64_t> max_segment;   ///< optimal, objective position: frames, >= 1
+  std::optional<double> saliency_threshold;  ///< saliency: >= 0
+  std::optional<std::int64_t> swarm_size;    ///< afsa, qpso: >= 1
+  std::optional<std::int64_t> iterations;    ///< afsa, qpso: >= 1
+  std::uint64_t seed = 1;                    ///< the seeded selectors (SelectorCapabilities::seeded)
+  bool keep_tpose = false;                   ///< analyse the leading synthetic frames too
+  std::vector<std::string> exclude;          ///< joints dropped from the features; empty: the preset
+  std::optional<double> unit_cm;             ///< centimetres per skeleton unit, > 0; unset: detected
+  bool angles = false;                       ///< also the angular error of every joint
+  std::vector<std::size_t> pinned_frames;    ///< file frames kept as keys (SelectorCapabilities::pins)
+  std::optional<double> contact_height_cm;   ///< foot contacts (ContactOptions), >= 0
   std::optional<double> contact_speed_cm_per_s;
   std::optional<std::int64_t> threads;  ///< >= 1; unset: the machine's CPUs (ExtractOptions::threads)
 };

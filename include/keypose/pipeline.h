@@ -157,9 +157,10 @@ std::size_t key_count_for_ratio(double pct, std::size_t frames) noexcept;
 Result<std::size_t> first_analysed_frame(const Motion& motion, bool keep_tpose);
 
 /// The checks extract_keys runs on its options before it looks at the motion: a known method, a
-/// ratio in (0, 100], an error budget with max_cm > 0 or max_deg > 0 (max_deg with method optimal
-/// only), no selector.pinned, a user unit > 0 (what needs the frames, such as a key count above them, is
-/// checked by extract_keys). For callers that check options once before many motions (Python's
+/// ratio in (0, 100], an error budget with max_cm > 0 or max_deg > 0 (max_deg with a selector of
+/// SelectorCapabilities::angle_budget only), no selector.pinned, pinned_frames with a selector of
+/// SelectorCapabilities::pins only, a user unit > 0 (what needs the frames, such as a key count above them,
+/// is checked by extract_keys). For callers that check options once before many motions (Python's
 /// keypose.dask.batch).
 Result<void> check_extract_options(const ExtractOptions& options);
 

@@ -65,9 +65,11 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts);
 /// add_extract_options).
 void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts);
 
-/// The library options for these command-line options. kInvalidArgument (a usage error, exit 1)
-/// when --keys and --ratio are both given, alpha is outside (-1, 1), the method is unknown, or
-/// --objective is given with a method other than optimal.
+/// The library options for these command-line options: the flags as ExtractSettings, whose rules
+/// are the library's (extract_options_from, keypose/extract_settings.h). kInvalidArgument (a usage
+/// error, exit 1) with the library's message, its fields named as the flags (--keys and --ratio
+/// both given, a control for a method that does not read it, ...), or a malformed --joint-error /
+/// --joint-angle.
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts);
 
 /// The file's load options (--skeleton, --fps).

@@ -41,10 +41,9 @@ Result<void> check_at_least(std::string_view field, const std::optional<std::int
 
 // The values of the fields, each on its own (what the CLI's flag checks refuse while parsing).
 Result<void> check_values(const ExtractSettings& s) {
-  for (auto [field, value] : {std::pair{"max_error_cm", s.max_error_cm},
-                              std::pair{"max_angle_deg", s.max_angle_deg},
-                              std::pair{"max_contact_error_cm", s.max_contact_error_cm},
-                              std::pair{"unit_cm", s.unit_cm}}) {
+  for (auto [field, value] :
+       {std::pair{"max_error_cm", s.max_error_cm}, std::pair{"max_angle_deg", s.max_angle_deg},
+        std::pair{"max_contact_error_cm", s.max_contact_error_cm}, std::pair{"unit_cm", s.unit_cm}}) {
     if (auto ok = check_positive(field, value); !ok) return ok;
   }
   if (auto ok = check_at_least("keys", s.keys, 2); !ok) return ok;
@@ -72,7 +71,8 @@ Result<void> check_controls(const ExtractSettings& s, const SelectorInfo& select
                                                      {"iterations", s.iterations.has_value()}};
   for (const auto& [control, is_given] : given) {
     if (!is_given) continue;
-    if (control == "max_segment" && !position) return refuse("max_segment applies to objective position only");
+    if (control == "max_segment" && !position)
+      return refuse("max_segment applies to objective position only");
     if (reads_control(selector, control)) continue;
     // The table decides which selectors read it; a control no row lists is not in `given`.
     std::string readers;
@@ -102,7 +102,8 @@ Result<ExtractOptions> extract_options_from(const ExtractSettings& s) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0, "keys and ratio are two budgets: give one");
   const double alpha = s.alpha.value_or(CosineOptions{}.alpha);
   if (!(alpha > -1.0 && alpha < 1.0)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("alpha must be in (-1, 1), got {}", alpha));
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
+                fmt::format("alpha must be in (-1, 1), got {}", alpha));
   }
   const SelectorInfo* selector = find_selector(s.method);
   if (selector == nullptr) {
