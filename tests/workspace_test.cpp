@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/workspace.h"
@@ -102,6 +103,23 @@ TEST(Workspace, TakesTheSmallestSpareThatFitsAndKeepsTheLargest) {
   EXPECT_GE(fresh.capacity(), std::size_t{1'000'000});
   EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares - 1);
   EXPECT_EQ(workspace.take_values(1401).capacity(), std::size_t{1500});  // the largest spare
+}
+
+// A new buffer of 1 MB or more fills whole 2 MB huge pages but for malloc's header (64 bytes), so
+// that glibc maps exactly whole huge pages for it (src/core/huge_pages.h); smaller ones are as asked.
+TEST(Workspace, NewLargeBuffersFillWholeHugePages) {
+  EXPECT_EQ(detail::huge_page_capacity(1000, sizeof(double)), std::size_t{1000});
+  EXPECT_EQ(detail::huge_page_capacity(131'071, sizeof(double)), std::size_t{131'071});  // < 1 MB
+  // 1 MB of doubles: one huge page, 2 MB - 64 bytes = 262 136 doubles.
+  EXPECT_EQ(detail::huge_page_capacity(131'072, sizeof(double)), std::size_t{262'136});
+  EXPECT_EQ(detail::huge_page_capacity(262'136, sizeof(double)), std::size_t{262'136});
+  // One double more needs a second page: 4 MB - 64 bytes.
+  EXPECT_EQ(detail::huge_page_capacity(262'137, sizeof(double)), std::size_t{524'280});
+  // 24-byte points (Vec3): floor((4 MB - 64) / 24) = 174 760, at least the 100 000 asked.
+  EXPECT_EQ(detail::huge_page_capacity(100'000, 24), std::size_t{174'760});
+  Workspace workspace;
+  EXPECT_EQ(workspace.take_values(300'000).capacity(), std::size_t{524'280});
+  EXPECT_EQ(workspace.take_text(3'000'000).capacity(), std::size_t{4 * 1024 * 1024 - 64 - 1});
 }
 
 }  // namespace

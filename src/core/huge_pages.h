@@ -2,12 +2,24 @@
 // Internal to keypose: asking for transparent huge pages on a large buffer before it is first
 // written. A fresh page costs a page fault on its first touch (~15 us each on the development VM,
 // docs/results.md "Speed"); with Linux's THP in "madvise" mode a 2 MB page is mapped per fault
-// instead of 4 KB. Only the 2 MB-aligned part inside the buffer is advised, so nothing outside it
-// changes; where THP is off (or not Linux) this does nothing. The advice is a property of those
-// pages alone, not a process-wide setting.
+// instead of 4 KB. Only the 2 MB-aligned part inside the buffer is advised (and the 2 MB pages the
+// buffer starts and ends in when no more than malloc's own header lies beyond it there), so
+// nothing outside the allocation changes but those few bytes' huge-page advice; where THP is off
+// (or not Linux) this does nothing. The advice is a property of those pages alone, not a
+// process-wide setting.
+//
+// reserve_on_huge_pages sizes a new buffer so that all of it can be on huge pages: glibc serves a
+// large block with an mmap of the block plus its header rounded up to 4 KB, and Linux (6.7 and
+// later; 6.18 on the development VM) places an anonymous mapping whose length is a multiple of
+// 2 MB on a 2 MB boundary. A
+// capacity that fills whole 2 MB pages but for the header's bytes gives such a mapping, with the
+// buffer 16 bytes past its boundary; without it, the first 4 KB pages up to the buffer's first
+// boundary (up to 2 MB, 512 page faults) stay small. A block that malloc takes from its heap
+// instead (its mmap threshold rises once a mapped block is freed) gets the aligned middle as before.
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -16,19 +28,43 @@
 namespace keypose::detail {
 
 inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+// What glibc puts before a block it maps (its chunk header: 16 bytes on 64-bit), with room to spare.
+inline constexpr std::size_t kMallocHeaderBytes = 64;
 
 inline void advise_huge_pages(const void* data, std::size_t bytes) noexcept {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (data == nullptr || bytes < kHugePageBytes) return;
+  if (data == nullptr || bytes + kMallocHeaderBytes < kHugePageBytes) return;
   const auto start = reinterpret_cast<std::uintptr_t>(data);
-  const std::uintptr_t begin = (start + kHugePageBytes - 1) & ~(std::uintptr_t{kHugePageBytes} - 1);
-  const std::uintptr_t end = (start + bytes) & ~(std::uintptr_t{kHugePageBytes} - 1);
+  const std::uintptr_t below = start & ~(std::uintptr_t{kHugePageBytes} - 1);
+  // The page the buffer starts in, when only malloc's header lies before it in that page.
+  const std::uintptr_t begin =
+      start - below <= kMallocHeaderBytes ? below : below + std::uintptr_t{kHugePageBytes};
+  // Likewise the page it ends in when it ends within kMallocHeaderBytes of that page's end (the
+  // capacity of huge_page_capacity).
+  const std::uintptr_t end = (start + bytes + kMallocHeaderBytes) & ~(std::uintptr_t{kHugePageBytes} - 1);
   // NOLINTNEXTLINE(performance-no-int-to-ptr): madvise takes the page-aligned address computed above
   if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #else
   (void)data;
   (void)bytes;
 #endif
+}
+
+// Elements of size bytes each that fill whole 2 MB pages but for malloc's header, at least n; n
+// itself when the buffer is below 1 MB (a huge page for less would more than double its memory).
+inline std::size_t huge_page_capacity(std::size_t n, std::size_t size) noexcept {
+  const std::size_t bytes = n * size;
+  if (size == 0 || bytes < kHugePageBytes / 2) return n;
+  const std::size_t pages = (bytes + kMallocHeaderBytes + kHugePageBytes - 1) / kHugePageBytes;
+  return (pages * kHugePageBytes - kMallocHeaderBytes) / size;
+}
+
+// An empty vector's storage for at least n elements, on huge pages where the system gives them.
+template <typename T>
+void reserve_on_huge_pages(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() >= n) return;
+  v.reserve(huge_page_capacity(n, sizeof(T)));
+  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 
 }  // namespace keypose::detail

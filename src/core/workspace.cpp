@@ -33,8 +33,7 @@ std::vector<double> Workspace::take_values(std::size_t n) {
   // and left out (docs/results.md, "Whole processes"): 90 page faults per file instead of 70 in a
   // loop over the CMU files, because a smaller file had taken the spare a larger one then missed.
   std::vector<double> fresh;
-  fresh.reserve(n);
-  detail::advise_huge_pages(fresh.data(), n * sizeof(double));
+  detail::reserve_on_huge_pages(fresh, n);
   return fresh;
 }
 
@@ -75,8 +74,9 @@ std::string Workspace::take_text(std::size_t bytes) {
   out.clear();
   if (out.capacity() < bytes) {
     out = {};
-    out.reserve(bytes);
-    detail::advise_huge_pages(out.data(), bytes);
+    // reserve(c) allocates c + 1 bytes (the terminating null): whole huge pages but the header.
+    out.reserve(detail::huge_page_capacity(bytes + 1, 1) - 1);
+    detail::advise_huge_pages(out.data(), out.capacity());
   }
   return out;
 }

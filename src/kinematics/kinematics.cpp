@@ -756,9 +756,7 @@ Result<std::vector<Vec3>> world_positions(const Motion& motion) {
   // Frames x points x 24 B, written once in full (4.7 MB for the 5134 frames of cmu/01_06.bvh):
   // huge pages asked for before the first touch (huge_pages.h); the checks come first.
   if (check_motion(motion, "motion")) {
-    const std::size_t points = motion.frames * fk_point_count(motion.skeleton);
-    out.reserve(points);
-    detail::advise_huge_pages(out.data(), points * sizeof(Vec3));
+    detail::reserve_on_huge_pages(out, motion.frames * fk_point_count(motion.skeleton));
   }
   if (auto ok = world_positions(motion, out); !ok) return std::unexpected(ok.error());
   return out;
