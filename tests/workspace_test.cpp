@@ -35,6 +35,15 @@ void expect_same(const Extraction& a, const Extraction& b, const std::string& fi
   EXPECT_EQ(a.position->max_cm, b.position->max_cm);
   EXPECT_EQ(a.position->frame_mean_cm, b.position->frame_mean_cm);
   EXPECT_EQ(a.position->joint_max_cm, b.position->joint_max_cm);
+  // The foot contacts and the slide, posed in the workspace's point spares.
+  ASSERT_TRUE(a.contacts && b.contacts && a.foot_slide && b.foot_slide);
+  EXPECT_EQ(a.contacts->floor_cm, b.contacts->floor_cm);
+  EXPECT_EQ(a.contacts->any_contact, b.contacts->any_contact);
+  EXPECT_EQ(a.contacts->contact_frames(), b.contacts->contact_frames());
+  EXPECT_EQ(a.foot_slide->source_cm_per_s, b.foot_slide->source_cm_per_s);
+  EXPECT_EQ(a.foot_slide->reconstruction_cm_per_s, b.foot_slide->reconstruction_cm_per_s);
+  EXPECT_EQ(a.foot_slide->max_contact_error_cm, b.foot_slide->max_contact_error_cm);
+  EXPECT_EQ(a.foot_slide->reconstruction_skating_ratio, b.foot_slide->reconstruction_skating_ratio);
 }
 
 TEST(Workspace, SameMotionsAndExtractionsAsWithout) {
@@ -76,9 +85,10 @@ TEST(Workspace, AFileReadAgainTakesNoNewBuffer) {
     counts.push_back(workspace.spare_count());
     bytes.push_back(workspace.spare_bytes());
   }
-  // The channel matrix (analysed), the features, the reconstruction and the distances: the same
-  // four buffers every round, so no round after the first allocated one.
-  EXPECT_EQ(counts, (std::vector<std::size_t>{4, 4, 4}));
+  // The channel matrix (analysed), the features, the reconstruction, the distances and the foot
+  // contacts' chain channels, and the two chains' positions (source and reconstruction): the same
+  // seven buffers every round, so no round after the first allocated one.
+  EXPECT_EQ(counts, (std::vector<std::size_t>{7, 7, 7}));
   EXPECT_EQ(bytes[1], bytes[0]);
   EXPECT_EQ(bytes[2], bytes[0]);
   EXPECT_GT(bytes[0], std::size_t{344} * 96 * sizeof(double));  // at least the walk's 344 x 96 channels

@@ -1,6 +1,7 @@
 #pragma once
 // The large buffers of reading and extracting a file, kept from one file to the next. A motion's
-// buffers (file text, channel matrix, features, reconstruction, the position error's distances)
+// buffers (file text, channel matrix, features, reconstruction, the position error's distances,
+// the foot contacts' world positions)
 // are 0.1-10 MB each; allocated afresh per file, glibc maps every one of them anew and unmaps it
 // when freed, so each file pays page faults on all of its memory again (issue 29: 30 000 page
 // faults for the 25 CMU files from Python, against 730 for the CLI with its malloc tuned). A
@@ -47,6 +48,12 @@ class Workspace {
   /// The readers' text buffer: empty, with room for at least bytes (the largest file read so far).
   [[nodiscard]] std::string take_text(std::size_t bytes);
   void give_back(std::string&& text) noexcept;
+  /// World positions (the foot contacts' posed leg chains, contacts.h), as take_values: the
+  /// smallest spare with room for n points, else a new one. At most kMaxPointSpares are kept
+  /// (foot_slide poses two chains at once).
+  static constexpr std::size_t kMaxPointSpares = 2;
+  [[nodiscard]] std::vector<Vec3> take_points(std::size_t n);
+  void give_back(std::vector<Vec3>&& points) noexcept;
 
   /// Spare buffers held and their bytes (for tests and benchmarks).
   [[nodiscard]] std::size_t spare_count() const;
@@ -54,7 +61,8 @@ class Workspace {
 
  private:
   mutable std::mutex mutex_;
-  std::vector<std::vector<double>> spares_;  // capacity kMaxSpares + 1, so give_back never allocates
+  std::vector<std::vector<double>> spares_;      // capacity kMaxSpares + 1, so give_back never allocates
+  std::vector<std::vector<Vec3>> point_spares_;  // capacity kMaxPointSpares + 1, likewise
   std::string text_;
 };
 

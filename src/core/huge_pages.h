@@ -33,15 +33,15 @@ inline constexpr std::size_t kMallocHeaderBytes = 64;
 
 inline void advise_huge_pages(const void* data, std::size_t bytes) noexcept {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (data == nullptr || bytes + kMallocHeaderBytes < kHugePageBytes) return;
+  if (data == nullptr || bytes + 2 * kMallocHeaderBytes < kHugePageBytes) return;
   const auto start = reinterpret_cast<std::uintptr_t>(data);
   const std::uintptr_t below = start & ~(std::uintptr_t{kHugePageBytes} - 1);
   // The page the buffer starts in, when only malloc's header lies before it in that page.
   const std::uintptr_t begin =
       start - below <= kMallocHeaderBytes ? below : below + std::uintptr_t{kHugePageBytes};
-  // Likewise the page it ends in when it ends within kMallocHeaderBytes of that page's end (the
-  // capacity of huge_page_capacity).
-  const std::uintptr_t end = (start + bytes + kMallocHeaderBytes) & ~(std::uintptr_t{kHugePageBytes} - 1);
+  // Likewise the page it ends in when it ends within twice that of the page's end: the capacity
+  // of huge_page_capacity (header, plus less than one element).
+  const std::uintptr_t end = (start + bytes + 2 * kMallocHeaderBytes) & ~(std::uintptr_t{kHugePageBytes} - 1);
   // NOLINTNEXTLINE(performance-no-int-to-ptr): madvise takes the page-aligned address computed above
   if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #else

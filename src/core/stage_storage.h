@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "keypose/bvh.h"
+#include "keypose/contacts.h"
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/motion.h"
@@ -42,5 +43,13 @@ Result<Motion> reconstruct_with(const Motion& motion, std::span<const std::size_
 /// percentile) in a spare of workspace, given back at the end.
 Result<PositionError> position_error_with(const Motion& original, const Motion& reconstructed,
                                           const PositionErrorOptions& options, Workspace* workspace);
+
+/// detect_contacts (contacts.h) with the posed leg chains' channels and positions in spares of
+/// workspace, given back at the end.
+Result<Contacts> detect_contacts_with(const Motion& motion, double unit_cm, const ContactOptions& options,
+                                      Workspace* workspace);
+/// foot_slide (contacts.h), likewise for the two motions' chains.
+Result<FootSlide> foot_slide_with(const Motion& source, const Motion& reconstructed, const Contacts& contacts,
+                                  Workspace* workspace);
 
 }  // namespace keypose::detail

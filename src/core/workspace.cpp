@@ -10,23 +10,52 @@
 
 namespace keypose {
 
-Workspace::Workspace() { spares_.reserve(kMaxSpares + 1); }
+Workspace::Workspace() {
+  spares_.reserve(kMaxSpares + 1);
+  point_spares_.reserve(kMaxPointSpares + 1);
+}
 
 Workspace::~Workspace() = default;
+
+namespace {
+
+// The smallest spare with room for n elements, moved out of spares and cleared; none: empty.
+template <typename T>
+std::vector<T> take_smallest_fit(std::vector<std::vector<T>>& spares, std::size_t n) {
+  auto best = spares.end();
+  for (auto it = spares.begin(); it != spares.end(); ++it) {
+    if (it->capacity() >= n && (best == spares.end() || it->capacity() < best->capacity())) best = it;
+  }
+  if (best == spares.end()) return {};
+  std::vector<T> out = std::move(*best);
+  spares.erase(best);
+  out.clear();
+  return out;
+}
+
+// Keeps values' storage among spares; beyond max_spares the smallest is moved to dropped (freed by
+// the caller after its lock is released). spares has room for max_spares + 1: never reallocates.
+template <typename T>
+void keep_spare(std::vector<std::vector<T>>& spares, std::vector<T>&& values, std::size_t max_spares,
+                std::vector<T>& dropped) noexcept {
+  spares.push_back(std::move(values));
+  values = {};
+  if (spares.size() > max_spares) {
+    const auto smallest = std::min_element(spares.begin(), spares.end(), [](const auto& a, const auto& b) {
+      return a.capacity() < b.capacity();
+    });
+    dropped = std::move(*smallest);
+    spares.erase(smallest);
+  }
+}
+
+}  // namespace
 
 std::vector<double> Workspace::take_values(std::size_t n) {
   {
     const std::lock_guard lock(mutex_);
-    auto best = spares_.end();
-    for (auto it = spares_.begin(); it != spares_.end(); ++it) {
-      if (it->capacity() >= n && (best == spares_.end() || it->capacity() < best->capacity())) best = it;
-    }
-    if (best != spares_.end()) {
-      std::vector<double> out = std::move(*best);
-      spares_.erase(best);
-      out.clear();
-      return out;
-    }
+    std::vector<double> spare = take_smallest_fit(spares_, n);
+    if (spare.capacity() >= n && spare.capacity() > 0) return spare;
   }
   // None is large enough: a new buffer, huge pages asked for before its first touch
   // (huge_pages.h). The spares too small stay: freeing the largest of them on a miss was measured
@@ -41,15 +70,25 @@ void Workspace::give_back(std::vector<double>&& values) noexcept {
   if (values.capacity() == 0) return;
   std::vector<double> dropped;  // freed after the lock is released
   const std::lock_guard lock(mutex_);
-  spares_.push_back(std::move(values));  // never reallocates: reserved for kMaxSpares + 1
-  values = {};
-  if (spares_.size() > kMaxSpares) {
-    const auto smallest = std::min_element(spares_.begin(), spares_.end(), [](const auto& a, const auto& b) {
-      return a.capacity() < b.capacity();
-    });
-    dropped = std::move(*smallest);
-    spares_.erase(smallest);
+  keep_spare(spares_, std::move(values), kMaxSpares, dropped);
+}
+
+std::vector<Vec3> Workspace::take_points(std::size_t n) {
+  {
+    const std::lock_guard lock(mutex_);
+    std::vector<Vec3> spare = take_smallest_fit(point_spares_, n);
+    if (spare.capacity() >= n && spare.capacity() > 0) return spare;
   }
+  std::vector<Vec3> fresh;
+  detail::reserve_on_huge_pages(fresh, n);
+  return fresh;
+}
+
+void Workspace::give_back(std::vector<Vec3>&& points) noexcept {
+  if (points.capacity() == 0) return;
+  std::vector<Vec3> dropped;  // freed after the lock is released
+  const std::lock_guard lock(mutex_);
+  keep_spare(point_spares_, std::move(points), kMaxPointSpares, dropped);
 }
 
 void Workspace::give_back(Motion&& motion) noexcept {
@@ -89,13 +128,14 @@ void Workspace::give_back(std::string&& text) noexcept {
 
 std::size_t Workspace::spare_count() const {
   const std::lock_guard lock(mutex_);
-  return spares_.size();
+  return spares_.size() + point_spares_.size();
 }
 
 std::size_t Workspace::spare_bytes() const {
   const std::lock_guard lock(mutex_);
   std::size_t bytes = text_.capacity();
   for (const auto& s : spares_) bytes += s.capacity() * sizeof(double);
+  for (const auto& s : point_spares_) bytes += s.capacity() * sizeof(Vec3);
   return bytes;
 }
 

@@ -14,6 +14,7 @@
 
 #include "contact_promise.h"
 #include "core/body_layout.h"
+#include "core/stage_storage.h"
 #include "keypose/kinematics.h"
 #include "keypose/units.h"
 
@@ -29,7 +30,10 @@ namespace {
 // issue 29: its arrays were most of a warm extraction's page faults).
 class ChainPositions {
  public:
-  static Result<ChainPositions> pose(const Motion& motion, std::span<const std::size_t> joints) {
+  // The chain's channel copy and its positions are taken from workspace (nullptr: allocated); the
+  // copy goes back at once, the positions with give_back_to.
+  static Result<ChainPositions> pose(const Motion& motion, std::span<const std::size_t> joints,
+                                     Workspace* workspace) {
     const Skeleton& sk = motion.skeleton;
     std::vector<bool> kept(sk.joints.size(), false);
     for (std::size_t j : joints) {
@@ -57,6 +61,7 @@ class ChainPositions {
       chain.skeleton.joints.push_back(std::move(joint));
     }
     const std::size_t width = motion.channels();
+    if (workspace != nullptr) chain.values = workspace->take_values(motion.frames * columns.size());
     chain.values.resize(motion.frames * columns.size());
     for (std::size_t f = 0; f < motion.frames; ++f) {
       const double* row = motion.values.data() + f * width;
@@ -64,8 +69,16 @@ class ChainPositions {
       for (std::size_t c = 0; c < columns.size(); ++c) to[c] = row[columns[c]];
     }
     out.points_ = fk_point_count(chain.skeleton);
-    if (auto ok = world_positions(chain, out.positions_); !ok) return std::unexpected(ok.error());
+    if (workspace != nullptr) out.positions_ = workspace->take_points(motion.frames * out.points_);
+    auto posed = world_positions(chain, out.positions_);
+    if (workspace != nullptr) workspace->give_back(std::move(chain.values));
+    if (!posed) return std::unexpected(posed.error());
     return out;
+  }
+
+  /// The positions' storage back to workspace (nullptr: nothing), when they are no longer read.
+  void give_back_to(Workspace* workspace) noexcept {
+    if (workspace != nullptr) workspace->give_back(std::move(positions_));
   }
 
   /// The position of the motion's joint j on frame f (j among the joints posed).
@@ -198,6 +211,15 @@ Result<std::vector<std::size_t>> find_foot_joints(const Skeleton& skeleton) {
 }
 
 Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const ContactOptions& options) {
+  return detail::detect_contacts_with(motion, unit_cm, options, nullptr);
+}
+
+Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, const Contacts& contacts) {
+  return detail::foot_slide_with(source, reconstructed, contacts, nullptr);
+}
+
+Result<Contacts> detail::detect_contacts_with(const Motion& motion, double unit_cm,
+                                              const ContactOptions& options, Workspace* workspace) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_contact_options(options); !ok) return std::unexpected(ok.error());
   if (!(unit_cm > 0.0) || !std::isfinite(unit_cm)) {
@@ -223,7 +245,7 @@ Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const Con
   out.unit_cm = unit_cm;
   out.any_contact.assign(motion.frames, false);
 
-  auto positions = ChainPositions::pose(motion, out.joints);
+  auto positions = ChainPositions::pose(motion, out.joints, workspace);
   if (!positions) return std::unexpected(positions.error());
   const std::size_t n = motion.frames;
   const double fps = 1.0 / motion.frame_time;
@@ -253,10 +275,12 @@ Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const Con
       f = last + 1;
     }
   }
+  positions->give_back_to(workspace);
   return out;
 }
 
-Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, const Contacts& contacts) {
+Result<FootSlide> detail::foot_slide_with(const Motion& source, const Motion& reconstructed,
+                                          const Contacts& contacts, Workspace* workspace) {
   if (auto ok = check_motion(source, "source"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
   if (source.frames != reconstructed.frames || source.channels() != reconstructed.channels() ||
@@ -293,9 +317,9 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
                   fmt::format("contacts: foot joint {} is not a joint of the {}-joint skeleton", j,
                               source.skeleton.joints.size()));
   }
-  auto src = ChainPositions::pose(source, contacts.joints);
+  auto src = ChainPositions::pose(source, contacts.joints, workspace);
   if (!src) return std::unexpected(src.error());
-  auto rec = ChainPositions::pose(reconstructed, contacts.joints);
+  auto rec = ChainPositions::pose(reconstructed, contacts.joints, workspace);
   if (!rec) return std::unexpected(rec.error());
   const std::size_t n = source.frames;
   const double fps = 1.0 / source.frame_time;
@@ -347,6 +371,8 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
   };
   out.source_skating_ratio = skating_ratio(*src);
   out.reconstruction_skating_ratio = skating_ratio(*rec);
+  src->give_back_to(workspace);
+  rec->give_back_to(workspace);
   return out;
 }
 

@@ -190,7 +190,8 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   const KeyBudget& budget = options.budget;
   if (budget.kind == KeyBudget::Kind::kMaxError && (budget.max_contact_cm > 0.0 || !budget.joints.empty())) {
     if (budget.max_contact_cm > 0.0) {
-      auto contacts = detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
+      auto contacts =
+          detail::detect_contacts_with(ex.analysed, ex.unit.cm_per_unit, options.contacts, workspace);
       if (!contacts) {
         Error e = contacts.error();
         e.message = "the contact promise (max_contact_cm): " + e.message;
@@ -244,11 +245,12 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   }
   t0 = std::chrono::steady_clock::now();
   auto contacts = ex.contacts ? Result<Contacts>(std::move(*ex.contacts))
-                              : detect_contacts(ex.analysed, ex.unit.cm_per_unit, options.contacts);
+                              : detail::detect_contacts_with(ex.analysed, ex.unit.cm_per_unit,
+                                                             options.contacts, workspace);
   if (contacts) {
     ex.contacts = std::move(*contacts);
     if (options.measure.position) {
-      auto slide = foot_slide(ex.analysed, ex.reconstructed, *ex.contacts);
+      auto slide = detail::foot_slide_with(ex.analysed, ex.reconstructed, *ex.contacts, workspace);
       if (!slide) return std::unexpected(slide.error());
       ex.foot_slide = *slide;
     }
