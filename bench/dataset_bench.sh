@@ -4,7 +4,10 @@
 # on it, each as a whole run (a process, or a cluster from start to result):
 #   1. `keypose batch SET -o OUT --jobs 1` and `--jobs 2` (alternated, ROUNDS rounds);
 #   2. keypose.dask.batch on a LocalCluster of 1 and of 2 worker processes (one thread each),
-#      `python3 -c` started whole, cluster start-up included (its batch alone is printed too);
+#      `python3 -c` started whole, cluster start-up included (its batch alone is printed too): as
+#      the package sends the files (keypose.dask.TASKS_PER_THREAD tasks per worker thread), as one
+#      task per file (the layout before), and on one worker process of 1 and 2 threads
+#      (processes=False: the workers are threads of the script's own process);
 #   3. the Slurm job array of scripts/slurm-batch.sh with 1 and 2 tasks (-n 1, -n 2, each with its
 #      merge job), when a Slurm cluster answers (`sinfo`; else skipped with the reason);
 #   4. peak RSS of a one-job batch over the whole set against one over the 25 files alone.
@@ -90,13 +93,19 @@ report batch_jobs2
 echo "batch --jobs 2 / --jobs 1 speed-up: $(speedup batch_jobs1 batch_jobs2)x (target >= 1.7)"
 
 # 2. keypose.dask.batch, the whole python3 process (LocalCluster start included).
+# argv: workers, folder, layout: "tasks" (the package's), "per-file" (one task per file), "threads"
+# (one in-process worker with that many threads).
 dask_run='
 import sys, time
 import distributed, keypose.dask
-workers, folder = int(sys.argv[1]), sys.argv[2]
+workers, folder, layout = int(sys.argv[1]), sys.argv[2], sys.argv[3]
+if layout == "per-file":
+    keypose.dask.TASKS_PER_THREAD = 1 << 40  # as many tasks as files
+processes = layout != "threads"
 start = time.perf_counter()
-with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                              dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+with distributed.LocalCluster(n_workers=workers if processes else 1, threads_per_worker=1 if processes else workers,
+                              processes=processes, dashboard_address=None) as cluster, \
+        distributed.Client(cluster) as client:
     ready = time.perf_counter()
     rows = keypose.dask.batch([folder], client=client)
     done = time.perf_counter()
@@ -104,15 +113,20 @@ assert all(r["status"] == "ok" for r in rows), [r for r in rows if r["status"] !
 print(f"{len(rows)} rows; cluster up {ready - start:.2f} s, batch {done - ready:.2f} s", file=sys.stderr)
 '
 if PYTHONPATH="$pypath" "$python" -c 'import distributed' 2> /dev/null; then
+  layouts=(tasks per-file threads)
   for ((r = 0; r < rounds; ++r)); do
-    for workers in 1 2; do
-      PYTHONPATH="$pypath" measure "dask_workers$workers" "$python" -c "$dask_run" "$workers" "$set_dir"
-      echo "  dask $workers worker(s), round $((r + 1)): $(tail -n 1 "$scratch/stderr")"
+    for layout in "${layouts[@]}"; do
+      for workers in 1 2; do
+        PYTHONPATH="$pypath" measure "dask_${layout}_$workers" "$python" -c "$dask_run" "$workers" "$set_dir" "$layout"
+        echo "  dask $layout, $workers worker(s), round $((r + 1)): $(tail -n 1 "$scratch/stderr")"
+      done
     done
   done
-  report dask_workers1
-  report dask_workers2
-  echo "dask 2 workers / 1 speed-up (whole runs): $(speedup dask_workers1 dask_workers2)x (target >= 1.6)"
+  for layout in "${layouts[@]}"; do
+    report "dask_${layout}_1"
+    report "dask_${layout}_2"
+    echo "dask $layout: 2 workers / 1 speed-up (whole runs): $(speedup "dask_${layout}_1" "dask_${layout}_2")x (target >= 1.6)"
+  done
 else
   echo "dask: skipped (python's distributed not importable with $python)"
 fi

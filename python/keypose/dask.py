@@ -4,8 +4,9 @@
     >>> import keypose.dask
     >>> rows = keypose.dask.batch(["../shared/data/cmu"], client=Client("tcp://scheduler:8786"))
 
-Each file is one task (read + extract on a worker, in that worker's process); the rows come back
-in the batch's sorted order, with the columns of summary.json (docs/batch.md). Nothing is
+The files go out as a few tasks per worker thread (each reads and extracts its files in turn, in
+that worker's process); the rows come back in the batch's sorted order, with the columns of
+summary.json (docs/batch.md). Nothing is
 written: the rows are returned. docs/scale.md says how to point this at a real cluster.
 """
 
@@ -35,6 +36,24 @@ def extract_row(path: str, name: str, extract_options: dict) -> dict:
         message = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
         return _keypose.batch_error_row(path, result, message, (time.perf_counter() - start) * 1000.0)
     return _keypose.batch_row(ex, result, (time.perf_counter() - start) * 1000.0)
+
+
+#: Tasks per worker thread: enough for the scheduler to even out files of different lengths
+#: (and to steal work from a slow worker), few enough that its round trips per task stay a small
+#: share of a batch (docs/python.md, "Measured").
+TASKS_PER_THREAD = 4
+
+
+def _extract_rows(paths: list, names: list, extract_options: dict) -> list:
+    """One task: the rows of several files, extract_row on each in turn."""
+    return [extract_row(p, n, extract_options) for p, n in zip(paths, names)]
+
+
+def _task_groups(files: int, threads: int) -> list:
+    """The files' indices per task: files i, i + tasks, i + 2 tasks, ... in task i, so that every
+    task gets a share of the long and the short takes of a sorted folder."""
+    tasks = max(1, min(files, threads * TASKS_PER_THREAD))
+    return [list(range(t, files, tasks)) for t in range(tasks)]
 
 
 def batch(paths: Iterable[str], client=None, **extract_options) -> list:
@@ -71,7 +90,15 @@ def batch(paths: Iterable[str], client=None, **extract_options) -> list:
         raise type(e)(f"batch: {e}") from None
     # Workers are processes of their own for this work: let them keep freed motion buffers.
     client.run(keypose.reuse_freed_memory)
-    futures = client.map(extract_row, [p for p, _ in inputs], [n for _, n in inputs],
-                         [extract_options] * len(inputs), pure=False)
-    return client.gather(futures)
+    if not inputs:
+        return []
+    threads = sum(client.nthreads().values()) or 1
+    groups = _task_groups(len(inputs), threads)
+    futures = client.map(_extract_rows, [[inputs[i][0] for i in g] for g in groups],
+                         [[inputs[i][1] for i in g] for g in groups], [extract_options] * len(groups), pure=False)
+    rows = [None] * len(inputs)
+    for group, group_rows in zip(groups, client.gather(futures)):
+        for i, row in zip(group, group_rows):
+            rows[i] = row
+    return rows
 
