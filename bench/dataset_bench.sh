@@ -9,31 +9,36 @@
 #      task per file (the layout before), and on one worker process of 1 and 2 threads
 #      (processes=False: the workers are threads of the script's own process);
 #   3. the Slurm job array of scripts/slurm-batch.sh with 1 and 2 tasks (-n 1, -n 2, each with its
-#      merge job), when a Slurm cluster answers (`sinfo`; else skipped with the reason);
+#      merge job), from submission to the merged summary.json, when a Slurm cluster answers
+#      (`sinfo`; else skipped with the reason; bench/slurm_bench.sh starts one);
 #   4. peak RSS of a one-job batch over the whole set against one over the 25 files alone.
 # Times are medians [min-max] over ROUNDS; the speed-ups are the medians' ratios. Minor page
 # faults and peak RSS (/usr/bin/time) are printed beside the times: they do not depend on the
 # machine's load, the times do.
 #
-#   bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] KEYPOSE PYTHONPATH_DIR
+#   bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] [-P PARTS] KEYPOSE PYTHONPATH_DIR
 #   e.g. bench/dataset_bench.sh -c 8 -r 3 build/release/keypose build/release/python
+# -P: the parts to run, e.g. -P 3 (default 1234). bench/slurm_bench.sh starts a single-node Slurm
+# and runs part 3 in it.
 set -euo pipefail
 copies=8
 rounds=3
 data="${KEYPOSE_DATA:-$(dirname "$0")/../../shared/data}/cmu"
 python=/usr/bin/python3
-while getopts c:r:d:p: opt; do
+parts=1234
+while getopts c:r:d:p:P: opt; do
   case $opt in
     c) copies=$OPTARG ;;
     r) rounds=$OPTARG ;;
     d) data=$OPTARG ;;
     p) python=$OPTARG ;;
+    P) parts=$OPTARG ;;
     *) exit 1 ;;
   esac
 done
 shift $((OPTIND - 1))
 if (($# != 2)); then
-  echo "usage: bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] KEYPOSE PYTHONPATH_DIR" >&2
+  echo "usage: bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] [-P PARTS] KEYPOSE PYTHONPATH_DIR" >&2
   exit 1
 fi
 [ -x /usr/bin/time ] || { echo "dataset_bench.sh: /usr/bin/time not found (apt-get install time)" >&2; exit 2; }
@@ -80,17 +85,20 @@ report() {  # report NAME: one line of time, faults, RSS
     "$(stat_of "$1" 3)"
 }
 speedup() { awk -v a="$(median_of "$1" 1)" -v b="$(median_of "$2" 1)" 'BEGIN { printf "%.2f", a / b }'; }
+part() { [[ "$parts" == *"$1"* ]]; }
 
 # 1. keypose batch, one job and two, alternated.
-for ((r = 0; r < rounds; ++r)); do
-  for jobs in 1 2; do
-    rm -rf "$scratch/out"
-    measure "batch_jobs$jobs" "$kp" batch "$set_dir" -o "$scratch/out" --jobs "$jobs"
+if part 1; then
+  for ((r = 0; r < rounds; ++r)); do
+    for jobs in 1 2; do
+      rm -rf "$scratch/out"
+      measure "batch_jobs$jobs" "$kp" batch "$set_dir" -o "$scratch/out" --jobs "$jobs"
+    done
   done
-done
-report batch_jobs1
-report batch_jobs2
-echo "batch --jobs 2 / --jobs 1 speed-up: $(speedup batch_jobs1 batch_jobs2)x (target >= 1.7)"
+  report batch_jobs1
+  report batch_jobs2
+  echo "batch --jobs 2 / --jobs 1 speed-up: $(speedup batch_jobs1 batch_jobs2)x (target >= 1.7)"
+fi
 
 # 2. keypose.dask.batch, the whole python3 process (LocalCluster start included).
 # argv: workers, folder, layout: "tasks" (the package's), "per-file" (one task per file), "threads"
@@ -112,7 +120,9 @@ with distributed.LocalCluster(n_workers=workers if processes else 1, threads_per
 assert all(r["status"] == "ok" for r in rows), [r for r in rows if r["status"] != "ok"][:1]
 print(f"{len(rows)} rows; cluster up {ready - start:.2f} s, batch {done - ready:.2f} s", file=sys.stderr)
 '
-if PYTHONPATH="$pypath" "$python" -c 'import distributed' 2> /dev/null; then
+if ! part 2; then
+  :
+elif PYTHONPATH="$pypath" "$python" -c 'import distributed' 2> /dev/null; then
   layouts=(tasks per-file threads)
   for ((r = 0; r < rounds; ++r)); do
     for layout in "${layouts[@]}"; do
@@ -132,22 +142,35 @@ else
 fi
 
 # 3. The Slurm job array (scripts/slurm-batch.sh) with 1 and 2 tasks, submitted and waited for.
-if command -v sbatch > /dev/null && sinfo -h > /dev/null 2>&1; then
+if ! part 3; then
+  :
+elif command -v sbatch > /dev/null && sinfo -h > /dev/null 2>&1; then
+  # From submission until the merge job has written summary.json (polled every 50 ms; sbatch --wait
+  # polls the job's state every few seconds, which measured 10.6 s for 1 and for 2 tasks alike),
+  # then until the queue is empty again before the next run.
+  slurm_run='
+  "$1" -n "$2" -o "$3" --keypose "$4" -- "$5" > /dev/null
+  for _ in $(seq 1 6000); do [ -f "$3/summary.json" ] && exit 0; sleep 0.05; done
+  echo "no $3/summary.json after 300 s: $(scontrol show job 2>&1 | grep -E "JobId|JobState|Reason")" >&2
+  exit 1'
   for ((r = 0; r < rounds; ++r)); do
     for tasks in 1 2; do
       rm -rf "$scratch/slurm_out"
-      measure "slurm_tasks$tasks" "$here/scripts/slurm-batch.sh" -n "$tasks" -o "$scratch/slurm_out" --keypose "$kp" \
-        --wait -- "$set_dir"
+      measure "slurm_tasks$tasks" bash -c "$slurm_run" slurm_run "$here/scripts/slurm-batch.sh" "$tasks" \
+        "$scratch/slurm_out" "$kp" "$set_dir"
+      for _ in $(seq 1 600); do [ -z "$(squeue -h 2> /dev/null)" ] && break; sleep 0.1; done
     done
   done
   report slurm_tasks1
   report slurm_tasks2
   echo "slurm 2 tasks / 1 speed-up (submission to merged summary): $(speedup slurm_tasks1 slurm_tasks2)x"
+  echo "(the minor faults and RSS of a Slurm run are those of the submitting shell, not of the jobs)"
 else
-  echo "slurm: skipped (no cluster answers sinfo here; python/tests/slurm_cluster_test.sh starts one, docs/scale.md)"
+  echo "slurm: skipped (no cluster answers sinfo here; bench/slurm_bench.sh starts one, docs/scale.md)"
 fi
 
 # 4. Peak RSS of a one-job batch: the whole set against the 25 files alone.
+part 4 || { echo "dataset_bench.sh: load average at the end $(cut -d' ' -f1-3 /proc/loadavg)"; exit 0; }
 for ((r = 0; r < rounds; ++r)); do
   rm -rf "$scratch/out"
   measure rss_set "$kp" batch "$set_dir" -o "$scratch/out" --jobs 1
