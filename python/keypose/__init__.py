@@ -576,9 +576,8 @@ def reuse_freed_memory() -> bool:
     many files.
 
     read and extract reuse their own large buffers from one file to the next (a workspace per
-    thread); what glibc still maps fresh and unmaps per file are the foot contacts' position
-    arrays, about 70 page faults per CMU file (docs/results.md, "Whole processes"), which this
-    keeps in the heap. The `keypose` CLI does this for itself. It is not done on
+    thread), so a warm loop needs no new memory per file without this (docs/results.md, "Whole
+    processes"); it is kept for other code's allocations. The `keypose` CLI does this for itself. It is not done on
     import because it changes, for the rest of the process, how every allocation (numpy's too)
     is returned to the system: freed memory up to 1 GB stays with the process. keypose.dask.batch
     calls it on its workers.
