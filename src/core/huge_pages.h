@@ -31,6 +31,14 @@ inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
 // What glibc puts before a block it maps (its chunk header: 16 bytes on 64-bit), with room to spare.
 inline constexpr std::size_t kMallocHeaderBytes = 64;
 
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+#if defined(MADV_COLLAPSE)
+inline constexpr int kMadviseCollapse = MADV_COLLAPSE;
+#else
+inline constexpr int kMadviseCollapse = 25;  // Linux's MADV_COLLAPSE (uapi, 6.1), not in older C headers
+#endif
+#endif
+
 inline void advise_huge_pages(const void* data, std::size_t bytes) noexcept {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   if (data == nullptr || bytes + 2 * kMallocHeaderBytes < kHugePageBytes) return;
@@ -42,8 +50,14 @@ inline void advise_huge_pages(const void* data, std::size_t bytes) noexcept {
   // Likewise the page it ends in when it ends within twice that of the page's end: the capacity
   // of huge_page_capacity (header, plus less than one element).
   const std::uintptr_t end = (start + bytes + 2 * kMallocHeaderBytes) & ~(std::uintptr_t{kHugePageBytes} - 1);
+  if (end <= begin) return;
   // NOLINTNEXTLINE(performance-no-int-to-ptr): madvise takes the page-aligned address computed above
-  if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  // malloc has written its header into the page the buffer starts in, so that 2 MB is mapped in
+  // 4 KB pages already and would take 511 more faults (~20 us each on the development VM): turn it
+  // into a huge page now (Linux 6.1 and later; elsewhere madvise refuses and nothing changes).
+  // NOLINTNEXTLINE(performance-no-int-to-ptr): as above
+  if (begin == below) (void)madvise(reinterpret_cast<void*>(begin), kHugePageBytes, kMadviseCollapse);
 #else
   (void)data;
   (void)bytes;
