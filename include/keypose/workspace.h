@@ -37,7 +37,8 @@ class Workspace {
   ~Workspace();
 
   /// An empty vector whose capacity holds at least n values: the smallest spare that does, else a
-  /// new one (transparent huge pages asked for when it is 2 MB or more, src/core/huge_pages.h).
+  /// new one (from 1 MB on: sized to whole 2 MB pages, on transparent huge pages where the system
+  /// gives them, src/core/huge_pages.h).
   [[nodiscard]] std::vector<double> take_values(std::size_t n);
   /// Keeps the storage of values for a later take_values (values without storage are dropped).
   void give_back(std::vector<double>&& values) noexcept;

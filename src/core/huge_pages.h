@@ -14,8 +14,10 @@
 // 2 MB on a 2 MB boundary. A
 // capacity that fills whole 2 MB pages but for the header's bytes gives such a mapping, with the
 // buffer 16 bytes past its boundary; without it, the first 4 KB pages up to the buffer's first
-// boundary (up to 2 MB, 512 page faults) stay small. A block that malloc takes from its heap
-// instead (its mmap threshold rises once a mapped block is freed) gets the aligned middle as before.
+// boundary (up to 2 MB, 512 page faults) stay small. malloc writes its header into the first
+// page before the advice, so that page is collapsed into a huge page (MADV_COLLAPSE). A block
+// that malloc takes from its heap instead (its mmap threshold rises once a mapped block is freed)
+// gets the aligned middle as before.
 
 #include <cstddef>
 #include <cstdint>
@@ -54,8 +56,8 @@ inline void advise_huge_pages(const void* data, std::size_t bytes) noexcept {
   // NOLINTNEXTLINE(performance-no-int-to-ptr): madvise takes the page-aligned address computed above
   (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
   // malloc has written its header into the page the buffer starts in, so that 2 MB is mapped in
-  // 4 KB pages already and would take 511 more faults (~20 us each on the development VM): turn it
-  // into a huge page now (Linux 6.1 and later; elsewhere madvise refuses and nothing changes).
+  // 4 KB pages already and would take 511 more faults: turn it into a huge page now (Linux 6.1
+  // and later; elsewhere madvise refuses and nothing changes). It may compact memory to find one.
   // NOLINTNEXTLINE(performance-no-int-to-ptr): as above
   if (begin == below) (void)madvise(reinterpret_cast<void*>(begin), kHugePageBytes, kMadviseCollapse);
 #else
