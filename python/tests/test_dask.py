@@ -67,3 +67,11 @@ def test_dask_batch_checks_options_before_sending_any_task(client, data, monkeyp
             keypose.dask.batch([walk], client=client, **options)
     assert sent == []
     keypose._check_extract_options({"keys": 12, "interp": "slerp"})  # a good set passes
+
+
+def test_dask_batch_task_groups_cover_every_file_once_strided():
+    # 2 threads x TASKS_PER_THREAD (4) = 8 tasks for 10 files: file i in task i % 8, each file once.
+    groups = keypose.dask._task_groups(10, 2)
+    assert groups == [[0, 8], [1, 9], [2], [3], [4], [5], [6], [7]]
+    assert keypose.dask._task_groups(3, 2) == [[0], [1], [2]]  # never more tasks than files
+    assert keypose.dask._task_groups(1, 0) == [[0]]
