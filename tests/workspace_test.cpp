@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/workspace.h"
@@ -34,6 +35,15 @@ void expect_same(const Extraction& a, const Extraction& b, const std::string& fi
   EXPECT_EQ(a.position->max_cm, b.position->max_cm);
   EXPECT_EQ(a.position->frame_mean_cm, b.position->frame_mean_cm);
   EXPECT_EQ(a.position->joint_max_cm, b.position->joint_max_cm);
+  // The foot contacts and the slide, posed in the workspace's point spares.
+  ASSERT_TRUE(a.contacts && b.contacts && a.foot_slide && b.foot_slide);
+  EXPECT_EQ(a.contacts->floor_cm, b.contacts->floor_cm);
+  EXPECT_EQ(a.contacts->any_contact, b.contacts->any_contact);
+  EXPECT_EQ(a.contacts->contact_frames(), b.contacts->contact_frames());
+  EXPECT_EQ(a.foot_slide->source_cm_per_s, b.foot_slide->source_cm_per_s);
+  EXPECT_EQ(a.foot_slide->reconstruction_cm_per_s, b.foot_slide->reconstruction_cm_per_s);
+  EXPECT_EQ(a.foot_slide->max_contact_error_cm, b.foot_slide->max_contact_error_cm);
+  EXPECT_EQ(a.foot_slide->reconstruction_skating_ratio, b.foot_slide->reconstruction_skating_ratio);
 }
 
 TEST(Workspace, SameMotionsAndExtractionsAsWithout) {
@@ -75,9 +85,10 @@ TEST(Workspace, AFileReadAgainTakesNoNewBuffer) {
     counts.push_back(workspace.spare_count());
     bytes.push_back(workspace.spare_bytes());
   }
-  // The channel matrix (analysed), the features, the reconstruction and the distances: the same
-  // four buffers every round, so no round after the first allocated one.
-  EXPECT_EQ(counts, (std::vector<std::size_t>{4, 4, 4}));
+  // The channel matrix (analysed), the features, the reconstruction, the distances and the foot
+  // contacts' chain channels, and the two chains' positions (source and reconstruction): the same
+  // seven buffers every round, so no round after the first allocated one.
+  EXPECT_EQ(counts, (std::vector<std::size_t>{7, 7, 7}));
   EXPECT_EQ(bytes[1], bytes[0]);
   EXPECT_EQ(bytes[2], bytes[0]);
   EXPECT_GT(bytes[0], std::size_t{344} * 96 * sizeof(double));  // at least the walk's 344 x 96 channels
@@ -102,6 +113,23 @@ TEST(Workspace, TakesTheSmallestSpareThatFitsAndKeepsTheLargest) {
   EXPECT_GE(fresh.capacity(), std::size_t{1'000'000});
   EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares - 1);
   EXPECT_EQ(workspace.take_values(1401).capacity(), std::size_t{1500});  // the largest spare
+}
+
+// A new buffer of 1 MB or more fills whole 2 MB huge pages but for malloc's header (64 bytes), so
+// that glibc maps exactly whole huge pages for it (src/core/huge_pages.h); smaller ones are as asked.
+TEST(Workspace, NewLargeBuffersFillWholeHugePages) {
+  EXPECT_EQ(detail::huge_page_capacity(1000, sizeof(double)), std::size_t{1000});
+  EXPECT_EQ(detail::huge_page_capacity(131'071, sizeof(double)), std::size_t{131'071});  // < 1 MB
+  // 1 MB of doubles: one huge page, 2 MB - 64 bytes = 262 136 doubles.
+  EXPECT_EQ(detail::huge_page_capacity(131'072, sizeof(double)), std::size_t{262'136});
+  EXPECT_EQ(detail::huge_page_capacity(262'136, sizeof(double)), std::size_t{262'136});
+  // One double more needs a second page: 4 MB - 64 bytes.
+  EXPECT_EQ(detail::huge_page_capacity(262'137, sizeof(double)), std::size_t{524'280});
+  // 24-byte points (Vec3): floor((4 MB - 64) / 24) = 174 760, at least the 100 000 asked.
+  EXPECT_EQ(detail::huge_page_capacity(100'000, 24), std::size_t{174'760});
+  Workspace workspace;
+  EXPECT_EQ(workspace.take_values(300'000).capacity(), std::size_t{524'280});
+  EXPECT_EQ(workspace.take_text(3'000'000).capacity(), std::size_t{4 * 1024 * 1024 - 64 - 1});
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "keypose/bvh.h"
+#include "keypose/contacts.h"
 #include "keypose/error.h"
 #include "keypose/features.h"
 #include "keypose/motion.h"

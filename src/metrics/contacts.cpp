@@ -68,7 +68,8 @@ Result<void> check_positive_frame_time(const Motion& motion, std::string_view wh
 }  // namespace
 
 Result<detail::ChainPositions> detail::ChainPositions::pose(const Motion& motion,
-                                                            std::span<const std::size_t> joints) {
+                                                            std::span<const std::size_t> joints,
+                                                            Workspace* workspace) {
   constexpr std::size_t kNone = static_cast<std::size_t>(-1);
   const Skeleton& sk = motion.skeleton;
   std::vector<bool> kept(sk.joints.size(), false);
@@ -96,6 +97,7 @@ Result<detail::ChainPositions> detail::ChainPositions::pose(const Motion& motion
     chain.skeleton.joints.push_back(std::move(joint));
   }
   const std::size_t width = motion.channels();
+  if (workspace != nullptr) chain.values = workspace->take_values(motion.frames * columns.size());
   chain.values.resize(motion.frames * columns.size());
   for (std::size_t f = 0; f < motion.frames; ++f) {
     const double* row = motion.values.data() + f * width;
@@ -103,8 +105,15 @@ Result<detail::ChainPositions> detail::ChainPositions::pose(const Motion& motion
     for (std::size_t c = 0; c < columns.size(); ++c) to[c] = row[columns[c]];
   }
   out.points_ = fk_point_count(chain.skeleton);
-  if (auto ok = world_positions(chain, out.positions_); !ok) return std::unexpected(ok.error());
+  if (workspace != nullptr) out.positions_ = workspace->take_points(motion.frames * out.points_);
+  auto posed = world_positions(chain, out.positions_);
+  if (workspace != nullptr) workspace->give_back(std::move(chain.values));
+  if (!posed) return std::unexpected(posed.error());
   return out;
+}
+
+void detail::ChainPositions::give_back_to(Workspace* workspace) noexcept {
+  if (workspace != nullptr) workspace->give_back(std::move(positions_));
 }
 
 std::size_t Contacts::contact_frames() const noexcept {
@@ -180,7 +189,7 @@ Result<Contacts> detect_contacts(const Motion& motion, double unit_cm, const Con
 
 Result<Contacts> detail::detect_contacts_posed(const Motion& motion, double unit_cm,
                                                const ContactOptions& options, const PosedView* posed,
-                                               ChainPositions* keep) {
+                                               ChainPositions* keep, Workspace* workspace) {
   if (auto ok = check_motion(motion, "motion"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_contact_options(options); !ok) return std::unexpected(ok.error());
   if (!(unit_cm > 0.0) || !std::isfinite(unit_cm)) {
@@ -208,7 +217,7 @@ Result<Contacts> detail::detect_contacts_posed(const Motion& motion, double unit
 
   ChainPositions own;
   if (posed == nullptr) {
-    auto chains = ChainPositions::pose(motion, out.joints);
+    auto chains = ChainPositions::pose(motion, out.joints, workspace);
     if (!chains) return std::unexpected(chains.error());
     own = std::move(*chains);
   }
@@ -241,7 +250,11 @@ Result<Contacts> detail::detect_contacts_posed(const Motion& motion, double unit
       f = last + 1;
     }
   }
-  if (posed == nullptr && keep != nullptr) *keep = std::move(own);
+  if (posed == nullptr && keep != nullptr) {
+    *keep = std::move(own);
+  } else {
+    own.give_back_to(workspace);
+  }
   return out;
 }
 
@@ -251,7 +264,7 @@ Result<FootSlide> foot_slide(const Motion& source, const Motion& reconstructed, 
 
 Result<FootSlide> detail::foot_slide_posed(const Motion& source, const Motion& reconstructed,
                                            const Contacts& contacts, const PosedView* src_posed,
-                                           const PosedView* rec_posed) {
+                                           const PosedView* rec_posed, Workspace* workspace) {
   if (auto ok = check_motion(source, "source"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_motion(reconstructed, "reconstructed"); !ok) return std::unexpected(ok.error());
   if (auto ok = check_same_shape(source, "source", reconstructed, "reconstructed"); !ok)
@@ -287,7 +300,7 @@ Result<FootSlide> detail::foot_slide_posed(const Motion& source, const Motion& r
   const auto posed = [&](const Motion& motion, const PosedView* given,
                          ChainPositions& own) -> Result<PosedView> {
     if (given != nullptr) return *given;
-    auto chains = ChainPositions::pose(motion, contacts.joints);
+    auto chains = ChainPositions::pose(motion, contacts.joints, workspace);
     if (!chains) return std::unexpected(chains.error());
     own = std::move(*chains);
     return own.view();
@@ -349,6 +362,8 @@ Result<FootSlide> detail::foot_slide_posed(const Motion& source, const Motion& r
   };
   out.source_skating_ratio = skating_ratio(*src);
   out.reconstruction_skating_ratio = skating_ratio(*rec);
+  src_own.give_back_to(workspace);
+  rec_own.give_back_to(workspace);
   return out;
 }
 

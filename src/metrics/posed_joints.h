@@ -16,6 +16,7 @@
 #include "keypose/joint_promise.h"
 #include "keypose/kinematics.h"
 #include "keypose/motion.h"
+#include "keypose/workspace.h"
 
 namespace keypose::detail {
 
@@ -44,8 +45,14 @@ struct PosedView {
 /// extraction's page faults).
 class ChainPositions {
  public:
-  /// The chains of joints posed on motion (which has passed check_motion).
-  static Result<ChainPositions> pose(const Motion& motion, std::span<const std::size_t> joints);
+  /// The chains of joints posed on motion (which has passed check_motion). The chains' channel
+  /// copy and their positions are taken from workspace (nullptr: allocated; issue 29: a warm
+  /// extraction then maps no new pages for them); the copy goes back at once, the positions with
+  /// give_back_to.
+  static Result<ChainPositions> pose(const Motion& motion, std::span<const std::size_t> joints,
+                                     Workspace* workspace = nullptr);
+  /// The positions' storage back to workspace (nullptr: nothing), when they are no longer read.
+  void give_back_to(Workspace* workspace) noexcept;
 
   [[nodiscard]] PosedView view() const noexcept { return {positions_, points_, slot_}; }
 
@@ -61,15 +68,18 @@ inline PosedView every_joint(const Motion& motion, std::span<const Vec3> positio
 }
 
 /// detect_contacts reading the foot joints from posed (the motion's own positions, holding every
-/// foot joint) when given; else it poses their chains itself and, when keep is given, leaves them
-/// there for foot_slide_posed.
+/// foot joint) when given; else it poses their chains itself (their storage from workspace) and,
+/// when keep is given, leaves them there for foot_slide_posed, else gives them back.
 Result<Contacts> detect_contacts_posed(const Motion& motion, double unit_cm, const ContactOptions& options,
-                                       const PosedView* posed, ChainPositions* keep);
+                                       const PosedView* posed, ChainPositions* keep,
+                                       Workspace* workspace = nullptr);
 
 /// foot_slide reading the foot joints of source and reconstructed from src and rec when given
-/// (each holding every foot joint of contacts); a null one is posed here.
+/// (each holding every foot joint of contacts); a null one is posed here, its storage from
+/// workspace and given back.
 Result<FootSlide> foot_slide_posed(const Motion& source, const Motion& reconstructed,
-                                   const Contacts& contacts, const PosedView* src, const PosedView* rec);
+                                   const Contacts& contacts, const PosedView* src, const PosedView* rec,
+                                   Workspace* workspace = nullptr);
 
 /// measure_joint_promises reading the positions of source and reconstructed from src and rec when
 /// given (every joint posed, world_positions' layout); a null one is posed here.

@@ -199,7 +199,7 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
     if (budget.max_contact_cm > 0.0) {
       const detail::PosedView source_view = detail::every_joint(ex.analysed, source_posed);
       auto contacts = detail::detect_contacts_posed(ex.analysed, ex.unit.cm_per_unit, options.contacts,
-                                                    &source_view, nullptr);
+                                                    &source_view, nullptr, workspace);
       if (!contacts) {
         Error e = contacts.error();
         e.message = "the contact promise (max_contact_cm): " + e.message;
@@ -268,14 +268,15 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   auto contacts = ex.contacts
                       ? Result<Contacts>(std::move(*ex.contacts))
                       : detail::detect_contacts_posed(ex.analysed, ex.unit.cm_per_unit, options.contacts,
-                                                      source_view ? &*source_view : nullptr, &source_chains);
+                                                      source_view ? &*source_view : nullptr, &source_chains,
+                                                      workspace);
   if (contacts) {
     ex.contacts = std::move(*contacts);
     if (options.measure.position) {
       const detail::PosedView chains_view = source_chains.view();
       auto slide = detail::foot_slide_posed(ex.analysed, ex.reconstructed, *ex.contacts,
                                             source_view ? &*source_view : &chains_view,
-                                            rebuilt_view ? &*rebuilt_view : nullptr);
+                                            rebuilt_view ? &*rebuilt_view : nullptr, workspace);
       if (!slide) return std::unexpected(slide.error());
       ex.foot_slide = *slide;
     }
@@ -284,6 +285,7 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
     // there are no contacts.
     ex.contacts_note = contacts.error().message;
   }
+  source_chains.give_back_to(workspace);
   ex.timing.contacts_ms = ms_since(t0);
   if (!budget.joints.empty()) {
     auto kept = detail::measure_joint_promises_posed(
