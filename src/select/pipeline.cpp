@@ -265,11 +265,10 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   }
   t0 = std::chrono::steady_clock::now();
   detail::ChainPositions source_chains;
-  auto contacts = ex.contacts
-                      ? Result<Contacts>(std::move(*ex.contacts))
-                      : detail::detect_contacts_posed(ex.analysed, ex.unit.cm_per_unit, options.contacts,
-                                                      source_view ? &*source_view : nullptr, &source_chains,
-                                                      workspace);
+  auto contacts = ex.contacts ? Result<Contacts>(std::move(*ex.contacts))
+                              : detail::detect_contacts_posed(
+                                    ex.analysed, ex.unit.cm_per_unit, options.contacts,
+                                    source_view ? &*source_view : nullptr, &source_chains, workspace);
   if (contacts) {
     ex.contacts = std::move(*contacts);
     if (options.measure.position) {
