@@ -89,21 +89,21 @@ set(KEYPOSE_CORE_SOURCES
   src/reconstruct/reconstruct.cpp
   src/results/compare.cpp
   src/results/result_json.cpp
+  src/budget/error_budget.cpp
+  src/budget/exact_budget.cpp
+  src/pipeline/extract_settings.cpp
+  src/pipeline/pipeline.cpp
   src/select/afsa.cpp
+  src/select/common/key_budget.cpp
+  src/select/common/lloyd.cpp
+  src/select/common/pca.cpp
+  src/select/common/slack_bound.cpp
   src/select/cosine.cpp
   src/select/curve.cpp
-  src/select/error_budget.cpp
-  src/select/exact_budget.cpp
   src/select/greedy.cpp
-  src/select/key_budget.cpp
   src/select/kmeans.cpp
-  src/select/lloyd.cpp
   src/select/optimal.cpp
   src/select/optimal_position.cpp
-  src/select/slack_bound.cpp
-  src/select/pca.cpp
-  src/select/extract_settings.cpp
-  src/select/pipeline.cpp
   src/select/qpso.cpp
   src/select/registry.cpp
   src/select/saliency.cpp

@@ -20,13 +20,13 @@
 #include <vector>
 
 #include "bench_data.h"
+#include "budget/exact_budget.h"
 #include "keypose/contacts.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "kinematics/fk_kernels.h"
 #include "metrics/contact_promise.h"
-#include "select/exact_budget.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The exact error budget (select_max_error's method optimal, src/select/exact_budget.h) at 2 cm
+// The exact error budget (select_max_error's method optimal, src/budget/exact_budget.h) at 2 cm
 // on the walk cmu/02_01.bvh (343 analysed frames) and on the longest CMU file, cmu/01_06.bvh
 // (5 133), against greedy's budget on the same files. Target (issue 14): 2 cm on 01_06 within
 // 10 s on this machine (stated, not asserted: a loaded machine would make an assertion flaky).
@@ -15,13 +15,13 @@
 #include <string>
 
 #include "bench_data.h"
+#include "budget/error_budget.h"
+#include "budget/exact_budget.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
-#include "select/error_budget.h"
-#include "select/exact_budget.h"
 
 namespace {
 

@@ -17,61 +17,62 @@ if(KEYPOSE_SANITIZE)
   target_compile_options(keypose_test_support INTERFACE -fsanitize=address -fno-omit-frame-pointer)
 endif()
 
-# One executable per test file, so one stage's tests build and fail on their own.
-# One file per line, sorted; a new test file is added here.
+# One executable per test file, so one stage's tests build and fail on their own. The files mirror
+# the library's stages (tests/io for src/io, tests/select for src/select, ...; tests/cli for the
+# command line). One file per line, sorted by folder and name; a new test file is added here.
 set(KEYPOSE_TEST_SOURCES
-  api_arguments_test.cpp
-  asf_amc_errors_test.cpp
-  asf_amc_test.cpp
-  asf_bvh_cross_test.cpp
-  batch_test.cpp
-  bvh_data_test.cpp
-  bvh_errors_test.cpp
-  bvh_quirks_test.cpp
-  bvh_writer_test.cpp
-  cited_selectors_test.cpp
-  cli_compare_test.cpp
-  cli_convert_test.cpp
-  cli_escape_test.cpp
-  cli_extract_test.cpp
-  cli_info_test.cpp
-  cli_messages_test.cpp
-  cli_names_test.cpp
-  cli_options_test.cpp
-  cli_outputs_test.cpp
-  cli_progress_test.cpp
-  cli_signals_test.cpp
-  contacts_test.cpp
-  cosine_test.cpp
-  decimal_test.cpp
-  exact_budget_test.cpp
-  extract_settings_test.cpp
-  features_test.cpp
-  gltf_clients_test.cpp
-  gltf_test.cpp
-  input_limits_test.cpp
-  io_faults_test.cpp
-  joint_promise_test.cpp
-  kinematics_oracle_test.cpp
-  kinematics_test.cpp
-  optimal_position_test.cpp
-  output_safety_test.cpp
-  paper_test.cpp
-  pinned_keys_test.cpp
-  position_error_test.cpp
-  reconstruct_test.cpp
-  render_test.cpp
-  render_up_test.cpp
-  report_test.cpp
-  robustness_test.cpp
-  scene_reader_test.cpp
-  selectors_test.cpp
-  shared_helpers_test.cpp
-  smoke_test.cpp
-  synthetic_frames_test.cpp
-  threads_test.cpp
-  units_test.cpp
-  workspace_test.cpp
+  batch/batch_test.cpp
+  budget/exact_budget_test.cpp
+  cli/cli_compare_test.cpp
+  cli/cli_convert_test.cpp
+  cli/cli_escape_test.cpp
+  cli/cli_extract_test.cpp
+  cli/cli_info_test.cpp
+  cli/cli_messages_test.cpp
+  cli/cli_names_test.cpp
+  cli/cli_options_test.cpp
+  cli/cli_outputs_test.cpp
+  cli/cli_progress_test.cpp
+  cli/cli_signals_test.cpp
+  cli/output_safety_test.cpp
+  cli/smoke_test.cpp
+  core/api_arguments_test.cpp
+  core/synthetic_frames_test.cpp
+  core/threads_test.cpp
+  core/units_test.cpp
+  core/workspace_test.cpp
+  features/features_test.cpp
+  io/asf_amc_errors_test.cpp
+  io/asf_amc_test.cpp
+  io/asf_bvh_cross_test.cpp
+  io/bvh_data_test.cpp
+  io/bvh_errors_test.cpp
+  io/bvh_quirks_test.cpp
+  io/bvh_writer_test.cpp
+  io/decimal_test.cpp
+  io/gltf_clients_test.cpp
+  io/gltf_test.cpp
+  io/input_limits_test.cpp
+  io/io_faults_test.cpp
+  io/robustness_test.cpp
+  io/scene_reader_test.cpp
+  kinematics/kinematics_oracle_test.cpp
+  kinematics/kinematics_test.cpp
+  metrics/contacts_test.cpp
+  metrics/joint_promise_test.cpp
+  metrics/position_error_test.cpp
+  pipeline/extract_settings_test.cpp
+  pipeline/paper_test.cpp
+  reconstruct/reconstruct_test.cpp
+  render/render_test.cpp
+  render/render_up_test.cpp
+  render/report_test.cpp
+  select/cited_selectors_test.cpp
+  select/cosine_test.cpp
+  select/optimal_position_test.cpp
+  select/pinned_keys_test.cpp
+  select/selectors_test.cpp
+  select/shared_helpers_test.cpp
 )
 # The test files are harness: they compile without optimisation in every build, while the
 # library and the CLI under test compile as shipped (-O3 in Release, -O1 under the sanitizers).

@@ -1,5 +1,5 @@
 # The keypose executable itself, as a separate process, on the committed fixtures: exit codes
-# 0, 1, 2 and 3 and what it prints (tests/smoke_test.cpp runs the same commands in-process and
+# 0, 1, 2 and 3 and what it prints (tests/cli/smoke_test.cpp runs the same commands in-process and
 # checks the numbers). Run by CTest as smoke_cli:
 #   cmake -DKEYPOSE=path/to/keypose -DFIXTURES=tests/fixtures -DWORK_DIR=scratch -P smoke_cli.cmake
 file(REMOVE_RECURSE ${WORK_DIR})

@@ -24,7 +24,7 @@ struct Extraction;
 /// lock (a few per file), so a buffer may be given back from any thread (Python frees objects
 /// where their last reference goes); extractions that share one workspace at the same time only
 /// find fewer spares. What a buffer held before is never read: every stage writes all of its
-/// output, so results do not depend on the workspace (tests/workspace_test.cpp).
+/// output, so results do not depend on the workspace (tests/core/workspace_test.cpp).
 class Workspace {
  public:
   /// Spares kept; a give_back beyond them drops the smallest. A file needs about five (channel

@@ -14,68 +14,17 @@ data="${KEYPOSE_DATA_DIR:-${KEYPOSE_DEFAULT_DATA_DIR:-}}"
 [ -d "$data/cmu" ] || { echo "SKIP: no motion data in '$data' (KEYPOSE_DATA_DIR)"; exit 0; }
 data="$(realpath "$data")"  # the unsharded run must name the files as the shards do
 
-# A short path: the munge socket path must fit a sockaddr_un (108 bytes).
-S="$(mktemp -d /tmp/keypose-slurm.XXXXXX)"
-chmod 755 "$S"  # munged wants execute permission for all on every folder above its socket
-pids=()
-stop() {
-  # slurmd, then slurmctld, then munged: by the PIDs started here, each waited for.
-  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do
-    kill "${pids[i]}" 2>/dev/null || true
-    for _ in $(seq 1 100); do kill -0 "${pids[i]}" 2>/dev/null || break; sleep 0.1; done
-    kill -9 "${pids[i]}" 2>/dev/null || true
-  done
-  rm -rf "$S"
-}
-trap stop EXIT
+# The single-node Slurm of scripts/slurm_single_node.sh, stopped and removed on EXIT.
+source "$(dirname "$0")/../../scripts/slurm_single_node.sh"
 fail() {
   echo "FAIL: $*"
+  slurm_single_node_logs 2>&1
   shopt -s nullglob
-  for f in "$S"/log/* "$S"/munge/munged.log "$work"/sharded/slurm/*; do echo "--- $f"; tail -n 20 "$f"; done
+  for f in "$work"/sharded/slurm/*; do echo "--- $f"; tail -n 20 "$f"; done
   exit 1
 }
-
-mkdir -p "$S"/{munge,state,spool,log}
-chmod 755 "$S/munge"
-mungekey -c -k "$S/munge/munge.key" || fail "mungekey"
-munged -F --socket="$S/munge/munge.socket" --key-file="$S/munge/munge.key" --log-file="$S/munge/munged.log" \
-  --pid-file="$S/munge/munged.pid" --seed-file="$S/munge/munged.seed" &
-pids+=($!)
-for _ in $(seq 1 100); do [ -S "$S/munge/munge.socket" ] && break; sleep 0.1; done
-[ -S "$S/munge/munge.socket" ] || fail "munged did not create its socket"
-
-cat > "$S/slurm.conf" <<CONF
-ClusterName=keyposetest
-SlurmctldHost=localhost
-AuthInfo=socket=$S/munge/munge.socket
-SlurmUser=root
-StateSaveLocation=$S/state
-SlurmdSpoolDir=$S/spool
-SlurmctldPidFile=$S/slurmctld.pid
-SlurmdPidFile=$S/slurmd.pid
-SlurmctldLogFile=$S/log/slurmctld.log
-SlurmdLogFile=$S/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-MpiDefault=none
-MailProg=/bin/true
-ReturnToService=2
-SchedulerParameters=batch_sched_delay=0
-SlurmdParameters=config_overrides
-NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 RealMemory=1000 State=UNKNOWN
-PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
-CONF
-export SLURM_CONF="$S/slurm.conf"
-slurmctld -D -f "$SLURM_CONF" > "$S/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D -N localhost -f "$SLURM_CONF" > "$S/log/slurmd.out" 2>&1 &
-pids+=($!)
-for _ in $(seq 1 300); do sinfo -h -o %t 2>/dev/null | grep -qx idle && break; sleep 0.1; done
-sinfo -h -o %t 2>/dev/null | grep -qx idle || fail "the node did not come up idle: $(sinfo -h 2>&1 || true)"
-echo "slurm up: $(sinfo -h -o '%P %D %t %c')"
+slurm_single_node_start keyposetest 2 2>&1 || fail "single-node Slurm did not start"
+S="$SLURM_SINGLE_NODE_DIR"
 
 rm -rf "$work"
 mkdir -p "$work"

@@ -94,7 +94,7 @@ def test_same_hemisphere_flips_only_what_crosses():
 
 
 def test_translation_moves_is_the_readers_rule():
-    # 1e-5 x (1 + |first|) in some component; |first| = 5 gives 6e-5 (tests/scene_reader_test.cpp).
+    # 1e-5 x (1 + |first|) in some component; |first| = 5 gives 6e-5 (tests/io/scene_reader_test.cpp).
     first = [3.0, 4.0, 0.0]
     assert not keypose.translation_moves(np.array([first, first, first]))
     assert not keypose.translation_moves([first, [3.0 + 5.9e-5, 4.0, 0.0], [3.0, 4.0 - 5.9e-5, 5.9e-5]])

@@ -1,6 +1,6 @@
 #pragma once
 // Internal to keypose: the promises of an error budget beyond its max_cm / max_deg, and the one
-// measure of them, shared by the error budgets (src/select/error_budget.cpp, exact_budget.cpp) and
+// measure of them, shared by the error budgets (src/budget/error_budget.cpp, exact_budget.cpp) and
 // the report of the foot slide (foot_slide, src/metrics/contacts.cpp):
 //  - the contact promise (KeyBudget::max_contact_cm, pipeline.h): on every contact frame, every
 //    standing foot joint of the reconstruction within contact_cm of the source;

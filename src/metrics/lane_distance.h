@@ -1,7 +1,7 @@
 #pragma once
 // Internal to the library: the distance between one joint in two outputs of
 // forward_kinematics_lanes, as position_error measures it. position_error.cpp and the exact error
-// budget (src/select/exact_budget.cpp) share it, so that a bound the budget checks frame by frame
+// budget (src/budget/exact_budget.cpp) share it, so that a bound the budget checks frame by frame
 // is the bound position_error then reports, to the bit.
 
 #include <cmath>

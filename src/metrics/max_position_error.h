@@ -1,6 +1,6 @@
 #pragma once
 // Internal to keypose: the early-exit position error that the error budgets test segments with
-// (src/select/error_budget.cpp). Defined in src/metrics/position_error.cpp beside position_error,
+// (src/budget/error_budget.cpp). Defined in src/metrics/position_error.cpp beside position_error,
 // whose posing it shares.
 
 #include <cstddef>

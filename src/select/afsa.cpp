@@ -11,11 +11,11 @@
 #include <random>
 #include <vector>
 
-#include "distance.h"
 #include "keypose/select_cited.h"
-#include "lloyd.h"
-#include "pca.h"
-#include "unit_random.h"
+#include "select/common/distance.h"
+#include "select/common/lloyd.h"
+#include "select/common/pca.h"
+#include "select/common/unit_random.h"
 
 namespace keypose {
 

@@ -9,9 +9,9 @@
 #include <limits>
 #include <vector>
 
-#include "greedy_removal.h"
 #include "keypose/select_extra.h"
-#include "segment_cost.h"
+#include "select/common/greedy_removal.h"
+#include "select/common/segment_cost.h"
 
 namespace keypose {
 

@@ -8,9 +8,9 @@
 #include <random>
 #include <vector>
 
-#include "distance.h"
 #include "keypose/select_extra.h"
-#include "lloyd.h"
+#include "select/common/distance.h"
+#include "select/common/lloyd.h"
 
 namespace keypose {
 

@@ -18,9 +18,9 @@
 #include <optional>
 #include <vector>
 
-#include "key_path.h"
 #include "keypose/select_extra.h"
-#include "segment_cost.h"
+#include "select/common/key_path.h"
+#include "select/common/segment_cost.h"
 
 namespace keypose {
 

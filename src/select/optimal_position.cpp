@@ -42,12 +42,12 @@
 #include <vector>
 
 #include "core/thread_pool.h"
-#include "key_path.h"
 #include "keypose/kinematics.h"
 #include "keypose/select_extra.h"
 #include "kinematics/fk_kernels.h"
 #include "reconstruct/segment_interpolator.h"
-#include "slack_bound.h"
+#include "select/common/key_path.h"
+#include "select/common/slack_bound.h"
 
 namespace keypose {
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "keypose/select_cited.h"
-#include "segment_cost.h"
-#include "unit_random.h"
+#include "select/common/segment_cost.h"
+#include "select/common/unit_random.h"
 
 namespace keypose {
 

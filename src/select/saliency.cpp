@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "keypose/select_cited.h"
-#include "pca.h"
+#include "select/common/pca.h"
 
 namespace keypose {
 

@@ -28,8 +28,8 @@
 #include <vector>
 
 #include "core/thread_pool.h"
-#include "distance.h"
 #include "keypose/select_extra.h"
+#include "select/common/distance.h"
 
 namespace keypose {
 

@@ -1,4 +1,4 @@
-# Blender 3.4 reads keypose's outputs (tests/gltf_clients_test.cpp runs this once for all files):
+# Blender 3.4 reads keypose's outputs (tests/io/gltf_clients_test.cpp runs this once for all files):
 #   blender -b --factory-startup --python blender_check.py -- JOBS.json OUT.json
 # JOBS: {"gltf": [{"file", "times": [s...]}...], "bvh": [FILE...]}
 # OUT:  {"gltf": [{"file", "armatures", "bones": [name...], "fps", "key_frames": [frame...] (of the

@@ -1,7 +1,7 @@
-// Small pieces shared by several stages: greedy_remove_keys (src/select/greedy_removal.h, the loop
+// Small pieces shared by several stages: greedy_remove_keys (src/select/common/greedy_removal.h, the loop
 // of select_greedy and of select_max_error's greedy), text::iequals (src/core/text.h, keywords
-// of the readers), detail::squared_distance (src/select/distance.h, kmeans and t-SNE), detail::lloyd
-// (src/select/lloyd.h, the Lloyd iterations of kmeans and afsa), base64_encode (keypose/io.h) and the
+// of the readers), detail::squared_distance (src/select/common/distance.h, kmeans and t-SNE), detail::lloyd
+// (src/select/common/lloyd.h, the Lloyd iterations of kmeans and afsa), base64_encode (keypose/io.h) and the
 // CLI's terminal progress (src/cli/progress.h: render, report, batch). Hand-made
 // inputs whose answers are worked out in the comments. rename_fields (keypose/field_names.h): the
 // library's option messages with the CLI's and Python's names. The private headers are included by path.
@@ -9,9 +9,9 @@
 #include "core/text.h"
 #include "keypose/field_names.h"
 #include "keypose/io.h"
-#include "select/distance.h"
-#include "select/greedy_removal.h"
-#include "select/lloyd.h"
+#include "select/common/distance.h"
+#include "select/common/greedy_removal.h"
+#include "select/common/lloyd.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Error budgets (src/select/error_budget.h): the fewest keys within a position bound.
+// Error budgets (src/budget/error_budget.h): the fewest keys within a position bound.
 
 #include "error_budget.h"
 
@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "exact_budget.h"
-#include "greedy_removal.h"
 #include "keypose/reconstruct.h"
 #include "metrics/contact_promise.h"
 #include "metrics/max_position_error.h"
 #include "reconstruct/segment_interpolator.h"
+#include "select/common/greedy_removal.h"
 
 namespace keypose::detail {
 
@@ -93,7 +93,7 @@ Result<void> check_angle_budget_method(double max_deg, std::string_view method) 
 
 Result<KeySelection> select_max_error(const SelectorInput& input, std::string_view method,
                                       const SelectorOptions& options, const ErrorBudget& budget) {
-  if (method == "optimal") {  // exact: the fewest keys (src/select/exact_budget.h)
+  if (method == "optimal") {  // exact: the fewest keys (src/budget/exact_budget.h)
     return select_fewest_keys_within(input.motion, {.max_cm = budget.max_cm,
                                                     .max_deg = budget.max_deg,
                                                     .unit_cm = input.unit_cm,

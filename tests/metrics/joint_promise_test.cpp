@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "brute_force.h"
+#include "budget/error_budget.h"
 #include "keypose/features.h"
 #include "keypose/joint_promise.h"
 #include "keypose/kinematics.h"
@@ -21,7 +22,6 @@
 #include "keypose/pipeline.h"
 #include "keypose/reconstruct.h"
 #include "metrics/contact_promise.h"
-#include "select/error_budget.h"
 #include "test_support.h"
 
 namespace keypose {

@@ -18,7 +18,7 @@
 #include "keypose/selectors.h"
 #include "keypose/tpose.h"
 #include "keypose/tsne.h"
-#include "select/segment_cost.h"
+#include "select/common/segment_cost.h"
 #include "test_support.h"
 
 namespace keypose {
@@ -176,7 +176,7 @@ TEST(Kmeans, EqualFramesStillGiveEveryClusterAKey) {
 
 // A pin of seeded k-means on a small curve (a figure of eight, 24 frames, 2-D): the keys and
 // Lloyd's iteration count of seed 7 at 5 keys, as the code gave them when kmeans and afsa came
-// to share one Lloyd loop (src/select/lloyd.cpp), before and after. A change to the seeding, the
+// to share one Lloyd loop (src/select/common/lloyd.cpp), before and after. A change to the seeding, the
 // iterations or the empty-cluster rule shows here.
 TEST(Kmeans, PinnedKeysOnAFigureOfEight) {
   FeatureMatrix f;

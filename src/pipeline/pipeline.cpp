@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "budget/error_budget.h"
 #include "core/stage_storage.h"
-#include "error_budget.h"
 #include "keypose/metrics.h"
 #include "keypose/position_error.h"
 #include "keypose/selectors.h"

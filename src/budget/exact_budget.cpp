@@ -57,11 +57,11 @@
 #include <vector>
 
 #include "core/thread_pool.h"
-#include "key_path.h"
 #include "keypose/kinematics.h"
 #include "kinematics/fk_kernels.h"
 #include "metrics/lane_distance.h"
 #include "reconstruct/segment_interpolator.h"
+#include "select/common/key_path.h"
 
 namespace keypose::detail {
 

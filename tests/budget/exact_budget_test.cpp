@@ -1,4 +1,4 @@
-// The exact error budget (src/select/exact_budget.h, select_max_error's method optimal): the
+// The exact error budget (src/budget/exact_budget.h, select_max_error's method optimal): the
 // fewest keys within max_cm and/or max_deg against brute force over every key set, and against
 // an all-pairs shortest path on longer motions; the least summed error among the fewest; the same
 // keys for any thread count; and on every shared CMU file never more keys than greedy's budget,
@@ -16,14 +16,14 @@
 #include <string>
 #include <vector>
 
+#include "budget/error_budget.h"
+#include "budget/exact_budget.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "keypose/selectors.h"
-#include "select/error_budget.h"
-#include "select/exact_budget.h"
 #include "selection_params.h"
 #include "test_support.h"
 

@@ -1,4 +1,4 @@
-// k-means++ seeding and Lloyd's k-means iterations (src/select/lloyd.h), for the kmeans and afsa
+// k-means++ seeding and Lloyd's k-means iterations (src/select/common/lloyd.h), for the kmeans and afsa
 // selectors.
 
 #include "lloyd.h"

@@ -28,7 +28,7 @@ Result<void> check_angle_budget_method(double max_deg, std::string_view method);
 
 /// Keys of method under an error budget. optimal: the provably fewest keys that meet max_cm and/or
 /// max_deg, the least summed position error among them (a shortest path over the segments that
-/// meet the bounds, src/select/exact_budget.h). greedy: keys are removed, cheapest first by the
+/// meet the bounds, src/budget/exact_budget.h). greedy: keys are removed, cheapest first by the
 /// largest position error of the segment they would leave (the segment is rebuilt as
 /// input.reconstruct says and posed), and a key whose removal would break the bound stays; the
 /// result meets the bound by construction. Any other method: the smallest key count for which the

@@ -19,7 +19,7 @@
 #include "keypose/select_cited.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
-#include "select/segment_cost.h"
+#include "select/common/segment_cost.h"
 #include "test_support.h"
 
 namespace keypose {

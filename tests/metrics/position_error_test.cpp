@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "budget/error_budget.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
 #include "keypose/position_error.h"
@@ -16,7 +17,6 @@
 #include "keypose/selectors.h"
 #include "metrics/kth_smallest.h"
 #include "metrics/max_position_error.h"
-#include "select/error_budget.h"
 #include "test_support.h"
 
 namespace keypose {

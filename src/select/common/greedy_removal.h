@@ -1,7 +1,7 @@
 #pragma once
 // Greedy key removal with a lazily updated heap: the one loop behind select_greedy (the paper's
 // E, src/select/greedy.cpp) and the position-bounded greedy of select_max_error (centimetres,
-// src/select/error_budget.cpp).
+// src/budget/error_budget.cpp).
 //
 // Internal to src/select (greedy.cpp and error_budget.cpp). Header-only and free of any stage's
 // types: only the removal cost and the stop rule differ between the callers; they come in as

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "budget/exact_budget.h"
 #include "keypose/features.h"
 #include "keypose/load.h"
 #include "keypose/metrics.h"
@@ -23,8 +24,7 @@
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
-#include "select/exact_budget.h"
-#include "select/key_path.h"
+#include "select/common/key_path.h"
 #include "selection_params.h"
 #include "test_support.h"
 

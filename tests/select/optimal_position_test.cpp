@@ -21,7 +21,7 @@
 #include "keypose/select.h"
 #include "keypose/select_extra.h"
 #include "reconstruct/segment_interpolator.h"
-#include "select/slack_bound.h"
+#include "select/common/slack_bound.h"
 #include "selection_params.h"
 #include "test_support.h"
 
@@ -167,7 +167,7 @@ double frame_cost(const Motion& m, std::span<const double> frame, std::span<cons
   return sum;
 }
 
-// The bound itself (src/select/slack_bound.h), on every triple of frames a < r < b of smooth and
+// The bound itself (src/select/common/slack_bound.h), on every triple of frames a < r < b of smooth and
 // rough motions, with and without position channels on a child joint, linear and unwrapped: every
 // frame's cost in segment (a, b) is at least the bound from its cost in (a, r). Most bounds of
 // nearby segments are positive, so the check is not met by bounds of zero.
