@@ -5,6 +5,7 @@
 // result, for `keypose batch` and keypose.dask alike), its run record and staleness rule, the merge
 // of many runs, and the summary rows. docs/batch.md says how to run it on one machine or many.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -32,7 +33,13 @@ struct BatchInput {
   std::string name;
 };
 
-/// True for the extensions a batch picks up in folders: .bvh and .amc, any letter case.
+/// The extensions a batch picks up in folders (any letter case): BVH, AMC (its ASF found beside
+/// it) and the scene formats of read_scene (scene.h). The one list behind is_batch_motion_file and
+/// what `keypose batch --help` names.
+inline constexpr std::array<std::string_view, 7> kBatchMotionExtensions = {".bvh", ".amc", ".fbx", ".gltf",
+                                                                           ".glb", ".dae", ".x"};
+
+/// True for the extensions of kBatchMotionExtensions, any letter case.
 bool is_batch_motion_file(const std::filesystem::path& path);
 
 /// The motion files of a batch, sorted deterministically: inputs in the order given; inside a

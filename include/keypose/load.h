@@ -36,7 +36,7 @@ struct LoadedMotion {
   std::optional<SceneMotion> scene;
 };
 
-/// Reads a .bvh, an .amc with its ASF, or a scene file (.fbx, .gltf, .glb, .dae: read_scene,
+/// Reads a .bvh, an .amc with its ASF, or a scene file (.fbx, .gltf, .glb, .dae, .x: read_scene,
 /// scene.h; its motion moved into LoadedMotion::motion). Other extensions are kInvalidArgument. The path "-"
 /// reads standard input (at most kStandardInputMaxBytes, io.h; file name "<stdin>" in messages):
 /// a BVH when it starts with HIERARCHY, else an AMC when options.skeleton names its ASF.

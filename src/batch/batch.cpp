@@ -2,7 +2,6 @@
 // thread pool (include/keypose/batch.h, src/core/thread_pool.h).
 
 #include "keypose/batch.h"
-#include "keypose/scene.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -164,7 +163,8 @@ Result<InputIdentity> input_identity(const fs::path& path) {
 
 bool is_batch_motion_file(const fs::path& path) {
   const std::string ext = lower(path.extension().string());
-  return ext == ".bvh" || ext == ".amc" || scene_format_of(path).has_value();
+  return std::find(kBatchMotionExtensions.begin(), kBatchMotionExtensions.end(), ext) !=
+         kBatchMotionExtensions.end();
 }
 
 Result<std::vector<BatchInput>> discover_inputs(std::span<const fs::path> inputs) {

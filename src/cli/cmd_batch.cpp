@@ -11,6 +11,7 @@
 #include <functional>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -169,8 +170,14 @@ int run_merge(Context& ctx, const BatchCommandOptions& o) {
 
 void add_batch_command(CLI::App& app, Context& ctx) {
   auto opts = std::make_shared<BatchCommandOptions>();
+  std::string extensions;
+  for (std::string_view ext : kBatchMotionExtensions)
+    extensions += (extensions.empty() ? "" : " ") + std::string(ext);
   CLI::App* cmd = app.add_subcommand(
-      "batch", "Extract key frames of every .bvh/.amc under the inputs: one JSON per motion plus summaries");
+      "batch",
+      fmt::format("Extract key frames of every motion file ({}) under the inputs: one JSON per motion "
+                  "plus summaries",
+                  extensions));
   cmd->add_option("inputs", opts->inputs,
                   "Files and folders (searched recursively); with --merge: batch output folders")
       ->required();

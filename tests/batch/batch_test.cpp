@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -13,11 +14,13 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "input_guard.h"
 #include "keypose/batch.h"
 #include "keypose/io.h"
+#include "keypose/scene.h"
 #include "keypose/version.h"
 #include "keypose/workspace.h"
 #include "test_support.h"
@@ -92,6 +95,28 @@ TEST(BatchLibrary, ParseShard) {
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument);
   }
+}
+
+// The folder search takes every format keypose reads, in any letter case, and only those; the
+// help of `keypose batch` names the same list.
+TEST(BatchLibrary, FoldersYieldEveryReadableFormatAndTheHelpNamesThem) {
+  for (std::string_view ext : kBatchMotionExtensions) {
+    std::string upper(ext);
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    EXPECT_TRUE(is_batch_motion_file("walk" + std::string(ext))) << ext;
+    EXPECT_TRUE(is_batch_motion_file("walk" + upper)) << upper;
+    if (ext != ".bvh" && ext != ".amc") {
+      EXPECT_TRUE(scene_format_of("walk" + std::string(ext)).has_value()) << ext;
+    }
+  }
+  for (const char* other : {"walk.asf", "walk.json", "walk.glb.part", "walk", "walk.obj", "walk.csv"}) {
+    EXPECT_FALSE(is_batch_motion_file(other)) << other;
+  }
+  const auto help = test::run_cli({"batch", "--help"});
+  ASSERT_EQ(help.code, 0) << help.err;
+  EXPECT_NE(help.out.find("every motion file (.bvh .amc .fbx .gltf .glb .dae .x) under the inputs"),
+            std::string::npos)
+      << help.out;
 }
 
 TEST(BatchLibrary, DiscoverySortsNamesAndDeduplicates) {
