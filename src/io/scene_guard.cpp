@@ -158,6 +158,7 @@ struct FbxWalk {
           if (encoding > 1)
             return at_offset(ErrorCode::kSyntax, name, at,
                              fmt::format("unknown array encoding {}", encoding));
+          if (encoding == 1) packed.push_back({at - 1, stored, unpacked, 0});
           decoded += unpacked;
           if (decoded > 2 * static_cast<std::uint64_t>(options.max_bytes))
             return at_offset(
@@ -194,10 +195,9 @@ struct FbxWalk {
   }
 
   // A raw inflate of a zlib stream (RFC 1950: a 2-byte header, deflate data, an Adler-32 trailer)
-  // into exactly `size` bytes; false unless the stream ends there. The trailer is not checked:
-  // the bytes checked are the bytes the deflate data gives, which are the bytes assimp parses
-  // whatever it makes of the checksum, and skipping Adler-32 is a tenth of the inflate's cost.
-  // One z_stream serves every array of the file (inflateReset, not a new state per array).
+  // into exactly `size` bytes; false unless the stream ends there and its trailer holds the
+  // output's Adler-32 (what zlib's own inflate, assimp's, requires). One z_stream serves every
+  // array of the file (inflateReset, not a new state per array).
   struct Inflater {
     z_stream stream{};
     bool ready = false;
@@ -226,11 +226,62 @@ struct FbxWalk {
       stream.next_out = reinterpret_cast<Bytef*>(target);
       stream.avail_out = static_cast<uInt>(size);
       const int z = inflate(&stream, Z_FINISH);
-      return z == Z_STREAM_END && stream.total_out == size;
+      if (z != Z_STREAM_END || stream.total_out != size || stream.avail_in < 4) return false;
+      const auto* trailer = reinterpret_cast<const unsigned char*>(stream.next_in);
+      const uLong declared = (uLong{trailer[0]} << 24) | (uLong{trailer[1]} << 16) |
+                             (uLong{trailer[2]} << 8) | uLong{trailer[3]};
+      return declared == adler32_z(adler32_z(0, nullptr, 0), reinterpret_cast<const Bytef*>(target), size);
     }
   };
   Inflater inflater;
   std::vector<char> raw_scratch;  // a double array's bytes before they become floats
+
+  // Every compressed array (in file order) and every record's start: what FbxForAssimp needs
+  // to write the file with the arrays inflated.
+  struct Packed {
+    std::size_t at = 0, stored = 0, unpacked = 0;
+    std::size_t inflated = 0;  // where its bytes lie in `inflated`
+  };
+  std::vector<Packed> packed;
+  std::vector<std::size_t> record_starts;
+  std::vector<char> inflated;
+
+  // Inflates every compressed array once: arrays with equal compressed bytes (a baked take's
+  // curves share their KeyTime array, constant curves their values) share one inflated copy.
+  // Candidates are found by type, length, stored size and the stored bytes' ends (the last four
+  // are the Adler-32 of the contents), then compared whole; at most four per key are kept, so
+  // that a hostile file of many near-equal arrays costs four comparisons an array.
+  Result<void> inflate_all() {
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> seen;
+    for (std::size_t i = 0; i < packed.size(); ++i) {
+      Packed& p = packed[i];
+      const char* data = bytes.data() + p.at + 13;
+      std::uint64_t key = std::hash<std::string_view>{}(std::string_view(bytes.data() + p.at, 13));
+      const std::size_t edge = std::min<std::size_t>(p.stored, 16);
+      key = key * 0x9E3779B97F4A7C15ULL ^ std::hash<std::string_view>{}(std::string_view(data, edge));
+      key = key * 0x9E3779B97F4A7C15ULL ^
+            std::hash<std::string_view>{}(std::string_view(data + p.stored - edge, edge));
+      std::vector<std::size_t>& candidates = seen[key];
+      const auto same = std::find_if(candidates.begin(), candidates.end(), [&](std::size_t c) {
+        const Packed& q = packed[c];
+        return q.stored == p.stored &&
+               std::memcmp(bytes.data() + q.at, bytes.data() + p.at, 13 + p.stored) == 0;
+      });
+      if (same != candidates.end()) {
+        p.inflated = packed[*same].inflated;
+        continue;
+      }
+      p.inflated = inflated.size();
+      inflated.resize(inflated.size() + p.unpacked);
+      if (!inflater(inflated.data() + p.inflated, p.unpacked, data, p.stored))
+        return at_offset(ErrorCode::kSyntax, name, p.at,
+                         fmt::format("compressed array does not inflate to its {} bytes with their Adler-32 "
+                                     "checksum (damaged)",
+                                     p.unpacked));
+      if (candidates.size() < 4) candidates.push_back(i);
+    }
+    return {};
+  }
 
   // The elements of the array property whose type byte is at `at` (checked by properties()),
   // inflated where it is compressed, as T, into `values` (its storage reused from curve to
@@ -244,7 +295,6 @@ struct FbxWalk {
                        fmt::format("{} is not an array of element type '{}'", what, types));
     const std::size_t length = read_le<std::uint32_t>(bytes.data() + at + 1);
     const std::uint32_t encoding = read_le<std::uint32_t>(bytes.data() + at + 5);
-    const std::size_t stored = read_le<std::uint32_t>(bytes.data() + at + 9);
     const std::size_t element = (type == 'd' || type == 'l') ? 8 : 4;
     // Where the file's element type is T, the array inflates straight into the result.
     const bool direct =
@@ -255,9 +305,11 @@ struct FbxWalk {
     const std::size_t size = length * element;
     if (encoding == 0) {
       std::memcpy(target, bytes.data() + at + 13, size);
-    } else if (!inflater(target, size, bytes.data() + at + 13, stored)) {
-      return at_offset(ErrorCode::kSyntax, name, at,
-                       fmt::format("{}: its compressed array does not inflate to {} bytes", what, size));
+    } else {
+      // inflate_all() has inflated it.
+      const auto it = std::lower_bound(packed.begin(), packed.end(), at,
+                                       [](const Packed& p, std::size_t offset) { return p.at < offset; });
+      std::memcpy(target, inflated.data() + it->inflated, size);
     }
     if (direct) return {};
     for (std::size_t i = 0; i < length; ++i) {
@@ -448,6 +500,7 @@ struct FbxWalk {
                          fmt::format("record ends at byte {}, outside {}..{}", record_end, at, end));
       if (++records > options.max_nodes * 64)
         return at_offset(ErrorCode::kLimit, name, at, "more records than 64 x SceneReadOptions::max_nodes");
+      record_starts.push_back(at);
       const std::size_t body = at + header + name_len;
       if (body > record_end || props_len > record_end - body)
         return at_offset(ErrorCode::kSyntax, name, at, "record name or property list runs past the record");
@@ -952,17 +1005,110 @@ Result<void> check_gltf_doc(const GltfCheck& g, long long bin_bytes, const std::
 
 }  // namespace
 
+Result<FbxForAssimp> check_fbx_for_assimp(std::span<const char> bytes, std::string_view name,
+                                          const SceneReadOptions& options) {
+  static constexpr std::string_view kMagic{"Kaydara FBX Binary  \0", 21};
+  FbxForAssimp out;
+  if (bytes.size() < kMagic.size() || std::string_view(bytes.data(), kMagic.size()) != kMagic) {
+    if (auto r = check_fbx_text(bytes, name, options); !r) return std::unexpected(r.error());
+    return out;
+  }
+  if (bytes.size() < 27) return at_offset(ErrorCode::kSyntax, name, bytes.size(), "truncated FBX header");
+  const std::uint32_t version = read_le<std::uint32_t>(bytes.data() + 23);
+  FbxWalk walk{bytes, name, options, version >= 7500};
+  if (auto r = walk.records_in(27, bytes.size(), 0); !r) return std::unexpected(r.error());
+  if (auto r = walk.inflate_all(); !r) return std::unexpected(r.error());
+  if (auto r = walk.check_curves(); !r) return std::unexpected(r.error());
+  if (walk.packed.empty()) return out;
+  // The inflated file: each array grows by its inflated minus its stored bytes. Its offsets and
+  // array sizes must fit the format's fields (32 bits before version 7500; array sizes always).
+  std::uint64_t size = bytes.size();
+  out.growth_.reserve(walk.packed.size());
+  for (const FbxWalk::Packed& p : walk.packed) {
+    if (p.unpacked > UINT32_MAX) return out;
+    out.growth_.push_back(static_cast<std::size_t>(size - bytes.size()));
+    size += p.unpacked - p.stored;  // unpacked >= stored is not given: unsigned wrap-around adds up
+  }
+  if (!walk.wide && size > UINT32_MAX) return out;
+  out.bytes_ = bytes;
+  out.wide_ = walk.wide;
+  out.records_ = std::move(walk.record_starts);
+  out.arrays_.reserve(walk.packed.size());
+  for (const FbxWalk::Packed& p : walk.packed)
+    out.arrays_.push_back({p.at, p.stored, p.unpacked, p.inflated});
+  out.inflated_ = std::move(walk.inflated);
+  out.image_size_ = static_cast<std::size_t>(size);
+  return out;
+}
+
 Result<void> check_fbx_bytes(std::span<const char> bytes, std::string_view name,
                              const SceneReadOptions& options) {
-  static constexpr std::string_view kMagic{"Kaydara FBX Binary  \0", 21};
-  if (bytes.size() >= kMagic.size() && std::string_view(bytes.data(), kMagic.size()) == kMagic) {
-    if (bytes.size() < 27) return at_offset(ErrorCode::kSyntax, name, bytes.size(), "truncated FBX header");
-    const std::uint32_t version = read_le<std::uint32_t>(bytes.data() + 23);
-    FbxWalk walk{bytes, name, options, version >= 7500};
-    if (auto r = walk.records_in(27, bytes.size(), 0); !r) return r;
-    return walk.check_curves();
+  auto checked = check_fbx_for_assimp(bytes, name, options);
+  if (!checked) return std::unexpected(checked.error());
+  return {};
+}
+
+std::size_t FbxForAssimp::moved(std::size_t offset) const {
+  // The arrays that start before `offset` move it by their growth.
+  const auto after = std::lower_bound(arrays_.begin(), arrays_.end(), offset,
+                                      [](const Array& a, std::size_t x) { return a.at < x; });
+  if (after == arrays_.end()) return offset + (image_size_ - bytes_.size());
+  return offset + growth_[static_cast<std::size_t>(after - arrays_.begin())];
+}
+
+void FbxForAssimp::write(std::span<char> out, std::size_t from) const {
+  // The image is produced from its start; `position` is where the next bytes lie in it, and only
+  // those from `from` on are kept.
+  std::size_t position = 0;
+  const std::size_t until = from + out.size();
+  const auto put = [&](const char* source, std::size_t n) {
+    if (position + n > from) {
+      const std::size_t skip = from > position ? from - position : 0;
+      const std::size_t at = position + skip - from;
+      std::memcpy(out.data() + at, source + skip, std::min(n - skip, out.size() - at));
+    }
+    position += n;
+    return position < until;
+  };
+  const auto put_number = [&](std::uint64_t value, std::size_t width) {
+    char field[8];
+    std::memcpy(field, &value, sizeof value);  // little-endian, as read_le reads
+    return put(field, width);
+  };
+  const std::size_t field = wide_ ? 8 : 4;
+  const std::size_t header = wide_ ? 25 : 13;
+  std::size_t cursor = 0;  // in the file
+  std::size_t record = 0, array = 0;
+  while (position < until) {
+    const std::size_t next_record = record < records_.size() ? records_[record] : SIZE_MAX;
+    const std::size_t next_array = array < arrays_.size() ? arrays_[array].at : SIZE_MAX;
+    const std::size_t next = std::min(next_record, next_array);
+    if (next == SIZE_MAX) {
+      put(bytes_.data() + cursor, bytes_.size() - cursor);
+      break;
+    }
+    if (!put(bytes_.data() + cursor, next - cursor)) break;
+    cursor = next;
+    if (next == next_record) {
+      // End offset, property count, property-list length, as the image has them.
+      const char* p = bytes_.data() + next;
+      const std::uint64_t end = wide_ ? read_le<std::uint64_t>(p) : read_le<std::uint32_t>(p);
+      const std::uint64_t list = wide_ ? read_le<std::uint64_t>(p + 16) : read_le<std::uint32_t>(p + 8);
+      const std::size_t body = next + header + static_cast<unsigned char>(p[header - 1]);
+      if (!put_number(moved(static_cast<std::size_t>(end)), field) || !put(p + field, field) ||
+          !put_number(moved(body + static_cast<std::size_t>(list)) - moved(body), field))
+        break;
+      cursor = next + 3 * field;
+      ++record;
+    } else {
+      const Array& a = arrays_[array];
+      if (!put(bytes_.data() + a.at, 5) || !put_number(0, 4) || !put_number(a.unpacked, 4) ||
+          !put(inflated_.data() + a.inflated, a.unpacked))
+        break;
+      cursor = a.at + 13 + a.stored;
+      ++array;
+    }
   }
-  return check_fbx_text(bytes, name, options);
 }
 
 Result<void> check_gltf_json(std::string_view json, std::string_view name, const SceneReadOptions& options,

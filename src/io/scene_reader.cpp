@@ -1,8 +1,8 @@
 // FBX, glTF 2.0 and Collada skeletal animation through assimp, onto keypose's Motion.
 //
 // The steps (docs/formats.md, "FBX, glTF and Collada"):
-//  1. The bytes are bounded and checked (scene_guard.h) before assimp parses them (an FBX file
-//     from disk: in assimp's own buffer, as it reads the file; GuardedFbxFile).
+//  1. The bytes are bounded and checked (scene_guard.h) before assimp parses them (binary FBX:
+//     handed to assimp with the compressed arrays the check inflated stored inflated).
 //  2. The skeleton: the nodes the chosen animation moves (and the bones of skinned meshes), with
 //     the nodes between them; assimp's FBX helper nodes (`$AssimpFbx$`: pivots, pre- and
 //     post-rotations) folded into the joint below them; nodes above the skeleton that do not move
@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -35,10 +34,7 @@
 
 #include <assimp/config.h>
 #include <assimp/scene.h>
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <assimp/IOStream.hpp>
 #include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
@@ -334,7 +330,7 @@ Result<void> guard(std::span<const char> bytes, SceneFormat format, std::string_
                    detail::GltfSamplerModes* modes = nullptr) {
   if (bytes.empty()) return fail(ErrorCode::kEmpty, std::string(name), 0, 0, "empty file");
   switch (format) {
-    case SceneFormat::kFbx: return detail::check_fbx_bytes(bytes, name, options);
+    case SceneFormat::kFbx: return detail::check_fbx_bytes(bytes, name, options);  // import_fbx's
     case SceneFormat::kGlb: return detail::check_glb_bytes(bytes, name, options, modes);
     case SceneFormat::kGltf:
       return detail::check_gltf_json(std::string_view(bytes.data(), bytes.size()), name, options, -1,
@@ -943,132 +939,79 @@ Result<SceneMotion> import_guarded(const auto& run, std::string_view name) {
   }
 }
 
-// An FBX file handed to assimp straight from its descriptor, checked where assimp reads it. assimp
-// 5.2.5's FBX importer reads the whole file into a buffer of its own and parses that; this stream
-// runs the guard on that buffer as it fills it, so that the bytes checked are the bytes parsed and
-// the file is not first copied into one more buffer of its size (peak memory and page faults:
-// docs/results.md, "Reading speed"). Reads of the first kSniffBytes (the
-// importers' looks at the header) are served as they come; any other read, a whole-file read that
-// the guard refuses, or a file that changed size is an exception, which assimp turns into a
-// failed import, and the error is kept for read_scene.
-class GuardedFbxFile {
+// The FBX file assimp's importer reads: the checked file as FbxForAssimp writes it (its
+// compressed arrays inflated) or, where that is the file itself, the file's bytes, as one file
+// served from memory. assimp 5.2.5 reads it whole into a buffer of its own in one call, which
+// FbxForAssimp::write fills without a copy of the image in between.
+constexpr const char* kFbxImageName = "keypose-checked.fbx";
+
+class FbxImageStream final : public Assimp::IOStream {
  public:
-  static constexpr std::size_t kSniffBytes = 4096;
-
-  GuardedFbxFile(int fd, std::size_t size, std::string path, const SceneReadOptions& options)
-      : fd_(fd), size_(size), path_(std::move(path)), options_(options) {}
-  GuardedFbxFile(const GuardedFbxFile&) = delete;
-  GuardedFbxFile& operator=(const GuardedFbxFile&) = delete;
-  ~GuardedFbxFile() { ::close(fd_); }
-
-  [[nodiscard]] const std::string& path() const { return path_; }
-  [[nodiscard]] std::size_t size() const { return size_; }
-  [[nodiscard]] const std::optional<Error>& refused() const { return refused_; }
-
-  // `count` bytes at `offset` into `out`, as asked; throws what the import fails with.
-  void read(char* out, std::size_t offset, std::size_t count) {
-    if (!(offset == 0 && count == size_) && offset + count > kSniffBytes)
-      refuse(fail(ErrorCode::kIo, path_, 0, 0,
-                  fmt::format("assimp asked for {} bytes at byte {}, not the whole file", count, offset))
-                 .error());
-    std::size_t done = 0;
-    while (done < count) {
-      const ssize_t got = ::pread(fd_, out + done, count - done, static_cast<off_t>(offset + done));
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0)
-        refuse(fail(ErrorCode::kIo, path_, 0, 0,
-                    got < 0 ? fmt::format("cannot read: {}", std::strerror(errno))
-                            : std::string("the file became shorter while it was read"))
-                   .error());
-      done += static_cast<std::size_t>(got);
-    }
-    if (count != size_) return;
-    const std::span<const char> bytes(out, count);
-    if (auto g = guard(bytes, SceneFormat::kFbx, path_, options_, {}); !g) refuse(g.error());
-  }
-
- private:
-  [[noreturn]] void refuse(Error e) {
-    refused_ = std::move(e);
-    throw std::runtime_error(refused_->message);
-  }
-
-  int fd_;
-  std::size_t size_;
-  std::string path_;
-  const SceneReadOptions& options_;
-  std::optional<Error> refused_;
-};
-
-class GuardedFbxStream final : public Assimp::IOStream {
- public:
-  explicit GuardedFbxStream(GuardedFbxFile& file) : file_(file) {}
+  FbxImageStream(const detail::FbxForAssimp& image, std::span<const char> bytes)
+      : image_(image), bytes_(bytes), size_(image.size() > 0 ? image.size() : bytes.size()) {}
   size_t Read(void* buffer, size_t size, size_t count) override {
-    if (size == 0 || count == 0 || position_ >= file_.size()) return 0;
-    const std::size_t n = std::min(count, (file_.size() - position_) / size);
-    file_.read(static_cast<char*>(buffer), position_, n * size);
-    position_ += n * size;
+    if (size == 0 || count == 0 || position_ >= size_) return 0;
+    const std::size_t n = std::min(count, (size_ - position_) / size);
+    const std::span<char> out(static_cast<char*>(buffer), n * size);
+    if (image_.size() > 0)
+      image_.write(out, position_);
+    else
+      std::memcpy(out.data(), bytes_.data() + position_, out.size());
+    position_ += out.size();
     return n;
   }
   size_t Write(const void* /*buffer*/, size_t /*size*/, size_t /*count*/) override { return 0; }
   aiReturn Seek(size_t offset, aiOrigin origin) override {
-    const std::size_t base = origin == aiOrigin_SET ? 0 : origin == aiOrigin_CUR ? position_ : file_.size();
-    if (offset > file_.size() - std::min(base, file_.size())) return aiReturn_FAILURE;
+    const std::size_t base = origin == aiOrigin_SET ? 0 : origin == aiOrigin_CUR ? position_ : size_;
+    if (offset > size_ - std::min(base, size_)) return aiReturn_FAILURE;
     position_ = base + offset;
     return aiReturn_SUCCESS;
   }
   [[nodiscard]] size_t Tell() const override { return position_; }
-  [[nodiscard]] size_t FileSize() const override { return file_.size(); }
+  [[nodiscard]] size_t FileSize() const override { return size_; }
   void Flush() override {}
 
  private:
-  GuardedFbxFile& file_;
+  const detail::FbxForAssimp& image_;
+  std::span<const char> bytes_;
+  std::size_t size_;
   std::size_t position_ = 0;
 };
 
-// Opens nothing but the one file (a texture or .fbm folder the importer looks for is not there).
-class GuardedFbxSystem final : public Assimp::IOSystem {
+// Opens nothing but that one file (a texture or .fbm folder the importer looks for is not there).
+class FbxImageSystem final : public Assimp::IOSystem {
  public:
-  explicit GuardedFbxSystem(GuardedFbxFile& file) : file_(file) {}
-  bool Exists(const char* path) const override { return path != nullptr && file_.path() == path; }
+  FbxImageSystem(const detail::FbxForAssimp& image, std::span<const char> bytes)
+      : image_(image), bytes_(bytes) {}
+  bool Exists(const char* path) const override {
+    return path != nullptr && std::string_view(path) == kFbxImageName;
+  }
   [[nodiscard]] char getOsSeparator() const override { return '/'; }
   Assimp::IOStream* Open(const char* path, const char* mode) override {
     if (!Exists(path) || mode == nullptr ||
         std::string_view(mode).find_first_of("wa+") != std::string_view::npos)
       return nullptr;
-    return new GuardedFbxStream(file_);
+    return new FbxImageStream(image_, bytes_);
   }
   void Close(Assimp::IOStream* stream) override { delete stream; }
 
  private:
-  GuardedFbxFile& file_;
+  const detail::FbxForAssimp& image_;
+  std::span<const char> bytes_;
 };
 
-// A regular FBX file larger than GuardedFbxFile::kSniffBytes within the size bound, read through
-// GuardedFbxFile; nullopt for anything else (a missing file, a directory, a FIFO, a file too large,
-// a file that fits in the header window), which takes the path through read_file: its own
-// messages, and a small file is checked whole before assimp looks at any of it.
-std::optional<Result<SceneMotion>> read_fbx_guarded(const std::filesystem::path& path,
-                                                    const SceneReadOptions& options) {
-  // O_NONBLOCK: opening a FIFO put in the file's place does not block (fstat then refuses it).
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) return std::nullopt;
-  struct stat st{};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) ||
-      static_cast<std::uint64_t>(st.st_size) <= GuardedFbxFile::kSniffBytes ||
-      static_cast<std::uint64_t>(st.st_size) > options.max_bytes) {
-    ::close(fd);
-    return std::nullopt;
-  }
-  const std::string name = path.string();
-  GuardedFbxFile file(fd, static_cast<std::size_t>(st.st_size), name, options);
+// An FBX file's bytes: checked, then read by assimp with its arrays inflated by the check.
+Result<SceneMotion> import_fbx(std::span<const char> bytes, std::string_view name,
+                               const SceneReadOptions& options) {
+  if (bytes.empty()) return fail(ErrorCode::kEmpty, std::string(name), 0, 0, "empty file");
+  auto image = detail::check_fbx_for_assimp(bytes, name, options);
+  if (!image) return std::unexpected(image.error());
   return import_guarded(
       [&]() -> Result<SceneMotion> {
         Assimp::Importer importer;
         configure(importer);
-        importer.SetIOHandler(new GuardedFbxSystem(file));  // the importer owns and deletes it
-        const aiScene* scene = importer.ReadFile(name, 0);
-        if (file.refused()) return std::unexpected(*file.refused());
+        importer.SetIOHandler(new FbxImageSystem(*image, bytes));  // the importer owns and deletes it
+        const aiScene* scene = importer.ReadFile(kFbxImageName, 0);
         return convert_scene(scene, importer, SceneFormat::kFbx, name, options);
       },
       name);
@@ -1082,6 +1025,7 @@ Result<SceneMotion> parse_scene(std::span<const char> bytes, SceneFormat format,
     return fail(
         ErrorCode::kLimit, std::string(name), 0, 0,
         fmt::format("{} bytes, more than SceneReadOptions::max_bytes = {}", bytes.size(), options.max_bytes));
+  if (format == SceneFormat::kFbx) return import_fbx(bytes, name, options);
   detail::GltfSamplerModes modes;
   if (auto g = guard(bytes, format, name, options, {}, &modes); !g) return std::unexpected(g.error());
   return import_guarded(
@@ -1100,9 +1044,6 @@ Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneRea
   if (!format)
     return fail(ErrorCode::kInvalidArgument, path.string(), 0, 0,
                 "not a scene file (expected .fbx, .gltf, .glb, .dae or .x)");
-  if (*format == SceneFormat::kFbx) {
-    if (auto read = read_fbx_guarded(path, options)) return std::move(*read);
-  }
   auto bytes = read_file(path, options.max_bytes);
   if (!bytes) return std::unexpected(bytes.error());
   const std::string name = path.string();
