@@ -88,9 +88,9 @@ foreach(source ${KEYPOSE_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 
-# The scene tests build hostile FBX files with compressed arrays.
+# The scene tests build hostile FBX files with compressed arrays, and ASCII FBX with assimp's exporter.
 find_package(ZLIB REQUIRED)
-target_link_libraries(scene_reader_test PRIVATE ZLIB::ZLIB)
+target_link_libraries(scene_reader_test PRIVATE ZLIB::ZLIB assimp::assimp)
 
 # assimp (Debian libassimp-dev) is a test-only oracle for forward kinematics; without it the
 # oracle test still builds and skips with a message.

@@ -591,13 +591,47 @@ Result<void> check_fbx_text_curves(std::string_view text, std::string_view name,
   return {};
 }
 
+// The name of the ASCII FBX object whose key ("Model:") ends at `at`, as assimp 5.2.5 reads it:
+// its second token (`Model: ID, "NAME", "TYPE" {`), a quoted string, without the `Model::` prefix
+// its converter strips; nullopt when the line holds no such token (assimp then reads no name or
+// refuses the object itself).
+std::optional<std::string_view> ascii_object_name(std::string_view text, std::size_t at) {
+  const std::size_t comma = text.find_first_of(",\n{", at);
+  if (comma == std::string_view::npos || text[comma] != ',') return std::nullopt;
+  std::size_t open = comma + 1;
+  while (open < text.size() && (text[open] == ' ' || text[open] == '\t')) ++open;
+  if (open >= text.size() || text[open] != '"') return std::nullopt;
+  const std::size_t close = text.find_first_of("\"\n", open + 1);
+  if (close == std::string_view::npos || text[close] != '"') return std::nullopt;
+  std::string_view object = text.substr(open + 1, close - open - 1);
+  if (object.starts_with("Model::")) object.remove_prefix(7);
+  return object;
+}
+
 Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name,
                             const SceneReadOptions& options) {
   std::size_t depth = 0;
   std::uint32_t line = 1;
   bool quoted = false;
   bool comment = false;
-  for (const char c : bytes) {
+  const std::string_view text(bytes.data(), bytes.size());
+  // Two Model objects of one name, as in the binary walk (FbxWalk::model): assimp 5.2.5 frees
+  // memory twice on an ASCII file so made as well (huesitos.fbx written as ASCII FBX by assimp,
+  // a bone renamed: `assimp info` aborts). The objects are the keys one level deep (in Objects).
+  std::unordered_map<std::string_view, std::uint32_t> model_lines;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (depth == 1 && !quoted && !comment && c == 'M' && text.substr(i, 6) == "Model:" &&
+        (i == 0 || std::isspace(static_cast<unsigned char>(text[i - 1])) != 0)) {
+      if (const auto model = ascii_object_name(text, i + 6)) {
+        const auto [seen, fresh] = model_lines.try_emplace(*model, line);
+        if (!fresh)
+          return fail(ErrorCode::kSyntax, std::string(name), line, 1,
+                      fmt::format("two Model objects are named '{}' (the first at line {}): assimp 5.2.5 "
+                                  "cannot read such a file safely (it frees memory twice)",
+                                  *model, seen->second));
+      }
+    }
     if (c == '\n') {
       ++line;
       comment = false;

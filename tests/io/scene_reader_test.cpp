@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -16,10 +17,15 @@
 #include <string>
 #include <vector>
 
+#include <assimp/cexport.h>
+#include <assimp/scene.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <zlib.h>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 
+#include "io/scene_guard.h"
 #include "keypose/bvh.h"
 #include "keypose/features.h"
 #include "keypose/gltf.h"
@@ -979,6 +985,105 @@ TEST(SceneErrors, DirectXCountsBeyondTheFileAreRefused) {
   const auto cli = test::run_cli({"info", (dir / "vertices.x").string()});
   EXPECT_EQ(cli.code, 2);
   EXPECT_NE(cli.err.find("vertices.x:4"), std::string::npos) << cli.err;
+}
+
+// ---- The FBX file assimp is handed (issue 28's speed) -------------------------------------------
+
+// A binary FBX file reaches assimp with its compressed arrays inflated by the guard
+// (detail::FbxForAssimp): the image is a binary FBX file without compressed arrays, written the
+// same in pieces as whole, and assimp reads from it the motion it reads from the file. A damaged
+// Adler-32 trailer is refused at the array. An ASCII FBX file with two Model objects of one name
+// (assimp 5.2.5 frees memory twice on it, as on the binary one) is refused at the second's line.
+TEST(SceneFbxImage, CompressedArraysReachAssimpInflatedAndDuplicateAsciiModelsAreRefused) {
+  KEYPOSE_REQUIRE_FBX(dir);
+  const std::string bytes = test::slurp(dir / "02_01.fbx");
+  const std::span<const char> file(bytes.data(), bytes.size());
+  auto image = detail::check_fbx_for_assimp(file, "02_01.fbx", {});
+  ASSERT_TRUE(image) << image.error().located_message();
+  // Blender compresses 140 of its arrays (70 KeyTime, 70 KeyValueFloat): 195 712 stored bytes
+  // that inflate to 268 260 (the arrays headers of the file: their stored and declared sizes).
+  EXPECT_EQ(image->size(), bytes.size() + 268'260 - 195'712);
+  std::string whole(image->size(), '\0');
+  image->write(std::span<char>(whole.data(), whole.size()));
+  std::string pieces(image->size(), '\0');
+  for (std::size_t at = 0; at < pieces.size(); at += 4093)
+    image->write(std::span<char>(pieces.data() + at, std::min<std::size_t>(4093, pieces.size() - at)), at);
+  EXPECT_TRUE(whole == pieces);
+  auto again = detail::check_fbx_for_assimp(std::span<const char>(whole.data(), whole.size()), "image", {});
+  ASSERT_TRUE(again) << again.error().located_message();
+  EXPECT_EQ(again->size(), 0u) << "the image holds no compressed array";
+  const auto scratch = test::scratch_dir("scene_fbx_image");
+  std::ofstream(scratch / "image.fbx", std::ios::binary) << whole;
+  auto from_file = read_scene(dir / "02_01.fbx");
+  auto from_image = read_scene(scratch / "image.fbx");
+  ASSERT_TRUE(from_file && from_image);
+  EXPECT_EQ(from_file->motion.frames, 344u);
+  EXPECT_EQ(from_file->motion.values, from_image->motion.values);
+
+  // The first compressed array's Adler-32 trailer (its last four bytes) changed.
+  const std::size_t key_time = bytes.find(std::string("\x07KeyTime", 8));
+  ASSERT_NE(key_time, std::string::npos);
+  std::size_t array = std::string::npos;
+  for (std::size_t at = key_time; at + 13 < bytes.size();
+       at = bytes.find(std::string("\x07KeyTime", 8), at + 1)) {
+    if (at == std::string::npos) break;
+    std::uint32_t encoding = 0;
+    std::memcpy(&encoding, bytes.data() + at + 8 + 5, 4);
+    if (bytes[at + 8] == 'l' && encoding == 1) {
+      array = at + 8;
+      break;
+    }
+  }
+  ASSERT_NE(array, std::string::npos);
+  std::uint32_t stored = 0;
+  std::memcpy(&stored, bytes.data() + array + 9, 4);
+  std::string damaged = bytes;
+  damaged[array + 13 + stored - 1] = static_cast<char>(damaged[array + 13 + stored - 1] ^ 0x01);
+  auto refused = parse_text(damaged, SceneFormat::kFbx);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::kSyntax);
+  EXPECT_NE(refused.error().message.find(
+                fmt::format("at byte {}: compressed array does not inflate to its", array)),
+            std::string::npos)
+      << refused.error().message;
+
+  // ASCII: huesitos.fbx as assimp's own ASCII FBX exporter writes it, then its bone "Bone.003"
+  // renamed "Bone.002" (the binary test's change, FbxModelsOfOneNameAreRefused).
+  const std::filesystem::path huesitos = "/usr/share/assimp/models/FBX/huesitos.fbx";
+  if (!std::filesystem::is_regular_file(huesitos)) GTEST_SKIP() << "no assimp-testmodels";
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(huesitos.string(), 0);
+  ASSERT_NE(scene, nullptr);
+  Assimp::Exporter exporter;
+  const aiExportDataBlob* blob = exporter.ExportToBlob(scene, "fbxa");
+  ASSERT_NE(blob, nullptr) << exporter.GetErrorString();
+  std::string ascii(static_cast<const char*>(blob->data), blob->size);
+  ASSERT_TRUE(ascii.starts_with("; FBX"));
+  auto honest = parse_text(ascii, SceneFormat::kFbx);
+  ASSERT_TRUE(honest) << honest.error().located_message();
+  auto binary = read_scene(huesitos);
+  ASSERT_TRUE(binary);
+  // The same skeleton (the exporter writes no frame rate, so the frame grids differ).
+  ASSERT_EQ(honest->motion.skeleton.joints.size(), binary->motion.skeleton.joints.size());
+  for (std::size_t j = 0; j < binary->motion.skeleton.joints.size(); ++j)
+    EXPECT_EQ(honest->motion.skeleton.joints[j].name, binary->motion.skeleton.joints[j].name);
+  const std::size_t second = ascii.find("\"Model::Bone.003\"");
+  const std::size_t first = ascii.find("\"Model::Bone.002\"");
+  ASSERT_NE(second, std::string::npos);
+  ASSERT_NE(first, std::string::npos);
+  ascii[second + 15] = '2';
+  const auto line_of = [&](std::size_t at) {
+    return static_cast<std::uint32_t>(
+        1 + std::count(ascii.begin(), ascii.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  };
+  auto duplicate = parse_text(ascii, SceneFormat::kFbx);
+  ASSERT_FALSE(duplicate);
+  EXPECT_EQ(duplicate.error().code, ErrorCode::kSyntax);
+  EXPECT_EQ(duplicate.error().line, line_of(second)) << duplicate.error().located_message();
+  EXPECT_NE(duplicate.error().message.find(
+                fmt::format("two Model objects are named 'Bone.002' (the first at line {})", line_of(first))),
+            std::string::npos)
+      << duplicate.error().message;
 }
 
 }  // namespace
