@@ -34,6 +34,12 @@ T read_le(const char* p) noexcept {
 
 // ---- FBX ------------------------------------------------------------------------------------
 
+// The Model types of a skeleton's joints (FBX's skeleton attribute types), those whose names
+// must be unique (FbxWalk::model).
+bool skeleton_model_type(std::string_view type) {
+  return type == "LimbNode" || type == "Limb" || type == "Root";
+}
+
 // assimp 5.2.5 reads every rotation curve of an FBX file through
 // FBXConverter::GetRotationKeyframeList, which inserts a key every 179 units wherever two keys
 // differ by 180 or more: a loop whose length is the jump divided by the time between the keys
@@ -365,22 +371,27 @@ struct FbxWalk {
     return {bytes.data() + at + 5, read_le<std::uint32_t>(bytes.data() + at + 1)};
   }
 
-  // assimp 5.2.5 frees memory twice when two Model objects share a name (CI's fuzzing: assimp-
+  // assimp 5.2.5 frees memory twice when two skeleton Models share a name (CI's fuzzing: assimp-
   // testmodels' huesitos.fbx with its bone "Bone.003" renamed "Bone.002" is a double free in
   // aiScene's destructor), and it binds animation channels and skin bones to nodes by name, so
-  // such a file is refused. Model names are the second property, `NAME\0\x01Model`.
+  // such a file is refused. Other Models of one name it reads (huesitos.fbx with a bone named as
+  // a Null, or two Nulls of one name: `assimp info` reads them; assimp-testmodels'
+  // cubes_nonames.fbx has four meshes of one name). Model names are the second property,
+  // `NAME\0\x01Model`, their types the third.
   std::unordered_map<std::string_view, std::size_t> model_names;
   Result<void> model(std::size_t at, std::size_t body, std::uint64_t count) {
-    if (count < 2) return {};
+    if (count < 3) return {};
     const std::size_t name_at = past_property(body);
     if (bytes[name_at] != 'S') return {};
+    const std::size_t type_at = past_property(name_at);
+    if (bytes[type_at] != 'S' || !skeleton_model_type(string_property(type_at))) return {};
     const std::string_view model_name = string_property(name_at);
     const auto [seen, fresh] = model_names.try_emplace(model_name, at);
     if (fresh) return {};
     const std::string_view shown = model_name.substr(0, model_name.find('\0'));
     return at_offset(
         ErrorCode::kSyntax, name, at,
-        fmt::format("two Model objects are named '{}' (the first at byte {}): assimp 5.2.5 "
+        fmt::format("two skeleton Model objects are named '{}' (the first at byte {}): assimp 5.2.5 "
                     "cannot read such a file safely (it frees memory twice)",
                     std::string(shown.begin(),
                                 std::find_if(shown.begin(), shown.end(),
@@ -591,11 +602,10 @@ Result<void> check_fbx_text_curves(std::string_view text, std::string_view name,
   return {};
 }
 
-// The name of the ASCII FBX object whose key ("Model:") ends at `at`, as assimp 5.2.5 reads it:
-// its second token (`Model: ID, "NAME", "TYPE" {`), a quoted string, without the `Model::` prefix
-// its converter strips; nullopt when the line holds no such token (assimp then reads no name or
-// refuses the object itself).
-std::optional<std::string_view> ascii_object_name(std::string_view text, std::size_t at) {
+// The quoted token after the comma that follows `at` on its line (`, "TEXT"`), and the offset
+// past its closing quote; nullopt when there is none.
+std::optional<std::pair<std::string_view, std::size_t>> ascii_next_string(std::string_view text,
+                                                                          std::size_t at) {
   const std::size_t comma = text.find_first_of(",\n{", at);
   if (comma == std::string_view::npos || text[comma] != ',') return std::nullopt;
   std::size_t open = comma + 1;
@@ -603,7 +613,18 @@ std::optional<std::string_view> ascii_object_name(std::string_view text, std::si
   if (open >= text.size() || text[open] != '"') return std::nullopt;
   const std::size_t close = text.find_first_of("\"\n", open + 1);
   if (close == std::string_view::npos || text[close] != '"') return std::nullopt;
-  std::string_view object = text.substr(open + 1, close - open - 1);
+  return std::pair{text.substr(open + 1, close - open - 1), close + 1};
+}
+
+// The name of the ASCII FBX skeleton Model whose key ("Model:") ends at `at`, as assimp 5.2.5
+// reads it: its second token (`Model: ID, "NAME", "TYPE" {`), without the `Model::` prefix its
+// converter strips, when its third is a skeleton type; nullopt for any other line.
+std::optional<std::string_view> ascii_skeleton_model(std::string_view text, std::size_t at) {
+  const auto name = ascii_next_string(text, at);
+  if (!name) return std::nullopt;
+  const auto type = ascii_next_string(text, name->second);
+  if (!type || !skeleton_model_type(type->first)) return std::nullopt;
+  std::string_view object = name->first;
   if (object.starts_with("Model::")) object.remove_prefix(7);
   return object;
 }
@@ -615,7 +636,7 @@ Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name,
   bool quoted = false;
   bool comment = false;
   const std::string_view text(bytes.data(), bytes.size());
-  // Two Model objects of one name, as in the binary walk (FbxWalk::model): assimp 5.2.5 frees
+  // Two skeleton Models of one name, as in the binary walk (FbxWalk::model): assimp 5.2.5 frees
   // memory twice on an ASCII file so made as well (huesitos.fbx written as ASCII FBX by assimp,
   // a bone renamed: `assimp info` aborts). The objects are the keys one level deep (in Objects).
   std::unordered_map<std::string_view, std::uint32_t> model_lines;
@@ -623,13 +644,14 @@ Result<void> check_fbx_text(std::span<const char> bytes, std::string_view name,
     const char c = text[i];
     if (depth == 1 && !quoted && !comment && c == 'M' && text.substr(i, 6) == "Model:" &&
         (i == 0 || std::isspace(static_cast<unsigned char>(text[i - 1])) != 0)) {
-      if (const auto model = ascii_object_name(text, i + 6)) {
+      if (const auto model = ascii_skeleton_model(text, i + 6)) {
         const auto [seen, fresh] = model_lines.try_emplace(*model, line);
         if (!fresh)
-          return fail(ErrorCode::kSyntax, std::string(name), line, 1,
-                      fmt::format("two Model objects are named '{}' (the first at line {}): assimp 5.2.5 "
-                                  "cannot read such a file safely (it frees memory twice)",
-                                  *model, seen->second));
+          return fail(
+              ErrorCode::kSyntax, std::string(name), line, 1,
+              fmt::format("two skeleton Model objects are named '{}' (the first at line {}): assimp 5.2.5 "
+                          "cannot read such a file safely (it frees memory twice)",
+                          *model, seen->second));
       }
     }
     if (c == '\n') {

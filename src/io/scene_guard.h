@@ -36,8 +36,16 @@ class FbxForAssimp {
  public:
   /// Bytes of the file with its arrays inflated; 0: hand assimp the file's own bytes.
   [[nodiscard]] std::size_t size() const noexcept { return image_size_; }
-  /// out.size() bytes of that file from byte `from` (from + out.size() <= size()).
+  /// out.size() bytes of that file from byte `from` (from + out.size() <= size()); not after
+  /// release().
   void write(std::span<char> out, std::size_t from = 0) const;
+  /// Frees the inflated arrays (once assimp has its copy of the file); size() stays.
+  void release() noexcept {
+    std::vector<char>().swap(inflated_);
+    std::vector<std::size_t>().swap(records_);
+    std::vector<std::size_t>().swap(growth_);
+    std::vector<Array>().swap(arrays_);
+  }
 
  private:
   friend Result<FbxForAssimp> check_fbx_for_assimp(std::span<const char>, std::string_view,

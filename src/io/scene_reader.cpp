@@ -945,19 +945,28 @@ Result<SceneMotion> import_guarded(const auto& run, std::string_view name) {
 // FbxForAssimp::write fills without a copy of the image in between.
 constexpr const char* kFbxImageName = "keypose-checked.fbx";
 
+// The sources of the file (its bytes, the inflated arrays) are released once the whole file has
+// been read, so that they are not held while assimp parses (assimp reads it once); a read after
+// that gets nothing.
 class FbxImageStream final : public Assimp::IOStream {
  public:
-  FbxImageStream(const detail::FbxForAssimp& image, std::span<const char> bytes)
-      : image_(image), bytes_(bytes), size_(image.size() > 0 ? image.size() : bytes.size()) {}
+  FbxImageStream(detail::FbxForAssimp& image, std::span<const char> bytes, std::string* owner)
+      : image_(image), bytes_(bytes), owner_(owner), size_(image.size() > 0 ? image.size() : bytes.size()) {}
   size_t Read(void* buffer, size_t size, size_t count) override {
-    if (size == 0 || count == 0 || position_ >= size_) return 0;
+    if (released_ || size == 0 || count == 0 || position_ >= size_) return 0;
     const std::size_t n = std::min(count, (size_ - position_) / size);
     const std::span<char> out(static_cast<char*>(buffer), n * size);
     if (image_.size() > 0)
       image_.write(out, position_);
     else
       std::memcpy(out.data(), bytes_.data() + position_, out.size());
+    const bool whole = position_ == 0 && out.size() == size_;
     position_ += out.size();
+    if (whole) {
+      image_.release();
+      if (owner_ != nullptr) std::string().swap(*owner_);
+      released_ = true;
+    }
     return n;
   }
   size_t Write(const void* /*buffer*/, size_t /*size*/, size_t /*count*/) override { return 0; }
@@ -972,17 +981,19 @@ class FbxImageStream final : public Assimp::IOStream {
   void Flush() override {}
 
  private:
-  const detail::FbxForAssimp& image_;
+  detail::FbxForAssimp& image_;
   std::span<const char> bytes_;
+  std::string* owner_;  // the string holding bytes_, or none (the caller's span)
   std::size_t size_;
   std::size_t position_ = 0;
+  bool released_ = false;
 };
 
 // Opens nothing but that one file (a texture or .fbm folder the importer looks for is not there).
 class FbxImageSystem final : public Assimp::IOSystem {
  public:
-  FbxImageSystem(const detail::FbxForAssimp& image, std::span<const char> bytes)
-      : image_(image), bytes_(bytes) {}
+  FbxImageSystem(detail::FbxForAssimp& image, std::span<const char> bytes, std::string* owner)
+      : image_(image), bytes_(bytes), owner_(owner) {}
   bool Exists(const char* path) const override {
     return path != nullptr && std::string_view(path) == kFbxImageName;
   }
@@ -991,18 +1002,20 @@ class FbxImageSystem final : public Assimp::IOSystem {
     if (!Exists(path) || mode == nullptr ||
         std::string_view(mode).find_first_of("wa+") != std::string_view::npos)
       return nullptr;
-    return new FbxImageStream(image_, bytes_);
+    return new FbxImageStream(image_, bytes_, owner_);
   }
   void Close(Assimp::IOStream* stream) override { delete stream; }
 
  private:
-  const detail::FbxForAssimp& image_;
+  detail::FbxForAssimp& image_;
   std::span<const char> bytes_;
+  std::string* owner_;
 };
 
 // An FBX file's bytes: checked, then read by assimp with its arrays inflated by the check.
+// `owner`: the string holding the bytes, released once assimp has read them (or none).
 Result<SceneMotion> import_fbx(std::span<const char> bytes, std::string_view name,
-                               const SceneReadOptions& options) {
+                               const SceneReadOptions& options, std::string* owner = nullptr) {
   if (bytes.empty()) return fail(ErrorCode::kEmpty, std::string(name), 0, 0, "empty file");
   auto image = detail::check_fbx_for_assimp(bytes, name, options);
   if (!image) return std::unexpected(image.error());
@@ -1010,7 +1023,7 @@ Result<SceneMotion> import_fbx(std::span<const char> bytes, std::string_view nam
       [&]() -> Result<SceneMotion> {
         Assimp::Importer importer;
         configure(importer);
-        importer.SetIOHandler(new FbxImageSystem(*image, bytes));  // the importer owns and deletes it
+        importer.SetIOHandler(new FbxImageSystem(*image, bytes, owner));  // the importer owns and deletes it
         const aiScene* scene = importer.ReadFile(kFbxImageName, 0);
         return convert_scene(scene, importer, SceneFormat::kFbx, name, options);
       },
@@ -1047,6 +1060,8 @@ Result<SceneMotion> read_scene(const std::filesystem::path& path, const SceneRea
   auto bytes = read_file(path, options.max_bytes);
   if (!bytes) return std::unexpected(bytes.error());
   const std::string name = path.string();
+  if (*format == SceneFormat::kFbx)
+    return import_fbx(std::span<const char>(bytes->data(), bytes->size()), name, options, &*bytes);
   if (*format != SceneFormat::kGltf)
     return parse_scene(std::span<const char>(bytes->data(), bytes->size()), *format, name, options);
   // A .gltf may name its buffers as files beside it: checked there, then read by assimp from the path.

@@ -719,7 +719,7 @@ TEST(SceneErrors, FbxModelsOfOneNameAreRefused) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kSyntax);
   EXPECT_NE(r.error().message.find(
-                "at byte 38029: two Model objects are named 'Bone.002' (the first at byte 35481)"),
+                "at byte 38029: two skeleton Model objects are named 'Bone.002' (the first at byte 35481)"),
             std::string::npos)
       << r.error().message;
   EXPECT_TRUE(read_scene(huesitos)) << "the file itself reads";
@@ -1080,8 +1080,8 @@ TEST(SceneFbxImage, CompressedArraysReachAssimpInflatedAndDuplicateAsciiModelsAr
   ASSERT_FALSE(duplicate);
   EXPECT_EQ(duplicate.error().code, ErrorCode::kSyntax);
   EXPECT_EQ(duplicate.error().line, line_of(second)) << duplicate.error().located_message();
-  EXPECT_NE(duplicate.error().message.find(
-                fmt::format("two Model objects are named 'Bone.002' (the first at line {})", line_of(first))),
+  EXPECT_NE(duplicate.error().message.find(fmt::format(
+                "two skeleton Model objects are named 'Bone.002' (the first at line {})", line_of(first))),
             std::string::npos)
       << duplicate.error().message;
 }
