@@ -4,12 +4,18 @@
 // exports ../shared/data/cmu/01_06.bvh as FBX without key simplification; KEYPOSE_BENCH_FBX
 // names another file instead. BM_AssimpLoad is what `assimp info` pays to load it:
 // Assimp::Importer::ReadFile with assimp's default properties and no post-processing. The parts
-// of keypose's share: BM_FbxGuard, the checks before assimp (scene_guard.h) on the file's bytes
-// in memory; the conversion is what is left of BM_ReadScene.
-//   build/ci/bench/scene_bench --benchmark_repetitions=5
+// of BM_ReadScene: BM_FbxGuard, the checks before assimp (scene_guard.h) on the file's bytes in
+// memory, which also inflate every distinct compressed array once (detail::FbxForAssimp);
+// BM_AssimpLoadInflated, assimp's load of the file so inflated (what read_scene hands it, from
+// memory); the conversion onto keypose's Motion is what is left.
+//   build/ci/bench/scene_bench --benchmark_repetitions=9 --benchmark_enable_random_interleaving=true
+// The summary line gives the ratio of the medians and the range of the ratios of the repetitions
+// taken pairwise (interleaved at random, so that a loaded machine slows both alike).
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -92,7 +98,42 @@ void BM_FbxGuard(benchmark::State& state) {
                           static_cast<std::int64_t>(bytes.size()));
 }
 
+// assimp's share of BM_ReadScene: the file as the guard hands it over, from memory.
+void BM_AssimpLoadInflated(benchmark::State& state) {
+  const std::filesystem::path path = bench_fbx();
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto checked = keypose::detail::check_fbx_for_assimp(bytes, path.string(), {});
+  if (!checked) {
+    state.SkipWithError(checked.error().located_message().c_str());
+    return;
+  }
+  std::vector<char> image(checked->size() > 0 ? checked->size() : bytes.size());
+  if (checked->size() > 0)
+    checked->write(image);
+  else
+    image = bytes;
+  for (auto _ : state) {
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFileFromMemory(image.data(), image.size(), 0, "fbx");
+    if (scene == nullptr) {
+      state.SkipWithError(importer.GetErrorString());
+      return;
+    }
+    benchmark::DoNotOptimize(scene->mNumAnimations);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(bytes.size()));
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
 BENCHMARK(BM_AssimpLoad)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AssimpLoadInflated)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadScene)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FbxGuard)->Unit(benchmark::kMillisecond);
 
@@ -104,11 +145,20 @@ int main(int argc, char** argv) {
   fmt::print("file: {} ({} bytes)\n", bench_fbx().string(),
              std::filesystem::exists(bench_fbx()) ? std::filesystem::file_size(bench_fbx()) : 0);
   keypose::bench::RatioReporter reporter([](const keypose::bench::RatioReporter& r) {
-    const double assimp = r.best("BM_AssimpLoad");
-    const double keypose = r.best("BM_ReadScene");
-    if (assimp <= 0 || keypose <= 0) return;
-    fmt::print("read_scene costs {:.2f} x assimp's load (target <= 1.2; best repetition of each)\n",
-               assimp / keypose);
+    // bytes/s of the same file: the cost ratio is assimp's rate over keypose's.
+    const std::vector<double> assimp = r.values("BM_AssimpLoad", "bytes_per_second");
+    const std::vector<double> keypose = r.values("BM_ReadScene", "bytes_per_second");
+    if (assimp.empty() || keypose.empty()) return;
+    double low = INFINITY, high = 0;
+    for (std::size_t i = 0; i < std::min(assimp.size(), keypose.size()); ++i) {
+      low = std::min(low, assimp[i] / keypose[i]);
+      high = std::max(high, assimp[i] / keypose[i]);
+    }
+    fmt::print(
+        "read_scene costs {:.3f} x assimp's load (target <= 1.2; medians of {} repetitions; the repetitions "
+        "pairwise {:.3f} to {:.3f}; best of each {:.3f})\n",
+        median(assimp) / median(keypose), std::min(assimp.size(), keypose.size()), low, high,
+        r.best("BM_AssimpLoad") / r.best("BM_ReadScene"));
   });
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
