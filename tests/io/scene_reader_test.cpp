@@ -802,9 +802,9 @@ TEST(SceneRigNames, MixamoAndRigifyFingersAndToesAreMinorJoints) {
   EXPECT_EQ(fm->preset, "none");
 }
 
-// read_scene hands a large FBX to assimp from its descriptor, checked in assimp's own buffer
-// (src/io/scene_reader.cpp, GuardedFbxFile): the motion is the one parse_scene makes of the same
-// bytes, to the bit, and a hostile file is refused with the same error.
+// read_scene reads an FBX file whole and takes parse_scene's path (src/io/scene_reader.cpp,
+// import_fbx): the motion is the one parse_scene makes of the same bytes, to the bit, and a
+// hostile file is refused with the same error.
 TEST(SceneBlender, FbxReadFromItsFileEqualsItsBytesParsed) {
   KEYPOSE_REQUIRE_FBX(dir);
   const std::string bytes = test::slurp(dir / "02_01.fbx");
