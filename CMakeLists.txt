@@ -80,6 +80,7 @@ set(KEYPOSE_CORE_SOURCES
   src/io/scene_guard.cpp
   src/io/scene_reader.cpp
   src/kinematics/fk_lanes.cpp
+  src/kinematics/fk_lanes_exact.cpp
   src/kinematics/forward_kinematics.cpp
   src/kinematics/rotation.cpp
   src/metrics/paper_error.cpp
@@ -129,14 +130,16 @@ set_target_properties(keypose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # instead of two; baseline x86-64 has no FMA, so its code is unchanged. The lanes' file alone:
 # the scalar rotations and forward kinematics (rotation.cpp, forward_kinematics.cpp) are the
 # reference math and are never contracted, also where FMA is always on (aarch64,
-# -march=x86-64-v3). That takes -ffp-contract=off: GCC contracts by default in C++ (fast, also
+# -march=x86-64-v3), and neither is fk_lanes_exact.cpp, the same lanes with the scalar numbers to
+# the bit (for the foot contacts). That takes -ffp-contract=off: GCC contracts by default in C++ (fast, also
 # with -std=c++23; GCC 12 puts one vfmadd in `a * b + c` at -march=x86-64-v3) and Clang within
 # an expression (on).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/fk_lanes.cpp PROPERTIES
                               COMPILE_OPTIONS -ffp-contract=fast)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/kinematics/rotation.cpp
-                              ${PROJECT_SOURCE_DIR}/src/kinematics/forward_kinematics.cpp PROPERTIES
+                              ${PROJECT_SOURCE_DIR}/src/kinematics/forward_kinematics.cpp
+                              ${PROJECT_SOURCE_DIR}/src/kinematics/fk_lanes_exact.cpp PROPERTIES
                               COMPILE_OPTIONS -ffp-contract=off)
   # The optimal position search takes the square roots of its lanes' distances (lane_costs) in
   # vector instructions; with errno semantics each would be a scalar call guard.

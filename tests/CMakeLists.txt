@@ -56,6 +56,7 @@ set(KEYPOSE_TEST_SOURCES
   io/io_faults_test.cpp
   io/robustness_test.cpp
   io/scene_reader_test.cpp
+  kinematics/fk_lanes_exact_test.cpp
   kinematics/kinematics_oracle_test.cpp
   kinematics/kinematics_test.cpp
   metrics/contacts_test.cpp

@@ -61,6 +61,15 @@ void forward_kinematics_lanes(const Skeleton& skeleton, std::span<const double* 
 void forward_kinematics_wide_lanes(const Skeleton& skeleton, std::span<const double* const> frames,
                                    std::span<double> out, std::span<double> scratch) noexcept;
 
+/// forward_kinematics_wide_lanes with the numbers of the scalar forward_kinematics to the bit, in
+/// every lane and every clone (fk_lanes_exact.cpp: the same kernel without contraction, the scalar
+/// order of operations), at the speed of the lanes: for the foot contacts (ChainPositions,
+/// src/metrics/posed_joints.h), whose contacts, slide and contact error must equal those of the
+/// scalar math. frames, out and scratch as for forward_kinematics_wide_lanes; out holds the
+/// joints only (End Sites left out).
+void forward_kinematics_exact_lanes(const Skeleton& skeleton, std::span<const double* const> frames,
+                                    std::span<double> out, std::span<double> scratch) noexcept;
+
 /// forward_kinematics_wide_lanes of frames on a line between two keys, without building them:
 /// lane l poses the frame whose channel c is start[c] + t[l] * change[c] (SegmentInterpolator::
 /// frame's formula for linear interpolation; fused into a multiply-add where the CPU has one).

@@ -16,6 +16,7 @@
 #include "core/body_layout.h"
 #include "keypose/kinematics.h"
 #include "keypose/units.h"
+#include "kinematics/fk_kernels.h"
 #include "posed_joints.h"
 
 namespace keypose {
@@ -71,6 +72,7 @@ Result<detail::ChainPositions> detail::ChainPositions::pose(const Motion& motion
                                                             std::span<const std::size_t> joints,
                                                             Workspace* workspace) {
   constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  constexpr std::size_t kLanes = kFkWideLanes;
   const Skeleton& sk = motion.skeleton;
   std::vector<bool> kept(sk.joints.size(), false);
   for (std::size_t j : joints) {
@@ -80,35 +82,56 @@ Result<detail::ChainPositions> detail::ChainPositions::pose(const Motion& motion
   }
   ChainPositions out;
   out.slot_.assign(sk.joints.size(), kNone);
-  Motion chain;
-  chain.frames = motion.frames;
-  chain.frame_time = motion.frame_time;
-  std::vector<std::size_t> columns;  // the chain's columns in the motion's rows
+  // The chains as a skeleton of their own that reads the motion's rows where they are (each joint
+  // keeps its first_channel): no copy of the channels.
+  Skeleton chain;
+  std::vector<bool> has_child;
   for (std::size_t j = 0; j < sk.joints.size(); ++j) {
     if (!kept[j]) continue;
     Joint joint = sk.joints[j];
     // Parents come before their children (check_motion), so the parent's slot is known.
     joint.parent =
         joint.parent < 0 ? -1 : static_cast<int>(out.slot_[static_cast<std::size_t>(joint.parent)]);
+    if (joint.parent >= 0) has_child[static_cast<std::size_t>(joint.parent)] = true;
     joint.end_sites.clear();
-    joint.first_channel = columns.size();
-    for (std::size_t c = 0; c < joint.channels.size(); ++c) columns.push_back(sk.joints[j].first_channel + c);
-    out.slot_[j] = chain.skeleton.joints.size();
-    chain.skeleton.joints.push_back(std::move(joint));
+    out.slot_[j] = chain.joints.size();
+    chain.joints.push_back(std::move(joint));
+    has_child.push_back(false);
   }
+  // A joint's position depends on its parent's rotation, not its own: the rotation channels that
+  // end a chain's last joint (the toes) are not turned.
+  for (std::size_t i = 0; i < chain.joints.size(); ++i) {
+    std::vector<ChannelType>& channels = chain.joints[i].channels;
+    while (!has_child[i] && !channels.empty() && is_rotation(channels.back())) channels.pop_back();
+  }
+  const std::size_t points = chain.joints.size();
+  out.points_ = points;
+  if (workspace != nullptr) out.positions_ = workspace->take_points(motion.frames * points);
+  out.positions_.resize(motion.frames * points);
+  // Posed kLanes frames at a time by the lanes that give the scalar world_positions' numbers to the
+  // bit (forward_kinematics_exact_lanes), the lanes' coordinates then laid out as Vec3 per frame.
+  std::vector<double> lanes =
+      workspace != nullptr
+          ? workspace->take_values(points * 3 * kLanes + fk_lanes_scratch_size(chain, kLanes))
+          : std::vector<double>{};
+  lanes.resize(points * 3 * kLanes + fk_lanes_scratch_size(chain, kLanes));
+  const std::span<double> lane_out(lanes.data(), points * 3 * kLanes);
+  const std::span<double> scratch = std::span<double>(lanes).subspan(points * 3 * kLanes);
   const std::size_t width = motion.channels();
-  if (workspace != nullptr) chain.values = workspace->take_values(motion.frames * columns.size());
-  chain.values.resize(motion.frames * columns.size());
-  for (std::size_t f = 0; f < motion.frames; ++f) {
-    const double* row = motion.values.data() + f * width;
-    double* to = chain.values.data() + f * columns.size();
-    for (std::size_t c = 0; c < columns.size(); ++c) to[c] = row[columns[c]];
+  std::array<const double*, kLanes> rows{};
+  for (std::size_t f0 = 0; f0 < motion.frames; f0 += kLanes) {
+    const std::size_t n = std::min(kLanes, motion.frames - f0);
+    for (std::size_t l = 0; l < n; ++l) rows[l] = motion.values.data() + (f0 + l) * width;
+    forward_kinematics_exact_lanes(chain, std::span<const double* const>(rows.data(), n), lane_out, scratch);
+    for (std::size_t l = 0; l < n; ++l) {
+      Vec3* to = out.positions_.data() + (f0 + l) * points;
+      for (std::size_t j = 0; j < points; ++j) {
+        const double* c = lane_out.data() + j * 3 * kLanes + l;
+        to[j] = {c[0], c[kLanes], c[2 * kLanes]};
+      }
+    }
   }
-  out.points_ = fk_point_count(chain.skeleton);
-  if (workspace != nullptr) out.positions_ = workspace->take_points(motion.frames * out.points_);
-  auto posed = world_positions(chain, out.positions_);
-  if (workspace != nullptr) workspace->give_back(std::move(chain.values));
-  if (!posed) return std::unexpected(posed.error());
+  if (workspace != nullptr) workspace->give_back(std::move(lanes));
   return out;
 }
 

@@ -3,9 +3,11 @@
 // needs them (issue 27): the source's leg chains posed for the contacts are the source's side of
 // the foot slide; with promises, the source posed in full for the budget (ContactPromise::source)
 // is what the contacts, the slide and the promises per joint read, and the reconstruction is
-// posed in full once for the slide and the promises per joint. Everything here poses with the
-// scalar forward kinematics of world_positions (kinematics.h), so that the numbers are those of
-// the public functions (detect_contacts, foot_slide, measure_joint_promises) to the bit.
+// posed in full once for the slide and the promises per joint. Everything here has the numbers of
+// the scalar forward kinematics of world_positions (kinematics.h) to the bit, so that they are those
+// of the public functions (detect_contacts, foot_slide, measure_joint_promises) and of the budgets'
+// check of the contact promise (contact_promise.h): the leg chains are posed by the lanes built for
+// that (forward_kinematics_exact_lanes, src/kinematics/fk_kernels.h).
 
 #include <cstddef>
 #include <span>
@@ -38,17 +40,18 @@ struct PosedView {
 };
 
 /// World positions of some joints on every frame, posed on the chains from the root to them
-/// alone: a joint's position depends on its ancestors only, and forward kinematics computes each
-/// joint from its parent by the same arithmetic whatever else the skeleton holds, so these are
-/// world_positions' values to the bit, for the cost of the legs (11 of a CMU figure's 31 joints)
-/// and without the frames x every-joint array (issue 29: those arrays were most of a warm
-/// extraction's page faults).
+/// alone: a joint's position depends on its ancestors only (not on its own rotation, which the
+/// chains' last joints skip), and forward kinematics computes each joint from its parent by the
+/// same arithmetic whatever else the skeleton holds, so these are world_positions' values to the
+/// bit, for the cost of the legs (11 of a CMU figure's 31 joints) and without the frames x
+/// every-joint array (issue 29: those arrays were most of a warm extraction's page faults). Posed
+/// eight frames at a time by forward_kinematics_exact_lanes, reading the motion's rows in place
+/// (test FkLanesExactData.EveryFrameOfEverySharedFileToTheBit).
 class ChainPositions {
  public:
-  /// The chains of joints posed on motion (which has passed check_motion). The chains' channel
-  /// copy and their positions are taken from workspace (nullptr: allocated; issue 29: a warm
-  /// extraction then maps no new pages for them); the copy goes back at once, the positions with
-  /// give_back_to.
+  /// The chains of joints posed on motion (which has passed check_motion). The lanes' buffers and
+  /// the positions are taken from workspace (nullptr: allocated; issue 29: a warm extraction then
+  /// maps no new pages for them); the buffers go back at once, the positions with give_back_to.
   static Result<ChainPositions> pose(const Motion& motion, std::span<const std::size_t> joints,
                                      Workspace* workspace = nullptr);
   /// The positions' storage back to workspace (nullptr: nothing), when they are no longer read.
