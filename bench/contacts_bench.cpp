@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <span>
@@ -35,6 +36,13 @@ using namespace keypose;
 const Motion& analysed(const std::string& name) { return bench::analysed_cmu(name, "contacts_bench"); }
 
 const char* const kFiles[] = {"02_01.bvh", "01_06.bvh"};
+
+// CPU time of the whole process (every thread), seconds.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // detect_contacts alone on a file.
 void BM_DetectContacts(benchmark::State& state) {
@@ -72,8 +80,9 @@ BENCHMARK(BM_Extract)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 // The shares of a whole extract_keys (the paper's method, default options) that the foot contacts
 // take, measured in the same run: per iteration one extraction, then detect_contacts alone on the
 // same frames. Counters: detect_pct, detect_contacts' time / the extraction's (both by the
-// steady clock); stage_pct, the extraction's own contacts stage (detection and foot slide,
-// Extraction::timing.contacts_ms) / its total_ms.
+// steady clock); detect_cpu_pct, the same by the process's CPU clock (what a loaded machine
+// disturbs least: time the process waits for a core is not counted); stage_pct, the extraction's
+// own contacts stage (detection and foot slide, Extraction::timing.contacts_ms) / its total_ms.
 void BM_ContactShare(benchmark::State& state) {
   const Motion& m = analysed(kFiles[state.range(0)]);
   state.SetLabel(kFiles[state.range(0)]);
@@ -84,12 +93,19 @@ void BM_ContactShare(benchmark::State& state) {
   double detect_ms = 0.0;
   double stage_ms = 0.0;
   double total_ms = 0.0;
+  double extract_cpu_s = 0.0;
+  double detect_cpu_s = 0.0;
   for (auto _ : state) {
+    const double c0 = process_cpu_seconds();
     const auto t0 = Clock::now();
     auto ex = extract_keys(m, o);
     const auto t1 = Clock::now();
+    const double c1 = process_cpu_seconds();
     auto c = detect_contacts(m, kCmuUnitCm);
     const auto t2 = Clock::now();
+    const double c2 = process_cpu_seconds();
+    extract_cpu_s += c1 - c0;
+    detect_cpu_s += c2 - c1;
     if (!ex || !c) {
       state.SkipWithError(!ex ? ex.error().message.c_str() : c.error().message.c_str());
       return;
@@ -102,22 +118,27 @@ void BM_ContactShare(benchmark::State& state) {
     total_ms += ex->timing.total_ms;
   }
   state.counters["detect_pct"] = 100.0 * detect_ms / extract_ms;
+  state.counters["detect_cpu_pct"] = 100.0 * detect_cpu_s / extract_cpu_s;
   state.counters["stage_pct"] = 100.0 * stage_ms / total_ms;
 }
 BENCHMARK(BM_ContactShare)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // What posing the walk's source costs, every joint of every frame: (0) the scalar forward
-// kinematics of world_positions, which the contacts pose their leg chains with; (1) the four-lane
-// kernels the position error poses with (src/kinematics/fk_kernels.h, the CPU's clone). For the
-// choice stated in docs/results.md: reading the feet from the position error's lane blocks.
+// kinematics of world_positions; (1) the four-lane kernels the position error poses with
+// (src/kinematics/fk_kernels.h, the CPU's clone); (2) the lanes the contacts pose their leg chains
+// with, forward_kinematics_exact_lanes: the scalar numbers to the bit (built without contraction).
 void BM_PoseSource(benchmark::State& state) {
   const Motion& m = analysed(kFiles[0]);
-  state.SetLabel(state.range(0) == 0 ? "scalar world_positions" : "forward_kinematics_lanes");
+  const auto kind = state.range(0);
+  state.SetLabel(kind == 0   ? "scalar world_positions"
+                 : kind == 1 ? "forward_kinematics_lanes"
+                             : "forward_kinematics_exact_lanes");
   std::vector<Vec3> positions;
-  std::vector<double> lanes(m.skeleton.joints.size() * 3 * detail::kFkLanes);
-  std::vector<double> scratch(detail::fk_lanes_scratch_size(m.skeleton));
+  const std::size_t lanes_count = kind == 1 ? detail::kFkLanes : detail::kFkWideLanes;
+  std::vector<double> lanes(m.skeleton.joints.size() * 3 * lanes_count);
+  std::vector<double> scratch(detail::fk_lanes_scratch_size(m.skeleton, lanes_count));
   for (auto _ : state) {
-    if (state.range(0) == 0) {
+    if (kind == 0) {
       if (!world_positions(m, positions)) {
         state.SkipWithError("world_positions failed");
         return;
@@ -125,16 +146,20 @@ void BM_PoseSource(benchmark::State& state) {
       benchmark::DoNotOptimize(positions.data());
       continue;
     }
-    for (std::size_t f0 = 0; f0 < m.frames; f0 += detail::kFkLanes) {
-      std::array<const double*, detail::kFkLanes> rows{};
-      const std::size_t n = std::min(detail::kFkLanes, m.frames - f0);
+    for (std::size_t f0 = 0; f0 < m.frames; f0 += lanes_count) {
+      std::array<const double*, detail::kFkWideLanes> rows{};
+      const std::size_t n = std::min(lanes_count, m.frames - f0);
       for (std::size_t l = 0; l < n; ++l) rows[l] = m.frame(f0 + l).data();
-      detail::forward_kinematics_lanes(m.skeleton, std::span(rows.data(), n), lanes, scratch);
+      if (kind == 1) {
+        detail::forward_kinematics_lanes(m.skeleton, std::span(rows.data(), n), lanes, scratch);
+      } else {
+        detail::forward_kinematics_exact_lanes(m.skeleton, std::span(rows.data(), n), lanes, scratch);
+      }
       benchmark::DoNotOptimize(lanes.data());
     }
   }
 }
-BENCHMARK(BM_PoseSource)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoseSource)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The exact budget at 2 cm on a file, without (0) and with (1) the contact promise at 1 cm.
 void BM_ExactBudgetContact(benchmark::State& state) {

@@ -247,27 +247,37 @@ Result<Contacts> detail::detect_contacts_posed(const Motion& motion, double unit
   const PosedView positions = posed != nullptr ? *posed : own.view();
   const std::size_t n = motion.frames;
   const double fps = 1.0 / motion.frame_time;
-  std::vector<bool> stands(n);
+  const auto up_sign = out.up_sign;
+  const int up_axis = out.up_axis;
+  const double height_cm = options.height_cm;
+  const double speed_cm_per_s = options.speed_cm_per_s;
+  std::vector<double> up(n);  // the joint's height on each frame, cm
+  std::vector<char> stands(n);
   for (std::size_t j : out.joints) {
-    const auto at = [&](std::size_t f) -> const Vec3& { return positions.at(f, j); };
-    const auto up = [&](std::size_t f) { return out.up_sign * axis_value(at(f), out.up_axis) * unit_cm; };
+    // The joint's points one stride apart; locals, so that the loops keep them in registers.
+    const Vec3* track = positions.positions.data() + positions.slot_of(j);
+    const std::size_t stride = positions.points;
+    const auto at = [&](std::size_t f) -> const Vec3& { return track[f * stride]; };
     double floor = std::numeric_limits<double>::infinity();
-    for (std::size_t f = 0; f < n; ++f) floor = std::min(floor, up(f));
+    for (std::size_t f = 0; f < n; ++f) {
+      up[f] = up_sign * axis_value(at(f), up_axis) * unit_cm;
+      if (up[f] < floor) floor = up[f];  // std::min(floor, up[f]), in a register
+    }
     out.floor_cm.push_back(floor);
     for (std::size_t f = 0; f < n; ++f) {
       // Central differences inside, one-sided at the ends.
       const std::size_t a = f == 0 ? 0 : f - 1;
       const std::size_t b = f + 1 == n ? f : f + 1;
       const double speed = distance(at(b), at(a)) * unit_cm * fps / static_cast<double>(b - a);
-      stands[f] = up(f) - floor <= options.height_cm && speed <= options.speed_cm_per_s;
+      stands[f] = static_cast<char>(up[f] - floor <= height_cm && speed <= speed_cm_per_s);
     }
     for (std::size_t f = 0; f < n;) {
-      if (!stands[f]) {
+      if (stands[f] == 0) {
         ++f;
         continue;
       }
       std::size_t last = f;
-      while (last + 1 < n && stands[last + 1]) ++last;
+      while (last + 1 < n && stands[last + 1] != 0) ++last;
       out.intervals.push_back({j, f, last});
       for (std::size_t g = f; g <= last; ++g) out.any_contact[g] = true;
       f = last + 1;
