@@ -37,7 +37,7 @@ class Workspace {
   ~Workspace();
 
   /// An empty vector whose capacity holds at least n values: the smallest spare that does, else a
-  /// new one (from 1 MB on: sized to whole 2 MB pages, on transparent huge pages where the system
+  /// new one (from 128 KB on: sized to whole 2 MB pages, on transparent huge pages where the system
   /// gives them, src/core/huge_pages.h).
   [[nodiscard]] std::vector<double> take_values(std::size_t n);
   /// Keeps the storage of values for a later take_values (values without storage are dropped).

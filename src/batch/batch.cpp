@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <cctype>
@@ -148,7 +149,11 @@ Result<InputIdentity> input_identity(const fs::path& path) {
   id.size = static_cast<std::uint64_t>(st.st_size);
   id.mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
   ContentHasher hasher;
-  std::vector<char> buf(std::size_t{1} << 20);
+  // On the stack and not zero-filled: a 1 MB vector per file (zeroed, then mapped afresh by
+  // glibc once freed) cost a one-job batch 11 page faults per CMU file (issue 29, docs/results.md
+  // "Whole processes"); 64 KB reads hash as fast.
+  constexpr std::size_t kReadBytes = std::size_t{64} << 10;
+  std::array<char, kReadBytes> buf;  // NOLINT(cppcoreguidelines-pro-type-member-init): read() fills it
   while (true) {
     const ssize_t n = ::read(fd, buf.data(), buf.size());
     if (n < 0 && errno == EINTR) continue;

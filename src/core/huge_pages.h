@@ -66,11 +66,21 @@ inline void advise_huge_pages(const void* data, std::size_t bytes) noexcept {
 #endif
 }
 
+// Below this a buffer is sized as asked: glibc's default mmap threshold (128 KB), under which it
+// serves blocks from its heap's 4 KB pages anyway. From it on a buffer takes whole 2 MB pages:
+// up to 16 times the memory asked for, but the first touch costs a fault per 2 MB, and the room
+// left over lets a longer file reuse it. With the threshold at 1 MB, the spares of 128 KB-1 MB
+// (the foot contacts' chains and world positions, the position error's distances) were mapped in
+// 4 KB pages and outgrown by the next larger file: a first pass over the 25 CMU files from Python
+// took 1 589 page faults, 210 from 128 KB on, peak RSS +0.8 MB (`bench/read_extract_all.py
+// --passes 2`; issue 29, docs/results.md "Whole processes").
+inline constexpr std::size_t kSmallestOnHugePagesBytes = std::size_t{128} << 10;
+
 // Elements of size bytes each that fill whole 2 MB pages but for malloc's header, at least n; n
-// itself when the buffer is below 1 MB (a huge page for less would more than double its memory).
+// itself when the buffer is below kSmallestOnHugePagesBytes.
 inline std::size_t huge_page_capacity(std::size_t n, std::size_t size) noexcept {
   const std::size_t bytes = n * size;
-  if (size == 0 || bytes < kHugePageBytes / 2) return n;
+  if (size == 0 || bytes < kSmallestOnHugePagesBytes) return n;
   const std::size_t pages = (bytes + kMallocHeaderBytes + kHugePageBytes - 1) / kHugePageBytes;
   return (pages * kHugePageBytes - kMallocHeaderBytes) / size;
 }

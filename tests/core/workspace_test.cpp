@@ -115,12 +115,13 @@ TEST(Workspace, TakesTheSmallestSpareThatFitsAndKeepsTheLargest) {
   EXPECT_EQ(workspace.take_values(1401).capacity(), std::size_t{1500});  // the largest spare
 }
 
-// A new buffer of 1 MB or more fills whole 2 MB huge pages but for malloc's header (64 bytes), so
+// A new buffer of 128 KB or more fills whole 2 MB huge pages but for malloc's header (64 bytes), so
 // that glibc maps exactly whole huge pages for it (src/core/huge_pages.h); smaller ones are as asked.
 TEST(Workspace, NewLargeBuffersFillWholeHugePages) {
   EXPECT_EQ(detail::huge_page_capacity(1000, sizeof(double)), std::size_t{1000});
-  EXPECT_EQ(detail::huge_page_capacity(131'071, sizeof(double)), std::size_t{131'071});  // < 1 MB
-  // 1 MB of doubles: one huge page, 2 MB - 64 bytes = 262 136 doubles.
+  EXPECT_EQ(detail::huge_page_capacity(16'383, sizeof(double)), std::size_t{16'383});  // < 128 KB
+  // 128 KB of doubles: one huge page, 2 MB - 64 bytes = 262 136 doubles; and 1 MB likewise.
+  EXPECT_EQ(detail::huge_page_capacity(16'384, sizeof(double)), std::size_t{262'136});
   EXPECT_EQ(detail::huge_page_capacity(131'072, sizeof(double)), std::size_t{262'136});
   EXPECT_EQ(detail::huge_page_capacity(262'136, sizeof(double)), std::size_t{262'136});
   // One double more needs a second page: 4 MB - 64 bytes.
