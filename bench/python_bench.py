@@ -3,9 +3,8 @@
 
   1. read + extract of every file of a folder from Python in one warm process, against
      `keypose batch FOLDER --jobs 1 --force` as a subprocess (not what a user's script costs: a
-     whole process against a whole process is bench/whole_process.sh), with glibc's malloc
-     defaults and then after keypose.reuse_freed_memory() (the CLI's own setting; parts 2 and 3
-     run with it);
+     whole process against a whole process is bench/whole_process.sh), both with glibc's malloc
+     defaults;
   2. extract on those motions from two Python threads against one (target: >= 1.6x, the GIL is
      released);
   3. keypose.dask.batch on a LocalCluster of 2 worker processes against 1 (target: >= 1.5x;
@@ -75,11 +74,7 @@ def main():
 
             t_cli, t_py = alternate(cli, python, args.repeat)
             print(f"1. one process: keypose batch --jobs 1 {t_cli:.3f} s, Python read+extract {t_py:.3f} s: "
-                  f"Python / CLI = {t_py / t_cli:.3f} (target <= 1.2), glibc malloc defaults")
-            keypose.reuse_freed_memory()  # what the CLI does for itself; from here on for the rest
-            t_cli, t_py = alternate(cli, python, args.repeat)
-            print(f"1. one process: keypose batch --jobs 1 {t_cli:.3f} s, Python read+extract {t_py:.3f} s: "
-                  f"Python / CLI = {t_py / t_cli:.3f} (target <= 1.2), after keypose.reuse_freed_memory()")
+                  f"Python / CLI = {t_py / t_cli:.3f} (target <= 1.2)")
 
     if "2" in parts:
         motions = [keypose.read(p) for p in paths]

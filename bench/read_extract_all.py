@@ -1,14 +1,13 @@
 #!/usr/bin/env python3
 """Reads and extracts every motion file under the folders given, as a user's script does: default
-settings, nothing else (no keypose.reuse_freed_memory()). What bench/whole_process.sh times as a
-whole process against `keypose batch --jobs 1`.
+settings, nothing else. What bench/whole_process.sh times as a whole process against
+`keypose batch --jobs 1` (and, on an empty folder, as the script's start-up).
 
   PYTHONPATH=build/release/python /usr/bin/python3 bench/read_extract_all.py ../shared/data/cmu [--passes 2]
 
 --passes P goes over the files P times in the one process and prints, on stderr, the minor page
 faults of each pass (getrusage): the first pass pays for the memory's first touch, the later ones
-show what a file costs once the process has warmed up. --reuse-freed-memory calls
-keypose.reuse_freed_memory() first (the opt-in malloc setting), for comparison.
+show what a file costs once the process has warmed up.
 """
 
 import argparse
@@ -22,10 +21,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("inputs", nargs="+")
     ap.add_argument("--passes", type=int, default=1)
-    ap.add_argument("--reuse-freed-memory", action="store_true")
     args = ap.parse_args()
-    if args.reuse_freed_memory:
-        keypose.reuse_freed_memory()
     paths = [p for p, _ in keypose.discover(args.inputs)]
     for i in range(args.passes):
         before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
@@ -33,7 +29,7 @@ def main():
             keypose.extract(keypose.read(p)).to_dict()
         if args.passes > 1:
             faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
-            print(f"pass {i + 1}: {faults} minor page faults, {faults / len(paths):.1f} per file", file=sys.stderr)
+            print(f"pass {i + 1}: {faults} minor page faults, {faults / max(len(paths), 1):.1f} per file", file=sys.stderr)
     return 0
 
 

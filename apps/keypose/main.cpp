@@ -6,7 +6,6 @@
 #include "interrupt.h"
 
 int main(int argc, char** argv) {
-  keypose::cli::keep_freed_memory_for_reuse();
   keypose::cli::install_interrupt_handler(std::cout, ::isatty(STDERR_FILENO) == 1);
   return keypose::cli::run(argc, argv, std::cout, std::cerr);
 }

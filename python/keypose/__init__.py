@@ -26,7 +26,7 @@ from ._keypose import Error, Extraction, Motion, Skeleton
 
 __all__ = [
     "Error", "Motion", "Skeleton", "Extraction", "read", "extract", "similarity", "compare",
-    "selectors", "euler_from_quaternions", "write_bvh", "write_gltf", "render_svg", "write_report", "discover", "reuse_freed_memory", "CMU_UNIT_CM",
+    "selectors", "euler_from_quaternions", "write_bvh", "write_gltf", "render_svg", "write_report", "discover", "CMU_UNIT_CM",
     "translation_moves",
 ]
 
@@ -545,20 +545,3 @@ def _workspace() -> "_keypose.Workspace":
     if workspace is None:
         workspace = _thread_state.workspace = _keypose.Workspace()
     return workspace
-
-
-def reuse_freed_memory() -> bool:
-    """Keeps freed large blocks in this process's heap for reuse (glibc malloc), for loops over
-    many files.
-
-    read and extract reuse their own large buffers from one file to the next (a workspace per
-    thread), so a warm loop needs no new memory per file without this (docs/results.md, "Whole
-    processes"); it is kept for other code's allocations. The `keypose` CLI does this for itself. It is not done on
-    import because it changes, for the rest of the process, how every allocation (numpy's too)
-    is returned to the system: freed memory up to 1 GB stays with the process. keypose.dask.batch
-    calls it on its workers.
-
-    Returns:
-        True when set; False on a C library other than glibc.
-    """
-    return _keypose.reuse_freed_memory()

@@ -59,8 +59,6 @@ def batch(paths: Iterable[str], client=None, **extract_options) -> list:
         **extract_options: keyword arguments of keypose.extract (method, alpha, keys, ratio, ...),
             checked here once before any task is sent.
 
-    Every worker is switched to keypose.reuse_freed_memory() first (client.run).
-
     Returns:
         A list of dicts, one per file in the batch's order, with the summary.json row keys: file,
         result, status ("ok" or "error"), frames, keys, ratio_pct, paper_E, position_mean_cm,
@@ -80,8 +78,6 @@ def batch(paths: Iterable[str], client=None, **extract_options) -> list:
         raise TypeError(f"batch: {e}") from None
     except ValueError as e:  # keypose.Error is a ValueError too
         raise type(e)(f"batch: {e}") from None
-    # Workers are processes of their own for this work: let them keep freed motion buffers.
-    client.run(keypose.reuse_freed_memory)
     if not inputs:
         return []
     threads = sum(client.nthreads().values()) or 1

@@ -24,9 +24,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-#if defined(__GLIBC__)  // defined by the C library headers above
-#include <malloc.h>
-#endif
 
 #include "keypose/batch.h"
 #include "keypose/bvh.h"
@@ -939,23 +936,6 @@ std::vector<std::string> write_report(const PyExtraction& e, const std::string& 
   return page->warnings;  // what `keypose report` prints as warnings
 }
 
-// Opt-in, process-wide: read and extract reuse their buffers through the thread's workspace, but
-// glibc still serves the foot contacts' position arrays (frames x points, up to 5 MB) with fresh
-// mmap()s and unmaps them when freed, about 70 page faults per CMU file (docs/results.md, "Whole
-// processes"). With these thresholds freed blocks stay in the heap for the next file, as the CLI
-// sets them for itself (src/cli/cli.cpp). Not done on import: it changes how the
-// whole interpreter (numpy too) returns memory to the system. False when not glibc.
-bool reuse_freed_memory() {
-#if defined(__GLIBC__)
-  constexpr int kMmapThresholdBytes = 256 << 20;  // blocks below this come from the heap
-  constexpr int kTrimThresholdBytes = 1 << 30;    // free heap kept before it is given back
-  return mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes) == 1 &&
-         mallopt(M_TRIM_THRESHOLD, kTrimThresholdBytes) == 1;
-#else
-  return false;
-#endif
-}
-
 // A read-only Extraction property: one number of the JSON's "error" object (the four position
 // error summaries share it), NaN when that object has no such field.
 auto error_field(const char* key) {
@@ -1274,6 +1254,5 @@ PYBIND11_MODULE(_keypose, m) {
         return py::module_::import("json").attr("loads")(kp::batch_row_json(row));
       },
       py::arg("path"), py::arg("name"), py::arg("options"), py::arg("workspace").none(true) = nullptr);
-  m.def("reuse_freed_memory", &reuse_freed_memory);
   m.attr("CMU_UNIT_CM") = kp::kCmuUnitCm;
 }

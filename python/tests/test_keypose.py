@@ -365,17 +365,6 @@ def test_help_explains_every_argument():
     assert not math.isnan(keypose.CMU_UNIT_CM)
 
 
-def test_reuse_freed_memory_is_opt_in_and_keeps_results(walk_path):
-    import subprocess
-    import sys
-
-    # In a process of its own: it changes that process's malloc for good.
-    code = ("import keypose; ok = keypose.reuse_freed_memory(); "
-            f"ex = keypose.extract(keypose.read({walk_path!r})); print(ok, ex.key_count, round(ex.E, 2))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.split() == ["True", "20", "375.25"]
-
-
 def test_read_and_extract_reuse_the_threads_buffers(walk_path):
     # Each thread's read and extract take their buffers from that thread's workspace and get them
     # back when the Motion and Extraction go (keypose/workspace.h): the walk read and extracted

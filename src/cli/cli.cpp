@@ -2,15 +2,9 @@
 
 #include "keypose/version.h"
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#include <sys/mman.h>
-#endif
-
 #include <fmt/format.h>
 
-#include <cstdint>
-#include <cstdlib>
+#include <cstddef>
 #include <new>
 #include <string>
 
@@ -21,36 +15,6 @@
 #include "core/text.h"
 
 namespace keypose::cli {
-
-// A motion's buffers (file text, channel matrix, reconstruction) are 0.1-10 MB each and are freed
-// after every file. glibc serves blocks that large with fresh mmap()s and gives freed memory back
-// to the kernel, so every file of a batch paid page faults on all of them again: 30 % of a
-// one-job batch over the CMU files (docs/results.md, "Speed"). Kept in the heap, the next file
-// reuses the pages; the peak memory is still that of the largest file.
-void keep_freed_memory_for_reuse() noexcept {
-#if defined(__GLIBC__)
-  constexpr int kMmapThresholdBytes = 256 << 20;  // blocks below this come from the heap
-  constexpr int kTrimThresholdBytes = 1 << 30;    // free heap kept before it is given back
-  mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes);
-  mallopt(M_TRIM_THRESHOLD, kTrimThresholdBytes);
-  // One arena for all threads, so that the heap prepared below serves the batch workers too
-  // (their allocations are few and large: no contention to speak of).
-  mallopt(M_ARENA_MAX, 1);
-  // First touches of fresh heap pages cost ~15 us each on a VM (page faults), a third of a short
-  // batch. Grow the heap once and ask for transparent huge pages on it (Linux "madvise" mode):
-  // then the first touch maps 2 MB at a time. The block goes back to malloc at once and, with
-  // the trim threshold above, stays in the heap for the files' buffers.
-  constexpr std::size_t kPreparedHeapBytes = std::size_t{64} << 20;
-  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
-  if (void* block = std::malloc(kPreparedHeapBytes)) {
-    const auto begin = (reinterpret_cast<std::uintptr_t>(block) + kHugePage - 1) & ~(kHugePage - 1);
-    const auto end = (reinterpret_cast<std::uintptr_t>(block) + kPreparedHeapBytes) & ~(kHugePage - 1);
-    // NOLINTNEXTLINE(performance-no-int-to-ptr): madvise takes the page-aligned address computed above
-    if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-    std::free(block);
-  }
-#endif
-}
 
 namespace {
 

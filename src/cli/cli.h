@@ -30,11 +30,6 @@ struct Context {
   std::string command;
 };
 
-/// Process policy of the keypose executable (main calls it once, before run): freed blocks of a
-/// file's buffers stay in the heap for the next file instead of going back to the kernel.
-/// No-op outside glibc. Not called by run(): a program embedding the CLI keeps its own policy.
-void keep_freed_memory_for_reuse() noexcept;
-
 /// Runs the CLI; returns the process exit code.
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
 
