@@ -61,31 +61,25 @@ double detail::kth_smallest(std::span<double> values, std::size_t k) {
     const auto bits = std::bit_cast<std::uint64_t>(v);
     return (bits >> 63) != 0 ? ~bits : bits | (std::uint64_t{1} << 63);
   };
-  // Keeps, at the front of rest, the values whose key has the same `bits` bits below `shift` as
-  // rank k's; k becomes the rank among them. The counts are on the stack (16 KB at most): a heap
-  // table of the 65 536 buckets of both digits at once (256 KB) was mapped afresh per call, about
-  // 100 of the first file's page faults from Python (issue 29, docs/results.md "Whole processes").
-  std::span<double> rest = values;
-  const auto narrow = [&]<int bits>(int shift) {
-    std::array<std::uint32_t, std::size_t{1} << bits> count{};
-    const auto digit = [&](double v) { return (key(v) >> shift) & ((std::uint64_t{1} << bits) - 1); };
-    for (const double v : rest) ++count[digit(v)];
-    std::size_t bucket = 0;
-    std::size_t below = 0;  // values in the buckets before `bucket`
-    while (below + count[bucket] <= k) below += count[bucket++];
-    std::size_t n = 0;
-    for (const double v : rest) {
-      if (digit(v) == bucket) rest[n++] = v;
-    }
-    rest = rest.first(n);
-    k -= below;
-  };
-  constexpr int kSignAndExponentBits = 12;  // one bucket per sign and binary exponent
-  constexpr int kMantissaBits = 8;          // then the mantissa's top 8 bits
-  narrow.operator()<kSignAndExponentBits>(64 - kSignAndExponentBits);
-  narrow.operator()<kMantissaBits>(64 - kSignAndExponentBits - kMantissaBits);
-  const auto nth = rest.begin() + static_cast<std::ptrdiff_t>(k);
-  std::nth_element(rest.begin(), nth, rest.end());
+  // 14 bits (sign, exponent, 2 of the mantissa): a 64 KB table, which glibc serves from its heap
+  // and keeps there for the next call. With 16 bits the 256 KB table was mapped afresh per call
+  // until glibc's mmap threshold rose, about 100 of the first file's page faults from Python
+  // (issue 29, docs/results.md "Whole processes"); the larger bucket leaves nth_element a little
+  // more to do.
+  constexpr int kBucketBits = 14;
+  constexpr int kShift = 64 - kBucketBits;
+  std::vector<std::uint32_t> count(std::size_t{1} << kBucketBits, 0);
+  for (const double v : values) ++count[key(v) >> kShift];
+  std::size_t bucket = 0;
+  std::size_t below = 0;  // values in the buckets before `bucket`
+  while (below + count[bucket] <= k) below += count[bucket++];
+  // Gather that bucket's values at the front and select among them.
+  std::size_t n = 0;
+  for (const double v : values) {
+    if ((key(v) >> kShift) == bucket) values[n++] = v;
+  }
+  const auto nth = values.begin() + static_cast<std::ptrdiff_t>(k - below);
+  std::nth_element(values.begin(), nth, values.begin() + static_cast<std::ptrdiff_t>(n));
   return *nth;
 }
 
