@@ -61,7 +61,12 @@ double detail::kth_smallest(std::span<double> values, std::size_t k) {
     const auto bits = std::bit_cast<std::uint64_t>(v);
     return (bits >> 63) != 0 ? ~bits : bits | (std::uint64_t{1} << 63);
   };
-  constexpr int kBucketBits = 16;
+  // 14 bits (sign, exponent, 2 of the mantissa): a 64 KB table, which glibc serves from its heap
+  // and keeps there for the next call. With 16 bits the 256 KB table was mapped afresh per call
+  // until glibc's mmap threshold rose, about 100 of the first file's page faults from Python
+  // (issue 29, docs/results.md "Whole processes"); the larger bucket leaves nth_element a little
+  // more to do.
+  constexpr int kBucketBits = 14;
   constexpr int kShift = 64 - kBucketBits;
   std::vector<std::uint32_t> count(std::size_t{1} << kBucketBits, 0);
   for (const double v : values) ++count[key(v) >> kShift];
