@@ -3,6 +3,7 @@
 // prints and the Python package's compare() returns.
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -67,6 +68,34 @@ struct Comparison {
   std::size_t frames_in_file = 0;
   std::vector<CompareRow> rows;
 };
+
+/// One comparison as a user asks for it (the flags of `keypose compare`, the keyword arguments of
+/// Python's compare()), as named fields: compare_options_from turns it into CompareOptions with
+/// every rule, so that both front-ends only translate names (rename_fields, field_names.h). Unset:
+/// not given, the library's default. Counts are signed so that a front-end passes a negative
+/// number on and the message names its field.
+struct CompareSettings {
+  std::optional<std::int64_t> keys;   ///< every row's key count, >= 2; unset: the cosine count at alpha
+  std::vector<std::string> methods;   ///< selectors of the table (selectors.h); empty: all
+  std::optional<double> alpha;        ///< the cosine threshold in (-1, 1) that sets the count; default 0.95
+  std::optional<std::string> interp;  ///< linear, slerp, cubic or nlerp; default linear
+  bool unwrap = false;
+  std::uint64_t seed = 1;
+  bool keep_tpose = false;
+  std::optional<double> unit_cm;  ///< > 0; unset: detected
+  /// The optimal row's controls, checked as extract checks them for method optimal (objective e or
+  /// position; max_segment >= 1, with objective position only); the other rows do not read them.
+  std::optional<std::string> objective;
+  std::optional<std::int64_t> max_segment;
+  std::optional<std::int64_t> threads;  ///< >= 1; unset: the machine's CPUs
+};
+
+/// The options of settings, after every check that needs no motion: keys >= 2, every method a
+/// selector of the table ("unknown method ..."), the base options as extract_options_from checks
+/// them for method cosine (alpha, interp, unit_cm, threads) and the optimal row's controls as it
+/// checks them for method optimal. kInvalidArgument with a message naming the fields of
+/// CompareSettings.
+Result<CompareOptions> compare_options_from(const CompareSettings& settings);
 
 /// Runs every method of options on motion at one budget. kInvalidArgument for an unknown method
 /// and whatever extract_keys refuses (the first failing row's error).

@@ -127,8 +127,14 @@ std::string unit_line(const UnitChoice& unit);
 
 struct LoadedMotion;  // keypose/load.h
 
-/// The unit of a loaded file: user_cm_per_unit when given, else detect_unit with the ASF's
-/// `:units length` of an ASF/AMC pair. The one rule every command and the Python package use.
+/// The hints a loaded file gives to detect_unit: the ASF's `:units length` of an ASF/AMC pair and
+/// the unit a scene file declares (LoadedMotion::scene), each where given leaves it unset. The
+/// one place a file's hints are taken: extract_keys and compare_selectors of a LoadedMotion,
+/// resolve_unit, and the Python package's Motion (read keeps them for extract and compare).
+UnitHints unit_hints(const LoadedMotion& loaded, UnitHints given = {});
+
+/// The unit of a loaded file: user_cm_per_unit when given, else detect_unit with the file's
+/// hints (unit_hints). The one rule every command and the Python package use.
 /// Errors as detect_unit.
 Result<UnitChoice> resolve_unit(const LoadedMotion& loaded,
                                 std::optional<double> user_cm_per_unit = std::nullopt);

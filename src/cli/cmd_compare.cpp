@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <cstdint>
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli.h"
@@ -13,6 +15,7 @@
 #include "extract_common.h"
 #include "interrupt.h"
 #include "keypose/compare.h"
+#include "keypose/field_names.h"
 #include "keypose/result_json.h"
 #include "keypose/selectors.h"
 #include "keypose/units.h"
@@ -43,38 +46,39 @@ struct CompareOptions {
 };
 
 int run_compare(Context& ctx, const CompareOptions& o) {
-  if (o.unit_cm < 0.0)
-    return report(ctx, fmt::format("--unit-cm must be > 0, got {}", o.unit_cm), kExitUsage);
-  for (const std::string& m : o.methods) {
-    if (find_selector(m) == nullptr) return report(ctx, fmt::format("unknown method \"{}\"", m), kExitUsage);
+  // The flags as the library's settings (a sentinel: not given); every rule of their values and of
+  // which goes with which is the library's (compare_options_from), its message with the settings'
+  // fields named as the flags that set them.
+  CompareSettings settings;
+  if (o.keys != 0) settings.keys = static_cast<std::int64_t>(o.keys);
+  settings.methods = o.methods;
+  settings.alpha = o.alpha;
+  settings.interp = o.interp;
+  settings.unwrap = o.unwrap;
+  settings.seed = o.seed;
+  settings.keep_tpose = o.keep_tpose;
+  if (o.unit_cm > 0) settings.unit_cm = o.unit_cm;
+  if (!o.objective.empty()) settings.objective = o.objective;
+  if (o.max_segment != 0) settings.max_segment = static_cast<std::int64_t>(o.max_segment);
+  if (o.threads != 0) settings.threads = static_cast<std::int64_t>(o.threads);
+  static constexpr FieldName kFlagOf[] = {{"keys", "--keys"},           {"methods", "--methods"},
+                                          {"alpha", "--alpha"},         {"interp", "--interp"},
+                                          {"seed", "--seed"},           {"unit_cm", "--unit-cm"},
+                                          {"objective", "--objective"}, {"max_segment", "--max-segment"},
+                                          {"threads", "--threads"}};
+  auto checked = compare_options_from(settings);
+  if (!checked) {
+    Error e = checked.error();
+    e.message = rename_fields(e.message, kFlagOf);
+    return report(ctx, e, kExitUsage);
   }
-  // The options of every row, checked as extract checks them (--objective and --max-segment are
-  // the optimal row's; they are checked on a cosine base without them, then set for every row:
-  // the other selectors do not read them).
-  ExtractCliOptions cli;
-  cli.alpha = o.alpha;
-  cli.keep_tpose = o.keep_tpose;
-  cli.interp = o.interp;
-  cli.unwrap = o.unwrap;
-  cli.seed = o.seed;
+  ExtractCliOptions cli;  // the input options of the file, as extract reads them
   cli.skeleton = o.skeleton;
   cli.fps = o.fps;
   cli.animation = o.animation;
-  cli.unit_cm = o.unit_cm;
-  cli.threads = o.threads;
-  auto base = to_extract_options(cli);
-  if (!base) return report(ctx, base.error(), kExitUsage);
-  if (o.max_segment != 0 && o.objective != "position") {
-    return report(ctx, "--max-segment applies to --objective position only", kExitUsage);
-  }
-  if (o.objective == "position") base->selector.optimal.objective = OptimalControls::Objective::kPosition;
-  base->selector.optimal.max_segment = o.max_segment;
   auto loaded = load_motion(o.file, to_load_options(cli));
   if (!loaded) return report(ctx, loaded.error(), kExitBadInput);
-  keypose::CompareOptions options;
-  options.base = *base;
-  if (o.keys != 0) options.keys = o.keys;
-  options.methods = o.methods;
+  keypose::CompareOptions options = *std::move(checked);
   // The unit's warning comes first, also when a row then fails; the rows use this unit.
   auto unit = resolve_unit(*loaded, options.base.unit.user_cm_per_unit);
   if (!unit) return report_in(ctx, o.file, unit.error());

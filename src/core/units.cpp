@@ -349,15 +349,19 @@ std::string unit_line(const UnitChoice& unit) {
                      unit_source_name(unit.source), unit.reason, height);
 }
 
+UnitHints unit_hints(const LoadedMotion& loaded, UnitHints given) {
+  if (!given.asf_length_unit) given.asf_length_unit = loaded.asf_length_unit;
+  if (!given.file_cm_per_unit && loaded.scene) {
+    given.file_cm_per_unit = loaded.scene->declared_cm_per_unit;
+    given.file_unit_note = loaded.scene->declared_unit_note;
+  }
+  return given;
+}
+
 Result<UnitChoice> resolve_unit(const LoadedMotion& loaded, std::optional<double> user_cm_per_unit) {
   UnitHints hints;
-  hints.asf_length_unit = loaded.asf_length_unit;
   hints.user_cm_per_unit = user_cm_per_unit;
-  if (loaded.scene) {
-    hints.file_cm_per_unit = loaded.scene->declared_cm_per_unit;
-    hints.file_unit_note = loaded.scene->declared_unit_note;
-  }
-  return detect_unit(loaded.motion, hints);
+  return detect_unit(loaded.motion, unit_hints(loaded, std::move(hints)));
 }
 
 }  // namespace keypose

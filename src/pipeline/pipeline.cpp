@@ -321,12 +321,8 @@ Result<Extraction> within_memory(std::size_t frames, const ExtractOptions& optio
   }
 }
 
-void hint_asf_unit(const LoadedMotion& loaded, ExtractOptions& options) {
-  if (!options.unit.asf_length_unit) options.unit.asf_length_unit = loaded.asf_length_unit;
-  if (!options.unit.file_cm_per_unit && loaded.scene) {
-    options.unit.file_cm_per_unit = loaded.scene->declared_cm_per_unit;
-    options.unit.file_unit_note = loaded.scene->declared_unit_note;
-  }
+void take_file_unit_hints(const LoadedMotion& loaded, ExtractOptions& options) {
+  options.unit = unit_hints(loaded, std::move(options.unit));
 }
 
 Result<Extraction> extract_copy(const Motion& motion, const ExtractOptions& options, Workspace* workspace) {
@@ -369,12 +365,12 @@ Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options) 
 }
 
 Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options) {
-  hint_asf_unit(loaded, options);
+  take_file_unit_hints(loaded, options);
   return located(extract_copy(loaded.motion, options, nullptr), loaded.path);
 }
 
 Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options) {
-  hint_asf_unit(loaded, options);
+  take_file_unit_hints(loaded, options);
   return located(extract_moved(std::move(loaded.motion), options, nullptr), loaded.path);
 }
 
@@ -387,12 +383,12 @@ Result<Extraction> extract_keys(Motion&& motion, const ExtractOptions& options, 
 }
 
 Result<Extraction> extract_keys(const LoadedMotion& loaded, ExtractOptions options, Workspace& workspace) {
-  hint_asf_unit(loaded, options);
+  take_file_unit_hints(loaded, options);
   return located(extract_copy(loaded.motion, options, &workspace), loaded.path);
 }
 
 Result<Extraction> extract_keys(LoadedMotion&& loaded, ExtractOptions options, Workspace& workspace) {
-  hint_asf_unit(loaded, options);
+  take_file_unit_hints(loaded, options);
   return located(extract_moved(std::move(loaded.motion), options, &workspace), loaded.path);
 }
 

@@ -5,23 +5,30 @@
 #include <fmt/format.h>
 #include <functional>
 
+#include "keypose/extract_settings.h"
 #include "keypose/selectors.h"
 
 namespace keypose {
 
 namespace {
 
-Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& options) {
-  std::vector<std::string> methods = options.methods;
-  if (methods.empty()) {
-    for (const SelectorInfo& s : selectors()) methods.emplace_back(s.name);
-  }
+// Every method a selector of the table (the rows of a comparison).
+Result<void> check_methods(const std::vector<std::string>& methods) {
   for (const std::string& m : methods) {
     if (find_selector(m) == nullptr) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                   fmt::format("unknown method \"{}\" (known: {})", m, selector_names()));
     }
   }
+  return {};
+}
+
+Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& options) {
+  std::vector<std::string> methods = options.methods;
+  if (methods.empty()) {
+    for (const SelectorInfo& s : selectors()) methods.emplace_back(s.name);
+  }
+  if (auto ok = check_methods(methods); !ok) return std::unexpected(ok.error());
   ExtractOptions base = options.base;
   base.measure = {.position = !options.paper_error_only, .angles = !options.paper_error_only};
   Comparison c;
@@ -92,17 +99,46 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
 
 }  // namespace
 
+Result<CompareOptions> compare_options_from(const CompareSettings& s) {
+  if (s.keys && *s.keys < 2)
+    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("keys must be >= 2, got {}", *s.keys));
+  // The options of every row: extract's rules for the paper's method, which reads none of the
+  // optimal row's controls; those are checked for method optimal, then set for every row (the
+  // other selectors do not read them).
+  ExtractSettings base;
+  base.alpha = s.alpha;
+  base.interp = s.interp;
+  base.unwrap = s.unwrap;
+  base.seed = s.seed;
+  base.keep_tpose = s.keep_tpose;
+  base.unit_cm = s.unit_cm;
+  base.threads = s.threads;
+  auto options = extract_options_from(base);
+  if (!options) return std::unexpected(options.error());
+  if (auto ok = check_methods(s.methods); !ok) return std::unexpected(ok.error());
+  if (s.objective || s.max_segment) {
+    ExtractSettings optimal = base;
+    optimal.method = "optimal";
+    optimal.objective = s.objective;
+    optimal.max_segment = s.max_segment;
+    auto row = extract_options_from(optimal);
+    if (!row) return std::unexpected(row.error());
+    options->selector.optimal = row->selector.optimal;
+  }
+  CompareOptions out;
+  out.base = *std::move(options);
+  if (s.keys) out.keys = static_cast<std::size_t>(*s.keys);
+  out.methods = s.methods;
+  return out;
+}
+
 Result<Comparison> compare_selectors(const Motion& motion, const CompareOptions& options) {
   return compare_impl(motion, options);
 }
 
 Result<Comparison> compare_selectors(const LoadedMotion& loaded, const CompareOptions& options) {
   CompareOptions o = options;
-  if (!o.base.unit.asf_length_unit) o.base.unit.asf_length_unit = loaded.asf_length_unit;
-  if (!o.base.unit.file_cm_per_unit && loaded.scene) {
-    o.base.unit.file_cm_per_unit = loaded.scene->declared_cm_per_unit;
-    o.base.unit.file_unit_note = loaded.scene->declared_unit_note;
-  }
+  o.base.unit = unit_hints(loaded, std::move(o.base.unit));
   auto c = compare_impl(loaded.motion, o);
   if (!c) {
     Error e = c.error();

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "keypose/compare.h"
 #include "keypose/extract_settings.h"
 #include "keypose/selectors.h"
 
@@ -172,6 +173,57 @@ TEST(ExtractSettings, GivenFieldsBecomeTheirOptions) {
   EXPECT_EQ(d->budget.kind, KeyBudget::Kind::kNone);
   EXPECT_EQ(d->selector.cosine.alpha, CosineOptions{}.alpha);
   EXPECT_FALSE(d->unit.user_cm_per_unit);
+}
+
+// compare's settings (compare_options_from): the rows' base is extract's cosine options, the
+// optimal row's controls are checked as extract checks them for method optimal.
+TEST(CompareSettings, RefusedNamingTheirFieldsAndTakenAsOptions) {
+  const auto refused = [](auto set) {
+    CompareSettings s;
+    set(s);
+    auto o = compare_options_from(s);
+    return o ? std::string() : o.error().message;
+  };
+  EXPECT_EQ(refused([](CompareSettings& s) { s.keys = 1; }), "keys must be >= 2, got 1");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.alpha = 1.0; }), "alpha must be in (-1, 1), got 1");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.threads = 0; }), "threads must be >= 1, got 0");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.unit_cm = 0.0; }),
+            "unit_cm must be positive and finite, got 0");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.interp = "cubicish"; }),
+            "interp must be linear, slerp, cubic or nlerp, got \"cubicish\"");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.methods = {"uniform", "nosuch"}; }),
+            "unknown method \"nosuch\" (known: " + selector_names() + ")");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.max_segment = 4; }),
+            "max_segment applies to objective position only");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.objective = "cm"; }),
+            "objective must be e or position, got \"cm\"");
+
+  CompareSettings s;
+  s.keys = 7;
+  s.methods = {"uniform", "optimal"};
+  s.alpha = 0.9;
+  s.interp = "slerp";
+  s.seed = 5;
+  s.unit_cm = 2.5;
+  s.objective = "position";
+  s.max_segment = 12;
+  s.threads = 3;
+  auto o = compare_options_from(s);
+  ASSERT_TRUE(o) << o.error().message;
+  EXPECT_EQ(o->keys, std::optional<std::size_t>(7));
+  EXPECT_EQ(o->methods, (std::vector<std::string>{"uniform", "optimal"}));
+  EXPECT_EQ(o->base.method, "cosine");
+  EXPECT_EQ(o->base.selector.cosine.alpha, 0.9);
+  EXPECT_EQ(o->base.reconstruct.interpolation, Interpolation::kSlerp);
+  EXPECT_EQ(o->base.selector.seed, 5u);
+  EXPECT_EQ(o->base.unit.user_cm_per_unit, std::optional<double>(2.5));
+  EXPECT_EQ(o->base.selector.optimal.objective, OptimalControls::Objective::kPosition);
+  EXPECT_EQ(o->base.selector.optimal.max_segment, 12u);
+  EXPECT_EQ(o->base.threads, 3u);
+  auto defaults = compare_options_from({});
+  ASSERT_TRUE(defaults);
+  EXPECT_FALSE(defaults->keys.has_value());
+  EXPECT_EQ(defaults->base.selector.optimal.objective, OptimalControls::Objective::kE);
 }
 
 }  // namespace
