@@ -65,17 +65,6 @@ def _real(name: str, value) -> float:
     return value
 
 
-def _unit_cm(value) -> float:
-    """unit_cm as the module takes it: None (0.0) detects the unit from the motion, as the CLI does
-    without --unit-cm; otherwise a positive finite number."""
-    if value is None:
-        return 0.0
-    value = _real("unit_cm", value)
-    if value <= 0:
-        raise ValueError(f"unit_cm: must be positive, got {value}")
-    return value
-
-
 def _choice(name: str, value, allowed: Sequence[str]) -> str:
     if not isinstance(value, str):
         raise TypeError(f"{name}: expected a str, got {type(value).__name__}")
@@ -110,10 +99,6 @@ def _extraction(value) -> Extraction:
     if not isinstance(value, Extraction):
         raise TypeError(f"extraction: expected a keypose.Extraction, got {type(value).__name__}")
     return value
-
-
-def _method_names() -> list:
-    return [s["name"] for s in _keypose.selectors()]
 
 
 # -- the API -------------------------------------------------------------------------------------
@@ -347,23 +332,15 @@ def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Ite
         method: key_count, paper_E, position_mean_cm, ..., keys as file frames).
     """
     motion = _motion(motion)
-    if keys is not None:
-        keys = _int("keys", keys, 2)
-    known = _method_names()
-    methods = _names("methods", methods)
-    for m in methods:
-        _choice("methods", m, known)
-    alpha = _real("alpha", alpha)
-    if not -1.0 < alpha < 1.0:
-        raise ValueError(f"alpha: must be in (-1, 1), got {alpha}")
-    interp = _choice("interp", interp, ("linear", "slerp", "cubic", "nlerp"))
-    objective = _choice("objective", objective, ("e", "position"))
-    unit_cm = _unit_cm(unit_cm)
-    if max_segment is not None:
-        max_segment = _int("max_segment", max_segment, 1)
-    threads = 0 if threads is None else _int("threads", threads, 1)
-    return _keypose.compare(motion, keys, methods, alpha, interp, _bool("unwrap", unwrap), _int("seed", seed, 0),
-                            unit_cm, _bool("keep_tpose", keep_tpose), objective, max_segment or 0, threads)
+    # Types here; every rule of the values (keys >= 2, known methods, alpha in (-1, 1), the optimal
+    # row's controls, ...) is the library's (compare_options_from, keypose/compare.h), the same
+    # refusal `keypose compare` prints, in these arguments' names.
+    return _keypose.compare(motion, {
+        "keys": _count("keys", keys), "methods": _names("methods", methods), "alpha": _number("alpha", alpha),
+        "interp": _text("interp", interp), "unwrap": _bool("unwrap", unwrap), "seed": _int("seed", seed, 0),
+        "unit_cm": _number("unit_cm", unit_cm), "keep_tpose": _bool("keep_tpose", keep_tpose),
+        "objective": _text("objective", objective), "max_segment": _count("max_segment", max_segment),
+        "threads": _count("threads", threads)})
 
 
 def selectors() -> list:
@@ -495,7 +472,8 @@ def write_report(extraction: Extraction, path, *, title: str = "", view: str = "
     bytes of write_gltf); a linear one says why there is none.
 
     Args:
-        extraction: a keypose.Extraction made in this process (an unpickled one raises ValueError).
+        extraction: a keypose.Extraction (an unpickled one too: it keeps the motion and the
+            arguments it was extracted with).
         path: the .html file to write.
         title: the page title (default "keypose report: FILE").
         view: camera of the strip and the player, "auto", "front" or "side" (--view).

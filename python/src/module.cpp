@@ -18,7 +18,6 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -105,8 +104,10 @@ struct PySkeleton {
 struct PyMotion {
   std::shared_ptr<const kp::Motion> motion;
   std::string path;  // the file it was read from, as given ("" when built from arrays)
-  std::optional<double> asf_length_unit =
-      std::nullopt;  // the ASF's :units length (AMC input), for detect_unit
+  // What the file says of its unit (kp::unit_hints: the ASF's :units length of AMC input, the unit
+  // a scene file declares), for detect_unit: extract and compare measure in the CLI's unit for the
+  // same file. A Motion built from arrays has its skeleton's ASF unit only.
+  kp::UnitHints unit_hints;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -417,9 +418,11 @@ std::shared_ptr<kp::Motion> motion_from_array(const py::handle& channels_arg, kp
   return m;
 }
 
+// The format of a pickled motion by its name (source_format_name), every format the readers give.
 kp::SourceFormat parse_format(const std::string& name) {
-  if (name == "bvh") return kp::SourceFormat::kBvh;
-  if (name == "asf/amc") return kp::SourceFormat::kAsfAmc;
+  for (auto f : {kp::SourceFormat::kBvh, kp::SourceFormat::kAsfAmc, kp::SourceFormat::kFbx,
+                 kp::SourceFormat::kGltf, kp::SourceFormat::kCollada, kp::SourceFormat::kDirectX})
+    if (name == kp::source_format_name(f)) return f;
   return kp::SourceFormat::kUnknown;
 }
 
@@ -481,22 +484,31 @@ std::vector<kp::Error> errors_from_state(const py::handle& state) {
 }
 
 // Everything a Motion carries that changes a result: the skeleton with its ASF unit, the
-// channels, the frame time, the format (the JSON's "format"), the path and the reader's warnings.
+// channels, the frame time, the format (the JSON's "format"), the path, the reader's warnings and
+// the unit a scene file declares (with its note; None when it declares none).
 py::tuple motion_state(const PyMotion& m) {
   const kp::Motion& mo = *m.motion;
   py::array_t<double> values({static_cast<py::ssize_t>(mo.frames), static_cast<py::ssize_t>(mo.channels())});
   std::copy(mo.values.begin(), mo.values.end(), values.mutable_data());
-  return py::make_tuple(skeleton_state(PySkeleton{mo.skeleton, m.asf_length_unit}), values, mo.frame_time,
-                        kp::source_format_name(mo.format), m.path, errors_state(mo.warnings));
+  return py::make_tuple(
+      skeleton_state(PySkeleton{mo.skeleton, m.unit_hints.asf_length_unit}), values, mo.frame_time,
+      kp::source_format_name(mo.format), m.path, errors_state(mo.warnings),
+      py::make_tuple(m.unit_hints.file_cm_per_unit, py::bytes(m.unit_hints.file_unit_note)));
 }
 
 PyMotion motion_from_state(const py::tuple& t) {
-  if (t.size() != 6) raise_value("Motion state: expected 6 items");
+  if (t.size() != 7) raise_value("Motion state: expected 7 items");
   PySkeleton s = skeleton_from_state(py::cast<py::tuple>(t[0]));
   auto m = motion_from_array(t[1], std::move(s.skeleton), py::cast<double>(t[2]),
                              parse_format(py::cast<std::string>(t[3])));
   m->warnings = errors_from_state(t[5]);
-  return PyMotion{std::move(m), py::cast<std::string>(t[4]), s.asf_length_unit};
+  const auto declared = py::cast<py::tuple>(t[6]);
+  if (declared.size() != 2) raise_value("Motion state: the declared unit needs 2 items");
+  kp::UnitHints hints;
+  hints.asf_length_unit = s.asf_length_unit;
+  hints.file_cm_per_unit = py::cast<std::optional<double>>(declared[0]);
+  hints.file_unit_note = py::cast<std::string>(declared[1]);
+  return PyMotion{std::move(m), py::cast<std::string>(t[4]), std::move(hints)};
 }
 
 // (F x J x 3) joint positions of the given frames by the library's forward kinematics.
@@ -567,58 +579,61 @@ PyMotion read_motion(const std::string& path, const std::optional<std::string>& 
   }
   if (!loaded) raise_error(loaded.error());
   if (strict && !loaded->motion.warnings.empty()) raise_error(loaded->motion.warnings.front());
-  return PyMotion{shared_from(std::move(loaded->motion), workspace), path, loaded->asf_length_unit};
+  kp::UnitHints hints = kp::unit_hints(*loaded);  // the CLI's hints for the same file
+  return PyMotion{shared_from(std::move(loaded->motion), workspace), path, std::move(hints)};
 }
 
 // ---------------------------------------------------------------------------------------------
 // Extraction
 
-// Per-joint and per-frame position error in cm: the extraction's own (Extraction::position), or
-// recomputed on first use for an unpickled extraction.
-struct PositionArrays {
-  std::vector<double> joint_mean_cm, joint_max_cm, frame_mean_cm, frame_max_cm;
-};
-
-PositionArrays arrays_of(const kp::PositionError& e) {
-  return {e.joint_mean_cm, e.joint_max_cm, e.frame_mean_cm, e.frame_max_cm};
-}
-
-// After unpickling: the library's position error of the two motions (the same numbers).
-PositionArrays position_arrays(const kp::Motion& original, const kp::Motion& rebuilt, double unit_cm) {
-  auto e = kp::position_error(original, rebuilt, {.unit_cm = unit_cm, .angles = false});
-  if (!e) return {};
-  return arrays_of(*e);
-}
-
+// A Python Extraction: the library's result itself (kp::Extraction, whose properties the class
+// reads), the motion it ran on and the arguments it ran with (what write_report hands to the
+// library's extraction_report), all kept through pickling.
 struct PyExtraction {
-  std::string json_text;                       // exactly `keypose extract --json`
-  Json json;                                   // the same, parsed
-  std::shared_ptr<const kp::Motion> analysed;  // the analysed frames
-  std::shared_ptr<const kp::Motion> rebuilt;   // their reconstruction from the keys
-  std::string path;                            // of the motion extracted from
-  std::vector<std::size_t> key_rows;           // keys as analysed rows
-  std::size_t first_frame = 0;                 // file frame = analysed row + first_frame
-  double unit_cm = kp::kCmuUnitCm;
-  std::optional<double>
-      asf_length_unit;  // of the motion extracted from: its analysed and rebuilt Motions keep it
-  kp::ReconstructOptions reconstruct;  // how rebuilt was made (the glTF export plays the same)
-  // The run itself (analysed and rebuilt point into it), the motion it ran on and its options: what
-  // write_report hands to the library's extraction_report. Unset for an unpickled Extraction.
-  std::shared_ptr<const kp::Extraction> run;
-  std::shared_ptr<const kp::Motion> source;
-  kp::ExtractOptions options;
-  std::shared_ptr<std::mutex> cache_mutex = std::make_shared<std::mutex>();
-  std::shared_ptr<std::optional<PositionArrays>> cache = std::make_shared<std::optional<PositionArrays>>();
+  std::shared_ptr<const kp::Extraction> run;  // never null; never changed after construction
+  std::shared_ptr<const kp::Motion> source;   // the motion extracted from
+  kp::UnitHints unit_hints;                   // of that motion: the analysed and rebuilt Motions keep them
+  py::dict arguments;                         // keypose.extract's converted keyword arguments (options_from)
+  kp::ExtractOptions options;                 // options_from(arguments) with the motion's unit hints
 
-  const PositionArrays& arrays() {
-    py::gil_scoped_release nogil;  // before the lock: a thread holding it may be waiting for the GIL
-    std::lock_guard lock(*cache_mutex);
-    if (!*cache) *cache = position_arrays(*analysed, *rebuilt, unit_cm);
-    return **cache;
+  [[nodiscard]] const std::string& path() const { return run->source_file; }
+  [[nodiscard]] PyMotion motion_of(const kp::Motion& frames) const {
+    return PyMotion{std::shared_ptr<const kp::Motion>(run, &frames), path(), unit_hints};
   }
 };
 
-py::object json_to_python(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+// A nlohmann value as the Python objects json.loads makes of its text (int for JSON integers,
+// float for the others), converted in place: no text in between.
+py::object json_to_python(const Json& j) {
+  switch (j.type()) {
+    case Json::value_t::null: return py::none();
+    case Json::value_t::boolean: return py::bool_(j.get<bool>());
+    case Json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case Json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case Json::value_t::number_float: return py::float_(j.get<double>());
+    case Json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case Json::value_t::array: {
+      py::list out;
+      for (const Json& v : j) out.append(json_to_python(v));
+      return out;
+    }
+    case Json::value_t::object: {
+      py::dict out;
+      for (const auto& [key, v] : j.items()) out[py::str(key)] = json_to_python(v);
+      return out;
+    }
+    default:  // binary and discarded values: never written by the library's JSON
+      return py::none();
+  }
+}
+
+// The library's JSON of the result (`keypose extract --json`), as nlohmann's value: the one layout of
+// to_dict(), params, contacts and foot_slide.
+Json result_json(const PyExtraction& e) {
+  kp::ResultJsonOptions one_line;
+  one_line.indent = -1;
+  return Json::parse(kp::extraction_json(*e.run, one_line));
+}
 
 template <typename T>
 py::array_t<T> to_numpy(const std::vector<T>& v) {
@@ -633,6 +648,19 @@ py::array_t<std::int64_t> to_numpy_index(const std::vector<std::size_t>& v) {
   return out;
 }
 
+// One per-joint or per-frame array of the position error (empty when it was not measured).
+auto position_array(std::vector<double> kp::PositionError::* field) {
+  return [field](const PyExtraction& e) {
+    return e.run->position ? to_numpy((*e.run->position).*field) : to_numpy(std::vector<double>{});
+  };
+}
+
+// One summary of the position error, NaN when it was not measured (the JSON then has no field).
+auto position_summary(double kp::PositionError::* field) {
+  return [field](const PyExtraction& e) {
+    return e.run->position ? (*e.run->position).*field : std::numeric_limits<double>::quiet_NaN();
+  };
+}
 // The one list of extract's arguments: a dict of keypose.extract's keyword arguments (converted to
 // their types by the Python wrapper, None: not given) as the library's settings. Both extract and
 // check_extract_options read it, so an argument is bound once.
@@ -682,66 +710,315 @@ kp::ExtractOptions options_from(const py::dict& arguments) {
   return *std::move(options);
 }
 
+// The options of extract's arguments for a motion: its file's unit hints, with the unit the
+// user gave (if any) first.
+kp::ExtractOptions options_for(const py::dict& arguments, const PyMotion& pm) {
+  kp::ExtractOptions options = options_from(arguments);
+  kp::UnitHints hints = pm.unit_hints;
+  hints.user_cm_per_unit = options.unit.user_cm_per_unit;
+  options.unit = std::move(hints);
+  return options;
+}
+
 PyExtraction extract(const PyMotion& pm, const py::dict& arguments,
                      const std::shared_ptr<kp::Workspace>& workspace) {
-  kp::ExtractOptions options = options_from(arguments);
-  options.unit.asf_length_unit = pm.asf_length_unit;
   PyExtraction out;
+  out.options = options_for(arguments, pm);
+  out.arguments = py::dict(arguments);
+  out.source = pm.motion;
+  out.unit_hints = pm.unit_hints;
   std::optional<kp::Error> error;
   {
     py::gil_scoped_release nogil;
-    auto ex =
-        workspace ? kp::extract_keys(*pm.motion, options, *workspace) : kp::extract_keys(*pm.motion, options);
+    auto ex = workspace ? kp::extract_keys(*pm.motion, out.options, *workspace)
+                        : kp::extract_keys(*pm.motion, out.options);
     if (!ex) {
       error = ex.error();
       if (error->file.empty()) error->file = pm.path;
     } else {
       ex->source_file = pm.path;
-      out.json_text = kp::extraction_json(*ex);
-      out.json = Json::parse(out.json_text);
-      out.key_rows = ex->selection.keys;
-      out.first_frame = ex->first_frame;
-      *out.cache = arrays_of(*ex->position);
-      std::shared_ptr<const kp::Extraction> run = shared_from(std::move(*ex), workspace);
-      out.analysed = std::shared_ptr<const kp::Motion>(run, &run->analysed);
-      out.rebuilt = std::shared_ptr<const kp::Motion>(run, &run->reconstructed);
-      out.run = run;
-      out.source = pm.motion;
-      out.options = options;
-      out.path = pm.path;
-      out.unit_cm = run->unit.cm_per_unit;
-      out.reconstruct = run->reconstruct;
-      out.asf_length_unit = pm.asf_length_unit;
+      out.run = shared_from(std::move(*ex), workspace);
     }
   }
   if (error) raise_error(*error);
   return out;
 }
 
-py::tuple extraction_state(const PyExtraction& e) {
+// -- Pickling: every field of the library's Extraction, so that an unpickled one is the same
+// object (its JSON, its motions, its report). Text fields as bytes (names are bytes, not always
+// UTF-8); enums as their numbers, checked on the way back; long float vectors as numpy arrays.
+
+py::bytes bytes_of(const std::string& text) { return {text}; }
+
+std::vector<double> doubles_from(const py::handle& h) {
+  const auto a = py::array_t < double, py::array::c_style | py::array::forcecast > ::ensure(h);
+  if (!a) raise_value("Extraction state: expected an array of numbers");
+  return {a.data(), a.data() + a.size()};
+}
+
+template <typename Enum>
+Enum enum_from(const py::handle& h, Enum last, const char* what) {
+  const auto n = py::cast<int>(h);
+  if (n < 0 || n > static_cast<int>(last)) raise_value(fmt::format("Extraction state: unknown {}", what));
+  return static_cast<Enum>(n);
+}
+
+template <typename T>
+std::optional<py::tuple> optional_state(const std::optional<T>& value, py::tuple (*state)(const T&)) {
+  if (!value) return std::nullopt;
+  return state(*value);
+}
+
+py::tuple unit_state(const kp::UnitChoice& u) {
+  return py::make_tuple(u.cm_per_unit, static_cast<int>(u.source), bytes_of(u.unit_name), bytes_of(u.reason),
+                        u.rest_height_cm, u.plausible_human, bytes_of(u.warning));
+}
+
+kp::UnitChoice unit_from(const py::tuple& t) {
+  if (t.size() != 7) raise_value("Extraction state: the unit needs 7 items");
+  return {.cm_per_unit = py::cast<double>(t[0]),
+          .source = enum_from(t[1], kp::UnitSource::kFileUnit, "unit source"),
+          .unit_name = py::cast<std::string>(t[2]),
+          .reason = py::cast<std::string>(t[3]),
+          .rest_height_cm = py::cast<double>(t[4]),
+          .plausible_human = py::cast<bool>(t[5]),
+          .warning = py::cast<std::string>(t[6])};
+}
+
+py::list names_state(const std::vector<std::string>& names) {
+  py::list out;
+  for (const std::string& n : names) out.append(bytes_of(n));
+  return out;
+}
+
+py::tuple features_state(const kp::FeatureMatrix& f) {
+  py::list columns;
+  for (const kp::FeatureColumn& c : f.columns)
+    columns.append(py::make_tuple(c.joint, static_cast<int>(c.channel), c.motion_column));
+  return py::make_tuple(f.rows, f.dims, to_numpy(f.values), columns, f.source_frames, bytes_of(f.preset),
+                        names_state(f.excluded_joints));
+}
+
+kp::FeatureMatrix features_from(const py::tuple& t) {
+  if (t.size() != 7) raise_value("Extraction state: the features need 7 items");
+  kp::FeatureMatrix f;
+  f.rows = py::cast<std::size_t>(t[0]);
+  f.dims = py::cast<std::size_t>(t[1]);
+  f.values = doubles_from(t[2]);
+  for (const py::handle c : py::cast<py::list>(t[3])) {
+    const auto column = py::cast<py::tuple>(c);
+    if (column.size() != 3) raise_value("Extraction state: a feature column needs 3 items");
+    f.columns.push_back({py::cast<std::size_t>(column[0]),
+                         enum_from(column[1], kp::ChannelType::kZrotation, "channel"),
+                         py::cast<std::size_t>(column[2])});
+  }
+  f.source_frames = py::cast<std::vector<std::size_t>>(t[4]);
+  f.preset = py::cast<std::string>(t[5]);
+  f.excluded_joints = py::cast<std::vector<std::string>>(t[6]);
+  if (f.values.size() != f.rows * f.dims || f.columns.size() != f.dims)
+    raise_value("Extraction state: the features' sizes disagree");
+  return f;
+}
+
+py::tuple selection_state(const kp::KeySelection& s) {
+  py::list params;
+  for (const auto& [name, value] : s.params) params.append(py::make_tuple(bytes_of(name), value));
+  return py::make_tuple(s.keys, bytes_of(s.method), params, s.last_key_added);
+}
+
+kp::KeySelection selection_from(const py::tuple& t) {
+  if (t.size() != 4) raise_value("Extraction state: the selection needs 4 items");
+  return {.keys = py::cast<std::vector<std::size_t>>(t[0]),
+          .method = py::cast<std::string>(t[1]),
+          .params = py::cast<std::vector<std::pair<std::string, double>>>(t[2]),
+          .last_key_added = py::cast<bool>(t[3])};
+}
+
+py::tuple position_state(const kp::PositionError& p) {
   return py::make_tuple(
-      e.json_text, motion_state(PyMotion{e.analysed, e.path, e.asf_length_unit}),
-      motion_state(PyMotion{e.rebuilt, e.path, e.asf_length_unit}), e.key_rows, e.first_frame, e.unit_cm,
-      e.path, std::string(kp::interpolation_name(e.reconstruct.interpolation)), e.reconstruct.unwrap_angles);
+      p.mean_cm, p.rms_cm, p.max_cm, p.p95_cm,
+      py::make_tuple(p.worst.frame, p.worst.joint, bytes_of(p.worst.joint_name), p.worst.cm),
+      to_numpy(p.frame_mean_cm), to_numpy(p.frame_max_cm), to_numpy(p.joint_mean_cm),
+      to_numpy(p.joint_max_cm), to_numpy(p.joint_mean_deg), to_numpy(p.joint_max_deg), p.angle_mean_deg,
+      p.angle_max_deg);
+}
+
+kp::PositionError position_from(const py::tuple& t) {
+  if (t.size() != 13) raise_value("Extraction state: the position error needs 13 items");
+  const auto worst = py::cast<py::tuple>(t[4]);
+  if (worst.size() != 4) raise_value("Extraction state: the worst point needs 4 items");
+  return {.mean_cm = py::cast<double>(t[0]),
+          .rms_cm = py::cast<double>(t[1]),
+          .max_cm = py::cast<double>(t[2]),
+          .p95_cm = py::cast<double>(t[3]),
+          .worst = {py::cast<std::size_t>(worst[0]), py::cast<std::size_t>(worst[1]),
+                    py::cast<std::string>(worst[2]), py::cast<double>(worst[3])},
+          .frame_mean_cm = doubles_from(t[5]),
+          .frame_max_cm = doubles_from(t[6]),
+          .joint_mean_cm = doubles_from(t[7]),
+          .joint_max_cm = doubles_from(t[8]),
+          .joint_mean_deg = doubles_from(t[9]),
+          .joint_max_deg = doubles_from(t[10]),
+          .angle_mean_deg = py::cast<double>(t[11]),
+          .angle_max_deg = py::cast<double>(t[12])};
+}
+
+py::tuple contacts_state(const kp::Contacts& c) {
+  py::list intervals;
+  for (const kp::ContactInterval& i : c.intervals) intervals.append(py::make_tuple(i.joint, i.first, i.last));
+  py::list any_contact;
+  for (const bool b : c.any_contact) any_contact.append(b);
+  return py::make_tuple(
+      c.joints, c.legs, c.up_axis, c.up_sign, bytes_of(c.up_note), to_numpy(c.floor_cm), intervals,
+      any_contact, c.frames,
+      py::make_tuple(c.options.height_cm, c.options.speed_cm_per_s, c.options.skate_speed_cm_per_s),
+      c.unit_cm);
+}
+
+kp::Contacts contacts_from(const py::tuple& t) {
+  if (t.size() != 11) raise_value("Extraction state: the contacts need 11 items");
+  kp::Contacts c;
+  c.joints = py::cast<std::vector<std::size_t>>(t[0]);
+  c.legs = py::cast<std::size_t>(t[1]);
+  c.up_axis = py::cast<int>(t[2]);
+  c.up_sign = py::cast<int>(t[3]);
+  c.up_note = py::cast<std::string>(t[4]);
+  c.floor_cm = doubles_from(t[5]);
+  for (const py::handle item : py::cast<py::list>(t[6])) {
+    const auto i = py::cast<py::tuple>(item);
+    if (i.size() != 3) raise_value("Extraction state: a contact needs 3 items");
+    c.intervals.push_back(
+        {py::cast<std::size_t>(i[0]), py::cast<std::size_t>(i[1]), py::cast<std::size_t>(i[2])});
+  }
+  c.any_contact = py::cast<std::vector<bool>>(t[7]);
+  c.frames = py::cast<std::size_t>(t[8]);
+  const auto thresholds = py::cast<std::array<double, 3>>(t[9]);
+  c.options = {thresholds[0], thresholds[1], thresholds[2]};
+  c.unit_cm = py::cast<double>(t[10]);
+  if (c.up_axis < 0 || c.up_axis > 2) raise_value("Extraction state: unknown up axis");
+  return c;
+}
+
+py::tuple foot_slide_state(const kp::FootSlide& s) {
+  return py::make_tuple(s.source_cm_per_s, s.reconstruction_cm_per_s, s.max_contact_error_cm,
+                        s.source_skating_ratio, s.reconstruction_skating_ratio, s.contact_frames);
+}
+
+kp::FootSlide foot_slide_from(const py::tuple& t) {
+  if (t.size() != 6) raise_value("Extraction state: the foot slide needs 6 items");
+  return {py::cast<double>(t[0]), py::cast<double>(t[1]), py::cast<double>(t[2]),
+          py::cast<double>(t[3]), py::cast<double>(t[4]), py::cast<std::size_t>(t[5])};
+}
+
+py::list promises_state(const std::vector<kp::JointPromiseKept>& kept) {
+  py::list out;
+  for (const kp::JointPromiseKept& k : kept)
+    out.append(py::make_tuple(bytes_of(k.rule.pattern), k.rule.max_error_cm, k.rule.max_angle_deg, k.joints,
+                              k.measured_max_cm, k.measured_max_deg, k.worst_joint, k.worst_frame, k.met));
+  return out;
+}
+
+std::vector<kp::JointPromiseKept> promises_from(const py::handle& h) {
+  std::vector<kp::JointPromiseKept> out;
+  for (const py::handle item : py::cast<py::list>(h)) {
+    const auto t = py::cast<py::tuple>(item);
+    if (t.size() != 9) raise_value("Extraction state: a joint promise needs 9 items");
+    out.push_back({.rule = {py::cast<std::string>(t[0]), py::cast<double>(t[1]), py::cast<double>(t[2])},
+                   .joints = py::cast<std::vector<std::size_t>>(t[3]),
+                   .measured_max_cm = py::cast<double>(t[4]),
+                   .measured_max_deg = py::cast<double>(t[5]),
+                   .worst_joint = py::cast<std::size_t>(t[6]),
+                   .worst_frame = py::cast<std::size_t>(t[7]),
+                   .met = py::cast<bool>(t[8])});
+  }
+  return out;
+}
+
+py::tuple timing_state(const kp::StageTimes& t) {
+  return py::make_tuple(t.features_ms, t.select_ms, t.reconstruct_ms, t.metrics_ms, t.position_ms,
+                        t.contacts_ms, t.total_ms);
+}
+
+kp::StageTimes timing_from(const py::handle& h) {
+  const auto t = py::cast<std::array<double, 7>>(h);
+  return {t[0], t[1], t[2], t[3], t[4], t[5], t[6]};
+}
+
+py::tuple run_state(const kp::Extraction& x, const kp::UnitHints& hints) {
+  py::list synthetic;
+  for (const kp::SyntheticFrame& f : x.leading_synthetic)
+    synthetic.append(py::make_tuple(f.frame, static_cast<int>(f.kind)));
+  const auto motion = [&](const kp::Motion& m) {
+    return motion_state(
+        PyMotion{std::shared_ptr<const kp::Motion>(std::shared_ptr<void>(), &m), x.source_file, hints});
+  };
+  return py::make_tuple(
+      bytes_of(x.source_file), motion(x.analysed), x.skipped_frames, synthetic, x.first_frame,
+      x.frames_in_file, unit_state(x.unit), features_state(x.features), selection_state(x.selection),
+      motion(x.reconstructed),
+      py::make_tuple(static_cast<int>(x.reconstruct.interpolation), x.reconstruct.unwrap_angles), x.paper_E,
+      x.feature_E, optional_state(x.position, &position_state), x.angles_measured,
+      optional_state(x.contacts, &contacts_state), bytes_of(x.contacts_note),
+      optional_state(x.foot_slide, &foot_slide_state), x.contact_promise_cm, promises_state(x.joint_promises),
+      timing_state(x.timing));
+}
+
+kp::Extraction run_from(const py::tuple& t) {
+  if (t.size() != 21) raise_value("Extraction state: expected 21 fields");
+  kp::Extraction x;
+  x.source_file = py::cast<std::string>(t[0]);
+  x.analysed = kp::Motion(*motion_from_state(py::cast<py::tuple>(t[1])).motion);
+  x.skipped_frames = py::cast<std::vector<std::size_t>>(t[2]);
+  for (const py::handle item : py::cast<py::list>(t[3])) {
+    const auto f = py::cast<py::tuple>(item);
+    if (f.size() != 2) raise_value("Extraction state: a synthetic frame needs 2 items");
+    x.leading_synthetic.push_back(
+        {py::cast<std::size_t>(f[0]),
+         enum_from(f[1], kp::SyntheticFrameKind::kAllZero, "synthetic frame kind")});
+  }
+  x.first_frame = py::cast<std::size_t>(t[4]);
+  x.frames_in_file = py::cast<std::size_t>(t[5]);
+  x.unit = unit_from(py::cast<py::tuple>(t[6]));
+  x.features = features_from(py::cast<py::tuple>(t[7]));
+  x.selection = selection_from(py::cast<py::tuple>(t[8]));
+  x.reconstructed = kp::Motion(*motion_from_state(py::cast<py::tuple>(t[9])).motion);
+  const auto reconstruct = py::cast<py::tuple>(t[10]);
+  if (reconstruct.size() != 2) raise_value("Extraction state: the reconstruction needs 2 items");
+  x.reconstruct.interpolation = enum_from(reconstruct[0], kp::Interpolation::kNlerp, "interpolation");
+  x.reconstruct.unwrap_angles = py::cast<bool>(reconstruct[1]);
+  x.paper_E = py::cast<double>(t[11]);
+  x.feature_E = py::cast<double>(t[12]);
+  if (!t[13].is_none()) x.position = position_from(py::cast<py::tuple>(t[13]));
+  x.angles_measured = py::cast<bool>(t[14]);
+  if (!t[15].is_none()) x.contacts = contacts_from(py::cast<py::tuple>(t[15]));
+  x.contacts_note = py::cast<std::string>(t[16]);
+  if (!t[17].is_none()) x.foot_slide = foot_slide_from(py::cast<py::tuple>(t[17]));
+  x.contact_promise_cm = py::cast<double>(t[18]);
+  x.joint_promises = promises_from(t[19]);
+  x.timing = timing_from(t[20]);
+  for (std::size_t k : x.selection.keys)
+    if (k >= x.analysed.frames) raise_value("Extraction state: a key outside the analysed frames");
+  if (x.reconstructed.frames != x.analysed.frames || x.reconstructed.channels() != x.analysed.channels())
+    raise_value("Extraction state: the reconstruction does not match the analysed frames");
+  return x;
+}
+
+// The pickled Extraction: the library's result, the motion it ran on (with its unit hints) and the
+// arguments, whose options are made again by the library's rules (options_from).
+py::tuple extraction_state(const PyExtraction& e) {
+  return py::make_tuple(run_state(*e.run, e.unit_hints),
+                        motion_state(PyMotion{e.source, e.path(), e.unit_hints}), e.arguments);
 }
 
 PyExtraction extraction_from_state(const py::tuple& t) {
-  if (t.size() != 9) raise_value("Extraction state: expected 9 items");
+  if (t.size() != 3) raise_value("Extraction state: expected 3 items");
   PyExtraction e;
-  e.json_text = py::cast<std::string>(t[0]);
-  e.json = Json::parse(e.json_text);
-  const PyMotion analysed = motion_from_state(py::cast<py::tuple>(t[1]));
-  e.analysed = analysed.motion;
-  e.asf_length_unit = analysed.asf_length_unit;
-  e.rebuilt = motion_from_state(py::cast<py::tuple>(t[2])).motion;
-  e.key_rows = py::cast<std::vector<std::size_t>>(t[3]);
-  e.first_frame = py::cast<std::size_t>(t[4]);
-  e.unit_cm = py::cast<double>(t[5]);
-  e.path = py::cast<std::string>(t[6]);
-  const auto interpolation = kp::parse_interpolation(py::cast<std::string>(t[7]));
-  if (!interpolation) raise_value("Extraction state: unknown interpolation");
-  e.reconstruct.interpolation = *interpolation;
-  e.reconstruct.unwrap_angles = py::cast<bool>(t[8]);
+  const PyMotion source = motion_from_state(py::cast<py::tuple>(t[1]));
+  e.arguments = py::cast<py::dict>(t[2]);
+  e.options = options_for(e.arguments, source);
+  e.source = source.motion;
+  e.unit_hints = source.unit_hints;
+  e.run = std::make_shared<const kp::Extraction>(run_from(py::cast<py::tuple>(t[0])));
   return e;
 }
 
@@ -775,14 +1052,33 @@ py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>&
   return out;
 }
 
+// compare's arguments (a dict of keypose.compare's keyword arguments, converted to their types by
+// the Python wrapper, None: not given) as the library's settings, whose rules are the library's
+// (compare_options_from): its messages name the fields as compare's keyword arguments.
+kp::CompareOptions compare_options_from(const py::dict& d, const PyMotion& pm) {
+  kp::CompareSettings s;
+  take(d, "keys", s.keys);
+  take(d, "methods", s.methods);
+  take(d, "alpha", s.alpha);
+  take(d, "interp", s.interp);
+  take(d, "unwrap", s.unwrap);
+  take(d, "seed", s.seed);
+  take(d, "keep_tpose", s.keep_tpose);
+  take(d, "unit_cm", s.unit_cm);
+  take(d, "objective", s.objective);
+  take(d, "max_segment", s.max_segment);
+  take(d, "threads", s.threads);
+  auto options = kp::compare_options_from(s);
+  if (!options) raise_error(options.error());
+  kp::UnitHints hints = pm.unit_hints;  // the file's, with the user's unit (if any) first
+  hints.user_cm_per_unit = options->base.unit.user_cm_per_unit;
+  options->base.unit = std::move(hints);
+  return *std::move(options);
+}
+
 // The rows of `keypose compare --json` (the library's compare_selectors and comparison_json).
-py::object compare(const PyMotion& pm, std::optional<std::size_t> keys,
-                   const std::vector<std::string>& methods, const kp::ExtractOptions& base) {
-  kp::CompareOptions options;
-  options.base = base;
-  options.base.unit.asf_length_unit = pm.asf_length_unit;
-  options.keys = keys;
-  options.methods = methods;
+py::object compare(const PyMotion& pm, const py::dict& arguments) {
+  const kp::CompareOptions options = compare_options_from(arguments, pm);
   std::string text;
   std::optional<kp::Error> error;
   {
@@ -824,27 +1120,28 @@ kp::View view_of(const std::string& view) {
 
 std::vector<kp::StripPose> strip_poses(const PyExtraction& e) {
   std::vector<kp::StripPose> poses;
-  for (std::size_t k : e.key_rows) {
-    const std::size_t f = k + e.first_frame;
-    poses.push_back({k, f, static_cast<double>(f) * e.analysed->frame_time});
+  for (std::size_t k : e.run->selection.keys) {
+    const std::size_t f = e.run->file_frame(k);
+    poses.push_back({k, f, static_cast<double>(f) * e.run->analysed.frame_time});
   }
   return poses;
 }
 
 std::string file_label(const PyExtraction& e) {
-  return e.path.empty() ? std::string("motion") : std::filesystem::path(e.path).filename().string();
+  return e.path().empty() ? std::string("motion") : std::filesystem::path(e.path()).filename().string();
 }
 
 // The key poses as an SVG strip (what `keypose render` draws); written to path when given.
 std::string render_svg(const PyExtraction& e, const std::optional<std::string>& path, const std::string& view,
                        const std::string& up, std::size_t per_row, double height) {
   const kp::View v = view_of(view);
-  const kp::UpChoice u = up_of(e.analysed->skeleton, up);
+  const kp::Motion& analysed = e.run->analysed;
+  const kp::UpChoice u = up_of(analysed.skeleton, up);
   kp::Result<std::string> svg;
   kp::Result<void> written;
   {
     py::gil_scoped_release nogil;
-    const auto track = kp::pose_track(*e.analysed, {}, u.up);
+    const auto track = kp::pose_track(analysed, {}, u.up);
     if (!track) {
       svg = std::unexpected(track.error());
     } else {
@@ -854,7 +1151,7 @@ std::string render_svg(const PyExtraction& e, const std::optional<std::string>& 
       strip.per_row = per_row;
       strip.figure_height_px = height;
       strip.title = fmt::format("{}: {} key poses of {} frames ({})", file_label(e), poses.size(),
-                                e.analysed->frames, e.json.value("method", std::string()));
+                                analysed.frames, e.run->selection.method);
       svg = kp::key_strip_svg(*track, poses, strip);
     }
     if (svg && path) written = kp::write_file_atomic(*path, *svg);
@@ -864,17 +1161,12 @@ std::string render_svg(const PyExtraction& e, const std::optional<std::string>& 
   return *svg;
 }
 
-// The keys as file frames, as the glTF export and its report download take them.
-std::vector<std::size_t> file_keys(const PyExtraction& e) {
-  std::vector<std::size_t> keys = e.key_rows;
-  for (std::size_t& k : keys) k += e.first_frame;
-  return keys;
-}
-
 // The export of `keypose extract --write-gltf` for the same run: its unit and first frame, the
 // skeleton's up axis turned to glTF's +Y, the client warnings (gltf_export.h).
 kp::Result<kp::GltfExport> gltf_export(const PyExtraction& e) {
-  return kp::gltf_export(*e.analysed, file_keys(e), e.reconstruct.interpolation, e.unit_cm, e.first_frame);
+  const kp::Extraction& x = *e.run;
+  return kp::gltf_export(x.analysed, x.file_keys(), x.reconstruct.interpolation, x.unit.cm_per_unit,
+                         x.first_frame);
 }
 
 // The keys as glTF 2.0 (.glb or .gltf by the extension), the file `keypose extract --write-gltf`
@@ -888,7 +1180,7 @@ py::object write_gltf(const PyExtraction& e, const std::string& path, bool inclu
     if (exported) {
       kp::GltfOptions g = exported->options;
       g.include_original = include_original;
-      ok = kp::write_gltf(*e.analysed, file_keys(e), e.reconstruct, g, path);
+      ok = kp::write_gltf(e.run->analysed, e.run->file_keys(), e.run->reconstruct, g, path);
       record = kp::gltf_export_json(*exported, path);
     } else {
       ok = std::unexpected(exported.error());
@@ -914,8 +1206,6 @@ struct ReportArgs {
 
 std::vector<std::string> write_report(const PyExtraction& e, const std::string& path,
                                       const ReportArgs& args) {
-  if (!e.run)
-    raise_value("extraction: an unpickled Extraction has no run to report; extract again in this process");
   kp::ReportRequest request;
   request.title = args.title;
   request.view = view_of(args.view);
@@ -954,14 +1244,6 @@ bool reuse_freed_memory() {
 #else
   return false;
 #endif
-}
-
-// A read-only Extraction property: one number of the JSON's "error" object (the four position
-// error summaries share it), NaN when that object has no such field.
-auto error_field(const char* key) {
-  return [key](const PyExtraction& e) {
-    return e.json["error"].value(key, std::numeric_limits<double>::quiet_NaN());
-  };
 }
 
 }  // namespace
@@ -1031,8 +1313,10 @@ PYBIND11_MODULE(_keypose, m) {
                    fmt::format("skeleton: expected a keypose.Skeleton, got {}", type_name(skeleton)));
              const double seconds = real_arg(frame_time, "frame_time", "a number of seconds");
              const auto& s = skeleton.cast<const PySkeleton&>();
+             kp::UnitHints hints;
+             hints.asf_length_unit = s.asf_length_unit;
              return PyMotion{motion_from_array(channels, s.skeleton, seconds, kp::SourceFormat::kUnknown), "",
-                             s.asf_length_unit};
+                             std::move(hints)};
            }),
            py::arg("channels"), py::arg("skeleton"), py::arg("frame_time"))
       .def_property_readonly(
@@ -1046,7 +1330,8 @@ PYBIND11_MODULE(_keypose, m) {
           [](const PyMotion& p) { return reinterpret_cast<std::uintptr_t>(p.motion->values.data()); },
           "Address of the C++ channel buffer (channels.ctypes.data is the same: no copy).")
       .def_property_readonly(
-          "skeleton", [](const PyMotion& p) { return PySkeleton{p.motion->skeleton, p.asf_length_unit}; },
+          "skeleton",
+          [](const PyMotion& p) { return PySkeleton{p.motion->skeleton, p.unit_hints.asf_length_unit}; },
           "A copy of the skeleton (with the ASF's length unit for a motion read from ASF/AMC).")
       .def_property_readonly("joint_names", [](const PyMotion& p) { return joint_names(p.motion->skeleton); })
       .def_property_readonly("parents", [](const PyMotion& p) { return joint_parents(p.motion->skeleton); })
@@ -1090,75 +1375,68 @@ PYBIND11_MODULE(_keypose, m) {
       .def(py::pickle([](const PyMotion& p) { return motion_state(p); },
                       [](const py::tuple& t) { return motion_from_state(t); }));
 
-  py::class_<PyExtraction>(m, "Extraction", "Key frames of a motion, their reconstruction and its error.")
+  py::class_<PyExtraction>(m, "Extraction",
+                           "Key frames of a motion, their reconstruction and its error: the library's "
+                           "result (keypose::Extraction), whose fields the properties read.")
       .def_property_readonly(
-          "keys",
-          [](const PyExtraction& e) {
-            return to_numpy_index(e.json["keys"].get<std::vector<std::size_t>>());
-          },
+          "keys", [](const PyExtraction& e) { return to_numpy_index(e.run->file_keys()); },
           "Key frames as int64 FILE frame numbers (0-based; the T-pose frame 0 counts).")
       .def_property_readonly(
-          "key_rows", [](const PyExtraction& e) { return to_numpy_index(e.key_rows); },
+          "key_rows", [](const PyExtraction& e) { return to_numpy_index(e.run->selection.keys); },
           "Key frames as rows of .analysed (file frame - first_frame).")
-      .def_property_readonly("key_count", [](const PyExtraction& e) { return e.key_rows.size(); })
+      .def_property_readonly("key_count", [](const PyExtraction& e) { return e.run->selection.keys.size(); })
       .def_property_readonly(
-          "E", [](const PyExtraction& e) { return e.json["error"]["paper_E"].get<double>(); },
+          "E", [](const PyExtraction& e) { return e.run->paper_E; },
           "The paper's reconstruction error E over all channels.")
-      .def_property_readonly("feature_E",
-                             [](const PyExtraction& e) { return e.json["error"]["feature_E"].get<double>(); })
+      .def_property_readonly("feature_E", [](const PyExtraction& e) { return e.run->feature_E; })
       .def_property_readonly(
-          "frames", [](const PyExtraction& e) { return e.analysed->frames; }, "Analysed frames.")
+          "frames", [](const PyExtraction& e) { return e.run->analysed.frames; }, "Analysed frames.")
+      .def_property_readonly("frames_in_file", [](const PyExtraction& e) { return e.run->frames_in_file; })
+      .def_property_readonly("first_frame", [](const PyExtraction& e) { return e.run->first_frame; })
+      .def_property_readonly("method", [](const PyExtraction& e) { return e.run->selection.method; })
       .def_property_readonly(
-          "frames_in_file", [](const PyExtraction& e) { return e.json["frames_in_file"].get<std::size_t>(); })
-      .def_property_readonly("first_frame", [](const PyExtraction& e) { return e.first_frame; })
-      .def_property_readonly("method",
-                             [](const PyExtraction& e) { return e.json["method"].get<std::string>(); })
-      .def_property_readonly("params", [](const PyExtraction& e) { return json_to_python(e.json["params"]); })
+          "params", [](const PyExtraction& e) { return json_to_python(result_json(e)["params"]); },
+          "The selector's parameters as the JSON's params (counts as int).")
+      .def_property_readonly("compression_ratio_pct",
+                             [](const PyExtraction& e) { return e.run->compression_ratio_pct(); })
+      .def_property_readonly("position_mean_cm", position_summary(&kp::PositionError::mean_cm))
+      .def_property_readonly("position_max_cm", position_summary(&kp::PositionError::max_cm))
+      .def_property_readonly("position_rms_cm", position_summary(&kp::PositionError::rms_cm))
+      .def_property_readonly("position_p95_cm", position_summary(&kp::PositionError::p95_cm))
+      .def_property_readonly("joint_mean_cm", position_array(&kp::PositionError::joint_mean_cm),
+                             "Per joint (skeleton order): mean position error over the analysed frames, cm.")
+      .def_property_readonly("joint_max_cm", position_array(&kp::PositionError::joint_max_cm),
+                             "Per joint: largest position error, cm.")
+      .def_property_readonly("frame_mean_cm", position_array(&kp::PositionError::frame_mean_cm),
+                             "Per analysed frame: mean position error over the joints, cm.")
+      .def_property_readonly("frame_max_cm", position_array(&kp::PositionError::frame_max_cm),
+                             "Per analysed frame: largest position error over the joints, cm.")
       .def_property_readonly(
-          "compression_ratio_pct",
-          [](const PyExtraction& e) { return e.json["compression_ratio_pct"].get<double>(); })
-      .def_property_readonly("position_mean_cm", error_field("position_mean_cm"))
-      .def_property_readonly("position_max_cm", error_field("position_max_cm"))
-      .def_property_readonly("position_rms_cm", error_field("position_rms_cm"))
-      .def_property_readonly("position_p95_cm", error_field("position_p95_cm"))
-      .def_property_readonly(
-          "joint_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_mean_cm); },
-          "Per joint (skeleton order): mean position error over the analysed frames, cm.")
-      .def_property_readonly(
-          "joint_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().joint_max_cm); },
-          "Per joint: largest position error, cm.")
-      .def_property_readonly(
-          "frame_mean_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_mean_cm); },
-          "Per analysed frame: mean position error over the joints, cm.")
-      .def_property_readonly(
-          "frame_max_cm", [](PyExtraction& e) { return to_numpy(e.arrays().frame_max_cm); },
-          "Per analysed frame: largest position error over the joints, cm.")
-      .def_property_readonly(
-          "analysed", [](const PyExtraction& e) { return PyMotion{e.analysed, e.path, e.asf_length_unit}; },
+          "analysed", [](const PyExtraction& e) { return e.motion_of(e.run->analysed); },
           "The analysed frames (T-pose dropped) as a Motion.")
       .def_property_readonly(
-          "reconstruction",
-          [](const PyExtraction& e) { return PyMotion{e.rebuilt, e.path, e.asf_length_unit}; },
+          "reconstruction", [](const PyExtraction& e) { return e.motion_of(e.run->reconstructed); },
           "The analysed frames rebuilt from the keys, as a Motion.")
       .def_property_readonly(
-          "contacts", [](const PyExtraction& e) { return json_to_python(e.json["contacts"]); },
+          "contacts", [](const PyExtraction& e) { return json_to_python(result_json(e)["contacts"]); },
           "The foot contacts of the source: a list of {'joint', 'first', 'last'} (FILE frames), as in the JSON.")
       .def_property_readonly(
           "foot_slide",
           [](const PyExtraction& e) {
-            return json_to_python(e.json["error"].value("foot_slide", Json(nullptr)));
+            return json_to_python(result_json(e)["error"].value("foot_slide", Json(nullptr)));
           },
           "The foot slide of the reconstruction (the JSON's error.foot_slide), None without contacts.")
       .def(
-          "to_dict", [](const PyExtraction& e) { return json_to_python(e.json); },
+          "to_dict", [](const PyExtraction& e) { return json_to_python(result_json(e)); },
           "The result as `keypose extract FILE --json` prints it (same keys, same numbers).")
       .def(
-          "to_json", [](const PyExtraction& e) { return e.json_text; }, "That JSON as text (2-space indent).")
+          "to_json", [](const PyExtraction& e) { return kp::extraction_json(*e.run); },
+          "That JSON as text (2-space indent).")
       .def("__repr__",
            [](const PyExtraction& e) {
-             return fmt::format("<keypose.Extraction {} keys of {} frames, E {:.6g}, {}>", e.key_rows.size(),
-                                e.analysed->frames, e.json["error"]["paper_E"].get<double>(),
-                                e.json["method"].get<std::string>());
+             return fmt::format("<keypose.Extraction {} keys of {} frames, E {:.6g}, {}>",
+                                e.run->selection.keys.size(), e.run->analysed.frames, e.run->paper_E,
+                                e.run->selection.method);
            })
       .def(py::pickle([](const PyExtraction& e) { return extraction_state(e); },
                       [](const py::tuple& t) { return extraction_from_state(t); }));
@@ -1181,28 +1459,7 @@ PYBIND11_MODULE(_keypose, m) {
       },
       py::arg("arguments"));
   m.def("similarity", &similarity, py::arg("motion"), py::arg("frames"), py::arg("exclude"));
-  m.def(
-      "compare",
-      [](const PyMotion& motion, std::optional<std::size_t> keys, const std::vector<std::string>& methods,
-         double alpha, const std::string& interp, bool unwrap, std::uint64_t seed, double unit_cm,
-         bool keep_tpose, const std::string& objective, std::size_t max_segment, std::size_t threads) {
-        // compare's base options: every row's (objective and max_segment reach the optimal row).
-        kp::ExtractOptions base;
-        base.selector.cosine.alpha = alpha;
-        base.reconstruct.interpolation = kp::parse_interpolation(interp).value_or(kp::Interpolation::kLinear);
-        base.reconstruct.unwrap_angles = unwrap;
-        base.selector.seed = seed;
-        if (unit_cm > 0) base.unit.user_cm_per_unit = unit_cm;  // else detected, as the CLI without --unit-cm
-        base.keep_tpose = keep_tpose;
-        if (objective == "position")
-          base.selector.optimal.objective = kp::OptimalControls::Objective::kPosition;
-        base.selector.optimal.max_segment = max_segment;
-        base.threads = threads;
-        return compare(motion, keys, methods, base);
-      },
-      py::arg("motion"), py::arg("keys"), py::arg("methods"), py::arg("alpha"), py::arg("interp"),
-      py::arg("unwrap"), py::arg("seed"), py::arg("unit_cm"), py::arg("keep_tpose"), py::arg("objective"),
-      py::arg("max_segment"), py::arg("threads"));
+  m.def("compare", &compare, py::arg("motion"), py::arg("arguments"));
   m.def("selectors", [] {
     py::list out;
     for (const kp::SelectorInfo& s : kp::selectors()) {

@@ -553,3 +553,47 @@ def test_frame_times_no_capture_can_have_are_refused():
         with pytest.raises(ValueError, match="frame_time: .* is not a frame time a capture can have"):
             keypose.Motion(np.zeros((3, 9)), tiny_skeleton(), bad)
     assert keypose.Motion(np.zeros((3, 9)), tiny_skeleton(), 1e-6).frame_time == 1e-6
+
+
+def extraction_properties(ex):
+    """Every public property of an Extraction, arrays and Motions as plain values."""
+    out = {}
+    for name in dir(keypose.Extraction):
+        if name.startswith("_") or not isinstance(getattr(keypose.Extraction, name), property):
+            continue
+        value = getattr(ex, name)
+        if isinstance(value, np.ndarray):
+            value = (value.dtype.str, value.tolist())
+        elif isinstance(value, keypose.Motion):
+            value = (value.channels.tolist(), value.joint_names, value.frame_time, value.format, value.path,
+                     value.skeleton.asf_length_unit, value.warnings)
+        out[name] = value
+    return out
+
+
+def test_an_unpickled_extraction_is_the_same_result(walk, data, tmp_path):
+    # The pickled state is every field of the library's Extraction (and the motion and arguments it
+    # ran with): every property, the JSON with its timings, and what is written from it are equal.
+    fbx = data.parent / "fbx" / "02_01.fbx"
+    runs = [keypose.extract(walk, keys=12, interp="slerp", angles=True),
+            keypose.extract(walk, method="greedy", max_error_cm=3.0, max_contact_error_cm=2.0,
+                            joint_error={"*Hand*": 4.0}),
+            keypose.extract(walk, keep_tpose=True, unit_cm=2.0)]
+    if fbx.is_file():
+        runs.append(keypose.extract(keypose.read(str(fbx)), method="uniform", keys=10, interp="cubic"))
+    for ex in runs:
+        state = pickle.dumps(ex)
+        back = pickle.loads(state)
+        assert pickle.dumps(back) == state, ex  # nothing lost or changed in the state
+        assert extraction_properties(back) == extraction_properties(ex), ex
+        assert back.to_json() == ex.to_json() and back.to_dict() == ex.to_dict() and repr(back) == repr(ex)
+        # Usable: the report (it reruns nothing without --compare), the drawings and the glTF.
+        for name, e in (("a", ex), ("b", back)):
+            keypose.write_report(e, tmp_path / f"{name}.html")
+            keypose.render_svg(e, tmp_path / f"{name}.svg")
+        assert (tmp_path / "a.html").read_bytes() == (tmp_path / "b.html").read_bytes()
+        assert (tmp_path / "a.svg").read_bytes() == (tmp_path / "b.svg").read_bytes()
+        assert keypose.extract(back.analysed, keep_tpose=True).keys.tolist() == \
+            keypose.extract(ex.analysed, keep_tpose=True).keys.tolist()
+    assert runs[1].to_dict()["promises"]["joints"][0]["pattern"] == "*Hand*"
+    assert runs[0].to_dict()["error"]["joint_angles"]

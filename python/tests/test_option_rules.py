@@ -70,3 +70,38 @@ def test_every_capability_is_one_rule_in_both_front_ends(cli, capability):
         if ours is not None:
             assert theirs == as_flags(ours), (row["name"], capability)
             assert row["name"] in ours
+
+
+# compare's rules are the library's (compare_options_from): each request refused by keypose.compare
+# and by `keypose compare` with the same message, in each front-end's names.
+COMPARE_FLAG_OF = {"keys": "--keys", "methods": "--methods", "alpha": "--alpha", "interp": "--interp",
+                   "objective": "--objective", "max_segment": "--max-segment", "unit_cm": "--unit-cm",
+                   "threads": "--threads"}
+COMPARE_REFUSED = [
+    ({"alpha": 1.5}, ["--alpha", "1.5"], "alpha must be in (-1, 1), got 1.5"),
+    ({"alpha": -1.0}, ["--alpha", "-1"], "alpha must be in (-1, 1), got -1"),
+    ({"methods": ["uniform", "nosuch"]}, ["--methods", "uniform,nosuch"], 'unknown method "nosuch" (known: '),
+    ({"max_segment": 5}, ["--max-segment", "5"], "max_segment applies to objective position only"),
+    ({"objective": "e", "max_segment": 5}, ["--objective", "e", "--max-segment", "5"],
+     "max_segment applies to objective position only"),
+]
+
+
+def compare_as_flags(message: str) -> str:
+    return re.sub(r"(?<![\w.-])(" + "|".join(COMPARE_FLAG_OF) + r")(?![\w])",
+                  lambda m: COMPARE_FLAG_OF[m.group(1)], message)
+
+
+@pytest.mark.parametrize("arguments, flags, start", COMPARE_REFUSED, ids=[f" ".join(c[1]) for c in COMPARE_REFUSED])
+def test_compare_refusals_are_the_librarys_in_both_front_ends(cli, arguments, flags, start):
+    motion = keypose.read(FIXTURE)
+    with pytest.raises(keypose.Error) as refused:
+        keypose.compare(motion, **arguments)
+    ours = refused.value.message
+    assert ours.startswith(start), ours
+    done = cli("compare", FIXTURE, *flags, "--json", check=False)
+    assert done.returncode == 1, done.stderr
+    line = done.stderr.strip()
+    suffix = " (run 'keypose compare --help' for usage)"
+    assert line.startswith("keypose: error: ") and line.endswith(suffix), line
+    assert line[len("keypose: error: "):-len(suffix)] == compare_as_flags(ours)

@@ -42,3 +42,22 @@ def test_report_request_errors_are_the_librarys(data, tmp_path, kwargs, match):
     with pytest.raises(keypose.Error, match=match):
         keypose.write_report(ex, tmp_path / "bad.html", **kwargs)
     assert not (tmp_path / "bad.html").exists()
+
+
+def test_fbx_input_gives_the_clis_json_and_report(data, cli, tmp_path):
+    # The unit a scene file declares is a hint of the file (keypose::unit_hints), kept by
+    # keypose.read as the CLI keeps it: this FBX declares 100 cm per unit, which the unit rule
+    # weighs and refuses, and says so in the report's unit row. Python lost the hint before.
+    path = data.parent / "fbx" / "02_01_mixamo_names.fbx"
+    if not path.is_file():
+        pytest.skip(f"SKIP: no {path}")
+    ex = keypose.extract(keypose.read(str(path)), keys=8)
+    want = cli.json("extract", path, "--keys", "8", "--json")
+    got = ex.to_dict()
+    got.pop("timing_ms"), want.pop("timing_ms")
+    assert got == want
+    cli("report", path, "--keys", "8", "-o", tmp_path / "cli.html")
+    keypose.write_report(ex, tmp_path / "py.html")
+    py_html = (tmp_path / "py.html").read_text()
+    assert "the file declares 1 unit = 100 cm" in py_html
+    assert without_timing(py_html) == without_timing((tmp_path / "cli.html").read_text())
