@@ -25,7 +25,7 @@ ASKED = {
 # Python's keyword names in the library's messages, as the CLI writes them (docs/cli.md).
 FLAG_OF = {"method": "--method", "objective": "--objective", "max_segment": "--max-segment",
            "saliency_threshold": "--saliency-threshold", "swarm_size": "--swarm-size",
-           "iterations": "--iterations", "max_angle_deg": "--max-angle"}
+           "iterations": "--iterations", "max_angle_deg": "--max-angle", "interp": "--interp"}
 
 
 def as_flags(message: str) -> str:
@@ -84,6 +84,8 @@ COMPARE_REFUSED = [
     ({"max_segment": 5}, ["--max-segment", "5"], "max_segment applies to objective position only"),
     ({"objective": "e", "max_segment": 5}, ["--objective", "e", "--max-segment", "5"],
      "max_segment applies to objective position only"),
+    ({"interp": "spline"}, ["--interp", "spline"], 'interp must be linear, slerp, cubic or nlerp, got "spline"'),
+    ({"objective": "cm"}, ["--objective", "cm"], 'objective must be e or position, got "cm"'),
 ]
 
 
@@ -105,3 +107,15 @@ def test_compare_refusals_are_the_librarys_in_both_front_ends(cli, arguments, fl
     suffix = " (run 'keypose compare --help' for usage)"
     assert line.startswith("keypose: error: ") and line.endswith(suffix), line
     assert line[len("keypose: error: "):-len(suffix)] == compare_as_flags(ours)
+
+
+@pytest.mark.parametrize("arguments, flags, message", [
+    ({"interp": "spline"}, ["--interp", "spline"], 'interp must be linear, slerp, cubic or nlerp, got "spline"'),
+    ({"method": "optimal", "objective": "cm"}, ["--method", "optimal", "--objective", "cm"],
+     'objective must be e or position, got "cm"'),
+])
+def test_extract_names_are_the_librarys_in_both_front_ends(cli, arguments, flags, message):
+    # --interp and --objective take the names the library knows: one check, the library's message.
+    assert python_refusal(arguments) == message
+    assert cli_refusal(cli, arguments.get("method", "cosine"),
+                       [f for f in flags if f not in ("--method", "optimal")]) == as_flags(message)

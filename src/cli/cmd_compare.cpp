@@ -132,8 +132,9 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--alpha", opts->alpha, "Cosine threshold that sets the default key count")
       ->default_val(0.95);
   cmd->add_option("--methods", opts->methods, "Only these methods, NAME,NAME (default: all)")->delimiter(',');
+  // --interp and --objective: their names are the library's to check (compare_options_from).
   cmd->add_option("--interp", opts->interp, "Reconstruction: linear (the paper's), slerp, cubic or nlerp")
-      ->check(CLI::IsMember({"linear", "slerp", "cubic", "nlerp"}))
+      ->type_name(interpolation_type_name())
       ->default_val("linear");
   cmd->add_flag("--unwrap", opts->unwrap, "Linear: unwrap Euler angles between keys");
   cmd->add_option("--seed", opts->seed, "Seed of the randomised selectors (kmeans, tsne, afsa, qpso)")
@@ -148,7 +149,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
       "default)");
   cmd->add_option("--objective", opts->objective,
                   "What the optimal row minimises: e (default) or position (cm; slow on long files)")
-      ->check(CLI::IsMember({"e", "position"}));
+      ->type_name(kObjectiveTypeName);
   cmd->add_option("--max-segment", opts->max_segment,
                   "Optimal row with --objective position: at most N frames between two keys")
       ->check(whole_at_least(1));

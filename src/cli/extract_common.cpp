@@ -16,6 +16,7 @@
 #include "keypose/extract_settings.h"
 #include "keypose/field_names.h"
 #include "keypose/gltf.h"
+#include "keypose/reconstruct.h"
 #include "keypose/selectors.h"
 #include "option_checks.h"
 
@@ -42,7 +43,8 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
          "--interp", opts.interp,
          "Reconstruction: linear (the paper's), slerp, cubic (Hermite, tangents from the motion), or nlerp "
          "(quaternion components blended and normalised, as Blender and game engines play them)")
-      ->check(CLI::IsMember({"linear", "slerp", "cubic", "nlerp"}))
+      // The names are the library's to check (extract_options_from), its message naming --interp.
+      ->type_name(interpolation_type_name())
       ->default_str("linear");  // shown as the default, not stored: a message can tell whether it was given
   cmd.add_flag("--unwrap", opts.unwrap,
                "Linear: unwrap Euler angles between keys (no long way round a +-180 wrap)");
@@ -85,7 +87,7 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--objective", opts.objective,
                  "What --method optimal minimises: e (the paper's E, default) or position (cm after forward "
                  "kinematics, with the --interp reconstruction)")
-      ->check(CLI::IsMember({"e", "position"}));
+      ->type_name(kObjectiveTypeName);  // checked by the library
   cmd.add_option("--max-segment", opts.max_segment,
                  "--objective position: at most N frames between two keys (faster on long files; exact only "
                  "when the bound does not bind)")
@@ -100,6 +102,12 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
                  "Foot contacts: ... and moving at most CMS cm/s (default 20)")
       ->check(non_negative_finite());
   add_cited_method_options(cmd, opts);
+}
+
+std::string interpolation_type_name() {
+  std::vector<std::string> names;
+  for (Interpolation i : kInterpolations) names.emplace_back(interpolation_name(i));
+  return fmt::format("TEXT:{{{}}}", fmt::join(names, ","));
 }
 
 void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts) {

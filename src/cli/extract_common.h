@@ -72,6 +72,12 @@ void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts);
 /// --joint-angle.
 Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts);
 
+/// --interp's value in the help, "TEXT:{linear,slerp,cubic,nlerp}": the library's interpolations
+/// (kInterpolations), which it checks (extract_options_from, compare_options_from).
+std::string interpolation_type_name();
+/// --objective's value in the help; the library checks it (ExtractSettings::objective).
+inline constexpr const char* kObjectiveTypeName = "TEXT:{e,position}";
+
 /// The file's load options (--skeleton, --fps).
 LoadOptions to_load_options(const ExtractCliOptions& opts);
 
