@@ -100,12 +100,12 @@ Result<Comparison> compare_impl(const Motion& motion, const CompareOptions& opti
 }  // namespace
 
 Result<CompareOptions> compare_options_from(const CompareSettings& s) {
-  if (s.keys && *s.keys < 2)
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("keys must be >= 2, got {}", *s.keys));
-  // The options of every row: extract's rules for the paper's method, which reads none of the
-  // optimal row's controls; those are checked for method optimal, then set for every row (the
-  // other selectors do not read them).
+  // The options of every row: extract's rules for the paper's method (the key count checked as
+  // extract's, then every row's budget rather than the base's), which reads none of the optimal
+  // row's controls; those are checked for method optimal, then set for every row (the other
+  // selectors do not read them).
   ExtractSettings base;
+  base.keys = s.keys;
   base.alpha = s.alpha;
   base.interp = s.interp;
   base.unwrap = s.unwrap;
@@ -125,6 +125,7 @@ Result<CompareOptions> compare_options_from(const CompareSettings& s) {
     if (!row) return std::unexpected(row.error());
     options->selector.optimal = row->selector.optimal;
   }
+  options->budget = KeyBudget::none();
   CompareOptions out;
   out.base = *std::move(options);
   if (s.keys) out.keys = static_cast<std::size_t>(*s.keys);
