@@ -50,22 +50,19 @@ KeySelection greedy_max_error(const SelectorInput& input, const ErrorBudget& bud
     const std::size_t channels = motion.channels();
     for (std::size_t o = 1; o < q - p; ++o)
       segment.frame(o, std::span<double>(rebuilt.values.data() + o * channels, channels));
-    // The cost is the share of its bound that the worst frame uses (the cm themselves with a
-    // position bound alone, as before the contact promise): removals are ranked by how close
-    // they come to breaking a promise.
-    double c = 0.0;
-    if (budget.max_cm > 0.0) {
-      c = max_position_error_cm(original, rebuilt, 1, q - p - 1, input.unit_cm, budget.max_cm);
-      if (c > budget.max_cm) return inf;
-      if (contact != nullptr) c /= budget.max_cm;
-    }
+    // The cost is the largest position error of the segment in cm, whatever the bounds: the
+    // bound and every promise only refuse a removal (infinite cost), they never reorder the
+    // removals they allow. So a promise that refuses none of the removals made without it gives
+    // the same keys (BudgetGreedyData.PromisesThatDoNotBindKeepTheKeys); ranked by the share of a
+    // bound used, a loose hands rule moved the walk from 45 keys to 43.
+    const double stop_above = budget.max_cm > 0.0 ? budget.max_cm : inf;
+    const double c = max_position_error_cm(original, rebuilt, 1, q - p - 1, input.unit_cm, stop_above);
+    if (c > stop_above) return inf;
     if (contact != nullptr) {
       // Every promise beyond max_cm on every rebuilt frame: the contact promise and the promises
-      // per joint, in one check (ContactPromise::frame_verdict).
+      // per joint, in one check (ContactPromise::keeps_frame).
       for (std::size_t o = 1; o < q - p; ++o) {
-        const FrameVerdict v = contact->frame_verdict(motion.skeleton, p + o, rebuilt.frame(o), pose);
-        if (!v.kept) return inf;
-        c = std::max(c, v.share);
+        if (!contact->keeps_frame(motion.skeleton, p + o, rebuilt.frame(o), pose)) return inf;
       }
     }
     return c;
@@ -142,7 +139,7 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
     if (!contact) return true;
     const Motion rebuilt = *reconstruct(motion, sel.keys, input.reconstruct);
     for (std::size_t f = 0; f < motion.frames; ++f) {
-      if (!budget.contact->frame_verdict(motion.skeleton, f, rebuilt.frame(f), pose).kept) return false;
+      if (!budget.contact->keeps_frame(motion.skeleton, f, rebuilt.frame(f), pose)) return false;
     }
     return true;
   };

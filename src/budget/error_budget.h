@@ -35,7 +35,8 @@ Result<void> check_angle_budget_method(double max_deg, std::string_view method);
 /// method's selection meets the bound, by bisection over the key count (the position error of a
 /// method's selection is not strictly monotone in the count, so a smaller count can exist; all
 /// frames as keys always meets it). params gain max_error_cm and measured_max_cm.
-/// Every promise of budget.contact is kept the same way (greedy: a removal that breaks one stays;
+/// Every promise of budget.contact is kept the same way (greedy: a removal that breaks one stays,
+/// and the others are still ranked by cm, so a promise that refuses none of them changes no key;
 /// bisection: a count meets the budget only if its selection keeps every one).
 /// kInvalidArgument for an unknown method, max_cm <= 0 (optimal: no bound at all), or max_deg
 /// with a method other than optimal.

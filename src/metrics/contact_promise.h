@@ -49,13 +49,6 @@ inline std::vector<std::vector<std::size_t>> standing_joints(const Contacts& con
   return out;
 }
 
-/// How a rebuilt frame keeps the promises: kept when no error exceeds its bound; share is the
-/// largest error / bound among them (0 when none binds the frame).
-struct FrameVerdict {
-  bool kept = true;
-  double share = 0.0;
-};
-
 /// The promises ready for the budgets: the source posed once, the standing joints per frame, the
 /// bounds per joint.
 struct ContactPromise {
@@ -86,36 +79,36 @@ struct ContactPromise {
     return bound;
   }
 
-  /// Whether frame f, rebuilt as row, keeps every promise, and how close it comes (pose:
-  /// scratch). The one check of a rebuilt frame for greedy and the searched methods.
-  FrameVerdict frame_verdict(const Skeleton& skeleton, std::size_t f, std::span<const double> row,
-                             Pose& pose) const {
-    FrameVerdict v;
+  /// Whether frame f, rebuilt as row, keeps every promise (pose: scratch). The one check of a
+  /// rebuilt frame for greedy and the searched methods; it says only yes or no, since greedy ranks
+  /// the removals it allows by cm, whatever the promises (src/budget/error_budget.cpp).
+  bool keeps_frame(const Skeleton& skeleton, std::size_t f, std::span<const double> row, Pose& pose) const {
     const bool contacts = has_contact() && !standing[f].empty();
     if (contacts || !cm_joints.empty()) {
       detail::forward_kinematics(skeleton, row, pose);
       const Vec3* src = source.data() + f * points_per_frame;
-      const auto judge = [&](std::size_t j, double bound) {
+      const auto within = [&](std::size_t j, double bound) {
         const double dx = pose.joints[j].x - src[j].x;
         const double dy = pose.joints[j].y - src[j].y;
         const double dz = pose.joints[j].z - src[j].z;
-        const double cm = std::sqrt(dx * dx + dy * dy + dz * dz) * unit_cm;
-        if (cm > bound) v.kept = false;
-        v.share = std::max(v.share, cm / bound);
+        return std::sqrt(dx * dx + dy * dy + dz * dz) * unit_cm <= bound;
       };
-      for (const std::size_t j : cm_joints) judge(j, joint_cm[j]);
+      for (const std::size_t j : cm_joints) {
+        if (!within(j, joint_cm[j])) return false;
+      }
       if (contacts) {
-        for (const std::size_t j : standing[f]) judge(j, max_cm);
+        for (const std::size_t j : standing[f]) {
+          if (!within(j, max_cm)) return false;
+        }
       }
     }
     for (std::size_t i = 0; i < deg_joints.size(); ++i) {
       const std::size_t j = deg_joints[i];
       const double deg = angle_between_deg(source_rotation[f * deg_joints.size() + i],
                                            joint_rotation(skeleton.joints[j], row));
-      if (deg > joint_deg[j]) v.kept = false;
-      v.share = std::max(v.share, deg / joint_deg[j]);
+      if (deg > joint_deg[j]) return false;
     }
-    return v;
+    return true;
   }
 
   /// The contact promise's largest error on frame f rebuilt as row (pose: scratch); 0 on a frame

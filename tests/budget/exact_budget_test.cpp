@@ -489,5 +489,62 @@ TEST(ExactBudgetData, NeverMoreKeysThanGreedyOnEveryCmuFile) {
   EXPECT_GE(seen.size(), 20u);
 }
 
+// Greedy's budget: a promise that refuses none of greedy's removals gives the keys of the budget
+// without it. Loose ones (every joint within 1000 cm and 180 degrees, contacts within 1000 cm), and
+// ones halfway between what the keys without them keep (the hands, the contacts) and the 2 cm of
+// every joint: tighter than the position bound, yet they do not bind. Removals used to be ranked
+// by the share of a bound they use, and such a hands rule changed the keys here and the whole
+// walk's (45 -> 43 with the hands within 1.5 cm, where the 45 keys keep them within 0.94).
+TEST(BudgetGreedyData, PromisesThatDoNotBindKeepTheKeys) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  struct Cut {
+    const char* file;
+    std::size_t first;
+  };
+  for (const Cut cut :
+       {Cut{"cmu/02_01.bvh", 1}, Cut{"cmu/09_01.bvh", 1}, Cut{"other/dataset-1_walk_normal_001.bvh", 0}}) {
+    auto loaded = load_motion(dir / cut.file);
+    ASSERT_TRUE(loaded.has_value()) << cut.file;
+    auto motion = slice_frames(loaded->motion, cut.first,
+                               std::min<std::size_t>(120, loaded->motion.frames - cut.first));
+    ASSERT_TRUE(motion.has_value()) << cut.file;
+    for (const Interpolation interp : kInterpolations) {
+      const std::string what = fmt::format("{} {}", cut.file, interpolation_name(interp));
+      auto greedy = [&](const KeyBudget& budget) {
+        ExtractOptions o;
+        o.method = "greedy";
+        o.budget = budget;
+        o.reconstruct.interpolation = interp;
+        auto ex = extract_keys(*motion, o);
+        EXPECT_TRUE(ex.has_value()) << what << ": " << ex.error().message;
+        return ex;
+      };
+      // The hands measured under a bound no joint reaches, so that the rule changes nothing.
+      auto none = greedy(KeyBudget::max_error(2.0, 0.0, 0.0, {{"*Hand*", 1000.0, 0.0}}));
+      ASSERT_TRUE(none.has_value() && none->foot_slide.has_value()) << what;
+      ASSERT_EQ(none->joint_promises.size(), 1U);
+      const double hands_cm = none->joint_promises[0].measured_max_cm;
+      const double contact_cm = none->foot_slide->max_contact_error_cm;
+      ASSERT_GT(hands_cm, 0.0) << what;
+      ASSERT_GT(contact_cm, 0.0) << what;
+      const double hands_bound = (hands_cm + 2.0) / 2.0;
+      const double contact_bound = (contact_cm + 2.0) / 2.0;
+      ASSERT_LT(hands_bound, 2.0) << what;
+      ASSERT_LT(contact_bound, 2.0) << what;
+      auto plain = greedy(KeyBudget::max_error(2.0));
+      ASSERT_TRUE(plain.has_value()) << what;
+      EXPECT_EQ(plain->selection.keys, none->selection.keys) << what;
+      auto loose = greedy(KeyBudget::max_error(2.0, 0.0, 1000.0, {{"*", 1000.0, 180.0}}));
+      auto hands = greedy(KeyBudget::max_error(2.0, 0.0, 0.0, {{"*Hand*", hands_bound, 0.0}}));
+      auto contacts = greedy(KeyBudget::max_error(2.0, 0.0, contact_bound));
+      ASSERT_TRUE(loose.has_value() && hands.has_value() && contacts.has_value()) << what;
+      EXPECT_EQ(loose->selection.keys, plain->selection.keys) << what << " loose";
+      EXPECT_EQ(hands->selection.keys, plain->selection.keys) << what << " hands within " << hands_bound;
+      EXPECT_EQ(contacts->selection.keys, plain->selection.keys)
+          << what << " contacts within " << contact_bound;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace keypose
