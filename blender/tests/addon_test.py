@@ -316,7 +316,7 @@ def promises(arm_name, path):
               f"{what}: panel lines {lines}, worded and measured as the CLI's promises line")
         check(bpy.ops.keypose.restore_action() == {"FINISHED"}, f"{what}: restored")
     actions = set(bpy.data.actions.keys())
-    expect_report("a pattern matching no joint", 'budget.joints[0]: the pattern "nosuchjoint*" matches no joint',
+    expect_report("a pattern matching no joint", 'joint_error: the pattern "nosuchjoint*" matches no joint',
                   joint_error="nosuchjoint*=1")
     expect_report("a rule without a value", "expected PATTERN=VALUE", joint_error="*Hand*=")
     expect_report("a bound of 0", "needs max_error_cm > 0 or max_angle_deg > 0", joint_angle="*Hand*=0")

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -61,5 +62,14 @@ struct ExtractSettings {
 /// count above them, a pin outside the analysed frames, a pattern that matches no joint) is
 /// extract_keys'.
 Result<ExtractOptions> extract_options_from(const ExtractSettings& settings);
+
+/// A library message about the ExtractOptions that extract_options_from(settings) made (its own
+/// checks, and extract_keys' refusals of what needs the motion) with the options' fields it names
+/// written as the settings fields they came from: max_cm as max_error_cm, max_deg as
+/// max_angle_deg, max_contact_cm as max_contact_error_cm, unit.user_cm_per_unit as unit_cm, and
+/// budget.joints[i] (the rules of joint_error, then those of joint_angle) as joint_error or
+/// joint_angle, the message naming the rule's pattern: `joint_error: the pattern "nosuch*" matches
+/// no joint (...)`. A front-end then names those with its own table (rename_fields).
+std::string settings_fields_in(std::string_view message, const ExtractSettings& settings);
 
 }  // namespace keypose

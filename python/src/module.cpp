@@ -671,14 +671,17 @@ kp::ExtractSettings settings_from(const py::dict& d) {
 
 // The library's options for extract's arguments (extract_options_from: every rule of which goes
 // with which), its message with the settings' fields named as extract's keyword arguments.
-kp::ExtractOptions options_from(const py::dict& arguments) {
+// A library message about the options of arguments (extract_options_from's, or extract_keys' on a
+// motion) with the fields it names written as extract's keyword arguments.
+kp::Error with_keywords(kp::Error e, const py::dict& arguments) {
   static constexpr kp::FieldName kKeywordOf[] = {{"pinned_frames", "pinned"}};
+  e.message = kp::rename_fields(kp::settings_fields_in(e.message, settings_from(arguments)), kKeywordOf);
+  return e;
+}
+
+kp::ExtractOptions options_from(const py::dict& arguments) {
   auto options = kp::extract_options_from(settings_from(arguments));
-  if (!options) {
-    kp::Error e = options.error();
-    e.message = kp::rename_fields(e.message, kKeywordOf);
-    raise_error(e);
-  }
+  if (!options) raise_error(with_keywords(options.error(), arguments));
   return *std::move(options);
 }
 
@@ -714,7 +717,7 @@ PyExtraction extract(const PyMotion& pm, const py::dict& arguments,
       out.asf_length_unit = pm.asf_length_unit;
     }
   }
-  if (error) raise_error(*error);
+  if (error) raise_error(with_keywords(*error, arguments));
   return out;
 }
 

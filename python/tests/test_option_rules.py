@@ -70,3 +70,22 @@ def test_every_capability_is_one_rule_in_both_front_ends(cli, capability):
         if ours is not None:
             assert theirs == as_flags(ours), (row["name"], capability)
             assert row["name"] in ours
+
+
+def test_a_joint_pattern_that_matches_no_joint_names_its_keyword(cli):
+    # Refused by the extraction, which has the skeleton; named as the keyword argument (the CLI: its
+    # flag) that gave the rule, not as the library's budget.joints[i].
+    motion = keypose.read(FIXTURE)
+    joints = ' matches no joint (glob on joint names, case counts; the joints: Hips, Chest, Head (3 joints))'
+    for keywords, flags, name in [
+            ({"joint_error": {"Hips": 1, "Nosuch*": 1}}, ["--joint-error", "Hips=1", "--joint-error", "Nosuch*=1"],
+             "joint_error"),
+            ({"joint_error": {"Hips": 1}, "joint_angle": {"Nosuch*": 5}},
+             ["--joint-error", "Hips=1", "--joint-angle", "Nosuch*=5"], "joint_angle")]:
+        with pytest.raises(keypose.Error) as refused:
+            keypose.extract(motion, **keywords)
+        assert refused.value.message == name + ': the pattern "Nosuch*"' + joints
+        done = cli("extract", FIXTURE, *flags, check=False)
+        assert done.returncode == 2
+        flag = "--" + name.replace("_", "-")
+        assert done.stderr == f'keypose: error: {FIXTURE}: {flag}: the pattern "Nosuch*"{joints}\n'

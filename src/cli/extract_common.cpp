@@ -145,12 +145,33 @@ Result<JointPromise> parse_joint_rule(std::string_view option, const std::string
   return rule;
 }
 
-}  // namespace
+// The library's names of the settings' fields as the flags that set them.
+constexpr FieldName kFlagOf[] = {{"method", "--method"},
+                                 {"alpha", "--alpha"},
+                                 {"keys", "--keys"},
+                                 {"ratio", "--ratio"},
+                                 {"max_error_cm", "--max-error"},
+                                 {"max_angle_deg", "--max-angle"},
+                                 {"max_contact_error_cm", "--max-contact-error"},
+                                 {"joint_error", "--joint-error"},
+                                 {"joint_angle", "--joint-angle"},
+                                 {"interp", "--interp"},
+                                 {"objective", "--objective"},
+                                 {"max_segment", "--max-segment"},
+                                 {"saliency_threshold", "--saliency-threshold"},
+                                 {"swarm_size", "--swarm-size"},
+                                 {"iterations", "--iterations"},
+                                 {"seed", "--seed"},
+                                 {"exclude", "--exclude"},
+                                 {"unit_cm", "--unit-cm"},
+                                 {"pinned_frames", "--pin"},
+                                 {"contact_height_cm", "--contact-height"},
+                                 {"contact_speed_cm_per_s", "--contact-speed"},
+                                 {"threads", "--threads"}};
 
-Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
-  // The flags as the library's settings (a sentinel of ExtractCliOptions: not given); every rule
-  // of which flag goes with which is the library's (extract_options_from), its message with the
-  // settings' fields named as the flags that set them.
+// The flags as the library's settings (a sentinel of ExtractCliOptions: not given); a malformed
+// --joint-error / --joint-angle is named as typed, before the library's rules of the combinations.
+Result<ExtractSettings> to_settings(const ExtractCliOptions& opts) {
   ExtractSettings s;
   s.method = opts.method;
   s.alpha = opts.alpha;
@@ -175,32 +196,6 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   s.contact_height_cm = opts.contact_height_cm;
   s.contact_speed_cm_per_s = opts.contact_speed_cm_per_s;
   if (opts.threads != 0) s.threads = static_cast<std::int64_t>(opts.threads);
-  static constexpr FieldName kFlagOf[] = {{"method", "--method"},
-                                          {"alpha", "--alpha"},
-                                          {"keys", "--keys"},
-                                          {"ratio", "--ratio"},
-                                          {"max_error_cm", "--max-error"},
-                                          {"max_angle_deg", "--max-angle"},
-                                          {"max_contact_error_cm", "--max-contact-error"},
-                                          {"joint_error", "--joint-error"},
-                                          {"joint_angle", "--joint-angle"},
-                                          {"interp", "--interp"},
-                                          {"objective", "--objective"},
-                                          {"max_segment", "--max-segment"},
-                                          {"saliency_threshold", "--saliency-threshold"},
-                                          {"swarm_size", "--swarm-size"},
-                                          {"iterations", "--iterations"},
-                                          {"seed", "--seed"},
-                                          {"exclude", "--exclude"},
-                                          {"unit_cm", "--unit-cm"},
-                                          {"pinned_frames", "--pin"},
-                                          {"contact_height_cm", "--contact-height"},
-                                          {"contact_speed_cm_per_s", "--contact-speed"},
-                                          {"threads", "--threads"}};
-  const auto with_flags = [](Error e) {
-    e.message = rename_fields(e.message, kFlagOf);
-    return std::unexpected(std::move(e));
-  };
   // --joint-error / --joint-angle text as {pattern, bound}; a malformed one is named as typed, before
   // the library's rules of the combinations.
   for (const auto& [texts, angle, rules] : {std::tuple{&opts.joint_error, false, &s.joint_error},
@@ -211,9 +206,29 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
       rules->emplace_back(rule->pattern, angle ? rule->max_angle_deg : rule->max_error_cm);
     }
   }
+  return s;
+}
+
+// A library message about the options of s (extract_options_from's, or extract_keys' on a motion)
+// with the fields it names written as the flags that set them.
+Error with_flags(Error e, const ExtractSettings& s) {
+  e.message = rename_fields(settings_fields_in(e.message, s), kFlagOf);
+  return e;
+}
+
+// Every rule of which flag goes with which is the library's (extract_options_from).
+Result<ExtractOptions> options_of(const ExtractSettings& s) {
   auto options = extract_options_from(s);
-  if (!options) return with_flags(options.error());
+  if (!options) return std::unexpected(with_flags(options.error(), s));
   return options;
+}
+
+}  // namespace
+
+Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
+  auto s = to_settings(opts);
+  if (!s) return std::unexpected(s.error());
+  return options_of(*s);
 }
 
 LoadOptions to_load_options(const ExtractCliOptions& opts) {
@@ -226,7 +241,9 @@ LoadOptions to_load_options(const ExtractCliOptions& opts) {
 
 std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, const ExtractCliOptions& opts,
                                                        RunNeeds needs, Workspace* workspace) {
-  auto options = to_extract_options(opts);
+  auto settings = to_settings(opts);
+  if (!settings) return std::unexpected(RunFailure{settings.error(), kExitUsage});
+  auto options = options_of(*settings);
   if (!options) return std::unexpected(RunFailure{options.error(), kExitUsage});
   options->measure.position = needs.position_error;
   auto loaded = workspace != nullptr ? load_motion(file, to_load_options(opts), *workspace)
@@ -255,7 +272,9 @@ std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, 
     ex = needs.loaded_motion ? extract_keys(*loaded, *options, *workspace)
                              : extract_keys(std::move(*loaded), *options, *workspace);
   }
-  if (!ex) return std::unexpected(RunFailure{ex.error()});
+  // What needs the motion (a pattern that matches no joint) is refused by extract_keys, in the
+  // options' fields: named as the flags too.
+  if (!ex) return std::unexpected(RunFailure{with_flags(ex.error(), *settings)});
   return ExtractRun{std::move(*loaded), std::move(*ex)};
 }
 

@@ -144,16 +144,27 @@ Result<ExtractOptions> extract_options_from(const ExtractSettings& s) {
   if (s.contact_speed_cm_per_s) o.contacts.speed_cm_per_s = *s.contact_speed_cm_per_s;
   o.threads = static_cast<std::size_t>(s.threads.value_or(0));
   // The rules of the options themselves, their fields named as the settings' ones.
-  static constexpr FieldName kSettingOf[] = {{"max_cm", "max_error_cm"},
-                                             {"max_deg", "max_angle_deg"},
-                                             {"max_contact_cm", "max_contact_error_cm"},
-                                             {"unit.user_cm_per_unit", "unit_cm"}};
   if (auto ok = check_extract_options(o); !ok) {
     Error e = ok.error();
-    e.message = rename_fields(e.message, kSettingOf);
+    e.message = settings_fields_in(e.message, s);
     return std::unexpected(std::move(e));
   }
   return o;
+}
+
+std::string settings_fields_in(std::string_view message, const ExtractSettings& settings) {
+  // budget.joints holds joint_error's rules, then joint_angle's (extract_options_from).
+  const std::size_t rules = settings.joint_error.size() + settings.joint_angle.size();
+  std::vector<std::string> indexed;
+  indexed.reserve(rules);
+  for (std::size_t i = 0; i < rules; ++i) indexed.push_back(fmt::format("budget.joints[{}]", i));
+  std::vector<FieldName> names = {{"max_cm", "max_error_cm"},
+                                  {"max_deg", "max_angle_deg"},
+                                  {"max_contact_cm", "max_contact_error_cm"},
+                                  {"unit.user_cm_per_unit", "unit_cm"}};
+  for (std::size_t i = 0; i < rules; ++i)
+    names.push_back({indexed[i], i < settings.joint_error.size() ? "joint_error" : "joint_angle"});
+  return rename_fields(message, names);
 }
 
 }  // namespace keypose

@@ -246,5 +246,21 @@ TEST(CliMessages, DuplicateAndNulNamesAreRefusedLocated) {
   EXPECT_NE(r.err.find("tiny.asf:29:12: a NUL byte (byte 488 of the input)"), std::string::npos) << r.err;
 }
 
+// A promise per joint whose pattern matches no joint is refused by the extraction, which has the
+// skeleton (bad input, 2), and named by the flag that gave it, not by the library's field
+// (budget.joints[i], whose index runs over --joint-error's rules, then --joint-angle's).
+TEST(CliMessages, AJointPatternThatMatchesNoJointNamesItsFlag) {
+  const std::string joints =
+      " matches no joint (glob on joint names, case counts; the joints: Hips, Chest, Head (3 joints))\n";
+  auto r = test::run_cli({"extract", kCanonical, "--joint-error", "Hips=1", "--joint-error", "Nosuch*=1"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "keypose: error: " + kCanonical + ": --joint-error: the pattern \"Nosuch*\"" + joints);
+  r = test::run_cli({"extract", kCanonical, "--joint-error", "Hips=1", "--joint-angle", "Chest=5",
+                     "--joint-angle", "nosuch=5", "--json"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "keypose: error: " + kCanonical + ": --joint-angle: the pattern \"nosuch\"" + joints);
+  EXPECT_EQ(r.out, "");
+}
+
 }  // namespace
 }  // namespace keypose

@@ -174,5 +174,22 @@ TEST(ExtractSettings, GivenFieldsBecomeTheirOptions) {
   EXPECT_FALSE(d->unit.user_cm_per_unit);
 }
 
+// extract_keys' messages name the fields of ExtractOptions; settings_fields_in names them as the
+// settings fields they came from, budget.joints[i] by the list its rule was given in.
+TEST(ExtractSettings, OptionFieldsOfAMessageAreNamedAsTheSettings) {
+  ExtractSettings s;
+  s.joint_error = {{"*Hand*", 1.0}, {"Nosuch*", 2.0}};
+  s.joint_angle = {{"*Leg", 3.0}};
+  EXPECT_EQ(settings_fields_in("budget.joints[1]: the pattern \"Nosuch*\" matches no joint", s),
+            "joint_error: the pattern \"Nosuch*\" matches no joint");
+  EXPECT_EQ(settings_fields_in("budget.joints[2]: the pattern \"*Leg\"", s),
+            "joint_angle: the pattern \"*Leg\"");
+  EXPECT_EQ(settings_fields_in("budget.joints[0] and budget.joints[3]", s),
+            "joint_error and budget.joints[3]");
+  EXPECT_EQ(settings_fields_in("max_cm and max_deg, not unit.user_cm_per_unit", s),
+            "max_error_cm and max_angle_deg, not unit_cm");
+  EXPECT_EQ(settings_fields_in("budget.joints[0]", {}), "budget.joints[0]");  // no rule: nothing to name
+}
+
 }  // namespace
 }  // namespace keypose
