@@ -8,32 +8,25 @@
 #   bench/batch_fbx_jobs.sh [-n COPIES] [-r RUNS] [-d SHARED_DIR] [KEYPOSE]
 # e.g. bench/batch_fbx_jobs.sh -n 24 build/ci/keypose
 set -euo pipefail
+. "$(dirname "$0")/lib.sh"
 copies=24
 runs=3
 shared=${KEYPOSE_SHARED:-$(dirname "$0")/../../shared}
-while getopts n:r:d: opt; do
-  case $opt in
-    n) copies=$OPTARG ;;
-    r) runs=$OPTARG ;;
-    d) shared=$OPTARG ;;
-    *) exit 1 ;;
-  esac
-done
-shift $((OPTIND - 1))
+bench_options "n=copies r=runs d=shared" "$@"
+set -- "${bench_operands[@]}"
 keypose=$(realpath "${1:-$(dirname "$0")/../build/ci/keypose}")
-command -v hyperfine >/dev/null || { echo "batch_fbx_jobs.sh: hyperfine not found (apt-get install hyperfine)" >&2; exit 2; }
-[ -x "$keypose" ] || { echo "batch_fbx_jobs.sh: no keypose binary $keypose" >&2; exit 2; }
+command -v hyperfine > /dev/null || bench_fail "hyperfine not found (apt-get install hyperfine)"
+[ -x "$keypose" ] || bench_fail "no keypose binary $keypose"
 mapfile -t scenes < <(find "$shared/fbx" -maxdepth 1 -type f \( -name '*.fbx' -o -name '*.glb' \) | sort)
-((${#scenes[@]} > 0)) || { echo "batch_fbx_jobs.sh: no .fbx or .glb in $shared/fbx" >&2; exit 2; }
+((${#scenes[@]} > 0)) || bench_fail "no .fbx or .glb in $shared/fbx"
 # The BVH each export was made from (../shared/fbx/README.md: NN_MM*.fbx is cmu/NN_MM.bvh).
 bvhs=()
 for s in "${scenes[@]}"; do
   b=$(basename "$s")
   bvhs+=("$shared/data/cmu/${b:0:5}.bvh")
 done
-for b in "${bvhs[@]}"; do [ -f "$b" ] || { echo "batch_fbx_jobs.sh: no $b" >&2; exit 2; }; done
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+for b in "${bvhs[@]}"; do [ -f "$b" ] || bench_fail "no $b"; done
+bench_scratch
 mkdir -p "$scratch/scene" "$scratch/bvh"
 for ((i = 0; i < copies; ++i)); do
   s=${scenes[i % ${#scenes[@]}]}

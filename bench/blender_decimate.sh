@@ -9,25 +9,13 @@
 # Blender keeps the decimated action and exports it as BVH at every frame (bench/blender_decimate.py).
 #   bash bench/blender_decimate.sh [build/ci] [../shared/data]
 set -euo pipefail
+. "$(dirname "$0")/lib.sh"
 here="$(cd "$(dirname "$0")" && pwd)"
 build=${1:-build/ci}
 data=${2:-../shared/data}
 files=(cmu/02_01.bvh cmu/09_01.bvh cmu/02_04.bvh)
 tmp="$(mktemp -d "${TMPDIR:-/tmp}/keypose-decimate.XXXXXX")"
 trap 'rm -rf "$tmp"' EXIT
-keypose_row() {  # label, then extract arguments
-  local label=$1
-  shift
-  "$build/keypose" extract "$@" --json | python3 -c '
-import json, sys
-j = json.load(sys.stdin)
-e = j["error"]
-s = e["foot_slide"]
-print("| {} | {} | {} | {:.3f} | {:.3f} | {:.1f} | {:.1f} | {:.3f} | {:.2f} |".format(
-    sys.argv[1], sys.argv[2], j["key_count"], e["position_mean_cm"], e["position_max_cm"],
-    s["source_cm_per_s"], s["reconstruction_cm_per_s"], s["max_contact_error_cm"],
-    s["reconstruction_skating_ratio"]))' "$(basename "$1")" "$label"
-}
 blender_row() {  # label, source, mode, value
   local out="$tmp/decimated.bvh"
   local keys
@@ -41,19 +29,17 @@ print("| {} | {} | {:.1f} per curve, {} frames keyed | {:.3f} | {:.3f} | {:.1f} 
     m["source_slide_cm_per_s"], m["rebuilt_slide_cm_per_s"], m["max_contact_error_cm"],
     m["rebuilt_skating_ratio"]))' "$(basename "$2")" "$1" "$keys"
 }
-echo "| file | tool | keys | mean cm | max cm | source slide cm/s | rebuilt slide cm/s | max contact cm | skating ratio |"
-echo "|---|---|---|---|---|---|---|---|---|"
+bench_slide_header tool
 for f in "${files[@]}"; do
   path="$data/$f"
   frames=$(awk '/^Frames:/{print $2; exit}' "$path")
-  n=$("$build/keypose" extract "$path" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["key_count"])')
-  m=$("$build/keypose" extract "$path" --method optimal --max-error 2 --json |
-    python3 -c 'import json,sys; print(json.load(sys.stdin)["key_count"])')
+  n=$(bench_key_count "$build/keypose" "$path")
+  m=$(bench_key_count "$build/keypose" "$path" --method optimal --max-error 2)
   blender_row "Blender import and export alone" "$path" none 0
-  keypose_row "keypose cosine" "$path"
-  keypose_row "keypose greedy $n keys" "$path" --method greedy --keys "$n"
-  keypose_row "keypose greedy $n keys, cubic" "$path" --method greedy --keys "$n" --interp cubic
-  keypose_row "keypose optimal 2 cm" "$path" --method optimal --max-error 2
+  bench_slide_row "$build/keypose" "keypose cosine" "$path"
+  bench_slide_row "$build/keypose" "keypose greedy $n keys" "$path" --method greedy --keys "$n"
+  bench_slide_row "$build/keypose" "keypose greedy $n keys, cubic" "$path" --method greedy --keys "$n" --interp cubic
+  bench_slide_row "$build/keypose" "keypose optimal 2 cm" "$path" --method optimal --max-error 2
   for k in "$n" "$m"; do
     blender_row "Decimate ratio, $k keys a curve" "$path" ratio "$(python3 -c "print(1 - $k / $frames)")"
   done

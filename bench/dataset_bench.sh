@@ -21,33 +21,16 @@
 # -P: the parts to run, e.g. -P 3 (default 1234). bench/slurm_bench.sh starts a single-node Slurm
 # and runs part 3 in it.
 set -euo pipefail
+. "$(dirname "$0")/lib.sh"
 copies=8
 rounds=3
 data="${KEYPOSE_DATA:-$(dirname "$0")/../../shared/data}/cmu"
 python=/usr/bin/python3
 parts=1234
-while getopts c:r:d:p:P: opt; do
-  case $opt in
-    c) copies=$OPTARG ;;
-    r) rounds=$OPTARG ;;
-    d) data=$OPTARG ;;
-    p) python=$OPTARG ;;
-    P) parts=$OPTARG ;;
-    *) exit 1 ;;
-  esac
-done
-shift $((OPTIND - 1))
-if (($# != 2)); then
-  echo "usage: bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] [-P PARTS] KEYPOSE PYTHONPATH_DIR" >&2
-  exit 1
-fi
-[ -x /usr/bin/time ] || { echo "dataset_bench.sh: /usr/bin/time not found (apt-get install time)" >&2; exit 2; }
-[ -d "$data" ] || { echo "dataset_bench.sh: no data folder $data" >&2; exit 2; }
-kp="$(realpath "$1")"
-pypath="$(realpath "$2")"
+bench_options "c=copies r=rounds d=data p=python P=parts" "$@"
+bench_keypose_python "bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] [-P PARTS] KEYPOSE PYTHONPATH_DIR" "${bench_operands[@]}"
 here="$(cd "$(dirname "$0")/.." && pwd)"
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+bench_scratch
 
 # The dataset: copy K of every file as SET/cK/cK_NAME (new names, so no result is shared).
 set_dir="$scratch/set"
@@ -59,32 +42,16 @@ for ((k = 1; k <= copies; ++k)); do
   done
 done
 files=$(find "$set_dir" -type f | wc -l)
-echo "dataset_bench.sh: $files files ($copies copies of $data), $rounds rounds; $(nproc) CPUs," \
-  "load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "dataset_bench.sh: $files files ($copies copies of $data), $rounds rounds; $(bench_load)"
 ((files >= 200)) || echo "dataset_bench.sh: note: fewer than 200 files (-c $copies)"
 
 # measure NAME CMD...: appends "seconds faults peak_kb" to $scratch/NAME.
-measure() {
-  local name=$1
-  shift
-  /usr/bin/time -f '%e %R %M' -o "$scratch/one" "$@" > "$scratch/stdout" 2> "$scratch/stderr" || {
-    echo "dataset_bench.sh: $name failed:" >&2
-    tail -n 20 "$scratch/stderr" >&2
-    exit 2
-  }
-  cat "$scratch/one" >> "$scratch/$name"
-}
-stat_of() {  # column COL of NAME: median [min-max]
-  sort -g <(cut -d' ' -f"$2" "$scratch/$1") | awk '{ v[NR] = $1 } END {
-    m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
-    printf "%g [%g-%g]", m, v[1], v[NR] }'
-}
-median_of() { stat_of "$1" "$2" | cut -d' ' -f1; }
+measure() { bench_measure "$1" '%e %R %M' "${@:2}"; }
 report() {  # report NAME: one line of time, faults, RSS
-  printf '%-22s wall %s s, minor faults %s, peak RSS %s KB\n' "$1" "$(stat_of "$1" 1)" "$(stat_of "$1" 2)" \
-    "$(stat_of "$1" 3)"
+  printf '%-22s wall %s s, minor faults %s, peak RSS %s KB\n' "$1" "$(bench_stat "$1" 1)" "$(bench_stat "$1" 2)" \
+    "$(bench_stat "$1" 3)"
 }
-speedup() { awk -v a="$(median_of "$1" 1)" -v b="$(median_of "$2" 1)" 'BEGIN { printf "%.2f", a / b }'; }
+speedup() { awk -v a="$(bench_median "$1" 1)" -v b="$(bench_median "$2" 1)" 'BEGIN { printf "%.2f", a / b }'; }
 part() { [[ "$parts" == *"$1"* ]]; }
 
 # 1. keypose batch, one job and two, alternated.
@@ -179,6 +146,6 @@ for ((r = 0; r < rounds; ++r)); do
 done
 report rss_set
 report rss_25
-awk -v a="$(median_of rss_set 3)" -v b="$(median_of rss_25 3)" -v n="$files" \
+awk -v a="$(bench_median rss_set 3)" -v b="$(bench_median rss_25 3)" -v n="$files" \
   'BEGIN { printf "peak RSS of batch --jobs 1: %d files %.1f MB, 25 files %.1f MB, difference %+.2f MB (target within 1 MB)\n", n, a * 1.024e-3, b * 1.024e-3, (a - b) * 1.024e-3 }'
 echo "dataset_bench.sh: load average at the end $(cut -d' ' -f1-3 /proc/loadavg)"

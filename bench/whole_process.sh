@@ -15,44 +15,20 @@
 # per-round ratios python / cli (a round runs both back to back). hyperfine is not used: it runs
 # one command's runs in a block (not alternated) and reports no page faults.
 set -euo pipefail
+. "$(dirname "$0")/lib.sh"
 runs=11
 data="${KEYPOSE_DATA:-$(dirname "$0")/../../shared/data}/cmu"
 python=/usr/bin/python3
-while getopts n:d:p: opt; do
-  case $opt in
-    n) runs=$OPTARG ;;
-    d) data=$OPTARG ;;
-    p) python=$OPTARG ;;
-    *) exit 1 ;;
-  esac
-done
-shift $((OPTIND - 1))
-if (($# != 2)); then
-  echo "usage: bench/whole_process.sh [-n RUNS] [-d DATA_DIR] [-p PYTHON] KEYPOSE PYTHONPATH_DIR" >&2
-  exit 1
-fi
-[ -x /usr/bin/time ] || { echo "whole_process.sh: /usr/bin/time not found (apt-get install time)" >&2; exit 2; }
-[ -d "$data" ] || { echo "whole_process.sh: no data folder $data" >&2; exit 2; }
-kp="$(realpath "$1")"
-pypath="$(realpath "$2")"
+bench_options "n=runs d=data p=python" "$@"
+bench_keypose_python "bench/whole_process.sh [-n RUNS] [-d DATA_DIR] [-p PYTHON] KEYPOSE PYTHONPATH_DIR" "${bench_operands[@]}"
 script="$(realpath "$(dirname "$0")/read_extract_all.py")"
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+bench_scratch
 
 # One run of a command: appends "seconds user system faults peak_kb" to $scratch/NAME.
-measure() {
-  local name=$1
-  shift
-  /usr/bin/time -f '%e %U %S %R %M' -o "$scratch/one" "$@" > /dev/null 2> "$scratch/stderr" || {
-    echo "whole_process.sh: $name failed:" >&2
-    cat "$scratch/stderr" >&2
-    exit 2
-  }
-  cat "$scratch/one" >> "$scratch/$name"
-}
+measure() { bench_measure "$1" '%e %U %S %R %M' "${@:2}"; }
 
 files=$(PYTHONPATH="$pypath" "$python" -c 'import sys, keypose; print(len(keypose.discover([sys.argv[1]])))' "$data")
-echo "whole_process.sh: $files files under $data, $runs rounds; $(nproc) CPUs, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "whole_process.sh: $files files under $data, $runs rounds; $(bench_load)"
 for ((r = 0; r < runs; ++r)); do
   rm -rf "$scratch/out"
   measure cli "$kp" batch "$data" -o "$scratch/out" --jobs 1
@@ -62,19 +38,12 @@ for ((r = 0; r < runs; ++r)); do
 done
 echo "whole_process.sh: load average at the end $(cut -d' ' -f1-3 /proc/loadavg)"
 
-# column COL of file NAME: "median [min-max]"
-stat_of() {
-  sort -g <(cut -d' ' -f"$2" "$scratch/$1") | awk '{ v[NR] = $1 } END {
-    m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
-    printf "%g [%g-%g]", m, v[1], v[NR] }'
-}
 for name in cli python cli_start python_start; do
   printf '%-13s wall %s s, CPU user %s s + system %s s, minor faults %s, peak RSS %s KB\n' "$name" \
-    "$(stat_of "$name" 1)" "$(stat_of "$name" 2)" "$(stat_of "$name" 3)" "$(stat_of "$name" 4)" "$(stat_of "$name" 5)"
+    "$(bench_stat "$name" 1)" "$(bench_stat "$name" 2)" "$(bench_stat "$name" 3)" "$(bench_stat "$name" 4)" "$(bench_stat "$name" 5)"
 done
 paste -d' ' "$scratch/cli" "$scratch/python" | awk '{ print $6 / $1, ($7 + $8) / ($2 + $3) }' > "$scratch/ratio"
-printf 'python / cli  wall %s, CPU %s (per round, median [min-max])\n' "$(stat_of ratio 1)" "$(stat_of ratio 2)"
+printf 'python / cli  wall %s, CPU %s (per round, median [min-max])\n' "$(bench_stat ratio 1)" "$(bench_stat ratio 2)"
 # Faults per file: the median run's faults less the median start-up's, over the files.
-med() { cut -d' ' -f"$2" "$scratch/$1" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-awk -v c="$(med cli 4)" -v cs="$(med cli_start 4)" -v p="$(med python 4)" -v ps="$(med python_start 4)" -v n="$files" \
+awk -v c="$(bench_median cli 4)" -v cs="$(bench_median cli_start 4)" -v p="$(bench_median python 4)" -v ps="$(bench_median python_start 4)" -v n="$files" \
   'BEGIN { printf "faults per file beyond start-up: cli %.1f, python %.1f (python / cli %.2f)\n", (c - cs) / n, (p - ps) / n, ((c - cs) > 0 ? (p - ps) / (c - cs) : 0) }'

@@ -237,26 +237,26 @@ Result<std::string> line_plot_svg(const LinePlot& plot, const PlotOptions& optio
 
 namespace {
 
-std::vector<double> as_x(std::span<const std::size_t> file_frames) {
-  std::vector<double> x(file_frames.size());
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(file_frames[i]);
-  return x;
-}
-
-// The file frames of the key rows; kInvalidArgument for a row past file_frames.
-Result<std::vector<double>> key_x(std::span<const std::size_t> file_frames,
-                                  std::span<const std::size_t> key_rows) {
-  std::vector<double> x;
-  x.reserve(key_rows.size());
+// A plot over the file's frames with the keys marked: x the file frames, y the values, the title
+// and y axis as given; kInvalidArgument for a key row past file_frames.
+Result<LinePlot> frames_plot(std::span<const std::size_t> file_frames, std::span<const std::size_t> key_rows,
+                             std::span<const double> values, std::string title, std::string y_label) {
+  LinePlot plot;
+  plot.markers_x.reserve(key_rows.size());
   for (std::size_t i = 0; i < key_rows.size(); ++i) {
     if (key_rows[i] >= file_frames.size()) {
       return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                   fmt::format("key_rows[{}] = {} is out of range: file_frames holds {} frames", i,
                               key_rows[i], file_frames.size()));
     }
-    x.push_back(static_cast<double>(file_frames[key_rows[i]]));
+    plot.markers_x.push_back(static_cast<double>(file_frames[key_rows[i]]));
   }
-  return x;
+  plot.title = std::move(title);
+  plot.x_label = "frame (file numbering)";
+  plot.y_label = std::move(y_label);
+  plot.x.assign(file_frames.begin(), file_frames.end());
+  plot.y.assign(values.begin(), values.end());
+  return plot;
 }
 
 }  // namespace
@@ -270,18 +270,12 @@ Result<std::string> similarity_plot_svg(std::span<const double> similarity,
                 fmt::format("file_frames holds {} frames, similarity {} values: one frame per value",
                             file_frames.size(), similarity.size()));
   }
-  auto markers = key_x(file_frames, key_rows);
-  if (!markers) return std::unexpected(markers.error());
-  LinePlot plot;
-  plot.title = "Cosine similarity to the current key (paper Eq. 1); keys marked";
-  plot.x_label = "frame (file numbering)";
-  plot.y_label = "similarity";
-  plot.x = as_x(file_frames);
-  plot.y.assign(similarity.begin(), similarity.end());
-  plot.markers_x = std::move(*markers);
-  plot.threshold = alpha;
-  if (alpha) plot.threshold_label = fmt::format("alpha = {}", *alpha);
-  return line_plot_svg(plot, options);
+  auto plot = frames_plot(file_frames, key_rows, similarity,
+                          "Cosine similarity to the current key (paper Eq. 1); keys marked", "similarity");
+  if (!plot) return std::unexpected(plot.error());
+  plot->threshold = alpha;
+  if (alpha) plot->threshold_label = fmt::format("alpha = {}", *alpha);
+  return line_plot_svg(*plot, options);
 }
 
 Result<std::string> position_error_plot_svg(std::span<const double> frame_mean_cm,
@@ -295,20 +289,15 @@ Result<std::string> position_error_plot_svg(std::span<const double> frame_mean_c
         fmt::format("frame_mean_cm, frame_max_cm and file_frames hold {}, {} and {} values: one per frame",
                     frame_mean_cm.size(), frame_max_cm.size(), file_frames.size()));
   }
-  auto markers = key_x(file_frames, key_rows);
-  if (!markers) return std::unexpected(markers.error());
-  LinePlot plot;
-  plot.title = "Joint position error per frame after forward kinematics; keys marked";
-  plot.x_label = "frame (file numbering)";
-  plot.y_label = "position error (cm)";
-  plot.x = as_x(file_frames);
-  plot.y.assign(frame_mean_cm.begin(), frame_mean_cm.end());
-  plot.name = "mean over joints";
-  plot.more.push_back(
+  auto plot = frames_plot(file_frames, key_rows, frame_mean_cm,
+                          "Joint position error per frame after forward kinematics; keys marked",
+                          "position error (cm)");
+  if (!plot) return std::unexpected(plot.error());
+  plot->name = "mean over joints";
+  plot->more.push_back(
       {"max over joints", std::vector<double>(frame_max_cm.begin(), frame_max_cm.end()), "#c62828"});
-  plot.markers_x = std::move(*markers);
-  plot.y_from_zero = true;
-  return line_plot_svg(plot, options);
+  plot->y_from_zero = true;
+  return line_plot_svg(*plot, options);
 }
 
 std::string method_comparison_svg(std::span<const MethodSeries> series, const std::string& y_label,
