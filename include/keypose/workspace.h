@@ -49,7 +49,8 @@ class Workspace {
   /// The readers' text buffer: empty, with room for at least bytes (the largest file read so far).
   [[nodiscard]] std::string take_text(std::size_t bytes);
   void give_back(std::string&& text) noexcept;
-  /// World positions (the foot contacts' posed leg chains, contacts.h), as take_values: the
+  /// World positions (the foot contacts' posed leg chains, contacts.h; with promises, the source
+  /// and the reconstruction posed in full, pipeline.h), as take_values: the
   /// smallest spare with room for n points, else a new one. At most kMaxPointSpares are kept
   /// (foot_slide poses two chains at once).
   static constexpr std::size_t kMaxPointSpares = 2;

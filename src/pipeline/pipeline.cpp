@@ -16,6 +16,7 @@
 
 #include "budget/error_budget.h"
 #include "core/stage_storage.h"
+#include "keypose/kinematics.h"
 #include "keypose/metrics.h"
 #include "keypose/position_error.h"
 #include "keypose/selectors.h"
@@ -166,6 +167,11 @@ Result<Extraction> prepare(const Motion& motion, const ExtractOptions& options) 
   return ex;
 }
 
+// Room for n world positions: a spare of workspace, else (nullptr) allocated when filled.
+std::vector<Vec3> take_points(Workspace* workspace, std::size_t n) {
+  return workspace != nullptr ? workspace->take_points(n) : std::vector<Vec3>{};
+}
+
 // Features -> selector -> reconstruction -> error on ex.analysed; the large buffers from
 // workspace's spares when given.
 Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
@@ -193,8 +199,8 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   const KeyBudget& budget = options.budget;
   if (budget.kind == KeyBudget::Kind::kMaxError && (budget.max_contact_cm > 0.0 || !budget.joints.empty())) {
     // The source posed once, in full: for the budget, the contacts, the slide and the promises per
-    // joint (posed_joints.h).
-    std::vector<Vec3> source_posed;
+    // joint (posed_joints.h); its storage from the workspace, given back at the end.
+    std::vector<Vec3> source_posed = take_points(workspace, n * fk_point_count(ex.analysed.skeleton));
     if (auto ok = world_positions(ex.analysed, source_posed); !ok) return std::unexpected(ok.error());
     if (budget.max_contact_cm > 0.0) {
       const detail::PosedView source_view = detail::every_joint(ex.analysed, source_posed);
@@ -260,6 +266,8 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
   std::vector<Vec3> rebuilt_posed;
   std::optional<detail::PosedView> rebuilt_view;
   if (!budget.joints.empty()) {
+    rebuilt_posed =
+        take_points(workspace, ex.reconstructed.frames * fk_point_count(ex.reconstructed.skeleton));
     if (auto ok = world_positions(ex.reconstructed, rebuilt_posed); !ok) return std::unexpected(ok.error());
     rebuilt_view = detail::every_joint(ex.reconstructed, rebuilt_posed);
   }
@@ -292,6 +300,10 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
         source_view ? &*source_view : nullptr, rebuilt_view ? &*rebuilt_view : nullptr);
     if (!kept) return std::unexpected(kept.error());
     ex.joint_promises = std::move(*kept);
+  }
+  if (workspace != nullptr) {  // the full posings are read no more
+    if (promise) workspace->give_back(std::move(promise->source));
+    workspace->give_back(std::move(rebuilt_posed));
   }
   ex.timing.total_ms = ms_since(t_total);
   return ex;

@@ -24,6 +24,7 @@
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "keypose/selectors.h"
+#include "keypose/workspace.h"
 #include "selection_params.h"
 #include "test_support.h"
 
@@ -544,6 +545,46 @@ TEST(BudgetGreedyData, PromisesThatDoNotBindKeepTheKeys) {
           << what << " contacts within " << contact_bound;
     }
   }
+}
+
+// With promises the source and the reconstruction are posed in full in the workspace's point
+// spares: the same extraction as without a workspace, on a cold workspace and on a warm one whose
+// spares held other values, and a warm round takes no new buffer.
+TEST(BudgetGreedyData, PromisesPosedInAWorkspaceGiveTheSameExtraction) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  auto loaded = load_motion(dir / "cmu/02_01.bvh");
+  ASSERT_TRUE(loaded.has_value());
+  auto walk = slice_frames(loaded->motion, 1, 120);
+  ASSERT_TRUE(walk.has_value());
+  ExtractOptions o;
+  o.method = "greedy";
+  o.budget = KeyBudget::max_error(2.0, 0.0, 0.5, {{"*Hand*", 1.0, 0.0}, {"*Leg", 0.0, 5.0}});
+  auto plain = extract_keys(*walk, o);
+  ASSERT_TRUE(plain.has_value()) << plain.error().message;
+  ASSERT_TRUE(plain->foot_slide.has_value());
+  ASSERT_EQ(plain->joint_promises.size(), 2U);
+  Workspace workspace;
+  std::vector<std::size_t> spares;
+  for (int round = 0; round < 3; ++round) {
+    auto reused = extract_keys(*walk, o, workspace);
+    ASSERT_TRUE(reused.has_value()) << reused.error().message;
+    EXPECT_EQ(reused->selection.keys, plain->selection.keys) << round;
+    EXPECT_EQ(reused->reconstructed.values, plain->reconstructed.values) << round;
+    ASSERT_TRUE(reused->foot_slide.has_value());
+    EXPECT_EQ(reused->foot_slide->max_contact_error_cm, plain->foot_slide->max_contact_error_cm) << round;
+    EXPECT_EQ(reused->foot_slide->reconstruction_cm_per_s, plain->foot_slide->reconstruction_cm_per_s)
+        << round;
+    ASSERT_EQ(reused->joint_promises.size(), 2U);
+    for (std::size_t r = 0; r < 2; ++r) {
+      EXPECT_EQ(reused->joint_promises[r].measured_max_cm, plain->joint_promises[r].measured_max_cm) << round;
+      EXPECT_EQ(reused->joint_promises[r].measured_max_deg, plain->joint_promises[r].measured_max_deg)
+          << round;
+    }
+    workspace.give_back(std::move(*reused));
+    spares.push_back(workspace.spare_bytes());
+  }
+  EXPECT_EQ(spares[1], spares[0]);
+  EXPECT_EQ(spares[2], spares[0]);
 }
 
 }  // namespace
