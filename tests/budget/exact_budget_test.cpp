@@ -2,7 +2,8 @@
 // fewest keys within max_cm and/or max_deg against brute force over every key set, and against
 // an all-pairs shortest path on longer motions; the least summed error among the fewest; the same
 // keys for any thread count; and on every shared CMU file never more keys than greedy's budget,
-// with the bound met as position_error measures it.
+// with the bound met as position_error measures it. Greedy's budget: promises that do not bind
+// leave its keys, and promises posed in a workspace give the same extraction.
 
 #include <gtest/gtest.h>
 
