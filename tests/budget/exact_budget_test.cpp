@@ -2,7 +2,8 @@
 // fewest keys within max_cm and/or max_deg against brute force over every key set, and against
 // an all-pairs shortest path on longer motions; the least summed error among the fewest; the same
 // keys for any thread count; and on every shared CMU file never more keys than greedy's budget,
-// with the bound met as position_error measures it.
+// with the bound met as position_error measures it. Greedy's budget: promises that do not bind
+// leave its keys, and promises posed in a workspace give the same extraction.
 
 #include <gtest/gtest.h>
 
@@ -24,6 +25,7 @@
 #include "keypose/reconstruct.h"
 #include "keypose/select.h"
 #include "keypose/selectors.h"
+#include "keypose/workspace.h"
 #include "selection_params.h"
 #include "test_support.h"
 
@@ -487,6 +489,103 @@ TEST(ExactBudgetData, NeverMoreKeysThanGreedyOnEveryCmuFile) {
                 exact->keys.size(), greedy->keys.size());
   }
   EXPECT_GE(seen.size(), 20u);
+}
+
+// Greedy's budget: a promise that refuses none of greedy's removals gives the keys of the budget
+// without it. Loose ones (every joint within 1000 cm and 180 degrees, contacts within 1000 cm), and
+// ones halfway between what the keys without them keep (the hands, the contacts) and the 2 cm of
+// every joint: tighter than the position bound, yet they do not bind. Removals used to be ranked
+// by the share of a bound they use, and such a hands rule changed the keys here and the whole
+// walk's (45 -> 43 with the hands within 1.5 cm, where the 45 keys keep them within 0.94).
+TEST(BudgetGreedyData, PromisesThatDoNotBindKeepTheKeys) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  struct Cut {
+    const char* file;
+    std::size_t first;
+  };
+  for (const Cut cut :
+       {Cut{"cmu/02_01.bvh", 1}, Cut{"cmu/09_01.bvh", 1}, Cut{"other/dataset-1_walk_normal_001.bvh", 0}}) {
+    auto loaded = load_motion(dir / cut.file);
+    ASSERT_TRUE(loaded.has_value()) << cut.file;
+    auto motion = slice_frames(loaded->motion, cut.first,
+                               std::min<std::size_t>(120, loaded->motion.frames - cut.first));
+    ASSERT_TRUE(motion.has_value()) << cut.file;
+    for (const Interpolation interp : kInterpolations) {
+      const std::string what = fmt::format("{} {}", cut.file, interpolation_name(interp));
+      auto greedy = [&](const KeyBudget& budget) {
+        ExtractOptions o;
+        o.method = "greedy";
+        o.budget = budget;
+        o.reconstruct.interpolation = interp;
+        auto ex = extract_keys(*motion, o);
+        EXPECT_TRUE(ex.has_value()) << what << ": " << ex.error().message;
+        return ex;
+      };
+      // The hands measured under a bound no joint reaches, so that the rule changes nothing.
+      auto none = greedy(KeyBudget::max_error(2.0, 0.0, 0.0, {{"*Hand*", 1000.0, 0.0}}));
+      ASSERT_TRUE(none.has_value() && none->foot_slide.has_value()) << what;
+      ASSERT_EQ(none->joint_promises.size(), 1U);
+      const double hands_cm = none->joint_promises[0].measured_max_cm;
+      const double contact_cm = none->foot_slide->max_contact_error_cm;
+      ASSERT_GT(hands_cm, 0.0) << what;
+      ASSERT_GT(contact_cm, 0.0) << what;
+      const double hands_bound = (hands_cm + 2.0) / 2.0;
+      const double contact_bound = (contact_cm + 2.0) / 2.0;
+      ASSERT_LT(hands_bound, 2.0) << what;
+      ASSERT_LT(contact_bound, 2.0) << what;
+      auto plain = greedy(KeyBudget::max_error(2.0));
+      ASSERT_TRUE(plain.has_value()) << what;
+      EXPECT_EQ(plain->selection.keys, none->selection.keys) << what;
+      auto loose = greedy(KeyBudget::max_error(2.0, 0.0, 1000.0, {{"*", 1000.0, 180.0}}));
+      auto hands = greedy(KeyBudget::max_error(2.0, 0.0, 0.0, {{"*Hand*", hands_bound, 0.0}}));
+      auto contacts = greedy(KeyBudget::max_error(2.0, 0.0, contact_bound));
+      ASSERT_TRUE(loose.has_value() && hands.has_value() && contacts.has_value()) << what;
+      EXPECT_EQ(loose->selection.keys, plain->selection.keys) << what << " loose";
+      EXPECT_EQ(hands->selection.keys, plain->selection.keys) << what << " hands within " << hands_bound;
+      EXPECT_EQ(contacts->selection.keys, plain->selection.keys)
+          << what << " contacts within " << contact_bound;
+    }
+  }
+}
+
+// With promises the source and the reconstruction are posed in full in the workspace's point
+// spares: the same extraction as without a workspace, on a cold workspace and on a warm one whose
+// spares held other values, and a warm round takes no new buffer.
+TEST(BudgetGreedyData, PromisesPosedInAWorkspaceGiveTheSameExtraction) {
+  KEYPOSE_REQUIRE_DATA(dir);
+  auto loaded = load_motion(dir / "cmu/02_01.bvh");
+  ASSERT_TRUE(loaded.has_value());
+  auto walk = slice_frames(loaded->motion, 1, 120);
+  ASSERT_TRUE(walk.has_value());
+  ExtractOptions o;
+  o.method = "greedy";
+  o.budget = KeyBudget::max_error(2.0, 0.0, 0.5, {{"*Hand*", 1.0, 0.0}, {"*Leg", 0.0, 5.0}});
+  auto plain = extract_keys(*walk, o);
+  ASSERT_TRUE(plain.has_value()) << plain.error().message;
+  ASSERT_TRUE(plain->foot_slide.has_value());
+  ASSERT_EQ(plain->joint_promises.size(), 2U);
+  Workspace workspace;
+  std::vector<std::size_t> spares;
+  for (int round = 0; round < 3; ++round) {
+    auto reused = extract_keys(*walk, o, workspace);
+    ASSERT_TRUE(reused.has_value()) << reused.error().message;
+    EXPECT_EQ(reused->selection.keys, plain->selection.keys) << round;
+    EXPECT_EQ(reused->reconstructed.values, plain->reconstructed.values) << round;
+    ASSERT_TRUE(reused->foot_slide.has_value());
+    EXPECT_EQ(reused->foot_slide->max_contact_error_cm, plain->foot_slide->max_contact_error_cm) << round;
+    EXPECT_EQ(reused->foot_slide->reconstruction_cm_per_s, plain->foot_slide->reconstruction_cm_per_s)
+        << round;
+    ASSERT_EQ(reused->joint_promises.size(), 2U);
+    for (std::size_t r = 0; r < 2; ++r) {
+      EXPECT_EQ(reused->joint_promises[r].measured_max_cm, plain->joint_promises[r].measured_max_cm) << round;
+      EXPECT_EQ(reused->joint_promises[r].measured_max_deg, plain->joint_promises[r].measured_max_deg)
+          << round;
+    }
+    workspace.give_back(std::move(*reused));
+    spares.push_back(workspace.spare_bytes());
+  }
+  EXPECT_EQ(spares[1], spares[0]);
+  EXPECT_EQ(spares[2], spares[0]);
 }
 
 }  // namespace
