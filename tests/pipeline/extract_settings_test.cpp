@@ -224,7 +224,7 @@ TEST(CompareSettings, RefusedNamingTheirFieldsAndTakenAsOptions) {
   ASSERT_TRUE(defaults);
   EXPECT_FALSE(defaults->keys.has_value());
   EXPECT_EQ(defaults->base.selector.optimal.objective, OptimalControls::Objective::kE);
-
+}
 
 // extract_keys' messages name the fields of ExtractOptions; settings_fields_in names them as the
 // settings fields they came from, budget.joints[i] by the list its rule was given in.
