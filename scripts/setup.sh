@@ -14,7 +14,7 @@ packages=(
   clang-19 libclang-rt-19-dev                     # fuzz/: clang 14 cannot compile libstdc++ 12 <expected>
   clang-format-19 clang-tidy-19                   # scripts/format.sh, scripts/tidy.sh (pinned: versions differ)
   hyperfine python3
-  blender                                       # tests/io/gltf_clients_test.cpp: Blender 3.4 imports glTF and BVH
+  blender                                       # tests/cli/cli_gltf_clients_test.cpp: Blender 3.4 imports glTF and BVH
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (python/, docs/python.md)
   python3-distributed                            # keypose.dask and its LocalCluster test
   slurm-wlm munge                                # the Slurm job-array test (scripts/slurm-batch.sh)

@@ -17,23 +17,45 @@ if(KEYPOSE_SANITIZE)
   target_compile_options(keypose_test_support INTERFACE -fsanitize=address -fno-omit-frame-pointer)
 endif()
 
-# One executable per test file, so one stage's tests build and fail on their own. The files mirror
-# the library's stages (tests/io for src/io, tests/select for src/select, ...; tests/cli for the
-# command line). One file per line, sorted by folder and name; a new test file is added here.
+# One executable per stage folder (tests/io/*.cpp -> io_tests, tests/cli/*.cpp -> cli_tests, ...),
+# so one stage's tests build and fail on their own; gtest_discover_tests still lists every case
+# as its own CTest test, labelled with its folder (ctest -L io). Only cli_tests links the CLI
+# (keypose_cli, tests/cli/cli_support.h); the stages' tests call the library. One file per line,
+# sorted by folder and name; a new test file is added here.
 set(KEYPOSE_TEST_SOURCES
   batch/batch_test.cpp
   budget/exact_budget_test.cpp
+  cli/cli_asf_amc_errors_test.cpp
+  cli/cli_asf_amc_test.cpp
+  cli/cli_batch_test.cpp
+  cli/cli_bvh_errors_test.cpp
+  cli/cli_bvh_writer_test.cpp
+  cli/cli_cited_selectors_test.cpp
   cli/cli_compare_test.cpp
+  cli/cli_contacts_test.cpp
   cli/cli_convert_test.cpp
   cli/cli_escape_test.cpp
   cli/cli_extract_test.cpp
+  cli/cli_gltf_clients_test.cpp
+  cli/cli_gltf_test.cpp
   cli/cli_info_test.cpp
+  cli/cli_input_limits_test.cpp
+  cli/cli_io_faults_test.cpp
+  cli/cli_joint_promise_test.cpp
   cli/cli_messages_test.cpp
   cli/cli_names_test.cpp
+  cli/cli_optimal_position_test.cpp
   cli/cli_options_test.cpp
   cli/cli_outputs_test.cpp
+  cli/cli_pinned_keys_test.cpp
   cli/cli_progress_test.cpp
+  cli/cli_render_test.cpp
+  cli/cli_render_up_test.cpp
+  cli/cli_report_test.cpp
+  cli/cli_scene_reader_test.cpp
   cli/cli_signals_test.cpp
+  cli/cli_synthetic_frames_test.cpp
+  cli/cli_threads_test.cpp
   cli/output_safety_test.cpp
   cli/smoke_test.cpp
   core/api_arguments_test.cpp
@@ -50,7 +72,6 @@ set(KEYPOSE_TEST_SOURCES
   io/bvh_quirks_test.cpp
   io/bvh_writer_test.cpp
   io/decimal_test.cpp
-  io/gltf_clients_test.cpp
   io/gltf_test.cpp
   io/input_limits_test.cpp
   io/io_faults_test.cpp
@@ -74,30 +95,54 @@ set(KEYPOSE_TEST_SOURCES
   select/selectors_test.cpp
   select/shared_helpers_test.cpp
 )
+# A file that replaces a global symbol keeps an executable of its own, so that the replacement
+# stays out of the other tests: bvh_errors_test.cpp replaces operator new (to see the largest
+# allocation), which would hide ASan's new/delete checks from the rest of tests/io.
+set(KEYPOSE_TEST_OWN_EXECUTABLE
+  io/bvh_errors_test.cpp
+)
+set(KEYPOSE_TEST_EXECUTABLES)
+foreach(source ${KEYPOSE_TEST_SOURCES})
+  get_filename_component(folder ${source} DIRECTORY)
+  if(source IN_LIST KEYPOSE_TEST_OWN_EXECUTABLE)
+    get_filename_component(name ${source} NAME_WE)
+  else()
+    set(name ${folder}_tests)
+  endif()
+  if(NOT name IN_LIST KEYPOSE_TEST_EXECUTABLES)
+    list(APPEND KEYPOSE_TEST_EXECUTABLES ${name})
+    set(KEYPOSE_TEST_FOLDER_${name} ${folder})
+  endif()
+  list(APPEND KEYPOSE_TEST_FILES_${name} ${source})
+endforeach()
 # The test files are harness: they compile without optimisation in every build, while the
 # library and the CLI under test compile as shipped (-O3 in Release, -O1 under the sanitizers).
 # Measured on batch_test.cpp: 40 s at -O3 against 19 s at -O0, and 76 s against 38 s under
 # ASan + UBSan; the time is code generation, so precompiling the common headers saved nothing.
-foreach(source ${KEYPOSE_TEST_SOURCES})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
+foreach(name ${KEYPOSE_TEST_EXECUTABLES})
+  add_executable(${name} ${KEYPOSE_TEST_FILES_${name}})
   target_compile_options(${name} PRIVATE -O0)
-  target_link_libraries(${name} PRIVATE keypose keypose_render keypose_cli keypose_test_support
-                        GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json keypose_warnings)
-  add_dependencies(${name} keypose_app)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  target_link_libraries(${name} PRIVATE keypose keypose_test_support GTest::gtest_main fmt::fmt
+                        nlohmann_json::nlohmann_json keypose_warnings)
+  add_dependencies(${name} keypose_app)  # tests that run the executable itself
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 LABELS ${KEYPOSE_TEST_FOLDER_${name}})
 endforeach()
+target_link_libraries(cli_tests PRIVATE keypose_cli keypose_render)
+target_link_libraries(render_tests PRIVATE keypose_render)
+target_link_libraries(core_tests PRIVATE keypose_render)  # api_arguments_test: the render API too
 
 # The scene tests build hostile FBX files with compressed arrays.
 find_package(ZLIB REQUIRED)
-target_link_libraries(scene_reader_test PRIVATE ZLIB::ZLIB)
+target_link_libraries(io_tests PRIVATE ZLIB::ZLIB)
+target_link_libraries(cli_tests PRIVATE ZLIB::ZLIB)
 
 # assimp (Debian libassimp-dev) is a test-only oracle for forward kinematics; without it the
 # oracle test still builds and skips with a message.
 find_package(assimp CONFIG QUIET)
-if(TARGET kinematics_oracle_test AND TARGET assimp::assimp)
-  target_link_libraries(kinematics_oracle_test PRIVATE assimp::assimp)
-  target_compile_definitions(kinematics_oracle_test PRIVATE KEYPOSE_HAVE_ASSIMP=1)
+if(TARGET assimp::assimp)
+  target_link_libraries(kinematics_tests PRIVATE assimp::assimp)
+  set_source_files_properties(kinematics/kinematics_oracle_test.cpp PROPERTIES COMPILE_DEFINITIONS KEYPOSE_HAVE_ASSIMP=1)
 endif()
 
 # The executable on the committed fixtures (no ../shared/data needed): exit codes and output.

@@ -1,6 +1,7 @@
 #pragma once
-// Shared helpers for the tests: where the real data is, the manifest, running the CLI
-// in-process, and synthetic motions.
+// Shared helpers for the tests: where the real data is, the manifest, scratch folders and
+// synthetic motions. Running the CLI in-process is tests/cli's alone (cli/cli_support.h), so
+// that only the CLI's tests link the CLI.
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,6 @@
 
 #include <unistd.h>
 
-#include "cli.h"
 #include "keypose/motion.h"
 
 namespace keypose::test {
@@ -79,26 +79,6 @@ inline std::vector<ManifestRow> manifest_files(const std::filesystem::path& dir,
       out.push_back(row);
   }
   return out;
-}
-
-/// Result of running the CLI in-process.
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-inline CliRun run_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "keypose");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out;
-  std::ostringstream err;
-  CliRun r;
-  r.code = cli::run(static_cast<int>(argv.size()), argv.data(), out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
 }
 
 /// A fresh scratch folder under the temporary directory, named after the test program's process

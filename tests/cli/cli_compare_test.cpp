@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "cli/cli_support.h"
 #include "test_support.h"
 
 namespace keypose {

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli/cli_support.h"
 #include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"

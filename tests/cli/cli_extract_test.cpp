@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "keypose/bvh.h"
 #include "keypose/features.h"
 #include "keypose/load.h"

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "keypose/units.h"
 #include "test_support.h"
 

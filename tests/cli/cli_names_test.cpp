@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "keypose/load.h"
 #include "keypose/name_text.h"
 #include "test_support.h"

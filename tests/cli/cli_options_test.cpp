@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "test_support.h"
 
 namespace keypose {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "output_paths.h"
 #include "test_support.h"
 

@@ -146,5 +146,46 @@ TEST(CliProgress, ElapsedStageDrawsOnATerminalOnly) {
   EXPECT_EQ(quiet_err.str(), "");
 }
 
+// The stage line and the files bar themselves (src/cli/progress.h: render, report, batch), moved
+// here from tests/select/shared_helpers_test.cpp.
+TEST(Progress, NothingWhenStderrIsNotATerminal) {
+  std::ostringstream out;
+  std::ostringstream err;
+  cli::Context ctx{out, err, {}, false, {}};
+  EXPECT_FALSE(static_cast<bool>(cli::frame_progress(ctx, "x")));
+  cli::show_stage(ctx, "keypose report: writing...");
+  cli::show_files_bar(ctx, 1, 2, 0);
+  cli::finish_files_bar(ctx);
+  EXPECT_EQ(err.str(), "");
+  EXPECT_EQ(out.str(), "");
+}
+
+TEST(Progress, LinesOnATerminal) {
+  std::ostringstream out;
+  std::ostringstream err;
+  cli::Context ctx{out, err, {}, true, {}};
+  auto progress = cli::frame_progress(ctx, "poses");
+  ASSERT_TRUE(static_cast<bool>(progress));
+  progress(3, 10);
+  EXPECT_EQ(err.str(), "\rposes 3/10 frames");
+  progress(10, 10);  // the last call clears the line
+  EXPECT_EQ(err.str(), "\rposes 3/10 frames\rposes 10/10 frames\r\033[K");
+  err.str("");
+  cli::show_stage(ctx, "writing...");
+  cli::show_stage(ctx, "");
+  EXPECT_EQ(err.str(), "\r\033[Kwriting...\r\033[K");
+  err.str("");
+  cli::show_files_bar(ctx, 1, 3, 1);
+  cli::finish_files_bar(ctx);
+  EXPECT_EQ(err.str(), "\r[##########....................] 1/3 files, 1 failed\n");
+  EXPECT_EQ(out.str(), "");
+}
+
+TEST(Progress, FilesBarWidth) {
+  EXPECT_EQ(cli::files_bar(0, 4, 0), "\r[..............................] 0/4 files");
+  EXPECT_EQ(cli::files_bar(4, 4, 0), "\r[##############################] 4/4 files");
+  EXPECT_EQ(cli::files_bar(0, 0, 0), "\r[##############################] 0/0 files");
+}
+
 }  // namespace
 }  // namespace keypose

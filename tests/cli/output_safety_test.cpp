@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "keypose/batch.h"
 #include "keypose/io.h"
 #include "keypose/render.h"

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "keypose/bvh.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"

@@ -283,23 +283,6 @@ TEST(AsfAmcErrors, FilesThatCannotBeRead) {
   EXPECT_EQ(m.error().code, ErrorCode::kIo);
 }
 
-TEST(AsfAmcErrors, CliReportsFileLineAndColumn) {
-  const auto dir = test::scratch_dir("asf_errors_cli");
-  {
-    std::ofstream(dir / "s.asf") << kAsf;
-    std::ofstream(dir / "s_01.amc") << "1\nroot 0 0 0 0 0 0\na 1 2 3\nb 4 x\n";
-  }
-  const auto r = test::run_cli({"info", (dir / "s_01.amc").string()});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err,
-            fmt::format("keypose: error: {}:4:5: bone \"b\" has 1 dof in the skeleton but 2 values here\n",
-                        (dir / "s_01.amc").string()));
-  const auto bad_asf =
-      test::run_cli({"info", (dir / "s_01.amc").string(), "--skeleton", (dir / "nope.asf").string()});
-  EXPECT_EQ(bad_asf.code, 2);
-  EXPECT_NE(bad_asf.err.find("nope.asf"), std::string::npos) << bad_asf.err;
-}
-
 // Every prefix of the real files (cut every 97 bytes, so mid-word and mid-line) gives a result or
 // a located error, never a crash.
 TEST(AsfAmcErrors, EveryPrefixOfTheRealFilesIsHandled) {

@@ -459,23 +459,5 @@ TEST(AsfAmcData, MissingSkeletonNamesTheFileLookedFor) {
   EXPECT_EQ(found->motion.skeleton.joints.size(), 1u);
 }
 
-TEST(AsfAmcData, InfoCommandSaysWhichSkeletonAndFpsWereUsed) {
-  KEYPOSE_REQUIRE_DATA(dir);
-  const auto r = test::run_cli({"info", (dir / "cmu-asf/35_01.amc").string(), "--json"});
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["format"], "asf/amc");
-  EXPECT_EQ(j["frames"], 358);
-  EXPECT_EQ(j["skeleton_file"], (dir / "cmu-asf/35.asf").string());
-  EXPECT_EQ(j["fps_defaulted"], true);
-  EXPECT_EQ(j["fps"], 120.0);
-  const auto t = test::run_cli({"info", (dir / "cmu-asf/35_01.amc").string(), "--skeleton",
-                                (dir / "cmu-asf/35.asf").string(), "--fps", "60"});
-  ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_NE(t.out.find("35.asf"), std::string::npos);
-  EXPECT_NE(t.out.find("60 fps"), std::string::npos) << t.out;
-  EXPECT_EQ(t.out.find("default"), std::string::npos) << t.out;
-}
-
 }  // namespace
 }  // namespace keypose

@@ -345,18 +345,5 @@ TEST(BvhErrors, FileLargerThanTheLimit) {
   EXPECT_EQ(missing.error().code, ErrorCode::kIo);
 }
 
-TEST(BvhErrors, CliPrintsOneLocatedLineAndExits2) {
-  const auto dir = test::scratch_dir("bvh_errors_cli");
-  const std::string path = (dir / "bad.bvh").string();
-  std::ofstream(path, std::ios::binary) << edit("4 5 6 7", "4 0.0-7.5 6 7");
-  const auto r = test::run_cli({"info", path});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.out, "");
-  EXPECT_EQ(r.err, "keypose: error: " + path + ":19:9: malformed number \"0.0-7.5\"\n");
-  const auto j = test::run_cli({"info", "--json", path});
-  EXPECT_EQ(j.code, 2);
-  EXPECT_EQ(j.err, r.err);
-}
-
 }  // namespace
 }  // namespace keypose

@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "input_guard.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
 #include "test_support.h"
@@ -186,37 +185,6 @@ TEST(BvhWriter, WriteOverADirectoryFailsAndKeepsIt) {
   EXPECT_EQ(r.error().code, ErrorCode::kIo);
   EXPECT_TRUE(fs::is_directory(dir / "taken.bvh"));
   EXPECT_EQ(files_in(dir), std::vector<fs::path>{"taken.bvh"}) << "the temporary was removed";
-}
-
-TEST(BvhWriter, RefusesToOverwriteAnInputUnderAnySpelling) {
-  const auto dir = test::scratch_dir("bvh_writer_refuse");
-  fs::create_directories(dir / "a");
-  const fs::path input = dir / "a" / "x.bvh";
-  std::ofstream(input) << "x";
-  const std::vector<fs::path> inputs = {dir / "other.bvh", input};
-  // Same path, a different spelling, a relative spelling, and a symlink to it.
-  EXPECT_FALSE(cli::refuse_overwriting_inputs(input, inputs));
-  auto spelled = cli::refuse_overwriting_inputs(dir / "." / "a" / ".." / "a" / "x.bvh", inputs);
-  ASSERT_FALSE(spelled);
-  EXPECT_EQ(spelled.error().code, ErrorCode::kInvalidArgument);
-  fs::create_symlink(input, dir / "link.bvh");
-  auto linked = cli::refuse_overwriting_inputs(dir / "link.bvh", inputs);
-  ASSERT_FALSE(linked);
-  EXPECT_EQ(linked.error().code, ErrorCode::kInvalidArgument);
-  // A symlinked folder, and a hard link.
-  fs::create_directory_symlink(dir / "a", dir / "b");
-  EXPECT_FALSE(cli::refuse_overwriting_inputs(dir / "b" / "x.bvh", inputs));
-  fs::create_hard_link(input, dir / "hard.bvh");
-  EXPECT_FALSE(cli::refuse_overwriting_inputs(dir / "hard.bvh", inputs));
-  const fs::path cwd = fs::current_path();
-  fs::current_path(dir);
-  EXPECT_FALSE(cli::refuse_overwriting_inputs("./a/../a/x.bvh", inputs));
-  EXPECT_FALSE(cli::refuse_overwriting_inputs("a/x.bvh", std::vector<fs::path>{"./a/../a/x.bvh"}));
-  fs::current_path(cwd);
-  // Other files, existing or not, are fine.
-  EXPECT_TRUE(cli::refuse_overwriting_inputs(dir / "a" / "y.bvh", inputs));
-  EXPECT_TRUE(cli::refuse_overwriting_inputs(dir / "out.bvh", inputs));
-  EXPECT_TRUE(cli::refuse_overwriting_inputs(dir / "out.bvh", std::vector<fs::path>{}));
 }
 
 }  // namespace

@@ -248,33 +248,6 @@ TEST(KeyStrip, SideViewDrawsDepthAndWrapsRows) {
   EXPECT_EQ(left.size(), 1u);
 }
 
-// The centring joint: the CMU hips (the root, which branches), the Bandai pelvis below its
-// static joint_Root, and the root of a plain chain (the two-joint parser fixture).
-TEST(KeyStrip, CentringJointIsThePelvis) {
-  KEYPOSE_REQUIRE_DATA(data);
-  const auto joint_of = [&](const std::string& file) {
-    auto loaded = load_motion(data / file);
-    EXPECT_TRUE(loaded) << file;
-    return loaded ? loaded->motion.skeleton.joints[centring_joint(loaded->motion.skeleton).value()].name
-                  : std::string();
-  };
-  EXPECT_EQ(joint_of("cmu/02_01.bvh"), "Hips");
-  EXPECT_EQ(joint_of("other/dataset-1_walk_normal_001.bvh"), "Hips");  // below joint_Root
-  EXPECT_EQ(joint_of("other/full_precision_frame_time.bvh"), "Hips");  // Hips -> Head, no branch
-
-  // The Bandai joint_Root stays at the origin: its bone to the walking Hips is not drawn, and the
-  // strip of 6 keys is as wide as a CMU one (it was 5713 px with that bone).
-  const auto tmp = test::scratch_dir("render_centring");
-  auto r = test::run_cli({"render", (data / "other/dataset-1_walk_normal_001.bvh").string(), "--keys", "6",
-                          "-o", (tmp / "bandai.svg").string()});
-  ASSERT_EQ(r.code, 0) << r.err;
-  std::ifstream in(tmp / "bandai.svg");
-  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(svg, m, std::regex("width=\"([0-9.]+)\"")));
-  EXPECT_LT(std::stod(m[1].str()), 6 * 200.0);
-}
-
 TEST(KeyStrip, RejectsBadInput) {
   const PoseTrack t = track_of({figure(10, 0, 0), figure(10, 1, 0)});
   EXPECT_FALSE(key_strip_svg(t, {}));

@@ -385,43 +385,5 @@ TEST(DetectUp, EveryDataFileStandsUpright) {
   EXPECT_EQ(checked, 42u);  // 40 BVH + 2 AMC
 }
 
-// The CLI says which up axis it drew with, and --up overrides.
-TEST(UpCli, RenderAndReportNameTheUpAxis) {
-  KEYPOSE_REQUIRE_DATA(data);
-  const auto file = (data / "other/bvh_test1.bvh").string();
-  const auto dir = test::scratch_dir("render_up_cli");
-  const auto svg_path = (dir / "keys.svg").string();
-  auto r = test::run_cli({"render", file, "-o", svg_path});
-  ASSERT_EQ(r.code, 0) << r.err;
-  // bvh_test1 faces away from the front camera as its axes stand: turned half round.
-  EXPECT_NE(r.out.find("up +Z (auto), turned 180° to face the camera\n"), std::string::npos) << r.out;
-  EXPECT_TRUE(r.err.empty()) << r.err;
-  auto svg = read_file(svg_path);
-  ASSERT_TRUE(svg);
-  EXPECT_NE(svg->find("data-up=\"+Z\""), std::string::npos);
-  r = test::run_cli({"render", file, "-o", svg_path, "--up", "y"});
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("up +Y, turned 180° to face the camera\n"), std::string::npos) << r.out;
-  EXPECT_EQ(test::run_cli({"render", file, "-o", svg_path, "--up", "x"}).code, 1);
-  const auto html_path = (dir / "r.html").string();
-  r = test::run_cli({"report", file, "-o", html_path});
-  ASSERT_EQ(r.code, 0) << r.err;
-  auto html = read_file(html_path);
-  ASSERT_TRUE(html);
-  const std::regex row(R"(<tr><th>up axis</th><td>([^<]*)</td></tr>)");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(*html, m, row));
-  EXPECT_EQ(m[1].str().rfind("+Z (rest pose tallest along Z", 0), 0u) << m[1].str();
-  EXPECT_NE(html->find("data-up=\"+Z\""), std::string::npos);
-  EXPECT_NE(html->find("\"view\":\"front\",\"up\":\"+Z\""), std::string::npos);  // the player's data
-  r = test::run_cli({"report", file, "-o", html_path, "--up", "z"});
-  ASSERT_EQ(r.code, 0) << r.err;
-  html = read_file(html_path);
-  ASSERT_TRUE(html);
-  ASSERT_TRUE(std::regex_search(*html, m, row));
-  EXPECT_EQ(m[1].str(), "+Z (--up z), turned 180° to face the camera");
-  EXPECT_EQ(test::run_cli({"report", file, "-o", html_path, "--up", "sideways"}).code, 1);
-}
-
 }  // namespace
 }  // namespace keypose

@@ -369,41 +369,5 @@ TEST(OptimalPosition, NeverWorseThanAnySelectorOnARealRun) {
   }
 }
 
-TEST(OptimalPosition, CliObjectiveFlag) {
-  KEYPOSE_REQUIRE_DATA(dir);
-  const std::string file = (dir / "cmu/09_02.bvh").string();
-  auto r = test::run_cli(
-      {"extract", file, "--method", "optimal", "--objective", "position", "--keys", "12", "--json"});
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["key_count"], 12);
-  ASSERT_TRUE(j["params"].contains("position_mean_cm"));
-  EXPECT_NEAR(j["params"]["position_mean_cm"].get<double>(), j["error"]["position_mean_cm"].get<double>(),
-              1e-9 * j["error"]["position_mean_cm"].get<double>());
-  // The E objective (default and explicit) reports E instead.
-  auto e =
-      test::run_cli({"extract", file, "--method", "optimal", "--objective", "e", "--keys", "12", "--json"});
-  ASSERT_EQ(e.code, 0) << e.err;
-  const auto je = nlohmann::json::parse(e.out);
-  EXPECT_TRUE(je["params"].contains("E"));
-  EXPECT_LE(j["error"]["position_mean_cm"].get<double>(),
-            je["error"]["position_mean_cm"].get<double>() * (1 + 1e-9));
-  EXPECT_GE(j["error"]["paper_E"].get<double>(), je["error"]["paper_E"].get<double>() * (1 - 1e-9));
-  // Another method with --objective is a usage error; so is an unknown objective.
-  auto bad = test::run_cli({"extract", file, "--method", "greedy", "--objective", "position"});
-  EXPECT_EQ(bad.code, 1);
-  EXPECT_NE(bad.err.find("--objective applies to --method optimal only"), std::string::npos) << bad.err;
-  EXPECT_EQ(test::run_cli({"extract", file, "--method", "optimal", "--objective", "cm"}).code, 1);
-  EXPECT_EQ(test::run_cli({"extract", file, "--method", "optimal", "--max-segment", "20"}).code, 1);
-  auto capped = test::run_cli({"extract", file, "--method", "optimal", "--objective", "position", "--keys",
-                               "12", "--max-segment", "15", "--json"});
-  ASSERT_EQ(capped.code, 0) << capped.err;
-  const auto jc = nlohmann::json::parse(capped.out);
-  EXPECT_EQ(jc["params"]["max_segment"], 15.0);
-  EXPECT_LE(jc["params"]["longest_segment"].get<double>(), 15.0);
-  EXPECT_GE(jc["error"]["position_mean_cm"].get<double>(),
-            j["error"]["position_mean_cm"].get<double>() * (1 - 1e-9));
-}
-
 }  // namespace
 }  // namespace keypose

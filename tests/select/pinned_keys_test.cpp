@@ -391,30 +391,5 @@ TEST(PinnedKeys, ExtractKeysTakesFileFramesAndRefusesWhatItCannotKeep) {
             std::string::npos);
 }
 
-TEST(PinnedKeys, CliPinIsAUsageErrorOutsideTheAnalysedFrames) {
-  KEYPOSE_REQUIRE_DATA(dir);
-  const std::string walk = (dir / "cmu/02_01.bvh").string();
-  auto ok = test::run_cli({"extract", walk, "--pin", "61,151", "--json"});
-  ASSERT_EQ(ok.code, 0) << ok.err;
-  const auto j = nlohmann::json::parse(ok.out);
-  const auto keys = j["keys"].get<std::vector<std::size_t>>();
-  EXPECT_TRUE(holds(keys, {61, 151}));
-  EXPECT_EQ(j["params"]["pinned"], 2);
-  auto tpose = test::run_cli({"extract", walk, "--pin", "0"});
-  EXPECT_EQ(tpose.code, 1);
-  EXPECT_NE(
-      tpose.err.find("--pin 0: not one of the analysed frames 1..343 (leading synthetic frames are skipped"),
-      std::string::npos)
-      << tpose.err;
-  EXPECT_EQ(test::run_cli({"extract", walk, "--pin", "0", "--keep-tpose"}).code, 0);
-  EXPECT_EQ(test::run_cli({"extract", walk, "--pin", "344"}).code, 1);
-  auto kmeans = test::run_cli({"extract", walk, "--pin", "61", "--method", "kmeans"});
-  EXPECT_EQ(kmeans.code, 1);
-  EXPECT_NE(kmeans.err.find("--pin"), std::string::npos) << kmeans.err;
-  auto batch = test::run_cli({"batch", walk, "-o", test::scratch_dir("pin_batch").string(), "--pin", "61"});
-  EXPECT_EQ(batch.code, 1);
-  EXPECT_NE(batch.err.find("--pin names frames of one motion"), std::string::npos) << batch.err;
-}
-
 }  // namespace
 }  // namespace keypose

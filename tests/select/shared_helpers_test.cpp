@@ -1,9 +1,8 @@
 // Small pieces shared by several stages: greedy_remove_keys (src/select/common/greedy_removal.h, the loop
 // of select_greedy and of select_max_error's greedy), text::iequals (src/core/text.h, keywords
 // of the readers), detail::squared_distance (src/select/common/distance.h, kmeans and t-SNE), detail::lloyd
-// (src/select/common/lloyd.h, the Lloyd iterations of kmeans and afsa), base64_encode (keypose/io.h) and the
-// CLI's terminal progress (src/cli/progress.h: render, report, batch). Hand-made
-// inputs whose answers are worked out in the comments. rename_fields (keypose/field_names.h): the
+// (src/select/common/lloyd.h, the Lloyd iterations of kmeans and afsa), base64_encode (keypose/io.h).
+// Hand-made inputs whose answers are worked out in the comments. rename_fields (keypose/field_names.h): the
 // library's option messages with the CLI's and Python's names. The private headers are included by path.
 
 #include "core/text.h"
@@ -20,8 +19,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include "progress.h"
 
 namespace keypose {
 namespace {
@@ -176,45 +173,6 @@ TEST(Base64, EncodesTheRfcVectors) {
   EXPECT_EQ(base64_encode("fooba"), "Zm9vYmE=");
   EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
   EXPECT_EQ(base64_encode(std::string("\0\xff\xfe", 3)), "AP/+");
-}
-
-TEST(Progress, NothingWhenStderrIsNotATerminal) {
-  std::ostringstream out;
-  std::ostringstream err;
-  cli::Context ctx{out, err, {}, false, {}};
-  EXPECT_FALSE(static_cast<bool>(cli::frame_progress(ctx, "x")));
-  cli::show_stage(ctx, "keypose report: writing...");
-  cli::show_files_bar(ctx, 1, 2, 0);
-  cli::finish_files_bar(ctx);
-  EXPECT_EQ(err.str(), "");
-  EXPECT_EQ(out.str(), "");
-}
-
-TEST(Progress, LinesOnATerminal) {
-  std::ostringstream out;
-  std::ostringstream err;
-  cli::Context ctx{out, err, {}, true, {}};
-  auto progress = cli::frame_progress(ctx, "poses");
-  ASSERT_TRUE(static_cast<bool>(progress));
-  progress(3, 10);
-  EXPECT_EQ(err.str(), "\rposes 3/10 frames");
-  progress(10, 10);  // the last call clears the line
-  EXPECT_EQ(err.str(), "\rposes 3/10 frames\rposes 10/10 frames\r\033[K");
-  err.str("");
-  cli::show_stage(ctx, "writing...");
-  cli::show_stage(ctx, "");
-  EXPECT_EQ(err.str(), "\r\033[Kwriting...\r\033[K");
-  err.str("");
-  cli::show_files_bar(ctx, 1, 3, 1);
-  cli::finish_files_bar(ctx);
-  EXPECT_EQ(err.str(), "\r[##########....................] 1/3 files, 1 failed\n");
-  EXPECT_EQ(out.str(), "");
-}
-
-TEST(Progress, FilesBarWidth) {
-  EXPECT_EQ(cli::files_bar(0, 4, 0), "\r[..............................] 0/4 files");
-  EXPECT_EQ(cli::files_bar(4, 4, 0), "\r[##############################] 4/4 files");
-  EXPECT_EQ(cli::files_bar(0, 0, 0), "\r[##############################] 0/0 files");
 }
 
 }  // namespace

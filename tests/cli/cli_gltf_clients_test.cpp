@@ -20,6 +20,7 @@
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
+#include "cli/cli_support.h"
 #include "test_support.h"
 
 namespace keypose {
