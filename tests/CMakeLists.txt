@@ -22,6 +22,11 @@ endif()
 # as its own CTest test, labelled with its folder (ctest -L io). Only cli_tests links the CLI
 # (keypose_cli, tests/cli/cli_support.h); the stages' tests call the library. One file per line,
 # sorted by folder and name; a new test file is added here.
+# Measured in CPU seconds for a clean build of the test targets alone (Release, libraries built
+# first, `CCACHE_DISABLE=1 /usr/bin/time -v ninja -j2 TARGETS`): one executable per file (52)
+# 378 s, of which the 52 links with their test discovery 24 s (executables deleted and relinked);
+# one per folder (13) 402 s, links 8 s. The 20 files the command-line cases moved into cost more
+# compile time than the 39 links saved: compiling, not linking, is where test build time goes.
 set(KEYPOSE_TEST_SOURCES
   batch/batch_test.cpp
   budget/exact_budget_test.cpp
