@@ -15,12 +15,12 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "keypose/gltf.h"
 #include "keypose/gltf_export.h"
 #include "keypose/kinematics.h"
 #include "keypose/load.h"
 #include "keypose/pipeline.h"
-#include "cli/cli_support.h"
 #include "test_support.h"
 
 namespace keypose {
