@@ -85,10 +85,11 @@ TEST(Workspace, AFileReadAgainTakesNoNewBuffer) {
     counts.push_back(workspace.spare_count());
     bytes.push_back(workspace.spare_bytes());
   }
-  // The channel matrix (analysed), the features, the reconstruction, the distances and the foot
-  // contacts' chain channels, and the two chains' positions (source and reconstruction): the same
-  // seven buffers every round, so no round after the first allocated one.
-  EXPECT_EQ(counts, (std::vector<std::size_t>{7, 7, 7}));
+  // The channel matrix (analysed), the features, the reconstruction, the distances, and the foot
+  // contacts' two chains' positions (source and reconstruction; the chains are posed from the
+  // motions' rows in place): the same six buffers every round, so no round after the first
+  // allocated one.
+  EXPECT_EQ(counts, (std::vector<std::size_t>{6, 6, 6}));
   EXPECT_EQ(bytes[1], bytes[0]);
   EXPECT_EQ(bytes[2], bytes[0]);
   EXPECT_GT(bytes[0], std::size_t{344} * 96 * sizeof(double));  // at least the walk's 344 x 96 channels
