@@ -1176,6 +1176,10 @@ Result<void> check_gltf_json(std::string_view json, std::string_view name, const
     doc = Json::parse(json);
   } catch (const Json::parse_error& e) {
     return at_offset(ErrorCode::kSyntax, name, e.byte, fmt::format("not JSON ({})", e.what()));
+  } catch (const Json::exception& e) {
+    // The parser's other refusal is out_of_range 406, a number beyond a double (1e999; found by
+    // scene_fuzz): it carries no byte offset.
+    return fail(ErrorCode::kSyntax, std::string(name), 0, 0, fmt::format("not JSON ({})", e.what()));
   }
   if (!doc.is_object())
     return fail(ErrorCode::kSyntax, std::string(name), 0, 0, "the glTF JSON is not an object");

@@ -914,5 +914,17 @@ TEST(SceneFbxImage, CompressedArraysReachAssimpInflatedAndDuplicateAsciiModelsAr
       << duplicate.error().message;
 }
 
+// A glTF number beyond a double (1e999) is the JSON parser's out_of_range, not its parse_error:
+// refused as not JSON like any other malformed text, never an exception out of the reader (found
+// by scene_fuzz).
+TEST(SceneErrors, GltfNumberBeyondADoubleIsNotJson) {
+  const std::string gltf = R"({"asset": {"version": "2.0"}, "nodes": [{"translation": [1e999, 0, 0]}]})";
+  auto r = parse_text(gltf, SceneFormat::kGltf);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kSyntax) << r.error().located_message();
+  EXPECT_NE(r.error().message.find("not JSON"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("number overflow"), std::string::npos) << r.error().message;
+}
+
 }  // namespace
 }  // namespace keypose
