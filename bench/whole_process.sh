@@ -24,6 +24,11 @@ python=/usr/bin/python3
 bench_options "n=runs d=data p=python" "$@"
 bench_keypose_python "bench/whole_process.sh [-n RUNS] [-d DATA_DIR] [-p PYTHON] KEYPOSE PYTHONPATH_DIR" "${bench_operands[@]}"
 script="$(realpath "$(dirname "$0")/read_extract_all.py")"
+# The package's bytecode compiled first, as an installed package has it (pip compiles on install,
+# and an import writes it otherwise): with PYTHONDONTWRITEBYTECODE set in the environment, every
+# run would compile __init__.py again (6 ms of each `import keypose`). The script itself is run
+# as a user runs one, compiled each time.
+"$python" -m compileall -q "$pypath/keypose" > /dev/null
 bench_scratch
 mkdir "$scratch/empty"
 

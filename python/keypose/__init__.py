@@ -19,7 +19,9 @@ import numbers
 import os
 import threading
 import warnings
-from typing import Iterable, Mapping, Optional, Sequence
+# collections.abc, not typing: the names serve isinstance checks and (string) annotations, and
+# importing typing took 9 ms of the 25 ms of `import keypose` (python3 -X importtime).
+from collections.abc import Iterable, Mapping, Sequence
 
 from . import _keypose
 from ._keypose import Error, Extraction, Motion, Skeleton
@@ -47,7 +49,7 @@ def _bool(name: str, value) -> bool:
     return value
 
 
-def _int(name: str, value, lowest: Optional[int] = None) -> int:
+def _int(name: str, value, lowest: int | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name}: expected an int, got {type(value).__name__}")
     value = int(value)
@@ -103,7 +105,7 @@ def _extraction(value) -> Extraction:
 
 # -- the API -------------------------------------------------------------------------------------
 
-def read(path, *, skeleton=None, strict: bool = False, fps: Optional[float] = None) -> Motion:
+def read(path, *, skeleton=None, strict: bool = False, fps: float | None = None) -> Motion:
     """Reads a motion file: .bvh, or .amc with its ASF skeleton.
 
     Args:
@@ -132,16 +134,16 @@ def read(path, *, skeleton=None, strict: bool = False, fps: Optional[float] = No
     return _keypose.read(path, skeleton, fps, strict, _workspace())
 
 
-def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys: Optional[int] = None,
-            ratio: Optional[float] = None, max_error_cm: Optional[float] = None, interp: str = "linear",
-            objective: Optional[str] = None, seed: int = 1, keep_tpose: bool = False,
-            exclude: Optional[Iterable[str]] = None, unwrap: bool = False, unit_cm: Optional[float] = None,
-            max_segment: Optional[int] = None, angles: bool = False, max_angle_deg: Optional[float] = None,
-            saliency_threshold: Optional[float] = None, swarm_size: Optional[int] = None,
-            iterations: Optional[int] = None, pinned: Optional[Iterable[int]] = None,
-            threads: Optional[int] = None, max_contact_error_cm: Optional[float] = None,
-            joint_error: Optional[Mapping[str, float]] = None,
-            joint_angle: Optional[Mapping[str, float]] = None) -> Extraction:
+def extract(motion: Motion, *, method: str = "cosine", alpha: float = 0.95, keys: int | None = None,
+            ratio: float | None = None, max_error_cm: float | None = None, interp: str = "linear",
+            objective: str | None = None, seed: int = 1, keep_tpose: bool = False,
+            exclude: Iterable[str] | None = None, unwrap: bool = False, unit_cm: float | None = None,
+            max_segment: int | None = None, angles: bool = False, max_angle_deg: float | None = None,
+            saliency_threshold: float | None = None, swarm_size: int | None = None,
+            iterations: int | None = None, pinned: Iterable[int] | None = None,
+            threads: int | None = None, max_contact_error_cm: float | None = None,
+            joint_error: Mapping[str, float] | None = None,
+            joint_angle: Mapping[str, float] | None = None) -> Extraction:
     """Key frames of a motion, its reconstruction from them and the error (`keypose extract`).
 
     Args:
@@ -225,7 +227,7 @@ def _joint_rules(name: str, value) -> list:
     return rules
 
 
-def _number(name: str, value) -> Optional[float]:
+def _number(name: str, value) -> float | None:
     """A number argument as a float (None: not given); its value is the library's to check."""
     if value is None:
         return None
@@ -234,12 +236,12 @@ def _number(name: str, value) -> Optional[float]:
     return float(value)
 
 
-def _count(name: str, value) -> Optional[int]:
+def _count(name: str, value) -> int | None:
     """An int argument (None: not given); its range is the library's to check."""
     return None if value is None else _int(name, value)
 
 
-def _text(name: str, value) -> Optional[str]:
+def _text(name: str, value) -> str | None:
     if value is not None and not isinstance(value, str):
         raise TypeError(f"{name}: expected a str, got {type(value).__name__}")
     return value
@@ -287,7 +289,7 @@ def _check_extract_options(options: dict) -> "_keypose.ExtractOptions":
     return _keypose.check_extract_options(_extract_arguments(**arguments))
 
 
-def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Iterable[str]] = None):
+def similarity(motion: Motion, frames: Sequence[int], *, exclude: Iterable[str] | None = None):
     """Cosine similarity matrix of the feature vectors of chosen frames (the paper's Table 1).
 
     Args:
@@ -307,10 +309,10 @@ def similarity(motion: Motion, frames: Sequence[int], *, exclude: Optional[Itera
     return _keypose.similarity(motion, frames, _names("exclude", exclude))
 
 
-def compare(motion: Motion, *, keys: Optional[int] = None, methods: Optional[Iterable[str]] = None,
+def compare(motion: Motion, *, keys: int | None = None, methods: Iterable[str] | None = None,
             alpha: float = 0.95, interp: str = "linear", unwrap: bool = False, seed: int = 1,
-            unit_cm: Optional[float] = None, keep_tpose: bool = False, objective: str = "e",
-            max_segment: Optional[int] = None, threads: Optional[int] = None) -> dict:
+            unit_cm: float | None = None, keep_tpose: bool = False, objective: str = "e",
+            max_segment: int | None = None, threads: int | None = None) -> dict:
     """Every selector at the same key count, side by side (`keypose compare --json`).
 
     Args:
@@ -463,8 +465,8 @@ def render_svg(extraction: Extraction, path=None, *, view: str = "auto", up: str
 
 
 def write_report(extraction: Extraction, path, *, title: str = "", view: str = "auto", up: str = "auto",
-                 decimals: int = 2, compare: Optional[Iterable[str]] = None,
-                 compare_keys: Optional[Iterable[int]] = None) -> list:
+                 decimals: int = 2, compare: Iterable[str] | None = None,
+                 compare_keys: Iterable[int] | None = None) -> list:
     """Writes one self-contained HTML file, the page `keypose report` writes for the same
     request (the same file, timing_ms aside): summary, key strip, similarity, paper error and
     position error per frame, the comparison, a player of the original and the reconstruction.
