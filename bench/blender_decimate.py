@@ -9,8 +9,9 @@ conversion, so the export is in the source's axes), runs bpy.ops.graph.decimate 
 of the action (mode RATIO with factor FACTOR, the share of keys removed, or mode ERROR with
 remove_error_margin MARGIN, in the curves' own units: radians for the rotations, BVH units for the
 root position), keeps the decimated action and exports it with Blender's BVH exporter, sampled at
-every frame. Prints one JSON line: the keys kept (distinct keyed frames over all curves, and the
-mean per curve).
+every frame, with position channels on the joints where the source has them (the root alone, or
+every joint; else it stops). Prints one JSON line: the keys kept (distinct keyed frames over all
+curves, the mean per curve and per rotation curve, and the keys of each location curve that moves).
 """
 
 import builtins
@@ -31,6 +32,17 @@ bpy.ops.import_anim.bvh(filepath=source, update_scene_fps=True, update_scene_dur
 arm = bpy.context.view_layer.objects.active
 first, last = (int(f) for f in arm.animation_data.action.frame_range)
 
+# The location curves that move (the root motion; the Bandai files' other joints hold constant
+# positions, which the importer's single-precision matrices turn into values that differ by about
+# 1e-6), whose keys the JSON line names: error mode's margin is in BVH units on them.
+def spread(fc):
+    values = [kp.co[1] for kp in fc.keyframe_points]
+    return max(values) - min(values)
+
+
+moving = {(fc.data_path, fc.array_index) for fc in arm.animation_data.action.fcurves
+          if fc.data_path.endswith(".location") and spread(fc) > 1e-3}
+
 # Headless, the Graph Editor operators need an area of that type, showing unselected objects too.
 window = bpy.context.window_manager.windows[0]
 area = window.screen.areas[0]
@@ -47,8 +59,25 @@ with bpy.context.temp_override(window=window, screen=window.screen, area=area, r
         raise SystemExit(f"blender_decimate: unknown mode {mode} (ratio, error or none)")
 curves = arm.animation_data.action.fcurves
 counts = [len(fc.keyframe_points) for fc in curves]
+rotation_counts = [len(fc.keyframe_points) for fc in curves if not fc.data_path.endswith(".location")]
+moving_location_keys = {"{}[{}]".format(fc.data_path.split('"')[1], fc.array_index): len(fc.keyframe_points)
+                        for fc in curves if (fc.data_path, fc.array_index) in moving}
 keyed = {round(kp.co[0]) for fc in curves for kp in fc.keyframe_points}
-bpy.ops.export_anim.bvh(filepath=out, frame_start=first, frame_end=last, root_transform_only=True)
+# The export in the source's channel layout, so that keypose reads both files alike: Blender's
+# importer gives a bone location curves where the source has position channels, and its exporter
+# writes positions for the root alone (root_transform_only) or for every bone not connected to its
+# parent (the importer connects only bones without position channels). The CMU files have them on
+# the root alone; the Bandai files on every joint, where the root motion lives on Hips (a child of
+# a still joint_Root), so a root-only export would drop it.
+moved_bones = {fc.data_path.split('"')[1] for fc in curves if fc.data_path.endswith(".location")}
+root_only = all(arm.data.bones[name].parent is None for name in moved_bones)
+positioned = {b.name for b in arm.data.bones if b.parent is None or not (root_only or b.use_connect)}
+if positioned != moved_bones:
+    raise SystemExit(f"blender_decimate: Blender's exporter would write position channels on {sorted(positioned)}, "
+                     f"the source has them on {sorted(moved_bones)}")
+bpy.ops.export_anim.bvh(filepath=out, frame_start=first, frame_end=last, root_transform_only=root_only)
 print("DECIMATE " + json.dumps({"mode": mode, "value": value, "keyed_frames": len(keyed),
                                 "mean_keys_per_curve": sum(counts) / len(counts), "curves": len(counts),
+                                "mean_keys_per_rotation_curve": sum(rotation_counts) / len(rotation_counts),
+                                "moving_location_keys": moving_location_keys,
                                 "frames": last - first + 1}))
