@@ -21,16 +21,20 @@
 
 namespace keypose::bench {
 
+/// The file name in the data folder's cmu/.
+inline std::filesystem::path cmu_file(const std::string& name) {
+  const char* env = std::getenv("KEYPOSE_DATA_DIR");
+  return std::filesystem::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu" /
+         name;
+}
+
 /// The analysed frames (T-pose skipped) of the file name in the data folder's cmu/, read once per
 /// program; exits naming the program when it cannot be read.
 inline const Motion& analysed_cmu(const std::string& name, const char* program) {
   static std::map<std::string, Motion> cache;
   auto it = cache.find(name);
   if (it != cache.end()) return it->second;
-  namespace fs = std::filesystem;
-  const char* env = std::getenv("KEYPOSE_DATA_DIR");
-  const fs::path file =
-      fs::path(env != nullptr && *env != '\0' ? env : KEYPOSE_DEFAULT_DATA_DIR) / "cmu" / name;
+  const std::filesystem::path file = cmu_file(name);
   auto loaded = load_motion(file);
   if (!loaded) {
     std::fprintf(stderr, "%s: cannot read %s (set KEYPOSE_DATA_DIR)\n", program, file.c_str());

@@ -123,6 +123,56 @@ void BM_ContactShare(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactShare)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The same shares of the library's file-level call, what `keypose extract FILE` and Python's
+// keypose.extract(path) run: per iteration extract_file (read the file, find its analysed frames,
+// extract), then detect_contacts alone on the frames it analysed (Extraction::analysed, in its
+// unit). Counters as BM_ContactShare's (stage_pct of extract_file's wall time), and file_ms,
+// detect_ms (mean wall times) and detect_cpu_ms (mean CPU time), for the share of a whole
+// `keypose extract` process timed by hyperfine (bench/contact_share.sh).
+void BM_ContactShareFile(benchmark::State& state) {
+  const std::string path = bench::cmu_file(kFiles[state.range(0)]).string();
+  state.SetLabel(kFiles[state.range(0)]);
+  using Clock = std::chrono::steady_clock;
+  double file_ms = 0.0;
+  double detect_ms = 0.0;
+  double stage_ms = 0.0;
+  double file_cpu_s = 0.0;
+  double detect_cpu_s = 0.0;
+  for (auto _ : state) {
+    const double c0 = process_cpu_seconds();
+    const auto t0 = Clock::now();
+    auto ex = extract_file(path);
+    const auto t1 = Clock::now();
+    const double c1 = process_cpu_seconds();
+    if (!ex) {
+      state.SkipWithError(ex.error().message.c_str());
+      return;
+    }
+    auto c = detect_contacts(ex->analysed, ex->unit.cm_per_unit);
+    const auto t2 = Clock::now();
+    const double c2 = process_cpu_seconds();
+    if (!c) {
+      state.SkipWithError(c.error().message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(ex->selection.keys.data());
+    benchmark::DoNotOptimize(c->intervals.data());
+    file_cpu_s += c1 - c0;
+    detect_cpu_s += c2 - c1;
+    file_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    detect_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    stage_ms += ex->timing.contacts_ms;
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["file_ms"] = file_ms / n;
+  state.counters["detect_ms"] = detect_ms / n;
+  state.counters["detect_cpu_ms"] = 1000.0 * detect_cpu_s / n;
+  state.counters["detect_pct"] = 100.0 * detect_ms / file_ms;
+  state.counters["detect_cpu_pct"] = 100.0 * detect_cpu_s / file_cpu_s;
+  state.counters["stage_pct"] = 100.0 * stage_ms / file_ms;
+}
+BENCHMARK(BM_ContactShareFile)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // What posing the walk's source costs, every joint of every frame: (0) the scalar forward
 // kinematics of world_positions; (1) the four-lane kernels the position error poses with
 // (src/kinematics/fk_kernels.h, the CPU's clone); (2) the lanes the contacts pose their leg chains
