@@ -8,7 +8,7 @@ Imports SOURCE with Blender's BVH importer in the file's own axes (axis_forward 
 conversion, so the export is in the source's axes), runs bpy.ops.graph.decimate on every F-curve
 of the action (mode RATIO with factor FACTOR, the share of keys removed, or mode ERROR with
 remove_error_margin MARGIN, in the curves' own units: radians for the rotations, BVH units for the
-root position), keeps the decimated action and exports it with Blender's BVH exporter, sampled at
+positions), keeps the decimated action and exports it with Blender's BVH exporter, sampled at
 every frame, with position channels on the joints where the source has them (the root alone, or
 every joint; else it stops). Prints one JSON line: the keys kept (distinct keyed frames over all
 curves, the mean per curve and per rotation curve, and the keys of each location curve that moves).
@@ -69,12 +69,12 @@ keyed = {round(kp.co[0]) for fc in curves for kp in fc.keyframe_points}
 # parent (the importer connects only bones without position channels). The CMU files have them on
 # the root alone; the Bandai files on every joint, where the root motion lives on Hips (a child of
 # a still joint_Root), so a root-only export would drop it.
-moved_bones = {fc.data_path.split('"')[1] for fc in curves if fc.data_path.endswith(".location")}
-root_only = all(arm.data.bones[name].parent is None for name in moved_bones)
-positioned = {b.name for b in arm.data.bones if b.parent is None or not (root_only or b.use_connect)}
-if positioned != moved_bones:
-    raise SystemExit(f"blender_decimate: Blender's exporter would write position channels on {sorted(positioned)}, "
-                     f"the source has them on {sorted(moved_bones)}")
+positioned_in_source = {fc.data_path.split('"')[1] for fc in curves if fc.data_path.endswith(".location")}
+root_only = all(arm.data.bones[name].parent is None for name in positioned_in_source)
+positioned_in_export = {b.name for b in arm.data.bones if b.parent is None or not (root_only or b.use_connect)}
+if positioned_in_export != positioned_in_source:
+    raise SystemExit(f"blender_decimate: Blender's exporter would write position channels on "
+                     f"{sorted(positioned_in_export)}, the source has them on {sorted(positioned_in_source)}")
 bpy.ops.export_anim.bvh(filepath=out, frame_start=first, frame_end=last, root_transform_only=root_only)
 print("DECIMATE " + json.dumps({"mode": mode, "value": value, "keyed_frames": len(keyed),
                                 "mean_keys_per_curve": sum(counts) / len(counts), "curves": len(counts),
