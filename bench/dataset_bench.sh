@@ -3,11 +3,15 @@
 # files laid out COPIES times under new names (hard links, else copies) in a temporary folder, and
 # on it, each as a whole run (a process, or a cluster from start to result):
 #   1. `keypose batch SET -o OUT --jobs 1` and `--jobs 2` (alternated, ROUNDS rounds);
-#   2. keypose.dask.batch on a LocalCluster of 1 and of 2 worker processes (one thread each),
-#      `python3 -c` started whole, cluster start-up included (its batch alone is printed too): as
-#      the package sends the files (keypose.dask.TASKS_PER_THREAD tasks per worker thread), as one
-#      task per file (the layout before), and on one worker process of 1 and 2 threads
-#      (processes=False: the workers are threads of the script's own process);
+#   2. keypose.dask.batch on a LocalCluster of 1 and of 2 workers, `python3 -c` started whole,
+#      cluster start-up included (its batch alone is printed too), in the layouts of -L (default
+#      "tasks fork threads"): "tasks", worker processes (one thread each) started by Debian's
+#      default multiprocessing method, spawn, the files as the package sends them
+#      (keypose.dask.TASKS_PER_THREAD tasks per worker thread); "fork", the same with the workers
+#      forked (dask config distributed.worker.multiprocessing-method, docs/scale.md); "per-file",
+#      spawned workers and one task per file (the layout before); "threads", one in-process worker
+#      of 1 and 2 threads (processes=False: the workers are threads of the script's own process).
+#      bench/dask_phases.py times the phases of such a run one by one;
 #   3. the Slurm job array of scripts/slurm-batch.sh with 1 and 2 tasks (-n 1, -n 2, each with its
 #      merge job), from submission to the merged summary.json, when a Slurm cluster answers
 #      (`sinfo`; else skipped with the reason; bench/slurm_bench.sh starts one);
@@ -16,7 +20,7 @@
 # faults and peak RSS (/usr/bin/time) are printed beside the times: they do not depend on the
 # machine's load, the times do.
 #
-#   bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] [-P PARTS] KEYPOSE PYTHONPATH_DIR
+#   bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] [-P PARTS] [-L LAYOUTS] KEYPOSE PYTHONPATH_DIR
 #   e.g. bench/dataset_bench.sh -c 8 -r 3 build/release/keypose build/release/python
 # -P: the parts to run, e.g. -P 3 (default 1234). bench/slurm_bench.sh starts a single-node Slurm
 # and runs part 3 in it.
@@ -27,8 +31,9 @@ rounds=3
 data="${KEYPOSE_DATA:-$(dirname "$0")/../../shared/data}/cmu"
 python=/usr/bin/python3
 parts=1234
-bench_options "c=copies r=rounds d=data p=python P=parts" "$@"
-bench_keypose_python "bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] [-P PARTS] KEYPOSE PYTHONPATH_DIR" "${bench_operands[@]}"
+layouts="tasks fork threads"
+bench_options "c=copies r=rounds d=data p=python P=parts L=layouts" "$@"
+bench_keypose_python "bench/dataset_bench.sh [-c COPIES] [-r ROUNDS] [-d DATA_DIR] [-p PYTHON] [-P PARTS] [-L LAYOUTS] KEYPOSE PYTHONPATH_DIR" "${bench_operands[@]}"
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bench_scratch
 
@@ -68,14 +73,16 @@ if part 1; then
 fi
 
 # 2. keypose.dask.batch, the whole python3 process (LocalCluster start included).
-# argv: workers, folder, layout: "tasks" (the package's), "per-file" (one task per file), "threads"
-# (one in-process worker with that many threads).
+# argv: workers, folder, layout: "tasks" (the package's), "fork" (the same, workers forked),
+# "per-file" (one task per file), "threads" (one in-process worker with that many threads).
 dask_run='
 import sys, time
-import distributed, keypose.dask
+import dask, distributed, keypose.dask
 workers, folder, layout = int(sys.argv[1]), sys.argv[2], sys.argv[3]
 if layout == "per-file":
     keypose.dask.TASKS_PER_THREAD = 1 << 40  # as many tasks as files
+if layout == "fork":
+    dask.config.set({"distributed.worker.multiprocessing-method": "fork"})
 processes = layout != "threads"
 start = time.perf_counter()
 with distributed.LocalCluster(n_workers=workers if processes else 1, threads_per_worker=1 if processes else workers,
@@ -90,7 +97,10 @@ print(f"{len(rows)} rows; cluster up {ready - start:.2f} s, batch {done - ready:
 if ! part 2; then
   :
 elif PYTHONPATH="$pypath" "$python" -c 'import distributed' 2> /dev/null; then
-  layouts=(tasks per-file threads)
+  read -r -a layouts <<< "$layouts"
+  for layout in "${layouts[@]}"; do
+    [[ " tasks fork per-file threads " == *" $layout "* ]] || { echo "$bench_name: -L: no layout '$layout' (tasks fork per-file threads)" >&2; exit 1; }
+  done
   for ((r = 0; r < rounds; ++r)); do
     for layout in "${layouts[@]}"; do
       for workers in 1 2; do

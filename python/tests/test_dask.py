@@ -75,3 +75,26 @@ def test_dask_batch_task_groups_cover_every_file_once_strided():
     assert groups == [[0, 8], [1, 9], [2], [3], [4], [5], [6], [7]]
     assert keypose.dask._task_groups(3, 2) == [[0], [1], [2]]  # never more tasks than files
     assert keypose.dask._task_groups(1, 0) == [[0]]
+
+
+@pytest.mark.parametrize("setup", ["threads", "forked worker processes"])
+def test_dask_batch_in_the_one_machine_setups_of_the_docs(setup, data, cli, tmp_path):
+    # docs/scale.md, "On one machine": one in-process worker of 2 threads (read and extract release
+    # the GIL), or worker processes forked instead of spawned; each gives keypose batch's rows.
+    import dask
+
+    files = [str(data / "cmu" / f) for f in ("02_01.bvh", "05_02.bvh", "09_12.bvh")]
+    method = "fork" if setup.startswith("forked") else dask.config.get("distributed.worker.multiprocessing-method")
+    with dask.config.set({"distributed.worker.multiprocessing-method": method}):
+        cluster = (distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None)
+                   if setup == "threads" else
+                   distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None))
+        with cluster, distributed.Client(cluster) as client:
+            rows = keypose.dask.batch(files, client=client)
+            assert sum(client.nthreads().values()) == 2
+    cli("batch", *files, "-o", tmp_path, "--jobs", "1")
+    expected = json.loads((tmp_path / "summary.json").read_text())["results"]
+    for got, want in zip(rows, expected):
+        got.pop("time_ms"), want.pop("time_ms")
+    assert len(rows) == 3 and rows == expected
+    assert rows[0]["result"] == "02_01.bvh.json" and rows[0]["keys"] == 20
