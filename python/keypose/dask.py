@@ -7,7 +7,9 @@
 The files go out as a few tasks per worker thread (each reads and extracts its files in turn, in
 that worker's process); the rows come back in the batch's sorted order, with the columns of
 summary.json (docs/batch.md). Nothing is
-written: the rows are returned. docs/scale.md says how to point this at a real cluster.
+written: the rows are returned. docs/scale.md says how to point this at a real cluster, and why on
+one machine a LocalCluster of threads (processes=False) is the quickest: read and extract release
+the GIL, and threads start without a second `import distributed` per worker.
 """
 
 from __future__ import annotations
