@@ -19,14 +19,14 @@ marks the wall clock (time.time()) after each phase:
 Each task is keypose.dask._extract_rows wrapped to also return its worker's pid, its start and end
 and how long `import keypose.dask` took there: the first task on a worker pays that import (the
 workers import keypose only when the first task's function is unpickled) and its first files'
-fresh memory. Layouts (--layouts): "spawn", "forkserver", "fork" (worker processes started by that
+fresh memory (per worker process: with "threads" the one process's first task). Layouts (--layouts): "spawn", "forkserver", "fork" (worker processes started by that
 multiprocessing method, dask config distributed.worker.multiprocessing-method; Debian's distributed
 2022.12 defaults to spawn), "threads" (one in-process worker of N threads, processes=False),
 "spawn+warm" (client.run imports keypose on every worker before the batch), "spawn+dashboard"
-(LocalCluster's default dashboard_address instead of None), "+noprofile" after any of them (dask config
-distributed.worker.profile.enabled False: no profiler thread sampling the worker every 10 ms). 1 and 2 workers alternate, --rounds
-rounds; medians [min-max] per phase (wall seconds), and CPU seconds beside them, which depend less
-on the machine's load: the script's own process (time.process_time: the client, and for "threads"
+(LocalCluster's default dashboard_address instead of None), "+noprofile" after any of them (dask
+config distributed.worker.profile.enabled False: no profiler thread sampling the worker every
+10 ms). 1 and 2 workers alternate, --rounds rounds; medians [min-max] per phase (wall seconds),
+and CPU seconds beside them, which depend less on the machine's load: the script's own process (time.process_time: the client, and for "threads"
 the workers too) in all and during submit + batch, and all processes of the run (the script's and
 its workers', getrusage of the children).
 
@@ -183,6 +183,12 @@ def main():
                     shutil.copyfile(src, dst)
         files = len(sources) * args.copies
         layouts = args.layouts.split(",")
+        for layout in layouts:
+            base, *modifiers = layout.split("+")
+            if base not in ("spawn", "forkserver", "fork", "threads") or \
+                    not set(modifiers) <= {"warm", "dashboard", "noprofile"}:
+                ap.error(f"--layouts: no layout {layout!r} (spawn, forkserver, fork or threads, each with "
+                         "+warm, +dashboard or +noprofile)")
         print(f"dask_phases.py: {files} files ({args.copies} copies of {args.data}), {args.rounds} rounds, "
               f"{sys.executable}; {os.cpu_count()} CPUs, load average {load()}", flush=True)
 
@@ -247,7 +253,8 @@ def main():
                         ts.sort(key=lambda t: t["start"])
                         rec["import"].append(ts[0]["import_s"])
                         rec["first start"].append(ts[0]["start"] - m["submit"])
-                        rec["first per file"].append((ts[0]["end"] - ts[0]["start"] - ts[0]["import_s"]) / ts[0]["files"])
+                        first = ts[0]
+                        rec["first per file"].append((first["end"] - first["start"] - first["import_s"]) / first["files"])
                         later = ts[1:]
                         if later:
                             rec["later per file"].append(sum(t["end"] - t["start"] for t in later)
