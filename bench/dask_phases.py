@@ -18,17 +18,18 @@ marks the wall clock (time.time()) after each phase:
 
 Each task is keypose.dask._extract_rows wrapped to also return its worker's pid, its start and end
 and how long `import keypose.dask` took there: the first task on a worker pays that import (the
-workers import keypose only when the first task's function is unpickled) and its first files'
-fresh memory (per worker process: with "threads" the one process's first task). Layouts (--layouts): "spawn", "forkserver", "fork" (worker processes started by that
-multiprocessing method, dask config distributed.worker.multiprocessing-method; Debian's distributed
-2022.12 defaults to spawn), "threads" (one in-process worker of N threads, processes=False),
-"spawn+warm" (client.run imports keypose on every worker before the batch), "spawn+dashboard"
-(LocalCluster's default dashboard_address instead of None), "+noprofile" after any of them (dask
-config distributed.worker.profile.enabled False: no profiler thread sampling the worker every
-10 ms). 1 and 2 workers alternate, --rounds rounds; medians [min-max] per phase (wall seconds),
-and CPU seconds beside them, which depend less on the machine's load: the script's own process (time.process_time: the client, and for "threads"
-the workers too) in all and during submit + batch, and all processes of the run (the script's and
-its workers', getrusage of the children).
+workers import keypose only when the first task's function is unpickled) and its first files' fresh
+memory (per worker process: with "threads" the one process's first task). Layouts (--layouts):
+"spawn", "forkserver", "fork" (worker processes started by that multiprocessing method, dask config
+distributed.worker.multiprocessing-method; Debian's distributed 2022.12 defaults to spawn),
+"threads" (one in-process worker of N threads, processes=False), "spawn+warm" (client.run imports
+keypose on every worker before the batch), "spawn+dashboard" (LocalCluster's default
+dashboard_address instead of None), "+noprofile" after any of them (dask config
+distributed.worker.profile.enabled False: no profiler thread sampling the worker every 10 ms). 1 and
+2 workers alternate, --rounds rounds; medians [min-max] per phase (wall seconds), and CPU seconds
+beside them, which depend less on the machine's load: the script's own process (time.process_time:
+the client, and for "threads" the workers too) in all and during submit + batch, and all processes
+of the run (the script's and its workers', getrusage of the children).
 
 --tasks-per-thread 1,2,4,8: instead, in one warm cluster per worker count (and layout), alternates
 batches with those TASKS_PER_THREAD values (0: one task per file), --rounds each after a warm-up.
@@ -254,7 +255,8 @@ def main():
                         rec["import"].append(ts[0]["import_s"])
                         rec["first start"].append(ts[0]["start"] - m["submit"])
                         first = ts[0]
-                        rec["first per file"].append((first["end"] - first["start"] - first["import_s"]) / first["files"])
+                        first_s = first["end"] - first["start"] - first["import_s"]
+                        rec["first per file"].append(first_s / first["files"])
                         later = ts[1:]
                         if later:
                             rec["later per file"].append(sum(t["end"] - t["start"] for t in later)
