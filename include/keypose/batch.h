@@ -184,7 +184,8 @@ BatchRow run_batch_file(const BatchInput& input, const BatchJobOptions& options,
                         Workspace& workspace) noexcept;
 
 /// A batch: run_batch_file for every input on `jobs` workers (0: default_jobs()), each with a
-/// workspace of its own, the largest files first when jobs > 1; the rows in the inputs' order.
+/// workspace of its own, the largest files first (largest_first_order, with one job too: a
+/// workspace sized by the first file fits every later one); the rows in the inputs' order.
 /// options.extract.threads is what the whole batch may keep busy (0: the machine's CPUs): each
 /// file gets threads_per_job's share. finished(row) runs on the worker after each file (under no
 /// lock: it must be safe to call concurrently), tick as run_parallel's; both may be empty.

@@ -10,6 +10,7 @@
 // global: a batch worker, a Python thread or a caller's loop owns one.
 
 #include <cstddef>
+#include <cstdint>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -56,8 +57,12 @@ class Workspace {
   static constexpr std::size_t kMaxPointSpares = 2;
   [[nodiscard]] std::vector<Vec3> take_points(std::size_t n);
   void give_back(std::vector<Vec3>&& points) noexcept;
+  /// A table of n zero counts (position_error's p95 selection, src/metrics/kth_smallest.h: 64 KB
+  /// per call), in the kept table's storage when it has room; one table is kept, the largest.
+  [[nodiscard]] std::vector<std::uint32_t> take_counts(std::size_t n);
+  void give_back(std::vector<std::uint32_t>&& counts) noexcept;
 
-  /// Spare buffers held and their bytes (for tests and benchmarks).
+  /// Spare buffers held (the counts table among them) and their bytes (for tests and benchmarks).
   [[nodiscard]] std::size_t spare_count() const;
   [[nodiscard]] std::size_t spare_bytes() const;
 
@@ -66,6 +71,7 @@ class Workspace {
   std::vector<std::vector<double>> spares_;      // capacity kMaxSpares + 1, so give_back never allocates
   std::vector<std::vector<Vec3>> point_spares_;  // capacity kMaxPointSpares + 1, likewise
   std::string text_;
+  std::vector<std::uint32_t> counts_;
 };
 
 }  // namespace keypose

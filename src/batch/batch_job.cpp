@@ -14,7 +14,6 @@
 #include <mutex>
 #include <new>
 #include <nlohmann/json.hpp>
-#include <numeric>
 #include <optional>
 #include <span>
 #include <string>
@@ -334,10 +333,12 @@ std::vector<BatchRow> run_batch_files(std::span<const BatchInput> inputs, BatchJ
   // once by threaded selectors do not keep jobs x CPUs threads busy.
   options.extract.threads =
       threads_per_job(options.extract.threads, std::min(jobs, std::max<std::size_t>(inputs.size(), 1)));
-  // One worker goes through the files in their sorted order; several take the largest first.
-  std::vector<std::size_t> order(inputs.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  if (jobs > 1) order = largest_first_order(inputs);
+  // The largest files first, for one worker too: its workspace's spares are then sized by the
+  // first file and fit every later one. In the sorted order a larger file after a smaller one
+  // missed the spares and took new buffers while the smaller ones stayed kept, so the workspace
+  // held two files' worth (a --max-error batch with promises over the 25 CMU files: 51.8 MB
+  // against 41.4; docs/results.md, "Whole processes").
+  const std::vector<std::size_t> order = largest_first_order(inputs);
   // One workspace per worker (workspace.h): each file reuses the buffers of the one before.
   std::vector<std::unique_ptr<Workspace>> idle_workspaces;
   idle_workspaces.reserve(jobs + 1);  // so that giving one back never allocates

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "core/stage_storage.h"
 #include "exact_budget.h"
 #include "keypose/reconstruct.h"
 #include "metrics/contact_promise.h"
@@ -119,9 +120,27 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
                 fmt::format("unknown method \"{}\" (known: {})", method, selector_names()));
   }
+  // A selection's reconstruction, its matrix from budget.workspace when given and back to it: these
+  // measures rebuild the whole motion once or more per file, and the reconstruction's spare is idle
+  // while the keys are selected (fresh, a matrix-sized block per call that glibc serves from its
+  // heap once its mmap threshold has risen, growing the heap beside the spares).
+  struct Rebuilt {
+    Workspace* workspace;
+    Motion motion;
+    Rebuilt(Workspace* to, Motion rebuilt) : workspace(to), motion(std::move(rebuilt)) {}
+    Rebuilt(const Rebuilt&) = delete;
+    Rebuilt& operator=(const Rebuilt&) = delete;
+    ~Rebuilt() {
+      if (workspace != nullptr) workspace->give_back(std::move(motion));
+    }
+  };
+  auto rebuild = [&](const KeySelection& sel) {  // a selector's keys: valid
+    return Rebuilt{budget.workspace,
+                   *reconstruct_with(motion, sel.keys, input.reconstruct, budget.workspace)};
+  };
   auto measure = [&](const KeySelection& sel) {
-    const Motion rebuilt = *reconstruct(motion, sel.keys, input.reconstruct);  // a selector's keys: valid
-    return max_position_error_cm(motion, rebuilt, 0, motion.frames - 1, input.unit_cm,
+    const Rebuilt rebuilt = rebuild(sel);
+    return max_position_error_cm(motion, rebuilt.motion, 0, motion.frames - 1, input.unit_cm,
                                  std::numeric_limits<double>::infinity());
   };
   // The contact promise's largest error of a selection (0 without one), and whether a selection
@@ -129,17 +148,18 @@ Result<KeySelection> select_max_error(const SelectorInput& input, std::string_vi
   Pose pose;
   auto measure_contact = [&](const KeySelection& sel) {
     if (!contact || !budget.contact->has_contact()) return 0.0;
-    const Motion rebuilt = *reconstruct(motion, sel.keys, input.reconstruct);
+    const Rebuilt rebuilt = rebuild(sel);
     double worst = 0.0;
     for (std::size_t f = 0; f < motion.frames; ++f)
-      worst = std::max(worst, budget.contact->frame_error_cm(motion.skeleton, f, rebuilt.frame(f), pose));
+      worst =
+          std::max(worst, budget.contact->frame_error_cm(motion.skeleton, f, rebuilt.motion.frame(f), pose));
     return worst;
   };
   auto keeps_promises = [&](const KeySelection& sel) {
     if (!contact) return true;
-    const Motion rebuilt = *reconstruct(motion, sel.keys, input.reconstruct);
+    const Rebuilt rebuilt = rebuild(sel);
     for (std::size_t f = 0; f < motion.frames; ++f) {
-      if (!budget.contact->keeps_frame(motion.skeleton, f, rebuilt.frame(f), pose)) return false;
+      if (!budget.contact->keeps_frame(motion.skeleton, f, rebuilt.motion.frame(f), pose)) return false;
     }
     return true;
   };

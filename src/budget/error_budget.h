@@ -8,6 +8,10 @@
 #include "keypose/select.h"
 #include "keypose/selectors.h"
 
+namespace keypose {
+class Workspace;
+}
+
 namespace keypose::detail {
 
 struct ContactPromise;  // src/metrics/contact_promise.h
@@ -19,6 +23,9 @@ struct ErrorBudget {
   /// The promises beyond max_cm / max_deg on the same motion (src/metrics/contact_promise.h: the
   /// contact promise, the promises per joint, with any method); null or inactive: none.
   const ContactPromise* contact = nullptr;
+  /// Where the measures' rebuilt channel matrices come from and go back to (null: allocated);
+  /// extract_keys passes its own, so that they reuse the reconstruction's spare.
+  Workspace* workspace = nullptr;
 };
 
 /// An angle budget (max_deg != 0) is met by optimal's exact search alone: kInvalidArgument naming

@@ -103,6 +103,23 @@ void Workspace::give_back(Extraction&& extraction) noexcept {
   give_back(std::move(extraction.reconstructed));
 }
 
+std::vector<std::uint32_t> Workspace::take_counts(std::size_t n) {
+  std::vector<std::uint32_t> out;
+  {
+    const std::lock_guard lock(mutex_);
+    out = std::move(counts_);
+    counts_ = {};
+  }
+  out.assign(n, 0);  // in the kept storage when it has room
+  return out;
+}
+
+void Workspace::give_back(std::vector<std::uint32_t>&& counts) noexcept {
+  const std::lock_guard lock(mutex_);
+  if (counts.capacity() > counts_.capacity()) std::swap(counts_, counts);
+  counts = {};  // the smaller of the two, freed under the lock: a 64 KB heap block, no unmapping
+}
+
 std::string Workspace::take_text(std::size_t bytes) {
   std::string out;
   {
@@ -128,12 +145,12 @@ void Workspace::give_back(std::string&& text) noexcept {
 
 std::size_t Workspace::spare_count() const {
   const std::lock_guard lock(mutex_);
-  return spares_.size() + point_spares_.size();
+  return spares_.size() + point_spares_.size() + (counts_.capacity() > 0 ? 1 : 0);
 }
 
 std::size_t Workspace::spare_bytes() const {
   const std::lock_guard lock(mutex_);
-  std::size_t bytes = text_.capacity();
+  std::size_t bytes = text_.capacity() + counts_.capacity() * sizeof(std::uint32_t);
   for (const auto& s : spares_) bytes += s.capacity() * sizeof(double);
   for (const auto& s : point_spares_) bytes += s.capacity() * sizeof(Vec3);
   return bytes;

@@ -54,21 +54,24 @@ bool has_rotation(const Joint& j) {
 
 }  // namespace
 
-double detail::kth_smallest(std::span<double> values, std::size_t k) {
+double detail::kth_smallest(std::span<double> values, std::size_t k, Workspace* workspace) {
   assert(k < values.size());
   // Order-preserving key of a double's bits: negative numbers reversed, positive ones above them.
   const auto key = [](double v) {
     const auto bits = std::bit_cast<std::uint64_t>(v);
     return (bits >> 63) != 0 ? ~bits : bits | (std::uint64_t{1} << 63);
   };
-  // 14 bits (sign, exponent, 2 of the mantissa): a 64 KB table, which glibc serves from its heap
-  // and keeps there for the next call. With 16 bits the 256 KB table was mapped afresh per call
-  // until glibc's mmap threshold rose, about 100 of the first file's page faults from Python
-  // (issue 29, docs/results.md "Whole processes"); the larger bucket leaves nth_element a little
+  // 14 bits (sign, exponent, 2 of the mantissa): a 64 KB table, the workspace's kept one when
+  // given, else glibc's heap serves it (and keeps it there for the next call). With 16 bits the 256 KB table
+  // was mapped afresh per call until glibc's mmap threshold rose, about 100 of the first file's page faults
+  // from Python (issue 29, docs/results.md "Whole processes"); the larger bucket leaves nth_element a little
   // more to do.
   constexpr int kBucketBits = 14;
+  static_assert(kKthSmallestBuckets == std::size_t{1} << kBucketBits);
   constexpr int kShift = 64 - kBucketBits;
-  std::vector<std::uint32_t> count(std::size_t{1} << kBucketBits, 0);
+  std::vector<std::uint32_t> count = workspace != nullptr
+                                         ? workspace->take_counts(kKthSmallestBuckets)
+                                         : std::vector<std::uint32_t>(kKthSmallestBuckets, 0);
   for (const double v : values) ++count[key(v) >> kShift];
   std::size_t bucket = 0;
   std::size_t below = 0;  // values in the buckets before `bucket`
@@ -80,6 +83,7 @@ double detail::kth_smallest(std::span<double> values, std::size_t k) {
   }
   const auto nth = values.begin() + static_cast<std::ptrdiff_t>(k - below);
   std::nth_element(values.begin(), nth, values.begin() + static_cast<std::ptrdiff_t>(n));
+  if (workspace != nullptr) workspace->give_back(std::move(count));
   return *nth;
 }
 
@@ -161,7 +165,7 @@ Result<PositionError> measure_position_error(const Motion& original, const Motio
   for (double& m : e.joint_mean_cm) m /= static_cast<double>(n);
   // Nearest-rank 95th percentile: the ceil(0.95 N)-th smallest value.
   const auto rank = static_cast<std::size_t>(std::ceil(0.95 * count));
-  e.p95_cm = detail::kth_smallest(all, std::max<std::size_t>(rank, 1) - 1);
+  e.p95_cm = detail::kth_smallest(all, std::max<std::size_t>(rank, 1) - 1, workspace);
   if (!options.angles) return e;
 
   // Angular error of each joint's local rotation, via quaternions (q and -q are the same

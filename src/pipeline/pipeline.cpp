@@ -225,7 +225,8 @@ Result<Extraction> run_stages(Extraction ex, const ExtractOptions& options,
           ? detail::select_max_error(input, options.method, selector,
                                      detail::ErrorBudget{.max_cm = options.budget.max_cm,
                                                          .max_deg = options.budget.max_deg,
-                                                         .contact = promise ? &*promise : nullptr})
+                                                         .contact = promise ? &*promise : nullptr,
+                                                         .workspace = workspace})
           : select_keys(options.method, input, budget_key_count(options.budget, n), selector);
   if (!selection) return std::unexpected(selection.error());
   ex.selection = std::move(*selection);

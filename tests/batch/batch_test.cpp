@@ -87,6 +87,27 @@ TEST(BatchLibrary, LargestFirstOrderKeepsTiesAndMissingFilesInSortedOrder) {
   fs::remove_all(dir);
 }
 
+// One job takes the files largest first too (its workspace is then sized by the first file); the
+// rows keep the sorted order. Files that fail to parse, so that no data is needed.
+TEST(BatchLibrary, OneJobTakesTheLargestFirstAndKeepsTheRowsSorted) {
+  const fs::path dir = test::scratch_dir("keypose_one_job_order");
+  const auto file = [&](const char* name, std::size_t bytes) {
+    std::ofstream(dir / name) << "HIERARCHY\n" << std::string(bytes, '#');
+    return BatchInput{dir / name, name};
+  };
+  const std::vector<BatchInput> inputs{file("a.bvh", 10), file("b.bvh", 300), file("c.bvh", 20)};
+  std::vector<std::string> taken;
+  const auto rows = run_batch_files(inputs, {}, 1, [&](const BatchRow& row) { taken.push_back(row.file); });
+  EXPECT_EQ(taken, (std::vector<std::string>{inputs[1].path.string(), inputs[2].path.string(),
+                                             inputs[0].path.string()}));
+  ASSERT_EQ(rows.size(), std::size_t{3});
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].file, inputs[i].path.string());
+    EXPECT_EQ(rows[i].status, "error");
+  }
+  fs::remove_all(dir);
+}
+
 TEST(BatchLibrary, ShardsPartitionTheSortedList) {
   std::vector<BatchInput> all;
   for (int i = 0; i < 11; ++i) all.push_back({fs::path(std::to_string(i)), std::to_string(i)});

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -85,11 +86,11 @@ TEST(Workspace, AFileReadAgainTakesNoNewBuffer) {
     counts.push_back(workspace.spare_count());
     bytes.push_back(workspace.spare_bytes());
   }
-  // The channel matrix (analysed), the features, the reconstruction, the distances, and the foot
+  // The channel matrix (analysed), the features, the reconstruction, the distances, the foot
   // contacts' two chains' positions (source and reconstruction; the chains are posed from the
-  // motions' rows in place): the same six buffers every round, so no round after the first
-  // allocated one.
-  EXPECT_EQ(counts, (std::vector<std::size_t>{6, 6, 6}));
+  // motions' rows in place) and the p95's table of counts: the same seven buffers every round, so
+  // no round after the first allocated one.
+  EXPECT_EQ(counts, (std::vector<std::size_t>{7, 7, 7}));
   EXPECT_EQ(bytes[1], bytes[0]);
   EXPECT_EQ(bytes[2], bytes[0]);
   EXPECT_GT(bytes[0], std::size_t{344} * 96 * sizeof(double));  // at least the walk's 344 x 96 channels
@@ -114,6 +115,32 @@ TEST(Workspace, TakesTheSmallestSpareThatFitsAndKeepsTheLargest) {
   EXPECT_GE(fresh.capacity(), std::size_t{1'000'000});
   EXPECT_EQ(workspace.spare_count(), Workspace::kMaxSpares - 1);
   EXPECT_EQ(workspace.take_values(1401).capacity(), std::size_t{1500});  // the largest spare
+}
+
+// The table of counts (kth_smallest's): zeros in the kept storage, one table kept, the largest.
+TEST(Workspace, KeepsOneTableOfCountsTheLargest) {
+  Workspace workspace;
+  const std::size_t none = workspace.spare_bytes();  // the empty text buffer's inline room
+  std::vector<std::uint32_t> table = workspace.take_counts(1000);
+  EXPECT_EQ(table, std::vector<std::uint32_t>(1000, 0));
+  EXPECT_EQ(workspace.spare_count(), std::size_t{0});
+  table[7] = 3;
+  const std::uint32_t* storage = table.data();
+  workspace.give_back(std::move(table));
+  EXPECT_EQ(workspace.spare_count(), std::size_t{1});
+  EXPECT_EQ(workspace.spare_bytes(), none + std::size_t{1000} * sizeof(std::uint32_t));
+  std::vector<std::uint32_t> again = workspace.take_counts(500);  // fits: the same storage, zeroed
+  EXPECT_EQ(again.data(), storage);
+  EXPECT_EQ(again, std::vector<std::uint32_t>(500, 0));
+  EXPECT_EQ(workspace.spare_count(), std::size_t{0});
+  std::vector<std::uint32_t> small(10, 1);
+  workspace.give_back(std::move(again));
+  workspace.give_back(std::move(small));  // smaller than the kept one: dropped
+  EXPECT_EQ(workspace.spare_count(), std::size_t{1});
+  EXPECT_EQ(workspace.spare_bytes(), none + std::size_t{1000} * sizeof(std::uint32_t));
+  EXPECT_EQ(workspace.take_counts(2000).size(), std::size_t{2000});  // too small: a new table
+  workspace.give_back(std::vector<std::uint32_t>{});                 // no storage: nothing kept
+  EXPECT_EQ(workspace.spare_count(), std::size_t{0});
 }
 
 // A new buffer of 128 KB or more fills whole 2 MB huge pages but for malloc's header (64 bytes), so
