@@ -336,8 +336,8 @@ std::vector<BatchRow> run_batch_files(std::span<const BatchInput> inputs, BatchJ
   // The largest files first, for one worker too: its workspace's spares are then sized by the
   // first file and fit every later one. In the sorted order a larger file after a smaller one
   // missed the spares and took new buffers while the smaller ones stayed kept, so the workspace
-  // held two files' worth (a --max-error batch with promises over the 25 CMU files: 51.8 MB
-  // against 41.4; docs/results.md, "Whole processes").
+  // held two files' worth (a --max-error batch with promises over the 25 CMU files: 53.0 MB
+  // against 42.4; docs/results.md, "Whole processes").
   const std::vector<std::size_t> order = largest_first_order(inputs);
   // One workspace per worker (workspace.h): each file reuses the buffers of the one before.
   std::vector<std::unique_ptr<Workspace>> idle_workspaces;
