@@ -17,11 +17,12 @@ from __future__ import annotations
 
 import numbers
 import os
-import threading
-import warnings
-# collections.abc, not typing: the names serve isinstance checks and (string) annotations, and
-# importing typing took 9 ms of the 25 ms of `import keypose` (python3 -X importtime).
-from collections.abc import Iterable, Mapping, Sequence
+# The abstract classes collections.abc re-exports (collections/abc.py is `from _collections_abc
+# import *`), from the module that defines them, which the interpreter's start-up has imported
+# (os uses it): `collections.abc` would import the collections package too, 2.7 ms of `import
+# keypose` (python3 -X importtime), and typing took 9 ms. They serve isinstance checks and
+# (string) annotations.
+from _collections_abc import Iterable, Mapping, Sequence
 
 from . import _keypose
 from ._keypose import Error, Extraction, Motion, Skeleton
@@ -435,8 +436,11 @@ def write_gltf(extraction: Extraction, path, *, include_original: bool = False) 
     """
     extraction = _extraction(extraction)
     record = _keypose.write_gltf(extraction, _path("path", path), _bool("include_original", include_original))
-    for line in record["warnings"]:
-        warnings.warn(line, UserWarning, stacklevel=2)
+    if record["warnings"]:
+        import warnings  # here, not at `import keypose`: the only use
+
+        for line in record["warnings"]:
+            warnings.warn(line, UserWarning, stacklevel=2)
     return record
 
 
@@ -516,12 +520,6 @@ def discover(inputs) -> list:
 
 # Each thread's read and extract reuse that thread's buffers from one file to the next
 # (_keypose.Workspace, keypose/workspace.h): a Motion or Extraction gives its buffers back when its
-# last reference goes. Owned by the thread (threading.local), so threads never wait for each other.
-_thread_state = threading.local()
-
-
-def _workspace() -> "_keypose.Workspace":
-    workspace = getattr(_thread_state, "workspace", None)
-    if workspace is None:
-        workspace = _thread_state.workspace = _keypose.Workspace()
-    return workspace
+# last reference goes. Owned by the thread (kept in its thread state by the module, as a
+# threading.local would keep it), so threads never wait for each other.
+_workspace = _keypose.thread_workspace

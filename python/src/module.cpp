@@ -20,6 +20,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -547,7 +548,7 @@ py::array_t<double> positions(const PyMotion& pm, const py::object& frames) {
 
 // The buffers of a Motion or an Extraction go back to the workspace they came from when its last
 // reference goes (in whichever thread that is: Workspace is thread-safe), for the next read or
-// extract of the thread that owns the workspace (keypose/__init__.py keeps one per thread).
+// extract of the thread that owns the workspace (thread_workspace: one per Python thread).
 struct GiveBackTo {
   std::shared_ptr<kp::Workspace> workspace;
   template <typename T>
@@ -1431,6 +1432,25 @@ PYBIND11_MODULE(_keypose, m) {
       .def(py::init<>())
       .def_property_readonly("spare_count", &kp::Workspace::spare_count)
       .def_property_readonly("spare_bytes", &kp::Workspace::spare_bytes);
+  // The calling Python thread's workspace, made by its first call: each thread reads and extracts
+  // with its own buffers and never waits for another's. Kept in the thread's state dictionary
+  // (PyThreadState_GetDict, where CPython keeps extensions' per-thread state), which goes when the
+  // thread's state does, as a threading.local's value would; here rather than in a threading.local
+  // so that `import keypose` does not import threading (about 4 ms of it, docs/python.md).
+  m.def(
+      "thread_workspace",
+      []() -> py::object {
+        PyObject* state = PyThreadState_GetDict();  // borrowed; null only without a thread state
+        if (state == nullptr)
+          throw std::runtime_error("keypose: no Python thread state to keep a workspace in");
+        static const char* const kKey = "keypose.workspace";
+        if (PyObject* kept = PyDict_GetItemString(state, kKey); kept != nullptr)
+          return py::reinterpret_borrow<py::object>(kept);
+        py::object workspace = py::cast(std::make_shared<kp::Workspace>());
+        if (PyDict_SetItemString(state, kKey, workspace.ptr()) != 0) throw py::error_already_set();
+        return workspace;
+      },
+      "The calling thread's Workspace (made by its first call; it goes with the thread).");
   m.def("read", &read_motion, py::arg("path"), py::arg("skeleton"), py::arg("fps"), py::arg("strict"),
         py::arg("workspace").none(true) = nullptr);
   m.def("extract", &extract, py::arg("motion"), py::arg("arguments"),
