@@ -20,16 +20,6 @@ set(KEYPOSE_PY_STAGE ${CMAKE_CURRENT_BINARY_DIR}/keypose)  # importable: PYTHONP
 pybind11_add_module(_keypose NO_EXTRAS src/module.cpp)
 target_link_libraries(_keypose PRIVATE keypose keypose_render fmt::fmt
                       nlohmann_json::nlohmann_json keypose_warnings)
-# libassimp loaded by the first scene read instead of by `import keypose` (src/assimp_on_demand.cpp:
-# the module defines the assimp functions the scene reader calls, each loading libassimp on first use;
-# --as-needed then leaves libassimp out of the libraries the module needs). ELF with dlopen only.
-if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  target_sources(_keypose PRIVATE src/assimp_on_demand.cpp)
-  target_link_libraries(_keypose PRIVATE assimp::assimp ${CMAKE_DL_LIBS})
-  set_source_files_properties(src/assimp_on_demand.cpp PROPERTIES COMPILE_DEFINITIONS
-                              "KEYPOSE_ASSIMP_SONAME=\"$<TARGET_SONAME_FILE_NAME:assimp::assimp>\"")
-  target_link_options(_keypose PRIVATE LINKER:--as-needed)
-endif()
 set_target_properties(keypose_render PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the module
 set_target_properties(_keypose PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KEYPOSE_PY_STAGE})
 
