@@ -160,6 +160,11 @@ struct BatchJobOptions {
   /// Runs the writes of one job (its result and glTF together, or its error record): the CLI
   /// holds Ctrl-C back meanwhile, so that they are whole or not there. Empty: they just run.
   std::function<void(const std::function<void()>& writes)> around_writes;
+  /// A front-end's name for the option field of a file's error (Error::field: an ExtractOptions
+  /// field, "budget.joints[0]"), written in its row and error record: the CLI's flag
+  /// (`--joint-error`), Python's keyword (`joint_error`), through settings_field_of
+  /// (extract_settings.h). Empty: the library's name.
+  std::function<std::string(std::string_view field)> field_name;
 };
 
 /// What made a batch's results (docs/batch.md, "Reruns"), one line of JSON: {"keypose_version",

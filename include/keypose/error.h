@@ -34,9 +34,17 @@ struct Error {
   std::uint32_t line = 0;
   std::uint32_t column = 0;
   std::string message;
+  /// The option field the error is about, as the options of the call name it ("keys",
+  /// "budget.joints[2]"); empty: none. It is data, not text, so that a front-end names it its own
+  /// way (the CLI's flag, Python's keyword) by replacing this member: the message then says the
+  /// rest ("must be >= 2, got 1"), and described() puts the two together.
+  std::string field = {};
 
-  /// "FILE:LINE:COL: message" (or "FILE: message" without a position), on one line: control
-  /// bytes of the file name or the message (a newline, a terminal escape) are written as \xNN.
+  /// "FIELD: message", or the message alone without a field.
+  [[nodiscard]] std::string described() const;
+  /// "FILE:LINE:COL: described()" (or "FILE: described()" without a position), on one line:
+  /// control bytes of the file name or the message (a newline, a terminal escape) are written as
+  /// \xNN.
   [[nodiscard]] std::string located_message() const;
 };
 
@@ -47,6 +55,12 @@ using Result = std::expected<T, Error>;
 inline std::unexpected<Error> fail(ErrorCode code, std::string file, std::uint32_t line, std::uint32_t column,
                                    std::string message) {
   return std::unexpected<Error>(Error{code, std::move(file), line, column, std::move(message)});
+}
+
+/// The same for an error about one option field (Error::field): `fail_field(ErrorCode::kInvalidArgument,
+/// "keys", "must be >= 2, got 1")`, not tied to a file or a position.
+inline std::unexpected<Error> fail_field(ErrorCode code, std::string field, std::string message) {
+  return std::unexpected<Error>(Error{code, "", 0, 0, std::move(message), std::move(field)});
 }
 
 }  // namespace keypose

@@ -57,19 +57,33 @@ struct ExtractSettings {
 
 /// The options of settings, after every check that needs no motion (the fields' ranges, the
 /// budgets that exclude each other, the controls and pins the selector takes, then
-/// check_extract_options). kInvalidArgument with a message that names the fields of
-/// ExtractSettings ("keys and ratio are two budgets: give one"); what needs the frames (a key
-/// count above them, a pin outside the analysed frames, a pattern that matches no joint) is
-/// extract_keys'.
+/// check_extract_options). kInvalidArgument naming the fields of ExtractSettings: a field's range
+/// as Error::field with the rest in the message (field "keys", "must be >= 2, got 1"; a joint
+/// rule's field "joint_error" or "joint_angle"), a rule of several fields in the message ("keys and
+/// ratio are two budgets: give one"); what needs the frames (a key count above them, a pin outside
+/// the analysed frames, a pattern that matches no joint) is extract_keys'.
 Result<ExtractOptions> extract_options_from(const ExtractSettings& settings);
 
-/// A library message about the ExtractOptions that extract_options_from(settings) made (its own
-/// checks, and extract_keys' refusals of what needs the motion) with the options' fields it names
-/// written as the settings fields they came from: max_cm as max_error_cm, max_deg as
-/// max_angle_deg, max_contact_cm as max_contact_error_cm, unit.user_cm_per_unit as unit_cm, and
-/// budget.joints[i] (the rules of joint_error, then those of joint_angle) as joint_error or
-/// joint_angle, the message naming the rule's pattern: `joint_error: the pattern "nosuch*" matches
-/// no joint (...)`. A front-end then names those with its own table (rename_fields).
-std::string settings_fields_in(std::string_view message, const ExtractSettings& settings);
+/// The range extract_options_from accepts for a field of ExtractSettings, as a help text shows
+/// it: "INT>=2" (keys), "INT>=1" (max_segment, swarm_size, iterations, threads), "NUM>0"
+/// (max_error_cm, max_angle_deg, max_contact_error_cm, unit_cm), "NUM>=0" (saliency_threshold,
+/// contact_height_cm, contact_speed_cm_per_s), "PCT in (0, 100]" (ratio), "NUM in (-1, 1)"
+/// (alpha); empty for a field without one. A front-end states the library's bounds with it
+/// instead of checking a copy of them.
+std::string settings_range(std::string_view field);
+
+/// The settings field that the ExtractOptions field of an error (Error::field) came from, for the
+/// options that extract_options_from made (rules checked): budget.joints[i] (extract_keys' refusal of a
+/// pattern that matches no joint) as joint_error or joint_angle, by the kind of the rule's bound; any other
+/// field as it is. A front-end then names it its own way (the CLI `--joint-error`, Python
+/// `joint_error`): the field is data, the message is not rewritten.
+std::string settings_field_of(std::string_view field, const ExtractOptions& options);
+
+/// A library message about ExtractOptions (check_extract_options') with the options' fields it
+/// names in its text written as the settings fields they come from: max_cm as max_error_cm,
+/// max_deg as max_angle_deg, max_contact_cm as max_contact_error_cm, unit.user_cm_per_unit as
+/// unit_cm ("an angle budget (max_angle_deg) needs method optimal, not greedy"). A front-end then
+/// names those with its own table (rename_fields).
+std::string settings_fields_in(std::string_view message);
 
 }  // namespace keypose

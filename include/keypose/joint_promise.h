@@ -33,8 +33,8 @@ struct JointPromise {
 bool joint_name_matches(std::string_view pattern, std::string_view name) noexcept;
 
 /// A rule well formed: a non-empty pattern, both bounds finite and >= 0, at least one > 0 (an
-/// unclosed `[` is taken literally, as fnmatch does). kInvalidArgument naming field (e.g.
-/// "budget.joints[2]") and the bound.
+/// unclosed `[` is taken literally, as fnmatch does). kInvalidArgument with Error::field = field
+/// (e.g. "budget.joints[2]"), the message naming the pattern and the bound.
 Result<void> check_joint_promise(const JointPromise& rule, std::string_view field = "joint promise");
 
 /// The bounds per joint that the rules give a skeleton: per joint, the tightest (smallest) bound of
@@ -46,8 +46,8 @@ struct JointBounds {
   std::vector<std::vector<std::size_t>> matched;
 };
 
-/// The rules resolved on skeleton. kInvalidArgument for a rule that fails check_joint_promise
-/// (field "budget.joints[i]") and for a pattern that matches no joint (the message names the
+/// The rules resolved on skeleton. kInvalidArgument, Error::field "budget.joints[i]", for a rule
+/// that fails check_joint_promise and for a pattern that matches no joint (the message names the
 /// pattern and a few joint names).
 Result<JointBounds> resolve_joint_promises(const Skeleton& skeleton, std::span<const JointPromise> rules);
 

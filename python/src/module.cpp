@@ -77,7 +77,7 @@ namespace {
   exc.attr("line") = e.line == 0 ? py::object(py::none()) : py::object(py::int_(e.line));
   exc.attr("column") = e.column == 0 ? py::object(py::none()) : py::object(py::int_(e.column));
   exc.attr("code") = kp::error_code_name(e.code);
-  exc.attr("message") = e.message;
+  exc.attr("message") = e.described();  // the field (Error::field, as the caller named it) first
   PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(exc.ptr())), exc.ptr());
   throw py::error_already_set();
 }
@@ -694,19 +694,23 @@ kp::ExtractSettings settings_from(const py::dict& d) {
   return s;
 }
 
-// The library's options for extract's arguments (extract_options_from: every rule of which goes
-// with which), its message with the settings' fields named as extract's keyword arguments.
-// A library message about the options of arguments (extract_options_from's, or extract_keys' on a
-// motion) with the fields it names written as extract's keyword arguments.
-kp::Error with_keywords(kp::Error e, const py::dict& arguments) {
+// A library error about extract's arguments (extract_options_from's, its fields the settings'; or,
+// with the options it made, extract_keys' on a motion, its fields the options': settings_field_of)
+// with its field (Error::field) and the fields its text names as extract's keyword arguments: the
+// settings' names but for pinned_frames.
+kp::Error with_keywords(kp::Error e, const kp::ExtractOptions* options = nullptr) {
   static constexpr kp::FieldName kKeywordOf[] = {{"pinned_frames", "pinned"}};
-  e.message = kp::rename_fields(kp::settings_fields_in(e.message, settings_from(arguments)), kKeywordOf);
+  if (options != nullptr) e.field = kp::settings_field_of(e.field, *options);
+  if (e.field == kKeywordOf[0].field) e.field = kKeywordOf[0].name;
+  e.message = kp::rename_fields(kp::settings_fields_in(e.message), kKeywordOf);
   return e;
 }
 
+// The library's options for extract's arguments (extract_options_from: every rule of which goes
+// with which, and of their values).
 kp::ExtractOptions options_from(const py::dict& arguments) {
   auto options = kp::extract_options_from(settings_from(arguments));
-  if (!options) raise_error(with_keywords(options.error(), arguments));
+  if (!options) raise_error(with_keywords(options.error()));
   return *std::move(options);
 }
 
@@ -740,7 +744,7 @@ PyExtraction extract(const PyMotion& pm, const py::dict& arguments,
       out.run = shared_from(std::move(*ex), workspace);
     }
   }
-  if (error) raise_error(with_keywords(*error, arguments));
+  if (error) raise_error(with_keywords(*error, &out.options));
   return out;
 }
 
@@ -1505,6 +1509,12 @@ PYBIND11_MODULE(_keypose, m) {
          const std::shared_ptr<kp::Workspace>& workspace) {
         kp::BatchJobOptions job;
         job.extract = options;
+        // A file's error names the option it is about as the keyword argument (`joint_error`).
+        job.field_name = [&options](std::string_view field) {
+          kp::Error named;
+          named.field = std::string(field);
+          return with_keywords(std::move(named), &options).field;
+        };
         kp::BatchRow row;
         {
           py::gil_scoped_release nogil;

@@ -3,6 +3,7 @@ library's per-file job, run_batch_file, and batch_row_json (keypose/batch.h). No
 
 import csv
 import json
+import pathlib
 
 import pytest
 
@@ -54,3 +55,17 @@ def test_extract_row_checks_options_first_and_writes_nothing(tmp_path):
     assert (row["status"], row["result"], row["keys"]) == ("error", "missing.bvh.json", None)
     assert str(missing) in row["error"]
     assert list(tmp_path.iterdir()) == []  # the row only: no result, no error record
+
+
+def test_an_error_row_names_the_joint_rule_as_each_front_end_does(cli, tmp_path):
+    # The error's field (keypose::Error::field, budget.joints[0]) is named by the front-end: the
+    # keyword argument here, the flag in `keypose batch`'s row, the rest of the text the same.
+    canonical = pathlib.Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "bvh" / "canonical.bvh"
+    joints = ' matches no joint (glob on joint names, case counts; the joints: Hips, Chest, Head (3 joints))'
+    row = keypose.dask.extract_row(str(canonical), "canonical.bvh",
+                                   {"method": "greedy", "joint_angle": {"Hips": 5}, "joint_error": {"Nosuch*": 1}})
+    assert row["error"] == f'{canonical}: joint_error: the pattern "Nosuch*"{joints}'
+    cli("batch", canonical, "-o", tmp_path / "out", "--method", "greedy", "--joint-angle", "Hips=5",
+        "--joint-error", "Nosuch*=1", check=False)
+    listed = json.loads((tmp_path / "out" / "summary.json").read_text())["results"]
+    assert listed[0]["error"] == f'{canonical}: --joint-error: the pattern "Nosuch*"{joints}'

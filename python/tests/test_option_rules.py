@@ -138,3 +138,40 @@ def test_a_joint_pattern_that_matches_no_joint_names_its_keyword(cli):
         assert done.returncode == 2
         flag = "--" + name.replace("_", "-")
         assert done.stderr == f'keypose: error: {FIXTURE}: {flag}: the pattern "Nosuch*"{joints}\n'
+
+
+# Every bad value is the library's refusal in both front-ends: Python passes it on as given, the CLI
+# too (no CLI11 range check before the library's, no "not given" placeholder): the field of the
+# error (keypose::Error::field) first, as the keyword argument and as the flag.
+BAD_VALUES = [
+    ({"keys": 1}, ["--keys", "1"], "keys: must be >= 2, got 1"),
+    ({"keys": -1}, ["--keys", "-1"], "keys: must be >= 2, got -1"),
+    ({"ratio": 0.0}, ["--ratio", "0"], "ratio must be in (0, 100] percent, got 0"),
+    ({"max_error_cm": 0.0}, ["--max-error", "0"], "max_error_cm: must be positive and finite, got 0"),
+    ({"max_error_cm": float("nan")}, ["--max-error", "nan"], "max_error_cm: must be positive and finite, got nan"),
+    ({"method": "optimal", "max_angle_deg": 0.0}, ["--max-angle", "0"],
+     "max_angle_deg: must be positive and finite, got 0"),
+    ({"max_contact_error_cm": -1.0}, ["--max-contact-error", "-1"],
+     "max_contact_error_cm: must be positive and finite, got -1"),
+    ({"unit_cm": float("inf")}, ["--unit-cm", "inf"], "unit_cm: must be positive and finite, got inf"),
+    ({"method": "optimal", "objective": "position", "max_segment": 0}, ["--objective", "position", "--max-segment", "0"],
+     "max_segment: must be >= 1, got 0"),
+    ({"method": "saliency", "saliency_threshold": -0.5}, ["--saliency-threshold", "-0.5"],
+     "saliency_threshold: must be >= 0 and finite, got -0.5"),
+    ({"method": "qpso", "swarm_size": 0}, ["--swarm-size", "0"], "swarm_size: must be >= 1, got 0"),
+    ({"method": "afsa", "iterations": -3}, ["--iterations", "-3"], "iterations: must be >= 1, got -3"),
+    ({"threads": 0}, ["--threads", "0"], "threads: must be >= 1, got 0"),
+]
+BAD_VALUE_FLAG_OF = {"keys": "--keys", "ratio": "--ratio", "max_error_cm": "--max-error",
+                     "max_angle_deg": "--max-angle", "max_contact_error_cm": "--max-contact-error",
+                     "unit_cm": "--unit-cm", "max_segment": "--max-segment",
+                     "saliency_threshold": "--saliency-threshold", "swarm_size": "--swarm-size",
+                     "iterations": "--iterations", "threads": "--threads"}
+
+
+@pytest.mark.parametrize("keywords, flags, message", BAD_VALUES, ids=[" ".join(c[1]) for c in BAD_VALUES])
+def test_every_bad_value_is_the_librarys_refusal_in_both_front_ends(cli, keywords, flags, message):
+    assert python_refusal(keywords) == message
+    field = list(keywords)[-1]  # the bad value is the last argument of each case
+    flagged = BAD_VALUE_FLAG_OF[field] + message[len(field):]
+    assert cli_refusal(cli, keywords.get("method", "cosine"), flags) == flagged

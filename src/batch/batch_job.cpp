@@ -135,7 +135,10 @@ void record_error(BatchRow& row, const Error& error, const fs::path& err_record,
                   const BatchJobOptions& options) noexcept {
   row.status = "error";  // before anything that allocates: out of memory, the row still says so
   try {
-    row = batch_error_row(row.file, row.result, error.located_message(), row.time_ms);
+    // The option field the error is about (Error::field) as the front-end's user named it.
+    Error named = error;
+    if (options.field_name && !named.field.empty()) named.field = options.field_name(named.field);
+    row = batch_error_row(row.file, row.result, named.located_message(), row.time_ms);
     if (err_record.empty()) return;
     Json e;
     e["file"] = name_text(row.file);

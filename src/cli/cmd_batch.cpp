@@ -95,6 +95,8 @@ int run_batch(Context& ctx, const BatchCommandOptions& o) {
   job.output_dir = outdir;
   job.recompute = o.force;
   if (o.gltf) job.glb = extraction_glb;  // --unit-cm, else detected; the up axis turned to +Y
+  // A file's error names the option it is about as the flag that gave it (`--joint-error`).
+  job.field_name = [extract = job.extract](std::string_view field) { return flag_of_field(field, extract); };
   // Ctrl-C: each file's outputs are written whole or not at all (interrupt.h).
   job.around_writes = [](const std::function<void()>& writes) {
     const OutputSection writing;

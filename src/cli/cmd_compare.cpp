@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -28,39 +29,39 @@ namespace {
 
 struct CompareOptions {
   std::string file;
-  std::size_t keys = 0;  // 0: the cosine method's count at --alpha
+  std::optional<std::int64_t> keys;  // not given: the cosine method's count at --alpha
   double alpha = 0.95;
   std::string interp = "linear";
   bool unwrap = false;
   std::uint64_t seed = 1;
-  double unit_cm = 0;                // units: 0 detects it (detect_unit)
+  std::optional<double> unit_cm;     // not given: detected (detect_unit)
   std::vector<std::string> methods;  // empty: all
   bool keep_tpose = false;
   std::string skeleton;
   double fps = 0;
   std::string animation;
   bool json = false;
-  std::string objective;        // --objective for the optimal row (empty: e)
-  std::size_t max_segment = 0;  // --max-segment for the optimal row, --objective position only
-  std::size_t threads = 0;      // --threads (0: the machine's CPUs)
+  std::optional<std::string> objective;     // --objective for the optimal row (not given: e)
+  std::optional<std::int64_t> max_segment;  // --max-segment for the optimal row, --objective position only
+  std::optional<std::int64_t> threads;      // --threads (not given: the machine's CPUs)
 };
 
 int run_compare(Context& ctx, const CompareOptions& o) {
-  // The flags as the library's settings (a sentinel: not given); every rule of their values and of
-  // which goes with which is the library's (compare_options_from), its message with the settings'
-  // fields named as the flags that set them.
+  // The flags as the library's settings, one to one (left out: unset); every rule of their values
+  // and of which goes with which is the library's (compare_options_from), its error with the
+  // settings' fields named as the flags that set them.
   CompareSettings settings;
-  if (o.keys != 0) settings.keys = static_cast<std::int64_t>(o.keys);
+  settings.keys = o.keys;
   settings.methods = o.methods;
   settings.alpha = o.alpha;
   settings.interp = o.interp;
   settings.unwrap = o.unwrap;
   settings.seed = o.seed;
   settings.keep_tpose = o.keep_tpose;
-  if (o.unit_cm > 0) settings.unit_cm = o.unit_cm;
-  if (!o.objective.empty()) settings.objective = o.objective;
-  if (o.max_segment != 0) settings.max_segment = static_cast<std::int64_t>(o.max_segment);
-  if (o.threads != 0) settings.threads = static_cast<std::int64_t>(o.threads);
+  settings.unit_cm = o.unit_cm;
+  settings.objective = o.objective;
+  settings.max_segment = o.max_segment;
+  settings.threads = o.threads;
   static constexpr FieldName kFlagOf[] = {{"keys", "--keys"},           {"methods", "--methods"},
                                           {"alpha", "--alpha"},         {"interp", "--interp"},
                                           {"seed", "--seed"},           {"unit_cm", "--unit-cm"},
@@ -69,6 +70,8 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   auto checked = compare_options_from(settings);
   if (!checked) {
     Error e = checked.error();
+    for (const FieldName& name : kFlagOf)
+      if (e.field == name.field) e.field = name.name;
     e.message = rename_fields(e.message, kFlagOf);
     return report(ctx, e, kExitUsage);
   }
@@ -87,7 +90,7 @@ int run_compare(Context& ctx, const CompareOptions& o) {
   // On a terminal: the method being run and how many are left, with its seconds.
   const std::size_t rows = o.methods.empty() ? selectors().size() : o.methods.size();
   ElapsedStage stage(ctx, fmt::format("keypose compare: {} method{}{}", rows, rows == 1 ? "" : "s",
-                                      o.keys == 0 ? ", keys from the cosine method" : ""));
+                                      o.keys ? "" : ", keys from the cosine method"));
   options.before_row = [&stage](std::size_t row, std::size_t total, const std::string& method) {
     stage.start(fmt::format("keypose compare: {} ({} of {})", method, row + 1, total));
   };
@@ -128,7 +131,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("file", opts->file, "BVH or AMC file")->required();
   cmd->add_option("--keys", opts->keys,
                   "Key count for every method (default: the cosine method's count at --alpha)")
-      ->check(whole_at_least(2));
+      ->type_name(range_type_name("keys"));  // the values' ranges are the library's to check
   cmd->add_option("--alpha", opts->alpha, "Cosine threshold that sets the default key count")
       ->default_val(0.95);
   cmd->add_option("--methods", opts->methods, "Only these methods, NAME,NAME (default: all)")->delimiter(',');
@@ -142,7 +145,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option(
          "--unit-cm", opts->unit_cm,
          "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
-      ->check(positive_finite());
+      ->type_name(range_type_name("unit_cm"));
   cmd->add_flag(
       "--keep-tpose", opts->keep_tpose,
       "Analyse the leading synthetic frames too (the CMU T-pose frame 0, all-zero bind poses; skipped by "
@@ -152,7 +155,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
       ->type_name(kObjectiveTypeName);
   cmd->add_option("--max-segment", opts->max_segment,
                   "Optimal row with --objective position: at most N frames between two keys")
-      ->check(whole_at_least(1));
+      ->type_name(range_type_name("max_segment"));
   cmd->add_option("--skeleton", opts->skeleton, "ASF skeleton for AMC input");
   add_scene_input_options(*cmd, opts->fps, opts->animation);
   add_threads_option(*cmd, opts->threads);

@@ -35,10 +35,12 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   std::string methods;
   for (const SelectorInfo& s : selectors()) methods += fmt::format("\n  {}: {}", s.name, s.description);
   cmd.add_option("--method", opts.method, "Key selector, one of:" + methods)->default_val("cosine");
+  // The values' ranges are the library's to check (extract_options_from); the help states them
+  // from there (settings_range).
   cmd.add_option("--keys", opts.keys, "Key budget: exactly N keys (cosine: alpha found by bisection)")
-      ->check(whole_at_least(2));
+      ->type_name(range_type_name("keys"));
   cmd.add_option("--ratio", opts.ratio, "Key budget as a percentage of the analysed frames, (0, 100]")
-      ->check(percent_above_zero());
+      ->type_name(range_type_name("ratio"));
   cmd.add_option(
          "--interp", opts.interp,
          "Reconstruction: linear (the paper's), slerp, cubic (Hermite, tangents from the motion), or nlerp "
@@ -55,16 +57,16 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   add_scene_input_options(cmd, opts.fps, opts.animation);
   cmd.add_option("--max-error", opts.max_error_cm,
                  "Error budget: the fewest keys whose position error stays under CM on every frame and joint")
-      ->check(positive_finite());
+      ->type_name(range_type_name("max_error_cm"));
   cmd.add_option(
          "--max-angle", opts.max_angle_deg,
          "Error budget with --method optimal: the fewest keys whose every joint rotation stays within DEG "
          "degrees (alone or with --max-error)")
-      ->check(positive_finite());
+      ->type_name(range_type_name("max_angle_deg"));
   cmd.add_option("--max-contact-error", opts.max_contact_cm,
                  "Error budget: on every foot contact frame every standing foot joint stays within CM of the "
                  "source (with --max-error/--max-angle or alone)")
-      ->check(positive_finite());
+      ->type_name(range_type_name("max_contact_error_cm"));
   cmd.add_option(
          "--joint-error", opts.joint_error,
          "Error budget: joints whose names match the glob PATTERN stay within CM of the source on every "
@@ -83,7 +85,7 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option(
          "--unit-cm", opts.unit_cm,
          "Centimetres per skeleton unit (default: detected from the file, docs/conventions.md \"Units\")")
-      ->check(positive_finite());
+      ->type_name(range_type_name("unit_cm"));
   cmd.add_option("--objective", opts.objective,
                  "What --method optimal minimises: e (the paper's E, default) or position (cm after forward "
                  "kinematics, with the --interp reconstruction)")
@@ -91,16 +93,16 @@ void add_extract_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--max-segment", opts.max_segment,
                  "--objective position: at most N frames between two keys (faster on long files; exact only "
                  "when the bound does not bind)")
-      ->check(whole_at_least(1));
+      ->type_name(range_type_name("max_segment"));
   cmd.add_option("--pin", opts.pin,
                  "Keep these file frames as keys, F,F,... (cosine, greedy, optimal; each an analysed frame)")
       ->delimiter(',');
   cmd.add_option("--contact-height", opts.contact_height_cm,
                  "Foot contacts: a foot joint within CM of its lowest height in the clip (default 5)")
-      ->check(non_negative_finite());
+      ->type_name(range_type_name("contact_height_cm"));
   cmd.add_option("--contact-speed", opts.contact_speed_cm_per_s,
                  "Foot contacts: ... and moving at most CMS cm/s (default 20)")
-      ->check(non_negative_finite());
+      ->type_name(range_type_name("contact_speed_cm_per_s"));
   add_cited_method_options(cmd, opts);
 }
 
@@ -113,11 +115,11 @@ std::string interpolation_type_name() {
 void add_cited_method_options(CLI::App& cmd, ExtractCliOptions& opts) {
   cmd.add_option("--saliency-threshold", opts.saliency_threshold,
                  "--method saliency: a salient frame needs saliency >= T x the mean saliency (default 1)")
-      ->check(non_negative_finite());
+      ->type_name(range_type_name("saliency_threshold"));
   cmd.add_option("--swarm-size", opts.swarm_size, "--method afsa|qpso: fish / particles (default 20 / 40)")
-      ->check(whole_at_least(1));
+      ->type_name(range_type_name("swarm_size"));
   cmd.add_option("--iterations", opts.iterations, "--method afsa|qpso: swarm iterations (default 30 / 200)")
-      ->check(whole_at_least(1));
+      ->type_name(range_type_name("iterations"));
 }
 
 namespace {
@@ -177,33 +179,33 @@ constexpr FieldName kFlagOf[] = {{"method", "--method"},
                                  {"contact_speed_cm_per_s", "--contact-speed"},
                                  {"threads", "--threads"}};
 
-// The flags as the library's settings (a sentinel of ExtractCliOptions: not given); a malformed
+// The flags as the library's settings, one to one (a flag left out: unset); a malformed
 // --joint-error / --joint-angle is named as typed, before the library's rules of the combinations.
 Result<ExtractSettings> to_settings(const ExtractCliOptions& opts) {
   ExtractSettings s;
   s.method = opts.method;
   s.alpha = opts.alpha;
-  if (opts.keys != 0) s.keys = static_cast<std::int64_t>(opts.keys);
-  if (opts.ratio != 0) s.ratio = opts.ratio;
-  if (opts.max_error_cm != 0) s.max_error_cm = opts.max_error_cm;
-  if (opts.max_angle_deg != 0) s.max_angle_deg = opts.max_angle_deg;
-  if (opts.max_contact_cm != 0) s.max_contact_error_cm = opts.max_contact_cm;
-  if (!opts.interp.empty()) s.interp = opts.interp;
+  s.keys = opts.keys;
+  s.ratio = opts.ratio;
+  s.max_error_cm = opts.max_error_cm;
+  s.max_angle_deg = opts.max_angle_deg;
+  s.max_contact_error_cm = opts.max_contact_cm;
+  s.interp = opts.interp;
   s.unwrap = opts.unwrap;
-  if (!opts.objective.empty()) s.objective = opts.objective;
-  if (opts.max_segment != 0) s.max_segment = static_cast<std::int64_t>(opts.max_segment);
-  if (opts.saliency_threshold >= 0) s.saliency_threshold = opts.saliency_threshold;
-  if (opts.swarm_size != 0) s.swarm_size = static_cast<std::int64_t>(opts.swarm_size);
-  if (opts.iterations != 0) s.iterations = static_cast<std::int64_t>(opts.iterations);
+  s.objective = opts.objective;
+  s.max_segment = opts.max_segment;
+  s.saliency_threshold = opts.saliency_threshold;
+  s.swarm_size = opts.swarm_size;
+  s.iterations = opts.iterations;
   s.seed = opts.seed;
   s.keep_tpose = opts.keep_tpose;
   s.exclude = opts.exclude;
-  if (opts.unit_cm > 0) s.unit_cm = opts.unit_cm;
+  s.unit_cm = opts.unit_cm;
   s.angles = opts.angles;
   s.pinned_frames = opts.pin;
   s.contact_height_cm = opts.contact_height_cm;
   s.contact_speed_cm_per_s = opts.contact_speed_cm_per_s;
-  if (opts.threads != 0) s.threads = static_cast<std::int64_t>(opts.threads);
+  s.threads = opts.threads;
   // --joint-error / --joint-angle text as {pattern, bound}; a malformed one is named as typed, before
   // the library's rules of the combinations.
   for (const auto& [texts, angle, rules] : {std::tuple{&opts.joint_error, false, &s.joint_error},
@@ -217,17 +219,26 @@ Result<ExtractSettings> to_settings(const ExtractCliOptions& opts) {
   return s;
 }
 
-// A library message about the options of s (extract_options_from's, or extract_keys' on a motion)
-// with the fields it names written as the flags that set them.
-Error with_flags(Error e, const ExtractSettings& s) {
-  e.message = rename_fields(settings_fields_in(e.message, s), kFlagOf);
+// The flag of a settings field (itself when no flag sets it).
+std::string flag_of_setting(std::string_view field) {
+  for (const FieldName& name : kFlagOf)
+    if (name.field == field) return std::string(name.name);
+  return std::string(field);
+}
+
+// A library error about the settings (extract_options_from's) with its field (Error::field) and
+// the fields its text names (a rule of several) written as the flags that set them.
+Error with_flags(Error e) {
+  e.field = flag_of_setting(e.field);
+  e.message = rename_fields(e.message, kFlagOf);
   return e;
 }
 
-// Every rule of which flag goes with which is the library's (extract_options_from).
+// Every rule of which flag goes with which, and of their values, is the library's
+// (extract_options_from).
 Result<ExtractOptions> options_of(const ExtractSettings& s) {
   auto options = extract_options_from(s);
-  if (!options) return std::unexpected(with_flags(options.error(), s));
+  if (!options) return std::unexpected(with_flags(options.error()));
   return options;
 }
 
@@ -238,6 +249,12 @@ Result<ExtractOptions> to_extract_options(const ExtractCliOptions& opts) {
   if (!s) return std::unexpected(s.error());
   return options_of(*s);
 }
+
+std::string flag_of_field(std::string_view field, const ExtractOptions& options) {
+  return flag_of_setting(settings_field_of(field, options));
+}
+
+std::string range_type_name(std::string_view field) { return settings_range(field); }
 
 LoadOptions to_load_options(const ExtractCliOptions& opts) {
   LoadOptions load;
@@ -282,7 +299,12 @@ std::expected<ExtractRun, RunFailure> load_and_extract(const std::string& file, 
   }
   // What needs the motion (a pattern that matches no joint) is refused by extract_keys, in the
   // options' fields: named as the flags too.
-  if (!ex) return std::unexpected(RunFailure{with_flags(ex.error(), *settings)});
+  if (!ex) {
+    Error e = ex.error();
+    e.field = flag_of_field(e.field, *options);
+    e.message = rename_fields(settings_fields_in(e.message), kFlagOf);
+    return std::unexpected(RunFailure{std::move(e)});
+  }
   return ExtractRun{std::move(*loaded), std::move(*ex)};
 }
 
@@ -290,7 +312,8 @@ void print_unit(std::ostream& out, const UnitChoice& unit) {
   out << "unit:         " << text::escape_controls(unit_line(unit)) << '\n';  // joint names in the reason
 }
 
-Result<void> check_gltf_request(const std::string& output, bool original, const std::string& interp) {
+Result<void> check_gltf_request(const std::string& output, bool original,
+                                const std::optional<std::string>& interp) {
   if (output.empty()) {
     if (original) return fail(ErrorCode::kInvalidArgument, "", 0, 0, "--gltf-original needs --write-gltf");
     return {};
@@ -298,10 +321,11 @@ Result<void> check_gltf_request(const std::string& output, bool original, const 
   if (auto c = gltf_container_for(output); !c) return std::unexpected(c.error());
   // The library's rule (gltf_form_refusal) with the values named as --interp takes them; the
   // user who gave no --interp is told that linear is its default.
-  const Interpolation interpolation = parse_interpolation(interp).value_or(Interpolation::kLinear);
+  const Interpolation interpolation =
+      interp ? parse_interpolation(*interp).value_or(Interpolation::kLinear) : Interpolation::kLinear;
   if (auto refusal = gltf_form_refusal(interpolation, "--interp ")) {
     return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                interp.empty() ? *refusal + " (--interp is linear when not given)" : *refusal);
+                interp ? *refusal : *refusal + " (--interp is linear when not given)");
   }
   return {};
 }

@@ -2,6 +2,7 @@
 
 #include "option_checks.h"
 
+#include "keypose/extract_settings.h"
 #include "keypose/motion.h"
 
 #include <fmt/format.h>
@@ -58,10 +59,6 @@ CLI::Validator positive_finite() {
   return number_check("NUM>0", "a number > 0", [](double v) { return v > 0; });
 }
 
-CLI::Validator non_negative_finite() {
-  return number_check("NUM>=0", "a number >= 0", [](double v) { return v >= 0; });
-}
-
 CLI::Validator finite_in(double min, double max) {
   return number_check(fmt::format("NUM in [{}, {}]", min, max), fmt::format("a number in [{}, {}]", min, max),
                       [min, max](double v) { return v >= min && v <= max; });
@@ -76,12 +73,12 @@ CLI::Validator frame_rate() {
                       [](double v) { return check_frame_rate(v, "").has_value(); });
 }
 
-void add_threads_option(CLI::App& cmd, std::size_t& threads) {
+void add_threads_option(CLI::App& cmd, std::optional<std::int64_t>& threads) {
   cmd.add_option(
          "--threads", threads,
          "Threads to keep busy (tsne, optimal --objective position, --max-error with optimal; "
          "batch shares them among its jobs); default: the machine's CPUs. The keys do not depend on it")
-      ->check(whole_at_least(1));
+      ->type_name(settings_range("threads"));  // the library checks the value (extract_options_from)
 }
 
 void add_scene_input_options(CLI::App& cmd, double& fps, std::string& animation) {
@@ -92,11 +89,6 @@ void add_scene_input_options(CLI::App& cmd, double& fps, std::string& animation)
   cmd.add_option(
       "--animation", animation,
       "FBX, glTF, Collada: the animation to read, by NAME or INDEX from 0 (default: the first; info lists them)");
-}
-
-CLI::Validator percent_above_zero() {
-  return number_check("PCT in (0, 100]", "a percentage in (0, 100]",
-                      [](double v) { return v > 0 && v <= 100; });
 }
 
 }  // namespace keypose::cli

@@ -24,11 +24,16 @@ const char* error_code_name(ErrorCode code) noexcept {
   return "unknown";
 }
 
+std::string Error::described() const {
+  return field.empty() ? message : fmt::format("{}: {}", field, message);
+}
+
 std::string Error::located_message() const {
   // Escaped as a whole: a file or joint name with a newline or a terminal escape sequence in it
   // must not split the one-line message or reach the terminal.
-  if (line == 0) return text::escape_controls(file.empty() ? message : fmt::format("{}: {}", file, message));
-  return text::escape_controls(fmt::format("{}:{}:{}: {}", file, line, column, message));
+  const std::string text = described();
+  if (line == 0) return text::escape_controls(file.empty() ? text : fmt::format("{}: {}", file, text));
+  return text::escape_controls(fmt::format("{}:{}:{}: {}", file, line, column, text));
 }
 
 }  // namespace keypose

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "keypose/kinematics.h"
 #include "posed_joints.h"
@@ -108,24 +110,22 @@ bool joint_name_matches(std::string_view pattern, std::string_view name) noexcep
 }
 
 Result<void> check_joint_promise(const JointPromise& rule, std::string_view field) {
-  if (rule.pattern.empty()) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0, fmt::format("{}: the pattern is empty", field));
-  }
+  // The field is the error's data (Error::field), for a front-end to name as its user wrote it.
+  const auto refuse = [field](std::string message) {
+    return fail_field(ErrorCode::kInvalidArgument, std::string(field), std::move(message));
+  };
+  if (rule.pattern.empty()) return refuse("the pattern is empty");
   const auto bad = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
   if (bad(rule.max_error_cm)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("{} \"{}\": max_error_cm must be a finite number > 0 (centimetres), got {}",
-                            field, rule.pattern, rule.max_error_cm));
+    return refuse(fmt::format("\"{}\": max_error_cm must be a finite number > 0 (centimetres), got {}",
+                              rule.pattern, rule.max_error_cm));
   }
   if (bad(rule.max_angle_deg)) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("{} \"{}\": max_angle_deg must be a finite number > 0 (degrees), got {}", field,
-                            rule.pattern, rule.max_angle_deg));
+    return refuse(fmt::format("\"{}\": max_angle_deg must be a finite number > 0 (degrees), got {}",
+                              rule.pattern, rule.max_angle_deg));
   }
-  if (rule.max_error_cm == 0.0 && rule.max_angle_deg == 0.0) {
-    return fail(ErrorCode::kInvalidArgument, "", 0, 0,
-                fmt::format("{} \"{}\": needs max_error_cm > 0 or max_angle_deg > 0", field, rule.pattern));
-  }
+  if (rule.max_error_cm == 0.0 && rule.max_angle_deg == 0.0)
+    return refuse(fmt::format("\"{}\": needs max_error_cm > 0 or max_angle_deg > 0", rule.pattern));
   return {};
 }
 
@@ -150,11 +150,10 @@ Result<JointBounds> resolve_joint_promises(const Skeleton& skeleton, std::span<c
       tighten(out.max_deg[j], rules[r].max_angle_deg);
     }
     if (matched.empty()) {
-      return fail(
-          ErrorCode::kInvalidArgument, "", 0, 0,
-          fmt::format("{}: the pattern \"{}\" matches no joint (glob on joint names, case counts; the "
-                      "joints: {})",
-                      field, rules[r].pattern, some_joint_names(skeleton)));
+      return fail_field(ErrorCode::kInvalidArgument, field,
+                        fmt::format("the pattern \"{}\" matches no joint (glob on joint names, case counts; "
+                                    "the joints: {})",
+                                    rules[r].pattern, some_joint_names(skeleton)));
     }
     out.matched.push_back(std::move(matched));
   }

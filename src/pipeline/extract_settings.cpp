@@ -5,11 +5,13 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -26,38 +28,68 @@ Result<void> refuse(std::string message) {
   return fail(ErrorCode::kInvalidArgument, "", 0, 0, std::move(message));
 }
 
-// A bound that, given, must be a finite number > 0 (0 would mean "no bound" to KeyBudget).
-Result<void> check_positive(std::string_view field, const std::optional<double>& value) {
-  if (!value || (*value > 0.0 && std::isfinite(*value))) return {};
-  return refuse(fmt::format("{} must be positive and finite, got {}", field, *value));
-}
+// The ranges of the fields that have one, each checked on its own before the combinations, in
+// one table with their help text (settings_range), so that a front-end shows the bound the
+// library applies. A number is finite and > 0 (0 would mean "no bound" to KeyBudget) or >= 0; a
+// count is at least `lowest`.
+struct NumberRange {
+  std::string_view field;
+  std::optional<double> ExtractSettings::* value;
+  bool zero_allowed;
+};
+constexpr NumberRange kNumberRanges[] = {
+    {"max_error_cm", &ExtractSettings::max_error_cm, false},
+    {"max_angle_deg", &ExtractSettings::max_angle_deg, false},
+    {"max_contact_error_cm", &ExtractSettings::max_contact_error_cm, false},
+    {"unit_cm", &ExtractSettings::unit_cm, false},
+    {"saliency_threshold", &ExtractSettings::saliency_threshold, true},
+    {"contact_height_cm", &ExtractSettings::contact_height_cm, true},
+    {"contact_speed_cm_per_s", &ExtractSettings::contact_speed_cm_per_s, true}};
 
-// A count that, given, must be at least lowest.
-Result<void> check_at_least(std::string_view field, const std::optional<std::int64_t>& value,
-                            std::int64_t lowest) {
-  if (!value || *value >= lowest) return {};
-  return refuse(fmt::format("{} must be >= {}, got {}", field, lowest, *value));
-}
+struct CountRange {
+  std::string_view field;
+  std::optional<std::int64_t> ExtractSettings::* value;
+  std::int64_t lowest;
+};
+constexpr CountRange kCountRanges[] = {{"keys", &ExtractSettings::keys, 2},
+                                       {"max_segment", &ExtractSettings::max_segment, 1},
+                                       {"swarm_size", &ExtractSettings::swarm_size, 1},
+                                       {"iterations", &ExtractSettings::iterations, 1},
+                                       {"threads", &ExtractSettings::threads, 1}};
 
-// The values of the fields, each on its own (what the CLI's flag checks refuse while parsing).
+// The values of the fields, each on its own; the field is the error's (Error::field), for a
+// front-end to name its own way.
 Result<void> check_values(const ExtractSettings& s) {
-  for (auto [field, value] :
-       {std::pair{"max_error_cm", s.max_error_cm}, std::pair{"max_angle_deg", s.max_angle_deg},
-        std::pair{"max_contact_error_cm", s.max_contact_error_cm}, std::pair{"unit_cm", s.unit_cm}}) {
-    if (auto ok = check_positive(field, value); !ok) return ok;
+  for (const NumberRange& range : kNumberRanges) {
+    const std::optional<double>& value = s.*range.value;
+    if (!value || (std::isfinite(*value) && (*value > 0.0 || (range.zero_allowed && *value == 0.0))))
+      continue;
+    return fail_field(
+        ErrorCode::kInvalidArgument, std::string(range.field),
+        fmt::format("must be {} and finite, got {}", range.zero_allowed ? ">= 0" : "positive", *value));
   }
-  if (auto ok = check_at_least("keys", s.keys, 2); !ok) return ok;
-  for (auto [field, value] : {std::pair{"max_segment", s.max_segment}, std::pair{"swarm_size", s.swarm_size},
-                              std::pair{"iterations", s.iterations}, std::pair{"threads", s.threads}}) {
-    if (auto ok = check_at_least(field, value, 1); !ok) return ok;
+  for (const CountRange& range : kCountRanges) {
+    const std::optional<std::int64_t>& value = s.*range.value;
+    if (!value || *value >= range.lowest) continue;
+    return fail_field(ErrorCode::kInvalidArgument, std::string(range.field),
+                      fmt::format("must be >= {}, got {}", range.lowest, *value));
   }
-  if (s.saliency_threshold && !(*s.saliency_threshold >= 0.0 && std::isfinite(*s.saliency_threshold)))
-    return refuse(fmt::format("saliency_threshold must be >= 0 and finite, got {}", *s.saliency_threshold));
   if (s.interp && !parse_interpolation(*s.interp))
     return refuse(fmt::format("interp must be linear, slerp, cubic or nlerp, got \"{}\"", *s.interp));
   if (s.objective && *s.objective != "e" && *s.objective != "position")
     return refuse(fmt::format("objective must be e or position, got \"{}\"", *s.objective));
   return {};
+}
+
+// i of "budget.joints[i]" (KeyBudget::joints, the field of a joint rule's error), else nullopt.
+std::optional<std::size_t> joint_rule_index(std::string_view field) {
+  constexpr std::string_view kJoints = "budget.joints[";
+  if (!field.starts_with(kJoints) || !field.ends_with(']')) return std::nullopt;
+  const std::string_view digits = field.substr(kJoints.size(), field.size() - kJoints.size() - 1);
+  std::size_t i = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), i);
+  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size()) return std::nullopt;
+  return i;
 }
 
 // The controls given for a selector that does not read them (SelectorCapabilities::controls), in
@@ -146,25 +178,41 @@ Result<ExtractOptions> extract_options_from(const ExtractSettings& s) {
   // The rules of the options themselves, their fields named as the settings' ones.
   if (auto ok = check_extract_options(o); !ok) {
     Error e = ok.error();
-    e.message = settings_fields_in(e.message, s);
+    // A rule refused for its bound (which may be 0 in either list): named by the list it is in,
+    // joint_error's rules first (above).
+    if (auto i = joint_rule_index(e.field))
+      e.field = *i < s.joint_error.size() ? "joint_error" : "joint_angle";
+    e.message = settings_fields_in(e.message);
     return std::unexpected(std::move(e));
   }
   return o;
 }
 
-std::string settings_fields_in(std::string_view message, const ExtractSettings& settings) {
-  // budget.joints holds joint_error's rules, then joint_angle's (extract_options_from).
-  const std::size_t rules = settings.joint_error.size() + settings.joint_angle.size();
-  std::vector<std::string> indexed;
-  indexed.reserve(rules);
-  for (std::size_t i = 0; i < rules; ++i) indexed.push_back(fmt::format("budget.joints[{}]", i));
-  std::vector<FieldName> names = {{"max_cm", "max_error_cm"},
-                                  {"max_deg", "max_angle_deg"},
-                                  {"max_contact_cm", "max_contact_error_cm"},
-                                  {"unit.user_cm_per_unit", "unit_cm"}};
-  for (std::size_t i = 0; i < rules; ++i)
-    names.push_back({indexed[i], i < settings.joint_error.size() ? "joint_error" : "joint_angle"});
-  return rename_fields(message, names);
+std::string settings_fields_in(std::string_view message) {
+  static constexpr FieldName kNames[] = {{"max_cm", "max_error_cm"},
+                                         {"max_deg", "max_angle_deg"},
+                                         {"max_contact_cm", "max_contact_error_cm"},
+                                         {"unit.user_cm_per_unit", "unit_cm"}};
+  return rename_fields(message, kNames);
+}
+
+std::string settings_field_of(std::string_view field, const ExtractOptions& options) {
+  // extract_options_from makes each rule with one bound, > 0 once checked: cm from joint_error,
+  // degrees from joint_angle, so the rule itself says which list it came from.
+  if (auto i = joint_rule_index(field); i && *i < options.budget.joints.size())
+    return options.budget.joints[*i].max_error_cm > 0.0 ? "joint_error" : "joint_angle";
+  return std::string(field);
+}
+
+std::string settings_range(std::string_view field) {
+  for (const NumberRange& range : kNumberRanges)
+    if (range.field == field) return range.zero_allowed ? "NUM>=0" : "NUM>0";
+  for (const CountRange& range : kCountRanges)
+    if (range.field == field) return fmt::format("INT>={}", range.lowest);
+  // ratio is checked by check_extract_options (KeyBudget::ratio), alpha by extract_options_from.
+  if (field == "ratio") return "PCT in (0, 100]";
+  if (field == "alpha") return "NUM in (-1, 1)";
+  return {};
 }
 
 }  // namespace keypose

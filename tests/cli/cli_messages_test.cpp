@@ -263,5 +263,28 @@ TEST(CliMessages, AJointPatternThatMatchesNoJointNamesItsFlag) {
   EXPECT_EQ(r.out, "");
 }
 
+// batch's per-file error row and record name the option as the flag too: the library's job
+// (run_batch_file) writes them, the field of the error (Error::field, budget.joints[0]: the --joint-error
+// rules come first) named through BatchJobOptions::field_name, as extract names it.
+TEST(CliMessages, ABatchRowNamesTheJointFlag) {
+  const fs::path dir = test::scratch_dir("cli_messages_batch_joint");
+  const auto r = test::run_cli({"batch", kCanonical, "-o", (dir / "out").string(), "--method", "greedy",
+                                "--joint-angle", "Hips=5", "--joint-error", "Nosuch*=1"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  const std::string message =
+      kCanonical +
+      ": --joint-error: the pattern \"Nosuch*\" matches no joint (glob on joint names, "
+      "case counts; the joints: Hips, Chest, Head (3 joints))";
+  EXPECT_NE(r.err.find("keypose: error: " + message + "\n"), std::string::npos) << r.err;
+  const std::string csv = test::slurp(dir / "out" / "summary.csv");
+  EXPECT_NE(csv.find(",error,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(": --joint-error: the pattern \"\"Nosuch*\"\" matches no joint"), std::string::npos)
+      << csv;
+  EXPECT_EQ(csv.find("budget.joints"), std::string::npos) << csv;
+  const std::string record = test::slurp(dir / "out" / "canonical.bvh.error.json");
+  EXPECT_NE(record.find(": --joint-error: the pattern \\\"Nosuch*\\\" matches no joint"), std::string::npos)
+      << record;
+}
+
 }  // namespace
 }  // namespace keypose

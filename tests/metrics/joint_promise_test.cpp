@@ -91,7 +91,7 @@ TEST(JointPromiseRules, RefusedRules) {
     auto r = resolve_joint_promises(m.skeleton, rules);
     ASSERT_FALSE(r) << bad.pattern << " " << bad.max_error_cm << " " << bad.max_angle_deg;
     EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument);
-    EXPECT_NE(r.error().message.find("budget.joints[1]"), std::string::npos) << r.error().message;
+    EXPECT_EQ(r.error().field, "budget.joints[1]") << r.error().message;
   }
   const std::vector<JointPromise> nothing = {{"*Hand*", 1.0, 0.0}};
   auto r = resolve_joint_promises(m.skeleton, nothing);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <set>
 #include <string>
 #include <string_view>
@@ -16,12 +17,12 @@
 namespace keypose {
 namespace {
 
-// The message of a refusal, or "" when the settings are taken.
+// The message of a refusal with its field (Error::described), or "" when the settings are taken.
 std::string refusal(const ExtractSettings& s) {
   auto o = extract_options_from(s);
   if (o) return "";
   EXPECT_EQ(o.error().code, ErrorCode::kInvalidArgument);
-  return o.error().message;
+  return o.error().described();
 }
 
 // Settings that give one control of the table a value.
@@ -93,13 +94,13 @@ TEST(ExtractSettings, ValuesAndBudgetsAreRefusedNamingTheirFields) {
     set(s);
     return refusal(s);
   };
-  EXPECT_EQ(refused([](ExtractSettings& s) { s.keys = 1; }), "keys must be >= 2, got 1");
-  EXPECT_EQ(refused([](ExtractSettings& s) { s.keys = -4; }), "keys must be >= 2, got -4");
-  EXPECT_EQ(refused([](ExtractSettings& s) { s.threads = 0; }), "threads must be >= 1, got 0");
+  EXPECT_EQ(refused([](ExtractSettings& s) { s.keys = 1; }), "keys: must be >= 2, got 1");
+  EXPECT_EQ(refused([](ExtractSettings& s) { s.keys = -4; }), "keys: must be >= 2, got -4");
+  EXPECT_EQ(refused([](ExtractSettings& s) { s.threads = 0; }), "threads: must be >= 1, got 0");
   EXPECT_EQ(refused([](ExtractSettings& s) { s.max_error_cm = 0.0; }),
-            "max_error_cm must be positive and finite, got 0");
+            "max_error_cm: must be positive and finite, got 0");
   EXPECT_EQ(refused([](ExtractSettings& s) { s.unit_cm = -2.0; }),
-            "unit_cm must be positive and finite, got -2");
+            "unit_cm: must be positive and finite, got -2");
   EXPECT_EQ(refused([](ExtractSettings& s) { s.alpha = 1.0; }), "alpha must be in (-1, 1), got 1");
   EXPECT_EQ(refused([](ExtractSettings& s) { s.interp = "spline"; }),
             "interp must be linear, slerp, cubic or nlerp, got \"spline\"");
@@ -182,13 +183,13 @@ TEST(CompareSettings, RefusedNamingTheirFieldsAndTakenAsOptions) {
     CompareSettings s;
     set(s);
     auto o = compare_options_from(s);
-    return o ? std::string() : o.error().message;
+    return o ? std::string() : o.error().described();
   };
-  EXPECT_EQ(refused([](CompareSettings& s) { s.keys = 1; }), "keys must be >= 2, got 1");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.keys = 1; }), "keys: must be >= 2, got 1");
   EXPECT_EQ(refused([](CompareSettings& s) { s.alpha = 1.0; }), "alpha must be in (-1, 1), got 1");
-  EXPECT_EQ(refused([](CompareSettings& s) { s.threads = 0; }), "threads must be >= 1, got 0");
+  EXPECT_EQ(refused([](CompareSettings& s) { s.threads = 0; }), "threads: must be >= 1, got 0");
   EXPECT_EQ(refused([](CompareSettings& s) { s.unit_cm = 0.0; }),
-            "unit_cm must be positive and finite, got 0");
+            "unit_cm: must be positive and finite, got 0");
   EXPECT_EQ(refused([](CompareSettings& s) { s.interp = "cubicish"; }),
             "interp must be linear, slerp, cubic or nlerp, got \"cubicish\"");
   EXPECT_EQ(refused([](CompareSettings& s) { s.methods = {"uniform", "nosuch"}; }),
@@ -226,21 +227,137 @@ TEST(CompareSettings, RefusedNamingTheirFieldsAndTakenAsOptions) {
   EXPECT_EQ(defaults->base.selector.optimal.objective, OptimalControls::Objective::kE);
 }
 
-// extract_keys' messages name the fields of ExtractOptions; settings_fields_in names them as the
-// settings fields they came from, budget.joints[i] by the list its rule was given in.
-TEST(ExtractSettings, OptionFieldsOfAMessageAreNamedAsTheSettings) {
+// extract_keys' errors name the fields of ExtractOptions; settings_field_of names the field of an
+// error (data) as the settings field it came from, budget.joints[i] by the kind of its rule's
+// bound; settings_fields_in the option fields a message's text names.
+TEST(ExtractSettings, OptionFieldsOfAnErrorAreNamedAsTheSettings) {
   ExtractSettings s;
   s.joint_error = {{"*Hand*", 1.0}, {"Nosuch*", 2.0}};
   s.joint_angle = {{"*Leg", 3.0}};
-  EXPECT_EQ(settings_fields_in("budget.joints[1]: the pattern \"Nosuch*\" matches no joint", s),
-            "joint_error: the pattern \"Nosuch*\" matches no joint");
-  EXPECT_EQ(settings_fields_in("budget.joints[2]: the pattern \"*Leg\"", s),
-            "joint_angle: the pattern \"*Leg\"");
-  EXPECT_EQ(settings_fields_in("budget.joints[0] and budget.joints[3]", s),
-            "joint_error and budget.joints[3]");
-  EXPECT_EQ(settings_fields_in("max_cm and max_deg, not unit.user_cm_per_unit", s),
+  auto o = extract_options_from(s);
+  ASSERT_TRUE(o) << o.error().described();
+  EXPECT_EQ(settings_field_of("budget.joints[0]", *o), "joint_error");
+  EXPECT_EQ(settings_field_of("budget.joints[1]", *o), "joint_error");
+  EXPECT_EQ(settings_field_of("budget.joints[2]", *o), "joint_angle");
+  EXPECT_EQ(settings_field_of("budget.joints[3]", *o), "budget.joints[3]");  // no such rule: as it is
+  EXPECT_EQ(settings_field_of("budget.joints[x]", *o), "budget.joints[x]");
+  EXPECT_EQ(settings_field_of("keys", *o), "keys");
+  EXPECT_EQ(settings_field_of("", *o), "");
+  EXPECT_EQ(settings_fields_in("max_cm and max_deg, not unit.user_cm_per_unit"),
             "max_error_cm and max_angle_deg, not unit_cm");
-  EXPECT_EQ(settings_fields_in("budget.joints[0]", {}), "budget.joints[0]");  // no rule: nothing to name
+}
+
+// A rule's bad bound refused by check_extract_options comes back with the settings' field.
+TEST(ExtractSettings, AJointRuleRefusedNamesItsListAsTheField) {
+  ExtractSettings s;
+  s.joint_error = {{"Hips", 1.0}};
+  s.joint_angle = {{"*Leg", -3.0}};
+  auto o = extract_options_from(s);
+  ASSERT_FALSE(o);
+  EXPECT_EQ(o.error().field, "joint_angle");
+  EXPECT_EQ(o.error().described(),
+            "joint_angle: \"*Leg\": max_angle_deg must be a finite number > 0 (degrees), got -3");
+  // A bound of 0 leaves the rule without a kind of its own: named by the list it was given in.
+  s.joint_angle = {{"*Leg", 0.0}};
+  o = extract_options_from(s);
+  ASSERT_FALSE(o);
+  EXPECT_EQ(o.error().described(), "joint_angle: \"*Leg\": needs max_error_cm > 0 or max_angle_deg > 0");
+  s.joint_angle.clear();
+  s.joint_error = {{"Hips", 1.0}, {"x", -1.0}};
+  o = extract_options_from(s);
+  ASSERT_FALSE(o);
+  EXPECT_EQ(o.error().described(),
+            "joint_error: \"x\": max_error_cm must be a finite number > 0 (centimetres), got -1");
+}
+
+// The ranges a help text states are the ones the checks apply: a value just inside is taken, one
+// just outside refused, for every field that has a range.
+TEST(ExtractSettings, EveryRangeOfTheHelpIsTheOneChecked) {
+  struct Case {
+    std::string_view field;
+    std::string_view range;
+    void (*inside)(ExtractSettings&);
+    void (*outside)(ExtractSettings&);
+  };
+  const Case cases[] = {
+      {"keys", "INT>=2", [](ExtractSettings& s) { s.keys = 2; }, [](ExtractSettings& s) { s.keys = 1; }},
+      {"ratio", "PCT in (0, 100]", [](ExtractSettings& s) { s.ratio = 100.0; },
+       [](ExtractSettings& s) { s.ratio = 0.0; }},
+      {"alpha", "NUM in (-1, 1)", [](ExtractSettings& s) { s.alpha = -0.99; },
+       [](ExtractSettings& s) { s.alpha = -1.0; }},
+      {"max_error_cm", "NUM>0", [](ExtractSettings& s) { s.max_error_cm = 1e-9; },
+       [](ExtractSettings& s) { s.max_error_cm = 0.0; }},
+      {"max_angle_deg", "NUM>0",
+       [](ExtractSettings& s) {
+         s.method = "optimal";
+         s.max_angle_deg = 1e-9;
+       },
+       [](ExtractSettings& s) {
+         s.method = "optimal";
+         s.max_angle_deg = 0.0;
+       }},
+      {"max_contact_error_cm", "NUM>0", [](ExtractSettings& s) { s.max_contact_error_cm = 1e-9; },
+       [](ExtractSettings& s) { s.max_contact_error_cm = -1.0; }},
+      {"unit_cm", "NUM>0", [](ExtractSettings& s) { s.unit_cm = 1e-9; },
+       [](ExtractSettings& s) { s.unit_cm = 0.0; }},
+      {"saliency_threshold", "NUM>=0",
+       [](ExtractSettings& s) {
+         s.method = "saliency";
+         s.saliency_threshold = 0.0;
+       },
+       [](ExtractSettings& s) {
+         s.method = "saliency";
+         s.saliency_threshold = -1e-9;
+       }},
+      {"contact_height_cm", "NUM>=0", [](ExtractSettings& s) { s.contact_height_cm = 0.0; },
+       [](ExtractSettings& s) { s.contact_height_cm = -1e-9; }},
+      {"contact_speed_cm_per_s", "NUM>=0", [](ExtractSettings& s) { s.contact_speed_cm_per_s = 0.0; },
+       [](ExtractSettings& s) { s.contact_speed_cm_per_s = -1e-9; }},
+      {"max_segment", "INT>=1",
+       [](ExtractSettings& s) {
+         s.method = "optimal";
+         s.objective = "position";
+         s.max_segment = 1;
+       },
+       [](ExtractSettings& s) {
+         s.method = "optimal";
+         s.objective = "position";
+         s.max_segment = 0;
+       }},
+      {"swarm_size", "INT>=1",
+       [](ExtractSettings& s) {
+         s.method = "afsa";
+         s.swarm_size = 1;
+       },
+       [](ExtractSettings& s) {
+         s.method = "afsa";
+         s.swarm_size = 0;
+       }},
+      {"iterations", "INT>=1",
+       [](ExtractSettings& s) {
+         s.method = "qpso";
+         s.iterations = 1;
+       },
+       [](ExtractSettings& s) {
+         s.method = "qpso";
+         s.iterations = -1;
+       }},
+      {"threads", "INT>=1", [](ExtractSettings& s) { s.threads = 1; },
+       [](ExtractSettings& s) { s.threads = 0; }},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(settings_range(c.field), c.range) << c.field;
+    ExtractSettings in;
+    c.inside(in);
+    EXPECT_EQ(refusal(in), "") << c.field;
+    ExtractSettings out;
+    c.outside(out);
+    EXPECT_NE(refusal(out).find(std::string(c.field)), std::string::npos) << c.field << ": " << refusal(out);
+  }
+  EXPECT_EQ(settings_range("method"), "");
+  ExtractSettings nan;
+  nan.max_error_cm = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(refusal(nan), "max_error_cm: must be positive and finite, got nan");
 }
 
 }  // namespace
