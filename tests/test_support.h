@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -29,6 +31,15 @@ inline std::optional<std::filesystem::path> data_dir() {
   if (!std::filesystem::is_regular_file(dir / "manifest.tsv")) return std::nullopt;
   return dir;
 }
+
+/// True in the sanitizer build (scripts/sanitize.sh compiles the tests with ASan): there ASan's
+/// shadow memory makes peak memory meaningless and reserves terabytes of address space (no ulimit
+/// -v), and the tests that only check outside clients leave them to the Release suite.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
 
 /// Skips the test with a clear message when the real data is not there.
 #define KEYPOSE_REQUIRE_DATA(var)                                                    \
@@ -126,6 +137,41 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// Writes text to p as it is (binary: no line-end translation), replacing the file.
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+/// text with the first occurrence of from replaced by to; a from that is not there fails the
+/// test (and text comes back as it was).
+inline std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+/// The distance between two points.
+inline double dist(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.y - b.y, a.z - b.z); }
+
+/// motion with `count` all-zero frames inserted before frame `at`.
+inline Motion with_zero_frames(const Motion& motion, std::size_t at, std::size_t count) {
+  Motion m = motion;
+  const std::size_t width = m.channels();
+  m.values.insert(m.values.begin() + static_cast<std::ptrdiff_t>(at * width), count * width, 0.0);
+  m.frames += count;
+  return m;
+}
+
+/// The root position channels of frame f set to 0 (a T-pose "with zero root position").
+inline void zero_root_position(Motion& m, std::size_t f) {
+  const Joint& root = m.skeleton.joints.front();
+  for (std::size_t c = 0; c < root.channels.size(); ++c) {
+    if (!is_rotation(root.channels[c])) m.frame(f)[root.first_channel + c] = 0.0;
+  }
 }
 
 /// A motion with no frames: a root with six channels (position, then ZXY rotation) and `chain`

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "batch/batch_support.h"
 #include "keypose/batch.h"
 #include "keypose/io.h"
 #include "keypose/scene.h"
@@ -27,38 +28,19 @@
 namespace keypose {
 namespace {
 
+using test::kBrokenBvh;
+using test::make_batch_fixture;
+
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-constexpr const char* kBroken = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation\n";
-
-// in/small/{09_02.bvh, rotation_first_root.bvh}, in/broken.bvh, in/other/bvh_test2.bvh.
-struct Fixture {
-  fs::path root;
-  fs::path in;
-};
-
-std::optional<Fixture> make_fixture(const fs::path& data, const std::string& name) {
-  Fixture f;
-  f.root = test::scratch_dir(name);
-  f.in = f.root / "in";
-  fs::create_directories(f.in / "small");
-  fs::create_directories(f.in / "other");
-  fs::copy_file(data / "cmu/09_02.bvh", f.in / "small/09_02.bvh");
-  fs::copy_file(data / "other/rotation_first_root.bvh", f.in / "small/rotation_first_root.bvh");
-  fs::copy_file(data / "other/bvh_test2.bvh", f.in / "other/bvh_test2.bvh");
-  std::ofstream(f.in / "broken.bvh") << kBroken;
-  std::ofstream(f.in / "notes.txt") << "not a motion\n";  // not picked up from a folder
-  return f;
-}
-
 TEST(BatchLibrary, DiscoverySortsNamesAndDeduplicates) {
   KEYPOSE_REQUIRE_DATA(data);
-  auto f = make_fixture(data, "batch_discover");
+  auto f = make_batch_fixture(data, "batch_discover");
   ASSERT_TRUE(f);
   // A second root with the same folder name gets its own label; a file reached twice is kept once.
   fs::create_directories(f->root / "b" / "in");
-  std::ofstream(f->root / "b/in/x.BVH") << kBroken;
+  std::ofstream(f->root / "b/in/x.BVH") << kBrokenBvh;
   const std::vector<fs::path> inputs{f->in, f->root / "b/in", f->in / "small/09_02.bvh"};
   auto found = discover_inputs(inputs);
   ASSERT_TRUE(found) << found.error().located_message();
@@ -152,7 +134,7 @@ TEST(BatchLibrary, RowJsonIsTheSummaryEntry) {
 // name, before any work, and two runs are merged only when their records agree (or on request).
 TEST(BatchLibrary, RunRecordStalenessAndMerge) {
   KEYPOSE_REQUIRE_DATA(data);
-  auto f = make_fixture(data, "batch_record");
+  auto f = make_batch_fixture(data, "batch_record");
   ASSERT_TRUE(f);
   const std::vector<BatchInput> inputs{{f->in / "small/rotation_first_root.bvh", "a.bvh"},
                                        {f->in / "broken.bvh", "b.bvh"}};

@@ -13,40 +13,18 @@
 #include "keypose/io.h"
 
 #include "cli/cli_support.h"
+#include "io/io_support.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
 
-// A valid two-bone skeleton; the tests below break one thing at a time.
-constexpr const char* kAsf =
-    ":units\n"               // 1
-    "  angle deg\n"          // 2
-    ":bonedata\n"            // 3
-    "  begin\n"              // 4
-    "    name a\n"           // 5
-    "    direction 0 1 0\n"  // 6
-    "    length 1\n"         // 7
-    "    axis 0 0 0 XYZ\n"   // 8
-    "    dof rx ry rz\n"     // 9
-    "  end\n"                // 10
-    "  begin\n"              // 11
-    "    name b\n"           // 12
-    "    direction 1 0 0\n"  // 13
-    "    length 2\n"         // 14
-    "    axis 0 0 0 XYZ\n"   // 15
-    "    dof rz\n"           // 16
-    "  end\n"                // 17
-    ":hierarchy\n"           // 18
-    "  begin\n"              // 19
-    "    root a\n"           // 20
-    "    a b\n"              // 21
-    "  end\n";               // 22
+using test::kTwoBoneAsf;
 
 TEST(AsfAmcErrors, CliReportsFileLineAndColumn) {
   const auto dir = test::scratch_dir("asf_errors_cli");
   {
-    std::ofstream(dir / "s.asf") << kAsf;
+    std::ofstream(dir / "s.asf") << kTwoBoneAsf;
     std::ofstream(dir / "s_01.amc") << "1\nroot 0 0 0 0 0 0\na 1 2 3\nb 4 x\n";
   }
   const auto r = test::run_cli({"info", (dir / "s_01.amc").string()});

@@ -26,16 +26,18 @@
 #include "keypose/version.h"
 #include "keypose/workspace.h"
 
+#include "batch/batch_support.h"
 #include "cli/cli_support.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
 
+using test::kBrokenBvh;
+using test::make_batch_fixture;
+
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
-
-constexpr const char* kBroken = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation\n";
 
 // The summary.csv rows (header dropped) as {result -> status}.
 std::map<std::string, std::string> statuses(const fs::path& csv) {
@@ -63,26 +65,6 @@ std::size_t hidden_files(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir))
     n += e.path().filename().string().starts_with(".") ? 1 : 0;
   return n;
-}
-
-// in/small/{09_02.bvh, rotation_first_root.bvh}, in/broken.bvh, in/other/bvh_test2.bvh.
-struct Fixture {
-  fs::path root;
-  fs::path in;
-};
-
-std::optional<Fixture> make_fixture(const fs::path& data, const std::string& name) {
-  Fixture f;
-  f.root = test::scratch_dir(name);
-  f.in = f.root / "in";
-  fs::create_directories(f.in / "small");
-  fs::create_directories(f.in / "other");
-  fs::copy_file(data / "cmu/09_02.bvh", f.in / "small/09_02.bvh");
-  fs::copy_file(data / "other/rotation_first_root.bvh", f.in / "small/rotation_first_root.bvh");
-  fs::copy_file(data / "other/bvh_test2.bvh", f.in / "other/bvh_test2.bvh");
-  std::ofstream(f.in / "broken.bvh") << kBroken;
-  std::ofstream(f.in / "notes.txt") << "not a motion\n";  // not picked up from a folder
-  return f;
 }
 
 const std::set<std::string> kGood = {"in/small/09_02.bvh.json", "in/small/rotation_first_root.bvh.json",
@@ -128,7 +110,7 @@ TEST(BatchLibrary, FoldersYieldEveryReadableFormatAndTheHelpNamesThem) {
 // with one it writes the result and, run again, skips it.
 TEST(BatchLibrary, FileJobIsTheCliRowAndSkipsWhatIsDone) {
   KEYPOSE_REQUIRE_DATA(data);
-  auto f = make_fixture(data, "batch_file_job");
+  auto f = make_batch_fixture(data, "batch_file_job");
   ASSERT_TRUE(f);
   const std::vector<BatchInput> inputs{{f->in / "small/09_02.bvh", "09_02.bvh"},
                                        {f->in / "broken.bvh", "broken.bvh"}};
@@ -172,7 +154,7 @@ TEST(BatchLibrary, FileJobIsTheCliRowAndSkipsWhatIsDone) {
 
 TEST(BatchCli, BadFileIsReportedTheRestGoesOnAndRerunsSkip) {
   KEYPOSE_REQUIRE_DATA(data);
-  auto f = make_fixture(data, "batch_cli");
+  auto f = make_batch_fixture(data, "batch_cli");
   ASSERT_TRUE(f);
   const fs::path out = f->root / "out";
   auto r = test::run_cli({"batch", f->in.string(), "-o", out.string(), "--jobs", "2"});
@@ -278,7 +260,7 @@ TEST(BatchCli, ResultIsTheExtractJson) {
 
 TEST(BatchCli, ShardsCoverEveryFileOnceAndMergeIntoOneSummary) {
   KEYPOSE_REQUIRE_DATA(data);
-  auto f = make_fixture(data, "batch_shards");
+  auto f = make_batch_fixture(data, "batch_shards");
   ASSERT_TRUE(f);
   std::multiset<std::string> results;
   std::vector<std::string> merge_args{"batch", "--merge"};

@@ -26,10 +26,10 @@
 namespace keypose {
 namespace {
 
+using test::kSanitized;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr double kCmuUnitCm = 2.54 / 0.45;
 
 bool have_program(const std::string& name) {
   return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
@@ -39,11 +39,6 @@ fs::path gltf_tools_dir() { return fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "glt
 
 // Under ASan/UBSan (scripts/sanitize.sh) the writer runs in gltf_test; the external clients
 // check the same bytes in the Release suite, so the sanitizer suite spends no minutes on them.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
 #define KEYPOSE_SKIP_UNDER_SANITIZERS() \
   if (kSanitized) GTEST_SKIP() << "SKIP: the real clients run in the Release suite, not under sanitizers"
 

@@ -67,9 +67,9 @@ TEST(CliInfo, NoTposeIsNullForTheMaxFile) {
 TEST(CliInfo, AFormatWithoutAUnitSaysSo) {
   const std::string file = "/usr/share/assimp/models/X/anim_test.x";
   if (!std::filesystem::is_regular_file(file)) GTEST_SKIP() << "assimp-testmodels not installed: " << file;
-  const auto json = test::run_cli({"info", "--json", file});
-  ASSERT_EQ(json.code, 0) << json.err;
-  const auto j = nlohmann::json::parse(json.out);
+  const auto json_run = test::run_cli({"info", "--json", file});
+  ASSERT_EQ(json_run.code, 0) << json_run.err;
+  const auto j = nlohmann::json::parse(json_run.out);
   EXPECT_TRUE(j.at("declared_cm_per_unit").is_null());
   EXPECT_EQ(j.at("declared_unit"), "DirectX .x: the format states no unit");
   const auto text = test::run_cli({"info", file});

@@ -30,26 +30,16 @@
 #include "keypose/motion.h"
 
 #include "cli/cli_support.h"
+#include "io/io_support.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
 
+using test::one_channel_bvh;
+using test::write_text;
+
 namespace fs = std::filesystem;
-
-// A one-channel BVH whose header claims `frames` frames at `frame_time` (its text as written),
-// followed by the values 0, 1, 2 on lines 14 to 16.
-std::string one_channel_bvh(const std::string& frames, const std::string& frame_time) {
-  return fmt::format(
-      "HIERARCHY\nROOT Hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 1 Xrotation\n  End Site\n  {{\n    OFFSET 0 1 0\n"
-      "  }}\n}}\nMOTION\nFrames: {}\nFrame Time: {}\n0\n1\n2\n",
-      frames, frame_time);
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
 
 TEST(InputLimits, FrameTimesNoCaptureCanHaveAreRefusedWhereTheyAreWritten) {
   for (const std::string bad : {"1e-300", "4e-320", "1e300", "5e-7", "3601", "0", "-0.01"}) {

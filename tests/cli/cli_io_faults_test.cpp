@@ -24,43 +24,18 @@
 #include "keypose/load.h"
 
 #include "cli/cli_support.h"
+#include "io/io_support.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
 
+using test::is_char_device;
+using test::lines;
+using test::small_bvh;
+using test::write_text;
+
 namespace fs = std::filesystem;
-
-// A valid BVH of `frames` frames: a root with six channels and one joint with three, values
-// changing from frame to frame so that extract finds keys.
-std::string small_bvh(int frames, const std::string& joint_name = "Spine") {
-  std::string s =
-      "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
-      "Yrotation\n\tJOINT " +
-      joint_name +
-      "\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 5 "
-      "0\n\t\t}\n\t}\n}\nMOTION\nFrames: " +
-      std::to_string(frames) + "\nFrame Time: 0.1\n";
-  for (int f = 0; f < frames; ++f) {
-    const int a = (f * 37) % 90;
-    s += std::to_string(f) + " 1 2 " + std::to_string(a) + " " + std::to_string(-a) + " 3 " +
-         std::to_string(a / 2) + " " + std::to_string(f % 7) + " 0\n";
-  }
-  return s;
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-bool is_char_device(const char* path) {
-  struct stat st{};
-  return ::lstat(path, &st) == 0 && S_ISCHR(st.st_mode);
-}
-
-// The number of '\n' in s: a one-line message has exactly one, at its end.
-long lines(const std::string& s) { return static_cast<long>(std::count(s.begin(), s.end(), '\n')); }
 
 TEST(OutputFaults, TheCliWritesThroughALinkAndToDevNull) {
   const auto dir = test::scratch_dir("io_out_cli");
@@ -158,9 +133,9 @@ TEST(OneLineMessages, FileNamesAndJointNamesAreEscapedInText) {
             std::string::npos)
       << info.out;
   // The JSON keeps the names exact (JSON escapes them itself).
-  auto json = test::run_cli({"info", odd.string(), "--json"});
-  ASSERT_EQ(json.code, 0);
-  EXPECT_EQ(nlohmann::json::parse(json.out)["joint_names"][1], "Sp\x1b]0;owned\x07ine");
+  auto json_run = test::run_cli({"info", odd.string(), "--json"});
+  ASSERT_EQ(json_run.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(json_run.out)["joint_names"][1], "Sp\x1b]0;owned\x07ine");
 }
 
 TEST(ExitCodes, InfoDescribesTheGoodFilesAndReportsTheBadOne) {

@@ -20,10 +20,10 @@
 namespace keypose {
 namespace {
 
-namespace fs = std::filesystem;
+using test::kCanonical;
+using test::kFixtures;
 
-const fs::path kFixtures = fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures";
-const std::string kCanonical = (kFixtures / "bvh" / "canonical.bvh").string();
+namespace fs = std::filesystem;
 
 struct UsageCase {
   std::vector<std::string> args;

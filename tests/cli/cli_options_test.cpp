@@ -16,10 +16,9 @@
 namespace keypose {
 namespace {
 
-namespace fs = std::filesystem;
+using test::kCanonical;
 
-const std::string kCanonical =
-    (fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh").string();
+namespace fs = std::filesystem;
 
 struct BadValue {
   std::vector<std::string> args;  // after "keypose"

@@ -18,9 +18,9 @@
 namespace keypose {
 namespace {
 
-namespace fs = std::filesystem;
+using test::kCanonical;
 
-const fs::path kCanonical = fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh";
+namespace fs = std::filesystem;
 
 std::vector<std::string> names_in(const fs::path& dir) {
   std::vector<std::string> names;
@@ -38,8 +38,8 @@ TEST(CliOutputs, ExtractRefusesEveryPairOfOutputsNamingOneFile) {
   const std::string dotted = (dir / "." / "same.glb").string();
   for (std::size_t a = 0; a < options.size(); ++a) {
     for (std::size_t b = a + 1; b < options.size(); ++b) {
-      auto r = test::run_cli(
-          {"extract", kCanonical.string(), "--interp", "slerp", options[a], plain, options[b], dotted});
+      auto r =
+          test::run_cli({"extract", kCanonical, "--interp", "slerp", options[a], plain, options[b], dotted});
       EXPECT_EQ(r.code, 1) << options[a] << " " << options[b] << ": " << r.err;
       EXPECT_NE(
           r.err.find(options[a] + " " + plain + " and " + options[b] + " " + dotted + " name the same file"),
@@ -55,7 +55,7 @@ TEST(CliOutputs, SpellingsOfOneFileClash) {
   const fs::path dir = test::scratch_dir("cli_outputs_spellings");
   fs::create_directories(dir / "sub");
   auto extract = [&](const std::vector<std::string>& outputs) {
-    std::vector<std::string> args = {"extract", kCanonical.string()};
+    std::vector<std::string> args = {"extract", kCanonical};
     args.insert(args.end(), outputs.begin(), outputs.end());
     return test::run_cli(args);
   };
@@ -91,8 +91,8 @@ TEST(CliOutputs, SpellingsOfOneFileClash) {
 
 TEST(CliOutputs, RenderRefusesPngNamingItsSvgOrPngOutput) {
   const fs::path dir = test::scratch_dir("cli_outputs_render");
-  auto r = test::run_cli({"render", kCanonical.string(), "-o", (dir / "k.png").string(), "--png",
-                          (dir / "." / "k.png").string()});
+  auto r = test::run_cli(
+      {"render", kCanonical, "-o", (dir / "k.png").string(), "--png", (dir / "." / "k.png").string()});
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("-o " + (dir / "k.png").string() + " and --png " + (dir / "." / "k.png").string() +
                        " name the same file"),

@@ -33,66 +33,16 @@
 #include "keypose/units.h"
 
 #include "cli/cli_support.h"
+#include "io/io_support.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
 
-std::string base64(const std::string& bytes) {
-  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const auto b = [&](std::size_t k) {
-      return k < bytes.size() ? static_cast<unsigned char>(bytes[k]) : 0u;
-    };
-    const unsigned v = (b(i) << 16) | (b(i + 1) << 8) | b(i + 2);
-    out += kDigits[(v >> 18) & 63];
-    out += kDigits[(v >> 12) & 63];
-    out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
-  }
-  return out;
-}
-
-template <class T>
-void put(std::string& s, const std::vector<T>& v) {
-  s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-}
-
-// A two-joint glTF (hip at 1 m, knee 0.5 m below) with one animation per entry of `names`: three
-// keys at 0, 0.1 and 0.2 s turning the knee about X by 0, 45 and 90 degrees times (index + 1).
-std::string two_joint_gltf(const std::vector<std::string>& names) {
-  std::string bin;
-  put(bin, std::vector<float>{0.0f, 0.1f, 0.2f});
-  std::string accessors =
-      R"({"bufferView":0,"componentType":5126,"count":3,"type":"SCALAR","min":[0],"max":[0.2]})";
-  std::string views = R"({"buffer":0,"byteOffset":0,"byteLength":12})";
-  std::string animations;
-  for (std::size_t a = 0; a < names.size(); ++a) {
-    std::vector<float> q;
-    for (int k = 0; k < 3; ++k) {
-      const double half = 0.5 * (45.0 * k * static_cast<double>(a + 1)) * std::numbers::pi / 180.0;
-      q.insert(q.end(), {static_cast<float>(std::sin(half)), 0.0f, 0.0f, static_cast<float>(std::cos(half))});
-    }
-    const std::size_t offset = bin.size();
-    put(bin, q);
-    views += fmt::format(R"(,{{"buffer":0,"byteOffset":{},"byteLength":48}})", offset);
-    accessors += fmt::format(R"(,{{"bufferView":{},"componentType":5126,"count":3,"type":"VEC4"}})", a + 1);
-    animations += fmt::format(R"({}{{"name":"{}","samplers":[{{"input":0,"output":{}}}],)"
-                              R"("channels":[{{"sampler":0,"target":{{"node":1,"path":"rotation"}}}}]}})",
-                              a ? "," : "", names[a], a + 1);
-  }
-  return fmt::format(R"({{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],)"
-                     R"("nodes":[{{"name":"hip","translation":[0,1,0],"children":[1]}},)"
-                     R"({{"name":"knee","translation":[0,-0.5,0]}}],)"
-                     R"("buffers":[{{"byteLength":{},"uri":"data:application/octet-stream;base64,{}"}}],)"
-                     R"("bufferViews":[{}],"accessors":[{}],"animations":[{}]}})",
-                     bin.size(), base64(bin), views, accessors, animations);
-}
-
-Result<SceneMotion> parse_text(const std::string& text, SceneFormat format, const SceneReadOptions& o = {}) {
-  return parse_scene(std::span<const char>(text.data(), text.size()), format, "t", o);
-}
+using test::base64;
+using test::parse_text;
+using test::put;
+using test::two_joint_gltf;
 
 TEST(SceneGltf, InfoListsTheAnimationsAndAnimationPicksOne) {
   const auto dir = test::scratch_dir("scene_info");

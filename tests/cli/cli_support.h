@@ -2,6 +2,7 @@
 // Running the CLI in-process (cli::run, src/cli/cli.h) for the tests in tests/cli, the only
 // executable that links keypose_cli; the stages' tests call the library.
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -9,6 +10,11 @@
 #include "cli.h"
 
 namespace keypose::test {
+
+/// The committed fixtures (tests/fixtures), and the BVH the command-line cases run on most.
+inline const std::filesystem::path kFixtures =
+    std::filesystem::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures";
+inline const std::string kCanonical = (kFixtures / "bvh" / "canonical.bvh").string();
 
 /// Result of running the CLI in-process.
 struct CliRun {

@@ -26,22 +26,8 @@
 namespace keypose {
 namespace {
 
-// motion with `count` all-zero frames inserted before frame `at`.
-Motion with_zero_frames(const Motion& motion, std::size_t at, std::size_t count) {
-  Motion m = motion;
-  const std::size_t width = m.channels();
-  m.values.insert(m.values.begin() + static_cast<std::ptrdiff_t>(at * width), count * width, 0.0);
-  m.frames += count;
-  return m;
-}
-
-// The root position channels of frame f set to 0 (a T-pose "with zero root position").
-void zero_root_position(Motion& m, std::size_t f) {
-  const Joint& root = m.skeleton.joints.front();
-  for (std::size_t c = 0; c < root.channels.size(); ++c) {
-    if (!is_rotation(root.channels[c])) m.frame(f)[root.first_channel + c] = 0.0;
-  }
-}
+using test::with_zero_frames;
+using test::zero_root_position;
 
 TEST(SyntheticFramesData, InfoAndExtractReportThem) {
   KEYPOSE_REQUIRE_DATA(dir);

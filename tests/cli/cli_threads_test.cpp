@@ -32,13 +32,9 @@
 namespace keypose {
 namespace {
 
-namespace fs = std::filesystem;
+using test::kSanitized;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan reserves terabytes of address space: no ulimit -v
-#else
-constexpr bool kSanitized = false;
-#endif
+namespace fs = std::filesystem;
 
 // Runs the CLI binary with every thread start failing: a stack limit (for threads; the main
 // thread's stack grows on demand) larger than the address-space limit. Exit status and stdout.

@@ -30,19 +30,15 @@
 namespace keypose {
 namespace {
 
+using test::kCanonical;
+using test::write_text;
+
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-const fs::path kCanonical = fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures" / "bvh" / "canonical.bvh";
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
 // A valid BVH of `frames` frames whose values change from frame to frame; `twist` changes one
 // digit of the last frame (the same size, other content).
-std::string small_bvh(int frames, int twist = 0) {
+std::string twistable_bvh(int frames, int twist = 0) {
   std::string s =
       "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
       "Yrotation\n\tJOINT Spine\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n\t\tEnd "
@@ -145,7 +141,7 @@ TEST(Temporaries, RenderFollowsNoLinkAndRemovesNoFileBesideItsOutput) {
   fs::create_symlink("victim.txt", dir / "x.png.svg.tmp-keypose");
   fs::create_symlink("victim.txt", dir / "x.png.tmp-keypose");
   write_text(dir / "OUT.tmp-keypose", "user file\n");
-  auto r = test::run_cli({"render", kCanonical.string(), "-o", (dir / "x.png").string()});
+  auto r = test::run_cli({"render", kCanonical, "-o", (dir / "x.png").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(test::slurp(dir / "victim.txt"), "precious\n");
   for (const char* link : {"x.png.svg.tmp-keypose", "x.png.tmp-keypose"}) {
@@ -158,7 +154,7 @@ TEST(Temporaries, RenderFollowsNoLinkAndRemovesNoFileBesideItsOutput) {
   // An SVG and its PNG, the same way.
   fs::create_symlink("victim.txt", dir / "y.png.tmp-keypose");
   r = test::run_cli(
-      {"render", kCanonical.string(), "-o", (dir / "y.svg").string(), "--png", (dir / "y.png").string()});
+      {"render", kCanonical, "-o", (dir / "y.svg").string(), "--png", (dir / "y.png").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(test::slurp(dir / "victim.txt"), "precious\n");
   EXPECT_NE(test::slurp(dir / "y.svg").find("<svg"), std::string::npos);
@@ -172,7 +168,7 @@ TEST(Temporaries, ConcurrentRendersOfOneOutputAllSucceed) {
   const auto dir = test::scratch_dir("safety_render_concurrent");
   std::string script;
   for (int i = 0; i < 4; ++i) {
-    script += std::string("'") + KEYPOSE_BINARY_PATH + "' render '" + kCanonical.string() + "' -o '" +
+    script += std::string("'") + KEYPOSE_BINARY_PATH + "' render '" + kCanonical + "' -o '" +
               (dir / "c.png").string() + "' >/dev/null 2>'" + (dir / ("err" + std::to_string(i))).string() +
               "'; echo $? > '" + (dir / ("rc" + std::to_string(i))).string() + "' &\n";
   }
@@ -214,13 +210,12 @@ TEST(OutputIdentity, ExtractAndRenderRefuseOneOutputInTwoSpellings) {
   const InFolder here(dir);
   const std::string abs = (fs::current_path() / "x.json").string();
   const std::vector<std::vector<std::string>> cases = {
-      {"extract", kCanonical.string(), "-o", "x.json", "--csv", "./x.json"},
-      {"extract", kCanonical.string(), "-o", "x.json", "--csv", abs},
-      {"extract", kCanonical.string(), "-o", "x.json", "--csv", "sub/../x.json"},
-      {"extract", kCanonical.string(), "--interp", "slerp", "--write-gltf", "k.glb", "--write-keys",
-       "./k.glb"},
-      {"extract", kCanonical.string(), "--write-keys", "k.bvh", "--write-reconstruction", "sub/../k.bvh"},
-      {"render", kCanonical.string(), "-o", "k.svg", "--png", "./k.svg"},
+      {"extract", kCanonical, "-o", "x.json", "--csv", "./x.json"},
+      {"extract", kCanonical, "-o", "x.json", "--csv", abs},
+      {"extract", kCanonical, "-o", "x.json", "--csv", "sub/../x.json"},
+      {"extract", kCanonical, "--interp", "slerp", "--write-gltf", "k.glb", "--write-keys", "./k.glb"},
+      {"extract", kCanonical, "--write-keys", "k.bvh", "--write-reconstruction", "sub/../k.bvh"},
+      {"render", kCanonical, "-o", "k.svg", "--png", "./k.svg"},
   };
   for (const auto& args : cases) {
     auto r = test::run_cli(args);
@@ -292,7 +287,7 @@ TEST(AllOrNothing, ExtractWritesAllItsOutputsOrNone) {
   const auto dir = test::scratch_dir("safety_tx_extract");
   fs::create_directories(dir / "a_folder");
   write_text(dir / "old.json", "old\n");
-  const std::string in = kCanonical.string();
+  const std::string in = kCanonical;
   if (::access("/dev/full", W_OK) == 0) {
     auto r = test::run_cli({"extract", in, "-o", (dir / "old.json").string(), "--csv",
                             (dir / "k.csv").string(), "--write-reconstruction", "/dev/full"});
@@ -318,7 +313,7 @@ TEST(AllOrNothing, RenderWritesItsSvgAndPngOrNeither) {
   const auto dir = test::scratch_dir("safety_tx_render");
   fs::create_directories(dir / "k.png");
   auto r = test::run_cli(
-      {"render", kCanonical.string(), "-o", (dir / "k.svg").string(), "--png", (dir / "k.png").string()});
+      {"render", kCanonical, "-o", (dir / "k.svg").string(), "--png", (dir / "k.png").string()});
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_FALSE(fs::exists(dir / "k.svg"));
   EXPECT_TRUE(temporaries_under(dir).empty());
@@ -335,7 +330,7 @@ std::map<std::string, std::string> statuses(const fs::path& summary_json) {
 }
 
 TEST(BatchInputs, TheContentHashIsStableAndSeesEveryByte) {
-  const std::string text = small_bvh(40);
+  const std::string text = twistable_bvh(40);
   EXPECT_EQ(content_hash(text), content_hash(std::string(text)));
   EXPECT_NE(content_hash(""), content_hash(std::string(1, '\0')));
   for (std::size_t i = 0; i < text.size(); i += 7) {  // one bit changed anywhere, tail included
@@ -355,14 +350,14 @@ TEST(BatchInputs, TheContentHashIsStableAndSeesEveryByte) {
 TEST(BatchInputs, AChangedInputIsRecomputedAnUnchangedOneSkipped) {
   const auto dir = test::scratch_dir("safety_batch_changed");
   fs::create_directories(dir / "in");
-  write_text(dir / "in" / "a.bvh", small_bvh(30));
-  write_text(dir / "in" / "b.bvh", small_bvh(20));
+  write_text(dir / "in" / "a.bvh", twistable_bvh(30));
+  write_text(dir / "in" / "b.bvh", twistable_bvh(20));
   const std::string out = (dir / "out").string();
   auto r = test::run_cli({"batch", (dir / "in").string(), "-o", out, "--jobs", "1"});
   ASSERT_EQ(r.code, 0) << r.err;
   const Json first = Json::parse(test::slurp(dir / "out/in/a.bvh.json"));
   ASSERT_TRUE(first["run"].contains("input"));
-  EXPECT_EQ(first["run"]["input"]["size"], small_bvh(30).size());
+  EXPECT_EQ(first["run"]["input"]["size"], twistable_bvh(30).size());
 
   r = test::run_cli({"batch", (dir / "in").string(), "-o", out, "--jobs", "1"});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -373,8 +368,8 @@ TEST(BatchInputs, AChangedInputIsRecomputedAnUnchangedOneSkipped) {
   const fs::path a = dir / "in" / "a.bvh";
   struct stat before{};
   ASSERT_EQ(::stat(a.c_str(), &before), 0);
-  const std::string twisted = small_bvh(30, 9);
-  ASSERT_EQ(twisted.size(), small_bvh(30).size());
+  const std::string twisted = twistable_bvh(30, 9);
+  ASSERT_EQ(twisted.size(), twistable_bvh(30).size());
   write_text(a, twisted);
   const struct timespec times[2] = {before.st_atim, before.st_mtim};
   ASSERT_EQ(::utimensat(AT_FDCWD, a.c_str(), times, 0), 0);
@@ -386,7 +381,7 @@ TEST(BatchInputs, AChangedInputIsRecomputedAnUnchangedOneSkipped) {
   EXPECT_EQ(second["run"]["input"]["content_hash"], fmt_hash(content_hash(twisted)));
 
   // More frames (the 344 that became 484): the result says the new count.
-  write_text(a, small_bvh(48));
+  write_text(a, twistable_bvh(48));
   r = test::run_cli({"batch", (dir / "in").string(), "-o", out, "--jobs", "1"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(statuses(dir / "out/summary.json")["in/a.bvh.json"], "ok");
@@ -405,7 +400,7 @@ TEST(BatchInputs, ARerunRemovesOnlyTheTemporariesOfDeadKeyposeProcesses) {
   const auto dir = test::scratch_dir("safety_batch_leftovers");
   fs::create_directories(dir / "in");
   fs::create_directories(dir / "out" / "in");
-  write_text(dir / "in" / "a.bvh", small_bvh(20));
+  write_text(dir / "in" / "a.bvh", twistable_bvh(20));
   write_text(dir / "victim.txt", "precious\n");
   const long dead = dead_pid();
   const std::vector<fs::path> abandoned = {dir / "out" / temporary_of(dead),

@@ -32,10 +32,10 @@
 namespace keypose {
 namespace {
 
+using test::kFixtures;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-const fs::path kFixtures = fs::path(KEYPOSE_SOURCE_DIR) / "tests" / "fixtures";
 
 constexpr std::size_t kFrames = 9;
 constexpr std::size_t kChannels = 12;

@@ -28,14 +28,10 @@
 namespace keypose {
 namespace {
 
+using test::kSanitized;
+
 namespace fs = std::filesystem;
 using detail::ThreadPool;
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan reserves terabytes of address space: no ulimit -v
-#else
-constexpr bool kSanitized = false;
-#endif
 
 // A thread start that succeeds `allowed` times, then fails as pthread_create does when the
 // process is out of threads (or throws bad_alloc, as std::thread does when its state cannot be

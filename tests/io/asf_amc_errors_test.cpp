@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "io/io_support.h"
 #include "keypose/asf_amc.h"
 #include "keypose/io.h"
 #include "test_support.h"
@@ -14,43 +15,13 @@
 namespace keypose {
 namespace {
 
-// A valid two-bone skeleton; the tests below break one thing at a time.
-constexpr const char* kAsf =
-    ":units\n"               // 1
-    "  angle deg\n"          // 2
-    ":bonedata\n"            // 3
-    "  begin\n"              // 4
-    "    name a\n"           // 5
-    "    direction 0 1 0\n"  // 6
-    "    length 1\n"         // 7
-    "    axis 0 0 0 XYZ\n"   // 8
-    "    dof rx ry rz\n"     // 9
-    "  end\n"                // 10
-    "  begin\n"              // 11
-    "    name b\n"           // 12
-    "    direction 1 0 0\n"  // 13
-    "    length 2\n"         // 14
-    "    axis 0 0 0 XYZ\n"   // 15
-    "    dof rz\n"           // 16
-    "  end\n"                // 17
-    ":hierarchy\n"           // 18
-    "  begin\n"              // 19
-    "    root a\n"           // 20
-    "    a b\n"              // 21
-    "  end\n";               // 22
+using test::kTwoBoneAsf;
+using test::replaced;
 
 AsfSkeleton skeleton() {
-  auto s = parse_asf(kAsf, "s.asf");
+  auto s = parse_asf(kTwoBoneAsf, "s.asf");
   EXPECT_TRUE(s) << s.error().located_message();
   return s ? *s : AsfSkeleton{};
-}
-
-// Replaces the first occurrence of from in text.
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
 }
 
 struct Expect {
@@ -91,7 +62,7 @@ Result<AmcMotion> amc(const std::string& text, const AmcReadOptions& o = {}) {
 constexpr const char* kGoodFrame = "root 0 0 0 0 0 0\na 1 2 3\nb 4\n";
 
 TEST(AsfErrors, TheFixtureIsValid) {
-  EXPECT_TRUE(asf(kAsf));
+  EXPECT_TRUE(asf(kTwoBoneAsf));
   auto m = amc(std::string("1\n") + kGoodFrame);
   ASSERT_TRUE(m) << m.error().located_message();
   EXPECT_EQ(m->frames, 1u);
@@ -112,95 +83,101 @@ TEST(AsfErrors, TextBeforeAnySection) {
 }
 
 TEST(AsfErrors, BadNumberAndNonFinite) {
-  expect_error(asf(replaced(kAsf, "length 2", "length 2x")),
+  expect_error(asf(replaced(kTwoBoneAsf, "length 2", "length 2x")),
                {ErrorCode::kBadNumber, 14, 12, "malformed number"});
-  expect_error(asf(replaced(kAsf, "length 2", "length two")), {ErrorCode::kBadNumber, 14, 12, "expected"});
-  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 nan 0")),
+  expect_error(asf(replaced(kTwoBoneAsf, "length 2", "length two")),
+               {ErrorCode::kBadNumber, 14, 12, "expected"});
+  expect_error(asf(replaced(kTwoBoneAsf, "direction 1 0 0", "direction 1 nan 0")),
                {ErrorCode::kNonFinite, 13, 17, "not finite"});
-  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 inf 0")),
+  expect_error(asf(replaced(kTwoBoneAsf, "direction 1 0 0", "direction 1 inf 0")),
                {ErrorCode::kNonFinite, 13, 17, "not finite"});
-  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 1e999 0")),
+  expect_error(asf(replaced(kTwoBoneAsf, "direction 1 0 0", "direction 1 1e999 0")),
                {ErrorCode::kBadNumber, 13, 17, "out of range"});
-  expect_error(asf(replaced(kAsf, "    dof rz\n", "    dof rz\n    limits (nan 1)\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    dof rz\n", "    dof rz\n    limits (nan 1)\n")),
                {ErrorCode::kNonFinite, 17, 13, "not finite"});
-  expect_error(asf(replaced(kAsf, "direction 1 0 0", "direction 1 0")),
+  expect_error(asf(replaced(kTwoBoneAsf, "direction 1 0 0", "direction 1 0")),
                {ErrorCode::kSyntax, 13, 18, "needs 3 numbers"});
-  expect_error(asf(replaced(kAsf, "length 2", "length -2")), {ErrorCode::kBadNumber, 14, 12, "negative"});
+  expect_error(asf(replaced(kTwoBoneAsf, "length 2", "length -2")),
+               {ErrorCode::kBadNumber, 14, 12, "negative"});
 }
 
 TEST(AsfErrors, UnknownDof) {
-  expect_error(asf(replaced(kAsf, "dof rx ry rz", "dof rx rq rz")),
+  expect_error(asf(replaced(kTwoBoneAsf, "dof rx ry rz", "dof rx rq rz")),
                {ErrorCode::kUnknownChannel, 9, 12, "unknown dof"});
-  expect_error(asf(replaced(kAsf, "dof rx ry rz", "dof rx tx")),
+  expect_error(asf(replaced(kTwoBoneAsf, "dof rx ry rz", "dof rx tx")),
                {ErrorCode::kUnknownChannel, 9, 12, "not supported"});
-  expect_error(asf(replaced(kAsf, "dof rx ry rz", "dof rx ry rx")), {ErrorCode::kSyntax, 9, 15, "twice"});
+  expect_error(asf(replaced(kTwoBoneAsf, "dof rx ry rz", "dof rx ry rx")),
+               {ErrorCode::kSyntax, 9, 15, "twice"});
 }
 
 TEST(AsfErrors, UnknownRootChannelAndAxisOrder) {
-  const std::string root = std::string(":root\n  order TX TY TW\n") + kAsf;
+  const std::string root = std::string(":root\n  order TX TY TW\n") + kTwoBoneAsf;
   expect_error(asf(root), {ErrorCode::kUnknownChannel, 2, 15, "TW"});
-  expect_error(asf(replaced(kAsf, "axis 0 0 0 XYZ", "axis 0 0 0 XXZ")),
+  expect_error(asf(replaced(kTwoBoneAsf, "axis 0 0 0 XYZ", "axis 0 0 0 XXZ")),
                {ErrorCode::kSyntax, 8, 16, "axis order"});
-  expect_error(asf(replaced(kAsf, "axis 0 0 0 XYZ", "axis 0 0 0")),
+  expect_error(asf(replaced(kTwoBoneAsf, "axis 0 0 0 XYZ", "axis 0 0 0")),
                {ErrorCode::kSyntax, 8, 15, "axis needs"});
 }
 
 TEST(AsfErrors, UnbalancedBeginEnd) {
   // begin without end, before the next section
-  expect_error(asf(replaced(kAsf, "    dof rz\n  end\n", "    dof rz\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    dof rz\n  end\n", "    dof rz\n")),
                {ErrorCode::kUnbalanced, 11, 3, "no end"});
   // begin without end at the end of the file
   expect_error(asf(":bonedata\n begin\n  name a\n"), {ErrorCode::kUnbalanced, 2, 2, "no end"});
   // end without begin
-  expect_error(asf(replaced(kAsf, "  begin\n    name b", "  end\n  begin\n    name b")),
+  expect_error(asf(replaced(kTwoBoneAsf, "  begin\n    name b", "  end\n  begin\n    name b")),
                {ErrorCode::kUnbalanced, 11, 3, "end without begin"});
   // begin inside a bone
-  expect_error(asf(replaced(kAsf, "  end\n  begin\n    name b", "  begin\n    name b")),
+  expect_error(asf(replaced(kTwoBoneAsf, "  end\n  begin\n    name b", "  begin\n    name b")),
                {ErrorCode::kUnbalanced, 10, 3, "begin inside"});
   // hierarchy begin without end
-  expect_error(asf(replaced(kAsf, "    a b\n  end\n", "    a b\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    a b\n  end\n", "    a b\n")),
                {ErrorCode::kUnbalanced, 19, 3, "no end"});
 }
 
 TEST(AsfErrors, LimitsThatDoNotMatchTheDof) {
-  expect_error(asf(replaced(kAsf, "    dof rz\n", "    dof rz\n    limits (-1 1)\n           (-2 2)\n")),
-               {ErrorCode::kSyntax, 18, 12, "more limits"});
-  expect_error(asf(replaced(kAsf, "    dof rx ry rz\n", "    dof rx ry rz\n    limits (-1 1)\n")),
+  expect_error(
+      asf(replaced(kTwoBoneAsf, "    dof rz\n", "    dof rz\n    limits (-1 1)\n           (-2 2)\n")),
+      {ErrorCode::kSyntax, 18, 12, "more limits"});
+  expect_error(asf(replaced(kTwoBoneAsf, "    dof rx ry rz\n", "    dof rx ry rz\n    limits (-1 1)\n")),
                {ErrorCode::kSyntax, 11, 3, "3 dof but 1 limits"});
-  expect_error(asf(replaced(kAsf, "    dof rz\n", "    limits (-1 1)\n    dof rz\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    dof rz\n", "    limits (-1 1)\n    dof rz\n")),
                {ErrorCode::kSyntax, 16, 5, "limits without a dof"});
-  expect_error(asf(replaced(kAsf, "    dof rz\n", "    dof rz\n    limits (-1 1\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    dof rz\n", "    dof rz\n    limits (-1 1\n")),
                {ErrorCode::kSyntax, 17, 17, "(lower upper)"});
 }
 
 TEST(AsfErrors, BoneFieldsMissingOrTwice) {
-  expect_error(asf(replaced(kAsf, "    name b\n", "")), {ErrorCode::kSyntax, 11, 3, "without a name"});
-  expect_error(asf(replaced(kAsf, "    length 2\n", "")), {ErrorCode::kSyntax, 16, 3, "no length"});
-  expect_error(asf(replaced(kAsf, "    direction 1 0 0\n", "")), {ErrorCode::kSyntax, 16, 3, "no direction"});
-  expect_error(asf(replaced(kAsf, "    name b\n", "    name a\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    name b\n", "")), {ErrorCode::kSyntax, 11, 3, "without a name"});
+  expect_error(asf(replaced(kTwoBoneAsf, "    length 2\n", "")), {ErrorCode::kSyntax, 16, 3, "no length"});
+  expect_error(asf(replaced(kTwoBoneAsf, "    direction 1 0 0\n", "")),
+               {ErrorCode::kSyntax, 16, 3, "no direction"});
+  expect_error(asf(replaced(kTwoBoneAsf, "    name b\n", "    name a\n")),
                {ErrorCode::kSyntax, 12, 10, "defined twice"});
-  expect_error(asf(replaced(kAsf, "    name b\n", "    name root\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    name b\n", "    name root\n")),
                {ErrorCode::kSyntax, 12, 10, "named root"});
 }
 
 TEST(AsfErrors, HierarchyReferencingAnUnknownBone) {
-  expect_error(asf(replaced(kAsf, "    a b\n", "    a b c\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    a b\n", "    a b c\n")),
                {ErrorCode::kSyntax, 21, 9, "unknown bone \"c\""});
-  expect_error(asf(replaced(kAsf, "    root a\n", "    ro0t a\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    root a\n", "    ro0t a\n")),
                {ErrorCode::kSyntax, 20, 5, "unknown bone"});
 }
 
 TEST(AsfErrors, CyclesAndSecondParentsInTheHierarchy) {
   // a and b point at each other and nothing reaches them from the root
-  expect_error(asf(replaced(kAsf, "    root a\n    a b\n", "    a b\n    b a\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    root a\n    a b\n", "    a b\n    b a\n")),
                {ErrorCode::kSyntax, 21, 7, "cycle in :hierarchy: a -> b -> a"});
-  expect_error(asf(replaced(kAsf, "    a b\n", "    b b\n")), {ErrorCode::kSyntax, 21, 7, "its own parent"});
-  expect_error(asf(replaced(kAsf, "    a b\n", "    a b\n    root b\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    a b\n", "    b b\n")),
+               {ErrorCode::kSyntax, 21, 7, "its own parent"});
+  expect_error(asf(replaced(kTwoBoneAsf, "    a b\n", "    a b\n    root b\n")),
                {ErrorCode::kSyntax, 22, 10, "already has a parent"});
-  expect_error(asf(replaced(kAsf, "    a b\n", "    a root\n")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    a b\n", "    a root\n")),
                {ErrorCode::kSyntax, 21, 7, "root cannot be a child"});
-  expect_error(asf(replaced(kAsf, "    a b\n", "")), {ErrorCode::kSyntax, 11, 1, "not in :hierarchy"});
-  expect_error(asf(replaced(kAsf, ":hierarchy\n  begin\n    root a\n    a b\n  end\n", "")),
+  expect_error(asf(replaced(kTwoBoneAsf, "    a b\n", "")), {ErrorCode::kSyntax, 11, 1, "not in :hierarchy"});
+  expect_error(asf(replaced(kTwoBoneAsf, ":hierarchy\n  begin\n    root a\n    a b\n  end\n", "")),
                {ErrorCode::kSyntax, 17, 6, "no :hierarchy"});
 }
 
@@ -211,7 +188,7 @@ TEST(AsfErrors, HugeCounts) {
     many += fmt::format("begin\nname b{}\ndirection 0 1 0\nlength 1\naxis 0 0 0 XYZ\nend\n", i);
   AsfReadOptions small;
   small.max_bones = 1;
-  expect_error(asf(kAsf, small), {ErrorCode::kLimit, 11, 3, "limit of 1"});
+  expect_error(asf(kTwoBoneAsf, small), {ErrorCode::kLimit, 11, 3, "limit of 1"});
   expect_error(asf(many), {ErrorCode::kLimit, 2 + 4096 * 6, 1, "limit of 4096"});
 }
 

@@ -20,9 +20,11 @@
 namespace keypose {
 namespace {
 
+using test::dist;
+
 // Four bones: one without dof, one with all three and an axis rotation, one with a single dof and
 // an axis about all three axes, and one whose dof are listed z before y (not ascending).
-constexpr const char* kAsf = R"(# AST/ASF test skeleton
+constexpr const char* kTinyAsf = R"(# AST/ASF test skeleton
 :version 1.10
 :name tiny
 :units
@@ -98,7 +100,7 @@ thigh -5 -6 -7
 )";
 
 AsfSkeleton tiny_skeleton() {
-  auto s = parse_asf(kAsf, "tiny.asf");
+  auto s = parse_asf(kTinyAsf, "tiny.asf");
   EXPECT_TRUE(s) << s.error().located_message();
   return s ? *s : AsfSkeleton{};
 }
@@ -111,7 +113,6 @@ Mat3 compose(const AxisOrder& order, const double* deg, std::size_t n) {
 
 Vec3 add(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 Vec3 scale(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dist(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.y - b.y, a.z - b.z); }
 
 // The Acclaim definition of a pose (CMU's ASF/AMC notes): with C from a bone's axis and M from its
 // dof values, the bone's world rotation is W = W_parent * C M C^-1 and its end is
@@ -262,7 +263,7 @@ TEST(AmcToMotion, LayoutIsRootPlusOneZyxJointPerBone) {
 }
 
 TEST(AsfReader, HierarchyMayComeBeforeTheBones) {
-  const std::string text = kAsf;
+  const std::string text = kTinyAsf;
   const auto h = text.find(":hierarchy");
   const auto b = text.find(":bonedata");
   const std::string moved = text.substr(0, b) + text.substr(h) + text.substr(b, h - b);
@@ -315,7 +316,7 @@ TEST(AmcToMotion, RadiansRootOrderAndOrientation) {
 }
 
 TEST(AmcToMotion, CrlfCommentsAndFramesFromZeroAreAccepted) {
-  std::string asf = kAsf;
+  std::string asf = kTinyAsf;
   std::string crlf;
   for (char c : asf) {
     if (c == '\n') crlf += '\r';

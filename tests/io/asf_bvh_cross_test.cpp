@@ -33,6 +33,8 @@
 namespace keypose {
 namespace {
 
+using test::dist;
+
 constexpr double kTolerance = 2e-4;        // skeleton units, see above
 constexpr double kOffsetTolerance = 2e-5;  // cgspeed prints offsets with 5 decimals
 
@@ -77,8 +79,6 @@ bool offset_dropped_by_cgspeed(const std::string& asf_name) {
   return asf_name == "lowerneck" || asf_name == "lclavicle" || asf_name == "rclavicle" ||
          asf_name == "lhand" || asf_name == "lthumb" || asf_name == "rhand" || asf_name == "rthumb";
 }
-
-double dist(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.y - b.y, a.z - b.z); }
 
 struct Pair {
   Motion amc;

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "io/io_support.h"
 #include "keypose/bvh.h"
 #include "test_support.h"
 
@@ -40,39 +41,8 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace keypose {
 namespace {
 
-// Line numbers of this fixture are used below:
-//  1 HIERARCHY / 2 ROOT Hips / 3 { / 4 OFFSET / 5 CHANNELS 6 / 6 JOINT Head / 7 { / 8 OFFSET /
-//  9 CHANNELS 3 / 10 End Site / 11 { / 12 OFFSET / 13 } / 14 } / 15 } / 16 MOTION / 17 Frames /
-// 18 Frame Time / 19 frame 0 / 20 frame 1
-const std::string kGood =
-    "HIERARCHY\n"
-    "ROOT Hips\n"
-    "{\n"
-    "\tOFFSET 0 0 0\n"
-    "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
-    "\tJOINT Head\n"
-    "\t{\n"
-    "\t\tOFFSET 0 12 0\n"
-    "\t\tCHANNELS 3 Zrotation Yrotation Xrotation\n"
-    "\t\tEnd Site\n"
-    "\t\t{\n"
-    "\t\t\tOFFSET 0 3 0\n"
-    "\t\t}\n"
-    "\t}\n"
-    "}\n"
-    "MOTION\n"
-    "Frames: 2\n"
-    "Frame Time: 0.0083333\n"
-    "1 2 3 4 5 6 7 8 9\n"
-    "-1 -2 -3 -4 -5 -6 -7 -8 -9\n";
-
-// kGood with the first occurrence of from replaced by to.
-std::string edit(const std::string& from, const std::string& to, std::string text = kGood) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using test::edit_bvh;
+using test::kTwoJointBvh;
 
 struct Expect {
   ErrorCode code;
@@ -92,7 +62,7 @@ void expect_error(const std::string& text, Expect e, const BvhReadOptions& optio
   EXPECT_LT(m.error().message.size(), 300u) << "messages quote at most a short excerpt";
 }
 
-TEST(BvhErrors, TheFixtureItselfIsGood) { ASSERT_TRUE(parse_bvh(kGood, "good.bvh")); }
+TEST(BvhErrors, TheFixtureItselfIsGood) { ASSERT_TRUE(parse_bvh(kTwoJointBvh, "good.bvh")); }
 
 TEST(BvhErrors, EmptyFile) {
   expect_error("", {ErrorCode::kEmpty, 1, 1});
@@ -100,108 +70,109 @@ TEST(BvhErrors, EmptyFile) {
 }
 
 TEST(BvhErrors, MissingHierarchy) {
-  expect_error(kGood.substr(10), {ErrorCode::kSyntax, 1, 1});  // starts at "ROOT Hips"
+  expect_error(kTwoJointBvh.substr(10), {ErrorCode::kSyntax, 1, 1});  // starts at "ROOT Hips"
   expect_error("\n\n  MOTION\nFrames: 0\n", {ErrorCode::kSyntax, 3, 3});
 }
 
 TEST(BvhErrors, MissingMotion) {
-  const std::string hierarchy_only = kGood.substr(0, kGood.find("MOTION"));
-  expect_error(hierarchy_only, {ErrorCode::kSyntax, 16, 1});        // end of file
-  expect_error(edit("MOTION\n", ""), {ErrorCode::kSyntax, 16, 1});  // "Frames:" instead of MOTION
+  const std::string hierarchy_only = kTwoJointBvh.substr(0, kTwoJointBvh.find("MOTION"));
+  expect_error(hierarchy_only, {ErrorCode::kSyntax, 16, 1});            // end of file
+  expect_error(edit_bvh("MOTION\n", ""), {ErrorCode::kSyntax, 16, 1});  // "Frames:" instead of MOTION
   expect_error("HIERARCHY\nMOTION\nFrames: 0\nFrame Time: 1\n", {ErrorCode::kSyntax, 2, 7});
 }
 
 TEST(BvhErrors, UnbalancedBracesMissingClose) {
   // The '}' closing Head is gone: the '{' of ROOT Hips (line 2) is never closed.
-  expect_error(edit("\t}\n}\n", "}\n"), {ErrorCode::kUnbalanced, 2, 1});
+  expect_error(edit_bvh("\t}\n}\n", "}\n"), {ErrorCode::kUnbalanced, 2, 1});
   // The End Site's '}' is gone at the end of input: reported at "End" (line 10, column 3).
-  expect_error(kGood.substr(0, kGood.find("\t\t}\n")), {ErrorCode::kUnbalanced, 10, 3});
+  expect_error(kTwoJointBvh.substr(0, kTwoJointBvh.find("\t\t}\n")), {ErrorCode::kUnbalanced, 10, 3});
   // A '{' missing after JOINT: reported where the '{' should be.
-  expect_error(edit("\tJOINT Head\n\t{\n", "\tJOINT Head\n"), {ErrorCode::kSyntax, 7, 3});
+  expect_error(edit_bvh("\tJOINT Head\n\t{\n", "\tJOINT Head\n"), {ErrorCode::kSyntax, 7, 3});
 }
 
 TEST(BvhErrors, UnbalancedBracesExtraClose) {
-  expect_error(edit("}\nMOTION", "}\n}\nMOTION"), {ErrorCode::kUnbalanced, 16, 1});
+  expect_error(edit_bvh("}\nMOTION", "}\n}\nMOTION"), {ErrorCode::kUnbalanced, 16, 1});
 }
 
 TEST(BvhErrors, UnbalancedBracesExtraOpen) {
-  expect_error(edit("\t\tOFFSET 0 12 0\n", "\t\tOFFSET 0 12 0\n\t\t{\n"), {ErrorCode::kUnbalanced, 9, 3});
+  expect_error(edit_bvh("\t\tOFFSET 0 12 0\n", "\t\tOFFSET 0 12 0\n\t\t{\n"), {ErrorCode::kUnbalanced, 9, 3});
 }
 
 TEST(BvhErrors, ChannelsCountLargerThanTheNames) {
   // CHANNELS 3 with two names: the next word is "End", reported at the CHANNELS keyword.
-  expect_error(edit("CHANNELS 3 Zrotation Yrotation Xrotation", "CHANNELS 3 Zrotation Yrotation"),
+  expect_error(edit_bvh("CHANNELS 3 Zrotation Yrotation Xrotation", "CHANNELS 3 Zrotation Yrotation"),
                {ErrorCode::kChannelCount, 9, 3});
 }
 
 TEST(BvhErrors, ChannelsCountSmallerThanTheNames) {
   // CHANNELS 2 with three names: the surplus name (column 34) is the error.
-  expect_error(edit("CHANNELS 3 Zrotation", "CHANNELS 2 Zrotation"), {ErrorCode::kChannelCount, 9, 34});
+  expect_error(edit_bvh("CHANNELS 3 Zrotation", "CHANNELS 2 Zrotation"), {ErrorCode::kChannelCount, 9, 34});
 }
 
 TEST(BvhErrors, ChannelsCountOutOfRange) {
-  expect_error(edit("CHANNELS 3 Zrotation", "CHANNELS 7 Zrotation"), {ErrorCode::kChannelCount, 9, 3});
-  expect_error(edit("CHANNELS 3 Zrotation", "CHANNELS -1 Zrotation"), {ErrorCode::kChannelCount, 9, 3});
-  expect_error(edit("CHANNELS 3 Zrotation", "CHANNELS three Zrotation"), {ErrorCode::kBadNumber, 9, 12});
+  expect_error(edit_bvh("CHANNELS 3 Zrotation", "CHANNELS 7 Zrotation"), {ErrorCode::kChannelCount, 9, 3});
+  expect_error(edit_bvh("CHANNELS 3 Zrotation", "CHANNELS -1 Zrotation"), {ErrorCode::kChannelCount, 9, 3});
+  expect_error(edit_bvh("CHANNELS 3 Zrotation", "CHANNELS three Zrotation"), {ErrorCode::kBadNumber, 9, 12});
 }
 
 TEST(BvhErrors, UnknownChannelName) {
-  expect_error(edit("Yrotation Xrotation\n\t\tEnd", "Wrotation Xrotation\n\t\tEnd"),
+  expect_error(edit_bvh("Yrotation Xrotation\n\t\tEnd", "Wrotation Xrotation\n\t\tEnd"),
                {ErrorCode::kUnknownChannel, 9, 24});
-  expect_error(edit("Xposition", "Xpos"), {ErrorCode::kUnknownChannel, 5, 13});
+  expect_error(edit_bvh("Xposition", "Xpos"), {ErrorCode::kUnknownChannel, 5, 13});
 }
 
 TEST(BvhErrors, DuplicateChannel) {
-  expect_error(edit("Zrotation Yrotation Xrotation\n\t\tEnd", "Zrotation Zrotation Xrotation\n\t\tEnd"),
+  expect_error(edit_bvh("Zrotation Yrotation Xrotation\n\t\tEnd", "Zrotation Zrotation Xrotation\n\t\tEnd"),
                {ErrorCode::kSyntax, 9, 24});
 }
 
 TEST(BvhErrors, WordWhereANumberBelongs) {
-  expect_error(edit("OFFSET 0 12 0", "OFFSET 0 twelve 0"), {ErrorCode::kBadNumber, 8, 12});
-  expect_error(edit("-1 -2 -3 -4", "-1 -2 Xrotation -4"), {ErrorCode::kBadNumber, 20, 7});
-  expect_error(edit("Frames: 2", "Frames: two"), {ErrorCode::kBadNumber, 17, 9});
-  expect_error(edit("Frame Time: 0.0083333", "Frame Time: fast"), {ErrorCode::kBadNumber, 18, 13});
+  expect_error(edit_bvh("OFFSET 0 12 0", "OFFSET 0 twelve 0"), {ErrorCode::kBadNumber, 8, 12});
+  expect_error(edit_bvh("-1 -2 -3 -4", "-1 -2 Xrotation -4"), {ErrorCode::kBadNumber, 20, 7});
+  expect_error(edit_bvh("Frames: 2", "Frames: two"), {ErrorCode::kBadNumber, 17, 9});
+  expect_error(edit_bvh("Frame Time: 0.0083333", "Frame Time: fast"), {ErrorCode::kBadNumber, 18, 13});
   // An OFFSET with two values: the third "value" is the next keyword.
-  expect_error(edit("OFFSET 0 12 0", "OFFSET 0 12"), {ErrorCode::kBadNumber, 9, 3});
+  expect_error(edit_bvh("OFFSET 0 12 0", "OFFSET 0 12"), {ErrorCode::kBadNumber, 9, 3});
 }
 
 TEST(BvhErrors, MalformedNumber) {
-  expect_error(edit("4 5 6 7", "4 0.0-7.5 6 7"), {ErrorCode::kBadNumber, 19, 9});
-  expect_error(edit("4 5 6 7", "4 5 1.2.3 7"), {ErrorCode::kBadNumber, 19, 11});
-  expect_error(edit("4 5 6 7", "4 5 +-6 7"), {ErrorCode::kBadNumber, 19, 11});
-  expect_error(edit("4 5 6 7", "4 5 6, 7"), {ErrorCode::kBadNumber, 19, 11});
-  expect_error(edit("4 5 6 7", "4 5 - 7"), {ErrorCode::kBadNumber, 19, 11});
-  expect_error(edit("OFFSET 0 12 0", "OFFSET 0 12cm 0"), {ErrorCode::kBadNumber, 8, 12});
-  expect_error(edit("Frames: 2", "Frames: 2.5"), {ErrorCode::kBadNumber, 17, 9});
-  expect_error(edit("4 5 6 7", "4 5 1e999 7"), {ErrorCode::kBadNumber, 19, 11});  // out of range
+  expect_error(edit_bvh("4 5 6 7", "4 0.0-7.5 6 7"), {ErrorCode::kBadNumber, 19, 9});
+  expect_error(edit_bvh("4 5 6 7", "4 5 1.2.3 7"), {ErrorCode::kBadNumber, 19, 11});
+  expect_error(edit_bvh("4 5 6 7", "4 5 +-6 7"), {ErrorCode::kBadNumber, 19, 11});
+  expect_error(edit_bvh("4 5 6 7", "4 5 6, 7"), {ErrorCode::kBadNumber, 19, 11});
+  expect_error(edit_bvh("4 5 6 7", "4 5 - 7"), {ErrorCode::kBadNumber, 19, 11});
+  expect_error(edit_bvh("OFFSET 0 12 0", "OFFSET 0 12cm 0"), {ErrorCode::kBadNumber, 8, 12});
+  expect_error(edit_bvh("Frames: 2", "Frames: 2.5"), {ErrorCode::kBadNumber, 17, 9});
+  expect_error(edit_bvh("4 5 6 7", "4 5 1e999 7"), {ErrorCode::kBadNumber, 19, 11});  // out of range
 }
 
 TEST(BvhErrors, FewerValuesThanFramesTimesChannels) {
   // One value missing: the file ends (line 21, column 1, after the last newline).
-  expect_error(edit(" -9\n", "\n"), {ErrorCode::kFrameCount, 21, 1});
+  expect_error(edit_bvh(" -9\n", "\n"), {ErrorCode::kFrameCount, 21, 1});
   // Frames: 3 for two frames, with room for the third in the white space: found at the end.
-  expect_error(edit("Frames: 2", "Frames: 3") + std::string(40, ' '), {ErrorCode::kFrameCount, 21, 41});
+  expect_error(edit_bvh("Frames: 2", "Frames: 3") + std::string(40, ' '), {ErrorCode::kFrameCount, 21, 41});
   // Frames: 3 for two frames, and too few bytes left for 27 values (each takes at least one
   // digit and one separator): refused at the claim before anything is read.
-  expect_error(edit("Frames: 2", "Frames: 3"), {ErrorCode::kFrameCount, 17, 9});
+  expect_error(edit_bvh("Frames: 2", "Frames: 3"), {ErrorCode::kFrameCount, 17, 9});
 }
 
 TEST(BvhErrors, MoreValuesPartialSurplus) {
   // One value more than 2 x 9: an error at the surplus value, whatever the surplus policy.
-  expect_error(edit("-8 -9\n", "-8 -9 10\n"), {ErrorCode::kFrameCount, 20, 28});
+  expect_error(edit_bvh("-8 -9\n", "-8 -9 10\n"), {ErrorCode::kFrameCount, 20, 28});
   BvhReadOptions strict;
   strict.allow_surplus_frames = false;
-  expect_error(edit("-8 -9\n", "-8 -9 10\n"), {ErrorCode::kFrameCount, 20, 28}, strict);
+  expect_error(edit_bvh("-8 -9\n", "-8 -9 10\n"), {ErrorCode::kFrameCount, 20, 28}, strict);
   // Ten surplus values: one whole frame and one more.
-  expect_error(kGood + "1 2 3 4 5 6 7 8 9 10\n", {ErrorCode::kFrameCount, 21, 1});
+  expect_error(kTwoJointBvh + "1 2 3 4 5 6 7 8 9 10\n", {ErrorCode::kFrameCount, 21, 1});
 }
 
 TEST(BvhErrors, MoreValuesWholeSurplusFrames) {
-  const std::string text = edit("Frames: 2", "Frames: 1");
+  const std::string text = edit_bvh("Frames: 2", "Frames: 1");
   BvhReadOptions strict;
   strict.allow_surplus_frames = false;
   expect_error(text, {ErrorCode::kFrameCount, 20, 1}, strict);
-  expect_error(kGood + "1 2 3 4 5 6 7 8 9\n1 2 3 4 5 6 7 8 9\n", {ErrorCode::kFrameCount, 21, 1}, strict);
+  expect_error(kTwoJointBvh + "1 2 3 4 5 6 7 8 9\n1 2 3 4 5 6 7 8 9\n", {ErrorCode::kFrameCount, 21, 1},
+               strict);
   // Allowed (the default): read, with one located warning, and the declared frames only.
   auto m = parse_bvh(text, "surplus.bvh");
   ASSERT_TRUE(m) << m.error().located_message();
@@ -216,7 +187,7 @@ TEST(BvhErrors, MoreValuesWholeSurplusFrames) {
 }
 
 TEST(BvhErrors, HugeFrameCountFailsFastWithoutAllocating) {
-  const std::string text = edit("Frames: 2", "Frames: 99999999999");
+  const std::string text = edit_bvh("Frames: 2", "Frames: 99999999999");
   g_largest = 0;
   g_track = true;
   auto m = parse_bvh(text, "huge.bvh");
@@ -227,18 +198,18 @@ TEST(BvhErrors, HugeFrameCountFailsFastWithoutAllocating) {
   EXPECT_EQ(m.error().column, 9u);
   EXPECT_LT(g_largest.load(), std::size_t{4096}) << "allocated for the claimed frames";
   // Beyond long long: a number out of range, at the same place.
-  expect_error(edit("Frames: 2", "Frames: 99999999999999999999999"), {ErrorCode::kBadNumber, 17, 9});
-  expect_error(edit("Frames: 2", "Frames: -2"), {ErrorCode::kFrameCount, 17, 9});
+  expect_error(edit_bvh("Frames: 2", "Frames: 99999999999999999999999"), {ErrorCode::kBadNumber, 17, 9});
+  expect_error(edit_bvh("Frames: 2", "Frames: -2"), {ErrorCode::kFrameCount, 17, 9});
 }
 
 TEST(BvhErrors, NanAndInfinity) {
   for (const char* word : {"nan", "NaN", "-nan", "inf", "-inf", "Infinity", "+inf"}) {
     SCOPED_TRACE(word);
-    expect_error(edit("4 5 6 7", std::string("4 ") + word + " 6 7"), {ErrorCode::kNonFinite, 19, 9});
+    expect_error(edit_bvh("4 5 6 7", std::string("4 ") + word + " 6 7"), {ErrorCode::kNonFinite, 19, 9});
   }
-  expect_error(edit("OFFSET 0 12 0", "OFFSET 0 nan 0"), {ErrorCode::kNonFinite, 8, 12});
-  expect_error(edit("Frame Time: 0.0083333", "Frame Time: inf"), {ErrorCode::kNonFinite, 18, 13});
-  expect_error(edit("Frame Time: 0.0083333", "Frame Time: 0"), {ErrorCode::kBadNumber, 18, 13});
+  expect_error(edit_bvh("OFFSET 0 12 0", "OFFSET 0 nan 0"), {ErrorCode::kNonFinite, 8, 12});
+  expect_error(edit_bvh("Frame Time: 0.0083333", "Frame Time: inf"), {ErrorCode::kNonFinite, 18, 13});
+  expect_error(edit_bvh("Frame Time: 0.0083333", "Frame Time: 0"), {ErrorCode::kBadNumber, 18, 13});
 }
 
 TEST(BvhErrors, DeepNestingIsALimitNotAStackOverflow) {
@@ -254,9 +225,9 @@ TEST(BvhErrors, DeepNestingIsALimitNotAStackOverflow) {
   // The limit is an option; an End Site counts as a level too.
   BvhReadOptions shallow;
   shallow.max_depth = 2;
-  expect_error(kGood, {ErrorCode::kLimit, 10, 3}, shallow);
+  expect_error(kTwoJointBvh, {ErrorCode::kLimit, 10, 3}, shallow);
   shallow.max_depth = 1;
-  expect_error(kGood, {ErrorCode::kLimit, 6, 2}, shallow);
+  expect_error(kTwoJointBvh, {ErrorCode::kLimit, 6, 2}, shallow);
 }
 
 TEST(BvhErrors, DeepNestingOfBareBraces) {
@@ -275,7 +246,7 @@ TEST(BvhErrors, BinaryGarbage) {
   ASSERT_FALSE(m);
   EXPECT_NE(m.error().message.find("\\x00"), std::string::npos) << m.error().message;
   // A NUL byte among the values.
-  expect_error(edit("4 5 6 7", std::string("4 5 \0 7", 7)), {ErrorCode::kBadNumber, 19, 11});
+  expect_error(edit_bvh("4 5 6 7", std::string("4 5 \0 7", 7)), {ErrorCode::kBadNumber, 19, 11});
   // Garbage after a valid header: the first word after HIERARCHY.
   expect_error("HIERARCHY\n" + garbage, {ErrorCode::kSyntax, 2, 1});
 }
@@ -285,7 +256,7 @@ TEST(BvhErrors, RandomGarbageNeverCrashes) {
   // or an error whose position lies inside the text.
   std::mt19937 rng(7);
   for (int round = 0; round < 500; ++round) {
-    std::string text = kGood;
+    std::string text = kTwoJointBvh;
     const std::size_t at = rng() % text.size();
     const std::size_t n = 1 + rng() % 8;
     for (std::size_t i = 0; i < n; ++i)
@@ -300,7 +271,7 @@ TEST(BvhErrors, RandomGarbageNeverCrashes) {
 
 TEST(BvhErrors, A100MegabyteLineOfDigitsFailsQuickly) {
   // One 100 MB "number": out of range, reported at its start, with a short message.
-  std::string text = edit("1 2 3 4 5 6 7 8 9\n-1 -2 -3 -4 -5 -6 -7 -8 -9\n", "");
+  std::string text = edit_bvh("1 2 3 4 5 6 7 8 9\n-1 -2 -3 -4 -5 -6 -7 -8 -9\n", "");
   text.reserve(text.size() + (100u << 20));
   text.append(100u << 20, '7');
   expect_error(text, {ErrorCode::kBadNumber, 19, 1});
@@ -335,7 +306,7 @@ TEST(BvhErrors, FileLargerThanTheLimit) {
   small.max_file_bytes = 100;
   const auto dir = test::scratch_dir("bvh_errors_limit");
   const auto path = dir / "big.bvh";
-  std::ofstream(path, std::ios::binary) << kGood;
+  std::ofstream(path, std::ios::binary) << kTwoJointBvh;
   auto m = read_bvh(path, small);
   ASSERT_FALSE(m);
   EXPECT_EQ(m.error().code, ErrorCode::kLimit);

@@ -7,10 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "io/io_support.h"
 #include "keypose/bvh.h"
 
 namespace keypose {
 namespace {
+
+using test::kTwoJointBvh;
 
 using enum ChannelType;
 
@@ -33,28 +36,6 @@ Motion parse_ok(const std::string& text) {
   return m ? std::move(*m) : Motion{};
 }
 
-const std::string kTwoJoints =
-    "HIERARCHY\n"
-    "ROOT Hips\n"
-    "{\n"
-    "\tOFFSET 0 0 0\n"
-    "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
-    "\tJOINT Head\n"
-    "\t{\n"
-    "\t\tOFFSET 0 12 0\n"
-    "\t\tCHANNELS 3 Zrotation Yrotation Xrotation\n"
-    "\t\tEnd Site\n"
-    "\t\t{\n"
-    "\t\t\tOFFSET 0 3 0\n"
-    "\t\t}\n"
-    "\t}\n"
-    "}\n"
-    "MOTION\n"
-    "Frames: 2\n"
-    "Frame Time: 0.0083333\n"
-    "1 2 3 4 5 6 7 8 9\n"
-    "-1 -2 -3 -4 -5 -6 -7 -8 -9\n";
-
 void expect_two_joints(const Motion& m) {
   ASSERT_EQ(m.skeleton.joints.size(), 2u);
   EXPECT_EQ(m.skeleton.joints[0].name, "Hips");
@@ -73,13 +54,13 @@ void expect_two_joints(const Motion& m) {
   }
 }
 
-TEST(BvhQuirks, LfLineEndings) { expect_two_joints(parse_ok(kTwoJoints)); }
+TEST(BvhQuirks, LfLineEndings) { expect_two_joints(parse_ok(kTwoJointBvh)); }
 
-TEST(BvhQuirks, CrlfLineEndings) { expect_two_joints(parse_ok(with_eol(kTwoJoints, "\r\n"))); }
+TEST(BvhQuirks, CrlfLineEndings) { expect_two_joints(parse_ok(with_eol(kTwoJointBvh, "\r\n"))); }
 
 // The cgspeed originals: CRLF except a few rewritten lines, which end in LF.
 TEST(BvhQuirks, MixedLineEndings) {
-  std::string text = with_eol(kTwoJoints, "\r\n");
+  std::string text = with_eol(kTwoJointBvh, "\r\n");
   // "ROOT Hips", "Frames:" and the first frame end in LF only.
   for (const char* line : {"ROOT Hips\r\n", "Frames: 2\r\n", "1 2 3 4 5 6 7 8 9\r\n"}) {
     const auto at = text.find(line);
@@ -91,7 +72,7 @@ TEST(BvhQuirks, MixedLineEndings) {
 
 TEST(BvhQuirks, MixedLineEndingsKeepLineNumbersRight) {
   // CRLF everywhere: the error on the last line must be reported on line 20, column 19.
-  std::string text = with_eol(kTwoJoints, "\r\n");
+  std::string text = with_eol(kTwoJointBvh, "\r\n");
   text.replace(text.find("-7 -8 -9"), 2, "x7");
   auto m = parse_bvh(text, "mixed.bvh");
   ASSERT_FALSE(m);
@@ -102,7 +83,7 @@ TEST(BvhQuirks, MixedLineEndingsKeepLineNumbersRight) {
 
 TEST(BvhQuirks, SpacesInsteadOfTabs) {
   std::string text;
-  for (char c : kTwoJoints) {
+  for (char c : kTwoJointBvh) {
     if (c == '\t') {
       text += "    ";
     } else {
@@ -123,7 +104,7 @@ TEST(BvhQuirks, TabsBetweenWordsAndNoIndentation) {
 }
 
 std::string with_motion_header(const std::string& frames_line, const std::string& time_line) {
-  std::string text = kTwoJoints;
+  std::string text = kTwoJointBvh;
   text.replace(text.find("Frames: 2\n"), 10, frames_line);
   text.replace(text.find("Frame Time: 0.0083333\n"), 22, time_line);
   return text;
@@ -150,7 +131,7 @@ TEST(BvhQuirks, FullPrecisionFrameTimeIsKeptExactly) {
 }
 
 TEST(BvhQuirks, ScientificNotationAndLeadingPlus) {
-  std::string text = kTwoJoints;
+  std::string text = kTwoJointBvh;
   text.replace(text.find("1 2 3 4 5 6 7 8 9"), 17, "1e0 +2 3.0E+00 4E0 +5e-0 6.00e0 70e-1 +.8e1 9");
   text.replace(text.find("OFFSET 0 12 0"), 13, "OFFSET +0 1.2e1 -0e0");
   text.replace(text.find("Frame Time: 0.0083333"), 21, "Frame Time: 8.3333e-3");
@@ -158,13 +139,13 @@ TEST(BvhQuirks, ScientificNotationAndLeadingPlus) {
 }
 
 TEST(BvhQuirks, FrameWrappedOverSeveralLines) {
-  std::string text = kTwoJoints;
+  std::string text = kTwoJointBvh;
   text.replace(text.find("1 2 3 4 5 6 7 8 9\n"), 18, "1 2 3\n4 5 6\r\n\n7\n8 9\n");
   expect_two_joints(parse_ok(text));
 }
 
 TEST(BvhQuirks, AllFramesOnOneLine) {
-  std::string text = kTwoJoints;
+  std::string text = kTwoJointBvh;
   text.replace(text.find("1 2 3 4 5 6 7 8 9\n"), 18, "1 2 3 4 5 6 7 8 9 ");
   expect_two_joints(parse_ok(text));
 }
@@ -292,7 +273,7 @@ TEST(BvhQuirks, JointWithoutChannelsAndSeveralEndSites) {
 }
 
 TEST(BvhQuirks, NegativeZeroAndManyDigitsReadExactly) {
-  std::string text = kTwoJoints;
+  std::string text = kTwoJointBvh;
   text.replace(text.find("-1 -2 -3 -4 -5 -6 -7 -8 -9"), 26,
                "-0.0000 -2 -3 -4 -5 -6 -7 -8 0.12345678901234567890123");
   const Motion m = parse_ok(text);
@@ -302,7 +283,7 @@ TEST(BvhQuirks, NegativeZeroAndManyDigitsReadExactly) {
 }
 
 TEST(BvhQuirks, ZeroFrames) {
-  std::string text = kTwoJoints;
+  std::string text = kTwoJointBvh;
   text = text.substr(0, text.find("Frames:")) + "Frames: 0\nFrame Time: 0.01\n";
   const Motion m = parse_ok(text);
   EXPECT_EQ(m.frames, 0u);

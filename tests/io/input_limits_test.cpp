@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "io/io_support.h"
 #include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
 #include "keypose/gltf.h"
@@ -31,27 +32,11 @@
 namespace keypose {
 namespace {
 
+using test::kSanitized;
+using test::one_channel_bvh;
+using test::write_text;
+
 namespace fs = std::filesystem;
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan's shadow memory makes peak memory meaningless
-#else
-constexpr bool kSanitized = false;
-#endif
-
-// A one-channel BVH whose header claims `frames` frames at `frame_time` (its text as written),
-// followed by the values 0, 1, 2 on lines 14 to 16.
-std::string one_channel_bvh(const std::string& frames, const std::string& frame_time) {
-  return fmt::format(
-      "HIERARCHY\nROOT Hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 1 Xrotation\n  End Site\n  {{\n    OFFSET 0 1 0\n"
-      "  }}\n}}\nMOTION\nFrames: {}\nFrame Time: {}\n0\n1\n2\n",
-      frames, frame_time);
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
 
 // A field of /proc/self/status, kB ("VmRSS", "VmHWM"); -1 when missing.
 long status_kb(const std::string& field) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "io/io_support.h"
 #include "keypose/asf_amc.h"
 #include "keypose/bvh.h"
 #include "keypose/io.h"
@@ -25,38 +26,12 @@
 namespace keypose {
 namespace {
 
+using test::is_char_device;
+using test::lines;
+using test::small_bvh;
+using test::write_text;
+
 namespace fs = std::filesystem;
-
-// A valid BVH of `frames` frames: a root with six channels and one joint with three, values
-// changing from frame to frame so that extract finds keys.
-std::string small_bvh(int frames, const std::string& joint_name = "Spine") {
-  std::string s =
-      "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
-      "Yrotation\n\tJOINT " +
-      joint_name +
-      "\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 5 "
-      "0\n\t\t}\n\t}\n}\nMOTION\nFrames: " +
-      std::to_string(frames) + "\nFrame Time: 0.1\n";
-  for (int f = 0; f < frames; ++f) {
-    const int a = (f * 37) % 90;
-    s += std::to_string(f) + " 1 2 " + std::to_string(a) + " " + std::to_string(-a) + " 3 " +
-         std::to_string(a / 2) + " " + std::to_string(f % 7) + " 0\n";
-  }
-  return s;
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-bool is_char_device(const char* path) {
-  struct stat st{};
-  return ::lstat(path, &st) == 0 && S_ISCHR(st.st_mode);
-}
-
-// The number of '\n' in s: a one-line message has exactly one, at its end.
-long lines(const std::string& s) { return static_cast<long>(std::count(s.begin(), s.end(), '\n')); }
 
 // ---- 1. Outputs: links, devices, FIFOs ------------------------------------------------------
 

@@ -17,10 +17,13 @@
 #include "keypose/io.h"
 #include "keypose/load.h"
 #include "keypose/render.h"
+#include "render/render_support.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
+
+using test::matches;
 
 // A stick figure of 7 points: 0 hips (root), 1 spine, 2 head (end site), 3 left knee, 4 left
 // foot, 5 right knee, 6 right foot. Scaled by `h` vertically, offset by (dx, dz).
@@ -38,15 +41,6 @@ PoseTrack track_of(const std::vector<std::vector<Vec3>>& frames) {
              {3, 4, BodySide::kLeft},   {0, 5, BodySide::kRight},  {5, 6, BodySide::kRight}};
   t.root = 0;
   return t;
-}
-
-std::vector<std::string> matches(const std::string& text, const std::string& pattern, int group = 1) {
-  std::vector<std::string> out;
-  const std::regex re(pattern);
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
-    out.push_back((*it)[group].str());
-  }
-  return out;
 }
 
 std::vector<double> numbers(const std::string& text) {

@@ -18,10 +18,16 @@
 #include "keypose/io.h"
 #include "keypose/render.h"
 #include "keypose/report.h"
+#include "render/render_support.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
+
+using test::expect_self_contained;
+using test::matches;
+using test::script_json;
+using test::script_text;
 
 PoseTrack small_track(std::size_t frames, double shift) {
   PoseTrack t;
@@ -35,43 +41,6 @@ PoseTrack small_track(std::size_t frames, double shift) {
   }
   t.bones = {{0, 1, BodySide::kLeft}, {0, 2, BodySide::kRight}};
   return t;
-}
-
-std::vector<std::string> matches(const std::string& text, const std::string& pattern) {
-  std::vector<std::string> out;
-  const std::regex re(pattern);
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
-    out.push_back((*it)[1].str());
-  }
-  return out;
-}
-
-// The text of <script type="application/json" id="ID">.
-std::string script_json(const std::string& html, const std::string& id) {
-  const std::string open = "<script type=\"application/json\" id=\"" + id + "\">";
-  const auto a = html.find(open);
-  if (a == std::string::npos) return {};
-  const auto b = html.find("</script>", a);
-  return html.substr(a + open.size(), b - a - open.size());
-}
-
-// The text of <script type="TYPE" id="ID"> (empty when there is none).
-std::string script_text(const std::string& html, const std::string& type, const std::string& id) {
-  const std::string open = "<script type=\"" + type + "\" id=\"" + id + "\">";
-  const auto a = html.find(open);
-  if (a == std::string::npos) return {};
-  const auto b = html.find("</script>", a);
-  return html.substr(a + open.size(), b - a - open.size());
-}
-
-void expect_self_contained(const std::string& html) {
-  EXPECT_EQ(html.find("http:"), std::string::npos);
-  EXPECT_EQ(html.find("https:"), std::string::npos);
-  EXPECT_EQ(html.find("src="), std::string::npos);  // no script, image or frame pulled from anywhere
-  EXPECT_EQ(html.find("url("), std::string::npos);
-  EXPECT_EQ(html.find("@import"), std::string::npos);
-  EXPECT_EQ(html.find("//cdn"), std::string::npos);
-  EXPECT_EQ(matches(html, R"re(href="([^"]*)")re"), (std::vector<std::string>{"data:,"}));
 }
 
 ReportContent content_for(const PoseTrack& a, const PoseTrack& b) {

@@ -20,10 +20,16 @@
 #include "keypose/select_extra.h"
 #include "keypose/selectors.h"
 #include "select/common/segment_cost.h"
+#include "select/select_support.h"
+#include "selection_params.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
+
+using test::expect_valid;
+using test::linear_E;
+using test::param;
 
 // A dims-D feature curve through random corner poses at the frames `corners` (first 0, last the
 // end), straight between them.
@@ -45,26 +51,6 @@ FeatureMatrix polyline(const std::vector<std::size_t>& corners, std::size_t dims
   }
   for (std::size_t r = 0; r < f.rows; ++r) f.source_frames.push_back(r);
   return f;
-}
-
-void expect_valid(const std::vector<std::size_t>& keys, std::size_t rows, std::size_t count) {
-  ASSERT_EQ(keys.size(), count);
-  EXPECT_EQ(keys.front(), 0u);
-  EXPECT_EQ(keys.back(), rows - 1);
-  for (std::size_t i = 1; i < keys.size(); ++i) EXPECT_LT(keys[i - 1], keys[i]);
-}
-
-double param(const KeySelection& s, const std::string& name) {
-  for (const auto& [n, v] : s.params)
-    if (n == name) return v;
-  ADD_FAILURE() << "no param " << name;
-  return -1;
-}
-
-double linear_E(const Motion& m, const std::vector<std::size_t>& keys) {
-  double s = 0.0;
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) s += detail::linear_segment_cost(m, keys[k], keys[k + 1]);
-  return s / static_cast<double>(m.frames);
 }
 
 const std::vector<std::size_t> kCorners = {0, 70, 150, 220, 300, 370, 450};

@@ -30,7 +30,7 @@ namespace {
 
 // A random walk in channel space with large steps, so that angles cross +-180 and linear,
 // unwrapped and slerp reconstructions all differ.
-Motion random_motion(std::size_t frames, int chain, std::uint64_t seed) {
+Motion random_walk_motion(std::size_t frames, int chain, std::uint64_t seed) {
   Motion m = test::chain_skeleton(chain);
   const std::size_t c = m.skeleton.channel_count();
   m.frames = frames;
@@ -90,7 +90,7 @@ Result<KeySelection> optimal_with(const Motion& m, std::size_t count, const Reco
 
 TEST(OptimalPosition, MatchesBruteForceOverEveryKeySet) {
   const std::size_t n = 13;
-  const Motion m = random_motion(n, 4, 7);
+  const Motion m = random_walk_motion(n, 4, 7);
   for (const ReconstructOptions& r : {kLinear, kUnwrap, kSlerp}) {
     for (std::size_t count = 2; count <= 6; ++count) {
       // Every set of count - 2 interior keys, judged by the library's own position_error.
@@ -186,7 +186,7 @@ TEST(OptimalPosition, SlackBoundHoldsForEveryFrame) {
     turning.values[f * turning.skeleton.channel_count() + 3] = 0.05 * double(f * f);
   for (int variant = 0; variant < 5; ++variant) {
     const Motion m = variant < 3    ? smooth_motion(n, 10 + variant, variant != 0)
-                     : variant == 3 ? random_motion(n, 4, 9)
+                     : variant == 3 ? random_walk_motion(n, 4, 9)
                                     : turning;
     for (const ReconstructOptions& r : {kLinear, kUnwrap}) {
       const detail::SlackBound slack(m, r);
@@ -260,7 +260,7 @@ TEST(OptimalPosition, SegmentsDroppedUnposedKeepTheOptimum) {
 
 TEST(OptimalPosition, SegmentBoundGivesTheBestKeySetWithinIt) {
   const std::size_t n = 13;
-  const Motion m = random_motion(n, 3, 5);
+  const Motion m = random_walk_motion(n, 3, 5);
   for (std::size_t cap : {3u, 4u, 6u}) {
     for (std::size_t count = 4; count <= 6; ++count) {
       const double best = brute_force_best_cm(m, count, kLinear, cap);
@@ -302,8 +302,8 @@ TEST(OptimalPosition, FindsTheKnownKeysAtZeroError) {
 // lowest (the speculative refinement of the others is stopped), on the second greedy's or
 // uniform's do (their speculative refinement is kept).
 TEST(OptimalPosition, ThreadsDoNotChangeTheResult) {
-  const std::pair<Motion, std::size_t> cases[] = {{random_motion(90, 4, 3), 12},
-                                                  {random_motion(60, 3, 1), 4}};
+  const std::pair<Motion, std::size_t> cases[] = {{random_walk_motion(90, 4, 3), 12},
+                                                  {random_walk_motion(60, 3, 1), 4}};
   for (const auto& [m, count] : cases) {
     OptimalPositionOptions one;
     one.threads = 1;
@@ -319,7 +319,7 @@ TEST(OptimalPosition, ThreadsDoNotChangeTheResult) {
 }
 
 TEST(OptimalPosition, RejectsBadBudgets) {
-  const Motion m = random_motion(10, 2, 1);
+  const Motion m = random_walk_motion(10, 2, 1);
   EXPECT_EQ(select_optimal_position(m, 1).error().code, ErrorCode::kInvalidArgument);
   EXPECT_EQ(select_optimal_position(m, 11).error().code, ErrorCode::kInvalidArgument);
   OptimalPositionOptions bad;

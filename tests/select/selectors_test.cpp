@@ -19,10 +19,14 @@
 #include "keypose/tpose.h"
 #include "keypose/tsne.h"
 #include "select/common/segment_cost.h"
+#include "select/select_support.h"
 #include "test_support.h"
 
 namespace keypose {
 namespace {
+
+using test::expect_valid;
+using test::linear_E;
 
 // Features of a motion built here: every channel except the root position (no joints dropped).
 FeatureMatrix all_rotations(const Motion& m) {
@@ -35,13 +39,6 @@ FeatureMatrix all_rotations(const Motion& m) {
     f.source_frames.push_back(r);
   }
   return f;
-}
-
-// E of linear interpolation between the keys (the paper's E, all channels), directly.
-double linear_E(const Motion& m, const std::vector<std::size_t>& keys) {
-  double s = 0.0;
-  for (std::size_t k = 0; k + 1 < keys.size(); ++k) s += detail::linear_segment_cost(m, keys[k], keys[k + 1]);
-  return s / static_cast<double>(m.frames);
 }
 
 struct Analysed {
@@ -68,13 +65,6 @@ Analysed analysed(const std::filesystem::path& path) {
   EXPECT_TRUE(f.has_value());
   a.features = std::move(*f);
   return a;
-}
-
-void expect_valid(const std::vector<std::size_t>& keys, std::size_t rows, std::size_t count) {
-  ASSERT_EQ(keys.size(), count);
-  EXPECT_EQ(keys.front(), 0u);
-  EXPECT_EQ(keys.back(), rows - 1);
-  for (std::size_t i = 1; i < keys.size(); ++i) EXPECT_LT(keys[i - 1], keys[i]);
 }
 
 const std::vector<std::size_t> kTrueKeys = {0, 9, 23, 41, 52, 70, 99};
