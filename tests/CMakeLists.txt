@@ -125,8 +125,22 @@ endforeach()
 # library and the CLI under test compile as shipped (-O3 in Release, -O1 under the sanitizers).
 # Measured on batch_test.cpp: 40 s at -O3 against 19 s at -O0, and 76 s against 38 s under
 # ASan + UBSan; the time is code generation, so precompiling the common headers saved nothing.
+# Each executable compiles as a unity build: its files are #included KEYPOSE_TEST_UNITY_BATCH at a
+# time into one translation unit, so gtest's, fmt's and nlohmann_json's headers and their inline
+# code are compiled once per batch, not once per file. Helpers that files share live in the
+# folder's <folder>_support.h (and tests/test_support.h for every folder), never copied into an
+# anonymous namespace twice: in one translation unit two copies collide. Measured like the figures
+# above (ci preset, CCACHE_DISABLE=1, ninja -j2 on the 13 test targets, user + sys; the machine
+# shared, load 3 to 12): one translation unit per file 457 s and 406 s, batches of 8 (18 units)
+# 166 s and 138 s; wall 9 min 15 s against 2 min 20 s at a load of about 4 to 5. Batches of 8
+# keep the largest unit (8 tests/cli files) near 0.7 GB of compiler memory; other sizes are not
+# measured. The sanitizer build keeps one unit per file until its unity build is measured.
+set(KEYPOSE_TEST_UNITY_BATCH 8 CACHE STRING "test files per unity translation unit (0: all of a folder)")
 foreach(name ${KEYPOSE_TEST_EXECUTABLES})
   add_executable(${name} ${KEYPOSE_TEST_FILES_${name}})
+  if(NOT KEYPOSE_SANITIZE)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${KEYPOSE_TEST_UNITY_BATCH})
+  endif()
   target_compile_options(${name} PRIVATE -O0)
   target_link_libraries(${name} PRIVATE keypose keypose_test_support GTest::gtest_main fmt::fmt
                         nlohmann_json::nlohmann_json keypose_warnings)
@@ -148,7 +162,8 @@ target_link_libraries(cli_tests PRIVATE ZLIB::ZLIB)
 find_package(assimp CONFIG QUIET)
 if(TARGET assimp::assimp)
   target_link_libraries(kinematics_tests PRIVATE assimp::assimp)
-  set_source_files_properties(kinematics/kinematics_oracle_test.cpp PROPERTIES COMPILE_DEFINITIONS KEYPOSE_HAVE_ASSIMP=1)
+  # For the whole executable, not the one file: a file with its own definitions leaves the unity build.
+  target_compile_definitions(kinematics_tests PRIVATE KEYPOSE_HAVE_ASSIMP=1)
 endif()
 
 # The executable on the committed fixtures (no ../shared/data needed): exit codes and output.
