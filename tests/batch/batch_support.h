@@ -21,7 +21,8 @@ struct BatchFixture {
 };
 
 /// The fixture in a fresh scratch folder `name`, copied from the real data folder.
-inline std::optional<BatchFixture> make_batch_fixture(const std::filesystem::path& data, const std::string& name) {
+inline std::optional<BatchFixture> make_batch_fixture(const std::filesystem::path& data,
+                                                      const std::string& name) {
   namespace fs = std::filesystem;
   BatchFixture f;
   f.root = scratch_dir(name);

@@ -169,7 +169,8 @@ inline std::string two_joint_gltf(const std::vector<std::string>& names) {
 }
 
 /// parse_scene on text in memory, named "t".
-inline Result<SceneMotion> parse_text(const std::string& text, SceneFormat format, const SceneReadOptions& o = {}) {
+inline Result<SceneMotion> parse_text(const std::string& text, SceneFormat format,
+                                      const SceneReadOptions& o = {}) {
   return parse_scene(std::span<const char>(text.data(), text.size()), format, "t", o);
 }
 }  // namespace keypose::test
