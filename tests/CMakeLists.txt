@@ -134,13 +134,12 @@ endforeach()
 # shared, load 3 to 12): one translation unit per file 457 s and 406 s, batches of 8 (18 units)
 # 166 s and 138 s; wall 9 min 15 s against 2 min 20 s at a load of about 4 to 5. Batches of 8
 # keep the largest unit (8 tests/cli files) near 0.7 GB of compiler memory; other sizes are not
-# measured. The sanitizer build keeps one unit per file until its unity build is measured.
+# measured. The sanitizer build (scripts/sanitize.sh) is a unity build too: its build and tests took
+# 310 s + 179 s with nothing else running, against 659 s in session 14's last CI run.
 set(KEYPOSE_TEST_UNITY_BATCH 8 CACHE STRING "test files per unity translation unit (0: all of a folder)")
 foreach(name ${KEYPOSE_TEST_EXECUTABLES})
   add_executable(${name} ${KEYPOSE_TEST_FILES_${name}})
-  if(NOT KEYPOSE_SANITIZE)
-    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${KEYPOSE_TEST_UNITY_BATCH})
-  endif()
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${KEYPOSE_TEST_UNITY_BATCH})
   target_compile_options(${name} PRIVATE -O0)
   target_link_libraries(${name} PRIVATE keypose keypose_test_support GTest::gtest_main fmt::fmt
                         nlohmann_json::nlohmann_json keypose_warnings)
