@@ -197,7 +197,19 @@ py::list joint_name_bytes(const kp::Skeleton& s) {
   return out;
 }
 
+// pybind11 2.10 sets up its numpy API once, at the first array, in a C++ function-local static
+// whose initialiser imports numpy. That import runs Python code, so the interpreter can switch
+// threads in the middle of it; a second thread making its first array then blocks on the static
+// while holding the GIL, which the first thread needs to finish: both hang (several threads each
+// reading a file and taking its channels, before anything imported numpy). Importing numpy through
+// Python's import first, whose module locks let a second thread wait without holding the GIL,
+// leaves the initialiser nothing to import, so it runs no Python code and is not interrupted.
+// Called by every function here that makes an array; not at `import keypose`, which numpy's
+// import would make several times slower, for scripts that never take an array.
+void numpy_ready() { py::module_::import("numpy.core.multiarray"); }
+
 py::array_t<std::int64_t> joint_parents(const kp::Skeleton& s) {
+  numpy_ready();
   py::array_t<std::int64_t> out(static_cast<py::ssize_t>(s.joints.size()));
   auto w = out.mutable_unchecked<1>();
   for (std::size_t j = 0; j < s.joints.size(); ++j) w(static_cast<py::ssize_t>(j)) = s.joints[j].parent;
@@ -205,6 +217,7 @@ py::array_t<std::int64_t> joint_parents(const kp::Skeleton& s) {
 }
 
 py::array_t<double> joint_offsets(const kp::Skeleton& s) {
+  numpy_ready();
   py::array_t<double> out({static_cast<py::ssize_t>(s.joints.size()), py::ssize_t{3}});
   auto w = out.mutable_unchecked<2>();
   for (std::size_t j = 0; j < s.joints.size(); ++j) {
@@ -270,6 +283,7 @@ bool translation_moves(const py::array_t<double, py::array::c_style | py::array:
 }
 
 py::array_t<double> euler_from_quaternions(const py::handle& quaternions_arg, const std::string& order_name) {
+  numpy_ready();
   constexpr const char* kExpected = "an (n x 4) array-like of unit quaternions (w, x, y, z)";
   std::optional<kp::EulerOrder> order;
   for (kp::EulerOrder o : kp::kEulerOrders)
@@ -368,6 +382,7 @@ kp::Skeleton make_skeleton(const py::handle& names_arg, const py::handle& parent
 
 // The channels as a read-only (frames x channels) view of the C++ buffer; base keeps it alive.
 py::array channel_view(const kp::Motion& m, const py::object& base) {
+  numpy_ready();
   const auto rows = static_cast<py::ssize_t>(m.frames);
   const auto cols = static_cast<py::ssize_t>(m.channels());
   const auto item = static_cast<py::ssize_t>(sizeof(double));
@@ -379,6 +394,7 @@ py::array channel_view(const kp::Motion& m, const py::object& base) {
 // A motion from a (frames x channels) array-like of numbers (copied as float64) and a skeleton.
 std::shared_ptr<kp::Motion> motion_from_array(const py::handle& channels_arg, kp::Skeleton skeleton,
                                               double frame_time, kp::SourceFormat format) {
+  numpy_ready();
   constexpr const char* kExpected = "a (frames x channels) array-like of numbers";
   if (py::isinstance<py::str>(channels_arg) || py::isinstance<py::bytes>(channels_arg))
     throw py::type_error(fmt::format("channels: expected {}, got {}", kExpected, type_name(channels_arg)));
@@ -485,6 +501,7 @@ std::vector<kp::Error> errors_from_state(const py::handle& state) {
 // channels, the frame time, the format (the JSON's "format"), the path, the reader's warnings and
 // the unit a scene file declares (with its note; None when it declares none).
 py::tuple motion_state(const PyMotion& m) {
+  numpy_ready();
   const kp::Motion& mo = *m.motion;
   py::array_t<double> values({static_cast<py::ssize_t>(mo.frames), static_cast<py::ssize_t>(mo.channels())});
   std::copy(mo.values.begin(), mo.values.end(), values.mutable_data());
@@ -511,6 +528,7 @@ PyMotion motion_from_state(const py::tuple& t) {
 
 // (F x J x 3) joint positions of the given frames by the library's forward kinematics.
 py::array_t<double> positions(const PyMotion& pm, const py::object& frames) {
+  numpy_ready();
   const kp::Motion& m = *pm.motion;
   std::vector<std::size_t> rows;
   if (!frames.is_none()) {
@@ -635,12 +653,14 @@ Json result_json(const PyExtraction& e) {
 
 template <typename T>
 py::array_t<T> to_numpy(const std::vector<T>& v) {
+  numpy_ready();
   py::array_t<T> out(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), out.mutable_data());
   return out;
 }
 
 py::array_t<std::int64_t> to_numpy_index(const std::vector<std::size_t>& v) {
+  numpy_ready();
   py::array_t<std::int64_t> out(static_cast<py::ssize_t>(v.size()));
   for (std::size_t i = 0; i < v.size(); ++i) out.mutable_data()[i] = static_cast<std::int64_t>(v[i]);
   return out;
@@ -756,6 +776,7 @@ PyExtraction extract(const PyMotion& pm, const py::dict& arguments,
 py::bytes bytes_of(const std::string& text) { return {text}; }
 
 std::vector<double> doubles_from(const py::handle& h) {
+  numpy_ready();
   const auto a = py::array_t < double, py::array::c_style | py::array::forcecast > ::ensure(h);
   if (!a) raise_value("Extraction state: expected an array of numbers");
   return {a.data(), a.data() + a.size()};
@@ -1032,6 +1053,7 @@ PyExtraction extraction_from_state(const py::tuple& t) {
 
 py::array_t<double> similarity(const PyMotion& pm, const std::vector<long long>& frames,
                                const std::vector<std::string>& exclude) {
+  numpy_ready();
   const kp::Motion& m = *pm.motion;
   std::vector<std::size_t> rows;
   for (long long f : frames) {
